@@ -1,0 +1,242 @@
+# glovepup - GNU make build.  `make` builds ./glovepup, `make check` runs every test.
+#
+# Sources are found by wildcard, so a new file under src/<dir>/ or tests/<dir>/ needs no
+# edit here.  Layers, each a static library linked in this order by the program:
+#   src/core   libcore.a  pure C17 + cglm + inih; what the unit tests link
+#   src/input  libinput.a glove sources (P5 through hidapi-libusb, trace, virtual)
+#   src/out    libout.a   headless JSON, BVH export, OSC/VMC through liblo
+#   src/tui    libtui.a   the only layer that includes curses
+#   src/cmd    libcmd.a   one file per subcommand; src/main.c dispatches to them
+#
+# Flavours: the default build goes to build/rel; SANITIZE=1 builds with ASan+UBSan into
+# build/san; `make check` builds with -Werror into build/rel-w or build/san-w.  A flags stamp per flavour rebuilds objects whenever the flags change, so
+# `make check` (which adds -Werror) never reuses objects built without it.
+
+VERSION    = 0.1.0
+
+PREFIX     ?= /usr/local
+BINDIR     ?= $(PREFIX)/bin
+DATADIR    ?= $(PREFIX)/share
+MANDIR     ?= $(DATADIR)/man
+PKGDATADIR  = $(DATADIR)/glovepup
+UDEVDIR    ?= $(PREFIX)/lib/udev/rules.d
+
+CC         ?= cc
+CLANG      ?= clang
+PKG_CONFIG ?= pkg-config
+INSTALL    ?= install
+CFLAGS     ?= -O2 -g
+LDFLAGS    ?=
+
+# pkg-config modules per layer; scripts/deps maps them to Debian packages.
+PKGS_CORE  = cglm inih
+PKGS_INPUT = hidapi-libusb
+PKGS_TUI   = ncursesw
+PKGS_OUT   = liblo
+PKGS_TEST  = cmocka
+PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
+
+# Goals that need the libraries.  When any module is missing, these goals first run
+# scripts/deps (which installs or names what is missing) and then re-run make.
+BUILD_GOALS = all check demo bench fuzz install motions glovepup
+DEPS_OK := $(shell $(PKG_CONFIG) --exists $(PKGS_ALL) 2>/dev/null && echo yes)
+
+ifneq ($(DEPS_OK),yes)
+
+.PHONY: $(BUILD_GOALS)
+$(BUILD_GOALS):
+	@sh scripts/deps
+	@$(MAKE) --no-print-directory $@
+
+else
+
+ifeq ($(SANITIZE),1)
+FLAVOUR    = san
+SAN_FLAGS  = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+else
+FLAVOUR    = rel
+SAN_FLAGS  =
+endif
+B          = build/$(FLAVOUR)$(if $(filter 1,$(WERROR)),-w)
+
+# Flags the build needs, kept out of the user's CFLAGS (GNU coding standards).
+# -ffp-contract=off: headless output must be byte-identical across machines, and fused
+# multiply-adds would change the last bits of floats on some targets.
+WARN       = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+             -Wwrite-strings -Wundef -Wpointer-arith -Wformat=2
+ifeq ($(WERROR),1)
+WARN      += -Werror
+endif
+GP_CPPFLAGS = -D_POSIX_C_SOURCE=200809L -DGLOVEPUP_VERSION='"$(VERSION)"' \
+              -DGLOVEPUP_DATADIR='"$(PKGDATADIR)"' -Isrc
+GP_CFLAGS   = -std=c17 $(WARN) -ffp-contract=off -MMD -MP $(SAN_FLAGS)
+
+pc_cflags  = $(shell $(PKG_CONFIG) --cflags $(1))
+pc_libs    = $(shell $(PKG_CONFIG) --libs $(1))
+
+CFLAGS_CORE  = $(call pc_cflags,$(PKGS_CORE))
+CFLAGS_INPUT = $(call pc_cflags,$(PKGS_INPUT))
+CFLAGS_TUI   = $(call pc_cflags,$(PKGS_TUI))
+CFLAGS_OUT   = $(call pc_cflags,$(PKGS_OUT))
+CFLAGS_TEST  = $(call pc_cflags,$(PKGS_TEST))
+LIBS_PROG    = $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT)) -lm
+LIBS_TEST    = $(call pc_libs,$(PKGS_TEST))
+
+ALL_CFLAGS   = $(GP_CPPFLAGS) $(CPPFLAGS) $(GP_CFLAGS) $(CFLAGS)
+
+LAYERS       = core input out tui cmd
+src_of       = $(sort $(wildcard src/$(1)/*.c))
+obj_of       = $(patsubst src/%.c,$(B)/%.o,$(call src_of,$(1)))
+LIBS_A       = $(foreach l,cmd tui out input core,$(B)/lib$(l).a)
+
+CORE_TESTS   = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/core/test_*.c)))
+INPUT_TESTS  = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/input/test_*.c)))
+OUT_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/out/test_*.c)))
+TUI_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/tui/test_*.c)))
+UNIT_TESTS   = $(CORE_TESTS) $(INPUT_TESTS) $(OUT_TESTS) $(TUI_TESTS)
+TOOLS        = $(patsubst tools/%.c,$(B)/tools/%,$(sort $(wildcard tools/*.c)))
+BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/bench/*.c)))
+FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
+MANPAGES     = $(sort $(wildcard man/*.[1-9]))
+
+.PHONY: all check demo bench fuzz install uninstall clean motions lint-man flags
+all: glovepup
+
+# --- flags stamp -------------------------------------------------------------------
+FLAGS_LINE = $(CC) $(ALL_CFLAGS) $(LDFLAGS)
+$(B)/.flags: flags
+	@mkdir -p $(B)
+	@echo '$(FLAGS_LINE)' | cmp -s - $@ || echo '$(FLAGS_LINE)' > $@
+
+# --- objects -------------------------------------------------------------------------
+$(B)/core/%.o: src/core/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -c $< -o $@
+$(B)/input/%.o: src/input/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) $(CFLAGS_INPUT) -c $< -o $@
+$(B)/out/%.o: src/out/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) $(CFLAGS_OUT) -c $< -o $@
+$(B)/tui/%.o: src/tui/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) $(CFLAGS_TUI) -c $< -o $@
+$(B)/cmd/%.o: src/cmd/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) $(CFLAGS_INPUT) $(CFLAGS_OUT) $(CFLAGS_TUI) -c $< -o $@
+$(B)/main.o: src/main.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -c $< -o $@
+
+define layer_lib
+$(B)/lib$(1).a: $(call obj_of,$(1))
+	@mkdir -p $$(@D)
+	rm -f $$@
+	$$(AR) rcs $$@ $$^
+endef
+$(foreach l,$(LAYERS),$(eval $(call layer_lib,$(l))))
+
+$(B)/glovepup: $(B)/main.o $(LIBS_A)
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $(B)/main.o $(LIBS_A) $(LIBS_PROG)
+
+# The program lives at ./glovepup; a sanitizer build leaves its binary in build/san.
+glovepup: $(B)/glovepup
+ifeq ($(FLAVOUR),rel)
+	cp $(B)/glovepup $@
+endif
+
+# --- tests -----------------------------------------------------------------------------
+# tests/<layer>/test_x.c links the layers up to its own (core tests link libcore alone).
+$(B)/tests/%.o: tests/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -Itests $(CFLAGS_CORE) $(CFLAGS_INPUT) $(CFLAGS_OUT) $(CFLAGS_TUI) $(CFLAGS_TEST) -c $< -o $@
+$(CORE_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
+$(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
+$(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
+$(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
+
+# `make check` always builds with -Werror: a warning is a failed check.
+check:
+	@$(MAKE) --no-print-directory WERROR=1 check-build
+	@$(MAKE) --no-print-directory lint-man
+	@sh tests/run build/$(FLAVOUR)-w
+
+.PHONY: check-build
+check-build: $(B)/glovepup $(UNIT_TESTS) $(TOOLS) $(if $(SANITIZE),,glovepup)
+
+lint-man:
+	@for m in $(MANPAGES); do \
+	  out=$$(mandoc -Tlint -W warning $$m 2>&1); \
+	  if [ -n "$$out" ]; then echo "$$out"; echo "mandoc -Tlint: $$m is not clean"; exit 1; fi; \
+	done; echo "mandoc -Tlint: $(words $(MANPAGES)) man pages clean"
+
+# --- tools, data ---------------------------------------------------------------------
+$(B)/tools/%.o: tools/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -c $< -o $@
+$(B)/tools/%: $(B)/tools/%.o $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE)) -lm
+
+# --- demo ----------------------------------------------------------------------------
+demo: glovepup
+	./glovepup demo
+
+# --- benchmarks ----------------------------------------------------------------------
+$(B)/bench/%.o: tests/bench/%.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -Itests $(CFLAGS_CORE) $(CFLAGS_TUI) -c $< -o $@
+$(B)/bench/%: $(B)/bench/%.o $(LIBS_A)
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_PROG)
+
+bench: glovepup $(BENCHES)
+	@sh tests/bench/run $(B)
+
+# --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------
+FUZZ_SECONDS ?= 60
+FUZZ_CFLAGS = -std=c17 -g -O1 -fsanitize=fuzzer,address,undefined $(GP_CPPFLAGS) \
+              $(call pc_cflags,$(PKGS_CORE) $(PKGS_INPUT))
+FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c,$(call src_of,input))
+build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)
+	@mkdir -p $(@D)
+	$(CLANG) $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_SRCS) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
+
+fuzz: $(FUZZERS)
+	@for f in $(FUZZERS); do \
+	  n=$$(basename $$f); mkdir -p build/fuzz/corpus/$$n; \
+	  echo "fuzz: $$n for $(FUZZ_SECONDS) s"; \
+	  $$f -max_total_time=$(FUZZ_SECONDS) -max_len=65536 -timeout=10 \
+	      build/fuzz/corpus/$$n tests/fuzz/seeds/$${n#fuzz_} || exit 1; \
+	done
+
+# --- install -------------------------------------------------------------------------
+install: glovepup
+	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	$(INSTALL) -m 755 glovepup $(DESTDIR)$(BINDIR)/glovepup
+	for m in $(MANPAGES); do \
+	  s=$${m##*.}; $(INSTALL) -d $(DESTDIR)$(MANDIR)/man$$s; \
+	  $(INSTALL) -m 644 $$m $(DESTDIR)$(MANDIR)/man$$s/; done
+	if [ -d data ]; then \
+	  $(INSTALL) -d $(DESTDIR)$(PKGDATADIR); \
+	  (cd data && find . -type d) | while read d; do $(INSTALL) -d $(DESTDIR)$(PKGDATADIR)/$$d; done; \
+	  (cd data && find . -type f) | while read f; do $(INSTALL) -m 644 data/$$f $(DESTDIR)$(PKGDATADIR)/$$f; done; \
+	fi
+	if [ -f udev/70-glovepup-p5.rules ]; then \
+	  $(INSTALL) -d $(DESTDIR)$(UDEVDIR); \
+	  $(INSTALL) -m 644 udev/70-glovepup-p5.rules $(DESTDIR)$(UDEVDIR)/; fi
+
+endif
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/glovepup
+	for m in $(wildcard man/*.[1-9]); do s=$${m##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; done
+	rm -rf $(DESTDIR)$(PKGDATADIR)
+	rm -f $(DESTDIR)$(UDEVDIR)/70-glovepup-p5.rules
+
+clean:
+	rm -rf build glovepup
+
+-include $(shell find build -name '*.d' 2>/dev/null)

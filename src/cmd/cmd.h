@@ -1,0 +1,30 @@
+/* cmd.h - the subcommands src/main.c dispatches to, one file each under src/cmd/.
+ * Each takes argv with argv[0] = the subcommand name and returns the exit status:
+ * 0 success, 1 a failed check or runtime failure, 2 bad usage or bad input. */
+#ifndef GP_CMD_H
+#define GP_CMD_H
+
+struct cmd {
+	const char *name;
+	int (*run)(int argc, char **argv);
+	const char *summary;
+};
+
+/* The table, sorted by name, terminated by a NULL name (defined in main.c). */
+extern const struct cmd gp_commands[];
+
+/* Exit statuses shared by every subcommand. */
+enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
+
+/* Print "glovepup NAME: " + message to stderr; used for usage errors. */
+void cmd_warn(const char *name, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* subcommands: keep one line per command, sorted; main.c has the matching table. */
+int cmd_bvh(int argc, char **argv);
+/* @@CMD-PROTOTYPES@@ */
+
+#endif

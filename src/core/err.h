@@ -1,0 +1,46 @@
+/* err.h - errors as values: a code, and where (file, line, column, key) and why.
+ * The core never prints; callers format a gp_error with gp_error_format(). */
+#ifndef GP_ERR_H
+#define GP_ERR_H
+
+#include <stddef.h>
+
+enum gp_code {
+	GP_OK = 0,
+	GP_ENOMEM = -1,  /* allocation failed */
+	GP_EIO = -2,     /* open, read or write failed; msg carries strerror */
+	GP_EPARSE = -3,  /* malformed input */
+	GP_ERANGE = -4,  /* a value outside its allowed range */
+	GP_ELIMIT = -5,  /* input exceeds a hard limit (depth, joints, line length) */
+	GP_EINVAL = -6,  /* a caller passed something invalid */
+	GP_ENOENT = -7   /* a named thing (joint, clip, key) does not exist */
+};
+
+#define GP_ERR_FILE_MAX 256
+#define GP_ERR_KEY_MAX 96
+#define GP_ERR_MSG_MAX 320
+
+struct gp_error {
+	int code;                    /* enum gp_code; GP_OK when nothing failed */
+	char file[GP_ERR_FILE_MAX];  /* "" when not about a file */
+	int line;                    /* 1-based; 0 = unknown */
+	int col;                     /* 1-based; 0 = unknown */
+	char key[GP_ERR_KEY_MAX];    /* configuration key or directive, "" if none */
+	char msg[GP_ERR_MSG_MAX];
+};
+
+/* Fill *e (when e is not NULL) and return code, so callers can `return gp_error_set(...)`. */
+int gp_error_set(struct gp_error *e, int code, const char *file, int line, int col,
+    const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+
+/* Reset *e to "no error". */
+void gp_error_clear(struct gp_error *e);
+
+/* "FILE:LINE:COL: msg", leaving out the parts that are unknown.  Returns snprintf's count. */
+int gp_error_format(const struct gp_error *e, char *buf, size_t n);
+
+#endif

@@ -1,0 +1,78 @@
+/* main.c - glovepup's entry point: global options and subcommand dispatch.
+ * Everything else lives in src/cmd/ (one file per subcommand). */
+#include <getopt.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cmd/cmd.h"
+
+const struct cmd gp_commands[] = {
+	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
+	/* @@CMD-TABLE@@ */
+	{ NULL, NULL, NULL }
+};
+
+void
+cmd_warn(const char *name, const char *fmt, ...)
+{
+	va_list ap;
+
+	fprintf(stderr, "glovepup %s: ", name);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+static void
+usage(FILE *f)
+{
+	fprintf(f, "usage: glovepup [--help] [--version] [COMMAND [ARGS...]]\n\n"
+	    "Puppeteer a 3D character with two data gloves.\n\ncommands:\n");
+	for (const struct cmd *c = gp_commands; c->name != NULL; c++)
+		fprintf(f, "  %-10s %s\n", c->name, c->summary);
+	fprintf(f, "\n`glovepup COMMAND --help` describes a command; see glovepup(1).\n");
+}
+
+int
+main(int argc, char **argv)
+{
+	static const struct option opts[] = {
+		{ "help", no_argument, NULL, 'h' },
+		{ "version", no_argument, NULL, 'V' },
+		{ NULL, 0, NULL, 0 }
+	};
+	int c;
+
+	/* '+' stops at the first non-option: the rest belongs to the subcommand. */
+	while ((c = getopt_long(argc, argv, "+hV", opts, NULL)) != -1) {
+		switch (c) {
+		case 'h':
+			usage(stdout);
+			return EXIT_OK;
+		case 'V':
+			printf("glovepup %s\n", GLOVEPUP_VERSION);
+			return EXIT_OK;
+		default:
+			usage(stderr);
+			return EXIT_USAGE;
+		}
+	}
+	if (optind >= argc) {
+		/* @@DEFAULT-COMMAND@@ */
+		usage(stderr);
+		return EXIT_USAGE;
+	}
+	for (const struct cmd *cm = gp_commands; cm->name != NULL; cm++) {
+		if (strcmp(cm->name, argv[optind]) == 0) {
+			int sub = optind;
+
+			/* glibc: optind = 0 fully resets getopt for the subcommand's own parse */
+			optind = 0;
+			return cm->run(argc - sub, argv + sub);
+		}
+	}
+	fprintf(stderr, "glovepup: unknown command '%s' (see glovepup --help)\n", argv[optind]);
+	return EXIT_USAGE;
+}
