@@ -1,0 +1,84 @@
+/* config.h - glovepup's configuration (behaviour.md §6, glovepup.conf(5)): every number of
+ * the control model, with the built-in defaults, read from INI files with inih.
+ *
+ * Keys are `section.key`; in the INI file `[waist]` then `engage_speed = 0.1`, and
+ * `[motion.walk]` then `when = z > 0.3`.  Angles are degrees in the file and radians here. */
+#ifndef GP_CONFIG_H
+#define GP_CONFIG_H
+
+#include <stddef.h>
+
+#include "core/err.h"
+
+#define CFG_MAX_MOTIONS 32
+#define CFG_NAME_MAX 32
+#define CFG_PATH_MAX 512
+
+struct cfg_box { float min[3], max[3]; };
+
+enum cfg_switch { CFG_SWITCH_HOLD, CFG_SWITCH_TOGGLE };
+enum cfg_wrist { CFG_WRIST_ZERO, CFG_WRIST_FOLLOW };
+enum cfg_op { CFG_OP_GT, CFG_OP_LT };
+
+/* One row of the motion table (behaviour.md §4.3, Table 1 by default). */
+struct cfg_motion {
+	char name[CFG_NAME_MAX];   /* "walk" */
+	char clip[CFG_PATH_MAX];   /* BVH file; relative paths resolve against the data dir */
+	int axis;                  /* condition: waist[axis] op value; 0 x, 1 y, 2 z */
+	int op;                    /* enum cfg_op */
+	float value;               /* metres, body frame */
+	float cancel;              /* seconds of the cancellation window */
+	int cyclic;                /* repeats while the condition holds */
+	int arms;                  /* a hand with its index bent may drive its arm over the clip */
+};
+
+struct gp_config {
+	struct cfg_box workspace[2];   /* per glove (0 left, 1 right), raw user frame */
+	/* range boxes, body frame: */
+	struct cfg_box range_hand[2];  /* left_hand, right_hand */
+	struct cfg_box range_foot[2];  /* left_foot, right_foot */
+	struct cfg_box range_waist;
+	float bend_on, bend_off;       /* finger hysteresis */
+	int finger_switch;             /* enum cfg_switch */
+	float finger_min[2][5], finger_max[2][5]; /* per glove raw bend calibration (0..1 -> 0..1) */
+	float engage_speed;            /* m/s */
+	float engage_angle;            /* radians */
+	float engage_time;             /* s */
+	float release_time;            /* s: ease back to neutral */
+	float release_angle;           /* radians: hands "clearly different" past this */
+	float release_still_speed;     /* m/s: a hand slower than this counts as still */
+	float release_hold;            /* s: a release condition must hold this long */
+	float cancel_radius;           /* m */
+	float blend_time;              /* s: clip blend in/out */
+	float leg_window;              /* s: displacement window for the one-leg rule */
+	float leg_hysteresis;          /* m: the other leg must lead by this much to take over */
+	int wrist;                     /* enum cfg_wrist */
+	float replay_rate;             /* Hz */
+	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
+	int nmotions;
+	struct cfg_motion motion[CFG_MAX_MOTIONS];
+	char source[CFG_PATH_MAX];     /* the file the values came from, or "built-in defaults" */
+};
+
+/* Built-in defaults (documented in glovepup.conf(5)). */
+void config_defaults(struct gp_config *c);
+
+/* Apply one `section.key = value` assignment; file/line name it in errors (which include a
+ * "did you mean" suggestion for a near-miss key).  Used by the INI reader and by trace
+ * `@config` lines. */
+int config_set(struct gp_config *c, const char *key, const char *value, const char *file,
+    int line, struct gp_error *err);
+
+/* Read an INI file on top of *c.  Unknown keys, malformed and out-of-range values are
+ * errors naming the file, line and key. */
+int config_load(struct gp_config *c, const char *path, struct gp_error *err);
+
+/* Check cross-key invariants (degenerate boxes, bend_off < bend_on, ...). */
+int config_validate(const struct gp_config *c, struct gp_error *err);
+
+/* The search order of behaviour.md §6: explicit path, else $XDG_CONFIG_HOME/glovepup/
+ * glovepup.conf (or ~/.config/...), else defaults.  Writes the chosen path into buf ("" for
+ * defaults).  Returns 0, or an error when an explicit path cannot be read. */
+int config_find(const char *explicit_path, char *buf, size_t n);
+
+#endif

@@ -1,0 +1,97 @@
+/* ctl.h - the control core: one deterministic step
+ *   (model, previous state, latest sample of each glove, dt) -> (new state, pose, view)
+ * implementing behaviour.md §2-4.  The TUI, headless replay, export and every test run
+ * this same step; every consumer reads the same ctl_pose and ctl_view.  Allocates nothing. */
+#ifndef GP_CTL_H
+#define GP_CTL_H
+
+#include "core/config.h"
+#include "core/err.h"
+#include "core/glove.h"
+#include "core/skel.h"
+
+#define CTL_MAX_NODES 64 /* the character's joints and End Sites */
+
+enum ctl_family { CTL_POSITION, CTL_WAIST, CTL_MOTION };
+enum ctl_hand { HAND_NONE, HAND_LEG, HAND_ARM, HAND_SYNC };
+enum ctl_playback { PLAY_NONE, PLAY_FORWARD, PLAY_BACKWARD };
+enum ctl_limb { LIMB_LEFT_ARM, LIMB_RIGHT_ARM, LIMB_LEFT_LEG, LIMB_RIGHT_LEG, LIMB_COUNT };
+
+/* Printed names (trace.md §3): "position" "waist" "motion"; "none" "leg" "arm" "sync";
+ * "none" "forward" "backward". */
+const char *ctl_family_name(int family);
+const char *ctl_hand_name(int hand);
+const char *ctl_playback_name(int playback);
+
+/* The pose of the character: local and world transforms of every node (control frame,
+ * metres), skeleton order. */
+struct ctl_pose {
+	int n;
+	versor lrot[CTL_MAX_NODES];
+	vec3 lpos[CTL_MAX_NODES];
+	versor wrot[CTL_MAX_NODES];
+	vec3 wpos[CTL_MAX_NODES];
+};
+
+/* What the control core decided this frame and why: what headless output prints and the
+ * TUI draws.  Strings point into the model and live as long as it. */
+struct ctl_view {
+	double t;                 /* seconds since ctl_init */
+	int family;               /* enum ctl_family */
+	int hand[2];              /* enum ctl_hand, per glove (0 L, 1 R) */
+	int active_leg;           /* -1 none, 0 L, 1 R */
+	int motion;               /* index into cfg.motion, -1 none */
+	const char *motion_name;  /* "none" or the table's name */
+	int playback;             /* enum ctl_playback */
+	double motion_time;       /* seconds into the clip */
+	double motion_length;     /* seconds: the clip's length, 0 with no clip */
+	double cancel_left;       /* seconds left in the cancellation window, 0 when closed */
+	vec3 waist;               /* waist control point, body frame... see ctl.c; control frame */
+	vec3 root;                /* Hips world position */
+	/* per glove diagnostics */
+	int present[2];           /* a sample has been seen */
+	int tracked[2];           /* the latest sample is tracked */
+	float norm[2][3];         /* workspace-normalised position, [-1, 1] */
+	int clamped[2];           /* bit per axis: the raw position lay outside the workspace */
+	float bend[2][5];         /* calibrated bends 0..1 */
+	int bent[2][5];           /* the hysteresis state of each finger */
+	float speed[2];           /* hand speed, m/s */
+	float hands_angle;        /* radians between the two hand velocities */
+	float engage_progress;    /* 0..1 of waist.engage_time while the hands move together */
+	/* per limb */
+	vec3 target[LIMB_COUNT];  /* IK targets, world */
+	int reached[LIMB_COUNT];
+	int driven[LIMB_COUNT];   /* the limb followed a hand this frame */
+	/* why the modes are what they are, for a person ("waist: hands moving together, 12 deg,
+	 * 0.31 m/s") */
+	char reason[3][96];       /* 0 control family, 1 left hand, 2 right hand */
+};
+
+/* Everything loaded once and read-only while stepping: configuration, character, key
+ * postures and clips.  Opaque; allocated at load, never per frame. */
+struct ctl_model;
+/* The state carried from step to step.  Opaque; allocated once per run. */
+struct ctl_state;
+
+/* Load the character, key postures and every clip of cfg's motion table.  Relative clip
+ * paths resolve against datadir (see paths.h).  Returns 0 or a gp_code with *err naming
+ * the file. */
+int ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
+    struct gp_error *err);
+void ctl_model_free(struct ctl_model *m);
+const struct skel *ctl_model_skel(const struct ctl_model *m);
+const struct gp_config *ctl_model_config(const struct ctl_model *m);
+
+/* A state at rest: position control, neutral pose, t = 0.  NULL when out of memory. */
+struct ctl_state *ctl_state_new(const struct ctl_model *m);
+void ctl_state_reset(const struct ctl_model *m, struct ctl_state *s);
+void ctl_state_free(struct ctl_state *s);
+
+/* Advance by dt seconds (> 0) with the latest sample of each glove; glove[i] is NULL while
+ * that glove has never been seen.  Writes the new pose and view.  Deterministic: the same
+ * inputs give bit-identical outputs.  Allocates nothing. */
+void ctl_step(const struct ctl_model *m, struct ctl_state *s,
+    const struct glove_sample *const glove[2], double dt, struct ctl_pose *pose,
+    struct ctl_view *view);
+
+#endif
