@@ -1,0 +1,18 @@
+#!/bin/sh
+# build.sh - the build's user-facing contract: --help/--version, install and uninstall
+# under DESTDIR, and unknown commands.
+G=${GLOVEPUP:?}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+t() { if "$@" >/dev/null 2>&1; then echo "ok - $desc"; else echo "not ok - $desc"; fi; }
+
+desc="--version prints the version"; t sh -c "'$G' --version | grep -q '^glovepup [0-9]'"
+desc="--help lists the commands"; t sh -c "'$G' --help | grep -q 'commands:'"
+desc="an unknown command exits 2"; t sh -c "'$G' no-such-command; [ \$? -eq 2 ]"
+desc="an unknown option exits 2"; t sh -c "'$G' --no-such-option; [ \$? -eq 2 ]"
+dest=$TESTS_TMP/dest
+desc="make install DESTDIR puts the program and man page under DESTDIR/PREFIX"
+t sh -c "make -s -C '$top' install DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
+	[ -x '$dest/opt/gp/bin/glovepup' ] && [ -f '$dest/opt/gp/share/man/man1/glovepup.1' ]"
+desc="make uninstall removes what install put there"
+t sh -c "make -s -C '$top' uninstall DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
+	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ]"
