@@ -1,0 +1,329 @@
+/* test_osc.c - the VMC and raw OSC streams (src/out/osc.c), received by a real liblo
+ * server on loopback. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <lo/lo.h>
+
+#include "out/osc.h"
+
+#define MAXREC 256
+
+struct rec {
+	char path[64];
+	char types[32];
+	char name[48];
+	float f[16];
+	int i[16];
+	char s[6][32];
+};
+
+struct inbox {
+	int n;
+	struct rec r[MAXREC];
+};
+
+static int
+on_any(const char *path, const char *types, lo_arg **argv, int argc, lo_message m, void *ud)
+{
+	struct inbox *in = ud;
+	struct rec *r;
+	int nf = 0, ni = 0, ns = 0;
+
+	(void)m;
+	if (in->n >= MAXREC)
+		return 0;
+	r = &in->r[in->n++];
+	memset(r, 0, sizeof(*r));
+	snprintf(r->path, sizeof(r->path), "%s", path);
+	snprintf(r->types, sizeof(r->types), "%s", types);
+	for (int k = 0; k < argc; k++) {
+		/* liblo's arguments sit at 4-byte offsets: read them by memcpy */
+		if (types[k] == 'f' && nf < 16)
+			memcpy(&r->f[nf++], (void *)argv[k], sizeof(float));
+		else if (types[k] == 'i' && ni < 16)
+			memcpy(&r->i[ni++], (void *)argv[k], sizeof(int));
+		else if (types[k] == 's' && ns < 6) {
+			if (ns == 0)
+				snprintf(r->name, sizeof(r->name), "%s", (const char *)(void *)argv[k]);
+			snprintf(r->s[ns++], sizeof(r->s[0]), "%s", (const char *)(void *)argv[k]);
+		}
+	}
+	return 0;
+}
+
+static lo_server
+server(struct inbox *in, char *hostport, size_t n)
+{
+	lo_server s = lo_server_new_with_proto(NULL, LO_UDP, NULL);
+
+	assert_non_null(s);
+	lo_server_add_method(s, NULL, NULL, on_any, in);
+	snprintf(hostport, n, "127.0.0.1:%d", lo_server_get_port(s));
+	return s;
+}
+
+static void
+drain(lo_server s)
+{
+	while (lo_server_recv_noblock(s, 50) > 0)
+		;
+}
+
+/* A 5-joint chain: Hips, Spine, LeftArm, LeftHandIndex2, an unmapped joint, and an End Site. */
+static void
+make_skel(struct skel *sk)
+{
+	static const char *names[] = { "Hips", "Spine", "LeftArm", "LeftHandIndex2", "Tail", "Tail_End" };
+
+	assert_int_equal(skel_alloc(sk, 6), GP_OK);
+	for (int i = 0; i < 6; i++) {
+		snprintf(sk->name[i], sizeof(sk->name[i]), "%s", names[i]);
+		sk->parent[i] = i - 1;
+		sk->offset[i][1] = 0.1f * (float)i;
+	}
+	sk->is_end[5] = 1;
+}
+
+static void
+make_pose(struct ctl_pose *p, struct ctl_view *v)
+{
+	memset(p, 0, sizeof(*p));
+	memset(v, 0, sizeof(*v));
+	p->n = 6;
+	for (int i = 0; i < 6; i++) {
+		p->lrot[i][3] = 1.0f;
+		p->wrot[i][3] = 1.0f;
+		p->lpos[i][0] = (float)i;
+		p->lpos[i][1] = 0.5f;
+	}
+	p->wpos[0][0] = 1.25f;
+	p->wpos[0][1] = 0.95f;
+	p->wpos[0][2] = -2.0f;
+	p->lrot[2][0] = 0.6f; /* a non-identity local rotation on LeftArm */
+	p->lrot[2][3] = 0.8f;
+	v->tracked[1] = 1;
+	v->motion = -1;
+	v->motion_name = "none";
+}
+
+static void
+test_bone_names(void **state)
+{
+	(void)state;
+	assert_string_equal(osc_vmc_bone_name("LeftArm"), "LeftUpperArm");
+	assert_string_equal(osc_vmc_bone_name("RightForeArm"), "RightLowerArm");
+	assert_string_equal(osc_vmc_bone_name("LeftToeBase"), "LeftToes");
+	assert_string_equal(osc_vmc_bone_name("RightHandPinky3"), "RightLittleDistal");
+	assert_string_equal(osc_vmc_bone_name("LeftHandThumb1"), "LeftThumbProximal");
+	assert_string_equal(osc_vmc_bone_name("LeftHandIndex2"), "LeftIndexIntermediate");
+	assert_null(osc_vmc_bone_name("LeftHandIndex4"));
+	assert_null(osc_vmc_bone_name("Tail"));
+}
+
+static void
+test_hostport(void **state)
+{
+	char h[64], p[16];
+	struct gp_error e;
+
+	(void)state;
+	assert_int_equal(osc_parse_hostport("127.0.0.1:39539", h, 64, p, 16, &e), GP_OK);
+	assert_string_equal(h, "127.0.0.1");
+	assert_string_equal(p, "39539");
+	assert_int_equal(osc_parse_hostport("[::1]:9000", h, 64, p, 16, &e), GP_OK);
+	assert_string_equal(h, "::1");
+	assert_int_not_equal(osc_parse_hostport("localhost", h, 64, p, 16, &e), GP_OK);
+	assert_int_not_equal(osc_parse_hostport("host:0", h, 64, p, 16, &e), GP_OK);
+	assert_int_not_equal(osc_parse_hostport("host:99999", h, 64, p, 16, &e), GP_OK);
+	assert_int_not_equal(osc_parse_hostport(":80", h, 64, p, 16, &e), GP_OK);
+}
+
+static void
+check_vmc(struct inbox *in, int expect_messages)
+{
+	int bones = 0, ok = 0, t = 0, root = 0;
+
+	assert_int_equal(in->n, expect_messages);
+	for (int k = 0; k < in->n; k++) {
+		struct rec *r = &in->r[k];
+
+		if (strcmp(r->path, "/VMC/Ext/OK") == 0) {
+			ok++;
+			assert_string_equal(r->types, "iiii");
+			assert_int_equal(r->i[0], 1);
+			assert_int_equal(r->i[1], 3);
+			assert_int_equal(r->i[3], 1);
+		} else if (strcmp(r->path, "/VMC/Ext/T") == 0) {
+			t++;
+			assert_string_equal(r->types, "f");
+			assert_float_equal(r->f[0], 2.5f, 1e-6);
+		} else if (strcmp(r->path, "/VMC/Ext/Root/Pos") == 0) {
+			root++;
+			assert_string_equal(r->types, "sfffffff");
+			assert_string_equal(r->name, "root");
+			assert_float_equal(r->f[0], 1.25f, 1e-6);
+			assert_float_equal(r->f[2], -2.0f, 1e-6);
+			assert_float_equal(r->f[6], 1.0f, 1e-6);
+		} else if (strcmp(r->path, "/VMC/Ext/Bone/Pos") == 0) {
+			bones++;
+			assert_string_equal(r->types, "sfffffff");
+			if (strcmp(r->name, "LeftUpperArm") == 0) {
+				assert_float_equal(r->f[0], 2.0f, 1e-6);
+				assert_float_equal(r->f[3], 0.6f, 1e-6);
+				assert_float_equal(r->f[6], 0.8f, 1e-6);
+			}
+		} else {
+			fail_msg("unexpected address %s", r->path);
+		}
+	}
+	assert_int_equal(ok, 1);
+	assert_int_equal(t, 1);
+	assert_int_equal(root, 1);
+	assert_int_equal(bones, 4);
+}
+
+static void
+vmc_roundtrip(int bundle)
+{
+	struct inbox *in = calloc(1, sizeof(*in));
+	char hp[64];
+	lo_server s = server(in, hp, sizeof(hp));
+	struct skel sk;
+	struct ctl_pose pose;
+	struct ctl_view view;
+	struct osc_vmc *v;
+	struct gp_error e;
+
+	make_skel(&sk);
+	make_pose(&pose, &view);
+	assert_int_equal(osc_vmc_open(&v, hp, bundle, &sk, &e), GP_OK);
+	assert_int_equal(osc_vmc_bone_count(v), 4);
+	osc_vmc_send(v, &pose, &view, 2.5, 1);
+	drain(s);
+	check_vmc(in, 7);
+	assert_int_equal(osc_vmc_stats(v)->packets, bundle ? 1 : 7);
+	assert_int_equal(osc_vmc_stats(v)->dropped, 0);
+	osc_vmc_close(v);
+	lo_server_free(s);
+	skel_free(&sk);
+	free(in);
+}
+
+static void
+test_vmc_bundle(void **state)
+{
+	(void)state;
+	vmc_roundtrip(1);
+}
+
+static void
+test_vmc_separate(void **state)
+{
+	(void)state;
+	vmc_roundtrip(0);
+}
+
+static void
+test_nobody_listens(void **state)
+{
+	lo_server s;
+	char hp[64];
+	struct inbox *in = calloc(1, sizeof(*in));
+	struct skel sk;
+	struct ctl_pose pose;
+	struct ctl_view view;
+	struct osc_vmc *v;
+	struct gp_error e;
+
+	(void)state;
+	/* take a free port, then close it so that nothing listens there */
+	s = server(in, hp, sizeof(hp));
+	lo_server_free(s);
+	make_skel(&sk);
+	make_pose(&pose, &view);
+	assert_int_equal(osc_vmc_open(&v, hp, 1, &sk, &e), GP_OK);
+	for (int k = 0; k < 1000; k++)
+		osc_vmc_send(v, &pose, &view, k / 60.0, 0);
+	assert_int_equal(osc_vmc_stats(v)->frames, 1000);
+	assert_int_equal(osc_vmc_stats(v)->packets + osc_vmc_stats(v)->dropped, 1000);
+	osc_vmc_close(v);
+	skel_free(&sk);
+	free(in);
+}
+
+static void
+test_raw_stream(void **state)
+{
+	struct inbox *in = calloc(1, sizeof(*in));
+	char hp[64];
+	lo_server s = server(in, hp, sizeof(hp));
+	struct osc_raw *r;
+	struct gp_error e;
+	struct ctl_view view;
+	struct glove_sample g;
+	const struct glove_sample *gl[2];
+
+	(void)state;
+	memset(&view, 0, sizeof(view));
+	memset(&g, 0, sizeof(g));
+	g.side = GLOVE_R;
+	g.pos[0] = 0.1f;
+	g.ypr[0] = (float)(GLM_PI / 2);
+	g.bend[1] = 0.75f;
+	g.buttons = GLOVE_BTN_A | GLOVE_BTN_C;
+	g.flags = GLOVE_TRACKED;
+	gl[0] = NULL;
+	gl[1] = &g;
+	view.family = CTL_MOTION;
+	view.hand[1] = HAND_ARM;
+	view.active_leg = -1;
+	view.motion_name = "walk";
+	view.playback = PLAY_FORWARD;
+	view.motion_time = 0.5;
+	assert_int_equal(osc_raw_open(&r, hp, &e), GP_OK);
+	osc_raw_send(r, gl, &view);
+	drain(s);
+	assert_int_equal(in->n, 3);
+	assert_string_equal(in->r[0].path, "/glovepup/glove/L");
+	assert_string_equal(in->r[0].types, "ifffffffffffii");
+	assert_int_equal(in->r[0].i[0], 0);
+	assert_int_equal(in->r[0].i[2], GLOVE_DISCONNECTED);
+	assert_string_equal(in->r[1].path, "/glovepup/glove/R");
+	assert_int_equal(in->r[1].i[0], 1);
+	assert_float_equal(in->r[1].f[0], 0.1f, 1e-6);
+	assert_float_equal(in->r[1].f[3], 90.0f, 1e-4);
+	assert_float_equal(in->r[1].f[7], 0.75f, 1e-6);
+	assert_int_equal(in->r[1].i[1], 5);
+	assert_string_equal(in->r[2].path, "/glovepup/state");
+	assert_string_equal(in->r[2].types, "ssssssf");
+	assert_string_equal(in->r[2].s[0], "motion");
+	assert_string_equal(in->r[2].s[2], "arm");
+	assert_string_equal(in->r[2].s[4], "walk");
+	assert_string_equal(in->r[2].s[5], "forward");
+	assert_float_equal(in->r[2].f[0], 0.5f, 1e-6);
+	osc_raw_close(r);
+	lo_server_free(s);
+	free(in);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_bone_names),
+		cmocka_unit_test(test_hostport),
+		cmocka_unit_test(test_vmc_bundle),
+		cmocka_unit_test(test_vmc_separate),
+		cmocka_unit_test(test_nobody_listens),
+		cmocka_unit_test(test_raw_stream),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
