@@ -1,0 +1,43 @@
+/* virtual.h - the virtual glove: a glove_source for two hands moved by the keyboard and the
+ * mouse, so anyone without gloves can puppeteer.  No curses here: the TUI maps keys to
+ * these calls (key map in glovepup(1), KEY BINDINGS).
+ *
+ * Keys set a target; each hand moves toward its target at a bounded speed, so a key press
+ * gives a short, smooth movement with a real velocity (what waist control detects) instead
+ * of a jump.  Positions are raw user-frame metres, starting at each workspace's centre. */
+#ifndef GP_VIRTUAL_H
+#define GP_VIRTUAL_H
+
+#include "core/config.h"
+#include "input/source.h"
+
+enum virtual_sel { VIRTUAL_LEFT, VIRTUAL_RIGHT, VIRTUAL_BOTH };
+
+#define VIRTUAL_STEP 0.05f    /* metres per key press */
+#define VIRTUAL_SPEED 0.5f    /* metres per second toward the target */
+#define VIRTUAL_BEND_SPEED 5.0f /* bend units per second */
+#define VIRTUAL_RATE 60.0     /* samples per second per hand */
+
+struct virtual_glove;
+
+/* Two hands at their workspace centres, fingers straight, left hand selected.  NULL when
+ * out of memory. */
+struct virtual_glove *virtual_new(const struct gp_config *cfg);
+void virtual_free(struct virtual_glove *v);
+/* The glove_source view of it (owned by v; its close() does nothing). */
+struct glove_source *virtual_source(struct virtual_glove *v);
+
+/* Which hand the keys move: left, right, both (both hands together engage waist control). */
+int virtual_selected(const struct virtual_glove *v);
+void virtual_select_next(struct virtual_glove *v);
+/* Move the selected hand(s) target by d metres along axis (0 x, 1 y, 2 z), kept within
+ * 1.5 times the workspace box so a hand can be pushed out of it (the TUI flags that). */
+void virtual_nudge(struct virtual_glove *v, int axis, float d);
+/* Toggle a finger (enum glove_finger) of the selected hand(s) between straight and bent. */
+void virtual_finger_toggle(struct virtual_glove *v, int finger);
+/* Press or release buttons (enum glove_button bits) on the selected hand(s). */
+void virtual_buttons(struct virtual_glove *v, unsigned buttons);
+/* Both hands back to their workspace centres, fingers straight. */
+void virtual_centre(struct virtual_glove *v);
+
+#endif

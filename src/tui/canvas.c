@@ -1,0 +1,168 @@
+/* canvas.c - braille and ASCII rasters with Bresenham lines (see canvas.h).
+ * Braille dot numbering (Unicode): left column dots 1,2,3,7 = bits 0,1,2,6; right column
+ * dots 4,5,6,8 = bits 3,4,5,7, top to bottom. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "tui/canvas.h"
+#include "tui/hash.h"
+
+/* A coordinate bound for line endpoints: projection of a point behind the camera or a huge
+ * scale could give absurd values, and Bresenham would then loop for a long time. */
+#define CANVAS_COORD_MAX 4096
+
+static const uint8_t braille_bit[4][2] = {
+	{ 0x01, 0x08 }, { 0x02, 0x10 }, { 0x04, 0x20 }, { 0x40, 0x80 }
+};
+
+void
+canvas_init(struct canvas *c, int mode, int cols, int rows)
+{
+	if (cols < 0)
+		cols = 0;
+	if (rows < 0)
+		rows = 0;
+	c->mode = mode;
+	c->cols = cols > CANVAS_MAX_COLS ? CANVAS_MAX_COLS : cols;
+	c->rows = rows > CANVAS_MAX_ROWS ? CANVAS_MAX_ROWS : rows;
+	c->dw = c->cols * (mode == CANVAS_BRAILLE ? 2 : 1);
+	c->dh = c->rows * (mode == CANVAS_BRAILLE ? 4 : 1);
+	memset(c->bits, 0, sizeof c->bits);
+	memset(c->glyph, 0, sizeof c->glyph);
+	memset(c->ink, 0, sizeof c->ink);
+	c->x0 = c->y0 = 0;
+	c->x1 = c->y1 = -1;
+}
+
+void
+canvas_clear(struct canvas *c)
+{
+	for (int r = c->y0; r <= c->y1; r++) {
+		size_t n = (size_t)(c->x1 - c->x0 + 1);
+
+		memset(&c->bits[r][c->x0], 0, n);
+		memset(&c->glyph[r][c->x0], 0, n);
+		memset(&c->ink[r][c->x0], 0, n);
+	}
+	c->x0 = c->y0 = 0;
+	c->x1 = c->y1 = -1;
+}
+
+static void
+grow_box(struct canvas *c, int col, int row)
+{
+	if (c->x0 > c->x1) {
+		c->x0 = c->x1 = col;
+		c->y0 = c->y1 = row;
+		return;
+	}
+	if (col < c->x0)
+		c->x0 = col;
+	if (col > c->x1)
+		c->x1 = col;
+	if (row < c->y0)
+		c->y0 = row;
+	if (row > c->y1)
+		c->y1 = row;
+}
+
+void
+canvas_dot(struct canvas *c, int x, int y, int ink, char ch)
+{
+	int col, row;
+
+	if (x < 0 || y < 0 || x >= c->dw || y >= c->dh)
+		return;
+	if (c->mode == CANVAS_BRAILLE) {
+		col = x / 2;
+		row = y / 4;
+		c->bits[row][col] |= braille_bit[y % 4][x % 2];
+	} else {
+		col = x;
+		row = y;
+		c->glyph[row][col] = ch;
+	}
+	c->ink[row][col] = (uint8_t)ink;
+	grow_box(c, col, row);
+}
+
+static char
+slope_glyph(int dx, int dy)
+{
+	int ax = abs(dx), ay = abs(dy);
+
+	/* A cell is about twice as tall as wide, so "steep" starts at half the usual slope. */
+	if (ay * 2 < ax)
+		return '-';
+	if (ax * 2 < ay)
+		return '|';
+	return (dx > 0) == (dy > 0) ? '\\' : '/';
+}
+
+static int
+clampi(int v)
+{
+	return v < -CANVAS_COORD_MAX ? -CANVAS_COORD_MAX :
+	    v > CANVAS_COORD_MAX ? CANVAS_COORD_MAX : v;
+}
+
+void
+canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink)
+{
+	int dx, dy, sx, sy, err;
+	char ch;
+
+	x0 = clampi(x0), y0 = clampi(y0), x1 = clampi(x1), y1 = clampi(y1);
+	dx = abs(x1 - x0);
+	dy = -abs(y1 - y0);
+	sx = x0 < x1 ? 1 : -1;
+	sy = y0 < y1 ? 1 : -1;
+	ch = (dx == 0 && dy == 0) ? 'o' : slope_glyph(x1 - x0, y1 - y0);
+	err = dx + dy;
+	for (;;) {
+		canvas_dot(c, x0, y0, ink, ch);
+		if (x0 == x1 && y0 == y1)
+			break;
+		int e2 = 2 * err;
+
+		if (e2 >= dy) {
+			err += dy;
+			x0 += sx;
+		}
+		if (e2 <= dx) {
+			err += dx;
+			y0 += sy;
+		}
+	}
+}
+
+int
+canvas_cell(const struct canvas *c, int col, int row, uint32_t *wc, int *ink)
+{
+	if (col < 0 || row < 0 || col >= c->cols || row >= c->rows)
+		return 0;
+	*ink = c->ink[row][col];
+	if (c->mode == CANVAS_BRAILLE) {
+		*wc = 0x2800u + c->bits[row][col];
+		return c->bits[row][col] != 0;
+	}
+	*wc = (unsigned char)c->glyph[row][col];
+	return c->glyph[row][col] != 0;
+}
+
+uint64_t
+canvas_hash(const struct canvas *c, uint64_t h)
+{
+	for (int r = c->y0; r <= c->y1; r++) {
+		for (int k = c->x0; k <= c->x1; k++) {
+			uint32_t v = (uint32_t)c->bits[r][k] |
+			    (uint32_t)(unsigned char)c->glyph[r][k] << 8 | (uint32_t)c->ink[r][k] << 16;
+
+			if (v != 0) {
+				h = hash_int(h, r * CANVAS_MAX_COLS + k);
+				h = hash_int(h, (long)v);
+			}
+		}
+	}
+	return h;
+}

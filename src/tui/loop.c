@@ -1,0 +1,455 @@
+/* loop.c - the one loop: wall clock (or none), fixed-rate control steps, input, signals,
+ * and at most one paint per frame at the --fps cap, skipped when the composed frame's
+ * hash did not change.  Owns the terminal: set up, restored on every exit path. */
+#include <errno.h>
+#include <fcntl.h>
+#include <langinfo.h>
+#include <locale.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "input/virtual.h"
+#include "tui/tui_curses.h"
+
+static volatile sig_atomic_t got_stop, got_tstp, got_cont;
+
+static void
+on_stop(int sig)
+{
+	got_stop = sig;
+}
+
+static void
+on_tstp(int sig)
+{
+	(void)sig;
+	got_tstp = 1;
+}
+
+static void
+on_cont(int sig)
+{
+	(void)sig;
+	got_cont = 1;
+}
+
+static void
+set_handler(int sig, void (*fn)(int))
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = fn;
+	sigemptyset(&sa.sa_mask);
+	sa.sa_flags = 0;  /* no SA_RESTART: a signal wakes the input wait */
+	sigaction(sig, &sa, NULL);
+}
+
+static double
+now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+int
+tui_can_run(char *why, size_t n)
+{
+	const char *term = getenv("TERM");
+
+	if (term == NULL || *term == '\0' || strcmp(term, "dumb") == 0) {
+		snprintf(why, n, "TERM=%s cannot show the screen; use `glovepup replay --headless`",
+		    term != NULL ? term : "");
+		return 0;
+	}
+	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+		snprintf(why, n, "standard input and output must be a terminal; use `glovepup "
+		    "replay --headless`");
+		return 0;
+	}
+	return 1;
+}
+
+void
+tui_dump_line(FILE *f, long frame, const struct ctl_view *v)
+{
+	static const char *const legs[3] = { "none", "L", "R" };
+	int leg = v->active_leg >= 0 && v->active_leg <= 1 ? v->active_leg + 1 : 0;
+
+	fprintf(f, "%ld %.6f %s %s %s %s %s %s\n", frame, v->t, ctl_family_name(v->family),
+	    ctl_hand_name(v->hand[0]), ctl_hand_name(v->hand[1]), legs[leg],
+	    v->motion_name != NULL ? v->motion_name : "none", ctl_playback_name(v->playback));
+}
+
+static void
+tlog(const struct tui *T, const char *msg)
+{
+	if (T->o->log != NULL) {
+		fprintf(T->o->log, "%s: %s\n", T->o->cmd, msg);
+		fflush(T->o->log);
+	}
+}
+
+/* Each sample as it arrives: recentring offset, button edges (glove shortcuts), rate. */
+static void
+on_sample(void *ctx, const struct glove_sample *s, const char *raw)
+{
+	struct tui *T = ctx;
+	int i = s->side == GLOVE_R ? 1 : 0;
+
+	(void)raw;
+	T->glove[i] = *s;
+	for (int k = 0; k < 3; k++)
+		T->glove[i].pos[k] += T->offset[i][k];
+	T->have[i] = 1;
+	T->count[i]++;
+}
+
+static void
+recentre(struct tui *T, int side)
+{
+	const struct cfg_box *b = &T->cfg->workspace[side];
+
+	if (!T->have[side])
+		return;
+	/* the offset that puts the hand's current raw position at its workspace centre */
+	for (int k = 0; k < 3; k++)
+		T->offset[side][k] += 0.5f * (b->min[k] + b->max[k]) - T->glove[side].pos[k];
+}
+
+static void
+restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	if (T->o->restart != NULL) {
+		struct glove_source *ns = T->src;
+
+		if (T->o->restart(T->o->ctx, &ns) != 0) {
+			snprintf(T->note, sizeof T->note, "could not restart the trace");
+			tlog(T, T->note);
+			return;
+		}
+		T->src = ns;
+	}
+	ctl_state_reset(m, s);
+	memset(T->have, 0, sizeof T->have);
+	memset(T->glove, 0, sizeof T->glove);
+	T->frame = 0;
+	T->ended = 0;
+	T->rate_t0 = 0.0;
+	T->count[0] = T->count[1] = 0;
+}
+
+static void
+step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	const struct glove_sample *g[2];
+	double t = (double)(T->frame + 1) * T->dt;
+	int rc = T->src->poll(T->src, t, on_sample, T);
+
+	if (rc < 0) {
+		snprintf(T->note, sizeof T->note, "glove source error %d", rc);
+		tlog(T, T->note);
+	}
+	for (int i = 0; i < 2; i++) {
+		unsigned b = T->have[i] ? T->glove[i].buttons : 0;
+
+		if (T->o->kind == TUI_LIVE && (b & ~T->prev_buttons[i] & GLOVE_BTN_A))
+			recentre(T, i);
+		if (T->o->kind == TUI_LIVE && (b & ~T->prev_buttons[i] & GLOVE_BTN_C))
+			ctl_state_reset(m, s);
+		T->prev_buttons[i] = b;
+		g[i] = T->have[i] ? &T->glove[i] : NULL;
+	}
+	ctl_step(m, s, g, T->dt, &T->pose, &T->view_s);
+	T->frame++;
+	if (t - T->rate_t0 >= 1.0) {
+		T->rate[0] = (float)(T->count[0] / (t - T->rate_t0));
+		T->rate[1] = (float)(T->count[1] / (t - T->rate_t0));
+		T->count[0] = T->count[1] = 0;
+		T->rate_t0 = t;
+	}
+	if (T->o->dump != NULL)
+		tui_dump_line(T->o->dump, T->frame, &T->view_s);
+}
+
+static void
+init_colours(void)
+{
+	start_color();
+	use_default_colors();
+	init_pair(ST_DIM, COLOR_BLUE, -1);
+	init_pair(ST_TITLE, COLOR_WHITE, -1);
+	init_pair(ST_OK, COLOR_GREEN, -1);
+	init_pair(ST_WARN, COLOR_RED, -1);
+	init_pair(ST_LEFT, COLOR_CYAN, -1);
+	init_pair(ST_RIGHT, COLOR_MAGENTA, -1);
+	init_pair(ST_MARK, COLOR_YELLOW, -1);
+}
+
+static int
+screen_open(struct tui *T, SCREEN **scr, int *saved_err)
+{
+	const char *cs;
+	int utf8;
+
+	setlocale(LC_CTYPE, "");  /* never LC_NUMERIC: numbers stay "0.5" */
+	cs = nl_langinfo(CODESET);
+	utf8 = cs != NULL && strcmp(cs, "UTF-8") == 0;
+	T->ascii = T->o->ascii || !utf8;
+	set_escdelay(25);
+	*scr = newterm(NULL, stdout, stdin);
+	if (*scr == NULL)
+		return -1;
+	/* diagnostics from any library go to --log (or nowhere) while the screen is up */
+	fflush(stderr);
+	*saved_err = dup(STDERR_FILENO);
+	int fd = T->o->log != NULL ? dup(fileno(T->o->log)) : -1;
+
+	if (fd < 0)
+		fd = open("/dev/null", O_WRONLY);
+	if (fd >= 0) {
+		dup2(fd, STDERR_FILENO);
+		close(fd);
+	}
+	set_escdelay(25);
+	cbreak();
+	noecho();
+	nonl();
+	keypad(stdscr, TRUE);
+	leaveok(stdscr, TRUE);
+	typeahead(-1);  /* never abandon a frame half-drawn because a key is pending */
+	curs_set(0);
+	T->colour = has_colors() && getenv("NO_COLOR") == NULL;
+	if (T->colour)
+		init_colours();
+	if (T->o->kind == TUI_VIRTUAL) {
+		mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED | REPORT_MOUSE_POSITION, NULL);
+		mouseinterval(0);
+	}
+	canvas_init(&T->cv, T->ascii ? CANVAS_ASCII : CANVAS_BRAILLE, 0, 0);
+	return 0;
+}
+
+static void
+screen_close(SCREEN *scr, int saved_err)
+{
+	endwin();
+	delscreen(scr);
+	if (saved_err >= 0) {
+		dup2(saved_err, STDERR_FILENO);
+		close(saved_err);
+	}
+}
+
+static void
+resize(struct tui *T)
+{
+	int r, c;
+
+	getmaxyx(stdscr, r, c);
+	tui_layout_compute(&T->L, c, r);
+	T->force = 1;
+}
+
+/* Suspend on SIGTSTP: restore the terminal, stop with the default action, and on SIGCONT
+ * come back with a full repaint. */
+static void
+suspend(struct tui *T)
+{
+	got_tstp = 0;
+	endwin();
+	set_handler(SIGTSTP, SIG_DFL);
+	raise(SIGTSTP);
+	set_handler(SIGTSTP, on_tstp);
+	got_cont = 0;
+	refresh();
+	T->force = 1;
+	T->last_hash = 0;
+}
+
+static int
+handle_key(struct tui *T, int ch)
+{
+	MEVENT mev;
+	int f;
+
+	if (ch == KEY_RESIZE) {
+		resize(T);
+		return TUI_KEY_HANDLED;
+	}
+	if (ch == KEY_MOUSE) {
+		if (getmouse(&mev) != OK)
+			return TUI_KEY_HANDLED;
+		return virtual_panel_key(T, ch, &mev);
+	}
+	if (T->o->kind == TUI_VIRTUAL && (f = virtual_panel_key(T, ch, NULL)) != 0)
+		return f;
+	if ((f = bar_panel_key(T, ch)) != 0)
+		return f;
+	return figure_panel_key(T, ch);
+}
+
+static int
+apply_flags(struct tui *T, int f, const struct ctl_model *m, struct ctl_state *s)
+{
+	if (f & TUI_KEY_RESTART)
+		restart(T, m, s);
+	if (f & TUI_KEY_RESET) {
+		ctl_state_reset(m, s);
+		if (T->o->vg != NULL)
+			virtual_centre(T->o->vg);
+	}
+	if (f & TUI_KEY_RECENTRE) {
+		recentre(T, 0);
+		recentre(T, 1);
+	}
+	if ((f & TUI_KEY_STEP) && !T->ended)
+		step(T, m, s);
+	return (f & TUI_KEY_QUIT) != 0;
+}
+
+static void
+check_end(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	if (T->o->kind != TUI_REPLAY || (double)T->frame * T->dt < T->o->length)
+		return;
+	if (T->loop && !T->o->no_clock)
+		restart(T, m, s);
+	else
+		T->ended = 1;
+}
+
+static void
+maybe_paint(struct tui *T)
+{
+	uint64_t h = tui_compose(T);
+
+	if (h != T->last_hash || T->force) {
+		tui_paint(T);
+		T->last_hash = h;
+	}
+}
+
+static int
+read_keys(struct tui *T, int wait_ms, const struct ctl_model *m, struct ctl_state *s)
+{
+	int ch;
+
+	timeout(wait_ms);
+	while ((ch = getch()) != ERR) {
+		if (apply_flags(T, handle_key(T, ch), m, s))
+			return 1;
+		timeout(0);
+	}
+	return 0;
+}
+
+/* Tests and benchmarks: every frame stepped and composed back to back, no clock. */
+static void
+run_no_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	while (!got_stop && !T->ended) {
+		if (read_keys(T, 0, m, s))
+			return;
+		if (!T->paused)
+			step(T, m, s);
+		check_end(T, m, s);
+		maybe_paint(T);
+	}
+}
+
+static void
+run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	double frame_s = 1.0 / T->o->fps, last = now_s(), next_paint = last, acc = 0.0;
+
+	while (!got_stop) {
+		double t = now_s();
+		int wait = (int)((next_paint - t) * 1000.0);
+
+		if (got_tstp) {
+			suspend(T);
+			last = now_s();
+		}
+		if (got_cont) {
+			got_cont = 0;
+			T->force = 1;
+		}
+		if (read_keys(T, wait < 0 ? 0 : wait > 100 ? 100 : wait, m, s))
+			return;
+		t = now_s();
+		if (!T->paused && !T->ended)
+			acc += (t - last) * (T->o->kind == TUI_REPLAY ? tui_speeds[T->speed_i] : 1.0);
+		last = t;
+		/* catch up at most a quarter second; beyond that (a stall) drop the backlog */
+		for (int n = 0; acc >= T->dt && !T->ended; n++) {
+			if (n * T->dt > 0.25) {
+				acc = 0.0;
+				break;
+			}
+			step(T, m, s);
+			acc -= T->dt;
+			check_end(T, m, s);
+		}
+		if (t >= next_paint) {
+			maybe_paint(T);
+			next_paint += frame_s;
+			if (next_paint < t)
+				next_paint = t + frame_s;
+		}
+	}
+}
+
+int
+tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s,
+    struct glove_source *src)
+{
+	struct tui *T = calloc(1, sizeof *T);
+	SCREEN *scr = NULL;
+	int saved_err = -1;
+
+	if (T == NULL)
+		return EXIT_FAILURE;
+	T->o = o, T->model = m, T->src = src;
+	T->cfg = ctl_model_config(m);
+	T->skel = ctl_model_skel(m);
+	T->dt = 1.0 / (o->rate > 0.0 ? o->rate : 60.0);
+	T->speed_i = 2;
+	T->loop = o->loop;
+	T->paused = o->paused;
+	T->prev_x1 = -1;
+	snprintf(T->note, sizeof T->note, "%s", o->note != NULL ? o->note : "");
+	figure_prepare(&T->fig, T->skel);
+	/* the rest pose until the first step (a skeleton too big for a pose draws nothing) */
+	if (T->skel->n <= CTL_MAX_NODES) {
+		skel_rest_positions(T->skel, T->pose.wpos);
+		T->pose.n = T->skel->n;
+	}
+	got_stop = got_tstp = got_cont = 0;
+	if (screen_open(T, &scr, &saved_err) != 0) {
+		free(T);
+		return EXIT_FAILURE;
+	}
+	set_handler(SIGINT, on_stop);
+	set_handler(SIGTERM, on_stop);
+	set_handler(SIGHUP, on_stop);
+	set_handler(SIGTSTP, on_tstp);
+	set_handler(SIGCONT, on_cont);
+	resize(T);
+	if (o->no_clock)
+		run_no_clock(T, m, s);
+	else
+		run_clock(T, m, s);
+	screen_close(scr, saved_err);
+	set_handler(SIGTSTP, SIG_DFL);
+	set_handler(SIGCONT, SIG_DFL);
+	if (got_stop && o->log != NULL)
+		fprintf(o->log, "%s: stopped by signal %d\n", o->cmd, (int)got_stop);
+	free(T);
+	return EXIT_SUCCESS;
+}

@@ -1,0 +1,131 @@
+/* panel_motion.c - the motion panel: the waist control point against the motion table's
+ * thresholds in a top-down gauge (x across, z up) and a side gauge (z across, y up), the
+ * selected motion and its playback direction, clip progress and the cancellation window. */
+#include <math.h>
+#include <string.h>
+
+#include "tui/tui_curses.h"
+
+#define GAUGE_W 15
+#define GAUGE_H 5
+
+struct gauge {
+	int ax, ay;            /* control-frame axes across and up */
+	float lo[2], hi[2];    /* metres covered across and up */
+};
+
+static int
+to_cell(float v, float lo, float hi, int cells)
+{
+	float f = (v - lo) / (hi - lo);
+	int c = (int)lrintf(f * (float)(cells - 1));
+
+	return c < 0 ? 0 : c >= cells ? cells - 1 : c;
+}
+
+/* A motion's mark: the letter after '_' (step_right -> r), else its first letter. */
+static char
+motion_letter(const char *name)
+{
+	const char *u = strrchr(name, '_');
+
+	return u != NULL && u[1] != '\0' ? u[1] : name[0] != '\0' ? name[0] : '?';
+}
+
+static void
+draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label)
+{
+	const struct gp_config *c = T->cfg;
+	const struct ctl_view *v = &T->view_s;
+	char rows[GAUGE_H][GAUGE_W + 1];
+
+	for (int r = 0; r < GAUGE_H; r++) {
+		memset(rows[r], ' ', GAUGE_W);
+		rows[r][GAUGE_W] = '\0';
+		rows[r][0] = rows[r][GAUGE_W - 1] = '|';
+	}
+	/* threshold lines: ':' across for an across-axis condition, '-' for an up-axis one */
+	for (int i = 0; i < c->nmotions; i++) {
+		const struct cfg_motion *m = &c->motion[i];
+
+		if (m->axis == g->ax) {
+			int k = to_cell(m->value, g->lo[0], g->hi[0], GAUGE_W);
+
+			for (int r = 0; r < GAUGE_H; r++)
+				rows[r][k] = ':';
+		} else if (m->axis == g->ay) {
+			int r = GAUGE_H - 1 - to_cell(m->value, g->lo[1], g->hi[1], GAUGE_H);
+
+			for (int k = 1; k < GAUGE_W - 1; k++)
+				if (rows[r][k] == ' ')
+					rows[r][k] = '-';
+		}
+	}
+	for (int r = 0; r < GAUGE_H; r++)
+		tui_text(T, y + r, x, GAUGE_W, ST_DIM, "%s", rows[r]);
+	/* each motion's letter in its zone, reversed when it is the selected one */
+	for (int i = 0; i < c->nmotions; i++) {
+		const struct cfg_motion *m = &c->motion[i];
+		int sel = v->motion == i, col, row;
+
+		if (m->axis != g->ax && m->axis != g->ay)
+			continue;
+		if (m->axis == g->ax) {
+			col = m->op == CFG_OP_GT ? GAUGE_W - 2 : 1;
+			row = GAUGE_H / 2;
+		} else {
+			col = GAUGE_W / 2;
+			row = m->op == CFG_OP_GT ? 0 : GAUGE_H - 1;
+		}
+		tui_text(T, y + row, x + col, 1, sel ? ST_REVERSE : ST_DIM, "%c",
+		    motion_letter(m->name));
+	}
+	tui_text(T, y + GAUGE_H - 1 - to_cell(v->waist[g->ay], g->lo[1], g->hi[1], GAUGE_H),
+	    x + to_cell(v->waist[g->ax], g->lo[0], g->hi[0], GAUGE_W), 1, ST_MARK, "o");
+	if (T->L.motion.y + T->L.motion.h > y + GAUGE_H)
+		tui_text(T, y + GAUGE_H, x, GAUGE_W, ST_DIM, "%s", label);
+}
+
+static void
+draw_clip(struct tui *T, int x, int y, int w)
+{
+	const struct ctl_view *v = &T->view_s;
+	char bar[21];
+	int n = 0;
+
+	if (v->motion_length > 0.0)
+		n = (int)lrint(v->motion_time / v->motion_length * 20.0);
+	n = n < 0 ? 0 : n > 20 ? 20 : n;
+	for (int k = 0; k < 20; k++)
+		bar[k] = k < n ? '#' : '.';
+	bar[20] = '\0';
+	tui_text(T, y, x, w, v->motion >= 0 ? ST_BOLD : ST_DIM, "MOTION %-10s %-8s %s",
+	    v->motion_name != NULL ? v->motion_name : "none", ctl_playback_name(v->playback),
+	    v->cancel_left > 0.0 ? "cancel open" : "");
+	tui_text(T, y + 1, x, w, ST_NORMAL, "clip [%s] %4.2f/%4.2f s", bar, v->motion_time,
+	    v->motion_length);
+	if (v->cancel_left > 0.0)
+		tui_text(T, y + 1, x + w - 7, 7, ST_WARN, "%5.2f s", v->cancel_left);
+}
+
+void
+motion_panel_draw(struct tui *T)
+{
+	const struct tui_rect *r = &T->L.motion;
+	const struct cfg_box *b = &T->cfg->range_waist;
+	const struct ctl_view *v = &T->view_s;
+	int x = r->x + 1, w = r->w - 1;
+	struct gauge top = { 0, 2, { b->min[0], b->min[2] }, { b->max[0], b->max[2] } };
+	struct gauge side = { 2, 1, { b->min[2], b->min[1] }, { b->max[2], b->max[1] } };
+
+	draw_clip(T, x, r->y, w);
+	if (r->h < 2 + GAUGE_H)
+		return;
+	draw_gauge(T, &top, x, r->y + 2, "top  x>  z^");
+	draw_gauge(T, &side, x + GAUGE_W + 1, r->y + 2, "side z>  y^");
+	tui_text(T, r->y + 2, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, "waist");
+	for (int k = 0; k < 3; k++)
+		tui_text(T, r->y + 3 + k, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL,
+		    "%c %+5.2f", "xyz"[k], (double)v->waist[k]);
+	tui_text(T, r->y + 6, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_DIM, "top|side");
+}

@@ -1,0 +1,52 @@
+/* tui.h - the terminal program: one loop wiring a glove source to ctl_step and to the
+ * screen, with a wall clock and a frame cap (or, for tests and benchmarks, no clock). */
+#ifndef GP_TUI_H
+#define GP_TUI_H
+
+#include <stdio.h>
+
+#include "core/ctl.h"
+#include "input/source.h"
+
+struct virtual_glove;
+
+enum tui_kind {
+	TUI_REPLAY,   /* a trace with a timeline: pause, step, speed, loop, back to start */
+	TUI_LIVE,     /* real gloves: recentre and reset */
+	TUI_VIRTUAL   /* the keyboard and mouse glove */
+};
+
+struct tui_opts {
+	const char *cmd;      /* subcommand name, for messages: "demo", "replay", ... */
+	int kind;             /* enum tui_kind */
+	const char *title;    /* shown in the status line: the trace's file name, "P5", ... */
+	const char *note;     /* first status message, or NULL */
+	int ascii;            /* force ASCII lines even in a UTF-8 locale */
+	int fps;              /* frame cap, 1..240 */
+	int loop;             /* replay: start over at the end */
+	int paused;           /* replay: start paused on frame 0 */
+	int no_clock;         /* step and render every frame back to back, quit at the end */
+	double rate;          /* control steps per second (replay.rate) */
+	double length;        /* replay: seconds of trace; 0 for live sources */
+	FILE *log;            /* diagnostics, or NULL to drop them; never the screen */
+	FILE *dump;           /* hidden --dump-state: one line per stepped frame, or NULL */
+	struct virtual_glove *vg;  /* TUI_VIRTUAL: the glove the keys and mouse move */
+	/* replay: reopen the source at t = 0; returns 0 or a negative gp_code */
+	int (*restart)(void *ctx, struct glove_source **src);
+	void *ctx;
+};
+
+/* Whether this process can show the screen: a terminal that is not TERM=dumb.  On failure
+ * writes the reason into why and returns 0 (the caller exits 2). */
+int tui_can_run(char *why, size_t n);
+
+/* Run until the user quits, a signal asks to stop, or (no_clock) the trace ends.  The
+ * terminal is always restored.  Returns an exit status (0, or 1 on a runtime failure). */
+int tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s,
+    struct glove_source *src);
+
+/* One line of --dump-state for a view: "FRAME T control L R active_leg motion playback",
+ * using the names headless output prints. */
+void tui_dump_line(FILE *f, long frame, const struct ctl_view *v);
+
+#endif

@@ -1,0 +1,115 @@
+/* tui_curses.h - the one header that includes curses, and the TUI's internal state shared
+ * by the loop, the panels and the painter.
+ *
+ * A frame is composed first, without curses: the figure is rasterised into a canvas and
+ * each panel's _draw writes text runs into a list.  The loop hashes the result and paints
+ * (curses calls, one doupdate) only when the hash changed.  Panel _key handlers return
+ * TUI_KEY_* flags and never draw. */
+#ifndef GP_TUI_CURSES_H
+#define GP_TUI_CURSES_H
+
+#define NCURSES_WIDECHAR 1
+#include <curses.h>
+
+#include <stdint.h>
+
+#include "core/ctl.h"
+#include "tui/canvas.h"
+#include "tui/figure.h"
+#include "tui/proj.h"
+#include "tui/tui.h"
+
+#define TUI_MIN_COLS 80
+#define TUI_MIN_ROWS 24
+#define TUI_SIDE_COLS 44    /* the panel column on the right */
+#define TUI_GLOVE_ROWS 10
+#define TUI_MODE_ROWS 5
+#define TUI_MAX_RUNS 160
+#define TUI_RUN_MAX 160
+
+/* Text styles, mapped to colours and attributes by the painter; every one stays readable
+ * on a monochrome terminal (bold, reverse, dim). */
+enum tui_style { ST_NORMAL, ST_DIM, ST_BOLD, ST_TITLE, ST_OK, ST_WARN, ST_LEFT, ST_RIGHT,
+	ST_MARK, ST_REVERSE, ST_COUNT };
+
+/* Key handler results. */
+enum tui_key_flag {
+	TUI_KEY_HANDLED = 1, TUI_KEY_QUIT = 2, TUI_KEY_RESTART = 4, TUI_KEY_RESET = 8,
+	TUI_KEY_STEP = 16, TUI_KEY_RECENTRE = 32, TUI_KEY_RESHAPE = 64
+};
+
+struct tui_run {
+	short y, x, w;        /* w: pad with spaces to this width (0 = the text's own) */
+	unsigned char style;
+	char s[TUI_RUN_MAX];
+};
+
+struct tui_rect { int x, y, w, h; };
+
+struct tui_layout {
+	int cols, rows, too_small;
+	struct tui_rect fig, glove[2], mode, motion;
+	int help_row, status_row;
+};
+
+struct tui {
+	const struct tui_opts *o;
+	const struct ctl_model *model;
+	const struct gp_config *cfg;
+	const struct skel *skel;
+	struct glove_source *src;
+	/* presentation state (keys change it) */
+	int view;
+	float yaw, pitch;     /* orbit, radians */
+	int paused, speed_i, loop, ascii, colour;
+	/* simulation */
+	long frame;           /* ctl steps done */
+	double dt;
+	int ended;            /* replay reached the end (and does not loop) */
+	struct glove_sample glove[2];
+	int have[2];
+	int count[2];         /* samples in the current rate window */
+	float rate[2];        /* samples per second over the last full window */
+	double rate_t0;
+	float offset[2][3];   /* recentring: added to raw positions */
+	unsigned prev_buttons[2];
+	struct ctl_pose pose;
+	struct ctl_view view_s;
+	/* composition */
+	struct tui_layout L;
+	struct canvas cv;
+	struct figure fig;
+	struct proj pj;
+	int nruns;
+	struct tui_run runs[TUI_MAX_RUNS];
+	uint64_t last_hash;
+	int force;            /* repaint everything: first frame, resize, SIGCONT */
+	int prev_x0, prev_y0, prev_x1, prev_y1; /* screen cells the figure lit last paint */
+	char note[128];
+	long paints;          /* frames actually painted */
+};
+
+/* text runs (compose.c) */
+void tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+void tui_layout_compute(struct tui_layout *L, int cols, int rows);
+uint64_t tui_compose(struct tui *T);
+void tui_paint(struct tui *T);
+
+/* panels: _draw composes from const state, _key returns TUI_KEY_* flags */
+void figure_panel_draw(struct tui *T);
+int figure_panel_key(struct tui *T, int ch);
+void glove_panel_draw(struct tui *T, int side);
+void mode_panel_draw(struct tui *T);
+void motion_panel_draw(struct tui *T);
+void bar_panel_draw(struct tui *T);
+int bar_panel_key(struct tui *T, int ch);
+int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);
+
+extern const double tui_speeds[];
+extern const int tui_nspeeds;
+
+#endif
