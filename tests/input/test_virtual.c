@@ -89,11 +89,11 @@ test_select_fingers_limits(void **state)
 		src->poll(src, 2.0 + i / 60.0, grab, NULL);
 	assert_true(fabsf(last[0].bend[FINGER_INDEX] - 1.0f) < 1e-6f);
 	assert_true(fabsf(last[1].bend[FINGER_INDEX] - 1.0f) < 1e-6f);
-	assert_true(fabsf(last[0].pos[2] - (0.2f + 0.3f)) < 1e-5f);
+	assert_true(fabsf(last[0].pos[2] - (-0.2f + 0.3f)) < 1e-5f);
 	assert_true(fabsf(last[1].pos[2] - (0.2f + 0.3f)) < 1e-5f);
 	virtual_centre(v);
 	src->poll(src, 4.1, grab, NULL);
-	assert_true(fabsf(last[0].pos[2] - 0.2f) < 1e-6f);
+	assert_true(fabsf(last[0].pos[2] + 0.2f) < 1e-6f);
 	assert_true(last[0].bend[FINGER_INDEX] == 0.0f);
 	virtual_free(v);
 }
