@@ -35,9 +35,12 @@ struct ik_two_bone {
 
 /* Per-solve output. */
 struct ik_result {
-	int reached;           /* 1 when the end joint lies on the target: |l1 - l2| <= d <=
-	                        * soften * (l1 + l2) and weight = 1 (d = start-target distance) */
-	float reach;           /* d / (l1 + l2), 0 for a zero-length chain */
+	int reached;           /* 1 when the end joint lies on the target: the start-target
+	                        * distance d is between the folded reach (|l1 - l2| for bones
+	                        * across the hinge) and soften * the straight reach (l1 + l2),
+	                        * and weight = 1.  0 when softening acted, the target was too
+	                        * close or too far, or weight < 1 */
+	float reach;           /* d / straight reach, 0 for a zero-length chain */
 };
 
 /* Kinds of limb for the defaults of ik_two_bone_init. */

@@ -1,0 +1,442 @@
+/* ik.c - analytic two-bone IK: a hinge solve at the mid joint (law of cosines projected on
+ * the hinge plane), then a swing and a swivel of the start joint, then sub-tree FK.
+ *
+ * Glossary: _ws world space; s, m, e the start, mid and end joint positions; k the hinge
+ * axis (world); A = s - m, B = e - m; _par / _perp the parts along k / across it.
+ *
+ * No acos or atan2 at all: every rotation is built from a cosine and a sine through the
+ * half-angle identity (cos t/2, sin t/2) = normalise(1 + cos t, sin t), which is exact,
+ * cheap and has no singularity except t = pi, where the axis is known anyway. */
+#include "core/ik.h"
+
+#include <math.h>
+
+#include "core/err.h"
+#include "core/qmath.h"
+
+#define IK_EPS 1e-6f        /* metres: shorter vectors have no direction */
+#define IK_POLE_BLEND 0.25f /* sine of the pole-to-line angle below which pole_fallback
+                             * is faded in */
+
+struct mid_solve {
+	vec3 k;          /* hinge axis, world */
+	float len_max;   /* start-end distance of the straight (fully open) limb */
+	float len_min;   /* ... of the fully folded limb */
+	versor rot_ws;   /* hinge rotation, world */
+	float hs, hw;    /* its half-angle sine and cosine */
+	int ok;          /* 0: a bone is zero or along the hinge; no hinge rotation */
+};
+
+/* dest -= a s */
+static void
+sub_scaled(const vec3 a, float s, vec3 dest)
+{
+	dest[0] -= a[0] * s;
+	dest[1] -= a[1] * s;
+	dest[2] -= a[2] * s;
+}
+
+/* (cos t/2, sin t/2) from (cos t, sin t); t = pi (both vanish) gives (0, 1). */
+static void
+half_angle(float c, float s, float *hw, float *hs)
+{
+	float x = 1.0f + c, len = sqrtf(x * x + s * s);
+
+	if (len < 1e-7f) {
+		*hw = 0.0f;
+		*hs = 1.0f;
+		return;
+	}
+	*hw = x / len;
+	*hs = s / len;
+}
+
+/* Shortest rotation taking unit a onto unit b.  Opposite vectors turn by pi about
+ * `hint` made perpendicular to a (or about any perpendicular when hint is useless). */
+static void
+quat_from_to(const vec3 a, const vec3 b, const vec3 hint, versor out)
+{
+	float d = glm_vec3_dot((float *)a, (float *)b);
+	vec3 ax;
+
+	if (1.0f + d > 1e-6f) {
+		glm_vec3_cross((float *)a, (float *)b, ax);
+		glm_quat_init(out, ax[0], ax[1], ax[2], 1.0f + d);
+		qmath_normalize(out);
+		return;
+	}
+	glm_vec3_scale((float *)a, glm_vec3_dot((float *)a, (float *)hint), ax);
+	glm_vec3_sub((float *)hint, ax, ax);
+	if (glm_vec3_norm2(ax) < 1e-8f) {
+		vec3 t = {1.0f, 0.0f, 0.0f};
+
+		if (fabsf(a[0]) > 0.9f)
+			glm_vec3_copy((vec3){0.0f, 1.0f, 0.0f}, t);
+		glm_vec3_cross((float *)a, t, ax);
+	}
+	glm_vec3_normalize(ax);
+	glm_quat_init(out, ax[0], ax[1], ax[2], 0.0f);
+}
+
+float
+ik_soften(float d, float len, float soften)
+{
+	float da, ds, a;
+
+	/* Softening: past da = soften * len the aimed reach follows
+	 *   r(d) = da + ds * a / (1 + a),   a = (d - da) / ds,   ds = len - da,
+	 * which has r(da) = da and slope 1 there (so the pose has no kink as the target
+	 * crosses da) and approaches len only as d -> infinity: the limb is never pulled
+	 * fully straight, so the mid joint never snaps.  At d = len the reach is
+	 * da + ds / 2.  No transcendental function, unlike the exponential form. */
+	if (!(len > 0.0f))
+		return 0.0f;
+	if (!(d > 0.0f))
+		return 0.0f;
+	if (!(soften < 1.0f))
+		return d < len ? d : len;
+	if (soften < 0.0f)
+		soften = 0.0f;
+	da = soften * len;
+	if (d <= da)
+		return d;
+	ds = len - da;
+	a = (d - da) / ds;
+	return da + ds * a / (1.0f + a);
+}
+
+void
+ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos, versor *wrot,
+    vec3 *wpos)
+{
+	/* in[i]: node i lies in root's sub-tree.  Only entries root..i-1 are read, and each
+	 * is written before, so the array needs no clearing. */
+	unsigned char in[SKEL_MAX_NODES];
+	int n = s->n < SKEL_MAX_NODES ? s->n : SKEL_MAX_NODES;
+
+	if (root < 0 || root >= n)
+		return;
+	for (int i = root; i < n; i++) {
+		int p = s->parent[i];
+		vec3 t;
+
+		in[i] = (unsigned char)(i == root || (p >= root && in[p]));
+		if (!in[i])
+			continue;
+		if (p < 0) {
+			glm_quat_copy(lrot[i], wrot[i]);
+			glm_vec3_copy(lpos[i], wpos[i]);
+			continue;
+		}
+		qmath_mul(wrot[p], lrot[i], wrot[i]);
+		qmath_rotate(wrot[p], lpos[i], t);
+		glm_vec3_add(wpos[p], t, wpos[i]);
+	}
+}
+
+/* Hinge solve.  Rotating B about k through m by t keeps B_par and turns B_perp, so
+ *   |A - R B|^2 = (A_par - B_par)^2 + |A_perp|^2 + |B_perp|^2 - 2 A_perp . R B_perp
+ * and the aimed reach r fixes the cosine of the angle between A_perp and R B_perp:
+ *   c = (h2 + la^2 + lb^2 - r^2) / (2 la lb)   (law of cosines on the hinge plane).
+ * Bending one way only: the new B_perp is placed at the signed angle -acos(c) from
+ * A_perp about k (positive hinge rotations close the limb from straight, which sits at
+ * +-pi), whatever side the pose had it on. */
+static void
+solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 e,
+    const versor wmid, float d, struct mid_solve *ms, float *aim, int *inside)
+{
+	vec3 A, B, ap, bp, kxa, dir, cr;
+	float apar, bpar, la, lb, h2, r, c, sn, cphi, sphi;
+
+	qmath_rotate((float *)wmid, (float *)job->mid_axis, ms->k);
+	glm_vec3_sub((float *)s, (float *)m, A);
+	glm_vec3_sub((float *)e, (float *)m, B);
+	apar = glm_vec3_dot(A, ms->k);
+	bpar = glm_vec3_dot(B, ms->k);
+	sub_scaled(ms->k, apar, A);
+	glm_vec3_copy(A, ap);
+	sub_scaled(ms->k, bpar, B);
+	glm_vec3_copy(B, bp);
+	la = glm_vec3_norm(ap);
+	lb = glm_vec3_norm(bp);
+	h2 = (apar - bpar) * (apar - bpar);
+	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
+	ms->len_min = sqrtf(h2 + (la - lb) * (la - lb));
+	glm_quat_identity(ms->rot_ws);
+	ms->hs = 0.0f;
+	ms->hw = 1.0f;
+	ms->ok = la > IK_EPS && lb > IK_EPS;
+	r = ik_soften(d, ms->len_max, job->soften);
+	*inside = d <= r + 1e-6f && d >= ms->len_min - 1e-6f && d <= ms->len_max + 1e-6f;
+	if (r < ms->len_min)
+		r = ms->len_min;
+	*aim = r;
+	if (!ms->ok)
+		return;
+	c = (h2 + la * la + lb * lb - r * r) / (2.0f * la * lb);
+	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
+	sn = -sqrtf(1.0f - c * c);
+	glm_vec3_scale(ap, 1.0f / la, ap);
+	glm_vec3_scale(bp, 1.0f / lb, bp);
+	glm_vec3_cross(ms->k, ap, kxa);
+	glm_vec3_scale(ap, c, dir);
+	glm_vec3_muladds(kxa, sn, dir);
+	cphi = glm_vec3_dot(bp, dir);
+	glm_vec3_cross(bp, dir, cr);
+	sphi = glm_vec3_dot(ms->k, cr);
+	half_angle(cphi, sphi, &ms->hw, &ms->hs);
+	glm_quat_init(ms->rot_ws, ms->k[0] * ms->hs, ms->k[1] * ms->hs, ms->k[2] * ms->hs,
+	    ms->hw);
+}
+
+/* The direction (across the start->target line u) the mid joint should point to: the
+ * pole, with pole_fallback faded in as the pole nears the line.  0 when both fail. */
+static int
+pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+{
+	vec3 p, f;
+	float lp, lf, t, wf;
+
+	if (job->pole_is_point)
+		glm_vec3_sub((float *)job->pole, (float *)s, p);
+	else
+		glm_vec3_copy((float *)job->pole, p);
+	lp = glm_vec3_norm(p);
+	sub_scaled((float *)u, glm_vec3_dot(p, (float *)u), p);
+	t = lp > IK_EPS ? glm_vec3_norm(p) / lp : 0.0f;
+	if (lp > IK_EPS)
+		glm_vec3_scale(p, 1.0f / lp, p);
+	glm_vec3_copy((float *)job->pole_fallback, f);
+	lf = glm_vec3_norm(f);
+	wf = t < IK_POLE_BLEND ? (1.0f - t / IK_POLE_BLEND) : 0.0f;
+	if (wf > 0.0f && lf > IK_EPS) {
+		sub_scaled((float *)u, glm_vec3_dot(f, (float *)u), f);
+		glm_vec3_muladds(f, wf * wf / lf, p);
+	}
+	glm_vec3_copy(p, out);
+	return glm_vec3_norm2(p) > 1e-10f;
+}
+
+/* Start joint: swing the end (after the hinge rotation, at e1) onto the line toward the
+ * target, then swivel about that line so the mid joint points along the pole.  A target
+ * at the start joint has no line: the start rotation is left alone. */
+static void
+solve_start(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 e1,
+    const vec3 k, versor q_ws)
+{
+	vec3 u, v, w, pp, cr;
+	float d, lv, lw, cphi, sphi, hw, hs;
+	versor qa, qt;
+
+	glm_quat_identity(q_ws);
+	glm_vec3_sub((float *)job->target, (float *)s, u);
+	glm_vec3_sub((float *)e1, (float *)s, v);
+	d = glm_vec3_norm(u);
+	lv = glm_vec3_norm(v);
+	if (!(d > IK_EPS) || !isfinite(d))
+		return; /* no line to the target (or a NaN target): keep the start rotation */
+	glm_vec3_scale(u, 1.0f / d, u);
+	if (lv > IK_EPS) {
+		glm_vec3_scale(v, 1.0f / lv, v);
+		quat_from_to(v, u, k, qa);
+	} else {
+		glm_quat_identity(qa);
+	}
+	glm_vec3_sub((float *)m, (float *)s, w);
+	qmath_rotate(qa, w, w);
+	sub_scaled(u, glm_vec3_dot(w, u), w);
+	lw = glm_vec3_norm(w);
+	glm_quat_copy(qa, q_ws);
+	if (lw <= IK_EPS || !pole_dir(job, s, u, pp))
+		return; /* straight limb or no usable pole: no swivel to set */
+	glm_vec3_scale(w, 1.0f / lw, w);
+	glm_vec3_normalize(pp);
+	cphi = glm_vec3_dot(w, pp);
+	glm_vec3_cross(w, pp, cr);
+	sphi = glm_vec3_dot(u, cr);
+	half_angle(cphi, sphi, &hw, &hs);
+	glm_quat_init(qt, u[0] * hs, u[1] * hs, u[2] * hs, hw);
+	qmath_mul(qt, qa, q_ws);
+}
+
+/* Scale a correction by weight: nlerp from identity on the w >= 0 hemisphere. */
+static void
+weigh(versor q, float weight)
+{
+	if (weight >= 1.0f)
+		return;
+	if (q[3] < 0.0f)
+		glm_vec4_negate(q);
+	for (int i = 0; i < 3; i++)
+		q[i] *= weight;
+	q[3] = 1.0f - weight + weight * q[3];
+	qmath_normalize(q);
+}
+
+/* Wrist rule.  For IK_WRIST_WORLD the end's parent world rotation after the corrections
+ * is W_p' = W_s c_s W_s^-1 W_m c_m W_m^-1 W_p (each correction turns what hangs below
+ * it), so lrot[end] = W_p'^-1 wrist_ws without a second FK pass. */
+static void
+set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    versor *wrot, const versor cs, const versor cm)
+{
+	int p = s->parent[job->end];
+	versor a, b, inv;
+
+	if (job->wrist == IK_WRIST_ZERO) {
+		glm_quat_identity(lrot[job->end]);
+		return;
+	}
+	if (job->wrist != IK_WRIST_WORLD || p < 0)
+		return;
+	glm_quat_conjugate(wrot[job->start], inv);
+	qmath_mul(wrot[job->mid], (float *)cm, a);       /* W_m c_m */
+	qmath_mul(inv, a, b);                             /* W_s^-1 W_m c_m */
+	qmath_mul((float *)cs, b, a);                     /* c_s ... */
+	qmath_mul(wrot[job->start], a, b);                /* W_m' */
+	if (p != job->mid) {
+		glm_quat_conjugate(wrot[job->mid], inv);
+		qmath_mul(inv, wrot[p], a);
+		qmath_mul(b, a, b);
+	}
+	glm_quat_conjugate(b, inv);
+	qmath_mul(inv, (float *)job->wrist_ws, lrot[job->end]);
+	qmath_normalize(lrot[job->end]);
+}
+
+/* World correction q about a joint with world rotation W -> right-multiplied local
+ * correction: W^-1 q W. */
+static void
+to_local(const versor w, const versor q, versor out)
+{
+	versor inv, t;
+
+	glm_quat_conjugate((float *)w, inv);
+	qmath_mul((float *)q, (float *)w, t);
+	qmath_mul(inv, t, out);
+}
+
+void
+ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+{
+	struct mid_solve ms;
+	vec3 st, e1, b;
+	versor q_ws, cs, cm;
+	float d, aim, weight = job->weight;
+	int inside;
+
+	glm_vec3_sub((float *)job->target, wpos[job->start], st);
+	d = glm_vec3_norm(st);
+	if (!(d == d))
+		d = 0.0f;
+	solve_mid(job, wpos[job->start], wpos[job->mid], wpos[job->end], wrot[job->mid], d,
+	    &ms, &aim, &inside);
+	glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
+	qmath_rotate(ms.rot_ws, b, b);
+	glm_vec3_add(wpos[job->mid], b, e1);
+	solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, q_ws);
+	to_local(wrot[job->start], q_ws, cs);
+	glm_quat_init(cm, job->mid_axis[0] * ms.hs, job->mid_axis[1] * ms.hs,
+	    job->mid_axis[2] * ms.hs, ms.hw);
+	if (!(weight > 0.0f))
+		weight = 0.0f;
+	weigh(cs, weight);
+	weigh(cm, weight);
+	set_wrist(job, s, lrot, wrot, cs, cm);
+	qmath_mul(lrot[job->start], cs, lrot[job->start]);
+	qmath_normalize(lrot[job->start]);
+	qmath_mul(lrot[job->mid], cm, lrot[job->mid]);
+	qmath_normalize(lrot[job->mid]);
+	ik_subtree_fk(s, job->start, lrot, lpos, wrot, wpos);
+	if (out != NULL) {
+		out->reached = inside && weight >= 1.0f &&
+		    (ms.ok || fabsf(d - ms.len_max) <= 1e-4f);
+		out->reach = ms.len_max > IK_EPS ? d / ms.len_max : 0.0f;
+	}
+}
+
+/* 1 when anc is a proper ancestor of node. */
+static int
+is_ancestor(const struct skel *s, int anc, int node)
+{
+	for (int i = s->parent[node]; i >= 0; i = s->parent[i])
+		if (i == anc)
+			return 1;
+	return 0;
+}
+
+int
+ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s)
+{
+	float l;
+
+	if (job->start < 0 || job->mid < 0 || job->end < 0 || job->start >= s->n ||
+	    job->mid >= s->n || job->end >= s->n || s->n > SKEL_MAX_NODES)
+		return GP_EINVAL;
+	if (!is_ancestor(s, job->start, job->mid) || !is_ancestor(s, job->mid, job->end))
+		return GP_EINVAL;
+	l = glm_vec3_norm((float *)job->mid_axis);
+	if (!(fabsf(l - 1.0f) < 1e-3f))
+		return GP_EINVAL;
+	if (!(job->soften >= 0.0f && job->soften <= 1.0f) ||
+	    !(job->weight >= 0.0f && job->weight <= 1.0f))
+		return GP_EINVAL;
+	return GP_OK;
+}
+
+/* Hinge from a pose: bending must move the mid joint toward the pole, i.e. turn the
+ * lower bone away from it, k = pole x (e - m); then into the mid joint's frame. */
+static void
+axis_from_pose(struct ik_two_bone *job, versor *wrot, vec3 *wpos)
+{
+	vec3 b, k;
+	versor inv;
+
+	glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
+	glm_vec3_cross(job->pole, b, k);
+	if (glm_vec3_norm2(k) < 1e-10f) {
+		glm_vec3_sub(wpos[job->mid], wpos[job->start], b);
+		glm_vec3_cross(job->pole, b, k);
+	}
+	if (glm_vec3_norm2(k) < 1e-10f) {
+		glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
+		return;
+	}
+	glm_vec3_normalize(k);
+	glm_quat_conjugate(wrot[job->mid], inv);
+	qmath_rotate(inv, k, job->mid_axis);
+	glm_vec3_normalize(job->mid_axis);
+}
+
+int
+ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int mid,
+    int end, int kind, versor *wrot, vec3 *wpos, const versor heading_rot)
+{
+	static const float s2 = 0.70710678f;
+	vec3 pole_bs = {0.0f, 0.0f, 1.0f}, fb_bs = {0.0f, 0.0f, 1.0f};
+
+	job->start = start;
+	job->mid = mid;
+	job->end = end;
+	job->soften = 0.97f;
+	job->weight = 1.0f;
+	job->wrist = IK_WRIST_KEEP;
+	job->pole_is_point = 0;
+	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
+	glm_quat_identity(job->wrist_ws);
+	glm_vec3_zero(job->target);
+	if (kind == IK_ARM) {
+		glm_vec3_copy((vec3){0.0f, -s2, -s2}, pole_bs);
+		glm_vec3_copy((vec3){0.0f, -1.0f, 0.0f}, fb_bs);
+	}
+	qmath_rotate((float *)heading_rot, pole_bs, job->pole);
+	qmath_rotate((float *)heading_rot, fb_bs, job->pole_fallback);
+	if (start < 0 || mid < 0 || end < 0 || start >= s->n || mid >= s->n || end >= s->n ||
+	    !is_ancestor(s, start, mid) || !is_ancestor(s, mid, end))
+		return GP_EINVAL;
+	glm_vec3_copy(wpos[end], job->target);
+	glm_quat_copy(wrot[end], job->wrist_ws);
+	axis_from_pose(job, wrot, wpos);
+	return GP_OK;
+}

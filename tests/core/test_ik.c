@@ -1,0 +1,512 @@
+/* test_ik.c - two-bone IK (src/core/ik.c): validity, then oracles (FK of the result
+ * reaches the target; unreachable targets give a straight limb toward them), one-way
+ * bending, soften continuity, the reached flag, the wrist rules, degenerate input. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "core/err.h"
+#include "core/ik.h"
+#include "core/skel.h"
+
+/* Nodes: 0 Hips, 1 UpLeg, 2 Leg, 3 Foot, 4 Toe(end site), 5 Arm, 6 ForeArm, 7 Hand,
+ * 8 Finger (child of hand). */
+enum { HIPS, UPLEG, LEG, FOOT, TOE, ARM, FOREARM, HAND, FINGER, NNODES };
+
+struct rig {
+	struct skel s;
+	versor lrot[NNODES], wrot[NNODES];
+	vec3 lpos[NNODES], wpos[NNODES];
+};
+
+static const float rig_off[NNODES][3] = {
+	{0.0f, 1.0f, 0.0f}, {0.1f, -0.05f, 0.0f}, {0.0f, -0.45f, 0.0f}, {0.0f, -0.42f, 0.0f},
+	{0.0f, -0.05f, 0.12f}, {-0.2f, 0.45f, 0.0f}, {-0.3f, 0.0f, 0.0f}, {-0.25f, 0.0f, 0.0f},
+	{-0.08f, 0.0f, 0.0f},
+};
+static const int rig_parent[NNODES] = {-1, 0, 1, 2, 3, 0, 5, 6, 7};
+
+static void
+rig_make(struct rig *r)
+{
+	assert_int_equal(skel_alloc(&r->s, NNODES), GP_OK);
+	for (int i = 0; i < NNODES; i++) {
+		r->s.parent[i] = rig_parent[i];
+		glm_vec3_copy((float *)rig_off[i], r->s.offset[i]);
+		glm_vec3_copy((float *)rig_off[i], r->lpos[i]);
+		glm_quat_identity(r->lrot[i]);
+	}
+	r->s.is_end[TOE] = 1;
+	skel_fk(&r->s, 0, r->lrot, r->lpos, r->wrot, r->wpos);
+}
+
+static void
+leg_job(struct rig *r, struct ik_two_bone *job)
+{
+	versor id;
+
+	glm_quat_identity(id);
+	assert_int_equal(ik_two_bone_init(job, &r->s, UPLEG, LEG, FOOT, IK_LEG, r->wrot,
+	    r->wpos, id), GP_OK);
+	assert_int_equal(ik_two_bone_validate(job, &r->s), GP_OK);
+}
+
+static void
+arm_job(struct rig *r, struct ik_two_bone *job)
+{
+	versor id;
+
+	glm_quat_identity(id);
+	assert_int_equal(ik_two_bone_init(job, &r->s, ARM, FOREARM, HAND, IK_ARM, r->wrot,
+	    r->wpos, id), GP_OK);
+	assert_int_equal(ik_two_bone_validate(job, &r->s), GP_OK);
+}
+
+/* Independent oracle: full FK (skel.c) of the local pose the solver wrote. */
+static void
+refk(struct rig *r, vec3 *wpos)
+{
+	versor wrot[NNODES];
+
+	skel_fk(&r->s, 0, r->lrot, r->lpos, wrot, wpos);
+}
+
+static int
+all_finite(const struct rig *r)
+{
+	for (int i = 0; i < NNODES; i++)
+		for (int k = 0; k < 4; k++)
+			if (!isfinite(r->lrot[i][k]) || !isfinite(r->wrot[i][k]) ||
+			    (k < 3 && !isfinite(r->wpos[i][k])))
+				return 0;
+	return 1;
+}
+
+/* Deterministic pseudo-random floats in [0, 1). */
+static float
+rnd(uint32_t *st)
+{
+	*st = *st * 1664525u + 1013904223u;
+	return (float)(*st >> 8) / 16777216.0f;
+}
+
+static void
+test_validity(void **state)
+{
+	struct rig r;
+	struct ik_two_bone job;
+	versor id;
+
+	(void)state;
+	rig_make(&r);
+	glm_quat_identity(id);
+	assert_int_equal(ik_two_bone_init(&job, &r.s, LEG, UPLEG, FOOT, IK_LEG, r.wrot,
+	    r.wpos, id), GP_EINVAL);
+	assert_int_equal(ik_two_bone_init(&job, &r.s, UPLEG, LEG, 99, IK_LEG, r.wrot,
+	    r.wpos, id), GP_EINVAL);
+	assert_int_equal(ik_two_bone_init(&job, &r.s, UPLEG, ARM, HAND, IK_ARM, r.wrot,
+	    r.wpos, id), GP_EINVAL);
+	leg_job(&r, &job);
+	job.mid_axis[0] = 2.0f;
+	assert_int_equal(ik_two_bone_validate(&job, &r.s), GP_EINVAL);
+	leg_job(&r, &job);
+	job.soften = 1.5f;
+	assert_int_equal(ik_two_bone_validate(&job, &r.s), GP_EINVAL);
+	leg_job(&r, &job);
+	job.weight = -0.1f;
+	assert_int_equal(ik_two_bone_validate(&job, &r.s), GP_EINVAL);
+	/* the default hinge of a straight leg with the knee pole forward is +x */
+	leg_job(&r, &job);
+	assert_float_equal(job.mid_axis[0], 1.0f, 1e-6);
+	skel_free(&r.s);
+}
+
+/* Reachable targets (inside the annulus, before softening) are met within 1 mm. */
+static void
+check_reach(int arm, float soften)
+{
+	uint32_t st = 12345u;
+
+	for (int it = 0; it < 400; it++) {
+		struct rig r;
+		struct ik_two_bone job;
+		struct ik_result res;
+		vec3 dir, w[NNODES];
+		float l1, l2, d;
+
+		rig_make(&r);
+		arm ? arm_job(&r, &job) : leg_job(&r, &job);
+		job.soften = soften;
+		l1 = glm_vec3_distance(r.wpos[job.start], r.wpos[job.mid]);
+		l2 = glm_vec3_distance(r.wpos[job.mid], r.wpos[job.end]);
+		do {
+			dir[0] = 2.0f * rnd(&st) - 1.0f;
+			dir[1] = 2.0f * rnd(&st) - 1.0f;
+			dir[2] = 2.0f * rnd(&st) - 1.0f;
+		} while (glm_vec3_norm(dir) < 0.1f);
+		glm_vec3_normalize(dir);
+		d = fabsf(l1 - l2) + 0.01f + rnd(&st) * (soften * (l1 + l2) - fabsf(l1 - l2) - 0.02f);
+		glm_vec3_scale(dir, d, dir);
+		glm_vec3_add(r.wpos[job.start], dir, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+		refk(&r, w);
+		assert_true(glm_vec3_distance(w[job.end], job.target) < 1e-3f);
+		assert_true(glm_vec3_distance(r.wpos[job.end], job.target) < 1e-3f);
+		assert_true(glm_vec3_distance(w[FINGER], r.wpos[FINGER]) < 1e-5f);
+		assert_int_equal(res.reached, 1);
+		/* bone lengths are untouched */
+		assert_float_equal(glm_vec3_distance(w[job.start], w[job.mid]), l1, 1e-4);
+		assert_float_equal(glm_vec3_distance(w[job.mid], w[job.end]), l2, 1e-4);
+		skel_free(&r.s);
+	}
+}
+
+static void
+test_reach_leg(void **state)
+{
+	(void)state;
+	check_reach(0, 1.0f);
+	check_reach(0, 0.97f);
+}
+
+static void
+test_reach_arm(void **state)
+{
+	(void)state;
+	check_reach(1, 1.0f);
+	check_reach(1, 0.9f);
+}
+
+/* Unreachable: the limb points straight at the target (soften 1: fully straight). */
+static void
+test_unreachable(void **state)
+{
+	static const float dirs[][3] = {{0, -1, 0}, {0.3f, -0.8f, 0.5f}, {1, 0, 0}, {0, 1, 0},
+		{-0.2f, 0.1f, -1}};
+
+	(void)state;
+	for (size_t i = 0; i < sizeof(dirs) / sizeof(dirs[0]); i++) {
+		for (int soft = 0; soft < 2; soft++) {
+			struct rig r;
+			struct ik_two_bone job;
+			struct ik_result res;
+			vec3 u, v, w[NNODES];
+			float l;
+
+			rig_make(&r);
+			leg_job(&r, &job);
+			job.soften = soft ? 0.9f : 1.0f;
+			l = 0.87f;
+			glm_vec3_copy((float *)dirs[i], u);
+			glm_vec3_normalize(u);
+			glm_vec3_scale(u, 3.0f * l, job.target);
+			glm_vec3_add(job.target, r.wpos[UPLEG], job.target);
+			ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+			refk(&r, w);
+			glm_vec3_sub(w[FOOT], w[UPLEG], v);
+			assert_int_equal(res.reached, 0);
+			assert_true(res.reach > 2.9f);
+			/* pointing at the target within 0.05 degrees */
+			assert_true(glm_vec3_dot(v, u) / glm_vec3_norm(v) > cosf(0.05f * (float)M_PI / 180.0f));
+			if (!soft)
+				assert_float_equal(glm_vec3_norm(v), l, 1e-4);
+			else
+				assert_true(glm_vec3_norm(v) < l && glm_vec3_norm(v) > 0.95f * l);
+			skel_free(&r.s);
+		}
+	}
+}
+
+/* Signed bend about the world hinge: <= 0 means bent the natural way (or straight). */
+static float
+bend_sign(const struct rig *r, const struct ik_two_bone *job)
+{
+	vec3 k, a, b, c;
+
+	glm_quat_rotatev((float *)r->wrot[job->mid], (float *)job->mid_axis, k);
+	glm_vec3_sub((float *)r->wpos[job->start], (float *)r->wpos[job->mid], a);
+	glm_vec3_sub((float *)r->wpos[job->end], (float *)r->wpos[job->mid], b);
+	glm_vec3_cross(a, b, c);
+	return glm_vec3_dot(k, c);
+}
+
+static void
+test_one_way(void **state)
+{
+	(void)state;
+	for (int backward = 0; backward < 2; backward++) {
+		for (int ix = -4; ix <= 4; ix++)
+			for (int iy = -6; iy <= 6; iy++)
+				for (int iz = -4; iz <= 4; iz++) {
+					struct rig r;
+					struct ik_two_bone job;
+
+					rig_make(&r);
+					leg_job(&r, &job);
+					if (backward) {
+						/* start from a knee bent the wrong way */
+						glm_quatv(r.lrot[LEG], -0.6f, (vec3){1, 0, 0});
+						skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+						assert_true(bend_sign(&r, &job) > 0.0f);
+					}
+					job.target[0] = r.wpos[UPLEG][0] + 0.12f * (float)ix;
+					job.target[1] = r.wpos[UPLEG][1] + 0.16f * (float)iy;
+					job.target[2] = r.wpos[UPLEG][2] + 0.12f * (float)iz;
+					ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot,
+					    r.wpos, NULL);
+					assert_true(all_finite(&r));
+					assert_true(bend_sign(&r, &job) <= 1e-5f);
+					skel_free(&r.s);
+				}
+	}
+}
+
+/* The mid joint lies on the pole's side of the start-target line. */
+static void
+test_pole(void **state)
+{
+	static const float poles[][3] = {{0, 0, 1}, {1, 0, 0}, {0, 0, -1}, {-1, 0, 1}};
+
+	(void)state;
+	for (size_t i = 0; i < sizeof(poles) / sizeof(poles[0]); i++) {
+		struct rig r;
+		struct ik_two_bone job;
+		vec3 u, m;
+
+		rig_make(&r);
+		leg_job(&r, &job);
+		glm_vec3_copy((float *)poles[i], job.pole);
+		glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.6f, 0.1f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+		glm_vec3_sub(job.target, r.wpos[UPLEG], u);
+		glm_vec3_normalize(u);
+		glm_vec3_sub(r.wpos[LEG], r.wpos[UPLEG], m);
+		glm_vec3_scale(u, glm_vec3_dot(m, u), u);
+		glm_vec3_sub(m, u, m);
+		glm_vec3_normalize(m);
+		glm_vec3_normalize(job.pole);
+		assert_true(glm_vec3_dot(m, job.pole) > 0.9f);
+		assert_true(glm_vec3_distance(r.wpos[FOOT], job.target) < 1e-3f);
+		skel_free(&r.s);
+	}
+	/* a pole point: the knee points at it */
+	{
+		struct rig r;
+		struct ik_two_bone job;
+		vec3 m;
+
+		rig_make(&r);
+		leg_job(&r, &job);
+		job.pole_is_point = 1;
+		glm_vec3_add(r.wpos[UPLEG], (vec3){1.0f, -0.4f, 0.0f}, job.pole);
+		glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.7f, 0.0f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+		glm_vec3_sub(r.wpos[LEG], r.wpos[UPLEG], m);
+		assert_true(m[0] > 0.1f && fabsf(m[2]) < 1e-3f);
+		skel_free(&r.s);
+	}
+}
+
+/* Moving the target across full reach moves the knee continuously. */
+static void
+test_soften_continuity(void **state)
+{
+	(void)state;
+	for (int soft = 0; soft < 3; soft++) {
+		float soften = soft == 0 ? 0.97f : soft == 1 ? 0.8f : 0.999f;
+		vec3 prev;
+		float step = 0.0005f, worst = 0.0f;
+
+		for (int i = 0; i <= 800; i++) {
+			struct rig r;
+			struct ik_two_bone job;
+			float d = 0.6f + step * (float)i; /* chain length is 0.87 */
+
+			rig_make(&r);
+			leg_job(&r, &job);
+			job.soften = soften;
+			glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -d * 0.8f, d * 0.6f}, job.target);
+			ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+			if (i > 0) {
+				float j = glm_vec3_distance(prev, r.wpos[LEG]);
+
+				worst = j > worst ? j : worst;
+			}
+			glm_vec3_copy(r.wpos[LEG], prev);
+			skel_free(&r.s);
+		}
+		/* the knee moves at most a few times the target step per step */
+		assert_true(worst < 10.0f * step);
+	}
+	/* the curve itself: continuous, slope <= 1, asymptotic */
+	assert_float_equal(ik_soften(0.5f, 1.0f, 0.9f), 0.5f, 1e-7);
+	assert_float_equal(ik_soften(0.9f, 1.0f, 0.9f), 0.9f, 1e-6);
+	assert_float_equal(ik_soften(1.0f, 1.0f, 0.9f), 0.95f, 1e-6);
+	assert_true(ik_soften(100.0f, 1.0f, 0.9f) < 1.0f);
+	assert_true(ik_soften(100.0f, 1.0f, 0.9f) > 0.999f);
+	assert_float_equal(ik_soften(2.0f, 1.0f, 1.0f), 1.0f, 1e-7);
+	for (float d = 0.0f; d < 3.0f; d += 0.001f)
+		assert_true(ik_soften(d + 0.001f, 1.0f, 0.9f) - ik_soften(d, 1.0f, 0.9f) <= 0.0010001f);
+}
+
+static void
+test_reached_flag(void **state)
+{
+	struct rig r;
+	struct ik_two_bone job;
+	struct ik_result res;
+
+	(void)state;
+	/* too close: inside |l1 - l2| (0.03) */
+	rig_make(&r);
+	leg_job(&r, &job);
+	glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.01f, 0.0f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+	assert_int_equal(res.reached, 0);
+	assert_true(all_finite(&r));
+	skel_free(&r.s);
+	/* in the softened zone (0.97 * 0.87 < 0.86) */
+	rig_make(&r);
+	leg_job(&r, &job);
+	glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.86f, 0.0f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+	assert_int_equal(res.reached, 0);
+	assert_true(glm_vec3_distance(r.wpos[FOOT], job.target) > 1e-3f);
+	skel_free(&r.s);
+	/* reachable but weight < 1 */
+	rig_make(&r);
+	leg_job(&r, &job);
+	job.weight = 0.5f;
+	glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.5f, 0.3f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+	assert_int_equal(res.reached, 0);
+	skel_free(&r.s);
+	/* weight 0 leaves the pose */
+	rig_make(&r);
+	leg_job(&r, &job);
+	job.weight = 0.0f;
+	glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.5f, 0.3f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+	assert_float_equal(r.wpos[FOOT][1], 1.0f - 0.05f - 0.87f, 1e-6);
+	assert_float_equal(r.lrot[LEG][3], 1.0f, 1e-6);
+	skel_free(&r.s);
+}
+
+static void
+test_wrist(void **state)
+{
+	struct rig r;
+	struct ik_two_bone job;
+	versor q, d;
+
+	(void)state;
+	rig_make(&r);
+	arm_job(&r, &job);
+	glm_quatv(r.lrot[HAND], 0.7f, (vec3){0, 0, 1});
+	skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+	job.wrist = IK_WRIST_ZERO;
+	glm_vec3_add(r.wpos[ARM], (vec3){-0.3f, -0.2f, 0.2f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+	assert_float_equal(r.lrot[HAND][3], 1.0f, 1e-7);
+	assert_true(glm_quat_dot(r.wrot[HAND], r.wrot[FOREARM]) > 1.0f - 1e-6f);
+	skel_free(&r.s);
+
+	rig_make(&r);
+	arm_job(&r, &job);
+	job.wrist = IK_WRIST_WORLD;
+	glm_quatv(job.wrist_ws, 1.1f, (vec3){0.3f, 0.9f, -0.3f});
+	glm_quat_normalize(job.wrist_ws);
+	glm_vec3_add(r.wpos[ARM], (vec3){-0.25f, -0.3f, 0.25f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+	glm_quat_copy(r.wrot[HAND], q);
+	glm_quat_copy(job.wrist_ws, d);
+	assert_true(fabsf(glm_quat_dot(q, d)) > 1.0f - 1e-5f);
+	assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
+	skel_free(&r.s);
+}
+
+static void
+test_degenerate(void **state)
+{
+	struct rig r;
+	struct ik_two_bone job;
+	struct ik_result res;
+
+	(void)state;
+	/* target exactly at the start joint */
+	rig_make(&r);
+	leg_job(&r, &job);
+	glm_vec3_copy(r.wpos[UPLEG], job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+	assert_true(all_finite(&r));
+	assert_int_equal(res.reached, 0);
+	skel_free(&r.s);
+	/* pole parallel to the target line, with and without a usable fallback */
+	for (int fb = 0; fb < 2; fb++) {
+		rig_make(&r);
+		leg_job(&r, &job);
+		glm_vec3_copy((vec3){0.0f, -1.0f, 0.0f}, job.pole);
+		if (fb)
+			glm_vec3_copy((vec3){0.0f, -1.0f, 0.0f}, job.pole_fallback);
+		glm_vec3_add(r.wpos[UPLEG], (vec3){0.0f, -0.6f, 0.0f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+		assert_true(all_finite(&r));
+		assert_true(glm_vec3_distance(r.wpos[FOOT], job.target) < 1e-3f);
+		assert_true(bend_sign(&r, &job) <= 1e-5f);
+		if (!fb)
+			assert_true(r.wpos[LEG][2] > 0.1f); /* fallback: knee forward */
+		skel_free(&r.s);
+	}
+	/* zero-length bones: upper, lower, both */
+	for (int z = 1; z <= 3; z++) {
+		rig_make(&r);
+		if (z & 1)
+			glm_vec3_zero(r.lpos[LEG]);
+		if (z & 2)
+			glm_vec3_zero(r.lpos[FOOT]);
+		skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+		leg_job(&r, &job);
+		glm_vec3_add(r.wpos[UPLEG], (vec3){0.1f, -0.3f, 0.2f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+		assert_true(all_finite(&r));
+		if (z != 3) {
+			vec3 v, u;
+
+			/* the one remaining bone points at the target */
+			glm_vec3_sub(r.wpos[FOOT], r.wpos[UPLEG], v);
+			glm_vec3_sub(job.target, r.wpos[UPLEG], u);
+			assert_true(glm_vec3_dot(v, u) / (glm_vec3_norm(v) * glm_vec3_norm(u)) > 0.9999f);
+		}
+		skel_free(&r.s);
+	}
+	/* a NaN target gives no NaN pose */
+	rig_make(&r);
+	leg_job(&r, &job);
+	job.target[0] = NAN;
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+	assert_true(all_finite(&r));
+	skel_free(&r.s);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_validity),
+		cmocka_unit_test(test_reach_leg),
+		cmocka_unit_test(test_reach_arm),
+		cmocka_unit_test(test_unreachable),
+		cmocka_unit_test(test_one_way),
+		cmocka_unit_test(test_pole),
+		cmocka_unit_test(test_soften_continuity),
+		cmocka_unit_test(test_reached_flag),
+		cmocka_unit_test(test_wrist),
+		cmocka_unit_test(test_degenerate),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
