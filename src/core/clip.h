@@ -32,7 +32,7 @@ struct clip {
 	vec3 root0;
 	versor yaw0;           /* yaw-only rotation of the root at frame 0 */
 	versor cycle_rot;      /* yaw of the last frame relative to frame 0 */
-	vec3 cycle_pos;        /* x/z of the last frame relative to frame 0, in frame-0 terms */
+	vec3 cycle_pos;        /* x/z of the last frame relative to frame 0 (clip space) */
 };
 
 /* Build a clip from a loaded BVH for the character skeleton chr.  Nodes are matched by
