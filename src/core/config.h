@@ -30,6 +30,9 @@ struct cfg_motion {
 	float cancel;              /* seconds of the cancellation window */
 	int cyclic;                /* repeats while the condition holds */
 	int arms;                  /* a hand with its index bent may drive its arm over the clip */
+	char clip_base[CFG_PATH_MAX]; /* directory a relative clip is relative to: the directory
+	                            * of the file that set `clip`; "" = the data dir (built-in
+	                            * rows).  config_clip_path() joins them. */
 };
 
 struct gp_config {
@@ -57,8 +60,12 @@ struct gp_config {
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	int nmotions;
 	struct cfg_motion motion[CFG_MAX_MOTIONS];
+	char motion_table[CFG_PATH_MAX]; /* the motion.table file read, "" = built-in Table 1 */
 	char source[CFG_PATH_MAX];     /* the file the values came from, or "built-in defaults" */
 };
+
+/* Flags of config_save_keys(). */
+#define CFG_SAVE_BACKUP 1  /* keep the previous file as PATH.bak (replacing an older one) */
 
 /* Built-in defaults (documented in glovepup.conf(5)). */
 void config_defaults(struct gp_config *c);
@@ -70,8 +77,15 @@ int config_set(struct gp_config *c, const char *key, const char *value, const ch
     int line, struct gp_error *err);
 
 /* Read an INI file on top of *c.  Unknown keys, malformed and out-of-range values are
- * errors naming the file, line and key. */
+ * errors naming the file, line and key.  Ends with config_validate().  *c is changed only
+ * on success (c->source then names the file). */
 int config_load(struct gp_config *c, const char *path, struct gp_error *err);
+
+/* The same from memory: text (NUL-terminated) is read as if it were the file `name`, which
+ * errors name and relative `motion.table` paths resolve against.  *c changes only on
+ * success. */
+int config_parse_string(struct gp_config *c, const char *text, const char *name,
+    struct gp_error *err);
 
 /* Check cross-key invariants (degenerate boxes, bend_off < bend_on, ...). */
 int config_validate(const struct gp_config *c, struct gp_error *err);
@@ -80,5 +94,34 @@ int config_validate(const struct gp_config *c, struct gp_error *err);
  * glovepup.conf (or ~/.config/...), else defaults.  Writes the chosen path into buf ("" for
  * defaults).  Returns 0, or an error when an explicit path cannot be read. */
 int config_find(const char *explicit_path, char *buf, size_t n);
+
+/* Where calibration is saved: explicit_path, else the XDG path above whether or not it
+ * exists.  GP_ENOENT when neither XDG_CONFIG_HOME nor HOME is set, GP_ELIMIT when n is too
+ * small. */
+int config_save_path(const char *explicit_path, char *buf, size_t n);
+
+/* Set keys[i] = values[i] (i < n) in the INI file at path, atomically: the new text goes
+ * to a temporary file in the same directory, is fsync'ed and renamed over path.  Lines
+ * naming those keys get the new value in place; keys not in the file are added at the end
+ * of their section (or in a new section at the end).  Everything else (comments, blank
+ * lines, other keys, inline comments, line endings) is kept byte for byte.  Creates the
+ * file and its directory when missing.  Symbolic links are followed (the target is
+ * replaced).  Every key and value is checked as config_set() would first; nothing is
+ * written on error.  flags: CFG_SAVE_BACKUP. */
+int config_save_keys(const char *path, const char *const *keys, const char *const *values,
+    int n, int flags, struct gp_error *err);
+
+/* The full effective configuration as INI text (angles in degrees), e.g. for
+ * `calibrate --show`.  Like snprintf: returns the length it needs, writes at most n bytes
+ * (NUL-terminated when n > 0). */
+int config_format(const struct gp_config *c, char *buf, size_t n);
+
+/* A motion's clip as a path to open: clip itself when absolute, else joined to clip_base,
+ * or to datadir when clip_base is "".  GP_ELIMIT when n is too small. */
+int config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+    size_t n);
+
+/* Every fixed key name (motion.<name>.* rows excepted), in file order; NULL past the end. */
+const char *config_key_name(int i);
 
 #endif

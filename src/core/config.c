@@ -1,0 +1,1194 @@
+/* config.c - the configuration: built-in defaults (behaviour.md §3, §6, Table 1), the key
+ * table, value parsing, INI reading through inih, validation and the search order. */
+#include "core/config.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <ini.h>
+
+#include "core/err.h"
+#include "core/num.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+#define FILE_MAX (1024 * 1024)  /* a configuration file larger than this is a mistake */
+#define RECORD_MAX 1024         /* assignments in one file (motion table included) */
+#define SECTION_MAX 49          /* inih copies section names into 50 bytes */
+
+enum kind { K_VEC3, K_VEC5, K_NUM, K_ANGLE, K_SWITCH, K_WRIST, K_PATH };
+
+/* One fixed key: where it lives in struct gp_config and what values it takes.  lo/hi
+ * bound every component; the *_open flags make a bound exclusive. */
+struct keydef {
+	const char *name;
+	unsigned char kind, lo_open, hi_open;
+	size_t off;
+	double lo, hi;
+	const char *unit;
+};
+
+#define OFF(m) offsetof(struct gp_config, m)
+#define BOX(n, m) \
+	{ n ".min", K_VEC3, 0, 0, OFF(m.min), -10, 10, "m" }, \
+	{ n ".max", K_VEC3, 0, 0, OFF(m.max), -10, 10, "m" }
+
+static const struct keydef keys[] = {
+	BOX("workspace.left", workspace[0]),
+	BOX("workspace.right", workspace[1]),
+	BOX("range.left_hand", range_hand[0]),
+	BOX("range.right_hand", range_hand[1]),
+	BOX("range.left_foot", range_foot[0]),
+	BOX("range.right_foot", range_foot[1]),
+	BOX("range.waist", range_waist),
+	{ "fingers.bend_on", K_NUM, 1, 0, OFF(bend_on), 0, 1, "" },
+	{ "fingers.bend_off", K_NUM, 0, 1, OFF(bend_off), 0, 1, "" },
+	{ "fingers.switch", K_SWITCH, 0, 0, OFF(finger_switch), 0, 0, "" },
+	{ "fingers.left.min", K_VEC5, 0, 0, OFF(finger_min[0]), 0, 1, "" },
+	{ "fingers.left.max", K_VEC5, 0, 0, OFF(finger_max[0]), 0, 1, "" },
+	{ "fingers.right.min", K_VEC5, 0, 0, OFF(finger_min[1]), 0, 1, "" },
+	{ "fingers.right.max", K_VEC5, 0, 0, OFF(finger_max[1]), 0, 1, "" },
+	{ "waist.engage_speed", K_NUM, 1, 0, OFF(engage_speed), 0, 100, "m/s" },
+	{ "waist.engage_angle", K_ANGLE, 1, 0, OFF(engage_angle), 0, 180, "degrees" },
+	{ "waist.engage_time", K_NUM, 0, 0, OFF(engage_time), 0, 60, "s" },
+	{ "waist.release_time", K_NUM, 0, 0, OFF(release_time), 0, 60, "s" },
+	{ "waist.release_angle", K_ANGLE, 1, 0, OFF(release_angle), 0, 180, "degrees" },
+	{ "waist.release_still_speed", K_NUM, 0, 0, OFF(release_still_speed), 0, 100, "m/s" },
+	{ "waist.release_hold", K_NUM, 0, 0, OFF(release_hold), 0, 60, "s" },
+	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m" },
+	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s" },
+	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "" },
+	{ "legs.window", K_NUM, 1, 0, OFF(leg_window), 0, 60, "s" },
+	{ "legs.hysteresis", K_NUM, 0, 0, OFF(leg_hysteresis), 0, 10, "m" },
+	{ "ik.wrist", K_WRIST, 0, 0, OFF(wrist), 0, 0, "" },
+	{ "replay.rate", K_NUM, 0, 0, OFF(replay_rate), 1, 10000, "Hz" },
+	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz" },
+	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m" },
+	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz" },
+};
+#define NKEYS ((int)(sizeof(keys) / sizeof(keys[0])))
+
+/* The fields of a motion row, motion.<name>.<field>. */
+static const char *const motion_fields[] = { "when", "clip", "cancel", "cyclic", "arms",
+	"enabled" };
+#define NFIELDS ((int)(sizeof(motion_fields) / sizeof(motion_fields[0])))
+
+static const char *const switch_names[] = { "hold", "toggle", NULL };
+static const char *const wrist_names[] = { "zero", "follow", NULL };
+
+/* Where each assignment of the file being read stood: duplicate keys are errors, and a
+ * failed cross-key check names the line of the key it blames. */
+struct record {
+	char key[GP_ERR_KEY_MAX];
+	int line;
+	int file;  /* 0 the file being loaded, 1 its motion table */
+};
+
+struct load_ctx {
+	struct gp_config *c;
+	const char *file;
+	int line;
+	int depth;               /* 0 a configuration file, 1 a motion table it names */
+	int fileno;              /* index into files[] for records */
+	struct gp_error *err;
+	int failed;
+	int fail_line;           /* the line of the first failure */
+	struct record *rec;      /* shared with a nested motion-table read; NULL: no records */
+	int *nrec;
+	const char *files[2];
+	/* the line reader over the text */
+	const char *pos, *end;
+};
+
+static int apply(struct load_ctx *x, const char *key, const char *value);
+static int load_file(struct load_ctx *x, const char *path);
+
+/* --- defaults ------------------------------------------------------------------------ */
+
+static void
+set_box(struct cfg_box *b, float x0, float y0, float z0, float x1, float y1, float z1)
+{
+	b->min[0] = x0, b->min[1] = y0, b->min[2] = z0;
+	b->max[0] = x1, b->max[1] = y1, b->max[2] = z1;
+}
+
+static void
+add_builtin(struct gp_config *c, const char *name, int axis, int op, float value,
+    float cancel, int cyclic, int arms)
+{
+	struct cfg_motion *m = &c->motion[c->nmotions++];
+
+	memset(m, 0, sizeof(*m));
+	snprintf(m->name, sizeof(m->name), "%s", name);
+	snprintf(m->clip, sizeof(m->clip), "motions/%s.bvh", name);
+	m->axis = axis;
+	m->op = op;
+	m->value = value;
+	m->cancel = cancel;
+	m->cyclic = cyclic;
+	m->arms = arms;
+}
+
+/* The boxes are chosen so that every hand at the centre of its workspace gives the rest
+ * pose (glovepup.conf(5) explains each number): workspace centres are where a hand
+ * naturally hovers over its own tower, hand ranges centre on a relaxed hanging hand, foot
+ * ranges centre on the planted foot (the lower half of the hand's travel keeps the foot on
+ * the floor, since a foot target below the floor is clamped), and the waist box centres on
+ * the rest waist point (0, 0.7, 0) with Table 1 well inside it. */
+static void
+default_boxes(struct gp_config *c)
+{
+	set_box(&c->workspace[0], -0.20f, -0.15f, -0.85f, 0.20f, 0.25f, -0.45f);
+	set_box(&c->workspace[1], -0.20f, -0.15f, -0.85f, 0.20f, 0.25f, -0.45f);
+	set_box(&c->range_hand[0], -0.70f, 0.20f, -0.40f, 0.25f, 1.60f, 0.50f);
+	set_box(&c->range_hand[1], -0.25f, 0.20f, -0.40f, 0.70f, 1.60f, 0.50f);
+	set_box(&c->range_foot[0], -0.45f, -0.40f, -0.50f, 0.25f, 0.40f, 0.50f);
+	set_box(&c->range_foot[1], -0.25f, -0.40f, -0.50f, 0.45f, 0.40f, 0.50f);
+	set_box(&c->range_waist, -0.45f, 0.15f, -0.45f, 0.45f, 1.25f, 0.45f);
+}
+
+void
+config_defaults(struct gp_config *c)
+{
+	memset(c, 0, sizeof(*c));
+	default_boxes(c);
+	c->bend_on = 0.6f;
+	c->bend_off = 0.4f;
+	c->finger_switch = CFG_SWITCH_HOLD;
+	for (int g = 0; g < 2; g++)
+		for (int f = 0; f < 5; f++)
+			c->finger_min[g][f] = 0.0f, c->finger_max[g][f] = 1.0f;
+	c->engage_speed = 0.10f;
+	c->engage_angle = (float)(30 * DEG);
+	c->engage_time = 0.10f;
+	c->release_time = 0.30f;
+	c->release_angle = (float)(60 * DEG);
+	c->release_still_speed = 0.03f;
+	c->release_hold = 0.15f;
+	c->cancel_radius = 0.10f;
+	c->blend_time = 0.20f;
+	c->leg_window = 0.30f;
+	c->leg_hysteresis = 0.02f;
+	c->wrist = CFG_WRIST_ZERO;
+	c->replay_rate = 60.0f;
+	c->filter_mincutoff = 1.0f;
+	c->filter_beta = 5.0f;
+	c->filter_dcutoff = 1.0f;
+	add_builtin(c, "step_right", 0, CFG_OP_GT, 0.3f, 0.3f, 0, 0);
+	add_builtin(c, "step_left", 0, CFG_OP_LT, -0.3f, 0.3f, 0, 0);
+	add_builtin(c, "step_back", 2, CFG_OP_LT, -0.3f, 0.3f, 0, 0);
+	add_builtin(c, "jump", 1, CFG_OP_GT, 1.1f, 0.1f, 0, 0);
+	add_builtin(c, "walk", 2, CFG_OP_GT, 0.3f, 0.1f, 1, 1);
+	add_builtin(c, "duck", 1, CFG_OP_LT, 0.3f, 0.1f, 0, 0);
+	snprintf(c->source, sizeof(c->source), "built-in defaults");
+}
+
+const char *
+config_key_name(int i)
+{
+	return i >= 0 && i < NKEYS ? keys[i].name : NULL;
+}
+
+/* --- errors and suggestions ---------------------------------------------------------- */
+
+static int
+fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static int
+fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
+{
+	char msg[GP_ERR_MSG_MAX];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
+	va_end(ap);
+	gp_error_set(x->err, code, x->file, x->line, 0, "%s", msg);
+	if (x->err != NULL)
+		snprintf(x->err->key, sizeof(x->err->key), "%s", key);
+	x->failed = 1;
+	x->fail_line = x->line;
+	return code;
+}
+
+/* Levenshtein distance, case-insensitive (a wrongly capitalised key is one "typo" away
+ * from nothing).  Keys are short: two rows of GP_ERR_KEY_MAX suffice. */
+static int
+distance(const char *a, const char *b)
+{
+	int row[2][GP_ERR_KEY_MAX + 1];
+	int la = (int)strlen(a), lb = (int)strlen(b);
+
+	if (la > GP_ERR_KEY_MAX || lb > GP_ERR_KEY_MAX)
+		return GP_ERR_KEY_MAX;
+	for (int j = 0; j <= lb; j++)
+		row[0][j] = j;
+	for (int i = 1; i <= la; i++) {
+		int *cur = row[i & 1], *prev = row[(i - 1) & 1];
+
+		cur[0] = i;
+		for (int j = 1; j <= lb; j++) {
+			int sub = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+			int d = prev[j - 1] + sub;
+
+			if (prev[j] + 1 < d)
+				d = prev[j] + 1;
+			if (cur[j - 1] + 1 < d)
+				d = cur[j - 1] + 1;
+			cur[j] = d;
+		}
+	}
+	return row[la & 1][lb];
+}
+
+static void
+consider(const char *key, const char *cand, int *best, char *out, size_t n)
+{
+	int d = distance(key, cand);
+
+	if (d < *best) {
+		*best = d;
+		snprintf(out, n, "%s", cand);
+	}
+}
+
+/* The nearest known key: the fixed keys, every field of the rows in the table, and the
+ * fields of the row the key names (motion.punch.whn -> motion.punch.when).  A suggestion
+ * is made only when it is close relative to the key's length. */
+static int
+suggest(const struct gp_config *c, const char *key, char *out, size_t n)
+{
+	char cand[GP_ERR_KEY_MAX + 8], name[GP_ERR_KEY_MAX];
+	int best = GP_ERR_KEY_MAX + 1, len = (int)strlen(key);
+	const char *dot;
+
+	for (int i = 0; i < NKEYS; i++)
+		consider(key, keys[i].name, &best, out, n);
+	for (int m = 0; m < c->nmotions; m++)
+		for (int f = 0; f < NFIELDS; f++) {
+			snprintf(cand, sizeof(cand), "motion.%s.%s", c->motion[m].name,
+			    motion_fields[f]);
+			consider(key, cand, &best, out, n);
+		}
+	if (strncmp(key, "motion.", 7) == 0 && (dot = strrchr(key + 7, '.')) != NULL &&
+	    (size_t)(dot - key) < sizeof(name)) {
+		snprintf(name, sizeof(name), "%.*s", (int)(dot - key), key);
+		for (int f = 0; f < NFIELDS; f++) {
+			snprintf(cand, sizeof(cand), "%s.%s", name, motion_fields[f]);
+			consider(key, cand, &best, out, n);
+		}
+	}
+	return best <= 3 && best * 3 <= len;
+}
+
+static int
+unknown_key(struct load_ctx *x, const char *key)
+{
+	char s[GP_ERR_KEY_MAX + 8];
+
+	if (suggest(x->c, key, s, sizeof(s)))
+		return fail(x, GP_ENOENT, key, "unknown key '%s' (did you mean '%s'?)", key, s);
+	return fail(x, GP_ENOENT, key, "unknown key '%s'", key);
+}
+
+/* --- values ---------------------------------------------------------------------------- */
+
+/* Up to want numbers separated by blanks and/or one comma: "0.1 0.2 0.3", "0.1, 0.2,0.3".
+ * Returns how many were read, or -1 on anything that is not that. */
+static int
+parse_numbers(const char *s, double *v, int want)
+{
+	const char *end = s + strlen(s), *stop;
+	int n = 0;
+
+	while (*s == ' ' || *s == '\t')
+		s++;
+	while (*s != '\0') {
+		if (n == want || num_parse(s, end, &v[n], &stop) != NUM_OK)
+			return -1;
+		n++;
+		s = stop;
+		while (*s == ' ' || *s == '\t')
+			s++;
+		if (*s == ',') {
+			s++;
+			while (*s == ' ' || *s == '\t')
+				s++;
+			if (*s == '\0')
+				return -1;
+		} else if (*s != '\0' && s == stop) {
+			return -1;
+		}
+	}
+	return n;
+}
+
+static int
+in_range(const struct keydef *k, double v)
+{
+	if (!isfinite(v))
+		return 0;
+	if (k->lo_open ? v <= k->lo : v < k->lo)
+		return 0;
+	return k->hi_open ? v < k->hi : v <= k->hi;
+}
+
+static int
+range_error(struct load_ctx *x, const struct keydef *k, const char *value)
+{
+	return fail(x, GP_ERANGE, k->name, "%s must be %s %g and %s %g%s%s, got '%.60s'",
+	    k->name, k->lo_open ? "greater than" : "at least", k->lo, k->hi_open ?
+	    "less than" : "at most", k->hi, *k->unit ? " " : "", k->unit, value);
+}
+
+static int
+set_numbers(struct load_ctx *x, const struct keydef *k, const char *value)
+{
+	int want = k->kind == K_VEC3 ? 3 : k->kind == K_VEC5 ? 5 : 1;
+	float *dst = (float *)(void *)((char *)x->c + k->off);
+	double v[5];
+	char form[96];
+
+	if (parse_numbers(value, v, want) != want) {
+		snprintf(form, sizeof(form), "%s", want == 3 ? "three numbers 'x y z'" :
+		    want == 5 ? "five numbers 'thumb index middle ring pinky'" : "a number");
+		return fail(x, GP_EPARSE, k->name, "%s: expected %s, got '%.60s'", k->name,
+		    form, value);
+	}
+	for (int i = 0; i < want; i++)
+		if (!in_range(k, v[i]))
+			return range_error(x, k, value);
+	for (int i = 0; i < want; i++)
+		dst[i] = (float)(k->kind == K_ANGLE ? v[i] * DEG : v[i]);
+	return GP_OK;
+}
+
+/* ASCII case-insensitive equality (strcasecmp would follow the locale). */
+static int
+same_word(const char *a, const char *b)
+{
+	for (; *a != '\0' && *b != '\0'; a++, b++)
+		if ((*a | 0x20) != *b && !(*a == *b))
+			return 0;
+	return *a == *b;
+}
+
+static int
+match_word(const char *value, const char *const *names)
+{
+	for (int i = 0; names[i] != NULL; i++)
+		if (same_word(value, names[i]))
+			return i;
+	return -1;
+}
+
+/* yes/no, true/false, on/off, 1/0 in any case; -1 for anything else. */
+static int
+parse_bool(const char *value)
+{
+	static const char *const yes[] = { "yes", "true", "on", "1", NULL };
+	static const char *const no[] = { "no", "false", "off", "0", NULL };
+
+	if (match_word(value, yes) >= 0)
+		return 1;
+	return match_word(value, no) >= 0 ? 0 : -1;
+}
+
+static int
+check_path(struct load_ctx *x, const char *key, const char *value)
+{
+	if (*value == '\0')
+		return fail(x, GP_EPARSE, key, "%s: expected a file name", key);
+	if (strlen(value) >= CFG_PATH_MAX)
+		return fail(x, GP_ELIMIT, key, "%s: the file name is too long", key);
+	for (const char *p = value; *p != '\0'; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			return fail(x, GP_EPARSE, key, "%s: control character in file name",
+			    key);
+	return GP_OK;
+}
+
+/* The directory part of file ("" for a bare name, "/" for "/x"), for relative paths. */
+static void
+dir_of(const char *file, char *buf, size_t n)
+{
+	const char *slash = file != NULL ? strrchr(file, '/') : NULL;
+
+	if (slash == NULL)
+		snprintf(buf, n, ".");
+	else if (slash == file)
+		snprintf(buf, n, "/");
+	else
+		snprintf(buf, n, "%.*s", (int)(slash - file), file);
+}
+
+static int
+join_path(const char *dir, const char *rel, char *buf, size_t n)
+{
+	int len;
+
+	if (rel[0] == '/' || dir[0] == '\0' || strcmp(dir, ".") == 0)
+		len = snprintf(buf, n, "%s", rel);
+	else
+		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/", rel);
+	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
+}
+
+/* motion.table: the named file replaces the whole motion table at this point. */
+static int
+set_table(struct load_ctx *x, const struct keydef *k, const char *value)
+{
+	char dir[CFG_PATH_MAX], path[CFG_PATH_MAX];
+	int rc;
+
+	if ((rc = check_path(x, k->name, value)) != GP_OK)
+		return rc;
+	if (x->depth > 0)
+		return fail(x, GP_EINVAL, k->name, "%s: a motion table cannot name another",
+		    k->name);
+	for (int i = 0; x->rec != NULL && i < *x->nrec; i++)
+		if (x->rec[i].file == x->fileno && strncmp(x->rec[i].key, "motion.", 7) == 0 &&
+		    strchr(x->rec[i].key + 7, '.') != NULL)
+			return fail(x, GP_EINVAL, k->name, "%s must come before any [motion.NAME] "
+			    "section (it replaces the whole table)", k->name);
+	dir_of(x->file, dir, sizeof(dir));
+	if (join_path(dir, value, path, sizeof(path)) != GP_OK)
+		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
+	x->c->nmotions = 0;
+	snprintf(x->c->motion_table, sizeof(x->c->motion_table), "%s", path);
+	return load_file(x, path);
+}
+
+static int
+set_fixed(struct load_ctx *x, const struct keydef *k, const char *value)
+{
+	int *dst = (int *)(void *)((char *)x->c + k->off);
+	int v;
+
+	switch (k->kind) {
+	case K_SWITCH:
+	case K_WRIST:
+		v = match_word(value, k->kind == K_SWITCH ? switch_names : wrist_names);
+		if (v < 0)
+			return fail(x, GP_EPARSE, k->name, "%s: expected %s", k->name,
+			    k->kind == K_SWITCH ? "'hold' or 'toggle'" : "'zero' or 'follow'");
+		*dst = v;
+		return GP_OK;
+	case K_PATH:
+		return set_table(x, k, value);
+	default:
+		return set_numbers(x, k, value);
+	}
+}
+
+/* --- motion rows --------------------------------------------------------------------- */
+
+static int
+valid_motion_name(const char *s, size_t len)
+{
+	if (len == 0 || len >= CFG_NAME_MAX)
+		return 0;
+	for (size_t i = 0; i < len; i++)
+		if (!isalnum((unsigned char)s[i]) && s[i] != '_' && s[i] != '-')
+			return 0;
+	return 1;
+}
+
+static int
+find_motion(const struct gp_config *c, const char *name)
+{
+	for (int i = 0; i < c->nmotions; i++)
+		if (strcmp(c->motion[i].name, name) == 0)
+			return i;
+	return -1;
+}
+
+/* A new row has no condition (axis -1) and no clip until the file gives them; validation
+ * says so when it never does. */
+static int
+new_motion(struct load_ctx *x, const char *key, const char *name)
+{
+	struct cfg_motion *m;
+	if (x->c->nmotions >= CFG_MAX_MOTIONS)
+		return fail(x, GP_ELIMIT, key, "too many motions (at most %d): '%s'",
+		    CFG_MAX_MOTIONS, name);
+	m = &x->c->motion[x->c->nmotions];
+	memset(m, 0, sizeof(*m));
+	snprintf(m->name, sizeof(m->name), "%s", name);
+	m->axis = -1;
+	m->cancel = 0.1f;
+	return x->c->nmotions++;
+}
+
+static void
+remove_motion(struct gp_config *c, int i)
+{
+	memmove(&c->motion[i], &c->motion[i + 1],
+	    (size_t)(c->nmotions - i - 1) * sizeof(c->motion[0]));
+	c->nmotions--;
+}
+
+/* "<axis> <op> <value>": axis x|y|z, op > or <, value in metres (blanks optional). */
+static int
+parse_when(const char *s, struct cfg_motion *m)
+{
+	const char *end = s + strlen(s), *stop;
+	double v;
+	int axis, op;
+
+	while (*s == ' ' || *s == '\t')
+		s++;
+	if (*s < 'x' || *s > 'z')
+		return -1;
+	axis = *s++ - 'x';
+	while (*s == ' ' || *s == '\t')
+		s++;
+	if (*s != '>' && *s != '<')
+		return -1;
+	op = *s++ == '>' ? CFG_OP_GT : CFG_OP_LT;
+	while (*s == ' ' || *s == '\t')
+		s++;
+	if (num_parse(s, end, &v, &stop) != NUM_OK || fabs(v) > 10)
+		return -1;
+	for (s = stop; *s == ' ' || *s == '\t'; s++)
+		;
+	if (*s != '\0')
+		return -1;
+	m->axis = axis, m->op = op, m->value = (float)v;
+	return 0;
+}
+
+static int
+set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const char *value)
+{
+	struct cfg_motion *m = &x->c->motion[mi];
+	double v;
+	int b;
+
+	switch (field) {
+	case 0:
+		if (parse_when(value, m) != 0)
+			return fail(x, GP_EPARSE, key, "%s: expected '<axis> <op> <metres>' with "
+			    "axis x, y or z and op > or < (e.g. 'z > 0.3'), got '%.60s'", key, value);
+		return GP_OK;
+	case 1:
+		if ((b = check_path(x, key, value)) != GP_OK)
+			return b;
+		snprintf(m->clip, sizeof(m->clip), "%s", value);
+		dir_of(x->file, m->clip_base, sizeof(m->clip_base));
+		return GP_OK;
+	case 2:
+		if (num_parse_str(value, &v) != NUM_OK)
+			return fail(x, GP_EPARSE, key, "%s: expected seconds, got '%.60s'", key, value);
+		if (!(v >= 0 && v <= 60))
+			return fail(x, GP_ERANGE, key, "%s must be from 0 to 60 s, got '%.60s'", key,
+			    value);
+		m->cancel = (float)v;
+		return GP_OK;
+	default:
+		if ((b = parse_bool(value)) < 0)
+			return fail(x, GP_EPARSE, key, "%s: expected yes or no, got '%.60s'", key,
+			    value);
+		if (field == 3)
+			m->cyclic = b;
+		else if (field == 4)
+			m->arms = b;
+		else if (!b)
+			remove_motion(x->c, mi);
+		return GP_OK;
+	}
+}
+
+/* motion.<name>.<field>; returns 1 when key is not of that shape (so it is unknown). */
+static int
+set_motion(struct load_ctx *x, const char *key, const char *value, int *rc)
+{
+	const char *name = key + 7, *dot = strrchr(name, '.');
+	char nm[CFG_NAME_MAX];
+	int field = -1, mi;
+
+	if (strncmp(key, "motion.", 7) != 0 || dot == NULL)
+		return 1;
+	for (int f = 0; f < NFIELDS; f++)
+		if (strcmp(dot + 1, motion_fields[f]) == 0)
+			field = f;
+	if (field < 0)
+		return 1;
+	if (!valid_motion_name(name, (size_t)(dot - name))) {
+		*rc = fail(x, GP_EPARSE, key, "%s: a motion name is 1 to 31 letters, digits, "
+		    "'_' or '-'", key);
+		return 0;
+	}
+	snprintf(nm, sizeof(nm), "%.*s", (int)(dot - name), name);
+	mi = find_motion(x->c, nm);
+	if (mi < 0 && field == 5 && parse_bool(value) == 0) {
+		*rc = GP_OK;  /* removing a row that is not there: already so */
+		return 0;
+	}
+	if (mi < 0 && (mi = new_motion(x, key, nm)) < 0) {
+		*rc = mi;
+		return 0;
+	}
+	*rc = set_motion_field(x, key, mi, field, value);
+	return 0;
+}
+
+static int
+apply(struct load_ctx *x, const char *key, const char *value)
+{
+	int rc;
+
+	for (int i = 0; i < NKEYS; i++)
+		if (strcmp(key, keys[i].name) == 0)
+			return set_fixed(x, &keys[i], value);
+	if (set_motion(x, key, value, &rc) == 0)
+		return rc;
+	return unknown_key(x, key);
+}
+
+int
+config_set(struct gp_config *c, const char *key, const char *value, const char *file,
+    int line, struct gp_error *err)
+{
+	struct load_ctx x;
+
+	memset(&x, 0, sizeof(x));
+	x.c = c;
+	x.file = file != NULL ? file : "";
+	x.line = line;
+	x.err = err;
+	gp_error_clear(err);
+	if (strlen(key) >= GP_ERR_KEY_MAX)
+		return fail(&x, GP_ELIMIT, "", "key too long: '%.60s...'", key);
+	return apply(&x, key, value);
+}
+
+/* --- reading INI text through inih ----------------------------------------------------- */
+
+/* inih's fgets-style reader over the text in memory.  It counts lines (inih does not pass
+ * them to the handler), and strips leading blanks, which turns off inih's multi-line
+ * continuation: an indented `key = value` is an ordinary key, never a continuation of the
+ * previous value.  Lines inih would split or truncate are errors here instead. */
+static char *
+read_line(char *str, int num, void *stream)
+{
+	struct load_ctx *x = stream;
+	const char *p = x->pos, *nl, *rb;
+	size_t len;
+
+	if (p >= x->end || num < 3)
+		return NULL;
+	nl = memchr(p, '\n', (size_t)(x->end - p));
+	len = nl != NULL ? (size_t)(nl - p) : (size_t)(x->end - p);
+	x->pos = nl != NULL ? nl + 1 : x->end;
+	x->line++;
+	while (len > 0 && (*p == ' ' || *p == '\t'))
+		p++, len--;
+	str[0] = '\n', str[1] = '\0';
+	if (x->failed)
+		return str;
+	if (memchr(p, '\0', len) != NULL)
+		fail(x, GP_EPARSE, "", "NUL byte in the line");
+	else if (len > (size_t)num - 2)
+		fail(x, GP_ELIMIT, "", "line longer than %d characters", num - 2);
+	else if (len > 0 && *p == '[' && (rb = memchr(p, ']', len)) != NULL &&
+	    rb - p - 1 > SECTION_MAX)
+		fail(x, GP_ELIMIT, "", "section name longer than %d characters", SECTION_MAX);
+	else {
+		memcpy(str, p, len);
+		str[len] = '\n', str[len + 1] = '\0';
+	}
+	return str;
+}
+
+static struct record *
+find_record(const struct load_ctx *x, const char *key, int file)
+{
+	for (int i = *x->nrec - 1; i >= 0; i--)
+		if (strcmp(x->rec[i].key, key) == 0 && (file < 0 || x->rec[i].file == file))
+			return &x->rec[i];
+	return NULL;
+}
+
+static int
+record(struct load_ctx *x, const char *key)
+{
+	struct record *r;
+
+	if (x->rec == NULL)
+		return GP_OK;
+	if ((r = find_record(x, key, x->fileno)) != NULL)
+		return fail(x, GP_EINVAL, key, "'%s' is set twice (first on line %d)", key,
+		    r->line);
+	if (*x->nrec >= RECORD_MAX)
+		return fail(x, GP_ELIMIT, key, "more than %d settings", RECORD_MAX);
+	r = &x->rec[(*x->nrec)++];
+	snprintf(r->key, sizeof(r->key), "%s", key);
+	r->line = x->line;
+	r->file = x->fileno;
+	return GP_OK;
+}
+
+static int
+is_fixed_key(const char *key)
+{
+	for (int i = 0; i < NKEYS; i++)
+		if (strcmp(key, keys[i].name) == 0)
+			return 1;
+	return 0;
+}
+
+/* inih's callback: [section] + name gives the key section.name; a dotted name before any
+ * section is the whole key. */
+static int
+on_pair(void *user, const char *section, const char *name, const char *value)
+{
+	struct load_ctx *x = user;
+	char key[GP_ERR_KEY_MAX];
+	size_t sl;
+	int len;
+
+	if (x->failed)
+		return 0;
+	while (*section == ' ' || *section == '\t')
+		section++;
+	for (sl = strlen(section); sl > 0 && (section[sl - 1] == ' ' || section[sl - 1] == '\t');)
+		sl--;
+	if (*name == '\0')
+		return !fail(x, GP_EPARSE, "", "missing key name before '='");
+	len = sl > 0 ? snprintf(key, sizeof(key), "%.*s.%s", (int)sl, section, name) :
+	    snprintf(key, sizeof(key), "%s", name);
+	if (len < 0 || (size_t)len >= sizeof(key))
+		return !fail(x, GP_ELIMIT, "", "key longer than %d characters",
+		    GP_ERR_KEY_MAX - 1);
+	if (x->depth > 0 && (strncmp(key, "motion.", 7) != 0 || is_fixed_key(key)))
+		return !fail(x, GP_EINVAL, key, "'%s' does not belong in a motion table (only "
+		    "[motion.NAME] sections do)", key);
+	if (record(x, key) != GP_OK)
+		return 0;
+	return apply(x, key, value) == GP_OK;
+}
+
+static int
+parse_text(struct load_ctx *x, const char *text, size_t len)
+{
+	int rc;
+
+	x->pos = text;
+	x->end = text + len;
+	x->line = 0;
+	rc = ini_parse_stream(read_line, x, on_pair, x);
+	/* inih reports its first error line, ours included: a syntax error before our first
+	 * failure is the one to show */
+	if (rc > 0 && (!x->failed || rc < x->fail_line)) {
+		x->line = rc;
+		return fail(x, GP_EPARSE, "", "expected '[section]' or 'key = value'");
+	}
+	if (x->failed)
+		return x->err != NULL ? x->err->code : GP_EPARSE;
+	if (rc < 0) {
+		x->line = 0;
+		return fail(x, GP_ENOMEM, "", "out of memory");
+	}
+	return GP_OK;
+}
+
+/* The whole file in memory, NUL-terminated.  Only regular files: a FIFO or a device
+ * named by mistake must not hang or flood the reader. */
+static int
+read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
+{
+	struct stat st;
+	ssize_t got;
+	size_t have = 0;
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+
+	x->line = 0;
+	if (fd < 0)
+		return fail(x, GP_EIO, "", "cannot open: %s", strerror(errno));
+	if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
+		close(fd);
+		if (S_ISDIR(st.st_mode))
+			return fail(x, GP_EIO, "", "is a directory");
+		return fail(x, st.st_size > FILE_MAX ? GP_ELIMIT : GP_EIO, "",
+		    st.st_size > FILE_MAX ? "larger than %d bytes" : "not a regular file (%d)",
+		    st.st_size > FILE_MAX ? FILE_MAX : (int)(st.st_mode & S_IFMT));
+	}
+	if ((*text = malloc((size_t)st.st_size + 1)) == NULL) {
+		close(fd);
+		return fail(x, GP_ENOMEM, "", "out of memory");
+	}
+	while (have < (size_t)st.st_size &&
+	    (got = read(fd, *text + have, (size_t)st.st_size - have)) != 0) {
+		if (got < 0 && errno == EINTR)
+			continue;
+		if (got < 0) {
+			close(fd);
+			free(*text);
+			return fail(x, GP_EIO, "", "cannot read: %s", strerror(errno));
+		}
+		have += (size_t)got;
+	}
+	close(fd);
+	(*text)[have] = '\0';
+	*len = have;
+	return GP_OK;
+}
+
+static int check_motions(const struct gp_config *c, int thresholds, struct gp_error *err);
+static void blame(const struct load_ctx *x);
+
+/* A motion table named by motion.table, read into the same configuration.  Its rows are
+ * checked for completeness here, so an error names the table file. */
+static int
+load_file(struct load_ctx *parent, const char *path)
+{
+	struct load_ctx x = *parent;
+	struct record *own = NULL;
+	int nown = 0, rc;
+	char *text;
+	size_t len;
+
+	x.file = path;
+	x.depth = parent->depth + 1;
+	x.fileno = 1;
+	x.files[1] = path;
+	if (x.rec == NULL) {
+		if ((own = calloc(RECORD_MAX, sizeof(*own))) == NULL)
+			return fail(parent, GP_ENOMEM, "motion.table", "out of memory");
+		x.rec = own, x.nrec = &nown;
+	}
+	if ((rc = read_whole(&x, path, &text, &len)) == GP_OK) {
+		rc = parse_text(&x, text, len);
+		free(text);
+	}
+	if (rc == GP_OK && (rc = check_motions(x.c, 0, x.err)) != GP_OK)
+		blame(&x);
+	free(own);
+	parent->failed = rc != GP_OK;
+	return rc;
+}
+
+/* The other key of a cross-key check, for blaming the line that was set in this file. */
+static void
+partner(const char *key, char *out, size_t n)
+{
+	static const char *const pairs[][2] = {
+		{ "fingers.bend_on", "fingers.bend_off" },
+		{ "waist.engage_speed", "waist.release_still_speed" },
+		{ "waist.engage_angle", "waist.release_angle" },
+	};
+	size_t l = strlen(key);
+
+	snprintf(out, n, "%s", key);
+	for (size_t i = 0; i < sizeof(pairs) / sizeof(pairs[0]); i++)
+		for (int j = 0; j < 2; j++)
+			if (strcmp(key, pairs[i][j]) == 0)
+				snprintf(out, n, "%s", pairs[i][!j]);
+	if (l > 4 && strcmp(key + l - 4, ".min") == 0)
+		snprintf(out, n, "%.*s.max", (int)(l - 4), key);
+	else if (l > 4 && strcmp(key + l - 4, ".max") == 0)
+		snprintf(out, n, "%.*s.min", (int)(l - 4), key);
+}
+
+/* Give a validation error (which names a key) the file and line that set that key, its
+ * partner, or another field of the same motion row. */
+static void
+blame(const struct load_ctx *x)
+{
+	struct gp_error *e = x->err;
+	const struct record *r = NULL;
+	char other[GP_ERR_KEY_MAX];
+	const char *dot;
+	size_t l;
+
+	if (e == NULL)
+		return;
+	if (e->key[0] != '\0' && x->rec != NULL) {
+		partner(e->key, other, sizeof(other));
+		if ((r = find_record(x, e->key, -1)) == NULL)
+			r = find_record(x, other, -1);
+		/* a threshold outside the waist box: the box may be what changed */
+		l = strlen(e->key);
+		if (r == NULL && l > 5 && strcmp(e->key + l - 5, ".when") == 0 &&
+		    (r = find_record(x, "range.waist.max", -1)) == NULL)
+			r = find_record(x, "range.waist.min", -1);
+		dot = strrchr(e->key, '.');
+		for (int i = 0; r == NULL && dot != NULL && i < *x->nrec; i++)
+			if (strncmp(x->rec[i].key, e->key, (size_t)(dot - e->key + 1)) == 0 &&
+			    strncmp(e->key, "motion.", 7) == 0)
+				r = &x->rec[i];
+	}
+	snprintf(e->file, sizeof(e->file), "%s", r != NULL ? x->files[r->file] : x->file);
+	e->line = r != NULL ? r->line : 0;
+	e->col = 0;
+}
+
+/* Parse text as the file `name` into a copy of *c, which replaces *c only on success. */
+static int
+load_text(struct gp_config *c, const char *text, size_t len, const char *name,
+    struct gp_error *err)
+{
+	struct gp_config *tmp = malloc(sizeof(*tmp));
+	struct record *rec = calloc(RECORD_MAX, sizeof(*rec));
+	struct load_ctx x;
+	int nrec = 0, rc;
+
+	memset(&x, 0, sizeof(x));
+	x.file = x.files[0] = x.files[1] = name;
+	x.err = err;
+	if (tmp == NULL || rec == NULL) {
+		free(tmp);
+		free(rec);
+		return fail(&x, GP_ENOMEM, "", "out of memory");
+	}
+	*tmp = *c;
+	x.c = tmp, x.rec = rec, x.nrec = &nrec;
+	rc = parse_text(&x, text, len);
+	if (rc == GP_OK && (rc = config_validate(tmp, err)) != GP_OK)
+		blame(&x);
+	if (rc == GP_OK) {
+		snprintf(tmp->source, sizeof(tmp->source), "%s", name);
+		*c = *tmp;
+	}
+	free(tmp);
+	free(rec);
+	return rc;
+}
+
+int
+config_parse_string(struct gp_config *c, const char *text, const char *name,
+    struct gp_error *err)
+{
+	gp_error_clear(err);
+	return load_text(c, text, strlen(text), name != NULL ? name : "", err);
+}
+
+int
+config_load(struct gp_config *c, const char *path, struct gp_error *err)
+{
+	struct load_ctx x;
+	char *text;
+	size_t len;
+	int rc;
+
+	gp_error_clear(err);
+	memset(&x, 0, sizeof(x));
+	x.file = path;
+	x.err = err;
+	if ((rc = read_whole(&x, path, &text, &len)) != GP_OK)
+		return rc;
+	rc = load_text(c, text, len, path, err);
+	free(text);
+	return rc;
+}
+
+/* --- validation ---------------------------------------------------------------------- */
+
+static int
+vfail(struct gp_error *err, int code, const char *key, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static int
+vfail(struct gp_error *err, int code, const char *key, const char *fmt, ...)
+{
+	char msg[GP_ERR_MSG_MAX];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
+	va_end(ap);
+	gp_error_set(err, code, "", 0, 0, "%s", msg);
+	if (err != NULL)
+		snprintf(err->key, sizeof(err->key), "%s", key);
+	return code;
+}
+
+/* min < max on every axis, or the normalisation 2 (p - min) / (max - min) - 1 divides by
+ * zero (or flips).  A workspace also needs 1 cm per axis: a smaller one would turn sensor
+ * noise into full-range jumps. */
+static int
+check_box(const struct cfg_box *b, const char *name, float least, struct gp_error *err)
+{
+	char key[64];
+
+	for (int i = 0; i < 3; i++) {
+		if (b->min[i] < b->max[i] && b->max[i] - b->min[i] >= least)
+			continue;
+		snprintf(key, sizeof(key), "%s.max", name);
+		if (!(b->min[i] < b->max[i]))
+			return vfail(err, GP_ERANGE, key, "%s is degenerate: min %c = %g is not "
+			    "below max %c = %g (every axis needs min < max)", name, 'x' + i,
+			    (double)b->min[i], 'x' + i, (double)b->max[i]);
+		return vfail(err, GP_ERANGE, key, "%s is only %g m wide on %c (a workspace "
+		    "needs at least %g m)", name, (double)(b->max[i] - b->min[i]), 'x' + i,
+		    (double)least);
+	}
+	return GP_OK;
+}
+
+static int
+check_boxes(const struct gp_config *c, struct gp_error *err)
+{
+	static const char *const names[] = { "workspace.left", "workspace.right",
+		"range.left_hand", "range.right_hand", "range.left_foot", "range.right_foot",
+		"range.waist" };
+	const struct cfg_box *boxes[] = { &c->workspace[0], &c->workspace[1],
+		&c->range_hand[0], &c->range_hand[1], &c->range_foot[0], &c->range_foot[1],
+		&c->range_waist };
+	int rc;
+
+	for (int i = 0; i < 7; i++)
+		if ((rc = check_box(boxes[i], names[i], i < 2 ? 0.01f : 0.0f, err)) != GP_OK)
+			return rc;
+	return GP_OK;
+}
+
+static int
+check_fingers(const struct gp_config *c, struct gp_error *err)
+{
+	static const char *const finger[] = { "thumb", "index", "middle", "ring", "pinky" };
+
+	if (!(c->bend_off < c->bend_on))
+		return vfail(err, GP_ERANGE, "fingers.bend_off", "fingers.bend_off (%g) must be "
+		    "below fingers.bend_on (%g): the gap is the hysteresis",
+		    (double)c->bend_off, (double)c->bend_on);
+	for (int g = 0; g < 2; g++)
+		for (int f = 0; f < 5; f++)
+			if (!(c->finger_min[g][f] < c->finger_max[g][f]))
+				return vfail(err, GP_ERANGE, g ? "fingers.right.max" :
+				    "fingers.left.max", "fingers.%s: the %s's min (%g) must be "
+				    "below its max (%g)", g ? "right" : "left", finger[f],
+				    (double)c->finger_min[g][f], (double)c->finger_max[g][f]);
+	return GP_OK;
+}
+
+/* Engage and release need a gap between them, or waist control would flicker on and off
+ * for hands moving at the threshold. */
+static int
+check_waist(const struct gp_config *c, struct gp_error *err)
+{
+	if (!(c->release_still_speed < c->engage_speed))
+		return vfail(err, GP_ERANGE, "waist.release_still_speed",
+		    "waist.release_still_speed (%g m/s) must be below waist.engage_speed "
+		    "(%g m/s)", (double)c->release_still_speed, (double)c->engage_speed);
+	if (!(c->release_angle >= c->engage_angle))
+		return vfail(err, GP_ERANGE, "waist.release_angle", "waist.release_angle "
+		    "(%g degrees) must not be below waist.engage_angle (%g degrees)",
+		    (double)c->release_angle / DEG, (double)c->engage_angle / DEG);
+	return GP_OK;
+}
+
+/* Every row needs a condition and a clip; with thresholds, its condition must be able to
+ * hold: the waist point never leaves the waist box (the hands are clamped to their
+ * workspaces), so a threshold beyond the box could never trigger. */
+static int
+check_motions(const struct gp_config *c, int thresholds, struct gp_error *err)
+{
+	char key[GP_ERR_KEY_MAX];
+
+	for (int i = 0; i < c->nmotions; i++) {
+		const struct cfg_motion *m = &c->motion[i];
+		int a = m->axis;
+
+		snprintf(key, sizeof(key), "motion.%s.%s", m->name, a < 0 ? "when" : "clip");
+		if (a < 0 || m->clip[0] == '\0')
+			return vfail(err, GP_EINVAL, key, "motion '%s' has no %s (set %s)",
+			    m->name, a < 0 ? "condition" : "clip", key);
+		if (!thresholds || (m->op == CFG_OP_GT ? m->value < c->range_waist.max[a] :
+		    m->value > c->range_waist.min[a]))
+			continue;
+		snprintf(key, sizeof(key), "motion.%s.when", m->name);
+		return vfail(err, GP_ERANGE, key, "%s: waist %c %s %g can never hold: "
+		    "range.waist spans %g to %g on %c", key, 'x' + a, m->op == CFG_OP_GT ?
+		    ">" : "<", (double)m->value, (double)c->range_waist.min[a],
+		    (double)c->range_waist.max[a], 'x' + a);
+	}
+	return GP_OK;
+}
+
+int
+config_validate(const struct gp_config *c, struct gp_error *err)
+{
+	int rc;
+
+	gp_error_clear(err);
+	if ((rc = check_boxes(c, err)) != GP_OK || (rc = check_fingers(c, err)) != GP_OK ||
+	    (rc = check_waist(c, err)) != GP_OK || (rc = check_motions(c, 1, err)) != GP_OK)
+		return rc;
+	return GP_OK;
+}
+
+/* --- search order, paths ------------------------------------------------------------- */
+
+/* $XDG_CONFIG_HOME/glovepup/glovepup.conf, or ~/.config/... when XDG_CONFIG_HOME is unset
+ * or empty; a relative XDG_CONFIG_HOME is ignored, as the XDG spec asks. */
+static int
+xdg_path(char *buf, size_t n)
+{
+	const char *xdg = getenv("XDG_CONFIG_HOME"), *home = getenv("HOME");
+	int len;
+
+	if (xdg != NULL && xdg[0] == '/')
+		len = snprintf(buf, n, "%s/glovepup/glovepup.conf", xdg);
+	else if (home != NULL && home[0] != '\0')
+		len = snprintf(buf, n, "%s/.config/glovepup/glovepup.conf", home);
+	else
+		return GP_ENOENT;
+	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
+}
+
+int
+config_save_path(const char *explicit_path, char *buf, size_t n)
+{
+	int len;
+
+	if (n > 0)
+		buf[0] = '\0';
+	if (explicit_path != NULL) {
+		len = snprintf(buf, n, "%s", explicit_path);
+		return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
+	}
+	return xdg_path(buf, n);
+}
+
+int
+config_find(const char *explicit_path, char *buf, size_t n)
+{
+	int rc = config_save_path(explicit_path, buf, n);
+
+	if (explicit_path != NULL) {
+		if (rc != GP_OK)
+			return rc;
+		return access(buf, R_OK) == 0 ? GP_OK : errno == ENOENT ? GP_ENOENT : GP_EIO;
+	}
+	if (rc != GP_OK || access(buf, F_OK) != 0)
+		buf[0] = '\0';
+	return rc == GP_ELIMIT ? GP_ELIMIT : GP_OK;
+}
+
+int
+config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+    size_t n)
+{
+	const struct cfg_motion *m;
+
+	if (motion < 0 || motion >= c->nmotions)
+		return GP_EINVAL;
+	m = &c->motion[motion];
+	return join_path(m->clip_base[0] != '\0' ? m->clip_base : datadir, m->clip, buf, n);
+}

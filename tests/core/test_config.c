@@ -1,0 +1,677 @@
+/* test_config.c - configuration defaults, parsing, errors and validation
+ * (src/core/config.c). */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "core/config.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+static struct gp_config cfg;
+static struct gp_error err;
+
+static int
+parse(const char *text)
+{
+	config_defaults(&cfg);
+	return config_parse_string(&cfg, text, "t.conf", &err);
+}
+
+static void
+parse_ok(const char *text)
+{
+	int rc = parse(text);
+
+	if (rc != GP_OK)
+		print_message("unexpected error: %s:%d: %s\n", err.file, err.line, err.msg);
+	assert_int_equal(rc, GP_OK);
+}
+
+/* The error names the file, the line and the key, and its message holds `want`. */
+static void
+parse_fails(const char *text, int code, int line, const char *key, const char *want)
+{
+	int rc = parse(text);
+
+	if (rc != code || err.line != line || strcmp(err.key, key) != 0 ||
+	    strstr(err.msg, want) == NULL)
+		print_message("got rc %d %s:%d key '%s': %s\n", rc, err.file, err.line, err.key,
+		    err.msg);
+	assert_int_equal(rc, code);
+	assert_string_equal(err.file, "t.conf");
+	assert_int_equal(err.line, line);
+	assert_string_equal(err.key, key);
+	assert_non_null(strstr(err.msg, want));
+}
+
+static int
+find(const struct gp_config *c, const char *name)
+{
+	for (int i = 0; i < c->nmotions; i++)
+		if (strcmp(c->motion[i].name, name) == 0)
+			return i;
+	return -1;
+}
+
+static void
+test_defaults_valid(void **state)
+{
+	(void)state;
+	config_defaults(&cfg);
+	assert_int_equal(config_validate(&cfg, &err), GP_OK);
+	assert_string_equal(cfg.source, "built-in defaults");
+	assert_float_equal(cfg.bend_on, 0.6, 1e-6);
+	assert_float_equal(cfg.bend_off, 0.4, 1e-6);
+	assert_int_equal(cfg.finger_switch, CFG_SWITCH_HOLD);
+	assert_float_equal(cfg.engage_speed, 0.10, 1e-6);
+	assert_float_equal(cfg.engage_angle, 30 * DEG, 1e-6);
+	assert_float_equal(cfg.engage_time, 0.10, 1e-6);
+	assert_float_equal(cfg.release_time, 0.30, 1e-6);
+	assert_float_equal(cfg.cancel_radius, 0.10, 1e-6);
+	assert_float_equal(cfg.replay_rate, 60, 1e-6);
+	assert_int_equal(cfg.wrist, CFG_WRIST_ZERO);
+	assert_true(cfg.release_still_speed < cfg.engage_speed);
+	assert_true(cfg.release_angle >= cfg.engage_angle);
+	for (int g = 0; g < 2; g++)
+		for (int f = 0; f < 5; f++) {
+			assert_float_equal(cfg.finger_min[g][f], 0, 0);
+			assert_float_equal(cfg.finger_max[g][f], 1, 0);
+		}
+}
+
+static void
+test_default_table(void **state)
+{
+	static const struct { const char *name; int axis, op; float v, cancel; int cyc, arms; }
+	    t1[] = {
+		{ "step_right", 0, CFG_OP_GT, 0.3f, 0.3f, 0, 0 },
+		{ "step_left", 0, CFG_OP_LT, -0.3f, 0.3f, 0, 0 },
+		{ "step_back", 2, CFG_OP_LT, -0.3f, 0.3f, 0, 0 },
+		{ "jump", 1, CFG_OP_GT, 1.1f, 0.1f, 0, 0 },
+		{ "walk", 2, CFG_OP_GT, 0.3f, 0.1f, 1, 1 },
+		{ "duck", 1, CFG_OP_LT, 0.3f, 0.1f, 0, 0 },
+	};
+	char clip[64], path[CFG_PATH_MAX];
+
+	(void)state;
+	config_defaults(&cfg);
+	assert_int_equal(cfg.nmotions, 6);
+	for (int i = 0; i < 6; i++) {
+		const struct cfg_motion *m = &cfg.motion[i];
+
+		assert_string_equal(m->name, t1[i].name);
+		snprintf(clip, sizeof(clip), "motions/%s.bvh", t1[i].name);
+		assert_string_equal(m->clip, clip);
+		assert_string_equal(m->clip_base, "");
+		assert_int_equal(m->axis, t1[i].axis);
+		assert_int_equal(m->op, t1[i].op);
+		assert_float_equal(m->value, t1[i].v, 1e-6);
+		assert_float_equal(m->cancel, t1[i].cancel, 1e-6);
+		assert_int_equal(m->cyclic, t1[i].cyc);
+		assert_int_equal(m->arms, t1[i].arms);
+		assert_int_equal(config_clip_path(&cfg, i, "/usr/share/glovepup", path,
+		    sizeof(path)), GP_OK);
+		snprintf(clip, sizeof(clip), "/usr/share/glovepup/motions/%s.bvh", t1[i].name);
+		assert_string_equal(path, clip);
+	}
+	assert_int_equal(config_clip_path(&cfg, 6, "/d", path, sizeof(path)), GP_EINVAL);
+	assert_int_equal(config_clip_path(&cfg, 0, "/d", path, 8), GP_ELIMIT);
+}
+
+/* behaviour.md §3: the rest waist point is (0, 0.7, 0), the centre of the waist box, and
+ * every Table 1 threshold lies inside the box with at least 0.1 m to spare. */
+static void
+test_table1_inside_waist_box(void **state)
+{
+	const struct cfg_box *w = &cfg.range_waist;
+
+	(void)state;
+	config_defaults(&cfg);
+	assert_float_equal((w->min[0] + w->max[0]) / 2, 0.0, 1e-6);
+	assert_float_equal((w->min[1] + w->max[1]) / 2, 0.7, 1e-6);
+	assert_float_equal((w->min[2] + w->max[2]) / 2, 0.0, 1e-6);
+	for (int i = 0; i < cfg.nmotions; i++) {
+		const struct cfg_motion *m = &cfg.motion[i];
+
+		assert_true(m->value - w->min[m->axis] >= 0.1f);
+		assert_true(w->max[m->axis] - m->value >= 0.1f);
+		/* the threshold is crossed moving away from the rest point */
+		if (m->op == CFG_OP_GT)
+			assert_true(m->value > (w->min[m->axis] + w->max[m->axis]) / 2);
+		else
+			assert_true(m->value < (w->min[m->axis] + w->max[m->axis]) / 2);
+	}
+}
+
+/* Range boxes at the workspace centre give the rest pose: relaxed hands beside the hips,
+ * feet planted under the hips (y = 0 at the centre, so the upper half of the hand's travel
+ * lifts the foot and the lower half is clamped to the floor). */
+static void
+test_rest_pose_boxes(void **state)
+{
+	(void)state;
+	config_defaults(&cfg);
+	for (int s = 0; s < 2; s++) {
+		const struct cfg_box *h = &cfg.range_hand[s], *f = &cfg.range_foot[s];
+		float sign = s ? 1.0f : -1.0f;
+		float hx = (h->min[0] + h->max[0]) / 2, hy = (h->min[1] + h->max[1]) / 2;
+		float fx = (f->min[0] + f->max[0]) / 2, fy = (f->min[1] + f->max[1]) / 2;
+
+		assert_true(hx * sign >= 0.18f && hx * sign <= 0.26f);
+		assert_true(hy >= 0.85f && hy <= 0.95f);
+		assert_true(fx * sign >= 0.08f && fx * sign <= 0.12f);
+		assert_float_equal(fy, 0.0, 1e-6);
+		assert_true(f->max[1] >= 0.3f);
+		/* left and right mirror each other */
+		assert_float_equal(cfg.range_hand[0].min[0], -cfg.range_hand[1].max[0], 1e-6);
+		assert_float_equal(cfg.range_foot[0].min[0], -cfg.range_foot[1].max[0], 1e-6);
+		/* the workspace is in front of the tower (z < 0 in the user frame) */
+		assert_true(cfg.workspace[s].max[2] < 0);
+	}
+}
+
+static void
+test_every_key(void **state)
+{
+	static const char text[] =
+	    "[workspace.left]\nmin = -1 -2 -3\nmax = 1, 2, 3\n"
+	    "[workspace.right]\nmin = -1,-2,-3\nmax = 1.5 2.5 3.5\n"
+	    "[range.left_hand]\nmin = -0.5 0.1 -0.3\nmax = 0.1 1.5 0.4\n"
+	    "[range.right_hand]\nmin = -0.1 0.1 -0.3\nmax = 0.5 1.5 0.4\n"
+	    "[range.left_foot]\nmin = -0.3 -0.3 -0.3\nmax = 0.1 0.3 0.3\n"
+	    "[range.right_foot]\nmin = -0.1 -0.3 -0.3\nmax = 0.3 0.3 0.3\n"
+	    "[range.waist]\nmin = -0.5 0.1 -0.5\nmax = 0.5 1.3 0.5\n"
+	    "[fingers]\nbend_on = 0.7\nbend_off = 0.2\nswitch = toggle\n"
+	    "[fingers.left]\nmin = 0.1 0.1 0.1 0.1 0.1\nmax = 0.9 0.8 0.7 0.6 0.5\n"
+	    "[fingers.right]\nmin = 0 0.05 0 0 0\nmax = 1 1 1 1 0.95\n"
+	    "[waist]\nengage_speed = 0.2\nengage_angle = 20\nengage_time = 0.25\n"
+	    "release_time = 0.5\nrelease_angle = 75\nrelease_still_speed = 0.05\n"
+	    "release_hold = 0.2\n"
+	    "[motion]\ncancel_radius = 0.15\nblend_time = 0.3\n"
+	    "[legs]\nwindow = 0.5\nhysteresis = 0.04\n"
+	    "[ik]\nwrist = follow\n[replay]\nrate = 120\n"
+	    "[filter]\nmincutoff = 2\nbeta = 1.5\ndcutoff = 1.2\n"
+	    "[motion.walk]\nwhen = x < -0.2\nclip = clips/w.bvh\ncancel = 0.5\ncyclic = no\n"
+	    "arms = off\nenabled = yes\n";
+
+	(void)state;
+	parse_ok(text);
+	assert_float_equal(cfg.workspace[0].min[2], -3, 1e-6);
+	assert_float_equal(cfg.workspace[0].max[1], 2, 1e-6);
+	assert_float_equal(cfg.workspace[1].min[1], -2, 1e-6);
+	assert_float_equal(cfg.workspace[1].max[2], 3.5, 1e-6);
+	assert_float_equal(cfg.range_hand[0].min[0], -0.5, 1e-6);
+	assert_float_equal(cfg.range_hand[1].max[0], 0.5, 1e-6);
+	assert_float_equal(cfg.range_foot[0].max[0], 0.1, 1e-6);
+	assert_float_equal(cfg.range_foot[1].min[0], -0.1, 1e-6);
+	assert_float_equal(cfg.range_waist.max[1], 1.3, 1e-6);
+	assert_float_equal(cfg.bend_on, 0.7, 1e-6);
+	assert_float_equal(cfg.bend_off, 0.2, 1e-6);
+	assert_int_equal(cfg.finger_switch, CFG_SWITCH_TOGGLE);
+	assert_float_equal(cfg.finger_min[0][4], 0.1, 1e-6);
+	assert_float_equal(cfg.finger_max[0][4], 0.5, 1e-6);
+	assert_float_equal(cfg.finger_min[1][1], 0.05, 1e-6);
+	assert_float_equal(cfg.finger_max[1][4], 0.95, 1e-6);
+	assert_float_equal(cfg.engage_speed, 0.2, 1e-6);
+	assert_float_equal(cfg.engage_angle, 20 * DEG, 1e-6);
+	assert_float_equal(cfg.engage_time, 0.25, 1e-6);
+	assert_float_equal(cfg.release_time, 0.5, 1e-6);
+	assert_float_equal(cfg.release_angle, 75 * DEG, 1e-6);
+	assert_float_equal(cfg.release_still_speed, 0.05, 1e-6);
+	assert_float_equal(cfg.release_hold, 0.2, 1e-6);
+	assert_float_equal(cfg.cancel_radius, 0.15, 1e-6);
+	assert_float_equal(cfg.blend_time, 0.3, 1e-6);
+	assert_float_equal(cfg.leg_window, 0.5, 1e-6);
+	assert_float_equal(cfg.leg_hysteresis, 0.04, 1e-6);
+	assert_int_equal(cfg.wrist, CFG_WRIST_FOLLOW);
+	assert_float_equal(cfg.replay_rate, 120, 1e-6);
+	assert_float_equal(cfg.filter_mincutoff, 2, 1e-6);
+	assert_float_equal(cfg.filter_beta, 1.5, 1e-6);
+	assert_float_equal(cfg.filter_dcutoff, 1.2, 1e-6);
+	const struct cfg_motion *w = &cfg.motion[find(&cfg, "walk")];
+	assert_int_equal(w->axis, 0);
+	assert_int_equal(w->op, CFG_OP_LT);
+	assert_float_equal(w->value, -0.2, 1e-6);
+	assert_string_equal(w->clip, "clips/w.bvh");
+	assert_string_equal(w->clip_base, ".");
+	assert_float_equal(w->cancel, 0.5, 1e-6);
+	assert_int_equal(w->cyclic, 0);
+	assert_int_equal(w->arms, 0);
+	assert_int_equal(cfg.nmotions, 6);
+	assert_string_equal(cfg.source, "t.conf");
+}
+
+/* Every fixed key is listed, and every listed key can be set from a file. */
+static void
+test_key_list(void **state)
+{
+	int n = 0;
+
+	(void)state;
+	for (const char *k; (k = config_key_name(n)) != NULL; n++)
+		assert_non_null(strchr(k, '.'));
+	assert_true(n >= 30);
+	assert_null(config_key_name(-1));
+	assert_string_equal(config_key_name(0), "workspace.left.min");
+}
+
+static void
+test_syntax_forms(void **state)
+{
+	(void)state;
+	/* dotted keys before any section, indented keys, comments, CRLF, case of words */
+	parse_ok("; comment\n# another\nwaist.engage_speed = 0.2\n\n[fingers]\n"
+	    "   bend_on = 0.8 ; inline comment\n\tswitch = TOGGLE\r\n[ ik ]\nwrist=Follow\n"
+	    "[motion.jump]\ncyclic = TRUE\narms = 1\n");
+	assert_float_equal(cfg.engage_speed, 0.2, 1e-6);
+	assert_float_equal(cfg.bend_on, 0.8, 1e-6);
+	assert_int_equal(cfg.finger_switch, CFG_SWITCH_TOGGLE);
+	assert_int_equal(cfg.wrist, CFG_WRIST_FOLLOW);
+	assert_int_equal(cfg.motion[find(&cfg, "jump")].cyclic, 1);
+	assert_int_equal(cfg.motion[find(&cfg, "jump")].arms, 1);
+	/* a dotted name inside a section */
+	parse_ok("[workspace]\nleft.min = -0.3 -0.3 -0.9\n[motion]\nwalk.when = z>0.25\n");
+	assert_float_equal(cfg.workspace[0].min[0], -0.3, 1e-6);
+	assert_float_equal(cfg.motion[find(&cfg, "walk")].value, 0.25, 1e-6);
+	/* conditions with and without blanks */
+	parse_ok("[motion.duck]\nwhen =y<0.35\n");
+	assert_int_equal(cfg.motion[find(&cfg, "duck")].op, CFG_OP_LT);
+	parse_ok("");
+	parse_ok("\xef\xbb\xbf[waist]\nengage_time = 0\n");
+	assert_float_equal(cfg.engage_time, 0, 0);
+}
+
+static void
+test_unknown_keys(void **state)
+{
+	(void)state;
+	parse_fails("[waist]\nengage_sped = 0.1\n", GP_ENOENT, 2, "waist.engage_sped",
+	    "unknown key 'waist.engage_sped' (did you mean 'waist.engage_speed'?)");
+	parse_fails("\n\nwaist.engage_speeed = 0.1\n", GP_ENOENT, 3, "waist.engage_speeed",
+	    "did you mean 'waist.engage_speed'?");
+	parse_fails("[workspace.left]\nmx = 1 1 1\n", GP_ENOENT, 2, "workspace.left.mx",
+	    "did you mean 'workspace.left.max'?");
+	parse_fails("[Fingers]\nBend_On = 0.5\n", GP_ENOENT, 2, "Fingers.Bend_On",
+	    "did you mean 'fingers.bend_on'?");
+	parse_fails("[motion.walk]\nwhn = z > 0.3\n", GP_ENOENT, 2, "motion.walk.whn",
+	    "did you mean 'motion.walk.when'?");
+	parse_fails("[motion.punch]\ncliip = p.bvh\n", GP_ENOENT, 2, "motion.punch.cliip",
+	    "did you mean 'motion.punch.clip'?");
+	parse_fails("[motion.wlak]\ncancel = 0.1\nbogus = 1\n", GP_ENOENT, 3,
+	    "motion.wlak.bogus", "unknown key 'motion.wlak.bogus'");
+	/* far from anything: no suggestion */
+	parse_fails("[x]\nzzzzzzzzzz = 1\n", GP_ENOENT, 2, "x.zzzzzzzzzz", "unknown key");
+	assert_null(strstr(err.msg, "did you mean"));
+	assert_int_equal(config_set(&cfg, "ik.wirst", "zero", "trace.txt", 7, &err),
+	    GP_ENOENT);
+	assert_string_equal(err.file, "trace.txt");
+	assert_int_equal(err.line, 7);
+	assert_non_null(strstr(err.msg, "did you mean 'ik.wrist'?"));
+}
+
+static void
+test_malformed_values(void **state)
+{
+	(void)state;
+	parse_fails("[waist]\nengage_speed = fast\n", GP_EPARSE, 2, "waist.engage_speed",
+	    "expected a number");
+	parse_fails("[waist]\nengage_speed = 0.1 0.2\n", GP_EPARSE, 2, "waist.engage_speed",
+	    "expected a number");
+	parse_fails("[waist]\nengage_speed =\n", GP_EPARSE, 2, "waist.engage_speed", "got ''");
+	parse_fails("[range.waist]\nmin = 1 2\n", GP_EPARSE, 2, "range.waist.min",
+	    "three numbers");
+	parse_fails("[range.waist]\nmin = 1 2 3 4\n", GP_EPARSE, 2, "range.waist.min",
+	    "three numbers");
+	parse_fails("[range.waist]\nmin = 1,,2,3\n", GP_EPARSE, 2, "range.waist.min", "x y z");
+	parse_fails("[range.waist]\nmin = 1 2 3,\n", GP_EPARSE, 2, "range.waist.min", "x y z");
+	parse_fails("[range.waist]\nmin = 1 2 nan\n", GP_EPARSE, 2, "range.waist.min", "x y z");
+	parse_fails("[range.waist]\nmin = 1 2 3m\n", GP_EPARSE, 2, "range.waist.min", "x y z");
+	parse_fails("[fingers.left]\nmin = 0 0 0\n", GP_EPARSE, 2, "fingers.left.min",
+	    "five numbers");
+	parse_fails("[fingers]\nswitch = press\n", GP_EPARSE, 2, "fingers.switch",
+	    "'hold' or 'toggle'");
+	parse_fails("[ik]\nwrist = on\n", GP_EPARSE, 2, "ik.wrist", "'zero' or 'follow'");
+	parse_fails("[motion.walk]\ncyclic = maybe\n", GP_EPARSE, 2, "motion.walk.cyclic",
+	    "yes or no");
+	parse_fails("[motion.walk]\ncancel = soon\n", GP_EPARSE, 2, "motion.walk.cancel",
+	    "seconds");
+	parse_fails("[motion.walk]\nclip =\n", GP_EPARSE, 2, "motion.walk.clip", "file name");
+	parse_fails("[motion.walk]\nwhen = w > 0.3\n", GP_EPARSE, 2, "motion.walk.when",
+	    "axis x, y or z");
+	parse_fails("[motion.walk]\nwhen = z >= 0.3\n", GP_EPARSE, 2, "motion.walk.when",
+	    "op > or <");
+	parse_fails("[motion.walk]\nwhen = z > 0.3 m\n", GP_EPARSE, 2, "motion.walk.when",
+	    "'z > 0.3 m'");
+	parse_fails("[motion.walk]\nwhen = z\n", GP_EPARSE, 2, "motion.walk.when", "when");
+	parse_fails("[motion.bad.name]\nwhen = z > 0.1\n", GP_EPARSE, 2,
+	    "motion.bad.name.when", "motion name");
+	parse_fails("[waist\nengage_speed = 1\n", GP_EPARSE, 1, "", "[section]");
+	parse_fails("[waist]\nengage_speed 0.1\n", GP_EPARSE, 2, "", "key = value");
+	parse_fails("[waist]\n= 0.1\n", GP_EPARSE, 2, "", "missing key name");
+	parse_fails("[waist]\nengage_speed = 0.2\n\nengage_speed = 0.3\n", GP_EINVAL, 4,
+	    "waist.engage_speed", "set twice (first on line 2)");
+	parse_fails("waist.engage_speed = 0.2\n[waist]\nengage_speed = 0.3\n", GP_EINVAL, 3,
+	    "waist.engage_speed", "set twice");
+}
+
+static void
+test_out_of_range(void **state)
+{
+	(void)state;
+	parse_fails("[waist]\nengage_speed = -0.1\n", GP_ERANGE, 2, "waist.engage_speed",
+	    "greater than 0");
+	parse_fails("[waist]\nengage_speed = 0\n", GP_ERANGE, 2, "waist.engage_speed",
+	    "greater than 0");
+	parse_fails("[waist]\nengage_angle = 190\n", GP_ERANGE, 2, "waist.engage_angle",
+	    "at most 180 degrees");
+	parse_fails("[waist]\nengage_time = -1\n", GP_ERANGE, 2, "waist.engage_time",
+	    "at least 0");
+	parse_fails("[fingers]\nbend_on = 0\n", GP_ERANGE, 2, "fingers.bend_on",
+	    "greater than 0");
+	parse_fails("[fingers]\nbend_on = 1.01\n", GP_ERANGE, 2, "fingers.bend_on",
+	    "at most 1");
+	parse_fails("[fingers]\nbend_off = 1\n", GP_ERANGE, 2, "fingers.bend_off",
+	    "less than 1");
+	parse_fails("[fingers]\nbend_on = 0.5\nbend_off = 0.5\n", GP_ERANGE, 3,
+	    "fingers.bend_off", "must be below fingers.bend_on");
+	parse_fails("[fingers]\nbend_off = 0.3\nbend_on = 0.2\n", GP_ERANGE, 2,
+	    "fingers.bend_off", "hysteresis");
+	parse_fails("[motion.walk]\ncancel = -0.1\n", GP_ERANGE, 2, "motion.walk.cancel",
+	    "from 0 to 60 s");
+	parse_fails("[motion]\ncancel_radius = 0\n", GP_ERANGE, 2, "motion.cancel_radius",
+	    "greater than 0");
+	parse_fails("[replay]\nrate = 0\n", GP_ERANGE, 2, "replay.rate", "at least 1");
+	parse_fails("[range.waist]\nmax = 1e300 1 1\n", GP_ERANGE, 2, "range.waist.max",
+	    "at most 10 m");
+	parse_fails("[fingers.right]\nmax = 1 1 1 1 2\n", GP_ERANGE, 2, "fingers.right.max",
+	    "at most 1");
+	parse_fails("[fingers.right]\nmin = 0 0 0.5 0 0\nmax = 1 1 0.5 1 1\n", GP_ERANGE, 3,
+	    "fingers.right.max", "middle's min (0.5) must be below its max (0.5)");
+	parse_fails("[waist]\nrelease_still_speed = 0.2\n", GP_ERANGE, 2,
+	    "waist.release_still_speed", "below waist.engage_speed");
+	parse_fails("[waist]\nrelease_angle = 20\n", GP_ERANGE, 2, "waist.release_angle",
+	    "not be below waist.engage_angle");
+	parse_fails("[waist]\nengage_angle = 70\n", GP_ERANGE, 2, "waist.release_angle",
+	    "not be below waist.engage_angle");
+	parse_fails("[motion.jump]\nwhen = y > 1.3\n", GP_ERANGE, 2, "motion.jump.when",
+	    "can never hold");
+	parse_fails("[range.waist]\nmax = 0.45 1.05 0.45\n", GP_ERANGE, 2, "motion.jump.when",
+	    "waist y > 1.1 can never hold");
+}
+
+static void
+test_degenerate_boxes(void **state)
+{
+	(void)state;
+	parse_fails("[range.waist]\nmin = 0.5 0.15 -0.45\n", GP_ERANGE, 2, "range.waist.max",
+	    "range.waist is degenerate: min x = 0.5 is not below max x = 0.45");
+	parse_fails("[range.left_foot]\nmax = 0.25 -0.4 0.5\n", GP_ERANGE, 2,
+	    "range.left_foot.max", "min y = -0.4 is not below max y = -0.4");
+	parse_fails("[workspace.right]\nmin = 0 0 0\nmax = 1 1 0\n", GP_ERANGE, 3,
+	    "workspace.right.max", "degenerate");
+	parse_fails("[workspace.left]\nmin = 0 0 0\nmax = 1 1 0.005\n", GP_ERANGE, 3,
+	    "workspace.left.max", "at least 0.01 m");
+	/* boxes are checked once the whole file is read: min above the old max is fine when
+	 * the max follows */
+	parse_ok("[range.waist]\nmin = 1 1 1\nmax = 2 2 2\n[motion.jump]\nwhen = y > 1.5\n"
+	    "[motion.duck]\nwhen = y < 1.5\n[motion.walk]\nwhen = z > 1.5\n"
+	    "[motion.step_back]\nwhen = z < 1.5\n[motion.step_left]\nwhen = x < 1.5\n"
+	    "[motion.step_right]\nwhen = x > 1.5\n");
+	/* validate on its own names the key and no file */
+	config_defaults(&cfg);
+	cfg.range_hand[1].min[2] = cfg.range_hand[1].max[2];
+	assert_int_equal(config_validate(&cfg, &err), GP_ERANGE);
+	assert_string_equal(err.key, "range.right_hand.max");
+	assert_string_equal(err.file, "");
+}
+
+static void
+test_motion_rows(void **state)
+{
+	int i;
+
+	(void)state;
+	/* a new row */
+	parse_ok("[motion.punch]\nwhen = z > 0.2\nclip = punch.bvh\ncancel = 0.2\narms = yes\n");
+	assert_int_equal(cfg.nmotions, 7);
+	i = find(&cfg, "punch");
+	assert_int_equal(i, 6);
+	assert_int_equal(cfg.motion[i].axis, 2);
+	assert_int_equal(cfg.motion[i].arms, 1);
+	assert_int_equal(cfg.motion[i].cyclic, 0);
+	/* a row from a file overrides the built-in row of that name, field by field */
+	parse_ok("[motion.walk]\nwhen = z > 0.35\n");
+	i = find(&cfg, "walk");
+	assert_float_equal(cfg.motion[i].value, 0.35, 1e-6);
+	assert_string_equal(cfg.motion[i].clip, "motions/walk.bvh");
+	assert_string_equal(cfg.motion[i].clip_base, "");
+	assert_int_equal(cfg.motion[i].cyclic, 1);
+	/* enabled = no removes a row; removing a missing row is no error */
+	parse_ok("[motion.jump]\nenabled = no\n[motion.nothing]\nenabled = no\n");
+	assert_int_equal(cfg.nmotions, 5);
+	assert_int_equal(find(&cfg, "jump"), -1);
+	assert_int_equal(find(&cfg, "nothing"), -1);
+	/* an incomplete new row names its own line */
+	parse_fails("[waist]\nengage_time = 0.2\n[motion.kick]\nclip = kick.bvh\n", GP_EINVAL,
+	    4, "motion.kick.when", "motion 'kick' has no condition");
+	parse_fails("[motion.kick]\nwhen = x > 0.1\n", GP_EINVAL, 2, "motion.kick.clip",
+	    "has no clip");
+	/* the limit */
+	char text[8192];
+	size_t o = 0;
+	for (int k = 0; k < CFG_MAX_MOTIONS; k++)
+		o += (size_t)snprintf(text + o, sizeof(text) - o,
+		    "[motion.m%d]\nwhen = x > 0.1\nclip = m.bvh\n", k);
+	parse_fails(text, GP_ELIMIT, 3 * (CFG_MAX_MOTIONS - 6) + 2,
+	    "motion.m26.when", "too many motions");
+}
+
+static char tmpdir[256];
+
+static void
+write_file(const char *name, const char *text)
+{
+	char path[512];
+	FILE *f;
+
+	snprintf(path, sizeof(path), "%s/%s", tmpdir, name);
+	f = fopen(path, "w");
+	assert_non_null(f);
+	fputs(text, f);
+	fclose(f);
+}
+
+static int
+setup_dir(void **state)
+{
+	(void)state;
+	snprintf(tmpdir, sizeof(tmpdir), "%s/gp-config-XXXXXX",
+	    getenv("TMPDIR") != NULL ? getenv("TMPDIR") : "/tmp");
+	return mkdtemp(tmpdir) == NULL ? -1 : 0;
+}
+
+static int
+teardown_dir(void **state)
+{
+	char cmd[600];
+
+	(void)state;
+	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", tmpdir);
+	return system(cmd) == 0 ? 0 : -1;
+}
+
+static void
+test_load_files(void **state)
+{
+	char path[512], table[512], clip[CFG_PATH_MAX];
+	int i;
+
+	(void)state;
+	write_file("motions.conf", "; the table\n[motion.wave]\nwhen = y > 1.0\n"
+	    "clip = clips/wave.bvh\n\n[motion.walk]\nwhen = z > 0.3\nclip = motions/walk.bvh\n"
+	    "cyclic = yes\narms = yes\ncancel = 0.1\n");
+	write_file("a.conf", "[motion]\ntable = motions.conf\n[motion.wave]\ncancel = 0.2\n");
+	snprintf(path, sizeof(path), "%s/a.conf", tmpdir);
+	snprintf(table, sizeof(table), "%s/motions.conf", tmpdir);
+	config_defaults(&cfg);
+	assert_int_equal(config_load(&cfg, path, &err), GP_OK);
+	assert_string_equal(cfg.source, path);
+	assert_string_equal(cfg.motion_table, table);
+	assert_int_equal(cfg.nmotions, 2);
+	i = find(&cfg, "wave");
+	assert_float_equal(cfg.motion[i].cancel, 0.2, 1e-6);
+	assert_string_equal(cfg.motion[i].clip_base, tmpdir);
+	assert_int_equal(config_clip_path(&cfg, i, "/data", clip, sizeof(clip)), GP_OK);
+	snprintf(path, sizeof(path), "%s/clips/wave.bvh", tmpdir);
+	assert_string_equal(clip, path);
+
+	/* errors in the table name the table file and its line */
+	write_file("bad.conf", "[motion.hop]\nwhen = y > 1.0\nclip = h.bvh\n[waist]\n"
+	    "engage_speed = 1\n");
+	write_file("b.conf", "motion.table = bad.conf\n");
+	snprintf(path, sizeof(path), "%s/b.conf", tmpdir);
+	config_defaults(&cfg);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EINVAL);
+	snprintf(table, sizeof(table), "%s/bad.conf", tmpdir);
+	assert_string_equal(err.file, table);
+	assert_int_equal(err.line, 5);
+	assert_non_null(strstr(err.msg, "does not belong in a motion table"));
+	/* *c is unchanged after an error */
+	assert_int_equal(cfg.nmotions, 6);
+	assert_string_equal(cfg.source, "built-in defaults");
+
+	write_file("c.conf", "[motion.walk]\ncancel = 0.2\n[motion]\ntable = motions.conf\n");
+	snprintf(path, sizeof(path), "%s/c.conf", tmpdir);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EINVAL);
+	assert_int_equal(err.line, 4);
+	assert_non_null(strstr(err.msg, "must come before"));
+
+	write_file("d.conf", "motion.table = missing.conf\n");
+	snprintf(path, sizeof(path), "%s/d.conf", tmpdir);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
+	assert_non_null(strstr(err.file, "missing.conf"));
+
+	snprintf(path, sizeof(path), "%s/none.conf", tmpdir);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
+	assert_string_equal(err.file, path);
+	assert_int_equal(config_load(&cfg, tmpdir, &err), GP_EIO);
+	assert_non_null(strstr(err.msg, "directory"));
+	assert_int_equal(config_load(&cfg, "/dev/null", &err), GP_EIO);
+	assert_non_null(strstr(err.msg, "not a regular file"));
+}
+
+static void
+test_limits(void **state)
+{
+	char text[600];
+
+	(void)state;
+	memset(text, 'a', sizeof(text));
+	memcpy(text, "[waist]\nengage_speed = 0.1 ;", 28);
+	text[sizeof(text) - 1] = '\0';
+	parse_fails(text, GP_ELIMIT, 2, "", "line longer than");
+	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdefghijklmnopqrstuvwxyz]\ncancel = 1\n",
+	    GP_ELIMIT, 1, "", "section name longer");
+	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdef]\ncancel = 1\n", GP_EPARSE, 2,
+	    "motion.abcdefghijklmnopqrstuvwxyzabcdef.cancel", "1 to 31");
+}
+
+static void
+test_find(void **state)
+{
+	char buf[512], want[512];
+
+	(void)state;
+	setenv("XDG_CONFIG_HOME", tmpdir, 1);
+	assert_int_equal(config_find(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, "");
+	snprintf(want, sizeof(want), "%s/glovepup", tmpdir);
+	mkdir(want, 0700);
+	write_file("glovepup/glovepup.conf", "");
+	snprintf(want, sizeof(want), "%s/glovepup/glovepup.conf", tmpdir);
+	assert_int_equal(config_find(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, want);
+	assert_int_equal(config_save_path(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, want);
+	/* --config wins, and must exist */
+	assert_int_equal(config_find("/nonexistent/x.conf", buf, sizeof(buf)), GP_ENOENT);
+	assert_string_equal(buf, "/nonexistent/x.conf");
+	assert_int_equal(config_find(want, buf, sizeof(buf)), GP_OK);
+	assert_int_equal(config_find(want, buf, 4), GP_ELIMIT);
+	/* XDG_CONFIG_HOME unset or relative: ~/.config */
+	unsetenv("XDG_CONFIG_HOME");
+	setenv("HOME", tmpdir, 1);
+	snprintf(want, sizeof(want), "%s/.config/glovepup/glovepup.conf", tmpdir);
+	assert_int_equal(config_save_path(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, want);
+	assert_int_equal(config_find(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, "");
+	setenv("XDG_CONFIG_HOME", "relative", 1);
+	assert_int_equal(config_save_path(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, want);
+	unsetenv("HOME");
+	unsetenv("XDG_CONFIG_HOME");
+	assert_int_equal(config_save_path(NULL, buf, sizeof(buf)), GP_ENOENT);
+	assert_int_equal(config_find(NULL, buf, sizeof(buf)), GP_OK);
+	assert_string_equal(buf, "");
+}
+
+/* Garbage never crashes, and every failure names a line inside the text. */
+static void
+test_garbage(void **state)
+{
+	static const char alphabet[] = "[]=;#.: \n\tabcxyz01.-,<>motionwaist";
+	char text[256];
+	uint32_t seed = 12345;
+
+	(void)state;
+	for (int iter = 0; iter < 20000; iter++) {
+		int len = (int)(seed % 200), lines = 1;
+
+		for (int i = 0; i < len; i++) {
+			seed = seed * 1103515245u + 12345u;
+			text[i] = alphabet[(seed >> 16) % (sizeof(alphabet) - 1)];
+			lines += text[i] == '\n';
+		}
+		text[len] = '\0';
+		if (parse(text) != GP_OK) {
+			assert_true(err.line >= 0 && err.line <= lines);
+			assert_true(err.msg[0] != '\0');
+		}
+		assert_int_equal(config_validate(&cfg, &err), GP_OK);
+	}
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_defaults_valid),
+		cmocka_unit_test(test_default_table),
+		cmocka_unit_test(test_table1_inside_waist_box),
+		cmocka_unit_test(test_rest_pose_boxes),
+		cmocka_unit_test(test_every_key),
+		cmocka_unit_test(test_key_list),
+		cmocka_unit_test(test_syntax_forms),
+		cmocka_unit_test(test_unknown_keys),
+		cmocka_unit_test(test_malformed_values),
+		cmocka_unit_test(test_out_of_range),
+		cmocka_unit_test(test_degenerate_boxes),
+		cmocka_unit_test(test_motion_rows),
+		cmocka_unit_test(test_load_files),
+		cmocka_unit_test(test_limits),
+		cmocka_unit_test(test_find),
+		cmocka_unit_test(test_garbage),
+	};
+
+	return cmocka_run_group_tests(tests, setup_dir, teardown_dir);
+}
