@@ -5,6 +5,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -80,6 +81,8 @@ static const char *const motion_fields[] = { "when", "clip", "cancel", "cyclic",
 	"enabled" };
 #define NFIELDS ((int)(sizeof(motion_fields) / sizeof(motion_fields[0])))
 
+static const char *const builtin_names[] = { "step_right", "step_left", "step_back",
+	"jump", "walk", "duck", NULL };
 static const char *const switch_names[] = { "hold", "toggle", NULL };
 static const char *const wrist_names[] = { "zero", "follow", NULL };
 
@@ -1191,4 +1194,149 @@ config_clip_path(const struct gp_config *c, int motion, const char *datadir, cha
 		return GP_EINVAL;
 	m = &c->motion[motion];
 	return join_path(m->clip_base[0] != '\0' ? m->clip_base : datadir, m->clip, buf, n);
+}
+
+/* --- writing the effective configuration ----------------------------------------------- */
+
+struct out { char *buf; size_t n, len; };
+
+static void
+out_str(struct out *o, const char *s)
+{
+	size_t l = strlen(s);
+
+	if (o->len + 1 < o->n) {
+		size_t room = o->n - o->len - 1;
+
+		memcpy(o->buf + o->len, s, l < room ? l : room);
+		o->buf[o->len + (l < room ? l : room)] = '\0';
+	}
+	o->len += l;
+}
+
+/* A number with at most 6 decimals (4 for degrees, which come back from radians in
+ * float), '.' whatever the locale: printf's %g would follow LC_NUMERIC, and the file must
+ * read back anywhere. */
+static void
+out_dec(struct out *o, double v, int decimals)
+{
+	static const long long scale[] = { 1, 10, 100, 1000, 10000, 100000, 1000000 };
+	long long q = llround(fabs(v) * (double)scale[decimals]);
+	long long ip = q / scale[decimals], fp = q % scale[decimals];
+	char s[48];
+	int len;
+
+	len = snprintf(s, sizeof(s), "%s%lld", v < 0 && q != 0 ? "-" : "", ip);
+	if (fp != 0) {
+		len += snprintf(s + len, sizeof(s) - (size_t)len, ".%0*lld", decimals, fp);
+		while (s[len - 1] == '0')
+			s[--len] = '\0';
+	}
+	out_str(o, s);
+}
+
+static void
+out_num(struct out *o, double v)
+{
+	out_dec(o, v, 6);
+}
+
+static void
+out_value(struct out *o, const struct gp_config *c, const struct keydef *k)
+{
+	const void *p = (const char *)c + k->off;
+	int n = k->kind == K_VEC3 ? 3 : k->kind == K_VEC5 ? 5 : 1;
+
+	if (k->kind == K_SWITCH || k->kind == K_WRIST) {
+		out_str(o, (k->kind == K_SWITCH ? switch_names : wrist_names)[*(const int *)p]);
+		return;
+	}
+	for (int i = 0; i < n; i++) {
+		double v = ((const float *)p)[i];
+
+		if (i > 0)
+			out_str(o, " ");
+		out_dec(o, k->kind == K_ANGLE ? v / DEG : v, k->kind == K_ANGLE ? 4 : 6);
+	}
+}
+
+/* Sections follow the key table's order, one header each. */
+static void
+out_fixed(struct out *o, const struct gp_config *c)
+{
+	char sec[64] = "", cur[64];
+
+	for (int i = 0; i < NKEYS; i++) {
+		const char *dot = strrchr(keys[i].name, '.');
+
+		if (keys[i].kind == K_PATH)
+			continue;
+		snprintf(cur, sizeof(cur), "%.*s", (int)(dot - keys[i].name), keys[i].name);
+		if (strcmp(cur, sec) != 0) {
+			out_str(o, sec[0] != '\0' ? "\n[" : "[");
+			out_str(o, cur);
+			out_str(o, "]\n");
+			snprintf(sec, sizeof(sec), "%s", cur);
+		}
+		out_str(o, dot + 1);
+		out_str(o, " = ");
+		out_value(o, c, &keys[i]);
+		out_str(o, "\n");
+	}
+}
+
+static void
+out_motion(struct out *o, const struct cfg_motion *m)
+{
+	char axis[2] = { (char)('x' + (m->axis >= 0 ? m->axis : 0)), '\0' };
+
+	out_str(o, "\n[motion.");
+	out_str(o, m->name);
+	out_str(o, "]\nwhen = ");
+	out_str(o, axis);
+	out_str(o, m->op == CFG_OP_GT ? " > " : " < ");
+	out_num(o, m->value);
+	out_str(o, "\nclip = ");
+	if (m->clip_base[0] != '\0' && m->clip[0] != '/' && strcmp(m->clip_base, ".") != 0) {
+		out_str(o, m->clip_base);
+		out_str(o, "/");
+	}
+	out_str(o, m->clip);
+	out_str(o, "\ncancel = ");
+	out_num(o, m->cancel);
+	out_str(o, m->cyclic ? "\ncyclic = yes" : "\ncyclic = no");
+	out_str(o, m->arms ? "\narms = yes\n" : "\narms = no\n");
+}
+
+int
+config_format(const struct gp_config *c, char *buf, size_t n)
+{
+	struct out o = { buf, n, 0 };
+	int builtin = 0;
+
+	if (n > 0)
+		buf[0] = '\0';
+	out_str(&o, "# glovepup.conf(5): the effective configuration, from ");
+	out_str(&o, c->source);
+	out_str(&o, "\n");
+	if (c->motion_table[0] != '\0') {
+		out_str(&o, "# motion table read from ");
+		out_str(&o, c->motion_table);
+		out_str(&o, "\n");
+	}
+	for (int i = 0; i < c->nmotions; i++)
+		builtin |= c->motion[i].clip_base[0] == '\0' && c->motion[i].clip[0] != '/';
+	if (builtin)
+		out_str(&o, "# relative clips of built-in rows are in the data directory\n");
+	out_str(&o, "\n");
+	out_fixed(&o, c);
+	for (int i = 0; i < c->nmotions; i++)
+		out_motion(&o, &c->motion[i]);
+	for (int i = 0; builtin_names[i] != NULL; i++)
+		if (find_motion(c, builtin_names[i]) < 0) {
+			out_str(&o, "\n[motion.");
+			out_str(&o, builtin_names[i]);
+			out_str(&o, "]\nenabled = no\n");
+		}
+	return o.len > (size_t)INT_MAX ? INT_MAX : (int)o.len;
 }
