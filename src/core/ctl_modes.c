@@ -1,0 +1,331 @@
+/* ctl_modes.c - the pure per-frame state machines of the control step: fingers, hand
+ * modes, the one-leg rule, hand velocities, waist engage/release, triggers and playback. */
+#include "core/ctl_modes.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "core/ctl.h"
+
+int
+ctl_finger_bent(int was_bent, float bend, float on, float off)
+{
+	/* NaN compares false both ways, so a garbage bend keeps the previous state. */
+	if (bend > on)
+		return 1;
+	if (bend < off)
+		return 0;
+	return was_bent;
+}
+
+void
+ctl_latch_reset(struct ctl_latch *l)
+{
+	memset(l, 0, sizeof(*l));
+}
+
+int
+ctl_latch_mode(struct ctl_latch *l, const int bent[FINGER_COUNT], int finger_switch)
+{
+	int thumb = bent[FINGER_THUMB] != 0, index = bent[FINGER_INDEX] != 0;
+	int sync, arm;
+
+	if (finger_switch == CFG_SWITCH_TOGGLE) {
+		if (thumb && !l->prev_thumb)
+			l->sync = !l->sync;
+		if (index && !l->prev_index)
+			l->arm = !l->arm;
+		sync = l->sync;
+		arm = l->arm;
+	} else {
+		sync = thumb;
+		arm = index;
+	}
+	l->prev_thumb = thumb;
+	l->prev_index = index;
+	if (sync)
+		return HAND_SYNC;
+	return arm ? HAND_ARM : HAND_LEG;
+}
+
+int
+ctl_hand_leg(int hand, int mode)
+{
+	if (mode == HAND_LEG)
+		return hand;
+	if (mode == HAND_SYNC)
+		return 1 - hand;
+	return -1;
+}
+
+void
+ctl_legpick_reset(struct ctl_legpick *p)
+{
+	memset(p, 0, sizeof(*p));
+	p->active = -1;
+	p->leg[0] = p->leg[1] = -1;
+}
+
+static float
+dist3(const float a[3], const float b[3])
+{
+	float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+
+	return sqrtf(dx * dx + dy * dy + dz * dz);
+}
+
+/* The anchor trails the target exponentially, so disp measures recent movement and
+ * decays to 0 when the hand rests. */
+static void
+legpick_track(struct ctl_legpick *p, int h, int leg, const float target[3], float k)
+{
+	if (leg != p->leg[h]) {
+		memcpy(p->anchor[h], target, sizeof(p->anchor[h]));
+		p->leg[h] = leg;
+	}
+	if (leg < 0) {
+		p->disp[h] = 0.0f;
+		return;
+	}
+	p->disp[h] = dist3(target, p->anchor[h]);
+	for (int a = 0; a < 3; a++)
+		p->anchor[h][a] += (target[a] - p->anchor[h][a]) * k;
+}
+
+int
+ctl_legpick_step(struct ctl_legpick *p, const int leg[2], float target[2][3],
+    float dt, float window, float hyst)
+{
+	float k = window > 0.0f ? 1.0f - expf(-dt / window) : 1.0f;
+	int a = p->active;
+
+	for (int h = 0; h < 2; h++)
+		legpick_track(p, h, leg[h], target[h], k);
+	if (leg[0] < 0 && leg[1] < 0) {
+		p->active = -1;
+	} else if (leg[0] < 0 || leg[1] < 0) {
+		p->active = leg[0] < 0 ? 1 : 0;
+	} else if (a < 0) {
+		if (p->disp[0] > p->disp[1] + hyst)
+			p->active = 0;
+		else if (p->disp[1] > p->disp[0] + hyst)
+			p->active = 1;
+	} else if (p->disp[1 - a] > p->disp[a] + hyst) {
+		p->active = 1 - a;
+	}
+	return p->active < 0 ? -1 : p->leg[p->active];
+}
+
+void
+ctl_vel_reset(struct ctl_vel *v)
+{
+	memset(v, 0, sizeof(*v));
+}
+
+void
+ctl_vel_update(struct ctl_vel *v, const float pos[3], double sample_t, int tracked,
+    double now)
+{
+	if (!tracked) {
+		ctl_vel_reset(v);
+		return;
+	}
+	if (!v->have) {
+		v->have = 1;
+		v->t = sample_t;
+		v->t_new = now;
+		memcpy(v->pos, pos, sizeof(v->pos));
+		memset(v->v, 0, sizeof(v->v));
+		return;
+	}
+	if (sample_t > v->t) {
+		/* Equal timestamps (a repeated sample) carry no motion information. */
+		float inv = (float)(1.0 / (sample_t - v->t));
+
+		for (int a = 0; a < 3; a++)
+			v->v[a] = (pos[a] - v->pos[a]) * inv;
+		memcpy(v->pos, pos, sizeof(v->pos));
+		v->t = sample_t;
+		v->t_new = now;
+	} else if (now - v->t_new > CTL_VEL_STALE) {
+		memset(v->v, 0, sizeof(v->v));
+	}
+}
+
+void
+ctl_pair_measure(const float v0[3], const float v1[3], struct ctl_pair *out)
+{
+	float s0 = sqrtf(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]);
+	float s1 = sqrtf(v1[0] * v1[0] + v1[1] * v1[1] + v1[2] * v1[2]);
+
+	out->speed[0] = s0;
+	out->speed[1] = s1;
+	if (s0 <= 0.0f || s1 <= 0.0f || !isfinite(s0) || !isfinite(s1)) {
+		out->angle = 3.14159265f;
+		return;
+	}
+	float c = (v0[0] * v1[0] + v0[1] * v1[1] + v0[2] * v1[2]) / (s0 * s1);
+
+	/* Rounding can push the cosine just past 1. */
+	out->angle = acosf(c > 1.0f ? 1.0f : c < -1.0f ? -1.0f : c);
+}
+
+void
+ctl_waistdet_reset(struct ctl_waistdet *w)
+{
+	memset(w, 0, sizeof(*w));
+}
+
+int
+ctl_waist_together(const struct gp_config *c, const struct ctl_pair *p)
+{
+	return p->speed[0] >= c->engage_speed && p->speed[1] >= c->engage_speed &&
+	    p->angle <= c->engage_angle;
+}
+
+/* 1 apart (both moving, clearly different directions), 2 alone (one moving, one still),
+ * 0 neither. */
+int
+ctl_waist_apart(const struct gp_config *c, const struct ctl_pair *p)
+{
+	float lo = p->speed[0] < p->speed[1] ? p->speed[0] : p->speed[1];
+	float hi = p->speed[0] < p->speed[1] ? p->speed[1] : p->speed[0];
+
+	if (lo >= c->release_still_speed && p->angle > c->release_angle)
+		return 1;
+	if (hi >= c->engage_speed && lo < c->release_still_speed)
+		return 2;
+	return 0;
+}
+
+int
+ctl_waistdet_step(struct ctl_waistdet *w, const struct gp_config *c,
+    const struct ctl_pair *p, int valid, float dt)
+{
+	if (!valid) {
+		w->engage_timer = 0.0f;
+		w->release_timer = 0.0f;
+		w->release_why = 0;
+		return WAIST_NONE;
+	}
+	if (!w->engaged) {
+		w->engage_timer = ctl_waist_together(c, p) ? w->engage_timer + dt : 0.0f;
+		if (w->engage_timer + 1e-6f >= c->engage_time) {
+			w->engaged = 1;
+			w->engage_timer = 0.0f;
+			w->release_timer = 0.0f;
+			return WAIST_ENGAGE;
+		}
+		return WAIST_NONE;
+	}
+	w->release_why = ctl_waist_apart(c, p);
+	w->release_timer = w->release_why ? w->release_timer + dt : 0.0f;
+	if (w->release_timer + 1e-6f >= c->release_hold && w->release_why) {
+		w->engaged = 0;
+		w->release_timer = 0.0f;
+		return WAIST_RELEASE;
+	}
+	return WAIST_NONE;
+}
+
+float
+ctl_motion_margin(const struct cfg_motion *m, const float waist[3])
+{
+	int axis = m->axis < 0 || m->axis > 2 ? 0 : m->axis;
+	float v = waist[axis];
+
+	return m->op == CFG_OP_GT ? v - m->value : m->value - v;
+}
+
+int
+ctl_motion_trigger(const struct gp_config *c, int armed[CFG_MAX_MOTIONS],
+    const float waist[3], int allowed)
+{
+	int best = -1;
+	float best_margin = 0.0f;
+
+	for (int i = 0; i < c->nmotions && i < CFG_MAX_MOTIONS; i++) {
+		float mg = ctl_motion_margin(&c->motion[i], waist);
+
+		if (!(mg > 0.0f)) {
+			armed[i] = 1;
+			continue;
+		}
+		if (allowed && armed[i] && (best < 0 || mg > best_margin)) {
+			best = i;
+			best_margin = mg;
+		}
+	}
+	if (best >= 0)
+		armed[best] = 0;
+	return best;
+}
+
+void
+ctl_play_start(struct ctl_play *p, double length)
+{
+	memset(p, 0, sizeof(*p));
+	p->dir = PLAY_FORWARD;
+	p->length = length > 0.0 ? length : 0.0;
+}
+
+static int
+play_backward(struct ctl_play *p, double dt)
+{
+	p->time -= dt;
+	/* Tolerance against the rounding of repeated subtraction of dt. */
+	if (p->time > 1e-9)
+		return PLAY_EV_NONE;
+	p->time = 0.0;
+	p->dir = PLAY_NONE;
+	return PLAY_EV_CANCELLED;
+}
+
+int
+ctl_play_step(struct ctl_play *p, const struct cfg_motion *m, double dt, int cond,
+    int near_start, double blend)
+{
+	if (p->dir == PLAY_BACKWARD)
+		return play_backward(p, dt);
+	if (p->dir != PLAY_FORWARD)
+		return PLAY_EV_NONE;
+	/* The window is judged at the time reached so far, before this frame's advance. */
+	if (p->cycle == 0 && p->time < m->cancel && near_start) {
+		p->dir = PLAY_BACKWARD;
+		p->cancelled = 1;
+		return PLAY_EV_CANCEL;
+	}
+	p->time += dt;
+	if (m->cyclic && !p->ending && p->time > p->length - blend && !cond)
+		p->ending = 1;
+	if (p->time < p->length)
+		return PLAY_EV_NONE;
+	if (m->cyclic && !p->ending && cond && p->length > 0.0) {
+		p->time -= p->length;
+		if (p->time >= p->length)
+			p->time = 0.0;
+		p->cycle++;
+		return PLAY_EV_WRAP;
+	}
+	p->time = p->length;
+	p->dir = PLAY_NONE;
+	return PLAY_EV_DONE;
+}
+
+double
+ctl_play_cancel_left(const struct ctl_play *p, const struct cfg_motion *m)
+{
+	if (p->dir != PLAY_FORWARD || p->cycle > 0 || p->time >= m->cancel)
+		return 0.0;
+	return m->cancel - p->time;
+}
+
+float
+ctl_smooth(float u)
+{
+	if (!(u > 0.0f))
+		return 0.0f;
+	if (u >= 1.0f)
+		return 1.0f;
+	return u * u * (3.0f - 2.0f * u);
+}
