@@ -46,8 +46,14 @@ struct ctl_view {
 	double motion_time;       /* seconds into the clip */
 	double motion_length;     /* seconds: the clip's length, 0 with no clip */
 	double cancel_left;       /* seconds left in the cancellation window, 0 when closed */
-	vec3 waist;               /* waist control point, body frame... see ctl.c; control frame */
+	vec3 waist;               /* waist control point in the body frame (control-frame axes
+	                           * turned with the heading, origin on the floor under the
+	                           * pelvis): what the motion table tests; (0, 0.7, 0) at rest */
+	vec3 waist_world;         /* the same point in world (control frame) coordinates */
 	vec3 root;                /* Hips world position */
+	int cycle;                /* completed cycles of a cyclic clip */
+	float release_progress;   /* 0..1 of waist.release_hold while a release condition holds */
+	float waist_amount;       /* 0..1 influence of the waist posture (eases in and out) */
 	/* per glove diagnostics */
 	int present[2];           /* a sample has been seen */
 	int tracked[2];           /* the latest sample is tracked */

@@ -1,0 +1,506 @@
+/* ctl.c - the control step (behaviour.md §2-4): gloves -> hand modes -> control family
+ * (position, waist, motion) -> pose, and the loading of the character, postures and clips.
+ *
+ * The step is a straight line over fixed arrays: read the gloves, decide the family, build
+ * the base pose (posture blend or clip), curl the fingers, run FK once, solve the limbs,
+ * describe the result.  Everything it keeps lives in struct ctl_state; nothing is
+ * allocated, no clock is read, so the same inputs always give the same bits. */
+#include "core/ctl.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/blend.h"
+#include "core/bvh.h"
+#include "core/ctl_int.h"
+
+static const char *const posture_file[POSTURE_COUNT] = {
+	"neutral", "bend_front", "bend_back", "tilt_right", "tilt_left"
+};
+
+static void
+join_path(char *buf, size_t n, const char *dir, const char *rel)
+{
+	size_t dl = strlen(dir);
+
+	if (rel[0] == '/' || dl == 0) {
+		snprintf(buf, n, "%s", rel);
+		return;
+	}
+	snprintf(buf, n, "%s%s%s", dir, dir[dl - 1] == '/' ? "" : "/", rel);
+}
+
+static int
+load_character(struct ctl_model *m, const char *datadir, struct gp_error *err)
+{
+	struct bvh_opts o = {0};
+	struct bvh b;
+	char path[1024];
+	int rc;
+
+	join_path(path, sizeof(path), datadir, "character.bvh");
+	rc = bvh_load(path, &o, &b, err);
+	if (rc != GP_OK)
+		return rc;
+	if (b.skel.n > CTL_MAX_NODES) {
+		bvh_free(&b);
+		return gp_error_set(err, GP_ELIMIT, path, 0, 0,
+		    "the character has %d nodes; at most %d are supported", b.skel.n,
+		    CTL_MAX_NODES);
+	}
+	rc = skel_copy(&m->skel, &b.skel);
+	if (rc == GP_OK) {
+		m->n = b.skel.n;
+		for (int i = 0; i < m->n; i++)
+			glm_vec3_copy(b.skel.offset[i], m->rest_lpos[i]);
+		/* The root's rest translation is its first frame's, when it has one: a BVH
+		 * root OFFSET is often 0 with the height in the position channels. */
+		if (b.nframes > 0)
+			glm_vec3_copy(b.pos[0], m->rest_lpos[0]);
+	}
+	bvh_free(&b);
+	if (rc != GP_OK)
+		return gp_error_set(err, rc, path, 0, 0, "out of memory");
+	return GP_OK;
+}
+
+/* A key posture: frame 0 of its file, remapped by joint name onto the character; joints
+ * the file does not name stay at rest; the heading is removed from the root. */
+static int
+load_posture(struct ctl_model *m, int k, const char *datadir, struct gp_error *err)
+{
+	struct bvh_opts o = {0};
+	struct bvh b;
+	struct clip c;
+	char path[1024], rel[64];
+	vec3 lpos[CTL_MAX_NODES];
+	versor yaw, inv;
+	int rc;
+
+	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
+	join_path(path, sizeof(path), datadir, rel);
+	rc = bvh_load(path, &o, &b, err);
+	if (rc != GP_OK)
+		return rc;
+	rc = clip_from_bvh(&c, &b, &m->skel, 0, path, err);
+	bvh_free(&b);
+	if (rc != GP_OK)
+		return rc;
+	for (int i = 0; i < m->n; i++)
+		glm_quat_identity(m->posture[k][i]);
+	memcpy(lpos, m->rest_lpos, sizeof(lpos));
+	clip_sample(&c, 0.0, m->posture[k], lpos);
+	clip_free(&c);
+	map_yaw_quat(m->posture[k][m->hips], yaw);
+	glm_quat_inv(yaw, inv);
+	glm_quat_mul(inv, m->posture[k][m->hips], m->posture[k][m->hips]);
+	glm_quat_normalize(m->posture[k][m->hips]);
+	return GP_OK;
+}
+
+static int
+load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
+{
+	for (int i = 0; i < m->cfg.nmotions; i++) {
+		const struct cfg_motion *row = &m->cfg.motion[i];
+		struct bvh_opts o = {0};
+		struct bvh b;
+		char path[1024];
+		int rc;
+
+		join_path(path, sizeof(path), datadir, row->clip);
+		rc = bvh_load(path, &o, &b, err);
+		if (rc == GP_OK) {
+			rc = clip_from_bvh(&m->clip[i], &b, &m->skel, row->cyclic, path, err);
+			bvh_free(&b);
+		}
+		if (rc != GP_OK) {
+			if (err != NULL)
+				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
+			return rc;
+		}
+		m->nclips = i + 1;
+	}
+	return GP_OK;
+}
+
+int
+ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
+    struct gp_error *err)
+{
+	struct ctl_model *m;
+	int rc;
+
+	*out = NULL;
+	gp_error_clear(err);
+	m = calloc(1, sizeof(*m));
+	if (m == NULL)
+		return gp_error_set(err, GP_ENOMEM, "", 0, 0, "out of memory");
+	m->cfg = *cfg;
+	if (m->cfg.nmotions > CFG_MAX_MOTIONS)
+		m->cfg.nmotions = CFG_MAX_MOTIONS;
+	rc = load_character(m, datadir, err);
+	if (rc == GP_OK)
+		rc = ctl_model_setup(m, err);
+	for (int k = 0; rc == GP_OK && k < POSTURE_COUNT; k++)
+		rc = load_posture(m, k, datadir, err);
+	if (rc == GP_OK)
+		rc = load_clips(m, datadir, err);
+	if (rc != GP_OK) {
+		ctl_model_free(m);
+		return rc;
+	}
+	*out = m;
+	return GP_OK;
+}
+
+void
+ctl_model_free(struct ctl_model *m)
+{
+	if (m == NULL)
+		return;
+	for (int i = 0; i < m->nclips; i++)
+		clip_free(&m->clip[i]);
+	skel_free(&m->skel);
+	free(m);
+}
+
+const struct skel *
+ctl_model_skel(const struct ctl_model *m)
+{
+	return &m->skel;
+}
+
+const struct gp_config *
+ctl_model_config(const struct ctl_model *m)
+{
+	return &m->cfg;
+}
+
+struct ctl_state *
+ctl_state_new(const struct ctl_model *m)
+{
+	struct ctl_state *s = malloc(sizeof(*s));
+
+	if (s != NULL)
+		ctl_state_reset(m, s);
+	return s;
+}
+
+void
+ctl_state_free(struct ctl_state *s)
+{
+	free(s);
+}
+
+/* The feet start planted where the neutral pose puts them, the pelvis over the origin. */
+void
+ctl_state_reset(const struct ctl_model *m, struct ctl_state *s)
+{
+	struct ctl_pose p;
+	vec3 zero = {0.0f, 0.0f, 0.0f};
+
+	memset(s, 0, sizeof(*s));
+	s->family = CTL_POSITION;
+	s->active_leg = -1;
+	s->motion = -1;
+	s->last_motion = -1;
+	for (int h = 0; h < 2; h++) {
+		ctl_latch_reset(&s->latch[h]);
+		ctl_vel_reset(&s->vel[h]);
+		s->mode[h] = HAND_LEG;
+		for (int f = 0; f < 5; f++)
+			s->fbend[h][f] = -1.0f;
+	}
+	ctl_legpick_reset(&s->legs);
+	ctl_waistdet_reset(&s->wd);
+	map_body_set(&s->body, zero, 0.0f);
+	glm_vec3_copy(m->rest_waist, s->waist);
+	glm_vec3_copy(m->rest_waist, s->run_start);
+	s->apart_for = 1e9f;
+	/* Nothing has crossed anything yet: every row armed unless the rest point already
+	 * satisfies it (a user-edited table could). */
+	for (int i = 0; i < m->cfg.nmotions; i++)
+		s->armed[i] = !(ctl_motion_margin(&m->cfg.motion[i], m->rest_waist) > 0.0f);
+	ctl_pose_position(m, s, &p);
+	skel_fk(&m->skel, 0, p.lrot, p.lpos, p.wrot, p.wpos);
+	for (int l = 0; l < LIMB_COUNT; l++) {
+		struct ctl_limb_st *ls = &s->limb[l];
+
+		ls->src = l >= LIMB_LEFT_LEG ? LSRC_PLANT : LSRC_POSE;
+		ls->ramp = 1.0f;
+		glm_vec3_copy(p.wpos[m->limb[l][2]], ls->eff);
+		glm_vec3_copy(ls->eff, ls->from);
+		glm_vec3_copy(ls->eff, ls->plant);
+	}
+	memcpy(s->prev_rot, p.lrot, sizeof(s->prev_rot));
+	glm_vec3_copy(p.wpos[m->hips], s->prev_root);
+}
+
+static float
+calibrate_bend(const struct gp_config *c, int h, int f, float raw)
+{
+	float lo = c->finger_min[h][f], hi = c->finger_max[h][f], v = raw;
+
+	if (hi > lo)
+		v = (raw - lo) / (hi - lo);
+	if (!(v > 0.0f))
+		return 0.0f;
+	return v > 1.0f ? 1.0f : v;
+}
+
+/* One glove: presence, tracking, workspace position, bends with hysteresis, the fingers'
+ * mode and the velocity.  A lost glove keeps its last position, bends and mode latch. */
+static void
+glove_read(const struct ctl_model *m, struct ctl_state *s, int h,
+    const struct glove_sample *g)
+{
+	const struct gp_config *c = &m->cfg;
+	int tracked;
+
+	s->present[h] = g != NULL;
+	tracked = g != NULL && !(g->flags & (GLOVE_POS_LOST | GLOVE_DISCONNECTED));
+	s->tracked[h] = tracked;
+	if (g == NULL) {
+		ctl_vel_reset(&s->vel[h]);
+		return;
+	}
+	if (tracked)
+		s->clamped[h] = map_normalize(&c->workspace[h], g->pos, s->norm[h]);
+	if (!(g->flags & (GLOVE_ORI_LOST | GLOVE_DISCONNECTED)))
+		memcpy(s->ypr[h], g->ypr, sizeof(s->ypr[h]));
+	if (!(g->flags & GLOVE_DISCONNECTED)) {
+		for (int f = 0; f < 5; f++) {
+			s->bend[h][f] = calibrate_bend(c, h, f, g->bend[f]);
+			s->bent[h][f] = ctl_finger_bent(s->bent[h][f], s->bend[h][f], c->bend_on,
+			    c->bend_off);
+		}
+	}
+	s->mode[h] = ctl_latch_mode(&s->latch[h], s->bent[h], c->finger_switch);
+	ctl_vel_update(&s->vel[h], g->pos, g->t, tracked, s->t);
+}
+
+/* Where the current "hands moving together" run began: the waist point at the first frame
+ * of a run that follows a pause of at least engage_time, so a flicker of the condition
+ * mid-gesture does not move it.  Cancellation returns to this point. */
+static void
+track_run(const struct ctl_model *m, struct ctl_state *s, float dt)
+{
+	int tog = s->tracked[0] && s->tracked[1] && ctl_waist_together(&m->cfg, &s->pair);
+
+	if (tog && !s->together && s->apart_for >= m->cfg.engage_time)
+		glm_vec3_copy(s->waist, s->run_start);
+	s->apart_for = tog ? 0.0f : s->apart_for + dt;
+	s->together = tog;
+}
+
+static void
+motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
+{
+	const struct clip *c = &m->clip[row];
+
+	s->family = CTL_MOTION;
+	s->motion = row;
+	ctl_play_start(&s->play, c->length);
+	clip_cursor_init(&s->cur, c, s->prev_root, s->prev_rot[m->hips]);
+	memcpy(s->entry_rot, s->prev_rot, sizeof(s->entry_rot));
+	glm_vec3_copy(s->prev_root, s->entry_root);
+	glm_vec3_copy(s->waist, s->entry_waist);
+	s->entry_wamt = s->wamt;
+	glm_vec3_copy(s->run_start, s->gesture_start);
+	s->trigger_waist = s->waist[m->cfg.motion[row].axis % 3];
+	s->wd.engaged = 0;
+	s->fading = 0;
+}
+
+/* Back to position control after a clip.  Done: the body frame moves to where the clip
+ * left the pelvis.  Cancelled: the body frame never moved; the waist posture the clip
+ * started from eases back to neutral as after a release. */
+static void
+motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, int cancelled)
+{
+	s->last_motion = s->motion;
+	s->last_end = cancelled ? 2 : 1;
+	s->end_t = s->t;
+	s->family = CTL_POSITION;
+	ctl_waistdet_reset(&s->wd);
+	if (cancelled) {
+		s->wamt = s->entry_wamt;
+		s->fading = s->wamt > 0.0f;
+		glm_vec3_copy(s->entry_waist, s->wfrozen);
+	} else {
+		const struct clip *c = &m->clip[s->motion];
+
+		memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], sizeof(p->lrot));
+		memcpy(p->lpos, m->rest_lpos, sizeof(p->lpos));
+		s->cur.t = c->length;
+		clip_cursor_sample(&s->cur, c, p->lrot, p->lpos);
+		map_body_set_rot(&s->body, p->lpos[m->hips], p->lrot[m->hips]);
+		s->wamt = 0.0f;
+		s->fading = 0;
+	}
+	for (int l = LIMB_LEFT_LEG; l <= LIMB_RIGHT_LEG; l++)
+		glm_vec3_copy(s->limb[l].eff, s->limb[l].plant);
+	s->motion = -1;
+	s->play.dir = PLAY_NONE;
+}
+
+static void
+step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, double dt)
+{
+	const struct cfg_motion *row = &m->cfg.motion[s->motion];
+	const struct clip *c = &m->clip[s->motion];
+	int cond = ctl_motion_margin(row, s->waist) > 0.0f;
+	int near = glm_vec3_distance(s->waist, s->gesture_start) <= m->cfg.cancel_radius;
+	int ev = ctl_play_step(&s->play, row, dt, cond, near, m->cfg.blend_time);
+
+	if (ev == PLAY_EV_WRAP) {
+		/* The cursor moves its basis on by one cycle of root motion as it wraps. */
+		s->cur.t = c->length - 1e-9;
+		clip_cursor_advance(&s->cur, c, 2e-9);
+	}
+	s->cur.t = s->play.time;
+	if (ev == PLAY_EV_DONE || ev == PLAY_EV_CANCELLED)
+		motion_end(m, s, p, ev == PLAY_EV_CANCELLED);
+}
+
+static void
+step_family(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, double dt)
+{
+	int valid = s->tracked[0] && s->tracked[1];
+	int ev, row;
+
+	if (s->family == CTL_MOTION) {
+		step_motion(m, s, p, dt);
+		ctl_motion_trigger(&m->cfg, s->armed, s->waist, 0);
+		return;
+	}
+	ev = ctl_waistdet_step(&s->wd, &m->cfg, &s->pair, valid, (float)dt);
+	if (ev == WAIST_ENGAGE) {
+		s->family = CTL_WAIST;
+		s->fading = 0;
+		s->wamt = 0.0f;
+	} else if (ev == WAIST_RELEASE) {
+		s->family = CTL_POSITION;
+		s->fading = 1;
+		glm_vec3_copy(s->waist, s->wfrozen);
+	}
+	row = ctl_motion_trigger(&m->cfg, s->armed, s->waist, s->family == CTL_WAIST);
+	if (row >= 0 && row < m->nclips)
+		motion_start(m, s, row);
+}
+
+/* The waist posture eases in over blend_time after engaging and out over release_time. */
+static void
+step_amount(const struct ctl_model *m, struct ctl_state *s, float dt)
+{
+	if (s->family == CTL_WAIST) {
+		float bt = m->cfg.blend_time;
+
+		s->wamt = bt > 0.0f ? s->wamt + dt / bt : 1.0f;
+		if (s->wamt > 1.0f)
+			s->wamt = 1.0f;
+	} else if (s->family == CTL_POSITION && s->fading) {
+		float rt = m->cfg.release_time;
+
+		s->wamt = rt > 0.0f ? s->wamt - dt / rt : 0.0f;
+		if (s->wamt <= 0.0f) {
+			s->wamt = 0.0f;
+			s->fading = 0;
+		}
+	}
+}
+
+/* Which hand drives which limb (behaviour.md §4.1, §4.3).  Position control: arm and
+ * sync drive the hand's arm, leg and sync a leg, one leg at a time; the other foot stays
+ * planted.  Waist control: both feet planted, arms from the posture.  A clip: the clip
+ * drives everything except an arm its table row lets an index-bent hand drive. */
+static void
+plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
+{
+	int leg[2] = {-1, -1};
+	float ft[2][3] = {{0}};
+
+	for (int h = 0; h < 2; h++) {
+		int arm = 0;
+
+		if (s->tracked[h]) {
+			if (s->family == CTL_POSITION)
+				arm = s->mode[h] == HAND_ARM || s->mode[h] == HAND_SYNC;
+			else if (s->family == CTL_MOTION)
+				arm = m->cfg.motion[s->motion].arms && s->bent[h][FINGER_INDEX];
+		}
+		ctl_limb_source(s, LIMB_LEFT_ARM + h, arm ? LSRC_HAND : LSRC_POSE, h);
+		if (s->tracked[h] && s->family == CTL_POSITION)
+			leg[h] = ctl_hand_leg(h, s->mode[h]);
+		if (leg[h] >= 0) {
+			vec3 t;
+
+			ctl_foot_target(m, s, h, leg[h], &s->body, t);
+			memcpy(ft[h], t, sizeof(ft[h]));
+		}
+	}
+	s->active_leg = ctl_legpick_step(&s->legs, leg, ft, dt, m->cfg.leg_window,
+	    m->cfg.leg_hysteresis);
+	for (int l = 0; l < 2; l++) {
+		int src = s->family == CTL_MOTION ? LSRC_POSE : LSRC_PLANT;
+
+		if (s->family == CTL_POSITION && l == s->active_leg)
+			src = LSRC_HAND;
+		ctl_limb_source(s, LIMB_LEFT_LEG + l, src, s->legs.active);
+	}
+}
+
+/* The body frame hand targets map through: the character's during position and waist
+ * control; during a clip, the frame under the moving pelvis, so a waving hand walks
+ * along with the character. */
+static void
+limb_body(const struct ctl_model *m, const struct ctl_state *s, const struct ctl_pose *p,
+    struct map_body *b)
+{
+	if (s->family == CTL_MOTION && (s->limb[LIMB_LEFT_ARM].src == LSRC_HAND ||
+	    s->limb[LIMB_RIGHT_ARM].src == LSRC_HAND))
+		map_body_set_rot(b, p->wpos[m->hips], p->wrot[m->hips]);
+	else
+		*b = s->body;
+}
+
+void
+ctl_step(const struct ctl_model *m, struct ctl_state *s,
+    const struct glove_sample *const glove[2], double dt, struct ctl_pose *pose,
+    struct ctl_view *view)
+{
+	struct map_body lb;
+
+	/* dt > 0 is the contract; anything else (0, negative, NaN) stands still, and one
+	 * frame never spans more than a second. */
+	if (!(dt > 0.0))
+		dt = 0.0;
+	else if (dt > 1.0)
+		dt = 1.0;
+	s->t += dt;
+	for (int h = 0; h < 2; h++)
+		glove_read(m, s, h, glove[h]);
+	map_waist(&m->cfg.range_waist, s->norm[0], s->norm[1], s->waist);
+	ctl_pair_measure(s->vel[0].v, s->vel[1].v, &s->pair);
+	track_run(m, s, (float)dt);
+	step_family(m, s, pose, dt);
+	step_amount(m, s, (float)dt);
+	plan_limbs(m, s, (float)dt);
+	if (s->family == CTL_MOTION)
+		ctl_pose_clip(m, s, pose);
+	else if (s->family == CTL_WAIST)
+		ctl_pose_waist(m, s, pose, s->waist, s->wamt);
+	else if (s->fading)
+		ctl_pose_waist(m, s, pose, s->wfrozen, s->wamt);
+	else
+		ctl_pose_position(m, s, pose);
+	ctl_pose_fingers(m, s, pose);
+	skel_fk(&m->skel, 0, pose->lrot, pose->lpos, pose->wrot, pose->wpos);
+	limb_body(m, s, pose, &lb);
+	ctl_pose_limbs(m, s, pose, &lb, (float)dt, view);
+	memcpy(s->prev_rot, pose->lrot, (size_t)m->n * sizeof(versor));
+	glm_vec3_copy(pose->wpos[m->hips], s->prev_root);
+	ctl_view_fill(m, s, pose, view);
+}

@@ -1,0 +1,134 @@
+/* ctl_int.h - the control core's model and state layout, shared by ctl.c (the step),
+ * ctl_pose.c (postures, clips, IK, fingers), ctl_view.c (names and reasons) and tests. */
+#ifndef GP_CTL_INT_H
+#define GP_CTL_INT_H
+
+#include "core/clip.h"
+#include "core/ctl.h"
+#include "core/ctl_modes.h"
+#include "core/ik.h"
+#include "core/map.h"
+
+enum ctl_posture { POSTURE_NEUTRAL, POSTURE_BEND_FRONT, POSTURE_BEND_BACK,
+	POSTURE_TILT_RIGHT, POSTURE_TILT_LEFT, POSTURE_COUNT };
+
+/* Fingers curl about one axis per joint; the three joints of a finger share the angle
+ * bend * max (radians), which keeps the per-frame cost at one sin/cos per finger. */
+#define CTL_FINGER_MAX_DEG 80.0f
+#define CTL_THUMB_MAX_DEG 45.0f
+/* The pelvis never drops below this fraction of its rest height (a deep squat), and a leg
+ * never stretches past this fraction of its length. */
+#define CTL_SQUAT_FRACTION 0.45f
+#define CTL_LEG_REACH 0.995f
+/* Key posture points: bend_front/back at the rest waist point +-this along z, tilt
+ * right/left +-this along x (the Table 1 thresholds, so a posture is fully reached where
+ * its motion would trigger). */
+#define CTL_POSTURE_OFFSET 0.3f
+
+struct ctl_model {
+	struct gp_config cfg;
+	struct skel skel;
+	int n;                               /* nodes */
+	int hips;                            /* root node */
+	int limb[LIMB_COUNT][3];             /* start, mid, end */
+	float leg_len[2];                    /* thigh + shin, metres */
+	float ankle_h;                       /* rest height of the ankle above the floor */
+	float pelvis_h;                      /* rest height of the pelvis */
+	vec3 rest_lpos[CTL_MAX_NODES];       /* local translations at rest (offsets) */
+	versor posture[POSTURE_COUNT][CTL_MAX_NODES]; /* local rotations, heading removed */
+	vec3 posture_q[POSTURE_COUNT];       /* associated waist positions, body frame */
+	vec3 rest_waist;                     /* centre of range.waist */
+	int finger[2][5][3];                 /* node per hand, finger, segment; -1 absent */
+	vec3 finger_axis[2][5][3];           /* local curl axis per joint */
+	struct ik_two_bone ik[LIMB_COUNT];   /* jobs initialised on the rest pose */
+	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
+	struct clip clip[CFG_MAX_MOTIONS];
+	int nclips;
+};
+
+/* What a limb follows this frame. */
+enum ctl_lsrc { LSRC_POSE, LSRC_HAND, LSRC_PLANT };
+
+struct ctl_limb_st {
+	int src;        /* enum ctl_lsrc */
+	int hand;       /* LSRC_HAND: the glove that drives it (0 L, 1 R) */
+	float ramp;     /* 0..1: progress of the ease from `from` since src changed */
+	vec3 from;      /* effector world position when src changed */
+	vec3 eff;       /* effector world position at the end of the last frame */
+	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
+};
+
+struct ctl_state {
+	double t;
+	int family;                          /* enum ctl_family */
+	/* gloves */
+	int present[2], tracked[2];
+	float norm[2][3];                    /* last tracked normalised position */
+	int clamped[2];
+	float bend[2][5];
+	int bent[2][5];
+	float ypr[2][3];
+	struct ctl_latch latch[2];
+	int mode[2];                         /* the fingers' mode (enum ctl_hand) */
+	struct ctl_vel vel[2];
+	struct ctl_pair pair;
+	/* position control */
+	struct ctl_legpick legs;
+	int active_leg;
+	struct map_body body;
+	struct ctl_limb_st limb[LIMB_COUNT];
+	/* waist control */
+	struct ctl_waistdet wd;
+	float waist[3];                      /* waist control point, body frame */
+	float wamt;                          /* 0..1 influence of the waist posture */
+	int fading;                          /* easing back to neutral after a release */
+	vec3 wfrozen;                        /* waist point the fade eases from */
+	int together;                        /* hands moved together last frame */
+	float apart_for;                     /* s since they last moved together */
+	vec3 run_start;                      /* waist point where the current run began */
+	/* motion control */
+	int armed[CFG_MAX_MOTIONS];
+	int motion;                          /* row, -1 none */
+	struct ctl_play play;
+	struct clip_cursor cur;
+	vec3 gesture_start;
+	float trigger_waist;                 /* the waist coordinate at the trigger */
+	versor entry_rot[CTL_MAX_NODES];     /* the pose when the clip started */
+	vec3 entry_root;
+	vec3 entry_waist;
+	float entry_wamt;
+	int last_motion, last_end;           /* for the reasons: 1 done, 2 cancelled */
+	double end_t;                        /* when the last clip ended */
+	/* the pose of the last frame (for the clip blend in) */
+	versor prev_rot[CTL_MAX_NODES];
+	vec3 prev_root;
+	/* finger curl cache */
+	float fbend[2][5];
+	versor fq[2][5][3];
+};
+
+/* ctl_pose.c */
+int ctl_model_setup(struct ctl_model *m, struct gp_error *err);
+void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
+void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
+    const float waist[3], float amount);
+void ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
+void ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
+/* Solve the four limbs for the sources in s->limb[] (hand targets mapped through body),
+ * easing each from where it was when its source changed; fills v->target/reached/driven. */
+void ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
+    const struct map_body *body, float dt, struct ctl_view *v);
+/* Set a limb's source; a change restarts its ease from where the limb is. */
+void ctl_limb_source(struct ctl_state *s, int limb, int src, int hand);
+/* Targets of the hand's own arm, and of leg `leg` driven by `hand` (x mirrored when the
+ * hand drives the opposite leg), world, through body. */
+void ctl_hand_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
+    const struct map_body *body, vec3 out);
+void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
+    int leg, const struct map_body *body, vec3 out);
+
+/* ctl_view.c */
+void ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
+    const struct ctl_pose *p, struct ctl_view *v);
+
+#endif
