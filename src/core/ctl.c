@@ -216,8 +216,8 @@ ctl_state_reset(const struct ctl_model *m, struct ctl_state *s)
 	ctl_legpick_reset(&s->legs);
 	ctl_waistdet_reset(&s->wd);
 	map_body_set(&s->body, zero, 0.0f);
-	glm_vec3_copy(m->rest_waist, s->waist);
-	glm_vec3_copy(m->rest_waist, s->run_start);
+	glm_vec3_copy((float *)m->rest_waist, s->waist);
+	glm_vec3_copy((float *)m->rest_waist, s->run_start);
 	s->apart_for = 1e9f;
 	/* Nothing has crossed anything yet: every row armed unless the rest point already
 	 * satisfies it (a user-edited table could). */

@@ -38,7 +38,7 @@ rest_pose(const struct ctl_model *m, versor *lrot, vec3 *lpos, versor *wrot, vec
  * positive angle turns the bone downward, toward the palm of a palm-down hand (and
  * toward the body for a hanging hand); a bone along up falls back to forward. */
 static void
-finger_axis(const struct ctl_model *m, const vec3 *wpos, int j, vec3 out)
+finger_axis(const struct ctl_model *m, vec3 *wpos, int j, vec3 out)
 {
 	vec3 d = {0.0f, 0.0f, 0.0f}, up = {0.0f, 1.0f, 0.0f}, fw = {0.0f, 0.0f, 1.0f};
 
@@ -57,7 +57,7 @@ finger_axis(const struct ctl_model *m, const vec3 *wpos, int j, vec3 out)
 }
 
 static void
-setup_fingers(struct ctl_model *m, const vec3 *wpos)
+setup_fingers(struct ctl_model *m, vec3 *wpos)
 {
 	static const char *const side[2] = {"Left", "Right"};
 
@@ -155,8 +155,7 @@ ctl_model_setup(struct ctl_model *m, struct gp_error *err)
  * of their planted feet; hip[] are the hip positions for s = 1.  The reach test is
  * monotone enough along one segment for a short bisection. */
 static float
-pelvis_reach(const struct ctl_model *m, const struct ctl_state *s, vec3 hip[2],
-    const vec3 d)
+pelvis_reach(const struct ctl_model *m, struct ctl_state *s, vec3 hip[2], vec3 d)
 {
 	float lo = 0.0f, hi = 1.0f;
 
@@ -231,7 +230,7 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 
 		for (int k = 0; k < POSTURE_COUNT; k++) {
 			pose[k] = (versor *)m->posture[k];
-			glm_vec3_copy(m->posture_q[k], q[k]);
+			glm_vec3_copy((float *)m->posture_q[k], q[k]);
 		}
 		/* The kernel runs on the floor plane: up/down moves the pelvis, not the
 		 * posture. */
@@ -388,10 +387,10 @@ limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl
 	} else if (ls->src == LSRC_HAND) {
 		ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, body, want);
 	} else if (ls->src == LSRC_PLANT) {
-		glm_vec3_copy(ls->plant, want);
+		glm_vec3_copy((float *)ls->plant, want);
 		want[1] = m->ankle_h;
 	} else {
-		glm_vec3_copy(p->wpos[m->limb[l][2]], want);
+		glm_vec3_copy((float *)p->wpos[m->limb[l][2]], want);
 	}
 	/* A planted or free foot never goes below the floor. */
 	if (l >= LIMB_LEFT_LEG && want[1] < m->ankle_h)
@@ -414,8 +413,8 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 
 		/* The glove's orientation turns the hand from its neutral, palm-down pose. */
 		map_quat_from_ypr(s->ypr[s->limb[l].hand], g);
-		glm_quat_mul(body->rot, g, job.wrist_ws);
-		glm_quat_mul(job.wrist_ws, m->posture[POSTURE_NEUTRAL][m->limb[l][2]],
+		glm_quat_mul((float *)body->rot, g, job.wrist_ws);
+		glm_quat_mul(job.wrist_ws, (float *)m->posture[POSTURE_NEUTRAL][m->limb[l][2]],
 		    job.wrist_ws);
 	}
 	ik_two_bone_run(&job, &m->skel, p->lrot, p->lpos, p->wrot, p->wpos, r);

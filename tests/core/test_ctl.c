@@ -1,0 +1,804 @@
+/* test_ctl.c - the control step (src/core/ctl.c) end to end: synthetic glove samples fed
+ * through ctl_step at 60 Hz with the project's character, postures and clips (data/),
+ * checking the view (what headless output prints) and the pose. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "core/config.h"
+#include "core/ctl.h"
+#include "core/skel.h"
+
+#define DT (1.0 / 60.0)
+
+struct rig {
+	struct gp_config cfg;
+	struct ctl_model *m;
+	struct ctl_state *s;
+	struct ctl_pose pose;
+	struct ctl_view v;
+	struct glove_sample g[2];
+	int present[2];
+	double t;
+};
+
+static struct rig *
+rig_new(void (*tweak)(struct gp_config *))
+{
+	struct rig *r = calloc(1, sizeof(*r));
+	struct gp_error err;
+	int rc;
+
+	assert_non_null(r);
+	config_defaults(&r->cfg);
+	if (tweak != NULL)
+		tweak(&r->cfg);
+	rc = ctl_model_load(&r->m, &r->cfg, "data", &err);
+	if (rc != GP_OK) {
+		char buf[512];
+
+		gp_error_format(&err, buf, sizeof(buf));
+		fail_msg("ctl_model_load: %s", buf);
+	}
+	r->s = ctl_state_new(r->m);
+	assert_non_null(r->s);
+	for (int h = 0; h < 2; h++) {
+		r->g[h].side = h;
+		r->g[h].flags = GLOVE_TRACKED;
+		r->present[h] = 1;
+		for (int a = 0; a < 3; a++)
+			r->g[h].pos[a] = 0.5f * (r->cfg.workspace[h].min[a] +
+			    r->cfg.workspace[h].max[a]);
+	}
+	return r;
+}
+
+static void
+rig_free(struct rig *r)
+{
+	ctl_state_free(r->s);
+	ctl_model_free(r->m);
+	free(r);
+}
+
+/* n frames; every frame carries a new sample of each present glove */
+static void
+run(struct rig *r, int n)
+{
+	for (int i = 0; i < n; i++) {
+		const struct glove_sample *g[2];
+
+		r->t += DT;
+		for (int h = 0; h < 2; h++) {
+			r->g[h].t = r->t;
+			g[h] = r->present[h] ? &r->g[h] : NULL;
+		}
+		ctl_step(r->m, r->s, g, DT, &r->pose, &r->v);
+	}
+}
+
+/* Both hands (mask bit h) move at velocity vel (m/s, raw) for n frames. */
+static void
+move(struct rig *r, int mask, float vx, float vy, float vz, int n)
+{
+	for (int i = 0; i < n; i++) {
+		for (int h = 0; h < 2; h++) {
+			if (!(mask & (1 << h)))
+				continue;
+			r->g[h].pos[0] += vx * (float)DT;
+			r->g[h].pos[1] += vy * (float)DT;
+			r->g[h].pos[2] += vz * (float)DT;
+		}
+		run(r, 1);
+	}
+}
+
+static void
+fingers(struct rig *r, int h, float thumb, float index)
+{
+	r->g[h].bend[FINGER_THUMB] = thumb;
+	r->g[h].bend[FINGER_INDEX] = index;
+}
+
+static int
+joint(const struct rig *r, const char *name)
+{
+	int j = skel_find(ctl_model_skel(r->m), name);
+
+	assert_true(j >= 0);
+	return j;
+}
+
+static float
+dist(const float *a, const float *b)
+{
+	float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+
+	return sqrtf(dx * dx + dy * dy + dz * dz);
+}
+
+static void
+expect_modes(const struct rig *r, int family, int l, int rr)
+{
+	if (r->v.family != family || r->v.hand[0] != l || r->v.hand[1] != rr)
+		fail_msg("t=%.3f: expected %s L=%s R=%s, got %s L=%s R=%s (%s | %s | %s)",
+		    r->v.t, ctl_family_name(family), ctl_hand_name(l), ctl_hand_name(rr),
+		    ctl_family_name(r->v.family), ctl_hand_name(r->v.hand[0]),
+		    ctl_hand_name(r->v.hand[1]), r->v.reason[0], r->v.reason[1],
+		    r->v.reason[2]);
+}
+
+/* Engage waist control: both hands move along (dx, dy, dz) at 0.3 m/s. */
+static void
+engage(struct rig *r, float dx, float dy, float dz)
+{
+	for (int i = 0; i < 30 && r->v.family != CTL_WAIST; i++)
+		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
+	expect_modes(r, CTL_WAIST, HAND_NONE, HAND_NONE);
+}
+
+/* ---------------------------------------------------------------------------------- */
+
+static void
+test_rest(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	run(r, 2);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	assert_int_equal(r->v.active_leg, -1);
+	assert_string_equal(r->v.motion_name, "none");
+	assert_int_equal(r->v.playback, PLAY_NONE);
+	assert_float_equal(r->v.waist[0], 0.0f, 1e-4);
+	assert_float_equal(r->v.waist[1], 0.7f, 1e-4);
+	assert_float_equal(r->v.waist[2], 0.0f, 1e-4);
+	assert_int_equal(r->pose.n, ctl_model_skel(r->m)->n);
+	assert_true(r->v.root[1] > 0.8f && r->v.root[1] < 1.1f);
+	/* feet on the floor, under the hips */
+	for (int s = 0; s < 2; s++) {
+		int f = joint(r, s ? "RightFoot" : "LeftFoot");
+
+		assert_true(r->pose.wpos[f][1] >= 0.0f && r->pose.wpos[f][1] < 0.15f);
+		assert_true(s ? r->pose.wpos[f][0] > 0.0f : r->pose.wpos[f][0] < 0.0f);
+	}
+	assert_true(strncmp(r->v.reason[0], "position: ", 10) == 0);
+	assert_true(strncmp(r->v.reason[1], "leg: ", 5) == 0);
+	rig_free(r);
+}
+
+static void
+test_hand_modes_both_ways(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	run(r, 1);
+	fingers(r, 1, 0.0f, 0.9f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_ARM);
+	assert_true(strstr(r->v.reason[2], "index bent") != NULL);
+	fingers(r, 1, 0.9f, 0.9f); /* thumb wins over index */
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_SYNC);
+	fingers(r, 1, 0.0f, 0.9f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_ARM);
+	fingers(r, 1, 0.0f, 0.0f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	fingers(r, 0, 0.9f, 0.0f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_SYNC, HAND_LEG);
+	fingers(r, 0, 0.0f, 0.0f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	rig_free(r);
+}
+
+static void
+test_finger_hysteresis(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	fingers(r, 0, 0.0f, 0.55f); /* below bend_on: still straight */
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	fingers(r, 0, 0.0f, 0.65f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_ARM, HAND_LEG);
+	assert_int_equal(r->v.bent[0][FINGER_INDEX], 1);
+	fingers(r, 0, 0.0f, 0.45f); /* above bend_off: still bent */
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_ARM, HAND_LEG);
+	fingers(r, 0, 0.0f, 0.35f);
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	assert_int_equal(r->v.bent[0][FINGER_INDEX], 0);
+	rig_free(r);
+}
+
+static void
+toggle_cfg(struct gp_config *c)
+{
+	c->finger_switch = CFG_SWITCH_TOGGLE;
+}
+
+static void
+test_toggle_switching(void **state)
+{
+	struct rig *r = rig_new(toggle_cfg);
+
+	(void)state;
+	fingers(r, 1, 0.0f, 0.9f);
+	run(r, 1);
+	fingers(r, 1, 0.0f, 0.0f);
+	run(r, 3);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_ARM);
+	fingers(r, 1, 0.0f, 0.9f);
+	run(r, 1);
+	fingers(r, 1, 0.0f, 0.0f);
+	run(r, 3);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	rig_free(r);
+}
+
+static void
+test_arm_follows_hand(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int hand = joint(r, "RightHand");
+
+	(void)state;
+	fingers(r, 1, 0.0f, 0.9f);
+	run(r, 1);
+	move(r, 2, 0.0f, 0.3f, 0.0f, 20); /* raise the right hand */
+	run(r, 30);                       /* past the ease */
+	assert_true(r->v.driven[LIMB_RIGHT_ARM]);
+	assert_false(r->v.driven[LIMB_LEFT_ARM]);
+	assert_true(dist(r->pose.wpos[hand], r->v.target[LIMB_RIGHT_ARM]) < 0.02f);
+	assert_true(r->pose.wpos[hand][1] > 1.0f);
+	rig_free(r);
+}
+
+static void
+test_one_leg_rule(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot");
+	float l0[3], r0[3];
+
+	(void)state;
+	run(r, 5);
+	assert_int_equal(r->v.active_leg, -1);
+	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
+	memcpy(r0, r->pose.wpos[rf], sizeof(r0));
+	/* the right hand moves, the left rests: the right leg follows, the left is planted */
+	move(r, 2, 0.0f, 0.25f, 0.2f, 20);
+	assert_int_equal(r->v.active_leg, 1);
+	run(r, 20);
+	assert_true(r->pose.wpos[rf][1] > r0[1] + 0.05f);
+	assert_true(dist(r->pose.wpos[lf], l0) < 0.005f);
+	/* a small movement of the left hand does not take over */
+	move(r, 1, 0.0f, 0.03f, 0.0f, 5);
+	assert_int_equal(r->v.active_leg, 1);
+	/* a larger one does; the right foot then stays where it is */
+	move(r, 1, -0.4f, 0.3f, 0.0f, 15);
+	assert_int_equal(r->v.active_leg, 0);
+	run(r, 40);
+	assert_true(r->pose.wpos[lf][1] > l0[1] + 0.03f);
+	/* the released right foot went down to the floor, never below */
+	assert_true(fabsf(r->pose.wpos[rf][1] - r0[1]) < 0.01f);
+	rig_free(r);
+}
+
+static void
+test_sync_mirrors_opposite_leg(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int rf = joint(r, "RightFoot"), lh = joint(r, "LeftHand");
+	float f0, h0;
+
+	(void)state;
+	run(r, 2);
+	f0 = r->pose.wpos[rf][0];
+	h0 = r->pose.wpos[lh][0];
+	fingers(r, 0, 0.9f, 0.0f);
+	fingers(r, 1, 0.0f, 0.9f); /* the right hand drives its arm, no leg */
+	run(r, 1);
+	expect_modes(r, CTL_POSITION, HAND_SYNC, HAND_ARM);
+	/* the left hand moves outward (-x): left arm out to -x, right leg out to +x */
+	move(r, 1, -0.4f, 0.1f, 0.0f, 20);
+	run(r, 20);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->v.driven[LIMB_LEFT_ARM] && r->v.driven[LIMB_RIGHT_LEG]);
+	assert_true(r->pose.wpos[lh][0] < h0 - 0.05f);
+	assert_true(r->pose.wpos[rf][0] > f0 + 0.05f);
+	rig_free(r);
+}
+
+static void
+test_feet_never_below_floor(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int rf = joint(r, "RightFoot");
+	float y0;
+
+	(void)state;
+	run(r, 2);
+	y0 = r->pose.wpos[rf][1];
+	move(r, 2, 0.0f, -0.5f, 0.0f, 40); /* far below the workspace */
+	run(r, 20);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->v.clamped[1] & 2);
+	assert_true(r->pose.wpos[rf][1] >= y0 - 1e-3f);
+	rig_free(r);
+}
+
+static void
+test_absent_and_lost_glove(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	r->present[0] = 0;
+	run(r, 3);
+	expect_modes(r, CTL_POSITION, HAND_NONE, HAND_LEG);
+	assert_true(strstr(r->v.reason[1], "absent") != NULL);
+	assert_int_equal(r->v.active_leg, 1);
+	r->present[0] = 1;
+	r->g[1].flags = GLOVE_POS_LOST;
+	run(r, 3);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_NONE);
+	assert_true(strstr(r->v.reason[2], "lost") != NULL);
+	/* no waist control with a lost glove, however the other moves */
+	move(r, 3, 0.3f, 0.0f, 0.0f, 30);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	rig_free(r);
+}
+
+static void
+test_waist_engage_and_release(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	run(r, 2);
+	/* moving together too slowly does not engage */
+	move(r, 3, 0.05f, 0.0f, 0.0f, 30);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	/* in different directions neither */
+	for (int i = 0; i < 30; i++) {
+		r->g[0].pos[0] -= 0.3f * (float)DT;
+		r->g[1].pos[0] += 0.3f * (float)DT;
+		run(r, 1);
+	}
+	assert_int_equal(r->v.family, CTL_POSITION);
+	for (int i = 0; i < 30; i++) {
+		r->g[0].pos[0] += 0.3f * (float)DT;
+		r->g[1].pos[0] -= 0.3f * (float)DT;
+		run(r, 1);
+	}
+	run(r, 10);
+	/* together: engages after waist.engage_time (6 frames at 60 Hz, +1 for velocity) */
+	move(r, 3, 0.0f, 0.0f, 0.3f, 5);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(r->v.engage_progress > 0.5f);
+	move(r, 3, 0.0f, 0.0f, 0.3f, 3);
+	expect_modes(r, CTL_WAIST, HAND_NONE, HAND_NONE);
+	assert_true(strstr(r->v.reason[0], "waist: hands moving together") != NULL);
+	/* two still hands never release */
+	run(r, 120);
+	expect_modes(r, CTL_WAIST, HAND_NONE, HAND_NONE);
+	/* one hand moving alone releases after release_hold */
+	move(r, 2, 0.3f, 0.0f, 0.0f, 12);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	rig_free(r);
+}
+
+static void
+test_waist_release_apart_eases_to_neutral(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	struct rig *ref = rig_new(NULL);
+	int spine = joint(r, "Spine");
+
+	(void)state;
+	run(r, 2);
+	run(ref, 2);
+	engage(r, 0.0f, 0.0f, 1.0f);
+	move(r, 3, 0.0f, 0.0f, 0.3f, 20); /* lean forward, short of the walk threshold */
+	run(r, 20);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	assert_true(r->v.waist[2] > 0.1f && r->v.waist[2] < 0.3f);
+	/* the posture leans: the spine's rotation differs from neutral */
+	assert_true(fabsf(r->pose.lrot[spine][3] - ref->pose.lrot[spine][3]) > 1e-3f ||
+	    fabsf(r->pose.lrot[spine][0] - ref->pose.lrot[spine][0]) > 1e-3f);
+	/* hands apart: release */
+	for (int i = 0; i < 12 && r->v.family == CTL_WAIST; i++) {
+		r->g[0].pos[0] -= 0.3f * (float)DT;
+		r->g[1].pos[0] += 0.3f * (float)DT;
+		run(r, 1);
+	}
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(r->v.waist_amount > 0.5f);
+	run(r, 19); /* release_time 0.3 s */
+	assert_float_equal(r->v.waist_amount, 0.0f, 1e-6);
+	for (int q = 0; q < 4; q++)
+		assert_float_equal(r->pose.lrot[spine][q], ref->pose.lrot[spine][q], 1e-5);
+	rig_free(ref);
+	rig_free(r);
+}
+
+static void
+test_waist_pelvis_follows_feet_planted(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot");
+	float l0[3], r0[3], y0;
+
+	(void)state;
+	run(r, 2);
+	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
+	memcpy(r0, r->pose.wpos[rf], sizeof(r0));
+	y0 = r->v.root[1];
+	engage(r, 0.0f, -1.0f, 0.0f);
+	move(r, 3, 0.0f, -0.3f, 0.0f, 12); /* down, short of the duck threshold */
+	run(r, 20);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	/* the pelvis went down by the waist point's displacement */
+	assert_float_equal(r->v.root[1] - y0, r->v.waist[1] - 0.7f, 0.02f);
+	assert_true(r->v.root[1] < y0 - 0.1f);
+	assert_true(dist(r->pose.wpos[lf], l0) < 0.01f);
+	assert_true(dist(r->pose.wpos[rf], r0) < 0.01f);
+	/* and never stretches the legs: up is limited by the feet */
+	move(r, 3, 0.0f, 0.6f, 0.0f, 12);
+	run(r, 5);
+	assert_true(r->v.root[1] < y0 + 0.02f);
+	assert_true(dist(r->pose.wpos[lf], l0) < 0.02f);
+	rig_free(r);
+}
+
+/* Table 1, one row at a time: the waist point crosses the condition during waist control,
+ * the clip plays forward, moves the character, and position control resumes. */
+struct row_case {
+	const char *name;
+	float dir[3];
+	int axis;
+	float sign;  /* expected root displacement along axis at the end, or 0 */
+};
+
+static void
+play_row(const struct row_case *c)
+{
+	struct rig *r = rig_new(NULL);
+	float root0[3], peak = 0.0f;
+	int frames = 0;
+
+	run(r, 2);
+	memcpy(root0, r->v.root, sizeof(root0));
+	engage(r, c->dir[0], c->dir[1], c->dir[2]);
+	for (int i = 0; i < 60 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.3f * c->dir[0], 0.3f * c->dir[1], 0.3f * c->dir[2], 1);
+	if (r->v.family != CTL_MOTION)
+		fail_msg("%s: no trigger, waist %.2f %.2f %.2f (%s)", c->name, r->v.waist[0],
+		    r->v.waist[1], r->v.waist[2], r->v.reason[0]);
+	assert_string_equal(r->v.motion_name, c->name);
+	assert_int_equal(r->v.playback, PLAY_FORWARD);
+	expect_modes(r, CTL_MOTION, HAND_NONE, HAND_NONE);
+	/* hands back to the centre, slowly, after the cancellation window */
+	run(r, 25);
+	while (r->v.family == CTL_MOTION && frames < 600) {
+		float d = r->v.root[c->axis] - root0[c->axis];
+
+		assert_int_equal(r->v.playback, PLAY_FORWARD);
+		if (fabsf(d) > fabsf(peak))
+			peak = d;
+		run(r, 1);
+		frames++;
+	}
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_string_equal(r->v.motion_name, "none");
+	if (c->sign != 0.0f) {
+		float d = r->v.root[c->axis] - root0[c->axis];
+
+		if (!(d * c->sign > 0.1f))
+			fail_msg("%s: root moved %.3f along axis %d", c->name, d, c->axis);
+	} else {
+		/* jump and duck: up or down during the clip, back at rest height after */
+		if (!(peak * (c->dir[1] > 0 ? 1.0f : -1.0f) > 0.08f))
+			fail_msg("%s: peak %.3f", c->name, peak);
+		assert_float_equal(r->v.root[1], root0[1], 0.03f);
+	}
+	rig_free(r);
+}
+
+static void
+test_table1_rows(void **state)
+{
+	static const struct row_case rows[] = {
+		{"step_right", {1, 0, 0}, 0, 1.0f},
+		{"step_left", {-1, 0, 0}, 0, -1.0f},
+		{"step_back", {0, 0, -1}, 2, -1.0f},
+		{"jump", {0, 1, 0}, 1, 0.0f},
+		{"duck", {0, -1, 0}, 1, 0.0f},
+	};
+
+	(void)state;
+	for (size_t i = 0; i < sizeof(rows) / sizeof(rows[0]); i++)
+		play_row(&rows[i]);
+}
+
+/* Push the waist point past x > 0.3 for step_right and stop. */
+static void
+trigger_step_right(struct rig *r)
+{
+	run(r, 2);
+	engage(r, 1.0f, 0.0f, 0.0f);
+	for (int i = 0; i < 60 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.3f, 0.0f, 0.0f, 1);
+	assert_int_equal(r->v.family, CTL_MOTION);
+	assert_string_equal(r->v.motion_name, "step_right");
+}
+
+static void
+test_cancel_inside_window(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	float root0[3];
+	int back = 0;
+
+	(void)state;
+	run(r, 1);
+	memcpy(root0, r->v.root, sizeof(root0));
+	trigger_step_right(r);
+	assert_true(r->v.cancel_left > 0.2);
+	/* hands straight back to where the gesture started, within 0.1 s */
+	move(r, 3, -1.2f, 0.0f, 0.0f, 8);
+	for (int i = 0; i < 60 && r->v.family == CTL_MOTION; i++) {
+		back |= r->v.playback == PLAY_BACKWARD;
+		if (r->v.playback == PLAY_BACKWARD)
+			assert_true(r->v.motion_time < 0.3);
+		run(r, 1);
+	}
+	assert_true(back);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(strstr(r->v.reason[0], "cancelled") != NULL);
+	run(r, 30);
+	/* where it was before the clip */
+	assert_true(dist(r->v.root, root0) < 0.03f);
+	rig_free(r);
+}
+
+static void
+test_cancel_after_window(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	float root0[3];
+
+	(void)state;
+	run(r, 1);
+	memcpy(root0, r->v.root, sizeof(root0));
+	trigger_step_right(r);
+	run(r, 20); /* 0.33 s: past the 0.3 s window */
+	assert_true(r->v.cancel_left == 0.0);
+	move(r, 3, -1.2f, 0.0f, 0.0f, 8);
+	for (int i = 0; i < 600 && r->v.family == CTL_MOTION; i++) {
+		assert_int_equal(r->v.playback, PLAY_FORWARD);
+		run(r, 1);
+	}
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(r->v.root[0] > root0[0] + 0.1f);
+	rig_free(r);
+}
+
+static void
+test_rearm_after_return(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	trigger_step_right(r);
+	/* keep the hands out to the right: the step plays once, no re-trigger */
+	for (int i = 0; i < 600 && r->v.family == CTL_MOTION; i++)
+		run(r, 1);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	engage(r, 0.0f, 0.0f, 1.0f); /* a small forward nudge, waist x still > 0.3 */
+	run(r, 30);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	/* back inside the threshold and out again: triggers again */
+	for (int i = 0; i < 60 && r->v.waist[0] > 0.2f; i++)
+		move(r, 3, -0.3f, 0.0f, -0.05f, 1);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	for (int i = 0; i < 60 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.3f, 0.0f, 0.0f, 1);
+	assert_string_equal(r->v.motion_name, "step_right");
+	rig_free(r);
+}
+
+static void
+start_walk(struct rig *r)
+{
+	run(r, 2);
+	engage(r, 0.0f, 0.0f, 1.0f);
+	for (int i = 0; i < 60 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.0f, 0.0f, 0.3f, 1);
+	assert_int_equal(r->v.family, CTL_MOTION);
+	assert_string_equal(r->v.motion_name, "walk");
+}
+
+static void
+test_walk_repeats_without_pop(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	struct ctl_pose prev;
+	int n = 0, cycles = 0;
+	float z0;
+
+	(void)state;
+	start_walk(r);
+	run(r, 20);
+	z0 = r->v.root[2];
+	prev = r->pose;
+	while (r->v.cycle < 3 && n < 1200) {
+		int c = r->v.cycle;
+
+		run(r, 1);
+		n++;
+		cycles += r->v.cycle != c;
+		assert_int_equal(r->v.family, CTL_MOTION);
+		assert_int_equal(r->v.playback, PLAY_FORWARD);
+		/* no pop: every joint moves less than 6 cm a frame (3.6 m/s), also across a
+		 * cycle boundary */
+		for (int j = 0; j < r->pose.n; j++)
+			if (dist(r->pose.wpos[j], prev.wpos[j]) > 0.06f)
+				fail_msg("t=%.3f cycle %d: joint %d jumped %.3f m", r->v.t,
+				    r->v.cycle, j, dist(r->pose.wpos[j], prev.wpos[j]));
+		prev = r->pose;
+	}
+	assert_int_equal(cycles, 3);
+	assert_true(r->v.root[2] > z0 + 0.5f);
+	/* hands back: the walk finishes its cycle and position control resumes */
+	move(r, 3, 0.0f, 0.0f, -0.6f, 20);
+	for (int i = 0; i < 600 && r->v.family == CTL_MOTION; i++)
+		run(r, 1);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	rig_free(r);
+}
+
+static void
+test_arm_over_walk(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int hand = joint(r, "RightHand");
+
+	(void)state;
+	start_walk(r);
+	run(r, 10);
+	fingers(r, 1, 0.0f, 0.9f);
+	move(r, 2, 0.0f, 0.4f, 0.0f, 15); /* a raised, waving hand */
+	run(r, 20);
+	expect_modes(r, CTL_MOTION, HAND_NONE, HAND_ARM);
+	assert_string_equal(r->v.motion_name, "walk");
+	assert_true(r->v.driven[LIMB_RIGHT_ARM]);
+	assert_true(dist(r->pose.wpos[hand], r->v.target[LIMB_RIGHT_ARM]) < 0.03f);
+	assert_true(r->pose.wpos[hand][1] > r->v.root[1] + 0.2f);
+	fingers(r, 1, 0.0f, 0.0f);
+	run(r, 1);
+	expect_modes(r, CTL_MOTION, HAND_NONE, HAND_NONE);
+	rig_free(r);
+}
+
+static void
+test_no_arm_over_step(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	trigger_step_right(r);
+	fingers(r, 1, 0.0f, 0.9f);
+	run(r, 3);
+	expect_modes(r, CTL_MOTION, HAND_NONE, HAND_NONE);
+	rig_free(r);
+}
+
+static void
+test_fingers_curl(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int tip = joint(r, "RightHandIndex3"), hand = joint(r, "RightHand");
+	float d0, d1;
+
+	(void)state;
+	run(r, 2);
+	d0 = dist(r->pose.wpos[tip], r->pose.wpos[hand]);
+	r->g[1].bend[FINGER_MIDDLE] = 1.0f;
+	r->g[1].bend[FINGER_INDEX] = 1.0f;
+	run(r, 1);
+	d1 = dist(r->pose.wpos[tip], r->pose.wpos[hand]);
+	assert_true(d1 < d0 - 0.005f);
+	/* in waist control too */
+	engage(r, 0.0f, 0.0f, 1.0f);
+	r->g[1].bend[FINGER_INDEX] = 0.0f;
+	run(r, 1);
+	assert_true(dist(r->pose.wpos[tip], r->pose.wpos[hand]) > d1 + 0.003f);
+	rig_free(r);
+}
+
+static void
+test_deterministic(void **state)
+{
+	struct rig *a = rig_new(NULL), *b = rig_new(NULL);
+
+	(void)state;
+	for (int k = 0; k < 2; k++) {
+		struct rig *r = k ? b : a;
+
+		start_walk(r);
+		fingers(r, 1, 0.0f, 0.9f);
+		move(r, 2, 0.1f, 0.2f, 0.0f, 40);
+	}
+	assert_memory_equal(a->pose.wpos, b->pose.wpos, sizeof(a->pose.wpos[0]) *
+	    (size_t)a->pose.n);
+	assert_memory_equal(a->pose.lrot, b->pose.lrot, sizeof(a->pose.lrot[0]) *
+	    (size_t)a->pose.n);
+	assert_string_equal(a->v.reason[0], b->v.reason[0]);
+	rig_free(a);
+	rig_free(b);
+}
+
+static void
+test_load_errors(void **state)
+{
+	struct gp_config c;
+	struct ctl_model *m = (struct ctl_model *)1;
+	struct gp_error err;
+
+	(void)state;
+	config_defaults(&c);
+	assert_int_not_equal(ctl_model_load(&m, &c, "/nonexistent", &err), GP_OK);
+	assert_null(m);
+	assert_true(strstr(err.file, "character.bvh") != NULL);
+	snprintf(c.motion[2].clip, sizeof(c.motion[2].clip), "motions/nope.bvh");
+	assert_int_not_equal(ctl_model_load(&m, &c, "data", &err), GP_OK);
+	assert_null(m);
+	assert_string_equal(err.key, "motion.step_back.clip");
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_rest),
+		cmocka_unit_test(test_hand_modes_both_ways),
+		cmocka_unit_test(test_finger_hysteresis),
+		cmocka_unit_test(test_toggle_switching),
+		cmocka_unit_test(test_arm_follows_hand),
+		cmocka_unit_test(test_one_leg_rule),
+		cmocka_unit_test(test_sync_mirrors_opposite_leg),
+		cmocka_unit_test(test_feet_never_below_floor),
+		cmocka_unit_test(test_absent_and_lost_glove),
+		cmocka_unit_test(test_waist_engage_and_release),
+		cmocka_unit_test(test_waist_release_apart_eases_to_neutral),
+		cmocka_unit_test(test_waist_pelvis_follows_feet_planted),
+		cmocka_unit_test(test_table1_rows),
+		cmocka_unit_test(test_cancel_inside_window),
+		cmocka_unit_test(test_cancel_after_window),
+		cmocka_unit_test(test_rearm_after_return),
+		cmocka_unit_test(test_walk_repeats_without_pop),
+		cmocka_unit_test(test_arm_over_walk),
+		cmocka_unit_test(test_no_arm_over_step),
+		cmocka_unit_test(test_fingers_curl),
+		cmocka_unit_test(test_deterministic),
+		cmocka_unit_test(test_load_errors),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
