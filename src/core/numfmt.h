@@ -1,0 +1,17 @@
+/* numfmt.h - fixed-point number text that is the same on every machine and in every
+ * locale: the trace writer and the headless JSON output both print numbers through it. */
+#ifndef GP_NUMFMT_H
+#define GP_NUMFMT_H
+
+#define NUMFMT_MAX 32 /* bytes numfmt_fixed may write */
+
+/* Write v rounded to `decimals` (0..9) places with trailing zeros and a trailing point
+ * dropped ("0.5", "2", "-0.25"); a value that rounds to zero prints "0", never "-0".
+ * No NUL is written; returns the length (<= NUMFMT_MAX).  The rounding is v * 10^decimals
+ * rounded half away from zero in double precision, so it is bit-for-bit reproducible on
+ * IEEE-754 machines.  Magnitudes whose scaled value passes 2^62 print as integers (their
+ * fraction is below a double's resolution at that size anyway).  A NaN or infinity prints
+ * "null" (the JSON spelling; the trace writer refuses such values before formatting). */
+int numfmt_fixed(char *buf, double v, int decimals);
+
+#endif

@@ -1,0 +1,377 @@
+/* test_trace.c - the trace reader and writer (src/core/trace.c): valid traces, every error
+ * of trace.md §6 with its line, column and message, and the writer's round trip. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "core/ctl.h"
+#include "core/trace.h"
+
+#define HDR "glovepup-trace 1\n"
+#define S0 " 0.1 1.2 0.3 10 -20 30 0 0.5 1 0.25 0\n"
+
+static void
+parse_ok(const char *text, struct trace *t)
+{
+	struct gp_error err;
+	int rc = trace_parse(text, strlen(text), "t.trace", t, &err);
+
+	if (rc != 0)
+		print_message("unexpected error: %d:%d: %s\n", err.line, err.col, err.msg);
+	assert_int_equal(rc, 0);
+}
+
+/* The parse must fail at line:col with msg containing want. */
+static void
+parse_err_n(const char *text, size_t len, int line, int col, const char *want)
+{
+	struct trace t;
+	struct gp_error err;
+	char buf[512];
+	int rc = trace_parse(text, len, "bad.trace", &t, &err);
+
+	assert_true(rc < 0);
+	gp_error_format(&err, buf, sizeof(buf));
+	if (err.line != line || err.col != col || strstr(err.msg, want) == NULL)
+		print_message("got '%s', want %d:%d '%s'\n", buf, line, col, want);
+	assert_string_equal(err.file, "bad.trace");
+	assert_int_equal(err.line, line);
+	assert_int_equal(err.col, col);
+	assert_non_null(strstr(err.msg, want));
+	assert_int_equal(t.nrec, 0);
+	assert_null(t.rec);
+}
+
+static void
+parse_err(const char *text, int line, int col, const char *want)
+{
+	parse_err_n(text, strlen(text), line, col, want);
+}
+
+static void
+test_samples(void **state)
+{
+	struct trace t;
+
+	(void)state;
+	parse_ok(HDR "# comment\n\n0 L" S0 "\t0   R 0 0 0 90 0 0 1 1 1 1 1 5  # both\n"
+	    "0.5 R lost\n1 R 0 0 0 0 0 0 0 0 0 0 0\n", &t);
+	assert_int_equal(t.nrec, 4);
+	assert_int_equal(t.rec[0].s.side, GLOVE_L);
+	assert_int_equal(t.rec[0].line, 4);
+	assert_true(t.rec[0].s.pos[1] == 1.2f);
+	assert_true(fabsf(t.rec[0].s.ypr[0] - 0.174532925f) < 1e-6f);
+	assert_true(t.rec[0].s.bend[2] == 1.0f);
+	assert_int_equal(t.rec[0].s.flags, GLOVE_TRACKED);
+	assert_int_equal(t.rec[1].s.buttons, 5);
+	/* lost holds the previous values with the lost flags */
+	assert_int_equal(t.rec[2].s.flags, GLOVE_POS_LOST | GLOVE_ORI_LOST);
+	assert_true(t.rec[2].s.bend[0] == 1.0f);
+	assert_true(t.rec[2].s.t == 0.5);
+	assert_true(t.last_sample == 1.0);
+	trace_free(&t);
+}
+
+static void
+test_line_ends_and_raw(void **state)
+{
+	struct trace t;
+
+	(void)state;
+	parse_ok("glovepup-trace 1\r\n0 L" " 0 0 0 0 0 0 0 0 0 0 0\r\n0.1 L p5 00ff1A\r\n"
+	    "# no newline after a comment is fine", &t);
+	assert_int_equal(t.nrec, 1);
+	assert_int_equal(t.nraw, 1);
+	assert_string_equal(t.raw[0].kind, "p5");
+	assert_int_equal(t.raw[0].len, 3);
+	assert_int_equal(t.raw[0].data[2], 0x1a);
+	assert_true(t.last_sample == 0.1);
+	trace_free(&t);
+	/* UTF-8 in comments and @meta values is text, not garbage */
+	parse_ok(HDR "# caf\xc3\xa9 \xe2\x9c\x8b\n@meta note=\"gr\xc3\xbc\xc3\x9f dich\" rate=60\n", &t);
+	assert_string_equal(trace_meta_get(&t, "note"), "gr\xc3\xbc\xc3\x9f dich");
+	assert_string_equal(trace_meta_get(&t, "rate"), "60");
+	assert_null(trace_meta_get(&t, "device"));
+	trace_free(&t);
+}
+
+static void
+test_directives(void **state)
+{
+	struct trace t;
+	const struct trace_assert *a;
+
+	(void)state;
+	parse_ok(HDR "@config fingers.bend_on = 0.7   # comment\n@config motion.walk.when=z > 0.3\n"
+	    "@expect 1.5 control=waist L=sync R=none active_leg=R motion=walk playback=backward\n"
+	    "@expect 0.5..2.25 joint.RightHand=0.35,1.30,-.4~0.05 waist=0,0.7,0~0 root=1,2,3~1e-2\n",
+	    &t);
+	assert_int_equal(t.nconfig, 2);
+	assert_string_equal(t.config[0].key, "fingers.bend_on");
+	assert_string_equal(t.config[0].value, "0.7");
+	assert_int_equal(t.config[0].key_col, 9);
+	assert_string_equal(t.config[1].value, "z > 0.3");
+	assert_int_equal(t.nexpect, 2);
+	assert_int_equal(t.nassert, 9);
+	assert_false(t.expect[0].range);
+	assert_true(t.expect[0].t0 == 1.5 && t.expect[0].t1 == 1.5);
+	assert_true(t.expect[1].range);
+	assert_true(t.expect[1].t0 == 0.5 && t.expect[1].t1 == 2.25);
+	assert_true(t.last_expect == 2.25);
+	a = t.assert;
+	assert_int_equal(a[0].kind, TA_CONTROL);
+	assert_int_equal(a[0].ival, CTL_WAIST);
+	assert_int_equal(a[1].kind, TA_HAND);
+	assert_int_equal(a[1].side, GLOVE_L);
+	assert_int_equal(a[1].ival, HAND_SYNC);
+	assert_int_equal(a[2].ival, HAND_NONE);
+	assert_int_equal(a[3].ival, 1);
+	assert_string_equal(a[4].name, "walk");
+	assert_int_equal(a[5].ival, PLAY_BACKWARD);
+	assert_int_equal(a[6].kind, TA_JOINT);
+	assert_string_equal(a[6].name, "RightHand");
+	assert_int_equal(a[6].name_col, 25);
+	assert_true(a[6].v[2] == -0.4 && a[6].tol == 0.05);
+	assert_string_equal(a[6].text, "joint.RightHand=0.35,1.30,-.4~0.05");
+	assert_int_equal(a[7].kind, TA_WAIST);
+	assert_int_equal(a[8].kind, TA_ROOT);
+	assert_true(a[8].tol == 0.01);
+	trace_free(&t);
+}
+
+static void
+test_first_line_errors(void **state)
+{
+	(void)state;
+	parse_err("", 1, 1, "empty file");
+	parse_err("glovepup-trace 2\n", 1, 16, "trace version 2 is newer than this glovepup "
+	    "(reads version 1)");
+	parse_err("glovepup-trace 0\n", 1, 16, "unsupported trace version '0'");
+	parse_err("glovepup-trace 1.5\n", 1, 16, "unsupported trace version '1.5'");
+	parse_err("0 L" S0, 1, 1, "first line must be exactly 'glovepup-trace 1'");
+	parse_err("# glovepup-trace 1\n", 1, 1, "not a glovepup trace");
+	parse_err(" glovepup-trace 1\n", 1, 1, "not a glovepup trace");
+}
+
+static void
+test_field_errors(void **state)
+{
+	(void)state;
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0\n", 2, 24, "wrong field count: 12 fields");
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 0 0 9\n", 2, 29, "wrong field count: 15 fields");
+	parse_err(HDR "0 L lost 1\n", 2, 10, "a lost line has 3");
+	parse_err(HDR "0 L p5\n", 2, 7, "a raw line has 4");
+	parse_err(HDR "0 X" S0, 2, 3, "unknown hand 'X' (expected L or R)");
+	parse_err(HDR "0 l" S0, 2, 3, "unknown hand 'l'");
+	parse_err(HDR "0 L gone\n", 2, 5, "unknown sample kind 'gone'");
+	parse_err(HDR "0 L p5 0g\n", 2, 9, "not a hex digit");
+	parse_err(HDR "0 L p5 abc\n", 2, 8, "even number of hex digits");
+}
+
+static void
+test_number_errors(void **state)
+{
+	(void)state;
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 1.5 0 0 0\n", 2, 19, "index bend 1.5 outside [0, 1]");
+	parse_err(HDR "0 L 0 0 0 0 0 0 -0.01 0 0 0 0\n", 2, 17, "thumb bend -0.01 outside");
+	parse_err(HDR "0 L 0 nan 0 0 0 0 0 0 0 0 0\n", 2, 7, "y: NaN and infinity are not");
+	parse_err(HDR "0 L 0 0 0 -inf 0 0 0 0 0 0 0\n", 2, 11, "yaw: NaN and infinity");
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 NaN\n", 2, 25, "pinky: NaN and infinity");
+	parse_err(HDR "0 L 1e999 0 0 0 0 0 0 0 0 0 0\n", 2, 5, "out of range");
+	parse_err(HDR "0 L 0 0 1e5 0 0 0 0 0 0 0 0\n", 2, 9, "z outside");
+	parse_err(HDR "0 L 0,5 0 0 0 0 0 0 0 0 0 0\n", 2, 6, "x: malformed number '0,5'");
+	parse_err(HDR "x L" S0, 2, 1, "time: malformed number 'x'");
+	parse_err(HDR "-1 L" S0, 2, 1, "time -1 is negative");
+	parse_err(HDR "90000 L" S0, 2, 1, "past the limit");
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 0 8\n", 2, 27, "buttons must be an integer");
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 0 1.5\n", 2, 27, "buttons must be an integer");
+}
+
+static void
+test_time_backwards(void **state)
+{
+	(void)state;
+	parse_err(HDR "1 L" S0 "1 R" S0 "0.5 L lost\n", 4, 1,
+	    "time going backwards: 0.5 is before the previous sample's 1 (line 3)");
+	parse_err(HDR "2 L" S0 "1.999 R p5 00\n", 3, 1, "time going backwards");
+}
+
+static void
+test_directive_errors(void **state)
+{
+	(void)state;
+	parse_err(HDR "@exepct 1 control=waist\n", 2, 1, "unknown directive '@exepct'");
+	parse_err(HDR "  @\n", 2, 3, "unknown directive '@'");
+	parse_err(HDR "@config fingers = 1\n", 2, 9, "malformed @config");
+	parse_err(HDR "@config fingers.bend_on 0.7\n", 2, 25, "expected '='");
+	parse_err(HDR "@config fingers.bend_on =  # none\n", 2, 28, "missing value");
+	parse_err(HDR "@meta\n", 2, 6, "malformed @meta");
+	parse_err(HDR "@meta device\n", 2, 7, "expected key=value");
+	parse_err(HDR "@meta note=\"open\n", 2, 12, "unterminated quote");
+}
+
+static void
+test_assertion_errors(void **state)
+{
+	(void)state;
+	parse_err(HDR "@expect 1\n", 2, 10, "malformed @expect");
+	parse_err(HDR "@expect control=waist\n", 2, 22, "malformed @expect");
+	parse_err(HDR "@expect 2..1 control=waist\n", 2, 9, "range ends before it starts");
+	parse_err(HDR "@expect 1 control=wiast\n", 2, 19,
+	    "malformed assertion 'control=wiast': expected one of position, waist, motion");
+	parse_err(HDR "@expect 1 L=foot\n", 2, 13, "expected one of leg, arm, sync, none");
+	parse_err(HDR "@expect 1 active_leg=left\n", 2, 22, "expected one of L, R, none");
+	parse_err(HDR "@expect 1 playback=reverse\n", 2, 20, "expected one of none, forward");
+	parse_err(HDR "@expect 1 speed=3\n", 2, 11, "malformed assertion 'speed=3': unknown name");
+	parse_err(HDR "@expect 1 control\n", 2, 11, "expected name=value");
+	parse_err(HDR "@expect 1 motion=\n", 2, 18, "missing name");
+	parse_err(HDR "@expect 1 joint.=0,0,0~1\n", 2, 17, "missing name");
+	parse_err(HDR "@expect 1 waist=0,0.7~0.1\n", 2, 22, "expected <x>,<y>,<z>~<tol>");
+	parse_err(HDR "@expect 1 waist=0,0.7,0\n", 2, 24, "expected <x>,<y>,<z>~<tol>");
+	parse_err(HDR "@expect 1 root=0,0.7,0~nan\n", 2, 24, "NaN and infinity");
+	parse_err(HDR "@expect 1 root=0,0.7,0~-1\n", 2, 16, "tolerance must not be negative");
+	parse_err(HDR "@expect 1 joint.Left+Hand=0,0,0~1\n", 2, 21, "a name holds");
+}
+
+static void
+test_limits_and_bytes(void **state)
+{
+	char *big = malloc(TRACE_LINE_MAX + 64);
+	size_t n;
+
+	(void)state;
+	n = (size_t)sprintf(big, HDR "#");
+	memset(big + n, 'x', TRACE_LINE_MAX);
+	n += TRACE_LINE_MAX;
+	big[n++] = '\n';
+	parse_err_n(big, n, 2, TRACE_LINE_MAX + 1, "line too long (the limit is 4096 bytes)");
+	/* exactly the limit is fine, CR excluded */
+	memcpy(big + n - 3, "\r\n", 2);
+	{
+		struct trace t;
+
+		parse_ok(HDR "# x\n", &t);
+		trace_free(&t);
+	}
+	free(big);
+	parse_err_n(HDR "0 L 0\0 0 0 0 0 0 0 0 0 0 0\n", sizeof(HDR "0 L 0\0 0 0 0 0 0 0 0 0 0 0\n")
+	    - 1, 2, 6, "binary data: NUL byte");
+	parse_err(HDR "# \xff\xfe\n", 2, 3, "binary data: invalid UTF-8 byte 0xff");
+	parse_err(HDR "# \xc0\xaf overlong\n", 2, 3, "invalid UTF-8 byte 0xc0");
+	parse_err(HDR "# \xed\xa0\x80 surrogate\n", 2, 3, "invalid UTF-8 byte 0xed");
+	parse_err(HDR "# \xe2\x9c cut\n", 2, 3, "invalid UTF-8");
+	parse_err(HDR "0 L 0\x01" S0, 2, 6, "control character 0x01");
+	parse_err(HDR "0 L 0\r0" S0, 2, 6, "control character 0x0d");
+	parse_err("\x7f" "ELF\x02\x01\x01\n", 1, 1, "control character 0x7f");
+}
+
+static void
+test_truncated(void **state)
+{
+	(void)state;
+	/* a record killed mid-write: no newline at the end */
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 0\n0.1 L 0 0 0 0 0 0 0 0 0 0 0.4", 3, 30,
+	    "truncated file");
+	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 0\n0.1 L 0.2", 3, 10, "truncated file");
+	parse_err("glovepup-trace 1", 1, 17, "truncated file");
+	parse_err("glovepup-tr", 1, 12, "truncated file");
+}
+
+static void
+test_writer_roundtrip(void **state)
+{
+	struct glove_sample s, z;
+	struct trace t;
+	char buf[1024];
+	int n, o;
+
+	(void)state;
+	memset(&s, 0, sizeof(s));
+	s.side = GLOVE_R;
+	s.t = 1.0 / 60.0;
+	s.pos[0] = -0.1234567f;
+	s.pos[1] = 1.5f;
+	s.pos[2] = -0.0000001f;
+	s.ypr[0] = 0.5f;
+	s.ypr[1] = -3.0f;
+	s.bend[1] = 0.75f;
+	s.bend[4] = 1.0f;
+	s.buttons = 6;
+	s.flags = GLOVE_TRACKED;
+	o = trace_format_header(buf, sizeof(buf));
+	n = trace_format_sample(buf + o, sizeof(buf) - (size_t)o, &s);
+	assert_true(n > 0);
+	buf[o + n] = '\0';
+	assert_string_equal(buf + o, "0.016667 R -0.123457 1.5 0 28.6479 -171.8873 0 0 0.75 0 0 1 6\n");
+	o += n;
+	z = s;
+	z.side = GLOVE_L;
+	z.flags = GLOVE_POS_LOST;
+	o += trace_format_sample(buf + o, sizeof(buf) - (size_t)o, &z);
+	o += trace_format_raw(buf + o, sizeof(buf) - (size_t)o, GLOVE_L, 2.0, "p5 0aff");
+	buf[o] = '\0';
+	assert_non_null(strstr(buf, "0.016667 L lost\n2 L p5 0aff\n"));
+	parse_ok(buf, &t);
+	assert_int_equal(t.nrec, 2);
+	assert_int_equal(t.nraw, 1);
+	assert_true(fabsf(t.rec[0].s.pos[0] - s.pos[0]) < 1e-6f);
+	assert_true(fabsf(t.rec[0].s.ypr[1] - s.ypr[1]) < 1e-5f);
+	assert_true(t.rec[0].s.bend[1] == 0.75f);
+	assert_int_equal(t.rec[0].s.buttons, 6);
+	trace_free(&t);
+	/* too small a buffer, and values the reader could not take back */
+	assert_int_equal(trace_format_sample(buf, 20, &s), -1);
+	s.pos[0] = NAN;
+	assert_int_equal(trace_format_sample(buf, sizeof(buf), &s), -1);
+}
+
+static void
+test_numfmt(void **state)
+{
+	char b[NUMFMT_MAX + 1];
+
+	(void)state;
+#define NF(v, d, want) do { b[numfmt_fixed(b, (v), (d))] = '\0'; assert_string_equal(b, want); } while (0)
+	NF(0.0, 6, "0");
+	NF(-0.0, 6, "0");
+	NF(-0.0000004, 6, "0");
+	NF(1.0 / 60.0, 6, "0.016667");
+	NF(0.95, 6, "0.95");
+	NF(-2.5, 6, "-2.5");
+	NF(100.0, 6, "100");
+	NF(0.000001, 6, "0.000001");
+	NF(0.0000005, 6, "0.000001");
+	NF(123456.789, 2, "123456.79");
+	NF(7.0, 0, "7");
+	NF(1e300, 6, "4611686018427387904");
+	NF(NAN, 6, "null");
+#undef NF
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_samples),
+		cmocka_unit_test(test_line_ends_and_raw),
+		cmocka_unit_test(test_directives),
+		cmocka_unit_test(test_first_line_errors),
+		cmocka_unit_test(test_field_errors),
+		cmocka_unit_test(test_number_errors),
+		cmocka_unit_test(test_time_backwards),
+		cmocka_unit_test(test_directive_errors),
+		cmocka_unit_test(test_assertion_errors),
+		cmocka_unit_test(test_limits_and_bytes),
+		cmocka_unit_test(test_truncated),
+		cmocka_unit_test(test_writer_roundtrip),
+		cmocka_unit_test(test_numfmt),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
