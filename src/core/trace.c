@@ -492,6 +492,31 @@ lookup(const char *const *vals, const char *s, int len)
 	return -1;
 }
 
+const char *
+trace_value_name(int kind, int ival)
+{
+	const char *const *vals;
+	int n;
+
+	switch (kind) {
+	case TA_CONTROL:
+		vals = family_vals, n = 3;
+		break;
+	case TA_HAND:
+		vals = hand_vals, n = 4;
+		break;
+	case TA_ACTIVE_LEG:
+		vals = leg_vals, n = 3, ival++;
+		break;
+	case TA_PLAYBACK:
+		vals = playback_vals, n = 3;
+		break;
+	default:
+		return "?";
+	}
+	return ival >= 0 && ival < n ? vals[ival] : "?";
+}
+
 static int
 bad_assert(struct parser *p, const struct trace_assert *a, int col, const char *why)
 {

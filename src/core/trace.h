@@ -115,6 +115,11 @@ void trace_free(struct trace *t);
 /* The value of a @meta key, or NULL. */
 const char *trace_meta_get(const struct trace *t, const char *key);
 
+/* The name an assertion's value has in a trace ("waist", "sync", "L", "backward") for the
+ * kinds TA_CONTROL, TA_HAND, TA_ACTIVE_LEG and TA_PLAYBACK with the ival encoding above;
+ * "?" for anything else. */
+const char *trace_value_name(int kind, int ival);
+
 /* Line formatters for the writer (glovepup record, tests).  Each writes one complete line,
  * newline included, into buf and returns its length, or -1 when n is too small.  Numbers
  * are formatted by numfmt_fixed: times and positions with 6 decimals, angles (degrees)

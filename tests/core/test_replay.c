@@ -1,0 +1,231 @@
+/* test_replay.c - replay semantics (src/core/replay.c) with a recording stand-in for the
+ * control core: frame times, sample-and-hold, absent and lost gloves, expectations at the
+ * first frame >= t and over ranges, and the name checks done at replay time. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "core/replay.h"
+
+struct fake {
+	long frames;
+	double t;
+	int absent_l_frames;
+	double last_lt;           /* time of the held left sample at the last frame */
+	unsigned r_flags[128];
+	int r_present[128];
+};
+
+/* Stands in for ctl_step: reports presence as the hand mode and time as the waist. */
+static void
+fake_step(void *ctx, const struct glove_sample *const glove[2], double dt,
+    struct ctl_pose *pose, struct ctl_view *view)
+{
+	struct fake *f = ctx;
+
+	f->frames++;
+	f->t += dt;
+	memset(view, 0, sizeof(*view));
+	view->t = f->t;
+	view->motion_name = f->frames >= 40 ? "walk" : "none";
+	view->family = f->frames >= 30 ? CTL_WAIST : CTL_POSITION;
+	view->active_leg = -1;
+	for (int i = 0; i < 2; i++)
+		view->hand[i] = glove[i] == NULL ? HAND_NONE :
+		    (glove[i]->flags & GLOVE_POS_LOST) ? HAND_ARM : HAND_LEG;
+	if (glove[0] == NULL)
+		f->absent_l_frames++;
+	else
+		f->last_lt = glove[0]->t;
+	if (f->frames < 128) {
+		f->r_present[f->frames] = glove[1] != NULL;
+		f->r_flags[f->frames] = glove[1] != NULL ? glove[1]->flags : 0;
+	}
+	view->waist[0] = (float)f->t;
+	pose->n = 2;
+	memset(pose->wpos, 0, sizeof(pose->wpos));
+	pose->wpos[1][0] = (float)f->frames;
+}
+
+static struct skel sk;
+static struct gp_config cfg;
+
+static int
+setup(void **state)
+{
+	(void)state;
+	assert_int_equal(skel_alloc(&sk, 3), 0);
+	strcpy(sk.name[0], "Hips");
+	strcpy(sk.name[1], "RightHand");
+	strcpy(sk.name[2], "RightHand_End");
+	sk.parent[0] = -1;
+	sk.parent[1] = 0;
+	sk.parent[2] = 1;
+	sk.is_end[2] = 1;
+	memset(&cfg, 0, sizeof(cfg));
+	cfg.replay_rate = 60;
+	cfg.nmotions = 2;
+	strcpy(cfg.motion[0].name, "walk");
+	strcpy(cfg.motion[1].name, "jump");
+	return 0;
+}
+
+static int
+teardown(void **state)
+{
+	(void)state;
+	skel_free(&sk);
+	return 0;
+}
+
+static void
+load(const char *text, struct trace *t)
+{
+	struct gp_error err;
+
+	assert_int_equal(trace_parse(text, strlen(text), "r.trace", t, &err), 0);
+}
+
+static const char semantics[] =
+    "glovepup-trace 1\n"
+    "0.1 L 0 0 0 0 0 0 0 0 0 0 0\n"
+    "0.25 R 0 0 0 0 0 0 0 0 0 0 0\n"
+    "0.5 L 0 0 0 0 0 0 0 0 0 0 0\n"
+    "0.75 R lost\n"
+    "@expect 0.09 L=none R=none\n"              /* fails: frame 6 (t 0.1) has L */
+    "@expect 0.05 L=none\n"                     /* frame 3: before L's first sample */
+    "@expect 0.2 R=none\n"
+    "@expect 0.25 R=leg control=position\n"     /* frame 15: the 0.25 sample is fed */
+    "@expect 0.1..0.48 control=position L=leg\n"
+    "@expect 0.5 control=waist\n"               /* frame 30 */
+    "@expect 0.75..0.8 R=arm\n"
+    "@expect 1 joint.RightHand=60,0,0~0.001 motion=walk waist=1,0,0~1e-6\n"
+    "@expect 0.3 R=sync motion=walk\n";         /* two failures */
+
+static void
+test_semantics(void **state)
+{
+	struct trace t;
+	struct replay r;
+	struct fake f;
+	struct ctl_pose pose;
+	struct ctl_view view;
+	struct gp_error err;
+	int passed, failed;
+
+	(void)state;
+	load(semantics, &t);
+	assert_int_equal(replay_init(&r, &t, &sk, &cfg, 1, &err), 0);
+	assert_int_equal(r.nframes, 60);
+	assert_true(fabs(replay_time(&r, 1) - 1.0 / 60) < 1e-15);
+	memset(&f, 0, sizeof(f));
+	while (replay_frame(&r, fake_step, &f, &pose, &view))
+		;
+	assert_int_equal(f.frames, 60);
+	assert_int_equal(f.absent_l_frames, 5);     /* frames 1-5, t < 0.1 */
+	assert_true(f.last_lt == 0.5);              /* held after its last sample */
+	assert_int_equal(f.r_present[14], 0);
+	assert_int_equal(f.r_present[15], 1);
+	assert_int_equal(f.r_flags[44], GLOVE_TRACKED);
+	assert_int_equal(f.r_flags[45], GLOVE_POS_LOST | GLOVE_ORI_LOST);
+	replay_summary(&r, &passed, &failed);
+	assert_int_equal(failed, 3);
+	assert_int_equal(passed, 12);
+	/* @expect 0.09 L=none fails: frame 6 (t 0.1) is the first >= 0.09, and L is there */
+	assert_int_equal(r.res[0].failed, 1);
+	assert_string_equal(r.res[0].got, "leg");
+	assert_true(fabs(r.res[0].t - 0.1) < 1e-12);
+	assert_int_equal(r.res[1].failed, 0);
+	assert_int_equal(r.res[6].checked, 23);     /* frames 6..28 */
+	assert_int_equal(r.res[6].failed, 0);
+	assert_int_equal(r.res[13].failed, 1);
+	assert_string_equal(r.res[13].got, "leg");
+	assert_int_equal(r.res[14].failed, 1);      /* motion=walk at 0.3: frame 18 < 40 */
+	assert_string_equal(r.res[14].got, "none");
+	assert_int_equal(r.res[12].failed, 0);
+	replay_free(&r);
+	trace_free(&t);
+}
+
+static void
+expect_init_error(const char *text, int line, int col, const char *want)
+{
+	struct trace t;
+	struct replay r;
+	struct gp_error err;
+
+	load(text, &t);
+	assert_true(replay_init(&r, &t, &sk, &cfg, 1, &err) < 0);
+	if (strstr(err.msg, want) == NULL || err.line != line || err.col != col)
+		print_message("got %d:%d %s\n", err.line, err.col, err.msg);
+	assert_string_equal(err.file, "r.trace");
+	assert_int_equal(err.line, line);
+	assert_int_equal(err.col, col);
+	assert_non_null(strstr(err.msg, want));
+	trace_free(&t);
+}
+
+static void
+test_name_errors(void **state)
+{
+	(void)state;
+	expect_init_error("glovepup-trace 1\n@expect 1 joint.RightHnad=0,0,0~1\n", 2, 17,
+	    "unknown joint name 'RightHnad' (did you mean 'RightHand'?)");
+	expect_init_error("glovepup-trace 1\n\n@expect 1 root=0,0,0~1 joint.Tail=0,0,0~1\n", 3,
+	    30, "unknown joint name 'Tail'");
+	expect_init_error("glovepup-trace 1\n@expect 1 joint.RightHand_End=0,0,0~1\n", 2, 17,
+	    "unknown joint name");
+	expect_init_error("glovepup-trace 1\n@expect 1 motion=wlak\n", 2, 18,
+	    "unknown motion name 'wlak' (expected none or one of the motion table: walk, jump)");
+	expect_init_error("glovepup-trace 1\n@expect 0.501..0.51 control=waist\n", 2, 9,
+	    "holds no frame at 60 Hz");
+}
+
+static void
+test_empty_and_rate(void **state)
+{
+	struct trace t;
+	struct replay r;
+	struct fake f;
+	struct ctl_pose pose;
+	struct ctl_view view;
+	struct gp_error err;
+	int passed, failed;
+
+	(void)state;
+	load("glovepup-trace 1\n@expect 0 L=none R=none\n", &t);
+	cfg.replay_rate = 100;
+	assert_int_equal(replay_init(&r, &t, &sk, &cfg, 1, &err), 0);
+	assert_int_equal(r.nframes, 1);
+	memset(&f, 0, sizeof(f));
+	assert_int_equal(replay_frame(&r, fake_step, &f, &pose, &view), 1);
+	assert_int_equal(replay_frame(&r, fake_step, &f, &pose, &view), 0);
+	assert_true(fabs(f.t - 0.01) < 1e-15);
+	replay_summary(&r, &passed, &failed);
+	assert_int_equal(passed, 2);
+	assert_int_equal(failed, 0);
+	replay_free(&r);
+	cfg.replay_rate = 0;
+	assert_true(replay_init(&r, &t, &sk, &cfg, 1, &err) < 0);
+	assert_non_null(strstr(err.msg, "replay.rate"));
+	cfg.replay_rate = 60;
+	trace_free(&t);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_semantics),
+		cmocka_unit_test(test_name_errors),
+		cmocka_unit_test(test_empty_and_rate),
+	};
+
+	return cmocka_run_group_tests(tests, setup, teardown);
+}
