@@ -33,7 +33,7 @@ struct parser {
 	struct gp_error *err;
 	const char *line;          /* start of the current line */
 	int lineno;
-	size_t cap_rec, cap_raw, cap_expect, cap_assert, cap_config, cap_meta;
+	size_t cap_rec, cap_raw, cap_text, cap_expect, cap_assert, cap_config, cap_meta;
 	double last_t;             /* time of the previous sample line */
 	int last_t_line;
 	struct glove_sample held[2]; /* the latest sample per hand, for `lost` lines */
@@ -405,33 +405,55 @@ hex_val(char c)
 }
 
 static int
-parse_raw(struct parser *p, const struct field *f)
+check_hex(struct parser *p, const struct field *h)
 {
-	struct trace *t = p->t;
-	struct trace_raw *r;
-	const struct field *h = &f[3];
-	double tm;
-	int side, rc;
-
-	if (h->len == 0 || h->len % 2 != 0 || h->len > 2 * TRACE_RAW_MAX)
+	if (h->len % 2 != 0 || h->len > 2 * TRACE_RAW_MAX)
 		return perr(p, GP_EPARSE, h->col, "raw p5 report: expected an even number of hex "
 		    "digits, 2 to 512");
 	for (int i = 0; i < h->len; i++)
 		if (hex_val(h->s[i]) < 0)
 			return perr(p, GP_EPARSE, h->col + i, "raw p5 report: not a hex digit");
+	return 0;
+}
+
+static int
+parse_raw(struct parser *p, const struct field *f, int nf)
+{
+	struct trace *t = p->t;
+	struct trace_raw *r;
+	double tm;
+	int side, rc, len;
+
+	if (nf > 3 + TRACE_RAW_TOKENS)
+		return perr(p, GP_ELIMIT, f[3 + TRACE_RAW_TOKENS].col, "too many reports on a raw "
+		    "line (the limit is %d)", TRACE_RAW_TOKENS);
+	for (int i = 3; i < nf; i++)
+		if ((rc = check_hex(p, &f[i])) != 0)
+			return rc;
 	if ((rc = parse_t_hand(p, f, &tm, &side)) != 0)
 		return rc;
 	if ((rc = grow(p, (void **)&t->raw, &p->cap_raw, t->nraw, sizeof(*t->raw))) != 0)
 		return rc;
+	len = f[nf - 1].col + f[nf - 1].len - f[3].col;
+	while (t->nrawtext + (size_t)len >= p->cap_text) {
+		char *q = realloc(t->rawtext, p->cap_text != 0 ? p->cap_text * 2 : 4096);
+
+		if (q == NULL)
+			return gp_error_set(p->err, GP_ENOMEM, t->name, p->lineno, 0, "out of memory");
+		t->rawtext = q;
+		p->cap_text = p->cap_text != 0 ? p->cap_text * 2 : 4096;
+	}
 	r = &t->raw[t->nraw++];
 	memset(r, 0, sizeof(*r));
 	r->t = tm;
 	r->side = side;
 	r->line = p->lineno;
+	r->col = f[3].col;
 	field_copy(r->kind, sizeof(r->kind), f[2].s, f[2].len);
-	r->len = h->len / 2;
-	for (int i = 0; i < r->len; i++)
-		r->data[i] = (unsigned char)(hex_val(h->s[2 * i]) << 4 | hex_val(h->s[2 * i + 1]));
+	r->off = t->nrawtext;
+	r->len = len;
+	memcpy(t->rawtext + t->nrawtext, f[3].s, (size_t)len);
+	t->nrawtext += (size_t)len;
 	t->last_sample = tm;
 	return 0;
 }
@@ -455,15 +477,15 @@ parse_record(struct parser *p, const struct field *f, int nf, size_t content_len
 		return perr(p, GP_EPARSE, f[3].col,
 		    "wrong field count: %s fields, a lost line has 3 (t hand lost)", n);
 	}
-	if (nf >= 3 && nf <= 4 && is_word(&f[2])) {
+	if (nf >= 3 && field_is(&f[2], "p5")) {
+		if (nf >= 4)
+			return parse_raw(p, f, nf);
+		return perr(p, GP_EPARSE, (int)content_len + 1,
+		    "wrong field count: 3 fields, a raw line has 4 or more (t hand p5 hex...)");
+	}
+	if (nf >= 3 && nf != 13 && nf != 14 && is_word(&f[2])) {
 		char tok[48];
 
-		if (field_is(&f[2], "p5")) {
-			if (nf == 4)
-				return parse_raw(p, f);
-			return perr(p, GP_EPARSE, (int)content_len + 1,
-			    "wrong field count: 3 fields, a raw line has 4 (t hand p5 hex)");
-		}
 		field_copy(tok, sizeof(tok), f[2].s, f[2].len);
 		return perr(p, GP_EPARSE, f[2].col, "unknown sample kind '%s' (expected a "
 		    "number, 'lost' or the raw kind 'p5')", tok);
@@ -1000,6 +1022,7 @@ trace_free(struct trace *t)
 {
 	free(t->rec);
 	free(t->raw);
+	free(t->rawtext);
 	free(t->expect);
 	free(t->assert);
 	free(t->config);
@@ -1083,16 +1106,20 @@ trace_format_sample(char *buf, size_t n, const struct glove_sample *s)
 }
 
 int
-trace_format_raw(char *buf, size_t n, int side, double t, const char *raw)
+trace_format_raw(char *buf, size_t n, int side, double t, const char *kind,
+    const char *hex)
 {
-	size_t o = 0, l = strlen(raw);
+	size_t o = 0, lk = strlen(kind), lh = strlen(hex);
 
-	if (!isfinite(t) || put_num(buf, n, &o, t, 6, ' ') != 0 || o + l + 4 > n)
+	if (!isfinite(t) || put_num(buf, n, &o, t, 6, ' ') != 0 || o + lk + lh + 5 > n)
 		return -1;
 	buf[o++] = side == GLOVE_L ? 'L' : 'R';
 	buf[o++] = ' ';
-	memcpy(buf + o, raw, l);
-	o += l;
+	memcpy(buf + o, kind, lk);
+	o += lk;
+	buf[o++] = ' ';
+	memcpy(buf + o, hex, lh);
+	o += lh;
 	buf[o++] = '\n';
 	return (int)o;
 }

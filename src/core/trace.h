@@ -19,6 +19,7 @@
 #define TRACE_MAX_POS 1000.0    /* metres: |x|, |y|, |z| */
 #define TRACE_MAX_ANGLE 1e6     /* degrees: |yaw|, |pitch|, |roll| */
 #define TRACE_RAW_MAX 256       /* bytes of one raw device report (512 hex digits) */
+#define TRACE_RAW_TOKENS 16     /* reports on one raw line */
 #define TRACE_TEXT_MAX 128      /* an assertion's source text, a @meta/@config value */
 #define TRACE_NAME_MAX 64       /* a joint, motion or key name */
 
@@ -30,16 +31,17 @@ struct trace_rec {
 	int line;
 };
 
-/* A raw device line `<t> <hand> <kind> <hex>` (kind "p5": a P5 input report), kept
- * undecoded so a recording can be re-decoded by a newer driver.  Replay uses the decoded
+/* A raw device line `<t> <hand> <kind> <hex> [<hex>...]` (kind "p5": P5 feature and input
+ * reports, one hex token each), kept undecoded so a recording can be re-decoded by a newer
+ * driver (src/input/p5_pipe.h: p5_replay_raw takes the text).  Replay uses the decoded
  * sample lines that `glovepup record` writes beside them. */
 struct trace_raw {
 	double t;
 	int side;
-	int line;
+	int line, col;           /* col: where the payload (the first hex token) starts */
 	char kind[8];
-	int len;                 /* bytes in data */
-	unsigned char data[TRACE_RAW_MAX];
+	size_t off;              /* the payload text is rawtext[off .. off + len) */
+	int len;
 };
 
 enum trace_assert_kind {
@@ -89,6 +91,8 @@ struct trace {
 	size_t nrec;
 	struct trace_raw *raw;
 	size_t nraw;
+	char *rawtext;             /* payloads of the raw lines, not NUL-separated */
+	size_t nrawtext;
 	struct trace_expect *expect;
 	size_t nexpect;
 	struct trace_assert *assert;
@@ -128,7 +132,9 @@ int trace_format_header(char *buf, size_t n);
 int trace_format_sample(char *buf, size_t n, const struct glove_sample *s);
 /* `<t> <hand> lost` */
 int trace_format_lost(char *buf, size_t n, int side, double t);
-/* `<t> <hand> <raw>` where raw is "<kind> <hex>" as a glove source emits it. */
-int trace_format_raw(char *buf, size_t n, int side, double t, const char *raw);
+/* `<t> <hand> <kind> <hex>...`: kind is the source's kind ("p5"), hex the text its emit
+ * callback gave (trace.md §2 raw lines). */
+int trace_format_raw(char *buf, size_t n, int side, double t, const char *kind,
+    const char *hex);
 
 #endif

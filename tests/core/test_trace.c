@@ -85,13 +85,18 @@ test_line_ends_and_raw(void **state)
 
 	(void)state;
 	parse_ok("glovepup-trace 1\r\n0 L" " 0 0 0 0 0 0 0 0 0 0 0\r\n0.1 L p5 00ff1A\r\n"
+	    "0.2 R p5 0c01  09aa\t01ff # features, then a report\n"
 	    "# no newline after a comment is fine", &t);
 	assert_int_equal(t.nrec, 1);
-	assert_int_equal(t.nraw, 1);
+	assert_int_equal(t.nraw, 2);
 	assert_string_equal(t.raw[0].kind, "p5");
-	assert_int_equal(t.raw[0].len, 3);
-	assert_int_equal(t.raw[0].data[2], 0x1a);
-	assert_true(t.last_sample == 0.1);
+	assert_int_equal(t.raw[0].len, 6);
+	assert_int_equal(t.raw[0].col, 10);
+	assert_memory_equal(t.rawtext + t.raw[0].off, "00ff1A", 6);
+	assert_int_equal(t.raw[1].side, GLOVE_R);
+	assert_int_equal(t.raw[1].len, 15);
+	assert_memory_equal(t.rawtext + t.raw[1].off, "0c01  09aa\t01ff", 15);
+	assert_true(t.last_sample == 0.2);
 	trace_free(&t);
 	/* UTF-8 in comments and @meta values is text, not garbage */
 	parse_ok(HDR "# caf\xc3\xa9 \xe2\x9c\x8b\n@meta note=\"gr\xc3\xbc\xc3\x9f dich\" rate=60\n", &t);
@@ -166,7 +171,8 @@ test_field_errors(void **state)
 	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0\n", 2, 24, "wrong field count: 12 fields");
 	parse_err(HDR "0 L 0 0 0 0 0 0 0 0 0 0 0 0 9\n", 2, 29, "wrong field count: 15 fields");
 	parse_err(HDR "0 L lost 1\n", 2, 10, "a lost line has 3");
-	parse_err(HDR "0 L p5\n", 2, 7, "a raw line has 4");
+	parse_err(HDR "0 L p5\n", 2, 7, "a raw line has 4 or more");
+	parse_err(HDR "0 L p5 00 zz\n", 2, 11, "not a hex digit");
 	parse_err(HDR "0 X" S0, 2, 3, "unknown hand 'X' (expected L or R)");
 	parse_err(HDR "0 l" S0, 2, 3, "unknown hand 'l'");
 	parse_err(HDR "0 L gone\n", 2, 5, "unknown sample kind 'gone'");
@@ -314,7 +320,7 @@ test_writer_roundtrip(void **state)
 	z.side = GLOVE_L;
 	z.flags = GLOVE_POS_LOST;
 	o += trace_format_sample(buf + o, sizeof(buf) - (size_t)o, &z);
-	o += trace_format_raw(buf + o, sizeof(buf) - (size_t)o, GLOVE_L, 2.0, "p5 0aff");
+	o += trace_format_raw(buf + o, sizeof(buf) - (size_t)o, GLOVE_L, 2.0, "p5", "0aff");
 	buf[o] = '\0';
 	assert_non_null(strstr(buf, "0.016667 L lost\n2 L p5 0aff\n"));
 	parse_ok(buf, &t);
