@@ -218,6 +218,39 @@ test_empty_and_rate(void **state)
 	trace_free(&t);
 }
 
+static void
+test_config_lines(void **state)
+{
+	struct trace t;
+	struct gp_config c;
+	struct gp_error err;
+
+	(void)state;
+	/* @config applies wherever it stands, in file order */
+	load("glovepup-trace 1\n@expect 1 L=none\n@config fingers.bend_on = 0.7\n"
+	    "@config replay.rate=120\n@config fingers.bend_on = 0.8\n", &t);
+	config_defaults(&c);
+	assert_int_equal(trace_apply_config(&t, &c, &err), 0);
+	assert_true(c.bend_on == 0.8f);
+	assert_true(c.replay_rate == 120.0f);
+	trace_free(&t);
+	load("glovepup-trace 1\n\n@config  fingers.bend_onn = 0.7\n", &t);
+	config_defaults(&c);
+	assert_true(trace_apply_config(&t, &c, &err) < 0);
+	assert_string_equal(err.file, "r.trace");
+	assert_int_equal(err.line, 3);
+	assert_int_equal(err.col, 10);
+	assert_non_null(strstr(err.msg, "unknown key 'fingers.bend_onn'"));
+	assert_non_null(strstr(err.msg, "did you mean 'fingers.bend_on'"));
+	trace_free(&t);
+	load("glovepup-trace 1\n@config fingers.bend_on = high\n", &t);
+	config_defaults(&c);
+	assert_true(trace_apply_config(&t, &c, &err) < 0);
+	assert_int_equal(err.line, 2);
+	assert_true(err.col > 0);
+	trace_free(&t);
+}
+
 int
 main(void)
 {
@@ -225,6 +258,7 @@ main(void)
 		cmocka_unit_test(test_semantics),
 		cmocka_unit_test(test_name_errors),
 		cmocka_unit_test(test_empty_and_rate),
+		cmocka_unit_test(test_config_lines),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
