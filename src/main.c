@@ -9,6 +9,7 @@
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
+	{ "record", cmd_record, "record glove samples as a trace" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };
