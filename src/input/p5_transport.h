@@ -1,0 +1,43 @@
+/* p5_transport.h - the USB HID operations the P5 source needs, as function pointers, so
+ * the driver runs over hidapi-libusb (p5_hid.c) and over a fake transport in tests. */
+#ifndef GP_P5_TRANSPORT_H
+#define GP_P5_TRANSPORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define P5_VID 0x0d7f
+#define P5_PID 0x0100
+#define P5_DATA_INTERFACE 1
+#define P5_DEVPATH_MAX 256
+#define P5_ENUM_MAX 16
+
+struct p5_devinfo {
+	char path[P5_DEVPATH_MAX];  /* hidapi-libusb: "<bus>-<port>[.<port>]:<config>.<iface>" */
+	int interface;              /* USB interface number; the glove data is interface 1 */
+	unsigned release;           /* bcdDevice */
+};
+
+struct p5_transport {
+	void *ctx;
+	/* Fill up to max entries for VID 0x0d7f / PID 0x0100; returns the count or -1. */
+	int (*enumerate)(void *ctx, struct p5_devinfo *out, int max);
+	/* Open by path; NULL on failure (error() then says why). */
+	void *(*open)(void *ctx, const char *path);
+	/* Non-blocking read of one packet: bytes read, 0 when nothing is waiting, -1 when the
+	 * device failed or is gone. */
+	int (*read)(void *ctx, void *dev, uint8_t *buf, size_t n);
+	/* buf[0] = report ID; returns the length including the ID, or -1. */
+	int (*get_feature)(void *ctx, void *dev, uint8_t *buf, size_t n);
+	int (*send_feature)(void *ctx, void *dev, const uint8_t *buf, size_t n);
+	void (*close)(void *ctx, void *dev);
+	/* The last error as text (dev NULL: of enumerate/open); never NULL. */
+	const char *(*error)(void *ctx, void *dev);
+	/* Release the transport itself (hid_exit); may be NULL. */
+	void (*fini)(void *ctx);
+};
+
+/* The hidapi-libusb transport (p5_hid.c).  Returns 0, or -1 when hid_init fails. */
+int p5_hid_transport(struct p5_transport *t);
+
+#endif
