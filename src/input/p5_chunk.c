@@ -52,7 +52,9 @@ chunk_step(struct p5_chunk *c, const uint8_t *data, uint8_t out[P5_REPORT_LEN])
 		c->phase = -1;  /* a chunk was dropped or a report cut short */
 		c->resyncs++;
 	}
-	if (c->phase < 0 && chunk_candidate(c) == (int)p)
+	/* every phase must have been seen P5_CHUNK_LOCK times before one can be unique */
+	if (c->phase < 0 && c->idx + 1 >= (unsigned long)P5_CHUNK_LOCK * c->k &&
+	    chunk_candidate(c) == (int)p)
 		c->phase = (int)p;
 	/* chunk idx-k started with 0x01 (run >= 2) and this one does too: the k chunks in
 	 * between are one report */

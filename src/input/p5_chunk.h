@@ -33,7 +33,8 @@ void p5_chunk_init(struct p5_chunk *c);
  * chance, and stay so while the hand is still), and a report is only released when the
  * next chunk of the locked phase starts with 0x01 too, so a report spanning a dropped
  * chunk is discarded instead of decoded as garbage.  A change of chunk length, or any
- * other length, resets the lock. */
+ * other length, resets the lock.  Limit: a dropped chunk followed by a chunk whose first
+ * data byte is 0x01 by chance at the locked phase cannot be told from bytes alone. */
 int p5_chunk_feed(struct p5_chunk *c, const uint8_t *data, size_t n,
     uint8_t out[P5_REPORT_LEN]);
 
