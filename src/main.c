@@ -9,7 +9,10 @@
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
+	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
+	{ "live", cmd_live, "puppeteer with P5 gloves (the default command)" },
 	{ "record", cmd_record, "record glove samples as a trace" },
+	{ "virtual", cmd_virtual, "puppeteer from the keyboard and mouse, no gloves" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };
@@ -62,8 +65,12 @@ main(int argc, char **argv)
 	}
 	if (optind >= argc) {
 		/* @@DEFAULT-COMMAND@@ */
-		usage(stderr);
-		return EXIT_USAGE;
+		/* plain `glovepup` is live use (which falls back to the demo without gloves) */
+		static char live_name[] = "live";
+		char *live_argv[] = { live_name, NULL };
+
+		optind = 0;
+		return cmd_live(1, live_argv);
 	}
 	for (const struct cmd *cm = gp_commands; cm->name != NULL; cm++) {
 		if (strcmp(cm->name, argv[optind]) == 0) {

@@ -25,7 +25,10 @@ void cmd_warn(const char *name, const char *fmt, ...)
 
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */
 int cmd_bvh(int argc, char **argv);
+int cmd_demo(int argc, char **argv);
+int cmd_live(int argc, char **argv);
 int cmd_record(int argc, char **argv);
+int cmd_virtual(int argc, char **argv);
 /* @@CMD-PROTOTYPES@@ */
 
 #endif

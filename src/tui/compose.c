@@ -26,19 +26,25 @@ tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
 void
 tui_layout_compute(struct tui_layout *L, int cols, int rows)
 {
-	int fw = cols - TUI_SIDE_COLS;
+	/* the panel column grows with wide terminals (longer reasons), up to 64 cells; the
+	 * figure keeps the rest */
+	int side = TUI_SIDE_COLS + (cols > TUI_MIN_COLS ? (cols - TUI_MIN_COLS) / 3 : 0);
+	int fw, gw;
 
+	if (side > 64)
+		side = 64;
+	fw = cols - side;
+	gw = side / 2;
 	memset(L, 0, sizeof *L);
 	L->cols = cols, L->rows = rows;
 	L->too_small = cols < TUI_MIN_COLS || rows < TUI_MIN_ROWS;
 	if (L->too_small)
 		return;
 	L->fig = (struct tui_rect){ 0, 0, fw, rows - 2 };
-	L->glove[0] = (struct tui_rect){ fw, 0, TUI_SIDE_COLS / 2, TUI_GLOVE_ROWS };
-	L->glove[1] = (struct tui_rect){ fw + TUI_SIDE_COLS / 2, 0, TUI_SIDE_COLS / 2,
-	    TUI_GLOVE_ROWS };
-	L->mode = (struct tui_rect){ fw, TUI_GLOVE_ROWS, TUI_SIDE_COLS, TUI_MODE_ROWS };
-	L->motion = (struct tui_rect){ fw, TUI_GLOVE_ROWS + TUI_MODE_ROWS, TUI_SIDE_COLS,
+	L->glove[0] = (struct tui_rect){ fw, 0, gw, TUI_GLOVE_ROWS };
+	L->glove[1] = (struct tui_rect){ fw + gw, 0, gw, TUI_GLOVE_ROWS };
+	L->mode = (struct tui_rect){ fw, TUI_GLOVE_ROWS, side, TUI_MODE_ROWS };
+	L->motion = (struct tui_rect){ fw, TUI_GLOVE_ROWS + TUI_MODE_ROWS, side,
 	    rows - 2 - TUI_GLOVE_ROWS - TUI_MODE_ROWS };
 	L->help_row = rows - 2;
 	L->status_row = rows - 1;

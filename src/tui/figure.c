@@ -5,8 +5,8 @@
 
 #include "tui/figure.h"
 
-#define GRID_STEP 0.5f
-#define GRID_HALF 4     /* grid lines each side of the focus */
+#define GRID_STEP 1.0f
+#define GRID_HALF 2     /* grid lines each side of the focus */
 #define HEAD_RADIUS 0.09f
 
 static int

@@ -23,7 +23,7 @@ struct figure {
 /* Classify the skeleton's nodes once (by joint names: Left*, Right*, *Hand<Finger>*). */
 void figure_prepare(struct figure *f, const struct skel *s);
 
-/* Draw ground grid (around focus, snapped to 0.5 m so it scrolls under a walking
+/* Draw ground grid (around focus, snapped to 1 m so it scrolls under a walking
  * character), shadow (bones flattened to y = 0), then the bones; finger bones only when
  * fingers is set.  wpos: world positions of the skeleton's nodes (control frame). */
 void figure_draw(struct canvas *c, const struct proj *p, const struct figure *f,

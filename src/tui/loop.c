@@ -142,6 +142,8 @@ restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 	T->ended = 0;
 	T->rate_t0 = 0.0;
 	T->count[0] = T->count[1] = 0;
+	/* a source's clock starts at its first poll: that is t = 0, as in headless replay */
+	T->src->poll(T->src, 0.0, on_sample, T);
 }
 
 static void
@@ -420,6 +422,7 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	T->skel = ctl_model_skel(m);
 	T->dt = 1.0 / (o->rate > 0.0 ? o->rate : 60.0);
 	T->speed_i = 2;
+	T->pitch = TUI_ELEVATION;
 	T->loop = o->loop;
 	T->paused = o->paused;
 	T->prev_x1 = -1;
@@ -441,6 +444,7 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	set_handler(SIGTSTP, on_tstp);
 	set_handler(SIGCONT, on_cont);
 	resize(T);
+	T->src->poll(T->src, 0.0, on_sample, T);
 	if (o->no_clock)
 		run_no_clock(T, m, s);
 	else

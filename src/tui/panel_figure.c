@@ -26,7 +26,7 @@ figure_panel_draw(struct tui *T)
 	if (T->pose.n > 0)
 		figure_draw(&T->cv, &T->pj, &T->fig, (const vec3 *)T->pose.wpos, fingers, focus);
 	tui_text(T, r->y, r->x, 0, ST_TITLE, "%s view%s", proj_view_name(T->view),
-	    T->yaw != 0.0f || T->pitch != 0.0f ? " (orbited)" : "");
+	    T->yaw != 0.0f || T->pitch != TUI_ELEVATION ? " (orbited)" : "");
 }
 
 int
@@ -52,7 +52,8 @@ figure_panel_key(struct tui *T, int ch)
 		T->pitch += ORBIT_STEP;
 		break;
 	case 'o':
-		T->yaw = T->pitch = 0.0f;
+		T->yaw = 0.0f;
+		T->pitch = TUI_ELEVATION;
 		break;
 	default:
 		return 0;

@@ -51,7 +51,7 @@ draw_header(struct tui *T, int side, int x, int y, int w)
 	tui_text(T, y + 1, x, w, strcmp(trk, "tracked") == 0 ? ST_OK : ST_WARN, "%-8s %3.0f Hz",
 	    trk, (double)T->rate[side]);
 	for (int k = 0; k < 3; k++)
-		tui_text(T, y + 1, x + w - 6 + 2 * k, 1, (b >> k) & 1 ? ST_REVERSE : ST_DIM, "%c",
+		tui_text(T, y + 1, x + w - 5 + 2 * k, 1, (b >> k) & 1 ? ST_REVERSE : ST_DIM, "%c",
 		    "ABC"[k]);
 }
 

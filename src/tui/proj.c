@@ -71,7 +71,7 @@ proj_setup(struct proj *p, int view, float yaw, float pitch, int dw, int dh,
 	ground[0] = focus[0], ground[1] = 0.0f, ground[2] = focus[2];
 	screen_uv(p, ground, &p->fu, &p->fv);
 	p->ox = (float)dw / 2.0f;
-	p->oy = (float)dh - 1.0f - 0.08f * (float)dh * p->cp;
+	p->oy = (float)dh - 1.0f - 0.15f * (float)dh * p->cp;
 	p->oy -= (float)dh * 0.42f * fabsf(p->sp);
 }
 

@@ -21,7 +21,8 @@
 
 #define TUI_MIN_COLS 80
 #define TUI_MIN_ROWS 24
-#define TUI_SIDE_COLS 44    /* the panel column on the right */
+#define TUI_SIDE_COLS 44    /* the panel column on the right, at 80 columns */
+#define TUI_ELEVATION 0.1745329f /* default orbit pitch: 10 degrees, so the grid shows */
 #define TUI_GLOVE_ROWS 10
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160

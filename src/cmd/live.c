@@ -1,0 +1,31 @@
+/* live.c - `glovepup live` (and plain `glovepup`): puppeteer with P5 gloves; without
+ * gloves, says so in the status line and plays the demo instead. */
+#include <unistd.h>
+
+#include "cmd/cmd.h"
+#include "tui/session.h"
+
+static const char usage[] =
+    "usage: glovepup [live] [--ascii] [--fps N] [--log FILE] [--config FILE]\n\n"
+    "Puppeteer with P5 gloves; when none is plugged in, play the demo instead.\n"
+    "Keys: c recentres both workspaces on the hands, z resets the character; glove\n"
+    "button A recentres that glove, C resets.\n"
+    "  --ascii        ASCII lines instead of braille\n"
+    "  --fps N        frame-rate cap (default 30)\n"
+    "  --log FILE     write diagnostics to FILE (never to the screen)\n"
+    "  --config FILE  configuration file (see glovepup.conf(5))\n";
+
+int
+cmd_live(int argc, char **argv)
+{
+	struct session_args a = { .cmd = "live", .source = SESSION_P5 };
+	int done, rc = session_parse(&a, argc, argv, 0, usage, &done);
+
+	if (rc != 0 || done)
+		return rc;
+	if (optind < argc) {
+		cmd_warn(argv[0], "takes no operands (see glovepup live --help)");
+		return EXIT_USAGE;
+	}
+	return session_run(&a);
+}

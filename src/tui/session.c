@@ -1,0 +1,289 @@
+/* session.c - option parsing, set-up and teardown shared by demo, replay, virtual and
+ * live (see session.h).  Everything is loaded before the screen opens, so an error is
+ * printed on a normal terminal with its file and line. */
+#include <getopt.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/config.h"
+#include "core/ctl.h"
+#include "core/paths.h"
+#include "core/replay.h"
+#include "core/trace.h"
+#include "input/trace_source.h"
+#include "input/virtual.h"
+#include "tui/session.h"
+#include "tui/tui.h"
+
+struct session {
+	const struct session_args *a;
+	struct gp_config cfg;
+	struct ctl_model *model;
+	struct ctl_state *state;
+	struct glove_source tsrc;
+	int tsrc_open;
+	struct virtual_glove *vg;
+	FILE *log, *dump;
+	double length;
+	char datadir[CFG_PATH_MAX];
+};
+
+static int fail(const char *cmd, int status, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static int
+fail(const char *cmd, int status, const char *fmt, ...)
+{
+	va_list ap;
+
+	fprintf(stderr, "glovepup %s: ", cmd);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	return status;
+}
+
+static int
+fail_err(const char *cmd, const struct gp_error *e)
+{
+	char buf[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 64];
+
+	gp_error_format(e, buf, sizeof buf);
+	fprintf(stderr, "%s\n", buf);
+	(void)cmd;
+	return e->code == GP_ENOMEM ? 1 : 2;
+}
+
+int
+session_parse(struct session_args *a, int argc, char **argv, int timeline,
+    const char *usage, int *done)
+{
+	static const struct option opts[] = {
+		{ "ascii", no_argument, NULL, 'a' },
+		{ "fps", required_argument, NULL, 'f' },
+		{ "log", required_argument, NULL, 'L' },
+		{ "config", required_argument, NULL, 'c' },
+		{ "loop", no_argument, NULL, 'l' },
+		{ "paused", no_argument, NULL, 'p' },
+		{ "dump-state", required_argument, NULL, 'D' },
+		{ "no-clock", no_argument, NULL, 'N' },
+		{ "help", no_argument, NULL, 'h' },
+		{ NULL, 0, NULL, 0 }
+	};
+	int c;
+
+	*done = 0;
+	a->fps = 30;
+	while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+		char *end;
+
+		switch (c) {
+		case 'a': a->ascii = 1; break;
+		case 'f':
+			a->fps = (int)strtol(optarg, &end, 10);
+			if (*optarg == '\0' || *end != '\0' || a->fps < 1 || a->fps > 240)
+				return fail(argv[0], 2, "--fps wants a whole number from 1 to 240, "
+				    "not '%s'", optarg);
+			break;
+		case 'L': a->log = optarg; break;
+		case 'c': a->config = optarg; break;
+		case 'D': a->dump = optarg; break;
+		case 'N': a->no_clock = 1; break;
+		case 'l':
+		case 'p':
+			if (!timeline)
+				return fail(argv[0], 2, "%s applies to trace playback only",
+				    c == 'l' ? "--loop" : "--paused");
+			if (c == 'l')
+				a->loop = 1;
+			else
+				a->paused = 1;
+			break;
+		case 'h':
+			fputs(usage, stdout);
+			*done = 1;
+			return 0;
+		default:
+			fputs(usage, stderr);
+			return 2;
+		}
+	}
+	return 0;
+}
+
+static int
+load_config(struct session *S, const struct trace *tr)
+{
+	char path[CFG_PATH_MAX];
+	struct gp_error e;
+
+	gp_error_clear(&e);
+	config_defaults(&S->cfg);
+	if (config_find(S->a->config, path, sizeof path) != 0)
+		return fail(S->a->cmd, 2, "cannot read the configuration file %s", S->a->config);
+	if (path[0] != '\0' && config_load(&S->cfg, path, &e) != 0)
+		return fail_err(S->a->cmd, &e);
+	if (tr != NULL && trace_apply_config(tr, &S->cfg, &e) != 0)
+		return fail_err(S->a->cmd, &e);
+	if (config_validate(&S->cfg, &e) != 0)
+		return fail_err(S->a->cmd, &e);
+	return 0;
+}
+
+/* Trace length as the headless replayer counts it: up to the last sample or expectation. */
+static double
+trace_length(const struct trace *tr)
+{
+	return tr->last_sample > tr->last_expect ? tr->last_sample : tr->last_expect;
+}
+
+static int
+open_trace(struct session *S)
+{
+	struct gp_error e;
+
+	gp_error_clear(&e);
+	if (trace_source_open(&S->tsrc, S->a->trace, 1.0, 0, &e) != 0)
+		return fail_err(S->a->cmd, &e);
+	S->tsrc_open = 1;
+	S->length = trace_length(trace_source_trace(&S->tsrc));
+	return 0;
+}
+
+static int
+restart_trace(void *ctx, struct glove_source **src)
+{
+	struct session *S = ctx;
+	struct gp_error e;
+
+	if (S->tsrc_open)
+		S->tsrc.close(&S->tsrc);
+	S->tsrc_open = 0;
+	if (trace_source_open(&S->tsrc, S->a->trace, 1.0, 0, &e) != 0)
+		return e.code;
+	S->tsrc_open = 1;
+	/* the source's clock starts at its first poll: make that t = 0, as in headless */
+	*src = &S->tsrc;
+	return 0;
+}
+
+static FILE *
+open_out(const char *cmd, const char *path)
+{
+	FILE *f = fopen(path, "w");
+
+	if (f == NULL)
+		fail(cmd, 0, "cannot write %s", path);
+	return f;
+}
+
+static void
+session_close(struct session *S)
+{
+	if (S->tsrc_open)
+		S->tsrc.close(&S->tsrc);
+	virtual_free(S->vg);
+	ctl_state_free(S->state);
+	ctl_model_free(S->model);
+	if (S->dump != NULL)
+		fclose(S->dump);
+	if (S->log != NULL)
+		fclose(S->log);
+}
+
+
+static int
+choose_source(struct session *S, struct session_args *a, char *path, size_t n,
+    struct glove_source **src)
+{
+	if (a->source == SESSION_P5) {
+		/* No P5 backend yet in this build: say so and play the demo instead. */
+		a->note = "no P5 glove found: playing the demo";
+		a->source = SESSION_TRACE;
+		a->loop = 1;
+		a->trace = NULL;
+	}
+	if (a->source == SESSION_TRACE) {
+		if (a->trace == NULL) {
+			if (gp_data_path("demo.trace", path, n) != 0)
+				return fail(a->cmd, 2, "no demo trace: %s is not there (set "
+				    "GLOVEPUP_DATADIR to the directory holding character.bvh)", path);
+			a->trace = path;
+		}
+		if (open_trace(S) != 0)
+			return 2;
+		*src = &S->tsrc;
+	}
+	return 0;
+}
+
+static const char *
+base_name(const char *p)
+{
+	const char *s = strrchr(p, '/');
+
+	return s != NULL ? s + 1 : p;
+}
+
+int
+session_run(const struct session_args *args)
+{
+	struct session_args a = *args;
+	struct session S;
+	struct tui_opts o;
+	struct glove_source *src = NULL;
+	struct gp_error e;
+	char why[160], path[CFG_PATH_MAX + 16];
+	int rc;
+
+	memset(&S, 0, sizeof S);
+	memset(&o, 0, sizeof o);
+	S.a = &a;
+	if (!tui_can_run(why, sizeof why))
+		return fail(a.cmd, 2, "%s", why);
+	if (a.log != NULL && (S.log = open_out(a.cmd, a.log)) == NULL)
+		return 2;
+	if (a.dump != NULL && (S.dump = open_out(a.cmd, a.dump)) == NULL) {
+		session_close(&S);
+		return 2;
+	}
+	if (gp_datadir(S.datadir, sizeof S.datadir) != 0) {
+		session_close(&S);
+		return fail(a.cmd, 2, "no character data in %s (set GLOVEPUP_DATADIR to the "
+		    "directory holding character.bvh)", S.datadir);
+	}
+	rc = choose_source(&S, &a, path, sizeof path, &src);
+	if (rc == 0)
+		rc = load_config(&S, S.tsrc_open ? trace_source_trace(&S.tsrc) : NULL);
+	if (rc == 0 && ctl_model_load(&S.model, &S.cfg, S.datadir, &e) != 0)
+		rc = fail_err(a.cmd, &e);
+	if (rc == 0 && (S.state = ctl_state_new(S.model)) == NULL)
+		rc = fail(a.cmd, 1, "%s", "out of memory");
+	if (rc == 0 && a.source == SESSION_VIRTUAL) {
+		if ((S.vg = virtual_new(&S.cfg)) == NULL)
+			rc = fail(a.cmd, 1, "%s", "out of memory");
+		else
+			src = virtual_source(S.vg);
+	}
+	if (rc != 0) {
+		session_close(&S);
+		return rc;
+	}
+	o.cmd = a.cmd;
+	o.kind = a.source == SESSION_VIRTUAL ? TUI_VIRTUAL : TUI_REPLAY;
+	o.title = a.source == SESSION_VIRTUAL ? "virtual glove" : base_name(a.trace);
+	o.note = a.note;
+	o.ascii = a.ascii, o.fps = a.fps, o.loop = a.loop, o.paused = a.paused;
+	o.no_clock = a.no_clock;
+	o.rate = S.cfg.replay_rate;
+	o.length = S.length;
+	o.log = S.log, o.dump = S.dump;
+	o.vg = S.vg;
+	o.restart = restart_trace, o.ctx = &S;
+	rc = tui_run(&o, S.model, S.state, src);
+	session_close(&S);
+	return rc;
+}

@@ -1,0 +1,31 @@
+/* session.h - what every interactive subcommand (demo, replay, virtual, live) shares:
+ * options, configuration, the character, a glove source, the loop, and teardown in
+ * reverse order.  The subcommand files only choose the source. */
+#ifndef GP_TUI_SESSION_H
+#define GP_TUI_SESSION_H
+
+enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5 };
+
+struct session_args {
+	const char *cmd;          /* subcommand name for messages */
+	int source;               /* enum session_source */
+	const char *trace;        /* SESSION_TRACE: the file */
+	const char *config;       /* --config FILE or NULL */
+	int ascii, fps, loop, paused, no_clock;
+	const char *log;          /* --log FILE or NULL */
+	const char *dump;         /* hidden --dump-state FILE or NULL */
+	const char *note;         /* first status message or NULL */
+};
+
+/* Parse the options every interactive command takes (argv[0] is the subcommand):
+ * --ascii --fps N --log FILE --config FILE --help, plus --loop and --paused when
+ * timeline is set, and the hidden test options --dump-state FILE and --no-clock.
+ * usage is printed for --help (returns 0 with *done set) and errors (returns 2).
+ * Leaves optind at the first operand. */
+int session_parse(struct session_args *a, int argc, char **argv, int timeline,
+    const char *usage, int *done);
+
+/* Run the TUI for a; returns the exit status (2 for bad input, 1 runtime failure). */
+int session_run(const struct session_args *a);
+
+#endif
