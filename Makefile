@@ -181,6 +181,11 @@ $(B)/tools/%.o: tools/%.c $(B)/.flags
 $(B)/tools/%: $(B)/tools/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE)) -lm
 
+# The character, key postures and clips in data/ are made by tools/motiongen.c and
+# committed; `make motions` regenerates them (byte-identical unless the tool changed).
+motions: $(B)/tools/motiongen
+	$(B)/tools/motiongen data
+
 # --- demo ----------------------------------------------------------------------------
 demo: glovepup
 	./glovepup demo

@@ -1,0 +1,123 @@
+/* paths.c - the data directory search of paths.h.  Pure apart from getenv, readlink on
+ * /proc/self/exe and access(2): nothing is printed or allocated. */
+#include "core/paths.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "core/err.h"
+
+#ifndef GLOVEPUP_DATADIR
+#define GLOVEPUP_DATADIR "/usr/local/share/glovepup"
+#endif
+
+#define PATH_BUF 4096
+
+/* Copy s into buf without trailing slashes (but keep a lone "/"). */
+static int
+copy_dir(const char *s, char *buf, size_t n)
+{
+	size_t len = strlen(s);
+
+	while (len > 1 && s[len - 1] == '/')
+		len--;
+	if (len >= n)
+		return GP_ELIMIT;
+	memcpy(buf, s, len);
+	buf[len] = '\0';
+	return GP_OK;
+}
+
+static int
+has_mark(const char *dir)
+{
+	char path[PATH_BUF];
+	int len = snprintf(path, sizeof(path), "%s/" GP_DATA_MARK, dir);
+
+	return len > 0 && (size_t)len < sizeof(path) && access(path, R_OK) == 0;
+}
+
+/* Cut the last path component of dir in place; 0 when nothing is left to cut. */
+static int
+dir_up(char *dir)
+{
+	char *slash = strrchr(dir, '/');
+
+	if (slash == NULL || slash == dir)
+		return 0;
+	*slash = '\0';
+	return 1;
+}
+
+/* Look for DIR/data beside exe, one and two levels up. */
+static int
+search_tree(const char *exe, char *buf, size_t n)
+{
+	char dir[PATH_BUF], data[PATH_BUF];
+	int len;
+
+	if (exe == NULL || strlen(exe) >= sizeof(dir))
+		return GP_ENOENT;
+	memcpy(dir, exe, strlen(exe) + 1);
+	for (int up = 0; up < 3; up++) {
+		if (!dir_up(dir))
+			break;
+		len = snprintf(data, sizeof(data), "%s/data", dir);
+		if (len > 0 && (size_t)len < sizeof(data) && has_mark(data))
+			return copy_dir(data, buf, n);
+	}
+	return GP_ENOENT;
+}
+
+int
+gp_datadir_search(const char *env, const char *exe, const char *builtin, char *buf,
+    size_t n)
+{
+	int rc;
+
+	if (n == 0)
+		return GP_ELIMIT;
+	buf[0] = '\0';
+	if (env != NULL && env[0] != '\0')
+		return copy_dir(env, buf, n);
+	rc = search_tree(exe, buf, n);
+	if (rc != GP_ENOENT)
+		return rc;
+	rc = copy_dir(builtin, buf, n);
+	if (rc != GP_OK)
+		return rc;
+	return has_mark(buf) ? GP_OK : GP_ENOENT;
+}
+
+int
+gp_datadir(char *buf, size_t n)
+{
+	char exe[PATH_BUF];
+	ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+
+	/* no /proc (or a path too long to trust): skip the source-tree step */
+	if (len <= 0 || (size_t)len >= sizeof(exe) - 1)
+		len = 0;
+	exe[len] = '\0';
+	return gp_datadir_search(getenv("GLOVEPUP_DATADIR"), len > 0 ? exe : NULL,
+	    GLOVEPUP_DATADIR, buf, n);
+}
+
+int
+gp_data_path(const char *rel, char *buf, size_t n)
+{
+	char dir[PATH_BUF];
+	int rc, len;
+
+	if (rel[0] == '/')
+		return copy_dir(rel, buf, n) == GP_OK ? GP_OK : GP_ELIMIT;
+	rc = gp_datadir(dir, sizeof(dir));
+	if (rc == GP_ELIMIT)
+		return rc;
+	len = snprintf(buf, n, "%s/%s", dir, rel);
+	if (len < 0 || (size_t)len >= n)
+		return GP_ELIMIT;
+	return rc;
+}

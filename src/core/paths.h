@@ -1,0 +1,31 @@
+/* paths.h - where glovepup's data files (the character, key postures, clips and the motion
+ * table, behaviour.md §5) are found at run time: installed, or in the source tree. */
+#ifndef GP_PATHS_H
+#define GP_PATHS_H
+
+#include <stddef.h>
+
+/* The file whose presence marks a data directory. */
+#define GP_DATA_MARK "character.bvh"
+
+/* The data directory, in this order:
+ *   1. $GLOVEPUP_DATADIR when set and not empty (taken as given);
+ *   2. a source tree: DIR/data for DIR the running executable's directory (from
+ *      /proc/self/exe), its parent or its grandparent, when DIR/data/character.bvh
+ *      exists, so ./glovepup, build/rel/glovepup and build/rel/tools/x all work;
+ *   3. the compiled-in GLOVEPUP_DATADIR ($(DATADIR)/glovepup).
+ * Writes the directory (no trailing '/') into buf.  Returns 0; GP_ENOENT when only the
+ * compiled-in directory is left and it holds no character.bvh (buf still names it, for
+ * the caller's message); GP_ELIMIT when the path does not fit in n bytes. */
+int gp_datadir(char *buf, size_t n);
+
+/* The same search with its inputs given: env (NULL or "" = unset), exe (the executable's
+ * path, or NULL) and builtin.  gp_datadir is this with getenv, readlink and the macro. */
+int gp_datadir_search(const char *env, const char *exe, const char *builtin, char *buf,
+    size_t n);
+
+/* rel resolved against the data directory ("motions/walk.bvh" -> ".../motions/walk.bvh");
+ * an absolute rel is copied unchanged.  Returns as gp_datadir. */
+int gp_data_path(const char *rel, char *buf, size_t n);
+
+#endif

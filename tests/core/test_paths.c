@@ -1,0 +1,169 @@
+/* test_paths.c - the data directory search (src/core/paths.c). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "core/err.h"
+#include "core/paths.h"
+
+/* A scratch tree: T/repo/data/character.bvh, T/inst/character.bvh, T/empty/. */
+static char top[256];
+
+static void
+touch(const char *path)
+{
+	FILE *f = fopen(path, "w");
+
+	assert_non_null(f);
+	fputs("HIERARCHY\n", f);
+	fclose(f);
+}
+
+static void
+sub(char *buf, size_t n, const char *rel)
+{
+	snprintf(buf, n, "%s/%s", top, rel);
+}
+
+static int
+setup(void **state)
+{
+	char p[512];
+	const char *dirs[] = { "repo", "repo/data", "repo/build", "repo/build/rel",
+		"repo/build/rel/tools", "inst", "empty", "empty/bin" };
+
+	(void)state;
+	snprintf(top, sizeof(top), "%s/gp-paths-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
+	if (mkdtemp(top) == NULL)
+		return -1;
+	for (size_t i = 0; i < sizeof(dirs) / sizeof(dirs[0]); i++) {
+		sub(p, sizeof(p), dirs[i]);
+		if (mkdir(p, 0700) != 0)
+			return -1;
+	}
+	sub(p, sizeof(p), "repo/data/" GP_DATA_MARK);
+	touch(p);
+	sub(p, sizeof(p), "inst/" GP_DATA_MARK);
+	touch(p);
+	return 0;
+}
+
+static int
+teardown(void **state)
+{
+	char cmd[600];
+
+	(void)state;
+	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", top);
+	return system(cmd) == 0 ? 0 : -1;
+}
+
+static void
+expect(const char *env, const char *exe_rel, const char *builtin_rel, int rc,
+    const char *want_rel)
+{
+	char exe[512], builtin[512], want[512], got[512];
+
+	sub(exe, sizeof(exe), exe_rel);
+	sub(builtin, sizeof(builtin), builtin_rel);
+	sub(want, sizeof(want), want_rel);
+	assert_int_equal(gp_datadir_search(env, exe, builtin, got, sizeof(got)), rc);
+	assert_string_equal(got, want);
+}
+
+static void
+test_source_tree(void **state)
+{
+	(void)state;
+	/* ./glovepup and build/rel/glovepup find repo/data; an empty variable counts as unset */
+	expect(NULL, "repo/glovepup", "inst", GP_OK, "repo/data");
+	expect(NULL, "repo/build/rel/glovepup", "inst", GP_OK, "repo/data");
+	expect("", "repo/build/glovepup", "inst", GP_OK, "repo/data");
+	/* three levels down is not a source tree's program */
+	expect(NULL, "repo/build/rel/tools/motiongen", "inst", GP_OK, "inst");
+}
+
+static void
+test_installed(void **state)
+{
+	(void)state;
+	expect(NULL, "empty/bin/glovepup", "inst", GP_OK, "inst");
+	expect(NULL, "empty/bin/glovepup", "inst///", GP_OK, "inst");
+	/* nothing anywhere: the compiled-in directory is named, with GP_ENOENT */
+	expect(NULL, "empty/bin/glovepup", "empty", GP_ENOENT, "empty");
+}
+
+static void
+test_environment_wins(void **state)
+{
+	char got[512], want[512];
+
+	(void)state;
+	sub(want, sizeof(want), "empty");
+	assert_int_equal(gp_datadir_search(want, NULL, "/nonexistent", got, sizeof(got)), GP_OK);
+	assert_string_equal(got, want);
+	assert_int_equal(setenv("GLOVEPUP_DATADIR", want, 1), 0);
+	assert_int_equal(gp_datadir(got, sizeof(got)), GP_OK);
+	assert_string_equal(got, want);
+	assert_int_equal(gp_data_path("motions/walk.bvh", got, sizeof(got)), GP_OK);
+	strcat(want, "/motions/walk.bvh");
+	assert_string_equal(got, want);
+	assert_int_equal(gp_data_path("/abs/clip.bvh", got, sizeof(got)), GP_OK);
+	assert_string_equal(got, "/abs/clip.bvh");
+	unsetenv("GLOVEPUP_DATADIR");
+}
+
+/* Run from the repository (tests/run does), the real data directory is found. */
+static void
+test_this_tree(void **state)
+{
+	char got[4096], cwd[2048], want[4096];
+
+	(void)state;
+	assert_non_null(getcwd(cwd, sizeof(cwd)));
+	snprintf(want, sizeof(want), "%s/data", cwd);
+	if (access("data/" GP_DATA_MARK, R_OK) != 0) {
+		print_message("SKIP: not run from a source tree with data/\n");
+		skip();
+	}
+	snprintf(got, sizeof(got), "%s/build/rel/glovepup", cwd);
+	assert_int_equal(gp_datadir_search(NULL, got, "/nonexistent", got, sizeof(got)), GP_OK);
+	assert_string_equal(got, want);
+}
+
+static void
+test_truncation(void **state)
+{
+	char small[8], exe[512];
+
+	(void)state;
+	assert_int_equal(gp_datadir_search("/a/long/directory", NULL, "/x", small, sizeof(small)),
+	    GP_ELIMIT);
+	sub(exe, sizeof(exe), "repo/glovepup");
+	assert_int_equal(gp_datadir_search(NULL, exe, "/x", small, sizeof(small)), GP_ELIMIT);
+	assert_int_equal(gp_datadir_search(NULL, NULL, "/x", small, 0), GP_ELIMIT);
+	assert_int_equal(setenv("GLOVEPUP_DATADIR", "/d", 1), 0);
+	assert_int_equal(gp_data_path("motions/walk.bvh", small, sizeof(small)), GP_ELIMIT);
+	unsetenv("GLOVEPUP_DATADIR");
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_source_tree),
+		cmocka_unit_test(test_installed),
+		cmocka_unit_test(test_environment_wins),
+		cmocka_unit_test(test_this_tree),
+		cmocka_unit_test(test_truncation),
+	};
+
+	return cmocka_run_group_tests(tests, setup, teardown);
+}
