@@ -20,7 +20,8 @@
 int gp_datadir(char *buf, size_t n);
 
 /* The same search with its inputs given: env (NULL or "" = unset), exe (the executable's
- * path, or NULL) and builtin.  gp_datadir is this with getenv, readlink and the macro. */
+ * path, or NULL) and builtin; buf must not overlap them.  gp_datadir is this with
+ * getenv, readlink and the macro. */
 int gp_datadir_search(const char *env, const char *exe, const char *builtin, char *buf,
     size_t n);
 

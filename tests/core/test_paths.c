@@ -124,7 +124,7 @@ test_environment_wins(void **state)
 static void
 test_this_tree(void **state)
 {
-	char got[4096], cwd[2048], want[4096];
+	char got[4096], exe[4096], cwd[2048], want[4096];
 
 	(void)state;
 	assert_non_null(getcwd(cwd, sizeof(cwd)));
@@ -133,8 +133,8 @@ test_this_tree(void **state)
 		print_message("SKIP: not run from a source tree with data/\n");
 		skip();
 	}
-	snprintf(got, sizeof(got), "%s/build/rel/glovepup", cwd);
-	assert_int_equal(gp_datadir_search(NULL, got, "/nonexistent", got, sizeof(got)), GP_OK);
+	snprintf(exe, sizeof(exe), "%s/build/rel/glovepup", cwd);
+	assert_int_equal(gp_datadir_search(NULL, exe, "/nonexistent", got, sizeof(got)), GP_OK);
 	assert_string_equal(got, want);
 }
 
