@@ -10,6 +10,8 @@
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
 	{ "record", cmd_record, "record glove samples as a trace" },
+	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
+	{ "test", cmd_test, "check the @expect lines of traces" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };

@@ -26,6 +26,8 @@ void cmd_warn(const char *name, const char *fmt, ...)
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */
 int cmd_bvh(int argc, char **argv);
 int cmd_record(int argc, char **argv);
+int cmd_replay(int argc, char **argv);
+int cmd_test(int argc, char **argv);
 /* @@CMD-PROTOTYPES@@ */
 
 #endif

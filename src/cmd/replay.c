@@ -1,0 +1,135 @@
+/* replay.c - `glovepup replay`: play a trace.  --headless prints one JSON object per frame
+ * (trace.md §5); the real-time TUI player belongs in this file too, beside it. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd/cmd.h"
+#include "cmd/run.h"
+#include "out/json.h"
+
+struct replay_opts {
+	int headless;
+	int json;              /* --output json (1) or none (0) */
+	const char *joints;    /* --joints spec */
+	const char *config;    /* --config FILE or NULL */
+	const char *path;
+};
+
+static void
+usage(FILE *f)
+{
+	fprintf(f, "usage: glovepup replay --headless [--joints all|none|NAME,...] "
+	    "[--output json|none] [--config FILE] TRACE\n\n"
+	    "Replay a trace (glovepup-trace(5)) through the control core.\n"
+	    "  --headless         print one JSON object per frame on standard output\n"
+	    "  --joints SPEC      joints listed in each frame: none (default), all, or names\n"
+	    "  --output FORMAT    json (default), or none to run the core alone (benchmarks)\n"
+	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
+	    "  -h, --help         this text\n");
+}
+
+static int
+parse_opts(int argc, char **argv, struct replay_opts *o)
+{
+	static const struct option opts[] = {
+		{ "headless", no_argument, NULL, 'H' },
+		{ "joints", required_argument, NULL, 'j' },
+		{ "output", required_argument, NULL, 'O' },
+		{ "config", required_argument, NULL, 'c' },
+		{ "help", no_argument, NULL, 'h' },
+		{ NULL, 0, NULL, 0 }
+	};
+	int c;
+
+	memset(o, 0, sizeof(*o));
+	o->json = 1;
+	o->joints = "none";
+	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+		switch (c) {
+		case 'H': o->headless = 1; break;
+		case 'j': o->joints = optarg; break;
+		case 'c': o->config = optarg; break;
+		case 'O':
+			if (strcmp(optarg, "json") != 0 && strcmp(optarg, "none") != 0) {
+				cmd_warn(argv[0], "--output must be json or none, not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			o->json = strcmp(optarg, "json") == 0;
+			break;
+		case 'h': usage(stdout); return -1;
+		default: usage(stderr); return EXIT_USAGE;
+		}
+	}
+	if (optind + 1 != argc) {
+		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
+		usage(stderr);
+		return EXIT_USAGE;
+	}
+	o->path = argv[optind];
+	return 0;
+}
+
+static int
+report(const struct gp_error *err)
+{
+	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+
+	gp_error_format(err, msg, sizeof(msg));
+	fprintf(stderr, "%s\n", msg);
+	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
+}
+
+/* The frame loop: format into one buffer, hand it to stdio (which buffers 1 MiB). */
+static int
+headless(struct run *r, const struct json_sel *sel, int json)
+{
+	static char out[1 << 20];
+	char frame[JSON_FRAME_MAX];
+	const struct skel *sk = ctl_model_skel(r->model);
+
+	setvbuf(stdout, out, _IOFBF, sizeof(out));
+	while (run_frame(r)) {
+		int n;
+
+		if (!json)
+			continue;
+		n = json_frame(frame, sizeof(frame), run_time(r), &r->view, &r->pose, sk, sel);
+		if (n < 0 || fwrite(frame, 1, (size_t)n, stdout) != (size_t)n)
+			break;
+	}
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		cmd_warn("replay", "standard output: write failed");
+		return EXIT_FAIL;
+	}
+	return EXIT_OK;
+}
+
+int
+cmd_replay(int argc, char **argv)
+{
+	struct replay_opts o;
+	struct gp_error err;
+	struct json_sel sel;
+	static struct run r;   /* the pose and view are large: keep them off the stack */
+	int rc = parse_opts(argc, argv, &o);
+
+	if (rc != 0)
+		return rc < 0 ? EXIT_OK : rc;
+	if (!o.headless) {
+		cmd_warn(argv[0], "the real-time player needs the TUI, which this build does not "
+		    "have yet; use --headless");
+		return EXIT_USAGE;
+	}
+	if (run_open(&r, o.path, o.config, 0, &err) != 0)
+		return report(&err);
+	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {
+		run_close(&r);
+		cmd_warn(argv[0], "%s", err.msg);
+		return EXIT_USAGE;
+	}
+	rc = headless(&r, &sel, o.json);
+	run_close(&r);
+	return rc;
+}

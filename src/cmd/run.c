@@ -1,0 +1,105 @@
+/* run.c - setting up a headless replay (see run.h): the order of the loads is the order
+ * of the errors a user sees, trace first, so a malformed trace is reported as such even
+ * when the character data is missing. */
+#include "cmd/run.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include <stdlib.h>
+
+static void
+step_ctl(void *ctx, const struct glove_sample *const glove[2], double dt,
+    struct ctl_pose *pose, struct ctl_view *view)
+{
+	struct run *r = ctx;
+
+	ctl_step(r->model, r->state, glove, dt, pose, view);
+}
+
+static int
+load_config(struct run *r, const char *config_path, struct gp_error *err)
+{
+	char path[CFG_PATH_MAX];
+	int rc;
+
+	config_defaults(&r->cfg);
+	rc = config_find(config_path, path, sizeof(path));
+	if (rc != 0)
+		return gp_error_set(err, rc, config_path != NULL ? config_path : "", 0, 0,
+		    "cannot read the configuration file");
+	if (path[0] != '\0' && (rc = config_load(&r->cfg, path, err)) != 0)
+		return rc;
+	return trace_apply_config(&r->tr, &r->cfg, err);
+}
+
+/* $GLOVEPUP_DATADIR, else the installed data directory.  (To be replaced by the data
+ * directory search of core/paths.h when it lands.) */
+static int
+find_datadir(char *buf, size_t n)
+{
+	const char *env = getenv("GLOVEPUP_DATADIR");
+
+	snprintf(buf, n, "%s", env != NULL && env[0] != '\0' ? env : GLOVEPUP_DATADIR);
+	return 0;
+}
+
+static int
+load_model(struct run *r, struct gp_error *err)
+{
+	char dir[CFG_PATH_MAX];
+
+	if (find_datadir(dir, sizeof(dir)) != 0)
+		return gp_error_set(err, GP_ENOENT, dir, 0, 0, "no character data here (set "
+		    "GLOVEPUP_DATADIR to the directory holding character.bvh)");
+	if (ctl_model_load(&r->model, &r->cfg, dir, err) != 0)
+		return err != NULL && err->code != 0 ? err->code : GP_EIO;
+	r->state = ctl_state_new(r->model);
+	if (r->state == NULL)
+		return gp_error_set(err, GP_ENOMEM, NULL, 0, 0, "out of memory");
+	return 0;
+}
+
+int
+run_open(struct run *r, const char *path, const char *config_path, int check,
+    struct gp_error *err)
+{
+	int rc;
+
+	memset(r, 0, sizeof(*r));
+	rc = trace_load(path, &r->tr, err);
+	if (rc == 0)
+		rc = load_config(r, config_path, err);
+	if (rc == 0)
+		rc = load_model(r, err);
+	if (rc == 0)
+		rc = replay_init(&r->rp, &r->tr, ctl_model_skel(r->model), &r->cfg, check, err);
+	if (rc != 0)
+		run_close(r);
+	return rc;
+}
+
+int
+run_frame(struct run *r)
+{
+	return replay_frame(&r->rp, step_ctl, r, &r->pose, &r->view);
+}
+
+double
+run_time(const struct run *r)
+{
+	return replay_time(&r->rp, r->rp.frame);
+}
+
+void
+run_close(struct run *r)
+{
+	replay_free(&r->rp);
+	if (r->state != NULL)
+		ctl_state_free(r->state);
+	if (r->model != NULL)
+		ctl_model_free(r->model);
+	trace_free(&r->tr);
+	r->state = NULL;
+	r->model = NULL;
+}

@@ -1,0 +1,33 @@
+/* run.h - the headless replay shared by `glovepup replay --headless` and `glovepup test`:
+ * a trace, its configuration, the control core and the replay loop set up together. */
+#ifndef GP_RUN_H
+#define GP_RUN_H
+
+#include "core/config.h"
+#include "core/ctl.h"
+#include "core/replay.h"
+#include "core/trace.h"
+
+struct run {
+	struct trace tr;
+	struct gp_config cfg;
+	struct ctl_model *model;
+	struct ctl_state *state;
+	struct replay rp;
+	struct ctl_pose pose;
+	struct ctl_view view;
+};
+
+/* Load the trace at path, the configuration (config_path, or the search of glovepup.conf(5)
+ * when NULL), apply the trace's @config lines, load the character and clips, and prepare
+ * the replay (check = 1 evaluates @expect).  Returns 0, or a gp_code with *err naming the
+ * file, line and column; *r is then already closed. */
+int run_open(struct run *r, const char *path, const char *config_path, int check,
+    struct gp_error *err);
+/* One frame (ctl_step); 1 while frames remain, 0 at the end. */
+int run_frame(struct run *r);
+/* The time of the frame run last. */
+double run_time(const struct run *r);
+void run_close(struct run *r);
+
+#endif
