@@ -12,6 +12,8 @@ const struct cmd gp_commands[] = {
 	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
 	{ "live", cmd_live, "puppeteer with P5 gloves (the default command)" },
 	{ "record", cmd_record, "record glove samples as a trace" },
+	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
+	{ "test", cmd_test, "check the @expect lines of traces" },
 	{ "virtual", cmd_virtual, "puppeteer from the keyboard and mouse, no gloves" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }

@@ -28,6 +28,8 @@ int cmd_bvh(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
 int cmd_live(int argc, char **argv);
 int cmd_record(int argc, char **argv);
+int cmd_replay(int argc, char **argv);
+int cmd_test(int argc, char **argv);
 int cmd_virtual(int argc, char **argv);
 /* @@CMD-PROTOTYPES@@ */
 
