@@ -91,6 +91,28 @@ static const struct move script[] = {
 	{ 2.0, { { 0 }, { 0 } }, { STRAIGHT, STRAIGHT }, NULL },
 };
 
+/* What the demo must show, checked by `glovepup test data/demo.trace` (make check): if a
+ * change to the control core stops the demo from reaching a mode or a motion, the check
+ * names it. */
+static const char *const expects[] = {
+	"1.0 control=position L=leg R=leg",
+	"2.5 active_leg=L",
+	"4.5 active_leg=R",
+	"6.5 L=arm R=arm",
+	"9.0 L=leg R=sync active_leg=L",
+	"11.0 L=sync R=leg active_leg=R",
+	"14.0 control=waist L=none R=none",
+	"19.5 control=motion motion=step_right playback=forward",
+	"23.7 motion=step_left",
+	"27.9 motion=step_back",
+	"32.5 motion=jump",
+	"36.7 motion=duck",
+	"39.87 motion=step_right playback=backward",
+	"42.5 control=motion motion=walk",
+	"44.5 motion=walk R=arm",
+	"48.0 control=position motion=none",
+};
+
 static const float centre[3] = { 0.0f, 0.05f, -0.65f };
 
 static float
@@ -141,5 +163,7 @@ main(void)
 			}
 		}
 	}
+	for (size_t i = 0; i < sizeof expects / sizeof expects[0]; i++)
+		printf("@expect %s\n", expects[i]);
 	return 0;
 }

@@ -8,6 +8,7 @@
 #include "cmd/cmd.h"
 #include "cmd/run.h"
 #include "out/json.h"
+#include "tui/session.h"
 
 struct replay_opts {
 	int headless;
@@ -28,6 +29,46 @@ usage(FILE *f)
 	    "  --output FORMAT    json (default), or none to run the core alone (benchmarks)\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
 	    "  -h, --help         this text\n");
+}
+
+static const char tui_usage[] =
+    "usage: glovepup replay [--ascii] [--fps N] [--log FILE] [--config FILE] [--loop]\n"
+    "                       [--paused] TRACE\n"
+    "       glovepup replay --headless [--joints all|none|NAME,...] [--output json|none]\n"
+    "                       [--config FILE] TRACE\n\n"
+    "Play a trace in real time in the terminal UI (keys: space pause, . step, + - speed,\n"
+    "r back to start, l loop, v view, q quit), or with --headless as JSON Lines.\n"
+    "  --ascii        ASCII lines instead of braille\n"
+    "  --fps N        frame-rate cap (default 30)\n"
+    "  --log FILE     write diagnostics to FILE (never to the screen)\n"
+    "  --loop         start over at the end\n"
+    "  --paused       start paused on frame 0\n";
+
+/* Without --headless the trace plays in the TUI (src/tui/session.c). */
+static int
+wants_headless(int argc, char **argv)
+{
+	for (int i = 1; i < argc && strcmp(argv[i], "--") != 0; i++)
+		if (strcmp(argv[i], "--headless") == 0)
+			return 1;
+	return 0;
+}
+
+static int
+interactive(int argc, char **argv)
+{
+	struct session_args a = { .cmd = "replay", .source = SESSION_TRACE };
+	int done, rc = session_parse(&a, argc, argv, 1, tui_usage, &done);
+
+	if (rc != 0 || done)
+		return rc;
+	if (optind + 1 != argc) {
+		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
+		fputs(tui_usage, stderr);
+		return EXIT_USAGE;
+	}
+	a.trace = argv[optind];
+	return session_run(&a);
 }
 
 static int
@@ -113,15 +154,13 @@ cmd_replay(int argc, char **argv)
 	struct gp_error err;
 	struct json_sel sel;
 	static struct run r;   /* the pose and view are large: keep them off the stack */
-	int rc = parse_opts(argc, argv, &o);
+	int rc;
 
+	if (!wants_headless(argc, argv))
+		return interactive(argc, argv);
+	rc = parse_opts(argc, argv, &o);
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
-	if (!o.headless) {
-		cmd_warn(argv[0], "the real-time player needs the TUI, which this build does not "
-		    "have yet; use --headless");
-		return EXIT_USAGE;
-	}
 	if (run_open(&r, o.path, o.config, 0, &err) != 0)
 		return report(&err);
 	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {

@@ -25,7 +25,7 @@ figure_panel_draw(struct tui *T)
 	fingers = figure_fingers_fit(&T->pj);
 	if (T->pose.n > 0)
 		figure_draw(&T->cv, &T->pj, &T->fig, (const vec3 *)T->pose.wpos, fingers, focus);
-	tui_text(T, r->y, r->x, 0, ST_TITLE, "%s view%s", proj_view_name(T->view),
+	tui_text(T, r->y, r->x, 20, ST_TITLE, "%s view%s", proj_view_name(T->view),
 	    T->yaw != 0.0f || T->pitch != TUI_ELEVATION ? " (orbited)" : "");
 }
 

@@ -1,0 +1,206 @@
+#!/bin/sh
+# tui.sh - the terminal program driven as a person would, through tmux (send-keys,
+# capture-pane): panels, the keys of the help line, resizing, the ASCII fallback, a
+# replay paused on the right frame, one truth with headless replay, signals and
+# terminal restoration, TERM=dumb.
+G=${GLOVEPUP:?}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+T=${TESTS_TMP:?}/tui
+mkdir -p "$T"
+DATA=$top/data
+DEMO=$DATA/demo.trace
+export GLOVEPUP_DATADIR="$DATA"
+S=gp-tui-$$
+ok() { echo "ok - $1"; }
+nok() { echo "not ok - $1"; }
+check() { # description, then a command
+	d=$1; shift
+	if "$@" >/dev/null 2>&1; then ok "$d"; else nok "$d"; fi
+}
+
+# --- without tmux --------------------------------------------------------------------
+TERM=dumb "$G" demo >"$T/dumb.out" 2>&1 </dev/null
+rc=$?
+check "TERM=dumb is refused with exit 2" [ "$rc" -eq 2 ]
+check "TERM=dumb: the message says why" grep -q 'TERM=dumb' "$T/dumb.out"
+TERM=xterm "$G" demo </dev/null >"$T/notty.out" 2>&1
+check "not a terminal: exit 2" [ $? -eq 2 ]
+check "demo --help prints usage and exits 0" sh -c "'$G' demo --help | grep -q 'usage: glovepup demo'"
+check "virtual --help and live --help" sh -c "'$G' virtual --help >/dev/null && '$G' live --help >/dev/null"
+"$G" demo --fps 0 >/dev/null 2>&1
+check "--fps 0 is bad usage (exit 2)" [ $? -eq 2 ]
+
+if ! command -v tmux >/dev/null 2>&1; then
+	echo "ok - tmux tests # SKIP tmux is not installed"
+	exit 0
+fi
+
+cleanup() { tmux kill-session -t "$S" 2>/dev/null; }
+trap cleanup EXIT
+
+cap() { tmux capture-pane -p -t "$S"; }
+# wait until the pane shows a pattern (up to ~5 s)
+wait_for() {
+	i=0
+	while [ $i -lt 50 ]; do
+		cap | grep -q -- "$1" && return 0
+		sleep 0.1
+		i=$((i + 1))
+	done
+	return 1
+}
+keys() { tmux send-keys -t "$S" "$@"; sleep 0.3; }
+frame_no() { cap | sed -n 's/.*frame \([0-9][0-9]*\).*/\1/p' | tail -n 1; }
+# start: $1 = locale, rest = glovepup arguments; the pid goes to $T/pid, the exit to $T/rc
+start() {
+	loc=$1; shift
+	rm -f "$T/rc" "$T/pid"
+	tmux kill-session -t "$S" 2>/dev/null
+	tmux new-session -d -s "$S" -x 80 -y 24 \
+	    "env LANG=$loc LC_ALL=$loc TERM=xterm-256color sh -c 'echo \$\$ > $T/pid; exec \"$G\" $*'; echo \$? > $T/rc; sleep 60"
+	wait_for "q quit"
+}
+exited() { # wait for the program's exit status file
+	i=0
+	while [ $i -lt 50 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
+	[ -s "$T/rc" ]
+}
+
+# --- the demo and its panels -----------------------------------------------------------
+check "the demo starts in an 80x24 tmux pane" start C.UTF-8 demo --log "$T/log"
+cap > "$T/screen.txt"
+for p in "back view" "L trace" "R trace" "raw" "cal" "ypr" "T I M R P" "MODE" \
+    "active leg" "MOTION" "clip \[" "waist" "top|side" "q quit" "demo.trace  frame"; do
+	check "the demo shows '$p'" grep -q -- "$p" "$T/screen.txt"
+done
+check "UTF-8 locale: the figure is drawn in braille" sh -c \
+    "LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\" '$T/screen.txt'"
+
+# --- keys from the help line -----------------------------------------------------------
+keys Space
+check "space pauses" wait_for "paused"
+f0=$(frame_no)
+keys .
+f1=$(frame_no)
+check ". steps exactly one frame ($f0 -> $f1)" [ "$f1" -eq $((f0 + 1)) ]
+sleep 0.5
+check "paused: the frame does not move" [ "$(frame_no)" -eq "$f1" ]
+keys +
+check "+ doubles the speed" wait_for " x2 "
+keys - - -
+check "- down to a quarter" wait_for " x1/4 "
+keys v
+check "v: front view" wait_for "front view"
+keys v
+check "v: side view" wait_for "side view"
+keys v
+check "v: top view" wait_for "top view"
+keys v ]
+check "] orbits the view" wait_for "back view (orbited)"
+keys o
+check "o resets the orbit" sh -c "tmux capture-pane -p -t '$S' | grep 'back view' | grep -vq orbited"
+keys l
+check "l toggles loop off" sh -c "! tmux capture-pane -p -t '$S' | tail -n 1 | grep -q ' loop'"
+keys l
+check "l toggles loop on again" sh -c "tmux capture-pane -p -t '$S' | tail -n 1 | grep -q ' loop'"
+keys r
+check "r goes back to the start" wait_for "frame 0 "
+keys Space
+sleep 0.6
+check "space resumes playing" wait_for "playing"
+
+# --- resizing ------------------------------------------------------------------------
+tmux resize-window -t "$S" -x 100 -y 30 2>/dev/null || tmux resize-pane -t "$S" -x 100 -y 30
+sleep 0.5
+check "100x30: every panel still shows" sh -c "tmux capture-pane -p -t '$S' | grep -q MOTION"
+check "100x30: the status line is on row 30" sh -c \
+    "tmux capture-pane -p -t '$S' | sed -n 30p | grep -q 'demo.trace'"
+tmux resize-window -t "$S" -x 40 -y 10 2>/dev/null || tmux resize-pane -t "$S" -x 40 -y 10
+check "40x10: 'make me bigger'" wait_for "make me bigger"
+check "40x10: no panels drawn" sh -c "! tmux capture-pane -p -t '$S' | grep -q MOTION"
+tmux resize-window -t "$S" -x 80 -y 24 2>/dev/null || tmux resize-pane -t "$S" -x 80 -y 24
+check "back to 80x24: the panels return" wait_for "MOTION"
+
+# --- signals and terminal restoration ------------------------------------------------
+pid=$(cat "$T/pid")
+kill -TERM "$pid"
+check "SIGTERM: the program exits" exited
+check "SIGTERM: exit status 0 after a clean stop" [ "$(cat "$T/rc")" = 0 ]
+check "SIGTERM: the terminal is restored" [ "$(tmux display -p -t "$S" '#{alternate_on}')" = 0 ]
+check "--log takes the diagnostics" grep -q 'stopped by signal 15' "$T/log"
+for sig in INT HUP; do
+	start C.UTF-8 demo >/dev/null
+	kill -"$sig" "$(cat "$T/pid")"
+	check "SIG$sig: exits with the terminal restored" sh -c \
+	    "sleep 1; [ -s '$T/rc' ] && [ \"\$(tmux display -p -t '$S' '#{alternate_on}')\" = 0 ]"
+done
+start C.UTF-8 demo >/dev/null
+keys q
+check "q quits with status 0" sh -c "sleep 1; [ \"\$(cat '$T/rc')\" = 0 ]"
+
+# Suspend and resume need job control: an interactive shell, Ctrl-Z and fg, as a person
+# would (a stop signal to an orphaned process group is discarded by the kernel).
+tmux kill-session -t "$S" 2>/dev/null
+tmux new-session -d -s "$S" -x 80 -y 24 "env -i PATH=/usr/bin:/bin HOME=$T TERM=xterm-256color LANG=C.UTF-8 GLOVEPUP_DATADIR=$DATA bash --norc --noprofile -i"
+sleep 0.5
+tmux send-keys -t "$S" "'$G' demo" Enter
+wait_for "q quit" >/dev/null
+bpid=$(tmux display -p -t "$S" '#{pane_pid}')
+gpid=$(ps -o pid= --ppid "$bpid" | tr -d ' ' | head -n 1)
+tmux send-keys -t "$S" C-z
+sleep 0.7
+check "Ctrl-Z (SIGTSTP): the terminal is restored (alternate screen off)" \
+    [ "$(tmux display -p -t "$S" '#{alternate_on}')" = 0 ]
+check "Ctrl-Z (SIGTSTP): the program is stopped" sh -c "grep -q '^State:.*T' /proc/$gpid/status"
+tmux send-keys -t "$S" "fg" Enter
+check "fg (SIGCONT): the program resumes and redraws" wait_for "MOTION"
+check "fg (SIGCONT): the alternate screen is back" \
+    [ "$(tmux display -p -t "$S" '#{alternate_on}')" = 1 ]
+check "fg (SIGCONT): still running" sh -c "grep -q '^State:.*[RS]' /proc/$gpid/status"
+tmux send-keys -t "$S" q
+sleep 0.5
+check "q after resuming: the program exits" sh -c "[ ! -d /proc/$gpid ] || grep -q '^State:.*Z' /proc/$gpid/status"
+
+# --- ASCII fallback ------------------------------------------------------------------
+check "LANG=C: the demo starts" start C demo
+sleep 1
+cap > "$T/ascii.txt"
+check "LANG=C: no braille (no UTF-8 bytes at all)" sh -c "! LC_ALL=C grep -q \"\$(printf '\342')\" '$T/ascii.txt'"
+check "LANG=C: the figure is drawn in ASCII lines" grep -q '[|/\\]' "$T/ascii.txt"
+check "--ascii forces ASCII in a UTF-8 locale" start C.UTF-8 demo --ascii
+sleep 1
+check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\""
+
+# --- a replay pauses on the right frame ----------------------------------------------
+"$G" replay --headless "$DEMO" > "$T/headless.jsonl"
+check "replay --paused starts on frame 0" start C.UTF-8 replay --paused "$DEMO"
+check "replay --paused: paused" wait_for "frame 0 .*paused"
+keys Space
+sleep 1.5
+keys Space
+wait_for paused
+cap > "$T/paused.txt"
+n=$(sed -n 's/.*frame \([0-9][0-9]*\).*/\1/p' "$T/paused.txt" | tail -n 1)
+shown=$(sed -n 's/.*MODE \([a-z]*\).*/\1/p' "$T/paused.txt")
+want=$(sed -n "${n}p" "$T/headless.jsonl" | sed 's/.*"control":"\([a-z]*\)".*/\1/')
+t_shown=$(sed -n 's/.*frame [0-9]* *t \([0-9.]*\)\/.*/\1/p' "$T/paused.txt")
+t_want=$(sed -n "${n}p" "$T/headless.jsonl" | sed 's/^{"t":\([0-9.]*\),.*/\1/')
+check "paused on frame $n: the time shown ($t_shown) is headless frame $n's ($t_want)" \
+    awk "BEGIN { exit !($n > 0 && ($t_shown - $t_want) < 1e-3 && ($t_want - $t_shown) < 1e-3) }"
+check "paused on frame $n: the mode shown ($shown) is headless frame $n's ($want)" \
+    [ -n "$want" ] && [ "$shown" = "$want" ]
+for i in 1 2 3 4 5; do keys .; done
+check "five steps later: frame $((n + 5))" wait_for "frame $((n + 5)) "
+
+# --- one truth: what the TUI drew, frame by frame, against replay --headless ----------
+rm -f "$T/dump.txt"
+start C.UTF-8 replay --no-clock --dump-state "$T/dump.txt" "$DEMO" >/dev/null
+exited
+check "--no-clock replay runs to the end and exits 0" [ "$(cat "$T/rc" 2>/dev/null)" = 0 ]
+sed 's/.*"control":"\([^"]*\)","L":"\([^"]*\)","R":"\([^"]*\)","active_leg":"\([^"]*\)","motion":"\([^"]*\)","playback":"\([^"]*\)".*/\1 \2 \3 \4 \5 \6/' \
+    "$T/headless.jsonl" > "$T/h.txt"
+cut -d' ' -f3- "$T/dump.txt" > "$T/d.txt"
+check "one truth: the TUI and headless replay agree on every frame ($(wc -l < "$T/h.txt") frames)" \
+    cmp "$T/h.txt" "$T/d.txt"
+check "one truth: the frame times agree" sh -c "cut -d' ' -f2 '$T/dump.txt' | awk '{printf \"%g\\n\", \$1}' > '$T/dt' &&
+    sed 's/^{\"t\":\([0-9.]*\),.*/\1/' '$T/headless.jsonl' | awk '{printf \"%g\\n\", \$1}' > '$T/ht' && cmp '$T/dt' '$T/ht'"
