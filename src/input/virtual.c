@@ -55,7 +55,8 @@ vg_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 	struct virtual_glove *v = src->impl;
 	int n = 0;
 
-	if (v->last >= 0.0 && now - v->last < 1.0 / VIRTUAL_RATE)
+	/* the tolerance keeps a caller stepping at exactly VIRTUAL_RATE from skipping frames */
+	if (v->last >= 0.0 && now - v->last < 1.0 / VIRTUAL_RATE - 1e-6)
 		return 0;
 	float dt = v->last < 0.0 ? 0.0f : (float)(now - v->last);
 

@@ -30,9 +30,9 @@ bar_panel_draw(struct tui *T)
 	tui_text(T, T->L.help_row, 0, w, ST_REVERSE, "%s", help_text(o->kind));
 	if (o->kind == TUI_REPLAY)
 		tui_text(T, T->L.status_row, 0, w, ST_NORMAL,
-		    "%.18s  frame %ld  t %.3f/%.1f s  %s  %s%s  %s", o->title, T->frame, t, o->length,
-		    speed_names[T->speed_i], T->ended ? "end" : T->paused ? "paused" : "playing",
-		    T->loop ? " loop" : "", T->note);
+		    "%.18s  %s%sframe %ld  t %.3f/%.1f s  %s  %s%s", o->title, T->note,
+		    T->note[0] != '\0' ? "  " : "", T->frame, t, o->length, speed_names[T->speed_i],
+		    T->ended ? "end" : T->paused ? "paused" : "playing", T->loop ? " loop" : "");
 	else
 		tui_text(T, T->L.status_row, 0, w, ST_NORMAL, "%.18s  %s  %s", o->title,
 		    T->ascii ? "ascii" : "braille", T->note);

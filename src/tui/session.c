@@ -12,6 +12,7 @@
 #include "core/paths.h"
 #include "core/replay.h"
 #include "core/trace.h"
+#include "input/p5_source.h"
 #include "input/trace_source.h"
 #include "input/virtual.h"
 #include "tui/session.h"
@@ -22,8 +23,8 @@ struct session {
 	struct gp_config cfg;
 	struct ctl_model *model;
 	struct ctl_state *state;
-	struct glove_source tsrc;
-	int tsrc_open;
+	struct glove_source tsrc, p5src;
+	int tsrc_open, p5_open;
 	struct virtual_glove *vg;
 	FILE *log, *dump;
 	double length;
@@ -183,6 +184,8 @@ open_out(const char *cmd, const char *path)
 static void
 session_close(struct session *S)
 {
+	if (S->p5_open)
+		S->p5src.close(&S->p5src);
 	if (S->tsrc_open)
 		S->tsrc.close(&S->tsrc);
 	virtual_free(S->vg);
@@ -195,13 +198,54 @@ session_close(struct session *S)
 }
 
 
+static void
+discard_sample(void *ctx, const struct glove_sample *s, const char *raw)
+{
+	(void)ctx, (void)s, (void)raw;
+}
+
+/* Open the P5 source and look for gloves once; 0 when at least one glove is there.  On
+ * failure a->note says why, for the status line. */
+static int
+open_p5(struct session *S, struct session_args *a)
+{
+	static char note[160];
+	struct p5_options opt;
+	struct gp_error e;
+	const char *path;
+	int side, found = 0;
+
+	gp_error_clear(&e);
+	p5_options_default(&opt, &S->cfg);
+	if (p5_source_open_hid(&S->p5src, &opt, &e) != 0) {
+		snprintf(note, sizeof note, "no P5 glove (%.100s): playing the demo", e.msg);
+		a->note = note;
+		return -1;
+	}
+	S->p5_open = 1;
+	S->p5src.poll(&S->p5src, 0.0, discard_sample, NULL);
+	for (int i = 0; i < P5_MAX_GLOVES; i++)
+		found += p5_source_glove(&S->p5src, i, &path, &side);
+	if (found > 0)
+		return 0;
+	S->p5src.close(&S->p5src);
+	S->p5_open = 0;
+	a->note = "no P5 glove found: playing the demo";
+	return -1;
+}
+
 static int
 choose_source(struct session *S, struct session_args *a, char *path, size_t n,
     struct glove_source **src)
 {
 	if (a->source == SESSION_P5) {
-		/* No P5 backend yet in this build: say so and play the demo instead. */
-		a->note = "no P5 glove found: playing the demo";
+		if (load_config(S, NULL) != 0)
+			return 2;
+		if (open_p5(S, a) == 0) {
+			*src = &S->p5src;
+			return 0;
+		}
+		/* no glove: say so in the status line and play the demo instead */
 		a->source = SESSION_TRACE;
 		a->loop = 1;
 		a->trace = NULL;
@@ -273,8 +317,10 @@ session_run(const struct session_args *args)
 		return rc;
 	}
 	o.cmd = a.cmd;
-	o.kind = a.source == SESSION_VIRTUAL ? TUI_VIRTUAL : TUI_REPLAY;
-	o.title = a.source == SESSION_VIRTUAL ? "virtual glove" : base_name(a.trace);
+	o.kind = a.source == SESSION_VIRTUAL ? TUI_VIRTUAL : a.source == SESSION_P5 ? TUI_LIVE :
+	    TUI_REPLAY;
+	o.title = a.source == SESSION_VIRTUAL ? "virtual glove" : a.source == SESSION_P5 ?
+	    "P5 gloves" : base_name(a.trace);
 	o.note = a.note;
 	o.ascii = a.ascii, o.fps = a.fps, o.loop = a.loop, o.paused = a.paused;
 	o.no_clock = a.no_clock;
