@@ -106,10 +106,30 @@ clampi(int v)
 	    v > CANVAS_COORD_MAX ? CANVAS_COORD_MAX : v;
 }
 
+/* Plot one dot of a line without touching the lit box (the line updates it once). */
+static inline int
+plot(struct canvas *c, int x, int y, int ink, char ch)
+{
+	int col, row;
+
+	if ((unsigned)x >= (unsigned)c->dw || (unsigned)y >= (unsigned)c->dh)
+		return 0;
+	if (c->mode == CANVAS_BRAILLE) {
+		col = x >> 1, row = y >> 2;
+		c->bits[row][col] |= braille_bit[y & 3][x & 1];
+	} else {
+		col = x, row = y;
+		c->glyph[row][col] = ch;
+	}
+	c->ink[row][col] = (uint8_t)ink;
+	return 1;
+}
+
 void
 canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink)
 {
-	int dx, dy, sx, sy, err;
+	int dx, dy, sx, sy, err, lit = 0;
+	int bx0 = 1 << 30, by0 = 1 << 30, bx1 = -1, by1 = -1;
 	char ch;
 
 	x0 = clampi(x0), y0 = clampi(y0), x1 = clampi(x1), y1 = clampi(y1);
@@ -120,7 +140,11 @@ canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink)
 	ch = (dx == 0 && dy == 0) ? 'o' : slope_glyph(x1 - x0, y1 - y0);
 	err = dx + dy;
 	for (;;) {
-		canvas_dot(c, x0, y0, ink, ch);
+		if (plot(c, x0, y0, ink, ch)) {
+			lit = 1;
+			bx0 = x0 < bx0 ? x0 : bx0, bx1 = x0 > bx1 ? x0 : bx1;
+			by0 = y0 < by0 ? y0 : by0, by1 = y0 > by1 ? y0 : by1;
+		}
 		if (x0 == x1 && y0 == y1)
 			break;
 		int e2 = 2 * err;
@@ -134,6 +158,12 @@ canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink)
 			y0 += sy;
 		}
 	}
+	if (!lit)
+		return;
+	if (c->mode == CANVAS_BRAILLE)
+		bx0 >>= 1, bx1 >>= 1, by0 >>= 2, by1 >>= 2;
+	grow_box(c, bx0, by0);
+	grow_box(c, bx1, by1);
 }
 
 int

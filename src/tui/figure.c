@@ -45,8 +45,8 @@ figure_prepare(struct figure *f, const struct skel *s)
 int
 figure_fingers_fit(const struct proj *p)
 {
-	/* a finger is about 8 cm long */
-	return p->ys * 0.08f >= 3.0f;
+	/* a finger is about 8 cm long; below 4 dots it is a smudge that costs terminal bytes */
+	return p->ys * 0.08f >= 4.0f;
 }
 
 static void
@@ -57,6 +57,21 @@ seg(struct canvas *c, const struct proj *p, const float *a, const float *b, int 
 	proj_point(p, a, &x0, &y0);
 	proj_point(p, b, &x1, &y1);
 	canvas_line(c, x0, y0, x1, y1, ink);
+}
+
+/* The shadow: bones flattened onto the floor, drawn SHADOW_DROP dots lower, as if lit from
+ * a little in front.  Seen level (the default view) the floor is a line and the shadow a
+ * dark band under the feet on it, as wide as the figure's footprint. */
+#define SHADOW_DROP 2
+
+static void
+shadow_seg(struct canvas *c, const struct proj *p, const float *a, const float *b)
+{
+	int x0, y0, x1, y1;
+
+	proj_point(p, a, &x0, &y0);
+	proj_point(p, b, &x1, &y1);
+	canvas_line(c, x0, y0 + SHADOW_DROP, x1, y1 + SHADOW_DROP, INK_SHADOW);
 }
 
 static void
@@ -101,11 +116,26 @@ draw_head(struct canvas *c, const struct proj *p, const struct figure *f, const 
 	}
 }
 
-void
-figure_draw(struct canvas *c, const struct proj *p, const struct figure *f,
-    const vec3 *wpos, int fingers, const float focus[3])
+static void
+draw_shadow(struct canvas *c, const struct proj *p, const struct figure *f,
+    const vec3 *wpos, int fingers)
 {
-	draw_grid(c, p, focus);
+	/* Seen level, the floor is a line: the shadow is the footprint's extent on it, one
+	 * segment instead of one per bone. */
+	if (fabsf(p->sp) < 0.02f) {
+		float lo[3] = { 0 };
+		int xl = 1 << 30, xh = -(1 << 30), y = 0, x;
+
+		for (int i = 0; i < f->n; i++) {
+			lo[0] = wpos[i][0], lo[2] = wpos[i][2];
+			proj_point(p, lo, &x, &y);
+			xl = x < xl ? x : xl;
+			xh = x > xh ? x : xh;
+		}
+		if (xl <= xh)
+			canvas_line(c, xl, y + SHADOW_DROP, xh, y + SHADOW_DROP, INK_SHADOW);
+		return;
+	}
 	for (int i = 0; i < f->n; i++) {
 		int pa = f->parent[i];
 
@@ -114,8 +144,16 @@ figure_draw(struct canvas *c, const struct proj *p, const struct figure *f,
 		float a[3] = { wpos[pa][0], 0.0f, wpos[pa][2] };
 		float b[3] = { wpos[i][0], 0.0f, wpos[i][2] };
 
-		seg(c, p, a, b, INK_SHADOW);
+		shadow_seg(c, p, a, b);
 	}
+}
+
+void
+figure_draw(struct canvas *c, const struct proj *p, const struct figure *f,
+    const vec3 *wpos, int fingers, const float focus[3])
+{
+	draw_grid(c, p, focus);
+	draw_shadow(c, p, f, wpos, fingers);
 	for (int i = 0; i < f->n; i++) {
 		int pa = f->parent[i];
 

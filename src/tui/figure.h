@@ -29,7 +29,7 @@ void figure_prepare(struct figure *f, const struct skel *s);
 void figure_draw(struct canvas *c, const struct proj *p, const struct figure *f,
     const vec3 *wpos, int fingers, const float focus[3]);
 
-/* Whether the projection is big enough for fingers to be visible (>= 3 dots long). */
+/* Whether the projection is big enough for fingers to be visible (>= 4 dots long). */
 int figure_fingers_fit(const struct proj *p);
 
 #endif

@@ -271,7 +271,6 @@ suspend(struct tui *T)
 	got_cont = 0;
 	refresh();
 	T->force = 1;
-	T->last_hash = 0;
 }
 
 static int
@@ -329,12 +328,9 @@ check_end(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 static void
 maybe_paint(struct tui *T)
 {
-	uint64_t h = tui_compose(T);
-
-	if (h != T->last_hash || T->force) {
-		tui_paint(T);
-		T->last_hash = h;
-	}
+	tui_compose(T);
+	T->composed++;
+	tui_paint(T);
 }
 
 static int
@@ -355,7 +351,7 @@ read_keys(struct tui *T, int wait_ms, const struct ctl_model *m, struct ctl_stat
 static void
 run_no_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 {
-	while (!got_stop && !T->ended) {
+	while (!got_stop && !T->ended && (T->o->frames <= 0 || T->composed < T->o->frames)) {
 		if (read_keys(T, 0, m, s))
 			return;
 		if (!T->paused)
@@ -426,6 +422,8 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	T->loop = o->loop;
 	T->paused = o->paused;
 	T->prev_x1 = -1;
+	T->runs = T->run_buf[0];
+	T->prev_runs = T->run_buf[1];
 	snprintf(T->note, sizeof T->note, "%s", o->note != NULL ? o->note : "");
 	figure_prepare(&T->fig, T->skel);
 	/* the rest pose until the first step (a skeleton too big for a pose draws nothing) */
@@ -452,8 +450,12 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	screen_close(scr, saved_err);
 	set_handler(SIGTSTP, SIG_DFL);
 	set_handler(SIGCONT, SIG_DFL);
-	if (got_stop && o->log != NULL)
-		fprintf(o->log, "%s: stopped by signal %d\n", o->cmd, (int)got_stop);
+	if (o->log != NULL) {
+		if (got_stop)
+			fprintf(o->log, "%s: stopped by signal %d\n", o->cmd, (int)got_stop);
+		fprintf(o->log, "%s: frames: stepped %ld, composed %ld, painted %ld\n", o->cmd,
+		    T->frame, T->composed, T->paints);
+	}
 	free(T);
 	return EXIT_SUCCESS;
 }

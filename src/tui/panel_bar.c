@@ -28,11 +28,17 @@ bar_panel_draw(struct tui *T)
 	double t = (double)T->frame * T->dt;
 
 	tui_text(T, T->L.help_row, 0, w, ST_REVERSE, "%s", help_text(o->kind));
-	if (o->kind == TUI_REPLAY)
+	/* Playing, the clock is enough (and fewer changing digits mean fewer bytes per frame
+	 * over SSH); paused, the frame number too, to name the frame on screen. */
+	if (o->kind == TUI_REPLAY && (T->paused || T->ended))
 		tui_text(T, T->L.status_row, 0, w, ST_NORMAL,
 		    "%.18s  %s%sframe %ld  t %.3f/%.1f s  %s  %s%s", o->title, T->note,
 		    T->note[0] != '\0' ? "  " : "", T->frame, t, o->length, speed_names[T->speed_i],
-		    T->ended ? "end" : T->paused ? "paused" : "playing", T->loop ? " loop" : "");
+		    T->ended ? "end" : "paused", T->loop ? " loop" : "");
+	else if (o->kind == TUI_REPLAY)
+		tui_text(T, T->L.status_row, 0, w, ST_NORMAL, "%.18s  %s%st %.2f/%.1f s  %s  %s%s",
+		    o->title, T->note, T->note[0] != '\0' ? "  " : "", t, o->length,
+		    speed_names[T->speed_i], "playing", T->loop ? " loop" : "");
 	else
 		tui_text(T, T->L.status_row, 0, w, ST_NORMAL, "%.18s  %s  %s", o->title,
 		    T->ascii ? "ascii" : "braille", T->note);

@@ -1,11 +1,13 @@
 /* panel_figure.c - the stick-figure panel: projection set-up each frame from the view and
  * orbit, the figure rasterised from the const pose, and the view/orbit keys. */
+#include <math.h>
 #include <string.h>
 
 #include "tui/tui_curses.h"
 
 #define ORBIT_STEP 0.2617994f   /* 15 degrees */
 #define FIGURE_SPAN 2.3f        /* metres of height shown: 1.7 m character, jump headroom */
+#define CAMERA_SLACK 0.6f       /* metres the pelvis may wander before the camera follows */
 
 void
 figure_panel_draw(struct tui *T)
@@ -14,10 +16,18 @@ figure_panel_draw(struct tui *T)
 	float focus[3];
 	int fingers;
 
-	/* follow the pelvis over the ground, so a walking character stays in view */
-	focus[0] = T->view_s.root[0];
+	/* Follow the pelvis over the ground so a walking character stays in view, but in
+	 * jumps: a camera that moved every frame would scroll the grid every frame, and
+	 * every grid cell would be sent to the terminal again. */
+	for (int k = 0; k < 2; k++) {
+		float p = T->view_s.root[k * 2];
+
+		if (fabsf(p - T->cam[k]) > CAMERA_SLACK || !isfinite(T->cam[k]))
+			T->cam[k] = isfinite(p) ? p : 0.0f;
+	}
+	focus[0] = T->cam[0];
 	focus[1] = 0.0f;
-	focus[2] = T->view_s.root[2];
+	focus[2] = T->cam[1];
 	if (T->cv.cols != r->w || T->cv.rows != r->h)
 		canvas_init(&T->cv, T->cv.mode, r->w, r->h);
 	proj_setup(&T->pj, T->view, T->yaw, T->pitch, T->cv.dw, T->cv.dh,

@@ -51,8 +51,26 @@ draw_header(struct tui *T, int side, int x, int y, int w)
 	tui_text(T, y + 1, x, w, strcmp(trk, "tracked") == 0 ? ST_OK : ST_WARN, "%-8s %3.0f Hz",
 	    trk, (double)T->rate[side]);
 	for (int k = 0; k < 3; k++)
-		tui_text(T, y + 1, x + w - 5 + 2 * k, 1, (b >> k) & 1 ? ST_REVERSE : ST_DIM, "%c",
-		    "ABC"[k]);
+		tui_char(T, y + 1, x + w - 5 + 2 * k, (b >> k) & 1 ? ST_REVERSE : ST_DIM, "ABC"[k]);
+}
+
+/* "label" then three numbers, each right-aligned in width with dec decimals. */
+static void
+vec_line(struct tui *T, int y, int x, int w, int style, const char *label, const float *v,
+    float k, int width, int dec, const char *suffix)
+{
+	char buf[TUI_RUN_MAX], *p = buf;
+	size_t n = strlen(label), m = strlen(suffix);
+
+	memcpy(p, label, n);
+	p += n;
+	for (int i = 0; i < 3; i++)
+		p = tui_fmt_num(p, (double)(v[i] * k), width, dec);
+	if (m > 8)
+		m = 8;
+	memcpy(p, suffix, m);
+	p[m] = '\0';
+	tui_str(T, y, x, w, style, buf);
 }
 
 static void
@@ -60,15 +78,11 @@ draw_numbers(struct tui *T, int side, int x, int y, int w)
 {
 	const struct glove_sample *g = &T->glove[side];
 	const struct ctl_view *v = &T->view_s;
-	const float r2d = 57.2957795f;
 
-	tui_text(T, y, x, w, ST_NORMAL, "raw%+6.2f%+6.2f%+6.2f", (double)g->pos[0],
-	    (double)g->pos[1], (double)g->pos[2]);
-	tui_text(T, y + 1, x, w, v->clamped[side] ? ST_WARN : ST_NORMAL, "cal%+6.2f%+6.2f%+6.2f%s",
-	    (double)v->norm[side][0], (double)v->norm[side][1], (double)v->norm[side][2],
-	    v->clamped[side] ? "!" : "");
-	tui_text(T, y + 2, x, w, ST_NORMAL, "ypr%+5.0f %+5.0f %+5.0f", (double)(g->ypr[0] * r2d),
-	    (double)(g->ypr[1] * r2d), (double)(g->ypr[2] * r2d));
+	vec_line(T, y, x, w, ST_NORMAL, "raw", g->pos, 1.0f, 6, 2, "");
+	vec_line(T, y + 1, x, w, v->clamped[side] ? ST_WARN : ST_NORMAL, "cal", v->norm[side],
+	    1.0f, 6, 2, v->clamped[side] ? "!" : "");
+	vec_line(T, y + 2, x, w, ST_NORMAL, "ypr", g->ypr, 57.2957795f, 6, 0, "");
 }
 
 static void
@@ -80,16 +94,16 @@ draw_workspace(struct tui *T, int side, int x, int y)
 	int my = y + 1 + (2 - cell_of(v->norm[side][2], 3));
 	int yy = y + (4 - cell_of(v->norm[side][1], 5));
 
-	tui_text(T, y, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
+	tui_str(T, y, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
 	for (int r = 1; r <= 3; r++)
-		tui_text(T, y + r, x, BOX_W, out ? ST_WARN : ST_DIM, "|       |");
-	tui_text(T, y + 4, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
+		tui_str(T, y + r, x, BOX_W, out ? ST_WARN : ST_DIM, "|       |");
+	tui_str(T, y + 4, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
 	for (int r = 0; r < 5; r++)
-		tui_text(T, y + r, x + BOX_W, 1, ST_DIM, ":");
+		tui_char(T, y + r, x + BOX_W, ST_DIM, ':');
 	if (!T->have[side])
 		return;
-	tui_text(T, my, x + mx, 1, out ? ST_WARN : ST_MARK, "%c", out ? '!' : '*');
-	tui_text(T, yy, x + BOX_W, 1, out ? ST_WARN : ST_MARK, "-");
+	tui_char(T, my, x + mx, out ? ST_WARN : ST_MARK, out ? '!' : '*');
+	tui_char(T, yy, x + BOX_W, out ? ST_WARN : ST_MARK, '-');
 }
 
 static void
@@ -107,18 +121,16 @@ draw_fingers(struct tui *T, int side, int x, int y)
 		for (int r = 0; r < BAR_H; r++) {
 			int level = BAR_H - r;  /* 4 at the top */
 
-			tui_text(T, y + r, x + 2 * f, 1, level <= fill ?
-			    (v->bent[side][f] ? ST_WARN : ST_MARK) : ST_DIM, "%c",
-			    level <= fill ? '#' : '.');
+			tui_char(T, y + r, x + 2 * f, level <= fill ?
+			    (v->bent[side][f] ? ST_WARN : ST_MARK) : ST_DIM, level <= fill ? '#' : '.');
 		}
-		tui_text(T, y + BAR_H, x + 2 * f, 1, v->bent[side][f] ? ST_BOLD : ST_NORMAL, "%c",
-		    finger_letter[f]);
+		tui_char(T, y + BAR_H, x + 2 * f, v->bent[side][f] ? ST_BOLD : ST_NORMAL, finger_letter[f]);
 	}
 	/* the scale: '>' at bend_on, '<' at bend_off (the hysteresis band between) */
 	for (int r = 0; r < BAR_H; r++) {
 		int level = BAR_H - r;
 
-		tui_text(T, y + r, x + 10, 1, ST_DIM, "%c", level == on && level == off ?
+		tui_char(T, y + r, x + 10, ST_DIM, level == on && level == off ?
 		    '=' : level == on ? '>' : level == off ? '<' : ' ');
 	}
 }

@@ -62,7 +62,7 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 		}
 	}
 	for (int r = 0; r < GAUGE_H; r++)
-		tui_text(T, y + r, x, GAUGE_W, ST_DIM, "%s", rows[r]);
+		tui_str(T, y + r, x, GAUGE_W, ST_DIM, rows[r]);
 	/* each motion's letter in its zone, reversed when it is the selected one */
 	for (int i = 0; i < c->nmotions; i++) {
 		const struct cfg_motion *m = &c->motion[i];
@@ -77,11 +77,10 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 			col = GAUGE_W / 2;
 			row = m->op == CFG_OP_GT ? 0 : GAUGE_H - 1;
 		}
-		tui_text(T, y + row, x + col, 1, sel ? ST_REVERSE : ST_DIM, "%c",
-		    motion_letter(m->name));
+		tui_char(T, y + row, x + col, sel ? ST_REVERSE : ST_DIM, motion_letter(m->name));
 	}
-	tui_text(T, y + GAUGE_H - 1 - to_cell(v->waist[g->ay], g->lo[1], g->hi[1], GAUGE_H),
-	    x + to_cell(v->waist[g->ax], g->lo[0], g->hi[0], GAUGE_W), 1, ST_MARK, "o");
+	tui_char(T, y + GAUGE_H - 1 - to_cell(v->waist[g->ay], g->lo[1], g->hi[1], GAUGE_H),
+	    x + to_cell(v->waist[g->ax], g->lo[0], g->hi[0], GAUGE_W), ST_MARK, 'o');
 	if (T->L.motion.y + T->L.motion.h > y + GAUGE_H)
 		tui_text(T, y + GAUGE_H, x, GAUGE_W, ST_DIM, "%s", label);
 }
@@ -123,9 +122,12 @@ motion_panel_draw(struct tui *T)
 		return;
 	draw_gauge(T, &top, x, r->y + 2, "top  x>  z^");
 	draw_gauge(T, &side, x + GAUGE_W + 1, r->y + 2, "side z>  y^");
-	tui_text(T, r->y + 2, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, "waist");
-	for (int k = 0; k < 3; k++)
-		tui_text(T, r->y + 3 + k, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL,
-		    "%c %+5.2f", "xyz"[k], (double)v->waist[k]);
-	tui_text(T, r->y + 6, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_DIM, "top|side");
+	tui_str(T, r->y + 2, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, "waist");
+	for (int k = 0; k < 3; k++) {
+		char buf[16] = { "xyz"[k], ' ' };
+
+		*tui_fmt_num(buf + 2, (double)v->waist[k], 5, 2) = '\0';
+		tui_str(T, r->y + 3 + k, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, buf);
+	}
+	tui_str(T, r->y + 6, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_DIM, "top|side");
 }

@@ -71,6 +71,7 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 		{ "paused", no_argument, NULL, 'p' },
 		{ "dump-state", required_argument, NULL, 'D' },
 		{ "no-clock", no_argument, NULL, 'N' },
+		{ "frames", required_argument, NULL, 'F' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -93,6 +94,12 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 		case 'c': a->config = optarg; break;
 		case 'D': a->dump = optarg; break;
 		case 'N': a->no_clock = 1; break;
+		case 'F':
+			a->frames = strtol(optarg, &end, 10);
+			if (*optarg == '\0' || *end != '\0' || a->frames < 1)
+				return fail(argv[0], 2, "--frames wants a positive count, not '%s'",
+				    optarg);
+			break;
 		case 'l':
 		case 'p':
 			if (!timeline)
@@ -324,6 +331,7 @@ session_run(const struct session_args *args)
 	o.note = a.note;
 	o.ascii = a.ascii, o.fps = a.fps, o.loop = a.loop, o.paused = a.paused;
 	o.no_clock = a.no_clock;
+	o.frames = a.frames;
 	o.rate = S.cfg.replay_rate;
 	o.length = S.length;
 	o.log = S.log, o.dump = S.dump;

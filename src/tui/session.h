@@ -12,6 +12,7 @@ struct session_args {
 	const char *trace;        /* SESSION_TRACE: the file */
 	const char *config;       /* --config FILE or NULL */
 	int ascii, fps, loop, paused, no_clock;
+	long frames;              /* hidden --frames N (with --no-clock): stop after N frames */
 	const char *log;          /* --log FILE or NULL */
 	const char *dump;         /* hidden --dump-state FILE or NULL */
 	const char *note;         /* first status message or NULL */
@@ -19,7 +20,8 @@ struct session_args {
 
 /* Parse the options every interactive command takes (argv[0] is the subcommand):
  * --ascii --fps N --log FILE --config FILE --help, plus --loop and --paused when
- * timeline is set, and the hidden test options --dump-state FILE and --no-clock.
+ * timeline is set, and the hidden test options --dump-state FILE, --no-clock and
+ * --frames N.
  * usage is printed for --help (returns 0 with *done set) and errors (returns 2).
  * Leaves optind at the first operand. */
 int session_parse(struct session_args *a, int argc, char **argv, int timeline,

@@ -26,6 +26,7 @@ struct tui_opts {
 	int loop;             /* replay: start over at the end */
 	int paused;           /* replay: start paused on frame 0 */
 	int no_clock;         /* step and render every frame back to back, quit at the end */
+	long frames;          /* no_clock: quit after this many composed frames (0: no limit) */
 	double rate;          /* control steps per second (replay.rate) */
 	double length;        /* replay: seconds of trace; 0 for live sources */
 	FILE *log;            /* diagnostics, or NULL to drop them; never the screen */

@@ -2,9 +2,10 @@
  * by the loop, the panels and the painter.
  *
  * A frame is composed first, without curses: the figure is rasterised into a canvas and
- * each panel's _draw writes text runs into a list.  The loop hashes the result and paints
- * (curses calls, one doupdate) only when the hash changed.  Panel _key handlers return
- * TUI_KEY_* flags and never draw. */
+ * each panel's _draw writes text runs into a list.  The painter compares that with what
+ * the last paint drew (the previous run list, and a copy of the figure cells on screen),
+ * makes curses calls only for what differs, and skips wnoutrefresh/doupdate entirely when
+ * nothing does.  Panel _key handlers return TUI_KEY_* flags and never draw. */
 #ifndef GP_TUI_CURSES_H
 #define GP_TUI_CURSES_H
 
@@ -22,7 +23,7 @@
 #define TUI_MIN_COLS 80
 #define TUI_MIN_ROWS 24
 #define TUI_SIDE_COLS 44    /* the panel column on the right, at 80 columns */
-#define TUI_ELEVATION 0.1745329f /* default orbit pitch: 10 degrees, so the grid shows */
+#define TUI_ELEVATION 0.0f  /* default orbit pitch: level (the grid is one ground line; {} tilts it) */
 #define TUI_GLOVE_ROWS 10
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160
@@ -62,6 +63,7 @@ struct tui {
 	/* presentation state (keys change it) */
 	int view;
 	float yaw, pitch;     /* orbit, radians */
+	float cam[2];         /* x, z the camera looks at; follows the pelvis in jumps */
 	int paused, speed_i, loop, ascii, colour;
 	/* simulation */
 	long frame;           /* ctl steps done */
@@ -81,13 +83,16 @@ struct tui {
 	struct canvas cv;
 	struct figure fig;
 	struct proj pj;
-	int nruns;
-	struct tui_run runs[TUI_MAX_RUNS];
-	uint64_t last_hash;
+	int nruns, prev_nruns;
+	struct tui_run *runs, *prev_runs;  /* this frame's and the last paint's (swapped) */
+	struct tui_run run_buf[2][TUI_MAX_RUNS];
 	int force;            /* repaint everything: first frame, resize, SIGCONT */
 	int prev_x0, prev_y0, prev_x1, prev_y1; /* screen cells the figure lit last paint */
+	/* what each figure cell shows on screen: code point | ink << 24, 0 for blank */
+	uint32_t shown[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
 	char note[128];
-	long paints;          /* frames actually painted */
+	long composed;        /* frames composed */
+	long paints;          /* frames actually painted (the composed frame changed) */
 };
 
 /* text runs (compose.c) */
@@ -96,9 +101,13 @@ void tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ..
     __attribute__((format(printf, 6, 7)))
 #endif
     ;
+void tui_char(struct tui *T, int y, int x, int style, char ch);
+void tui_str(struct tui *T, int y, int x, int w, int style, const char *s);
+char *tui_fmt_num(char *p, double v, int width, int dec);
 void tui_layout_compute(struct tui_layout *L, int cols, int rows);
-uint64_t tui_compose(struct tui *T);
-void tui_paint(struct tui *T);
+void tui_compose(struct tui *T);
+/* Paint what changed; returns 0 when nothing did (and nothing was sent). */
+int tui_paint(struct tui *T);
 
 /* panels: _draw composes from const state, _key returns TUI_KEY_* flags */
 void figure_panel_draw(struct tui *T);

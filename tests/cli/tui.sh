@@ -70,7 +70,7 @@ exited() { # wait for the program's exit status file
 check "the demo starts in an 80x24 tmux pane" start C.UTF-8 demo --log "$T/log"
 cap > "$T/screen.txt"
 for p in "back view" "L trace" "R trace" "raw" "cal" "ypr" "T I M R P" "MODE" \
-    "active leg" "MOTION" "clip \[" "waist" "top|side" "q quit" "demo.trace  frame"; do
+    "active leg" "MOTION" "clip \[" "waist" "top|side" "q quit" "demo.trace  t "; do
 	check "the demo shows '$p'" grep -q -- "$p" "$T/screen.txt"
 done
 check "UTF-8 locale: the figure is drawn in braille" sh -c \

@@ -1,0 +1,92 @@
+#!/bin/sh
+# tests/bench/tui_bytes.sh BUILDDIR - what the TUI sends to the terminal, measured through
+# a pty with script(1), and the instructions it spends rendering (callgrind), at 80x24.
+#
+# Cases (each runs the real program with the hidden --no-clock --frames N: every frame is
+# stepped and composed back to back, painted only when it changed):
+#   figure   only the figure moves: the hands hold still in the walk zone and the walk
+#            clip cycles (the clip-progress text changes too)
+#   demo     the demo trace: hands, panels and figure all moving
+#   still    the virtual glove, untouched: nothing moves
+# Bytes come from script's timing log (one line per chunk it read from the pty), so the
+# chunk count is an upper bound on write() calls.  Targets (docs/performance.md §7): mean
+# <= 120 B per frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B when nothing
+# moves, <= 300,000 instructions per rendered frame.
+set -u
+B=${1:-build/rel}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+G=$top/$B/glovepup
+N=${TUI_BENCH_FRAMES:-600}
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/glovepup-tuibench.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT INT TERM
+export GLOVEPUP_DATADIR="$top/data" TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8
+status=0
+
+if ! command -v script >/dev/null 2>&1; then
+	echo "tui_bytes: SKIP (script(1) is not installed)"
+	exit 0
+fi
+
+# The figure case: both hands forward past walk's threshold, then held still for the run.
+awk 'BEGIN {
+	print "glovepup-trace 1"
+	for (k = 1; k <= 60 * 40; k++) {
+		t = k / 60; d = t < 0.85 ? 0.17 * t / 0.85 : 0.17
+		printf "%.4f L 0.000 0.050 %.4f 0 0 0 0 0 0 0 0\n", t, -0.65 + d
+		printf "%.4f R 0.000 0.050 %.4f 0 0 0 0 0 0 0 0\n", t, -0.65 + d
+	}
+}' > "$tmp/walk.trace"
+
+# bytes NAME FRAMES ARGS...: total bytes and chunks through a pty; frame counts in NAME.log
+bytes() {
+	name=$1 frames=$2; shift 2
+	script -q -e -c "stty cols 80 rows 24; '$G' $* --no-clock --frames $frames --log '$tmp/$name.log'" \
+	    --log-out /dev/null --log-timing "$tmp/$name.tm" </dev/null >/dev/null 2>&1
+	awk '{ b += $2; c++ } END { printf "%d %d\n", b, c }' "$tmp/$name.tm"
+}
+
+# run NAME ARGS...: steady bytes per frame = (bytes of N frames - bytes of 1 frame) / (N - 1),
+# which leaves out the terminal set-up and the first full paint
+run() {
+	name=$1; shift
+	set -- $(bytes "$name.1" 1 "$@") $(bytes "$name" "$N" "$@")
+	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/$name.log")
+	if [ -z "$painted" ]; then
+		echo "  $name: the program did not run"; status=1
+		return
+	fi
+	echo "$name $N $painted $1 $2 $3 $4" | awk '{
+		steady = ($6 - $4) / ($2 - 1)
+		printf "  %-7s %5d frames, %5d painted: first frame %5d B, then %6.1f B/frame, " \
+		    "%5.2f KB/s at 60 fps, %.2f writes/frame\n", $1, $2, $3, $4, steady,
+		    steady * 60 / 1000, ($7 - $5) / ($2 - 1) }'
+}
+
+echo "== terminal bytes at 80x24 through a pty (script(1)), $N frames each"
+run figure replay "'$tmp/walk.trace'"
+run demo demo
+run still virtual
+
+if ! command -v valgrind >/dev/null 2>&1; then
+	echo "callgrind: SKIP (valgrind is not installed)"
+	exit $status
+fi
+echo "== render instructions per composed frame (callgrind: tui_compose + tui_paint)"
+for c in figure demo; do
+	case $c in
+	figure) args="replay '$tmp/walk.trace'" ;;
+	demo) args="demo" ;;
+	esac
+	script -q -e -c "stty cols 80 rows 24; valgrind --tool=callgrind \
+	    --callgrind-out-file='$tmp/cg.$c' --toggle-collect=tui_compose \
+	    --toggle-collect=tui_paint '$G' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
+	    --log-out /dev/null </dev/null >/dev/null 2>&1
+	ir=$(sed -n 's/^totals: *\([0-9]*\).*/\1/p' "$tmp/cg.$c" 2>/dev/null | head -n 1)
+	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/cg.$c.log" 2>/dev/null)
+	if [ -z "$ir" ] || [ -z "$painted" ]; then
+		echo "  $c: callgrind gave no totals"; status=1; continue
+	fi
+	echo "$c $ir $N $painted" | awk '{ printf "  %-7s %9.0f instructions/frame (%d frames, %d painted)\n",
+	    $1, $2 / $3, $3, $4 }'
+done
+exit $status
