@@ -136,9 +136,11 @@ p5_reject_outliers(const struct p5_calib *c, const int *led, vec3 *p, int n,
 				worst_n = cnt;
 			}
 		}
-		/* only an LED at odds with every other one is dropped; a mere disagreement
-		 * among several may be noise in one pair */
-		if (worst < 0 || worst_n < kept - 1)
+		/* drop an LED at odds with most of the others.  libp5glove asks for all of
+		 * them, but a wrong LED can agree with one other by chance (the 20 % band is
+		 * wide), and the good LEDs disagree only with the wrong one, which is never
+		 * most of them once three or more are seen */
+		if (worst < 0 || 2 * worst_n <= kept - 1)
 			break;
 		keep[worst] = 0;
 		kept--;

@@ -47,9 +47,9 @@ void p5_calib_apply_f12(struct p5_calib *c, const struct p5_feature12 *f12);
 int p5_triangulate(const struct p5_calib *c, int v2, int v1, int h, vec3 out_t);
 
 /* Mark LEDs whose distances to the others disagree with the model (relative error above
- * max_rel for every other LED) as rejected: keep[i] = 0.  Iterates, worst first, while
- * at least two LEDs are left.  Of two LEDs that disagree, the second (dimmer) is dropped.
- * Returns the number kept. */
+ * max_rel) for most of the other LEDs as rejected: keep[i] = 0.  Iterates, worst first,
+ * while at least two LEDs are left.  Of two LEDs that disagree, the second (dimmer) is
+ * dropped.  Returns the number kept. */
 int p5_reject_outliers(const struct p5_calib *c, const int *led, vec3 *p, int n,
     float max_rel, int *keep);
 
