@@ -152,6 +152,18 @@ hex_val(char c)
 	return -1;
 }
 
+static int
+is_sep(char c)
+{
+	return c == ' ' || c == '\t' || c == ':' || c == '-' || c == '\r' || c == '\n';
+}
+
+static char
+printable(char c)
+{
+	return c >= 0x20 && c < 0x7f ? c : '?';
+}
+
 int
 p5_hex_parse(const char *s, size_t len, uint8_t *out, size_t cap, size_t *n,
     struct gp_error *err)
@@ -160,17 +172,20 @@ p5_hex_parse(const char *s, size_t len, uint8_t *out, size_t cap, size_t *n,
 
 	while (i < len) {
 		char c = s[i];
-		int hi, lo;
+		int hi, lo = -1;
 
-		if (c == ' ' || c == '\t' || c == ':' || c == '-' || c == '\r' || c == '\n') {
+		if (is_sep(c)) {
 			i++;
 			continue;
 		}
 		hi = hex_val(c);
 		if (hi < 0)
 			return gp_error_set(err, GP_EPARSE, NULL, 0, (int)i + 1,
-			    "'%c' is not a hex digit", (c >= 0x20 && c < 0x7f) ? c : '?');
-		if (i + 1 >= len || (lo = hex_val(s[i + 1])) < 0)
+			    "'%c' is not a hex digit", printable(c));
+		if (i + 1 < len && (lo = hex_val(s[i + 1])) < 0 && !is_sep(s[i + 1]))
+			return gp_error_set(err, GP_EPARSE, NULL, 0, (int)i + 2,
+			    "'%c' is not a hex digit", printable(s[i + 1]));
+		if (i + 1 >= len || lo < 0)
 			return gp_error_set(err, GP_EPARSE, NULL, 0, (int)i + 1,
 			    "odd number of hex digits: a byte needs two");
 		if (k == cap)

@@ -246,6 +246,8 @@ test_hex(void **state)
 	p5_hex_format(b, 4, out);
 	assert_string_equal(out, "0aff017f");
 	assert_int_equal(p5_hex_parse("0g", 2, b, 4, &n, &e), GP_EPARSE);
+	assert_int_equal(e.col, 2);
+	assert_int_equal(p5_hex_parse("g0", 2, b, 4, &n, &e), GP_EPARSE);
 	assert_int_equal(e.col, 1);
 	assert_int_equal(p5_hex_parse("01 2", 4, b, 4, &n, &e), GP_EPARSE);
 	assert_int_equal(e.col, 4);
