@@ -9,6 +9,8 @@
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
+	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
+	{ "p5", cmd_p5, "decode P5 glove reports from hex" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };

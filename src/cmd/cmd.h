@@ -25,6 +25,8 @@ void cmd_warn(const char *name, const char *fmt, ...)
 
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */
 int cmd_bvh(int argc, char **argv);
+int cmd_devices(int argc, char **argv);
+int cmd_p5(int argc, char **argv);
 /* @@CMD-PROTOTYPES@@ */
 
 #endif
