@@ -1,0 +1,65 @@
+#!/bin/sh
+# tests/cli/p5.sh - `glovepup p5 decode` and `glovepup devices` from the command line:
+# real captured feature bytes, the synthetic report, JSON shape, errors and exit status.
+G=${GLOVEPUP:?}
+T=${TESTS_TMP:?}
+F12=0c00ff01000c00adff0dffe5ffe4ff50001effcfffdc0066fff600a9ffefffa500cc000300d6feeaffc1009b00c6ffb800d9000000000000000000000000
+R1=012947A8C853FFF1939C7FC0000000000000000000000000
+
+check() { # what, then a command that must succeed
+	what=$1; shift
+	if "$@"; then echo "ok - $what"; else echo "not ok - $what"; fi
+}
+
+out=$("$G" p5 decode --json "$R1")
+check "report 1 as JSON" [ "$out" = '{"report":1,"fingers_raw":[50,10,20,30,40],"buttons":5,"slots":[{"led":3,"v2":100,"v1":-100,"h":511},{"led":null,"v2":0,"v1":0,"h":0},{"led":null,"v2":0,"v1":0,"h":0},{"led":null,"v2":0,"v1":0,"h":0}]}' ]
+
+out=$("$G" p5 decode --json "$F12")
+check "real feature 12 as JSON" [ "$out" = '{"report":12,"glove_type":0,"leds_raw":[[-255,12,173],[-243,-27,-28],[-176,30,-49],[-36,102,-10],[169,-17,-91],[204,3,214],[-278,-63,155],[198,-72,217],[0,0,0],[0,0,0]]}' ]
+
+out=$("$G" p5 decode --json 06ededb31d4f 09:04:03)
+check "real features 6 and 9, one object each" [ "$out" = '{"report":6,"corrections_raw":[-19,-19,-77,29],"separation_raw":79}
+{"report":9,"firmware":[4,3]}' ]
+
+out=$("$G" p5 decode --json 06 ed ed b3 1d 4f)
+check "single-byte arguments form one report" [ "$out" = '{"report":6,"corrections_raw":[-19,-19,-77,29],"separation_raw":79}' ]
+
+printf '# capture\n\n090403\n  06 ed ed b3 1d 4f\n' > "$T/p5.hex"
+out=$("$G" p5 decode --json < "$T/p5.hex")
+check "hex lines on stdin, comments and blanks skipped" [ "$(echo "$out" | wc -l)" -eq 2 ]
+
+out=$("$G" p5 decode "$R1")
+check "text output names the fingers" sh -c 'echo "$1" | grep -q "thumb 50  *index 10"' - "$out"
+check "text output shows an empty slot" sh -c 'echo "$1" | grep -q "slot 1   empty (15)"' - "$out"
+
+for bad in 0129 0x01 020304 "0c00" 06ededb31d4 zz; do
+	"$G" p5 decode --json "$bad" > "$T/out" 2> "$T/err"
+	rc=$?
+	check "'$bad' is an error with status 2" [ "$rc" -eq 2 ]
+	check "'$bad' prints nothing on stdout and a message on stderr" \
+	    sh -c '[ ! -s "$1" ] && grep -q "glovepup p5: argument 1" "$2"' - "$T/out" "$T/err"
+done
+
+printf '090403\n06ed\n' | "$G" p5 decode > /dev/null 2> "$T/err"
+check "a bad stdin line is status 2 naming the line" \
+    sh -c '[ $1 -eq 2 ] && grep -q "<stdin>:2" "$2"' - $? "$T/err"
+
+"$G" p5 --help > "$T/out"
+check "p5 --help exits 0 with usage" grep -q "usage: glovepup p5 decode" "$T/out"
+"$G" p5 frobnicate > /dev/null 2>&1
+check "an unknown action is status 2" [ $? -eq 2 ]
+
+"$G" devices --help > "$T/out"
+check "devices --help exits 0" grep -q "usage: glovepup devices" "$T/out"
+"$G" devices > "$T/out" 2>&1
+rc=$?
+if grep -q "^PATH" "$T/out"; then
+	echo "ok - devices lists a glove on this machine # SKIP a P5 is attached"
+else
+	check "devices without a glove says so and exits 0" sh -c \
+	    '[ $1 -eq 0 ] && grep -q "no P5 glove found" "$2"' - $rc "$T/out"
+	check "devices explains hidraw and the udev rule" sh -c \
+	    'grep -q "hidraw" "$1" && grep -q "udev" "$1"' - "$T/out"
+fi
+"$G" devices extra > /dev/null 2>&1
+check "devices rejects arguments with status 2" [ $? -eq 2 ]
