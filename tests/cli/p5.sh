@@ -33,33 +33,33 @@ check "text output names the fingers" sh -c 'echo "$1" | grep -q "thumb 50  *ind
 check "text output shows an empty slot" sh -c 'echo "$1" | grep -q "slot 1   empty (15)"' - "$out"
 
 for bad in 0129 0x01 020304 "0c00" 06ededb31d4 zz; do
-	"$G" p5 decode --json "$bad" > "$T/out" 2> "$T/err"
+	"$G" p5 decode --json "$bad" > "$T/p5.out" 2> "$T/p5.err"
 	rc=$?
 	check "'$bad' is an error with status 2" [ "$rc" -eq 2 ]
 	check "'$bad' prints nothing on stdout and a message on stderr" \
-	    sh -c '[ ! -s "$1" ] && grep -q "glovepup p5: argument 1" "$2"' - "$T/out" "$T/err"
+	    sh -c '[ ! -s "$1" ] && grep -q "glovepup p5: argument 1" "$2"' - "$T/p5.out" "$T/p5.err"
 done
 
-printf '090403\n06ed\n' | "$G" p5 decode > /dev/null 2> "$T/err"
+printf '090403\n06ed\n' | "$G" p5 decode > /dev/null 2> "$T/p5.err"
 check "a bad stdin line is status 2 naming the line" \
-    sh -c '[ $1 -eq 2 ] && grep -q "<stdin>:2" "$2"' - $? "$T/err"
+    sh -c '[ $1 -eq 2 ] && grep -q "<stdin>:2" "$2"' - $? "$T/p5.err"
 
-"$G" p5 --help > "$T/out"
-check "p5 --help exits 0 with usage" grep -q "usage: glovepup p5 decode" "$T/out"
+"$G" p5 --help > "$T/p5.out"
+check "p5 --help exits 0 with usage" grep -q "usage: glovepup p5 decode" "$T/p5.out"
 "$G" p5 frobnicate > /dev/null 2>&1
 check "an unknown action is status 2" [ $? -eq 2 ]
 
-"$G" devices --help > "$T/out"
-check "devices --help exits 0" grep -q "usage: glovepup devices" "$T/out"
-"$G" devices > "$T/out" 2>&1
+"$G" devices --help > "$T/p5.out"
+check "devices --help exits 0" grep -q "usage: glovepup devices" "$T/p5.out"
+"$G" devices > "$T/p5.out" 2>&1
 rc=$?
-if grep -q "^PATH" "$T/out"; then
+if grep -q "^PATH" "$T/p5.out"; then
 	echo "ok - devices lists a glove on this machine # SKIP a P5 is attached"
 else
 	check "devices without a glove says so and exits 0" sh -c \
-	    '[ $1 -eq 0 ] && grep -q "no P5 glove found" "$2"' - $rc "$T/out"
+	    '[ $1 -eq 0 ] && grep -q "no P5 glove found" "$2"' - $rc "$T/p5.out"
 	check "devices explains hidraw and the udev rule" sh -c \
-	    'grep -q "hidraw" "$1" && grep -q "udev" "$1"' - "$T/out"
+	    'grep -q "hidraw" "$1" && grep -q "udev" "$1"' - "$T/p5.out"
 fi
 "$G" devices extra > /dev/null 2>&1
 check "devices rejects arguments with status 2" [ $? -eq 2 ]
