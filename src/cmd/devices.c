@@ -154,6 +154,30 @@ explain_access(const struct sysfs_p5 *sys, int nsys)
 			    "`udevadm control --reload-rules && udevadm trigger`.\n", sys[i].node);
 }
 
+/* The table; returns EXIT_FAIL when a data interface cannot be opened or none exists. */
+static int
+list_devices(struct p5_transport *t, const struct p5_devinfo *list, int n, const char *left,
+    const char *right)
+{
+	int failed = 0, data = 0;
+
+	printf("%-16s %-10s %-9s %-11s %s\n", "PATH", "INTERFACE", "FIRMWARE", "GLOVE TYPE",
+	    "SIDE");
+	for (int i = 0; i < n; i++) {
+		if (list[i].interface != P5_DATA_INTERFACE) {
+			printf("%-16s %-10d (mouse mode interface; not used)\n", list[i].path,
+			    list[i].interface);
+			continue;
+		}
+		data++;
+		failed |= probe(t, &list[i], left, right) != 0;
+	}
+	if (data == 0)
+		printf("no interface 1 found: this is not the glove data interface layout "
+		    "glovepup expects.\n");
+	return failed || data == 0 ? EXIT_FAIL : EXIT_OK;
+}
+
 int
 cmd_devices(int argc, char **argv)
 {
@@ -167,7 +191,7 @@ cmd_devices(int argc, char **argv)
 	struct sysfs_p5 sys[P5_ENUM_MAX];
 	struct p5_transport t;
 	const char *left = NULL, *right = NULL;
-	int c, n, nsys, failed = 0, data = 0;
+	int c, n, nsys, rc;
 
 	while ((c = getopt_long(argc, argv, "hl:r:", opts, NULL)) != -1) {
 		switch (c) {
@@ -201,22 +225,9 @@ cmd_devices(int argc, char **argv)
 		t.fini(t.ctx);
 		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
 	}
-	printf("%-16s %-10s %-9s %-11s %s\n", "PATH", "INTERFACE", "FIRMWARE", "GLOVE TYPE",
-	    "SIDE");
-	for (int i = 0; i < n; i++) {
-		if (list[i].interface != P5_DATA_INTERFACE) {
-			printf("%-16s %-10d (mouse mode interface; not used)\n", list[i].path,
-			    list[i].interface);
-			continue;
-		}
-		data++;
-		failed |= probe(&t, &list[i], left, right) != 0;
-	}
+	rc = list_devices(&t, list, n, left, right);
 	t.fini(t.ctx);
-	if (data == 0)
-		printf("no interface 1 found: this is not the glove data interface layout "
-		    "glovepup expects.\n");
-	if (failed)
+	if (rc != EXIT_OK)
 		explain_access(sys, nsys);
-	return failed || data == 0 ? EXIT_FAIL : EXIT_OK;
+	return rc;
 }

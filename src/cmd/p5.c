@@ -198,15 +198,17 @@ decode_args(int argc, char **argv, int json)
 	return EXIT_OK;
 }
 
-int
-cmd_p5(int argc, char **argv)
+/* Options may stand before or after the action: glovepup p5 --json decode, or
+ * glovepup p5 decode --json.  Returns -1 to go on, or an exit status. */
+static int
+parse_opts(int argc, char **argv, int *json)
 {
 	static const struct option opts[] = {
 		{ "help", no_argument, NULL, 'h' },
 		{ "json", no_argument, NULL, 'j' },
 		{ NULL, 0, NULL, 0 }
 	};
-	int c, json = 0;
+	int c;
 
 	while ((c = getopt_long(argc, argv, "+hj", opts, NULL)) != -1) {
 		switch (c) {
@@ -214,13 +216,23 @@ cmd_p5(int argc, char **argv)
 			usage(stdout);
 			return EXIT_OK;
 		case 'j':
-			json = 1;
+			*json = 1;
 			break;
 		default:
 			usage(stderr);
 			return EXIT_USAGE;
 		}
 	}
+	return -1;
+}
+
+int
+cmd_p5(int argc, char **argv)
+{
+	int json = 0, rc;
+
+	if ((rc = parse_opts(argc, argv, &json)) >= 0)
+		return rc;
 	if (optind >= argc || strcmp(argv[optind], "decode") != 0) {
 		if (optind < argc)
 			cmd_warn("p5", "unknown action '%s' (only: decode)", argv[optind]);
@@ -228,20 +240,8 @@ cmd_p5(int argc, char **argv)
 		return EXIT_USAGE;
 	}
 	optind++;
-	/* options may also follow the action: glovepup p5 decode --json ... */
-	while ((c = getopt_long(argc, argv, "+hj", opts, NULL)) != -1) {
-		switch (c) {
-		case 'h':
-			usage(stdout);
-			return EXIT_OK;
-		case 'j':
-			json = 1;
-			break;
-		default:
-			usage(stderr);
-			return EXIT_USAGE;
-		}
-	}
+	if ((rc = parse_opts(argc, argv, &json)) >= 0)
+		return rc;
 	if (optind >= argc)
 		return decode_stdin(json);
 	return decode_args(argc - optind, argv + optind, json);
