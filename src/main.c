@@ -10,7 +10,9 @@
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
 	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
+	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
 	{ "live", cmd_live, "puppeteer with P5 gloves (the default command)" },
+	{ "p5", cmd_p5, "decode P5 glove reports from hex" },
 	{ "record", cmd_record, "record glove samples as a trace" },
 	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
 	{ "test", cmd_test, "check the @expect lines of traces" },
