@@ -51,23 +51,97 @@ blend_weights(vec3 *q, int n, const vec3 x, float *w)
 	return GP_OK;
 }
 
-void
-blend_poses(versor **pose, const float *w, int n, int count, versor *out)
+#if defined(QMATH_SSE)
+/* Four joints at a time in structure-of-arrays form (one register per component), so
+ * the hemisphere test and the weighted sum of a pose cost a few instructions per four
+ * joints.  A pose whose dot with the running sum is negative is added with its weight's
+ * sign bit flipped.  The tail (count % 4) goes one joint at a time. */
+static void
+blend_run4(const float *const *row, const __m128 *wv, int na, int j, int best_j,
+    versor **pose, int best, versor *out)
 {
-	int best = 0;
+	const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+	__m128 ax = zero, ay = zero, az = zero, aw = zero, n2, r;
 
-	for (int i = 1; i < n; i++)
-		if (w[i] > w[best])
-			best = i;
+	for (int a = 0; a < na; a++) {
+		__m128 x = _mm_loadu_ps(row[a] + 4 * j), y = _mm_loadu_ps(row[a] + 4 * j + 4);
+		__m128 z = _mm_loadu_ps(row[a] + 4 * j + 8), w = _mm_loadu_ps(row[a] + 4 * j + 12);
+		__m128 d, wa;
+
+		_MM_TRANSPOSE4_PS(x, y, z, w);
+		d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, x), _mm_mul_ps(ay, y)),
+		    _mm_add_ps(_mm_mul_ps(az, z), _mm_mul_ps(aw, w)));
+		wa = _mm_xor_ps(wv[a], _mm_and_ps(_mm_cmplt_ps(d, zero), sign));
+		ax = _mm_add_ps(ax, _mm_mul_ps(wa, x));
+		ay = _mm_add_ps(ay, _mm_mul_ps(wa, y));
+		az = _mm_add_ps(az, _mm_mul_ps(wa, z));
+		aw = _mm_add_ps(aw, _mm_mul_ps(wa, w));
+	}
+	n2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, ax), _mm_mul_ps(ay, ay)),
+	    _mm_add_ps(_mm_mul_ps(az, az), _mm_mul_ps(aw, aw)));
+	r = _mm_sqrt_ps(n2);
+	ax = _mm_div_ps(ax, r);
+	ay = _mm_div_ps(ay, r);
+	az = _mm_div_ps(az, r);
+	aw = _mm_div_ps(aw, r);
+	_MM_TRANSPOSE4_PS(ax, ay, az, aw);
+	_mm_storeu_ps(out[j], ax);
+	_mm_storeu_ps(out[j + 1], ay);
+	_mm_storeu_ps(out[j + 2], az);
+	_mm_storeu_ps(out[j + 3], aw);
+	/* a vanished sum (only possible with cancelling weights) takes the heaviest pose */
+	for (int k = 0; k < 4; k++) {
+		float v[4];
+
+		_mm_storeu_ps(v, n2);
+		if (!(v[k] > 1e-12f))
+			glm_quat_copy(pose[best][best_j + k], out[j + k]);
+	}
+}
+
+static void
+blend_run(versor **pose, const float *w, const int *act, int na, int count, int best,
+    versor *out)
+{
+	const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+	__m128 wv[BLEND_MAX_POSES];
+	const float *row[BLEND_MAX_POSES];
+	int j = 0;
+
+	for (int a = 0; a < na; a++) {
+		wv[a] = _mm_set1_ps(w[act[a]]);
+		row[a] = pose[act[a]][0];
+	}
+	for (; j + 4 <= count; j += 4)
+		blend_run4(row, wv, na, j, j, pose, best, out);
+	for (; j < count; j++) {
+		__m128 acc = zero, n2;
+
+		for (int a = 0; a < na; a++) {
+			__m128 p = _mm_loadu_ps(row[a] + 4 * j);
+			__m128 neg = _mm_cmplt_ps(qmath_dot4_sse(acc, p), zero);
+
+			acc = _mm_add_ps(acc, _mm_mul_ps(_mm_xor_ps(wv[a], _mm_and_ps(neg, sign)), p));
+		}
+		n2 = qmath_dot4_sse(acc, acc);
+		if (!(_mm_cvtss_f32(n2) > 1e-12f))
+			glm_quat_copy(pose[best][j], out[j]);
+		else
+			_mm_storeu_ps(out[j], _mm_div_ps(acc, _mm_sqrt_ps(n2)));
+	}
+}
+#else
+static void
+blend_run(versor **pose, const float *w, const int *act, int na, int count, int best,
+    versor *out)
+{
 	for (int j = 0; j < count; j++) {
 		float x = 0.0f, y = 0.0f, z = 0.0f, s = 0.0f, n2, r;
 
-		for (int i = 0; i < n; i++) {
-			const float *p = pose[i][j];
-			float wi = w[i];
+		for (int a = 0; a < na; a++) {
+			const float *p = pose[act[a]][j];
+			float wi = w[act[a]];
 
-			if (!(wi > 0.0f))
-				continue;
 			/* same hemisphere as the running sum, so q and -q count the same */
 			if (x * p[0] + y * p[1] + z * p[2] + s * p[3] < 0.0f)
 				wi = -wi;
@@ -87,6 +161,23 @@ blend_poses(versor **pose, const float *w, int n, int count, versor *out)
 		out[j][2] = z * r;
 		out[j][3] = s * r;
 	}
+}
+#endif
+
+void
+blend_poses(versor **pose, const float *w, int n, int count, versor *out)
+{
+	int act[BLEND_MAX_POSES], na = 0, best = 0;
+
+	if (n > BLEND_MAX_POSES)
+		n = BLEND_MAX_POSES;
+	for (int i = 0; i < n; i++) {
+		if (w[i] > w[best])
+			best = i;
+		if (w[i] > 0.0f)
+			act[na++] = i; /* weights <= 0 (and NaN) take no part */
+	}
+	blend_run(pose, w, act, na, count, best, out);
 }
 
 void
@@ -117,6 +208,14 @@ clamp01(float t)
 void
 blend_nlerp(const versor a, const versor b, float t, versor out)
 {
+#if defined(QMATH_SSE)
+	__m128 qa = _mm_loadu_ps(a), qb = _mm_loadu_ps(b);
+	__m128 neg = _mm_cmplt_ps(qmath_dot4_sse(qa, qb), _mm_setzero_ps());
+	__m128 tb = _mm_xor_ps(_mm_set1_ps(t), _mm_and_ps(neg, _mm_set1_ps(-0.0f)));
+	__m128 r = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - t), qa), _mm_mul_ps(tb, qb));
+
+	_mm_storeu_ps(out, qmath_normalize_sse(r));
+#else
 	float d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
 	float sa = 1.0f - t, sb = d < 0.0f ? -t : t;
 
@@ -125,6 +224,7 @@ blend_nlerp(const versor a, const versor b, float t, versor out)
 	out[2] = sa * a[2] + sb * b[2];
 	out[3] = sa * a[3] + sb * b[3];
 	qmath_normalize(out);
+#endif
 }
 
 void
@@ -141,8 +241,55 @@ blend_pair(versor *a, versor *b, float t, int count, versor *out)
 			glm_quat_copy(b[j], out[j]);
 		return;
 	}
+#if defined(QMATH_SSE)
+	{
+		/* four joints at a time, as in blend_run4 */
+		const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+		const __m128 ta = _mm_set1_ps(1.0f - t), tb = _mm_set1_ps(t);
+		int j = 0;
+
+		for (; j + 4 <= count; j += 4) {
+			__m128 x = _mm_loadu_ps(a[j]), y = _mm_loadu_ps(a[j + 1]);
+			__m128 z = _mm_loadu_ps(a[j + 2]), w = _mm_loadu_ps(a[j + 3]);
+			__m128 bx = _mm_loadu_ps(b[j]), by = _mm_loadu_ps(b[j + 1]);
+			__m128 bz = _mm_loadu_ps(b[j + 2]), bw = _mm_loadu_ps(b[j + 3]);
+			__m128 d, wb, r;
+
+			_MM_TRANSPOSE4_PS(x, y, z, w);
+			_MM_TRANSPOSE4_PS(bx, by, bz, bw);
+			d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, bx), _mm_mul_ps(y, by)),
+			    _mm_add_ps(_mm_mul_ps(z, bz), _mm_mul_ps(w, bw)));
+			wb = _mm_xor_ps(tb, _mm_and_ps(_mm_cmplt_ps(d, zero), sign));
+			x = _mm_add_ps(_mm_mul_ps(ta, x), _mm_mul_ps(wb, bx));
+			y = _mm_add_ps(_mm_mul_ps(ta, y), _mm_mul_ps(wb, by));
+			z = _mm_add_ps(_mm_mul_ps(ta, z), _mm_mul_ps(wb, bz));
+			w = _mm_add_ps(_mm_mul_ps(ta, w), _mm_mul_ps(wb, bw));
+			/* |sum| >= cos(pi/4) after alignment for unit inputs; anything else
+			 * (a zero quaternion) takes the careful path */
+			r = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)),
+			    _mm_add_ps(_mm_mul_ps(z, z), _mm_mul_ps(w, w))));
+			if (_mm_movemask_ps(_mm_cmpgt_ps(r, _mm_set1_ps(1e-6f))) != 15) {
+				for (int k = j; k < j + 4; k++)
+					blend_nlerp(a[k], b[k], t, out[k]);
+				continue;
+			}
+			x = _mm_div_ps(x, r);
+			y = _mm_div_ps(y, r);
+			z = _mm_div_ps(z, r);
+			w = _mm_div_ps(w, r);
+			_MM_TRANSPOSE4_PS(x, y, z, w);
+			_mm_storeu_ps(out[j], x);
+			_mm_storeu_ps(out[j + 1], y);
+			_mm_storeu_ps(out[j + 2], z);
+			_mm_storeu_ps(out[j + 3], w);
+		}
+		for (; j < count; j++)
+			blend_nlerp(a[j], b[j], t, out[j]);
+	}
+#else
 	for (int j = 0; j < count; j++)
 		blend_nlerp(a[j], b[j], t, out[j]);
+#endif
 }
 
 void

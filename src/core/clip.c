@@ -175,6 +175,18 @@ clip_sample(const struct clip *c, double t, versor *lrot, vec3 *lpos)
 	q1 = f + 1 < c->nframes ? q0 + c->nmap : q0;
 	b = 1.0f - a;
 	/* frames were put on one hemisphere at load: a plain weighted sum is the nlerp */
+#if defined(QMATH_SSE)
+	{
+		__m128 va = _mm_set1_ps(a), vb = _mm_set1_ps(b);
+
+		for (int k = 0; k < c->nmap; k++) {
+			__m128 q = _mm_add_ps(_mm_mul_ps(vb, _mm_loadu_ps(q0[k])),
+			    _mm_mul_ps(va, _mm_loadu_ps(q1[k])));
+
+			_mm_storeu_ps(lrot[c->node[k]], qmath_normalize_sse(q));
+		}
+	}
+#else
 	for (int k = 0; k < c->nmap; k++) {
 		float *o = lrot[c->node[k]];
 
@@ -184,6 +196,7 @@ clip_sample(const struct clip *c, double t, versor *lrot, vec3 *lpos)
 		o[3] = b * q0[k][3] + a * q1[k][3];
 		qmath_normalize(o);
 	}
+#endif
 	{
 		const float *p0 = c->root_pos[f], *p1 = c->root_pos[f + 1 < c->nframes ? f + 1 : f];
 		float *o = lpos[c->root];

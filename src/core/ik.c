@@ -10,6 +10,7 @@
 #include "core/ik.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "core/err.h"
 #include "core/qmath.h"
@@ -105,6 +106,23 @@ ik_soften(float d, float len, float soften)
 	return da + ds * a / (1.0f + a);
 }
 
+/* World transform of node i from its parent's (FK, skel.c's formulas). */
+static inline void
+fk_node(const struct skel *s, int i, versor *lrot, vec3 *lpos, versor *wrot, vec3 *wpos)
+{
+	int p = s->parent[i];
+	vec3 t;
+
+	if (p < 0) {
+		glm_quat_copy(lrot[i], wrot[i]);
+		glm_vec3_copy(lpos[i], wpos[i]);
+		return;
+	}
+	qmath_mul(wrot[p], lrot[i], wrot[i]);
+	qmath_rotate(wrot[p], lpos[i], t);
+	glm_vec3_add(wpos[p], t, wpos[i]);
+}
+
 void
 ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos, versor *wrot,
     vec3 *wpos)
@@ -116,21 +134,42 @@ ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos, versor *
 
 	if (root < 0 || root >= n)
 		return;
-	for (int i = root; i < n; i++) {
+	fk_node(s, root, lrot, lpos, wrot, wpos);
+	in[root] = 1;
+	for (int i = root + 1; i < n; i++) {
 		int p = s->parent[i];
-		vec3 t;
 
-		in[i] = (unsigned char)(i == root || (p >= root && in[p]));
-		if (!in[i])
+		in[i] = (unsigned char)(p >= root && in[p]);
+		if (in[i])
+			fk_node(s, i, lrot, lpos, wrot, wpos);
+	}
+}
+
+void
+ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos)
+{
+	/* f[i]: bit 0 on a job's chain (start .. end), bit 1 inside a job's sub-tree */
+	unsigned char f[SKEL_MAX_NODES];
+	int n = s->n < SKEL_MAX_NODES ? s->n : SKEL_MAX_NODES;
+
+	memset(f, 0, (size_t)n);
+	for (int k = 0; k < njobs; k++) {
+		int st = jobs[k].start;
+
+		if (st < 0 || st >= n || jobs[k].end < 0 || jobs[k].end >= n)
 			continue;
-		if (p < 0) {
-			glm_quat_copy(lrot[i], wrot[i]);
-			glm_vec3_copy(lpos[i], wpos[i]);
-			continue;
-		}
-		qmath_mul(wrot[p], lrot[i], wrot[i]);
-		qmath_rotate(wrot[p], lpos[i], t);
-		glm_vec3_add(wpos[p], t, wpos[i]);
+		for (int i = jobs[k].end; i > st; i = s->parent[i])
+			f[i] |= 1;
+		f[st] |= 3;
+	}
+	for (int i = 0; i < n; i++) {
+		int p = s->parent[i];
+
+		if (p >= 0 && (f[p] & 2))
+			f[i] |= 2;
+		if ((f[i] & 3) != 2)
+			fk_node(s, i, lrot, lpos, wrot, wpos);
 	}
 }
 

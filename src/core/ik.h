@@ -84,4 +84,12 @@ float ik_soften(float d, float len, float soften);
 void ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos,
     versor *wrot, vec3 *wpos);
 
+/* FK of a whole pose that is about to be solved by every one of jobs[0..njobs): world
+ * transforms of all nodes except those inside a job's sub-tree and off its chain (the
+ * fingers below a wrist, the toes below an ankle), which running the job recomputes.
+ * Saves FK work when the caller runs all the jobs afterwards (weight 0 is fine: it still
+ * recomputes the sub-tree); otherwise use skel_fk. */
+void ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs,
+    versor *lrot, vec3 *lpos, versor *wrot, vec3 *wpos);
+
 #endif

@@ -1,14 +1,46 @@
-/* qmath.h - the two quaternion operations of the per-frame path, inline and alias-safe
- * (out may be an input), for unit quaternions (cglm's rotatev renormalises every call). */
+/* qmath.h - the quaternion operations of the per-frame path, inline and alias-safe
+ * (out may be an input), for unit quaternions (cglm's rotatev renormalises every call).
+ * With SSE2 the 4-wide ones use it; results stay deterministic (no reciprocal estimates:
+ * sqrt and division are correctly rounded on every x86). */
 #ifndef GP_QMATH_H
 #define GP_QMATH_H
 
 #include <cglm/cglm.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#define QMATH_SSE 1
+
+/* a . b in every lane, summed as (x + y) + (z + w) in all of them */
+static inline __m128
+qmath_dot4_sse(__m128 a, __m128 b)
+{
+	__m128 m = _mm_mul_ps(a, b);
+	__m128 s = _mm_add_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+
+	return _mm_add_ps(s, _mm_shuffle_ps(s, s, _MM_SHUFFLE(1, 0, 3, 2)));
+}
+
+/* q / |q| for a non-zero q; a (near) zero q gives the identity. */
+static inline __m128
+qmath_normalize_sse(__m128 q)
+{
+	__m128 n2 = qmath_dot4_sse(q, q);
+
+	if (!(_mm_cvtss_f32(n2) > 1e-20f))
+		return _mm_set_ps(1.0f, 0.0f, 0.0f, 0.0f);
+	return _mm_div_ps(q, _mm_sqrt_ps(n2));
+}
+#endif
+
 /* out = p q (apply q, then p). */
 static inline void
 qmath_mul(const versor p, const versor q, versor out)
 {
+#if defined(QMATH_SSE)
+	/* cglm's SSE2 product loads both operands before it stores: alias-safe */
+	glm_quat_mul((float *)p, (float *)q, out);
+#else
 	float x = p[3] * q[0] + p[0] * q[3] + p[1] * q[2] - p[2] * q[1];
 	float y = p[3] * q[1] - p[0] * q[2] + p[1] * q[3] + p[2] * q[0];
 	float z = p[3] * q[2] + p[0] * q[1] - p[1] * q[0] + p[2] * q[3];
@@ -18,6 +50,7 @@ qmath_mul(const versor p, const versor q, versor out)
 	out[1] = y;
 	out[2] = z;
 	out[3] = w;
+#endif
 }
 
 /* out = q v q^-1 for unit q: v + 2 w (u x v) + 2 u x (u x v), with u the vector part. */
@@ -40,6 +73,9 @@ qmath_rotate(const versor q, const vec3 v, vec3 out)
 static inline void
 qmath_normalize(versor q)
 {
+#if defined(QMATH_SSE)
+	_mm_storeu_ps(q, qmath_normalize_sse(_mm_loadu_ps(q)));
+#else
 	float n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
 	float r;
 
@@ -53,6 +89,7 @@ qmath_normalize(versor q)
 	q[1] *= r;
 	q[2] *= r;
 	q[3] *= r;
+#endif
 }
 
 #endif

@@ -174,6 +174,15 @@ test_pair(void **state)
 	blend_pair(a, b, -3.0f, NJ, o);
 	for (int j = 0; j < NJ; j++)
 		assert_true(glm_vec4_eqv(o[j], a[j]));
+	/* zero quaternions (garbage in) never give NaN */
+	{
+		versor z[NJ] = {{0}};
+
+		blend_pair(z, z, 0.5f, NJ, o);
+		for (int j = 0; j < NJ; j++)
+			for (int c = 0; c < 4; c++)
+				assert_true(isfinite(o[j][c]));
+	}
 	/* continuity in t, and the shortest arc even with a negated input */
 	glm_vec4_negate(b[0]);
 	for (float t = 0.0f; t < 1.0f; t += 0.01f) {

@@ -492,6 +492,47 @@ test_degenerate(void **state)
 	skel_free(&r.s);
 }
 
+/* ik_pose_fk + running every job gives the same pose as full FK + the jobs. */
+static void
+test_pose_fk(void **state)
+{
+	struct rig a, b;
+	struct ik_two_bone ja[2], jb[2];
+
+	(void)state;
+	rig_make(&a);
+	rig_make(&b);
+	for (int i = 0; i < NNODES; i++) {
+		glm_quatv(a.lrot[i], 0.1f * (float)i, (vec3){0.3f, 1.0f, -0.2f});
+		glm_quat_normalize(a.lrot[i]);
+		glm_quat_copy(a.lrot[i], b.lrot[i]);
+	}
+	skel_fk(&a.s, 0, a.lrot, a.lpos, a.wrot, a.wpos);
+	leg_job(&a, &ja[0]);
+	arm_job(&a, &ja[1]);
+	memcpy(jb, ja, sizeof(ja));
+	glm_vec3_add(a.wpos[UPLEG], (vec3){0.1f, -0.6f, 0.2f}, ja[0].target);
+	glm_vec3_add(a.wpos[ARM], (vec3){-0.3f, -0.3f, 0.2f}, ja[1].target);
+	ja[1].weight = 0.0f;
+	memcpy(jb, ja, sizeof(ja));
+	/* b starts from stale world transforms: ik_pose_fk must fill what the jobs read */
+	for (int i = 0; i < NNODES; i++) {
+		glm_vec3_zero(b.wpos[i]);
+		glm_quat_identity(b.wrot[i]);
+	}
+	ik_pose_fk(&b.s, jb, 2, b.lrot, b.lpos, b.wrot, b.wpos);
+	for (int k = 0; k < 2; k++) {
+		ik_two_bone_run(&ja[k], &a.s, a.lrot, a.lpos, a.wrot, a.wpos, NULL);
+		ik_two_bone_run(&jb[k], &b.s, b.lrot, b.lpos, b.wrot, b.wpos, NULL);
+	}
+	for (int i = 0; i < NNODES; i++) {
+		assert_true(glm_vec3_distance(a.wpos[i], b.wpos[i]) < 1e-5f);
+		assert_true(fabsf(glm_quat_dot(a.wrot[i], b.wrot[i])) > 1.0f - 1e-6f);
+	}
+	skel_free(&a.s);
+	skel_free(&b.s);
+}
+
 int
 main(void)
 {
@@ -506,6 +547,7 @@ main(void)
 		cmocka_unit_test(test_reached_flag),
 		cmocka_unit_test(test_wrist),
 		cmocka_unit_test(test_degenerate),
+		cmocka_unit_test(test_pose_fk),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
