@@ -4,7 +4,6 @@
 #include "core/bvh.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <limits.h>
 #include <locale.h>
 #include <math.h>
@@ -12,7 +11,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
+#include <unistd.h> /* fsync */
 
 #include "core/num.h"
 
@@ -1117,6 +1116,25 @@ put_num(char *p, double v)
 	return p;
 }
 
+/* The double of the shortest 7- or 8-digit decimal that rounds to the same float: scaled
+ * output would otherwise print binary noise (0.9f * 100 = 89.99999761...). */
+static double
+float_decimal(float f)
+{
+	double v = f, a = fabs(v);
+
+	if (a == 0 || !isfinite(v))
+		return v;
+	for (int digits = 7; digits <= 8; digits++) {
+		double p = pow(10.0, digits - 1 - floor(log10(a)));
+		double r = round(v * p) / p;
+
+		if ((float)r == f)
+			return r;
+	}
+	return v;
+}
+
 /* Euler angles in degrees with R = R_i(a) R_j(b) R_k(c) for ax = {i, j, k}.  The matrix is
  * built in double from the quaternion: float entries would put noise of 1e-7 into cos(b)
  * and make the gimbal-lock test (cos b ~ 0, where only a + s c is defined) unreliable.
@@ -1165,11 +1183,11 @@ put_offset(struct writer *w, const float *o, int depth)
 	char buf[160], *p = buf;
 
 	/* back to right-handed: mirror x, then metres -> file units */
-	p = put_num(p, -o[0] * w->scale);
+	p = put_num(p, -float_decimal(o[0]) * w->scale);
 	*p++ = ' ';
-	p = put_num(p, o[1] * w->scale);
+	p = put_num(p, float_decimal(o[1]) * w->scale);
 	*p++ = ' ';
-	p = put_num(p, o[2] * w->scale);
+	p = put_num(p, float_decimal(o[2]) * w->scale);
 	*p = '\0';
 	indent(w->f, depth + 1);
 	fprintf(w->f, "OFFSET %s\n", buf);
@@ -1214,7 +1232,8 @@ put_joint(const struct writer *w, int f, int i, char **pp)
 	const struct wjoint *wj = &w->wj[i];
 	size_t k = (size_t)f * (size_t)w->b->skel.n + (size_t)i;
 	const float *p = w->b->pos[k], *r = w->b->rot[k];
-	double t[3] = { -p[0] * w->scale, p[1] * w->scale, p[2] * w->scale };
+	double t[3] = { -float_decimal(p[0]) * w->scale, float_decimal(p[1]) * w->scale,
+		float_decimal(p[2]) * w->scale };
 	double q[4] = { r[0], -r[1], -r[2], r[3] }, len, e[3];
 
 	len = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -1305,41 +1324,39 @@ bvh_write(FILE *f, const struct bvh *b, double scale, struct gp_error *err)
 	return rc;
 }
 
-/* A fresh name beside path, so rename() stays within one file system. */
-static int
+/* A fresh name beside path, so rename() stays within one file system; "wx" (C11)
+ * creates it exclusively, so a concurrent save picks the next number. */
+static FILE *
 open_temp(const char *path, char *tmp, size_t n)
 {
 	for (int k = 0; k < 100; k++) {
-		int fd;
+		FILE *f;
 
-		snprintf(tmp, n, "%s.tmp.%ld.%d", path, (long)getpid(), k);
-		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
-		if (fd >= 0 || errno != EEXIST)
-			return fd;
+		snprintf(tmp, n, "%s.tmp%d", path, k);
+		errno = 0;
+		if ((f = fopen(tmp, "wx")) != NULL || errno != EEXIST)
+			return f;
 	}
-	return -1;
+	return NULL;
 }
 
 int
 bvh_save(const char *path, const struct bvh *b, double scale, struct gp_error *err)
 {
-	size_t n = strlen(path) + 48;
+	size_t n = strlen(path) + 16;
 	char *tmp = malloc(n);
-	FILE *f = NULL;
-	int fd, rc;
+	FILE *f;
+	int rc;
 
 	if (tmp == NULL)
 		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
-	if ((fd = open_temp(path, tmp, n)) < 0 || (f = fdopen(fd, "w")) == NULL) {
+	if ((f = open_temp(path, tmp, n)) == NULL) {
 		rc = gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
-		if (fd >= 0) {
-			close(fd);
-			unlink(tmp);
-		}
 		free(tmp);
 		return rc;
 	}
 	rc = bvh_write(f, b, scale, err);
+	/* the data must be on disk before the rename makes them the file */
 	if (rc == 0 && fsync(fileno(f)) != 0)
 		rc = gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
 	if (fclose(f) != 0 && rc == 0)
@@ -1347,7 +1364,7 @@ bvh_save(const char *path, const struct bvh *b, double scale, struct gp_error *e
 	if (rc == 0 && rename(tmp, path) != 0)
 		rc = gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
 	if (rc != 0) {
-		unlink(tmp);
+		remove(tmp);
 		if (err != NULL && err->file[0] == '\0')
 			snprintf(err->file, sizeof(err->file), "%s", path);
 	}
