@@ -341,7 +341,7 @@ parse_channels(struct parser *ps, struct pnode *nd, const struct tok *kw, int nc
 static int parse_node(struct parser *ps, int parent, int depth, int is_end,
     const struct tok *kw);
 
-/* One item inside a block; *done is set by the closing brace. */
+/* One item inside a ROOT/JOINT/End Site block (the caller handles the closing brace). */
 static int
 parse_item(struct parser *ps, int idx, int depth, int *nchild, const struct tok *t)
 {

@@ -759,10 +759,12 @@ test_write_built_in_memory(void **state)
 	bvh_free(&b);
 }
 
+/* Under a comma-decimal LC_NUMERIC both directions still use '.'; the large-value
+ * fallback of the writer (printf) included. */
 static void
-test_write_comma_locale(void **state)
+test_comma_locale(void **state)
 {
-	struct bvh b;
+	struct bvh b, back;
 	char *buf = NULL;
 	size_t len = 0;
 	FILE *f;
@@ -774,13 +776,20 @@ test_write_comma_locale(void **state)
 		skip();
 	}
 	parse_ok(small, &metres, &b);
+	assert_true(b.frame_time == 0.5);
 	f = open_memstream(&buf, &len);
 	assert_non_null(f);
 	assert_int_equal(bvh_write(f, &b, 1.0, NULL), 0);
+	assert_int_equal(bvh_write(f, &b, 1e9, NULL), 0);
 	fclose(f);
-	setlocale(LC_NUMERIC, "C");
 	assert_null(strchr(buf, ','));
 	assert_non_null(strstr(buf, "Frame Time: 0.5\n"));
+	assert_non_null(strstr(buf, "OFFSET 1.0000000000e+09 2.0000000000e+09 3.0000000000e+09"));
+	*strstr(buf + 1, "HIERARCHY") = '\0';
+	parse_ok(buf, &metres, &back);
+	assert_true(pose_distance(&b, &back) < 1e-5);
+	setlocale(LC_NUMERIC, "C");
+	bvh_free(&back);
 	free(buf);
 	bvh_free(&b);
 }
@@ -1014,7 +1023,7 @@ main(void)
 		cmocka_unit_test(test_long_line),
 		cmocka_unit_test(test_round_trip_orders_and_gimbal),
 		cmocka_unit_test(test_write_built_in_memory),
-		cmocka_unit_test(test_write_comma_locale),
+		cmocka_unit_test(test_comma_locale),
 		cmocka_unit_test(test_save_atomic),
 		cmocka_unit_test(test_fixture_counts),
 		cmocka_unit_test(test_fixture_round_trip),
