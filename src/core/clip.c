@@ -24,28 +24,28 @@ clip_free(struct clip *c)
 	memset(c, 0, sizeof(*c));
 }
 
-/* Character node -> BVH node by joint name; the character's root takes the BVH root
- * whatever the names.  Returns how many were matched by name. */
+/* Character node -> BVH node by joint name.  The character's root takes the BVH node of
+ * the same name when there is one (files often put a "Root" above the Hips), else the
+ * BVH root.  Returns how many were matched by name; map_to[0] is the root. */
 static int
 clip_match(const struct bvh *b, const struct skel *chr, int *map_to, int *nmap)
 {
-	int named = 0;
+	int named = 0, k0 = skel_find(&b->skel, chr->name[0]);
 
-	*nmap = 0;
-	for (int j = 0; j < chr->n; j++) {
+	if (k0 >= 0)
+		named++;
+	map_to[0] = 0;
+	map_to[chr->n] = k0 >= 0 ? k0 : 0;
+	*nmap = 1;
+	for (int j = 1; j < chr->n; j++) {
 		int k;
 
 		if (chr->is_end[j])
 			continue;
 		k = skel_find(&b->skel, chr->name[j]);
-		if (k >= 0)
-			named++;
-		if (j == 0)
-			k = 0;
-		else if (k == 0)
-			k = -1; /* the BVH root already drives the character's root */
-		if (k < 0)
+		if (k < 0 || k == map_to[chr->n])
 			continue;
+		named++;
 		map_to[*nmap] = j;
 		map_to[chr->n + *nmap] = k;
 		(*nmap)++;
@@ -72,6 +72,28 @@ clip_scale(const struct bvh *b, const struct skel *chr, float *scale)
 	return GP_OK;
 }
 
+/* The clip-space transform of BVH node k at frame f: FK down the path from the BVH root
+ * (a root that is not the BVH root carries its ancestors' motion). */
+static void
+clip_root_at(const struct bvh *b, int f, int k, versor rot, vec3 pos)
+{
+	int path[SKEL_MAX_NODES], np = 0;
+	size_t base = (size_t)f * (size_t)b->skel.n;
+
+	for (int i = k; i >= 0 && np < SKEL_MAX_NODES; i = b->skel.parent[i])
+		path[np++] = i;
+	glm_quat_identity(rot);
+	glm_vec3_zero(pos);
+	while (np-- > 0) {
+		vec3 t;
+
+		qmath_rotate(rot, b->pos[base + (size_t)path[np]], t);
+		glm_vec3_add(pos, t, pos);
+		qmath_mul(rot, b->rot[base + (size_t)path[np]], rot);
+		qmath_normalize(rot);
+	}
+}
+
 /* Copy rotations frame by frame, each on the hemisphere of the previous frame, so that
  * sampling can nlerp neighbours without a sign test; and the scaled root path. */
 static void
@@ -83,13 +105,16 @@ clip_fill(struct clip *c, const struct bvh *b, const int *bnode, float scale)
 		for (int k = 0; k < c->nmap; k++) {
 			float *q = c->rot[(size_t)f * (size_t)c->nmap + (size_t)k];
 
-			glm_quat_copy(b->rot[(size_t)f * (size_t)bn + (size_t)bnode[k]], q);
+			if (k == 0)
+				clip_root_at(b, f, bnode[0], q, c->root_pos[f]);
+			else
+				glm_quat_copy(b->rot[(size_t)f * (size_t)bn + (size_t)bnode[k]], q);
 			qmath_normalize(q);
 			if (f > 0 && glm_quat_dot(q, c->rot[(size_t)(f - 1) * (size_t)c->nmap +
 			    (size_t)k]) < 0.0f)
 				glm_vec4_negate(q);
 		}
-		glm_vec3_scale(b->pos[(size_t)f * (size_t)bn], scale, c->root_pos[f]);
+		glm_vec3_scale(c->root_pos[f], scale, c->root_pos[f]);
 	}
 }
 

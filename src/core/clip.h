@@ -36,8 +36,11 @@ struct clip {
 };
 
 /* Build a clip from a loaded BVH for the character skeleton chr.  Nodes are matched by
- * joint name; the BVH root always drives chr's root (node 0) whatever its name, and
- * character joints the clip does not name keep the pose the caller gives clip_sample.
+ * joint name.  chr's root (node 0) takes the BVH joint of its name, with the motion of
+ * that joint's ancestors folded in (files often put a "Root" above the Hips), or the BVH
+ * root when no joint has the name.  Character joints the clip does not name keep the
+ * pose the caller gives clip_sample; position channels of non-root joints are ignored
+ * (the character keeps its own bone lengths).
  * The root translation is scaled by chr's rest root height over the clip's (when both
  * exceed 1 cm) so a clip made on a taller skeleton does not float.  name is used in
  * errors.  Returns 0, GP_ENOMEM, or GP_EINVAL (no frames, or no node matched) with *err

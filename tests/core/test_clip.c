@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
@@ -319,6 +320,76 @@ test_cyclic(void **state)
 	skel_free(&chr);
 }
 
+/* A real file (SHARED fixtures): a clip built onto the file's own skeleton reproduces
+ * every frame, and onto a Hips-rooted character its root follows the file's Hips
+ * (whose parent "joint_Root" carries motion too), checked against skel_fk. */
+static void
+test_fixture(void **state)
+{
+	const char *shared = getenv("SHARED");
+	char path[1024];
+	struct bvh b;
+	struct bvh_opts o = {0.0, 'y', 0};
+	struct gp_error e;
+	struct clip c, ch;
+	struct skel chr;
+	versor *lrot, *wrot;
+	vec3 *lpos, *wpos;
+	int hips;
+
+	(void)state;
+	if (shared == NULL || shared[0] == '\0') {
+		print_message("SKIP: SHARED is not set (no fixtures)\n");
+		skip();
+	}
+	snprintf(path, sizeof(path), "%s/fixtures/bvh/bnr1_walk_normal_002.bvh", shared);
+	assert_int_equal(bvh_load(path, &o, &b, &e), GP_OK);
+	hips = skel_find(&b.skel, "Hips");
+	assert_true(hips > 0);
+	assert_int_equal(clip_from_bvh(&c, &b, &b.skel, 0, path, &e), GP_OK);
+	lrot = calloc((size_t)b.skel.n, sizeof(*lrot));
+	wrot = calloc((size_t)b.skel.n, sizeof(*wrot));
+	lpos = calloc((size_t)b.skel.n, sizeof(*lpos));
+	wpos = calloc((size_t)b.skel.n, sizeof(*wpos));
+	assert_true(lrot && wrot && lpos && wpos);
+	for (int f = 0; f < b.nframes; f += 7) {
+		clip_sample(&c, (double)f * b.frame_time, lrot, lpos);
+		for (int i = 0; i < b.skel.n; i++)
+			if (!b.skel.is_end[i])
+				assert_true(fabsf(glm_quat_dot(lrot[i], b.rot[f * b.skel.n + i])) >
+				    1.0f - 1e-5f);
+		assert_true(glm_vec3_distance(lpos[0], b.pos[f * b.skel.n]) < 1e-5f);
+	}
+	/* a character rooted at Hips, with a few of the file's joints */
+	assert_int_equal(skel_alloc(&chr, 3), GP_OK);
+	set_node(&chr, 0, "Hips", -1, 0, 0.9f, 0, 0);
+	set_node(&chr, 1, "Spine", 0, 0, 0.1f, 0, 0);
+	set_node(&chr, 2, "Nothing", 1, 0, 0.1f, 0, 0);
+	assert_int_equal(clip_from_bvh(&ch, &b, &chr, 0, path, &e), GP_OK);
+	assert_int_equal(ch.nmap, 2);
+	for (int f = 0; f < b.nframes; f += 11) {
+		versor cr[3];
+		vec3 cp[3];
+		float k;
+
+		skel_fk(&b.skel, 0, b.rot + f * b.skel.n, b.pos + f * b.skel.n, wrot, wpos);
+		clip_sample(&ch, (double)f * b.frame_time, cr, cp);
+		assert_true(fabsf(glm_quat_dot(cr[0], wrot[hips])) > 1.0f - 1e-5f);
+		/* the root path is scaled by the height ratio: compare directions and size */
+		k = glm_vec3_norm(cp[0]) / glm_vec3_norm(wpos[hips]);
+		assert_true(glm_vec3_distance((vec3){cp[0][0] / k, cp[0][1] / k, cp[0][2] / k},
+		    wpos[hips]) < 1e-4f);
+	}
+	free(lrot);
+	free(wrot);
+	free(lpos);
+	free(wpos);
+	clip_free(&ch);
+	clip_free(&c);
+	skel_free(&chr);
+	bvh_free(&b);
+}
+
 int
 main(void)
 {
@@ -328,6 +399,7 @@ main(void)
 		cmocka_unit_test(test_scale),
 		cmocka_unit_test(test_rebase),
 		cmocka_unit_test(test_cyclic),
+		cmocka_unit_test(test_fixture),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
