@@ -304,11 +304,11 @@ clip_cursor_advance(struct clip_cursor *cur, const struct clip *c, double dt)
 	if (!c->cyclic || !(c->length > 0.0)) {
 		if (cur->t >= c->length) {
 			cur->t = c->length;
-			return dt >= 0.0;
+			return dt > 0.0;
 		}
 		if (cur->t <= 0.0) {
 			cur->t = 0.0;
-			return dt <= 0.0 && c->length > 0.0;
+			return dt < 0.0;
 		}
 		return 0;
 	}

@@ -82,8 +82,9 @@ void clip_cursor_init(struct clip_cursor *cur, const struct clip *c, const vec3 
 /* Move by dt seconds (negative plays backward).  A cyclic clip wraps: each wrap forward
  * moves the basis on by one cycle of root motion (backward wraps undo it), so the next
  * cycle continues where the previous ended.  A non-cyclic clip clamps to [0, length].
- * Returns 1 when a non-cyclic clip hit an end (t = 0 going backward or t = length going
- * forward), else 0.  No trigonometry. */
+ * Returns 1 when a non-cyclic clip is at an end it is moving toward (t = 0 with dt < 0,
+ * t = length with dt > 0; a clip of one frame has length 0), else 0 (always 0 for dt = 0
+ * and for cyclic clips).  No trigonometry. */
 int clip_cursor_advance(struct clip_cursor *cur, const struct clip *c, double dt);
 /* Sample at the cursor and re-base the root: the clip's pose in world terms. */
 void clip_cursor_sample(const struct clip_cursor *cur, const struct clip *c, versor *lrot,

@@ -22,9 +22,7 @@
 struct mid_solve {
 	vec3 k;          /* hinge axis, world */
 	float len_max;   /* start-end distance of the straight (fully open) limb */
-	float len_min;   /* ... of the fully folded limb */
-	versor rot_ws;   /* hinge rotation, world */
-	float hs, hw;    /* its half-angle sine and cosine */
+	float hs, hw;    /* the hinge rotation's half-angle sine and cosine */
 	int ok;          /* 0: a bone is zero or along the hinge; no hinge rotation */
 };
 
@@ -37,43 +35,47 @@ sub_scaled(const vec3 a, float s, vec3 dest)
 	dest[2] -= a[2] * s;
 }
 
-/* (cos t/2, sin t/2) from (cos t, sin t); t = pi (both vanish) gives (0, 1). */
+/* (cos t/2, sin t/2) from (L cos t, L sin t), L > 0: the direction of (L + C, S), so no
+ * normalisation of the inputs is needed; t = pi (both vanish) gives (0, 1). */
 static void
-half_angle(float c, float s, float *hw, float *hs)
+half_angle(float L, float C, float S, float *hw, float *hs)
 {
-	float x = 1.0f + c, len = sqrtf(x * x + s * s);
+	float x = L + C, n2 = x * x + S * S, r;
 
-	if (len < 1e-7f) {
+	if (!(n2 > 1e-14f * L * L)) {
 		*hw = 0.0f;
 		*hs = 1.0f;
 		return;
 	}
-	*hw = x / len;
-	*hs = s / len;
+	r = 1.0f / sqrtf(n2);
+	*hw = x * r;
+	*hs = S * r;
 }
 
-/* Shortest rotation taking unit a onto unit b.  Opposite vectors turn by pi about
- * `hint` made perpendicular to a (or about any perpendicular when hint is useless). */
+/* Shortest rotation taking a onto b, given lab = |a| |b| > 0: the normalised
+ * (a x b, lab + a . b).  Opposite vectors turn by pi about `hint` made perpendicular to a
+ * (or about any perpendicular when hint is useless). */
 static void
-quat_from_to(const vec3 a, const vec3 b, const vec3 hint, versor out)
+quat_from_to(const vec3 a, const vec3 b, float lab, const vec3 hint, versor out)
 {
 	float d = glm_vec3_dot((float *)a, (float *)b);
-	vec3 ax;
+	vec3 ax, an;
 
-	if (1.0f + d > 1e-6f) {
+	if (lab + d > 1e-6f * lab) {
 		glm_vec3_cross((float *)a, (float *)b, ax);
-		glm_quat_init(out, ax[0], ax[1], ax[2], 1.0f + d);
+		glm_quat_init(out, ax[0], ax[1], ax[2], lab + d);
 		qmath_normalize(out);
 		return;
 	}
-	glm_vec3_scale((float *)a, glm_vec3_dot((float *)a, (float *)hint), ax);
+	glm_vec3_normalize_to((float *)a, an);
+	glm_vec3_scale(an, glm_vec3_dot(an, (float *)hint), ax);
 	glm_vec3_sub((float *)hint, ax, ax);
 	if (glm_vec3_norm2(ax) < 1e-8f) {
 		vec3 t = {1.0f, 0.0f, 0.0f};
 
-		if (fabsf(a[0]) > 0.9f)
+		if (fabsf(an[0]) > 0.9f)
 			glm_vec3_copy((vec3){0.0f, 1.0f, 0.0f}, t);
-		glm_vec3_cross((float *)a, t, ax);
+		glm_vec3_cross(an, t, ax);
 	}
 	glm_vec3_normalize(ax);
 	glm_quat_init(out, ax[0], ax[1], ax[2], 0.0f);
@@ -179,81 +181,78 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
  *   c = (h2 + la^2 + lb^2 - r^2) / (2 la lb)   (law of cosines on the hinge plane).
  * Bending one way only: the new B_perp is placed at the signed angle -acos(c) from
  * A_perp about k (positive hinge rotations close the limb from straight, which sits at
- * +-pi), whatever side the pose had it on. */
+ * +-pi), whatever side the pose had it on.  Vectors stay unnormalised: the direction
+ * c A_perp + sin (k x A_perp) has length la, so the turn from B_perp to it has cosine and
+ * sine scaled by la lb, which half_angle takes as they are. */
 static void
 solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 e,
-    const versor wmid, float d, struct mid_solve *ms, float *aim, int *inside)
+    const versor wmid, float d, struct mid_solve *ms, int *inside)
 {
-	vec3 A, B, ap, bp, kxa, dir, cr;
-	float apar, bpar, la, lb, h2, r, c, sn, cphi, sphi;
+	vec3 A, B, kxa, dir, cr;
+	float apar, bpar, la, lb, h2, r, c, sn, min2;
 
-	qmath_rotate((float *)wmid, (float *)job->mid_axis, ms->k);
+	qmath_rotate(wmid, job->mid_axis, ms->k);
 	glm_vec3_sub((float *)s, (float *)m, A);
 	glm_vec3_sub((float *)e, (float *)m, B);
 	apar = glm_vec3_dot(A, ms->k);
 	bpar = glm_vec3_dot(B, ms->k);
 	sub_scaled(ms->k, apar, A);
-	glm_vec3_copy(A, ap);
 	sub_scaled(ms->k, bpar, B);
-	glm_vec3_copy(B, bp);
-	la = glm_vec3_norm(ap);
-	lb = glm_vec3_norm(bp);
+	la = glm_vec3_norm(A);
+	lb = glm_vec3_norm(B);
 	h2 = (apar - bpar) * (apar - bpar);
 	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
-	ms->len_min = sqrtf(h2 + (la - lb) * (la - lb));
-	glm_quat_identity(ms->rot_ws);
+	min2 = h2 + (la - lb) * (la - lb);
 	ms->hs = 0.0f;
 	ms->hw = 1.0f;
 	ms->ok = la > IK_EPS && lb > IK_EPS;
 	r = ik_soften(d, ms->len_max, job->soften);
-	*inside = d <= r + 1e-6f && d >= ms->len_min - 1e-6f && d <= ms->len_max + 1e-6f;
-	if (r < ms->len_min)
-		r = ms->len_min;
-	*aim = r;
+	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
 	if (!ms->ok)
 		return;
-	c = (h2 + la * la + lb * lb - r * r) / (2.0f * la * lb);
+	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
 	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
 	sn = -sqrtf(1.0f - c * c);
-	glm_vec3_scale(ap, 1.0f / la, ap);
-	glm_vec3_scale(bp, 1.0f / lb, bp);
-	glm_vec3_cross(ms->k, ap, kxa);
-	glm_vec3_scale(ap, c, dir);
+	glm_vec3_cross(ms->k, A, kxa);
+	glm_vec3_scale(A, c, dir);
 	glm_vec3_muladds(kxa, sn, dir);
-	cphi = glm_vec3_dot(bp, dir);
-	glm_vec3_cross(bp, dir, cr);
-	sphi = glm_vec3_dot(ms->k, cr);
-	half_angle(cphi, sphi, &ms->hw, &ms->hs);
-	glm_quat_init(ms->rot_ws, ms->k[0] * ms->hs, ms->k[1] * ms->hs, ms->k[2] * ms->hs,
-	    ms->hw);
+	glm_vec3_cross(B, dir, cr);
+	half_angle(la * lb, glm_vec3_dot(B, dir), glm_vec3_dot(ms->k, cr), &ms->hw, &ms->hs);
 }
 
-/* The direction (across the start->target line u) the mid joint should point to: the
- * pole, with pole_fallback faded in as the pole nears the line.  0 when both fail. */
+/* The direction (across the unit start->target line u) the mid joint should point to:
+ * the pole, with pole_fallback faded in as the pole nears the line (its sine to the line
+ * below IK_POLE_BLEND).  Not normalised.  0 when both fail. */
 static int
 pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
 {
 	vec3 p, f;
-	float lp, lf, t, wf;
+	float p2, pp2, lp, lf, t, wf;
 
 	if (job->pole_is_point)
 		glm_vec3_sub((float *)job->pole, (float *)s, p);
 	else
 		glm_vec3_copy((float *)job->pole, p);
-	lp = glm_vec3_norm(p);
-	sub_scaled((float *)u, glm_vec3_dot(p, (float *)u), p);
-	t = lp > IK_EPS ? glm_vec3_norm(p) / lp : 0.0f;
+	p2 = glm_vec3_norm2(p);
+	sub_scaled(u, glm_vec3_dot(p, (float *)u), p);
+	pp2 = glm_vec3_norm2(p);
+	glm_vec3_copy(p, out);
+	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS)
+		return 1; /* the usual case: the pole alone */
+	lp = sqrtf(p2);
+	t = lp > IK_EPS ? sqrtf(pp2) / lp : 0.0f;
 	if (lp > IK_EPS)
-		glm_vec3_scale(p, 1.0f / lp, p);
+		glm_vec3_scale(out, 1.0f / lp, out);
+	else
+		glm_vec3_zero(out);
 	glm_vec3_copy((float *)job->pole_fallback, f);
 	lf = glm_vec3_norm(f);
-	wf = t < IK_POLE_BLEND ? (1.0f - t / IK_POLE_BLEND) : 0.0f;
-	if (wf > 0.0f && lf > IK_EPS) {
-		sub_scaled((float *)u, glm_vec3_dot(f, (float *)u), f);
-		glm_vec3_muladds(f, wf * wf / lf, p);
+	wf = 1.0f - t / IK_POLE_BLEND;
+	if (lf > IK_EPS) {
+		sub_scaled(u, glm_vec3_dot(f, (float *)u), f);
+		glm_vec3_muladds(f, wf * wf / lf, out);
 	}
-	glm_vec3_copy(p, out);
-	return glm_vec3_norm2(p) > 1e-10f;
+	return glm_vec3_norm2(out) > 1e-10f;
 }
 
 /* Start joint: swing the end (after the hinge rotation, at e1) onto the line toward the
@@ -261,39 +260,33 @@ pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
  * at the start joint has no line: the start rotation is left alone. */
 static void
 solve_start(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 e1,
-    const vec3 k, versor q_ws)
+    const vec3 k, float d, versor q_ws)
 {
 	vec3 u, v, w, pp, cr;
-	float d, lv, lw, cphi, sphi, hw, hs;
+	float v2, w2, pp2, hw, hs;
 	versor qa, qt;
 
 	glm_quat_identity(q_ws);
-	glm_vec3_sub((float *)job->target, (float *)s, u);
-	glm_vec3_sub((float *)e1, (float *)s, v);
-	d = glm_vec3_norm(u);
-	lv = glm_vec3_norm(v);
 	if (!(d > IK_EPS) || !isfinite(d))
 		return; /* no line to the target (or a NaN target): keep the start rotation */
+	glm_vec3_sub((float *)job->target, (float *)s, u);
 	glm_vec3_scale(u, 1.0f / d, u);
-	if (lv > IK_EPS) {
-		glm_vec3_scale(v, 1.0f / lv, v);
-		quat_from_to(v, u, k, qa);
-	} else {
+	glm_vec3_sub((float *)e1, (float *)s, v);
+	v2 = glm_vec3_norm2(v);
+	if (v2 > IK_EPS * IK_EPS)
+		quat_from_to(v, u, sqrtf(v2), k, qa);
+	else
 		glm_quat_identity(qa);
-	}
 	glm_vec3_sub((float *)m, (float *)s, w);
 	qmath_rotate(qa, w, w);
 	sub_scaled(u, glm_vec3_dot(w, u), w);
-	lw = glm_vec3_norm(w);
+	w2 = glm_vec3_norm2(w);
 	glm_quat_copy(qa, q_ws);
-	if (lw <= IK_EPS || !pole_dir(job, s, u, pp))
+	if (w2 <= IK_EPS * IK_EPS || !pole_dir(job, s, u, pp))
 		return; /* straight limb or no usable pole: no swivel to set */
-	glm_vec3_scale(w, 1.0f / lw, w);
-	glm_vec3_normalize(pp);
-	cphi = glm_vec3_dot(w, pp);
+	pp2 = glm_vec3_norm2(pp);
 	glm_vec3_cross(w, pp, cr);
-	sphi = glm_vec3_dot(u, cr);
-	half_angle(cphi, sphi, &hw, &hs);
+	half_angle(sqrtf(w2 * pp2), glm_vec3_dot(w, pp), glm_vec3_dot(u, cr), &hw, &hs);
 	glm_quat_init(qt, u[0] * hs, u[1] * hs, u[2] * hs, hw);
 	qmath_mul(qt, qa, q_ws);
 }
@@ -362,7 +355,7 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 	struct mid_solve ms;
 	vec3 st, e1, b;
 	versor q_ws, cs, cm;
-	float d, aim, weight = job->weight;
+	float d, weight = job->weight;
 	int inside;
 
 	glm_vec3_sub((float *)job->target, wpos[job->start], st);
@@ -370,11 +363,11 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 	if (!(d == d))
 		d = 0.0f;
 	solve_mid(job, wpos[job->start], wpos[job->mid], wpos[job->end], wrot[job->mid], d,
-	    &ms, &aim, &inside);
+	    &ms, &inside);
 	glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
-	qmath_rotate(ms.rot_ws, b, b);
+	qmath_rotate((versor){ms.k[0] * ms.hs, ms.k[1] * ms.hs, ms.k[2] * ms.hs, ms.hw}, b, b);
 	glm_vec3_add(wpos[job->mid], b, e1);
-	solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, q_ws);
+	solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, d, q_ws);
 	to_local(wrot[job->start], q_ws, cs);
 	glm_quat_init(cm, job->mid_axis[0] * ms.hs, job->mid_axis[1] * ms.hs,
 	    job->mid_axis[2] * ms.hs, ms.hw);

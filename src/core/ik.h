@@ -28,7 +28,8 @@ struct ik_two_bone {
 	vec3 mid_axis;         /* unit hinge axis in the mid joint's local frame; a positive
 	                        * rotation about it bends the limb (closes the mid angle) */
 	float soften;          /* [0, 1]: softening starts at soften * (l1 + l2); 1 = none */
-	float weight;          /* [0, 1]: 0 leaves the pose, 1 applies the full correction */
+	float weight;          /* [0, 1]: 0 leaves start and mid as they are, 1 applies the
+	                        * full correction (the wrist rule applies at any weight) */
 	int wrist;             /* enum ik_wrist */
 	versor wrist_ws;       /* world rotation of the end joint for IK_WRIST_WORLD */
 };

@@ -238,6 +238,25 @@ static void
 test_one_way(void **state)
 {
 	(void)state;
+	/* arms: the elbow never bends backwards either, from rest or from a pose */
+	for (int ix = -4; ix <= 4; ix++)
+		for (int iy = -4; iy <= 4; iy++)
+			for (int iz = -4; iz <= 4; iz++) {
+				struct rig r;
+				struct ik_two_bone job;
+
+				rig_make(&r);
+				arm_job(&r, &job);
+				glm_quatv(r.lrot[ARM], 0.05f * (float)(ix + iy), (vec3){0, 0, 1});
+				skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+				job.target[0] = r.wpos[ARM][0] + 0.15f * (float)ix;
+				job.target[1] = r.wpos[ARM][1] + 0.15f * (float)iy;
+				job.target[2] = r.wpos[ARM][2] + 0.15f * (float)iz;
+				ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+				assert_true(all_finite(&r));
+				assert_true(bend_sign(&r, &job) <= 1e-5f);
+				skel_free(&r.s);
+			}
 	for (int backward = 0; backward < 2; backward++) {
 		for (int ix = -4; ix <= 4; ix++)
 			for (int iy = -6; iy <= 6; iy++)
