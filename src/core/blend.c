@@ -227,69 +227,67 @@ blend_nlerp(const versor a, const versor b, float t, versor out)
 #endif
 }
 
+#if defined(QMATH_SSE)
+/* nlerp of joints j..j+3 in structure-of-arrays form, as in blend_run4.  After sign
+ * alignment |sum| >= cos(pi/4) for unit inputs; anything else (a zero quaternion) makes
+ * it return 0 before storing, for the careful per-joint path. */
+static int
+pair4(versor *a, versor *b, __m128 ta, __m128 tb, int j, versor *out)
+{
+	const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+	__m128 x = _mm_loadu_ps(a[j]), y = _mm_loadu_ps(a[j + 1]);
+	__m128 z = _mm_loadu_ps(a[j + 2]), w = _mm_loadu_ps(a[j + 3]);
+	__m128 bx = _mm_loadu_ps(b[j]), by = _mm_loadu_ps(b[j + 1]);
+	__m128 bz = _mm_loadu_ps(b[j + 2]), bw = _mm_loadu_ps(b[j + 3]);
+	__m128 d, wb, r;
+
+	_MM_TRANSPOSE4_PS(x, y, z, w);
+	_MM_TRANSPOSE4_PS(bx, by, bz, bw);
+	d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, bx), _mm_mul_ps(y, by)),
+	    _mm_add_ps(_mm_mul_ps(z, bz), _mm_mul_ps(w, bw)));
+	wb = _mm_xor_ps(tb, _mm_and_ps(_mm_cmplt_ps(d, zero), sign));
+	x = _mm_add_ps(_mm_mul_ps(ta, x), _mm_mul_ps(wb, bx));
+	y = _mm_add_ps(_mm_mul_ps(ta, y), _mm_mul_ps(wb, by));
+	z = _mm_add_ps(_mm_mul_ps(ta, z), _mm_mul_ps(wb, bz));
+	w = _mm_add_ps(_mm_mul_ps(ta, w), _mm_mul_ps(wb, bw));
+	r = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)),
+	    _mm_add_ps(_mm_mul_ps(z, z), _mm_mul_ps(w, w))));
+	if (_mm_movemask_ps(_mm_cmpgt_ps(r, _mm_set1_ps(1e-6f))) != 15)
+		return 0;
+	x = _mm_div_ps(x, r);
+	y = _mm_div_ps(y, r);
+	z = _mm_div_ps(z, r);
+	w = _mm_div_ps(w, r);
+	_MM_TRANSPOSE4_PS(x, y, z, w);
+	_mm_storeu_ps(out[j], x);
+	_mm_storeu_ps(out[j + 1], y);
+	_mm_storeu_ps(out[j + 2], z);
+	_mm_storeu_ps(out[j + 3], w);
+	return 1;
+}
+#endif
+
 void
 blend_pair(versor *a, versor *b, float t, int count, versor *out)
 {
+	int j = 0;
+
 	t = clamp01(t);
-	if (t == 0.0f) {
-		for (int j = 0; j < count; j++)
-			glm_quat_copy(a[j], out[j]);
-		return;
-	}
-	if (t == 1.0f) {
-		for (int j = 0; j < count; j++)
-			glm_quat_copy(b[j], out[j]);
+	if (t == 0.0f || t == 1.0f) {
+		versor *src = t == 0.0f ? a : b;
+
+		for (j = 0; j < count; j++)
+			glm_quat_copy(src[j], out[j]);
 		return;
 	}
 #if defined(QMATH_SSE)
-	{
-		/* four joints at a time, as in blend_run4 */
-		const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
-		const __m128 ta = _mm_set1_ps(1.0f - t), tb = _mm_set1_ps(t);
-		int j = 0;
-
-		for (; j + 4 <= count; j += 4) {
-			__m128 x = _mm_loadu_ps(a[j]), y = _mm_loadu_ps(a[j + 1]);
-			__m128 z = _mm_loadu_ps(a[j + 2]), w = _mm_loadu_ps(a[j + 3]);
-			__m128 bx = _mm_loadu_ps(b[j]), by = _mm_loadu_ps(b[j + 1]);
-			__m128 bz = _mm_loadu_ps(b[j + 2]), bw = _mm_loadu_ps(b[j + 3]);
-			__m128 d, wb, r;
-
-			_MM_TRANSPOSE4_PS(x, y, z, w);
-			_MM_TRANSPOSE4_PS(bx, by, bz, bw);
-			d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, bx), _mm_mul_ps(y, by)),
-			    _mm_add_ps(_mm_mul_ps(z, bz), _mm_mul_ps(w, bw)));
-			wb = _mm_xor_ps(tb, _mm_and_ps(_mm_cmplt_ps(d, zero), sign));
-			x = _mm_add_ps(_mm_mul_ps(ta, x), _mm_mul_ps(wb, bx));
-			y = _mm_add_ps(_mm_mul_ps(ta, y), _mm_mul_ps(wb, by));
-			z = _mm_add_ps(_mm_mul_ps(ta, z), _mm_mul_ps(wb, bz));
-			w = _mm_add_ps(_mm_mul_ps(ta, w), _mm_mul_ps(wb, bw));
-			/* |sum| >= cos(pi/4) after alignment for unit inputs; anything else
-			 * (a zero quaternion) takes the careful path */
-			r = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(x, x), _mm_mul_ps(y, y)),
-			    _mm_add_ps(_mm_mul_ps(z, z), _mm_mul_ps(w, w))));
-			if (_mm_movemask_ps(_mm_cmpgt_ps(r, _mm_set1_ps(1e-6f))) != 15) {
-				for (int k = j; k < j + 4; k++)
-					blend_nlerp(a[k], b[k], t, out[k]);
-				continue;
-			}
-			x = _mm_div_ps(x, r);
-			y = _mm_div_ps(y, r);
-			z = _mm_div_ps(z, r);
-			w = _mm_div_ps(w, r);
-			_MM_TRANSPOSE4_PS(x, y, z, w);
-			_mm_storeu_ps(out[j], x);
-			_mm_storeu_ps(out[j + 1], y);
-			_mm_storeu_ps(out[j + 2], z);
-			_mm_storeu_ps(out[j + 3], w);
-		}
-		for (; j < count; j++)
-			blend_nlerp(a[j], b[j], t, out[j]);
-	}
-#else
-	for (int j = 0; j < count; j++)
-		blend_nlerp(a[j], b[j], t, out[j]);
+	for (; j + 4 <= count; j += 4)
+		if (!pair4(a, b, _mm_set1_ps(1.0f - t), _mm_set1_ps(t), j, out))
+			for (int k = j; k < j + 4; k++)
+				blend_nlerp(a[k], b[k], t, out[k]);
 #endif
+	for (; j < count; j++)
+		blend_nlerp(a[j], b[j], t, out[j]);
 }
 
 void

@@ -409,9 +409,10 @@ cmp_d(const void *a, const void *b)
 
 #define NBLOCKS 2000
 
-/* Median and p99 of per-frame ns over blocks of BLOCK calls of fn. */
+/* Minimum, median and p99 of per-frame ns over blocks of BLOCK calls of fn.  On a
+ * shared machine the p99 mostly measures preemption; the minimum shows the floor. */
 static void
-measure(struct bench *b, void (*fn)(struct bench *), double *med, double *p99)
+measure(struct bench *b, void (*fn)(struct bench *), double *mn, double *med, double *p99)
 {
 	static double ns[NBLOCKS];
 
@@ -425,6 +426,7 @@ measure(struct bench *b, void (*fn)(struct bench *), double *med, double *p99)
 		ns[k] = (now_ns() - t0) / BLOCK;
 	}
 	qsort(ns, NBLOCKS, sizeof(ns[0]), cmp_d);
+	*mn = ns[0];
 	*med = ns[NBLOCKS / 2];
 	*p99 = ns[NBLOCKS * 99 / 100];
 }
@@ -480,7 +482,7 @@ int
 main(int argc, char **argv)
 {
 	static struct bench b;
-	double med[NMODES], p99[NMODES];
+	double mn[NMODES], med[NMODES], p99[NMODES];
 
 	if (argc == 2 && strcmp(argv[1], "--modes") == 0) {
 		for (int i = 0; i < NMODES; i++)
@@ -506,10 +508,11 @@ main(int argc, char **argv)
 	}
 	printf("bench_core: %d joints, %d postures, %d-frame clip; ns per frame over %d blocks "
 	    "of %d\n", NJ, NPOST, NFRAMES, NBLOCKS, BLOCK);
-	printf("  %-9s %9s %9s   %s\n", "mode", "median", "p99", "what");
+	printf("  %-9s %9s %9s %9s   %s\n", "mode", "min", "median", "p99", "what");
 	for (int i = 0; i < NMODES; i++) {
-		measure(&b, modes[i].fn, &med[i], &p99[i]);
-		printf("  %-9s %9.1f %9.1f   %s\n", modes[i].name, med[i], p99[i], modes[i].what);
+		measure(&b, modes[i].fn, &mn[i], &med[i], &p99[i]);
+		printf("  %-9s %9.1f %9.1f %9.1f   %s\n", modes[i].name, mn[i], med[i], p99[i],
+		    modes[i].what);
 	}
 	printf("  ratio naive/core (median): %.2fx\n", med[1] / med[0]);
 	printf("  IK per limb: %.1f ns (target <= 600)   FK 50 joints: %.1f ns (target <= 1000)\n",

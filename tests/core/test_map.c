@@ -134,9 +134,9 @@ test_yaw(void **state)
 		assert_true(fabsf(glm_quat_dot(q, y)) > 1.0f - 1e-6f);
 	}
 	/* facing straight down (pitched 90 degrees): the right axis decides */
-	glm_quatv(q, 0.5f, (vec3){0, 1, 0});
+	glm_quatv(y, 0.5f, (vec3){0, 1, 0});
 	glm_quatv(t, (float)M_PI / 2.0f, (vec3){1, 0, 0});
-	glm_quat_mul(q, t, q);
+	glm_quat_mul(y, t, q); /* (cglm's scalar product must not alias) */
 	assert_float_equal(map_yaw(q), 0.5f, 1e-4);
 	map_yaw_quat(q, y);
 	assert_true(isfinite(y[3]) && isfinite(y[1]));
