@@ -5,8 +5,8 @@
  * axis (world); A = s - m, B = e - m; _par / _perp the parts along k / across it.
  *
  * No acos or atan2 at all: every rotation is built from a cosine and a sine through the
- * half-angle identity (cos t/2, sin t/2) = normalise(1 + cos t, sin t), which is exact,
- * cheap and has no singularity except t = pi, where the axis is known anyway. */
+ * half-angle identity (cos t/2, sin t/2) = normalise(1 + cos t, sin t) (see half_angle
+ * for its stable form near t = pi, where the axis is known anyway). */
 #include "core/ik.h"
 
 #include <math.h>
@@ -35,21 +35,32 @@ sub_scaled(const vec3 a, float s, vec3 dest)
 	dest[2] -= a[2] * s;
 }
 
-/* (cos t/2, sin t/2) from (L cos t, L sin t), L > 0: the direction of (L + C, S), so no
- * normalisation of the inputs is needed; t = pi (both vanish) gives (0, 1). */
+/* (cos t/2, sin t/2) from (C, S) = (L cos t, L sin t), L > 0: the direction of
+ * (L + C, S), or for t past 90 degrees the equal direction (|S|, sign(S) (L - C)), since
+ * (L + C)(L - C) = S^2.  The second form keeps t near 180 degrees exact: there L + C
+ * cancels to rounding noise while L - C is about 2 L, and at exactly 180 degrees either
+ * sign of S gives the same rotation.  No normalisation of the inputs is needed. */
 static void
 half_angle(float L, float C, float S, float *hw, float *hs)
 {
-	float x = L + C, n2 = x * x + S * S, r;
+	float x, y, n2, r;
 
-	if (!(n2 > 1e-14f * L * L)) {
-		*hw = 0.0f;
-		*hs = 1.0f;
+	if (C >= 0.0f) {
+		x = L + C;
+		y = S;
+	} else {
+		x = fabsf(S);
+		y = S < 0.0f ? C - L : L - C;
+	}
+	n2 = x * x + y * y;
+	if (!(n2 > 0.0f) || !isfinite(n2)) {
+		*hw = 1.0f; /* L = 0 or NaN: no rotation */
+		*hs = 0.0f;
 		return;
 	}
 	r = 1.0f / sqrtf(n2);
 	*hw = x * r;
-	*hs = S * r;
+	*hs = y * r;
 }
 
 /* Shortest rotation taking a onto b, given lab = |a| |b| > 0: the normalised

@@ -160,19 +160,20 @@ map_yaw_quat(const versor q, versor out)
 	float fx, fz, hw, hy, len;
 
 	yaw_dir(q, &fx, &fz);
-	/* cos h = fz, sin h = fx (up to scale); the half-angle (cos h/2, sin h/2) is the
-	 * direction of (1 + cos h, sin h), or (0, 1) when h = pi */
+	/* cos h = fz, sin h = fx (up to the scale L); the half-angle (cos h/2, sin h/2) is
+	 * the direction of (L + cos, sin), or, past 90 degrees, of the equal
+	 * (|sin|, sign(sin) (L - cos)), which does not cancel near h = pi */
 	len = sqrtf(fx * fx + fz * fz);
-	hw = 1.0f + fz / len;
-	hy = fx / len;
-	len = sqrtf(hw * hw + hy * hy);
-	if (len < 1e-6f) {
-		hw = 0.0f;
-		hy = 1.0f;
+	if (fz >= 0.0f) {
+		hw = len + fz;
+		hy = fx;
 	} else {
-		hw /= len;
-		hy /= len;
+		hw = fabsf(fx);
+		hy = fx < 0.0f ? fz - len : len - fz;
 	}
+	len = sqrtf(hw * hw + hy * hy);
+	hw /= len; /* len >= the floor vector's length > 0 */
+	hy /= len;
 	out[0] = 0.0f;
 	out[1] = hy;
 	out[2] = 0.0f;

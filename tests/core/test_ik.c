@@ -511,6 +511,37 @@ test_degenerate(void **state)
 	skel_free(&r.s);
 }
 
+/* A target sweeping across the pole's line: the elbow swings over continuously (the
+ * fallback fades in), never flips from one side to the other in one step. */
+static void
+test_pole_crossing(void **state)
+{
+	vec3 prev;
+	float worst = 0.0f;
+
+	(void)state;
+	for (int i = 0; i <= 400; i++) {
+		struct rig r;
+		struct ik_two_bone job;
+		float x = -0.2f + 0.001f * (float)i;
+
+		rig_make(&r);
+		arm_job(&r, &job);
+		glm_vec3_add(r.wpos[ARM], (vec3){x, -0.3f, -0.3f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+		assert_true(all_finite(&r));
+		assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
+		if (i > 0) {
+			float j = glm_vec3_distance(prev, r.wpos[FOREARM]);
+
+			worst = j > worst ? j : worst;
+		}
+		glm_vec3_copy(r.wpos[FOREARM], prev);
+		skel_free(&r.s);
+	}
+	assert_true(worst < 0.03f);
+}
+
 /* ik_pose_fk + running every job gives the same pose as full FK + the jobs. */
 static void
 test_pose_fk(void **state)
@@ -567,6 +598,7 @@ main(void)
 		cmocka_unit_test(test_wrist),
 		cmocka_unit_test(test_degenerate),
 		cmocka_unit_test(test_pose_fk),
+		cmocka_unit_test(test_pole_crossing),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -133,6 +133,14 @@ test_yaw(void **state)
 		map_yaw_quat(q, y);
 		assert_true(fabsf(glm_quat_dot(q, y)) > 1.0f - 1e-6f);
 	}
+	/* near a half turn the yaw quaternion stays exact (no cancellation) */
+	for (int k = 0; k < 4; k++) {
+		float h = (k & 1 ? -1.0f : 1.0f) * ((float)M_PI - (k < 2 ? 1e-3f : 2e-5f));
+
+		glm_quatv(q, h, (vec3){0, 1, 0});
+		map_yaw_quat(q, y);
+		assert_true(fabsf(glm_quat_dot(q, y)) > 1.0f - 1e-7f);
+	}
 	/* facing straight down (pitched 90 degrees): the right axis decides */
 	glm_quatv(y, 0.5f, (vec3){0, 1, 0});
 	glm_quatv(t, (float)M_PI / 2.0f, (vec3){1, 0, 0});
