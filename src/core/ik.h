@@ -28,7 +28,8 @@ struct ik_two_bone {
 	vec3 mid_axis;         /* unit hinge axis in the mid joint's local frame; a positive
 	                        * rotation about it bends the limb (closes the mid angle) */
 	float soften;          /* [0, 1]: softening starts at soften * (l1 + l2); 1 = none */
-	float weight;          /* [0, 1]: 0 leaves the pose, 1 applies the full correction */
+	float weight;          /* [0, 1]: 0 leaves start and mid as they are, 1 applies the
+	                        * full correction (the wrist rule applies at any weight) */
 	int wrist;             /* enum ik_wrist */
 	versor wrist_ws;       /* world rotation of the end joint for IK_WRIST_WORLD */
 };
@@ -83,5 +84,13 @@ float ik_soften(float d, float len, float soften);
  * read, not written; lrot/lpos are read only).  Used by the solver; exported for the control core and benches. */
 void ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos,
     versor *wrot, vec3 *wpos);
+
+/* FK of a whole pose that is about to be solved by every one of jobs[0..njobs): world
+ * transforms of all nodes except those inside a job's sub-tree and off its chain (the
+ * fingers below a wrist, the toes below an ankle), which running the job recomputes.
+ * Saves FK work when the caller runs all the jobs afterwards (weight 0 is fine: it still
+ * recomputes the sub-tree); otherwise use skel_fk. */
+void ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs,
+    versor *lrot, vec3 *lpos, versor *wrot, vec3 *wpos);
 
 #endif

@@ -238,6 +238,25 @@ static void
 test_one_way(void **state)
 {
 	(void)state;
+	/* arms: the elbow never bends backwards either, from rest or from a pose */
+	for (int ix = -4; ix <= 4; ix++)
+		for (int iy = -4; iy <= 4; iy++)
+			for (int iz = -4; iz <= 4; iz++) {
+				struct rig r;
+				struct ik_two_bone job;
+
+				rig_make(&r);
+				arm_job(&r, &job);
+				glm_quatv(r.lrot[ARM], 0.05f * (float)(ix + iy), (vec3){0, 0, 1});
+				skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+				job.target[0] = r.wpos[ARM][0] + 0.15f * (float)ix;
+				job.target[1] = r.wpos[ARM][1] + 0.15f * (float)iy;
+				job.target[2] = r.wpos[ARM][2] + 0.15f * (float)iz;
+				ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+				assert_true(all_finite(&r));
+				assert_true(bend_sign(&r, &job) <= 1e-5f);
+				skel_free(&r.s);
+			}
 	for (int backward = 0; backward < 2; backward++) {
 		for (int ix = -4; ix <= 4; ix++)
 			for (int iy = -6; iy <= 6; iy++)
@@ -492,6 +511,78 @@ test_degenerate(void **state)
 	skel_free(&r.s);
 }
 
+/* A target sweeping across the pole's line: the elbow swings over continuously (the
+ * fallback fades in), never flips from one side to the other in one step. */
+static void
+test_pole_crossing(void **state)
+{
+	vec3 prev;
+	float worst = 0.0f;
+
+	(void)state;
+	for (int i = 0; i <= 400; i++) {
+		struct rig r;
+		struct ik_two_bone job;
+		float x = -0.2f + 0.001f * (float)i;
+
+		rig_make(&r);
+		arm_job(&r, &job);
+		glm_vec3_add(r.wpos[ARM], (vec3){x, -0.3f, -0.3f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+		assert_true(all_finite(&r));
+		assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
+		if (i > 0) {
+			float j = glm_vec3_distance(prev, r.wpos[FOREARM]);
+
+			worst = j > worst ? j : worst;
+		}
+		glm_vec3_copy(r.wpos[FOREARM], prev);
+		skel_free(&r.s);
+	}
+	assert_true(worst < 0.03f);
+}
+
+/* ik_pose_fk + running every job gives the same pose as full FK + the jobs. */
+static void
+test_pose_fk(void **state)
+{
+	struct rig a, b;
+	struct ik_two_bone ja[2], jb[2];
+
+	(void)state;
+	rig_make(&a);
+	rig_make(&b);
+	for (int i = 0; i < NNODES; i++) {
+		glm_quatv(a.lrot[i], 0.1f * (float)i, (vec3){0.3f, 1.0f, -0.2f});
+		glm_quat_normalize(a.lrot[i]);
+		glm_quat_copy(a.lrot[i], b.lrot[i]);
+	}
+	skel_fk(&a.s, 0, a.lrot, a.lpos, a.wrot, a.wpos);
+	leg_job(&a, &ja[0]);
+	arm_job(&a, &ja[1]);
+	memcpy(jb, ja, sizeof(ja));
+	glm_vec3_add(a.wpos[UPLEG], (vec3){0.1f, -0.6f, 0.2f}, ja[0].target);
+	glm_vec3_add(a.wpos[ARM], (vec3){-0.3f, -0.3f, 0.2f}, ja[1].target);
+	ja[1].weight = 0.0f;
+	memcpy(jb, ja, sizeof(ja));
+	/* b starts from stale world transforms: ik_pose_fk must fill what the jobs read */
+	for (int i = 0; i < NNODES; i++) {
+		glm_vec3_zero(b.wpos[i]);
+		glm_quat_identity(b.wrot[i]);
+	}
+	ik_pose_fk(&b.s, jb, 2, b.lrot, b.lpos, b.wrot, b.wpos);
+	for (int k = 0; k < 2; k++) {
+		ik_two_bone_run(&ja[k], &a.s, a.lrot, a.lpos, a.wrot, a.wpos, NULL);
+		ik_two_bone_run(&jb[k], &b.s, b.lrot, b.lpos, b.wrot, b.wpos, NULL);
+	}
+	for (int i = 0; i < NNODES; i++) {
+		assert_true(glm_vec3_distance(a.wpos[i], b.wpos[i]) < 1e-5f);
+		assert_true(fabsf(glm_quat_dot(a.wrot[i], b.wrot[i])) > 1.0f - 1e-6f);
+	}
+	skel_free(&a.s);
+	skel_free(&b.s);
+}
+
 int
 main(void)
 {
@@ -506,6 +597,8 @@ main(void)
 		cmocka_unit_test(test_reached_flag),
 		cmocka_unit_test(test_wrist),
 		cmocka_unit_test(test_degenerate),
+		cmocka_unit_test(test_pose_fk),
+		cmocka_unit_test(test_pole_crossing),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
