@@ -138,6 +138,7 @@ struct pnode {
 	char name[SKEL_NAME_MAX];
 	double off[3];       /* file units and axes */
 	int line, col;       /* of the OFFSET keyword, for range errors found later */
+	int name_line;       /* of the ROOT/JOINT keyword */
 };
 
 struct parser {
@@ -406,6 +407,7 @@ parse_node(struct parser *ps, int parent, int depth, int is_end, const struct to
 	nd = &ps->nodes[idx];
 	nd->parent = parent;
 	nd->is_end = (unsigned char)is_end;
+	nd->name_line = kw->line;
 	if (is_end)
 		end_site_name(nd, &ps->nodes[parent]);
 	else if ((rc = parse_name(ps, kw, nd->name)) != 0)
@@ -631,7 +633,7 @@ note_duplicates(struct bvh *b, const struct pnode *nodes, int n)
 		for (int j = 0; j < i; j++) {
 			if (!nodes[j].is_end && strcmp(nodes[i].name, nodes[j].name) == 0) {
 				add_warning(b, "joint name '%s' is used more than once (line %d)",
-				    nodes[i].name, nodes[i].line);
+				    nodes[i].name, nodes[i].name_line);
 				return;
 			}
 		}

@@ -307,6 +307,11 @@ test_formats(void **state)
 	bvh_free(&b);
 	parse_ok("HIERARCHY ROOT r { OFFSET 0 0 0 } MOTION FRAMES : 0 FrameTime:2", NULL, &b);
 	bvh_free(&b);
+	/* a repeated joint name loads, with a warning naming the second one's line */
+	parse_ok("HIERARCHY\nROOT a\n{ OFFSET 0 0 0\nJOINT a\n{ OFFSET 0 0 0 } }\n"
+	    "MOTION Frames: 0 Frame Time: 1", NULL, &b);
+	assert_non_null(strstr(b.warning, "'a' is used more than once (line 4)"));
+	bvh_free(&b);
 }
 
 static void
