@@ -2,7 +2,6 @@
  * table, value parsing, INI reading through inih, validation and the search order. */
 #include "core/config.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -94,6 +93,11 @@ struct record {
 	int file;  /* 0 the file being loaded, 1 its motion table */
 };
 
+struct records {
+	struct record *r;
+	int n, cap;
+};
+
 struct load_ctx {
 	struct gp_config *c;
 	const char *file;
@@ -103,8 +107,7 @@ struct load_ctx {
 	struct gp_error *err;
 	int failed;
 	int fail_line;           /* the line of the first failure */
-	struct record *rec;      /* shared with a nested motion-table read; NULL: no records */
-	int *nrec;
+	struct records *recs;    /* shared with a nested motion-table read; NULL: none kept */
 	const char *files[2];
 	/* the line reader over the text */
 	const char *pos, *end;
@@ -225,6 +228,13 @@ fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
 	return code;
 }
 
+/* ASCII only: tolower() would follow the locale. */
+static char
+lower(char c)
+{
+	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
+}
+
 /* Levenshtein distance, case-insensitive (a wrongly capitalised key is one "typo" away
  * from nothing).  Keys are short: two rows of GP_ERR_KEY_MAX suffice. */
 static int
@@ -242,7 +252,7 @@ distance(const char *a, const char *b)
 
 		cur[0] = i;
 		for (int j = 1; j <= lb; j++) {
-			int sub = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+			int sub = lower(a[i - 1]) != lower(b[j - 1]);
 			int d = prev[j - 1] + sub;
 
 			if (prev[j] + 1 < d)
@@ -444,7 +454,8 @@ join_path(const char *dir, const char *rel, char *buf, size_t n)
 	if (rel[0] == '/' || dir[0] == '\0' || strcmp(dir, ".") == 0)
 		len = snprintf(buf, n, "%s", rel);
 	else
-		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/", rel);
+		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/",
+		    rel);
 	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
 }
 
@@ -460,9 +471,10 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 	if (x->depth > 0)
 		return fail(x, GP_EINVAL, k->name, "%s: a motion table cannot name another",
 		    k->name);
-	for (int i = 0; x->rec != NULL && i < *x->nrec; i++)
-		if (x->rec[i].file == x->fileno && strncmp(x->rec[i].key, "motion.", 7) == 0 &&
-		    strchr(x->rec[i].key + 7, '.') != NULL)
+	for (int i = 0; x->recs != NULL && i < x->recs->n; i++)
+		if (x->recs->r[i].file == x->fileno &&
+		    strncmp(x->recs->r[i].key, "motion.", 7) == 0 &&
+		    strchr(x->recs->r[i].key + 7, '.') != NULL)
 			return fail(x, GP_EINVAL, k->name, "%s must come before any [motion.NAME] "
 			    "section (it replaces the whole table)", k->name);
 	dir_of(x->file, dir, sizeof(dir));
@@ -503,7 +515,8 @@ valid_motion_name(const char *s, size_t len)
 	if (len == 0 || len >= CFG_NAME_MAX)
 		return 0;
 	for (size_t i = 0; i < len; i++)
-		if (!isalnum((unsigned char)s[i]) && s[i] != '_' && s[i] != '-')
+		if (!(lower(s[i]) >= 'a' && lower(s[i]) <= 'z') && !(s[i] >= '0' && s[i] <= '9') &&
+		    s[i] != '_' && s[i] != '-')
 			return 0;
 	return 1;
 }
@@ -582,8 +595,9 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 	switch (field) {
 	case 0:
 		if (parse_when(value, m) != 0)
-			return fail(x, GP_EPARSE, key, "%s: expected '<axis> <op> <metres>' with "
-			    "axis x, y or z and op > or < (e.g. 'z > 0.3'), got '%.60s'", key, value);
+			return fail(x, GP_EPARSE, key, "%s: expected '<axis> <op> <metres>' "
+			    "with axis x, y or z and op > or < (e.g. 'z > 0.3'), got '%.60s'",
+			    key, value);
 		return GP_OK;
 	case 1:
 		if ((b = check_path(x, key, value)) != GP_OK)
@@ -593,10 +607,11 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 		return GP_OK;
 	case 2:
 		if (num_parse_str(value, &v) != NUM_OK)
-			return fail(x, GP_EPARSE, key, "%s: expected seconds, got '%.60s'", key, value);
-		if (!(v >= 0 && v <= 60))
-			return fail(x, GP_ERANGE, key, "%s must be from 0 to 60 s, got '%.60s'", key,
+			return fail(x, GP_EPARSE, key, "%s: expected seconds, got '%.60s'", key,
 			    value);
+		if (!(v >= 0 && v <= 60))
+			return fail(x, GP_ERANGE, key, "%s must be from 0 to 60 s, got '%.60s'",
+			    key, value);
 		m->cancel = (float)v;
 		return GP_OK;
 	default:
@@ -718,9 +733,10 @@ read_line(char *str, int num, void *stream)
 static struct record *
 find_record(const struct load_ctx *x, const char *key, int file)
 {
-	for (int i = *x->nrec - 1; i >= 0; i--)
-		if (strcmp(x->rec[i].key, key) == 0 && (file < 0 || x->rec[i].file == file))
-			return &x->rec[i];
+	for (int i = x->recs->n - 1; i >= 0; i--)
+		if (strcmp(x->recs->r[i].key, key) == 0 &&
+		    (file < 0 || x->recs->r[i].file == file))
+			return &x->recs->r[i];
 	return NULL;
 }
 
@@ -729,14 +745,24 @@ record(struct load_ctx *x, const char *key)
 {
 	struct record *r;
 
-	if (x->rec == NULL)
+	struct records *rs = x->recs;
+
+	if (rs == NULL)
 		return GP_OK;
 	if ((r = find_record(x, key, x->fileno)) != NULL)
 		return fail(x, GP_EINVAL, key, "'%s' is set twice (first on line %d)", key,
 		    r->line);
-	if (*x->nrec >= RECORD_MAX)
+	if (rs->n >= RECORD_MAX)
 		return fail(x, GP_ELIMIT, key, "more than %d settings", RECORD_MAX);
-	r = &x->rec[(*x->nrec)++];
+	if (rs->n == rs->cap) {
+		int cap = rs->cap ? 2 * rs->cap : 64;
+		void *nw = realloc(rs->r, (size_t)cap * sizeof(*rs->r));
+
+		if (nw == NULL)
+			return fail(x, GP_ENOMEM, key, "out of memory");
+		rs->r = nw, rs->cap = cap;
+	}
+	r = &rs->r[rs->n++];
 	snprintf(r->key, sizeof(r->key), "%s", key);
 	r->line = x->line;
 	r->file = x->fileno;
@@ -858,8 +884,8 @@ static int
 load_file(struct load_ctx *parent, const char *path)
 {
 	struct load_ctx x = *parent;
-	struct record *own = NULL;
-	int nown = 0, rc;
+	struct records own = { NULL, 0, 0 };
+	int rc;
 	char *text;
 	size_t len;
 
@@ -867,19 +893,17 @@ load_file(struct load_ctx *parent, const char *path)
 	x.depth = parent->depth + 1;
 	x.fileno = 1;
 	x.files[1] = path;
-	if (x.rec == NULL) {
-		if ((own = calloc(RECORD_MAX, sizeof(*own))) == NULL)
-			return fail(parent, GP_ENOMEM, "motion.table", "out of memory");
-		x.rec = own, x.nrec = &nown;
-	}
+	if (x.recs == NULL)
+		x.recs = &own;
 	if ((rc = read_whole(&x, path, &text, &len)) == GP_OK) {
 		rc = parse_text(&x, text, len);
 		free(text);
 	}
 	if (rc == GP_OK && (rc = check_motions(x.c, 0, x.err)) != GP_OK)
 		blame(&x);
-	free(own);
-	parent->failed = rc != GP_OK;
+	free(own.r);
+	if (rc != GP_OK)
+		parent->failed = 1, parent->fail_line = parent->line;
 	return rc;
 }
 
@@ -918,7 +942,7 @@ blame(const struct load_ctx *x)
 
 	if (e == NULL)
 		return;
-	if (e->key[0] != '\0' && x->rec != NULL) {
+	if (e->key[0] != '\0' && x->recs != NULL) {
 		partner(e->key, other, sizeof(other));
 		if ((r = find_record(x, e->key, -1)) == NULL)
 			r = find_record(x, other, -1);
@@ -928,10 +952,10 @@ blame(const struct load_ctx *x)
 		    (r = find_record(x, "range.waist.max", -1)) == NULL)
 			r = find_record(x, "range.waist.min", -1);
 		dot = strrchr(e->key, '.');
-		for (int i = 0; r == NULL && dot != NULL && i < *x->nrec; i++)
-			if (strncmp(x->rec[i].key, e->key, (size_t)(dot - e->key + 1)) == 0 &&
+		for (int i = 0; r == NULL && dot != NULL && i < x->recs->n; i++)
+			if (strncmp(x->recs->r[i].key, e->key, (size_t)(dot - e->key + 1)) == 0 &&
 			    strncmp(e->key, "motion.", 7) == 0)
-				r = &x->rec[i];
+				r = &x->recs->r[i];
 	}
 	snprintf(e->file, sizeof(e->file), "%s", r != NULL ? x->files[r->file] : x->file);
 	e->line = r != NULL ? r->line : 0;
@@ -944,20 +968,17 @@ load_text(struct gp_config *c, const char *text, size_t len, const char *name,
     struct gp_error *err)
 {
 	struct gp_config *tmp = malloc(sizeof(*tmp));
-	struct record *rec = calloc(RECORD_MAX, sizeof(*rec));
+	struct records recs = { NULL, 0, 0 };
 	struct load_ctx x;
-	int nrec = 0, rc;
+	int rc;
 
 	memset(&x, 0, sizeof(x));
 	x.file = x.files[0] = x.files[1] = name;
 	x.err = err;
-	if (tmp == NULL || rec == NULL) {
-		free(tmp);
-		free(rec);
+	if (tmp == NULL)
 		return fail(&x, GP_ENOMEM, "", "out of memory");
-	}
 	*tmp = *c;
-	x.c = tmp, x.rec = rec, x.nrec = &nrec;
+	x.c = tmp, x.recs = &recs;
 	rc = parse_text(&x, text, len);
 	if (rc == GP_OK && (rc = config_validate(tmp, err)) != GP_OK)
 		blame(&x);
@@ -966,7 +987,7 @@ load_text(struct gp_config *c, const char *text, size_t len, const char *name,
 		*c = *tmp;
 	}
 	free(tmp);
-	free(rec);
+	free(recs.r);
 	return rc;
 }
 

@@ -37,7 +37,10 @@ struct cfg_motion {
 
 struct gp_config {
 	struct cfg_box workspace[2];   /* per glove (0 left, 1 right), raw user frame */
-	/* range boxes, body frame: */
+	/* range boxes, body frame (origin on the floor under the pelvis): a hand's y is the
+	 * wrist's height above the floor; a foot's y is the foot's height above its planted
+	 * height, 0 = planted (negative targets clamp to the floor); the waist box's centre
+	 * is the rest waist point. */
 	struct cfg_box range_hand[2];  /* left_hand, right_hand */
 	struct cfg_box range_foot[2];  /* left_foot, right_foot */
 	struct cfg_box range_waist;
@@ -72,7 +75,13 @@ void config_defaults(struct gp_config *c);
 
 /* Apply one `section.key = value` assignment; file/line name it in errors (which include a
  * "did you mean" suggestion for a near-miss key).  Used by the INI reader and by trace
- * `@config` lines. */
+ * `@config` lines.  Checks the value's own syntax and range only: cross-key invariants
+ * (boxes, bend_off < bend_on, motion rows complete) need config_validate() once every
+ * assignment is made.  `motion.table = FILE` reads FILE (relative to file's directory)
+ * at once, replacing the whole motion table; `motion.<name>.enabled = no` removes a row;
+ * a `motion.<name>.*` key of an unknown name appends a row (it then needs `when` and
+ * `clip`); `clip` records file's directory in clip_base.  file may be NULL.  On error
+ * *c may be partly changed (a motion table half read): discard it. */
 int config_set(struct gp_config *c, const char *key, const char *value, const char *file,
     int line, struct gp_error *err);
 

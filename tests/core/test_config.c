@@ -569,6 +569,43 @@ test_load_files(void **state)
 	assert_non_null(strstr(err.msg, "not a regular file"));
 }
 
+/* config_set is what trace @config lines use: one key at a time, then config_validate. */
+static void
+test_config_set(void **state)
+{
+	char trace[512], table[512];
+
+	(void)state;
+	config_defaults(&cfg);
+	assert_int_equal(config_set(&cfg, "waist.engage_speed", "0.25", "x.trace", 3, &err),
+	    GP_OK);
+	assert_float_equal(cfg.engage_speed, 0.25, 1e-6);
+	assert_int_equal(config_set(&cfg, "motion.walk.cyclic", "no", NULL, 0, &err), GP_OK);
+	assert_int_equal(config_set(&cfg, "range.waist.min", "0.5 0.5 0.5", "x.trace", 4,
+	    &err), GP_OK);
+	assert_int_equal(config_validate(&cfg, &err), GP_ERANGE);
+	assert_string_equal(err.key, "range.waist.max");
+	assert_int_equal(config_set(&cfg, "range.waist.min", "-1 -1", "x.trace", 5, &err),
+	    GP_EPARSE);
+	assert_int_equal(err.line, 5);
+	assert_string_equal(err.key, "range.waist.min");
+	/* a motion table named from a trace is relative to the trace's directory */
+	write_file("t.motions", "[motion.wave]\nwhen = y > 1.0\nclip = wave.bvh\n");
+	snprintf(trace, sizeof(trace), "%s/x.trace", tmpdir);
+	snprintf(table, sizeof(table), "%s/t.motions", tmpdir);
+	config_defaults(&cfg);
+	assert_int_equal(config_set(&cfg, "motion.table", "t.motions", trace, 2, &err), GP_OK);
+	assert_string_equal(cfg.motion_table, table);
+	assert_int_equal(cfg.nmotions, 1);
+	assert_string_equal(cfg.motion[0].clip_base, tmpdir);
+	write_file("u.motions", "[motion.wave]\nclip = wave.bvh\n");
+	assert_int_equal(config_set(&cfg, "motion.table", "u.motions", trace, 2, &err),
+	    GP_EINVAL);
+	assert_int_equal(err.line, 2);
+	assert_non_null(strstr(err.file, "u.motions"));
+	assert_non_null(strstr(err.msg, "no condition"));
+}
+
 static void
 test_limits(void **state)
 {
@@ -668,6 +705,7 @@ main(void)
 		cmocka_unit_test(test_degenerate_boxes),
 		cmocka_unit_test(test_motion_rows),
 		cmocka_unit_test(test_load_files),
+		cmocka_unit_test(test_config_set),
 		cmocka_unit_test(test_limits),
 		cmocka_unit_test(test_find),
 		cmocka_unit_test(test_garbage),
