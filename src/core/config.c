@@ -235,12 +235,12 @@ lower(char c)
 	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
 }
 
-/* Levenshtein distance, case-insensitive (a wrongly capitalised key is one "typo" away
- * from nothing).  Keys are short: two rows of GP_ERR_KEY_MAX suffice. */
+/* Edit distance with adjacent transpositions (optimal string alignment: "wiast" is one
+ * edit from "waist"), case-insensitive.  Keys are short: three rows suffice. */
 static int
 distance(const char *a, const char *b)
 {
-	int row[2][GP_ERR_KEY_MAX + 1];
+	int row[3][GP_ERR_KEY_MAX + 1];
 	int la = (int)strlen(a), lb = (int)strlen(b);
 
 	if (la > GP_ERR_KEY_MAX || lb > GP_ERR_KEY_MAX)
@@ -248,21 +248,23 @@ distance(const char *a, const char *b)
 	for (int j = 0; j <= lb; j++)
 		row[0][j] = j;
 	for (int i = 1; i <= la; i++) {
-		int *cur = row[i & 1], *prev = row[(i - 1) & 1];
+		int *cur = row[i % 3], *prev = row[(i - 1) % 3], *pp = row[(i + 1) % 3];
 
 		cur[0] = i;
 		for (int j = 1; j <= lb; j++) {
-			int sub = lower(a[i - 1]) != lower(b[j - 1]);
-			int d = prev[j - 1] + sub;
+			int d = prev[j - 1] + (lower(a[i - 1]) != lower(b[j - 1]));
 
 			if (prev[j] + 1 < d)
 				d = prev[j] + 1;
 			if (cur[j - 1] + 1 < d)
 				d = cur[j - 1] + 1;
+			if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
+			    lower(a[i - 2]) == lower(b[j - 1]) && pp[j - 2] + 1 < d)
+				d = pp[j - 2] + 1;
 			cur[j] = d;
 		}
 	}
-	return row[la & 1][lb];
+	return row[la % 3][lb];
 }
 
 static void
@@ -694,6 +696,91 @@ config_set(struct gp_config *c, const char *key, const char *value, const char *
 
 /* --- reading INI text through inih ----------------------------------------------------- */
 
+static int
+is_blank(char c)
+{
+	return c == ' ' || c == '\t' || c == '\r';
+}
+
+/* A section some key lies in: a dotted prefix of a fixed key, or motion.<name>. */
+static int
+section_known(const char *name, int depth)
+{
+	size_t n = strlen(name);
+
+	if (strncmp(name, "motion.", 7) == 0 && valid_motion_name(name + 7, n - 7))
+		return 1;
+	for (int i = 0; depth == 0 && n > 0 && i < NKEYS; i++)
+		if (strncmp(keys[i].name, name, n) == 0 && keys[i].name[n] == '.')
+			return 1;
+	return 0;
+}
+
+static int
+is_fixed_prefix(const char *name)
+{
+	return section_known(name, 0) && !(strncmp(name, "motion.", 7) == 0 &&
+	    valid_motion_name(name + 7, strlen(name) - 7));
+}
+
+static int
+suggest_section(const struct gp_config *c, const char *name, char *out, size_t n)
+{
+	char cand[GP_ERR_KEY_MAX];
+	int best = GP_ERR_KEY_MAX + 1;
+
+	for (int i = 0; i < NKEYS; i++)
+		for (const char *d = strchr(keys[i].name, '.'); d != NULL; d = strchr(d + 1, '.')) {
+			snprintf(cand, sizeof(cand), "%.*s", (int)(d - keys[i].name), keys[i].name);
+			consider(name, cand, &best, out, n);
+		}
+	for (int m = 0; m < c->nmotions; m++) {
+		snprintf(cand, sizeof(cand), "motion.%s", c->motion[m].name);
+		consider(name, cand, &best, out, n);
+	}
+	return best <= 3 && best * 3 <= (int)strlen(name);
+}
+
+/* inih would silently take an empty unknown section, and text after ']': both are
+ * errors here, as is a name inih would truncate. */
+static void
+check_section(struct load_ctx *x, const char *p, size_t len)
+{
+	const char *rb = memchr(p, ']', len), *q;
+	char name[SECTION_MAX + 1], s[GP_ERR_KEY_MAX + 8];
+	size_t b = 1, e;
+
+	if (rb == NULL)
+		return;  /* inih reports the missing ']' */
+	for (q = rb + 1; q < p + len && is_blank(*q); q++)
+		;
+	if (q < p + len && *q != ';' && *q != '#') {
+		fail(x, GP_EPARSE, "", "unexpected text after ']'");
+		return;
+	}
+	if ((e = (size_t)(rb - p)) - 1 > SECTION_MAX) {
+		fail(x, GP_ELIMIT, "", "section name longer than %d characters", SECTION_MAX);
+		return;
+	}
+	while (b < e && is_blank(p[b]))
+		b++;
+	while (e > b && is_blank(p[e - 1]))
+		e--;
+	snprintf(name, sizeof(name), "%.*s", (int)(e - b), p + b);
+	if (section_known(name, x->depth))
+		return;
+	if (strncmp(name, "motion.", 7) == 0 && name[7] != '\0' && !is_fixed_prefix(name))
+		fail(x, GP_EPARSE, name, "[%s]: a motion name is 1 to 31 letters, digits, '_' "
+		    "or '-'", name);
+	else if (x->depth > 0)
+		fail(x, GP_EINVAL, name, "'[%s]' does not belong in a motion table (only "
+		    "[motion.NAME] sections do)", name);
+	else if (suggest_section(x->c, name, s, sizeof(s)))
+		fail(x, GP_ENOENT, name, "unknown section '[%s]' (did you mean '[%s]'?)", name, s);
+	else
+		fail(x, GP_ENOENT, name, "unknown section '[%s]'", name);
+}
+
 /* inih's fgets-style reader over the text in memory.  It counts lines (inih does not pass
  * them to the handler), and strips leading blanks, which turns off inih's multi-line
  * continuation: an indented `key = value` is an ordinary key, never a continuation of the
@@ -702,7 +789,7 @@ static char *
 read_line(char *str, int num, void *stream)
 {
 	struct load_ctx *x = stream;
-	const char *p = x->pos, *nl, *rb;
+	const char *p = x->pos, *nl;
 	size_t len;
 
 	if (p >= x->end || num < 3)
@@ -710,7 +797,8 @@ read_line(char *str, int num, void *stream)
 	nl = memchr(p, '\n', (size_t)(x->end - p));
 	len = nl != NULL ? (size_t)(nl - p) : (size_t)(x->end - p);
 	x->pos = nl != NULL ? nl + 1 : x->end;
-	x->line++;
+	if (x->line++ == 0 && len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0)
+		p += 3, len -= 3;  /* a UTF-8 byte order mark */
 	while (len > 0 && (*p == ' ' || *p == '\t'))
 		p++, len--;
 	str[0] = '\n', str[1] = '\0';
@@ -720,10 +808,9 @@ read_line(char *str, int num, void *stream)
 		fail(x, GP_EPARSE, "", "NUL byte in the line");
 	else if (len > (size_t)num - 2)
 		fail(x, GP_ELIMIT, "", "line longer than %d characters", num - 2);
-	else if (len > 0 && *p == '[' && (rb = memchr(p, ']', len)) != NULL &&
-	    rb - p - 1 > SECTION_MAX)
-		fail(x, GP_ELIMIT, "", "section name longer than %d characters", SECTION_MAX);
-	else {
+	else if (len > 0 && *p == '[')
+		check_section(x, p, len);
+	if (!x->failed) {
 		memcpy(str, p, len);
 		str[len] = '\n', str[len + 1] = '\0';
 	}

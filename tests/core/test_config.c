@@ -300,8 +300,18 @@ test_unknown_keys(void **state)
 	    "did you mean 'waist.engage_speed'?");
 	parse_fails("[workspace.left]\nmx = 1 1 1\n", GP_ENOENT, 2, "workspace.left.mx",
 	    "did you mean 'workspace.left.max'?");
-	parse_fails("[Fingers]\nBend_On = 0.5\n", GP_ENOENT, 2, "Fingers.Bend_On",
+	parse_fails("[fingers]\nBend_On = 0.5\n", GP_ENOENT, 2, "fingers.Bend_On",
 	    "did you mean 'fingers.bend_on'?");
+	parse_fails("[Fingers]\nbend_on = 0.5\n", GP_ENOENT, 1, "Fingers",
+	    "unknown section '[Fingers]' (did you mean '[fingers]'?)");
+	parse_fails("\n[wiast]\n", GP_ENOENT, 2, "wiast", "(did you mean '[waist]'?)");
+	parse_fails("[range.left_hnd]\n", GP_ENOENT, 1, "range.left_hnd",
+	    "(did you mean '[range.left_hand]'?)");
+	parse_fails("[motion.wlak]\nwhn = z > 1\n", GP_ENOENT, 2, "motion.wlak.whn",
+	    "did you mean 'motion.wlak.when'?");
+	parse_fails("[qqqqqqqq]\n", GP_ENOENT, 1, "qqqqqqqq", "unknown section '[qqqqqqqq]'");
+	parse_fails("[waist] engage_speed = 1\n", GP_EPARSE, 1, "", "text after ']'");
+	parse_ok("[waist] ; comment\n[fingers]#c\n[ range.waist ]\n");
 	parse_fails("[motion.walk]\nwhn = z > 0.3\n", GP_ENOENT, 2, "motion.walk.whn",
 	    "did you mean 'motion.walk.when'?");
 	parse_fails("[motion.punch]\ncliip = p.bvh\n", GP_ENOENT, 2, "motion.punch.cliip",
@@ -309,7 +319,7 @@ test_unknown_keys(void **state)
 	parse_fails("[motion.wlak]\ncancel = 0.1\nbogus = 1\n", GP_ENOENT, 3,
 	    "motion.wlak.bogus", "unknown key 'motion.wlak.bogus'");
 	/* far from anything: no suggestion */
-	parse_fails("[x]\nzzzzzzzzzz = 1\n", GP_ENOENT, 2, "x.zzzzzzzzzz", "unknown key");
+	parse_fails("[waist]\nzzzzzzzzzz = 1\n", GP_ENOENT, 2, "waist.zzzzzzzzzz", "unknown key");
 	assert_null(strstr(err.msg, "did you mean"));
 	assert_int_equal(config_set(&cfg, "ik.wirst", "zero", "trace.txt", 7, &err),
 	    GP_ENOENT);
@@ -352,7 +362,9 @@ test_malformed_values(void **state)
 	parse_fails("[motion.walk]\nwhen = z > 0.3 m\n", GP_EPARSE, 2, "motion.walk.when",
 	    "'z > 0.3 m'");
 	parse_fails("[motion.walk]\nwhen = z\n", GP_EPARSE, 2, "motion.walk.when", "when");
-	parse_fails("[motion.bad.name]\nwhen = z > 0.1\n", GP_EPARSE, 2,
+	parse_fails("[motion.bad.name]\nwhen = z > 0.1\n", GP_EPARSE, 1,
+	    "motion.bad.name", "motion name");
+	parse_fails("motion.bad.name.when = z > 0.1\n", GP_EPARSE, 1,
 	    "motion.bad.name.when", "motion name");
 	parse_fails("[waist\nengage_speed = 1\n", GP_EPARSE, 1, "", "[section]");
 	parse_fails("[waist]\nengage_speed 0.1\n", GP_EPARSE, 2, "", "key = value");
@@ -543,7 +555,7 @@ test_load_files(void **state)
 	assert_int_equal(config_load(&cfg, path, &err), GP_EINVAL);
 	snprintf(table, sizeof(table), "%s/bad.conf", tmpdir);
 	assert_string_equal(err.file, table);
-	assert_int_equal(err.line, 5);
+	assert_int_equal(err.line, 4);
 	assert_non_null(strstr(err.msg, "does not belong in a motion table"));
 	/* *c is unchanged after an error */
 	assert_int_equal(cfg.nmotions, 6);
@@ -618,7 +630,9 @@ test_limits(void **state)
 	parse_fails(text, GP_ELIMIT, 2, "", "line longer than");
 	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdefghijklmnopqrstuvwxyz]\ncancel = 1\n",
 	    GP_ELIMIT, 1, "", "section name longer");
-	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdef]\ncancel = 1\n", GP_EPARSE, 2,
+	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdef]\ncancel = 1\n", GP_EPARSE, 1,
+	    "motion.abcdefghijklmnopqrstuvwxyzabcdef", "1 to 31");
+	parse_fails("motion.abcdefghijklmnopqrstuvwxyzabcdef.cancel = 1\n", GP_EPARSE, 1,
 	    "motion.abcdefghijklmnopqrstuvwxyzabcdef.cancel", "1 to 31");
 }
 
