@@ -264,6 +264,36 @@ test_key_list(void **state)
 	assert_string_equal(config_key_name(0), "workspace.left.min");
 }
 
+/* glovepup.conf(5) documents every key (tests/run runs tests from the top directory). */
+static void
+test_man_page_lists_keys(void **state)
+{
+	static char page[65536];
+	FILE *f = fopen("man/glovepup.conf.5", "r");
+	size_t n;
+
+	(void)state;
+	if (f == NULL) {
+		print_message("SKIP: man/glovepup.conf.5 not found from the current directory\n");
+		skip();
+	}
+	n = fread(page, 1, sizeof(page) - 1, f);
+	fclose(f);
+	page[n] = '\0';
+	for (int i = 0; config_key_name(i) != NULL; i++) {
+		const char *k = config_key_name(i), *dot = strrchr(k, '.');
+		char entry[128];
+
+		/* ".It Li workspace.left.min , workspace.left.max" names both halves of a box */
+		snprintf(entry, sizeof(entry), "Li %s", k);
+		if (strstr(page, entry) == NULL && strcmp(dot, ".max") == 0)
+			snprintf(entry, sizeof(entry), ", %s", k);
+		if (strstr(page, entry) == NULL)
+			print_message("glovepup.conf(5) lacks %s\n", k);
+		assert_non_null(strstr(page, entry));
+	}
+}
+
 static void
 test_syntax_forms(void **state)
 {
@@ -712,6 +742,7 @@ main(void)
 		cmocka_unit_test(test_rest_pose_boxes),
 		cmocka_unit_test(test_every_key),
 		cmocka_unit_test(test_key_list),
+		cmocka_unit_test(test_man_page_lists_keys),
 		cmocka_unit_test(test_syntax_forms),
 		cmocka_unit_test(test_unknown_keys),
 		cmocka_unit_test(test_malformed_values),
