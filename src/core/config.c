@@ -267,10 +267,16 @@ distance(const char *a, const char *b)
 	return row[la % 3][lb];
 }
 
+/* Only candidates within 3 edits are ever suggested, and the distance is at least the
+ * difference in length: skip the rest without the quadratic work. */
 static void
 consider(const char *key, const char *cand, int *best, char *out, size_t n)
 {
-	int d = distance(key, cand);
+	int dl = (int)strlen(key) - (int)strlen(cand), d;
+
+	if (dl > 3 || dl < -3)
+		return;
+	d = distance(key, cand);
 
 	if (d < *best) {
 		*best = d;
@@ -689,6 +695,8 @@ config_set(struct gp_config *c, const char *key, const char *value, const char *
 	x.line = line;
 	x.err = err;
 	gp_error_clear(err);
+	if (key == NULL || value == NULL)
+		return fail(&x, GP_EINVAL, "", "config_set: no key or no value");
 	if (strlen(key) >= GP_ERR_KEY_MAX)
 		return fail(&x, GP_ELIMIT, "", "key too long: '%.60s...'", key);
 	return apply(&x, key, value);
