@@ -941,7 +941,13 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 	x->line = 0;
 	if (fd < 0)
 		return fail(x, GP_EIO, "", "cannot open: %s", strerror(errno));
-	if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
+	if (fstat(fd, &st) != 0) {
+		int e = errno;
+
+		close(fd);
+		return fail(x, GP_EIO, "", "cannot stat: %s", strerror(e));
+	}
+	if (!S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
 		close(fd);
 		if (S_ISDIR(st.st_mode))
 			return fail(x, GP_EIO, "", "is a directory");
@@ -958,9 +964,11 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 		if (got < 0 && errno == EINTR)
 			continue;
 		if (got < 0) {
+			int e = errno;
+
 			close(fd);
 			free(*text);
-			return fail(x, GP_EIO, "", "cannot read: %s", strerror(errno));
+			return fail(x, GP_EIO, "", "cannot read: %s", strerror(e));
 		}
 		have += (size_t)got;
 	}

@@ -144,8 +144,10 @@ read_old(struct save *s)
 		if (got < 0 && errno == EINTR)
 			continue;
 		if (got < 0) {
+			int e = errno;
+
 			close(fd);
-			return save_fail(s, GP_EIO, "cannot read: %s", strerror(errno));
+			return save_fail(s, GP_EIO, "cannot read: %s", strerror(e));
 		}
 		s->oldlen += (size_t)got;
 	}
