@@ -115,6 +115,8 @@ struct load_ctx {
 
 static int apply(struct load_ctx *x, const char *key, const char *value);
 static int load_file(struct load_ctx *x, const char *path);
+static int check_motions(const struct gp_config *c, int thresholds, struct gp_error *err);
+static void blame(const struct load_ctx *x);
 
 /* --- defaults ------------------------------------------------------------------------ */
 
@@ -490,7 +492,9 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
 	x->c->nmotions = 0;
 	snprintf(x->c->motion_table, sizeof(x->c->motion_table), "%s", path);
-	return load_file(x, path);
+	/* the copy in *c outlives this call: later errors about table rows name it */
+	x->files[1] = x->c->motion_table;
+	return load_file(x, x->c->motion_table);
 }
 
 static int
@@ -977,9 +981,6 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 	*len = have;
 	return GP_OK;
 }
-
-static int check_motions(const struct gp_config *c, int thresholds, struct gp_error *err);
-static void blame(const struct load_ctx *x);
 
 /* A motion table named by motion.table, read into the same configuration.  Its rows are
  * checked for completeness here, so an error names the table file. */

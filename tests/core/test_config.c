@@ -597,6 +597,15 @@ test_load_files(void **state)
 	assert_int_equal(err.line, 4);
 	assert_non_null(strstr(err.msg, "must come before"));
 
+	/* a table row that the main file's waist box makes impossible names the table */
+	write_file("e.conf", "motion.table = motions.conf\nrange.waist.max = 0.45 0.9 0.45\n");
+	snprintf(path, sizeof(path), "%s/e.conf", tmpdir);
+	assert_int_equal(config_load(&cfg, path, &err), GP_ERANGE);
+	assert_string_equal(err.key, "motion.wave.when");
+	snprintf(table, sizeof(table), "%s/motions.conf", tmpdir);
+	assert_string_equal(err.file, table);
+	assert_int_equal(err.line, 3);
+
 	write_file("d.conf", "motion.table = missing.conf\n");
 	snprintf(path, sizeof(path), "%s/d.conf", tmpdir);
 	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
