@@ -22,6 +22,7 @@
 #define FILE_MAX (1024 * 1024)  /* a configuration file larger than this is a mistake */
 #define RECORD_MAX 1024         /* assignments in one file (motion table included) */
 #define SECTION_MAX 49          /* inih copies section names into 50 bytes */
+#define PATH_VALUE_MAX 190      /* a file name that still fits "clip = NAME" on one line */
 
 enum kind { K_VEC3, K_VEC5, K_NUM, K_ANGLE, K_SWITCH, K_WRIST, K_PATH };
 
@@ -433,8 +434,9 @@ check_path(struct load_ctx *x, const char *key, const char *value)
 {
 	if (*value == '\0')
 		return fail(x, GP_EPARSE, key, "%s: expected a file name", key);
-	if (strlen(value) >= CFG_PATH_MAX)
-		return fail(x, GP_ELIMIT, key, "%s: the file name is too long", key);
+	if (strlen(value) > PATH_VALUE_MAX)
+		return fail(x, GP_ELIMIT, key, "%s: the file name is longer than %d characters",
+		    key, PATH_VALUE_MAX);
 	for (const char *p = value; *p != '\0'; p++)
 		if ((unsigned char)*p < 0x20 || *p == 0x7f)
 			return fail(x, GP_EPARSE, key, "%s: control character in file name",
@@ -1422,10 +1424,6 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, m->op == CFG_OP_GT ? " > " : " < ");
 	out_num(o, m->value);
 	out_str(o, "\nclip = ");
-	if (m->clip_base[0] != '\0' && m->clip[0] != '/' && strcmp(m->clip_base, ".") != 0) {
-		out_str(o, m->clip_base);
-		out_str(o, "/");
-	}
 	out_str(o, m->clip);
 	out_str(o, "\ncancel = ");
 	out_num(o, m->cancel);
@@ -1433,27 +1431,34 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, m->arms ? "\narms = yes\n" : "\narms = no\n");
 }
 
+/* A comment line naming a file, shortened from the left to stay within inih's line
+ * limit (the output must read back). */
+static void
+out_comment(struct out *o, const char *what, const char *path)
+{
+	size_t room = PATH_VALUE_MAX - strlen(what), l = strlen(path);
+
+	out_str(o, what);
+	if (l > room) {
+		out_str(o, "...");
+		path += l - (room - 3);
+	}
+	out_str(o, path);
+	out_str(o, "\n");
+}
+
 int
 config_format(const struct gp_config *c, char *buf, size_t n)
 {
 	struct out o = { buf, n, 0 };
-	int builtin = 0;
 
 	if (n > 0)
 		buf[0] = '\0';
-	out_str(&o, "# glovepup.conf(5): the effective configuration, from ");
-	out_str(&o, c->source);
-	out_str(&o, "\n");
-	if (c->motion_table[0] != '\0') {
-		out_str(&o, "# motion table read from ");
-		out_str(&o, c->motion_table);
-		out_str(&o, "\n");
-	}
-	for (int i = 0; i < c->nmotions; i++)
-		builtin |= c->motion[i].clip_base[0] == '\0' && c->motion[i].clip[0] != '/';
-	if (builtin)
-		out_str(&o, "# relative clips of built-in rows are in the data directory\n");
-	out_str(&o, "\n");
+	out_comment(&o, "# glovepup.conf(5): the effective configuration, from ", c->source);
+	if (c->motion_table[0] != '\0')
+		out_comment(&o, "# the motion table was read from ", c->motion_table);
+	out_str(&o, "# clips are as written: relative to the file that named them, or for\n"
+	    "# built-in rows to the data directory\n\n");
 	out_fixed(&o, c);
 	for (int i = 0; i < c->nmotions; i++)
 		out_motion(&o, &c->motion[i]);

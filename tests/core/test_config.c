@@ -621,6 +621,31 @@ test_load_files(void **state)
 }
 
 /* config_set is what trace @config lines use: one key at a time, then config_validate. */
+/* File names must fit "clip = NAME" on one line, so config_format's text reads back. */
+static void
+test_path_length(void **state)
+{
+	char text[400], name[200], out[8192];
+	static struct gp_config back;
+
+	(void)state;
+	memset(name, 'c', 190);
+	name[190] = '\0';
+	snprintf(text, sizeof(text), "[motion.walk]\nclip=%s\n", name);
+	parse_ok(text);
+	assert_true(config_format(&cfg, out, sizeof(out)) < (int)sizeof(out));
+	config_defaults(&back);
+	assert_int_equal(config_parse_string(&back, out, "out", &err), GP_OK);
+	assert_string_equal(back.motion[4].clip, name);
+	snprintf(text, sizeof(text), "[motion.walk]\nclip=%sc\n", name);
+	parse_fails(text, GP_ELIMIT, 2, "motion.walk.clip", "longer than 190 characters");
+	/* a long source path is shortened in the comment, not left to break the line limit */
+	memset(cfg.source, 's', 400);
+	cfg.source[400] = '\0';
+	assert_true(config_format(&cfg, out, sizeof(out)) < (int)sizeof(out));
+	assert_int_equal(config_parse_string(&back, out, "out", &err), GP_OK);
+}
+
 static void
 test_config_set(void **state)
 {
@@ -759,6 +784,7 @@ main(void)
 		cmocka_unit_test(test_degenerate_boxes),
 		cmocka_unit_test(test_motion_rows),
 		cmocka_unit_test(test_load_files),
+		cmocka_unit_test(test_path_length),
 		cmocka_unit_test(test_config_set),
 		cmocka_unit_test(test_limits),
 		cmocka_unit_test(test_find),
