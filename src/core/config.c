@@ -646,11 +646,11 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 static int
 set_motion(struct load_ctx *x, const char *key, const char *value, int *rc)
 {
-	const char *name = key + 7, *dot = strrchr(name, '.');
+	const char *name, *dot;
 	char nm[CFG_NAME_MAX];
 	int field = -1, mi;
 
-	if (strncmp(key, "motion.", 7) != 0 || dot == NULL)
+	if (strncmp(key, "motion.", 7) != 0 || (dot = strrchr(name = key + 7, '.')) == NULL)
 		return 1;
 	for (int f = 0; f < NFIELDS; f++)
 		if (strcmp(dot + 1, motion_fields[f]) == 0)

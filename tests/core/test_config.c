@@ -657,6 +657,11 @@ test_config_set(void **state)
 	    GP_OK);
 	assert_float_equal(cfg.engage_speed, 0.25, 1e-6);
 	assert_int_equal(config_set(&cfg, "motion.walk.cyclic", "no", NULL, 0, &err), GP_OK);
+	/* a key shorter than "motion." is not read past its end (ASan builds check) */
+	char *shortkey = strdup("ik");
+	assert_int_equal(config_set(&cfg, shortkey, "zero", NULL, 0, &err), GP_ENOENT);
+	free(shortkey);
+	assert_int_equal(config_set(&cfg, NULL, "zero", NULL, 0, &err), GP_EINVAL);
 	assert_int_equal(config_set(&cfg, "range.waist.min", "0.5 0.5 0.5", "x.trace", 4,
 	    &err), GP_OK);
 	assert_int_equal(config_validate(&cfg, &err), GP_ERANGE);
