@@ -2,7 +2,6 @@
  * table, value parsing, INI reading through inih, validation and the search order. */
 #include "core/config.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -23,6 +22,7 @@
 #define FILE_MAX (1024 * 1024)  /* a configuration file larger than this is a mistake */
 #define RECORD_MAX 1024         /* assignments in one file (motion table included) */
 #define SECTION_MAX 49          /* inih copies section names into 50 bytes */
+#define PATH_VALUE_MAX 190      /* a file name that still fits "clip = NAME" on one line */
 
 enum kind { K_VEC3, K_VEC5, K_NUM, K_ANGLE, K_SWITCH, K_WRIST, K_PATH };
 
@@ -94,6 +94,11 @@ struct record {
 	int file;  /* 0 the file being loaded, 1 its motion table */
 };
 
+struct records {
+	struct record *r;
+	int n, cap;
+};
+
 struct load_ctx {
 	struct gp_config *c;
 	const char *file;
@@ -103,8 +108,7 @@ struct load_ctx {
 	struct gp_error *err;
 	int failed;
 	int fail_line;           /* the line of the first failure */
-	struct record *rec;      /* shared with a nested motion-table read; NULL: no records */
-	int *nrec;
+	struct records *recs;    /* shared with a nested motion-table read; NULL: none kept */
 	const char *files[2];
 	/* the line reader over the text */
 	const char *pos, *end;
@@ -112,6 +116,8 @@ struct load_ctx {
 
 static int apply(struct load_ctx *x, const char *key, const char *value);
 static int load_file(struct load_ctx *x, const char *path);
+static int check_motions(const struct gp_config *c, int thresholds, struct gp_error *err);
+static void blame(const struct load_ctx *x);
 
 /* --- defaults ------------------------------------------------------------------------ */
 
@@ -225,12 +231,19 @@ fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
 	return code;
 }
 
-/* Levenshtein distance, case-insensitive (a wrongly capitalised key is one "typo" away
- * from nothing).  Keys are short: two rows of GP_ERR_KEY_MAX suffice. */
+/* ASCII only: tolower() would follow the locale. */
+static char
+lower(char c)
+{
+	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
+}
+
+/* Edit distance with adjacent transpositions (optimal string alignment: "wiast" is one
+ * edit from "waist"), case-insensitive.  Keys are short: three rows suffice. */
 static int
 distance(const char *a, const char *b)
 {
-	int row[2][GP_ERR_KEY_MAX + 1];
+	int row[3][GP_ERR_KEY_MAX + 1];
 	int la = (int)strlen(a), lb = (int)strlen(b);
 
 	if (la > GP_ERR_KEY_MAX || lb > GP_ERR_KEY_MAX)
@@ -238,27 +251,35 @@ distance(const char *a, const char *b)
 	for (int j = 0; j <= lb; j++)
 		row[0][j] = j;
 	for (int i = 1; i <= la; i++) {
-		int *cur = row[i & 1], *prev = row[(i - 1) & 1];
+		int *cur = row[i % 3], *prev = row[(i - 1) % 3], *pp = row[(i + 1) % 3];
 
 		cur[0] = i;
 		for (int j = 1; j <= lb; j++) {
-			int sub = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-			int d = prev[j - 1] + sub;
+			int d = prev[j - 1] + (lower(a[i - 1]) != lower(b[j - 1]));
 
 			if (prev[j] + 1 < d)
 				d = prev[j] + 1;
 			if (cur[j - 1] + 1 < d)
 				d = cur[j - 1] + 1;
+			if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
+			    lower(a[i - 2]) == lower(b[j - 1]) && pp[j - 2] + 1 < d)
+				d = pp[j - 2] + 1;
 			cur[j] = d;
 		}
 	}
-	return row[la & 1][lb];
+	return row[la % 3][lb];
 }
 
+/* Only candidates within 3 edits are ever suggested, and the distance is at least the
+ * difference in length: skip the rest without the quadratic work. */
 static void
 consider(const char *key, const char *cand, int *best, char *out, size_t n)
 {
-	int d = distance(key, cand);
+	int dl = (int)strlen(key) - (int)strlen(cand), d;
+
+	if (dl > 3 || dl < -3)
+		return;
+	d = distance(key, cand);
 
 	if (d < *best) {
 		*best = d;
@@ -413,8 +434,9 @@ check_path(struct load_ctx *x, const char *key, const char *value)
 {
 	if (*value == '\0')
 		return fail(x, GP_EPARSE, key, "%s: expected a file name", key);
-	if (strlen(value) >= CFG_PATH_MAX)
-		return fail(x, GP_ELIMIT, key, "%s: the file name is too long", key);
+	if (strlen(value) > PATH_VALUE_MAX)
+		return fail(x, GP_ELIMIT, key, "%s: the file name is longer than %d characters",
+		    key, PATH_VALUE_MAX);
 	for (const char *p = value; *p != '\0'; p++)
 		if ((unsigned char)*p < 0x20 || *p == 0x7f)
 			return fail(x, GP_EPARSE, key, "%s: control character in file name",
@@ -444,7 +466,8 @@ join_path(const char *dir, const char *rel, char *buf, size_t n)
 	if (rel[0] == '/' || dir[0] == '\0' || strcmp(dir, ".") == 0)
 		len = snprintf(buf, n, "%s", rel);
 	else
-		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/", rel);
+		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/",
+		    rel);
 	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
 }
 
@@ -460,9 +483,10 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 	if (x->depth > 0)
 		return fail(x, GP_EINVAL, k->name, "%s: a motion table cannot name another",
 		    k->name);
-	for (int i = 0; x->rec != NULL && i < *x->nrec; i++)
-		if (x->rec[i].file == x->fileno && strncmp(x->rec[i].key, "motion.", 7) == 0 &&
-		    strchr(x->rec[i].key + 7, '.') != NULL)
+	for (int i = 0; x->recs != NULL && i < x->recs->n; i++)
+		if (x->recs->r[i].file == x->fileno &&
+		    strncmp(x->recs->r[i].key, "motion.", 7) == 0 &&
+		    strchr(x->recs->r[i].key + 7, '.') != NULL)
 			return fail(x, GP_EINVAL, k->name, "%s must come before any [motion.NAME] "
 			    "section (it replaces the whole table)", k->name);
 	dir_of(x->file, dir, sizeof(dir));
@@ -470,7 +494,9 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
 	x->c->nmotions = 0;
 	snprintf(x->c->motion_table, sizeof(x->c->motion_table), "%s", path);
-	return load_file(x, path);
+	/* the copy in *c outlives this call: later errors about table rows name it */
+	x->files[1] = x->c->motion_table;
+	return load_file(x, x->c->motion_table);
 }
 
 static int
@@ -503,7 +529,8 @@ valid_motion_name(const char *s, size_t len)
 	if (len == 0 || len >= CFG_NAME_MAX)
 		return 0;
 	for (size_t i = 0; i < len; i++)
-		if (!isalnum((unsigned char)s[i]) && s[i] != '_' && s[i] != '-')
+		if (!(lower(s[i]) >= 'a' && lower(s[i]) <= 'z') && !(s[i] >= '0' && s[i] <= '9') &&
+		    s[i] != '_' && s[i] != '-')
 			return 0;
 	return 1;
 }
@@ -582,8 +609,9 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 	switch (field) {
 	case 0:
 		if (parse_when(value, m) != 0)
-			return fail(x, GP_EPARSE, key, "%s: expected '<axis> <op> <metres>' with "
-			    "axis x, y or z and op > or < (e.g. 'z > 0.3'), got '%.60s'", key, value);
+			return fail(x, GP_EPARSE, key, "%s: expected '<axis> <op> <metres>' "
+			    "with axis x, y or z and op > or < (e.g. 'z > 0.3'), got '%.60s'",
+			    key, value);
 		return GP_OK;
 	case 1:
 		if ((b = check_path(x, key, value)) != GP_OK)
@@ -593,10 +621,11 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 		return GP_OK;
 	case 2:
 		if (num_parse_str(value, &v) != NUM_OK)
-			return fail(x, GP_EPARSE, key, "%s: expected seconds, got '%.60s'", key, value);
-		if (!(v >= 0 && v <= 60))
-			return fail(x, GP_ERANGE, key, "%s must be from 0 to 60 s, got '%.60s'", key,
+			return fail(x, GP_EPARSE, key, "%s: expected seconds, got '%.60s'", key,
 			    value);
+		if (!(v >= 0 && v <= 60))
+			return fail(x, GP_ERANGE, key, "%s must be from 0 to 60 s, got '%.60s'",
+			    key, value);
 		m->cancel = (float)v;
 		return GP_OK;
 	default:
@@ -617,11 +646,11 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 static int
 set_motion(struct load_ctx *x, const char *key, const char *value, int *rc)
 {
-	const char *name = key + 7, *dot = strrchr(name, '.');
+	const char *name, *dot;
 	char nm[CFG_NAME_MAX];
 	int field = -1, mi;
 
-	if (strncmp(key, "motion.", 7) != 0 || dot == NULL)
+	if (strncmp(key, "motion.", 7) != 0 || (dot = strrchr(name = key + 7, '.')) == NULL)
 		return 1;
 	for (int f = 0; f < NFIELDS; f++)
 		if (strcmp(dot + 1, motion_fields[f]) == 0)
@@ -672,12 +701,99 @@ config_set(struct gp_config *c, const char *key, const char *value, const char *
 	x.line = line;
 	x.err = err;
 	gp_error_clear(err);
+	if (key == NULL || value == NULL)
+		return fail(&x, GP_EINVAL, "", "config_set: no key or no value");
 	if (strlen(key) >= GP_ERR_KEY_MAX)
 		return fail(&x, GP_ELIMIT, "", "key too long: '%.60s...'", key);
 	return apply(&x, key, value);
 }
 
 /* --- reading INI text through inih ----------------------------------------------------- */
+
+static int
+is_blank(char c)
+{
+	return c == ' ' || c == '\t' || c == '\r';
+}
+
+/* A section some key lies in: a dotted prefix of a fixed key, or motion.<name>. */
+static int
+section_known(const char *name, int depth)
+{
+	size_t n = strlen(name);
+
+	if (strncmp(name, "motion.", 7) == 0 && valid_motion_name(name + 7, n - 7))
+		return 1;
+	for (int i = 0; depth == 0 && n > 0 && i < NKEYS; i++)
+		if (strncmp(keys[i].name, name, n) == 0 && keys[i].name[n] == '.')
+			return 1;
+	return 0;
+}
+
+static int
+is_fixed_prefix(const char *name)
+{
+	return section_known(name, 0) && !(strncmp(name, "motion.", 7) == 0 &&
+	    valid_motion_name(name + 7, strlen(name) - 7));
+}
+
+static int
+suggest_section(const struct gp_config *c, const char *name, char *out, size_t n)
+{
+	char cand[GP_ERR_KEY_MAX];
+	int best = GP_ERR_KEY_MAX + 1;
+
+	for (int i = 0; i < NKEYS; i++)
+		for (const char *d = strchr(keys[i].name, '.'); d != NULL; d = strchr(d + 1, '.')) {
+			snprintf(cand, sizeof(cand), "%.*s", (int)(d - keys[i].name), keys[i].name);
+			consider(name, cand, &best, out, n);
+		}
+	for (int m = 0; m < c->nmotions; m++) {
+		snprintf(cand, sizeof(cand), "motion.%s", c->motion[m].name);
+		consider(name, cand, &best, out, n);
+	}
+	return best <= 3 && best * 3 <= (int)strlen(name);
+}
+
+/* inih would silently take an empty unknown section, and text after ']': both are
+ * errors here, as is a name inih would truncate. */
+static void
+check_section(struct load_ctx *x, const char *p, size_t len)
+{
+	const char *rb = memchr(p, ']', len), *q;
+	char name[SECTION_MAX + 1], s[GP_ERR_KEY_MAX + 8];
+	size_t b = 1, e;
+
+	if (rb == NULL)
+		return;  /* inih reports the missing ']' */
+	for (q = rb + 1; q < p + len && is_blank(*q); q++)
+		;
+	if (q < p + len && *q != ';' && *q != '#') {
+		fail(x, GP_EPARSE, "", "unexpected text after ']'");
+		return;
+	}
+	if ((e = (size_t)(rb - p)) - 1 > SECTION_MAX) {
+		fail(x, GP_ELIMIT, "", "section name longer than %d characters", SECTION_MAX);
+		return;
+	}
+	while (b < e && is_blank(p[b]))
+		b++;
+	while (e > b && is_blank(p[e - 1]))
+		e--;
+	snprintf(name, sizeof(name), "%.*s", (int)(e - b), p + b);
+	if (section_known(name, x->depth))
+		return;
+	if (strncmp(name, "motion.", 7) == 0 && name[7] != '\0' && !is_fixed_prefix(name))
+		fail(x, GP_EPARSE, name, "[%s]: a motion name is 1 to 31 letters, digits, '_' "
+		    "or '-'", name);
+	else if (x->depth > 0)
+		fail(x, GP_EINVAL, name, "'[%s]' does not belong in a motion table (only "
+		    "[motion.NAME] sections do)", name);
+	else if (suggest_section(x->c, name, s, sizeof(s)))
+		fail(x, GP_ENOENT, name, "unknown section '[%s]' (did you mean '[%s]'?)", name, s);
+	else
+		fail(x, GP_ENOENT, name, "unknown section '[%s]'", name);
+}
 
 /* inih's fgets-style reader over the text in memory.  It counts lines (inih does not pass
  * them to the handler), and strips leading blanks, which turns off inih's multi-line
@@ -687,7 +803,7 @@ static char *
 read_line(char *str, int num, void *stream)
 {
 	struct load_ctx *x = stream;
-	const char *p = x->pos, *nl, *rb;
+	const char *p = x->pos, *nl;
 	size_t len;
 
 	if (p >= x->end || num < 3)
@@ -695,7 +811,8 @@ read_line(char *str, int num, void *stream)
 	nl = memchr(p, '\n', (size_t)(x->end - p));
 	len = nl != NULL ? (size_t)(nl - p) : (size_t)(x->end - p);
 	x->pos = nl != NULL ? nl + 1 : x->end;
-	x->line++;
+	if (x->line++ == 0 && len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0)
+		p += 3, len -= 3;  /* a UTF-8 byte order mark */
 	while (len > 0 && (*p == ' ' || *p == '\t'))
 		p++, len--;
 	str[0] = '\n', str[1] = '\0';
@@ -705,10 +822,9 @@ read_line(char *str, int num, void *stream)
 		fail(x, GP_EPARSE, "", "NUL byte in the line");
 	else if (len > (size_t)num - 2)
 		fail(x, GP_ELIMIT, "", "line longer than %d characters", num - 2);
-	else if (len > 0 && *p == '[' && (rb = memchr(p, ']', len)) != NULL &&
-	    rb - p - 1 > SECTION_MAX)
-		fail(x, GP_ELIMIT, "", "section name longer than %d characters", SECTION_MAX);
-	else {
+	else if (len > 0 && *p == '[')
+		check_section(x, p, len);
+	if (!x->failed) {
 		memcpy(str, p, len);
 		str[len] = '\n', str[len + 1] = '\0';
 	}
@@ -718,9 +834,10 @@ read_line(char *str, int num, void *stream)
 static struct record *
 find_record(const struct load_ctx *x, const char *key, int file)
 {
-	for (int i = *x->nrec - 1; i >= 0; i--)
-		if (strcmp(x->rec[i].key, key) == 0 && (file < 0 || x->rec[i].file == file))
-			return &x->rec[i];
+	for (int i = x->recs->n - 1; i >= 0; i--)
+		if (strcmp(x->recs->r[i].key, key) == 0 &&
+		    (file < 0 || x->recs->r[i].file == file))
+			return &x->recs->r[i];
 	return NULL;
 }
 
@@ -729,14 +846,24 @@ record(struct load_ctx *x, const char *key)
 {
 	struct record *r;
 
-	if (x->rec == NULL)
+	struct records *rs = x->recs;
+
+	if (rs == NULL)
 		return GP_OK;
 	if ((r = find_record(x, key, x->fileno)) != NULL)
 		return fail(x, GP_EINVAL, key, "'%s' is set twice (first on line %d)", key,
 		    r->line);
-	if (*x->nrec >= RECORD_MAX)
+	if (rs->n >= RECORD_MAX)
 		return fail(x, GP_ELIMIT, key, "more than %d settings", RECORD_MAX);
-	r = &x->rec[(*x->nrec)++];
+	if (rs->n == rs->cap) {
+		int cap = rs->cap ? 2 * rs->cap : 64;
+		void *nw = realloc(rs->r, (size_t)cap * sizeof(*rs->r));
+
+		if (nw == NULL)
+			return fail(x, GP_ENOMEM, key, "out of memory");
+		rs->r = nw, rs->cap = cap;
+	}
+	r = &rs->r[rs->n++];
 	snprintf(r->key, sizeof(r->key), "%s", key);
 	r->line = x->line;
 	r->file = x->fileno;
@@ -820,7 +947,13 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 	x->line = 0;
 	if (fd < 0)
 		return fail(x, GP_EIO, "", "cannot open: %s", strerror(errno));
-	if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
+	if (fstat(fd, &st) != 0) {
+		int e = errno;
+
+		close(fd);
+		return fail(x, GP_EIO, "", "cannot stat: %s", strerror(e));
+	}
+	if (!S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
 		close(fd);
 		if (S_ISDIR(st.st_mode))
 			return fail(x, GP_EIO, "", "is a directory");
@@ -837,9 +970,11 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 		if (got < 0 && errno == EINTR)
 			continue;
 		if (got < 0) {
+			int e = errno;
+
 			close(fd);
 			free(*text);
-			return fail(x, GP_EIO, "", "cannot read: %s", strerror(errno));
+			return fail(x, GP_EIO, "", "cannot read: %s", strerror(e));
 		}
 		have += (size_t)got;
 	}
@@ -849,17 +984,14 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 	return GP_OK;
 }
 
-static int check_motions(const struct gp_config *c, int thresholds, struct gp_error *err);
-static void blame(const struct load_ctx *x);
-
 /* A motion table named by motion.table, read into the same configuration.  Its rows are
  * checked for completeness here, so an error names the table file. */
 static int
 load_file(struct load_ctx *parent, const char *path)
 {
 	struct load_ctx x = *parent;
-	struct record *own = NULL;
-	int nown = 0, rc;
+	struct records own = { NULL, 0, 0 };
+	int rc;
 	char *text;
 	size_t len;
 
@@ -867,19 +999,17 @@ load_file(struct load_ctx *parent, const char *path)
 	x.depth = parent->depth + 1;
 	x.fileno = 1;
 	x.files[1] = path;
-	if (x.rec == NULL) {
-		if ((own = calloc(RECORD_MAX, sizeof(*own))) == NULL)
-			return fail(parent, GP_ENOMEM, "motion.table", "out of memory");
-		x.rec = own, x.nrec = &nown;
-	}
+	if (x.recs == NULL)
+		x.recs = &own;
 	if ((rc = read_whole(&x, path, &text, &len)) == GP_OK) {
 		rc = parse_text(&x, text, len);
 		free(text);
 	}
 	if (rc == GP_OK && (rc = check_motions(x.c, 0, x.err)) != GP_OK)
 		blame(&x);
-	free(own);
-	parent->failed = rc != GP_OK;
+	free(own.r);
+	if (rc != GP_OK)
+		parent->failed = 1, parent->fail_line = parent->line;
 	return rc;
 }
 
@@ -918,7 +1048,7 @@ blame(const struct load_ctx *x)
 
 	if (e == NULL)
 		return;
-	if (e->key[0] != '\0' && x->rec != NULL) {
+	if (e->key[0] != '\0' && x->recs != NULL) {
 		partner(e->key, other, sizeof(other));
 		if ((r = find_record(x, e->key, -1)) == NULL)
 			r = find_record(x, other, -1);
@@ -928,10 +1058,10 @@ blame(const struct load_ctx *x)
 		    (r = find_record(x, "range.waist.max", -1)) == NULL)
 			r = find_record(x, "range.waist.min", -1);
 		dot = strrchr(e->key, '.');
-		for (int i = 0; r == NULL && dot != NULL && i < *x->nrec; i++)
-			if (strncmp(x->rec[i].key, e->key, (size_t)(dot - e->key + 1)) == 0 &&
+		for (int i = 0; r == NULL && dot != NULL && i < x->recs->n; i++)
+			if (strncmp(x->recs->r[i].key, e->key, (size_t)(dot - e->key + 1)) == 0 &&
 			    strncmp(e->key, "motion.", 7) == 0)
-				r = &x->rec[i];
+				r = &x->recs->r[i];
 	}
 	snprintf(e->file, sizeof(e->file), "%s", r != NULL ? x->files[r->file] : x->file);
 	e->line = r != NULL ? r->line : 0;
@@ -944,20 +1074,17 @@ load_text(struct gp_config *c, const char *text, size_t len, const char *name,
     struct gp_error *err)
 {
 	struct gp_config *tmp = malloc(sizeof(*tmp));
-	struct record *rec = calloc(RECORD_MAX, sizeof(*rec));
+	struct records recs = { NULL, 0, 0 };
 	struct load_ctx x;
-	int nrec = 0, rc;
+	int rc;
 
 	memset(&x, 0, sizeof(x));
 	x.file = x.files[0] = x.files[1] = name;
 	x.err = err;
-	if (tmp == NULL || rec == NULL) {
-		free(tmp);
-		free(rec);
+	if (tmp == NULL)
 		return fail(&x, GP_ENOMEM, "", "out of memory");
-	}
 	*tmp = *c;
-	x.c = tmp, x.rec = rec, x.nrec = &nrec;
+	x.c = tmp, x.recs = &recs;
 	rc = parse_text(&x, text, len);
 	if (rc == GP_OK && (rc = config_validate(tmp, err)) != GP_OK)
 		blame(&x);
@@ -966,7 +1093,7 @@ load_text(struct gp_config *c, const char *text, size_t len, const char *name,
 		*c = *tmp;
 	}
 	free(tmp);
-	free(rec);
+	free(recs.r);
 	return rc;
 }
 
@@ -1297,10 +1424,6 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, m->op == CFG_OP_GT ? " > " : " < ");
 	out_num(o, m->value);
 	out_str(o, "\nclip = ");
-	if (m->clip_base[0] != '\0' && m->clip[0] != '/' && strcmp(m->clip_base, ".") != 0) {
-		out_str(o, m->clip_base);
-		out_str(o, "/");
-	}
 	out_str(o, m->clip);
 	out_str(o, "\ncancel = ");
 	out_num(o, m->cancel);
@@ -1308,27 +1431,34 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, m->arms ? "\narms = yes\n" : "\narms = no\n");
 }
 
+/* A comment line naming a file, shortened from the left to stay within inih's line
+ * limit (the output must read back). */
+static void
+out_comment(struct out *o, const char *what, const char *path)
+{
+	size_t room = PATH_VALUE_MAX - strlen(what), l = strlen(path);
+
+	out_str(o, what);
+	if (l > room) {
+		out_str(o, "...");
+		path += l - (room - 3);
+	}
+	out_str(o, path);
+	out_str(o, "\n");
+}
+
 int
 config_format(const struct gp_config *c, char *buf, size_t n)
 {
 	struct out o = { buf, n, 0 };
-	int builtin = 0;
 
 	if (n > 0)
 		buf[0] = '\0';
-	out_str(&o, "# glovepup.conf(5): the effective configuration, from ");
-	out_str(&o, c->source);
-	out_str(&o, "\n");
-	if (c->motion_table[0] != '\0') {
-		out_str(&o, "# motion table read from ");
-		out_str(&o, c->motion_table);
-		out_str(&o, "\n");
-	}
-	for (int i = 0; i < c->nmotions; i++)
-		builtin |= c->motion[i].clip_base[0] == '\0' && c->motion[i].clip[0] != '/';
-	if (builtin)
-		out_str(&o, "# relative clips of built-in rows are in the data directory\n");
-	out_str(&o, "\n");
+	out_comment(&o, "# glovepup.conf(5): the effective configuration, from ", c->source);
+	if (c->motion_table[0] != '\0')
+		out_comment(&o, "# the motion table was read from ", c->motion_table);
+	out_str(&o, "# clips are as written: relative to the file that named them, or for\n"
+	    "# built-in rows to the data directory\n\n");
 	out_fixed(&o, c);
 	for (int i = 0; i < c->nmotions; i++)
 		out_motion(&o, &c->motion[i]);

@@ -264,6 +264,36 @@ test_key_list(void **state)
 	assert_string_equal(config_key_name(0), "workspace.left.min");
 }
 
+/* glovepup.conf(5) documents every key (tests/run runs tests from the top directory). */
+static void
+test_man_page_lists_keys(void **state)
+{
+	static char page[65536];
+	FILE *f = fopen("man/glovepup.conf.5", "r");
+	size_t n;
+
+	(void)state;
+	if (f == NULL) {
+		print_message("SKIP: man/glovepup.conf.5 not found from the current directory\n");
+		skip();
+	}
+	n = fread(page, 1, sizeof(page) - 1, f);
+	fclose(f);
+	page[n] = '\0';
+	for (int i = 0; config_key_name(i) != NULL; i++) {
+		const char *k = config_key_name(i), *dot = strrchr(k, '.');
+		char entry[128];
+
+		/* ".It Li workspace.left.min , workspace.left.max" names both halves of a box */
+		snprintf(entry, sizeof(entry), "Li %s", k);
+		if (strstr(page, entry) == NULL && strcmp(dot, ".max") == 0)
+			snprintf(entry, sizeof(entry), ", %s", k);
+		if (strstr(page, entry) == NULL)
+			print_message("glovepup.conf(5) lacks %s\n", k);
+		assert_non_null(strstr(page, entry));
+	}
+}
+
 static void
 test_syntax_forms(void **state)
 {
@@ -300,8 +330,18 @@ test_unknown_keys(void **state)
 	    "did you mean 'waist.engage_speed'?");
 	parse_fails("[workspace.left]\nmx = 1 1 1\n", GP_ENOENT, 2, "workspace.left.mx",
 	    "did you mean 'workspace.left.max'?");
-	parse_fails("[Fingers]\nBend_On = 0.5\n", GP_ENOENT, 2, "Fingers.Bend_On",
+	parse_fails("[fingers]\nBend_On = 0.5\n", GP_ENOENT, 2, "fingers.Bend_On",
 	    "did you mean 'fingers.bend_on'?");
+	parse_fails("[Fingers]\nbend_on = 0.5\n", GP_ENOENT, 1, "Fingers",
+	    "unknown section '[Fingers]' (did you mean '[fingers]'?)");
+	parse_fails("\n[wiast]\n", GP_ENOENT, 2, "wiast", "(did you mean '[waist]'?)");
+	parse_fails("[range.left_hnd]\n", GP_ENOENT, 1, "range.left_hnd",
+	    "(did you mean '[range.left_hand]'?)");
+	parse_fails("[motion.wlak]\nwhn = z > 1\n", GP_ENOENT, 2, "motion.wlak.whn",
+	    "did you mean 'motion.wlak.when'?");
+	parse_fails("[qqqqqqqq]\n", GP_ENOENT, 1, "qqqqqqqq", "unknown section '[qqqqqqqq]'");
+	parse_fails("[waist] engage_speed = 1\n", GP_EPARSE, 1, "", "text after ']'");
+	parse_ok("[waist] ; comment\n[fingers]#c\n[ range.waist ]\n");
 	parse_fails("[motion.walk]\nwhn = z > 0.3\n", GP_ENOENT, 2, "motion.walk.whn",
 	    "did you mean 'motion.walk.when'?");
 	parse_fails("[motion.punch]\ncliip = p.bvh\n", GP_ENOENT, 2, "motion.punch.cliip",
@@ -309,7 +349,7 @@ test_unknown_keys(void **state)
 	parse_fails("[motion.wlak]\ncancel = 0.1\nbogus = 1\n", GP_ENOENT, 3,
 	    "motion.wlak.bogus", "unknown key 'motion.wlak.bogus'");
 	/* far from anything: no suggestion */
-	parse_fails("[x]\nzzzzzzzzzz = 1\n", GP_ENOENT, 2, "x.zzzzzzzzzz", "unknown key");
+	parse_fails("[waist]\nzzzzzzzzzz = 1\n", GP_ENOENT, 2, "waist.zzzzzzzzzz", "unknown key");
 	assert_null(strstr(err.msg, "did you mean"));
 	assert_int_equal(config_set(&cfg, "ik.wirst", "zero", "trace.txt", 7, &err),
 	    GP_ENOENT);
@@ -352,7 +392,9 @@ test_malformed_values(void **state)
 	parse_fails("[motion.walk]\nwhen = z > 0.3 m\n", GP_EPARSE, 2, "motion.walk.when",
 	    "'z > 0.3 m'");
 	parse_fails("[motion.walk]\nwhen = z\n", GP_EPARSE, 2, "motion.walk.when", "when");
-	parse_fails("[motion.bad.name]\nwhen = z > 0.1\n", GP_EPARSE, 2,
+	parse_fails("[motion.bad.name]\nwhen = z > 0.1\n", GP_EPARSE, 1,
+	    "motion.bad.name", "motion name");
+	parse_fails("motion.bad.name.when = z > 0.1\n", GP_EPARSE, 1,
 	    "motion.bad.name.when", "motion name");
 	parse_fails("[waist\nengage_speed = 1\n", GP_EPARSE, 1, "", "[section]");
 	parse_fails("[waist]\nengage_speed 0.1\n", GP_EPARSE, 2, "", "key = value");
@@ -543,7 +585,7 @@ test_load_files(void **state)
 	assert_int_equal(config_load(&cfg, path, &err), GP_EINVAL);
 	snprintf(table, sizeof(table), "%s/bad.conf", tmpdir);
 	assert_string_equal(err.file, table);
-	assert_int_equal(err.line, 5);
+	assert_int_equal(err.line, 4);
 	assert_non_null(strstr(err.msg, "does not belong in a motion table"));
 	/* *c is unchanged after an error */
 	assert_int_equal(cfg.nmotions, 6);
@@ -554,6 +596,15 @@ test_load_files(void **state)
 	assert_int_equal(config_load(&cfg, path, &err), GP_EINVAL);
 	assert_int_equal(err.line, 4);
 	assert_non_null(strstr(err.msg, "must come before"));
+
+	/* a table row that the main file's waist box makes impossible names the table */
+	write_file("e.conf", "motion.table = motions.conf\nrange.waist.max = 0.45 0.9 0.45\n");
+	snprintf(path, sizeof(path), "%s/e.conf", tmpdir);
+	assert_int_equal(config_load(&cfg, path, &err), GP_ERANGE);
+	assert_string_equal(err.key, "motion.wave.when");
+	snprintf(table, sizeof(table), "%s/motions.conf", tmpdir);
+	assert_string_equal(err.file, table);
+	assert_int_equal(err.line, 3);
 
 	write_file("d.conf", "motion.table = missing.conf\n");
 	snprintf(path, sizeof(path), "%s/d.conf", tmpdir);
@@ -569,6 +620,73 @@ test_load_files(void **state)
 	assert_non_null(strstr(err.msg, "not a regular file"));
 }
 
+/* config_set is what trace @config lines use: one key at a time, then config_validate. */
+/* File names must fit "clip = NAME" on one line, so config_format's text reads back. */
+static void
+test_path_length(void **state)
+{
+	char text[400], name[200], out[8192];
+	static struct gp_config back;
+
+	(void)state;
+	memset(name, 'c', 190);
+	name[190] = '\0';
+	snprintf(text, sizeof(text), "[motion.walk]\nclip=%s\n", name);
+	parse_ok(text);
+	assert_true(config_format(&cfg, out, sizeof(out)) < (int)sizeof(out));
+	config_defaults(&back);
+	assert_int_equal(config_parse_string(&back, out, "out", &err), GP_OK);
+	assert_string_equal(back.motion[4].clip, name);
+	snprintf(text, sizeof(text), "[motion.walk]\nclip=%sc\n", name);
+	parse_fails(text, GP_ELIMIT, 2, "motion.walk.clip", "longer than 190 characters");
+	/* a long source path is shortened in the comment, not left to break the line limit */
+	memset(cfg.source, 's', 400);
+	cfg.source[400] = '\0';
+	assert_true(config_format(&cfg, out, sizeof(out)) < (int)sizeof(out));
+	assert_int_equal(config_parse_string(&back, out, "out", &err), GP_OK);
+}
+
+static void
+test_config_set(void **state)
+{
+	char trace[512], table[512];
+
+	(void)state;
+	config_defaults(&cfg);
+	assert_int_equal(config_set(&cfg, "waist.engage_speed", "0.25", "x.trace", 3, &err),
+	    GP_OK);
+	assert_float_equal(cfg.engage_speed, 0.25, 1e-6);
+	assert_int_equal(config_set(&cfg, "motion.walk.cyclic", "no", NULL, 0, &err), GP_OK);
+	/* a key shorter than "motion." is not read past its end (ASan builds check) */
+	char *shortkey = strdup("ik");
+	assert_int_equal(config_set(&cfg, shortkey, "zero", NULL, 0, &err), GP_ENOENT);
+	free(shortkey);
+	assert_int_equal(config_set(&cfg, NULL, "zero", NULL, 0, &err), GP_EINVAL);
+	assert_int_equal(config_set(&cfg, "range.waist.min", "0.5 0.5 0.5", "x.trace", 4,
+	    &err), GP_OK);
+	assert_int_equal(config_validate(&cfg, &err), GP_ERANGE);
+	assert_string_equal(err.key, "range.waist.max");
+	assert_int_equal(config_set(&cfg, "range.waist.min", "-1 -1", "x.trace", 5, &err),
+	    GP_EPARSE);
+	assert_int_equal(err.line, 5);
+	assert_string_equal(err.key, "range.waist.min");
+	/* a motion table named from a trace is relative to the trace's directory */
+	write_file("t.motions", "[motion.wave]\nwhen = y > 1.0\nclip = wave.bvh\n");
+	snprintf(trace, sizeof(trace), "%s/x.trace", tmpdir);
+	snprintf(table, sizeof(table), "%s/t.motions", tmpdir);
+	config_defaults(&cfg);
+	assert_int_equal(config_set(&cfg, "motion.table", "t.motions", trace, 2, &err), GP_OK);
+	assert_string_equal(cfg.motion_table, table);
+	assert_int_equal(cfg.nmotions, 1);
+	assert_string_equal(cfg.motion[0].clip_base, tmpdir);
+	write_file("u.motions", "[motion.wave]\nclip = wave.bvh\n");
+	assert_int_equal(config_set(&cfg, "motion.table", "u.motions", trace, 2, &err),
+	    GP_EINVAL);
+	assert_int_equal(err.line, 2);
+	assert_non_null(strstr(err.file, "u.motions"));
+	assert_non_null(strstr(err.msg, "no condition"));
+}
+
 static void
 test_limits(void **state)
 {
@@ -581,7 +699,9 @@ test_limits(void **state)
 	parse_fails(text, GP_ELIMIT, 2, "", "line longer than");
 	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdefghijklmnopqrstuvwxyz]\ncancel = 1\n",
 	    GP_ELIMIT, 1, "", "section name longer");
-	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdef]\ncancel = 1\n", GP_EPARSE, 2,
+	parse_fails("[motion.abcdefghijklmnopqrstuvwxyzabcdef]\ncancel = 1\n", GP_EPARSE, 1,
+	    "motion.abcdefghijklmnopqrstuvwxyzabcdef", "1 to 31");
+	parse_fails("motion.abcdefghijklmnopqrstuvwxyzabcdef.cancel = 1\n", GP_EPARSE, 1,
 	    "motion.abcdefghijklmnopqrstuvwxyzabcdef.cancel", "1 to 31");
 }
 
@@ -661,6 +781,7 @@ main(void)
 		cmocka_unit_test(test_rest_pose_boxes),
 		cmocka_unit_test(test_every_key),
 		cmocka_unit_test(test_key_list),
+		cmocka_unit_test(test_man_page_lists_keys),
 		cmocka_unit_test(test_syntax_forms),
 		cmocka_unit_test(test_unknown_keys),
 		cmocka_unit_test(test_malformed_values),
@@ -668,6 +789,8 @@ main(void)
 		cmocka_unit_test(test_degenerate_boxes),
 		cmocka_unit_test(test_motion_rows),
 		cmocka_unit_test(test_load_files),
+		cmocka_unit_test(test_path_length),
+		cmocka_unit_test(test_config_set),
 		cmocka_unit_test(test_limits),
 		cmocka_unit_test(test_find),
 		cmocka_unit_test(test_garbage),
