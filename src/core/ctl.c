@@ -303,7 +303,13 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	s->family = CTL_MOTION;
 	s->motion = row;
 	ctl_play_start(&s->play, c->length);
-	clip_cursor_init(&s->cur, c, s->prev_root, s->prev_rot[m->hips]);
+	versor face;
+
+	/* The clip's frame-0 root yaw (a walk's pelvis twist) is not its facing: clips face
+	 * +z, so their axes map onto the body frame and the walk goes where the character
+	 * faces. */
+	glm_quat_mul(s->body.rot, (float *)c->yaw0, face);
+	clip_cursor_init(&s->cur, c, s->prev_root, face);
 	memcpy(s->entry_rot, s->prev_rot, sizeof(s->entry_rot));
 	glm_vec3_copy(s->prev_root, s->entry_root);
 	glm_vec3_copy(s->waist, s->entry_waist);
@@ -336,7 +342,10 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 		memcpy(p->lpos, m->rest_lpos, sizeof(p->lpos));
 		s->cur.t = c->length;
 		clip_cursor_sample(&s->cur, c, p->lrot, p->lpos);
-		map_body_set_rot(&s->body, p->lpos[m->hips], p->lrot[m->hips]);
+		versor face;
+
+		ctl_clip_facing(m, s->motion, p->lrot[m->hips], face);
+		map_body_set_rot(&s->body, p->lpos[m->hips], face);
 		s->wamt = 0.0f;
 		s->fading = 0;
 	}
@@ -456,14 +465,18 @@ plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
  * control; during a clip, the frame under the moving pelvis, so a waving hand walks
  * along with the character. */
 static void
-limb_body(const struct ctl_model *m, const struct ctl_state *s, const struct ctl_pose *p,
+limb_body(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p,
     struct map_body *b)
 {
-	if (s->family == CTL_MOTION && (s->limb[LIMB_LEFT_ARM].src == LSRC_HAND ||
-	    s->limb[LIMB_RIGHT_ARM].src == LSRC_HAND))
-		map_body_set_rot(b, p->wpos[m->hips], p->wrot[m->hips]);
-	else
+	versor face;
+
+	if (s->family != CTL_MOTION || (s->limb[LIMB_LEFT_ARM].src != LSRC_HAND &&
+	    s->limb[LIMB_RIGHT_ARM].src != LSRC_HAND)) {
 		*b = s->body;
+		return;
+	}
+	ctl_clip_facing(m, s->motion, p->wrot[m->hips], face);
+	map_body_set_rot(b, p->wpos[m->hips], face);
 }
 
 void

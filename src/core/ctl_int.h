@@ -113,6 +113,8 @@ void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ct
 void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount);
 void ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
+/* The facing of a clip's root rotation (world): its yaw less the clip's frame-0 yaw. */
+void ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, versor out);
 void ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 /* Solve the four limbs for the sources in s->limb[] (hand targets mapped through body),
  * easing each from where it was when its source changed; fills v->target/reached/driven. */

@@ -258,16 +258,28 @@ ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pos
 	ctl_pose_waist(m, s, p, m->rest_waist, 0.0f);
 }
 
+void
+ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, versor out)
+{
+	versor inv;
+
+	map_yaw_quat(root_ws, out);
+	glm_quat_conjugate((float *)m->clip[motion].yaw0, inv);
+	glm_quat_mul(out, inv, out);
+	glm_quat_normalize(out);
+}
+
 /* The clip blends out toward the neutral posture standing where the clip's pelvis is:
  * same x/z and heading, rest height.  That is the pose position control resumes with. */
 static void
-clip_blend_out(const struct ctl_model *m, struct ctl_pose *p, float w)
+clip_blend_out(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p,
+    float w)
 {
 	versor target[CTL_MAX_NODES], yaw;
 	vec3 root;
 
 	memcpy(target, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
-	map_yaw_quat(p->lrot[m->hips], yaw);
+	ctl_clip_facing(m, s->motion, p->lrot[m->hips], yaw);
 	glm_quat_mul(yaw, target[m->hips], target[m->hips]);
 	glm_vec3_copy(p->lpos[m->hips], root);
 	root[1] = m->pelvis_h;
@@ -297,7 +309,7 @@ ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p
 	}
 	if (s->play.dir == PLAY_FORWARD && (!row->cyclic || s->play.ending) && bt > 0.0 &&
 	    c->length - s->play.time < bt)
-		clip_blend_out(m, p, blend_ease((float)((c->length - s->play.time) / bt)));
+		clip_blend_out(m, s, p, blend_ease((float)((c->length - s->play.time) / bt)));
 }
 
 void

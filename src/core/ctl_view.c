@@ -111,13 +111,13 @@ reason_position(const struct ctl_model *m, const struct ctl_state *s, struct sb 
 		sb_str(b, ", waist control off");
 		return;
 	}
-	if (s->fading) {
-		sb_str(b, "waist released, easing to neutral");
-		return;
-	}
 	if (s->last_end != 0 && s->t - s->end_t < 1.0) {
 		sb_str(b, m->cfg.motion[s->last_motion].name);
 		sb_str(b, s->last_end == 2 ? " cancelled, back where it started" : " done");
+		return;
+	}
+	if (s->fading) {
+		sb_str(b, "waist released, easing to neutral");
 		return;
 	}
 	if (s->wd.engage_timer > 0.0f) {
@@ -180,7 +180,9 @@ reason_motion(const struct ctl_model *m, const struct ctl_state *s, struct sb *b
 	sb_str(b, ", waist ");
 	sb_str(b, axis_name[row->axis % 3]);
 	sb_str(b, " ");
-	sb_fix(b, s->trigger_waist, 2);
+	sb_fix(b, s->waist[row->axis % 3], 2);
+	if (!(ctl_motion_margin(row, s->waist) > 0.0f))
+		sb_str(b, " not");
 	sb_str(b, row->op == CFG_OP_GT ? " > " : " < ");
 	sb_fix(b, row->value, 2);
 	if (s->play.cycle > 0) {

@@ -281,7 +281,7 @@ test_one_leg_rule(void **state)
 	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
 	memcpy(r0, r->pose.wpos[rf], sizeof(r0));
 	/* the right hand moves, the left rests: the right leg follows, the left is planted */
-	move(r, 2, 0.0f, 0.25f, 0.2f, 20);
+	move(r, 2, 0.0f, 0.25f, 0.03f, 20);
 	assert_int_equal(r->v.active_leg, 1);
 	run(r, 20);
 	assert_true(r->pose.wpos[rf][1] > r0[1] + 0.05f);
@@ -295,7 +295,8 @@ test_one_leg_rule(void **state)
 	run(r, 40);
 	assert_true(r->pose.wpos[lf][1] > l0[1] + 0.03f);
 	/* the released right foot went down to the floor, never below */
-	assert_true(fabsf(r->pose.wpos[rf][1] - r0[1]) < 0.01f);
+	if (!(fabsf(r->pose.wpos[rf][1] - r0[1]) < 0.01f))
+		fail_msg("right foot at %.3f, rest %.3f", r->pose.wpos[rf][1], r0[1]);
 	rig_free(r);
 }
 
@@ -334,7 +335,9 @@ test_feet_never_below_floor(void **state)
 	(void)state;
 	run(r, 2);
 	y0 = r->pose.wpos[rf][1];
-	move(r, 2, 0.0f, -0.5f, 0.0f, 40); /* far below the workspace */
+	move(r, 2, 0.0f, 0.3f, 0.0f, 20); /* lift the right foot */
+	assert_int_equal(r->v.active_leg, 1);
+	move(r, 2, 0.0f, -0.5f, 0.0f, 60); /* then far below the workspace */
 	run(r, 20);
 	assert_int_equal(r->v.active_leg, 1);
 	assert_true(r->v.clamped[1] & 2);
@@ -655,10 +658,12 @@ test_walk_repeats_without_pop(void **state)
 		cycles += r->v.cycle != c;
 		assert_int_equal(r->v.family, CTL_MOTION);
 		assert_int_equal(r->v.playback, PLAY_FORWARD);
-		/* no pop: every joint moves less than 6 cm a frame (3.6 m/s), also across a
-		 * cycle boundary */
+		/* no pop: every joint moves less than 12 cm a frame (7 m/s; a swinging toe
+		 * peaks near 5 m/s), also across a cycle boundary, and the pelvis moves on
+		 * at walking speed */
+		assert_true(dist(r->pose.wpos[0], prev.wpos[0]) < 0.04f);
 		for (int j = 0; j < r->pose.n; j++)
-			if (dist(r->pose.wpos[j], prev.wpos[j]) > 0.06f)
+			if (dist(r->pose.wpos[j], prev.wpos[j]) > 0.12f)
 				fail_msg("t=%.3f cycle %d: joint %d jumped %.3f m", r->v.t,
 				    r->v.cycle, j, dist(r->pose.wpos[j], prev.wpos[j]));
 		prev = r->pose;

@@ -29,7 +29,9 @@ static volatile long nalloc, nfree;
 #endif
 
 #ifdef COUNT_HOOKS
-#include <sanitizer/allocator_interface.h>
+/* From the sanitizer runtime (sanitizer/allocator_interface.h, not always installed). */
+int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void *, size_t),
+    void (*)(const volatile void *));
 
 static void
 on_malloc(const volatile void *p, size_t n)
