@@ -43,6 +43,7 @@ load_character(struct ctl_model *m, const char *datadir, struct gp_error *err)
 	rc = bvh_load(path, &o, &b, err);
 	if (rc != GP_OK)
 		return rc;
+	/* 64 nodes fit the per-limb node masks of the step. */
 	if (b.skel.n > CTL_MAX_NODES) {
 		bvh_free(&b);
 		return gp_error_set(err, GP_ELIMIT, path, 0, 0,
@@ -145,8 +146,10 @@ ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *
 		rc = ctl_model_setup(m, err);
 	for (int k = 0; rc == GP_OK && k < POSTURE_COUNT; k++)
 		rc = load_posture(m, k, datadir, err);
-	if (rc == GP_OK)
+	if (rc == GP_OK) {
+		ctl_model_postures_done(m);
 		rc = load_clips(m, datadir, err);
+	}
 	if (rc != GP_OK) {
 		ctl_model_free(m);
 		return rc;
@@ -510,7 +513,7 @@ ctl_step(const struct ctl_model *m, struct ctl_state *s,
 	else
 		ctl_pose_position(m, s, pose);
 	ctl_pose_fingers(m, s, pose);
-	skel_fk(&m->skel, 0, pose->lrot, pose->lpos, pose->wrot, pose->wpos);
+	ctl_pose_fk(m, s, pose);
 	limb_body(m, s, pose, &lb);
 	ctl_pose_limbs(m, s, pose, &lb, (float)dt, view);
 	memcpy(s->prev_rot, pose->lrot, (size_t)m->n * sizeof(versor));

@@ -3,6 +3,8 @@
 #ifndef GP_CTL_INT_H
 #define GP_CTL_INT_H
 
+#include <stdint.h>
+
 #include "core/clip.h"
 #include "core/ctl.h"
 #include "core/ctl_modes.h"
@@ -37,10 +39,16 @@ struct ctl_model {
 	vec3 rest_lpos[CTL_MAX_NODES];       /* local translations at rest (offsets) */
 	versor posture[POSTURE_COUNT][CTL_MAX_NODES]; /* local rotations, heading removed */
 	vec3 posture_q[POSTURE_COUNT];       /* associated waist positions, body frame */
+	/* The nodes some key posture turns differently from neutral (the root always):
+	 * only these are blended, the rest are copied from neutral. */
+	int nvar;
+	int var[CTL_MAX_NODES];
+	versor pvar[POSTURE_COUNT][CTL_MAX_NODES];
 	vec3 rest_waist;                     /* centre of range.waist */
 	int finger[2][5][3];                 /* node per hand, finger, segment; -1 absent */
 	vec3 finger_axis[2][5][3];           /* local curl axis per joint */
 	struct ik_two_bone ik[LIMB_COUNT];   /* jobs initialised on the rest pose */
+	uint64_t below_end[LIMB_COUNT];      /* bit i: node i hangs below the limb's end */
 	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
@@ -109,6 +117,8 @@ struct ctl_state {
 
 /* ctl_pose.c */
 int ctl_model_setup(struct ctl_model *m, struct gp_error *err);
+/* After the postures are loaded: find the nodes they vary. */
+void ctl_model_postures_done(struct ctl_model *m);
 void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount);
@@ -118,6 +128,9 @@ void ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, vers
 void ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 /* Solve the four limbs for the sources in s->limb[] (hand targets mapped through body),
  * easing each from where it was when its source changed; fills v->target/reached/driven. */
+/* Forward kinematics of every node except those below the end of a limb the IK is about
+ * to solve (its solve recomputes them). */
+void ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p);
 void ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const struct map_body *body, float dt, struct ctl_view *v);
 /* Set a limb's source; a change restarts its ease from where the limb is. */

@@ -6,6 +6,7 @@
 
 #include "core/blend.h"
 #include "core/ctl_int.h"
+#include "core/qmath.h"
 
 static const char *const limb_names[LIMB_COUNT][3] = {
 	{"LeftArm", "LeftForeArm", "LeftHand"},
@@ -107,6 +108,15 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			glm_vec3_copy((vec3){0.0f, -0.70710678f, -0.70710678f}, m->pole_bs[l]);
 		}
 	}
+	for (int l = 0; l < LIMB_COUNT; l++) {
+		m->below_end[l] = 0;
+		for (int i = m->limb[l][2] + 1; i < m->n; i++) {
+			int p = m->skel.parent[i];
+
+			if (p == m->limb[l][2] || (p >= 0 && (m->below_end[l] >> p & 1u)))
+				m->below_end[l] |= (uint64_t)1 << i;
+		}
+	}
 	for (int g = 0; g < 2; g++) {
 		const int *lb = m->limb[LIMB_LEFT_LEG + g];
 
@@ -149,6 +159,25 @@ ctl_model_setup(struct ctl_model *m, struct gp_error *err)
 	m->posture_q[POSTURE_TILT_RIGHT][0] += off;
 	m->posture_q[POSTURE_TILT_LEFT][0] -= off;
 	return GP_OK;
+}
+
+void
+ctl_model_postures_done(struct ctl_model *m)
+{
+	m->nvar = 0;
+	for (int i = 0; i < m->n; i++) {
+		int differs = i == m->hips;
+
+		for (int k = 1; k < POSTURE_COUNT && !differs; k++)
+			for (int q = 0; q < 4; q++)
+				if (fabsf(m->posture[k][i][q] - m->posture[0][i][q]) > 1e-6f)
+					differs = 1;
+		if (!differs)
+			continue;
+		for (int k = 0; k < POSTURE_COUNT; k++)
+			glm_quat_copy(m->posture[k][i], m->pvar[k][m->nvar]);
+		m->var[m->nvar++] = i;
+	}
 }
 
 /* Largest s in [0, 1] such that the pelvis displaced by s d keeps both hips within reach
@@ -223,24 +252,25 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 
 	p->n = m->n;
 	memcpy(p->lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
+	memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
 	if (e > 0.0f) {
-		versor *pose[POSTURE_COUNT];
+		versor *pose[POSTURE_COUNT], out[CTL_MAX_NODES];
 		float w[POSTURE_COUNT];
 		vec3 q[POSTURE_COUNT], x = {waist[0], waist[1], waist[2]};
 
 		for (int k = 0; k < POSTURE_COUNT; k++) {
-			pose[k] = (versor *)m->posture[k];
+			pose[k] = (versor *)m->pvar[k];
 			glm_vec3_copy((float *)m->posture_q[k], q[k]);
 		}
 		/* The kernel runs on the floor plane: up/down moves the pelvis, not the
 		 * posture. */
 		x[1] = m->rest_waist[1];
 		blend_weights(q, POSTURE_COUNT, x, w);
-		blend_poses(pose, w, POSTURE_COUNT, m->n, p->lrot);
+		blend_poses(pose, w, POSTURE_COUNT, m->nvar, out);
 		if (e < 1.0f)
-			blend_pair(pose[POSTURE_NEUTRAL], p->lrot, e, m->n, p->lrot);
-	} else {
-		memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
+			blend_pair(pose[POSTURE_NEUTRAL], out, e, m->nvar, out);
+		for (int i = 0; i < m->nvar; i++)
+			glm_quat_copy(out[i], p->lrot[m->var[i]]);
 	}
 	glm_quat_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	if (e > 0.0f) {
@@ -321,6 +351,9 @@ ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose
 		for (int f = 0; f < 5; f++) {
 			float b = s->bend[h][f];
 
+			/* A straight finger leaves the pose as it is. */
+			if (b == 0.0f)
+				continue;
 			/* One sin/cos per finger, and only when its bend changed. */
 			if (b != s->fbend[h][f]) {
 				float a = b * (f == FINGER_THUMB ? CTL_THUMB_MAX_DEG :
@@ -340,10 +373,48 @@ ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose
 			for (int k = 0; k < 3; k++) {
 				int j = m->finger[h][f][k];
 
-				if (j >= 0)
+				/* A straight base (the usual case) needs no product. */
+				if (j < 0)
+					continue;
+				if (p->lrot[j][3] == 1.0f)
+					glm_quat_copy(s->fq[h][f][k], p->lrot[j]);
+				else
 					glm_quat_mul(p->lrot[j], s->fq[h][f][k], p->lrot[j]);
 			}
 		}
+	}
+}
+
+/* Whether the limb's IK runs this frame: it follows a hand or a planted foot, or it is
+ * still easing back to the pose. */
+static int
+limb_runs_ik(const struct ctl_limb_st *ls)
+{
+	return ls->src != LSRC_POSE || ls->ramp < 1.0f;
+}
+
+void
+ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p)
+{
+	uint64_t skip = 0;
+
+	for (int l = 0; l < LIMB_COUNT; l++)
+		if (limb_runs_ik(&s->limb[l]))
+			skip |= m->below_end[l];
+	for (int i = 0; i < m->n; i++) {
+		int par = m->skel.parent[i];
+		vec3 t;
+
+		if (skip >> i & 1u)
+			continue;
+		if (par < 0) {
+			glm_quat_copy(p->lrot[i], p->wrot[i]);
+			glm_vec3_copy(p->lpos[i], p->wpos[i]);
+			continue;
+		}
+		qmath_mul(p->wrot[par], p->lrot[i], p->wrot[i]);
+		qmath_rotate(p->wrot[par], p->lpos[i], t);
+		glm_vec3_add(p->wpos[par], t, p->wpos[i]);
 	}
 }
 
@@ -444,11 +515,14 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		struct ik_result r = {0, 0.0f};
 		vec3 want, target;
 
+		int ik = limb_runs_ik(ls);
+
+		/* ik was decided before the advance, as ctl_pose_fk decided it. */
 		ls->ramp = bt > 0.0f ? ls->ramp + dt / bt : 1.0f;
 		if (ls->ramp > 1.0f)
 			ls->ramp = 1.0f;
 		limb_want(m, s, p, body, l, want);
-		if (ls->src == LSRC_POSE && ls->ramp >= 1.0f) {
+		if (!ik) {
 			glm_vec3_copy(p->wpos[end], target);
 			r.reached = 1;
 		} else {

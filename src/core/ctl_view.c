@@ -38,8 +38,12 @@ struct sb {
 static void
 sb_str(struct sb *b, const char *s)
 {
-	while (*s != '\0' && b->len + 1 < b->cap)
-		b->p[b->len++] = *s++;
+	size_t n = strlen(s);
+
+	if (b->len + n + 1 > b->cap)
+		n = b->cap - b->len - 1;
+	memcpy(b->p + b->len, s, n);
+	b->len += n;
 	b->p[b->len] = '\0';
 }
 

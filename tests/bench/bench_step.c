@@ -27,6 +27,12 @@
 enum mode { M_POSITION, M_WAIST, M_WALK, M_COUNT };
 static const char *const mode_name[M_COUNT] = {"position", "waist", "walk"};
 
+/* Circles without trigonometry in the timed loop (callgrind counts the whole program):
+ * (c, s) = (cos wt, sin wt) advanced by one rotation per frame. */
+struct rot {
+	double c, s, dc, ds;
+};
+
 struct sess {
 	struct gp_config cfg;
 	struct ctl_model *m;
@@ -37,14 +43,38 @@ struct sess {
 	float centre[2][3];
 	long frame;
 	int mode;
+	struct rot r2, r3;
 };
 
-/* The glove input of frame f for a session: a pure function of f. */
+static void
+rot_init(struct rot *r, double w)
+{
+	r->c = 1.0;
+	r->s = 0.0;
+	r->dc = cos(w * DT);
+	r->ds = sin(w * DT);
+}
+
+static void
+rot_step(struct rot *r)
+{
+	double c = r->c * r->dc - r->s * r->ds;
+
+	r->s = r->s * r->dc + r->c * r->ds;
+	r->c = c;
+}
+
+/* The glove input of frame f for a session. */
 static void
 script(struct sess *x, long f)
 {
 	double t = (double)f * DT;
-	float c = (float)cos(2.0 * t), s = (float)sin(2.0 * t);
+	float c, s;
+
+	rot_step(&x->r2);
+	rot_step(&x->r3);
+	c = (float)x->r2.c;
+	s = (float)x->r2.s;
 
 	for (int h = 0; h < 2; h++) {
 		x->g[h].t = t;
@@ -59,7 +89,7 @@ script(struct sess *x, long f)
 	} else if (x->mode == M_WAIST) {
 		/* both hands on one circle at 0.15 m/s, the waist point inside every
 		 * threshold (|x| <= 0.11 m, 0 <= z <= 0.23 m) */
-		float c3 = (float)cos(3.0 * t), s3 = (float)sin(3.0 * t);
+		float c3 = (float)x->r3.c, s3 = (float)x->r3.s;
 
 		for (int h = 0; h < 2; h++) {
 			x->g[h].pos[0] += 0.05f * s3;
@@ -93,6 +123,8 @@ sess_open(struct sess *x, int mode)
 
 	memset(x, 0, sizeof(*x));
 	x->mode = mode;
+	rot_init(&x->r2, 2.0);
+	rot_init(&x->r3, 3.0);
 	config_defaults(&x->cfg);
 	if (gp_datadir(dir, sizeof(dir)) != 0)
 		snprintf(dir, sizeof(dir), "data");
