@@ -110,7 +110,13 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 		char path[1024];
 		int rc;
 
-		join_path(path, sizeof(path), datadir, row->clip);
+		rc = config_clip_path(&m->cfg, i, datadir, path, sizeof(path));
+		if (rc != GP_OK) {
+			gp_error_set(err, rc, "", 0, 0, "motion %s: clip path too long", row->name);
+			if (err != NULL)
+				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
+			return rc;
+		}
 		rc = bvh_load(path, &o, &b, err);
 		if (rc == GP_OK) {
 			rc = clip_from_bvh(&m->clip[i], &b, &m->skel, row->cyclic, path, err);
