@@ -106,6 +106,9 @@ ctl_legpick_step(struct ctl_legpick *p, const int leg[2], float target[2][3],
 	} else if (leg[0] < 0 || leg[1] < 0) {
 		p->active = leg[0] < 0 ? 1 : 0;
 	} else if (a < 0) {
+		/* Both want the same leg: it follows, by default the hand on its own side. */
+		if (leg[0] == leg[1])
+			p->active = leg[0];
 		if (p->disp[0] > p->disp[1] + hyst)
 			p->active = 0;
 		else if (p->disp[1] > p->disp[0] + hyst)

@@ -31,8 +31,10 @@ int ctl_hand_leg(int hand, int mode);
  * the distance of its foot target from an anchor that is set where the hand entered the
  * mode and then trails the target with time constant `window` (a high-pass of the target:
  * how far the hand moved recently).  The active hand changes only when the other candidate
- * leads by more than `hyst` metres; with two candidates and none active yet, neither leg
- * follows until one leads by `hyst`. */
+ * leads by more than `hyst` metres; with two candidates for different legs and none active
+ * yet, neither leg follows until one leads by `hyst`.  Two candidates for the same leg
+ * (one hand in leg mode, the other in sync mode) make that leg follow at once, the hand on
+ * its own side first. */
 struct ctl_legpick {
 	int active;              /* hand driving its leg: -1 none, 0 L, 1 R */
 	int leg[2];              /* leg each hand drove last frame, -1 none */

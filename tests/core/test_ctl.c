@@ -326,6 +326,51 @@ test_sync_mirrors_opposite_leg(void **state)
 }
 
 static void
+follow_cfg(struct gp_config *c)
+{
+	c->wrist = CFG_WRIST_FOLLOW;
+}
+
+/* ik.wrist: zero keeps the driven wrist's joint angles at zero; follow turns the hand
+ * with the glove. */
+static void
+test_wrist_zero_and_follow(void **state)
+{
+	struct rig *a = rig_new(NULL), *b = rig_new(follow_cfg);
+	int hand = joint(a, "RightHand");
+	versor id = {0.0f, 0.0f, 0.0f, 1.0f};
+
+	(void)state;
+	for (int k = 0; k < 2; k++) {
+		struct rig *r = k ? b : a;
+
+		fingers(r, 1, 0.0f, 0.9f);
+		r->g[1].ypr[0] = 1.2f; /* yaw, radians */
+		run(r, 20);
+		expect_modes(r, CTL_POSITION, HAND_LEG, HAND_ARM);
+	}
+	assert_memory_equal(a->pose.lrot[hand], id, sizeof(id));
+	/* the same arm target, a hand turned about 69 degrees */
+	assert_true(dist(a->pose.wpos[hand], b->pose.wpos[hand]) < 1e-3f);
+	assert_true(fabsf(glm_quat_dot(a->pose.wrot[hand], b->pose.wrot[hand])) < 0.9f);
+	rig_free(a);
+	rig_free(b);
+}
+
+static void
+test_same_leg_sync_and_leg(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	fingers(r, 0, 0.9f, 0.0f); /* left sync drives the right leg; right leg mode too */
+	run(r, 2);
+	expect_modes(r, CTL_POSITION, HAND_SYNC, HAND_LEG);
+	assert_int_equal(r->v.active_leg, 1);
+	rig_free(r);
+}
+
+static void
 test_feet_never_below_floor(void **state)
 {
 	struct rig *r = rig_new(NULL);
@@ -789,6 +834,8 @@ main(void)
 		cmocka_unit_test(test_one_leg_rule),
 		cmocka_unit_test(test_sync_mirrors_opposite_leg),
 		cmocka_unit_test(test_feet_never_below_floor),
+		cmocka_unit_test(test_wrist_zero_and_follow),
+		cmocka_unit_test(test_same_leg_sync_and_leg),
 		cmocka_unit_test(test_absent_and_lost_glove),
 		cmocka_unit_test(test_waist_engage_and_release),
 		cmocka_unit_test(test_waist_release_apart_eases_to_neutral),

@@ -128,6 +128,10 @@ test_legpick(void **state)
 	/* both hands want the same leg (left in sync drives R, right in leg drives R) */
 	leg[0] = 1;
 	assert_int_equal(ctl_legpick_step(&p, leg, tg, dt, win, hy), 1);
+	/* from none, the same leg follows at once, driven by the hand on its side */
+	ctl_legpick_reset(&p);
+	assert_int_equal(ctl_legpick_step(&p, leg, tg, dt, win, hy), 1);
+	assert_int_equal(p.active, 1);
 	leg[0] = leg[1] = -1;
 	assert_int_equal(ctl_legpick_step(&p, leg, tg, dt, win, hy), -1);
 }
