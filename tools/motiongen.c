@@ -509,7 +509,7 @@ posture_bend_front(struct pose *p)
 	p->neck.bend = -15.0f;
 	p->head.bend = -5.0f;
 	for (int s = 0; s < 2; s++) {
-		p->arm[s].swing = 35.0f;
+		p->arm[s].swing = 45.0f;   /* hanging nearly straight down from the bent chest */
 		p->arm[s].elbow = 20.0f;
 	}
 }
@@ -525,7 +525,7 @@ posture_bend_back(struct pose *p)
 	p->neck.bend = -8.0f;
 	p->head.bend = 5.0f;
 	for (int s = 0; s < 2; s++) {
-		p->arm[s].swing = -15.0f;
+		p->arm[s].swing = -25.0f;
 		p->arm[s].spread = -5.0f;
 	}
 }
@@ -543,9 +543,9 @@ posture_tilt(struct pose *p, int s)
 	p->hips.lean = sx * 6.0f;
 	p->spine.lean = sx * 28.0f;
 	p->neck.lean = -sx * 10.0f;
-	p->arm[s].spread = -14.0f;
-	p->arm[1 - s].spread = 6.0f;
-	p->arm[1 - s].elbow = 25.0f;
+	/* the arms keep hanging: spread turns them back by most of the torso's lean */
+	p->arm[s].spread = -12.0f + 0.9f * (p->hips.lean + p->spine.lean) * sx;
+	p->arm[1 - s].spread = -12.0f - 0.9f * (p->hips.lean + p->spine.lean) * sx;
 }
 
 static void
@@ -691,7 +691,7 @@ jump_pose(struct pose *p, float t)
 {
 	static const struct key bend[] = { { 0.0f, 0.0f }, { 0.40f, 28.0f }, { 0.62f, 0.0f },
 		{ 0.95f, 2.0f }, { 1.22f, 24.0f }, { 1.75f, 0.0f } };
-	static const struct key swing[] = { { 0.0f, 0.0f }, { 0.38f, -40.0f }, { 0.75f, 60.0f },
+	static const struct key swing[] = { { 0.0f, 0.0f }, { 0.38f, -28.0f }, { 0.75f, 60.0f },
 		{ 1.05f, 30.0f }, { 1.30f, 15.0f }, { 1.85f, 0.0f } };
 	static const struct key back[] = { { 0.0f, 0.0f }, { 0.40f, -0.05f }, { 0.62f, 0.0f },
 		{ 1.0f, 0.0f }, { 1.22f, -0.05f }, { 1.75f, 0.0f } };
