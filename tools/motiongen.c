@@ -339,14 +339,13 @@ foot_place(const struct foot_pose *f, vec3 ankle, versor qfoot, versor qtoe)
  * the knee is a pure hinge.  An out-of-reach ankle is recorded in r->worst_reach (the
  * generator refuses such descriptions) and the leg is straightened toward it. */
 static void
-leg_solve(struct rig *r, int s, const vec3 hip, const vec3 ankle, const vec3 pole,
+leg_solve(struct rig *r, const vec3 hip, const vec3 ankle, const vec3 pole,
     versor qthigh, versor qshin)
 {
 	vec3 d, dn, p, k, b1, b2, nrm, z1, z2;
 	float len, cosa, sina, reach = THIGH + SHIN;
 	mat3 m;
 
-	(void)s;
 	glm_vec3_sub((float *)ankle, (float *)hip, d);
 	len = glm_vec3_norm(d);
 	glm_vec3_scale(d, 1.0f / len, dn);
@@ -409,7 +408,7 @@ legs_solve(struct rig *r, const struct pose *p, versor qhips, versor *lrot)
 		/* knees follow the pelvis heading */
 		quat_axis(turn, p->hips.turn, 0, 1, 0);
 		glm_quat_rotatev(turn, pole, pole);
-		leg_solve(r, s, hip, ankle, pole, qthigh, qshin);
+		leg_solve(r, hip, ankle, pole, qthigh, qshin);
 		quat_local(qhips, qthigh, lrot[r->upleg[s]]);
 		quat_local(qthigh, qshin, lrot[r->leg[s]]);
 		quat_local(qshin, qfoot, lrot[r->foot[s]]);
@@ -778,7 +777,7 @@ step_pose(struct pose *p, float t, int s, float dx, float dz)
 	p->pelvis[2] = STEP_SHARE * dz * w_go;
 	/* the wider stance needs the pelvis lower (more so sideways, where both legs spread);
 	 * it sinks as the foot reaches out */
-	p->pelvis[1] = HIP_Y - 0.005f - (back > 0.0f ? 0.075f : 0.095f) * carry - 0.01f * lift;
+	p->pelvis[1] = HIP_Y - 0.005f - (back > 0.0f ? 0.075f : 0.08f) * carry - 0.01f * lift;
 	p->hips.lean = sx * 3.0f * lift * (1.0f - back);   /* hike the stepping hip */
 	p->spine.lean = -sx * 4.0f * lift * (1.0f - back);
 	p->hips.bend = 6.0f * lift * back;
@@ -947,9 +946,11 @@ main(int argc, char **argv)
 	size_t nitems = sizeof(items) / sizeof(items[0]);
 
 	if (argc != 2 || argv[1][0] == '-') {
-		fprintf(stderr, "usage: motiongen OUTDIR\n"
+		int help = argc == 2 && strcmp(argv[1], "--help") == 0;
+
+		fprintf(help ? stdout : stderr, "usage: motiongen OUTDIR\n"
 		    "Write the default character, key postures and clips into OUTDIR.\n");
-		return argc == 2 && strcmp(argv[1], "--help") == 0 ? 0 : 2;
+		return help ? 0 : 2;
 	}
 	if (rig_build(&r) != GP_OK) {
 		fprintf(stderr, "motiongen: out of memory\n");
