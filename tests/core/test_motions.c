@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "core/bvh.h"
+#include "core/num.h"
 #include "core/skel.h"
 
 #define FLOOR_TOL 0.01f       /* a foot may dip this far below y = 0 */
@@ -141,6 +142,253 @@ pose_step(const struct clip *c, int f, int g)
 		worst = fmaxf(worst, quat_angle_deg(c->b.rot[(size_t)f * c->n + i],
 		    c->b.rot[(size_t)g * c->n + i]));
 	return worst;
+}
+
+/* --- the files as any viewer reads them -------------------------------------------------- */
+
+/* An independent reading of our own well-formed files: standard BVH, right-handed, Y-up,
+ * rotations in listed order (R = R1 R2 R3, column vectors), no mirroring.  It checks what
+ * a viewer shows, whatever our loader and writer agree on between themselves. */
+#define RAW_MAX 80
+
+struct raw {
+	int n, nframes, nchan;
+	int parent[RAW_MAX];
+	char name[RAW_MAX][64];
+	double off[RAW_MAX][3];
+	int nc[RAW_MAX];
+	char ch[RAW_MAX][6][2];      /* axis 'X'/'Y'/'Z', then 'p'osition or 'r'otation */
+	double *v;                   /* nframes * nchan */
+};
+
+static char *
+raw_text(const char *path)
+{
+	FILE *f = fopen(path, "rb");
+	long len;
+	char *t;
+
+	assert_non_null(f);
+	assert_int_equal(fseek(f, 0, SEEK_END), 0);
+	len = ftell(f);
+	rewind(f);
+	t = malloc((size_t)len + 1);
+	assert_non_null(t);
+	assert_int_equal(fread(t, 1, (size_t)len, f), (size_t)len);
+	t[len] = '\0';
+	fclose(f);
+	return t;
+}
+
+static double
+raw_num(char **save)
+{
+	double v;
+
+	assert_int_equal(num_parse_str(strtok_r(NULL, " \t\r\n", save), &v), NUM_OK);
+	return v;
+}
+
+static void
+raw_load(struct raw *r, const char *path)
+{
+	char *text = raw_text(path), *save, *tok;
+	int stack[RAW_MAX], depth = 0, k = 0;
+
+	memset(r, 0, sizeof(*r));
+	for (tok = strtok_r(text, " \t\r\n", &save); tok && strcmp(tok, "MOTION") != 0;
+	    tok = strtok_r(NULL, " \t\r\n", &save)) {
+		int cur = depth > 0 ? stack[depth - 1] : -1;
+
+		if (strcmp(tok, "ROOT") == 0 || strcmp(tok, "JOINT") == 0 || strcmp(tok, "End") == 0) {
+			assert_true(r->n < RAW_MAX);
+			r->parent[r->n] = cur;
+			tok = strtok_r(NULL, " \t\r\n", &save);
+			snprintf(r->name[r->n], 64, "%s", strcmp(tok, "Site") ? tok : "_End");
+			r->n++;
+		} else if (strcmp(tok, "{") == 0) {
+			stack[depth++] = r->n - 1;
+		} else if (strcmp(tok, "}") == 0) {
+			depth--;
+		} else if (strcmp(tok, "OFFSET") == 0) {
+			for (int a = 0; a < 3; a++)
+				r->off[cur][a] = raw_num(&save);
+		} else if (strcmp(tok, "CHANNELS") == 0) {
+			r->nc[cur] = (int)raw_num(&save);
+			for (int c = 0; c < r->nc[cur]; c++) {
+				tok = strtok_r(NULL, " \t\r\n", &save);
+				r->ch[cur][c][0] = tok[0];
+				r->ch[cur][c][1] = strstr(tok, "position") ? 'p' : 'r';
+			}
+			r->nchan += r->nc[cur];
+		}
+	}
+	assert_non_null(tok);
+	strtok_r(NULL, " \t\r\n", &save);   /* Frames: */
+	r->nframes = (int)raw_num(&save);
+	strtok_r(NULL, " \t\r\n", &save);   /* Frame */
+	strtok_r(NULL, " \t\r\n", &save);   /* Time: */
+	raw_num(&save);
+	r->v = malloc(sizeof(double) * (size_t)r->nframes * (size_t)r->nchan);
+	assert_non_null(r->v);
+	for (k = 0; k < r->nframes * r->nchan; k++)
+		r->v[k] = raw_num(&save);
+	free(text);
+}
+
+static void
+mat_mul(double a[3][3], double b[3][3], double out[3][3])
+{
+	double t[3][3];
+
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			t[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
+	memcpy(out, t, sizeof(t));
+}
+
+/* Rotation by deg degrees about axis ('X', 'Y' or 'Z'), right-handed. */
+static void
+mat_axis(char axis, double deg, double m[3][3])
+{
+	double c = cos(deg * GLM_PI / 180.0), s = sin(deg * GLM_PI / 180.0);
+	int a = axis - 'X', b = (a + 1) % 3, d = (a + 2) % 3;
+
+	memset(m, 0, 9 * sizeof(double));
+	m[a][a] = 1.0;
+	m[b][b] = c;
+	m[b][d] = -s;
+	m[d][b] = s;
+	m[d][d] = c;
+}
+
+static void
+raw_fk(const struct raw *r, int f, double (*wpos)[3])
+{
+	double wrot[RAW_MAX][3][3];
+	const double *v = r->v + (size_t)f * r->nchan;
+
+	for (int i = 0; i < r->n; i++) {
+		double rot[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }, m[3][3], t[3];
+		int p = r->parent[i];
+
+		memcpy(t, r->off[i], sizeof(t));
+		for (int c = 0; c < r->nc[i]; c++, v++) {
+			if (r->ch[i][c][1] == 'p') {
+				t[r->ch[i][c][0] - 'X'] = *v;
+			} else {
+				mat_axis(r->ch[i][c][0], *v, m);
+				mat_mul(rot, m, rot);
+			}
+		}
+		if (p < 0) {
+			memcpy(wrot[i], rot, sizeof(rot));
+			memcpy(wpos[i], t, sizeof(t));
+			continue;
+		}
+		mat_mul(wrot[p], rot, wrot[i]);
+		for (int a = 0; a < 3; a++)
+			wpos[i][a] = wpos[p][a] + wrot[p][a][0] * t[0] + wrot[p][a][1] * t[1] +
+			    wrot[p][a][2] * t[2];
+	}
+}
+
+static int
+raw_node(const struct raw *r, const char *name)
+{
+	for (int i = 0; i < r->n; i++)
+		if (strcmp(r->name[i], name) == 0)
+			return i;
+	fail_msg("no joint %s", name);
+	return -1;
+}
+
+/* How far a joint moves along BVH axis a from the first frame to the last, and where it is
+ * relative to Hips in the first frame. */
+static double
+raw_moved(const char *path, const char *joint, int a)
+{
+	struct raw r;
+	double w0[RAW_MAX][3], w1[RAW_MAX][3];
+	int j;
+
+	raw_load(&r, path);
+	j = raw_node(&r, joint);
+	raw_fk(&r, 0, w0);
+	raw_fk(&r, r.nframes - 1, w1);
+	free(r.v);
+	return w1[j][a] - w0[j][a];
+}
+
+static double
+raw_from_hips(const char *path, const char *joint, int a)
+{
+	struct raw r;
+	double w[RAW_MAX][3];
+	int j;
+
+	raw_load(&r, path);
+	j = raw_node(&r, joint);
+	raw_fk(&r, 0, w);
+	free(r.v);
+	return w[j][a] - w[raw_node(&r, "Hips")][a];
+}
+
+/* The character's right is BVH -x, forward is +z, up is +y: a viewer shows the right foot
+ * stepping right in step_right, the walk going forward, the tilts to their sides. */
+static void
+test_viewer_frame(void **state)
+{
+	(void)state;
+	assert_true(raw_from_hips("data/character.bvh", "RightArm", 0) < -0.1);
+	assert_true(raw_from_hips("data/character.bvh", "Head", 1) > 0.4);
+	assert_true(raw_from_hips("data/character.bvh", "RightToeBase", 2) > 0.05);
+	assert_true(raw_moved("data/motions/step_right.bvh", "RightFoot", 0) < -0.25);
+	assert_true(fabs(raw_moved("data/motions/step_right.bvh", "LeftFoot", 0)) < 0.01);
+	assert_true(raw_moved("data/motions/step_left.bvh", "LeftFoot", 0) > 0.25);
+	assert_true(raw_moved("data/motions/step_back.bvh", "RightFoot", 2) < -0.25);
+	assert_true(raw_moved("data/motions/walk.bvh", "Hips", 2) > 0.9);
+	assert_true(raw_moved("data/motions/jump.bvh", "Hips", 1) > -0.02);
+	assert_true(raw_from_hips("data/postures/tilt_right.bvh", "Head", 0) < -0.2);
+	assert_true(raw_from_hips("data/postures/tilt_left.bvh", "Head", 0) > 0.2);
+	assert_true(raw_from_hips("data/postures/bend_front.bvh", "Head", 2) > 0.25);
+	assert_true(raw_from_hips("data/postures/bend_back.bvh", "Head", 2) < -0.15);
+}
+
+/* Our loader agrees with the standard reading up to its documented x mirror, every frame
+ * of every file. */
+static void
+test_loader_matches_viewer(void **state)
+{
+	const char *all[11];
+	double (*w)[3] = malloc(sizeof(double[RAW_MAX][3]));
+
+	(void)state;
+	assert_non_null(w);
+	memcpy(all, clips, sizeof(clips));
+	memcpy(all + 6, postures, sizeof(postures));
+	for (int k = 0; k < 11; k++) {
+		struct raw r;
+		struct clip c;
+
+		raw_load(&r, all[k]);
+		clip_load(&c, all[k]);
+		assert_int_equal(r.n, c.n);
+		assert_int_equal(r.nframes, c.b.nframes);
+		for (int f = 0; f < r.nframes; f++) {
+			raw_fk(&r, f, w);
+			for (int i = 0; i < r.n; i++) {
+				float *q = at(&c, f, i);
+
+				if (fabs(-w[i][0] - q[0]) > 1e-4 || fabs(w[i][1] - q[1]) > 1e-4 ||
+				    fabs(w[i][2] - q[2]) > 1e-4)
+					fail_msg("%s frame %d node %d differs", all[k], f, i);
+			}
+		}
+		free(r.v);
+		clip_free(&c);
+	}
+	free(w);
 }
 
 /* --- the character -------------------------------------------------------------------- */
@@ -617,6 +865,8 @@ main(void)
 		cmocka_unit_test(test_duck),
 		cmocka_unit_test(test_steps),
 		cmocka_unit_test(test_postures),
+		cmocka_unit_test(test_viewer_frame),
+		cmocka_unit_test(test_loader_matches_viewer),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
