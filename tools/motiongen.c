@@ -756,8 +756,8 @@ duck_pose(struct pose *p, float t)
 /* One step of foot s by (dx, dz): weight onto the other foot, lift, carry, put down,
  * then bring the pelvis to STEP_SHARE of the way over the new foot, knees a little bent
  * for the wider stance.  The other foot does not move. */
-#define STEP_DIST 0.44f
-#define STEP_SHARE 0.62f
+#define STEP_DIST 0.52f
+#define STEP_SHARE 0.58f
 #define STEP_TIME 1.0f
 
 static void
@@ -777,7 +777,7 @@ step_pose(struct pose *p, float t, int s, float dx, float dz)
 	p->pelvis[2] = STEP_SHARE * dz * w_go;
 	/* the wider stance needs the pelvis lower (more so sideways, where both legs spread);
 	 * it sinks as the foot reaches out */
-	p->pelvis[1] = HIP_Y - 0.005f - (back > 0.0f ? 0.075f : 0.08f) * carry - 0.01f * lift;
+	p->pelvis[1] = HIP_Y - 0.005f - (back > 0.0f ? 0.08f : 0.09f) * carry - 0.01f * lift;
 	p->hips.lean = sx * 3.0f * lift * (1.0f - back);   /* hike the stepping hip */
 	p->spine.lean = -sx * 4.0f * lift * (1.0f - back);
 	p->hips.bend = 6.0f * lift * back;
