@@ -8,6 +8,7 @@
 #include "core/ctl.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -324,7 +325,6 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	glm_vec3_copy(s->waist, s->entry_waist);
 	s->entry_wamt = s->wamt;
 	glm_vec3_copy(s->run_start, s->gesture_start);
-	s->trigger_waist = s->waist[m->cfg.motion[row].axis % 3];
 	s->wd.engaged = 0;
 	s->fading = 0;
 }

@@ -100,7 +100,6 @@ struct ctl_state {
 	struct ctl_play play;
 	struct clip_cursor cur;
 	vec3 gesture_start;
-	float trigger_waist;                 /* the waist coordinate at the trigger */
 	versor entry_rot[CTL_MAX_NODES];     /* the pose when the clip started */
 	vec3 entry_root;
 	vec3 entry_waist;

@@ -2,6 +2,7 @@
  * at load, the base pose per family (posture blend, clip with blend in/out), finger curl,
  * and the four limbs solved by two-bone IK with eased targets. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "core/blend.h"
