@@ -38,8 +38,12 @@ struct sb {
 static void
 sb_str(struct sb *b, const char *s)
 {
-	while (*s != '\0' && b->len + 1 < b->cap)
-		b->p[b->len++] = *s++;
+	size_t n = strlen(s);
+
+	if (b->len + n + 1 > b->cap)
+		n = b->cap - b->len - 1;
+	memcpy(b->p + b->len, s, n);
+	b->len += n;
 	b->p[b->len] = '\0';
 }
 
@@ -111,13 +115,13 @@ reason_position(const struct ctl_model *m, const struct ctl_state *s, struct sb 
 		sb_str(b, ", waist control off");
 		return;
 	}
-	if (s->fading) {
-		sb_str(b, "waist released, easing to neutral");
-		return;
-	}
 	if (s->last_end != 0 && s->t - s->end_t < 1.0) {
 		sb_str(b, m->cfg.motion[s->last_motion].name);
 		sb_str(b, s->last_end == 2 ? " cancelled, back where it started" : " done");
+		return;
+	}
+	if (s->fading) {
+		sb_str(b, "waist released, easing to neutral");
 		return;
 	}
 	if (s->wd.engage_timer > 0.0f) {
@@ -180,7 +184,9 @@ reason_motion(const struct ctl_model *m, const struct ctl_state *s, struct sb *b
 	sb_str(b, ", waist ");
 	sb_str(b, axis_name[row->axis % 3]);
 	sb_str(b, " ");
-	sb_fix(b, s->trigger_waist, 2);
+	sb_fix(b, s->waist[row->axis % 3], 2);
+	if (!(ctl_motion_margin(row, s->waist) > 0.0f))
+		sb_str(b, " not");
 	sb_str(b, row->op == CFG_OP_GT ? " > " : " < ");
 	sb_fix(b, row->value, 2);
 	if (s->play.cycle > 0) {
