@@ -14,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "core/ctl.h"
 #include "core/num.h"
@@ -962,6 +963,11 @@ trace_parse(const char *buf, size_t len, const char *name, struct trace *out,
 	p.held[0].side = GLOVE_L;
 	p.held[1].side = GLOVE_R;
 	gp_error_clear(err);
+	/* a sample line is at least 26 bytes and usually 60 to 80: size the array once */
+	p.cap_rec = len / 48 + 16;
+	out->rec = malloc(p.cap_rec * sizeof(*out->rec));
+	if (out->rec == NULL)
+		return gp_error_set(err, GP_ENOMEM, out->name, 0, 0, "out of memory");
 	rc = parse_lines(&p, buf, len);
 	if (rc != 0) {
 		char keep[sizeof(out->name)];
@@ -973,27 +979,25 @@ trace_parse(const char *buf, size_t len, const char *name, struct trace *out,
 	return rc;
 }
 
-int
-trace_load(const char *path, struct trace *out, struct gp_error *err)
+/* Read the whole of f into a malloc'd buffer: one read when fstat knows the size. */
+static int
+read_all(FILE *f, const char *path, char **out, size_t *outlen, struct gp_error *err)
 {
-	FILE *f;
+	struct stat st;
 	char *buf = NULL;
-	size_t len = 0, cap = 0;
-	int rc;
+	size_t len = 0, cap;
 
-	memset(out, 0, sizeof(*out));
-	f = fopen(path, "rb");
-	if (f == NULL)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
+	cap = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 ?
+	    (size_t)st.st_size + 1 : 65536;
 	for (;;) {
-		if (len == cap) {
+		if (buf == NULL || len == cap) {
 			char *q;
 
-			cap = cap != 0 ? cap * 2 : 65536;
+			if (buf != NULL)
+				cap *= 2;
 			q = cap <= ((size_t)1 << 31) ? realloc(buf, cap) : NULL;
 			if (q == NULL) {
 				free(buf);
-				fclose(f);
 				return gp_error_set(err, GP_ENOMEM, path, 0, 0,
 				    "out of memory (or file over 2 GB)");
 			}
@@ -1006,12 +1010,30 @@ trace_load(const char *path, struct trace *out, struct gp_error *err)
 			break;
 	}
 	if (ferror(f)) {
-		rc = gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
 		free(buf);
-		fclose(f);
-		return rc;
+		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
 	}
+	*out = buf;
+	*outlen = len;
+	return 0;
+}
+
+int
+trace_load(const char *path, struct trace *out, struct gp_error *err)
+{
+	FILE *f;
+	char *buf = NULL;
+	size_t len = 0;
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	f = fopen(path, "rb");
+	if (f == NULL)
+		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
+	rc = read_all(f, path, &buf, &len, err);
 	fclose(f);
+	if (rc != 0)
+		return rc;
 	rc = trace_parse(buf, len, path, out, err);
 	free(buf);
 	return rc;

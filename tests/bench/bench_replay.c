@@ -1,0 +1,103 @@
+/* bench_replay.c - headless replay throughput on the long trace (make bench): frames per
+ * second with --output none (parse + core) and while formatting every joint as JSON Lines
+ * (written to /dev/null).  The model load (BVH files) is outside the timed part; parsing
+ * the trace is inside it.  Times are the process's CPU time (CLOCK_PROCESS_CPUTIME_ID), so
+ * other load on a shared machine does not count; the best of REPS runs is reported, and
+ * the parse alone is shown beside it.
+ *   usage: bench_replay TRACE */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cmd/run.h"
+#include "out/json.h"
+
+#define REPS 5
+
+static double
+now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* One timed replay: parse the trace, then run every frame; json = format all joints. */
+static int
+once(struct run *r, const char *path, int json, FILE *sink, double *secs, long *frames,
+    double *parse)
+{
+	static char buf[JSON_FRAME_MAX];
+	struct gp_error err;
+	struct json_sel sel;
+	struct trace tr;
+	double t0 = now();
+
+	if (trace_load(path, &tr, &err) != 0)
+		return -1;
+	*parse = now() - t0;
+	trace_free(&r->tr);
+	r->tr = tr;
+	replay_free(&r->rp);
+	ctl_state_reset(r->model, r->state);
+	if (replay_init(&r->rp, &r->tr, ctl_model_skel(r->model), &r->cfg, 0, &err) != 0)
+		return -1;
+	json_select(ctl_model_skel(r->model), "all", &sel, &err);
+	while (run_frame(r)) {
+		if (json) {
+			int n = json_frame(buf, sizeof(buf), run_time(r), &r->view, &r->pose,
+			    ctl_model_skel(r->model), &sel);
+
+			fwrite(buf, 1, (size_t)n, sink);
+		}
+	}
+	fflush(sink);
+	*secs = now() - t0;
+	*frames = r->rp.nframes;
+	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	static struct run r;
+	struct gp_error err;
+	FILE *sink;
+	char msg[600];
+
+	if (argc != 2) {
+		fprintf(stderr, "usage: bench_replay TRACE\n");
+		return 2;
+	}
+	if (run_open(&r, argv[1], NULL, 0, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "bench_replay: %s\n", msg);
+		return 1;
+	}
+	sink = fopen("/dev/null", "w");
+	if (sink == NULL)
+		return 1;
+	for (int json = 0; json < 2; json++) {
+		double best = 1e300, s, p, bp = 1e300;
+		long frames = 0;
+
+		for (int i = 0; i < REPS; i++) {
+			if (once(&r, argv[1], json, sink, &s, &frames, &p) != 0) {
+				fprintf(stderr, "bench_replay: replay failed\n");
+				return 1;
+			}
+			if (s < best)
+				best = s;
+			if (p < bp)
+				bp = p;
+		}
+		printf("replay %-20s %ld frames in %.4f s (parse %.4f s): %.0f frames/s "
+		    "(target %s)\n", json ? "--joints all (json)" : "--output none", frames, best,
+		    bp, frames / best, json ? ">= 50000" : ">= 300000");
+	}
+	fclose(sink);
+	run_close(&r);
+	return 0;
+}
