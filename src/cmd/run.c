@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <stdlib.h>
+#include "core/paths.h"
 
 static void
 step_ctl(void *ctx, const struct glove_sample *const glove[2], double dt,
@@ -33,23 +33,12 @@ load_config(struct run *r, const char *config_path, struct gp_error *err)
 	return trace_apply_config(&r->tr, &r->cfg, err);
 }
 
-/* $GLOVEPUP_DATADIR, else the installed data directory.  (To be replaced by the data
- * directory search of core/paths.h when it lands.) */
-static int
-find_datadir(char *buf, size_t n)
-{
-	const char *env = getenv("GLOVEPUP_DATADIR");
-
-	snprintf(buf, n, "%s", env != NULL && env[0] != '\0' ? env : GLOVEPUP_DATADIR);
-	return 0;
-}
-
 static int
 load_model(struct run *r, struct gp_error *err)
 {
 	char dir[CFG_PATH_MAX];
 
-	if (find_datadir(dir, sizeof(dir)) != 0)
+	if (gp_datadir(dir, sizeof(dir)) != 0)
 		return gp_error_set(err, GP_ENOENT, dir, 0, 0, "no character data here (set "
 		    "GLOVEPUP_DATADIR to the directory holding character.bvh)");
 	if (ctl_model_load(&r->model, &r->cfg, dir, err) != 0)
