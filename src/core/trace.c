@@ -876,7 +876,7 @@ parse_header(struct parser *p, const char *s, size_t len)
 
 		field_copy(tok, sizeof(tok), f[1].s, f[1].len);
 		if (num_parse(f[1].s, f[1].s + f[1].len, &v, &stop) == NUM_OK &&
-		    stop == f[1].s + f[1].len && v > 1 && v == (double)(long)v && v < 1e9)
+		    stop == f[1].s + f[1].len && v > 1 && v < 1e9 && v == floor(v))
 			return perr(p, GP_EPARSE, f[1].col, "trace version %s is newer than this "
 			    "glovepup (reads version 1)", tok);
 		if (!field_is(&f[1], "1"))

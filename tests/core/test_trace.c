@@ -159,6 +159,8 @@ test_first_line_errors(void **state)
 	    "(reads version 1)");
 	parse_err("glovepup-trace 0\n", 1, 16, "unsupported trace version '0'");
 	parse_err("glovepup-trace 1.5\n", 1, 16, "unsupported trace version '1.5'");
+	parse_err("glovepup-trace 1e30\n", 1, 16, "unsupported trace version");
+	parse_err("glovepup-trace 12\n", 1, 16, "trace version 12 is newer");
 	parse_err("0 L" S0, 1, 1, "first line must be exactly 'glovepup-trace 1'");
 	parse_err("# glovepup-trace 1\n", 1, 1, "not a glovepup trace");
 	parse_err(" glovepup-trace 1\n", 1, 1, "not a glovepup trace");
