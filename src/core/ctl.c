@@ -43,6 +43,7 @@ load_character(struct ctl_model *m, const char *datadir, struct gp_error *err)
 	rc = bvh_load(path, &o, &b, err);
 	if (rc != GP_OK)
 		return rc;
+	/* 64 nodes fit the per-limb node masks of the step. */
 	if (b.skel.n > CTL_MAX_NODES) {
 		bvh_free(&b);
 		return gp_error_set(err, GP_ELIMIT, path, 0, 0,
@@ -109,7 +110,13 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 		char path[1024];
 		int rc;
 
-		join_path(path, sizeof(path), datadir, row->clip);
+		rc = config_clip_path(&m->cfg, i, datadir, path, sizeof(path));
+		if (rc != GP_OK) {
+			gp_error_set(err, rc, "", 0, 0, "motion %s: clip path too long", row->name);
+			if (err != NULL)
+				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
+			return rc;
+		}
 		rc = bvh_load(path, &o, &b, err);
 		if (rc == GP_OK) {
 			rc = clip_from_bvh(&m->clip[i], &b, &m->skel, row->cyclic, path, err);
@@ -145,8 +152,10 @@ ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *
 		rc = ctl_model_setup(m, err);
 	for (int k = 0; rc == GP_OK && k < POSTURE_COUNT; k++)
 		rc = load_posture(m, k, datadir, err);
-	if (rc == GP_OK)
+	if (rc == GP_OK) {
+		ctl_model_postures_done(m);
 		rc = load_clips(m, datadir, err);
+	}
 	if (rc != GP_OK) {
 		ctl_model_free(m);
 		return rc;
@@ -303,7 +312,13 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	s->family = CTL_MOTION;
 	s->motion = row;
 	ctl_play_start(&s->play, c->length);
-	clip_cursor_init(&s->cur, c, s->prev_root, s->prev_rot[m->hips]);
+	versor face;
+
+	/* The clip's frame-0 root yaw (a walk's pelvis twist) is not its facing: clips face
+	 * +z, so their axes map onto the body frame and the walk goes where the character
+	 * faces. */
+	glm_quat_mul(s->body.rot, (float *)c->yaw0, face);
+	clip_cursor_init(&s->cur, c, s->prev_root, face);
 	memcpy(s->entry_rot, s->prev_rot, sizeof(s->entry_rot));
 	glm_vec3_copy(s->prev_root, s->entry_root);
 	glm_vec3_copy(s->waist, s->entry_waist);
@@ -336,7 +351,10 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 		memcpy(p->lpos, m->rest_lpos, sizeof(p->lpos));
 		s->cur.t = c->length;
 		clip_cursor_sample(&s->cur, c, p->lrot, p->lpos);
-		map_body_set_rot(&s->body, p->lpos[m->hips], p->lrot[m->hips]);
+		versor face;
+
+		ctl_clip_facing(m, s->motion, p->lrot[m->hips], face);
+		map_body_set_rot(&s->body, p->lpos[m->hips], face);
 		s->wamt = 0.0f;
 		s->fading = 0;
 	}
@@ -456,14 +474,18 @@ plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
  * control; during a clip, the frame under the moving pelvis, so a waving hand walks
  * along with the character. */
 static void
-limb_body(const struct ctl_model *m, const struct ctl_state *s, const struct ctl_pose *p,
+limb_body(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p,
     struct map_body *b)
 {
-	if (s->family == CTL_MOTION && (s->limb[LIMB_LEFT_ARM].src == LSRC_HAND ||
-	    s->limb[LIMB_RIGHT_ARM].src == LSRC_HAND))
-		map_body_set_rot(b, p->wpos[m->hips], p->wrot[m->hips]);
-	else
+	versor face;
+
+	if (s->family != CTL_MOTION || (s->limb[LIMB_LEFT_ARM].src != LSRC_HAND &&
+	    s->limb[LIMB_RIGHT_ARM].src != LSRC_HAND)) {
 		*b = s->body;
+		return;
+	}
+	ctl_clip_facing(m, s->motion, p->wrot[m->hips], face);
+	map_body_set_rot(b, p->wpos[m->hips], face);
 }
 
 void
@@ -497,7 +519,7 @@ ctl_step(const struct ctl_model *m, struct ctl_state *s,
 	else
 		ctl_pose_position(m, s, pose);
 	ctl_pose_fingers(m, s, pose);
-	skel_fk(&m->skel, 0, pose->lrot, pose->lpos, pose->wrot, pose->wpos);
+	ctl_pose_fk(m, s, pose);
 	limb_body(m, s, pose, &lb);
 	ctl_pose_limbs(m, s, pose, &lb, (float)dt, view);
 	memcpy(s->prev_rot, pose->lrot, (size_t)m->n * sizeof(versor));

@@ -4,7 +4,9 @@
  * the trace is inside it.  Times are the process's CPU time (CLOCK_PROCESS_CPUTIME_ID), so
  * other load on a shared machine does not count; the best of REPS runs is reported, and
  * the parse alone is shown beside it.
- *   usage: bench_replay TRACE */
+ *   usage: bench_replay [TRACE]            (default $GLOVEPUP_BENCH_TRACE, set by tests/bench/run)
+ *          bench_replay --modes            "none" and "json"
+ *          bench_replay --count N MODE     N frames, replaying the trace again as needed */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,24 +61,42 @@ once(struct run *r, const char *path, int json, FILE *sink, double *secs, long *
 	return 0;
 }
 
-int
-main(int argc, char **argv)
+/* --count N MODE: N frames for callgrind, the trace parsed once outside the count. */
+static int
+count_frames(struct run *r, long n, int json)
 {
-	static struct run r;
+	static char buf[JSON_FRAME_MAX];
+	struct json_sel sel;
 	struct gp_error err;
-	FILE *sink;
-	char msg[600];
+	FILE *sink = fopen("/dev/null", "w");
 
-	if (argc != 2) {
-		fprintf(stderr, "usage: bench_replay TRACE\n");
-		return 2;
-	}
-	if (run_open(&r, argv[1], NULL, 0, &err) != 0) {
-		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "bench_replay: %s\n", msg);
+	if (sink == NULL)
 		return 1;
+	json_select(ctl_model_skel(r->model), "all", &sel, &err);
+	for (long i = 0; i < n; i++) {
+		if (!run_frame(r)) {
+			replay_free(&r->rp);
+			ctl_state_reset(r->model, r->state);
+			if (replay_init(&r->rp, &r->tr, ctl_model_skel(r->model), &r->cfg, 0,
+			    &err) != 0 || !run_frame(r))
+				return 1;
+		}
+		if (json) {
+			int k = json_frame(buf, sizeof(buf), run_time(r), &r->view, &r->pose,
+			    ctl_model_skel(r->model), &sel);
+
+			fwrite(buf, 1, (size_t)k, sink);
+		}
 	}
-	sink = fopen("/dev/null", "w");
+	fclose(sink);
+	return 0;
+}
+
+static int
+table(struct run *r, const char *path)
+{
+	FILE *sink = fopen("/dev/null", "w");
+
 	if (sink == NULL)
 		return 1;
 	for (int json = 0; json < 2; json++) {
@@ -84,7 +104,7 @@ main(int argc, char **argv)
 		long frames = 0;
 
 		for (int i = 0; i < REPS; i++) {
-			if (once(&r, argv[1], json, sink, &s, &frames, &p) != 0) {
+			if (once(r, path, json, sink, &s, &frames, &p) != 0) {
 				fprintf(stderr, "bench_replay: replay failed\n");
 				return 1;
 			}
@@ -98,6 +118,40 @@ main(int argc, char **argv)
 		    bp, frames / best, json ? ">= 50000" : ">= 300000");
 	}
 	fclose(sink);
-	run_close(&r);
 	return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+	static struct run r;
+	struct gp_error err;
+	const char *path = getenv("GLOVEPUP_BENCH_TRACE");
+	char msg[600];
+	int rc;
+
+	if (argc == 2 && strcmp(argv[1], "--modes") == 0) {
+		printf("none\njson\n");
+		return 0;
+	}
+	if (argc == 2)
+		path = argv[1];
+	if (argc == 4 && strcmp(argv[1], "--count") != 0)
+		argc = 0;
+	if ((argc != 1 && argc != 2 && argc != 4) || path == NULL || path[0] == '\0') {
+		fprintf(stderr, "usage: bench_replay [TRACE] | --modes | --count N none|json\n"
+		    "(the trace defaults to $GLOVEPUP_BENCH_TRACE)\n");
+		return 2;
+	}
+	if (run_open(&r, path, NULL, 0, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "bench_replay: %s\n", msg);
+		return 1;
+	}
+	if (argc == 4)
+		rc = count_frames(&r, atol(argv[2]), strcmp(argv[3], "json") == 0);
+	else
+		rc = table(&r, path);
+	run_close(&r);
+	return rc;
 }
