@@ -8,8 +8,8 @@
 #            clip cycles (the clip-progress text changes too)
 #   demo     the demo trace: hands, panels and figure all moving
 #   still    the virtual glove, untouched: nothing moves
-# Bytes come from script's timing log (one line per chunk it read from the pty), so the
-# chunk count is an upper bound on write() calls.  Targets (docs/performance.md §7): mean
+# Bytes come from script's timing log; write() calls to the terminal are counted with
+# strace when it is installed.  Targets (docs/performance.md §7): mean
 # <= 120 B per frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B when nothing
 # moves, <= 300,000 instructions per rendered frame.
 set -u
@@ -37,12 +37,19 @@ awk 'BEGIN {
 	}
 }' > "$tmp/walk.trace"
 
-# bytes NAME FRAMES ARGS...: total bytes and chunks through a pty; frame counts in NAME.log
+# bytes NAME FRAMES ARGS...: total bytes through a pty and write() calls to the terminal
+# (strace, when present; else script's read chunks, a lower bound); frame counts in NAME.log
+tracer=""
+command -v strace >/dev/null 2>&1 && tracer="strace -e trace=write -o"
 bytes() {
 	name=$1 frames=$2; shift 2
-	script -q -e -c "stty cols 80 rows 24; '$G' $* --no-clock --frames $frames --log '$tmp/$name.log'" \
+	st=""
+	[ -n "$tracer" ] && st="$tracer '$tmp/$name.st'"
+	script -q -e -c "stty cols 80 rows 24; $st '$G' $* --no-clock --frames $frames --log '$tmp/$name.log'" \
 	    --log-out /dev/null --log-timing "$tmp/$name.tm" </dev/null >/dev/null 2>&1
-	awk '{ b += $2; c++ } END { printf "%d %d\n", b, c }' "$tmp/$name.tm"
+	w=$(awk 'END { print NR }' "$tmp/$name.tm")
+	[ -n "$tracer" ] && w=$(grep -c '^write(1,' "$tmp/$name.st")
+	awk -v w="$w" '{ b += $2 } END { printf "%d %d\n", b, w }' "$tmp/$name.tm"
 }
 
 # run NAME ARGS...: steady bytes per frame = (bytes of N frames - bytes of 1 frame) / (N - 1),
