@@ -1,0 +1,34 @@
+#!/bin/sh
+# demo_trace.sh - the demo trace `glovepup demo` loops: it is tools/demotrace.c's output,
+# it parses, and its @expect lines (every control family, hand mode, active leg, motion,
+# backward playback and arm-over-walk) hold with the default configuration.
+G=${GLOVEPUP:?}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+T=${TESTS_TMP:?}
+tool=$(dirname "$G")/tools/demotrace
+export GLOVEPUP_DATADIR="$top/data"
+if [ -x "$tool" ]; then
+	"$tool" > "$T/demo.trace"
+	if cmp -s "$T/demo.trace" "$top/data/demo.trace"; then
+		echo "ok - data/demo.trace is tools/demotrace.c's output"
+	else
+		echo "not ok - data/demo.trace differs from tools/demotrace.c's output (regenerate it)"
+	fi
+else
+	echo "ok - demo trace regeneration # SKIP $tool was not built"
+fi
+out=$("$G" test "$top/data/demo.trace" 2>&1)
+rc=$?
+if [ $rc -eq 0 ] && echo "$out" | grep -q ' 0 failed'; then
+	echo "ok - the demo reaches every mode and motion ($(echo "$out" | tail -n 1))"
+else
+	echo "not ok - the demo no longer reaches every mode and motion:"
+	echo "$out" | sed 's/^/    /'
+fi
+for m in step_right step_left step_back jump duck walk; do
+	if grep -q "^@expect .*motion=$m" "$top/data/demo.trace"; then
+		echo "ok - the demo expects motion $m"
+	else
+		echo "not ok - the demo does not expect motion $m"
+	fi
+done
