@@ -23,7 +23,8 @@
 #define TUI_MIN_COLS 80
 #define TUI_MIN_ROWS 24
 #define TUI_SIDE_COLS 44    /* the panel column on the right, at 80 columns */
-#define TUI_ELEVATION 0.0f  /* default orbit pitch: level (the grid is one ground line; {} tilts it) */
+/* default orbit pitch: level, the cheapest view to send (the grid is one ground line) */
+#define TUI_ELEVATION 0.0f
 #define TUI_GLOVE_ROWS 10
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160
