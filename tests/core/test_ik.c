@@ -446,6 +446,28 @@ test_wrist(void **state)
 	assert_true(fabsf(glm_quat_dot(q, d)) > 1.0f - 1e-5f);
 	assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
 	skel_free(&r.s);
+
+	/* a joint between mid and end (the hand between forearm and finger) keeps its local
+	 * rotation, and the end still gets the world rotation asked for */
+	rig_make(&r);
+	glm_quatv(r.lrot[HAND], 0.4f, (vec3){0, 1, 0});
+	skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+	{
+		versor id;
+
+		glm_quat_identity(id);
+		assert_int_equal(ik_two_bone_init(&job, &r.s, ARM, FOREARM, FINGER, IK_ARM,
+		    r.wrot, r.wpos, id), GP_OK);
+	}
+	job.wrist = IK_WRIST_WORLD;
+	glm_quatv(job.wrist_ws, -0.9f, (vec3){1, 0, 0});
+	glm_vec3_add(r.wpos[ARM], (vec3){-0.3f, -0.35f, 0.3f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+	assert_true(fabsf(glm_quat_dot(r.wrot[FINGER], job.wrist_ws)) > 1.0f - 1e-5f);
+	assert_true(glm_vec3_distance(r.wpos[FINGER], job.target) < 1e-3f);
+	assert_true(fabsf(glm_quat_dot(r.lrot[HAND], (versor){0.0f, sinf(0.2f), 0.0f,
+	    cosf(0.2f)})) > 1.0f - 1e-6f);
+	skel_free(&r.s);
 }
 
 static void
