@@ -317,18 +317,6 @@ p5_ypr_from_quat(const versor q, float ypr[3])
 	}
 }
 
-void
-p5_quat_from_ypr(const float ypr[3], versor q)
-{
-	versor qy, qx, qz, t;
-
-	glm_quatv(qy, ypr[0], (vec3){ 0, 1, 0 });
-	glm_quatv(qx, ypr[1], (vec3){ 1, 0, 0 });
-	glm_quatv(qz, ypr[2], (vec3){ 0, 0, 1 });
-	glm_quat_mul(qy, qx, t);
-	glm_quat_mul(t, qz, q);
-}
-
 static void
 pose_position_only(const struct p5_calib *c, const int *led, vec3 *p, int n,
     const versor q_hold, struct p5_pose *out)

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "core/map.h"
 #include "input/p5_pipe.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
@@ -383,7 +384,7 @@ test_ypr_convention(void **state)
 		versor q;
 		float ypr[3];
 
-		p5_quat_from_ypr(cases[i], q);
+		map_quat_from_ypr(cases[i], q);
 		sim_pose(&s, cases[i][0], cases[i][1], cases[i][2], 0, 0, 0);
 		/* the quaternion is the matrix Ry Rx Rz, column by column */
 		for (int ax = 0; ax < 3; ax++) {
