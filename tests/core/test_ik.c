@@ -238,6 +238,25 @@ static void
 test_one_way(void **state)
 {
 	(void)state;
+	/* arms: the elbow never bends backwards either, from rest or from a pose */
+	for (int ix = -4; ix <= 4; ix++)
+		for (int iy = -4; iy <= 4; iy++)
+			for (int iz = -4; iz <= 4; iz++) {
+				struct rig r;
+				struct ik_two_bone job;
+
+				rig_make(&r);
+				arm_job(&r, &job);
+				glm_quatv(r.lrot[ARM], 0.05f * (float)(ix + iy), (vec3){0, 0, 1});
+				skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+				job.target[0] = r.wpos[ARM][0] + 0.15f * (float)ix;
+				job.target[1] = r.wpos[ARM][1] + 0.15f * (float)iy;
+				job.target[2] = r.wpos[ARM][2] + 0.15f * (float)iz;
+				ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+				assert_true(all_finite(&r));
+				assert_true(bend_sign(&r, &job) <= 1e-5f);
+				skel_free(&r.s);
+			}
 	for (int backward = 0; backward < 2; backward++) {
 		for (int ix = -4; ix <= 4; ix++)
 			for (int iy = -6; iy <= 6; iy++)
@@ -427,6 +446,28 @@ test_wrist(void **state)
 	assert_true(fabsf(glm_quat_dot(q, d)) > 1.0f - 1e-5f);
 	assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
 	skel_free(&r.s);
+
+	/* a joint between mid and end (the hand between forearm and finger) keeps its local
+	 * rotation, and the end still gets the world rotation asked for */
+	rig_make(&r);
+	glm_quatv(r.lrot[HAND], 0.4f, (vec3){0, 1, 0});
+	skel_fk(&r.s, 0, r.lrot, r.lpos, r.wrot, r.wpos);
+	{
+		versor id;
+
+		glm_quat_identity(id);
+		assert_int_equal(ik_two_bone_init(&job, &r.s, ARM, FOREARM, FINGER, IK_ARM,
+		    r.wrot, r.wpos, id), GP_OK);
+	}
+	job.wrist = IK_WRIST_WORLD;
+	glm_quatv(job.wrist_ws, -0.9f, (vec3){1, 0, 0});
+	glm_vec3_add(r.wpos[ARM], (vec3){-0.3f, -0.35f, 0.3f}, job.target);
+	ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+	assert_true(fabsf(glm_quat_dot(r.wrot[FINGER], job.wrist_ws)) > 1.0f - 1e-5f);
+	assert_true(glm_vec3_distance(r.wpos[FINGER], job.target) < 1e-3f);
+	assert_true(fabsf(glm_quat_dot(r.lrot[HAND], (versor){0.0f, sinf(0.2f), 0.0f,
+	    cosf(0.2f)})) > 1.0f - 1e-6f);
+	skel_free(&r.s);
 }
 
 static void
@@ -492,6 +533,37 @@ test_degenerate(void **state)
 	skel_free(&r.s);
 }
 
+/* A target sweeping across the pole's line: the elbow swings over continuously (the
+ * fallback fades in), never flips from one side to the other in one step. */
+static void
+test_pole_crossing(void **state)
+{
+	vec3 prev;
+	float worst = 0.0f;
+
+	(void)state;
+	for (int i = 0; i <= 400; i++) {
+		struct rig r;
+		struct ik_two_bone job;
+		float x = -0.2f + 0.001f * (float)i;
+
+		rig_make(&r);
+		arm_job(&r, &job);
+		glm_vec3_add(r.wpos[ARM], (vec3){x, -0.3f, -0.3f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+		assert_true(all_finite(&r));
+		assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
+		if (i > 0) {
+			float j = glm_vec3_distance(prev, r.wpos[FOREARM]);
+
+			worst = j > worst ? j : worst;
+		}
+		glm_vec3_copy(r.wpos[FOREARM], prev);
+		skel_free(&r.s);
+	}
+	assert_true(worst < 0.03f);
+}
+
 /* ik_pose_fk + running every job gives the same pose as full FK + the jobs. */
 static void
 test_pose_fk(void **state)
@@ -548,6 +620,7 @@ main(void)
 		cmocka_unit_test(test_wrist),
 		cmocka_unit_test(test_degenerate),
 		cmocka_unit_test(test_pose_fk),
+		cmocka_unit_test(test_pole_crossing),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
