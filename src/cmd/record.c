@@ -20,6 +20,8 @@
 
 #include "cmd/cmd.h"
 #include "core/trace.h"
+#include "core/config.h"
+#include "input/p5_source.h"
 #include "input/source.h"
 #include "input/trace_source.h"
 
@@ -45,13 +47,14 @@ on_signal(int sig)
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup record -o FILE [--source p5|virtual|trace:TRACE] "
-	    "[--duration S] [--speed X]\n\n"
+	fprintf(f, "usage: glovepup record -o FILE [--source p5|trace:TRACE] "
+	    "[--duration S] [--speed X] [--config FILE]\n\n"
 	    "Record glove samples as a trace (glovepup-trace(5)) until interrupted.\n"
 	    "  -o, --output FILE    the trace to write ('-' for standard output)\n"
-	    "  -s, --source SRC     p5 (default), virtual, or trace:TRACE to re-record a trace\n"
+	    "  -s, --source SRC     p5 (default), or trace:TRACE to re-record a trace\n"
 	    "  -d, --duration S     stop after S seconds\n"
 	    "      --speed X        trace source only: play X times real time (0: at once)\n"
+	    "  -c, --config FILE    configuration (P5 filter settings) instead of the search\n"
 	    "  -h, --help           this text\n");
 }
 
@@ -109,20 +112,51 @@ emit_sample(void *ctx, const struct glove_sample *s, const char *raw)
 }
 
 static int
-open_source(struct glove_source *src, const char *spec, double speed)
+print_error(const struct gp_error *err)
+{
+	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 16];
+
+	gp_error_format(err, msg, sizeof(msg));
+	fprintf(stderr, "glovepup record: %s\n", msg);
+	return -1;
+}
+
+/* The P5 source with the 1-euro filter settings of the configuration in use. */
+static int
+open_p5(struct glove_source *src, const char *config_path)
+{
+	static struct gp_config cfg;
+	struct p5_options opt;
+	struct gp_error err;
+	char path[CFG_PATH_MAX];
+
+	config_defaults(&cfg);
+	if (config_find(config_path, path, sizeof(path)) != 0) {
+		cmd_warn("record", "%s: cannot read the configuration file", config_path);
+		return -1;
+	}
+	if (path[0] != '\0' && config_load(&cfg, path, &err) != 0)
+		return print_error(&err);
+	p5_options_default(&opt, &cfg);
+	if (p5_source_open_hid(src, &opt, &err) != 0)
+		return print_error(&err);
+	return 0;
+}
+
+static int
+open_source(struct glove_source *src, const char *spec, double speed, const char *config)
 {
 	struct gp_error err;
-	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 16];
 
 	if (strncmp(spec, "trace:", 6) == 0) {
 		if (trace_source_open(src, spec + 6, speed, 0, &err) == 0)
 			return 0;
-		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "%s\n", msg);
-		return -1;
+		return print_error(&err);
 	}
-	if (strcmp(spec, "p5") == 0 || strcmp(spec, "virtual") == 0) {
-		cmd_warn("record", "the %s source is not part of this build yet", spec);
+	if (strcmp(spec, "p5") == 0)
+		return open_p5(src, config);
+	if (strcmp(spec, "virtual") == 0) {
+		cmd_warn("record", "the virtual glove is driven from the TUI; record it there");
 		return -1;
 	}
 	cmd_warn("record", "unknown source '%s' (expected p5, virtual or trace:FILE)", spec);
@@ -219,21 +253,23 @@ cmd_record(int argc, char **argv)
 		{ "source", required_argument, NULL, 's' },
 		{ "duration", required_argument, NULL, 'd' },
 		{ "speed", required_argument, NULL, 'S' },
+		{ "config", required_argument, NULL, 'c' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
-	const char *out = NULL, *source = "p5";
+	const char *out = NULL, *source = "p5", *config = NULL;
 	double duration = 0, speed = 1;
 	struct glove_source src;
 	struct rec r;
 	int c;
 
-	while ((c = getopt_long(argc, argv, "o:s:d:h", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "o:s:d:c:h", opts, NULL)) != -1) {
 		char *end;
 
 		switch (c) {
 		case 'o': out = optarg; break;
 		case 's': source = optarg; break;
+		case 'c': config = optarg; break;
 		case 'd':
 		case 'S':
 			*(c == 'd' ? &duration : &speed) = strtod(optarg, &end);
@@ -254,7 +290,7 @@ cmd_record(int argc, char **argv)
 		usage(stderr);
 		return EXIT_USAGE;
 	}
-	if (open_source(&src, source, speed) != 0)
+	if (open_source(&src, source, speed, config) != 0)
 		return EXIT_USAGE;
 	memset(&r, 0, sizeof(r));
 	r.path = out;

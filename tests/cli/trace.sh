@@ -148,6 +148,14 @@ for sig in INT TERM HUP; do
 	    '[ $rc -eq 0 ] && [ "$n" -gt 20 ] && grep -q "stopped by a signal" "$T/err" && "$G" replay --headless --output none "$T/sig.trace"'
 done
 
+# the P5 source with no glove plugged in: a valid, empty recording
+if "$G" record -o "$T/p5.trace" --source p5 --duration 0.3 2> "$T/err"; then
+	check "record --source p5 without a glove leaves a valid trace" \
+	    '"$G" replay --headless --output none "$T/p5.trace" && sed -n 2p "$T/p5.trace" | grep -q "^@meta source=p5 "'
+else
+	ok "record --source p5 # SKIP the P5 source cannot open here: $(head -c 200 "$T/err")"
+fi
+
 "$G" record --source trace:traces/one-leg.trace > /dev/null 2>&1
 check "record without -o is a usage error" '[ $? -eq 2 ]'
 "$G" record -o "$T/x.trace" --source kinect > /dev/null 2>&1
