@@ -9,6 +9,14 @@
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
+	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
+	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
+	{ "live", cmd_live, "puppeteer with P5 gloves (the default command)" },
+	{ "p5", cmd_p5, "decode P5 glove reports from hex" },
+	{ "record", cmd_record, "record glove samples as a trace" },
+	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
+	{ "test", cmd_test, "check the @expect lines of traces" },
+	{ "virtual", cmd_virtual, "puppeteer from the keyboard and mouse, no gloves" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };
@@ -61,8 +69,12 @@ main(int argc, char **argv)
 	}
 	if (optind >= argc) {
 		/* @@DEFAULT-COMMAND@@ */
-		usage(stderr);
-		return EXIT_USAGE;
+		/* plain `glovepup` is live use (which falls back to the demo without gloves) */
+		static char live_name[] = "live";
+		char *live_argv[] = { live_name, NULL };
+
+		optind = 0;
+		return cmd_live(1, live_argv);
 	}
 	for (const struct cmd *cm = gp_commands; cm->name != NULL; cm++) {
 		if (strcmp(cm->name, argv[optind]) == 0) {

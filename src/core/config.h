@@ -30,11 +30,17 @@ struct cfg_motion {
 	float cancel;              /* seconds of the cancellation window */
 	int cyclic;                /* repeats while the condition holds */
 	int arms;                  /* a hand with its index bent may drive its arm over the clip */
+	char clip_base[CFG_PATH_MAX]; /* directory a relative clip is relative to: the directory
+	                            * of the file that set `clip`; "" = the data dir (built-in
+	                            * rows).  config_clip_path() joins them. */
 };
 
 struct gp_config {
 	struct cfg_box workspace[2];   /* per glove (0 left, 1 right), raw user frame */
-	/* range boxes, body frame: */
+	/* range boxes, body frame (origin on the floor under the pelvis): a hand's y is the
+	 * wrist's height above the floor; a foot's y is the foot's height above its planted
+	 * height, 0 = planted (negative targets clamp to the floor); the waist box's centre
+	 * is the rest waist point. */
 	struct cfg_box range_hand[2];  /* left_hand, right_hand */
 	struct cfg_box range_foot[2];  /* left_foot, right_foot */
 	struct cfg_box range_waist;
@@ -57,21 +63,38 @@ struct gp_config {
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	int nmotions;
 	struct cfg_motion motion[CFG_MAX_MOTIONS];
+	char motion_table[CFG_PATH_MAX]; /* the motion.table file read, "" = built-in Table 1 */
 	char source[CFG_PATH_MAX];     /* the file the values came from, or "built-in defaults" */
 };
+
+/* Flags of config_save_keys(). */
+#define CFG_SAVE_BACKUP 1  /* keep the previous file as PATH.bak (replacing an older one) */
 
 /* Built-in defaults (documented in glovepup.conf(5)). */
 void config_defaults(struct gp_config *c);
 
 /* Apply one `section.key = value` assignment; file/line name it in errors (which include a
  * "did you mean" suggestion for a near-miss key).  Used by the INI reader and by trace
- * `@config` lines. */
+ * `@config` lines.  Checks the value's own syntax and range only: cross-key invariants
+ * (boxes, bend_off < bend_on, motion rows complete) need config_validate() once every
+ * assignment is made.  `motion.table = FILE` reads FILE (relative to file's directory)
+ * at once, replacing the whole motion table; `motion.<name>.enabled = no` removes a row;
+ * a `motion.<name>.*` key of an unknown name appends a row (it then needs `when` and
+ * `clip`); `clip` records file's directory in clip_base.  file may be NULL.  On error
+ * *c may be partly changed (a motion table half read): discard it. */
 int config_set(struct gp_config *c, const char *key, const char *value, const char *file,
     int line, struct gp_error *err);
 
 /* Read an INI file on top of *c.  Unknown keys, malformed and out-of-range values are
- * errors naming the file, line and key. */
+ * errors naming the file, line and key.  Ends with config_validate().  *c is changed only
+ * on success (c->source then names the file). */
 int config_load(struct gp_config *c, const char *path, struct gp_error *err);
+
+/* The same from memory: text (NUL-terminated) is read as if it were the file `name`, which
+ * errors name and relative `motion.table` paths resolve against.  *c changes only on
+ * success. */
+int config_parse_string(struct gp_config *c, const char *text, const char *name,
+    struct gp_error *err);
 
 /* Check cross-key invariants (degenerate boxes, bend_off < bend_on, ...). */
 int config_validate(const struct gp_config *c, struct gp_error *err);
@@ -80,5 +103,34 @@ int config_validate(const struct gp_config *c, struct gp_error *err);
  * glovepup.conf (or ~/.config/...), else defaults.  Writes the chosen path into buf ("" for
  * defaults).  Returns 0, or an error when an explicit path cannot be read. */
 int config_find(const char *explicit_path, char *buf, size_t n);
+
+/* Where calibration is saved: explicit_path, else the XDG path above whether or not it
+ * exists.  GP_ENOENT when neither XDG_CONFIG_HOME nor HOME is set, GP_ELIMIT when n is too
+ * small. */
+int config_save_path(const char *explicit_path, char *buf, size_t n);
+
+/* Set keys[i] = values[i] (i < n) in the INI file at path, atomically: the new text goes
+ * to a temporary file in the same directory, is fsync'ed and renamed over path.  Lines
+ * naming those keys get the new value in place; keys not in the file are added at the end
+ * of their section (or in a new section at the end).  Everything else (comments, blank
+ * lines, other keys, inline comments, line endings) is kept byte for byte.  Creates the
+ * file and its directory when missing.  Symbolic links are followed (the target is
+ * replaced).  Every key and value is checked as config_set() would first; nothing is
+ * written on error.  flags: CFG_SAVE_BACKUP. */
+int config_save_keys(const char *path, const char *const *keys, const char *const *values,
+    int n, int flags, struct gp_error *err);
+
+/* The full effective configuration as INI text (angles in degrees), e.g. for
+ * `calibrate --show`.  Like snprintf: returns the length it needs, writes at most n bytes
+ * (NUL-terminated when n > 0). */
+int config_format(const struct gp_config *c, char *buf, size_t n);
+
+/* A motion's clip as a path to open: clip itself when absolute, else joined to clip_base,
+ * or to datadir when clip_base is "".  GP_ELIMIT when n is too small. */
+int config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+    size_t n);
+
+/* Every fixed key name (motion.<name>.* rows excepted), in file order; NULL past the end. */
+const char *config_key_name(int i);
 
 #endif
