@@ -14,7 +14,7 @@
 #include "input/virtual.h"
 #include "tui/tui_curses.h"
 
-static volatile sig_atomic_t got_stop, got_tstp, got_cont;
+static volatile sig_atomic_t got_stop, got_tstp, got_cont, got_winch;
 
 static void
 on_stop(int sig)
@@ -34,6 +34,13 @@ on_cont(int sig)
 {
 	(void)sig;
 	got_cont = 1;
+}
+
+static void
+on_winch(int sig)
+{
+	(void)sig;
+	got_winch = 1;
 }
 
 static void
@@ -193,6 +200,48 @@ init_colours(void)
 	init_pair(ST_MARK, COLOR_YELLOW, -1);
 }
 
+/* The size curses draws at is the real terminal's: its output is a memory file, which
+ * has none (so curses would take terminfo's 80x24). */
+static void
+sync_size(struct tui *T)
+{
+	int r, c;
+
+	if (term_size(&T->term, &r, &c) == 0)
+		resize_term(r, c);
+}
+
+/* newterm at the real terminal's size from the start (its set-up sequences, the scroll
+ * region among them, use it): curses reads LINES and COLUMNS for a non-terminal. */
+static SCREEN *
+open_at_size(struct tui *T)
+{
+	char *old[2], lines[16], cols[16];
+	const char *name[2] = { "LINES", "COLUMNS" };
+	SCREEN *scr;
+	int r, c;
+
+	if (term_size(&T->term, &r, &c) != 0)
+		return newterm(NULL, T->term.out, stdin);
+	snprintf(lines, sizeof lines, "%d", r);
+	snprintf(cols, sizeof cols, "%d", c);
+	for (int i = 0; i < 2; i++) {
+		old[i] = getenv(name[i]);
+		old[i] = old[i] != NULL ? strdup(old[i]) : NULL;
+	}
+	setenv("LINES", lines, 1);
+	setenv("COLUMNS", cols, 1);
+	scr = newterm(NULL, T->term.out, stdin);
+	for (int i = 0; i < 2; i++) {
+		if (old[i] != NULL)
+			setenv(name[i], old[i], 1);
+		else
+			unsetenv(name[i]);
+		free(old[i]);
+	}
+	return scr;
+}
+
 static int
 screen_open(struct tui *T, SCREEN **scr, int *saved_err)
 {
@@ -204,9 +253,14 @@ screen_open(struct tui *T, SCREEN **scr, int *saved_err)
 	utf8 = cs != NULL && strcmp(cs, "UTF-8") == 0;
 	T->ascii = T->o->ascii || !utf8;
 	set_escdelay(25);
-	*scr = newterm(NULL, stdout, stdin);
-	if (*scr == NULL)
+	if (term_open(&T->term) != 0)
 		return -1;
+	*scr = open_at_size(T);
+	if (*scr == NULL) {
+		term_close(&T->term);
+		return -1;
+	}
+	term_program_mode(&T->term);
 	/* diagnostics from any library go to --log (or nowhere) while the screen is up */
 	fflush(stderr);
 	*saved_err = dup(STDERR_FILENO);
@@ -219,9 +273,10 @@ screen_open(struct tui *T, SCREEN **scr, int *saved_err)
 		close(fd);
 	}
 	set_escdelay(25);
-	cbreak();
+	cbreak();  /* on the memory file these set curses' idea of the modes only */
 	noecho();
 	nonl();
+	sync_size(T);
 	keypad(stdscr, TRUE);
 	leaveok(stdscr, TRUE);
 	typeahead(-1);  /* never abandon a frame half-drawn because a key is pending */
@@ -234,14 +289,17 @@ screen_open(struct tui *T, SCREEN **scr, int *saved_err)
 		mouseinterval(0);
 	}
 	canvas_init(&T->cv, T->ascii ? CANVAS_ASCII : CANVAS_BRAILLE, 0, 0);
+	term_flush(&T->term);
 	return 0;
 }
 
 static void
-screen_close(SCREEN *scr, int saved_err)
+screen_close(struct tui *T, SCREEN *scr, int saved_err)
 {
 	endwin();
+	term_flush(&T->term);
 	delscreen(scr);
+	term_close(&T->term);
 	if (saved_err >= 0) {
 		dup2(saved_err, STDERR_FILENO);
 		close(saved_err);
@@ -258,6 +316,16 @@ resize(struct tui *T)
 	T->force = 1;
 }
 
+static void
+check_winch(struct tui *T)
+{
+	if (!got_winch)
+		return;
+	got_winch = 0;
+	sync_size(T);
+	resize(T);
+}
+
 /* Suspend on SIGTSTP: restore the terminal, stop with the default action, and on SIGCONT
  * come back with a full repaint. */
 static void
@@ -265,11 +333,15 @@ suspend(struct tui *T)
 {
 	got_tstp = 0;
 	endwin();
+	term_flush(&T->term);
+	term_shell_mode(&T->term);
 	set_handler(SIGTSTP, SIG_DFL);
 	raise(SIGTSTP);
 	set_handler(SIGTSTP, on_tstp);
 	got_cont = 0;
+	term_program_mode(&T->term);
 	refresh();
+	got_winch = 1;  /* the terminal may have been resized while we were stopped */
 	T->force = 1;
 }
 
@@ -325,12 +397,15 @@ check_end(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		T->ended = 1;
 }
 
+/* Compose, paint what changed, and send it: the frame's one write(2), or none. */
 static void
 maybe_paint(struct tui *T)
 {
+	check_winch(T);
 	tui_compose(T);
 	T->composed++;
 	tui_paint(T);
+	term_flush(&T->term);
 }
 
 static int
@@ -403,6 +478,14 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 	}
 }
 
+static void
+restore_handlers(void)
+{
+	set_handler(SIGTSTP, SIG_DFL);
+	set_handler(SIGCONT, SIG_DFL);
+	set_handler(SIGWINCH, SIG_DFL);
+}
+
 int
 tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s,
     struct glove_source *src)
@@ -431,25 +514,27 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 		skel_rest_positions(T->skel, T->pose.wpos);
 		T->pose.n = T->skel->n;
 	}
-	got_stop = got_tstp = got_cont = 0;
-	if (screen_open(T, &scr, &saved_err) != 0) {
-		free(T);
-		return EXIT_FAILURE;
-	}
+	got_stop = got_tstp = got_cont = got_winch = 0;
+	/* ours before newterm: curses then installs none of its own */
 	set_handler(SIGINT, on_stop);
 	set_handler(SIGTERM, on_stop);
 	set_handler(SIGHUP, on_stop);
 	set_handler(SIGTSTP, on_tstp);
 	set_handler(SIGCONT, on_cont);
+	set_handler(SIGWINCH, on_winch);
+	if (screen_open(T, &scr, &saved_err) != 0) {
+		restore_handlers();
+		free(T);
+		return EXIT_FAILURE;
+	}
 	resize(T);
 	T->src->poll(T->src, 0.0, on_sample, T);
 	if (o->no_clock)
 		run_no_clock(T, m, s);
 	else
 		run_clock(T, m, s);
-	screen_close(scr, saved_err);
-	set_handler(SIGTSTP, SIG_DFL);
-	set_handler(SIGCONT, SIG_DFL);
+	screen_close(T, scr, saved_err);
+	restore_handlers();
 	if (o->log != NULL) {
 		if (got_stop)
 			fprintf(o->log, "%s: stopped by signal %d\n", o->cmd, (int)got_stop);

@@ -18,6 +18,7 @@
 #include "tui/canvas.h"
 #include "tui/figure.h"
 #include "tui/proj.h"
+#include "tui/term.h"
 #include "tui/tui.h"
 
 #define TUI_MIN_COLS 80
@@ -57,6 +58,7 @@ struct tui_layout {
 
 struct tui {
 	const struct tui_opts *o;
+	struct tui_term term;  /* the real terminal; curses writes to term.out */
 	const struct ctl_model *model;
 	const struct gp_config *cfg;
 	const struct skel *skel;
