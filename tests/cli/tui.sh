@@ -204,3 +204,39 @@ check "one truth: the TUI and headless replay agree on every frame ($(wc -l < "$
     cmp "$T/h.txt" "$T/d.txt"
 check "one truth: the frame times agree" sh -c "cut -d' ' -f2 '$T/dump.txt' | awk '{printf \"%g\\n\", \$1}' > '$T/dt' &&
     sed 's/^{\"t\":\([0-9.]*\),.*/\1/' '$T/headless.jsonl' | awk '{printf \"%g\\n\", \$1}' > '$T/ht' && cmp '$T/dt' '$T/ht'"
+
+# --- over SSH: at most one write(2) to the terminal per frame, none when nothing changed --
+# strace counts the write calls to fd 1 (the pane's terminal); the program's log says how
+# many frames it painted.  Set-up and teardown are one write each.
+if ! command -v strace >/dev/null 2>&1; then
+	echo "ok - one write per frame # SKIP strace is not installed"
+	exit 0
+fi
+awk 'BEGIN { print "glovepup-trace 1"
+	for (k = 1; k <= 600; k++) { t = k / 60
+		printf "%.4f L 0.000 0.050 %.4f 0 0 0 0 0 0 0 0\n", t, -0.65 + (t < 0.85 ? 0.17 * t / 0.85 : 0.17)
+		printf "%.4f R 0.000 0.050 %.4f 0 0 0 0 0 0 0 0\n", t, -0.65 + (t < 0.85 ? 0.17 * t / 0.85 : 0.17) } }' \
+    > "$T/walk.trace"
+writes_case() { # name, then glovepup arguments; leaves "writes painted" in $T/NAME.n
+	n=$1; shift
+	rm -f "$T/rc" "$T/$n.st" "$T/$n.log"
+	tmux kill-session -t "$S" 2>/dev/null
+	tmux new-session -d -s "$S" -x 80 -y 24 \
+	    "env LANG=C.UTF-8 LC_ALL=C.UTF-8 TERM=xterm-256color strace -f -e trace=write -o '$T/$n.st' '$G' $* --no-clock --frames 120 --log '$T/$n.log'; echo \$? > $T/rc; sleep 60"
+	exited
+	w=$(grep -c 'write(1,' "$T/$n.st" 2>/dev/null)
+	p=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$T/$n.log" 2>/dev/null)
+	echo "${w:-x} ${p:-x}" > "$T/$n.n"
+}
+writes_case moving replay "'$T/walk.trace'"
+read w p < "$T/moving.n"
+check "a moving figure: $p frames painted" [ "$p" != x ] && [ "$p" -ge 60 ]
+check "a moving figure: at most one write per painted frame ($w writes, $p frames + set-up and exit)" \
+    [ "$w" != x ] && [ "$w" -le $((p + 2)) ]
+writes_case still virtual
+read w p < "$T/still.n"
+# untouched, only the rate readout changes: at t = 1 s and 2 s of the 2 s run
+check "a still screen: 120 frames, $p painted (the first, and the rate each second)" \
+    [ "$p" != x ] && [ "$p" -le 3 ]
+check "a still screen: nothing sent for unchanged frames ($w writes for $p painted + 2)" \
+    [ "$w" != x ] && [ "$w" -le $((p + 2)) ]
