@@ -78,7 +78,7 @@ if ! command -v valgrind >/dev/null 2>&1; then
 	echo "callgrind: SKIP (valgrind is not installed)"
 	exit $status
 fi
-echo "== render instructions per composed frame (callgrind: tui_compose + tui_paint)"
+echo "== render instructions per composed frame (callgrind: tui_compose + tui_paint + term_flush)"
 for c in figure demo; do
 	case $c in
 	figure) args="replay '$tmp/walk.trace'" ;;
@@ -86,7 +86,7 @@ for c in figure demo; do
 	esac
 	script -q -e -c "stty cols 80 rows 24; valgrind --tool=callgrind \
 	    --callgrind-out-file='$tmp/cg.$c' --toggle-collect=tui_compose \
-	    --toggle-collect=tui_paint '$G' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
+	    --toggle-collect=tui_paint --toggle-collect=term_flush '$G' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
 	    --log-out /dev/null </dev/null >/dev/null 2>&1
 	ir=$(sed -n 's/^totals: *\([0-9]*\).*/\1/p' "$tmp/cg.$c" 2>/dev/null | head -n 1)
 	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/cg.$c.log" 2>/dev/null)
