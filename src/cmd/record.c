@@ -5,7 +5,8 @@
  * buffer), so a kill, a crash or a dropped SSH session loses nothing written so far.  A
  * failed or short write (a full disk) truncates the file back to the end of the last
  * complete line, then stops with an error.  SIGINT, SIGTERM and SIGHUP end the recording
- * cleanly. */
+ * cleanly.  The virtual glove is played in the terminal UI, which hands every sample it
+ * emits to the same writer. */
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -24,6 +25,8 @@
 #include "input/p5_source.h"
 #include "input/source.h"
 #include "input/trace_source.h"
+#include "tui/session.h"
+#include "tui/tui.h"
 
 static volatile sig_atomic_t stop_signal;
 
@@ -36,6 +39,7 @@ struct rec {
 	long nsamples;
 	long nskipped;        /* samples with non-finite values */
 	double last_t;
+	double duration;      /* the virtual glove: stop at this sample time (0: never) */
 };
 
 static void
@@ -47,11 +51,12 @@ on_signal(int sig)
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup record -o FILE [--source p5|trace:TRACE] "
+	fprintf(f, "usage: glovepup record -o FILE [--source p5|virtual|trace:TRACE] "
 	    "[--duration S] [--speed X] [--config FILE]\n\n"
 	    "Record glove samples as a trace (glovepup-trace(5)) until interrupted.\n"
 	    "  -o, --output FILE    the trace to write ('-' for standard output)\n"
-	    "  -s, --source SRC     p5 (default), or trace:TRACE to re-record a trace\n"
+	    "  -s, --source SRC     p5 (default); virtual: play the virtual glove in the\n"
+	    "                       terminal and record it; trace:TRACE to re-record a trace\n"
 	    "  -d, --duration S     stop after S seconds\n"
 	    "      --speed X        trace source only: play X times real time (0: at once)\n"
 	    "  -c, --config FILE    configuration (P5 filter settings) instead of the search\n"
@@ -155,10 +160,6 @@ open_source(struct glove_source *src, const char *spec, double speed, const char
 	}
 	if (strcmp(spec, "p5") == 0)
 		return open_p5(src, config);
-	if (strcmp(spec, "virtual") == 0) {
-		cmd_warn("record", "the virtual glove is driven from the TUI; record it there");
-		return -1;
-	}
 	cmd_warn("record", "unknown source '%s' (expected p5, virtual or trace:FILE)", spec);
 	return -1;
 }
@@ -226,6 +227,60 @@ record_loop(struct rec *r, struct glove_source *src, double duration)
 	}
 }
 
+static int finish(struct rec *r, int out_is_stdout);
+
+/* The terminal UI's tap: each virtual-glove sample to the file; non-zero ends the session
+ * (a write failed, or the duration is reached). */
+static int
+tap_sample(void *ctx, const struct glove_sample *s, const char *raw)
+{
+	struct rec *r = ctx;
+
+	if (r->duration > 0 && s->t > r->duration)
+		return 1;
+	emit_sample(r, s, raw);
+	return r->failed != 0;
+}
+
+/* `record --source virtual`: the virtual glove's terminal UI, recording as it plays.  The
+ * UI's own handlers turn SIGINT, SIGTERM and SIGHUP into a clean stop, after which the file
+ * is closed here as for any source. */
+static int
+record_virtual(struct rec *r, const char *config)
+{
+	struct session_args a = { .cmd = "record", .source = SESSION_VIRTUAL, .fps = 30,
+		.config = config, .tap = tap_sample, .tap_ctx = r,
+		.note = "recording the virtual glove: q stops" };
+	char why[160];
+	int rc;
+
+	if (strcmp(r->path, "-") == 0) {
+		cmd_warn("record", "the virtual glove needs the terminal: -o - is not possible");
+		return EXIT_USAGE;
+	}
+	if (!tui_can_run(why, sizeof(why))) {
+		cmd_warn("record", "%s", why);
+		return EXIT_USAGE;
+	}
+	r->kind = "virtual";
+	r->fd = open(r->path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+	if (r->fd < 0) {
+		cmd_warn("record", "%s: %s", r->path, strerror(errno));
+		return EXIT_FAIL;
+	}
+	install_signals();
+	if (write_header(r) != 0)
+		return finish(r, 0);
+	rc = session_run(&a);
+	if (rc == EXIT_USAGE) {
+		/* the session refused before the screen opened (it said why): no recording */
+		close(r->fd);
+		unlink(r->path);
+		return rc;
+	}
+	return finish(r, 0);
+}
+
 static int
 finish(struct rec *r, int out_is_stdout)
 {
@@ -290,10 +345,14 @@ cmd_record(int argc, char **argv)
 		usage(stderr);
 		return EXIT_USAGE;
 	}
-	if (open_source(&src, source, speed, config) != 0)
-		return EXIT_USAGE;
 	memset(&r, 0, sizeof(r));
 	r.path = out;
+	if (strcmp(source, "virtual") == 0) {
+		r.duration = duration;
+		return record_virtual(&r, config);
+	}
+	if (open_source(&src, source, speed, config) != 0)
+		return EXIT_USAGE;
 	r.kind = src.kind;
 	r.fd = strcmp(out, "-") == 0 ? STDOUT_FILENO :
 	    open(out, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);

@@ -109,7 +109,8 @@ on_sample(void *ctx, const struct glove_sample *s, const char *raw)
 	struct tui *T = ctx;
 	int i = s->side == GLOVE_R ? 1 : 0;
 
-	(void)raw;
+	if (T->o->tap != NULL && !T->quit && T->o->tap(T->o->tap_ctx, s, raw) != 0)
+		T->quit = 1;
 	T->glove[i] = *s;
 	for (int k = 0; k < 3; k++)
 		T->glove[i].pos[k] += T->offset[i][k];
@@ -426,7 +427,7 @@ read_keys(struct tui *T, int wait_ms, const struct ctl_model *m, struct ctl_stat
 static void
 run_no_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 {
-	while (!got_stop && !T->ended && (T->o->frames <= 0 || T->composed < T->o->frames)) {
+	while (!got_stop && !T->quit && !T->ended && (T->o->frames <= 0 || T->composed < T->o->frames)) {
 		if (read_keys(T, 0, m, s))
 			return;
 		if (!T->paused)
@@ -441,7 +442,7 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 {
 	double frame_s = 1.0 / T->o->fps, last = now_s(), next_paint = last, acc = 0.0;
 
-	while (!got_stop) {
+	while (!got_stop && !T->quit) {
 		double t = now_s();
 		int wait = (int)((next_paint - t) * 1000.0);
 

@@ -4,11 +4,15 @@
 #ifndef GP_TUI_SESSION_H
 #define GP_TUI_SESSION_H
 
+struct glove_sample;
+
 enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5 };
 
 struct session_args {
 	const char *cmd;          /* subcommand name for messages */
-	int source;               /* enum session_source */
+	int source;               /* struct glove_sample;
+
+enum session_source */
 	const char *trace;        /* SESSION_TRACE: the file */
 	const char *config;       /* --config FILE or NULL */
 	int ascii, fps, loop, paused, no_clock;
@@ -16,6 +20,9 @@ struct session_args {
 	const char *log;          /* --log FILE or NULL */
 	const char *dump;         /* hidden --dump-state FILE or NULL */
 	const char *note;         /* first status message or NULL */
+	/* every sample the source emits (tui_opts.tap), or NULL */
+	int (*tap)(void *ctx, const struct glove_sample *s, const char *raw);
+	void *tap_ctx;
 };
 
 /* Parse the options every interactive command takes (argv[0] is the subcommand):

@@ -32,6 +32,10 @@ struct tui_opts {
 	FILE *log;            /* diagnostics, or NULL to drop them; never the screen */
 	FILE *dump;           /* hidden --dump-state: one line per stepped frame, or NULL */
 	struct virtual_glove *vg;  /* TUI_VIRTUAL: the glove the keys and mouse move */
+	/* every sample the source emits, as emitted (before recentring), or NULL; a non-zero
+	 * return ends the session (record: the trace could not be written) */
+	int (*tap)(void *ctx, const struct glove_sample *s, const char *raw);
+	void *tap_ctx;
 	/* replay: reopen the source at t = 0; returns 0 or a negative gp_code */
 	int (*restart)(void *ctx, struct glove_source **src);
 	void *ctx;

@@ -72,6 +72,7 @@ struct tui {
 	long frame;           /* ctl steps done */
 	double dt;
 	int ended;            /* replay reached the end (and does not loop) */
+	int quit;             /* the tap asked to stop */
 	struct glove_sample glove[2];
 	int have[2];
 	int count[2];         /* samples in the current rate window */
