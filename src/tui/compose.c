@@ -311,11 +311,16 @@ overlaps(const struct tui_run *r, const struct span *sp, int n)
 	return 0;
 }
 
+/* A run whose text is printable ASCII (nearly all) goes in as ready-made cells: waddnstr
+ * decodes each byte as a multibyte character, a few hundred instructions a cell.  Anything
+ * else (a UTF-8 file name in the status line) takes the decoding path. */
 static void
 paint_run(const struct tui *T, const struct tui_run *r)
 {
+	chtype cells[TUI_RUN_MAX];
 	char buf[TUI_RUN_MAX];
-	int w = r->w, n = (int)strlen(r->s);
+	int w = r->w, n = (int)strlen(r->s), ascii = 1;
+	attr_t a;
 
 	if (r->y >= T->L.rows || r->x >= T->L.cols)
 		return;
@@ -325,11 +330,22 @@ paint_run(const struct tui *T, const struct tui_run *r)
 		w = T->L.cols - r->x;
 	if (w <= 0)
 		return;
+	a = style_attr(T, r->style);
 	/* pad with spaces to the run's width: that erases what a longer text left there */
+	for (int i = 0; i < w; i++) {
+		unsigned char c = i < n ? (unsigned char)r->s[i] : ' ';
+
+		ascii &= c >= 0x20 && c < 0x7f;
+		cells[i] = (chtype)c | a;
+	}
+	if (ascii) {
+		mvaddchnstr(r->y, r->x, cells, w);
+		return;
+	}
 	memcpy(buf, r->s, (size_t)(n < w ? n : w));
 	if (n < w)
 		memset(buf + n, ' ', (size_t)(w - n));
-	attrset(style_attr(T, r->style));
+	attrset(a);
 	mvaddnstr(r->y, r->x, buf, w);
 }
 
