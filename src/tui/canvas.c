@@ -125,6 +125,74 @@ plot(struct canvas *c, int x, int y, int ink, char ch)
 	return 1;
 }
 
+/* A line with both ends on the canvas: every dot Bresenham visits is on it (the canvas is
+ * convex), so no dot needs a bounds check, and the lit box is the ends' box. */
+static void
+line_inside(struct canvas *c, int x0, int y0, int x1, int y1, int ink, char ch)
+{
+	int dx = abs(x1 - x0), dy = -abs(y1 - y0), sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+	int err = dx + dy;
+	uint8_t in = (uint8_t)ink;
+
+	for (;;) {
+		if (c->mode == CANVAS_BRAILLE) {
+			c->bits[y0 >> 2][x0 >> 1] |= braille_bit[y0 & 3][x0 & 1];
+			c->ink[y0 >> 2][x0 >> 1] = in;
+		} else {
+			c->glyph[y0][x0] = ch;
+			c->ink[y0][x0] = in;
+		}
+		if (x0 == x1 && y0 == y1)
+			break;
+		int e2 = 2 * err;
+
+		if (e2 >= dy) {
+			err += dy;
+			x0 += sx;
+		}
+		if (e2 <= dx) {
+			err += dx;
+			y0 += sy;
+		}
+	}
+}
+
+/* A horizontal line visits every x between its ends (Bresenham with dy = 0), so only the
+ * part over the canvas is drawn: the ground grid seen level runs far past both edges. */
+static int
+line_row(struct canvas *c, int xa, int xb, int y, int ink, char ch)
+{
+	int lo = xa < xb ? xa : xb, hi = xa < xb ? xb : xa;
+
+	if (y < 0 || y >= c->dh || hi < 0 || lo >= c->dw)
+		return 0;
+	lo = lo < 0 ? 0 : lo;
+	hi = hi >= c->dw ? c->dw - 1 : hi;
+	if (c->mode == CANVAS_BRAILLE) {
+		uint8_t *bits = c->bits[y >> 2], *inks = c->ink[y >> 2];
+		const uint8_t *bit = braille_bit[y & 3];
+
+		for (int x = lo; x <= hi; x++) {
+			bits[x >> 1] |= bit[x & 1];
+			inks[x >> 1] = (uint8_t)ink;
+		}
+		grow_box(c, lo >> 1, y >> 2);
+		grow_box(c, hi >> 1, y >> 2);
+	} else {
+		memset(&c->glyph[y][lo], ch, (size_t)(hi - lo + 1));
+		memset(&c->ink[y][lo], ink, (size_t)(hi - lo + 1));
+		grow_box(c, lo, y);
+		grow_box(c, hi, y);
+	}
+	return 1;
+}
+
+static int
+inside(const struct canvas *c, int x, int y)
+{
+	return (unsigned)x < (unsigned)c->dw && (unsigned)y < (unsigned)c->dh;
+}
+
 void
 canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink)
 {
@@ -133,11 +201,23 @@ canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink)
 	char ch;
 
 	x0 = clampi(x0), y0 = clampi(y0), x1 = clampi(x1), y1 = clampi(y1);
+	ch = (x0 == x1 && y0 == y1) ? 'o' : slope_glyph(x1 - x0, y1 - y0);
+	if (y0 == y1) {
+		line_row(c, x0, x1, y0, ink, ch);
+		return;
+	}
+	if (inside(c, x0, y0) && inside(c, x1, y1)) {
+		int sh = c->mode == CANVAS_BRAILLE;
+
+		line_inside(c, x0, y0, x1, y1, ink, ch);
+		grow_box(c, (x0 < x1 ? x0 : x1) >> sh, (y0 < y1 ? y0 : y1) >> (2 * sh));
+		grow_box(c, (x0 > x1 ? x0 : x1) >> sh, (y0 > y1 ? y0 : y1) >> (2 * sh));
+		return;
+	}
 	dx = abs(x1 - x0);
 	dy = -abs(y1 - y0);
 	sx = x0 < x1 ? 1 : -1;
 	sy = y0 < y1 ? 1 : -1;
-	ch = (dx == 0 && dy == 0) ? 'o' : slope_glyph(x1 - x0, y1 - y0);
 	err = dx + dy;
 	for (;;) {
 		if (plot(c, x0, y0, ink, ch)) {
