@@ -22,16 +22,165 @@ new_run(struct tui *T, int y, int x, int w, int style)
 	return r;
 }
 
+/* The formats the panels use, without printf: %s %c %d %ld %f with the '-' flag, a width
+ * and a precision.  Output is byte for byte what vsnprintf gives (test_compose.c checks).
+ * Returns 0 when the format needs more than this, or a number lies within a hair of a
+ * rounding tie or is huge or not finite: the caller then uses vsnprintf, which rounds the
+ * exact binary value. */
+struct outbuf { char *p, *end; };
+
+static void
+out_put(struct outbuf *o, const char *s, size_t n, int width, int left)
+{
+	int pad = width > (int)n ? width - (int)n : 0;
+
+	for (; !left && pad > 0 && o->p < o->end; pad--)
+		*o->p++ = ' ';
+	if (n > (size_t)(o->end - o->p))
+		n = (size_t)(o->end - o->p);
+	memcpy(o->p, s, n);
+	o->p += n;
+	for (; left && pad > 0 && o->p < o->end; pad--)
+		*o->p++ = ' ';
+}
+
+/* Digits of |v| rounded to prec decimals into d (reversed); returns the count, or 0 when
+ * printf must decide (a near tie, a huge value, not finite).  Below 1e9 the product's
+ * rounding error is under 1e-7, so away from a tie the nearest integer is printf's. */
+static int
+fixed_digits(char *d, double v, int prec)
+{
+	static const double scale[4] = { 1.0, 10.0, 100.0, 1000.0 };
+	double a = fabs(v) * scale[prec], fl, fr;
+	long q;
+	int n = 0;
+
+	if (!(a < 1e9))
+		return 0;
+	fl = floor(a);
+	fr = a - fl;
+	if (fabs(fr - 0.5) < 1e-6)
+		return 0;
+	q = (long)fl + (fr > 0.5);
+	for (int i = 0; i < prec; i++, q /= 10)
+		d[n++] = (char)('0' + q % 10);
+	if (prec > 0)
+		d[n++] = '.';
+	do
+		d[n++] = (char)('0' + q % 10);
+	while ((q /= 10) > 0);
+	return n;
+}
+
+static int
+out_double(struct outbuf *o, double v, int width, int prec, int left)
+{
+	char d[40], t[40];
+	int n = prec <= 3 ? fixed_digits(d, v, prec) : 0, k = 0;
+
+	if (n == 0)
+		return 0;
+	if (signbit(v))
+		t[k++] = '-';  /* printf keeps the sign of a negative that rounds to zero */
+	while (n > 0)
+		t[k++] = d[--n];
+	out_put(o, t, (size_t)k, width, left);
+	return 1;
+}
+
+static void
+out_long(struct outbuf *o, long v, int width, int left)
+{
+	char t[24];
+	unsigned long u = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
+	int n = sizeof t;
+
+	do
+		t[--n] = (char)('0' + u % 10);
+	while ((u /= 10) > 0);
+	if (v < 0)
+		t[--n] = '-';
+	out_put(o, t + n, sizeof t - (size_t)n, width, left);
+}
+
+static int
+read_int(const char **f)
+{
+	int v = 0;
+
+	while (**f >= '0' && **f <= '9')
+		v = v * 10 + (*(*f)++ - '0');
+	return v;
+}
+
+static int
+format_run(char *buf, size_t size, const char *f, va_list ap)
+{
+	struct outbuf o = { buf, buf + size - 1 };
+
+	for (; *f != '\0'; f++) {
+		int left = 0, width, prec = -1, lng = 0;
+
+		if (*f != '%') {
+			if (o.p < o.end)
+				*o.p++ = *f;
+			continue;
+		}
+		if (*++f == '-')
+			left = 1, f++;
+		width = read_int(&f);
+		if (*f == '.')
+			f++, prec = read_int(&f);
+		if (*f == 'l')
+			lng = 1, f++;
+		switch (*f) {
+		case 's': {
+			const char *a = va_arg(ap, const char *);
+			size_t n = strlen(a);
+
+			out_put(&o, a, prec >= 0 && (size_t)prec < n ? (size_t)prec : n, width, left);
+			break;
+		}
+		case 'c': {
+			char ch = (char)va_arg(ap, int);
+
+			out_put(&o, &ch, 1, width, left);
+			break;
+		}
+		case 'd':
+			if (prec >= 0)
+				return 0;
+			out_long(&o, lng ? va_arg(ap, long) : va_arg(ap, int), width, left);
+			break;
+		case 'f':
+			if (!out_double(&o, va_arg(ap, double), width, prec < 0 ? 6 : prec, left))
+				return 0;
+			break;
+		case '%':
+			if (o.p < o.end)
+				*o.p++ = '%';
+			break;
+		default:
+			return 0;
+		}
+	}
+	*o.p = '\0';
+	return 1;
+}
+
 void
 tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
 {
 	struct tui_run *r = new_run(T, y, x, w, style);
-	va_list ap;
+	va_list ap, aq;
 
 	if (r == NULL)
 		return;
 	va_start(ap, fmt);
-	vsnprintf(r->s, sizeof r->s, fmt, ap);
+	va_copy(aq, ap);
+	if (!format_run(r->s, sizeof r->s, fmt, ap))
+		vsnprintf(r->s, sizeof r->s, fmt, aq);
+	va_end(aq);
 	va_end(ap);
 }
 

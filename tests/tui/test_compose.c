@@ -47,6 +47,55 @@ test_fmt_num(void **state)
 	}
 }
 
+/* tui_text's own formatter against vsnprintf: every format the panels use, and the values
+ * where a hand-made one goes wrong (ties, negative zero, huge, not finite). */
+#define CHECK_TEXT(...) do { \
+	char want_[512]; \
+	snprintf(want_, sizeof want_, __VA_ARGS__); \
+	want_[TUI_RUN_MAX - 1] = '\0'; /* a run holds TUI_RUN_MAX - 1 bytes */ \
+	T.nruns = 0; \
+	tui_text(&T, 0, 0, 0, ST_NORMAL, __VA_ARGS__); \
+	assert_int_equal(T.nruns, 1); \
+	assert_string_equal(T.runs[0].s, want_); \
+} while (0)
+
+static void
+test_text_like_printf(void **state)
+{
+	static struct tui T;
+	static const double vals[] = { 0.0, -0.0, 0.125, 0.375, 2.675, 1.005, -0.001, -0.004,
+		0.005, 0.015, 0.045, 9.995, 99.5, 0.5, 1.5, 2.5, -2.5, 123.456, -57.3, 1e6, 1e12,
+		-1e300, 1e-300, 59.99999, 60.0, 0.1 + 0.2 };
+	char long_s[300];
+
+	(void)state;
+	T.runs = T.run_buf[0];
+	for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
+		double v = vals[i];
+
+		CHECK_TEXT("%4.2f", v);
+		CHECK_TEXT("%3.0f Hz", v);
+		CHECK_TEXT("%5.2f s", v);
+		CHECK_TEXT("t %.2f/%.1f s", v, -v);
+		CHECK_TEXT("%.3f", v);
+		CHECK_TEXT("%-8.1f|", v);
+	}
+	CHECK_TEXT("%4.2f %4.2f", NAN, INFINITY);
+	CHECK_TEXT("%3.0f", -INFINITY);
+	for (int i = -3000; i <= 3000; i++)
+		CHECK_TEXT("%4.2f %3.0f %.1f %.3f", i / 400.0, i / 8.0, i / 20.0, i / 1000.0);
+	CHECK_TEXT("MODE %-8s  active leg %c", "waist", 'L');
+	CHECK_TEXT("%.18s  %s%s", "a-very-long-trace-file-name.trace", "", "x");
+	CHECK_TEXT("%c %-4s %s|%-3s|", 'R', "arm", "glove absent", "toolong");
+	CHECK_TEXT("frame %ld %d %5d %-5d|", 123456789L, -42, 7, -7);
+	CHECK_TEXT("100%% %s", "done");
+	CHECK_TEXT("%+d %05.1f % d", 5, 2.5, 3);  /* flags it leaves to vsnprintf */
+	memset(long_s, 'x', sizeof long_s - 1);
+	long_s[sizeof long_s - 1] = '\0';
+	CHECK_TEXT("%s tail", long_s);          /* cut at the run's size, as vsnprintf does */
+	CHECK_TEXT("%-200s|", "pad");
+}
+
 static void
 test_layout(void **state)
 {
@@ -80,6 +129,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_fmt_num),
+		cmocka_unit_test(test_text_like_printf),
 		cmocka_unit_test(test_layout),
 	};
 
