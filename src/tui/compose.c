@@ -168,6 +168,18 @@ format_run(char *buf, size_t size, const char *f, va_list ap)
 	return 1;
 }
 
+/* Length and whether every byte is printable ASCII, once, for the painter. */
+static void
+finish_run(struct tui_run *r)
+{
+	int n = 0, ascii = 1;
+
+	for (; r->s[n] != '\0'; n++)
+		ascii &= (unsigned char)r->s[n] >= 0x20 && (unsigned char)r->s[n] < 0x7f;
+	r->len = (short)n;
+	r->ascii = (unsigned char)ascii;
+}
+
 void
 tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
 {
@@ -182,6 +194,7 @@ tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
 		vsnprintf(r->s, sizeof r->s, fmt, aq);
 	va_end(aq);
 	va_end(ap);
+	finish_run(r);
 }
 
 void
@@ -189,8 +202,11 @@ tui_char(struct tui *T, int y, int x, int style, char ch)
 {
 	struct tui_run *r = new_run(T, y, x, 1, style);
 
-	if (r != NULL)
+	if (r != NULL) {
 		r->s[0] = ch, r->s[1] = '\0';
+		r->len = ch != '\0';
+		r->ascii = (unsigned char)ch >= 0x20 && (unsigned char)ch < 0x7f;
+	}
 }
 
 void
@@ -205,6 +221,7 @@ tui_str(struct tui *T, int y, int x, int w, int style, const char *s)
 		n = sizeof r->s - 1;
 	memcpy(r->s, s, n);
 	r->s[n] = '\0';
+	finish_run(r);
 }
 
 /* Right-align v with dec decimals and a sign in width characters at p; returns the end.
@@ -412,83 +429,191 @@ paint_figure(struct tui *T, unsigned char *rows)
 	return any;
 }
 
-static int
-run_same(const struct tui_run *a, const struct tui_run *b)
-{
-	return a->y == b->y && a->x == b->x && a->w == b->w && a->style == b->style &&
-	    strcmp(a->s, b->s) == 0;
-}
-
-/* Which runs to repaint: those that changed since the last paint, and every run that
- * shares cells with a changed or vanished one (runs overlay others: a marker on a box
- * line), repainted in order so the overlay stays on top.  Repainting only these keeps the
- * curses calls, and doupdate's comparisons, proportional to what changed. */
+/* The painter repaints cells, not runs.  A span is a stretch of one screen row whose
+ * content may differ from what is shown: the cells where a run changed (only those, when
+ * it kept its place, width and style), the whole old and new places of a run that moved,
+ * appeared or vanished, and the figure rows the figure repainted.  Inside the spans every
+ * run is repainted in list order, so an overlay (a marker on a box line) stays on top;
+ * outside them every run shows what it showed, and nothing is sent.  Repainting only these
+ * keeps the curses calls, and doupdate's comparisons, proportional to what changed. */
 struct span { short y, x0, x1; };
 
-static int
-run_end(const struct tui_run *r)
-{
-	int w = r->w > 0 ? r->w : (int)strlen(r->s);
+#define TUI_SPAN_ROWS 512   /* rows with a span index; a taller screen scans every span */
+#define TUI_MAX_SPANS (3 * TUI_MAX_RUNS + CANVAS_MAX_ROWS)
 
-	return r->x + (w > 0 ? w : 1) - 1;
+struct spans {
+	int n, rows;          /* rows indexed: the screen's, at most TUI_SPAN_ROWS */
+	struct span sp[TUI_MAX_SPANS];
+	short first[TUI_SPAN_ROWS + 1];  /* spans of row y: sorted[first[y] .. first[y + 1]) */
+	short sorted[TUI_MAX_SPANS];
+	unsigned char whole[TUI_MAX_RUNS]; /* this run's whole place is already a span */
+};
+
+static int
+run_width(const struct tui_run *r)
+{
+	int w = r->w > 0 ? r->w : r->len;
+
+	return w > 0 ? w : 1;
+}
+
+static void
+add_span(struct spans *S, int y, int x0, int x1)
+{
+	if (S->n < TUI_MAX_SPANS && y >= 0)
+		S->sp[S->n++] = (struct span){ (short)y, (short)x0, (short)x1 };
+}
+
+static void
+add_whole(struct spans *S, const struct tui_run *r)
+{
+	add_span(S, r->y, r->x, r->x + run_width(r) - 1);
+}
+
+static char
+cell_at(const struct tui_run *r, int i)
+{
+	return i < r->len ? r->s[i] : ' ';
+}
+
+/* Run i against the last paint's run i. */
+static void
+diff_run(struct spans *S, const struct tui_run *a, const struct tui_run *b, int i)
+{
+	int w, lo, hi;
+
+	if (a->y == b->y && a->x == b->x && a->w == b->w && a->style == b->style &&
+	    a->len == b->len && memcmp(a->s, b->s, (size_t)a->len) == 0)
+		return;
+	if (a->y != b->y || a->x != b->x || a->w != b->w || a->style != b->style ||
+	    (a->w <= 0 && a->len != b->len) || !a->ascii || !b->ascii) {
+		/* moved, restyled, resized, or a byte is not a cell: both places whole */
+		add_whole(S, a), add_whole(S, b);
+		S->whole[i] = 1;
+		return;
+	}
+	w = run_width(a);
+	for (lo = 0; lo < w && cell_at(a, lo) == cell_at(b, lo); lo++)
+		;
+	if (lo == w)
+		return;  /* differs only past its width, which is not shown */
+	for (hi = w - 1; cell_at(a, hi) == cell_at(b, hi); hi--)
+		;
+	add_span(S, a->y, a->x + lo, a->x + hi);
+}
+
+static void
+index_spans(struct spans *S)
+{
+	short count[TUI_SPAN_ROWS];
+
+	memset(count, 0, sizeof(short) * (size_t)S->rows);
+	for (int i = 0; i < S->n; i++)
+		if (S->sp[i].y < S->rows)
+			count[S->sp[i].y]++;
+	S->first[0] = 0;
+	for (int y = 0; y < S->rows; y++)
+		S->first[y + 1] = (short)(S->first[y] + count[y]);
+	memset(count, 0, sizeof(short) * (size_t)S->rows);
+	for (int i = 0; i < S->n; i++) {
+		int y = S->sp[i].y;
+
+		if (y < S->rows)
+			S->sorted[S->first[y] + count[y]++] = (short)i;
+	}
+}
+
+/* The spans of r's row: indices lo..hi into sorted, or (a row past the index) every span. */
+static const struct span *
+row_span(const struct spans *S, const struct tui_run *r, int k)
+{
+	return &S->sp[r->y < S->rows ? S->sorted[k] : k];
+}
+
+static void
+row_range(const struct spans *S, const struct tui_run *r, int *lo, int *hi)
+{
+	*lo = 0, *hi = S->n;
+	if (r->y < S->rows)
+		*lo = S->first[r->y], *hi = S->first[r->y + 1];
 }
 
 static int
-changed_spans(const struct tui *T, struct span *sp, int max)
+touches(const struct spans *S, const struct tui_run *r)
 {
-	int n = 0;
+	int lo, hi, x1 = r->x + run_width(r) - 1;
 
-	for (int i = 0; i < T->nruns && n < max; i++)
-		if (i >= T->prev_nruns || !run_same(&T->runs[i], &T->prev_runs[i]))
-			sp[n++] = (struct span){ T->runs[i].y, T->runs[i].x,
-			    (short)run_end(&T->runs[i]) };
-	for (int i = 0; i < T->prev_nruns && n < max; i++)
-		if (i >= T->nruns || !run_same(&T->runs[i], &T->prev_runs[i]))
-			sp[n++] = (struct span){ T->prev_runs[i].y, T->prev_runs[i].x,
-			    (short)run_end(&T->prev_runs[i]) };
-	return n;
-}
+	row_range(S, r, &lo, &hi);
+	for (int k = lo; k < hi; k++) {
+		const struct span *s = row_span(S, r, k);
 
-static int
-overlaps(const struct tui_run *r, const struct span *sp, int n)
-{
-	int x1 = run_end(r);
-
-	for (int i = 0; i < n; i++)
-		if (sp[i].y == r->y && sp[i].x0 <= x1 && r->x <= sp[i].x1)
+		if (s->y == r->y && s->x0 <= x1 && r->x <= s->x1)
 			return 1;
+	}
 	return 0;
 }
 
-/* A run whose text is printable ASCII (nearly all) goes in as ready-made cells: waddnstr
- * decodes each byte as a multibyte character, a few hundred instructions a cell.  Anything
- * else (a UTF-8 file name in the status line) takes the decoding path. */
 static void
-paint_run(const struct tui *T, const struct tui_run *r)
+find_spans(const struct tui *T, struct spans *S, const unsigned char *figrows)
+{
+	int hi = T->nruns > T->prev_nruns ? T->nruns : T->prev_nruns, grew;
+
+	S->n = 0;
+	S->rows = T->L.rows < TUI_SPAN_ROWS ? T->L.rows : TUI_SPAN_ROWS;
+	memset(S->whole, 0, sizeof S->whole);
+	for (int i = 0; i < hi; i++) {
+		if (i >= T->prev_nruns)
+			add_whole(S, &T->runs[i]), S->whole[i] = 1;
+		else if (i >= T->nruns)
+			add_whole(S, &T->prev_runs[i]);
+		else
+			diff_run(S, &T->runs[i], &T->prev_runs[i], i);
+	}
+	for (int y = 0; y < T->L.rows && y < CANVAS_MAX_ROWS; y++)
+		if (figrows[y])
+			add_span(S, y, T->L.fig.x, T->L.fig.x + T->L.fig.w - 1);
+	index_spans(S);
+	/* a run that is not plain ASCII is repainted whole (its cells are not its bytes), so
+	 * its whole place becomes a span too, until no such run is left half covered */
+	do {
+		grew = 0;
+		for (int i = 0; i < T->nruns; i++) {
+			if (T->runs[i].ascii || S->whole[i] || !touches(S, &T->runs[i]))
+				continue;
+			add_whole(S, &T->runs[i]);
+			S->whole[i] = 1;
+			grew = 1;
+		}
+		if (grew)
+			index_spans(S);
+	} while (grew);
+}
+
+/* Paint cells [c0, c1] of run r (clipped to the screen).  Printable ASCII (nearly every
+ * run) goes in as ready-made cells: waddnstr decodes each byte as a multibyte character,
+ * a few hundred instructions a cell.  Anything else (a UTF-8 file name in the status line)
+ * takes the decoding path, whole. */
+static void
+paint_cells(const struct tui *T, const struct tui_run *r, int c0, int c1)
 {
 	chtype cells[TUI_RUN_MAX];
 	char buf[TUI_RUN_MAX];
-	int w = r->w, n = (int)strlen(r->s), ascii = 1;
-	attr_t a;
+	int w = run_width(r), n = r->len;
+	attr_t a = style_attr(T, r->style);
 
 	if (r->y >= T->L.rows || r->x >= T->L.cols)
 		return;
-	if (w <= 0)
-		w = n;
 	if (r->x + w > T->L.cols)
 		w = T->L.cols - r->x;
-	if (w <= 0)
+	c0 = c0 < 0 ? 0 : c0;
+	c1 = c1 >= w ? w - 1 : c1;
+	if (c0 > c1)
 		return;
-	a = style_attr(T, r->style);
-	/* pad with spaces to the run's width: that erases what a longer text left there */
-	for (int i = 0; i < w; i++) {
-		unsigned char c = i < n ? (unsigned char)r->s[i] : ' ';
-
-		ascii &= c >= 0x20 && c < 0x7f;
-		cells[i] = (chtype)c | a;
-	}
-	if (ascii) {
-		mvaddchnstr(r->y, r->x, cells, w);
+	if (r->ascii) {
+		/* padded with spaces to the run's width: that erases what a longer text left */
+		for (int i = c0; i <= c1; i++)
+			cells[i - c0] = (chtype)(unsigned char)cell_at(r, i) | a;
+		mvaddchnstr(r->y, r->x + c0, cells, c1 - c0 + 1);
 		return;
 	}
 	memcpy(buf, r->s, (size_t)(n < w ? n : w));
@@ -496,15 +621,36 @@ paint_run(const struct tui *T, const struct tui_run *r)
 		memset(buf + n, ' ', (size_t)(w - n));
 	attrset(a);
 	mvaddnstr(r->y, r->x, buf, w);
+	attrset(A_NORMAL);
+}
+
+/* Repaint run r where it meets a span (all of it when everything is repainted). */
+static void
+paint_run(const struct tui *T, const struct spans *S, const struct tui_run *r, int all)
+{
+	int x1 = r->x + run_width(r) - 1, lo, hi;
+
+	if (all || (!r->ascii && touches(S, r))) {
+		paint_cells(T, r, 0, x1 - r->x);  /* whole (its place is a span) */
+		return;
+	}
+	row_range(S, r, &lo, &hi);
+	for (int k = lo; k < hi; k++) {
+		const struct span *s = row_span(S, r, k);
+
+		if (s->y == r->y && s->x0 <= x1 && r->x <= s->x1)
+			paint_cells(T, r, (s->x0 > r->x ? s->x0 : r->x) - r->x,
+			    (s->x1 < x1 ? s->x1 : x1) - r->x);
+	}
 }
 
 int
 tui_paint(struct tui *T)
 {
+	static struct spans S;  /* per-frame scratch, too big for the stack; one painter */
 	unsigned char figrows[CANVAS_MAX_ROWS];
-	struct span sp[2 * TUI_MAX_RUNS];
 	struct tui_run *swap;
-	int all = T->force, nsp, fig = 0;
+	int all = T->force, fig = 0;
 
 	memset(figrows, 0, sizeof figrows);
 	if (T->force) {
@@ -515,17 +661,13 @@ tui_paint(struct tui *T)
 	}
 	if (!T->L.too_small)
 		fig = paint_figure(T, figrows);
-	nsp = all ? 0 : changed_spans(T, sp, 2 * TUI_MAX_RUNS);
-	if (!all && !fig && nsp == 0)
+	S.n = 0, S.rows = 0;
+	if (!all)
+		find_spans(T, &S, figrows);
+	if (!all && !fig && S.n == 0)
 		return 0;  /* the same frame: no curses work, nothing sent */
-	for (int i = 0; i < T->nruns; i++) {
-		const struct tui_run *r = &T->runs[i];
-		int y = r->y < CANVAS_MAX_ROWS ? r->y : 0;
-
-		/* a run over the figure (its title) is repainted when the figure touched its row */
-		if (all || overlaps(r, sp, nsp) || (figrows[y] && r->x < T->L.fig.x + T->L.fig.w))
-			paint_run(T, r);
-	}
+	for (int i = 0; i < T->nruns; i++)
+		paint_run(T, &S, &T->runs[i], all);
 	swap = T->prev_runs, T->prev_runs = T->runs, T->runs = swap;
 	T->prev_nruns = T->nruns;
 	attrset(A_NORMAL);

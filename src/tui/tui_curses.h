@@ -44,7 +44,9 @@ enum tui_key_flag {
 
 struct tui_run {
 	short y, x, w;        /* w: pad with spaces to this width (0 = the text's own) */
+	short len;            /* strlen(s) */
 	unsigned char style;
+	unsigned char ascii;  /* s is printable ASCII: one byte a cell */
 	char s[TUI_RUN_MAX];
 };
 
