@@ -114,7 +114,7 @@ read_int(const char **f)
 }
 
 static int
-format_run(char *buf, size_t size, const char *f, va_list ap)
+format_run(char *buf, size_t size, const char *f, va_list ap, size_t *len)
 {
 	struct outbuf o = { buf, buf + size - 1 };
 
@@ -165,19 +165,34 @@ format_run(char *buf, size_t size, const char *f, va_list ap)
 		}
 	}
 	*o.p = '\0';
+	*len = (size_t)(o.p - buf);
 	return 1;
 }
 
-/* Length and whether every byte is printable ASCII, once, for the painter. */
-static void
-finish_run(struct tui_run *r)
-{
-	int n = 0, ascii = 1;
+/* Length and whether every byte is printable ASCII (0x20..0x7e), once, for the painter;
+ * eight bytes at a time: a byte is outside the range when it has its top bit, when
+ * subtracting 0x20 borrows, or when it equals 0x7f (x ^ 0x7f is zero). */
+#define ONES 0x0101010101010101ULL
+#define HIGHS 0x8080808080808080ULL
 
-	for (; r->s[n] != '\0'; n++)
-		ascii &= (unsigned char)r->s[n] >= 0x20 && (unsigned char)r->s[n] < 0x7f;
+static void
+finish_run(struct tui_run *r, size_t n)
+{
+	uint64_t bad = 0, w, z;
+	size_t i = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		memcpy(&w, r->s + i, 8);
+		z = w ^ (0x7f * ONES);
+		bad |= w | ((w - 0x20 * ONES) & ~w) | ((z - ONES) & ~z);
+	}
+	for (; i < n; i++) {
+		unsigned char c = (unsigned char)r->s[i];
+
+		bad |= c < 0x20 || c >= 0x7f ? HIGHS : 0;
+	}
 	r->len = (short)n;
-	r->ascii = (unsigned char)ascii;
+	r->ascii = (bad & HIGHS) == 0;
 }
 
 void
@@ -185,16 +200,19 @@ tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
 {
 	struct tui_run *r = new_run(T, y, x, w, style);
 	va_list ap, aq;
+	size_t n;
 
 	if (r == NULL)
 		return;
 	va_start(ap, fmt);
 	va_copy(aq, ap);
-	if (!format_run(r->s, sizeof r->s, fmt, ap))
+	if (!format_run(r->s, sizeof r->s, fmt, ap, &n)) {
 		vsnprintf(r->s, sizeof r->s, fmt, aq);
+		n = strlen(r->s);
+	}
 	va_end(aq);
 	va_end(ap);
-	finish_run(r);
+	finish_run(r, n);
 }
 
 void
@@ -221,7 +239,7 @@ tui_str(struct tui *T, int y, int x, int w, int style, const char *s)
 		n = sizeof r->s - 1;
 	memcpy(r->s, s, n);
 	r->s[n] = '\0';
-	finish_run(r);
+	finish_run(r, n);
 }
 
 /* Right-align v with dec decimals and a sign in width characters at p; returns the end.

@@ -96,6 +96,37 @@ test_text_like_printf(void **state)
 	CHECK_TEXT("%-200s|", "pad");
 }
 
+/* Each run knows its length and whether it is printable ASCII (one byte a cell), which
+ * decides how the painter sends it. */
+static void
+test_run_ascii(void **state)
+{
+	static struct tui T;
+	static const struct { const char *s; int ascii; } cases[] = {
+		{ "", 1 }, { "abc", 1 }, { "exactly8", 1 }, { "sixteen chars ok", 1 },
+		{ " !~ 0123456789 x", 1 }, { "d\xc3\xabmo.trace", 0 }, { "eight..\x7f", 0 },
+		{ "\x7f", 0 }, { "tab\there", 0 }, { "0123456789abcde\x1f", 0 },
+		{ "\x80", 0 }, { "longer than eight \xe2\xa0\x80", 0 }, { "~~~~~~~~", 1 },
+	};
+
+	(void)state;
+	T.runs = T.run_buf[0];
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		T.nruns = 0;
+		tui_str(&T, 0, 0, 0, ST_NORMAL, cases[i].s);
+		tui_text(&T, 0, 0, 0, ST_NORMAL, "%s", cases[i].s);
+		for (int k = 0; k < 2; k++) {
+			assert_int_equal(T.runs[k].len, (int)strlen(cases[i].s));
+			assert_int_equal(T.runs[k].ascii, cases[i].ascii);
+		}
+	}
+	T.nruns = 0;
+	tui_char(&T, 0, 0, ST_NORMAL, 'x');
+	tui_char(&T, 0, 0, ST_NORMAL, '\t');
+	assert_true(T.runs[0].ascii && T.runs[0].len == 1);
+	assert_false(T.runs[1].ascii);
+}
+
 static void
 test_layout(void **state)
 {
@@ -130,6 +161,7 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_fmt_num),
 		cmocka_unit_test(test_text_like_printf),
+		cmocka_unit_test(test_run_ascii),
 		cmocka_unit_test(test_layout),
 	};
 
