@@ -126,34 +126,43 @@ plot(struct canvas *c, int x, int y, int ink, char ch)
 }
 
 /* A line with both ends on the canvas: every dot Bresenham visits is on it (the canvas is
- * convex), so no dot needs a bounds check, and the lit box is the ends' box. */
+ * convex), so no dot needs a bounds check, and the lit box is the ends' box.  One loop per
+ * mode: a store through a byte pointer could alias c->mode, which the compiler would
+ * otherwise reload at every dot. */
 static void
 line_inside(struct canvas *c, int x0, int y0, int x1, int y1, int ink, char ch)
 {
 	int dx = abs(x1 - x0), dy = -abs(y1 - y0), sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
 	int err = dx + dy;
-	uint8_t in = (uint8_t)ink;
+	uint8_t in = (uint8_t)ink, (*inks)[CANVAS_MAX_COLS] = c->ink;
 
-	for (;;) {
-		if (c->mode == CANVAS_BRAILLE) {
-			c->bits[y0 >> 2][x0 >> 1] |= braille_bit[y0 & 3][x0 & 1];
-			c->ink[y0 >> 2][x0 >> 1] = in;
-		} else {
-			c->glyph[y0][x0] = ch;
-			c->ink[y0][x0] = in;
+	if (c->mode == CANVAS_BRAILLE) {
+		uint8_t (*bits)[CANVAS_MAX_COLS] = c->bits;
+
+		for (;;) {
+			bits[y0 >> 2][x0 >> 1] |= braille_bit[y0 & 3][x0 & 1];
+			inks[y0 >> 2][x0 >> 1] = in;
+			if (x0 == x1 && y0 == y1)
+				return;
+			int e2 = 2 * err;
+
+			if (e2 >= dy)
+				err += dy, x0 += sx;
+			if (e2 <= dx)
+				err += dx, y0 += sy;
 		}
+	}
+	for (;;) {
+		c->glyph[y0][x0] = ch;
+		inks[y0][x0] = in;
 		if (x0 == x1 && y0 == y1)
-			break;
+			return;
 		int e2 = 2 * err;
 
-		if (e2 >= dy) {
-			err += dy;
-			x0 += sx;
-		}
-		if (e2 <= dx) {
-			err += dx;
-			y0 += sy;
-		}
+		if (e2 >= dy)
+			err += dy, x0 += sx;
+		if (e2 <= dx)
+			err += dx, y0 += sy;
 	}
 }
 

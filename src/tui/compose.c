@@ -371,41 +371,57 @@ ink_style(int ink)
 	return ink >= 0 && ink < INK_COUNT ? map[ink] : ST_NORMAL;
 }
 
-/* What a figure cell shows, as one number: code point | ink << 24, or 0 when blank. */
-static inline uint32_t
-cell_key(const struct canvas *c, int row, int col)
-{
-	if (c->mode == CANVAS_BRAILLE)
-		return c->bits[row][col] ? (0x2800u + c->bits[row][col]) |
-		    (uint32_t)c->ink[row][col] << 24 : 0;
-	return c->glyph[row][col] ? (uint32_t)(unsigned char)c->glyph[row][col] |
-	    (uint32_t)c->ink[row][col] << 24 : 0;
-}
-
-/* Send one figure cell; the caller has checked that it differs from what is shown
- * (most cells of a moving figure stay as they were, and each curses call costs a few
- * hundred instructions). */
+/* Send one figure cell (dot bits or glyph, and ink); the caller has checked that it
+ * differs from what is shown (most cells of a moving figure stay as they were, and each
+ * curses call costs a few hundred instructions). */
 static void
-paint_cell(struct tui *T, int col, int row, uint32_t key)
+paint_cell(struct tui *T, int col, int row, uint8_t dot, uint8_t ink)
 {
 	const struct tui_rect *f = &T->L.fig;
 
-	T->shown[row][col] = key;
-	if (key == 0) {
+	T->shown_dot[row][col] = dot;
+	T->shown_ink[row][col] = dot != 0 ? ink : 0;
+	if (dot == 0) {
 		mvaddch(f->y + row, f->x + col, ' ');
 		return;
 	}
-	attr_t a = style_attr(T, ink_style((int)(key >> 24)));
+	attr_t a = style_attr(T, ink_style(ink));
 
 	if (T->cv.mode == CANVAS_BRAILLE) {
-		wchar_t w[2] = { (wchar_t)(key & 0xffffffu), 0 };
+		wchar_t w[2] = { (wchar_t)(0x2800 + dot), 0 };
 		cchar_t cc;
 
 		setcchar(&cc, w, a, (short)PAIR_NUMBER(a), NULL);
 		mvadd_wch(f->y + row, f->x + col, &cc);
 	} else {
-		mvaddch(f->y + row, f->x + col, (chtype)(key & 0xffu) | a);
+		mvaddch(f->y + row, f->x + col, (chtype)dot | a);
 	}
+}
+
+/* Repaint one canvas row's cells [x0, x1] that differ from the screen; 1 if any did.  A
+ * row the same as shown (the common case) costs two memcmp. */
+static int
+paint_figure_row(struct tui *T, int r, int x0, int x1)
+{
+	const struct canvas *c = &T->cv;
+	const uint8_t *dot = c->mode == CANVAS_BRAILLE ? c->bits[r] : (const uint8_t *)c->glyph[r];
+	const uint8_t *ink = c->ink[r];
+	size_t n = (size_t)(x1 - x0 + 1);
+	int painted = 0;
+
+	if (memcmp(dot + x0, T->shown_dot[r] + x0, n) == 0 &&
+	    memcmp(ink + x0, T->shown_ink[r] + x0, n) == 0)
+		return 0;
+	for (int k = x0; k <= x1; k++) {
+		uint8_t d = dot[k], sd = T->shown_dot[r][k];
+
+		/* blank shows blank whatever its ink; a lit cell, its dots and its ink */
+		if (d == sd && (d == 0 || ink[k] == T->shown_ink[r][k]))
+			continue;
+		paint_cell(T, k, r, d, ink[k]);
+		painted = 1;
+	}
+	return painted;
 }
 
 /* Repaint only the union of the cells the figure lit last time and lights now: the cost
@@ -429,19 +445,11 @@ paint_figure(struct tui *T, unsigned char *rows)
 	}
 	/* both boxes lie inside the canvas, which the layout keeps inside the figure panel */
 	for (int r = y0; r <= y1; r++) {
-		int painted = 0;
-
-		for (int k = x0; k <= x1; k++) {
-			uint32_t key = cell_key(c, r, k);
-
-			if (T->shown[r][k] != key) {
-				paint_cell(T, k, r, key);
-				painted = 1;
-			}
-		}
-		if (painted && r >= 0 && r + T->L.fig.y < CANVAS_MAX_ROWS)
+		if (!paint_figure_row(T, r, x0, x1))
+			continue;
+		if (r >= 0 && r + T->L.fig.y < CANVAS_MAX_ROWS)
 			rows[r + T->L.fig.y] = 1;
-		any |= painted;
+		any = 1;
 	}
 	T->prev_x0 = c->x0, T->prev_y0 = c->y0, T->prev_x1 = c->x1, T->prev_y1 = c->y1;
 	return any;
@@ -674,7 +682,8 @@ tui_paint(struct tui *T)
 	if (T->force) {
 		erase();  /* never clear(): that forces a full repaint of the terminal */
 		T->prev_x0 = 0, T->prev_x1 = -1;
-		memset(T->shown, 0, sizeof T->shown);
+		memset(T->shown_dot, 0, sizeof T->shown_dot);
+		memset(T->shown_ink, 0, sizeof T->shown_ink);
 		T->force = 0;
 	}
 	if (!T->L.too_small)

@@ -94,8 +94,10 @@ struct tui {
 	struct tui_run run_buf[2][TUI_MAX_RUNS];
 	int force;            /* repaint everything: first frame, resize, SIGCONT */
 	int prev_x0, prev_y0, prev_x1, prev_y1; /* screen cells the figure lit last paint */
-	/* what each figure cell shows on screen: code point | ink << 24, 0 for blank */
-	uint32_t shown[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
+	/* what each figure cell shows on screen, as the canvas holds it: braille dot bits (or
+	 * the ASCII glyph) and ink, both 0 for blank */
+	uint8_t shown_dot[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
+	uint8_t shown_ink[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
 	char note[128];
 	long composed;        /* frames composed */
 	long paints;          /* frames actually painted (the composed frame changed) */
