@@ -123,6 +123,77 @@ test_clear_and_hash(void **state)
 	assert_true(canvas_hash(&cv, 1) != one);
 }
 
+/* canvas_line's fast paths (both ends on the canvas; horizontal lines clipped before the
+ * loop) against a plain Bresenham that checks every dot: the same dots, inks, glyphs and
+ * lit box, for lines inside, crossing the edges and far outside, in both modes. */
+static struct canvas ref;
+
+static void
+ref_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink, char ch)
+{
+	int dx = abs(x1 - x0), dy = -abs(y1 - y0), sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+	int err = dx + dy;
+
+	for (;;) {
+		canvas_dot(c, x0, y0, ink, ch);
+		if (x0 == x1 && y0 == y1)
+			break;
+		int e2 = 2 * err;
+
+		if (e2 >= dy)
+			err += dy, x0 += sx;
+		if (e2 <= dx)
+			err += dx, y0 += sy;
+	}
+}
+
+static char
+ref_glyph(int dx, int dy)
+{
+	int ax = abs(dx), ay = abs(dy);
+
+	if (dx == 0 && dy == 0)
+		return 'o';
+	if (ay * 2 < ax)
+		return '-';
+	if (ax * 2 < ay)
+		return '|';
+	return (dx > 0) == (dy > 0) ? '\\' : '/';
+}
+
+static void
+test_line_fast_paths_match_plain_bresenham(void **state)
+{
+	unsigned seed = 12345;
+
+	(void)state;
+	for (int mode = 0; mode < 2; mode++) {
+		for (int i = 0; i < 1500; i++) {
+			int p[4], ink = 1 + i % (INK_COUNT - 1);
+
+			canvas_init(&cv, mode, 23, 9);
+			canvas_init(&ref, mode, 23, 9);
+			for (int k = 0; k < 4; k++) {
+				seed = seed * 1103515245u + 12345u;
+				p[k] = (int)((seed >> 16) % 90) - 30;  /* -30..59: in and out */
+			}
+			if (i % 5 == 0)
+				p[3] = p[1];                         /* horizontal */
+			if (i % 7 == 0)
+				p[2] = p[0];                         /* vertical */
+			canvas_line(&cv, p[0], p[1], p[2], p[3], ink);
+			ref_line(&ref, p[0], p[1], p[2], p[3], ink, ref_glyph(p[2] - p[0], p[3] - p[1]));
+			assert_memory_equal(cv.bits, ref.bits, sizeof cv.bits);
+			assert_memory_equal(cv.glyph, ref.glyph, sizeof cv.glyph);
+			assert_memory_equal(cv.ink, ref.ink, sizeof cv.ink);
+			assert_int_equal(cv.x0, ref.x0);
+			assert_int_equal(cv.y0, ref.y0);
+			assert_int_equal(cv.x1, ref.x1);
+			assert_int_equal(cv.y1, ref.y1);
+		}
+	}
+}
+
 int
 main(void)
 {
@@ -132,6 +203,7 @@ main(void)
 		cmocka_unit_test(test_bresenham_endpoints_and_count),
 		cmocka_unit_test(test_clipping_and_huge_coordinates),
 		cmocka_unit_test(test_clear_and_hash),
+		cmocka_unit_test(test_line_fast_paths_match_plain_bresenham),
 	};
 
 	return cmocka_run_group_tests_name("canvas", tests, NULL, NULL);
