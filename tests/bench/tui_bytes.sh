@@ -9,9 +9,11 @@
 #   demo     the demo trace: hands, panels and figure all moving
 #   still    the virtual glove, untouched: nothing moves
 # Bytes come from script's timing log; write() calls to the terminal are counted with
-# strace when it is installed.  Targets (docs/performance.md §7): mean
-# <= 120 B per frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B when nothing
-# moves, <= 300,000 instructions per rendered frame.
+# strace when it is installed (curses draws into a memory file and each frame is sent
+# with one write, src/tui/term.c).  Targets (docs/performance.md §7): mean <= 120 B per
+# frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B and 0 writes when nothing
+# moves, <= 1 write per frame, <= 300,000 instructions per rendered frame (the render
+# cost includes term_flush, the frame's write).
 set -u
 B=${1:-build/rel}
 top=$(cd "$(dirname "$0")/../.." && pwd)
