@@ -525,6 +525,9 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	set_handler(SIGWINCH, on_winch);
 	if (screen_open(T, &scr, &saved_err) != 0) {
 		restore_handlers();
+		fprintf(stderr, "glovepup %s: cannot start the screen: TERM=%s has no terminfo "
+		    "entry here, or out of memory\n", o->cmd,
+		    getenv("TERM") != NULL ? getenv("TERM") : "");
 		free(T);
 		return EXIT_FAILURE;
 	}

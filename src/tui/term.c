@@ -8,6 +8,7 @@
  * same modes are set here on standard input and output. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <poll.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
@@ -104,6 +105,13 @@ send_all(struct tui_term *t, const char *p, size_t n)
 
 		if (w < 0 && errno == EINTR)
 			continue;
+		if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+			/* someone made the terminal non-blocking: wait until it drains */
+			struct pollfd pf = { .fd = t->tty_out, .events = POLLOUT };
+
+			if (poll(&pf, 1, 1000) >= 0)
+				continue;
+		}
 		if (w <= 0) {
 			/* the terminal is gone (SIGHUP follows) or broken: drop the frame */
 			t->failed = w < 0 ? errno : EIO;

@@ -138,6 +138,15 @@ start C.UTF-8 demo >/dev/null
 keys q
 check "q quits with status 0" sh -c "sleep 1; [ \"\$(cat '$T/rc')\" = 0 ]"
 
+# A terminal type with no terminfo entry: a clear message, exit 1, nothing half set up.
+rm -f "$T/rc"
+tmux kill-session -t "$S" 2>/dev/null
+tmux new-session -d -s "$S" -x 80 -y 24 \
+    "env TERM=no-such-terminal-type '$G' demo 2>'$T/noterm.err'; echo \$? > $T/rc; sleep 60"
+exited
+check "TERM with no terminfo entry: exit 1" [ "$(cat "$T/rc")" = 1 ]
+check "TERM with no terminfo entry: the message names it" grep -q 'TERM=no-such-terminal-type' "$T/noterm.err"
+
 # Suspend and resume need job control: an interactive shell, Ctrl-Z and fg, as a person
 # would (a stop signal to an orphaned process group is discarded by the kernel).
 tmux kill-session -t "$S" 2>/dev/null
