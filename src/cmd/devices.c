@@ -1,5 +1,6 @@
 /* devices.c - `glovepup devices`: list the P5 gloves hidapi-libusb finds (path, interface,
- * firmware, glove type, side) and explain why a glove might not be seen or opened. */
+ * firmware, glove type, the side the configuration gives it) and explain why a glove might
+ * not be seen or opened. */
 #include <dirent.h>
 #include <getopt.h>
 #include <stdio.h>
@@ -7,19 +8,28 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
+#include "core/config.h"
 #include "input/p5_decode.h"
 #include "input/p5_transport.h"
 
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup devices [--left PATH] [--right PATH]\n\n"
+	fprintf(f, "usage: glovepup devices [--config FILE] [--left PATH] [--right PATH]\n\n"
 	    "List the P5 gloves (USB 0d7f:0100) found through hidapi-libusb: USB port path,\n"
-	    "interface, firmware, glove type and side.  Interface 1 carries the glove data.\n\n"
-	    "  --left PATH   the path p5.left.path names, to show the side\n"
-	    "  --right PATH  the path p5.right.path names\n"
-	    "  --help        this text\n");
+	    "interface, firmware, glove type and side.  Interface 1 carries the glove data.\n"
+	    "The side is the one p5.left.path or p5.right.path of the configuration names.\n\n"
+	    "  --config FILE  read FILE instead of the usual glovepup.conf(5) search\n"
+	    "  --left PATH    take PATH as the left glove's (overrides p5.left.path)\n"
+	    "  --right PATH   take PATH as the right glove's (overrides p5.right.path)\n"
+	    "  --help         this text\n");
 }
+
+/* Where each side's path came from, for the SIDE column. */
+struct sides {
+	const char *path[2];
+	const char *from[2];  /* "--left", "p5.left.path", ... */
+};
 
 /* A P5 the kernel knows about in sysfs, with its usbfs node.  This works without any
  * permission, so it tells "not plugged in" apart from "plugged in but not accessible". */
@@ -89,20 +99,23 @@ sysfs_scan(struct sysfs_p5 *out, int max)
 }
 
 static const char *
-side_of(const char *path, const char *left, const char *right)
+side_of(const char *path, const struct sides *sd, char *buf, size_t n)
 {
-	if (left != NULL && strcmp(path, left) == 0)
-		return "left";
-	if (right != NULL && strcmp(path, right) == 0)
-		return "right";
-	return "unassigned";
+	static const char *const name[2] = { "left", "right" };
+
+	for (int i = 0; i < 2; i++)
+		if (sd->path[i][0] != '\0' && strcmp(path, sd->path[i]) == 0) {
+			snprintf(buf, n, "%s (%s)", name[i], sd->from[i]);
+			return buf;
+		}
+	return "unassigned (press A or B on it in live mode)";
 }
 
 /* Open one data interface and read firmware and glove type; returns 0 or -1. */
 static int
-probe(struct p5_transport *t, const struct p5_devinfo *d, const char *left,
-    const char *right)
+probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd)
 {
+	char side[64];
 	uint8_t b[256];
 	struct p5_feature9 f9;
 	struct p5_feature12 f12;
@@ -125,7 +138,7 @@ probe(struct p5_transport *t, const struct p5_devinfo *d, const char *left,
 		    ? " (right)" : f12.glove_type == 1 ? " (left)" : "");
 	t->close(t->ctx, dev);
 	printf("%-16s %-10s %-9s %-11s %s\n", d->path, "1 (data)", fw, type,
-	    side_of(d->path, left, right));
+	    side_of(d->path, sd, side, sizeof(side)));
 	return 0;
 }
 
@@ -156,8 +169,8 @@ explain_access(const struct sysfs_p5 *sys, int nsys)
 
 /* The table; returns EXIT_FAIL when a data interface cannot be opened or none exists. */
 static int
-list_devices(struct p5_transport *t, const struct p5_devinfo *list, int n, const char *left,
-    const char *right)
+list_devices(struct p5_transport *t, const struct p5_devinfo *list, int n,
+    const struct sides *sd)
 {
 	int failed = 0, data = 0;
 
@@ -170,7 +183,7 @@ list_devices(struct p5_transport *t, const struct p5_devinfo *list, int n, const
 			continue;
 		}
 		data++;
-		failed |= probe(t, &list[i], left, right) != 0;
+		failed |= probe(t, &list[i], sd) != 0;
 	}
 	if (data == 0)
 		printf("no interface 1 found: this is not the glove data interface layout "
@@ -178,10 +191,40 @@ list_devices(struct p5_transport *t, const struct p5_devinfo *list, int n, const
 	return failed || data == 0 ? EXIT_FAIL : EXIT_OK;
 }
 
+/* The configuration's p5.*.path, each overridden by --left / --right when given. */
+static int
+load_sides(const char *name, const char *config_path, struct gp_config *cfg,
+    const char *opt[2], struct sides *sd)
+{
+	static const char *const key[2] = { "p5.left.path", "p5.right.path" };
+	static const char *const flag[2] = { "--left", "--right" };
+	char path[CFG_PATH_MAX], msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+	struct gp_error err;
+
+	config_defaults(cfg);
+	if (config_find(config_path, path, sizeof(path)) != GP_OK) {
+		cmd_warn(name, "cannot read the configuration file %s", config_path != NULL ?
+		    config_path : "(path too long)");
+		return EXIT_USAGE;
+	}
+	if (path[0] != '\0' && config_load(cfg, path, &err) != GP_OK) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "%s\n", msg);
+		return EXIT_USAGE;
+	}
+	for (int i = 0; i < 2; i++) {
+		sd->path[i] = opt[i] != NULL ? opt[i] : cfg->p5_path[i];
+		sd->from[i] = opt[i] != NULL ? flag[i] : key[i];
+	}
+	printf("configuration: %s\n", path[0] != '\0' ? path : "built-in defaults");
+	return EXIT_OK;
+}
+
 int
 cmd_devices(int argc, char **argv)
 {
 	static const struct option opts[] = {
+		{ "config", required_argument, NULL, 'c' },
 		{ "help", no_argument, NULL, 'h' },
 		{ "left", required_argument, NULL, 'l' },
 		{ "right", required_argument, NULL, 'r' },
@@ -189,20 +232,25 @@ cmd_devices(int argc, char **argv)
 	};
 	struct p5_devinfo list[P5_ENUM_MAX];
 	struct sysfs_p5 sys[P5_ENUM_MAX];
+	static struct gp_config cfg;
 	struct p5_transport t;
-	const char *left = NULL, *right = NULL;
+	struct sides sd;
+	const char *side[2] = { NULL, NULL }, *config_path = NULL;
 	int c, n, nsys, rc;
 
-	while ((c = getopt_long(argc, argv, "hl:r:", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "c:hl:r:", opts, NULL)) != -1) {
 		switch (c) {
+		case 'c':
+			config_path = optarg;
+			break;
 		case 'h':
 			usage(stdout);
 			return EXIT_OK;
 		case 'l':
-			left = optarg;
+			side[0] = optarg;
 			break;
 		case 'r':
-			right = optarg;
+			side[1] = optarg;
 			break;
 		default:
 			usage(stderr);
@@ -213,6 +261,8 @@ cmd_devices(int argc, char **argv)
 		cmd_warn(argv[0], "unexpected argument '%s'", argv[optind]);
 		return EXIT_USAGE;
 	}
+	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd)) != EXIT_OK)
+		return rc;
 	nsys = sysfs_scan(sys, P5_ENUM_MAX);
 	if (p5_hid_transport(&t) != 0) {
 		cmd_warn(argv[0], "hid_init failed: libusb could not start");
@@ -225,7 +275,7 @@ cmd_devices(int argc, char **argv)
 		t.fini(t.ctx);
 		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
 	}
-	rc = list_devices(&t, list, n, left, right);
+	rc = list_devices(&t, list, n, &sd);
 	t.fini(t.ctx);
 	if (rc != EXIT_OK)
 		explain_access(sys, nsys);

@@ -24,22 +24,29 @@
 #define SECTION_MAX 49          /* inih copies section names into 50 bytes */
 #define PATH_VALUE_MAX 190      /* a file name that still fits "clip = NAME" on one line */
 
-enum kind { K_VEC3, K_VEC5, K_NUM, K_ANGLE, K_SWITCH, K_WRIST, K_PATH };
+enum kind { K_VEC3, K_VEC5, K_NUM, K_ANGLE, K_ENUM, K_PATH, K_POSTURE, K_DOUBLE, K_STRING };
+
+static const char *const switch_names[] = { "hold", "toggle", NULL };
+static const char *const wrist_names[] = { "zero", "follow", NULL };
+static const char *const mouse_names[] = { "off", "keep", NULL };
+static const char *const heads_names[] = { "lower_first", "upper_first", NULL };
 
 /* One fixed key: where it lives in struct gp_config and what values it takes.  lo/hi
- * bound every component; the *_open flags make a bound exclusive. */
+ * bound every component (K_STRING: hi is the longest length); the *_open flags make a
+ * bound exclusive; K_ENUM takes one of names (stored as its index). */
 struct keydef {
 	const char *name;
 	unsigned char kind, lo_open, hi_open;
 	size_t off;
 	double lo, hi;
 	const char *unit;
+	const char *const *names;
 };
 
 #define OFF(m) offsetof(struct gp_config, m)
 #define BOX(n, m) \
-	{ n ".min", K_VEC3, 0, 0, OFF(m.min), -10, 10, "m" }, \
-	{ n ".max", K_VEC3, 0, 0, OFF(m.max), -10, 10, "m" }
+	{ n ".min", K_VEC3, 0, 0, OFF(m.min), -10, 10, "m", NULL }, \
+	{ n ".max", K_VEC3, 0, 0, OFF(m.max), -10, 10, "m", NULL }
 
 static const struct keydef keys[] = {
 	BOX("workspace.left", workspace[0]),
@@ -49,30 +56,50 @@ static const struct keydef keys[] = {
 	BOX("range.left_foot", range_foot[0]),
 	BOX("range.right_foot", range_foot[1]),
 	BOX("range.waist", range_waist),
-	{ "fingers.bend_on", K_NUM, 1, 0, OFF(bend_on), 0, 1, "" },
-	{ "fingers.bend_off", K_NUM, 0, 1, OFF(bend_off), 0, 1, "" },
-	{ "fingers.switch", K_SWITCH, 0, 0, OFF(finger_switch), 0, 0, "" },
-	{ "fingers.left.min", K_VEC5, 0, 0, OFF(finger_min[0]), 0, 1, "" },
-	{ "fingers.left.max", K_VEC5, 0, 0, OFF(finger_max[0]), 0, 1, "" },
-	{ "fingers.right.min", K_VEC5, 0, 0, OFF(finger_min[1]), 0, 1, "" },
-	{ "fingers.right.max", K_VEC5, 0, 0, OFF(finger_max[1]), 0, 1, "" },
-	{ "waist.engage_speed", K_NUM, 1, 0, OFF(engage_speed), 0, 100, "m/s" },
-	{ "waist.engage_angle", K_ANGLE, 1, 0, OFF(engage_angle), 0, 180, "degrees" },
-	{ "waist.engage_time", K_NUM, 0, 0, OFF(engage_time), 0, 60, "s" },
-	{ "waist.release_time", K_NUM, 0, 0, OFF(release_time), 0, 60, "s" },
-	{ "waist.release_angle", K_ANGLE, 1, 0, OFF(release_angle), 0, 180, "degrees" },
-	{ "waist.release_still_speed", K_NUM, 0, 0, OFF(release_still_speed), 0, 100, "m/s" },
-	{ "waist.release_hold", K_NUM, 0, 0, OFF(release_hold), 0, 60, "s" },
-	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m" },
-	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s" },
-	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "" },
-	{ "legs.window", K_NUM, 1, 0, OFF(leg_window), 0, 60, "s" },
-	{ "legs.hysteresis", K_NUM, 0, 0, OFF(leg_hysteresis), 0, 10, "m" },
-	{ "ik.wrist", K_WRIST, 0, 0, OFF(wrist), 0, 0, "" },
-	{ "replay.rate", K_NUM, 0, 0, OFF(replay_rate), 1, 10000, "Hz" },
-	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz" },
-	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m" },
-	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz" },
+	{ "fingers.bend_on", K_NUM, 1, 0, OFF(bend_on), 0, 1, "", NULL },
+	{ "fingers.bend_off", K_NUM, 0, 1, OFF(bend_off), 0, 1, "", NULL },
+	{ "fingers.switch", K_ENUM, 0, 0, OFF(finger_switch), 0, 0, "", switch_names },
+	{ "fingers.left.min", K_VEC5, 0, 0, OFF(finger_min[0]), 0, 1, "", NULL },
+	{ "fingers.left.max", K_VEC5, 0, 0, OFF(finger_max[0]), 0, 1, "", NULL },
+	{ "fingers.right.min", K_VEC5, 0, 0, OFF(finger_min[1]), 0, 1, "", NULL },
+	{ "fingers.right.max", K_VEC5, 0, 0, OFF(finger_max[1]), 0, 1, "", NULL },
+	{ "fingers.curl", K_NUM, 0, 0, OFF(finger_curl_deg), 0, 180, "degrees", NULL },
+	{ "fingers.thumb_curl", K_NUM, 0, 0, OFF(thumb_curl_deg), 0, 180, "degrees", NULL },
+	{ "waist.engage_speed", K_NUM, 1, 0, OFF(engage_speed), 0, 100, "m/s", NULL },
+	{ "waist.engage_angle", K_ANGLE, 1, 0, OFF(engage_angle), 0, 180, "degrees", NULL },
+	{ "waist.engage_time", K_NUM, 0, 0, OFF(engage_time), 0, 60, "s", NULL },
+	{ "waist.release_time", K_NUM, 0, 0, OFF(release_time), 0, 60, "s", NULL },
+	{ "waist.release_angle", K_ANGLE, 1, 0, OFF(release_angle), 0, 180, "degrees", NULL },
+	{ "waist.release_still_speed", K_NUM, 0, 0, OFF(release_still_speed), 0, 100, "m/s",
+	    NULL },
+	{ "waist.release_hold", K_NUM, 0, 0, OFF(release_hold), 0, 60, "s", NULL },
+	{ "waist.min_pelvis", K_NUM, 0, 0, OFF(min_pelvis), 0, 1, "", NULL },
+	{ "waist.leg_reach", K_NUM, 1, 0, OFF(leg_reach), 0, 1, "", NULL },
+	{ "posture.neutral.at", K_POSTURE, 0, 0, OFF(posture_at[0]), -10, 10, "m", NULL },
+	{ "posture.bend_front.at", K_POSTURE, 0, 0, OFF(posture_at[1]), -10, 10, "m", NULL },
+	{ "posture.bend_back.at", K_POSTURE, 0, 0, OFF(posture_at[2]), -10, 10, "m", NULL },
+	{ "posture.tilt_right.at", K_POSTURE, 0, 0, OFF(posture_at[3]), -10, 10, "m", NULL },
+	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
+	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
+	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s", NULL },
+	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "", NULL },
+	{ "legs.window", K_NUM, 1, 0, OFF(leg_window), 0, 60, "s", NULL },
+	{ "legs.hysteresis", K_NUM, 0, 0, OFF(leg_hysteresis), 0, 10, "m", NULL },
+	{ "ik.wrist", K_ENUM, 0, 0, OFF(wrist), 0, 0, "", wrist_names },
+	{ "ik.arm_soften", K_NUM, 1, 0, OFF(arm_soften), 0, 1, "", NULL },
+	{ "ik.leg_soften", K_NUM, 1, 0, OFF(leg_soften), 0, 1, "", NULL },
+	{ "glove.still_time", K_DOUBLE, 1, 0, OFF(still_time), 0, 10, "s", NULL },
+	{ "replay.rate", K_NUM, 0, 0, OFF(replay_rate), 1, 10000, "Hz", NULL },
+	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz", NULL },
+	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m", NULL },
+	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz", NULL },
+	{ "p5.left.path", K_STRING, 0, 0, OFF(p5_path[0]), 0, PATH_VALUE_MAX, "", NULL },
+	{ "p5.right.path", K_STRING, 0, 0, OFF(p5_path[1]), 0, PATH_VALUE_MAX, "",
+	    NULL },
+	{ "p5.mouse_mode", K_ENUM, 0, 0, OFF(p5_mouse_mode), 0, 0, "", mouse_names },
+	{ "p5.rescan", K_NUM, 1, 0, OFF(p5_rescan), 0, 3600, "s", NULL },
+	{ "p5.outlier", K_NUM, 1, 0, OFF(p5_outlier), 0, 1, "", NULL },
+	{ "p5.head_order", K_ENUM, 0, 0, OFF(p5_head_order), 0, 0, "", heads_names },
 };
 #define NKEYS ((int)(sizeof(keys) / sizeof(keys[0])))
 
@@ -83,9 +110,6 @@ static const char *const motion_fields[] = { "when", "clip", "cancel", "cyclic",
 
 static const char *const builtin_names[] = { "step_right", "step_left", "step_back",
 	"jump", "walk", "duck", NULL };
-static const char *const switch_names[] = { "hold", "toggle", NULL };
-static const char *const wrist_names[] = { "zero", "follow", NULL };
-
 /* Where each assignment of the file being read stood: duplicate keys are errors, and a
  * failed cross-key check names the line of the key it blames. */
 struct record {
@@ -186,6 +210,20 @@ config_defaults(struct gp_config *c)
 	c->leg_window = 0.30f;
 	c->leg_hysteresis = 0.02f;
 	c->wrist = CFG_WRIST_ZERO;
+	c->posture_set = 0;
+	for (int k = 0; k < CFG_POSTURES; k++)
+		config_posture_at(c, k, c->posture_at[k]);
+	c->min_pelvis = 0.45f;
+	c->leg_reach = 0.995f;
+	c->arm_soften = 0.97f;
+	c->leg_soften = 0.995f;
+	c->finger_curl_deg = 80.0f;
+	c->thumb_curl_deg = 45.0f;
+	c->still_time = 0.1;
+	c->p5_mouse_mode = CFG_MOUSE_OFF;
+	c->p5_rescan = 1.5f;
+	c->p5_outlier = 0.2f;
+	c->p5_head_order = CFG_HEADS_LOWER_FIRST;
 	c->replay_rate = 60.0f;
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
@@ -197,6 +235,29 @@ config_defaults(struct gp_config *c)
 	add_builtin(c, "walk", 2, CFG_OP_GT, 0.3f, 0.1f, 1, 1);
 	add_builtin(c, "duck", 1, CFG_OP_LT, 0.3f, 0.1f, 0, 0);
 	snprintf(c->source, sizeof(c->source), "built-in defaults");
+}
+
+/* The Table 1 thresholds, so a posture is fully reached where its motion would
+ * trigger: bend_front/back along z, tilt right/left along x. */
+void
+config_posture_at(const struct gp_config *c, int k, float out[3])
+{
+	static const int axis[CFG_POSTURES] = { 0, 2, 2, 0, 0 };
+	static const float sign[CFG_POSTURES] = { 0.0f, 1.0f, -1.0f, 1.0f, -1.0f };
+	const float off = 0.3f;
+
+	if (k < 0 || k >= CFG_POSTURES)
+		k = 0;
+	if (c->posture_set >> k & 1u) {
+		memcpy(out, c->posture_at[k], 3 * sizeof(float));
+		return;
+	}
+	for (int a = 0; a < 3; a++)
+		out[a] = 0.5f * (c->range_waist.min[a] + c->range_waist.max[a]);
+	if (sign[k] > 0.0f)
+		out[axis[k]] += off;
+	else if (sign[k] < 0.0f)
+		out[axis[k]] -= off;
 }
 
 const char *
@@ -379,7 +440,7 @@ range_error(struct load_ctx *x, const struct keydef *k, const char *value)
 static int
 set_numbers(struct load_ctx *x, const struct keydef *k, const char *value)
 {
-	int want = k->kind == K_VEC3 ? 3 : k->kind == K_VEC5 ? 5 : 1;
+	int want = k->kind == K_VEC3 || k->kind == K_POSTURE ? 3 : k->kind == K_VEC5 ? 5 : 1;
 	float *dst = (float *)(void *)((char *)x->c + k->off);
 	double v[5];
 	char form[96];
@@ -393,8 +454,52 @@ set_numbers(struct load_ctx *x, const struct keydef *k, const char *value)
 	for (int i = 0; i < want; i++)
 		if (!in_range(k, v[i]))
 			return range_error(x, k, value);
+	if (k->kind == K_DOUBLE) {
+		*(double *)(void *)dst = v[0];
+		return GP_OK;
+	}
 	for (int i = 0; i < want; i++)
 		dst[i] = (float)(k->kind == K_ANGLE ? v[i] * DEG : v[i]);
+	if (k->kind == K_POSTURE)
+		x->c->posture_set |= 1u << ((k->off - OFF(posture_at)) / sizeof(x->c->posture_at[0]));
+	return GP_OK;
+}
+
+/* "'a', 'b' or 'c'" from a name list. */
+static void
+word_list(const char *const *names, char *buf, size_t n)
+{
+	size_t len = 0;
+
+	buf[0] = '\0';
+	for (int i = 0; names[i] != NULL && len < n; i++) {
+		int w = snprintf(buf + len, n - len, "%s'%s'", i == 0 ? "" : names[i + 1] == NULL ?
+		    " or " : ", ", names[i]);
+
+		if (w < 0)
+			break;
+		len += (size_t)w;
+	}
+}
+
+/* A string value, stored as given; `""` is the empty string (how the default is
+ * written). */
+static int
+set_string(struct load_ctx *x, const struct keydef *k, const char *value)
+{
+	char *dst = (char *)x->c + k->off;
+	size_t len = strlen(value);
+
+	if (strcmp(value, "\"\"") == 0)
+		value = "", len = 0;
+	if (len > (size_t)k->hi)
+		return fail(x, GP_ELIMIT, k->name, "%s: longer than %g characters", k->name,
+		    k->hi);
+	for (const char *p = value; *p != '\0'; p++)
+		if ((unsigned char)*p < 0x20 || *p == 0x7f)
+			return fail(x, GP_EPARSE, k->name, "%s: control character in the value",
+			    k->name);
+	memcpy(dst, value, len + 1);
 	return GP_OK;
 }
 
@@ -505,17 +610,20 @@ set_fixed(struct load_ctx *x, const struct keydef *k, const char *value)
 	int *dst = (int *)(void *)((char *)x->c + k->off);
 	int v;
 
+	char words[96];
+
 	switch (k->kind) {
-	case K_SWITCH:
-	case K_WRIST:
-		v = match_word(value, k->kind == K_SWITCH ? switch_names : wrist_names);
-		if (v < 0)
-			return fail(x, GP_EPARSE, k->name, "%s: expected %s", k->name,
-			    k->kind == K_SWITCH ? "'hold' or 'toggle'" : "'zero' or 'follow'");
+	case K_ENUM:
+		if ((v = match_word(value, k->names)) < 0) {
+			word_list(k->names, words, sizeof(words));
+			return fail(x, GP_EPARSE, k->name, "%s: expected %s", k->name, words);
+		}
 		*dst = v;
 		return GP_OK;
 	case K_PATH:
 		return set_table(x, k, value);
+	case K_STRING:
+		return set_string(x, k, value);
 	default:
 		return set_numbers(x, k, value);
 	}
@@ -1191,7 +1299,7 @@ check_boxes(const struct gp_config *c, struct gp_error *err)
 static int
 check_fingers(const struct gp_config *c, struct gp_error *err)
 {
-	static const char *const finger[] = { "thumb", "index", "middle", "ring", "pinky" };
+	static const char *const finger[] = { "thumb", "index", "middle", "ring", "pinky", NULL };
 
 	if (!(c->bend_off < c->bend_on))
 		return vfail(err, GP_ERANGE, "fingers.bend_off", "fingers.bend_off (%g) must be "
@@ -1220,6 +1328,36 @@ check_waist(const struct gp_config *c, struct gp_error *err)
 		return vfail(err, GP_ERANGE, "waist.release_angle", "waist.release_angle "
 		    "(%g degrees) must not be below waist.engage_angle (%g degrees)",
 		    (double)c->release_angle / DEG, (double)c->engage_angle / DEG);
+	return GP_OK;
+}
+
+/* Two key postures at (nearly) one waist position would share their weight wherever the
+ * waist point is: neither could ever be reached on its own.  1 cm apart at least. */
+static int
+check_postures(const struct gp_config *c, struct gp_error *err)
+{
+	static const char *const names[CFG_POSTURES] = { "neutral", "bend_front", "bend_back",
+		"tilt_right", "tilt_left" };
+	float q[CFG_POSTURES][3];
+	char key[GP_ERR_KEY_MAX];
+
+	for (int k = 0; k < CFG_POSTURES; k++)
+		config_posture_at(c, k, q[k]);
+	for (int j = 1; j < CFG_POSTURES; j++)
+		for (int i = 0; i < j; i++) {
+			double d2 = 0;
+
+			for (int a = 0; a < 3; a++)
+				d2 += ((double)q[j][a] - q[i][a]) * ((double)q[j][a] - q[i][a]);
+			if (d2 >= 0.01 * 0.01)
+				continue;
+			/* blame the one the file set */
+			snprintf(key, sizeof(key), "posture.%s.at",
+			    names[(c->posture_set >> j & 1u) ? j : i]);
+			return vfail(err, GP_ERANGE, key, "posture.%s.at and posture.%s.at are "
+			    "less than 0.01 m apart: each key posture needs its own waist position",
+			    names[i], names[j]);
+		}
 	return GP_OK;
 }
 
@@ -1258,7 +1396,8 @@ config_validate(const struct gp_config *c, struct gp_error *err)
 
 	gp_error_clear(err);
 	if ((rc = check_boxes(c, err)) != GP_OK || (rc = check_fingers(c, err)) != GP_OK ||
-	    (rc = check_waist(c, err)) != GP_OK || (rc = check_motions(c, 1, err)) != GP_OK)
+	    (rc = check_waist(c, err)) != GP_OK || (rc = check_postures(c, err)) != GP_OK ||
+	    (rc = check_motions(c, 1, err)) != GP_OK)
 		return rc;
 	return GP_OK;
 }
@@ -1372,11 +1511,24 @@ static void
 out_value(struct out *o, const struct gp_config *c, const struct keydef *k)
 {
 	const void *p = (const char *)c + k->off;
-	int n = k->kind == K_VEC3 ? 3 : k->kind == K_VEC5 ? 5 : 1;
+	int n = k->kind == K_VEC3 || k->kind == K_POSTURE ? 3 : k->kind == K_VEC5 ? 5 : 1;
+	float at[3];
 
-	if (k->kind == K_SWITCH || k->kind == K_WRIST) {
-		out_str(o, (k->kind == K_SWITCH ? switch_names : wrist_names)[*(const int *)p]);
+	if (k->kind == K_ENUM) {
+		out_str(o, k->names[*(const int *)p]);
 		return;
+	}
+	if (k->kind == K_STRING) {
+		out_str(o, *(const char *)p != '\0' ? (const char *)p : "\"\"");
+		return;
+	}
+	if (k->kind == K_DOUBLE) {
+		out_num(o, *(const double *)p);
+		return;
+	}
+	if (k->kind == K_POSTURE) {
+		config_posture_at(c, (int)((k->off - OFF(posture_at)) / sizeof(at)), at);
+		p = at;
 	}
 	for (int i = 0; i < n; i++) {
 		double v = ((const float *)p)[i];

@@ -13,12 +13,16 @@
 #define CFG_MAX_MOTIONS 32
 #define CFG_NAME_MAX 32
 #define CFG_PATH_MAX 512
+#define CFG_P5_PATH_MAX 256  /* a USB port path (p5.left.path), NUL included */
+#define CFG_POSTURES 5       /* neutral, bend_front, bend_back, tilt_right, tilt_left */
 
 struct cfg_box { float min[3], max[3]; };
 
 enum cfg_switch { CFG_SWITCH_HOLD, CFG_SWITCH_TOGGLE };
 enum cfg_wrist { CFG_WRIST_ZERO, CFG_WRIST_FOLLOW };
 enum cfg_op { CFG_OP_GT, CFG_OP_LT };
+enum cfg_mouse { CFG_MOUSE_OFF, CFG_MOUSE_KEEP };
+enum cfg_heads { CFG_HEADS_LOWER_FIRST, CFG_HEADS_UPPER_FIRST };
 
 /* One row of the motion table (behaviour.md §4.3, Table 1 by default). */
 struct cfg_motion {
@@ -59,6 +63,24 @@ struct gp_config {
 	float leg_window;              /* s: displacement window for the one-leg rule */
 	float leg_hysteresis;          /* m: the other leg must lead by this much to take over */
 	int wrist;                     /* enum cfg_wrist */
+	/* the waist posture: q_i of each key posture (body frame, metres, index as
+	 * CFG_POSTURES); bit k of posture_set says posture_at[k] was given, otherwise q_k
+	 * follows the rest waist point (config_posture_at) */
+	float posture_at[CFG_POSTURES][3];
+	unsigned posture_set;
+	float min_pelvis;              /* fraction of the rest pelvis height: deepest squat */
+	float leg_reach;               /* fraction of a leg's length the pelvis may pull to */
+	float leg_soften, arm_soften;  /* IK softening ratios, (0, 1] */
+	/* Degrees, not radians like the other angles: the curl is b * degrees * (pi / 180)
+	 * in float, computed exactly as before these were keys. */
+	float finger_curl_deg, thumb_curl_deg;
+	double still_time;             /* s: no new sample for this long = a still hand */
+	/* the P5 driver */
+	char p5_path[2][CFG_P5_PATH_MAX]; /* USB port path per side, "" = learn by button */
+	int p5_mouse_mode;             /* enum cfg_mouse */
+	float p5_rescan;               /* s between enumerations while a glove is missing */
+	float p5_outlier;              /* relative LED distance tolerance */
+	int p5_head_order;             /* enum cfg_heads */
 	float replay_rate;             /* Hz */
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	int nmotions;
@@ -129,6 +151,11 @@ int config_format(const struct gp_config *c, char *buf, size_t n);
  * or to datadir when clip_base is "".  GP_ELIMIT when n is too small. */
 int config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
     size_t n);
+
+/* q_k of key posture k (< CFG_POSTURES), body frame: posture_at[k] when the file gave
+ * it, else the centre of range.waist moved 0.3 m (+z bend_front, -z bend_back, +x
+ * tilt_right, -x tilt_left; neutral at the centre). */
+void config_posture_at(const struct gp_config *c, int k, float out[3]);
 
 /* Every fixed key name (motion.<name>.* rows excepted), in file order; NULL past the end. */
 const char *config_key_name(int i);

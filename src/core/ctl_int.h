@@ -13,19 +13,7 @@
 
 enum ctl_posture { POSTURE_NEUTRAL, POSTURE_BEND_FRONT, POSTURE_BEND_BACK,
 	POSTURE_TILT_RIGHT, POSTURE_TILT_LEFT, POSTURE_COUNT };
-
-/* Fingers curl about one axis per joint; the three joints of a finger share the angle
- * bend * max (radians), which keeps the per-frame cost at one sin/cos per finger. */
-#define CTL_FINGER_MAX_DEG 80.0f
-#define CTL_THUMB_MAX_DEG 45.0f
-/* The pelvis never drops below this fraction of its rest height (a deep squat), and a leg
- * never stretches past this fraction of its length. */
-#define CTL_SQUAT_FRACTION 0.45f
-#define CTL_LEG_REACH 0.995f
-/* Key posture points: bend_front/back at the rest waist point +-this along z, tilt
- * right/left +-this along x (the Table 1 thresholds, so a posture is fully reached where
- * its motion would trigger). */
-#define CTL_POSTURE_OFFSET 0.3f
+_Static_assert(POSTURE_COUNT == CFG_POSTURES, "one posture.*.at key per key posture");
 
 struct ctl_model {
 	struct gp_config cfg;

@@ -127,7 +127,7 @@ ctl_vel_reset(struct ctl_vel *v)
 
 void
 ctl_vel_update(struct ctl_vel *v, const float pos[3], double sample_t, int tracked,
-    double now)
+    double now, double still_time)
 {
 	if (!tracked) {
 		ctl_vel_reset(v);
@@ -150,7 +150,7 @@ ctl_vel_update(struct ctl_vel *v, const float pos[3], double sample_t, int track
 		memcpy(v->pos, pos, sizeof(v->pos));
 		v->t = sample_t;
 		v->t_new = now;
-	} else if (now - v->t_new > CTL_VEL_STALE) {
+	} else if (now - v->t_new > still_time) {
 		memset(v->v, 0, sizeof(v->v));
 	}
 }
@@ -187,14 +187,15 @@ ctl_waist_together(const struct gp_config *c, const struct ctl_pair *p)
 }
 
 /* 1 apart (both moving, clearly different directions), 2 alone (one moving, one still),
- * 0 neither. */
+ * 0 neither.  A hand with no speed at all is still whatever release_still_speed says:
+ * with that key at 0, two resting hands (whose angle reads as pi) must not release. */
 int
 ctl_waist_apart(const struct gp_config *c, const struct ctl_pair *p)
 {
 	float lo = p->speed[0] < p->speed[1] ? p->speed[0] : p->speed[1];
 	float hi = p->speed[0] < p->speed[1] ? p->speed[1] : p->speed[0];
 
-	if (lo >= c->release_still_speed && p->angle > c->release_angle)
+	if (lo > 0.0f && lo >= c->release_still_speed && p->angle > c->release_angle)
 		return 1;
 	if (hi >= c->engage_speed && lo < c->release_still_speed)
 		return 2;

@@ -48,9 +48,9 @@ int ctl_legpick_step(struct ctl_legpick *p, const int leg[2], float target[2][3]
     float dt, float window, float hyst);
 
 /* Hand velocity from timestamped samples: finite difference between consecutive samples
- * (by their own timestamps, so replay rate and sample rate need not match); a hand whose
- * latest sample is older than CTL_VEL_STALE seconds counts as still. */
-#define CTL_VEL_STALE 0.1
+ * (by their own timestamps, so replay rate and sample rate need not match); a hand that
+ * has brought no new sample for more than still_time seconds (glove.still_time) counts as
+ * still. */
 struct ctl_vel {
 	int have;        /* a previous tracked sample exists */
 	double t;        /* its timestamp */
@@ -62,7 +62,7 @@ void ctl_vel_reset(struct ctl_vel *v);
 /* Feed the glove's latest sample at frame time `now`; tracked = its position is valid.
  * A lost hand has zero velocity and forgets its previous sample. */
 void ctl_vel_update(struct ctl_vel *v, const float pos[3], double sample_t, int tracked,
-    double now);
+    double now, double still_time);
 
 /* The measure waist control uses: speeds (m/s) of both hands and the angle (radians)
  * between their velocities (pi when either is zero). */
@@ -72,9 +72,9 @@ struct ctl_pair {
 };
 void ctl_pair_measure(const float v0[3], const float v1[3], struct ctl_pair *out);
 
-/* Waist engage/release (behaviour.md §4.2).
+/* Waist engage/release (behaviour.md §4.2, glovepup.conf(5) "Waist control").
  * Engage: both speeds >= engage_speed and angle <= engage_angle, held engage_time.
- * Release: "apart" (both speeds >= release_still_speed and angle > release_angle) or
+ * Release: "apart" (both speeds >= release_still_speed and > 0, angle > release_angle) or
  * "alone" (one speed >= engage_speed while the other < release_still_speed), held
  * release_hold.  Two still hands satisfy neither, so they never release. */
 enum ctl_waist_ev { WAIST_NONE, WAIST_ENGAGE, WAIST_RELEASE };

@@ -101,9 +101,10 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			    "%s, %s, %s do not form a limb", limb_names[l][0], limb_names[l][1],
 			    limb_names[l][2]);
 		if (kind == IK_LEG) {
-			m->ik[l].soften = 0.995f;
+			m->ik[l].soften = m->cfg.leg_soften;
 			glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, m->pole_bs[l]);
 		} else {
+			m->ik[l].soften = m->cfg.arm_soften;
 			m->ik[l].wrist = m->cfg.wrist == CFG_WRIST_FOLLOW ? IK_WRIST_WORLD :
 			    IK_WRIST_ZERO;
 			glm_vec3_copy((vec3){0.0f, -0.70710678f, -0.70710678f}, m->pole_bs[l]);
@@ -136,7 +137,6 @@ ctl_model_setup(struct ctl_model *m, struct gp_error *err)
 {
 	versor lrot[CTL_MAX_NODES], wrot[CTL_MAX_NODES];
 	vec3 lpos[CTL_MAX_NODES], wpos[CTL_MAX_NODES];
-	float off = CTL_POSTURE_OFFSET;
 	int rc;
 
 	m->hips = 0;
@@ -153,12 +153,9 @@ ctl_model_setup(struct ctl_model *m, struct gp_error *err)
 		for (int i = 0; i < m->n; i++)
 			glm_quat_identity(m->posture[k][i]);
 	map_box_centre(&m->cfg.range_waist, m->rest_waist);
+	/* enum ctl_posture follows the order of the posture.*.at keys */
 	for (int k = 0; k < POSTURE_COUNT; k++)
-		glm_vec3_copy(m->rest_waist, m->posture_q[k]);
-	m->posture_q[POSTURE_BEND_FRONT][2] += off;
-	m->posture_q[POSTURE_BEND_BACK][2] -= off;
-	m->posture_q[POSTURE_TILT_RIGHT][0] += off;
-	m->posture_q[POSTURE_TILT_LEFT][0] -= off;
+		config_posture_at(&m->cfg, k, m->posture_q[k]);
 	return GP_OK;
 }
 
@@ -199,7 +196,7 @@ pelvis_reach(const struct ctl_model *m, struct ctl_state *s, vec3 hip[2], vec3 d
 			glm_vec3_scale(d, mid - 1.0f, h);
 			glm_vec3_add(hip[g], h, h);
 			if (glm_vec3_distance(h, s->limb[LIMB_LEFT_LEG + g].eff) >
-			    CTL_LEG_REACH * m->leg_len[g])
+			    m->cfg.leg_reach * m->leg_len[g])
 				ok = 0;
 		}
 		if (it == 0 && ok)
@@ -220,7 +217,7 @@ waist_pelvis(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount)
 {
 	vec3 base_bs = {0.0f, m->pelvis_h, 0.0f}, d_bs, d, base, hip[2];
-	float floor_y = CTL_SQUAT_FRACTION * m->pelvis_h, k;
+	float floor_y = m->cfg.min_pelvis * m->pelvis_h, k;
 
 	for (int a = 0; a < 3; a++)
 		d_bs[a] = (waist[a] - m->rest_waist[a]) * amount;
@@ -357,8 +354,8 @@ ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose
 				continue;
 			/* One sin/cos per finger, and only when its bend changed. */
 			if (b != s->fbend[h][f]) {
-				float a = b * (f == FINGER_THUMB ? CTL_THUMB_MAX_DEG :
-				    CTL_FINGER_MAX_DEG) * deg * 0.5f;
+				float a = b * (f == FINGER_THUMB ? m->cfg.thumb_curl_deg :
+				    m->cfg.finger_curl_deg) * deg * 0.5f;
 				float sn = sinf(a), cs = cosf(a);
 
 				for (int k = 0; k < 3; k++) {

@@ -4,6 +4,7 @@
 #include "input/p5_pipe.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 void
@@ -17,6 +18,14 @@ p5_options_default(struct p5_options *o, const struct gp_config *cfg)
 	o->pipe.head_order = P5_HEADS_LOWER_FIRST;
 	o->pipe.outlier_rel = P5_OUTLIER_REL;
 	if (cfg != NULL) {
+		snprintf(o->left_path, sizeof(o->left_path), "%s", cfg->p5_path[GLOVE_L]);
+		snprintf(o->right_path, sizeof(o->right_path), "%s", cfg->p5_path[GLOVE_R]);
+		o->mouse_mode = cfg->p5_mouse_mode == CFG_MOUSE_KEEP ? P5_MOUSE_KEEP :
+		    P5_MOUSE_OFF;
+		o->rescan = cfg->p5_rescan;
+		o->pipe.outlier_rel = cfg->p5_outlier;
+		o->pipe.head_order = cfg->p5_head_order == CFG_HEADS_UPPER_FIRST ?
+		    P5_HEADS_UPPER_FIRST : P5_HEADS_LOWER_FIRST;
 		f.mincutoff = cfg->filter_mincutoff;
 		f.beta = cfg->filter_beta;
 		f.dcutoff = cfg->filter_dcutoff;

@@ -27,7 +27,7 @@ struct p5_pipe_param {
 	struct one_euro_param pos, ori, bend;
 };
 
-/* Options of the P5 source (configuration keys in glovepup(1), "P5 GLOVE"). */
+/* Options of the P5 source (configuration keys p5.* in glovepup.conf(5)). */
 struct p5_options {
 	char left_path[P5_PATH_MAX];    /* p5.left.path: USB port path of the left glove */
 	char right_path[P5_PATH_MAX];   /* p5.right.path */
@@ -40,8 +40,10 @@ struct p5_options {
 	void *on_side_ctx;
 };
 
-/* Defaults: no paths, mouse mode off, rescan 1.5 s, libp5glove head order, 20 %, and
- * the 1-euro parameters of the configuration defaults (cfg may be NULL). */
+/* From cfg: p5.left.path, p5.right.path, p5.mouse_mode, p5.rescan, p5.outlier,
+ * p5.head_order and filter.*; on_side unset.  cfg NULL: no paths, mouse mode off, rescan
+ * 1.5 s, lower_first, P5_OUTLIER_REL, and 1-euro 1 Hz / 0.5 s/m / 1 Hz (the pipeline
+ * tests' values, not the configuration's filter.beta default of 5). */
 void p5_options_default(struct p5_options *o, const struct gp_config *cfg);
 
 /* Everything one report gives, raw beside filtered. */

@@ -294,6 +294,156 @@ test_man_page_lists_keys(void **state)
 	}
 }
 
+/* The numbers of the control model and the P5 driver: built-in defaults as the code had
+ * them before they were keys, and every key read from a file. */
+static void
+test_model_keys(void **state)
+{
+	float q[3];
+
+	(void)state;
+	config_defaults(&cfg);
+	assert_true(cfg.min_pelvis == 0.45f);
+	assert_true(cfg.leg_reach == 0.995f);
+	assert_true(cfg.arm_soften == 0.97f);
+	assert_true(cfg.leg_soften == 0.995f);
+	assert_true(cfg.finger_curl_deg == 80.0f);
+	assert_true(cfg.thumb_curl_deg == 45.0f);
+	assert_true(cfg.still_time == 0.1);
+	assert_string_equal(cfg.p5_path[0], "");
+	assert_string_equal(cfg.p5_path[1], "");
+	assert_int_equal(cfg.p5_mouse_mode, CFG_MOUSE_OFF);
+	assert_true(cfg.p5_rescan == 1.5f);
+	assert_true(cfg.p5_outlier == 0.2f);
+	assert_int_equal(cfg.p5_head_order, CFG_HEADS_LOWER_FIRST);
+	config_posture_at(&cfg, 1, q);
+	assert_float_equal(q[0], 0, 1e-6);
+	assert_float_equal(q[1], 0.7, 1e-6);
+	assert_float_equal(q[2], 0.3, 1e-6);
+	parse_ok("[waist]\nmin_pelvis = 0.6\nleg_reach = 0.9\n"
+	    "[ik]\narm_soften = 1\nleg_soften = 0.8\n"
+	    "[fingers]\ncurl = 60\nthumb_curl = 0\n[glove]\nstill_time = 0.25\n"
+	    "[p5.left]\npath = 1-2.3:1.1\n[p5.right]\npath = \"\"\n"
+	    "[p5]\nmouse_mode = KEEP\nrescan = 3\noutlier = 0.35\nhead_order = upper_first\n");
+	assert_float_equal(cfg.min_pelvis, 0.6, 1e-6);
+	assert_float_equal(cfg.leg_reach, 0.9, 1e-6);
+	assert_float_equal(cfg.arm_soften, 1, 1e-6);
+	assert_float_equal(cfg.leg_soften, 0.8, 1e-6);
+	assert_float_equal(cfg.finger_curl_deg, 60, 1e-6);
+	assert_float_equal(cfg.thumb_curl_deg, 0, 1e-6);
+	assert_float_equal(cfg.still_time, 0.25, 1e-12);
+	assert_string_equal(cfg.p5_path[0], "1-2.3:1.1");
+	assert_string_equal(cfg.p5_path[1], "");
+	assert_int_equal(cfg.p5_mouse_mode, CFG_MOUSE_KEEP);
+	assert_float_equal(cfg.p5_rescan, 3, 1e-6);
+	assert_float_equal(cfg.p5_outlier, 0.35, 1e-6);
+	assert_int_equal(cfg.p5_head_order, CFG_HEADS_UPPER_FIRST);
+}
+
+static void
+test_model_key_errors(void **state)
+{
+	char text[400];
+
+	(void)state;
+	parse_fails("[waist]\nmin_pelvis = 1.2\n", GP_ERANGE, 2, "waist.min_pelvis",
+	    "at most 1");
+	parse_fails("[waist]\nmin_pelvis = -0.1\n", GP_ERANGE, 2, "waist.min_pelvis",
+	    "at least 0");
+	parse_fails("[waist]\nleg_reach = 0\n", GP_ERANGE, 2, "waist.leg_reach",
+	    "greater than 0");
+	parse_fails("\n[ik]\nleg_soften = 1.5\n", GP_ERANGE, 3, "ik.leg_soften", "at most 1");
+	parse_fails("[ik]\narm_soften = 0\n", GP_ERANGE, 2, "ik.arm_soften", "greater than 0");
+	parse_fails("[fingers]\ncurl = 200\n", GP_ERANGE, 2, "fingers.curl",
+	    "at most 180 degrees");
+	parse_fails("[fingers]\nthumb_curl = -5\n", GP_ERANGE, 2, "fingers.thumb_curl",
+	    "at least 0");
+	parse_fails("[fingers]\ncurl = lots\n", GP_EPARSE, 2, "fingers.curl", "expected a number");
+	parse_fails("[glove]\nstill_time = 0\n", GP_ERANGE, 2, "glove.still_time",
+	    "greater than 0 and at most 10 s");
+	parse_fails("[glove]\nstill_time = 0.1 0.2\n", GP_EPARSE, 2, "glove.still_time",
+	    "expected a number");
+	parse_fails("[p5]\nrescan = 0\n", GP_ERANGE, 2, "p5.rescan", "greater than 0");
+	parse_fails("[p5]\noutlier = 1.5\n", GP_ERANGE, 2, "p5.outlier", "at most 1");
+	parse_fails("[p5]\nmouse_mode = on\n", GP_EPARSE, 2, "p5.mouse_mode",
+	    "expected 'off' or 'keep'");
+	parse_fails("[p5]\nhead_order = lower\n", GP_EPARSE, 2, "p5.head_order",
+	    "expected 'lower_first' or 'upper_first'");
+	parse_fails("[p5.left]\npth = x\n", GP_ENOENT, 2, "p5.left.pth",
+	    "did you mean 'p5.left.path'");
+	parse_fails("[posture.bend_front]\nat = 0 0.7\n", GP_EPARSE, 2,
+	    "posture.bend_front.at", "three numbers");
+	parse_fails("[posture.tilt_left]\nat = 11 0.7 0\n", GP_ERANGE, 2,
+	    "posture.tilt_left.at", "at most 10 m");
+	snprintf(text, sizeof(text), "[p5.right]\npath = %0191d\n", 1);
+	parse_fails(text, GP_ELIMIT, 2, "p5.right.path", "longer than 190 characters");
+	assert_int_equal(config_set(&cfg, "p5.left.path", "a\tb", "x", 1, &err), GP_EPARSE);
+	assert_string_equal(err.key, "p5.left.path");
+	/* the old form of the error text is kept for the existing enums */
+	parse_fails("[ik]\nwrist = up\n", GP_EPARSE, 2, "ik.wrist", "expected 'zero' or 'follow'");
+}
+
+/* q_i: the defaults follow the rest waist point (the centre of range.waist); a key fixes
+ * its point; two points closer than 1 cm are an error on the line of the one set. */
+static void
+test_posture_keys(void **state)
+{
+	float q[3];
+
+	(void)state;
+	parse_ok("[range.waist]\nmin = -0.4 0.2 -0.4\nmax = 0.6 1.2 0.4\n");
+	config_posture_at(&cfg, 0, q);
+	assert_float_equal(q[0], 0.1, 1e-6);
+	assert_float_equal(q[1], 0.7, 1e-6);
+	config_posture_at(&cfg, 3, q);
+	assert_float_equal(q[0], 0.4, 1e-6);
+	config_posture_at(&cfg, 4, q);
+	assert_float_equal(q[0], -0.2, 1e-6);
+	config_posture_at(&cfg, 2, q);
+	assert_float_equal(q[2], -0.3, 1e-6);
+	parse_ok("[posture.bend_front]\nat = 0 0.7 0.5\n[range.waist]\nmin = -0.4 0.2 -0.4\n"
+	    "max = 0.6 1.2 0.4\n");
+	config_posture_at(&cfg, 1, q);
+	assert_float_equal(q[0], 0, 1e-6);
+	assert_float_equal(q[2], 0.5, 1e-6);
+	assert_int_equal(cfg.posture_set, 2u);
+	parse_fails("# t\n[posture.tilt_right]\nat = 0.005 0.7 0\n", GP_ERANGE, 3,
+	    "posture.tilt_right.at", "less than 0.01 m apart");
+	parse_fails("[posture.neutral]\nat = 0 0.7 0.3\n", GP_ERANGE, 2, "posture.neutral.at",
+	    "posture.neutral.at and posture.bend_front.at");
+}
+
+/* The new keys survive config_format and reading back. */
+static void
+test_model_keys_format(void **state)
+{
+	static struct gp_config back;
+	static char text[16384];
+	float a[3], b[3];
+
+	(void)state;
+	parse_ok("[waist]\nmin_pelvis = 0.5\n[glove]\nstill_time = 0.125\n"
+	    "[posture.bend_back]\nat = 0.05 0.65 -0.35\n[p5.right]\npath = 1-4:1.1\n"
+	    "[p5]\nhead_order = upper_first\n[fingers]\ncurl = 70.5\n");
+	assert_true(config_format(&cfg, text, sizeof(text)) < (int)sizeof(text));
+	assert_non_null(strstr(text, "[p5.left]\npath = \"\"\n"));
+	assert_non_null(strstr(text, "[posture.bend_front]\nat = 0 0.7 0.3\n"));
+	config_defaults(&back);
+	assert_int_equal(config_parse_string(&back, text, "fmt", &err), GP_OK);
+	assert_float_equal(back.min_pelvis, 0.5, 1e-6);
+	assert_true(back.still_time == 0.125);
+	assert_float_equal(back.finger_curl_deg, 70.5, 1e-6);
+	assert_string_equal(back.p5_path[1], "1-4:1.1");
+	assert_string_equal(back.p5_path[0], "");
+	assert_int_equal(back.p5_head_order, CFG_HEADS_UPPER_FIRST);
+	for (int k = 0; k < CFG_POSTURES; k++) {
+		config_posture_at(&cfg, k, a);
+		config_posture_at(&back, k, b);
+		for (int i = 0; i < 3; i++)
+			assert_float_equal(a[i], b[i], 1e-6);
+	}
+}
+
 static void
 test_syntax_forms(void **state)
 {
@@ -782,6 +932,10 @@ main(void)
 		cmocka_unit_test(test_every_key),
 		cmocka_unit_test(test_key_list),
 		cmocka_unit_test(test_man_page_lists_keys),
+		cmocka_unit_test(test_model_keys),
+		cmocka_unit_test(test_model_key_errors),
+		cmocka_unit_test(test_posture_keys),
+		cmocka_unit_test(test_model_keys_format),
 		cmocka_unit_test(test_syntax_forms),
 		cmocka_unit_test(test_unknown_keys),
 		cmocka_unit_test(test_malformed_values),

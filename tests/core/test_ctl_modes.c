@@ -144,18 +144,18 @@ test_velocity(void **state)
 
 	(void)state;
 	ctl_vel_reset(&v);
-	ctl_vel_update(&v, p, 0.0, 1, 0.0);
+	ctl_vel_update(&v, p, 0.0, 1, 0.0, 0.1);
 	p[2] = 0.01f;
-	ctl_vel_update(&v, p, 0.05, 1, 0.05);
+	ctl_vel_update(&v, p, 0.05, 1, 0.05, 0.1);
 	assert_float_equal(v.v[2], 0.2f, 1e-4);
 	/* the same sample again: velocity held while fresh */
-	ctl_vel_update(&v, p, 0.05, 1, 0.08);
+	ctl_vel_update(&v, p, 0.05, 1, 0.08, 0.1);
 	assert_float_equal(v.v[2], 0.2f, 1e-4);
 	/* stale: still */
-	ctl_vel_update(&v, p, 0.05, 1, 0.2);
+	ctl_vel_update(&v, p, 0.05, 1, 0.2, 0.1);
 	assert_float_equal(v.v[2], 0.0f, 1e-6);
 	/* lost: forgets */
-	ctl_vel_update(&v, p, 0.3, 0, 0.3);
+	ctl_vel_update(&v, p, 0.3, 0, 0.3, 0.1);
 	assert_int_equal(v.have, 0);
 }
 
