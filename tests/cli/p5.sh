@@ -63,3 +63,18 @@ else
 fi
 "$G" devices extra > /dev/null 2>&1
 check "devices rejects arguments with status 2" [ $? -eq 2 ]
+
+# devices reads the configuration: a bad file is status 2 naming file and line; a good
+# one is named on the first line (with or without a glove attached)
+printf '[p5.left]\npath = 1-9:1.1\n[p5]\nrescan = -1\n' > "$T/dev-bad.conf"
+"$G" devices --config "$T/dev-bad.conf" > "$T/p5.out" 2> "$T/p5.err"
+check "devices with a bad configuration is status 2 naming file:line and key" sh -c \
+    '[ $1 -eq 2 ] && grep -q "dev-bad.conf:4: p5.rescan must be greater than 0" "$2"' \
+    - $? "$T/p5.err"
+printf '[p5.left]\npath = 1-9:1.1\n' > "$T/dev-ok.conf"
+"$G" devices --config "$T/dev-ok.conf" --right 1-8:1.1 > "$T/p5.out" 2>&1
+check "devices names the configuration it read" \
+    grep -q "^configuration: $T/dev-ok.conf\$" "$T/p5.out"
+"$G" devices --config "$T/no-such.conf" > /dev/null 2> "$T/p5.err"
+check "devices with a missing --config file is status 2" sh -c \
+    '[ $1 -eq 2 ] && grep -q "no-such.conf" "$2"' - $? "$T/p5.err"

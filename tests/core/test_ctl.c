@@ -782,6 +782,179 @@ test_fingers_curl(void **state)
 	rig_free(r);
 }
 
+/* --- the control model's keys change what the step does ---------------------------- */
+
+static void
+no_curl(struct gp_config *c)
+{
+	c->finger_curl_deg = 0.0f;
+}
+
+static void
+strong_curl(struct gp_config *c)
+{
+	c->finger_curl_deg = 120.0f;
+}
+
+/* fingers.curl: 0 leaves a bent finger straight; more curls it further. */
+static void
+test_key_fingers_curl(void **state)
+{
+	struct rig *r[3] = { rig_new(NULL), rig_new(no_curl), rig_new(strong_curl) };
+	float d0 = 0.0f, d[3];
+
+	(void)state;
+	for (int i = 0; i < 3; i++) {
+		int tip = joint(r[i], "RightHandMiddle3"), hand = joint(r[i], "RightHand");
+
+		run(r[i], 2);
+		if (i == 0)
+			d0 = dist(r[i]->pose.wpos[tip], r[i]->pose.wpos[hand]);
+		r[i]->g[1].bend[FINGER_MIDDLE] = 0.5f;
+		run(r[i], 1);
+		d[i] = dist(r[i]->pose.wpos[tip], r[i]->pose.wpos[hand]);
+		rig_free(r[i]);
+	}
+	assert_float_equal(d[1], d0, 1e-5);
+	assert_true(d[0] < d0 - 0.003f);
+	assert_true(d[2] < d[0] - 0.003f);
+}
+
+static void
+high_squat(struct gp_config *c)
+{
+	c->min_pelvis = 0.9f;
+}
+
+/* waist.min_pelvis: the pelvis stops at that fraction of its rest height. */
+static void
+test_key_min_pelvis(void **state)
+{
+	struct rig *r[2] = { rig_new(NULL), rig_new(high_squat) };
+	float y0[2], y1[2];
+
+	(void)state;
+	for (int i = 0; i < 2; i++) {
+		run(r[i], 2);
+		y0[i] = r[i]->v.root[1];
+		engage(r[i], 0.0f, -1.0f, 0.0f);
+		move(r[i], 3, 0.0f, -0.3f, 0.0f, 20); /* down, short of the duck threshold */
+		run(r[i], 20);
+		assert_int_equal(r[i]->v.family, CTL_WAIST);
+		assert_true(r[i]->v.waist[1] < 0.5f);
+		y1[i] = r[i]->v.root[1];
+		rig_free(r[i]);
+	}
+	assert_true(y1[0] < 0.85f * y0[0]);
+	assert_float_equal(y1[1], 0.9f * y0[1], 1e-3);
+}
+
+static void
+short_legs(struct gp_config *c)
+{
+	c->leg_reach = 0.5f;
+}
+
+/* waist.leg_reach: legs that may stretch to only half their length hold the pelvis at its
+ * rest height (the feet are further than that already); by default it goes down with the
+ * waist point. */
+static void
+test_key_leg_reach(void **state)
+{
+	struct rig *r[2] = { rig_new(NULL), rig_new(short_legs) };
+	float y0[2], y1[2];
+
+	(void)state;
+	for (int i = 0; i < 2; i++) {
+		run(r[i], 2);
+		y0[i] = r[i]->v.root[1];
+		engage(r[i], 0.0f, -1.0f, 0.0f);
+		move(r[i], 3, 0.0f, -0.3f, 0.0f, 12); /* down, short of the duck threshold */
+		run(r[i], 20);
+		assert_int_equal(r[i]->v.family, CTL_WAIST);
+		assert_true(r[i]->v.waist[1] < 0.6f);
+		y1[i] = r[i]->v.root[1];
+		rig_free(r[i]);
+	}
+	assert_true(y1[0] < y0[0] - 0.1f);
+	assert_float_equal(y1[1], y0[1], 1e-4);
+}
+
+static void
+near_front(struct gp_config *c)
+{
+	c->posture_at[1][0] = 0.0f;
+	c->posture_at[1][1] = 0.7f;
+	c->posture_at[1][2] = 0.12f;
+	c->posture_set |= 1u << 1;
+}
+
+static float
+quat_angle(const float *a, const float *b)
+{
+	float d = fabsf(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]);
+
+	return 2.0f * acosf(d > 1.0f ? 1.0f : d);
+}
+
+/* posture.bend_front.at: a q_i nearer the waist point gives that posture more weight. */
+static void
+test_key_posture_at(void **state)
+{
+	struct rig *ref = rig_new(NULL);
+	struct rig *r[2] = { rig_new(NULL), rig_new(near_front) };
+	int spine = joint(ref, "Spine");
+	float a[2];
+
+	(void)state;
+	run(ref, 2);
+	for (int i = 0; i < 2; i++) {
+		run(r[i], 2);
+		engage(r[i], 0.0f, 0.0f, 1.0f);
+		move(r[i], 3, 0.0f, 0.0f, 0.3f, 10);
+		run(r[i], 20);
+		assert_int_equal(r[i]->v.family, CTL_WAIST);
+		assert_true(r[i]->v.waist[2] > 0.08f && r[i]->v.waist[2] < 0.3f);
+		a[i] = quat_angle(r[i]->pose.lrot[spine], ref->pose.lrot[spine]);
+		rig_free(r[i]);
+	}
+	rig_free(ref);
+	assert_true(a[0] > 0.01f);
+	assert_true(a[1] > a[0] * 1.5f);
+}
+
+static void
+slow_still(struct gp_config *c)
+{
+	c->still_time = 0.5;
+}
+
+/* glove.still_time: a hand that stops sending samples keeps its last speed this long. */
+static void
+test_key_still_time(void **state)
+{
+	struct rig *r[2] = { rig_new(NULL), rig_new(slow_still) };
+	float speed[2];
+
+	(void)state;
+	for (int i = 0; i < 2; i++) {
+		const struct glove_sample *g[2] = { &r[i]->g[0], &r[i]->g[1] };
+
+		run(r[i], 2);
+		move(r[i], 2, 0.2f, 0.0f, 0.0f, 5);
+		assert_float_equal(r[i]->v.speed[1], 0.2f, 0.01f);
+		/* 12 frames (0.2 s) with no new sample: the same sample again */
+		for (int k = 0; k < 12; k++) {
+			r[i]->g[0].t = r[i]->t += DT;
+			ctl_step(r[i]->m, r[i]->s, g, DT, &r[i]->pose, &r[i]->v);
+		}
+		speed[i] = r[i]->v.speed[1];
+		rig_free(r[i]);
+	}
+	assert_float_equal(speed[0], 0.0f, 0.0f);
+	assert_float_equal(speed[1], 0.2f, 0.01f);
+}
+
 static void
 test_deterministic(void **state)
 {
@@ -848,6 +1021,11 @@ main(void)
 		cmocka_unit_test(test_arm_over_walk),
 		cmocka_unit_test(test_no_arm_over_step),
 		cmocka_unit_test(test_fingers_curl),
+		cmocka_unit_test(test_key_fingers_curl),
+		cmocka_unit_test(test_key_min_pelvis),
+		cmocka_unit_test(test_key_leg_reach),
+		cmocka_unit_test(test_key_posture_at),
+		cmocka_unit_test(test_key_still_time),
 		cmocka_unit_test(test_deterministic),
 		cmocka_unit_test(test_load_errors),
 	};

@@ -227,6 +227,40 @@ test_waist_engage_release(void **state)
 	assert_int_equal(w.release_why, 2);
 }
 
+/* waist.release_still_speed = 0: "alone" can never hold, "apart" needs two moving
+ * hands, so two resting hands (angle pi) still do not release; glove.still_time is the
+ * still_time argument of ctl_vel_update. */
+static void
+test_release_still_zero(void **state)
+{
+	struct gp_config c;
+	struct ctl_waistdet w;
+	struct ctl_pair still = {{0.0f, 0.0f}, 3.14159265f};
+	struct ctl_pair alone = {{0.3f, 0.0f}, 3.14159265f};
+	struct ctl_pair apart = {{0.3f, 0.01f}, 2.0f};
+	struct ctl_vel v;
+	float p[3] = {0, 0, 0};
+
+	(void)state;
+	cfg_waist(&c);
+	c.release_still_speed = 0.0f;
+	ctl_waistdet_reset(&w);
+	w.engaged = 1;
+	for (int i = 0; i < 120; i++) {
+		assert_int_equal(ctl_waistdet_step(&w, &c, &still, 1, 1.0f / 60), WAIST_NONE);
+		assert_int_equal(ctl_waistdet_step(&w, &c, &alone, 1, 1.0f / 60), WAIST_NONE);
+	}
+	assert_int_equal(ctl_waist_apart(&c, &apart), 1);
+	ctl_vel_reset(&v);
+	ctl_vel_update(&v, p, 0.0, 1, 0.0, 0.5);
+	p[0] = 0.01f;
+	ctl_vel_update(&v, p, 0.05, 1, 0.05, 0.5);
+	ctl_vel_update(&v, p, 0.05, 1, 0.5, 0.5);
+	assert_float_equal(v.v[0], 0.2f, 1e-4);
+	ctl_vel_update(&v, p, 0.05, 1, 0.6, 0.5);
+	assert_float_equal(v.v[0], 0.0f, 0.0f);
+}
+
 static void
 motion_row(struct cfg_motion *m, const char *name, int axis, int op, float v, int cyclic)
 {
@@ -352,6 +386,7 @@ main(void)
 		cmocka_unit_test(test_velocity),
 		cmocka_unit_test(test_pair),
 		cmocka_unit_test(test_waist_engage_release),
+		cmocka_unit_test(test_release_still_zero),
 		cmocka_unit_test(test_trigger_rearm),
 		cmocka_unit_test(test_play_cancel),
 		cmocka_unit_test(test_play_cyclic),
