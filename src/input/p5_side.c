@@ -59,3 +59,18 @@ p5_remember_side(const char *config_path, int side, const char *usb_path,
 	free(c);
 	return rc;
 }
+
+void
+p5_remember_on_side(void *ctx, int side, const char *usb_path)
+{
+	struct p5_remember *r = ctx;
+	struct gp_error e;
+	int rc = p5_remember_side(r->config_path, side, usb_path, &e);
+
+	if (rc == GP_OK) {
+		r->saved++;
+	} else if (r->rc == GP_OK) {
+		r->rc = rc;
+		r->err = e;
+	}
+}

@@ -16,4 +16,16 @@
 int p5_remember_side(const char *config_path, int side, const char *usb_path,
     struct gp_error *err);
 
+/* The same as a ready on_side callback: set opt.on_side = p5_remember_on_side and
+ * opt.on_side_ctx = &r, with r.config_path set (NULL: the XDG file) and the rest zero.
+ * Each learned side is saved at once; the first failure stays in rc/err (a status line
+ * can show it) and later sides are still tried. */
+struct p5_remember {
+	const char *config_path;
+	int saved;              /* sides saved (or already in the file) */
+	int rc;                 /* 0, or the code of the first failure */
+	struct gp_error err;    /* that failure */
+};
+void p5_remember_on_side(void *ctx, int side, const char *usb_path);
+
 #endif

@@ -7,8 +7,11 @@
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
+#include "core/config.h"
+#include "input/p5_side.h"
 #include "input/p5_source.h"
 
 #define MAXDEV 4
@@ -377,6 +380,67 @@ test_side_by_button(void **state)
 	src.close(&src);
 }
 
+/* Sides learned by a button press are saved with p5_remember_on_side, and the next
+ * session's configuration gives each glove its side at once. */
+static void
+test_side_remembered(void **state)
+{
+	static struct fake f;
+	static struct got g;
+	static struct gp_config cfg;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_remember rem = { 0 };
+	struct p5_options o;
+	struct glove_source src;
+	struct gp_error e;
+	char dir[] = "/tmp/gp-p5hid-XXXXXX", path[64];
+	struct fdev *a, *b;
+
+	(void)state;
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof(path), "%s/glovepup.conf", dir);
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	a = add_dev(&f, "1-1:1.1", 1);
+	b = add_dev(&f, "1-4:1.1", 1);
+	p5_options_default(&o, NULL);
+	rem.config_path = path;
+	o.on_side = p5_remember_on_side;
+	o.on_side_ctx = &rem;
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	for (int k = 0; k < 4; k++)
+		queue_report(b, 0);
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 0);
+	queue_report(b, GLOVE_BTN_B);
+	queue_report(b, 0);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
+	src.close(&src);
+	assert_int_equal(rem.rc, GP_OK);
+	assert_int_equal(rem.saved, 2);
+	config_defaults(&cfg);
+	assert_int_equal(config_load(&cfg, path, &e), GP_OK);
+	assert_string_equal(cfg.p5_path[GLOVE_R], "1-4:1.1");
+	assert_string_equal(cfg.p5_path[GLOVE_L], "1-1:1.1");
+	/* next session: sides from the configuration, no button needed, nothing saved */
+	memset(&g, 0, sizeof(g));
+	a->is_open = b->is_open = 0;
+	p5_options_default(&o, &cfg);
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	/* the reassembly locks on first (P5_CHUNK_LOCK): three reports give one sample */
+	for (int k = 0; k < 3; k++) {
+		queue_report(a, 0);
+		queue_report(b, 0);
+	}
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 2);
+	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 1);
+	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 1);
+	src.close(&src);
+	unlink(path);
+	rmdir(dir);
+}
+
 static void
 test_open_failures(void **state)
 {
@@ -443,6 +507,7 @@ main(void)
 		cmocka_unit_test(test_two_towers_by_path),
 		cmocka_unit_test(test_disconnect_and_reopen),
 		cmocka_unit_test(test_side_by_button),
+		cmocka_unit_test(test_side_remembered),
 		cmocka_unit_test(test_open_failures),
 		cmocka_unit_test(test_poll_is_bounded),
 	};

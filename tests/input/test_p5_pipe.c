@@ -119,6 +119,40 @@ test_errors(void **state)
 	assert_int_equal(replay(&r, 0, 2, R1, &o, &e), GP_EINVAL);
 }
 
+/* p5_options_default takes every p5.* key and the filter from the configuration. */
+static void
+test_options_from_config(void **state)
+{
+	static struct gp_config c;
+	struct p5_options o;
+	struct gp_error e;
+
+	(void)state;
+	config_defaults(&c);
+	p5_options_default(&o, &c);
+	assert_string_equal(o.left_path, "");
+	assert_string_equal(o.right_path, "");
+	assert_int_equal(o.mouse_mode, P5_MOUSE_OFF);
+	assert_float_equal(o.rescan, 1.5, 1e-6);
+	assert_float_equal(o.pipe.outlier_rel, P5_OUTLIER_REL, 1e-9);
+	assert_int_equal(o.pipe.head_order, P5_HEADS_LOWER_FIRST);
+	assert_float_equal(o.pipe.pos.beta, c.filter_beta, 1e-9);
+	assert_null(o.on_side);
+	assert_int_equal(config_parse_string(&c, "[p5.left]\npath = 1-1:1.1\n[p5.right]\n"
+	    "path = 1-2.4:1.1\n[p5]\nmouse_mode = keep\nrescan = 4\noutlier = 0.3\n"
+	    "head_order = upper_first\n[filter]\nbeta = 2\nmincutoff = 3\n", "t.conf", &e),
+	    GP_OK);
+	p5_options_default(&o, &c);
+	assert_string_equal(o.left_path, "1-1:1.1");
+	assert_string_equal(o.right_path, "1-2.4:1.1");
+	assert_int_equal(o.mouse_mode, P5_MOUSE_KEEP);
+	assert_float_equal(o.rescan, 4, 1e-6);
+	assert_float_equal(o.pipe.outlier_rel, 0.3, 1e-6);
+	assert_int_equal(o.pipe.head_order, P5_HEADS_UPPER_FIRST);
+	assert_float_equal(o.pipe.ori.beta, 2, 1e-6);
+	assert_float_equal(o.pipe.bend.mincutoff, 3, 1e-6);
+}
+
 int
 main(void)
 {
@@ -126,6 +160,7 @@ main(void)
 		cmocka_unit_test(test_features_then_report),
 		cmocka_unit_test(test_replay_equals_pipeline),
 		cmocka_unit_test(test_errors),
+		cmocka_unit_test(test_options_from_config),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
