@@ -110,6 +110,7 @@ static const char *const motion_fields[] = { "when", "clip", "cancel", "cyclic",
 
 static const char *const builtin_names[] = { "step_right", "step_left", "step_back",
 	"jump", "walk", "duck", NULL };
+
 /* Where each assignment of the file being read stood: duplicate keys are errors, and a
  * failed cross-key check names the line of the key it blames. */
 struct record {
@@ -461,7 +462,8 @@ set_numbers(struct load_ctx *x, const struct keydef *k, const char *value)
 	for (int i = 0; i < want; i++)
 		dst[i] = (float)(k->kind == K_ANGLE ? v[i] * DEG : v[i]);
 	if (k->kind == K_POSTURE)
-		x->c->posture_set |= 1u << ((k->off - OFF(posture_at)) / sizeof(x->c->posture_at[0]));
+		x->c->posture_set |= 1u << ((k->off - OFF(posture_at)) /
+		    sizeof(x->c->posture_at[0]));
 	return GP_OK;
 }
 
@@ -608,9 +610,8 @@ static int
 set_fixed(struct load_ctx *x, const struct keydef *k, const char *value)
 {
 	int *dst = (int *)(void *)((char *)x->c + k->off);
-	int v;
-
 	char words[96];
+	int v;
 
 	switch (k->kind) {
 	case K_ENUM:
@@ -1299,7 +1300,7 @@ check_boxes(const struct gp_config *c, struct gp_error *err)
 static int
 check_fingers(const struct gp_config *c, struct gp_error *err)
 {
-	static const char *const finger[] = { "thumb", "index", "middle", "ring", "pinky", NULL };
+	static const char *const finger[] = { "thumb", "index", "middle", "ring", "pinky" };
 
 	if (!(c->bend_off < c->bend_on))
 		return vfail(err, GP_ERANGE, "fingers.bend_off", "fingers.bend_off (%g) must be "
