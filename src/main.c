@@ -11,6 +11,7 @@ const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
 	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
 	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
+	{ "export", cmd_export, "bake a trace into a BVH file of the character" },
 	{ "live", cmd_live, "puppeteer with P5 gloves (the default command)" },
 	{ "p5", cmd_p5, "decode P5 glove reports from hex" },
 	{ "record", cmd_record, "record glove samples as a trace" },

@@ -27,6 +27,7 @@ void cmd_warn(const char *name, const char *fmt, ...)
 int cmd_bvh(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
 int cmd_devices(int argc, char **argv);
+int cmd_export(int argc, char **argv);
 int cmd_live(int argc, char **argv);
 int cmd_p5(int argc, char **argv);
 int cmd_record(int argc, char **argv);

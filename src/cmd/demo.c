@@ -12,7 +12,8 @@ static const char usage[] =
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"
     "  --config FILE  configuration file (see glovepup.conf(5))\n"
-    "  --paused       start paused on the first frame\n";
+    "  --paused       start paused on the first frame\n"
+    SESSION_STREAM_USAGE;
 
 int
 cmd_demo(int argc, char **argv)

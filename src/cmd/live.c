@@ -13,7 +13,8 @@ static const char usage[] =
     "  --ascii        ASCII lines instead of braille\n"
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"
-    "  --config FILE  configuration file (see glovepup.conf(5))\n";
+    "  --config FILE  configuration file (see glovepup.conf(5))\n"
+    SESSION_STREAM_USAGE;
 
 int
 cmd_live(int argc, char **argv)

@@ -1,13 +1,16 @@
 /* replay.c - `glovepup replay`: play a trace.  --headless prints one JSON object per frame
  * (trace.md §5); the real-time TUI player belongs in this file too, beside it. */
 #include <getopt.h>
+#include <time.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
+#include "core/num.h"
 #include "out/json.h"
+#include "out/stream.h"
 #include "tui/session.h"
 
 struct replay_opts {
@@ -16,18 +19,27 @@ struct replay_opts {
 	const char *joints;    /* --joints spec */
 	const char *config;    /* --config FILE or NULL */
 	const char *path;
+	struct stream_opts stream; /* --vmc, --vmc-no-bundle, --osc */
+	double stream_rate;    /* frames per second sent; -1: the replay rate; 0: unpaced */
 };
 
 static void
 usage(FILE *f)
 {
 	fprintf(f, "usage: glovepup replay --headless [--joints all|none|NAME,...] "
-	    "[--output json|none] [--config FILE] TRACE\n\n"
+	    "[--output json|none] [--config FILE]\n"
+	    "                       [--vmc[=HOST:PORT]] [--vmc-no-bundle] [--osc[=HOST:PORT]]\n"
+	    "                       [--stream-rate HZ] TRACE\n\n"
 	    "Replay a trace (glovepup-trace(5)) through the control core.\n"
 	    "  --headless         print one JSON object per frame on standard output\n"
 	    "  --joints SPEC      joints listed in each frame: none (default), all, or names\n"
 	    "  --output FORMAT    json (default), or none to run the core alone (benchmarks)\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
+	    "  --vmc[=HOST:PORT]  send each frame over VMC (default 127.0.0.1:39539)\n"
+	    "  --vmc-no-bundle    VMC messages one per datagram instead of one bundle\n"
+	    "  --osc[=HOST:PORT]  send the raw glove and state stream (default 127.0.0.1:47110)\n"
+	    "  --stream-rate HZ   pace the streams at HZ frames per second of wall clock\n"
+	    "                     (default: replay.rate, real time; 0: as fast as possible)\n"
 	    "  -h, --help         this text\n");
 }
 
@@ -42,7 +54,8 @@ static const char tui_usage[] =
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"
     "  --loop         start over at the end\n"
-    "  --paused       start paused on frame 0\n";
+    "  --paused       start paused on frame 0\n"
+    SESSION_STREAM_USAGE;
 
 /* Without --headless the trace plays in the TUI (src/tui/session.c). */
 static int
@@ -79,13 +92,20 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		{ "joints", required_argument, NULL, 'j' },
 		{ "output", required_argument, NULL, 'O' },
 		{ "config", required_argument, NULL, 'c' },
+		{ "vmc", optional_argument, NULL, STREAM_OPT_VMC },
+		{ "vmc-no-bundle", no_argument, NULL, STREAM_OPT_VMC_NO_BUNDLE },
+		{ "osc", optional_argument, NULL, STREAM_OPT_OSC },
+		{ "stream-rate", required_argument, NULL, 'S' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
+	struct gp_error err;
 	int c;
 
 	memset(o, 0, sizeof(*o));
 	o->json = 1;
+	o->stream.vmc_bundle = 1;
+	o->stream_rate = -1;
 	o->joints = "none";
 	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
 		switch (c) {
@@ -98,6 +118,22 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 				return EXIT_USAGE;
 			}
 			o->json = strcmp(optarg, "json") == 0;
+			break;
+		case 'S':
+			if (num_parse_str(optarg, &o->stream_rate) != NUM_OK || o->stream_rate < 0 ||
+			    o->stream_rate > 100000) {
+				cmd_warn(argv[0], "--stream-rate wants 0..100000 frames per second, "
+				    "not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			break;
+		case STREAM_OPT_VMC:
+		case STREAM_OPT_VMC_NO_BUNDLE:
+		case STREAM_OPT_OSC:
+			if (stream_opt(&o->stream, c, optarg, &err) < 0) {
+				cmd_warn(argv[0], "%s", err.msg);
+				return EXIT_USAGE;
+			}
 			break;
 		case 'h': usage(stdout); return -1;
 		default: usage(stderr); return EXIT_USAGE;
@@ -122,18 +158,46 @@ report(const struct gp_error *err)
 	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
 }
 
-/* The frame loop: format into one buffer, hand it to stdio (which buffers 1 MiB). */
+/* Wait until frame k of a stream paced at rate frames per second (wall clock since t0). */
+static void
+pace(const struct timespec *t0, long k, double rate)
+{
+	double at = (double)k / rate;
+	struct timespec ts = *t0;
+
+	ts.tv_sec += (time_t)at;
+	ts.tv_nsec += (long)((at - (double)(time_t)at) * 1e9);
+	if (ts.tv_nsec >= 1000000000L) {
+		ts.tv_sec++;
+		ts.tv_nsec -= 1000000000L;
+	}
+	while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) != 0)
+		;
+}
+
+/* The frame loop: format into one buffer, hand it to stdio (which buffers 1 MiB); send
+ * the streams, paced when asked. */
 static int
-headless(struct run *r, const struct json_sel *sel, int json)
+headless(struct run *r, const struct json_sel *sel, int json, struct out_stream *st,
+    double stream_rate)
 {
 	static char out[1 << 20];
 	char frame[JSON_FRAME_MAX];
 	const struct skel *sk = ctl_model_skel(r->model);
+	struct timespec t0;
+	long k = 0;
 
 	setvbuf(stdout, out, _IOFBF, sizeof(out));
+	clock_gettime(CLOCK_MONOTONIC, &t0);
 	while (run_frame(r)) {
 		int n;
 
+		if (out_stream_active(st)) {
+			if (stream_rate > 0)
+				pace(&t0, k, stream_rate);
+			out_stream_frame(st, run_time(r), r->rp.glove, &r->pose, &r->view);
+			k++;
+		}
 		if (!json)
 			continue;
 		n = json_frame(frame, sizeof(frame), run_time(r), &r->view, &r->pose, sk, sel);
@@ -154,6 +218,7 @@ cmd_replay(int argc, char **argv)
 	struct gp_error err;
 	struct json_sel sel;
 	static struct run r;   /* the pose and view are large: keep them off the stack */
+	struct out_stream st;
 	int rc;
 
 	if (!wants_headless(argc, argv))
@@ -168,7 +233,14 @@ cmd_replay(int argc, char **argv)
 		cmd_warn(argv[0], "%s", err.msg);
 		return EXIT_USAGE;
 	}
-	rc = headless(&r, &sel, o.json);
+	if (out_stream_open(&st, &o.stream, ctl_model_skel(r.model),
+	    strcmp(r.cfg.source, "built-in defaults") != 0 && r.cfg.source[0] != '\0', &err) != 0) {
+		run_close(&r);
+		cmd_warn(argv[0], "%s", err.msg);
+		return EXIT_USAGE;
+	}
+	rc = headless(&r, &sel, o.json, &st, o.stream_rate < 0 ? r.rp.rate : o.stream_rate);
+	out_stream_close(&st);
 	run_close(&r);
 	return rc;
 }

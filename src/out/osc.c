@@ -9,9 +9,20 @@
  * strings changes (a mode switch), not per frame.
  *
  * Coordinates: VMC receivers use Unity's frame, x right, y up, z forward, left-handed,
- * metres.  That is exactly glovepup's control frame, so positions and quaternions go out
- * unchanged: a quaternion's matrix is a function of coordinates, not of handedness. */
+ * metres.  That is exactly glovepup's control frame, so positions and quaternions need no
+ * axis change: a quaternion's matrix is a function of coordinates, not of handedness.
+ *
+ * Rest pose: a receiver applies Bone/Pos rotations to a humanoid whose identity pose is
+ * the T-pose (arms along -x and +x, palms down, index fingers forward), while identity in
+ * glovepup is the character's A-pose (arms hanging 20 degrees out, palms toward the
+ * thighs).  Each bone i therefore has a constant rest correction C_i, the rotation taking
+ * the T-pose bone frame onto ours (identity where the two agree: spine, legs), and goes
+ * out as the local rotation of a T-pose rig that puts every bone where ours is:
+ *   W'_i = W_i C_i   =>   L'_i = C_p^-1 L_i C_i,   t'_i = C_p^-1 t_i
+ * Fingers keep their hand's correction, so their curl is sent as it is. */
 #include "out/osc.h"
+
+#include "core/qmath.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -38,6 +49,8 @@ struct osc_vmc {
 	int bundle;
 	int nbones;
 	int joint[OSC_MAX_BONES];     /* skeleton index of each bone message */
+	versor corr[CTL_MAX_NODES];   /* rest correction C_i per skeleton node */
+	int parent[CTL_MAX_NODES];
 	lo_message ok, time, root;
 	lo_message bone[OSC_MAX_BONES];
 	lo_arg **ok_a, **time_a, **root_a;
@@ -230,6 +243,96 @@ grow(size_t a, size_t b)
 	return a > b ? a : b;
 }
 
+/* The rotation R with R a_T = a and R b_T = b' (b' = b made orthogonal to a): the frame of
+ * a T-pose bone (direction a_T, forward b_T) onto ours.  Degenerate input gives identity. */
+static void
+frame_rot(const vec3 aT, const vec3 bT, const vec3 a_in, const vec3 b_in, versor out)
+{
+	vec3 a, b, c, cT;
+	mat3 F, FT, R;
+
+	glm_vec3_normalize_to((float *)a_in, a);
+	glm_vec3_copy((float *)b_in, b);
+	{
+		vec3 along;
+
+		glm_vec3_scale(a, glm_vec3_dot(a, b), along);
+		glm_vec3_sub(b, along, b);
+	}
+	if (glm_vec3_norm(a) < 1e-6f || glm_vec3_norm(b) < 1e-6f) {
+		glm_quat_identity(out);
+		return;
+	}
+	glm_vec3_normalize(b);
+	glm_vec3_cross(a, b, c);
+	glm_vec3_cross((float *)aT, (float *)bT, cT);
+	for (int k = 0; k < 3; k++) {
+		F[0][k] = a[k], F[1][k] = b[k], F[2][k] = c[k];
+		FT[0][k] = aT[k], FT[1][k] = bT[k], FT[2][k] = cT[k];
+	}
+	glm_mat3_transpose(FT);
+	glm_mat3_mul(F, FT, R);
+	glm_mat3_quat(R, out);
+	glm_quat_normalize(out);
+}
+
+static int
+name_is(const struct skel *sk, int i, const char *side, const char *part)
+{
+	size_t sl = strlen(side);
+
+	return strncmp(sk->name[i], side, sl) == 0 && strcmp(sk->name[i] + sl, part) == 0;
+}
+
+/* First child joint of i (or End Site), -1 when none. */
+static int
+first_child(const struct skel *sk, int i)
+{
+	for (int k = i + 1; k < sk->n; k++)
+		if (sk->parent[k] == i)
+			return k;
+	return -1;
+}
+
+/* C_i for the arm chains (shoulder, upper arm, forearm, hand); fingers inherit the hand's,
+ * everything else is identity. */
+static void
+vmc_rest_corrections(struct osc_vmc *v, const struct skel *sk)
+{
+	static const char *const side[2] = { "Left", "Right" };
+	static const char *const chain[4] = { "Shoulder", "Arm", "ForeArm", "Hand" };
+	vec3 rest[CTL_MAX_NODES];
+	const vec3 fwd = { 0.0f, 0.0f, 1.0f };
+
+	skel_rest_positions(sk, rest);
+	for (int i = 0; i < sk->n; i++) {
+		int p = sk->parent[i];
+
+		v->parent[i] = p;
+		if (p >= 0)
+			glm_quat_copy(v->corr[p], v->corr[i]); /* fingers, end sites: inherit */
+		else
+			glm_quat_identity(v->corr[i]);
+		for (int s = 0; s < 2; s++) {
+			for (int c = 0; c < 4; c++) {
+				vec3 aT = { s == 0 ? -1.0f : 1.0f, 0.0f, 0.0f }, d;
+				int k = first_child(sk, i);
+
+				if (!name_is(sk, i, side[s], chain[c]) || k < 0)
+					continue;
+				if (c == 3) {
+					/* the hand points at its middle finger's base when it has one */
+					for (int m = i + 1; m < sk->n; m++)
+						if (sk->parent[m] == i && strstr(sk->name[m], "Middle1") != NULL)
+							k = m;
+				}
+				glm_vec3_sub(rest[k], rest[i], d);
+				frame_rot(aT, fwd, d, fwd, v->corr[i]);
+			}
+		}
+	}
+}
+
 static int
 vmc_build(struct osc_vmc *v, const struct skel *sk)
 {
@@ -245,6 +348,9 @@ vmc_build(struct osc_vmc *v, const struct skel *sk)
 	lo_message_add_int32(v->ok, 0);
 	lo_message_add_float(v->time, 0.0f);
 	v->root_joint = -1;
+	if (sk->n > CTL_MAX_NODES)
+		return GP_EINVAL;
+	vmc_rest_corrections(v, sk);
 	for (int i = 0; i < sk->n && v->nbones < OSC_MAX_BONES; i++) {
 		const char *u;
 
@@ -350,8 +456,21 @@ osc_vmc_send(struct osc_vmc *v, const struct ctl_pose *pose, const struct ctl_vi
 	arg_f(v->time_a[0], (float)t);
 	if (v->root_joint >= 0)
 		set_pos(v->root_a, pose->wpos[v->root_joint], pose->wrot[v->root_joint]);
-	for (int i = 0; i < v->nbones; i++)
-		set_pos(v->bone_a[i], pose->lpos[v->joint[i]], pose->lrot[v->joint[i]]);
+	for (int i = 0; i < v->nbones; i++) {
+		int j = v->joint[i], p = v->parent[j];
+		versor cp, q, cl;
+		vec3 pos;
+
+		if (p < 0) {
+			set_pos(v->bone_a[i], pose->lpos[j], pose->lrot[j]);
+			continue;
+		}
+		glm_quat_conjugate(v->corr[p], cp);
+		qmath_mul(cp, pose->lrot[j], cl);
+		qmath_mul(cl, v->corr[j], q);
+		qmath_rotate(cp, pose->lpos[j], pos);
+		set_pos(v->bone_a[i], pos, q);
+	}
 	v->st.frames++;
 	if (v->bundle) {
 		size_t len = v->bufsize;

@@ -168,6 +168,8 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		g[i] = T->have[i] ? &T->glove[i] : NULL;
 	}
 	ctl_step(m, s, g, T->dt, &T->pose, &T->view_s);
+	if (T->o->on_step != NULL)
+		T->o->on_step(T->o->step_ctx, t, g, &T->pose, &T->view_s);
 	T->frame++;
 	if (t - T->rate_t0 >= 1.0) {
 		T->rate[0] = (float)(T->count[0] / (t - T->rate_t0));

@@ -26,6 +26,7 @@ struct session {
 	struct glove_source tsrc, p5src;
 	int tsrc_open, p5_open;
 	struct virtual_glove *vg;
+	struct out_stream stream;
 	FILE *log, *dump;
 	double length;
 	char datadir[CFG_PATH_MAX];
@@ -72,6 +73,9 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 		{ "dump-state", required_argument, NULL, 'D' },
 		{ "no-clock", no_argument, NULL, 'N' },
 		{ "frames", required_argument, NULL, 'F' },
+		{ "vmc", optional_argument, NULL, STREAM_OPT_VMC },
+		{ "vmc-no-bundle", no_argument, NULL, STREAM_OPT_VMC_NO_BUNDLE },
+		{ "osc", optional_argument, NULL, STREAM_OPT_OSC },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -79,10 +83,18 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 
 	*done = 0;
 	a->fps = 30;
+	a->stream.vmc_bundle = 1;
 	while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+		struct gp_error e;
 		char *end;
 
 		switch (c) {
+		case STREAM_OPT_VMC:
+		case STREAM_OPT_VMC_NO_BUNDLE:
+		case STREAM_OPT_OSC:
+			if (stream_opt(&a->stream, c, optarg, &e) < 0)
+				return fail(argv[0], 2, "%s", e.msg);
+			break;
 		case 'a': a->ascii = 1; break;
 		case 'f':
 			a->fps = (int)strtol(optarg, &end, 10);
@@ -189,8 +201,16 @@ open_out(const char *cmd, const char *path)
 }
 
 static void
+stream_step(void *ctx, double t, const struct glove_sample *const glove[2],
+    const struct ctl_pose *pose, const struct ctl_view *view)
+{
+	out_stream_frame(ctx, t, glove, pose, view);
+}
+
+static void
 session_close(struct session *S)
 {
+	out_stream_close(&S->stream);
 	if (S->p5_open)
 		S->p5src.close(&S->p5src);
 	if (S->tsrc_open)
@@ -313,6 +333,9 @@ session_run(const struct session_args *args)
 		rc = fail_err(a.cmd, &e);
 	if (rc == 0 && (S.state = ctl_state_new(S.model)) == NULL)
 		rc = fail(a.cmd, 1, "%s", "out of memory");
+	if (rc == 0 && out_stream_open(&S.stream, &a.stream, ctl_model_skel(S.model),
+	    strcmp(S.cfg.source, "built-in defaults") != 0, &e) != 0)
+		rc = fail(a.cmd, 2, "%s", e.msg);
 	if (rc == 0 && a.source == SESSION_VIRTUAL) {
 		if ((S.vg = virtual_new(&S.cfg)) == NULL)
 			rc = fail(a.cmd, 1, "%s", "out of memory");
@@ -337,6 +360,8 @@ session_run(const struct session_args *args)
 	o.log = S.log, o.dump = S.dump;
 	o.vg = S.vg;
 	o.restart = restart_trace, o.ctx = &S;
+	if (out_stream_active(&S.stream))
+		o.on_step = stream_step, o.step_ctx = &S.stream;
 	rc = tui_run(&o, S.model, S.state, src);
 	session_close(&S);
 	return rc;

@@ -4,6 +4,14 @@
 #ifndef GP_TUI_SESSION_H
 #define GP_TUI_SESSION_H
 
+#include "out/stream.h"
+
+/* The --help lines of the stream options every interactive command takes. */
+#define SESSION_STREAM_USAGE \
+    "  --vmc[=HOST:PORT]  stream the pose over VMC (default 127.0.0.1:39539)\n" \
+    "  --vmc-no-bundle    VMC messages one per datagram instead of one bundle\n" \
+    "  --osc[=HOST:PORT]  stream gloves and modes over OSC (default 127.0.0.1:47110)\n"
+
 enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5 };
 
 struct session_args {
@@ -16,10 +24,12 @@ struct session_args {
 	const char *log;          /* --log FILE or NULL */
 	const char *dump;         /* hidden --dump-state FILE or NULL */
 	const char *note;         /* first status message or NULL */
+	struct stream_opts stream; /* --vmc, --vmc-no-bundle, --osc */
 };
 
 /* Parse the options every interactive command takes (argv[0] is the subcommand):
- * --ascii --fps N --log FILE --config FILE --help, plus --loop and --paused when
+ * --ascii --fps N --log FILE --config FILE --help, the streams --vmc[=HOST:PORT],
+ * --vmc-no-bundle and --osc[=HOST:PORT], plus --loop and --paused when
  * timeline is set, and the hidden test options --dump-state FILE, --no-clock and
  * --frames N.
  * usage is printed for --help (returns 0 with *done set) and errors (returns 2).

@@ -35,6 +35,11 @@ struct tui_opts {
 	/* replay: reopen the source at t = 0; returns 0 or a negative gp_code */
 	int (*restart)(void *ctx, struct glove_source **src);
 	void *ctx;
+	/* called after every control step with what was fed and what came out (the --vmc
+	 * and --osc streams), or NULL */
+	void (*on_step)(void *ctx, double t, const struct glove_sample *const glove[2],
+	    const struct ctl_pose *pose, const struct ctl_view *view);
+	void *step_ctx;
 };
 
 /* Whether this process can show the screen: a terminal that is not TERM=dumb.  On failure

@@ -11,6 +11,7 @@
 
 #include <lo/lo.h>
 
+#include "core/bvh.h"
 #include "out/osc.h"
 
 #define MAXREC 256
@@ -174,10 +175,10 @@ check_vmc(struct inbox *in, int expect_messages)
 		} else if (strcmp(r->path, "/VMC/Ext/Bone/Pos") == 0) {
 			bones++;
 			assert_string_equal(r->types, "sfffffff");
-			if (strcmp(r->name, "LeftUpperArm") == 0) {
-				assert_float_equal(r->f[0], 2.0f, 1e-6);
-				assert_float_equal(r->f[3], 0.6f, 1e-6);
-				assert_float_equal(r->f[6], 0.8f, 1e-6);
+			if (strcmp(r->name, "Spine") == 0) {
+				/* no rest correction on the spine: the local transform goes out as is */
+				assert_float_equal(r->f[0], 1.0f, 1e-6);
+				assert_float_equal(r->f[6], 1.0f, 1e-6);
 			}
 		} else {
 			fail_msg("unexpected address %s", r->path);
@@ -228,6 +229,93 @@ test_vmc_separate(void **state)
 {
 	(void)state;
 	vmc_roundtrip(0);
+}
+
+/* A T-pose rig driven by the sent local rotations puts each arm bone where ours is. */
+static void
+check_arm(struct inbox *in, const struct skel *sk, vec3 *wpos, const char *bone,
+    const char *child, float tx)
+{
+	int i = skel_find(sk, bone), c = skel_find(sk, child);
+	versor w;
+	vec3 t = { tx, 0.0f, 0.0f }, got, want;
+
+	assert_true(i >= 0 && c >= 0);
+	glm_quat_identity(w);
+	/* the avatar's world rotation: the product of received locals from the root down */
+	{
+		int chain[CTL_MAX_NODES], nchain = 0;
+
+		for (int k = i; k >= 0; k = sk->parent[k])
+			chain[nchain++] = k;
+		while (nchain-- > 0) {
+			const char *u = osc_vmc_bone_name(sk->name[chain[nchain]]);
+			int found = 0;
+
+			for (int m = 0; m < in->n; m++) {
+				if (strcmp(in->r[m].path, "/VMC/Ext/Bone/Pos") == 0 &&
+				    strcmp(in->r[m].name, u) == 0) {
+					versor l = { in->r[m].f[3], in->r[m].f[4], in->r[m].f[5], in->r[m].f[6] };
+
+					glm_quat_mul(w, l, w);
+					found = 1;
+				}
+			}
+			assert_true(found);
+		}
+	}
+	glm_quat_rotatev(w, t, got);
+	glm_vec3_sub(wpos[c], wpos[i], want);
+	glm_vec3_normalize(want);
+	print_message("%s: avatar %.3f %.3f %.3f, ours %.3f %.3f %.3f\n", bone, got[0], got[1],
+	    got[2], want[0], want[1], want[2]);
+	assert_true(glm_vec3_distance(got, want) < 1e-3);
+}
+
+static void
+test_vmc_tpose_correction(void **state)
+{
+	struct inbox *in = calloc(1, sizeof(*in));
+	char hp[64];
+	lo_server s = server(in, hp, sizeof(hp));
+	struct bvh b;
+	struct gp_error e;
+	static struct ctl_pose pose;
+	struct ctl_view view;
+	struct osc_vmc *v;
+	const struct skel *sk;
+
+	(void)state;
+	assert_int_equal(bvh_load("data/character.bvh", NULL, &b, &e), 0);
+	sk = &b.skel;
+	memset(&view, 0, sizeof(view));
+	view.motion_name = "none";
+	pose.n = sk->n;
+	for (int i = 0; i < sk->n; i++) {
+		glm_quat_identity(pose.lrot[i]);
+		glm_vec3_copy(sk->offset[i], pose.lpos[i]);
+	}
+	/* a pose away from rest: spine bent, left arm raised forward, elbow bent, right arm
+	 * twisted */
+	glm_quatv(pose.lrot[skel_find(sk, "Spine")], 0.3f, (vec3){ 1, 0, 0 });
+	glm_quatv(pose.lrot[skel_find(sk, "LeftArm")], 1.1f, (vec3){ 0.3f, 0.2f, 1 });
+	glm_quatv(pose.lrot[skel_find(sk, "LeftForeArm")], 0.9f, (vec3){ 0, 1, 0 });
+	glm_quatv(pose.lrot[skel_find(sk, "RightArm")], -0.7f, (vec3){ 0, 1, 0.4f });
+	for (int i = 0; i < sk->n; i++)
+		glm_quat_normalize(pose.lrot[i]);
+	skel_fk(sk, 0, pose.lrot, pose.lpos, pose.wrot, pose.wpos);
+	assert_int_equal(osc_vmc_open(&v, hp, 1, sk, &e), GP_OK);
+	assert_int_equal(osc_vmc_bone_count(v), 50);
+	osc_vmc_send(v, &pose, &view, 0.0, 0);
+	drain(s);
+	check_arm(in, sk, pose.wpos, "LeftArm", "LeftForeArm", -1.0f);
+	check_arm(in, sk, pose.wpos, "LeftForeArm", "LeftHand", -1.0f);
+	check_arm(in, sk, pose.wpos, "RightArm", "RightForeArm", 1.0f);
+	check_arm(in, sk, pose.wpos, "RightShoulder", "RightArm", 1.0f);
+	osc_vmc_close(v);
+	lo_server_free(s);
+	bvh_free(&b);
+	free(in);
 }
 
 static void
@@ -321,6 +409,7 @@ main(void)
 		cmocka_unit_test(test_hostport),
 		cmocka_unit_test(test_vmc_bundle),
 		cmocka_unit_test(test_vmc_separate),
+		cmocka_unit_test(test_vmc_tpose_correction),
 		cmocka_unit_test(test_nobody_listens),
 		cmocka_unit_test(test_raw_stream),
 	};

@@ -1,0 +1,112 @@
+/* export.c - `glovepup export`: bake a trace's performance into a BVH file of the
+ * default character, stepping the same core as `replay --headless`. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd/cmd.h"
+#include "cmd/run.h"
+#include "core/num.h"
+#include "out/export.h"
+
+static void
+usage(FILE *f)
+{
+	fprintf(f, "usage: glovepup export [--fps N] [--config FILE] -o OUT.bvh TRACE\n\n"
+	    "Bake the performance of a trace into a BVH file of the default character:\n"
+	    "standard right-handed Y-up BVH in metres, one frame per control step.\n"
+	    "  -o, --output FILE  the BVH file to write (atomically)\n"
+	    "  --fps N            control steps (and frames) per second; default replay.rate\n"
+	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
+	    "  -h, --help         this text\n");
+}
+
+static int
+report(const struct gp_error *err)
+{
+	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+
+	gp_error_format(err, msg, sizeof(msg));
+	fprintf(stderr, "%s\n", msg);
+	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
+}
+
+/* --fps replaces replay.rate: the replay is prepared again at the new rate. */
+static int
+set_rate(struct run *r, double fps, struct gp_error *err)
+{
+	replay_free(&r->rp);
+	r->cfg.replay_rate = (float)fps;
+	return replay_init(&r->rp, &r->tr, ctl_model_skel(r->model), &r->cfg, 0, err);
+}
+
+static int
+bake(struct run *r, const char *out, struct gp_error *err)
+{
+	struct bvh b;
+	long f = 0;
+	int rc;
+
+	rc = export_init(&b, ctl_model_skel(r->model), r->rp.dt, r->rp.nframes, err);
+	if (rc != 0)
+		return report(err);
+	while (f < r->rp.nframes && run_frame(r))
+		export_frame(&b, f++, &r->pose);
+	export_truncate(&b, f);
+	rc = bvh_save(out, &b, 1.0, err);
+	bvh_free(&b);
+	if (rc != 0) {
+		if (err->file[0] == '\0')
+			snprintf(err->file, sizeof(err->file), "%s", out);
+		return report(err);
+	}
+	return EXIT_OK;
+}
+
+int
+cmd_export(int argc, char **argv)
+{
+	static const struct option opts[] = {
+		{ "output", required_argument, NULL, 'o' },
+		{ "fps", required_argument, NULL, 'f' },
+		{ "config", required_argument, NULL, 'c' },
+		{ "help", no_argument, NULL, 'h' },
+		{ NULL, 0, NULL, 0 }
+	};
+	static struct run r;   /* large: keep it off the stack */
+	const char *out = NULL, *config = NULL;
+	double fps = 0.0;
+	struct gp_error err;
+	int c, rc;
+
+	while ((c = getopt_long(argc, argv, "o:c:h", opts, NULL)) != -1) {
+		switch (c) {
+		case 'o': out = optarg; break;
+		case 'c': config = optarg; break;
+		case 'f':
+			if (num_parse_str(optarg, &fps) != NUM_OK || fps < 1.0 || fps > 1000.0) {
+				cmd_warn(argv[0], "--fps must be a number from 1 to 1000, not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			break;
+		case 'h': usage(stdout); return EXIT_OK;
+		default: usage(stderr); return EXIT_USAGE;
+		}
+	}
+	if (out == NULL || optind + 1 != argc) {
+		cmd_warn(argv[0], out == NULL ? "-o OUT.bvh is needed" :
+		    optind == argc ? "a trace file is needed" : "one trace at a time");
+		usage(stderr);
+		return EXIT_USAGE;
+	}
+	if (run_open(&r, argv[optind], config, 0, &err) != 0)
+		return report(&err);
+	if (fps > 0.0 && set_rate(&r, fps, &err) != 0) {
+		run_close(&r);
+		return report(&err);
+	}
+	rc = bake(&r, out, &err);
+	run_close(&r);
+	return rc;
+}
