@@ -36,17 +36,23 @@ PKGS_OUT   = liblo
 PKGS_TEST  = cmocka
 PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 
-# Goals that need the libraries.  When any module is missing, these goals first run
-# scripts/deps (which installs or names what is missing) and then re-run make.
+# Goals that need the libraries or the test tools.  When scripts/deps --check finds
+# something missing, these goals first run scripts/deps (which installs it, or names the
+# packages) and then re-run make once; a second miss goes on to the build, whose own
+# errors then say what is wrong.
 BUILD_GOALS = all check demo bench fuzz install motions glovepup
-DEPS_OK := $(shell $(PKG_CONFIG) --exists $(PKGS_ALL) 2>/dev/null && echo yes)
+ifneq ($(GP_DEPS_TRIED),1)
+DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
+else
+DEPS_OK := yes
+endif
 
 ifneq ($(DEPS_OK),yes)
 
 .PHONY: $(BUILD_GOALS)
 $(BUILD_GOALS):
 	@sh scripts/deps
-	@$(MAKE) --no-print-directory $@
+	@$(MAKE) --no-print-directory GP_DEPS_TRIED=1 $@
 
 else
 

@@ -272,6 +272,51 @@ check_arm(struct inbox *in, const struct skel *sk, vec3 *wpos, const char *bone,
 	assert_true(glm_vec3_distance(got, want) < 1e-3);
 }
 
+/* FK over the received Bone/Pos messages alone (local position and rotation of each bone
+ * from the root down) reproduces the world position of every joint: what a receiver
+ * rebuilds is the pose headless replay prints. */
+static void
+check_fk(struct inbox *in, const struct skel *sk, const struct ctl_pose *pose)
+{
+	static versor w[CTL_MAX_NODES];
+	static vec3 p[CTL_MAX_NODES];
+	double worst = 0.0;
+
+	for (int i = 0; i < sk->n; i++) {
+		const char *u;
+		versor l = { 0, 0, 0, 1 };
+		vec3 t = { 0, 0, 0 };
+		int found = 0;
+
+		if (sk->is_end[i])
+			continue;
+		u = osc_vmc_bone_name(sk->name[i]);
+		for (int m = 0; m < in->n && !found; m++) {
+			if (strcmp(in->r[m].path, "/VMC/Ext/Bone/Pos") != 0 ||
+			    strcmp(in->r[m].name, u) != 0)
+				continue;
+			glm_vec3_copy((vec3){ in->r[m].f[0], in->r[m].f[1], in->r[m].f[2] }, t);
+			glm_quat_init(l, in->r[m].f[3], in->r[m].f[4], in->r[m].f[5], in->r[m].f[6]);
+			found = 1;
+		}
+		assert_true(found);
+		if (sk->parent[i] < 0) {
+			glm_quat_copy(l, w[i]);
+			glm_vec3_copy(t, p[i]);
+		} else {
+			vec3 d;
+
+			glm_quat_mul(w[sk->parent[i]], l, w[i]);
+			glm_quat_rotatev(w[sk->parent[i]], t, d);
+			glm_vec3_add(p[sk->parent[i]], d, p[i]);
+		}
+		if (glm_vec3_distance(p[i], (float *)pose->wpos[i]) > worst)
+			worst = glm_vec3_distance(p[i], (float *)pose->wpos[i]);
+	}
+	print_message("FK of the received bones: worst joint error %.7f m\n", worst);
+	assert_true(worst < 1e-4);
+}
+
 static void
 test_vmc_tpose_correction(void **state)
 {
@@ -312,6 +357,7 @@ test_vmc_tpose_correction(void **state)
 	check_arm(in, sk, pose.wpos, "LeftForeArm", "LeftHand", -1.0f);
 	check_arm(in, sk, pose.wpos, "RightArm", "RightForeArm", 1.0f);
 	check_arm(in, sk, pose.wpos, "RightShoulder", "RightArm", 1.0f);
+	check_fk(in, sk, &pose);
 	osc_vmc_close(v);
 	lo_server_free(s);
 	bvh_free(&b);
