@@ -166,8 +166,10 @@ $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libi
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 
 # `make check` always builds with -Werror: a warning is a failed check.
+# The build part runs in parallel unless the caller already chose a -j.
+CHECK_JOBS = $(if $(findstring j,$(firstword $(filter-out --%,$(MAKEFLAGS))))$(findstring jobserver,$(MAKEFLAGS)),,-j$(shell nproc 2>/dev/null || echo 2))
 check:
-	@$(MAKE) --no-print-directory WERROR=1 check-build
+	@$(MAKE) --no-print-directory $(CHECK_JOBS) WERROR=1 check-build
 	@$(MAKE) --no-print-directory lint-man
 	@sh tests/run build/$(FLAVOUR)-w
 
