@@ -12,6 +12,7 @@
 #include "core/paths.h"
 #include "core/replay.h"
 #include "core/trace.h"
+#include "input/p5_side.h"
 #include "input/p5_source.h"
 #include "input/trace_source.h"
 #include "input/virtual.h"
@@ -27,6 +28,7 @@ struct session {
 	int tsrc_open, p5_open;
 	struct virtual_glove *vg;
 	struct out_stream stream;
+	struct p5_remember remember;  /* sides learned by button press, saved to the config */
 	FILE *log, *dump;
 	double length;
 	char datadir[CFG_PATH_MAX];
@@ -244,6 +246,11 @@ open_p5(struct session *S, struct session_args *a)
 
 	gp_error_clear(&e);
 	p5_options_default(&opt, &S->cfg);
+	/* a side learned by pressing A (left) or B (right) is saved as p5.left.path or
+	 * p5.right.path in the configuration file, so the next session knows it */
+	S->remember.config_path = S->a->config;
+	opt.on_side = p5_remember_on_side;
+	opt.on_side_ctx = &S->remember;
 	if (p5_source_open_hid(&S->p5src, &opt, &e) != 0) {
 		snprintf(note, sizeof note, "no P5 glove (%.100s): playing the demo", e.msg);
 		a->note = note;
