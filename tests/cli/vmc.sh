@@ -1,7 +1,9 @@
 #!/bin/sh
 # vmc.sh - the --vmc and --osc streams against a real receiver (liblo's oscdump on
 # loopback): addresses, argument types, bone count, values equal to the headless
-# replay's, nothing lost over 10,000 frames, and no harm when nobody listens.
+# replay's frame by frame, and no harm when nobody listens.  (That nothing is lost over
+# 10,000 frames is tests/out/test_stream.c, whose receiver drains after every frame;
+# oscdump prints every message and, on a loaded machine, can fall behind a long burst.)
 G=${GLOVEPUP:?}
 T=${TESTS_TMP:?}/vmc
 mkdir -p "$T"
@@ -14,16 +16,16 @@ if ! command -v oscdump >/dev/null 2>&1; then
 	exit 0
 fi
 
-# 10,000 frames at 60 Hz: frame 10000 is the first at or past t = 166.66.  Both index
-# fingers bent, so both arms follow the hands; the hands move every 20 s.
+# 1,200 frames at 60 Hz: frame 1200 is the first at or past t = 19.99.  Both index
+# fingers bent, so both arms follow the hands; the hands move every 2 s.
 {
 	echo "glovepup-trace 1"
 	for k in 0 1 2 3 4 5 6 7 8; do
-		t=$((k * 20)); x=$((k % 3))
+		t=$((k * 2)); x=$((k % 3))
 		echo "$t L -0.0$x 0.05 -0.6$x 0 0 0 0 0.8 0 0 0"
 		echo "$t R 0.0$x 0.0$x -0.65 0 0 0 0 0.8 0.3 0 0"
 	done
-	echo "@expect 166.66 control=position"
+	echo "@expect 19.99 control=position"
 } > "$T/long.trace"
 
 # a free UDP port: the first one oscdump manages to bind
@@ -39,7 +41,7 @@ if [ -z "$port" ]; then
 	exit 1
 fi
 
-"$G" replay --headless --vmc=127.0.0.1:$port --osc=127.0.0.1:$port --stream-rate 1000 \
+"$G" replay --headless --vmc=127.0.0.1:$port --osc=127.0.0.1:$port --stream-rate 400 \
 	"$T/long.trace" > "$T/json.txt"
 rc=$?
 sleep 0.5
@@ -48,13 +50,13 @@ wait "$pid" 2>/dev/null
 check "replay --headless --vmc --osc exits 0" "$rc" 0
 
 frames=$(wc -l < "$T/json.txt" | tr -d ' ')
-check "the replay has 10000 frames" "$frames" 10000
-check "every frame's /VMC/Ext/T arrived" "$(grep -c ' /VMC/Ext/T f ' "$T/dump.txt")" 10000
-check "every frame's /VMC/Ext/OK arrived (iiii)" "$(grep -c ' /VMC/Ext/OK iiii 1 0 0 1$' "$T/dump.txt")" 10000
+check "the replay has 1200 frames" "$frames" 1200
+check "every frame's /VMC/Ext/T arrived" "$(grep -c ' /VMC/Ext/T f ' "$T/dump.txt")" 1200
+check "every frame's /VMC/Ext/OK arrived (iiii)" "$(grep -c ' /VMC/Ext/OK iiii 1 0 0 1$' "$T/dump.txt")" 1200
 check "every frame's /VMC/Ext/Root/Pos arrived (sfffffff)" \
-	"$(grep -c ' /VMC/Ext/Root/Pos sfffffff "root" ' "$T/dump.txt")" 10000
+	"$(grep -c ' /VMC/Ext/Root/Pos sfffffff "root" ' "$T/dump.txt")" 1200
 check "50 /VMC/Ext/Bone/Pos per frame, all sfffffff" \
-	"$(grep -c ' /VMC/Ext/Bone/Pos sfffffff "' "$T/dump.txt")" 500000
+	"$(grep -c ' /VMC/Ext/Bone/Pos sfffffff "' "$T/dump.txt")" 60000
 check "50 distinct Unity humanoid bone names" \
 	"$(grep ' /VMC/Ext/Bone/Pos ' "$T/dump.txt" | awk '{print $4}' | sort -u | wc -l | tr -d ' ')" 50
 for b in Hips LeftUpperArm RightLowerLeg LeftToes RightLittleDistal LeftThumbProximal; do
@@ -62,11 +64,11 @@ for b in Hips LeftUpperArm RightLowerLeg LeftToes RightLittleDistal LeftThumbPro
 	else nok "bone $b is sent"; fi
 done
 check "every frame's /glovepup/glove/L arrived" \
-	"$(grep -c ' /glovepup/glove/L ifffffffffffii ' "$T/dump.txt")" 10000
+	"$(grep -c ' /glovepup/glove/L ifffffffffffii ' "$T/dump.txt")" 1200
 check "every frame's /glovepup/glove/R arrived" \
-	"$(grep -c ' /glovepup/glove/R ifffffffffffii ' "$T/dump.txt")" 10000
+	"$(grep -c ' /glovepup/glove/R ifffffffffffii ' "$T/dump.txt")" 1200
 check "every frame's /glovepup/state arrived" \
-	"$(grep -c ' /glovepup/state ssssssf "position" "arm" "arm" ' "$T/dump.txt")" 10000
+	"$(grep -c ' /glovepup/state ssssssf "position" "arm" "arm" ' "$T/dump.txt")" 1200
 
 # values: the VMC time and root position of every frame equal the headless replay's
 grep ' /VMC/Ext/T f ' "$T/dump.txt" | awk '{print $4}' > "$T/t.vmc"
@@ -76,7 +78,7 @@ bad=$(paste -d ' ' "$T/json.cols" "$T/t.vmc" "$T/root.vmc" | awk '
 	function d(a, b) { return a > b ? a - b : b - a }
 	{ if (d($1, $5) > 1e-5 || d($2, $6) > 1e-5 || d($3, $7) > 1e-5 || d($4, $8) > 1e-5) n++ }
 	END { print n + 0 }')
-check "VMC time and root equal the headless replay's at all 10000 frames" "$bad" 0
+check "VMC time and root equal the headless replay's at all 1200 frames" "$bad" 0
 bad=$(grep ' /glovepup/glove/L ' "$T/dump.txt" | awk '$4 != 1 || $12 < 0.799 || $12 > 0.801 { n++ } END { print n + 0 }')
 check "the raw stream carries the tracked left glove and its index bend" "$bad" 0
 
