@@ -226,9 +226,9 @@ fuzz: $(FUZZERS)
 	done
 
 # --- install -------------------------------------------------------------------------
-install: glovepup
+install: $(B)/glovepup
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
-	$(INSTALL) -m 755 glovepup $(DESTDIR)$(BINDIR)/glovepup
+	$(INSTALL) -m 755 $(B)/glovepup $(DESTDIR)$(BINDIR)/glovepup
 	for m in $(MANPAGES); do \
 	  s=$${m##*.}; $(INSTALL) -d $(DESTDIR)$(MANDIR)/man$$s; \
 	  $(INSTALL) -m 644 $$m $(DESTDIR)$(MANDIR)/man$$s/; done

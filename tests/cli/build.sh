@@ -10,6 +10,8 @@ desc="--help lists the commands"; t sh -c "'$G' --help | grep -q 'commands:'"
 desc="an unknown command exits 2"; t sh -c "'$G' no-such-command; [ \$? -eq 2 ]"
 desc="an unknown option exits 2"; t sh -c "'$G' --no-such-option; [ \$? -eq 2 ]"
 dest=$TESTS_TMP/dest
+# make check's own variables (SANITIZE=1, -j, ...) must not leak into these makes
+unset MAKEFLAGS MFLAGS MAKELEVEL
 desc="make install DESTDIR puts the program and man page under DESTDIR/PREFIX"
 t sh -c "make -s -C '$top' install DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	[ -x '$dest/opt/gp/bin/glovepup' ] && [ -f '$dest/opt/gp/share/man/man1/glovepup.1' ]"
