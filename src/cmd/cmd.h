@@ -23,6 +23,11 @@ void cmd_warn(const char *name, const char *fmt, ...)
 #endif
     ;
 
+/* Print a core error as "FILE:LINE:COL: message" to stderr; returns the exit status it
+ * calls for: EXIT_FAIL for out of memory and I/O failures, else EXIT_USAGE (bad input). */
+struct gp_error;
+int cmd_error(const struct gp_error *err);
+
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */
 int cmd_bvh(int argc, char **argv);
 int cmd_demo(int argc, char **argv);

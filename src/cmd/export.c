@@ -22,16 +22,6 @@ usage(FILE *f)
 	    "  -h, --help         this text\n");
 }
 
-static int
-report(const struct gp_error *err)
-{
-	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
-
-	gp_error_format(err, msg, sizeof(msg));
-	fprintf(stderr, "%s\n", msg);
-	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
-}
-
 /* --fps replaces replay.rate: the replay is prepared again at the new rate. */
 static int
 set_rate(struct run *r, double fps, struct gp_error *err)
@@ -50,7 +40,7 @@ bake(struct run *r, const char *out, struct gp_error *err)
 
 	rc = export_init(&b, ctl_model_skel(r->model), r->rp.dt, r->rp.nframes, err);
 	if (rc != 0)
-		return report(err);
+		return cmd_error(err);
 	while (f < r->rp.nframes && run_frame(r))
 		export_frame(&b, f++, &r->pose);
 	export_truncate(&b, f);
@@ -59,7 +49,7 @@ bake(struct run *r, const char *out, struct gp_error *err)
 	if (rc != 0) {
 		if (err->file[0] == '\0')
 			snprintf(err->file, sizeof(err->file), "%s", out);
-		return report(err);
+		return cmd_error(err);
 	}
 	return EXIT_OK;
 }
@@ -101,10 +91,10 @@ cmd_export(int argc, char **argv)
 		return EXIT_USAGE;
 	}
 	if (run_open(&r, argv[optind], config, 0, &err) != 0)
-		return report(&err);
+		return cmd_error(&err);
 	if (fps > 0.0 && set_rate(&r, fps, &err) != 0) {
 		run_close(&r);
-		return report(&err);
+		return cmd_error(&err);
 	}
 	rc = bake(&r, out, &err);
 	run_close(&r);

@@ -148,16 +148,6 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 	return 0;
 }
 
-static int
-report(const struct gp_error *err)
-{
-	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
-
-	gp_error_format(err, msg, sizeof(msg));
-	fprintf(stderr, "%s\n", msg);
-	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
-}
-
 /* Wait until frame k of a stream paced at rate frames per second (wall clock since t0). */
 static void
 pace(const struct timespec *t0, long k, double rate)
@@ -227,7 +217,7 @@ cmd_replay(int argc, char **argv)
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
 	if (run_open(&r, o.path, o.config, 0, &err) != 0)
-		return report(&err);
+		return cmd_error(&err);
 	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {
 		run_close(&r);
 		cmd_warn(argv[0], "%s", err.msg);
