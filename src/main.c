@@ -6,11 +6,13 @@
 #include <string.h>
 
 #include "cmd/cmd.h"
+#include "core/err.h"
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
 	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
 	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
+	{ "export", cmd_export, "bake a trace into a BVH file of the character" },
 	{ "live", cmd_live, "puppeteer with P5 gloves (the default command)" },
 	{ "p5", cmd_p5, "decode P5 glove reports from hex" },
 	{ "record", cmd_record, "record glove samples as a trace" },
@@ -31,6 +33,16 @@ cmd_warn(const char *name, const char *fmt, ...)
 	vfprintf(stderr, fmt, ap);
 	va_end(ap);
 	fputc('\n', stderr);
+}
+
+int
+cmd_error(const struct gp_error *err)
+{
+	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+
+	gp_error_format(err, msg, sizeof(msg));
+	fprintf(stderr, "%s\n", msg);
+	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
 }
 
 static void

@@ -4,15 +4,21 @@
 #ifndef GP_TUI_SESSION_H
 #define GP_TUI_SESSION_H
 
+#include "out/stream.h"
+
 struct glove_sample;
+
+/* The --help lines of the stream options every interactive command takes. */
+#define SESSION_STREAM_USAGE \
+    "  --vmc[=HOST:PORT]  stream the pose over VMC (default 127.0.0.1:39539)\n" \
+    "  --vmc-no-bundle    VMC messages one per datagram instead of one bundle\n" \
+    "  --osc[=HOST:PORT]  stream gloves and modes over OSC (default 127.0.0.1:47110)\n"
 
 enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5 };
 
 struct session_args {
 	const char *cmd;          /* subcommand name for messages */
-	int source;               /* struct glove_sample;
-
-enum session_source */
+	int source;               /* enum session_source */
 	const char *trace;        /* SESSION_TRACE: the file */
 	const char *config;       /* --config FILE or NULL */
 	int ascii, fps, loop, paused, no_clock;
@@ -20,13 +26,15 @@ enum session_source */
 	const char *log;          /* --log FILE or NULL */
 	const char *dump;         /* hidden --dump-state FILE or NULL */
 	const char *note;         /* first status message or NULL */
+	struct stream_opts stream; /* --vmc, --vmc-no-bundle, --osc */
 	/* every sample the source emits (tui_opts.tap), or NULL */
 	int (*tap)(void *ctx, const struct glove_sample *s, const char *raw);
 	void *tap_ctx;
 };
 
 /* Parse the options every interactive command takes (argv[0] is the subcommand):
- * --ascii --fps N --log FILE --config FILE --help, plus --loop and --paused when
+ * --ascii --fps N --log FILE --config FILE --help, the streams --vmc[=HOST:PORT],
+ * --vmc-no-bundle and --osc[=HOST:PORT], plus --loop and --paused when
  * timeline is set, and the hidden test options --dump-state FILE, --no-clock and
  * --frames N.
  * usage is printed for --help (returns 0 with *done set) and errors (returns 2).
