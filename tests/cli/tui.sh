@@ -35,7 +35,13 @@ if ! command -v tmux >/dev/null 2>&1; then
 	exit 0
 fi
 
-cleanup() { tmux kill-session -t "$S" 2>/dev/null; }
+# a private tmux server (its socket under TMUX_TMPDIR, which subshells inherit too): the
+# tests never touch the user's own sessions, and the server, with the environment of
+# this run, goes away with the test
+unset TMUX
+TMUX_TMPDIR=$(mktemp -d "${TMPDIR:-/tmp}/gp-tmux.XXXXXX")
+export TMUX_TMPDIR
+cleanup() { tmux kill-server 2>/dev/null; rm -rf "$TMUX_TMPDIR"; }
 trap cleanup EXIT
 
 cap() { tmux capture-pane -p -t "$S"; }
