@@ -17,6 +17,7 @@ const struct cmd gp_commands[] = {
 	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
 	{ "test", cmd_test, "check the @expect lines of traces" },
 	{ "virtual", cmd_virtual, "puppeteer from the keyboard and mouse, no gloves" },
+	{ "calibrate", cmd_calibrate, "calibrate the gloves: wizard, --headless, --show" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };

@@ -33,6 +33,7 @@ int cmd_record(int argc, char **argv);
 int cmd_replay(int argc, char **argv);
 int cmd_test(int argc, char **argv);
 int cmd_virtual(int argc, char **argv);
+int cmd_calibrate(int argc, char **argv);
 /* @@CMD-PROTOTYPES@@ */
 
 #endif

@@ -58,4 +58,41 @@ void calib_check(const struct gp_config *cfg, const struct calib_opts *o,
 /* Copy a result's boxes and finger ranges into a configuration. */
 void calib_apply(const struct calib_result *r, struct gp_config *cfg);
 
+/* --- calib_io.c: windows, the keys a calibration writes, where keys came from --------- */
+
+#define CALIB_KEYS_MAX 24
+#define CALIB_VALUE_MAX 128
+
+/* Parse "T0..T1" (seconds, T0 < T1, both >= 0) into *w; what names the option or @meta
+ * key in the error.  GP_EPARSE / GP_ERANGE. */
+int calib_window_parse(const char *s, struct calib_window *w, const char *what,
+    struct gp_error *err);
+/* "T0..T1" with millisecond precision; returns the length, or -1 when n is too small. */
+int calib_window_format(char *buf, size_t n, const struct calib_window *w);
+
+/* Every calibration key, in the order --show prints them: workspace.*, fingers.<side>.*,
+ * range.*; NULL past the end. */
+const char *calib_key_name(int i);
+/* The value of a calibration key in cfg as configuration text ("x y z" or five numbers,
+ * 4 decimals).  Returns the length, or -1 for a key that is not a calibration key or a
+ * buffer too small. */
+int calib_key_value(const struct gp_config *cfg, const char *key, char *buf, size_t n);
+
+/* Keys and values to hand to config_save_keys(): the workspace and finger keys of the
+ * gloves r measured, then (with ranges) every range.* key of cfg. */
+struct calib_keys {
+	int n;
+	const char *key[CALIB_KEYS_MAX];
+	const char *value[CALIB_KEYS_MAX];
+	char text[CALIB_KEYS_MAX][CALIB_VALUE_MAX];
+};
+void calib_keys_build(const struct calib_result *r, const struct gp_config *cfg, int ranges,
+    struct calib_keys *k);
+
+/* For each keys[i], the line of the INI file at path that sets it (0 when the file does
+ * not set it), read the way config_load() reads keys (`[section]` + `name`).  GP_EIO when
+ * the file cannot be read. */
+int calib_key_lines(const char *path, const char *const *keys, int n, int *line,
+    struct gp_error *err);
+
 #endif

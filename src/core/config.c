@@ -73,6 +73,10 @@ static const struct keydef keys[] = {
 	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz" },
 	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m" },
 	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz" },
+	/* calibration wizard step durations (glovepup-calibrate in glovepup(1)) */
+	{ "calibrate.rest_time", K_NUM, 1, 0, OFF(calib_time[0]), 0, 600, "s" },
+	{ "calibrate.sweep_time", K_NUM, 1, 0, OFF(calib_time[1]), 0, 600, "s" },
+	{ "calibrate.fingers_time", K_NUM, 1, 0, OFF(calib_time[2]), 0, 600, "s" },
 };
 #define NKEYS ((int)(sizeof(keys) / sizeof(keys[0])))
 
@@ -190,6 +194,9 @@ config_defaults(struct gp_config *c)
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
 	c->filter_dcutoff = 1.0f;
+	c->calib_time[0] = 3.0f;
+	c->calib_time[1] = 10.0f;
+	c->calib_time[2] = 6.0f;
 	add_builtin(c, "step_right", 0, CFG_OP_GT, 0.3f, 0.3f, 0, 0);
 	add_builtin(c, "step_left", 0, CFG_OP_LT, -0.3f, 0.3f, 0, 0);
 	add_builtin(c, "step_back", 2, CFG_OP_LT, -0.3f, 0.3f, 0, 0);

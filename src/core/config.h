@@ -61,6 +61,7 @@ struct gp_config {
 	int wrist;                     /* enum cfg_wrist */
 	float replay_rate;             /* Hz */
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
+	float calib_time[3];           /* s: calibrate wizard rest, sweep, fingers steps */
 	int nmotions;
 	struct cfg_motion motion[CFG_MAX_MOTIONS];
 	char motion_table[CFG_PATH_MAX]; /* the motion.table file read, "" = built-in Table 1 */

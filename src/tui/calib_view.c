@@ -1,0 +1,293 @@
+/* calib_view.c - drawing the calibration wizard: the step list, instructions, progress,
+ * live hands against their boxes, results, warnings, and the ranges preview (a stick
+ * figure through the mapped targets, the waist box and the motion thresholds). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/map.h"
+#include "tui/calib_int.h"
+#include "tui/tui_curses.h"
+
+static const char *const instructions[CALIB_NSTEPS][4] = {
+	{ "Rest: hold both hands relaxed at the comfortable centre of where you will",
+	  "puppeteer, and keep them still until the recording ends.", "", "" },
+	{ "Sweep: move each hand slowly through all of its comfortable volume: left",
+	  "and right, up and down, forward and back, and the corners.  The box is the",
+	  "2nd to 98th percentile on each axis, so a glitch does not widen it.", "" },
+	{ "Fingers: open both hands fully, then make a full fist, and repeat until",
+	  "the recording ends.  Each finger gets its own min and max; a finger that",
+	  "hardly moves is refused.", "" },
+	{ "Ranges: p/P choose the part, x y z the axis, + and - widen or narrow it,",
+	  ", and . shift it (2 cm a press).  The figure shows the mapped targets of",
+	  "the hands now; motion thresholds are drawn against the waist box.", "" },
+	{ "Review: the keys below are saved into the configuration file (the old file",
+	  "is kept as FILE.bak).  s or Enter saves; b goes back; q quits unsaved.", "", "" },
+};
+
+static void
+draw_steps(const struct wiz *w)
+{
+	int x = 0;
+
+	mvaddstr(0, 0, "glovepup calibrate ");
+	x = 19;
+	for (int i = 0; i < CALIB_NSTEPS; i++) {
+		int cur = i == w->step;
+
+		if (cur)
+			attron(A_REVERSE | A_BOLD);
+		mvprintw(0, x, " %d %s ", i + 1, calib_step_name(i));
+		if (cur)
+			attroff(A_REVERSE | A_BOLD);
+		x += (int)strlen(calib_step_name(i)) + 4;
+		if (i < 3 && w->done[i])
+			mvaddch(0, x - 1, '*');
+	}
+}
+
+static void
+draw_phase(const struct wiz *w, double now, int y)
+{
+	double len = w->step < 3 ? w->cfg.calib_time[w->step] : 0, el = now - w->phase_t0;
+	char bar[41];
+	int fill;
+
+	switch (w->phase) {
+	case PH_INSTRUCT:
+		mvprintw(y, 0, "Enter: start (%.0f s to get ready, then %.1f s recording)   "
+		    "b: back   q: quit", CALIB_COUNTDOWN, len);
+		break;
+	case PH_COUNTDOWN:
+		attron(A_BOLD);
+		mvprintw(y, 0, "Get ready: %.0f", ceil(CALIB_COUNTDOWN - el));
+		attroff(A_BOLD);
+		mvaddstr(y, 16, "b: cancel");
+		break;
+	case PH_RECORD:
+		fill = len > 0 ? (int)(40 * el / len) : 40;
+		fill = fill < 0 ? 0 : fill > 40 ? 40 : fill;
+		memset(bar, '#', (size_t)fill);
+		memset(bar + fill, '-', (size_t)(40 - fill));
+		bar[40] = '\0';
+		attron(A_BOLD);
+		mvprintw(y, 0, "Recording [%s] %.1f / %.1f s", bar, el, len);
+		attroff(A_BOLD);
+		break;
+	default:
+		if (w->step < CALIB_RANGES)
+			mvprintw(y, 0, "%s   r: redo   b: back   q: quit", w->refused ?
+			    "Refused: redo this step (r)" : "Enter: next step");
+		else if (w->step == CALIB_RANGES)
+			mvaddstr(y, 0, "Enter: review   b: back   q: quit");
+		break;
+	}
+}
+
+/* Each hand: raw position, where it sits in its (working) workspace box, and bends. */
+static void
+draw_hands(const struct wiz *w, int y)
+{
+	for (int side = 0; side < 2; side++) {
+		const struct glove_sample *g = &w->last[side];
+		float n[3];
+		int clip;
+
+		if (!w->have[side]) {
+			mvprintw(y + side, 0, "%-5s no samples", side ? "right" : "left");
+			continue;
+		}
+		clip = map_normalize(&w->cfg.workspace[side], g->pos, n);
+		mvprintw(y + side, 0, "%-5s %+.3f %+.3f %+.3f m  box %+.2f %+.2f %+.2f%s  bend "
+		    "%.2f %.2f %.2f %.2f %.2f", side ? "right" : "left", g->pos[0], g->pos[1],
+		    g->pos[2], n[0], n[1], n[2], clip ? " CLIP" : "     ", g->bend[0], g->bend[1],
+		    g->bend[2], g->bend[3], g->bend[4]);
+	}
+}
+
+static void
+draw_result(const struct wiz *w, int y, int maxy)
+{
+	const struct calib_result *r = &w->res;
+
+	for (int side = 0; side < 2 && y < maxy; side++) {
+		const struct cfg_box *b = &r->workspace[side];
+
+		if (r->have_workspace[side])
+			mvprintw(y++, 0, "%-5s box %+.3f %+.3f %+.3f .. %+.3f %+.3f %+.3f  rest %+.3f "
+			    "%+.3f %+.3f", side ? "right" : "left", b->min[0], b->min[1], b->min[2],
+			    b->max[0], b->max[1], b->max[2], r->rest[side][0], r->rest[side][1],
+			    r->rest[side][2]);
+		if (r->have_fingers[side] && y < maxy)
+			mvprintw(y++, 0, "%-5s fingers %.2f-%.2f %.2f-%.2f %.2f-%.2f %.2f-%.2f "
+			    "%.2f-%.2f", side ? "right" : "left", r->finger_min[side][0],
+			    r->finger_max[side][0], r->finger_min[side][1], r->finger_max[side][1],
+			    r->finger_min[side][2], r->finger_max[side][2], r->finger_min[side][3],
+			    r->finger_max[side][3], r->finger_min[side][4], r->finger_max[side][4]);
+	}
+}
+
+static void
+draw_warnings(const struct wiz *w, int y, int maxy, int cols)
+{
+	if (w->msg[0] != '\0' && y < maxy) {
+		attron(A_BOLD);
+		mvprintw(y++, 0, "%.*s", cols - 1, w->msg);
+		attroff(A_BOLD);
+	}
+	for (int i = 0; i < w->res.nwarnings && y < maxy; i++)
+		mvprintw(y++, 0, "! %.*s", cols - 3, w->res.warning[i]);
+}
+
+static void
+draw_ranges_text(const struct wiz *w, int y)
+{
+	const struct cfg_box *b = calib_part_box((struct gp_config *)&w->cfg, w->part);
+
+	mvprintw(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
+	mvprintw(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
+	mvprintw(y++, 0, "  max %+.2f %+.2f %+.2f", b->max[0], b->max[1], b->max[2]);
+	for (int i = 0; i < w->cfg.nmotions && i < 8; i++) {
+		const struct cfg_motion *m = &w->cfg.motion[i];
+		int a = m->axis, in = m->value > w->cfg.range_waist.min[a] &&
+		    m->value < w->cfg.range_waist.max[a];
+
+		mvprintw(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
+		    m->op == CFG_OP_GT ? ">" : "<", m->value, w->cfg.range_waist.min[a],
+		    w->cfg.range_waist.max[a], in ? "ok" : "OUTSIDE");
+	}
+}
+
+static void
+line3(struct wiz *w, const float a[3], const float b[3], int ink)
+{
+	int x0, y0, x1, y1;
+
+	proj_point(&w->pj, a, &x0, &y0);
+	proj_point(&w->pj, b, &x1, &y1);
+	canvas_line(&w->cv, x0, y0, x1, y1, ink);
+}
+
+/* The waist box (x-y face) and each x or y threshold as a line across it. */
+static void
+draw_waist(struct wiz *w)
+{
+	const struct cfg_box *b = &w->cfg.range_waist;
+	float c[4][3] = { { b->min[0], b->min[1], 0 }, { b->max[0], b->min[1], 0 },
+		{ b->max[0], b->max[1], 0 }, { b->min[0], b->max[1], 0 } };
+
+	for (int i = 0; i < 4; i++)
+		line3(w, c[i], c[(i + 1) % 4], INK_SHADOW);
+	for (int i = 0; i < w->cfg.nmotions; i++) {
+		const struct cfg_motion *m = &w->cfg.motion[i];
+		float p[3] = { 0, 0, 0 }, q[3] = { 0, 0, 0 };
+
+		if (m->axis == 2)
+			continue;  /* forward/back thresholds face the camera: listed as text */
+		p[m->axis] = q[m->axis] = m->value;
+		p[1 - m->axis] = b->min[1 - m->axis] - 0.05f;
+		q[1 - m->axis] = b->max[1 - m->axis] + 0.05f;
+		line3(w, p, q, INK_MARK);
+	}
+}
+
+/* Stick figure through the targets: torso up from the waist point, arms from the neck to
+ * the hand targets, legs to the foot targets (clamped to the floor). */
+static void
+draw_figure(struct wiz *w)
+{
+	float n[2][3] = { { 0 } }, hand[2][3], foot[2][3], waist[3], neck[3], head[3];
+
+	for (int s = 0; s < 2; s++)
+		if (w->have[s])
+			map_normalize(&w->cfg.workspace[s], w->last[s].pos, n[s]);
+	map_waist(&w->cfg.range_waist, n[0], n[1], waist);
+	memcpy(neck, waist, sizeof(neck));
+	neck[1] += 0.55f;
+	memcpy(head, neck, sizeof(head));
+	head[1] += 0.2f;
+	line3(w, waist, neck, INK_BODY);
+	line3(w, neck, head, INK_BODY);
+	for (int s = 0; s < 2; s++) {
+		map_range(&w->cfg.range_hand[s], n[s], hand[s]);
+		map_range(&w->cfg.range_foot[s], n[s], foot[s]);
+		if (foot[s][1] < 0)
+			foot[s][1] = 0;
+		line3(w, neck, hand[s], s ? INK_RIGHT : INK_LEFT);
+		line3(w, waist, foot[s], s ? INK_RIGHT : INK_LEFT);
+	}
+}
+
+static void
+paint_canvas(const struct wiz *w, int y0, int x0)
+{
+	for (int r = 0; r < w->cv.rows; r++)
+		for (int c = 0; c < w->cv.cols; c++) {
+			uint32_t wc;
+			int ink;
+
+			if (!canvas_cell(&w->cv, c, r, &wc, &ink))
+				continue;
+			if (wc < 128) {
+				mvaddch(y0 + r, x0 + c, (chtype)wc);
+			} else {
+				wchar_t s[2] = { (wchar_t)wc, 0 };
+				cchar_t cc;
+
+				setcchar(&cc, s, 0, 0, NULL);
+				mvadd_wch(y0 + r, x0 + c, &cc);
+			}
+		}
+}
+
+static void
+draw_preview(struct wiz *w, int y0, int x0, int cols, int rows)
+{
+	static const float focus[3] = { 0, 0.8f, 0 };
+
+	if (cols < 10 || rows < 6)
+		return;
+	canvas_init(&w->cv, w->ascii ? CANVAS_ASCII : CANVAS_BRAILLE, cols, rows);
+	proj_setup(&w->pj, VIEW_BACK, 0, 0, w->cv.dw, w->cv.dh, w->ascii ? 2.0f : 1.0f, focus,
+	    2.2f);
+	draw_waist(w);
+	draw_figure(w);
+	paint_canvas(w, y0, x0);
+}
+
+void
+calib_view_draw(struct wiz *w, double now)
+{
+	int rows, cols, y = 2;
+
+	getmaxyx(stdscr, rows, cols);
+	erase();
+	draw_steps(w);
+	for (int i = 0; i < 4 && instructions[w->step][i][0] != '\0'; i++)
+		mvaddstr(y++, 0, instructions[w->step][i]);
+	draw_phase(w, now, ++y);
+	y += 2;
+	draw_hands(w, y);
+	y += 3;
+	if (w->step == CALIB_RANGES) {
+		draw_ranges_text(w, y);
+		draw_preview(w, y, 44, cols - 45, rows - y - 1);
+		return;
+	}
+	if (w->step == CALIB_REVIEW) {
+		struct calib_keys k;
+
+		calib_keys_build(&w->res, &w->cfg, w->ranges_edited, &k);
+		for (int i = 0; i < k.n && y < rows - 4; i++)
+			mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
+		if (k.n == 0)
+			mvaddstr(y++, 0, "(nothing measured yet)");
+	} else {
+		draw_result(w, y, rows - 1);
+		y += 4;
+	}
+	draw_warnings(w, y, rows, cols);
+	if (w->vg != NULL)
+		mvaddstr(rows - 1, 0, "virtual glove: arrows, PgUp/PgDn move; Tab hand; 1-5 "
+		    "finger; 0 all fingers");
+}

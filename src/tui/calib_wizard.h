@@ -1,0 +1,31 @@
+/* calib_wizard.h - the `glovepup calibrate` wizard in the terminal: rest, sweep, fingers
+ * and ranges steps over a live glove source, then saving the calibration keys. */
+#ifndef GP_TUI_CALIB_WIZARD_H
+#define GP_TUI_CALIB_WIZARD_H
+
+#include "core/calib.h"
+#include "core/config.h"
+
+enum calib_step { CALIB_REST, CALIB_SWEEP, CALIB_FINGERS, CALIB_RANGES, CALIB_REVIEW,
+	CALIB_NSTEPS };
+
+struct calib_wizard_opts {
+	const char *cmd;        /* "calibrate", for messages */
+	const char *source;     /* "virtual", "p5" or "trace:FILE" */
+	const char *save_path;  /* the configuration file the keys are saved into */
+	const char *record;     /* --record FILE: the session as a trace with calib.* @meta */
+	int only_step;          /* -1: every step; else one enum calib_step, then save */
+	int ascii;
+	const struct calib_opts *copts;
+	const struct gp_config *cfg;  /* the configuration in use (durations included) */
+};
+
+/* "rest", "sweep", "fingers", "ranges", "review"; calib_step_parse returns -1 if unknown. */
+const char *calib_step_name(int step);
+int calib_step_parse(const char *name);
+
+/* Run the wizard until the user saves (0) or quits (1 when nothing was saved); 2 for a
+ * source that cannot be opened.  Messages go to stderr once the screen is closed. */
+int calib_wizard_run(const struct calib_wizard_opts *o);
+
+#endif
