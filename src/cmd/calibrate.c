@@ -22,6 +22,7 @@ struct cal_args {
 	const char *trace, *out, *config, *source, *record;
 	const char *window[3];     /* --rest/--sweep/--fingers T0..T1 */
 	double step_time[3];       /* --rest-time ...; 0: from the configuration */
+	double countdown;          /* --countdown S */
 };
 
 static void
@@ -40,6 +41,7 @@ usage(FILE *f)
 	    "      --rest-time S      seconds of the rest step (calibrate.rest_time)\n"
 	    "      --sweep-time S     seconds of the sweep step (calibrate.sweep_time)\n"
 	    "      --fingers-time S   seconds of the fingers step (calibrate.fingers_time)\n"
+	    "      --countdown S      wizard: seconds to get ready before each step (3)\n"
 	    "      --headless         compute from --trace FILE, no screen\n"
 	    "  -t, --trace FILE       headless: the recorded session\n"
 	    "  -o, --output FILE      headless: write the keys into FILE (default: stdout)\n"
@@ -235,6 +237,7 @@ run_wizard(const struct cal_args *a)
 	w.record = a->record;
 	w.only_step = a->only_step;
 	w.ascii = a->ascii;
+	w.countdown = a->countdown;
 	w.copts = &o;
 	w.cfg = &cfg;
 	return calib_wizard_run(&w);
@@ -283,6 +286,7 @@ cmd_calibrate(int argc, char **argv)
 		{ "fingers", required_argument, NULL, 3 },
 		{ "rest-time", required_argument, NULL, 4 }, { "sweep-time", required_argument, NULL, 5 },
 		{ "fingers-time", required_argument, NULL, 6 },
+		{ "countdown", required_argument, NULL, 7 },
 		{ "ascii", no_argument, NULL, 'a' }, { "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -292,6 +296,7 @@ cmd_calibrate(int argc, char **argv)
 	memset(&a, 0, sizeof(a));
 	a.source = "p5";
 	a.only_step = -1;
+	a.countdown = 3;
 	while ((c = getopt_long(argc, argv, "t:o:c:s:r:h", opts, NULL)) != -1) {
 		switch (c) {
 		case 'H': a.headless = 1; break;
@@ -314,6 +319,14 @@ cmd_calibrate(int argc, char **argv)
 		case 4: case 5: case 6:
 			if (parse_time(time_opt[c - 4], optarg, &a.step_time[c - 4]) != 0)
 				return EXIT_USAGE;
+			break;
+		case 7:
+			if (num_parse_str(optarg, &a.countdown) != NUM_OK || !(a.countdown >= 0) ||
+			    a.countdown > 60) {
+				cmd_warn(argv[0], "--countdown wants seconds from 0 to 60, not '%s'",
+				    optarg);
+				return EXIT_USAGE;
+			}
 			break;
 		case 'h': usage(stdout); return EXIT_OK;
 		default: usage(stderr); return EXIT_USAGE;

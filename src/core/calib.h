@@ -67,7 +67,7 @@ void calib_apply(const struct calib_result *r, struct gp_config *cfg);
  * key in the error.  GP_EPARSE / GP_ERANGE. */
 int calib_window_parse(const char *s, struct calib_window *w, const char *what,
     struct gp_error *err);
-/* "T0..T1" with millisecond precision; returns the length, or -1 when n is too small. */
+/* "T0..T1" in microseconds, rounded outward; returns the length, or -1 when n is too small. */
 int calib_window_format(char *buf, size_t n, const struct calib_window *w);
 
 /* Every calibration key, in the order --show prints them: workspace.*, fingers.<side>.*,

@@ -48,8 +48,10 @@ calib_window_format(char *buf, size_t n, const struct calib_window *w)
 	char a[NUMFMT_MAX + 1], b[NUMFMT_MAX + 1];
 	int len;
 
-	a[numfmt_fixed(a, w->from, 3)] = '\0';
-	b[numfmt_fixed(b, w->to, 3)] = '\0';
+	/* outward to the microseconds sample times are written with, so a recorded session
+	 * read back keeps the samples on the window's edges */
+	a[numfmt_fixed(a, floor(w->from * 1e6) / 1e6, 6)] = '\0';
+	b[numfmt_fixed(b, ceil(w->to * 1e6) / 1e6, 6)] = '\0';
 	len = snprintf(buf, n, "%s..%s", a, b);
 	return len < 0 || (size_t)len >= n ? -1 : len;
 }

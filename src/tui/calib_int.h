@@ -11,7 +11,6 @@
 enum calib_phase { PH_INSTRUCT, PH_COUNTDOWN, PH_RECORD, PH_DONE };
 enum calib_part { PART_LHAND, PART_RHAND, PART_LFOOT, PART_RFOOT, PART_WAIST, PART_COUNT };
 
-#define CALIB_COUNTDOWN 3.0   /* seconds of "get ready" before a step records */
 #define CALIB_RANGE_STEP 0.02f /* metres per key press in the ranges step */
 
 struct wiz {

@@ -56,11 +56,11 @@ draw_phase(const struct wiz *w, double now, int y)
 	switch (w->phase) {
 	case PH_INSTRUCT:
 		mvprintw(y, 0, "Enter: start (%.0f s to get ready, then %.1f s recording)   "
-		    "b: back   q: quit", CALIB_COUNTDOWN, len);
+		    "b: back   q: quit", w->o->countdown, len);
 		break;
 	case PH_COUNTDOWN:
 		attron(A_BOLD);
-		mvprintw(y, 0, "Get ready: %.0f", ceil(CALIB_COUNTDOWN - el));
+		mvprintw(y, 0, "Get ready: %.0f", ceil(w->o->countdown - el));
 		attroff(A_BOLD);
 		mvaddstr(y, 16, "b: cancel");
 		break;

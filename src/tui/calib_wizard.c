@@ -279,6 +279,7 @@ go_step(struct wiz *w, int step, double now)
 	w->phase = step >= CALIB_RANGES ? PH_DONE : PH_INSTRUCT;
 	w->phase_t0 = now;
 	w->refused = 0;
+	w->msg[0] = '\0';
 	if (step == CALIB_REVIEW)
 		refresh_warnings(w);
 }
@@ -391,7 +392,7 @@ advance(struct wiz *w, double now)
 {
 	double len = w->step < 3 ? w->cfg.calib_time[w->step] : 0;
 
-	if (w->phase == PH_COUNTDOWN && now - w->phase_t0 >= CALIB_COUNTDOWN) {
+	if (w->phase == PH_COUNTDOWN && now - w->phase_t0 >= w->o->countdown) {
 		w->phase = PH_RECORD;
 		w->phase_t0 = now;
 		w->win[w->step].from = w->last_t;

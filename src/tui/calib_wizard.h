@@ -16,6 +16,7 @@ struct calib_wizard_opts {
 	const char *record;     /* --record FILE: the session as a trace with calib.* @meta */
 	int only_step;          /* -1: every step; else one enum calib_step, then save */
 	int ascii;
+	double countdown;       /* seconds of "get ready" before a step records */
 	const struct calib_opts *copts;
 	const struct gp_config *cfg;  /* the configuration in use (durations included) */
 };

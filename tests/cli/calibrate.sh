@@ -1,0 +1,160 @@
+#!/bin/sh
+# calibrate.sh - `glovepup calibrate`: headless calibration of synthetic sweeps (noise,
+# lost samples, outliers) within 1 cm of the intended boxes, the step windows (@meta,
+# options, defaults), a refused degenerate finger range, saving into a commented file
+# (comments kept, .bak), --show, and the wizard driven through tmux on a trace source.
+G=${GLOVEPUP:?}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+T=${TESTS_TMP:?}/calibrate
+mkdir -p "$T"
+GEN=$top/tests/cli/calib_sweep.awk
+S=gp-calib-$$
+ok() { echo "ok - $1"; }
+nok() { echo "not ok - $1"; }
+check() { # description, then a command
+	d=$1; shift
+	if "$@" >/dev/null 2>&1; then ok "$d"; else nok "$d"; fi
+}
+# boxes FILE: every workspace corner within 1 cm of the generator's intended boxes
+boxes() {
+	awk -F'=' '
+	function near(v, w) { return v - w < 0.01 && w - v < 0.01 }
+	{ sub(/#.*/, "", $2); gsub(/^[ \t]+|[ \t]+$/, "", $1); k[$1] = $2 }
+	END {
+		want["workspace.left.min"] = "-0.40 -0.10 -0.20"
+		want["workspace.left.max"] = "-0.05 0.25 0.15"
+		want["workspace.right.min"] = "0.05 -0.10 -0.20"
+		want["workspace.right.max"] = "0.40 0.25 0.15"
+		for (key in want) {
+			if (!(key in k)) exit 1
+			n = split(k[key], v, " "); split(want[key], w, " ")
+			if (n != 3) exit 1
+			for (i = 1; i <= 3; i++) if (!near(v[i], w[i])) exit 1
+		}
+	}' "$1"
+}
+
+awk -v meta=1 -f "$GEN" >"$T/meta.trace"
+awk -f "$GEN" >"$T/plain.trace"
+awk -v meta=1 -v flat=1 -f "$GEN" >"$T/flat.trace"
+
+# --- headless ---------------------------------------------------------------------------
+"$G" calibrate --headless --trace "$T/meta.trace" >"$T/meta.out" 2>"$T/meta.err"
+check "headless with @meta windows exits 0" [ $? -eq 0 ]
+check "headless with @meta windows: boxes within 1 cm despite noise and outliers" boxes "$T/meta.out"
+check "headless prints finger ranges" grep -q '^fingers.right.max = ' "$T/meta.out"
+"$G" calibrate --headless --trace "$T/plain.trace" >"$T/plain.out" 2>&1
+check "headless with the default windows (3 s, 10 s, 6 s back to back): boxes within 1 cm" boxes "$T/plain.out"
+"$G" calibrate --headless --trace "$T/plain.trace" --rest 0..2.5 --sweep 3.5..12.5 \
+    --fingers 13.5..18.5 >"$T/opt.out" 2>&1
+check "headless with --rest/--sweep/--fingers: boxes within 1 cm" boxes "$T/opt.out"
+"$G" calibrate --headless --trace "$T/plain.trace" --sweep 0..3 >"$T/still.out" 2>"$T/still.err"
+check "a sweep window over the rest gives a too-small warning, exit 0" sh -c \
+    "[ $? -eq 0 ] && grep -q 'workspace too small' '$T/still.err'"
+check "the finger-range check counts bends: no bend_on warning for a real fist" \
+    sh -c "! grep -q 'never reaches bend_on' '$T/meta.err'"
+"$G" calibrate --headless --trace "$T/flat.trace" >"$T/flat.out" 2>"$T/flat.err"
+check "a degenerate finger range is refused with exit 1" [ $? -eq 1 ]
+check "the refusal names the glove and finger" grep -q 'left thumb finger' "$T/flat.err"
+"$G" calibrate --headless --trace "$T/plain.trace" --sweep 5..2 >/dev/null 2>"$T/bad.err"
+check "a backwards window is bad usage (exit 2)" [ $? -eq 2 ]
+check "  ...naming the option" grep -q -- '--sweep' "$T/bad.err"
+"$G" calibrate --headless >/dev/null 2>&1
+check "--headless without --trace is bad usage" [ $? -eq 2 ]
+check "calibrate --help exits 0" sh -c "'$G' calibrate --help | grep -q 'usage: glovepup calibrate'"
+
+# --- saving into a file with comments ---------------------------------------------------
+cat >"$T/my.conf" <<'CONF'
+# my glovepup settings: keep this comment
+[fingers]
+bend_on = 0.6   ; and this inline one
+
+[workspace.left]
+# old calibration below
+min = -1 -1 -1
+max = 1 1 1
+CONF
+cp "$T/my.conf" "$T/orig.conf"
+"$G" calibrate --headless --trace "$T/meta.trace" -o "$T/my.conf" >/dev/null 2>&1
+check "headless -o FILE exits 0" [ $? -eq 0 ]
+check "the saved file keeps its comments" sh -c "grep -q 'keep this comment' '$T/my.conf' && \
+    grep -q 'and this inline one' '$T/my.conf' && grep -q 'old calibration below' '$T/my.conf'"
+check "the previous file is kept as .bak" cmp -s "$T/orig.conf" "$T/my.conf.bak"
+"$G" calibrate --show --config "$T/my.conf" >"$T/show.out" 2>&1
+check "--show reads the saved file back (exit 0)" [ $? -eq 0 ]
+check "the saved boxes round-trip within 1 cm" boxes "$T/show.out"
+n=$(grep -n '^min = ' "$T/my.conf" | head -n 1 | cut -d: -f1)
+check "--show names the file and line of a saved key" \
+    grep -q "^workspace.left.min .*# $T/my.conf, line $n\$" "$T/show.out"
+check "--show marks keys not in the file as built-in defaults" \
+    grep -q '^range.waist.max .*= -*0.45 1.25 0.45 .*# built-in default' "$T/show.out"
+check "--show names the backup" grep -q "previous calibration: $T/my.conf.bak" "$T/show.out"
+XDG_CONFIG_HOME=$T/xdg "$G" calibrate --show >"$T/show0.out" 2>&1
+check "--show without a file: built-in defaults and where calibrate saves" sh -c \
+    "grep -q 'built-in defaults' '$T/show0.out' && grep -q '$T/xdg/glovepup/glovepup.conf' '$T/show0.out'"
+printf '[calibrate]\nsweep_time = 0\n' >"$T/badtime.conf"
+"$G" calibrate --show --config "$T/badtime.conf" >/dev/null 2>"$T/badtime.err"
+check "calibrate.sweep_time = 0 is refused naming the key (exit 2)" sh -c \
+    "[ $? -eq 2 ] && grep -q 'calibrate.sweep_time' '$T/badtime.err'"
+
+# --- the wizard through tmux -----------------------------------------------------------
+if ! command -v tmux >/dev/null 2>&1; then
+	echo "ok - the wizard through tmux # SKIP tmux is not installed"
+	exit 0
+fi
+cleanup() { tmux kill-session -t "$S" 2>/dev/null; }
+trap cleanup EXIT
+# wait_for TEXT: up to 15 s for TEXT on the screen
+wait_for() {
+	i=0
+	while [ $i -lt 150 ]; do
+		tmux capture-pane -p -t "$S" 2>/dev/null | grep -q -- "$1" && return 0
+		sleep 0.1
+		i=$((i + 1))
+	done
+	tmux capture-pane -p -t "$S" >"$T/screen.txt" 2>/dev/null
+	return 1
+}
+awk -v cont=1 -f "$GEN" >"$T/cont.trace"
+cp "$T/orig.conf" "$T/wiz.conf"
+tmux new-session -d -s "$S" -x 100 -y 32 "'$G' calibrate --source 'trace:$T/cont.trace' \
+    --config '$T/wiz.conf' --countdown 0.2 --rest-time 0.5 --sweep-time 2 --fingers-time 2 \
+    --record '$T/wiz.trace' 2>'$T/wiz.err'; echo rc=\$? >>'$T/wiz.err'; sleep 60"
+check "wizard: the rest step shows its instructions before any countdown" wait_for 'Rest: hold both hands'
+check "wizard: ... and waits for Enter" sh -c "tmux capture-pane -p -t '$S' | grep -q 'Enter: start'"
+tmux send-keys -t "$S" Enter
+check "wizard: rest recorded" wait_for 'rest recorded'
+tmux send-keys -t "$S" Enter
+check "wizard: on to the sweep" wait_for 'Sweep: move each hand'
+tmux send-keys -t "$S" b
+check "wizard: b goes back one step" wait_for 'Rest: hold both hands'
+tmux send-keys -t "$S" Enter
+check "wizard: the rest step again" wait_for 'rest recorded'
+tmux send-keys -t "$S" Enter
+wait_for 'Sweep: move' >/dev/null
+tmux send-keys -t "$S" Enter
+check "wizard: sweep recorded, boxes shown" wait_for 'left  box'
+tmux send-keys -t "$S" Enter
+wait_for 'Fingers: open' >/dev/null
+tmux send-keys -t "$S" Enter
+check "wizard: fingers recorded" wait_for 'left  fingers'
+tmux send-keys -t "$S" Enter
+check "wizard: the ranges step lists thresholds against the waist box" wait_for 'walk .*waist'
+tmux send-keys -t "$S" p y +
+check "wizard: + widens the chosen range" wait_for 'max +0.70 +1.62 +0.50'
+tmux send-keys -t "$S" Enter
+check "wizard: review lists the keys" wait_for 'workspace.right.max = '
+tmux send-keys -t "$S" s
+check "wizard: saving ends it with exit 0" sh -c "sleep 1; grep -q '^rc=0' '$T/wiz.err'"
+check "wizard: the configuration file has the boxes" grep -q '^max = 0.4' "$T/wiz.conf"
+check "wizard: the range edit is saved" sh -c "grep -A2 'range.right_hand' '$T/wiz.conf' | grep -q '^max = 0.7 1.62 0.5'"
+check "wizard: comments kept and .bak written" sh -c "grep -q 'keep this comment' '$T/wiz.conf' && \
+    cmp -s '$T/orig.conf' '$T/wiz.conf.bak'"
+"$G" calibrate --headless --trace "$T/wiz.trace" >"$T/wiz.head" 2>/dev/null
+check "wizard --record: headless on the recording gives the saved boxes" sh -c "
+    for k in workspace.left.min workspace.left.max workspace.right.min workspace.right.max; do
+	a=\$(grep \"^\$k = \" '$T/wiz.head' | sed 's/.* = //')
+	b=\$(GLOVEPUP_X=1 '$G' calibrate --show --config '$T/wiz.conf' | grep \"^\$k \" | sed 's/.*= *//; s/ *#.*//')
+	[ \"\$a\" = \"\$b\" ] || exit 1
+    done"
+cleanup
