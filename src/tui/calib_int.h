@@ -25,6 +25,8 @@ struct wiz {
 	int have[2];
 	double last_t;                /* latest sample time: the clock windows are taken on */
 	int step, phase;
+	int only;                     /* -1 every step, else the one step being redone */
+	double t_base;                /* source clock at the wizard's start (inline: the TUI's) */
 	double phase_t0;              /* wall clock when the phase began */
 	struct calib_window win[3];
 	int done[3];

@@ -57,6 +57,8 @@ draw_phase(const struct wiz *w, double now, int y)
 	case PH_INSTRUCT:
 		mvprintw(y, 0, "Enter: start (%.0f s to get ready, then %.1f s recording)   "
 		    "b: back   q: quit", w->o->countdown, len);
+		if (w->only >= 0)
+			mvaddstr(y + 1, 0, "Redoing one step: n chooses another step");
 		break;
 	case PH_COUNTDOWN:
 		attron(A_BOLD);
@@ -79,7 +81,8 @@ draw_phase(const struct wiz *w, double now, int y)
 			mvprintw(y, 0, "%s   r: redo   b: back   q: quit", w->refused ?
 			    "Refused: redo this step (r)" : "Enter: next step");
 		else if (w->step == CALIB_RANGES)
-			mvaddstr(y, 0, "Enter: review   b: back   q: quit");
+			mvprintw(y, 0, "Enter: review   b: back   q: quit%s", w->only >= 0 ?
+			    "   n: another step" : "");
 		break;
 	}
 }
@@ -289,5 +292,5 @@ calib_view_draw(struct wiz *w, double now)
 	draw_warnings(w, y, rows, cols);
 	if (w->vg != NULL)
 		mvaddstr(rows - 1, 0, "virtual glove: arrows, PgUp/PgDn move; Tab hand; 1-5 "
-		    "finger; 0 all fingers");
+		    "finger; f fist; 0 centre");
 }

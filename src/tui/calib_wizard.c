@@ -4,7 +4,6 @@
  * Every step records into one sample array; a step's window is the span of sample times
  * (the source's clock) it recorded, so redoing a step only moves its window and the
  * recorded session, with the windows as @meta, reproduces the result headless. */
-#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <fcntl.h>
 #include <langinfo.h>
@@ -287,7 +286,7 @@ go_step(struct wiz *w, int step, double now)
 static int
 next_step(const struct wiz *w)
 {
-	if (w->o->only_step >= 0 && w->step != CALIB_REST)
+	if (w->only >= 0 && w->step != CALIB_REST)
 		return CALIB_REVIEW;
 	return w->step + 1 < CALIB_NSTEPS ? w->step + 1 : CALIB_REVIEW;
 }
@@ -295,8 +294,8 @@ next_step(const struct wiz *w)
 static int
 prev_step(const struct wiz *w)
 {
-	if (w->o->only_step >= 0)
-		return w->o->only_step;
+	if (w->only >= 0)
+		return w->only;
 	return w->step > 0 ? w->step - 1 : 0;
 }
 
@@ -325,7 +324,8 @@ range_key(struct wiz *w, int ch)
 	refresh_warnings(w);
 }
 
-/* Keys for the virtual glove, so the wizard can be tried without hardware. */
+/* Keys for the virtual glove, so the wizard can be tried without hardware: those of
+ * `glovepup virtual`, plus f for a whole fist. */
 static int
 virtual_key(struct wiz *w, int ch)
 {
@@ -334,15 +334,16 @@ virtual_key(struct wiz *w, int ch)
 	switch (ch) {
 	case KEY_LEFT: virtual_nudge(w->vg, 0, -VIRTUAL_STEP); return 1;
 	case KEY_RIGHT: virtual_nudge(w->vg, 0, VIRTUAL_STEP); return 1;
-	case KEY_UP: virtual_nudge(w->vg, 1, VIRTUAL_STEP); return 1;
-	case KEY_DOWN: virtual_nudge(w->vg, 1, -VIRTUAL_STEP); return 1;
-	case KEY_PPAGE: virtual_nudge(w->vg, 2, VIRTUAL_STEP); return 1;
-	case KEY_NPAGE: virtual_nudge(w->vg, 2, -VIRTUAL_STEP); return 1;
+	case KEY_UP: virtual_nudge(w->vg, 2, VIRTUAL_STEP); return 1;
+	case KEY_DOWN: virtual_nudge(w->vg, 2, -VIRTUAL_STEP); return 1;
+	case KEY_PPAGE: virtual_nudge(w->vg, 1, VIRTUAL_STEP); return 1;
+	case KEY_NPAGE: virtual_nudge(w->vg, 1, -VIRTUAL_STEP); return 1;
 	case '\t': virtual_select_next(w->vg); return 1;
 	case '1': case '2': case '3': case '4': case '5':
 		virtual_finger_toggle(w->vg, ch - '1');
 		return 1;
-	case '0':
+	case '0': virtual_centre(w->vg); return 1;
+	case 'f':
 		for (int f = 0; f < FINGER_COUNT; f++)
 			virtual_finger_toggle(w->vg, f);
 		return 1;
@@ -365,6 +366,13 @@ on_key(struct wiz *w, int ch, double now)
 			w->phase = PH_INSTRUCT;
 		else
 			go_step(w, prev_step(w), now);
+		return 0;
+	}
+	if (ch == 'n' && w->only >= 0 && w->step < CALIB_REVIEW &&
+	    (w->phase == PH_INSTRUCT || w->step == CALIB_RANGES)) {
+		/* one-step mode: choose which step to redo */
+		w->only = (w->step + 1) % CALIB_REVIEW;
+		go_step(w, w->only, now);
 		return 0;
 	}
 	if (w->step == CALIB_RANGES)
@@ -430,7 +438,7 @@ session_loop(struct wiz *w)
 
 	while (!stop_flag && !w->oom) {
 		double now = clock_now() - t0;
-		int ch, rc = w->src->poll(w->src, now, on_sample, w);
+		int ch, rc = w->src->poll(w->src, w->t_base + now, on_sample, w);
 
 		if (rc < 0) {
 			snprintf(w->msg, sizeof(w->msg), "the %s source failed (%d)", w->src->kind, rc);
@@ -482,45 +490,80 @@ finish(struct wiz *w)
 	return rc;
 }
 
+static struct wiz wizard;  /* large (canvas): not on the stack */
+
+int
+calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
+    struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n)
+{
+	struct wiz *w = &wizard;
+	double t0 = clock_now();
+
+	memset(w, 0, sizeof(*w));
+	w->o = o;
+	w->cfg = *o->cfg;
+	w->src = src;
+	w->vg = vg;
+	w->t_base = t_base;
+	w->only = o->only_step;
+	w->ascii = o->ascii;
+	w->cap = 8192;
+	if ((w->s = malloc((size_t)w->cap * sizeof(*w->s))) == NULL) {
+		snprintf(note, n, "calibration: out of memory");
+		*t_end = t_base;
+		return 0;
+	}
+	timeout(33);
+	go_step(w, w->only >= 0 ? w->only : CALIB_REST, 0.0);
+	session_loop(w);
+	*t_end = t_base + (clock_now() - t0);
+	snprintf(note, n, "%s", w->saved ? w->saved_msg : "calibration: nothing saved");
+	free(w->s);
+	w->s = NULL;
+	erase();
+	return w->saved;
+}
+
 int
 calib_wizard_run(const struct calib_wizard_opts *o)
 {
-	static struct wiz w;  /* large (canvas): not on the stack */
+	struct wiz *w = &wizard;
 	struct gp_error e;
 	char why[160];
 	int rc;
 
-	memset(&w, 0, sizeof(w));
-	w.o = o;
-	w.cfg = *o->cfg;
+	memset(w, 0, sizeof(*w));
+	w->o = o;
+	w->cfg = *o->cfg;
 	gp_error_clear(&e);
 	if (!tui_can_run(why, sizeof(why))) {
 		fprintf(stderr, "glovepup %s: %s (or `glovepup calibrate --headless`)\n", o->cmd, why);
 		return 2;
 	}
-	w.cap = 8192;
-	if ((w.s = malloc((size_t)w.cap * sizeof(*w.s))) == NULL)
+	w->cap = 8192;
+	if ((w->s = malloc((size_t)w->cap * sizeof(*w->s))) == NULL)
 		return 1;
-	if (open_source(&w, &e) != 0) {
+	if (open_source(w, &e) != 0) {
 		char buf[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 64];
 
 		gp_error_format(&e, buf, sizeof(buf));
 		fprintf(stderr, "glovepup %s: %s\n", o->cmd, buf);
-		free(w.s);
+		free(w->s);
 		return 2;
 	}
 	install_signals();
-	if (screen_open(&w) != 0) {
-		close_source(&w);
-		free(w.s);
+	if (screen_open(w) != 0) {
+		close_source(w);
+		free(w->s);
 		fprintf(stderr, "glovepup %s: cannot open the terminal\n", o->cmd);
 		return 1;
 	}
-	go_step(&w, o->only_step >= 0 ? o->only_step : CALIB_REST, 0.0);
-	session_loop(&w);
+	w->only = o->only_step;
+	go_step(w, w->only >= 0 ? w->only : CALIB_REST, 0.0);
+	session_loop(w);
 	endwin();
-	rc = finish(&w);
-	close_source(&w);
-	free(w.s);
+	rc = finish(w);
+	close_source(w);
+	free(w->s);
 	return rc;
 }

@@ -29,4 +29,13 @@ int calib_step_parse(const char *name);
  * source that cannot be opened.  Messages go to stderr once the screen is closed. */
 int calib_wizard_run(const struct calib_wizard_opts *o);
 
+/* The same on the screen and source the main TUI already has open (its `K` key): one
+ * step (o->only_step, `n` chooses another) and back.  The source is polled on its own
+ * clock from t_base; *t_end gets the clock at return.  note gets a line for the status
+ * bar.  Returns 1 when the calibration was saved. */
+struct glove_source;
+struct virtual_glove;
+int calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
+    struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n);
+
 #endif

@@ -168,6 +168,7 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		g[i] = T->have[i] ? &T->glove[i] : NULL;
 	}
 	ctl_step(m, s, g, T->dt, &T->pose, &T->view_s);
+	calib_quality_note(T);
 	T->frame++;
 	if (t - T->rate_t0 >= 1.0) {
 		T->rate[0] = (float)(T->count[0] / (t - T->rate_t0));
@@ -289,6 +290,8 @@ handle_key(struct tui *T, int ch)
 		return virtual_panel_key(T, ch, &mev);
 	}
 	if (T->o->kind == TUI_VIRTUAL && (f = virtual_panel_key(T, ch, NULL)) != 0)
+		return f;
+	if ((f = calib_quality_key(T, ch)) != 0)
 		return f;
 	if ((f = bar_panel_key(T, ch)) != 0)
 		return f;

@@ -1,6 +1,7 @@
 /* panel_glove.c - one glove's panel (22 x 10 cells): source and tracking state, report
  * rate, buttons, raw and calibrated position, orientation, a top-down workspace box with
- * the hand's marker (flagged outside the workspace), and five finger bars with the
+ * the hand's marker (flagged outside the workspace) and the percentage of recent frames it
+ * clipped on the box's bottom edge, and five finger bars with the
  * bend_on / bend_off marks. */
 #include <math.h>
 #include <string.h>
@@ -85,6 +86,24 @@ draw_numbers(struct tui *T, int side, int x, int y, int w)
 	vec_line(T, y + 2, x, w, ST_NORMAL, "ypr", g->ypr, 57.2957795f, 6, 0, "");
 }
 
+/* The box's bottom edge shows how often the hand clipped lately: "+- 12%--+". */
+static void
+draw_clip_edge(struct tui *T, int side, int x, int y, int out)
+{
+	int pct = calib_quality_pct(T, side);
+	char edge[BOX_W + 1] = "+-   %--+";
+
+	if (!T->have[side]) {
+		tui_str(T, y, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
+		return;
+	}
+	/* right-aligned 0..100 by hand: no printf on the per-frame path */
+	edge[2] = pct >= 100 ? '1' : ' ';
+	edge[3] = pct >= 10 ? (char)('0' + (pct / 10) % 10) : ' ';
+	edge[4] = (char)('0' + pct % 10);
+	tui_str(T, y, x, BOX_W, out || pct > 0 ? ST_WARN : ST_DIM, edge);
+}
+
 static void
 draw_workspace(struct tui *T, int side, int x, int y)
 {
@@ -97,7 +116,7 @@ draw_workspace(struct tui *T, int side, int x, int y)
 	tui_str(T, y, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
 	for (int r = 1; r <= 3; r++)
 		tui_str(T, y + r, x, BOX_W, out ? ST_WARN : ST_DIM, "|       |");
-	tui_str(T, y + 4, x, BOX_W, out ? ST_WARN : ST_DIM, "+-------+");
+	draw_clip_edge(T, side, x, y + 4, out);
 	for (int r = 0; r < 5; r++)
 		tui_char(T, y + r, x + BOX_W, ST_DIM, ':');
 	if (!T->have[side])

@@ -336,6 +336,7 @@ session_run(const struct session_args *args)
 	o.length = S.length;
 	o.log = S.log, o.dump = S.dump;
 	o.vg = S.vg;
+	o.config = a.config;
 	o.restart = restart_trace, o.ctx = &S;
 	rc = tui_run(&o, S.model, S.state, src);
 	session_close(&S);

@@ -32,6 +32,7 @@ struct tui_opts {
 	FILE *log;            /* diagnostics, or NULL to drop them; never the screen */
 	FILE *dump;           /* hidden --dump-state: one line per stepped frame, or NULL */
 	struct virtual_glove *vg;  /* TUI_VIRTUAL: the glove the keys and mouse move */
+	const char *config;   /* --config FILE or NULL: where `K` (calibrate) saves */
 	/* replay: reopen the source at t = 0; returns 0 or a negative gp_code */
 	int (*restart)(void *ctx, struct glove_source **src);
 	void *ctx;

@@ -29,6 +29,7 @@
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160
 #define TUI_RUN_MAX 160
+#define TUI_CLIP_FRAMES 240 /* steps the clip percentage is taken over: 4 s at 60 Hz */
 
 /* Text styles, mapped to colours and attributes by the painter; every one stays readable
  * on a monochrome terminal (bold, reverse, dim). */
@@ -92,6 +93,10 @@ struct tui {
 	/* what each figure cell shows on screen: code point | ink << 24, 0 for blank */
 	uint32_t shown[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
 	char note[128];
+	/* calibration quality (calib_quality.c): bit `side` of clip_ring[i] is set when that
+	 * hand was outside its workspace in the i-th of the last TUI_CLIP_FRAMES steps */
+	unsigned char clip_ring[TUI_CLIP_FRAMES];
+	int clip_pos, clip_frames, clip_count[2];
 	long composed;        /* frames composed */
 	long paints;          /* frames actually painted (the composed frame changed) */
 };
@@ -119,6 +124,11 @@ void motion_panel_draw(struct tui *T);
 void bar_panel_draw(struct tui *T);
 int bar_panel_key(struct tui *T, int ch);
 int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);
+/* calib_quality.c: note each step's clamps; the percentage of recent steps a hand clipped;
+ * `K` redoes one calibration step in place (the wizard on this screen and source) */
+void calib_quality_note(struct tui *T);
+int calib_quality_pct(const struct tui *T, int side);
+int calib_quality_key(struct tui *T, int ch);
 
 extern const double tui_speeds[];
 extern const int tui_nspeeds;

@@ -1,0 +1,80 @@
+/* calib_quality.c - calibration quality in the main TUI: how often each hand clipped at
+ * its workspace box over the last TUI_CLIP_FRAMES steps (shown in the glove panels), and
+ * the `K` key that redoes one calibration step on this screen and comes back. */
+#include <stdio.h>
+#include <string.h>
+
+#include "core/calib.h"
+#include "tui/calib_wizard.h"
+#include "tui/tui_curses.h"
+
+/* A ring of clamp bits with running counts: O(1) per step, nothing allocated. */
+void
+calib_quality_note(struct tui *T)
+{
+	unsigned char bits = (unsigned char)((T->view_s.clamped[0] != 0) |
+	    (T->view_s.clamped[1] != 0) << 1);
+
+	if (T->clip_frames == TUI_CLIP_FRAMES) {
+		unsigned char old = T->clip_ring[T->clip_pos];
+
+		T->clip_count[0] -= old & 1;
+		T->clip_count[1] -= (old >> 1) & 1;
+	} else {
+		T->clip_frames++;
+	}
+	T->clip_ring[T->clip_pos] = bits;
+	T->clip_count[0] += bits & 1;
+	T->clip_count[1] += (bits >> 1) & 1;
+	T->clip_pos = (T->clip_pos + 1) % TUI_CLIP_FRAMES;
+}
+
+int
+calib_quality_pct(const struct tui *T, int side)
+{
+	if (T->clip_frames == 0)
+		return 0;
+	/* rounded up: a single clipped frame shows as 1%, never as a clean 0% */
+	return (100 * T->clip_count[side] + T->clip_frames - 1) / T->clip_frames;
+}
+
+/* Trace playback has a timeline the wizard would not follow: `K` is for live and
+ * virtual gloves. */
+int
+calib_quality_key(struct tui *T, int ch)
+{
+	struct calib_wizard_opts w;
+	struct calib_opts co;
+	char path[CFG_PATH_MAX];
+	double t_end;
+
+	if (ch != 'K')
+		return 0;
+	if (T->o->kind == TUI_REPLAY) {
+		snprintf(T->note, sizeof(T->note), "K calibrates live or virtual gloves, not a replay");
+		return TUI_KEY_HANDLED;
+	}
+	if (config_save_path(T->o->config, path, sizeof(path)) != 0) {
+		snprintf(T->note, sizeof(T->note), "calibration: nowhere to save (no HOME)");
+		return TUI_KEY_HANDLED;
+	}
+	calib_opts_default(&co);
+	memset(&w, 0, sizeof(w));
+	w.cmd = T->o->cmd;
+	w.source = T->src->kind;
+	w.save_path = path;
+	w.only_step = CALIB_SWEEP;
+	w.ascii = T->ascii;
+	w.countdown = 3.0;
+	w.copts = &co;
+	w.cfg = T->cfg;
+	if (calib_wizard_inline(&w, T->src, T->o->vg, (double)T->frame * T->dt, &t_end,
+	    T->note, sizeof(T->note)) != 0)
+		snprintf(T->note + strlen(T->note), sizeof(T->note) - strlen(T->note),
+		    "; restart to apply");
+	/* the source has been polled up to t_end: carry on from there */
+	if (t_end > (double)T->frame * T->dt)
+		T->frame = (long)(t_end / T->dt);
+	T->force = 1;
+	return TUI_KEY_HANDLED;
+}
