@@ -158,3 +158,29 @@ check "wizard --record: headless on the recording gives the saved boxes" sh -c "
 	[ \"\$a\" = \"\$b\" ] || exit 1
     done"
 cleanup
+
+# --- the main TUI: clip percentage, K redoes one step in place -----------------------------
+mkdir -p "$T/xdg/glovepup"
+printf '# keep me\n[calibrate]\nfingers_time = 2\n' >"$T/xdg/glovepup/glovepup.conf"
+tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \
+    '$G' virtual 2>'$T/virt.err'; sleep 60"
+wait_for 'virtual glove' >/dev/null
+tmux send-keys -t "$S" Right Right Right Right Right Right Tab Tab
+check "main TUI: the glove panel shows how often the hand clipped" wait_for '+- *[1-9][0-9]*%--+'
+tmux send-keys -t "$S" K
+check "main TUI: K opens the wizard at the sweep step" wait_for 'Sweep: move each hand'
+tmux send-keys -t "$S" n
+check "main TUI: n chooses the fingers step" wait_for 'Fingers: open both hands'
+tmux send-keys -t "$S" Enter
+wait_for 'Recording' >/dev/null
+for i in 1 2 3 4 5 6; do tmux send-keys -t "$S" f; sleep 0.4; done
+check "main TUI: the fingers step records with the virtual glove" wait_for 'left  fingers'
+tmux send-keys -t "$S" Enter
+wait_for 'fingers.left.max = ' >/dev/null
+tmux send-keys -t "$S" s
+check "main TUI: after saving the view is back and says so" wait_for 'saved 4 keys into'
+check "main TUI: the finger keys are in the XDG file, its comment kept" sh -c \
+    "XDG_CONFIG_HOME='$T/xdg' '$G' calibrate --show | grep -q '^fingers.left.max .*glovepup.conf, line' && \
+    grep -q 'keep me' '$T/xdg/glovepup/glovepup.conf'"
+tmux send-keys -t "$S" q
+cleanup
