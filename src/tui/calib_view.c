@@ -143,9 +143,9 @@ draw_warnings(const struct wiz *w, int y, int maxy, int cols)
 }
 
 static void
-draw_ranges_text(const struct wiz *w, int y)
+draw_ranges_text(struct wiz *w, int y)
 {
-	const struct cfg_box *b = calib_part_box((struct gp_config *)&w->cfg, w->part);
+	const struct cfg_box *b = calib_part_box(&w->cfg, w->part);
 
 	mvprintw(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
 	mvprintw(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
