@@ -64,8 +64,7 @@ calib_part_box(struct gp_config *cfg, int part)
 static void
 on_stop(int sig)
 {
-	(void)sig;
-	stop_flag = 1;
+	stop_flag = sig;
 }
 
 static double
@@ -451,17 +450,20 @@ session_loop(struct wiz *w)
 	}
 }
 
+static const int stop_signals[3] = { SIGINT, SIGTERM, SIGHUP };
+
+/* Our handlers for the stop signals; the previous ones go into old (when not NULL). */
 static void
-install_signals(void)
+install_signals(struct sigaction old[3])
 {
 	struct sigaction sa;
 
 	memset(&sa, 0, sizeof(sa));
 	sa.sa_handler = on_stop;
 	sigemptyset(&sa.sa_mask);
-	sigaction(SIGINT, &sa, NULL);
-	sigaction(SIGTERM, &sa, NULL);
-	sigaction(SIGHUP, &sa, NULL);
+	stop_flag = 0;
+	for (int i = 0; i < 3; i++)
+		sigaction(stop_signals[i], &sa, old != NULL ? &old[i] : NULL);
 }
 
 static int
@@ -497,6 +499,7 @@ calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
     struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n)
 {
 	struct wiz *w = &wizard;
+	struct sigaction old[3];
 	double t0 = clock_now();
 
 	memset(w, 0, sizeof(*w));
@@ -513,9 +516,16 @@ calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
 		*t_end = t_base;
 		return 0;
 	}
+	/* a hang-up or ^C must end the program from here too: take the signals for the
+	 * wizard's loop, then hand any that came to the TUI's own handlers */
+	install_signals(old);
 	timeout(33);
 	go_step(w, w->only >= 0 ? w->only : CALIB_REST, 0.0);
 	session_loop(w);
+	for (int i = 0; i < 3; i++)
+		sigaction(stop_signals[i], &old[i], NULL);
+	if (stop_flag)
+		raise(stop_flag);
 	*t_end = t_base + (clock_now() - t0);
 	snprintf(note, n, "%s", w->saved ? w->saved_msg : "calibration: nothing saved");
 	free(w->s);
@@ -551,7 +561,7 @@ calib_wizard_run(const struct calib_wizard_opts *o)
 		free(w->s);
 		return 2;
 	}
-	install_signals();
+	install_signals(NULL);
 	if (screen_open(w) != 0) {
 		close_source(w);
 		free(w->s);

@@ -184,3 +184,12 @@ check "main TUI: the finger keys are in the XDG file, its comment kept" sh -c \
     grep -q 'keep me' '$T/xdg/glovepup/glovepup.conf'"
 tmux send-keys -t "$S" q
 cleanup
+tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \
+    '$G' virtual --log '$T/hup.log'"
+wait_for 'virtual glove' >/dev/null
+tmux send-keys -t "$S" K
+wait_for 'Sweep: move each hand' >/dev/null
+cleanup
+i=0
+while [ $i -lt 50 ] && ! grep -q 'stopped by signal' "$T/hup.log" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+check "main TUI: a hang-up inside K's wizard still ends the program" grep -q 'stopped by signal' "$T/hup.log"
