@@ -36,17 +36,23 @@ PKGS_OUT   = liblo
 PKGS_TEST  = cmocka
 PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 
-# Goals that need the libraries.  When any module is missing, these goals first run
-# scripts/deps (which installs or names what is missing) and then re-run make.
+# Goals that need the libraries or the test tools.  When scripts/deps --check finds
+# something missing, these goals first run scripts/deps (which installs it, or names the
+# packages) and then re-run make once; a second miss goes on to the build, whose own
+# errors then say what is wrong.
 BUILD_GOALS = all check demo bench fuzz install motions glovepup
-DEPS_OK := $(shell $(PKG_CONFIG) --exists $(PKGS_ALL) 2>/dev/null && echo yes)
+ifneq ($(GP_DEPS_TRIED),1)
+DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
+else
+DEPS_OK := yes
+endif
 
 ifneq ($(DEPS_OK),yes)
 
 .PHONY: $(BUILD_GOALS)
 $(BUILD_GOALS):
 	@sh scripts/deps
-	@$(MAKE) --no-print-directory $@
+	@$(MAKE) --no-print-directory GP_DEPS_TRIED=1 $@
 
 else
 
@@ -160,8 +166,10 @@ $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libi
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 
 # `make check` always builds with -Werror: a warning is a failed check.
+# The build part runs in parallel unless the caller already chose a -j.
+CHECK_JOBS = $(if $(findstring j,$(firstword $(filter-out --%,$(MAKEFLAGS))))$(findstring jobserver,$(MAKEFLAGS)),,-j$(shell nproc 2>/dev/null || echo 2))
 check:
-	@$(MAKE) --no-print-directory WERROR=1 check-build
+	@$(MAKE) --no-print-directory $(CHECK_JOBS) WERROR=1 check-build
 	@$(MAKE) --no-print-directory lint-man
 	@sh tests/run build/$(FLAVOUR)-w
 
@@ -218,9 +226,9 @@ fuzz: $(FUZZERS)
 	done
 
 # --- install -------------------------------------------------------------------------
-install: glovepup
+install: $(B)/glovepup
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
-	$(INSTALL) -m 755 glovepup $(DESTDIR)$(BINDIR)/glovepup
+	$(INSTALL) -m 755 $(B)/glovepup $(DESTDIR)$(BINDIR)/glovepup
 	for m in $(MANPAGES); do \
 	  s=$${m##*.}; $(INSTALL) -d $(DESTDIR)$(MANDIR)/man$$s; \
 	  $(INSTALL) -m 644 $$m $(DESTDIR)$(MANDIR)/man$$s/; done
