@@ -176,6 +176,7 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		g[i] = T->have[i] ? &T->glove[i] : NULL;
 	}
 	ctl_step(m, s, g, T->dt, &T->pose, &T->view_s);
+	calib_quality_note(T);
 	if (T->o->on_step != NULL)
 		T->o->on_step(T->o->step_ctx, t, g, &T->pose, &T->view_s);
 	T->frame++;
@@ -364,6 +365,8 @@ handle_key(struct tui *T, int ch)
 		return virtual_panel_key(T, ch, &mev);
 	}
 	if (T->o->kind == TUI_VIRTUAL && (f = virtual_panel_key(T, ch, NULL)) != 0)
+		return f;
+	if ((f = calib_quality_key(T, ch)) != 0)
 		return f;
 	if ((f = bar_panel_key(T, ch)) != 0)
 		return f;

@@ -36,6 +36,7 @@ struct tui_opts {
 	 * return ends the session (record: the trace could not be written) */
 	int (*tap)(void *ctx, const struct glove_sample *s, const char *raw);
 	void *tap_ctx;
+	const char *config;   /* --config FILE or NULL: where `K` (calibrate) saves */
 	/* replay: reopen the source at t = 0; returns 0 or a negative gp_code */
 	int (*restart)(void *ctx, struct glove_source **src);
 	void *ctx;
