@@ -40,6 +40,12 @@ calib_quality_pct(const struct tui *T, int side)
 
 /* Trace playback has a timeline the wizard would not follow: `K` is for live and
  * virtual gloves. */
+static void
+flush_term(void *ctx)
+{
+	term_flush(ctx);
+}
+
 int
 calib_quality_key(struct tui *T, int ch)
 {
@@ -68,6 +74,8 @@ calib_quality_key(struct tui *T, int ch)
 	w.countdown = 3.0;
 	w.copts = &co;
 	w.cfg = T->cfg;
+	w.flush = flush_term;
+	w.flush_ctx = &T->term;
 	if (calib_wizard_inline(&w, T->src, T->o->vg, (double)T->frame * T->dt, &t_end,
 	    T->note, sizeof(T->note)) != 0)
 		snprintf(T->note + strlen(T->note), sizeof(T->note) - strlen(T->note),

@@ -445,6 +445,8 @@ session_loop(struct wiz *w)
 		advance(w, now);
 		calib_view_draw(w, now);
 		refresh();
+		if (w->o->flush != NULL)
+			w->o->flush(w->o->flush_ctx);
 		if ((ch = getch()) != ERR && on_key(w, ch, now))
 			break;
 	}

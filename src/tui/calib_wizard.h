@@ -19,6 +19,10 @@ struct calib_wizard_opts {
 	double countdown;       /* seconds of "get ready" before a step records */
 	const struct calib_opts *copts;
 	const struct gp_config *cfg;  /* the configuration in use (durations included) */
+	/* inline: after each refresh(), hand what curses wrote to the real terminal (the main
+	 * TUI's curses writes into a buffer, see term.h); NULL when curses owns the terminal */
+	void (*flush)(void *ctx);
+	void *flush_ctx;
 };
 
 /* "rest", "sweep", "fingers", "ranges", "review"; calib_step_parse returns -1 if unknown. */
