@@ -10,7 +10,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
-#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,6 +19,7 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
+#include "core/num.h"
 #include "core/trace.h"
 #include "core/config.h"
 #include "input/p5_source.h"
@@ -319,16 +319,13 @@ cmd_record(int argc, char **argv)
 	int c;
 
 	while ((c = getopt_long(argc, argv, "o:s:d:c:h", opts, NULL)) != -1) {
-		char *end;
-
 		switch (c) {
 		case 'o': out = optarg; break;
 		case 's': source = optarg; break;
 		case 'c': config = optarg; break;
 		case 'd':
 		case 'S':
-			*(c == 'd' ? &duration : &speed) = strtod(optarg, &end);
-			if (end == optarg || *end != '\0' || !isfinite(c == 'd' ? duration : speed) ||
+			if (num_parse_str(optarg, c == 'd' ? &duration : &speed) != NUM_OK ||
 			    (c == 'd' ? duration : speed) < 0) {
 				cmd_warn(argv[0], "--%s wants a number >= 0, not '%s'",
 				    c == 'd' ? "duration" : "speed", optarg);
