@@ -7,6 +7,7 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
+#include "input/p5_trace.h"
 #include "out/json.h"
 #include "tui/session.h"
 
@@ -15,6 +16,7 @@ struct replay_opts {
 	int json;              /* --output json (1) or none (0) */
 	const char *joints;    /* --joints spec */
 	const char *config;    /* --config FILE or NULL */
+	int raw;               /* --raw: enum p5_raw_mode */
 	const char *path;
 };
 
@@ -22,11 +24,13 @@ static void
 usage(FILE *f)
 {
 	fprintf(f, "usage: glovepup replay --headless [--joints all|none|NAME,...] "
-	    "[--output json|none] [--config FILE] TRACE\n\n"
+	    "[--output json|none] [--raw decode|ignore] [--config FILE] TRACE\n\n"
 	    "Replay a trace (glovepup-trace(5)) through the control core.\n"
 	    "  --headless         print one JSON object per frame on standard output\n"
 	    "  --joints SPEC      joints listed in each frame: none (default), all, or names\n"
 	    "  --output FORMAT    json (default), or none to run the core alone (benchmarks)\n"
+	    "  --raw MODE         raw P5 lines: decode (default) replaces the recorded samples\n"
+	    "                     of their hand, ignore replays the recorded samples\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
 	    "  -h, --help         this text\n");
 }
@@ -79,6 +83,7 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		{ "joints", required_argument, NULL, 'j' },
 		{ "output", required_argument, NULL, 'O' },
 		{ "config", required_argument, NULL, 'c' },
+		{ "raw", required_argument, NULL, 'R' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -92,6 +97,12 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		case 'H': o->headless = 1; break;
 		case 'j': o->joints = optarg; break;
 		case 'c': o->config = optarg; break;
+		case 'R':
+			if (p5_raw_mode_parse(optarg, &o->raw) != 0) {
+				cmd_warn(argv[0], "--raw must be decode or ignore, not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			break;
 		case 'O':
 			if (strcmp(optarg, "json") != 0 && strcmp(optarg, "none") != 0) {
 				cmd_warn(argv[0], "--output must be json or none, not '%s'", optarg);
@@ -161,7 +172,7 @@ cmd_replay(int argc, char **argv)
 	rc = parse_opts(argc, argv, &o);
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
-	if (run_open(&r, o.path, o.config, 0, &err) != 0)
+	if (run_open(&r, o.path, o.config, 0, o.raw, &err) != 0)
 		return report(&err);
 	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {
 		run_close(&r);

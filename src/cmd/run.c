@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "core/paths.h"
+#include "input/p5_trace.h"
 
 static void
 step_ctl(void *ctx, const struct glove_sample *const glove[2], double dt,
@@ -49,8 +50,19 @@ load_model(struct run *r, struct gp_error *err)
 	return 0;
 }
 
+/* The raw lines go through the pipeline with the configuration's filter.* keys, the
+ * trace's @config lines applied, as the live driver would have run them. */
+static int
+decode_raw(struct run *r, struct gp_error *err)
+{
+	struct p5_options o;
+
+	p5_options_default(&o, &r->cfg);
+	return p5_trace_decode(&r->tr, &o.pipe, err);
+}
+
 int
-run_open(struct run *r, const char *path, const char *config_path, int check,
+run_open(struct run *r, const char *path, const char *config_path, int check, int raw,
     struct gp_error *err)
 {
 	int rc;
@@ -59,6 +71,8 @@ run_open(struct run *r, const char *path, const char *config_path, int check,
 	rc = trace_load(path, &r->tr, err);
 	if (rc == 0)
 		rc = load_config(r, config_path, err);
+	if (rc == 0 && raw == P5_RAW_DECODE)
+		rc = decode_raw(r, err);
 	if (rc == 0)
 		rc = load_model(r, err);
 	if (rc == 0)

@@ -19,10 +19,11 @@ struct run {
 };
 
 /* Load the trace at path, the configuration (config_path, or the search of glovepup.conf(5)
- * when NULL), apply the trace's @config lines, load the character and clips, and prepare
- * the replay (check = 1 evaluates @expect).  Returns 0, or a gp_code with *err naming the
- * file, line and column; *r is then already closed. */
-int run_open(struct run *r, const char *path, const char *config_path, int check,
+ * when NULL), apply the trace's @config lines, decode its raw P5 lines when raw is
+ * P5_RAW_DECODE (input/p5_trace.h: they replace the recorded samples of their hand), load
+ * the character and clips, and prepare the replay (check = 1 evaluates @expect).  Returns
+ * 0, or a gp_code with *err naming the file, line and column; *r is then already closed. */
+int run_open(struct run *r, const char *path, const char *config_path, int check, int raw,
     struct gp_error *err);
 /* One frame (ctl_step); 1 while frames remain, 0 at the end. */
 int run_frame(struct run *r);

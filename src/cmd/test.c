@@ -6,15 +6,17 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
+#include "input/p5_trace.h"
 
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup test [--config FILE] TRACE...\n\n"
+	fprintf(f, "usage: glovepup test [--raw decode|ignore] [--config FILE] TRACE...\n\n"
 	    "Replay each trace headless and check its @expect assertions.\n"
 	    "Exit status: 0 all passed, 1 an assertion failed, 2 a file could not be read or "
 	    "parsed.\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
+	    "  --raw MODE         raw P5 lines: decode (default) or ignore them\n"
 	    "  -h, --help         this text\n");
 }
 
@@ -46,14 +48,14 @@ report_file(const char *path, const struct run *r, int *pass, int *fail)
 }
 
 static int
-test_one(const char *path, const char *config, int *pass, int *fail)
+test_one(const char *path, const char *config, int raw, int *pass, int *fail)
 {
 	static struct run r;
 	struct gp_error err;
 	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
 	int rc;
 
-	if (run_open(&r, path, config, 1, &err) != 0) {
+	if (run_open(&r, path, config, 1, raw, &err) != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
 		fflush(stdout);
 		fprintf(stderr, "%s\n", msg);
@@ -72,15 +74,22 @@ cmd_test(int argc, char **argv)
 {
 	static const struct option opts[] = {
 		{ "config", required_argument, NULL, 'c' },
+		{ "raw", required_argument, NULL, 'R' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *config = NULL;
-	int c, pass = 0, fail = 0, status = EXIT_OK;
+	int c, raw = P5_RAW_DECODE, pass = 0, fail = 0, status = EXIT_OK;
 
 	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
 		switch (c) {
 		case 'c': config = optarg; break;
+		case 'R':
+			if (p5_raw_mode_parse(optarg, &raw) != 0) {
+				cmd_warn(argv[0], "--raw must be decode or ignore, not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			break;
 		case 'h': usage(stdout); return EXIT_OK;
 		default: usage(stderr); return EXIT_USAGE;
 		}
@@ -91,7 +100,7 @@ cmd_test(int argc, char **argv)
 		return EXIT_USAGE;
 	}
 	for (int i = optind; i < argc; i++) {
-		int rc = test_one(argv[i], config, &pass, &fail);
+		int rc = test_one(argv[i], config, raw, &pass, &fail);
 
 		if (rc > status)
 			status = rc;

@@ -143,7 +143,7 @@ main(int argc, char **argv)
 		    "(the trace defaults to $GLOVEPUP_BENCH_TRACE)\n");
 		return 2;
 	}
-	if (run_open(&r, path, NULL, 0, &err) != 0) {
+	if (run_open(&r, path, NULL, 0, 0, &err) != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
 		fprintf(stderr, "bench_replay: %s\n", msg);
 		return 1;
