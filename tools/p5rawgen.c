@@ -15,7 +15,8 @@
 #include "../tests/input/p5_sim.h"
 
 #define RATE 40.0      /* reports per second, about the P5's */
-#define HOLD 1.0       /* seconds each pose is held */
+#define HOLD 1.0       /* seconds from one pose to the next */
+#define RAMP 0.3       /* of which the move takes the first RAMP seconds */
 #define F9 "090403"
 #define F6 "06ededb31d4f"
 
@@ -25,12 +26,33 @@ struct pose {
 	unsigned fing[5];  /* 0..63, thumb index middle ring pinky */
 };
 
+/* The hand bends its index (arm mode) and straightens it only at rest: a leg is never
+ * moved, so what the legs hold does not depend on when the filtered bend crosses the
+ * threshold, and the whole character can be compared with the pose trace. */
 static const struct pose script[] = {
 	{ { 0, 0, 0 }, { 0.0, 0.05, 0.65 }, { 0, 0, 0, 0, 0 } },
+	{ { 0, 0, 0 }, { 0.0, 0.05, 0.65 }, { 6, 58, 12, 6, 6 } },
 	{ { 0, 0, 0 }, { 0.08, 0.15, 0.55 }, { 6, 58, 12, 6, 6 } },
 	{ { 10, -5, 5 }, { -0.04, 0.2, 0.5 }, { 6, 58, 12, 6, 6 } },
-	{ { 0, 0, 0 }, { 0.04, 0.0, 0.6 }, { 0, 2, 0, 0, 0 } },
+	{ { 0, 0, 0 }, { 0.0, 0.05, 0.65 }, { 6, 58, 12, 6, 6 } },
+	{ { 0, 0, 0 }, { 0.0, 0.05, 0.65 }, { 0, 2, 0, 0, 0 } },
 };
+
+/* The pose at t: a linear move from the previous scripted pose, then a hold. */
+static void
+pose_at(double t, struct pose *p)
+{
+	long i = (long)(t / HOLD);
+	const struct pose *a = &script[i > 0 ? i - 1 : 0], *b = &script[i];
+	double u = fmin(1.0, (t - (double)i * HOLD) / RAMP);
+
+	for (int k = 0; k < 3; k++) {
+		p->ypr[k] = a->ypr[k] + u * (b->ypr[k] - a->ypr[k]);
+		p->t[k] = a->t[k] + u * (b->t[k] - a->t[k]);
+	}
+	for (int f = 0; f < 5; f++)
+		p->fing[f] = (unsigned)lround(a->fing[f] + u * ((double)b->fing[f] - a->fing[f]));
+}
 
 static void
 hex(const uint8_t *b, size_t n, char *out)
@@ -114,24 +136,26 @@ main(int argc, char **argv)
 	 * those of replaying the truth trace; a replay of the raw lines must meet them within
 	 * the quantisation error (a few millimetres at 0.6 m) */
 	printf("@expect 0.9 L=leg R=leg\n"
-	    "@expect 1.5..1.95 R=arm\n"
-	    "@expect 1.9 joint.RightHand=0.415,1.25,0.275~0.01\n"
-	    "@expect 2.9 R=arm joint.RightHand=0.13,1.425,0.3875~0.01\n"
-	    "@expect 3.9 R=leg waist=0.045,0.63125,0.05625~0.01\n");
+	    "@expect 1.5..4.95 R=arm\n"
+	    "@expect 1.9 joint.RightHand=0.225,0.9,0.05~0.01\n"
+	    "@expect 2.9 joint.RightHand=0.415,1.25,0.275~0.01\n"
+	    "@expect 3.9 joint.RightHand=0.13,1.425,0.3875~0.01 waist=-0.045,0.90625,0.16875~0.01\n"
+	    "@expect 5.9 R=leg joint.RightHand=0.264,0.891,0.052~0.01\n");
 	put_sample(&left);
 	for (long k = 0; k < n; k++) {
-		const struct pose *p = &script[(long)(k / (HOLD * RATE))];
 		double t = (double)k / RATE;
 		struct glove_sample s;
+		struct pose p;
 
-		user_sample(p, t, &s);
+		pose_at(t, &p);
+		user_sample(&p, t, &s);
 		if (raw) {
 			s.pos[1] -= 0.1f;
 			memset(s.bend, 0, sizeof(s.bend));
 		}
 		put_sample(&s);
 		if (raw)
-			put_raw(p, t, k == 0);
+			put_raw(&p, t, k == 0);
 	}
 	return 0;
 }
