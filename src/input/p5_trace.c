@@ -34,15 +34,16 @@ p5_trace_has_raw(const struct trace *tr, int side)
 	return 0;
 }
 
-/* A pipeline sample the control core can take: a value that is not finite would spread
- * through the solver's maths, so it is refused rather than replayed. */
+/* A pipeline sample the control core can take, as the trace reader demands of a decoded
+ * line: a value that is not finite would spread through the IK's maths, and a position past
+ * TRACE_MAX_POS is no hand; either is refused rather than replayed. */
 static int
-sample_finite(const struct glove_sample *s)
+sample_ok(const struct glove_sample *s)
 {
 	int ok = isfinite(s->t);
 
 	for (int i = 0; i < 3; i++)
-		ok = ok && isfinite(s->pos[i]) && isfinite(s->ypr[i]);
+		ok = ok && fabsf(s->pos[i]) <= TRACE_MAX_POS && isfinite(s->ypr[i]);
 	for (int i = 0; i < FINGER_COUNT; i++)
 		ok = ok && isfinite(s->bend[i]);
 	return ok;
@@ -64,9 +65,10 @@ decode_one(const struct trace *tr, const struct trace_raw *r, struct p5_replay *
 		    r->col + (e.col > 0 ? e.col - 1 : 0), "raw p5 report: %s", e.msg);
 	if (rc == 0)
 		return 0;
-	if (!sample_finite(&smp.s))
+	if (!sample_ok(&smp.s))
 		return gp_error_set(err, GP_EPARSE, tr->name, r->line, r->col,
-		    "raw p5 report: the P5 pipeline gave a value that is not finite");
+		    "raw p5 report: the P5 pipeline gave a position outside +-%g m or a value "
+		    "that is not finite", TRACE_MAX_POS);
 	out[*n].s = smp.s;
 	out[*n].line = r->line;
 	(*n)++;

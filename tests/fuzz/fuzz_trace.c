@@ -1,11 +1,16 @@
-/* fuzz_trace.c - libFuzzer harness for the trace reader (src/core/trace.c).
+/* fuzz_trace.c - libFuzzer harness for the trace reader (src/core/trace.c) and the
+ * re-decoding of its raw P5 lines (src/input/p5_trace.c).
  * Any input must give either a trace or an error with a line; a parsed sample, written back
- * by the trace writer, must parse again (the writer never emits what the reader refuses). */
+ * by the trace writer, must parse again (the writer never emits what the reader refuses);
+ * decoding the raw lines gives an error with a line and column, or records in file order
+ * with finite values that replay can take. */
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/trace.h"
+#include "input/p5_trace.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -29,6 +34,36 @@ check_roundtrip(const struct trace *t)
 	}
 }
 
+static void
+check_decode(struct trace *t)
+{
+	struct p5_options o;
+	struct gp_error err;
+	size_t bound = t->nrec + t->nraw;
+
+	p5_options_default(&o, NULL);
+	if (p5_trace_decode(t, &o.pipe, &err) != 0) {
+		if (err.line <= 0 || err.col <= 0 || err.msg[0] == '\0')
+			abort();
+		return;
+	}
+	if (t->nrec > bound)
+		abort();
+	for (size_t i = 0; i < t->nrec; i++) {
+		const struct glove_sample *g = &t->rec[i].s;
+
+		if ((g->side != GLOVE_L && g->side != GLOVE_R) || !isfinite(g->t) ||
+		    (i > 0 && (t->rec[i].line <= t->rec[i - 1].line || g->t < t->rec[i - 1].s.t)))
+			abort();
+		for (int k = 0; k < 3; k++)
+			if (!(fabsf(g->pos[k]) <= TRACE_MAX_POS) || !isfinite(g->ypr[k]))
+				abort();
+		for (int k = 0; k < FINGER_COUNT; k++)
+			if (!(g->bend[k] >= 0 && g->bend[k] <= 1))
+				abort();
+	}
+}
+
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -37,6 +72,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (trace_parse((const char *)data, size, "fuzz", &t, &err) == 0) {
 		check_roundtrip(&t);
+		check_decode(&t);
 		trace_free(&t);
 	} else if (err.line <= 0 || err.msg[0] == '\0') {
 		abort();
