@@ -33,8 +33,9 @@ struct trace_rec {
 
 /* A raw device line `<t> <hand> <kind> <hex> [<hex>...]` (kind "p5": P5 feature and input
  * reports, one hex token each), kept undecoded so a recording can be re-decoded by a newer
- * driver (src/input/p5_pipe.h: p5_replay_raw takes the text).  Replay uses the decoded
- * sample lines that `glovepup record` writes beside them. */
+ * driver (src/input/p5_pipe.h: p5_replay_raw takes the text).  The replayer here reads
+ * only rec[]; src/input/p5_trace.h rebuilds rec[] from the raw lines before replay
+ * (`--raw decode`, the default of replay --headless and test). */
 struct trace_raw {
 	double t;
 	int side;
