@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cmd/cmd.h"
+#include "core/err.h"
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
@@ -18,6 +19,7 @@ const struct cmd gp_commands[] = {
 	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
 	{ "test", cmd_test, "check the @expect lines of traces" },
 	{ "virtual", cmd_virtual, "puppeteer from the keyboard and mouse, no gloves" },
+	{ "calibrate", cmd_calibrate, "calibrate the gloves: wizard, --headless, --show" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };
@@ -32,6 +34,16 @@ cmd_warn(const char *name, const char *fmt, ...)
 	vfprintf(stderr, fmt, ap);
 	va_end(ap);
 	fputc('\n', stderr);
+}
+
+int
+cmd_error(const struct gp_error *err)
+{
+	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+
+	gp_error_format(err, msg, sizeof(msg));
+	fprintf(stderr, "%s\n", msg);
+	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
 }
 
 static void

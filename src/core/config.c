@@ -100,6 +100,10 @@ static const struct keydef keys[] = {
 	{ "p5.rescan", K_NUM, 1, 0, OFF(p5_rescan), 0, 3600, "s", NULL },
 	{ "p5.outlier", K_NUM, 1, 0, OFF(p5_outlier), 0, 1, "", NULL },
 	{ "p5.head_order", K_ENUM, 0, 0, OFF(p5_head_order), 0, 0, "", heads_names },
+	/* calibration wizard step durations (glovepup-calibrate in glovepup(1)) */
+	{ "calibrate.rest_time", K_NUM, 1, 0, OFF(calib_time[0]), 0, 600, "s", NULL },
+	{ "calibrate.sweep_time", K_NUM, 1, 0, OFF(calib_time[1]), 0, 600, "s", NULL },
+	{ "calibrate.fingers_time", K_NUM, 1, 0, OFF(calib_time[2]), 0, 600, "s", NULL },
 };
 #define NKEYS ((int)(sizeof(keys) / sizeof(keys[0])))
 
@@ -229,6 +233,9 @@ config_defaults(struct gp_config *c)
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
 	c->filter_dcutoff = 1.0f;
+	c->calib_time[0] = 3.0f;
+	c->calib_time[1] = 10.0f;
+	c->calib_time[2] = 6.0f;
 	add_builtin(c, "step_right", 0, CFG_OP_GT, 0.3f, 0.3f, 0, 0);
 	add_builtin(c, "step_left", 0, CFG_OP_LT, -0.3f, 0.3f, 0, 0);
 	add_builtin(c, "step_back", 2, CFG_OP_LT, -0.3f, 0.3f, 0, 0);

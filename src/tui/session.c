@@ -366,6 +366,8 @@ session_run(const struct session_args *args)
 	o.length = S.length;
 	o.log = S.log, o.dump = S.dump;
 	o.vg = S.vg;
+	o.tap = a.tap, o.tap_ctx = a.tap_ctx;
+	o.config = a.config;
 	o.restart = restart_trace, o.ctx = &S;
 	if (out_stream_active(&S.stream))
 		o.on_step = stream_step, o.step_ctx = &S.stream;

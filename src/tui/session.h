@@ -6,6 +6,8 @@
 
 #include "out/stream.h"
 
+struct glove_sample;
+
 /* The --help lines of the stream options every interactive command takes. */
 #define SESSION_STREAM_USAGE \
     "  --vmc[=HOST:PORT]  stream the pose over VMC (default 127.0.0.1:39539)\n" \
@@ -25,6 +27,9 @@ struct session_args {
 	const char *dump;         /* hidden --dump-state FILE or NULL */
 	const char *note;         /* first status message or NULL */
 	struct stream_opts stream; /* --vmc, --vmc-no-bundle, --osc */
+	/* every sample the source emits (tui_opts.tap), or NULL */
+	int (*tap)(void *ctx, const struct glove_sample *s, const char *raw);
+	void *tap_ctx;
 };
 
 /* Parse the options every interactive command takes (argv[0] is the subcommand):

@@ -18,6 +18,7 @@
 #include "tui/canvas.h"
 #include "tui/figure.h"
 #include "tui/proj.h"
+#include "tui/term.h"
 #include "tui/tui.h"
 
 #define TUI_MIN_COLS 80
@@ -29,6 +30,7 @@
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160
 #define TUI_RUN_MAX 160
+#define TUI_CLIP_FRAMES 240 /* steps the clip percentage is taken over: 4 s at 60 Hz */
 
 /* Text styles, mapped to colours and attributes by the painter; every one stays readable
  * on a monochrome terminal (bold, reverse, dim). */
@@ -43,7 +45,9 @@ enum tui_key_flag {
 
 struct tui_run {
 	short y, x, w;        /* w: pad with spaces to this width (0 = the text's own) */
+	short len;            /* strlen(s) */
 	unsigned char style;
+	unsigned char ascii;  /* s is printable ASCII: one byte a cell */
 	char s[TUI_RUN_MAX];
 };
 
@@ -57,6 +61,7 @@ struct tui_layout {
 
 struct tui {
 	const struct tui_opts *o;
+	struct tui_term term;  /* the real terminal; curses writes to term.out */
 	const struct ctl_model *model;
 	const struct gp_config *cfg;
 	const struct skel *skel;
@@ -70,6 +75,7 @@ struct tui {
 	long frame;           /* ctl steps done */
 	double dt;
 	int ended;            /* replay reached the end (and does not loop) */
+	int quit;             /* the tap asked to stop */
 	struct glove_sample glove[2];
 	int have[2];
 	int count[2];         /* samples in the current rate window */
@@ -89,9 +95,15 @@ struct tui {
 	struct tui_run run_buf[2][TUI_MAX_RUNS];
 	int force;            /* repaint everything: first frame, resize, SIGCONT */
 	int prev_x0, prev_y0, prev_x1, prev_y1; /* screen cells the figure lit last paint */
-	/* what each figure cell shows on screen: code point | ink << 24, 0 for blank */
-	uint32_t shown[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
+	/* what each figure cell shows on screen, as the canvas holds it: braille dot bits (or
+	 * the ASCII glyph) and ink, both 0 for blank */
+	uint8_t shown_dot[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
+	uint8_t shown_ink[CANVAS_MAX_ROWS][CANVAS_MAX_COLS];
 	char note[128];
+	/* calibration quality (calib_quality.c): bit `side` of clip_ring[i] is set when that
+	 * hand was outside its workspace in the i-th of the last TUI_CLIP_FRAMES steps */
+	unsigned char clip_ring[TUI_CLIP_FRAMES];
+	int clip_pos, clip_frames, clip_count[2];
 	long composed;        /* frames composed */
 	long paints;          /* frames actually painted (the composed frame changed) */
 };
@@ -119,6 +131,11 @@ void motion_panel_draw(struct tui *T);
 void bar_panel_draw(struct tui *T);
 int bar_panel_key(struct tui *T, int ch);
 int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);
+/* calib_quality.c: note each step's clamps; the percentage of recent steps a hand clipped;
+ * `K` redoes one calibration step in place (the wizard on this screen and source) */
+void calib_quality_note(struct tui *T);
+int calib_quality_pct(const struct tui *T, int side);
+int calib_quality_key(struct tui *T, int ch);
 
 extern const double tui_speeds[];
 extern const int tui_nspeeds;

@@ -9,9 +9,11 @@
 #   demo     the demo trace: hands, panels and figure all moving
 #   still    the virtual glove, untouched: nothing moves
 # Bytes come from script's timing log; write() calls to the terminal are counted with
-# strace when it is installed.  Targets (docs/performance.md §7): mean
-# <= 120 B per frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B when nothing
-# moves, <= 300,000 instructions per rendered frame.
+# strace when it is installed (curses draws into a memory file and each frame is sent
+# with one write, src/tui/term.c).  Targets (docs/performance.md §7): mean <= 120 B per
+# frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B and 0 writes when nothing
+# moves, <= 1 write per frame, <= 300,000 instructions per rendered frame (the render
+# cost includes term_flush, the frame's write).
 set -u
 B=${1:-build/rel}
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -78,7 +80,7 @@ if ! command -v valgrind >/dev/null 2>&1; then
 	echo "callgrind: SKIP (valgrind is not installed)"
 	exit $status
 fi
-echo "== render instructions per composed frame (callgrind: tui_compose + tui_paint)"
+echo "== render instructions per composed frame (callgrind: tui_compose + tui_paint + term_flush)"
 for c in figure demo; do
 	case $c in
 	figure) args="replay '$tmp/walk.trace'" ;;
@@ -86,7 +88,7 @@ for c in figure demo; do
 	esac
 	script -q -e -c "stty cols 80 rows 24; valgrind --tool=callgrind \
 	    --callgrind-out-file='$tmp/cg.$c' --toggle-collect=tui_compose \
-	    --toggle-collect=tui_paint '$G' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
+	    --toggle-collect=tui_paint --toggle-collect=term_flush '$G' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
 	    --log-out /dev/null </dev/null >/dev/null 2>&1
 	ir=$(sed -n 's/^totals: *\([0-9]*\).*/\1/p' "$tmp/cg.$c" 2>/dev/null | head -n 1)
 	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/cg.$c.log" 2>/dev/null)
