@@ -8,6 +8,7 @@
 #include "cmd/cmd.h"
 #include "cmd/run.h"
 #include "core/num.h"
+#include "input/p5_trace.h"
 #include "out/export.h"
 
 static void
@@ -90,7 +91,8 @@ cmd_export(int argc, char **argv)
 		usage(stderr);
 		return EXIT_USAGE;
 	}
-	if (run_open(&r, argv[optind], config, 0, &err) != 0)
+	/* raw P5 lines are decoded again, as replay --headless does by default */
+	if (run_open(&r, argv[optind], config, 0, P5_RAW_DECODE, &err) != 0)
 		return cmd_error(&err);
 	if (fps > 0.0 && set_rate(&r, fps, &err) != 0) {
 		run_close(&r);

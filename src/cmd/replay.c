@@ -8,6 +8,7 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
+#include "input/p5_trace.h"
 #include "core/num.h"
 #include "out/json.h"
 #include "out/stream.h"
@@ -18,6 +19,7 @@ struct replay_opts {
 	int json;              /* --output json (1) or none (0) */
 	const char *joints;    /* --joints spec */
 	const char *config;    /* --config FILE or NULL */
+	int raw;               /* --raw: enum p5_raw_mode */
 	const char *path;
 	struct stream_opts stream; /* --vmc, --vmc-no-bundle, --osc */
 	double stream_rate;    /* frames per second sent; -1: the replay rate; 0: unpaced */
@@ -27,13 +29,15 @@ static void
 usage(FILE *f)
 {
 	fprintf(f, "usage: glovepup replay --headless [--joints all|none|NAME,...] "
-	    "[--output json|none] [--config FILE]\n"
+	    "[--output json|none] [--raw decode|ignore] [--config FILE]\n"
 	    "                       [--vmc[=HOST:PORT]] [--vmc-no-bundle] [--osc[=HOST:PORT]]\n"
 	    "                       [--stream-rate HZ] TRACE\n\n"
 	    "Replay a trace (glovepup-trace(5)) through the control core.\n"
 	    "  --headless         print one JSON object per frame on standard output\n"
 	    "  --joints SPEC      joints listed in each frame: none (default), all, or names\n"
 	    "  --output FORMAT    json (default), or none to run the core alone (benchmarks)\n"
+	    "  --raw MODE         raw P5 lines: decode (default) replaces the recorded samples\n"
+	    "                     of their hand, ignore replays the recorded samples\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
 	    "  --vmc[=HOST:PORT]  send each frame over VMC (default 127.0.0.1:39539)\n"
 	    "  --vmc-no-bundle    VMC messages one per datagram instead of one bundle\n"
@@ -92,6 +96,7 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		{ "joints", required_argument, NULL, 'j' },
 		{ "output", required_argument, NULL, 'O' },
 		{ "config", required_argument, NULL, 'c' },
+		{ "raw", required_argument, NULL, 'R' },
 		{ "vmc", optional_argument, NULL, STREAM_OPT_VMC },
 		{ "vmc-no-bundle", no_argument, NULL, STREAM_OPT_VMC_NO_BUNDLE },
 		{ "osc", optional_argument, NULL, STREAM_OPT_OSC },
@@ -112,6 +117,12 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		case 'H': o->headless = 1; break;
 		case 'j': o->joints = optarg; break;
 		case 'c': o->config = optarg; break;
+		case 'R':
+			if (p5_raw_mode_parse(optarg, &o->raw) != 0) {
+				cmd_warn(argv[0], "--raw must be decode or ignore, not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			break;
 		case 'O':
 			if (strcmp(optarg, "json") != 0 && strcmp(optarg, "none") != 0) {
 				cmd_warn(argv[0], "--output must be json or none, not '%s'", optarg);
@@ -216,7 +227,7 @@ cmd_replay(int argc, char **argv)
 	rc = parse_opts(argc, argv, &o);
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
-	if (run_open(&r, o.path, o.config, 0, &err) != 0)
+	if (run_open(&r, o.path, o.config, 0, o.raw, &err) != 0)
 		return cmd_error(&err);
 	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {
 		run_close(&r);
