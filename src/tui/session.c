@@ -14,6 +14,7 @@
 #include "core/trace.h"
 #include "input/p5_side.h"
 #include "input/p5_source.h"
+#include "input/p5_trace.h"
 #include "input/trace_source.h"
 #include "input/virtual.h"
 #include "tui/session.h"
@@ -162,14 +163,42 @@ trace_length(const struct trace *tr)
 	return tr->last_sample > tr->last_expect ? tr->last_sample : tr->last_expect;
 }
 
+/* Parse the trace and, when it holds raw P5 lines, decode them again through the
+ * driver's whole pipeline with the configuration's filter keys, exactly as replay
+ * --headless does (glovepup-trace(5), Raw device lines); then hand it to the source.
+ * A configuration error has been printed when this returns GP_EINVAL without a message. */
+static int
+open_trace_source(struct session *S, struct gp_error *e)
+{
+	struct trace tr;
+	int rc;
+
+	gp_error_clear(e);
+	if ((rc = trace_load(S->a->trace, &tr, e)) != 0)
+		return rc;
+	if (p5_trace_has_raw(&tr, GLOVE_L) || p5_trace_has_raw(&tr, GLOVE_R)) {
+		struct p5_options o;
+
+		if (load_config(S, &tr) != 0) {
+			trace_free(&tr);
+			return GP_EINVAL;
+		}
+		p5_options_default(&o, &S->cfg);
+		if ((rc = p5_trace_decode(&tr, &o.pipe, e)) != 0) {
+			trace_free(&tr);
+			return rc;
+		}
+	}
+	return trace_source_open_trace(&S->tsrc, &tr, 1.0, 0, e);
+}
+
 static int
 open_trace(struct session *S)
 {
 	struct gp_error e;
 
-	gp_error_clear(&e);
-	if (trace_source_open(&S->tsrc, S->a->trace, 1.0, 0, &e) != 0)
-		return fail_err(S->a->cmd, &e);
+	if (open_trace_source(S, &e) != 0)
+		return e.msg[0] != '\0' ? fail_err(S->a->cmd, &e) : 2;
 	S->tsrc_open = 1;
 	S->length = trace_length(trace_source_trace(&S->tsrc));
 	return 0;
@@ -184,8 +213,8 @@ restart_trace(void *ctx, struct glove_source **src)
 	if (S->tsrc_open)
 		S->tsrc.close(&S->tsrc);
 	S->tsrc_open = 0;
-	if (trace_source_open(&S->tsrc, S->a->trace, 1.0, 0, &e) != 0)
-		return e.code;
+	if (open_trace_source(S, &e) != 0)
+		return e.code != 0 ? e.code : GP_EINVAL;
 	S->tsrc_open = 1;
 	/* the source's clock starts at its first poll: make that t = 0, as in headless */
 	*src = &S->tsrc;

@@ -106,4 +106,22 @@ done <<'LIST'
 raw-report|3:15: raw p5 report: unknown report ID 2
 raw-short|5:12: raw p5 report: input report 1 is 24 bytes including the ID, got 23
 LIST
+# the interactive player decodes the raw lines too: its modes, frame by frame, are the
+# decoded headless replay's and not the recorded lines' (script(1) gives it a terminal)
+modes() {
+	sed 's/.*"control":"\([a-z]*\)","L":"\([a-z]*\)","R":"\([a-z]*\)","active_leg":"\([A-Za-z]*\)","motion":"\([a-z_]*\)","playback":"\([a-z]*\)".*/\1 \2 \3 \4 \5 \6/'
+}
+if command -v script >/dev/null 2>&1; then
+	TERM=xterm-256color script -qec "'$G' replay --no-clock --dump-state '$T/tui.dump' $tr" /dev/null \
+	    > /dev/null 2>&1 < /dev/null
+	cut -d' ' -f3- "$T/tui.dump" > "$T/tui.modes" 2>/dev/null
+	"$G" replay --headless "$tr" | modes > "$T/dec.modes"
+	"$G" replay --headless --raw ignore "$tr" | modes > "$T/ign.modes"
+	check "the TUI player decodes raw lines: its modes equal the decoded headless replay's" \
+	    '[ -s "$T/tui.modes" ] && cmp -s "$T/tui.modes" "$T/dec.modes"'
+	check "and they differ from the recorded decoded lines' (so the check can fail)" \
+	    '! cmp -s "$T/dec.modes" "$T/ign.modes"'
+else
+	echo "ok - TUI player decodes raw lines # SKIP script(1) is not installed"
+fi
 exit 0
