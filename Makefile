@@ -210,7 +210,7 @@ bench: glovepup $(BENCHES) $(TOOLS)
 
 # --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------
 FUZZ_SECONDS ?= 60
-FUZZ_CFLAGS = -std=c17 -g -O1 -fsanitize=fuzzer,address,undefined $(GP_CPPFLAGS) \
+FUZZ_CFLAGS = -std=c17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined $(GP_CPPFLAGS) \
               $(call pc_cflags,$(PKGS_CORE) $(PKGS_INPUT))
 FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c,$(call src_of,input))
 build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)
