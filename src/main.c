@@ -10,6 +10,7 @@
 
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
+	{ "calibrate", cmd_calibrate, "calibrate the gloves: wizard, --headless, --show" },
 	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
 	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
 	{ "export", cmd_export, "bake a trace into a BVH file of the character" },
@@ -19,7 +20,6 @@ const struct cmd gp_commands[] = {
 	{ "replay", cmd_replay, "replay a trace (--headless: JSON Lines)" },
 	{ "test", cmd_test, "check the @expect lines of traces" },
 	{ "virtual", cmd_virtual, "puppeteer from the keyboard and mouse, no gloves" },
-	{ "calibrate", cmd_calibrate, "calibrate the gloves: wizard, --headless, --show" },
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };

@@ -30,6 +30,7 @@ int cmd_error(const struct gp_error *err);
 
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */
 int cmd_bvh(int argc, char **argv);
+int cmd_calibrate(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
 int cmd_devices(int argc, char **argv);
 int cmd_export(int argc, char **argv);
@@ -39,7 +40,6 @@ int cmd_record(int argc, char **argv);
 int cmd_replay(int argc, char **argv);
 int cmd_test(int argc, char **argv);
 int cmd_virtual(int argc, char **argv);
-int cmd_calibrate(int argc, char **argv);
 /* @@CMD-PROTOTYPES@@ */
 
 #endif
