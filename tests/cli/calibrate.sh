@@ -102,19 +102,10 @@ if ! command -v tmux >/dev/null 2>&1; then
 	echo "ok - the wizard through tmux # SKIP tmux is not installed"
 	exit 0
 fi
-cleanup() { tmux kill-session -t "$S" 2>/dev/null; }
-trap cleanup EXIT
-# wait_for TEXT: up to 15 s for TEXT on the screen
-wait_for() {
-	i=0
-	while [ $i -lt 150 ]; do
-		tmux capture-pane -p -t "$S" 2>/dev/null | grep -q -- "$1" && return 0
-		sleep 0.1
-		i=$((i + 1))
-	done
-	tmux capture-pane -p -t "$S" >"$T/screen.txt" 2>/dev/null
-	return 1
-}
+. "$(dirname "$0")/tmux.inc"
+WAIT_DUMP=$T/screen.txt
+# calibration steps take their time: wait up to 15 s for each
+WAIT_TENTHS=150
 awk -v cont=1 -f "$GEN" >"$T/cont.trace"
 cp "$T/orig.conf" "$T/wiz.conf"
 tmux new-session -d -s "$S" -x 100 -y 32 "'$G' calibrate --source 'trace:$T/cont.trace' \

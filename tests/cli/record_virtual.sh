@@ -27,24 +27,7 @@ if ! command -v tmux >/dev/null 2>&1; then
 	echo "ok - record the virtual glove through tmux # SKIP tmux is not installed"
 	exit 0
 fi
-# a private tmux server (its socket under TMUX_TMPDIR, which subshells inherit too): the
-# tests never touch the user's own sessions, and the server, with the environment of
-# this run, goes away with the test
-unset TMUX
-TMUX_TMPDIR=$(mktemp -d "${TMPDIR:-/tmp}/gp-tmux.XXXXXX")
-export TMUX_TMPDIR
-cleanup() { tmux kill-server 2>/dev/null; rm -rf "$TMUX_TMPDIR"; }
-trap cleanup EXIT
-cap() { tmux capture-pane -p -t "$S"; }
-wait_for() {
-	i=0
-	while [ $i -lt 50 ]; do
-		cap | grep -q -- "$1" && return 0
-		sleep 0.1
-		i=$((i + 1))
-	done
-	return 1
-}
+. "$(dirname "$0")/tmux.inc"
 exited() {
 	i=0
 	while [ $i -lt 80 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done

@@ -35,26 +35,7 @@ if ! command -v tmux >/dev/null 2>&1; then
 	exit 0
 fi
 
-# a private tmux server (its socket under TMUX_TMPDIR, which subshells inherit too): the
-# tests never touch the user's own sessions, and the server, with the environment of
-# this run, goes away with the test
-unset TMUX
-TMUX_TMPDIR=$(mktemp -d "${TMPDIR:-/tmp}/gp-tmux.XXXXXX")
-export TMUX_TMPDIR
-cleanup() { tmux kill-server 2>/dev/null; rm -rf "$TMUX_TMPDIR"; }
-trap cleanup EXIT
-
-cap() { tmux capture-pane -p -t "$S"; }
-# wait until the pane shows a pattern (up to ~5 s)
-wait_for() {
-	i=0
-	while [ $i -lt 50 ]; do
-		cap | grep -q -- "$1" && return 0
-		sleep 0.1
-		i=$((i + 1))
-	done
-	return 1
-}
+. "$(dirname "$0")/tmux.inc"
 keys() { tmux send-keys -t "$S" "$@"; sleep 0.3; }
 frame_no() { cap | sed -n 's/.*frame \([0-9][0-9]*\).*/\1/p' | tail -n 1; }
 # start: $1 = locale, rest = glovepup arguments; the pid goes to $T/pid, the exit to $T/rc
