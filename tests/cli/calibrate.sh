@@ -148,7 +148,7 @@ check "wizard --record: headless on the recording gives the saved boxes" sh -c "
 	b=\$(GLOVEPUP_X=1 '$G' calibrate --show --config '$T/wiz.conf' | grep \"^\$k \" | sed 's/.*= *//; s/ *#.*//')
 	[ \"\$a\" = \"\$b\" ] || exit 1
     done"
-cleanup
+tmux kill-session -t "$S" 2>/dev/null
 
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------
 mkdir -p "$T/xdg/glovepup"
@@ -174,13 +174,13 @@ check "main TUI: the finger keys are in the XDG file, its comment kept" sh -c \
     "XDG_CONFIG_HOME='$T/xdg' '$G' calibrate --show | grep -q '^fingers.left.max .*glovepup.conf, line' && \
     grep -q 'keep me' '$T/xdg/glovepup/glovepup.conf'"
 tmux send-keys -t "$S" q
-cleanup
+tmux kill-session -t "$S" 2>/dev/null
 tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \
     '$G' virtual --log '$T/hup.log'"
 wait_for 'virtual glove' >/dev/null
 tmux send-keys -t "$S" K
 wait_for 'Sweep: move each hand' >/dev/null
-cleanup
+tmux kill-session -t "$S" 2>/dev/null
 i=0
 while [ $i -lt 50 ] && ! grep -q 'stopped by signal' "$T/hup.log" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
 check "main TUI: a hang-up inside K's wizard still ends the program" grep -q 'stopped by signal' "$T/hup.log"
