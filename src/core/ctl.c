@@ -188,6 +188,25 @@ ctl_model_config(const struct ctl_model *m)
 	return &m->cfg;
 }
 
+/* Only the values a calibration measures change, and what is derived from them: the
+ * rest waist point (the centre of range.waist) and the key postures' waist positions
+ * that follow it unless posture.*.at set them.  The character, the postures and the
+ * clips stay loaded.  The next step maps every glove through the new boxes; a waist
+ * displacement is measured from the new rest point from then on. */
+void
+ctl_model_recalibrate(struct ctl_model *m, const struct gp_config *cfg)
+{
+	memcpy(m->cfg.workspace, cfg->workspace, sizeof(m->cfg.workspace));
+	memcpy(m->cfg.finger_min, cfg->finger_min, sizeof(m->cfg.finger_min));
+	memcpy(m->cfg.finger_max, cfg->finger_max, sizeof(m->cfg.finger_max));
+	memcpy(m->cfg.range_hand, cfg->range_hand, sizeof(m->cfg.range_hand));
+	memcpy(m->cfg.range_foot, cfg->range_foot, sizeof(m->cfg.range_foot));
+	m->cfg.range_waist = cfg->range_waist;
+	map_box_centre(&m->cfg.range_waist, m->rest_waist);
+	for (int k = 0; k < POSTURE_COUNT; k++)
+		config_posture_at(&m->cfg, k, m->posture_q[k]);
+}
+
 struct ctl_state *
 ctl_state_new(const struct ctl_model *m)
 {

@@ -46,11 +46,27 @@ flush_term(void *ctx)
 	term_flush(ctx);
 }
 
+/* note = prefix + note, cut to n - 1 bytes */
+static void
+prefix_note(char *note, size_t n, const char *prefix)
+{
+	size_t p = strlen(prefix), len = strlen(note);
+
+	if (p >= n)
+		return;
+	if (len > n - 1 - p)
+		len = n - 1 - p;
+	memmove(note + p, note, len);
+	memcpy(note, prefix, p);
+	note[p + len] = '\0';
+}
+
 int
 calib_quality_key(struct tui *T, int ch)
 {
 	struct calib_wizard_opts w;
 	struct calib_opts co;
+	struct gp_config saved;
 	char path[CFG_PATH_MAX];
 	double t_end;
 
@@ -77,9 +93,16 @@ calib_quality_key(struct tui *T, int ch)
 	w.flush = flush_term;
 	w.flush_ctx = &T->term;
 	if (calib_wizard_inline(&w, T->src, T->o->vg, (double)T->frame * T->dt, &t_end,
-	    T->note, sizeof(T->note)) != 0)
-		snprintf(T->note + strlen(T->note), sizeof(T->note) - strlen(T->note),
-		    "; restart to apply");
+	    T->note, sizeof(T->note), &saved) != 0) {
+		/* the clip counts were measured against the old boxes */
+		memset(T->clip_ring, 0, sizeof(T->clip_ring));
+		T->clip_pos = T->clip_frames = T->clip_count[0] = T->clip_count[1] = 0;
+		if (T->o->recalibrate != NULL)
+			T->o->recalibrate(T->o->ctx, &saved);
+		/* what matters first, before a long path fills the status line */
+		prefix_note(T->note, sizeof(T->note), T->o->recalibrate != NULL ?
+		    "calibration in use; " : "restart to apply; ");
+	}
 	/* the source has been polled up to t_end: carry on from there */
 	if (t_end > (double)T->frame * T->dt)
 		T->frame = (long)(t_end / T->dt);

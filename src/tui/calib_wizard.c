@@ -498,7 +498,8 @@ static struct wiz wizard;  /* large (canvas): not on the stack */
 
 int
 calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
-    struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n)
+    struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n,
+    struct gp_config *saved)
 {
 	struct wiz *w = &wizard;
 	struct sigaction old[3];
@@ -530,6 +531,8 @@ calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
 		raise(stop_flag);
 	*t_end = t_base + (clock_now() - t0);
 	snprintf(note, n, "%s", w->saved ? w->saved_msg : "calibration: nothing saved");
+	if (w->saved)
+		*saved = w->cfg;
 	free(w->s);
 	w->s = NULL;
 	erase();

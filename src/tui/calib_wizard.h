@@ -36,10 +36,12 @@ int calib_wizard_run(const struct calib_wizard_opts *o);
 /* The same on the screen and source the main TUI already has open (its `K` key): one
  * step (o->only_step, `n` chooses another) and back.  The source is polled on its own
  * clock from t_base; *t_end gets the clock at return.  note gets a line for the status
- * bar.  Returns 1 when the calibration was saved. */
+ * bar.  Returns 1 when the calibration was saved, with the configuration as saved (the
+ * old one with the measured and edited keys) in *saved. */
 struct glove_source;
 struct virtual_glove;
 int calib_wizard_inline(const struct calib_wizard_opts *o, struct glove_source *src,
-    struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n);
+    struct virtual_glove *vg, double t_base, double *t_end, char *note, size_t n,
+    struct gp_config *saved);
 
 #endif

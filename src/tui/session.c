@@ -221,6 +221,17 @@ restart_trace(void *ctx, struct glove_source **src)
 	return 0;
 }
 
+/* `K` saved a calibration: the model takes it at once, and the VMC stream reports the
+ * gloves as calibrated from now on. */
+static void
+recalibrate(void *ctx, const struct gp_config *cfg)
+{
+	struct session *S = ctx;
+
+	ctl_model_recalibrate(S->model, cfg);
+	S->stream.calibrated = 1;
+}
+
 static FILE *
 open_out(const char *cmd, const char *path)
 {
@@ -397,7 +408,7 @@ session_run(const struct session_args *args)
 	o.vg = S.vg;
 	o.tap = a.tap, o.tap_ctx = a.tap_ctx;
 	o.config = a.config;
-	o.restart = restart_trace, o.ctx = &S;
+	o.restart = restart_trace, o.recalibrate = recalibrate, o.ctx = &S;
 	if (out_stream_active(&S.stream))
 		o.on_step = stream_step, o.step_ctx = &S.stream;
 	rc = tui_run(&o, S.model, S.state, src);

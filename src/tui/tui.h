@@ -39,6 +39,9 @@ struct tui_opts {
 	const char *config;   /* --config FILE or NULL: where `K` (calibrate) saves */
 	/* replay: reopen the source at t = 0; returns 0 or a negative gp_code */
 	int (*restart)(void *ctx, struct glove_source **src);
+	/* `K` saved a calibration: take its keys into the model, which the caller owns (the
+	 * loop never changes the model itself); NULL keeps the old one until a restart */
+	void (*recalibrate)(void *ctx, const struct gp_config *cfg);
 	void *ctx;
 	/* called after every control step with what was fed and what came out (the --vmc
 	 * and --osc streams), or NULL */

@@ -152,7 +152,7 @@ tmux kill-session -t "$S" 2>/dev/null
 
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------
 mkdir -p "$T/xdg/glovepup"
-printf '# keep me\n[calibrate]\nfingers_time = 2\n' >"$T/xdg/glovepup/glovepup.conf"
+printf '# keep me\n[calibrate]\nfingers_time = 2\nsweep_time = 3\n' >"$T/xdg/glovepup/glovepup.conf"
 tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \
     '$G' virtual 2>'$T/virt.err'; sleep 60"
 wait_for 'virtual glove' >/dev/null
@@ -173,6 +173,24 @@ check "main TUI: after saving the view is back and says so" wait_for 'saved 4 ke
 check "main TUI: the finger keys are in the XDG file, its comment kept" sh -c \
     "XDG_CONFIG_HOME='$T/xdg' '$G' calibrate --show | grep -q '^fingers.left.max .*glovepup.conf, line' && \
     grep -q 'keep me' '$T/xdg/glovepup/glovepup.conf'"
+# A sweep redone in place is in use at once: both hands (selected) sweep a 0.2 m cube
+# whose corner is where they end, so they map to that corner, unclipped.
+tmux send-keys -t "$S" K
+wait_for 'Sweep: move each hand' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'Recording' >/dev/null
+for k in Left Up PPage Right Down NPage; do
+	for i in 1 2 3 4; do tmux send-keys -t "$S" "$k"; sleep 0.1; done
+done
+check "main TUI: the sweep redone in place is recorded" wait_for 'sweep recorded'
+tmux send-keys -t "$S" Enter
+wait_for 'workspace.right.max = ' >/dev/null
+tmux send-keys -t "$S" s
+check "main TUI: the saved sweep is in use now" wait_for 'calibration in use; saved 4 keys into'
+check "main TUI: the hands map through the new boxes at once" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'cal +1.00 -1.00 -1.00 *cal +1.00 -1.00 -1.00'"
+check "main TUI: the clip counts start again, nothing clipped" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q '+-  0%--+.*+-  0%--+'"
 tmux send-keys -t "$S" q
 tmux kill-session -t "$S" 2>/dev/null
 tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \

@@ -977,6 +977,81 @@ test_deterministic(void **state)
 	rig_free(b);
 }
 
+/* A new calibration: every key `glovepup calibrate` writes. */
+static void
+tweak_calibration(struct gp_config *c)
+{
+	for (int h = 0; h < 2; h++) {
+		for (int a = 0; a < 3; a++) {
+			c->workspace[h].min[a] = 0.8f * c->workspace[h].min[a] + 0.02f;
+			c->workspace[h].max[a] = 0.9f * c->workspace[h].max[a] + 0.02f;
+			c->range_hand[h].max[a] += 0.05f;
+			c->range_foot[h].min[a] -= 0.03f;
+		}
+		for (int f = 0; f < 5; f++) {
+			c->finger_min[h][f] = 0.1f;
+			c->finger_max[h][f] = 0.7f;
+		}
+	}
+	c->range_waist.min[0] -= 0.1f;
+	c->range_waist.max[0] += 0.2f; /* moves the rest waist point */
+	c->range_waist.max[2] += 0.1f;
+}
+
+/* The same hands, fingers and gestures on two rigs, frame by frame: equal poses.
+ * Returns a bit per control family the rigs went through. */
+static unsigned
+expect_same_steps(struct rig *a, struct rig *b)
+{
+	unsigned seen = 0;
+
+	static const float vel[][3] = { {0, 0, 0}, {0.3f, 0, 0}, {0, 0, 0.3f},
+		{-0.3f, 0.1f, 0}, {0, 0, 0} };
+
+	memcpy(a->g, b->g, sizeof(a->g));
+	for (int k = 0; k < 5; k++) {
+		for (int i = 0; i < 40; i++) {
+			if (i == 20) {
+				fingers(a, k & 1, 0.3f + 0.1f * (float)k, 0.6f);
+				fingers(b, k & 1, 0.3f + 0.1f * (float)k, 0.6f);
+			}
+			move(a, 3, vel[k][0], vel[k][1], vel[k][2], 1);
+			move(b, 3, vel[k][0], vel[k][1], vel[k][2], 1);
+			assert_int_equal(a->v.family, b->v.family);
+			seen |= 1u << a->v.family;
+			assert_memory_equal(a->v.waist, b->v.waist, sizeof(a->v.waist));
+			assert_memory_equal(a->v.norm, b->v.norm, sizeof(a->v.norm));
+			assert_memory_equal(a->v.bend, b->v.bend, sizeof(a->v.bend));
+			assert_memory_equal(a->pose.wpos, b->pose.wpos,
+			    (size_t)a->pose.n * sizeof(a->pose.wpos[0]));
+		}
+	}
+	return seen;
+}
+
+/* The TUI's `K`: a model recalibrated in place steps exactly as one loaded with the new
+ * calibration, and keeps every other key. */
+static void
+test_recalibrate(void **state)
+{
+	struct rig *a = rig_new(NULL), *b = rig_new(tweak_calibration);
+	struct gp_config cal = b->cfg;
+	float speed = a->cfg.engage_speed;
+
+	(void)state;
+	cal.engage_speed = 2.0f * speed; /* not a calibration key: stays as loaded */
+	ctl_model_recalibrate(a->m, &cal);
+	assert_memory_equal(ctl_model_config(a->m)->workspace, cal.workspace,
+	    sizeof(cal.workspace));
+	assert_float_equal(ctl_model_config(a->m)->engage_speed, speed, 0.0);
+	ctl_state_reset(a->m, a->s);
+	/* the gestures went through waist control into a clip */
+	assert_int_equal(expect_same_steps(a, b),
+	    1u << CTL_POSITION | 1u << CTL_WAIST | 1u << CTL_MOTION);
+	rig_free(a);
+	rig_free(b);
+}
+
 static void
 test_load_errors(void **state)
 {
@@ -1027,6 +1102,7 @@ main(void)
 		cmocka_unit_test(test_key_posture_at),
 		cmocka_unit_test(test_key_still_time),
 		cmocka_unit_test(test_deterministic),
+		cmocka_unit_test(test_recalibrate),
 		cmocka_unit_test(test_load_errors),
 	};
 
