@@ -17,6 +17,7 @@
 
 #include "core/err.h"
 #include "core/num.h"
+#include "core/numfmt.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 #define FILE_MAX (1024 * 1024)  /* a configuration file larger than this is a mistake */
@@ -1488,31 +1489,26 @@ out_str(struct out *o, const char *s)
 	o->len += l;
 }
 
-/* A number with at most 6 decimals (4 for degrees, which come back from radians in
- * float), '.' whatever the locale: printf's %g would follow LC_NUMERIC, and the file must
- * read back anywhere. */
+/* Numbers through numfmt, '.' whatever the locale (printf's %g follows LC_NUMERIC, and
+ * the file must read back anywhere): the shortest text that reads back as the same
+ * float (or double), so a saved or printed configuration loses nothing; degrees with at
+ * most 4 decimals, since they come back from radians in float. */
 static void
-out_dec(struct out *o, double v, int decimals)
+out_num(struct out *o, double v, int as_float)
 {
-	static const long long scale[] = { 1, 10, 100, 1000, 10000, 100000, 1000000 };
-	long long q = llround(fabs(v) * (double)scale[decimals]);
-	long long ip = q / scale[decimals], fp = q % scale[decimals];
-	char s[48];
-	int len;
+	char s[NUMFMT_MAX + 1];
 
-	len = snprintf(s, sizeof(s), "%s%lld", v < 0 && q != 0 ? "-" : "", ip);
-	if (fp != 0) {
-		len += snprintf(s + len, sizeof(s) - (size_t)len, ".%0*lld", decimals, fp);
-		while (s[len - 1] == '0')
-			s[--len] = '\0';
-	}
+	s[numfmt_shortest(s, v, as_float)] = '\0';
 	out_str(o, s);
 }
 
 static void
-out_num(struct out *o, double v)
+out_degrees(struct out *o, double rad)
 {
-	out_dec(o, v, 6);
+	char s[NUMFMT_MAX + 1];
+
+	s[numfmt_fixed(s, rad / DEG, 4)] = '\0';
+	out_str(o, s);
 }
 
 static void
@@ -1531,7 +1527,7 @@ out_value(struct out *o, const struct gp_config *c, const struct keydef *k)
 		return;
 	}
 	if (k->kind == K_DOUBLE) {
-		out_num(o, *(const double *)p);
+		out_num(o, *(const double *)p, 0);
 		return;
 	}
 	if (k->kind == K_POSTURE) {
@@ -1543,7 +1539,10 @@ out_value(struct out *o, const struct gp_config *c, const struct keydef *k)
 
 		if (i > 0)
 			out_str(o, " ");
-		out_dec(o, k->kind == K_ANGLE ? v / DEG : v, k->kind == K_ANGLE ? 4 : 6);
+		if (k->kind == K_ANGLE)
+			out_degrees(o, v);
+		else
+			out_num(o, v, 1);
 	}
 }
 
@@ -1582,11 +1581,11 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, "]\nwhen = ");
 	out_str(o, axis);
 	out_str(o, m->op == CFG_OP_GT ? " > " : " < ");
-	out_num(o, m->value);
+	out_num(o, m->value, 1);
 	out_str(o, "\nclip = ");
 	out_str(o, m->clip);
 	out_str(o, "\ncancel = ");
-	out_num(o, m->cancel);
+	out_num(o, m->cancel, 1);
 	out_str(o, m->cyclic ? "\ncyclic = yes" : "\ncyclic = no");
 	out_str(o, m->arms ? "\narms = yes\n" : "\narms = no\n");
 }

@@ -9,6 +9,8 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "core/num.h"
+
 static const double pow10_tab[10] = {
 	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9
 };
@@ -77,4 +79,88 @@ numfmt_fixed(char *buf, double v, int decimals)
 		n += put_uint(buf + n, fp);
 	}
 	return n;
+}
+
+/* Whether text reads back as v (as a float when as_float). */
+static int
+reads_back(const char *text, int len, double v, int as_float)
+{
+	double back;
+	const char *stop;
+
+	if (num_parse(text, text + len, &back, &stop) != NUM_OK || stop != text + len)
+		return 0;
+	return as_float ? (float)back == (float)v : back == v;
+}
+
+/* v / 10^e without overflow or underflow: 10^e alone leaves the double range below
+ * about 1e-308 (subnormal v) and above 1e308. */
+static double
+scale_down(double v, int e)
+{
+	if (e < -290)
+		return (v * 1e300) / pow(10.0, e + 300);
+	if (e > 290)
+		return (v / 1e300) / pow(10.0, e - 300);
+	return v / pow(10.0, e);
+}
+
+/* d.ddd with `decimals` places, then e[+-]NN: the mantissa through numfmt_fixed.  At the
+ * top of the double range the mantissa is cut rather than rounded, so that it never
+ * rounds up past the largest double. */
+static int
+put_exp(char *buf, double v, int e, int decimals)
+{
+	double m = scale_down(v, e), p = pow10_tab[decimals];
+	int n, ae;
+
+	if (fabs(m) < 1.0) { /* log10 of a value just below a power of ten rounded up */
+		e--;
+		m = scale_down(v, e);
+	}
+	/* rounding can carry the mantissa to 10 (9.9999 -> 10): renormalise */
+	if (floor(fabs(m) * p + 0.5) / p >= 10.0) {
+		e++;
+		m = scale_down(v, e);
+	}
+	if (e >= 308)
+		m = trunc(m * p) / p;
+	ae = e < 0 ? -e : e;
+	n = numfmt_fixed(buf, m, decimals);
+	buf[n++] = 'e';
+	buf[n++] = e < 0 ? '-' : '+';
+	if (ae < 10)
+		buf[n++] = '0';
+	n += put_uint(buf + n, (uint64_t)ae);
+	return n;
+}
+
+int
+numfmt_shortest(char *buf, double v, int as_float)
+{
+	char tmp[NUMFMT_MAX + 8];
+	int n, e, maxd = as_float ? 8 : 9;
+
+	if (as_float)
+		v = (float)v;
+	if (!isfinite(v) || v == 0.0)
+		return numfmt_fixed(buf, v, 0);
+	/* fixed point while the integer part stays below 2^53 (every digit exact) */
+	if (fabs(v) < 9007199254740992.0)
+		for (int d = 0; d <= 9; d++) {
+			n = numfmt_fixed(tmp, v, d);
+			if (reads_back(tmp, n, v, as_float)) {
+				memcpy(buf, tmp, (size_t)n);
+				return n;
+			}
+		}
+	e = (int)floor(log10(fabs(v)));
+	for (int d = 0; d <= maxd; d++) {
+		n = put_exp(tmp, v, e, d);
+		if (reads_back(tmp, n, v, as_float) || d == maxd) {
+			memcpy(buf, tmp, (size_t)n);
+			return n;
+		}
+	}
+	return 0; /* not reached */
 }

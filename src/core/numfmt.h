@@ -14,4 +14,12 @@
  * "null" (the JSON spelling; the trace writer refuses such values before formatting). */
 int numfmt_fixed(char *buf, double v, int decimals);
 
+/* Write the shortest text that num_parse() reads back as exactly v: as a float when
+ * as_float (9 significant digits always suffice), else as a double.  Fixed point with up
+ * to 9 decimals when that is exact ("0.1", "-2.5", "1000"), else d.ddde[-]N ("1e-07",
+ * "3.0000001e+20"); a double that needs more than 10 significant digits gets 10, so it
+ * reads back within a relative 1e-9.  Same on every machine and locale; "null" for a NaN or infinity.  No
+ * NUL is written; returns the length (<= NUMFMT_MAX). */
+int numfmt_shortest(char *buf, double v, int as_float);
+
 #endif

@@ -413,6 +413,32 @@ test_posture_keys(void **state)
 	    "posture.neutral.at and posture.bend_front.at");
 }
 
+/* config_format prints every number so that it reads back as the same float: values
+ * that six decimals would round (to 0, which some keys refuse) come back exactly. */
+static void
+test_format_exact(void **state)
+{
+	static struct gp_config back;
+	static char text[16384];
+
+	(void)state;
+	parse_ok("[waist]\nleg_reach = 0.0000001\nmin_pelvis = 0.123456789\n"
+	    "[filter]\nmincutoff = 0.00000000002\nbeta = 987.654321\n[glove]\nstill_time = 0.1234567891\n"
+	    "[workspace.left]\nmin = -0.2 0.0000003 -0.85\n");
+	assert_true(config_format(&cfg, text, sizeof(text)) < (int)sizeof(text));
+	assert_non_null(strstr(text, "leg_reach = 0.0000001\n"));
+	assert_non_null(strstr(text, "mincutoff = 2e-11\n"));
+	config_defaults(&back);
+	if (config_parse_string(&back, text, "fmt", &err) != GP_OK)
+		fail_msg("%s:%d: %s", err.file, err.line, err.msg);
+	assert_true(back.leg_reach == cfg.leg_reach);
+	assert_true(back.min_pelvis == cfg.min_pelvis);
+	assert_true(back.filter_mincutoff == cfg.filter_mincutoff);
+	assert_true(back.filter_beta == cfg.filter_beta);
+	assert_true(fabs(back.still_time - cfg.still_time) <= 1e-9 * cfg.still_time);
+	assert_memory_equal(back.workspace, cfg.workspace, sizeof(cfg.workspace));
+}
+
 /* The new keys survive config_format and reading back. */
 static void
 test_model_keys_format(void **state)
@@ -936,6 +962,7 @@ main(void)
 		cmocka_unit_test(test_model_key_errors),
 		cmocka_unit_test(test_posture_keys),
 		cmocka_unit_test(test_model_keys_format),
+		cmocka_unit_test(test_format_exact),
 		cmocka_unit_test(test_syntax_forms),
 		cmocka_unit_test(test_unknown_keys),
 		cmocka_unit_test(test_malformed_values),

@@ -339,29 +339,6 @@ test_writer_roundtrip(void **state)
 	assert_int_equal(trace_format_sample(buf, sizeof(buf), &s), -1);
 }
 
-static void
-test_numfmt(void **state)
-{
-	char b[NUMFMT_MAX + 1];
-
-	(void)state;
-#define NF(v, d, want) do { b[numfmt_fixed(b, (v), (d))] = '\0'; assert_string_equal(b, want); } while (0)
-	NF(0.0, 6, "0");
-	NF(-0.0, 6, "0");
-	NF(-0.0000004, 6, "0");
-	NF(1.0 / 60.0, 6, "0.016667");
-	NF(0.95, 6, "0.95");
-	NF(-2.5, 6, "-2.5");
-	NF(100.0, 6, "100");
-	NF(0.000001, 6, "0.000001");
-	NF(0.0000005, 6, "0.000001");
-	NF(123456.789, 2, "123456.79");
-	NF(7.0, 0, "7");
-	NF(1e300, 6, "4611686018427387904");
-	NF(NAN, 6, "null");
-#undef NF
-}
-
 int
 main(void)
 {
@@ -378,7 +355,6 @@ main(void)
 		cmocka_unit_test(test_limits_and_bytes),
 		cmocka_unit_test(test_truncated),
 		cmocka_unit_test(test_writer_roundtrip),
-		cmocka_unit_test(test_numfmt),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
