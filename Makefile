@@ -40,7 +40,7 @@ PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 # something missing, these goals first run scripts/deps (which installs it, or names the
 # packages) and then re-run make once; a second miss goes on to the build, whose own
 # errors then say what is wrong.
-BUILD_GOALS = all check demo bench fuzz install motions glovepup
+BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup
 ifneq ($(GP_DEPS_TRIED),1)
 DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
 else
@@ -105,7 +105,7 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install uninstall clean motions lint-man flags
+.PHONY: all check demo bench fuzz install uninstall clean motions long-trace lint-man flags
 all: glovepup
 
 # --- flags stamp -------------------------------------------------------------------
@@ -193,6 +193,13 @@ $(B)/tools/%: $(B)/tools/%.o $(B)/libcore.a
 # committed; `make motions` regenerates them (byte-identical unless the tool changed).
 motions: $(B)/tools/motiongen
 	$(B)/tools/motiongen data
+
+# traces/long-session.trace (320 s, the benchmarks' trace) is tools/tracegen.c's output and
+# committed; `make long-trace` regenerates it (byte-identical unless the tool changed).
+long-trace: $(B)/tools/tracegen
+	$(B)/tools/tracegen 320 > traces/long-session.trace.tmp || \
+	  { rm -f traces/long-session.trace.tmp; exit 1; }
+	mv traces/long-session.trace.tmp traces/long-session.trace
 
 # --- demo ----------------------------------------------------------------------------
 demo: glovepup

@@ -1,7 +1,8 @@
-/* tracegen.c - writes the long benchmark trace (traces/long-session.trace): SECONDS of
- * two-hand motion at 60 Hz, deterministic (no clock, a fixed LCG for tremor), built from a
- * 20 s routine repeated: wandering legs, an arm wave, sync mode, both hands pushed forward
- * together (waist control, then a walk), back to rest, both hands raised (jump).
+/* tracegen.c - writes the long trace (traces/long-session.trace, `make long-trace`): SECONDS
+ * of two-hand motion at 60 Hz, deterministic (no clock, a fixed LCG for tremor), built from
+ * a 20 s routine repeated: wandering legs, an arm wave, sync mode, both hands pushed forward
+ * together (waist control, then a walk), back to rest, both hands raised (jump), down.
+ * It writes @expect lines for what every whole repeat does, so `make check` tests them.
  *   usage: tracegen SECONDS > FILE */
 #include <math.h>
 #include <stdint.h>
@@ -36,10 +37,17 @@ routine(int side, double u, float off[3], float bend[5])
 
 	memset(bend, 0, 5 * sizeof(float));
 	off[0] = off[1] = off[2] = 0;
-	if (u < 4) {            /* legs: each hand wanders on its own */
-		off[0] = (float)(0.06 * sin(w / (side ? 2.1 : 1.7)));
-		off[1] = (float)(0.05 * sin(w / (side ? 1.3 : 2.3)));
-		off[2] = (float)(0.04 * cos(w / (side ? 1.9 : 1.1)));
+	if (u < 4) {            /* legs: one hand loops, then the other (one leg at a time) */
+		/* The resting hand is still, so the moving one is "alone": it releases the
+		 * waist control the previous repeat's last gesture engaged, and the hands
+		 * never move together here. */
+		double v = side == GLOVE_L ? u : u - 2;
+
+		if (v >= 0 && v < 2) {
+			off[0] = (float)(sgn * 0.05 * (1 - cos(TWO_PI * v / 2)));
+			off[1] = (float)(0.06 * sin(TWO_PI * v / 2));
+			off[2] = (float)(0.04 * sin(TWO_PI * v / 4));
+		}
 	} else if (u < 8) {     /* the right index bent: right arm waves */
 		if (side == GLOVE_R) {
 			bend[1] = 0.9f;
@@ -66,7 +74,49 @@ routine(int side, double u, float off[3], float bend[5])
 
 		off[1] = (float)(0.19 * k);
 	}
-	(void)sgn;
+}
+
+/* What each whole repeat must do, routine times relative to its start (@expect ranges,
+ * trace.md section 3), with margins of 0.2 s or more around every switch seen in replay. */
+static const struct {
+	double t0, t1;
+	const char *what;
+} expect[] = {
+	{ 0.5, 1.9, "control=position L=leg R=leg active_leg=L" },
+	{ 2.6, 3.9, "control=position L=leg R=leg active_leg=R" },
+	{ 4.3, 7.9, "control=position L=leg R=arm" },
+	{ 8.3, 9.9, "control=position L=sync R=sync" },
+	{ 10.4, 10.6, "control=waist L=none R=none" },
+	{ 11.0, 13.4, "control=motion motion=walk playback=forward" },
+	{ 14.2, 16.1, "control=waist" },
+	{ 16.6, 18.2, "control=motion motion=jump playback=forward" },
+	{ 19.0, 19.9, "control=waist" },
+};
+
+static void
+write_header(double seconds)
+{
+	char line[64];
+	int n = trace_format_header(line, sizeof(line));
+	long repeats = (long)(seconds / PERIOD + 1e-9);
+
+	fwrite(line, 1, (size_t)n, stdout);
+	printf("# The long trace: %.0f s of two-hand motion, tools/tracegen.c's 20 s routine repeated\n"
+	    "# %ld times with a few millimetres of tremor (a fixed LCG; regenerate it byte-identically\n"
+	    "# with `make long-trace`).  Each repeat: 0-2 s the left hand loops while the right rests\n"
+	    "# (leg mode: the left foot follows), 2-4 s the other way round; 4-8 s the right index is bent and the right arm waves; 8-10 s both\n"
+	    "# thumbs are bent (sync: arms and opposite legs outward); 10-11 s both hands go forward\n"
+	    "# together (waist control engages, the waist point crosses z > 0.3 m: walk, cycle after\n"
+	    "# cycle while held to 13 s); 13-14 s back together (waist control) and held still to\n"
+	    "# 16 s (two still hands keep it); 16-16.5 s both hands up (jump); 18-19 s down\n"
+	    "# (waist control again, released when the next repeat's hands go apart).\n"
+	    "# The @expect lines check every repeat; tests/bench/run replays this file.\n"
+	    "@meta source=tracegen rate=60\n", seconds, repeats);
+	for (long r = 0; r < repeats; r++) {
+		for (size_t i = 0; i < sizeof(expect) / sizeof(expect[0]); i++)
+			printf("@expect %.1f..%.1f %s\n", r * PERIOD + expect[i].t0,
+			    r * PERIOD + expect[i].t1, expect[i].what);
+	}
 }
 
 int
@@ -77,17 +127,12 @@ main(int argc, char **argv)
 	long frames;
 	int n;
 
-	if (argc != 2 || (seconds = atof(argv[1])) <= 0) {
-		fprintf(stderr, "usage: tracegen SECONDS > FILE\n");
+	if (argc != 2 || (seconds = atof(argv[1])) <= 0 || seconds > 86400) {
+		fprintf(stderr, "usage: tracegen SECONDS > FILE   (0 < SECONDS <= 86400)\n");
 		return 2;
 	}
 	frames = (long)(seconds * RATE);
-	n = trace_format_header(line, sizeof(line));
-	fwrite(line, 1, (size_t)n, stdout);
-	printf("# The benchmark trace: %.0f s of two-hand motion, a 20 s routine repeated\n"
-	    "# (tools/tracegen.c): wandering legs, a right-arm wave, sync, both hands forward\n"
-	    "# (waist control, walk), rest, both hands up (jump), down.\n"
-	    "@meta source=tracegen rate=60\n", seconds);
+	write_header(seconds);
 	for (long k = 0; k <= frames; k++) {
 		double t = k / RATE, u = fmod(t, PERIOD);
 
@@ -97,7 +142,10 @@ main(int argc, char **argv)
 
 			memset(&s, 0, sizeof(s));
 			s.side = side;
-			s.t = t;
+			/* Timestamps are written to the microsecond: rounding down keeps each
+			 * sample at or before its 60 Hz frame (10.016666, not 10.016667, which
+			 * replay would feed one frame late). */
+			s.t = floor(k * (1e6 / RATE)) / 1e6;
 			s.flags = GLOVE_TRACKED;
 			routine(side, u, off, s.bend);
 			for (int i = 0; i < 3; i++)

@@ -90,6 +90,8 @@ static const struct keydef keys[] = {
 	{ "ik.arm_soften", K_NUM, 1, 0, OFF(arm_soften), 0, 1, "", NULL },
 	{ "ik.leg_soften", K_NUM, 1, 0, OFF(leg_soften), 0, 1, "", NULL },
 	{ "glove.still_time", K_DOUBLE, 1, 0, OFF(still_time), 0, 10, "s", NULL },
+	{ "glove.velocity_window", K_NUM, 0, 0, OFF(velocity_window), 0, 1, "s", NULL },
+	{ "glove.velocity_noise", K_NUM, 1, 0, OFF(velocity_noise), 0, 10, "m/s", NULL },
 	{ "replay.rate", K_NUM, 0, 0, OFF(replay_rate), 1, 10000, "Hz", NULL },
 	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz", NULL },
 	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m", NULL },
@@ -226,6 +228,8 @@ config_defaults(struct gp_config *c)
 	c->finger_curl_deg = 80.0f;
 	c->thumb_curl_deg = 45.0f;
 	c->still_time = 0.1;
+	c->velocity_window = 0.25f;
+	c->velocity_noise = 0.01f;
 	c->p5_mouse_mode = CFG_MOUSE_OFF;
 	c->p5_rescan = 1.5f;
 	c->p5_outlier = 0.2f;

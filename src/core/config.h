@@ -75,6 +75,8 @@ struct gp_config {
 	 * in float, computed exactly as before these were keys. */
 	float finger_curl_deg, thumb_curl_deg;
 	double still_time;             /* s: no new sample for this long = a still hand */
+	float velocity_window;         /* s: the longest span a hand velocity is fitted over */
+	float velocity_noise;          /* m/s: tremor allowed in a hand velocity (ctl_modes.h) */
 	/* the P5 driver */
 	char p5_path[2][CFG_P5_PATH_MAX]; /* USB port path per side, "" = learn by button */
 	int p5_mouse_mode;             /* enum cfg_mouse */

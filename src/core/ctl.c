@@ -307,7 +307,7 @@ glove_read(const struct ctl_model *m, struct ctl_state *s, int h,
 		}
 	}
 	s->mode[h] = ctl_latch_mode(&s->latch[h], s->bent[h], c->finger_switch);
-	ctl_vel_update(&s->vel[h], g->pos, g->t, tracked, s->t, c->still_time);
+	ctl_vel_update(&s->vel[h], c, g->pos, g->t, tracked, s->t);
 }
 
 /* Where the current "hands moving together" run began: the waist point at the first frame

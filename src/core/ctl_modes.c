@@ -125,34 +125,127 @@ ctl_vel_reset(struct ctl_vel *v)
 	memset(v, 0, sizeof(*v));
 }
 
+/* The k-th newest sample of the history (k = 0 the newest). */
+static int
+vel_at(const struct ctl_vel *v, int k)
+{
+	return (v->head - k + CTL_VEL_HIST) % CTL_VEL_HIST;
+}
+
+/* Per-axis position noise of the history, metres.  Each inner sample's distance from the
+ * chord through its two neighbours (by time) is what a smooth path leaves: tremor.  The
+ * median ignores the few corners of a clean piecewise-linear path, so noiseless input
+ * measures 0; for independent per-axis noise of deviation s the distance has median about
+ * 1.88 s (sqrt(3/2) from the chord, 1.54 for the median length of a 3-D normal vector).
+ * Fewer than three inner samples measure 0. */
+static float
+vel_noise(const struct ctl_vel *v)
+{
+	float r[CTL_VEL_HIST];
+	int n = 0;
+
+	for (int k = 1; k + 1 < v->have; k++) {
+		int i0 = vel_at(v, k + 1), i1 = vel_at(v, k), i2 = vel_at(v, k - 1);
+		double span = v->t[i2] - v->t[i0];
+		float u = span > 0.0 ? (float)((v->t[i1] - v->t[i0]) / span) : 0.5f, d2 = 0.0f;
+
+		for (int a = 0; a < 3; a++) {
+			float d = v->pos[i1][a] - (v->pos[i0][a] + u * (v->pos[i2][a] - v->pos[i0][a]));
+
+			d2 += d * d;
+		}
+		/* insertion keeps r sorted; n <= 30 */
+		int j = n++;
+
+		for (; j > 0 && r[j - 1] > d2; j--)
+			r[j] = r[j - 1];
+		r[j] = d2;
+	}
+	if (n < 3)
+		return 0.0f;
+	return sqrtf(r[n / 2]) / 1.88f;
+}
+
+/* How many of the newest samples to fit: the fewest (at least 2) whose slope noise
+ * noise / sqrt(S), S = sum (t_i - mean t)^2, is at most target, never reaching back more
+ * than window seconds (the last two always count). */
+static int
+vel_span(const struct ctl_vel *v, float noise, float window, float target)
+{
+	double st = 0.0, stt = 0.0, t0 = v->t[v->head];
+	int best = v->have < 2 ? v->have : 2;
+
+	for (int k = 0; k < v->have; k++) {
+		double dt = v->t[vel_at(v, k)] - t0;
+
+		if (k >= 2 && -dt > window)
+			break;
+		st += dt;
+		stt += dt * dt;
+		if (k < 1)
+			continue;
+		best = k + 1;
+		if (noise <= target * sqrt(stt - st * st / (k + 1)))
+			break;
+	}
+	return best;
+}
+
+/* Least-squares slope of the newest n >= 2 samples, per axis (times and positions taken
+ * relative to the newest sample, so float positions lose nothing). */
+static void
+vel_fit(struct ctl_vel *v, int n)
+{
+	const float *p0 = v->pos[v->head];
+	double st = 0.0, stt = 0.0, sp[3] = {0}, stp[3] = {0};
+
+	for (int k = 0; k < n; k++) {
+		int i = vel_at(v, k);
+		double dt = v->t[i] - v->t[v->head];
+
+		st += dt;
+		stt += dt * dt;
+		for (int a = 0; a < 3; a++) {
+			double dp = (double)v->pos[i][a] - p0[a];
+
+			sp[a] += dp;
+			stp[a] += dt * dp;
+		}
+	}
+	double S = stt - st * st / n;
+
+	for (int a = 0; a < 3; a++)
+		v->v[a] = S > 0.0 ? (float)((stp[a] - st * sp[a] / n) / S) : 0.0f;
+}
+
 void
-ctl_vel_update(struct ctl_vel *v, const float pos[3], double sample_t, int tracked,
-    double now, double still_time)
+ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
+    double sample_t, int tracked, double now)
 {
 	if (!tracked) {
 		ctl_vel_reset(v);
 		return;
 	}
-	if (!v->have) {
-		v->have = 1;
-		v->t = sample_t;
-		v->t_new = now;
-		memcpy(v->pos, pos, sizeof(v->pos));
-		memset(v->v, 0, sizeof(v->v));
+	if (v->have > 0 && !(sample_t > v->t[v->head])) {
+		/* Equal timestamps (a repeated sample) carry no motion information. */
+		if (now - v->t_new > c->still_time)
+			memset(v->v, 0, sizeof(v->v));
 		return;
 	}
-	if (sample_t > v->t) {
-		/* Equal timestamps (a repeated sample) carry no motion information. */
-		float inv = (float)(1.0 / (sample_t - v->t));
-
-		for (int a = 0; a < 3; a++)
-			v->v[a] = (pos[a] - v->pos[a]) * inv;
-		memcpy(v->pos, pos, sizeof(v->pos));
-		v->t = sample_t;
-		v->t_new = now;
-	} else if (now - v->t_new > still_time) {
+	v->head = v->have > 0 ? (v->head + 1) % CTL_VEL_HIST : 0;
+	if (v->have < CTL_VEL_HIST)
+		v->have++;
+	v->t[v->head] = sample_t;
+	memcpy(v->pos[v->head], pos, sizeof(v->pos[0]));
+	v->t_new = now;
+	if (v->have < 2) {
 		memset(v->v, 0, sizeof(v->v));
+		v->span = v->have;
+		return;
 	}
+	v->noise = vel_noise(v);
+	v->span = vel_span(v, v->noise, c->velocity_window, c->velocity_noise);
+	vel_fit(v, v->span);
 }
 
 void

@@ -47,22 +47,32 @@ void ctl_legpick_reset(struct ctl_legpick *p);
 int ctl_legpick_step(struct ctl_legpick *p, const int leg[2], float target[2][3],
     float dt, float window, float hyst);
 
-/* Hand velocity from timestamped samples: finite difference between consecutive samples
- * (by their own timestamps, so replay rate and sample rate need not match); a hand that
- * has brought no new sample for more than still_time seconds (glove.still_time) counts as
- * still. */
+/* Hand velocity from timestamped samples (by their own timestamps, so replay rate and
+ * sample rate need not match).  The velocity is the least-squares slope of the newest n
+ * samples, n >= 2 chosen as small as the hand's measured tremor allows: the smallest n
+ * whose slope noise (noise / sqrt(sum (t_i - mean t)^2)) is at most glove.velocity_noise,
+ * within glove.velocity_window seconds and CTL_VEL_HIST samples.  Noiseless input
+ * measures no tremor and gets n = 2, the difference of the last two samples; a P5 that
+ * jitters by a few millimetres gets about 0.15 s, so its velocity no longer turns by tens
+ * of degrees from frame to frame.  A hand that has brought no new sample for more than
+ * glove.still_time seconds counts as still. */
+#define CTL_VEL_HIST 32
 struct ctl_vel {
-	int have;        /* a previous tracked sample exists */
-	double t;        /* its timestamp */
+	int have;        /* tracked samples in the history, 0 .. CTL_VEL_HIST */
+	int head;        /* index of the newest */
+	double t[CTL_VEL_HIST];      /* their timestamps */
+	float pos[CTL_VEL_HIST][3];  /* their positions, raw user frame */
 	double t_new;    /* frame time when the latest new sample arrived */
-	float pos[3];
+	float noise;     /* m: per-axis position noise of the recent samples */
+	int span;        /* samples the latest velocity was fitted over */
 	float v[3];      /* m/s, raw user frame */
 };
 void ctl_vel_reset(struct ctl_vel *v);
 /* Feed the glove's latest sample at frame time `now`; tracked = its position is valid.
- * A lost hand has zero velocity and forgets its previous sample. */
-void ctl_vel_update(struct ctl_vel *v, const float pos[3], double sample_t, int tracked,
-    double now, double still_time);
+ * c gives glove.still_time, glove.velocity_window and glove.velocity_noise.  A lost hand
+ * has zero velocity and forgets its samples. */
+void ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
+    double sample_t, int tracked, double now);
 
 /* The measure waist control uses: speeds (m/s) of both hands and the angle (radians)
  * between their velocities (pi when either is zero). */

@@ -1,7 +1,10 @@
 #!/bin/sh
-# demo_trace.sh - the demo trace `glovepup demo` loops: it is tools/demotrace.c's output,
-# it parses, and its @expect lines (every control family, hand mode, active leg, motion,
-# backward playback and arm-over-walk) hold with the default configuration.
+# demo_trace.sh - the generated traces.  The demo trace `glovepup demo` loops: it is
+# tools/demotrace.c's output, it parses, and its @expect lines (every control family, hand
+# mode, active leg, motion, backward playback and arm-over-walk) hold with the default
+# configuration.  The long trace traces/long-session.trace is tools/tracegen.c's output
+# (make long-trace), twice in a row, and expects something of every 20 s repeat
+# (tests/run checks its @expect lines with the other traces).
 G=${GLOVEPUP:?}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 T=${TESTS_TMP:?}
@@ -30,5 +33,27 @@ for m in step_right step_left step_back jump duck walk; do
 		echo "ok - the demo expects motion $m"
 	else
 		echo "not ok - the demo does not expect motion $m"
+	fi
+done
+
+gen=$(dirname "$G")/tools/tracegen
+long=$top/traces/long-session.trace
+if [ -x "$gen" ]; then
+	"$gen" 320 > "$T/long.1" && "$gen" 320 > "$T/long.2"
+	if cmp -s "$T/long.1" "$long" && cmp -s "$T/long.1" "$T/long.2"; then
+		echo "ok - traces/long-session.trace regenerates byte-identically"
+	else
+		echo "not ok - traces/long-session.trace differs from tools/tracegen's output (make long-trace, then commit)"
+	fi
+else
+	echo "ok - long trace regeneration # SKIP $gen was not built"
+fi
+# 16 repeats of the routine, each with a walk and a jump expected
+for m in walk jump; do
+	n=$(grep -c "^@expect .*motion=$m" "$long")
+	if [ "$n" -eq 16 ]; then
+		echo "ok - the long trace expects motion $m in each of its 16 repeats"
+	else
+		echo "not ok - the long trace expects motion $m in $n repeats, not 16"
 	fi
 done

@@ -139,23 +139,26 @@ test_legpick(void **state)
 static void
 test_velocity(void **state)
 {
+	struct gp_config c;
 	struct ctl_vel v;
 	float p[3] = {0, 0, 0};
 
 	(void)state;
+	cfg_waist(&c);
+	c.still_time = 0.1;
 	ctl_vel_reset(&v);
-	ctl_vel_update(&v, p, 0.0, 1, 0.0, 0.1);
+	ctl_vel_update(&v, &c, p, 0.0, 1, 0.0);
 	p[2] = 0.01f;
-	ctl_vel_update(&v, p, 0.05, 1, 0.05, 0.1);
+	ctl_vel_update(&v, &c, p, 0.05, 1, 0.05);
 	assert_float_equal(v.v[2], 0.2f, 1e-4);
 	/* the same sample again: velocity held while fresh */
-	ctl_vel_update(&v, p, 0.05, 1, 0.08, 0.1);
+	ctl_vel_update(&v, &c, p, 0.05, 1, 0.08);
 	assert_float_equal(v.v[2], 0.2f, 1e-4);
 	/* stale: still */
-	ctl_vel_update(&v, p, 0.05, 1, 0.2, 0.1);
+	ctl_vel_update(&v, &c, p, 0.05, 1, 0.2);
 	assert_float_equal(v.v[2], 0.0f, 1e-6);
 	/* lost: forgets */
-	ctl_vel_update(&v, p, 0.3, 0, 0.3, 0.1);
+	ctl_vel_update(&v, &c, p, 0.3, 0, 0.3);
 	assert_int_equal(v.have, 0);
 }
 
@@ -228,8 +231,8 @@ test_waist_engage_release(void **state)
 }
 
 /* waist.release_still_speed = 0: "alone" can never hold, "apart" needs two moving
- * hands, so two resting hands (angle pi) still do not release; glove.still_time is the
- * still_time argument of ctl_vel_update. */
+ * hands, so two resting hands (angle pi) still do not release; a glove that brings no
+ * new sample for glove.still_time counts as still. */
 static void
 test_release_still_zero(void **state)
 {
@@ -251,14 +254,126 @@ test_release_still_zero(void **state)
 		assert_int_equal(ctl_waistdet_step(&w, &c, &alone, 1, 1.0f / 60), WAIST_NONE);
 	}
 	assert_int_equal(ctl_waist_apart(&c, &apart), 1);
+	c.still_time = 0.5;
 	ctl_vel_reset(&v);
-	ctl_vel_update(&v, p, 0.0, 1, 0.0, 0.5);
+	ctl_vel_update(&v, &c, p, 0.0, 1, 0.0);
 	p[0] = 0.01f;
-	ctl_vel_update(&v, p, 0.05, 1, 0.05, 0.5);
-	ctl_vel_update(&v, p, 0.05, 1, 0.5, 0.5);
+	ctl_vel_update(&v, &c, p, 0.05, 1, 0.05);
+	ctl_vel_update(&v, &c, p, 0.05, 1, 0.5);
 	assert_float_equal(v.v[0], 0.2f, 1e-4);
-	ctl_vel_update(&v, p, 0.05, 1, 0.6, 0.5);
+	ctl_vel_update(&v, &c, p, 0.05, 1, 0.6);
 	assert_float_equal(v.v[0], 0.0f, 0.0f);
+}
+
+/* Tremor in [-a, a] from a fixed LCG: a P5 position jitters by a few millimetres. */
+static float
+tremor(uint32_t *seed, float a)
+{
+	*seed = *seed * 1664525u + 1013904223u;
+	return a * ((float)(*seed >> 8) / 8388608.0f - 1.0f);
+}
+
+/* Two hands at 60 Hz with tremor `a` metres: at rest until `onset`, then hand h moves
+ * along dir[h] at `speed` m/s.  Runs the velocity estimate, the pair measure and the
+ * waist detector with the default configuration from `t_end - dur` (engaged = start
+ * engaged) to t_end; returns the time of the first engage or release event, or -1. */
+static double
+tremor_run(uint32_t seed, float a, float speed, const float dir[2][3], double onset,
+    double dur, int engaged, int *event)
+{
+	struct gp_config c;
+	struct ctl_vel v[2];
+	struct ctl_waistdet w;
+	struct ctl_pair pr;
+
+	config_defaults(&c);
+	ctl_vel_reset(&v[0]);
+	ctl_vel_reset(&v[1]);
+	ctl_waistdet_reset(&w);
+	w.engaged = engaged;
+	for (long k = 0; k <= (long)(dur * 60.0 + 0.5); k++) {
+		double t = k / 60.0, d = t > onset ? (t - onset) * speed : 0.0;
+
+		for (int h = 0; h < 2; h++) {
+			float p[3];
+
+			for (int i = 0; i < 3; i++)
+				p[i] = (float)(dir[h][i] * d) + tremor(&seed, a);
+			ctl_vel_update(&v[h], &c, p, t, 1, t);
+		}
+		ctl_pair_measure(v[0].v, v[1].v, &pr);
+		*event = ctl_waistdet_step(&w, &c, &pr, 1, 1.0f / 60);
+		if (*event != WAIST_NONE)
+			return t;
+	}
+	return -1.0;
+}
+
+/* Both hands pushed forward together at 0.3 m/s with +-3 mm tremor (and at 0.19 m/s with
+ * +-2 mm, the long trace's gesture) engage waist control every time, within 0.3 s, and
+ * never while they rest.  With raw frame differences the tremor alone moves a resting
+ * hand at ~0.15 m/s and turns a moving hand's velocity by ~40 degrees, so the hands
+ * rarely stay within 30 degrees for the 0.1 s engage time. */
+static void
+test_tremor_engage(void **state)
+{
+	static const float fwd[2][3] = {{0, 0, 1}, {0, 0, 1}};
+	int ev;
+
+	(void)state;
+	for (uint32_t s = 1; s <= 40; s++) {
+		double t = tremor_run(s * 7919u, 0.003f, 0.3f, fwd, 1.0, 2.0, 0, &ev);
+
+		assert_int_equal(ev, WAIST_ENGAGE);
+		assert_true(t > 1.0 && t <= 1.3);
+		t = tremor_run(s * 104729u, 0.002f, 0.19f, fwd, 1.0, 2.0, 0, &ev);
+		assert_int_equal(ev, WAIST_ENGAGE);
+		assert_true(t > 1.0 && t <= 1.3);
+	}
+}
+
+/* Engaged, two hands held still with +-3 mm tremor do not release (behaviour.md 4.2);
+ * one hand moving away alone at 0.3 m/s releases within 0.5 s. */
+static void
+test_tremor_still_holds(void **state)
+{
+	static const float alone[2][3] = {{0, 0, 0}, {1, 0, 0}};
+	static const float none[2][3] = {{0, 0, 0}, {0, 0, 0}};
+	int ev;
+
+	(void)state;
+	for (uint32_t s = 1; s <= 20; s++) {
+		double t = tremor_run(s * 31337u, 0.003f, 0.0f, none, 0.0, 10.0, 1, &ev);
+
+		assert_int_equal(ev, WAIST_NONE);
+		assert_true(t < 0.0);
+		t = tremor_run(s * 7727u, 0.003f, 0.3f, alone, 1.0, 2.0, 1, &ev);
+		assert_int_equal(ev, WAIST_RELEASE);
+		assert_true(t > 1.0 && t <= 1.5);
+	}
+}
+
+/* Noiseless samples measure no tremor: the velocity is the difference of the last two
+ * samples from the first moving one on, as without the fit. */
+static void
+test_velocity_clean(void **state)
+{
+	struct gp_config c;
+	struct ctl_vel v;
+
+	(void)state;
+	config_defaults(&c);
+	ctl_vel_reset(&v);
+	for (int k = 0; k < 40; k++) {
+		float p[3] = {0.1f, 0.05f, k < 20 ? -0.65f : -0.65f + 0.005f * (float)(k - 19)};
+
+		ctl_vel_update(&v, &c, p, k / 60.0, 1, k / 60.0);
+		if (k >= 20) {
+			assert_int_equal(v.span, 2);
+			assert_float_equal(v.v[2], 0.3f, 1e-3);
+		}
+	}
+	assert_float_equal(v.noise, 0.0f, 1e-6);
 }
 
 static void
@@ -387,6 +502,9 @@ main(void)
 		cmocka_unit_test(test_pair),
 		cmocka_unit_test(test_waist_engage_release),
 		cmocka_unit_test(test_release_still_zero),
+		cmocka_unit_test(test_tremor_engage),
+		cmocka_unit_test(test_tremor_still_holds),
+		cmocka_unit_test(test_velocity_clean),
 		cmocka_unit_test(test_trigger_rearm),
 		cmocka_unit_test(test_play_cancel),
 		cmocka_unit_test(test_play_cyclic),
