@@ -137,33 +137,39 @@ vel_at(const struct ctl_vel *v, int k)
  * median ignores the few corners of a clean piecewise-linear path, so noiseless input
  * measures 0; for independent per-axis noise of deviation s the distance has median about
  * 1.88 s (sqrt(3/2) from the chord, 1.54 for the median length of a 3-D normal vector).
- * Fewer than three inner samples measure 0. */
+ * A new sample completes the residual of the one before it, which then never changes, so
+ * the last CTL_VEL_RES residuals are kept sorted: the oldest leaves, the new one enters.
+ * Fewer than three residuals measure 0. */
 static float
-vel_noise(const struct ctl_vel *v)
+vel_noise(struct ctl_vel *v)
 {
-	float r[CTL_VEL_HIST];
-	int n = 0;
+	int i0 = vel_at(v, 2), i1 = vel_at(v, 1), i2 = v->head, j;
+	double span = v->t[i2] - v->t[i0];
+	float u = span > 0.0 ? (float)((v->t[i1] - v->t[i0]) / span) : 0.5f, d2 = 0.0f;
 
-	for (int k = 1; k + 1 < v->have; k++) {
-		int i0 = vel_at(v, k + 1), i1 = vel_at(v, k), i2 = vel_at(v, k - 1);
-		double span = v->t[i2] - v->t[i0];
-		float u = span > 0.0 ? (float)((v->t[i1] - v->t[i0]) / span) : 0.5f, d2 = 0.0f;
+	for (int a = 0; a < 3; a++) {
+		float d = v->pos[i1][a] - (v->pos[i0][a] + u * (v->pos[i2][a] - v->pos[i0][a]));
 
-		for (int a = 0; a < 3; a++) {
-			float d = v->pos[i1][a] - (v->pos[i0][a] + u * (v->pos[i2][a] - v->pos[i0][a]));
-
-			d2 += d * d;
-		}
-		/* insertion keeps r sorted; n <= 30 */
-		int j = n++;
-
-		for (; j > 0 && r[j - 1] > d2; j--)
-			r[j] = r[j - 1];
-		r[j] = d2;
+		d2 += d * d;
 	}
-	if (n < 3)
+	if (v->nres == CTL_VEL_RES) {
+		float old = v->res[v->res_head];
+
+		for (j = 0; j < v->nres - 1 && v->res_sorted[j] != old; j++)
+			;
+		memmove(&v->res_sorted[j], &v->res_sorted[j + 1],
+		    (size_t)(v->nres - 1 - j) * sizeof(float));
+		v->nres--;
+	}
+	v->res[v->res_head] = d2;
+	v->res_head = (v->res_head + 1) % CTL_VEL_RES;
+	for (j = v->nres; j > 0 && v->res_sorted[j - 1] > d2; j--)
+		v->res_sorted[j] = v->res_sorted[j - 1];
+	v->res_sorted[j] = d2;
+	v->nres++;
+	if (v->nres < 3)
 		return 0.0f;
-	return sqrtf(r[n / 2]) / 1.88f;
+	return sqrtf(v->res_sorted[v->nres / 2]) / 1.88f;
 }
 
 /* How many of the newest samples to fit: the fewest (at least 2) whose slope noise
@@ -185,7 +191,7 @@ vel_span(const struct ctl_vel *v, float noise, float window, float target)
 		if (k < 1)
 			continue;
 		best = k + 1;
-		if (noise <= target * sqrt(stt - st * st / (k + 1)))
+		if (noise * noise <= target * target * (stt - st * st / (k + 1)))
 			break;
 	}
 	return best;
@@ -243,7 +249,8 @@ ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
 		v->span = v->have;
 		return;
 	}
-	v->noise = vel_noise(v);
+	if (v->have >= 3)
+		v->noise = vel_noise(v);
 	v->span = vel_span(v, v->noise, c->velocity_window, c->velocity_noise);
 	vel_fit(v, v->span);
 }

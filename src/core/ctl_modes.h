@@ -57,11 +57,16 @@ int ctl_legpick_step(struct ctl_legpick *p, const int leg[2], float target[2][3]
  * of degrees from frame to frame.  A hand that has brought no new sample for more than
  * glove.still_time seconds counts as still. */
 #define CTL_VEL_HIST 32
+#define CTL_VEL_RES (CTL_VEL_HIST - 2)
 struct ctl_vel {
 	int have;        /* tracked samples in the history, 0 .. CTL_VEL_HIST */
 	int head;        /* index of the newest */
 	double t[CTL_VEL_HIST];      /* their timestamps */
 	float pos[CTL_VEL_HIST][3];  /* their positions, raw user frame */
+	/* squared chord residuals of the inner samples (see vel_noise in ctl_modes.c): in
+	 * arrival order (a ring) and sorted, so the median costs one insert and one removal */
+	int nres, res_head;
+	float res[CTL_VEL_RES], res_sorted[CTL_VEL_RES];
 	double t_new;    /* frame time when the latest new sample arrived */
 	float noise;     /* m: per-axis position noise of the recent samples */
 	int span;        /* samples the latest velocity was fitted over */
