@@ -146,9 +146,11 @@ $(B)/glovepup: $(B)/main.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $(B)/main.o $(LIBS_A) $(LIBS_PROG)
 
 # The program lives at ./glovepup; a sanitizer build leaves its binary in build/san.
+# Copied then renamed, so that a glovepup still running (a demo in another terminal)
+# neither stops the build ("text file busy") nor sees its file change under it.
 glovepup: $(B)/glovepup
 ifeq ($(FLAVOUR),rel)
-	cp $(B)/glovepup $@
+	cp $(B)/glovepup $@.tmp && mv -f $@.tmp $@
 endif
 
 # --- tests -----------------------------------------------------------------------------
@@ -250,6 +252,6 @@ uninstall:
 	rm -f $(DESTDIR)$(UDEVDIR)/70-glovepup-p5.rules
 
 clean:
-	rm -rf build glovepup
+	rm -rf build glovepup glovepup.tmp
 
 -include $(shell find build -name '*.d' 2>/dev/null)

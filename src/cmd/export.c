@@ -14,11 +14,14 @@
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup export [--fps N] [--config FILE] -o OUT.bvh TRACE\n\n"
+	fprintf(f, "usage: glovepup export [--fps N] [--raw decode|ignore] [--config FILE] "
+	    "-o OUT.bvh TRACE\n\n"
 	    "Bake the performance of a trace into a BVH file of the default character:\n"
 	    "standard right-handed Y-up BVH in metres, one frame per control step.\n"
 	    "  -o, --output FILE  the BVH file to write (atomically)\n"
 	    "  --fps N            control steps (and frames) per second; default replay.rate\n"
+	    "  --raw MODE         raw P5 lines: decode (default) replaces the recorded samples\n"
+	    "                     with the decoded ones; ignore keeps the recorded samples\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
 	    "  -h, --help         this text\n");
 }
@@ -61,6 +64,7 @@ cmd_export(int argc, char **argv)
 	static const struct option opts[] = {
 		{ "output", required_argument, NULL, 'o' },
 		{ "fps", required_argument, NULL, 'f' },
+		{ "raw", required_argument, NULL, 'R' },
 		{ "config", required_argument, NULL, 'c' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
@@ -69,12 +73,18 @@ cmd_export(int argc, char **argv)
 	const char *out = NULL, *config = NULL;
 	double fps = 0.0;
 	struct gp_error err;
-	int c, rc;
+	int c, rc, raw = P5_RAW_DECODE;
 
 	while ((c = getopt_long(argc, argv, "o:c:h", opts, NULL)) != -1) {
 		switch (c) {
 		case 'o': out = optarg; break;
 		case 'c': config = optarg; break;
+		case 'R':
+			if (p5_raw_mode_parse(optarg, &raw) != 0) {
+				cmd_warn(argv[0], "--raw must be decode or ignore, not '%s'", optarg);
+				return EXIT_USAGE;
+			}
+			break;
 		case 'f':
 			if (num_parse_str(optarg, &fps) != NUM_OK || fps < 1.0 || fps > 1000.0) {
 				cmd_warn(argv[0], "--fps must be a number from 1 to 1000, not '%s'", optarg);
@@ -91,8 +101,8 @@ cmd_export(int argc, char **argv)
 		usage(stderr);
 		return EXIT_USAGE;
 	}
-	/* raw P5 lines are decoded again, as replay --headless does by default */
-	if (run_open(&r, argv[optind], config, 0, P5_RAW_DECODE, &err) != 0)
+	/* raw P5 lines are decoded again unless --raw ignore, as in replay --headless */
+	if (run_open(&r, argv[optind], config, 0, raw, &err) != 0)
 		return cmd_error(&err);
 	if (fps > 0.0 && set_rate(&r, fps, &err) != 0) {
 		run_close(&r);

@@ -78,6 +78,16 @@ check "... which here differ from the decoded reports" '! cmp -s "$T/ign.jsonl" 
 "$G" replay --headless --joints all --raw decode "$tr" > "$T/dec3.jsonl"
 check "--raw decode is the default" 'cmp -s "$T/dec3.jsonl" "$T/dec.jsonl"'
 
+"$G" export --raw ignore -o "$T/ign.bvh" "$tr" && "$G" export -o "$T/nolines.bvh" "$T/decoded.trace"
+check "export --raw ignore bakes the decoded lines (as the trace without its raw lines)" \
+    'cmp -s "$T/ign.bvh" "$T/nolines.bvh"'
+"$G" export -o "$T/dec.bvh" "$tr" && "$G" export --raw decode -o "$T/dec2.bvh" "$tr"
+check "export decodes raw lines by default, unlike --raw ignore" \
+    'cmp -s "$T/dec.bvh" "$T/dec2.bvh" && ! cmp -s "$T/dec.bvh" "$T/ign.bvh"'
+"$G" export --raw nonsense -o "$T/x.bvh" "$tr" > /dev/null 2> "$T/err"; rc=$?
+check "export --raw nonsense: usage error (exit 2), nothing written" \
+    '[ $rc -eq 2 ] && grep -q "decode or ignore" "$T/err" && [ ! -e "$T/x.bvh" ]'
+
 "$G" test "$tr" "$T/truth.trace" > "$T/out" 2>&1; rc=$?
 check "test: the @expect lines hold for the raw lines and the pose trace" \
     '[ $rc -eq 0 ] && tail -n 1 "$T/out" | grep -qx "18 passed, 0 failed"'
