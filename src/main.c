@@ -11,6 +11,7 @@
 const struct cmd gp_commands[] = {
 	{ "bvh", cmd_bvh, "inspect and convert BVH files" },
 	{ "calibrate", cmd_calibrate, "calibrate the gloves: wizard, --headless, --show" },
+	{ "config", cmd_config, "print the effective configuration" },
 	{ "demo", cmd_demo, "loop the built-in demo in the terminal UI" },
 	{ "devices", cmd_devices, "list P5 gloves and explain access problems" },
 	{ "export", cmd_export, "bake a trace into a BVH file of the character" },
@@ -37,13 +38,22 @@ cmd_warn(const char *name, const char *fmt, ...)
 }
 
 int
-cmd_error(const struct gp_error *err)
+cmd_error_in(const char *name, const struct gp_error *err)
 {
 	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
 
 	gp_error_format(err, msg, sizeof(msg));
-	fprintf(stderr, "%s\n", msg);
+	if (name != NULL)
+		fprintf(stderr, "glovepup %s: %s\n", name, msg);
+	else
+		fprintf(stderr, "%s\n", msg);
 	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
+}
+
+int
+cmd_error(const struct gp_error *err)
+{
+	return cmd_error_in(NULL, err);
 }
 
 static void

@@ -54,16 +54,6 @@ usage(FILE *f)
 	    "  -h, --help             this text\n");
 }
 
-static int
-print_err(const struct gp_error *e)
-{
-	char buf[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 64];
-
-	gp_error_format(e, buf, sizeof(buf));
-	fprintf(stderr, "glovepup calibrate: %s\n", buf);
-	return e->code == GP_ENOMEM || e->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
-}
-
 /* The configuration in use, and the path it came from ("" for the defaults). */
 static int
 load_config(const struct cal_args *a, struct gp_config *cfg, char *path, size_t n)
@@ -77,7 +67,7 @@ load_config(const struct cal_args *a, struct gp_config *cfg, char *path, size_t 
 		return EXIT_USAGE;
 	}
 	if (path[0] != '\0' && config_load(cfg, path, &e) != 0)
-		return print_err(&e);
+		return cmd_error_in("calibrate", &e);
 	for (int i = 0; i < 3; i++)
 		if (a->step_time[i] > 0)
 			cfg->calib_time[i] = (float)a->step_time[i];
@@ -97,13 +87,13 @@ pick_window(const struct cal_args *a, const struct trace *tr, const struct gp_co
 	gp_error_clear(&e);
 	if (a->window[i] != NULL) {
 		if (calib_window_parse(a->window[i], w, step_opt[i], &e) != 0)
-			return print_err(&e);
+			return cmd_error_in("calibrate", &e);
 		return EXIT_OK;
 	}
 	if (m != NULL) {
 		if (calib_window_parse(m, w, step_meta[i], &e) != 0) {
 			snprintf(e.file, sizeof(e.file), "%s", tr->name);
-			return print_err(&e);
+			return cmd_error_in("calibrate", &e);
 		}
 		return EXIT_OK;
 	}
@@ -126,7 +116,7 @@ write_keys(const char *out, const struct calib_keys *k)
 		return fflush(stdout) == 0 ? EXIT_OK : EXIT_FAIL;
 	}
 	if (config_save_keys(out, k->key, k->value, k->n, CFG_SAVE_BACKUP, &e) != 0)
-		return print_err(&e);
+		return cmd_error_in("calibrate", &e);
 	fprintf(stderr, "glovepup calibrate: wrote %d keys to %s\n", k->n, out);
 	return EXIT_OK;
 }
@@ -149,7 +139,7 @@ run_headless(const struct cal_args *a)
 		return rc;
 	gp_error_clear(&e);
 	if (trace_load(a->trace, &tr, &e) != 0)
-		return print_err(&e);
+		return cmd_error_in("calibrate", &e);
 	for (int i = 0; i < 3 && rc == EXIT_OK; i++)
 		rc = pick_window(a, &tr, &cfg, i, &w[i]);
 	s = rc == EXIT_OK ? malloc((tr.nrec + 1) * sizeof(*s)) : NULL;
@@ -160,7 +150,7 @@ run_headless(const struct cal_args *a)
 	calib_opts_default(&o);
 	if (rc == EXIT_OK && calib_compute(s, (int)tr.nrec, &w[0], &w[1], &w[2], &o, &r, &e) != 0) {
 		snprintf(e.file, sizeof(e.file), "%s", tr.name);
-		print_err(&e);
+		cmd_error_in("calibrate", &e);
 		rc = EXIT_FAIL;  /* a refused calibration: the data, not the usage, is at fault */
 	}
 	if (rc == EXIT_OK) {
@@ -191,7 +181,7 @@ run_show(const struct cal_args *a)
 		n++;
 	gp_error_clear(&e);
 	if (path[0] != '\0' && calib_key_lines(path, keys, n, line, &e) != 0)
-		return print_err(&e);
+		return cmd_error_in("calibrate", &e);
 	if (path[0] == '\0') {
 		char where[CFG_PATH_MAX];
 

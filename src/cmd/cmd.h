@@ -24,13 +24,16 @@ void cmd_warn(const char *name, const char *fmt, ...)
     ;
 
 /* Print a core error as "FILE:LINE:COL: message" to stderr; returns the exit status it
- * calls for: EXIT_FAIL for out of memory and I/O failures, else EXIT_USAGE (bad input). */
+ * calls for: EXIT_FAIL for out of memory and I/O failures, else EXIT_USAGE (bad input).
+ * cmd_error_in puts "glovepup NAME: " in front, for commands whose other messages do. */
 struct gp_error;
 int cmd_error(const struct gp_error *err);
+int cmd_error_in(const char *name, const struct gp_error *err);
 
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */
 int cmd_bvh(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
+int cmd_config(int argc, char **argv);
 int cmd_demo(int argc, char **argv);
 int cmd_devices(int argc, char **argv);
 int cmd_export(int argc, char **argv);

@@ -1,0 +1,65 @@
+#!/bin/sh
+# config.sh - `glovepup config`: the effective configuration from the defaults, a file and
+# a trace's @config lines; its text reads back as the same configuration; bad files,
+# bad usage and a full disk.
+G=${GLOVEPUP:?}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+T=${TESTS_TMP:?}/config
+mkdir -p "$T/xdg/glovepup"
+cd "$top" || exit 2
+ok() { echo "ok - $1"; }
+nok() { echo "not ok - $1"; }
+check() { # description, then a shell condition
+	if eval "$2" >/dev/null 2>&1; then ok "$1"; else nok "$1"; fi
+}
+# no user file unless a test writes one
+export XDG_CONFIG_HOME="$T/xdg"
+
+"$G" config > "$T/defaults.conf"; rc=$?
+check "config: exit 0" '[ $rc -eq 0 ]'
+check "config: says it holds the built-in defaults" \
+    'head -n 1 "$T/defaults.conf" | grep -q "from built-in defaults$"'
+check "config: every default of glovepup.conf(5) is there (workspace, waist, motion table)" \
+    'grep -q "^\[workspace.left\]$" "$T/defaults.conf" && grep -q "^engage_speed = 0.1$" "$T/defaults.conf" &&
+     grep -q "^\[motion.walk\]$" "$T/defaults.conf" && grep -q "^when = z > 0.3$" "$T/defaults.conf"'
+
+"$G" config --config "$T/defaults.conf" > "$T/again.conf"; rc=$?
+check "config --config: its own output reads back as the same configuration" \
+    '[ $rc -eq 0 ] && [ "$(tail -n +2 "$T/defaults.conf")" = "$(tail -n +2 "$T/again.conf")" ]'
+check "config --config: the first line names the file" \
+    'head -n 1 "$T/again.conf" | grep -qF "from $T/defaults.conf"'
+
+printf '# mine\n[waist]\nleg_reach = 0.0000001\nengage_speed = 0.25\n' > "$T/xdg/glovepup/glovepup.conf"
+"$G" config > "$T/user.conf"
+check "config: the XDG file is found, and its values shown exactly" \
+    'grep -q "^leg_reach = 0.0000001$" "$T/user.conf" && grep -q "^engage_speed = 0.25$" "$T/user.conf"'
+rm -f "$T/xdg/glovepup/glovepup.conf"
+
+"$G" config tests/traces/config-rate.trace > "$T/trace.conf"; rc=$?
+check "config TRACE: the trace's @config lines apply on top (replay.rate, fingers.bend_on)" \
+    '[ $rc -eq 0 ] && grep -q "^rate = 20$" "$T/trace.conf" && grep -q "^bend_on = 0.65$" "$T/trace.conf"'
+check "config TRACE: nothing else changes" \
+    '[ "$(diff "$T/defaults.conf" "$T/trace.conf" | grep -c "^[<>]")" -eq 4 ]'
+
+printf '[waist]\nleg_reech = 1\n' > "$T/typo.conf"
+"$G" config -c "$T/typo.conf" > "$T/out" 2> "$T/err"; rc=$?
+check "config: a bad key is FILE:LINE with a suggestion, exit 2, nothing on stdout" \
+    '[ $rc -eq 2 ] && grep -qF "$T/typo.conf:2: unknown key '"'"'waist.leg_reech'"'"' (did you mean '"'"'waist.leg_reach'"'"'?)" "$T/err" && [ ! -s "$T/out" ]'
+"$G" config -c "$T/missing.conf" > /dev/null 2> "$T/err"; rc=$?
+check "config: a missing --config file is exit 2 and named" \
+    '[ $rc -eq 2 ] && grep -qF "$T/missing.conf" "$T/err"'
+printf 'glovepup-trace 1\n0.0 L 0 0 0\n' > "$T/bad.trace"
+"$G" config "$T/bad.trace" > /dev/null 2> "$T/err"; rc=$?
+check "config: a malformed trace is exit 2 and named with its line" \
+    '[ $rc -eq 2 ] && grep -q "bad.trace:[12]:" "$T/err"'
+"$G" config a b > /dev/null 2>&1; rc=$?
+check "config: two traces are bad usage (exit 2)" '[ $rc -eq 2 ]'
+"$G" config --help | grep -q "usage: glovepup config"
+check "config --help: usage on stdout, exit 0" '[ $? -eq 0 ]'
+if [ -w /dev/full ]; then
+	"$G" config > /dev/full 2> "$T/err"; rc=$?
+	check "config > /dev/full: exit 1 with the reason" \
+	    '[ $rc -eq 1 ] && grep -q "No space left on device" "$T/err"'
+else
+	echo "ok - config > /dev/full # SKIP /dev/full is not writable here"
+fi
