@@ -28,13 +28,25 @@ fi
 	echo "@expect 19.99 control=position"
 } > "$T/long.trace"
 
-# a free UDP port: the first one oscdump manages to bind
+# A UDP port nothing has bound (/proc/net/udp and udp6 list the bound ones in hex), picked
+# from this run's pid: liblo binds with SO_REUSEADDR, so two runs on one machine (make
+# check beside make check SANITIZE=1) sharing a fixed port would receive each other's
+# frames.  Then the first of those oscdump manages to bind.
+bound() { # port: whether a UDP socket is bound to it
+	h=$(printf '%04X' "$1")
+	cat /proc/net/udp /proc/net/udp6 2>/dev/null | awk -v h="$h" '
+		NR > 1 { split($2, a, ":"); if (a[2] == h) f = 1 } END { exit !f }'
+}
 port=""
-for p in 39601 39613 39627 39641 39659 39677; do
+i=0
+while [ $i -lt 20 ] && [ -z "$port" ]; do
+	p=$((20000 + ($$ * 7919 + i * 104729) % 30000))
+	i=$((i + 1))
+	bound "$p" && continue
 	oscdump -L "$p" > "$T/dump.txt" 2>"$T/dump.err" &
 	pid=$!
 	sleep 0.3
-	if kill -0 "$pid" 2>/dev/null; then port=$p; break; fi
+	if kill -0 "$pid" 2>/dev/null; then port=$p; fi
 done
 if [ -z "$port" ]; then
 	nok "oscdump could not bind a port: $(cat "$T/dump.err")"
