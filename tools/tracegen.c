@@ -101,16 +101,21 @@ write_header(double seconds)
 	long repeats = (long)(seconds / PERIOD + 1e-9);
 
 	fwrite(line, 1, (size_t)n, stdout);
-	printf("# The long trace: %.0f s of two-hand motion, tools/tracegen.c's 20 s routine repeated\n"
-	    "# %ld times with a few millimetres of tremor (a fixed LCG; regenerate it byte-identically\n"
-	    "# with `make long-trace`).  Each repeat: 0-2 s the left hand loops while the right rests\n"
-	    "# (leg mode: the left foot follows), 2-4 s the other way round; 4-8 s the right index is bent and the right arm waves; 8-10 s both\n"
-	    "# thumbs are bent (sync: arms and opposite legs outward); 10-11 s both hands go forward\n"
-	    "# together (waist control engages, the waist point crosses z > 0.3 m: walk, cycle after\n"
-	    "# cycle while held to 13 s); 13-14 s back together (waist control) and held still to\n"
-	    "# 16 s (two still hands keep it); 16-16.5 s both hands up (jump); 18-19 s down\n"
-	    "# (waist control again, released when the next repeat's hands go apart).\n"
-	    "# The @expect lines check every repeat; tests/bench/run replays this file.\n"
+	printf("# The long trace: %.0f s of two-hand motion at 60 Hz with +-2 mm of tremor (a fixed\n"
+	    "# LCG), tools/tracegen.c's 20 s routine, %ld whole repeats; `make long-trace` regenerates\n"
+	    "# it byte-identically.  tests/bench/run replays it.  Each repeat:\n"
+	    "#   0-2 s    the left hand loops, the right rests: leg mode, the left foot follows\n"
+	    "#            (a hand moving alone also releases the waist control of 18-19 s)\n"
+	    "#   2-4 s    the other way round: the right foot follows\n"
+	    "#   4-8 s    right index bent: the right arm waves\n"
+	    "#   8-10 s   both thumbs bent: sync, each arm and the opposite leg outward\n"
+	    "#   10-11 s  both hands forward together: waist control engages, then the waist point\n"
+	    "#            crosses z > 0.3 m and the walk starts, cycle after cycle while held\n"
+	    "#   13-14 s  back together (waist control again), held still to 16 s: still hands\n"
+	    "#            keep waist control\n"
+	    "#   16-16.5 s both hands up together: jump (hands held up to 18 s)\n"
+	    "#   18-19 s  down together: waist control, held to the end of the repeat\n"
+	    "# The @expect lines check each repeat's modes, its walk and its jump.\n"
 	    "@meta source=tracegen rate=60\n", seconds, repeats);
 	for (long r = 0; r < repeats; r++) {
 		for (size_t i = 0; i < sizeof(expect) / sizeof(expect[0]); i++)
