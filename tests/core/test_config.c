@@ -310,6 +310,8 @@ test_model_keys(void **state)
 	assert_true(cfg.finger_curl_deg == 80.0f);
 	assert_true(cfg.thumb_curl_deg == 45.0f);
 	assert_true(cfg.still_time == 0.1);
+	assert_true(cfg.velocity_window == 0.25f);
+	assert_true(cfg.velocity_noise == 0.01f);
 	assert_string_equal(cfg.p5_path[0], "");
 	assert_string_equal(cfg.p5_path[1], "");
 	assert_int_equal(cfg.p5_mouse_mode, CFG_MOUSE_OFF);
@@ -323,6 +325,7 @@ test_model_keys(void **state)
 	parse_ok("[waist]\nmin_pelvis = 0.6\nleg_reach = 0.9\n"
 	    "[ik]\narm_soften = 1\nleg_soften = 0.8\n"
 	    "[fingers]\ncurl = 60\nthumb_curl = 0\n[glove]\nstill_time = 0.25\n"
+	    "velocity_window = 0\nvelocity_noise = 0.02\n"
 	    "[p5.left]\npath = 1-2.3:1.1\n[p5.right]\npath = \"\"\n"
 	    "[p5]\nmouse_mode = KEEP\nrescan = 3\noutlier = 0.35\nhead_order = upper_first\n");
 	assert_float_equal(cfg.min_pelvis, 0.6, 1e-6);
@@ -332,6 +335,8 @@ test_model_keys(void **state)
 	assert_float_equal(cfg.finger_curl_deg, 60, 1e-6);
 	assert_float_equal(cfg.thumb_curl_deg, 0, 1e-6);
 	assert_float_equal(cfg.still_time, 0.25, 1e-12);
+	assert_true(cfg.velocity_window == 0.0f);
+	assert_float_equal(cfg.velocity_noise, 0.02, 1e-7);
 	assert_string_equal(cfg.p5_path[0], "1-2.3:1.1");
 	assert_string_equal(cfg.p5_path[1], "");
 	assert_int_equal(cfg.p5_mouse_mode, CFG_MOUSE_KEEP);
@@ -363,6 +368,10 @@ test_model_key_errors(void **state)
 	    "greater than 0 and at most 10 s");
 	parse_fails("[glove]\nstill_time = 0.1 0.2\n", GP_EPARSE, 2, "glove.still_time",
 	    "expected a number");
+	parse_fails("[glove]\nvelocity_window = 1.5\n", GP_ERANGE, 2, "glove.velocity_window",
+	    "at most 1");
+	parse_fails("[glove]\nvelocity_noise = 0\n", GP_ERANGE, 2, "glove.velocity_noise",
+	    "greater than 0");
 	parse_fails("[p5]\nrescan = 0\n", GP_ERANGE, 2, "p5.rescan", "greater than 0");
 	parse_fails("[p5]\noutlier = 1.5\n", GP_ERANGE, 2, "p5.outlier", "at most 1");
 	parse_fails("[p5]\nmouse_mode = on\n", GP_EPARSE, 2, "p5.mouse_mode",
