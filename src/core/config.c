@@ -513,6 +513,9 @@ set_string(struct load_ctx *x, const struct keydef *k, const char *value)
 		if ((unsigned char)*p < 0x20 || *p == 0x7f)
 			return fail(x, GP_EPARSE, k->name, "%s: control character in the value",
 			    k->name);
+	if (strchr(value, ';') != NULL)
+		return fail(x, GP_EPARSE, k->name, "%s: ';' cannot be part of a value (after a "
+		    "blank it starts a comment, so the file would not read back)", k->name);
 	memcpy(dst, value, len + 1);
 	return GP_OK;
 }
@@ -560,6 +563,9 @@ check_path(struct load_ctx *x, const char *key, const char *value)
 		if ((unsigned char)*p < 0x20 || *p == 0x7f)
 			return fail(x, GP_EPARSE, key, "%s: control character in file name",
 			    key);
+	if (strchr(value, ';') != NULL)
+		return fail(x, GP_EPARSE, key, "%s: ';' cannot be part of a file name here (after "
+		    "a blank it starts a comment, so the file would not read back)", key);
 	return GP_OK;
 }
 

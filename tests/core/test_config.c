@@ -388,6 +388,12 @@ test_model_key_errors(void **state)
 	parse_fails(text, GP_ELIMIT, 2, "p5.right.path", "longer than 190 characters");
 	assert_int_equal(config_set(&cfg, "p5.left.path", "a\tb", "x", 1, &err), GP_EPARSE);
 	assert_string_equal(err.key, "p5.left.path");
+	/* a value config_format would write back as "path = ; 1-", read as a comment (found
+	 * by fuzz_config); the same for file names */
+	parse_fails("; m2\n[p5.left]\npath =; 1-\n", GP_EPARSE, 3, "p5.left.path",
+	    "';' cannot be part of a value");
+	parse_fails("[motion.hop]\nwhen = y > 1.0\nclip =a;b.bvh\n", GP_EPARSE, 3,
+	    "motion.hop.clip", "';' cannot be part of a file name");
 	/* the old form of the error text is kept for the existing enums */
 	parse_fails("[ik]\nwrist = up\n", GP_EPARSE, 2, "ik.wrist", "expected 'zero' or 'follow'");
 }

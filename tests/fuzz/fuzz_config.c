@@ -1,5 +1,6 @@
 /* fuzz_config.c - libFuzzer harness for the configuration reader: arbitrary bytes as a
- * glovepup.conf, then the effective configuration written and read back. */
+ * glovepup.conf, then the effective configuration written and read back, which must give
+ * the same configuration (the same text again). */
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -13,7 +14,7 @@ int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	static struct gp_config c, back;
-	static char formatted[32768];
+	static char formatted[32768], again[32768];
 	struct gp_error err;
 	char *text = malloc(size + 1);
 	int n;
@@ -37,6 +38,16 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			abort();
 		if (back.nmotions != c.nmotions)
 			abort();
+		/* and reads back as the same configuration: the same text, past the comments
+		 * that name where it came from */
+		{
+			int m = config_format(&back, again, sizeof(again));
+			const char *x = strstr(formatted, "\n\n"), *y = strstr(again, "\n\n");
+
+			if (m < 0 || (size_t)m >= sizeof(again) || x == NULL || y == NULL ||
+			    strcmp(x, y) != 0)
+				abort();
+		}
 	} else if (err.code == GP_OK || err.msg[0] == '\0') {
 		abort();  /* every failure says why */
 	}
