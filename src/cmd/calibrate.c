@@ -60,13 +60,7 @@ load_config(const struct cal_args *a, struct gp_config *cfg, char *path, size_t 
 {
 	struct gp_error e;
 
-	gp_error_clear(&e);
-	config_defaults(cfg);
-	if (config_find(a->config, path, n) != 0) {
-		cmd_warn("calibrate", "cannot read the configuration file %s", a->config);
-		return EXIT_USAGE;
-	}
-	if (path[0] != '\0' && config_load(cfg, path, &e) != 0)
+	if (config_resolve(cfg, a->config, path, n, &e) != 0)
 		return cmd_error_in("calibrate", &e);
 	for (int i = 0; i < 3; i++)
 		if (a->step_time[i] > 0)

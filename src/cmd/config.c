@@ -31,13 +31,7 @@ load(const char *config, const char *trace_path, struct gp_config *cfg)
 	struct gp_error err;
 	int rc;
 
-	gp_error_clear(&err);
-	config_defaults(cfg);
-	if (config_find(config, path, sizeof(path)) != 0) {
-		cmd_warn("config", "cannot read the configuration file %s", config);
-		return EXIT_USAGE;
-	}
-	if (path[0] != '\0' && config_load(cfg, path, &err) != 0)
+	if (config_resolve(cfg, config, path, sizeof(path), &err) != 0)
 		return cmd_error(&err);
 	if (trace_path == NULL)
 		return EXIT_OK;

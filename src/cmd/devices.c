@@ -198,20 +198,12 @@ load_sides(const char *name, const char *config_path, struct gp_config *cfg,
 {
 	static const char *const key[2] = { "p5.left.path", "p5.right.path" };
 	static const char *const flag[2] = { "--left", "--right" };
-	char path[CFG_PATH_MAX], msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+	char path[CFG_PATH_MAX];
 	struct gp_error err;
 
-	config_defaults(cfg);
-	if (config_find(config_path, path, sizeof(path)) != GP_OK) {
-		cmd_warn(name, "cannot read the configuration file %s", config_path != NULL ?
-		    config_path : "(path too long)");
-		return EXIT_USAGE;
-	}
-	if (path[0] != '\0' && config_load(cfg, path, &err) != GP_OK) {
-		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "%s\n", msg);
-		return EXIT_USAGE;
-	}
+	memset(sd, 0, sizeof(*sd));
+	if (config_resolve(cfg, config_path, path, sizeof(path), &err) != GP_OK)
+		return cmd_error_in(name, &err);
 	for (int i = 0; i < 2; i++) {
 		sd->path[i] = opt[i] != NULL ? opt[i] : cfg->p5_path[i];
 		sd->from[i] = opt[i] != NULL ? flag[i] : key[i];

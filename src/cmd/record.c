@@ -119,10 +119,7 @@ emit_sample(void *ctx, const struct glove_sample *s, const char *raw)
 static int
 print_error(const struct gp_error *err)
 {
-	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 16];
-
-	gp_error_format(err, msg, sizeof(msg));
-	fprintf(stderr, "glovepup record: %s\n", msg);
+	cmd_error_in("record", err);
 	return -1;
 }
 
@@ -135,12 +132,7 @@ open_p5(struct glove_source *src, const char *config_path)
 	struct gp_error err;
 	char path[CFG_PATH_MAX];
 
-	config_defaults(&cfg);
-	if (config_find(config_path, path, sizeof(path)) != 0) {
-		cmd_warn("record", "%s: cannot read the configuration file", config_path);
-		return -1;
-	}
-	if (path[0] != '\0' && config_load(&cfg, path, &err) != 0)
+	if (config_resolve(&cfg, config_path, path, sizeof(path), &err) != 0)
 		return print_error(&err);
 	p5_options_default(&opt, &cfg);
 	if (p5_source_open_hid(src, &opt, &err) != 0)

@@ -22,16 +22,9 @@ static int
 load_config(struct run *r, const char *config_path, struct gp_error *err)
 {
 	char path[CFG_PATH_MAX];
-	int rc;
+	int rc = config_resolve(&r->cfg, config_path, path, sizeof(path), err);
 
-	config_defaults(&r->cfg);
-	rc = config_find(config_path, path, sizeof(path));
-	if (rc != 0)
-		return gp_error_set(err, rc, config_path != NULL ? config_path : "", 0, 0,
-		    "cannot read the configuration file");
-	if (path[0] != '\0' && (rc = config_load(&r->cfg, path, err)) != 0)
-		return rc;
-	return trace_apply_config(&r->tr, &r->cfg, err);
+	return rc != 0 ? rc : trace_apply_config(&r->tr, &r->cfg, err);
 }
 
 static int

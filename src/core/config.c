@@ -1470,6 +1470,26 @@ config_find(const char *explicit_path, char *buf, size_t n)
 }
 
 int
+config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_t n,
+    struct gp_error *err)
+{
+	int rc;
+
+	gp_error_clear(err);
+	config_defaults(c);
+	rc = config_find(explicit_path, path, n);
+	if (rc != GP_OK) {
+		if (n > 0)
+			path[0] = '\0';
+		return gp_error_set(err, rc, explicit_path != NULL ? explicit_path : "", 0, 0,
+		    "%s", rc == GP_ENOENT ? "no such configuration file" : rc == GP_ELIMIT ?
+		    "the configuration file's name is too long" :
+		    "cannot read the configuration file");
+	}
+	return path[0] != '\0' ? config_load(c, path, err) : GP_OK;
+}
+
+int
 config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
     size_t n)
 {
@@ -1486,10 +1506,8 @@ config_clip_path(const struct gp_config *c, int motion, const char *datadir, cha
 struct out { char *buf; size_t n, len; };
 
 static void
-out_str(struct out *o, const char *s)
+out_str_n(struct out *o, const char *s, size_t l)
 {
-	size_t l = strlen(s);
-
 	if (o->len + 1 < o->n) {
 		size_t room = o->n - o->len - 1;
 
@@ -1497,6 +1515,12 @@ out_str(struct out *o, const char *s)
 		o->buf[o->len + (l < room ? l : room)] = '\0';
 	}
 	o->len += l;
+}
+
+static void
+out_str(struct out *o, const char *s)
+{
+	out_str_n(o, s, strlen(s));
 }
 
 /* Numbers through numfmt, '.' whatever the locale (printf's %g follows LC_NUMERIC, and
@@ -1556,28 +1580,41 @@ out_value(struct out *o, const struct gp_config *c, const struct keydef *k)
 	}
 }
 
-/* Sections follow the key table's order, one header each. */
+/* The section part of key i ("waist" of "waist.leg_reach"), as a length. */
+static int
+section_len(int i)
+{
+	return (int)(strrchr(keys[i].name, '.') - keys[i].name);
+}
+
+/* Sections in the order the key table first names them, one header each with all of its
+ * keys, even where the table names a section again later ([fingers]). */
 static void
 out_fixed(struct out *o, const struct gp_config *c)
 {
-	char sec[64] = "", cur[64];
+	int first = 1;
 
 	for (int i = 0; i < NKEYS; i++) {
-		const char *dot = strrchr(keys[i].name, '.');
+		int len = section_len(i), seen = 0;
 
-		if (keys[i].kind == K_PATH)
+		for (int k = 0; k < i && !seen; k++)
+			seen = section_len(k) == len && strncmp(keys[k].name, keys[i].name,
+			    (size_t)len) == 0;
+		if (seen)
 			continue;
-		snprintf(cur, sizeof(cur), "%.*s", (int)(dot - keys[i].name), keys[i].name);
-		if (strcmp(cur, sec) != 0) {
-			out_str(o, sec[0] != '\0' ? "\n[" : "[");
-			out_str(o, cur);
-			out_str(o, "]\n");
-			snprintf(sec, sizeof(sec), "%s", cur);
+		out_str(o, first ? "[" : "\n[");
+		first = 0;
+		out_str_n(o, keys[i].name, (size_t)len);
+		out_str(o, "]\n");
+		for (int k = i; k < NKEYS; k++) {
+			if (keys[k].kind == K_PATH || section_len(k) != len ||
+			    strncmp(keys[k].name, keys[i].name, (size_t)len) != 0)
+				continue;
+			out_str(o, keys[k].name + len + 1);
+			out_str(o, " = ");
+			out_value(o, c, &keys[k]);
+			out_str(o, "\n");
 		}
-		out_str(o, dot + 1);
-		out_str(o, " = ");
-		out_value(o, c, &keys[i]);
-		out_str(o, "\n");
 	}
 }
 

@@ -129,6 +129,12 @@ int config_validate(const struct gp_config *c, struct gp_error *err);
  * defaults).  Returns 0, or an error when an explicit path cannot be read. */
 int config_find(const char *explicit_path, char *buf, size_t n);
 
+/* The configuration a command runs with: the defaults, then the file config_find picks.
+ * path gets that file ("" for the defaults alone).  Returns 0, or a gp_code with *err
+ * naming the explicit file that cannot be read, or the first bad line of the file. */
+int config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_t n,
+    struct gp_error *err);
+
 /* Where calibration is saved: explicit_path, else the XDG path above whether or not it
  * exists.  GP_ENOENT when neither XDG_CONFIG_HOME nor HOME is set, GP_ELIMIT when n is too
  * small. */

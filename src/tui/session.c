@@ -143,11 +143,7 @@ load_config(struct session *S, const struct trace *tr)
 	char path[CFG_PATH_MAX];
 	struct gp_error e;
 
-	gp_error_clear(&e);
-	config_defaults(&S->cfg);
-	if (config_find(S->a->config, path, sizeof path) != 0)
-		return fail(S->a->cmd, 2, "cannot read the configuration file %s", S->a->config);
-	if (path[0] != '\0' && config_load(&S->cfg, path, &e) != 0)
+	if (config_resolve(&S->cfg, S->a->config, path, sizeof path, &e) != 0)
 		return fail_err(S->a->cmd, &e);
 	if (tr != NULL && trace_apply_config(tr, &S->cfg, &e) != 0)
 		return fail_err(S->a->cmd, &e);
