@@ -344,6 +344,7 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	glm_vec3_copy(s->waist, s->entry_waist);
 	s->entry_wamt = s->wamt;
 	glm_vec3_copy(s->run_start, s->gesture_start);
+	s->left_start = 0;
 	s->wd.engaged = 0;
 	s->fading = 0;
 }
@@ -390,7 +391,14 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 	const struct clip *c = &m->clip[s->motion];
 	int cond = ctl_motion_margin(row, s->waist) > 0.0f;
 	int near = glm_vec3_distance(s->waist, s->gesture_start) <= m->cfg.cancel_radius;
-	int ev = ctl_play_step(&s->play, row, dt, cond, near, m->cfg.blend_time);
+	int ev;
+
+	/* Cancelling is moving the waist point back: a clip that starts with the point still
+	 * near where the gesture began (waist control engaged late, close to a threshold) is
+	 * not cancelled until the point has been away. */
+	if (!near)
+		s->left_start = 1;
+	ev = ctl_play_step(&s->play, row, dt, cond, near && s->left_start, m->cfg.blend_time);
 
 	if (ev == PLAY_EV_WRAP) {
 		/* The cursor moves its basis on by one cycle of root motion as it wraps. */

@@ -88,6 +88,9 @@ struct ctl_state {
 	struct ctl_play play;
 	struct clip_cursor cur;
 	vec3 gesture_start;
+	int left_start;                      /* the waist point has been farther than
+	                                      * motion.cancel_radius from gesture_start since
+	                                      * the clip began: only then can it come back */
 	versor entry_rot[CTL_MAX_NODES];     /* the pose when the clip started */
 	vec3 entry_root;
 	vec3 entry_waist;

@@ -625,6 +625,38 @@ test_cancel_inside_window(void **state)
 	rig_free(r);
 }
 
+/* Waist control engaging close to a threshold: the hands crept right below the engage
+ * speed, paused, then pushed on.  The waist point crosses x > 0.3 as waist control
+ * engages, less than motion.cancel_radius from where the push began, and the step must
+ * play, not start and cancel at once; moving back after having been away still cancels. */
+static void
+test_no_cancel_before_leaving(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int seen_back = 0;
+
+	(void)state;
+	run(r, 2);
+	/* 0.05 m/s, half the engage speed, to a waist x of about 0.25 */
+	for (int i = 0; i < 400 && r->v.waist[0] < 0.25f; i++)
+		move(r, 3, 0.05f, 0.0f, 0.0f, 1);
+	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_LEG);
+	run(r, 20);
+	for (int i = 0; i < 30 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.3f, 0.0f, 0.0f, 1);
+	assert_int_equal(r->v.family, CTL_MOTION);
+	assert_string_equal(r->v.motion_name, "step_right");
+	assert_true(r->v.waist[0] - 0.25f < 0.1f); /* still near where the push began */
+	/* hold the hands still: the step plays on, forward, to its end */
+	for (int i = 0; i < 600 && r->v.family == CTL_MOTION; i++) {
+		seen_back |= r->v.playback == PLAY_BACKWARD;
+		run(r, 1);
+	}
+	assert_false(seen_back);
+	assert_true(strstr(r->v.reason[0], "cancelled") == NULL);
+	rig_free(r);
+}
+
 static void
 test_cancel_after_window(void **state)
 {
@@ -1091,6 +1123,7 @@ main(void)
 		cmocka_unit_test(test_table1_rows),
 		cmocka_unit_test(test_cancel_inside_window),
 		cmocka_unit_test(test_cancel_after_window),
+		cmocka_unit_test(test_no_cancel_before_leaving),
 		cmocka_unit_test(test_rearm_after_return),
 		cmocka_unit_test(test_walk_repeats_without_pop),
 		cmocka_unit_test(test_arm_over_walk),
