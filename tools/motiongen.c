@@ -753,44 +753,60 @@ duck_pose(struct pose *p, float t)
 	}
 }
 
-/* One step of foot s by (dx, dz): weight onto the other foot, lift, carry, put down,
- * then bring the pelvis to STEP_SHARE of the way over the new foot, knees a little bent
- * for the wider stance.  The other foot does not move. */
-#define STEP_DIST 0.52f
-#define STEP_SHARE 0.58f
-#define STEP_TIME 1.0f
+/* One step by (dx, dz), leading with foot s: weight onto the other foot, lift the leading
+ * foot, carry it, put it down; weight onto it; then the trailing foot follows by the same
+ * step and the pelvis settles between the feet, so the clip ends in the stance it began
+ * with, one step on (the next step starts from a normal stance, and nothing is left for a
+ * blend to slide). */
+#define STEP_DIST 0.30f
+#define STEP_TIME 1.2f
 
 static void
 step_pose(struct pose *p, float t, int s, float dx, float dz)
 {
-	static const struct key shift[] = { { 0.0f, 0.0f }, { 0.25f, 1.0f }, { 0.40f, 1.0f },
-		{ 0.60f, 0.0f } };
-	static const struct key go[] = { { 0.0f, 0.0f }, { 0.35f, 0.0f }, { 0.90f, 1.0f } };
 	float sx = s == RIGHT ? 1.0f : -1.0f;
-	float w_off = TRACK(shift, t), w_go = TRACK(go, t);
-	float sw = (t - 0.25f) / 0.40f, lift = bump(sw), carry = ease(sw);
+	/* the pelvis sideways: over the trailing foot, then over the leading one, then
+	 * between them one step on; and along the step with the leading foot */
+	const struct key shift[] = { { 0.0f, 0.0f }, { 0.15f, -sx * 0.05f },
+		{ 0.40f, -sx * 0.05f }, { 0.65f, sx * 0.05f }, { 0.90f, sx * 0.05f },
+		{ 1.15f, 0.0f } };
+	const struct key go[] = { { 0.0f, 0.0f }, { 0.30f, 0.0f }, { 0.70f, 0.55f },
+		{ 0.92f, 0.90f }, { 1.15f, 1.0f } };
+	float s1 = (t - 0.15f) / 0.30f, s2 = (t - 0.62f) / 0.30f;
+	float lift1 = bump(s1), lift2 = bump(s2), lift = lift1 + lift2;
 	float back = dz < 0.0f ? 1.0f : 0.0f;
+	int o = 1 - s;
 
 	pose_stand(p);
-	/* weight onto the support foot: pelvis 5 cm toward it, then toward the new stance */
-	p->pelvis[0] = -sx * 0.05f * w_off + STEP_SHARE * dx * w_go;
-	p->pelvis[2] = STEP_SHARE * dz * w_go;
-	/* the wider stance needs the pelvis lower (more so sideways, where both legs spread);
-	 * it sinks as the foot reaches out */
-	p->pelvis[1] = HIP_Y - 0.005f - (back > 0.0f ? 0.08f : 0.09f) * carry - 0.01f * lift;
-	p->hips.lean = sx * 3.0f * lift * (1.0f - back);   /* hike the stepping hip */
-	p->spine.lean = -sx * 4.0f * lift * (1.0f - back);
-	p->hips.bend = 6.0f * lift * back;
-	p->spine.bend = 4.0f * lift * back;
-	p->foot[s].x += dx * carry;
-	p->foot[s].z += dz * carry;
-	p->foot[s].y += 0.07f * lift;
-	/* stepping back the ball lands first; sideways the foot stays nearly flat */
-	p->foot[s].pitch = back > 0.0f ? ramp(0.0f, 14.0f, 0.25f, 0.45f, t) -
-	    ramp(0.0f, 14.0f, 0.62f, 0.80f, t) : 8.0f * lift;
+	p->pelvis[0] = TRACK(shift, t) + dx * TRACK(go, t);
+	p->pelvis[2] = dz * TRACK(go, t);
+	/* the knees give a little under each swing, and more while the stance is a step wide
+	 * (between the two feet landing) */
+	p->pelvis[1] = HIP_Y - 0.005f - 0.015f * lift - (back > 0.0f ? 0.09f : 0.08f) * (ease(s1) - ease(s2));
+	/* hike the swinging hip */
+	p->hips.lean = 3.0f * (sx * lift1 - sx * lift2) * (1.0f - back);
+	p->spine.lean = -4.0f * (sx * lift1 - sx * lift2) * (1.0f - back);
+	p->hips.bend = 5.0f * lift * back;
+	p->spine.bend = 3.0f * lift * back;
+	p->foot[s].x += dx * ease(s1);
+	p->foot[s].z += dz * ease(s1);
+	p->foot[s].y += 0.06f * lift1;
+	p->foot[o].x += dx * ease(s2);
+	p->foot[o].z += dz * ease(s2);
+	p->foot[o].y += 0.05f * lift2;
+	/* stepping back the ball lands first; sideways the feet stay nearly flat */
+	if (back > 0.0f) {
+		p->foot[s].pitch = ramp(0.0f, 12.0f, 0.15f, 0.30f, t) -
+		    ramp(0.0f, 12.0f, 0.35f, 0.48f, t);
+		p->foot[o].pitch = ramp(0.0f, 12.0f, 0.62f, 0.77f, t) -
+		    ramp(0.0f, 12.0f, 0.82f, 0.95f, t);
+	} else {
+		p->foot[s].pitch = 8.0f * lift1;
+		p->foot[o].pitch = 8.0f * lift2;
+	}
 	for (int a = 0; a < 2; a++) {
-		p->arm[a].spread = -12.0f + 10.0f * lift;
-		p->arm[a].swing = back > 0.0f ? 10.0f * lift : 0.0f;
+		p->arm[a].spread = -12.0f + 8.0f * lift;
+		p->arm[a].swing = back > 0.0f ? 8.0f * lift : 0.0f;
 	}
 }
 

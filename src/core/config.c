@@ -89,6 +89,16 @@ static const struct keydef keys[] = {
 	{ "ik.wrist", K_ENUM, 0, 0, OFF(wrist), 0, 0, "", wrist_names },
 	{ "ik.arm_soften", K_NUM, 1, 0, OFF(arm_soften), 0, 1, "", NULL },
 	{ "ik.leg_soften", K_NUM, 1, 0, OFF(leg_soften), 0, 1, "", NULL },
+	{ "ik.wrist_flex", K_ANGLE, 0, 0, OFF(wrist_flex), 0, 180, "degrees", NULL },
+	{ "ik.wrist_side", K_ANGLE, 0, 0, OFF(wrist_side), 0, 180, "degrees", NULL },
+	{ "body.knee_flex", K_ANGLE, 0, 0, OFF(knee_flex), 0, 60, "degrees", NULL },
+	{ "body.follow", K_VEC3, 0, 0, OFF(follow), 0, 2, "", NULL },
+	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
+	{ "body.balance", K_NUM, 0, 0, OFF(balance), 0, 1, "", NULL },
+	{ "body.weight_shift", K_NUM, 1, 0, OFF(weight_shift), 0, 2, "m", NULL },
+	{ "body.foot_gap", K_NUM, 0, 0, OFF(foot_gap), 0, 0.5, "m", NULL },
+	{ "body.ease_speed", K_NUM, 1, 0, OFF(ease_speed), 0, 100, "m/s", NULL },
+	{ "motion.fade_speed", K_NUM, 1, 0, OFF(fade_speed), 0, 100, "m/s", NULL },
 	{ "glove.still_time", K_DOUBLE, 1, 0, OFF(still_time), 0, 10, "s", NULL },
 	{ "glove.velocity_window", K_NUM, 0, 0, OFF(velocity_window), 0, 1, "s", NULL },
 	{ "glove.velocity_noise", K_NUM, 1, 0, OFF(velocity_noise), 0, 10, "m/s", NULL },
@@ -225,6 +235,18 @@ config_defaults(struct gp_config *c)
 	c->leg_reach = 0.995f;
 	c->arm_soften = 0.97f;
 	c->leg_soften = 0.995f;
+	c->wrist_flex = (float)(70 * DEG);
+	c->wrist_side = (float)(25 * DEG);
+	c->knee_flex = (float)(20 * DEG);
+	c->follow[0] = 0.8f;
+	c->follow[1] = 1.0f;
+	c->follow[2] = 1.0f;
+	c->heel_lift = (float)(35 * DEG);
+	c->balance = 1.0f;
+	c->weight_shift = 0.10f;
+	c->foot_gap = 0.06f;
+	c->ease_speed = 1.0f;
+	c->fade_speed = 0.6f;
 	c->finger_curl_deg = 80.0f;
 	c->thumb_curl_deg = 45.0f;
 	c->still_time = 0.1;

@@ -71,6 +71,18 @@ struct gp_config {
 	float min_pelvis;              /* fraction of the rest pelvis height: deepest squat */
 	float leg_reach;               /* fraction of a leg's length the pelvis may pull to */
 	float leg_soften, arm_soften;  /* IK softening ratios, (0, 1] */
+	float wrist_flex, wrist_side;  /* radians: the hand's limits against the forearm with
+	                                * ik.wrist = follow (flexion/extension, sideways) */
+	/* how the body stands and moves (ctl_body.c) */
+	float knee_flex;               /* radians: knee flexion of the natural stance */
+	float follow[3];               /* share of the waist displacement the pelvis takes */
+	float heel_lift;               /* radians: the most a heel rises, rolling on the ball */
+	float balance;                 /* 0..1: share of the upper body's lean the hips offset */
+	float weight_shift;            /* m: a foot lifted this high puts the pelvis over the
+	                                * support foot */
+	float foot_gap;                /* m: closest the ankles come side by side */
+	float ease_speed;              /* m/s: a limb eases to a new target no faster */
+	float fade_speed;              /* m/s: a clip's entry offset moves the body no faster */
 	/* Degrees, not radians like the other angles: the curl is b * degrees * (pi / 180)
 	 * in float, computed exactly as before these were keys. */
 	float finger_curl_deg, thumb_curl_deg;

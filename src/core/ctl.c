@@ -10,6 +10,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "core/blend.h"
@@ -252,7 +253,10 @@ ctl_state_reset(const struct ctl_model *m, struct ctl_state *s)
 	 * satisfies it (a user-edited table could). */
 	for (int i = 0; i < m->cfg.nmotions; i++)
 		s->armed[i] = !(ctl_motion_margin(&m->cfg.motion[i], m->rest_waist) > 0.0f);
-	ctl_pose_position(m, s, &p);
+	/* The feet where the neutral posture puts them standing at full height; then the
+	 * stance over them, its legs solved as every frame's are. */
+	memcpy(p.lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
+	memcpy(p.lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
 	skel_fk(&m->skel, 0, p.lrot, p.lpos, p.wrot, p.wpos);
 	for (int l = 0; l < LIMB_COUNT; l++) {
 		struct ctl_limb_st *ls = &s->limb[l];
@@ -260,8 +264,17 @@ ctl_state_reset(const struct ctl_model *m, struct ctl_state *s)
 		ls->src = l >= LIMB_LEFT_LEG ? LSRC_PLANT : LSRC_POSE;
 		ls->ramp = 1.0f;
 		glm_vec3_copy(p.wpos[m->limb[l][2]], ls->eff);
+		if (l >= LIMB_LEFT_LEG)
+			ls->eff[1] = m->ankle_h;
 		glm_vec3_copy(ls->eff, ls->from);
 		glm_vec3_copy(ls->eff, ls->plant);
+	}
+	{
+		struct ctl_view v;
+
+		ctl_pose_position(m, s, &p);
+		ctl_pose_fk(m, s, &p);
+		ctl_pose_limbs(m, s, &p, &s->body, 0.0f, &v);
 	}
 	memcpy(s->prev_rot, p.lrot, sizeof(s->prev_rot));
 	glm_vec3_copy(p.wpos[m->hips], s->prev_root);
@@ -324,6 +337,97 @@ track_run(const struct ctl_model *m, struct ctl_state *s, float dt)
 	s->together = tog;
 }
 
+/* The clip's entry (behaviour.md §4.3, ctl_pose.c clip_entry): the pose on screen as an
+ * offset from the clip's first frame per node, how long it takes to fade (long enough
+ * that no point of the body moves faster than motion.fade_speed on average), and how long
+ * the pelvis height is held: while the clip's own root moves toward it without passing
+ * it.  The fingers keep no offset (their curl is laid on every frame). */
+static void
+entry_offsets(const struct ctl_model *m, struct ctl_state *s, int row)
+{
+	const struct clip *c = &m->clip[row];
+	versor lrot[CTL_MAX_NODES], wrot[CTL_MAX_NODES], wrot0[CTL_MAX_NODES], inv;
+	vec3 lpos[CTL_MAX_NODES], wpos[CTL_MAX_NODES], wpos0[CTL_MAX_NODES];
+	uint64_t fingers = m->below_end[LIMB_LEFT_ARM] | m->below_end[LIMB_RIGHT_ARM];
+	float shift = 0.0f, off, y0, bt = m->cfg.blend_time;
+	int dir;
+
+	/* The clip starts under the feet: its frame-0 ankles' midpoint moves onto the
+	 * planted feet's, and the pelvis's difference is an offset like the others. */
+	{
+		vec3 ank[2], mid;
+		versor ar[2];
+
+		ctl_clip_pure(m, &s->cur, row, lrot, lpos);
+		ctl_pose_ankles(m, lrot, lpos, ank, ar);
+		glm_vec3_lerp(s->limb[LIMB_LEFT_LEG].plant, s->limb[LIMB_RIGHT_LEG].plant, 0.5f,
+		    mid);
+		s->cur.basis.pos[0] += mid[0] - 0.5f * (ank[0][0] + ank[1][0]);
+		s->cur.basis.pos[2] += mid[2] - 0.5f * (ank[0][2] + ank[1][2]);
+	}
+	ctl_clip_pure(m, &s->cur, row, lrot, lpos);
+	y0 = lpos[m->hips][1];
+	s->entry_root_off[0] = s->prev_root[0] - lpos[m->hips][0];
+	s->entry_root_off[1] = 0.0f;
+	s->entry_root_off[2] = s->prev_root[2] - lpos[m->hips][2];
+	for (int i = 0; i < m->n; i++) {
+		if (fingers >> i & 1u) {
+			glm_quat_identity(s->entry_off[i]);
+			continue;
+		}
+		glm_quat_conjugate(lrot[i], inv);
+		glm_quat_mul(s->prev_rot[i], inv, s->entry_off[i]);
+		glm_quat_normalize(s->entry_off[i]);
+	}
+	/* How far the offsets carry the body, pelvis height aside (it is held). */
+	skel_fk(&m->skel, 0, lrot, lpos, wrot0, wpos0);
+	memcpy(lrot, s->prev_rot, (size_t)m->n * sizeof(versor));
+	lpos[m->hips][1] = s->prev_root[1];
+	skel_fk(&m->skel, 0, lrot, lpos, wrot, wpos);
+	for (int i = 0; i < m->n; i++) {
+		float d = glm_vec3_distance(wpos[i], wpos0[i]) -
+		    fabsf(s->prev_root[1] - y0);
+
+		if (!(fingers >> i & 1u) && d > shift)
+			shift = d;
+	}
+	s->entry_fade = bt;
+	if (m->cfg.fade_speed > 0.0f && shift / m->cfg.fade_speed > bt)
+		s->entry_fade = shift / m->cfg.fade_speed;
+	/* the height hold: scan the clip's root track from frame 0 */
+	s->hold_y = s->prev_root[1];
+	off = s->hold_y - y0;
+	dir = off < -1e-3f ? -1 : off > 1e-3f ? 1 : 0;
+	s->hold_t = 0.0f;
+	s->hold_off = off;
+	if (dir != 0) {
+		const float tol = 1e-4f;
+		float prev = c->root_pos[0][1];
+
+		/* held while the clip approaches (or, within its first blend_time, is still),
+		 * until it moves away or reaches the held height */
+		for (int f = 1; f < c->nframes; f++) {
+			float y = c->root_pos[f][1], step = (float)dir * (y - prev);
+			float tf = (float)(f * c->frame_time);
+
+			if (!(step > tol || (tf <= bt && step >= -tol)) ||
+			    (float)dir * (y - s->hold_y) >= 0.0f)
+				break;
+			s->hold_t = tf;
+			prev = y;
+		}
+		/* what remains to fade from the hold's end: where the hold meets the clip */
+		{
+			float yt = c->root_pos[0][1];
+
+			for (int f = 0; f < c->nframes && (float)(f * c->frame_time) <= s->hold_t;
+			    f++)
+				yt = c->root_pos[f][1];
+			s->hold_off = s->hold_y - yt;
+		}
+	}
+}
+
 static void
 motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 {
@@ -341,6 +445,7 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	clip_cursor_init(&s->cur, c, s->prev_root, face);
 	memcpy(s->entry_rot, s->prev_rot, sizeof(s->entry_rot));
 	glm_vec3_copy(s->prev_root, s->entry_root);
+	entry_offsets(m, s, row);
 	glm_vec3_copy(s->waist, s->entry_waist);
 	s->entry_wamt = s->wamt;
 	glm_vec3_copy(s->run_start, s->gesture_start);
@@ -489,7 +594,7 @@ plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
 	s->active_leg = ctl_legpick_step(&s->legs, leg, ft, dt, m->cfg.leg_window,
 	    m->cfg.leg_hysteresis);
 	for (int l = 0; l < 2; l++) {
-		int src = s->family == CTL_MOTION ? LSRC_POSE : LSRC_PLANT;
+		int src = s->family == CTL_MOTION ? LSRC_CLIP : LSRC_PLANT;
 
 		if (s->family == CTL_POSITION && l == s->active_leg)
 			src = LSRC_HAND;

@@ -40,15 +40,30 @@ struct ctl_model {
 	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
+	/* the body (ctl_body.c) */
+	int head;                            /* Head node, -1 absent */
+	int ball[2], toe[2];                 /* per leg: ToeBase and its End Site, -1 absent */
+	vec3 ball_off[2];                    /* ball - ankle, rest pose (flat foot, heading 0) */
+	float ball_h;                        /* rest height of the balls: a planted ball */
+	vec3 hip_off[2];                     /* hip - pelvis at rest, body frame */
+	float stance_h;                      /* pelvis height of the natural stance */
+	vec3 com_up[POSTURE_COUNT];          /* upper body's centre of mass - pelvis per key
+	                                      * posture, body frame (heading removed) */
+	float balance;                       /* body.balance x m_upper / (m_upper + m_legs / 2) */
+	/* per arm, in the hand's local frame: the forearm's axis (twist), the knuckle line
+	 * (flexion and extension turn about it) and the palm normal (sideways bend) */
+	vec3 wrist_ax[2][3];
 };
 
-/* What a limb follows this frame. */
-enum ctl_lsrc { LSRC_POSE, LSRC_HAND, LSRC_PLANT };
+/* What a limb follows this frame: the base pose, a hand, a planted foot, or (legs in a
+ * clip) the foot where the clip itself puts it. */
+enum ctl_lsrc { LSRC_POSE, LSRC_HAND, LSRC_PLANT, LSRC_CLIP };
 
 struct ctl_limb_st {
 	int src;        /* enum ctl_lsrc */
 	int hand;       /* LSRC_HAND: the glove that drives it (0 L, 1 R) */
 	float ramp;     /* 0..1: progress of the ease from `from` since src changed */
+	float dur;      /* s: length of that ease (body.ease_speed), 0 until the first frame */
 	vec3 from;      /* effector world position when src changed */
 	vec3 eff;       /* effector world position at the end of the last frame */
 	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
@@ -92,6 +107,18 @@ struct ctl_state {
 	                                      * motion.cancel_radius from gesture_start since
 	                                      * the clip began: only then can it come back */
 	versor entry_rot[CTL_MAX_NODES];     /* the pose when the clip started */
+	versor entry_off[CTL_MAX_NODES];     /* that pose relative to the clip's first frame,
+	                                      * per node (entry = off * clip(0)); it fades
+	                                      * over entry_fade (inertialization) */
+	float entry_fade;                    /* s of clip time the offset takes to fade */
+	vec3 entry_root_off;                 /* the pelvis's x/z from the clip's (the clip is
+	                                      * re-based under the feet, not the pelvis) */
+	float hold_t;                        /* s: until then the pelvis height is held where
+	                                      * the clip started (the clip moves toward it) */
+	float hold_y;                        /* the pelvis height when the clip started */
+	float hold_off;                      /* height offset left at hold_t, fading after */
+	vec3 clip_foot[2];                   /* the clip's own ankles this frame (world) */
+	versor clip_foot_rot[2];             /* and their world rotations */
 	vec3 entry_root;
 	vec3 entry_waist;
 	float entry_wamt;
@@ -131,6 +158,40 @@ void ctl_hand_target(const struct ctl_model *m, const struct ctl_state *s, int h
     const struct map_body *body, vec3 out);
 void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
     int leg, const struct map_body *body, vec3 out);
+/* Where leg l's ankle is headed this frame before the limbs advance: a hand's eased foot
+ * target, or the plant. */
+void ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
+    const struct map_body *body, int l, vec3 out);
+/* World positions and rotations of both ankles in a local pose (each leg's chain only). */
+void ctl_pose_ankles(const struct ctl_model *m, versor *lrot, vec3 *lpos, vec3 pos[2],
+    versor rot[2]);
+/* A clip's own pose at the cursor (neutral under it), before entry offsets and blends. */
+void ctl_clip_pure(const struct ctl_model *m, const struct clip_cursor *cur, int motion,
+    versor *lrot, vec3 *lpos);
+
+/* ctl_body.c */
+/* After the limbs are found (rest pose world transforms): feet, stance, balance, wrist
+ * axes.  ctl_body_postures after the key postures are loaded: their centres of mass. */
+void ctl_body_setup(struct ctl_model *m, vec3 *wpos, versor *wrot);
+void ctl_body_postures(struct ctl_model *m);
+/* The pelvis (world) over the feet: foot[g] the ankles (world), planted[g] whether leg g
+ * stands on its foot; d_bs the waist displacement the pelvis follows (body frame, already
+ * scaled by the posture's amount), com_bs the upper body's centre of mass relative to the
+ * pelvis (body frame); lifted the leg a hand lifts (-1 none) by `lift` metres. */
+void ctl_body_pelvis(const struct ctl_model *m, const struct map_body *body,
+    const versor hips_rot, vec3 foot[2], const int planted[2], const vec3 d_bs,
+    const vec3 com_bs, int lifted, float lift, vec3 out);
+/* A planted ankle that the hip cannot reach rolls onto the ball: the smallest heel lift
+ * (at most body.heel_lift) that brings it within reach of hip; the rolled ankle goes to
+ * ankle, the angle (radians, about the lateral axis) is returned. */
+float ctl_body_heel(const struct ctl_model *m, int g, const vec3 hip, const vec3 ankle0,
+    const versor heading, float reach, vec3 ankle);
+/* A swing ankle target moved to keep body.foot_gap beside the other ankle. */
+void ctl_body_gap(const struct ctl_model *m, const struct map_body *body, int leg,
+    const vec3 other, vec3 want);
+/* The hand's rotation (lrot[end]) limited to the wrist's range, its twist moved to the
+ * forearm (lrot[mid]). */
+void ctl_body_wrist(const struct ctl_model *m, int arm, versor *lrot, int mid, int end);
 
 /* ctl_view.c */
 void ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,

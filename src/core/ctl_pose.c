@@ -149,6 +149,7 @@ ctl_model_setup(struct ctl_model *m, struct gp_error *err)
 	if (rc != GP_OK)
 		return rc;
 	setup_fingers(m, wpos);
+	ctl_body_setup(m, wpos, wrot);
 	for (int k = 0; k < POSTURE_COUNT; k++)
 		for (int i = 0; i < m->n; i++)
 			glm_quat_identity(m->posture[k][i]);
@@ -176,78 +177,42 @@ ctl_model_postures_done(struct ctl_model *m)
 			glm_quat_copy(m->posture[k][i], m->pvar[k][m->nvar]);
 		m->var[m->nvar++] = i;
 	}
+	ctl_body_postures(m);
 }
 
-/* Largest s in [0, 1] such that the pelvis displaced by s d keeps both hips within reach
- * of their planted feet; hip[] are the hip positions for s = 1.  The reach test is
- * monotone enough along one segment for a short bisection. */
-static float
-pelvis_reach(const struct ctl_model *m, struct ctl_state *s, vec3 hip[2], vec3 d)
-{
-	float lo = 0.0f, hi = 1.0f;
-
-	for (int it = 0; it < 12; it++) {
-		float mid = it == 0 ? 1.0f : 0.5f * (lo + hi);
-		int ok = 1;
-
-		for (int g = 0; g < 2; g++) {
-			vec3 h;
-
-			glm_vec3_scale(d, mid - 1.0f, h);
-			glm_vec3_add(hip[g], h, h);
-			if (glm_vec3_distance(h, s->limb[LIMB_LEFT_LEG + g].eff) >
-			    m->cfg.leg_reach * m->leg_len[g])
-				ok = 0;
-		}
-		if (it == 0 && ok)
-			return 1.0f;
-		if (ok)
-			lo = mid;
-		else
-			hi = mid;
-	}
-	return lo;
-}
-
-/* Pelvis for waist control: the rest pelvis moved by the waist point's displacement
- * (scaled by the posture's amount), no lower than a deep squat, then pulled back along
- * the displacement until both planted feet are within reach. */
+/* The ankles the pelvis stands on: a planted foot's plant on the floor, a foot a hand
+ * drives where its eased target is this frame (the target does not depend on the pelvis,
+ * so nothing feeds back). */
 static void
-waist_pelvis(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
-    const float waist[3], float amount)
+stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
+    int planted[2], int *lifted, float *lift)
 {
-	vec3 base_bs = {0.0f, m->pelvis_h, 0.0f}, d_bs, d, base, hip[2];
-	float floor_y = m->cfg.min_pelvis * m->pelvis_h, k;
-
-	for (int a = 0; a < 3; a++)
-		d_bs[a] = (waist[a] - m->rest_waist[a]) * amount;
-	if (base_bs[1] + d_bs[1] < floor_y)
-		d_bs[1] = floor_y - base_bs[1];
-	map_body_to_world(&s->body, base_bs, base);
-	map_body_dir_to_world(&s->body, d_bs, d);
-	glm_vec3_add(base, d, p->lpos[m->hips]);
+	*lifted = -1;
+	*lift = 0.0f;
 	for (int g = 0; g < 2; g++) {
-		int j = m->limb[LIMB_LEFT_LEG + g][0];
-		vec3 o;
+		const struct ctl_limb_st *ls = &s->limb[LIMB_LEFT_LEG + g];
 
-		/* The thigh hangs off the pelvis (or a chain of rest-posed joints under it). */
-		glm_vec3_zero(o);
-		for (int c = j; c > m->hips && c >= 0; c = m->skel.parent[c])
-			glm_vec3_add(o, p->lpos[c], o);
-		glm_quat_rotatev(p->lrot[m->hips], o, o);
-		glm_vec3_add(p->lpos[m->hips], o, hip[g]);
+		planted[g] = ls->src != LSRC_HAND;
+		if (ls->src == LSRC_HAND) {
+			ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
+			*lifted = g;
+			*lift = foot[g][1] - m->ankle_h;
+		} else {
+			glm_vec3_copy((float *)ls->plant, foot[g]);
+			foot[g][1] = m->ankle_h;
+		}
 	}
-	k = pelvis_reach(m, s, hip, d);
-	glm_vec3_scale(d, k, d);
-	glm_vec3_add(base, d, p->lpos[m->hips]);
 }
 
 void
 ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount)
 {
-	float e = blend_ease(amount);
+	float e = blend_ease(amount), lift;
+	vec3 com, d_bs, foot[2];
+	int planted[2], lifted;
 
+	glm_vec3_copy((float *)m->com_up[POSTURE_NEUTRAL], com);
 	p->n = m->n;
 	memcpy(p->lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
 	memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
@@ -269,15 +234,17 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 			blend_pair(pose[POSTURE_NEUTRAL], out, e, m->nvar, out);
 		for (int i = 0; i < m->nvar; i++)
 			glm_quat_copy(out[i], p->lrot[m->var[i]]);
+		/* the upper body's centre of mass blends as the postures do */
+		glm_vec3_scale(com, 1.0f - e, com);
+		for (int k = 0; k < POSTURE_COUNT; k++)
+			glm_vec3_muladds((float *)m->com_up[k], e * w[k], com);
 	}
 	glm_quat_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
-	if (e > 0.0f) {
-		waist_pelvis(m, s, p, waist, e);
-	} else {
-		vec3 base_bs = {0.0f, m->pelvis_h, 0.0f};
-
-		map_body_to_world(&s->body, base_bs, p->lpos[m->hips]);
-	}
+	for (int a = 0; a < 3; a++)
+		d_bs[a] = (waist[a] - m->rest_waist[a]) * e;
+	stance_feet(m, s, foot, planted, &lifted, &lift);
+	ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted, lift,
+	    p->lpos[m->hips]);
 }
 
 void
@@ -297,22 +264,91 @@ ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, versor ou
 	glm_quat_normalize(out);
 }
 
-/* The clip blends out toward the neutral posture standing where the clip's pelvis is:
- * same x/z and heading, rest height.  That is the pose position control resumes with. */
+/* The clip blends out toward the neutral posture standing over the feet where the clip
+ * leaves them, at the stance height, with the clip's heading: the pose position control
+ * resumes with, so the feet stay where they are. */
 static void
 clip_blend_out(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p,
     float w)
 {
+	static const int both[2] = {1, 1};
 	versor target[CTL_MAX_NODES], yaw;
-	vec3 root;
+	struct map_body body;
+	vec3 root, foot[2], zero = {0.0f, 0.0f, 0.0f};
 
 	memcpy(target, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
 	ctl_clip_facing(m, s->motion, p->lrot[m->hips], yaw);
 	glm_quat_mul(yaw, target[m->hips], target[m->hips]);
-	glm_vec3_copy(p->lpos[m->hips], root);
-	root[1] = m->pelvis_h;
+	map_body_set_rot(&body, p->lpos[m->hips], yaw);
+	for (int g = 0; g < 2; g++) {
+		glm_vec3_copy((float *)s->clip_foot[g], foot[g]);
+		foot[g][1] = m->ankle_h;
+	}
+	ctl_body_pelvis(m, &body, target[m->hips], foot, both, zero,
+	    m->com_up[POSTURE_NEUTRAL], -1, 0.0f, root);
 	blend_pair(target, p->lrot, w, m->n, p->lrot);
 	blend_pair_positions(&root, &p->lpos[m->hips], w, 1, &p->lpos[m->hips]);
+}
+
+/* World position and rotation of the ankles in a local pose, by walking each leg's chain
+ * from the root (a handful of nodes, no full FK). */
+void
+ctl_pose_ankles(const struct ctl_model *m, versor *lrot, vec3 *lpos, vec3 pos[2],
+    versor rot[2])
+{
+	for (int g = 0; g < 2; g++) {
+		int chain[CTL_MAX_NODES], n = 0;
+
+		for (int j = m->limb[LIMB_LEFT_LEG + g][2]; j >= 0 && n < CTL_MAX_NODES;
+		    j = m->skel.parent[j])
+			chain[n++] = j;
+		glm_quat_copy(lrot[chain[n - 1]], rot[g]);
+		glm_vec3_copy(lpos[chain[n - 1]], pos[g]);
+		for (int k = n - 2; k >= 0; k--) {
+			vec3 t;
+
+			qmath_rotate(rot[g], lpos[chain[k]], t);
+			glm_vec3_add(pos[g], t, pos[g]);
+			qmath_mul(rot[g], lrot[chain[k]], rot[g]);
+		}
+	}
+}
+
+void
+ctl_clip_pure(const struct ctl_model *m, const struct clip_cursor *cur, int motion,
+    versor *lrot, vec3 *lpos)
+{
+	memcpy(lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
+	memcpy(lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
+	clip_cursor_sample(cur, &m->clip[motion], lrot, lpos);
+}
+
+/* Entering a clip continues from the pose on screen (inertialization, after Bollo, GDC
+ * 2018): each node's offset from the clip's first frame fades out over entry_fade of clip
+ * time, so the pose starts exactly where it was and becomes the clip's; playing back to
+ * time 0 after a cancellation returns to it exactly.  The pelvis height is held while the
+ * clip itself moves toward it (a duck entered from a squat stays down until the clip
+ * reaches that depth), then what is left fades the same way. */
+static void
+clip_entry(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p)
+{
+	float t = (float)s->play.time, T = s->entry_fade;
+
+	if (T > 0.0f && t < T) {
+		float w = 1.0f - blend_ease(t / T);
+		versor id = {0.0f, 0.0f, 0.0f, 1.0f}, q;
+
+		for (int i = 0; i < m->n; i++) {
+			blend_nlerp(id, s->entry_off[i], w, q);
+			qmath_mul(q, p->lrot[i], p->lrot[i]);
+		}
+		p->lpos[m->hips][0] += s->entry_root_off[0] * w;
+		p->lpos[m->hips][2] += s->entry_root_off[2] * w;
+	}
+	if (t < s->hold_t)
+		p->lpos[m->hips][1] = s->hold_y;
+	else if (T > 0.0f && t < s->hold_t + T)
+		p->lpos[m->hips][1] += s->hold_off * (1.0f - blend_ease((t - s->hold_t) / T));
 }
 
 void
@@ -323,18 +359,12 @@ ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p
 	double bt = m->cfg.blend_time;
 
 	p->n = m->n;
-	memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
-	memcpy(p->lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
-	clip_cursor_sample(&s->cur, c, p->lrot, p->lpos);
-	/* Blend in from the pose the clip started from; playing backward after a
-	 * cancellation returns to it exactly at time 0. */
-	if (s->play.cycle == 0 && bt > 0.0 && s->play.time < bt) {
-		float w = blend_ease((float)(s->play.time / bt));
-
-		blend_pair((versor *)s->entry_rot, p->lrot, w, m->n, p->lrot);
-		blend_pair_positions(&s->entry_root, &p->lpos[m->hips], w, 1,
-		    &p->lpos[m->hips]);
-	}
+	ctl_clip_pure(m, &s->cur, s->motion, p->lrot, p->lpos);
+	/* The feet go where the clip puts them, whatever the entry offset or the blend out
+	 * does to the rest of the body: the legs solve to them. */
+	ctl_pose_ankles(m, p->lrot, p->lpos, s->clip_foot, s->clip_foot_rot);
+	if (s->play.cycle == 0)
+		clip_entry(m, s, p);
 	if (s->play.dir == PLAY_FORWARD && (!row->cyclic || s->play.ending) && bt > 0.0 &&
 	    c->length - s->play.time < bt)
 		clip_blend_out(m, s, p, blend_ease((float)((c->length - s->play.time) / bt)));
@@ -426,6 +456,7 @@ ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 	ls->src = src;
 	ls->hand = hand;
 	ls->ramp = 0.0f;
+	ls->dur = 0.0f;
 	glm_vec3_copy(ls->eff, ls->from);
 	if (src == LSRC_PLANT)
 		glm_vec3_copy(ls->eff, ls->plant);
@@ -448,9 +479,22 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
 	float n[3] = {s->norm[hand][0], s->norm[hand][1], s->norm[hand][2]};
 	vec3 bs;
 
-	/* Sync: the opposite leg mirrors x, so arm and leg move outward together. */
-	if (leg != hand)
-		n[0] = -n[0];
+	/* Sync: the opposite leg does not copy the arm (the paper found that unnatural).  A
+	 * puppet's leg hangs from a string at the knee: it swings outward half as far as the
+	 * hand (mirrored, so both limbs go outward together), rises late (the square of the
+	 * hand's height in its range, so a low hand leaves the foot down) and comes forward
+	 * as it rises, a marching knee lift, while the hand's depth moves it only half as
+	 * much. */
+	if (leg != hand) {
+		float up = 0.5f * (n[1] + 1.0f);
+
+		up *= up;
+		n[0] = -0.5f * n[0];
+		n[1] = 2.0f * up - 1.0f;
+		n[2] = 0.5f * n[2] + up;
+		if (n[2] > 1.0f)
+			n[2] = 1.0f;
+	}
 	map_range(&m->cfg.range_foot[leg], n, bs);
 	if (bs[1] < m->ankle_h)
 		bs[1] = m->ankle_h;
@@ -466,28 +510,107 @@ limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl
 	if (ls->src == LSRC_HAND && l < LIMB_LEFT_LEG) {
 		ctl_hand_target(m, s, ls->hand, body, want);
 	} else if (ls->src == LSRC_HAND) {
-		ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, body, want);
+		int g = l - LIMB_LEFT_LEG;
+
+		ctl_foot_target(m, s, ls->hand, g, body, want);
+		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, want);
 	} else if (ls->src == LSRC_PLANT) {
 		glm_vec3_copy((float *)ls->plant, want);
 		want[1] = m->ankle_h;
+	} else if (ls->src == LSRC_CLIP) {
+		glm_vec3_copy((float *)s->clip_foot[l - LIMB_LEFT_LEG], want);
 	} else {
 		glm_vec3_copy((float *)p->wpos[m->limb[l][2]], want);
 	}
 	/* A planted or free foot never goes below the floor. */
-	if (l >= LIMB_LEFT_LEG && want[1] < m->ankle_h)
+	if (l >= LIMB_LEFT_LEG && ls->src != LSRC_CLIP && want[1] < m->ankle_h)
 		want[1] = m->ankle_h;
+}
+
+/* The ease from where the limb was when its source changed: over blend_time, or longer
+ * when the way is long, so the end joint never travels faster than body.ease_speed on
+ * average (the smoothstep peaks at 1.5 times that). */
+static float
+limb_ease_time(const struct ctl_model *m, const struct ctl_limb_st *ls, const vec3 want)
+{
+	float bt = m->cfg.blend_time, d = glm_vec3_distance((float *)ls->from, (float *)want);
+
+	if (m->cfg.ease_speed > 0.0f && d / m->cfg.ease_speed > bt)
+		return d / m->cfg.ease_speed;
+	return bt;
+}
+
+void
+ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
+    const struct map_body *body, int l, vec3 out)
+{
+	const struct ctl_limb_st *ls = &s->limb[l];
+
+	if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG) {
+		int g = l - LIMB_LEFT_LEG;
+
+		ctl_foot_target(m, s, ls->hand, g, body, out);
+		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, out);
+	} else {
+		glm_vec3_copy((float *)ls->plant, out);
+	}
+	if (ls->ramp < 1.0f)
+		glm_vec3_lerp((float *)ls->from, out, blend_ease(ls->ramp), out);
+}
+
+/* Below the floor nothing goes: the ankle, the ball and the toe tip of a foot turned by
+ * rot (world) with its ankle at target stay at y >= 0 (target is raised). */
+static void
+foot_above_floor(const struct ctl_model *m, int g, const versor rot, vec3 target)
+{
+	float low = target[1];
+	vec3 b;
+
+	if (m->ball[g] >= 0) {
+		qmath_rotate((float *)rot, (float *)m->ball_off[g], b);
+		if (target[1] + b[1] < low)
+			low = target[1] + b[1];
+		if (m->toe[g] >= 0) {
+			vec3 t;
+
+			qmath_rotate((float *)rot, m->rest_lpos[m->toe[g]], t);
+			if (target[1] + b[1] + t[1] < low)
+				low = target[1] + b[1] + t[1];
+		}
+	}
+	if (low < 0.0f)
+		target[1] -= low;
 }
 
 static void
 limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
-    const struct map_body *body, int l, const vec3 target, struct ik_result *r)
+    const struct map_body *body, int l, vec3 target, struct ik_result *r)
 {
 	struct ik_two_bone job = m->ik[l];
 
-	glm_vec3_copy((float *)target, job.target);
 	map_body_dir_to_world(body, m->pole_bs[l], job.pole);
 	map_body_dir_to_world(body, m->ik[l].pole_fallback, job.pole_fallback);
-	if (l < LIMB_LEFT_LEG && s->limb[l].src != LSRC_HAND) {
+	if (l >= LIMB_LEFT_LEG) {
+		int g = l - LIMB_LEFT_LEG;
+
+		/* The foot: as the clip turns it, or flat on the floor, rolling onto the
+		 * ball when a planted foot is out of the hip's reach; the toes stay flat. */
+		if (s->limb[l].src == LSRC_CLIP) {
+			glm_quat_copy(s->clip_foot_rot[g], job.wrist_ws);
+			foot_above_floor(m, g, job.wrist_ws, target);
+		} else {
+			float phi = 0.0f;
+
+			if (s->limb[l].src == LSRC_PLANT)
+				phi = ctl_body_heel(m, g, p->wpos[m->limb[l][0]], target,
+				    body->rot, m->cfg.leg_reach * m->leg_len[g], target);
+			glm_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
+			glm_quat_mul((float *)body->rot, job.wrist_ws, job.wrist_ws);
+			if (m->ball[g] >= 0)
+				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+		}
+		job.wrist = IK_WRIST_WORLD;
+	} else if (s->limb[l].src != LSRC_HAND) {
 		job.wrist = IK_WRIST_KEEP;
 	} else if (job.wrist == IK_WRIST_WORLD) {
 		versor g;
@@ -498,15 +621,18 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 		glm_quat_mul(job.wrist_ws, (float *)m->posture[POSTURE_NEUTRAL][m->limb[l][2]],
 		    job.wrist_ws);
 	}
+	glm_vec3_copy(target, job.target);
 	ik_two_bone_run(&job, &m->skel, p->lrot, p->lpos, p->wrot, p->wpos, r);
+	if (l < LIMB_LEFT_LEG && job.wrist == IK_WRIST_WORLD) {
+		ctl_body_wrist(m, l, p->lrot, m->limb[l][1], m->limb[l][2]);
+		ik_subtree_fk(&m->skel, m->limb[l][1], p->lrot, p->lpos, p->wrot, p->wpos);
+	}
 }
 
 void
 ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const struct map_body *body, float dt, struct ctl_view *v)
 {
-	float bt = m->cfg.blend_time;
-
 	for (int l = 0; l < LIMB_COUNT; l++) {
 		struct ctl_limb_st *ls = &s->limb[l];
 		int end = m->limb[l][2];
@@ -515,11 +641,15 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 
 		int ik = limb_runs_ik(ls);
 
-		/* ik was decided before the advance, as ctl_pose_fk decided it. */
-		ls->ramp = bt > 0.0f ? ls->ramp + dt / bt : 1.0f;
-		if (ls->ramp > 1.0f)
-			ls->ramp = 1.0f;
 		limb_want(m, s, p, body, l, want);
+		/* ik was decided before the advance, as ctl_pose_fk decided it. */
+		if (ls->ramp < 1.0f) {
+			if (ls->dur <= 0.0f)
+				ls->dur = limb_ease_time(m, ls, want);
+			ls->ramp = ls->dur > 0.0f ? ls->ramp + dt / ls->dur : 1.0f;
+			if (ls->ramp > 1.0f)
+				ls->ramp = 1.0f;
+		}
 		if (!ik) {
 			glm_vec3_copy(p->wpos[end], target);
 			r.reached = 1;

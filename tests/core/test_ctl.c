@@ -489,12 +489,13 @@ static void
 test_waist_pelvis_follows_feet_planted(void **state)
 {
 	struct rig *r = rig_new(NULL);
-	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot");
-	float l0[3], r0[3], y0;
+	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot"), lb = joint(r, "LeftToeBase");
+	float l0[3], r0[3], b0[3], y0;
 
 	(void)state;
 	run(r, 2);
 	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
+	memcpy(b0, r->pose.wpos[lb], sizeof(b0));
 	memcpy(r0, r->pose.wpos[rf], sizeof(r0));
 	y0 = r->v.root[1];
 	engage(r, 0.0f, -1.0f, 0.0f);
@@ -506,11 +507,21 @@ test_waist_pelvis_follows_feet_planted(void **state)
 	assert_true(r->v.root[1] < y0 - 0.1f);
 	assert_true(dist(r->pose.wpos[lf], l0) < 0.01f);
 	assert_true(dist(r->pose.wpos[rf], r0) < 0.01f);
-	/* and never stretches the legs: up is limited by the feet */
+	/* and never stretches the legs: up, the body rises onto the toes (heels up, balls
+	 * where they were) as far as the legs and the heel lift allow */
 	move(r, 3, 0.0f, 0.6f, 0.0f, 12);
 	run(r, 5);
-	assert_true(r->v.root[1] < y0 + 0.02f);
-	assert_true(dist(r->pose.wpos[lf], l0) < 0.02f);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	assert_true(r->v.root[1] > y0 + 0.03f);
+	assert_true(r->v.root[1] < y0 + 0.15f);
+	assert_true(r->pose.wpos[lf][1] > l0[1] + 0.02f);
+	assert_true(dist(r->pose.wpos[lb], b0) < 0.01f);
+	for (int g = 0; g < 2; g++) {
+		int hip = joint(r, g ? "RightUpLeg" : "LeftUpLeg");
+		int ank = g ? rf : lf;
+
+		assert_true(dist(r->pose.wpos[hip], r->pose.wpos[ank]) < 0.81f);
+	}
 	rig_free(r);
 }
 
@@ -858,7 +869,8 @@ high_squat(struct gp_config *c)
 	c->min_pelvis = 0.9f;
 }
 
-/* waist.min_pelvis: the pelvis stops at that fraction of its rest height. */
+/* waist.min_pelvis: the pelvis stops at that fraction of its straight-legged height (the
+ * character's 0.95 m; the stance stands a little lower, knees flexed). */
 static void
 test_key_min_pelvis(void **state)
 {
@@ -878,7 +890,8 @@ test_key_min_pelvis(void **state)
 		rig_free(r[i]);
 	}
 	assert_true(y1[0] < 0.85f * y0[0]);
-	assert_float_equal(y1[1], 0.9f * y0[1], 1e-3);
+	assert_true(y0[1] < 0.95f);
+	assert_float_equal(y1[1], 0.9f * 0.95f, 1e-3);
 }
 
 static void
@@ -887,9 +900,9 @@ short_legs(struct gp_config *c)
 	c->leg_reach = 0.5f;
 }
 
-/* waist.leg_reach: legs that may stretch to only half their length hold the pelvis at its
- * rest height (the feet are further than that already); by default it goes down with the
- * waist point. */
+/* waist.leg_reach: legs that may stretch to only half their length hold the pelvis down
+ * within that reach of the feet, and the waist point's push down changes nothing (the
+ * legs have no slack left); by default it goes down with the waist point. */
 static void
 test_key_leg_reach(void **state)
 {
@@ -909,7 +922,7 @@ test_key_leg_reach(void **state)
 		rig_free(r[i]);
 	}
 	assert_true(y1[0] < y0[0] - 0.1f);
-	assert_float_equal(y1[1], y0[1], 1e-4);
+	assert_float_equal(y1[1], y0[1], 0.005);
 }
 
 static void

@@ -344,7 +344,7 @@ test_viewer_frame(void **state)
 	assert_true(raw_from_hips("data/character.bvh", "Head", 1) > 0.4);
 	assert_true(raw_from_hips("data/character.bvh", "RightToeBase", 2) > 0.05);
 	assert_true(raw_moved("data/motions/step_right.bvh", "RightFoot", 0) < -0.25);
-	assert_true(fabs(raw_moved("data/motions/step_right.bvh", "LeftFoot", 0)) < 0.01);
+	assert_true(raw_moved("data/motions/step_right.bvh", "LeftFoot", 0) < -0.25);
 	assert_true(raw_moved("data/motions/step_left.bvh", "LeftFoot", 0) > 0.25);
 	assert_true(raw_moved("data/motions/step_back.bvh", "RightFoot", 2) < -0.25);
 	assert_true(raw_moved("data/motions/walk.bvh", "Hips", 2) > 0.9);
@@ -771,16 +771,30 @@ check_step(const char *path, const char *mover, const char *planted, float dx, f
 	side = fabsf((p1[0] - p0[0]) * dz - (p1[2] - p0[2]) * dx);
 	assert_true(d >= 0.25f && d <= 0.6f);
 	assert_true(side < 0.05f);
-	/* only the stepping foot moves, by a step in that direction */
-	assert_true(foot_moved(&c, planted) < 0.01f);
+	/* the leading foot steps first while the other stays planted; then the trailing
+	 * foot follows by the same step, so the clip ends in the stance it began with */
 	{
 		char name[64];
+		int half = (int)(0.55 / c.b.frame_time), tr;
+		float lead, trail;
 
 		snprintf(name, sizeof(name), "%sFoot", mover);
 		ankle = node(&c, name);
+		snprintf(name, sizeof(name), "%sFoot", planted);
+		tr = node(&c, name);
+		lead = (at(&c, half, ankle)[0] - at(&c, 0, ankle)[0]) * dx +
+		    (at(&c, half, ankle)[2] - at(&c, 0, ankle)[2]) * dz;
+		trail = glm_vec3_distance(at(&c, half, tr), at(&c, 0, tr));
+		assert_true(lead >= 0.25f && lead <= 0.6f);
+		assert_true(trail < 0.01f);
 		moved = (at(&c, last, ankle)[0] - at(&c, 0, ankle)[0]) * dx +
 		    (at(&c, last, ankle)[2] - at(&c, 0, ankle)[2]) * dz;
 		assert_true(moved >= 0.25f && moved <= 0.6f);
+		moved = (at(&c, last, tr)[0] - at(&c, 0, tr)[0]) * dx +
+		    (at(&c, last, tr)[2] - at(&c, 0, tr)[2]) * dz;
+		assert_true(moved >= 0.25f && moved <= 0.6f);
+		assert_true(fabsf(glm_vec3_distance(at(&c, last, ankle), at(&c, last, tr)) -
+		    glm_vec3_distance(at(&c, 0, ankle), at(&c, 0, tr))) < 0.02f);
 	}
 	/* ends balanced and standing: both feet down, the pelvis over the span between them
 	 * with margin, upright, and at rest */
@@ -788,11 +802,12 @@ check_step(const char *path, const char *mover, const char *planted, float dx, f
 	fl = node(&c, "LeftFoot");
 	fr = node(&c, "RightFoot");
 	{
-		float a = at(&c, last, fl)[0] * dx + at(&c, last, fl)[2] * dz;
-		float b = at(&c, last, fr)[0] * dx + at(&c, last, fr)[2] * dz;
-		float h = p1[0] * dx + p1[2] * dz;
+		/* side by side, hip width apart, with the pelvis between them */
+		float a = at(&c, last, fl)[0], b = at(&c, last, fr)[0];
+		float zm = 0.5f * (at(&c, last, fl)[2] + at(&c, last, fr)[2]);
 
-		assert_true(h > fminf(a, b) + 0.05f && h < fmaxf(a, b) - 0.05f);
+		assert_true(p1[0] > fminf(a, b) + 0.05f && p1[0] < fmaxf(a, b) - 0.05f);
+		assert_true(fabsf(p1[2] - zm) < 0.05f);
 	}
 	assert_true(p1[1] > 0.8f);
 	assert_true(fabsf(at(&c, last, node(&c, "Head"))[0] - p1[0]) < 0.08f);

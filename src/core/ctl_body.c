@@ -1,0 +1,389 @@
+/* ctl_body.c - where the body stands (behaviour.md §4.1-4.3): the natural stance, the
+ * pelvis placed over the feet and moved by the waist point within the reach of bent legs,
+ * balance, feet flat on the floor that roll onto the ball, the gap between the legs, and
+ * the wrist's range with ik.wrist = follow.
+ *
+ * Everything here is solved from the current frame's inputs (the feet's plants, the
+ * posture, the waist point), never from the previous frame's pose: hands held still give
+ * a body held still.
+ *
+ * Segment masses are fractions of the body mass after Winter's anthropometric table
+ * (D. A. Winter, Biomechanics and Motor Control of Human Movement): trunk 0.497, head and
+ * neck 0.081, upper arm 0.028, forearm 0.016, hand 0.006, thigh 0.100, shank 0.0465,
+ * foot 0.0145; centres of mass 0.436 (upper arm), 0.430 (forearm), 0.506 (hand) of the
+ * segment from its proximal end, the trunk's half way from the hips to the shoulders. */
+#include <math.h>
+#include <string.h>
+
+#include "core/blend.h"
+#include "core/ctl_int.h"
+#include "core/qmath.h"
+
+#define M_TRUNK 0.497f
+#define M_HEAD 0.081f
+#define M_UARM 0.028f
+#define M_FARM 0.016f
+#define M_HAND 0.006f
+#define M_LEG (0.100f + 0.0465f + 0.0145f)
+#define M_UPPER (M_TRUNK + M_HEAD + 2.0f * (M_UARM + M_FARM + M_HAND))
+
+static int
+child_of(const struct ctl_model *m, int j)
+{
+	if (j < 0)
+		return -1;
+	for (int c = j + 1; c < m->n; c++)
+		if (m->skel.parent[c] == j)
+			return c;
+	return -1;
+}
+
+static void
+mid3(const vec3 a, const vec3 b, float t, vec3 out)
+{
+	glm_vec3_lerp((float *)a, (float *)b, t, out);
+}
+
+/* The upper body's centre of mass relative to the pelvis in a pose (world positions with
+ * the pelvis anywhere, heading 0). */
+static void
+upper_com(const struct ctl_model *m, vec3 *wpos, vec3 out)
+{
+	static const char *const side[2] = {"Left", "Right"};
+	const float *hips = wpos[m->hips];
+	vec3 acc, t, sh = {0.0f, 0.0f, 0.0f}, hipmid;
+	float mass = 0.0f;
+
+	glm_vec3_zero(acc);
+	glm_vec3_lerp(wpos[m->limb[LIMB_LEFT_LEG][0]], wpos[m->limb[LIMB_RIGHT_LEG][0]], 0.5f,
+	    hipmid);
+	for (int a = 0; a < 2; a++) {
+		const int *lb = m->limb[LIMB_LEFT_ARM + a];
+		int mid1 = -1;
+		char name[SKEL_NAME_MAX];
+
+		glm_vec3_muladds(wpos[lb[0]], 0.5f, sh);
+		mid3(wpos[lb[0]], wpos[lb[1]], 0.436f, t);
+		glm_vec3_muladds(t, M_UARM, acc);
+		mid3(wpos[lb[1]], wpos[lb[2]], 0.430f, t);
+		glm_vec3_muladds(t, M_FARM, acc);
+		memcpy(name, side[a], strlen(side[a]) + 1);
+		strcat(name, "HandMiddle1");
+		mid1 = skel_find(&m->skel, name);
+		if (mid1 >= 0)
+			mid3(wpos[lb[2]], wpos[mid1], 0.506f, t);
+		else
+			glm_vec3_copy(wpos[lb[2]], t);
+		glm_vec3_muladds(t, M_HAND, acc);
+		mass += M_UARM + M_FARM + M_HAND;
+	}
+	mid3(hipmid, sh, 0.5f, t);
+	glm_vec3_muladds(t, M_TRUNK, acc);
+	mass += M_TRUNK;
+	if (m->head >= 0) {
+		glm_vec3_muladds(wpos[m->head], M_HEAD, acc);
+		mass += M_HEAD;
+	}
+	glm_vec3_scale(acc, 1.0f / mass, acc);
+	glm_vec3_sub(acc, (float *)hips, out);
+}
+
+static void
+setup_wrist(struct ctl_model *m, vec3 *wpos, versor *wrot)
+{
+	static const char *const side[2] = {"Left", "Right"};
+
+	for (int a = 0; a < 2; a++) {
+		int hand = m->limb[LIMB_LEFT_ARM + a][2], idx, pin, mid;
+		char name[SKEL_NAME_MAX];
+		vec3 tw, fl, sd;
+		versor inv;
+
+		memcpy(name, side[a], strlen(side[a]) + 1);
+		strcat(name, "HandIndex1");
+		idx = skel_find(&m->skel, name);
+		memcpy(name, side[a], strlen(side[a]) + 1);
+		strcat(name, "HandPinky1");
+		pin = skel_find(&m->skel, name);
+		memcpy(name, side[a], strlen(side[a]) + 1);
+		strcat(name, "HandMiddle1");
+		mid = skel_find(&m->skel, name);
+		/* twist about the forearm; the hand's own bone (to the middle finger) only
+		 * when the forearm has no length */
+		glm_vec3_sub(wpos[hand], wpos[m->limb[LIMB_LEFT_ARM + a][1]], tw);
+		if (glm_vec3_norm2(tw) < 1e-12f && mid >= 0)
+			glm_vec3_sub(wpos[mid], wpos[hand], tw);
+		if (idx >= 0 && pin >= 0)
+			glm_vec3_sub(wpos[idx], wpos[pin], fl);
+		else
+			glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, fl);
+		if (glm_vec3_norm2(tw) < 1e-12f)
+			glm_vec3_copy((vec3){0.0f, -1.0f, 0.0f}, tw);
+		glm_vec3_normalize(tw);
+		/* knuckle line across the twist axis; palm normal across both */
+		glm_vec3_muladds(tw, -glm_vec3_dot(fl, tw), fl);
+		if (glm_vec3_norm2(fl) < 1e-12f)
+			glm_vec3_ortho(tw, fl);
+		glm_vec3_normalize(fl);
+		glm_vec3_cross(tw, fl, sd);
+		glm_quat_conjugate(wrot[hand], inv);
+		qmath_rotate(inv, tw, m->wrist_ax[a][0]);
+		qmath_rotate(inv, fl, m->wrist_ax[a][1]);
+		qmath_rotate(inv, sd, m->wrist_ax[a][2]);
+	}
+}
+
+void
+ctl_body_setup(struct ctl_model *m, vec3 *wpos, versor *wrot)
+{
+	const struct gp_config *c = &m->cfg;
+
+	m->head = skel_find(&m->skel, "Head");
+	m->ball_h = 0.0f;
+	for (int g = 0; g < 2; g++) {
+		const int *lb = m->limb[LIMB_LEFT_LEG + g];
+
+		m->ball[g] = child_of(m, lb[2]);
+		m->toe[g] = child_of(m, m->ball[g]);
+		glm_vec3_zero(m->ball_off[g]);
+		if (m->ball[g] >= 0)
+			glm_vec3_sub(wpos[m->ball[g]], wpos[lb[2]], m->ball_off[g]);
+		m->ball_h += 0.5f * (m->ankle_h + m->ball_off[g][1]);
+		glm_vec3_sub(wpos[lb[0]], wpos[m->hips], m->hip_off[g]);
+	}
+	/* The stance: the hip-to-ankle distance of a knee flexed by knee_flex (law of
+	 * cosines), the pelvis lowered by what that takes from the rest pose's distance.
+	 * Never higher than the rest pose, never into a squat deeper than min_pelvis. */
+	{
+		float drop = 0.0f;
+
+		for (int g = 0; g < 2; g++) {
+			const int *lb = m->limb[LIMB_LEFT_LEG + g];
+			float l1 = glm_vec3_distance(wpos[lb[0]], wpos[lb[1]]);
+			float l2 = glm_vec3_distance(wpos[lb[1]], wpos[lb[2]]);
+			float d = sqrtf(l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * cosf(c->knee_flex));
+			float h = wpos[lb[0]][1] - wpos[lb[2]][1], dx2, want;
+
+			dx2 = glm_vec3_distance2(wpos[lb[0]], wpos[lb[2]]) - h * h;
+			want = d * d - dx2;
+			want = want > 0.0f ? sqrtf(want) : 0.0f;
+			if (h - want > drop)
+				drop = h - want;
+		}
+		m->stance_h = m->pelvis_h - drop;
+		if (m->stance_h < c->min_pelvis * m->pelvis_h)
+			m->stance_h = c->min_pelvis * m->pelvis_h;
+	}
+	m->balance = c->balance * M_UPPER / (M_UPPER + 0.5f * 2.0f * M_LEG);
+	setup_wrist(m, wpos, wrot);
+}
+
+void
+ctl_body_postures(struct ctl_model *m)
+{
+	versor wrot[CTL_MAX_NODES], lrot[CTL_MAX_NODES];
+	vec3 wpos[CTL_MAX_NODES], lpos[CTL_MAX_NODES];
+
+	for (int k = 0; k < POSTURE_COUNT; k++) {
+		memcpy(lrot, m->posture[k], (size_t)m->n * sizeof(versor));
+		memcpy(lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
+		skel_fk(&m->skel, 0, lrot, lpos, wrot, wpos);
+		upper_com(m, wpos, m->com_up[k]);
+	}
+}
+
+/* The ankle of a foot rolled onto its ball by phi about the lateral axis n (world):
+ * A(phi) = B + R(n, phi) (A0 - B). */
+static void
+roll_ankle(const vec3 ankle0, const vec3 ball, const vec3 n, float phi, vec3 out)
+{
+	vec3 v;
+	versor q;
+
+	glm_vec3_sub((float *)ankle0, (float *)ball, v);
+	glm_quatv(q, phi, (float *)n);
+	qmath_rotate(q, v, v);
+	glm_vec3_add((float *)ball, v, out);
+}
+
+float
+ctl_body_heel(const struct ctl_model *m, int g, const vec3 hip, const vec3 ankle0,
+    const versor heading, float reach, vec3 ankle)
+{
+	vec3 ball, n, v, w, nv;
+	float a, b, cc, k, r, phi, lim = m->cfg.heel_lift;
+
+	glm_vec3_copy((float *)ankle0, ankle);
+	if (!(lim > 0.0f) || m->ball[g] < 0 ||
+	    glm_vec3_distance2((float *)hip, (float *)ankle0) <= reach * reach)
+		return 0.0f;
+	qmath_rotate(heading, m->ball_off[g], ball);
+	glm_vec3_add(ball, (float *)ankle0, ball);
+	qmath_rotate(heading, (vec3){1.0f, 0.0f, 0.0f}, n);
+	/* |hip - A(phi)|^2 = |w|^2 + |v|^2 - 2 g(phi), w = hip - B, v = A0 - B, with
+	 * g(phi) = w.R v = a cos phi + b sin phi + cc (Rodrigues); reach needs g >= k. */
+	glm_vec3_sub((float *)hip, ball, w);
+	glm_vec3_sub((float *)ankle0, ball, v);
+	glm_vec3_cross(n, v, nv);
+	cc = glm_vec3_dot(w, n) * glm_vec3_dot(n, v);
+	a = glm_vec3_dot(w, v) - cc;
+	b = glm_vec3_dot(w, nv);
+	k = 0.5f * (glm_vec3_norm2(w) + glm_vec3_norm2(v) - reach * reach);
+	r = sqrtf(a * a + b * b);
+	phi = atan2f(b, a);
+	if (r > 1e-9f && (k - cc) / r <= 1.0f)
+		phi -= acosf((k - cc) / r < -1.0f ? -1.0f : (k - cc) / r);
+	/* out of reach even on the toes: as far up as the heel goes toward the hip */
+	if (!(phi > 0.0f))
+		phi = 0.0f;
+	if (phi > lim)
+		phi = lim;
+	roll_ankle(ankle0, ball, n, phi, ankle);
+	return phi;
+}
+
+/* Pull p toward c until within reach r of it, softly: the ik_soften curve (linear to
+ * soften r, then approaching r), so the pelvis meets the limit without a kink. */
+static void
+soft_ball(vec3 p, const vec3 c, float r, float soften)
+{
+	vec3 d;
+	float l, l2;
+
+	glm_vec3_sub(p, (float *)c, d);
+	l = glm_vec3_norm(d);
+	if (!(l > soften * r))
+		return;
+	l2 = ik_soften(l, r, soften);
+	glm_vec3_scale(d, l2 / l, d);
+	glm_vec3_add((float *)c, d, p);
+}
+
+void
+ctl_body_pelvis(const struct ctl_model *m, const struct map_body *body,
+    const versor hips_rot, vec3 foot[2], const int planted[2], const vec3 d_bs,
+    const vec3 com_bs, int lifted, float lift, vec3 out)
+{
+	const struct gp_config *c = &m->cfg;
+	vec3 sup, d, com, hip_o[2];
+	float floor_y = c->min_pelvis * m->pelvis_h, lam;
+
+	/* The support is the line between the ankles, where the neutral stance has the hips;
+	 * balance then moves them against the upper body's lean from neutral. */
+	glm_vec3_lerp(foot[0], foot[1], 0.5f, sup);
+	/* Weight shift: a foot lifted moves the support toward the other foot. */
+	if (lifted >= 0 && c->weight_shift > 0.0f) {
+		lam = lift / c->weight_shift;
+		lam = lam < 0.0f ? 0.0f : lam > 1.0f ? 1.0f : lam;
+		lam = blend_ease(lam);
+		glm_vec3_lerp(sup, foot[1 - lifted], lam, sup);
+	}
+	glm_vec3_sub((float *)com_bs, (float *)m->com_up[POSTURE_NEUTRAL], com);
+	map_body_dir_to_world(body, com, com);
+	/* the waist point's pull, in the body frame's own axes: sideways x, forward z */
+	glm_vec3_copy((vec3){c->follow[0] * d_bs[0], 0.0f, c->follow[2] * d_bs[2]}, d);
+	map_body_dir_to_world(body, d, d);
+	out[0] = sup[0] - m->balance * com[0] + d[0];
+	out[2] = sup[2] - m->balance * com[2] + d[2];
+	out[1] = m->stance_h + c->follow[1] * d_bs[1];
+	if (out[1] < floor_y)
+		out[1] = floor_y;
+	/* Within the reach of the planted legs: each hip stays within leg_reach of its ankle,
+	 * rolled onto the ball as far as the heel may rise.  Two rounds over the two legs
+	 * come within a millimetre of the nearest point both legs reach. */
+	for (int g = 0; g < 2; g++)
+		qmath_rotate((float *)hips_rot, (float *)m->hip_off[g], hip_o[g]);
+	for (int round = 0; round < 2; round++) {
+		for (int g = 0; g < 2; g++) {
+			float reach = c->leg_reach * m->leg_len[g];
+			vec3 hip, ankle, cg;
+
+			if (!planted[g])
+				continue;
+			glm_vec3_add(out, hip_o[g], hip);
+			ctl_body_heel(m, g, hip, foot[g], body->rot, reach, ankle);
+			glm_vec3_sub(ankle, hip_o[g], cg);
+			soft_ball(out, cg, reach, 0.99f);
+		}
+	}
+	if (out[1] < floor_y)
+		out[1] = floor_y;
+}
+
+void
+ctl_body_gap(const struct ctl_model *m, const struct map_body *body, int leg,
+    const vec3 other, vec3 want)
+{
+	vec3 a, b;
+	float side = leg == 0 ? -1.0f : 1.0f, gap = m->cfg.foot_gap, dz, u, wz;
+
+	if (!(gap > 0.0f))
+		return;
+	map_world_to_body(body, want, a);
+	map_world_to_body(body, (float *)other, b);
+	/* side by side (within a foot's length in depth) the swing ankle stays at least gap
+	 * to its own side of the support ankle; in front or behind it may cross, and the
+	 * limit fades out over the second half of a foot's length */
+	dz = fabsf(a[2] - b[2]);
+	u = side * (a[0] - b[0]);
+	if (u >= gap || dz >= 0.2f)
+		return;
+	wz = dz <= 0.1f ? 1.0f : blend_ease(1.0f - (dz - 0.1f) / 0.1f);
+	a[0] += side * (gap - u) * wz;
+	map_body_to_world(body, a, want);
+}
+
+/* Swing-twist about the forearm axis: the twist moves to the forearm (turning it about
+ * its own bone leaves the wrist where it is), the swing is kept inside an ellipse of
+ * wrist_flex about the knuckle line and wrist_side about the palm normal. */
+void
+ctl_body_wrist(const struct ctl_model *m, int arm, versor *lrot, int mid, int end)
+{
+	const float *tw = m->wrist_ax[arm][0];
+	versor q, twist, tinv, sw;
+	float p, n2, s2, sn, ang, c1, c2, lim, fl = m->cfg.wrist_flex, sd = m->cfg.wrist_side;
+	vec3 ax;
+
+	glm_quat_copy(lrot[end], q);
+	if (q[3] < 0.0f)
+		glm_vec4_negate(q);
+	p = q[0] * tw[0] + q[1] * tw[1] + q[2] * tw[2];
+	glm_quat_init(twist, tw[0] * p, tw[1] * p, tw[2] * p, q[3]);
+	n2 = glm_vec4_norm2(twist);
+	if (n2 < 1e-12f)
+		glm_quat_identity(twist);
+	else
+		glm_vec4_scale(twist, 1.0f / sqrtf(n2), twist);
+	glm_quat_conjugate(twist, tinv);
+	/* q = sw twist  =>  sw = q twist^-1 (a rotation about an axis across tw) */
+	qmath_mul(q, tinv, sw);
+	/* the forearm takes the twist: lrot[mid] twist' with twist' the same turn about the
+	 * forearm axis in mid's frame, which is the hand's frame turned by lrot[end]... at
+	 * rest both frames agree, so the hand's axis serves */
+	qmath_mul(lrot[mid], twist, lrot[mid]);
+	qmath_normalize(lrot[mid]);
+	/* the hand keeps the swing, seen from the twisted forearm: twist^-1 sw twist */
+	qmath_mul(tinv, sw, q);
+	qmath_mul(q, twist, sw);
+	if (sw[3] < 0.0f)
+		glm_vec4_negate(sw);
+	s2 = sw[0] * sw[0] + sw[1] * sw[1] + sw[2] * sw[2];
+	if (s2 < 1e-12f) {
+		glm_quat_identity(lrot[end]);
+		return;
+	}
+	sn = sqrtf(s2);
+	glm_vec3_scale(sw, 1.0f / sn, ax);
+	ang = 2.0f * atan2f(sn, sw[3]);
+	c1 = glm_vec3_dot(ax, (float *)m->wrist_ax[arm][1]);
+	c2 = glm_vec3_dot(ax, (float *)m->wrist_ax[arm][2]);
+	lim = (fl > 0.0f && sd > 0.0f) ?
+	    1.0f / sqrtf(c1 * c1 / (fl * fl) + c2 * c2 / (sd * sd)) : 0.0f;
+	if (ang > lim) {
+		float h = 0.5f * lim;
+
+		sn = sinf(h);
+		glm_quat_init(sw, ax[0] * sn, ax[1] * sn, ax[2] * sn, cosf(h));
+	}
+	glm_quat_copy(sw, lrot[end]);
+}
