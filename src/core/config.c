@@ -94,6 +94,7 @@ static const struct keydef keys[] = {
 	{ "body.knee_flex", K_ANGLE, 0, 0, OFF(knee_flex), 0, 60, "degrees", NULL },
 	{ "body.follow", K_VEC3, 0, 0, OFF(follow), 0, 2, "", NULL },
 	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
+	{ "body.squat_lean", K_ANGLE, 0, 0, OFF(squat_lean), 0, 90, "degrees", NULL },
 	{ "body.balance", K_NUM, 0, 0, OFF(balance), 0, 1, "", NULL },
 	{ "body.weight_shift", K_NUM, 1, 0, OFF(weight_shift), 0, 2, "m", NULL },
 	{ "body.foot_gap", K_NUM, 0, 0, OFF(foot_gap), 0, 0.5, "m", NULL },
@@ -242,6 +243,7 @@ config_defaults(struct gp_config *c)
 	c->follow[1] = 1.0f;
 	c->follow[2] = 1.0f;
 	c->heel_lift = (float)(35 * DEG);
+	c->squat_lean = (float)(40 * DEG);
 	c->balance = 1.0f;
 	c->weight_shift = 0.10f;
 	c->foot_gap = 0.06f;

@@ -77,6 +77,7 @@ struct gp_config {
 	float knee_flex;               /* radians: knee flexion of the natural stance */
 	float follow[3];               /* share of the waist displacement the pelvis takes */
 	float heel_lift;               /* radians: the most a heel rises, rolling on the ball */
+	float squat_lean;              /* radians: trunk lean forward at the deepest squat */
 	float balance;                 /* 0..1: share of the upper body's lean the hips offset */
 	float weight_shift;            /* m: a foot lifted this high puts the pelvis over the
 	                                * support foot */

@@ -139,6 +139,7 @@ ctl_body_setup(struct ctl_model *m, vec3 *wpos, versor *wrot)
 	const struct gp_config *c = &m->cfg;
 
 	m->head = skel_find(&m->skel, "Head");
+	m->neck = skel_find(&m->skel, "Neck");
 	m->ball_h = 0.0f;
 	for (int g = 0; g < 2; g++) {
 		const int *lb = m->limb[LIMB_LEFT_LEG + g];

@@ -41,7 +41,7 @@ struct ctl_model {
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
 	/* the body (ctl_body.c) */
-	int head;                            /* Head node, -1 absent */
+	int head, neck;                      /* Head and Neck nodes, -1 absent */
 	int ball[2], toe[2];                 /* per leg: ToeBase and its End Site, -1 absent */
 	vec3 ball_off[2];                    /* ball - ankle, rest pose (flat foot, heading 0) */
 	float ball_h;                        /* rest height of the balls: a planted ball */

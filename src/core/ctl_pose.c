@@ -239,9 +239,28 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		for (int k = 0; k < POSTURE_COUNT; k++)
 			glm_vec3_muladds((float *)m->com_up[k], e * w[k], com);
 	}
-	glm_quat_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	for (int a = 0; a < 3; a++)
 		d_bs[a] = (waist[a] - m->rest_waist[a]) * e;
+	/* A squat leans the trunk forward with its depth (body.squat_lean at the deepest)
+	 * and the head back up by half that; the balance below then takes the hips back. */
+	{
+		float floor_y = m->cfg.min_pelvis * m->pelvis_h, room = m->stance_h - floor_y;
+		float y = m->stance_h + m->cfg.follow[1] * d_bs[1], k;
+
+		if (y < m->stance_h && room > 1e-3f && m->cfg.squat_lean > 0.0f) {
+			versor q;
+
+			k = (m->stance_h - (y < floor_y ? floor_y : y)) / room;
+			glm_quatv(q, k * m->cfg.squat_lean, (vec3){1.0f, 0.0f, 0.0f});
+			glm_quat_mul(p->lrot[m->hips], q, p->lrot[m->hips]);
+			qmath_rotate(q, com, com);
+			if (m->neck >= 0) {
+				glm_quatv(q, -0.5f * k * m->cfg.squat_lean, (vec3){1.0f, 0.0f, 0.0f});
+				glm_quat_mul(p->lrot[m->neck], q, p->lrot[m->neck]);
+			}
+		}
+	}
+	glm_quat_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	stance_feet(m, s, foot, planted, &lifted, &lift);
 	ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted, lift,
 	    p->lpos[m->hips]);
@@ -540,6 +559,31 @@ limb_ease_time(const struct ctl_model *m, const struct ctl_limb_st *ls, const ve
 	return bt;
 }
 
+/* Where an easing limb is: from `from` toward want on the smoothstep; a foot that moves
+ * along the floor (both ends low) steps there instead of sliding, on an arc as high as a
+ * quarter of the way (at most 8 cm). */
+static void
+limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
+    const vec3 want, vec3 out)
+{
+	float u = ls->ramp;
+	vec3 w;
+
+	glm_vec3_copy((float *)want, w);  /* out may alias want */
+	glm_vec3_lerp((float *)ls->from, w, blend_ease(u), out);
+	if (l >= LIMB_LEFT_LEG && u < 1.0f && ls->from[1] < m->ankle_h + 0.03f &&
+	    w[1] < m->ankle_h + 0.03f) {
+		float dx = ls->from[0] - w[0], dz = ls->from[2] - w[2];
+		float h = 0.25f * sqrtf(dx * dx + dz * dz);
+
+		if (h > 0.005f) {
+			if (h > 0.08f)
+				h = 0.08f;
+			out[1] += 4.0f * h * u * (1.0f - u);
+		}
+	}
+}
+
 void
 ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
     const struct map_body *body, int l, vec3 out)
@@ -555,7 +599,7 @@ ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
 		glm_vec3_copy((float *)ls->plant, out);
 	}
 	if (ls->ramp < 1.0f)
-		glm_vec3_lerp((float *)ls->from, out, blend_ease(ls->ramp), out);
+		limb_ease_pos(m, ls, l, out, out);
 }
 
 /* Below the floor nothing goes: the ankle, the ball and the toe tip of a foot turned by
@@ -654,7 +698,7 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 			glm_vec3_copy(p->wpos[end], target);
 			r.reached = 1;
 		} else {
-			glm_vec3_lerp(ls->from, want, blend_ease(ls->ramp), target);
+			limb_ease_pos(m, ls, l, want, target);
 			limb_solve(m, s, p, body, l, target, &r);
 		}
 		glm_vec3_copy(p->wpos[end], ls->eff);
