@@ -140,7 +140,7 @@ main(int argc, char **argv)
 	    "@expect 1.9 joint.RightHand=0.225,0.9,0.05~0.01\n"
 	    "@expect 2.9 joint.RightHand=0.415,1.25,0.275~0.01\n"
 	    "@expect 3.9 joint.RightHand=0.13,1.425,0.3875~0.01 waist=-0.045,0.90625,0.16875~0.01\n"
-	    "@expect 5.9 R=leg joint.RightHand=0.264,0.891,0.052~0.01\n");
+	    "@expect 5.9 R=leg joint.RightHand=0.259,0.878,0.052~0.01\n");
 	put_sample(&left);
 	for (long k = 0; k < n; k++) {
 		double t = (double)k / RATE;

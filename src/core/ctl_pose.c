@@ -499,18 +499,16 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
 	vec3 bs;
 
 	/* Sync: the opposite leg does not copy the arm (the paper found that unnatural).  A
-	 * puppet's leg hangs from a string at the knee: it swings outward half as far as the
-	 * hand (mirrored, so both limbs go outward together), rises late (the square of the
-	 * hand's height in its range, so a low hand leaves the foot down) and comes forward
-	 * as it rises, a marching knee lift, while the hand's depth moves it only half as
-	 * much. */
+	 * puppet's leg hangs from a string at the knee: the hand's height lifts the foot as
+	 * before, but the foot swings outward only half as far as the hand (mirrored, so both
+	 * limbs still go outward together), follows the hand's depth half as much, and comes
+	 * forward as it rises (0.6 of its forward range times the square of the lift), so
+	 * the knee leads on a curved path: a marching step, not a copy of the arm. */
 	if (leg != hand) {
-		float up = 0.5f * (n[1] + 1.0f);
+		float up = n[1] > 0.0f ? n[1] : 0.0f;
 
-		up *= up;
 		n[0] = -0.5f * n[0];
-		n[1] = 2.0f * up - 1.0f;
-		n[2] = 0.5f * n[2] + up;
+		n[2] = 0.5f * n[2] + 0.6f * up * up;
 		if (n[2] > 1.0f)
 			n[2] = 1.0f;
 	}
