@@ -1,0 +1,409 @@
+/* motion_quality.c - the motion-quality metrics of motion_quality.h: foot contact and
+ * slide, the lowest foot point, the still-input joint step, and the centre of mass against
+ * the support polygon. */
+#include "core/motion_quality.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "core/err.h"
+
+#define HULL_MAX 16 /* points mq_hull_distance takes; two feet give at most 6 */
+
+/* Segment masses (fraction of body mass) and centres of mass (fraction of the segment's
+ * length from its proximal end), from D. A. Winter, "Biomechanics and Motor Control of
+ * Human Movement", 4th ed., Wiley 2009, Table 4.1 (after Dempster 1955):
+ *   hand 0.006 at 0.506 (wrist axis to knuckle II of the middle finger)
+ *   forearm 0.016 at 0.430 (elbow to wrist)
+ *   upper arm 0.028 at 0.436 (glenohumeral joint to elbow)
+ *   foot 0.0145 at 0.50 (lateral malleolus to head of metatarsal II)
+ *   leg 0.0465 at 0.433 (femoral condyles to medial malleolus)
+ *   thigh 0.100 at 0.433 (greater trochanter to femoral condyles)
+ *   head and neck 0.081 at 1.000 (C7-T1 and first rib to ear canal)
+ *   trunk 0.497 at 0.50 (greater trochanter to glenohumeral joint)
+ * which sum to 1.  On the character: the hand runs from *Hand to *HandMiddle2 (the middle
+ * finger's second knuckle), the foot from *Foot (ankle) to *ToeBase (ball), the head and
+ * neck from Neck to Head (the Head joint standing for the ear canal), and the trunk from
+ * the middle of the two hips (*UpLeg) to the middle of the two shoulders (*Arm). */
+struct seg_def {
+	const char *prox, *dist; /* joint names after the side's "Left" or "Right" */
+	double mass, at;
+};
+
+static const struct seg_def limb_segs[] = {
+	{ "Arm", "ForeArm", 0.028, 0.436 },
+	{ "ForeArm", "Hand", 0.016, 0.430 },
+	{ "Hand", "HandMiddle2", 0.006, 0.506 },
+	{ "UpLeg", "Leg", 0.100, 0.433 },
+	{ "Leg", "Foot", 0.0465, 0.433 },
+	{ "Foot", "ToeBase", 0.0145, 0.50 },
+};
+
+static const char *const side_name[2] = { "Left", "Right" };
+
+static int
+find_side(struct mq_body *b, const struct skel *sk, const char *joint, int side)
+{
+	char name[SKEL_NAME_MAX];
+	int j;
+
+	snprintf(name, sizeof(name), "%s%s", side_name[side], joint);
+	j = skel_find(sk, name);
+	if (j < 0 && b->com_missing[0] == '\0')
+		snprintf(b->com_missing, sizeof(b->com_missing), "%s", name);
+	return j;
+}
+
+static void
+add_seg(struct mq_body *b, int p0, int p1, int d0, int d1, double mass, double at)
+{
+	struct mq_seg *s = &b->seg[b->nseg++];
+
+	s->prox[0] = p0;
+	s->prox[1] = p1;
+	s->dist[0] = d0;
+	s->dist[1] = d1;
+	s->mass = mass;
+	s->at = at;
+}
+
+/* The mass table on this skeleton; nseg stays 0 when a joint is missing. */
+static void
+mass_table(struct mq_body *b, const struct skel *sk)
+{
+	int ok = 1, hip[2], sh[2], neck, head;
+
+	for (int s = 0; s < 2; s++) {
+		for (size_t k = 0; k < sizeof(limb_segs) / sizeof(limb_segs[0]); k++) {
+			const struct seg_def *d = &limb_segs[k];
+			int p = find_side(b, sk, d->prox, s), q = find_side(b, sk, d->dist, s);
+
+			if (p < 0 || q < 0) {
+				ok = 0;
+				continue;
+			}
+			add_seg(b, p, p, q, q, d->mass, d->at);
+		}
+		hip[s] = find_side(b, sk, "UpLeg", s);
+		sh[s] = find_side(b, sk, "Arm", s);
+	}
+	neck = skel_find(sk, "Neck");
+	head = skel_find(sk, "Head");
+	if ((neck < 0 || head < 0) && b->com_missing[0] == '\0')
+		snprintf(b->com_missing, sizeof(b->com_missing), "%s", neck < 0 ? "Neck" : "Head");
+	if (!ok || neck < 0 || head < 0 || hip[0] < 0 || hip[1] < 0 || sh[0] < 0 || sh[1] < 0) {
+		b->nseg = 0;
+		return;
+	}
+	add_seg(b, neck, neck, head, head, 0.081, 1.0);
+	add_seg(b, hip[0], hip[1], sh[0], sh[1], 0.497, 0.50);
+	b->com_missing[0] = '\0';
+}
+
+int
+mq_body_init(struct mq_body *b, const struct skel *sk, struct gp_error *err)
+{
+	static const char *const pt[2] = { "Foot", "ToeBase" };
+	vec3 rest[CTL_MAX_NODES];
+	double floor_y = INFINITY;
+
+	memset(b, 0, sizeof(*b));
+	if (sk->n < 1 || sk->n > CTL_MAX_NODES)
+		return gp_error_set(err, GP_ELIMIT, NULL, 0, 0,
+		    "the skeleton has %d nodes (1 to %d are measured)", sk->n, CTL_MAX_NODES);
+	b->n = sk->n;
+	for (int i = 0; i < sk->n; i++)
+		b->joint[i] = !sk->is_end[i];
+	for (int s = 0; s < 2; s++) {
+		for (int k = 0; k < 2; k++) {
+			char name[SKEL_NAME_MAX];
+
+			snprintf(name, sizeof(name), "%s%s", side_name[s], pt[k]);
+			b->foot[s][k] = skel_find(sk, name);
+			if (b->foot[s][k] < 0)
+				return gp_error_set(err, GP_ENOENT, NULL, 0, 0,
+				    "the character has no joint named %s (the foot metrics need it)",
+				    name);
+		}
+		b->foot[s][MQ_TOE] = -1;
+		for (int i = b->foot[s][MQ_BALL] + 1; i < sk->n; i++)
+			if (sk->is_end[i] && sk->parent[i] == b->foot[s][MQ_BALL]) {
+				b->foot[s][MQ_TOE] = i;
+				break;
+			}
+	}
+	skel_rest_positions(sk, rest);
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < MQ_POINTS; k++)
+			if (b->foot[s][k] >= 0 && rest[b->foot[s][k]][1] < floor_y)
+				floor_y = rest[b->foot[s][k]][1];
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < MQ_POINTS; k++)
+			b->rest_h[s][k] = b->foot[s][k] >= 0 ? rest[b->foot[s][k]][1] - floor_y : 0.0;
+	mass_table(b, sk);
+	return GP_OK;
+}
+
+static double
+hdist(const float *a, const double b[2])
+{
+	return hypot((double)a[0] - b[0], (double)a[2] - b[1]);
+}
+
+void
+mq_com(const struct mq_body *b, const struct ctl_pose *pose, double out[3])
+{
+	const vec3 *wpos = (const vec3 *)pose->wpos;
+	double m = 0.0;
+
+	out[0] = out[1] = out[2] = 0.0;
+	for (int i = 0; i < b->nseg; i++) {
+		const struct mq_seg *s = &b->seg[i];
+
+		for (int c = 0; c < 3; c++) {
+			double p = 0.5 * ((double)wpos[s->prox[0]][c] + wpos[s->prox[1]][c]);
+			double d = 0.5 * ((double)wpos[s->dist[0]][c] + wpos[s->dist[1]][c]);
+
+			out[c] += s->mass * (p + s->at * (d - p));
+		}
+		m += s->mass;
+	}
+	if (m > 0.0)
+		for (int c = 0; c < 3; c++)
+			out[c] /= m;
+}
+
+static double
+cross(const double o[2], const double a[2], const double b[2])
+{
+	return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+static double
+seg_distance(const double p[2], const double a[2], const double b[2])
+{
+	double dx = b[0] - a[0], dz = b[1] - a[1], l2 = dx * dx + dz * dz, u = 0.0;
+
+	if (l2 > 0.0) {
+		u = ((p[0] - a[0]) * dx + (p[1] - a[1]) * dz) / l2;
+		u = u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+	}
+	return hypot(p[0] - (a[0] + u * dx), p[1] - (a[1] + u * dz));
+}
+
+/* Andrew's monotone chain: the hull counter-clockwise (x right, z up the page), collinear
+ * points dropped. */
+double
+mq_hull_distance(double (*pts)[2], int n, const double p[2])
+{
+	double h[2 * HULL_MAX + 1][2], best = INFINITY;
+	int k = 0, inside = 1;
+
+	if (n > HULL_MAX)
+		n = HULL_MAX;
+	if (n <= 1)
+		return n == 1 ? hypot(p[0] - pts[0][0], p[1] - pts[0][1]) : INFINITY;
+	for (int i = 1; i < n; i++) {
+		double t[2] = { pts[i][0], pts[i][1] };
+		int j = i - 1;
+
+		for (; j >= 0 && (pts[j][0] > t[0] || (pts[j][0] == t[0] && pts[j][1] > t[1])); j--)
+			memcpy(pts[j + 1], pts[j], sizeof(pts[j]));
+		memcpy(pts[j + 1], t, sizeof(t));
+	}
+	for (int i = 0; i < n; i++) {
+		while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0.0)
+			k--;
+		memcpy(h[k++], pts[i], sizeof(h[0]));
+	}
+	for (int i = n - 2, lo = k + 1; i >= 0; i--) {
+		while (k >= lo && cross(h[k - 2], h[k - 1], pts[i]) <= 0.0)
+			k--;
+		memcpy(h[k++], pts[i], sizeof(h[0]));
+	}
+	k--; /* the last point is the first again */
+	if (k <= 2)
+		return seg_distance(p, h[0], h[k == 2 ? 1 : 0]);
+	for (int i = 0; i < k; i++) {
+		double d = seg_distance(p, h[i], h[(i + 1) % k]);
+
+		if (cross(h[i], h[(i + 1) % k], p) < 0.0)
+			inside = 0;
+		if (d < best)
+			best = d;
+	}
+	return inside ? 0.0 : best;
+}
+
+int
+mq_same_sample(const struct glove_sample *a, const struct glove_sample *b)
+{
+	if (a->side != b->side || a->buttons != b->buttons || a->flags != b->flags)
+		return 0;
+	for (int i = 0; i < 3; i++)
+		if (a->pos[i] != b->pos[i] || a->ypr[i] != b->ypr[i])
+			return 0;
+	for (int i = 0; i < FINGER_COUNT; i++)
+		if (a->bend[i] != b->bend[i])
+			return 0;
+	return 1;
+}
+
+void
+mq_begin(struct mq_acc *a)
+{
+	memset(a, 0, sizeof(*a));
+	a->st.slide.joint = a->st.lowest.joint = a->st.step.joint = -1;
+}
+
+static void
+worst(struct mq_worst *w, double v, double t, int joint)
+{
+	w->v = v;
+	w->t = t;
+	w->joint = joint;
+}
+
+/* Both gloves as on the previous frame (absent on both counts as unchanged); keeps this
+ * frame's samples for the next. */
+static int
+input_still(struct mq_acc *a, const struct glove_sample *const glove[2])
+{
+	int still = a->have_prev;
+
+	for (int i = 0; i < 2; i++) {
+		if ((glove[i] != NULL) != a->have_glove[i] ||
+		    (glove[i] != NULL && !mq_same_sample(glove[i], &a->glove[i])))
+			still = 0;
+		a->have_glove[i] = glove[i] != NULL;
+		if (glove[i] != NULL)
+			a->glove[i] = *glove[i];
+	}
+	return still;
+}
+
+static void
+feet(struct mq_acc *a, const struct mq_body *b, double t, double dt, const vec3 *w,
+    const struct ctl_view *view)
+{
+	for (int s = 0; s < 2; s++) {
+		int ball = b->foot[s][MQ_BALL];
+		int low = w[ball][1] <= b->rest_h[s][MQ_BALL] + MQ_PLANT_DH;
+		double speed = 0.0, here[2] = { w[ball][0], w[ball][2] };
+
+		if (a->have_prev && dt > 0.0) {
+			double before[2] = { a->prev[ball][0], a->prev[ball][2] };
+
+			speed = hdist(w[ball], before) / dt;
+		}
+		if (!low)
+			a->planted[s] = 0;
+		else if (!a->planted[s] && speed < MQ_PLANT_V)
+			a->planted[s] = 1;
+		/* a foot a hand drives is being placed: its slide counts from its release */
+		if (!a->planted[s] || view->driven[LIMB_LEFT_LEG + s]) {
+			a->anchored[s] = 0;
+		} else if (!a->anchored[s]) {
+			a->anchored[s] = 1;
+			memcpy(a->anchor[s], here, sizeof(here));
+		}
+		if (a->anchored[s]) {
+			double d = hdist(w[ball], a->anchor[s]);
+
+			if (a->st.slide.joint < 0 || d > a->st.slide.v)
+				worst(&a->st.slide, d, t, ball);
+		}
+	}
+}
+
+static void
+support(struct mq_acc *a, const struct mq_body *b, const struct ctl_pose *pose)
+{
+	const vec3 *w = (const vec3 *)pose->wpos;
+	double pts[2 * MQ_POINTS][2], com[3];
+	int n = 0;
+
+	if (b->nseg == 0)
+		return;
+	for (int s = 0; s < 2; s++) {
+		if (!a->planted[s])
+			continue;
+		for (int k = 0; k < MQ_POINTS; k++) {
+			int j = b->foot[s][k];
+
+			if (j < 0 || (k != MQ_BALL && w[j][1] > b->rest_h[s][k] + MQ_PLANT_DH))
+				continue;
+			pts[n][0] = w[j][0];
+			pts[n][1] = w[j][2];
+			n++;
+		}
+	}
+	if (n == 0) {
+		a->st.com_excluded++;
+		return;
+	}
+	mq_com(b, pose, com);
+	a->st.planted_frames++;
+	if (mq_hull_distance(pts, n, (double[2]){ com[0], com[2] }) <= MQ_COM_NEAR)
+		a->st.com_near++;
+}
+
+void
+mq_frame(struct mq_acc *a, const struct mq_body *b, double t, double dt,
+    const struct glove_sample *const glove[2], const struct ctl_pose *pose,
+    const struct ctl_view *view)
+{
+	const vec3 *w = (const vec3 *)pose->wpos;
+	int still = input_still(a, glove);
+
+	a->st.frames++;
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < MQ_POINTS; k++) {
+			int j = b->foot[s][k];
+
+			if (j >= 0 && (a->st.lowest.joint < 0 || w[j][1] < a->st.lowest.v))
+				worst(&a->st.lowest, w[j][1], t, j);
+		}
+	feet(a, b, t, dt, w, view);
+	support(a, b, pose);
+	if (still && view->family != CTL_MOTION) {
+		a->st.still++;
+		for (int j = 0; j < b->n; j++) {
+			double d;
+
+			if (!b->joint[j])
+				continue;
+			d = sqrt(glm_vec3_distance2((float *)w[j], a->prev[j]));
+			if (a->st.step.joint < 0 || d > a->st.step.v)
+				worst(&a->st.step, d, t, j);
+		}
+	}
+	memcpy(a->prev, w, (size_t)b->n * sizeof(vec3));
+	a->have_prev = 1;
+}
+
+static void
+take(struct mq_worst *dst, const struct mq_worst *src, int tag)
+{
+	*dst = *src;
+	dst->tag = tag;
+}
+
+void
+mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag)
+{
+	if (s->frames == 0)
+		return;
+	if (total->frames == 0 || s->slide.v > total->slide.v)
+		take(&total->slide, &s->slide, tag);
+	if (total->frames == 0 || s->lowest.v < total->lowest.v)
+		take(&total->lowest, &s->lowest, tag);
+	if (s->still > 0 && (total->still == 0 || s->step.v > total->step.v))
+		take(&total->step, &s->step, tag);
+	total->frames += s->frames;
+	total->still += s->still;
+	total->planted_frames += s->planted_frames;
+	total->com_near += s->com_near;
+	total->com_excluded += s->com_excluded;
+}

@@ -1,0 +1,120 @@
+/* motion_quality.h - motion-quality metrics over a replayed sequence of poses (issue 12,
+ * `make motion-report`): planted-foot slide, lowest foot point, joint step while the input
+ * is still, and how often the centre of mass stands near the support polygon.
+ *
+ * Definitions (heights are y in the control frame, the floor is y = 0, "horizontal" is the
+ * x-z plane; rest heights are taken from the skeleton's bind pose, measured above its lowest
+ * foot point, so they do not depend on where the BVH puts its root):
+ *
+ * Planted foot.  A foot is "low" when its ball (*ToeBase) is at most MQ_PLANT_DH above the
+ *   ball's rest height.  A low foot becomes planted on a frame where its ball moves
+ *   horizontally slower than MQ_PLANT_V (first frame of a replay: speed 0), and stays
+ *   planted, at any speed, until the first frame it is not low.  Speed only decides the
+ *   start, so a foot that slides fast along the floor is still measured.  The ball rather
+ *   than the ankle is the tracked point: a foot that rolls on its ball moves its ankle
+ *   while the contact stays put.
+ * Slide.  A planted foot is anchored at its ball's horizontal position on the first frame
+ *   it is planted and no hand drives its leg (ctl_view.driven: a foot the user moves is
+ *   being placed; it is anchored again where the hand lets it go).  The slide of an
+ *   anchored interval is the largest horizontal distance of the ball from its anchor; the
+ *   metric is the largest over every interval of both feet.
+ * Lowest foot point.  The smallest y over both feet's ankle (*Foot), ball (*ToeBase) and
+ *   toe tip (the End Site under the ball, when the skeleton has one), over every frame.
+ * Still step.  On a frame whose input is still -- each glove's sample equals the previous
+ *   frame's in everything but its time stamp, or that glove is absent on both frames --
+ *   and where no clip plays (control=motion moves the body by design), the largest
+ *   |p_t - p_{t-1}| over the joints (End Sites left out).  The first frame has no step.
+ * Centre of mass.  Segment masses and centres after Winter's anthropometric table (see
+ *   motion_quality.c).  The support polygon is the convex hull of the floor projections of
+ *   the planted feet's contact points: the ball always, the ankle (heel) and the toe tip
+ *   when each is at most MQ_PLANT_DH above its own rest height.  A frame counts as "near"
+ *   when the horizontal distance from the centre of mass to that polygon is at most
+ *   MQ_COM_NEAR (0 inside; a bone-line foot has no width, which the tolerance stands for).
+ *   Frames with no planted foot (airborne, a foot lifted with the other off the floor)
+ *   are excluded and counted.
+ *
+ * All arithmetic is deterministic; nothing here allocates or prints. */
+#ifndef GP_MOTION_QUALITY_H
+#define GP_MOTION_QUALITY_H
+
+#include "core/ctl.h"
+#include "core/glove.h"
+#include "core/skel.h"
+
+#define MQ_PLANT_DH 0.02 /* m above a point's rest height: it touches the floor */
+#define MQ_PLANT_V 0.30  /* m/s: a low foot slower than this becomes planted */
+#define MQ_COM_NEAR 0.05 /* m: centre of mass this close to the support polygon */
+#define MQ_SEG_MAX 16
+
+/* Foot points, in the order of mq_body.foot[side][]. */
+enum mq_point { MQ_ANKLE, MQ_BALL, MQ_TOE, MQ_POINTS };
+
+struct mq_seg {
+	int prox[2], dist[2]; /* joint indices; a pair is averaged (the same twice: one joint) */
+	double mass;          /* fraction of the body's mass */
+	double at;            /* centre of mass, fraction of the way from prox to dist */
+};
+
+/* What the metrics need from a skeleton, resolved once. */
+struct mq_body {
+	int n;                               /* nodes */
+	int foot[2][MQ_POINTS];              /* [0 left, 1 right][point]; toe -1 when absent */
+	double rest_h[2][MQ_POINTS];         /* rest heights above the lowest foot point */
+	unsigned char joint[CTL_MAX_NODES];  /* 1 for a joint, 0 for an End Site */
+	int nseg;                            /* 0: no centre of mass (joints missing) */
+	struct mq_seg seg[MQ_SEG_MAX];
+	char com_missing[SKEL_NAME_MAX];     /* the first joint the mass table did not find */
+};
+
+/* A worst value and where it was: frame time, joint (or -1), and a tag mq_merge sets. */
+struct mq_worst {
+	double v, t;
+	int joint, tag;
+};
+
+struct mq_stats {
+	long frames;
+	struct mq_worst slide;   /* m, max; v = 0 when no foot was ever planted */
+	struct mq_worst lowest;  /* m, min */
+	struct mq_worst step;    /* m, max over still frames */
+	long still;              /* frames whose step was measured */
+	long planted_frames;     /* frames with at least one planted foot (COM measured) */
+	long com_near;           /* of those, COM within MQ_COM_NEAR of the support polygon */
+	long com_excluded;       /* frames with no planted foot */
+};
+
+/* The running state over one replay. */
+struct mq_acc {
+	struct mq_stats st;
+	int planted[2];
+	int anchored[2];         /* planted and not driven: the slide is measured */
+	double anchor[2][2];     /* x, z of the ball where it was anchored */
+	vec3 prev[CTL_MAX_NODES];
+	int have_prev;
+	struct glove_sample glove[2];
+	int have_glove[2];
+};
+
+/* Resolve the feet (Left/RightFoot, Left/RightToeBase: required, GP_ENOENT naming the
+ * missing joint) and the mass table (optional: nseg = 0 and com_missing set when the
+ * skeleton lacks one of its joints).  sk->n must be at most CTL_MAX_NODES. */
+int mq_body_init(struct mq_body *b, const struct skel *sk, struct gp_error *err);
+
+void mq_begin(struct mq_acc *a);
+/* One frame: its time and dt, the samples fed to it (NULL: absent), the pose and view the
+ * core gave. */
+void mq_frame(struct mq_acc *a, const struct mq_body *b, double t, double dt,
+    const struct glove_sample *const glove[2], const struct ctl_pose *pose,
+    const struct ctl_view *view);
+/* Fold s into *total (which starts zeroed), tagging the worst values taken with tag. */
+void mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag);
+
+/* The centre of mass of a pose (b->nseg > 0). */
+void mq_com(const struct mq_body *b, const struct ctl_pose *pose, double out[3]);
+/* Distance from p to the convex hull of n points (x, z pairs), 0 inside or on it; one point
+ * or collinear points give the distance to that point or segment.  Reorders pts.  n >= 1. */
+double mq_hull_distance(double (*pts)[2], int n, const double p[2]);
+/* Do two samples say the same, time stamps aside? */
+int mq_same_sample(const struct glove_sample *a, const struct glove_sample *b);
+
+#endif
