@@ -40,7 +40,7 @@ PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 # something missing, these goals first run scripts/deps (which installs it, or names the
 # packages) and then re-run make once; a second miss goes on to the build, whose own
 # errors then say what is wrong.
-BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup
+BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup motion-report
 ifneq ($(GP_DEPS_TRIED),1)
 DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
 else
@@ -105,7 +105,8 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install uninstall clean motions long-trace lint-man flags
+.PHONY: all check demo bench fuzz install uninstall clean motions long-trace lint-man flags \
+        motion-report
 all: glovepup
 
 # --- flags stamp -------------------------------------------------------------------
@@ -190,6 +191,18 @@ $(B)/tools/%.o: tools/%.c $(B)/.flags
 	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -c $< -o $@
 $(B)/tools/%: $(B)/tools/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE)) -lm
+# motion_report replays traces through cmd/run.c, the path of `glovepup replay --headless`.
+$(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/libcmd.a $(B)/libinput.a $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
+
+# The motion-quality report (core/motion_quality.h defines the metrics) over every committed
+# trace, or over MOTION_TRACES.  It reads the built-in defaults and each trace's @config
+# lines, never a user's glovepup.conf, so the figures are the same on every machine.
+MOTION_TRACES ?= $(sort $(wildcard traces/*.trace)) $(sort $(wildcard tests/traces/*.trace))
+MOTION_REPORT = mkdir -p $(B)/no-config && GLOVEPUP_DATADIR=$(CURDIR)/data \
+                XDG_CONFIG_HOME=$(CURDIR)/$(B)/no-config $(B)/tools/motion_report $(MOTION_TRACES)
+motion-report: $(B)/tools/motion_report
+	@$(MOTION_REPORT)
 
 # The character, key postures and clips in data/ are made by tools/motiongen.c and
 # committed; `make motions` regenerates them (byte-identical unless the tool changed).
@@ -215,7 +228,8 @@ $(B)/bench/%: $(B)/bench/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_PROG)
 
 bench: glovepup $(BENCHES) $(TOOLS)
-	@sh tests/bench/run $(B)
+	@st=0; sh tests/bench/run $(B) || st=1; \
+	echo "== motion-quality report (make motion-report)"; $(MOTION_REPORT) || st=1; exit $$st
 
 # --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------
 FUZZ_SECONDS ?= 60

@@ -283,36 +283,46 @@ input_still(struct mq_acc *a, const struct glove_sample *const glove[2])
 	return still;
 }
 
+/* Is point k of foot s within MQ_PLANT_DH of its rest height? */
+static int
+low(const struct mq_body *b, const vec3 *w, int s, int k)
+{
+	int j = b->foot[s][k];
+
+	return j >= 0 && w[j][1] <= b->rest_h[s][k] + MQ_PLANT_DH;
+}
+
 static void
 feet(struct mq_acc *a, const struct mq_body *b, double t, double dt, const vec3 *w,
     const struct ctl_view *view)
 {
 	for (int s = 0; s < 2; s++) {
-		int ball = b->foot[s][MQ_BALL];
-		int low = w[ball][1] <= b->rest_h[s][MQ_BALL] + MQ_PLANT_DH;
-		double speed = 0.0, here[2] = { w[ball][0], w[ball][2] };
+		int ball_low = low(b, w, s, MQ_BALL), heel_low = low(b, w, s, MQ_ANKLE);
+		int j = b->foot[s][ball_low || !heel_low ? MQ_BALL : MQ_ANKLE];
+		double speed = 0.0, here[2] = { w[j][0], w[j][2] };
 
 		if (a->have_prev && dt > 0.0) {
-			double before[2] = { a->prev[ball][0], a->prev[ball][2] };
+			double before[2] = { a->prev[j][0], a->prev[j][2] };
 
-			speed = hdist(w[ball], before) / dt;
+			speed = hdist(w[j], before) / dt;
 		}
-		if (!low)
+		if (!ball_low && !heel_low)
 			a->planted[s] = 0;
 		else if (!a->planted[s] && speed < MQ_PLANT_V)
 			a->planted[s] = 1;
-		/* a foot a hand drives is being placed: its slide counts from its release */
-		if (!a->planted[s] || view->driven[LIMB_LEFT_LEG + s]) {
+		/* the ball is tracked; a foot a hand drives is being placed, and its slide
+		 * counts from where the hand lets it go */
+		if (!a->planted[s] || !ball_low || view->driven[LIMB_LEFT_LEG + s]) {
 			a->anchored[s] = 0;
 		} else if (!a->anchored[s]) {
 			a->anchored[s] = 1;
 			memcpy(a->anchor[s], here, sizeof(here));
 		}
 		if (a->anchored[s]) {
-			double d = hdist(w[ball], a->anchor[s]);
+			double d = hdist(w[j], a->anchor[s]);
 
 			if (a->st.slide.joint < 0 || d > a->st.slide.v)
-				worst(&a->st.slide, d, t, ball);
+				worst(&a->st.slide, d, t, j);
 		}
 	}
 }
@@ -332,7 +342,7 @@ support(struct mq_acc *a, const struct mq_body *b, const struct ctl_pose *pose)
 		for (int k = 0; k < MQ_POINTS; k++) {
 			int j = b->foot[s][k];
 
-			if (j < 0 || (k != MQ_BALL && w[j][1] > b->rest_h[s][k] + MQ_PLANT_DH))
+			if (!low(b, w, s, k))
 				continue;
 			pts[n][0] = w[j][0];
 			pts[n][1] = w[j][2];

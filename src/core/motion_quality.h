@@ -6,18 +6,20 @@
  * x-z plane; rest heights are taken from the skeleton's bind pose, measured above its lowest
  * foot point, so they do not depend on where the BVH puts its root):
  *
- * Planted foot.  A foot is "low" when its ball (*ToeBase) is at most MQ_PLANT_DH above the
- *   ball's rest height.  A low foot becomes planted on a frame where its ball moves
- *   horizontally slower than MQ_PLANT_V (first frame of a replay: speed 0), and stays
- *   planted, at any speed, until the first frame it is not low.  Speed only decides the
- *   start, so a foot that slides fast along the floor is still measured.  The ball rather
- *   than the ankle is the tracked point: a foot that rolls on its ball moves its ankle
- *   while the contact stays put.
- * Slide.  A planted foot is anchored at its ball's horizontal position on the first frame
- *   it is planted and no hand drives its leg (ctl_view.driven: a foot the user moves is
- *   being placed; it is anchored again where the hand lets it go).  The slide of an
- *   anchored interval is the largest horizontal distance of the ball from its anchor; the
- *   metric is the largest over every interval of both feet.
+ * Low point.  A foot point (ankle *Foot, ball *ToeBase, toe tip) at most MQ_PLANT_DH above
+ *   its own rest height.
+ * Planted foot.  A foot whose ball or ankle (heel) is low becomes planted on a frame where
+ *   that point (the ball when it is low) moves horizontally slower than MQ_PLANT_V (first
+ *   frame of a replay: speed 0), and stays planted, at any speed, until the first frame
+ *   neither is low.  Speed only decides the start, so a foot that slides fast along the
+ *   floor is still measured.
+ * Slide.  The ball is the tracked point (a foot rolling on its ball or heel moves its ankle
+ *   while the contact stays put).  A planted foot is anchored at its ball's horizontal
+ *   position on the first frame its ball is low and no hand drives its leg
+ *   (ctl_view.driven: a foot the user moves is being placed; it is anchored again where
+ *   the hand lets it go, or where the ball comes down again).  The slide of an anchored
+ *   interval is the largest horizontal distance of the ball from its anchor; the metric is
+ *   the largest over every interval of both feet.
  * Lowest foot point.  The smallest y over both feet's ankle (*Foot), ball (*ToeBase) and
  *   toe tip (the End Site under the ball, when the skeleton has one), over every frame.
  * Still step.  On a frame whose input is still -- each glove's sample equals the previous
@@ -26,9 +28,8 @@
  *   |p_t - p_{t-1}| over the joints (End Sites left out).  The first frame has no step.
  * Centre of mass.  Segment masses and centres after Winter's anthropometric table (see
  *   motion_quality.c).  The support polygon is the convex hull of the floor projections of
- *   the planted feet's contact points: the ball always, the ankle (heel) and the toe tip
- *   when each is at most MQ_PLANT_DH above its own rest height.  A frame counts as "near"
- *   when the horizontal distance from the centre of mass to that polygon is at most
+ *   the planted feet's low points (ankle for the heel, ball, toe tip).  A frame counts as
+ *   "near" when the horizontal distance from the centre of mass to that polygon is at most
  *   MQ_COM_NEAR (0 inside; a bone-line foot has no width, which the tolerance stands for).
  *   Frames with no planted foot (airborne, a foot lifted with the other off the floor)
  *   are excluded and counted.

@@ -446,6 +446,21 @@ test_support(void **state)
 	step(&r);
 	assert_int_equal(r.a.st.planted_frames, 6);
 	assert_int_equal(r.a.st.com_excluded, 1);
+	/* down on the left heel alone, toes up, the right foot lifted: the heel is the support,
+	 * and the ball, off the floor, is not anchored */
+	skel_rest_positions(&r.sk, r.pose.wpos);
+	move(&r, L_BALL, L_TOE, 0.0f, 0.05f, 0.0f);
+	move(&r, R_FOOT, R_TOE, 0.0f, 0.1f, 0.0f);
+	step(&r);
+	assert_true(r.a.planted[0]);
+	assert_false(r.a.planted[1]);
+	assert_false(r.a.anchored[0]);
+	assert_int_equal(r.a.st.com_near, 3); /* 9 cm beside the heel */
+	move(&r, 0, 13, -0.06f, 0.0f, 0.0f);
+	move(&r, 17, 18, -0.06f, 0.0f, 0.0f);
+	step(&r);
+	assert_int_equal(r.a.st.planted_frames, 8);
+	assert_int_equal(r.a.st.com_near, 4);
 	skel_free(&r.sk);
 }
 

@@ -1,0 +1,185 @@
+/* motion_report.c - the motion-quality report (`make motion-report`, also the end of `make
+ * bench`): replays each trace in-process through the path of `glovepup replay --headless`
+ * (cmd/run.c) and prints, per trace and overall, the metrics of core/motion_quality.h.
+ *   usage: motion_report TRACE...
+ * Exit status 0, or 2 when a trace could not be replayed (its error is on stderr, naming the
+ * file and line) or on a usage error. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd/run.h"
+#include "core/motion_quality.h"
+
+struct row {
+	const char *path;
+	int ok;
+	struct mq_stats st;
+	int com;                     /* the mass table resolved */
+	char slide_j[SKEL_NAME_MAX], lowest_j[SKEL_NAME_MAX], step_j[SKEL_NAME_MAX];
+};
+
+static const char *
+base(const char *path)
+{
+	const char *s = strrchr(path, '/');
+
+	return s != NULL ? s + 1 : path;
+}
+
+static void
+joint_name(const struct skel *sk, int j, char *out)
+{
+	snprintf(out, SKEL_NAME_MAX, "%s", j >= 0 && j < sk->n ? sk->name[j] : "-");
+}
+
+/* Replay one trace into *w.  0, or 2 after printing the error. */
+static int
+measure(const char *path, struct row *w, char *config, size_t nconfig)
+{
+	static struct run r; /* the pose and view are large: keep them off the stack */
+	struct gp_error err;
+	struct mq_body body;
+	struct mq_acc acc;
+	char msg[600];
+	const struct skel *sk;
+
+	memset(w, 0, sizeof(*w));
+	w->path = path;
+	if (run_open(&r, path, NULL, 0, 0, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s\n", msg);
+		return 2;
+	}
+	sk = ctl_model_skel(r.model);
+	if (mq_body_init(&body, sk, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s: %s\n", path, msg);
+		run_close(&r);
+		return 2;
+	}
+	if (config[0] == '\0')
+		snprintf(config, nconfig, "%s", r.cfg.source[0] != '\0' ? r.cfg.source :
+		    "built-in defaults");
+	mq_begin(&acc);
+	while (run_frame(&r))
+		mq_frame(&acc, &body, run_time(&r), r.rp.dt, r.rp.glove, &r.pose, &r.view);
+	w->ok = 1;
+	w->st = acc.st;
+	w->com = body.nseg > 0;
+	if (!w->com)
+		fprintf(stderr, "motion_report: %s: no centre of mass (the character has no joint "
+		    "named %s)\n", path, body.com_missing);
+	joint_name(sk, acc.st.slide.joint, w->slide_j);
+	joint_name(sk, acc.st.lowest.joint, w->lowest_j);
+	joint_name(sk, acc.st.step.joint, w->step_j);
+	run_close(&r);
+	return 0;
+}
+
+static void
+header(int ntraces, const char *config)
+{
+	printf("motion-quality report: %d trace%s, replayed as by `glovepup replay --headless`\n"
+	    "configuration: %s, then each trace's @config lines\n"
+	    "  a foot point (ankle, ball *ToeBase, toe tip) is low within %.3f m of its rest\n"
+	    "  height.  A foot is planted from a frame where its ball or ankle is low and that\n"
+	    "  point (the ball if low) moves slower than %.2f m/s horizontally, until neither is\n"
+	    "  low.  Its ball is anchored from the first planted frame on which the ball is low\n"
+	    "  and no hand drives the leg (again after each release or touch-down).\n"
+	    "  slide   largest horizontal distance of a ball from its anchor, both feet\n"
+	    "  lowest  smallest y of either foot's ankle, ball and toe tip (End Site), any frame\n"
+	    "  step    largest move of any joint between two frames while both gloves' samples\n"
+	    "          are unchanged (time stamps aside; an absent glove stays absent); frames\n"
+	    "          where a clip plays (control=motion) are left out; still = frames measured\n"
+	    "  com     share of frames whose centre of mass (Winter's segment table) is within\n"
+	    "          %.2f m horizontally of the support polygon, the convex hull of the\n"
+	    "          planted feet's low points; frames with no planted foot are excluded\n"
+	    "          (no-foot column)\n\n", ntraces, ntraces == 1 ? "" : "s", config,
+	    MQ_PLANT_DH, MQ_PLANT_V, MQ_COM_NEAR);
+	printf("%-28s %6s  %7s %6s  %7s %6s %-16s %5s %7s %6s %-16s %6s %7s\n", "trace",
+	    "frames", "slide m", "at s", "lowest", "at s", "point", "still", "step m", "at s",
+	    "joint", "com", "no-foot");
+}
+
+static void
+print_row(const char *name, const struct mq_stats *st, int com, const char *lj,
+    const char *tj)
+{
+	printf("%-28s %6ld  ", name, st->frames);
+	if (st->slide.joint >= 0)
+		printf("%7.3f %6.2f  ", st->slide.v, st->slide.t);
+	else
+		printf("%7s %6s  ", "-", "-");
+	printf("%7.3f %6.2f %-16s %5ld ", st->lowest.v, st->lowest.t, lj, st->still);
+	if (st->still > 0)
+		printf("%7.3f %6.2f %-16s ", st->step.v, st->step.t, tj);
+	else
+		printf("%7s %6s %-16s ", "-", "-", "-");
+	if (com && st->planted_frames > 0)
+		printf("%5.1f%% %7ld\n", 100.0 * (double)st->com_near / (double)st->planted_frames,
+		    st->com_excluded);
+	else
+		printf("%6s %7ld\n", "-", st->com_excluded);
+}
+
+int
+main(int argc, char **argv)
+{
+	struct row *rows;
+	struct mq_stats total;
+	char config[CFG_PATH_MAX + 32] = "";
+	int n = argc - 1, status = 0, good = 0, com = 1;
+	char label[64];
+
+	if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
+		fprintf(argc < 2 ? stderr : stdout, "usage: motion_report TRACE...\n"
+		    "Replay each trace (glovepup-trace(5)) and print its motion-quality metrics.\n");
+		return argc < 2 ? 2 : 0;
+	}
+	rows = calloc((size_t)n, sizeof(*rows));
+	if (rows == NULL) {
+		fprintf(stderr, "motion_report: out of memory\n");
+		return 1;
+	}
+	for (int i = 0; i < n; i++)
+		if (measure(argv[i + 1], &rows[i], config, sizeof(config)) != 0)
+			status = 2;
+	header(n, config[0] != '\0' ? config : "none read");
+	memset(&total, 0, sizeof(total));
+	for (int i = 0; i < n; i++) {
+		struct row *w = &rows[i];
+
+		if (!w->ok) {
+			printf("%-28s  not replayed (see the error above)\n", base(w->path));
+			continue;
+		}
+		print_row(base(w->path), &w->st, w->com, w->lowest_j, w->step_j);
+		mq_merge(&total, &w->st, i);
+		com &= w->com;
+		good++;
+	}
+	if (good > 0) {
+		const struct row *s = &rows[total.slide.tag], *l = &rows[total.lowest.tag];
+		const struct row *t = &rows[total.step.tag];
+
+		snprintf(label, sizeof(label), "all (%d trace%s)", good, good == 1 ? "" : "s");
+		printf("\n");
+		print_row(label, &total, com, l->lowest_j, t->step_j);
+		if (total.slide.joint >= 0)
+			printf("  largest slide   %.3f m  %s at %.2f s (%s)\n", total.slide.v,
+			    base(s->path), total.slide.t, s->slide_j);
+		printf("  lowest point    %.3f m  %s at %.2f s (%s)\n", total.lowest.v,
+		    base(l->path), total.lowest.t, l->lowest_j);
+		if (total.still > 0)
+			printf("  largest step    %.3f m  %s at %.2f s (%s)\n", total.step.v,
+			    base(t->path), total.step.t, t->step_j);
+		if (com && total.planted_frames > 0)
+			printf("  com near        %.1f%% of %ld frames with a planted foot; %ld "
+			    "frames with none excluded\n",
+			    100.0 * (double)total.com_near / (double)total.planted_frames,
+			    total.planted_frames, total.com_excluded);
+	}
+	free(rows);
+	return status;
+}
