@@ -788,11 +788,12 @@ step_pose(struct pose *p, float t, int s, float dx, float dz)
 	p->spine.lean = -4.0f * (sx * lift1 - sx * lift2) * (1.0f - back);
 	p->hips.bend = 5.0f * lift * back;
 	p->spine.bend = 3.0f * lift * back;
-	p->foot[s].x += dx * ease(s1);
-	p->foot[s].z += dz * ease(s1);
+	/* each foot leaves the floor before it travels and lands before it stops */
+	p->foot[s].x += dx * ease((s1 - 0.12f) / 0.76f);
+	p->foot[s].z += dz * ease((s1 - 0.12f) / 0.76f);
 	p->foot[s].y += 0.06f * lift1;
-	p->foot[o].x += dx * ease(s2);
-	p->foot[o].z += dz * ease(s2);
+	p->foot[o].x += dx * ease((s2 - 0.12f) / 0.76f);
+	p->foot[o].z += dz * ease((s2 - 0.12f) / 0.76f);
 	p->foot[o].y += 0.05f * lift2;
 	/* stepping back the ball lands first; sideways the feet stay nearly flat */
 	if (back > 0.0f) {

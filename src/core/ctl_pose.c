@@ -603,7 +603,8 @@ ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
 /* Below the floor nothing goes: the ankle, the ball and the toe tip of a foot turned by
  * rot (world) with its ankle at target stay at y >= 0 (target is raised). */
 static void
-foot_above_floor(const struct ctl_model *m, int g, const versor rot, vec3 target)
+foot_above_floor(const struct ctl_model *m, int g, const versor rot, const versor toe_lrot,
+    vec3 target)
 {
 	float low = target[1];
 	vec3 b;
@@ -613,9 +614,11 @@ foot_above_floor(const struct ctl_model *m, int g, const versor rot, vec3 target
 		if (target[1] + b[1] < low)
 			low = target[1] + b[1];
 		if (m->toe[g] >= 0) {
+			versor tr;
 			vec3 t;
 
-			qmath_rotate((float *)rot, m->rest_lpos[m->toe[g]], t);
+			qmath_mul((float *)rot, (float *)toe_lrot, tr);
+			qmath_rotate(tr, m->rest_lpos[m->toe[g]], t);
 			if (target[1] + b[1] + t[1] < low)
 				low = target[1] + b[1] + t[1];
 		}
@@ -639,7 +642,8 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 		 * ball when a planted foot is out of the hip's reach; the toes stay flat. */
 		if (s->limb[l].src == LSRC_CLIP) {
 			glm_quat_copy(s->clip_foot_rot[g], job.wrist_ws);
-			foot_above_floor(m, g, job.wrist_ws, target);
+			foot_above_floor(m, g, job.wrist_ws, m->ball[g] >= 0 ?
+			    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
 		} else {
 			float phi = 0.0f;
 

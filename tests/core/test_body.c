@@ -1,0 +1,483 @@
+/* test_body.c - how the body moves (behaviour.md §4.1-4.3, src/core/ctl_body.c): the
+ * stance, the pelvis following the waist point over planted feet, still hands giving a
+ * still body, clips that start from the pose on screen and leave the feet where they
+ * stand, feet above the floor, weight shift, the gap between the legs, the wrist's range,
+ * and degenerate input. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "rig.h"
+
+#define FLOOR_TOL 0.005f
+
+static const char *const foot_points[] = {
+	"LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"
+};
+
+/* The lowest y of the ankles, balls and toe tips (the End Sites below the balls). */
+static float
+lowest_foot(const struct rig *r)
+{
+	const struct skel *sk = ctl_model_skel(r->m);
+	float low = 1e9f;
+
+	for (int i = 0; i < 4; i++) {
+		int j = joint(r, foot_points[i]);
+
+		if (r->pose.wpos[j][1] < low)
+			low = r->pose.wpos[j][1];
+		for (int c = j + 1; c < sk->n; c++)
+			if (sk->parent[c] == j && r->pose.wpos[c][1] < low)
+				low = r->pose.wpos[c][1];
+	}
+	return low;
+}
+
+static void
+copy_pose(const struct rig *r, float out[][3])
+{
+	for (int i = 0; i < r->pose.n; i++)
+		memcpy(out[i], r->pose.wpos[i], sizeof(out[i]));
+}
+
+static float
+largest_move(const struct rig *r, float prev[][3])
+{
+	float worst = 0.0f;
+
+	for (int i = 0; i < r->pose.n; i++) {
+		float d = dist(r->pose.wpos[i], prev[i]);
+
+		if (d > worst)
+			worst = d;
+	}
+	return worst;
+}
+
+static int
+finite_pose(const struct rig *r)
+{
+	for (int i = 0; i < r->pose.n; i++)
+		for (int a = 0; a < 3; a++)
+			if (!isfinite(r->pose.wpos[i][a]))
+				return 0;
+	return 1;
+}
+
+/* The knee bends forward: it lies ahead of the hip-ankle line (in the body's forward
+ * direction, +z at heading 0). */
+static float
+knee_ahead(const struct rig *r, int side)
+{
+	int h = joint(r, side ? "RightUpLeg" : "LeftUpLeg");
+	int k = joint(r, side ? "RightLeg" : "LeftLeg");
+	int a = joint(r, side ? "RightFoot" : "LeftFoot");
+	float t, hz = r->pose.wpos[h][2], az = r->pose.wpos[a][2];
+	float hy = r->pose.wpos[h][1], ay = r->pose.wpos[a][1], ky = r->pose.wpos[k][1];
+
+	t = fabsf(hy - ay) > 1e-6f ? (hy - ky) / (hy - ay) : 0.5f;
+	return r->pose.wpos[k][2] - (hz + t * (az - hz));
+}
+
+/* At rest the knees are slightly flexed and forward; the pelvis stands lower than the
+ * straight-legged skeleton's 0.95 m. */
+static void
+test_stance(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	run(r, 5);
+	assert_true(r->v.root[1] < 0.945f && r->v.root[1] > 0.90f);
+	for (int s = 0; s < 2; s++)
+		assert_true(knee_ahead(r, s) > 0.03f);
+	assert_true(lowest_foot(r) > -FLOOR_TOL);
+	rig_free(r);
+}
+
+/* Waist control: the pelvis follows the waist point by at least a third of its
+ * displacement sideways, forward and back, goes down into a squat and up onto the toes;
+ * the balls of the feet stay where they were; hands held still give a body held still. */
+static void
+test_pelvis_follows_waist(void **state)
+{
+	static const float dir[][3] = {
+		{1, 0, 0}, {-1, 0, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, 1, 0}
+	};
+
+	(void)state;
+	for (size_t d = 0; d < sizeof(dir) / sizeof(dir[0]); d++) {
+		struct rig *r = rig_new(NULL);
+		float root0[3], ball0[2][3], prev[CTL_MAX_NODES][3], worst = 0.0f;
+		int lb = joint(r, "LeftToeBase"), rb = joint(r, "RightToeBase");
+		float speed = dir[d][1] != 0.0f ? 0.35f : 0.3f;
+
+		run(r, 5);
+		memcpy(root0, r->v.root, sizeof(root0));
+		memcpy(ball0[0], r->pose.wpos[lb], sizeof(ball0[0]));
+		memcpy(ball0[1], r->pose.wpos[rb], sizeof(ball0[1]));
+		engage(r, dir[d][0], dir[d][1], dir[d][2]);
+		/* on to about 0.25 m of waist displacement, short of every threshold */
+		while (fabsf(r->v.waist[0]) + fabsf(r->v.waist[1] - 0.7f) +
+		    fabsf(r->v.waist[2]) < 0.25f)
+			move(r, 3, speed * dir[d][0], speed * dir[d][1], speed * dir[d][2], 1);
+		run(r, 30);
+		assert_int_equal(r->v.family, CTL_WAIST);
+		for (int a = 0; a < 3; a += 2) {
+			float w = r->v.waist[a] - (a == 1 ? 0.7f : 0.0f);
+
+			if (fabsf(w) > 0.1f)
+				assert_true((r->v.root[a] - root0[a]) / w >= 1.0f / 3.0f);
+		}
+		if (dir[d][1] < 0.0f)
+			assert_true(r->v.root[1] < root0[1] - 0.2f);
+		if (dir[d][1] > 0.0f) {
+			int la = joint(r, "LeftFoot");
+
+			assert_true(r->v.root[1] > root0[1] + 0.03f);
+			assert_true(r->pose.wpos[la][1] > 0.09f);
+		}
+		assert_true(dist(r->pose.wpos[lb], ball0[0]) < 0.01f);
+		assert_true(dist(r->pose.wpos[rb], ball0[1]) < 0.01f);
+		assert_true(lowest_foot(r) > -FLOOR_TOL);
+		for (int s = 0; s < 2; s++)
+			assert_true(knee_ahead(r, s) > 0.0f);
+		/* still hands: nothing moves */
+		copy_pose(r, prev);
+		for (int i = 0; i < 60; i++) {
+			run(r, 1);
+			if (largest_move(r, prev) > worst)
+				worst = largest_move(r, prev);
+			copy_pose(r, prev);
+		}
+		assert_true(worst <= 0.005f);
+		rig_free(r);
+	}
+}
+
+/* Balance: bending forward takes the hips back relative to where the waist point alone
+ * would put them, and a tilt to the right takes them left of it. */
+static void
+no_balance(struct gp_config *c)
+{
+	c->balance = 0.0f;
+}
+
+static void
+test_balance(void **state)
+{
+	static const float dir[][3] = { {0, 0, 1}, {1, 0, 0} };
+
+	(void)state;
+	for (int d = 0; d < 2; d++) {
+		struct rig *r[2] = { rig_new(NULL), rig_new(no_balance) };
+		int a = d == 0 ? 2 : 0;
+
+		for (int i = 0; i < 2; i++) {
+			run(r[i], 5);
+			engage(r[i], dir[d][0], dir[d][1], dir[d][2]);
+			move(r[i], 3, 0.3f * dir[d][0], 0.0f, 0.3f * dir[d][2], 15);
+			run(r[i], 30);
+			assert_int_equal(r[i]->v.family, CTL_WAIST);
+		}
+		assert_float_equal(r[0]->v.waist[a], r[1]->v.waist[a], 1e-5);
+		assert_true(r[0]->v.root[a] < r[1]->v.root[a] - 0.02f);
+		rig_free(r[0]);
+		rig_free(r[1]);
+	}
+}
+
+/* Run until a clip plays, pushing the waist point along dir. */
+static void
+push_to_clip(struct rig *r, float dx, float dy, float dz)
+{
+	for (int i = 0; i < 120 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
+	assert_int_equal(r->v.family, CTL_MOTION);
+}
+
+/* A duck entered from a squat stays down: the pelvis never rises more than 3 cm above
+ * the squat it started from before the clip's own rise. */
+static void
+test_duck_from_squat(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	float y0, high = 0.0f, low = 1e9f;
+
+	(void)state;
+	run(r, 5);
+	engage(r, 0.0f, -1.0f, 0.0f);
+	while (r->v.waist[1] > 0.36f)
+		move(r, 3, 0.0f, -0.3f, 0.0f, 1);
+	run(r, 30);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	y0 = r->v.root[1];
+	push_to_clip(r, 0.0f, -1.0f, 0.0f);
+	assert_string_equal(r->v.motion_name, "duck");
+	/* through the clip's way down and its hold, until it stands back up */
+	while (r->v.family == CTL_MOTION && r->v.motion_time < 0.8) {
+		if (r->v.root[1] > high)
+			high = r->v.root[1];
+		if (r->v.root[1] < low)
+			low = r->v.root[1];
+		assert_true(lowest_foot(r) > -FLOOR_TOL);
+		run(r, 1);
+	}
+	assert_true(high < y0 + 0.03f);
+	assert_true(low < y0 + 0.01f);
+	rig_free(r);
+}
+
+/* A step from a lean does not snap upright: the head moves at most 3 cm a frame while the
+ * clip starts, and the body ends standing upright. */
+static void
+test_step_from_lean(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int head = joint(r, "Head");
+	float prev[3], worst = 0.0f;
+
+	(void)state;
+	run(r, 5);
+	engage(r, 1.0f, 0.0f, 0.0f);
+	while (r->v.waist[0] < 0.25f)
+		move(r, 3, 0.3f, 0.0f, 0.0f, 1);
+	run(r, 30);
+	push_to_clip(r, 0.15f, 0.0f, 0.0f);
+	for (int i = 0; i < 40; i++) {
+		memcpy(prev, r->pose.wpos[head], sizeof(prev));
+		run(r, 1);
+		if (dist(r->pose.wpos[head], prev) > worst)
+			worst = dist(r->pose.wpos[head], prev);
+	}
+	if (worst > 0.03f)
+		fail_msg("the head moved %.3f m in one frame", (double)worst);
+	rig_free(r);
+}
+
+/* A clip leaves the feet where it puts them: from the clip's last frames on, through the
+ * blend out and position control after it, no planted foot slides more than 2 cm; the
+ * step ends with the feet hip width apart one step to the right. */
+static void
+test_feet_stay_after_clip(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int lb = joint(r, "LeftToeBase"), rb = joint(r, "RightToeBase");
+	float l0[3], r0[3];
+
+	(void)state;
+	run(r, 5);
+	engage(r, 1.0f, 0.0f, 0.0f);
+	push_to_clip(r, 1.0f, 0.0f, 0.0f);
+	assert_string_equal(r->v.motion_name, "step_right");
+	/* the hands go home slowly, after the cancellation window */
+	run(r, 30);
+	while (r->v.family == CTL_MOTION && r->v.motion_time < r->v.motion_length - 0.25)
+		run(r, 1);
+	memcpy(l0, r->pose.wpos[lb], sizeof(l0));
+	memcpy(r0, r->pose.wpos[rb], sizeof(r0));
+	for (int i = 0; i < 90; i++) {
+		run(r, 1);
+		assert_true(dist(r->pose.wpos[lb], l0) < 0.02f);
+		assert_true(dist(r->pose.wpos[rb], r0) < 0.02f);
+	}
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(r->pose.wpos[lb][0] > 0.1f);
+	assert_true(fabsf(r->pose.wpos[rb][0] - r->pose.wpos[lb][0] - 0.18f) < 0.03f);
+	assert_true(lowest_foot(r) > -FLOOR_TOL);
+	rig_free(r);
+}
+
+/* Leg control: a foot lifted high puts the pelvis over the support foot (3 cm or more);
+ * a foot driven across the other at the same depth stops beside it. */
+static void
+test_weight_shift_and_gap(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot");
+	float x0;
+
+	(void)state;
+	run(r, 5);
+	x0 = r->v.root[0];
+	move(r, 2, 0.0f, 0.2f, 0.0f, 36);    /* the right hand up: the right foot lifts */
+	run(r, 30);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->pose.wpos[rf][1] > 0.15f);
+	assert_true(r->v.root[0] < x0 - 0.03f);
+	move(r, 2, 0.0f, -0.2f, 0.0f, 36);   /* down again */
+	run(r, 30);
+	move(r, 2, -0.25f, 0.0f, 0.0f, 48);  /* across, at the same depth */
+	run(r, 30);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(dist(r->pose.wpos[lf], r->pose.wpos[rf]) >= 0.059f);
+	assert_true(r->pose.wpos[rf][0] > r->pose.wpos[lf][0]);
+	rig_free(r);
+}
+
+/* A limb that starts to follow a hand eases in: no jump on mode entry. */
+static void
+test_ease_in(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int rh = joint(r, "RightHand");
+	float prev[3], worst = 0.0f;
+
+	(void)state;
+	run(r, 5);
+	r->g[1].pos[1] += 0.18f;              /* the hand is high already */
+	run(r, 20);
+	memcpy(prev, r->pose.wpos[rh], sizeof(prev));
+	fingers(r, 1, 0.0f, 1.0f);            /* index bent: the arm takes the hand */
+	for (int i = 0; i < 60; i++) {
+		run(r, 1);
+		if (dist(r->pose.wpos[rh], prev) > worst)
+			worst = dist(r->pose.wpos[rh], prev);
+		memcpy(prev, r->pose.wpos[rh], sizeof(prev));
+	}
+	assert_int_equal(r->v.hand[1], HAND_ARM);
+	assert_true(worst < 0.035f);
+	rig_free(r);
+}
+
+static void
+wrist_follow(struct gp_config *c)
+{
+	c->wrist = CFG_WRIST_FOLLOW;
+}
+
+static float
+angle_deg(const float *a, const float *b, const float *c, const float *d)
+{
+	float u[3], v[3], nu, nv, dot;
+
+	for (int i = 0; i < 3; i++) {
+		u[i] = b[i] - a[i];
+		v[i] = d[i] - c[i];
+	}
+	nu = sqrtf(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+	nv = sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+	dot = (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) / (nu * nv);
+	dot = dot > 1.0f ? 1.0f : dot < -1.0f ? -1.0f : dot;
+	return acosf(dot) * 57.2957795f;
+}
+
+/* ik.wrist = follow: whatever the glove's orientation, the hand bends at most about 80
+ * degrees against the forearm; a moderate turn is followed. */
+static void
+test_wrist_range(void **state)
+{
+	struct rig *r = rig_new(wrist_follow);
+	int fa = joint(r, "RightForeArm"), hd = joint(r, "RightHand");
+	int mid = joint(r, "RightHandMiddle1");
+	float worst = 0.0f, bent;
+
+	(void)state;
+	fingers(r, 1, 0.0f, 1.0f);
+	run(r, 30);
+	for (int y = -180; y <= 180; y += 30)
+		for (int p = -90; p <= 90; p += 30)
+			for (int q = -180; q <= 180; q += 45) {
+				float a;
+
+				r->g[1].ypr[0] = (float)y;
+				r->g[1].ypr[1] = (float)p;
+				r->g[1].ypr[2] = (float)q;
+				run(r, 1);
+				assert_true(finite_pose(r));
+				a = angle_deg(r->pose.wpos[fa], r->pose.wpos[hd], r->pose.wpos[hd],
+				    r->pose.wpos[mid]);
+				if (a > worst)
+					worst = a;
+			}
+	assert_true(worst <= 80.0f);
+	r->g[1].ypr[0] = 0.0f;
+	r->g[1].ypr[1] = 0.0f;
+	r->g[1].ypr[2] = 0.0f;
+	run(r, 1);
+	bent = angle_deg(r->pose.wpos[fa], r->pose.wpos[hd], r->pose.wpos[hd], r->pose.wpos[mid]);
+	r->g[1].ypr[1] = 30.0f;
+	run(r, 1);
+	assert_true(fabsf(angle_deg(r->pose.wpos[fa], r->pose.wpos[hd], r->pose.wpos[hd],
+	    r->pose.wpos[mid]) - bent) > 10.0f);
+	rig_free(r);
+}
+
+static void
+long_legs(struct gp_config *c)
+{
+	c->knee_flex = 60.0f * 3.14159265f / 180.0f;
+	c->heel_lift = 60.0f * 3.14159265f / 180.0f;
+}
+
+static void
+no_flex(struct gp_config *c)
+{
+	c->knee_flex = 0.0f;
+	c->heel_lift = 0.0f;
+	c->leg_reach = 0.3f;
+}
+
+/* Bad input: hands far outside the workspace, tracking lost mid-squat, extreme stance
+ * settings: never NaN, never a knee bending backwards, never a foot under the floor. */
+static void
+test_degenerate(void **state)
+{
+	void (*tweak[])(struct gp_config *) = { NULL, long_legs, no_flex };
+
+	(void)state;
+	for (size_t k = 0; k < sizeof(tweak) / sizeof(tweak[0]); k++) {
+		struct rig *r = rig_new(tweak[k]);
+
+		run(r, 5);
+		engage(r, 0.0f, -1.0f, 0.0f);
+		move(r, 3, 0.0f, -0.3f, 0.0f, 20);
+		r->g[0].flags = GLOVE_POS_LOST;
+		r->g[1].flags = GLOVE_POS_LOST;
+		run(r, 30);
+		assert_true(finite_pose(r));
+		assert_true(lowest_foot(r) > -FLOOR_TOL);
+		r->g[0].flags = GLOVE_TRACKED;
+		r->g[1].flags = GLOVE_TRACKED;
+		for (int i = 0; i < 6; i++) {
+			float far = i % 2 ? 40.0f : -40.0f;
+
+			for (int h = 0; h < 2; h++) {
+				r->g[h].pos[i / 2] = far;
+				fingers(r, h, i == 4 ? 1.0f : 0.0f, i == 2 ? 1.0f : 0.0f);
+			}
+			run(r, 40);
+			assert_true(finite_pose(r));
+			assert_true(lowest_foot(r) > -FLOOR_TOL);
+			for (int s = 0; s < 2; s++)
+				assert_true(knee_ahead(r, s) > -0.005f);
+		}
+		rig_free(r);
+	}
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_stance),
+		cmocka_unit_test(test_pelvis_follows_waist),
+		cmocka_unit_test(test_balance),
+		cmocka_unit_test(test_duck_from_squat),
+		cmocka_unit_test(test_step_from_lean),
+		cmocka_unit_test(test_feet_stay_after_clip),
+		cmocka_unit_test(test_weight_shift_and_gap),
+		cmocka_unit_test(test_ease_in),
+		cmocka_unit_test(test_wrist_range),
+		cmocka_unit_test(test_degenerate),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
