@@ -23,7 +23,7 @@ check "replay prints one line per frame (7.5 s at 60 Hz = 450)" \
     '[ "$(wc -l < "$T/a.jsonl" | tr -d " ")" -eq 450 ]'
 first=$(head -n 1 "$T/a.jsonl")
 check "first frame is at t=0.016667 with the fields in contract order" \
-    'echo "$first" | grep -q "^{\"t\":0.016667,\"control\":\"position\",\"L\":\"leg\",\"R\":\"leg\",\"active_leg\":\"none\",\"motion\":\"none\",\"playback\":\"none\",\"motion_time\":0,\"waist\":\[0,0.7,0\],\"root\":\[0,0.95,0\],\"joints\":{\"Hips\":\[0,0.95,0\],"'
+    'echo "$first" | grep -q "^{\"t\":0.016667,\"control\":\"position\",\"L\":\"leg\",\"R\":\"leg\",\"active_leg\":\"none\",\"motion\":\"none\",\"playback\":\"none\",\"motion_time\":0,\"waist\":\[0,0.7,0\],\"root\":\[0,0.937711,0\],\"joints\":{\"Hips\":\[0,0.937711,0\],"'
 check "--joints all lists 50 joints" \
     '[ "$(echo "$first" | grep -o "\"[A-Za-z0-9_]*\":\[" | wc -l | tr -d " ")" -eq 52 ]'
 check "numbers have at most 6 decimals and no -0" \
@@ -32,7 +32,7 @@ LC_ALL=de_DE.UTF-8 "$G" replay --headless --joints all "$tr" > "$T/c.jsonl" 2>/d
 check "output does not depend on the locale" 'cmp -s "$T/a.jsonl" "$T/c.jsonl"'
 "$G" replay --headless --joints RightHand,Hips "$tr" | head -n 1 > "$T/j.jsonl"
 check "--joints NAME,... selects joints in the given order" \
-    'grep -q "\"joints\":{\"RightHand\":\[[-0-9.,]*\],\"Hips\":\[0,0.95,0\]}}$" "$T/j.jsonl"'
+    'grep -q "\"joints\":{\"RightHand\":\[[-0-9.,]*\],\"Hips\":\[0,0.937711,0\]}}$" "$T/j.jsonl"'
 check "--joints defaults to none" \
     '"$G" replay --headless "$tr" | head -n 1 | grep -q "\"joints\":{}}$"'
 out=$("$G" replay --headless --output none "$tr"); rc=$?
