@@ -59,6 +59,8 @@ struct gp_config {
 	float release_still_speed;     /* m/s: a hand slower than this counts as still */
 	float release_hold;            /* s: a release condition must hold this long */
 	float cancel_radius;           /* m */
+	float hold_margin;             /* m: a cyclic clip repeats while its condition holds
+	                                * within this of its threshold */
 	float blend_time;              /* s: clip blend in/out */
 	float leg_window;              /* s: displacement window for the one-leg rule */
 	float leg_hysteresis;          /* m: the other leg must lead by this much to take over */

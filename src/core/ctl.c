@@ -494,7 +494,10 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 {
 	const struct cfg_motion *row = &m->cfg.motion[s->motion];
 	const struct clip *c = &m->clip[s->motion];
-	int cond = ctl_motion_margin(row, s->waist) > 0.0f;
+	/* A cyclic clip goes on while the waist point stays within motion.hold_margin of
+	 * its threshold (hysteresis): a hand drifting a few centimetres back does not stop a
+	 * walk, only coming back does. */
+	int cond = ctl_motion_margin(row, s->waist) > (row->cyclic ? -m->cfg.hold_margin : 0.0f);
 	int near = glm_vec3_distance(s->waist, s->gesture_start) <= m->cfg.cancel_radius;
 	int ev;
 

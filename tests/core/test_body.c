@@ -348,6 +348,45 @@ test_ease_in(void **state)
 }
 
 static void
+no_margin(struct gp_config *c)
+{
+	c->hold_margin = 0.0f;
+}
+
+/* motion.hold_margin: hands drifting 3 cm back and forth while walking do not stop the
+ * walk (without the margin they do); bringing them home does. */
+static void
+test_walk_hysteresis(void **state)
+{
+	struct rig *r[2] = { rig_new(NULL), rig_new(no_margin) };
+	int walked[2] = {0, 0};
+
+	(void)state;
+	for (int i = 0; i < 2; i++) {
+		run(r[i], 5);
+		engage(r[i], 0.0f, 0.0f, 1.0f);
+		push_to_clip(r[i], 0.0f, 0.0f, 1.0f);
+		assert_string_equal(r[i]->v.motion_name, "walk");
+		while (r[i]->v.waist[2] < 0.34f)
+			move(r[i], 3, 0.0f, 0.0f, 0.2f, 1);
+		for (int k = 0; k < 8; k++) {
+			move(r[i], 3, 0.0f, 0.0f, -0.12f, 15);   /* 3 cm back */
+			move(r[i], 3, 0.0f, 0.0f, 0.12f, 15);    /* and forward */
+			walked[i] += r[i]->v.family == CTL_MOTION;
+		}
+	}
+	assert_int_equal(walked[0], 8);
+	assert_true(walked[1] < 8);
+	/* home: the walk ends within a cycle and a blend */
+	while (r[0]->v.waist[2] > 0.0f)
+		move(r[0], 3, 0.0f, 0.0f, -0.3f, 1);
+	run(r[0], 90);
+	assert_int_equal(r[0]->v.family, CTL_POSITION);
+	rig_free(r[0]);
+	rig_free(r[1]);
+}
+
+static void
 wrist_follow(struct gp_config *c)
 {
 	c->wrist = CFG_WRIST_FOLLOW;
@@ -475,6 +514,7 @@ main(void)
 		cmocka_unit_test(test_feet_stay_after_clip),
 		cmocka_unit_test(test_weight_shift_and_gap),
 		cmocka_unit_test(test_ease_in),
+		cmocka_unit_test(test_walk_hysteresis),
 		cmocka_unit_test(test_wrist_range),
 		cmocka_unit_test(test_degenerate),
 	};
