@@ -90,6 +90,12 @@ static const struct keydef keys[] = {
 	{ "ik.wrist", K_ENUM, 0, 0, OFF(wrist), 0, 0, "", wrist_names },
 	{ "ik.arm_soften", K_NUM, 1, 0, OFF(arm_soften), 0, 1, "", NULL },
 	{ "ik.leg_soften", K_NUM, 1, 0, OFF(leg_soften), 0, 1, "", NULL },
+	{ "ik.foot", K_ENUM, 0, 0, OFF(foot), 0, 0, "", wrist_names },
+	{ "ik.ankle_dorsiflexion", K_ANGLE, 0, 0, OFF(ankle_limit[0]), 0, 90, "degrees", NULL },
+	{ "ik.ankle_plantarflexion", K_ANGLE, 0, 0, OFF(ankle_limit[1]), 0, 90, "degrees",
+	    NULL },
+	{ "ik.ankle_inversion", K_ANGLE, 0, 0, OFF(ankle_limit[2]), 0, 90, "degrees", NULL },
+	{ "ik.ankle_eversion", K_ANGLE, 0, 0, OFF(ankle_limit[3]), 0, 90, "degrees", NULL },
 	{ "ik.wrist_flex", K_ANGLE, 0, 0, OFF(wrist_flex), 0, 180, "degrees", NULL },
 	{ "ik.wrist_side", K_ANGLE, 0, 0, OFF(wrist_side), 0, 180, "degrees", NULL },
 	{ "body.knee_flex", K_ANGLE, 0, 0, OFF(knee_flex), 0, 60, "degrees", NULL },
@@ -238,6 +244,11 @@ config_defaults(struct gp_config *c)
 	c->leg_reach = 0.995f;
 	c->arm_soften = 0.97f;
 	c->leg_soften = 0.995f;
+	c->foot = CFG_WRIST_ZERO;
+	c->ankle_limit[0] = (float)(20 * DEG);
+	c->ankle_limit[1] = (float)(50 * DEG);
+	c->ankle_limit[2] = (float)(35 * DEG);
+	c->ankle_limit[3] = (float)(15 * DEG);
 	c->wrist_flex = (float)(70 * DEG);
 	c->wrist_side = (float)(25 * DEG);
 	c->knee_flex = (float)(20 * DEG);

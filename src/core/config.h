@@ -65,6 +65,9 @@ struct gp_config {
 	float leg_window;              /* s: displacement window for the one-leg rule */
 	float leg_hysteresis;          /* m: the other leg must lead by this much to take over */
 	int wrist;                     /* enum cfg_wrist */
+	int foot;                      /* enum cfg_wrist: a driven foot follows the glove */
+	float ankle_limit[4];          /* radians: dorsiflexion, plantar flexion, inversion,
+	                                * eversion, with ik.foot = follow */
 	/* the waist posture: q_i of each key posture (body frame, metres, index as
 	 * CFG_POSTURES); bit k of posture_set says posture_at[k] was given, otherwise q_k
 	 * follows the rest waist point (config_posture_at) */

@@ -627,6 +627,28 @@ foot_above_floor(const struct ctl_model *m, int g, const versor rot, const verso
 		target[1] -= low;
 }
 
+/* ik.foot = follow: a foot a hand drives takes the glove's pitch and roll (its yaw stays
+ * the body's heading), within the ankle's range: pitch from dorsiflexion (toes up) to
+ * plantar flexion (toes down), roll from inversion (sole inward) to eversion.  A positive
+ * roll lifts the foot's +x edge, the outer edge of the right foot and the inner edge of
+ * the left, so the limits swap sides. */
+static void
+foot_follow(const struct ctl_model *m, const struct ctl_state *s, const struct map_body *body,
+    int g, versor out)
+{
+	const float *lim = m->cfg.ankle_limit, *ypr = s->ypr[s->limb[LIMB_LEFT_LEG + g].hand];
+	float pitch = ypr[1], roll = ypr[2];
+	float rmin = g == 1 ? -lim[2] : -lim[3], rmax = g == 1 ? lim[3] : lim[2];
+	versor q;
+
+	pitch = pitch < -lim[0] ? -lim[0] : pitch > lim[1] ? lim[1] : pitch;
+	roll = roll < rmin ? rmin : roll > rmax ? rmax : roll;
+	glm_quatv(out, pitch, (vec3){1.0f, 0.0f, 0.0f});
+	glm_quatv(q, roll, (vec3){0.0f, 0.0f, 1.0f});
+	glm_quat_mul(out, q, out);
+	glm_quat_mul((float *)body->rot, out, out);
+}
+
 static void
 limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const struct map_body *body, int l, vec3 target, struct ik_result *r)
@@ -644,6 +666,12 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			glm_quat_copy(s->clip_foot_rot[g], job.wrist_ws);
 			foot_above_floor(m, g, job.wrist_ws, m->ball[g] >= 0 ?
 			    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
+		} else if (s->limb[l].src == LSRC_HAND && m->cfg.foot == CFG_WRIST_FOLLOW) {
+			foot_follow(m, s, body, g, job.wrist_ws);
+			if (m->ball[g] >= 0)
+				glm_quat_identity(p->lrot[m->ball[g]]);
+			foot_above_floor(m, g, job.wrist_ws, (versor){0.0f, 0.0f, 0.0f, 1.0f},
+			    target);
 		} else {
 			float phi = 0.0f;
 

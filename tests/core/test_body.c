@@ -16,6 +16,7 @@
 #include "rig.h"
 
 #define FLOOR_TOL 0.005f
+#define DEG (3.14159265f / 180.0f)
 
 static const char *const foot_points[] = {
 	"LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"
@@ -416,7 +417,8 @@ test_wrist_range(void **state)
 	struct rig *r = rig_new(wrist_follow);
 	int fa = joint(r, "RightForeArm"), hd = joint(r, "RightHand");
 	int mid = joint(r, "RightHandMiddle1");
-	float worst = 0.0f, bent;
+	int idx = joint(r, "RightHandIndex1"), pin = joint(r, "RightHandPinky1");
+	float worst = 0.0f, bent, h0[3], m0[3];
 
 	(void)state;
 	fingers(r, 1, 0.0f, 1.0f);
@@ -426,9 +428,9 @@ test_wrist_range(void **state)
 			for (int q = -180; q <= 180; q += 45) {
 				float a;
 
-				r->g[1].ypr[0] = (float)y;
-				r->g[1].ypr[1] = (float)p;
-				r->g[1].ypr[2] = (float)q;
+				r->g[1].ypr[0] = (float)y * DEG;
+				r->g[1].ypr[1] = (float)p * DEG;
+				r->g[1].ypr[2] = (float)q * DEG;
 				run(r, 1);
 				assert_true(finite_pose(r));
 				a = angle_deg(r->pose.wpos[fa], r->pose.wpos[hd], r->pose.wpos[hd],
@@ -437,16 +439,64 @@ test_wrist_range(void **state)
 					worst = a;
 			}
 	assert_true(worst <= 80.0f);
-	r->g[1].ypr[0] = 0.0f;
-	r->g[1].ypr[1] = 0.0f;
-	r->g[1].ypr[2] = 0.0f;
+	/* a moderate turn is followed: 30 degrees of yaw turns the hand (its knuckle line,
+	 * index to little finger) by more than 20 degrees, twist included */
+	memset(r->g[1].ypr, 0, sizeof(r->g[1].ypr));
 	run(r, 1);
-	bent = angle_deg(r->pose.wpos[fa], r->pose.wpos[hd], r->pose.wpos[hd], r->pose.wpos[mid]);
-	r->g[1].ypr[1] = 30.0f;
+	memcpy(h0, r->pose.wpos[idx], sizeof(h0));
+	memcpy(m0, r->pose.wpos[pin], sizeof(m0));
+	r->g[1].ypr[0] = 30.0f * DEG;
 	run(r, 1);
-	assert_true(fabsf(angle_deg(r->pose.wpos[fa], r->pose.wpos[hd], r->pose.wpos[hd],
-	    r->pose.wpos[mid]) - bent) > 10.0f);
+	bent = angle_deg(h0, m0, r->pose.wpos[idx], r->pose.wpos[pin]);
+	if (!(bent > 20.0f))
+		fail_msg("a 30 degree yaw turned the hand by %.1f degrees", (double)bent);
 	rig_free(r);
+}
+
+static void
+foot_follow(struct gp_config *c)
+{
+	c->foot = CFG_WRIST_FOLLOW;
+}
+
+/* The angle (degrees) a foot is turned from flat, about the lateral axis: + toes down. */
+static float
+foot_pitch(const struct rig *r, int side)
+{
+	const float *a = r->pose.wpos[joint(r, side ? "RightFoot" : "LeftFoot")];
+	const float *b = r->pose.wpos[joint(r, side ? "RightToeBase" : "LeftToeBase")];
+	float flat = atan2f(0.05f, 0.13f);  /* the rest foot's ball sits 5 cm under the ankle */
+
+	return (atan2f(a[1] - b[1], b[2] - a[2]) - flat) / DEG;
+}
+
+/* ik.foot = follow: a lifted foot takes the glove's pitch within the ankle's range
+ * (20 degrees up, 50 down); by default it stays flat; a planted foot stays flat. */
+static void
+test_foot_follow(void **state)
+{
+	struct rig *r[2] = { rig_new(NULL), rig_new(foot_follow) };
+
+	(void)state;
+	for (int i = 0; i < 2; i++) {
+		run(r[i], 5);
+		move(r[i], 2, 0.0f, 0.2f, 0.0f, 30);  /* the right foot up */
+		r[i]->g[1].ypr[1] = 30.0f * DEG;
+		run(r[i], 30);
+		assert_int_equal(r[i]->v.active_leg, 1);
+	}
+	assert_float_equal(foot_pitch(r[0], 1), 0.0f, 2.0f);
+	assert_float_equal(foot_pitch(r[1], 1), 30.0f, 2.0f);
+	assert_float_equal(foot_pitch(r[1], 0), 0.0f, 2.0f);
+	r[1]->g[1].ypr[1] = 80.0f * DEG;
+	run(r[1], 5);
+	assert_float_equal(foot_pitch(r[1], 1), 50.0f, 2.0f);
+	r[1]->g[1].ypr[1] = -80.0f * DEG;
+	run(r[1], 5);
+	assert_float_equal(foot_pitch(r[1], 1), -20.0f, 2.0f);
+	assert_true(lowest_foot(r[1]) > -FLOOR_TOL);
+	rig_free(r[0]);
+	rig_free(r[1]);
 }
 
 static void
@@ -516,6 +566,7 @@ main(void)
 		cmocka_unit_test(test_ease_in),
 		cmocka_unit_test(test_walk_hysteresis),
 		cmocka_unit_test(test_wrist_range),
+		cmocka_unit_test(test_foot_follow),
 		cmocka_unit_test(test_degenerate),
 	};
 

@@ -268,7 +268,7 @@ test_key_list(void **state)
 static void
 test_man_page_lists_keys(void **state)
 {
-	static char page[65536];
+	static char page[262144];
 	FILE *f = fopen("man/glovepup.conf.5", "r");
 	size_t n;
 
