@@ -443,8 +443,6 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	 * faces. */
 	glm_quat_mul(s->body.rot, (float *)c->yaw0, face);
 	clip_cursor_init(&s->cur, c, s->prev_root, face);
-	memcpy(s->entry_rot, s->prev_rot, sizeof(s->entry_rot));
-	glm_vec3_copy(s->prev_root, s->entry_root);
 	entry_offsets(m, s, row);
 	glm_vec3_copy(s->waist, s->entry_waist);
 	s->entry_wamt = s->wamt;

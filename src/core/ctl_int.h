@@ -106,7 +106,6 @@ struct ctl_state {
 	int left_start;                      /* the waist point has been farther than
 	                                      * motion.cancel_radius from gesture_start since
 	                                      * the clip began: only then can it come back */
-	versor entry_rot[CTL_MAX_NODES];     /* the pose when the clip started */
 	versor entry_off[CTL_MAX_NODES];     /* that pose relative to the clip's first frame,
 	                                      * per node (entry = off * clip(0)); it fades
 	                                      * over entry_fade (inertialization) */
@@ -119,7 +118,6 @@ struct ctl_state {
 	float hold_off;                      /* height offset left at hold_t, fading after */
 	vec3 clip_foot[2];                   /* the clip's own ankles this frame (world) */
 	versor clip_foot_rot[2];             /* and their world rotations */
-	vec3 entry_root;
 	vec3 entry_waist;
 	float entry_wamt;
 	int last_motion, last_end;           /* for the reasons: 1 done, 2 cancelled */
