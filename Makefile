@@ -19,11 +19,19 @@ BINDIR     ?= $(PREFIX)/bin
 DATADIR    ?= $(PREFIX)/share
 MANDIR     ?= $(DATADIR)/man
 PKGDATADIR  = $(DATADIR)/glovepup
-UDEVDIR    ?= $(PREFIX)/lib/udev/rules.d
 
 CC         ?= cc
 CLANG      ?= clang
 PKG_CONFIG ?= pkg-config
+
+# udev reads rules only from /etc, /run and /usr/lib (or /lib) udev/rules.d, never from
+# under a PREFIX such as /usr/local, so the rule's directory does not follow PREFIX: it is
+# udev's own (udev.pc's udevdir) when installed, else /usr/lib/udev/rules.d for a system
+# install (PREFIX=/usr) and /etc/udev/rules.d, the administrator's, for a local one.
+# Recursive, so that only install and uninstall ask pkg-config.
+UDEV_PC     = $(shell $(PKG_CONFIG) --variable=udevdir udev 2>/dev/null)
+UDEVDIR    ?= $(if $(UDEV_PC),$(UDEV_PC)/rules.d,$(if $(filter /usr /usr/,$(PREFIX)),/usr/lib/udev/rules.d,/etc/udev/rules.d))
+UDEV_RULE   = 70-glovepup-p5.rules
 INSTALL    ?= install
 CFLAGS     ?= -O2 -g
 LDFLAGS    ?=
@@ -105,7 +113,7 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install uninstall clean motions long-trace lint-man flags
+.PHONY: all check demo bench fuzz install install-udev uninstall clean motions long-trace lint-man flags
 all: glovepup
 
 # --- flags stamp -------------------------------------------------------------------
@@ -246,17 +254,45 @@ install: $(B)/glovepup
 	  (cd data && find . -type d) | while read d; do $(INSTALL) -d $(DESTDIR)$(PKGDATADIR)/$$d; done; \
 	  (cd data && find . -type f) | while read f; do $(INSTALL) -m 644 data/$$f $(DESTDIR)$(PKGDATADIR)/$$f; done; \
 	fi
-	if [ -f udev/70-glovepup-p5.rules ]; then \
-	  $(INSTALL) -d $(DESTDIR)$(UDEVDIR); \
-	  $(INSTALL) -m 644 udev/70-glovepup-p5.rules $(DESTDIR)$(UDEVDIR)/; fi
+	@$(MAKE) --no-print-directory GP_DEPS_TRIED=1 install-udev
 
 endif
+
+# The udev rule, apart from the build so that it needs no libraries (tests/cli/udev.sh
+# runs it).  A real install (root, no DESTDIR) reloads udev and re-triggers a plugged-in
+# P5, so it works without a replug; a packager's (DESTDIR) leaves that to the package.
+# Without root a local install cannot write udev's directory: it says what root must run.
+UDEV_TRIGGER = udevadm trigger --subsystem-match=usb --attr-match=idVendor=0d7f
+install-udev:
+	@d='$(DESTDIR)$(UDEVDIR)'; \
+	if [ -z '$(DESTDIR)' ] && [ "$$(id -u)" != 0 ] && \
+	   ! { mkdir -p "$$d" 2>/dev/null && [ -w "$$d" ]; }; then \
+	  echo "install-udev: not root, so udev/$(UDEV_RULE) is not installed; as root run:"; \
+	  echo "  $(INSTALL) -D -m 644 udev/$(UDEV_RULE) $(UDEVDIR)/$(UDEV_RULE)"; \
+	  echo "  udevadm control --reload-rules && $(UDEV_TRIGGER)"; \
+	  exit 0; \
+	fi; \
+	echo "$(INSTALL) -D -m 644 udev/$(UDEV_RULE) $$d/$(UDEV_RULE)"; \
+	$(INSTALL) -D -m 644 udev/$(UDEV_RULE) "$$d/$(UDEV_RULE)" || exit 1; \
+	if [ -n '$(DESTDIR)' ]; then exit 0; fi; \
+	if [ "$$(id -u)" != 0 ]; then \
+	  echo "install-udev: not root, so udev was not told; as root run:"; \
+	  echo "  udevadm control --reload-rules && $(UDEV_TRIGGER)"; \
+	  exit 0; \
+	fi; \
+	if ! command -v udevadm >/dev/null 2>&1; then \
+	  echo "install-udev: no udevadm here, so udev was not told; replug the glove's tower"; \
+	  exit 0; \
+	fi; \
+	echo "install-udev: reloading udev's rules and re-triggering plugged-in P5 gloves"; \
+	udevadm control --reload-rules && $(UDEV_TRIGGER) || \
+	  echo "install-udev: udevadm failed (is udev running?); replug the glove's tower instead"
 
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/glovepup
 	for m in $(wildcard man/*.[1-9]); do s=$${m##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; done
 	rm -rf $(DESTDIR)$(PKGDATADIR)
-	rm -f $(DESTDIR)$(UDEVDIR)/70-glovepup-p5.rules
+	rm -f $(DESTDIR)$(UDEVDIR)/$(UDEV_RULE)
 
 clean:
 	rm -rf build glovepup glovepup.tmp

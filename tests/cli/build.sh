@@ -15,6 +15,13 @@ unset MAKEFLAGS MFLAGS MAKELEVEL
 desc="make install DESTDIR puts the program and man page under DESTDIR/PREFIX"
 t sh -c "make -s -C '$top' install DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	[ -x '$dest/opt/gp/bin/glovepup' ] && [ -f '$dest/opt/gp/share/man/man1/glovepup.1' ]"
+# udev never reads rules under a PREFIX: udev.pc's directory, else /etc's (tests/cli/udev.sh)
+udevdir=$(pkg-config --variable=udevdir udev 2>/dev/null)
+udevdir=${udevdir:+$udevdir/rules.d}
+rule=$dest${udevdir:-/etc/udev/rules.d}/70-glovepup-p5.rules
+desc="make install DESTDIR puts the udev rule in udev's directory, not under PREFIX"
+t sh -c "[ -f '$rule' ] && [ ! -e '$dest/opt/gp/lib/udev' ]"
 desc="make uninstall removes what install put there"
 t sh -c "make -s -C '$top' uninstall DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
-	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ]"
+	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ] &&
+	[ ! -e '$rule' ]"
