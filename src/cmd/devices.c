@@ -1,6 +1,6 @@
 /* devices.c - `glovepup devices`: list the P5 gloves hidapi-libusb finds (path, interface,
  * firmware, glove type, the side the configuration gives it) and explain why a glove might
- * not be seen or opened. */
+ * not be seen or opened, down to whether udev has glovepup's rule. */
 #include <dirent.h>
 #include <getopt.h>
 #include <stdio.h>
@@ -9,6 +9,7 @@
 
 #include "cmd/cmd.h"
 #include "core/config.h"
+#include "core/paths.h"
 #include "input/p5_decode.h"
 #include "input/p5_transport.h"
 
@@ -142,6 +143,14 @@ probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd
 	return 0;
 }
 
+/* The only directories udev reads rules from (udev(7)); /lib is /usr/lib on a merged-/usr
+ * system but not on every one.  A rule under /usr/local is never read. */
+#define UDEV_RULE "70-glovepup-p5.rules"
+static const char *const udev_dirs[] = {
+	"/etc/udev/rules.d", "/run/udev/rules.d", "/usr/lib/udev/rules.d", "/lib/udev/rules.d"
+};
+#define UDEV_NDIRS (int)(sizeof(udev_dirs) / sizeof(udev_dirs[0]))
+
 static void
 explain_missing(const struct sysfs_p5 *sys, int nsys)
 {
@@ -153,18 +162,71 @@ explain_missing(const struct sysfs_p5 *sys, int nsys)
 	}
 	printf("The kernel ignores the P5 (it is on the HID ignore list), so it never has a\n"
 	    "/dev/hidraw node: glovepup opens it through libusb, at /dev/bus/usb/BUS/DEV.\n"
-	    "Plug the glove into its tower and the tower into USB; without root, install the\n"
-	    "udev rule 70-glovepup-p5.rules (make install does) and replug (see glovepup(1)).\n");
+	    "Plug the glove into its tower and the tower into USB; without root, udev must\n"
+	    "have the rule " UDEV_RULE " (see UDEV in glovepup(1)).\n");
 }
 
+/* The installed rule's path in buf, or 0 when no udev directory has it. */
+static int
+udev_rule_find(char *buf, size_t n)
+{
+	for (int i = 0; i < UDEV_NDIRS; i++) {
+		snprintf(buf, n, "%s/%s", udev_dirs[i], UDEV_RULE);
+		if (access(buf, F_OK) == 0)
+			return 1;
+	}
+	return 0;
+}
+
+/* The rule to copy: udev/ of the source tree whose data/ this program uses, or 0. */
+static int
+udev_rule_source(char *buf, size_t n)
+{
+	char dir[CFG_PATH_MAX];
+	char *slash;
+
+	if (gp_datadir(dir, sizeof(dir)) != 0 || (slash = strrchr(dir, '/')) == NULL ||
+	    strcmp(slash, "/data") != 0)
+		return 0;
+	*slash = '\0';
+	if ((size_t)snprintf(buf, n, "%s/udev/%s", dir, UDEV_RULE) >= n)
+		return 0;
+	return access(buf, R_OK) == 0;
+}
+
+/* Whether a glove that is not seen or not accessible is so because udev lacks the rule,
+ * and if so exactly what to install where. */
 static void
 explain_access(const struct sysfs_p5 *sys, int nsys)
 {
+	char rule[CFG_PATH_MAX + 64], src[CFG_PATH_MAX + 64];
+	int denied = 0;
+
 	for (int i = 0; i < nsys; i++)
-		if (!sys[i].rw)
-			printf("%s is not readable and writable by you: install the udev rule "
-			    "70-glovepup-p5.rules (TAG+=\"uaccess\"), then replug the tower or run "
-			    "`udevadm control --reload-rules && udevadm trigger`.\n", sys[i].node);
+		if (!sys[i].rw) {
+			printf("%s is not readable and writable by you.\n", sys[i].node);
+			denied = 1;
+		}
+	if (udev_rule_find(rule, sizeof(rule))) {
+		printf("udev rule: %s is installed.\n", rule);
+		if (denied)
+			printf("udev applies it when the device appears: replug the tower, or as "
+			    "root run\n  udevadm control --reload-rules && udevadm trigger "
+			    "--subsystem-match=usb --attr-match=idVendor=0d7f\n"
+			    "It gives access to the user logged in at the seat; over SSH, see UDEV "
+			    "in glovepup(1).\n");
+		return;
+	}
+	printf("udev rule: %s is in none of udev's directories\n  (%s, %s, %s, %s),\n"
+	    "so only root can open the glove.  As root, install it and apply it:\n",
+	    UDEV_RULE, udev_dirs[0], udev_dirs[1], udev_dirs[2], udev_dirs[3]);
+	if (udev_rule_source(src, sizeof(src)))
+		printf("  install -m 644 %s %s/%s\n", src, udev_dirs[0], UDEV_RULE);
+	else
+		printf("  install -m 644 udev/%s %s/%s   (udev/ of the glovepup source)\n",
+		    UDEV_RULE, udev_dirs[0], UDEV_RULE);
+	printf("  udevadm control --reload-rules && udevadm trigger --subsystem-match=usb "
+	    "--attr-match=idVendor=0d7f\n");
 }
 
 /* The table; returns EXIT_FAIL when a data interface cannot be opened or none exists. */

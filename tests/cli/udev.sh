@@ -92,3 +92,60 @@ else
 fi
 mk uninstall UDEVDIR="$T/real"
 check "uninstall without DESTDIR removes it" [ ! -e "$T/real/$NAME" ]
+
+# --- what glovepup devices says ------------------------------------------------------------
+# udev's four directories, emptied in a private mount namespace when this may make one
+# (root, or a container that allows it); else the machine's own directories as they are.
+DIRS="/etc/udev/rules.d /run/udev/rules.d /usr/lib/udev/rules.d /lib/udev/rules.d"
+ns() { # shell commands run with udev's directories empty
+	unshare -m sh -c 'mount -t tmpfs gp /run || exit 97
+	    for d in /etc/udev/rules.d /usr/lib/udev/rules.d /lib/udev/rules.d; do
+		[ ! -d "$d" ] || mount -t tmpfs gp "$d" || exit 97; done
+	    mkdir -p /run/udev/rules.d && '"$1" - "$G" "$RULE" "$top" > "$T/dev.out" 2>&1
+}
+missing="udev rule: $NAME is in none of udev's directories"
+hint="  install -m 644 $RULE /etc/udev/rules.d/$NAME"
+ns true 2>/dev/null
+if [ $? -eq 0 ]; then
+	ns '"$1" devices'
+	if grep -q "^PATH" "$T/dev.out"; then
+		echo "ok - devices explains a missing rule # SKIP a P5 is attached and open"
+	else
+		check "devices, no rule installed: says so" grep -qF "$missing" "$T/dev.out"
+		check "devices names the source tree's rule and /etc/udev/rules.d" \
+		    grep -qxF "$hint" "$T/dev.out"
+		check "devices gives the udevadm commands that apply it" grep -qF \
+		    "udevadm control --reload-rules && udevadm trigger --subsystem-match=usb --attr-match=idVendor=0d7f" \
+		    "$T/dev.out"
+		ns 'GLOVEPUP_DATADIR=$3/data "$1" devices'
+		check "devices names the rule from the data directory's source tree" \
+		    grep -qxF "$hint" "$T/dev.out"
+		mkdir -p "$T/elsewhere"
+		ns 'GLOVEPUP_DATADIR='"$T"'/elsewhere "$1" devices'
+		check "devices outside a source tree points to udev/ of the source" \
+		    grep -qF "install -m 644 udev/$NAME /etc/udev/rules.d/$NAME   (udev/ of the glovepup source)" \
+		    "$T/dev.out"
+		for d in /run/udev/rules.d /etc/udev/rules.d; do
+			ns 'mkdir -p '"$d"' && cp "$2" '"$d"'/ && "$1" devices'
+			check "devices finds the rule in $d" sh -c \
+			    'grep -qxF "udev rule: $2/$3 is installed." "$1" &&
+			     ! grep -q "install -m 644" "$1"' - "$T/dev.out" "$d" "$NAME"
+		done
+	fi
+else
+	"$G" devices > "$T/dev.out" 2>&1
+	found=""
+	for d in $DIRS; do
+		[ -e "$d/$NAME" ] && { found=$d/$NAME; break; }
+	done
+	if grep -q "^PATH" "$T/dev.out"; then
+		echo "ok - devices explains the rule # SKIP a P5 is attached and open"
+	elif [ -n "$found" ]; then
+		check "devices finds this machine's rule at $found" \
+		    grep -qxF "udev rule: $found is installed." "$T/dev.out"
+	else
+		check "devices says this machine has no rule and where to install which file" sh -c \
+		    'grep -qF "$2" "$1" && grep -qxF "$3" "$1"' - "$T/dev.out" "$missing" "$hint"
+	fi
+	echo "ok - devices with each of udev's directories # SKIP no private mount namespace here"
+fi
