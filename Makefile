@@ -113,7 +113,8 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install install-udev uninstall clean motions long-trace lint-man flags
+.PHONY: all check demo bench fuzz install install-udev uninstall clean motions long-trace lint-man flags \
+        deb interop
 all: glovepup
 
 # --- flags stamp -------------------------------------------------------------------
@@ -294,7 +295,13 @@ uninstall:
 	rm -rf $(DESTDIR)$(PKGDATADIR)
 	rm -f $(DESTDIR)$(UDEVDIR)/$(UDEV_RULE)
 
+# --- Debian package, interop with other programs ------------------------------------
+# `make deb`: debian/ built by dpkg-buildpackage from a copy of the tree, then lintian;
+# the package lands in build/deb.  `scripts/deps --deb` installs the tools.
+deb:
+	@sh scripts/deb
+
 clean:
 	rm -rf build glovepup glovepup.tmp
 
--include $(shell find build -name '*.d' 2>/dev/null)
+-include $(shell find build -name '*.d' -type f 2>/dev/null)
