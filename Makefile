@@ -48,7 +48,7 @@ PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 # something missing, these goals first run scripts/deps (which installs it, or names the
 # packages) and then re-run make once; a second miss goes on to the build, whose own
 # errors then say what is wrong.
-BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup
+BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup interop
 ifneq ($(GP_DEPS_TRIED),1)
 DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
 else
@@ -243,6 +243,10 @@ fuzz: $(FUZZERS)
 	      build/fuzz/corpus/$$n tests/fuzz/seeds/$${n#fuzz_} || exit 1; \
 	done
 
+# --- interop (not part of check: Blender is big, and osc comes from npm) ---------------
+interop: glovepup
+	@sh tests/interop/run
+
 # --- install -------------------------------------------------------------------------
 install: $(B)/glovepup
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
@@ -295,7 +299,7 @@ uninstall:
 	rm -rf $(DESTDIR)$(PKGDATADIR)
 	rm -f $(DESTDIR)$(UDEVDIR)/$(UDEV_RULE)
 
-# --- Debian package, interop with other programs ------------------------------------
+# --- Debian package ------------------------------------------------------------------
 # `make deb`: debian/ built by dpkg-buildpackage from a copy of the tree, then lintian;
 # the package lands in build/deb.  `scripts/deps --deb` installs the tools.
 deb:
