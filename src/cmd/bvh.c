@@ -1,5 +1,6 @@
-/* bvh.c - `glovepup bvh info` and `glovepup bvh convert`: inspect a BVH file as the loader
- * sees it (control frame, metres), and rewrite it as standard Y-up BVH. */
+/* bvh.c - `glovepup bvh info`, `bvh convert` and `bvh retarget`: inspect a BVH file as the
+ * loader sees it (control frame, metres, detected up axis and units), rewrite it as
+ * standard Y-up BVH, and write a mocap file retargeted onto the character. */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -7,12 +8,15 @@
 #include "cmd/cmd.h"
 #include "core/bvh.h"
 #include "core/num.h"
+#include "core/paths.h"
+#include "core/retarget.h"
 
 struct bvh_args {
 	struct bvh_opts opts;
 	double out_scale;
 	int json;
 	const char *out;
+	const char *map;
 };
 
 static void
@@ -21,14 +25,18 @@ usage(FILE *f)
 	fprintf(f,
 	    "usage: glovepup bvh info [--json] [--scale S] [--up y|z] [--strict] FILE\n"
 	    "       glovepup bvh convert [--scale S] [--up y|z] [--strict] [--out-scale S]\n"
-	    "                            -o OUT IN\n\n"
+	    "                            -o OUT IN\n"
+	    "       glovepup bvh retarget [--scale S] [--up y|z] [--strict] [--map FILE]\n"
+	    "                             -o OUT IN\n\n"
 	    "info     print the structure of FILE: joints, End Sites, channels, frames,\n"
-	    "         frame time, rotation orders and rest height (metres)\n"
-	    "convert  read IN and write OUT as right-handed Y-up BVH in metres\n\n"
+	    "         frame time, rotation orders, up axis, unit scale and standing height\n"
+	    "convert  read IN and write OUT as right-handed Y-up BVH in metres\n"
+	    "retarget read a mocap file IN and write OUT: its motion on the character\n\n"
 	    "  --json           info as one JSON object\n"
-	    "  --scale S        file units to metres (default: automatic, metres when the\n"
-	    "                   rest height is under 3 units, else centimetres)\n"
-	    "  --up y|z         the file's up axis (default y)\n"
+	    "  --scale S        file units to metres (default: detected from the standing\n"
+	    "                   height; see glovepup(1))\n"
+	    "  --up y|z         the file's up axis (default: detected, feet to head)\n"
+	    "  --map FILE       retarget: a joint map file (glovepup.conf(5))\n"
 	    "  --strict         a Frames/values mismatch is an error, not a warning\n"
 	    "  -o, --output OUT the file convert writes (atomically)\n"
 	    "  --out-scale S    metres to output units (default 1: metres; 100: cm)\n");
@@ -40,6 +48,11 @@ sub_usage(FILE *f, const char *sub)
 	if (strcmp(sub, "info") == 0)
 		fprintf(f, "usage: glovepup bvh info [--json] [--scale S] [--up y|z] [--strict] FILE\n"
 		    "Print the structure of a BVH file (see glovepup(1)).\n");
+	else if (strcmp(sub, "retarget") == 0)
+		fprintf(f, "usage: glovepup bvh retarget [--scale S] [--up y|z] [--strict] "
+		    "[--map FILE] -o OUT IN\n"
+		    "Write a mocap BVH file's motion retargeted onto the character (see "
+		    "glovepup(1)).\n");
 	else
 		fprintf(f, "usage: glovepup bvh convert [--scale S] [--up y|z] [--strict] "
 		    "[--out-scale S] -o OUT IN\n"
@@ -69,14 +82,15 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		{ "strict", no_argument, NULL, 'S' },
 		{ "output", required_argument, NULL, 'o' },
 		{ "out-scale", required_argument, NULL, 'O' },
+		{ "map", required_argument, NULL, 'm' },
 		{ NULL, 0, NULL, 0 }
 	};
-	int c, conv = strcmp(argv[0], "convert") == 0;
+	int c, conv = strcmp(argv[0], "convert") == 0, ret = strcmp(argv[0], "retarget") == 0;
 
 	memset(a, 0, sizeof(*a));
 	a->out_scale = 1.0;
 	optind = 0;
-	while ((c = getopt_long(argc, argv, conv ? "ho:" : "h", lopts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, conv || ret ? "ho:" : "h", lopts, NULL)) != -1) {
 		if (c == 'h')
 			return 1;
 		if (c == 's' && positive("--scale", optarg, &a->opts.scale) == 0)
@@ -89,12 +103,14 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		}
 		if (c == 'u')
 			cmd_warn("bvh", "--up must be y or z, not '%s'", optarg);
-		if (c == 'j' && !conv)
+		if (c == 'j' && !conv && !ret)
 			a->json = 1;
 		else if (c == 'S')
 			a->opts.strict = 1;
-		else if (c == 'o' && conv)
+		else if (c == 'o' && (conv || ret))
 			a->out = optarg;
+		else if (c == 'm' && ret)
+			a->map = optarg;
 		else
 			return -1;
 	}
@@ -145,7 +161,7 @@ count_nodes(const struct bvh *b, int *joints, int *ends, int *roots)
 }
 
 static void
-info_json(const char *path, const struct bvh *b)
+info_json(const char *path, const struct bvh *b, const struct bvh_units *u)
 {
 	int joints, ends, roots;
 
@@ -162,8 +178,12 @@ info_json(const char *path, const struct bvh *b)
 	for (int r = 0; r < b->nrotation_orders; r++)
 		printf("%s\"%s\": %d", r ? ", " : "", b->rotation_orders[r],
 		    b->rotation_order_joints[r]);
-	printf("}, \"height\": %.6g, \"scale\": %.9g, \"up\": \"%c\", \"warning\": ",
-	    (double)bvh_rest_height(b), b->scale, b->up);
+	printf("}, \"height\": %.6g, \"scale\": %.9g, \"up\": \"%c\", \"up_axis\": \"%s\", "
+	    "\"up_how\": ", u->height, b->scale, b->up, u->up);
+	json_string(stdout, u->up_how);
+	printf(", \"scale_how\": ");
+	json_string(stdout, u->scale_how);
+	printf(", \"warning\": ");
 	if (b->warning[0] != '\0')
 		json_string(stdout, b->warning);
 	else
@@ -172,7 +192,7 @@ info_json(const char *path, const struct bvh *b)
 }
 
 static void
-info_text(const char *path, const struct bvh *b, int auto_scale)
+info_text(const char *path, const struct bvh *b, const struct bvh_units *u)
 {
 	int joints, ends, roots;
 
@@ -191,11 +211,9 @@ info_text(const char *path, const struct bvh *b, int auto_scale)
 		    b->rotation_order_joints[r] == 1 ? "" : "s",
 		    r + 1 < b->nrotation_orders ? "," : "");
 	printf("%s\n", b->nrotation_orders == 0 ? " none" : "");
-	printf("up axis     %c\n", b->up);
-	printf("scale       %.9g m per file unit%s\n", b->scale,
-	    !auto_scale ? "" : b->scale == 1.0 ? " (automatic: metres)" :
-	    " (automatic: centimetres)");
-	printf("height      %.4f m (rest pose)\n", (double)bvh_rest_height(b));
+	printf("up axis     %s (%s)\n", u->up, u->up_how);
+	printf("scale       %.9g m per file unit (%s)\n", b->scale, u->scale_how);
+	printf("height      %.4f m (standing: the rest pose along the body)\n", u->height);
 	if (b->warning[0] != '\0')
 		printf("warning     %s\n", b->warning);
 }
@@ -205,6 +223,7 @@ bvh_info(int argc, char **argv)
 {
 	struct bvh_args a;
 	struct bvh b;
+	struct bvh_units u;
 	int rc = parse_args(argc, argv, &a);
 
 	if (rc != 0)
@@ -215,10 +234,11 @@ bvh_info(int argc, char **argv)
 	}
 	if (load(argv[optind], &a.opts, &b) != 0)
 		return EXIT_USAGE;
+	bvh_units_detect(&b, a.opts.up, a.opts.scale, &u);
 	if (a.json)
-		info_json(argv[optind], &b);
+		info_json(argv[optind], &b, &u);
 	else
-		info_text(argv[optind], &b, a.opts.scale == 0);
+		info_text(argv[optind], &b, &u);
 	bvh_free(&b);
 	return EXIT_OK;
 }
@@ -250,6 +270,58 @@ bvh_convert(int argc, char **argv)
 	return EXIT_OK;
 }
 
+/* The character the motions play on: character.bvh of the data directory. */
+static int
+load_character(struct bvh *chr)
+{
+	struct bvh_opts o = {0};
+	char dir[1024], path[1100];
+
+	if (gp_datadir(dir, sizeof(dir)) != 0) {
+		cmd_warn("bvh", "cannot find the data directory (set GLOVEPUP_DATADIR)");
+		return -1;
+	}
+	snprintf(path, sizeof(path), "%s/character.bvh", dir);
+	return load(path, &o, chr);
+}
+
+static int
+bvh_retarget(int argc, char **argv)
+{
+	struct bvh_args a;
+	struct gp_error err;
+	struct rt_report rep;
+	struct bvh_units u;
+	struct bvh b, chr, out;
+	int rc = parse_args(argc, argv, &a);
+
+	if (rc != 0)
+		return sub_usage(rc > 0 ? stdout : stderr, "retarget");
+	if (optind != argc - 1 || a.out == NULL) {
+		cmd_warn("bvh", "retarget needs one IN and -o OUT");
+		return sub_usage(stderr, "retarget");
+	}
+	if (load_character(&chr) != 0)
+		return EXIT_USAGE;
+	if (load(argv[optind], &a.opts, &b) != 0) {
+		bvh_free(&chr);
+		return EXIT_USAGE;
+	}
+	bvh_units_detect(&b, a.opts.up, a.opts.scale, &u);
+	rc = rt_retarget(&b, &chr.skel, a.map, argv[optind], &out, NULL, &rep, &err);
+	bvh_free(&b);
+	bvh_free(&chr);
+	if (rc != 0)
+		return cmd_error(&err);
+	if (rep.warning[0] != '\0')
+		cmd_warn("bvh", "warning: %s", rep.warning);
+	rc = bvh_save(a.out, &out, 1.0, &err);
+	bvh_free(&out);
+	if (rc != 0)
+		return cmd_error(&err);
+	return EXIT_OK;
+}
+
 int
 cmd_bvh(int argc, char **argv)
 {
@@ -257,6 +329,8 @@ cmd_bvh(int argc, char **argv)
 		return bvh_info(argc - 1, argv + 1);
 	if (argc >= 2 && strcmp(argv[1], "convert") == 0)
 		return bvh_convert(argc - 1, argv + 1);
+	if (argc >= 2 && strcmp(argv[1], "retarget") == 0)
+		return bvh_retarget(argc - 1, argv + 1);
 	if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
 		usage(stdout);
 		return EXIT_OK;

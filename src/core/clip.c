@@ -24,6 +24,27 @@ clip_free(struct clip *c)
 	memset(c, 0, sizeof(*c));
 }
 
+void
+clip_keep(struct clip *c, const unsigned char *keep)
+{
+	int n = 0;
+	int *map = malloc((size_t)(c->nmap > 0 ? c->nmap : 1) * sizeof(*map));
+
+	if (map == NULL)
+		return; /* keeping every node driven is the safe side */
+	for (int k = 0; k < c->nmap; k++)
+		if (k == 0 || keep[c->node[k]])
+			map[n++] = k;
+	for (int f = 0; f < c->nframes; f++)
+		for (int k = 0; k < n; k++)
+			glm_quat_copy(c->rot[(size_t)f * (size_t)c->nmap + (size_t)map[k]],
+			    c->rot[(size_t)f * (size_t)n + (size_t)k]);
+	for (int k = 0; k < n; k++)
+		c->node[k] = c->node[map[k]];
+	c->nmap = n;
+	free(map);
+}
+
 /* Character node -> BVH node by joint name.  The character's root takes the BVH node of
  * the same name when there is one (files often put a "Root" above the Hips), else the
  * BVH root.  Returns how many were matched by name; map_to[0] is the root. */

@@ -49,6 +49,10 @@ int clip_from_bvh(struct clip *c, const struct bvh *b, const struct skel *chr, i
     const char *name, struct gp_error *err);
 void clip_free(struct clip *c);
 
+/* Stop driving the nodes whose keep[node] is 0 (the root always stays driven), so the
+ * pose the caller gives clip_sample shows there. */
+void clip_keep(struct clip *c, const unsigned char *keep);
+
 /* Sample the clip at time t (seconds; clamped to [0, length], so a cyclic clip's caller
  * wraps time with clip_cursor) into the local pose: lrot[node] for every driven node and
  * lpos[root] (clip space: re-base with clip_rebase).  Other nodes are not touched.
