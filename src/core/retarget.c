@@ -21,6 +21,7 @@
 
 #define RT_SAMPLE_FRAMES 30   /* frames the up axis is judged over */
 #define RT_REACH 0.995f       /* legs are kept this much short of straight */
+#define RT_CONTACT 0.03f      /* m: a foot this near its floor is on it */
 
 static void
 add_warning(char *w, size_t n, const char *fmt, ...)
@@ -309,6 +310,10 @@ struct job {
 	versor align[SKEL_MAX_NODES];/* R_j per character node */
 	versor g;                    /* character rest body frame -> source rest body frame */
 	float k;                     /* character leg length / source leg length */
+	vec3 hip_mid;                /* character: root to the middle of the hip joints, rest */
+	float lift;                  /* m the character's root is raised over the scaled
+	                              * source's: its ankle height over its soles, less the
+	                              * source's (scaled) ankle height with the foot planted */
 	float floor;                 /* source floor height (lowest foot over the clip) */
 	vec3 crest[SKEL_MAX_NODES], srest[SKEL_MAX_NODES];
 	struct ik_two_bone leg[2];
@@ -633,19 +638,28 @@ character_rotations(const struct job *J, struct scratch *S)
 	}
 }
 
-/* Where a character ankle goes: the source's ankle scaled on the floor plane, and high
- * enough that the foot's lowest point is as high above the floor as the source's. */
+/* Where a character ankle goes.  In the air: where the copied rotations put it, so the
+ * leg points as the source's.  On the floor (the source foot within RT_CONTACT of its
+ * floor): the source's ankle scaled on the floor plane, so a planted foot stays planted,
+ * with the foot's lowest point on the floor.  From RT_CONTACT to twice that a smoothstep
+ * goes from one to the other; a foot never goes below the floor. */
 static void
 foot_target(const struct job *J, const struct scratch *S, int side, vec3 t)
 {
 	int sf = J->rs.node[side ? RT_R_FOOT : RT_L_FOOT];
 	int cf = J->rc.node[side ? RT_R_FOOT : RT_L_FOOT];
-	float sh = foot_low(&J->src->skel, sf, (vec3 *)S->swpos) - J->floor;
-	float ch = foot_low(J->chr, cf, (vec3 *)S->wpos);
+	float sh = J->k * (foot_low(&J->src->skel, sf, (vec3 *)S->swpos) - J->floor);
+	float sole = S->wpos[cf][1] - foot_low(J->chr, cf, (vec3 *)S->wpos);
+	float w = (sh - RT_CONTACT) / RT_CONTACT;
+	vec3 abs;
 
-	t[0] = J->k * S->swpos[sf][0];
-	t[1] = S->wpos[cf][1] + (J->k * sh - ch);
-	t[2] = J->k * S->swpos[sf][2];
+	w = w < 0.0f ? 0.0f : w > 1.0f ? 1.0f : w * w * (3.0f - 2.0f * w);
+	abs[0] = J->k * S->swpos[sf][0];
+	abs[1] = sole + w * sh;
+	abs[2] = J->k * S->swpos[sf][2];
+	glm_vec3_lerp(abs, (float *)S->wpos[cf], w, t);
+	if (t[1] < sole)
+		t[1] = sole;
 }
 
 /* How far the hips must come down for an ankle target to be within reach. */
@@ -698,15 +712,23 @@ static void
 retarget_frame(struct job *J, int f, struct scratch *S, versor *orot, vec3 *opos)
 {
 	const struct skel *c = J->chr;
-	int hips = J->rc.node[RT_HIPS], sh = J->rs.node[RT_HIPS];
+	int hips = J->rc.node[RT_HIPS];
 	vec3 t[2];
 	float drop;
 
 	source_fk(J, f, S);
 	character_rotations(J, S);
-	S->lpos[hips][0] = J->k * S->swpos[sh][0];
-	S->lpos[hips][1] = J->k * (S->swpos[sh][1] - J->floor);
-	S->lpos[hips][2] = J->k * S->swpos[sh][2];
+	/* the hip joints go where the source's are, scaled: pelvis shapes differ */
+	{
+		vec3 ms, mc;
+
+		glm_vec3_center(S->swpos[J->rs.node[RT_L_UPPER_LEG]],
+		    S->swpos[J->rs.node[RT_R_UPPER_LEG]], ms);
+		qmath_rotate(S->cw[hips], J->hip_mid, mc);
+		S->lpos[hips][0] = J->k * ms[0] - mc[0];
+		S->lpos[hips][1] = J->k * (ms[1] - J->floor) + J->lift - mc[1];
+		S->lpos[hips][2] = J->k * ms[2] - mc[2];
+	}
 	skel_fk(c, 0, S->lrot, S->lpos, S->wrot, S->wpos);
 	foot_target(J, S, 0, t[0]);
 	foot_target(J, S, 1, t[1]);
@@ -733,20 +755,34 @@ finite_frame(versor *r, vec3 *p, int n)
 	return 1;
 }
 
-/* The source floor: the lowest foot point over the clip. */
+/* The source floor: the lowest foot point over the clip; and the lift, from the lowest
+ * the source's ankles come over it (a planted foot) and the character's rest ankles. */
 static void
 find_floor(struct job *J, struct scratch *S)
 {
-	for (int f = 0; f < J->src->nframes; f++) {
-		source_fk(J, f, S);
-		for (int side = 0; side < 2; side++) {
-			float h = foot_low(&J->src->skel, J->rs.node[side ? RT_R_FOOT : RT_L_FOOT],
-			    S->swpos);
+	float ankle = 0.0f, sole = 0.0f;
 
-			if ((f == 0 && side == 0) || h < J->floor)
-				J->floor = h;
+	for (int pass = 0; pass < 2; pass++) {
+		for (int f = 0; f < J->src->nframes; f++) {
+			source_fk(J, f, S);
+			for (int side = 0; side < 2; side++) {
+				int foot = J->rs.node[side ? RT_R_FOOT : RT_L_FOOT];
+				float h = pass == 0 ? foot_low(&J->src->skel, foot, S->swpos) :
+				    S->swpos[foot][1] - J->floor;
+				float *m = pass == 0 ? &J->floor : &ankle;
+
+				if ((f == 0 && side == 0) || h < *m)
+					*m = h;
+			}
 		}
 	}
+	skel_rest_positions(J->chr, S->wpos);
+	for (int side = 0; side < 2; side++) {
+		int foot = J->rc.node[side ? RT_R_FOOT : RT_L_FOOT];
+
+		sole += 0.5f * (S->wpos[foot][1] - foot_low(J->chr, foot, S->wpos));
+	}
+	J->lift = sole - J->k * ankle;
 }
 
 static int
@@ -827,6 +863,9 @@ setup(struct job *J, const char *map_path, struct gp_error *err)
 	alignments(J);
 	J->k = (leg_length(J->crest, &J->rc, 0) + leg_length(J->crest, &J->rc, 1)) /
 	    (leg_length(J->srest, &J->rs, 0) + leg_length(J->srest, &J->rs, 1));
+	glm_vec3_center(J->crest[J->rc.node[RT_L_UPPER_LEG]], J->crest[J->rc.node[RT_R_UPPER_LEG]],
+	    J->hip_mid);
+	glm_vec3_sub(J->hip_mid, J->crest[J->rc.node[RT_HIPS]], J->hip_mid);
 	note_unmapped(J);
 	return GP_OK;
 }
