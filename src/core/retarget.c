@@ -20,7 +20,7 @@
 #include "core/qmath.h"
 
 #define RT_SAMPLE_FRAMES 30   /* frames the up axis is judged over */
-#define RT_REACH 0.995f       /* legs are kept this much short of straight */
+#define RT_REACH 1.0f         /* of a leg's length: a target farther lowers the hips */
 #define RT_CONTACT 0.03f      /* m: a foot this near its floor is on it */
 
 static void

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "core/bvh.h"
@@ -260,11 +261,422 @@ test_fixtures(void **state)
 	bvh_free(&chr);
 }
 
+/* ---- synthetic skeletons ---------------------------------------------------------- */
+
+/* A source with the character's joints, its rest pose turned by q (offsets q o), posed
+ * with local rotations pose[] on the character's rest (so, in the source's own terms,
+ * root L q^-1 and q L q^-1 below) at root position rp: the same world pose whatever q. */
+static void
+make_source(struct bvh *b, const struct skel *chr, const versor q, versor *pose,
+    const vec3 rp, int nframes)
+{
+	versor qi;
+
+	memset(b, 0, sizeof(*b));
+	assert_int_equal(skel_copy(&b->skel, chr), GP_OK);
+	for (int i = 0; i < chr->n; i++)
+		glm_quat_rotatev((float *)q, chr->offset[i], b->skel.offset[i]);
+	glm_quat_conjugate((float *)q, qi);
+	b->nframes = nframes;
+	b->frame_time = 1.0 / 30.0;
+	b->scale = 1.0;
+	b->up = 'y';
+	b->rot = calloc((size_t)nframes * chr->n, sizeof(*b->rot));
+	b->pos = calloc((size_t)nframes * chr->n, sizeof(*b->pos));
+	assert_true(b->rot != NULL && b->pos != NULL);
+	for (int f = 0; f < nframes; f++) {
+		versor *r = b->rot + (size_t)f * chr->n;
+		vec3 *p = b->pos + (size_t)f * chr->n;
+
+		for (int i = 0; i < chr->n; i++) {
+			if (chr->parent[i] < 0)
+				glm_quat_mul(pose[i], qi, r[i]);
+			else {
+				glm_quat_mul((float *)q, pose[i], r[i]);
+				glm_quat_mul(r[i], qi, r[i]);
+			}
+			glm_vec3_copy(b->skel.offset[i], p[i]);
+		}
+		glm_vec3_copy((float *)rp, p[0]);
+	}
+}
+
+static void
+rot_about(versor q, float deg, float x, float y, float z)
+{
+	glm_quatv(q, deg * (float)(GLM_PI / 180.0), (vec3){ x, y, z });
+}
+
+/* Arms and spine moved, the right leg lifted with a bent knee, the left leg straight with
+ * its foot flat on the floor, turned 30 degrees. */
+static void
+test_pose(const struct skel *chr, versor *pose)
+{
+	for (int i = 0; i < chr->n; i++)
+		glm_quat_identity(pose[i]);
+	rot_about(pose[0], 30.0f, 0, 1, 0);
+	rot_about(pose[skel_find(chr, "Spine")], 10.0f, 1, 0, 0);
+	rot_about(pose[skel_find(chr, "LeftArm")], 30.0f, 0, 0, 1);
+	rot_about(pose[skel_find(chr, "LeftForeArm")], -50.0f, 1, 0, 0);
+	rot_about(pose[skel_find(chr, "RightForeArm")], 40.0f, 0, 1, 0);
+	rot_about(pose[skel_find(chr, "RightUpLeg")], -40.0f, 1, 0, 0);
+	rot_about(pose[skel_find(chr, "RightLeg")], 60.0f, 1, 0, 0);
+}
+
+static void
+world_of(const struct bvh *b, int f, vec3 *w)
+{
+	versor *wr = calloc((size_t)b->skel.n, sizeof(*wr));
+
+	assert_non_null(wr);
+	skel_fk(&b->skel, 0, b->rot + (size_t)f * b->skel.n, b->pos + (size_t)f * b->skel.n,
+	    wr, w);
+	free(wr);
+}
+
+/* Retargeting a source turned by q at rest gives the source's own world pose. */
+static void
+check_same_world(const struct skel *chr, const versor q)
+{
+	struct bvh src, out;
+	struct rt_report rep;
+	struct gp_error e;
+	versor pose[SKEL_MAX_NODES];
+	vec3 ws[SKEL_MAX_NODES], wc[SKEL_MAX_NODES];
+	float worst = 0.0f;
+
+	test_pose(chr, pose);
+	make_source(&src, chr, q, pose, (vec3){ 0.1f, 0.95f, 0.2f }, 2);
+	assert_int_equal(rt_retarget(&src, chr, NULL, "turned.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	world_of(&src, 1, ws);
+	world_of(&out, 1, wc);
+	for (int i = 0; i < chr->n; i++) {
+		if (getenv("RT_DEBUG") != NULL && glm_vec3_distance(ws[i], wc[i]) > 1e-3f)
+			print_message("  %s: %.3f %.3f %.3f vs %.3f %.3f %.3f\n", chr->name[i],
+			    (double)ws[i][0], (double)ws[i][1], (double)ws[i][2], (double)wc[i][0],
+			    (double)wc[i][1], (double)wc[i][2]);
+		worst = fmaxf(worst, glm_vec3_distance(ws[i], wc[i]));
+	}
+	print_message("rest turned (%.2f %.2f %.2f %.2f): worst joint %.2g m\n", (double)q[0],
+	    (double)q[1], (double)q[2], (double)q[3], (double)worst);
+	assert_true(worst < 2e-3f);
+	bvh_free(&out);
+	bvh_free(&src);
+}
+
+static void
+test_rest_alignment(void **state)
+{
+	struct bvh chr;
+	versor q;
+
+	(void)state;
+	load_character(&chr);
+	glm_quat_identity(q);
+	check_same_world(&chr.skel, q);
+	rot_about(q, 90.0f, 0, 0, 1);   /* lying on its side, as the Bandai rest pose */
+	check_same_world(&chr.skel, q);
+	rot_about(q, 90.0f, 1, 0, 0);   /* lying on its back */
+	check_same_world(&chr.skel, q);
+	rot_about(q, 90.0f, 0, 1, 0);   /* facing x */
+	check_same_world(&chr.skel, q);
+	bvh_free(&chr);
+}
+
+/* A T-pose source whose arms come down to the character's A-pose angle leaves the
+ * A-pose character's arms at rest. */
+static void
+test_t_pose_drives_a_pose(void **state)
+{
+	struct bvh chr, src, out;
+	struct rt_report rep;
+	struct gp_error e;
+	versor pose[SKEL_MAX_NODES], id = { 0, 0, 0, 1 };
+	vec3 wc[SKEL_MAX_NODES], rest[SKEL_MAX_NODES];
+	const char *arm[2][2] = { { "LeftArm", "LeftForeArm" }, { "RightArm", "RightForeArm" } };
+
+	(void)state;
+	load_character(&chr);
+	for (int i = 0; i < chr.skel.n; i++)
+		glm_quat_identity(pose[i]);
+	make_source(&src, &chr.skel, id, pose, (vec3){ 0.0f, 0.95f, 0.0f }, 1);
+	for (int s = 0; s < 2; s++) {
+		int a = skel_find(&src.skel, arm[s][0]);
+		vec3 dir, t;
+		versor down;
+
+		/* straighten the source's arm sideways at rest (T), then bring it down */
+		glm_vec3_copy(src.skel.offset[a + 1], dir);
+		glm_vec3_normalize(dir);
+		for (int i = a + 1; i < src.skel.n && src.skel.parent[i] >= a; i++) {
+			float l = glm_vec3_norm(src.skel.offset[i]);
+
+			if (src.skel.parent[i] == a || i == a + 2) {
+				t[0] = s == 0 ? -l : l, t[1] = 0.0f, t[2] = 0.0f;
+				glm_vec3_copy(t, src.skel.offset[i]);
+				glm_vec3_copy(t, src.pos[i]);
+			}
+		}
+		glm_vec3_normalize_to(src.skel.offset[a + 1], t);
+		glm_quat_from_vecs(t, dir, down);
+		glm_quat_copy(down, src.rot[a]);
+	}
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "t-pose.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	world_of(&out, 0, wc);
+	skel_rest_positions(&chr.skel, rest);
+	for (int s = 0; s < 2; s++) {
+		int a = skel_find(&chr.skel, arm[s][0]), b = skel_find(&chr.skel, arm[s][1]);
+		vec3 dc, dr;
+
+		glm_vec3_sub(wc[b], wc[a], dc);
+		glm_vec3_sub(rest[b], rest[a], dr);
+		glm_vec3_normalize(dc);
+		glm_vec3_normalize(dr);
+		assert_true(glm_vec3_dot(dc, dr) > cosf(1.0f * (float)(GLM_PI / 180.0)));
+	}
+	bvh_free(&out);
+	bvh_free(&src);
+	bvh_free(&chr);
+}
+
+/* ---- names, topology and map files ---------------------------------------------- */
+
+static void
+rename_all(struct bvh *b)
+{
+	for (int i = 0; i < b->skel.n; i++)
+		if (!b->skel.is_end[i])
+			snprintf(b->skel.name[i], SKEL_NAME_MAX, "j%d", i);
+}
+
+static void
+check_world(const struct bvh *src, const struct bvh *out, float tol)
+{
+	vec3 ws[SKEL_MAX_NODES], wc[SKEL_MAX_NODES];
+
+	world_of(src, 0, ws);
+	world_of(out, 0, wc);
+	for (int i = 0; i < out->skel.n; i++)
+		assert_true(glm_vec3_distance(ws[i], wc[i]) < tol);
+}
+
+static void
+test_roles(void **state)
+{
+	static const char *const mixamo[] = { "mixamorig:Hips", "mixamorig:LeftArm",
+		"mixamorig:LeftForeArm", "mixamorig:LeftUpLeg", NULL };
+	struct bvh chr, src, out;
+	struct rt_roles r;
+	struct rt_report rep;
+	struct gp_error e;
+	versor pose[SKEL_MAX_NODES], id = { 0, 0, 0, 1 };
+
+	(void)state;
+	load_character(&chr);
+	assert_true(rt_find_roles(&chr.skel, &r) >= 17);
+	assert_int_equal(r.node[RT_L_UPPER_ARM], skel_find(&chr.skel, "LeftArm"));
+	assert_int_equal(r.node[RT_R_TOE], skel_find(&chr.skel, "RightToeBase"));
+	/* the mixamorig: prefix is no part of the name */
+	test_pose(&chr.skel, pose);
+	make_source(&src, &chr.skel, id, pose, (vec3){ 0.0f, 0.95f, 0.0f }, 1);
+	for (int k = 0; mixamo[k] != NULL; k++)
+		snprintf(src.skel.name[skel_find(&src.skel, mixamo[k] + 10)], SKEL_NAME_MAX, "%s",
+		    mixamo[k]);
+	assert_true(rt_find_roles(&src.skel, &r) >= 17);
+	assert_int_equal(r.node[RT_L_UPPER_LEG], skel_find(&src.skel, "mixamorig:LeftUpLeg"));
+	/* no name known: topology finds the same bones */
+	rename_all(&src);
+	assert_true(rt_find_roles(&src.skel, &r) >= 17);
+	assert_string_equal(r.how, "topology");
+	assert_int_equal(r.node[RT_L_FOREARM], skel_find(&chr.skel, "LeftForeArm"));
+	assert_int_equal(r.node[RT_R_LOWER_LEG], skel_find(&chr.skel, "RightLeg"));
+	assert_int_equal(r.node[RT_NECK], skel_find(&chr.skel, "Neck"));
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	check_world(&src, &out, 2e-3f);
+	bvh_free(&out);
+	bvh_free(&src);
+	bvh_free(&chr);
+}
+
+static void
+write_file(const char *path, const char *text)
+{
+	FILE *f = fopen(path, "w");
+
+	assert_non_null(f);
+	fputs(text, f);
+	fclose(f);
+}
+
+static void
+test_map_file(void **state)
+{
+	struct bvh chr, src, out;
+	struct rt_report rep;
+	struct gp_error e;
+	versor pose[SKEL_MAX_NODES], id = { 0, 0, 0, 1 };
+	char dir[] = "/tmp/test_retarget.XXXXXX", path[64], text[4096];
+	int o = 0;
+
+	(void)state;
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof(path), "%s/map", dir);
+	load_character(&chr);
+	test_pose(&chr.skel, pose);
+	make_source(&src, &chr.skel, id, pose, (vec3){ 0.0f, 0.95f, 0.0f }, 1);
+	rename_all(&src);
+	/* the hips joint has four children here, so topology needs no help; a map file
+	 * naming every joint must give the same pose */
+	o += snprintf(text + o, sizeof(text) - o, "# character = source\n\n");
+	for (int i = 0; i < chr.skel.n; i++)
+		if (!chr.skel.is_end[i])
+			o += snprintf(text + o, sizeof(text) - o, "%s = j%d   # joint %d\n",
+			    chr.skel.name[i], i, i);
+	write_file(path, text);
+	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	check_world(&src, &out, 2e-3f);
+	bvh_free(&out);
+	/* unknown joints and bad lines: FILE:LINE */
+	write_file(path, "# map\nLeftUpLeg = j1\nLeftLeg = NoSuchJoint\n");
+	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_ENOENT);
+	assert_string_equal(e.file, path);
+	assert_int_equal(e.line, 3);
+	assert_non_null(strstr(e.msg, "NoSuchJoint"));
+	write_file(path, "Tail = j1\n");
+	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_ENOENT);
+	assert_int_equal(e.line, 1);
+	assert_non_null(strstr(e.msg, "character has no joint 'Tail'"));
+	write_file(path, "\nLeftLeg j2\n");
+	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_EPARSE);
+	assert_int_equal(e.line, 2);
+	write_file(path, "LeftLeg = j2\nLeftLeg = j3\n");
+	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_EPARSE);
+	assert_int_equal(e.line, 2);
+	remove(path);
+	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
+	    GP_EIO);
+	assert_string_equal(e.file, path);
+	rmdir(dir);
+	bvh_free(&src);
+	bvh_free(&chr);
+}
+
+/* ---- bad input --------------------------------------------------------------------- */
+
+static void
+parse(const char *text, const char *name, struct bvh *b)
+{
+	struct gp_error e;
+
+	assert_int_equal(bvh_parse(text, strlen(text), name, NULL, b, &e), GP_OK);
+}
+
+static void
+test_refused(void **state)
+{
+	struct bvh chr, src, out;
+	struct rt_report rep;
+	struct gp_error e;
+
+	(void)state;
+	load_character(&chr);
+	parse("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition "
+	    "Zposition Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 10 0\n}\n}\n"
+	    "MOTION\nFrames: 2\nFrame Time: 0.1\n0 90 0 0 0 0\n0 91 0 0 0 0\n", "one.bvh", &src);
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "one.bvh", &out, NULL, &rep, &e),
+	    GP_EINVAL);
+	assert_string_equal(e.file, "one.bvh");
+	assert_non_null(strstr(e.msg, "single joint"));
+	assert_null(out.rot);
+	bvh_free(&src);
+	parse("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition "
+	    "Zposition Zrotation Xrotation Yrotation\nJOINT Spine\n{\nOFFSET 0 20 0\n"
+	    "CHANNELS 3 Zrotation Xrotation Yrotation\nJOINT Head\n{\nOFFSET 0 40 0\n"
+	    "CHANNELS 3 Zrotation Xrotation Yrotation\nEnd Site\n{\nOFFSET 0 10 0\n}\n}\n}\n}\n"
+	    "MOTION\nFrames: 1\nFrame Time: 0.1\n0 90 0 0 0 0 0 0 0 0 0 0\n", "bust.bvh", &src);
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "bust.bvh", &out, NULL, &rep, &e),
+	    GP_EINVAL);
+	assert_string_equal(e.file, "bust.bvh");
+	assert_non_null(strstr(e.msg, "no legs"));
+	bvh_free(&src);
+	bvh_free(&chr);
+}
+
+static int
+all_finite(const struct bvh *b)
+{
+	for (size_t i = 0; i < (size_t)b->nframes * b->skel.n; i++)
+		if (!isfinite(b->rot[i][0] + b->rot[i][1] + b->rot[i][2] + b->rot[i][3]) ||
+		    !isfinite(b->pos[i][0] + b->pos[i][1] + b->pos[i][2]))
+			return 0;
+	return 1;
+}
+
+static void
+test_warned(void **state)
+{
+	struct bvh chr, src, out;
+	struct rt_report rep;
+	struct gp_error e;
+	versor pose[SKEL_MAX_NODES], id = { 0, 0, 0, 1 };
+	int fa, ll;
+
+	(void)state;
+	load_character(&chr);
+	test_pose(&chr.skel, pose);
+	/* an elbow on its shoulder: a zero-length upper arm */
+	make_source(&src, &chr.skel, id, pose, (vec3){ 0.0f, 0.95f, 0.0f }, 3);
+	fa = skel_find(&src.skel, "LeftForeArm");
+	glm_vec3_zero(src.skel.offset[fa]);
+	for (int f = 0; f < 3; f++)
+		glm_vec3_zero(src.pos[(size_t)f * src.skel.n + fa]);
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "zero.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	assert_non_null(strstr(rep.warning, "zero.bvh: 1 zero-length bone (first 'LeftArm')"));
+	assert_true(all_finite(&out));
+	bvh_free(&out);
+	bvh_free(&src);
+	/* a left leg half as long again as the right */
+	make_source(&src, &chr.skel, id, pose, (vec3){ 0.0f, 0.95f, 0.0f }, 1);
+	ll = skel_find(&src.skel, "LeftLeg");
+	glm_vec3_scale(src.skel.offset[ll], 1.5f, src.skel.offset[ll]);
+	glm_vec3_copy(src.skel.offset[ll], src.pos[ll]);
+	glm_vec3_scale(src.skel.offset[ll + 1], 1.5f, src.skel.offset[ll + 1]);
+	glm_vec3_copy(src.skel.offset[ll + 1], src.pos[ll + 1]);
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "odd.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	assert_non_null(strstr(rep.warning, "odd.bvh: mismatched sides"));
+	assert_true(all_finite(&out));
+	bvh_free(&out);
+	/* every rotation of a frame not a number: refused, never NaN out */
+	for (int i = 0; i < src.skel.n; i++)
+		src.rot[i][3] = NAN;
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "nan.bvh", &out, NULL, &rep, &e),
+	    GP_EINVAL);
+	assert_non_null(strstr(e.msg, "finite"));
+	bvh_free(&src);
+	bvh_free(&chr);
+}
+
 int
 main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_fixtures),
+		cmocka_unit_test(test_rest_alignment),
+		cmocka_unit_test(test_t_pose_drives_a_pose),
+		cmocka_unit_test(test_roles),
+		cmocka_unit_test(test_map_file),
+		cmocka_unit_test(test_refused),
+		cmocka_unit_test(test_warned),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
