@@ -37,6 +37,8 @@ load_model(struct run *r, struct gp_error *err)
 		    "GLOVEPUP_DATADIR to the directory holding character.bvh)");
 	if (ctl_model_load(&r->model, &r->cfg, dir, err) != 0)
 		return err != NULL && err->code != 0 ? err->code : GP_EIO;
+	if (ctl_model_warning(r->model)[0] != '\0')
+		fprintf(stderr, "glovepup: warning: %s\n", ctl_model_warning(r->model));
 	r->state = ctl_state_new(r->model);
 	if (r->state == NULL)
 		return gp_error_set(err, GP_ENOMEM, NULL, 0, 0, "out of memory");

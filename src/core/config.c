@@ -112,7 +112,7 @@ static const struct keydef keys[] = {
 
 /* The fields of a motion row, motion.<name>.<field>. */
 static const char *const motion_fields[] = { "when", "clip", "cancel", "cyclic", "arms",
-	"enabled" };
+	"enabled", "map" };
 #define NFIELDS ((int)(sizeof(motion_fields) / sizeof(motion_fields[0])))
 
 static const char *const builtin_names[] = { "step_right", "step_left", "step_back",
@@ -745,6 +745,12 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 			return b;
 		snprintf(m->clip, sizeof(m->clip), "%s", value);
 		dir_of(x->file, m->clip_base, sizeof(m->clip_base));
+		return GP_OK;
+	case 6:
+		if ((b = check_path(x, key, value)) != GP_OK)
+			return b;
+		snprintf(m->map, sizeof(m->map), "%s", value);
+		dir_of(x->file, m->map_base, sizeof(m->map_base));
 		return GP_OK;
 	case 2:
 		if (num_parse_str(value, &v) != NUM_OK)
@@ -1490,6 +1496,23 @@ config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_
 }
 
 int
+config_map_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+    size_t n)
+{
+	const struct cfg_motion *m;
+
+	if (motion < 0 || motion >= c->nmotions)
+		return GP_EINVAL;
+	m = &c->motion[motion];
+	if (m->map[0] == '\0') {
+		if (n > 0)
+			buf[0] = '\0';
+		return GP_OK;
+	}
+	return join_path(m->map_base[0] != '\0' ? m->map_base : datadir, m->map, buf, n);
+}
+
+int
 config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
     size_t n)
 {
@@ -1633,6 +1656,10 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, m->clip);
 	out_str(o, "\ncancel = ");
 	out_num(o, m->cancel, 1);
+	if (m->map[0] != '\0') {
+		out_str(o, "\nmap = ");
+		out_str(o, m->map);
+	}
 	out_str(o, m->cyclic ? "\ncyclic = yes" : "\ncyclic = no");
 	out_str(o, m->arms ? "\narms = yes\n" : "\narms = no\n");
 }

@@ -37,6 +37,8 @@ struct cfg_motion {
 	char clip_base[CFG_PATH_MAX]; /* directory a relative clip is relative to: the directory
 	                            * of the file that set `clip`; "" = the data dir (built-in
 	                            * rows).  config_clip_path() joins them. */
+	char map[CFG_PATH_MAX];    /* joint map file for retargeting the clip, "" = none */
+	char map_base[CFG_PATH_MAX]; /* directory a relative map is relative to, as clip_base */
 };
 
 struct gp_config {
@@ -159,6 +161,9 @@ int config_format(const struct gp_config *c, char *buf, size_t n);
 /* A motion's clip as a path to open: clip itself when absolute, else joined to clip_base,
  * or to datadir when clip_base is "".  GP_ELIMIT when n is too small. */
 int config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+    size_t n);
+/* The same for a motion's map file; buf is "" when the row has none. */
+int config_map_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
     size_t n);
 
 /* q_k of key posture k (< CFG_POSTURES), body frame: posture_at[k] when the file gave

@@ -15,6 +15,7 @@
 #include "core/blend.h"
 #include "core/bvh.h"
 #include "core/ctl_int.h"
+#include "core/retarget.h"
 
 static const char *const posture_file[POSTURE_COUNT] = {
 	"neutral", "bend_front", "bend_back", "tilt_right", "tilt_left"
@@ -106,31 +107,42 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 {
 	for (int i = 0; i < m->cfg.nmotions; i++) {
 		const struct cfg_motion *row = &m->cfg.motion[i];
-		struct bvh_opts o = {0};
-		struct bvh b;
-		char path[1024];
-		int rc;
+		struct rt_report rep;
+		char path[1024], map[1024];
+		int rc, map_err;
 
 		rc = config_clip_path(&m->cfg, i, datadir, path, sizeof(path));
+		if (rc == GP_OK)
+			rc = config_map_path(&m->cfg, i, datadir, map, sizeof(map));
 		if (rc != GP_OK) {
-			gp_error_set(err, rc, "", 0, 0, "motion %s: clip path too long", row->name);
+			gp_error_set(err, rc, "", 0, 0, "motion %s: clip or map path too long",
+			    row->name);
 			if (err != NULL)
 				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
 			return rc;
 		}
-		rc = bvh_load(path, &o, &b, err);
-		if (rc == GP_OK) {
-			rc = clip_from_bvh(&m->clip[i], &b, &m->skel, row->cyclic, path, err);
-			bvh_free(&b);
-		}
+		/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
+		rc = rt_load_clip(&m->clip[i], path, NULL, map[0] != '\0' ? map : NULL, &m->skel,
+		    row->cyclic, &rep, err);
 		if (rc != GP_OK) {
+			map_err = err != NULL && map[0] != '\0' && strcmp(err->file, map) == 0;
 			if (err != NULL)
-				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
+				snprintf(err->key, sizeof(err->key), "motion.%s.%s", row->name,
+				    map_err ? "map" : "clip");
 			return rc;
 		}
+		if (rep.warning[0] != '\0' && m->warning[0] == '\0')
+			snprintf(m->warning, sizeof(m->warning), "motion %.31s: %s", row->name,
+			    rep.warning);
 		m->nclips = i + 1;
 	}
 	return GP_OK;
+}
+
+const char *
+ctl_model_warning(const struct ctl_model *m)
+{
+	return m->warning;
 }
 
 int

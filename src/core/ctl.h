@@ -87,6 +87,8 @@ int ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const ch
 void ctl_model_free(struct ctl_model *m);
 const struct skel *ctl_model_skel(const struct ctl_model *m);
 const struct gp_config *ctl_model_config(const struct ctl_model *m);
+/* A load warning to show once (a retargeted clip that leaves joints undriven, say), or "". */
+const char *ctl_model_warning(const struct ctl_model *m);
 /* Take a new calibration from cfg into a loaded model: the workspace boxes, the finger
  * ranges and the ranges of motion (the keys `glovepup calibrate` writes); every other key
  * stays as loaded.  Call it between steps, never during one; the state carries on. */

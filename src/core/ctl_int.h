@@ -40,6 +40,7 @@ struct ctl_model {
 	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
+	char warning[GP_ERR_MSG_MAX + 48];   /* the first clip's load warning, or "" */
 };
 
 /* What a limb follows this frame. */
