@@ -249,6 +249,7 @@ bvh_convert(int argc, char **argv)
 	struct bvh_args a;
 	struct gp_error err;
 	struct bvh b;
+	struct bvh_units u;
 	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
 	int rc = parse_args(argc, argv, &a);
 
@@ -260,6 +261,7 @@ bvh_convert(int argc, char **argv)
 	}
 	if (load(argv[optind], &a.opts, &b) != 0)
 		return EXIT_USAGE;
+	bvh_units_detect(&b, a.opts.up, a.opts.scale, &u);
 	rc = bvh_save(a.out, &b, a.out_scale, &err);
 	bvh_free(&b);
 	if (rc != 0) {

@@ -14,9 +14,10 @@
 #include "core/err.h"
 #include "core/skel.h"
 
-/* Frames a retargeted clip may have: 10 minutes at 120 fps.  Loading costs about 10 us
- * per frame on one core (make bench), so the cap keeps one clip under a second. */
-#define RT_MAX_FRAMES 72000
+/* Frames a retargeted clip may have: 5 minutes at 120 fps.  Retargeting costs about
+ * 20 us per frame of a 50-joint file on one core (bench_retarget in make bench), so the
+ * cap keeps one clip under a second; the clips of a motion table are seconds long. */
+#define RT_MAX_FRAMES 36000
 #define RT_MAP_MAX_LINE 512   /* bytes per line of a map file */
 
 /* The bones retargeting knows by role.  The spine is the chain between the hips and the
