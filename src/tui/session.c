@@ -374,6 +374,9 @@ session_run(const struct session_args *args)
 		rc = load_config(&S, S.tsrc_open ? trace_source_trace(&S.tsrc) : NULL);
 	if (rc == 0 && ctl_model_load(&S.model, &S.cfg, S.datadir, &e) != 0)
 		rc = fail_err(a.cmd, &e);
+	/* on standard error, once, before the screen comes up */
+	if (rc == 0 && ctl_model_warning(S.model)[0] != '\0')
+		fprintf(stderr, "glovepup %s: warning: %s\n", a.cmd, ctl_model_warning(S.model));
 	if (rc == 0 && (S.state = ctl_state_new(S.model)) == NULL)
 		rc = fail(a.cmd, 1, "%s", "out of memory");
 	if (rc == 0 && out_stream_open(&S.stream, &a.stream, ctl_model_skel(S.model),

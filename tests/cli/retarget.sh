@@ -147,6 +147,9 @@ else
 	nok "a CMU clip in the motion table plays headless"
 fi
 printf '[motion.jump]\nclip = %s\nmap = bad.map\n' "$F/ad_cmu1_jumping_jacks.bvh" > "$T/jjbad.conf"
+check "glovepup config shows motion.jump.map" sh -c \
+    '"$1" config --config "$2" | grep -A4 "^\[motion.jump\]" | grep -qx "map = bad.map"' \
+    sh "$G" "$T/jjbad.conf"
 if run 2 replay --headless --config "$T/jjbad.conf" traces/motion-jump.trace; then
 	check "motion.jump.map with an unknown joint: FILE:LINE, status 2" \
 	    grep -q "bad.map:3: the motion file has no joint" "$T/err"
