@@ -22,6 +22,7 @@
 #define RT_SAMPLE_FRAMES 30   /* frames the up axis is judged over */
 #define RT_REACH 1.0f         /* of a leg's length: a target farther lowers the hips */
 #define RT_CONTACT 0.03f      /* m: a foot this near its floor is on it */
+#define RT_SOFTEN 0.98f       /* of a leg's length: where the leg IK starts softening */
 
 static void
 add_warning(char *w, size_t n, const char *fmt, ...)
@@ -799,7 +800,9 @@ setup_ik(struct job *J, struct scratch *S)
 		if (ik_two_bone_init(&J->leg[side], J->chr, J->rc.node[base],
 		    J->rc.node[base + 1], J->rc.node[base + 2], IK_LEG, S->wrot, S->wpos, id) != 0)
 			return -1;
-		J->leg[side].soften = 1.0f;
+		/* ik.c's softening: near full extension a straight knee would turn by many
+		 * degrees for a millimetre of target, which a cycle's seam would show */
+		J->leg[side].soften = RT_SOFTEN;
 	}
 	return 0;
 }

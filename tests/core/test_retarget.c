@@ -334,34 +334,63 @@ world_of(const struct bvh *b, int f, vec3 *w)
 	free(wr);
 }
 
-/* Retargeting a source turned by q at rest gives the source's own world pose. */
+/* World positions of src retargeted onto chr, frame 1. */
+static void
+retarget_world(const struct bvh *src, const struct skel *chr, vec3 *w)
+{
+	struct bvh out;
+	struct rt_report rep;
+	struct gp_error e;
+
+	assert_int_equal(rt_retarget(src, chr, NULL, "turned.bvh", &out, NULL, &rep, &e), GP_OK);
+	world_of(&out, out.nframes - 1, w);
+	bvh_free(&out);
+}
+
+static float
+worst_distance(vec3 *a, vec3 *b, const struct skel *s, int legs)
+{
+	float worst = 0.0f;
+
+	for (int i = 0; i < s->n; i++) {
+		int leg = strstr(s->name[i], "Leg") != NULL || strstr(s->name[i], "Foot") != NULL ||
+		    strstr(s->name[i], "Toe") != NULL;
+		int foot = strstr(s->name[i], "Foot") != NULL || strstr(s->name[i], "Toe") != NULL;
+
+		/* legs: the feet; the knees bend a little where the softening acts */
+		if (legs ? foot : !leg)
+			worst = fmaxf(worst, glm_vec3_distance(a[i], b[i]));
+	}
+	return worst;
+}
+
+/* Retargeting a source turned by q at rest gives the same world pose as the unturned
+ * one, and that is the source's own: exactly above the legs, and for the feet within
+ * the leg IK's softening (a straight leg ends up to 1 cm short, its knee a little bent). */
 static void
 check_same_world(const struct skel *chr, const versor q)
 {
-	struct bvh src, out;
-	struct rt_report rep;
-	struct gp_error e;
-	versor pose[SKEL_MAX_NODES];
-	vec3 ws[SKEL_MAX_NODES], wc[SKEL_MAX_NODES];
-	float worst = 0.0f;
+	struct bvh src, flat;
+	versor pose[SKEL_MAX_NODES], id = { 0, 0, 0, 1 };
+	vec3 ws[SKEL_MAX_NODES], w0[SKEL_MAX_NODES], wq[SKEL_MAX_NODES];
+	float turned, body, legs;
 
 	test_pose(chr, pose);
+	make_source(&flat, chr, id, pose, (vec3){ 0.1f, 0.95f, 0.2f }, 2);
 	make_source(&src, chr, q, pose, (vec3){ 0.1f, 0.95f, 0.2f }, 2);
-	assert_int_equal(rt_retarget(&src, chr, NULL, "turned.bvh", &out, NULL, &rep, &e),
-	    GP_OK);
-	world_of(&src, 1, ws);
-	world_of(&out, 1, wc);
-	for (int i = 0; i < chr->n; i++) {
-		if (getenv("RT_DEBUG") != NULL && glm_vec3_distance(ws[i], wc[i]) > 1e-3f)
-			print_message("  %s: %.3f %.3f %.3f vs %.3f %.3f %.3f\n", chr->name[i],
-			    (double)ws[i][0], (double)ws[i][1], (double)ws[i][2], (double)wc[i][0],
-			    (double)wc[i][1], (double)wc[i][2]);
-		worst = fmaxf(worst, glm_vec3_distance(ws[i], wc[i]));
-	}
-	print_message("rest turned (%.2f %.2f %.2f %.2f): worst joint %.2g m\n", (double)q[0],
-	    (double)q[1], (double)q[2], (double)q[3], (double)worst);
-	assert_true(worst < 2e-3f);
-	bvh_free(&out);
+	world_of(&flat, 1, ws);
+	retarget_world(&flat, chr, w0);
+	retarget_world(&src, chr, wq);
+	turned = fmaxf(worst_distance(w0, wq, chr, 0), worst_distance(w0, wq, chr, 1));
+	body = worst_distance(ws, w0, chr, 0);
+	legs = worst_distance(ws, w0, chr, 1);
+	print_message("rest turned (%.2f %.2f %.2f %.2f): %.2g m from the unturned, source "
+	    "pose within %.2g m (feet %.2g m)\n", (double)q[0], (double)q[1], (double)q[2],
+	    (double)q[3], (double)turned, (double)body, (double)legs);
+	assert_true(turned < 1e-3f);
+	assert_true(body < 1e-3f);
+	assert_true(legs < 0.01f);
+	bvh_free(&flat);
 	bvh_free(&src);
 }
 
@@ -441,6 +470,187 @@ test_t_pose_drives_a_pose(void **state)
 	bvh_free(&chr);
 }
 
+static void parse(const char *text, const char *name, struct bvh *b);
+
+/* ---- spine chains ------------------------------------------------------------------ */
+
+/* BVH text of a plain humanoid (Y up, facing +z, left +x, units of `unit` m) with nspine
+ * spine joints bent about x by `bend` degrees in all, over two frames. */
+static void
+humanoid(char *buf, size_t n, int nspine, double unit, double bend)
+{
+	static const char *const rot = "CHANNELS 3 Zrotation Xrotation Yrotation\n";
+	size_t o = 0;
+	int nj = 0;
+
+#define PUT(...) (o += (size_t)snprintf(buf + o, n - o, __VA_ARGS__))
+	PUT("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition "
+	    "Zposition Zrotation Xrotation Yrotation\n");
+	for (int k = 0; k < nspine; k++)
+		PUT("JOINT Spine%.0d\n{\nOFFSET 0 %g 0\n%s", k, 0.5 / nspine / unit, rot);
+	PUT("JOINT Neck\n{\nOFFSET 0 %g 0\n%sJOINT Head\n{\nOFFSET 0 %g 0\n%s"
+	    "End Site\n{\nOFFSET 0 %g 0\n}\n}\n}\n", 0.05 / unit, rot, 0.1 / unit, rot,
+	    0.12 / unit);
+	nj += 2;
+	for (int s = 0; s < 2; s++, nj += 4) {
+		double x = s == 0 ? 1.0 : -1.0;
+		const char *side = s == 0 ? "Left" : "Right";
+
+		PUT("JOINT %sShoulder\n{\nOFFSET %g %g 0\n%sJOINT %sArm\n{\nOFFSET %g 0 0\n%s"
+		    "JOINT %sForeArm\n{\nOFFSET %g 0 0\n%sJOINT %sHand\n{\nOFFSET %g 0 0\n%s"
+		    "End Site\n{\nOFFSET %g 0 0\n}\n}\n}\n}\n}\n", side, x * 0.03 / unit,
+		    0.03 / unit, rot, side, x * 0.15 / unit, rot, side, x * 0.28 / unit, rot, side,
+		    x * 0.25 / unit, rot, x * 0.08 / unit);
+	}
+	for (int k = 0; k < nspine; k++)
+		PUT("}\n");
+	for (int s = 0; s < 2; s++, nj += 4) {
+		double x = s == 0 ? 1.0 : -1.0;
+		const char *side = s == 0 ? "Left" : "Right";
+
+		PUT("JOINT %sUpLeg\n{\nOFFSET %g %g 0\n%sJOINT %sLeg\n{\nOFFSET 0 %g 0\n%s"
+		    "JOINT %sFoot\n{\nOFFSET 0 %g 0\n%sJOINT %sToeBase\n{\nOFFSET 0 %g %g\n%s"
+		    "End Site\n{\nOFFSET 0 %g %g\n}\n}\n}\n}\n}\n", side, x * 0.1 / unit,
+		    -0.05 / unit, rot, side, -0.42 / unit, rot, side, -0.4 / unit, rot, side,
+		    -0.06 / unit, 0.12 / unit, rot, -0.02 / unit, 0.05 / unit);
+	}
+	PUT("}\nMOTION\nFrames: 2\nFrame Time: 0.1\n");
+	for (int f = 0; f < 2; f++) {
+		PUT("0 %g 0 0 0 0", 0.95 / unit);
+		for (int k = 0; k < nspine; k++)
+			PUT(" 0 %g 0", bend / nspine);
+		for (int j = 0; j < nj; j++)
+			PUT(" 0 0 0");
+		PUT("\n");
+	}
+#undef PUT
+	assert_true(o < n);
+}
+
+/* Source spines of 1 to 4 bones bent 40 degrees in all onto a character spine of 3:
+ * the character's spine joints turn by a third of it each, its chest as the source's. */
+static void
+test_spine_chains(void **state)
+{
+	static char text[32768];
+	struct bvh chr, src, out;
+	struct rt_report rep;
+	struct gp_error e;
+	struct bvh_units uu;
+	vec3 w[SKEL_MAX_NODES];
+	versor *wr = calloc(SKEL_MAX_NODES, sizeof(*wr));
+
+	(void)state;
+	assert_non_null(wr);
+	humanoid(text, sizeof(text), 3, 1.0, 0.0);
+	parse(text, "character3.bvh", &chr);
+	for (int m = 1; m <= 4; m++) {
+		humanoid(text, sizeof(text), m, 0.01, 40.0);
+		parse(text, "spine.bvh", &src);
+		bvh_units_detect(&src, 0, 0.0, &uu);
+		assert_string_equal(uu.up, "+y");
+		assert_true(fabs(src.scale - 0.01) < 1e-9);
+		assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "spine.bvh", &out, NULL, &rep,
+		    &e), GP_OK);
+		skel_fk(&out.skel, 0, out.rot, out.pos, wr, w);
+		for (int k = 0; k < 3; k++) {
+			versor want;
+			int j = k == 0 ? skel_find(&out.skel, "Spine") : k == 1 ?
+			    skel_find(&out.skel, "Spine1") : skel_find(&out.skel, "Spine2");
+
+			rot_about(want, 40.0f * (float)(k + 1) / 3.0f, 1, 0, 0);
+			assert_true(fabsf(glm_quat_dot(want, wr[j])) > cosf(0.5f *
+			    (float)(GLM_PI / 180.0) / 2.0f));
+		}
+		bvh_free(&out);
+		bvh_free(&src);
+	}
+	free(wr);
+	bvh_free(&chr);
+}
+
+/* ---- cyclic clips ------------------------------------------------------------------- */
+
+/* The largest angle (degrees) between a clip's first and last frame over driven joints,
+ * and the root height difference: a seamless cycle has both near 0. */
+static void
+seam(const struct clip *c, float *deg, float *dh)
+{
+	const versor *a = (const versor *)c->rot, *b = a + (size_t)(c->nframes - 1) * c->nmap;
+
+	*deg = 0.0f;
+	for (int k = 1; k < c->nmap; k++) {
+		float d = fminf(1.0f, fabsf(glm_quat_dot((float *)a[k], (float *)b[k])));
+
+		if (getenv("RT_DEBUG") != NULL && 2.0f * acosf(d) * (float)(180.0 / GLM_PI) > 1.0f)
+			print_message("  seam: node %d %.2f deg\n", c->node[k],
+			    (double)(2.0f * acosf(d) * (float)(180.0 / GLM_PI)));
+		*deg = fmaxf(*deg, 2.0f * acosf(d) * (float)(180.0 / GLM_PI));
+	}
+	*dh = fabsf(c->root_pos[0][1] - c->root_pos[c->nframes - 1][1]);
+}
+
+/* The project's walk cycle, renamed and with its rest pose turned on its side, goes
+ * through retargeting and stays as seamless as it was. */
+static void
+test_cyclic_seamless(void **state)
+{
+	struct bvh chr, walk, src, out;
+	struct clip c0, c1;
+	struct rt_report rep;
+	struct gp_error e;
+	versor q, qi;
+	float d0, h0, d1, h1;
+
+	(void)state;
+	load_character(&chr);
+	assert_int_equal(bvh_load("data/motions/walk.bvh", NULL, &walk, &e), GP_OK);
+	assert_int_equal(clip_from_bvh(&c0, &walk, &chr.skel, 1, "walk.bvh", &e), GP_OK);
+	seam(&c0, &d0, &h0);
+	rot_about(q, 90.0f, 0, 0, 1);
+	glm_quat_conjugate(q, qi);
+	memset(&src, 0, sizeof(src));
+	assert_int_equal(skel_copy(&src.skel, &walk.skel), GP_OK);
+	src.nframes = walk.nframes;
+	src.frame_time = walk.frame_time;
+	src.scale = 1.0;
+	src.rot = calloc((size_t)walk.nframes * walk.skel.n, sizeof(*src.rot));
+	src.pos = calloc((size_t)walk.nframes * walk.skel.n, sizeof(*src.pos));
+	assert_true(src.rot != NULL && src.pos != NULL);
+	for (int i = 0; i < walk.skel.n; i++) {
+		glm_quat_rotatev(q, walk.skel.offset[i], src.skel.offset[i]);
+		if (!walk.skel.is_end[i])
+			snprintf(src.skel.name[i], SKEL_NAME_MAX, "mixamorig:%.50s", walk.skel.name[i]);
+	}
+	for (size_t f = 0; f < (size_t)walk.nframes; f++)
+		for (int i = 0; i < walk.skel.n; i++) {
+			size_t x = f * walk.skel.n + i;
+
+			if (walk.skel.parent[i] < 0) {
+				glm_quat_mul(walk.rot[x], qi, src.rot[x]);
+				glm_vec3_copy(walk.pos[x], src.pos[x]);
+			} else {
+				glm_quat_mul(q, walk.rot[x], src.rot[x]);
+				glm_quat_mul(src.rot[x], qi, src.rot[x]);
+				glm_quat_rotatev(q, walk.pos[x], src.pos[x]);
+			}
+		}
+	assert_int_equal(rt_retarget(&src, &chr.skel, NULL, "walk.bvh", &out, NULL, &rep, &e),
+	    GP_OK);
+	assert_int_equal(clip_from_bvh(&c1, &out, &chr.skel, 1, "walk.bvh", &e), GP_OK);
+	seam(&c1, &d1, &h1);
+	print_message("walk seam: own %.3f deg %.4f m, retargeted %.3f deg %.4f m\n",
+	    (double)d0, (double)h0, (double)d1, (double)h1);
+	assert_true(d1 <= d0 + 0.5f);
+	assert_true(h1 <= h0 + 0.002f);
+	clip_free(&c0);
+	clip_free(&c1);
+	bvh_free(&out);
+	bvh_free(&src);
+	bvh_free(&walk);
+	bvh_free(&chr);
+}
+
 /* ---- names, topology and map files ---------------------------------------------- */
 
 static void
@@ -451,13 +661,19 @@ rename_all(struct bvh *b)
 			snprintf(b->skel.name[i], SKEL_NAME_MAX, "j%d", i);
 }
 
+/* out is the retargeted pose of src, as retargeting by the names gives it. */
 static void
 check_world(const struct bvh *src, const struct bvh *out, float tol)
 {
 	vec3 ws[SKEL_MAX_NODES], wc[SKEL_MAX_NODES];
+	struct bvh named;
 
-	world_of(src, 0, ws);
-	world_of(out, 0, wc);
+	memset(&named, 0, sizeof(named));
+	named = *src;
+	assert_int_equal(skel_copy(&named.skel, &out->skel), GP_OK);
+	retarget_world(&named, &out->skel, ws);
+	skel_free(&named.skel);
+	world_of(out, out->nframes - 1, wc);
 	for (int i = 0; i < out->skel.n; i++)
 		assert_true(glm_vec3_distance(ws[i], wc[i]) < tol);
 }
@@ -673,6 +889,8 @@ main(void)
 		cmocka_unit_test(test_fixtures),
 		cmocka_unit_test(test_rest_alignment),
 		cmocka_unit_test(test_t_pose_drives_a_pose),
+		cmocka_unit_test(test_spine_chains),
+		cmocka_unit_test(test_cyclic_seamless),
 		cmocka_unit_test(test_roles),
 		cmocka_unit_test(test_map_file),
 		cmocka_unit_test(test_refused),
