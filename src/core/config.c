@@ -1495,33 +1495,39 @@ config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_
 	return path[0] != '\0' ? config_load(c, path, err) : GP_OK;
 }
 
-int
-config_map_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+/* A motion row's file (its clip, or its map) as a path to open. */
+static int
+motion_path(const struct gp_config *c, int motion, int map, const char *datadir, char *buf,
     size_t n)
 {
 	const struct cfg_motion *m;
+	const char *base, *rel;
 
 	if (motion < 0 || motion >= c->nmotions)
 		return GP_EINVAL;
 	m = &c->motion[motion];
-	if (m->map[0] == '\0') {
+	base = map ? m->map_base : m->clip_base;
+	rel = map ? m->map : m->clip;
+	if (map && rel[0] == '\0') {
 		if (n > 0)
 			buf[0] = '\0';
 		return GP_OK;
 	}
-	return join_path(m->map_base[0] != '\0' ? m->map_base : datadir, m->map, buf, n);
+	return join_path(base[0] != '\0' ? base : datadir, rel, buf, n);
+}
+
+int
+config_map_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
+    size_t n)
+{
+	return motion_path(c, motion, 1, datadir, buf, n);
 }
 
 int
 config_clip_path(const struct gp_config *c, int motion, const char *datadir, char *buf,
     size_t n)
 {
-	const struct cfg_motion *m;
-
-	if (motion < 0 || motion >= c->nmotions)
-		return GP_EINVAL;
-	m = &c->motion[motion];
-	return join_path(m->clip_base[0] != '\0' ? m->clip_base : datadir, m->clip, buf, n);
+	return motion_path(c, motion, 0, datadir, buf, n);
 }
 
 /* --- writing the effective configuration ----------------------------------------------- */

@@ -111,16 +111,9 @@ foot_low(const struct skel *s, int foot, vec3 *w)
 {
 	float lo = w[foot][1];
 
-	for (int i = foot + 1; i < s->n; i++) {
-		int p = s->parent[i];
-
-		while (p > foot)
-			p = s->parent[p];
-		if (p != foot)
-			break;
+	for (int i = foot + 1, end = skel_subtree_end(s, foot); i < end; i++)
 		if (w[i][1] < lo)
 			lo = w[i][1];
-	}
 	return lo;
 }
 
@@ -134,9 +127,7 @@ top_role(const struct rt_roles *r)
 static int
 is_below(const struct skel *s, int i, int j)
 {
-	while (i > j)
-		i = s->parent[i];
-	return i == j;
+	return i >= j && i < skel_subtree_end(s, j);
 }
 
 /* Standing height: the rest pose of the body (the hips and everything below them)

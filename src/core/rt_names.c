@@ -26,49 +26,41 @@ rt_role_name(int role)
  * convention has, which break ties between conventions that name the bones alike. */
 struct convention {
 	const char *name;
-	const char *role[RT_NROLES];
+	const char *const *role;   /* [RT_NROLES] */
 	const char *markers;
 };
 
 /* Left and right rows are written once with '<' for "Left"/"L"-style side words:
- * '<' expands to the side word of the row, '>' to its one-letter form. */
+ * '<' expands to the side word of the row, '>' to its one-letter form; the right-side
+ * entries are NULL and take the left ones (see apply_convention). */
+static const char *const humanik[RT_NROLES] = {
+	"Hips", "Neck", "Head",
+	"<Shoulder", "<Arm", "<ForeArm", "<Hand", NULL, NULL, NULL, NULL,
+	"<UpLeg", "<Leg", "<Foot", "<ToeBase|<Toe", NULL, NULL, NULL, NULL
+};
+static const char *const biped_friendly[RT_NROLES] = {
+	"Hips", "Neck", "Head",
+	"<Collar", "<Shoulder", "<Elbow", "<Wrist", NULL, NULL, NULL, NULL,
+	"<Hip", "<Knee", "<Ankle", "<Toe", NULL, NULL, NULL, NULL
+};
+static const char *const unity[RT_NROLES] = {
+	"Hips", "Neck", "Head",
+	"Shoulder_>|<Shoulder", "UpperArm_>|<UpperArm", "LowerArm_>|<LowerArm",
+	"Hand_>|<Hand", NULL, NULL, NULL, NULL,
+	"UpperLeg_>|<UpperLeg", "LowerLeg_>|<LowerLeg", "Foot_>|<Foot", "Toes_>|<Toes",
+	NULL, NULL, NULL, NULL
+};
+
+/* Mixamo, CMU's cgspeed conversion and MotionBuilder all use HumanIK's bone names. */
 static const struct convention conventions[] = {
-	{ "Mixamo/AnimatedDrawings", {
-		"Hips", "Neck", "Head",
-		"<Shoulder", "<Arm", "<ForeArm", "<Hand",
-		NULL, NULL, NULL, NULL,
-		"<UpLeg", "<Leg", "<Foot", "<ToeBase|<Toe",
-		NULL, NULL, NULL, NULL },
+	{ "Mixamo/AnimatedDrawings", humanik,
 	  "Spine1|Spine2|Spine3|HeadTop_End|LeftHandEnd|RightHandEnd" },
-	{ "CMU (cgspeed)", {
-		"Hips", "Neck", "Head",
-		"<Shoulder", "<Arm", "<ForeArm", "<Hand",
-		NULL, NULL, NULL, NULL,
-		"<UpLeg", "<Leg", "<Foot", "<ToeBase",
-		NULL, NULL, NULL, NULL },
+	{ "CMU (cgspeed)", humanik,
 	  "LHipJoint|RHipJoint|LowerBack|Neck1|LeftFingerBase|RightFingerBase|LThumb|RThumb" },
-	{ "3ds Max biped-friendly (CMU, Eyes JAPAN)", {
-		"Hips", "Neck", "Head",
-		"<Collar", "<Shoulder", "<Elbow", "<Wrist",
-		NULL, NULL, NULL, NULL,
-		"<Hip", "<Knee", "<Ankle", "<Toe",
-		NULL, NULL, NULL, NULL },
-	  "Chest|Chest2|Chest3|Chest4" },
-	{ "Bandai Namco/Unity", {
-		"Hips", "Neck", "Head",
-		"Shoulder_>|<Shoulder", "UpperArm_>|<UpperArm", "LowerArm_>|<LowerArm",
-		"Hand_>|<Hand",
-		NULL, NULL, NULL, NULL,
-		"UpperLeg_>|<UpperLeg", "LowerLeg_>|<LowerLeg", "Foot_>|<Foot", "Toes_>|<Toes",
-		NULL, NULL, NULL, NULL },
-	  "joint_Root|UpperChest" },
-	{ "MotionBuilder/HumanIK", {
-		"Hips", "Neck", "Head",
-		"<Shoulder", "<Arm", "<ForeArm", "<Hand",
-		NULL, NULL, NULL, NULL,
-		"<UpLeg", "<Leg", "<Foot", "<ToeBase",
-		NULL, NULL, NULL, NULL },
-	  "Reference|LeftArmRoll|LeftForeArmRoll|LeftUpLegRoll|LeftLegRoll|Neck1" },
+	{ "3ds Max biped-friendly (CMU, Eyes JAPAN)", biped_friendly, "Chest|Chest2|Chest3|Chest4" },
+	{ "Bandai Namco/Unity", unity, "joint_Root|UpperChest" },
+	{ "MotionBuilder/HumanIK", humanik,
+	  "Reference|LeftArmRoll|LeftForeArmRoll|LeftUpLegRoll|LeftLegRoll" },
 };
 #define NCONV ((int)(sizeof(conventions) / sizeof(conventions[0])))
 
@@ -170,18 +162,10 @@ markers(const struct skel *s, const char *m)
 static int
 subtree_size(const struct skel *s, int j)
 {
-	int n = 1;
+	int n = 0;
 
-	/* children follow their parent, so the subtree is the run of later descendants */
-	for (int i = j + 1; i < s->n; i++) {
-		int p = s->parent[i];
-
-		while (p > j)
-			p = s->parent[p];
-		if (p != j)
-			break;
+	for (int i = j, end = skel_subtree_end(s, j); i < end; i++)
 		n += !s->is_end[i];
-	}
 	return n;
 }
 
@@ -393,7 +377,7 @@ int
 rt_find_roles(const struct skel *s, struct rt_roles *r)
 {
 	struct rt_roles t;
-	int best = -1, bs = -1;
+	int best = -1, bs = -1, named, topo;
 
 	for (int c = 0; c < NCONV; c++) {
 		int score = 4 * apply_convention(s, &conventions[c], &t) +
@@ -402,15 +386,15 @@ rt_find_roles(const struct skel *s, struct rt_roles *r)
 		if (score > bs)
 			bs = score, best = c;
 	}
-	bs = apply_convention(s, &conventions[best], r);
+	named = apply_convention(s, &conventions[best], r);
 	if (legs_named(r))
-		return bs;
+		return named;
 	/* names fail: take the whole skeleton by topology when that finds the legs */
-	if (topology(s, &t) > 0 && legs_named(&t)) {
+	if ((topo = topology(s, &t)) > 0 && legs_named(&t)) {
 		*r = t;
-		return topology(s, r);
+		return topo;
 	}
-	return bs;
+	return named;
 }
 
 /* ---- map files ------------------------------------------------------------------- */

@@ -62,6 +62,22 @@ skel_find(const struct skel *s, const char *name)
 }
 
 int
+skel_subtree_end(const struct skel *s, int j)
+{
+	int i = j + 1;
+
+	for (; i < s->n; i++) {
+		int p = s->parent[i];
+
+		while (p > j)
+			p = s->parent[p];
+		if (p != j)
+			break;
+	}
+	return i;
+}
+
+int
 skel_joint_count(const struct skel *s)
 {
 	int c = 0;

@@ -27,6 +27,9 @@ void skel_free(struct skel *s);
 
 /* Index of the joint (not End Site) with this name, or -1. */
 int skel_find(const struct skel *s, const char *name);
+/* One past the last node of j's sub-tree (children follow their parent, so a sub-tree
+ * is the run of nodes after j whose chain of parents reaches it). */
+int skel_subtree_end(const struct skel *s, int j);
 /* Number of joints (ROOT and JOINT nodes), End Sites excluded. */
 int skel_joint_count(const struct skel *s);
 
