@@ -213,7 +213,8 @@ info_text(const char *path, const struct bvh *b, const struct bvh_units *u)
 	printf("%s\n", b->nrotation_orders == 0 ? " none" : "");
 	printf("up axis     %s (%s)\n", u->up, u->up_how);
 	printf("scale       %.9g m per file unit (%s)\n", b->scale, u->scale_how);
-	printf("height      %.4f m (standing: the rest pose along the body)\n", u->height);
+	printf("height      %.4f m (%s)\n", u->height, u->standing ?
+	    "standing: the rest pose along the body" : "rest pose along y: no body found");
 	if (b->warning[0] != '\0')
 		printf("warning     %s\n", b->warning);
 }

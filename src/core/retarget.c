@@ -239,6 +239,7 @@ bvh_units_detect(struct bvh *b, char up_given, double scale_given, struct bvh_un
 		    "under 3 units; no legs and head to judge by)" : "automatic: centimetres "
 		    "(rest height 3 units or more; no legs and head to judge by)");
 		u->height = bvh_rest_height(b);
+		u->standing = 0;
 		return;
 	}
 	if (up_given) {
@@ -258,6 +259,7 @@ bvh_units_detect(struct bvh *b, char up_given, double scale_given, struct bvh_un
 		}
 	}
 	h = standing_height(b, &r);
+	u->standing = 1;
 	hu = h / b->scale;
 	if (scale_given > 0) {
 		snprintf(u->scale_how, sizeof(u->scale_how), "given (--scale)");

@@ -58,6 +58,7 @@ struct bvh_units {
 	char up[3];            /* the file's up axis: "+y", "+z", "-x", ... */
 	double scale;          /* file units -> metres */
 	double height;         /* standing height, metres (rest pose along the body's up) */
+	int standing;          /* 1: height is that; 0: no body found, the rest pose along y */
 	char up_how[96];       /* how the up axis was decided */
 	char scale_how[128];   /* how the scale was decided */
 };
