@@ -337,7 +337,7 @@ rt_fail(struct gp_error *err, int code, const char *name, const char *fmt, ...)
 /* Rest body frame as a rotation: columns right (left hip to right hip, or the upper arms
  * when the hips coincide), up (hips to neck or head) and forward = right x up. */
 static int
-body_frame(const struct skel *s, const struct rt_roles *r, vec3 *rest, versor q)
+body_frame(const struct rt_roles *r, vec3 *rest, versor q)
 {
 	vec3 up, right, fwd;
 	mat3 m;
@@ -345,7 +345,6 @@ body_frame(const struct skel *s, const struct rt_roles *r, vec3 *rest, versor q)
 		{ r->node[RT_L_UPPER_LEG], r->node[RT_R_UPPER_LEG] },
 		{ r->node[RT_L_UPPER_ARM], r->node[RT_R_UPPER_ARM] } };
 
-	(void)s;
 	if (top < 0)
 		return -1;
 	glm_vec3_sub(rest[top], rest[r->node[RT_HIPS]], up);
@@ -845,8 +844,7 @@ setup(struct job *J, const char *map_path, struct gp_error *err)
 		J->ncspine = J->nsspine = 0;
 	for (int i = 0; i < J->ncspine; i++)
 		J->spine[J->cspine[i]] = J->src_of[J->cspine[i]] < 0;
-	if (body_frame(chr, &J->rc, J->crest, qc) != 0 || body_frame(src, &J->rs, J->srest,
-	    qs) != 0) {
+	if (body_frame(&J->rc, J->crest, qc) != 0 || body_frame(&J->rs, J->srest, qs) != 0) {
 		glm_quat_identity(J->g);
 		add_warning(J->warning, J->wn, "%s: no rest body frame (hips, head and two legs "
 		    "apart): rest poses taken as facing alike", J->name);
