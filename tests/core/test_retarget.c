@@ -124,7 +124,9 @@ check_fixture(const char *file, const struct bvh *chr)
 	struct bvh_units u;
 	struct rt_report rep;
 	struct gp_error e;
-	int sj[12], cj[12], n, nerr = 0, floor_frames = 0, floor_ok = 0, side_ok = 0;
+	int sj[12], cj[12], n, nerr = 0, floor_frames = 0, floor_ok = 0, side_ok = 0, planted = 0;
+	float slide = 0.0f, prev_sl[2] = { 1.0f, 1.0f };
+	vec3 prev_s[2], prev_c[2];
 	float *errs, sfloor = 1e9f, mean = 0.0f, p90;
 	vec3 *sw, *cw;
 	versor *sr, *cr;
@@ -189,6 +191,22 @@ check_fixture(const char *file, const struct bvh *chr)
 			sl[s] = lowest_below(&src.skel, sj[6 * s + 5], sw) - sfloor;
 			cl[s] = lowest_below(&out.skel, cj[6 * s + 5], cw);
 			assert_true(cl[s] > -0.02f);
+			/* sliding: a source foot on its floor and still (under 3 mm a frame) for
+			 * two frames; the character's ankle must not move more on the floor plane */
+			if (f > 0 && sl[s] < 0.02f && prev_sl[s] < 0.02f) {
+				float ds = hypotf(sw[sj[6 * s + 5]][0] - prev_s[s][0],
+				    sw[sj[6 * s + 5]][2] - prev_s[s][2]);
+				float dc = hypotf(cw[cj[6 * s + 5]][0] - prev_c[s][0],
+				    cw[cj[6 * s + 5]][2] - prev_c[s][2]);
+
+				if (ds < 0.003f) {
+					planted++;
+					slide = fmaxf(slide, dc - ds);
+				}
+			}
+			prev_sl[s] = sl[s];
+			glm_vec3_copy(sw[sj[6 * s + 5]], prev_s[s]);
+			glm_vec3_copy(cw[cj[6 * s + 5]], prev_c[s]);
 		}
 		if (fminf(sl[0], sl[1]) < 0.02f) {
 			floor_frames++;
@@ -230,8 +248,9 @@ check_fixture(const char *file, const struct bvh *chr)
 	p90 = errs[(int)(0.9f * (float)(nerr - 1))];
 	n = src.nframes;
 	print_message("%-30s up %s %.2f m  limb error mean %.2f p90 %.2f deg  floor %d/%d  "
-	    "sides %d/%d\n", file, u.up, u.height, (double)mean, (double)p90, floor_ok,
-	    floor_frames, side_ok, n);
+	    "sides %d/%d  planted %d, slide %.1f mm\n", file, u.up, u.height, (double)mean,
+	    (double)p90, floor_ok, floor_frames, side_ok, n, planted, (double)slide * 1e3);
+	assert_true(slide <= 0.002f);
 	assert_true(mean <= 10.0f);
 	assert_true(p90 <= 20.0f);
 	assert_int_equal(floor_ok, floor_frames);
