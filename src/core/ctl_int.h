@@ -40,6 +40,7 @@ struct ctl_model {
 	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
+	char warning[GP_ERR_MSG_MAX + 48];   /* the first clip's load warning, or "" */
 	/* the body (ctl_body.c) */
 	int head, neck;                      /* Head and Neck nodes, -1 absent */
 	int ball[2], toe[2];                 /* per leg: ToeBase and its End Site, -1 absent */
