@@ -82,6 +82,8 @@ static const struct keydef keys[] = {
 	{ "posture.tilt_right.at", K_POSTURE, 0, 0, OFF(posture_at[3]), -10, 10, "m", NULL },
 	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
 	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
+	{ "motion.turn_rate", K_ANGLE, 0, 0, OFF(turn_rate), 0, 3600, "degrees/s per m", NULL },
+	{ "motion.turn_deadzone", K_NUM, 0, 0, OFF(turn_deadzone), 0, 10, "m", NULL },
 	{ "motion.hold_margin", K_NUM, 0, 0, OFF(hold_margin), 0, 10, "m", NULL },
 	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s", NULL },
 	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "", NULL },
@@ -233,6 +235,8 @@ config_defaults(struct gp_config *c)
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
 	c->hold_margin = 0.10f;
+	c->turn_rate = (float)(180 * DEG);
+	c->turn_deadzone = 0.05f;
 	c->blend_time = 0.20f;
 	c->leg_window = 0.30f;
 	c->leg_hysteresis = 0.02f;

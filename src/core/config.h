@@ -63,6 +63,8 @@ struct gp_config {
 	float cancel_radius;           /* m */
 	float hold_margin;             /* m: a cyclic clip repeats while its condition holds
 	                                * within this of its threshold */
+	float turn_rate;               /* radians/s per metre of sideways lean: steering a walk */
+	float turn_deadzone;           /* m of sideways lean that does not turn */
 	float blend_time;              /* s: clip blend in/out */
 	float leg_window;              /* s: displacement window for the one-leg rule */
 	float leg_hysteresis;          /* m: the other leg must lead by this much to take over */

@@ -16,6 +16,7 @@
 #include "core/blend.h"
 #include "core/bvh.h"
 #include "core/ctl_int.h"
+#include "core/qmath.h"
 #include "core/retarget.h"
 
 static const char *const posture_file[POSTURE_COUNT] = {
@@ -499,6 +500,36 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 	s->play.dir = PLAY_NONE;
 }
 
+/* Steering a cyclic clip (the paper's future work: moving around a scene): a sideways
+ * lean of the waist point past motion.turn_deadzone turns the heading at motion.turn_rate
+ * per metre of lean beyond it, right for a lean right.  The clip's basis turns about the
+ * foot the clip has lower (the stance foot), so that foot stays where it is and the root
+ * curves; the basis stays a unit quaternion, so hours of circling cannot drift into NaN. */
+static void
+steer(const struct ctl_model *m, struct ctl_state *s, double dt)
+{
+	float x = s->waist[0], dz = m->cfg.turn_deadzone, rate, a;
+	struct clip_basis *b = &s->cur.basis;
+	versor q;
+	vec3 piv, d;
+
+	if (!(m->cfg.turn_rate > 0.0f) || fabsf(x) <= dz)
+		return;
+	rate = m->cfg.turn_rate * (x > 0.0f ? x - dz : x + dz);
+	a = (float)(rate * dt);
+	if (!isfinite(a))
+		return;
+	glm_vec3_copy(s->clip_foot[s->clip_foot[0][1] <= s->clip_foot[1][1] ? 0 : 1], piv);
+	glm_quatv(q, a, (vec3){0.0f, 1.0f, 0.0f});
+	glm_vec3_sub(b->pos, piv, d);
+	d[1] = 0.0f;
+	qmath_rotate(q, d, d);
+	b->pos[0] = piv[0] + d[0];
+	b->pos[2] = piv[2] + d[2];
+	glm_quat_mul(q, b->rot, b->rot);
+	glm_quat_normalize(b->rot);
+}
+
 static void
 step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, double dt)
 {
@@ -524,6 +555,8 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		clip_cursor_advance(&s->cur, c, 2e-9);
 	}
 	s->cur.t = s->play.time;
+	if (row->cyclic && s->play.dir == PLAY_FORWARD)
+		steer(m, s, dt);
 	if (ev == PLAY_EV_DONE || ev == PLAY_EV_CANCELLED)
 		motion_end(m, s, p, ev == PLAY_EV_CANCELLED);
 }
