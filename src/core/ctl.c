@@ -503,8 +503,9 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 /* Steering a cyclic clip (the paper's future work: moving around a scene): a sideways
  * lean of the waist point past motion.turn_deadzone turns the heading at motion.turn_rate
  * per metre of lean beyond it, right for a lean right.  The clip's basis turns about the
- * foot the clip has lower (the stance foot), so that foot stays where it is and the root
- * curves; the basis stays a unit quaternion, so hours of circling cannot drift into NaN. */
+ * ball of the foot the clip has lower (the stance foot), so that foot pivots where it
+ * stands and the root curves; the basis stays a unit quaternion, so hours of circling
+ * cannot drift into NaN. */
 static void
 steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 {
@@ -519,7 +520,18 @@ steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 	a = (float)(rate * dt);
 	if (!isfinite(a))
 		return;
-	glm_vec3_copy(s->clip_foot[s->clip_foot[0][1] <= s->clip_foot[1][1] ? 0 : 1], piv);
+	{
+		/* the stance foot (the lower ball) turns on its ball, as a foot does */
+		vec3 ball[2];
+
+		for (int g = 0; g < 2; g++) {
+			glm_vec3_zero(ball[g]);
+			if (m->ball[g] >= 0)
+				qmath_rotate(s->clip_foot_rot[g], m->rest_lpos[m->ball[g]], ball[g]);
+			glm_vec3_add(ball[g], s->clip_foot[g], ball[g]);
+		}
+		glm_vec3_copy(ball[ball[0][1] <= ball[1][1] ? 0 : 1], piv);
+	}
 	glm_quatv(q, a, (vec3){0.0f, 1.0f, 0.0f});
 	glm_vec3_sub(b->pos, piv, d);
 	d[1] = 0.0f;
@@ -648,17 +660,17 @@ plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
 	}
 }
 
-/* The body frame hand targets map through: the character's during position and waist
- * control; during a clip, the frame under the moving pelvis, so a waving hand walks
- * along with the character. */
+/* The body frame hand targets and the knees' and elbows' poles map through: the
+ * character's during position and waist control; during a clip, the frame under the
+ * moving pelvis with the clip's facing, so a waving hand walks along with the character
+ * and the knees bend the way a turning walk faces. */
 static void
 limb_body(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p,
     struct map_body *b)
 {
 	versor face;
 
-	if (s->family != CTL_MOTION || (s->limb[LIMB_LEFT_ARM].src != LSRC_HAND &&
-	    s->limb[LIMB_RIGHT_ARM].src != LSRC_HAND)) {
+	if (s->family != CTL_MOTION) {
 		*b = s->body;
 		return;
 	}

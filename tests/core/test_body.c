@@ -387,6 +387,49 @@ test_walk_hysteresis(void **state)
 	rig_free(r[1]);
 }
 
+/* Steering: a walk with the hands leaning right turns right (clockwise seen from above,
+ * +z toward +x) and keeps turning; ten minutes of circling stay finite and on the floor. */
+static void
+test_walk_steering(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	float p0[3], p1[3];
+	double turned = 0.0;
+
+	(void)state;
+	run(r, 5);
+	engage(r, 0.0f, 0.0f, 1.0f);
+	push_to_clip(r, 0.0f, 0.0f, 1.0f);
+	while (r->v.waist[2] < 0.34f)
+		move(r, 3, 0.0f, 0.0f, 0.2f, 1);
+	move(r, 3, 0.2f, 0.0f, 0.0f, 27);    /* lean right: waist x about 0.2 */
+	assert_true(r->v.waist[0] > 0.15f);
+	memcpy(p0, r->v.root, sizeof(p0));
+	run(r, 60);
+	memcpy(p1, r->v.root, sizeof(p1));
+	/* moving on, and bending right: the second second's direction is right of the
+	 * first's */
+	{
+		float a0 = atan2f(p1[0] - p0[0], p1[2] - p0[2]), a1;
+
+		run(r, 60);
+		a1 = atan2f(r->v.root[0] - p1[0], r->v.root[2] - p1[2]);
+		turned = a1 - a0;
+		if (turned < -GLM_PI)
+			turned += 2.0 * GLM_PI;
+		assert_true(turned > 0.3);
+	}
+	for (int i = 0; i < 36000 && r->v.family == CTL_MOTION; i += 600) {
+		run(r, 600);
+		assert_true(finite_pose(r));
+		assert_true(lowest_foot(r) > -FLOOR_TOL);
+	}
+	assert_int_equal(r->v.family, CTL_MOTION);
+	/* circling, not wandering off: within a few metres of where it began */
+	assert_true(fabsf(r->v.root[0]) < 6.0f && fabsf(r->v.root[2]) < 6.0f);
+	rig_free(r);
+}
+
 static void
 wrist_follow(struct gp_config *c)
 {
@@ -565,6 +608,7 @@ main(void)
 		cmocka_unit_test(test_weight_shift_and_gap),
 		cmocka_unit_test(test_ease_in),
 		cmocka_unit_test(test_walk_hysteresis),
+		cmocka_unit_test(test_walk_steering),
 		cmocka_unit_test(test_wrist_range),
 		cmocka_unit_test(test_foot_follow),
 		cmocka_unit_test(test_degenerate),
