@@ -28,13 +28,15 @@ const struct cmd gp_commands[] = {
 void
 cmd_warn(const char *name, const char *fmt, ...)
 {
+	char msg[1024], safe[2048];
 	va_list ap;
 
-	fprintf(stderr, "glovepup %s: ", name);
+	/* messages quote arguments and file names: escaped, so they cannot drive the terminal */
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
 	va_end(ap);
-	fputc('\n', stderr);
+	fprintf(stderr, "glovepup %s: %s\n", name,
+	    gp_escape(safe, sizeof(safe), msg, strlen(msg), sizeof(msg)));
 }
 
 int

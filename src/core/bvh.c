@@ -13,6 +13,7 @@
 #include <string.h>
 #include <unistd.h> /* fsync */
 
+#include "core/file.h"
 #include "core/num.h"
 
 /* ---- tokens ------------------------------------------------------------------------ */
@@ -106,26 +107,16 @@ tok_is(const struct tok *t, const char *kw)
 	return t->len == strlen(kw) && ci_prefix(t->s, t->len, kw);
 }
 
-/* A token quoted for a message: at most 24 bytes, non-printable bytes as '?'. */
+/* A token quoted for a message: a short escaped excerpt (gp_escape), at most 24 bytes of
+ * it, so a file that is not BVH at all shows no more than that of its content. */
 static const char *
 tok_show(const struct tok *t, char *buf, size_t n)
 {
-	size_t o = 0, max = t->len > 24 ? 24 : t->len;
-
 	if (t->len == 0)
 		return "end of file";
-	buf[o++] = '\'';
-	for (size_t i = 0; i < max && o + 5 < n; i++) {
-		unsigned char c = (unsigned char)t->s[i];
-
-		buf[o++] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
-	}
-	if (max < t->len && o + 5 < n) {
-		memcpy(buf + o, "...", 3);
-		o += 3;
-	}
-	buf[o++] = '\'';
-	buf[o] = '\0';
+	buf[0] = '\'';
+	gp_escape(buf + 1, n - 2, t->s, t->len, 24);
+	strcat(buf, "'");
 	return buf;
 }
 
@@ -869,57 +860,17 @@ done:
 	return rc;
 }
 
-static int
-read_all(FILE *f, const char *path, char **text, size_t *len, struct gp_error *err)
-{
-	size_t cap = 1 << 16, n = 0, got;
-	char *buf = malloc(cap), *nb;
-
-	for (;;) {
-		if (buf == NULL)
-			return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
-		got = fread(buf + n, 1, cap - n, f);
-		n += got;
-		if (n < cap)
-			break;
-		if (cap >= BVH_MAX_FILE_BYTES) {
-			free(buf);
-			return gp_error_set(err, GP_ELIMIT, path, 0, 0, "file larger than %zu bytes",
-			    BVH_MAX_FILE_BYTES);
-		}
-		nb = realloc(buf, cap * 2);
-		if (nb == NULL)
-			free(buf);
-		buf = nb;
-		cap *= 2;
-	}
-	if (ferror(f)) {
-		int e = errno;
-
-		free(buf);
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(e));
-	}
-	*text = buf;
-	*len = n;
-	return 0;
-}
-
 int
 bvh_load(const char *path, const struct bvh_opts *opts, struct bvh *out,
     struct gp_error *err)
 {
-	FILE *f;
 	char *text = NULL;
 	size_t len = 0;
 	int rc;
 
 	memset(out, 0, sizeof(*out));
 	gp_error_clear(err);
-	if ((f = fopen(path, "rb")) == NULL)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
-	rc = read_all(f, path, &text, &len, err);
-	fclose(f);
-	if (rc != 0)
+	if ((rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err)) != 0)
 		return rc;
 	rc = bvh_parse(text, len, path, opts, out, err);
 	free(text);

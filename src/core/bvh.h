@@ -26,7 +26,7 @@
 /* Stored poses (frames * nodes) may exceed 16 per value in the file by at most this much,
  * so a small file with many End Sites or channel-less joints cannot demand gigabytes. */
 #define BVH_MAX_POSE_SLACK 4000000
-#define BVH_MAX_FILE_BYTES ((size_t)1 << 31) /* bvh_load refuses larger files */
+#define BVH_MAX_FILE_BYTES ((size_t)1 << 28) /* bvh_load refuses larger files (256 MiB) */
 #define BVH_MAX_METRES 1e6      /* |OFFSET or position value| after scaling, else GP_ERANGE */
 
 enum bvh_channel { BVH_XPOS, BVH_YPOS, BVH_ZPOS, BVH_XROT, BVH_YROT, BVH_ZROT };

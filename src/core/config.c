@@ -16,8 +16,10 @@
 #include <ini.h>
 
 #include "core/err.h"
+#include "core/file.h"
 #include "core/num.h"
 #include "core/numfmt.h"
+#include "core/paths.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 #define FILE_MAX (1024 * 1024)  /* a configuration file larger than this is a mistake */
@@ -93,6 +95,8 @@ static const struct keydef keys[] = {
 	{ "glove.velocity_window", K_NUM, 0, 0, OFF(velocity_window), 0, 1, "s", NULL },
 	{ "glove.velocity_noise", K_NUM, 1, 0, OFF(velocity_noise), 0, 10, "m/s", NULL },
 	{ "replay.rate", K_NUM, 0, 0, OFF(replay_rate), 1, 10000, "Hz", NULL },
+	{ "replay.max_duration", K_NUM, 0, 0, OFF(replay_max_duration), 1, 86400, "s", NULL },
+	{ "replay.max_frames", K_NUM, 0, 0, OFF(replay_max_frames), 1, 1e9, "", NULL },
 	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz", NULL },
 	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m", NULL },
 	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz", NULL },
@@ -235,6 +239,8 @@ config_defaults(struct gp_config *c)
 	c->p5_outlier = 0.2f;
 	c->p5_head_order = CFG_HEADS_LOWER_FIRST;
 	c->replay_rate = 60.0f;
+	c->replay_max_duration = 3600.0f;
+	c->replay_max_frames = 1e6f;
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
 	c->filter_dcutoff = 1.0f;
@@ -617,6 +623,10 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 	dir_of(x->file, dir, sizeof(dir));
 	if (join_path(dir, value, path, sizeof(path)) != GP_OK)
 		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
+	if (x->c->confine[0] != '\0' && !gp_path_within(path, x->c->confine) &&
+	    !(gp_datadir(dir, sizeof(dir)) == GP_OK && gp_path_within(path, dir)))
+		return fail(x, GP_EINVAL, k->name, "%s: '%.60s' is outside the trace's directory "
+		    "and the data directory (a trace may name files only there)", k->name, value);
 	x->c->nmotions = 0;
 	snprintf(x->c->motion_table, sizeof(x->c->motion_table), "%s", path);
 	/* the copy in *c outlives this call: later errors about table rows name it */
@@ -745,6 +755,9 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 			return b;
 		snprintf(m->clip, sizeof(m->clip), "%s", value);
 		dir_of(x->file, m->clip_base, sizeof(m->clip_base));
+		snprintf(m->clip_from, sizeof(m->clip_from), "%s", x->file);
+		m->clip_line = x->line;
+		m->confined = x->c->confine[0] != '\0';
 		return GP_OK;
 	case 2:
 		if (num_parse_str(value, &v) != NUM_OK)
@@ -1061,54 +1074,21 @@ parse_text(struct load_ctx *x, const char *text, size_t len)
 	return GP_OK;
 }
 
-/* The whole file in memory, NUL-terminated.  Only regular files: a FIFO or a device
- * named by mistake must not hang or flood the reader. */
+/* The whole file in memory, NUL-terminated (gp_file_read: only regular files, so a FIFO
+ * or a device named by mistake cannot hang or flood the reader). */
 static int
 read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 {
-	struct stat st;
-	ssize_t got;
-	size_t have = 0;
-	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	int rc;
 
 	x->line = 0;
-	if (fd < 0)
-		return fail(x, GP_EIO, "", "cannot open: %s", strerror(errno));
-	if (fstat(fd, &st) != 0) {
-		int e = errno;
-
-		close(fd);
-		return fail(x, GP_EIO, "", "cannot stat: %s", strerror(e));
+	if ((rc = gp_file_read(path, FILE_MAX, text, len, x->err)) != GP_OK) {
+		if (x->err != NULL)
+			x->err->key[0] = '\0';
+		x->failed = 1;
+		x->fail_line = 0;
 	}
-	if (!S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
-		close(fd);
-		if (S_ISDIR(st.st_mode))
-			return fail(x, GP_EIO, "", "is a directory");
-		return fail(x, st.st_size > FILE_MAX ? GP_ELIMIT : GP_EIO, "",
-		    st.st_size > FILE_MAX ? "larger than %d bytes" : "not a regular file (%d)",
-		    st.st_size > FILE_MAX ? FILE_MAX : (int)(st.st_mode & S_IFMT));
-	}
-	if ((*text = malloc((size_t)st.st_size + 1)) == NULL) {
-		close(fd);
-		return fail(x, GP_ENOMEM, "", "out of memory");
-	}
-	while (have < (size_t)st.st_size &&
-	    (got = read(fd, *text + have, (size_t)st.st_size - have)) != 0) {
-		if (got < 0 && errno == EINTR)
-			continue;
-		if (got < 0) {
-			int e = errno;
-
-			close(fd);
-			free(*text);
-			return fail(x, GP_EIO, "", "cannot read: %s", strerror(e));
-		}
-		have += (size_t)got;
-	}
-	close(fd);
-	(*text)[have] = '\0';
-	*len = have;
-	return GP_OK;
+	return rc;
 }
 
 /* A motion table named by motion.table, read into the same configuration.  Its rows are
@@ -1131,6 +1111,15 @@ load_file(struct load_ctx *parent, const char *path)
 	if ((rc = read_whole(&x, path, &text, &len)) == GP_OK) {
 		rc = parse_text(&x, text, len);
 		free(text);
+	} else if (parent->line > 0 && x.err != NULL) {
+		/* the table cannot be read at all: that is the fault of the line naming it */
+		char why[GP_ERR_MSG_MAX];
+
+		snprintf(why, sizeof(why), "%s", x.err->msg);
+		x.file = parent->file;
+		x.line = parent->line;
+		rc = fail(&x, rc == GP_ENOMEM ? rc : GP_ENOENT, "motion.table", "motion.table: "
+		    "%.200s: %.100s", path, why);
 	}
 	if (rc == GP_OK && (rc = check_motions(x.c, 0, x.err)) != GP_OK)
 		blame(&x);
@@ -1162,6 +1151,48 @@ partner(const char *key, char *out, size_t n)
 		snprintf(out, n, "%.*s.min", (int)(l - 4), key);
 }
 
+static int
+last_of(const char *key, int n, const char *(*key_at)(const void *, int), const void *ctx)
+{
+	for (int i = n - 1; i >= 0; i--)
+		if (strcmp(key_at(ctx, i), key) == 0)
+			return i;
+	return -1;
+}
+
+int
+config_blame(const char *errkey, int n, const char *(*key_at)(const void *ctx, int i),
+    const void *ctx)
+{
+	char other[GP_ERR_KEY_MAX];
+	const char *dot;
+	size_t l;
+	int i;
+
+	if (errkey == NULL || errkey[0] == '\0')
+		return -1;
+	partner(errkey, other, sizeof(other));
+	if ((i = last_of(errkey, n, key_at, ctx)) < 0)
+		i = last_of(other, n, key_at, ctx);
+	/* a threshold outside the waist box: the box may be what changed */
+	l = strlen(errkey);
+	if (i < 0 && l > 5 && strcmp(errkey + l - 5, ".when") == 0 &&
+	    (i = last_of("range.waist.max", n, key_at, ctx)) < 0)
+		i = last_of("range.waist.min", n, key_at, ctx);
+	dot = strrchr(errkey, '.');
+	for (int j = 0; i < 0 && dot != NULL && strncmp(errkey, "motion.", 7) == 0 && j < n;
+	    j++)
+		if (strncmp(key_at(ctx, j), errkey, (size_t)(dot - errkey + 1)) == 0)
+			i = j;
+	return i;
+}
+
+static const char *
+record_key(const void *ctx, int i)
+{
+	return ((const struct records *)ctx)->r[i].key;
+}
+
 /* Give a validation error (which names a key) the file and line that set that key, its
  * partner, or another field of the same motion row. */
 static void
@@ -1169,30 +1200,21 @@ blame(const struct load_ctx *x)
 {
 	struct gp_error *e = x->err;
 	const struct record *r = NULL;
-	char other[GP_ERR_KEY_MAX];
-	const char *dot;
-	size_t l;
+	int i;
 
 	if (e == NULL)
 		return;
-	if (e->key[0] != '\0' && x->recs != NULL) {
-		partner(e->key, other, sizeof(other));
-		if ((r = find_record(x, e->key, -1)) == NULL)
-			r = find_record(x, other, -1);
-		/* a threshold outside the waist box: the box may be what changed */
-		l = strlen(e->key);
-		if (r == NULL && l > 5 && strcmp(e->key + l - 5, ".when") == 0 &&
-		    (r = find_record(x, "range.waist.max", -1)) == NULL)
-			r = find_record(x, "range.waist.min", -1);
-		dot = strrchr(e->key, '.');
-		for (int i = 0; r == NULL && dot != NULL && i < x->recs->n; i++)
-			if (strncmp(x->recs->r[i].key, e->key, (size_t)(dot - e->key + 1)) == 0 &&
-			    strncmp(e->key, "motion.", 7) == 0)
-				r = &x->recs->r[i];
-	}
+	if (x->recs != NULL && (i = config_blame(e->key, x->recs->n, record_key, x->recs)) >= 0)
+		r = &x->recs->r[i];
 	snprintf(e->file, sizeof(e->file), "%s", r != NULL ? x->files[r->file] : x->file);
 	e->line = r != NULL ? r->line : 0;
 	e->col = 0;
+}
+
+void
+config_confine(struct gp_config *c, const char *file)
+{
+	dir_of(file, c->confine, sizeof(c->confine));
 }
 
 /* Parse text as the file `name` into a copy of *c, which replaces *c only on success. */

@@ -37,6 +37,10 @@ struct cfg_motion {
 	char clip_base[CFG_PATH_MAX]; /* directory a relative clip is relative to: the directory
 	                            * of the file that set `clip`; "" = the data dir (built-in
 	                            * rows).  config_clip_path() joins them. */
+	char clip_from[CFG_PATH_MAX]; /* the file and line that set `clip` ("", 0: built in), */
+	int clip_line;             /* so a clip that cannot be read is blamed on that line */
+	int confined;              /* set by a trace's @config: the clip must lie within
+	                            * gp_config.confine or the data directory */
 };
 
 struct gp_config {
@@ -84,12 +88,18 @@ struct gp_config {
 	float p5_outlier;              /* relative LED distance tolerance */
 	int p5_head_order;             /* enum cfg_heads */
 	float replay_rate;             /* Hz */
+	float replay_max_duration;     /* s: the longest replay a trace may ask for */
+	float replay_max_frames;       /* frames (duration x rate) a replay may take */
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	float calib_time[3];           /* s: calibrate wizard rest, sweep, fingers steps */
 	int nmotions;
 	struct cfg_motion motion[CFG_MAX_MOTIONS];
 	char motion_table[CFG_PATH_MAX]; /* the motion.table file read, "" = built-in Table 1 */
 	char source[CFG_PATH_MAX];     /* the file the values came from, or "built-in defaults" */
+	/* While not "": the directory of the trace whose @config lines are being applied.
+	 * Files those lines name (motion.table, motion.<name>.clip) must lie in it, or below
+	 * it, or in the data directory (config_confine, glovepup-trace(5)). */
+	char confine[CFG_PATH_MAX];
 };
 
 /* Flags of config_save_keys(). */
@@ -120,6 +130,18 @@ int config_load(struct gp_config *c, const char *path, struct gp_error *err);
  * success. */
 int config_parse_string(struct gp_config *c, const char *text, const char *name,
     struct gp_error *err);
+
+/* From now on, files named through config_set() must lie in the directory of file (a
+ * trace) or below it, or in the data directory (paths.h): motion.table is checked when it
+ * is set, each clip it or a motion.<name>.clip sets when ctl_model_load() opens it. */
+void config_confine(struct gp_config *c, const char *file);
+
+/* Which of n assignments (key_at(ctx, i) gives the key of the i-th, in file order) a
+ * failed config_validate() should blame: the key it names, its partner (.min/.max,
+ * bend_on/bend_off, ...), the waist box for a threshold, another field of the same
+ * motion row.  Returns the index, or -1 when none of them was assigned. */
+int config_blame(const char *errkey, int n, const char *(*key_at)(const void *ctx, int i),
+    const void *ctx);
 
 /* Check cross-key invariants (degenerate boxes, bend_off < bend_on, ...). */
 int config_validate(const struct gp_config *c, struct gp_error *err);

@@ -15,6 +15,7 @@
 #include "core/blend.h"
 #include "core/bvh.h"
 #include "core/ctl_int.h"
+#include "core/paths.h"
 
 static const char *const posture_file[POSTURE_COUNT] = {
 	"neutral", "bend_front", "bend_back", "tilt_right", "tilt_left"
@@ -118,10 +119,23 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
 			return rc;
 		}
-		rc = bvh_load(path, &o, &b, err);
-		if (rc == GP_OK) {
+		if (row->confined && !gp_path_within(path, m->cfg.confine) &&
+		    !gp_path_within(path, datadir)) {
+			rc = gp_error_set(err, GP_EINVAL, row->clip_from, row->clip_line, 0,
+			    "motion.%s.clip: '%.60s' is outside the trace's directory and the data "
+			    "directory (a trace may name files only there)", row->name, row->clip);
+		} else if ((rc = bvh_load(path, &o, &b, err)) == GP_OK) {
 			rc = clip_from_bvh(&m->clip[i], &b, &m->skel, row->cyclic, path, err);
 			bvh_free(&b);
+		} else if (rc != GP_ENOMEM && row->clip_line > 0 && err != NULL &&
+		    err->line == 0) {
+			/* not readable at all (missing, a device, too large): the line that named
+			 * it is what the user has to fix */
+			char why[GP_ERR_MSG_MAX];
+
+			snprintf(why, sizeof(why), "%s", err->msg);
+			rc = gp_error_set(err, GP_ENOENT, row->clip_from, row->clip_line, 0,
+			    "motion.%s.clip: %.200s: %.80s", row->name, path, why);
 		}
 		if (rc != GP_OK) {
 			if (err != NULL)

@@ -1,7 +1,9 @@
-/* err.c - filling and formatting struct gp_error. */
+/* err.c - filling and formatting struct gp_error, and the escaping of input quoted in
+ * messages (shared by every reader, so a hostile file cannot drive the terminal). */
 #include "core/err.h"
 
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -31,13 +33,80 @@ gp_error_set(struct gp_error *e, int code, const char *file, int line, int col,
 }
 
 int
+gp_utf8_len(const unsigned char *s, size_t left)
+{
+	unsigned c = s[0];
+	int n;
+	uint32_t cp;
+
+	if (c < 0xc2 || c > 0xf4)
+		return 0;
+	n = c < 0xe0 ? 2 : c < 0xf0 ? 3 : 4;
+	if ((size_t)n > left)
+		return 0;
+	cp = c & (0x7f >> n);
+	for (int i = 1; i < n; i++) {
+		if ((s[i] & 0xc0) != 0x80)
+			return 0;
+		cp = cp << 6 | (s[i] & 0x3f);
+	}
+	if ((n == 3 && (cp < 0x800 || (cp >= 0xd800 && cp <= 0xdfff))) ||
+	    (n == 4 && (cp < 0x10000 || cp > 0x10ffff)))
+		return 0;
+	return n;
+}
+
+char *
+gp_escape(char *dst, size_t n, const char *src, size_t len, size_t max)
+{
+	const unsigned char *u = (const unsigned char *)src;
+	size_t o = 0, i = 0, lim = len < max ? len : max;
+
+	if (n == 0)
+		return dst;
+	while (i < lim) {
+		char one[8];
+		size_t k;
+		int l = 1;
+
+		if (u[i] >= 0x20 && u[i] < 0x7f) {
+			one[0] = (char)u[i], k = 1;
+		} else if (u[i] == '\n' || u[i] == '\r' || u[i] == '\t') {
+			one[0] = '\\', one[1] = u[i] == '\n' ? 'n' : u[i] == '\r' ? 'r' : 't', k = 2;
+		} else if (u[i] < 0x80) {
+			snprintf(one, sizeof(one), "\\x%02x", u[i]), k = 4;
+		} else if ((l = gp_utf8_len(u + i, lim - i)) > 0) {
+			memcpy(one, u + i, (size_t)l), k = (size_t)l;
+		} else {
+			one[0] = '?', k = 1, l = 1;
+		}
+		if (o + k + 3 >= n)
+			break;
+		memcpy(dst + o, one, k);
+		o += k;
+		i += (size_t)l;
+	}
+	if (i < len && o + 3 < n) {
+		memcpy(dst + o, "...", 3);
+		o += 3;
+	}
+	dst[o] = '\0';
+	return dst;
+}
+
+int
 gp_error_format(const struct gp_error *e, char *buf, size_t n)
 {
-	if (e->file[0] == '\0')
-		return snprintf(buf, n, "%s", e->msg);
+	/* a file name is shown whole; its worst case (every byte a 4-byte escape) is cut */
+	char file[GP_ERR_FILE_MAX * 2], msg[GP_ERR_MSG_MAX * 2];
+
+	gp_escape(file, sizeof(file), e->file, strlen(e->file), sizeof(e->file));
+	gp_escape(msg, sizeof(msg), e->msg, strlen(e->msg), sizeof(e->msg));
+	if (file[0] == '\0')
+		return snprintf(buf, n, "%s", msg);
 	if (e->line <= 0)
-		return snprintf(buf, n, "%s: %s", e->file, e->msg);
+		return snprintf(buf, n, "%s: %s", file, msg);
 	if (e->col <= 0)
-		return snprintf(buf, n, "%s:%d: %s", e->file, e->line, e->msg);
-	return snprintf(buf, n, "%s:%d:%d: %s", e->file, e->line, e->col, e->msg);
+		return snprintf(buf, n, "%s:%d: %s", file, e->line, msg);
+	return snprintf(buf, n, "%s:%d:%d: %s", file, e->line, e->col, msg);
 }

@@ -40,7 +40,20 @@ int gp_error_set(struct gp_error *e, int code, const char *file, int line, int c
 /* Reset *e to "no error". */
 void gp_error_clear(struct gp_error *e);
 
-/* "FILE:LINE:COL: msg", leaving out the parts that are unknown.  Returns snprintf's count. */
+/* "FILE:LINE:COL: msg", leaving out the parts that are unknown, with the file name and
+ * the message passed through gp_escape (so input quoted in either cannot reach a
+ * terminal raw).  Returns snprintf's count. */
 int gp_error_format(const struct gp_error *e, char *buf, size_t n);
+
+/* Length of the valid UTF-8 sequence at s (at most `left` bytes, left > 0), or 0 when it
+ * is not one (overlong forms, surrogates and code points past U+10FFFF included). */
+int gp_utf8_len(const unsigned char *s, size_t left);
+
+/* Input text made safe to quote in a message: printable ASCII and valid UTF-8 as they are,
+ * '\n', '\r' and '\t' as those two-character escapes, other control bytes (ESC, BEL, DEL)
+ * as "\xNN", each byte of invalid UTF-8 as '?'.  At most max bytes of src[0 .. len) are
+ * shown ("..." follows when more were left out); dst (n > 0) is always NUL-terminated and
+ * never ends in a cut escape or sequence.  Returns dst. */
+char *gp_escape(char *dst, size_t n, const char *src, size_t len, size_t max);
 
 #endif

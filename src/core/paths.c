@@ -1,6 +1,11 @@
-/* paths.c - the data directory search of paths.h.  Pure apart from getenv, readlink on
- * /proc/self/exe and access(2): nothing is printed or allocated. */
+/* paths.c - the data directory search of paths.h, and the containment test that keeps a
+ * trace's files inside its own world.  Pure apart from getenv, readlink on /proc/self/exe,
+ * access(2) and realpath(3): nothing is printed or allocated. */
+#define _XOPEN_SOURCE 700  /* realpath(): POSIX.1-2008 with XSI */
 #include "core/paths.h"
+
+#include <limits.h>
+#include <sys/stat.h>
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -120,4 +125,55 @@ gp_data_path(const char *rel, char *buf, size_t n)
 	if (len < 0 || (size_t)len >= n)
 		return GP_ELIMIT;
 	return rc;
+}
+
+/* realpath of path, or of its directory joined to its last component when the file does
+ * not exist (yet), so a missing file inside a root is still "inside" and gets the reader's
+ * own "No such file" message. */
+static int
+resolve(const char *path, char *out)
+{
+	char dir[PATH_MAX];
+	const char *slash, *base;
+	size_t dl;
+
+	struct stat st;
+
+	if (realpath(path, out) != NULL)
+		return 0;
+	if (lstat(path, &st) == 0)
+		return -1;  /* it exists but does not resolve: a dangling or looping link */
+	slash = strrchr(path, '/');
+	base = slash != NULL ? slash + 1 : path;
+	if (strcmp(base, "") == 0 || strcmp(base, ".") == 0 || strcmp(base, "..") == 0)
+		return -1;
+	dl = slash == NULL ? 0 : slash == path ? 1 : (size_t)(slash - path);
+	if (dl >= sizeof(dir))
+		return -1;
+	if (dl == 0)
+		snprintf(dir, sizeof(dir), ".");
+	else
+		snprintf(dir, sizeof(dir), "%.*s", (int)dl, path);
+	if (realpath(dir, out) == NULL)
+		return -1;
+	dl = strlen(out);
+	if (dl + 1 + strlen(base) >= PATH_MAX)
+		return -1;
+	snprintf(out + dl, PATH_MAX - dl, "%s%s", out[dl - 1] == '/' ? "" : "/", base);
+	return 0;
+}
+
+int
+gp_path_within(const char *path, const char *root)
+{
+	char rp[PATH_MAX], rr[PATH_MAX];
+	size_t n;
+
+	if (root == NULL || root[0] == '\0' || resolve(path, rp) != 0 ||
+	    realpath(root, rr) == NULL)
+		return 0;
+	n = strlen(rr);
+	if (n == 1)
+		return 1;  /* the root is "/" */
+	return strncmp(rp, rr, n) == 0 && (rp[n] == '/' || rp[n] == '\0');
 }

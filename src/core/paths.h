@@ -29,4 +29,10 @@ int gp_datadir_search(const char *env, const char *exe, const char *builtin, cha
  * an absolute rel is copied unchanged.  Returns as gp_datadir. */
 int gp_data_path(const char *rel, char *buf, size_t n);
 
+/* 1 when path, with symbolic links and ".." resolved, is root or lies below it (root
+ * resolved the same way), else 0: a path that cannot be resolved is not inside.  A path
+ * that does not exist is judged by its directory.  This is the rule that keeps a trace's
+ * @config files in the trace's own directory and the data directory (glovepup-trace(5)). */
+int gp_path_within(const char *path, const char *root);
+
 #endif

@@ -137,6 +137,21 @@ resolve_all(struct replay *r, const struct skel *sk, const struct gp_config *cfg
 	return 0;
 }
 
+/* The line that decides how long the trace replays: its last sample or raw line, or the
+ * latest @expect when that lies beyond them (trace.md §4). */
+static int
+end_line(const struct trace *tr)
+{
+	int a = tr->nrec > 0 ? tr->rec[tr->nrec - 1].line : 0;
+	int b = tr->nraw > 0 ? tr->raw[tr->nraw - 1].line : 0;
+
+	if (tr->last_expect > tr->last_sample)
+		for (size_t i = 0; i < tr->nexpect; i++)
+			if (tr->expect[i].t1 == tr->last_expect)
+				return tr->expect[i].line;
+	return a > b ? a : b;
+}
+
 int
 replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
     const struct gp_config *cfg, int check, struct gp_error *err)
@@ -153,6 +168,16 @@ replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
 		    "replay.rate %g is outside [1, 10000] Hz", r->rate);
 	r->dt = 1.0 / r->rate;
 	end = tr->last_sample > tr->last_expect ? tr->last_sample : tr->last_expect;
+	/* a trace is untrusted: the work it may ask for is bounded by keys it cannot set */
+	if (end > cfg->replay_max_duration)
+		return gp_error_set(err, GP_ELIMIT, tr->name, end_line(tr), 0, "the replay would "
+		    "last %.1f s, longer than replay.max_duration (%g s; a configuration file "
+		    "can raise it)", end, cfg->replay_max_duration);
+	if (end * r->rate > cfg->replay_max_frames)
+		return gp_error_set(err, GP_ELIMIT, tr->name, end_line(tr), 0, "%.1f s at "
+		    "replay.rate %g Hz is %.0f frames, more than replay.max_frames (%g; a "
+		    "configuration file can raise it)", end, r->rate, ceil(end * r->rate),
+		    cfg->replay_max_frames);
 	r->nframes = (long)ceil(end * r->rate - TIME_EPS * r->rate);
 	if (r->nframes < 1)
 		r->nframes = 1;

@@ -105,32 +105,6 @@ field_copy(char *dst, size_t n, const char *s, int len)
 
 /* --- bytes ------------------------------------------------------------------------- */
 
-/* Length of a valid UTF-8 sequence at s (at most `left` bytes), or 0 when invalid
- * (overlong forms, surrogates and code points past U+10FFFF included). */
-static int
-utf8_len(const unsigned char *s, size_t left)
-{
-	unsigned c = s[0];
-	int n;
-	uint32_t cp;
-
-	if (c < 0xc2 || c > 0xf4)
-		return 0;
-	n = c < 0xe0 ? 2 : c < 0xf0 ? 3 : 4;
-	if ((size_t)n > left)
-		return 0;
-	cp = c & (0x7f >> n);
-	for (int i = 1; i < n; i++) {
-		if ((s[i] & 0xc0) != 0x80)
-			return 0;
-		cp = cp << 6 | (s[i] & 0x3f);
-	}
-	if ((n == 3 && (cp < 0x800 || (cp >= 0xd800 && cp <= 0xdfff))) ||
-	    (n == 4 && (cp < 0x10000 || cp > 0x10ffff)))
-		return 0;
-	return n;
-}
-
 /* Check the bytes of one line [s, s + len) (its LF excluded) and find where its content
  * ends: a CR just before the LF is part of the line end.  Returns 0 or an error. */
 static int
@@ -154,7 +128,7 @@ check_bytes(struct parser *p, const char *s, size_t len, size_t *content_len)
 			continue;
 		}
 		if (c >= 0x80) {
-			int n = utf8_len(u + i, len - i);
+			int n = gp_utf8_len(u + i, len - i);
 
 			if (n > 0) {
 				i += (size_t)n;
@@ -688,6 +662,7 @@ parse_expect(struct parser *p, const struct field *f, int nf)
 		    "too many assertions on one @expect line (the limit is %d)", MAX_FIELDS - 2);
 	memset(&e, 0, sizeof(e));
 	e.line = p->lineno;
+	e.col = f[1].col;
 	dd = NULL;
 	for (int i = 0; i + 1 < f[1].len; i++)
 		if (f[1].s[i] == '.' && f[1].s[i + 1] == '.') {
@@ -933,6 +908,10 @@ parse_lines(struct parser *p, const char *buf, size_t len)
 
 		p->lineno++;
 		p->line = s;
+		if (p->lineno == 1 && raw_len >= 3 && memcmp(s, "\xef\xbb\xbf", 3) == 0) {
+			s += 3;  /* a UTF-8 byte order mark, as some editors write */
+			raw_len -= 3;
+		}
 		if (raw_len > (size_t)TRACE_LINE_MAX + (raw_len > 0 && s[raw_len - 1] == '\r'))
 			return perr(p, GP_ELIMIT, TRACE_LINE_MAX + 1,
 			    "line too long (the limit is 4096 bytes)");

@@ -68,7 +68,7 @@ struct trace_assert {
 struct trace_expect {
 	double t0, t1;
 	int range;
-	int line;
+	int line, col;              /* col: where the time starts */
 	int first, n;
 };
 

@@ -797,18 +797,23 @@ test_load_files(void **state)
 	assert_string_equal(err.file, table);
 	assert_int_equal(err.line, 3);
 
-	write_file("d.conf", "motion.table = missing.conf\n");
+	/* a table that cannot be read is blamed on the line naming it */
+	write_file("d.conf", "# a table\nmotion.table = missing.conf\n");
 	snprintf(path, sizeof(path), "%s/d.conf", tmpdir);
-	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
-	assert_non_null(strstr(err.file, "missing.conf"));
+	assert_int_equal(config_load(&cfg, path, &err), GP_ENOENT);
+	assert_string_equal(err.file, path);
+	assert_int_equal(err.line, 2);
+	assert_string_equal(err.key, "motion.table");
+	assert_non_null(strstr(err.msg, "missing.conf: cannot open: No such file"));
 
 	snprintf(path, sizeof(path), "%s/none.conf", tmpdir);
 	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
 	assert_string_equal(err.file, path);
-	assert_int_equal(config_load(&cfg, tmpdir, &err), GP_EIO);
-	assert_non_null(strstr(err.msg, "directory"));
-	assert_int_equal(config_load(&cfg, "/dev/null", &err), GP_EIO);
-	assert_non_null(strstr(err.msg, "not a regular file"));
+	assert_int_equal(config_load(&cfg, tmpdir, &err), GP_EINVAL);
+	assert_non_null(strstr(err.msg, "is a directory"));
+	/* a human message, not a raw st_mode number */
+	assert_int_equal(config_load(&cfg, "/dev/null", &err), GP_EINVAL);
+	assert_string_equal(err.msg, "is a character device, not a regular file");
 }
 
 /* config_set is what trace @config lines use: one key at a time, then config_validate. */

@@ -70,6 +70,8 @@ setup(void **state)
 	sk.is_end[2] = 1;
 	memset(&cfg, 0, sizeof(cfg));
 	cfg.replay_rate = 60;
+	cfg.replay_max_duration = 3600;
+	cfg.replay_max_frames = 1e6f;
 	cfg.nmotions = 2;
 	strcpy(cfg.motion[0].name, "walk");
 	strcpy(cfg.motion[1].name, "jump");
@@ -251,6 +253,90 @@ test_config_lines(void **state)
 	trace_free(&t);
 }
 
+/* A trace is untrusted: what it may demand is bounded by keys it cannot set itself. */
+static void
+test_limits(void **state)
+{
+	struct trace t;
+	struct replay r;
+	struct gp_config c;
+	struct gp_error err;
+
+	(void)state;
+	/* three lines asking for 864 million frames */
+	load("glovepup-trace 1\n@config replay.rate = 10000\n"
+	    "86400 R 0 0 0 0 0 0 0 0 0 0 0\n", &t);
+	config_defaults(&c);
+	assert_int_equal(trace_apply_config(&t, &c, &err), 0);
+	assert_int_equal(replay_init(&r, &t, &sk, &c, 1, &err), GP_ELIMIT);
+	assert_string_equal(err.file, "r.trace");
+	assert_int_equal(err.line, 3);
+	assert_non_null(strstr(err.msg, "replay.max_duration (3600 s"));
+	trace_free(&t);
+	/* within the duration, but too many frames at this rate */
+	load("glovepup-trace 1\n@config replay.rate = 10000\n"
+	    "200 R 0 0 0 0 0 0 0 0 0 0 0\n", &t);
+	config_defaults(&c);
+	assert_int_equal(trace_apply_config(&t, &c, &err), 0);
+	assert_int_equal(replay_init(&r, &t, &sk, &c, 1, &err), GP_ELIMIT);
+	assert_int_equal(err.line, 3);
+	assert_non_null(strstr(err.msg, "2000000 frames, more than replay.max_frames"));
+	/* the user's own configuration can raise them */
+	c.replay_max_frames = 3e6f;
+	assert_int_equal(replay_init(&r, &t, &sk, &c, 1, &err), 0);
+	replay_free(&r);
+	trace_free(&t);
+	/* one @expect far past the samples: refused at its line */
+	load("glovepup-trace 1\n0 R 0 0 0 0 0 0 0 0 0 0 0\n@expect 86400 control=position\n",
+	    &t);
+	config_defaults(&c);
+	assert_int_equal(replay_init(&r, &t, &sk, &c, 1, &err), GP_ELIMIT);
+	assert_int_equal(err.line, 3);
+	trace_free(&t);
+	/* and a trace cannot lift the limits */
+	load("glovepup-trace 1\n@config replay.max_duration = 86400\n", &t);
+	config_defaults(&c);
+	assert_int_equal(trace_apply_config(&t, &c, &err), GP_EINVAL);
+	assert_int_equal(err.line, 2);
+	assert_int_equal(err.col, 9);
+	assert_non_null(strstr(err.msg, "cannot be set by a trace"));
+	trace_free(&t);
+	load("glovepup-trace 1\n@config replay.max_frames = 1e9\n", &t);
+	assert_int_equal(trace_apply_config(&t, &c, &err), GP_EINVAL);
+	trace_free(&t);
+}
+
+/* Cross-key checks of @config lines name the line that set the key or its partner. */
+static void
+test_cross_key_lines(void **state)
+{
+	static const struct { const char *text; int line; } cases[] = {
+		{ "glovepup-trace 1\n# c\n@config fingers.bend_off = 0.9\n", 3 },
+		{ "glovepup-trace 1\n@config fingers.bend_on = 0.5\n@config replay.rate = 30\n"
+		  "@config fingers.bend_off = 0.5\n", 4 },
+		{ "glovepup-trace 1\n\n\n@config workspace.left.min = 0 0 0\n"
+		  "@config workspace.left.max = 0 1 1\n", 5 },
+		{ "glovepup-trace 1\n@config workspace.right.max = -1 -1 -1\n", 2 },
+		{ "glovepup-trace 1\n@config posture.bend_front.at = 0 0.7 0.001\n", 2 },
+	};
+	struct trace t;
+	struct gp_config c;
+	struct gp_error err;
+
+	(void)state;
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		load(cases[i].text, &t);
+		config_defaults(&c);
+		assert_true(trace_apply_config(&t, &c, &err) < 0);
+		if (err.line != cases[i].line)
+			print_error("case %zu: %d: %s\n", i, err.line, err.msg);
+		assert_string_equal(err.file, "r.trace");
+		assert_int_equal(err.line, cases[i].line);
+		assert_true(err.col > 0);
+		trace_free(&t);
+	}
+}
+
 int
 main(void)
 {
@@ -258,6 +344,8 @@ main(void)
 		cmocka_unit_test(test_semantics),
 		cmocka_unit_test(test_name_errors),
 		cmocka_unit_test(test_empty_and_rate),
+		cmocka_unit_test(test_limits),
+		cmocka_unit_test(test_cross_key_lines),
 		cmocka_unit_test(test_config_lines),
 	};
 

@@ -1,0 +1,81 @@
+/* file.c - whole-file reads for the readers of user and trace-supplied files (file.h).
+ * O_NONBLOCK on open is what keeps a FIFO from hanging us before fstat can refuse it. */
+#include "core/file.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+const char *
+gp_file_kind(unsigned mode)
+{
+	switch (mode & S_IFMT) {
+	case S_IFREG: return "a regular file";
+	case S_IFDIR: return "a directory";
+	case S_IFCHR: return "a character device";
+	case S_IFBLK: return "a block device";
+	case S_IFIFO: return "a FIFO (named pipe)";
+	case S_IFSOCK: return "a socket";
+	case S_IFLNK: return "a symbolic link";
+	default: return "not a regular file";
+	}
+}
+
+int
+gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
+{
+	struct stat st;
+	size_t have = 0, size;
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+
+	*text = NULL;
+	*len = 0;
+	if (fd < 0)
+		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+	if (fstat(fd, &st) != 0) {
+		int e = errno;
+
+		close(fd);
+		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot stat: %s", strerror(e));
+	}
+	if (!S_ISREG(st.st_mode)) {
+		close(fd);
+		return gp_error_set(err, GP_EINVAL, path, 0, 0, "is %s, not a regular file",
+		    gp_file_kind((unsigned)st.st_mode));
+	}
+	if (st.st_size < 0 || (unsigned long long)st.st_size > max) {
+		close(fd);
+		return gp_error_set(err, GP_ELIMIT, path, 0, 0, "larger than %zu bytes (the "
+		    "limit for this kind of file)", max);
+	}
+	size = (size_t)st.st_size;
+	if ((*text = malloc(size + 1)) == NULL) {
+		close(fd);
+		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
+	}
+	while (have < size) {
+		ssize_t got = read(fd, *text + have, size - have);
+
+		if (got < 0 && errno == EINTR)
+			continue;
+		if (got < 0) {
+			int e = errno;
+
+			close(fd);
+			free(*text);
+			*text = NULL;
+			return gp_error_set(err, GP_EIO, path, 0, 0, "cannot read: %s",
+			    strerror(e));
+		}
+		if (got == 0)
+			break;  /* the file shrank while we read: take what is there */
+		have += (size_t)got;
+	}
+	close(fd);
+	(*text)[have] = '\0';
+	*len = have;
+	return GP_OK;
+}
