@@ -168,7 +168,8 @@ int config_save_path(const char *explicit_path, char *buf, size_t n);
  * of their section (or in a new section at the end).  Everything else (comments, blank
  * lines, other keys, inline comments, line endings) is kept byte for byte.  Creates the
  * file and its directory when missing.  Symbolic links are followed (the target is
- * replaced).  Every key and value is checked as config_set() would first; nothing is
+ * replaced).  The new file and the backup keep the old one's owner, group and mode; a
+ * read-only file (no write bit, or not writable by this user) is refused (GP_EINVAL).  Every key and value is checked as config_set() would first; nothing is
  * written on error.  flags: CFG_SAVE_BACKUP. */
 int config_save_keys(const char *path, const char *const *keys, const char *const *values,
     int n, int flags, struct gp_error *err);

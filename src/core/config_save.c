@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "core/err.h"
+#include "core/file.h"
 
 #define SAVE_FILE_MAX (1024 * 1024)
 #define SAVE_KEYS_MAX 64
@@ -35,6 +36,8 @@ struct save {
 	size_t oldlen;
 	int existed;
 	mode_t mode;
+	uid_t uid;
+	gid_t gid;
 	struct line *lines;
 	int nlines;
 	const char *eol;
@@ -116,43 +119,28 @@ check_pairs(struct save *s, const char *const *keys, const char *const *values, 
 
 /* --- the old file ---------------------------------------------------------------------- */
 
+/* The old file, and who owns it: the new file and the backup get the same owner, group
+ * and mode, so `sudo glovepup calibrate` leaves the user's file theirs. */
 static int
 read_old(struct save *s)
 {
 	struct stat st;
-	ssize_t got;
-	int fd = open(s->path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
 
 	s->mode = 0644;
-	if (fd < 0 && errno == ENOENT)
+	if (stat(s->path, &st) != 0 && errno == ENOENT)
 		return GP_OK;
-	if (fd < 0)
-		return save_fail(s, GP_EIO, "cannot open: %s", strerror(errno));
-	if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size > SAVE_FILE_MAX) {
-		close(fd);
-		return save_fail(s, GP_EIO, "not a regular file of at most %d bytes",
-		    SAVE_FILE_MAX);
-	}
+	if (gp_file_read(s->path, SAVE_FILE_MAX, &s->old, &s->oldlen, s->err) != GP_OK)
+		return s->err != NULL ? s->err->code : GP_EIO;
+	if (stat(s->path, &st) != 0)
+		return save_fail(s, GP_EIO, "cannot stat: %s", strerror(errno));
 	s->existed = 1;
 	s->mode = st.st_mode & 07777;
-	if ((s->old = malloc((size_t)st.st_size + 1)) == NULL) {
-		close(fd);
-		return save_fail(s, GP_ENOMEM, "out of memory");
-	}
-	while (s->oldlen < (size_t)st.st_size && (got = read(fd, s->old + s->oldlen,
-	    (size_t)st.st_size - s->oldlen)) != 0) {
-		if (got < 0 && errno == EINTR)
-			continue;
-		if (got < 0) {
-			int e = errno;
-
-			close(fd);
-			return save_fail(s, GP_EIO, "cannot read: %s", strerror(e));
-		}
-		s->oldlen += (size_t)got;
-	}
-	close(fd);
-	s->old[s->oldlen] = '\0';
+	s->uid = st.st_uid;
+	s->gid = st.st_gid;
+	/* replacing by rename needs no write permission on the file itself: ask for it */
+	if ((st.st_mode & 0222) == 0 || (geteuid() != 0 && access(s->path, W_OK) != 0))
+		return save_fail(s, GP_EINVAL, "the file is read-only (mode %04o): not replacing "
+		    "it (make it writable to save into it)", (unsigned)s->mode);
 	return GP_OK;
 }
 
@@ -468,6 +456,14 @@ write_atomic(struct save *s, const char *path, const char *text, size_t len)
 	if ((fd = mkstemp(tmp)) < 0)
 		return save_fail(s, GP_EIO, "cannot create a temporary file beside %s: %s", path,
 		    strerror(errno));
+	/* the owner first: a chown clears set-id bits, which the fchmod then restores */
+	if (s->existed && (fchown(fd, s->uid, s->gid) != 0 && geteuid() == 0)) {
+		int e = errno;
+
+		close(fd);
+		unlink(tmp);
+		return save_fail(s, GP_EIO, "cannot give %s its owner back: %s", tmp, strerror(e));
+	}
 	if (write_all(fd, text, len) != 0 || fchmod(fd, s->mode) != 0 || fsync(fd) != 0) {
 		int e = errno;
 

@@ -170,6 +170,59 @@ test_crlf_and_backup(void **state)
 	assert_int_equal(st.st_mode & 0777, 0600);
 }
 
+/* sudo must not take a user's file: run as root (CI is), a file owned by another uid and
+ * gid keeps its owner, group and mode, and so does its backup. */
+static void
+test_owner_kept(void **state)
+{
+	const char *k[] = { "fingers.bend_on" };
+	const char *v[] = { "0.7" };
+	struct stat st;
+	char path[512], bak[520];
+
+	(void)state;
+	if (geteuid() != 0) {
+		skip();  /* only root can give a file to another user */
+		return;
+	}
+	put("own.conf", "# theirs\n[fingers]\nbend_on = 0.6\n");
+	path_of(path, sizeof(path), "own.conf");
+	snprintf(bak, sizeof(bak), "%s.bak", path);
+	assert_int_equal(chown(path, 4321, 4322), 0);
+	assert_int_equal(chmod(path, 0640), 0);
+	assert_int_equal(save("own.conf", k, v, 1, CFG_SAVE_BACKUP), GP_OK);
+	assert_string_equal(get("own.conf"), "# theirs\n[fingers]\nbend_on = 0.7\n");
+	assert_int_equal(stat(path, &st), 0);
+	assert_int_equal(st.st_uid, 4321);
+	assert_int_equal(st.st_gid, 4322);
+	assert_int_equal(st.st_mode & 07777, 0640);
+	assert_int_equal(stat(bak, &st), 0);
+	assert_int_equal(st.st_uid, 4321);
+	assert_int_equal(st.st_gid, 4322);
+	assert_int_equal(st.st_mode & 07777, 0640);
+}
+
+/* A read-only file is not replaced behind its owner's back: refused, naming it. */
+static void
+test_read_only_refused(void **state)
+{
+	static const char before[] = "[fingers]\nbend_on = 0.6\n";
+	const char *k[] = { "fingers.bend_on" };
+	const char *v[] = { "0.7" };
+	char path[512];
+
+	(void)state;
+	put("ro.conf", before);
+	path_of(path, sizeof(path), "ro.conf");
+	assert_int_equal(chmod(path, 0444), 0);
+	assert_int_equal(config_save_keys(path, k, v, 1, CFG_SAVE_BACKUP, &err), GP_EINVAL);
+	assert_string_equal(err.file, path);
+	assert_non_null(strstr(err.msg, "read-only (mode 0444)"));
+	assert_string_equal(get("ro.conf"), before);
+	assert_null(get("ro.conf.bak"));
+	chmod(path, 0644);
+}
+
 static int
 count_entries(const char *dir)
 {
@@ -258,7 +311,8 @@ test_rejects(void **state)
 	assert_int_equal(save("r.conf", k1, v2, -1, 0), GP_EINVAL);
 	assert_string_equal(get("r.conf"), before);
 	/* a directory is not a file to replace */
-	assert_int_equal(save("", k1, v2, 1, 0), GP_EIO);
+	assert_int_equal(save("", k1, v2, 1, 0), GP_EINVAL);
+	assert_non_null(strstr(err.msg, "is a directory"));
 	assert_int_equal(config_save_keys(NULL, k1, v2, 1, 0, &err), GP_EINVAL);
 }
 
@@ -333,6 +387,8 @@ main(void)
 		cmocka_unit_test(test_crlf_and_backup),
 		cmocka_unit_test(test_create_and_round_trip),
 		cmocka_unit_test(test_symlink_kept),
+		cmocka_unit_test(test_owner_kept),
+		cmocka_unit_test(test_read_only_refused),
 		cmocka_unit_test(test_rejects),
 		cmocka_unit_test(test_format_round_trip),
 	};
