@@ -6,7 +6,11 @@
  * failed or short write (a full disk) truncates the file back to the end of the last
  * complete line, then stops with an error.  SIGINT, SIGTERM and SIGHUP end the recording
  * cleanly.  The virtual glove is played in the terminal UI, which hands every sample it
- * emits to the same writer. */
+ * emits to the same writer.
+ *
+ * A take is never destroyed: an existing output is refused without --force, and the
+ * recording goes to FILE.part (created afresh, never through a symbolic link), renamed
+ * over FILE only at the end, so a crash leaves the old take and the partial new one. */
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -31,7 +35,10 @@
 static volatile sig_atomic_t stop_signal;
 
 struct rec {
-	const char *path;
+	const char *path;     /* the output, as named in messages */
+	char part[4096];      /* the file being written, renamed to path at the end; "" when
+	                       * path is written directly (standard output, a device, a FIFO) */
+	int existed;          /* path was there before: an empty take does not replace it */
 	const char *kind;     /* the source's kind, for raw lines */
 	int fd;
 	off_t good;           /* file size after the last complete line */
@@ -39,7 +46,8 @@ struct rec {
 	long nsamples;
 	long nskipped;        /* samples with non-finite values */
 	double last_t;
-	double duration;      /* the virtual glove: stop at this sample time (0: never) */
+	double duration;      /* virtual glove, trace: stop at this sample time (0: never) */
+	int done;             /* a sample past the duration came: the take is complete */
 };
 
 static void
@@ -51,13 +59,16 @@ on_signal(int sig)
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup record -o FILE [--source p5|virtual|trace:TRACE] "
+	fprintf(f, "usage: glovepup record -o FILE [--force] [--source p5|virtual|trace:TRACE] "
 	    "[--duration S] [--speed X] [--config FILE]\n\n"
 	    "Record glove samples as a trace (glovepup-trace(5)) until interrupted.\n"
-	    "  -o, --output FILE    the trace to write ('-' for standard output)\n"
+	    "  -o, --output FILE    the trace to write ('-' for standard output); it is\n"
+	    "                       written as FILE.part and renamed when the take ends\n"
+	    "  -f, --force          replace FILE when it exists\n"
 	    "  -s, --source SRC     p5 (default); virtual: play the virtual glove in the\n"
 	    "                       terminal and record it; trace:TRACE to re-record a trace\n"
-	    "  -d, --duration S     stop after S seconds\n"
+	    "  -d, --duration S     stop after S seconds (> 0): of trace time for a trace\n"
+	    "                       source and the virtual glove, of wall time for p5\n"
 	    "      --speed X        trace source only: play X times real time (0: at once)\n"
 	    "  -c, --config FILE    configuration (P5 filter settings) instead of the search\n"
 	    "  -h, --help           this text\n");
@@ -97,6 +108,12 @@ emit_sample(void *ctx, const struct glove_sample *s, const char *raw)
 	char buf[TRACE_LINE_MAX];
 	int n;
 
+	if (r->done)
+		return;
+	if (r->duration > 0 && g.t > r->duration) {
+		r->done = 1;
+		return;
+	}
 	/* the file's times never go backwards, whatever the source's clock does */
 	if (!(g.t >= r->last_t))
 		g.t = r->last_t;
@@ -211,7 +228,7 @@ record_loop(struct rec *r, struct glove_source *src, double duration)
 			cmd_warn("record", "the %s source failed (%d)", r->kind, rc);
 			break;
 		}
-		if (duration > 0 && now >= duration)
+		if (r->done || (r->duration <= 0 && duration > 0 && now >= duration))
 			break;
 		if (strcmp(src->kind, "trace") == 0 && trace_source_done(src))
 			break;
@@ -220,6 +237,7 @@ record_loop(struct rec *r, struct glove_source *src, double duration)
 }
 
 static int finish(struct rec *r, int out_is_stdout);
+static int open_output(struct rec *r, int force);
 
 /* The terminal UI's tap: each virtual-glove sample to the file; non-zero ends the session
  * (a write failed, or the duration is reached). */
@@ -228,17 +246,15 @@ tap_sample(void *ctx, const struct glove_sample *s, const char *raw)
 {
 	struct rec *r = ctx;
 
-	if (r->duration > 0 && s->t > r->duration)
-		return 1;
 	emit_sample(r, s, raw);
-	return r->failed != 0;
+	return r->failed != 0 || r->done;
 }
 
 /* `record --source virtual`: the virtual glove's terminal UI, recording as it plays.  The
  * UI's own handlers turn SIGINT, SIGTERM and SIGHUP into a clean stop, after which the file
  * is closed here as for any source. */
 static int
-record_virtual(struct rec *r, const char *config)
+record_virtual(struct rec *r, const char *config, int force)
 {
 	struct session_args a = { .cmd = "record", .source = SESSION_VIRTUAL, .fps = 30,
 		.config = config, .tap = tap_sample, .tap_ctx = r,
@@ -255,11 +271,8 @@ record_virtual(struct rec *r, const char *config)
 		return EXIT_USAGE;
 	}
 	r->kind = "virtual";
-	r->fd = open(r->path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-	if (r->fd < 0) {
-		cmd_warn("record", "%s: %s", r->path, strerror(errno));
-		return EXIT_FAIL;
-	}
+	if ((rc = open_output(r, force)) != 0)
+		return rc == -2 ? EXIT_USAGE : EXIT_FAIL;
 	install_signals();
 	if (write_header(r) != 0)
 		return finish(r, 0);
@@ -267,17 +280,44 @@ record_virtual(struct rec *r, const char *config)
 	if (rc == EXIT_USAGE) {
 		/* the session refused before the screen opened (it said why): no recording */
 		close(r->fd);
-		unlink(r->path);
+		if (r->part[0] != '\0')
+			unlink(r->part);
 		return rc;
 	}
 	return finish(r, 0);
 }
 
+/* Put the take in place: FILE.part becomes FILE, unless nothing was recorded over an
+ * existing take, which is then left as it was. */
+static int
+publish(struct rec *r)
+{
+	if (r->part[0] == '\0')
+		return 0;
+	if (r->nsamples == 0 && r->existed) {
+		unlink(r->part);
+		cmd_warn("record", "nothing was recorded: %s is left as it was", r->path);
+		return -1;
+	}
+	if (rename(r->part, r->path) != 0) {
+		cmd_warn("record", "cannot rename %s to %s: %s (the take is in %s)", r->part,
+		    r->path, strerror(errno), r->part);
+		return -1;
+	}
+	return 0;
+}
+
 static int
 finish(struct rec *r, int out_is_stdout)
 {
+	int put;
+
+	if (!out_is_stdout && r->part[0] != '\0' && !r->failed && fsync(r->fd) != 0 &&
+	    errno != EINVAL)
+		r->failed = errno;
 	if (!out_is_stdout && close(r->fd) != 0 && !r->failed)
 		r->failed = errno;
+	put = publish(r);
 	if (r->failed) {
 		cmd_warn("record", "%s: %s", r->path, strerror(r->failed));
 		if (r->nsamples > 0)
@@ -285,6 +325,8 @@ finish(struct rec *r, int out_is_stdout)
 			    "before the error\n", r->path, r->nsamples);
 		return EXIT_FAIL;
 	}
+	if (put != 0)
+		return EXIT_FAIL;
 	if (r->nskipped > 0)
 		cmd_warn("record", "skipped %ld samples with non-finite values", r->nskipped);
 	fprintf(stderr, "glovepup record: %ld samples, %.3f s, in %s%s\n", r->nsamples,
@@ -292,11 +334,66 @@ finish(struct rec *r, int out_is_stdout)
 	return EXIT_OK;
 }
 
+/* Open the output.  A regular file or a symbolic link (dangling or not) already there is
+ * a take: refused without --force.  Anything else that exists (/dev/full, a FIFO) is
+ * written straight, as standard output is.  A new take goes to FILE.part, created with
+ * O_EXCL | O_NOFOLLOW so no link, planted or left over, is written through. */
+static int
+open_output(struct rec *r, int force)
+{
+	struct stat st;
+
+	if (strcmp(r->path, "-") == 0) {
+		r->fd = STDOUT_FILENO;
+		return 0;
+	}
+	if (lstat(r->path, &st) == 0) {
+		if (S_ISDIR(st.st_mode)) {
+			cmd_warn("record", "%s is a directory", r->path);
+			return -1;
+		}
+		if (!S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
+			r->fd = open(r->path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+			if (r->fd < 0) {
+				cmd_warn("record", "%s: %s", r->path, strerror(errno));
+				return -1;
+			}
+			return 0;
+		}
+		if (!force) {
+			cmd_warn("record", "%s already exists: not replacing a take (use --force "
+			    "to replace it)", r->path);
+			return -2;
+		}
+		r->existed = 1;
+	}
+	if (snprintf(r->part, sizeof(r->part), "%s.part", r->path) >= (int)sizeof(r->part)) {
+		cmd_warn("record", "%s: file name too long", r->path);
+		return -2;
+	}
+	if (force)
+		unlink(r->part);
+	r->fd = open(r->part, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+	if (r->fd < 0) {
+		int e = errno;
+
+		if (e == EEXIST)
+			cmd_warn("record", "%s exists (left by a take that was cut off?): move it "
+			    "away, or use --force", r->part);
+		else
+			cmd_warn("record", "%s: %s", r->part, strerror(e));
+		r->part[0] = '\0';
+		return e == EEXIST ? -2 : -1;
+	}
+	return 0;
+}
+
 int
 cmd_record(int argc, char **argv)
 {
 	static const struct option opts[] = {
 		{ "output", required_argument, NULL, 'o' },
+		{ "force", no_argument, NULL, 'f' },
 		{ "source", required_argument, NULL, 's' },
 		{ "duration", required_argument, NULL, 'd' },
 		{ "speed", required_argument, NULL, 'S' },
@@ -308,19 +405,22 @@ cmd_record(int argc, char **argv)
 	double duration = 0, speed = 1;
 	struct glove_source src;
 	struct rec r;
-	int c;
+	int c, force = 0, rc;
 
-	while ((c = getopt_long(argc, argv, "o:s:d:c:h", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "o:fs:d:c:h", opts, NULL)) != -1) {
 		switch (c) {
 		case 'o': out = optarg; break;
+		case 'f': force = 1; break;
 		case 's': source = optarg; break;
 		case 'c': config = optarg; break;
 		case 'd':
 		case 'S':
+			/* --duration 0 would mean "never stop", which leaving it out says */
 			if (num_parse_str(optarg, c == 'd' ? &duration : &speed) != NUM_OK ||
-			    (c == 'd' ? duration : speed) < 0) {
-				cmd_warn(argv[0], "--%s wants a number >= 0, not '%s'",
-				    c == 'd' ? "duration" : "speed", optarg);
+			    (c == 'd' ? !(duration > 0) : speed < 0)) {
+				cmd_warn(argv[0], "--%s wants a number %s, not '%s'",
+				    c == 'd' ? "duration" : "speed", c == 'd' ? "> 0" : ">= 0",
+				    optarg);
 				return EXIT_USAGE;
 			}
 			break;
@@ -338,17 +438,17 @@ cmd_record(int argc, char **argv)
 	r.path = out;
 	if (strcmp(source, "virtual") == 0) {
 		r.duration = duration;
-		return record_virtual(&r, config);
+		return record_virtual(&r, config, force);
 	}
 	if (open_source(&src, source, speed, config) != 0)
 		return EXIT_USAGE;
 	r.kind = src.kind;
-	r.fd = strcmp(out, "-") == 0 ? STDOUT_FILENO :
-	    open(out, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-	if (r.fd < 0) {
-		cmd_warn(argv[0], "%s: %s", out, strerror(errno));
+	/* a trace's --duration is its own time, so it works at --speed 0 too */
+	if (strcmp(src.kind, "trace") == 0)
+		r.duration = duration;
+	if ((rc = open_output(&r, force)) != 0) {
 		src.close(&src);
-		return EXIT_FAIL;
+		return rc == -2 ? EXIT_USAGE : EXIT_FAIL;
 	}
 	install_signals();
 	if (write_header(&r) == 0)

@@ -138,6 +138,7 @@ else
 fi
 
 for sig in INT TERM HUP; do
+	rm -f "$T/sig.trace"
 	"$G" record -o "$T/sig.trace" --source trace:traces/motion-walk.trace 2> "$T/err" &
 	pid=$!
 	sleep 1
