@@ -46,6 +46,13 @@ trace_apply_config(const struct trace *tr, struct gp_config *cfg, struct gp_erro
 		/* a cross-key check: blame the @config line of the key (or its partner) */
 		snprintf(err->file, sizeof(err->file), "%s", tr->name);
 		i = config_blame(err->key, (int)tr->nconfig, line_key, tr);
+		/* a row of a motion table the trace named: the line that named the table */
+		for (size_t k = tr->nconfig; i < 0 && k-- > 0;)
+			if (strcmp(tr->config[k].key, "motion.table") == 0)
+				i = (int)k;
+		/* otherwise the lines together made it: the last one completed it */
+		if (i < 0 && tr->nconfig > 0)
+			i = (int)tr->nconfig - 1;
 		if (i >= 0) {
 			err->line = tr->config[i].line;
 			err->col = tr->config[i].key_col;
