@@ -111,7 +111,7 @@ write_keys(const char *out, const struct calib_keys *k)
 	}
 	if (config_save_keys(out, k->key, k->value, k->n, CFG_SAVE_BACKUP, &e) != 0)
 		return cmd_error_in("calibrate", &e);
-	fprintf(stderr, "glovepup calibrate: wrote %d keys to %s\n", k->n, out);
+	cmd_warn("calibrate", "wrote %d keys to %s", k->n, out);
 	return EXIT_OK;
 }
 

@@ -321,16 +321,16 @@ finish(struct rec *r, int out_is_stdout)
 	if (r->failed) {
 		cmd_warn("record", "%s: %s", r->path, strerror(r->failed));
 		if (r->nsamples > 0)
-			fprintf(stderr, "glovepup record: %s holds the %ld samples written "
-			    "before the error\n", r->path, r->nsamples);
+			cmd_warn("record", "%s holds the %ld samples written before the error",
+			    r->path, r->nsamples);
 		return EXIT_FAIL;
 	}
 	if (put != 0)
 		return EXIT_FAIL;
 	if (r->nskipped > 0)
 		cmd_warn("record", "skipped %ld samples with non-finite values", r->nskipped);
-	fprintf(stderr, "glovepup record: %ld samples, %.3f s, in %s%s\n", r->nsamples,
-	    r->last_t, r->path, stop_signal ? " (stopped by a signal)" : "");
+	cmd_warn("record", "%ld samples, %.3f s, in %s%s", r->nsamples, r->last_t, r->path,
+	    stop_signal ? " (stopped by a signal)" : "");
 	return EXIT_OK;
 }
 

@@ -52,19 +52,21 @@ test_one(const char *path, const char *config, int raw, int *pass, int *fail)
 {
 	static struct run r;
 	struct gp_error err;
-	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32];
+	char msg[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 32], name[4 * GP_ERR_FILE_MAX];
 	int rc;
 
+	/* the file name is quoted on every line: escaped, like any message's */
+	gp_escape(name, sizeof(name), path, strlen(path), strlen(path));
 	if (run_open(&r, path, config, 1, raw, &err) != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
 		fflush(stdout);
 		fprintf(stderr, "%s\n", msg);
-		printf("%s: error\n", path);
+		printf("%s: error\n", name);
 		return EXIT_USAGE;
 	}
 	while (run_frame(&r))
 		;
-	rc = report_file(path, &r, pass, fail);
+	rc = report_file(name, &r, pass, fail);
 	run_close(&r);
 	return rc;
 }

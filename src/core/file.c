@@ -34,7 +34,7 @@ gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_e
 	*text = NULL;
 	*len = 0;
 	if (fd < 0)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
 	if (fstat(fd, &st) != 0) {
 		int e = errno;
 

@@ -182,6 +182,12 @@ check "a value with ESC and invalid UTF-8: escaped, '?' for the bad bytes" \
 such$ESC.conf" > /dev/null 2> "$T/err"; rc=$?
 check "a file name with a newline and ESC is printed escaped, on one line" \
     '[ $rc -ne 0 ] && ! raw "$T/err" && [ "$(wc -l < "$T/err" | tr -d " ")" -eq 1 ] && grep -qF "no\\nsuch\\x1b.conf" "$T/err"'
+trace "$T/in/e${ESC}[2J.trace"
+"$G" test "$T/in/e${ESC}[2J.trace" > "$T/out.txt" 2>&1; rc=$?
+check "glovepup test prints a file name with ESC escaped" \
+    '[ $rc -eq 0 ] && ! raw "$T/out.txt" && grep -qF "e\\x1b[2J.trace: ok" "$T/out.txt"'
+"$G" record -o "$R/r${ESC}.trace" --source trace:traces/hand-modes.trace --speed 0 > /dev/null 2> "$T/err"
+check "record's closing line escapes the file name" '! raw "$T/err" && grep -qF "r\\x1b.trace" "$T/err"'
 trace "$T/in/t.trace" "@config fingers.switch = ho${ESC}ld"
 "$G" test "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
 check "a control byte in a trace is reported as a code, not echoed" '[ $rc -eq 2 ] && ! raw "$T/err"'
@@ -198,13 +204,13 @@ check "a degenerate workspace box from @config lines names a line" \
 trace "$T/in/x.trace" "" "@config motion.walk.clip = clips/missing.bvh"
 "$G" test "$T/in/x.trace" > /dev/null 2> "$T/err"; rc=$?
 check "a missing clip names the line that refers to it, exit 2" \
-    '[ $rc -eq 2 ] && grep -q "x.trace:3: motion.walk.clip: .*clips/missing.bvh: cannot open: No such file or directory" "$T/err"'
+    '[ $rc -eq 2 ] && grep -q "x.trace:3: motion.walk.clip: .*clips/missing.bvh: No such file or directory" "$T/err"'
 "$G" replay --headless "$T/in/x.trace" > /dev/null 2> "$T/err"; rc=$?
 check "... in replay --headless too" '[ $rc -eq 2 ] && grep -q "x.trace:3: motion.walk.clip" "$T/err"'
 trace "$T/in/x.trace" "@config motion.table = sub/missing.conf"
 "$G" test "$T/in/x.trace" > /dev/null 2> "$T/err"; rc=$?
 check "a missing motion table names the line that refers to it, exit 2" \
-    '[ $rc -eq 2 ] && grep -q "x.trace:2:9: motion.table: .*sub/missing.conf: cannot open" "$T/err"'
+    '[ $rc -eq 2 ] && grep -q "x.trace:2:9: motion.table: .*sub/missing.conf: No such file" "$T/err"'
 "$G" config --config /dev/null > /dev/null 2> "$T/err"; rc=$?
 check "/dev/null as a configuration: a human message (exit 2)" \
     '[ $rc -eq 2 ] && grep -q "/dev/null: is a character device, not a regular file" "$T/err"'

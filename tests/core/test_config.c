@@ -804,7 +804,7 @@ test_load_files(void **state)
 	assert_string_equal(err.file, path);
 	assert_int_equal(err.line, 2);
 	assert_string_equal(err.key, "motion.table");
-	assert_non_null(strstr(err.msg, "missing.conf: cannot open: No such file"));
+	assert_non_null(strstr(err.msg, "missing.conf: No such file"));
 
 	snprintf(path, sizeof(path), "%s/none.conf", tmpdir);
 	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
