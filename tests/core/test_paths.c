@@ -1,4 +1,4 @@
-/* test_paths.c - the data directory search (src/core/paths.c). */
+/* test_paths.c - the data directory search and the containment test (src/core/paths.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -154,6 +154,39 @@ test_truncation(void **state)
 	unsetenv("GLOVEPUP_DATADIR");
 }
 
+/* gp_path_within: what a trace's @config may reach (its directory and below). */
+static void
+test_within(void **state)
+{
+	char root[512], p[512], q[512];
+
+	(void)state;
+	sub(root, sizeof(root), "repo");
+	sub(p, sizeof(p), "repo/data/" GP_DATA_MARK);
+	assert_int_equal(gp_path_within(p, root), 1);
+	assert_int_equal(gp_path_within(root, root), 1);
+	sub(p, sizeof(p), "repo/data/missing.bvh");        /* judged by its directory */
+	assert_int_equal(gp_path_within(p, root), 1);
+	sub(p, sizeof(p), "repo/../inst/" GP_DATA_MARK);   /* ".." resolved */
+	assert_int_equal(gp_path_within(p, root), 0);
+	sub(p, sizeof(p), "repo/data/../../inst/missing");
+	assert_int_equal(gp_path_within(p, root), 0);
+	sub(p, sizeof(p), "repository");                     /* a prefix is not a parent */
+	assert_int_equal(mkdir(p, 0700), 0);
+	assert_int_equal(gp_path_within(p, root), 0);
+	/* a link inside that points outside is outside; a dangling link is never inside */
+	sub(p, sizeof(p), "repo/out.bvh");
+	sub(q, sizeof(q), "inst/" GP_DATA_MARK);
+	assert_int_equal(symlink(q, p), 0);
+	assert_int_equal(gp_path_within(p, root), 0);
+	sub(p, sizeof(p), "repo/dangling.bvh");
+	assert_int_equal(symlink("/nonexistent/x", p), 0);
+	assert_int_equal(gp_path_within(p, root), 0);
+	assert_int_equal(gp_path_within("/etc/passwd", root), 0);
+	assert_int_equal(gp_path_within(p, ""), 0);
+	assert_int_equal(gp_path_within("/etc/passwd", "/"), 1);
+}
+
 int
 main(void)
 {
@@ -163,6 +196,7 @@ main(void)
 		cmocka_unit_test(test_environment_wins),
 		cmocka_unit_test(test_this_tree),
 		cmocka_unit_test(test_truncation),
+		cmocka_unit_test(test_within),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);

@@ -1,0 +1,105 @@
+/* test_file.c - whole-file reads (src/core/file.c) and the escaping of quoted input
+ * (gp_escape in src/core/err.c): what keeps hostile files from hanging the reader or
+ * driving the terminal. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "core/err.h"
+#include "core/file.h"
+
+static void
+test_escape(void **state)
+{
+	char out[128];
+	static const char in[] = "a\033[2Jb\007c\nd\te\r\x7f \xc3\xa9 \xff\xfe \xe2\x82";
+
+	(void)state;
+	gp_escape(out, sizeof(out), in, sizeof(in) - 1, sizeof(in));
+	/* valid UTF-8 (e acute) kept; each invalid byte, a cut sequence included, is '?' */
+	assert_string_equal(out, "a\\x1b[2Jb\\x07c\\nd\\te\\r\\x7f \xc3\xa9 ?? ??");
+	gp_escape(out, sizeof(out), "abcdefgh", 8, 3);
+	assert_string_equal(out, "abc...");
+	gp_escape(out, sizeof(out), "abc", 3, 3);
+	assert_string_equal(out, "abc");
+	/* a small buffer cuts between escapes, never inside one */
+	gp_escape(out, 9, "\033\033\033\033", 4, 4);
+	assert_string_equal(out, "\\x1b...");
+	gp_escape(out, 1, "abc", 3, 3);
+	assert_string_equal(out, "");
+}
+
+/* The formatted error escapes the file name and the message alike. */
+static void
+test_error_format(void **state)
+{
+	struct gp_error e;
+	char out[256];
+
+	(void)state;
+	gp_error_set(&e, GP_EPARSE, "a\nb\033.conf", 3, 0, "unknown section '[x\033]'");
+	gp_error_format(&e, out, sizeof(out));
+	assert_string_equal(out, "a\\nb\\x1b.conf:3: unknown section '[x\\x1b]'");
+}
+
+static void
+test_read(void **state)
+{
+	char dir[256], path[300], *text;
+	size_t len;
+	struct gp_error e;
+	FILE *f;
+
+	(void)state;
+	snprintf(dir, sizeof(dir), "%s/gp-file-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") :
+	    "/tmp");
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof(path), "%s/a.txt", dir);
+	assert_non_null(f = fopen(path, "w"));
+	fputs("hello\n", f);
+	fclose(f);
+	assert_int_equal(gp_file_read(path, 100, &text, &len, &e), GP_OK);
+	assert_int_equal(len, 6);
+	assert_string_equal(text, "hello\n");
+	free(text);
+	/* over the limit: refused before reading */
+	assert_int_equal(gp_file_read(path, 5, &text, &len, &e), GP_ELIMIT);
+	assert_null(text);
+	assert_non_null(strstr(e.msg, "larger than 5 bytes"));
+	/* devices, directories and FIFOs are refused at once (a FIFO would block a read) */
+	assert_int_equal(gp_file_read("/dev/zero", 100, &text, &len, &e), GP_EINVAL);
+	assert_string_equal(e.msg, "is a character device, not a regular file");
+	assert_int_equal(gp_file_read(dir, 100, &text, &len, &e), GP_EINVAL);
+	assert_string_equal(e.msg, "is a directory, not a regular file");
+	snprintf(path, sizeof(path), "%s/fifo", dir);
+	assert_int_equal(mkfifo(path, 0600), 0);
+	assert_int_equal(gp_file_read(path, 100, &text, &len, &e), GP_EINVAL);
+	assert_string_equal(e.msg, "is a FIFO (named pipe), not a regular file");
+	unlink(path);
+	snprintf(path, sizeof(path), "%s/missing", dir);
+	assert_int_equal(gp_file_read(path, 100, &text, &len, &e), GP_EIO);
+	assert_string_equal(e.file, path);
+	assert_string_equal(e.msg, "No such file or directory");
+	snprintf(path, sizeof(path), "%s/a.txt", dir);
+	unlink(path);
+	rmdir(dir);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_escape),
+		cmocka_unit_test(test_error_format),
+		cmocka_unit_test(test_read),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
