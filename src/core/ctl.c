@@ -16,6 +16,7 @@
 #include "core/blend.h"
 #include "core/bvh.h"
 #include "core/ctl_int.h"
+#include "core/paths.h"
 #include "core/qmath.h"
 #include "core/retarget.h"
 
@@ -123,9 +124,29 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
 			return rc;
 		}
-		/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
-		rc = rt_load_clip(&m->clip[i], path, NULL, map[0] != '\0' ? map : NULL, &m->skel,
-		    row->cyclic, &rep, err);
+		if (row->confined && (!(gp_path_within(path, m->cfg.confine) ||
+		    gp_path_within(path, datadir)) || (map[0] != '\0' &&
+		    !(gp_path_within(map, m->cfg.confine) || gp_path_within(map, datadir))))) {
+			rc = gp_error_set(err, GP_EINVAL, row->clip_from, row->clip_line, 0,
+			    "motion.%s: '%.60s' is outside the trace's directory and the data "
+			    "directory (a trace may name files only there)", row->name,
+			    map[0] != '\0' && !(gp_path_within(map, m->cfg.confine) ||
+			    gp_path_within(map, datadir)) ? row->map : row->clip);
+		} else {
+			/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
+			rc = rt_load_clip(&m->clip[i], path, NULL, map[0] != '\0' ? map : NULL,
+			    &m->skel, row->cyclic, &rep, err);
+			if (rc != GP_OK && rc != GP_ENOMEM && row->clip_line > 0 && err != NULL &&
+			    err->line == 0 && strcmp(err->file, path) == 0) {
+				/* not readable at all (missing, a device, too large): the line that
+				 * named it is what the user has to fix */
+				char why[GP_ERR_MSG_MAX];
+
+				snprintf(why, sizeof(why), "%s", err->msg);
+				rc = gp_error_set(err, GP_ENOENT, row->clip_from, row->clip_line, 0,
+				    "motion.%s.clip: %.200s: %.80s", row->name, path, why);
+			}
+		}
 		if (rc != GP_OK) {
 			map_err = err != NULL && map[0] != '\0' && strcmp(err->file, map) == 0;
 			if (err != NULL)
