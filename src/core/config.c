@@ -117,6 +117,7 @@ static const struct keydef keys[] = {
 	{ "replay.rate", K_NUM, 0, 0, OFF(replay_rate), 1, 10000, "Hz", NULL },
 	{ "replay.max_duration", K_NUM, 0, 0, OFF(replay_max_duration), 1, 86400, "s", NULL },
 	{ "replay.max_frames", K_NUM, 0, 0, OFF(replay_max_frames), 1, 1e9, "", NULL },
+	{ "replay.max_expect_gap", K_NUM, 0, 0, OFF(replay_max_expect_gap), 0, 86400, "s", NULL },
 	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz", NULL },
 	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m", NULL },
 	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz", NULL },
@@ -282,6 +283,7 @@ config_defaults(struct gp_config *c)
 	c->replay_rate = 60.0f;
 	c->replay_max_duration = 3600.0f;
 	c->replay_max_frames = 1e6f;
+	c->replay_max_expect_gap = 10.0f;
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
 	c->filter_dcutoff = 1.0f;

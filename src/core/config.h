@@ -112,6 +112,7 @@ struct gp_config {
 	float replay_rate;             /* Hz */
 	float replay_max_duration;     /* s: the longest replay a trace may ask for */
 	float replay_max_frames;       /* frames (duration x rate) a replay may take */
+	float replay_max_expect_gap;   /* s an @expect may lie past the last sample */
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	float calib_time[3];           /* s: calibrate wizard rest, sweep, fingers steps */
 	int nmotions;

@@ -127,11 +127,13 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 		if (row->confined && (!(gp_path_within(path, m->cfg.confine) ||
 		    gp_path_within(path, datadir)) || (map[0] != '\0' &&
 		    !(gp_path_within(map, m->cfg.confine) || gp_path_within(map, datadir))))) {
+			int bad_map = map[0] != '\0' && !(gp_path_within(map, m->cfg.confine) ||
+			    gp_path_within(map, datadir));
+
 			rc = gp_error_set(err, GP_EINVAL, row->clip_from, row->clip_line, 0,
-			    "motion.%s: '%.60s' is outside the trace's directory and the data "
+			    "motion.%s.%s: '%.60s' is outside the trace's directory and the data "
 			    "directory (a trace may name files only there)", row->name,
-			    map[0] != '\0' && !(gp_path_within(map, m->cfg.confine) ||
-			    gp_path_within(map, datadir)) ? row->map : row->clip);
+			    bad_map ? "map" : "clip", bad_map ? row->map : row->clip);
 		} else {
 			/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
 			rc = rt_load_clip(&m->clip[i], path, NULL, map[0] != '\0' ? map : NULL,

@@ -167,6 +167,15 @@ replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
 		return gp_error_set(err, GP_ERANGE, tr->name, 0, 0,
 		    "replay.rate %g is outside [1, 10000] Hz", r->rate);
 	r->dt = 1.0 / r->rate;
+	/* an expectation far past the last sample checks nothing the samples decide: it
+	 * only makes the core run on; refused at its line */
+	for (size_t i = 0; i < tr->nexpect; i++)
+		if (tr->expect[i].t1 > tr->last_sample + cfg->replay_max_expect_gap)
+			return gp_error_set(err, GP_ELIMIT, tr->name, tr->expect[i].line, 0,
+			    "@expect at %g s is %.1f s past the last sample (at %g s); at most "
+			    "replay.max_expect_gap (%g s) is allowed (a configuration file can "
+			    "raise it)", tr->expect[i].t1, tr->expect[i].t1 - tr->last_sample,
+			    tr->last_sample, cfg->replay_max_expect_gap);
 	end = tr->last_sample > tr->last_expect ? tr->last_sample : tr->last_expect;
 	/* a trace is untrusted: the work it may ask for is bounded by keys it cannot set */
 	if (end > cfg->replay_max_duration)

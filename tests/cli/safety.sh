@@ -39,6 +39,10 @@ for v in ../out/secret.bvh "$T/out/secret.bvh" link.bvh /etc/shadow; do
 	    '[ $rc -eq 2 ] && grep -q "t.trace:3: motion.walk.clip: .* is outside the trace.s directory" "$T/err"'
 	check "... and nothing of the file is shown" '! grep -q SECRET "$T/err" && ! grep -q "root:" "$T/err"'
 done
+trace "$T/in/t.trace" "# hostile" "@config motion.walk.map = /etc/shadow"
+"$G" test "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
+check "a trace's joint map file outside its directory is refused at its line, unread" \
+    '[ $rc -eq 2 ] && grep -q "t.trace:3: motion.walk.map: .* is outside the trace.s directory" "$T/err" && ! grep -q "root:" "$T/err"'
 trace "$T/in/t.trace" "@config motion.table = ../out/secret.bvh"
 "$G" test "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
 check "a trace's motion.table outside its directory is refused at its line, unread" \
@@ -100,7 +104,13 @@ check "864 million frames are refused at once, naming the line (exit 2)" \
 printf 'glovepup-trace 1\n%s\n@expect 86400 control=position\n' "$S0" > "$T/expect.trace"
 timeout 20 "$G" test "$T/expect.trace" > /dev/null 2> "$T/err"; rc=$?
 check "an @expect a day past the samples is refused at its line (exit 2)" \
-    '[ $rc -eq 2 ] && grep -q "expect.trace:3: the replay would last" "$T/err"'
+    '[ $rc -eq 2 ] && grep -q "expect.trace:3: @expect at 86400 s is 86400.0 s past the last sample" "$T/err"'
+printf 'glovepup-trace 1\n%s\n@expect 12 control=position\n' "$S0" > "$T/gap.trace"
+"$G" test "$T/gap.trace" > /dev/null 2> "$T/err"; rc=$?
+printf '[replay]\nmax_expect_gap = 20\n' > "$T/gap.conf"
+"$G" test --config "$T/gap.conf" "$T/gap.trace" > /dev/null 2>&1; rc2=$?
+check "an @expect 12 s past the last sample is refused; replay.max_expect_gap lets it" \
+    '[ $rc -eq 2 ] && grep -q "gap.trace:3: @expect at 12 s" "$T/err" && [ $rc2 -eq 0 ]'
 printf 'glovepup-trace 1\n@config replay.max_duration = 86400\n%s\n' "$S0" > "$T/lift.trace"
 "$G" test "$T/lift.trace" > /dev/null 2> "$T/err"; rc=$?
 check "a trace cannot raise its own limit (exit 2, its line)" \

@@ -72,6 +72,7 @@ setup(void **state)
 	cfg.replay_rate = 60;
 	cfg.replay_max_duration = 3600;
 	cfg.replay_max_frames = 1e6f;
+	cfg.replay_max_expect_gap = 10.0f;
 	cfg.nmotions = 2;
 	strcpy(cfg.motion[0].name, "walk");
 	strcpy(cfg.motion[1].name, "jump");
@@ -292,6 +293,13 @@ test_limits(void **state)
 	config_defaults(&c);
 	assert_int_equal(replay_init(&r, &t, &sk, &c, 1, &err), GP_ELIMIT);
 	assert_int_equal(err.line, 3);
+	assert_non_null(strstr(err.msg, "replay.max_expect_gap"));
+	/* within the gap it runs, and the gap is a key a configuration can widen */
+	c.replay_max_expect_gap = 1e5f;
+	c.replay_max_duration = 86400.0f;
+	c.replay_max_frames = 1e7f;
+	assert_int_equal(replay_init(&r, &t, &sk, &c, 1, &err), 0);
+	replay_free(&r);
 	trace_free(&t);
 	/* and a trace cannot lift the limits */
 	load("glovepup-trace 1\n@config replay.max_duration = 86400\n", &t);
