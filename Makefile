@@ -34,6 +34,7 @@ PKGS_INPUT = hidapi-libusb
 PKGS_TUI   = ncursesw
 PKGS_OUT   = liblo
 PKGS_TEST  = cmocka
+PKGS_USB   = umockdev-1.0
 PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 
 # Goals that need the libraries or the test tools.  When scripts/deps --check finds
@@ -100,6 +101,7 @@ INPUT_TESTS  = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/input/t
 OUT_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/out/test_*.c)))
 TUI_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/tui/test_*.c)))
 UNIT_TESTS   = $(CORE_TESTS) $(INPUT_TESTS) $(OUT_TESTS) $(TUI_TESTS)
+USB_EMU      = $(patsubst tests/usb/%.c,$(B)/tests/usb/%,$(sort $(wildcard tests/usb/*.c)))
 TOOLS        = $(patsubst tools/%.c,$(B)/tools/%,$(sort $(wildcard tools/*.c)))
 BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/bench/*.c)))
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
@@ -167,6 +169,13 @@ $(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/li
 $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 
+# tests/usb/p5emu: the emulated P5 tower (umockdev).  Never sanitized: it runs under the
+# umockdev preload library, which ASan refuses to follow.
+$(USB_EMU): $(B)/tests/usb/%: tests/usb/%.c tests/input/p5_sim.h $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(GP_CPPFLAGS) $(CPPFLAGS) -std=c17 $(WARN) -ffp-contract=off $(CFLAGS) -Itests \
+	  $(call pc_cflags,$(PKGS_USB)) -o $@ $< $(call pc_libs,$(PKGS_USB)) -lm
+
 # `make check` always builds with -Werror: a warning is a failed check.
 # The build part runs in parallel unless the caller already chose a -j.
 CHECK_JOBS = $(if $(findstring j,$(firstword $(filter-out --%,$(MAKEFLAGS))))$(findstring jobserver,$(MAKEFLAGS)),,-j$(shell nproc 2>/dev/null || echo 2))
@@ -176,7 +185,7 @@ check:
 	@sh tests/run build/$(FLAVOUR)-w
 
 .PHONY: check-build
-check-build: $(B)/glovepup $(UNIT_TESTS) $(TOOLS) $(if $(SANITIZE),,glovepup)
+check-build: $(B)/glovepup $(UNIT_TESTS) $(TOOLS) $(USB_EMU) $(if $(SANITIZE),,glovepup)
 
 lint-man:
 	@for m in $(MANPAGES); do \
