@@ -69,6 +69,7 @@ struct tower {
 	double t0;                /* monotonic time of the first interrupt URB; <0 before */
 	double stall_until;
 	unsigned long sent, dropped, stalls;
+	int last_dropped;         /* the previous packet was dropped too: log runs once */
 	uint8_t mouse_mode;
 };
 
@@ -343,7 +344,12 @@ on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *client, gpointer user)
 	(void)h;
 	g_mutex_lock(&lock);
 	c = conn_of(client, d);
-	if (d->gone && request != USBDEVFS_DISCARDURB) {
+	if (getenv("P5EMU_DEBUG") != NULL)
+		logln(tw, "ioctl %#lx%s", request, d->gone ? " (gone)" : "");
+	/* unplugged: what was in flight can still be reaped (killed, -ESHUTDOWN), as with
+	 * USBDEVFS_CAP_REAP_AFTER_DISCONNECT; everything else fails with ENODEV */
+	if (d->gone && request != USBDEVFS_DISCARDURB && request != USBDEVFS_REAPURB &&
+	    request != USBDEVFS_REAPURBNDELAY) {
 		umockdev_ioctl_client_complete(client, -1, ENODEV);
 		goto out;
 	}
@@ -408,7 +414,7 @@ on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *client, gpointer user)
 		UMockdevIoctlData *p;
 
 		if (ud == NULL) {
-			umockdev_ioctl_client_complete(client, -1, EAGAIN);
+			umockdev_ioctl_client_complete(client, -1, d->gone ? ENODEV : EAGAIN);
 			break;
 		}
 		p = umockdev_ioctl_data_resolve(arg, 0, sizeof(gpointer), NULL);
@@ -524,7 +530,7 @@ tower_unplug(struct tower *tw)
 
 		while ((ud = g_queue_pop_head(&c->in_wait)) != NULL) {
 			g_queue_pop_head(&c->in_buf);
-			g_object_unref(ud);
+			urb_finish(c, ud, -ESHUTDOWN, 0);
 		}
 	}
 	umockdev_testbed_remove_device(bed, d->syspath);
@@ -614,9 +620,13 @@ tick(gpointer user)
 			} else if (!deliver(tw, e)) {
 				if (now - (tw->t0 + e->t) <= LATE_DROP)
 					break;  /* the device holds it until a URB comes */
-				tw->dropped++;
-				logln(tw, "dropped line %d: no URB waiting", e->line);
+				if (!tw->last_dropped)
+					logln(tw, "dropped line %d: no URB waiting", e->line);
+				tw->last_dropped = 1;
+				tw->next++;
+				continue;
 			}
+			tw->last_dropped = 0;
 			tw->next++;
 		}
 		if (tw->present && now < tw->stall_until)
