@@ -111,14 +111,16 @@ side_of(const char *path, const struct sides *sd, char *buf, size_t n)
 	return "unassigned (press A or B on it in live mode)";
 }
 
-/* Open one data interface and read firmware and glove type; returns 0 or -1. */
+/* Open one data interface and read firmware and glove type; returns 0, or -1 when it
+ * cannot be opened or its feature report 12 (what the driver needs) does not read. */
 static int
 probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd)
 {
-	char side[64];
+	char side[64], why[200] = "";
 	uint8_t b[256];
 	struct p5_feature9 f9;
 	struct p5_feature12 f12;
+	struct gp_error err;
 	char fw[16] = "?", type[24] = "?";
 	void *dev = t->open(t->ctx, d->path);
 	int n;
@@ -133,12 +135,24 @@ probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd
 		snprintf(fw, sizeof(fw), "%d.%d", f9.major, f9.minor);
 	b[0] = P5_ID_F12;
 	n = t->get_feature(t->ctx, dev, b, sizeof(b));
-	if (n >= P5_F12_LEN && p5_decode_feature12(b, P5_F12_LEN, &f12, NULL) == GP_OK)
+	if (n < 0)
+		snprintf(why, sizeof(why), "%.120s", t->error(t->ctx, dev));
+	else if (n < P5_F12_LEN)
+		snprintf(why, sizeof(why), "%d bytes, not %d", n, P5_F12_LEN);
+	else if (p5_decode_feature12(b, P5_F12_LEN, &f12, &err) != GP_OK)
+		snprintf(why, sizeof(why), "%.120s", err.msg);
+	else
 		snprintf(type, sizeof(type), "%d%s", f12.glove_type, f12.glove_type == 0
 		    ? " (right)" : f12.glove_type == 1 ? " (left)" : "");
 	t->close(t->ctx, dev);
 	printf("%-16s %-10s %-9s %-11s %s\n", d->path, "1 (data)", fw, type,
 	    side_of(d->path, sd, side, sizeof(side)));
+	if (why[0] != '\0') {
+		printf("%s: feature report 12 (LED positions) failed: %s.\n"
+		    "  glovepup cannot use this glove; replug the tower, and if it persists it is "
+		    "not a P5 data interface.\n", d->path, why);
+		return -1;
+	}
 	return 0;
 }
 
@@ -163,8 +177,10 @@ explain_access(const struct sysfs_p5 *sys, int nsys)
 	for (int i = 0; i < nsys; i++)
 		if (!sys[i].rw)
 			printf("%s is not readable and writable by you: install the udev rule "
-			    "70-glovepup-p5.rules (TAG+=\"uaccess\"), then replug the tower or run "
-			    "`udevadm control --reload-rules && udevadm trigger`.\n", sys[i].node);
+			    "70-glovepup-p5.rules (TAG+=\"uaccess\"; make install puts it in "
+			    "$(PREFIX)/lib/udev/rules.d), then replug the tower or run "
+			    "`udevadm control --reload-rules && udevadm trigger` (see UDEV in "
+			    "glovepup(1)).\n", sys[i].node);
 }
 
 /* The table; returns EXIT_FAIL when a data interface cannot be opened or none exists. */

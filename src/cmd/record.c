@@ -221,6 +221,26 @@ record_loop(struct rec *r, struct glove_source *src, double duration)
 
 static int finish(struct rec *r, int out_is_stdout);
 
+/* What each P5 glove delivered and threw away, and where it stands now (a glove that
+ * waits for its side records nothing, and this says so). */
+static void
+p5_summary(struct glove_source *src)
+{
+	static const char *const name[2] = { "left", "right" };
+
+	for (int side = GLOVE_L; side <= GLOVE_R; side++) {
+		struct p5_counts c;
+
+		if (p5_source_counts(src, side, &c))
+			fprintf(stderr, "glovepup record: %s glove: %lu reports, %lu bad packets, "
+			    "%lu stalls; %s\n", name[side], c.reports, c.bad, c.stalls,
+			    src->status(src, side));
+		else
+			fprintf(stderr, "glovepup record: %s glove: %s\n", name[side],
+			    src->status(src, side));
+	}
+}
+
 /* The terminal UI's tap: each virtual-glove sample to the file; non-zero ends the session
  * (a write failed, or the duration is reached). */
 static int
@@ -353,6 +373,8 @@ cmd_record(int argc, char **argv)
 	install_signals();
 	if (write_header(&r) == 0)
 		record_loop(&r, &src, duration);
+	if (strcmp(src.kind, "p5") == 0)
+		p5_summary(&src);
 	src.close(&src);
 	return finish(&r, r.fd == STDOUT_FILENO);
 }

@@ -19,6 +19,9 @@ struct p5_glove {
 	char feat[P5_RAW_TEXT_MAX];      /* feature reports read at open, hex, for recording */
 	int feat_pending;                /* prefix them to the next raw text */
 	unsigned prev_buttons;
+	double last_t;                   /* time of the last report (or of the open) */
+	int stalled;                     /* no report for P5_STALL_S since last_t */
+	struct p5_counts n;
 };
 
 struct p5_src {
@@ -31,6 +34,8 @@ struct p5_src {
 	char remembered[2][P5_DEVPATH_MAX];  /* sides learned this session */
 	double next_scan;
 	int scanned;
+	struct p5_counts done[2];        /* counts of that side's gloves closed so far */
+	double now;                      /* the last poll's clock, for status() */
 	char note[192];                  /* the last open failure, for status() */
 	char status[2][256];
 };
@@ -107,7 +112,7 @@ glove_feature(struct p5_src *s, struct p5_glove *g, int id, size_t want)
 }
 
 static void
-glove_open(struct p5_src *s, struct p5_glove *g, const char *path)
+glove_open(struct p5_src *s, struct p5_glove *g, const char *path, double now)
 {
 	static const uint8_t mouse_off[2] = { 5, 0xff };
 
@@ -135,6 +140,7 @@ glove_open(struct p5_src *s, struct p5_glove *g, const char *path)
 	if (s->opt.mouse_mode == P5_MOUSE_OFF)
 		(void)s->tr.send_feature(s->tr.ctx, g->dev, mouse_off, sizeof(mouse_off));
 	g->feat_pending = 1;
+	g->last_t = now;
 	g->open = 1;
 	g->side = -1;
 	s->note[0] = '\0';
@@ -151,7 +157,7 @@ glove_open(struct p5_src *s, struct p5_glove *g, const char *path)
 }
 
 static void
-src_scan(struct p5_src *s)
+src_scan(struct p5_src *s, double now)
 {
 	struct p5_devinfo list[P5_ENUM_MAX];
 	int n = s->tr.enumerate(s->tr.ctx, list, P5_ENUM_MAX);
@@ -167,8 +173,29 @@ src_scan(struct p5_src *s)
 				slot = j;
 		}
 		if (!seen && slot >= 0)
-			glove_open(s, &s->g[slot], list[i].path);
+			glove_open(s, &s->g[slot], list[i].path, now);
 	}
+}
+
+/* Packets the reassembler threw away plus reports the decoder refused. */
+static void
+glove_count(struct p5_glove *g, struct p5_counts *c)
+{
+	*c = g->n;
+	c->bad += g->chunk.rejected + g->chunk.resyncs;
+}
+
+static void
+glove_retire(struct p5_src *s, struct p5_glove *g)
+{
+	struct p5_counts c;
+
+	if (g->side < 0)
+		return;
+	glove_count(g, &c);
+	s->done[g->side].reports += c.reports;
+	s->done[g->side].bad += c.bad;
+	s->done[g->side].stalls += c.stalls;
 }
 
 static int
@@ -177,6 +204,7 @@ glove_lost(struct p5_src *s, struct p5_glove *g, double now, glove_emit_fn emit,
 	struct glove_sample gs;
 	int side = g->side;
 
+	glove_retire(s, g);
 	s->tr.close(s->tr.ctx, g->dev);
 	g->open = 0;
 	g->dev = NULL;
@@ -212,9 +240,14 @@ glove_report(struct p5_src *s, struct p5_glove *g, const uint8_t rep[P5_REPORT_L
 	struct p5_sample smp;
 	size_t len = 0;
 
+	g->last_t = now;
+	g->stalled = 0;
 	if (p5_pipe_report(&g->pipe, now, g->side < 0 ? 0 : g->side, rep, P5_REPORT_LEN, &smp,
-	    NULL) != GP_OK)
+	    NULL) != GP_OK) {
+		g->n.bad++;
 		return 0;
+	}
+	g->n.reports++;
 	if (g->side < 0) {
 		glove_learn_side(s, g, smp.rep.buttons);
 		if (g->side < 0)
@@ -249,6 +282,11 @@ glove_drain(struct p5_src *s, struct p5_glove *g, double now, glove_emit_fn emit
 		if (p5_chunk_feed(&g->chunk, buf, (size_t)r, rep))
 			n += glove_report(s, g, rep, now, emit, ctx);
 	}
+	/* an open glove that says nothing: a stalled endpoint or a glove switched off */
+	if (g->open && !g->stalled && now - g->last_t >= P5_STALL_S) {
+		g->stalled = 1;
+		g->n.stalls++;
+	}
 	return n;
 }
 
@@ -258,13 +296,14 @@ src_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 	struct p5_src *s = src->impl;
 	int n = 0, free_slot = 0;
 
+	s->now = now;
 	for (int i = 0; i < P5_MAX_GLOVES; i++) {
 		if (s->g[i].open)
 			n += glove_drain(s, &s->g[i], now, emit, ctx);
 		free_slot |= !s->g[i].open;
 	}
 	if (free_slot && (!s->scanned || now >= s->next_scan)) {
-		src_scan(s);
+		src_scan(s, now);
 		s->scanned = 1;
 		s->next_scan = now + s->opt.rescan;
 	}
@@ -282,7 +321,16 @@ src_status(struct glove_source *src, int side)
 		return "no such glove";
 	buf = s->status[side];
 	if ((g = glove_on_side(s, side)) != NULL) {
-		if (g->pipe.rate > 0)
+		struct p5_counts c;
+
+		glove_count(g, &c);
+		/* short: the TUI's glove header shows 19 characters */
+		if (g->stalled)
+			snprintf(buf, sizeof(s->status[0]), "no data for %.1f s", s->now - g->last_t);
+		else if (c.bad > 0)
+			snprintf(buf, sizeof(s->status[0]), "%.0f Hz, %lu bad pkts",
+			    (double)g->pipe.rate, c.bad);
+		else if (g->pipe.rate > 0)
 			snprintf(buf, sizeof(s->status[0]), "connected, %.0f Hz", (double)g->pipe.rate);
 		else
 			snprintf(buf, sizeof(s->status[0]), "connected, measuring rate");
@@ -351,6 +399,26 @@ p5_source_last(struct glove_source *src, int side, struct p5_sample *out)
 		return 0;
 	*out = s->last[side];
 	return 1;
+}
+
+int
+p5_source_counts(struct glove_source *src, int side, struct p5_counts *out)
+{
+	struct p5_src *s = src->impl;
+	struct p5_glove *g;
+
+	if (side != GLOVE_L && side != GLOVE_R)
+		return 0;
+	*out = s->done[side];
+	if ((g = glove_on_side(s, side)) != NULL) {
+		struct p5_counts c;
+
+		glove_count(g, &c);
+		out->reports += c.reports;
+		out->bad += c.bad;
+		out->stalls += c.stalls;
+	}
+	return out->reports > 0 || out->bad > 0 || out->stalls > 0 || g != NULL;
 }
 
 int

@@ -12,8 +12,11 @@
  * device node refuses to open), wrongid (feature replies carry another report ID),
  * nof9 (feature 9 stalls).  See tests/usb/README for the file formats. */
 #define _GNU_SOURCE
+#define _XOPEN_SOURCE 700
 #include <errno.h>
 #include <fcntl.h>
+#include <ftw.h>
+#include <grp.h>
 #include <linux/usbdevice_fs.h>
 #include <signal.h>
 #include <stddef.h>
@@ -822,6 +825,25 @@ bad:
 
 /* --- run ------------------------------------------------------------------------------ */
 
+static int
+open_socket(const char *path, const struct stat *st, int flag, struct FTW *ftw)
+{
+	(void)flag;
+	(void)ftw;
+	if (S_ISSOCK(st->st_mode))
+		chmod(path, 0777);
+	return 0;
+}
+
+/* Root opens any file, so a refused device node needs an unprivileged child. */
+static void
+drop_root(gpointer user)
+{
+	(void)user;
+	if (setgroups(0, NULL) != 0 || setgid(65534) != 0 || setuid(65534) != 0)
+		_exit(125);
+}
+
 static void
 on_child(GPid pid, gint status, gpointer user)
 {
@@ -880,7 +902,7 @@ parse_tower(char *spec)
 int
 main(int argc, char **argv)
 {
-	int i;
+	int i, as_nobody = 0;
 	GPid pid;
 	GError *err = NULL;
 
@@ -911,9 +933,20 @@ main(int argc, char **argv)
 	bed = umockdev_testbed_new();
 	for (int t = 0; t < ntowers; t++)
 		tower_plug(&towers[t]);
+	for (int t = 0; t < ntowers; t++)
+		as_nobody |= towers[t].eacces && geteuid() == 0;
+	if (as_nobody) {
+		/* the testbed is private to its owner; the child must read it, and bind its uevent
+		 * socket in it */
+		chmod(umockdev_testbed_get_root_dir(bed), 01777);
+		nftw(umockdev_testbed_get_root_dir(bed), open_socket, 16, FTW_PHYS);
+		fprintf(stderr, "p5emu: running the command as nobody (uid 65534), since root "
+		    "opens any device node\n");
+	}
 	loop = g_main_loop_new(NULL, FALSE);
 	if (!g_spawn_async(NULL, argv + i + 1, NULL, G_SPAWN_DO_NOT_REAP_CHILD |
-	    G_SPAWN_SEARCH_PATH | G_SPAWN_CHILD_INHERITS_STDIN, NULL, NULL, &pid, &err)) {
+	    G_SPAWN_SEARCH_PATH | G_SPAWN_CHILD_INHERITS_STDIN, as_nobody ? drop_root : NULL,
+	    NULL, &pid, &err)) {
 		fprintf(stderr, "p5emu: %s: %s\n", argv[i + 1], err->message);
 		return 2;
 	}
