@@ -78,8 +78,7 @@ hid_t_error(void *ctx, void *dev)
 		snprintf(c->err, sizeof(c->err), "unknown hidapi error");
 	/* hidapi-libusb 0.13 keeps no reason for a failed enumerate or open */
 	if (strncmp(c->err, "hid_error is not implemented", 28) == 0)
-		snprintf(c->err, sizeof(c->err), "hidapi-libusb gives no reason (usually no "
-		    "permission on the USB device node, or the tower went away)");
+		snprintf(c->err, sizeof(c->err), "no reason given (often no permission)");
 	return c->err;
 }
 
