@@ -195,6 +195,18 @@ check "garbage and a stall: nothing but the tower's own reports was decoded" \
 	awk '\''$3 == "p5" { print $NF }'\'' "$2" | grep -vxFf "$3" | grep -q . && exit 1; exit 0' \
     - "$T/bad.stream" "$T/bad.trace" "$T/bad.reports"
 
+# --- scripts/p5-capture: a capture is a stream the emulator replays ----------------------
+emu --tower "$T/move.stream" -- sh "$(dirname "$0")/../../scripts/p5-capture" -s 2 -g "$G" \
+    -c "$T/p5.conf" "$T/cap" > "$T/cap.out" 2>&1
+rc=$?
+check "p5-capture exits 0 and measures the report rate and the LED geometry" \
+    sh -c '[ "$1" -eq 0 ] && grep -q "^# report rate: [0-9]* reports in .* = 4[0-6]\.[0-9]* Hz" "$2" &&
+	grep -q "^#   LED 0:  -255 (ref  -255)" "$2"' - "$rc" "$T/cap/report-R.stream"
+emu --tower "$T/cap/report-R.stream" -- "$G" record --config "$T/p5.conf" -o "$T/cap.trace" \
+    --duration 2 2> "$T/cap.err"
+check "p5-capture's report replays through the emulator: the same first pose" \
+    near 15 0 0.05 -0.65 "$(tol_at 0.65)" "$T/cap.trace" R 0.4 0.9
+
 # --- live in tmux ----------------------------------------------------------------------
 if command -v tmux >/dev/null 2>&1; then
 	. "$(dirname "$0")/tmux.inc"
