@@ -223,7 +223,7 @@ $(B)/bench/%.o: tests/bench/%.c $(B)/.flags
 $(B)/bench/%: $(B)/bench/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_PROG)
 
-bench: glovepup $(BENCHES) $(TOOLS)
+bench: glovepup $(BENCHES) $(TOOLS) $(USB_EMU)
 	@sh tests/bench/run $(B)
 
 # --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------

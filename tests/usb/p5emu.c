@@ -425,8 +425,15 @@ on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *client, gpointer user)
 		{
 			struct usbdevfs_urb *urb = (struct usbdevfs_urb *)ud->data;
 
-			if (urb->type == USBDEVFS_URB_TYPE_INTERRUPT && urb->endpoint == 0x81)
-				logln(tw, "reap %d %d", urb->status, urb->actual_length);
+			if (urb->type == USBDEVFS_URB_TYPE_INTERRUPT && urb->endpoint == 0x81) {
+				char hex[2 * CHUNK_MAX + 1] = "";
+				int n = urb->actual_length;
+
+				/* resolve() pointed the local copy at the local buffer */
+				if (urb->status == 0 && n > 0 && n <= CHUNK_MAX)
+					hexs(urb->buffer, n, hex);
+				logln(tw, "reap %d %d %s", urb->status, n, hex);
+			}
 		}
 		umockdev_ioctl_client_complete(client, 0, 0);
 		g_object_unref(ud);

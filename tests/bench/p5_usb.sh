@@ -1,0 +1,57 @@
+#!/bin/sh
+# tests/bench/p5_usb.sh BUILDDIR - latency of the real P5 path: an emulated tower
+# (tests/usb/p5emu) streams a hand circling at 0.3 m/s at the glove's rate (41.7 Hz, 8-byte
+# packets 8 ms apart); bench_p5 --usb runs the P5 source over hidapi-libusb, the control
+# step and a VMC stream, driven by the reports.  From the emulator's reaped URB that
+# completes each report to: the source emitting it, the pose leaving ctl_step, the VMC
+# datagram sent.  Median and p99 in ms.
+set -u
+B=${1:-build/rel}
+E=$B/tests/usb/p5emu
+P=$B/bench/bench_p5
+if [ ! -x "$E" ] || [ ! -x "$P" ] || ! command -v umockdev-wrapper >/dev/null 2>&1; then
+	echo "p5 usb latency: SKIP (needs $E, $P and umockdev-wrapper)"
+	exit 0
+fi
+if [ -z "${GLOVEPUP_DATADIR:-}" ] && [ -f data/character.bvh ]; then
+	GLOVEPUP_DATADIR=$(pwd)/data
+	export GLOVEPUP_DATADIR
+fi
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/glovepup-p5usb.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT INT TERM
+SECS=${P5_BENCH_SECONDS:-8}
+awk -v secs="$SECS" 'BEGIN {
+	for (t = 0; t <= secs + 1; t += 0.05)
+		printf "%.2f %.4f %.4f 0.65 %.2f 0 0 5 10 20 30 40\n", t, 0.1 * cos(3 * t),
+		    0.05 + 0.1 * sin(3 * t), 10 * sin(t)
+}' > "$tmp/circle.poses"
+"$E" gen "$tmp/circle.poses" > "$tmp/circle.stream" || exit 1
+KEEP=${P5_BENCH_KEEP:-}
+[ -n "$KEEP" ] && trap - EXIT && echo "  (files kept in $tmp)"
+umockdev-wrapper "$E" run --log "$tmp/emu.log" --tower "$tmp/circle.stream" -- \
+    "$P" --usb "$SECS" "$tmp/lat.txt" || { echo "p5 usb latency: the run failed"; exit 1; }
+# each report's arrival: the reap of its third 8-byte packet
+awk '$3 == "reap" && $4 == 0 && $5 == 8 {
+	if (substr($6, 1, 2) == "01") { r = $6; k = 1 } else if (k > 0) { r = r $6; k++ }
+	if (k == 3) { print r, $1; k = 0 }
+}' "$tmp/emu.log" > "$tmp/arrive.txt"
+awk 'NR == FNR { n[$1]++; at[$1] = $2; next }
+	n[$1] == 1 && ($1 in at) {
+	    print ($2 - at[$1]) * 1000, ($3 - at[$1]) * 1000, ($4 - at[$1]) * 1000,
+	        ($5 > 0 ? ($5 - at[$1]) * 1000 : -1)
+	}' "$tmp/arrive.txt" "$tmp/lat.txt" > "$tmp/ms.txt"
+n=$(wc -l < "$tmp/ms.txt")
+if [ "$n" -lt 50 ]; then
+	echo "p5 usb latency: only $n reports matched"
+	exit 1
+fi
+echo "  $n reports over $SECS s; ms from the reaped URB that completes a report:"
+printf "  %-34s %8s %8s\n" "" median p99
+for col in 1 2 3 4; do
+	name=$(echo "source emits the sample|pose leaves the core (ctl_step)|VMC datagram sent|VMC datagram received (loopback)" |
+	    cut -d'|' -f$col)
+	sort -g -k$col,$col "$tmp/ms.txt" | awk -v c=$col -v name="$name" '
+	    $c >= 0 { v[++m] = $c }
+	    END { p = int(m * 0.99); if (p < 1) p = 1
+	        printf "  %-34s %8.2f %8.2f\n", name, v[int((m + 1) / 2)], v[p] }'
+done
