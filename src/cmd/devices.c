@@ -1,7 +1,6 @@
 /* devices.c - `glovepup devices`: list the P5 gloves hidapi-libusb finds (path, interface,
  * firmware, glove type, the side the configuration gives it) and explain why a glove might
  * not be seen or opened. */
-#include <dirent.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -10,6 +9,7 @@
 #include "cmd/cmd.h"
 #include "core/config.h"
 #include "input/p5_decode.h"
+#include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
 
 static void
@@ -30,73 +30,6 @@ struct sides {
 	const char *path[2];
 	const char *from[2];  /* "--left", "p5.left.path", ... */
 };
-
-/* A P5 the kernel knows about in sysfs, with its usbfs node.  This works without any
- * permission, so it tells "not plugged in" apart from "plugged in but not accessible". */
-struct sysfs_p5 { char node[64]; int rw; };
-
-static int
-sysfs_read_line(const char *dir, const char *name, char *buf, size_t n)
-{
-	char path[512];
-	FILE *f;
-	int ok;
-
-	snprintf(path, sizeof(path), "/sys/bus/usb/devices/%s/%s", dir, name);
-	if ((f = fopen(path, "r")) == NULL)
-		return 0;
-	ok = fgets(buf, (int)n, f) != NULL;
-	fclose(f);
-	if (ok)
-		buf[strcspn(buf, "\n")] = '\0';
-	return ok;
-}
-
-/* sysfs numbers are plain decimal; anything else reads as -1 */
-static int
-atoi_safe(const char *s)
-{
-	int v = 0;
-
-	if (*s == '\0')
-		return -1;
-	for (; *s != '\0'; s++) {
-		if (*s < '0' || *s > '9' || v > 99999)
-			return -1;
-		v = v * 10 + (*s - '0');
-	}
-	return v;
-}
-
-static int
-sysfs_scan(struct sysfs_p5 *out, int max)
-{
-	DIR *d = opendir("/sys/bus/usb/devices");
-	struct dirent *e;
-	int n = 0;
-
-	if (d == NULL)
-		return 0;
-	while ((e = readdir(d)) != NULL && n < max) {
-		char vid[16], pid[16], bus[16], dev[16];
-
-		if (e->d_name[0] == '.' || strchr(e->d_name, ':') != NULL)
-			continue;
-		if (!sysfs_read_line(e->d_name, "idVendor", vid, sizeof(vid)) ||
-		    !sysfs_read_line(e->d_name, "idProduct", pid, sizeof(pid)) ||
-		    strcmp(vid, "0d7f") != 0 || strcmp(pid, "0100") != 0)
-			continue;
-		if (!sysfs_read_line(e->d_name, "busnum", bus, sizeof(bus)) ||
-		    !sysfs_read_line(e->d_name, "devnum", dev, sizeof(dev)))
-			continue;
-		snprintf(out[n].node, sizeof(out[n].node), "/dev/bus/usb/%03d/%03d", atoi_safe(bus),
-		    atoi_safe(dev));
-		out[n].rw = access(out[n].node, R_OK | W_OK) == 0;
-		n++;
-	}
-	closedir(d);
-	return n;
-}
 
 static const char *
 side_of(const char *path, const struct sides *sd, char *buf, size_t n)
@@ -157,7 +90,7 @@ probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd
 }
 
 static void
-explain_missing(const struct sysfs_p5 *sys, int nsys)
+explain_missing(const struct p5_sysfs *sys, int nsys)
 {
 	if (nsys == 0) {
 		printf("no P5 glove found (USB 0d7f:0100 is not plugged in).\n");
@@ -172,7 +105,7 @@ explain_missing(const struct sysfs_p5 *sys, int nsys)
 }
 
 static void
-explain_access(const struct sysfs_p5 *sys, int nsys)
+explain_access(const struct p5_sysfs *sys, int nsys)
 {
 	for (int i = 0; i < nsys; i++)
 		if (!sys[i].rw)
@@ -239,7 +172,7 @@ cmd_devices(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	struct p5_devinfo list[P5_ENUM_MAX];
-	struct sysfs_p5 sys[P5_ENUM_MAX];
+	struct p5_sysfs sys[P5_ENUM_MAX];
 	static struct gp_config cfg;
 	struct p5_transport t;
 	struct sides sd;
@@ -271,7 +204,7 @@ cmd_devices(int argc, char **argv)
 	}
 	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd)) != EXIT_OK)
 		return rc;
-	nsys = sysfs_scan(sys, P5_ENUM_MAX);
+	nsys = p5_sysfs_scan(sys, P5_ENUM_MAX);
 	if (p5_hid_transport(&t) != 0) {
 		cmd_warn(argv[0], "hid_init failed: libusb could not start");
 		return EXIT_FAIL;

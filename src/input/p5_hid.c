@@ -1,11 +1,13 @@
 /* p5_hid.c - the P5 transport over hidapi-libusb: the only file that includes hidapi.h.
  * The kernel ignores the P5, so hidraw would see nothing; libusb opens it directly. */
 #include "input/p5_source.h"
+#include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
 
 #include <hidapi.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 #include <wchar.h>
 
 struct hid_ctx {
@@ -89,6 +91,30 @@ hid_t_fini(void *ctx)
 	hid_exit();
 }
 
+/* FNV-1a over the towers' bus and device numbers, in sysfs order sorted: a replug gets a
+ * new device number, so the fingerprint changes. */
+static long
+hid_t_presence(void *ctx, int *n)
+{
+	struct p5_sysfs sys[P5_ENUM_MAX];
+	unsigned long h = 2166136261u;
+	int k = p5_sysfs_scan(sys, P5_ENUM_MAX), key[P5_ENUM_MAX];
+
+	(void)ctx;
+	for (int i = 0; i < k; i++) {
+		int v = sys[i].bus * 1000 + sys[i].dev, j = i;
+
+		for (; j > 0 && key[j - 1] > v; j--)
+			key[j] = key[j - 1];
+		key[j] = v;
+	}
+	for (int i = 0; i < k; i++)
+		h = ((h ^ (unsigned long)key[i]) * 16777619u) & 0x7fffffffu;
+	*n = k;
+	/* no sysfs (another kernel, a container): unknown, so always enumerate */
+	return access("/sys/bus/usb/devices", R_OK) == 0 ? (long)h : -1;
+}
+
 int
 p5_hid_transport(struct p5_transport *t)
 {
@@ -104,6 +130,7 @@ p5_hid_transport(struct p5_transport *t)
 	t->close = hid_t_close;
 	t->error = hid_t_error;
 	t->fini = hid_t_fini;
+	t->presence = hid_t_presence;
 	return 0;
 }
 

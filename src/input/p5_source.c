@@ -34,6 +34,7 @@ struct p5_src {
 	char remembered[2][P5_DEVPATH_MAX];  /* sides learned this session */
 	double next_scan;
 	int scanned;
+	long presence;                   /* the towers' fingerprint at the last enumeration */
 	struct p5_counts done[2];        /* counts of that side's gloves closed so far */
 	double now;                      /* the last poll's clock, for status() */
 	char note[192];                  /* the last open failure, for status() */
@@ -303,7 +304,16 @@ src_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 		free_slot |= !s->g[i].open;
 	}
 	if (free_slot && (!s->scanned || now >= s->next_scan)) {
-		src_scan(s, now);
+		int present = 0, open = 0;
+		long fp = s->tr.presence != NULL ? s->tr.presence(s->tr.ctx, &present) : -1;
+
+		for (int i = 0; i < P5_MAX_GLOVES; i++)
+			open += s->g[i].open;
+		/* hid_enumerate opens every tower to read its strings, which stalls this poll
+		 * for milliseconds to seconds: only when something changed or failed */
+		if (fp < 0 || !s->scanned || fp != s->presence || present > open)
+			src_scan(s, now);
+		s->presence = fp;
 		s->scanned = 1;
 		s->next_scan = now + s->opt.rescan;
 	}

@@ -35,6 +35,10 @@ struct p5_transport {
 	const char *(*error)(void *ctx, void *dev);
 	/* Release the transport itself (hid_exit); may be NULL. */
 	void (*fini)(void *ctx);
+	/* A cheap fingerprint of the towers plugged in (no USB traffic) and their count in
+	 * *n, or -1 when unknown; may be NULL.  The source enumerates only when it changes or
+	 * a tower present is not open: enumerating opens every tower and takes long. */
+	long (*presence)(void *ctx, int *n);
 };
 
 /* The hidapi-libusb transport (p5_hid.c).  Returns 0, or -1 when hid_init fails. */

@@ -173,7 +173,8 @@ run_usb(double secs, const char *outpath)
 	socklen_t sl = sizeof(sa);
 	char dir[1024], hostport[64];
 	const struct timespec pause = { 0, 200000 };
-	double t0, last;
+	double t0, last, worst = 0;
+	long slow = 0;          /* polls over 5 ms after the first (which opens the glove) */
 	FILE *out = fopen(outpath, "w");
 	int fd = socket(AF_INET, SOCK_DGRAM, 0);
 
@@ -210,8 +211,10 @@ run_usb(double secs, const char *outpath)
 
 		u.n = 0;
 		src.poll(&src, t - t0, on_emit, &u);
-		if (now_s() - t > 0.005)
-			fprintf(stderr, "slow poll at %.3f: %.1f ms\n", t - t0, 1000 * (now_s() - t));
+		if (now_s() - t > worst)
+			worst = now_s() - t;
+		if (now_s() - t > 0.005 && t > t0)
+			slow++;
 		if (u.n == 0) {
 			nanosleep(&pause, NULL);
 			continue;
@@ -231,6 +234,8 @@ run_usb(double secs, const char *outpath)
 			fprintf(out, "%s %.6f %.6f %.6f %.6f\n", u.hex[i], u.t_emit[i], t_pose, t_sent,
 			    t_recv);
 	}
+	fprintf(out, "# polls over 5 ms after the first: %ld; longest poll %.1f ms\n", slow,
+	    1000 * worst);
 	out_stream_close(&os);
 	src.close(&src);
 	ctl_state_free(st);

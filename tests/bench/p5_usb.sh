@@ -35,7 +35,7 @@ awk '$3 == "reap" && $4 == 0 && $5 == 8 {
 	if (substr($6, 1, 2) == "01") { r = $6; k = 1 } else if (k > 0) { r = r $6; k++ }
 	if (k == 3) { print r, $1; k = 0 }
 }' "$tmp/emu.log" > "$tmp/arrive.txt"
-awk 'NR == FNR { n[$1]++; at[$1] = $2; next }
+awk 'NR == FNR { n[$1]++; at[$1] = $2; next } /^#/ { next }
 	n[$1] == 1 && ($1 in at) {
 	    print ($2 - at[$1]) * 1000, ($3 - at[$1]) * 1000, ($4 - at[$1]) * 1000,
 	        ($5 > 0 ? ($5 - at[$1]) * 1000 : -1)
@@ -55,3 +55,4 @@ for col in 1 2 3 4; do
 	    END { p = int(m * 0.99); if (p < 1) p = 1
 	        printf "  %-34s %8.2f %8.2f\n", name, v[int((m + 1) / 2)], v[p] }'
 done
+sed -n 's/^# /  /p' "$tmp/lat.txt"

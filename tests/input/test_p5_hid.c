@@ -40,7 +40,18 @@ struct fdev {
 struct fake {
 	struct fdev d[MAXDEV];
 	int nd, enums;
+	long fp;           /* what presence() says, or -1 */
+	int npresent;
 };
+
+static long
+f_presence(void *ctx, int *n)
+{
+	struct fake *f = ctx;
+
+	*n = f->npresent;
+	return f->fp;
+}
 
 static int
 f_enumerate(void *ctx, struct p5_devinfo *out, int max)
@@ -155,7 +166,7 @@ static struct p5_transport
 fake_transport(struct fake *f)
 {
 	struct p5_transport t = { f, f_enumerate, f_open, f_read, f_get_feature, f_send_feature,
-		f_close, f_error, NULL };
+		f_close, f_error, NULL, NULL };
 
 	return t;
 }
@@ -500,6 +511,52 @@ test_poll_is_bounded(void **state)
 	src.close(&src);
 }
 
+/* With one glove open and its tower the only one present, rescans do not enumerate
+ * (hid_enumerate opens every tower and stalls the poll); a new tower, or one present but
+ * not open, does. */
+static void
+test_rescan_only_on_change(void **state)
+{
+	static struct fake f;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_options o;
+	struct glove_source src;
+	static struct got g;
+	struct fdev *right;
+
+	(void)state;
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	t.presence = f_presence;
+	f.fp = 1000;
+	f.npresent = 1;
+	add_dev(&f, "1-2:1.0", 0);
+	right = add_dev(&f, "1-2:1.1", 1);
+	p5_options_default(&o, NULL);
+	snprintf(o.right_path, sizeof(o.right_path), "1-2:1.1");
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	assert_int_equal(f.enums, 1);
+	assert_int_equal(right->opens, 1);
+	for (int i = 1; i <= 10; i++)
+		src.poll(&src, 2.0 * i, collect, &g);
+	assert_int_equal(f.enums, 1);
+	/* a second tower plugged in: a new fingerprint */
+	f.fp = 2000;
+	f.npresent = 2;
+	src.poll(&src, 30.0, collect, &g);
+	assert_int_equal(f.enums, 2);
+	/* it did not open (not listed yet): present > open keeps enumerating */
+	src.poll(&src, 32.0, collect, &g);
+	assert_int_equal(f.enums, 3);
+	/* unknown presence: every rescan enumerates, as before */
+	f.fp = -1;
+	src.poll(&src, 34.0, collect, &g);
+	src.poll(&src, 36.0, collect, &g);
+	assert_int_equal(f.enums, 5);
+	src.close(&src);
+}
+
 int
 main(void)
 {
@@ -510,6 +567,7 @@ main(void)
 		cmocka_unit_test(test_side_remembered),
 		cmocka_unit_test(test_open_failures),
 		cmocka_unit_test(test_poll_is_bounded),
+		cmocka_unit_test(test_rescan_only_on_change),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
