@@ -22,6 +22,7 @@ chunk_reset(struct p5_chunk *c, size_t clen)
 	c->k = clen != 0 ? (unsigned)(P5_REPORT_LEN / clen) : 0;
 	c->idx = 0;
 	c->phase = -1;
+	c->early = 0;
 }
 
 /* The phase that alone has a long enough run of 0x01 starts, or -1. */
@@ -50,6 +51,7 @@ chunk_step(struct p5_chunk *c, const uint8_t *data, uint8_t out[P5_REPORT_LEN])
 	c->run[p] = starts ? c->run[p] + 1 : 0;
 	if (c->phase == (int)p && !starts) {
 		c->phase = -1;  /* a chunk was dropped or a report cut short */
+		c->early = 0;
 		c->resyncs++;
 	}
 	/* every phase must have been seen P5_CHUNK_LOCK times before one can be unique */
@@ -59,14 +61,36 @@ chunk_step(struct p5_chunk *c, const uint8_t *data, uint8_t out[P5_REPORT_LEN])
 	/* chunk idx-k started with 0x01 (run >= 2) and this one does too: the k chunks in
 	 * between are one report */
 	if (c->phase == (int)p && c->idx >= c->k && c->run[p] >= P5_CHUNK_LOCK) {
-		for (unsigned j = 0; j < c->k; j++) {
-			unsigned s = (p + j) % c->k;
+		if (c->early) {
+			c->early = 0;  /* that report went out at its last chunk */
+		} else {
+			for (unsigned j = 0; j < c->k; j++) {
+				unsigned s = (p + j) % c->k;
 
-			memcpy(out + j * c->clen, c->ring + s * c->clen, c->clen);
+				memcpy(out + j * c->clen, c->ring + s * c->clen, c->clen);
+			}
+			ready = 1;
 		}
-		ready = 1;
 	}
 	memcpy(c->ring + p * c->clen, data, c->clen);
+	/* The last chunk of a report at the locked phase: when none of the report's chunks
+	 * after the first starts with 0x01, no chunk of it can be the next report's start,
+	 * so a dropped chunk cannot hide in it; release it now instead of one chunk later
+	 * (8 ms of latency at the P5's rate).  Otherwise the rule above decides. */
+	if (c->phase >= 0 && p == ((unsigned)c->phase + c->k - 1) % c->k &&
+	    c->run[c->phase] >= P5_CHUNK_LOCK && c->idx + 1 >= 2 * (unsigned long)c->k) {
+		int clean = 1;
+
+		for (unsigned j = 1; j < c->k; j++)
+			clean &= c->ring[((unsigned)c->phase + j) % c->k * c->clen] != P5_ID_INPUT;
+		if (clean) {
+			for (unsigned j = 0; j < c->k; j++)
+				memcpy(out + j * c->clen,
+				    c->ring + ((unsigned)c->phase + j) % c->k * c->clen, c->clen);
+			c->early = 1;
+			ready = 1;
+		}
+	}
 	c->idx++;
 	return ready;
 }

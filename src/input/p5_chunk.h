@@ -18,6 +18,7 @@ struct p5_chunk {
 	unsigned long idx;            /* chunks seen since the last reset */
 	unsigned run[P5_REPORT_LEN];  /* per phase: consecutive periods starting with 0x01 */
 	int phase;                    /* locked report-start phase, -1 = unlocked */
+	int early;                    /* the report before the current one went out whole */
 	/* counters for diagnostics */
 	unsigned long reports, rejected, resyncs;
 };
@@ -30,9 +31,11 @@ void p5_chunk_init(struct p5_chunk *c);
  * A whole 24-byte read starting with 0x01 is a report by itself.  Shorter reads whose
  * length divides 24 are chunks: a phase (chunk index mod k) is locked when it alone has
  * started with 0x01 for P5_CHUNK_LOCK periods in a row (a data byte can be 0x01 by
- * chance, and stay so while the hand is still), and a report is only released when the
- * next chunk of the locked phase starts with 0x01 too, so a report spanning a dropped
- * chunk is discarded instead of decoded as garbage.  A change of chunk length, or any
+ * chance, and stay so while the hand is still).  A report is released at its last chunk
+ * when none of its chunks after the first starts with 0x01 (so none of them can be the
+ * next report's start); otherwise only when the next chunk of the locked phase starts
+ * with 0x01 too.  Either way a report spanning a dropped chunk is discarded instead of
+ * decoded as garbage.  A change of chunk length, or any
  * other length, resets the lock.  Limit: a dropped chunk followed by a chunk whose first
  * data byte is 0x01 by chance at the locked phase cannot be told from bytes alone. */
 int p5_chunk_feed(struct p5_chunk *c, const uint8_t *data, size_t n,

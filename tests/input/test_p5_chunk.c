@@ -1,6 +1,6 @@
 /* test_p5_chunk.c - reassembly of P5 reports from 8-byte packets (src/input/p5_chunk.c):
- * clean streams, starting mid-report, dropped chunks, spurious 0x01 data bytes, whole
- * 24-byte reads.  Every released report must be one that was sent, whole. */
+ * clean streams, starting mid-report, dropped chunks, spurious 0x01 data bytes, release
+ * at a report's last chunk, whole 24-byte reads.  Every released report must be one that was sent, whole. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -75,9 +75,9 @@ test_clean_stream(void **state)
 	(void)state;
 	p5_chunk_init(&c);
 	n = feed_stream(&c, -1, -1, 0, -1, rel);
-	/* every phase is watched for two periods before the lock, then each report is
-	 * released when the next one begins */
-	assert_int_equal(n, NREP - 2);
+	/* every phase is watched for two periods before the lock (report 1 comes out as
+	 * report 2 begins), then each report is released at its own last chunk */
+	assert_int_equal(n, NREP - 1);
 	for (int i = 0; i < n; i++)
 		assert_int_equal(rel[i], i + 1);
 	assert_int_equal(c.resyncs, 0);
@@ -97,7 +97,7 @@ test_start_mid_report(void **state)
 		assert_true(rel[0] <= 2);
 		for (int i = 1; i < n; i++)
 			assert_int_equal(rel[i], rel[i - 1] + 1);
-		assert_int_equal(rel[n - 1], NREP - 2);
+		assert_int_equal(rel[n - 1], NREP - 1);
 	}
 }
 
@@ -116,7 +116,7 @@ test_dropped_chunk(void **state)
 		for (int i = 0; i < n; i++)
 			assert_int_not_equal(rel[i], 10);
 		/* the stream recovers: the late reports all come through */
-		assert_int_equal(rel[n - 1], NREP - 2);
+		assert_int_equal(rel[n - 1], NREP - 1);
 		assert_true(n >= NREP - 6);
 		assert_true(c.resyncs >= 1);
 	}
@@ -136,10 +136,11 @@ test_spurious_start_bytes(void **state)
 	assert_true(n > 0);
 	for (int i = 0; i < n; i++)
 		assert_true(rel[i] >= 9);
-	/* once locked, spurious starts change nothing */
+	/* once locked, spurious starts change nothing (but the release waits for the next
+	 * report's start while they last) */
 	p5_chunk_init(&c);
 	n = feed_stream(&c, 15, 30, 0, -1, rel);
-	assert_int_equal(n, NREP - 2);
+	assert_int_equal(n, NREP - 1);
 	for (int i = 0; i < n; i++)
 		assert_int_equal(rel[i], i + 1);
 }
@@ -176,8 +177,36 @@ test_spurious_and_drop(void **state)
 				r[16] = 1;
 		}
 	}
-	assert_int_equal(last, NREP - 2);
+	assert_int_equal(last, NREP - 1);
 	assert_true(n >= 25);
+}
+
+/* Latency: once locked, a report comes out at its last chunk, not one chunk later; while
+ * a later chunk starts with 0x01 (a data byte that happens to be 1), it waits for the next
+ * report's start, which proves no chunk was dropped into it. */
+static void
+test_release_at_last_chunk(void **state)
+{
+	struct p5_chunk c;
+	uint8_t r[24], out[24];
+
+	(void)state;
+	p5_chunk_init(&c);
+	for (int k = 0, deferred = 0; k < 12; k++) {
+		int clean;
+
+		make_report(r, k, k == 6);
+		/* (report 7 has 0x01 at byte 16 by itself) */
+		clean = r[8] != 1 && r[16] != 1;
+		assert_int_equal(p5_chunk_feed(&c, r, 8, out), k == 2 || deferred);
+		if (k == 2 || deferred)
+			assert_int_equal(out[1], k - 1);
+		assert_int_equal(p5_chunk_feed(&c, r + 8, 8, out), 0);
+		assert_int_equal(p5_chunk_feed(&c, r + 16, 8, out), k >= 2 && clean);
+		if (k >= 2 && clean)
+			assert_int_equal(out[1], k);
+		deferred = k >= 2 && !clean;
+	}
 }
 
 static void
@@ -198,14 +227,16 @@ test_whole_reports(void **state)
 	assert_int_equal(p5_chunk_feed(&c, junk, 0, out), 0);
 	assert_int_equal(p5_chunk_feed(&c, junk, 64, out), 0);
 	assert_int_equal(c.rejected, 4);
-	/* 12-byte packets work the same way: after the lock, report k-1 comes out as k
-	 * begins */
+	/* 12-byte packets work the same way: at the lock report 1 comes out as report 2
+	 * begins, and from then on each report at its last packet */
 	for (int k = 0; k < 5; k++) {
 		make_report(r, k, 0);
-		assert_int_equal(p5_chunk_feed(&c, r, 12, out), k >= 2);
+		assert_int_equal(p5_chunk_feed(&c, r, 12, out), k == 2);
+		if (k == 2)
+			assert_int_equal(out[1], 1);
+		assert_int_equal(p5_chunk_feed(&c, r + 12, 12, out), k >= 2);
 		if (k >= 2)
-			assert_int_equal(out[1], k - 1);
-		assert_int_equal(p5_chunk_feed(&c, r + 12, 12, out), 0);
+			assert_int_equal(out[1], k);
 	}
 }
 
@@ -218,6 +249,7 @@ main(void)
 		cmocka_unit_test(test_dropped_chunk),
 		cmocka_unit_test(test_spurious_start_bytes),
 		cmocka_unit_test(test_spurious_and_drop),
+		cmocka_unit_test(test_release_at_last_chunk),
 		cmocka_unit_test(test_whole_reports),
 	};
 
