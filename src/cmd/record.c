@@ -230,11 +230,18 @@ p5_summary(struct glove_source *src)
 
 	for (int side = GLOVE_L; side <= GLOVE_R; side++) {
 		struct p5_counts c;
+		const char *path = "", *p;
+		int s;
 
+		for (int i = 0; i < P5_MAX_GLOVES; i++)
+			if (p5_source_glove(src, i, &p, &s) && s == side)
+				path = p;
 		if (p5_source_counts(src, side, &c))
-			fprintf(stderr, "glovepup record: %s glove: %lu reports, %lu bad packets, "
-			    "%lu stalls; %s\n", name[side], c.reports, c.bad, c.stalls,
-			    src->status(src, side));
+			fprintf(stderr, "glovepup record: %s glove%s%s%s: %lu reports, %lu bad packets, "
+			    "%lu stalls; %s%s\n", name[side], path[0] ? " (" : "", path,
+			    path[0] ? ")" : "", c.reports, c.bad, c.stalls, src->status(src, side),
+			    c.bad > 0 || c.stalls > 0 ? "; if that keeps happening, replug the tower "
+			    "and check its cable (glovepup(1), HARDWARE CHECKLIST)" : "");
 		else
 			fprintf(stderr, "glovepup record: %s glove: %s\n", name[side],
 			    src->status(src, side));

@@ -8,6 +8,9 @@
  *                             (polled every 0.2 ms); one line per report to OUT: its hex,
  *                             then CLOCK_MONOTONIC seconds when the source emitted it, the
  *                             pose left ctl_step, the VMC datagram was sent and received
+ *   bench_p5 --recv S OUT PORTFILE   receive UDP datagrams on 127.0.0.1 for S seconds
+ *                             (the port goes to PORTFILE) and write each one's CLOCK_MONOTONIC
+ *                             arrival to OUT: the VMC receiver for `glovepup live --vmc`
  *   bench_p5 --modes          "pipeline", for tests/bench/run's callgrind count
  *   bench_p5 --count N pipeline   N reports through the pipeline, silently */
 #include <arpa/inet.h>
@@ -244,6 +247,35 @@ run_usb(double secs, const char *outpath)
 	return fclose(out) != 0;
 }
 
+static int
+run_recv(double secs, const char *outpath, const char *portpath)
+{
+	struct sockaddr_in sa;
+	socklen_t sl = sizeof(sa);
+	int fd = socket(AF_INET, SOCK_DGRAM, 0);
+	FILE *out = fopen(outpath, "w"), *pf;
+	double t0 = now_s();
+	char buf[65536];
+
+	memset(&sa, 0, sizeof(sa));
+	sa.sin_family = AF_INET;
+	sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+	if (fd < 0 || out == NULL || bind(fd, (struct sockaddr *)&sa, sizeof(sa)) != 0 ||
+	    getsockname(fd, (struct sockaddr *)&sa, &sl) != 0 || (pf = fopen(portpath, "w")) == NULL)
+		return 1;
+	fprintf(pf, "%d\n", ntohs(sa.sin_port));
+	if (fclose(pf) != 0)
+		return 1;
+	while (now_s() - t0 < secs) {
+		struct pollfd p = { fd, POLLIN, 0 };
+
+		if (poll(&p, 1, 100) == 1 && recv(fd, buf, sizeof(buf), 0) > 0)
+			fprintf(out, "%.6f\n", now_s());
+	}
+	close(fd);
+	return fclose(out) != 0;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -255,8 +287,11 @@ main(int argc, char **argv)
 		return count_pipeline(atol(argv[2]));
 	if (argc == 4 && strcmp(argv[1], "--usb") == 0)
 		return run_usb(atof(argv[2]), argv[3]);
+	if (argc == 5 && strcmp(argv[1], "--recv") == 0)
+		return run_recv(atof(argv[2]), argv[3], argv[4]);
 	if (argc != 1) {
-		fprintf(stderr, "usage: bench_p5 [--usb SECONDS OUT | --modes | --count N pipeline]\n");
+		fprintf(stderr, "usage: bench_p5 [--usb SECONDS OUT | --recv SECONDS OUT PORTFILE | "
+		    "--modes | --count N pipeline]\n");
 		return 2;
 	}
 	filter_lag();

@@ -4,7 +4,9 @@
 # packets 8 ms apart); bench_p5 --usb runs the P5 source over hidapi-libusb, the control
 # step and a VMC stream, driven by the reports.  From the emulator's reaped URB that
 # completes each report to: the source emitting it, the pose leaving ctl_step, the VMC
-# datagram sent.  Median and p99 in ms.
+# datagram sent.  Median and p99 in ms.  Then the same stream through the real binary,
+# `glovepup live --vmc` in tmux: from the reaped URB to the first VMC datagram received
+# after it (live steps the core at a fixed 60 Hz and polls the glove when it wakes).
 set -u
 B=${1:-build/rel}
 E=$B/tests/usb/p5emu
@@ -56,3 +58,41 @@ for col in 1 2 3 4; do
 	        printf "  %-34s %8.2f %8.2f\n", name, v[int((m + 1) / 2)], v[p] }'
 done
 sed -n 's/^# /  /p' "$tmp/lat.txt"
+
+# --- the real binary: glovepup live --vmc ----------------------------------------------
+G=$B/glovepup
+if ! command -v tmux >/dev/null 2>&1 || [ ! -x "$G" ]; then
+	echo "  live --vmc: SKIP (needs tmux and $G)"
+	exit 0
+fi
+printf '[p5]\nright.path = 1-2:1.1\n' > "$tmp/p5.conf"
+"$P" --recv $((SECS + 6)) "$tmp/recv.txt" "$tmp/port" &
+rpid=$!
+i=0
+while [ ! -s "$tmp/port" ] && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+TMUX_TMPDIR=$tmp/tmux
+mkdir -p "$TMUX_TMPDIR"
+export TMUX_TMPDIR
+unset TMUX
+tmux new-session -d -s p5lat -x 120 -y 40 \
+    "umockdev-wrapper '$E' run --log '$tmp/emu2.log' --tower '$tmp/circle.stream' -- '$G' live --config '$tmp/p5.conf' --vmc=127.0.0.1:$(cat "$tmp/port")"
+sleep $((SECS + 1))
+tmux send-keys -t p5lat q
+sleep 1
+tmux kill-server 2>/dev/null
+wait $rpid
+awk '$3 == "reap" && $4 == 0 && $5 == 8 {
+	if (substr($6, 1, 2) == "01") { k = 1 } else if (k > 0) k++
+	if (k == 3) { print $1; k = 0 }
+}' "$tmp/emu2.log" > "$tmp/arrive2.txt"
+sort -g "$tmp/recv.txt" > "$tmp/recv.sorted"
+awk 'NR == FNR { r[++n] = $1; next }
+	{ while (j < n && r[j + 1] < $1) j++; if (j < n) print (r[j + 1] - $1) * 1000 }' \
+    "$tmp/recv.sorted" "$tmp/arrive2.txt" | sort -g > "$tmp/ms2.txt"
+m=$(wc -l < "$tmp/ms2.txt")
+if [ "$m" -lt 50 ]; then
+	echo "  live --vmc: only $m reports matched a datagram"
+	exit 1
+fi
+awk '{ v[NR] = $1 } END { p = int(NR * 0.99); if (p < 1) p = 1
+	printf "  live --vmc (--fps 30): %d reports; reaped URB to the next VMC datagram: median %.2f ms, p99 %.2f ms\n", NR, v[int((NR + 1) / 2)], v[p] }' "$tmp/ms2.txt"

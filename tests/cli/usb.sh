@@ -6,7 +6,7 @@
 G=${GLOVEPUP:?}
 T=${TESTS_TMP:?}/usb
 E=$(dirname "$G")/tests/usb/p5emu
-mkdir -p "$T" && chmod 777 "$T"  # the permission test's command runs as nobody
+mkdir -p "$T"
 F12=0c00ff01000c00adff0dffe5ffe4ff50001effcfffdc0066fff600a9ffefffa500cc000300d6feeaffc1009b00c6ffb800d9000000000000000000000000
 
 check() { # what, then a command that must succeed
@@ -95,7 +95,7 @@ check "the first raw line carries the features read at open: 9, 12 and 6 as sent
 check "the emulated glove saw mouse mode turned off (SET_REPORT 05 ff)" \
     grep -q 'set_report 773 05ff' "$T/emu.log"
 check "record sums up the right glove: reports, no bad packets, no stalls" \
-    grep -q 'right glove: [0-9]* reports, 0 bad packets, 0 stalls; connected' "$T/move.err"
+    grep -q 'right glove (1-2:1.1): [0-9]* reports, 0 bad packets, 0 stalls; connected' "$T/move.err"
 
 # --- unplug and replug mid-record ------------------------------------------------------
 cat > "$T/plug.poses" <<'EOF'
@@ -161,7 +161,8 @@ check "permission denied: devices names the node, the udev rule and make install
     sh -c 'grep -q "cannot open" "$1" &&
 	grep -q "/dev/bus/usb/001/002 is not readable and writable by you: install the udev rule 70-glovepup-p5.rules" "$1" &&
 	grep -q "make install" "$1"' - "$T/acc.out"
-emu --tower "$T/probe.stream,eacces" -- "$G" record -o "$T/acc.trace" --duration 1 \
+# -o -: the command runs as nobody, who cannot write inside TESTS_TMP
+emu --tower "$T/probe.stream,eacces" -- "$G" record -o - --duration 1 > "$T/acc.trace" \
     2> "$T/acc.err"
 rc=$?
 check "permission denied: record keeps running, exits 0 and says to see devices" \
@@ -187,7 +188,7 @@ emu --tower "$T/bad.stream" -- "$G" record --config "$T/p5.conf" -o "$T/bad.trac
 rc=$?
 check "garbage and a stall: record exits 0, no crash, no hang" [ "$rc" -eq 0 ]
 check "garbage and a stall: the bad packets and the stall are counted and shown" \
-    grep -q 'right glove: [0-9]* reports, [3-9] bad packets, 1 stalls' "$T/bad.err"
+    grep -q 'right glove (1-2:1.1): [0-9]* reports, [3-9] bad packets, 1 stalls; .*replug the tower' "$T/bad.err"
 check "garbage and a stall: the glove is tracked again after both" \
     near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/bad.trace" R 2.9 3.6
 check "garbage and a stall: nothing but the tower's own reports was decoded" \
