@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <langinfo.h>
 #include <locale.h>
+#include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -449,7 +450,14 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 
 	while (!got_stop && !T->quit) {
 		double t = now_s();
-		int wait = (int)((next_paint - t) * 1000.0);
+		/* wake for the next step, not only the next paint: a glove report then reaches
+		 * the core (and the VMC stream) within one step instead of one paint */
+		double wake = next_paint;
+		int wait;
+
+		if (T->o->kind == TUI_LIVE && !T->ended && last + T->dt - acc < wake)
+			wake = last + T->dt - acc;
+		wait = (int)ceil((wake - t) * 1000.0);
 
 		if (got_tstp) {
 			suspend(T);
