@@ -30,6 +30,26 @@ emu --tower "$T/probe.stream" -- sh -c '[ -n "$UMOCKDEV_DIR" ] && [ -d "$UMOCKDE
     2> "$T/probe.err" || skip_all "umockdev cannot preload here: $(head -n 1 "$T/probe.err")"
 
 printf '[p5]\nright.path = 1-2:1.1\nleft.path = 1-3:1.1\n' > "$T/p5.conf"
+CONF=$T/p5.conf
+# rec NAME SECONDS TOWER...: record the towers for SECONDS into $T/NAME.trace (stderr in
+# $T/NAME.err) with configuration $CONF; rc is record's status
+rec() {
+	name=$1 dur=$2
+	shift 2
+	set -- $(for s in "$@"; do printf -- '--tower %s ' "$s"; done)
+	emu "$@" -- "$G" record --config "$CONF" -o "$T/$name.trace" --duration "$dur" \
+	    2> "$T/$name.err"
+	rc=$?
+}
+# the 24-byte reports of a stream: a packet starting with 01 and the two after it, 8 and
+# 16 ms later (how gen writes them; hand-made packets stand between reports)
+reports_of() {
+	awk '$2 == "chunk" { t[NR] = $1; b[NR] = $3 }
+	    END { for (i = 1; i + 2 <= NR; i++)
+	        if (substr(b[i], 1, 2) == "01" && t[i + 1] - t[i] > 0.0079 && t[i + 1] - t[i] < 0.0081 &&
+	            t[i + 2] - t[i] > 0.0159 && t[i + 2] - t[i] < 0.0161)
+	            print b[i] b[i + 1] b[i + 2] }' "$1"
+}
 
 # near T X Y Z TOL FILE HAND T0 T1: every sample of HAND in [T0, T1] is within TOL of
 # (X, Y, Z) in each axis, and there are at least T samples
@@ -67,9 +87,7 @@ cat > "$T/move.poses" <<'EOF'
 2.7  0.08 0.15 0.55   10 -5 5  30 50 40 20 10
 EOF
 gen "$T/move.poses" "$T/move.stream"
-emu --tower "$T/move.stream" -- "$G" record --config "$T/p5.conf" -o "$T/move.trace" \
-    --duration 3 2> "$T/move.err"
-rc=$?
+rec move 3 "$T/move.stream"
 check "record --source p5 exits 0" [ "$rc" -eq 0 ]
 check "the first pose: (0, 0.05, -0.65) in the user frame within the solver's tolerance" \
     near 15 0 0.05 -0.65 "$(tol_at 0.65)" "$T/move.trace" R 0.5 1.0
@@ -81,9 +99,7 @@ check "the second pose's orientation (yaw -10, pitch 5, roll 5 in the user frame
 	    if (abs($6 + 10) > 2 || abs($7 - 5) > 2 || abs($8 - 5) > 2 ||
 	        abs($9 - 30/63) > 0.02 || abs($10 - 50/63) > 0.02 || abs($13 - 10/63) > 0.02) bad++ }
 	END { exit !(c > 20 && bad == 0) }' "$T/move.trace"
-# the stream's reports: three 8-byte chunks each
-awk '$2 == "chunk" { r = r $3; if (++k % 3 == 0) { print r; r = "" } }' "$T/move.stream" \
-    > "$T/move.reports"
+reports_of "$T/move.stream" > "$T/move.reports"
 awk '$3 == "p5" { print $NF }' "$T/move.trace" > "$T/move.raw"
 check "every raw report line is a report the tower sent, byte for byte" \
     sh -c '[ -s "$1" ] && ! grep -vxFf "$2" "$1"' - "$T/move.raw" "$T/move.reports"
@@ -105,9 +121,7 @@ cat > "$T/plug.poses" <<'EOF'
 3.0 replug
 EOF
 gen "$T/plug.poses" "$T/plug.stream"
-emu --tower "$T/plug.stream" -- "$G" record --config "$T/p5.conf" -o "$T/plug.trace" \
-    --duration 6.5 2> "$T/plug.err"
-rc=$?
+rec plug 6.5 "$T/plug.stream"
 check "record survives an unplug and exits 0" [ "$rc" -eq 0 ]
 check "the trace marks the glove lost at the unplug" \
     awk '$2 == "R" && $3 == "lost" { n++; if ($1 < 1.4 || $1 > 2.0) bad++ } END { exit !(n == 1 && !bad) }' \
@@ -140,18 +154,16 @@ EOF
 gen "$T/right.poses" "$T/right.stream"
 gen "$T/left.poses" "$T/left.stream"
 : > "$T/none.conf"
-emu --tower "$T/right.stream" --tower "$T/left.stream,left" -- "$G" record \
-    --config "$T/none.conf" -o "$T/two.trace" --duration 3 2> "$T/two.err"
-rc=$?
+CONF=$T/none.conf rec two 3 "$T/right.stream" "$T/left.stream,left"
 check "two towers: record exits 0" [ "$rc" -eq 0 ]
 check "two towers: pressing A names the left glove, which is at its own position" \
     near 20 -0.05 0.10 -0.60 "$(tol_at 0.60)" "$T/two.trace" L 1.8 3.0
 check "two towers: the other glove takes the right side, at its own position" \
     near 20 0.05 0.05 -0.65 "$(tol_at 0.65)" "$T/two.trace" R 1.8 3.0
+reports_of "$T/left.stream" > "$T/two.l"
+awk '$2 == "L" && $3 == "p5" { print $NF }' "$T/two.trace" > "$T/two.lr"
 check "two towers: each side's raw lines are its own tower's bytes" \
-    sh -c 'awk '\''$2 == "chunk" { r = r $3; if (++k % 3 == 0) { print r; r = "" } }'\'' "$1" > "$3.l" &&
-	awk '\''$2 == "L" && $3 == "p5" { print $NF }'\'' "$2" > "$3.lr" && [ -s "$3.lr" ] &&
-	! grep -vxFf "$3.l" "$3.lr"' - "$T/left.stream" "$T/two.trace" "$T/two"
+    sh -c '[ -s "$2" ] && ! grep -vxFf "$1" "$2"' - "$T/two.l" "$T/two.lr"
 
 # --- permission denied, wrong report ID ---------------------------------------------------
 emu --tower "$T/probe.stream,eacces" -- "$G" devices > "$T/acc.out" 2> "$T/acc.err"
@@ -175,26 +187,25 @@ check "a reply with the wrong report ID: devices exits 1 and says which report c
 
 # --- garbage, short packets, wrong input ID, a stalled endpoint ---------------------------
 cat > "$T/bad.poses" <<'EOF'
-0    0.00 0.05 0.65   0 0 0    5 10 20 30 40
-4.0  0.00 0.05 0.65   0 0 0    5 10 20 30 40
+# the bends change all the time, so every report differs
+0    0.00 0.05 0.65   0 0 0    0 63 20 30 40
+4.0  0.00 0.05 0.65   0 0 0    63 0 20 30 40
 0.8 chunk 0102030405
 1.0 chunk deadbeefdeadbeef
 1.2 chunk 02aabbccddeeff00
 1.6 stall 0.8
 EOF
 gen "$T/bad.poses" "$T/bad.stream"
-emu --tower "$T/bad.stream" -- "$G" record --config "$T/p5.conf" -o "$T/bad.trace" \
-    --duration 3.6 2> "$T/bad.err"
-rc=$?
+rec bad 3.6 "$T/bad.stream"
 check "garbage and a stall: record exits 0, no crash, no hang" [ "$rc" -eq 0 ]
 check "garbage and a stall: the bad packets and the stall are counted and shown" \
     grep -q 'right glove (1-2:1.1): [0-9]* reports, [3-9] bad packets, 1 stalls; .*replug the tower' "$T/bad.err"
 check "garbage and a stall: the glove is tracked again after both" \
     near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/bad.trace" R 2.9 3.6
+reports_of "$T/bad.stream" > "$T/bad.reports"
+awk '$3 == "p5" { print $NF }' "$T/bad.trace" > "$T/bad.raw"
 check "garbage and a stall: nothing but the tower's own reports was decoded" \
-    sh -c 'awk '\''$2 == "chunk" && length($3) == 16 { r = r $3; if (++k % 3 == 0) { print r; r = "" } }'\'' "$1" > "$3" &&
-	awk '\''$3 == "p5" { print $NF }'\'' "$2" | grep -vxFf "$3" | grep -q . && exit 1; exit 0' \
-    - "$T/bad.stream" "$T/bad.trace" "$T/bad.reports"
+    sh -c '[ -s "$2" ] && ! grep -vxFf "$1" "$2"' - "$T/bad.reports" "$T/bad.raw"
 
 # --- scripts/p5-capture: a capture is a stream the emulator replays ----------------------
 emu --tower "$T/move.stream" -- sh "$(dirname "$0")/../../scripts/p5-capture" -s 2 -g "$G" \
@@ -203,8 +214,7 @@ rc=$?
 check "p5-capture exits 0 and measures the report rate and the LED geometry" \
     sh -c '[ "$1" -eq 0 ] && grep -q "^# report rate: [0-9]* reports in .* = 4[0-6]\.[0-9]* Hz" "$2" &&
 	grep -q "^#   LED 0:  -255 (ref  -255)" "$2"' - "$rc" "$T/cap/report-R.stream"
-emu --tower "$T/cap/report-R.stream" -- "$G" record --config "$T/p5.conf" -o "$T/cap.trace" \
-    --duration 2 2> "$T/cap.err"
+rec cap 2 "$T/cap/report-R.stream"
 check "p5-capture's report replays through the emulator: the same first pose" \
     near 15 0 0.05 -0.65 "$(tol_at 0.65)" "$T/cap.trace" R 0.4 0.9
 
