@@ -51,12 +51,16 @@ reports_of() {
 	            print b[i] b[i + 1] b[i + 2] }' "$1"
 }
 
+# Times below are from a trace's first sample, which is about the stream's own time (two
+# reports after the tower's first packet): how long the program takes to open the glove
+# (longer under a sanitizer or a loaded machine) then does not matter.
 # near T X Y Z TOL FILE HAND T0 T1: every sample of HAND in [T0, T1] is within TOL of
 # (X, Y, Z) in each axis, and there are at least T samples
 near() {
 	awk -v n="$1" -v x="$2" -v y="$3" -v z="$4" -v tol="$5" -v h="$7" -v t0="$8" -v t1="$9" '
 	    function abs(v) { return v < 0 ? -v : v }
-	    $2 == h && $3 != "p5" && $3 != "lost" && $1 >= t0 && $1 <= t1 {
+	    $1 ~ /^[0-9]/ && $3 != "p5" && $3 != "lost" && first == "" { first = $1 }
+	    $2 == h && $3 != "p5" && $3 != "lost" && $1 - first >= t0 && $1 - first <= t1 {
 	        c++
 	        if (abs($3 - x) > tol || abs($4 - y) > tol || abs($5 - z) > tol) {
 	            bad++; if (bad < 4) printf "# t=%s got %s %s %s want %s %s %s tol %s\n", $1, $3, $4, $5, x, y, z, tol
@@ -84,18 +88,19 @@ cat > "$T/move.poses" <<'EOF'
 0    0.00 0.05 0.65   0 0 0    5 10 20 30 40
 1.0  0.00 0.05 0.65   0 0 0    5 10 20 30 40
 1.3  0.08 0.15 0.55   10 -5 5  30 50 40 20 10
-2.7  0.08 0.15 0.55   10 -5 5  30 50 40 20 10
+3.6  0.08 0.15 0.55   10 -5 5  30 50 40 20 10
 EOF
 gen "$T/move.poses" "$T/move.stream"
-rec move 3 "$T/move.stream"
+rec move 4 "$T/move.stream"
 check "record --source p5 exits 0" [ "$rc" -eq 0 ]
 check "the first pose: (0, 0.05, -0.65) in the user frame within the solver's tolerance" \
-    near 15 0 0.05 -0.65 "$(tol_at 0.65)" "$T/move.trace" R 0.5 1.0
+    near 15 0 0.05 -0.65 "$(tol_at 0.65)" "$T/move.trace" R 0.5 0.95
 check "the second pose: (0.08, 0.15, -0.55) within the solver's tolerance" \
-    near 20 0.08 0.15 -0.55 "$(tol_at 0.55)" "$T/move.trace" R 2.0 2.7
+    near 20 0.08 0.15 -0.55 "$(tol_at 0.55)" "$T/move.trace" R 2.0 2.65
 check "the second pose's orientation (yaw -10, pitch 5, roll 5 in the user frame) and bends" \
     awk 'function abs(v) { return v < 0 ? -v : v }
-	$2 == "R" && $3 != "p5" && $1 >= 2.0 && $1 <= 2.7 { c++
+	$3 != "p5" && first == "" { first = $1 }
+	$2 == "R" && $3 != "p5" && $1 - first >= 2.0 && $1 - first <= 2.65 { c++
 	    if (abs($6 + 10) > 2 || abs($7 - 5) > 2 || abs($8 - 5) > 2 ||
 	        abs($9 - 30/63) > 0.02 || abs($10 - 50/63) > 0.02 || abs($13 - 10/63) > 0.02) bad++ }
 	END { exit !(c > 20 && bad == 0) }' "$T/move.trace"
@@ -121,10 +126,12 @@ cat > "$T/plug.poses" <<'EOF'
 3.0 replug
 EOF
 gen "$T/plug.poses" "$T/plug.stream"
-rec plug 6.5 "$T/plug.stream"
+rec plug 7.5 "$T/plug.stream"
 check "record survives an unplug and exits 0" [ "$rc" -eq 0 ]
 check "the trace marks the glove lost at the unplug" \
-    awk '$2 == "R" && $3 == "lost" { n++; if ($1 < 1.4 || $1 > 2.0) bad++ } END { exit !(n == 1 && !bad) }' \
+    awk '$2 == "R" && first == "" { first = $1 }
+	$2 == "R" && $3 == "lost" { n++; if ($1 - first < 1.35 || $1 - first > 1.9) bad++ }
+	END { exit !(n == 1 && !bad) }' \
     "$T/plug.trace"
 check "the samples before the unplug are all there (1.5 s at ~41.7 Hz)" \
     awk '$2 == "R" && $3 == "lost" { exit } $2 == "R" && $3 != "p5" { n++ } END { exit !(n >= 58) }' \
@@ -136,7 +143,7 @@ check "after the replug the features are read again (9, 12, 6 twice) and mouse m
 check "the raw line after the replug carries the features again" \
     [ "$(grep -c ' R p5 090403 ' "$T/plug.trace")" -eq 2 ]
 check "after the replug the glove is tracked again, with its calibration (positions right)" \
-    near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/plug.trace" R 5.3 6.5
+    near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/plug.trace" R 5.2 6.9
 
 # --- two towers -------------------------------------------------------------------------
 cat > "$T/right.poses" <<'EOF'
@@ -154,12 +161,12 @@ EOF
 gen "$T/right.poses" "$T/right.stream"
 gen "$T/left.poses" "$T/left.stream"
 : > "$T/none.conf"
-CONF=$T/none.conf rec two 3 "$T/right.stream" "$T/left.stream,left"
+CONF=$T/none.conf rec two 3.6 "$T/right.stream" "$T/left.stream,left"
 check "two towers: record exits 0" [ "$rc" -eq 0 ]
 check "two towers: pressing A names the left glove, which is at its own position" \
-    near 20 -0.05 0.10 -0.60 "$(tol_at 0.60)" "$T/two.trace" L 1.8 3.0
+    near 20 -0.05 0.10 -0.60 "$(tol_at 0.60)" "$T/two.trace" L 1.0 2.3
 check "two towers: the other glove takes the right side, at its own position" \
-    near 20 0.05 0.05 -0.65 "$(tol_at 0.65)" "$T/two.trace" R 1.8 3.0
+    near 20 0.05 0.05 -0.65 "$(tol_at 0.65)" "$T/two.trace" R 1.0 2.3
 reports_of "$T/left.stream" > "$T/two.l"
 awk '$2 == "L" && $3 == "p5" { print $NF }' "$T/two.trace" > "$T/two.lr"
 check "two towers: each side's raw lines are its own tower's bytes" \
@@ -189,34 +196,42 @@ check "a reply with the wrong report ID: devices exits 1 and says which report c
 cat > "$T/bad.poses" <<'EOF'
 # the bends change all the time, so every report differs
 0    0.00 0.05 0.65   0 0 0    0 63 20 30 40
-4.0  0.00 0.05 0.65   0 0 0    63 0 20 30 40
+4.6  0.00 0.05 0.65   0 0 0    63 0 20 30 40
 0.8 chunk 0102030405
 1.0 chunk deadbeefdeadbeef
 1.2 chunk 02aabbccddeeff00
 1.6 stall 0.8
 EOF
 gen "$T/bad.poses" "$T/bad.stream"
-rec bad 3.6 "$T/bad.stream"
+rec bad 4.3 "$T/bad.stream"
 check "garbage and a stall: record exits 0, no crash, no hang" [ "$rc" -eq 0 ]
 check "garbage and a stall: the bad packets and the stall are counted and shown" \
     grep -q 'right glove (1-2:1.1): [0-9]* reports, [3-9] bad packets, 1 stalls; .*replug the tower' "$T/bad.err"
 check "garbage and a stall: the glove is tracked again after both" \
-    near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/bad.trace" R 2.9 3.6
+    near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/bad.trace" R 2.9 3.9
 reports_of "$T/bad.stream" > "$T/bad.reports"
 awk '$3 == "p5" { print $NF }' "$T/bad.trace" > "$T/bad.raw"
 check "garbage and a stall: nothing but the tower's own reports was decoded" \
     sh -c '[ -s "$2" ] && ! grep -vxFf "$1" "$2"' - "$T/bad.reports" "$T/bad.raw"
 
 # --- scripts/p5-capture: a capture is a stream the emulator replays ----------------------
-emu --tower "$T/move.stream" -- sh "$(dirname "$0")/../../scripts/p5-capture" -s 2 -g "$G" \
+# (the tower streams from its first packet on, which `devices` already asks for)
+printf '0 0.00 0.05 0.65 0 0 0 0 63 20 30 40\n6 0.00 0.05 0.65 0 0 0 63 0 20 30 40\n' \
+    > "$T/hold.poses"
+gen "$T/hold.poses" "$T/hold.stream"
+emu --tower "$T/hold.stream" -- sh "$(dirname "$0")/../../scripts/p5-capture" -s 2 -g "$G" \
     -c "$T/p5.conf" "$T/cap" > "$T/cap.out" 2>&1
 rc=$?
 check "p5-capture exits 0 and measures the report rate and the LED geometry" \
     sh -c '[ "$1" -eq 0 ] && grep -q "^# report rate: [0-9]* reports in .* = 4[0-6]\.[0-9]* Hz" "$2" &&
 	grep -q "^#   LED 0:  -255 (ref  -255)" "$2"' - "$rc" "$T/cap/report-R.stream"
 rec cap 2 "$T/cap/report-R.stream"
-check "p5-capture's report replays through the emulator: the same first pose" \
-    near 15 0 0.05 -0.65 "$(tol_at 0.65)" "$T/cap.trace" R 0.4 0.9
+check "p5-capture's report replays through the emulator: the same pose" \
+    near 20 0 0.05 -0.65 "$(tol_at 0.65)" "$T/cap.trace" R 0.3 1.5
+reports_of "$T/hold.stream" > "$T/hold.reports"
+awk '$3 == "p5" { print $NF }' "$T/cap.trace" > "$T/cap.raw"
+check "p5-capture's report replays byte for byte" \
+    sh -c '[ "$(wc -l < "$2")" -ge 40 ] && ! grep -vxFf "$1" "$2"' - "$T/hold.reports" "$T/cap.raw"
 
 # --- live in tmux ----------------------------------------------------------------------
 if command -v tmux >/dev/null 2>&1; then
