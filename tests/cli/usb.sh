@@ -81,6 +81,10 @@ check "devices lists the mouse interface as unused" grep -q '^1-2:1\.0  *0  *(mo
 emu --tower "$T/probe.stream,left" -- "$G" devices > "$T/dev.out" 2>&1
 check "a left-hand unit reads as type 1 (left), unassigned" \
     grep -q '^1-2:1\.1 .* 4\.3  *1 (left)  *unassigned' "$T/dev.out"
+emu --tower "$T/probe.stream,nof9" -- "$G" devices > "$T/dev.out" 2>&1
+rc=$?
+check "feature 9 stalling: the firmware reads '?', the glove is still usable (exit 0)" \
+    sh -c '[ "$1" -eq 0 ] && grep -q "^1-2:1\.1  *1 (data)  *?  *0 (right)" "$2"' - "$rc" "$T/dev.out"
 
 # --- record against scripted poses and bytes ------------------------------------------
 cat > "$T/move.poses" <<'EOF'
@@ -236,8 +240,8 @@ check "p5-capture's report replays byte for byte" \
 # --- live in tmux ----------------------------------------------------------------------
 if command -v tmux >/dev/null 2>&1; then
 	. "$(dirname "$0")/tmux.inc"
-	printf '0 0.00 0.05 0.65 0 0 0 5 10 20 30 40\n40 0.00 0.05 0.65 0 0 0 5 10 20 30 40\n' \
-	    > "$T/live.poses"
+	printf '0 0.00 0.05 0.65 0 0 0 5 10 20 30 40\n40 0.00 0.05 0.65 0 0 0 5 10 20 30 40\n%s\n' \
+	    '5 stall 3' > "$T/live.poses"
 	gen "$T/live.poses" "$T/live.stream"
 	S=gp-usb-live
 	tmux new-session -d -s "$S" -x 120 -y 40 \
@@ -245,6 +249,8 @@ if command -v tmux >/dev/null 2>&1; then
 	live_tracked() { wait_for "tracked" && wait_for "raw  *[+]0\.00  *[+]0\.05  *-0\.65"; }
 	check "live shows the right glove tracked at the scripted position" live_tracked
 	check "live shows the right glove connected at the tower's rate" wait_for "R connected, 4[0-3] Hz"
+	check "live shows a stalled glove as 'no data for N s'" wait_for "R no data for [0-9.]* s"
+	check "live shows the glove back after the stall" wait_for "R connected, 4[0-3] Hz"
 	tmux send-keys -t "$S" q
 	tmux kill-session -t "$S" 2>/dev/null
 else
