@@ -250,7 +250,8 @@ if command -v tmux >/dev/null 2>&1; then
 	check "live shows the right glove tracked at the scripted position" live_tracked
 	check "live shows the right glove connected at the tower's rate" wait_for "R connected, 4[0-3] Hz"
 	check "live shows a stalled glove as 'no data for N s'" wait_for "R no data for [0-9.]* s"
-	check "live shows the glove back after the stall" wait_for "R connected, 4[0-3] Hz"
+	# (the packets cut off mid-report by the stall count as bad: "42 Hz, 1 bad pkts")
+	check "live shows the glove back after the stall" wait_for "R \(connected, \)*4[0-3] Hz"
 	tmux send-keys -t "$S" q
 	tmux kill-session -t "$S" 2>/dev/null
 else
