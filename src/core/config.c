@@ -82,6 +82,7 @@ static const struct keydef keys[] = {
 	{ "posture.tilt_right.at", K_POSTURE, 0, 0, OFF(posture_at[3]), -10, 10, "m", NULL },
 	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
 	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
+	{ "motion.hold_margin", K_NUM, 0, 0, OFF(hold_margin), 0, 10, "m", NULL },
 	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s", NULL },
 	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "", NULL },
 	{ "legs.window", K_NUM, 1, 0, OFF(leg_window), 0, 60, "s", NULL },
@@ -89,6 +90,23 @@ static const struct keydef keys[] = {
 	{ "ik.wrist", K_ENUM, 0, 0, OFF(wrist), 0, 0, "", wrist_names },
 	{ "ik.arm_soften", K_NUM, 1, 0, OFF(arm_soften), 0, 1, "", NULL },
 	{ "ik.leg_soften", K_NUM, 1, 0, OFF(leg_soften), 0, 1, "", NULL },
+	{ "ik.foot", K_ENUM, 0, 0, OFF(foot), 0, 0, "", wrist_names },
+	{ "ik.ankle_dorsiflexion", K_ANGLE, 0, 0, OFF(ankle_limit[0]), 0, 90, "degrees", NULL },
+	{ "ik.ankle_plantarflexion", K_ANGLE, 0, 0, OFF(ankle_limit[1]), 0, 90, "degrees",
+	    NULL },
+	{ "ik.ankle_inversion", K_ANGLE, 0, 0, OFF(ankle_limit[2]), 0, 90, "degrees", NULL },
+	{ "ik.ankle_eversion", K_ANGLE, 0, 0, OFF(ankle_limit[3]), 0, 90, "degrees", NULL },
+	{ "ik.wrist_flex", K_ANGLE, 0, 0, OFF(wrist_flex), 0, 180, "degrees", NULL },
+	{ "ik.wrist_side", K_ANGLE, 0, 0, OFF(wrist_side), 0, 180, "degrees", NULL },
+	{ "body.knee_flex", K_ANGLE, 0, 0, OFF(knee_flex), 0, 60, "degrees", NULL },
+	{ "body.follow", K_VEC3, 0, 0, OFF(follow), 0, 2, "", NULL },
+	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
+	{ "body.squat_lean", K_ANGLE, 0, 0, OFF(squat_lean), 0, 90, "degrees", NULL },
+	{ "body.balance", K_NUM, 0, 0, OFF(balance), 0, 1, "", NULL },
+	{ "body.weight_shift", K_NUM, 1, 0, OFF(weight_shift), 0, 2, "m", NULL },
+	{ "body.foot_gap", K_NUM, 0, 0, OFF(foot_gap), 0, 0.5, "m", NULL },
+	{ "body.ease_speed", K_NUM, 1, 0, OFF(ease_speed), 0, 100, "m/s", NULL },
+	{ "motion.fade_speed", K_NUM, 1, 0, OFF(fade_speed), 0, 100, "m/s", NULL },
 	{ "glove.still_time", K_DOUBLE, 1, 0, OFF(still_time), 0, 10, "s", NULL },
 	{ "glove.velocity_window", K_NUM, 0, 0, OFF(velocity_window), 0, 1, "s", NULL },
 	{ "glove.velocity_noise", K_NUM, 1, 0, OFF(velocity_noise), 0, 10, "m/s", NULL },
@@ -214,6 +232,7 @@ config_defaults(struct gp_config *c)
 	c->release_still_speed = 0.03f;
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
+	c->hold_margin = 0.10f;
 	c->blend_time = 0.20f;
 	c->leg_window = 0.30f;
 	c->leg_hysteresis = 0.02f;
@@ -225,6 +244,24 @@ config_defaults(struct gp_config *c)
 	c->leg_reach = 0.995f;
 	c->arm_soften = 0.97f;
 	c->leg_soften = 0.995f;
+	c->foot = CFG_WRIST_ZERO;
+	c->ankle_limit[0] = (float)(20 * DEG);
+	c->ankle_limit[1] = (float)(50 * DEG);
+	c->ankle_limit[2] = (float)(35 * DEG);
+	c->ankle_limit[3] = (float)(15 * DEG);
+	c->wrist_flex = (float)(70 * DEG);
+	c->wrist_side = (float)(25 * DEG);
+	c->knee_flex = (float)(20 * DEG);
+	c->follow[0] = 0.8f;
+	c->follow[1] = 1.0f;
+	c->follow[2] = 1.0f;
+	c->heel_lift = (float)(35 * DEG);
+	c->squat_lean = (float)(40 * DEG);
+	c->balance = 1.0f;
+	c->weight_shift = 0.10f;
+	c->foot_gap = 0.06f;
+	c->ease_speed = 1.0f;
+	c->fade_speed = 0.6f;
 	c->finger_curl_deg = 80.0f;
 	c->thumb_curl_deg = 45.0f;
 	c->still_time = 0.1;

@@ -180,10 +180,15 @@ check "two towers: each side's raw lines are its own tower's bytes" \
 emu --tower "$T/probe.stream,eacces" -- "$G" devices > "$T/acc.out" 2> "$T/acc.err"
 rc=$?
 check "permission denied: devices exits 1" [ "$rc" -eq 1 ]
-check "permission denied: devices names the node, the udev rule and make install" \
+# as devices documents it: the rule installed (then how to apply it) or where to put it
+check "permission denied: devices names the node, the udev rule and what to do" \
     sh -c 'grep -q "cannot open" "$1" &&
-	grep -q "/dev/bus/usb/001/002 is not readable and writable by you: install the udev rule 70-glovepup-p5.rules" "$1" &&
-	grep -q "make install" "$1"' - "$T/acc.out"
+	grep -q "^/dev/bus/usb/001/002 is not readable and writable by you\.$" "$1" &&
+	{ { grep -q "^udev rule: .*/70-glovepup-p5.rules is installed\.$" "$1" &&
+	    grep -q "replug the tower, or as root run" "$1"; } ||
+	  { grep -q "^udev rule: 70-glovepup-p5.rules is in none of udev.s directories" "$1" &&
+	    grep -q "^  install -m 644 .*70-glovepup-p5.rules /etc/udev/rules.d/70-glovepup-p5.rules$" "$1"; }; } &&
+	grep -q "udevadm control --reload-rules" "$1"' - "$T/acc.out"
 # -o -: the command runs as nobody, who cannot write inside TESTS_TMP
 emu --tower "$T/probe.stream,eacces" -- "$G" record -o - --duration 1 > "$T/acc.trace" \
     2> "$T/acc.err"

@@ -15,133 +15,7 @@
 #include "core/ctl.h"
 #include "core/skel.h"
 
-#define DT (1.0 / 60.0)
-
-struct rig {
-	struct gp_config cfg;
-	struct ctl_model *m;
-	struct ctl_state *s;
-	struct ctl_pose pose;
-	struct ctl_view v;
-	struct glove_sample g[2];
-	int present[2];
-	double t;
-};
-
-static struct rig *
-rig_new(void (*tweak)(struct gp_config *))
-{
-	struct rig *r = calloc(1, sizeof(*r));
-	struct gp_error err;
-	int rc;
-
-	assert_non_null(r);
-	config_defaults(&r->cfg);
-	if (tweak != NULL)
-		tweak(&r->cfg);
-	rc = ctl_model_load(&r->m, &r->cfg, "data", &err);
-	if (rc != GP_OK) {
-		char buf[512];
-
-		gp_error_format(&err, buf, sizeof(buf));
-		fail_msg("ctl_model_load: %s", buf);
-	}
-	r->s = ctl_state_new(r->m);
-	assert_non_null(r->s);
-	for (int h = 0; h < 2; h++) {
-		r->g[h].side = h;
-		r->g[h].flags = GLOVE_TRACKED;
-		r->present[h] = 1;
-		for (int a = 0; a < 3; a++)
-			r->g[h].pos[a] = 0.5f * (r->cfg.workspace[h].min[a] +
-			    r->cfg.workspace[h].max[a]);
-	}
-	return r;
-}
-
-static void
-rig_free(struct rig *r)
-{
-	ctl_state_free(r->s);
-	ctl_model_free(r->m);
-	free(r);
-}
-
-/* n frames; every frame carries a new sample of each present glove */
-static void
-run(struct rig *r, int n)
-{
-	for (int i = 0; i < n; i++) {
-		const struct glove_sample *g[2];
-
-		r->t += DT;
-		for (int h = 0; h < 2; h++) {
-			r->g[h].t = r->t;
-			g[h] = r->present[h] ? &r->g[h] : NULL;
-		}
-		ctl_step(r->m, r->s, g, DT, &r->pose, &r->v);
-	}
-}
-
-/* Both hands (mask bit h) move at velocity vel (m/s, raw) for n frames. */
-static void
-move(struct rig *r, int mask, float vx, float vy, float vz, int n)
-{
-	for (int i = 0; i < n; i++) {
-		for (int h = 0; h < 2; h++) {
-			if (!(mask & (1 << h)))
-				continue;
-			r->g[h].pos[0] += vx * (float)DT;
-			r->g[h].pos[1] += vy * (float)DT;
-			r->g[h].pos[2] += vz * (float)DT;
-		}
-		run(r, 1);
-	}
-}
-
-static void
-fingers(struct rig *r, int h, float thumb, float index)
-{
-	r->g[h].bend[FINGER_THUMB] = thumb;
-	r->g[h].bend[FINGER_INDEX] = index;
-}
-
-static int
-joint(const struct rig *r, const char *name)
-{
-	int j = skel_find(ctl_model_skel(r->m), name);
-
-	assert_true(j >= 0);
-	return j;
-}
-
-static float
-dist(const float *a, const float *b)
-{
-	float dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
-
-	return sqrtf(dx * dx + dy * dy + dz * dz);
-}
-
-static void
-expect_modes(const struct rig *r, int family, int l, int rr)
-{
-	if (r->v.family != family || r->v.hand[0] != l || r->v.hand[1] != rr)
-		fail_msg("t=%.3f: expected %s L=%s R=%s, got %s L=%s R=%s (%s | %s | %s)",
-		    r->v.t, ctl_family_name(family), ctl_hand_name(l), ctl_hand_name(rr),
-		    ctl_family_name(r->v.family), ctl_hand_name(r->v.hand[0]),
-		    ctl_hand_name(r->v.hand[1]), r->v.reason[0], r->v.reason[1],
-		    r->v.reason[2]);
-}
-
-/* Engage waist control: both hands move along (dx, dy, dz) at 0.3 m/s. */
-static void
-engage(struct rig *r, float dx, float dy, float dz)
-{
-	for (int i = 0; i < 30 && r->v.family != CTL_WAIST; i++)
-		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
-	expect_modes(r, CTL_WAIST, HAND_NONE, HAND_NONE);
-}
+#include "rig.h"
 
 /* ---------------------------------------------------------------------------------- */
 
@@ -489,12 +363,13 @@ static void
 test_waist_pelvis_follows_feet_planted(void **state)
 {
 	struct rig *r = rig_new(NULL);
-	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot");
-	float l0[3], r0[3], y0;
+	int lf = joint(r, "LeftFoot"), rf = joint(r, "RightFoot"), lb = joint(r, "LeftToeBase");
+	float l0[3], r0[3], b0[3], y0;
 
 	(void)state;
 	run(r, 2);
 	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
+	memcpy(b0, r->pose.wpos[lb], sizeof(b0));
 	memcpy(r0, r->pose.wpos[rf], sizeof(r0));
 	y0 = r->v.root[1];
 	engage(r, 0.0f, -1.0f, 0.0f);
@@ -506,11 +381,21 @@ test_waist_pelvis_follows_feet_planted(void **state)
 	assert_true(r->v.root[1] < y0 - 0.1f);
 	assert_true(dist(r->pose.wpos[lf], l0) < 0.01f);
 	assert_true(dist(r->pose.wpos[rf], r0) < 0.01f);
-	/* and never stretches the legs: up is limited by the feet */
+	/* and never stretches the legs: up, the body rises onto the toes (heels up, balls
+	 * where they were) as far as the legs and the heel lift allow */
 	move(r, 3, 0.0f, 0.6f, 0.0f, 12);
 	run(r, 5);
-	assert_true(r->v.root[1] < y0 + 0.02f);
-	assert_true(dist(r->pose.wpos[lf], l0) < 0.02f);
+	assert_int_equal(r->v.family, CTL_WAIST);
+	assert_true(r->v.root[1] > y0 + 0.03f);
+	assert_true(r->v.root[1] < y0 + 0.15f);
+	assert_true(r->pose.wpos[lf][1] > l0[1] + 0.02f);
+	assert_true(dist(r->pose.wpos[lb], b0) < 0.01f);
+	for (int g = 0; g < 2; g++) {
+		int hip = joint(r, g ? "RightUpLeg" : "LeftUpLeg");
+		int ank = g ? rf : lf;
+
+		assert_true(dist(r->pose.wpos[hip], r->pose.wpos[ank]) < 0.81f);
+	}
 	rig_free(r);
 }
 
@@ -858,7 +743,8 @@ high_squat(struct gp_config *c)
 	c->min_pelvis = 0.9f;
 }
 
-/* waist.min_pelvis: the pelvis stops at that fraction of its rest height. */
+/* waist.min_pelvis: the pelvis stops at that fraction of its straight-legged height (the
+ * character's 0.95 m; the stance stands a little lower, knees flexed). */
 static void
 test_key_min_pelvis(void **state)
 {
@@ -878,7 +764,8 @@ test_key_min_pelvis(void **state)
 		rig_free(r[i]);
 	}
 	assert_true(y1[0] < 0.85f * y0[0]);
-	assert_float_equal(y1[1], 0.9f * y0[1], 1e-3);
+	assert_true(y0[1] < 0.95f);
+	assert_float_equal(y1[1], 0.9f * 0.95f, 1e-3);
 }
 
 static void
@@ -887,9 +774,9 @@ short_legs(struct gp_config *c)
 	c->leg_reach = 0.5f;
 }
 
-/* waist.leg_reach: legs that may stretch to only half their length hold the pelvis at its
- * rest height (the feet are further than that already); by default it goes down with the
- * waist point. */
+/* waist.leg_reach: legs that may stretch to only half their length hold the pelvis down
+ * within that reach of the feet, and the waist point's push down changes little (the
+ * legs have no slack left); by default it goes down with the waist point. */
 static void
 test_key_leg_reach(void **state)
 {
@@ -909,7 +796,8 @@ test_key_leg_reach(void **state)
 		rig_free(r[i]);
 	}
 	assert_true(y1[0] < y0[0] - 0.1f);
-	assert_float_equal(y1[1], y0[1], 1e-4);
+	/* (the squat's trunk lean still moves the hips a little) */
+	assert_float_equal(y1[1], y0[1], 0.03);
 }
 
 static void
