@@ -1,7 +1,6 @@
 /* devices.c - `glovepup devices`: list the P5 gloves hidapi-libusb finds (path, interface,
  * firmware, glove type, the side the configuration gives it) and explain why a glove might
  * not be seen or opened, down to whether udev has glovepup's rule. */
-#include <dirent.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -11,6 +10,7 @@
 #include "core/config.h"
 #include "core/paths.h"
 #include "input/p5_decode.h"
+#include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
 
 static void
@@ -32,73 +32,6 @@ struct sides {
 	const char *from[2];  /* "--left", "p5.left.path", ... */
 };
 
-/* A P5 the kernel knows about in sysfs, with its usbfs node.  This works without any
- * permission, so it tells "not plugged in" apart from "plugged in but not accessible". */
-struct sysfs_p5 { char node[64]; int rw; };
-
-static int
-sysfs_read_line(const char *dir, const char *name, char *buf, size_t n)
-{
-	char path[512];
-	FILE *f;
-	int ok;
-
-	snprintf(path, sizeof(path), "/sys/bus/usb/devices/%s/%s", dir, name);
-	if ((f = fopen(path, "r")) == NULL)
-		return 0;
-	ok = fgets(buf, (int)n, f) != NULL;
-	fclose(f);
-	if (ok)
-		buf[strcspn(buf, "\n")] = '\0';
-	return ok;
-}
-
-/* sysfs numbers are plain decimal; anything else reads as -1 */
-static int
-atoi_safe(const char *s)
-{
-	int v = 0;
-
-	if (*s == '\0')
-		return -1;
-	for (; *s != '\0'; s++) {
-		if (*s < '0' || *s > '9' || v > 99999)
-			return -1;
-		v = v * 10 + (*s - '0');
-	}
-	return v;
-}
-
-static int
-sysfs_scan(struct sysfs_p5 *out, int max)
-{
-	DIR *d = opendir("/sys/bus/usb/devices");
-	struct dirent *e;
-	int n = 0;
-
-	if (d == NULL)
-		return 0;
-	while ((e = readdir(d)) != NULL && n < max) {
-		char vid[16], pid[16], bus[16], dev[16];
-
-		if (e->d_name[0] == '.' || strchr(e->d_name, ':') != NULL)
-			continue;
-		if (!sysfs_read_line(e->d_name, "idVendor", vid, sizeof(vid)) ||
-		    !sysfs_read_line(e->d_name, "idProduct", pid, sizeof(pid)) ||
-		    strcmp(vid, "0d7f") != 0 || strcmp(pid, "0100") != 0)
-			continue;
-		if (!sysfs_read_line(e->d_name, "busnum", bus, sizeof(bus)) ||
-		    !sysfs_read_line(e->d_name, "devnum", dev, sizeof(dev)))
-			continue;
-		snprintf(out[n].node, sizeof(out[n].node), "/dev/bus/usb/%03d/%03d", atoi_safe(bus),
-		    atoi_safe(dev));
-		out[n].rw = access(out[n].node, R_OK | W_OK) == 0;
-		n++;
-	}
-	closedir(d);
-	return n;
-}
-
 static const char *
 side_of(const char *path, const struct sides *sd, char *buf, size_t n)
 {
@@ -112,14 +45,16 @@ side_of(const char *path, const struct sides *sd, char *buf, size_t n)
 	return "unassigned (press A or B on it in live mode)";
 }
 
-/* Open one data interface and read firmware and glove type; returns 0 or -1. */
+/* Open one data interface and read firmware and glove type; returns 0, or -1 when it
+ * cannot be opened or its feature report 12 (what the driver needs) does not read. */
 static int
 probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd)
 {
-	char side[64];
+	char side[64], why[200] = "";
 	uint8_t b[256];
 	struct p5_feature9 f9;
 	struct p5_feature12 f12;
+	struct gp_error err;
 	char fw[16] = "?", type[24] = "?";
 	void *dev = t->open(t->ctx, d->path);
 	int n;
@@ -134,12 +69,24 @@ probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd
 		snprintf(fw, sizeof(fw), "%d.%d", f9.major, f9.minor);
 	b[0] = P5_ID_F12;
 	n = t->get_feature(t->ctx, dev, b, sizeof(b));
-	if (n >= P5_F12_LEN && p5_decode_feature12(b, P5_F12_LEN, &f12, NULL) == GP_OK)
+	if (n < 0)
+		snprintf(why, sizeof(why), "%.120s", t->error(t->ctx, dev));
+	else if (n < P5_F12_LEN)
+		snprintf(why, sizeof(why), "%d bytes, not %d", n, P5_F12_LEN);
+	else if (p5_decode_feature12(b, P5_F12_LEN, &f12, &err) != GP_OK)
+		snprintf(why, sizeof(why), "%.120s", err.msg);
+	else
 		snprintf(type, sizeof(type), "%d%s", f12.glove_type, f12.glove_type == 0
 		    ? " (right)" : f12.glove_type == 1 ? " (left)" : "");
 	t->close(t->ctx, dev);
 	printf("%-16s %-10s %-9s %-11s %s\n", d->path, "1 (data)", fw, type,
 	    side_of(d->path, sd, side, sizeof(side)));
+	if (why[0] != '\0') {
+		printf("%s: feature report 12 (LED positions) failed: %s.\n"
+		    "  glovepup cannot use this glove; replug the tower, and if it persists it is "
+		    "not a P5 data interface.\n", d->path, why);
+		return -1;
+	}
 	return 0;
 }
 
@@ -152,7 +99,7 @@ static const char *const udev_dirs[] = {
 #define UDEV_NDIRS (int)(sizeof(udev_dirs) / sizeof(udev_dirs[0]))
 
 static void
-explain_missing(const struct sysfs_p5 *sys, int nsys)
+explain_missing(const struct p5_sysfs *sys, int nsys)
 {
 	if (nsys == 0) {
 		printf("no P5 glove found (USB 0d7f:0100 is not plugged in).\n");
@@ -197,7 +144,7 @@ udev_rule_source(char *buf, size_t n)
 /* Whether a glove that is not seen or not accessible is so because udev lacks the rule,
  * and if so exactly what to install where. */
 static void
-explain_access(const struct sysfs_p5 *sys, int nsys)
+explain_access(const struct p5_sysfs *sys, int nsys)
 {
 	char rule[CFG_PATH_MAX + 64], src[CFG_PATH_MAX + 64];
 	int denied = 0;
@@ -285,7 +232,7 @@ cmd_devices(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	struct p5_devinfo list[P5_ENUM_MAX];
-	struct sysfs_p5 sys[P5_ENUM_MAX];
+	struct p5_sysfs sys[P5_ENUM_MAX];
 	static struct gp_config cfg;
 	struct p5_transport t;
 	struct sides sd;
@@ -317,7 +264,7 @@ cmd_devices(int argc, char **argv)
 	}
 	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd)) != EXIT_OK)
 		return rc;
-	nsys = sysfs_scan(sys, P5_ENUM_MAX);
+	nsys = p5_sysfs_scan(sys, P5_ENUM_MAX);
 	if (p5_hid_transport(&t) != 0) {
 		cmd_warn(argv[0], "hid_init failed: libusb could not start");
 		return EXIT_FAIL;

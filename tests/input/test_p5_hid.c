@@ -40,7 +40,18 @@ struct fdev {
 struct fake {
 	struct fdev d[MAXDEV];
 	int nd, enums;
+	long fp;           /* what presence() says, or -1 */
+	int npresent;
 };
+
+static long
+f_presence(void *ctx, int *n)
+{
+	struct fake *f = ctx;
+
+	*n = f->npresent;
+	return f->fp;
+}
 
 static int
 f_enumerate(void *ctx, struct p5_devinfo *out, int max)
@@ -155,7 +166,7 @@ static struct p5_transport
 fake_transport(struct fake *f)
 {
 	struct p5_transport t = { f, f_enumerate, f_open, f_read, f_get_feature, f_send_feature,
-		f_close, f_error, NULL };
+		f_close, f_error, NULL, NULL };
 
 	return t;
 }
@@ -254,14 +265,15 @@ test_two_towers_by_path(void **state)
 	assert_int_equal(left->feat[9] + left->feat[12] + left->feat[6], 3);
 	assert_int_equal(left->mouse_off, 1);
 	assert_non_null(strstr(src.status(&src, GLOVE_L), "connected"));
-	/* three reports each: the chunk lock releases report n-1 as report n begins */
+	/* four reports each: the chunk lock releases report 1 as report 2 begins, then each
+	 * report at its last chunk */
 	for (int k = 0; k < 4; k++) {
 		queue_report(left, 0);
 		queue_report(right, 0);
 	}
-	assert_int_equal(src.poll(&src, 0.1, collect, &g), 4);
-	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 2);
-	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 2);
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 6);
+	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 3);
+	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 3);
 	/* the first raw text of a glove carries its feature reports for re-decoding */
 	assert_non_null(strstr(g.raw[0], "090403 0c00ff01"));
 	assert_non_null(strstr(g.raw[0], " 06ededb31d4f 0129"));
@@ -299,7 +311,7 @@ test_disconnect_and_reopen(void **state)
 	src.poll(&src, 0.0, collect, &g);
 	for (int k = 0; k < 3; k++)
 		queue_report(d, 0);
-	assert_int_equal(src.poll(&src, 0.05, collect, &g), 1);
+	assert_int_equal(src.poll(&src, 0.05, collect, &g), 2);
 	/* unplugged: the read fails, the glove is closed, one DISCONNECTED sample */
 	d->gone = 1;
 	d->present = 0;
@@ -327,10 +339,10 @@ test_disconnect_and_reopen(void **state)
 	assert_int_equal(d->mouse_off, 2);
 	for (int k = 0; k < 3; k++)
 		queue_report(d, 0);
-	assert_int_equal(src.poll(&src, 3.3, collect, &g), 1);
+	assert_int_equal(src.poll(&src, 3.3, collect, &g), 2);
 	assert_int_equal(g.s[g.n - 1].side, GLOVE_R);
 	assert_int_equal(g.s[g.n - 1].flags, GLOVE_ORI_LOST);
-	assert_non_null(strstr(g.raw[g.n - 1], "090403"));
+	assert_non_null(strstr(g.raw[g.n - 2], "090403"));
 	src.close(&src);
 }
 
@@ -364,7 +376,7 @@ test_side_by_button(void **state)
 	/* A pressed on it: it is the left glove, and the caller is told to remember it */
 	queue_report(a, GLOVE_BTN_A);
 	queue_report(a, 0);
-	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 2);
 	assert_int_equal(g.s[0].side, GLOVE_L);
 	assert_int_equal(sd.n, 1);
 	assert_int_equal(sd.side[0], GLOVE_L);
@@ -414,7 +426,7 @@ test_side_remembered(void **state)
 	assert_int_equal(src.poll(&src, 0.1, collect, &g), 0);
 	queue_report(b, GLOVE_BTN_B);
 	queue_report(b, 0);
-	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 2);
 	src.close(&src);
 	assert_int_equal(rem.rc, GP_OK);
 	assert_int_equal(rem.saved, 2);
@@ -428,14 +440,14 @@ test_side_remembered(void **state)
 	p5_options_default(&o, &cfg);
 	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
 	src.poll(&src, 0.0, collect, &g);
-	/* the reassembly locks on first (P5_CHUNK_LOCK): three reports give one sample */
+	/* the reassembly locks on first (P5_CHUNK_LOCK): three reports give two samples */
 	for (int k = 0; k < 3; k++) {
 		queue_report(a, 0);
 		queue_report(b, 0);
 	}
-	assert_int_equal(src.poll(&src, 0.1, collect, &g), 2);
-	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 1);
-	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 1);
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 4);
+	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 2);
+	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 2);
 	src.close(&src);
 	unlink(path);
 	rmdir(dir);
@@ -500,6 +512,52 @@ test_poll_is_bounded(void **state)
 	src.close(&src);
 }
 
+/* With one glove open and its tower the only one present, rescans do not enumerate
+ * (hid_enumerate opens every tower and stalls the poll); a new tower, or one present but
+ * not open, does. */
+static void
+test_rescan_only_on_change(void **state)
+{
+	static struct fake f;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_options o;
+	struct glove_source src;
+	static struct got g;
+	struct fdev *right;
+
+	(void)state;
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	t.presence = f_presence;
+	f.fp = 1000;
+	f.npresent = 1;
+	add_dev(&f, "1-2:1.0", 0);
+	right = add_dev(&f, "1-2:1.1", 1);
+	p5_options_default(&o, NULL);
+	snprintf(o.right_path, sizeof(o.right_path), "1-2:1.1");
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	assert_int_equal(f.enums, 1);
+	assert_int_equal(right->opens, 1);
+	for (int i = 1; i <= 10; i++)
+		src.poll(&src, 2.0 * i, collect, &g);
+	assert_int_equal(f.enums, 1);
+	/* a second tower plugged in: a new fingerprint */
+	f.fp = 2000;
+	f.npresent = 2;
+	src.poll(&src, 30.0, collect, &g);
+	assert_int_equal(f.enums, 2);
+	/* it did not open (not listed yet): present > open keeps enumerating */
+	src.poll(&src, 32.0, collect, &g);
+	assert_int_equal(f.enums, 3);
+	/* unknown presence: every rescan enumerates, as before */
+	f.fp = -1;
+	src.poll(&src, 34.0, collect, &g);
+	src.poll(&src, 36.0, collect, &g);
+	assert_int_equal(f.enums, 5);
+	src.close(&src);
+}
+
 int
 main(void)
 {
@@ -510,6 +568,7 @@ main(void)
 		cmocka_unit_test(test_side_remembered),
 		cmocka_unit_test(test_open_failures),
 		cmocka_unit_test(test_poll_is_bounded),
+		cmocka_unit_test(test_rescan_only_on_change),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
