@@ -173,7 +173,9 @@ explain_access(const struct p5_sysfs *sys, int nsys)
 		printf("  install -m 644 udev/%s %s/%s   (udev/ of the glovepup source)\n",
 		    UDEV_RULE, udev_dirs[0], UDEV_RULE);
 	printf("  udevadm control --reload-rules && udevadm trigger --subsystem-match=usb "
-	    "--attr-match=idVendor=0d7f\n");
+	    "--attr-match=idVendor=0d7f\n"
+	    "or, from the glovepup source tree, run 'sudo make install', which installs the "
+	    "rule where udev reads it and applies it.\n");
 }
 
 /* The table; returns EXIT_FAIL when a data interface cannot be opened or none exists. */
