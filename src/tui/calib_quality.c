@@ -43,7 +43,15 @@ calib_quality_pct(const struct tui *T, int side)
 static void
 flush_term(void *ctx)
 {
-	term_flush(ctx);
+	struct tui *T = ctx;
+
+	term_flush(&T->term);
+}
+
+static int
+resized(void *ctx)
+{
+	return tui_take_winch(ctx);
 }
 
 /* note = prefix + note, cut to n - 1 bytes */
@@ -91,7 +99,8 @@ calib_quality_key(struct tui *T, int ch)
 	w.copts = &co;
 	w.cfg = T->cfg;
 	w.flush = flush_term;
-	w.flush_ctx = &T->term;
+	w.flush_ctx = T;
+	w.resized = resized;
 	if (calib_wizard_inline(&w, T->src, T->o->vg, (double)T->frame * T->dt, &t_end,
 	    T->note, sizeof(T->note), &saved) != 0) {
 		/* the clip counts were measured against the old boxes */

@@ -443,11 +443,15 @@ session_loop(struct wiz *w)
 			snprintf(w->msg, sizeof(w->msg), "the %s source failed (%d)", w->src->kind, rc);
 		}
 		advance(w, now);
+		if (w->o->resized != NULL && w->o->resized(w->o->flush_ctx))
+			clearok(curscr, TRUE);
 		calib_view_draw(w, now);
 		refresh();
 		if (w->o->flush != NULL)
 			w->o->flush(w->o->flush_ctx);
-		if ((ch = getch()) != ERR && on_key(w, ch, now))
+		if ((ch = getch()) == KEY_RESIZE || ch == TUI_CTRL_L)
+			clearok(curscr, TRUE);  /* the terminal's old screen is unknown: repaint it all */
+		else if (ch != ERR && on_key(w, ch, now))
 			break;
 	}
 }

@@ -22,7 +22,11 @@ struct calib_wizard_opts {
 	/* inline: after each refresh(), hand what curses wrote to the real terminal (the main
 	 * TUI's curses writes into a buffer, see term.h); NULL when curses owns the terminal */
 	void (*flush)(void *ctx);
-	void *flush_ctx;
+	void *flush_ctx;      /* passed to flush and resized */
+	/* inline: whether the terminal was resized since the last call (the main TUI takes
+	 * SIGWINCH, so curses never reports KEY_RESIZE), after resizing curses to it; NULL
+	 * when curses owns the terminal */
+	int (*resized)(void *ctx);
 };
 
 /* "rest", "sweep", "fingers", "ranges", "review"; calib_step_parse returns -1 if unknown. */

@@ -680,7 +680,13 @@ tui_paint(struct tui *T)
 
 	memset(figrows, 0, sizeof figrows);
 	if (T->force) {
-		erase();  /* never clear(): that forces a full repaint of the terminal */
+		/* erase(), not clear(): a clear resends every cell.  Only when the terminal may
+		 * show something curses does not know (after a resize the terminal reflowed or
+		 * scrolled the old screen; Ctrl-L; back from a suspend) is it cleared. */
+		erase();
+		if (T->clear)
+			clearok(curscr, TRUE);
+		T->clear = 0;
 		T->prev_x0 = 0, T->prev_x1 = -1;
 		memset(T->shown_dot, 0, sizeof T->shown_dot);
 		memset(T->shown_ink, 0, sizeof T->shown_ink);

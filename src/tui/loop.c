@@ -318,16 +318,18 @@ resize(struct tui *T)
 	getmaxyx(stdscr, r, c);
 	tui_layout_compute(&T->L, c, r);
 	T->force = 1;
+	T->clear = 1;
 }
 
-static void
-check_winch(struct tui *T)
+int
+tui_take_winch(struct tui *T)
 {
 	if (!got_winch)
-		return;
+		return 0;
 	got_winch = 0;
 	sync_size(T);
 	resize(T);
+	return 1;
 }
 
 /* Suspend on SIGTSTP: restore the terminal, stop with the default action, and on SIGCONT
@@ -347,6 +349,7 @@ suspend(struct tui *T)
 	refresh();
 	got_winch = 1;  /* the terminal may have been resized while we were stopped */
 	T->force = 1;
+	T->clear = 1;
 }
 
 static int
@@ -355,7 +358,8 @@ handle_key(struct tui *T, int ch)
 	MEVENT mev;
 	int f;
 
-	if (ch == KEY_RESIZE) {
+	if (ch == KEY_RESIZE || ch == TUI_CTRL_L) {
+		sync_size(T);
 		resize(T);
 		return TUI_KEY_HANDLED;
 	}
@@ -407,7 +411,7 @@ check_end(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 static void
 maybe_paint(struct tui *T)
 {
-	check_winch(T);
+	tui_take_winch(T);
 	tui_compose(T);
 	T->composed++;
 	tui_paint(T);
@@ -458,6 +462,7 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		if (got_cont) {
 			got_cont = 0;
 			T->force = 1;
+			T->clear = 1;
 		}
 		if (read_keys(T, wait < 0 ? 0 : wait > 100 ? 100 : wait, m, s))
 			return;

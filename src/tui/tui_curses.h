@@ -30,6 +30,7 @@
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160
 #define TUI_RUN_MAX 160
+#define TUI_CTRL_L 12       /* redraw everything, as in every curses program */
 #define TUI_CLIP_FRAMES 240 /* steps the clip percentage is taken over: 4 s at 60 Hz */
 
 /* Text styles, mapped to colours and attributes by the painter; every one stays readable
@@ -94,6 +95,7 @@ struct tui {
 	struct tui_run *runs, *prev_runs;  /* this frame's and the last paint's (swapped) */
 	struct tui_run run_buf[2][TUI_MAX_RUNS];
 	int force;            /* repaint everything: first frame, resize, SIGCONT */
+	int clear;            /* and clear the terminal first: what it shows is unknown */
 	int prev_x0, prev_y0, prev_x1, prev_y1; /* screen cells the figure lit last paint */
 	/* what each figure cell shows on screen, as the canvas holds it: braille dot bits (or
 	 * the ASCII glyph) and ink, both 0 for blank */
@@ -107,6 +109,10 @@ struct tui {
 	long composed;        /* frames composed */
 	long paints;          /* frames actually painted (the composed frame changed) */
 };
+
+/* loop.c: after a SIGWINCH, curses resized to the terminal and a full repaint (with a
+ * clear) asked for; returns whether there was one */
+int tui_take_winch(struct tui *T);
 
 /* text runs (compose.c) */
 void tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)

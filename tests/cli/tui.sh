@@ -108,6 +108,56 @@ check "40x10: no panels drawn" sh -c "! tmux capture-pane -p -t '$S' | grep -q M
 tmux resize-window -t "$S" -x 80 -y 24 2>/dev/null || tmux resize-pane -t "$S" -x 80 -y 24
 check "back to 80x24: the panels return" wait_for "MOTION"
 
+# After a resize the screen equals a fresh start at the new size: nothing of the old
+# figure, ground line or panels stays behind (a width and height shrink, a height-only
+# shrink), for the main screen, the calibration wizard and the wizard inside `K`.
+# same_after_resize NAME W1 H1 W2 H2 KEYS ARGS...: two sessions, one started at W1xH1,
+# sent KEYS and resized, one started at W2xH2 and sent KEYS; their captures must match.
+same_after_resize() {
+	n=$1 w1=$2 h1=$3 w2=$4 h2=$5 k=$6; shift 6
+	for at in a b; do
+		if [ $at = a ]; then w=$w1 h=$h1; else w=$w2 h=$h2; fi
+		tmux kill-session -t "$S-$at" 2>/dev/null
+		tmux new-session -d -s "$S-$at" -x "$w" -y "$h" "env LANG=C.UTF-8 LC_ALL=C.UTF-8 \
+		    TERM=xterm-256color XDG_CONFIG_HOME='$T/rz-xdg' '$G' $*; sleep 60"
+		S0=$S S=$S-$at
+		wait_for "${WAIT_SEEN:-q quit}" >/dev/null
+		for key in $k; do tmux send-keys -t "$S" "$key"; sleep 0.3; done
+		S=$S0
+	done
+	tmux resize-window -t "$S-a" -x "$w2" -y "$h2"
+	sleep 1
+	[ -z "${JUNK:-}" ] || junk "$S-a"
+	tmux capture-pane -p -t "$S-a" > "$T/rz-$n.a"
+	tmux capture-pane -p -t "$S-b" > "$T/rz-$n.b"
+	tmux kill-session -t "$S-a"; tmux kill-session -t "$S-b"
+	cmp -s "$T/rz-$n.a" "$T/rz-$n.b" && return 0
+	diff "$T/rz-$n.a" "$T/rz-$n.b" | sed 's/^/# /' >&3
+	return 1
+}
+check "replay --paused at 130x40 resized to 100x30 equals a fresh start at 100x30" \
+    same_after_resize paused 130 40 100 30 "" replay --paused "$DEMO"
+check "a height-only shrink, 100x40 to 100x30, equals a fresh start" \
+    same_after_resize tall 100 40 100 30 "" replay --paused "$DEMO"
+check "widening, 80x24 to 160x50, equals a fresh start" \
+    same_after_resize wide 80 24 160 50 "" replay --paused "$DEMO"
+# junk SESSION: text written to the pane's terminal behind curses' back, then Ctrl-L
+junk() {
+	printf '\033[HJUNK JUNK JUNK\033[12;30HJUNK\n' > "$(tmux display -p -t "$1" '#{pane_tty}')"
+	sleep 0.3
+	tmux capture-pane -p -t "$1" | grep -q 'JUNK JUNK' || echo "# junk did not show" >&3
+	tmux send-keys -t "$1" C-l
+	sleep 0.5
+}
+JUNK=1 check "Ctrl-L redraws everything: junk written behind curses' back is gone" \
+    same_after_resize ctrl-l 100 30 100 30 "" replay --paused "$DEMO"
+JUNK=1 WAIT_SEEN="Enter: review" check "Ctrl-L in the calibration wizard redraws everything" \
+    same_after_resize wizard-l 100 30 100 30 "" calibrate --source virtual --step ranges
+WAIT_SEEN="Enter: review" check "the calibration wizard (ranges) at 130x40 resized to 100x30 equals a fresh start" \
+    same_after_resize wizard 130 40 100 30 "" calibrate --source virtual --step ranges
+WAIT_SEEN="q quit" check "the wizard inside virtual's K at 130x40 resized to 100x30 equals a fresh start" \
+    same_after_resize inline 130 40 100 30 "K" virtual
+
 # --- signals and terminal restoration ------------------------------------------------
 pid=$(cat "$T/pid")
 kill -TERM "$pid"
