@@ -36,6 +36,7 @@ struct wiz {
 	int part, axis;               /* ranges step: the part and axis the keys change */
 	int ranges_edited;
 	int ascii;
+	int help;                     /* the key help is up (? or F1) */
 	int saved;
 	char saved_msg[CFG_PATH_MAX + 64];
 	struct canvas cv;

@@ -22,7 +22,8 @@ static const char *const instructions[CALIB_NSTEPS][4] = {
 	  ", and . shift it (2 cm a press).  The figure shows the mapped targets of",
 	  "the hands now; motion thresholds are drawn against the waist box.", "" },
 	{ "Review: the keys below are saved into the configuration file (the old file",
-	  "is kept as FILE.bak).  s or Enter saves; b goes back; q quits unsaved.", "", "" },
+	  "is kept as FILE.bak).  s or Enter saves; b goes back; q quits unsaved; ? help.",
+	  "", "" },
 };
 
 static void
@@ -55,8 +56,8 @@ draw_phase(const struct wiz *w, double now, int y)
 
 	switch (w->phase) {
 	case PH_INSTRUCT:
-		mvprintw(y, 0, "Enter: start (%.0f s to get ready, then %.1f s recording)   "
-		    "b: back   q: quit", w->o->countdown, len);
+		mvprintw(y, 0, "Enter: start (%.0f s to get ready, %.1f s recording)  b: back  "
+		    "q: quit  ?: help", w->o->countdown, len);
 		if (w->only >= 0)
 			mvaddstr(y + 1, 0, "Redoing one step: n chooses another step");
 		break;
@@ -64,7 +65,7 @@ draw_phase(const struct wiz *w, double now, int y)
 		attron(A_BOLD);
 		mvprintw(y, 0, "Get ready: %.0f", ceil(w->o->countdown - el));
 		attroff(A_BOLD);
-		mvaddstr(y, 16, "b: cancel");
+		mvaddstr(y, 16, "b: cancel   ?: help");
 		break;
 	case PH_RECORD:
 		fill = len > 0 ? (int)(40 * el / len) : 40;
@@ -78,10 +79,10 @@ draw_phase(const struct wiz *w, double now, int y)
 		break;
 	default:
 		if (w->step < CALIB_RANGES)
-			mvprintw(y, 0, "%s   r: redo   b: back   q: quit", w->refused ?
+			mvprintw(y, 0, "%s   r: redo   b: back   q: quit   ?: help", w->refused ?
 			    "Refused: redo this step (r)" : "Enter: next step");
 		else if (w->step == CALIB_RANGES)
-			mvprintw(y, 0, "Enter: review   b: back   q: quit%s", w->only >= 0 ?
+			mvprintw(y, 0, "Enter: review   b: back   q: quit   ?: help%s", w->only >= 0 ?
 			    "   n: another step" : "");
 		break;
 	}
@@ -258,6 +259,41 @@ draw_preview(struct wiz *w, int y0, int x0, int cols, int rows)
 	paint_canvas(w, y0, x0);
 }
 
+/* The help (? or F1): every key of the wizard, the virtual glove's when it is in use. */
+static void
+draw_help(const struct wiz *w, int y, int rows)
+{
+	static const char *const keys[] = {
+		"Enter, space  start the step; when it is recorded, go on to the next",
+		"b, Backspace  cancel the countdown or recording; else the step before",
+		"r             record the step again",
+		"q             quit without saving",
+		"n             (--step, or K in the program) choose another step to redo",
+		"p P           ranges: next, previous part (hands, feet, waist)",
+		"x y z         ranges: the axis the next keys change",
+		"+ -           ranges: widen, narrow the range (2 cm a press)",
+		", .           ranges: shift the range down, up",
+		"s, Enter      review: save the keys into the configuration file",
+		"Ctrl-L        redraw the screen;  ? F1  this help (any key closes it)",
+		NULL,
+	};
+	static const char *const glove[] = {
+		"virtual glove: arrows move across and forward, PgUp PgDn up and down;",
+		"  Tab picks the left hand, the right hand or both; 1-5 bend a finger;",
+		"  f bends or straightens all five (a fist); 0 centres the hands",
+		NULL,
+	};
+
+	attron(A_BOLD);
+	mvaddstr(y++, 0, "The wizard's keys:");
+	attroff(A_BOLD);
+	for (int i = 0; keys[i] != NULL && y < rows; i++)
+		mvaddstr(y++, 0, keys[i]);
+	y++;
+	for (int i = 0; w->vg != NULL && glove[i] != NULL && y < rows; i++)
+		mvaddstr(y++, 0, glove[i]);
+}
+
 void
 calib_view_draw(struct wiz *w, double now)
 {
@@ -266,6 +302,10 @@ calib_view_draw(struct wiz *w, double now)
 	getmaxyx(stdscr, rows, cols);
 	erase();
 	draw_steps(w);
+	if (w->help) {
+		draw_help(w, y, rows);
+		return;
+	}
 	for (int i = 0; i < 4 && instructions[w->step][i][0] != '\0'; i++)
 		mvaddstr(y++, 0, instructions[w->step][i]);
 	draw_phase(w, now, ++y);

@@ -355,7 +355,14 @@ static int
 on_key(struct wiz *w, int ch, double now)
 {
 	int enter = ch == '\n' || ch == '\r' || ch == KEY_ENTER || ch == ' ';
+	int help_key = ch == '?' || ch == KEY_F(1);
 
+	/* the help: any key closes it; ?, F1 and Esc only that, any other does its work too */
+	if (w->help || help_key) {
+		w->help = !w->help && help_key;
+		if (help_key || ch == 27)
+			return 0;
+	}
 	if (virtual_key(w, ch))
 		return 0;
 	if (ch == 'q' || ch == 'Q')

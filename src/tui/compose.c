@@ -337,6 +337,11 @@ tui_compose(struct tui *T)
 		compose_small(T);
 		return;
 	}
+	if (T->help) {
+		help_panel_draw(T);
+		bar_panel_draw(T);
+		return;
+	}
 	figure_panel_draw(T);
 	glove_panel_draw(T, 0);
 	glove_panel_draw(T, 1);

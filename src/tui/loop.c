@@ -363,6 +363,8 @@ handle_key(struct tui *T, int ch)
 		resize(T);
 		return TUI_KEY_HANDLED;
 	}
+	if ((f = help_panel_key(T, ch)) != 0)
+		return f;
 	if (ch == KEY_MOUSE) {
 		if (getmouse(&mev) != OK)
 			return TUI_KEY_HANDLED;

@@ -12,11 +12,11 @@ help_text(int kind)
 {
 	switch (kind) {
 	case TUI_REPLAY:
-		return "q quit  v view  [ ] { } orbit  spc pause  . step  + - speed  r start  l loop";
+		return "q quit  ? help  v view  []{} orbit  spc pause  . step  +- speed  r start  l loop";
 	case TUI_VIRTUAL:
-		return "q quit  v view  []{} orbit  Tab hand  arrows PgUp PgDn move  1-5 bend  0 centre";
+		return "q quit  ? help  v view  []{} orbit  Tab hand  arrows PgUp PgDn move  1-5 bend";
 	default:
-		return "q quit  v view  [ ] { } orbit  c recentre  z reset  (glove A recentre, C reset)";
+		return "q quit  ? help  v view  []{} orbit  c recentre  z reset  K calibrate  glove A C";
 	}
 }
 

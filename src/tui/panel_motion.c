@@ -24,8 +24,8 @@ to_cell(float v, float lo, float hi, int cells)
 }
 
 /* A motion's mark: the letter after '_' (step_right -> r), else its first letter. */
-static char
-motion_letter(const char *name)
+char
+motion_panel_letter(const char *name)
 {
 	const char *u = strrchr(name, '_');
 
@@ -77,7 +77,7 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 			col = GAUGE_W / 2;
 			row = m->op == CFG_OP_GT ? 0 : GAUGE_H - 1;
 		}
-		tui_char(T, y + row, x + col, sel ? ST_REVERSE : ST_DIM, motion_letter(m->name));
+		tui_char(T, y + row, x + col, sel ? ST_REVERSE : ST_DIM, motion_panel_letter(m->name));
 	}
 	tui_char(T, y + GAUGE_H - 1 - to_cell(v->waist[g->ay], g->lo[1], g->hi[1], GAUGE_H),
 	    x + to_cell(v->waist[g->ax], g->lo[0], g->hi[0], GAUGE_W), ST_MARK, 'o');

@@ -72,6 +72,7 @@ struct tui {
 	float yaw, pitch;     /* orbit, radians */
 	float cam[2];         /* x, z the camera looks at; follows the pelvis in jumps */
 	int paused, speed_i, loop, ascii, colour;
+	int help;             /* the help overlay is up */
 	/* simulation */
 	long frame;           /* ctl steps done */
 	double dt;
@@ -134,6 +135,9 @@ int figure_panel_key(struct tui *T, int ch);
 void glove_panel_draw(struct tui *T, int side);
 void mode_panel_draw(struct tui *T);
 void motion_panel_draw(struct tui *T);
+char motion_panel_letter(const char *motion_name);  /* its mark in the gauges */
+void help_panel_draw(struct tui *T);
+int help_panel_key(struct tui *T, int ch);
 void bar_panel_draw(struct tui *T);
 int bar_panel_key(struct tui *T, int ch);
 int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);

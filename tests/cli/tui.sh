@@ -96,6 +96,23 @@ keys Space
 sleep 0.6
 check "space resumes playing" wait_for "playing"
 
+# --- the help overlay ----------------------------------------------------------------
+check "the help line names ? (help)" sh -c "tmux capture-pane -p -t '$S' | sed -n 23p | grep -q '? help'"
+keys ?
+check "?: the help overlay opens" wait_for "HELP: the keys of demo and replay"
+check "help: the camera keys, pause and speed" sh -c "tmux capture-pane -p -t '$S' | grep -q 'orbit the view' &&
+    tmux capture-pane -p -t '$S' | grep -q 'pause or resume' && tmux capture-pane -p -t '$S' | grep -q 'faster, slower'"
+check "help: how to reach waist control and the motions, the gauge letters" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'Waist control:' && tmux capture-pane -p -t '$S' | grep -q 'j jump'"
+check "help: the figure and panels are hidden" sh -c "! tmux capture-pane -p -t '$S' | grep -q 'MOTION'"
+keys Escape
+check "Esc closes the help" wait_for "MOTION"
+keys F1
+check "F1 opens it too" wait_for "HELP: the keys"
+keys v
+check "any key closes it, and does its own work (v: front view)" wait_for "front view"
+keys V
+
 # --- resizing ------------------------------------------------------------------------
 tmux resize-window -t "$S" -x 100 -y 30 2>/dev/null || tmux resize-pane -t "$S" -x 100 -y 30
 sleep 0.5
@@ -206,6 +223,25 @@ check "fg (SIGCONT): still running" sh -c "grep -q '^State:.*[RS]' /proc/$gpid/s
 tmux send-keys -t "$S" q
 sleep 0.5
 check "q after resuming: the program exits" sh -c "[ ! -d /proc/$gpid ] || grep -q '^State:.*Z' /proc/$gpid/status"
+
+# --- help in the other views ----------------------------------------------------------
+check "virtual starts" start C.UTF-8 virtual
+keys ?
+check "virtual ?: its keys: Tab cycling to both hands, z, K, the mouse" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'Tab .*cycle left, right, both' &&
+    tmux capture-pane -p -t '$S' | grep -q '^ z .*reset' && tmux capture-pane -p -t '$S' | grep -q '^ K .*calibration' &&
+    tmux capture-pane -p -t '$S' | grep -q 'mouse drag'"
+keys q
+tmux kill-session -t "$S" 2>/dev/null
+tmux new-session -d -s "$S" -x 80 -y 24 "env LANG=C.UTF-8 XDG_CONFIG_HOME='$T/help-xdg' TERM=xterm-256color '$G' calibrate --source virtual; sleep 60"
+wait_for "Enter: start" >/dev/null
+check "the calibration wizard names ?" sh -c "tmux capture-pane -p -t '$S' | grep -q '?: help'"
+keys ?
+check "the wizard's ? lists its keys and the virtual glove's" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q \"The wizard's keys\" && tmux capture-pane -p -t '$S' | grep -q 'f bends'"
+keys Escape
+check "Esc closes the wizard's help" wait_for "Enter: start"
+tmux kill-session -t "$S" 2>/dev/null
 
 # --- ASCII fallback ------------------------------------------------------------------
 check "LANG=C: the demo starts" start C demo
