@@ -37,6 +37,7 @@ struct wiz {
 	int ranges_edited;
 	int ascii;
 	int help;                     /* the key help is up (? or F1) */
+	int review_top;               /* review: the first key shown, when they do not fit */
 	int saved;
 	char saved_msg[CFG_PATH_MAX + 64];
 	struct canvas cv;

@@ -294,6 +294,42 @@ draw_help(const struct wiz *w, int y, int rows)
 		mvaddstr(y++, 0, glove[i]);
 }
 
+/* Review: every key that will be saved (the hands' live lines give way to them), the
+ * warnings in the rows left; when the keys do not fit, Up and Down scroll them. */
+static void
+draw_review(struct wiz *w, int y, int rows, int cols)
+{
+	struct calib_keys k;
+	int room = rows - 1 - y, first;
+
+	calib_keys_build(&w->res, &w->cfg, w->ranges_edited, &k);
+	if (k.n == 0) {
+		mvaddstr(y++, 0, "(nothing measured yet)");
+		draw_warnings(w, y, rows, cols);
+		return;
+	}
+	if (k.n <= room) {
+		w->review_top = 0;
+		for (int i = 0; i < k.n; i++)
+			mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
+		draw_warnings(w, y, rows, cols);
+		return;
+	}
+	/* one row says what is above and below */
+	room = room > 2 ? room - 1 : 1;
+	if (w->review_top > k.n - room)
+		w->review_top = k.n - room;
+	if (w->review_top < 0)
+		w->review_top = 0;
+	first = w->review_top;
+	for (int i = first; i < k.n && i < first + room; i++)
+		mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
+	attron(A_BOLD);
+	mvprintw(y, 0, "keys %d-%d of %d (all are saved): Up, Down scroll", first + 1,
+	    first + room < k.n ? first + room : k.n, k.n);
+	attroff(A_BOLD);
+}
+
 void
 calib_view_draw(struct wiz *w, double now)
 {
@@ -310,6 +346,10 @@ calib_view_draw(struct wiz *w, double now)
 		mvaddstr(y++, 0, instructions[w->step][i]);
 	draw_phase(w, now, ++y);
 	y += 2;
+	if (w->step == CALIB_REVIEW) {
+		draw_review(w, y, rows, cols);
+		return;
+	}
 	draw_hands(w, y);
 	y += 3;
 	if (w->step == CALIB_RANGES) {
@@ -317,19 +357,8 @@ calib_view_draw(struct wiz *w, double now)
 		draw_preview(w, y, 44, cols - 45, rows - y - 1);
 		return;
 	}
-	if (w->step == CALIB_REVIEW) {
-		struct calib_keys k;
-
-		calib_keys_build(&w->res, &w->cfg, w->ranges_edited, &k);
-		for (int i = 0; i < k.n && y < rows - 4; i++)
-			mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
-		if (k.n == 0)
-			mvaddstr(y++, 0, "(nothing measured yet)");
-	} else {
-		draw_result(w, y, rows - 1);
-		y += 4;
-	}
-	draw_warnings(w, y, rows, cols);
+	draw_result(w, y, rows - 1);
+	draw_warnings(w, y + 4, rows, cols);
 	if (w->vg != NULL)
 		mvaddstr(rows - 1, 0, "virtual glove: arrows, PgUp/PgDn move; Tab hand; 1-5 "
 		    "finger; f fist; 0 centre");

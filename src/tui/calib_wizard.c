@@ -363,6 +363,10 @@ on_key(struct wiz *w, int ch, double now)
 		if (help_key || ch == 27)
 			return 0;
 	}
+	if (w->step == CALIB_REVIEW && (ch == KEY_UP || ch == KEY_DOWN)) {
+		w->review_top += ch == KEY_UP ? -1 : 1;  /* the view clamps it */
+		return 0;
+	}
 	if (virtual_key(w, ch))
 		return 0;
 	if (ch == 'q' || ch == 'Q')

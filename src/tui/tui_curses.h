@@ -134,6 +134,9 @@ void figure_panel_draw(struct tui *T);
 int figure_panel_key(struct tui *T, int ch);
 void glove_panel_draw(struct tui *T, int side);
 void mode_panel_draw(struct tui *T);
+/* A core reason in at most w cells: as it is when it fits, else its short form (the same
+ * words, shorter), cut only at a clause or word boundary; returns the length. */
+size_t mode_reason_fit(char *out, size_t n, const char *reason, int w);
 void motion_panel_draw(struct tui *T);
 char motion_panel_letter(const char *motion_name);  /* its mark in the gauges */
 void help_panel_draw(struct tui *T);

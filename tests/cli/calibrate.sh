@@ -135,6 +135,15 @@ tmux send-keys -t "$S" p y +
 check "wizard: + widens the chosen range" wait_for 'max +0.70 +1.62 +0.50'
 tmux send-keys -t "$S" Enter
 check "wizard: review lists the keys" wait_for 'workspace.right.max = '
+tmux resize-window -t "$S" -x 100 -y 30
+check "wizard: review at 100x30 shows every key it saves, the first and the last" sh -c \
+    "sleep 0.5; tmux capture-pane -p -t '$S' | grep -q '^workspace.left.min = ' &&
+    tmux capture-pane -p -t '$S' | grep -q '^range.waist.max = '"
+tmux resize-window -t "$S" -x 80 -y 24
+check "wizard: review at 80x24 says how many keys there are and scrolls" wait_for 'keys 1-.* of 18 (all are saved)'
+for i in 1 2 3 4 5 6 7 8 9; do tmux send-keys -t "$S" Down; done
+check "wizard: Down scrolls to the last key" wait_for '^range.waist.max = '
+tmux resize-window -t "$S" -x 100 -y 32
 tmux send-keys -t "$S" s
 check "wizard: saving ends it with exit 0" sh -c "sleep 1; grep -q '^rc=0' '$T/wiz.err'"
 check "wizard: the configuration file has the boxes" grep -q '^max = 0.4' "$T/wiz.conf"
