@@ -104,4 +104,10 @@ void ctl_step(const struct ctl_model *m, struct ctl_state *s,
     const struct glove_sample *const glove[2], double dt, struct ctl_pose *pose,
     struct ctl_view *view);
 
+/* The view of the state as it stands, without a step: what frame 0 shows (a reset state:
+ * position control, the rest waist point, no active leg, the reasons at rest).  pose is
+ * the pose on screen (the root is its hips). */
+void ctl_view_now(const struct ctl_model *m, const struct ctl_state *s,
+    const struct ctl_pose *pose, struct ctl_view *view);
+
 #endif

@@ -328,3 +328,10 @@ ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
 		reason_hand(m, s, v, h, &b);
 	}
 }
+
+void
+ctl_view_now(const struct ctl_model *m, const struct ctl_state *s,
+    const struct ctl_pose *pose, struct ctl_view *view)
+{
+	ctl_view_fill(m, s, pose, view);
+}

@@ -16,7 +16,6 @@ struct tsrc {
 	double offset;         /* added to sample times: loops played * length */
 	size_t next;
 	int seen[2];
-	unsigned flags[2];
 	char status[2][64];
 };
 
@@ -47,7 +46,6 @@ tsrc_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 		out = *g;
 		out.t += s->offset;
 		s->seen[g->side] = 1;
-		s->flags[g->side] = g->flags;
 		emit(ctx, &out, NULL);
 		s->next++;
 		/* a looping trace polled with an unbounded clock would never return */
@@ -60,12 +58,11 @@ static const char *
 tsrc_status(struct glove_source *src, int side)
 {
 	struct tsrc *s = src->impl;
-	const char *st;
 
+	/* the source's own state only: whether a sample tracked is the panel's next line */
 	side = side != 0;
-	st = !s->seen[side] ? "not seen yet" :
-	    (s->flags[side] & GLOVE_TRACKED) ? "tracked" : "lost";
-	snprintf(s->status[side], sizeof(s->status[side]), "trace, %s%s", st,
+	snprintf(s->status[side], sizeof(s->status[side]), "trace%s%s",
+	    !s->seen[side] ? ", not seen yet" : "",
 	    s->next >= s->tr.nrec && !s->loop ? ", ended" : "");
 	return s->status[side];
 }

@@ -2,6 +2,7 @@
  * live hands against their boxes, results, warnings, and the ranges preview (a stick
  * figure through the mapped targets, the waist box and the motion thresholds). */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -26,6 +27,30 @@ static const char *const instructions[CALIB_NSTEPS][4] = {
 	  "", "" },
 };
 
+/* mvprintw, but a number that rounds to zero never shows as "-0.000": printf keeps the
+ * sign of a tiny negative, and every signed number here is printed with %+. */
+static void
+say(int y, int x, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void
+say(int y, int x, const char *fmt, ...)
+{
+	char buf[512];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	for (char *p = buf; (p = strstr(p, "-0.")) != NULL; p++) {
+		size_t z = strspn(p + 3, "0");
+
+		if (z > 0 && (p[3 + z] < '0' || p[3 + z] > '9') && (p == buf || p[-1] == ' '))
+			*p = '+';
+	}
+	mvaddstr(y, x, buf);
+}
+
 static void
 draw_steps(const struct wiz *w)
 {
@@ -38,7 +63,7 @@ draw_steps(const struct wiz *w)
 
 		if (cur)
 			attron(A_REVERSE | A_BOLD);
-		mvprintw(0, x, " %d %s ", i + 1, calib_step_name(i));
+		say(0, x, " %d %s ", i + 1, calib_step_name(i));
 		if (cur)
 			attroff(A_REVERSE | A_BOLD);
 		x += (int)strlen(calib_step_name(i)) + 4;
@@ -56,14 +81,14 @@ draw_phase(const struct wiz *w, double now, int y)
 
 	switch (w->phase) {
 	case PH_INSTRUCT:
-		mvprintw(y, 0, "Enter: start (%.0f s to get ready, %.1f s recording)  b: back  "
+		say(y, 0, "Enter: start (%.0f s to get ready, %.1f s recording)  b: back  "
 		    "q: quit  ?: help", w->o->countdown, len);
 		if (w->only >= 0)
 			mvaddstr(y + 1, 0, "Redoing one step: n chooses another step");
 		break;
 	case PH_COUNTDOWN:
 		attron(A_BOLD);
-		mvprintw(y, 0, "Get ready: %.0f", ceil(w->o->countdown - el));
+		say(y, 0, "Get ready: %.0f", ceil(w->o->countdown - el));
 		attroff(A_BOLD);
 		mvaddstr(y, 16, "b: cancel   ?: help");
 		break;
@@ -74,15 +99,15 @@ draw_phase(const struct wiz *w, double now, int y)
 		memset(bar + fill, '-', (size_t)(40 - fill));
 		bar[40] = '\0';
 		attron(A_BOLD);
-		mvprintw(y, 0, "Recording [%s] %.1f / %.1f s", bar, el, len);
+		say(y, 0, "Recording [%s] %.1f / %.1f s", bar, el, len);
 		attroff(A_BOLD);
 		break;
 	default:
 		if (w->step < CALIB_RANGES)
-			mvprintw(y, 0, "%s   r: redo   b: back   q: quit   ?: help", w->refused ?
+			say(y, 0, "%s   r: redo   b: back   q: quit   ?: help", w->refused ?
 			    "Refused: redo this step (r)" : "Enter: next step");
 		else if (w->step == CALIB_RANGES)
-			mvprintw(y, 0, "Enter: review   b: back   q: quit   ?: help%s", w->only >= 0 ?
+			say(y, 0, "Enter: review   b: back   q: quit   ?: help%s", w->only >= 0 ?
 			    "   n: another step" : "");
 		break;
 	}
@@ -98,11 +123,11 @@ draw_hands(const struct wiz *w, int y)
 		int clip;
 
 		if (!w->have[side]) {
-			mvprintw(y + side, 0, "%-5s no samples", side ? "right" : "left");
+			say(y + side, 0, "%-5s no samples", side ? "right" : "left");
 			continue;
 		}
 		clip = map_normalize(&w->cfg.workspace[side], g->pos, n);
-		mvprintw(y + side, 0, "%-5s %+.3f %+.3f %+.3f m  box %+.2f %+.2f %+.2f%s  bend "
+		say(y + side, 0, "%-5s %+.3f %+.3f %+.3f m  box %+.2f %+.2f %+.2f%s  bend "
 		    "%.2f %.2f %.2f %.2f %.2f", side ? "right" : "left", g->pos[0], g->pos[1],
 		    g->pos[2], n[0], n[1], n[2], clip ? " CLIP" : "     ", g->bend[0], g->bend[1],
 		    g->bend[2], g->bend[3], g->bend[4]);
@@ -118,12 +143,12 @@ draw_result(const struct wiz *w, int y, int maxy)
 		const struct cfg_box *b = &r->workspace[side];
 
 		if (r->have_workspace[side])
-			mvprintw(y++, 0, "%-5s box %+.3f %+.3f %+.3f .. %+.3f %+.3f %+.3f  rest %+.3f "
+			say(y++, 0, "%-5s box %+.3f %+.3f %+.3f .. %+.3f %+.3f %+.3f  rest %+.3f "
 			    "%+.3f %+.3f", side ? "right" : "left", b->min[0], b->min[1], b->min[2],
 			    b->max[0], b->max[1], b->max[2], r->rest[side][0], r->rest[side][1],
 			    r->rest[side][2]);
 		if (r->have_fingers[side] && y < maxy)
-			mvprintw(y++, 0, "%-5s fingers %.2f-%.2f %.2f-%.2f %.2f-%.2f %.2f-%.2f "
+			say(y++, 0, "%-5s fingers %.2f-%.2f %.2f-%.2f %.2f-%.2f %.2f-%.2f "
 			    "%.2f-%.2f", side ? "right" : "left", r->finger_min[side][0],
 			    r->finger_max[side][0], r->finger_min[side][1], r->finger_max[side][1],
 			    r->finger_min[side][2], r->finger_max[side][2], r->finger_min[side][3],
@@ -136,11 +161,11 @@ draw_warnings(const struct wiz *w, int y, int maxy, int cols)
 {
 	if (w->msg[0] != '\0' && y < maxy) {
 		attron(A_BOLD);
-		mvprintw(y++, 0, "%.*s", cols - 1, w->msg);
+		say(y++, 0, "%.*s", cols - 1, w->msg);
 		attroff(A_BOLD);
 	}
 	for (int i = 0; i < w->res.nwarnings && y < maxy; i++)
-		mvprintw(y++, 0, "! %.*s", cols - 3, w->res.warning[i]);
+		say(y++, 0, "! %.*s", cols - 3, w->res.warning[i]);
 }
 
 static void
@@ -148,15 +173,15 @@ draw_ranges_text(struct wiz *w, int y)
 {
 	const struct cfg_box *b = calib_part_box(&w->cfg, w->part);
 
-	mvprintw(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
-	mvprintw(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
-	mvprintw(y++, 0, "  max %+.2f %+.2f %+.2f", b->max[0], b->max[1], b->max[2]);
+	say(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
+	say(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
+	say(y++, 0, "  max %+.2f %+.2f %+.2f", b->max[0], b->max[1], b->max[2]);
 	for (int i = 0; i < w->cfg.nmotions && i < 8; i++) {
 		const struct cfg_motion *m = &w->cfg.motion[i];
 		int a = m->axis, in = m->value > w->cfg.range_waist.min[a] &&
 		    m->value < w->cfg.range_waist.max[a];
 
-		mvprintw(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
+		say(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
 		    m->op == CFG_OP_GT ? ">" : "<", m->value, w->cfg.range_waist.min[a],
 		    w->cfg.range_waist.max[a], in ? "ok" : "OUTSIDE");
 	}
@@ -311,7 +336,7 @@ draw_review(struct wiz *w, int y, int rows, int cols)
 	if (k.n <= room) {
 		w->review_top = 0;
 		for (int i = 0; i < k.n; i++)
-			mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
+			say(y++, 0, "%s = %s", k.key[i], k.value[i]);
 		draw_warnings(w, y, rows, cols);
 		return;
 	}
@@ -323,9 +348,9 @@ draw_review(struct wiz *w, int y, int rows, int cols)
 		w->review_top = 0;
 	first = w->review_top;
 	for (int i = first; i < k.n && i < first + room; i++)
-		mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
+		say(y++, 0, "%s = %s", k.key[i], k.value[i]);
 	attron(A_BOLD);
-	mvprintw(y, 0, "keys %d-%d of %d (all are saved): Up, Down scroll", first + 1,
+	say(y, 0, "keys %d-%d of %d (all are saved): Up, Down scroll", first + 1,
 	    first + room < k.n ? first + room : k.n, k.n);
 	attroff(A_BOLD);
 }

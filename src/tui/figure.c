@@ -101,6 +101,15 @@ draw_head(struct canvas *c, const struct proj *p, const struct figure *f, const 
 		return;
 	for (int k = 0; k < 3; k++)
 		ctr[k] = 0.5f * (wpos[f->head][k] + wpos[f->head_tip][k]);
+	if (c->mode == CANVAS_ASCII && p->ys * HEAD_RADIUS < 1.5f) {
+		/* a ring under three rows tall is a tangle of slashes in ASCII: one O reads
+		 * as a head */
+		int x, y;
+
+		proj_point(p, ctr, &x, &y);
+		canvas_dot(c, x, y, INK_BODY, 'O');
+		return;
+	}
 	/* a ring in the screen plane: right axis (cos a, 0, -sin a), up axis
 	 * (sin a sin b, cos b, cos a sin b) for yaw a and pitch b (see proj.c) */
 	for (int i = 0; i <= 8; i++) {

@@ -130,6 +130,19 @@ recentre(struct tui *T, int side)
 		T->offset[side][k] += 0.5f * (b->min[k] + b->max[k]) - T->glove[side].pos[k];
 }
 
+/* Frame 0, before any step: the rest pose and the view of the reset state, so a replay
+ * paused there shows one consistent state (waist point, modes, reasons). */
+static void
+rest_frame(struct tui *T, const struct ctl_model *m, const struct ctl_state *s)
+{
+	/* a skeleton too big for a pose draws nothing */
+	if (T->skel->n <= CTL_MAX_NODES) {
+		skel_rest_positions(T->skel, T->pose.wpos);
+		T->pose.n = T->skel->n;
+		ctl_view_now(m, s, &T->pose, &T->view_s);
+	}
+}
+
 static void
 restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 {
@@ -144,6 +157,7 @@ restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		T->src = ns;
 	}
 	ctl_state_reset(m, s);
+	rest_frame(T, m, s);
 	memset(T->have, 0, sizeof T->have);
 	memset(T->glove, 0, sizeof T->glove);
 	T->frame = 0;
@@ -522,11 +536,7 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	T->prev_runs = T->run_buf[1];
 	snprintf(T->note, sizeof T->note, "%s", o->note != NULL ? o->note : "");
 	figure_prepare(&T->fig, T->skel);
-	/* the rest pose until the first step (a skeleton too big for a pose draws nothing) */
-	if (T->skel->n <= CTL_MAX_NODES) {
-		skel_rest_positions(T->skel, T->pose.wpos);
-		T->pose.n = T->skel->n;
-	}
+	rest_frame(T, m, s);
 	got_stop = got_tstp = got_cont = got_winch = 0;
 	/* ours before newterm: curses then installs none of its own */
 	set_handler(SIGINT, on_stop);

@@ -16,14 +16,18 @@ figure_panel_draw(struct tui *T)
 	float focus[3];
 	int fingers;
 
-	/* Follow the pelvis over the ground so a walking character stays in view, but in
-	 * jumps: a camera that moved every frame would scroll the grid every frame, and
-	 * every grid cell would be sent to the terminal again. */
+	/* Follow the pelvis over the ground so a walking character stays in view: the camera
+	 * stays put while the pelvis is within CAMERA_SLACK of it (a step to the side shows
+	 * as a step) and beyond that trails it at that distance, smoothly, frame by frame. */
 	for (int k = 0; k < 2; k++) {
 		float p = T->view_s.root[k * 2];
 
-		if (fabsf(p - T->cam[k]) > CAMERA_SLACK || !isfinite(T->cam[k]))
+		if (!isfinite(T->cam[k]) || !isfinite(p))
 			T->cam[k] = isfinite(p) ? p : 0.0f;
+		else if (p - T->cam[k] > CAMERA_SLACK)
+			T->cam[k] = p - CAMERA_SLACK;
+		else if (p - T->cam[k] < -CAMERA_SLACK)
+			T->cam[k] = p + CAMERA_SLACK;
 	}
 	focus[0] = T->cam[0];
 	focus[1] = 0.0f;

@@ -23,6 +23,14 @@ to_cell(float v, float lo, float hi, int cells)
 	return c < 0 ? 0 : c >= cells ? cells - 1 : c;
 }
 
+/* Across, a gauge's cells inside its '|' frame: neither a threshold nor the marker ever
+ * covers the frame, even with the waist point outside range.waist. */
+static int
+inner_col(float v, const struct gauge *g)
+{
+	return 1 + to_cell(v, g->lo[0], g->hi[0], GAUGE_W - 2);
+}
+
 /* A motion's mark: the letter after '_' (step_right -> r), else its first letter. */
 char
 motion_panel_letter(const char *name)
@@ -49,7 +57,7 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 		const struct cfg_motion *m = &c->motion[i];
 
 		if (m->axis == g->ax) {
-			int k = to_cell(m->value, g->lo[0], g->hi[0], GAUGE_W);
+			int k = inner_col(m->value, g);
 
 			for (int r = 0; r < GAUGE_H; r++)
 				rows[r][k] = ':';
@@ -80,7 +88,7 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 		tui_char(T, y + row, x + col, sel ? ST_REVERSE : ST_DIM, motion_panel_letter(m->name));
 	}
 	tui_char(T, y + GAUGE_H - 1 - to_cell(v->waist[g->ay], g->lo[1], g->hi[1], GAUGE_H),
-	    x + to_cell(v->waist[g->ax], g->lo[0], g->hi[0], GAUGE_W), ST_MARK, 'o');
+	    x + inner_col(v->waist[g->ax], g), ST_MARK, 'o');
 	if (T->L.motion.y + T->L.motion.h > y + GAUGE_H)
 		tui_text(T, y + GAUGE_H, x, GAUGE_W, ST_DIM, "%s", label);
 }

@@ -159,6 +159,17 @@ check "wizard --record: headless on the recording gives the saved boxes" sh -c "
     done"
 tmux kill-session -t "$S" 2>/dev/null
 
+# A hand a tenth of a millimetre left of zero: no number on the wizard's screen shows as
+# "-0.000" (printf keeps the sign of a negative that rounds to zero).
+printf 'glovepup-trace 1\n0 L -0.00004 0.05 -0.00001 0 0 0 0 0 0 0 0\n0 R 0.00002 -0.00003 -0.65 0 0 0 0 0 0 0 0\n' \
+    >"$T/tiny.trace"
+tmux new-session -d -s "$S" -x 100 -y 30 "XDG_CONFIG_HOME='$T/xdg0' '$G' calibrate --source 'trace:$T/tiny.trace'; sleep 60"
+wait_for 'left  +0.000' >/dev/null
+check "wizard: a tiny negative shows as +0.000, never -0.000" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'left  +0.000 +0.050 +0.000' &&
+    ! tmux capture-pane -p -t '$S' | grep -q -- '-0\.0*[^0-9.]'"
+tmux kill-session -t "$S" 2>/dev/null
+
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------
 mkdir -p "$T/xdg/glovepup"
 printf '# keep me\n[calibrate]\nfingers_time = 2\nsweep_time = 3\n' >"$T/xdg/glovepup/glovepup.conf"

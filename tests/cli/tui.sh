@@ -60,6 +60,9 @@ for p in "back view" "L trace" "R trace" "raw" "cal" "ypr" "T I M R P" "MODE" \
     "active leg" "MOTION" "clip \[" "waist" "top|side" "q quit" "demo.trace  t "; do
 	check "the demo shows '$p'" grep -q -- "$p" "$T/screen.txt"
 done
+sleep 1.5
+check "the glove panels say 'tracked' once each, not twice" sh -c \
+    "[ \$(tmux capture-pane -p -t '$S' | sed -n 1,2p | grep -o tracked | wc -l) -eq 2 ]"
 check "UTF-8 locale: the figure is drawn in braille" sh -c \
     "LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\" '$T/screen.txt'"
 
@@ -249,6 +252,8 @@ sleep 1
 cap > "$T/ascii.txt"
 check "LANG=C: no braille (no UTF-8 bytes at all)" sh -c "! LC_ALL=C grep -q \"\$(printf '\342')\" '$T/ascii.txt'"
 check "LANG=C: the figure is drawn in ASCII lines" grep -q '[|/\\]' "$T/ascii.txt"
+check "LANG=C at 80x24: the head is an O, not a tangle of slashes" sh -c \
+    "cut -c1-36 '$T/ascii.txt' | grep -q '^ *O *\$'"
 check "--ascii forces ASCII in a UTF-8 locale" start C.UTF-8 demo --ascii
 sleep 1
 check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\""
@@ -257,6 +262,10 @@ check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C gre
 "$G" replay --headless "$DEMO" > "$T/headless.jsonl"
 check "replay --paused starts on frame 0" start C.UTF-8 replay --paused "$DEMO"
 check "replay --paused: paused" wait_for "frame 0 .*paused"
+cap > "$T/frame0.txt"
+check "frame 0: the rest state, one consistent whole (no active leg, the rest waist point, a reason)" sh -c \
+    "grep -q 'MODE position  active leg -' '$T/frame0.txt' && grep -q 'y +0.70' '$T/frame0.txt' &&
+    grep -q 'glove absent' '$T/frame0.txt'"
 keys Space
 sleep 1.5
 keys Space

@@ -54,9 +54,9 @@ test_clock(void **state)
 	assert_string_equal(src.kind, "trace");
 	assert_int_equal(src.poll(&src, 100.0, collect, &g), 2);   /* t = 0 at the first poll */
 	assert_int_equal(src.poll(&src, 100.4, collect, &g), 0);
-	assert_string_equal(src.status(&src, 1), "trace, tracked");
+	assert_string_equal(src.status(&src, 1), "trace");  /* tracked or not: the sample says */
 	assert_int_equal(src.poll(&src, 100.5, collect, &g), 1);
-	assert_string_equal(src.status(&src, 1), "trace, lost");
+	assert_string_equal(src.status(&src, 1), "trace");
 	assert_false(trace_source_done(&src));
 	assert_int_equal(src.poll(&src, 101.0, collect, &g), 1);   /* raw lines are not samples */
 	assert_true(trace_source_done(&src));

@@ -1,5 +1,7 @@
-/* test_mode.c - the mode panel's reasons fitted to the panel (src/tui/panel_mode.c): the
- * long form when it fits, else a short form that fits, never cut inside a word. */
+/* test_panels.c - what the panels draw: the mode panel's reasons fitted to it (the long
+ * form when it fits, else a short form, never cut inside a word), the waist gauges'
+ * marker inside their frame, and the camera following a walk smoothly. */
+#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -91,12 +93,107 @@ test_short_forms(void **state)
 	assert_string_equal(out, "walk, waist z 0.09 not > 0.30 cycle 12");
 }
 
+static struct tui T;
+static struct tui_opts O;
+static struct gp_config C;
+
+static void
+setup_tui(int cols, int rows)
+{
+	memset(&T, 0, sizeof T);
+	memset(&O, 0, sizeof O);
+	config_defaults(&C);
+	O.title = "t";
+	T.o = &O;
+	T.cfg = &C;
+	T.runs = T.run_buf[0];
+	T.view_s.motion = -1;
+	tui_layout_compute(&T.L, cols, rows);
+	canvas_init(&T.cv, CANVAS_BRAILLE, 0, 0);
+}
+
+/* The character at screen cell (y, x) as the runs draw it, later runs on top. */
+static char
+cell(int y, int x)
+{
+	char ch = ' ';
+
+	for (int i = 0; i < T.nruns; i++) {
+		const struct tui_run *r = &T.runs[i];
+		int w = r->w > 0 ? r->w : r->len;
+
+		if (r->y == y && x >= r->x && x < r->x + w)
+			ch = x - r->x < r->len ? r->s[x - r->x] : ' ';
+	}
+	return ch;
+}
+
+/* The waist point far outside range.waist on every side: the marker stays inside the
+ * gauges' '|' frames, which stay whole. */
+static void
+test_gauge_marker(void **state)
+{
+	static const float far[4][3] = { { 9, 0.7f, 0 }, { -9, 0.7f, 0 }, { 0, 0.7f, 9 },
+		{ 0, 0.7f, -9 } };
+
+	(void)state;
+	for (int i = 0; i < 4; i++) {
+		int y0, x0, marks = 0;
+
+		setup_tui(80, 24);
+		memcpy(T.view_s.waist, far[i], sizeof far[i]);
+		motion_panel_draw(&T);
+		y0 = T.L.motion.y + 2, x0 = T.L.motion.x + 1;
+		for (int g = 0; g < 2; g++) {
+			int gx = x0 + g * 16;
+
+			for (int r = 0; r < 5; r++) {
+				assert_int_equal(cell(y0 + r, gx), '|');
+				assert_int_equal(cell(y0 + r, gx + 14), '|');
+				for (int k = 1; k < 14; k++)
+					marks += cell(y0 + r, gx + k) == 'o';
+			}
+		}
+		assert_int_equal(marks, 2);
+	}
+}
+
+/* A walk along the side view: the camera holds still for the first 0.6 m, then trails
+ * the pelvis by 0.6 m, moving as much each frame as the pelvis did, never in a jump. */
+static void
+test_camera_follows(void **state)
+{
+	float last = 0.0f;
+
+	(void)state;
+	setup_tui(80, 24);
+	T.view = VIEW_SIDE;
+	for (int f = 0; f <= 300; f++) {
+		T.view_s.root[0] = 0.0f;
+		T.view_s.root[2] = 0.01f * (float)f;  /* 0.6 m/s at 60 frames a second */
+		T.nruns = 0;
+		figure_panel_draw(&T);
+		assert_true(T.cam[1] - last <= 0.0101f && T.cam[1] >= last);
+		assert_true(T.view_s.root[2] - T.cam[1] <= 0.6001f);
+		if (f <= 60)
+			assert_true(T.cam[1] == 0.0f);
+		last = T.cam[1];
+	}
+	assert_true(fabsf(last - 2.4f) < 1e-3f);
+	/* and back: it trails the other way */
+	T.view_s.root[2] = 2.9f;
+	figure_panel_draw(&T);
+	assert_true(fabsf(T.cam[1] - 2.4f) < 1e-3f);
+}
+
 int
 main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_fits),
 		cmocka_unit_test(test_short_forms),
+		cmocka_unit_test(test_gauge_marker),
+		cmocka_unit_test(test_camera_follows),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
