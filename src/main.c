@@ -4,8 +4,10 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cmd/cmd.h"
+#include "core/config.h"
 #include "core/err.h"
 
 const struct cmd gp_commands[] = {
@@ -50,10 +52,38 @@ cmd_error_in(const char *name, const struct gp_error *err)
 	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
 }
 
-int
-cmd_error(const struct gp_error *err)
+
+/* "HOST:PORT": a colon with one to five digits after it, and no such file. */
+static int
+looks_like_address(const char *s)
 {
-	return cmd_error_in(NULL, err);
+	const char *c = strrchr(s, ':');
+	size_t d = c != NULL ? strspn(c + 1, "0123456789") : 0;
+
+	return c != NULL && c > s && d > 0 && d <= 5 && c[1 + d] == '\0' &&
+	    strchr(s, '/') == NULL && access(s, F_OK) != 0;
+}
+
+int
+cmd_operand_hint(const char *name, int argc, char **argv, int first)
+{
+	static const char *const opts[] = { "--vmc", "--osc" };
+
+	for (int k = 0; k < 2; k++) {
+		int given = 0;
+
+		for (int i = 1; i < argc; i++)
+			given |= strcmp(argv[i], opts[k]) == 0;
+		for (int i = first; given && i < argc; i++) {
+			if (!looks_like_address(argv[i]))
+				continue;
+			cmd_warn(name, "'%s' looks like the address for %s: write %s=%s (its "
+			    "value is optional, so it needs the '=')", argv[i], opts[k], opts[k],
+			    argv[i]);
+			return 1;
+		}
+	}
+	return 0;
 }
 
 static void
@@ -63,7 +93,79 @@ usage(FILE *f)
 	    "Puppeteer a 3D character with two data gloves.\n\ncommands:\n");
 	for (const struct cmd *c = gp_commands; c->name != NULL; c++)
 		fprintf(f, "  %-10s %s\n", c->name, c->summary);
+	fprintf(f, "  %-10s %s\n  %-10s %s\n", "help", "this text, or `help COMMAND`: a "
+	    "command's --help", "version", "print the version");
 	fprintf(f, "\n`glovepup COMMAND --help` describes a command; see glovepup(1).\n");
+}
+
+static const struct cmd *
+find_command(const char *name)
+{
+	for (const struct cmd *c = gp_commands; c->name != NULL; c++)
+		if (strcmp(c->name, name) == 0)
+			return c;
+	return NULL;
+}
+
+/* An unknown command, with the nearest one when it is within two edits. */
+static int
+unknown_command(const char *name)
+{
+	static const char *const builtin[] = { "help", "version" };
+	const char *best = NULL;
+	int bd = 3;
+
+	for (const struct cmd *c = gp_commands; c->name != NULL; c++) {
+		int d = config_edit_distance(name, c->name);
+
+		if (d < bd)
+			bd = d, best = c->name;
+	}
+	for (int i = 0; i < 2; i++) {
+		int d = config_edit_distance(name, builtin[i]);
+
+		if (d < bd)
+			bd = d, best = builtin[i];
+	}
+	if (best != NULL && bd * 3 <= (int)strlen(name))
+		fprintf(stderr, "glovepup: unknown command '%s' (did you mean %s?)\n", name, best);
+	else
+		fprintf(stderr, "glovepup: unknown command '%s' (see glovepup --help)\n", name);
+	return EXIT_USAGE;
+}
+
+static int
+run(const struct cmd *cm, int argc, char **argv)
+{
+	/* glibc: optind = 0 fully resets getopt for the subcommand's own parse */
+	optind = 0;
+	return cm->run(argc, argv);
+}
+
+/* `glovepup help [COMMAND]`: the overview, or that command's --help. */
+static int
+help(int argc, char **argv)
+{
+	static char opt_help[] = "--help";
+	const struct cmd *cm;
+
+	if (argc < 2) {
+		usage(stdout);
+		return EXIT_OK;
+	}
+	if (argc > 2) {
+		cmd_warn("help", "one command at a time");
+		return EXIT_USAGE;
+	}
+	if (strcmp(argv[1], "help") == 0 || strcmp(argv[1], "version") == 0) {
+		usage(stdout);
+		return EXIT_OK;
+	}
+	if ((cm = find_command(argv[1])) == NULL)
+		return unknown_command(argv[1]);
+	char *sub[] = { argv[1], opt_help, NULL };
+
+	return run(cm, 2, sub);
 }
 
 int
@@ -99,15 +201,20 @@ main(int argc, char **argv)
 		optind = 0;
 		return cmd_live(1, live_argv);
 	}
-	for (const struct cmd *cm = gp_commands; cm->name != NULL; cm++) {
-		if (strcmp(cm->name, argv[optind]) == 0) {
-			int sub = optind;
+	const struct cmd *cm = find_command(argv[optind]);
+	int sub = optind;
 
-			/* glibc: optind = 0 fully resets getopt for the subcommand's own parse */
-			optind = 0;
-			return cm->run(argc - sub, argv + sub);
+	if (cm != NULL)
+		return run(cm, argc - sub, argv + sub);
+	if (strcmp(argv[sub], "help") == 0)
+		return help(argc - sub, argv + sub);
+	if (strcmp(argv[sub], "version") == 0) {
+		if (argc - sub > 1) {
+			cmd_warn("version", "takes no operands");
+			return EXIT_USAGE;
 		}
+		printf("glovepup %s\n", GLOVEPUP_VERSION);
+		return EXIT_OK;
 	}
-	fprintf(stderr, "glovepup: unknown command '%s' (see glovepup --help)\n", argv[optind]);
-	return EXIT_USAGE;
+	return unknown_command(argv[sub]);
 }

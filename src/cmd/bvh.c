@@ -109,7 +109,7 @@ load(const char *path, const struct bvh_opts *opts, struct bvh *b)
 
 	if (bvh_load(path, opts, b, &err) != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "%s\n", msg);
+		fprintf(stderr, "glovepup bvh: %s\n", msg);
 		return -1;
 	}
 	if (b->warning[0] != '\0')
@@ -244,7 +244,7 @@ bvh_convert(int argc, char **argv)
 	bvh_free(&b);
 	if (rc != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "%s\n", msg);
+		fprintf(stderr, "glovepup bvh: %s\n", msg);
 		return EXIT_FAIL;
 	}
 	return EXIT_OK;

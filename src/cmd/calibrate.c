@@ -1,5 +1,6 @@
 /* calibrate.c - `glovepup calibrate`: the wizard (src/tui/calib_wizard.c), the headless
  * computation on a recorded sweep (--headless --trace), and --show. */
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -54,14 +55,21 @@ usage(FILE *f)
 	    "  -h, --help             this text\n");
 }
 
-/* The configuration in use, and the path it came from ("" for the defaults). */
+/* The configuration in use, and the path it came from ("" for the defaults).  With
+ * create, a --config FILE that does not exist yet is the defaults: the wizard creates it
+ * when it saves, as --headless -o does. */
 static int
-load_config(const struct cal_args *a, struct gp_config *cfg, char *path, size_t n)
+load_config(const struct cal_args *a, struct gp_config *cfg, char *path, size_t n,
+    int create)
 {
 	struct gp_error e;
 
-	if (config_resolve(cfg, a->config, path, n, &e) != 0)
+	if (create && a->config != NULL && access(a->config, F_OK) != 0 && errno == ENOENT) {
+		config_defaults(cfg);
+		path[0] = '\0';
+	} else if (config_resolve(cfg, a->config, path, n, &e) != 0) {
 		return cmd_error_in("calibrate", &e);
+	}
 	for (int i = 0; i < 3; i++)
 		if (a->step_time[i] > 0)
 			cfg->calib_time[i] = (float)a->step_time[i];
@@ -129,7 +137,7 @@ run_headless(const struct cal_args *a)
 	char path[CFG_PATH_MAX];
 	int rc;
 
-	if ((rc = load_config(a, &cfg, path, sizeof(path))) != EXIT_OK)
+	if ((rc = load_config(a, &cfg, path, sizeof(path), 0)) != EXIT_OK)
 		return rc;
 	gp_error_clear(&e);
 	if (trace_load(a->trace, &tr, &e) != 0)
@@ -169,7 +177,7 @@ run_show(const struct cal_args *a)
 	char path[CFG_PATH_MAX], bak[CFG_PATH_MAX + 8], value[CALIB_VALUE_MAX];
 	int rc;
 
-	if ((rc = load_config(a, &cfg, path, sizeof(path))) != EXIT_OK)
+	if ((rc = load_config(a, &cfg, path, sizeof(path), 0)) != EXIT_OK)
 		return rc;
 	while (n < CALIB_KEYS_MAX && (keys[n] = calib_key_name(n)) != NULL)
 		n++;
@@ -206,7 +214,7 @@ run_wizard(const struct cal_args *a)
 	char path[CFG_PATH_MAX], save[CFG_PATH_MAX];
 	int rc;
 
-	if ((rc = load_config(a, &cfg, path, sizeof(path))) != EXIT_OK)
+	if ((rc = load_config(a, &cfg, path, sizeof(path), 1)) != EXIT_OK)
 		return rc;
 	if (config_save_path(a->config, save, sizeof(save)) != 0) {
 		cmd_warn("calibrate", "nowhere to save: set HOME or XDG_CONFIG_HOME, or use "

@@ -23,11 +23,15 @@ void cmd_warn(const char *name, const char *fmt, ...)
 #endif
     ;
 
-/* Print a core error as "FILE:LINE:COL: message" to stderr; returns the exit status it
- * calls for: EXIT_FAIL for out of memory and I/O failures, else EXIT_USAGE (bad input).
- * cmd_error_in puts "glovepup NAME: " in front, for commands whose other messages do. */
+/* After "takes no operands" or "one trace at a time": when --vmc or --osc was given
+ * without '=' and an operand from argv[first] on looks like HOST:PORT, say to write
+ * --vmc=HOST:PORT; returns 1 when it did (the caller exits EXIT_USAGE). */
+int cmd_operand_hint(const char *name, int argc, char **argv, int first);
+
+/* Print a core error as "glovepup NAME: FILE:LINE:COL: message" to stderr, the one style
+ * of every command's errors; returns the exit status it calls for: EXIT_FAIL for out of
+ * memory and I/O failures, else EXIT_USAGE (bad input). */
 struct gp_error;
-int cmd_error(const struct gp_error *err);
 int cmd_error_in(const char *name, const struct gp_error *err);
 
 /* subcommands: keep one line per command, sorted; main.c has the matching table. */

@@ -32,14 +32,14 @@ load(const char *config, const char *trace_path, struct gp_config *cfg)
 	int rc;
 
 	if (config_resolve(cfg, config, path, sizeof(path), &err) != 0)
-		return cmd_error(&err);
+		return cmd_error_in("config", &err);
 	if (trace_path == NULL)
 		return EXIT_OK;
 	if (trace_load(trace_path, &tr, &err) != 0)
-		return cmd_error(&err);
+		return cmd_error_in("config", &err);
 	rc = trace_apply_config(&tr, cfg, &err);
 	trace_free(&tr);
-	return rc != 0 ? cmd_error(&err) : EXIT_OK;
+	return rc != 0 ? cmd_error_in("config", &err) : EXIT_OK;
 }
 
 static int

@@ -24,6 +24,8 @@ cmd_demo(int argc, char **argv)
 	if (rc != 0 || done)
 		return rc;
 	if (optind < argc) {
+		if (cmd_operand_hint(argv[0], argc, argv, optind))
+			return EXIT_USAGE;
 		cmd_warn(argv[0], "takes no operands (see glovepup demo --help)");
 		return EXIT_USAGE;
 	}

@@ -44,7 +44,7 @@ bake(struct run *r, const char *out, struct gp_error *err)
 
 	rc = export_init(&b, ctl_model_skel(r->model), r->rp.dt, r->rp.nframes, err);
 	if (rc != 0)
-		return cmd_error(err);
+		return cmd_error_in("export", err);
 	while (f < r->rp.nframes && run_frame(r))
 		export_frame(&b, f++, &r->pose);
 	export_truncate(&b, f);
@@ -53,7 +53,7 @@ bake(struct run *r, const char *out, struct gp_error *err)
 	if (rc != 0) {
 		if (err->file[0] == '\0')
 			snprintf(err->file, sizeof(err->file), "%s", out);
-		return cmd_error(err);
+		return cmd_error_in("export", err);
 	}
 	return EXIT_OK;
 }
@@ -103,10 +103,10 @@ cmd_export(int argc, char **argv)
 	}
 	/* raw P5 lines are decoded again unless --raw ignore, as in replay --headless */
 	if (run_open(&r, argv[optind], config, 0, raw, &err) != 0)
-		return cmd_error(&err);
+		return cmd_error_in("export", &err);
 	if (fps > 0.0 && set_rate(&r, fps, &err) != 0) {
 		run_close(&r);
-		return cmd_error(&err);
+		return cmd_error_in("export", &err);
 	}
 	rc = bake(&r, out, &err);
 	run_close(&r);

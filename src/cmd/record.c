@@ -202,6 +202,7 @@ record_loop(struct rec *r, struct glove_source *src, double duration)
 {
 	const struct timespec pause = { 0, 2000000 }; /* 2 ms: well under a 60 Hz period */
 	double t0 = clock_now();
+	int p5 = strcmp(src->kind, "p5") == 0, gloves = -1;
 
 	while (!stop_signal && !r->failed) {
 		double now = clock_now() - t0;
@@ -210,6 +211,20 @@ record_loop(struct rec *r, struct glove_source *src, double duration)
 		if (rc < 0) {
 			cmd_warn("record", "the %s source failed (%d)", r->kind, rc);
 			break;
+		}
+		if (p5) {
+			/* never wait in silence: say whether a glove is there, and when one comes */
+			int n = p5_source_count(src);
+
+			if (n == 0 && gloves < 0)
+				cmd_warn("record", "no P5 glove found: waiting for one to be plugged in "
+				    "(Ctrl-C stops; `glovepup devices` says why none is seen; "
+				    "--source virtual records the virtual glove)");
+			else if (n == 0 && gloves > 0)
+				cmd_warn("record", "the P5 glove went away: waiting for it to come back");
+			else if (n > 0 && n != gloves)
+				cmd_warn("record", "recording %d P5 glove%s", n, n > 1 ? "s" : "");
+			gloves = n;
 		}
 		if (duration > 0 && now >= duration)
 			break;

@@ -80,6 +80,8 @@ interactive(int argc, char **argv)
 	if (rc != 0 || done)
 		return rc;
 	if (optind + 1 != argc) {
+		if (cmd_operand_hint(argv[0], argc, argv, optind))
+			return EXIT_USAGE;
 		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
 		fputs(tui_usage, stderr);
 		return EXIT_USAGE;
@@ -151,6 +153,8 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		}
 	}
 	if (optind + 1 != argc) {
+		if (cmd_operand_hint(argv[0], argc, argv, optind))
+			return EXIT_USAGE;
 		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
 		usage(stderr);
 		return EXIT_USAGE;
@@ -228,7 +232,7 @@ cmd_replay(int argc, char **argv)
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
 	if (run_open(&r, o.path, o.config, 0, o.raw, &err) != 0)
-		return cmd_error(&err);
+		return cmd_error_in("replay", &err);
 	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {
 		run_close(&r);
 		cmd_warn(argv[0], "%s", err.msg);

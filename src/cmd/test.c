@@ -38,7 +38,9 @@ report_file(const char *path, const struct run *r, int *pass, int *fail)
 			    tr->assert[i].text);
 	}
 	replay_summary(&r->rp, &p, &f);
-	if (f == 0)
+	if (tr->nassert == 0)
+		printf("%s: nothing checked: the trace has no @expect lines\n", path);
+	else if (f == 0)
 		printf("%s: ok, %d assertion%s\n", path, p, p == 1 ? "" : "s");
 	else
 		printf("%s: FAILED, %d of %d assertions\n", path, f, p + f);
@@ -58,7 +60,7 @@ test_one(const char *path, const char *config, int raw, int *pass, int *fail)
 	if (run_open(&r, path, config, 1, raw, &err) != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
 		fflush(stdout);
-		fprintf(stderr, "%s\n", msg);
+		fprintf(stderr, "glovepup test: %s\n", msg);
 		printf("%s: error\n", path);
 		return EXIT_USAGE;
 	}
@@ -105,7 +107,8 @@ cmd_test(int argc, char **argv)
 		if (rc > status)
 			status = rc;
 	}
-	printf("%d passed, %d failed\n", pass, fail);
+	printf("%d passed, %d failed%s\n", pass, fail, pass + fail == 0 ?
+	    " (nothing was checked: no @expect lines)" : "");
 	if (fflush(stdout) != 0)
 		return EXIT_FAIL;
 	return status;

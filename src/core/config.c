@@ -314,8 +314,8 @@ lower(char c)
 
 /* Edit distance with adjacent transpositions (optimal string alignment: "wiast" is one
  * edit from "waist"), case-insensitive.  Keys are short: three rows suffice. */
-static int
-distance(const char *a, const char *b)
+int
+config_edit_distance(const char *a, const char *b)
 {
 	int row[3][GP_ERR_KEY_MAX + 1];
 	int la = (int)strlen(a), lb = (int)strlen(b);
@@ -353,7 +353,7 @@ consider(const char *key, const char *cand, int *best, char *out, size_t n)
 
 	if (dl > 3 || dl < -3)
 		return;
-	d = distance(key, cand);
+	d = config_edit_distance(key, cand);
 
 	if (d < *best) {
 		*best = d;

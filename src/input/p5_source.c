@@ -364,3 +364,14 @@ p5_source_glove(struct glove_source *src, int i, const char **path, int *side)
 	*side = s->g[i].side;
 	return 1;
 }
+
+int
+p5_source_count(struct glove_source *src)
+{
+	const char *path;
+	int side, n = 0;
+
+	for (int i = 0; i < P5_MAX_GLOVES; i++)
+		n += p5_source_glove(src, i, &path, &side);
+	return n;
+}

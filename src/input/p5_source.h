@@ -28,4 +28,7 @@ int p5_source_last(struct glove_source *src, int side, struct p5_sample *out);
 /* Per glove slot i < P5_MAX_GLOVES: 1 and its path / side (-1 unknown) when open. */
 int p5_source_glove(struct glove_source *src, int i, const char **path, int *side);
 
+/* How many gloves are open now (after a poll: the polls find them). */
+int p5_source_count(struct glove_source *src);
+
 #endif

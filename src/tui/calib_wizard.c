@@ -104,6 +104,12 @@ on_sample(void *ctx, const struct glove_sample *s, const char *raw)
 	w->s[w->n++] = *s;
 }
 
+static void
+discard(void *ctx, const struct glove_sample *s, const char *raw)
+{
+	(void)ctx, (void)s, (void)raw;
+}
+
 static int
 open_source(struct wiz *w, struct gp_error *e)
 {
@@ -126,6 +132,12 @@ open_source(struct wiz *w, struct gp_error *e)
 			return -1;
 		w->p5_open = 1;
 		w->src = &w->p5src;
+		/* a wizard with no glove would wait on "no samples": say so first, as live does */
+		w->src->poll(w->src, 0.0, discard, NULL);
+		if (p5_source_count(w->src) == 0)
+			return gp_error_set(e, GP_EIO, NULL, 0, 0, "no P5 glove found (`glovepup "
+			    "devices` says why); plug one in and start again, or try the wizard "
+			    "with --source virtual");
 	} else {
 		return gp_error_set(e, GP_EINVAL, NULL, 0, 0, "unknown source '%s' (expected p5, "
 		    "virtual or trace:FILE)", spec);
@@ -578,8 +590,9 @@ calib_wizard_run(const struct calib_wizard_opts *o)
 
 		gp_error_format(&e, buf, sizeof(buf));
 		fprintf(stderr, "glovepup %s: %s\n", o->cmd, buf);
+		close_source(w);
 		free(w->s);
-		return 2;
+		return e.code == GP_EIO || e.code == GP_ENOMEM ? 1 : 2;  /* no glove: runtime */
 	}
 	install_signals(NULL);
 	if (screen_open(w) != 0) {

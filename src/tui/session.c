@@ -57,8 +57,7 @@ fail_err(const char *cmd, const struct gp_error *e)
 	char buf[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 64];
 
 	gp_error_format(e, buf, sizeof buf);
-	fprintf(stderr, "%s\n", buf);
-	(void)cmd;
+	fprintf(stderr, "glovepup %s: %s\n", cmd, buf);
 	return e->code == GP_ENOMEM ? 1 : 2;
 }
 
@@ -277,8 +276,6 @@ open_p5(struct session *S, struct session_args *a)
 	static char note[160];
 	struct p5_options opt;
 	struct gp_error e;
-	const char *path;
-	int side, found = 0;
 
 	gp_error_clear(&e);
 	p5_options_default(&opt, &S->cfg);
@@ -294,9 +291,7 @@ open_p5(struct session *S, struct session_args *a)
 	}
 	S->p5_open = 1;
 	S->p5src.poll(&S->p5src, 0.0, discard_sample, NULL);
-	for (int i = 0; i < P5_MAX_GLOVES; i++)
-		found += p5_source_glove(&S->p5src, i, &path, &side);
-	if (found > 0)
+	if (p5_source_count(&S->p5src) > 0)
 		return 0;
 	S->p5src.close(&S->p5src);
 	S->p5_open = 0;

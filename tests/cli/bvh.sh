@@ -114,7 +114,7 @@ check "a failed write exits 1" run 1 bvh convert -o "$T/no/such/dir.bvh" "$T/sma
 bad() {
 	f="$T/$1.bvh"
 	cat > "$f"
-	if run 2 bvh info "$f" && head -n 1 "$T/err" | grep -q "^$f:$2: ."; then
+	if run 2 bvh info "$f" && head -n 1 "$T/err" | grep -q "^glovepup bvh: $f:$2: ."; then
 		ok "malformed ($1) fails at $2"
 	else
 		nok "malformed ($1) fails at $2"
@@ -138,10 +138,10 @@ check "Frames/values mismatch is a warning" sh -c \
     '"$1" bvh info --json "$2" 2> "$3/w" | grep -q "\"frames\": 2" && grep -q "warning: .*Frames: 3" "$3/w"' \
     sh "$G" "$T/count.bvh" "$T"
 check "Frames/values mismatch with --strict fails at the count" sh -c \
-    '"$1" bvh info --strict "$2" 2> "$3/w"; [ $? -eq 2 ] && grep -q "^$2:8:9: Frames: 3 needs 3 values" "$3/w"' \
+    '"$1" bvh info --strict "$2" 2> "$3/w"; [ $? -eq 2 ] && grep -q "^glovepup bvh: $2:8:9: Frames: 3 needs 3 values" "$3/w"' \
     sh "$G" "$T/count.bvh" "$T"
 check "a missing file exits 2 naming it" sh -c \
-    '"$1" bvh info "$2/nope.bvh" 2> "$2/w"; [ $? -eq 2 ] && grep -q "^$2/nope.bvh: No such file" "$2/w"' \
+    '"$1" bvh info "$2/nope.bvh" 2> "$2/w"; [ $? -eq 2 ] && grep -q "^glovepup bvh: $2/nope.bvh: No such file" "$2/w"' \
     sh "$G" "$T"
 cp "$T/m.bvh" "$T/keep.bvh" 2>/dev/null
 check "convert of a bad file leaves OUT alone" sh -c \

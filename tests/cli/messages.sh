@@ -1,0 +1,132 @@
+#!/bin/sh
+# messages.sh - messages that say what to do: --vmc HOST:PORT written with a space, a
+# mistyped command, `help [COMMAND]` and `version`, a trace with no @expect, no P5 glove
+# for record and calibrate, calibrate --config NEWFILE, and one error style
+# "glovepup COMMAND: FILE:LINE:COL: message".
+G=${GLOVEPUP:?}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+T=${TESTS_TMP:?}/messages
+mkdir -p "$T"
+export GLOVEPUP_DATADIR="$top/data"
+DEMO=$top/data/demo.trace
+ok() { echo "ok - $1"; }
+nok() { echo "not ok - $1"; }
+check() { # description, then a command
+	d=$1; shift
+	if "$@" >/dev/null 2>&1; then ok "$d"; else nok "$d"; fi
+}
+# run WANT_STATUS ARGS...: stdout to $T/out, stderr to $T/err; true when the status is WANT
+run() {
+	want=$1; shift
+	"$G" "$@" >"$T/out" 2>"$T/err" </dev/null
+	[ $? -eq "$want" ]
+}
+
+# --- an optional value written with a space ------------------------------------------
+for c in "demo" "virtual" "live" "replay $DEMO" "replay --headless $DEMO"; do
+	for o in vmc osc; do
+		# shellcheck disable=SC2086
+		check "$c --$o 127.0.0.1:9000: exit 2 and 'write --$o=127.0.0.1:9000'" sh -c \
+		    "'$G' $c --$o 127.0.0.1:9000 2>'$T/err' >/dev/null </dev/null; [ \$? -eq 2 ] &&
+		    grep -q -- \"write --$o=127.0.0.1:9000\" '$T/err'"
+	done
+done
+check "an operand that is no address still gets the plain message" sh -c \
+    "'$G' demo --vmc extra 2>&1 | grep -q 'takes no operands'"
+
+# --- commands: did you mean, help, version ---------------------------------------------
+check "a mistyped command: exit 2 and 'did you mean replay?'" sh -c \
+    "'$G' replya 2>'$T/err'; [ \$? -eq 2 ] && grep -q 'did you mean replay?' '$T/err'"
+check "'exprot': did you mean export?" sh -c "'$G' exprot 2>&1 | grep -q 'did you mean export?'"
+check "nothing near: no suggestion, the way to the list" sh -c \
+    "'$G' xyzzy 2>&1 | grep -q \"unknown command 'xyzzy' (see glovepup --help)\""
+check "glovepup help: the command list, exit 0" sh -c \
+    "'$G' help | grep -q '^  replay ' && '$G' help | grep -q '^  version '"
+check "glovepup help replay is replay --help" sh -c \
+    "'$G' help replay > '$T/h1' && '$G' replay --help > '$T/h2' && cmp -s '$T/h1' '$T/h2'"
+check "glovepup help bvh is bvh --help" sh -c \
+    "'$G' help bvh > '$T/h1' && '$G' bvh --help > '$T/h2' && cmp -s '$T/h1' '$T/h2'"
+check "glovepup help nosuch: exit 2" run 2 help nosuch
+check "glovepup help replya: did you mean" sh -c "'$G' help replya 2>&1 | grep -q 'did you mean replay?'"
+check "glovepup version: the version, as --version" sh -c \
+    "[ \"\$('$G' version)\" = \"\$('$G' --version)\" ] && '$G' version | grep -q '^glovepup [0-9]'"
+check "glovepup version x: exit 2" run 2 version x
+
+# --- test: a trace with no @expect -----------------------------------------------------
+printf 'glovepup-trace 1\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n' >"$T/noexp.trace"
+run 0 test "$T/noexp.trace"
+check "test on a trace with no @expect says nothing was checked" sh -c \
+    "grep -q 'noexp.trace: nothing checked: the trace has no @expect lines' '$T/out' &&
+    grep -q '^0 passed, 0 failed (nothing was checked' '$T/out'"
+run 0 test "$DEMO"
+check "test on a trace with @expect lines says nothing of the kind" sh -c \
+    "! grep -q 'nothing' '$T/out'"
+
+# --- one error style -----------------------------------------------------------------
+printf 'glovepup-trace 1\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n0.1 L x 0 0\n' >"$T/bad.trace"
+printf '[waist]\nengage_sped = 1\n' >"$T/bad.conf"
+B=$T/bad.trace
+for c in "replay:replay --headless $B" "test:test $B" "export:export -o $T/o.bvh $B" \
+    "calibrate:calibrate --headless --trace $B" "config:config --config $T/bad.conf" \
+    "calibrate:calibrate --show --config $T/bad.conf"; do
+	name=${c%%:*} args=${c#*:}
+	# shellcheck disable=SC2086
+	"$G" $args >/dev/null 2>"$T/err" </dev/null
+	rc=$?
+	check "$args: exit 2, 'glovepup $name: FILE:LINE' first" sh -c \
+	    "[ $rc -eq 2 ] && head -n 1 '$T/err' | grep -q '^glovepup $name: $T/bad\.[a-z]*:[0-9][0-9]*[:]'"
+done
+printf 'HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 7\n' >"$T/bad.bvh"
+"$G" bvh info "$T/bad.bvh" >/dev/null 2>"$T/err"
+check "bvh info: 'glovepup bvh: FILE:LINE:COL: message'" sh -c \
+    "head -n 1 '$T/err' | grep -q '^glovepup bvh: $T/bad.bvh:5:[0-9]*: '"
+
+# --- no P5 glove: record and calibrate say so ---------------------------------------------
+if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
+	"$G" record -o "$T/r.trace" -d 0.3 >/dev/null 2>"$T/err" </dev/null
+	check "record without a glove: says no P5 was found and suggests --source virtual" sh -c \
+	    "grep -q 'no P5 glove found' '$T/err' && grep -q -- '--source virtual' '$T/err'"
+else
+	echo "ok - record without a glove # SKIP a P5 glove is plugged in"
+fi
+
+if ! command -v tmux >/dev/null 2>&1; then
+	echo "ok - calibrate through tmux # SKIP tmux is not installed"
+	exit 0
+fi
+. "$(dirname "$0")/tmux.inc"
+S=gp-msg-$$
+if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
+	tmux new-session -d -s "$S" -x 100 -y 30 "XDG_CONFIG_HOME='$T/xdg' '$G' calibrate \
+	    2>'$T/cal.err'; echo rc=\$? >>'$T/cal.err'; sleep 30"
+	i=0
+	while [ $i -lt 50 ] && ! grep -q '^rc=' "$T/cal.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+	check "calibrate without a glove: exit 1, no P5 found, try --source virtual" sh -c \
+	    "grep -q '^rc=1' '$T/cal.err' && grep -q 'no P5 glove found' '$T/cal.err' &&
+	    grep -q -- '--source virtual' '$T/cal.err'"
+	tmux kill-session -t "$S" 2>/dev/null
+else
+	echo "ok - calibrate without a glove # SKIP a P5 glove is plugged in"
+fi
+
+# calibrate --config NEWFILE: the wizard starts from the defaults and creates the file
+rm -f "$T/new.conf"
+tmux new-session -d -s "$S" -x 100 -y 30 "'$G' calibrate --source virtual --step fingers \
+    --config '$T/new.conf' --countdown 0.2 --fingers-time 1.5 2>'$T/new.err'; \
+    echo rc=\$? >>'$T/new.err'; sleep 30"
+WAIT_TENTHS=100
+wait_for 'Enter: start' >/dev/null
+tmux send-keys -t "$S" Tab Tab Enter
+wait_for 'Recording' >/dev/null
+for i in 1 2 3 4 5 6; do tmux send-keys -t "$S" f; sleep 0.3; done
+wait_for 'fingers recorded' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'fingers.left.max = ' >/dev/null
+tmux send-keys -t "$S" s
+i=0
+while [ $i -lt 50 ] && ! grep -q '^rc=' "$T/new.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+check "calibrate --config NEWFILE: the wizard saves, creating the file" sh -c \
+    "grep -q '^rc=0' '$T/new.err' && grep -q '^\[fingers.left\]' '$T/new.conf'"
+check "calibrate --show --config NEWFILE reads it back" sh -c \
+    "'$G' calibrate --show --config '$T/new.conf' | grep -q '^fingers.left.max .*new.conf, line'"
+tmux kill-session -t "$S" 2>/dev/null
