@@ -915,8 +915,8 @@ bvh_load(const char *path, const struct bvh_opts *opts, struct bvh *out,
 
 	memset(out, 0, sizeof(*out));
 	gp_error_clear(err);
-	if ((f = fopen(path, "rb")) == NULL)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
+	if ((f = gp_input_open(path, err)) == NULL)
+		return GP_EINPUT;
 	rc = read_all(f, path, &text, &len, err);
 	fclose(f);
 	if (rc != 0)

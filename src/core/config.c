@@ -1073,7 +1073,7 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 
 	x->line = 0;
 	if (fd < 0)
-		return fail(x, GP_EIO, "", "cannot open: %s", strerror(errno));
+		return fail(x, GP_EINPUT, "", "cannot open: %s", strerror(errno));
 	if (fstat(fd, &st) != 0) {
 		int e = errno;
 
@@ -1083,8 +1083,8 @@ read_whole(struct load_ctx *x, const char *path, char **text, size_t *len)
 	if (!S_ISREG(st.st_mode) || st.st_size > FILE_MAX) {
 		close(fd);
 		if (S_ISDIR(st.st_mode))
-			return fail(x, GP_EIO, "", "is a directory");
-		return fail(x, st.st_size > FILE_MAX ? GP_ELIMIT : GP_EIO, "",
+			return fail(x, GP_EINPUT, "", "is a directory");
+		return fail(x, st.st_size > FILE_MAX ? GP_ELIMIT : GP_EINPUT, "",
 		    st.st_size > FILE_MAX ? "larger than %d bytes" : "not a regular file (%d)",
 		    st.st_size > FILE_MAX ? FILE_MAX : (int)(st.st_mode & S_IFMT));
 	}

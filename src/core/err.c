@@ -1,9 +1,29 @@
 /* err.c - filling and formatting struct gp_error. */
 #include "core/err.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+
+FILE *
+gp_input_open(const char *path, struct gp_error *e)
+{
+	FILE *f = fopen(path, "rb");
+	struct stat st;
+
+	if (f == NULL) {
+		gp_error_set(e, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
+		return NULL;
+	}
+	if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+		fclose(f);
+		gp_error_set(e, GP_EINPUT, path, 0, 0, "%s", strerror(EISDIR));
+		return NULL;
+	}
+	return f;
+}
 
 void
 gp_error_clear(struct gp_error *e)

@@ -4,6 +4,7 @@
 #define GP_ERR_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 enum gp_code {
 	GP_OK = 0,
@@ -13,7 +14,8 @@ enum gp_code {
 	GP_ERANGE = -4,  /* a value outside its allowed range */
 	GP_ELIMIT = -5,  /* input exceeds a hard limit (depth, joints, line length) */
 	GP_EINVAL = -6,  /* a caller passed something invalid */
-	GP_ENOENT = -7   /* a named thing (joint, clip, key) does not exist */
+	GP_ENOENT = -7,  /* a named thing (joint, clip, key) does not exist */
+	GP_EINPUT = -8   /* an input file cannot be opened: missing, a directory, no access */
 };
 
 #define GP_ERR_FILE_MAX 256
@@ -36,6 +38,10 @@ int gp_error_set(struct gp_error *e, int code, const char *file, int line, int c
     __attribute__((format(printf, 6, 7)))
 #endif
     ;
+
+/* Open the input file path for reading ("rb"): NULL with GP_EINPUT in *e (strerror, or
+ * "is a directory", which fopen alone would open) when it cannot be read as a file. */
+FILE *gp_input_open(const char *path, struct gp_error *e);
 
 /* Reset *e to "no error". */
 void gp_error_clear(struct gp_error *e);

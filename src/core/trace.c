@@ -1027,9 +1027,8 @@ trace_load(const char *path, struct trace *out, struct gp_error *err)
 	int rc;
 
 	memset(out, 0, sizeof(*out));
-	f = fopen(path, "rb");
-	if (f == NULL)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
+	if ((f = gp_input_open(path, err)) == NULL)
+		return GP_EINPUT;
 	rc = read_all(f, path, &buf, &len, err);
 	fclose(f);
 	if (rc != 0)

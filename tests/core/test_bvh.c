@@ -828,7 +828,7 @@ test_save_atomic(void **state)
 	snprintf(path, sizeof(path), "%s/no/such/dir.bvh", dir);
 	assert_int_equal(bvh_save(path, &b, 1.0, &e), GP_EIO);
 	assert_string_equal(e.file, path);
-	assert_int_equal(bvh_load(path, NULL, &back, &e), GP_EIO);
+	assert_int_equal(bvh_load(path, NULL, &back, &e), GP_EINPUT);
 	bvh_free(&b);
 }
 

@@ -799,15 +799,15 @@ test_load_files(void **state)
 
 	write_file("d.conf", "motion.table = missing.conf\n");
 	snprintf(path, sizeof(path), "%s/d.conf", tmpdir);
-	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EINPUT);
 	assert_non_null(strstr(err.file, "missing.conf"));
 
 	snprintf(path, sizeof(path), "%s/none.conf", tmpdir);
-	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EINPUT);
 	assert_string_equal(err.file, path);
-	assert_int_equal(config_load(&cfg, tmpdir, &err), GP_EIO);
+	assert_int_equal(config_load(&cfg, tmpdir, &err), GP_EINPUT);
 	assert_non_null(strstr(err.msg, "directory"));
-	assert_int_equal(config_load(&cfg, "/dev/null", &err), GP_EIO);
+	assert_int_equal(config_load(&cfg, "/dev/null", &err), GP_EINPUT);
 	assert_non_null(strstr(err.msg, "not a regular file"));
 }
 
