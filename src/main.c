@@ -89,7 +89,7 @@ cmd_operand_hint(const char *name, int argc, char **argv, int first)
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup [--help] [--version] [COMMAND [ARGS...]]\n\n"
+	fprintf(f, "usage: glovepup [-h | --help] [-V | --version] [COMMAND [ARGS...]]\n\n"
 	    "Puppeteer a 3D character with two data gloves.\n\ncommands:\n");
 	for (const struct cmd *c = gp_commands; c->name != NULL; c++)
 		fprintf(f, "  %-10s %s\n", c->name, c->summary);

@@ -11,7 +11,7 @@ static const char usage[] =
     "  --ascii        ASCII lines instead of braille\n"
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"
-    "  --config FILE  configuration file (see glovepup.conf(5))\n"
+    "  -c, --config FILE  configuration file (see glovepup.conf(5))\n"
     "  --paused       start paused on the first frame\n"
     SESSION_STREAM_USAGE;
 

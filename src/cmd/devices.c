@@ -19,10 +19,10 @@ usage(FILE *f)
 	    "List the P5 gloves (USB 0d7f:0100) found through hidapi-libusb: USB port path,\n"
 	    "interface, firmware, glove type and side.  Interface 1 carries the glove data.\n"
 	    "The side is the one p5.left.path or p5.right.path of the configuration names.\n\n"
-	    "  --config FILE  read FILE instead of the usual glovepup.conf(5) search\n"
-	    "  --left PATH    take PATH as the left glove's (overrides p5.left.path)\n"
-	    "  --right PATH   take PATH as the right glove's (overrides p5.right.path)\n"
-	    "  --help         this text\n");
+	    "  -c, --config FILE  read FILE instead of the usual glovepup.conf(5) search\n"
+	    "  -l, --left PATH    take PATH as the left glove's (overrides p5.left.path)\n"
+	    "  -r, --right PATH   take PATH as the right glove's (overrides p5.right.path)\n"
+	    "  -h, --help         this text\n");
 }
 
 /* Where each side's path came from, for the SIDE column. */

@@ -8,12 +8,13 @@
 static const char usage[] =
     "usage: glovepup [live] [--ascii] [--fps N] [--log FILE] [--config FILE]\n\n"
     "Puppeteer with P5 gloves; when none is plugged in, play the demo instead.\n"
-    "Keys: c recentres both workspaces on the hands, z resets the character; glove\n"
-    "button A recentres that glove, C resets.\n"
+    "Keys: c recentres both workspaces on the hands, z resets the character, K redoes\n"
+    "the calibration sweep in place, ? lists every key; glove button A recentres that\n"
+    "glove, C resets.\n"
     "  --ascii        ASCII lines instead of braille\n"
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"
-    "  --config FILE  configuration file (see glovepup.conf(5))\n"
+    "  -c, --config FILE  configuration file (see glovepup.conf(5))\n"
     SESSION_STREAM_USAGE;
 
 int

@@ -17,8 +17,8 @@ usage(FILE *f)
 	    "6, 9 and 12, report ID first.  Each HEX argument is one report (bytes may be\n"
 	    "separated by ':', '-' or, quoted, spaces); arguments that are all single bytes\n"
 	    "form one report.  Without HEX, each line of standard input is one report.\n\n"
-	    "  --json   one JSON object per report\n"
-	    "  --help   this text\n");
+	    "  -j, --json   one JSON object per report\n"
+	    "  -h, --help   this text\n");
 }
 
 static const char *

@@ -25,41 +25,37 @@ struct replay_opts {
 	double stream_rate;    /* frames per second sent; -1: the replay rate; 0: unpaced */
 };
 
+/* One text for both forms: `replay --help` describes every option of either. */
+static const char replay_usage[] =
+    "usage: glovepup replay [--ascii] [--fps N] [--log FILE] [-c FILE] [--loop] [--paused]\n"
+    "                       [--vmc[=HOST:PORT]] [--vmc-no-bundle] [--osc[=HOST:PORT]] TRACE\n"
+    "       glovepup replay --headless [--joints all|none|NAME,...] [--output json|none]\n"
+    "                       [--raw decode|ignore] [-c FILE] [--vmc[=HOST:PORT]]\n"
+    "                       [--vmc-no-bundle] [--osc[=HOST:PORT]] [--stream-rate HZ] TRACE\n\n"
+    "Play a trace (glovepup-trace(5)) in real time in the terminal UI (keys: space pause,\n"
+    ". step, + - speed, r back to start, l loop, v view, ? every key, q quit), or with\n"
+    "--headless through the control core as JSON Lines, one object per frame.\n"
+    "  --ascii            ASCII lines instead of braille\n"
+    "  --fps N            frame-rate cap (default 30)\n"
+    "  --log FILE         write diagnostics to FILE (never to the screen)\n"
+    "  --loop             start over at the end\n"
+    "  --paused           start paused on frame 0\n"
+    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
+    "  --headless         no screen: print one JSON object per frame on standard output\n"
+    "  --joints SPEC      headless: joints in each frame: none (default), all, or names\n"
+    "  --output FORMAT    headless: json (default), or none to run the core alone\n"
+    "  --raw MODE         headless: raw P5 lines: decode (default) replaces the recorded\n"
+    "                     samples of their hand, ignore replays the recorded samples\n"
+    "  --stream-rate HZ   headless: pace the streams at HZ frames per second of wall\n"
+    "                     clock (default: replay.rate, real time; 0: as fast as possible)\n"
+    SESSION_STREAM_USAGE
+    "  -h, --help         this text\n";
+
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup replay --headless [--joints all|none|NAME,...] "
-	    "[--output json|none] [--raw decode|ignore] [--config FILE]\n"
-	    "                       [--vmc[=HOST:PORT]] [--vmc-no-bundle] [--osc[=HOST:PORT]]\n"
-	    "                       [--stream-rate HZ] TRACE\n\n"
-	    "Replay a trace (glovepup-trace(5)) through the control core.\n"
-	    "  --headless         print one JSON object per frame on standard output\n"
-	    "  --joints SPEC      joints listed in each frame: none (default), all, or names\n"
-	    "  --output FORMAT    json (default), or none to run the core alone (benchmarks)\n"
-	    "  --raw MODE         raw P5 lines: decode (default) replaces the recorded samples\n"
-	    "                     of their hand, ignore replays the recorded samples\n"
-	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
-	    "  --vmc[=HOST:PORT]  send each frame over VMC (default 127.0.0.1:39539)\n"
-	    "  --vmc-no-bundle    VMC messages one per datagram instead of one bundle\n"
-	    "  --osc[=HOST:PORT]  send the raw glove and state stream (default 127.0.0.1:47110)\n"
-	    "  --stream-rate HZ   pace the streams at HZ frames per second of wall clock\n"
-	    "                     (default: replay.rate, real time; 0: as fast as possible)\n"
-	    "  -h, --help         this text\n");
+	fputs(replay_usage, f);
 }
-
-static const char tui_usage[] =
-    "usage: glovepup replay [--ascii] [--fps N] [--log FILE] [--config FILE] [--loop]\n"
-    "                       [--paused] TRACE\n"
-    "       glovepup replay --headless [--joints all|none|NAME,...] [--output json|none]\n"
-    "                       [--config FILE] TRACE\n\n"
-    "Play a trace in real time in the terminal UI (keys: space pause, . step, + - speed,\n"
-    "r back to start, l loop, v view, q quit), or with --headless as JSON Lines.\n"
-    "  --ascii        ASCII lines instead of braille\n"
-    "  --fps N        frame-rate cap (default 30)\n"
-    "  --log FILE     write diagnostics to FILE (never to the screen)\n"
-    "  --loop         start over at the end\n"
-    "  --paused       start paused on frame 0\n"
-    SESSION_STREAM_USAGE;
 
 /* Without --headless the trace plays in the TUI (src/tui/session.c). */
 static int
@@ -75,7 +71,7 @@ static int
 interactive(int argc, char **argv)
 {
 	struct session_args a = { .cmd = "replay", .source = SESSION_TRACE };
-	int done, rc = session_parse(&a, argc, argv, 1, tui_usage, &done);
+	int done, rc = session_parse(&a, argc, argv, 1, replay_usage, &done);
 
 	if (rc != 0 || done)
 		return rc;
@@ -83,7 +79,7 @@ interactive(int argc, char **argv)
 		if (cmd_operand_hint(argv[0], argc, argv, optind))
 			return EXIT_USAGE;
 		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
-		fputs(tui_usage, stderr);
+		usage(stderr);
 		return EXIT_USAGE;
 	}
 	a.trace = argv[optind];

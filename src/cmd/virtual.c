@@ -9,11 +9,12 @@ static const char usage[] =
     "usage: glovepup virtual [--ascii] [--fps N] [--log FILE] [--config FILE]\n\n"
     "Drive the character with a virtual glove: Tab picks the left hand, the right hand or\n"
     "both; arrows move across and forward, PgUp/PgDn up and down; 1-5 bend thumb..pinky;\n"
-    "0 centres the hands; a mouse drag moves the selected hand; q quits.\n"
+    "0 centres the hands; z resets the character; K redoes the calibration sweep in\n"
+    "place; a mouse drag moves the selected hand; ? lists every key; q quits.\n"
     "  --ascii        ASCII lines instead of braille\n"
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"
-    "  --config FILE  configuration file (see glovepup.conf(5))\n"
+    "  -c, --config FILE  configuration file (see glovepup.conf(5))\n"
     SESSION_STREAM_USAGE;
 
 int

@@ -86,7 +86,7 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 	*done = 0;
 	a->fps = 30;
 	a->stream.vmc_bundle = 1;
-	while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
 		struct gp_error e;
 		char *end;
 

@@ -8,11 +8,15 @@
 
 struct glove_sample;
 
-/* The --help lines of the stream options every interactive command takes. */
+/* The --help lines of the stream and test options every interactive command takes. */
 #define SESSION_STREAM_USAGE \
     "  --vmc[=HOST:PORT]  stream the pose over VMC (default 127.0.0.1:39539)\n" \
     "  --vmc-no-bundle    VMC messages one per datagram instead of one bundle\n" \
-    "  --osc[=HOST:PORT]  stream gloves and modes over OSC (default 127.0.0.1:47110)\n"
+    "  --osc[=HOST:PORT]  stream gloves and modes over OSC (default 127.0.0.1:47110)\n" \
+    "for tests and benchmarks (with the screen):\n" \
+    "  --no-clock         step and draw every frame back to back, then quit\n" \
+    "  --frames N         with --no-clock: quit after N frames\n" \
+    "  --dump-state FILE  one line per frame: time, modes, active leg, motion\n"
 
 enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5 };
 
@@ -35,8 +39,7 @@ struct session_args {
 /* Parse the options every interactive command takes (argv[0] is the subcommand):
  * --ascii --fps N --log FILE --config FILE --help, the streams --vmc[=HOST:PORT],
  * --vmc-no-bundle and --osc[=HOST:PORT], plus --loop and --paused when
- * timeline is set, and the hidden test options --dump-state FILE, --no-clock and
- * --frames N.
+ * timeline is set, and the test options --dump-state FILE, --no-clock and --frames N.
  * usage is printed for --help (returns 0 with *done set) and errors (returns 2).
  * Leaves optind at the first operand. */
 int session_parse(struct session_args *a, int argc, char **argv, int timeline,
