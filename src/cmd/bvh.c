@@ -7,6 +7,7 @@
 #include "cmd/cmd.h"
 #include "core/bvh.h"
 #include "core/num.h"
+#include "out/json.h"
 
 struct bvh_args {
 	struct bvh_opts opts;
@@ -118,23 +119,6 @@ load(const char *path, const struct bvh_opts *opts, struct bvh *b)
 }
 
 static void
-json_string(FILE *f, const char *s)
-{
-	fputc('"', f);
-	for (; *s != '\0'; s++) {
-		unsigned char c = (unsigned char)*s;
-
-		if (c == '"' || c == '\\')
-			fprintf(f, "\\%c", c);
-		else if (c < 0x20)
-			fprintf(f, "\\u%04x", c);
-		else
-			fputc(c, f);
-	}
-	fputc('"', f);
-}
-
-static void
 count_nodes(const struct bvh *b, int *joints, int *ends, int *roots)
 {
 	*joints = skel_joint_count(&b->skel);
@@ -151,7 +135,7 @@ info_json(const char *path, const struct bvh *b)
 
 	count_nodes(b, &joints, &ends, &roots);
 	printf("{\"file\": ");
-	json_string(stdout, path);
+	json_fput_string(stdout, path);
 	printf(", \"joints\": %d, \"end_sites\": %d, \"roots\": %d, \"channels\": %d, "
 	    "\"frames\": %d, \"frame_time\": %.9g, \"fps\": %.9g, \"duration\": %.9g, "
 	    "\"rotation_orders\": [", joints, ends, roots, b->nchannels, b->nframes,
@@ -165,7 +149,7 @@ info_json(const char *path, const struct bvh *b)
 	printf("}, \"height\": %.6g, \"scale\": %.9g, \"up\": \"%c\", \"warning\": ",
 	    (double)bvh_rest_height(b), b->scale, b->up);
 	if (b->warning[0] != '\0')
-		json_string(stdout, b->warning);
+		json_fput_string(stdout, b->warning);
 	else
 		printf("null");
 	printf("}\n");

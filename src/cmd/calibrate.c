@@ -12,6 +12,7 @@
 #include "core/config.h"
 #include "core/num.h"
 #include "core/trace.h"
+#include "out/json.h"
 #include "tui/calib_wizard.h"
 
 static const char *const step_meta[3] = { "calib.rest", "calib.sweep", "calib.fingers" };
@@ -19,7 +20,7 @@ static const char *const step_opt[3] = { "--rest", "--sweep", "--fingers" };
 static const char *const time_opt[3] = { "--rest-time", "--sweep-time", "--fingers-time" };
 
 struct cal_args {
-	int headless, show, ascii, only_step;
+	int headless, show, json, ascii, only_step;
 	const char *trace, *out, *config, *source, *record;
 	const char *window[3];     /* --rest/--sweep/--fingers T0..T1 */
 	double step_time[3];       /* --rest-time ...; 0: from the configuration */
@@ -33,7 +34,7 @@ usage(FILE *f)
 	    "                          [--step rest|sweep|fingers|ranges] [--config FILE]\n"
 	    "       glovepup calibrate --headless --trace FILE [-o FILE] [--rest T0..T1]\n"
 	    "                          [--sweep T0..T1] [--fingers T0..T1]\n"
-	    "       glovepup calibrate --show [--config FILE]\n\n"
+	    "       glovepup calibrate --show [--json] [--config FILE]\n\n"
 	    "Measure each glove's workspace box, rest point and finger ranges, and adjust the\n"
 	    "range boxes; save them into the configuration file (see CALIBRATION in glovepup(1)).\n"
 	    "  -s, --source SRC       wizard: p5 (default), virtual, or trace:FILE\n"
@@ -50,6 +51,7 @@ usage(FILE *f)
 	    "      --sweep T0..T1     headless: the sweep window\n"
 	    "      --fingers T0..T1   headless: the fingers window\n"
 	    "      --show             print the active calibration and where each key came from\n"
+	    "      --json             with --show: as one JSON object, for scripts\n"
 	    "  -c, --config FILE      configuration file instead of the glovepup.conf search\n"
 	    "      --ascii            wizard: ASCII lines only\n"
 	    "  -h, --help             this text\n");
@@ -167,6 +169,52 @@ run_headless(const struct cal_args *a)
 	return rc;
 }
 
+static void
+json_path_or_null(const char *s)
+{
+	if (s != NULL && s[0] != '\0')
+		json_fput_string(stdout, s);
+	else
+		fputs("null", stdout);
+}
+
+/* --show --json: the same facts for scripts, one object; every value is the string the
+ * configuration file would hold. */
+static int
+show_json(const struct cal_args *a, const struct gp_config *cfg, const char *path,
+    const char *const *keys, const int *line, int n)
+{
+	char bak[CFG_PATH_MAX + 8], where[CFG_PATH_MAX], value[CALIB_VALUE_MAX];
+
+	snprintf(bak, sizeof(bak), "%s.bak", path);
+	if (config_save_path(a->config, where, sizeof(where)) != 0)
+		where[0] = '\0';
+	fputs("{\"file\":", stdout);
+	json_path_or_null(path);
+	fputs(",\"backup\":", stdout);
+	json_path_or_null(path[0] != '\0' && access(bak, F_OK) == 0 ? bak : NULL);
+	fputs(",\"saves_into\":", stdout);
+	json_path_or_null(where);
+	fputs(",\"keys\":[", stdout);
+	for (int i = 0; i < n; i++) {
+		int from_file = path[0] != '\0' && line[i] > 0;
+
+		calib_key_value(cfg, keys[i], value, sizeof(value));
+		fputs(i > 0 ? ",\n {\"key\":" : "\n {\"key\":", stdout);
+		json_fput_string(stdout, keys[i]);
+		fputs(",\"value\":", stdout);
+		json_fput_string(stdout, value);
+		fputs(",\"file\":", stdout);
+		json_path_or_null(from_file ? path : NULL);
+		if (from_file)
+			printf(",\"line\":%d}", line[i]);
+		else
+			fputs(",\"line\":null}", stdout);
+	}
+	fputs("]}\n", stdout);
+	return fflush(stdout) == 0 ? EXIT_OK : EXIT_FAIL;
+}
+
 static int
 run_show(const struct cal_args *a)
 {
@@ -184,6 +232,8 @@ run_show(const struct cal_args *a)
 	gp_error_clear(&e);
 	if (path[0] != '\0' && calib_key_lines(path, keys, n, line, &e) != 0)
 		return cmd_error_in("calibrate", &e);
+	if (a->json)
+		return show_json(a, &cfg, path, keys, line, n);
 	if (path[0] == '\0') {
 		char where[CFG_PATH_MAX];
 
@@ -259,6 +309,8 @@ check_args(const struct cal_args *a)
 	else if (!a->headless && (a->trace != NULL || a->out != NULL || a->window[0] != NULL ||
 	    a->window[1] != NULL || a->window[2] != NULL))
 		bad = "--trace, -o and the --rest/--sweep/--fingers windows need --headless";
+	else if (a->json && !a->show)
+		bad = "--json goes with --show";
 	else if ((a->headless || a->show) && (a->record != NULL || a->only_step >= 0))
 		bad = "--record and --step belong to the wizard";
 	if (bad != NULL)
@@ -280,6 +332,7 @@ cmd_calibrate(int argc, char **argv)
 		{ "fingers-time", required_argument, NULL, 6 },
 		{ "countdown", required_argument, NULL, 7 },
 		{ "ascii", no_argument, NULL, 'a' }, { "help", no_argument, NULL, 'h' },
+		{ "json", no_argument, NULL, 'j' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct cal_args a;
@@ -293,6 +346,7 @@ cmd_calibrate(int argc, char **argv)
 		switch (c) {
 		case 'H': a.headless = 1; break;
 		case 'S': a.show = 1; break;
+		case 'j': a.json = 1; break;
 		case 't': a.trace = optarg; break;
 		case 'o': a.out = optarg; break;
 		case 'c': a.config = optarg; break;

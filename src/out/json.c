@@ -155,3 +155,20 @@ json_select(const struct skel *sk, const char *spec, struct json_sel *sel,
 		s = c + 1;
 	}
 }
+
+void
+json_fput_string(FILE *f, const char *s)
+{
+	fputc('"', f);
+	for (; *s != '\0'; s++) {
+		unsigned char c = (unsigned char)*s;
+
+		if (c == '"' || c == '\\')
+			fprintf(f, "\\%c", c);
+		else if (c < 0x20)
+			fprintf(f, "\\u%04x", c);
+		else
+			fputc(c, f);
+	}
+	fputc('"', f);
+}

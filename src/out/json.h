@@ -7,6 +7,7 @@
 #define GP_JSON_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "core/ctl.h"
 #include "core/err.h"
@@ -29,5 +30,9 @@ int json_select(const struct skel *sk, const char *spec, struct json_sel *sel,
  * n is too small (never with JSON_FRAME_MAX).  Allocates nothing. */
 int json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
     const struct ctl_pose *pose, const struct skel *sk, const struct json_sel *sel);
+
+/* s as a JSON string, quoted, with " \\ and control bytes escaped, to f: for the --json
+ * forms of the commands. */
+void json_fput_string(FILE *f, const char *s);
 
 #endif

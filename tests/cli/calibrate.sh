@@ -89,6 +89,18 @@ check "--show names the file and line of a saved key" \
 check "--show marks keys not in the file as built-in defaults" \
     grep -q '^range.waist.max .*= -*0.45 1.25 0.45 .*# built-in default' "$T/show.out"
 check "--show names the backup" grep -q "previous calibration: $T/my.conf.bak" "$T/show.out"
+"$G" calibrate --show --json --config "$T/my.conf" >"$T/show.json" 2>&1
+check "--show --json: one object naming the file and its backup" sh -c \
+    "head -n 1 '$T/show.json' | grep -q '^{\"file\":\"$T/my.conf\",\"backup\":\"$T/my.conf.bak\",\"saves_into\":\"$T/my.conf\",\"keys\":\\[' &&
+    tail -n 1 '$T/show.json' | grep -q '}\\]}\$'"
+v=$(sed -n 's/^workspace.left.min *= \([-0-9. ]*[0-9]\) .*/\1/p' "$T/show.out")
+check "--show --json: each key as --show gives it, with its file and line" \
+    grep -q "{\"key\":\"workspace.left.min\",\"value\":\"$v\",\"file\":\"$T/my.conf\",\"line\":$n}" "$T/show.json"
+check "--show --json: a key not in the file has no file and line" \
+    grep -q '{"key":"range.waist.max","value":"0.45 1.25 0.45","file":null,"line":null}' "$T/show.json"
+check "--show --json: as many keys as --show" sh -c \
+    "[ \$(grep -c '\"key\":' '$T/show.json') -eq \$(grep -c '^[a-z_.]* *= ' '$T/show.out') ]"
+check "--json without --show is bad usage (exit 2)" sh -c "'$G' calibrate --json 2>/dev/null; [ \$? -eq 2 ]"
 XDG_CONFIG_HOME=$T/xdg "$G" calibrate --show >"$T/show0.out" 2>&1
 check "--show without a file: built-in defaults and where calibrate saves" sh -c \
     "grep -q 'built-in defaults' '$T/show0.out' && grep -q '$T/xdg/glovepup/glovepup.conf' '$T/show0.out'"
