@@ -20,6 +20,8 @@ DATADIR    ?= $(PREFIX)/share
 MANDIR     ?= $(DATADIR)/man
 PKGDATADIR  = $(DATADIR)/glovepup
 UDEVDIR    ?= $(PREFIX)/lib/udev/rules.d
+BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
+ZSHCOMPDIR ?= $(DATADIR)/zsh/site-functions
 
 CC         ?= cc
 CLANG      ?= clang
@@ -249,6 +251,9 @@ install: $(B)/glovepup
 	if [ -f udev/70-glovepup-p5.rules ]; then \
 	  $(INSTALL) -d $(DESTDIR)$(UDEVDIR); \
 	  $(INSTALL) -m 644 udev/70-glovepup-p5.rules $(DESTDIR)$(UDEVDIR)/; fi
+	$(INSTALL) -d $(DESTDIR)$(BASHCOMPDIR) $(DESTDIR)$(ZSHCOMPDIR)
+	$(INSTALL) -m 644 completions/glovepup.bash $(DESTDIR)$(BASHCOMPDIR)/glovepup
+	$(INSTALL) -m 644 completions/_glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup
 
 endif
 
@@ -257,6 +262,7 @@ uninstall:
 	for m in $(wildcard man/*.[1-9]); do s=$${m##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; done
 	rm -rf $(DESTDIR)$(PKGDATADIR)
 	rm -f $(DESTDIR)$(UDEVDIR)/70-glovepup-p5.rules
+	rm -f $(DESTDIR)$(BASHCOMPDIR)/glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup
 
 clean:
 	rm -rf build glovepup glovepup.tmp

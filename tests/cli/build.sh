@@ -15,6 +15,10 @@ unset MAKEFLAGS MFLAGS MAKELEVEL
 desc="make install DESTDIR puts the program and man page under DESTDIR/PREFIX"
 t sh -c "make -s -C '$top' install DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	[ -x '$dest/opt/gp/bin/glovepup' ] && [ -f '$dest/opt/gp/share/man/man1/glovepup.1' ]"
+desc="make install puts the bash and zsh completions where those shells look"
+t sh -c "[ -f '$dest/opt/gp/share/bash-completion/completions/glovepup' ] &&
+	[ -f '$dest/opt/gp/share/zsh/site-functions/_glovepup' ]"
 desc="make uninstall removes what install put there"
 t sh -c "make -s -C '$top' uninstall DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
-	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ]"
+	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ] &&
+	[ ! -e '$dest/opt/gp/share/bash-completion/completions/glovepup' ]"
