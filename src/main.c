@@ -27,12 +27,18 @@ const struct cmd gp_commands[] = {
 	{ NULL, NULL, NULL }
 };
 
+const char *
+cmd_name(const char *name)
+{
+	return strncmp(name, "glovepup ", 9) == 0 ? name + 9 : name;
+}
+
 void
 cmd_warn(const char *name, const char *fmt, ...)
 {
 	va_list ap;
 
-	fprintf(stderr, "glovepup %s: ", name);
+	fprintf(stderr, "glovepup %s: ", cmd_name(name));
 	va_start(ap, fmt);
 	vfprintf(stderr, fmt, ap);
 	va_end(ap);
@@ -46,7 +52,7 @@ cmd_error_in(const char *name, const struct gp_error *err)
 
 	gp_error_format(err, msg, sizeof(msg));
 	if (name != NULL)
-		fprintf(stderr, "glovepup %s: %s\n", name, msg);
+		fprintf(stderr, "glovepup %s: %s\n", cmd_name(name), msg);
 	else
 		fprintf(stderr, "%s\n", msg);
 	return err->code == GP_ENOMEM || err->code == GP_EIO ? EXIT_FAIL : EXIT_USAGE;
@@ -137,6 +143,12 @@ unknown_command(const char *name)
 static int
 run(const struct cmd *cm, int argc, char **argv)
 {
+	static char name[64];
+
+	/* getopt's own messages ("unrecognized option") start with argv[0]: make that
+	 * "glovepup NAME", the prefix of every other message (cmd_name() drops it again) */
+	snprintf(name, sizeof name, "glovepup %s", cm->name);
+	argv[0] = name;
 	/* glibc: optind = 0 fully resets getopt for the subcommand's own parse */
 	optind = 0;
 	return cm->run(argc, argv);

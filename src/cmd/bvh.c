@@ -72,7 +72,7 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		{ "out-scale", required_argument, NULL, 'O' },
 		{ NULL, 0, NULL, 0 }
 	};
-	int c, conv = strcmp(argv[0], "convert") == 0;
+	int c, conv = strstr(argv[0], "convert") != NULL;
 
 	memset(a, 0, sizeof(*a));
 	a->out_scale = 1.0;
@@ -237,10 +237,13 @@ bvh_convert(int argc, char **argv)
 int
 cmd_bvh(int argc, char **argv)
 {
+	static char info[] = "glovepup bvh info", convert[] = "glovepup bvh convert";
+
+	/* argv[0] of a subcommand names it whole, for getopt's messages */
 	if (argc >= 2 && strcmp(argv[1], "info") == 0)
-		return bvh_info(argc - 1, argv + 1);
+		return argv[1] = info, bvh_info(argc - 1, argv + 1);
 	if (argc >= 2 && strcmp(argv[1], "convert") == 0)
-		return bvh_convert(argc - 1, argv + 1);
+		return argv[1] = convert, bvh_convert(argc - 1, argv + 1);
 	if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
 		usage(stdout);
 		return EXIT_OK;

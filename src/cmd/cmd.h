@@ -13,6 +13,10 @@ struct cmd {
 /* The table, sorted by name, terminated by a NULL name (defined in main.c). */
 extern const struct cmd gp_commands[];
 
+/* A subcommand's argv[0] is "glovepup NAME" (so getopt's own messages carry the same
+ * prefix as ours); cmd_name() gives NAME back, for messages and comparisons. */
+const char *cmd_name(const char *argv0);
+
 /* Exit statuses shared by every subcommand. */
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 

@@ -35,6 +35,13 @@ struct session {
 	char datadir[CFG_PATH_MAX];
 };
 
+/* argv[0] is "glovepup NAME" (src/main.c): the name alone */
+static const char *
+bare(const char *cmd)
+{
+	return strncmp(cmd, "glovepup ", 9) == 0 ? cmd + 9 : cmd;
+}
+
 static int fail(const char *cmd, int status, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
@@ -43,7 +50,7 @@ fail(const char *cmd, int status, const char *fmt, ...)
 {
 	va_list ap;
 
-	fprintf(stderr, "glovepup %s: ", cmd);
+	fprintf(stderr, "glovepup %s: ", bare(cmd));
 	va_start(ap, fmt);
 	vfprintf(stderr, fmt, ap);
 	va_end(ap);
@@ -57,7 +64,7 @@ fail_err(const char *cmd, const struct gp_error *e)
 	char buf[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 64];
 
 	gp_error_format(e, buf, sizeof buf);
-	fprintf(stderr, "glovepup %s: %s\n", cmd, buf);
+	fprintf(stderr, "glovepup %s: %s\n", bare(cmd), buf);
 	return e->code == GP_ENOMEM ? 1 : 2;
 }
 

@@ -76,6 +76,14 @@ for c in "replay:replay --headless $B" "test:test $B" "export:export -o $T/o.bvh
 	check "$args: exit 2, 'glovepup $name: FILE:LINE' first" sh -c \
 	    "[ $rc -eq 2 ] && head -n 1 '$T/err' | grep -q '^glovepup $name: $T/bad\.[a-z]*:[0-9][0-9]*[:]'"
 done
+for c in "config:config" "replay --headless:replay" "demo:demo" "bvh info:bvh info" \
+    "calibrate:calibrate" "p5:p5"; do
+	args=${c%%:*} name=${c#*:}
+	# shellcheck disable=SC2086
+	"$G" $args --no-such-option >/dev/null 2>"$T/err" </dev/null
+	check "$args --no-such-option: exit 2, 'glovepup $name: unrecognized option'" sh -c \
+	    "[ $? -eq 2 ] && head -n 1 '$T/err' | grep -q \"^glovepup $name: unrecognized option '--no-such-option'\""
+done
 printf 'HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 7\n' >"$T/bad.bvh"
 "$G" bvh info "$T/bad.bvh" >/dev/null 2>"$T/err"
 check "bvh info: 'glovepup bvh: FILE:LINE:COL: message'" sh -c \
