@@ -11,14 +11,16 @@
 #include "core/config.h"
 #include "input/p5_decode.h"
 #include "input/p5_transport.h"
+#include "out/json.h"
 
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup devices [--config FILE] [--left PATH] [--right PATH]\n\n"
+	fprintf(f, "usage: glovepup devices [--json] [--config FILE] [--left PATH] [--right PATH]\n\n"
 	    "List the P5 gloves (USB 0d7f:0100) found through hidapi-libusb: USB port path,\n"
 	    "interface, firmware, glove type and side.  Interface 1 carries the glove data.\n"
 	    "The side is the one p5.left.path or p5.right.path of the configuration names.\n\n"
+	    "  -j, --json         the same as one JSON object, for scripts\n"
 	    "  -c, --config FILE  read FILE instead of the usual glovepup.conf(5) search\n"
 	    "  -l, --left PATH    take PATH as the left glove's (overrides p5.left.path)\n"
 	    "  -r, --right PATH   take PATH as the right glove's (overrides p5.right.path)\n"
@@ -111,35 +113,135 @@ side_of(const char *path, const struct sides *sd, char *buf, size_t n)
 	return "unassigned (press A or B on it in live mode)";
 }
 
-/* Open one data interface and read firmware and glove type; returns 0 or -1. */
-static int
-probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd)
+/* What one data interface says: firmware "M.m" and glove type, -1 when unknown. */
+struct probed {
+	int opened;
+	const char *error;    /* why it cannot be opened */
+	int fw_major, fw_minor, glove_type;
+};
+
+static void
+probe_info(struct p5_transport *t, const struct p5_devinfo *d, struct probed *p)
 {
-	char side[64];
 	uint8_t b[256];
 	struct p5_feature9 f9;
 	struct p5_feature12 f12;
-	char fw[16] = "?", type[24] = "?";
 	void *dev = t->open(t->ctx, d->path);
 	int n;
 
-	if (dev == NULL) {
-		printf("%-16s %-10s cannot open: %s\n", d->path, "1 (data)", t->error(t->ctx, NULL));
-		return -1;
-	}
+	p->fw_major = p->fw_minor = p->glove_type = -1;
+	p->opened = dev != NULL;
+	p->error = dev == NULL ? t->error(t->ctx, NULL) : NULL;
+	if (dev == NULL)
+		return;
 	b[0] = P5_ID_F9;
 	n = t->get_feature(t->ctx, dev, b, sizeof(b));
 	if (n >= P5_F9_LEN && p5_decode_feature9(b, P5_F9_LEN, &f9, NULL) == GP_OK)
-		snprintf(fw, sizeof(fw), "%d.%d", f9.major, f9.minor);
+		p->fw_major = f9.major, p->fw_minor = f9.minor;
 	b[0] = P5_ID_F12;
 	n = t->get_feature(t->ctx, dev, b, sizeof(b));
 	if (n >= P5_F12_LEN && p5_decode_feature12(b, P5_F12_LEN, &f12, NULL) == GP_OK)
-		snprintf(type, sizeof(type), "%d%s", f12.glove_type, f12.glove_type == 0
-		    ? " (right)" : f12.glove_type == 1 ? " (left)" : "");
+		p->glove_type = f12.glove_type;
 	t->close(t->ctx, dev);
+}
+
+/* Open one data interface and print its row; returns 0 or -1. */
+static int
+probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd)
+{
+	char side[64], fw[16] = "?", type[24] = "?";
+	struct probed p;
+
+	probe_info(t, d, &p);
+	if (!p.opened) {
+		printf("%-16s %-10s cannot open: %s\n", d->path, "1 (data)", p.error);
+		return -1;
+	}
+	if (p.fw_major >= 0)
+		snprintf(fw, sizeof(fw), "%d.%d", p.fw_major, p.fw_minor);
+	if (p.glove_type >= 0)
+		snprintf(type, sizeof(type), "%d%s", p.glove_type, p.glove_type == 0
+		    ? " (right)" : p.glove_type == 1 ? " (left)" : "");
 	printf("%-16s %-10s %-9s %-11s %s\n", d->path, "1 (data)", fw, type,
 	    side_of(d->path, sd, side, sizeof(side)));
 	return 0;
+}
+
+/* --json: the same facts as one object for scripts.  Returns the exit status the text
+ * form would: 1 when a glove is plugged in but cannot be used. */
+static void
+json_str_or_null(const char *s)
+{
+	if (s != NULL)
+		json_fput_string(stdout, s);
+	else
+		fputs("null", stdout);
+}
+
+static int
+devices_json(struct p5_transport *t, const struct p5_devinfo *list, int n,
+    const struct sides *sd, const struct sysfs_p5 *sys, int nsys, const char *config)
+{
+	static const char *const side_name[2] = { "left", "right" };
+	int failed = 0, data = 0;
+
+	fputs("{\"configuration\":", stdout);
+	json_str_or_null(config[0] != '\0' ? config : NULL);
+	fputs(",\"interfaces\":[", stdout);
+	for (int i = 0; i < n; i++) {
+		const struct p5_devinfo *d = &list[i];
+		struct probed p = { 0, NULL, -1, -1, -1 };
+		int s = -1;
+
+		if (d->interface == P5_DATA_INTERFACE) {
+			data++;
+			probe_info(t, d, &p);
+			failed |= !p.opened;
+		}
+		for (int k = 0; k < 2; k++)
+			if (sd->path[k][0] != '\0' && strcmp(d->path, sd->path[k]) == 0)
+				s = k;
+		fputs(i > 0 ? ",\n {\"path\":" : "\n {\"path\":", stdout);
+		json_fput_string(stdout, d->path);
+		printf(",\"interface\":%d,\"data\":%s", d->interface,
+		    d->interface == P5_DATA_INTERFACE ? "true" : "false");
+		if (d->interface != P5_DATA_INTERFACE) {
+			fputs("}", stdout);
+			continue;
+		}
+		fputs(",\"firmware\":", stdout);
+		if (p.fw_major >= 0)
+			printf("\"%d.%d\"", p.fw_major, p.fw_minor);
+		else
+			fputs("null", stdout);
+		if (p.glove_type >= 0)
+			printf(",\"glove_type\":%d", p.glove_type);
+		else
+			fputs(",\"glove_type\":null", stdout);
+		fputs(",\"side\":", stdout);
+		json_str_or_null(s >= 0 ? side_name[s] : NULL);
+		fputs(",\"side_from\":", stdout);
+		json_str_or_null(s >= 0 ? sd->from[s] : NULL);
+		fputs(",\"error\":", stdout);
+		json_str_or_null(p.opened ? NULL : p.error);
+		fputs("}", stdout);
+	}
+	fputs("],\"usb\":[", stdout);
+	for (int i = 0; i < nsys; i++) {
+		fputs(i > 0 ? "," : "", stdout);
+		fputs("{\"node\":", stdout);
+		json_fput_string(stdout, sys[i].node);
+		printf(",\"accessible\":%s}", sys[i].rw ? "true" : "false");
+	}
+	fputs("],\"problem\":", stdout);
+	json_str_or_null(n <= 0 ? (nsys == 0 ? "no P5 glove is plugged in" :
+	    "a P5 is plugged in but hidapi-libusb cannot see or open it (see glovepup devices)") :
+	    data == 0 ? "no interface 1: not the glove data interface layout glovepup expects" :
+	    failed ? "a glove data interface cannot be opened" : NULL);
+	fputs("}\n", stdout);
+	if (n <= 0)
+		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
+	return failed || data == 0 ? EXIT_FAIL : EXIT_OK;
 }
 
 static void
@@ -194,21 +296,21 @@ list_devices(struct p5_transport *t, const struct p5_devinfo *list, int n,
 /* The configuration's p5.*.path, each overridden by --left / --right when given. */
 static int
 load_sides(const char *name, const char *config_path, struct gp_config *cfg,
-    const char *opt[2], struct sides *sd)
+    const char *opt[2], struct sides *sd, char *path, int quiet)
 {
 	static const char *const key[2] = { "p5.left.path", "p5.right.path" };
 	static const char *const flag[2] = { "--left", "--right" };
-	char path[CFG_PATH_MAX];
 	struct gp_error err;
 
 	memset(sd, 0, sizeof(*sd));
-	if (config_resolve(cfg, config_path, path, sizeof(path), &err) != GP_OK)
+	if (config_resolve(cfg, config_path, path, CFG_PATH_MAX, &err) != GP_OK)
 		return cmd_error_in(name, &err);
 	for (int i = 0; i < 2; i++) {
 		sd->path[i] = opt[i] != NULL ? opt[i] : cfg->p5_path[i];
 		sd->from[i] = opt[i] != NULL ? flag[i] : key[i];
 	}
-	printf("configuration: %s\n", path[0] != '\0' ? path : "built-in defaults");
+	if (!quiet)
+		printf("configuration: %s\n", path[0] != '\0' ? path : "built-in defaults");
 	return EXIT_OK;
 }
 
@@ -220,6 +322,7 @@ cmd_devices(int argc, char **argv)
 		{ "help", no_argument, NULL, 'h' },
 		{ "left", required_argument, NULL, 'l' },
 		{ "right", required_argument, NULL, 'r' },
+		{ "json", no_argument, NULL, 'j' },
 		{ NULL, 0, NULL, 0 }
 	};
 	struct p5_devinfo list[P5_ENUM_MAX];
@@ -228,10 +331,14 @@ cmd_devices(int argc, char **argv)
 	struct p5_transport t;
 	struct sides sd;
 	const char *side[2] = { NULL, NULL }, *config_path = NULL;
-	int c, n, nsys, rc;
+	char path[CFG_PATH_MAX];
+	int c, n, nsys, rc, json = 0;
 
-	while ((c = getopt_long(argc, argv, "c:hl:r:", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "c:hjl:r:", opts, NULL)) != -1) {
 		switch (c) {
+		case 'j':
+			json = 1;
+			break;
 		case 'c':
 			config_path = optarg;
 			break;
@@ -253,7 +360,7 @@ cmd_devices(int argc, char **argv)
 		cmd_warn(argv[0], "unexpected argument '%s'", argv[optind]);
 		return EXIT_USAGE;
 	}
-	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd)) != EXIT_OK)
+	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd, path, json)) != EXIT_OK)
 		return rc;
 	nsys = sysfs_scan(sys, P5_ENUM_MAX);
 	if (p5_hid_transport(&t) != 0) {
@@ -261,6 +368,11 @@ cmd_devices(int argc, char **argv)
 		return EXIT_FAIL;
 	}
 	n = t.enumerate(t.ctx, list, P5_ENUM_MAX);
+	if (json) {
+		rc = devices_json(&t, list, n, &sd, sys, nsys, path);
+		t.fini(t.ctx);
+		return fflush(stdout) == 0 ? rc : EXIT_FAIL;
+	}
 	if (n <= 0) {
 		explain_missing(sys, nsys);
 		explain_access(sys, nsys);

@@ -75,6 +75,19 @@ printf '[p5.left]\npath = 1-9:1.1\n' > "$T/dev-ok.conf"
 "$G" devices --config "$T/dev-ok.conf" --right 1-8:1.1 > "$T/p5.out" 2>&1
 check "devices names the configuration it read" \
     grep -q "^configuration: $T/dev-ok.conf\$" "$T/p5.out"
+"$G" devices --json --config "$T/dev-ok.conf" > "$T/dev.json" 2>&1
+rc=$?
+if grep -q "^PATH" "$T/p5.out"; then
+	echo "ok - devices --json without a glove # SKIP a P5 is attached"
+else
+	check "devices --json without a glove: one object, no interfaces, the problem, exit 0" sh -c \
+	    '[ $1 -eq 0 ] && [ $(wc -l < "$2") -eq 1 ] &&
+	    grep -q "^{\"configuration\":\"$3\",\"interfaces\":\[\],\"usb\":\[\],\"problem\":\"no P5 glove is plugged in\"}\$" "$2"' \
+	    - $rc "$T/dev.json" "$T/dev-ok.conf"
+fi
+"$G" devices --json > "$T/dev.json" 2>&1
+check "devices --json with the built-in defaults: configuration null" \
+    grep -q '^{"configuration":null,' "$T/dev.json"
 "$G" devices --config "$T/no-such.conf" > /dev/null 2> "$T/p5.err"
 check "devices with a missing --config file is status 2" sh -c \
     '[ $1 -eq 2 ] && grep -q "no-such.conf" "$2"' - $? "$T/p5.err"
