@@ -19,6 +19,8 @@ BINDIR     ?= $(PREFIX)/bin
 DATADIR    ?= $(PREFIX)/share
 MANDIR     ?= $(DATADIR)/man
 PKGDATADIR  = $(DATADIR)/glovepup
+BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
+ZSHCOMPDIR ?= $(DATADIR)/zsh/site-functions
 
 CC         ?= cc
 CLANG      ?= clang
@@ -283,6 +285,9 @@ install: $(B)/glovepup
 	  (cd data && find . -type f) | while read f; do $(INSTALL) -m 644 data/$$f $(DESTDIR)$(PKGDATADIR)/$$f; done; \
 	fi
 	@$(MAKE) --no-print-directory GP_DEPS_TRIED=1 install-udev
+	$(INSTALL) -d $(DESTDIR)$(BASHCOMPDIR) $(DESTDIR)$(ZSHCOMPDIR)
+	$(INSTALL) -m 644 completions/glovepup.bash $(DESTDIR)$(BASHCOMPDIR)/glovepup
+	$(INSTALL) -m 644 completions/_glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup
 
 endif
 
@@ -321,6 +326,7 @@ uninstall:
 	for m in $(wildcard man/*.[1-9]); do s=$${m##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; done
 	rm -rf $(DESTDIR)$(PKGDATADIR)
 	rm -f $(DESTDIR)$(UDEVDIR)/$(UDEV_RULE)
+	rm -f $(DESTDIR)$(BASHCOMPDIR)/glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup
 
 # --- Debian package ------------------------------------------------------------------
 # `make deb`: debian/ built by dpkg-buildpackage from a copy of the tree, then lintian;

@@ -10,6 +10,7 @@
 #include "core/num.h"
 #include "core/paths.h"
 #include "core/retarget.h"
+#include "out/json.h"
 
 struct bvh_args {
 	struct bvh_opts opts;
@@ -85,7 +86,7 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		{ "map", required_argument, NULL, 'm' },
 		{ NULL, 0, NULL, 0 }
 	};
-	int c, conv = strcmp(argv[0], "convert") == 0, ret = strcmp(argv[0], "retarget") == 0;
+	int c, conv = strstr(argv[0], "convert") != NULL, ret = strstr(argv[0], "retarget") != NULL;
 
 	memset(a, 0, sizeof(*a));
 	a->out_scale = 1.0;
@@ -125,29 +126,12 @@ load(const char *path, const struct bvh_opts *opts, struct bvh *b)
 
 	if (bvh_load(path, opts, b, &err) != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "%s\n", msg);
+		fprintf(stderr, "glovepup bvh: %s\n", msg);
 		return -1;
 	}
 	if (b->warning[0] != '\0')
 		cmd_warn("bvh", "warning: %s: %s", path, b->warning);
 	return 0;
-}
-
-static void
-json_string(FILE *f, const char *s)
-{
-	fputc('"', f);
-	for (; *s != '\0'; s++) {
-		unsigned char c = (unsigned char)*s;
-
-		if (c == '"' || c == '\\')
-			fprintf(f, "\\%c", c);
-		else if (c < 0x20)
-			fprintf(f, "\\u%04x", c);
-		else
-			fputc(c, f);
-	}
-	fputc('"', f);
 }
 
 static void
@@ -167,7 +151,7 @@ info_json(const char *path, const struct bvh *b, const struct bvh_units *u)
 
 	count_nodes(b, &joints, &ends, &roots);
 	printf("{\"file\": ");
-	json_string(stdout, path);
+	json_fput_string(stdout, path);
 	printf(", \"joints\": %d, \"end_sites\": %d, \"roots\": %d, \"channels\": %d, "
 	    "\"frames\": %d, \"frame_time\": %.9g, \"fps\": %.9g, \"duration\": %.9g, "
 	    "\"rotation_orders\": [", joints, ends, roots, b->nchannels, b->nframes,
@@ -180,12 +164,12 @@ info_json(const char *path, const struct bvh *b, const struct bvh_units *u)
 		    b->rotation_order_joints[r]);
 	printf("}, \"height\": %.6g, \"scale\": %.9g, \"up\": \"%c\", \"up_axis\": \"%s\", "
 	    "\"up_how\": ", u->height, b->scale, b->up, u->up);
-	json_string(stdout, u->up_how);
+	json_fput_string(stdout, u->up_how);
 	printf(", \"scale_how\": ");
-	json_string(stdout, u->scale_how);
+	json_fput_string(stdout, u->scale_how);
 	printf(", \"warning\": ");
 	if (b->warning[0] != '\0')
-		json_string(stdout, b->warning);
+		json_fput_string(stdout, b->warning);
 	else
 		printf("null");
 	printf("}\n");
@@ -267,7 +251,7 @@ bvh_convert(int argc, char **argv)
 	bvh_free(&b);
 	if (rc != 0) {
 		gp_error_format(&err, msg, sizeof(msg));
-		fprintf(stderr, "%s\n", msg);
+		fprintf(stderr, "glovepup bvh: %s\n", msg);
 		return EXIT_FAIL;
 	}
 	return EXIT_OK;
@@ -315,25 +299,29 @@ bvh_retarget(int argc, char **argv)
 	bvh_free(&b);
 	bvh_free(&chr);
 	if (rc != 0)
-		return cmd_error(&err);
+		return cmd_error_in("bvh retarget", &err);
 	if (rep.warning[0] != '\0')
 		cmd_warn("bvh", "warning: %s", rep.warning);
 	rc = bvh_save(a.out, &out, 1.0, &err);
 	bvh_free(&out);
 	if (rc != 0)
-		return cmd_error(&err);
+		return cmd_error_in("bvh retarget", &err);
 	return EXIT_OK;
 }
 
 int
 cmd_bvh(int argc, char **argv)
 {
+	static char info[] = "glovepup bvh info", convert[] = "glovepup bvh convert";
+	static char retarget[] = "glovepup bvh retarget";
+
+	/* argv[0] of a subcommand names it whole, for getopt's messages */
 	if (argc >= 2 && strcmp(argv[1], "info") == 0)
-		return bvh_info(argc - 1, argv + 1);
+		return argv[1] = info, bvh_info(argc - 1, argv + 1);
 	if (argc >= 2 && strcmp(argv[1], "convert") == 0)
-		return bvh_convert(argc - 1, argv + 1);
+		return argv[1] = convert, bvh_convert(argc - 1, argv + 1);
 	if (argc >= 2 && strcmp(argv[1], "retarget") == 0)
-		return bvh_retarget(argc - 1, argv + 1);
+		return argv[1] = retarget, bvh_retarget(argc - 1, argv + 1);
 	if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
 		usage(stdout);
 		return EXIT_OK;

@@ -2,6 +2,7 @@
  * live hands against their boxes, results, warnings, and the ranges preview (a stick
  * figure through the mapped targets, the waist box and the motion thresholds). */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -22,8 +23,33 @@ static const char *const instructions[CALIB_NSTEPS][4] = {
 	  ", and . shift it (2 cm a press).  The figure shows the mapped targets of",
 	  "the hands now; motion thresholds are drawn against the waist box.", "" },
 	{ "Review: the keys below are saved into the configuration file (the old file",
-	  "is kept as FILE.bak).  s or Enter saves; b goes back; q quits unsaved.", "", "" },
+	  "is kept as FILE.bak).  s or Enter saves; b goes back; q quits unsaved; ? help.",
+	  "", "" },
 };
+
+/* mvprintw, but a number that rounds to zero never shows as "-0.000": printf keeps the
+ * sign of a tiny negative, and every signed number here is printed with %+. */
+static void
+say(int y, int x, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void
+say(int y, int x, const char *fmt, ...)
+{
+	char buf[512];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	for (char *p = buf; (p = strstr(p, "-0.")) != NULL; p++) {
+		size_t z = strspn(p + 3, "0");
+
+		if (z > 0 && (p[3 + z] < '0' || p[3 + z] > '9') && (p == buf || p[-1] == ' '))
+			*p = '+';
+	}
+	mvaddstr(y, x, buf);
+}
 
 static void
 draw_steps(const struct wiz *w)
@@ -37,7 +63,7 @@ draw_steps(const struct wiz *w)
 
 		if (cur)
 			attron(A_REVERSE | A_BOLD);
-		mvprintw(0, x, " %d %s ", i + 1, calib_step_name(i));
+		say(0, x, " %d %s ", i + 1, calib_step_name(i));
 		if (cur)
 			attroff(A_REVERSE | A_BOLD);
 		x += (int)strlen(calib_step_name(i)) + 4;
@@ -55,16 +81,16 @@ draw_phase(const struct wiz *w, double now, int y)
 
 	switch (w->phase) {
 	case PH_INSTRUCT:
-		mvprintw(y, 0, "Enter: start (%.0f s to get ready, then %.1f s recording)   "
-		    "b: back   q: quit", w->o->countdown, len);
+		say(y, 0, "Enter: start (%.0f s to get ready, %.1f s recording)  b: back  "
+		    "q: quit  ?: help", w->o->countdown, len);
 		if (w->only >= 0)
 			mvaddstr(y + 1, 0, "Redoing one step: n chooses another step");
 		break;
 	case PH_COUNTDOWN:
 		attron(A_BOLD);
-		mvprintw(y, 0, "Get ready: %.0f", ceil(w->o->countdown - el));
+		say(y, 0, "Get ready: %.0f", ceil(w->o->countdown - el));
 		attroff(A_BOLD);
-		mvaddstr(y, 16, "b: cancel");
+		mvaddstr(y, 16, "b: cancel   ?: help");
 		break;
 	case PH_RECORD:
 		fill = len > 0 ? (int)(40 * el / len) : 40;
@@ -73,15 +99,15 @@ draw_phase(const struct wiz *w, double now, int y)
 		memset(bar + fill, '-', (size_t)(40 - fill));
 		bar[40] = '\0';
 		attron(A_BOLD);
-		mvprintw(y, 0, "Recording [%s] %.1f / %.1f s", bar, el, len);
+		say(y, 0, "Recording [%s] %.1f / %.1f s", bar, el, len);
 		attroff(A_BOLD);
 		break;
 	default:
 		if (w->step < CALIB_RANGES)
-			mvprintw(y, 0, "%s   r: redo   b: back   q: quit", w->refused ?
+			say(y, 0, "%s   r: redo   b: back   q: quit   ?: help", w->refused ?
 			    "Refused: redo this step (r)" : "Enter: next step");
 		else if (w->step == CALIB_RANGES)
-			mvprintw(y, 0, "Enter: review   b: back   q: quit%s", w->only >= 0 ?
+			say(y, 0, "Enter: review   b: back   q: quit   ?: help%s", w->only >= 0 ?
 			    "   n: another step" : "");
 		break;
 	}
@@ -97,11 +123,11 @@ draw_hands(const struct wiz *w, int y)
 		int clip;
 
 		if (!w->have[side]) {
-			mvprintw(y + side, 0, "%-5s no samples", side ? "right" : "left");
+			say(y + side, 0, "%-5s no samples", side ? "right" : "left");
 			continue;
 		}
 		clip = map_normalize(&w->cfg.workspace[side], g->pos, n);
-		mvprintw(y + side, 0, "%-5s %+.3f %+.3f %+.3f m  box %+.2f %+.2f %+.2f%s  bend "
+		say(y + side, 0, "%-5s %+.3f %+.3f %+.3f m  box %+.2f %+.2f %+.2f%s  bend "
 		    "%.2f %.2f %.2f %.2f %.2f", side ? "right" : "left", g->pos[0], g->pos[1],
 		    g->pos[2], n[0], n[1], n[2], clip ? " CLIP" : "     ", g->bend[0], g->bend[1],
 		    g->bend[2], g->bend[3], g->bend[4]);
@@ -117,12 +143,12 @@ draw_result(const struct wiz *w, int y, int maxy)
 		const struct cfg_box *b = &r->workspace[side];
 
 		if (r->have_workspace[side])
-			mvprintw(y++, 0, "%-5s box %+.3f %+.3f %+.3f .. %+.3f %+.3f %+.3f  rest %+.3f "
+			say(y++, 0, "%-5s box %+.3f %+.3f %+.3f .. %+.3f %+.3f %+.3f  rest %+.3f "
 			    "%+.3f %+.3f", side ? "right" : "left", b->min[0], b->min[1], b->min[2],
 			    b->max[0], b->max[1], b->max[2], r->rest[side][0], r->rest[side][1],
 			    r->rest[side][2]);
 		if (r->have_fingers[side] && y < maxy)
-			mvprintw(y++, 0, "%-5s fingers %.2f-%.2f %.2f-%.2f %.2f-%.2f %.2f-%.2f "
+			say(y++, 0, "%-5s fingers %.2f-%.2f %.2f-%.2f %.2f-%.2f %.2f-%.2f "
 			    "%.2f-%.2f", side ? "right" : "left", r->finger_min[side][0],
 			    r->finger_max[side][0], r->finger_min[side][1], r->finger_max[side][1],
 			    r->finger_min[side][2], r->finger_max[side][2], r->finger_min[side][3],
@@ -135,11 +161,11 @@ draw_warnings(const struct wiz *w, int y, int maxy, int cols)
 {
 	if (w->msg[0] != '\0' && y < maxy) {
 		attron(A_BOLD);
-		mvprintw(y++, 0, "%.*s", cols - 1, w->msg);
+		say(y++, 0, "%.*s", cols - 1, w->msg);
 		attroff(A_BOLD);
 	}
 	for (int i = 0; i < w->res.nwarnings && y < maxy; i++)
-		mvprintw(y++, 0, "! %.*s", cols - 3, w->res.warning[i]);
+		say(y++, 0, "! %.*s", cols - 3, w->res.warning[i]);
 }
 
 static void
@@ -147,15 +173,15 @@ draw_ranges_text(struct wiz *w, int y)
 {
 	const struct cfg_box *b = calib_part_box(&w->cfg, w->part);
 
-	mvprintw(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
-	mvprintw(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
-	mvprintw(y++, 0, "  max %+.2f %+.2f %+.2f", b->max[0], b->max[1], b->max[2]);
+	say(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
+	say(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
+	say(y++, 0, "  max %+.2f %+.2f %+.2f", b->max[0], b->max[1], b->max[2]);
 	for (int i = 0; i < w->cfg.nmotions && i < 8; i++) {
 		const struct cfg_motion *m = &w->cfg.motion[i];
 		int a = m->axis, in = m->value > w->cfg.range_waist.min[a] &&
 		    m->value < w->cfg.range_waist.max[a];
 
-		mvprintw(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
+		say(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
 		    m->op == CFG_OP_GT ? ">" : "<", m->value, w->cfg.range_waist.min[a],
 		    w->cfg.range_waist.max[a], in ? "ok" : "OUTSIDE");
 	}
@@ -258,6 +284,77 @@ draw_preview(struct wiz *w, int y0, int x0, int cols, int rows)
 	paint_canvas(w, y0, x0);
 }
 
+/* The help (? or F1): every key of the wizard, the virtual glove's when it is in use. */
+static void
+draw_help(const struct wiz *w, int y, int rows)
+{
+	static const char *const keys[] = {
+		"Enter, space  start the step; when it is recorded, go on to the next",
+		"b, Backspace  cancel the countdown or recording; else the step before",
+		"r             record the step again",
+		"q             quit without saving",
+		"n             (--step, or K in the program) choose another step to redo",
+		"p P           ranges: next, previous part (hands, feet, waist)",
+		"x y z         ranges: the axis the next keys change",
+		"+ -           ranges: widen, narrow the range (2 cm a press)",
+		", .           ranges: shift the range down, up",
+		"s, Enter      review: save the keys into the configuration file",
+		"Ctrl-L        redraw the screen;  ? F1  this help (any key closes it)",
+		NULL,
+	};
+	static const char *const glove[] = {
+		"virtual glove: arrows move across and forward, PgUp PgDn up and down;",
+		"  Tab picks the left hand, the right hand or both; 1-5 bend a finger;",
+		"  f bends or straightens all five (a fist); 0 centres the hands",
+		NULL,
+	};
+
+	attron(A_BOLD);
+	mvaddstr(y++, 0, "The wizard's keys:");
+	attroff(A_BOLD);
+	for (int i = 0; keys[i] != NULL && y < rows; i++)
+		mvaddstr(y++, 0, keys[i]);
+	y++;
+	for (int i = 0; w->vg != NULL && glove[i] != NULL && y < rows; i++)
+		mvaddstr(y++, 0, glove[i]);
+}
+
+/* Review: every key that will be saved (the hands' live lines give way to them), the
+ * warnings in the rows left; when the keys do not fit, Up and Down scroll them. */
+static void
+draw_review(struct wiz *w, int y, int rows, int cols)
+{
+	struct calib_keys k;
+	int room = rows - 1 - y, first;
+
+	calib_keys_build(&w->res, &w->cfg, w->ranges_edited, &k);
+	if (k.n == 0) {
+		mvaddstr(y++, 0, "(nothing measured yet)");
+		draw_warnings(w, y, rows, cols);
+		return;
+	}
+	if (k.n <= room) {
+		w->review_top = 0;
+		for (int i = 0; i < k.n; i++)
+			say(y++, 0, "%s = %s", k.key[i], k.value[i]);
+		draw_warnings(w, y, rows, cols);
+		return;
+	}
+	/* one row says what is above and below */
+	room = room > 2 ? room - 1 : 1;
+	if (w->review_top > k.n - room)
+		w->review_top = k.n - room;
+	if (w->review_top < 0)
+		w->review_top = 0;
+	first = w->review_top;
+	for (int i = first; i < k.n && i < first + room; i++)
+		say(y++, 0, "%s = %s", k.key[i], k.value[i]);
+	attron(A_BOLD);
+	say(y, 0, "keys %d-%d of %d (all are saved): Up, Down scroll", first + 1,
+	    first + room < k.n ? first + room : k.n, k.n);
+	attroff(A_BOLD);
+}
+
 void
 calib_view_draw(struct wiz *w, double now)
 {
@@ -266,10 +363,18 @@ calib_view_draw(struct wiz *w, double now)
 	getmaxyx(stdscr, rows, cols);
 	erase();
 	draw_steps(w);
+	if (w->help) {
+		draw_help(w, y, rows);
+		return;
+	}
 	for (int i = 0; i < 4 && instructions[w->step][i][0] != '\0'; i++)
 		mvaddstr(y++, 0, instructions[w->step][i]);
 	draw_phase(w, now, ++y);
 	y += 2;
+	if (w->step == CALIB_REVIEW) {
+		draw_review(w, y, rows, cols);
+		return;
+	}
 	draw_hands(w, y);
 	y += 3;
 	if (w->step == CALIB_RANGES) {
@@ -277,19 +382,8 @@ calib_view_draw(struct wiz *w, double now)
 		draw_preview(w, y, 44, cols - 45, rows - y - 1);
 		return;
 	}
-	if (w->step == CALIB_REVIEW) {
-		struct calib_keys k;
-
-		calib_keys_build(&w->res, &w->cfg, w->ranges_edited, &k);
-		for (int i = 0; i < k.n && y < rows - 4; i++)
-			mvprintw(y++, 0, "%s = %s", k.key[i], k.value[i]);
-		if (k.n == 0)
-			mvaddstr(y++, 0, "(nothing measured yet)");
-	} else {
-		draw_result(w, y, rows - 1);
-		y += 4;
-	}
-	draw_warnings(w, y, rows, cols);
+	draw_result(w, y, rows - 1);
+	draw_warnings(w, y + 4, rows, cols);
 	if (w->vg != NULL)
 		mvaddstr(rows - 1, 0, "virtual glove: arrows, PgUp/PgDn move; Tab hand; 1-5 "
 		    "finger; f fist; 0 centre");

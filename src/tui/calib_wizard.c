@@ -104,6 +104,12 @@ on_sample(void *ctx, const struct glove_sample *s, const char *raw)
 	w->s[w->n++] = *s;
 }
 
+static void
+discard(void *ctx, const struct glove_sample *s, const char *raw)
+{
+	(void)ctx, (void)s, (void)raw;
+}
+
 static int
 open_source(struct wiz *w, struct gp_error *e)
 {
@@ -126,6 +132,12 @@ open_source(struct wiz *w, struct gp_error *e)
 			return -1;
 		w->p5_open = 1;
 		w->src = &w->p5src;
+		/* a wizard with no glove would wait on "no samples": say so first, as live does */
+		w->src->poll(w->src, 0.0, discard, NULL);
+		if (p5_source_count(w->src) == 0)
+			return gp_error_set(e, GP_EIO, NULL, 0, 0, "no P5 glove found (`glovepup "
+			    "devices` says why); plug one in and start again, or try the wizard "
+			    "with --source virtual");
 	} else {
 		return gp_error_set(e, GP_EINVAL, NULL, 0, 0, "unknown source '%s' (expected p5, "
 		    "virtual or trace:FILE)", spec);
@@ -355,7 +367,18 @@ static int
 on_key(struct wiz *w, int ch, double now)
 {
 	int enter = ch == '\n' || ch == '\r' || ch == KEY_ENTER || ch == ' ';
+	int help_key = ch == '?' || ch == KEY_F(1);
 
+	/* the help: any key closes it; ?, F1 and Esc only that, any other does its work too */
+	if (w->help || help_key) {
+		w->help = !w->help && help_key;
+		if (help_key || ch == 27)
+			return 0;
+	}
+	if (w->step == CALIB_REVIEW && (ch == KEY_UP || ch == KEY_DOWN)) {
+		w->review_top += ch == KEY_UP ? -1 : 1;  /* the view clamps it */
+		return 0;
+	}
 	if (virtual_key(w, ch))
 		return 0;
 	if (ch == 'q' || ch == 'Q')
@@ -443,11 +466,15 @@ session_loop(struct wiz *w)
 			snprintf(w->msg, sizeof(w->msg), "the %s source failed (%d)", w->src->kind, rc);
 		}
 		advance(w, now);
+		if (w->o->resized != NULL && w->o->resized(w->o->flush_ctx))
+			clearok(curscr, TRUE);
 		calib_view_draw(w, now);
 		refresh();
 		if (w->o->flush != NULL)
 			w->o->flush(w->o->flush_ctx);
-		if ((ch = getch()) != ERR && on_key(w, ch, now))
+		if ((ch = getch()) == KEY_RESIZE || ch == TUI_CTRL_L)
+			clearok(curscr, TRUE);  /* the terminal's old screen is unknown: repaint it all */
+		else if (ch != ERR && on_key(w, ch, now))
 			break;
 	}
 }
@@ -563,8 +590,9 @@ calib_wizard_run(const struct calib_wizard_opts *o)
 
 		gp_error_format(&e, buf, sizeof(buf));
 		fprintf(stderr, "glovepup %s: %s\n", o->cmd, buf);
+		close_source(w);
 		free(w->s);
-		return 2;
+		return e.code == GP_EIO || e.code == GP_ENOMEM ? 1 : 2;  /* no glove: runtime */
 	}
 	install_signals(NULL);
 	if (screen_open(w) != 0) {

@@ -131,6 +131,19 @@ recentre(struct tui *T, int side)
 		T->offset[side][k] += 0.5f * (b->min[k] + b->max[k]) - T->glove[side].pos[k];
 }
 
+/* Frame 0, before any step: the rest pose and the view of the reset state, so a replay
+ * paused there shows one consistent state (waist point, modes, reasons). */
+static void
+rest_frame(struct tui *T, const struct ctl_model *m, const struct ctl_state *s)
+{
+	/* a skeleton too big for a pose draws nothing */
+	if (T->skel->n <= CTL_MAX_NODES) {
+		skel_rest_positions(T->skel, T->pose.wpos);
+		T->pose.n = T->skel->n;
+		ctl_view_now(m, s, &T->pose, &T->view_s);
+	}
+}
+
 static void
 restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 {
@@ -145,6 +158,7 @@ restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		T->src = ns;
 	}
 	ctl_state_reset(m, s);
+	rest_frame(T, m, s);
 	memset(T->have, 0, sizeof T->have);
 	memset(T->glove, 0, sizeof T->glove);
 	T->frame = 0;
@@ -319,16 +333,18 @@ resize(struct tui *T)
 	getmaxyx(stdscr, r, c);
 	tui_layout_compute(&T->L, c, r);
 	T->force = 1;
+	T->clear = 1;
 }
 
-static void
-check_winch(struct tui *T)
+int
+tui_take_winch(struct tui *T)
 {
 	if (!got_winch)
-		return;
+		return 0;
 	got_winch = 0;
 	sync_size(T);
 	resize(T);
+	return 1;
 }
 
 /* Suspend on SIGTSTP: restore the terminal, stop with the default action, and on SIGCONT
@@ -348,6 +364,7 @@ suspend(struct tui *T)
 	refresh();
 	got_winch = 1;  /* the terminal may have been resized while we were stopped */
 	T->force = 1;
+	T->clear = 1;
 }
 
 static int
@@ -356,10 +373,13 @@ handle_key(struct tui *T, int ch)
 	MEVENT mev;
 	int f;
 
-	if (ch == KEY_RESIZE) {
+	if (ch == KEY_RESIZE || ch == TUI_CTRL_L) {
+		sync_size(T);
 		resize(T);
 		return TUI_KEY_HANDLED;
 	}
+	if ((f = help_panel_key(T, ch)) != 0)
+		return f;
 	if (ch == KEY_MOUSE) {
 		if (getmouse(&mev) != OK)
 			return TUI_KEY_HANDLED;
@@ -408,7 +428,7 @@ check_end(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 static void
 maybe_paint(struct tui *T)
 {
-	check_winch(T);
+	tui_take_winch(T);
 	tui_compose(T);
 	T->composed++;
 	tui_paint(T);
@@ -466,6 +486,7 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		if (got_cont) {
 			got_cont = 0;
 			T->force = 1;
+			T->clear = 1;
 		}
 		if (read_keys(T, wait < 0 ? 0 : wait > 100 ? 100 : wait, m, s))
 			return;
@@ -523,11 +544,7 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	T->prev_runs = T->run_buf[1];
 	snprintf(T->note, sizeof T->note, "%s", o->note != NULL ? o->note : "");
 	figure_prepare(&T->fig, T->skel);
-	/* the rest pose until the first step (a skeleton too big for a pose draws nothing) */
-	if (T->skel->n <= CTL_MAX_NODES) {
-		skel_rest_positions(T->skel, T->pose.wpos);
-		T->pose.n = T->skel->n;
-	}
+	rest_frame(T, m, s);
 	got_stop = got_tstp = got_cont = got_winch = 0;
 	/* ours before newterm: curses then installs none of its own */
 	set_handler(SIGINT, on_stop);

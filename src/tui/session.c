@@ -35,6 +35,13 @@ struct session {
 	char datadir[CFG_PATH_MAX];
 };
 
+/* argv[0] is "glovepup NAME" (src/main.c): the name alone */
+static const char *
+bare(const char *cmd)
+{
+	return strncmp(cmd, "glovepup ", 9) == 0 ? cmd + 9 : cmd;
+}
+
 static int fail(const char *cmd, int status, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
@@ -43,7 +50,7 @@ fail(const char *cmd, int status, const char *fmt, ...)
 {
 	va_list ap;
 
-	fprintf(stderr, "glovepup %s: ", cmd);
+	fprintf(stderr, "glovepup %s: ", bare(cmd));
 	va_start(ap, fmt);
 	vfprintf(stderr, fmt, ap);
 	va_end(ap);
@@ -57,8 +64,7 @@ fail_err(const char *cmd, const struct gp_error *e)
 	char buf[GP_ERR_FILE_MAX + GP_ERR_MSG_MAX + 64];
 
 	gp_error_format(e, buf, sizeof buf);
-	fprintf(stderr, "%s\n", buf);
-	(void)cmd;
+	fprintf(stderr, "glovepup %s: %s\n", bare(cmd), buf);
 	return e->code == GP_ENOMEM ? 1 : 2;
 }
 
@@ -87,7 +93,7 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 	*done = 0;
 	a->fps = 30;
 	a->stream.vmc_bundle = 1;
-	while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
 		struct gp_error e;
 		char *end;
 
@@ -277,8 +283,6 @@ open_p5(struct session *S, struct session_args *a)
 	static char note[160];
 	struct p5_options opt;
 	struct gp_error e;
-	const char *path;
-	int side, found = 0;
 
 	gp_error_clear(&e);
 	p5_options_default(&opt, &S->cfg);
@@ -294,9 +298,7 @@ open_p5(struct session *S, struct session_args *a)
 	}
 	S->p5_open = 1;
 	S->p5src.poll(&S->p5src, 0.0, discard_sample, NULL);
-	for (int i = 0; i < P5_MAX_GLOVES; i++)
-		found += p5_source_glove(&S->p5src, i, &path, &side);
-	if (found > 0)
+	if (p5_source_count(&S->p5src) > 0)
 		return 0;
 	S->p5src.close(&S->p5src);
 	S->p5_open = 0;

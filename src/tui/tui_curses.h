@@ -30,6 +30,7 @@
 #define TUI_MODE_ROWS 5
 #define TUI_MAX_RUNS 160
 #define TUI_RUN_MAX 160
+#define TUI_CTRL_L 12       /* redraw everything, as in every curses program */
 #define TUI_CLIP_FRAMES 240 /* steps the clip percentage is taken over: 4 s at 60 Hz */
 
 /* Text styles, mapped to colours and attributes by the painter; every one stays readable
@@ -71,6 +72,7 @@ struct tui {
 	float yaw, pitch;     /* orbit, radians */
 	float cam[2];         /* x, z the camera looks at; follows the pelvis in jumps */
 	int paused, speed_i, loop, ascii, colour;
+	int help;             /* the help overlay is up */
 	/* simulation */
 	long frame;           /* ctl steps done */
 	double dt;
@@ -94,6 +96,7 @@ struct tui {
 	struct tui_run *runs, *prev_runs;  /* this frame's and the last paint's (swapped) */
 	struct tui_run run_buf[2][TUI_MAX_RUNS];
 	int force;            /* repaint everything: first frame, resize, SIGCONT */
+	int clear;            /* and clear the terminal first: what it shows is unknown */
 	int prev_x0, prev_y0, prev_x1, prev_y1; /* screen cells the figure lit last paint */
 	/* what each figure cell shows on screen, as the canvas holds it: braille dot bits (or
 	 * the ASCII glyph) and ink, both 0 for blank */
@@ -107,6 +110,10 @@ struct tui {
 	long composed;        /* frames composed */
 	long paints;          /* frames actually painted (the composed frame changed) */
 };
+
+/* loop.c: after a SIGWINCH, curses resized to the terminal and a full repaint (with a
+ * clear) asked for; returns whether there was one */
+int tui_take_winch(struct tui *T);
 
 /* text runs (compose.c) */
 void tui_text(struct tui *T, int y, int x, int w, int style, const char *fmt, ...)
@@ -127,7 +134,13 @@ void figure_panel_draw(struct tui *T);
 int figure_panel_key(struct tui *T, int ch);
 void glove_panel_draw(struct tui *T, int side);
 void mode_panel_draw(struct tui *T);
+/* A core reason in at most w cells: as it is when it fits, else its short form (the same
+ * words, shorter), cut only at a clause or word boundary; returns the length. */
+size_t mode_reason_fit(char *out, size_t n, const char *reason, int w);
 void motion_panel_draw(struct tui *T);
+char motion_panel_letter(const char *motion_name);  /* its mark in the gauges */
+void help_panel_draw(struct tui *T);
+int help_panel_key(struct tui *T, int ch);
 void bar_panel_draw(struct tui *T);
 int bar_panel_key(struct tui *T, int ch);
 int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);

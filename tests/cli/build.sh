@@ -21,7 +21,10 @@ udevdir=${udevdir:+$udevdir/rules.d}
 rule=$dest${udevdir:-/etc/udev/rules.d}/70-glovepup-p5.rules
 desc="make install DESTDIR puts the udev rule in udev's directory, not under PREFIX"
 t sh -c "[ -f '$rule' ] && [ ! -e '$dest/opt/gp/lib/udev' ]"
+desc="make install puts the bash and zsh completions where those shells look"
+t sh -c "[ -f '$dest/opt/gp/share/bash-completion/completions/glovepup' ] &&
+	[ -f '$dest/opt/gp/share/zsh/site-functions/_glovepup' ]"
 desc="make uninstall removes what install put there"
 t sh -c "make -s -C '$top' uninstall DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ] &&
-	[ ! -e '$rule' ]"
+	[ ! -e '$dest/opt/gp/share/bash-completion/completions/glovepup' ] && [ ! -e '$rule' ]"

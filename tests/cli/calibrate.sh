@@ -89,6 +89,18 @@ check "--show names the file and line of a saved key" \
 check "--show marks keys not in the file as built-in defaults" \
     grep -q '^range.waist.max .*= -*0.45 1.25 0.45 .*# built-in default' "$T/show.out"
 check "--show names the backup" grep -q "previous calibration: $T/my.conf.bak" "$T/show.out"
+"$G" calibrate --show --json --config "$T/my.conf" >"$T/show.json" 2>&1
+check "--show --json: one object naming the file and its backup" sh -c \
+    "head -n 1 '$T/show.json' | grep -q '^{\"file\":\"$T/my.conf\",\"backup\":\"$T/my.conf.bak\",\"saves_into\":\"$T/my.conf\",\"keys\":\\[' &&
+    tail -n 1 '$T/show.json' | grep -q '}\\]}\$'"
+v=$(sed -n 's/^workspace.left.min *= \([-0-9. ]*[0-9]\) .*/\1/p' "$T/show.out")
+check "--show --json: each key as --show gives it, with its file and line" \
+    grep -q "{\"key\":\"workspace.left.min\",\"value\":\"$v\",\"file\":\"$T/my.conf\",\"line\":$n}" "$T/show.json"
+check "--show --json: a key not in the file has no file and line" \
+    grep -q '{"key":"range.waist.max","value":"0.45 1.25 0.45","file":null,"line":null}' "$T/show.json"
+check "--show --json: as many keys as --show" sh -c \
+    "[ \$(grep -c '\"key\":' '$T/show.json') -eq \$(grep -c '^[a-z_.]* *= ' '$T/show.out') ]"
+check "--json without --show is bad usage (exit 2)" sh -c "'$G' calibrate --json 2>/dev/null; [ \$? -eq 2 ]"
 XDG_CONFIG_HOME=$T/xdg "$G" calibrate --show >"$T/show0.out" 2>&1
 check "--show without a file: built-in defaults and where calibrate saves" sh -c \
     "grep -q 'built-in defaults' '$T/show0.out' && grep -q '$T/xdg/glovepup/glovepup.conf' '$T/show0.out'"
@@ -135,6 +147,15 @@ tmux send-keys -t "$S" p y +
 check "wizard: + widens the chosen range" wait_for 'max +0.70 +1.62 +0.50'
 tmux send-keys -t "$S" Enter
 check "wizard: review lists the keys" wait_for 'workspace.right.max = '
+tmux resize-window -t "$S" -x 100 -y 30
+check "wizard: review at 100x30 shows every key it saves, the first and the last" sh -c \
+    "sleep 0.5; tmux capture-pane -p -t '$S' | grep -q '^workspace.left.min = ' &&
+    tmux capture-pane -p -t '$S' | grep -q '^range.waist.max = '"
+tmux resize-window -t "$S" -x 80 -y 24
+check "wizard: review at 80x24 says how many keys there are and scrolls" wait_for 'keys 1-.* of 18 (all are saved)'
+for i in 1 2 3 4 5 6 7 8 9; do tmux send-keys -t "$S" Down; done
+check "wizard: Down scrolls to the last key" wait_for '^range.waist.max = '
+tmux resize-window -t "$S" -x 100 -y 32
 tmux send-keys -t "$S" s
 check "wizard: saving ends it with exit 0" sh -c "sleep 1; grep -q '^rc=0' '$T/wiz.err'"
 check "wizard: the configuration file has the boxes" grep -q '^max = 0.4' "$T/wiz.conf"
@@ -148,6 +169,17 @@ check "wizard --record: headless on the recording gives the saved boxes" sh -c "
 	b=\$(GLOVEPUP_X=1 '$G' calibrate --show --config '$T/wiz.conf' | grep \"^\$k \" | sed 's/.*= *//; s/ *#.*//')
 	[ \"\$a\" = \"\$b\" ] || exit 1
     done"
+tmux kill-session -t "$S" 2>/dev/null
+
+# A hand a tenth of a millimetre left of zero: no number on the wizard's screen shows as
+# "-0.000" (printf keeps the sign of a negative that rounds to zero).
+printf 'glovepup-trace 1\n0 L -0.00004 0.05 -0.00001 0 0 0 0 0 0 0 0\n0 R 0.00002 -0.00003 -0.65 0 0 0 0 0 0 0 0\n' \
+    >"$T/tiny.trace"
+tmux new-session -d -s "$S" -x 100 -y 30 "XDG_CONFIG_HOME='$T/xdg0' '$G' calibrate --source 'trace:$T/tiny.trace'; sleep 60"
+wait_for 'left  +0.000' >/dev/null
+check "wizard: a tiny negative shows as +0.000, never -0.000" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'left  +0.000 +0.050 +0.000' &&
+    ! tmux capture-pane -p -t '$S' | grep -q -- '-0\.0*[^0-9.]'"
 tmux kill-session -t "$S" 2>/dev/null
 
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------

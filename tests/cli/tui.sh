@@ -60,6 +60,9 @@ for p in "back view" "L trace" "R trace" "raw" "cal" "ypr" "T I M R P" "MODE" \
     "active leg" "MOTION" "clip \[" "waist" "top|side" "q quit" "demo.trace  t "; do
 	check "the demo shows '$p'" grep -q -- "$p" "$T/screen.txt"
 done
+sleep 1.5
+check "the glove panels say 'tracked' once each, not twice" sh -c \
+    "[ \$(tmux capture-pane -p -t '$S' | sed -n 1,2p | grep -o tracked | wc -l) -eq 2 ]"
 check "UTF-8 locale: the figure is drawn in braille" sh -c \
     "LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\" '$T/screen.txt'"
 
@@ -96,6 +99,23 @@ keys Space
 sleep 0.6
 check "space resumes playing" wait_for "playing"
 
+# --- the help overlay ----------------------------------------------------------------
+check "the help line names ? (help)" sh -c "tmux capture-pane -p -t '$S' | sed -n 23p | grep -q '? help'"
+keys ?
+check "?: the help overlay opens" wait_for "HELP: the keys of demo and replay"
+check "help: the camera keys, pause and speed" sh -c "tmux capture-pane -p -t '$S' | grep -q 'orbit the view' &&
+    tmux capture-pane -p -t '$S' | grep -q 'pause or resume' && tmux capture-pane -p -t '$S' | grep -q 'faster, slower'"
+check "help: how to reach waist control and the motions, the gauge letters" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'Waist control:' && tmux capture-pane -p -t '$S' | grep -q 'j jump'"
+check "help: the figure and panels are hidden" sh -c "! tmux capture-pane -p -t '$S' | grep -q 'MOTION'"
+keys Escape
+check "Esc closes the help" wait_for "MOTION"
+keys F1
+check "F1 opens it too" wait_for "HELP: the keys"
+keys v
+check "any key closes it, and does its own work (v: front view)" wait_for "front view"
+keys V
+
 # --- resizing ------------------------------------------------------------------------
 tmux resize-window -t "$S" -x 100 -y 30 2>/dev/null || tmux resize-pane -t "$S" -x 100 -y 30
 sleep 0.5
@@ -107,6 +127,56 @@ check "40x10: 'make me bigger'" wait_for "make me bigger"
 check "40x10: no panels drawn" sh -c "! tmux capture-pane -p -t '$S' | grep -q MOTION"
 tmux resize-window -t "$S" -x 80 -y 24 2>/dev/null || tmux resize-pane -t "$S" -x 80 -y 24
 check "back to 80x24: the panels return" wait_for "MOTION"
+
+# After a resize the screen equals a fresh start at the new size: nothing of the old
+# figure, ground line or panels stays behind (a width and height shrink, a height-only
+# shrink), for the main screen, the calibration wizard and the wizard inside `K`.
+# same_after_resize NAME W1 H1 W2 H2 KEYS ARGS...: two sessions, one started at W1xH1,
+# sent KEYS and resized, one started at W2xH2 and sent KEYS; their captures must match.
+same_after_resize() {
+	n=$1 w1=$2 h1=$3 w2=$4 h2=$5 k=$6; shift 6
+	for at in a b; do
+		if [ $at = a ]; then w=$w1 h=$h1; else w=$w2 h=$h2; fi
+		tmux kill-session -t "$S-$at" 2>/dev/null
+		tmux new-session -d -s "$S-$at" -x "$w" -y "$h" "env LANG=C.UTF-8 LC_ALL=C.UTF-8 \
+		    TERM=xterm-256color XDG_CONFIG_HOME='$T/rz-xdg' '$G' $*; sleep 60"
+		S0=$S S=$S-$at
+		wait_for "${WAIT_SEEN:-q quit}" >/dev/null
+		for key in $k; do tmux send-keys -t "$S" "$key"; sleep 0.3; done
+		S=$S0
+	done
+	tmux resize-window -t "$S-a" -x "$w2" -y "$h2"
+	sleep 1
+	[ -z "${JUNK:-}" ] || junk "$S-a"
+	tmux capture-pane -p -t "$S-a" > "$T/rz-$n.a"
+	tmux capture-pane -p -t "$S-b" > "$T/rz-$n.b"
+	tmux kill-session -t "$S-a"; tmux kill-session -t "$S-b"
+	cmp -s "$T/rz-$n.a" "$T/rz-$n.b" && return 0
+	diff "$T/rz-$n.a" "$T/rz-$n.b" | sed 's/^/# /' >&3
+	return 1
+}
+check "replay --paused at 130x40 resized to 100x30 equals a fresh start at 100x30" \
+    same_after_resize paused 130 40 100 30 "" replay --paused "$DEMO"
+check "a height-only shrink, 100x40 to 100x30, equals a fresh start" \
+    same_after_resize tall 100 40 100 30 "" replay --paused "$DEMO"
+check "widening, 80x24 to 160x50, equals a fresh start" \
+    same_after_resize wide 80 24 160 50 "" replay --paused "$DEMO"
+# junk SESSION: text written to the pane's terminal behind curses' back, then Ctrl-L
+junk() {
+	printf '\033[HJUNK JUNK JUNK\033[12;30HJUNK\n' > "$(tmux display -p -t "$1" '#{pane_tty}')"
+	sleep 0.3
+	tmux capture-pane -p -t "$1" | grep -q 'JUNK JUNK' || echo "# junk did not show" >&3
+	tmux send-keys -t "$1" C-l
+	sleep 0.5
+}
+JUNK=1 check "Ctrl-L redraws everything: junk written behind curses' back is gone" \
+    same_after_resize ctrl-l 100 30 100 30 "" replay --paused "$DEMO"
+JUNK=1 WAIT_SEEN="Enter: review" check "Ctrl-L in the calibration wizard redraws everything" \
+    same_after_resize wizard-l 100 30 100 30 "" calibrate --source virtual --step ranges
+WAIT_SEEN="Enter: review" check "the calibration wizard (ranges) at 130x40 resized to 100x30 equals a fresh start" \
+    same_after_resize wizard 130 40 100 30 "" calibrate --source virtual --step ranges
+WAIT_SEEN="q quit" check "the wizard inside virtual's K at 130x40 resized to 100x30 equals a fresh start" \
+    same_after_resize inline 130 40 100 30 "K" virtual
 
 # --- signals and terminal restoration ------------------------------------------------
 pid=$(cat "$T/pid")
@@ -157,12 +227,33 @@ tmux send-keys -t "$S" q
 sleep 0.5
 check "q after resuming: the program exits" sh -c "[ ! -d /proc/$gpid ] || grep -q '^State:.*Z' /proc/$gpid/status"
 
+# --- help in the other views ----------------------------------------------------------
+check "virtual starts" start C.UTF-8 virtual
+keys ?
+check "virtual ?: its keys: Tab cycling to both hands, z, K, the mouse" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q 'Tab .*cycle left, right, both' &&
+    tmux capture-pane -p -t '$S' | grep -q '^ z .*reset' && tmux capture-pane -p -t '$S' | grep -q '^ K .*calibration' &&
+    tmux capture-pane -p -t '$S' | grep -q 'mouse drag'"
+keys q
+tmux kill-session -t "$S" 2>/dev/null
+tmux new-session -d -s "$S" -x 80 -y 24 "env LANG=C.UTF-8 XDG_CONFIG_HOME='$T/help-xdg' TERM=xterm-256color '$G' calibrate --source virtual; sleep 60"
+wait_for "Enter: start" >/dev/null
+check "the calibration wizard names ?" sh -c "tmux capture-pane -p -t '$S' | grep -q '?: help'"
+keys ?
+check "the wizard's ? lists its keys and the virtual glove's" sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q \"The wizard's keys\" && tmux capture-pane -p -t '$S' | grep -q 'f bends'"
+keys Escape
+check "Esc closes the wizard's help" wait_for "Enter: start"
+tmux kill-session -t "$S" 2>/dev/null
+
 # --- ASCII fallback ------------------------------------------------------------------
 check "LANG=C: the demo starts" start C demo
 sleep 1
 cap > "$T/ascii.txt"
 check "LANG=C: no braille (no UTF-8 bytes at all)" sh -c "! LC_ALL=C grep -q \"\$(printf '\342')\" '$T/ascii.txt'"
 check "LANG=C: the figure is drawn in ASCII lines" grep -q '[|/\\]' "$T/ascii.txt"
+check "LANG=C at 80x24: the head is an O, not a tangle of slashes" sh -c \
+    "cut -c1-36 '$T/ascii.txt' | grep -q '^ *O *\$'"
 check "--ascii forces ASCII in a UTF-8 locale" start C.UTF-8 demo --ascii
 sleep 1
 check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\""
@@ -171,6 +262,10 @@ check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C gre
 "$G" replay --headless "$DEMO" > "$T/headless.jsonl"
 check "replay --paused starts on frame 0" start C.UTF-8 replay --paused "$DEMO"
 check "replay --paused: paused" wait_for "frame 0 .*paused"
+cap > "$T/frame0.txt"
+check "frame 0: the rest state, one consistent whole (no active leg, the rest waist point, a reason)" sh -c \
+    "grep -q 'MODE position  active leg -' '$T/frame0.txt' && grep -q 'y +0.70' '$T/frame0.txt' &&
+    grep -q 'glove absent' '$T/frame0.txt'"
 keys Space
 sleep 1.5
 keys Space

@@ -807,7 +807,7 @@ test_load_files(void **state)
 	assert_non_null(strstr(err.msg, "missing.conf: No such file"));
 
 	snprintf(path, sizeof(path), "%s/none.conf", tmpdir);
-	assert_int_equal(config_load(&cfg, path, &err), GP_EIO);
+	assert_int_equal(config_load(&cfg, path, &err), GP_EINPUT);
 	assert_string_equal(err.file, path);
 	assert_int_equal(config_load(&cfg, tmpdir, &err), GP_EINVAL);
 	assert_non_null(strstr(err.msg, "is a directory"));
