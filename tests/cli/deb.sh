@@ -100,7 +100,7 @@ else
 	GLOVEPUP_DATADIR='' "$G" replay --headless \
 	    "$R/usr/share/doc/glovepup/examples/walk-wave.trace" > /dev/null 2> "$T/nodata.err"
 	check "the packaged program looks for its data in /usr/share/glovepup" \
-	    grep -q "^/usr/share/glovepup: no character data" "$T/nodata.err"
+	    grep -q "^glovepup replay: /usr/share/glovepup: no character data" "$T/nodata.err"
 fi
 GLOVEPUP_DATADIR=$R/usr/share/glovepup "$G" test "$R"/usr/share/doc/glovepup/examples/*.trace \
     > "$T/test.out" 2>&1

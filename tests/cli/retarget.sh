@@ -52,7 +52,7 @@ Frame Time: 0.1
 EOF
 rm -f "$T/bust-out.bvh"
 if run 2 bvh retarget -o "$T/bust-out.bvh" "$T/bust.bvh"; then
-	check "no legs: refused naming the file" grep -q "^$T/bust.bvh: no legs to retarget" "$T/err"
+	check "no legs: refused naming the file" grep -q "^glovepup bvh retarget: $T/bust.bvh: no legs to retarget" "$T/err"
 	check "no legs: no output written" test ! -e "$T/bust-out.bvh"
 else
 	nok "a file with no legs is refused with status 2"
@@ -111,7 +111,7 @@ check "the mocapbank file warns once about its missing toes" sh -c \
 printf '# CMU biped-friendly names\nLeftUpLeg = LeftHip\nLeftLeg = NoSuchJoint\n' > "$T/bad.map"
 if run 2 bvh retarget --map "$T/bad.map" -o "$T/o.bvh" "$F/ad_cmu1_jumping_jacks.bvh"; then
 	check "a map file's unknown joint is refused with FILE:LINE" \
-	    grep -q "^$T/bad.map:3: the motion file has no joint 'NoSuchJoint'" "$T/err"
+	    grep -q "^glovepup bvh retarget: $T/bad.map:3: the motion file has no joint 'NoSuchJoint'" "$T/err"
 else
 	nok "a map file's unknown joint is refused with status 2"
 fi

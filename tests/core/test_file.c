@@ -84,7 +84,7 @@ test_read(void **state)
 	assert_string_equal(e.msg, "is a FIFO (named pipe), not a regular file");
 	unlink(path);
 	snprintf(path, sizeof(path), "%s/missing", dir);
-	assert_int_equal(gp_file_read(path, 100, &text, &len, &e), GP_EIO);
+	assert_int_equal(gp_file_read(path, 100, &text, &len, &e), GP_EINPUT);
 	assert_string_equal(e.file, path);
 	assert_string_equal(e.msg, "No such file or directory");
 	snprintf(path, sizeof(path), "%s/a.txt", dir);
