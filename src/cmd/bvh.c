@@ -3,11 +3,13 @@
  * standard Y-up BVH, and write a mocap file retargeted onto the character. */
 #include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cmd/cmd.h"
 #include "core/bvh.h"
 #include "core/num.h"
+#include "core/numfmt.h"
 #include "core/paths.h"
 #include "core/retarget.h"
 #include "out/json.h"
@@ -28,11 +30,14 @@ usage(FILE *f)
 	    "       glovepup bvh convert [--scale S] [--up y|z] [--strict] [--out-scale S]\n"
 	    "                            -o OUT IN\n"
 	    "       glovepup bvh retarget [--scale S] [--up y|z] [--strict] [--map FILE]\n"
-	    "                             -o OUT IN\n\n"
+	    "                             -o OUT IN\n"
+	    "       glovepup bvh joints [--scale S] [--up y|z] [--strict] FILE\n\n"
 	    "info     print the structure of FILE: joints, End Sites, channels, frames,\n"
 	    "         frame time, rotation orders, up axis, unit scale and standing height\n"
 	    "convert  read IN and write OUT as right-handed Y-up BVH in metres\n"
-	    "retarget read a mocap file IN and write OUT: its motion on the character\n\n"
+	    "retarget read a mocap file IN and write OUT: its motion on the character\n"
+	    "joints   print every joint's position in every frame of FILE as JSON Lines,\n"
+	    "         as replay --headless --joints all prints a replay's\n\n"
 	    "  --json           info as one JSON object\n"
 	    "  --scale S        file units to metres (default: detected from the standing\n"
 	    "                   height; see glovepup(1))\n"
@@ -49,6 +54,9 @@ sub_usage(FILE *f, const char *sub)
 	if (strcmp(sub, "info") == 0)
 		fprintf(f, "usage: glovepup bvh info [--json] [--scale S] [--up y|z] [--strict] FILE\n"
 		    "Print the structure of a BVH file (see glovepup(1)).\n");
+	else if (strcmp(sub, "joints") == 0)
+		fprintf(f, "usage: glovepup bvh joints [--scale S] [--up y|z] [--strict] FILE\n"
+		    "Print each frame's joint positions as JSON Lines (see glovepup(1)).\n");
 	else if (strcmp(sub, "retarget") == 0)
 		fprintf(f, "usage: glovepup bvh retarget [--scale S] [--up y|z] [--strict] "
 		    "[--map FILE] -o OUT IN\n"
@@ -87,6 +95,7 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		{ NULL, 0, NULL, 0 }
 	};
 	int c, conv = strstr(argv[0], "convert") != NULL, ret = strstr(argv[0], "retarget") != NULL;
+	int jt = strstr(argv[0], "joints") != NULL;
 
 	memset(a, 0, sizeof(*a));
 	a->out_scale = 1.0;
@@ -104,7 +113,7 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		}
 		if (c == 'u')
 			cmd_warn("bvh", "--up must be y or z, not '%s'", optarg);
-		if (c == 'j' && !conv && !ret)
+		if (c == 'j' && !conv && !ret && !jt)
 			a->json = 1;
 		else if (c == 'S')
 			a->opts.strict = 1;
@@ -257,6 +266,63 @@ bvh_convert(int argc, char **argv)
 	return EXIT_OK;
 }
 
+/* Every frame's world joint positions (End Sites left out), in the control frame and
+ * metres as the loader gives them, one JSON object a line with the numbers formatted as
+ * headless replay's: {"frame":1,"joints":{"Hips":[0,0.95,0],...}}.  Line k is frame k, so
+ * a BVH viewer's import can be compared joint by joint (make interop does, in Blender). */
+static int
+bvh_joints(int argc, char **argv)
+{
+	struct bvh_args a;
+	struct bvh b;
+	versor *wrot;
+	vec3 *wpos;
+	int rc = parse_args(argc, argv, &a), n;
+
+	if (rc != 0)
+		return sub_usage(rc > 0 ? stdout : stderr, "joints");
+	if (optind != argc - 1) {
+		cmd_warn("bvh", "joints needs one FILE");
+		return sub_usage(stderr, "joints");
+	}
+	if (load(argv[optind], &a.opts, &b) != 0)
+		return EXIT_USAGE;
+	n = b.skel.n;
+	wrot = malloc((size_t)n * sizeof(*wrot));
+	wpos = malloc((size_t)n * sizeof(*wpos));
+	if (wrot == NULL || wpos == NULL) {
+		free(wrot);
+		free(wpos);
+		bvh_free(&b);
+		cmd_warn("bvh", "out of memory");
+		return EXIT_FAIL;
+	}
+	for (int f = 0; f < b.nframes; f++) {
+		int first = 1;
+
+		skel_fk(&b.skel, 0, b.rot + (size_t)f * n, b.pos + (size_t)f * n, wrot, wpos);
+		printf("{\"frame\":%d,\"joints\":{", f + 1);
+		for (int i = 0; i < n; i++) {
+			char x[NUMFMT_MAX], y[NUMFMT_MAX], z[NUMFMT_MAX];
+
+			if (b.skel.is_end[i])
+				continue;
+			x[numfmt_fixed(x, wpos[i][0], 6)] = '\0';
+			y[numfmt_fixed(y, wpos[i][1], 6)] = '\0';
+			z[numfmt_fixed(z, wpos[i][2], 6)] = '\0';
+			fputs(first ? "" : ",", stdout);
+			json_fput_string(stdout, b.skel.name[i]);
+			printf(":[%s,%s,%s]", x, y, z);
+			first = 0;
+		}
+		fputs("}}\n", stdout);
+	}
+	free(wrot);
+	free(wpos);
+	bvh_free(&b);
+	return fflush(stdout) == 0 && !ferror(stdout) ? EXIT_OK : EXIT_FAIL;
+}
+
 /* The character the motions play on: character.bvh of the data directory. */
 static int
 load_character(struct bvh *chr)
@@ -313,13 +379,15 @@ int
 cmd_bvh(int argc, char **argv)
 {
 	static char info[] = "glovepup bvh info", convert[] = "glovepup bvh convert";
-	static char retarget[] = "glovepup bvh retarget";
+	static char retarget[] = "glovepup bvh retarget", joints[] = "glovepup bvh joints";
 
 	/* argv[0] of a subcommand names it whole, for getopt's messages */
 	if (argc >= 2 && strcmp(argv[1], "info") == 0)
 		return argv[1] = info, bvh_info(argc - 1, argv + 1);
 	if (argc >= 2 && strcmp(argv[1], "convert") == 0)
 		return argv[1] = convert, bvh_convert(argc - 1, argv + 1);
+	if (argc >= 2 && strcmp(argv[1], "joints") == 0)
+		return argv[1] = joints, bvh_joints(argc - 1, argv + 1);
 	if (argc >= 2 && strcmp(argv[1], "retarget") == 0)
 		return argv[1] = retarget, bvh_retarget(argc - 1, argv + 1);
 	if (argc >= 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {

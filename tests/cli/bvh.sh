@@ -149,6 +149,27 @@ check "convert of a bad file leaves OUT alone" sh -c \
     sh "$G" "$T"
 
 # --- the shared fixtures ------------------------------------------------------------
+# bvh joints: what glovepup reads in a file, frame by frame, as replay prints a replay
+"$G" export -o "$T/ww.bvh" traces/walk-wave.trace > /dev/null 2>&1
+"$G" bvh joints "$T/ww.bvh" > "$T/ww-joints.jsonl"; rc=$?
+"$G" replay --headless --joints all traces/walk-wave.trace > "$T/ww-replay.jsonl"
+check "bvh joints prints one line per frame, frame numbers from 1" sh -c \
+    '[ $0 -eq 0 ] && [ "$(wc -l < "$1")" -eq "$(wc -l < "$2")" ] &&
+     head -n 1 "$1" | grep -q "^{\"frame\":1,\"joints\":{\"Hips\":\[" &&
+     [ "$(head -n 1 "$1" | grep -o "\"[A-Za-z0-9_]*\":\[" | wc -l)" -eq 50 ]' \
+    "$rc" "$T/ww-joints.jsonl" "$T/ww-replay.jsonl"
+nums() { sed 's/.*"joints"://' "$1" | tr -c '0-9.e\n-' ' '; }
+nums "$T/ww-joints.jsonl" > "$T/a.num"
+nums "$T/ww-replay.jsonl" > "$T/b.num"
+check "bvh joints of an export equals the replay's joints to 1e-5 m, every frame" sh -c \
+    'paste -d "|" "$1" "$2" | awk -F "|" "{ n = split(\$1, a, \" \"); m = split(\$2, b, \" \");
+	if (n != m || n < 150) bad = 1;
+	for (i = 1; i <= n; i++) { d = a[i] - b[i]; if (d > 1e-5 || d < -1e-5) bad = 1 } }
+	END { exit bad }"' sh "$T/a.num" "$T/b.num"
+"$G" bvh joints "$T/nope.bvh" > /dev/null 2> "$T/err"; rc=$?
+check "bvh joints on a missing file: exit 2, naming it" sh -c \
+    '[ $0 -eq 2 ] && grep -q "nope.bvh" "$1"' "$rc" "$T/err"
+
 if [ -z "${SHARED:-}" ]; then
 	ok "shared BVH fixtures load # SKIP ../shared is absent"
 else

@@ -1,7 +1,8 @@
 # blender_bvh.py - run inside Blender (tests/interop/run): import a `glovepup export` BVH
 # file with Blender's own importer and its default settings, then check that the character
 # stands upright with its left on its left, and that every bone head at the given frames
-# is within 1 mm of `replay --headless --joints all` of the same trace.  Prints "ok - ..."
+# is within 1 mm of the reference JSON Lines: `replay --headless --joints all` of the
+# trace exported, or `glovepup bvh joints` of a `bvh retarget` output.  Prints "ok - ..."
 # and "not ok - ..." lines.
 #
 #   blender -b --factory-startup --python blender_bvh.py -- FILE.bvh REPLAY.jsonl F1,F2,...
@@ -102,7 +103,7 @@ for f in frames:
 report(not missing, "every replay joint is a Blender bone%s" %
        (" (missing: %s)" % ", ".join(sorted(missing)) if missing else ""))
 report(worst <= TOLERANCE,
-       "every bone head at frames %s within 1 mm of the headless replay (worst %.6f m, %s)"
+       "every bone head at frames %s within 1 mm of glovepup's positions (worst %.6f m, %s)"
        % (frames_arg, worst, where or "-"))
 
 # The second catch: the default import leaves the scene's rate and length alone.  With
