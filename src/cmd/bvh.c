@@ -190,7 +190,13 @@ info_text(const char *path, const struct bvh *b, const struct bvh_units *u)
 	int joints, ends, roots;
 
 	count_nodes(b, &joints, &ends, &roots);
-	printf("file        %s\n", path);
+	/* the name is input: escaped, so it cannot drive the terminal */
+	{
+		char safe[4 * 1024];
+
+		printf("file        %s\n", gp_escape(safe, sizeof(safe), path, strlen(path),
+		    strlen(path)));
+	}
 	printf("joints      %d (ROOT and JOINT nodes, %d root%s)\n", joints, roots,
 	    roots == 1 ? "" : "s");
 	printf("end sites   %d\n", ends);

@@ -196,6 +196,10 @@ trace "$T/in/e${ESC}[2J.trace"
 "$G" test "$T/in/e${ESC}[2J.trace" > "$T/out.txt" 2>&1; rc=$?
 check "glovepup test prints a file name with ESC escaped" \
     '[ $rc -eq 0 ] && ! raw "$T/out.txt" && grep -qF "e\\x1b[2J.trace: nothing checked" "$T/out.txt"'
+cp data/motions/jump.bvh "$T/in/j${ESC}[2J.bvh"
+"$G" bvh info "$T/in/j${ESC}[2J.bvh" > "$T/out.txt" 2>&1; rc=$?
+check "bvh info prints a file name with ESC escaped" \
+    '[ $rc -eq 0 ] && ! raw "$T/out.txt" && grep -qF "j\\x1b[2J.bvh" "$T/out.txt"'
 "$G" record -o "$R/r${ESC}.trace" --source trace:traces/hand-modes.trace --speed 0 > /dev/null 2> "$T/err"
 check "record's closing line escapes the file name" '! raw "$T/err" && grep -qF "r\\x1b.trace" "$T/err"'
 trace "$T/in/t.trace" "@config fingers.switch = ho${ESC}ld"
