@@ -37,7 +37,7 @@ usage(FILE *f)
 	    "convert  read IN and write OUT as right-handed Y-up BVH in metres\n"
 	    "retarget read a mocap file IN and write OUT: its motion on the character\n"
 	    "joints   print every joint's position in every frame of FILE as JSON Lines,\n"
-	    "         as replay --headless --joints all prints a replay's\n\n"
+	    "         in the form of a headless replay's joints\n\n"
 	    "  --json           info as one JSON object\n"
 	    "  --scale S        file units to metres (default: detected from the standing\n"
 	    "                   height; see glovepup(1))\n"
