@@ -49,7 +49,6 @@ mid3(const vec3 a, const vec3 b, float t, vec3 out)
 static void
 upper_com(const struct ctl_model *m, vec3 *wpos, vec3 out)
 {
-	static const char *const side[2] = {"Left", "Right"};
 	const float *hips = wpos[m->hips];
 	vec3 acc, t, sh = {0.0f, 0.0f, 0.0f}, hipmid;
 	float mass = 0.0f;
@@ -59,17 +58,13 @@ upper_com(const struct ctl_model *m, vec3 *wpos, vec3 out)
 	    hipmid);
 	for (int a = 0; a < 2; a++) {
 		const int *lb = m->limb[LIMB_LEFT_ARM + a];
-		int mid1 = -1;
-		char name[SKEL_NAME_MAX];
+		int mid1 = m->finger[a][FINGER_MIDDLE][0];
 
 		glm_vec3_muladds(wpos[lb[0]], 0.5f, sh);
 		mid3(wpos[lb[0]], wpos[lb[1]], 0.436f, t);
 		glm_vec3_muladds(t, M_UARM, acc);
 		mid3(wpos[lb[1]], wpos[lb[2]], 0.430f, t);
 		glm_vec3_muladds(t, M_FARM, acc);
-		memcpy(name, side[a], strlen(side[a]) + 1);
-		strcat(name, "HandMiddle1");
-		mid1 = skel_find(&m->skel, name);
 		if (mid1 >= 0)
 			mid3(wpos[lb[2]], wpos[mid1], 0.506f, t);
 		else
@@ -91,23 +86,14 @@ upper_com(const struct ctl_model *m, vec3 *wpos, vec3 out)
 static void
 setup_wrist(struct ctl_model *m, vec3 *wpos, versor *wrot)
 {
-	static const char *const side[2] = {"Left", "Right"};
-
+	/* the finger bases setup_fingers found (-1 when the character has none) */
 	for (int a = 0; a < 2; a++) {
-		int hand = m->limb[LIMB_LEFT_ARM + a][2], idx, pin, mid;
-		char name[SKEL_NAME_MAX];
+		int hand = m->limb[LIMB_LEFT_ARM + a][2];
+		int idx = m->finger[a][FINGER_INDEX][0], pin = m->finger[a][FINGER_PINKY][0];
+		int mid = m->finger[a][FINGER_MIDDLE][0];
 		vec3 tw, fl, sd;
 		versor inv;
 
-		memcpy(name, side[a], strlen(side[a]) + 1);
-		strcat(name, "HandIndex1");
-		idx = skel_find(&m->skel, name);
-		memcpy(name, side[a], strlen(side[a]) + 1);
-		strcat(name, "HandPinky1");
-		pin = skel_find(&m->skel, name);
-		memcpy(name, side[a], strlen(side[a]) + 1);
-		strcat(name, "HandMiddle1");
-		mid = skel_find(&m->skel, name);
 		/* twist about the forearm; the hand's own bone (to the middle finger) only
 		 * when the forearm has no length */
 		glm_vec3_sub(wpos[hand], wpos[m->limb[LIMB_LEFT_ARM + a][1]], tw);
