@@ -32,6 +32,7 @@ enum kind { K_VEC3, K_VEC5, K_NUM, K_ANGLE, K_ENUM, K_PATH, K_POSTURE, K_DOUBLE,
 static const char *const switch_names[] = { "hold", "toggle", NULL };
 static const char *const wrist_names[] = { "zero", "follow", NULL };
 static const char *const mouse_names[] = { "off", "keep", NULL };
+static const char *const cancel_names[] = { "time", "commit", NULL };
 static const char *const heads_names[] = { "lower_first", "upper_first", NULL };
 
 /* One fixed key: where it lives in struct gp_config and what values it takes.  lo/hi
@@ -84,6 +85,7 @@ static const struct keydef keys[] = {
 	{ "posture.tilt_right.at", K_POSTURE, 0, 0, OFF(posture_at[3]), -10, 10, "m", NULL },
 	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
 	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
+	{ "motion.cancel_mode", K_ENUM, 0, 0, OFF(cancel_mode), 0, 0, "", cancel_names },
 	{ "motion.turn_rate", K_ANGLE, 0, 0, OFF(turn_rate), 0, 3600, "degrees/s per m", NULL },
 	{ "motion.turn_deadzone", K_NUM, 0, 0, OFF(turn_deadzone), 0, 10, "m", NULL },
 	{ "motion.hold_margin", K_NUM, 0, 0, OFF(hold_margin), 0, 10, "m", NULL },
@@ -239,6 +241,7 @@ config_defaults(struct gp_config *c)
 	c->release_still_speed = 0.03f;
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
+	c->cancel_mode = CFG_CANCEL_TIME;
 	c->hold_margin = 0.10f;
 	c->turn_rate = (float)(180 * DEG);
 	c->turn_deadzone = 0.05f;

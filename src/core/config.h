@@ -20,6 +20,9 @@ struct cfg_box { float min[3], max[3]; };
 
 enum cfg_switch { CFG_SWITCH_HOLD, CFG_SWITCH_TOGGLE };
 enum cfg_wrist { CFG_WRIST_ZERO, CFG_WRIST_FOLLOW };
+/* How long a clip stays cancellable: the table's time (the paper), or until the clip's
+ * commit point (ctl.c clip_commit). */
+enum cfg_cancel { CFG_CANCEL_TIME, CFG_CANCEL_COMMIT };
 enum cfg_op { CFG_OP_GT, CFG_OP_LT };
 enum cfg_mouse { CFG_MOUSE_OFF, CFG_MOUSE_KEEP };
 enum cfg_heads { CFG_HEADS_LOWER_FIRST, CFG_HEADS_UPPER_FIRST };
@@ -65,6 +68,7 @@ struct gp_config {
 	float release_still_speed;     /* m/s: a hand slower than this counts as still */
 	float release_hold;            /* s: a release condition must hold this long */
 	float cancel_radius;           /* m */
+	int cancel_mode;               /* enum cfg_cancel */
 	float hold_margin;             /* m: a cyclic clip repeats while its condition holds
 	                                * within this of its threshold */
 	float turn_rate;               /* radians/s per metre of sideways lean: steering a walk */

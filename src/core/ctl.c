@@ -464,6 +464,124 @@ entry_offsets(const struct ctl_model *m, struct ctl_state *s, int row)
 	}
 }
 
+/* Foot contacts, read from the clip itself (motion.cancel_mode = commit).  A foot is off
+ * the floor when both its ankle and its ball are more than CONTACT_LIFT above their rest
+ * heights (a heel rising about a planted ball, or toes lifting about a planted heel, is
+ * still on the floor); it has moved when its ankle is more than CONTACT_MOVE from where
+ * it stood at frame 0. */
+#define CONTACT_LIFT 0.02f
+#define CONTACT_MOVE 0.05f
+
+void
+ctl_clip_feet(const struct ctl_model *m, const struct clip_cursor *cur, int motion, double t,
+    float lift[2], vec3 ankle[2], vec3 pelvis)
+{
+	struct clip_cursor at = *cur;
+	versor lrot[CTL_MAX_NODES], rot[2];
+	vec3 lpos[CTL_MAX_NODES];
+
+	at.t = t;
+	ctl_clip_pure(m, &at, motion, lrot, lpos);
+	ctl_pose_ankles(m, lrot, lpos, ankle, rot);
+	glm_vec3_copy(lpos[m->hips], pelvis);
+	for (int g = 0; g < 2; g++) {
+		float up = ankle[g][1] - m->ankle_h;
+
+		if (m->ball[g] >= 0) {
+			vec3 b;
+
+			qmath_rotate(rot[g], m->rest_lpos[m->ball[g]], b);
+			if (ankle[g][1] + b[1] - m->ball_h < up)
+				up = ankle[g][1] + b[1] - m->ball_h;
+		}
+		lift[g] = up;
+	}
+}
+
+/* The commit point of a one-shot clip: the first frame from which cancelling would no
+ * longer look like changing one's mind, found from the clip's feet.  Either both feet
+ * have left the floor (a jump's take-off), or a foot that lifted has come down somewhere
+ * new and the pelvis is at least halfway over it from the other foot (the weight is on
+ * the new support: a step's foot may be in the air and still go back).  A clip with
+ * neither (a duck: the feet never leave the floor) keeps the row's cancel time.  Clip time
+ * of that frame; the scan runs once, when the clip starts. */
+static double
+clip_commit(const struct ctl_model *m, const struct ctl_state *s, int row)
+{
+	const struct clip *c = &m->clip[row];
+	float lift[2];
+	vec3 a0[2], a[2], pel;
+	int left[2] = {0, 0};
+
+	ctl_clip_feet(m, &s->cur, row, 0.0, lift, a0, pel);
+	for (int f = 1; f < c->nframes; f++) {
+		double t = f * c->frame_time;
+
+		ctl_clip_feet(m, &s->cur, row, t, lift, a, pel);
+		if (lift[0] > CONTACT_LIFT && lift[1] > CONTACT_LIFT)
+			return t;
+		for (int g = 0; g < 2; g++) {
+			float dx = a[g][0] - a0[g][0], dz = a[g][2] - a0[g][2];
+
+			if (lift[g] > CONTACT_LIFT) {
+				left[g] = 1;
+			} else if (left[g] && dx * dx + dz * dz > CONTACT_MOVE * CONTACT_MOVE) {
+				const float *o = a[1 - g];
+				float ux = a[g][0] - o[0], uz = a[g][2] - o[2];
+				float uu = ux * ux + uz * uz;
+
+				if (uu > 1e-6f &&
+				    ((pel[0] - o[0]) * ux + (pel[2] - o[2]) * uz) / uu >= 0.5f)
+					return t;
+			}
+		}
+	}
+	return m->cfg.motion[row].cancel;
+}
+
+/* The first foot plant at or after clip time `from` in this cycle: a foot that was off the
+ * floor comes down, and the plant is the frame where it has settled (its lowest, as a
+ * heel strike rolls onto the sole).  -1 when none is left before the cycle ends; the leg
+ * that plants goes to *leg. */
+static double
+next_plant(const struct ctl_model *m, const struct ctl_state *s, int row, double from,
+    int *leg)
+{
+	const struct clip *c = &m->clip[row];
+	float lift[2], prev[2];
+	vec3 a[2], pel;
+	int f = (int)ceil(from / c->frame_time);
+
+	if (f < 1)
+		f = 1;
+	if (f >= c->nframes)
+		return -1.0;
+	ctl_clip_feet(m, &s->cur, row, (f - 1) * c->frame_time, prev, a, pel);
+	for (; f < c->nframes; f++) {
+		double t = f * c->frame_time;
+
+		ctl_clip_feet(m, &s->cur, row, t, lift, a, pel);
+		for (int g = 0; g < 2; g++) {
+			if (prev[g] > CONTACT_LIFT && lift[g] <= CONTACT_LIFT) {
+				float low = lift[g];
+
+				for (f++; f < c->nframes; f++) {
+					ctl_clip_feet(m, &s->cur, row, f * c->frame_time, lift, a, pel);
+					if (!(lift[g] < low))
+						break;
+					low = lift[g];
+					t = f * c->frame_time;
+				}
+				*leg = g;
+				return t;
+			}
+		}
+		prev[0] = lift[0];
+		prev[1] = lift[1];
+	}
+	return -1.0;
+}
+
 static void
 motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 {
@@ -486,6 +604,12 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	s->left_start = 0;
 	s->wd.engaged = 0;
 	s->fading = 0;
+	s->stopping = 0;
+	s->stop_foot = -1;
+	/* With commit points a one-shot clip stays cancellable until its own; a cyclic one
+	 * is never played backward, it stops at a foot plant (step_motion). */
+	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT)
+		s->play.window = m->cfg.motion[row].cyclic ? 0.0 : clip_commit(m, s, row);
 }
 
 /* Back to position control after a clip.  Done: the body frame moves to where the clip
@@ -508,7 +632,7 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 
 		memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], sizeof(p->lrot));
 		memcpy(p->lpos, m->rest_lpos, sizeof(p->lpos));
-		s->cur.t = c->length;
+		s->cur.t = s->play.stop >= 0.0 ? s->play.stop : c->length;
 		clip_cursor_sample(&s->cur, c, p->lrot, p->lpos);
 		versor face;
 
@@ -519,6 +643,20 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 	}
 	for (int l = LIMB_LEFT_LEG; l <= LIMB_RIGHT_LEG; l++)
 		glm_vec3_copy(s->limb[l].eff, s->limb[l].plant);
+	/* A walk that stopped at a foot plant brings the trailing foot up beside the one
+	 * that planted, at the rest stance's width: it steps there (the ease's arc) while
+	 * the pelvis settles over both. */
+	if (!cancelled && s->stop_foot >= 0) {
+		int g = s->stop_foot, o = 1 - g;
+		vec3 side, d;
+
+		qmath_rotate(s->body.rot, (vec3){m->hip_off[o][0] - m->hip_off[g][0], 0.0f,
+		    0.0f}, side);
+		glm_vec3_add(s->limb[LIMB_LEFT_LEG + g].plant, side, d);
+		glm_vec3_copy(d, s->limb[LIMB_LEFT_LEG + o].plant);
+	}
+	s->stopping = 0;
+	s->stop_foot = -1;
 	s->motion = -1;
 	s->play.dir = PLAY_NONE;
 }
@@ -582,7 +720,20 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 	 * not cancelled until the point has been away. */
 	if (!near)
 		s->left_start = 1;
-	ev = ctl_play_step(&s->play, row, dt, cond, near && s->left_start, m->cfg.blend_time);
+	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT && row->cyclic) {
+		/* The graceful stop: once the condition goes (or the point comes back), the clip
+		 * plays on to the first foot plant that leaves a whole blend_time to settle,
+		 * cycle after cycle until one is found, and ends there. */
+		if (!cond || (near && s->left_start))
+			s->stopping = 1;
+		if (s->stopping && s->play.stop < 0.0)
+			s->play.stop = next_plant(m, s, s->motion, s->play.time + m->cfg.blend_time,
+			    &s->stop_foot);
+		ev = ctl_play_step(&s->play, row, dt, 1, 0, m->cfg.blend_time);
+	} else {
+		ev = ctl_play_step(&s->play, row, dt, cond, near && s->left_start,
+		    m->cfg.blend_time);
+	}
 
 	if (ev == PLAY_EV_WRAP) {
 		/* The cursor moves its basis on by one cycle of root motion as it wraps. */

@@ -117,6 +117,9 @@ struct ctl_state {
 	                                      * the clip started (the clip moves toward it) */
 	float hold_y;                        /* the pelvis height when the clip started */
 	float hold_off;                      /* height offset left at hold_t, fading after */
+	int stopping;                        /* motion.cancel_mode = commit: a cyclic clip is
+	                                      * headed for its next foot plant (play.stop) */
+	int stop_foot;                       /* the leg that plants there, -1 none */
 	vec3 clip_foot[2];                   /* the clip's own ankles this frame (world) */
 	versor clip_foot_rot[2];             /* and their world rotations */
 	vec3 entry_waist;
@@ -130,6 +133,12 @@ struct ctl_state {
 	float fbend[2][5];
 	versor fq[2][5][3];
 };
+
+/* ctl.c: how high each foot is off the floor in clip `motion` at clip time t (its ankle's
+ * or its ball's height above their rest heights, whichever is lower), with the ankles
+ * and the pelvis (world, through cur's basis). */
+void ctl_clip_feet(const struct ctl_model *m, const struct clip_cursor *cur, int motion,
+    double t, float lift[2], vec3 ankle[2], vec3 pelvis);
 
 /* ctl_pose.c */
 int ctl_model_setup(struct ctl_model *m, struct gp_error *err);

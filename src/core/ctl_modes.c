@@ -371,6 +371,14 @@ ctl_play_start(struct ctl_play *p, double length)
 	memset(p, 0, sizeof(*p));
 	p->dir = PLAY_FORWARD;
 	p->length = length > 0.0 ? length : 0.0;
+	p->window = -1.0;
+	p->stop = -1.0;
+}
+
+static double
+play_window(const struct ctl_play *p, const struct cfg_motion *m)
+{
+	return p->window >= 0.0 ? p->window : m->cancel;
 }
 
 static int
@@ -394,12 +402,19 @@ ctl_play_step(struct ctl_play *p, const struct cfg_motion *m, double dt, int con
 	if (p->dir != PLAY_FORWARD)
 		return PLAY_EV_NONE;
 	/* The window is judged at the time reached so far, before this frame's advance. */
-	if (p->cycle == 0 && p->time < m->cancel && near_start) {
+	if (p->cycle == 0 && p->time < play_window(p, m) && near_start) {
 		p->dir = PLAY_BACKWARD;
 		p->cancelled = 1;
 		return PLAY_EV_CANCEL;
 	}
 	p->time += dt;
+	/* A stop point ends the clip there, whatever the condition (it was chosen when the
+	 * condition went). */
+	if (p->stop >= 0.0 && p->stop <= p->length && p->time + 1e-9 >= p->stop) {
+		p->time = p->stop;
+		p->dir = PLAY_NONE;
+		return PLAY_EV_DONE;
+	}
 	if (m->cyclic && !p->ending && p->time > p->length - blend && !cond)
 		p->ending = 1;
 	if (p->time < p->length)
@@ -419,9 +434,11 @@ ctl_play_step(struct ctl_play *p, const struct cfg_motion *m, double dt, int con
 double
 ctl_play_cancel_left(const struct ctl_play *p, const struct cfg_motion *m)
 {
-	if (p->dir != PLAY_FORWARD || p->cycle > 0 || p->time >= m->cancel)
+	double w = play_window(p, m);
+
+	if (p->dir != PLAY_FORWARD || p->cycle > 0 || p->time >= w)
 		return 0.0;
-	return m->cancel - p->time;
+	return w - p->time;
 }
 
 float

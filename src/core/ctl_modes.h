@@ -129,6 +129,8 @@ struct ctl_play {
 	int cycle;        /* completed cycles */
 	int cancelled;    /* playing backward after a cancellation */
 	int ending;       /* a cyclic clip will not wrap again */
+	double window;    /* s: cancellable before this clip time; < 0: the row's cancel */
+	double stop;      /* s: the clip ends here (a walk's graceful stop); < 0: none */
 };
 void ctl_play_start(struct ctl_play *p, double length);
 /* Advance by dt.  cond: the clip's condition holds now; blend: the blend-out time (a cyclic

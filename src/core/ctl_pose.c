@@ -198,7 +198,12 @@ stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
 			*lifted = g;
 			*lift = foot[g][1] - m->ankle_h;
 		} else {
-			glm_vec3_copy((float *)ls->plant, foot[g]);
+			/* a foot stepping to its plant (a walk's graceful stop) carries the
+			 * support with it; otherwise from == plant and this is the plant */
+			if (ls->ramp < 1.0f)
+				ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
+			else
+				glm_vec3_copy((float *)ls->plant, foot[g]);
 			foot[g][1] = m->ankle_h;
 		}
 	}
@@ -376,6 +381,8 @@ ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p
 	const struct clip *c = &m->clip[s->motion];
 	const struct cfg_motion *row = &m->cfg.motion[s->motion];
 	double bt = m->cfg.blend_time;
+	/* where the clip ends: its length, or the foot plant a graceful stop ends at */
+	double end = s->play.stop >= 0.0 ? s->play.stop : c->length;
 
 	p->n = m->n;
 	ctl_clip_pure(m, &s->cur, s->motion, p->lrot, p->lpos);
@@ -384,9 +391,9 @@ ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p
 	ctl_pose_ankles(m, p->lrot, p->lpos, s->clip_foot, s->clip_foot_rot);
 	if (s->play.cycle == 0)
 		clip_entry(m, s, p);
-	if (s->play.dir == PLAY_FORWARD && (!row->cyclic || s->play.ending) && bt > 0.0 &&
-	    c->length - s->play.time < bt)
-		clip_blend_out(m, s, p, blend_ease((float)((c->length - s->play.time) / bt)));
+	if (s->play.dir == PLAY_FORWARD && (!row->cyclic || s->play.ending ||
+	    s->play.stop >= 0.0) && bt > 0.0 && end - s->play.time < bt)
+		clip_blend_out(m, s, p, blend_ease((float)((end - s->play.time) / bt)));
 }
 
 void
@@ -469,6 +476,7 @@ void
 ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 {
 	struct ctl_limb_st *ls = &s->limb[limb];
+	int was = ls->src;
 
 	if (ls->src == src && (src != LSRC_HAND || ls->hand == hand))
 		return;
@@ -477,7 +485,9 @@ ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 	ls->ramp = 0.0f;
 	ls->dur = 0.0f;
 	glm_vec3_copy(ls->eff, ls->from);
-	if (src == LSRC_PLANT)
+	/* out of a clip the plant is motion_end's: where the foot is, or where a walk's
+	 * graceful stop steps it */
+	if (src == LSRC_PLANT && was != LSRC_CLIP)
 		glm_vec3_copy(ls->eff, ls->plant);
 }
 

@@ -196,7 +196,7 @@ test_every_key(void **state)
 	    "[waist]\nengage_speed = 0.2\nengage_angle = 20\nengage_time = 0.25\n"
 	    "release_time = 0.5\nrelease_angle = 75\nrelease_still_speed = 0.05\n"
 	    "release_hold = 0.2\n"
-	    "[motion]\ncancel_radius = 0.15\nblend_time = 0.3\n"
+	    "[motion]\ncancel_radius = 0.15\nblend_time = 0.3\ncancel_mode = commit\n"
 	    "[legs]\nwindow = 0.5\nhysteresis = 0.04\n"
 	    "[ik]\nwrist = follow\n[replay]\nrate = 120\n"
 	    "[filter]\nmincutoff = 2\nbeta = 1.5\ndcutoff = 1.2\n"
@@ -229,6 +229,7 @@ test_every_key(void **state)
 	assert_float_equal(cfg.release_still_speed, 0.05, 1e-6);
 	assert_float_equal(cfg.release_hold, 0.2, 1e-6);
 	assert_float_equal(cfg.cancel_radius, 0.15, 1e-6);
+	assert_int_equal(cfg.cancel_mode, CFG_CANCEL_COMMIT);
 	assert_float_equal(cfg.blend_time, 0.3, 1e-6);
 	assert_float_equal(cfg.leg_window, 0.5, 1e-6);
 	assert_float_equal(cfg.leg_hysteresis, 0.04, 1e-6);
@@ -622,6 +623,8 @@ test_out_of_range(void **state)
 	    "from 0 to 60 s");
 	parse_fails("[motion]\ncancel_radius = 0\n", GP_ERANGE, 2, "motion.cancel_radius",
 	    "greater than 0");
+	parse_fails("[motion]\n\ncancel_mode = commits\n", GP_EPARSE, 3, "motion.cancel_mode",
+	    "expected 'time' or 'commit'");
 	parse_fails("[replay]\nrate = 0\n", GP_ERANGE, 2, "replay.rate", "at least 1");
 	parse_fails("[range.waist]\nmax = 1e300 1 1\n", GP_ERANGE, 2, "range.waist.max",
 	    "at most 10 m");
