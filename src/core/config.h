@@ -69,6 +69,7 @@ struct gp_config {
 	float release_hold;            /* s: a release condition must hold this long */
 	float cancel_radius;           /* m */
 	int cancel_mode;               /* enum cfg_cancel */
+	float clip_lean;               /* 0..1: weight of the waist lean layered over a clip */
 	float hold_margin;             /* m: a cyclic clip repeats while its condition holds
 	                                * within this of its threshold */
 	float turn_rate;               /* radians/s per metre of sideways lean: steering a walk */

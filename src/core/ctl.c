@@ -606,6 +606,7 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	s->fading = 0;
 	s->stopping = 0;
 	s->stop_foot = -1;
+	s->lean_on = 1.0f;
 	/* With commit points a one-shot clip stays cancellable until its own; a cyclic one
 	 * is never played backward, it stops at a foot plant (step_motion). */
 	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT)
@@ -875,7 +876,7 @@ ctl_step(const struct ctl_model *m, struct ctl_state *s,
 	step_amount(m, s, (float)dt);
 	plan_limbs(m, s, (float)dt);
 	if (s->family == CTL_MOTION)
-		ctl_pose_clip(m, s, pose);
+		ctl_pose_clip(m, s, pose, (float)dt);
 	else if (s->family == CTL_WAIST)
 		ctl_pose_waist(m, s, pose, s->waist, s->wamt);
 	else if (s->fading)

@@ -120,6 +120,8 @@ struct ctl_state {
 	int stopping;                        /* motion.cancel_mode = commit: a cyclic clip is
 	                                      * headed for its next foot plant (play.stop) */
 	int stop_foot;                       /* the leg that plants there, -1 none */
+	float lean_on;                       /* 0..1: the lean layer's ease (off while a hand
+	                                      * drives an arm over the clip) */
 	vec3 clip_foot[2];                   /* the clip's own ankles this frame (world) */
 	versor clip_foot_rot[2];             /* and their world rotations */
 	vec3 entry_waist;
@@ -147,7 +149,9 @@ void ctl_model_postures_done(struct ctl_model *m);
 void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount);
-void ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
+/* dt: the frame's time step, for the lean layer's ease. */
+void ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
+    float dt);
 /* The facing of a clip's root rotation (world): its yaw less the clip's frame-0 yaw. */
 void ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, versor out);
 void ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);

@@ -375,8 +375,70 @@ clip_entry(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose
 		p->lpos[m->hips][1] += s->hold_off * (1.0f - blend_ease((t - s->hold_t) / T));
 }
 
+/* The lean layer (the paper's future work: posture changes that follow the user during
+ * motion control).  The waist point's lean since the clip began picks a key posture as in
+ * waist control, and its difference from neutral, delta = N^-1 P per varying node, is laid
+ * on the clip in each joint's own frame (clip * delta), scaled by motion.lean, so a walk
+ * leans forward and a duck looks sideways; the legs still solve to the clip's ankles, so
+ * the feet stay where the clip puts them.  Along the row's own axis only a push further
+ * past the threshold leans (coming back is cancelling or stopping, not leaning); up and
+ * down never do (they move the pelvis in waist control, not the posture).  An arm driven
+ * over the clip moves the waist point too, so the layer eases out (over blend_time)
+ * while a hand drives one, and back in after.  It grows with the entry fade, so a clip
+ * played back to time 0 after a cancellation returns exactly to where it began, and
+ * still hands since the trigger lay nothing: a clip plays as recorded. */
+static void
+clip_lean(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, float dt)
+{
+	const struct cfg_motion *row = &m->cfg.motion[s->motion];
+	float k = m->cfg.clip_lean, d[3], bt = m->cfg.blend_time, on;
+	versor *pose[POSTURE_COUNT], out[CTL_MAX_NODES], id = {0.0f, 0.0f, 0.0f, 1.0f};
+	float w[POSTURE_COUNT];
+	vec3 q[POSTURE_COUNT], x;
+
+	on = s->limb[LIMB_LEFT_ARM].src == LSRC_HAND || s->limb[LIMB_RIGHT_ARM].src == LSRC_HAND
+	    ? 0.0f : 1.0f;
+	if (bt > 0.0f && fabsf(on - s->lean_on) > dt / bt)
+		on = s->lean_on + (on > s->lean_on ? dt / bt : -dt / bt);
+	s->lean_on = on;
+	if (s->play.cycle == 0 && s->entry_fade > 0.0f)
+		k *= blend_ease((float)s->play.time / s->entry_fade);
+	k *= blend_ease(on);
+	if (!(k > 0.0f))
+		return;
+	for (int a = 0; a < 3; a++)
+		d[a] = s->waist[a] - s->entry_waist[a];
+	d[1] = 0.0f;
+	if (row->axis >= 0 && row->axis <= 2 && row->axis != 1) {
+		float sg = row->op == CFG_OP_GT ? 1.0f : -1.0f;
+
+		if (sg * d[row->axis] < 0.0f)
+			d[row->axis] = 0.0f;
+	}
+	if (d[0] * d[0] + d[2] * d[2] < 1e-8f)
+		return;
+	for (int i = 0; i < POSTURE_COUNT; i++) {
+		pose[i] = (versor *)m->pvar[i];
+		glm_vec3_copy((float *)m->posture_q[i], q[i]);
+	}
+	x[0] = m->rest_waist[0] + d[0];
+	x[1] = m->rest_waist[1];
+	x[2] = m->rest_waist[2] + d[2];
+	blend_weights(q, POSTURE_COUNT, x, w);
+	blend_poses(pose, w, POSTURE_COUNT, m->nvar, out);
+	for (int i = 0; i < m->nvar; i++) {
+		versor inv, delta;
+		int n = m->var[i];
+
+		glm_quat_conjugate((float *)m->pvar[POSTURE_NEUTRAL][i], inv);
+		qmath_mul(inv, out[i], delta);
+		blend_nlerp(id, delta, k, delta);
+		qmath_mul(p->lrot[n], delta, p->lrot[n]);
+	}
+}
+
 void
-ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p)
+ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, float dt)
 {
 	const struct clip *c = &m->clip[s->motion];
 	const struct cfg_motion *row = &m->cfg.motion[s->motion];
@@ -391,6 +453,7 @@ ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p
 	ctl_pose_ankles(m, p->lrot, p->lpos, s->clip_foot, s->clip_foot_rot);
 	if (s->play.cycle == 0)
 		clip_entry(m, s, p);
+	clip_lean(m, s, p, dt);
 	if (s->play.dir == PLAY_FORWARD && (!row->cyclic || s->play.ending ||
 	    s->play.stop >= 0.0) && bt > 0.0 && end - s->play.time < bt)
 		clip_blend_out(m, s, p, blend_ease((float)((end - s->play.time) / bt)));
