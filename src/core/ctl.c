@@ -682,6 +682,7 @@ steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 	a = (float)(rate * dt);
 	if (!isfinite(a))
 		return;
+	s->turn = rate;
 	{
 		/* the stance foot (the lower ball) turns on its ball, as a foot does */
 		vec3 ball[2];
@@ -742,6 +743,7 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		clip_cursor_advance(&s->cur, c, 2e-9);
 	}
 	s->cur.t = s->play.time;
+	s->turn = 0.0f;
 	if (row->cyclic && s->play.dir == PLAY_FORWARD)
 		steer(m, s, dt);
 	if (ev == PLAY_EV_DONE || ev == PLAY_EV_CANCELLED)
@@ -886,6 +888,8 @@ ctl_step(const struct ctl_model *m, struct ctl_state *s,
 	ctl_pose_fingers(m, s, pose);
 	ctl_pose_fk(m, s, pose);
 	limb_body(m, s, pose, &lb);
+	if (s->family != CTL_MOTION)
+		s->turn = 0.0f;
 	ctl_pose_limbs(m, s, pose, &lb, (float)dt, view);
 	memcpy(s->prev_rot, pose->lrot, (size_t)m->n * sizeof(versor));
 	glm_vec3_copy(pose->wpos[m->hips], s->prev_root);

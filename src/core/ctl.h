@@ -46,6 +46,12 @@ struct ctl_view {
 	double motion_time;       /* seconds into the clip */
 	double motion_length;     /* seconds: the clip's length, 0 with no clip */
 	double cancel_left;       /* seconds left in the cancellation window, 0 when closed */
+	int commit;               /* motion.cancel_mode = commit: the window ends at the clip's
+	                           * commit point, and a cyclic clip stops at a foot plant */
+	int stopping;             /* a cyclic clip is playing on to the foot plant it ends at */
+	float heading;            /* radians: the character's facing, about +y from +z toward
+	                           * +x, in (-pi, pi]; during a clip, where the clip goes */
+	float turn;               /* radians/s the steering turns the walk this frame (+ right) */
 	vec3 waist;               /* waist control point in the body frame (control-frame axes
 	                           * turned with the heading, origin on the floor under the
 	                           * pelvis): what the motion table tests; (0, 0.7, 0) at rest */

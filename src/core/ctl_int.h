@@ -120,6 +120,7 @@ struct ctl_state {
 	int stopping;                        /* motion.cancel_mode = commit: a cyclic clip is
 	                                      * headed for its next foot plant (play.stop) */
 	int stop_foot;                       /* the leg that plants there, -1 none */
+	float turn;                          /* radians/s steering turned this frame */
 	float lean_on;                       /* 0..1: the lean layer's ease (off while a hand
 	                                      * drives an arm over the clip) */
 	vec3 clip_foot[2];                   /* the clip's own ankles this frame (world) */

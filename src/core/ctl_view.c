@@ -275,6 +275,7 @@ view_motion(const struct ctl_model *m, const struct ctl_state *s, struct ctl_vie
 		v->motion_length = 0.0;
 		v->cancel_left = 0.0;
 		v->cycle = 0;
+		v->stopping = 0;
 		return;
 	}
 	v->motion = s->motion;
@@ -284,6 +285,7 @@ view_motion(const struct ctl_model *m, const struct ctl_state *s, struct ctl_vie
 	v->motion_length = m->clip[s->motion].length;
 	v->cancel_left = ctl_play_cancel_left(&s->play, &m->cfg.motion[s->motion]);
 	v->cycle = s->play.cycle;
+	v->stopping = s->stopping;
 }
 
 void
@@ -298,6 +300,22 @@ ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
 		v->hand[h] = view_hand(s, h);
 	v->active_leg = s->family == CTL_POSITION ? s->active_leg : -1;
 	view_motion(m, s, v);
+	v->commit = m->cfg.cancel_mode == CFG_CANCEL_COMMIT;
+	/* The heading: the body frame's, or during a clip its basis's (clips face +z, so the
+	 * basis's yaw (0, sin a/2, 0, cos a/2) is where the clip goes; the pelvis's own
+	 * twist in a walk is not a change of heading).  Wrapped into (-pi, pi]. */
+	{
+		float a = s->family == CTL_MOTION ?
+		    2.0f * atan2f(s->cur.basis.rot[1], s->cur.basis.rot[3]) : s->body.heading;
+		const float pi = 3.14159265f;
+
+		if (a > pi)
+			a -= 2.0f * pi;
+		else if (a <= -pi)
+			a += 2.0f * pi;
+		v->heading = isfinite(a) ? a : 0.0f;
+	}
+	v->turn = s->turn;
 	glm_vec3_copy((float *)s->waist, v->waist);
 	map_body_to_world(&s->body, v->waist, v->waist_world);
 	glm_vec3_copy((float *)p->wpos[m->hips], v->root);

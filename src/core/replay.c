@@ -245,6 +245,22 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 		return 0;
 	case TA_JOINT: v = pose->wpos[joint]; break;
 	case TA_WAIST: v = view->waist; break;
+	case TA_HEADING: {
+		/* degrees, the difference wrapped into [-180, 180] so 179 and -179 are 2 apart */
+		double h = view->heading * (180.0 / 3.14159265358979323846);
+		double d = fmod(h - a->v[0], 360.0);
+		char tmp[NUMFMT_MAX + 1];
+
+		if (d > 180.0)
+			d -= 360.0;
+		else if (d < -180.0)
+			d += 360.0;
+		if (fabs(d) <= a->tol)
+			return 1;
+		tmp[numfmt_fixed(tmp, h, 1)] = '\0';
+		snprintf(got, n, "%s", tmp);
+		return 0;
+	}
 	default: v = view->root; break;
 	}
 	if (v == NULL) {

@@ -550,6 +550,31 @@ parse_vector(struct parser *p, struct trace_assert *a, const char *s, int len, i
 	return 0;
 }
 
+/* "<degrees>~<tol>" at [s, s + len), column col: a heading. */
+static int
+parse_heading(struct parser *p, struct trace_assert *a, const char *s, int len, int col)
+{
+	const char *end = s + len, *stop;
+	double v, tol;
+	int rc = num_parse(s, end, &v, &stop);
+
+	if (rc == NUM_OK && stop < end && *stop == '~') {
+		const char *q = stop + 1;
+
+		rc = num_parse(q, end, &tol, &stop);
+		if (rc == NUM_OK && stop == end) {
+			if (tol < 0)
+				return bad_assert(p, a, col, "the tolerance must not be negative");
+			a->v[0] = v;
+			a->tol = tol;
+			return 0;
+		}
+	}
+	if (looks_nonfinite(s, len))
+		return bad_assert(p, a, col, "NaN and infinity are not allowed");
+	return bad_assert(p, a, col, "expected <degrees>~<tol>");
+}
+
 static int
 parse_enum(struct parser *p, struct trace_assert *a, const char *const *vals, const char *v,
     int vlen, int vcol, const char *expect)
@@ -640,8 +665,12 @@ parse_assert(struct parser *p, const struct field *f, struct trace_assert *a)
 		a->kind = klen == 5 ? TA_WAIST : TA_ROOT;
 		return parse_vector(p, a, v, vlen, vcol);
 	}
+	if (klen == 7 && memcmp(f->s, "heading", 7) == 0) {
+		a->kind = TA_HEADING;
+		return parse_heading(p, a, v, vlen, vcol);
+	}
 	return bad_assert(p, a, f->col, "unknown name (expected control, L, R, active_leg, "
-	    "motion, playback, joint.NAME, waist or root)");
+	    "motion, playback, joint.NAME, waist, root or heading)");
 }
 
 /* `@expect t ...` or `@expect t0..t1 ...`. */

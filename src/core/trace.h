@@ -46,7 +46,8 @@ struct trace_raw {
 };
 
 enum trace_assert_kind {
-	TA_CONTROL, TA_HAND, TA_ACTIVE_LEG, TA_MOTION, TA_PLAYBACK, TA_JOINT, TA_WAIST, TA_ROOT
+	TA_CONTROL, TA_HAND, TA_ACTIVE_LEG, TA_MOTION, TA_PLAYBACK, TA_JOINT, TA_WAIST, TA_ROOT,
+	TA_HEADING
 };
 
 /* One assertion of an @expect line. */
@@ -59,7 +60,8 @@ struct trace_assert {
 	                             * TA_ACTIVE_LEG: -1 none, 0 L, 1 R; TA_PLAYBACK: enum
 	                             * ctl_playback */
 	char name[TRACE_NAME_MAX];  /* TA_JOINT: joint name; TA_MOTION: motion name */
-	double v[3], tol;           /* TA_JOINT, TA_WAIST, TA_ROOT */
+	double v[3], tol;           /* TA_JOINT, TA_WAIST, TA_ROOT; TA_HEADING: v[0] and tol in
+	                             * degrees */
 	char text[TRACE_TEXT_MAX];  /* the assertion as written, for messages */
 };
 

@@ -2,6 +2,7 @@
  * thresholds in a top-down gauge (x across, z up) and a side gauge (z across, y up), the
  * selected motion and its playback direction, clip progress and the cancellation window. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "tui/tui_curses.h"
@@ -106,9 +107,23 @@ draw_clip(struct tui *T, int x, int y, int w)
 	for (int k = 0; k < 20; k++)
 		bar[k] = k < n ? '#' : '.';
 	bar[20] = '\0';
-	tui_text(T, y, x, w, v->motion >= 0 ? ST_BOLD : ST_DIM, "MOTION %-10s %-8s %s",
-	    v->motion_name != NULL ? v->motion_name : "none", ctl_playback_name(v->playback),
-	    v->cancel_left > 0.0 ? "cancel open" : "");
+	/* what the clip will do next: cancellable (until the commit point with
+	 * motion.cancel_mode = commit), stopping at a foot plant, or turning */
+	{
+		char note[24] = "";
+		const float deg = 57.29578f;
+
+		if (v->cancel_left > 0.0)
+			snprintf(note, sizeof(note), "%s", v->commit ? "until commit" : "cancel open");
+		else if (v->stopping)
+			snprintf(note, sizeof(note), "stopping");
+		else if (v->turn != 0.0f)
+			snprintf(note, sizeof(note), "turn %c %.0f deg/s", v->turn > 0.0f ? 'R' : 'L',
+			    fabs((double)(v->turn * deg)));
+		tui_text(T, y, x, w, v->motion >= 0 ? ST_BOLD : ST_DIM, "MOTION %-10s %-8s %s",
+		    v->motion_name != NULL ? v->motion_name : "none",
+		    ctl_playback_name(v->playback), note);
+	}
 	tui_text(T, y + 1, x, w, ST_NORMAL, "clip [%s] %4.2f/%4.2f s", bar, v->motion_time,
 	    v->motion_length);
 	if (v->cancel_left > 0.0)
@@ -138,4 +153,11 @@ motion_panel_draw(struct tui *T)
 		tui_str(T, r->y + 3 + k, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, buf);
 	}
 	tui_str(T, r->y + 6, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_DIM, "top|side");
+	/* the heading, in whole degrees (right of +z positive), under the labels */
+	if (r->h > 2 + GAUGE_H) {
+		char buf[16] = "hdg ";
+
+		*tui_fmt_num(buf + 4, (double)v->heading * 57.29578, 4, 0) = '\0';
+		tui_str(T, r->y + 7, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, buf);
+	}
 }

@@ -423,6 +423,9 @@ test_walk_steering(void **state)
 		run(r, 600);
 		assert_true(finite_pose(r));
 		assert_true(lowest_foot(r) > -FLOOR_TOL);
+		/* the heading stays wrapped, however many turns */
+		assert_true(r->v.heading > -3.1416f && r->v.heading <= 3.1416f);
+		assert_true(r->v.turn > 0.0f);
 	}
 	assert_int_equal(r->v.family, CTL_MOTION);
 	/* circling, not wandering off: within a few metres of where it began */

@@ -245,6 +245,23 @@ test_assertion_errors(void **state)
 	parse_err(HDR "@expect 1 root=0,0.7,0~nan\n", 2, 24, "NaN and infinity");
 	parse_err(HDR "@expect 1 root=0,0.7,0~-1\n", 2, 16, "tolerance must not be negative");
 	parse_err(HDR "@expect 1 joint.Left+Hand=0,0,0~1\n", 2, 21, "a name holds");
+	parse_err(HDR "@expect 1 heading=90\n", 2, 19, "expected <degrees>~<tol>");
+	parse_err(HDR "@expect 1 heading=90~x\n", 2, 19, "expected <degrees>~<tol>");
+	parse_err(HDR "@expect 1 heading=nan~1\n", 2, 19, "NaN and infinity");
+	parse_err(HDR "@expect 1 heading=90~-1\n", 2, 19, "tolerance must not be negative");
+}
+
+static void
+test_heading_assertion(void **state)
+{
+	struct trace t;
+
+	(void)state;
+	parse_ok(HDR "@expect 1 heading=-179.5~2.5\n", &t);
+	assert_int_equal(t.nassert, 1);
+	assert_int_equal(t.assert[0].kind, TA_HEADING);
+	assert_true(t.assert[0].v[0] == -179.5 && t.assert[0].tol == 2.5);
+	trace_free(&t);
 }
 
 static void
@@ -352,6 +369,7 @@ main(void)
 		cmocka_unit_test(test_time_backwards),
 		cmocka_unit_test(test_directive_errors),
 		cmocka_unit_test(test_assertion_errors),
+		cmocka_unit_test(test_heading_assertion),
 		cmocka_unit_test(test_limits_and_bytes),
 		cmocka_unit_test(test_truncated),
 		cmocka_unit_test(test_writer_roundtrip),
