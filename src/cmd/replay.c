@@ -18,6 +18,7 @@ struct replay_opts {
 	int headless;
 	int json;              /* --output json (1) or none (0) */
 	const char *joints;    /* --joints spec */
+	int heading;           /* --heading */
 	const char *config;    /* --config FILE or NULL */
 	int raw;               /* --raw: enum p5_raw_mode */
 	const char *path;
@@ -29,8 +30,9 @@ struct replay_opts {
 static const char replay_usage[] =
     "usage: glovepup replay [--ascii] [--fps N] [--log FILE] [-c FILE] [--loop] [--paused]\n"
     "                       [--vmc[=HOST:PORT]] [--vmc-no-bundle] [--osc[=HOST:PORT]] TRACE\n"
-    "       glovepup replay --headless [--joints all|none|NAME,...] [--output json|none]\n"
-    "                       [--raw decode|ignore] [-c FILE] [--vmc[=HOST:PORT]]\n"
+    "       glovepup replay --headless [--joints all|none|NAME,...] [--heading]\n"
+    "                       [--output json|none] [--raw decode|ignore] [-c FILE]\n"
+    "                       [--vmc[=HOST:PORT]]\n"
     "                       [--vmc-no-bundle] [--osc[=HOST:PORT]] [--stream-rate HZ] TRACE\n\n"
     "Play a trace (glovepup-trace(5)) in real time in the terminal UI (keys: space pause,\n"
     ". step, + - speed, r back to start, l loop, v view, ? every key, q quit), or with\n"
@@ -43,6 +45,7 @@ static const char replay_usage[] =
     "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
     "  --headless         no screen: print one JSON object per frame on standard output\n"
     "  --joints SPEC      headless: joints in each frame: none (default), all, or names\n"
+    "  --heading          headless: end each frame with the heading, in degrees\n"
     "  --output FORMAT    headless: json (default), or none to run the core alone\n"
     "  --raw MODE         headless: raw P5 lines: decode (default) replaces the recorded\n"
     "                     samples of their hand, ignore replays the recorded samples\n"
@@ -92,6 +95,7 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 	static const struct option opts[] = {
 		{ "headless", no_argument, NULL, 'H' },
 		{ "joints", required_argument, NULL, 'j' },
+		{ "heading", no_argument, NULL, 'D' },
 		{ "output", required_argument, NULL, 'O' },
 		{ "config", required_argument, NULL, 'c' },
 		{ "raw", required_argument, NULL, 'R' },
@@ -114,6 +118,7 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		switch (c) {
 		case 'H': o->headless = 1; break;
 		case 'j': o->joints = optarg; break;
+		case 'D': o->heading = 1; break;
 		case 'c': o->config = optarg; break;
 		case 'R':
 			if (p5_raw_mode_parse(optarg, &o->raw) != 0) {
@@ -234,6 +239,7 @@ cmd_replay(int argc, char **argv)
 		cmd_warn(argv[0], "%s", err.msg);
 		return EXIT_USAGE;
 	}
+	sel.heading = o.heading;
 	if (out_stream_open(&st, &o.stream, ctl_model_skel(r.model),
 	    strcmp(r.cfg.source, "built-in defaults") != 0 && r.cfg.source[0] != '\0', &err) != 0) {
 		run_close(&r);

@@ -101,9 +101,18 @@ json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
 		buf[o++] = ':';
 		o = put_vec(buf, o, pose->wpos[j]);
 	}
-	if (!ROOM(o, 3))
+	/* The heading (degrees, as its assertion takes it), asked for with --heading, comes
+	 * after the fields the trace format fixes, which end the line otherwise. */
+	if (!ROOM(o, 16 + NUMFMT_MAX))
 		return -1;
-	o = put_lit(buf, o, "}}\n");
+	if (sel->heading) {
+		o = put_lit(buf, o, "},\"heading\":");
+		o += (size_t)numfmt_fixed(buf + o, v->heading * (180.0 / 3.14159265358979323846),
+		    6);
+		o = put_lit(buf, o, "}\n");
+	} else {
+		o = put_lit(buf, o, "}}\n");
+	}
 	return (int)o;
 }
 
@@ -135,6 +144,7 @@ json_select(const struct skel *sk, const char *spec, struct json_sel *sel,
     struct gp_error *err)
 {
 	sel->n = 0;
+	sel->heading = 0;
 	if (spec == NULL || strcmp(spec, "none") == 0)
 		return 0;
 	if (strcmp(spec, "all") == 0) {

@@ -19,6 +19,7 @@
 struct json_sel {
 	int n;
 	int idx[CTL_MAX_NODES];
+	int heading;          /* --heading: a last field "heading" (degrees) after "joints" */
 };
 
 /* Parse --joints: "none" (the default), "all" (every joint, End Sites excluded, skeleton

@@ -126,8 +126,13 @@ draw_clip(struct tui *T, int x, int y, int w)
 	}
 	tui_text(T, y + 1, x, w, ST_NORMAL, "clip [%s] %4.2f/%4.2f s", bar, v->motion_time,
 	    v->motion_length);
+	/* the countdown of the cancellable window, or else the heading (whole degrees, right
+	 * of +z positive) */
 	if (v->cancel_left > 0.0)
 		tui_text(T, y + 1, x + w - 7, 7, ST_WARN, "%5.2f s", v->cancel_left);
+	else
+		tui_text(T, y + 1, x + w - 7, 7, ST_DIM, "hdg%+4.0f",
+		    (double)v->heading * 57.29578);
 }
 
 void
@@ -153,11 +158,5 @@ motion_panel_draw(struct tui *T)
 		tui_str(T, r->y + 3 + k, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, buf);
 	}
 	tui_str(T, r->y + 6, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_DIM, "top|side");
-	/* the heading, in whole degrees (right of +z positive), under the labels */
-	if (r->h > 2 + GAUGE_H) {
-		char buf[16] = "hdg ";
 
-		*tui_fmt_num(buf + 4, (double)v->heading * 57.29578, 4, 0) = '\0';
-		tui_str(T, r->y + 7, x + 2 * GAUGE_W + 3, w - 2 * GAUGE_W - 3, ST_NORMAL, buf);
-	}
 }

@@ -30,7 +30,7 @@ else
 	check_comp "commands from the program's own list" "demo devices " de
 	check_comp "help and version are commands too" "help " hel
 	check_comp "global options" "--help --version " --
-	check_comp "replay's options from replay --help" "--headless --help " replay --he
+	check_comp "replay's options from replay --help" "--heading --headless --help " replay --he
 	check_comp "calibrate --sh: --show" "--show " calibrate --sh
 	check_comp "bvh's subcommands" "convert " bvh c
 	check_comp "replay completes trace files" "take.trace " replay ""

@@ -283,6 +283,29 @@ check "paused on frame $n: the mode shown ($shown) is headless frame $n's ($want
 for i in 1 2 3 4 5; do keys .; done
 check "five steps later: frame $((n + 5))" wait_for "frame $((n + 5)) "
 
+# --- the motion panel: the commit point's countdown, a graceful stop, the turn ----------
+steps() { # N: step N frames of a paused replay, in one burst of keys
+	tmux send-keys -t "$S" $(awk -v n="$1" 'BEGIN { while (n-- > 0) printf ". " }')
+}
+start C.UTF-8 replay --paused "$top/traces/cancel-commit-step.trace"
+wait_for "frame 0 .*paused" >/dev/null
+steps 60
+check "cancel_mode = commit: the panel counts down to the step's commit point" \
+    wait_for "MOTION step_right forward  until commit"
+check "the countdown is the rest of the window (0.57 s in, 0.17 s played)" \
+    wait_for "clip \\[.*0.17/1.2.* 0.40 s"
+start C.UTF-8 replay --paused "$top/traces/walk-stop.trace"
+wait_for "frame 0 .*paused" >/dev/null
+steps 214
+check "a walk headed for its foot plant says it is stopping" wait_for "MOTION walk .*stopping"
+start C.UTF-8 replay --paused "$top/traces/walk-turn.trace"
+wait_for "frame 0 .*paused" >/dev/null
+steps 300
+check "steering: the panel shows the turn rate" wait_for "MOTION walk .*turn R 2[0-9] deg/s"
+check "steering: and the heading headless replay gives at frame 300" wait_for "hdg *+$(
+    "$G" replay --headless --heading "$top/traces/walk-turn.trace" |
+    sed -n '300s/.*"heading":\([-0-9.]*\).*/\1/p' | awk '{ printf "%.0f", $1 }')"
+
 # --- one truth: what the TUI drew, frame by frame, against replay --headless ----------
 rm -f "$T/dump.txt"
 start C.UTF-8 replay --no-clock --dump-state "$T/dump.txt" "$DEMO" >/dev/null

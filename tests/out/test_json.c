@@ -72,12 +72,15 @@ test_frame_bytes(void **state)
 	view.motion_time = 0.25;
 	view.active_leg = -1;
 	view.hand[0] = HAND_NONE;
+	view.heading = -1.57079632679f;  /* the nearest float is 2.5e-6 degrees past -90 */
 	assert_int_equal(json_select(&sk, "none", &sel, &err), 0);
+	sel.heading = 1;
 	n = json_frame(buf, sizeof(buf), 2.5, &view, &pose, &sk, &sel);
 	buf[n] = '\0';
 	assert_string_equal(buf, "{\"t\":2.5,\"control\":\"motion\",\"L\":\"none\","
 	    "\"R\":\"arm\",\"active_leg\":\"none\",\"motion\":\"walk\",\"playback\":\"backward\","
-	    "\"motion_time\":0.25,\"waist\":[0,0.7,0],\"root\":[0,0.95,0],\"joints\":{}}\n");
+	    "\"motion_time\":0.25,\"waist\":[0,0.7,0],\"root\":[0,0.95,0],\"joints\":{},"
+	    "\"heading\":-90.000003}\n");
 	/* too small a buffer is refused, never overrun */
 	assert_int_equal(json_frame(buf, 100, 2.5, &view, &pose, &sk, &sel), -1);
 }
