@@ -403,6 +403,26 @@ entry_offsets(const struct ctl_model *m, struct ctl_state *s, int row)
 	}
 	ctl_clip_pure(m, &s->cur, row, lrot, lpos);
 	y0 = lpos[m->hips][1];
+	/* the feet's own entry offsets: height and rotation only (a foot that must move
+	 * along the floor to the clip's stance steps there, ctl_pose.c limb_ease_pos) */
+	{
+		vec3 ank[2], pank[2], plpos[CTL_MAX_NODES];
+		versor ar[2], par[2], arinv;
+
+		ctl_pose_ankles(m, lrot, lpos, ank, ar);
+		memcpy(plpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
+		glm_vec3_copy(s->prev_root, plpos[m->hips]);
+		ctl_pose_ankles(m, s->prev_rot, plpos, pank, par);
+		for (int g = 0; g < 2; g++) {
+			vec3 rolled;
+
+			glm_quat_conjugate(ar[g], arinv);
+			glm_quat_mul(par[g], arinv, s->entry_foot_rot[g]);
+			glm_quat_normalize(s->entry_foot_rot[g]);
+			ctl_foot_roll(m, g, s->entry_foot_rot[g], 1.0f, ank[g], ar[g], rolled);
+			s->entry_foot_dy[g] = pank[g][1] - rolled[1];
+		}
+	}
 	s->entry_root_off[0] = s->prev_root[0] - lpos[m->hips][0];
 	s->entry_root_off[1] = 0.0f;
 	s->entry_root_off[2] = s->prev_root[2] - lpos[m->hips][2];
@@ -642,8 +662,19 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 		s->wamt = 0.0f;
 		s->fading = 0;
 	}
-	for (int l = LIMB_LEFT_LEG; l <= LIMB_RIGHT_LEG; l++)
-		glm_vec3_copy(s->limb[l].eff, s->limb[l].plant);
+	/* Done, the feet stand where the clip left them; cancelled, where they stood before
+	 * it (the plants the clip never moved: the waist posture rolls them onto the balls
+	 * from there again as it eases out). */
+	for (int l = LIMB_LEFT_LEG; l <= LIMB_RIGHT_LEG; l++) {
+		if (!cancelled) {
+			glm_vec3_copy(s->limb[l].eff, s->limb[l].plant);
+			continue;
+		}
+		/* time 0 of the clip is the pose it started from, feet included: the legs go
+		 * back to their plants with no ease to restart */
+		s->limb[l].src = LSRC_PLANT;
+		s->limb[l].ramp = 1.0f;
+	}
 	/* A walk that stopped at a foot plant brings the trailing foot up beside the one
 	 * that planted, at the rest stance's width: it steps there (the ease's arc) while
 	 * the pelvis settles over both. */

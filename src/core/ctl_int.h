@@ -123,6 +123,11 @@ struct ctl_state {
 	float turn;                          /* radians/s steering turned this frame */
 	float lean_on;                       /* 0..1: the lean layer's ease (off while a hand
 	                                      * drives an arm over the clip) */
+	float entry_foot_dy[2];              /* the ankles' heights and rotations (world) less */
+	versor entry_foot_rot[2];            /* the clip's first frame's: they fade with the
+	                                      * entry too, so a clip entered on the toes rolls
+	                                      * the feet down instead of flattening them in
+	                                      * the air */
 	vec3 clip_foot[2];                   /* the clip's own ankles this frame (world) */
 	versor clip_foot_rot[2];             /* and their world rotations */
 	vec3 entry_waist;
@@ -150,6 +155,11 @@ void ctl_model_postures_done(struct ctl_model *m);
 void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount);
+/* A foot (leg g, ankle world position and rotation) turned by w of rotation off about its
+ * ball, the way a heel rises: out gets the ankle (may alias ankle), rot is turned in
+ * place.  The clip's entry rolls the feet from the pose on screen with it. */
+void ctl_foot_roll(const struct ctl_model *m, int g, const versor off, float w, vec3 ankle,
+    versor rot, vec3 out);
 /* dt: the frame's time step, for the lean layer's ease. */
 void ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     float dt);

@@ -438,6 +438,23 @@ clip_lean(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, fl
 }
 
 void
+ctl_foot_roll(const struct ctl_model *m, int g, const versor off, float w, vec3 ankle,
+    versor rot, vec3 out)
+{
+	versor id = {0.0f, 0.0f, 0.0f, 1.0f}, q;
+	vec3 ball = {0.0f, 0.0f, 0.0f}, d;
+
+	blend_nlerp(id, off, w, q);
+	if (m->ball[g] >= 0)
+		qmath_rotate(rot, m->rest_lpos[m->ball[g]], ball);
+	glm_vec3_add(ball, ankle, ball);
+	glm_vec3_sub(ankle, ball, d);
+	qmath_rotate(q, d, d);
+	glm_vec3_add(ball, d, out);
+	qmath_mul(q, rot, rot);
+}
+
+void
 ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, float dt)
 {
 	const struct clip *c = &m->clip[s->motion];
@@ -451,6 +468,15 @@ ctl_pose_clip(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p
 	/* The feet go where the clip puts them, whatever the entry offset or the blend out
 	 * does to the rest of the body: the legs solve to them. */
 	ctl_pose_ankles(m, p->lrot, p->lpos, s->clip_foot, s->clip_foot_rot);
+	if (s->play.cycle == 0 && s->entry_fade > 0.0f && s->play.time < s->entry_fade) {
+		float w = 1.0f - blend_ease((float)s->play.time / s->entry_fade);
+
+		for (int g = 0; g < 2; g++) {
+			ctl_foot_roll(m, g, s->entry_foot_rot[g], w, s->clip_foot[g],
+			    s->clip_foot_rot[g], s->clip_foot[g]);
+			s->clip_foot[g][1] += s->entry_foot_dy[g] * w;
+		}
+	}
 	if (s->play.cycle == 0)
 		clip_entry(m, s, p);
 	clip_lean(m, s, p, dt);
@@ -631,8 +657,9 @@ limb_ease_time(const struct ctl_model *m, const struct ctl_limb_st *ls, const ve
 }
 
 /* Where an easing limb is: from `from` toward want on the smoothstep; a foot that moves
- * along the floor (both ends low) steps there instead of sliding, on an arc as high as a
- * quarter of the way (at most 8 cm). */
+ * along the floor (both ends low: the ankle within 6 cm of its rest height, which a heel
+ * rolled onto the ball stays within) steps there instead of sliding, on an arc as high as
+ * a quarter of the way (at most 8 cm). */
 static void
 limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
     const vec3 want, vec3 out)
@@ -642,8 +669,8 @@ limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
 
 	glm_vec3_copy((float *)want, w);  /* out may alias want */
 	glm_vec3_lerp((float *)ls->from, w, blend_ease(u), out);
-	if (l >= LIMB_LEFT_LEG && u < 1.0f && ls->from[1] < m->ankle_h + 0.03f &&
-	    w[1] < m->ankle_h + 0.03f) {
+	if (l >= LIMB_LEFT_LEG && u < 1.0f && ls->from[1] < m->ankle_h + 0.06f &&
+	    w[1] < m->ankle_h + 0.06f) {
 		float dx = ls->from[0] - w[0], dz = ls->from[2] - w[2];
 		float h = 0.25f * sqrtf(dx * dx + dz * dz);
 
