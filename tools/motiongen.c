@@ -1,5 +1,6 @@
-/* motiongen.c - makes the default character, its five key postures and its six clips
- * (behaviour.md §5) from the readable descriptions below.  `make motions` runs it into data/.
+/* motiongen.c - makes the default character, its five key postures, its six clips
+ * (behaviour.md §5) and the punches and kicks of the gesture rows (glovepup.conf(5)) from
+ * the readable descriptions below.  `make motions` runs it into data/.
  *
  * Everything is described in the control frame (x right, y up, z forward, metres) as a
  * few body parameters per frame: pelvis position and orientation, spine, neck and head
@@ -288,6 +289,8 @@ struct pose {
 	struct foot_pose foot[2];
 	struct arm_pose arm[2];
 	float curl;                  /* relaxed finger curl per joint, degrees */
+	float knee_up[2];            /* per leg: how far the knee's pole turns from forward
+	                              * toward up (a leg kicked out level keeps its knee up) */
 };
 
 static void
@@ -399,7 +402,7 @@ legs_solve(struct rig *r, const struct pose *p, versor qhips, versor *lrot)
 {
 	for (int s = 0; s < 2; s++) {
 		float sx = s == RIGHT ? 1.0f : -1.0f;
-		vec3 hip, ankle, pole = { 0.12f * sx, 0.0f, 1.0f };
+		vec3 hip, ankle, pole = { 0.12f * sx, 0.0f + p->knee_up[s], 1.0f };
 		versor qfoot, qtoe, qthigh, qshin, turn;
 
 		glm_quat_rotatev(qhips, r->sk.offset[r->upleg[s]], hip);
@@ -829,6 +832,134 @@ step_back(struct pose *p, float t)
 	step_pose(p, t, RIGHT, 0.0f, -STEP_DIST);
 }
 
+/* A foot whose ankle is at `ankle` with the given pitch: the inverse of foot_place, for a
+ * foot in the air, which is easier to describe by its ankle than by its ball. */
+static void
+foot_ankle(struct foot_pose *f, const vec3 ankle, float pitch)
+{
+	vec3 got, fix;
+	versor qf, qt;
+
+	f->x = ankle[0];
+	f->y = ankle[1];
+	f->z = ankle[2];
+	f->pitch = pitch;
+	foot_place(f, got, qf, qt);
+	glm_vec3_sub((float *)ankle, got, fix);
+	f->x += fix[0];
+	f->y += fix[1];
+	f->z += fix[2];
+}
+
+/* Punch with arm s, about 1.2 s: both fists come up into a guard, then the punching fist
+ * drives straight ahead at shoulder height in 0.15 s while the chest and hips turn the
+ * punching shoulder forward and the other fist stays at the chin; a short hold, the fist
+ * comes back to the guard, the guard drops.  The feet stay planted; the knees give a
+ * little and the pelvis moves forward with the punch, so the weight follows it. */
+#define PUNCH_TIME 1.2f
+
+static void
+punch_pose(struct pose *p, float t, int s)
+{
+	static const struct key guard[] = { { 0.0f, 0.0f }, { 0.18f, 1.0f }, { 0.80f, 1.0f },
+		{ 1.15f, 0.0f } };
+	static const struct key thrust[] = { { 0.0f, 0.0f }, { 0.20f, 0.0f }, { 0.35f, 1.0f },
+		{ 0.47f, 1.0f }, { 0.75f, 0.0f } };
+	float sx = s == RIGHT ? 1.0f : -1.0f, g = TRACK(guard, t), e = TRACK(thrust, t);
+	int o = 1 - s;
+
+	pose_stand(p);
+	p->pelvis[1] = HIP_Y - 0.005f - 0.02f * g;
+	p->pelvis[2] = 0.03f * e;
+	/* the punching shoulder turns forward: a turn to the other side */
+	p->hips.turn = -sx * 8.0f * e;
+	p->spine.turn = -sx * 16.0f * e;
+	p->neck.turn = sx * 20.0f * e;          /* the eyes stay on the target */
+	p->spine.bend = 4.0f * g;
+	p->neck.bend = -4.0f * g;
+	for (int a = 0; a < 2; a++) {
+		/* the guard: upper arms forward and in, forearms up, fists by the chin */
+		p->arm[a].swing = 35.0f * g;
+		p->arm[a].spread = -12.0f - 6.0f * g;
+		p->arm[a].elbow = 12.0f + 118.0f * g;
+	}
+	/* the punching arm straightens level, aimed back across the turn onto the midline */
+	p->arm[s].swing += (88.0f - 35.0f) * e;
+	p->arm[s].spread += 14.0f * e;
+	p->arm[s].elbow -= 124.0f * e;
+	p->arm[s].shrug = 6.0f * e;
+	p->arm[o].swing -= 8.0f * e;
+	p->curl = 10.0f + 70.0f * g;
+}
+
+static void
+punch_right(struct pose *p, float t)
+{
+	punch_pose(p, t, RIGHT);
+}
+
+static void
+punch_left(struct pose *p, float t)
+{
+	punch_pose(p, t, LEFT);
+}
+
+/* Front kick with leg s, about 1.9 s: the weight moves over the other foot, the kicking
+ * knee comes up (chamber), the leg snaps out level at hip height with the toes pulled
+ * back, holds, comes back to the chamber and is put down where it started; the weight
+ * returns between the feet.  The torso leans back and over the support side for balance,
+ * the fists stay in a low guard.  The support foot never moves. */
+#define KICK_TIME 1.9f
+
+static void
+kick_pose(struct pose *p, float t, int s)
+{
+	static const struct key weight[] = { { 0.0f, 0.0f }, { 0.32f, 1.0f }, { 1.45f, 1.0f },
+		{ 1.85f, 0.0f } };
+	static const struct key ay[] = { { 0.0f, ANKLE_Y }, { 0.30f, ANKLE_Y }, { 0.58f, 0.42f },
+		{ 0.78f, 0.86f }, { 0.92f, 0.86f }, { 1.12f, 0.42f }, { 1.45f, ANKLE_Y } };
+	static const struct key az[] = { { 0.0f, 0.0f }, { 0.30f, 0.0f }, { 0.58f, 0.30f },
+		{ 0.78f, 0.72f }, { 0.92f, 0.72f }, { 1.12f, 0.30f }, { 1.45f, 0.0f } };
+	static const struct key pitch[] = { { 0.0f, 0.0f }, { 0.30f, 0.0f }, { 0.58f, 30.0f },
+		{ 0.78f, -70.0f }, { 0.92f, -70.0f }, { 1.12f, 30.0f }, { 1.45f, 0.0f } };
+	static const struct key out[] = { { 0.0f, 0.0f }, { 0.58f, 0.0f }, { 0.78f, 1.0f },
+		{ 0.92f, 1.0f }, { 1.12f, 0.0f } };
+	float sx = s == RIGHT ? 1.0f : -1.0f, w = TRACK(weight, t), e = TRACK(out, t);
+	vec3 ankle = { sx * HIP_HALF, TRACK(ay, t), TRACK(az, t) };
+
+	pose_stand(p);
+	p->pelvis[0] = -sx * 0.07f * w;
+	p->pelvis[1] = HIP_Y - 0.005f - 0.03f * w;
+	p->pelvis[2] = -0.04f * e;
+	p->hips.bend = -12.0f * e;
+	p->spine.bend = -6.0f * e + 4.0f * w;
+	p->neck.bend = 10.0f * e;
+	p->hips.lean = -sx * 3.0f * w;
+	p->spine.lean = -sx * 4.0f * w;
+	foot_ankle(&p->foot[s], ankle, TRACK(pitch, t));
+	p->knee_up[s] = 1.5f * e;
+	for (int a = 0; a < 2; a++) {
+		p->arm[a].swing = 30.0f * w;
+		p->arm[a].spread = -12.0f + 4.0f * w;
+		p->arm[a].elbow = 12.0f + 88.0f * w;
+	}
+	/* the arm on the kicking side swings back against the leg */
+	p->arm[s].swing -= 40.0f * e;
+	p->curl = 10.0f + 60.0f * w;
+}
+
+static void
+kick_right(struct pose *p, float t)
+{
+	kick_pose(p, t, RIGHT);
+}
+
+static void
+kick_left(struct pose *p, float t)
+{
+	kick_pose(p, t, LEFT);
+}
+
 static void
 walk_time(struct pose *p, float t)
 {
@@ -859,6 +990,10 @@ static const struct item items[] = {
 	{ "motions/walk.bvh", walk_time, NULL, (int)(WALK_PERIOD * FPS) },
 	{ "motions/jump.bvh", jump_pose, NULL, (int)(2.05 * FPS) + 1 },
 	{ "motions/duck.bvh", duck_pose, NULL, (int)(1.55 * FPS) + 1 },
+	{ "motions/punch_right.bvh", punch_right, NULL, (int)(PUNCH_TIME * FPS) + 1 },
+	{ "motions/punch_left.bvh", punch_left, NULL, (int)(PUNCH_TIME * FPS) + 1 },
+	{ "motions/kick_right.bvh", kick_right, NULL, (int)(KICK_TIME * FPS) + 1 },
+	{ "motions/kick_left.bvh", kick_left, NULL, (int)(KICK_TIME * FPS) + 1 },
 };
 
 /* Fill *b with one item's frames; ZXY rotation channels on every joint, 6 on the root. */

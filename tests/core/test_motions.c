@@ -28,13 +28,16 @@ struct clip {
 static const char *clips[] = {
 	"data/motions/step_right.bvh", "data/motions/step_left.bvh",
 	"data/motions/step_back.bvh", "data/motions/walk.bvh", "data/motions/jump.bvh",
-	"data/motions/duck.bvh",
+	"data/motions/duck.bvh", "data/motions/punch_right.bvh", "data/motions/punch_left.bvh",
+	"data/motions/kick_right.bvh", "data/motions/kick_left.bvh",
 };
+#define NCLIPS ((int)(sizeof(clips) / sizeof(clips[0])))
 static const char *postures[] = {
 	"data/postures/neutral.bvh", "data/postures/bend_front.bvh",
 	"data/postures/bend_back.bvh", "data/postures/tilt_right.bvh",
 	"data/postures/tilt_left.bvh",
 };
+#define NALL (NCLIPS + (int)(sizeof(postures) / sizeof(postures[0])))
 
 static void
 clip_load(struct clip *c, const char *path)
@@ -360,14 +363,14 @@ test_viewer_frame(void **state)
 static void
 test_loader_matches_viewer(void **state)
 {
-	const char *all[11];
+	const char *all[NALL];
 	double (*w)[3] = malloc(sizeof(double[RAW_MAX][3]));
 
 	(void)state;
 	assert_non_null(w);
 	memcpy(all, clips, sizeof(clips));
-	memcpy(all + 6, postures, sizeof(postures));
-	for (int k = 0; k < 11; k++) {
+	memcpy(all + NCLIPS, postures, sizeof(postures));
+	for (int k = 0; k < NALL; k++) {
 		struct raw r;
 		struct clip c;
 
@@ -449,13 +452,13 @@ static void
 test_same_skeleton(void **state)
 {
 	struct clip ref, c;
-	const char *all[11];
+	const char *all[NALL];
 
 	(void)state;
 	memcpy(all, clips, sizeof(clips));
-	memcpy(all + 6, postures, sizeof(postures));
+	memcpy(all + NCLIPS, postures, sizeof(postures));
 	clip_load(&ref, "data/character.bvh");
-	for (int k = 0; k < 11; k++) {
+	for (int k = 0; k < NALL; k++) {
 		clip_load(&c, all[k]);
 		assert_int_equal(c.n, ref.n);
 		assert_int_equal(c.b.nchannels, 6 + 3 * 49);
@@ -481,13 +484,13 @@ test_same_skeleton(void **state)
 static void
 test_floor_and_smoothness(void **state)
 {
-	const char *all[11];
+	const char *all[NALL];
 	struct clip c;
 
 	(void)state;
 	memcpy(all, clips, sizeof(clips));
-	memcpy(all + 6, postures, sizeof(postures));
-	for (int k = 0; k < 11; k++) {
+	memcpy(all + NCLIPS, postures, sizeof(postures));
+	for (int k = 0; k < NALL; k++) {
 		clip_load(&c, all[k]);
 		for (int f = 0; f < c.b.nframes; f++) {
 			if (foot_low(&c, f, "Left") < -FLOOR_TOL || foot_low(&c, f, "Right") < -FLOOR_TOL)
@@ -826,6 +829,109 @@ test_steps(void **state)
 	check_step("data/motions/step_back.bvh", "Right", "Left", 0.0f, -1.0f);
 }
 
+/* --- punches and kicks (the gesture rows, glovepup.conf(5)) ---------------------------------- */
+
+/* The fist drives at least 0.45 m ahead of its shoulder, level with it and fast, while the
+ * other fist stays back in the guard; both feet stay planted (the duck's 1 cm), and the
+ * clip ends standing where it began. */
+static void
+check_punch(const char *path, const char *side, const char *other)
+{
+	struct clip c;
+	char name[64];
+	int fist, sh, guard, root, last, best = 0;
+	float ahead = -1e9f, speed = 0.0f;
+
+	clip_load(&c, path);
+	snprintf(name, sizeof(name), "%sHand", side);
+	fist = node(&c, name);
+	snprintf(name, sizeof(name), "%sArm", side);
+	sh = node(&c, name);
+	snprintf(name, sizeof(name), "%sHand", other);
+	guard = node(&c, name);
+	root = node(&c, "Hips");
+	last = c.b.nframes - 1;
+	for (int f = 0; f < c.b.nframes; f++) {
+		float d = at(&c, f, fist)[2] - at(&c, f, sh)[2];
+
+		if (d > ahead)
+			ahead = d, best = f;
+		if (f > 0)
+			speed = fmaxf(speed, glm_vec3_distance(at(&c, f, fist), at(&c, f - 1, fist)) /
+			    (float)c.b.frame_time);
+	}
+	assert_true(ahead >= 0.45f);
+	assert_true(fabsf(at(&c, best, fist)[1] - at(&c, best, sh)[1]) < 0.15f);
+	assert_true(fabsf(at(&c, best, fist)[0]) < 0.15f);  /* aimed at the midline */
+	assert_true(speed >= 3.0f);
+	assert_true(at(&c, best, guard)[2] < at(&c, best, fist)[2] - 0.3f);
+	assert_true(at(&c, best, guard)[1] > at(&c, best, node(&c, "Spine"))[1] + 0.15f);
+	assert_true(foot_moved(&c, "Left") < 0.01f);
+	assert_true(foot_moved(&c, "Right") < 0.01f);
+	assert_true(glm_vec3_distance(at(&c, last, root), at(&c, 0, root)) < 0.02f);
+	assert_true(pose_step(&c, last - 1, last) < 0.5f);
+	clip_free(&c);
+}
+
+static void
+test_punch(void **state)
+{
+	(void)state;
+	check_punch("data/motions/punch_right.bvh", "Right", "Left");
+	check_punch("data/motions/punch_left.bvh", "Left", "Right");
+}
+
+/* The kicking foot's ball reaches at least the height of its hip joint, well ahead of it,
+ * with the knee bending the natural way (above the hip-ankle line); the support foot
+ * stays planted (1 cm) with the pelvis over it; the kicking foot comes back to where it
+ * started and the clip ends standing. */
+static void
+check_kick(const char *path, const char *side, const char *support)
+{
+	struct clip c;
+	char name[64];
+	int ball, ankle, knee, hip, sup, root, last, best = 0;
+	float high = -1e9f;
+
+	clip_load(&c, path);
+	snprintf(name, sizeof(name), "%sToeBase", side);
+	ball = node(&c, name);
+	snprintf(name, sizeof(name), "%sFoot", side);
+	ankle = node(&c, name);
+	snprintf(name, sizeof(name), "%sLeg", side);
+	knee = node(&c, name);
+	snprintf(name, sizeof(name), "%sUpLeg", side);
+	hip = node(&c, name);
+	snprintf(name, sizeof(name), "%sFoot", support);
+	sup = node(&c, name);
+	root = node(&c, "Hips");
+	last = c.b.nframes - 1;
+	for (int f = 0; f < c.b.nframes; f++) {
+		float h = at(&c, f, ball)[1] - at(&c, f, hip)[1];
+
+		if (h > high)
+			high = h, best = f;
+	}
+	assert_true(high >= 0.0f);
+	assert_true(at(&c, best, ball)[2] - at(&c, best, hip)[2] >= 0.5f);
+	assert_true(at(&c, best, knee)[1] > 0.5f * (at(&c, best, hip)[1] + at(&c, best, ankle)[1]));
+	assert_true(fabsf(at(&c, best, root)[0] - at(&c, best, sup)[0]) < 0.04f);
+	assert_true(foot_moved(&c, support) < 0.01f);
+	assert_true(glm_vec3_distance(at(&c, last, ankle), at(&c, 0, ankle)) < 0.01f);
+	assert_true(foot_low(&c, last, side) < FLOOR_TOL);
+	assert_true(glm_vec3_distance(at(&c, last, root), at(&c, 0, root)) < 0.02f);
+	assert_true(pose_step(&c, last - 1, last) < 0.5f);
+	clip_free(&c);
+}
+
+static void
+test_kick(void **state)
+{
+	(void)state;
+	check_kick("data/motions/kick_right.bvh", "Right", "Left");
+	check_kick("data/motions/kick_left.bvh", "Left", "Right");
+}
+
 /* --- key postures --------------------------------------------------------------------------- */
 
 /* Head relative to the pelvis in a single-frame posture whose feet are where the rest pose
@@ -879,6 +985,8 @@ main(void)
 		cmocka_unit_test(test_jump),
 		cmocka_unit_test(test_duck),
 		cmocka_unit_test(test_steps),
+		cmocka_unit_test(test_punch),
+		cmocka_unit_test(test_kick),
 		cmocka_unit_test(test_postures),
 		cmocka_unit_test(test_viewer_frame),
 		cmocka_unit_test(test_loader_matches_viewer),
