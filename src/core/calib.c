@@ -219,6 +219,8 @@ check_table(const struct gp_config *cfg, struct calib_result *r)
 		const struct cfg_motion *m = &cfg->motion[i];
 		int a = m->axis;
 
+		if (m->gesture)
+			continue;  /* a hand speed, not a waist threshold */
 		/* a condition is reachable only if its threshold lies strictly inside the box */
 		if (m->value <= w->min[a] || m->value >= w->max[a])
 			warn(r, "motion %s: its threshold %c %s %.3f m lies outside the waist box "

@@ -87,6 +87,7 @@ static const struct keydef keys[] = {
 	{ "motion.turn_rate", K_ANGLE, 0, 0, OFF(turn_rate), 0, 3600, "degrees/s per m", NULL },
 	{ "motion.turn_deadzone", K_NUM, 0, 0, OFF(turn_deadzone), 0, 10, "m", NULL },
 	{ "motion.hold_margin", K_NUM, 0, 0, OFF(hold_margin), 0, 10, "m", NULL },
+	{ "motion.gesture_time", K_NUM, 0, 0, OFF(gesture_time), 0, 1, "s", NULL },
 	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s", NULL },
 	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "", NULL },
 	{ "legs.window", K_NUM, 1, 0, OFF(leg_window), 0, 60, "s", NULL },
@@ -141,7 +142,7 @@ static const char *const motion_fields[] = { "when", "clip", "cancel", "cyclic",
 #define NFIELDS ((int)(sizeof(motion_fields) / sizeof(motion_fields[0])))
 
 static const char *const builtin_names[] = { "step_right", "step_left", "step_back",
-	"jump", "walk", "duck", NULL };
+	"jump", "walk", "duck", "punch_right", "punch_left", "kick_right", "kick_left", NULL };
 
 /* Where each assignment of the file being read stood: duplicate keys are errors, and a
  * failed cross-key check names the line of the key it blames. */
@@ -202,6 +203,18 @@ add_builtin(struct gp_config *c, const char *name, int axis, int op, float value
 	m->arms = arms;
 }
 
+/* The gesture rows of the default table: a forward thrust of the hand driving the limb
+ * faster than 1.5 m/s (glovepup.conf(5) says why), not cancellable, the clip drives the
+ * whole body. */
+static void
+add_gesture(struct gp_config *c, const char *name, int limb)
+{
+	add_builtin(c, name, 2, CFG_OP_GT, 1.5f, 0.0f, 0, 0);
+	c->motion[c->nmotions - 1].gesture = 1;
+	c->motion[c->nmotions - 1].limb = limb;
+	c->motion[c->nmotions - 1].sign = 1;
+}
+
 /* The boxes are chosen so that every hand at the centre of its workspace gives the rest
  * pose (glovepup.conf(5) explains each number): workspace centres are where a hand
  * naturally hovers over its own tower, hand ranges centre on a relaxed hanging hand, foot
@@ -240,6 +253,7 @@ config_defaults(struct gp_config *c)
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
 	c->hold_margin = 0.10f;
+	c->gesture_time = 0.05f;
 	c->turn_rate = (float)(180 * DEG);
 	c->turn_deadzone = 0.05f;
 	c->blend_time = 0.20f;
@@ -296,6 +310,10 @@ config_defaults(struct gp_config *c)
 	add_builtin(c, "jump", 1, CFG_OP_GT, 1.1f, 0.1f, 0, 0);
 	add_builtin(c, "walk", 2, CFG_OP_GT, 0.3f, 0.1f, 1, 1);
 	add_builtin(c, "duck", 1, CFG_OP_LT, 0.3f, 0.1f, 0, 0);
+	add_gesture(c, "punch_right", CFG_LIMB_RIGHT_HAND);
+	add_gesture(c, "punch_left", CFG_LIMB_LEFT_HAND);
+	add_gesture(c, "kick_right", CFG_LIMB_RIGHT_FOOT);
+	add_gesture(c, "kick_left", CFG_LIMB_LEFT_FOOT);
 	snprintf(c->source, sizeof(c->source), "built-in defaults");
 }
 
@@ -749,32 +767,136 @@ remove_motion(struct gp_config *c, int i)
 	c->nmotions--;
 }
 
-/* "<axis> <op> <value>": axis x|y|z, op > or <, value in metres (blanks optional). */
-static int
-parse_when(const char *s, struct cfg_motion *m)
-{
-	const char *end = s + strlen(s), *stop;
-	double v;
-	int axis, op;
+static const char *const limb_names[CFG_LIMB_COUNT] = { "left_hand", "right_hand",
+	"left_foot", "right_foot" };
+/* index = 2 * axis + (sign < 0) */
+static const char *const dir_names[6] = { "right", "left", "up", "down", "forward",
+	"back" };
 
+const char *
+config_limb_name(int limb)
+{
+	return limb >= 0 && limb < CFG_LIMB_COUNT ? limb_names[limb] : "?";
+}
+
+const char *
+config_direction_name(int axis, int sign)
+{
+	return axis >= 0 && axis <= 2 ? dir_names[2 * axis + (sign < 0)] : "?";
+}
+
+static const char *
+skip_blanks(const char *s)
+{
 	while (*s == ' ' || *s == '\t')
 		s++;
+	return s;
+}
+
+/* The word at s (letters, digits, '_') into w; returns the text after it. */
+static const char *
+read_word(const char *s, char *w, size_t n)
+{
+	size_t k = 0;
+
+	for (; (lower(*s) >= 'a' && lower(*s) <= 'z') || (*s >= '0' && *s <= '9') || *s == '_';
+	    s++)
+		if (k + 1 < n)
+			w[k++] = *s;
+	w[k] = '\0';
+	return s;
+}
+
+/* The entry of names (n of them) a word is, or -1; *near gets the closest within two
+ * edits ("" when none), for a "did you mean". */
+static int
+word_index(const char *w, const char *const *names, int n, const char **near)
+{
+	int best = 3;
+
+	*near = "";
+	for (int i = 0; i < n; i++) {
+		int d = config_edit_distance(w, names[i]);
+
+		if (d == 0)
+			return i;
+		if (d < best && 2 * (size_t)d <= strlen(w))
+			best = d, *near = names[i];
+	}
+	return -1;
+}
+
+/* "<axis> <op> <value>": axis x|y|z, op > or <, value in metres (blanks optional); or a
+ * gesture, "<limb> <direction> > <speed> [m/s]".  Returns 0, or a gp_code with why set. */
+static int
+parse_when(const char *s, struct cfg_motion *m, char *why, size_t n)
+{
+	const char *end = s + strlen(s), *stop, *near;
+	char limb[24], dir[24];
+	double v;
+	int axis, op, li, di;
+
+	s = skip_blanks(s);
+	stop = read_word(s, limb, sizeof(limb));
+	if (stop - s > 1) {
+		/* a gesture: every word is checked, so the message names the wrong one */
+		if ((li = word_index(limb, limb_names, CFG_LIMB_COUNT, &near)) < 0) {
+			snprintf(why, n, "unknown limb '%s'%s%s%s (left_hand, right_hand, left_foot "
+			    "or right_foot)", limb, *near ? ", did you mean '" : "", near,
+			    *near ? "'?" : "");
+			return GP_EPARSE;
+		}
+		s = skip_blanks(stop);
+		stop = read_word(s, dir, sizeof(dir));
+		if ((di = word_index(dir, dir_names, 6, &near)) < 0) {
+			snprintf(why, n, "unknown direction '%s'%s%s%s (forward, back, left, right, "
+			    "up or down)", dir, *near ? ", did you mean '" : "", near,
+			    *near ? "'?" : "");
+			return GP_EPARSE;
+		}
+		s = skip_blanks(stop);
+		if (*s != '>') {
+			snprintf(why, n, "a gesture triggers above a speed: expected '%s %s > "
+			    "<m/s>' (e.g. 'right_hand forward > 1.5 m/s')", limb, dir);
+			return GP_EPARSE;
+		}
+		s = skip_blanks(s + 1);
+		if (num_parse(s, end, &v, &stop) != NUM_OK) {
+			snprintf(why, n, "expected a speed in m/s after '>'");
+			return GP_EPARSE;
+		}
+		s = skip_blanks(stop);
+		if (strncmp(s, "m/s", 3) == 0)
+			s = skip_blanks(s + 3);
+		if (*s != '\0') {
+			snprintf(why, n, "unexpected '%.40s' after the speed (only 'm/s' may follow)",
+			    s);
+			return GP_EPARSE;
+		}
+		if (!(v > 0.0 && v <= 10.0)) {
+			snprintf(why, n, "a gesture speed must be above 0 and at most 10 m/s");
+			return GP_ERANGE;
+		}
+		m->gesture = 1, m->limb = li, m->axis = di / 2, m->sign = di % 2 ? -1 : 1;
+		m->op = CFG_OP_GT, m->value = (float)v;
+		return 0;
+	}
+	snprintf(why, n, "expected '<axis> <op> <metres>' with axis x, y or z and op > or < "
+	    "(e.g. 'z > 0.3'), or a gesture '<limb> <direction> > <m/s>' (e.g. 'right_hand "
+	    "forward > 1.5 m/s')");
 	if (*s < 'x' || *s > 'z')
-		return -1;
+		return GP_EPARSE;
 	axis = *s++ - 'x';
-	while (*s == ' ' || *s == '\t')
-		s++;
+	s = skip_blanks(s);
 	if (*s != '>' && *s != '<')
-		return -1;
+		return GP_EPARSE;
 	op = *s++ == '>' ? CFG_OP_GT : CFG_OP_LT;
-	while (*s == ' ' || *s == '\t')
-		s++;
+	s = skip_blanks(s);
 	if (num_parse(s, end, &v, &stop) != NUM_OK || fabs(v) > 10)
-		return -1;
-	for (s = stop; *s == ' ' || *s == '\t'; s++)
-		;
-	if (*s != '\0')
-		return -1;
+		return GP_EPARSE;
+	if (*skip_blanks(stop) != '\0')
+		return GP_EPARSE;
+	m->gesture = 0, m->limb = 0, m->sign = 0;
 	m->axis = axis, m->op = op, m->value = (float)v;
 	return 0;
 }
@@ -787,12 +909,13 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 	int b;
 
 	switch (field) {
-	case 0:
-		if (parse_when(value, m) != 0)
-			return fail(x, GP_EPARSE, key, "%s: expected '<axis> <op> <metres>' "
-			    "with axis x, y or z and op > or < (e.g. 'z > 0.3'), got '%.60s'",
-			    key, value);
+	case 0: {
+		char why[200];
+
+		if ((b = parse_when(value, m, why, sizeof(why))) != 0)
+			return fail(x, b, key, "%s: %s, got '%.60s'", key, why, value);
 		return GP_OK;
+	}
 	case 1:
 		if ((b = check_path(x, key, value)) != GP_OK)
 			return b;
@@ -1473,6 +1596,13 @@ check_motions(const struct gp_config *c, int thresholds, struct gp_error *err)
 		if (a < 0 || m->clip[0] == '\0')
 			return vfail(err, GP_EINVAL, key, "motion '%s' has no %s (set %s)",
 			    m->name, a < 0 ? "condition" : "clip", key);
+		if (m->gesture && m->cyclic) {
+			snprintf(key, sizeof(key), "motion.%s.cyclic", m->name);
+			return vfail(err, GP_EINVAL, key, "%s: a gesture row plays once per "
+			    "gesture; only a waist condition can hold a clip repeating", key);
+		}
+		if (m->gesture)
+			continue;  /* a speed: no box bounds it */
 		if (!thresholds || (m->op == CFG_OP_GT ? m->value < c->range_waist.max[a] :
 		    m->value > c->range_waist.min[a]))
 			continue;
@@ -1726,9 +1856,18 @@ out_motion(struct out *o, const struct cfg_motion *m)
 	out_str(o, "\n[motion.");
 	out_str(o, m->name);
 	out_str(o, "]\nwhen = ");
-	out_str(o, axis);
-	out_str(o, m->op == CFG_OP_GT ? " > " : " < ");
-	out_num(o, m->value, 1);
+	if (m->gesture) {
+		out_str(o, config_limb_name(m->limb));
+		out_str(o, " ");
+		out_str(o, config_direction_name(m->axis, m->sign));
+		out_str(o, " > ");
+		out_num(o, m->value, 1);
+		out_str(o, " m/s");
+	} else {
+		out_str(o, axis);
+		out_str(o, m->op == CFG_OP_GT ? " > " : " < ");
+		out_num(o, m->value, 1);
+	}
 	out_str(o, "\nclip = ");
 	out_str(o, m->clip);
 	out_str(o, "\ncancel = ");

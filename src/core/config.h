@@ -23,6 +23,10 @@ enum cfg_wrist { CFG_WRIST_ZERO, CFG_WRIST_FOLLOW };
 enum cfg_op { CFG_OP_GT, CFG_OP_LT };
 enum cfg_mouse { CFG_MOUSE_OFF, CFG_MOUSE_KEEP };
 enum cfg_heads { CFG_HEADS_LOWER_FIRST, CFG_HEADS_UPPER_FIRST };
+/* The limb a gesture row watches (the order of enum ctl_limb): the hand that drives it
+ * must make the gesture. */
+enum cfg_limb { CFG_LIMB_LEFT_HAND, CFG_LIMB_RIGHT_HAND, CFG_LIMB_LEFT_FOOT,
+	CFG_LIMB_RIGHT_FOOT, CFG_LIMB_COUNT };
 
 /* One row of the motion table (behaviour.md §4.3, Table 1 by default). */
 struct cfg_motion {
@@ -30,7 +34,13 @@ struct cfg_motion {
 	char clip[CFG_PATH_MAX];   /* BVH file; relative paths resolve against the data dir */
 	int axis;                  /* condition: waist[axis] op value; 0 x, 1 y, 2 z */
 	int op;                    /* enum cfg_op */
-	float value;               /* metres, body frame */
+	float value;               /* metres, body frame; m/s for a gesture */
+	/* A gesture row ("right_hand forward > 1.5 m/s"): the hand driving `limb` moves
+	 * along body axis `axis`, toward `sign` (+1 or -1), faster than `value`; op is
+	 * CFG_OP_GT.  0 (a waist row) for every row whose `when` names an axis. */
+	int gesture;
+	int limb;                  /* gesture: enum cfg_limb */
+	int sign;                  /* gesture: +1 or -1 */
 	float cancel;              /* seconds of the cancellation window */
 	int cyclic;                /* repeats while the condition holds */
 	int arms;                  /* a hand with its index bent may drive its arm over the clip */
@@ -67,6 +77,7 @@ struct gp_config {
 	float cancel_radius;           /* m */
 	float hold_margin;             /* m: a cyclic clip repeats while its condition holds
 	                                * within this of its threshold */
+	float gesture_time;            /* s: a gesture's speed must hold this long */
 	float turn_rate;               /* radians/s per metre of sideways lean: steering a walk */
 	float turn_deadzone;           /* m of sideways lean that does not turn */
 	float blend_time;              /* s: clip blend in/out */
@@ -214,6 +225,12 @@ int config_map_path(const struct gp_config *c, int motion, const char *datadir, 
  * it, else the centre of range.waist moved 0.3 m (+z bend_front, -z bend_back, +x
  * tilt_right, -x tilt_left; neutral at the centre). */
 void config_posture_at(const struct gp_config *c, int k, float out[3]);
+
+/* The words of a gesture row's `when`: limb names (left_hand ... right_foot, enum
+ * cfg_limb) and direction names (forward back right left up down) of a body axis and
+ * sign; "?" out of range. */
+const char *config_limb_name(int limb);
+const char *config_direction_name(int axis, int sign);
 
 /* Every fixed key name (motion.<name>.* rows excepted), in file order; NULL past the end. */
 const char *config_key_name(int i);

@@ -605,6 +605,7 @@ step_family(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 	if (s->family == CTL_MOTION) {
 		step_motion(m, s, p, dt);
 		ctl_motion_trigger(&m->cfg, s->armed, s->waist, 0);
+		ctl_gesture_step(m, s, (float)dt, 0);
 		return;
 	}
 	ev = ctl_waistdet_step(&s->wd, &m->cfg, &s->pair, valid, (float)dt);
@@ -618,8 +619,14 @@ step_family(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		glm_vec3_copy(s->waist, s->wfrozen);
 	}
 	row = ctl_motion_trigger(&m->cfg, s->armed, s->waist, s->family == CTL_WAIST);
-	if (row >= 0 && row < m->nclips)
+	if (row < 0)
+		row = ctl_gesture_step(m, s, (float)dt, s->family == CTL_POSITION);
+	if (row >= 0 && row < m->nclips) {
 		motion_start(m, s, row);
+		/* a gesture is cancelled by moving back from where it was seen */
+		if (m->cfg.motion[row].gesture)
+			glm_vec3_copy(s->waist, s->gesture_start);
+	}
 }
 
 /* The waist posture eases in over blend_time after engaging and out over release_time. */

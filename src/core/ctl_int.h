@@ -70,6 +70,12 @@ struct ctl_limb_st {
 	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
 };
 
+/* Gesture rows (ctl_gesture.c). */
+struct ctl_gesture {
+	float held[CFG_MAX_MOTIONS];         /* s each row's speed has stayed over its own */
+	float speed;                         /* m/s of the gesture that started the clip */
+};
+
 struct ctl_state {
 	double t;
 	int family;                          /* enum ctl_family */
@@ -99,7 +105,8 @@ struct ctl_state {
 	float apart_for;                     /* s since they last moved together */
 	vec3 run_start;                      /* waist point where the current run began */
 	/* motion control */
-	int armed[CFG_MAX_MOTIONS];
+	int armed[CFG_MAX_MOTIONS];          /* gesture rows: ctl_gesture_step keeps them */
+	struct ctl_gesture gest;
 	int motion;                          /* row, -1 none */
 	struct ctl_play play;
 	struct clip_cursor cur;
@@ -191,6 +198,19 @@ void ctl_body_gap(const struct ctl_model *m, const struct map_body *body, int le
 /* The hand's rotation (lrot[end]) limited to the wrist's range, its twist moved to the
  * forearm (lrot[mid]). */
 void ctl_body_wrist(const struct ctl_model *m, int arm, versor *lrot, int mid, int end);
+
+/* ctl_gesture.c */
+/* The speed (m/s) of the hand driving a gesture row's limb, along the row's direction
+ * (negative when it moves the other way); -1 when no tracked hand drives that limb in
+ * its fingers' mode: an arm in arm or sync mode, a leg in leg mode or (the opposite
+ * leg, sideways mirrored) sync mode. */
+float ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row);
+/* One frame of every gesture row: a row is armed while its speed is below half its
+ * threshold and fires once it has been above the threshold for motion.gesture_time,
+ * while allowed (position control) and the hands are not moving together.  Returns the
+ * row to play (the largest margin; ties in table order) and disarms every row the same
+ * thrust satisfies, or -1. */
+int ctl_gesture_step(const struct ctl_model *m, struct ctl_state *s, float dt, int allowed);
 
 /* ctl_view.c */
 void ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,

@@ -338,6 +338,8 @@ ctl_motion_margin(const struct cfg_motion *m, const float waist[3])
 	int axis = m->axis < 0 || m->axis > 2 ? 0 : m->axis;
 	float v = waist[axis];
 
+	if (m->gesture)
+		return -1.0f;  /* the waist point never makes a gesture (ctl_gesture.c) */
 	return m->op == CFG_OP_GT ? v - m->value : m->value - v;
 }
 
@@ -351,6 +353,8 @@ ctl_motion_trigger(const struct gp_config *c, int armed[CFG_MAX_MOTIONS],
 	for (int i = 0; i < c->nmotions && i < CFG_MAX_MOTIONS; i++) {
 		float mg = ctl_motion_margin(&c->motion[i], waist);
 
+		if (c->motion[i].gesture)
+			continue;  /* armed and triggered by ctl_gesture_step */
 		if (!(mg > 0.0f)) {
 			armed[i] = 1;
 			continue;

@@ -181,6 +181,12 @@ draw_ranges_text(struct wiz *w, int y)
 		int a = m->axis, in = m->value > w->cfg.range_waist.min[a] &&
 		    m->value < w->cfg.range_waist.max[a];
 
+		if (m->gesture) {
+			say(y++, 0, "  %-10s %s %s > %.2f m/s (a gesture)", m->name,
+			    config_limb_name(m->limb), config_direction_name(m->axis, m->sign),
+			    m->value);
+			continue;
+		}
 		say(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
 		    m->op == CFG_OP_GT ? ">" : "<", m->value, w->cfg.range_waist.min[a],
 		    w->cfg.range_waist.max[a], in ? "ok" : "OUTSIDE");
@@ -211,7 +217,7 @@ draw_waist(struct wiz *w)
 		const struct cfg_motion *m = &w->cfg.motion[i];
 		float p[3] = { 0, 0, 0 }, q[3] = { 0, 0, 0 };
 
-		if (m->axis == 2)
+		if (m->axis == 2 || m->gesture)
 			continue;  /* forward/back thresholds face the camera: listed as text */
 		p[m->axis] = q[m->axis] = m->value;
 		p[1 - m->axis] = b->min[1 - m->axis] - 0.05f;

@@ -56,6 +56,8 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 	for (int i = 0; i < c->nmotions; i++) {
 		const struct cfg_motion *m = &c->motion[i];
 
+		if (m->gesture)
+			continue;  /* a hand speed: no place on the waist gauges */
 		if (m->axis == g->ax) {
 			int k = inner_col(m->value, g);
 
@@ -76,7 +78,7 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 		const struct cfg_motion *m = &c->motion[i];
 		int sel = v->motion == i, col, row;
 
-		if (m->axis != g->ax && m->axis != g->ay)
+		if (m->gesture || (m->axis != g->ax && m->axis != g->ay))
 			continue;
 		if (m->axis == g->ax) {
 			col = m->op == CFG_OP_GT ? GAUGE_W - 2 : 1;

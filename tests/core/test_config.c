@@ -104,7 +104,7 @@ test_default_table(void **state)
 
 	(void)state;
 	config_defaults(&cfg);
-	assert_int_equal(cfg.nmotions, 6);
+	assert_int_equal(cfg.nmotions, 10);
 	for (int i = 0; i < 6; i++) {
 		const struct cfg_motion *m = &cfg.motion[i];
 
@@ -122,8 +122,29 @@ test_default_table(void **state)
 		    sizeof(path)), GP_OK);
 		snprintf(clip, sizeof(clip), "/usr/share/glovepup/motions/%s.bvh", t1[i].name);
 		assert_string_equal(path, clip);
+		assert_int_equal(m->gesture, 0);
 	}
-	assert_int_equal(config_clip_path(&cfg, 6, "/d", path, sizeof(path)), GP_EINVAL);
+	/* then the gesture rows: a forward thrust of the hand driving the limb, 1.5 m/s */
+	for (int i = 6; i < 10; i++) {
+		static const char *const name[4] = { "punch_right", "punch_left", "kick_right",
+			"kick_left" };
+		static const int limb[4] = { CFG_LIMB_RIGHT_HAND, CFG_LIMB_LEFT_HAND,
+			CFG_LIMB_RIGHT_FOOT, CFG_LIMB_LEFT_FOOT };
+		const struct cfg_motion *m = &cfg.motion[i];
+
+		assert_string_equal(m->name, name[i - 6]);
+		snprintf(clip, sizeof(clip), "motions/%s.bvh", name[i - 6]);
+		assert_string_equal(m->clip, clip);
+		assert_int_equal(m->gesture, 1);
+		assert_int_equal(m->limb, limb[i - 6]);
+		assert_int_equal(m->axis, 2);
+		assert_int_equal(m->sign, 1);
+		assert_float_equal(m->value, 1.5, 1e-6);
+		assert_float_equal(m->cancel, 0.0, 1e-6);
+		assert_int_equal(m->cyclic, 0);
+		assert_int_equal(m->arms, 0);
+	}
+	assert_int_equal(config_clip_path(&cfg, 10, "/d", path, sizeof(path)), GP_EINVAL);
 	assert_int_equal(config_clip_path(&cfg, 0, "/d", path, 8), GP_ELIMIT);
 }
 
@@ -142,6 +163,8 @@ test_table1_inside_waist_box(void **state)
 	for (int i = 0; i < cfg.nmotions; i++) {
 		const struct cfg_motion *m = &cfg.motion[i];
 
+		if (m->gesture)
+			continue;  /* a speed, not a waist threshold */
 		assert_true(m->value - w->min[m->axis] >= 0.1f);
 		assert_true(w->max[m->axis] - m->value >= 0.1f);
 		/* the threshold is crossed moving away from the rest point */
@@ -246,7 +269,7 @@ test_every_key(void **state)
 	assert_float_equal(w->cancel, 0.5, 1e-6);
 	assert_int_equal(w->cyclic, 0);
 	assert_int_equal(w->arms, 0);
-	assert_int_equal(cfg.nmotions, 6);
+	assert_int_equal(cfg.nmotions, 10);
 	assert_string_equal(cfg.source, "t.conf");
 }
 
@@ -675,9 +698,9 @@ test_motion_rows(void **state)
 	(void)state;
 	/* a new row */
 	parse_ok("[motion.punch]\nwhen = z > 0.2\nclip = punch.bvh\ncancel = 0.2\narms = yes\n");
-	assert_int_equal(cfg.nmotions, 7);
+	assert_int_equal(cfg.nmotions, 11);
 	i = find(&cfg, "punch");
-	assert_int_equal(i, 6);
+	assert_int_equal(i, 10);
 	assert_int_equal(cfg.motion[i].axis, 2);
 	assert_int_equal(cfg.motion[i].arms, 1);
 	assert_int_equal(cfg.motion[i].cyclic, 0);
@@ -690,7 +713,7 @@ test_motion_rows(void **state)
 	assert_int_equal(cfg.motion[i].cyclic, 1);
 	/* enabled = no removes a row; removing a missing row is no error */
 	parse_ok("[motion.jump]\nenabled = no\n[motion.nothing]\nenabled = no\n");
-	assert_int_equal(cfg.nmotions, 5);
+	assert_int_equal(cfg.nmotions, 9);
 	assert_int_equal(find(&cfg, "jump"), -1);
 	assert_int_equal(find(&cfg, "nothing"), -1);
 	/* an incomplete new row names its own line */
@@ -704,8 +727,87 @@ test_motion_rows(void **state)
 	for (int k = 0; k < CFG_MAX_MOTIONS; k++)
 		o += (size_t)snprintf(text + o, sizeof(text) - o,
 		    "[motion.m%d]\nwhen = x > 0.1\nclip = m.bvh\n", k);
-	parse_fails(text, GP_ELIMIT, 3 * (CFG_MAX_MOTIONS - 6) + 2,
-	    "motion.m26.when", "too many motions");
+	parse_fails(text, GP_ELIMIT, 3 * (CFG_MAX_MOTIONS - 10) + 2,
+	    "motion.m22.when", "too many motions");
+}
+
+/* Gesture rows: "<limb> <direction> > <speed> [m/s]" (glovepup.conf(5) "Gestures"). */
+static void
+test_gesture_rows(void **state)
+{
+	static const struct { const char *when; int limb, axis, sign; float v; } ok[] = {
+		{ "right_hand forward > 1.5 m/s", CFG_LIMB_RIGHT_HAND, 2, 1, 1.5f },
+		{ "left_hand back>2", CFG_LIMB_LEFT_HAND, 2, -1, 2.0f },
+		{ "  right_foot   up   >   0.8m/s  ", CFG_LIMB_RIGHT_FOOT, 1, 1, 0.8f },
+		{ "left_foot left > 1", CFG_LIMB_LEFT_FOOT, 0, -1, 1.0f },
+		{ "left_hand right > 3 m/s", CFG_LIMB_LEFT_HAND, 0, 1, 3.0f },
+		{ "right_hand down > 10", CFG_LIMB_RIGHT_HAND, 1, -1, 10.0f },
+	};
+	char text[256], out[65536];
+	int i;
+
+	(void)state;
+	for (size_t k = 0; k < sizeof(ok) / sizeof(ok[0]); k++) {
+		snprintf(text, sizeof(text), "[motion.hit]\nwhen = %s\nclip = hit.bvh\n",
+		    ok[k].when);
+		parse_ok(text);
+		i = find(&cfg, "hit");
+		assert_true(i >= 0);
+		assert_int_equal(cfg.motion[i].gesture, 1);
+		assert_int_equal(cfg.motion[i].limb, ok[k].limb);
+		assert_int_equal(cfg.motion[i].axis, ok[k].axis);
+		assert_int_equal(cfg.motion[i].sign, ok[k].sign);
+		assert_int_equal(cfg.motion[i].op, CFG_OP_GT);
+		assert_float_equal(cfg.motion[i].value, ok[k].v, 1e-6);
+	}
+	/* a speed is no waist threshold: 5 m/s lies far outside range.waist, and is fine */
+	parse_ok("[motion.hit]\nwhen = right_hand up > 5\nclip = hit.bvh\n");
+	/* a built-in gesture row can become a waist row and back */
+	parse_ok("[motion.punch_right]\nwhen = z > 0.2\n");
+	i = find(&cfg, "punch_right");
+	assert_int_equal(cfg.motion[i].gesture, 0);
+	parse_ok("[motion.walk]\nwhen = left_hand forward > 1\ncyclic = no\n");
+	i = find(&cfg, "walk");
+	assert_int_equal(cfg.motion[i].gesture, 1);
+	/* the effective configuration writes the gestures back in the same syntax */
+	config_defaults(&cfg);
+	assert_true(config_format(&cfg, out, sizeof(out)) < (int)sizeof(out));
+	assert_non_null(strstr(out, "[motion.punch_right]\nwhen = right_hand forward > 1.5 m/s\n"));
+	assert_non_null(strstr(out, "[motion.kick_left]\nwhen = left_foot forward > 1.5 m/s\n"));
+	assert_int_equal(config_parse_string(&cfg, out, "out.conf", &err), GP_OK);
+	assert_int_equal(cfg.motion[find(&cfg, "kick_left")].limb, CFG_LIMB_LEFT_FOOT);
+	/* bad input names the file, the line and the key */
+	parse_fails("[motion.hit]\nwhen = rigt_hand forward > 1.5\nclip = h.bvh\n", GP_EPARSE, 2,
+	    "motion.hit.when", "unknown limb 'rigt_hand', did you mean 'right_hand'?");
+	parse_fails("[motion.hit]\nwhen = head forward > 1.5\nclip = h.bvh\n", GP_EPARSE, 2,
+	    "motion.hit.when", "unknown limb 'head' (left_hand, right_hand");
+	parse_fails("[motion.hit]\nwhen = right_hand ahead > 1.5\nclip = h.bvh\n", GP_EPARSE,
+	    2, "motion.hit.when", "unknown direction 'ahead' (forward, back");
+	parse_fails("[motion.hit]\nwhen = right_hand forwards > 1.5\n", GP_EPARSE, 2,
+	    "motion.hit.when", "did you mean 'forward'?");
+	parse_fails("[motion.hit]\nwhen = right_hand > 1.5\n", GP_EPARSE, 2, "motion.hit.when",
+	    "unknown direction ''");
+	parse_fails("[motion.hit]\nwhen = right_hand forward < 1.5\n", GP_EPARSE, 2,
+	    "motion.hit.when", "triggers above a speed");
+	parse_fails("[motion.hit]\nwhen = right_hand forward > fast\n", GP_EPARSE, 2,
+	    "motion.hit.when", "speed in m/s");
+	parse_fails("[motion.hit]\nwhen = right_hand forward > 1.5 km/h\n", GP_EPARSE, 2,
+	    "motion.hit.when", "after the speed");
+	parse_fails("[motion.hit]\nwhen = right_hand forward > 0\n", GP_ERANGE, 2,
+	    "motion.hit.when", "above 0 and at most 10 m/s");
+	parse_fails("[motion.hit]\nwhen = right_hand forward > 11 m/s\n", GP_ERANGE, 2,
+	    "motion.hit.when", "at most 10 m/s");
+	parse_fails("[motion.hit]\nwhen = right_hand forward > nan\n", GP_EPARSE, 2,
+	    "motion.hit.when", "speed in m/s");
+	/* a gesture row with no clip, or a cyclic one */
+	parse_fails("[waist]\nengage_time = 0.2\n[motion.hit]\nwhen = right_hand forward > 2\n",
+	    GP_EINVAL, 4, "motion.hit.clip", "motion 'hit' has no clip");
+	parse_fails("[motion.hit]\nwhen = left_foot up > 2\nclip = h.bvh\ncyclic = yes\n",
+	    GP_EINVAL, 4, "motion.hit.cyclic", "plays once per gesture");
+	/* the key itself */
+	parse_ok("[motion]\ngesture_time = 0.1\n");
+	assert_float_equal(cfg.gesture_time, 0.1, 1e-6);
+	parse_fails("[motion]\ngesture_time = 2\n", GP_ERANGE, 2, "motion.gesture_time", "1");
 }
 
 static char tmpdir[256];
@@ -779,7 +881,7 @@ test_load_files(void **state)
 	assert_int_equal(err.line, 4);
 	assert_non_null(strstr(err.msg, "does not belong in a motion table"));
 	/* *c is unchanged after an error */
-	assert_int_equal(cfg.nmotions, 6);
+	assert_int_equal(cfg.nmotions, 10);
 	assert_string_equal(cfg.source, "built-in defaults");
 
 	write_file("c.conf", "[motion.walk]\ncancel = 0.2\n[motion]\ntable = motions.conf\n");
@@ -989,6 +1091,7 @@ main(void)
 		cmocka_unit_test(test_out_of_range),
 		cmocka_unit_test(test_degenerate_boxes),
 		cmocka_unit_test(test_motion_rows),
+		cmocka_unit_test(test_gesture_rows),
 		cmocka_unit_test(test_load_files),
 		cmocka_unit_test(test_path_length),
 		cmocka_unit_test(test_config_set),

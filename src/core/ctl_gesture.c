@@ -1,0 +1,80 @@
+/* ctl_gesture.c - motion rows a limb gesture triggers (glovepup.conf(5) "Gestures"): a
+ * hand driving a limb moves along a body direction faster than the row's speed, and its
+ * clip plays (a punch, a kick).  The speed is the hand velocity ctl_modes.c already
+ * estimates for waist control; this file only reads it, a few compares per row a frame. */
+#include "core/ctl_int.h"
+
+/* The hand that drives a row's limb in the fingers' current mode, or -1; *mirror is set
+ * when it drives the opposite leg (sync: its sideways motion is mirrored). */
+static int
+driving_hand(const struct ctl_state *s, int limb, int *mirror)
+{
+	*mirror = 0;
+	if (limb == LIMB_LEFT_ARM || limb == LIMB_RIGHT_ARM) {
+		int h = limb - LIMB_LEFT_ARM;
+
+		return s->tracked[h] && (s->mode[h] == HAND_ARM || s->mode[h] == HAND_SYNC) ?
+		    h : -1;
+	}
+	for (int h = 0; h < 2; h++)
+		if (s->tracked[h] && ctl_hand_leg(h, s->mode[h]) == limb - LIMB_LEFT_LEG) {
+			*mirror = h != limb - LIMB_LEFT_LEG;
+			return h;
+		}
+	return -1;
+}
+
+float
+ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row)
+{
+	int mirror, h = driving_hand(s, row->limb, &mirror);
+	float v;
+
+	if (h < 0 || row->axis < 0 || row->axis > 2)
+		return -1.0f;
+	v = s->vel[h].v[row->axis] * (float)row->sign;
+	return mirror && row->axis == 0 ? -v : v;
+}
+
+int
+ctl_gesture_step(const struct ctl_model *m, struct ctl_state *s, float dt, int allowed)
+{
+	const struct gp_config *c = &m->cfg;
+	float best_margin = 0.0f;
+	int best = -1;
+
+	/* Both hands moving together is the waist's gesture, not a limb's. */
+	allowed = allowed && !s->together;
+	for (int i = 0; i < c->nmotions && i < CFG_MAX_MOTIONS; i++) {
+		const struct cfg_motion *row = &c->motion[i];
+		float v, mg;
+
+		if (!row->gesture)
+			continue;
+		v = ctl_gesture_speed(s, row);
+		mg = v - row->value;
+		/* re-armed once the hand has slowed to half the trigger speed: one thrust
+		 * plays one clip */
+		if (v < 0.5f * row->value)
+			s->armed[i] = 1;
+		if (!(mg > 0.0f) || !allowed || !s->armed[i]) {
+			s->gest.held[i] = 0.0f;
+			continue;
+		}
+		s->gest.held[i] += dt;
+		if (s->gest.held[i] + 1e-4f >= c->gesture_time && (best < 0 || mg > best_margin)) {
+			best = i;
+			best_margin = mg;
+		}
+	}
+	if (best < 0)
+		return -1;
+	s->gest.speed = best_margin + c->motion[best].value;
+	/* every row this thrust satisfies is spent (sync drives an arm and a leg) */
+	for (int i = 0; i < c->nmotions && i < CFG_MAX_MOTIONS; i++)
+		if (c->motion[i].gesture && s->gest.held[i] > 0.0f) {
+			s->armed[i] = 0;
+			s->gest.held[i] = 0.0f;
+		}
+	return best;
+}
