@@ -8,7 +8,8 @@ gen=$(dirname "$GLOVEPUP")/tools/motiongen
 out=$TESTS_TMP/motions
 files="character.bvh postures/neutral.bvh postures/bend_front.bvh postures/bend_back.bvh
 postures/tilt_right.bvh postures/tilt_left.bvh motions/step_right.bvh motions/step_left.bvh
-motions/step_back.bvh motions/walk.bvh motions/jump.bvh motions/duck.bvh"
+motions/step_back.bvh motions/walk.bvh motions/jump.bvh motions/duck.bvh
+motions/punch_right.bvh motions/punch_left.bvh motions/kick_right.bvh motions/kick_left.bvh"
 
 if [ ! -x "$gen" ]; then
 	echo "not ok - motiongen is built beside the program ($gen)"
@@ -61,7 +62,8 @@ for f in $files; do
 done
 
 # the motion table names every clip, and every clip it names exists
-for m in step_right step_left step_back walk jump duck; do
+for m in step_right step_left step_back walk jump duck punch_right punch_left kick_right \
+    kick_left; do
 	clip=$(awk -v s="[motion.$m]" '$0 == s { f = 1; next } /^\[/ { f = 0 }
 	    f && $1 == "clip" { print $3 }' data/motions.conf)
 	if [ "$clip" = "motions/$m.bvh" ] && [ -f "data/$clip" ]; then
