@@ -4,36 +4,43 @@
  * estimates for waist control; this file only reads it, a few compares per row a frame. */
 #include "core/ctl_int.h"
 
-/* The hand that drives a row's limb in the fingers' current mode, or -1; *mirror is set
- * when it drives the opposite leg (sync: its sideways motion is mirrored). */
+/* Whether hand h drives limb in its fingers' mode; *mirror is set when it drives the
+ * opposite leg (sync: its sideways motion is mirrored, as the foot's target is). */
 static int
-driving_hand(const struct ctl_state *s, int limb, int *mirror)
+drives(const struct ctl_state *s, int h, int limb, int *mirror)
 {
 	*mirror = 0;
-	if (limb == LIMB_LEFT_ARM || limb == LIMB_RIGHT_ARM) {
-		int h = limb - LIMB_LEFT_ARM;
-
-		return s->tracked[h] && (s->mode[h] == HAND_ARM || s->mode[h] == HAND_SYNC) ?
-		    h : -1;
-	}
-	for (int h = 0; h < 2; h++)
-		if (s->tracked[h] && ctl_hand_leg(h, s->mode[h]) == limb - LIMB_LEFT_LEG) {
-			*mirror = h != limb - LIMB_LEFT_LEG;
-			return h;
-		}
-	return -1;
+	if (!s->tracked[h])
+		return 0;
+	if (limb == LIMB_LEFT_ARM || limb == LIMB_RIGHT_ARM)
+		return limb - LIMB_LEFT_ARM == h &&
+		    (s->mode[h] == HAND_ARM || s->mode[h] == HAND_SYNC);
+	*mirror = h != limb - LIMB_LEFT_LEG;
+	return ctl_hand_leg(h, s->mode[h]) == limb - LIMB_LEFT_LEG;
 }
 
 float
 ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row)
 {
-	int mirror, h = driving_hand(s, row->limb, &mirror);
-	float v;
+	float best = 0.0f;
+	int any = 0, mirror;
 
-	if (h < 0 || row->axis < 0 || row->axis > 2)
+	if (row->axis < 0 || row->axis > 2)
 		return -1.0f;
-	v = s->vel[h].v[row->axis] * (float)row->sign;
-	return mirror && row->axis == 0 ? -v : v;
+	/* both hands may drive one leg (leg mode and the other's sync): the faster counts */
+	for (int h = 0; h < 2; h++) {
+		float v;
+
+		if (!drives(s, h, row->limb, &mirror))
+			continue;
+		v = s->vel[h].v[row->axis] * (float)row->sign;
+		if (mirror && row->axis == 0)
+			v = -v;
+		if (!any || v > best)
+			best = v;
+		any = 1;
+	}
+	return any ? best : -1.0f;
 }
 
 int

@@ -203,7 +203,7 @@ void ctl_body_wrist(const struct ctl_model *m, int arm, versor *lrot, int mid, i
 /* The speed (m/s) of the hand driving a gesture row's limb, along the row's direction
  * (negative when it moves the other way); -1 when no tracked hand drives that limb in
  * its fingers' mode: an arm in arm or sync mode, a leg in leg mode or (the opposite
- * leg, sideways mirrored) sync mode. */
+ * leg, sideways mirrored) sync mode.  When both hands drive one leg, the faster. */
 float ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row);
 /* One frame of every gesture row: a row is armed while its speed is below half its
  * threshold and fires once it has been above the threshold for motion.gesture_time,
