@@ -181,14 +181,27 @@ reason_motion(const struct ctl_model *m, const struct ctl_state *s, struct sb *b
 		sb_str(b, " m, playing backward");
 		return;
 	}
-	sb_str(b, ", waist ");
-	sb_str(b, axis_name[row->axis % 3]);
-	sb_str(b, " ");
-	sb_fix(b, s->waist[row->axis % 3], 2);
-	if (!(ctl_motion_margin(row, s->waist) > 0.0f))
-		sb_str(b, " not");
-	sb_str(b, row->op == CFG_OP_GT ? " > " : " < ");
-	sb_fix(b, row->value, 2);
+	if (row->gesture) {
+		/* the gesture that started it: "right_hand forward 2.10 > 1.50 m/s" */
+		sb_str(b, ", ");
+		sb_str(b, config_limb_name(row->limb));
+		sb_str(b, " ");
+		sb_str(b, config_direction_name(row->axis, row->sign));
+		sb_str(b, " ");
+		sb_fix(b, s->gest.speed, 2);
+		sb_str(b, " > ");
+		sb_fix(b, row->value, 2);
+		sb_str(b, " m/s");
+	} else {
+		sb_str(b, ", waist ");
+		sb_str(b, axis_name[row->axis % 3]);
+		sb_str(b, " ");
+		sb_fix(b, s->waist[row->axis % 3], 2);
+		if (!(ctl_motion_margin(row, s->waist) > 0.0f))
+			sb_str(b, " not");
+		sb_str(b, row->op == CFG_OP_GT ? " > " : " < ");
+		sb_fix(b, row->value, 2);
+	}
 	if (s->play.cycle > 0) {
 		sb_str(b, ", cycle ");
 		sb_uint(b, (unsigned long)s->play.cycle + 1);

@@ -469,6 +469,64 @@ test_table1_rows(void **state)
 		play_row(&rows[i]);
 }
 
+/* Gesture rows through the whole step: in arm mode a fast forward thrust punches with
+ * that arm (the reason names the gesture), in leg mode it kicks with that leg; a thrust
+ * slower than the trigger speed keeps ordinary control. */
+static void
+thrust(struct rig *r, int h, float index, float speed, const char *want)
+{
+	int frames = (int)(0.2f / speed * 60.0f + 0.5f), i;
+	float z0 = r->g[h].pos[2];
+
+	fingers(r, 0, 0.0f, index);
+	fingers(r, 1, 0.0f, index);
+	run(r, 30);
+	expect_modes(r, CTL_POSITION, index > 0.5f ? HAND_ARM : HAND_LEG,
+	    index > 0.5f ? HAND_ARM : HAND_LEG);
+	for (i = 0; i < frames && r->v.family == CTL_POSITION; i++)
+		move(r, 1 << h, 0.0f, 0.0f, speed, 1);
+	if (want == NULL) {
+		/* the limb follows the hand forward instead */
+		int limb = (index > 0.5f ? LIMB_LEFT_ARM : LIMB_LEFT_LEG) + h;
+
+		run(r, 30);
+		assert_int_equal(r->v.family, CTL_POSITION);
+		assert_true(r->v.driven[limb]);
+		assert_true(r->v.target[limb][2] > r->v.root[2] + 0.25f);
+	} else {
+		assert_int_equal(r->v.family, CTL_MOTION);
+		assert_string_equal(r->v.motion_name, want);
+		assert_true(strstr(r->v.reason[0], "forward") != NULL);
+		assert_true(strstr(r->v.reason[0], "> 1.50 m/s") != NULL);
+		/* fired within motion.gesture_time of crossing 1.5 m/s */
+		assert_true(i <= 4);
+		while (r->v.family == CTL_MOTION)
+			run(r, 1);
+	}
+	/* back to the centre; the character stands where it stood */
+	while (r->g[h].pos[2] > z0 + 1e-4f)
+		move(r, 1 << h, 0.0f, 0.0f, -fminf(0.5f, (r->g[h].pos[2] - z0) * 60.0f), 1);
+	run(r, 30);
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(fabsf(r->v.root[2]) < 0.02f);
+}
+
+static void
+test_gesture_rows(void **state)
+{
+	struct rig *r = rig_new(NULL);
+
+	(void)state;
+	run(r, 2);
+	thrust(r, 1, 0.9f, 2.0f, "punch_right");
+	thrust(r, 0, 0.9f, 2.0f, "punch_left");
+	thrust(r, 1, 0.9f, 1.2f, NULL);
+	thrust(r, 1, 0.0f, 2.0f, "kick_right");
+	thrust(r, 0, 0.0f, 2.0f, "kick_left");
+	thrust(r, 0, 0.0f, 1.2f, NULL);
+	rig_free(r);
+}
+
 /* Push the waist point past x > 0.3 for step_right and stop. */
 static void
 trigger_step_right(struct rig *r)
@@ -1009,6 +1067,7 @@ main(void)
 		cmocka_unit_test(test_waist_release_apart_eases_to_neutral),
 		cmocka_unit_test(test_waist_pelvis_follows_feet_planted),
 		cmocka_unit_test(test_table1_rows),
+		cmocka_unit_test(test_gesture_rows),
 		cmocka_unit_test(test_cancel_inside_window),
 		cmocka_unit_test(test_cancel_after_window),
 		cmocka_unit_test(test_no_cancel_before_leaving),
