@@ -48,6 +48,33 @@ check "config: a bad key is FILE:LINE with a suggestion, exit 2, nothing on stdo
 "$G" config -c "$T/missing.conf" > /dev/null 2> "$T/err"; rc=$?
 check "config: a missing --config file is exit 2 and named" \
     '[ $rc -eq 2 ] && grep -qF "$T/missing.conf" "$T/err"'
+# gesture rows: an unknown limb or direction, and a row with no clip, are FILE:LINE and
+# the key, exit 2, in a file and in a trace's @config alike
+printf '[motion.hit]\nclip = h.bvh\nwhen = rigt_hand forward > 1.5 m/s\n' > "$T/limb.conf"
+printf '[motion.hit]\nwhen = left_foot sideways > 1\nclip = h.bvh\n' > "$T/dir.conf"
+printf '[waist]\nengage_time = 0.2\n[motion.hit]\nwhen = right_hand up > 2 m/s\n' > "$T/noclip.conf"
+"$G" config -c "$T/limb.conf" > "$T/out" 2> "$T/err"; rc=$?
+check "config: an unknown gesture limb is FILE:LINE and the key, exit 2" \
+    '[ $rc -eq 2 ] && grep -qF "$T/limb.conf:3: motion.hit.when: unknown limb '"'"'rigt_hand'"'"', did you mean '"'"'right_hand'"'"'?" "$T/err" && [ ! -s "$T/out" ]'
+"$G" config -c "$T/dir.conf" > "$T/out" 2> "$T/err"; rc=$?
+check "config: an unknown gesture direction is FILE:LINE and the key, exit 2" \
+    '[ $rc -eq 2 ] && grep -qF "$T/dir.conf:2: motion.hit.when: unknown direction '"'"'sideways'"'"'" "$T/err"'
+"$G" config -c "$T/noclip.conf" > "$T/out" 2> "$T/err"; rc=$?
+check "config: a gesture row with no clip is FILE:LINE and the key, exit 2" \
+    '[ $rc -eq 2 ] && grep -qF "$T/noclip.conf:4: motion '"'"'hit'"'"' has no clip (set motion.hit.clip)" "$T/err"'
+printf 'glovepup-trace 1\n@config motion.hit.when = head forward > 1.5\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n' > "$T/glimb.trace"
+"$G" replay --headless "$T/glimb.trace" > "$T/out" 2> "$T/err"; rc=$?
+check "replay: a trace's @config gesture with an unknown limb is FILE:LINE, exit 2" \
+    '[ $rc -eq 2 ] && grep -qF "$T/glimb.trace:2:" "$T/err" && grep -qF "unknown limb '"'"'head'"'"'" "$T/err" && [ ! -s "$T/out" ]'
+printf 'glovepup-trace 1\n@config motion.hit.when = left_hand forward > 1.5\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n' > "$T/gclip.trace"
+"$G" test "$T/gclip.trace" > "$T/out" 2> "$T/err"; rc=$?
+check "test: a trace's gesture row with no clip is FILE:LINE, exit 2" \
+    '[ $rc -eq 2 ] && grep -qF "$T/gclip.trace:2:" "$T/err" && grep -qF "has no clip" "$T/err"'
+"$G" config > "$T/out"
+check "config: the default gesture rows are printed in their own syntax" \
+    'grep -q "^\[motion.punch_right\]$" "$T/out" && grep -q "^when = right_hand forward > 1.5 m/s$" "$T/out" &&
+     grep -q "^when = left_foot forward > 1.5 m/s$" "$T/out"'
+
 printf 'glovepup-trace 1\n0.0 L 0 0 0\n' > "$T/bad.trace"
 "$G" config "$T/bad.trace" > /dev/null 2> "$T/err"; rc=$?
 check "config: a malformed trace is exit 2 and named with its line" \
