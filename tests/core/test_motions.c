@@ -831,6 +831,16 @@ test_steps(void **state)
 
 /* --- punches and kicks (the gesture rows, glovepup.conf(5)) ---------------------------------- */
 
+/* A clip done in place ends standing where it began, at rest. */
+static void
+ends_where_it_began(const struct clip *c)
+{
+	int root = node(c, "Hips"), last = c->b.nframes - 1;
+
+	assert_true(glm_vec3_distance(at(c, last, root), at(c, 0, root)) < 0.02f);
+	assert_true(pose_step(c, last - 1, last) < 0.5f);
+}
+
 /* The fist drives at least 0.45 m ahead of its shoulder, level with it and fast, while the
  * other fist stays back in the guard; both feet stay planted (the duck's 1 cm), and the
  * clip ends standing where it began. */
@@ -839,7 +849,7 @@ check_punch(const char *path, const char *side, const char *other)
 {
 	struct clip c;
 	char name[64];
-	int fist, sh, guard, root, last, best = 0;
+	int fist, sh, guard, best = 0;
 	float ahead = -1e9f, speed = 0.0f;
 
 	clip_load(&c, path);
@@ -849,8 +859,6 @@ check_punch(const char *path, const char *side, const char *other)
 	sh = node(&c, name);
 	snprintf(name, sizeof(name), "%sHand", other);
 	guard = node(&c, name);
-	root = node(&c, "Hips");
-	last = c.b.nframes - 1;
 	for (int f = 0; f < c.b.nframes; f++) {
 		float d = at(&c, f, fist)[2] - at(&c, f, sh)[2];
 
@@ -868,8 +876,7 @@ check_punch(const char *path, const char *side, const char *other)
 	assert_true(at(&c, best, guard)[1] > at(&c, best, node(&c, "Spine"))[1] + 0.15f);
 	assert_true(foot_moved(&c, "Left") < 0.01f);
 	assert_true(foot_moved(&c, "Right") < 0.01f);
-	assert_true(glm_vec3_distance(at(&c, last, root), at(&c, 0, root)) < 0.02f);
-	assert_true(pose_step(&c, last - 1, last) < 0.5f);
+	ends_where_it_began(&c);
 	clip_free(&c);
 }
 
@@ -919,8 +926,7 @@ check_kick(const char *path, const char *side, const char *support)
 	assert_true(foot_moved(&c, support) < 0.01f);
 	assert_true(glm_vec3_distance(at(&c, last, ankle), at(&c, 0, ankle)) < 0.01f);
 	assert_true(foot_low(&c, last, side) < FLOOR_TOL);
-	assert_true(glm_vec3_distance(at(&c, last, root), at(&c, 0, root)) < 0.02f);
-	assert_true(pose_step(&c, last - 1, last) < 0.5f);
+	ends_where_it_began(&c);
 	clip_free(&c);
 }
 
