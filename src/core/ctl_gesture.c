@@ -4,37 +4,40 @@
  * estimates for waist control; this file only reads it, a few compares per row a frame. */
 #include "core/ctl_int.h"
 
-/* Whether hand h drives limb in its fingers' mode; *mirror is set when it drives the
- * opposite leg (sync: its sideways motion is mirrored, as the foot's target is). */
-static int
-drives(const struct ctl_state *s, int h, int limb, int *mirror)
+/* The limbs hand h drives in its fingers' mode, as bits (1 << enum ctl_limb). */
+static unsigned
+drive_mask(const struct ctl_state *s, int h)
 {
-	*mirror = 0;
+	unsigned d = 0;
+	int leg;
+
 	if (!s->tracked[h])
 		return 0;
-	if (limb == LIMB_LEFT_ARM || limb == LIMB_RIGHT_ARM)
-		return limb - LIMB_LEFT_ARM == h &&
-		    (s->mode[h] == HAND_ARM || s->mode[h] == HAND_SYNC);
-	*mirror = h != limb - LIMB_LEFT_LEG;
-	return ctl_hand_leg(h, s->mode[h]) == limb - LIMB_LEFT_LEG;
+	if (s->mode[h] == HAND_ARM || s->mode[h] == HAND_SYNC)
+		d |= 1u << (LIMB_LEFT_ARM + h);
+	if ((leg = ctl_hand_leg(h, s->mode[h])) >= 0)
+		d |= 1u << (LIMB_LEFT_LEG + leg);
+	return d;
 }
 
-float
-ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row)
+/* Both hands may drive one leg (leg mode and the other's sync): the faster counts.  A
+ * hand driving the opposite leg has its sideways motion mirrored, as the foot's target
+ * has. */
+static float
+row_speed(const struct ctl_state *s, const struct cfg_motion *row, const unsigned drive[2])
 {
 	float best = 0.0f;
-	int any = 0, mirror;
+	int any = 0;
 
-	if (row->axis < 0 || row->axis > 2)
+	if (row->axis < 0 || row->axis > 2 || row->limb < 0 || row->limb >= LIMB_COUNT)
 		return -1.0f;
-	/* both hands may drive one leg (leg mode and the other's sync): the faster counts */
 	for (int h = 0; h < 2; h++) {
 		float v;
 
-		if (!drives(s, h, row->limb, &mirror))
+		if (!(drive[h] >> row->limb & 1u))
 			continue;
 		v = s->vel[h].v[row->axis] * (float)row->sign;
-		if (mirror && row->axis == 0)
+		if (row->axis == 0 && row->limb >= LIMB_LEFT_LEG && row->limb - LIMB_LEFT_LEG != h)
 			v = -v;
 		if (!any || v > best)
 			best = v;
@@ -43,10 +46,19 @@ ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row)
 	return any ? best : -1.0f;
 }
 
+float
+ctl_gesture_speed(const struct ctl_state *s, const struct cfg_motion *row)
+{
+	const unsigned drive[2] = { drive_mask(s, 0), drive_mask(s, 1) };
+
+	return row_speed(s, row, drive);
+}
+
 int
 ctl_gesture_step(const struct ctl_model *m, struct ctl_state *s, float dt, int allowed)
 {
 	const struct gp_config *c = &m->cfg;
+	const unsigned drive[2] = { drive_mask(s, 0), drive_mask(s, 1) };
 	float best_margin = 0.0f;
 	int best = -1;
 
@@ -58,7 +70,7 @@ ctl_gesture_step(const struct ctl_model *m, struct ctl_state *s, float dt, int a
 
 		if (!row->gesture)
 			continue;
-		v = ctl_gesture_speed(s, row);
+		v = row_speed(s, row, drive);
 		mg = v - row->value;
 		/* re-armed once the hand has slowed to half the trigger speed: one thrust
 		 * plays one clip */
