@@ -41,6 +41,7 @@ static const char *const how_to[] = {
 	"fills); the waist point o then follows them.",
 	"Motions: in waist control push o past a threshold (: or - in a gauge) and",
 	"that motion plays once; moving o back to where you began cancels it.",
+	"Punch, kick: thrust one hand forward fast, in arm mode or in leg mode.",
 	"Gauges: top x> z^, side z> y^; a letter is the motion of its zone, reversed",
 	NULL,
 };
@@ -86,7 +87,11 @@ draw_letters(struct tui *T, int y, int w, int last)
 	n = snprintf(line, sizeof line, "while it plays:");
 	for (int i = 0; i < c->nmotions; i++) {
 		char one[48];
-		int k = snprintf(one, sizeof one, " %c %s", motion_panel_letter(c->motion[i].name),
+		int k;
+
+		if (c->motion[i].gesture)
+			continue;  /* no zone in the gauges */
+		k = snprintf(one, sizeof one, " %c %s", motion_panel_letter(c->motion[i].name),
 		    c->motion[i].name);
 
 		if (n + k >= w - 1 && y < last) {
