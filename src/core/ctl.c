@@ -628,8 +628,9 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	s->stop_foot = -1;
 	s->lean_on = 1.0f;
 	/* With commit points a one-shot clip stays cancellable until its own; a cyclic one
-	 * is never played backward, it stops at a foot plant (step_motion). */
-	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT)
+	 * is never played backward, it stops at a foot plant (step_motion).  A gesture's
+	 * clip keeps its row's time: the hand coming back is part of a punch. */
+	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT && !m->cfg.motion[row].gesture)
 		s->play.window = m->cfg.motion[row].cyclic ? 0.0 : clip_commit(m, s, row);
 }
 
