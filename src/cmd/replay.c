@@ -176,36 +176,31 @@ pace(const struct timespec *t0, long k, double rate)
 		;
 }
 
-/* The frame loop: format into one buffer, hand it to stdio (which buffers 1 MiB); send
- * the streams, paced when asked. */
+/* The frame loop: the frames gather in json_out's buffer, which goes to standard output a
+ * chunk at a time, unbuffered by stdio (no second copy); the streams are sent, paced when
+ * asked. */
 static int
 headless(struct run *r, const struct json_sel *sel, int json, struct out_stream *st,
     double stream_rate)
 {
-	static char out[1 << 20];
-	char frame[JSON_FRAME_MAX];
-	const struct skel *sk = ctl_model_skel(r->model);
+	static struct json_out out;
 	struct timespec t0;
 	long k = 0;
 
-	setvbuf(stdout, out, _IOFBF, sizeof(out));
+	setvbuf(stdout, NULL, _IONBF, 0);
+	json_out_init(&out, stdout);
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	while (run_frame(r)) {
-		int n;
-
 		if (out_stream_active(st)) {
 			if (stream_rate > 0)
 				pace(&t0, k, stream_rate);
 			out_stream_frame(st, run_time(r), r->rp.glove, &r->pose, &r->view);
 			k++;
 		}
-		if (!json)
-			continue;
-		n = json_frame(frame, sizeof(frame), run_time(r), &r->view, &r->pose, sk, sel);
-		if (n < 0 || fwrite(frame, 1, (size_t)n, stdout) != (size_t)n)
+		if (json && json_out_frame(&out, run_time(r), &r->view, &r->pose, sel) != 0)
 			break;
 	}
-	if (fflush(stdout) != 0 || ferror(stdout)) {
+	if (json_out_flush(&out) != 0) {
 		cmd_warn("replay", "standard output: write failed");
 		return EXIT_FAIL;
 	}

@@ -31,6 +31,13 @@ put_uint(char *buf, uint64_t u)
 	return n;
 }
 
+/* "00" to "99": numfmt_fixed6 writes two digits per division. */
+static const char pairs[201] =
+	"000102030405060708091011121314151617181920212223242526272829"
+	"303132333435363738394041424344454647484950515253545556575859"
+	"606162636465666768697071727374757677787980818283848586878889"
+	"90919293949596979899";
+
 int
 numfmt_fixed(char *buf, double v, int decimals)
 {
@@ -79,6 +86,55 @@ numfmt_fixed(char *buf, double v, int decimals)
 		n += put_uint(buf + n, fp);
 	}
 	return n;
+}
+
+/* The same arithmetic as numfmt_fixed with 6 decimals (a * 1e6 + 0.5 in double, then
+ * floor), so the same integer and the same text.  What differs is the work around it: the
+ * conversion truncates, which is floor for the positive x, instead of calling floor();
+ * the six fraction digits go out as three pairs from a table and the trailing zeros are
+ * cut by length, instead of a division per digit.  NaN, infinities and magnitudes past
+ * 2^62 (never in a pose) take the reference path. */
+int
+numfmt_fixed6(char *buf, double v)
+{
+	double x = fabs(v) * 1e6 + 0.5;
+	uint64_t u, ip;
+	uint32_t fp, hi, mid, lo;
+	int n = 0;
+
+	if (!(x < 4611686018427387904.0)) /* also NaN */
+		return numfmt_fixed(buf, v, 6);
+	u = (uint64_t)x;
+	if (u == 0) {
+		buf[0] = '0';
+		return 1;
+	}
+	if (v < 0)
+		buf[n++] = '-';
+	ip = u / 1000000;
+	fp = (uint32_t)(u - ip * 1000000);
+	if (ip < 10) {
+		buf[n++] = (char)('0' + ip);
+	} else if (ip < 100) {
+		memcpy(buf + n, pairs + 2 * ip, 2);
+		n += 2;
+	} else {
+		n += put_uint(buf + n, ip);
+	}
+	if (fp == 0)
+		return n;
+	hi = fp / 10000;
+	mid = fp / 100 - hi * 100;
+	lo = fp % 100;
+	buf[n] = '.';
+	memcpy(buf + n + 1, pairs + 2 * hi, 2);
+	memcpy(buf + n + 3, pairs + 2 * mid, 2);
+	memcpy(buf + n + 5, pairs + 2 * lo, 2);
+	if (lo != 0)
+		return n + 7 - (buf[n + 6] == '0');
+	if (mid != 0)
+		return n + 5 - (buf[n + 4] == '0');
+	return n + 3 - (buf[n + 2] == '0');
 }
 
 /* Whether text reads back as v (as a float when as_float). */

@@ -14,6 +14,12 @@
  * "null" (the JSON spelling; the trace writer refuses such values before formatting). */
 int numfmt_fixed(char *buf, double v, int decimals);
 
+/* The text of numfmt_fixed(buf, v, 6), byte for byte, in a tenth of the time: the headless
+ * JSON prints every number through it.  numfmt_fixed stays the plain reference, and the
+ * tests and tests/fuzz/fuzz_numfmt.c compare the two.  It may leave scratch digits past the returned
+ * length, never past NUMFMT_MAX bytes; no NUL. */
+int numfmt_fixed6(char *buf, double v);
+
 /* Write the shortest text that num_parse() reads back as exactly v: as a float when
  * as_float (9 significant digits always suffice), else as a double.  Fixed point with up
  * to 9 decimals when that is exact ("0.1", "-2.5", "1000"), else d.ddde[-]N ("1e-07",

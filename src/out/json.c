@@ -1,5 +1,6 @@
 /* json.c - the JSON Lines frame of trace.md §5, formatted by hand into a caller buffer
- * (about 150 numbers a frame with every joint: snprintf would dominate the replay). */
+ * (about 150 numbers a frame with every joint: snprintf would dominate the replay), and
+ * the chunked writer headless replay sends the frames through. */
 #include "out/json.h"
 
 #include <stdio.h>
@@ -48,11 +49,12 @@ put_lit(char *buf, size_t o, const char *s)
 static size_t
 put_vec(char *buf, size_t o, const float v[3])
 {
-	buf[o++] = '[';
-	for (int i = 0; i < 3; i++) {
-		o += (size_t)numfmt_fixed(buf + o, v[i], 6);
-		buf[o++] = i < 2 ? ',' : ']';
-	}
+	o += (size_t)numfmt_fixed6(buf + o, v[0]);
+	buf[o++] = ',';
+	o += (size_t)numfmt_fixed6(buf + o, v[1]);
+	buf[o++] = ',';
+	o += (size_t)numfmt_fixed6(buf + o, v[2]);
+	buf[o++] = ']';
 	return o;
 }
 
@@ -66,7 +68,7 @@ put_field(char *buf, size_t o, const char *key, const char *val)
 
 int
 json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
-    const struct ctl_pose *pose, const struct skel *sk, const struct json_sel *sel)
+    const struct ctl_pose *pose, const struct json_sel *sel)
 {
 	static const char *const leg[3] = { "none", "L", "R" };
 	size_t o = 0;
@@ -76,7 +78,7 @@ json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
 	if (!ROOM(o, 512 + 6 * strlen(v->motion_name)))
 		return -1;
 	o = put_lit(buf, o, "{\"t\":");
-	o += (size_t)numfmt_fixed(buf + o, t, 6);
+	o += (size_t)numfmt_fixed6(buf + o, t);
 	o = put_field(buf, o, ",\"control\":", ctl_family_name(v->family));
 	o = put_field(buf, o, ",\"L\":", ctl_hand_name(v->hand[0]));
 	o = put_field(buf, o, ",\"R\":", ctl_hand_name(v->hand[1]));
@@ -84,27 +86,51 @@ json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
 	o = put_field(buf, o, ",\"motion\":", v->motion_name);
 	o = put_field(buf, o, ",\"playback\":", ctl_playback_name(v->playback));
 	o = put_lit(buf, o, ",\"motion_time\":");
-	o += (size_t)numfmt_fixed(buf + o, v->motion_time, 6);
-	o = put_lit(buf, o, ",\"waist\":");
+	o += (size_t)numfmt_fixed6(buf + o, v->motion_time);
+	o = put_lit(buf, o, ",\"waist\":[");
 	o = put_vec(buf, o, v->waist);
-	o = put_lit(buf, o, ",\"root\":");
+	o = put_lit(buf, o, ",\"root\":[");
 	o = put_vec(buf, o, v->root);
 	o = put_lit(buf, o, ",\"joints\":{");
 	for (int i = 0; i < sel->n; i++) {
-		int j = sel->idx[i];
+		const char *key = sel->key + sel->key_off[i];
+		size_t klen = (size_t)(sel->key_off[i + 1] - sel->key_off[i]);
 
-		if (!ROOM(o, 6 * SKEL_NAME_MAX + 3 * NUMFMT_MAX + 16))
+		if (!ROOM(o, klen + JSON_KEY_PAD + 3 * NUMFMT_MAX + 4))
 			return -1;
-		if (i > 0)
-			buf[o++] = ',';
-		o = put_str(buf, o, sk->name[j]);
-		buf[o++] = ':';
-		o = put_vec(buf, o, pose->wpos[j]);
+		/* a fixed-size copy is two moves; the key buffer and the room allow the slack */
+		if (klen <= JSON_KEY_PAD)
+			memcpy(buf + o, key, JSON_KEY_PAD);
+		else
+			memcpy(buf + o, key, klen);
+		o = put_vec(buf, o + klen, pose->wpos[sel->idx[i]]);
 	}
 	if (!ROOM(o, 3))
 		return -1;
 	o = put_lit(buf, o, "}}\n");
 	return (int)o;
+}
+
+/* Joint sel->n's key text, escaped, after the others. */
+static void
+add_key(struct json_sel *sel, const char *name)
+{
+	size_t o = (size_t)sel->key_off[sel->n];
+
+	if (sel->n > 0)
+		sel->key[o++] = ',';
+	o = put_str(sel->key, o, name);
+	sel->key[o++] = ':';
+	sel->key[o++] = '[';
+	sel->key_off[sel->n + 1] = (int)o;
+}
+
+static void
+add_joint(struct json_sel *sel, const struct skel *sk, int j)
+{
+	sel->idx[sel->n] = j;
+	add_key(sel, sk->name[j]);
+	sel->n++;
 }
 
 static int
@@ -126,7 +152,7 @@ select_one(const struct skel *sk, const char *name, size_t len, struct json_sel 
 	if (sel->n >= CTL_MAX_NODES)
 		return gp_error_set(err, GP_ELIMIT, NULL, 0, 0, "--joints: more than %d names",
 		    CTL_MAX_NODES);
-	sel->idx[sel->n++] = j;
+	add_joint(sel, sk, j);
 	return 0;
 }
 
@@ -135,12 +161,14 @@ json_select(const struct skel *sk, const char *spec, struct json_sel *sel,
     struct gp_error *err)
 {
 	sel->n = 0;
+	sel->key_off[0] = 0;
+	memset(sel->key, 0, sizeof(sel->key)); /* the slack json_frame copies is defined */
 	if (spec == NULL || strcmp(spec, "none") == 0)
 		return 0;
 	if (strcmp(spec, "all") == 0) {
 		for (int i = 0; i < sk->n && sel->n < CTL_MAX_NODES; i++)
 			if (!sk->is_end[i])
-				sel->idx[sel->n++] = i;
+				add_joint(sel, sk, i);
 		return 0;
 	}
 	for (const char *s = spec;;) {
@@ -154,6 +182,47 @@ json_select(const struct skel *sk, const char *spec, struct json_sel *sel,
 			return 0;
 		s = c + 1;
 	}
+}
+
+void
+json_out_init(struct json_out *o, FILE *f)
+{
+	o->f = f;
+	o->len = 0;
+	o->failed = 0;
+}
+
+static int
+out_write(struct json_out *o)
+{
+	size_t len = o->len;
+
+	o->len = 0;
+	if (len != 0 && fwrite(o->buf, 1, len, o->f) != len)
+		o->failed = 1;
+	return o->failed ? -1 : 0;
+}
+
+int
+json_out_frame(struct json_out *o, double t, const struct ctl_view *v,
+    const struct ctl_pose *pose, const struct json_sel *sel)
+{
+	int n = json_frame(o->buf + o->len, sizeof(o->buf) - o->len, t, v, pose, sel);
+
+	if (n < 0) { /* never with JSON_FRAME_MAX of room; a failure, never a silent cut */
+		o->failed = 1;
+		return -1;
+	}
+	o->len += (size_t)n;
+	return o->len >= JSON_CHUNK ? out_write(o) : 0;
+}
+
+int
+json_out_flush(struct json_out *o)
+{
+	int rc = out_write(o);
+
+	return fflush(o->f) != 0 || rc != 0 || ferror(o->f) ? -1 : 0;
 }
 
 void

@@ -31,9 +31,9 @@ static int
 once(struct run *r, const char *path, int json, FILE *sink, double *secs, long *frames,
     double *parse)
 {
-	static char buf[JSON_FRAME_MAX];
+	static struct json_out out;
+	static struct json_sel sel;
 	struct gp_error err;
-	struct json_sel sel;
 	struct trace tr;
 	double t0 = now();
 
@@ -47,15 +47,12 @@ once(struct run *r, const char *path, int json, FILE *sink, double *secs, long *
 	if (replay_init(&r->rp, &r->tr, ctl_model_skel(r->model), &r->cfg, 0, &err) != 0)
 		return -1;
 	json_select(ctl_model_skel(r->model), "all", &sel, &err);
-	while (run_frame(r)) {
-		if (json) {
-			int n = json_frame(buf, sizeof(buf), run_time(r), &r->view, &r->pose,
-			    ctl_model_skel(r->model), &sel);
-
-			fwrite(buf, 1, (size_t)n, sink);
-		}
-	}
-	fflush(sink);
+	json_out_init(&out, sink);
+	while (run_frame(r))
+		if (json && json_out_frame(&out, run_time(r), &r->view, &r->pose, &sel) != 0)
+			return -1;
+	if (json_out_flush(&out) != 0)
+		return -1;
 	*secs = now() - t0;
 	*frames = r->rp.nframes;
 	return 0;
@@ -65,14 +62,17 @@ once(struct run *r, const char *path, int json, FILE *sink, double *secs, long *
 static int
 count_frames(struct run *r, long n, int json)
 {
-	static char buf[JSON_FRAME_MAX];
-	struct json_sel sel;
+	int rc;
+	static struct json_out out;
+	static struct json_sel sel;
 	struct gp_error err;
 	FILE *sink = fopen("/dev/null", "w");
 
 	if (sink == NULL)
 		return 1;
+	setvbuf(sink, NULL, _IONBF, 0);
 	json_select(ctl_model_skel(r->model), "all", &sel, &err);
+	json_out_init(&out, sink);
 	for (long i = 0; i < n; i++) {
 		if (!run_frame(r)) {
 			replay_free(&r->rp);
@@ -81,15 +81,12 @@ count_frames(struct run *r, long n, int json)
 			    &err) != 0 || !run_frame(r))
 				return 1;
 		}
-		if (json) {
-			int k = json_frame(buf, sizeof(buf), run_time(r), &r->view, &r->pose,
-			    ctl_model_skel(r->model), &sel);
-
-			fwrite(buf, 1, (size_t)k, sink);
-		}
+		if (json && json_out_frame(&out, run_time(r), &r->view, &r->pose, &sel) != 0)
+			return 1;
 	}
+	rc = json_out_flush(&out);
 	fclose(sink);
-	return 0;
+	return rc != 0;
 }
 
 static int
@@ -99,6 +96,7 @@ table(struct run *r, const char *path)
 
 	if (sink == NULL)
 		return 1;
+	setvbuf(sink, NULL, _IONBF, 0); /* as replay --headless has standard output */
 	for (int json = 0; json < 2; json++) {
 		double best = 1e300, s, p, bp = 1e300;
 		long frames = 0;

@@ -28,6 +28,16 @@ check "--joints all lists 50 joints" \
     '[ "$(echo "$first" | grep -o "\"[A-Za-z0-9_]*\":\[" | wc -l | tr -d " ")" -eq 52 ]'
 check "numbers have at most 6 decimals and no -0" \
     '! grep -Eq "[0-9]\.[0-9]{7}|[^0-9]-0[],]|e[+-]" "$T/a.jsonl"'
+# a short trace fits one chunk of output (written at the end), the long one spans many
+if [ -w /dev/full ]; then
+	for ft in traces/hand-modes.trace traces/long-session.trace; do
+		"$G" replay --headless --joints all "$ft" > /dev/full 2> "$T/err"; rc=$?
+		check "replay --headless $ft > /dev/full: exit 1, 'write failed'" \
+		    '[ $rc -eq 1 ] && grep -qx "glovepup replay: standard output: write failed" "$T/err"'
+	done
+else
+	echo "ok - replay --headless > /dev/full # SKIP /dev/full is not writable here"
+fi
 LC_ALL=de_DE.UTF-8 "$G" replay --headless --joints all "$tr" > "$T/c.jsonl" 2>/dev/null
 check "output does not depend on the locale" 'cmp -s "$T/a.jsonl" "$T/c.jsonl"'
 "$G" replay --headless --joints RightHand,Hips "$tr" | head -n 1 > "$T/j.jsonl"

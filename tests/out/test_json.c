@@ -59,7 +59,7 @@ test_frame_bytes(void **state)
 
 	(void)state;
 	assert_int_equal(json_select(&sk, "RightHand", &sel, &err), 0);
-	n = json_frame(buf, sizeof(buf), 1.0 / 60, &view, &pose, &sk, &sel);
+	n = json_frame(buf, sizeof(buf), 1.0 / 60, &view, &pose, &sel);
 	assert_true(n > 0);
 	buf[n] = '\0';
 	assert_string_equal(buf, "{\"t\":0.016667,\"control\":\"position\",\"L\":\"leg\","
@@ -73,13 +73,13 @@ test_frame_bytes(void **state)
 	view.active_leg = -1;
 	view.hand[0] = HAND_NONE;
 	assert_int_equal(json_select(&sk, "none", &sel, &err), 0);
-	n = json_frame(buf, sizeof(buf), 2.5, &view, &pose, &sk, &sel);
+	n = json_frame(buf, sizeof(buf), 2.5, &view, &pose, &sel);
 	buf[n] = '\0';
 	assert_string_equal(buf, "{\"t\":2.5,\"control\":\"motion\",\"L\":\"none\","
 	    "\"R\":\"arm\",\"active_leg\":\"none\",\"motion\":\"walk\",\"playback\":\"backward\","
 	    "\"motion_time\":0.25,\"waist\":[0,0.7,0],\"root\":[0,0.95,0],\"joints\":{}}\n");
 	/* too small a buffer is refused, never overrun */
-	assert_int_equal(json_frame(buf, 100, 2.5, &view, &pose, &sk, &sel), -1);
+	assert_int_equal(json_frame(buf, 100, 2.5, &view, &pose, &sel), -1);
 }
 
 static void
@@ -94,7 +94,7 @@ test_select(void **state)
 	assert_int_equal(json_select(&sk, "all", &sel, &err), 0);
 	assert_int_equal(sel.n, 3);              /* End Sites are not joints */
 	assert_int_equal(sel.idx[2], 3);
-	n = json_frame(buf, sizeof(buf), 0, &view, &pose, &sk, &sel);
+	n = json_frame(buf, sizeof(buf), 0, &view, &pose, &sel);
 	buf[n] = '\0';
 	assert_non_null(strstr(buf, "\"Odd\\\"Name\":[0,0,0]}}\n"));
 	assert_int_equal(json_select(&sk, "Hips,RightHand,Hips", &sel, &err), 0);
