@@ -111,7 +111,8 @@ CORE_TESTS   = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/core/te
 INPUT_TESTS  = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/input/test_*.c)))
 OUT_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/out/test_*.c)))
 TUI_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/tui/test_*.c)))
-UNIT_TESTS   = $(CORE_TESTS) $(INPUT_TESTS) $(OUT_TESTS) $(TUI_TESTS)
+CMD_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/cmd/test_*.c)))
+UNIT_TESTS   = $(CORE_TESTS) $(INPUT_TESTS) $(OUT_TESTS) $(TUI_TESTS) $(CMD_TESTS)
 USB_EMU      = $(patsubst tests/usb/%.c,$(B)/tests/usb/%,$(sort $(wildcard tests/usb/*.c)))
 TOOLS        = $(patsubst tools/%.c,$(B)/tools/%,$(sort $(wildcard tools/*.c)))
 BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/bench/*.c)))
@@ -179,6 +180,8 @@ $(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
 $(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
 $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
+$(CMD_TESTS): $(B)/tests/%: $(B)/tests/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 
 # tests/usb/p5emu: the emulated P5 tower (umockdev).  Never sanitized: it runs under the
@@ -253,7 +256,7 @@ bench: glovepup $(BENCHES) $(TOOLS) $(USB_EMU)
 
 # --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------
 FUZZ_SECONDS ?= 60
-FUZZ_CFLAGS = -std=c17 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined $(GP_CPPFLAGS) \
+FUZZ_CFLAGS = -std=c17 -g -O1 -ffp-contract=off -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined $(GP_CPPFLAGS) \
               $(call pc_cflags,$(PKGS_CORE) $(PKGS_INPUT))
 FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c,$(call src_of,input))
 build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)

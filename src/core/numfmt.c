@@ -15,9 +15,8 @@ static const double pow10_tab[10] = {
 	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9
 };
 
-/* Digits of u, most significant first, into buf; returns the count. */
-static int
-put_uint(char *buf, uint64_t u)
+int
+numfmt_uint(char *buf, uint64_t u)
 {
 	char tmp[24];
 	int n = 0;
@@ -31,12 +30,34 @@ put_uint(char *buf, uint64_t u)
 	return n;
 }
 
-/* "00" to "99": numfmt_fixed6 writes two digits per division. */
-static const char pairs[201] =
-	"000102030405060708091011121314151617181920212223242526272829"
-	"303132333435363738394041424344454647484950515253545556575859"
-	"606162636465666768697071727374757677787980818283848586878889"
-	"90919293949596979899";
+/* numfmt_fixed6's tables, spelt out by macros: NF_10(a, b) is a b "0" to a b "9". */
+#define NF_10(a, b) a b "0", a b "1", a b "2", a b "3", a b "4", a b "5", a b "6", \
+	a b "7", a b "8", a b "9"
+#define NF_100(a) NF_10(a, "0"), NF_10(a, "1"), NF_10(a, "2"), NF_10(a, "3"), \
+	NF_10(a, "4"), NF_10(a, "5"), NF_10(a, "6"), NF_10(a, "7"), NF_10(a, "8"), \
+	NF_10(a, "9")
+/* lengths of "i.f0" to "i.f9" without trailing zeros: f = 0, then f = 1..9 */
+#define NF_LEN0 1, 4, 4, 4, 4, 4, 4, 4, 4, 4
+#define NF_LENF 3, 4, 4, 4, 4, 4, 4, 4, 4, 4
+#define NF_LEN100 NF_LEN0, NF_LENF, NF_LENF, NF_LENF, NF_LENF, NF_LENF, NF_LENF, NF_LENF, \
+	NF_LENF, NF_LENF
+/* trailing zeros of "f0" to "f9": f = 0, then f = 1..9 */
+#define NF_TZ0 2, 0, 0, 0, 0, 0, 0, 0, 0, 0
+#define NF_TZF 1, 0, 0, 0, 0, 0, 0, 0, 0, 0
+
+/* each entry is exactly its 4 (or 2) characters, no NUL */
+const char numfmt_i_ff[1000][4] = {
+	NF_100("0" "."), NF_100("1" "."), NF_100("2" "."), NF_100("3" "."), NF_100("4" "."),
+	NF_100("5" "."), NF_100("6" "."), NF_100("7" "."), NF_100("8" "."), NF_100("9" ".")
+};
+const unsigned char numfmt_i_ff_len[1000] = {
+	NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100,
+	NF_LEN100, NF_LEN100, NF_LEN100
+};
+const char numfmt_pairs[100][2] = { NF_100("") };
+const unsigned char numfmt_pair_tz[100] = {
+	NF_TZ0, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF
+};
 
 int
 numfmt_fixed(char *buf, double v, int decimals)
@@ -71,7 +92,7 @@ numfmt_fixed(char *buf, double v, int decimals)
 	div = (uint64_t)pow10_tab[decimals];
 	ip = u / div;
 	fp = u % div;
-	n += put_uint(buf + n, ip);
+	n += numfmt_uint(buf + n, ip);
 	if (fp != 0) {
 		int d = decimals;
 
@@ -83,53 +104,43 @@ numfmt_fixed(char *buf, double v, int decimals)
 		/* leading zeros of the fraction */
 		for (uint64_t lim = (uint64_t)pow10_tab[d - 1]; fp < lim; lim /= 10)
 			buf[n++] = '0';
-		n += put_uint(buf + n, fp);
+		n += numfmt_uint(buf + n, fp);
 	}
 	return n;
 }
 
-/* The same arithmetic as numfmt_fixed with 6 decimals (a * 1e6 + 0.5 in double, then
- * floor), so the same integer and the same text.  What differs is the work around it: the
- * conversion truncates, which is floor for the positive x, instead of calling floor();
- * the six fraction digits go out as three pairs from a table and the trailing zeros are
- * cut by length, instead of a division per digit.  NaN, infinities and magnitudes past
- * 2^62 (never in a pose) take the reference path. */
+/* numfmt_fixed6's path for the rest (times past 100 s, anything at all): the same
+ * arithmetic, the integer split at 10^6 by division, the fraction in pairs. */
 int
-numfmt_fixed6(char *buf, double v)
+numfmt_fixed6_wide(char *buf, double v)
 {
 	double x = fabs(v) * 1e6 + 0.5;
 	uint64_t u, ip;
 	uint32_t fp, hi, mid, lo;
-	int n = 0;
+	int n;
 
-	if (!(x < 4611686018427387904.0)) /* also NaN */
+	if (!(x < 4611686018427387904.0)) /* 2^62, where numfmt_fixed changes; also NaN */
 		return numfmt_fixed(buf, v, 6);
-	u = (uint64_t)x;
+	u = (uint64_t)x; /* x >= 0.5: truncation is floor */
 	if (u == 0) {
 		buf[0] = '0';
 		return 1;
 	}
+	n = 0;
 	if (v < 0)
 		buf[n++] = '-';
 	ip = u / 1000000;
 	fp = (uint32_t)(u - ip * 1000000);
-	if (ip < 10) {
-		buf[n++] = (char)('0' + ip);
-	} else if (ip < 100) {
-		memcpy(buf + n, pairs + 2 * ip, 2);
-		n += 2;
-	} else {
-		n += put_uint(buf + n, ip);
-	}
+	n += numfmt_uint(buf + n, ip);
 	if (fp == 0)
 		return n;
 	hi = fp / 10000;
-	mid = fp / 100 - hi * 100;
+	mid = fp / 100 % 100;
 	lo = fp % 100;
 	buf[n] = '.';
-	memcpy(buf + n + 1, pairs + 2 * hi, 2);
-	memcpy(buf + n + 3, pairs + 2 * mid, 2);
-	memcpy(buf + n + 5, pairs + 2 * lo, 2);
+	memcpy(buf + n + 1, numfmt_pairs[hi], 2);
+	memcpy(buf + n + 3, numfmt_pairs[mid], 2);
+	memcpy(buf + n + 5, numfmt_pairs[lo], 2);
 	if (lo != 0)
 		return n + 7 - (buf[n + 6] == '0');
 	if (mid != 0)
@@ -187,7 +198,7 @@ put_exp(char *buf, double v, int e, int decimals)
 	buf[n++] = e < 0 ? '-' : '+';
 	if (ae < 10)
 		buf[n++] = '0';
-	n += put_uint(buf + n, (uint64_t)ae);
+	n += numfmt_uint(buf + n, (uint64_t)ae);
 	return n;
 }
 

@@ -3,7 +3,14 @@
 #ifndef GP_NUMFMT_H
 #define GP_NUMFMT_H
 
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
 #define NUMFMT_MAX 32 /* bytes numfmt_fixed may write */
+
+/* The decimal digits of u, most significant first; no NUL.  Returns the count (<= 20). */
+int numfmt_uint(char *buf, uint64_t u);
 
 /* Write v rounded to `decimals` (0..9) places with trailing zeros and a trailing point
  * dropped ("0.5", "2", "-0.25"); a value that rounds to zero prints "0", never "-0".
@@ -14,11 +21,53 @@
  * "null" (the JSON spelling; the trace writer refuses such values before formatting). */
 int numfmt_fixed(char *buf, double v, int decimals);
 
-/* The text of numfmt_fixed(buf, v, 6), byte for byte, in a tenth of the time: the headless
- * JSON prints every number through it.  numfmt_fixed stays the plain reference, and the
- * tests and tests/fuzz/fuzz_numfmt.c compare the two.  It may leave scratch digits past the returned
- * length, never past NUMFMT_MAX bytes; no NUL. */
-int numfmt_fixed6(char *buf, double v);
+/* numfmt_fixed6 for magnitudes from 10 on (and NaN, infinities): out of line. */
+int numfmt_fixed6_wide(char *buf, double v);
+
+/* numfmt_fixed6's tables (numfmt.c): "0.00" to "9.99", the length of each without its
+ * trailing zeros (and point); "00" to "99" and the trailing zeros of each. */
+extern const char numfmt_i_ff[1000][4];
+extern const unsigned char numfmt_i_ff_len[1000];
+extern const char numfmt_pairs[100][2];
+extern const unsigned char numfmt_pair_tz[100];
+
+/* The text of numfmt_fixed(buf, v, 6), byte for byte, in a fraction of the time: the
+ * headless JSON prints every number through it, 150 a frame, hence inline.  numfmt_fixed
+ * stays the plain reference; tests/core/test_numfmt.c, tests/cmd/test_replay_numbers.c and
+ * tests/fuzz/fuzz_numfmt.c compare the two.  It may leave scratch digits past the returned
+ * length, never past NUMFMT_MAX bytes; no NUL.
+ *
+ * The arithmetic is numfmt_fixed's (|v| * 1e6 + 0.5 in double, then floor), so the integer
+ * u is the same and so is the text.  What differs is the work around it: the conversion
+ * truncates, which is floor for the positive x, instead of calling floor(); and below 10
+ * (u < 10^7, a pose's every number) u splits in two at 10^4: the top three digits with the
+ * point between them come from one table, the last four as two pairs, and tables give the
+ * length without trailing zeros. */
+static inline int
+numfmt_fixed6(char *buf, double v)
+{
+	double x = fabs(v) * 1e6 + 0.5;
+	uint32_t u, hi, lo, m, l;
+	int n;
+
+	if (!(x < 1e7)) /* also NaN */
+		return numfmt_fixed6_wide(buf, v);
+	u = (uint32_t)(int32_t)x;
+	if (u == 0)
+		return buf[0] = '0', 1;
+	buf[0] = '-';
+	n = v < 0;
+	hi = u / 10000;
+	lo = u - hi * 10000;
+	memcpy(buf + n, numfmt_i_ff[hi], 4);
+	if (lo == 0)
+		return n + numfmt_i_ff_len[hi];
+	m = lo / 100;
+	l = lo - m * 100;
+	memcpy(buf + n + 4, numfmt_pairs[m], 2);
+	memcpy(buf + n + 6, numfmt_pairs[l], 2);
+	return n + (l != 0 ? 8 - numfmt_pair_tz[l] : 6 - numfmt_pair_tz[m]);
+}
 
 /* Write the shortest text that num_parse() reads back as exactly v: as a float when
  * as_float (9 significant digits always suffice), else as a double.  Fixed point with up

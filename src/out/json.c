@@ -46,7 +46,8 @@ put_lit(char *buf, size_t o, const char *s)
 	return o + l;
 }
 
-static size_t
+/* Inline: it is the loop body of 50 joints a frame. */
+static inline __attribute__((always_inline)) size_t
 put_vec(char *buf, size_t o, const float v[3])
 {
 	o += (size_t)numfmt_fixed6(buf + o, v[0]);
@@ -92,12 +93,15 @@ json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
 	o = put_lit(buf, o, ",\"root\":[");
 	o = put_vec(buf, o, v->root);
 	o = put_lit(buf, o, ",\"joints\":{");
+	/* one room check for every joint: its key, 3 numbers and their punctuation, then the
+	 * slack of the last key copy and the closing "}}\n" */
+	if (!ROOM(o, (size_t)sel->key_off[sel->n] + (size_t)sel->n * (3 * NUMFMT_MAX + 4) +
+	    JSON_KEY_PAD + 3))
+		return -1;
 	for (int i = 0; i < sel->n; i++) {
 		const char *key = sel->key + sel->key_off[i];
 		size_t klen = (size_t)(sel->key_off[i + 1] - sel->key_off[i]);
 
-		if (!ROOM(o, klen + JSON_KEY_PAD + 3 * NUMFMT_MAX + 4))
-			return -1;
 		/* a fixed-size copy is two moves; the key buffer and the room allow the slack */
 		if (klen <= JSON_KEY_PAD)
 			memcpy(buf + o, key, JSON_KEY_PAD);
@@ -105,8 +109,6 @@ json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
 			memcpy(buf + o, key, klen);
 		o = put_vec(buf, o + klen, pose->wpos[sel->idx[i]]);
 	}
-	if (!ROOM(o, 3))
-		return -1;
 	o = put_lit(buf, o, "}}\n");
 	return (int)o;
 }
