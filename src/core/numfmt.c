@@ -2,7 +2,9 @@
  *
  * Why not snprintf("%.6f"): it follows LC_NUMERIC (the TUI sets the locale for ncursesw),
  * and it costs about 200 ns per number, while headless output prints 150 numbers a frame.
- * Here the value is scaled to an integer once and its digits are written right to left. */
+ * Here the value is scaled to an integer once and its digits are written right to left.
+ * numfmt_fixed6 (numfmt.h, inline) is headless output's faster spelling of the same text
+ * with 6 decimals; numfmt_fixed stays the plain reference the tests compare it with. */
 #include "core/numfmt.h"
 
 #include <math.h>
@@ -15,8 +17,9 @@ static const double pow10_tab[10] = {
 	1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9
 };
 
-int
-numfmt_uint(char *buf, uint64_t u)
+/* Digits of u, most significant first, into buf; returns the count. */
+static int
+put_uint(char *buf, uint64_t u)
 {
 	char tmp[24];
 	int n = 0;
@@ -92,7 +95,7 @@ numfmt_fixed(char *buf, double v, int decimals)
 	div = (uint64_t)pow10_tab[decimals];
 	ip = u / div;
 	fp = u % div;
-	n += numfmt_uint(buf + n, ip);
+	n += put_uint(buf + n, ip);
 	if (fp != 0) {
 		int d = decimals;
 
@@ -104,12 +107,12 @@ numfmt_fixed(char *buf, double v, int decimals)
 		/* leading zeros of the fraction */
 		for (uint64_t lim = (uint64_t)pow10_tab[d - 1]; fp < lim; lim /= 10)
 			buf[n++] = '0';
-		n += numfmt_uint(buf + n, fp);
+		n += put_uint(buf + n, fp);
 	}
 	return n;
 }
 
-/* numfmt_fixed6's path for the rest (times past 100 s, anything at all): the same
+/* numfmt_fixed6's path for the rest (times from 10 s on, anything at all): the same
  * arithmetic, the integer split at 10^6 by division, the fraction in pairs. */
 int
 numfmt_fixed6_wide(char *buf, double v)
@@ -131,7 +134,7 @@ numfmt_fixed6_wide(char *buf, double v)
 		buf[n++] = '-';
 	ip = u / 1000000;
 	fp = (uint32_t)(u - ip * 1000000);
-	n += numfmt_uint(buf + n, ip);
+	n += put_uint(buf + n, ip);
 	if (fp == 0)
 		return n;
 	hi = fp / 10000;
@@ -198,7 +201,7 @@ put_exp(char *buf, double v, int e, int decimals)
 	buf[n++] = e < 0 ? '-' : '+';
 	if (ae < 10)
 		buf[n++] = '0';
-	n += numfmt_uint(buf + n, (uint64_t)ae);
+	n += put_uint(buf + n, (uint64_t)ae);
 	return n;
 }
 

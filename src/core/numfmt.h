@@ -9,9 +9,6 @@
 
 #define NUMFMT_MAX 32 /* bytes numfmt_fixed may write */
 
-/* The decimal digits of u, most significant first; no NUL.  Returns the count (<= 20). */
-int numfmt_uint(char *buf, uint64_t u);
-
 /* Write v rounded to `decimals` (0..9) places with trailing zeros and a trailing point
  * dropped ("0.5", "2", "-0.25"); a value that rounds to zero prints "0", never "-0".
  * No NUL is written; returns the length (<= NUMFMT_MAX).  The rounding is v * 10^decimals
@@ -48,7 +45,7 @@ numfmt_fixed6(char *buf, double v)
 {
 	double x = fabs(v) * 1e6 + 0.5;
 	uint32_t u, hi, lo, m, l;
-	int n;
+	int n, tz;
 
 	if (!(x < 1e7)) /* also NaN */
 		return numfmt_fixed6_wide(buf, v);
@@ -56,7 +53,7 @@ numfmt_fixed6(char *buf, double v)
 	if (u == 0)
 		return buf[0] = '0', 1;
 	buf[0] = '-';
-	n = v < 0;
+	n = signbit(v) != 0; /* v is not zero or NaN here: the sign bit is v < 0 */
 	hi = u / 10000;
 	lo = u - hi * 10000;
 	memcpy(buf + n, numfmt_i_ff[hi], 4);
@@ -66,7 +63,10 @@ numfmt_fixed6(char *buf, double v)
 	l = lo - m * 100;
 	memcpy(buf + n + 4, numfmt_pairs[m], 2);
 	memcpy(buf + n + 6, numfmt_pairs[l], 2);
-	return n + (l != 0 ? 8 - numfmt_pair_tz[l] : 6 - numfmt_pair_tz[m]);
+	tz = numfmt_pair_tz[l];
+	if (l == 0)
+		tz = 2 + numfmt_pair_tz[m];
+	return n + 8 - tz;
 }
 
 /* Write the shortest text that num_parse() reads back as exactly v: as a float when

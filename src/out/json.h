@@ -43,7 +43,7 @@ int json_frame(char *buf, size_t n, double t, const struct ctl_view *v,
     const struct ctl_pose *pose, const struct json_sel *sel);
 
 /* Frames gathered in one buffer and handed to stdio a chunk at a time: one fwrite per
- * JSON_CHUNK bytes instead of one per frame (headless replay prints 300k frames a second). */
+ * JSON_CHUNK bytes instead of one per frame of a few microseconds. */
 #define JSON_CHUNK (1 << 18)
 struct json_out {
 	FILE *f;

@@ -1,6 +1,7 @@
 /* bench_replay.c - headless replay throughput on the long trace (make bench): frames per
  * second with --output none (parse + core) and while formatting every joint as JSON Lines
- * (written to /dev/null).  The model load (BVH files) is outside the timed part; parsing
+ * through json_out, replay --headless's path (written to /dev/null, unbuffered by stdio as
+ * its standard output is).  The model load (BVH files) is outside the timed part; parsing
  * the trace is inside it.  Times are the process's CPU time (CLOCK_PROCESS_CPUTIME_ID), so
  * other load on a shared machine does not count; the best of REPS runs is reported, and
  * the parse alone is shown beside it.
@@ -112,8 +113,11 @@ table(struct run *r, const char *path)
 				bp = p;
 		}
 		printf("replay %-20s %ld frames in %.4f s (parse %.4f s): %.0f frames/s "
-		    "(target %s)\n", json ? "--joints all (json)" : "--output none", frames, best,
-		    bp, frames / best, json ? ">= 50000" : ">= 300000");
+		    "(target >= 300000)\n", json ? "--joints all (json)" : "--output none", frames,
+		    best, bp, frames / best);
+		/* issue 18, target 4: the tests/bench/run protocol's line */
+		if (json)
+			printf("target replay.joints_all %.0f >= 300000 frames/s\n", frames / best);
 	}
 	fclose(sink);
 	return 0;
