@@ -106,12 +106,102 @@ test_select(void **state)
 	assert_true(json_select(&sk, "RightHand_End", &sel, &err) < 0);
 }
 
+/* Names at the limit, every byte escaped, on every joint a frame can hold: the keys are
+ * escaped once by json_select, copied whole (past the 32-byte fast copy), and the frame
+ * still fits JSON_FRAME_MAX. */
+static void
+test_long_names(void **state)
+{
+	static char buf[JSON_FRAME_MAX];
+	static struct json_sel sel;
+	static struct ctl_pose big;
+	struct skel ls;
+	struct gp_error err;
+	char want[8 * SKEL_NAME_MAX];
+	int n;
+
+	(void)state;
+	assert_int_equal(skel_alloc(&ls, CTL_MAX_NODES), 0);
+	for (int i = 0; i < CTL_MAX_NODES; i++) {
+		memset(ls.name[i], '\x01', SKEL_NAME_MAX - 1);
+		ls.name[i][0] = (char)('A' + i % 26); /* distinct enough: only the order matters */
+		ls.name[i][1] = (char)('A' + i / 26);
+		ls.name[i][SKEL_NAME_MAX - 1] = '\0';
+		ls.parent[i] = i - 1;
+	}
+	memset(&big, 0, sizeof(big));
+	big.n = CTL_MAX_NODES;
+	for (int i = 0; i < CTL_MAX_NODES; i++)
+		big.wpos[i][0] = -1234567.875f, big.wpos[i][1] = 0.000001f, big.wpos[i][2] = -5.5f;
+	assert_int_equal(json_select(&ls, "all", &sel, &err), 0);
+	assert_int_equal(sel.n, CTL_MAX_NODES);
+	n = json_frame(buf, sizeof(buf) - 1, 1e6, &view, &big, &sel);
+	assert_true(n > 0);
+	buf[n] = '\0';
+	strcpy(want, ",\"BC");
+	for (int i = 2; i < SKEL_NAME_MAX - 1; i++)
+		strcat(want, "\\u0001");
+	strcat(want, "\":[-1234567.875,0.000001,-5.5]");
+	assert_non_null(strstr(buf, want));
+	assert_int_equal(strncmp(buf, "{\"t\":1000000,\"", 14), 0);
+	assert_int_equal(strcmp(buf + n - 4, "]}}\n"), 0);
+	skel_free(&ls);
+}
+
+/* json_out: the file gets exactly the frames, in order, across chunk boundaries; a write
+ * that fails is reported by json_out_flush. */
+static void
+test_out(void **state)
+{
+	static struct json_out out;
+	static char one[JSON_FRAME_MAX], back[JSON_FRAME_MAX];
+	struct json_sel sel;
+	struct gp_error err;
+	FILE *f = tmpfile(), *full;
+	long frames = 0, total = 0;
+	int n;
+
+	(void)state;
+	assert_non_null(f);
+	assert_int_equal(json_select(&sk, "all", &sel, &err), 0);
+	json_out_init(&out, f);
+	while (total < 3L * JSON_CHUNK) { /* past three chunks, the last one partly full */
+		pose.wpos[0][0] = (float)frames * 0.001f;
+		assert_int_equal(json_out_frame(&out, frames / 60.0, &view, &pose, &sel), 0);
+		frames++;
+		total = ftell(f) + (long)out.len;
+	}
+	assert_true(ftell(f) >= 2L * JSON_CHUNK); /* chunks went out on the way */
+	assert_int_equal(json_out_flush(&out), 0);
+	rewind(f);
+	for (long k = 0; k < frames; k++) {
+		pose.wpos[0][0] = (float)k * 0.001f;
+		n = json_frame(one, sizeof(one), k / 60.0, &view, &pose, &sel);
+		assert_true(n > 0);
+		assert_int_equal(fread(back, 1, (size_t)n, f), (size_t)n);
+		assert_memory_equal(back, one, (size_t)n);
+	}
+	assert_int_equal(fgetc(f), EOF);
+	fclose(f);
+	pose.wpos[0][0] = 0;
+
+	full = fopen("/dev/full", "w");
+	if (full == NULL)
+		return; /* no /dev/full here: tests/cli/trace.sh says SKIP for the same case */
+	json_out_init(&out, full);
+	assert_int_equal(json_out_frame(&out, 0, &view, &pose, &sel), 0); /* gathered only */
+	assert_int_equal(json_out_flush(&out), -1);
+	fclose(full);
+}
+
 int
 main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_frame_bytes),
 		cmocka_unit_test(test_select),
+		cmocka_unit_test(test_long_names),
+		cmocka_unit_test(test_out),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
