@@ -39,16 +39,24 @@ put_uint(char *buf, uint64_t u)
 #define NF_100(a) NF_10(a, "0"), NF_10(a, "1"), NF_10(a, "2"), NF_10(a, "3"), \
 	NF_10(a, "4"), NF_10(a, "5"), NF_10(a, "6"), NF_10(a, "7"), NF_10(a, "8"), \
 	NF_10(a, "9")
+#define NF_1000(a) NF_100(a "0"), NF_100(a "1"), NF_100(a "2"), NF_100(a "3"), \
+	NF_100(a "4"), NF_100(a "5"), NF_100(a "6"), NF_100(a "7"), NF_100(a "8"), \
+	NF_100(a "9")
 /* lengths of "i.f0" to "i.f9" without trailing zeros: f = 0, then f = 1..9 */
 #define NF_LEN0 1, 4, 4, 4, 4, 4, 4, 4, 4, 4
 #define NF_LENF 3, 4, 4, 4, 4, 4, 4, 4, 4, 4
 #define NF_LEN100 NF_LEN0, NF_LENF, NF_LENF, NF_LENF, NF_LENF, NF_LENF, NF_LENF, NF_LENF, \
 	NF_LENF, NF_LENF
-/* trailing zeros of "f0" to "f9": f = 0, then f = 1..9 */
-#define NF_TZ0 2, 0, 0, 0, 0, 0, 0, 0, 0, 0
-#define NF_TZF 1, 0, 0, 0, 0, 0, 0, 0, 0, 0
+/* trailing zeros of 10, 100, 1000 four-digit groups whose first, or first two or three,
+ * digits are zero: k for the group's first entry (its higher digits decide), then what
+ * the lower digits alone give */
+#define NF_TZ10(k) k, 0, 0, 0, 0, 0, 0, 0, 0, 0
+#define NF_TZ100(k) NF_TZ10(k), NF_TZ10(1), NF_TZ10(1), NF_TZ10(1), NF_TZ10(1), \
+	NF_TZ10(1), NF_TZ10(1), NF_TZ10(1), NF_TZ10(1), NF_TZ10(1)
+#define NF_TZ1000(k) NF_TZ100(k), NF_TZ100(2), NF_TZ100(2), NF_TZ100(2), NF_TZ100(2), \
+	NF_TZ100(2), NF_TZ100(2), NF_TZ100(2), NF_TZ100(2), NF_TZ100(2)
 
-/* each entry is exactly its 4 (or 2) characters, no NUL */
+/* each entry is exactly its 4 characters, no NUL */
 const char numfmt_i_ff[1000][4] = {
 	NF_100("0" "."), NF_100("1" "."), NF_100("2" "."), NF_100("3" "."), NF_100("4" "."),
 	NF_100("5" "."), NF_100("6" "."), NF_100("7" "."), NF_100("8" "."), NF_100("9" ".")
@@ -57,9 +65,14 @@ const unsigned char numfmt_i_ff_len[1000] = {
 	NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100, NF_LEN100,
 	NF_LEN100, NF_LEN100, NF_LEN100
 };
-const char numfmt_pairs[100][2] = { NF_100("") };
-const unsigned char numfmt_pair_tz[100] = {
-	NF_TZ0, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF, NF_TZF
+const char numfmt_4[10000][4] = {
+	NF_1000("0"), NF_1000("1"), NF_1000("2"), NF_1000("3"), NF_1000("4"), NF_1000("5"),
+	NF_1000("6"), NF_1000("7"), NF_1000("8"), NF_1000("9")
+};
+static const char pairs[100][2] = { NF_100("") }; /* numfmt_fixed6_wide's */
+const unsigned char numfmt_4_tz[10000] = {
+	NF_TZ1000(4), NF_TZ1000(3), NF_TZ1000(3), NF_TZ1000(3), NF_TZ1000(3), NF_TZ1000(3),
+	NF_TZ1000(3), NF_TZ1000(3), NF_TZ1000(3), NF_TZ1000(3)
 };
 
 int
@@ -141,9 +154,9 @@ numfmt_fixed6_wide(char *buf, double v)
 	mid = fp / 100 % 100;
 	lo = fp % 100;
 	buf[n] = '.';
-	memcpy(buf + n + 1, numfmt_pairs[hi], 2);
-	memcpy(buf + n + 3, numfmt_pairs[mid], 2);
-	memcpy(buf + n + 5, numfmt_pairs[lo], 2);
+	memcpy(buf + n + 1, pairs[hi], 2);
+	memcpy(buf + n + 3, pairs[mid], 2);
+	memcpy(buf + n + 5, pairs[lo], 2);
 	if (lo != 0)
 		return n + 7 - (buf[n + 6] == '0');
 	if (mid != 0)

@@ -21,12 +21,12 @@ int numfmt_fixed(char *buf, double v, int decimals);
 /* numfmt_fixed6 for magnitudes from 10 on (and NaN, infinities): out of line. */
 int numfmt_fixed6_wide(char *buf, double v);
 
-/* numfmt_fixed6's tables (numfmt.c): "0.00" to "9.99", the length of each without its
- * trailing zeros (and point); "00" to "99" and the trailing zeros of each. */
+/* numfmt_fixed6's tables (numfmt.c): "0.00" to "9.99" and the length of each without its
+ * trailing zeros (and point); "0000" to "9999" and the trailing zeros of each. */
 extern const char numfmt_i_ff[1000][4];
 extern const unsigned char numfmt_i_ff_len[1000];
-extern const char numfmt_pairs[100][2];
-extern const unsigned char numfmt_pair_tz[100];
+extern const char numfmt_4[10000][4];
+extern const unsigned char numfmt_4_tz[10000];
 
 /* The text of numfmt_fixed(buf, v, 6), byte for byte, in a fraction of the time: the
  * headless JSON prints every number through it, 150 a frame, hence inline.  numfmt_fixed
@@ -38,14 +38,14 @@ extern const unsigned char numfmt_pair_tz[100];
  * u is the same and so is the text.  What differs is the work around it: the conversion
  * truncates, which is floor for the positive x, instead of calling floor(); and below 10
  * (u < 10^7, a pose's every number) u splits in two at 10^4: the top three digits with the
- * point between them come from one table, the last four as two pairs, and tables give the
+ * point between them come from one table, the last four from another, and tables give the
  * length without trailing zeros. */
 static inline int
 numfmt_fixed6(char *buf, double v)
 {
 	double x = fabs(v) * 1e6 + 0.5;
-	uint32_t u, hi, lo, m, l;
-	int n, tz;
+	uint32_t u, hi, lo;
+	int n;
 
 	if (!(x < 1e7)) /* also NaN */
 		return numfmt_fixed6_wide(buf, v);
@@ -59,14 +59,8 @@ numfmt_fixed6(char *buf, double v)
 	memcpy(buf + n, numfmt_i_ff[hi], 4);
 	if (lo == 0)
 		return n + numfmt_i_ff_len[hi];
-	m = lo / 100;
-	l = lo - m * 100;
-	memcpy(buf + n + 4, numfmt_pairs[m], 2);
-	memcpy(buf + n + 6, numfmt_pairs[l], 2);
-	tz = numfmt_pair_tz[l];
-	if (l == 0)
-		tz = 2 + numfmt_pair_tz[m];
-	return n + 8 - tz;
+	memcpy(buf + n + 4, numfmt_4[lo], 4);
+	return n + 8 - numfmt_4_tz[lo];
 }
 
 /* Write the shortest text that num_parse() reads back as exactly v: as a float when
