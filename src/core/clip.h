@@ -49,6 +49,15 @@ int clip_from_bvh(struct clip *c, const struct bvh *b, const struct skel *chr, i
     const char *name, struct gp_error *err);
 void clip_free(struct clip *c);
 
+/* The clip as bytes for the prepared-data cache (prepcache.h), and back.  clip_unpack
+ * takes only what clip_from_bvh could have made for chr (counts, node indices, times) in
+ * exactly len bytes of p, a malloc'd buffer that becomes c->rot (clip_free frees it):
+ * 1, or 0 with *c empty and p still the caller's.  A new field of struct clip must be
+ * added to both. */
+struct pc_buf;
+void clip_pack(const struct clip *c, struct pc_buf *b);
+int clip_unpack(struct clip *c, unsigned char *p, size_t len, const struct skel *chr);
+
 /* Stop driving the nodes whose keep[node] is 0 (the root always stays driven), so the
  * pose the caller gives clip_sample shows there. */
 void clip_keep(struct clip *c, const unsigned char *keep);

@@ -16,7 +16,9 @@
 #include "core/blend.h"
 #include "core/bvh.h"
 #include "core/ctl_int.h"
+#include "core/file.h"
 #include "core/paths.h"
+#include "core/prepcache.h"
 #include "core/qmath.h"
 #include "core/retarget.h"
 
@@ -74,23 +76,15 @@ load_character(struct ctl_model *m, const char *datadir, struct gp_error *err)
 /* A key posture: frame 0 of its file, remapped by joint name onto the character; joints
  * the file does not name stay at rest; the heading is removed from the root. */
 static int
-load_posture(struct ctl_model *m, int k, const char *datadir, struct gp_error *err)
+posture_from_bvh(struct ctl_model *m, int k, const struct bvh *b, const char *path,
+    struct gp_error *err)
 {
-	struct bvh_opts o = {0};
-	struct bvh b;
 	struct clip c;
-	char path[1024], rel[64];
 	vec3 lpos[CTL_MAX_NODES];
 	versor yaw, inv;
 	int rc;
 
-	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
-	join_path(path, sizeof(path), datadir, rel);
-	rc = bvh_load(path, &o, &b, err);
-	if (rc != GP_OK)
-		return rc;
-	rc = clip_from_bvh(&c, &b, &m->skel, 0, path, err);
-	bvh_free(&b);
+	rc = clip_from_bvh(&c, b, &m->skel, 0, path, err);
 	if (rc != GP_OK)
 		return rc;
 	for (int i = 0; i < m->n; i++)
@@ -106,7 +100,44 @@ load_posture(struct ctl_model *m, int k, const char *datadir, struct gp_error *e
 }
 
 static int
-load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
+load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
+    struct gp_error *err)
+{
+	struct bvh_opts o = {0};
+	struct bvh b;
+	struct pc_buf key;
+	char path[1024], rel[64], *text = NULL;
+	unsigned char *p = NULL;
+	size_t len = 0, plen = 0, want = (size_t)m->n * sizeof(versor);
+	int rc, keyed;
+
+	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
+	join_path(path, sizeof(path), datadir, rel);
+	rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err);
+	if (rc != GP_OK)
+		return rc;
+	keyed = cache != NULL && ctl_cache_key(&key, "posture", m, path, 0, text, len) == 0;
+	if (keyed && pc_get(cache, &key, &p, &plen) && plen == want) {
+		memcpy(m->posture[k], p, want);
+		rc = GP_OK;
+	} else {
+		rc = bvh_parse(text, len, path, &o, &b, err);
+		if (rc == GP_OK) {
+			rc = posture_from_bvh(m, k, &b, path, err);
+			bvh_free(&b);
+		}
+		if (rc == GP_OK && keyed)
+			pc_put(cache, &key, m->posture[k], want);
+	}
+	free(p);
+	free(text);
+	if (keyed)
+		pc_buf_free(&key);
+	return rc;
+}
+
+static int
+load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct gp_error *err)
 {
 	for (int i = 0; i < m->cfg.nmotions; i++) {
 		const struct cfg_motion *row = &m->cfg.motion[i];
@@ -136,8 +167,8 @@ load_clips(struct ctl_model *m, const char *datadir, struct gp_error *err)
 			    bad_map ? "map" : "clip", bad_map ? row->map : row->clip);
 		} else {
 			/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
-			rc = rt_load_clip(&m->clip[i], path, NULL, map[0] != '\0' ? map : NULL,
-			    &m->skel, row->cyclic, &rep, err);
+			rc = ctl_load_clip(m, &m->clip[i], path, map[0] != '\0' ? map : NULL,
+			    row->cyclic, &rep, cache, err);
 			if (rc != GP_OK && rc != GP_ENOMEM && row->clip_line > 0 && err != NULL &&
 			    err->line == 0 && strcmp(err->file, path) == 0) {
 				/* not readable at all (missing, a device, too large): the line that
@@ -174,6 +205,13 @@ int
 ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
     struct gp_error *err)
 {
+	return ctl_model_load_cached(out, cfg, datadir, NULL, err);
+}
+
+int
+ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
+    const char *datadir, const char *cache_dir, struct gp_error *err)
+{
 	struct ctl_model *m;
 	int rc;
 
@@ -189,10 +227,10 @@ ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *
 	if (rc == GP_OK)
 		rc = ctl_model_setup(m, err);
 	for (int k = 0; rc == GP_OK && k < POSTURE_COUNT; k++)
-		rc = load_posture(m, k, datadir, err);
+		rc = load_posture(m, k, datadir, cache_dir, err);
 	if (rc == GP_OK) {
 		ctl_model_postures_done(m);
-		rc = load_clips(m, datadir, err);
+		rc = load_clips(m, datadir, cache_dir, err);
 	}
 	if (rc != GP_OK) {
 		ctl_model_free(m);

@@ -84,6 +84,13 @@ struct ctl_state;
  * the file. */
 int ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
     struct gp_error *err);
+/* The same through the prepared-data cache in cache_dir (prepcache.h; NULL: none): the
+ * key postures and the clips come from their entries when these hold exactly the bytes
+ * of the files (and the character and build) they were made from, else they are built
+ * as ctl_model_load builds them and stored.  The model, the errors and the warning are
+ * the same either way; a cache that cannot be read or written is no cache. */
+int ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
+    const char *datadir, const char *cache_dir, struct gp_error *err);
 void ctl_model_free(struct ctl_model *m);
 const struct skel *ctl_model_skel(const struct ctl_model *m);
 const struct gp_config *ctl_model_config(const struct ctl_model *m);

@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/file.h"
 #include "core/ik.h"
 #include "core/qmath.h"
 
@@ -961,6 +962,25 @@ rt_load_clip(struct clip *c, const char *path, const struct bvh_opts *opts,
     const char *map_path, const struct skel *chr, int cyclic, struct rt_report *rep,
     struct gp_error *err)
 {
+	char *text = NULL;
+	size_t len = 0;
+	int rc;
+
+	memset(c, 0, sizeof(*c));
+	memset(rep, 0, sizeof(*rep));
+	gp_error_clear(err);
+	if ((rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err)) != GP_OK)
+		return rc;
+	rc = rt_clip_from_text(c, text, len, path, opts, map_path, chr, cyclic, rep, err);
+	free(text);
+	return rc;
+}
+
+int
+rt_clip_from_text(struct clip *c, const char *text, size_t len, const char *path,
+    const struct bvh_opts *opts, const char *map_path, const struct skel *chr, int cyclic,
+    struct rt_report *rep, struct gp_error *err)
+{
 	struct bvh_opts o = {0};
 	struct bvh b, out;
 	struct bvh_units u;
@@ -972,7 +992,7 @@ rt_load_clip(struct clip *c, const char *path, const struct bvh_opts *opts,
 	memset(rep, 0, sizeof(*rep));
 	if (opts != NULL)
 		o = *opts;
-	if ((rc = bvh_load(path, &o, &b, err)) != GP_OK)
+	if ((rc = bvh_parse(text, len, path, &o, &b, err)) != GP_OK)
 		return rc;
 	if (map_path == NULL && rt_same_skeleton(&b, chr)) {
 		if (b.warning[0] != '\0')

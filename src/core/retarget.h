@@ -99,6 +99,10 @@ int rt_retarget(const struct bvh *src, const struct skel *chr, const char *map_p
 int rt_load_clip(struct clip *c, const char *path, const struct bvh_opts *opts,
     const char *map_path, const struct skel *chr, int cyclic, struct rt_report *rep,
     struct gp_error *err);
+/* The same from the file's text, already read (len bytes; path names it in messages). */
+int rt_clip_from_text(struct clip *c, const char *text, size_t len, const char *path,
+    const struct bvh_opts *opts, const char *map_path, const struct skel *chr, int cyclic,
+    struct rt_report *rep, struct gp_error *err);
 
 /* 1 when b's joints are chr's: every chr joint named in b, and the rest offsets equal to
  * 1 mm (b in metres).  Such a file needs no retargeting. */

@@ -10,6 +10,7 @@
 #include "core/config.h"
 #include "core/ctl.h"
 #include "core/paths.h"
+#include "core/prepcache.h"
 #include "core/replay.h"
 #include "core/trace.h"
 #include "input/p5_side.h"
@@ -352,7 +353,7 @@ session_run(const struct session_args *args)
 	struct tui_opts o;
 	struct glove_source *src = NULL;
 	struct gp_error e;
-	char why[160], path[CFG_PATH_MAX + 16];
+	char why[160], path[CFG_PATH_MAX + 16], cache[CFG_PATH_MAX];
 	int rc;
 
 	memset(&S, 0, sizeof S);
@@ -374,7 +375,8 @@ session_run(const struct session_args *args)
 	rc = choose_source(&S, &a, path, sizeof path, &src);
 	if (rc == 0)
 		rc = load_config(&S, S.tsrc_open ? trace_source_trace(&S.tsrc) : NULL);
-	if (rc == 0 && ctl_model_load(&S.model, &S.cfg, S.datadir, &e) != 0)
+	if (rc == 0 && ctl_model_load_cached(&S.model, &S.cfg, S.datadir,
+	    pc_default_dir(cache, sizeof cache) == 0 ? cache : NULL, &e) != 0)
 		rc = fail_err(a.cmd, &e);
 	/* on standard error, once, before the screen comes up */
 	if (rc == 0 && ctl_model_warning(S.model)[0] != '\0')

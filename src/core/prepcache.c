@@ -1,0 +1,337 @@
+/* prepcache.c - entries of the prepared-data cache: keys, the build identity, reading an
+ * entry back only when it is intact and holds the very key asked for, atomic writes.
+ * Pure apart from getenv, file I/O and dl_iterate_phdr (the build identity). */
+#define _GNU_SOURCE /* dl_iterate_phdr */
+#include "core/prepcache.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#if defined(__GLIBC__) || defined(__linux__)
+#include <elf.h>
+#include <link.h>
+#define PC_HAVE_BUILD_ID 1
+#endif
+
+#include "core/err.h"
+
+#define PC_MAGIC "GPPREP1\n"
+#define PC_HEAD (8 + 4 * 8) /* magic, key length, payload length, payload hash, 0 */
+#define PC_MAX_ENTRY ((size_t)1 << 28)
+
+void
+pc_add(struct pc_buf *b, const void *p, size_t n)
+{
+	if (b->failed || n == 0)
+		return;
+	if (b->len + n > b->cap || b->p == NULL) {
+		size_t cap = b->cap > 0 ? b->cap : 4096;
+		unsigned char *q;
+
+		while (cap < b->len + n && cap < PC_MAX_ENTRY)
+			cap *= 2;
+		if (cap < b->len + n || (q = realloc(b->p, cap)) == NULL) {
+			b->failed = 1;
+			return;
+		}
+		b->p = q;
+		b->cap = cap;
+	}
+	memcpy(b->p + b->len, p, n);
+	b->len += n;
+}
+
+void
+pc_add_field(struct pc_buf *b, const void *p, size_t n)
+{
+	uint64_t n64 = n;
+
+	pc_add(b, &n64, sizeof(n64));
+	pc_add(b, p, n);
+}
+
+void
+pc_add_str(struct pc_buf *b, const char *s)
+{
+	pc_add_field(b, s, strlen(s));
+}
+
+void
+pc_buf_free(struct pc_buf *b)
+{
+	free(b->p);
+	memset(b, 0, sizeof(*b));
+}
+
+
+/* Word at a time with a multiply and a fold: about one instruction per byte, which keeps
+ * checking a payload far cheaper than rebuilding it.  Not cryptographic: entries are
+ * accepted by comparing the whole key, the hash only names and checks. */
+unsigned long long
+pc_hash(const void *p, size_t n, unsigned long long seed)
+{
+	const unsigned char *s = p;
+	uint64_t h = seed ^ (0x9e3779b97f4a7c15u * (n + 1)), w;
+	size_t i = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		memcpy(&w, s + i, 8);
+		h = (h ^ w) * 0xff51afd7ed558ccdu;
+		h ^= h >> 32;
+	}
+	w = 0;
+	memcpy(&w, s + i, n - i);
+	h = (h ^ w) * 0xc4ceb9fe1a85ec53u;
+	h ^= h >> 29;
+	h *= 0xff51afd7ed558ccdu;
+	return h ^ (h >> 32);
+}
+
+int
+pc_default_dir(char *buf, size_t n)
+{
+	const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
+	int len;
+
+	if (xdg != NULL && xdg[0] == '/')
+		len = snprintf(buf, n, "%s/glovepup", xdg);
+	else if (home != NULL && home[0] != '\0')
+		len = snprintf(buf, n, "%s/.cache/glovepup", home);
+	else
+		return GP_ENOENT;
+	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
+}
+
+#ifdef PC_HAVE_BUILD_ID
+struct build_walk {
+	struct pc_buf *key;
+	int missing;
+};
+
+/* The GNU build ID of one loaded object, from its PT_NOTE segments; 0 when it has none. */
+static int
+note_build_id(struct dl_phdr_info *info, struct pc_buf *key)
+{
+	for (int i = 0; i < info->dlpi_phnum; i++) {
+		const ElfW(Phdr) *ph = &info->dlpi_phdr[i];
+		const unsigned char *p, *end;
+
+		if (ph->p_type != PT_NOTE)
+			continue;
+		p = (const unsigned char *)(info->dlpi_addr + ph->p_vaddr);
+		end = p + ph->p_memsz;
+		while (p + sizeof(ElfW(Nhdr)) <= end) {
+			ElfW(Nhdr) nh;
+			size_t name_sz, desc_sz;
+
+			memcpy(&nh, p, sizeof(nh));
+			name_sz = (nh.n_namesz + 3u) & ~(size_t)3;
+			desc_sz = (nh.n_descsz + 3u) & ~(size_t)3;
+			if (p + sizeof(nh) + name_sz + desc_sz > end)
+				break;
+			if (nh.n_type == NT_GNU_BUILD_ID && nh.n_namesz == 4 &&
+			    memcmp(p + sizeof(nh), "GNU", 4) == 0 && nh.n_descsz > 0) {
+				pc_add_field(key, p + sizeof(nh) + name_sz, nh.n_descsz);
+				return 1;
+			}
+			p += sizeof(nh) + name_sz + desc_sz;
+		}
+	}
+	return 0;
+}
+
+/* Every object that computes anything (the program, libm, libcglm, libc, ...) by its
+ * build ID, so a rebuild or a library upgrade starts from an empty cache.  The program
+ * has no name here; the vDSO has no path and is left out. */
+static int
+walk_object(struct dl_phdr_info *info, size_t size, void *ctx)
+{
+	struct build_walk *w = ctx;
+	const char *name = info->dlpi_name != NULL ? info->dlpi_name : "";
+
+	(void)size;
+	if (name[0] != '\0' && name[0] != '/')
+		return 0;
+	pc_add_str(w->key, name);
+	if (!note_build_id(info, w->key))
+		w->missing = 1;
+	return 0;
+}
+#endif
+
+void
+pc_key_begin(struct pc_buf *key, const char *kind)
+{
+	memset(key, 0, sizeof(*key));
+	pc_add_str(key, PC_MAGIC);
+	pc_add_str(key, kind);
+}
+
+int
+pc_key_slot(struct pc_buf *key)
+{
+	key->slot = key->len;
+#ifdef PC_HAVE_BUILD_ID
+	{
+		struct build_walk w = {key, 0};
+
+		dl_iterate_phdr(walk_object, &w);
+		if (!w.missing && !key->failed)
+			return 0;
+	}
+#endif
+	pc_buf_free(key);
+	return -1;
+}
+
+void
+pc_key_tail(struct pc_buf *key, const void *p, size_t n)
+{
+	uint64_t n64 = n;
+
+	pc_add(key, &n64, sizeof(n64));
+	key->tail = p;
+	key->tail_len = n;
+}
+
+static int
+entry_path(const char *dir, const struct pc_buf *key, char *buf, size_t n)
+{
+	unsigned long long a = pc_hash(key->p, key->slot, 1), b = pc_hash(key->p, key->slot, 2);
+	int len = snprintf(buf, n, "%s/%016llx%016llx", dir, a, b);
+
+	return len >= 0 && (size_t)len < n - 16 ? 0 : -1;
+}
+
+static int
+read_all(int fd, unsigned char *p, size_t n)
+{
+	while (n > 0) {
+		ssize_t k = read(fd, p, n);
+
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			return -1;
+		p += k;
+		n -= (size_t)k;
+	}
+	return 0;
+}
+
+int
+pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_t *len)
+{
+	char path[1200];
+	unsigned char head[PC_HEAD], *buf = NULL;
+	uint64_t klen, plen, phash;
+	struct stat st;
+	int fd, ok = 0;
+
+	*payload = NULL;
+	*len = 0;
+	if (dir == NULL || key->failed || key->p == NULL || entry_path(dir, key, path,
+	    sizeof(path)) != 0)
+		return 0;
+	fd = open(path, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0)
+		return 0;
+	if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < PC_HEAD ||
+	    (uint64_t)st.st_size > PC_MAX_ENTRY || read_all(fd, head, PC_HEAD) != 0)
+		goto out;
+	memcpy(&klen, head + 8, 8);
+	memcpy(&plen, head + 16, 8);
+	memcpy(&phash, head + 24, 8);
+	/* the sizes must add up to the file exactly: a truncated or padded entry is refused */
+	if (memcmp(head, PC_MAGIC, 8) != 0 || klen != key->len + key->tail_len ||
+	    plen > PC_MAX_ENTRY || (uint64_t)st.st_size != PC_HEAD + klen + plen)
+		goto out;
+	if ((buf = malloc(klen + 1)) == NULL || read_all(fd, buf, klen) != 0 ||
+	    memcmp(buf, key->p, key->len) != 0 ||
+	    (key->tail_len > 0 && memcmp(buf + key->len, key->tail, key->tail_len) != 0))
+		goto out;
+	if ((*payload = malloc(plen + 1)) == NULL)
+		goto out;
+	if (read_all(fd, *payload, plen) != 0 || pc_hash(*payload, plen, 4) != phash) {
+		free(*payload);
+		*payload = NULL;
+		goto out;
+	}
+	*len = plen;
+	ok = 1;
+out:
+	free(buf);
+	close(fd);
+	return ok;
+}
+
+static int
+write_all(int fd, const void *p, size_t n)
+{
+	const unsigned char *s = p;
+
+	while (n > 0) {
+		ssize_t k = write(fd, s, n);
+
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			return -1;
+		s += k;
+		n -= (size_t)k;
+	}
+	return 0;
+}
+
+void
+pc_put(const char *dir, const struct pc_buf *key, const void *payload, size_t len)
+{
+	char path[1200], tmp[1300];
+	unsigned char head[PC_HEAD];
+	uint64_t v[4] = {key->len + key->tail_len, len, 0, 0};
+	int fd = -1, rc;
+
+	if (dir == NULL || key->failed || key->p == NULL || entry_path(dir, key, path,
+	    sizeof(path)) != 0)
+		return;
+	v[2] = pc_hash(payload, len, 4); /* v[3] is reserved, 0 */
+	memcpy(head, PC_MAGIC, 8);
+	memcpy(head + 8, v, sizeof(v));
+	if (mkdir(dir, 0700) != 0 && errno == ENOENT) {
+		/* ~/.cache itself may not exist yet; nothing further up is created */
+		char parent[1200];
+		char *slash;
+
+		snprintf(parent, sizeof(parent), "%s", dir);
+		if ((slash = strrchr(parent, '/')) != NULL && slash != parent) {
+			*slash = '\0';
+			if (mkdir(parent, 0700) == 0)
+				(void)mkdir(dir, 0700);
+		}
+	}
+	for (int k = 0; k < 100 && fd < 0; k++) {
+		snprintf(tmp, sizeof(tmp), "%s.%ld.%d.tmp", path, (long)getpid(), k);
+		fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+		if (fd < 0 && errno != EEXIST)
+			return;
+	}
+	if (fd < 0)
+		return;
+	rc = write_all(fd, head, sizeof(head));
+	if (rc == 0)
+		rc = write_all(fd, key->p, key->len);
+	if (rc == 0)
+		rc = write_all(fd, key->tail, key->tail_len);
+	if (rc == 0)
+		rc = write_all(fd, payload, len);
+	if (close(fd) != 0)
+		rc = -1;
+	if (rc != 0 || rename(tmp, path) != 0)
+		(void)unlink(tmp);
+}

@@ -1,0 +1,58 @@
+/* prepcache.h - the cache of prepared model data (key postures, clips in the character's
+ * terms) under $XDG_CACHE_HOME/glovepup, so a start does not parse and retarget every
+ * BVH file again.  An entry is accepted only when it holds an exact copy of every input
+ * byte it was made from (the file's content, the character, the parameters and the build
+ * of the program and its libraries): it can be missing, never stale. */
+#ifndef GP_PREPCACHE_H
+#define GP_PREPCACHE_H
+
+#include <stddef.h>
+
+/* A growable byte buffer: a key being built, or a payload.  After an allocation failure
+ * `failed` is set and further additions are ignored (such a key is never looked up). */
+struct pc_buf {
+	unsigned char *p;
+	size_t len, cap;
+	size_t slot;   /* a key's first `slot` bytes name its file (pc_key_slot) */
+	const void *tail; /* a key's last bytes, not copied (pc_key_tail) */
+	size_t tail_len;
+	int failed;
+};
+
+void pc_add(struct pc_buf *b, const void *p, size_t n);
+/* n, then n bytes: so that two fields can never run into each other. */
+void pc_add_field(struct pc_buf *b, const void *p, size_t n);
+void pc_add_str(struct pc_buf *b, const char *s);
+void pc_buf_free(struct pc_buf *b);
+
+/* $XDG_CACHE_HOME/glovepup, or ~/.cache/glovepup when XDG_CACHE_HOME is unset, empty or
+ * relative (the XDG rule).  0, GP_ENOENT when neither is set, GP_ELIMIT when too long. */
+int pc_default_dir(char *buf, size_t n);
+
+/* Start a key for an entry of this kind ("clip", "posture"). */
+void pc_key_begin(struct pc_buf *key, const char *kind);
+
+/* The key so far names the entry's file (its slot); what follows is only compared: the
+ * build identity, added here (the program and every library it loaded, by GNU build ID),
+ * then the files' contents.  So a rebuild or an edited file replaces its entry instead of
+ * adding one.  Returns 0, or -1 with *key freed when the build cannot be identified (then
+ * nothing is cached). */
+int pc_key_slot(struct pc_buf *key);
+
+/* The key ends with these n bytes, which must stay valid while the key is used. */
+void pc_key_tail(struct pc_buf *key, const void *p, size_t n);
+
+/* The payload stored under key in dir: 1 with *payload (malloc'd, the caller frees) and
+ * *len when an intact entry holds exactly this key, else 0 (absent, unreadable, another
+ * key in the same slot, truncated or corrupt: the caller rebuilds and stores). */
+int pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_t *len);
+
+/* Store payload under key: a temporary file renamed into place, so a reader sees the old
+ * entry or the new one, never half of one.  Failures are silent (no cache).  The
+ * directory is created (mode 0700), and its parent (~/.cache) when that is missing. */
+void pc_put(const char *dir, const struct pc_buf *key, const void *payload, size_t len);
+
+/* The 64-bit hash the entries use (slot names, payload check), exposed for the tests. */
+unsigned long long pc_hash(const void *p, size_t n, unsigned long long seed);
+
+#endif
