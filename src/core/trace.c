@@ -38,6 +38,7 @@ struct parser {
 	double last_t;             /* time of the previous sample line */
 	int last_t_line;
 	struct glove_sample held[2]; /* the latest sample per hand, for `lost` lines */
+	int general_only;          /* 1: no sample line takes the quick way (the reference) */
 };
 
 static const char *const finger_names[FINGER_COUNT] = {
@@ -119,6 +120,20 @@ check_bytes(struct parser *p, const char *s, size_t len, size_t *content_len)
 	while (i < len) {
 		unsigned c = u[i];
 
+		/* eight bytes at once while all are printable ASCII (0x20..0x7e): no byte has
+		 * its top bit set, none is below 0x20 (subtracting 0x20 would borrow) and none
+		 * is 0x7f (adding 1 would reach 0x80); the byte loop below is the rule */
+		if (len - i >= 8) {
+			uint64_t w;
+
+			memcpy(&w, u + i, 8);
+			if (((w | (w - UINT64_C(0x2020202020202020)) |
+			    (w + UINT64_C(0x0101010101010101))) & UINT64_C(0x8080808080808080)) == 0) {
+				i += 8;
+				continue;
+			}
+		}
+
 		if (c >= 0x20 && c < 0x7f) {
 			i++;
 			continue;
@@ -151,20 +166,26 @@ check_bytes(struct parser *p, const char *s, size_t len, size_t *content_len)
 
 /* Split [s, s + len) into fields; a '#' starts a comment.  Returns the field count, which
  * may exceed MAX_FIELDS (only the first MAX_FIELDS are stored). */
+enum { C_BLANK = 1, C_HASH = 2 };
+static const unsigned char char_class[256] = {
+	['\t'] = C_BLANK, [' '] = C_BLANK, ['#'] = C_HASH
+};
+
 static int
 split(const char *s, size_t len, struct field *f)
 {
+	const unsigned char *u = (const unsigned char *)s;
 	size_t i = 0;
 	int n = 0;
 
 	for (;;) {
-		while (i < len && (s[i] == ' ' || s[i] == '\t'))
+		while (i < len && char_class[u[i]] == C_BLANK)
 			i++;
 		if (i >= len || s[i] == '#')
 			return n;
 		size_t b = i;
 
-		while (i < len && s[i] != ' ' && s[i] != '\t' && s[i] != '#')
+		while (i < len && char_class[u[i]] == 0)
 			i++;
 		if (n < MAX_FIELDS) {
 			f[n].s = s + b;
@@ -194,11 +215,12 @@ parse_num(struct parser *p, const char *s, int len, int col, const char *what, d
 {
 	const char *stop;
 	char tok[48];
-	int rc = num_parse(s, s + len, out, &stop);
+	int rc = num_parse_fast(s, s + len, out, &stop);
 
-	field_copy(tok, sizeof(tok), s, len);
 	if (rc == NUM_OK && stop == s + len)
 		return 0;
+	/* the token is quoted only when something is wrong with it */
+	field_copy(tok, sizeof(tok), s, len);
 	if (looks_nonfinite(s, len))
 		return perr(p, GP_EPARSE, col, "%s: NaN and infinity are not allowed (got '%s')",
 		    what, tok);
@@ -234,14 +256,12 @@ parse_time(struct parser *p, const char *s, int len, int col, double *out)
 	char tok[48];
 	int rc = parse_num(p, s, len, col, "time", out);
 
-	if (rc != 0)
+	if (rc != 0 || (*out >= 0 && *out <= TRACE_MAX_TIME))
 		return rc;
 	field_copy(tok, sizeof(tok), s, len);
 	if (*out < 0)
 		return perr(p, GP_ERANGE, col, "time %s is negative (times count from 0)", tok);
-	if (*out > TRACE_MAX_TIME)
-		return perr(p, GP_ELIMIT, col, "time %s is past the limit of 86400 s (24 h)", tok);
-	return 0;
+	return perr(p, GP_ELIMIT, col, "time %s is past the limit of 86400 s (24 h)", tok);
 }
 
 /* --- sample lines --------------------------------------------------------------------- */
@@ -862,6 +882,94 @@ parse_header(struct parser *p, const char *s, size_t len)
 	    "'glovepup-trace 1'");
 }
 
+/* --- the quick way for sample lines -------------------------------------------------- */
+
+static int
+is_blank(char c)
+{
+	return c == ' ' || c == '\t';
+}
+
+/* The next field as a number ending at a blank, a '#' or the line's end: 1 with *qp past
+ * it, else 0. */
+static int
+quick_num(const char **qp, const char *end, double *out)
+{
+	const char *q = *qp, *stop;
+
+	while (q < end && is_blank(*q))
+		q++;
+	if (q >= end || num_parse_fast(q, end, out, &stop) != NUM_OK || stop == q ||
+	    (stop < end && !is_blank(*stop) && *stop != '#'))
+		return 0;
+	*qp = stop;
+	return 1;
+}
+
+/* A sample line read in one pass, without splitting it first and without copying any
+ * token: 1 when the line is a well-formed sample (pushed as parse_sample would push it),
+ * 0 when it is anything else or has anything wrong, for the general way to read from the
+ * start and name the problem; or an error from push_rec.  The general way is the rule:
+ * trace_parse_general reads every line that way, and tests/core/test_trace.c and the
+ * trace fuzzer check that both give the same trace. */
+static int
+quick_sample(struct parser *p, const char *s, size_t len)
+{
+	const char *q = s, *end = s + len;
+	struct glove_sample g;
+	double t, v[12];
+	int side, n = 0, rc;
+
+	if (!quick_num(&q, end, &t) || !(t >= 0 && t <= TRACE_MAX_TIME) || t < p->last_t)
+		return 0;
+	while (q < end && is_blank(*q))
+		q++;
+	if (end - q < 2 || (*q != 'L' && *q != 'R') || !is_blank(q[1]))
+		return 0;
+	side = *q == 'L' ? GLOVE_L : GLOVE_R;
+	q++;
+	for (; n < 12; n++) {
+		while (q < end && is_blank(*q))
+			q++;
+		if (q >= end || *q == '#')
+			break;
+		if (!quick_num(&q, end, &v[n]))
+			return 0;
+	}
+	while (q < end && is_blank(*q))
+		q++;
+	if ((q < end && *q != '#') || n < 11)
+		return 0;
+	memset(&g, 0, sizeof(g));
+	g.t = t;
+	g.side = side;
+	for (int i = 0; i < 6; i++) {
+		double lim = i < 3 ? TRACE_MAX_POS : TRACE_MAX_ANGLE;
+
+		if (!(v[i] >= -lim && v[i] <= lim))
+			return 0;
+		if (i < 3)
+			g.pos[i] = (float)v[i];
+		else
+			g.ypr[i - 3] = (float)(v[i] * DEG2RAD);
+	}
+	for (int i = 0; i < FINGER_COUNT; i++) {
+		if (!(v[6 + i] >= 0 && v[6 + i] <= 1))
+			return 0;
+		g.bend[i] = (float)v[6 + i];
+	}
+	if (n == 12) {
+		if (!(v[11] >= 0 && v[11] <= 7 && v[11] == (double)(int)v[11]))
+			return 0;
+		g.buttons = (unsigned)v[11];
+	}
+	g.flags = GLOVE_TRACKED;
+	p->last_t = t;
+	p->last_t_line = p->lineno;
+	rc = push_rec(p, &g);
+	return rc != 0 ? rc : 1;
+}
+
 static int
 parse_line(struct parser *p, const char *s, size_t len)
 {
@@ -870,6 +978,12 @@ parse_line(struct parser *p, const char *s, size_t len)
 
 	if (p->lineno == 1)
 		return parse_header(p, s, len);
+	if (!p->general_only) {
+		int rc = quick_sample(p, s, len);
+
+		if (rc != 0)
+			return rc < 0 ? rc : 0;
+	}
 	nf = split(s, len, f);
 	if (nf == 0)
 		return 0;
@@ -927,15 +1041,16 @@ parse_lines(struct parser *p, const char *buf, size_t len)
 	return 0;
 }
 
-int
-trace_parse(const char *buf, size_t len, const char *name, struct trace *out,
-    struct gp_error *err)
+static int
+parse_all(const char *buf, size_t len, const char *name, struct trace *out,
+    struct gp_error *err, int general_only)
 {
 	struct parser p;
 	int rc;
 
 	memset(out, 0, sizeof(*out));
 	memset(&p, 0, sizeof(p));
+	p.general_only = general_only;
 	snprintf(out->name, sizeof(out->name), "%s", name != NULL ? name : "");
 	p.t = out;
 	p.err = err;
@@ -956,6 +1071,20 @@ trace_parse(const char *buf, size_t len, const char *name, struct trace *out,
 		memcpy(out->name, keep, sizeof(keep));
 	}
 	return rc;
+}
+
+int
+trace_parse(const char *buf, size_t len, const char *name, struct trace *out,
+    struct gp_error *err)
+{
+	return parse_all(buf, len, name, out, err, 0);
+}
+
+int
+trace_parse_general(const char *buf, size_t len, const char *name, struct trace *out,
+    struct gp_error *err)
+{
+	return parse_all(buf, len, name, out, err, 1);
 }
 
 /* Read the whole of f into a malloc'd buffer: one read when fstat knows the size. */

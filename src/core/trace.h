@@ -113,6 +113,11 @@ struct trace {
  * record without one is reported as a truncated file: a recording cut mid-write). */
 int trace_parse(const char *buf, size_t len, const char *name, struct trace *out,
     struct gp_error *err);
+/* The same with every sample line read the general way (split into fields, each checked
+ * and named in errors) instead of the one-pass reading of well-formed samples that
+ * trace_parse tries first: the reference the tests and the fuzzer hold trace_parse to. */
+int trace_parse_general(const char *buf, size_t len, const char *name, struct trace *out,
+    struct gp_error *err);
 /* Read a file and parse it.  I/O errors name the file. */
 int trace_load(const char *path, struct trace *out, struct gp_error *err);
 void trace_free(struct trace *t);
