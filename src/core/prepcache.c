@@ -230,7 +230,7 @@ pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_
 {
 	char path[1200];
 	unsigned char head[PC_HEAD], *buf = NULL;
-	uint64_t klen, plen, phash;
+	uint64_t klen, plen, phash, zero;
 	struct stat st;
 	int fd, ok = 0;
 
@@ -248,8 +248,9 @@ pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_
 	memcpy(&klen, head + 8, 8);
 	memcpy(&plen, head + 16, 8);
 	memcpy(&phash, head + 24, 8);
+	memcpy(&zero, head + 32, 8);
 	/* the sizes must add up to the file exactly: a truncated or padded entry is refused */
-	if (memcmp(head, PC_MAGIC, 8) != 0 || klen != key->len + key->tail_len ||
+	if (memcmp(head, PC_MAGIC, 8) != 0 || zero != 0 || klen != key->len + key->tail_len ||
 	    plen > PC_MAX_ENTRY || (uint64_t)st.st_size != PC_HEAD + klen + plen)
 		goto out;
 	if ((buf = malloc(klen + 1)) == NULL || read_all(fd, buf, klen) != 0 ||

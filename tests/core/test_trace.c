@@ -339,6 +339,137 @@ test_writer_roundtrip(void **state)
 	assert_int_equal(trace_format_sample(buf, sizeof(buf), &s), -1);
 }
 
+/* --- the quick way for sample lines against the general way ------------------------- */
+
+static int
+same_sample(const struct glove_sample *a, const struct glove_sample *b)
+{
+	return a->side == b->side && memcmp(&a->t, &b->t, sizeof(a->t)) == 0 &&
+	    memcmp(a->pos, b->pos, sizeof(a->pos)) == 0 &&
+	    memcmp(a->ypr, b->ypr, sizeof(a->ypr)) == 0 &&
+	    memcmp(a->bend, b->bend, sizeof(a->bend)) == 0 && a->buttons == b->buttons &&
+	    a->flags == b->flags;
+}
+
+/* trace_parse and trace_parse_general on the same bytes: the same result, the same error
+ * (code, line, column, key, message) or the same records, counts and times. */
+static void
+same_both_ways(const char *text, size_t len, const char *what)
+{
+	struct trace a, b;
+	struct gp_error ea, eb;
+	int ra = trace_parse(text, len, "x.trace", &a, &ea);
+	int rb = trace_parse_general(text, len, "x.trace", &b, &eb);
+
+	if (ra != rb)
+		fail_msg("%s: quick %d, general %d (%d:%d %s)", what, ra, rb, eb.line, eb.col,
+		    eb.msg);
+	if (ra != 0) {
+		if (ea.code != eb.code || ea.line != eb.line || ea.col != eb.col ||
+		    strcmp(ea.key, eb.key) != 0 || strcmp(ea.msg, eb.msg) != 0 ||
+		    strcmp(ea.file, eb.file) != 0)
+			fail_msg("%s: errors differ: %d:%d %s / %d:%d %s", what, ea.line, ea.col,
+			    ea.msg, eb.line, eb.col, eb.msg);
+		return;
+	}
+	if (a.nrec != b.nrec || a.nraw != b.nraw || a.nexpect != b.nexpect ||
+	    a.nassert != b.nassert || a.nconfig != b.nconfig || a.nmeta != b.nmeta ||
+	    a.nlines != b.nlines || a.last_sample != b.last_sample ||
+	    a.last_expect != b.last_expect)
+		fail_msg("%s: counts differ", what);
+	for (size_t i = 0; i < a.nrec; i++)
+		if (a.rec[i].line != b.rec[i].line || !same_sample(&a.rec[i].s, &b.rec[i].s))
+			fail_msg("%s: record %zu (line %d) differs", what, i, b.rec[i].line);
+	trace_free(&a);
+	trace_free(&b);
+}
+
+static char *
+slurp(const char *path, size_t *len)
+{
+	FILE *f = fopen(path, "rb");
+	char *buf;
+	long n;
+
+	if (f == NULL)
+		return NULL;
+	fseek(f, 0, SEEK_END);
+	n = ftell(f);
+	rewind(f);
+	buf = malloc((size_t)n + 1);
+	assert_non_null(buf);
+	assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
+	fclose(f);
+	*len = (size_t)n;
+	return buf;
+}
+
+static void
+test_quick_matches_general(void **state)
+{
+	static const char *const lines[] = {
+		"0 L" S0, "0.5 R 0 0 0 0 0 0 0 0 0 0 0 7\n", "1\tL\t0 0 0 0 0 0 0 0 0 0 0#c\n",
+		"1 L 0 0 0 0 0 0 0 0 0 0 0 # c\n", "1 L 0 0 0 0 0 0 0 0 0 0\n",
+		"1 L 0 0 0 0 0 0 0 0 0 0 0 0 0\n", "1 L 0 0 0 0 0 0 0 0 0 0 1.5\n",
+		"1 L 0 0 0 0 0 0 0 0 0 0 0 8\n", "1 L 0 0 0 0 0 0 0 0 0 0 0 2.5\n",
+		"1 L 1001 0 0 0 0 0 0 0 0 0 0\n", "1 L 0 0 0 1e7 0 0 0 0 0 0 0\n",
+		"1 L 0 0 0 0 0 0 -0.1 0 0 0 0\n", "0.25 L 0 0 0 0 0 0 0 0 0 0 0\n",
+		"-1 L 0 0 0 0 0 0 0 0 0 0 0\n", "90000 L 0 0 0 0 0 0 0 0 0 0 0\n",
+		"1 X 0 0 0 0 0 0 0 0 0 0 0\n", "1 LL 0 0 0 0 0 0 0 0 0 0 0\n",
+		"1 L# 0 0 0 0 0 0 0 0 0 0 0\n", "1 L 0x1 0 0 0 0 0 0 0 0 0 0\n",
+		"1 L 1e-3 2E+1 .5 5. -0 +0 0 0 0 0 0\n", "1 L nan 0 0 0 0 0 0 0 0 0 0\n",
+		"1 L lost\n", "1 L p5 00ff\n", "1 L 0 0 0 0 0 0 0 0 0 0 0\r\n",
+		"1e0 L 0 0 0 0 0 0 0 0 0 0 0\n", "1.5# L 0 0 0 0 0 0 0 0 0 0 0\n",
+		"1 L 0 0 0 0 0 0 0 0 0 0 0.12345678901234567\n",
+		"1 R 0.035804 0.05186 -0.651028 5.3016 0.3307 0 0.918894 0.023225 0.03269 "
+		"0.034935 0.010268\n",
+	};
+	static const char *const dirs[] = { "traces", "tests/traces", "tests/traces/bad" };
+	char buf[1024], what[160];
+
+	(void)state;
+	/* each line after a sample at t = 0.75, so that times going backwards show too */
+	for (size_t i = 0; i < sizeof(lines) / sizeof(lines[0]); i++) {
+		snprintf(buf, sizeof(buf), HDR "0.75 L" S0 "%s", lines[i]);
+		snprintf(what, sizeof(what), "line %zu", i);
+		same_both_ways(buf, strlen(buf), what);
+	}
+	/* every committed trace, whole and with one byte changed on some sample lines */
+	for (size_t d = 0; d < sizeof(dirs) / sizeof(dirs[0]); d++) {
+		char cmd[256];
+		FILE *ls;
+
+		snprintf(cmd, sizeof(cmd), "ls %s/*.trace 2>/dev/null", dirs[d]);
+		ls = popen(cmd, "r");
+		assert_non_null(ls);
+		while (fgets(buf, sizeof(buf), ls) != NULL) {
+			size_t len;
+			char *text;
+			unsigned seed = 7;
+
+			buf[strcspn(buf, "\n")] = '\0';
+			if ((text = slurp(buf, &len)) == NULL)
+				continue;
+			same_both_ways(text, len, buf);
+			for (int k = 0; k < 40 && len > 0; k++) {
+				static const char subst[] = "0 .-#e\tLR9\r\x01\x80";
+				size_t at;
+				char old;
+
+				seed = seed * 1103515245u + 12345u;
+				at = (seed >> 8) % len;
+				old = text[at];
+				text[at] = subst[(seed >> 4) % (sizeof(subst) - 1)];
+				snprintf(what, sizeof(what), "%s with byte %zu changed", buf, at);
+				same_both_ways(text, len, what);
+				text[at] = old;
+			}
+			free(text);
+		}
+		pclose(ls);
+	}
+}
+
 int
 main(void)
 {
@@ -355,6 +486,7 @@ main(void)
 		cmocka_unit_test(test_limits_and_bytes),
 		cmocka_unit_test(test_truncated),
 		cmocka_unit_test(test_writer_roundtrip),
+		cmocka_unit_test(test_quick_matches_general),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -3,7 +3,8 @@
  * Any input must give either a trace or an error with a line; a parsed sample, written back
  * by the trace writer, must parse again (the writer never emits what the reader refuses);
  * decoding the raw lines gives an error with a line and column, or records in file order
- * with finite values that replay can take. */
+ * with finite values that replay can take; the quick reading of sample lines agrees with
+ * the general one (trace_parse_general). */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -64,13 +65,49 @@ check_decode(struct trace *t)
 	}
 }
 
+/* The quick reading of sample lines must give what the general way gives: the same
+ * error, or the same records. */
+static void
+check_general(const uint8_t *data, size_t size, int rc, const struct trace *t,
+    const struct gp_error *err)
+{
+	struct trace g;
+	struct gp_error eg;
+	int rg = trace_parse_general((const char *)data, size, "fuzz", &g, &eg);
+
+	if (rg != rc)
+		abort();
+	if (rc != 0) {
+		if (eg.line != err->line || eg.col != err->col || strcmp(eg.msg, err->msg) != 0)
+			abort();
+		return;
+	}
+	if (g.nrec != t->nrec || g.nraw != t->nraw || g.nexpect != t->nexpect ||
+	    g.nconfig != t->nconfig)
+		abort();
+	for (size_t i = 0; i < g.nrec; i++) {
+		const struct glove_sample *a = &t->rec[i].s, *b = &g.rec[i].s;
+
+		if (t->rec[i].line != g.rec[i].line || a->side != b->side ||
+		    memcmp(&a->t, &b->t, sizeof(a->t)) != 0 ||
+		    memcmp(a->pos, b->pos, sizeof(a->pos)) != 0 ||
+		    memcmp(a->ypr, b->ypr, sizeof(a->ypr)) != 0 ||
+		    memcmp(a->bend, b->bend, sizeof(a->bend)) != 0 || a->buttons != b->buttons ||
+		    a->flags != b->flags)
+			abort();
+	}
+	trace_free(&g);
+}
+
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	struct trace t;
 	struct gp_error err;
+	int rc = trace_parse((const char *)data, size, "fuzz", &t, &err);
 
-	if (trace_parse((const char *)data, size, "fuzz", &t, &err) == 0) {
+	check_general(data, size, rc, &t, &err);
+	if (rc == 0) {
 		check_roundtrip(&t);
 		check_decode(&t);
 		trace_free(&t);
