@@ -113,23 +113,25 @@ load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
 
 	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
 	join_path(path, sizeof(path), datadir, rel);
-	rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err);
-	if (rc != GP_OK)
-		return rc;
-	keyed = cache != NULL && ctl_cache_key(&key, "posture", m, path, 0, text, len) == 0;
+	keyed = cache != NULL && ctl_cache_key(&key, "posture", m, path, 0) == 0;
 	if (keyed && pc_get(cache, &key, &p, &plen) && plen == want) {
 		memcpy(m->posture[k], p, want);
-		rc = GP_OK;
-	} else {
-		rc = bvh_parse(text, len, path, &o, &b, err);
-		if (rc == GP_OK) {
-			rc = posture_from_bvh(m, k, &b, path, err);
-			bvh_free(&b);
-		}
-		if (rc == GP_OK && keyed)
-			pc_put(cache, &key, m->posture[k], want);
+		free(p);
+		pc_buf_free(&key);
+		return GP_OK;
 	}
 	free(p);
+	rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err);
+	if (rc == GP_OK)
+		rc = bvh_parse(text, len, path, &o, &b, err);
+	if (rc == GP_OK) {
+		rc = posture_from_bvh(m, k, &b, path, err);
+		bvh_free(&b);
+	}
+	if (rc == GP_OK && keyed) {
+		pc_key_tail(&key, text, len);
+		pc_put(cache, &key, m->posture[k], want);
+	}
 	free(text);
 	if (keyed)
 		pc_buf_free(&key);

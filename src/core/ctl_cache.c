@@ -13,7 +13,7 @@
 
 int
 ctl_cache_key(struct pc_buf *key, const char *kind, const struct ctl_model *m,
-    const char *path, int param, const char *text, size_t len)
+    const char *path, int param)
 {
 	const struct skel *s = &m->skel;
 	int32_t v[3] = {s->n, m->hips, param};
@@ -29,8 +29,7 @@ ctl_cache_key(struct pc_buf *key, const char *kind, const struct ctl_model *m,
 	pc_add_field(key, m->rest_lpos, n * sizeof(*m->rest_lpos));
 	if (pc_key_slot(key) != 0)
 		return -1;
-	pc_key_tail(key, text, len);
-	if (key->failed) {
+	if (key->failed || pc_key_tail_file(key, path, BVH_MAX_FILE_BYTES) != 0) {
 		pc_buf_free(key);
 		return -1;
 	}
@@ -79,18 +78,23 @@ ctl_load_clip(const struct ctl_model *m, struct clip *c, const char *path,
 	memset(c, 0, sizeof(*c));
 	memset(rep, 0, sizeof(*rep));
 	gp_error_clear(err);
-	if ((rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err)) != GP_OK)
-		return rc;
-	keyed = ctl_cache_key(&key, "clip", m, path, cyclic, text, len) == 0;
+	keyed = ctl_cache_key(&key, "clip", m, path, cyclic) == 0;
 	if (keyed && pc_get(cache, &key, &p, &plen) &&
 	    clip_from_entry(c, rep, p, plen, &m->skel)) {
-		free(text);
 		pc_buf_free(&key);
 		return GP_OK;
 	}
 	free(p);
-	/* built from the very bytes the key holds: an edit meanwhile cannot slip in */
+	if ((rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err)) != GP_OK) {
+		if (keyed)
+			pc_buf_free(&key);
+		return rc;
+	}
+	/* built from the very bytes the stored key will hold: an edit meanwhile cannot
+	 * slip in */
 	rc = rt_clip_from_text(c, text, len, path, NULL, NULL, &m->skel, cyclic, rep, err);
+	if (keyed)
+		pc_key_tail(&key, text, len);
 	if (rc == GP_OK && keyed) {
 		struct entry_report r;
 

@@ -137,12 +137,13 @@ int ctl_model_setup(struct ctl_model *m, struct gp_error *err);
 void ctl_model_postures_done(struct ctl_model *m);
 
 /* ctl_cache.c: the key of a key posture or clip (kind "posture" or "clip", param the
- * clip's cyclic flag) from m's character, the file's path and its text; 0, or -1 with
- * *key empty when nothing can be cached. */
+ * clip's cyclic flag) from m's character and the file at path, whose bytes end it (read
+ * as they are compared: pc_key_tail_file); 0, or -1 with *key empty when nothing can be
+ * cached. */
 struct pc_buf;
 struct rt_report;
 int ctl_cache_key(struct pc_buf *key, const char *kind, const struct ctl_model *m,
-    const char *path, int param, const char *text, size_t len);
+    const char *path, int param);
 /* rt_load_clip on m's character through the cache (cache NULL: straight). */
 int ctl_load_clip(const struct ctl_model *m, struct clip *c, const char *path,
     const char *map_path, int cyclic, struct rt_report *rep, const char *cache,

@@ -65,6 +65,8 @@ pc_add_str(struct pc_buf *b, const char *s)
 void
 pc_buf_free(struct pc_buf *b)
 {
+	if (b->tail_file)
+		close(b->tail_fd);
 	free(b->p);
 	memset(b, 0, sizeof(*b));
 }
@@ -190,14 +192,34 @@ pc_key_slot(struct pc_buf *key)
 	return -1;
 }
 
+/* The tail's length is not in the key: it is what the entry's key length leaves. */
 void
 pc_key_tail(struct pc_buf *key, const void *p, size_t n)
 {
-	uint64_t n64 = n;
-
-	pc_add(key, &n64, sizeof(n64));
+	if (key->tail_file)
+		close(key->tail_fd);
+	key->tail_file = 0;
 	key->tail = p;
 	key->tail_len = n;
+}
+
+int
+pc_key_tail_file(struct pc_buf *key, const char *path, size_t max)
+{
+	struct stat st;
+	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+
+	if (fd < 0)
+		return -1;
+	if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || st.st_size < 0 ||
+	    (uint64_t)st.st_size > max) {
+		close(fd);
+		return -1;
+	}
+	pc_key_tail(key, NULL, (size_t)st.st_size);
+	key->tail_fd = fd;
+	key->tail_file = 1;
+	return 0;
 }
 
 static int
@@ -225,11 +247,47 @@ read_all(int fd, unsigned char *p, size_t n)
 	return 0;
 }
 
+/* Whether the next n bytes of fd are p's, read a piece at a time: the stored copy of a key
+ * is as large as the files it holds, and need not be in memory all at once. */
+static int
+same_bytes(int fd, const void *p, size_t n)
+{
+	unsigned char piece[16384];
+	const unsigned char *q = p;
+
+	while (n > 0) {
+		size_t k = n < sizeof(piece) ? n : sizeof(piece);
+
+		if (read_all(fd, piece, k) != 0 || memcmp(piece, q, k) != 0)
+			return 0;
+		q += k;
+		n -= k;
+	}
+	return 1;
+}
+
+/* The same for two files, the second (the key's file) ending there too. */
+static int
+same_file_bytes(int fd, int src, size_t n)
+{
+	unsigned char a[16384], b[16384];
+
+	while (n > 0) {
+		size_t k = n < sizeof(a) ? n : sizeof(a);
+
+		if (read_all(fd, a, k) != 0 || read_all(src, b, k) != 0 || memcmp(a, b, k) != 0)
+			return 0;
+		n -= k;
+	}
+	/* a file that grew since fstat is not the file the entry was made from */
+	return read(src, a, 1) == 0;
+}
+
 int
 pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_t *len)
 {
 	char path[1200];
-	unsigned char head[PC_HEAD], *buf = NULL;
+	unsigned char head[PC_HEAD];
 	uint64_t klen, plen, phash, zero;
 	struct stat st;
 	int fd, ok = 0;
@@ -253,9 +311,9 @@ pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_
 	if (memcmp(head, PC_MAGIC, 8) != 0 || zero != 0 || klen != key->len + key->tail_len ||
 	    plen > PC_MAX_ENTRY || (uint64_t)st.st_size != PC_HEAD + klen + plen)
 		goto out;
-	if ((buf = malloc(klen + 1)) == NULL || read_all(fd, buf, klen) != 0 ||
-	    memcmp(buf, key->p, key->len) != 0 ||
-	    (key->tail_len > 0 && memcmp(buf + key->len, key->tail, key->tail_len) != 0))
+	if (!same_bytes(fd, key->p, key->len) || (key->tail_file ?
+	    !same_file_bytes(fd, key->tail_fd, key->tail_len) :
+	    !same_bytes(fd, key->tail, key->tail_len)))
 		goto out;
 	if ((*payload = malloc(plen + 1)) == NULL)
 		goto out;
@@ -267,7 +325,6 @@ pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_
 	*len = plen;
 	ok = 1;
 out:
-	free(buf);
 	close(fd);
 	return ok;
 }
@@ -298,8 +355,8 @@ pc_put(const char *dir, const struct pc_buf *key, const void *payload, size_t le
 	uint64_t v[4] = {key->len + key->tail_len, len, 0, 0};
 	int fd = -1, rc;
 
-	if (dir == NULL || key->failed || key->p == NULL || entry_path(dir, key, path,
-	    sizeof(path)) != 0)
+	if (dir == NULL || key->failed || key->p == NULL || key->tail_file ||
+	    entry_path(dir, key, path, sizeof(path)) != 0)
 		return;
 	v[2] = pc_hash(payload, len, 4); /* v[3] is reserved, 0 */
 	memcpy(head, PC_MAGIC, 8);

@@ -16,6 +16,8 @@ struct pc_buf {
 	size_t slot;   /* a key's first `slot` bytes name its file (pc_key_slot) */
 	const void *tail; /* a key's last bytes, not copied (pc_key_tail) */
 	size_t tail_len;
+	int tail_fd;      /* or a file's bytes, read as they are compared (pc_key_tail_file) */
+	int tail_file;
 	int failed;
 };
 
@@ -41,6 +43,11 @@ int pc_key_slot(struct pc_buf *key);
 
 /* The key ends with these n bytes, which must stay valid while the key is used. */
 void pc_key_tail(struct pc_buf *key, const void *p, size_t n);
+/* The key ends with the bytes of the regular file path (at most max), compared with an
+ * entry's a piece at a time as they are read, so that a hit never holds the file in
+ * memory.  0, or -1 when it is not such a file (then the caller reads it its own way and
+ * reports what is wrong).  To store, give the bytes that were used with pc_key_tail. */
+int pc_key_tail_file(struct pc_buf *key, const char *path, size_t max);
 
 /* The payload stored under key in dir: 1 with *payload (malloc'd, the caller frees) and
  * *len when an intact entry holds exactly this key, else 0 (absent, unreadable, another

@@ -1,0 +1,170 @@
+/* bench_start.c - issue 18's whole-process figures (make bench): `glovepup replay
+ * --headless --output none` of a one-frame trace (the start: model load through a warm
+ * prepared-data cache, then one frame) and of the long trace, timed from spawn to exit on
+ * the wall clock, the median of several runs; and the one-frame start without a cache.
+ * Prints `target NAME VALUE OP LIMIT UNIT` lines (tests/bench/run).  The program is the
+ * glovepup beside this binary's build directory (BUILDDIR/glovepup), or $GLOVEPUP.
+ *   usage: bench_start            (no --modes: nothing here for callgrind to count) */
+#include <fcntl.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cmd/run.h"
+
+#define RUNS_SHORT 15
+#define RUNS_LONG 5
+
+extern char **environ;
+
+static double
+now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static double
+children_cpu(void)
+{
+	struct rusage ru;
+
+	getrusage(RUSAGE_CHILDREN, &ru);
+	return (double)ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 +
+	    (double)ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
+}
+
+/* One run of `prog replay --headless --output none trace`, its output discarded: seconds
+ * from spawn to exit (*cpu: its user + system time), or -1 when it fails. */
+static double
+run_once(const char *prog, const char *trace, double *cpu)
+{
+	char *argv[] = { (char *)prog, (char *)"replay", (char *)"--headless",
+		(char *)"--output", (char *)"none", (char *)trace, NULL };
+	posix_spawn_file_actions_t fa;
+	pid_t pid;
+	int st, rc;
+	double t0;
+
+	posix_spawn_file_actions_init(&fa);
+	posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+	posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+	*cpu = children_cpu();
+	t0 = now();
+	rc = posix_spawn(&pid, prog, &fa, NULL, argv, environ);
+	posix_spawn_file_actions_destroy(&fa);
+	if (rc != 0 || waitpid(pid, &st, 0) != pid || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
+		return -1;
+	t0 = now() - t0;
+	*cpu = children_cpu() - *cpu;
+	return t0;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* Medians of n runs: the wall time (returned) and the CPU time (*cpu), which a busy
+ * machine disturbs less. */
+static double
+median_run(const char *prog, const char *trace, int n, double *cpu)
+{
+	double t[RUNS_SHORT], c[RUNS_SHORT];
+
+	for (int i = 0; i < n; i++)
+		if ((t[i] = run_once(prog, trace, &c[i])) < 0)
+			return -1;
+	qsort(t, (size_t)n, sizeof(t[0]), cmp_double);
+	qsort(c, (size_t)n, sizeof(c[0]), cmp_double);
+	*cpu = c[n / 2];
+	return t[n / 2];
+}
+
+int
+main(int argc, char **argv)
+{
+	static struct run r;
+	struct gp_error err;
+	const char *trace = getenv("GLOVEPUP_BENCH_TRACE"), *tmpdir = getenv("TMPDIR");
+	char prog[1024], dir[512], one[600], nocache[600], cmd[1200];
+	double t1, tn, tl, c1, cn, cl;
+	long frames;
+	FILE *f;
+
+	(void)argv;
+	if (argc > 1)
+		return 1; /* --modes: none */
+	if (getenv("GLOVEPUP") != NULL) {
+		snprintf(prog, sizeof(prog), "%s", getenv("GLOVEPUP"));
+	} else {
+		ssize_t n = readlink("/proc/self/exe", prog, sizeof(prog) - 16);
+		char *slash;
+
+		if (n <= 0)
+			return 1;
+		prog[n] = '\0';
+		/* BUILDDIR/bench/bench_start -> BUILDDIR/glovepup */
+		if ((slash = strrchr(prog, '/')) != NULL)
+			*slash = '\0';
+		if ((slash = strrchr(prog, '/')) != NULL)
+			strcpy(slash, "/glovepup");
+	}
+	if (trace == NULL) {
+		fprintf(stderr, "bench_start: no long trace (GLOVEPUP_BENCH_TRACE)\n");
+		return 1;
+	}
+	if (run_open(&r, trace, NULL, 0, 0, &err) != 0) {
+		fprintf(stderr, "bench_start: %s:%d: %s\n", err.file, err.line, err.msg);
+		return 1;
+	}
+	frames = r.rp.nframes;
+	run_close(&r);
+	/* a cache of our own, warmed by the first run */
+	snprintf(dir, sizeof(dir), "%s/glovepup-bench-start.XXXXXX", tmpdir ? tmpdir : "/tmp");
+	if (mkdtemp(dir) == NULL)
+		return 1;
+	setenv("XDG_CACHE_HOME", dir, 1);
+	snprintf(one, sizeof(one), "%s/one.trace", dir);
+	snprintf(nocache, sizeof(nocache), "%s/file", dir);
+	if ((f = fopen(one, "w")) == NULL)
+		return 1;
+	fputs("glovepup-trace 1\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n"
+	    "0 R 0 0.05 -0.65 0 0 0 0 0 0 0 0\n", f);
+	fclose(f);
+	if ((f = fopen(nocache, "w")) == NULL)
+		return 1;
+	fclose(f);
+	if (run_once(prog, one, &c1) < 0) {
+		fprintf(stderr, "bench_start: %s replay failed\n", prog);
+		return 1;
+	}
+	t1 = median_run(prog, one, RUNS_SHORT, &c1);
+	tl = median_run(prog, trace, RUNS_LONG, &cl);
+	setenv("XDG_CACHE_HOME", nocache, 1); /* a file where the directory goes: no cache */
+	tn = median_run(prog, one, RUNS_SHORT, &cn);
+	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", dir);
+	if (system(cmd) != 0)
+		fprintf(stderr, "bench_start: could not remove %s\n", dir);
+	if (t1 < 0 || tl < 0 || tn < 0)
+		return 1;
+	printf("replay of a one-frame trace, whole process, median of %d: %.2f ms wall (%.2f ms "
+	    "CPU) with the cache warm, %.2f ms wall (%.2f ms CPU) without a cache\n", RUNS_SHORT,
+	    t1 * 1e3, c1 * 1e3, tn * 1e3, cn * 1e3);
+	printf("replay --output none of the long trace, whole process, median of %d: %ld frames "
+	    "in %.1f ms wall (%.1f ms CPU: %.0f frames/s)\n", RUNS_LONG, frames, tl * 1e3,
+	    cl * 1e3, frames / cl);
+	printf("target startup.replay_one_frame %.2f <= 3 ms\n", t1 * 1e3);
+	printf("target replay.process %.0f >= 400000 frames/s\n", frames / tl);
+	return 0;
+}
