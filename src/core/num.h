@@ -25,7 +25,13 @@ int num_parse(const char *s, const char *end, double *out, const char **stop);
  * 0x80; the first non-digit byte (below '0', whose borrow only disturbs the bytes after
  * it, or above '9') gets its top bit set.  The digits are then summed in pairs, fours and
  * eights with three multiplies.  Little-endian only; elsewhere it returns 0. */
-static inline int
+#if defined(__GNUC__)
+#define NUM_INLINE static inline __attribute__((always_inline))
+#else
+#define NUM_INLINE static inline
+#endif
+
+NUM_INLINE int
 num_digits8(const char *p, unsigned long long *m)
 {
 	static const unsigned long long p10[9] = {
@@ -66,7 +72,7 @@ num_digits8(const char *p, unsigned long long *m)
  * number down its exact path, the integer of the digits divided by a power of ten, and
  * so does this, giving the same bits; anything else is num_parse's own answer.  Tested
  * against num_parse (tests/core/test_num.c). */
-static inline int
+NUM_INLINE int
 num_parse_fast(const char *s, const char *end, double *out, const char **stop)
 {
 	static const double p10[16] = {
