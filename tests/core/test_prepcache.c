@@ -251,36 +251,42 @@ damage_all(const char *dir)
 	closedir(d);
 }
 
+/* A load through the cache in dir is plain's model; returns the entries there after it. */
+static int
+load_same(const struct ctl_model *plain, const struct gp_config *cfg, const char *dir)
+{
+	struct ctl_model *cached;
+	struct gp_error err;
+
+	assert_int_equal(ctl_model_load_cached(&cached, cfg, "data", dir, &err), GP_OK);
+	same_model(plain, cached);
+	ctl_model_free(cached);
+	return count_entries(dir);
+}
+
 static void
 test_model_same_through_cache(void **state)
 {
 	struct gp_config cfg;
 	struct gp_error err;
-	struct ctl_model *plain, *cached;
-	char dir[300];
+	struct ctl_model *plain;
+	char dir[300], cmd[700];
 
 	(void)state;
 	snprintf(dir, sizeof(dir), "%s/model", tmpdir);
 	config_defaults(&cfg);
 	assert_int_equal(ctl_model_load(&plain, &cfg, "data", &err), GP_OK);
-	/* cold: built and stored, one entry per key posture and clip */
-	assert_int_equal(ctl_model_load_cached(&cached, &cfg, "data", dir, &err), GP_OK);
-	same_model(plain, cached);
-	ctl_model_free(cached);
-	assert_int_equal(count_entries(dir), POSTURE_COUNT + cfg.nmotions);
-	/* warm */
-	assert_int_equal(ctl_model_load_cached(&cached, &cfg, "data", dir, &err), GP_OK);
-	same_model(plain, cached);
-	ctl_model_free(cached);
-	/* damaged: refused, rebuilt, stored again */
+	/* cold: built and stored, one entry per key posture and clip; then warm */
+	assert_int_equal(load_same(plain, &cfg, dir), POSTURE_COUNT + cfg.nmotions);
+	snprintf(cmd, sizeof(cmd), "cp -r '%s' '%s.cold'", dir, dir);
+	assert_int_equal(system(cmd), 0);
+	assert_int_equal(load_same(plain, &cfg, dir), POSTURE_COUNT + cfg.nmotions);
+	/* damaged: refused, rebuilt and stored again as they were, and read back */
 	damage_all(dir);
-	assert_int_equal(ctl_model_load_cached(&cached, &cfg, "data", dir, &err), GP_OK);
-	same_model(plain, cached);
-	ctl_model_free(cached);
-	assert_int_equal(count_entries(dir), POSTURE_COUNT + cfg.nmotions);
-	assert_int_equal(ctl_model_load_cached(&cached, &cfg, "data", dir, &err), GP_OK);
-	same_model(plain, cached);
-	ctl_model_free(cached);
+	assert_int_equal(load_same(plain, &cfg, dir), POSTURE_COUNT + cfg.nmotions);
+	snprintf(cmd, sizeof(cmd), "diff -r '%s' '%s.cold' >/dev/null", dir, dir);
+	assert_int_equal(system(cmd), 0);
+	assert_int_equal(load_same(plain, &cfg, dir), POSTURE_COUNT + cfg.nmotions);
 	ctl_model_free(plain);
 }
 
