@@ -30,8 +30,9 @@ check "without a cache directory (no XDG_CACHE_HOME, no HOME) replay works" \
 replay "$T/cold" "$T/xdg"
 check "a cold cache gives the same output, byte for byte" 'cmp -s "$T/none" "$T/cold"'
 n=$(ls "$C" 2>/dev/null | wc -l)
-check "it stores one entry per key posture and clip, mode 0700 directory" \
-    '[ "$n" -eq 11 ] && [ "$(stat -c %a "$C")" = 700 ]'
+want=$(( $(ls data/postures/*.bvh | wc -l) + $(grep -c '^\[motion\.' data/motions.conf) ))
+check "it stores one entry per key posture and clip ($want), mode 0700 directory" \
+    '[ "$n" -eq "$want" ] && [ "$(stat -c %a "$C")" = 700 ]'
 check "and leaves no temporary files" '! ls "$C" | grep -q tmp'
 replay "$T/warm" "$T/xdg"
 check "a warm cache gives the same output" 'cmp -s "$T/none" "$T/warm"'
