@@ -72,27 +72,35 @@ pc_buf_free(struct pc_buf *b)
 }
 
 
-/* Word at a time with a multiply and a fold: about one instruction per byte, which keeps
- * checking a payload far cheaper than rebuilding it.  Not cryptographic: entries are
- * accepted by comparing the whole key, the hash only names and checks. */
+/* Four words at a time, each lane h = (h + w) * odd: a step is a bijection of h, so a
+ * change to any one word always changes the result; about half an instruction per byte,
+ * which keeps checking a payload far cheaper than rebuilding it.  Not cryptographic:
+ * entries are accepted by comparing the whole key, the hash only names and checks. */
 unsigned long long
 pc_hash(const void *p, size_t n, unsigned long long seed)
 {
+	static const uint64_t k[4] = {
+		0x9e3779b97f4a7c15u, 0xff51afd7ed558ccdu, 0xc4ceb9fe1a85ec53u, 0xd6e8feb86659fd93u
+	};
 	const unsigned char *s = p;
-	uint64_t h = seed ^ (0x9e3779b97f4a7c15u * (n + 1)), w;
+	uint64_t h[4] = { seed, seed ^ n, ~seed, seed + n }, w[4], r;
 	size_t i = 0;
 
-	for (; i + 8 <= n; i += 8) {
-		memcpy(&w, s + i, 8);
-		h = (h ^ w) * 0xff51afd7ed558ccdu;
-		h ^= h >> 32;
+	for (; i + 32 <= n; i += 32) {
+		memcpy(w, s + i, 32);
+		h[0] = (h[0] + w[0]) * k[0];
+		h[1] = (h[1] + w[1]) * k[1];
+		h[2] = (h[2] + w[2]) * k[2];
+		h[3] = (h[3] + w[3]) * k[3];
 	}
-	w = 0;
-	memcpy(&w, s + i, n - i);
-	h = (h ^ w) * 0xc4ceb9fe1a85ec53u;
-	h ^= h >> 29;
-	h *= 0xff51afd7ed558ccdu;
-	return h ^ (h >> 32);
+	memset(w, 0, sizeof(w));
+	memcpy(w, s + i, n - i);
+	r = (uint64_t)n;
+	for (int j = 0; j < 4; j++) {
+		r = (r ^ ((h[j] + w[j]) * k[j])) * k[(j + 1) & 3];
+		r ^= r >> 31;
+	}
+	return r;
 }
 
 int
