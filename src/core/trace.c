@@ -892,7 +892,7 @@ is_blank(char c)
 
 /* The next field as a number ending at a blank, a '#' or the line's end: 1 with *qp past
  * it, else 0. */
-static int
+NUM_INLINE int
 quick_num(const char **qp, const char *end, double *out)
 {
 	const char *q = *qp, *stop;
