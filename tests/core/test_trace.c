@@ -470,6 +470,47 @@ test_quick_matches_general(void **state)
 	}
 }
 
+/* check_bytes passes whole words of printable ASCII at once: a byte that is not one must
+ * be found wherever it sits in the word, with its column, and a tab or a valid UTF-8
+ * sequence anywhere must still pass. */
+static void
+test_bytes_every_position(void **state)
+{
+	static const struct { const char *bytes; const char *want; } bad[] = {
+		{ "\x01", "control character 0x01" }, { "\x1f", "control character 0x1f" },
+		{ "\x7f", "control character 0x7f" }, { "\x80", "invalid UTF-8 byte 0x80" },
+		{ "\xff", "invalid UTF-8 byte 0xff" }, { "\x1b", "control character 0x1b" },
+	};
+	static const char *const fine[] = { "\t", "\xc3\xa9", "\xe2\x82\xac", " ", "~" };
+	char line[128], text[256];
+
+	(void)state;
+	for (int at = 0; at < 40; at++) {
+		for (size_t b = 0; b < sizeof(bad) / sizeof(bad[0]); b++) {
+			/* a comment line of 'x's with the byte at column at + 2 */
+			memset(line, 'x', sizeof(line));
+			line[0] = '#';
+			memcpy(line + 1 + at, bad[b].bytes, 1);
+			line[50] = '\0';
+			snprintf(text, sizeof(text), HDR "%s\n", line);
+			parse_err(text, 2, at + 2, bad[b].want);
+		}
+		for (size_t g = 0; g < sizeof(fine) / sizeof(fine[0]); g++) {
+			struct trace t;
+			size_t n = strlen(fine[g]);
+
+			memset(line, 'x', sizeof(line));
+			line[0] = '#';
+			memcpy(line + 1 + at, fine[g], n);
+			line[50] = '\0';
+			snprintf(text, sizeof(text), HDR "%s\n0 L" S0, line);
+			parse_ok(text, &t);
+			assert_int_equal(t.nrec, 1);
+			trace_free(&t);
+		}
+	}
+}
+
 int
 main(void)
 {
@@ -487,6 +528,7 @@ main(void)
 		cmocka_unit_test(test_truncated),
 		cmocka_unit_test(test_writer_roundtrip),
 		cmocka_unit_test(test_quick_matches_general),
+		cmocka_unit_test(test_bytes_every_position),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
