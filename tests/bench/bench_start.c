@@ -124,17 +124,17 @@ main(int argc, char **argv)
 		fprintf(stderr, "bench_start: no long trace (GLOVEPUP_BENCH_TRACE)\n");
 		return 1;
 	}
+	/* a cache of our own (never the user's), warmed by the first run */
+	snprintf(dir, sizeof(dir), "%s/glovepup-bench-start.XXXXXX", tmpdir ? tmpdir : "/tmp");
+	if (mkdtemp(dir) == NULL)
+		return 1;
+	setenv("XDG_CACHE_HOME", dir, 1);
 	if (run_open(&r, trace, NULL, 0, 0, &err) != 0) {
 		fprintf(stderr, "bench_start: %s:%d: %s\n", err.file, err.line, err.msg);
 		return 1;
 	}
 	frames = r.rp.nframes;
 	run_close(&r);
-	/* a cache of our own, warmed by the first run */
-	snprintf(dir, sizeof(dir), "%s/glovepup-bench-start.XXXXXX", tmpdir ? tmpdir : "/tmp");
-	if (mkdtemp(dir) == NULL)
-		return 1;
-	setenv("XDG_CACHE_HOME", dir, 1);
 	snprintf(one, sizeof(one), "%s/one.trace", dir);
 	snprintf(nocache, sizeof(nocache), "%s/file", dir);
 	if ((f = fopen(one, "w")) == NULL)
