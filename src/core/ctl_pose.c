@@ -450,7 +450,6 @@ ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pos
 			skip |= m->below_end[l];
 	for (int i = 0; i < m->n; i++) {
 		int par = m->skel.parent[i];
-		vec3 t;
 
 		if (skip >> i & 1u)
 			continue;
@@ -459,9 +458,8 @@ ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pos
 			glm_vec3_copy(p->lpos[i], p->wpos[i]);
 			continue;
 		}
-		qmath_mul(p->wrot[par], p->lrot[i], p->wrot[i]);
-		qmath_rotate(p->wrot[par], p->lpos[i], t);
-		glm_vec3_add(p->wpos[par], t, p->wpos[i]);
+		qmath_fk(p->wrot[par], p->wpos[par], p->lrot[i], p->lpos[i], p->wrot[i],
+		    p->wpos[i]);
 	}
 }
 

@@ -124,16 +124,13 @@ static inline void
 fk_node(const struct skel *s, int i, versor *lrot, vec3 *lpos, versor *wrot, vec3 *wpos)
 {
 	int p = s->parent[i];
-	vec3 t;
 
 	if (p < 0) {
 		glm_quat_copy(lrot[i], wrot[i]);
 		glm_vec3_copy(lpos[i], wpos[i]);
 		return;
 	}
-	qmath_mul(wrot[p], lrot[i], wrot[i]);
-	qmath_rotate(wrot[p], lpos[i], t);
-	glm_vec3_add(wpos[p], t, wpos[i]);
+	qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
 }
 
 void

@@ -53,9 +53,10 @@ qmath_mul(const versor p, const versor q, versor out)
 #endif
 }
 
-/* out = q v q^-1 for unit q: v + 2 w (u x v) + 2 u x (u x v), with u the vector part. */
+/* out = q v q^-1 for unit q: v + 2 w (u x v) + 2 u x (u x v), with u the vector part.
+ * The plain-C reference; qmath_rotate is the same operations lane by lane with SSE2. */
 static inline void
-qmath_rotate(const versor q, const vec3 v, vec3 out)
+qmath_rotate_ref(const versor q, const vec3 v, vec3 out)
 {
 	float tx = 2.0f * (q[1] * v[2] - q[2] * v[1]);
 	float ty = 2.0f * (q[2] * v[0] - q[0] * v[2]);
@@ -67,6 +68,80 @@ qmath_rotate(const versor q, const vec3 v, vec3 out)
 	out[0] = x;
 	out[1] = y;
 	out[2] = z;
+}
+
+#if defined(QMATH_SSE)
+/* A vec3 as (x, y, z, 0) without reading past its 12 bytes (the last node of an array). */
+static inline __m128
+qmath_load3_sse(const float *v)
+{
+	return _mm_movelh_ps(_mm_loadl_pi(_mm_setzero_ps(), (const __m64 *)v), _mm_load_ss(v + 2));
+}
+
+static inline void
+qmath_store3_sse(float *out, __m128 r)
+{
+	_mm_storel_pi((__m64 *)out, r);
+	_mm_store_ss(out + 2, _mm_movehl_ps(r, r));
+}
+
+/* qmath_rotate_ref on registers: each lane does lane 0's operations on the next axis
+ * (yzx and zxy are the cross product's rotations of the axes), in the same order, so the
+ * bits are the reference's (no contraction: -ffp-contract=off, and SSE2 has no FMA). */
+static inline __m128
+qmath_rotate_sse(__m128 q, __m128 v)
+{
+	const __m128 two = _mm_set1_ps(2.0f);
+	__m128 q_yzx = _mm_shuffle_ps(q, q, _MM_SHUFFLE(3, 0, 2, 1));
+	__m128 q_zxy = _mm_shuffle_ps(q, q, _MM_SHUFFLE(3, 1, 0, 2));
+	__m128 w = _mm_shuffle_ps(q, q, _MM_SHUFFLE(3, 3, 3, 3));
+	__m128 t = _mm_mul_ps(two, _mm_sub_ps(
+	    _mm_mul_ps(q_yzx, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 1, 0, 2))),
+	    _mm_mul_ps(q_zxy, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 0, 2, 1)))));
+	__m128 c = _mm_sub_ps(_mm_mul_ps(q_yzx, _mm_shuffle_ps(t, t, _MM_SHUFFLE(3, 1, 0, 2))),
+	    _mm_mul_ps(q_zxy, _mm_shuffle_ps(t, t, _MM_SHUFFLE(3, 0, 2, 1))));
+
+	return _mm_add_ps(_mm_add_ps(v, _mm_mul_ps(w, t)), c);
+}
+#endif
+
+/* out = q v q^-1 (out may be v): qmath_rotate_ref's bits. */
+static inline void
+qmath_rotate(const versor q, const vec3 v, vec3 out)
+{
+#if defined(QMATH_SSE)
+	qmath_store3_sse(out, qmath_rotate_sse(_mm_loadu_ps(q), qmath_load3_sse(v)));
+#else
+	qmath_rotate_ref(q, v, out);
+#endif
+}
+
+/* One node of forward kinematics from its parent's world transform (pr, pp) and its
+ * local one (lr, lp): wr = pr lr, wp = pp + pr lp pr^-1.  The outputs may not alias the
+ * parent's.  qmath_fk_ref is the plain-C reference; both give the same bits. */
+static inline void
+qmath_fk_ref(const versor pr, const vec3 pp, const versor lr, const vec3 lp, versor wr,
+    vec3 wp)
+{
+	vec3 t;
+
+	qmath_mul(pr, lr, wr);
+	qmath_rotate_ref(pr, lp, t);
+	glm_vec3_add((float *)pp, t, wp);
+}
+
+static inline void
+qmath_fk(const versor pr, const vec3 pp, const versor lr, const vec3 lp, versor wr, vec3 wp)
+{
+#if defined(QMATH_SSE)
+	__m128 q = _mm_loadu_ps(pr);
+
+	qmath_store3_sse(wp, _mm_add_ps(qmath_load3_sse(pp),
+	    qmath_rotate_sse(q, qmath_load3_sse(lp))));
+	qmath_mul(pr, lr, wr);
+#else
+	qmath_fk_ref(pr, pp, lr, lp, wr, wp);
+#endif
 }
 
 /* q / |q|; a (near) zero q becomes the identity. */

@@ -1,0 +1,132 @@
+/* test_qmath.c - the per-frame quaternion operations (src/core/qmath.h): the SSE2 rotate
+ * and forward-kinematics node give the plain-C reference's bits exactly, on unit and
+ * non-unit quaternions, signed zeros, tiny and large values, and in place. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include "core/qmath.h"
+
+#define N 200000
+
+static uint32_t
+next(uint32_t *st)
+{
+	*st = *st * 1664525u + 1013904223u;
+	return *st;
+}
+
+/* A float of a random kind: mostly |x| <= 2, sometimes a signed zero, a value near the
+ * bottom of the normal range, or a large one. */
+static float
+rnd(uint32_t *st)
+{
+	uint32_t k = next(st) >> 24;
+	float u = (float)(next(st) >> 8) / 16777216.0f * 4.0f - 2.0f;
+
+	if (k < 8)
+		return k & 1 ? -0.0f : 0.0f;
+	if (k < 16)
+		return u * 1e-30f;
+	if (k < 24)
+		return u * 1e20f;
+	return u;
+}
+
+static void
+rnd_quat(uint32_t *st, versor q, int unit)
+{
+	for (int i = 0; i < 4; i++)
+		q[i] = rnd(st);
+	if (unit) {
+		float n = sqrtf(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+
+		if (n > 1e-10f && isfinite(n))
+			for (int i = 0; i < 4; i++)
+				q[i] /= n;
+	}
+}
+
+static void
+test_rotate_bits(void **state)
+{
+	uint32_t st = 7u;
+
+	(void)state;
+	for (int k = 0; k < N; k++) {
+		versor q;
+		vec3 v, a, b, c;
+
+		rnd_quat(&st, q, k % 3 != 0);
+		for (int i = 0; i < 3; i++)
+			v[i] = rnd(&st);
+		qmath_rotate_ref(q, v, a);
+		qmath_rotate(q, v, b);
+		assert_memory_equal(a, b, sizeof(a));
+		glm_vec3_copy(v, c);
+		qmath_rotate(q, c, c); /* out may be v */
+		assert_memory_equal(a, c, sizeof(a));
+	}
+}
+
+static void
+test_fk_bits(void **state)
+{
+	uint32_t st = 11u;
+
+	(void)state;
+	for (int k = 0; k < N; k++) {
+		versor pr, lr, wa, wb;
+		vec3 pp, lp, pa, pb;
+
+		rnd_quat(&st, pr, k % 4 != 0);
+		rnd_quat(&st, lr, 1);
+		for (int i = 0; i < 3; i++) {
+			pp[i] = rnd(&st);
+			lp[i] = rnd(&st);
+		}
+		qmath_fk_ref(pr, pp, lr, lp, wa, pa);
+		qmath_fk(pr, pp, lr, lp, wb, pb);
+		assert_memory_equal(wa, wb, sizeof(wa));
+		assert_memory_equal(pa, pb, sizeof(pa));
+	}
+}
+
+/* The last node of an array: the SSE loads and stores touch its 12 bytes only (ASan
+ * builds catch a read or write past them). */
+static void
+test_fk_array_end(void **state)
+{
+	versor *wrot = test_malloc(2 * sizeof(versor));
+	vec3 *wpos = test_malloc(2 * sizeof(vec3)), *lpos = test_malloc(2 * sizeof(vec3));
+	versor lrot[2] = {{0.0f, 0.0f, 0.0f, 1.0f}, {0.0f, 0.70710678f, 0.0f, 0.70710678f}};
+
+	(void)state;
+	glm_quat_copy((versor){0.0f, 0.0f, 0.70710678f, 0.70710678f}, wrot[0]);
+	glm_vec3_copy((vec3){1.0f, 2.0f, 3.0f}, wpos[0]);
+	glm_vec3_copy((vec3){0.0f, 0.0f, 0.0f}, lpos[0]);
+	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, lpos[1]);
+	qmath_fk(wrot[0], wpos[0], lrot[1], lpos[1], wrot[1], wpos[1]);
+	assert_float_equal(wpos[1][0], 1.0f, 1e-6f);
+	assert_float_equal(wpos[1][1], 3.0f, 1e-6f);
+	assert_float_equal(wpos[1][2], 3.0f, 1e-6f);
+	test_free(wrot);
+	test_free(wpos);
+	test_free(lpos);
+}
+
+int
+main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_rotate_bits),
+		cmocka_unit_test(test_fk_bits),
+		cmocka_unit_test(test_fk_array_end),
+	};
+
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
