@@ -68,10 +68,25 @@ struct ctl_view {
 	vec3 target[LIMB_COUNT];  /* IK targets, world */
 	int reached[LIMB_COUNT];
 	int driven[LIMB_COUNT];   /* the limb followed a hand this frame */
-	/* why the modes are what they are, for a person ("waist: hands moving together, 12 deg,
-	 * 0.31 m/s") */
-	char reason[3][96];       /* 0 control family, 1 left hand, 2 right hand */
+	/* what ctl_view_reason formats the reasons from, beyond the fields above */
+	struct ctl_why {
+		const struct gp_config *cfg; /* the model's; NULL: no reasons */
+		int ended;                /* a clip ended less than 1 s ago: 1 done, 2 cancelled */
+		int last_motion;          /* that clip's row */
+		int fading;               /* the waist posture easing back to neutral */
+		int engaging;             /* the hands have been moving together a while */
+		int release_why;          /* waist control releasing: 1 hands apart, 2 one hand */
+		int together;             /* the hands move together */
+		int leg_hand;             /* the hand whose leg may follow, -1 none */
+	} why;
 };
+
+/* Why the modes are what they are, for a person ("waist: hands moving together, 12 deg,
+ * 0.31 m/s"): line `which` (0 control family, 1 left hand, 2 right hand) of the view,
+ * formatted only when asked, into buf of n bytes (CTL_REASON_MAX holds any).  Returns buf;
+ * a view never filled by ctl_step or ctl_view_now gives "". */
+#define CTL_REASON_MAX 96
+const char *ctl_view_reason(const struct ctl_view *v, int which, char *buf, size_t n);
 
 /* Everything loaded once and read-only while stepping: configuration, character, key
  * postures and clips.  Opaque; allocated at load, never per frame. */

@@ -1,6 +1,7 @@
 /* ctl_view.c - what the control step tells its consumers: the printed names and the
  * per-frame view, with the reasons a person reads ("waist: hands moving together, 12 deg,
- * 0.31 m/s").  A tiny fixed-point formatter keeps the reasons cheap and locale-free. */
+ * 0.31 m/s"), formatted from the view only when a reader asks (the TUI; headless output
+ * never does).  A tiny fixed-point formatter keeps them cheap and locale-free. */
 #include <math.h>
 #include <string.h>
 
@@ -103,155 +104,175 @@ sb_init(struct sb *b, char *buf, size_t cap)
 static const char *const axis_name[3] = {"x", "y", "z"};
 
 static void
-reason_position(const struct ctl_model *m, const struct ctl_state *s, struct sb *b)
+reason_position(const struct ctl_view *v, struct sb *b)
 {
-	const struct ctl_pair *pr = &s->pair;
-	float deg = pr->angle * 57.2957795f;
+	const struct ctl_why *w = &v->why;
+	float deg = v->hands_angle * 57.2957795f;
 
 	sb_str(b, "position: ");
-	if (!s->tracked[0] || !s->tracked[1]) {
-		sb_str(b, !s->tracked[0] ? "left" : "right");
-		sb_str(b, s->present[!s->tracked[0] ? 0 : 1] ? " glove lost" : " glove absent");
+	if (!v->tracked[0] || !v->tracked[1]) {
+		sb_str(b, !v->tracked[0] ? "left" : "right");
+		sb_str(b, v->present[!v->tracked[0] ? 0 : 1] ? " glove lost" : " glove absent");
 		sb_str(b, ", waist control off");
 		return;
 	}
-	if (s->last_end != 0 && s->t - s->end_t < 1.0) {
-		sb_str(b, m->cfg.motion[s->last_motion].name);
-		sb_str(b, s->last_end == 2 ? " cancelled, back where it started" : " done");
+	if (w->ended != 0) {
+		sb_str(b, w->cfg->motion[w->last_motion].name);
+		sb_str(b, w->ended == 2 ? " cancelled, back where it started" : " done");
 		return;
 	}
-	if (s->fading) {
+	if (w->fading) {
 		sb_str(b, "waist released, easing to neutral");
 		return;
 	}
-	if (s->wd.engage_timer > 0.0f) {
+	if (w->engaging) {
 		sb_str(b, "hands moving together, ");
 		sb_fix(b, deg, 0);
 		sb_str(b, " deg, ");
-		sb_fix(b, fminf(pr->speed[0], pr->speed[1]), 2);
+		sb_fix(b, fminf(v->speed[0], v->speed[1]), 2);
 		sb_str(b, " m/s, engaging");
 		return;
 	}
 	sb_str(b, "hands not moving together, ");
-	sb_fix(b, pr->speed[0], 2);
+	sb_fix(b, v->speed[0], 2);
 	sb_str(b, " and ");
-	sb_fix(b, pr->speed[1], 2);
+	sb_fix(b, v->speed[1], 2);
 	sb_str(b, " m/s, ");
 	sb_fix(b, deg, 0);
 	sb_str(b, " deg");
 }
 
 static void
-reason_waist(const struct ctl_state *s, struct sb *b)
+reason_waist(const struct ctl_view *v, struct sb *b)
 {
-	const struct ctl_pair *pr = &s->pair;
-
 	sb_str(b, "waist: ");
-	if (s->wd.release_why == 1) {
+	if (v->why.release_why == 1) {
 		sb_str(b, "hands apart, ");
-		sb_fix(b, pr->angle * 57.2957795f, 0);
+		sb_fix(b, v->hands_angle * 57.2957795f, 0);
 		sb_str(b, " deg, releasing");
-	} else if (s->wd.release_why == 2) {
+	} else if (v->why.release_why == 2) {
 		sb_str(b, "one hand moving alone, releasing");
-	} else if (s->together) {
+	} else if (v->why.together) {
 		sb_str(b, "hands moving together, ");
-		sb_fix(b, pr->angle * 57.2957795f, 0);
+		sb_fix(b, v->hands_angle * 57.2957795f, 0);
 		sb_str(b, " deg, ");
-		sb_fix(b, fminf(pr->speed[0], pr->speed[1]), 2);
+		sb_fix(b, fminf(v->speed[0], v->speed[1]), 2);
 		sb_str(b, " m/s");
 	} else {
 		sb_str(b, "engaged, waist ");
 		for (int a = 0; a < 3; a++) {
-			sb_fix(b, s->waist[a], 2);
+			sb_fix(b, v->waist[a], 2);
 			sb_str(b, a < 2 ? " " : "");
 		}
 	}
 }
 
 static void
-reason_motion(const struct ctl_model *m, const struct ctl_state *s, struct sb *b)
+reason_motion(const struct ctl_view *v, struct sb *b)
 {
-	const struct cfg_motion *row = &m->cfg.motion[s->motion];
+	const struct cfg_motion *row = &v->why.cfg->motion[v->motion];
 
 	sb_str(b, "motion: ");
 	sb_str(b, row->name);
-	if (s->play.dir == PLAY_BACKWARD) {
+	if (v->playback == PLAY_BACKWARD) {
 		sb_str(b, " cancelled, waist back within ");
-		sb_fix(b, m->cfg.cancel_radius, 2);
+		sb_fix(b, v->why.cfg->cancel_radius, 2);
 		sb_str(b, " m, playing backward");
 		return;
 	}
 	sb_str(b, ", waist ");
 	sb_str(b, axis_name[row->axis % 3]);
 	sb_str(b, " ");
-	sb_fix(b, s->waist[row->axis % 3], 2);
-	if (!(ctl_motion_margin(row, s->waist) > 0.0f))
+	sb_fix(b, v->waist[row->axis % 3], 2);
+	if (!(ctl_motion_margin(row, v->waist) > 0.0f))
 		sb_str(b, " not");
 	sb_str(b, row->op == CFG_OP_GT ? " > " : " < ");
 	sb_fix(b, row->value, 2);
-	if (s->play.cycle > 0) {
+	if (v->cycle > 0) {
 		sb_str(b, ", cycle ");
-		sb_uint(b, (unsigned long)s->play.cycle + 1);
+		sb_uint(b, (unsigned long)v->cycle + 1);
 	}
-	if (ctl_play_cancel_left(&s->play, row) > 0.0) {
+	if (v->cancel_left > 0.0) {
 		sb_str(b, ", cancellable ");
-		sb_fix(b, (float)ctl_play_cancel_left(&s->play, row), 2);
+		sb_fix(b, (float)v->cancel_left, 2);
 		sb_str(b, " s");
 	}
 }
 
 static void
-reason_hand(const struct ctl_model *m, const struct ctl_state *s, const struct ctl_view *v,
-    int h, struct sb *b)
+reason_hand(const struct ctl_view *v, int h, struct sb *b)
 {
 	static const char *const side[2] = {"L", "R"};
+	const struct gp_config *cfg = v->why.cfg;
 
 	sb_str(b, ctl_hand_name(v->hand[h]));
 	sb_str(b, ": ");
-	if (!s->present[h]) {
+	if (!v->present[h]) {
 		sb_str(b, "glove absent");
 		return;
 	}
-	if (!s->tracked[h]) {
+	if (!v->tracked[h]) {
 		sb_str(b, "glove lost, its limbs hold their last target");
 		return;
 	}
-	if (s->family == CTL_WAIST) {
+	if (v->family == CTL_WAIST) {
 		sb_str(b, "waist control drives the body");
 		return;
 	}
-	if (s->family == CTL_MOTION) {
-		sb_str(b, m->cfg.motion[s->motion].name);
+	if (v->family == CTL_MOTION) {
+		sb_str(b, cfg->motion[v->motion].name);
 		if (v->hand[h] == HAND_ARM)
 			sb_str(b, " plays, index bent drives the arm");
 		else
-			sb_str(b, m->cfg.motion[s->motion].arms ?
+			sb_str(b, cfg->motion[v->motion].arms ?
 			    " drives the body (bend index for the arm)" : " drives the body");
 		return;
 	}
 	if (v->hand[h] == HAND_SYNC) {
 		sb_str(b, "thumb bent ");
-		sb_fix(b, s->bend[h][FINGER_THUMB], 2);
+		sb_fix(b, v->bend[h][FINGER_THUMB], 2);
 	} else if (v->hand[h] == HAND_ARM) {
 		sb_str(b, "index bent ");
-		sb_fix(b, s->bend[h][FINGER_INDEX], 2);
+		sb_fix(b, v->bend[h][FINGER_INDEX], 2);
 	} else {
 		sb_str(b, "index ");
-		sb_fix(b, s->bend[h][FINGER_INDEX], 2);
+		sb_fix(b, v->bend[h][FINGER_INDEX], 2);
 		sb_str(b, " and thumb ");
-		sb_fix(b, s->bend[h][FINGER_THUMB], 2);
+		sb_fix(b, v->bend[h][FINGER_THUMB], 2);
 		sb_str(b, " straight");
 	}
-	if (m->cfg.finger_switch == CFG_SWITCH_TOGGLE)
+	if (cfg->finger_switch == CFG_SWITCH_TOGGLE)
 		sb_str(b, " (toggle)");
 	int leg = ctl_hand_leg(h, v->hand[h]);
 
 	if (leg >= 0) {
-		sb_str(b, v->active_leg == leg && s->legs.active == h ? ", " : ", planted: ");
+		int follows = v->active_leg == leg && v->why.leg_hand == h;
+
+		sb_str(b, follows ? ", " : ", planted: ");
 		sb_str(b, side[leg]);
-		sb_str(b, v->active_leg == leg && s->legs.active == h ? " leg follows" :
-		    " leg waits for the other hand to rest");
+		sb_str(b, follows ? " leg follows" : " leg waits for the other hand to rest");
 	}
+}
+
+const char *
+ctl_view_reason(const struct ctl_view *v, int which, char *buf, size_t n)
+{
+	struct sb b;
+
+	if (buf == NULL || n == 0)
+		return buf;
+	sb_init(&b, buf, n);
+	if (v->why.cfg == NULL || which < 0 || which > 2)
+		return buf;
+	if (which > 0)
+		reason_hand(v, which - 1, &b);
+	else if (v->family == CTL_MOTION)
+		reason_motion(v, &b);
+	else if (v->family == CTL_WAIST)
+		reason_waist(v, &b);
+	else
+		reason_position(v, &b);
+	return buf;
 }
 
 static int
@@ -290,8 +311,6 @@ void
 ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
     const struct ctl_pose *p, struct ctl_view *v)
 {
-	struct sb b;
-
 	v->t = s->t;
 	v->family = s->family;
 	for (int h = 0; h < 2; h++)
@@ -316,17 +335,15 @@ ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
 	v->release_progress = m->cfg.release_hold > 0.0f ?
 	    fminf(1.0f, s->wd.release_timer / m->cfg.release_hold) : 0.0f;
 	v->waist_amount = s->wamt;
-	sb_init(&b, v->reason[0], sizeof(v->reason[0]));
-	if (s->family == CTL_MOTION)
-		reason_motion(m, s, &b);
-	else if (s->family == CTL_WAIST)
-		reason_waist(s, &b);
-	else
-		reason_position(m, s, &b);
-	for (int h = 0; h < 2; h++) {
-		sb_init(&b, v->reason[1 + h], sizeof(v->reason[1 + h]));
-		reason_hand(m, s, v, h, &b);
-	}
+	/* what the reasons need beyond the fields above; ctl_view_reason formats them */
+	v->why.cfg = &m->cfg;
+	v->why.ended = s->last_end != 0 && s->t - s->end_t < 1.0 ? s->last_end : 0;
+	v->why.last_motion = s->last_motion;
+	v->why.fading = s->fading;
+	v->why.engaging = s->wd.engage_timer > 0.0f;
+	v->why.release_why = s->wd.release_why;
+	v->why.together = s->together;
+	v->why.leg_hand = s->legs.active;
 }
 
 void

@@ -102,16 +102,17 @@ mode_panel_draw(struct tui *T)
 	const struct ctl_view *v = &T->view_s;
 	static const char legs[3] = { '-', 'L', 'R' };
 	int x = r->x + 1, w = r->w - 1, filled;
-	char bar[11], fit[TUI_RUN_MAX];
+	char bar[11], fit[TUI_RUN_MAX], why[CTL_REASON_MAX];
 
 	tui_text(T, r->y, x, w, ST_TITLE, "MODE %-8s  active leg %c", ctl_family_name(v->family),
 	    legs[v->active_leg >= 0 && v->active_leg <= 1 ? v->active_leg + 1 : 0]);
-	mode_reason_fit(fit, sizeof fit, v->reason[0], w);
+	mode_reason_fit(fit, sizeof fit, ctl_view_reason(v, 0, why, sizeof why), w);
 	tui_str(T, r->y + 1, x, w, ST_NORMAL, fit);
 	for (int i = 0; i < 2; i++) {
 		const char *hn = ctl_hand_name(v->hand[i]);
 
-		mode_reason_fit(fit, sizeof fit, after_name(v->reason[1 + i], hn), w - 7);
+		mode_reason_fit(fit, sizeof fit,
+		    after_name(ctl_view_reason(v, 1 + i, why, sizeof why), hn), w - 7);
 		tui_text(T, r->y + 2 + i, x, w, i ? ST_RIGHT : ST_LEFT, "%c %-4s %s", i ? 'R' : 'L',
 		    hn, fit);
 	}

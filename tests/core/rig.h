@@ -121,12 +121,16 @@ dist(const float *a, const float *b)
 static inline void
 expect_modes(const struct rig *r, int family, int l, int rr)
 {
-	if (r->v.family != family || r->v.hand[0] != l || r->v.hand[1] != rr)
-		fail_msg("t=%.3f: expected %s L=%s R=%s, got %s L=%s R=%s (%s | %s | %s)",
-		    r->v.t, ctl_family_name(family), ctl_hand_name(l), ctl_hand_name(rr),
-		    ctl_family_name(r->v.family), ctl_hand_name(r->v.hand[0]),
-		    ctl_hand_name(r->v.hand[1]), r->v.reason[0], r->v.reason[1],
-		    r->v.reason[2]);
+	char why[3][CTL_REASON_MAX];
+
+	if (r->v.family == family && r->v.hand[0] == l && r->v.hand[1] == rr)
+		return;
+	for (int k = 0; k < 3; k++)
+		ctl_view_reason(&r->v, k, why[k], sizeof(why[k]));
+	fail_msg("t=%.3f: expected %s L=%s R=%s, got %s L=%s R=%s (%s | %s | %s)",
+	    r->v.t, ctl_family_name(family), ctl_hand_name(l), ctl_hand_name(rr),
+	    ctl_family_name(r->v.family), ctl_hand_name(r->v.hand[0]),
+	    ctl_hand_name(r->v.hand[1]), why[0], why[1], why[2]);
 }
 
 /* Engage waist control: both hands move along (dx, dy, dz) at 0.3 m/s. */

@@ -17,6 +17,18 @@
 
 #include "rig.h"
 
+/* A view's reason, formatted on demand (ctl_view_reason); four buffers in turn, so one
+ * assertion can compare two. */
+static const char *
+reason(const struct ctl_view *v, int which)
+{
+	static char buf[4][CTL_REASON_MAX];
+	static int k;
+
+	k = (k + 1) % 4;
+	return ctl_view_reason(v, which, buf[k], sizeof(buf[k]));
+}
+
 /* ---------------------------------------------------------------------------------- */
 
 static void
@@ -42,8 +54,8 @@ test_rest(void **state)
 		assert_true(r->pose.wpos[f][1] >= 0.0f && r->pose.wpos[f][1] < 0.15f);
 		assert_true(s ? r->pose.wpos[f][0] > 0.0f : r->pose.wpos[f][0] < 0.0f);
 	}
-	assert_true(strncmp(r->v.reason[0], "position: ", 10) == 0);
-	assert_true(strncmp(r->v.reason[1], "leg: ", 5) == 0);
+	assert_true(strncmp(reason(&r->v, 0), "position: ", 10) == 0);
+	assert_true(strncmp(reason(&r->v, 1), "leg: ", 5) == 0);
 	rig_free(r);
 }
 
@@ -57,7 +69,7 @@ test_hand_modes_both_ways(void **state)
 	fingers(r, 1, 0.0f, 0.9f);
 	run(r, 1);
 	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_ARM);
-	assert_true(strstr(r->v.reason[2], "index bent") != NULL);
+	assert_true(strstr(reason(&r->v, 2), "index bent") != NULL);
 	fingers(r, 1, 0.9f, 0.9f); /* thumb wins over index */
 	run(r, 1);
 	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_SYNC);
@@ -273,13 +285,13 @@ test_absent_and_lost_glove(void **state)
 	r->present[0] = 0;
 	run(r, 3);
 	expect_modes(r, CTL_POSITION, HAND_NONE, HAND_LEG);
-	assert_true(strstr(r->v.reason[1], "absent") != NULL);
+	assert_true(strstr(reason(&r->v, 1), "absent") != NULL);
 	assert_int_equal(r->v.active_leg, 1);
 	r->present[0] = 1;
 	r->g[1].flags = GLOVE_POS_LOST;
 	run(r, 3);
 	expect_modes(r, CTL_POSITION, HAND_LEG, HAND_NONE);
-	assert_true(strstr(r->v.reason[2], "lost") != NULL);
+	assert_true(strstr(reason(&r->v, 2), "lost") != NULL);
 	/* no waist control with a lost glove, however the other moves */
 	move(r, 3, 0.3f, 0.0f, 0.0f, 30);
 	assert_int_equal(r->v.family, CTL_POSITION);
@@ -315,7 +327,7 @@ test_waist_engage_and_release(void **state)
 	assert_true(r->v.engage_progress > 0.5f);
 	move(r, 3, 0.0f, 0.0f, 0.3f, 3);
 	expect_modes(r, CTL_WAIST, HAND_NONE, HAND_NONE);
-	assert_true(strstr(r->v.reason[0], "waist: hands moving together") != NULL);
+	assert_true(strstr(reason(&r->v, 0), "waist: hands moving together") != NULL);
 	/* two still hands never release */
 	run(r, 120);
 	expect_modes(r, CTL_WAIST, HAND_NONE, HAND_NONE);
@@ -422,7 +434,7 @@ play_row(const struct row_case *c)
 		move(r, 3, 0.3f * c->dir[0], 0.3f * c->dir[1], 0.3f * c->dir[2], 1);
 	if (r->v.family != CTL_MOTION)
 		fail_msg("%s: no trigger, waist %.2f %.2f %.2f (%s)", c->name, r->v.waist[0],
-		    r->v.waist[1], r->v.waist[2], r->v.reason[0]);
+		    r->v.waist[1], r->v.waist[2], reason(&r->v, 0));
 	assert_string_equal(r->v.motion_name, c->name);
 	assert_int_equal(r->v.playback, PLAY_FORWARD);
 	expect_modes(r, CTL_MOTION, HAND_NONE, HAND_NONE);
@@ -503,7 +515,7 @@ test_cancel_inside_window(void **state)
 	}
 	assert_true(back);
 	assert_int_equal(r->v.family, CTL_POSITION);
-	assert_true(strstr(r->v.reason[0], "cancelled") != NULL);
+	assert_true(strstr(reason(&r->v, 0), "cancelled") != NULL);
 	run(r, 30);
 	/* where it was before the clip */
 	assert_true(dist(r->v.root, root0) < 0.03f);
@@ -538,7 +550,7 @@ test_no_cancel_before_leaving(void **state)
 		run(r, 1);
 	}
 	assert_false(seen_back);
-	assert_true(strstr(r->v.reason[0], "cancelled") == NULL);
+	assert_true(strstr(reason(&r->v, 0), "cancelled") == NULL);
 	rig_free(r);
 }
 
@@ -892,7 +904,7 @@ test_deterministic(void **state)
 	    (size_t)a->pose.n);
 	assert_memory_equal(a->pose.lrot, b->pose.lrot, sizeof(a->pose.lrot[0]) *
 	    (size_t)a->pose.n);
-	assert_string_equal(a->v.reason[0], b->v.reason[0]);
+	assert_string_equal(reason(&a->v, 0), reason(&b->v, 0));
 	rig_free(a);
 	rig_free(b);
 }
