@@ -125,33 +125,24 @@ ctl_vel_reset(struct ctl_vel *v)
 	memset(v, 0, sizeof(*v));
 }
 
+/* --- the velocity fit, plain reference (ctl_vel_update_ref) --------------------------
+ * ctl_vel_update below computes the same bits in one pass over the history; test_ctl_modes
+ * runs both side by side. */
+
 /* The k-th newest sample of the history (k = 0 the newest). */
 static int
-vel_at(const struct ctl_vel *v, int k)
+vel_at_ref(const struct ctl_vel *v, int k)
 {
 	return (v->head - k + CTL_VEL_HIST) % CTL_VEL_HIST;
 }
 
-/* Per-axis position noise of the history, metres.  Each inner sample's distance from the
- * chord through its two neighbours (by time) is what a smooth path leaves: tremor.  The
- * median ignores the few corners of a clean piecewise-linear path, so noiseless input
- * measures 0; for independent per-axis noise of deviation s the distance has median about
- * 1.88 s (sqrt(3/2) from the chord, 1.54 for the median length of a 3-D normal vector).
- * A new sample completes the residual of the one before it, which then never changes, so
- * the last CTL_VEL_RES residuals are kept sorted: the oldest leaves, the new one enters.
- * Fewer than three residuals measure 0. */
+/* The sorted residuals after d2, the newest, enters (and the oldest leaves); the median. */
 static float
-vel_noise(struct ctl_vel *v)
+vel_noise_finish_ref(struct ctl_vel *v, float d2)
 {
-	int i0 = vel_at(v, 2), i1 = vel_at(v, 1), i2 = v->head, j;
-	double span = v->t[i2] - v->t[i0];
-	float u = span > 0.0 ? (float)((v->t[i1] - v->t[i0]) / span) : 0.5f, d2 = 0.0f;
+	int j;
 
-	for (int a = 0; a < 3; a++) {
-		float d = v->pos[i1][a] - (v->pos[i0][a] + u * (v->pos[i2][a] - v->pos[i0][a]));
-
-		d2 += d * d;
-	}
+	v->res_nan |= d2 != d2;
 	if (v->nres == CTL_VEL_RES) {
 		float old = v->res[v->res_head];
 
@@ -172,17 +163,40 @@ vel_noise(struct ctl_vel *v)
 	return sqrtf(v->res_sorted[v->nres / 2]) / 1.88f;
 }
 
+/* Per-axis position noise of the history, metres.  Each inner sample's distance from the
+ * chord through its two neighbours (by time) is what a smooth path leaves: tremor.  The
+ * median ignores the few corners of a clean piecewise-linear path, so noiseless input
+ * measures 0; for independent per-axis noise of deviation s the distance has median about
+ * 1.88 s (sqrt(3/2) from the chord, 1.54 for the median length of a 3-D normal vector).
+ * A new sample completes the residual of the one before it, which then never changes, so
+ * the last CTL_VEL_RES residuals are kept sorted: the oldest leaves, the new one enters.
+ * Fewer than three residuals measure 0. */
+static float
+vel_noise_ref(struct ctl_vel *v)
+{
+	int i0 = vel_at_ref(v, 2), i1 = vel_at_ref(v, 1), i2 = v->head;
+	double span = v->t[i2] - v->t[i0];
+	float u = span > 0.0 ? (float)((v->t[i1] - v->t[i0]) / span) : 0.5f, d2 = 0.0f;
+
+	for (int a = 0; a < 3; a++) {
+		float d = v->pos[i1][a] - (v->pos[i0][a] + u * (v->pos[i2][a] - v->pos[i0][a]));
+
+		d2 += d * d;
+	}
+	return vel_noise_finish_ref(v, d2);
+}
+
 /* How many of the newest samples to fit: the fewest (at least 2) whose slope noise
  * noise / sqrt(S), S = sum (t_i - mean t)^2, is at most target, never reaching back more
  * than window seconds (the last two always count). */
 static int
-vel_span(const struct ctl_vel *v, float noise, float window, float target)
+vel_span_ref(const struct ctl_vel *v, float noise, float window, float target)
 {
 	double st = 0.0, stt = 0.0, t0 = v->t[v->head];
 	int best = v->have < 2 ? v->have : 2;
 
 	for (int k = 0; k < v->have; k++) {
-		double dt = v->t[vel_at(v, k)] - t0;
+		double dt = v->t[vel_at_ref(v, k)] - t0;
 
 		if (k >= 2 && -dt > window)
 			break;
@@ -200,13 +214,13 @@ vel_span(const struct ctl_vel *v, float noise, float window, float target)
 /* Least-squares slope of the newest n >= 2 samples, per axis (times and positions taken
  * relative to the newest sample, so float positions lose nothing). */
 static void
-vel_fit(struct ctl_vel *v, int n)
+vel_fit_ref(struct ctl_vel *v, int n)
 {
 	const float *p0 = v->pos[v->head];
 	double st = 0.0, stt = 0.0, sp[3] = {0}, stp[3] = {0};
 
 	for (int k = 0; k < n; k++) {
-		int i = vel_at(v, k);
+		int i = vel_at_ref(v, k);
 		double dt = v->t[i] - v->t[v->head];
 
 		st += dt;
@@ -225,7 +239,7 @@ vel_fit(struct ctl_vel *v, int n)
 }
 
 void
-ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
+ctl_vel_update_ref(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
     double sample_t, int tracked, double now)
 {
 	if (!tracked) {
@@ -250,9 +264,151 @@ ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
 		return;
 	}
 	if (v->have >= 3)
+		v->noise = vel_noise_ref(v);
+	v->span = vel_span_ref(v, v->noise, c->velocity_window, c->velocity_noise);
+	vel_fit_ref(v, v->span);
+}
+
+/* --- the velocity fit ------------------------------------------------------------- */
+
+_Static_assert((CTL_VEL_HIST & (CTL_VEL_HIST - 1)) == 0, "the ring's index wraps by a mask");
+
+/* The sample before ring index i. */
+static int
+vel_prev(int i)
+{
+	return (i - 1) & (CTL_VEL_HIST - 1);
+}
+
+/* The first index in sorted r[0..n) whose value is not below x (x and r without NaN). */
+static int
+lower_bound(const float *r, int n, float x)
+{
+	int lo = 0;
+
+	while (n > 0) {
+		int h = n / 2;
+
+		if (r[lo + h] < x) {
+			lo += h + 1;
+			n -= h + 1;
+		} else {
+			n = h;
+		}
+	}
+	return lo;
+}
+
+/* vel_noise_ref's median with binary searches and one move: the oldest residual leaves
+ * and the new one enters in a single shift of the values between them.  Equal values are
+ * interchangeable, so the sorted array ends the same.  A NaN (never, from finite glove
+ * positions) breaks the order the searches rely on: from then on, the reference's way. */
+static float
+vel_noise(struct ctl_vel *v)
+{
+	int i1 = vel_prev(v->head), i0 = vel_prev(i1), i2 = v->head, j;
+	double span = v->t[i2] - v->t[i0];
+	float u = span > 0.0 ? (float)((v->t[i1] - v->t[i0]) / span) : 0.5f, d2 = 0.0f;
+
+	for (int a = 0; a < 3; a++) {
+		float d = v->pos[i1][a] - (v->pos[i0][a] + u * (v->pos[i2][a] - v->pos[i0][a]));
+
+		d2 += d * d;
+	}
+	if (v->res_nan || d2 != d2)
+		return vel_noise_finish_ref(v, d2);
+	if (v->nres == CTL_VEL_RES) {
+		float *r = v->res_sorted;
+		int out = lower_bound(r, v->nres, v->res[v->res_head]);
+		int in = lower_bound(r, v->nres, d2);
+
+		/* out holds the old value; d2 goes where the array stays sorted without it */
+		if (in > out) {
+			in--;
+			memmove(&r[out], &r[out + 1], (size_t)(in - out) * sizeof(float));
+		} else {
+			memmove(&r[in + 1], &r[in], (size_t)(out - in) * sizeof(float));
+		}
+		r[in] = d2;
+	} else {
+		j = lower_bound(v->res_sorted, v->nres, d2);
+		memmove(&v->res_sorted[j + 1], &v->res_sorted[j],
+		    (size_t)(v->nres - j) * sizeof(float));
+		v->res_sorted[j] = d2;
+		v->nres++;
+	}
+	v->res[v->res_head] = d2;
+	if (++v->res_head == CTL_VEL_RES)
+		v->res_head = 0;
+	if (v->nres < 3)
+		return 0.0f;
+	return sqrtf(v->res_sorted[v->nres / 2]) / 1.88f;
+}
+
+/* vel_span_ref and vel_fit_ref in one pass: the span's search accumulates the very sums
+ * the fit needs, in the same order, so the fit over the span it stops at is already
+ * summed. */
+static void
+vel_span_fit(struct ctl_vel *v, float noise, float window, float target)
+{
+	const float *p0 = v->pos[v->head];
+	double st = 0.0, stt = 0.0, sp[3] = {0}, stp[3] = {0}, t0 = v->t[v->head];
+	int n = 2, i = v->head;
+
+	for (int k = 0; k < v->have; k++, i = vel_prev(i)) {
+		double dt = v->t[i] - t0;
+
+		if (k >= 2 && -dt > window)
+			break;
+		st += dt;
+		stt += dt * dt;
+		for (int a = 0; a < 3; a++) {
+			double dp = (double)v->pos[i][a] - p0[a];
+
+			sp[a] += dp;
+			stp[a] += dt * dp;
+		}
+		if (k < 1)
+			continue;
+		n = k + 1;
+		if (noise * noise <= target * target * (stt - st * st / (k + 1)))
+			break;
+	}
+	v->span = n;
+	double S = stt - st * st / n;
+
+	for (int a = 0; a < 3; a++)
+		v->v[a] = S > 0.0 ? (float)((stp[a] - st * sp[a] / n) / S) : 0.0f;
+}
+
+void
+ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
+    double sample_t, int tracked, double now)
+{
+	if (!tracked) {
+		ctl_vel_reset(v);
+		return;
+	}
+	if (v->have > 0 && !(sample_t > v->t[v->head])) {
+		/* Equal timestamps (a repeated sample) carry no motion information. */
+		if (now - v->t_new > c->still_time)
+			memset(v->v, 0, sizeof(v->v));
+		return;
+	}
+	v->head = v->have > 0 ? (v->head + 1) & (CTL_VEL_HIST - 1) : 0;
+	if (v->have < CTL_VEL_HIST)
+		v->have++;
+	v->t[v->head] = sample_t;
+	memcpy(v->pos[v->head], pos, sizeof(v->pos[0]));
+	v->t_new = now;
+	if (v->have < 2) {
+		memset(v->v, 0, sizeof(v->v));
+		v->span = v->have;
+		return;
+	}
+	if (v->have >= 3)
 		v->noise = vel_noise(v);
-	v->span = vel_span(v, v->noise, c->velocity_window, c->velocity_noise);
-	vel_fit(v, v->span);
+	vel_span_fit(v, v->noise, c->velocity_window, c->velocity_noise);
 }
 
 void

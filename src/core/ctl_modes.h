@@ -67,6 +67,8 @@ struct ctl_vel {
 	 * arrival order (a ring) and sorted, so the median costs one insert and one removal */
 	int nres, res_head;
 	float res[CTL_VEL_RES], res_sorted[CTL_VEL_RES];
+	int res_nan;     /* a NaN residual has entered since the reset: the sorted array is
+	                  * kept by linear search from then on */
 	double t_new;    /* frame time when the latest new sample arrived */
 	float noise;     /* m: per-axis position noise of the recent samples */
 	int span;        /* samples the latest velocity was fitted over */
@@ -77,6 +79,10 @@ void ctl_vel_reset(struct ctl_vel *v);
  * c gives glove.still_time, glove.velocity_window and glove.velocity_noise.  A lost hand
  * has zero velocity and forgets its samples. */
 void ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
+    double sample_t, int tracked, double now);
+/* The plain reference of ctl_vel_update (two passes, linear searches): the same bits in
+ * every field, for tests. */
+void ctl_vel_update_ref(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
     double sample_t, int tracked, double now);
 
 /* The measure waist control uses: speeds (m/s) of both hands and the angle (radians)

@@ -489,6 +489,73 @@ test_smooth(void **state)
 	assert_float_equal(ctl_smooth(0.5f), 0.5f, 1e-6);
 }
 
+/* The fast velocity fit (one pass, binary-searched median) against its plain reference,
+ * bit for bit in every field, over random hands: tremor of several sizes (ties among the
+ * residuals included), repeated timestamps, gaps past the window, lost tracking, and a
+ * few non-finite positions and times, after which the fast one must follow the
+ * reference's way. */
+static void
+assert_vel_same(const struct ctl_vel *a, const struct ctl_vel *b)
+{
+	assert_int_equal(a->have, b->have);
+	assert_int_equal(a->head, b->head);
+	assert_memory_equal(a->t, b->t, sizeof(a->t));
+	assert_memory_equal(a->pos, b->pos, sizeof(a->pos));
+	assert_int_equal(a->nres, b->nres);
+	assert_int_equal(a->res_head, b->res_head);
+	assert_int_equal(a->res_nan, b->res_nan);
+	assert_memory_equal(a->res, b->res, sizeof(a->res));
+	assert_memory_equal(a->res_sorted, b->res_sorted, sizeof(a->res_sorted));
+	assert_memory_equal(&a->t_new, &b->t_new, sizeof(a->t_new));
+	assert_memory_equal(&a->noise, &b->noise, sizeof(a->noise));
+	assert_int_equal(a->span, b->span);
+	assert_memory_equal(a->v, b->v, sizeof(a->v));
+}
+
+static void
+test_vel_fast_matches_reference(void **state)
+{
+	static const float amp[4] = {0.0f, 0.0005f, 0.003f, 0.02f};
+	struct gp_config c;
+	uint32_t seed = 99u;
+
+	(void)state;
+	memset(&c, 0, sizeof(c));
+	c.still_time = 0.2f;
+	c.velocity_window = 0.25f;
+	c.velocity_noise = 0.05f;
+	for (int run = 0; run < 400; run++) {
+		struct ctl_vel a, b;
+		double t = 0.0, now = 0.0;
+		float tr = amp[run % 4], p[3];
+
+		ctl_vel_reset(&a);
+		ctl_vel_reset(&b);
+		for (int f = 0; f < 600; f++) {
+			float r = tremor(&seed, 1.0f);
+			int tracked = !(r > 0.97f);
+
+			now += 1.0 / 60.0;
+			if (r > -0.9f)
+				t += r < -0.8f ? 0.4 : 1.0 / 60.0; /* else a repeated timestamp */
+			for (int k = 0; k < 3; k++) {
+				p[k] = 0.3f * sinf((float)f * 0.05f * (float)(k + 1)) + tremor(&seed, tr);
+				if (run % 8 == 7) /* coarse steps: many equal residuals */
+					p[k] = roundf(p[k] * 100.0f) / 100.0f;
+			}
+			if (run % 50 == 49 && f == 300)
+				p[1] = NAN;
+			if (run % 50 == 24 && f == 200)
+				p[2] = INFINITY;
+			ctl_vel_update_ref(&a, &c, p, run % 100 == 99 && f == 400 ? INFINITY : t,
+			    tracked, now);
+			ctl_vel_update(&b, &c, p, run % 100 == 99 && f == 400 ? INFINITY : t,
+			    tracked, now);
+			assert_vel_same(&a, &b);
+		}
+	}
+}
+
 int
 main(void)
 {
@@ -509,6 +576,7 @@ main(void)
 		cmocka_unit_test(test_play_cancel),
 		cmocka_unit_test(test_play_cyclic),
 		cmocka_unit_test(test_smooth),
+		cmocka_unit_test(test_vel_fast_matches_reference),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
