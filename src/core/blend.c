@@ -51,6 +51,22 @@ blend_weights(vec3 *q, int n, const vec3 x, float *w)
 	return GP_OK;
 }
 
+/* The poses that take part (weight > 0; not NaN) and the heaviest. */
+static int
+blend_active(const float *w, int n, int *act, int *best)
+{
+	int na = 0;
+
+	*best = 0;
+	for (int i = 0; i < n; i++) {
+		if (w[i] > w[*best])
+			*best = i;
+		if (w[i] > 0.0f)
+			act[na++] = i;
+	}
+	return na;
+}
+
 #if defined(QMATH_SSE)
 /* Four joints at a time in structure-of-arrays form (one register per component), so
  * the hemisphere test and the weighted sum of a pose cost a few instructions per four
@@ -167,18 +183,149 @@ blend_run(versor **pose, const float *w, const int *act, int na, int count, int 
 void
 blend_poses(versor **pose, const float *w, int n, int count, versor *out)
 {
-	int act[BLEND_MAX_POSES], na = 0, best = 0;
+	int act[BLEND_MAX_POSES], na, best;
 
 	if (n > BLEND_MAX_POSES)
 		n = BLEND_MAX_POSES;
-	for (int i = 0; i < n; i++) {
-		if (w[i] > w[best])
-			best = i;
-		if (w[i] > 0.0f)
-			act[na++] = i; /* weights <= 0 (and NaN) take no part */
-	}
+	na = blend_active(w, n, act, &best); /* weights <= 0 (and NaN) take no part */
 	blend_run(pose, w, act, na, count, best, out);
 }
+
+size_t
+blend_packed_floats(int n, int count)
+{
+	if (n < 1 || count < 1)
+		return 0;
+	return (size_t)16 * (size_t)n * (size_t)((count + 3) / 4);
+}
+
+void
+blend_pack(versor **pose, int n, int count, float *packed)
+{
+	for (int b = 0; b < (count + 3) / 4; b++)
+		for (int i = 0; i < n; i++) {
+			float *blk = packed + ((size_t)b * (size_t)n + (size_t)i) * 16;
+
+			for (int k = 0; k < 4; k++)
+				for (int c = 0; c < 4; c++)
+					blk[4 * c + k] = 4 * b + k < count ? pose[i][4 * b + k][c] : 0.0f;
+		}
+}
+
+#if defined(QMATH_SSE)
+/* blend_run4 and blend_run's one-joint tail do the same operations per lane, so every
+ * block (the padded last one too) goes four joints at a time; padding lanes are never
+ * stored. */
+void
+blend_poses_packed(const float *packed, const float *w, int n, int count, versor *out)
+{
+	const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+	__m128 wv[BLEND_MAX_POSES];
+	int act[BLEND_MAX_POSES], na, best;
+
+	if (n > BLEND_MAX_POSES)
+		n = BLEND_MAX_POSES;
+	na = blend_active(w, n, act, &best);
+	for (int a = 0; a < na; a++)
+		wv[a] = _mm_set1_ps(w[act[a]]);
+	for (int j = 0; j < count; j += 4) {
+		const float *blk = packed + (size_t)(j / 4) * (size_t)n * 16;
+		__m128 ax = zero, ay = zero, az = zero, aw = zero, n2, r;
+		int ok;
+
+		/* the first pose meets a zero sum: its dot is 0 (or NaN), never negative */
+		if (na > 0) {
+			const float *q = blk + (size_t)act[0] * 16;
+
+			ax = _mm_add_ps(zero, _mm_mul_ps(wv[0], _mm_loadu_ps(q)));
+			ay = _mm_add_ps(zero, _mm_mul_ps(wv[0], _mm_loadu_ps(q + 4)));
+			az = _mm_add_ps(zero, _mm_mul_ps(wv[0], _mm_loadu_ps(q + 8)));
+			aw = _mm_add_ps(zero, _mm_mul_ps(wv[0], _mm_loadu_ps(q + 12)));
+		}
+		for (int a = 1; a < na; a++) {
+			const float *q = blk + (size_t)act[a] * 16;
+			__m128 x = _mm_loadu_ps(q), y = _mm_loadu_ps(q + 4);
+			__m128 z = _mm_loadu_ps(q + 8), ww = _mm_loadu_ps(q + 12);
+			__m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, x), _mm_mul_ps(ay, y)),
+			    _mm_add_ps(_mm_mul_ps(az, z), _mm_mul_ps(aw, ww)));
+			__m128 wa = _mm_xor_ps(wv[a], _mm_and_ps(_mm_cmplt_ps(d, zero), sign));
+
+			ax = _mm_add_ps(ax, _mm_mul_ps(wa, x));
+			ay = _mm_add_ps(ay, _mm_mul_ps(wa, y));
+			az = _mm_add_ps(az, _mm_mul_ps(wa, z));
+			aw = _mm_add_ps(aw, _mm_mul_ps(wa, ww));
+		}
+		n2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ax, ax), _mm_mul_ps(ay, ay)),
+		    _mm_add_ps(_mm_mul_ps(az, az), _mm_mul_ps(aw, aw)));
+		ok = _mm_movemask_ps(_mm_cmpgt_ps(n2, _mm_set1_ps(1e-12f)));
+		r = _mm_sqrt_ps(n2);
+		ax = _mm_div_ps(ax, r);
+		ay = _mm_div_ps(ay, r);
+		az = _mm_div_ps(az, r);
+		aw = _mm_div_ps(aw, r);
+		_MM_TRANSPOSE4_PS(ax, ay, az, aw);
+		if (j + 4 <= count && ok == 15) {
+			_mm_storeu_ps(out[j], ax);
+			_mm_storeu_ps(out[j + 1], ay);
+			_mm_storeu_ps(out[j + 2], az);
+			_mm_storeu_ps(out[j + 3], aw);
+			continue;
+		}
+		{
+			__m128 lane[4] = {ax, ay, az, aw};
+
+			for (int k = 0; k < 4 && j + k < count; k++) {
+				if (ok >> k & 1) {
+					_mm_storeu_ps(out[j + k], lane[k]);
+					continue;
+				}
+				/* a vanished sum (only possible with cancelling weights) takes the
+				 * heaviest pose */
+				for (int c = 0; c < 4; c++)
+					out[j + k][c] = blk[(size_t)best * 16 + 4 * (size_t)c + (size_t)k];
+			}
+		}
+	}
+}
+#else
+void
+blend_poses_packed(const float *packed, const float *w, int n, int count, versor *out)
+{
+	int act[BLEND_MAX_POSES], na, best;
+
+	if (n > BLEND_MAX_POSES)
+		n = BLEND_MAX_POSES;
+	na = blend_active(w, n, act, &best);
+	for (int j = 0; j < count; j++) {
+		const float *blk = packed + (size_t)(j / 4) * (size_t)n * 16;
+		float x = 0.0f, y = 0.0f, z = 0.0f, s = 0.0f, n2, r;
+		int k = j % 4;
+
+		for (int a = 0; a < na; a++) {
+			const float *q = blk + (size_t)act[a] * 16;
+			float wi = w[act[a]];
+
+			if (x * q[k] + y * q[4 + k] + z * q[8 + k] + s * q[12 + k] < 0.0f)
+				wi = -wi;
+			x += wi * q[k];
+			y += wi * q[4 + k];
+			z += wi * q[8 + k];
+			s += wi * q[12 + k];
+		}
+		n2 = x * x + y * y + z * z + s * s;
+		if (!(n2 > 1e-12f)) {
+			for (int c = 0; c < 4; c++)
+				out[j][c] = blk[(size_t)best * 16 + 4 * (size_t)c + (size_t)k];
+			continue;
+		}
+		r = 1.0f / sqrtf(n2);
+		out[j][0] = x * r;
+		out[j][1] = y * r;
+		out[j][2] = z * r;
+		out[j][3] = s * r;
+	}
+}
+#endif
 
 void
 blend_positions(vec3 **pos, const float *w, int n, int count, vec3 *out)

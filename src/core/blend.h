@@ -3,6 +3,8 @@
 #ifndef GP_BLEND_H
 #define GP_BLEND_H
 
+#include <stddef.h>
+
 #include <cglm/cglm.h>
 
 #define BLEND_MAX_POSES 16
@@ -20,6 +22,14 @@ int blend_weights(vec3 *q, int n, const vec3 x, float *w);
  * A weight of 1 on one pose (the others 0) reproduces that pose.  A joint whose sum
  * vanishes gets pose[k][j] of the largest weight k.  out may alias none of the inputs. */
 void blend_poses(versor **pose, const float *w, int n, int count, versor *out);
+/* Poses that do not change (key postures) packed once for blend_poses_packed: per block
+ * of four joints, per pose, the four joints' x, then their y, z and w (structure of
+ * arrays, the last block padded with zeros), so a blend reads them as they lie instead of
+ * transposing them every frame.  packed holds blend_packed_floats(n, count) floats. */
+size_t blend_packed_floats(int n, int count);
+void blend_pack(versor **pose, int n, int count, float *packed);
+/* blend_poses on packed poses: the same bits (test_blend compares them). */
+void blend_poses_packed(const float *packed, const float *w, int n, int count, versor *out);
 /* The same for translations (plain weighted sum), e.g. the root of each posture. */
 void blend_positions(vec3 **pos, const float *w, int n, int count, vec3 *out);
 

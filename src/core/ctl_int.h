@@ -32,6 +32,7 @@ struct ctl_model {
 	int nvar;
 	int var[CTL_MAX_NODES];
 	versor pvar[POSTURE_COUNT][CTL_MAX_NODES];
+	float pvar_packed[16 * POSTURE_COUNT * (CTL_MAX_NODES / 4)]; /* pvar, blend_pack'd */
 	vec3 rest_waist;                     /* centre of range.waist */
 	int finger[2][5][3];                 /* node per hand, finger, segment; -1 absent */
 	vec3 finger_axis[2][5][3];           /* local curl axis per joint */

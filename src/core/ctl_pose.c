@@ -177,6 +177,13 @@ ctl_model_postures_done(struct ctl_model *m)
 			glm_quat_copy(m->posture[k][i], m->pvar[k][m->nvar]);
 		m->var[m->nvar++] = i;
 	}
+	{
+		versor *pv[POSTURE_COUNT];
+
+		for (int k = 0; k < POSTURE_COUNT; k++)
+			pv[k] = m->pvar[k];
+		blend_pack(pv, POSTURE_COUNT, m->nvar, m->pvar_packed);
+	}
 	ctl_body_postures(m);
 }
 
@@ -229,7 +236,7 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		 * posture. */
 		x[1] = m->rest_waist[1];
 		blend_weights(q, POSTURE_COUNT, x, w);
-		blend_poses(pose, w, POSTURE_COUNT, m->nvar, out);
+		blend_poses_packed(m->pvar_packed, w, POSTURE_COUNT, m->nvar, out);
 		if (e < 1.0f)
 			blend_pair(pose[POSTURE_NEUTRAL], out, e, m->nvar, out);
 		for (int i = 0; i < m->nvar; i++)

@@ -34,6 +34,7 @@ struct bench {
 	struct ik_two_bone limb[4];
 	versor post[NPOST][NJ];
 	versor *post_p[NPOST];
+	float post_packed[16 * NPOST * ((NJ + 3) / 4)]; /* post, blend_pack'd once */
 	vec3 keys[NPOST];
 	vec3 waist[NTARGETS];
 	vec3 target[NTARGETS][4];
@@ -212,6 +213,7 @@ build(struct bench *b)
 			glm_quatv(b->post[i][j], 0.5f * rnd(&st), ax);
 		}
 	}
+	blend_pack(b->post_p, NPOST, NJ, b->post_packed);
 	glm_vec3_copy((vec3){0.0f, 0.7f, 0.0f}, b->keys[0]);
 	glm_vec3_copy((vec3){0.0f, 0.7f, 0.3f}, b->keys[1]);
 	glm_vec3_copy((vec3){0.0f, 0.7f, -0.3f}, b->keys[2]);
@@ -245,7 +247,7 @@ stage_blend(struct bench *b)
 	float w[NPOST];
 
 	blend_weights(b->keys, NPOST, b->waist[b->frame % NTARGETS], w);
-	blend_poses(b->post_p, w, NPOST, NJ, b->lrot);
+	blend_poses_packed(b->post_packed, w, NPOST, NJ, b->lrot);
 }
 
 static void

@@ -212,6 +212,71 @@ test_ease(void **state)
 	assert_true(1.0f - blend_ease(0.999f) < 1e-5f);
 }
 
+/* Packed poses blend to blend_poses's bits: every block size (1 to 19 joints), 1 to 6
+ * poses, weights that are one-hot, random, partly zero, negative or NaN, and weights so
+ * small that the sum counts as vanished (the heaviest pose is taken). */
+static void
+test_packed_matches(void **state)
+{
+	enum { MJ = 19, MP = 6 };
+	static versor data[MP][MJ];
+	static float packed[16 * MP * ((MJ + 3) / 4)];
+	versor *pose[MP], a[MJ], b[MJ];
+	uint32_t st = 5u;
+
+	(void)state;
+	assert_int_equal(blend_packed_floats(MP, MJ), sizeof(packed) / sizeof(packed[0]));
+	assert_int_equal(blend_packed_floats(0, MJ), 0);
+	for (int i = 0; i < MP; i++) {
+		pose[i] = data[i];
+		for (int j = 0; j < MJ; j++)
+			rand_quat(&st, data[i][j]);
+	}
+	glm_vec4_negate(data[1][2]);
+	for (int i = 0; i < MP; i++)
+		data[i][5][1] = -0.0f; /* a signed zero in every pose */
+	for (int count = 1; count <= MJ; count++)
+		for (int n = 1; n <= MP; n++) {
+			blend_pack(pose, n, count, packed);
+			for (int trial = 0; trial < 40; trial++) {
+				float w[MP], sum = 0.0f;
+
+				for (int i = 0; i < n; i++) {
+					w[i] = rnd(&st);
+					if (trial % 5 == 1 && i % 2 == 0)
+						w[i] = 0.0f;
+					if (trial % 7 == 3 && i == n - 1)
+						w[i] = -0.3f;
+					if (trial % 11 == 4 && i == 0)
+						w[i] = NAN;
+					sum += w[i];
+				}
+				if (trial % 5 == 0)
+					for (int i = 0; i < n; i++)
+						w[i] = i == trial % n ? 1.0f : 0.0f;
+				else if (trial % 3 == 0 && sum > 0.0f && sum == sum)
+					for (int i = 0; i < n; i++)
+						w[i] /= sum;
+				blend_poses(pose, w, n, count, a);
+				blend_poses_packed(packed, w, n, count, b);
+				assert_memory_equal(a, b, (size_t)count * sizeof(versor));
+			}
+		}
+	/* weights so small that the sum counts as vanished: the heaviest pose, here the
+	 * second (and on some joints only, with a pose scaled down there) */
+	for (int j = 0; j < MJ; j += 3)
+		glm_vec4_scale(data[0][j], 1e-3f, data[0][j]);
+	for (int count = 1; count <= MJ; count++) {
+		float w[3] = {2e-7f, 3e-7f, 0.0f};
+
+		blend_pack(pose, 3, count, packed);
+		blend_poses(pose, w, 3, count, a);
+		blend_poses_packed(packed, w, 3, count, b);
+		assert_memory_equal(a, b, (size_t)count * sizeof(versor));
+		assert_memory_equal(b[0], data[1][0], sizeof(versor));
+	}
+}
+
 int
 main(void)
 {
@@ -222,6 +287,7 @@ main(void)
 		cmocka_unit_test(test_positions),
 		cmocka_unit_test(test_pair),
 		cmocka_unit_test(test_ease),
+		cmocka_unit_test(test_packed_matches),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
