@@ -137,22 +137,39 @@ void
 ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos, versor *wrot,
     vec3 *wpos)
 {
-	/* in[i]: node i lies in root's sub-tree.  Only entries root..i-1 are read, and each
-	 * is written before, so the array needs no clearing. */
-	unsigned char in[SKEL_MAX_NODES];
+	/* in[i + 1]: node i lies in root's sub-tree; in[0] stands for "no parent".  A node
+	 * after root has its parent before it: before root (cleared here), root, or a node
+	 * after root (set by then). */
+	unsigned char in[SKEL_MAX_NODES + 1];
+	const int *parent = s->parent;
 	int n = s->n < SKEL_MAX_NODES ? s->n : SKEL_MAX_NODES;
 
 	if (root < 0 || root >= n)
 		return;
 	fk_node(s, root, lrot, lpos, wrot, wpos);
-	in[root] = 1;
+	memset(in, 0, (size_t)root + 1);
+	in[root + 1] = 1;
 	for (int i = root + 1; i < n; i++) {
-		int p = s->parent[i];
+		unsigned char c = in[parent[i] + 1];
 
-		in[i] = (unsigned char)(p >= root && in[p]);
-		if (in[i])
+		in[i + 1] = c;
+		if (c)
 			fk_node(s, i, lrot, lpos, wrot, wpos);
 	}
+}
+
+/* One past start's sub-tree when the sub-tree is the run of nodes right after it, else
+ * 0.  A later node in the sub-tree would be the child of one in the run, the first such
+ * one at least. */
+static int
+subtree_run(const struct skel *s, int start)
+{
+	int end = skel_subtree_end(s, start);
+
+	for (int i = end; i < s->n; i++)
+		if (s->parent[i] >= start && s->parent[i] < end)
+			return 0;
+	return end;
 }
 
 void
@@ -388,7 +405,11 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 	qmath_normalize(lrot[job->start]);
 	qmath_mul(lrot[job->mid], cm, lrot[job->mid]);
 	qmath_normalize(lrot[job->mid]);
-	ik_subtree_fk(s, job->start, lrot, lpos, wrot, wpos);
+	if (job->sub_end > job->start && job->sub_end <= s->n)
+		for (int i = job->start; i < job->sub_end; i++)
+			fk_node(s, i, lrot, lpos, wrot, wpos);
+	else
+		ik_subtree_fk(s, job->start, lrot, lpos, wrot, wpos);
 	if (out != NULL) {
 		out->reached = inside && weight >= 1.0f &&
 		    (ms.ok || fabsf(d - ms.len_max) <= 1e-4f);
@@ -421,6 +442,8 @@ ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s)
 		return GP_EINVAL;
 	if (!(job->soften >= 0.0f && job->soften <= 1.0f) ||
 	    !(job->weight >= 0.0f && job->weight <= 1.0f))
+		return GP_EINVAL;
+	if (job->sub_end != 0 && job->sub_end != subtree_run(s, job->start))
 		return GP_EINVAL;
 	return GP_OK;
 }
@@ -463,6 +486,7 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	job->weight = 1.0f;
 	job->wrist = IK_WRIST_KEEP;
 	job->pole_is_point = 0;
+	job->sub_end = 0;
 	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
 	glm_quat_identity(job->wrist_ws);
 	glm_vec3_zero(job->target);
@@ -478,5 +502,6 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	glm_vec3_copy(wpos[end], job->target);
 	glm_quat_copy(wrot[end], job->wrist_ws);
 	axis_from_pose(job, wrot, wpos);
+	job->sub_end = subtree_run(s, start);
 	return GP_OK;
 }

@@ -32,6 +32,10 @@ struct ik_two_bone {
 	                        * full correction (the wrist rule applies at any weight) */
 	int wrist;             /* enum ik_wrist */
 	versor wrist_ws;       /* world rotation of the end joint for IK_WRIST_WORLD */
+	int sub_end;           /* set by ik_two_bone_init: one past start's sub-tree when it
+	                        * is the run of nodes right after start (depth-first order,
+	                        * as in every BVH file), so the solve's FK walks just that
+	                        * run; 0: found node by node (any parent-before-child order) */
 };
 
 /* Per-solve output. */
@@ -47,7 +51,7 @@ struct ik_result {
 /* Kinds of limb for the defaults of ik_two_bone_init. */
 enum ik_limb_kind { IK_ARM, IK_LEG };
 
-/* Defaults for a limb: soften 0.97, weight 1, wrist IK_WRIST_KEEP, target = the current
+/* Defaults for a limb: soften 0.97, weight 1, wrist IK_WRIST_KEEP, sub_end, target = the current
  * end position, pole = the behaviour.md default in the body frame given by heading_rot
  * (IK_LEG: knee forward (0, 0, 1); IK_ARM: elbow down and back (0, -1, -1)/sqrt 2),
  * pole_fallback = forward (leg) or down (arm), and mid_axis derived from the given pose
@@ -63,7 +67,8 @@ int ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, i
  * const vec3 *); the comments say which ones are read only. */
 
 /* 0 when the job is usable on s: indices form an ancestor chain, mid_axis is unit
- * (|len - 1| < 1e-3), soften and weight in [0, 1]; else GP_EINVAL. */
+ * (|len - 1| < 1e-3), soften and weight in [0, 1], sub_end 0 or as init sets it; else
+ * GP_EINVAL. */
 int ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s);
 
 /* Solve: read the world transforms wrot/wpos (valid for the whole pose), multiply

@@ -605,6 +605,81 @@ test_pose_fk(void **state)
 	skel_free(&b.s);
 }
 
+/* The solve's FK over the run of nodes init found (sub_end) gives the bits of the node by
+ * node search; a sub-tree that is not one run (a skeleton not in depth-first order) is
+ * found node by node, and validate refuses a sub_end that does not match. */
+static void
+test_subtree_run(void **state)
+{
+	uint32_t st = 3u;
+
+	(void)state;
+	for (int k = 0; k < 200; k++) {
+		struct rig a, b;
+		struct ik_two_bone ja, jb;
+		vec3 t;
+
+		rig_make(&a);
+		rig_make(&b);
+		if (k % 2) {
+			arm_job(&a, &ja);
+			assert_int_equal(ja.sub_end, FINGER + 1);
+		} else {
+			leg_job(&a, &ja);
+			assert_int_equal(ja.sub_end, TOE + 1);
+		}
+		jb = ja;
+		jb.sub_end = 0;
+		assert_int_equal(ik_two_bone_validate(&jb, &a.s), GP_OK);
+		glm_vec3_copy((vec3){rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f}, t);
+		glm_vec3_add(a.wpos[ja.start], t, ja.target);
+		glm_vec3_copy(ja.target, jb.target);
+		ik_two_bone_run(&ja, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, NULL);
+		ik_two_bone_run(&jb, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, NULL);
+		assert_memory_equal(a.wrot, b.wrot, sizeof(a.wrot));
+		assert_memory_equal(a.wpos, b.wpos, sizeof(a.wpos));
+		assert_memory_equal(a.lrot, b.lrot, sizeof(a.lrot));
+		ja.sub_end--;
+		assert_int_equal(ik_two_bone_validate(&ja, &a.s), GP_EINVAL);
+		skel_free(&a.s);
+		skel_free(&b.s);
+	}
+	{
+		/* 0 root, 1 upleg, 2 arm (root's), 3 leg (upleg's), 4 foot, 5 toe: the leg's
+		 * sub-tree {1, 3, 4, 5} is split by the arm */
+		static const int par[6] = {-1, 0, 0, 1, 3, 4};
+		static const float off[6][3] = {
+			{0.0f, 1.0f, 0.0f}, {0.1f, -0.05f, 0.0f}, {-0.2f, 0.45f, 0.0f},
+			{0.0f, -0.45f, 0.0f}, {0.0f, -0.42f, 0.0f}, {0.0f, -0.05f, 0.12f},
+		};
+		struct skel s;
+		versor lrot[6], wrot[6], wrot2[6], id;
+		vec3 lpos[6], wpos[6], wpos2[6];
+		struct ik_two_bone job;
+
+		assert_int_equal(skel_alloc(&s, 6), GP_OK);
+		for (int i = 0; i < 6; i++) {
+			s.parent[i] = par[i];
+			glm_vec3_copy((float *)off[i], s.offset[i]);
+			glm_vec3_copy((float *)off[i], lpos[i]);
+			glm_quat_identity(lrot[i]);
+		}
+		skel_fk(&s, 0, lrot, lpos, wrot, wpos);
+		glm_quat_identity(id);
+		assert_int_equal(ik_two_bone_init(&job, &s, 1, 3, 4, IK_LEG, wrot, wpos, id),
+		    GP_OK);
+		assert_int_equal(job.sub_end, 0);
+		assert_int_equal(ik_two_bone_validate(&job, &s), GP_OK);
+		glm_vec3_add(wpos[4], (vec3){0.05f, 0.2f, 0.1f}, job.target);
+		ik_two_bone_run(&job, &s, lrot, lpos, wrot, wpos, NULL);
+		skel_fk(&s, 0, lrot, lpos, wrot2, wpos2);
+		for (int i = 0; i < 6; i++)
+			assert_true(glm_vec3_distance(wpos[i], wpos2[i]) < 1e-5f);
+		assert_true(glm_vec3_distance(wpos[4], job.target) < 1e-4f);
+		skel_free(&s);
+	}
+}
+
 int
 main(void)
 {
@@ -621,6 +696,7 @@ main(void)
 		cmocka_unit_test(test_degenerate),
 		cmocka_unit_test(test_pose_fk),
 		cmocka_unit_test(test_pole_crossing),
+		cmocka_unit_test(test_subtree_run),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
