@@ -150,11 +150,12 @@ ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos, versor *
 	memset(in, 0, (size_t)root + 1);
 	in[root + 1] = 1;
 	for (int i = root + 1; i < n; i++) {
-		unsigned char c = in[parent[i] + 1];
+		int p = parent[i];
+		unsigned char c = in[p + 1];
 
 		in[i + 1] = c;
-		if (c)
-			fk_node(s, i, lrot, lpos, wrot, wpos);
+		if (c) /* then p >= root */
+			qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
 	}
 }
 
