@@ -11,6 +11,29 @@
 #include <emmintrin.h>
 #define QMATH_SSE 1
 
+/* A lane shuffle of one register into another (pshufd: no copy first, unlike shufps;
+ * shuffles move bits, so the domain does not matter). */
+#define QMATH_SHUF(v, z, y, x, w) \
+	_mm_castsi128_ps(_mm_shuffle_epi32(_mm_castps_si128(v), _MM_SHUFFLE(z, y, x, w)))
+
+/* p q as cglm's glm_quat_mul_sse2 computes it, operation for operation (so the same
+ * bits), given p's w in every lane (pw) as well; glm_quat_mul is the reference. */
+static inline __m128
+qmath_mul_sse(__m128 p, __m128 pw, __m128 q)
+{
+	const __m128 s1 = _mm_set_ps(-0.0f, 0.0f, -0.0f, 0.0f);
+	const __m128 s2 = _mm_set_ps(-0.0f, -0.0f, 0.0f, 0.0f);
+	const __m128 s3 = _mm_set_ps(-0.0f, 0.0f, 0.0f, -0.0f);
+	__m128 r = _mm_mul_ps(pw, q);
+
+	r = _mm_add_ps(r, _mm_mul_ps(_mm_xor_ps(QMATH_SHUF(p, 0, 0, 0, 0), s1),
+	    QMATH_SHUF(q, 0, 1, 2, 3)));
+	r = _mm_add_ps(r, _mm_mul_ps(_mm_xor_ps(QMATH_SHUF(p, 1, 1, 1, 1), s2),
+	    QMATH_SHUF(q, 1, 0, 3, 2)));
+	return _mm_add_ps(r, _mm_mul_ps(_mm_xor_ps(QMATH_SHUF(p, 2, 2, 2, 2), s3),
+	    QMATH_SHUF(q, 2, 3, 0, 1)));
+}
+
 /* a . b in every lane, summed as (x + y) + (z + w) in all of them */
 static inline __m128
 qmath_dot4_sse(__m128 a, __m128 b)
@@ -33,9 +56,9 @@ qmath_normalize_sse(__m128 q)
 }
 #endif
 
-/* out = p q (apply q, then p). */
+/* out = p q (apply q, then p): the reference, cglm's product with SSE2. */
 static inline void
-qmath_mul(const versor p, const versor q, versor out)
+qmath_mul_ref(const versor p, const versor q, versor out)
 {
 #if defined(QMATH_SSE)
 	/* cglm's SSE2 product loads both operands before it stores: alias-safe */
@@ -50,6 +73,20 @@ qmath_mul(const versor p, const versor q, versor out)
 	out[1] = y;
 	out[2] = z;
 	out[3] = w;
+#endif
+}
+
+/* out = p q: qmath_mul_ref's bits (out may be p or q). */
+static inline void
+qmath_mul(const versor p, const versor q, versor out)
+{
+#if defined(QMATH_SSE)
+	/* both operands are loaded before the store: alias-safe */
+	__m128 a = _mm_loadu_ps(p);
+
+	_mm_storeu_ps(out, qmath_mul_sse(a, QMATH_SHUF(a, 3, 3, 3, 3), _mm_loadu_ps(q)));
+#else
+	qmath_mul_ref(p, q, out);
 #endif
 }
 
@@ -89,19 +126,23 @@ qmath_store3_sse(float *out, __m128 r)
  * (yzx and zxy are the cross product's rotations of the axes), in the same order, so the
  * bits are the reference's (no contraction: -ffp-contract=off, and SSE2 has no FMA). */
 static inline __m128
-qmath_rotate_sse(__m128 q, __m128 v)
+qmath_rotate_w_sse(__m128 q, __m128 w, __m128 v)
 {
 	const __m128 two = _mm_set1_ps(2.0f);
-	__m128 q_yzx = _mm_shuffle_ps(q, q, _MM_SHUFFLE(3, 0, 2, 1));
-	__m128 q_zxy = _mm_shuffle_ps(q, q, _MM_SHUFFLE(3, 1, 0, 2));
-	__m128 w = _mm_shuffle_ps(q, q, _MM_SHUFFLE(3, 3, 3, 3));
-	__m128 t = _mm_mul_ps(two, _mm_sub_ps(
-	    _mm_mul_ps(q_yzx, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 1, 0, 2))),
-	    _mm_mul_ps(q_zxy, _mm_shuffle_ps(v, v, _MM_SHUFFLE(3, 0, 2, 1)))));
-	__m128 c = _mm_sub_ps(_mm_mul_ps(q_yzx, _mm_shuffle_ps(t, t, _MM_SHUFFLE(3, 1, 0, 2))),
-	    _mm_mul_ps(q_zxy, _mm_shuffle_ps(t, t, _MM_SHUFFLE(3, 0, 2, 1))));
+	__m128 q_yzx = QMATH_SHUF(q, 3, 0, 2, 1);
+	__m128 q_zxy = QMATH_SHUF(q, 3, 1, 0, 2);
+	__m128 t = _mm_mul_ps(two, _mm_sub_ps(_mm_mul_ps(q_yzx, QMATH_SHUF(v, 3, 1, 0, 2)),
+	    _mm_mul_ps(q_zxy, QMATH_SHUF(v, 3, 0, 2, 1))));
+	__m128 c = _mm_sub_ps(_mm_mul_ps(q_yzx, QMATH_SHUF(t, 3, 1, 0, 2)),
+	    _mm_mul_ps(q_zxy, QMATH_SHUF(t, 3, 0, 2, 1)));
 
 	return _mm_add_ps(_mm_add_ps(v, _mm_mul_ps(w, t)), c);
+}
+
+static inline __m128
+qmath_rotate_sse(__m128 q, __m128 v)
+{
+	return qmath_rotate_w_sse(q, QMATH_SHUF(q, 3, 3, 3, 3), v);
 }
 #endif
 
@@ -125,7 +166,7 @@ qmath_fk_ref(const versor pr, const vec3 pp, const versor lr, const vec3 lp, ver
 {
 	vec3 t;
 
-	qmath_mul(pr, lr, wr);
+	qmath_mul_ref(pr, lr, wr);
 	qmath_rotate_ref(pr, lp, t);
 	glm_vec3_add((float *)pp, t, wp);
 }
@@ -134,11 +175,11 @@ static inline void
 qmath_fk(const versor pr, const vec3 pp, const versor lr, const vec3 lp, versor wr, vec3 wp)
 {
 #if defined(QMATH_SSE)
-	__m128 q = _mm_loadu_ps(pr);
+	__m128 q = _mm_loadu_ps(pr), w = QMATH_SHUF(q, 3, 3, 3, 3);
 
 	qmath_store3_sse(wp, _mm_add_ps(qmath_load3_sse(pp),
-	    qmath_rotate_sse(q, qmath_load3_sse(lp))));
-	qmath_mul(pr, lr, wr);
+	    qmath_rotate_w_sse(q, w, qmath_load3_sse(lp))));
+	_mm_storeu_ps(wr, qmath_mul_sse(q, w, _mm_loadu_ps(lr)));
 #else
 	qmath_fk_ref(pr, pp, lr, lp, wr, wp);
 #endif

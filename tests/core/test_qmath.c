@@ -1,6 +1,7 @@
-/* test_qmath.c - the per-frame quaternion operations (src/core/qmath.h): the SSE2 rotate
- * and forward-kinematics node give the plain-C reference's bits exactly, on unit and
- * non-unit quaternions, signed zeros, tiny and large values, and in place. */
+/* test_qmath.c - the per-frame quaternion operations (src/core/qmath.h): the SSE2 product,
+ * rotate and forward-kinematics node give the references' bits exactly (cglm's product,
+ * the plain-C rotate), on unit and non-unit quaternions, signed zeros, tiny and large
+ * values, and in place. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -74,6 +75,29 @@ test_rotate_bits(void **state)
 }
 
 static void
+test_mul_bits(void **state)
+{
+	uint32_t st = 13u;
+
+	(void)state;
+	for (int k = 0; k < N; k++) {
+		versor p, q, a, b, c;
+
+		rnd_quat(&st, p, k % 3 != 0);
+		rnd_quat(&st, q, k % 5 != 0);
+		qmath_mul_ref(p, q, a);
+		qmath_mul(p, q, b);
+		assert_memory_equal(a, b, sizeof(a));
+		glm_quat_copy(p, c);
+		qmath_mul(c, q, c); /* out may be p */
+		assert_memory_equal(a, c, sizeof(a));
+		glm_quat_copy(q, c);
+		qmath_mul(p, c, c); /* or q */
+		assert_memory_equal(a, c, sizeof(a));
+	}
+}
+
+static void
 test_fk_bits(void **state)
 {
 	uint32_t st = 11u;
@@ -124,6 +148,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_rotate_bits),
+		cmocka_unit_test(test_mul_bits),
 		cmocka_unit_test(test_fk_bits),
 		cmocka_unit_test(test_fk_array_end),
 	};
