@@ -39,9 +39,9 @@ static inline __m128
 qmath_dot4_sse(__m128 a, __m128 b)
 {
 	__m128 m = _mm_mul_ps(a, b);
-	__m128 s = _mm_add_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+	__m128 s = _mm_add_ps(m, QMATH_SHUF(m, 2, 3, 0, 1));
 
-	return _mm_add_ps(s, _mm_shuffle_ps(s, s, _MM_SHUFFLE(1, 0, 3, 2)));
+	return _mm_add_ps(s, QMATH_SHUF(s, 1, 0, 3, 2));
 }
 
 /* q / |q| for a non-zero q; a (near) zero q gives the identity. */
