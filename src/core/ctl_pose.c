@@ -267,7 +267,7 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 			}
 		}
 	}
-	glm_quat_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
+	qmath_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	stance_feet(m, s, foot, planted, &lifted, &lift);
 	ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted, lift,
 	    p->lpos[m->hips]);
@@ -286,7 +286,7 @@ ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, versor ou
 
 	map_yaw_quat(root_ws, out);
 	glm_quat_conjugate((float *)m->clip[motion].yaw0, inv);
-	glm_quat_mul(out, inv, out);
+	qmath_mul(out, inv, out);
 	glm_quat_normalize(out);
 }
 
@@ -433,7 +433,7 @@ ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose
 				if (p->lrot[j][3] == 1.0f)
 					glm_quat_copy(s->fq[h][f][k], p->lrot[j]);
 				else
-					glm_quat_mul(p->lrot[j], s->fq[h][f][k], p->lrot[j]);
+					qmath_mul(p->lrot[j], s->fq[h][f][k], p->lrot[j]);
 			}
 		}
 	}
@@ -684,7 +684,7 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 				phi = ctl_body_heel(m, g, p->wpos[m->limb[l][0]], target,
 				    body->rot, m->cfg.leg_reach * m->leg_len[g], target);
 			glm_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
-			glm_quat_mul((float *)body->rot, job.wrist_ws, job.wrist_ws);
+			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
 		}
