@@ -75,14 +75,21 @@ map_body_set(struct map_body *b, const vec3 pelvis_ws, float heading)
 	b->rot[3] = cosf(0.5f * h);
 }
 
+static void yaw_dir(const versor q, float *fx, float *fz);
+static void yaw_quat_of(float fx, float fz, versor out);
+
 void
 map_body_set_rot(struct map_body *b, const vec3 pelvis_ws, const versor pelvis_rot)
 {
+	float fx, fz;
+
 	b->origin[0] = pelvis_ws[0];
 	b->origin[1] = 0.0f;
 	b->origin[2] = pelvis_ws[2];
-	b->heading = map_yaw(pelvis_rot);
-	map_yaw_quat(pelvis_rot, b->rot);
+	/* map_yaw and map_yaw_quat of pelvis_rot, its floor direction found once */
+	yaw_dir(pelvis_rot, &fx, &fz);
+	b->heading = atan2f(fx, fz);
+	yaw_quat_of(fx, fz, b->rot);
 }
 
 /* R_y(h) applied to (x, y, z) with c = cos h, s = sin h recovered from the half-angle
@@ -154,12 +161,12 @@ map_yaw(const versor q)
 	return atan2f(fx, fz);
 }
 
-void
-map_yaw_quat(const versor q, versor out)
+/* The yaw-only rotation of the floor direction (fx, fz). */
+static void
+yaw_quat_of(float fx, float fz, versor out)
 {
-	float fx, fz, hw, hy, len;
+	float hw, hy, len;
 
-	yaw_dir(q, &fx, &fz);
 	/* cos h = fz, sin h = fx (up to the scale L); the half-angle (cos h/2, sin h/2) is
 	 * the direction of (L + cos, sin), or, past 90 degrees, of the equal
 	 * (|sin|, sign(sin) (L - cos)), which does not cancel near h = pi */
@@ -178,6 +185,15 @@ map_yaw_quat(const versor q, versor out)
 	out[1] = hy;
 	out[2] = 0.0f;
 	out[3] = hw;
+}
+
+void
+map_yaw_quat(const versor q, versor out)
+{
+	float fx, fz;
+
+	yaw_dir(q, &fx, &fz);
+	yaw_quat_of(fx, fz, out);
 }
 
 void
