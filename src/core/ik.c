@@ -40,7 +40,7 @@ sub_scaled(const vec3 a, float s, vec3 dest)
  * (L + C)(L - C) = S^2.  The second form keeps t near 180 degrees exact: there L + C
  * cancels to rounding noise while L - C is about 2 L, and at exactly 180 degrees either
  * sign of S gives the same rotation.  No normalisation of the inputs is needed. */
-static void
+static inline void
 half_angle(float L, float C, float S, float *hw, float *hs)
 {
 	float x, y, n2, r;
@@ -92,8 +92,8 @@ quat_from_to(const vec3 a, const vec3 b, float lab, const vec3 hint, versor out)
 	glm_quat_init(out, ax[0], ax[1], ax[2], 0.0f);
 }
 
-float
-ik_soften(float d, float len, float soften)
+static inline float
+soften_reach(float d, float len, float soften)
 {
 	float da, ds, a;
 
@@ -117,6 +117,12 @@ ik_soften(float d, float len, float soften)
 	ds = len - da;
 	a = (d - da) / ds;
 	return da + ds * a / (1.0f + a);
+}
+
+float
+ik_soften(float d, float len, float soften)
+{
+	return soften_reach(d, len, soften);
 }
 
 /* World transform of node i from its parent's (FK, skel.c's formulas). */
@@ -232,7 +238,7 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
 	ms->hs = 0.0f;
 	ms->hw = 1.0f;
 	ms->ok = la > IK_EPS && lb > IK_EPS;
-	r = ik_soften(d, ms->len_max, job->soften);
+	r = soften_reach(d, ms->len_max, job->soften);
 	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
 	if (!ms->ok)
 		return;
