@@ -323,11 +323,13 @@ vel_noise(struct ctl_vel *v)
 		int in = lower_bound(r, v->nres, d2);
 
 		/* out holds the old value; d2 goes where the array stays sorted without it */
+		/* a few values move: a loop is cheaper than a call */
 		if (in > out) {
-			in--;
-			memmove(&r[out], &r[out + 1], (size_t)(in - out) * sizeof(float));
+			for (in--, j = out; j < in; j++)
+				r[j] = r[j + 1];
 		} else {
-			memmove(&r[in + 1], &r[in], (size_t)(out - in) * sizeof(float));
+			for (j = out; j > in; j--)
+				r[j] = r[j - 1];
 		}
 		r[in] = d2;
 	} else {
