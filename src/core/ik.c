@@ -323,6 +323,141 @@ solve_start(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec
 	qmath_mul(qt, qa, q_ws);
 }
 
+#if defined(QMATH_SSE)
+/* --- the same solve on registers ----------------------------------------------------
+ * solve_mid and solve_start with each vec3 in a register (lane 3 zero): lane-wise
+ * operations are the scalar ones, a dot product sums (x + y) + z as glm_vec3_dot does,
+ * a cross product is glm_vec3_cross's, so the bits are the plain functions' (test_ik runs
+ * ik_two_bone_run_ref beside ik_two_bone_run).  The rare paths (a pole along the line,
+ * opposite vectors) go through the plain functions on the stored values. */
+
+static inline float
+dot3_sse(__m128 a, __m128 b)
+{
+	__m128 m = _mm_mul_ps(a, b);
+
+	return _mm_cvtss_f32(_mm_add_ss(_mm_add_ss(m, QMATH_SHUF(m, 1, 1, 1, 1)),
+	    QMATH_SHUF(m, 2, 2, 2, 2)));
+}
+
+static inline __m128
+cross3_sse(__m128 a, __m128 b)
+{
+	return _mm_sub_ps(_mm_mul_ps(QMATH_SHUF(a, 3, 0, 2, 1), QMATH_SHUF(b, 3, 1, 0, 2)),
+	    _mm_mul_ps(QMATH_SHUF(a, 3, 1, 0, 2), QMATH_SHUF(b, 3, 0, 2, 1)));
+}
+
+/* a - k s, as sub_scaled */
+static inline __m128
+sub_scaled_sse(__m128 a, __m128 k, float s)
+{
+	return _mm_sub_ps(a, _mm_mul_ps(k, _mm_set1_ps(s)));
+}
+
+static void
+solve_mid_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e,
+    const versor wmid, float d, struct mid_solve *ms, __m128 *kout, int *inside)
+{
+	__m128 k = qmath_rotate_sse(_mm_loadu_ps(wmid), qmath_load3_sse(job->mid_axis));
+	__m128 A = _mm_sub_ps(s, m), B = _mm_sub_ps(e, m), dir, cr;
+	float apar, bpar, la, lb, h2, r, c, sn, min2;
+
+	*kout = k;
+	qmath_store3_sse(ms->k, k);
+	apar = dot3_sse(A, k);
+	bpar = dot3_sse(B, k);
+	A = sub_scaled_sse(A, k, apar);
+	B = sub_scaled_sse(B, k, bpar);
+	la = sqrtf(dot3_sse(A, A));
+	lb = sqrtf(dot3_sse(B, B));
+	h2 = (apar - bpar) * (apar - bpar);
+	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
+	min2 = h2 + (la - lb) * (la - lb);
+	ms->hs = 0.0f;
+	ms->hw = 1.0f;
+	ms->ok = la > IK_EPS && lb > IK_EPS;
+	r = soften_reach(d, ms->len_max, job->soften);
+	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
+	if (!ms->ok)
+		return;
+	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
+	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
+	sn = -sqrtf(1.0f - c * c);
+	dir = _mm_add_ps(_mm_mul_ps(A, _mm_set1_ps(c)),
+	    _mm_mul_ps(cross3_sse(k, A), _mm_set1_ps(sn)));
+	cr = cross3_sse(B, dir);
+	half_angle(la * lb, dot3_sse(B, dir), dot3_sse(k, cr), &ms->hw, &ms->hs);
+}
+
+static void
+solve_start_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e1, __m128 k,
+    float d, versor q_ws)
+{
+	__m128 u, v, w, pp, p;
+	float v2, w2, pp2, p2, hw, hs;
+	versor qa, qt;
+
+	glm_quat_identity(q_ws);
+	if (!(d > IK_EPS) || !isfinite(d))
+		return;
+	u = _mm_mul_ps(_mm_sub_ps(qmath_load3_sse(job->target), s), _mm_set1_ps(1.0f / d));
+	v = _mm_sub_ps(e1, s);
+	v2 = dot3_sse(v, v);
+	if (v2 > IK_EPS * IK_EPS) {
+		float lab = sqrtf(v2), dd = dot3_sse(v, u);
+
+		if (lab + dd > 1e-6f * lab) {
+			vec3 ax; /* quat_from_to's usual case */
+
+			qmath_store3_sse(ax, cross3_sse(v, u));
+			glm_quat_init(qa, ax[0], ax[1], ax[2], lab + dd);
+			qmath_normalize(qa);
+		} else {
+			vec3 vv, uu, kk;
+
+			qmath_store3_sse(vv, v);
+			qmath_store3_sse(uu, u);
+			qmath_store3_sse(kk, k);
+			quat_from_to(vv, uu, lab, kk, qa);
+		}
+	} else {
+		glm_quat_identity(qa);
+	}
+	w = qmath_rotate_sse(_mm_loadu_ps(qa), _mm_sub_ps(m, s));
+	w = sub_scaled_sse(w, u, dot3_sse(w, u));
+	w2 = dot3_sse(w, w);
+	glm_quat_copy(qa, q_ws);
+	if (w2 <= IK_EPS * IK_EPS)
+		return;
+	/* pole_dir's usual case: the pole alone */
+	p = job->pole_is_point ? _mm_sub_ps(qmath_load3_sse(job->pole), s) :
+	    qmath_load3_sse(job->pole);
+	p2 = dot3_sse(p, p);
+	p = sub_scaled_sse(p, u, dot3_sse(p, u));
+	pp2 = dot3_sse(p, p);
+	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS) {
+		pp = p;
+	} else {
+		vec3 ss, uu, po;
+
+		qmath_store3_sse(ss, s);
+		qmath_store3_sse(uu, u);
+		if (!pole_dir(job, ss, uu, po))
+			return;
+		pp = qmath_load3_sse(po);
+		pp2 = dot3_sse(pp, pp);
+	}
+	half_angle(sqrtf(w2 * pp2), dot3_sse(w, pp), dot3_sse(u, cross3_sse(w, pp)), &hw, &hs);
+	{
+		vec3 uh;
+
+		qmath_store3_sse(uh, _mm_mul_ps(u, _mm_set1_ps(hs)));
+		glm_quat_init(qt, uh[0], uh[1], uh[2], hw);
+	}
+	qmath_mul(qt, qa, q_ws);
+}
+#endif
+
 /* Scale a correction by weight: nlerp from identity on the w >= 0 hemisphere. */
 static void
 weigh(versor q, float weight)
@@ -380,9 +515,10 @@ to_local(const versor w, const versor q, versor out)
 	qmath_mul(inv, t, out);
 }
 
-void
-ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
-    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+/* The solve; fast = 0 runs the plain functions only (ik_two_bone_run_ref). */
+static void
+two_bone(const struct ik_two_bone *job, const struct skel *s, versor *lrot, vec3 *lpos,
+    versor *wrot, vec3 *wpos, struct ik_result *out, int fast)
 {
 	struct mid_solve ms;
 	vec3 st, e1, b;
@@ -394,12 +530,27 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 	d = glm_vec3_norm(st);
 	if (!(d == d))
 		d = 0.0f;
-	solve_mid(job, wpos[job->start], wpos[job->mid], wpos[job->end], wrot[job->mid], d,
-	    &ms, &inside);
-	glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
-	qmath_rotate((versor){ms.k[0] * ms.hs, ms.k[1] * ms.hs, ms.k[2] * ms.hs, ms.hw}, b, b);
-	glm_vec3_add(wpos[job->mid], b, e1);
-	solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, d, q_ws);
+#if defined(QMATH_SSE)
+	if (fast) {
+		__m128 sv = qmath_load3_sse(wpos[job->start]), mv = qmath_load3_sse(wpos[job->mid]);
+		__m128 ev = qmath_load3_sse(wpos[job->end]), k, bv;
+
+		solve_mid_sse(job, sv, mv, ev, wrot[job->mid], d, &ms, &k, &inside);
+		bv = qmath_rotate_sse(_mm_set_ps(ms.hw, ms.k[2] * ms.hs, ms.k[1] * ms.hs,
+		    ms.k[0] * ms.hs), _mm_sub_ps(ev, mv));
+		solve_start_sse(job, sv, mv, _mm_add_ps(mv, bv), k, d, q_ws);
+	} else
+#endif
+	{
+		(void)fast;
+		solve_mid(job, wpos[job->start], wpos[job->mid], wpos[job->end], wrot[job->mid],
+		    d, &ms, &inside);
+		glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
+		qmath_rotate((versor){ms.k[0] * ms.hs, ms.k[1] * ms.hs, ms.k[2] * ms.hs, ms.hw},
+		    b, b);
+		glm_vec3_add(wpos[job->mid], b, e1);
+		solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, d, q_ws);
+	}
 	to_local(wrot[job->start], q_ws, cs);
 	glm_quat_init(cm, job->mid_axis[0] * ms.hs, job->mid_axis[1] * ms.hs,
 	    job->mid_axis[2] * ms.hs, ms.hw);
@@ -422,6 +573,20 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 		    (ms.ok || fabsf(d - ms.len_max) <= 1e-4f);
 		out->reach = ms.len_max > IK_EPS ? d / ms.len_max : 0.0f;
 	}
+}
+
+void
+ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+{
+	two_bone(job, s, lrot, lpos, wrot, wpos, out, 1);
+}
+
+void
+ik_two_bone_run_ref(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+{
+	two_bone(job, s, lrot, lpos, wrot, wpos, out, 0);
 }
 
 /* 1 when anc is a proper ancestor of node. */

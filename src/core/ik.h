@@ -81,6 +81,11 @@ int ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s);
 void ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
     vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out);
 
+/* ik_two_bone_run with the plain-C solve only (no SSE2 registers): the same bits, for
+ * tests. */
+void ik_two_bone_run_ref(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out);
+
 /* The softening curve on its own (distance d from the start joint, chain length len,
  * ratio soften): the reach the solver aims for.  See ik.c for the curve. */
 float ik_soften(float d, float len, float soften);

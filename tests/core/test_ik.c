@@ -680,6 +680,64 @@ test_subtree_run(void **state)
 	}
 }
 
+/* The SSE2 solve against the plain one, bit for bit in every output: random poses and
+ * targets (inside, beyond and short of reach, at the start joint, NaN), poles as
+ * directions and points (along the line too, for the fallback), weights, wrist rules. */
+static void
+test_run_matches_reference(void **state)
+{
+	uint32_t st = 21u;
+
+	(void)state;
+	for (int k = 0; k < 20000; k++) {
+		struct rig a, b;
+		struct ik_two_bone job;
+		struct ik_result ra, rb;
+		float sc = k % 7 == 0 ? 0.02f : k % 7 == 1 ? 3.0f : 1.0f;
+
+		rig_make(&a);
+		for (int i = 0; i < NNODES; i++) {
+			vec3 ax = {rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f};
+
+			glm_vec3_normalize(ax);
+			glm_quatv(a.lrot[i], 2.0f * (rnd(&st) - 0.5f), ax);
+		}
+		skel_fk(&a.s, 0, a.lrot, a.lpos, a.wrot, a.wpos);
+		if (k % 2)
+			arm_job(&a, &job);
+		else
+			leg_job(&a, &job);
+		glm_vec3_copy((vec3){sc * (rnd(&st) - 0.5f), sc * (rnd(&st) - 0.5f),
+		    sc * (rnd(&st) - 0.5f)}, job.target);
+		glm_vec3_add(a.wpos[job.start], job.target, job.target);
+		if (k % 11 == 0)
+			glm_vec3_copy(a.wpos[job.start], job.target);
+		if (k % 97 == 0)
+			job.target[1] = NAN;
+		if (k % 5 == 0) {
+			job.pole_is_point = 1;
+			glm_vec3_copy((vec3){rnd(&st), rnd(&st), rnd(&st)}, job.pole);
+		} else if (k % 5 == 1) {
+			/* the pole along the start-target line: the fallback fades in */
+			glm_vec3_sub(job.target, a.wpos[job.start], job.pole);
+			job.pole[0] += 0.05f * (rnd(&st) - 0.5f);
+		}
+		job.weight = k % 4 == 0 ? rnd(&st) : 1.0f;
+		job.soften = k % 3 == 0 ? 1.0f : 0.9f;
+		job.wrist = k % 3;
+		glm_quatv(job.wrist_ws, rnd(&st), (vec3){0.0f, 1.0f, 0.0f});
+		b = a;
+		ik_two_bone_run(&job, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, &ra);
+		ik_two_bone_run_ref(&job, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, &rb);
+		assert_memory_equal(a.lrot, b.lrot, sizeof(a.lrot));
+		assert_memory_equal(a.wrot, b.wrot, sizeof(a.wrot));
+		assert_memory_equal(a.wpos, b.wpos, sizeof(a.wpos));
+		assert_int_equal(ra.reached, rb.reached);
+		assert_memory_equal(&ra.reach, &rb.reach, sizeof(ra.reach));
+		skel_free(&a.s);
+	}
+}
+
 int
 main(void)
 {
@@ -697,6 +755,7 @@ main(void)
 		cmocka_unit_test(test_pose_fk),
 		cmocka_unit_test(test_pole_crossing),
 		cmocka_unit_test(test_subtree_run),
+		cmocka_unit_test(test_run_matches_reference),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
