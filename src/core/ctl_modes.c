@@ -355,9 +355,11 @@ vel_span_fit(struct ctl_vel *v, float noise, float window, float target)
 {
 	const float *p0 = v->pos[v->head];
 	double st = 0.0, stt = 0.0, sp[3] = {0}, stp[3] = {0}, t0 = v->t[v->head];
-	int n = 2, i = v->head;
+	/* the newest sample adds exact zeros to every sum unless it is not finite */
+	int k = isfinite(t0) && isfinite(p0[0]) && isfinite(p0[1]) && isfinite(p0[2]);
+	int n = 2, i = k ? vel_prev(v->head) : v->head;
 
-	for (int k = 0; k < v->have; k++, i = vel_prev(i)) {
+	for (; k < v->have; k++, i = vel_prev(i)) {
 		double dt = v->t[i] - t0;
 
 		if (k >= 2 && -dt > window)
