@@ -7,17 +7,6 @@
 
 #include "core/ctl.h"
 
-int
-ctl_finger_bent(int was_bent, float bend, float on, float off)
-{
-	/* NaN compares false both ways, so a garbage bend keeps the previous state. */
-	if (bend > on)
-		return 1;
-	if (bend < off)
-		return 0;
-	return was_bent;
-}
-
 void
 ctl_latch_reset(struct ctl_latch *l)
 {

@@ -10,7 +10,17 @@
 
 /* A finger counts as bent above `on` and as straight again below `off` (off < on); between
  * the two it keeps its previous state. */
-int ctl_finger_bent(int was_bent, float bend, float on, float off);
+static inline int
+ctl_finger_bent(int was_bent, float bend, float on, float off)
+{
+	/* NaN compares false both ways, so a garbage bend keeps the previous state (inline:
+	 * ten calls a frame) */
+	if (bend > on)
+		return 1;
+	if (bend < off)
+		return 0;
+	return was_bent;
+}
 
 /* Hand mode latch.  hold: the mode follows the fingers as they are (thumb bent -> sync,
  * else index bent -> arm, else leg).  toggle: each time a finger becomes bent it flips its
