@@ -223,13 +223,15 @@ clip_sample(const struct clip *c, double t, versor *lrot, vec3 *lpos)
 	/* frames were put on one hemisphere at load: a plain weighted sum is the nlerp */
 #if defined(QMATH_SSE)
 	{
+		/* locals: a vector store may alias c's fields, which would be reloaded */
+		const int *node = c->node, nmap = c->nmap;
 		__m128 va = _mm_set1_ps(a), vb = _mm_set1_ps(b);
 
-		for (int k = 0; k < c->nmap; k++) {
+		for (int k = 0; k < nmap; k++) {
 			__m128 q = _mm_add_ps(_mm_mul_ps(vb, _mm_loadu_ps(q0[k])),
 			    _mm_mul_ps(va, _mm_loadu_ps(q1[k])));
 
-			_mm_storeu_ps(lrot[c->node[k]], qmath_normalize_sse(q));
+			_mm_storeu_ps(lrot[node[k]], qmath_normalize_sse(q));
 		}
 	}
 #else
