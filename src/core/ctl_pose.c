@@ -451,12 +451,14 @@ void
 ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p)
 {
 	uint64_t skip = 0;
+	/* locals: a vector store may alias the model, whose fields would be reloaded */
+	const int *parent = m->skel.parent, n = m->n;
 
 	for (int l = 0; l < LIMB_COUNT; l++)
 		if (limb_runs_ik(&s->limb[l]))
 			skip |= m->below_end[l];
-	for (int i = 0; i < m->n; i++) {
-		int par = m->skel.parent[i];
+	for (int i = 0; i < n; i++) {
+		int par = parent[i];
 
 		if (skip >> i & 1u)
 			continue;

@@ -563,10 +563,18 @@ two_bone(const struct ik_two_bone *job, const struct skel *s, versor *lrot, vec3
 	qmath_normalize(lrot[job->start]);
 	qmath_mul(lrot[job->mid], cm, lrot[job->mid]);
 	qmath_normalize(lrot[job->mid]);
-	if (job->sub_end > job->start && job->sub_end <= s->n)
-		for (int i = job->start; i < job->sub_end; i++)
-			fk_node(s, i, lrot, lpos, wrot, wpos);
-	else
+	if (job->sub_end > job->start && job->sub_end <= s->n) {
+		/* the run's root, then its nodes from their parents (a local: a vector store
+		 * may alias the skeleton) */
+		const int *parent = s->parent;
+
+		fk_node(s, job->start, lrot, lpos, wrot, wpos);
+		for (int i = job->start + 1, e = job->sub_end; i < e; i++) {
+			int p = parent[i];
+
+			qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
+		}
+	} else
 		ik_subtree_fk(s, job->start, lrot, lpos, wrot, wpos);
 	if (out != NULL) {
 		out->reached = inside && weight >= 1.0f &&
