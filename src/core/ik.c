@@ -185,6 +185,7 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 {
 	/* f[i]: bit 0 on a job's chain (start .. end), bit 1 inside a job's sub-tree */
 	unsigned char f[SKEL_MAX_NODES];
+	const int *parent = s->parent;
 	int n = s->n < SKEL_MAX_NODES ? s->n : SKEL_MAX_NODES;
 
 	memset(f, 0, (size_t)n);
@@ -197,13 +198,18 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 			f[i] |= 1;
 		f[st] |= 3;
 	}
-	for (int i = 0; i < n; i++) {
-		int p = s->parent[i];
-
+	for (int i = 0, p; i < n; i++) {
+		p = parent[i];
 		if (p >= 0 && (f[p] & 2))
 			f[i] |= 2;
-		if ((f[i] & 3) != 2)
-			fk_node(s, i, lrot, lpos, wrot, wpos);
+		if ((f[i] & 3) == 2)
+			continue;
+		if (p < 0) {
+			glm_quat_copy(lrot[i], wrot[i]);
+			glm_vec3_copy(lpos[i], wpos[i]);
+		} else {
+			qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
+		}
 	}
 }
 
