@@ -328,15 +328,7 @@ ctl_pose_ankles(const struct ctl_model *m, versor *lrot, vec3 *lpos, vec3 pos[2]
 		for (int j = m->limb[LIMB_LEFT_LEG + g][2]; j >= 0 && n < CTL_MAX_NODES;
 		    j = m->skel.parent[j])
 			chain[n++] = j;
-		glm_quat_copy(lrot[chain[n - 1]], rot[g]);
-		glm_vec3_copy(lpos[chain[n - 1]], pos[g]);
-		for (int k = n - 2; k >= 0; k--) {
-			vec3 t;
-
-			qmath_rotate(rot[g], lpos[chain[k]], t);
-			glm_vec3_add(pos[g], t, pos[g]);
-			qmath_mul(rot[g], lrot[chain[k]], rot[g]);
-		}
+		qmath_fk_chain(lrot, lpos, chain, n, rot[g], pos[g]);
 	}
 }
 

@@ -185,6 +185,43 @@ qmath_fk(const versor pr, const vec3 pp, const versor lr, const vec3 lp, versor 
 #endif
 }
 
+/* The world transform at the end of a chain of nodes, from chain[n - 1] (its local
+ * transform taken as world: a root) down to chain[0], n >= 1: each step moves the position
+ * by the rotation so far, then turns the rotation, as qmath_fk does node by node.
+ * qmath_fk_chain_ref is the plain reference; both give the same bits. */
+static inline void
+qmath_fk_chain_ref(versor *lrot, vec3 *lpos, const int *chain, int n, versor rot, vec3 pos)
+{
+	glm_quat_copy(lrot[chain[n - 1]], rot);
+	glm_vec3_copy(lpos[chain[n - 1]], pos);
+	for (int k = n - 2; k >= 0; k--) {
+		vec3 t;
+
+		qmath_rotate_ref(rot, lpos[chain[k]], t);
+		glm_vec3_add(pos, t, pos);
+		qmath_mul_ref(rot, lrot[chain[k]], rot);
+	}
+}
+
+static inline void
+qmath_fk_chain(versor *lrot, vec3 *lpos, const int *chain, int n, versor rot, vec3 pos)
+{
+#if defined(QMATH_SSE)
+	__m128 r = _mm_loadu_ps(lrot[chain[n - 1]]), p = qmath_load3_sse(lpos[chain[n - 1]]);
+
+	for (int k = n - 2; k >= 0; k--) {
+		__m128 w = QMATH_SHUF(r, 3, 3, 3, 3);
+
+		p = _mm_add_ps(p, qmath_rotate_w_sse(r, w, qmath_load3_sse(lpos[chain[k]])));
+		r = qmath_mul_sse(r, w, _mm_loadu_ps(lrot[chain[k]]));
+	}
+	_mm_storeu_ps(rot, r);
+	qmath_store3_sse(pos, p);
+#else
+	qmath_fk_chain_ref(lrot, lpos, chain, n, rot, pos);
+#endif
+}
+
 /* q / |q|; a (near) zero q becomes the identity. */
 static inline void
 qmath_normalize(versor q)

@@ -120,6 +120,32 @@ test_fk_bits(void **state)
 	}
 }
 
+/* A chain of 1 to 6 nodes in any order of indices. */
+static void
+test_fk_chain_bits(void **state)
+{
+	uint32_t st = 17u;
+
+	(void)state;
+	for (int k = 0; k < N / 10; k++) {
+		versor lrot[8], ra, rb;
+		vec3 lpos[8], pa, pb;
+		int chain[6], n = 1 + k % 6;
+
+		for (int i = 0; i < 8; i++) {
+			rnd_quat(&st, lrot[i], k % 5 != 0);
+			for (int c = 0; c < 3; c++)
+				lpos[i][c] = rnd(&st);
+		}
+		for (int i = 0; i < n; i++)
+			chain[i] = (int)(next(&st) >> 29);
+		qmath_fk_chain_ref(lrot, lpos, chain, n, ra, pa);
+		qmath_fk_chain(lrot, lpos, chain, n, rb, pb);
+		assert_memory_equal(ra, rb, sizeof(ra));
+		assert_memory_equal(pa, pb, sizeof(pa));
+	}
+}
+
 /* The last node of an array: the SSE loads and stores touch its 12 bytes only (ASan
  * builds catch a read or write past them). */
 static void
@@ -150,6 +176,7 @@ main(void)
 		cmocka_unit_test(test_rotate_bits),
 		cmocka_unit_test(test_mul_bits),
 		cmocka_unit_test(test_fk_bits),
+		cmocka_unit_test(test_fk_chain_bits),
 		cmocka_unit_test(test_fk_array_end),
 	};
 
