@@ -200,6 +200,17 @@ vel_span_ref(const struct ctl_vel *v, float noise, float window, float target)
 	return best;
 }
 
+/* The slope from the sums over n samples. */
+static void
+vel_slope(struct ctl_vel *v, int n, double st, double stt, const double sp[3],
+    const double stp[3])
+{
+	double S = stt - st * st / n;
+
+	for (int a = 0; a < 3; a++)
+		v->v[a] = S > 0.0 ? (float)((stp[a] - st * sp[a] / n) / S) : 0.0f;
+}
+
 /* Least-squares slope of the newest n >= 2 samples, per axis (times and positions taken
  * relative to the newest sample, so float positions lose nothing). */
 static void
@@ -221,27 +232,28 @@ vel_fit_ref(struct ctl_vel *v, int n)
 			stp[a] += dt * dp;
 		}
 	}
-	double S = stt - st * st / n;
-
-	for (int a = 0; a < 3; a++)
-		v->v[a] = S > 0.0 ? (float)((stp[a] - st * sp[a] / n) / S) : 0.0f;
+	vel_slope(v, n, st, stt, sp, stp);
 }
 
-void
-ctl_vel_update_ref(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
-    double sample_t, int tracked, double now)
+_Static_assert((CTL_VEL_HIST & (CTL_VEL_HIST - 1)) == 0, "the ring's index wraps by a mask");
+
+/* A new sample into the history (both fits start here); 1 when there are two or more to
+ * fit, 0 when the velocity is already settled (lost, repeated or first sample). */
+static int
+vel_push(struct ctl_vel *v, const struct gp_config *c, const float pos[3], double sample_t,
+    int tracked, double now)
 {
 	if (!tracked) {
 		ctl_vel_reset(v);
-		return;
+		return 0;
 	}
 	if (v->have > 0 && !(sample_t > v->t[v->head])) {
 		/* Equal timestamps (a repeated sample) carry no motion information. */
 		if (now - v->t_new > c->still_time)
 			memset(v->v, 0, sizeof(v->v));
-		return;
+		return 0;
 	}
-	v->head = v->have > 0 ? (v->head + 1) % CTL_VEL_HIST : 0;
+	v->head = v->have > 0 ? (v->head + 1) & (CTL_VEL_HIST - 1) : 0;
 	if (v->have < CTL_VEL_HIST)
 		v->have++;
 	v->t[v->head] = sample_t;
@@ -250,8 +262,17 @@ ctl_vel_update_ref(struct ctl_vel *v, const struct gp_config *c, const float pos
 	if (v->have < 2) {
 		memset(v->v, 0, sizeof(v->v));
 		v->span = v->have;
-		return;
+		return 0;
 	}
+	return 1;
+}
+
+void
+ctl_vel_update_ref(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
+    double sample_t, int tracked, double now)
+{
+	if (!vel_push(v, c, pos, sample_t, tracked, now))
+		return;
 	if (v->have >= 3)
 		v->noise = vel_noise_ref(v);
 	v->span = vel_span_ref(v, v->noise, c->velocity_window, c->velocity_noise);
@@ -259,8 +280,6 @@ ctl_vel_update_ref(struct ctl_vel *v, const struct gp_config *c, const float pos
 }
 
 /* --- the velocity fit ------------------------------------------------------------- */
-
-_Static_assert((CTL_VEL_HIST & (CTL_VEL_HIST - 1)) == 0, "the ring's index wraps by a mask");
 
 /* The sample before ring index i. */
 static int
@@ -368,37 +387,15 @@ vel_span_fit(struct ctl_vel *v, float noise, float window, float target)
 			break;
 	}
 	v->span = n;
-	double S = stt - st * st / n;
-
-	for (int a = 0; a < 3; a++)
-		v->v[a] = S > 0.0 ? (float)((stp[a] - st * sp[a] / n) / S) : 0.0f;
+	vel_slope(v, n, st, stt, sp, stp);
 }
 
 void
 ctl_vel_update(struct ctl_vel *v, const struct gp_config *c, const float pos[3],
     double sample_t, int tracked, double now)
 {
-	if (!tracked) {
-		ctl_vel_reset(v);
+	if (!vel_push(v, c, pos, sample_t, tracked, now))
 		return;
-	}
-	if (v->have > 0 && !(sample_t > v->t[v->head])) {
-		/* Equal timestamps (a repeated sample) carry no motion information. */
-		if (now - v->t_new > c->still_time)
-			memset(v->v, 0, sizeof(v->v));
-		return;
-	}
-	v->head = v->have > 0 ? (v->head + 1) & (CTL_VEL_HIST - 1) : 0;
-	if (v->have < CTL_VEL_HIST)
-		v->have++;
-	v->t[v->head] = sample_t;
-	memcpy(v->pos[v->head], pos, sizeof(v->pos[0]));
-	v->t_new = now;
-	if (v->have < 2) {
-		memset(v->v, 0, sizeof(v->v));
-		v->span = v->have;
-		return;
-	}
 	if (v->have >= 3)
 		v->noise = vel_noise(v);
 	vel_span_fit(v, v->noise, c->velocity_window, c->velocity_noise);
