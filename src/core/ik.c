@@ -213,6 +213,32 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 	}
 }
 
+/* The hinge's scalars from the parts of A and B along k (apar, bpar) and across it (la,
+ * lb): the reach, whether the target is inside it, and the cosine and sine that place the
+ * new B_perp; 0 when a bone has no part across the hinge (no hinge rotation). */
+static inline int
+mid_angle(const struct ik_two_bone *job, float d, float apar, float bpar, float la,
+    float lb, struct mid_solve *ms, int *inside, float *c_out, float *sn_out)
+{
+	float h2, r, c, min2;
+
+	h2 = (apar - bpar) * (apar - bpar);
+	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
+	min2 = h2 + (la - lb) * (la - lb);
+	ms->hs = 0.0f;
+	ms->hw = 1.0f;
+	ms->ok = la > IK_EPS && lb > IK_EPS;
+	r = soften_reach(d, ms->len_max, job->soften);
+	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
+	if (!ms->ok)
+		return 0;
+	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
+	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
+	*c_out = c;
+	*sn_out = -sqrtf(1.0f - c * c);
+	return 1;
+}
+
 /* Hinge solve.  Rotating B about k through m by t keeps B_par and turns B_perp, so
  *   |A - R B|^2 = (A_par - B_par)^2 + |A_perp|^2 + |B_perp|^2 - 2 A_perp . R B_perp
  * and the aimed reach r fixes the cosine of the angle between A_perp and R B_perp:
@@ -227,7 +253,7 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
     const versor wmid, float d, struct mid_solve *ms, int *inside)
 {
 	vec3 A, B, kxa, dir, cr;
-	float apar, bpar, la, lb, h2, r, c, sn, min2;
+	float apar, bpar, la, lb, c, sn;
 
 	qmath_rotate(wmid, job->mid_axis, ms->k);
 	glm_vec3_sub((float *)s, (float *)m, A);
@@ -238,19 +264,8 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
 	sub_scaled(ms->k, bpar, B);
 	la = glm_vec3_norm(A);
 	lb = glm_vec3_norm(B);
-	h2 = (apar - bpar) * (apar - bpar);
-	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
-	min2 = h2 + (la - lb) * (la - lb);
-	ms->hs = 0.0f;
-	ms->hw = 1.0f;
-	ms->ok = la > IK_EPS && lb > IK_EPS;
-	r = soften_reach(d, ms->len_max, job->soften);
-	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
-	if (!ms->ok)
+	if (!mid_angle(job, d, apar, bpar, la, lb, ms, inside, &c, &sn))
 		return;
-	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
-	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
-	sn = -sqrtf(1.0f - c * c);
 	glm_vec3_cross(ms->k, A, kxa);
 	glm_vec3_scale(A, c, dir);
 	glm_vec3_muladds(kxa, sn, dir);
@@ -366,7 +381,7 @@ solve_mid_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e,
 {
 	__m128 k = qmath_rotate_sse(_mm_loadu_ps(wmid), qmath_load3_sse(job->mid_axis));
 	__m128 A = _mm_sub_ps(s, m), B = _mm_sub_ps(e, m), dir, cr;
-	float apar, bpar, la, lb, h2, r, c, sn, min2;
+	float apar, bpar, la, lb, c, sn;
 
 	*kout = k;
 	qmath_store3_sse(ms->k, k);
@@ -376,19 +391,8 @@ solve_mid_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e,
 	B = sub_scaled_sse(B, k, bpar);
 	la = sqrtf(dot3_sse(A, A));
 	lb = sqrtf(dot3_sse(B, B));
-	h2 = (apar - bpar) * (apar - bpar);
-	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
-	min2 = h2 + (la - lb) * (la - lb);
-	ms->hs = 0.0f;
-	ms->hw = 1.0f;
-	ms->ok = la > IK_EPS && lb > IK_EPS;
-	r = soften_reach(d, ms->len_max, job->soften);
-	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
-	if (!ms->ok)
+	if (!mid_angle(job, d, apar, bpar, la, lb, ms, inside, &c, &sn))
 		return;
-	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
-	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
-	sn = -sqrtf(1.0f - c * c);
 	dir = _mm_add_ps(_mm_mul_ps(A, _mm_set1_ps(c)),
 	    _mm_mul_ps(cross3_sse(k, A), _mm_set1_ps(sn)));
 	cr = cross3_sse(B, dir);
