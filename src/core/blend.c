@@ -67,6 +67,18 @@ blend_active(const float *w, int n, int *act, int *best)
 	return na;
 }
 
+#if !defined(QMATH_SSE)
+/* out = (x, y, z, s) r */
+static void
+scale_to(versor out, float x, float y, float z, float s, float r)
+{
+	out[0] = x * r;
+	out[1] = y * r;
+	out[2] = z * r;
+	out[3] = s * r;
+}
+#endif
+
 #if defined(QMATH_SSE)
 /* Four joints at a time in structure-of-arrays form (one register per component), so
  * the hemisphere test and the weighted sum of a pose cost a few instructions per four
@@ -152,7 +164,7 @@ blend_run(versor **pose, const float *w, const int *act, int na, int count, int 
     versor *out)
 {
 	for (int j = 0; j < count; j++) {
-		float x = 0.0f, y = 0.0f, z = 0.0f, s = 0.0f, n2, r;
+		float x = 0.0f, y = 0.0f, z = 0.0f, s = 0.0f, n2;
 
 		for (int a = 0; a < na; a++) {
 			const float *p = pose[act[a]][j];
@@ -171,11 +183,7 @@ blend_run(versor **pose, const float *w, const int *act, int na, int count, int 
 			glm_quat_copy(pose[best][j], out[j]);
 			continue;
 		}
-		r = 1.0f / sqrtf(n2);
-		out[j][0] = x * r;
-		out[j][1] = y * r;
-		out[j][2] = z * r;
-		out[j][3] = s * r;
+		scale_to(out[j], x, y, z, s, 1.0f / sqrtf(n2));
 	}
 }
 #endif
@@ -298,7 +306,7 @@ blend_poses_packed(const float *packed, const float *w, int n, int count, versor
 	na = blend_active(w, n, act, &best);
 	for (int j = 0; j < count; j++) {
 		const float *blk = packed + (size_t)(j / 4) * (size_t)n * 16;
-		float x = 0.0f, y = 0.0f, z = 0.0f, s = 0.0f, n2, r;
+		float x = 0.0f, y = 0.0f, z = 0.0f, s = 0.0f, n2;
 		int k = j % 4;
 
 		for (int a = 0; a < na; a++) {
@@ -318,11 +326,7 @@ blend_poses_packed(const float *packed, const float *w, int n, int count, versor
 				out[j][c] = blk[(size_t)best * 16 + 4 * (size_t)c + (size_t)k];
 			continue;
 		}
-		r = 1.0f / sqrtf(n2);
-		out[j][0] = x * r;
-		out[j][1] = y * r;
-		out[j][2] = z * r;
-		out[j][3] = s * r;
+		scale_to(out[j], x, y, z, s, 1.0f / sqrtf(n2));
 	}
 }
 #endif

@@ -200,6 +200,22 @@ vel_span_ref(const struct ctl_vel *v, float noise, float window, float target)
 	return best;
 }
 
+/* One sample into the fit's sums: time dt and position pos, both relative to the newest
+ * sample (p0). */
+static inline void
+vel_sum(const float *pos, const float *p0, double dt, double *st, double *stt, double sp[3],
+    double stp[3])
+{
+	*st += dt;
+	*stt += dt * dt;
+	for (int a = 0; a < 3; a++) {
+		double dp = (double)pos[a] - p0[a];
+
+		sp[a] += dp;
+		stp[a] += dt * dp;
+	}
+}
+
 /* The slope from the sums over n samples. */
 static void
 vel_slope(struct ctl_vel *v, int n, double st, double stt, const double sp[3],
@@ -223,14 +239,7 @@ vel_fit_ref(struct ctl_vel *v, int n)
 		int i = vel_at_ref(v, k);
 		double dt = v->t[i] - v->t[v->head];
 
-		st += dt;
-		stt += dt * dt;
-		for (int a = 0; a < 3; a++) {
-			double dp = (double)v->pos[i][a] - p0[a];
-
-			sp[a] += dp;
-			stp[a] += dt * dp;
-		}
+		vel_sum(v->pos[i], p0, dt, &st, &stt, sp, stp);
 	}
 	vel_slope(v, n, st, stt, sp, stp);
 }
@@ -372,14 +381,7 @@ vel_span_fit(struct ctl_vel *v, float noise, float window, float target)
 
 		if (k >= 2 && -dt > window)
 			break;
-		st += dt;
-		stt += dt * dt;
-		for (int a = 0; a < 3; a++) {
-			double dp = (double)v->pos[i][a] - p0[a];
-
-			sp[a] += dp;
-			stp[a] += dt * dp;
-		}
+		vel_sum(v->pos[i], p0, dt, &st, &stt, sp, stp);
 		if (k < 1)
 			continue;
 		n = k + 1;
