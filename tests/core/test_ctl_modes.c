@@ -493,7 +493,17 @@ test_smooth(void **state)
  * bit for bit in every field, over random hands: tremor of several sizes (ties among the
  * residuals included), repeated timestamps, gaps past the window, lost tracking, and a
  * few non-finite positions and times, after which the fast one must follow the
- * reference's way. */
+ * reference's way (any NaN then equals any NaN). */
+/* any NaN equals any NaN: which one comes out depends on how a compiler orders
+ * commutative operands */
+static void
+assert_floats_same(const float *a, const float *b, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!(isnan(a[i]) && isnan(b[i])))
+			assert_memory_equal(&a[i], &b[i], sizeof(float));
+}
+
 static void
 assert_vel_same(const struct ctl_vel *a, const struct ctl_vel *b)
 {
@@ -504,12 +514,12 @@ assert_vel_same(const struct ctl_vel *a, const struct ctl_vel *b)
 	assert_int_equal(a->nres, b->nres);
 	assert_int_equal(a->res_head, b->res_head);
 	assert_int_equal(a->res_nan, b->res_nan);
-	assert_memory_equal(a->res, b->res, sizeof(a->res));
-	assert_memory_equal(a->res_sorted, b->res_sorted, sizeof(a->res_sorted));
+	assert_floats_same(a->res, b->res, CTL_VEL_RES);
+	assert_floats_same(a->res_sorted, b->res_sorted, CTL_VEL_RES);
 	assert_memory_equal(&a->t_new, &b->t_new, sizeof(a->t_new));
-	assert_memory_equal(&a->noise, &b->noise, sizeof(a->noise));
+	assert_floats_same(&a->noise, &b->noise, 1);
 	assert_int_equal(a->span, b->span);
-	assert_memory_equal(a->v, b->v, sizeof(a->v));
+	assert_floats_same(a->v, b->v, 3);
 }
 
 static void

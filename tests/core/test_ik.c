@@ -680,6 +680,16 @@ test_subtree_run(void **state)
 	}
 }
 
+/* The same bits in n floats, any NaN equal to any NaN (which NaN comes out depends on
+ * the order a compiler gives commutative operands). */
+static void
+assert_same(const float *a, const float *b, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!(isnan(a[i]) && isnan(b[i])))
+			assert_memory_equal(&a[i], &b[i], sizeof(float));
+}
+
 /* The SSE2 solve against the plain one, bit for bit in every output: random poses and
  * targets (inside, beyond and short of reach, at the start joint, NaN), poles as
  * directions and points (along the line too, for the fallback), weights, wrist rules. */
@@ -729,11 +739,11 @@ test_run_matches_reference(void **state)
 		b = a;
 		ik_two_bone_run(&job, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, &ra);
 		ik_two_bone_run_ref(&job, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, &rb);
-		assert_memory_equal(a.lrot, b.lrot, sizeof(a.lrot));
-		assert_memory_equal(a.wrot, b.wrot, sizeof(a.wrot));
-		assert_memory_equal(a.wpos, b.wpos, sizeof(a.wpos));
+		assert_same(a.lrot[0], b.lrot[0], sizeof(a.lrot) / sizeof(float));
+		assert_same(a.wrot[0], b.wrot[0], sizeof(a.wrot) / sizeof(float));
+		assert_same(a.wpos[0], b.wpos[0], sizeof(a.wpos) / sizeof(float));
 		assert_int_equal(ra.reached, rb.reached);
-		assert_memory_equal(&ra.reach, &rb.reach, sizeof(ra.reach));
+		assert_same(&ra.reach, &rb.reach, 1);
 		skel_free(&a.s);
 	}
 }

@@ -38,6 +38,17 @@ rnd(uint32_t *st)
 	return u;
 }
 
+/* The same bits in every float, except that any NaN equals any NaN: which NaN an
+ * overflowing input ends in depends on the order a compiler gives commutative operands,
+ * in the reference as much as in the fast path. */
+static void
+assert_same(const float *a, const float *b, int n)
+{
+	for (int i = 0; i < n; i++)
+		if (!(isnan(a[i]) && isnan(b[i])))
+			assert_memory_equal(&a[i], &b[i], sizeof(float));
+}
+
 static void
 rnd_quat(uint32_t *st, versor q, int unit)
 {
@@ -67,10 +78,10 @@ test_rotate_bits(void **state)
 			v[i] = rnd(&st);
 		qmath_rotate_ref(q, v, a);
 		qmath_rotate(q, v, b);
-		assert_memory_equal(a, b, sizeof(a));
+		assert_same(a, b, (int)(sizeof(a) / sizeof(float)));
 		glm_vec3_copy(v, c);
 		qmath_rotate(q, c, c); /* out may be v */
-		assert_memory_equal(a, c, sizeof(a));
+		assert_same(a, c, (int)(sizeof(a) / sizeof(float)));
 	}
 }
 
@@ -87,13 +98,13 @@ test_mul_bits(void **state)
 		rnd_quat(&st, q, k % 5 != 0);
 		qmath_mul_ref(p, q, a);
 		qmath_mul(p, q, b);
-		assert_memory_equal(a, b, sizeof(a));
+		assert_same(a, b, (int)(sizeof(a) / sizeof(float)));
 		glm_quat_copy(p, c);
 		qmath_mul(c, q, c); /* out may be p */
-		assert_memory_equal(a, c, sizeof(a));
+		assert_same(a, c, (int)(sizeof(a) / sizeof(float)));
 		glm_quat_copy(q, c);
 		qmath_mul(p, c, c); /* or q */
-		assert_memory_equal(a, c, sizeof(a));
+		assert_same(a, c, (int)(sizeof(a) / sizeof(float)));
 	}
 }
 
@@ -115,8 +126,8 @@ test_fk_bits(void **state)
 		}
 		qmath_fk_ref(pr, pp, lr, lp, wa, pa);
 		qmath_fk(pr, pp, lr, lp, wb, pb);
-		assert_memory_equal(wa, wb, sizeof(wa));
-		assert_memory_equal(pa, pb, sizeof(pa));
+		assert_same(wa, wb, (int)(sizeof(wa) / sizeof(float)));
+		assert_same(pa, pb, (int)(sizeof(pa) / sizeof(float)));
 	}
 }
 
@@ -141,8 +152,8 @@ test_fk_chain_bits(void **state)
 			chain[i] = (int)(next(&st) >> 29);
 		qmath_fk_chain_ref(lrot, lpos, chain, n, ra, pa);
 		qmath_fk_chain(lrot, lpos, chain, n, rb, pb);
-		assert_memory_equal(ra, rb, sizeof(ra));
-		assert_memory_equal(pa, pb, sizeof(pa));
+		assert_same(ra, rb, (int)(sizeof(ra) / sizeof(float)));
+		assert_same(pa, pb, (int)(sizeof(pa) / sizeof(float)));
 	}
 }
 
