@@ -482,6 +482,21 @@ weigh(versor q, float weight)
 	qmath_normalize(q);
 }
 
+#if defined(QMATH_SSE)
+/* qmath_mul and glm_quat_conjugate on registers: the same operations, the same bits */
+static inline __m128
+mul_r(__m128 p, __m128 q)
+{
+	return qmath_mul_sse(p, QMATH_SHUF(p, 3, 3, 3, 3), q);
+}
+
+static inline __m128
+conj_r(__m128 q)
+{
+	return _mm_xor_ps(q, _mm_set_ps(0.0f, -0.0f, -0.0f, -0.0f));
+}
+#endif
+
 /* Wrist rule.  For IK_WRIST_WORLD the end's parent world rotation after the corrections
  * is W_p' = W_s c_s W_s^-1 W_m c_m W_m^-1 W_p (each correction turns what hangs below
  * it), so lrot[end] = W_p'^-1 wrist_ws without a second FK pass. */
@@ -490,7 +505,9 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
     versor *wrot, const versor cs, const versor cm)
 {
 	int p = s->parent[job->end];
+#if !defined(QMATH_SSE)
 	versor a, b, inv;
+#endif
 
 	if (job->wrist == IK_WRIST_ZERO) {
 		glm_quat_identity(lrot[job->end]);
@@ -498,6 +515,19 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
 	}
 	if (job->wrist != IK_WRIST_WORLD || p < 0)
 		return;
+#if defined(QMATH_SSE)
+	{
+		/* the same products on registers */
+		__m128 ws = _mm_loadu_ps(wrot[job->start]), wm = _mm_loadu_ps(wrot[job->mid]);
+		__m128 ra = mul_r(wm, _mm_loadu_ps(cm)), rb;
+
+		rb = mul_r(ws, mul_r(_mm_loadu_ps(cs), mul_r(conj_r(ws), ra)));
+		if (p != job->mid)
+			rb = mul_r(rb, mul_r(conj_r(wm), _mm_loadu_ps(wrot[p])));
+		_mm_storeu_ps(lrot[job->end], qmath_normalize_sse(mul_r(conj_r(rb),
+		    _mm_loadu_ps(job->wrist_ws))));
+	}
+#else
 	glm_quat_conjugate(wrot[job->start], inv);
 	qmath_mul(wrot[job->mid], (float *)cm, a);       /* W_m c_m */
 	qmath_mul(inv, a, b);                             /* W_s^-1 W_m c_m */
@@ -511,6 +541,7 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
 	glm_quat_conjugate(b, inv);
 	qmath_mul(inv, (float *)job->wrist_ws, lrot[job->end]);
 	qmath_normalize(lrot[job->end]);
+#endif
 }
 
 /* World correction q about a joint with world rotation W -> right-multiplied local
@@ -518,11 +549,17 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
 static void
 to_local(const versor w, const versor q, versor out)
 {
+#if defined(QMATH_SSE)
+	__m128 rw = _mm_loadu_ps(w);
+
+	_mm_storeu_ps(out, mul_r(conj_r(rw), mul_r(_mm_loadu_ps(q), rw)));
+#else
 	versor inv, t;
 
 	glm_quat_conjugate((float *)w, inv);
 	qmath_mul((float *)q, (float *)w, t);
 	qmath_mul(inv, t, out);
+#endif
 }
 
 /* The solve; fast = 0 runs the plain functions only (ik_two_bone_run_ref). */
@@ -569,10 +606,17 @@ two_bone(const struct ik_two_bone *job, const struct skel *s, versor *lrot, vec3
 	weigh(cs, weight);
 	weigh(cm, weight);
 	set_wrist(job, s, lrot, wrot, cs, cm);
+#if defined(QMATH_SSE)
+	_mm_storeu_ps(lrot[job->start], qmath_normalize_sse(mul_r(_mm_loadu_ps(lrot[job->start]),
+	    _mm_loadu_ps(cs))));
+	_mm_storeu_ps(lrot[job->mid], qmath_normalize_sse(mul_r(_mm_loadu_ps(lrot[job->mid]),
+	    _mm_loadu_ps(cm))));
+#else
 	qmath_mul(lrot[job->start], cs, lrot[job->start]);
 	qmath_normalize(lrot[job->start]);
 	qmath_mul(lrot[job->mid], cm, lrot[job->mid]);
 	qmath_normalize(lrot[job->mid]);
+#endif
 	if (job->sub_end > job->start && job->sub_end <= s->n) {
 		/* the run's root, then its nodes from their parents (a local: a vector store
 		 * may alias the skeleton) */

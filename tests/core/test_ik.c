@@ -717,6 +717,14 @@ test_run_matches_reference(void **state)
 			arm_job(&a, &job);
 		else
 			leg_job(&a, &job);
+		if (k % 10 == 4) {
+			versor id;
+
+			/* the end joint's parent is not the mid joint: the toe on the leg */
+			glm_quat_identity(id);
+			assert_int_equal(ik_two_bone_init(&job, &a.s, UPLEG, LEG, TOE, IK_LEG,
+			    a.wrot, a.wpos, id), GP_OK);
+		}
 		glm_vec3_copy((vec3){sc * (rnd(&st) - 0.5f), sc * (rnd(&st) - 0.5f),
 		    sc * (rnd(&st) - 0.5f)}, job.target);
 		glm_vec3_add(a.wpos[job.start], job.target, job.target);
