@@ -177,6 +177,13 @@ ctl_model_postures_done(struct ctl_model *m)
 			glm_quat_copy(m->posture[k][i], m->pvar[k][m->nvar]);
 		m->var[m->nvar++] = i;
 	}
+	{
+		versor *pv[POSTURE_COUNT];
+
+		for (int k = 0; k < POSTURE_COUNT; k++)
+			pv[k] = m->pvar[k];
+		blend_pack(pv, POSTURE_COUNT, m->nvar, m->pvar_packed);
+	}
 	ctl_body_postures(m);
 }
 
@@ -234,7 +241,7 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		 * posture. */
 		x[1] = m->rest_waist[1];
 		blend_weights(q, POSTURE_COUNT, x, w);
-		blend_poses(pose, w, POSTURE_COUNT, m->nvar, out);
+		blend_poses_packed(m->pvar_packed, w, POSTURE_COUNT, m->nvar, out);
 		if (e < 1.0f)
 			blend_pair(pose[POSTURE_NEUTRAL], out, e, m->nvar, out);
 		for (int i = 0; i < m->nvar; i++)
@@ -265,7 +272,7 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 			}
 		}
 	}
-	glm_quat_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
+	qmath_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	stance_feet(m, s, foot, planted, &lifted, &lift);
 	ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted, lift,
 	    p->lpos[m->hips]);
@@ -284,7 +291,7 @@ ctl_clip_facing(const struct ctl_model *m, int motion, versor root_ws, versor ou
 
 	map_yaw_quat(root_ws, out);
 	glm_quat_conjugate((float *)m->clip[motion].yaw0, inv);
-	glm_quat_mul(out, inv, out);
+	qmath_mul(out, inv, out);
 	glm_quat_normalize(out);
 }
 
@@ -326,15 +333,7 @@ ctl_pose_ankles(const struct ctl_model *m, versor *lrot, vec3 *lpos, vec3 pos[2]
 		for (int j = m->limb[LIMB_LEFT_LEG + g][2]; j >= 0 && n < CTL_MAX_NODES;
 		    j = m->skel.parent[j])
 			chain[n++] = j;
-		glm_quat_copy(lrot[chain[n - 1]], rot[g]);
-		glm_vec3_copy(lpos[chain[n - 1]], pos[g]);
-		for (int k = n - 2; k >= 0; k--) {
-			vec3 t;
-
-			qmath_rotate(rot[g], lpos[chain[k]], t);
-			glm_vec3_add(pos[g], t, pos[g]);
-			qmath_mul(rot[g], lrot[chain[k]], rot[g]);
-		}
+		qmath_fk_chain(lrot, lpos, chain, n, rot[g], pos[g]);
 	}
 }
 
@@ -522,7 +521,7 @@ ctl_pose_fingers(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose
 				if (p->lrot[j][3] == 1.0f)
 					glm_quat_copy(s->fq[h][f][k], p->lrot[j]);
 				else
-					glm_quat_mul(p->lrot[j], s->fq[h][f][k], p->lrot[j]);
+					qmath_mul(p->lrot[j], s->fq[h][f][k], p->lrot[j]);
 			}
 		}
 	}
@@ -540,13 +539,14 @@ void
 ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose *p)
 {
 	uint64_t skip = 0;
+	/* locals: a vector store may alias the model, whose fields would be reloaded */
+	const int *parent = m->skel.parent, n = m->n;
 
 	for (int l = 0; l < LIMB_COUNT; l++)
 		if (limb_runs_ik(&s->limb[l]))
 			skip |= m->below_end[l];
-	for (int i = 0; i < m->n; i++) {
-		int par = m->skel.parent[i];
-		vec3 t;
+	for (int i = 0; i < n; i++) {
+		int par = parent[i];
 
 		if (skip >> i & 1u)
 			continue;
@@ -555,9 +555,8 @@ ctl_pose_fk(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pos
 			glm_vec3_copy(p->lpos[i], p->wpos[i]);
 			continue;
 		}
-		qmath_mul(p->wrot[par], p->lrot[i], p->wrot[i]);
-		qmath_rotate(p->wrot[par], p->lpos[i], t);
-		glm_vec3_add(p->wpos[par], t, p->wpos[i]);
+		qmath_fk(p->wrot[par], p->wpos[par], p->lrot[i], p->lpos[i], p->wrot[i],
+		    p->wpos[i]);
 	}
 }
 
@@ -779,7 +778,7 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 				phi = ctl_body_heel(m, g, p->wpos[m->limb[l][0]], target,
 				    body->rot, m->cfg.leg_reach * m->leg_len[g], target);
 			glm_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
-			glm_quat_mul((float *)body->rot, job.wrist_ws, job.wrist_ws);
+			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
 		}

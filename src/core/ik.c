@@ -40,7 +40,7 @@ sub_scaled(const vec3 a, float s, vec3 dest)
  * (L + C)(L - C) = S^2.  The second form keeps t near 180 degrees exact: there L + C
  * cancels to rounding noise while L - C is about 2 L, and at exactly 180 degrees either
  * sign of S gives the same rotation.  No normalisation of the inputs is needed. */
-static void
+static inline void
 half_angle(float L, float C, float S, float *hw, float *hs)
 {
 	float x, y, n2, r;
@@ -92,8 +92,8 @@ quat_from_to(const vec3 a, const vec3 b, float lab, const vec3 hint, versor out)
 	glm_quat_init(out, ax[0], ax[1], ax[2], 0.0f);
 }
 
-float
-ik_soften(float d, float len, float soften)
+static inline float
+soften_reach(float d, float len, float soften)
 {
 	float da, ds, a;
 
@@ -119,43 +119,64 @@ ik_soften(float d, float len, float soften)
 	return da + ds * a / (1.0f + a);
 }
 
+float
+ik_soften(float d, float len, float soften)
+{
+	return soften_reach(d, len, soften);
+}
+
 /* World transform of node i from its parent's (FK, skel.c's formulas). */
 static inline void
 fk_node(const struct skel *s, int i, versor *lrot, vec3 *lpos, versor *wrot, vec3 *wpos)
 {
 	int p = s->parent[i];
-	vec3 t;
 
 	if (p < 0) {
 		glm_quat_copy(lrot[i], wrot[i]);
 		glm_vec3_copy(lpos[i], wpos[i]);
 		return;
 	}
-	qmath_mul(wrot[p], lrot[i], wrot[i]);
-	qmath_rotate(wrot[p], lpos[i], t);
-	glm_vec3_add(wpos[p], t, wpos[i]);
+	qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
 }
 
 void
 ik_subtree_fk(const struct skel *s, int root, versor *lrot, vec3 *lpos, versor *wrot,
     vec3 *wpos)
 {
-	/* in[i]: node i lies in root's sub-tree.  Only entries root..i-1 are read, and each
-	 * is written before, so the array needs no clearing. */
-	unsigned char in[SKEL_MAX_NODES];
+	/* in[i + 1]: node i lies in root's sub-tree; in[0] stands for "no parent".  A node
+	 * after root has its parent before it: before root (cleared here), root, or a node
+	 * after root (set by then). */
+	unsigned char in[SKEL_MAX_NODES + 1];
+	const int *parent = s->parent;
 	int n = s->n < SKEL_MAX_NODES ? s->n : SKEL_MAX_NODES;
 
 	if (root < 0 || root >= n)
 		return;
 	fk_node(s, root, lrot, lpos, wrot, wpos);
-	in[root] = 1;
+	memset(in, 0, (size_t)root + 1);
+	in[root + 1] = 1;
 	for (int i = root + 1; i < n; i++) {
-		int p = s->parent[i];
+		int p = parent[i];
+		unsigned char c = in[p + 1];
 
-		in[i] = (unsigned char)(p >= root && in[p]);
-		if (in[i])
-			fk_node(s, i, lrot, lpos, wrot, wpos);
+		in[i + 1] = c;
+		if (c) /* then p >= root */
+			qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
 	}
+}
+
+/* One past start's sub-tree when the sub-tree is the run of nodes right after it, else
+ * 0.  A later node in the sub-tree would be the child of one in the run, the first such
+ * one at least. */
+static int
+subtree_run(const struct skel *s, int start)
+{
+	int end = skel_subtree_end(s, start);
+
+	for (int i = end; i < s->n; i++)
+		if (s->parent[i] >= start && s->parent[i] < end)
+			return 0;
+	return end;
 }
 
 void
@@ -164,6 +185,7 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 {
 	/* f[i]: bit 0 on a job's chain (start .. end), bit 1 inside a job's sub-tree */
 	unsigned char f[SKEL_MAX_NODES];
+	const int *parent = s->parent;
 	int n = s->n < SKEL_MAX_NODES ? s->n : SKEL_MAX_NODES;
 
 	memset(f, 0, (size_t)n);
@@ -176,14 +198,45 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 			f[i] |= 1;
 		f[st] |= 3;
 	}
-	for (int i = 0; i < n; i++) {
-		int p = s->parent[i];
-
+	for (int i = 0, p; i < n; i++) {
+		p = parent[i];
 		if (p >= 0 && (f[p] & 2))
 			f[i] |= 2;
-		if ((f[i] & 3) != 2)
-			fk_node(s, i, lrot, lpos, wrot, wpos);
+		if ((f[i] & 3) == 2)
+			continue;
+		if (p < 0) {
+			glm_quat_copy(lrot[i], wrot[i]);
+			glm_vec3_copy(lpos[i], wpos[i]);
+		} else {
+			qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
+		}
 	}
+}
+
+/* The hinge's scalars from the parts of A and B along k (apar, bpar) and across it (la,
+ * lb): the reach, whether the target is inside it, and the cosine and sine that place the
+ * new B_perp; 0 when a bone has no part across the hinge (no hinge rotation). */
+static inline int
+mid_angle(const struct ik_two_bone *job, float d, float apar, float bpar, float la,
+    float lb, struct mid_solve *ms, int *inside, float *c_out, float *sn_out)
+{
+	float h2, r, c, min2;
+
+	h2 = (apar - bpar) * (apar - bpar);
+	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
+	min2 = h2 + (la - lb) * (la - lb);
+	ms->hs = 0.0f;
+	ms->hw = 1.0f;
+	ms->ok = la > IK_EPS && lb > IK_EPS;
+	r = soften_reach(d, ms->len_max, job->soften);
+	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
+	if (!ms->ok)
+		return 0;
+	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
+	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
+	*c_out = c;
+	*sn_out = -sqrtf(1.0f - c * c);
+	return 1;
 }
 
 /* Hinge solve.  Rotating B about k through m by t keeps B_par and turns B_perp, so
@@ -200,7 +253,7 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
     const versor wmid, float d, struct mid_solve *ms, int *inside)
 {
 	vec3 A, B, kxa, dir, cr;
-	float apar, bpar, la, lb, h2, r, c, sn, min2;
+	float apar, bpar, la, lb, c, sn;
 
 	qmath_rotate(wmid, job->mid_axis, ms->k);
 	glm_vec3_sub((float *)s, (float *)m, A);
@@ -211,19 +264,8 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
 	sub_scaled(ms->k, bpar, B);
 	la = glm_vec3_norm(A);
 	lb = glm_vec3_norm(B);
-	h2 = (apar - bpar) * (apar - bpar);
-	ms->len_max = sqrtf(h2 + (la + lb) * (la + lb));
-	min2 = h2 + (la - lb) * (la - lb);
-	ms->hs = 0.0f;
-	ms->hw = 1.0f;
-	ms->ok = la > IK_EPS && lb > IK_EPS;
-	r = ik_soften(d, ms->len_max, job->soften);
-	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
-	if (!ms->ok)
+	if (!mid_angle(job, d, apar, bpar, la, lb, ms, inside, &c, &sn))
 		return;
-	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
-	c = c < -1.0f ? -1.0f : c > 1.0f ? 1.0f : c;
-	sn = -sqrtf(1.0f - c * c);
 	glm_vec3_cross(ms->k, A, kxa);
 	glm_vec3_scale(A, c, dir);
 	glm_vec3_muladds(kxa, sn, dir);
@@ -302,6 +344,130 @@ solve_start(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec
 	qmath_mul(qt, qa, q_ws);
 }
 
+#if defined(QMATH_SSE)
+/* --- the same solve on registers ----------------------------------------------------
+ * solve_mid and solve_start with each vec3 in a register (lane 3 zero): lane-wise
+ * operations are the scalar ones, a dot product sums (x + y) + z as glm_vec3_dot does,
+ * a cross product is glm_vec3_cross's, so the bits are the plain functions' (test_ik runs
+ * ik_two_bone_run_ref beside ik_two_bone_run).  The rare paths (a pole along the line,
+ * opposite vectors) go through the plain functions on the stored values. */
+
+static inline float
+dot3_sse(__m128 a, __m128 b)
+{
+	__m128 m = _mm_mul_ps(a, b);
+
+	return _mm_cvtss_f32(_mm_add_ss(_mm_add_ss(m, QMATH_SHUF(m, 1, 1, 1, 1)),
+	    QMATH_SHUF(m, 2, 2, 2, 2)));
+}
+
+static inline __m128
+cross3_sse(__m128 a, __m128 b)
+{
+	return _mm_sub_ps(_mm_mul_ps(QMATH_SHUF(a, 3, 0, 2, 1), QMATH_SHUF(b, 3, 1, 0, 2)),
+	    _mm_mul_ps(QMATH_SHUF(a, 3, 1, 0, 2), QMATH_SHUF(b, 3, 0, 2, 1)));
+}
+
+/* a - k s, as sub_scaled */
+static inline __m128
+sub_scaled_sse(__m128 a, __m128 k, float s)
+{
+	return _mm_sub_ps(a, _mm_mul_ps(k, _mm_set1_ps(s)));
+}
+
+static void
+solve_mid_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e,
+    const versor wmid, float d, struct mid_solve *ms, __m128 *kout, int *inside)
+{
+	__m128 k = qmath_rotate_sse(_mm_loadu_ps(wmid), qmath_load3_sse(job->mid_axis));
+	__m128 A = _mm_sub_ps(s, m), B = _mm_sub_ps(e, m), dir, cr;
+	float apar, bpar, la, lb, c, sn;
+
+	*kout = k;
+	qmath_store3_sse(ms->k, k);
+	apar = dot3_sse(A, k);
+	bpar = dot3_sse(B, k);
+	A = sub_scaled_sse(A, k, apar);
+	B = sub_scaled_sse(B, k, bpar);
+	la = sqrtf(dot3_sse(A, A));
+	lb = sqrtf(dot3_sse(B, B));
+	if (!mid_angle(job, d, apar, bpar, la, lb, ms, inside, &c, &sn))
+		return;
+	dir = _mm_add_ps(_mm_mul_ps(A, _mm_set1_ps(c)),
+	    _mm_mul_ps(cross3_sse(k, A), _mm_set1_ps(sn)));
+	cr = cross3_sse(B, dir);
+	half_angle(la * lb, dot3_sse(B, dir), dot3_sse(k, cr), &ms->hw, &ms->hs);
+}
+
+static void
+solve_start_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e1, __m128 k,
+    float d, versor q_ws)
+{
+	__m128 u, v, w, pp, p;
+	float v2, w2, pp2, p2, hw, hs;
+	versor qa, qt;
+
+	glm_quat_identity(q_ws);
+	if (!(d > IK_EPS) || !isfinite(d))
+		return;
+	u = _mm_mul_ps(_mm_sub_ps(qmath_load3_sse(job->target), s), _mm_set1_ps(1.0f / d));
+	v = _mm_sub_ps(e1, s);
+	v2 = dot3_sse(v, v);
+	if (v2 > IK_EPS * IK_EPS) {
+		float lab = sqrtf(v2), dd = dot3_sse(v, u);
+
+		if (lab + dd > 1e-6f * lab) {
+			vec3 ax; /* quat_from_to's usual case */
+
+			qmath_store3_sse(ax, cross3_sse(v, u));
+			glm_quat_init(qa, ax[0], ax[1], ax[2], lab + dd);
+			qmath_normalize(qa);
+		} else {
+			vec3 vv, uu, kk;
+
+			qmath_store3_sse(vv, v);
+			qmath_store3_sse(uu, u);
+			qmath_store3_sse(kk, k);
+			quat_from_to(vv, uu, lab, kk, qa);
+		}
+	} else {
+		glm_quat_identity(qa);
+	}
+	w = qmath_rotate_sse(_mm_loadu_ps(qa), _mm_sub_ps(m, s));
+	w = sub_scaled_sse(w, u, dot3_sse(w, u));
+	w2 = dot3_sse(w, w);
+	glm_quat_copy(qa, q_ws);
+	if (w2 <= IK_EPS * IK_EPS)
+		return;
+	/* pole_dir's usual case: the pole alone */
+	p = job->pole_is_point ? _mm_sub_ps(qmath_load3_sse(job->pole), s) :
+	    qmath_load3_sse(job->pole);
+	p2 = dot3_sse(p, p);
+	p = sub_scaled_sse(p, u, dot3_sse(p, u));
+	pp2 = dot3_sse(p, p);
+	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS) {
+		pp = p;
+	} else {
+		vec3 ss, uu, po;
+
+		qmath_store3_sse(ss, s);
+		qmath_store3_sse(uu, u);
+		if (!pole_dir(job, ss, uu, po))
+			return;
+		pp = qmath_load3_sse(po);
+		pp2 = dot3_sse(pp, pp);
+	}
+	half_angle(sqrtf(w2 * pp2), dot3_sse(w, pp), dot3_sse(u, cross3_sse(w, pp)), &hw, &hs);
+	{
+		vec3 uh;
+
+		qmath_store3_sse(uh, _mm_mul_ps(u, _mm_set1_ps(hs)));
+		glm_quat_init(qt, uh[0], uh[1], uh[2], hw);
+	}
+	qmath_mul(qt, qa, q_ws);
+}
+#endif
+
 /* Scale a correction by weight: nlerp from identity on the w >= 0 hemisphere. */
 static void
 weigh(versor q, float weight)
@@ -316,6 +482,21 @@ weigh(versor q, float weight)
 	qmath_normalize(q);
 }
 
+#if defined(QMATH_SSE)
+/* qmath_mul and glm_quat_conjugate on registers: the same operations, the same bits */
+static inline __m128
+mul_r(__m128 p, __m128 q)
+{
+	return qmath_mul_sse(p, QMATH_SHUF(p, 3, 3, 3, 3), q);
+}
+
+static inline __m128
+conj_r(__m128 q)
+{
+	return _mm_xor_ps(q, _mm_set_ps(0.0f, -0.0f, -0.0f, -0.0f));
+}
+#endif
+
 /* Wrist rule.  For IK_WRIST_WORLD the end's parent world rotation after the corrections
  * is W_p' = W_s c_s W_s^-1 W_m c_m W_m^-1 W_p (each correction turns what hangs below
  * it), so lrot[end] = W_p'^-1 wrist_ws without a second FK pass. */
@@ -324,7 +505,9 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
     versor *wrot, const versor cs, const versor cm)
 {
 	int p = s->parent[job->end];
+#if !defined(QMATH_SSE)
 	versor a, b, inv;
+#endif
 
 	if (job->wrist == IK_WRIST_ZERO) {
 		glm_quat_identity(lrot[job->end]);
@@ -332,6 +515,19 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
 	}
 	if (job->wrist != IK_WRIST_WORLD || p < 0)
 		return;
+#if defined(QMATH_SSE)
+	{
+		/* the same products on registers */
+		__m128 ws = _mm_loadu_ps(wrot[job->start]), wm = _mm_loadu_ps(wrot[job->mid]);
+		__m128 ra = mul_r(wm, _mm_loadu_ps(cm)), rb;
+
+		rb = mul_r(ws, mul_r(_mm_loadu_ps(cs), mul_r(conj_r(ws), ra)));
+		if (p != job->mid)
+			rb = mul_r(rb, mul_r(conj_r(wm), _mm_loadu_ps(wrot[p])));
+		_mm_storeu_ps(lrot[job->end], qmath_normalize_sse(mul_r(conj_r(rb),
+		    _mm_loadu_ps(job->wrist_ws))));
+	}
+#else
 	glm_quat_conjugate(wrot[job->start], inv);
 	qmath_mul(wrot[job->mid], (float *)cm, a);       /* W_m c_m */
 	qmath_mul(inv, a, b);                             /* W_s^-1 W_m c_m */
@@ -345,6 +541,7 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
 	glm_quat_conjugate(b, inv);
 	qmath_mul(inv, (float *)job->wrist_ws, lrot[job->end]);
 	qmath_normalize(lrot[job->end]);
+#endif
 }
 
 /* World correction q about a joint with world rotation W -> right-multiplied local
@@ -352,16 +549,23 @@ set_wrist(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
 static void
 to_local(const versor w, const versor q, versor out)
 {
+#if defined(QMATH_SSE)
+	__m128 rw = _mm_loadu_ps(w);
+
+	_mm_storeu_ps(out, mul_r(conj_r(rw), mul_r(_mm_loadu_ps(q), rw)));
+#else
 	versor inv, t;
 
 	glm_quat_conjugate((float *)w, inv);
 	qmath_mul((float *)q, (float *)w, t);
 	qmath_mul(inv, t, out);
+#endif
 }
 
-void
-ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
-    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+/* The solve; fast = 0 runs the plain functions only (ik_two_bone_run_ref). */
+static void
+two_bone(const struct ik_two_bone *job, const struct skel *s, versor *lrot, vec3 *lpos,
+    versor *wrot, vec3 *wpos, struct ik_result *out, int fast)
 {
 	struct mid_solve ms;
 	vec3 st, e1, b;
@@ -373,12 +577,27 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 	d = glm_vec3_norm(st);
 	if (!(d == d))
 		d = 0.0f;
-	solve_mid(job, wpos[job->start], wpos[job->mid], wpos[job->end], wrot[job->mid], d,
-	    &ms, &inside);
-	glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
-	qmath_rotate((versor){ms.k[0] * ms.hs, ms.k[1] * ms.hs, ms.k[2] * ms.hs, ms.hw}, b, b);
-	glm_vec3_add(wpos[job->mid], b, e1);
-	solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, d, q_ws);
+#if defined(QMATH_SSE)
+	if (fast) {
+		__m128 sv = qmath_load3_sse(wpos[job->start]), mv = qmath_load3_sse(wpos[job->mid]);
+		__m128 ev = qmath_load3_sse(wpos[job->end]), k, bv;
+
+		solve_mid_sse(job, sv, mv, ev, wrot[job->mid], d, &ms, &k, &inside);
+		bv = qmath_rotate_sse(_mm_set_ps(ms.hw, ms.k[2] * ms.hs, ms.k[1] * ms.hs,
+		    ms.k[0] * ms.hs), _mm_sub_ps(ev, mv));
+		solve_start_sse(job, sv, mv, _mm_add_ps(mv, bv), k, d, q_ws);
+	} else
+#endif
+	{
+		(void)fast;
+		solve_mid(job, wpos[job->start], wpos[job->mid], wpos[job->end], wrot[job->mid],
+		    d, &ms, &inside);
+		glm_vec3_sub(wpos[job->end], wpos[job->mid], b);
+		qmath_rotate((versor){ms.k[0] * ms.hs, ms.k[1] * ms.hs, ms.k[2] * ms.hs, ms.hw},
+		    b, b);
+		glm_vec3_add(wpos[job->mid], b, e1);
+		solve_start(job, wpos[job->start], wpos[job->mid], e1, ms.k, d, q_ws);
+	}
 	to_local(wrot[job->start], q_ws, cs);
 	glm_quat_init(cm, job->mid_axis[0] * ms.hs, job->mid_axis[1] * ms.hs,
 	    job->mid_axis[2] * ms.hs, ms.hw);
@@ -387,16 +606,49 @@ ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lro
 	weigh(cs, weight);
 	weigh(cm, weight);
 	set_wrist(job, s, lrot, wrot, cs, cm);
+#if defined(QMATH_SSE)
+	_mm_storeu_ps(lrot[job->start], qmath_normalize_sse(mul_r(_mm_loadu_ps(lrot[job->start]),
+	    _mm_loadu_ps(cs))));
+	_mm_storeu_ps(lrot[job->mid], qmath_normalize_sse(mul_r(_mm_loadu_ps(lrot[job->mid]),
+	    _mm_loadu_ps(cm))));
+#else
 	qmath_mul(lrot[job->start], cs, lrot[job->start]);
 	qmath_normalize(lrot[job->start]);
 	qmath_mul(lrot[job->mid], cm, lrot[job->mid]);
 	qmath_normalize(lrot[job->mid]);
-	ik_subtree_fk(s, job->start, lrot, lpos, wrot, wpos);
+#endif
+	if (job->sub_end > job->start && job->sub_end <= s->n) {
+		/* the run's root, then its nodes from their parents (a local: a vector store
+		 * may alias the skeleton) */
+		const int *parent = s->parent;
+
+		fk_node(s, job->start, lrot, lpos, wrot, wpos);
+		for (int i = job->start + 1, e = job->sub_end; i < e; i++) {
+			int p = parent[i];
+
+			qmath_fk(wrot[p], wpos[p], lrot[i], lpos[i], wrot[i], wpos[i]);
+		}
+	} else
+		ik_subtree_fk(s, job->start, lrot, lpos, wrot, wpos);
 	if (out != NULL) {
 		out->reached = inside && weight >= 1.0f &&
 		    (ms.ok || fabsf(d - ms.len_max) <= 1e-4f);
 		out->reach = ms.len_max > IK_EPS ? d / ms.len_max : 0.0f;
 	}
+}
+
+void
+ik_two_bone_run(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+{
+	two_bone(job, s, lrot, lpos, wrot, wpos, out, 1);
+}
+
+void
+ik_two_bone_run_ref(const struct ik_two_bone *job, const struct skel *s, versor *lrot,
+    vec3 *lpos, versor *wrot, vec3 *wpos, struct ik_result *out)
+{
+	two_bone(job, s, lrot, lpos, wrot, wpos, out, 0);
 }
 
 /* 1 when anc is a proper ancestor of node. */
@@ -424,6 +676,8 @@ ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s)
 		return GP_EINVAL;
 	if (!(job->soften >= 0.0f && job->soften <= 1.0f) ||
 	    !(job->weight >= 0.0f && job->weight <= 1.0f))
+		return GP_EINVAL;
+	if (job->sub_end != 0 && job->sub_end != subtree_run(s, job->start))
 		return GP_EINVAL;
 	return GP_OK;
 }
@@ -466,6 +720,7 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	job->weight = 1.0f;
 	job->wrist = IK_WRIST_KEEP;
 	job->pole_is_point = 0;
+	job->sub_end = 0;
 	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
 	glm_quat_identity(job->wrist_ws);
 	glm_vec3_zero(job->target);
@@ -481,5 +736,6 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	glm_vec3_copy(wpos[end], job->target);
 	glm_quat_copy(wrot[end], job->wrist_ws);
 	axis_from_pose(job, wrot, wpos);
+	job->sub_end = subtree_run(s, start);
 	return GP_OK;
 }

@@ -605,6 +605,157 @@ test_pose_fk(void **state)
 	skel_free(&b.s);
 }
 
+/* The solve's FK over the run of nodes init found (sub_end) gives the bits of the node by
+ * node search; a sub-tree that is not one run (a skeleton not in depth-first order) is
+ * found node by node, and validate refuses a sub_end that does not match. */
+static void
+test_subtree_run(void **state)
+{
+	uint32_t st = 3u;
+
+	(void)state;
+	for (int k = 0; k < 200; k++) {
+		struct rig a, b;
+		struct ik_two_bone ja, jb;
+		vec3 t;
+
+		rig_make(&a);
+		rig_make(&b);
+		if (k % 2) {
+			arm_job(&a, &ja);
+			assert_int_equal(ja.sub_end, FINGER + 1);
+		} else {
+			leg_job(&a, &ja);
+			assert_int_equal(ja.sub_end, TOE + 1);
+		}
+		jb = ja;
+		jb.sub_end = 0;
+		assert_int_equal(ik_two_bone_validate(&jb, &a.s), GP_OK);
+		glm_vec3_copy((vec3){rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f}, t);
+		glm_vec3_add(a.wpos[ja.start], t, ja.target);
+		glm_vec3_copy(ja.target, jb.target);
+		ik_two_bone_run(&ja, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, NULL);
+		ik_two_bone_run(&jb, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, NULL);
+		assert_memory_equal(a.wrot, b.wrot, sizeof(a.wrot));
+		assert_memory_equal(a.wpos, b.wpos, sizeof(a.wpos));
+		assert_memory_equal(a.lrot, b.lrot, sizeof(a.lrot));
+		ja.sub_end--;
+		assert_int_equal(ik_two_bone_validate(&ja, &a.s), GP_EINVAL);
+		skel_free(&a.s);
+		skel_free(&b.s);
+	}
+	{
+		/* 0 root, 1 upleg, 2 arm (root's), 3 leg (upleg's), 4 foot, 5 toe: the leg's
+		 * sub-tree {1, 3, 4, 5} is split by the arm */
+		static const int par[6] = {-1, 0, 0, 1, 3, 4};
+		static const float off[6][3] = {
+			{0.0f, 1.0f, 0.0f}, {0.1f, -0.05f, 0.0f}, {-0.2f, 0.45f, 0.0f},
+			{0.0f, -0.45f, 0.0f}, {0.0f, -0.42f, 0.0f}, {0.0f, -0.05f, 0.12f},
+		};
+		struct skel s;
+		versor lrot[6], wrot[6], wrot2[6], id;
+		vec3 lpos[6], wpos[6], wpos2[6];
+		struct ik_two_bone job;
+
+		assert_int_equal(skel_alloc(&s, 6), GP_OK);
+		for (int i = 0; i < 6; i++) {
+			s.parent[i] = par[i];
+			glm_vec3_copy((float *)off[i], s.offset[i]);
+			glm_vec3_copy((float *)off[i], lpos[i]);
+			glm_quat_identity(lrot[i]);
+		}
+		skel_fk(&s, 0, lrot, lpos, wrot, wpos);
+		glm_quat_identity(id);
+		assert_int_equal(ik_two_bone_init(&job, &s, 1, 3, 4, IK_LEG, wrot, wpos, id),
+		    GP_OK);
+		assert_int_equal(job.sub_end, 0);
+		assert_int_equal(ik_two_bone_validate(&job, &s), GP_OK);
+		glm_vec3_add(wpos[4], (vec3){0.05f, 0.2f, 0.1f}, job.target);
+		ik_two_bone_run(&job, &s, lrot, lpos, wrot, wpos, NULL);
+		skel_fk(&s, 0, lrot, lpos, wrot2, wpos2);
+		for (int i = 0; i < 6; i++)
+			assert_true(glm_vec3_distance(wpos[i], wpos2[i]) < 1e-5f);
+		assert_true(glm_vec3_distance(wpos[4], job.target) < 1e-4f);
+		skel_free(&s);
+	}
+}
+
+/* The same bits in n floats, any NaN equal to any NaN (which NaN comes out depends on
+ * the order a compiler gives commutative operands). */
+static void
+assert_same(const float *a, const float *b, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!(isnan(a[i]) && isnan(b[i])))
+			assert_memory_equal(&a[i], &b[i], sizeof(float));
+}
+
+/* The SSE2 solve against the plain one, bit for bit in every output: random poses and
+ * targets (inside, beyond and short of reach, at the start joint, NaN), poles as
+ * directions and points (along the line too, for the fallback), weights, wrist rules. */
+static void
+test_run_matches_reference(void **state)
+{
+	uint32_t st = 21u;
+
+	(void)state;
+	for (int k = 0; k < 20000; k++) {
+		struct rig a, b;
+		struct ik_two_bone job;
+		struct ik_result ra, rb;
+		float sc = k % 7 == 0 ? 0.02f : k % 7 == 1 ? 3.0f : 1.0f;
+
+		rig_make(&a);
+		for (int i = 0; i < NNODES; i++) {
+			vec3 ax = {rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f};
+
+			glm_vec3_normalize(ax);
+			glm_quatv(a.lrot[i], 2.0f * (rnd(&st) - 0.5f), ax);
+		}
+		skel_fk(&a.s, 0, a.lrot, a.lpos, a.wrot, a.wpos);
+		if (k % 2)
+			arm_job(&a, &job);
+		else
+			leg_job(&a, &job);
+		if (k % 10 == 4) {
+			versor id;
+
+			/* the end joint's parent is not the mid joint: the toe on the leg */
+			glm_quat_identity(id);
+			assert_int_equal(ik_two_bone_init(&job, &a.s, UPLEG, LEG, TOE, IK_LEG,
+			    a.wrot, a.wpos, id), GP_OK);
+		}
+		glm_vec3_copy((vec3){sc * (rnd(&st) - 0.5f), sc * (rnd(&st) - 0.5f),
+		    sc * (rnd(&st) - 0.5f)}, job.target);
+		glm_vec3_add(a.wpos[job.start], job.target, job.target);
+		if (k % 11 == 0)
+			glm_vec3_copy(a.wpos[job.start], job.target);
+		if (k % 97 == 0)
+			job.target[1] = NAN;
+		if (k % 5 == 0) {
+			job.pole_is_point = 1;
+			glm_vec3_copy((vec3){rnd(&st), rnd(&st), rnd(&st)}, job.pole);
+		} else if (k % 5 == 1) {
+			/* the pole along the start-target line: the fallback fades in */
+			glm_vec3_sub(job.target, a.wpos[job.start], job.pole);
+			job.pole[0] += 0.05f * (rnd(&st) - 0.5f);
+		}
+		job.weight = k % 4 == 0 ? rnd(&st) : 1.0f;
+		job.soften = k % 3 == 0 ? 1.0f : 0.9f;
+		job.wrist = k % 3;
+		glm_quatv(job.wrist_ws, rnd(&st), (vec3){0.0f, 1.0f, 0.0f});
+		b = a;
+		ik_two_bone_run(&job, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, &ra);
+		ik_two_bone_run_ref(&job, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, &rb);
+		assert_same(a.lrot[0], b.lrot[0], sizeof(a.lrot) / sizeof(float));
+		assert_same(a.wrot[0], b.wrot[0], sizeof(a.wrot) / sizeof(float));
+		assert_same(a.wpos[0], b.wpos[0], sizeof(a.wpos) / sizeof(float));
+		assert_int_equal(ra.reached, rb.reached);
+		assert_same(&ra.reach, &rb.reach, 1);
+		skel_free(&a.s);
+	}
+}
+
 int
 main(void)
 {
@@ -621,6 +772,8 @@ main(void)
 		cmocka_unit_test(test_degenerate),
 		cmocka_unit_test(test_pose_fk),
 		cmocka_unit_test(test_pole_crossing),
+		cmocka_unit_test(test_subtree_run),
+		cmocka_unit_test(test_run_matches_reference),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
