@@ -667,6 +667,7 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	s->stopping = 0;
 	s->stop_foot = -1;
 	s->lean_on = 1.0f;
+	s->heading = s->body.heading;
 	/* With commit points a one-shot clip stays cancellable until its own; a cyclic one
 	 * is never played backward, it stops at a foot plant (step_motion).  A gesture's
 	 * clip keeps its row's time: the hand coming back is part of a punch. */
@@ -767,6 +768,11 @@ steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 		}
 		glm_vec3_copy(ball[ball[0][1] <= ball[1][1] ? 0 : 1], piv);
 	}
+	s->heading += a;
+	if (s->heading > (float)GLM_PI)
+		s->heading -= 2.0f * (float)GLM_PI;
+	else if (s->heading <= -(float)GLM_PI)
+		s->heading += 2.0f * (float)GLM_PI;
 	glm_quatv(q, a, (vec3){0.0f, 1.0f, 0.0f});
 	glm_vec3_sub(b->pos, piv, d);
 	d[1] = 0.0f;
@@ -931,7 +937,8 @@ limb_body(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose 
 		return;
 	}
 	ctl_clip_facing(m, s->motion, p->wrot[m->hips], face);
-	map_body_set_rot(b, p->wpos[m->hips], face);
+	b->heading = s->heading;  /* where the clip goes; the frame's own yaw is face's */
+	map_body_place(b, p->wpos[m->hips], face);
 }
 
 void

@@ -58,9 +58,9 @@ int
 ctl_gesture_step(const struct ctl_model *m, struct ctl_state *s, float dt, int allowed)
 {
 	const struct gp_config *c = &m->cfg;
-	const unsigned drive[2] = { drive_mask(s, 0), drive_mask(s, 1) };
+	unsigned drive[2] = { 0, 0 };
 	float best_margin = 0.0f;
-	int best = -1;
+	int best = -1, have_drive = 0;
 
 	/* Both hands moving together is the waist's gesture, not a limb's. */
 	allowed = allowed && !s->together;
@@ -70,6 +70,18 @@ ctl_gesture_step(const struct ctl_model *m, struct ctl_state *s, float dt, int a
 
 		if (!row->gesture)
 			continue;
+		/* when no row may fire (a clip plays), only a spent row needs its speed, to
+		 * re-arm: the per-frame cost during clips stays a compare a row */
+		if (!allowed) {
+			s->gest.held[i] = 0.0f;
+			if (s->armed[i])
+				continue;
+		}
+		if (!have_drive) {
+			drive[0] = drive_mask(s, 0);
+			drive[1] = drive_mask(s, 1);
+			have_drive = 1;
+		}
 		v = row_speed(s, row, drive);
 		mg = v - row->value;
 		/* re-armed once the hand has slowed to half the trigger speed: one thrust

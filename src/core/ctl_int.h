@@ -129,6 +129,8 @@ struct ctl_state {
 	                                      * headed for its next foot plant (play.stop) */
 	int stop_foot;                       /* the leg that plants there, -1 none */
 	float turn;                          /* radians/s steering turned this frame */
+	float heading;                       /* during a clip: where it goes (its basis's
+	                                      * yaw, radians, wrapped), kept as it turns */
 	float lean_on;                       /* 0..1: the lean layer's ease (off while a hand
 	                                      * drives an arm over the clip) */
 	float entry_foot_dy[2];              /* the ankles' heights and rotations (world) less */

@@ -499,10 +499,13 @@ ctl_motion_trigger(const struct gp_config *c, int armed[CFG_MAX_MOTIONS],
 	float best_margin = 0.0f;
 
 	for (int i = 0; i < c->nmotions && i < CFG_MAX_MOTIONS; i++) {
-		float mg = ctl_motion_margin(&c->motion[i], waist);
+		float mg;
 
-		if (c->motion[i].gesture)
-			continue;  /* armed and triggered by ctl_gesture_step */
+		/* a gesture row is armed and triggered by ctl_gesture_step; with no trigger
+		 * allowed (a clip plays) an armed row has nothing to change */
+		if (c->motion[i].gesture || (!allowed && armed[i]))
+			continue;
+		mg = ctl_motion_margin(&c->motion[i], waist);
 		if (!(mg > 0.0f)) {
 			armed[i] = 1;
 			continue;

@@ -310,7 +310,8 @@ clip_blend_out(const struct ctl_model *m, const struct ctl_state *s, struct ctl_
 	memcpy(target, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
 	ctl_clip_facing(m, s->motion, p->lrot[m->hips], yaw);
 	glm_quat_mul(yaw, target[m->hips], target[m->hips]);
-	map_body_set_rot(&body, p->lpos[m->hips], yaw);
+	body.heading = s->heading;
+	map_body_place(&body, p->lpos[m->hips], yaw);
 	for (int g = 0; g < 2; g++) {
 		glm_vec3_copy((float *)s->clip_foot[g], foot[g]);
 		foot[g][1] = m->ankle_h;

@@ -333,12 +333,11 @@ ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
 	v->active_leg = s->family == CTL_POSITION ? s->active_leg : -1;
 	view_motion(m, s, v);
 	v->commit = m->cfg.cancel_mode == CFG_CANCEL_COMMIT;
-	/* The heading: the body frame's, or during a clip its basis's (clips face +z, so the
-	 * basis's yaw (0, sin a/2, 0, cos a/2) is where the clip goes; the pelvis's own
-	 * twist in a walk is not a change of heading).  Wrapped into (-pi, pi]. */
+	/* The heading: the body frame's, or during a clip where the clip goes (its basis
+	 * starts at the body frame's heading and steering turns it; the pelvis's own twist
+	 * in a walk is not a change of heading).  Wrapped into (-pi, pi]. */
 	{
-		float a = s->family == CTL_MOTION ?
-		    2.0f * atan2f(s->cur.basis.rot[1], s->cur.basis.rot[3]) : s->body.heading;
+		float a = s->family == CTL_MOTION ? s->heading : s->body.heading;
 		const float pi = 3.14159265f;
 
 		if (a > pi)

@@ -92,6 +92,18 @@ map_body_set_rot(struct map_body *b, const vec3 pelvis_ws, const versor pelvis_r
 	yaw_quat_of(fx, fz, b->rot);
 }
 
+void
+map_body_place(struct map_body *b, const vec3 pelvis_ws, const versor pelvis_rot)
+{
+	float fx, fz;
+
+	b->origin[0] = pelvis_ws[0];
+	b->origin[1] = 0.0f;
+	b->origin[2] = pelvis_ws[2];
+	yaw_dir(pelvis_rot, &fx, &fz);
+	yaw_quat_of(fx, fz, b->rot);
+}
+
 /* R_y(h) applied to (x, y, z) with c = cos h, s = sin h recovered from the half-angle
  * quaternion: c = w^2 - y^2, s = 2 w y. */
 static void

@@ -40,6 +40,9 @@ void map_box_centre(const struct cfg_box *b, float out[3]);
 void map_body_set(struct map_body *b, const vec3 pelvis_ws, float heading);
 /* Same, taking the heading from a world rotation (the pelvis's) with map_yaw. */
 void map_body_set_rot(struct map_body *b, const vec3 pelvis_ws, const versor pelvis_rot);
+/* The same frame without its heading angle (b->heading is left as it was): for a frame
+ * that only maps points, built every frame, which then needs no atan2. */
+void map_body_place(struct map_body *b, const vec3 pelvis_ws, const versor pelvis_rot);
 
 /* Body frame -> world for a point, and for a direction (rotation only).  out may alias p. */
 void map_body_to_world(const struct map_body *b, const vec3 p_bs, vec3 out_ws);
