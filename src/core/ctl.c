@@ -741,6 +741,17 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
  * ball of the foot the clip has lower (the stance foot), so that foot pivots where it
  * stands and the root curves; the basis stays a unit quaternion, so hours of circling
  * cannot drift into NaN. */
+/* The clip's heading turned by a radians, kept in (-pi, pi] however long it circles. */
+static void
+turn_heading(struct ctl_state *s, float a)
+{
+	s->heading += a;
+	if (s->heading > (float)GLM_PI)
+		s->heading -= 2.0f * (float)GLM_PI;
+	else if (s->heading <= -(float)GLM_PI)
+		s->heading += 2.0f * (float)GLM_PI;
+}
+
 static void
 steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 {
@@ -768,11 +779,7 @@ steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 		}
 		glm_vec3_copy(ball[ball[0][1] <= ball[1][1] ? 0 : 1], piv);
 	}
-	s->heading += a;
-	if (s->heading > (float)GLM_PI)
-		s->heading -= 2.0f * (float)GLM_PI;
-	else if (s->heading <= -(float)GLM_PI)
-		s->heading += 2.0f * (float)GLM_PI;
+	turn_heading(s, a);
 	glm_quatv(q, a, (vec3){0.0f, 1.0f, 0.0f});
 	glm_vec3_sub(b->pos, piv, d);
 	d[1] = 0.0f;
@@ -819,6 +826,8 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		/* The cursor moves its basis on by one cycle of root motion as it wraps. */
 		s->cur.t = c->length - 1e-9;
 		clip_cursor_advance(&s->cur, c, 2e-9);
+		/* the basis took the cycle's own yaw too: so does the heading (once a cycle) */
+		turn_heading(s, 2.0f * atan2f(c->cycle_rot[1], c->cycle_rot[3]));
 	}
 	s->cur.t = s->play.time;
 	s->turn = 0.0f;
