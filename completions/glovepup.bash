@@ -39,6 +39,12 @@ _glovepup()
 		COMPREPLY=($(compgen -f -- "$cur"))
 		return
 		;;
+	-j|--jobs)
+		if [ "$cmd" = test ]; then
+			COMPREPLY=()  # a number of processes (devices' -j is --json, no value)
+			return
+		fi
+		;;
 	--fps|--frames|-d|--duration|--speed|--scale|--out-scale|--stream-rate|-l|--left|-r|--right)
 		COMPREPLY=()  # a number or a USB path: nothing to offer
 		return

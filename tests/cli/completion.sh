@@ -34,6 +34,10 @@ else
 	check_comp "calibrate --sh: --show" "--show " calibrate --sh
 	check_comp "bvh's subcommands" "convert " bvh c
 	check_comp "replay completes trace files" "take.trace " replay ""
+	check_comp "test completes trace files" "take.trace " test ""
+	check_comp "test -j takes a number: no files" " " test -j ""
+	check_comp "test --jobs takes a number: no files" " " test --jobs ""
+	check_comp "devices -j is --json: files as before" "other.txt take.trace walk.bvh " devices -j ""
 	check_comp "bvh info completes BVH files" "walk.bvh " bvh info ""
 	check_comp "help completes commands" "export " help exp
 	# every option replay --help prints is offered, and nothing else
