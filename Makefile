@@ -248,8 +248,8 @@ $(B)/bench/%: $(B)/bench/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_PROG)
 
 bench: glovepup $(BENCHES) $(TOOLS) $(USB_EMU)
-	@st=0; sh tests/bench/run $(B) || st=1; \
-	echo "== motion-quality report (make motion-report)"; $(MOTION_REPORT) || st=1; exit $$st
+	@st=0; echo "== motion-quality report (make motion-report)"; $(MOTION_REPORT) || st=1; \
+	sh tests/bench/run $(B) || st=1; exit $$st
 
 # --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------
 FUZZ_SECONDS ?= 60

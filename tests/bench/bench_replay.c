@@ -113,9 +113,14 @@ table(struct run *r, const char *path)
 			if (p < bp)
 				bp = p;
 		}
+		long want = json ? 50000 : 300000;
+
 		printf("replay %-20s %ld frames in %.4f s (parse %.4f s): %.0f frames/s "
-		    "(target %s)\n", json ? "--joints all (json)" : "--output none", frames, best,
-		    bp, frames / best, json ? ">= 50000" : ">= 300000");
+		    "(target >= %ld)\n", json ? "--joints all (json)" : "--output none", frames,
+		    best, bp, frames / best, want);
+		/* the line tests/bench/run collects into its table of targets */
+		printf("target replay.inprocess.%s %.0f >= %ld frames/s\n", json ? "json" : "none",
+		    frames / best, want);
 	}
 	fclose(sink);
 	return 0;

@@ -13,7 +13,9 @@
 # with one write, src/tui/term.c).  Targets (docs/performance.md §7): mean <= 120 B per
 # frame when only the figure moves, <= 8 KB/s at 60 fps, 0 B and 0 writes when nothing
 # moves, <= 1 write per frame, <= 300,000 instructions per rendered frame (the render
-# cost includes term_flush, the frame's write).
+# cost includes term_flush, the frame's write).  Each target is also printed as a line
+# "target NAME VALUE OP LIMIT UNIT" for tests/bench/run's table; without strace the write
+# counts are only a lower bound, so their targets are reported as not measured ("-").
 set -u
 B=${1:-build/rel}
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -24,8 +26,24 @@ trap 'rm -rf "$tmp"' EXIT INT TERM
 export GLOVEPUP_DATADIR="$top/data" TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8
 status=0
 
+# the target lines of figures not measured here: NAME UNIT OP LIMIT, one a line
+not_measured() {
+	awk '{ printf "target %s - %s %s %s\n", $1, $3, $4, $2 }'
+}
+render_targets="tui.figure.render_instructions instructions/frame <= 300000
+tui.demo.render_instructions instructions/frame <= 300000"
+
 if ! command -v script >/dev/null 2>&1; then
 	echo "tui_bytes: SKIP (script(1) is not installed)"
+	not_measured <<-EOF
+	tui.figure.bytes_per_frame B/frame <= 120
+	tui.figure.kb_per_s_at_60fps KB/s <= 8
+	tui.figure.writes_per_frame writes/frame <= 1
+	tui.demo.writes_per_frame writes/frame <= 1
+	tui.still.bytes_per_frame B/frame <= 0
+	tui.still.writes_per_frame writes/frame <= 0
+	$render_targets
+	EOF
 	exit 0
 fi
 
@@ -54,30 +72,45 @@ bytes() {
 	awk -v w="$w" '{ b += $2 } END { printf "%d %d\n", b, w }' "$tmp/$name.tm"
 }
 
-# run NAME ARGS...: steady bytes per frame = (bytes of N frames - bytes of 1 frame) / (N - 1),
-# which leaves out the terminal set-up and the first full paint
+# run NAME TARGETS ARGS...: steady bytes per frame = (bytes of N frames - bytes of 1 frame) /
+# (N - 1), which leaves out the terminal set-up and the first full paint.  TARGETS: which
+# of this case's figures have a target: bytes (B/frame and KB/s, "moving") or zero (0 B and
+# 0 writes, "still"), and writes (<= 1 a frame) always
 run() {
-	name=$1; shift
+	name=$1 targets=$2; shift 2
 	set -- $(bytes "$name.1" 1 "$@") $(bytes "$name" "$N" "$@")
 	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/$name.log")
 	if [ -z "$painted" ]; then
 		echo "  $name: the program did not run"; status=1
 		return
 	fi
-	echo "$name $N $painted $1 $2 $3 $4" | awk '{
-		steady = ($6 - $4) / ($2 - 1)
+	echo "$name $N $painted $1 $2 $3 $4" | awk -v targets="$targets" -v strace="$tracer" '{
+		steady = ($6 - $4) / ($2 - 1); writes = ($7 - $5) / ($2 - 1)
 		printf "  %-7s %5d frames, %5d painted: first frame %5d B, then %6.1f B/frame, " \
 		    "%5.2f KB/s at 60 fps, %.2f writes/frame\n", $1, $2, $3, $4, steady,
-		    steady * 60 / 1000, ($7 - $5) / ($2 - 1) }'
+		    steady * 60 / 1000, writes
+		w = strace != "" ? sprintf("%.4f", writes) : "-"
+		if (targets == "moving") {
+			printf "target tui.%s.bytes_per_frame %.2f <= 120 B/frame\n", $1, steady
+			printf "target tui.%s.kb_per_s_at_60fps %.3f <= 8 KB/s\n", $1, steady * 60 / 1000
+			printf "target tui.%s.writes_per_frame %s <= 1 writes/frame\n", $1, w
+		} else if (targets == "still") {
+			printf "target tui.%s.bytes_per_frame %.4f <= 0 B/frame\n", $1, steady
+			printf "target tui.%s.writes_per_frame %s <= 0 writes/frame\n", $1, w
+		} else {
+			printf "target tui.%s.writes_per_frame %s <= 1 writes/frame\n", $1, w
+		}
+	}'
 }
 
 echo "== terminal bytes at 80x24 through a pty (script(1)), $N frames each"
-run figure replay "'$tmp/walk.trace'"
-run demo demo
-run still virtual
+run figure moving replay "'$tmp/walk.trace'"
+run demo writes demo
+run still still virtual
 
 if ! command -v valgrind >/dev/null 2>&1; then
 	echo "callgrind: SKIP (valgrind is not installed)"
+	echo "$render_targets" | not_measured
 	exit $status
 fi
 echo "== render instructions per composed frame (callgrind: tui_compose + tui_paint + term_flush)"
@@ -96,6 +129,7 @@ for c in figure demo; do
 		echo "  $c: callgrind gave no totals"; status=1; continue
 	fi
 	echo "$c $ir $N $painted" | awk '{ printf "  %-7s %9.0f instructions/frame (%d frames, %d painted)\n",
-	    $1, $2 / $3, $3, $4 }'
+	    $1, $2 / $3, $3, $4
+	    printf "target tui.%s.render_instructions %.0f <= 300000 instructions/frame\n", $1, $2 / $3 }'
 done
 exit $status
