@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,7 +21,7 @@
 
 /* Worker processes at most; each holds two pipes open in the parent. */
 #define JOBS_MAX 256
-/* Finished traces waiting for an earlier one to be printed, per worker: bounds the memory
+/* Traces given out ahead of the first one not yet printed, per worker: bounds the memory
  * held when a slow trace comes first. */
 #define AHEAD_PER_JOB 32
 
@@ -141,26 +142,45 @@ test_here(char **paths, int n, const char *config, int raw, int *pass, int *fail
 	}
 }
 
-/* --- parallel: one forked worker per trace ------------------------------------------
- * A worker writes its struct outcome and then its report lines to one pipe, and its
- * standard error (the model's warnings) goes to a second; the parent reads both as they
- * come and, for each trace in turn, replays them in the order one process writes them:
- * standard error first, then the message of a trace that could not be loaded, then the
- * report.  Processes rather than threads: the core keeps no shared state, but the report
- * is printed through stdio and a worker that crashes takes only its own trace with it. */
+/* --- parallel: a pool of forked workers ----------------------------------------------
+ * Each worker is sent trace numbers over a socket, one at a time, and tests them in turn
+ * as the sequential loop does (its memory reused from trace to trace, so a worker costs
+ * one fork, not one a trace).  For each trace it writes its struct outcome and report
+ * lines to a result pipe; its standard error (the model's warnings) goes to a second pipe,
+ * closed off for the trace by a NUL byte, which no message holds (they are escaped).  The
+ * parent reads both as they come and, for each trace in operand order, replays them as one
+ * process writes them: standard error, then the message of a trace that could not be
+ * loaded, then the report.  Processes rather than threads: the core keeps no shared state,
+ * but the report goes through stdio, and a worker that crashes takes only its trace with it. */
 
 struct buf {
 	char *p;
 	size_t len, cap;
 };
 
-struct job {
-	pid_t pid;              /* 0: not started or reaped */
-	int fd[2];              /* result pipe, standard error pipe; -1 once at end of file */
-	struct buf b[2];
-	int done;               /* reaped; status holds the wait status */
+/* What the parent holds of one trace until it is printed. */
+struct result {
+	int state;              /* 0 waiting, 1 with a worker, 2 finished */
+	struct outcome o;
+	struct buf out, err;    /* its report lines, its standard error */
+	int died;               /* its worker died testing it; status is the wait status */
 	int status;
-	int nostart;            /* fork or pipe failed: errno */
+	int nostart;            /* no worker could be started for it: errno */
+};
+
+struct worker {
+	pid_t pid;              /* 0: none */
+	int cmd;                /* socket: trace numbers go to the worker */
+	int fd[2];              /* result pipe, standard error pipe; -1 at end of file */
+	struct buf res;         /* the result being read */
+	int job;                /* the trace it tests, -1 idle */
+	int got_res, got_err;   /* that trace's result and its end of standard error are in */
+};
+
+/* The header of a result: the outcome, then len bytes of report lines. */
+struct result_head {
+	struct outcome o;
+	size_t len;
 };
 
 static int sig_pipe[2] = { -1, -1 };
@@ -169,14 +189,14 @@ static volatile sig_atomic_t got_signal;
 static void
 on_signal(int sig)
 {
-	int saved = errno;
+	int saved_errno = errno;
 	char c = 0;
 
 	got_signal = sig;
 	if (write(sig_pipe[1], &c, 1) < 0) {
 		/* the pipe is full: poll wakes already */
 	}
-	errno = saved;
+	errno = saved_errno;
 }
 
 static const int caught[] = { SIGINT, SIGHUP, SIGTERM };
@@ -226,268 +246,378 @@ write_all(int fd, const void *p, size_t n)
 	return 0;
 }
 
-/* The worker: never returns.  Exit status 0 means the whole result was written. */
-static void
-worker(const char *path, const char *config, int raw, int out_fd)
+/* 0 when all n bytes came, 1 at end of file before any, -1 otherwise */
+static int
+read_all(int fd, void *p, size_t n)
 {
-	struct outcome o;
-	char *text = NULL;
-	size_t len = 0;
-	FILE *mem = open_memstream(&text, &len);
+	char *c = p;
+	size_t got = 0;
 
-	if (mem == NULL)
-		_exit(3);
-	test_one(path, config, raw, mem, &o);
-	if (fclose(mem) != 0)
-		_exit(3);
-	if (write_all(out_fd, &o, sizeof(o)) != 0 || write_all(out_fd, text, len) != 0)
-		_exit(3);
-	_exit(0);
+	while (got < n) {
+		ssize_t r = read(fd, c + got, n - got);
+
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r <= 0)
+			return got == 0 && r == 0 ? 1 : -1;
+		got += (size_t)r;
+	}
+	return 0;
 }
 
 static int
-job_start(struct job *jobs, int n, int i, char **paths, const char *config, int raw)
+buf_add(struct buf *b, const char *p, size_t n)
 {
-	struct job *j = &jobs[i];
-	int out[2], err[2];
+	if (b->cap - b->len < n) {
+		size_t cap = b->cap < 4096 ? 4096 : b->cap;
+		char *q;
+
+		while (cap - b->len < n)
+			cap *= 2;
+		q = realloc(b->p, cap);
+		if (q == NULL)
+			return -1;
+		b->p = q;
+		b->cap = cap;
+	}
+	memcpy(b->p + b->len, p, n);
+	b->len += n;
+	return 0;
+}
+
+static void
+buf_free(struct buf *b)
+{
+	free(b->p);
+	b->p = NULL;
+	b->len = b->cap = 0;
+}
+
+/* The worker's loop: never returns.  Exit status 0 when the parent closed the socket. */
+static void
+worker_loop(char **paths, int n, const char *config, int raw, int cmd, int res)
+{
+	int i, rc;
+
+	while ((rc = read_all(cmd, &i, sizeof(i))) == 0) {
+		struct result_head h;
+		char *text = NULL;
+		FILE *mem;
+
+		if (i < 0 || i >= n || (mem = open_memstream(&text, &h.len)) == NULL)
+			_exit(3);
+		test_one(paths[i], config, raw, mem, &h.o);
+		if (fclose(mem) != 0)
+			_exit(3);
+		/* the end of this trace's standard error, then its result */
+		if (write_all(STDERR_FILENO, "", 1) != 0 || write_all(res, &h, sizeof(h)) != 0 ||
+		    write_all(res, text, h.len) != 0)
+			_exit(3);
+		free(text);
+	}
+	_exit(rc == 1 ? 0 : 3);
+}
+
+static void
+close_fd(int *fd)
+{
+	if (*fd >= 0)
+		close(*fd);
+	*fd = -1;
+}
+
+/* Start worker w; 0, or an errno. */
+static int
+worker_start(struct worker *ws, int nw, int w, char **paths, int n, const char *config,
+    int raw)
+{
+	struct worker *x = &ws[w];
+	int sv[2], res[2], err[2], e;
 	sigset_t all, old;
 
-	if (pipe(out) != 0)
-		return j->nostart = errno;
-	if (pipe(err) != 0) {
-		j->nostart = errno;
-		close(out[0]);
-		close(out[1]);
-		return j->nostart;
+	if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
+		return errno;
+	if (pipe(res) != 0) {
+		e = errno;
+		close(sv[0]);
+		close(sv[1]);
+		return e;
 	}
-	/* signals stay blocked until the worker has its default handlers back */
+	if (pipe(err) != 0) {
+		e = errno;
+		close(sv[0]);
+		close(sv[1]);
+		close(res[0]);
+		close(res[1]);
+		return e;
+	}
+	/* signals stay blocked until the worker has the dispositions it should have */
 	sigfillset(&all);
 	sigprocmask(SIG_BLOCK, &all, &old);
-	j->pid = fork();
-	if (j->pid == 0) {
-		for (int k = 0; k < n; k++)
-			for (int s = 0; s < 2; s++)
-				if (jobs[k].pid > 0 && jobs[k].fd[s] >= 0)
-					close(jobs[k].fd[s]);
-		close(sig_pipe[0]);
-		close(sig_pipe[1]);
+	x->pid = fork();
+	if (x->pid == 0) {
+		/* the other workers' ends: held here, they would keep a worker from seeing
+		 * the end of its socket */
+		for (int k = 0; k < nw; k++) {
+			if (k == w)
+				continue;
+			close_fd(&ws[k].cmd);
+			close_fd(&ws[k].fd[0]);
+			close_fd(&ws[k].fd[1]);
+		}
+		close_fd(&sig_pipe[0]);
+		close_fd(&sig_pipe[1]);
 		signals_restore();
 		sigprocmask(SIG_SETMASK, &old, NULL);
-		close(out[0]);
+		close(sv[0]);
+		close(res[0]);
 		close(err[0]);
 		if (dup2(err[1], STDERR_FILENO) < 0)
 			_exit(3);
 		close(err[1]);
-		worker(paths[i], config, raw, out[1]);
+		worker_loop(paths, n, config, raw, sv[1], res[1]);
 	}
-	if (j->pid < 0)
-		j->nostart = errno;
+	e = x->pid < 0 ? errno : 0;
 	sigprocmask(SIG_SETMASK, &old, NULL);
-	close(out[1]);
+	close(sv[1]);
+	close(res[1]);
 	close(err[1]);
-	if (j->pid < 0) {
-		j->pid = 0;
-		close(out[0]);
+	if (x->pid < 0) {
+		x->pid = 0;
+		close(sv[0]);
+		close(res[0]);
 		close(err[0]);
-		return j->nostart;
+		return e;
 	}
-	j->fd[0] = out[0];
-	j->fd[1] = err[0];
+	x->cmd = sv[0];
+	x->fd[0] = res[0];
+	x->fd[1] = err[0];
+	x->job = -1;
+	x->got_res = x->got_err = 0;
+	x->res.len = 0;
 	return 0;
 }
 
-/* Read what a pipe has into b; 0 at end of file (or a read error), 1 for more, -1 when out
- * of memory. */
+/* Give trace i to idle worker x; 0, or -1 when the worker is gone. */
 static int
-buf_read(int fd, struct buf *b)
+worker_give(struct worker *x, int i)
 {
+	ssize_t s;
+
+	do
+		s = send(x->cmd, &i, sizeof(i), MSG_NOSIGNAL);
+	while (s < 0 && errno == EINTR);
+	if (s != (ssize_t)sizeof(i)) {
+		/* it died idle: its pipes' end of file tells the rest */
+		close_fd(&x->cmd);
+		return -1;
+	}
+	x->job = i;
+	return 0;
+}
+
+static void
+worker_reap(struct worker *x, struct result *rs)
+{
+	int st;
+
+	close_fd(&x->cmd);
+	close_fd(&x->fd[0]);
+	close_fd(&x->fd[1]);
+	while (waitpid(x->pid, &st, 0) < 0 && errno == EINTR)
+		;
+	if (x->job >= 0) {
+		rs[x->job].died = 1;
+		rs[x->job].status = st;
+		rs[x->job].state = 2;
+	}
+	x->pid = 0;
+	x->job = -1;
+	buf_free(&x->res);
+}
+
+/* The worker's trace is finished once its result and the end of its standard error are in. */
+static void
+worker_check(struct worker *x, struct result *rs)
+{
+	struct result_head h;
+
+	if (x->job < 0)
+		return;
+	if (!x->got_res && x->res.len >= sizeof(h)) {
+		memcpy(&h, x->res.p, sizeof(h));
+		if (x->res.len - sizeof(h) >= h.len) {
+			struct result *r = &rs[x->job];
+
+			r->o = h.o;
+			r->o.err[sizeof(r->o.err) - 1] = '\0';
+			if (buf_add(&r->out, x->res.p + sizeof(h), h.len) != 0)
+				r->nostart = ENOMEM;
+			x->res.len = 0;
+			x->got_res = 1;
+		}
+	}
+	if (x->got_res && x->got_err) {
+		rs[x->job].state = 2;
+		x->job = -1;
+		x->got_res = x->got_err = 0;
+	}
+}
+
+/* Read what pipe s of worker x has; at the end of both pipes the worker is reaped. */
+static void
+worker_read(struct worker *x, int s, struct result *rs)
+{
+	char chunk[16384];
 	ssize_t r;
 
-	if (b->cap - b->len < 4096) {
-		size_t cap = b->cap < 8192 ? 8192 : 2 * b->cap;
-		char *p = realloc(b->p, cap);
-
-		if (p == NULL)
-			return -1;
-		b->p = p;
-		b->cap = cap;
-	}
 	do
-		r = read(fd, b->p + b->len, b->cap - b->len);
+		r = read(x->fd[s], chunk, sizeof(chunk));
 	while (r < 0 && errno == EINTR);
-	if (r <= 0)
-		return 0;
-	b->len += (size_t)r;
-	return 1;
-}
-
-static void
-job_free(struct job *j)
-{
-	for (int s = 0; s < 2; s++) {
-		if (j->fd[s] >= 0)
-			close(j->fd[s]);
-		j->fd[s] = -1;
-		free(j->b[s].p);
-		j->b[s].p = NULL;
-		j->b[s].len = j->b[s].cap = 0;
+	if (r <= 0) {
+		close_fd(&x->fd[s]);
+		if (x->fd[0] < 0 && x->fd[1] < 0)
+			worker_reap(x, rs);
+		return;
 	}
-}
+	if (s == 0) {
+		if (buf_add(&x->res, chunk, (size_t)r) != 0 && x->job >= 0)
+			rs[x->job].nostart = ENOMEM;
+	} else {
+		const char *nul = memchr(chunk, '\0', (size_t)r);
+		size_t k = nul != NULL ? (size_t)(nul - chunk) : (size_t)r;
 
-/* Stop every worker still running and reap it, so none is left behind. */
-static void
-jobs_kill(struct job *jobs, int n)
-{
-	for (int i = 0; i < n; i++)
-		if (jobs[i].pid > 0 && !jobs[i].done)
-			kill(jobs[i].pid, SIGTERM);
-	for (int i = 0; i < n; i++) {
-		if (jobs[i].pid > 0 && !jobs[i].done) {
-			while (waitpid(jobs[i].pid, &jobs[i].status, 0) < 0 && errno == EINTR)
-				;
-			jobs[i].done = 1;
-		}
-		job_free(&jobs[i]);
+		if (x->job < 0 || x->got_err)
+			fwrite(chunk, 1, k, stderr);    /* not a trace's: keep it anyway */
+		else if (buf_add(&rs[x->job].err, chunk, k) != 0)
+			rs[x->job].nostart = ENOMEM;
+		if (nul != NULL)
+			x->got_err = 1;
 	}
+	worker_check(x, rs);
 }
 
 /* Print one finished trace as test_here would have. */
 static void
-job_print(const struct job *j, const char *path, int *pass, int *fail, int *status)
+result_print(struct result *r, const char *path, int *pass, int *fail, int *status)
 {
-	struct outcome o;
-	const struct buf *res = &j->b[0];
 	char name[4 * GP_ERR_FILE_MAX];
 
 	quoted_name(name, sizeof(name), path);
-	fwrite(j->b[1].p != NULL ? j->b[1].p : "", 1, j->b[1].len, stderr);
-	memset(&o, 0, sizeof(o));
-	if (j->nostart != 0) {
-		snprintf(o.err, sizeof(o.err), "%s: could not start a process to test it: %s",
-		    name, strerror(j->nostart));
-		o.rc = EXIT_FAIL;
-	} else if (!WIFEXITED(j->status) || WEXITSTATUS(j->status) != 0 ||
-	    res->len < sizeof(o)) {
-		if (WIFSIGNALED(j->status))
-			snprintf(o.err, sizeof(o.err), "%s: the process testing it was killed by "
-			    "signal %d (%s); nothing of it is counted", name,
-			    WTERMSIG(j->status), strsignal(WTERMSIG(j->status)));
+	fwrite(r->err.p != NULL ? r->err.p : "", 1, r->err.len, stderr);
+	if (r->nostart != 0) {
+		memset(&r->o, 0, sizeof(r->o));
+		snprintf(r->o.err, sizeof(r->o.err), "%s: could not be tested: %s", name,
+		    strerror(r->nostart));
+		r->o.rc = EXIT_FAIL;
+	} else if (r->died) {
+		memset(&r->o, 0, sizeof(r->o));
+		if (WIFSIGNALED(r->status))
+			snprintf(r->o.err, sizeof(r->o.err), "%s: the process testing it was "
+			    "killed by signal %d (%s); nothing of it is counted", name,
+			    WTERMSIG(r->status), strsignal(WTERMSIG(r->status)));
 		else
-			snprintf(o.err, sizeof(o.err), "%s: the process testing it ended (exit "
-			    "status %d) before reporting; nothing of it is counted", name,
-			    WIFEXITED(j->status) ? WEXITSTATUS(j->status) : -1);
-		o.rc = EXIT_FAIL;
+			snprintf(r->o.err, sizeof(r->o.err), "%s: the process testing it ended "
+			    "(exit status %d) before reporting; nothing of it is counted", name,
+			    WIFEXITED(r->status) ? WEXITSTATUS(r->status) : -1);
+		r->o.rc = EXIT_FAIL;
 	} else {
-		memcpy(&o, res->p, sizeof(o));
-		o.err[sizeof(o.err) - 1] = '\0';
-		fwrite(res->p + sizeof(o), 1, res->len - sizeof(o), stdout);
+		fwrite(r->out.p != NULL ? r->out.p : "", 1, r->out.len, stdout);
 	}
-	if (o.err[0] != '\0')
-		print_error(path, o.err);
-	tally(&o, pass, fail, status);
+	if (r->o.err[0] != '\0')
+		print_error(path, r->o.err);
+	tally(&r->o, pass, fail, status);
+	buf_free(&r->out);
+	buf_free(&r->err);
 }
 
 /* Returns 0, or the signal that interrupted the run (the workers are then gone). */
 static int
-test_parallel(char **paths, int n, int njobs, const char *config, int raw, int *pass,
+test_parallel(char **paths, int n, int nw, const char *config, int raw, int *pass,
     int *fail, int *status)
 {
-	struct job *jobs = calloc((size_t)n, sizeof(*jobs));
-	struct pollfd *pfd = calloc(2 * (size_t)njobs + 1, sizeof(*pfd));
-	int *who = calloc(2 * (size_t)njobs + 1, sizeof(*who));  /* pfd[k] is job who[k] / 2's
-	                                                          * pipe who[k] % 2 */
-	int next = 0, printed = 0, running = 0, throttled = 0, sig = 0, nomem = 0;
+	struct result *rs = calloc((size_t)n, sizeof(*rs));
+	struct worker *ws = calloc((size_t)nw, sizeof(*ws));
+	struct pollfd *pfd = calloc(2 * (size_t)nw + 1, sizeof(*pfd));
+	int *who = calloc(2 * (size_t)nw + 1, sizeof(*who));  /* pfd[k]: worker who[k] / 2's
+	                                                      * pipe who[k] % 2 */
+	int next = 0, printed = 0, sig;
 
-	if (jobs == NULL || pfd == NULL || who == NULL || pipe(sig_pipe) != 0) {
-		free(jobs);
+	if (rs == NULL || ws == NULL || pfd == NULL || who == NULL || pipe(sig_pipe) != 0) {
+		free(rs);
+		free(ws);
 		free(pfd);
 		free(who);
-		/* no room for workers: test them here, one after the other */
+		/* no room for workers: test the traces here, one after the other */
 		test_here(paths, n, config, raw, pass, fail, status);
 		return 0;
 	}
-	for (int i = 0; i < n; i++)
-		jobs[i].fd[0] = jobs[i].fd[1] = -1;
+	for (int w = 0; w < nw; w++)
+		ws[w].cmd = ws[w].fd[0] = ws[w].fd[1] = -1;
 	/* a burst of signals must not block the handler on a full pipe */
 	fcntl(sig_pipe[1], F_SETFL, fcntl(sig_pipe[1], F_GETFL) | O_NONBLOCK);
 	got_signal = 0;
 	signals_catch();
-	while (printed < n && !nomem) {
-		int np = 0, pr;
+	while (printed < n && !got_signal) {
+		int np = 0, alive = 0, e = 0;
 
-		while (!throttled && running < njobs && next < n &&
-		    next - printed < AHEAD_PER_JOB * njobs && !got_signal) {
-			if (job_start(jobs, n, next, paths, config, raw) == 0) {
-				running++;
-			} else if (running > 0) {
-				/* out of processes or descriptors: wait for a worker to end */
-				jobs[next].nostart = 0;
-				throttled = 1;
-				break;
-			} else {
-				jobs[next].done = 1;
-			}
-			next++;
-		}
-		if (got_signal)
-			break;
-		if (jobs[printed].done) {
-			job_print(&jobs[printed], paths[printed], pass, fail, status);
-			job_free(&jobs[printed]);
+		if (rs[printed].state == 2) {
+			result_print(&rs[printed], paths[printed], pass, fail, status);
 			printed++;
+			continue;
+		}
+		for (int w = 0; w < nw; w++) {
+			struct worker *x = &ws[w];
+
+			if (x->pid == 0 && next < n)
+				e = worker_start(ws, nw, w, paths, n, config, raw);
+			if (x->pid == 0)
+				continue;
+			alive++;
+			if (x->job < 0 && x->cmd >= 0 && next < n &&
+			    next - printed < AHEAD_PER_JOB * nw && worker_give(x, next) == 0)
+				rs[next++].state = 1;
+		}
+		if (alive == 0 && next < n) {
+			/* not one worker can be started: the next trace is not tested */
+			rs[next].nostart = e != 0 ? e : EAGAIN;
+			rs[next++].state = 2;
 			continue;
 		}
 		pfd[np].fd = sig_pipe[0];
 		pfd[np++].events = POLLIN;
-		for (int i = printed; i < next; i++)
+		for (int w = 0; w < nw; w++)
 			for (int s = 0; s < 2; s++)
-				if (jobs[i].pid > 0 && !jobs[i].done && jobs[i].fd[s] >= 0) {
-					who[np] = 2 * i + s;
-					pfd[np].fd = jobs[i].fd[s];
+				if (ws[w].pid > 0 && ws[w].fd[s] >= 0) {
+					who[np] = 2 * w + s;
+					pfd[np].fd = ws[w].fd[s];
 					pfd[np++].events = POLLIN;
 				}
-		pr = poll(pfd, (nfds_t)np, -1);
-		if (got_signal)
-			break;
-		if (pr < 0)
+		if (poll(pfd, (nfds_t)np, -1) < 0 || got_signal)
 			continue;
-		for (int k = 1; k < np; k++) {
-			struct job *j = &jobs[who[k] / 2];
-			int s = who[k] % 2, r;
-
-			if (pfd[k].revents == 0)
-				continue;
-			r = buf_read(j->fd[s], &j->b[s]);
-			if (r < 0) {
-				nomem = 1;
-				break;
-			}
-			if (r > 0)
-				continue;
-			close(j->fd[s]);
-			j->fd[s] = -1;
-			if (j->fd[0] < 0 && j->fd[1] < 0) {
-				/* both pipes at end of file: the worker has ended or is ending */
-				while (waitpid(j->pid, &j->status, 0) < 0 && errno == EINTR)
-					;
-				j->done = 1;
-				running--;
-				throttled = 0;
-			}
-		}
+		for (int k = 1; k < np; k++)
+			if (pfd[k].revents != 0 && ws[who[k] / 2].pid > 0)
+				worker_read(&ws[who[k] / 2], who[k] % 2, rs);
 	}
 	sig = got_signal;
-	if (nomem) {
-		fflush(stdout);
-		fprintf(stderr, "glovepup test: out of memory for the workers' output\n");
-		*status = EXIT_FAIL;
+	/* the end (the workers are idle and leave when their socket closes) or a signal */
+	for (int w = 0; w < nw; w++) {
+		if (ws[w].pid > 0 && (sig != 0 || ws[w].job >= 0))
+			kill(ws[w].pid, SIGKILL);
+		close_fd(&ws[w].cmd);
 	}
-	jobs_kill(jobs, n);
+	for (int w = 0; w < nw; w++)
+		if (ws[w].pid > 0)
+			worker_reap(&ws[w], rs);
+	for (int i = 0; i < n; i++) {
+		buf_free(&rs[i].out);
+		buf_free(&rs[i].err);
+	}
 	signals_restore();
-	close(sig_pipe[0]);
-	close(sig_pipe[1]);
-	sig_pipe[0] = sig_pipe[1] = -1;
-	free(jobs);
+	close_fd(&sig_pipe[0]);
+	close_fd(&sig_pipe[1]);
+	free(rs);
+	free(ws);
 	free(pfd);
 	free(who);
 	return sig;

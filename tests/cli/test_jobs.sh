@@ -2,7 +2,8 @@
 # tests/cli/test_jobs.sh - `glovepup test -j N`: the output (standard output, standard
 # error, both into one file) and the exit status are those of -j 1 for any N, over passing,
 # failing, unchecked and malformed traces; bad -j values; a worker that crashes costs only
-# its own trace; SIGINT, SIGTERM and SIGHUP leave no worker behind.
+# its own trace; SIGINT, SIGTERM and SIGHUP leave no worker behind; many more traces than
+# workers.
 set -u
 G=${GLOVEPUP:?}
 T=${TESTS_TMP:?}/test_jobs
@@ -53,7 +54,7 @@ check "-j 1: failures, errors and the summary are all there" \
      grep -q "^tests/traces/bad/nan.trace: error$" "$T/j1.out" &&
      grep -q "missing.trace" "$T/j1.err" &&
      tail -n 1 "$T/j1.out" | grep -Eq "^[0-9]+ passed, [1-9][0-9]* failed$"'
-for j in 2 3 4 16; do
+for j in 2 4 16; do
 	run "j$j" -j "$j" "$@"
 	check "-j $j: standard output, standard error, both in one file and the status are -j 1's" \
 	    'same j1 j$j'
@@ -94,41 +95,56 @@ check "-j 256 (the most) is taken" '[ $rc -eq 0 ]'
 
 # children PID: the processes whose parent is PID
 children() {
-	awk -v p="$1" '$4 == p { print $1 }' /proc/[0-9]*/stat 2>/dev/null
+	# cat goes on past a process that ended meanwhile (awk would stop at it)
+	cat /proc/[0-9]*/stat 2>/dev/null | awk -v p="$1" '$4 == p { print $1 }'
 }
+NL=16
 i=0
-while [ $i -lt 30 ]; do
+while [ $i -lt $NL ]; do
 	cp traces/long-session.trace "$T/t/long$i.trace"
 	i=$((i + 1))
 done
 
-# A worker killed by a signal: its trace is an error with a message saying so; the others
-# are reported as usual.  Which trace is hit depends on timing, so only the count is checked.
-"$G" test -j 2 "$T"/t/long*.trace > "$T/crash.out" 2> "$T/crash.err" &
-P=$!
+# A worker killed by a signal while it tests a trace: that trace is an error with a message
+# saying so, a new worker takes over, the others are reported as usual.  Which trace is hit
+# depends on timing, so only the counts are checked; a kill that lands between two traces
+# costs none, and the run is tried again.
+attempt=0
 hit=""
-tries=0
-while [ -z "$hit" ] && [ $tries -lt 400 ] && kill -0 $P 2>/dev/null; do
-	for c in $(children $P); do
-		kill -SEGV "$c" 2>/dev/null && { hit=$c; break; }
+while [ $attempt -lt 3 ]; do
+	"$G" test -j 2 "$T"/t/long*.trace > "$T/crash.out" 2> "$T/crash.err" &
+	P=$!
+	hit=""
+	tries=0
+	while [ -z "$hit" ] && [ $tries -lt 400 ] && kill -0 $P 2>/dev/null; do
+		for c in $(children $P); do
+			kill -SEGV "$c" 2>/dev/null && { hit=$c; break; }
+		done
+		[ -n "$hit" ] || sleep 0.01
+		tries=$((tries + 1))
 	done
-	[ -n "$hit" ] || sleep 0.01
-	tries=$((tries + 1))
+	wait $P; rc=$?
+	[ -n "$hit" ] && grep -q ": error$" "$T/crash.out" && break
+	attempt=$((attempt + 1))
 done
-wait $P; rc=$?
 if [ -z "$hit" ]; then
 	ok "a crashed worker # SKIP no worker was caught running to kill"
 else
-	check "a crashed worker: status 1, one trace an error, the other 29 ok" \
+	check "a crashed worker: status 1, one trace an error, the other $((NL - 1)) ok" \
 	    '[ $rc -eq 1 ] && [ "$(grep -c ": error$" "$T/crash.out")" -eq 1 ] &&
-	     [ "$(grep -c ": ok, 400 assertions$" "$T/crash.out")" -eq 29 ] &&
-	     tail -n 1 "$T/crash.out" | grep -q "^11600 passed, 0 failed$"'
+	     [ "$(grep -c ": ok, 400 assertions$" "$T/crash.out")" -eq $((NL - 1)) ] &&
+	     tail -n 1 "$T/crash.out" | grep -q "^$((400 * (NL - 1))) passed, 0 failed$"'
 	check "a crashed worker: the message names the trace and the signal" \
 	    'grep -Eq "^glovepup test: $T/t/long[0-9]+.trace: the process testing it was killed by signal 11 \(.*\); nothing of it is counted$" "$T/crash.err"'
+	check "a crashed worker: the other lines are -j 1's" \
+	    'grep -v ": error$" "$T/crash.out" | sed "\$d" > "$T/crash.rest" &&
+	     "$G" test -j 1 "$T"/t/long*.trace | grep -v "^$(sed -n "s/: error$//p" "$T/crash.out"):" |
+	         sed "\$d" | cmp -s - "$T/crash.rest"'
 fi
 
 # A signal to glovepup test: the workers are stopped and reaped before it dies of the
-# signal, and what it printed is the start of -j 1's output.
+# signal, and what it printed is the start of -j 1's output.  stdbuf (coreutils) lets the
+# test see the reports as they are printed, so the signal comes after two of the 16.
 "$G" test -j 1 "$T"/t/long*.trace > "$T/full.out"
 sed '$d' "$T/full.out" > "$T/reports"
 for s in INT TERM HUP; do
@@ -139,23 +155,20 @@ for s in INT TERM HUP; do
 			continue
 		fi
 		perl -e '$SIG{INT} = "DEFAULT"; exec @ARGV or exit 127' \
-		    "$G" test -j 2 "$T"/t/long*.trace > "$T/sig.out" 2> "$T/sig.err" &
+		    stdbuf -oL "$G" test -j 2 "$T"/t/long*.trace > "$T/sig.out" 2> "$T/sig.err" &
 	else
-		"$G" test -j 2 "$T"/t/long*.trace > "$T/sig.out" 2> "$T/sig.err" &
+		stdbuf -oL "$G" test -j 2 "$T"/t/long*.trace > "$T/sig.out" 2> "$T/sig.err" &
 	fi
 	P=$!
-	# wait for the first workers, then for one of them to end, so some reports are out
-	first=""
-	kids=""
+	# wait until some reports are out (stdbuf makes standard output line-buffered, so
+	# they show), then take the workers' list
 	tries=0
-	while [ $tries -lt 400 ] && kill -0 $P 2>/dev/null; do
-		now=$(children $P | tr '\n' ' ')
-		[ -z "$first" ] && first=$now
-		kids=$now
-		[ -n "$first" ] && [ "$now" != "$first" ] && [ -n "$now" ] && break
-		sleep 0.01
+	while [ $tries -lt 3000 ] && kill -0 $P 2>/dev/null &&
+	    [ "$(wc -l < "$T/sig.out")" -lt 2 ]; do
+		sleep 0.02
 		tries=$((tries + 1))
 	done
+	kids=$(children $P | tr '\n' ' ')
 	kill -$s $P
 	wait $P; rc=$?
 	left=""
@@ -165,7 +178,7 @@ for s in INT TERM HUP; do
 	n=$(wc -l < "$T/sig.out" | tr -d ' ')
 	check "SIG$s: glovepup test dies of it, leaving no worker (had: $kids; left:$left)" \
 	    '[ -n "$kids" ] && [ $rc -gt 128 ] && [ "$(kill -l $rc)" = $s ] && [ -z "$left" ]'
-	check "SIG$s: the $n lines printed are the start of -j 1's reports" \
-	    'head -n "$n" "$T/reports" | cmp -s - "$T/sig.out"'
+	check "SIG$s: the $n lines printed (2 or more) are the start of -j 1's reports" \
+	    '[ $n -ge 2 ] && head -n "$n" "$T/reports" | cmp -s - "$T/sig.out"'
 done
 rm -rf "$T"

@@ -1,0 +1,67 @@
+#!/bin/sh
+# tests/bench/test_parallel.sh BUILDDIR - wall time of `glovepup test` with -j 1 and -j 2
+# over 200 trace files, each a copy of a committed trace (traces/*.trace taken in turn, so
+# long-session.trace is among them about 8 times), put in a temporary directory: the
+# median of RUNS runs each, and the speedup.  The outputs of every run must be byte-identical
+# (and are compared), so the figure is for the same work.  Issue 18 asks for the figures,
+# not a limit, so no target line is printed.
+#   BENCH_PAR_COPIES  trace files (200)        BENCH_PAR_RUNS  runs per -j (5)
+set -u
+B=${1:-build/rel}
+top=$(cd "$(dirname "$0")/../.." && pwd)
+G=$top/$B/glovepup
+COPIES=${BENCH_PAR_COPIES:-200}
+RUNS=${BENCH_PAR_RUNS:-5}
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/glovepup-parbench.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT INT TERM
+export GLOVEPUP_DATADIR="$top/data"
+
+set -- "$top"/traces/*.trace
+if [ ! -f "$1" ]; then
+	echo "test_parallel: no traces in $top/traces"
+	exit 1
+fi
+mkdir "$tmp/t"
+i=0
+while [ $i -lt "$COPIES" ]; do
+	[ $# -eq 0 ] && set -- "$top"/traces/*.trace
+	cp "$1" "$tmp/t/$(printf '%04d' $i)-$(basename "$1")"
+	shift
+	i=$((i + 1))
+done
+
+# secs J RUN: one timed run with -j J; its output in $tmp/out.J.RUN
+secs() {
+	t0=$(date +%s.%N)
+	"$G" test -j "$1" "$tmp"/t/*.trace > "$tmp/out.$1.$2" 2>&1
+	echo $? >> "$tmp/out.$1.$2"
+	t1=$(date +%s.%N)
+	echo "$t0 $t1" | awk '{ printf "%.3f\n", $2 - $1 }'
+}
+
+echo "== glovepup test over $COPIES copies of the committed traces, median of $RUNS runs ($(getconf _NPROCESSORS_ONLN 2>/dev/null || echo "?") processors online)"
+r=1
+: > "$tmp/j1" && : > "$tmp/j2"
+while [ $r -le "$RUNS" ]; do
+	# interleaved, so a change in the machine's load falls on both
+	secs 1 $r >> "$tmp/j1"
+	secs 2 $r >> "$tmp/j2"
+	r=$((r + 1))
+done
+status=0
+for f in "$tmp"/out.*; do
+	if ! cmp -s "$tmp/out.1.1" "$f"; then
+		echo "  test_parallel: the output of $(basename "$f") differs from -j 1's"
+		status=1
+	fi
+done
+median() {
+	sort -n "$1" | awk '{ v[NR] = $1 } END { printf "%.3f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+}
+m1=$(median "$tmp/j1") m2=$(median "$tmp/j2")
+echo "$m1 $m2 $(tr '\n' ' ' < "$tmp/j1")/ $(tr '\n' ' ' < "$tmp/j2")" | awk '{
+	printf "  -j 1 %8.3f s\n  -j 2 %8.3f s\n  speedup %.2fx\n", $1, $2, $1 / $2
+	printf "  (runs, -j 1 then -j 2:"
+	for (i = 3; i <= NF; i++) printf " %s", $i
+	printf ")\n" }'
+exit $status
