@@ -30,22 +30,32 @@ while [ $i -lt "$COPIES" ]; do
 	i=$((i + 1))
 done
 
-# secs J RUN: one timed run with -j J; its output in $tmp/out.J.RUN
+# the CPU seconds (user + system) the shell's children have used so far, from `times`
+# (run here, not in a subshell, whose children are not these), into $tmp/cpu
+cpu() {
+	times > "$tmp/times"
+	tail -n 1 "$tmp/times" | awk '{ s = 0; for (i = 1; i <= 2; i++) { split($i, a, "m")
+		s += a[1] * 60 + substr(a[2], 1, length(a[2]) - 1) } printf "%.3f\n", s }' > "$tmp/cpu"
+}
+# secs J RUN: one timed run with -j J: wall seconds, then CPU seconds, appended to $tmp/jJ
+# and $tmp/cJ; its output in $tmp/out.J.RUN
 secs() {
-	t0=$(date +%s.%N)
+	cpu; c0=$(cat "$tmp/cpu") t0=$(date +%s.%N)
 	"$G" test -j "$1" "$tmp"/t/*.trace > "$tmp/out.$1.$2" 2>&1
 	echo $? >> "$tmp/out.$1.$2"
 	t1=$(date +%s.%N)
-	echo "$t0 $t1" | awk '{ printf "%.3f\n", $2 - $1 }'
+	cpu; c1=$(cat "$tmp/cpu")
+	echo "$t0 $t1" | awk '{ printf "%.3f\n", $2 - $1 }' >> "$tmp/j$1"
+	echo "$c0 $c1" | awk '{ printf "%.3f\n", $2 - $1 }' >> "$tmp/c$1"
 }
 
-echo "== glovepup test over $COPIES copies of the committed traces, median of $RUNS runs ($(getconf _NPROCESSORS_ONLN 2>/dev/null || echo "?") processors online)"
+echo "== glovepup test over $COPIES copies of the committed traces, median of $RUNS runs ($(getconf _NPROCESSORS_ONLN 2>/dev/null || echo "?") processors online, load average $(cut -d' ' -f1 /proc/loadavg 2>/dev/null))"
 r=1
-: > "$tmp/j1" && : > "$tmp/j2"
+: > "$tmp/j1" && : > "$tmp/j2" && : > "$tmp/c1" && : > "$tmp/c2"
 while [ $r -le "$RUNS" ]; do
 	# interleaved, so a change in the machine's load falls on both
-	secs 1 $r >> "$tmp/j1"
-	secs 2 $r >> "$tmp/j2"
+	secs 1 $r
+	secs 2 $r
 	r=$((r + 1))
 done
 status=0
@@ -59,9 +69,8 @@ median() {
 	sort -n "$1" | awk '{ v[NR] = $1 } END { printf "%.3f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
 }
 m1=$(median "$tmp/j1") m2=$(median "$tmp/j2")
-echo "$m1 $m2 $(tr '\n' ' ' < "$tmp/j1")/ $(tr '\n' ' ' < "$tmp/j2")" | awk '{
-	printf "  -j 1 %8.3f s\n  -j 2 %8.3f s\n  speedup %.2fx\n", $1, $2, $1 / $2
-	printf "  (runs, -j 1 then -j 2:"
-	for (i = 3; i <= NF; i++) printf " %s", $i
-	printf ")\n" }'
+echo "$m1 $m2 $(median "$tmp/c1") $(median "$tmp/c2")" | awk '{
+	printf "  -j 1 %8.3f s wall (%.3f s CPU)\n  -j 2 %8.3f s wall (%.3f s CPU)\n", $1, $3, $2, $4
+	printf "  speedup %.2fx (a machine busy with other work gives less than its processors)\n", $1 / $2 }'
+echo "  (wall times of the runs, -j 1: $(tr '\n' ' ' < "$tmp/j1")- -j 2: $(tr '\n' ' ' < "$tmp/j2" | sed 's/ $//'))"
 exit $status
