@@ -17,6 +17,7 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
+#include "core/num.h"
 #include "input/p5_trace.h"
 
 /* Worker processes at most; each holds two pipes open in the parent. */
@@ -150,8 +151,9 @@ test_here(char **paths, int n, const char *config, int raw, int *pass, int *fail
  * closed off for the trace by a NUL byte, which no message holds (they are escaped).  The
  * parent reads both as they come and, for each trace in operand order, replays them as one
  * process writes them: standard error, then the message of a trace that could not be
- * loaded, then the report.  Processes rather than threads: the core keeps no shared state,
- * but the report goes through stdio, and a worker that crashes takes only its trace with it. */
+ * loaded, then the report.  Processes rather than threads: the core keeps no shared
+ * state, but the report goes through stdio, and a worker that crashes takes only its
+ * trace with it. */
 
 struct buf {
 	char *p;
@@ -436,7 +438,8 @@ worker_reap(struct worker *x, struct result *rs)
 	buf_free(&x->res);
 }
 
-/* The worker's trace is finished once its result and the end of its standard error are in. */
+/* The worker's trace is finished once its result and the end of its standard error
+ * are in. */
 static void
 worker_check(struct worker *x, struct result *rs)
 {
@@ -627,18 +630,11 @@ test_parallel(char **paths, int n, int nw, const char *config, int raw, int *pas
 static int
 parse_jobs(const char *s)
 {
-	long v = 0;
+	double v;
 
-	if (*s == '\0')
+	if (num_parse_str(s, &v) != NUM_OK || v < 1.0 || v > JOBS_MAX || v != (int)v)
 		return -1;
-	for (; *s != '\0'; s++) {
-		if (*s < '0' || *s > '9')
-			return -1;
-		v = 10 * v + (*s - '0');
-		if (v > JOBS_MAX)
-			return -1;
-	}
-	return v >= 1 ? (int)v : -1;
+	return (int)v;
 }
 
 static int

@@ -82,7 +82,7 @@ check "a model warning per trace, the same with -j 3 as with -j 1" \
     '[ "$(grep -c "warning: motion duck" "$T/w1.err")" -eq 2 ] && same w1 w3'
 
 # bad -j values: a clear message, status 2, nothing tested
-for v in 0 -1 abc 2x "" 257 99999999999999999999 " 2" 1.5; do
+for v in 0 -1 abc 2x "" 257 99999999999999999999 1.5 nan 0x2; do
 	"$G" test -j "$v" traces/hand-modes.trace > "$T/bad.out" 2> "$T/bad.err"; rc=$?
 	check "-j '$v' is refused with status 2 and a message naming -j" \
 	    '[ $rc -eq 2 ] && [ ! -s "$T/bad.out" ] &&
@@ -148,6 +148,7 @@ fi
 "$G" test -j 1 "$T"/t/long*.trace > "$T/full.out"
 sed '$d' "$T/full.out" > "$T/reports"
 for s in INT TERM HUP; do
+	: > "$T/sig.out"
 	# an asynchronous command of sh ignores SIGINT; perl (essential in Debian) restores it
 	if [ $s = INT ]; then
 		if ! command -v perl > /dev/null 2>&1; then
@@ -164,7 +165,7 @@ for s in INT TERM HUP; do
 	# they show), then take the workers' list
 	tries=0
 	while [ $tries -lt 3000 ] && kill -0 $P 2>/dev/null &&
-	    [ "$(wc -l < "$T/sig.out")" -lt 2 ]; do
+	    [ "$(wc -l < "$T/sig.out" | tr -d ' ')" -lt 2 ]; do
 		sleep 0.02
 		tries=$((tries + 1))
 	done
