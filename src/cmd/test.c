@@ -270,6 +270,8 @@ read_all(int fd, void *p, size_t n)
 static int
 buf_add(struct buf *b, const char *p, size_t n)
 {
+	if (n == 0)
+		return 0;       /* b->p may still be NULL, which memcpy must not see */
 	if (b->cap - b->len < n) {
 		size_t cap = b->cap < 4096 ? 4096 : b->cap;
 		char *q;

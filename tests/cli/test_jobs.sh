@@ -106,7 +106,8 @@ while [ $i -lt $NL ]; do
 done
 
 # A worker killed by a signal while it tests a trace: that trace is an error with a message
-# saying so, a new worker takes over, the others are reported as usual.  Which trace is hit
+# saying so, a new worker takes over, the others are reported as usual.  SIGABRT stands for
+# a crash: AddressSanitizer (make check SANITIZE=1) turns a SIGSEGV into an exit status.  Which trace is hit
 # depends on timing, so only the counts are checked; a kill that lands between two traces
 # costs none, and the run is tried again.
 attempt=0
@@ -118,7 +119,7 @@ while [ $attempt -lt 3 ]; do
 	tries=0
 	while [ -z "$hit" ] && [ $tries -lt 400 ] && kill -0 $P 2>/dev/null; do
 		for c in $(children $P); do
-			kill -SEGV "$c" 2>/dev/null && { hit=$c; break; }
+			kill -ABRT "$c" 2>/dev/null && { hit=$c; break; }
 		done
 		[ -n "$hit" ] || sleep 0.01
 		tries=$((tries + 1))
@@ -135,7 +136,7 @@ else
 	     [ "$(grep -c ": ok, 400 assertions$" "$T/crash.out")" -eq $((NL - 1)) ] &&
 	     tail -n 1 "$T/crash.out" | grep -q "^$((400 * (NL - 1))) passed, 0 failed$"'
 	check "a crashed worker: the message names the trace and the signal" \
-	    'grep -Eq "^glovepup test: $T/t/long[0-9]+.trace: the process testing it was killed by signal 11 \(.*\); nothing of it is counted$" "$T/crash.err"'
+	    'grep -Eq "^glovepup test: $T/t/long[0-9]+.trace: the process testing it was killed by signal 6 \(.*\); nothing of it is counted$" "$T/crash.err"'
 	check "a crashed worker: the other lines are -j 1's" \
 	    'grep -v ": error$" "$T/crash.out" | sed "\$d" > "$T/crash.rest" &&
 	     "$G" test -j 1 "$T"/t/long*.trace | grep -v "^$(sed -n "s/: error$//p" "$T/crash.out"):" |
@@ -144,7 +145,10 @@ fi
 
 # A signal to glovepup test: the workers are stopped and reaped before it dies of the
 # signal, and what it printed is the start of -j 1's output.  stdbuf (coreutils) lets the
-# test see the reports as they are printed, so the signal comes after two of the 16.
+# test see the reports as they are printed, so the signal comes after two of the 16 (its
+# preloaded library is not the first, which AddressSanitizer must be told to accept).
+ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0
+export ASAN_OPTIONS
 "$G" test -j 1 "$T"/t/long*.trace > "$T/full.out"
 sed '$d' "$T/full.out" > "$T/reports"
 for s in INT TERM HUP; do
