@@ -20,7 +20,7 @@
 #include "core/num.h"
 #include "input/p5_trace.h"
 
-/* Worker processes at most; each holds two pipes open in the parent. */
+/* Worker processes at most; each holds a socket and two pipes open in the parent. */
 #define JOBS_MAX 256
 /* Traces given out ahead of the first one not yet printed, per worker: bounds the memory
  * held when a slow trace comes first. */
