@@ -170,13 +170,19 @@ struct result {
 	int nostart;            /* no worker could be started for it: errno */
 };
 
+/* A worker is given its next trace while it tests one, so it never waits for the parent
+ * to be scheduled between two (on a busy machine that wait outweighed the work). */
+#define QUEUE 2
+
 struct worker {
 	pid_t pid;              /* 0: none */
 	int cmd;                /* socket: trace numbers go to the worker */
 	int fd[2];              /* result pipe, standard error pipe; -1 at end of file */
-	struct buf res;         /* the result being read */
-	int job;                /* the trace it tests, -1 idle */
-	int got_res, got_err;   /* that trace's result and its end of standard error are in */
+	struct buf res;         /* result bytes not yet taken apart */
+	int job[QUEUE];         /* the traces given to it, the one it tests first */
+	int njob;
+	int got_res, got_err;   /* of those, from the first, how many results and ends of
+	                         * standard error are in */
 };
 
 /* The header of a result: the outcome, then len bytes of report lines. */
@@ -396,13 +402,12 @@ worker_start(struct worker *ws, int nw, int w, char **paths, int n, const char *
 	x->cmd = sv[0];
 	x->fd[0] = res[0];
 	x->fd[1] = err[0];
-	x->job = -1;
-	x->got_res = x->got_err = 0;
+	x->njob = x->got_res = x->got_err = 0;
 	x->res.len = 0;
 	return 0;
 }
 
-/* Give trace i to idle worker x; 0, or -1 when the worker is gone. */
+/* Give trace i to worker x; 0, or -1 when the worker is gone. */
 static int
 worker_give(struct worker *x, int i)
 {
@@ -412,16 +417,24 @@ worker_give(struct worker *x, int i)
 		s = send(x->cmd, &i, sizeof(i), MSG_NOSIGNAL);
 	while (s < 0 && errno == EINTR);
 	if (s != (ssize_t)sizeof(i)) {
-		/* it died idle: its pipes' end of file tells the rest */
+		/* it died: its pipes' end of file tells the rest */
 		close_fd(&x->cmd);
 		return -1;
 	}
-	x->job = i;
+	x->job[x->njob++] = i;
 	return 0;
 }
 
+/* Traces handed back untested, by a worker that died with them queued. */
+struct pending {
+	int *i;
+	int n;
+};
+
+/* A worker's pipes are both at end of file: reap it.  The trace it was testing is an
+ * error; the one queued behind it goes back to be given to another. */
 static void
-worker_reap(struct worker *x, struct result *rs)
+worker_reap(struct worker *x, struct result *rs, struct pending *pd)
 {
 	int st;
 
@@ -430,48 +443,61 @@ worker_reap(struct worker *x, struct result *rs)
 	close_fd(&x->fd[1]);
 	while (waitpid(x->pid, &st, 0) < 0 && errno == EINTR)
 		;
-	if (x->job >= 0) {
-		rs[x->job].died = 1;
-		rs[x->job].status = st;
-		rs[x->job].state = 2;
+	for (int k = 0; k < x->njob; k++) {
+		struct result *r = &rs[x->job[k]];
+
+		if (k == 0) {
+			r->died = 1;
+			r->status = st;
+			r->state = 2;
+		} else {
+			buf_free(&r->out);
+			buf_free(&r->err);
+			r->state = 0;
+			pd->i[pd->n++] = x->job[k];
+		}
 	}
 	x->pid = 0;
-	x->job = -1;
+	x->njob = x->got_res = x->got_err = 0;
 	buf_free(&x->res);
 }
 
-/* The worker's trace is finished once its result and the end of its standard error
- * are in. */
+/* Take the complete results out of x->res, and finish each trace whose result and end of
+ * standard error are both in. */
 static void
 worker_check(struct worker *x, struct result *rs)
 {
 	struct result_head h;
 
-	if (x->job < 0)
-		return;
-	if (!x->got_res && x->res.len >= sizeof(h)) {
-		memcpy(&h, x->res.p, sizeof(h));
-		if (x->res.len - sizeof(h) >= h.len) {
-			struct result *r = &rs[x->job];
+	while (x->got_res < x->njob && x->res.len >= sizeof(h)) {
+		struct result *r = &rs[x->job[x->got_res]];
+		size_t whole;
 
-			r->o = h.o;
-			r->o.err[sizeof(r->o.err) - 1] = '\0';
-			if (buf_add(&r->out, x->res.p + sizeof(h), h.len) != 0)
-				r->nostart = ENOMEM;
-			x->res.len = 0;
-			x->got_res = 1;
-		}
+		memcpy(&h, x->res.p, sizeof(h));
+		whole = sizeof(h) + h.len;
+		if (x->res.len < whole)
+			break;
+		r->o = h.o;
+		r->o.err[sizeof(r->o.err) - 1] = '\0';
+		if (buf_add(&r->out, x->res.p + sizeof(h), h.len) != 0)
+			r->nostart = ENOMEM;
+		memmove(x->res.p, x->res.p + whole, x->res.len - whole);
+		x->res.len -= whole;
+		x->got_res++;
 	}
-	if (x->got_res && x->got_err) {
-		rs[x->job].state = 2;
-		x->job = -1;
-		x->got_res = x->got_err = 0;
+	while (x->njob > 0 && x->got_res > 0 && x->got_err > 0) {
+		rs[x->job[0]].state = 2;
+		for (int k = 1; k < x->njob; k++)
+			x->job[k - 1] = x->job[k];
+		x->njob--;
+		x->got_res--;
+		x->got_err--;
 	}
 }
 
 /* Read what pipe s of worker x has; at the end of both pipes the worker is reaped. */
 static void
-worker_read(struct worker *x, int s, struct result *rs)
+worker_read(struct worker *x, int s, struct result *rs, struct pending *pd)
 {
 	char chunk[16384];
 	ssize_t r;
@@ -482,22 +508,26 @@ worker_read(struct worker *x, int s, struct result *rs)
 	if (r <= 0) {
 		close_fd(&x->fd[s]);
 		if (x->fd[0] < 0 && x->fd[1] < 0)
-			worker_reap(x, rs);
+			worker_reap(x, rs, pd);
 		return;
 	}
 	if (s == 0) {
-		if (buf_add(&x->res, chunk, (size_t)r) != 0 && x->job >= 0)
-			rs[x->job].nostart = ENOMEM;
+		if (buf_add(&x->res, chunk, (size_t)r) != 0 && x->njob > 0)
+			rs[x->job[0]].nostart = ENOMEM;
 	} else {
-		const char *nul = memchr(chunk, '\0', (size_t)r);
-		size_t k = nul != NULL ? (size_t)(nul - chunk) : (size_t)r;
+		/* each NUL ends the standard error of the next trace in the queue */
+		for (const char *c = chunk, *end = chunk + r; c < end; ) {
+			const char *nul = memchr(c, '\0', (size_t)(end - c));
+			size_t k = nul != NULL ? (size_t)(nul - c) : (size_t)(end - c);
 
-		if (x->job < 0 || x->got_err)
-			fwrite(chunk, 1, k, stderr);    /* not a trace's: keep it anyway */
-		else if (buf_add(&rs[x->job].err, chunk, k) != 0)
-			rs[x->job].nostart = ENOMEM;
-		if (nul != NULL)
-			x->got_err = 1;
+			if (x->got_err >= x->njob)
+				fwrite(c, 1, k, stderr);    /* not a trace's: keep it anyway */
+			else if (buf_add(&rs[x->job[x->got_err]].err, c, k) != 0)
+				rs[x->job[x->got_err]].nostart = ENOMEM;
+			if (nul != NULL && x->got_err < x->njob)
+				x->got_err++;
+			c += k + (nul != NULL);
+		}
 	}
 	worker_check(x, rs);
 }
@@ -546,13 +576,16 @@ test_parallel(char **paths, int n, int nw, const char *config, int raw, int *pas
 	struct pollfd *pfd = calloc(2 * (size_t)nw + 1, sizeof(*pfd));
 	int *who = calloc(2 * (size_t)nw + 1, sizeof(*who));  /* pfd[k]: worker who[k] / 2's
 	                                                      * pipe who[k] % 2 */
+	struct pending pd = { calloc(QUEUE * (size_t)nw, sizeof(int)), 0 };
 	int next = 0, printed = 0, sig;
 
-	if (rs == NULL || ws == NULL || pfd == NULL || who == NULL || pipe(sig_pipe) != 0) {
+	if (rs == NULL || ws == NULL || pfd == NULL || who == NULL || pd.i == NULL ||
+	    pipe(sig_pipe) != 0) {
 		free(rs);
 		free(ws);
 		free(pfd);
 		free(who);
+		free(pd.i);
 		/* no room for workers: test the traces here, one after the other */
 		test_here(paths, n, config, raw, pass, fail, status);
 		return 0;
@@ -574,19 +607,35 @@ test_parallel(char **paths, int n, int nw, const char *config, int raw, int *pas
 		for (int w = 0; w < nw; w++) {
 			struct worker *x = &ws[w];
 
-			if (x->pid == 0 && next < n)
+			if (x->pid == 0 && (next < n || pd.n > 0))
 				e = worker_start(ws, nw, w, paths, n, config, raw);
 			if (x->pid == 0)
 				continue;
 			alive++;
-			if (x->job < 0 && x->cmd >= 0 && next < n &&
-			    next - printed < AHEAD_PER_JOB * nw && worker_give(x, next) == 0)
-				rs[next++].state = 1;
+			while (x->njob < QUEUE && x->cmd >= 0) {
+				int i;
+
+				if (pd.n > 0)
+					i = pd.i[pd.n - 1];
+				else if (next < n && next - printed < AHEAD_PER_JOB * nw)
+					i = next;
+				else
+					break;
+				if (worker_give(x, i) != 0)
+					break;
+				rs[i].state = 1;
+				if (pd.n > 0 && i == pd.i[pd.n - 1])
+					pd.n--;
+				else
+					next++;
+			}
 		}
-		if (alive == 0 && next < n) {
+		if (alive == 0 && (next < n || pd.n > 0)) {
 			/* not one worker can be started: the next trace is not tested */
-			rs[next].nostart = e != 0 ? e : EAGAIN;
-			rs[next++].state = 2;
+			int i = pd.n > 0 ? pd.i[--pd.n] : next++;
+
+			rs[i].nostart = e != 0 ? e : EAGAIN;
+			rs[i].state = 2;
 			continue;
 		}
 		pfd[np].fd = sig_pipe[0];
@@ -602,18 +651,18 @@ test_parallel(char **paths, int n, int nw, const char *config, int raw, int *pas
 			continue;
 		for (int k = 1; k < np; k++)
 			if (pfd[k].revents != 0 && ws[who[k] / 2].pid > 0)
-				worker_read(&ws[who[k] / 2], who[k] % 2, rs);
+				worker_read(&ws[who[k] / 2], who[k] % 2, rs, &pd);
 	}
 	sig = got_signal;
 	/* the end (the workers are idle and leave when their socket closes) or a signal */
 	for (int w = 0; w < nw; w++) {
-		if (ws[w].pid > 0 && (sig != 0 || ws[w].job >= 0))
+		if (ws[w].pid > 0 && (sig != 0 || ws[w].njob > 0))
 			kill(ws[w].pid, SIGKILL);
 		close_fd(&ws[w].cmd);
 	}
 	for (int w = 0; w < nw; w++)
 		if (ws[w].pid > 0)
-			worker_reap(&ws[w], rs);
+			worker_reap(&ws[w], rs, &pd);
 	for (int i = 0; i < n; i++) {
 		buf_free(&rs[i].out);
 		buf_free(&rs[i].err);
@@ -625,6 +674,7 @@ test_parallel(char **paths, int n, int nw, const char *config, int raw, int *pas
 	free(ws);
 	free(pfd);
 	free(who);
+	free(pd.i);
 	return sig;
 }
 
