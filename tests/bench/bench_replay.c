@@ -112,12 +112,16 @@ table(struct run *r, const char *path)
 			if (p < bp)
 				bp = p;
 		}
+		/* issue 18, target 4: --joints all at least 300k frames/s in-process; the
+		 * core alone had its old 300k */
+		long want = 300000;
+
 		printf("replay %-20s %ld frames in %.4f s (parse %.4f s): %.0f frames/s "
-		    "(target >= 300000)\n", json ? "--joints all (json)" : "--output none", frames,
-		    best, bp, frames / best);
-		/* issue 18, target 4: the tests/bench/run protocol's line */
-		if (json)
-			printf("target replay.joints_all %.0f >= 300000 frames/s\n", frames / best);
+		    "(target >= %ld)\n", json ? "--joints all (json)" : "--output none", frames,
+		    best, bp, frames / best, want);
+		/* the line tests/bench/run collects into its table of targets */
+		printf("target replay.%s %.0f >= %ld frames/s\n", json ? "joints_all" :
+		    "inprocess.none", frames / best, want);
 	}
 	fclose(sink);
 	return 0;
