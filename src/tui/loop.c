@@ -167,6 +167,9 @@ restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 	T->count[0] = T->count[1] = 0;
 	/* a source's clock starts at its first poll: that is t = 0, as in headless replay */
 	T->src->poll(T->src, 0.0, on_sample, T);
+	/* the rate counts the samples after t = 0 over the time since: the one at t = 0
+	 * opens the first window (counting it gave 61 Hz for a 60 Hz source, then 60) */
+	T->count[0] = T->count[1] = 0;
 }
 
 static void

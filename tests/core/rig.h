@@ -133,6 +133,16 @@ expect_modes(const struct rig *r, int family, int l, int rr)
 	    ctl_hand_name(r->v.hand[1]), why[0], why[1], why[2]);
 }
 
+/* Run until a clip plays, both hands pushing the waist point along (dx, dy, dz) at
+ * 0.3 m/s (at most 200 frames). */
+static inline void
+push_to_clip(struct rig *r, float dx, float dy, float dz)
+{
+	for (int i = 0; i < 200 && r->v.family != CTL_MOTION; i++)
+		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
+	assert_int_equal(r->v.family, CTL_MOTION);
+}
+
 /* Engage waist control: both hands move along (dx, dy, dz) at 0.3 m/s. */
 static inline void
 engage(struct rig *r, float dx, float dy, float dz)

@@ -195,15 +195,6 @@ test_balance(void **state)
 	}
 }
 
-/* Run until a clip plays, pushing the waist point along dir. */
-static void
-push_to_clip(struct rig *r, float dx, float dy, float dz)
-{
-	for (int i = 0; i < 120 && r->v.family != CTL_MOTION; i++)
-		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
-	assert_int_equal(r->v.family, CTL_MOTION);
-}
-
 /* A duck entered from a squat stays down: the pelvis never rises more than 3 cm above
  * the squat it started from before the clip's own rise. */
 static void

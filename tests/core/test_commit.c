@@ -17,15 +17,6 @@ commit_mode(struct gp_config *c)
 	c->cancel_mode = CFG_CANCEL_COMMIT;
 }
 
-/* Both hands pushed along (dx, dy, dz) until a clip starts. */
-static void
-push_to_clip(struct rig *r, float dx, float dy, float dz)
-{
-	for (int i = 0; i < 200 && r->v.family != CTL_MOTION; i++)
-		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
-	assert_int_equal(r->v.family, CTL_MOTION);
-}
-
 /* Hold still n frames, then snap both hands back home in one frame ("moving back counts
  * at any speed"), and run until the clip is over; returns whether it was cancelled. */
 static int

@@ -16,14 +16,6 @@ no_lean(struct gp_config *c)
 	c->clip_lean = 0.0f;
 }
 
-static void
-push_to_clip(struct rig *r, float dx, float dy, float dz)
-{
-	for (int i = 0; i < 200 && r->v.family != CTL_MOTION; i++)
-		move(r, 3, 0.3f * dx, 0.3f * dy, 0.3f * dz, 1);
-	assert_int_equal(r->v.family, CTL_MOTION);
-}
-
 /* Two rigs, with and without the layer, through the same walk; then `lean` frames of
  * hands pushing on at 0.3 m/s along (dx, 0, dz). */
 static void
