@@ -199,8 +199,16 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		T->o->on_step(T->o->step_ctx, t, g, &T->pose, &T->view_s);
 	T->frame++;
 	if (t - T->rate_t0 >= 1.0) {
-		T->rate[0] = (float)(T->count[0] / (t - T->rate_t0));
-		T->rate[1] = (float)(T->count[1] / (t - T->rate_t0));
+		/* A window of frames holds one sample more or less than a second's worth as
+		 * the frame clock and the source's drift past each other: the shown rate moves
+		 * only by more than that (a real change, 60 to 42 Hz, shows at once), so a
+		 * still screen stays still. */
+		for (int h = 0; h < 2; h++) {
+			float r = (float)(T->count[h] / (t - T->rate_t0));
+
+			if (fabsf(r - T->rate[h]) > 1.5f || (r == 0.0f) != (T->rate[h] == 0.0f))
+				T->rate[h] = r;
+		}
 		T->count[0] = T->count[1] = 0;
 		T->rate_t0 = t;
 	}
