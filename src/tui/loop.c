@@ -574,6 +574,7 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 	}
 	resize(T);
 	T->src->poll(T->src, 0.0, on_sample, T);
+	T->count[0] = T->count[1] = 0;  /* the t = 0 sample opens the rate's first window */
 	if (o->no_clock)
 		run_no_clock(T, m, s);
 	else
