@@ -550,9 +550,9 @@ ctl_clip_feet(const struct ctl_model *m, const struct clip_cursor *cur, int moti
 		if (m->ball[g] >= 0) {
 			vec3 b;
 
-			qmath_rotate(rot[g], m->rest_lpos[m->ball[g]], b);
-			if (ankle[g][1] + b[1] - m->ball_h < up)
-				up = ankle[g][1] + b[1] - m->ball_h;
+			ctl_foot_ball(m, g, ankle[g], rot[g], b);
+			if (b[1] - m->ball_h < up)
+				up = b[1] - m->ball_h;
 		}
 		lift[g] = up;
 	}
@@ -771,12 +771,8 @@ steer(const struct ctl_model *m, struct ctl_state *s, double dt)
 		/* the stance foot (the lower ball) turns on its ball, as a foot does */
 		vec3 ball[2];
 
-		for (int g = 0; g < 2; g++) {
-			glm_vec3_zero(ball[g]);
-			if (m->ball[g] >= 0)
-				qmath_rotate(s->clip_foot_rot[g], m->rest_lpos[m->ball[g]], ball[g]);
-			glm_vec3_add(ball[g], s->clip_foot[g], ball[g]);
-		}
+		for (int g = 0; g < 2; g++)
+			ctl_foot_ball(m, g, s->clip_foot[g], s->clip_foot_rot[g], ball[g]);
 		glm_vec3_copy(ball[ball[0][1] <= ball[1][1] ? 0 : 1], piv);
 	}
 	turn_heading(s, a);
@@ -830,7 +826,6 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		turn_heading(s, 2.0f * atan2f(c->cycle_rot[1], c->cycle_rot[3]));
 	}
 	s->cur.t = s->play.time;
-	s->turn = 0.0f;
 	if (row->cyclic && s->play.dir == PLAY_FORWARD)
 		steer(m, s, dt);
 	if (ev == PLAY_EV_DONE || ev == PLAY_EV_CANCELLED)
@@ -969,6 +964,7 @@ ctl_step(const struct ctl_model *m, struct ctl_state *s,
 	map_waist(&m->cfg.range_waist, s->norm[0], s->norm[1], s->waist);
 	ctl_pair_measure(s->vel[0].v, s->vel[1].v, &s->pair);
 	track_run(m, s, (float)dt);
+	s->turn = 0.0f;  /* steer() sets it in the frames it turns */
 	step_family(m, s, pose, dt);
 	step_amount(m, s, (float)dt);
 	plan_limbs(m, s, (float)dt);
@@ -983,8 +979,6 @@ ctl_step(const struct ctl_model *m, struct ctl_state *s,
 	ctl_pose_fingers(m, s, pose);
 	ctl_pose_fk(m, s, pose);
 	limb_body(m, s, pose, &lb);
-	if (s->family != CTL_MOTION)
-		s->turn = 0.0f;
 	ctl_pose_limbs(m, s, pose, &lb, (float)dt, view);
 	memcpy(s->prev_rot, pose->lrot, (size_t)m->n * sizeof(versor));
 	glm_vec3_copy(pose->wpos[m->hips], s->prev_root);

@@ -178,6 +178,10 @@ int ctl_load_clip(const struct ctl_model *m, struct clip *c, const char *path,
 void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount);
+/* The ball of leg g's foot (world) for its ankle's world position and rotation; the ankle
+ * itself when the character has no ToeBase. */
+void ctl_foot_ball(const struct ctl_model *m, int g, const vec3 ankle, const versor rot,
+    vec3 out);
 /* A foot (leg g, ankle world position and rotation) turned by w of rotation off about its
  * ball, the way a heel rises: out gets the ankle (may alias ankle), rot is turned in
  * place.  The clip's entry rolls the feet from the pose on screen with it. */

@@ -216,6 +216,21 @@ stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
 	}
 }
 
+/* The key postures blended for waist point x (body frame) into out[nvar], with their
+ * weights: the kernel runs on the floor plane, up and down move the pelvis, not the
+ * posture.  Waist control and the lean layer over clips both pose from it. */
+static void
+posture_blend(const struct ctl_model *m, const float x[3], float w[POSTURE_COUNT],
+    versor *out)
+{
+	vec3 q[POSTURE_COUNT], xf = {x[0], m->rest_waist[1], x[2]};
+
+	for (int k = 0; k < POSTURE_COUNT; k++)
+		glm_vec3_copy((float *)m->posture_q[k], q[k]);
+	blend_weights(q, POSTURE_COUNT, xf, w);
+	blend_poses_packed(m->pvar_packed, w, POSTURE_COUNT, m->nvar, out);
+}
+
 void
 ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount)
@@ -229,21 +244,12 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 	memcpy(p->lpos, m->rest_lpos, (size_t)m->n * sizeof(vec3));
 	memcpy(p->lrot, m->posture[POSTURE_NEUTRAL], (size_t)m->n * sizeof(versor));
 	if (e > 0.0f) {
-		versor *pose[POSTURE_COUNT], out[CTL_MAX_NODES];
+		versor out[CTL_MAX_NODES];
 		float w[POSTURE_COUNT];
-		vec3 q[POSTURE_COUNT], x = {waist[0], waist[1], waist[2]};
 
-		for (int k = 0; k < POSTURE_COUNT; k++) {
-			pose[k] = (versor *)m->pvar[k];
-			glm_vec3_copy((float *)m->posture_q[k], q[k]);
-		}
-		/* The kernel runs on the floor plane: up/down moves the pelvis, not the
-		 * posture. */
-		x[1] = m->rest_waist[1];
-		blend_weights(q, POSTURE_COUNT, x, w);
-		blend_poses_packed(m->pvar_packed, w, POSTURE_COUNT, m->nvar, out);
+		posture_blend(m, waist, w, out);
 		if (e < 1.0f)
-			blend_pair(pose[POSTURE_NEUTRAL], out, e, m->nvar, out);
+			blend_pair((versor *)m->pvar[POSTURE_NEUTRAL], out, e, m->nvar, out);
 		for (int i = 0; i < m->nvar; i++)
 			glm_quat_copy(out[i], p->lrot[m->var[i]]);
 		/* the upper body's centre of mass blends as the postures do */
@@ -392,9 +398,8 @@ clip_lean(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, fl
 {
 	const struct cfg_motion *row = &m->cfg.motion[s->motion];
 	float k = m->cfg.clip_lean, d[3], bt = m->cfg.blend_time, on;
-	versor *pose[POSTURE_COUNT], out[CTL_MAX_NODES], id = {0.0f, 0.0f, 0.0f, 1.0f};
-	float w[POSTURE_COUNT];
-	vec3 q[POSTURE_COUNT], x;
+	versor out[CTL_MAX_NODES], id = {0.0f, 0.0f, 0.0f, 1.0f};
+	float w[POSTURE_COUNT], x[3];
 
 	on = s->limb[LIMB_LEFT_ARM].src == LSRC_HAND || s->limb[LIMB_RIGHT_ARM].src == LSRC_HAND
 	    ? 0.0f : 1.0f;
@@ -417,15 +422,10 @@ clip_lean(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, fl
 	}
 	if (d[0] * d[0] + d[2] * d[2] < 1e-8f)
 		return;
-	for (int i = 0; i < POSTURE_COUNT; i++) {
-		pose[i] = (versor *)m->pvar[i];
-		glm_vec3_copy((float *)m->posture_q[i], q[i]);
-	}
 	x[0] = m->rest_waist[0] + d[0];
 	x[1] = m->rest_waist[1];
 	x[2] = m->rest_waist[2] + d[2];
-	blend_weights(q, POSTURE_COUNT, x, w);
-	blend_poses(pose, w, POSTURE_COUNT, m->nvar, out);
+	posture_blend(m, x, w, out);
 	for (int i = 0; i < m->nvar; i++) {
 		versor inv, delta;
 		int n = m->var[i];
@@ -438,16 +438,24 @@ clip_lean(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, fl
 }
 
 void
+ctl_foot_ball(const struct ctl_model *m, int g, const vec3 ankle, const versor rot, vec3 out)
+{
+	vec3 b = {0.0f, 0.0f, 0.0f};
+
+	if (m->ball[g] >= 0)
+		qmath_rotate(rot, m->rest_lpos[m->ball[g]], b);
+	glm_vec3_add(b, (float *)ankle, out);
+}
+
+void
 ctl_foot_roll(const struct ctl_model *m, int g, const versor off, float w, vec3 ankle,
     versor rot, vec3 out)
 {
 	versor id = {0.0f, 0.0f, 0.0f, 1.0f}, q;
-	vec3 ball = {0.0f, 0.0f, 0.0f}, d;
+	vec3 ball, d;
 
 	blend_nlerp(id, off, w, q);
-	if (m->ball[g] >= 0)
-		qmath_rotate(rot, m->rest_lpos[m->ball[g]], ball);
-	glm_vec3_add(ball, ankle, ball);
+	ctl_foot_ball(m, g, ankle, rot, ball);
 	glm_vec3_sub(ankle, ball, d);
 	qmath_rotate(q, d, d);
 	glm_vec3_add(ball, d, out);

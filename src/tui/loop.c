@@ -119,6 +119,16 @@ on_sample(void *ctx, const struct glove_sample *s, const char *raw)
 	T->count[i]++;
 }
 
+/* A source's clock starts at its first poll: that is t = 0, as in headless replay.  The
+ * rate counts the samples after t = 0 over the time since, so the one at t = 0 only
+ * opens the first window (counting it showed 61 Hz for a 60 Hz source). */
+static void
+first_poll(struct tui *T)
+{
+	T->src->poll(T->src, 0.0, on_sample, T);
+	T->count[0] = T->count[1] = 0;
+}
+
 static void
 recentre(struct tui *T, int side)
 {
@@ -165,11 +175,7 @@ restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 	T->ended = 0;
 	T->rate_t0 = 0.0;
 	T->count[0] = T->count[1] = 0;
-	/* a source's clock starts at its first poll: that is t = 0, as in headless replay */
-	T->src->poll(T->src, 0.0, on_sample, T);
-	/* the rate counts the samples after t = 0 over the time since: the one at t = 0
-	 * opens the first window (counting it gave 61 Hz for a 60 Hz source, then 60) */
-	T->count[0] = T->count[1] = 0;
+	first_poll(T);
 }
 
 static void
@@ -573,8 +579,7 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 		return EXIT_FAILURE;
 	}
 	resize(T);
-	T->src->poll(T->src, 0.0, on_sample, T);
-	T->count[0] = T->count[1] = 0;  /* the t = 0 sample opens the rate's first window */
+	first_poll(T);
 	if (o->no_clock)
 		run_no_clock(T, m, s);
 	else
