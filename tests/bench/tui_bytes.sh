@@ -72,23 +72,43 @@ bytes() {
 	awk -v w="$w" '{ b += $2 } END { printf "%d %d\n", b, w }' "$tmp/$name.tm"
 }
 
-# run NAME TARGETS ARGS...: steady bytes per frame = (bytes of N frames - bytes of 1 frame) /
-# (N - 1), which leaves out the terminal set-up and the first full paint.  TARGETS: which
-# of this case's figures have a target: bytes (B/frame and KB/s, "moving") or zero (0 B and
-# 0 writes, "still"), and writes (<= 1 a frame) always
+# run NAME TARGETS ARGS...: steady bytes per frame = (bytes of N frames - bytes of W frames) /
+# (N - W), which leaves out the terminal set-up and the first full paint (W = 1).  TARGETS:
+# which of this case's figures have a target: bytes (B/frame and KB/s, "moving") or zero
+# (0 B and 0 writes, "still"), and writes (<= 1 a frame) always.
+# The still case's target is for frames with no change (performance.md §6).  Its first
+# second holds one real change, the sample rate's first measured value (the rate is counted
+# over one-second windows, src/tui/loop.c), so the still figures start after W = 90 frames
+# (1.5 s): nothing on screen can change after that.  The same case from frame 1 is printed
+# too, with the number of frames it painted, so the one change stays visible.
 run() {
 	name=$1 targets=$2; shift 2
-	set -- $(bytes "$name.1" 1 "$@") $(bytes "$name" "$N" "$@")
+	W=1
+	[ "$targets" = still ] && W=90
+	base=$(bytes "$name.w" "$W" "$@")
+	all=$(bytes "$name" "$N" "$@")
+	first=""
+	[ "$targets" = still ] && first=$(bytes "$name.1" 1 "$@")
 	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/$name.log")
-	if [ -z "$painted" ]; then
+	painted_w=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/$name.w.log")
+	if [ -z "$painted" ] || [ -z "$painted_w" ]; then
 		echo "  $name: the program did not run"; status=1
 		return
 	fi
-	echo "$name $N $painted $1 $2 $3 $4" | awk -v targets="$targets" -v strace="$tracer" '{
-		steady = ($6 - $4) / ($2 - 1); writes = ($7 - $5) / ($2 - 1)
-		printf "  %-7s %5d frames, %5d painted: first frame %5d B, then %6.1f B/frame, " \
-		    "%5.2f KB/s at 60 fps, %.2f writes/frame\n", $1, $2, $3, $4, steady,
-		    steady * 60 / 1000, writes
+	if [ -n "$first" ]; then
+		echo "$N $painted $first $all" | awk '{ printf "  still   frames 1-%d: %d painted, %.2f B/frame after " \
+		    "the first\n", $1, $2, ($5 - $3) / ($1 - 1) }'
+	fi
+	echo "$name $N $painted $base $all $W $painted_w" | awk -v targets="$targets" \
+	    -v strace="$tracer" '{
+		steady = ($6 - $4) / ($2 - $8); writes = ($7 - $5) / ($2 - $8)
+		if ($8 > 1)
+			printf "  %-7s frames %d-%d, %5d painted: %6.1f B/frame, %.2f writes/frame\n",
+			    $1, $8 + 1, $2, $3 - $9, steady, writes
+		else
+			printf "  %-7s %5d frames, %5d painted: first frame %5d B, then %6.1f B/frame, " \
+			    "%5.2f KB/s at 60 fps, %.2f writes/frame\n", $1, $2, $3, $4, steady,
+			    steady * 60 / 1000, writes
 		w = strace != "" ? sprintf("%.4f", writes) : "-"
 		if (targets == "moving") {
 			printf "target tui.%s.bytes_per_frame %.2f <= 120 B/frame\n", $1, steady
