@@ -138,6 +138,20 @@ load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
 	return rc;
 }
 
+/* Append " (motion.NAME.clip, FILE:LINE)" to err's message, cut to fit; a map's key has
+ * no line of its own here. */
+static void
+note_origin(struct gp_error *err, const struct cfg_motion *row, int map_err)
+{
+	size_t len = strlen(err->msg);
+
+	if (row->clip_line > 0 && !map_err)
+		snprintf(err->msg + len, sizeof(err->msg) - len, " (%s, %s:%d)", err->key,
+		    row->clip_from, row->clip_line);
+	else
+		snprintf(err->msg + len, sizeof(err->msg) - len, " (%s)", err->key);
+}
+
 static int
 load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct gp_error *err)
 {
@@ -187,6 +201,11 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 			if (err != NULL)
 				snprintf(err->key, sizeof(err->key), "motion.%s.%s", row->name,
 				    map_err ? "map" : "clip");
+			/* an error inside the BVH or map names that file's line; say which key
+			 * brought the file in, and where, so a user with several tables knows
+			 * what to edit */
+			if (err != NULL && err->line > 0 && (map_err || strcmp(err->file, path) == 0))
+				note_origin(err, row, map_err);
 			return rc;
 		}
 		if (rep.warning[0] != '\0' && m->warning[0] == '\0')

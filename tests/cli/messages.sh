@@ -88,6 +88,13 @@ printf 'HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 7\n' >"$T/bad.bvh"
 "$G" bvh info "$T/bad.bvh" >/dev/null 2>"$T/err"
 check "bvh info: 'glovepup bvh: FILE:LINE:COL: message'" sh -c \
     "head -n 1 '$T/err' | grep -q '^glovepup bvh: $T/bad.bvh:5:[0-9]*: '"
+# a clip named by a configuration: the BVH's own line, then the key and line that named it
+printf '[motion.walk]\nclip = %s\n' "$T/bad.bvh" >"$T/badclip.conf"
+"$G" replay --headless -c "$T/badclip.conf" traces/motion-walk.trace >"$T/out" 2>"$T/err"
+rc=$?
+check "broken clip: exit 2, the BVH's FILE:LINE:COL, then (motion.walk.clip, CONF:2)" sh -c \
+    "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && head -n 1 '$T/err' | grep -q \
+    '^glovepup replay: $T/bad.bvh:5:[0-9]*: .* (motion.walk.clip, $T/badclip.conf:2)\$'"
 
 # --- no P5 glove: record and calibrate say so ---------------------------------------------
 if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
