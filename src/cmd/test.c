@@ -2,6 +2,7 @@
  * lines (trace.md §5).  Failures, then one line per file, then "N passed, M failed".
  * With -j N the traces run in up to N forked worker processes, trace after trace, and their
  * output is printed in the order of the operands, exactly as one process would print it. */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -11,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,7 +39,8 @@ usage(FILE *f)
 	    "  -j, --jobs N       test up to N traces at once (1 to %d; default: the number\n"
 	    "                     of online processors); the output is the same for any N\n"
 	    "  --raw MODE         raw P5 lines: decode (default) or ignore them\n"
-	    "  -h, --help         this text\n", JOBS_MAX);
+	    "  -h, --help         this text\n"
+	    "A directory stands for the *.trace files in it, in name order.\n", JOBS_MAX);
 }
 
 /* What testing one trace came to, besides the report lines it printed. */
@@ -689,6 +692,145 @@ parse_jobs(const char *s)
 	return (int)v;
 }
 
+/* The traces to test (expand_operands): the operands, a directory replaced by the *.trace
+ * entries in it (not its subdirectories), sorted bytewise so the order does not depend on
+ * the locale or the file system.  A directory without one is refused, before anything is
+ * tested (no traces from it would read as a pass); an operand that is not a directory is
+ * kept as it is, and test_one reports what is wrong with it.  expand_operands returns the
+ * number of paths, or -1 with *status EXIT_USAGE (an empty or unreadable directory: the
+ * message is printed) or EXIT_FAIL (out of memory). */
+struct paths {
+	char **p;
+	int n, cap;
+};
+
+static int
+paths_add(struct paths *ps, char *path)
+{
+	if (path == NULL)
+		return -1;
+	if (ps->n == ps->cap) {
+		int cap = ps->cap > 0 ? 2 * ps->cap : 64;
+		char **q = realloc(ps->p, (size_t)cap * sizeof(*q));
+
+		if (q == NULL) {
+			free(path);
+			return -1;
+		}
+		ps->p = q;
+		ps->cap = cap;
+	}
+	ps->p[ps->n++] = path;
+	return 0;
+}
+
+static void
+paths_free(struct paths *ps)
+{
+	for (int i = 0; i < ps->n; i++)
+		free(ps->p[i]);
+	free(ps->p);
+}
+
+static int
+cmp_name(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static char *
+join(const char *dir, const char *name)
+{
+	size_t dl = strlen(dir), nl = strlen(name);
+	int slash = dl > 0 && dir[dl - 1] != '/';
+	char *p = malloc(dl + slash + nl + 1);
+
+	if (p != NULL) {
+		memcpy(p, dir, dl);
+		if (slash)
+			p[dl] = '/';
+		memcpy(p + dl + slash, name, nl + 1);
+	}
+	return p;
+}
+
+/* Add dir's *.trace files, sorted; 0, 1 when it has none, -1 on an error (printed unless
+ * out of memory: *oom). */
+static int
+add_dir(struct paths *ps, const char *name, const char *dir, int *oom)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	int first = ps->n;
+
+	if (d == NULL) {
+		cmd_warn(name, "%s: %s", dir, strerror(errno));
+		return -1;
+	}
+	while ((e = readdir(d)) != NULL) {
+		size_t len = strlen(e->d_name);
+		struct stat st;
+		char *p;
+
+		if (len <= 6 || strcmp(e->d_name + len - 6, ".trace") != 0)
+			continue;
+		if ((p = join(dir, e->d_name)) == NULL || (stat(p, &st) == 0 &&
+		    S_ISDIR(st.st_mode))) {
+			if (p == NULL) {
+				*oom = 1;
+				closedir(d);
+				return -1;
+			}
+			free(p);    /* a directory named x.trace is not a trace */
+			continue;
+		}
+		if (paths_add(ps, p) != 0) {
+			*oom = 1;
+			closedir(d);
+			return -1;
+		}
+	}
+	closedir(d);
+	qsort(ps->p + first, (size_t)(ps->n - first), sizeof(*ps->p), cmp_name);
+	return ps->n > first ? 0 : 1;
+}
+
+static int
+expand_operands(const char *name, char **args, int n, struct paths *ps, int *status)
+{
+	int oom = 0, bad = 0;
+
+	memset(ps, 0, sizeof(*ps));
+	for (int i = 0; i < n && !oom; i++) {
+		struct stat st;
+		int rc;
+
+		if (stat(args[i], &st) != 0 || !S_ISDIR(st.st_mode)) {
+			size_t len = strlen(args[i]) + 1;
+			char *p = malloc(len);
+
+			if (p != NULL)
+				memcpy(p, args[i], len);
+			if (paths_add(ps, p) != 0)
+				oom = 1;
+			continue;
+		}
+		rc = add_dir(ps, name, args[i], &oom);
+		if (rc == 1)
+			cmd_warn(name, "%s: a directory with no *.trace file in it", args[i]);
+		if (rc != 0)
+			bad = 1;
+	}
+	if (oom)
+		cmd_warn(name, "out of memory");
+	if (oom || bad) {
+		*status = oom ? EXIT_FAIL : EXIT_USAGE;
+		paths_free(ps);
+		return -1;
+	}
+	return ps->n;
+}
+
 static int
 default_jobs(void)
 {
@@ -708,6 +850,7 @@ cmd_test(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	const char *config = NULL;
+	struct paths ps;
 	int c, raw = P5_RAW_DECODE, pass = 0, fail = 0, status = EXIT_OK, njobs = 0, n, sig = 0;
 
 	while ((c = getopt_long(argc, argv, "c:j:h", opts, NULL)) != -1) {
@@ -736,15 +879,17 @@ cmd_test(int argc, char **argv)
 		usage(stderr);
 		return EXIT_USAGE;
 	}
-	n = argc - optind;
+	if ((n = expand_operands(argv[0], argv + optind, argc - optind, &ps, &status)) < 0)
+		return status;
 	if (njobs == 0)
 		njobs = default_jobs();
 	if (njobs > n)
 		njobs = n;
 	if (njobs <= 1)
-		test_here(argv + optind, n, config, raw, &pass, &fail, &status);
+		test_here(ps.p, n, config, raw, &pass, &fail, &status);
 	else
-		sig = test_parallel(argv + optind, n, njobs, config, raw, &pass, &fail, &status);
+		sig = test_parallel(ps.p, n, njobs, config, raw, &pass, &fail, &status);
+	paths_free(&ps);
 	if (sig != 0) {
 		/* die of it, as one process would have: the reports so far are kept */
 		fflush(stdout);

@@ -85,6 +85,22 @@ check "test: ... and still reports the others" \
 check "test: a missing file exits 2 naming it" \
     '[ $rc -eq 2 ] && grep -q "missing.trace: No such file or directory" "$T/err"'
 
+# a directory operand: its *.trace files in name order, not its subdirectories
+mkdir -p "$T/dir/sub.trace" "$T/dir/deeper" "$T/empty"
+cp traces/hand-modes.trace "$T/dir/b.trace"
+cp traces/motion-walk.trace "$T/dir/a.trace"
+cp traces/motion-jump.trace "$T/dir/deeper/c.trace"
+echo "not a trace" > "$T/dir/notes.txt"
+"$G" test -j 1 "$T/dir" > "$T/dir.out" 2>&1; rc=$?
+"$G" test -j 1 "$T/dir/a.trace" "$T/dir/b.trace" > "$T/files.out" 2>&1
+check "test DIR: exit 0, the same output as its *.trace files named in order" \
+    '[ $rc -eq 0 ] && cmp -s "$T/dir.out" "$T/files.out" && grep -q "^$T/dir/a.trace: ok" "$T/dir.out"'
+"$G" test -j 2 "$T/dir/" > "$T/dir2.out" 2>&1
+check "test DIR/ with -j 2: the same paths and output" 'cmp -s "$T/dir2.out" "$T/files.out"'
+"$G" test "$T/empty" traces/hand-modes.trace > "$T/out" 2> "$T/err"; rc=$?
+check "test on a directory with no *.trace: exit 2 before testing anything, naming it" \
+    '[ $rc -eq 2 ] && [ ! -s "$T/out" ] && grep -qx "glovepup test: $T/empty: a directory with no \*.trace file in it" "$T/err"'
+
 # --- malformed traces: every error of trace.md §6, FILE:LINE:COLUMN: message, exit 2 ----
 while IFS='|' read -r name want; do
 	[ -n "$name" ] || continue
