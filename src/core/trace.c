@@ -15,7 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include "core/bigmem.h"
 #include "core/ctl.h"
 #include "core/num.h"
 
@@ -310,10 +312,18 @@ static int
 push_rec(struct parser *p, const struct glove_sample *s)
 {
 	struct trace *t = p->t;
-	int rc = grow(p, (void **)&t->rec, &p->cap_rec, t->nrec, sizeof(*t->rec));
 
-	if (rc != 0)
-		return rc;
+	if (t->nrec == p->cap_rec) {
+		/* rec[] is a big array (bigmem.h): cheap pages */
+		void *q = p->cap_rec < SIZE_MAX / 2 / sizeof(*t->rec) ?
+		    gp_big_realloc(t->rec, 2 * p->cap_rec * sizeof(*t->rec)) : NULL;
+
+		if (q == NULL)
+			return gp_error_set(p->err, GP_ENOMEM, t->name, p->lineno, 0,
+			    "out of memory");
+		t->rec = q;
+		p->cap_rec *= 2;
+	}
 	t->rec[t->nrec].s = *s;
 	t->rec[t->nrec].line = p->lineno;
 	t->nrec++;
@@ -1070,36 +1080,50 @@ parse_lines(struct parser *p, const char *buf, size_t len)
 	return 0;
 }
 
+/* Everything before the first line; size is the text's length when known (0 if not). */
+static int
+parse_begin(struct parser *p, const char *name, struct trace *out, struct gp_error *err,
+    int general_only, size_t size)
+{
+	memset(out, 0, sizeof(*out));
+	memset(p, 0, sizeof(*p));
+	p->general_only = general_only;
+	snprintf(out->name, sizeof(out->name), "%s", name != NULL ? name : "");
+	p->t = out;
+	p->err = err;
+	p->held[0].side = GLOVE_L;
+	p->held[1].side = GLOVE_R;
+	gp_error_clear(err);
+	/* a sample line is at least 26 bytes and usually 60 to 80: size the array once */
+	p->cap_rec = size / 48 + 16;
+	out->rec = gp_big_alloc(p->cap_rec * sizeof(*out->rec));
+	if (out->rec == NULL)
+		return gp_error_set(err, GP_ENOMEM, out->name, 0, 0, "out of memory");
+	return 0;
+}
+
+/* A parse that failed (rc) leaves *out empty but for its name. */
+static int
+parse_end(struct parser *p, int rc)
+{
+	if (rc != 0) {
+		char keep[sizeof(p->t->name)];
+
+		memcpy(keep, p->t->name, sizeof(keep));
+		trace_free(p->t);
+		memcpy(p->t->name, keep, sizeof(keep));
+	}
+	return rc;
+}
+
 static int
 parse_all(const char *buf, size_t len, const char *name, struct trace *out,
     struct gp_error *err, int general_only)
 {
 	struct parser p;
-	int rc;
+	int rc = parse_begin(&p, name, out, err, general_only, len);
 
-	memset(out, 0, sizeof(*out));
-	memset(&p, 0, sizeof(p));
-	p.general_only = general_only;
-	snprintf(out->name, sizeof(out->name), "%s", name != NULL ? name : "");
-	p.t = out;
-	p.err = err;
-	p.held[0].side = GLOVE_L;
-	p.held[1].side = GLOVE_R;
-	gp_error_clear(err);
-	/* a sample line is at least 26 bytes and usually 60 to 80: size the array once */
-	p.cap_rec = len / 48 + 16;
-	out->rec = malloc(p.cap_rec * sizeof(*out->rec));
-	if (out->rec == NULL)
-		return gp_error_set(err, GP_ENOMEM, out->name, 0, 0, "out of memory");
-	rc = parse_lines(&p, buf, len);
-	if (rc != 0) {
-		char keep[sizeof(out->name)];
-
-		memcpy(keep, out->name, sizeof(keep));
-		trace_free(out);
-		memcpy(out->name, keep, sizeof(keep));
-	}
-	return rc;
+	return rc != 0 ? rc : parse_end(&p, parse_lines(&p, buf, len));
 }
 
 int
@@ -1116,69 +1140,74 @@ trace_parse_general(const char *buf, size_t len, const char *name, struct trace 
 	return parse_all(buf, len, name, out, err, 1);
 }
 
-/* Read the whole of f into a malloc'd buffer: one read when fstat knows the size. */
-static int
-read_all(FILE *f, const char *path, char **out, size_t *outlen, struct gp_error *err)
-{
-	struct stat st;
-	char *buf = NULL;
-	size_t len = 0, cap;
-
-	cap = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 ?
-	    (size_t)st.st_size + 1 : 65536;
-	for (;;) {
-		if (buf == NULL || len == cap) {
-			char *q;
-
-			if (buf != NULL)
-				cap *= 2;
-			q = cap <= ((size_t)1 << 31) ? realloc(buf, cap) : NULL;
-			if (q == NULL) {
-				free(buf);
-				return gp_error_set(err, GP_ENOMEM, path, 0, 0,
-				    "out of memory (or file over 2 GB)");
-			}
-			buf = q;
-		}
-		size_t got = fread(buf + len, 1, cap - len, f);
-
-		len += got;
-		if (got == 0)
-			break;
-	}
-	if (ferror(f)) {
-		free(buf);
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
-	}
-	*out = buf;
-	*outlen = len;
-	return 0;
-}
+/* The file goes through one buffer a piece at a time, so the text is read into memory
+ * already touched and still in the CPU cache when parsed (a copy of the whole file would
+ * cost a fresh page per 4 KiB).  Every piece but the last ends with a newline, so
+ * parse_lines sees whole lines; a full buffer without one is a line longer than any may
+ * be, and parse_lines reports it as such. */
+#define LOAD_PIECE ((size_t)64 << 10)
 
 int
 trace_load(const char *path, struct trace *out, struct gp_error *err)
 {
+	struct parser p;
+	struct stat st;
 	FILE *f;
-	char *buf = NULL;
-	size_t len = 0;
-	int rc;
+	char *buf;
+	size_t have = 0, total = 0;
+	int fd, rc;
 
 	memset(out, 0, sizeof(*out));
 	if ((f = gp_input_open(path, err)) == NULL)
 		return GP_EINPUT;
-	rc = read_all(f, path, &buf, &len, err);
-	fclose(f);
-	if (rc != 0)
-		return rc;
-	rc = trace_parse(buf, len, path, out, err);
+	fd = fileno(f);
+	if ((buf = malloc(LOAD_PIECE)) == NULL) {
+		fclose(f);
+		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
+	}
+	rc = parse_begin(&p, path, out, err, 0, fstat(fd, &st) == 0 && S_ISREG(st.st_mode) &&
+	    st.st_size > 0 ? (size_t)st.st_size : 0);
+	while (rc == 0) {
+		ssize_t got = read(fd, buf + have, LOAD_PIECE - have);
+		size_t whole;
+
+		if (got < 0 && errno == EINTR)
+			continue;
+		if (got < 0 || total + (size_t)got > ((size_t)1 << 31)) {
+			rc = got < 0 ? gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno)) :
+			    gp_error_set(err, GP_ENOMEM, path, 0, 0,
+			    "out of memory (or file over 2 GB)");
+			trace_free(out); /* as a file that could not be read: no name */
+			break;
+		}
+		if (got == 0) {
+			if (have > 0 || total == 0)
+				rc = parse_end(&p, parse_lines(&p, buf, have));
+			break;
+		}
+		have += (size_t)got;
+		total += (size_t)got;
+		for (whole = have; whole > 0 && buf[whole - 1] != '\n'; whole--)
+			;
+		if (whole == 0) {
+			if (have < LOAD_PIECE)
+				continue;
+			whole = have;
+		}
+		if ((rc = parse_end(&p, parse_lines(&p, buf, whole))) != 0)
+			break;
+		have -= whole;
+		memmove(buf, buf + whole, have);
+	}
 	free(buf);
+	fclose(f);
 	return rc;
 }
 
 void
 trace_free(struct trace *t)
 {
-	free(t->rec);
+	gp_big_free(t->rec);
 	free(t->raw);
 	free(t->rawtext);
 	free(t->expect);

@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/bigmem.h"
+
 int
 p5_raw_mode_parse(const char *s, int *mode)
 {
@@ -110,10 +112,10 @@ p5_trace_decode(struct trace *tr, const struct p5_pipe_param *par, struct gp_err
 
 	if (!has[0] && !has[1])
 		return 0;
-	out = malloc((tr->nrec + tr->nraw) * sizeof(*out));
+	out = gp_big_alloc((tr->nrec + tr->nraw) * sizeof(*out)); /* trace_free's kind */
 	rp = malloc(sizeof(*rp));
 	if (out == NULL || rp == NULL) {
-		free(out);
+		gp_big_free(out);
 		free(rp);
 		return gp_error_set(err, GP_ENOMEM, tr->name, 0, 0, "out of memory");
 	}
@@ -121,10 +123,10 @@ p5_trace_decode(struct trace *tr, const struct p5_pipe_param *par, struct gp_err
 	rc = merge(tr, has, rp, out, &n, err);
 	free(rp);
 	if (rc != 0) {
-		free(out);
+		gp_big_free(out);
 		return rc;
 	}
-	free(tr->rec);
+	gp_big_free(tr->rec);
 	tr->rec = out;
 	tr->nrec = n;
 	return 0;
