@@ -396,6 +396,7 @@ parse_node(struct parser *ps, int parent, int depth, int is_end, const struct to
 		    SKEL_MAX_NODES);
 	idx = ps->n++;
 	nd = &ps->nodes[idx];
+	memset(nd, 0, sizeof(*nd));
 	nd->parent = parent;
 	nd->is_end = (unsigned char)is_end;
 	nd->name_line = kw->line;
@@ -822,7 +823,9 @@ parse_setup(struct parser *ps, const struct bvh_opts *opts)
 		return gp_error_set(ps->err, GP_EINVAL, ps->file, 0, 0, "up axis must be y or z");
 	if (opts != NULL && (!(opts->scale >= 0) || !isfinite(opts->scale)))
 		return gp_error_set(ps->err, GP_EINVAL, ps->file, 0, 0, "scale must be > 0");
-	ps->nodes = calloc(SKEL_MAX_NODES, sizeof(*ps->nodes));
+	/* not calloc: clearing every slot would fault in 100 KB a file of 50 joints never
+	 * uses; parse_node clears each node it takes */
+	ps->nodes = malloc(SKEL_MAX_NODES * sizeof(*ps->nodes));
 	if (ps->nodes == NULL)
 		return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
 	return 0;

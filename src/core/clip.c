@@ -20,7 +20,8 @@ void
 clip_free(struct clip *c)
 {
 	free(c->node);
-	free(c->rot);
+	if (!c->rot_lent)
+		free(c->rot);
 	free(c->root_pos);
 	memset(c, 0, sizeof(*c));
 }

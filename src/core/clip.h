@@ -33,6 +33,8 @@ struct clip {
 	versor yaw0;           /* yaw-only rotation of the root at frame 0 */
 	versor cycle_rot;      /* yaw of the last frame relative to frame 0 */
 	vec3 cycle_pos;        /* x/z of the last frame relative to frame 0 (clip space) */
+	int rot_lent;          /* rot belongs to another (a model's arena): clip_free leaves
+	                        * it */
 };
 
 /* Build a clip from a loaded BVH for the character skeleton chr.  Nodes are matched by
@@ -51,8 +53,9 @@ void clip_free(struct clip *c);
 
 /* The clip as bytes for the prepared-data cache (prepcache.h), and back.  clip_unpack
  * takes only what clip_from_bvh could have made for chr (counts, node indices, times) in
- * exactly len bytes of p, a malloc'd buffer that becomes c->rot (clip_free frees it):
- * 1, or 0 with *c empty and p still the caller's.  A new field of struct clip must be
+ * exactly len bytes of p, a malloc'd buffer that becomes c->rot (clip_free frees it; a
+ * caller whose p is not malloc'd sets c->rot_lent): 1, or 0 with *c empty and p still the
+ * caller's.  A new field of struct clip must be
  * added to both. */
 struct pc_buf;
 void clip_pack(const struct clip *c, struct pc_buf *b);

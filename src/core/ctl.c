@@ -114,7 +114,7 @@ load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
 	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
 	join_path(path, sizeof(path), datadir, rel);
 	keyed = cache != NULL && ctl_cache_key(&key, "posture", m, path, 0) == 0;
-	if (keyed && pc_get(cache, &key, &p, &plen) && plen == want) {
+	if (keyed && pc_get(cache, &key, NULL, &p, &plen) && plen == want) {
 		memcpy(m->posture[k], p, want);
 		free(p);
 		pc_buf_free(&key);
@@ -214,14 +214,16 @@ int
 ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
     const char *datadir, const char *cache_dir, struct gp_error *err)
 {
+	struct gp_arena arena = {0};
 	struct ctl_model *m;
 	int rc;
 
 	*out = NULL;
 	gp_error_clear(err);
-	m = calloc(1, sizeof(*m));
+	m = gp_arena_alloc(&arena, sizeof(*m));
 	if (m == NULL)
 		return gp_error_set(err, GP_ENOMEM, "", 0, 0, "out of memory");
+	m->arena = arena;
 	m->cfg = *cfg;
 	if (m->cfg.nmotions > CFG_MAX_MOTIONS)
 		m->cfg.nmotions = CFG_MAX_MOTIONS;
@@ -250,7 +252,7 @@ ctl_model_free(struct ctl_model *m)
 	for (int i = 0; i < m->nclips; i++)
 		clip_free(&m->clip[i]);
 	skel_free(&m->skel);
-	free(m);
+	gp_arena_free(&m->arena); /* m with it */
 }
 
 const struct skel *

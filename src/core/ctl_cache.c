@@ -43,7 +43,7 @@ struct entry_report {
 	char warning[sizeof(((struct rt_report *)0)->warning)];
 };
 
-/* On success p belongs to the clip. */
+/* On success the clip's rotations are p, in the model's arena. */
 static int
 clip_from_entry(struct clip *c, struct rt_report *rep, unsigned char *p, size_t len,
     const struct skel *chr)
@@ -56,13 +56,14 @@ clip_from_entry(struct clip *c, struct rt_report *rep, unsigned char *p, size_t 
 	if (r.wlen >= sizeof(r.warning) || r.warning[r.wlen] != '\0' ||
 	    !clip_unpack(c, p, len - sizeof(r), chr))
 		return 0;
+	c->rot_lent = 1;
 	rep->mapped = r.mapped;
 	memcpy(rep->warning, r.warning, (size_t)r.wlen + 1);
 	return 1;
 }
 
 int
-ctl_load_clip(const struct ctl_model *m, struct clip *c, const char *path,
+ctl_load_clip(struct ctl_model *m, struct clip *c, const char *path,
     const char *map_path, int cyclic, struct rt_report *rep, const char *cache,
     struct gp_error *err)
 {
@@ -79,12 +80,13 @@ ctl_load_clip(const struct ctl_model *m, struct clip *c, const char *path,
 	memset(rep, 0, sizeof(*rep));
 	gp_error_clear(err);
 	keyed = ctl_cache_key(&key, "clip", m, path, cyclic) == 0;
-	if (keyed && pc_get(cache, &key, &p, &plen) &&
+	if (keyed && pc_get(cache, &key, &m->arena, &p, &plen) &&
 	    clip_from_entry(c, rep, p, plen, &m->skel)) {
 		pc_buf_free(&key);
 		return GP_OK;
 	}
-	free(p);
+	if (p != NULL)
+		gp_arena_undo(&m->arena, p);
 	if ((rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err)) != GP_OK) {
 		if (keyed)
 			pc_buf_free(&key);

@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 
+#include "core/bigmem.h"
 #include "core/clip.h"
 #include "core/ctl.h"
 #include "core/ctl_modes.h"
@@ -55,6 +56,9 @@ struct ctl_model {
 	/* per arm, in the hand's local frame: the forearm's axis (twist), the knuckle line
 	 * (flexion and extension turn about it) and the palm normal (sideways bend) */
 	vec3 wrist_ax[2][3];
+	/* where the model itself and its clips' rotations from cache entries live: one huge
+	 * page rather than hundreds of fresh small ones to fault in */
+	struct gp_arena arena;
 };
 
 /* What a limb follows this frame: the base pose, a hand, a planted foot, or (legs in a
@@ -172,7 +176,7 @@ struct rt_report;
 int ctl_cache_key(struct pc_buf *key, const char *kind, const struct ctl_model *m,
     const char *path, int param);
 /* rt_load_clip on m's character through the cache (cache NULL: straight). */
-int ctl_load_clip(const struct ctl_model *m, struct clip *c, const char *path,
+int ctl_load_clip(struct ctl_model *m, struct clip *c, const char *path,
     const char *map_path, int cyclic, struct rt_report *rep, const char *cache,
     struct gp_error *err);
 void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);

@@ -19,6 +19,7 @@
 #define PC_HAVE_BUILD_ID 1
 #endif
 
+#include "core/bigmem.h"
 #include "core/err.h"
 
 #define PC_MAGIC "GPPREP1\n"
@@ -292,7 +293,8 @@ same_file_bytes(int fd, int src, size_t n)
 }
 
 int
-pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_t *len)
+pc_get(const char *dir, const struct pc_buf *key, struct gp_arena *arena,
+    unsigned char **payload, size_t *len)
 {
 	char path[1200];
 	unsigned char head[PC_HEAD];
@@ -323,10 +325,14 @@ pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_
 	    !same_file_bytes(fd, key->tail_fd, key->tail_len) :
 	    !same_bytes(fd, key->tail, key->tail_len)))
 		goto out;
-	if ((*payload = malloc(plen + 1)) == NULL)
+	*payload = arena != NULL ? gp_arena_alloc(arena, plen + 1) : malloc(plen + 1);
+	if (*payload == NULL)
 		goto out;
 	if (read_all(fd, *payload, plen) != 0 || pc_hash(*payload, plen, 4) != phash) {
-		free(*payload);
+		if (arena != NULL)
+			gp_arena_undo(arena, *payload);
+		else
+			free(*payload);
 		*payload = NULL;
 		goto out;
 	}

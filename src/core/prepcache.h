@@ -49,10 +49,15 @@ void pc_key_tail(struct pc_buf *key, const void *p, size_t n);
  * reports what is wrong).  To store, give the bytes that were used with pc_key_tail. */
 int pc_key_tail_file(struct pc_buf *key, const char *path, size_t max);
 
-/* The payload stored under key in dir: 1 with *payload (malloc'd, the caller frees) and
- * *len when an intact entry holds exactly this key, else 0 (absent, unreadable, another
- * key in the same slot, truncated or corrupt: the caller rebuilds and stores). */
-int pc_get(const char *dir, const struct pc_buf *key, unsigned char **payload, size_t *len);
+/* The payload stored under key in dir: 1 with *payload and *len when an intact entry holds
+ * exactly this key, else 0 (absent, unreadable, another key in the same slot, truncated or
+ * corrupt: the caller rebuilds and stores).  The payload is read into memory of its own,
+ * never mapped from the entry (a file truncated under a mapping would fault on access):
+ * from arena when it is not NULL (its latest allocation, which gp_arena_undo can give
+ * back; on 0 nothing is left allocated), else malloc'd for the caller to free. */
+struct gp_arena;
+int pc_get(const char *dir, const struct pc_buf *key, struct gp_arena *arena,
+    unsigned char **payload, size_t *len);
 
 /* Store payload under key: a temporary file renamed into place, so a reader sees the old
  * entry or the new one, never half of one.  Failures are silent (no cache).  The

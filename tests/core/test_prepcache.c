@@ -1,5 +1,6 @@
 /* test_prepcache.c - the prepared-data cache (src/core/prepcache.c, ctl_cache.c): entries
- * come back only for their exact key and intact, damaged ones are refused, a directory
+ * come back only for their exact key and intact, damaged ones are refused (into malloc'd
+ * memory or an arena, leaving nothing allocated when refused), a directory
  * that cannot be written is no cache, and a model loaded through the cache, cold, warm or
  * over damaged entries, is bit for bit the model loaded without it. */
 #include <stdarg.h>
@@ -14,6 +15,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "core/bigmem.h"
 #include "core/config.h"
 #include "core/ctl_int.h"
 #include "core/prepcache.h"
@@ -68,15 +70,55 @@ entry_file(const char *dir, char *buf, size_t n)
 }
 
 static int
-got(const char *dir, const struct pc_buf *key, const char *want)
+got_malloc(const char *dir, const struct pc_buf *key, const char *want)
 {
 	unsigned char *p = NULL;
 	size_t len = 0;
-	int ok = pc_get(dir, key, &p, &len);
+	int ok = pc_get(dir, key, NULL, &p, &len);
 
 	if (ok)
 		ok = len == strlen(want) && memcmp(p, want, len) == 0 ? 1 : 2;
+	else
+		assert_null(p);
 	free(p);
+	return ok;
+}
+
+/* The same read into an arena: a hit is the arena's latest block; a miss leaves nothing
+ * allocated (the next block starts where the attempt's would have). */
+static int
+got_arena(const char *dir, const struct pc_buf *key, const char *want)
+{
+	struct gp_arena a = {0};
+	unsigned char *p = NULL, *mark, *next;
+	size_t len = 0;
+	int ok;
+
+	mark = gp_arena_alloc(&a, 1);
+	assert_non_null(mark);
+	gp_arena_undo(&a, mark);
+	ok = pc_get(dir, key, &a, &p, &len);
+	if (ok) {
+		ok = len == strlen(want) && memcmp(p, want, len) == 0 ? 1 : 2;
+		assert_ptr_equal(p, mark);
+		gp_arena_undo(&a, p);
+	} else {
+		assert_null(p);
+	}
+	next = gp_arena_alloc(&a, 64);
+	assert_ptr_equal(next, mark);
+	for (int i = 0; i < 64; i++)
+		assert_int_equal(next[i], 0);
+	gp_arena_free(&a);
+	return ok;
+}
+
+static int
+got(const char *dir, const struct pc_buf *key, const char *want)
+{
+	int ok = got_malloc(dir, key, want);
+
+	assert_int_equal(got_arena(dir, key, want), ok);
 	return ok;
 }
 
@@ -251,6 +293,35 @@ damage_all(const char *dir)
 	closedir(d);
 }
 
+/* The first clip's entry replaced by one with its very key and a payload that passes
+ * every check of the entry (sizes, hash) but is no clip. */
+static void
+forge_clip_entry(const struct ctl_model *m, const struct gp_config *cfg, const char *dir)
+{
+	struct pc_buf key;
+	char path[1024], *text;
+	unsigned char junk[4000];
+	long n;
+	FILE *f;
+
+	assert_int_equal(config_clip_path(cfg, 0, "data", path, sizeof(path)), 0);
+	assert_int_equal(ctl_cache_key(&key, "clip", m, path, cfg->motion[0].cyclic), 0);
+	f = fopen(path, "rb");
+	assert_non_null(f);
+	fseek(f, 0, SEEK_END);
+	n = ftell(f);
+	rewind(f);
+	text = malloc((size_t)n);
+	assert_non_null(text);
+	assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+	fclose(f);
+	pc_key_tail(&key, text, (size_t)n);
+	memset(junk, 0x7f, sizeof(junk));
+	pc_put(dir, &key, junk, sizeof(junk));
+	pc_buf_free(&key);
+	free(text);
+}
+
 /* A load through the cache in dir is plain's model; returns the entries there after it. */
 static int
 load_same(const struct ctl_model *plain, const struct gp_config *cfg, const char *dir)
@@ -287,6 +358,14 @@ test_model_same_through_cache(void **state)
 	snprintf(cmd, sizeof(cmd), "diff -r '%s' '%s.cold' >/dev/null", dir, dir);
 	assert_int_equal(system(cmd), 0);
 	assert_int_equal(load_same(plain, &cfg, dir), POSTURE_COUNT + cfg.nmotions);
+	/* intact but not a clip for this character (a payload the clip reader refuses):
+	 * rebuilt too, and stored as it was */
+	forge_clip_entry(plain, &cfg, dir);
+	snprintf(cmd, sizeof(cmd), "diff -r '%s' '%s.cold' >/dev/null", dir, dir);
+	assert_int_not_equal(system(cmd), 0);
+	assert_int_equal(load_same(plain, &cfg, dir), POSTURE_COUNT + cfg.nmotions);
+	snprintf(cmd, sizeof(cmd), "diff -r '%s' '%s.cold' >/dev/null", dir, dir);
+	assert_int_equal(system(cmd), 0);
 	ctl_model_free(plain);
 }
 
