@@ -117,15 +117,16 @@ gp_big_realloc(void *p, size_t n)
 void
 gp_big_free(void *p)
 {
-	struct head h;
-
 	if (p == NULL)
 		return;
-	h = head_of(p);
 #ifdef BIG_MAP
-	if (h.map_len != 0) {
-		(void)munmap((unsigned char *)p - HEAD, h.map_len);
-		return;
+	{
+		struct head h = head_of(p);
+
+		if (h.map_len != 0) {
+			(void)munmap((unsigned char *)p - HEAD, h.map_len);
+			return;
+		}
 	}
 #endif
 	free((unsigned char *)p - HEAD);

@@ -91,14 +91,15 @@ load_matches_parse(const struct text *t, size_t *nrec)
 {
 	struct trace a, b;
 	struct gp_error ea, eb;
+	const char *text = t->p != NULL ? t->p : "";
 	FILE *f = fopen(path, "wb");
 	int ra, rb;
 
 	assert_non_null(f);
-	assert_int_equal(fwrite(t->p, 1, t->len, f), t->len);
+	assert_int_equal(fwrite(text, 1, t->len, f), t->len);
 	assert_int_equal(fclose(f), 0);
 	ra = trace_load(path, &a, &ea);
-	rb = trace_parse(t->p, t->len, path, &b, &eb);
+	rb = trace_parse(text, t->len, path, &b, &eb);
 	if (getenv("TEST_VERBOSE") != NULL || ra != rb || ea.line != eb.line ||
 	    ea.col != eb.col)
 		print_message("load %d %d:%d '%s', parse %d %d:%d '%s'\n", ra, ea.line, ea.col,
