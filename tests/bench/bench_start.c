@@ -2,6 +2,8 @@
  * --headless --output none` of a one-frame trace (the start: model load through a warm
  * prepared-data cache, then one frame) and of the long trace, timed from spawn to exit on
  * the wall clock, the median of several runs; and the one-frame start without a cache.
+ * Also the page faults of one run of each beside those of `glovepup --version` (the
+ * libraries' share): on a VM a first touch of a fresh 4 KiB page costs 5-8 us.
  * Prints `target NAME VALUE OP LIMIT UNIT` lines (tests/bench/run).  The program is the
  * glovepup beside this binary's build directory (BUILDDIR/glovepup), or $GLOVEPUP.
  *   usage: bench_start            (no --modes: nothing here for callgrind to count) */
@@ -41,13 +43,23 @@ children_cpu(void)
 	    (double)ru.ru_stime.tv_sec + ru.ru_stime.tv_usec * 1e-6;
 }
 
-/* One run of `prog replay --headless --output none trace`, its output discarded: seconds
- * from spawn to exit (*cpu: its user + system time), or -1 when it fails. */
-static double
-run_once(const char *prog, const char *trace, double *cpu)
+static long
+children_faults(void)
 {
-	char *argv[] = { (char *)prog, (char *)"replay", (char *)"--headless",
-		(char *)"--output", (char *)"none", (char *)trace, NULL };
+	struct rusage ru;
+
+	getrusage(RUSAGE_CHILDREN, &ru);
+	return ru.ru_minflt + ru.ru_majflt;
+}
+
+static long last_faults; /* of the latest run */
+
+/* One run of argv, its output discarded: seconds from spawn to exit (*cpu: its user +
+ * system time), or -1 when it fails. */
+static double
+run_argv(char **argv, double *cpu)
+{
+	long faults = children_faults();
 	posix_spawn_file_actions_t fa;
 	pid_t pid;
 	int st, rc;
@@ -58,13 +70,24 @@ run_once(const char *prog, const char *trace, double *cpu)
 	posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
 	*cpu = children_cpu();
 	t0 = now();
-	rc = posix_spawn(&pid, prog, &fa, NULL, argv, environ);
+	rc = posix_spawn(&pid, argv[0], &fa, NULL, argv, environ);
 	posix_spawn_file_actions_destroy(&fa);
 	if (rc != 0 || waitpid(pid, &st, 0) != pid || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
 		return -1;
 	t0 = now() - t0;
 	*cpu = children_cpu() - *cpu;
+	last_faults = children_faults() - faults;
 	return t0;
+}
+
+/* `prog replay --headless --output none trace` */
+static double
+run_once(const char *prog, const char *trace, double *cpu)
+{
+	char *argv[] = { (char *)prog, (char *)"replay", (char *)"--headless",
+		(char *)"--output", (char *)"none", (char *)trace, NULL };
+
+	return run_argv(argv, cpu);
 }
 
 static int
@@ -98,8 +121,8 @@ main(int argc, char **argv)
 	struct gp_error err;
 	const char *trace = getenv("GLOVEPUP_BENCH_TRACE"), *tmpdir = getenv("TMPDIR");
 	char prog[1024], dir[512], one[600], nocache[600], cmd[1200];
-	double t1, tn, tl, c1, cn, cl;
-	long frames;
+	double t1, tn, tl, c1, cn, cl, c;
+	long frames, f1 = -1, fl = -1, fv = -1;
 	FILE *f;
 
 	(void)argv;
@@ -151,6 +174,16 @@ main(int argc, char **argv)
 	}
 	t1 = median_run(prog, one, RUNS_SHORT, &c1);
 	tl = median_run(prog, trace, RUNS_LONG, &cl);
+	{
+		char *version[] = { prog, (char *)"--version", NULL };
+
+		if (run_once(prog, one, &c) >= 0)
+			f1 = last_faults;
+		if (run_once(prog, trace, &c) >= 0)
+			fl = last_faults;
+		if (run_argv(version, &c) >= 0)
+			fv = last_faults;
+	}
 	setenv("XDG_CACHE_HOME", nocache, 1); /* a file where the directory goes: no cache */
 	tn = median_run(prog, one, RUNS_SHORT, &cn);
 	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", dir);
@@ -164,6 +197,8 @@ main(int argc, char **argv)
 	printf("replay --output none of the long trace, whole process, median of %d: %ld frames "
 	    "in %.1f ms wall (%.1f ms CPU: %.0f frames/s)\n", RUNS_LONG, frames, tl * 1e3,
 	    cl * 1e3, frames / cl);
+	printf("page faults of one run, whole process: %ld the one-frame replay (cache warm), "
+	    "%ld the long replay, %ld glovepup --version (the libraries alone)\n", f1, fl, fv);
 	printf("target startup.replay_one_frame %.2f <= 3 ms\n", t1 * 1e3);
 	printf("target replay.process %.0f >= 400000 frames/s\n", frames / tl);
 	return 0;
