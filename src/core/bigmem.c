@@ -28,12 +28,13 @@
 struct head {
 	size_t cap;     /* bytes usable after the header */
 	size_t map_len; /* the mapping's length; 0: malloc'd */
+	void *map;      /* where the mapping starts */
 };
 
 static void *
-with_head(unsigned char *base, size_t cap, size_t map_len)
+with_head(unsigned char *base, size_t cap, size_t map_len, void *map)
 {
-	struct head h = {cap, map_len};
+	struct head h = {cap, map_len, map};
 
 	memcpy(base, &h, sizeof(h));
 	return base + HEAD;
@@ -49,27 +50,24 @@ head_of(const void *p)
 }
 
 #ifdef BIG_MAP
-/* len bytes (a multiple of 2 MiB) at a 2 MiB boundary: a huge page can back only an
- * aligned 2 MiB, so the mapping is made one huge page longer and its ends cut off. */
+/* len bytes (a multiple of 2 MiB) at a 2 MiB boundary in a mapping *map: a huge page can
+ * back only an aligned 2 MiB, so the mapping is one huge page longer.  Its ends are left
+ * mapped (never touched, they cost nothing): cutting them off costs more than the rest. */
 static unsigned char *
-map_huge(size_t len)
+map_huge(size_t len, void **map)
 {
 	unsigned char *p = mmap(NULL, len + HUGE, PROT_READ | PROT_WRITE,
 	    MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-	size_t skip;
 
 	if (p == MAP_FAILED)
 		return NULL;
-	skip = (HUGE - (uintptr_t)p % HUGE) % HUGE;
-	if (skip > 0)
-		(void)munmap(p, skip);
-	(void)munmap(p + skip + len, HUGE - skip);
-	p += skip;
+	*map = p;
 #ifdef MADV_HUGEPAGE
-	/* advice only: where huge pages are off this is an ordinary mapping */
-	(void)madvise(p, len, MADV_HUGEPAGE);
+	/* advice only: where huge pages are off this is an ordinary mapping.  All of it, so
+	 * that the kernel need not split it in three. */
+	(void)madvise(p, len + HUGE, MADV_HUGEPAGE);
 #endif
-	return p;
+	return p + (HUGE - (uintptr_t)p % HUGE) % HUGE;
 }
 #endif
 
@@ -83,13 +81,14 @@ gp_big_alloc(size_t n)
 #ifdef BIG_MAP
 	if (n >= GP_BIG_MIN) {
 		size_t len = (n + HEAD + HUGE - 1) / HUGE * HUGE;
+		void *map;
 
-		if ((p = map_huge(len)) != NULL)
-			return with_head(p, len - HEAD, len);
+		if ((p = map_huge(len, &map)) != NULL)
+			return with_head(p, len - HEAD, len + HUGE, map);
 	}
 #endif
 	p = calloc(1, HEAD + n);
-	return p != NULL ? with_head(p, n, 0) : NULL;
+	return p != NULL ? with_head(p, n, 0, NULL) : NULL;
 }
 
 void *
@@ -105,7 +104,7 @@ gp_big_realloc(void *p, size_t n)
 		return p;
 	if (h.map_len == 0 && n < GP_BIG_MIN) {
 		q = realloc((unsigned char *)p - HEAD, HEAD + n);
-		return q != NULL ? with_head(q, n, 0) : NULL;
+		return q != NULL ? with_head(q, n, 0, NULL) : NULL;
 	}
 	if ((q = gp_big_alloc(n)) == NULL)
 		return NULL;
@@ -124,7 +123,7 @@ gp_big_free(void *p)
 		struct head h = head_of(p);
 
 		if (h.map_len != 0) {
-			(void)munmap((unsigned char *)p - HEAD, h.map_len);
+			(void)munmap(h.map, h.map_len);
 			return;
 		}
 	}
