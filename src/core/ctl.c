@@ -114,13 +114,15 @@ load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
 	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
 	join_path(path, sizeof(path), datadir, rel);
 	keyed = cache != NULL && ctl_cache_key(&key, "posture", m, path, 0) == 0;
-	if (keyed && pc_get(cache, &key, NULL, &p, &plen) && plen == want) {
+	/* read where the clips go, so into memory that is cheap to touch, and given back */
+	if (keyed && pc_get(cache, &key, &m->arena, &p, &plen) && plen == want) {
 		memcpy(m->posture[k], p, want);
-		free(p);
+		gp_arena_undo(&m->arena, p);
 		pc_buf_free(&key);
 		return GP_OK;
 	}
-	free(p);
+	if (p != NULL)
+		gp_arena_undo(&m->arena, p);
 	rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err);
 	if (rc == GP_OK)
 		rc = bvh_parse(text, len, path, &o, &b, err);

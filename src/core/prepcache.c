@@ -256,16 +256,19 @@ read_all(int fd, unsigned char *p, size_t n)
 	return 0;
 }
 
+/* The pieces compared are read into scratch memory of 2 * PC_PIECE bytes that pc_get takes
+ * where the payload goes next: not the stack, whose pages this deep are still fresh. */
+#define PC_PIECE ((size_t)16384)
+
 /* Whether the next n bytes of fd are p's, read a piece at a time: the stored copy of a key
  * is as large as the files it holds, and need not be in memory all at once. */
 static int
-same_bytes(int fd, const void *p, size_t n)
+same_bytes(int fd, const void *p, size_t n, unsigned char *piece)
 {
-	unsigned char piece[16384];
 	const unsigned char *q = p;
 
 	while (n > 0) {
-		size_t k = n < sizeof(piece) ? n : sizeof(piece);
+		size_t k = n < PC_PIECE ? n : PC_PIECE;
 
 		if (read_all(fd, piece, k) != 0 || memcmp(piece, q, k) != 0)
 			return 0;
@@ -277,12 +280,12 @@ same_bytes(int fd, const void *p, size_t n)
 
 /* The same for two files, the second (the key's file) ending there too. */
 static int
-same_file_bytes(int fd, int src, size_t n)
+same_file_bytes(int fd, int src, size_t n, unsigned char *a)
 {
-	unsigned char a[16384], b[16384];
+	unsigned char *b = a + PC_PIECE;
 
 	while (n > 0) {
-		size_t k = n < sizeof(a) ? n : sizeof(a);
+		size_t k = n < PC_PIECE ? n : PC_PIECE;
 
 		if (read_all(fd, a, k) != 0 || read_all(src, b, k) != 0 || memcmp(a, b, k) != 0)
 			return 0;
@@ -290,6 +293,34 @@ same_file_bytes(int fd, int src, size_t n)
 	}
 	/* a file that grew since fstat is not the file the entry was made from */
 	return read(src, a, 1) == 0;
+}
+
+static unsigned char *
+take(struct gp_arena *arena, size_t n)
+{
+	return arena != NULL ? gp_arena_alloc(arena, n) : malloc(n);
+}
+
+static void
+give_back(struct gp_arena *arena, unsigned char *p)
+{
+	if (arena != NULL)
+		gp_arena_undo(arena, p);
+	else
+		free(p);
+}
+
+static int
+same_key(int fd, const struct pc_buf *key, struct gp_arena *arena)
+{
+	unsigned char *scratch = take(arena, 2 * PC_PIECE);
+	int same = scratch != NULL && same_bytes(fd, key->p, key->len, scratch) &&
+	    (key->tail_file ? same_file_bytes(fd, key->tail_fd, key->tail_len, scratch) :
+	    same_bytes(fd, key->tail, key->tail_len, scratch));
+
+	if (scratch != NULL)
+		give_back(arena, scratch);
+	return same;
 }
 
 int
@@ -321,18 +352,10 @@ pc_get(const char *dir, const struct pc_buf *key, struct gp_arena *arena,
 	if (memcmp(head, PC_MAGIC, 8) != 0 || zero != 0 || klen != key->len + key->tail_len ||
 	    plen > PC_MAX_ENTRY || (uint64_t)st.st_size != PC_HEAD + klen + plen)
 		goto out;
-	if (!same_bytes(fd, key->p, key->len) || (key->tail_file ?
-	    !same_file_bytes(fd, key->tail_fd, key->tail_len) :
-	    !same_bytes(fd, key->tail, key->tail_len)))
-		goto out;
-	*payload = arena != NULL ? gp_arena_alloc(arena, plen + 1) : malloc(plen + 1);
-	if (*payload == NULL)
+	if (!same_key(fd, key, arena) || (*payload = take(arena, plen + 1)) == NULL)
 		goto out;
 	if (read_all(fd, *payload, plen) != 0 || pc_hash(*payload, plen, 4) != phash) {
-		if (arena != NULL)
-			gp_arena_undo(arena, *payload);
-		else
-			free(*payload);
+		give_back(arena, *payload);
 		*payload = NULL;
 		goto out;
 	}
