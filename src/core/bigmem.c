@@ -87,7 +87,7 @@ gp_big_alloc(size_t n)
 			return with_head(p, len - HEAD, len + HUGE, map);
 	}
 #endif
-	p = calloc(1, HEAD + n);
+	p = malloc(HEAD + n);
 	return p != NULL ? with_head(p, n, 0, NULL) : NULL;
 }
 
@@ -145,6 +145,8 @@ gp_arena_alloc(struct gp_arena *a, size_t n)
 
 		if (c == NULL)
 			return NULL;
+		if (head_of(c).map_len == 0)
+			memset(c, 0, size); /* a fresh mapping is zero already */
 		memcpy(c, &a->chunk, sizeof(a->chunk));
 		a->chunk = c;
 		a->cap = size;

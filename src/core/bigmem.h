@@ -11,7 +11,8 @@
  * stay checked, it is malloc). */
 #define GP_BIG_MIN ((size_t)256 << 10)
 
-/* n zeroed bytes, aligned as malloc's; NULL when out of memory.  Free with gp_big_free. */
+/* n bytes, not cleared (so that a block larger than it turns out to need costs only what
+ * is touched), aligned as malloc's; NULL when out of memory.  Free with gp_big_free. */
 void *gp_big_alloc(size_t n);
 /* p (from gp_big_alloc, or NULL) holding n bytes, the first min(old, n) kept and the rest
  * unspecified; NULL when out of memory, p then still valid. */
@@ -26,7 +27,8 @@ struct gp_arena {
 	size_t last;            /* where the latest allocation starts, for gp_arena_undo */
 };
 
-/* n zeroed bytes aligned to 64 that live until gp_arena_free; NULL when out of memory. */
+/* n zeroed bytes, aligned as malloc's (to 64 in a mapping), that live until
+ * gp_arena_free; NULL when out of memory. */
 void *gp_arena_alloc(struct gp_arena *a, size_t n);
 /* Give back the latest allocation p (its bytes zeroed again for the next). */
 void gp_arena_undo(struct gp_arena *a, void *p);

@@ -1,6 +1,6 @@
-/* test_bigmem.c - big blocks and the arena (src/core/bigmem.c): zeroed, usable to their
- * last byte, kept across growth, big ones on a 2 MiB boundary where huge pages are asked
- * for, arena blocks apart and aligned, an undone block given out again zeroed. */
+/* test_bigmem.c - big blocks and the arena (src/core/bigmem.c): usable to their last
+ * byte, kept across growth, big ones on a 2 MiB boundary where huge pages are asked for,
+ * arena blocks zeroed, apart and aligned, an undone block given out again zeroed. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -48,7 +48,6 @@ test_blocks(void **state)
 
 		assert_non_null(p);
 		assert_int_equal((uintptr_t)p % 16, 0);
-		all_zero(p, sizes[k]);
 		fill(p, sizes[k], (unsigned)k);
 		filled(p, sizes[k], (unsigned)k);
 #if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
