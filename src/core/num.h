@@ -67,6 +67,87 @@ num_digits8(const char *p, unsigned long long *m)
 	return k;
 }
 
+/* The index of the lowest byte of st (not 0) whose top bit is set. */
+NUM_INLINE int
+num_first_set(unsigned long long st)
+{
+#if defined(__GNUC__)
+	return __builtin_ctzll(st) >> 3;
+#else
+	int k = 0;
+
+	while (!(st & (0x80ull << (8 * k))))
+		k++;
+	return k;
+#endif
+}
+
+/* The value of the eight digits in x, one digit (0..9) a byte, the first digit lowest
+ * (the order they are read in), summed in pairs, fours and eights with three multiplies as
+ * num_digits8 does. */
+NUM_INLINE unsigned long long
+num_swar8(unsigned long long x)
+{
+	x = x * 10 + (x >> 8);
+	return (((x & 0x000000ff000000ffu) * (100 + (1000000ull << 32))) +
+	    (((x >> 16) & 0x000000ff000000ffu) * (1 + (10000ull << 32)))) >> 32;
+}
+
+/* The short decimal at s that traces are made of: -?digits[.digits] with one digit at
+ * least and at most seven on either side of the point.  It reads s[0..NUM_SCAN_READ),
+ * which must exist, whatever the number's length.  Returns the end of the number with its
+ * value in *out, or NULL for anything longer or otherwise unusual ('+' included), for
+ * num_parse to read.  The digits after the point are read eight bytes at once and kept as
+ * eight digits, zeros filling the end: with a the integer part and b that eight-digit
+ * fraction, the value is (a * 10^8 + b) / 10^8, the number's own value as a quotient of two
+ * exact doubles (the numerator is below 10^15 < 2^53), so the one IEEE division gives the
+ * correctly rounded value (Clinger's fast path), num_parse's, and the end is num_parse's
+ * whenever the byte there is not 'e' or 'E' (an exponent, which num_parse would read on).
+ * Little-endian only; elsewhere it always returns NULL.  Compared with num_parse and
+ * strtod by tests/core/test_num.c and tests/fuzz/fuzz_num.c. */
+#define NUM_SCAN_READ 17
+
+NUM_INLINE const char *
+num_scan_short(const char *s, double *out)
+{
+	int neg = *s == '-', k;
+	const unsigned char *q = (const unsigned char *)s + neg;
+	unsigned long long a = q[0] - 48u, d, w, y, st;
+	double v;
+
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+	return NULL; /* the byte order below is little-endian's */
+#endif
+	/* the integer part is mostly one digit: byte by byte, that one first */
+	if (a < 10 && q[1] - 48u >= 10)
+		k = 1;
+	else
+		for (a = 0, k = 0; k < 8 && (d = q[k] - 48u) < 10; k++)
+			a = a * 10 + d;
+	if (k == 8)
+		return NULL;
+	q += k;
+	if (*q != '.') {
+		if (k == 0)
+			return NULL;
+		v = (double)(long long)a;
+	} else {
+		/* a byte minus '0' is a digit when below 10, which adding 0x76 cannot take to
+		 * 0x80; the first other byte gets its top bit set (see num_digits8), and the
+		 * bytes from there on are cleared */
+		memcpy(&w, q + 1, 8);
+		y = w - 0x3030303030303030u;
+		st = (y | (y + 0x7676767676767676u)) & 0x8080808080808080u;
+		if (st == 0 || (k == 0 && (st & 0x80) != 0))
+			return NULL;
+		q += 1 + num_first_set(st);
+		y &= ((st & (0 - st)) >> 7) - 1;
+		v = (double)(long long)(a * 100000000u + num_swar8(y)) / 1e8;
+	}
+	*out = neg ? -v : v;
+	return (const char *)q;
+}
+
 /* num_parse with its commonest case inline, for the per-line parsers (traces):
  * [+-]digits[.digits] of at most 15 digits and no exponent.  num_parse takes such a
  * number down its exact path, the integer of the digits divided by a power of ten, and

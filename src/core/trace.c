@@ -919,63 +919,53 @@ is_blank(char c)
 	return c == ' ' || c == '\t';
 }
 
-/* The next field as a number ending at a blank, a '#' or the line's end: 1 with *qp past
- * it, else 0. */
-NUM_INLINE int
-quick_num(const char **qp, const char *end, double *out)
-{
-	const char *q = *qp, *stop;
-
-	while (q < end && is_blank(*q))
-		q++;
-	if (q >= end || num_parse_fast(q, end, out, &stop) != NUM_OK || stop == q ||
-	    (stop < end && !is_blank(*stop) && *stop != '#'))
-		return 0;
-	*qp = stop;
-	return 1;
-}
-
-/* A sample line read in one pass, without splitting it first and without copying any
- * token: 1 when the line is a well-formed sample (pushed as parse_sample would push it),
- * 0 when it is anything else or has anything wrong, for the general way to read from the
- * start and name the problem; or an error from push_rec.  The general way is the rule:
- * trace_parse_general reads every line that way, and tests/core/test_trace.c and the
- * trace fuzzer check that both give the same trace. */
+/* A sample line read straight from the buffer (which ends at end) in one pass, before
+ * its end is even looked for: bytes, fields and numbers together, nothing copied.  Returns
+ * 1 with *next at the following line when the line is a well-formed sample (pushed as
+ * parse_sample would push it) made of short numbers (num_scan_short), single-letter hand,
+ * blanks and a "\n" or "\r\n" end, with no comment; 0 when it is anything else or has
+ * anything wrong, for the general way to read from the start and name the problem; or an
+ * error from push_rec.  Such a line holds only bytes check_bytes accepts.  The general way
+ * is the rule: trace_parse_general reads every line that way, and tests/core/test_trace.c
+ * and the trace fuzzer check that both give the same trace. */
 static int
-quick_sample(struct parser *p, const char *s, size_t len)
+quick_line(struct parser *p, const char *s, const char *end, const char **next)
 {
-	const char *q = s, *end = s + len;
+	const char *q = s, *e, *lim = end - NUM_SCAN_READ; /* a number at q < lim is readable */
 	struct glove_sample g;
 	double t, v[12];
 	int side, n = 0, rc;
 
-	if (!quick_num(&q, end, &t) || !(t >= 0 && t <= TRACE_MAX_TIME) || t < p->last_t)
-		return 0;
 	while (q < end && is_blank(*q))
 		q++;
+	if (q >= lim || (e = num_scan_short(q, &t)) == NULL || !is_blank(*e) ||
+	    !(t >= 0 && t <= TRACE_MAX_TIME) || t < p->last_t)
+		return 0;
+	for (q = e + 1; q < end && is_blank(*q); q++)
+		;
 	if (end - q < 2 || (*q != 'L' && *q != 'R') || !is_blank(q[1]))
 		return 0;
 	side = *q == 'L' ? GLOVE_L : GLOVE_R;
-	q++;
-	for (; n < 12; n++) {
-		while (q < end && is_blank(*q))
-			q++;
-		if (q >= end || *q == '#')
+	for (q += 2;; q = e + 1) {
+		if (q >= lim || (e = num_scan_short(q, &v[n])) == NULL) {
+			if (q >= lim || !is_blank(*q))
+				return 0;
+			e = q; /* one more blank */
+			continue;
+		}
+		if (++n == 12 || !is_blank(*e))
 			break;
-		if (!quick_num(&q, end, &v[n]))
-			return 0;
 	}
-	while (q < end && is_blank(*q))
-		q++;
-	if ((q < end && *q != '#') || n < 11)
+	q = e + (*e == '\r');
+	if (*q != '\n' || n < 11 || e - s > TRACE_LINE_MAX)
 		return 0;
 	memset(&g, 0, sizeof(g));
 	g.t = t;
 	g.side = side;
 	for (int i = 0; i < 6; i++) {
-		double lim = i < 3 ? TRACE_MAX_POS : TRACE_MAX_ANGLE;
+		double l = i < 3 ? TRACE_MAX_POS : TRACE_MAX_ANGLE;
 
-		if (!(v[i] >= -lim && v[i] <= lim))
+		if (!(v[i] >= -l && v[i] <= l))
 			return 0;
 		if (i < 3)
 			g.pos[i] = (float)v[i];
@@ -995,8 +985,10 @@ quick_sample(struct parser *p, const char *s, size_t len)
 	g.flags = GLOVE_TRACKED;
 	p->last_t = t;
 	p->last_t_line = p->lineno;
-	rc = push_rec(p, &g);
-	return rc != 0 ? rc : 1;
+	if ((rc = push_rec(p, &g)) != 0)
+		return rc;
+	*next = q + 1;
+	return 1;
 }
 
 static int
@@ -1007,12 +999,6 @@ parse_line(struct parser *p, const char *s, size_t len)
 
 	if (p->lineno == 1)
 		return parse_header(p, s, len);
-	if (!p->general_only) {
-		int rc = quick_sample(p, s, len);
-
-		if (rc != 0)
-			return rc < 0 ? rc : 0;
-	}
 	nf = split(s, len, f);
 	if (nf == 0)
 		return 0;
@@ -1045,12 +1031,21 @@ parse_lines(struct parser *p, const char *buf, size_t len)
 		    "'glovepup-trace 1'");
 	}
 	while (s < end) {
-		const char *nl = memchr(s, '\n', (size_t)(end - s));
-		size_t raw_len = nl != NULL ? (size_t)(nl - s) : (size_t)(end - s);
-		size_t clen = 0;
+		const char *nl, *next = NULL;
+		size_t raw_len, clen = 0;
 
 		p->lineno++;
 		p->line = s;
+		if (p->lineno > 1 && !p->general_only) {
+			if ((rc = quick_line(p, s, end, &next)) < 0)
+				return rc;
+			if (rc > 0) {
+				s = next;
+				continue;
+			}
+		}
+		nl = memchr(s, '\n', (size_t)(end - s));
+		raw_len = nl != NULL ? (size_t)(nl - s) : (size_t)(end - s);
 		if (p->lineno == 1 && raw_len >= 3 && memcmp(s, "\xef\xbb\xbf", 3) == 0) {
 			s += 3;  /* a UTF-8 byte order mark, as some editors write */
 			raw_len -= 3;
