@@ -487,6 +487,55 @@ test_quick_matches_general(void **state)
 	}
 }
 
+/* Tricky numbers in every field of a sample line, with every kind of blank and line end:
+ * the quick way must give the general way's values, bit for bit, or its error.  The
+ * values: halfway cases between doubles, 17 and more digits, exponents, -0, subnormals,
+ * overflow, leading zeros, and the longest numbers the quick way reads and the next. */
+static void
+test_quick_tricky_values(void **state)
+{
+	static const char *const vals[] = {
+		"0.1", "0.3", "0.30000000000000004", "0.299999999999999988897769753748434595763683319091796875",
+		"1.00000000000000011102230246251565404236316680908203125",
+		"0.99999999999999994448884876874217297881841659545898437499",
+		"0.99999999999999994448884876874217297881841659545898437501",
+		"9007199254740993", "0.12345678901234567890", "4.9e-324", "2.4703282292062328e-324",
+		"2.2250738585072011e-308", "1e400", "-1e400", "1e-400", "-0", "-0.000000", "+0.5",
+		"000000000000.5", "0.50000000000000000000001", "1e-3", "5E-1", ".5", "5.", "-.5",
+		"0.12345678", "0.1234567", "1234567.1234567", "-1234567.1234567", "12345678.1",
+		"0.0000001", "00000001", "0000001", "1", "7", "0.0", "--1", "1.2.3", "0x1", "nan",
+		"-inf", "1e", "0.5e", "0.5#", "0.5x",
+	};
+	static const char *const base[13] = {
+		"1", "L", "0.1", "0.2", "0.3", "10", "-20", "30", "0", "0.5", "1", "0.25", "0"
+	};
+	static const char *const blanks[] = { " ", "  ", "\t", " \t " };
+	static const char *const ends[] = { "\n", "\r\n", " \n", "#c\n", "\n0.5 R 0 0 0" };
+	char buf[1024], what[200];
+	int o;
+
+	(void)state;
+	for (size_t v = 0; v < sizeof(vals) / sizeof(vals[0]); v++)
+		for (int field = 0; field < 14; field++) {
+			size_t b = (v + (size_t)field) % (sizeof(blanks) / sizeof(blanks[0]));
+			size_t e = (v * 3 + (size_t)field) % (sizeof(ends) / sizeof(ends[0]));
+
+			if (field == 1)
+				continue; /* the hand */
+			o = snprintf(buf, sizeof(buf), HDR "0.75 L" S0);
+			for (int i = 0; i < 13 + (field == 13); i++)
+				o += snprintf(buf + o, sizeof(buf) - (size_t)o, "%s%s", i > 0 ?
+				    blanks[b] : "", i == field ? vals[v] : i < 13 ? base[i] : "");
+			o += snprintf(buf + o, sizeof(buf) - (size_t)o, "%s", ends[e]);
+			snprintf(what, sizeof(what), "'%s' in field %d, blank %zu, end %zu", vals[v],
+			    field, b, e);
+			same_both_ways(buf, (size_t)o, what);
+			/* and with room after it, as in a longer file */
+			o += snprintf(buf + o, sizeof(buf) - (size_t)o, "\n2 R" S0 "3 R" S0);
+			same_both_ways(buf, (size_t)o, what);
+		}
+}
+
 /* check_bytes passes whole words of printable ASCII at once: a byte that is not one must
  * be found wherever it sits in the word, with its column, and a tab or a valid UTF-8
  * sequence anywhere must still pass. */
@@ -546,6 +595,7 @@ main(void)
 		cmocka_unit_test(test_truncated),
 		cmocka_unit_test(test_writer_roundtrip),
 		cmocka_unit_test(test_quick_matches_general),
+		cmocka_unit_test(test_quick_tricky_values),
 		cmocka_unit_test(test_bytes_every_position),
 	};
 
