@@ -1,10 +1,12 @@
 /* trace.c - reading glovepup trace files (trace.md §1-3, §6) into a struct trace, and the
  * writer's line formatters.
  *
- * One pass over the buffer, line by line.  Every line is first checked as bytes (length,
- * NUL and control bytes, UTF-8), then split into fields at spaces and tabs with '#'
- * comments cut off, then read as a sample, a raw device line or a directive.  The first
- * problem stops the parse: the error names the line and the 1-based byte column. */
+ * One pass over the buffer, line by line.  A plain sample line is read the quick way, in
+ * one pass from the buffer (quick_line); any other line, and any line the quick way finds
+ * anything unusual in, the general way: first checked as bytes (length, NUL and control
+ * bytes, UTF-8), then split into fields at spaces and tabs with '#' comments cut off, then
+ * read as a sample, a raw device line or a directive.  The first problem stops the parse:
+ * the error names the line and the 1-based byte column. */
 #include "core/trace.h"
 
 #include <errno.h>
@@ -931,7 +933,8 @@ is_blank(char c)
 static int
 quick_line(struct parser *p, const char *s, const char *end, const char **next)
 {
-	const char *q = s, *e, *lim = end - NUM_SCAN_READ; /* a number at q < lim is readable */
+	/* a number at q < lim can be read, with the byte after it */
+	const char *q = s, *e, *lim = end - s > NUM_SCAN_READ ? end - NUM_SCAN_READ : s;
 	struct glove_sample g;
 	double t, v[12];
 	int side, n = 0, rc;
