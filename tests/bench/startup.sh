@@ -49,6 +49,9 @@ echo "model load (character, postures, $(ls "$tmp/cache/glovepup" | wc -l | tr -
 echo "replay of a one-frame trace, whole process: ${whole:-?} instructions (cache warm)"
 echo "reading $(basename "$LONG"): $parse instructions, $frames frames"
 echo "target startup.model_load $warm <= 3000000 instructions"
-awk -v p="$parse" -v f="$frames" 'BEGIN { if (f > 0) printf "replay.trace_parse %.0f " \
-    "instructions/frame (10.4k before issue 18)\n", p / f }'
+# the trace reader's share of target 3 (400k frames/s as a whole process): 2.5k a frame
+awk -v p="$parse" -v f="$frames" 'BEGIN { if (f > 0 && p > 0) printf "replay.trace_parse " \
+    "%.0f instructions/frame (10.4k before issue 18)\ntarget replay.trace_parse %.0f <= " \
+    "2500 instructions/frame\n", p / f, p / f
+    else print "target replay.trace_parse - <= 2500 instructions/frame" }'
 [ "$warm" -gt 0 ] && [ "$cold" -gt 0 ]
