@@ -125,6 +125,21 @@ same_as_reference(const char *tok, const char *tail)
 	}
 }
 
+/* A random token of fewer than n bytes over the characters of set, NUL-terminated. */
+static void
+random_token(char *tok, int n, unsigned *seed, const char *set)
+{
+	int len;
+
+	*seed = *seed * 1103515245u + 12345u;
+	len = (int)((*seed >> 16) % (unsigned)n);
+	for (int c = 0; c < len; c++) {
+		*seed = *seed * 1103515245u + 12345u;
+		tok[c] = set[(*seed >> 16) % strlen(set)];
+	}
+	tok[len] = '\0';
+}
+
 static void
 test_fast_matches_reference(void **state)
 {
@@ -146,17 +161,9 @@ test_fast_matches_reference(void **state)
 			same_as_reference(forms[i], tails[j]);
 	/* random tokens over the characters a number can hold, and a few it cannot */
 	for (int k = 0; k < 200000; k++) {
-		static const char set[] = "0123456789000000....--++eE #x";
 		char tok[24];
-		int len;
 
-		seed = seed * 1103515245u + 12345u;
-		len = (int)((seed >> 16) % 22);
-		for (int c = 0; c < len; c++) {
-			seed = seed * 1103515245u + 12345u;
-			tok[c] = set[(seed >> 16) % (sizeof(set) - 1)];
-		}
-		tok[len] = '\0';
+		random_token(tok, 22, &seed, "0123456789000000....--++eE #x");
 		same_as_reference(tok, (k & 1) ? " 0.125 7" : "");
 	}
 }
@@ -262,16 +269,7 @@ test_scan_short(void **state)
 		scan_same(id == 0 && tok[0] == '0' ? tok + 1 : tok, (k & 2) ? " 1" : "\n");
 	}
 	for (int k = 0; k < 300000; k++) {
-		static const char set[] = "0123456789000000....--++eE #x\n";
-		int len;
-
-		seed = seed * 1103515245u + 12345u;
-		len = (int)((seed >> 16) % 20);
-		for (int c = 0; c < len; c++) {
-			seed = seed * 1103515245u + 12345u;
-			tok[c] = set[(seed >> 16) % (sizeof(set) - 1)];
-		}
-		tok[len] = '\0';
+		random_token(tok, 20, &seed, "0123456789000000....--++eE #x\n");
 		scan_same(tok, "");
 	}
 }
