@@ -1280,8 +1280,15 @@ trace_format_sample(char *buf, size_t n, const struct glove_sample *s)
 	buf[o++] = ' ';
 	for (int i = 0; i < 3; i++)
 		rc |= put_num(buf, n, &o, s->pos[i], 6, ' ');
-	for (int i = 0; i < 3; i++)
-		rc |= put_num(buf, n, &o, s->ypr[i] * RAD2DEG, 4, ' ');
+	for (int i = 0; i < 3; i++) {
+		/* the reader allows +-TRACE_MAX_ANGLE degrees, then rounds the radians to a float:
+		 * back in degrees that can lie just outside, so the limit is written instead */
+		double deg = s->ypr[i] * RAD2DEG;
+
+		deg = deg > TRACE_MAX_ANGLE ? TRACE_MAX_ANGLE : deg < -TRACE_MAX_ANGLE ?
+		    -TRACE_MAX_ANGLE : deg;
+		rc |= put_num(buf, n, &o, deg, 4, ' ');
+	}
 	for (int i = 0; i < FINGER_COUNT; i++)
 		rc |= put_num(buf, n, &o, s->bend[i], 6,
 		    i + 1 < FINGER_COUNT || s->buttons != 0 ? ' ' : '\n');

@@ -350,6 +350,19 @@ test_writer_roundtrip(void **state)
 	assert_true(t.rec[0].s.bend[1] == 0.75f);
 	assert_int_equal(t.rec[0].s.buttons, 6);
 	trace_free(&t);
+	/* an angle at the reader's limit, rounded to float radians, lies just past it in
+	 * degrees: it is written as the limit, so the line reads back (found by fuzz_trace) */
+	parse_ok("glovepup-trace 1\n0 R 0 0 0 -1e6 1e6 0 0 0 0 0 0\n", &t);
+	z = t.rec[0].s;
+	trace_free(&t);
+	o = trace_format_header(buf, sizeof(buf));
+	n = trace_format_sample(buf + o, sizeof(buf) - (size_t)o, &z);
+	assert_true(n > 0);
+	buf[o + n] = '\0';
+	assert_string_equal(buf + o, "0 R 0 0 0 -1000000 1000000 0 0 0 0 0 0\n");
+	parse_ok(buf, &t);
+	assert_int_equal(t.nrec, 1);
+	trace_free(&t);
 	/* too small a buffer, and values the reader could not take back */
 	assert_int_equal(trace_format_sample(buf, 20, &s), -1);
 	s.pos[0] = NAN;
