@@ -1,33 +1,20 @@
 /* replay.c - `glovepup replay`: play a trace.  --headless prints one JSON object per frame
- * (trace.md §5); the real-time TUI player belongs in this file too, beside it. */
+ * (trace.md §5); the options of both forms are parsed here, and the TUI player and the
+ * streams are replay_full.c's (replay.h). */
 #include <getopt.h>
-#include <time.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cmd/cmd.h"
-#include "cmd/run.h"
+#include "cmd/replay.h"
 #include "input/p5_trace.h"
 #include "core/num.h"
 #include "out/json.h"
-#include "out/stream.h"
 #include "tui/session.h"
 
-struct replay_opts {
-	int headless;
-	int json;              /* --output json (1) or none (0) */
-	const char *joints;    /* --joints spec */
-	int heading;           /* --heading */
-	const char *config;    /* --config FILE or NULL */
-	int raw;               /* --raw: enum p5_raw_mode */
-	const char *path;
-	struct stream_opts stream; /* --vmc, --vmc-no-bundle, --osc */
-	double stream_rate;    /* frames per second sent; -1: the replay rate; 0: unpaced */
-};
-
 /* One text for both forms: `replay --help` describes every option of either. */
-static const char replay_usage[] =
+const char replay_usage[] =
     "usage: glovepup replay [--ascii] [--fps N] [--log FILE] [-c FILE] [--loop] [--paused]\n"
     "                       [--vmc[=HOST:PORT]] [--vmc-no-bundle] [--osc[=HOST:PORT]] TRACE\n"
     "       glovepup replay --headless [--joints all|none|NAME,...] [--heading]\n"
@@ -60,7 +47,7 @@ usage(FILE *f)
 	fputs(replay_usage, f);
 }
 
-/* Without --headless the trace plays in the TUI (src/tui/session.c). */
+/* Without --headless the trace plays in the TUI (replay_tui). */
 static int
 wants_headless(int argc, char **argv)
 {
@@ -68,25 +55,6 @@ wants_headless(int argc, char **argv)
 		if (strcmp(argv[i], "--headless") == 0)
 			return 1;
 	return 0;
-}
-
-static int
-interactive(int argc, char **argv)
-{
-	struct session_args a = { .cmd = "replay", .source = SESSION_TRACE };
-	int done, rc = session_parse(&a, argc, argv, 1, replay_usage, &done);
-
-	if (rc != 0 || done)
-		return rc;
-	if (optind + 1 != argc) {
-		if (cmd_operand_hint(argv[0], argc, argv, optind))
-			return EXIT_USAGE;
-		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
-		usage(stderr);
-		return EXIT_USAGE;
-	}
-	a.trace = argv[optind];
-	return session_run(&a);
 }
 
 static int
@@ -164,44 +132,18 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 	return 0;
 }
 
-/* Wait until frame k of a stream paced at rate frames per second (wall clock since t0). */
-static void
-pace(const struct timespec *t0, long k, double rate)
-{
-	double at = (double)k / rate;
-	struct timespec ts = *t0;
-
-	ts.tv_sec += (time_t)at;
-	ts.tv_nsec += (long)((at - (double)(time_t)at) * 1e9);
-	if (ts.tv_nsec >= 1000000000L) {
-		ts.tv_sec++;
-		ts.tv_nsec -= 1000000000L;
-	}
-	while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) != 0)
-		;
-}
-
 /* The frame loop: the frames gather in json_out's buffer, which goes to standard output a
- * chunk at a time, unbuffered by stdio (no second copy); the streams are sent, paced when
- * asked. */
+ * chunk at a time, unbuffered by stdio (no second copy); send gets each frame first. */
 static int
-headless(struct run *r, const struct json_sel *sel, int json, struct out_stream *st,
-    double stream_rate)
+headless(struct run *r, const struct json_sel *sel, int json, const struct replay_send *send)
 {
 	static struct json_out out;
-	struct timespec t0;
-	long k = 0;
 
 	setvbuf(stdout, NULL, _IONBF, 0);
 	json_out_init(&out, stdout);
-	clock_gettime(CLOCK_MONOTONIC, &t0);
 	while (run_frame(r)) {
-		if (out_stream_active(st)) {
-			if (stream_rate > 0)
-				pace(&t0, k, stream_rate);
-			out_stream_frame(st, run_time(r), r->rp.glove, &r->pose, &r->view);
-			k++;
-		}
+		if (send != NULL)
+			send->frame(send->ctx, r);
 		if (json && json_out_frame(&out, run_time(r), &r->view, &r->pose, sel) != 0)
 			break;
 	}
@@ -213,36 +155,47 @@ headless(struct run *r, const struct json_sel *sel, int json, struct out_stream 
 }
 
 int
-cmd_replay(int argc, char **argv)
+replay_headless(const char *argv0, const struct replay_opts *o,
+    const struct replay_send *send)
 {
-	struct replay_opts o;
 	struct gp_error err;
 	struct json_sel sel;
 	static struct run r;   /* the pose and view are large: keep them off the stack */
-	struct out_stream st;
+	int rc;
+
+	if (run_open(&r, o->path, o->config, 0, o->raw, &err) != 0)
+		return cmd_error_in("replay", &err);
+	if (json_select(ctl_model_skel(r.model), o->joints, &sel, &err) != 0) {
+		run_close(&r);
+		cmd_warn(argv0, "%s", err.msg);
+		return EXIT_USAGE;
+	}
+	sel.heading = o->heading;
+	if (send != NULL && send->open(send->ctx, &r, &err) != 0) {
+		run_close(&r);
+		cmd_warn(argv0, "%s", err.msg);
+		return EXIT_USAGE;
+	}
+	rc = headless(&r, &sel, o->json, send);
+	if (send != NULL)
+		send->close(send->ctx);
+	run_close(&r);
+	return rc;
+}
+
+int
+cmd_replay(int argc, char **argv)
+{
+	struct replay_opts o;
 	int rc;
 
 	if (!wants_headless(argc, argv))
-		return interactive(argc, argv);
+		return replay_tui(argc, argv);
 	rc = parse_opts(argc, argv, &o);
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
-	if (run_open(&r, o.path, o.config, 0, o.raw, &err) != 0)
-		return cmd_error_in("replay", &err);
-	if (json_select(ctl_model_skel(r.model), o.joints, &sel, &err) != 0) {
-		run_close(&r);
-		cmd_warn(argv[0], "%s", err.msg);
-		return EXIT_USAGE;
-	}
-	sel.heading = o.heading;
-	if (out_stream_open(&st, &o.stream, ctl_model_skel(r.model),
-	    strcmp(r.cfg.source, "built-in defaults") != 0 && r.cfg.source[0] != '\0', &err) != 0) {
-		run_close(&r);
-		cmd_warn(argv[0], "%s", err.msg);
-		return EXIT_USAGE;
-	}
-	rc = headless(&r, &sel, o.json, &st, o.stream_rate < 0 ? r.rp.rate : o.stream_rate);
-	out_stream_close(&st);
-	run_close(&r);
-	return rc;
+	/* the streams link liblo: glovepup-full's */
+	if (o.stream.vmc != NULL || o.stream.osc != NULL)
+		return replay_streams(argv[0], &o);
+	return replay_headless(argv[0], &o, NULL);
 }

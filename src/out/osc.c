@@ -126,45 +126,6 @@ osc_vmc_bone_name(const char *joint)
 	return NULL;
 }
 
-int
-osc_parse_hostport(const char *s, char *host, int hostn, char *port, int portn,
-    struct gp_error *err)
-{
-	const char *colon, *h = s;
-	size_t hl;
-
-	if (s[0] == '[') {
-		const char *close = strchr(s, ']');
-
-		if (close == NULL || close[1] != ':')
-			return gp_error_set(err, GP_EINVAL, NULL, 0, 0,
-			    "'%s': expected [IPV6]:PORT", s);
-		h = s + 1;
-		hl = (size_t)(close - h);
-		colon = close + 1;
-	} else {
-		colon = strrchr(s, ':');
-		if (colon == NULL)
-			return gp_error_set(err, GP_EINVAL, NULL, 0, 0,
-			    "'%s': expected HOST:PORT", s);
-		hl = (size_t)(colon - s);
-	}
-	if (hl == 0 || hl >= (size_t)hostn)
-		return gp_error_set(err, GP_EINVAL, NULL, 0, 0, "'%s': bad host", s);
-	{
-		char *end;
-		long p = strtol(colon + 1, &end, 10);
-
-		if (colon[1] == '\0' || *end != '\0' || p < 1 || p > 65535)
-			return gp_error_set(err, GP_EINVAL, NULL, 0, 0,
-			    "'%s': port must be 1..65535", s);
-	}
-	memcpy(host, h, hl);
-	host[hl] = '\0';
-	snprintf(port, (size_t)portn, "%s", colon + 1);
-	return GP_OK;
-}
-
 static int
 udp_open(struct udp *u, const char *hostport, struct gp_error *err)
 {

@@ -44,28 +44,3 @@ out_stream_active(const struct out_stream *s)
 {
 	return s->vmc != NULL || s->raw != NULL;
 }
-
-int
-stream_opt(struct stream_opts *o, int opt, const char *arg, struct gp_error *err)
-{
-	char host[256], port[16];
-
-	switch (opt) {
-	case STREAM_OPT_VMC:
-	case STREAM_OPT_OSC:
-		if (arg == NULL)
-			arg = opt == STREAM_OPT_VMC ? OSC_DEFAULT_VMC : OSC_DEFAULT_RAW;
-		if (osc_parse_hostport(arg, host, sizeof(host), port, sizeof(port), err) != GP_OK)
-			return -1;
-		if (opt == STREAM_OPT_VMC)
-			o->vmc = arg;
-		else
-			o->osc = arg;
-		return 1;
-	case STREAM_OPT_VMC_NO_BUNDLE:
-		o->vmc_bundle = 0;
-		return 1;
-	default:
-		return 0;
-	}
-}
