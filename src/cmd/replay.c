@@ -189,6 +189,12 @@ cmd_replay(int argc, char **argv)
 	struct replay_opts o;
 	int rc;
 
+	/* what the TUI's parse prints for this argv, without the hand-over to glovepup-full
+	 * (`glovepup help replay` is this too) */
+	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+		usage(stdout);
+		return EXIT_OK;
+	}
 	if (!wants_headless(argc, argv))
 		return replay_tui(argc, argv);
 	rc = parse_opts(argc, argv, &o);
