@@ -1,7 +1,7 @@
 #!/bin/sh
 # tests/cli/deb.sh - the Debian package: scripts/deb (make deb) builds it with
-# dpkg-buildpackage from debian/ and lintian passes it; its contents are the program, the
-# three man pages, the data, the udev rule and the docs; extracted into a scratch root,
+# dpkg-buildpackage from debian/ and lintian passes it; its contents are the programs
+# (glovepup and the glovepup-full it execs), the three man pages, the data, the udev rule and the docs; extracted into a scratch root,
 # the program runs from that layout and passes `glovepup test` on the packaged examples.
 # About 45 s (a -O2 build of the program); SKIP where the packaging tools are absent.
 T=${TESTS_TMP:?}/deb
@@ -49,6 +49,8 @@ fi
 dpkg-deb -c "$deb" | awk '{ print $6 }' | sed 's|^\./|/|' > "$T/list"
 has() { grep -qxF "$1" "$T/list"; }
 check "the package holds /usr/bin/glovepup" has /usr/bin/glovepup
+check "the package holds /usr/libexec/glovepup/glovepup-full" \
+    has /usr/libexec/glovepup/glovepup-full
 for m in "$top"/man/*.[1-9]; do
 	n=${m##*/}
 	check "the package holds man page $n" has "/usr/share/man/man${n##*.}/$n.gz"
@@ -102,6 +104,22 @@ else
 	check "the packaged program looks for its data in /usr/share/glovepup" \
 	    grep -q "^glovepup replay: /usr/share/glovepup: no character data" "$T/nodata.err"
 fi
+# glovepup execs /usr/libexec/glovepup/glovepup-full, compiled in; elsewhere GLOVEPUP_FULL
+if [ -e /usr/libexec/glovepup/glovepup-full ]; then
+	echo "ok - the packaged program looks for glovepup-full in /usr/libexec/glovepup # SKIP glovepup is installed here"
+else
+	GLOVEPUP_FULL='' "$G" demo --help > /dev/null 2> "$T/nofull.err"
+	check "the packaged program looks for glovepup-full in /usr/libexec/glovepup" \
+	    grep -q "^glovepup demo: cannot run /usr/libexec/glovepup/glovepup-full: " "$T/nofull.err"
+fi
+if command -v readelf >/dev/null 2>&1; then
+	check "the packaged glovepup links none of ncursesw, hidapi-libusb and liblo" sh -c \
+	    '! readelf -d "$1" | grep "(NEEDED)" | grep -q "libncursesw\|libtinfo\|libhidapi\|liblo\."' \
+	    - "$G"
+fi
+GLOVEPUP_FULL=$R/usr/libexec/glovepup/glovepup-full "$G" demo --help > "$T/demo.help" 2>&1
+check "the packaged glovepup runs the packaged glovepup-full (demo --help)" \
+    grep -q "^usage: glovepup demo" "$T/demo.help"
 GLOVEPUP_DATADIR=$R/usr/share/glovepup "$G" test "$R"/usr/share/doc/glovepup/examples/*.trace \
     > "$T/test.out" 2>&1
 rc=$?
