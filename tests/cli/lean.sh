@@ -148,3 +148,14 @@ i=0
 while [ $i -lt 50 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
 check "q quits with exit 0" [ "$(cat "$T/rc" 2>/dev/null)" = 0 ]
 tmux kill-session -t "$S" 2>/dev/null
+
+# Plain glovepup without a glove plugged in: the demo, as before the split.
+if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
+	tmux new-session -d -s "$S" -x 80 -y 24 \
+	    "env LANG=C.UTF-8 LC_ALL=C.UTF-8 TERM=xterm-256color '$G'; sleep 60"
+	check "plain glovepup without a glove plays the demo, through glovepup-full" \
+	    wait_for "playing the demo"
+	tmux kill-session -t "$S" 2>/dev/null
+else
+	echo "ok - plain glovepup without a glove plays the demo # SKIP a P5 is plugged in"
+fi
