@@ -1,7 +1,7 @@
-/* handoff.c - the lean glovepup's stand-ins for what needs the terminal (ncursesw), the P5
- * gloves (hidapi-libusb) or OSC (liblo): each execs glovepup-full with the command line as
- * given, so that glovepup links none of them.  Only the lean program links this file; the
- * full one links the real commands (src/cmd/<name>.c, replay_full.c) under the same names. */
+/* handoff.c - the lean glovepup's stand-ins for what needs the terminal (ncursesw), the
+ * P5 gloves (hidapi-libusb) or OSC (liblo): each execs glovepup-full with the command line
+ * as given, so that glovepup links none of them.  Only the lean program links this file;
+ * the full one links the real commands (src/cmd/NAME.c, replay_full.c) by the same names. */
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>

@@ -1,6 +1,6 @@
 /* paths.c - the data directory and full program searches of paths.h, and the containment
- * test that keeps a trace's files inside its own world.  Pure apart from getenv, readlink on /proc/self/exe,
- * access(2) and realpath(3): nothing is printed or allocated. */
+ * test that keeps a trace's files inside its own world.  Pure apart from getenv, readlink
+ * on /proc/self/exe, access(2) and realpath(3): nothing is printed or allocated. */
 #define _XOPEN_SOURCE 700  /* realpath(): POSIX.1-2008 with XSI */
 #include "core/paths.h"
 
