@@ -122,6 +122,7 @@ pc_default_dir(char *buf, size_t n)
 #ifdef PC_HAVE_BUILD_ID
 struct build_walk {
 	struct pc_buf *key;
+	int ids;       /* 0: the objects' names; 1: their build IDs */
 	int missing;
 };
 
@@ -157,9 +158,9 @@ note_build_id(struct dl_phdr_info *info, struct pc_buf *key)
 	return 0;
 }
 
-/* Every object that computes anything (the program, libm, libcglm, libc, ...) by its
- * build ID, so a rebuild or a library upgrade starts from an empty cache.  The program
- * has no name here; the vDSO has no path and is left out. */
+/* Every object that computes anything (the program, libm, libcglm, libc, ...): by name in
+ * the first pass, by build ID in the second.  The program has no name here; the vDSO has
+ * no path and is left out. */
 static int
 walk_object(struct dl_phdr_info *info, size_t size, void *ctx)
 {
@@ -169,8 +170,9 @@ walk_object(struct dl_phdr_info *info, size_t size, void *ctx)
 	(void)size;
 	if (name[0] != '\0' && name[0] != '/')
 		return 0;
-	pc_add_str(w->key, name);
-	if (!note_build_id(info, w->key))
+	if (!w->ids)
+		pc_add_str(w->key, name);
+	else if (!note_build_id(info, w->key))
 		w->missing = 1;
 	return 0;
 }
@@ -184,18 +186,26 @@ pc_key_begin(struct pc_buf *key, const char *kind)
 	pc_add_str(key, kind);
 }
 
+/* The loaded objects' names are part of the slot, their build IDs only compared: a
+ * rebuild replaces its entries, while two programs that load different libraries (the
+ * lean glovepup and glovepup-full) keep entries of their own instead of replacing each
+ * other's at every start. */
 int
 pc_key_slot(struct pc_buf *key)
 {
-	key->slot = key->len;
 #ifdef PC_HAVE_BUILD_ID
 	{
-		struct build_walk w = {key, 0};
+		struct build_walk w = {key, 0, 0};
 
+		dl_iterate_phdr(walk_object, &w);
+		key->slot = key->len;
+		w.ids = 1;
 		dl_iterate_phdr(walk_object, &w);
 		if (!w.missing && !key->failed)
 			return 0;
 	}
+#else
+	key->slot = key->len;
 #endif
 	pc_buf_free(key);
 	return -1;

@@ -34,11 +34,12 @@ int pc_default_dir(char *buf, size_t n);
 /* Start a key for an entry of this kind ("clip", "posture"). */
 void pc_key_begin(struct pc_buf *key, const char *kind);
 
-/* The key so far names the entry's file (its slot); what follows is only compared: the
- * build identity, added here (the program and every library it loaded, by GNU build ID),
- * then the files' contents.  So a rebuild or an edited file replaces its entry instead of
- * adding one.  Returns 0, or -1 with *key freed when the build cannot be identified (then
- * nothing is cached). */
+/* Adds the names of the libraries loaded, and with the key so far they name the entry's
+ * file (its slot); what follows is only compared: the build identity, added here (the
+ * program and every library it loaded, by GNU build ID), then the files' contents.  So a
+ * rebuild or an edited file replaces its entry instead of adding one, and two programs
+ * that load different libraries keep one each.  Returns 0, or -1 with *key freed when the
+ * build cannot be identified (then nothing is cached). */
 int pc_key_slot(struct pc_buf *key);
 
 /* The key ends with these n bytes, which must stay valid while the key is used. */

@@ -2,7 +2,8 @@
 # cache.sh - the prepared-data cache under $XDG_CACHE_HOME/glovepup (glovepup(1) FILES):
 # replay gives the same bytes with no cache, a cold one, a warm one and a damaged one; an
 # edited clip is read again; a broken clip is reported as without a cache; a cache that
-# cannot be written is no cache; a link put in place of an entry is not followed.
+# cannot be written is no cache; a link put in place of an entry is not followed; glovepup
+# and glovepup-full keep entries of their own.
 G=${GLOVEPUP:?}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 T=${TESTS_TMP:?}/cache
@@ -101,3 +102,23 @@ fi
 replay "$T/rel" "relative/dir"
 check "a relative XDG_CACHE_HOME is ignored (the XDG rule)" \
     'cmp -s "$T/none" "$T/rel" && [ ! -e relative ]'
+
+# glovepup and glovepup-full load different libraries: each keeps entries of its own, so
+# running one does not make the other rebuild (and rewrite) every entry at its next start
+F=$(dirname "$G")/glovepup-full
+if [ -x "$F" ]; then
+	X=$T/two
+	XDG_CACHE_HOME=$X "$G" replay --headless --output none "$tr" >/dev/null 2>&1
+	n1=$(ls "$X/glovepup" | wc -l)
+	XDG_CACHE_HOME=$X "$F" replay --headless --output none "$tr" >/dev/null 2>&1
+	n2=$(ls "$X/glovepup" | wc -l)
+	snap() { ls -li --time-style=+%s.%N "$X/glovepup"; }
+	snap > "$T/snap1"
+	XDG_CACHE_HOME=$X "$G" replay --headless --output none "$tr" >/dev/null 2>&1
+	XDG_CACHE_HOME=$X "$F" replay --headless --output none "$tr" >/dev/null 2>&1
+	snap > "$T/snap2"
+	check "glovepup and glovepup-full keep entries of their own ($n1 + $n1), rewriting none" \
+	    '[ "$n1" -eq "$want" ] && [ "$n2" -eq $((2 * n1)) ] && cmp -s "$T/snap1" "$T/snap2"'
+else
+	echo "ok - glovepup and glovepup-full keep entries of their own # SKIP no $F"
+fi
