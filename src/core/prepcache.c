@@ -1,9 +1,11 @@
 /* prepcache.c - entries of the prepared-data cache: keys, the build identity, reading an
- * entry back only when it is intact and holds the very key asked for, atomic writes.
- * Pure apart from getenv, file I/O and dl_iterate_phdr (the build identity). */
+ * entry back only when it is intact and holds the very key asked for, atomic writes, and
+ * keeping the directory bounded.  Pure apart from getenv, file I/O, the clock (entry
+ * ages) and dl_iterate_phdr (the build identity). */
 #define _GNU_SOURCE /* dl_iterate_phdr */
 #include "core/prepcache.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdint.h>
@@ -11,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #if defined(__GLIBC__) || defined(__linux__)
@@ -25,6 +28,8 @@
 #define PC_MAGIC "GPPREP1\n"
 #define PC_HEAD (8 + 4 * 8) /* magic, key length, payload length, payload hash, 0 */
 #define PC_MAX_ENTRY ((size_t)1 << 28)
+#define PC_TOUCH_AGE 86400      /* s: how stale an entry's mtime may get before a hit renews it */
+#define PC_TMP_AGE 3600         /* s: a temporary file this old is a killed writer's */
 
 void
 pc_add(struct pc_buf *b, const void *p, size_t n)
@@ -371,6 +376,10 @@ pc_get(const char *dir, const struct pc_buf *key, struct gp_arena *arena,
 	}
 	*len = plen;
 	ok = 1;
+	/* an entry in use stays young for pc_trim, which removes the oldest first: touched
+	 * at most once a day, so a start rarely writes anything */
+	if (st.st_mtime < time(NULL) - PC_TOUCH_AGE)
+		(void)futimens(fd, NULL);
 out:
 	close(fd);
 	return ok;
@@ -437,6 +446,103 @@ pc_put(const char *dir, const struct pc_buf *key, const void *payload, size_t le
 		rc = write_all(fd, payload, len);
 	if (close(fd) != 0)
 		rc = -1;
-	if (rc != 0 || rename(tmp, path) != 0)
+	if (rc != 0 || rename(tmp, path) != 0) {
 		(void)unlink(tmp);
+		return;
+	}
+	pc_trim(dir, PC_CACHE_MAX, time(NULL));
+}
+
+/* Whether name is one this cache writes: an entry (32 hex digits), or *tmp set, a
+ * temporary file (an entry's name, ".PID.K.tmp"). */
+static int
+cache_name(const char *name, int *tmp)
+{
+	size_t n = strspn(name, "0123456789abcdef");
+	const char *r = name + n;
+
+	if (n != 32)
+		return 0;
+	*tmp = 0;
+	if (*r == '\0')
+		return 1;
+	if (*r++ != '.' || strspn(r, "0123456789") == 0)
+		return 0;
+	r += strspn(r, "0123456789");
+	if (*r++ != '.' || strspn(r, "0123456789") == 0)
+		return 0;
+	r += strspn(r, "0123456789");
+	*tmp = 1;
+	return strcmp(r, ".tmp") == 0;
+}
+
+struct old_entry {
+	struct timespec mtime;
+	unsigned long long size;
+	char name[40];
+};
+
+static int
+older_first(const void *a, const void *b)
+{
+	const struct old_entry *x = a, *y = b;
+
+	if (x->mtime.tv_sec != y->mtime.tv_sec)
+		return x->mtime.tv_sec < y->mtime.tv_sec ? -1 : 1;
+	if (x->mtime.tv_nsec != y->mtime.tv_nsec)
+		return x->mtime.tv_nsec < y->mtime.tv_nsec ? -1 : 1;
+	return strcmp(x->name, y->name);
+}
+
+void
+pc_trim(const char *dir, unsigned long long max, time_t now)
+{
+	DIR *d = opendir(dir);
+	struct old_entry *e = NULL;
+	struct dirent *de;
+	size_t n = 0, cap = 0;
+	unsigned long long total = 0;
+	int dfd;
+
+	if (d == NULL)
+		return;
+	dfd = dirfd(d);
+	while ((de = readdir(d)) != NULL) {
+		struct stat st;
+		int tmp;
+
+		if (!cache_name(de->d_name, &tmp) ||
+		    fstatat(dfd, de->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 ||
+		    !S_ISREG(st.st_mode))
+			continue;
+		if (tmp) {
+			/* a writer finishes in well under a second: this one was killed */
+			if (st.st_mtime < now - PC_TMP_AGE)
+				(void)unlinkat(dfd, de->d_name, 0);
+			continue;
+		}
+		total += (unsigned long long)st.st_size;
+		if (n == cap) {
+			size_t c = cap > 0 ? 2 * cap : 64;
+			struct old_entry *q = realloc(e, c * sizeof(*q));
+
+			if (q == NULL)
+				break;  /* trimmed next time */
+			e = q;
+			cap = c;
+		}
+		e[n].mtime = st.st_mtim;
+		e[n].size = (unsigned long long)st.st_size;
+		memcpy(e[n].name, de->d_name, 33); /* an entry's name is 32 digits */
+		n++;
+	}
+	if (total > max && e != NULL) {
+		/* down to three quarters, so that the next few writes do not trim again */
+		qsort(e, n, sizeof(*e), older_first);
+		for (size_t i = 0; i < n && total > max / 4 * 3; i++)
+			if (unlinkat(dfd, e[i].name, 0) == 0)
+				total -= e[i].size;
+	}
+	free(e);
+	closedir(d);
 }

@@ -7,6 +7,7 @@
 #define GP_PREPCACHE_H
 
 #include <stddef.h>
+#include <time.h>
 
 /* A growable byte buffer: a key being built, or a payload.  After an allocation failure
  * `failed` is set and further additions are ignored (such a key is never looked up). */
@@ -64,6 +65,17 @@ int pc_get(const char *dir, const struct pc_buf *key, struct gp_arena *arena,
  * entry or the new one, never half of one.  Failures are silent (no cache).  The
  * directory is created (mode 0700), and its parent (~/.cache) when that is missing. */
 void pc_put(const char *dir, const struct pc_buf *key, const void *payload, size_t len);
+
+/* The entries' bytes at most, before pc_put removes the least recently used. */
+#define PC_CACHE_MAX ((unsigned long long)256 << 20)
+
+/* Tidy dir (pc_put does, after each entry it stores): remove temporary files over an
+ * hour old (a writer killed mid-entry) and, when the entries hold more than max bytes,
+ * entries by age of their mtime, oldest first, down to three quarters of max (a hit
+ * renews an entry's mtime once a day, so that is least recently used first).  Only names
+ * this cache writes are touched: anything else in dir is left alone.  Removing an entry
+ * another process is reading is harmless (it reads what it opened). */
+void pc_trim(const char *dir, unsigned long long max, time_t now);
 
 /* The 64-bit hash the entries use (slot names, payload check), exposed for the tests. */
 unsigned long long pc_hash(const void *p, size_t n, unsigned long long seed);

@@ -11,7 +11,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <dirent.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include <cmocka.h>
 
@@ -369,6 +371,103 @@ test_model_same_through_cache(void **state)
 	ctl_model_free(plain);
 }
 
+/* A file of n bytes in dir, its mtime `age` seconds before now. */
+static void
+aged_file(const char *dir, const char *name, size_t n, time_t now, time_t age)
+{
+	char path[600];
+	struct timespec ts[2];
+	FILE *f;
+
+	snprintf(path, sizeof(path), "%s/%s", dir, name);
+	assert_non_null(f = fopen(path, "w"));
+	for (size_t i = 0; i < n; i++)
+		fputc('x', f);
+	assert_int_equal(fclose(f), 0);
+	ts[0].tv_sec = ts[1].tv_sec = now - age;
+	ts[0].tv_nsec = ts[1].tv_nsec = 0;
+	assert_int_equal(utimensat(AT_FDCWD, path, ts, 0), 0);
+}
+
+static int
+exists(const char *dir, const char *name)
+{
+	char path[600];
+
+	snprintf(path, sizeof(path), "%s/%s", dir, name);
+	return access(path, F_OK) == 0;
+}
+
+static void
+test_trim(void **state)
+{
+	static const char *const entry[5] = {
+		"00000000000000000000000000000001", "00000000000000000000000000000002",
+		"00000000000000000000000000000003", "00000000000000000000000000000004",
+		"00000000000000000000000000000005"
+	};
+	const char *stale = "0123456789abcdef0123456789abcdef.1234.0.tmp";
+	const char *fresh = "0123456789abcdef0123456789abcdef.1235.0.tmp";
+	char dir[400];
+	time_t now = time(NULL);
+
+	(void)state;
+	snprintf(dir, sizeof(dir), "%s/trim", tmpdir);
+	assert_int_equal(mkdir(dir, 0700), 0);
+	/* five 1000-byte entries, entry[0] the oldest; a killed writer's file, a live one's,
+	 * and files of nobody's that are old and large */
+	for (int i = 0; i < 5; i++)
+		aged_file(dir, entry[i], 1000, now, 5000 - 1000 * i);
+	aged_file(dir, stale, 100, now, 2 * 3600);
+	aged_file(dir, fresh, 100, now, 10);
+	aged_file(dir, "notes.txt", 100000, now, 100000);
+	aged_file(dir, "0000000000000000000000000000000g", 100000, now, 100000);
+	/* under the limit: only the stale temporary file goes */
+	pc_trim(dir, 5000, now);
+	assert_false(exists(dir, stale));
+	assert_true(exists(dir, fresh));
+	for (int i = 0; i < 5; i++)
+		assert_true(exists(dir, entry[i]));
+	/* over it: the oldest go, down to three quarters (3000 bytes: two removed) */
+	pc_trim(dir, 4000, now);
+	assert_false(exists(dir, entry[0]));
+	assert_false(exists(dir, entry[1]));
+	for (int i = 2; i < 5; i++)
+		assert_true(exists(dir, entry[i]));
+	assert_true(exists(dir, fresh));
+	assert_true(exists(dir, "notes.txt"));
+	assert_true(exists(dir, "0000000000000000000000000000000g"));
+	/* a missing directory is no error */
+	pc_trim("/nonexistent/glovepup", 0, now);
+}
+
+/* A hit renews an entry's mtime when it is over a day old, so trimming goes by last use. */
+static void
+test_hit_renews(void **state)
+{
+	char dir[400], path[600];
+	struct pc_buf key;
+	struct timespec ts[2];
+	struct stat st;
+	unsigned char *p;
+	size_t len;
+	time_t now = time(NULL);
+
+	(void)state;
+	snprintf(dir, sizeof(dir), "%s/renew", tmpdir);
+	make_key(&key, "renew", "tail bytes");
+	pc_put(dir, &key, "payload", 7);
+	entry_file(dir, path, sizeof(path));
+	ts[0].tv_sec = ts[1].tv_sec = now - 3 * 86400;
+	ts[0].tv_nsec = ts[1].tv_nsec = 0;
+	assert_int_equal(utimensat(AT_FDCWD, path, ts, 0), 0);
+	assert_int_equal(pc_get(dir, &key, NULL, &p, &len), 1);
+	free(p);
+	assert_int_equal(stat(path, &st), 0);
+	assert_true(st.st_mtime >= now - 60);
+	pc_buf_free(&key);
+}
+
 int
 main(void)
 {
@@ -377,6 +476,8 @@ main(void)
 		cmocka_unit_test(test_unwritable),
 		cmocka_unit_test(test_default_dir),
 		cmocka_unit_test(test_model_same_through_cache),
+		cmocka_unit_test(test_trim),
+		cmocka_unit_test(test_hit_renews),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);
