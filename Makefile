@@ -280,7 +280,10 @@ bench: glovepup $(BENCHES) $(TOOLS) $(USB_EMU)
 
 # --- fuzzing (clang libFuzzer; FUZZ_SECONDS bounds each harness) ---------------------
 FUZZ_SECONDS ?= 60
+# TRACE_LOAD_PIECE: traces are read in pieces just over a line's limit, so that short
+# inputs cross piece boundaries (fuzz_trace_load)
 FUZZ_CFLAGS = -std=c17 -g -O1 -ffp-contract=off -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined $(GP_CPPFLAGS) \
+              -DTRACE_LOAD_PIECE=4352 \
               $(call pc_cflags,$(PKGS_CORE) $(PKGS_INPUT))
 FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c,$(call src_of,input))
 build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)

@@ -1143,7 +1143,13 @@ trace_parse_general(const char *buf, size_t len, const char *name, struct trace 
  * cost a fresh page per 4 KiB).  Every piece but the last ends with a newline, so
  * parse_lines sees whole lines; a full buffer without one is a line longer than any may
  * be, and parse_lines reports it as such. */
+#ifdef TRACE_LOAD_PIECE
+#define LOAD_PIECE ((size_t)TRACE_LOAD_PIECE) /* the fuzz build's, so pieces break often */
+#else
 #define LOAD_PIECE ((size_t)64 << 10)
+#endif
+/* a longest line with a byte order mark and CRLF must fit with room to spare */
+_Static_assert(LOAD_PIECE > TRACE_LINE_MAX + 5, "a trace piece must hold a whole line");
 
 int
 trace_load(const char *path, struct trace *out, struct gp_error *err)
