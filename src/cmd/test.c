@@ -791,8 +791,10 @@ add_dir(struct paths *ps, const char *name, const char *dir, int *oom)
 		}
 	}
 	closedir(d);
+	if (ps->n == first)
+		return 1;   /* (and ps->p may still be NULL: no qsort of nothing) */
 	qsort(ps->p + first, (size_t)(ps->n - first), sizeof(*ps->p), cmp_name);
-	return ps->n > first ? 0 : 1;
+	return 0;
 }
 
 static int

@@ -49,7 +49,8 @@ check "record --source virtual shows the virtual glove's screen" \
 check "the status line says it is recording" wait_for "recording"
 tmux send-keys -t "$S" Tab; sleep 0.2          # the right hand
 tmux send-keys -t "$S" Up Up Up; sleep 0.8     # 15 cm forward
-tmux send-keys -t "$S" 2; sleep 0.6            # bend the index finger
+tmux send-keys -t "$S" 2; sleep 1.0            # bend the index finger (2 s in all: at
+                                               # 60 Hz a hand, 240 samples or more)
 tmux send-keys -t "$S" q
 check "q stops the recording: exit 0" sh -c "sleep 0.1; [ -s '$T/rc' ] || sleep 2; [ \"\$(cat '$T/rc')\" = 0 ]"
 check "the recording says how many samples" grep -q 'samples' "$T/err"
