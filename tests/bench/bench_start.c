@@ -2,8 +2,9 @@
  * --headless --output none` of a one-frame trace (the start: model load through a warm
  * prepared-data cache, then one frame) and of the long trace, timed from spawn to exit on
  * the wall clock, the median of several runs; and the one-frame start without a cache.
- * Also the page faults of one run of each beside those of `glovepup --version` (the
- * libraries' share): on a VM a first touch of a fresh 4 KiB page costs 5-8 us.
+ * Beside them, measured in the same run: `glovepup --version` (the program starting with
+ * its libraries and doing nothing, this machine's floor for any command), and the page
+ * faults of one run of each (on a VM a first touch of a fresh 4 KiB page costs 5-8 us).
  * Prints `target NAME VALUE OP LIMIT UNIT` lines (tests/bench/run).  The program is the
  * glovepup beside this binary's build directory (BUILDDIR/glovepup), or $GLOVEPUP.
  *   usage: bench_start            (no --modes: nothing here for callgrind to count) */
@@ -98,20 +99,29 @@ cmp_double(const void *a, const void *b)
 	return (x > y) - (x < y);
 }
 
-/* Medians of n runs: the wall time (returned) and the CPU time (*cpu), which a busy
- * machine disturbs less. */
+/* Medians of n runs of argv: the wall time (returned) and the CPU time (*cpu), which a
+ * busy machine disturbs less. */
 static double
-median_run(const char *prog, const char *trace, int n, double *cpu)
+median_argv(char **argv, int n, double *cpu)
 {
 	double t[RUNS_SHORT], c[RUNS_SHORT];
 
 	for (int i = 0; i < n; i++)
-		if ((t[i] = run_once(prog, trace, &c[i])) < 0)
+		if ((t[i] = run_argv(argv, &c[i])) < 0)
 			return -1;
 	qsort(t, (size_t)n, sizeof(t[0]), cmp_double);
 	qsort(c, (size_t)n, sizeof(c[0]), cmp_double);
 	*cpu = c[n / 2];
 	return t[n / 2];
+}
+
+static double
+median_run(const char *prog, const char *trace, int n, double *cpu)
+{
+	char *argv[] = { (char *)prog, (char *)"replay", (char *)"--headless",
+		(char *)"--output", (char *)"none", (char *)trace, NULL };
+
+	return median_argv(argv, n, cpu);
 }
 
 int
@@ -121,7 +131,7 @@ main(int argc, char **argv)
 	struct gp_error err;
 	const char *trace = getenv("GLOVEPUP_BENCH_TRACE"), *tmpdir = getenv("TMPDIR");
 	char prog[1024], dir[512], one[600], nocache[600], cmd[1200];
-	double t1, tn, tl, c1, cn, cl, c;
+	double t1, tn, tl, tv, c1, cn, cl, cv, c;
 	long frames, f1 = -1, fl = -1, fv = -1;
 	FILE *f;
 
@@ -177,6 +187,10 @@ main(int argc, char **argv)
 	{
 		char *version[] = { prog, (char *)"--version", NULL };
 
+		/* the baseline of the same run: the program starting with its libraries and
+		 * doing nothing, so a figure can be read against this machine's own floor */
+		tv = median_argv(version, RUNS_SHORT, &cv);
+
 		if (run_once(prog, one, &c) >= 0)
 			f1 = last_faults;
 		if (run_once(prog, trace, &c) >= 0)
@@ -189,7 +203,7 @@ main(int argc, char **argv)
 	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", dir);
 	if (system(cmd) != 0)
 		fprintf(stderr, "bench_start: could not remove %s\n", dir);
-	if (t1 < 0 || tl < 0 || tn < 0)
+	if (t1 < 0 || tl < 0 || tn < 0 || tv < 0)
 		return 1;
 	printf("replay of a one-frame trace, whole process, median of %d: %.2f ms wall (%.2f ms "
 	    "CPU) with the cache warm, %.2f ms wall (%.2f ms CPU) without a cache\n", RUNS_SHORT,
@@ -197,6 +211,9 @@ main(int argc, char **argv)
 	printf("replay --output none of the long trace, whole process, median of %d: %ld frames "
 	    "in %.1f ms wall (%.1f ms CPU: %.0f frames/s)\n", RUNS_LONG, frames, tl * 1e3,
 	    cl * 1e3, frames / cl);
+	printf("baseline in the same run: glovepup --version, whole process, median of %d: "
+	    "%.2f ms wall (%.2f ms CPU); the one-frame replay takes %.2f ms more (%.2fx)\n",
+	    RUNS_SHORT, tv * 1e3, cv * 1e3, (t1 - tv) * 1e3, t1 / tv);
 	printf("page faults of one run, whole process: %ld the one-frame replay (cache warm), "
 	    "%ld the long replay, %ld glovepup --version (the libraries alone)\n", f1, fl, fv);
 	printf("target startup.replay_one_frame %.2f <= 3 ms\n", t1 * 1e3);
