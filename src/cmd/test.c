@@ -774,23 +774,19 @@ add_dir(struct paths *ps, const char *name, const char *dir, int *oom)
 
 		if (len <= 6 || strcmp(e->d_name + len - 6, ".trace") != 0)
 			continue;
-		if ((p = join(dir, e->d_name)) == NULL || (stat(p, &st) == 0 &&
-		    S_ISDIR(st.st_mode))) {
-			if (p == NULL) {
-				*oom = 1;
-				closedir(d);
-				return -1;
-			}
+		p = join(dir, e->d_name);
+		if (p != NULL && stat(p, &st) == 0 && S_ISDIR(st.st_mode)) {
 			free(p);    /* a directory named x.trace is not a trace */
 			continue;
 		}
-		if (paths_add(ps, p) != 0) {
+		if (paths_add(ps, p) != 0) {    /* p NULL too: out of memory */
 			*oom = 1;
-			closedir(d);
-			return -1;
+			break;
 		}
 	}
 	closedir(d);
+	if (*oom)
+		return -1;
 	if (ps->n == first)
 		return 1;   /* (and ps->p may still be NULL: no qsort of nothing) */
 	qsort(ps->p + first, (size_t)(ps->n - first), sizeof(*ps->p), cmp_name);
@@ -808,12 +804,7 @@ expand_operands(const char *name, char **args, int n, struct paths *ps, int *sta
 		int rc;
 
 		if (stat(args[i], &st) != 0 || !S_ISDIR(st.st_mode)) {
-			size_t len = strlen(args[i]) + 1;
-			char *p = malloc(len);
-
-			if (p != NULL)
-				memcpy(p, args[i], len);
-			if (paths_add(ps, p) != 0)
+			if (paths_add(ps, strdup(args[i])) != 0)
 				oom = 1;
 			continue;
 		}
