@@ -12,6 +12,10 @@
  * metres.  That is exactly glovepup's control frame, so positions and quaternions need no
  * axis change: a quaternion's matrix is a function of coordinates, not of handedness.
  *
+ * Root: /VMC/Ext/Root/Pos is the model's root, the floor under the hips turned with the
+ * heading, and the Hips Bone/Pos is local to it, so a receiver that applies both (the Unity
+ * receiver's default) and one that ignores the root both see the character right.
+ *
  * Rest pose: a receiver applies Bone/Pos rotations to a humanoid whose identity pose is
  * the T-pose (arms along -x and +x, palms down, index fingers forward), while identity in
  * glovepup is the character's A-pose (arms hanging 20 degrees out, palms toward the
@@ -411,19 +415,37 @@ osc_vmc_send(struct osc_vmc *v, const struct ctl_pose *pose, const struct ctl_vi
     double t, int calibrated)
 {
 	int tracked = view->tracked[0] || view->tracked[1];
+	/* The model's root: on the floor under the hips, turned with the heading about +y
+	 * (+z toward +x, the view's convention). */
+	float h = view->heading;
+	versor rq = { 0.0f, sinf(0.5f * h), 0.0f, cosf(0.5f * h) }, rqc;
+	vec3 rp = { 0.0f, 0.0f, 0.0f };
 
 	arg_i(v->ok_a[1], calibrated ? 3 : 0);
 	arg_i(v->ok_a[3], tracked);
 	arg_f(v->time_a[0], (float)t);
-	if (v->root_joint >= 0)
-		set_pos(v->root_a, pose->wpos[v->root_joint], pose->wrot[v->root_joint]);
+	if (v->root_joint >= 0) {
+		rp[0] = pose->wpos[v->root_joint][0];
+		rp[2] = pose->wpos[v->root_joint][2];
+	}
+	set_pos(v->root_a, rp, rq);
+	glm_quat_conjugate(rq, rqc);
 	for (int i = 0; i < v->nbones; i++) {
 		int j = v->joint[i], p = v->parent[j];
 		versor cp, q, cl;
 		vec3 pos;
 
 		if (p < 0) {
-			set_pos(v->bone_a[i], pose->lpos[j], pose->lrot[j]);
+			/* a skeleton root (the Hips): its world transform relative to the model's
+			 * root, so that Root then Bone composes back to the world pose */
+			vec3 d;
+
+			for (int k = 0; k < 3; k++)
+				d[k] = pose->wpos[j][k] - rp[k];
+			qmath_rotate(rqc, d, pos);
+			qmath_mul(rqc, pose->wrot[j], cl);
+			qmath_mul(cl, v->corr[j], q);
+			set_pos(v->bone_a[i], pos, q);
 			continue;
 		}
 		glm_quat_conjugate(v->corr[p], cp);

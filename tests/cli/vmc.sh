@@ -82,15 +82,18 @@ check "every frame's /glovepup/glove/R arrived" \
 check "every frame's /glovepup/state arrived" \
 	"$(grep -c ' /glovepup/state ssssssf "position" "arm" "arm" ' "$T/dump.txt")" 1200
 
-# values: the VMC time and root position of every frame equal the headless replay's
+# values: the VMC time of every frame is the headless replay's; the model's root is the
+# floor under its pelvis (x and z, y = 0), and the Hips are local to it, straight above
 grep ' /VMC/Ext/T f ' "$T/dump.txt" | awk '{print $4}' > "$T/t.vmc"
 grep ' /VMC/Ext/Root/Pos ' "$T/dump.txt" | awk '{print $5, $6, $7}' > "$T/root.vmc"
+grep ' /VMC/Ext/Bone/Pos sfffffff "Hips" ' "$T/dump.txt" | awk '{print $5, $6, $7}' > "$T/hips.vmc"
 sed 's/.*"t":\([^,]*\),.*"root":\[\([^]]*\)\].*/\1 \2/; s/,/ /g' "$T/json.txt" > "$T/json.cols"
-bad=$(paste -d ' ' "$T/json.cols" "$T/t.vmc" "$T/root.vmc" | awk '
+bad=$(paste -d ' ' "$T/json.cols" "$T/t.vmc" "$T/root.vmc" "$T/hips.vmc" | awk '
 	function d(a, b) { return a > b ? a - b : b - a }
-	{ if (d($1, $5) > 1e-5 || d($2, $6) > 1e-5 || d($3, $7) > 1e-5 || d($4, $8) > 1e-5) n++ }
+	{ if (d($1, $5) > 1e-5 || d($2, $6) > 1e-5 || $7 != 0 || d($4, $8) > 1e-5 ||
+	      d($9, 0) > 1e-5 || d($3, $10) > 1e-5 || d($11, 0) > 1e-5) n++ }
 	END { print n + 0 }')
-check "VMC time and root equal the headless replay's at all 1200 frames" "$bad" 0
+check "VMC time, root and Hips match the headless replay's at all 1200 frames" "$bad" 0
 bad=$(grep ' /glovepup/glove/L ' "$T/dump.txt" | awk '$4 != 1 || $12 < 0.799 || $12 > 0.801 { n++ } END { print n + 0 }')
 check "the raw stream carries the tracked left glove and its index bend" "$bad" 0
 

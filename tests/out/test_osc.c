@@ -4,6 +4,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -110,6 +111,7 @@ make_pose(struct ctl_pose *p, struct ctl_view *v)
 	p->lrot[2][0] = 0.6f; /* a non-identity local rotation on LeftArm */
 	p->lrot[2][3] = 0.8f;
 	v->tracked[1] = 1;
+	v->heading = 0.5f;
 	v->motion = -1;
 	v->motion_name = "none";
 }
@@ -168,13 +170,26 @@ check_vmc(struct inbox *in, int expect_messages)
 		} else if (strcmp(r->path, "/VMC/Ext/Root/Pos") == 0) {
 			root++;
 			assert_string_equal(r->types, "sfffffff");
+			/* the model's root: on the floor under the hips, turned with the heading */
 			assert_string_equal(r->name, "root");
 			assert_float_equal(r->f[0], 1.25f, 1e-6);
+			assert_float_equal(r->f[1], 0.0f, 1e-6);
 			assert_float_equal(r->f[2], -2.0f, 1e-6);
-			assert_float_equal(r->f[6], 1.0f, 1e-6);
+			assert_float_equal(r->f[3], 0.0f, 1e-6);
+			assert_float_equal(r->f[4], sinf(0.25f), 1e-6);
+			assert_float_equal(r->f[5], 0.0f, 1e-6);
+			assert_float_equal(r->f[6], cosf(0.25f), 1e-6);
 		} else if (strcmp(r->path, "/VMC/Ext/Bone/Pos") == 0) {
 			bones++;
 			assert_string_equal(r->types, "sfffffff");
+			if (strcmp(r->name, "Hips") == 0) {
+				/* relative to the root: the height above it, the heading taken out */
+				assert_float_equal(r->f[0], 0.0f, 1e-6);
+				assert_float_equal(r->f[1], 0.95f, 1e-6);
+				assert_float_equal(r->f[2], 0.0f, 1e-6);
+				assert_float_equal(r->f[4], -sinf(0.25f), 1e-6);
+				assert_float_equal(r->f[6], cosf(0.25f), 1e-6);
+			}
 			if (strcmp(r->name, "Spine") == 0) {
 				/* no rest correction on the spine: the local transform goes out as is */
 				assert_float_equal(r->f[0], 1.0f, 1e-6);
@@ -242,7 +257,11 @@ check_arm(struct inbox *in, const struct skel *sk, vec3 *wpos, const char *bone,
 
 	assert_true(i >= 0 && c >= 0);
 	glm_quat_identity(w);
-	/* the avatar's world rotation: the product of received locals from the root down */
+	for (int m = 0; m < in->n; m++)
+		if (strcmp(in->r[m].path, "/VMC/Ext/Root/Pos") == 0)
+			glm_quat_init(w, in->r[m].f[3], in->r[m].f[4], in->r[m].f[5], in->r[m].f[6]);
+	/* the avatar's world rotation: the root's, then the received locals from the Hips
+	 * down */
 	{
 		int chain[CTL_MAX_NODES], nchain = 0;
 
@@ -272,15 +291,27 @@ check_arm(struct inbox *in, const struct skel *sk, vec3 *wpos, const char *bone,
 	assert_true(glm_vec3_distance(got, want) < 1e-3);
 }
 
-/* FK over the received Bone/Pos messages alone (local position and rotation of each bone
- * from the root down) reproduces the world position of every joint: what a receiver
- * rebuilds is the pose headless replay prints. */
+/* What a receiver that honours Root/Pos does (the Unity receiver's defaults): the root's
+ * transform, then each bone's local position and rotation from the Hips down.  It
+ * reproduces the world position of every joint: what a receiver rebuilds is the pose
+ * headless replay prints. */
 static void
 check_fk(struct inbox *in, const struct skel *sk, const struct ctl_pose *pose)
 {
 	static versor w[CTL_MAX_NODES];
 	static vec3 p[CTL_MAX_NODES];
 	double worst = 0.0;
+	versor rq = { 0, 0, 0, 1 };
+	vec3 rp = { 0, 0, 0 };
+	int roots = 0;
+
+	for (int m = 0; m < in->n; m++)
+		if (strcmp(in->r[m].path, "/VMC/Ext/Root/Pos") == 0) {
+			glm_vec3_copy((vec3){ in->r[m].f[0], in->r[m].f[1], in->r[m].f[2] }, rp);
+			glm_quat_init(rq, in->r[m].f[3], in->r[m].f[4], in->r[m].f[5], in->r[m].f[6]);
+			roots++;
+		}
+	assert_int_equal(roots, 1);
 
 	for (int i = 0; i < sk->n; i++) {
 		const char *u;
@@ -301,8 +332,11 @@ check_fk(struct inbox *in, const struct skel *sk, const struct ctl_pose *pose)
 		}
 		assert_true(found);
 		if (sk->parent[i] < 0) {
-			glm_quat_copy(l, w[i]);
-			glm_vec3_copy(t, p[i]);
+			vec3 d;
+
+			glm_quat_mul(rq, l, w[i]);
+			glm_quat_rotatev(rq, t, d);
+			glm_vec3_add(rp, d, p[i]);
 		} else {
 			vec3 d;
 
@@ -335,11 +369,14 @@ test_vmc_tpose_correction(void **state)
 	sk = &b.skel;
 	memset(&view, 0, sizeof(view));
 	view.motion_name = "none";
+	view.heading = 2.4f; /* walked away and turned: the root must carry both */
 	pose.n = sk->n;
 	for (int i = 0; i < sk->n; i++) {
 		glm_quat_identity(pose.lrot[i]);
 		glm_vec3_copy(sk->offset[i], pose.lpos[i]);
 	}
+	glm_vec3_add(pose.lpos[0], (vec3){ 3.2f, -0.1f, -5.4f }, pose.lpos[0]);
+	glm_quatv(pose.lrot[0], 2.3f, (vec3){ 0.1f, 1, 0.05f });
 	/* a pose away from rest: spine bent, left arm raised forward, elbow bent, right arm
 	 * twisted */
 	glm_quatv(pose.lrot[skel_find(sk, "Spine")], 0.3f, (vec3){ 1, 0, 0 });
