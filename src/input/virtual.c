@@ -9,8 +9,11 @@
 
 struct vhand {
 	float pos[3], target[3];
+	float speed;             /* m/s toward target: VIRTUAL_SPEED, or a thrust's */
+	float back[3];           /* during a thrust, where the hand returns to */
+	int thrusting;
+	float ypr[3], ypr_target[3];
 	float bend[FINGER_COUNT], bend_target[FINGER_COUNT];
-	unsigned buttons;
 	float centre[3], half[3];
 };
 
@@ -40,11 +43,20 @@ advance(struct vhand *h, float dt)
 	}
 	len = sqrtf(len);
 	/* speed-limited straight move, so the velocity direction is the key's direction */
-	if (len <= VIRTUAL_SPEED * dt)
+	if (len <= h->speed * dt) {
 		memcpy(h->pos, h->target, sizeof h->pos);
-	else
+		if (h->thrusting) {
+			/* out at thrust speed, back at the ordinary one: the return is no gesture */
+			memcpy(h->target, h->back, sizeof h->target);
+			h->speed = VIRTUAL_SPEED;
+			h->thrusting = 0;
+		}
+	} else {
 		for (int k = 0; k < 3; k++)
-			h->pos[k] += d[k] / len * VIRTUAL_SPEED * dt;
+			h->pos[k] += d[k] / len * h->speed * dt;
+	}
+	for (int k = 0; k < 3; k++)
+		h->ypr[k] = approach(h->ypr[k], h->ypr_target[k], VIRTUAL_TURN_SPEED * dt);
 	for (int f = 0; f < FINGER_COUNT; f++)
 		h->bend[f] = approach(h->bend[f], h->bend_target[f], VIRTUAL_BEND_SPEED * dt);
 }
@@ -71,8 +83,8 @@ vg_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 		s.side = i;
 		s.t = now;
 		memcpy(s.pos, v->hand[i].pos, sizeof s.pos);
+		memcpy(s.ypr, v->hand[i].ypr, sizeof s.ypr);
 		memcpy(s.bend, v->hand[i].bend, sizeof s.bend);
-		s.buttons = v->hand[i].buttons;
 		s.flags = GLOVE_TRACKED;
 		emit(ctx, &s, NULL);
 		n++;
@@ -101,9 +113,12 @@ hand_centre(struct vhand *h)
 {
 	memcpy(h->pos, h->centre, sizeof h->pos);
 	memcpy(h->target, h->centre, sizeof h->target);
+	h->speed = VIRTUAL_SPEED;
+	h->thrusting = 0;
+	memset(h->ypr, 0, sizeof h->ypr);
+	memset(h->ypr_target, 0, sizeof h->ypr_target);
 	memset(h->bend, 0, sizeof h->bend);
 	memset(h->bend_target, 0, sizeof h->bend_target);
-	h->buttons = 0;
 }
 
 struct virtual_glove *
@@ -160,6 +175,19 @@ selected(const struct virtual_glove *v, int i)
 	return v->sel == VIRTUAL_BOTH || v->sel == i;
 }
 
+/* Within 1.5 times the workspace box on that axis. */
+static float
+keep_near(const struct vhand *h, int axis, float x)
+{
+	float lim = 1.5f * h->half[axis];
+
+	if (x > h->centre[axis] + lim)
+		return h->centre[axis] + lim;
+	if (x < h->centre[axis] - lim)
+		return h->centre[axis] - lim;
+	return x;
+}
+
 void
 virtual_nudge(struct virtual_glove *v, int axis, float d)
 {
@@ -167,15 +195,53 @@ virtual_nudge(struct virtual_glove *v, int axis, float d)
 		return;
 	for (int i = 0; i < 2; i++) {
 		struct vhand *h = &v->hand[i];
-		float lim = 1.5f * h->half[axis];
 
 		if (!selected(v, i))
 			continue;
-		h->target[axis] += d;
-		if (h->target[axis] > h->centre[axis] + lim)
-			h->target[axis] = h->centre[axis] + lim;
-		if (h->target[axis] < h->centre[axis] - lim)
-			h->target[axis] = h->centre[axis] - lim;
+		if (h->thrusting) {
+			/* a key during a thrust moves where the hand comes back to */
+			h->back[axis] = keep_near(h, axis, h->back[axis] + d);
+			continue;
+		}
+		h->target[axis] = keep_near(h, axis, h->target[axis] + d);
+	}
+}
+
+void
+virtual_thrust(struct virtual_glove *v)
+{
+	for (int i = 0; i < 2; i++) {
+		struct vhand *h = &v->hand[i];
+
+		if (!selected(v, i) || h->thrusting)
+			continue;
+		/* from where the hand is now, so a hand still on its way does not thrust from
+		 * a point it has not reached; forward is +z */
+		memcpy(h->back, h->target, sizeof h->back);
+		memcpy(h->target, h->pos, sizeof h->target);
+		h->target[2] += VIRTUAL_THRUST;
+		h->speed = VIRTUAL_THRUST_SPEED;
+		h->thrusting = 1;
+	}
+}
+
+void
+virtual_turn(struct virtual_glove *v, int axis, float d)
+{
+	static const float lim[3] = { 3.1415927f, 1.5707964f, 3.1415927f };
+
+	if (axis < 0 || axis > 2)
+		return;
+	for (int i = 0; i < 2; i++) {
+		float *a = &v->hand[i].ypr_target[axis];
+
+		if (!selected(v, i))
+			continue;
+		*a += d;
+		if (*a > lim[axis])
+			*a = lim[axis];
+		if (*a < -lim[axis])
+			*a = -lim[axis];
 	}
 }
 
@@ -188,14 +254,6 @@ virtual_finger_toggle(struct virtual_glove *v, int finger)
 		if (selected(v, i))
 			v->hand[i].bend_target[finger] =
 			    v->hand[i].bend_target[finger] > 0.5f ? 0.0f : 1.0f;
-}
-
-void
-virtual_buttons(struct virtual_glove *v, unsigned buttons)
-{
-	for (int i = 0; i < 2; i++)
-		if (selected(v, i))
-			v->hand[i].buttons = buttons;
 }
 
 void

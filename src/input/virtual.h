@@ -17,6 +17,13 @@ enum virtual_sel { VIRTUAL_LEFT, VIRTUAL_RIGHT, VIRTUAL_BOTH };
 #define VIRTUAL_SPEED 0.5f    /* metres per second toward the target */
 #define VIRTUAL_BEND_SPEED 5.0f /* bend units per second */
 #define VIRTUAL_RATE 60.0     /* samples per second per hand */
+/* A thrust: forward this far at this speed, then back at VIRTUAL_SPEED.  The default
+ * gesture rows fire above 1.5 m/s held for motion.gesture_time (three 60 Hz frames); a
+ * 0.15 m thrust at 2 m/s keeps that speed for 0.075 s, four or five frames. */
+#define VIRTUAL_THRUST 0.15f
+#define VIRTUAL_THRUST_SPEED 2.0f
+#define VIRTUAL_TURN_STEP 0.2617994f  /* radians per key press: 15 degrees */
+#define VIRTUAL_TURN_SPEED 3.1415927f /* radians per second toward the target angles */
 
 struct virtual_glove;
 
@@ -35,9 +42,14 @@ void virtual_select_next(struct virtual_glove *v);
 void virtual_nudge(struct virtual_glove *v, int axis, float d);
 /* Toggle a finger (enum glove_finger) of the selected hand(s) between straight and bent. */
 void virtual_finger_toggle(struct virtual_glove *v, int finger);
-/* Press or release buttons (enum glove_button bits) on the selected hand(s). */
-void virtual_buttons(struct virtual_glove *v, unsigned buttons);
-/* Both hands back to their workspace centres, fingers straight. */
+/* Thrust the selected hand(s) forward fast and bring them back (a punch or a kick with
+ * the default gesture rows, in arm or leg mode). */
+void virtual_thrust(struct virtual_glove *v);
+/* Turn the selected hand(s) target orientation by d radians about axis (0 yaw, 1 pitch,
+ * 2 roll), yaw and roll within +-180 degrees and pitch within +-90; the hands turn toward
+ * it at a bounded speed, so ik.wrist = follow and ik.foot = follow can be tried. */
+void virtual_turn(struct virtual_glove *v, int axis, float d);
+/* Both hands back to their workspace centres, fingers straight, orientation zero. */
 void virtual_centre(struct virtual_glove *v);
 
 #endif

@@ -28,9 +28,10 @@ static const char *const live_keys[] = {
 static const char *const virtual_keys[] = {
 	"Tab\tcycle left, right, both", "Left Right\tmove along x",
 	"Up Down\tmove forward, back (z)", "PgUp PgDn\tmove up, down (y)",
-	"1 .. 5\tbend thumb .. pinky", "0\tcentre both hands",
-	"z\treset character, centre", "mouse drag\tmove in the screen plane",
-	"K\tredo the calibration sweep", NULL,
+	"f\tthrust: punch, kick", "y p r\tyaw, pitch, roll +15 deg",
+	"Y P R\tyaw, pitch, roll -15 deg", "1 .. 5\tbend thumb .. pinky",
+	"0\tcentre both hands", "z\treset character, centre",
+	"mouse drag\tmove in the screen plane", "K\tredo the calibration sweep", NULL,
 };
 
 /* Lines after the keys: how to reach the body's other control families, and the

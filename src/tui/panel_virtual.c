@@ -1,7 +1,8 @@
 /* panel_virtual.c - keys and mouse for the virtual glove (key map in glovepup(1)):
  * Tab selects the left hand, the right hand or both; arrows move across (x) and forward
- * (z), PgUp/PgDn up and down (y); 1-5 toggle thumb..pinky; 0 centres both hands; a mouse
- * drag moves the selected hand in the screen plane. */
+ * (z), PgUp/PgDn up and down (y); f thrusts forward fast (a punch or a kick); y p r and
+ * Y P R turn yaw, pitch and roll by +-15 degrees; 1-5 toggle thumb..pinky; 0 centres both
+ * hands; a mouse drag moves the selected hand in the screen plane. */
 #include "input/virtual.h"
 #include "tui/tui_curses.h"
 
@@ -60,6 +61,15 @@ virtual_panel_key(struct tui *T, int ch, const MEVENT *mev)
 	case KEY_NPAGE:
 		virtual_nudge(vg, 1, -VIRTUAL_STEP);
 		break;
+	case 'f':
+		virtual_thrust(vg);
+		break;
+	case 'y': case 'Y': case 'p': case 'P': case 'r': case 'R': {
+		int axis = (ch | 0x20) == 'y' ? 0 : (ch | 0x20) == 'p' ? 1 : 2;
+
+		virtual_turn(vg, axis, ch >= 'a' ? VIRTUAL_TURN_STEP : -VIRTUAL_TURN_STEP);
+		break;
+	}
 	case '1': case '2': case '3': case '4': case '5':
 		virtual_finger_toggle(vg, ch - '1');
 		break;
