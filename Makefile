@@ -198,8 +198,9 @@ $(B)/tests/%.o: tests/%.c $(B)/.flags
 	$(CC) $(ALL_CFLAGS) -Itests $(CFLAGS_CORE) $(CFLAGS_INPUT) $(CFLAGS_OUT) $(CFLAGS_TUI) $(CFLAGS_TEST) -c $< -o $@
 $(CORE_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
+# input tests link liblo too: the VMC source's tests write their datagrams with it
 $(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
-	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
 $(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
 $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
@@ -285,10 +286,10 @@ FUZZ_SECONDS ?= 60
 FUZZ_CFLAGS = -std=c17 -g -O1 -ffp-contract=off -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined $(GP_CPPFLAGS) \
               -DTRACE_LOAD_PIECE=4352 \
               $(call pc_cflags,$(PKGS_CORE) $(PKGS_INPUT))
-FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c,$(call src_of,input))
+FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c src/input/factory.c,$(call src_of,input))
 build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)
 	@mkdir -p $(@D)
-	$(CLANG) $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_SRCS) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
+	$(CLANG) $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_SRCS) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
 
 fuzz: $(FUZZERS)
 	@for f in $(FUZZERS); do \

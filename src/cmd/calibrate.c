@@ -30,14 +30,15 @@ struct cal_args {
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup calibrate [--source virtual|p5|trace:FILE] [--record FILE]\n"
+	fprintf(f, "usage: glovepup calibrate [--source SRC] [--record FILE]\n"
 	    "                          [--step rest|sweep|fingers|ranges] [--config FILE]\n"
 	    "       glovepup calibrate --headless --trace FILE [-o FILE] [--rest T0..T1]\n"
 	    "                          [--sweep T0..T1] [--fingers T0..T1]\n"
 	    "       glovepup calibrate --show [--json] [--config FILE]\n\n"
 	    "Measure each glove's workspace box, rest point and finger ranges, and adjust the\n"
 	    "range boxes; save them into the configuration file (see CALIBRATION in glovepup(1)).\n"
-	    "  -s, --source SRC       wizard: p5 (default), virtual, or trace:FILE\n"
+	    "  -s, --source SRC       wizard: p5 (default), virtual, trace:FILE, or\n"
+	    "                         vmc[:[HOST:]PORT] (a VMC hand tracker, port 39540)\n"
 	    "  -r, --record FILE      wizard: save the session as a trace with calib.* @meta\n"
 	    "      --step STEP        wizard: redo one step only, then save\n"
 	    "      --rest-time S      seconds of the rest step (calibrate.rest_time)\n"

@@ -1,9 +1,11 @@
 /* devices.c - `glovepup devices`: list the P5 gloves hidapi-libusb finds (path, interface,
  * firmware, glove type, the side the configuration gives it) and explain why a glove might
- * not be seen or opened, down to whether udev has glovepup's rule. */
+ * not be seen or opened, down to whether udev has glovepup's rule; and listen a second for
+ * a VMC sender, saying what of it maps to each hand. */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cmd/cmd.h"
@@ -12,16 +14,21 @@
 #include "input/p5_decode.h"
 #include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
+#include "input/vmc_source.h"
 #include "out/json.h"
 
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup devices [--json] [--config FILE] [--left PATH] [--right PATH]\n\n"
+	fprintf(f, "usage: glovepup devices [--json] [--config FILE] [--left PATH] [--right PATH]\n"
+	    "                        [--vmc [HOST:]PORT]\n\n"
 	    "List the P5 gloves (USB 0d7f:0100) found through hidapi-libusb: USB port path,\n"
 	    "interface, firmware, glove type and side.  Interface 1 carries the glove data.\n"
-	    "The side is the one p5.left.path or p5.right.path of the configuration names.\n\n"
+	    "The side is the one p5.left.path or p5.right.path of the configuration names.\n"
+	    "Then listen one second for a VMC sender (a hand tracker) and say what of it maps\n"
+	    "to each hand.\n\n"
 	    "  -j, --json         the same as one JSON object, for scripts\n"
+	    "      --vmc ADDR     listen for VMC on [HOST:]PORT (default port 39540)\n"
 	    "  -c, --config FILE  read FILE instead of the usual glovepup.conf(5) search\n"
 	    "  -l, --left PATH    take PATH as the left glove's (overrides p5.left.path)\n"
 	    "  -r, --right PATH   take PATH as the right glove's (overrides p5.right.path)\n"
@@ -45,6 +52,91 @@ side_of(const char *path, const struct sides *sd, char *buf, size_t n)
 			return buf;
 		}
 	return "unassigned (press A or B on it in live mode)";
+}
+
+/* --- VMC: a second of listening ---------------------------------------------------------- */
+
+struct vmc_heard {
+	char where[96];
+	char error[GP_ERR_MSG_MAX];  /* the port could not be opened, or "" */
+	unsigned long datagrams, messages;
+	char hand[2][120];           /* what each hand gets */
+};
+
+static double
+mono_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void
+drop_sample(void *ctx, const struct glove_sample *s, const char *raw)
+{
+	(void)ctx, (void)s, (void)raw;
+}
+
+/* Listen on spec for up to a second, or until both hands have data. */
+static void
+vmc_listen(const char *spec, const struct gp_config *cfg, struct vmc_heard *h)
+{
+	struct glove_source src;
+	struct gp_error e;
+	const struct vmc_state *st;
+	double t0 = mono_s(), now = t0;
+
+	memset(h, 0, sizeof(*h));
+	snprintf(h->where, sizeof(h->where), "%s", spec[0] != '\0' ? spec : VMC_DEFAULT_PORT);
+	if (vmc_source_open(&src, spec, cfg, &e) != 0) {
+		snprintf(h->error, sizeof(h->error), "%s", e.msg);
+		return;
+	}
+	st = vmc_source_state(&src);
+	while (now - t0 < 1.0 && (st->mapped[0] < 0.0 || st->mapped[1] < 0.0)) {
+		src.poll(&src, now, drop_sample, NULL);
+		usleep(20000);
+		now = mono_s();
+	}
+	src.poll(&src, now, drop_sample, NULL);
+	h->datagrams = st->datagrams;
+	h->messages = st->messages;
+	for (int s = 0; s < 2; s++)
+		vmc_describe(st, s, now, h->hand[s], sizeof(h->hand[s]));
+	src.close(&src);
+}
+
+static void
+vmc_print(const struct vmc_heard *h)
+{
+	if (h->error[0] != '\0')
+		printf("VMC: %s\n", h->error);
+	else if (h->messages == 0)
+		printf("VMC: no sender heard on UDP %s in 1 s%s (point the tracker's VMC output at "
+		    "this machine, that port; see \"No P5?\" in glovepup(1))\n", h->where,
+		    h->datagrams > 0 ? ", only datagrams that are not OSC" : "");
+	else
+		printf("VMC: a sender is heard on UDP %s (%lu messages in 1 s): left hand %s; "
+		    "right hand %s\n", h->where, h->messages, h->hand[0], h->hand[1]);
+}
+
+static void
+vmc_json(const struct vmc_heard *h)
+{
+	printf(",\"vmc\":{\"address\":");
+	json_fput_string(stdout, h->where);
+	printf(",\"heard\":%s,\"messages\":%lu,\"left\":", h->messages > 0 ? "true" : "false",
+	    h->messages);
+	json_fput_string(stdout, h->hand[0]);
+	fputs(",\"right\":", stdout);
+	json_fput_string(stdout, h->hand[1]);
+	fputs(",\"error\":", stdout);
+	if (h->error[0] != '\0')
+		json_fput_string(stdout, h->error);
+	else
+		fputs("null", stdout);
+	fputs("}", stdout);
 }
 
 /* What one data interface says: firmware "M.m" and glove type, -1 when unknown. */
@@ -145,7 +237,8 @@ json_str_or_null(const char *s)
 
 static int
 devices_json(struct p5_transport *t, const struct p5_devinfo *list, int n,
-    const struct sides *sd, const struct p5_sysfs *sys, int nsys, const char *config)
+    const struct sides *sd, const struct p5_sysfs *sys, int nsys, const char *config,
+    const struct vmc_heard *vmc)
 {
 	static const char *const side_name[2] = { "left", "right" };
 	int failed = 0, data = 0;
@@ -203,6 +296,7 @@ devices_json(struct p5_transport *t, const struct p5_devinfo *list, int n,
 	    "a P5 is plugged in but hidapi-libusb cannot see or open it (see glovepup devices)") :
 	    data == 0 ? "no interface 1: not the glove data interface layout glovepup expects" :
 	    failed ? "a glove data interface cannot be opened" : NULL);
+	vmc_json(vmc);
 	fputs("}\n", stdout);
 	if (n <= 0)
 		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
@@ -343,8 +437,11 @@ cmd_devices(int argc, char **argv)
 		{ "left", required_argument, NULL, 'l' },
 		{ "right", required_argument, NULL, 'r' },
 		{ "json", no_argument, NULL, 'j' },
+		{ "vmc", required_argument, NULL, 'V' },
 		{ NULL, 0, NULL, 0 }
 	};
+	static struct vmc_heard vmc;
+	const char *vmc_spec = "";
 	struct p5_devinfo list[P5_ENUM_MAX];
 	struct p5_sysfs sys[P5_ENUM_MAX];
 	static struct gp_config cfg;
@@ -371,6 +468,9 @@ cmd_devices(int argc, char **argv)
 		case 'r':
 			side[1] = optarg;
 			break;
+		case 'V':
+			vmc_spec = optarg;
+			break;
 		default:
 			usage(stderr);
 			return EXIT_USAGE;
@@ -382,6 +482,16 @@ cmd_devices(int argc, char **argv)
 	}
 	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd, path, json)) != EXIT_OK)
 		return rc;
+	{
+		char host[64], port[8];
+		struct gp_error e;
+
+		if (vmc_parse_addr(vmc_spec, host, sizeof(host), port, sizeof(port), &e) != 0) {
+			cmd_warn(argv[0], "--vmc %s", e.msg);
+			return EXIT_USAGE;
+		}
+	}
+	vmc_listen(vmc_spec, &cfg, &vmc);
 	nsys = p5_sysfs_scan(sys, P5_ENUM_MAX);
 	if (p5_hid_transport(&t) != 0) {
 		cmd_warn(argv[0], "hid_init failed: libusb could not start");
@@ -389,7 +499,7 @@ cmd_devices(int argc, char **argv)
 	}
 	n = t.enumerate(t.ctx, list, P5_ENUM_MAX);
 	if (json) {
-		rc = devices_json(&t, list, n, &sd, sys, nsys, path);
+		rc = devices_json(&t, list, n, &sd, sys, nsys, path, &vmc);
 		t.fini(t.ctx);
 		return fflush(stdout) == 0 ? rc : EXIT_FAIL;
 	}
@@ -397,11 +507,13 @@ cmd_devices(int argc, char **argv)
 		explain_missing(sys, nsys);
 		explain_access(sys, nsys);
 		t.fini(t.ctx);
+		vmc_print(&vmc);
 		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
 	}
 	rc = list_devices(&t, list, n, &sd);
 	t.fini(t.ctx);
 	if (rc != EXIT_OK)
 		explain_access(sys, nsys);
+	vmc_print(&vmc);
 	return rc;
 }

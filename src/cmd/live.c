@@ -6,11 +6,15 @@
 #include "tui/session.h"
 
 static const char usage[] =
-    "usage: glovepup [live] [--ascii] [--fps N] [--log FILE] [--config FILE]\n\n"
-    "Puppeteer with P5 gloves; when none is plugged in, play the demo instead.\n"
+    "usage: glovepup [live] [--source p5|vmc[:[HOST:]PORT]] [--ascii] [--fps N]\n"
+    "                [--log FILE] [--config FILE]\n\n"
+    "Puppeteer with P5 gloves; when none is plugged in, play the demo instead.  With\n"
+    "--source vmc, with the hands of a VMC tracker (XR Animator, SlimeVR, ALVR) sending\n"
+    "to UDP port 39540 (see \"No P5?\" in glovepup(1)).\n"
     "Keys: c recentres both workspaces on the hands, z resets the character, K redoes\n"
     "the calibration sweep in place, ? lists every key; glove button A recentres that\n"
     "glove, C resets.\n"
+    "  -s, --source SRC  p5 (default) or vmc[:[HOST:]PORT]\n"
     "  --ascii        ASCII lines instead of braille\n"
     "  --fps N        frame-rate cap (default 30)\n"
     "  --log FILE     write diagnostics to FILE (never to the screen)\n"

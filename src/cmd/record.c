@@ -26,6 +26,7 @@
 #include "core/num.h"
 #include "core/trace.h"
 #include "core/config.h"
+#include "input/factory.h"
 #include "input/p5_source.h"
 #include "input/source.h"
 #include "input/trace_source.h"
@@ -59,18 +60,19 @@ on_signal(int sig)
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup record -o FILE [--force] [--source p5|virtual|trace:TRACE] "
-	    "[--duration S] [--speed X] [--config FILE]\n\n"
+	fprintf(f, "usage: glovepup record -o FILE [--force] [--source SRC] [--duration S]\n"
+	    "                       [--speed X] [--config FILE]\n\n"
 	    "Record glove samples as a trace (glovepup-trace(5)) until interrupted.\n"
 	    "  -o, --output FILE    the trace to write ('-' for standard output); it is\n"
 	    "                       written as FILE.part and renamed when the take ends\n"
 	    "  -f, --force          replace FILE when it exists\n"
 	    "  -s, --source SRC     p5 (default); virtual: play the virtual glove in the\n"
-	    "                       terminal and record it; trace:TRACE to re-record a trace\n"
+	    "                       terminal and record it; trace:TRACE to re-record a trace;\n"
+	    "                       vmc[:[HOST:]PORT]: a VMC hand tracker (port 39540)\n"
 	    "  -d, --duration S     stop after S seconds (> 0): of trace time for a trace\n"
-	    "                       source and the virtual glove, of wall time for p5\n"
+	    "                       source and the virtual glove, of wall time for p5, vmc\n"
 	    "      --speed X        trace source only: play X times real time (0: at once)\n"
-	    "  -c, --config FILE    configuration (P5 filter settings) instead of the search\n"
+	    "  -c, --config FILE    configuration (P5 filters, VMC mapping) instead of the search\n"
 	    "  -h, --help           this text\n");
 }
 
@@ -140,37 +142,26 @@ print_error(const struct gp_error *err)
 	return -1;
 }
 
-/* The P5 source with the 1-euro filter settings of the configuration in use. */
-static int
-open_p5(struct glove_source *src, const char *config_path)
-{
-	static struct gp_config cfg;
-	struct p5_options opt;
-	struct gp_error err;
-	char path[CFG_PATH_MAX];
-
-	if (config_resolve(&cfg, config_path, path, sizeof(path), &err) != 0)
-		return print_error(&err);
-	p5_options_default(&opt, &cfg);
-	if (p5_source_open_hid(src, &opt, &err) != 0)
-		return print_error(&err);
-	return 0;
-}
-
+/* The source spec names, through the factory; the P5 and VMC sources take their settings
+ * (filters, the VMC mapping) from the configuration in use, a trace needs none. */
 static int
 open_source(struct glove_source *src, const char *spec, double speed, const char *config)
 {
+	static struct gp_config cfg;
 	struct gp_error err;
+	char path[CFG_PATH_MAX];
+	const char *arg;
+	int kind;
 
-	if (strncmp(spec, "trace:", 6) == 0) {
-		if (trace_source_open(src, spec + 6, speed, 0, &err) == 0)
-			return 0;
+	if (source_parse(spec, &kind, &arg, &err) != 0)
 		return print_error(&err);
-	}
-	if (strcmp(spec, "p5") == 0)
-		return open_p5(src, config);
-	cmd_warn("record", "unknown source '%s' (expected p5, virtual or trace:FILE)", spec);
-	return -1;
+	if (kind == SOURCE_TRACE)
+		config_defaults(&cfg);
+	else if (config_resolve(&cfg, config, path, sizeof(path), &err) != 0)
+		return print_error(&err);
+	if (source_open(src, spec, &cfg, speed, 0, &err) != 0)
+		return print_error(&err);
+	return 0;
 }
 
 static double

@@ -34,6 +34,7 @@ static const char *const wrist_names[] = { "zero", "follow", NULL };
 static const char *const mouse_names[] = { "off", "keep", NULL };
 static const char *const cancel_names[] = { "time", "commit", NULL };
 static const char *const heads_names[] = { "lower_first", "upper_first", NULL };
+static const char *const vmc_mode_names[] = { "bones", "direct", "devices", NULL };
 
 /* One fixed key: where it lives in struct gp_config and what values it takes.  lo/hi
  * bound every component (K_STRING: hi is the longest length); the *_open flags make a
@@ -132,6 +133,14 @@ static const struct keydef keys[] = {
 	{ "p5.rescan", K_NUM, 1, 0, OFF(p5_rescan), 0, 3600, "s", NULL },
 	{ "p5.outlier", K_NUM, 1, 0, OFF(p5_outlier), 0, 1, "", NULL },
 	{ "p5.head_order", K_ENUM, 0, 0, OFF(p5_head_order), 0, 0, "", heads_names },
+	{ "vmc.mode", K_ENUM, 0, 0, OFF(vmc_mode), 0, 0, "", vmc_mode_names },
+	{ "vmc.timeout", K_NUM, 1, 0, OFF(vmc_timeout), 0, 60, "s", NULL },
+	{ "vmc.left.offset", K_VEC3, 0, 0, OFF(vmc_offset[0]), -10, 10, "m", NULL },
+	{ "vmc.right.offset", K_VEC3, 0, 0, OFF(vmc_offset[1]), -10, 10, "m", NULL },
+	{ "vmc.left.serial", K_STRING, 0, 0, OFF(vmc_serial[0]), 0, CFG_VMC_SERIAL_MAX - 1, "",
+	    NULL },
+	{ "vmc.right.serial", K_STRING, 0, 0, OFF(vmc_serial[1]), 0, CFG_VMC_SERIAL_MAX - 1, "",
+	    NULL },
 	/* calibration wizard step durations (glovepup-calibrate in glovepup(1)) */
 	{ "calibrate.rest_time", K_NUM, 1, 0, OFF(calib_time[0]), 0, 600, "s", NULL },
 	{ "calibrate.sweep_time", K_NUM, 1, 0, OFF(calib_time[1]), 0, 600, "s", NULL },
@@ -298,6 +307,13 @@ config_defaults(struct gp_config *c)
 	c->p5_mouse_mode = CFG_MOUSE_OFF;
 	c->p5_rescan = 1.5f;
 	c->p5_outlier = 0.2f;
+	c->vmc_mode = CFG_VMC_BONES;
+	c->vmc_timeout = 0.5f;
+	/* a person's hands held forward at lower-chest height, 0.2 m each side of the hips,
+	 * 0.25 m up and 0.3 m forward, land on the centre of the default workspace boxes
+	 * (which are the P5's) */
+	c->vmc_offset[0][0] = 0.2f, c->vmc_offset[0][1] = -0.2f, c->vmc_offset[0][2] = -0.95f;
+	c->vmc_offset[1][0] = -0.2f, c->vmc_offset[1][1] = -0.2f, c->vmc_offset[1][2] = -0.95f;
 	c->p5_head_order = CFG_HEADS_LOWER_FIRST;
 	c->replay_rate = 60.0f;
 	c->replay_max_duration = 3600.0f;

@@ -25,6 +25,8 @@ enum cfg_wrist { CFG_WRIST_ZERO, CFG_WRIST_FOLLOW };
 enum cfg_cancel { CFG_CANCEL_TIME, CFG_CANCEL_COMMIT };
 enum cfg_op { CFG_OP_GT, CFG_OP_LT };
 enum cfg_mouse { CFG_MOUSE_OFF, CFG_MOUSE_KEEP };
+enum cfg_vmc_mode { CFG_VMC_BONES, CFG_VMC_DIRECT, CFG_VMC_DEVICES };
+#define CFG_VMC_SERIAL_MAX 64
 enum cfg_heads { CFG_HEADS_LOWER_FIRST, CFG_HEADS_UPPER_FIRST };
 /* The limb a gesture row watches (the order of enum ctl_limb): the hand that drives it
  * must make the gesture. */
@@ -125,6 +127,11 @@ struct gp_config {
 	float p5_rescan;               /* s between enumerations while a glove is missing */
 	float p5_outlier;              /* relative LED distance tolerance */
 	int p5_head_order;             /* enum cfg_heads */
+	/* the VMC source (src/input/vmc_source.h) */
+	int vmc_mode;                  /* enum cfg_vmc_mode */
+	float vmc_timeout;             /* s: a sender silent this long loses its hands */
+	float vmc_offset[2][3];        /* m: added to each hand's position from the hips */
+	char vmc_serial[2][CFG_VMC_SERIAL_MAX]; /* devices: tracker serial per side, "" = by name */
 	float replay_rate;             /* Hz */
 	float replay_max_duration;     /* s: the longest replay a trace may ask for */
 	float replay_max_frames;       /* frames (duration x rate) a replay may take */

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "core/trace.h"
+#include "input/factory.h"
 #include "input/p5_source.h"
 #include "input/trace_source.h"
 #include "input/virtual.h"
@@ -113,23 +114,20 @@ discard(void *ctx, const struct glove_sample *s, const char *raw)
 static int
 open_source(struct wiz *w, struct gp_error *e)
 {
-	const char *spec = w->o->source;
+	const char *spec = w->o->source, *arg;
+	int kind;
 
-	if (strncmp(spec, "trace:", 6) == 0) {
-		if (trace_source_open(&w->tsrc, spec + 6, 1.0, 1, e) != 0)
-			return -1;
-		w->tsrc_open = 1;
-		w->src = &w->tsrc;
-	} else if (strcmp(spec, "virtual") == 0) {
+	if (source_parse(spec, &kind, &arg, e) != 0)
+		return -1;
+	if (kind == SOURCE_VIRTUAL) {
 		if ((w->vg = virtual_new(&w->cfg)) == NULL)
 			return gp_error_set(e, GP_ENOMEM, NULL, 0, 0, "out of memory");
 		w->src = virtual_source(w->vg);
-	} else if (strcmp(spec, "p5") == 0) {
-		struct p5_options opt;
-
-		p5_options_default(&opt, &w->cfg);
-		if (p5_source_open_hid(&w->p5src, &opt, e) != 0)
-			return -1;
+		return 0;
+	}
+	if (source_open(kind == SOURCE_P5 ? &w->p5src : &w->tsrc, spec, &w->cfg, 1.0, 1, e) != 0)
+		return -1;
+	if (kind == SOURCE_P5) {
 		w->p5_open = 1;
 		w->src = &w->p5src;
 		/* a wizard with no glove would wait on "no samples": say so first, as live does */
@@ -137,10 +135,11 @@ open_source(struct wiz *w, struct gp_error *e)
 		if (p5_source_count(w->src) == 0)
 			return gp_error_set(e, GP_EIO, NULL, 0, 0, "no P5 glove found (`glovepup "
 			    "devices` says why); plug one in and start again, or try the wizard "
-			    "with --source virtual");
+			    "with --source virtual or --source vmc");
 	} else {
-		return gp_error_set(e, GP_EINVAL, NULL, 0, 0, "unknown source '%s' (expected p5, "
-		    "virtual or trace:FILE)", spec);
+		/* a trace or a VMC sender: both close through their own close() */
+		w->tsrc_open = 1;
+		w->src = &w->tsrc;
 	}
 	return 0;
 }

@@ -14,6 +14,7 @@
 #include "core/replay.h"
 #include "core/trace.h"
 #include "input/p5_side.h"
+#include "input/factory.h"
 #include "input/p5_source.h"
 #include "input/p5_trace.h"
 #include "input/trace_source.h"
@@ -86,6 +87,7 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 		{ "vmc", optional_argument, NULL, STREAM_OPT_VMC },
 		{ "vmc-no-bundle", no_argument, NULL, STREAM_OPT_VMC_NO_BUNDLE },
 		{ "osc", optional_argument, NULL, STREAM_OPT_OSC },
+		{ "source", required_argument, NULL, 's' },
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
@@ -94,7 +96,7 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 	*done = 0;
 	a->fps = 30;
 	a->stream.vmc_bundle = 1;
-	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+	while ((c = getopt_long(argc, argv, "c:hs:", opts, NULL)) != -1) {
 		struct gp_error e;
 		char *end;
 
@@ -105,6 +107,21 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 			if (stream_opt(&a->stream, c, optarg, &e) < 0)
 				return fail(argv[0], 2, "%s", e.msg);
 			break;
+		case 's': {
+			const char *arg;
+			int kind;
+
+			if (a->source != SESSION_P5 && a->source != SESSION_VMC)
+				return fail(argv[0], 2, "--source applies to live only");
+			if (source_parse(optarg, &kind, &arg, &e) != 0)
+				return fail(argv[0], 2, "%s", e.msg);
+			if (kind != SOURCE_P5 && kind != SOURCE_VMC)
+				return fail(argv[0], 2, "live --source takes p5 or vmc[:[HOST:]PORT] "
+				    "(glovepup virtual plays the virtual glove, glovepup replay a trace)");
+			a->source = kind == SOURCE_VMC ? SESSION_VMC : SESSION_P5;
+			a->source_spec = optarg;
+			break;
+		}
 		case 'a': a->ascii = 1; break;
 		case 'f':
 			a->fps = (int)strtol(optarg, &end, 10);
@@ -323,6 +340,17 @@ choose_source(struct session *S, struct session_args *a, char *path, size_t n,
 		a->loop = 1;
 		a->trace = NULL;
 	}
+	if (a->source == SESSION_VMC) {
+		struct gp_error e;
+
+		if (load_config(S, NULL) != 0)
+			return 2;
+		if (source_open(&S->p5src, a->source_spec, &S->cfg, 1.0, 0, &e) != 0)
+			return fail(a->cmd, 2, "%s", e.msg);
+		S->p5_open = 1;
+		*src = &S->p5src;
+		return 0;
+	}
 	if (a->source == SESSION_TRACE) {
 		if (a->trace == NULL) {
 			if (gp_data_path("demo.trace", path, n) != 0)
@@ -397,10 +425,10 @@ session_run(const struct session_args *args)
 		return rc;
 	}
 	o.cmd = a.cmd;
-	o.kind = a.source == SESSION_VIRTUAL ? TUI_VIRTUAL : a.source == SESSION_P5 ? TUI_LIVE :
-	    TUI_REPLAY;
+	o.kind = a.source == SESSION_VIRTUAL ? TUI_VIRTUAL : a.source == SESSION_P5 ||
+	    a.source == SESSION_VMC ? TUI_LIVE : TUI_REPLAY;
 	o.title = a.source == SESSION_VIRTUAL ? "virtual glove" : a.source == SESSION_P5 ?
-	    "P5 gloves" : base_name(a.trace);
+	    "P5 gloves" : a.source == SESSION_VMC ? "VMC hands" : base_name(a.trace);
 	o.note = a.note;
 	o.ascii = a.ascii, o.fps = a.fps, o.loop = a.loop, o.paused = a.paused;
 	o.no_clock = a.no_clock;
