@@ -34,6 +34,7 @@
 #define OSC_MAX_ARGS 16
 #define OSC_MAX_DEPTH 4   /* bundles within bundles */
 #define NOMINAL_HIPS_Y 0.95f /* m: where a standing person's hips are when no Hips bone came */
+#define VMC_MAX_METRES 1e4f  /* a position component beyond this is refused */
 
 /* --- OSC ------------------------------------------------------------------------------ */
 
@@ -247,6 +248,11 @@ pose_args(const struct osc_msg *m, float p[3], float q[4])
 		return 0;
 	for (int i = 1; i < 8; i++)
 		if (m->arg[i].type != 'f' || !isfinite(m->arg[i].f))
+			return 0;
+	/* a position 10 km away is no tracker's; refusing it keeps every sum of the arm's
+	 * bones finite */
+	for (int i = 1; i < 4; i++)
+		if (fabsf(m->arg[i].f) > VMC_MAX_METRES)
 			return 0;
 	for (int i = 0; i < 3; i++)
 		p[i] = m->arg[1 + i].f;

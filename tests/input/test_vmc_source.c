@@ -322,6 +322,9 @@ test_bad_input(void **state)
 	m = pose_msg("Hips", 0, 1, 0, 0, 0, 0, 1);
 	lo_message_add_string(m, "extra"), lo_message_add_double(m, 2.0);
 	assert_int_equal(feed_msg(&v, "/VMC/Ext/Bone/Pos", m, 1.0), 1);
+	/* a position 10 km away is refused, so no sum of bones overflows */
+	assert_int_equal(feed_msg(&v, "/VMC/Ext/Bone/Pos", pose_msg("Spine", 3e38f, 0, 0, 0, 0, 0,
+	    1), 1.0), 0);
 	/* unknown address and bone */
 	assert_int_equal(feed_msg(&v, "/VMC/Ext/Blend/Val", pose_msg("A", 0, 0, 0, 0, 0, 0, 1), 1.0), 0);
 	assert_int_equal(feed_msg(&v, "/VMC/Ext/Bone/Pos", pose_msg("LeftEye", 0, 0, 0, 0, 0, 0, 1),
