@@ -49,7 +49,7 @@ LDFLAGS    ?=
 
 # pkg-config modules per layer; scripts/deps maps them to Debian packages.
 PKGS_CORE  = cglm inih
-PKGS_INPUT = hidapi-libusb
+PKGS_INPUT = hidapi-libusb libevdev
 PKGS_TUI   = ncursesw
 PKGS_OUT   = liblo
 PKGS_TEST  = cmocka

@@ -2,6 +2,7 @@
  * firmware, glove type, the side the configuration gives it) and explain why a glove might
  * not be seen or opened, down to whether udev has glovepup's rule; and listen a second for
  * a VMC sender, saying what of it maps to each hand. */
+#include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
@@ -14,6 +15,7 @@
 #include "input/p5_decode.h"
 #include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
+#include "input/gamepad_source.h"
 #include "input/vmc_source.h"
 #include "out/json.h"
 
@@ -105,6 +107,54 @@ vmc_listen(const char *spec, const struct gp_config *cfg, struct vmc_heard *h)
 	for (int s = 0; s < 2; s++)
 		vmc_describe(st, s, now, h->hand[s], sizeof(h->hand[s]));
 	src.close(&src);
+}
+
+/* --- gamepads ------------------------------------------------------------------------- */
+
+#define PADS_MAX 64
+
+static void
+pads_print(const struct pad_info *p, int n)
+{
+	int found = 0, denied = 0;
+
+	for (int i = 0; i < n; i++) {
+		if (p[i].error == 0) {
+			if (!found++)
+				printf("gamepads (--source gamepad takes the first):\n");
+			printf("  %s  %s\n", p[i].node, p[i].name);
+		} else if (p[i].error == EACCES || p[i].error == EPERM) {
+			denied++;
+		}
+	}
+	if (found == 0)
+		printf("gamepads: none found under /dev/input%s\n", denied > 0 ?
+		    "" : " (plug one in; --source gamepad waits for it)");
+	if (denied > 0)
+		printf("gamepads: %d event node%s under /dev/input cannot be read (permission "
+		    "denied): join group input, or log in at the seat\n", denied,
+		    denied == 1 ? "" : "s");
+}
+
+static void
+pads_json(const struct pad_info *p, int n)
+{
+	int denied = 0, first = 1;
+
+	fputs(",\"gamepads\":[", stdout);
+	for (int i = 0; i < n; i++) {
+		if (p[i].error != 0) {
+			denied += p[i].error == EACCES || p[i].error == EPERM;
+			continue;
+		}
+		fputs(first ? "{\"node\":" : ",{\"node\":", stdout);
+		json_fput_string(stdout, p[i].node);
+		fputs(",\"name\":", stdout);
+		json_fput_string(stdout, p[i].name);
+		fputs("}", stdout);
+		first = 0;
+	}
+	printf("],\"event_nodes_unreadable\":%d", denied);
 }
 
 static void
@@ -238,7 +288,7 @@ json_str_or_null(const char *s)
 static int
 devices_json(struct p5_transport *t, const struct p5_devinfo *list, int n,
     const struct sides *sd, const struct p5_sysfs *sys, int nsys, const char *config,
-    const struct vmc_heard *vmc)
+    const struct vmc_heard *vmc, const struct pad_info *pads, int npads)
 {
 	static const char *const side_name[2] = { "left", "right" };
 	int failed = 0, data = 0;
@@ -297,6 +347,7 @@ devices_json(struct p5_transport *t, const struct p5_devinfo *list, int n,
 	    data == 0 ? "no interface 1: not the glove data interface layout glovepup expects" :
 	    failed ? "a glove data interface cannot be opened" : NULL);
 	vmc_json(vmc);
+	pads_json(pads, npads);
 	fputs("}\n", stdout);
 	if (n <= 0)
 		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
@@ -441,6 +492,8 @@ cmd_devices(int argc, char **argv)
 		{ NULL, 0, NULL, 0 }
 	};
 	static struct vmc_heard vmc;
+	static struct pad_info pads[PADS_MAX];
+	int npads;
 	const char *vmc_spec = "";
 	struct p5_devinfo list[P5_ENUM_MAX];
 	struct p5_sysfs sys[P5_ENUM_MAX];
@@ -492,6 +545,7 @@ cmd_devices(int argc, char **argv)
 		}
 	}
 	vmc_listen(vmc_spec, &cfg, &vmc);
+	npads = gamepad_list(pads, PADS_MAX);
 	nsys = p5_sysfs_scan(sys, P5_ENUM_MAX);
 	if (p5_hid_transport(&t) != 0) {
 		cmd_warn(argv[0], "hid_init failed: libusb could not start");
@@ -499,7 +553,7 @@ cmd_devices(int argc, char **argv)
 	}
 	n = t.enumerate(t.ctx, list, P5_ENUM_MAX);
 	if (json) {
-		rc = devices_json(&t, list, n, &sd, sys, nsys, path, &vmc);
+		rc = devices_json(&t, list, n, &sd, sys, nsys, path, &vmc, pads, npads);
 		t.fini(t.ctx);
 		return fflush(stdout) == 0 ? rc : EXIT_FAIL;
 	}
@@ -508,6 +562,7 @@ cmd_devices(int argc, char **argv)
 		explain_access(sys, nsys);
 		t.fini(t.ctx);
 		vmc_print(&vmc);
+		pads_print(pads, npads);
 		return nsys > 0 ? EXIT_FAIL : EXIT_OK;
 	}
 	rc = list_devices(&t, list, n, &sd);
@@ -515,5 +570,6 @@ cmd_devices(int argc, char **argv)
 	if (rc != EXIT_OK)
 		explain_access(sys, nsys);
 	vmc_print(&vmc);
+	pads_print(pads, npads);
 	return rc;
 }

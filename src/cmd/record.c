@@ -68,9 +68,10 @@ usage(FILE *f)
 	    "  -f, --force          replace FILE when it exists\n"
 	    "  -s, --source SRC     p5 (default); virtual: play the virtual glove in the\n"
 	    "                       terminal and record it; trace:TRACE to re-record a trace;\n"
-	    "                       vmc[:[HOST:]PORT]: a VMC hand tracker (port 39540)\n"
+	    "                       vmc[:[HOST:]PORT]: a VMC hand tracker (port 39540);\n"
+	    "                       gamepad[:DEVICE]: a gamepad's sticks and triggers\n"
 	    "  -d, --duration S     stop after S seconds (> 0): of trace time for a trace\n"
-	    "                       source and the virtual glove, of wall time for p5, vmc\n"
+	    "                       source and the virtual glove, of wall time otherwise\n"
 	    "      --speed X        trace source only: play X times real time (0: at once)\n"
 	    "  -c, --config FILE    configuration (P5 filters, VMC mapping) instead of the search\n"
 	    "  -h, --help           this text\n");

@@ -34,6 +34,9 @@ static const char *const wrist_names[] = { "zero", "follow", NULL };
 static const char *const mouse_names[] = { "off", "keep", NULL };
 static const char *const cancel_names[] = { "time", "commit", NULL };
 static const char *const heads_names[] = { "lower_first", "upper_first", NULL };
+/* a gamepad.* key: an evdev code name, checked when the gamepad opens */
+#define PAD_KEY(n, side, k) \
+	{ n, K_STRING, 0, 0, OFF(pad_code[side][k]), 0, CFG_PAD_CODE_MAX - 1, "", NULL }
 static const char *const vmc_mode_names[] = { "bones", "direct", "devices", NULL };
 
 /* One fixed key: where it lives in struct gp_config and what values it takes.  lo/hi
@@ -141,6 +144,16 @@ static const struct keydef keys[] = {
 	    NULL },
 	{ "vmc.right.serial", K_STRING, 0, 0, OFF(vmc_serial[1]), 0, CFG_VMC_SERIAL_MAX - 1, "",
 	    NULL },
+	PAD_KEY("gamepad.left.x", 0, 0),
+	PAD_KEY("gamepad.left.y", 0, 1),
+	PAD_KEY("gamepad.left.z", 0, 2),
+	PAD_KEY("gamepad.left.index", 0, 3),
+	PAD_KEY("gamepad.left.thumb", 0, 4),
+	PAD_KEY("gamepad.right.x", 1, 0),
+	PAD_KEY("gamepad.right.y", 1, 1),
+	PAD_KEY("gamepad.right.z", 1, 2),
+	PAD_KEY("gamepad.right.index", 1, 3),
+	PAD_KEY("gamepad.right.thumb", 1, 4),
 	/* calibration wizard step durations (glovepup-calibrate in glovepup(1)) */
 	{ "calibrate.rest_time", K_NUM, 1, 0, OFF(calib_time[0]), 0, 600, "s", NULL },
 	{ "calibrate.sweep_time", K_NUM, 1, 0, OFF(calib_time[1]), 0, 600, "s", NULL },
@@ -307,6 +320,17 @@ config_defaults(struct gp_config *c)
 	c->p5_mouse_mode = CFG_MOUSE_OFF;
 	c->p5_rescan = 1.5f;
 	c->p5_outlier = 0.2f;
+	{
+		static const char *const pad[2][5] = {
+			{ "ABS_X", "ABS_Y", "ABS_Z", "BTN_TL", "BTN_THUMBL" },
+			{ "ABS_RX", "ABS_RY", "ABS_RZ", "BTN_TR", "BTN_THUMBR" },
+		};
+
+		for (int side = 0; side < 2; side++)
+			for (int k = 0; k < 5; k++)
+				snprintf(c->pad_code[side][k], sizeof(c->pad_code[side][k]), "%s",
+				    pad[side][k]);
+	}
 	c->vmc_mode = CFG_VMC_BONES;
 	c->vmc_timeout = 0.5f;
 	/* a person's hands held forward at lower-chest height, 0.2 m each side of the hips,

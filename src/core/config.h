@@ -27,6 +27,7 @@ enum cfg_op { CFG_OP_GT, CFG_OP_LT };
 enum cfg_mouse { CFG_MOUSE_OFF, CFG_MOUSE_KEEP };
 enum cfg_vmc_mode { CFG_VMC_BONES, CFG_VMC_DIRECT, CFG_VMC_DEVICES };
 #define CFG_VMC_SERIAL_MAX 64
+#define CFG_PAD_CODE_MAX 32
 enum cfg_heads { CFG_HEADS_LOWER_FIRST, CFG_HEADS_UPPER_FIRST };
 /* The limb a gesture row watches (the order of enum ctl_limb): the hand that drives it
  * must make the gesture. */
@@ -132,6 +133,8 @@ struct gp_config {
 	float vmc_timeout;             /* s: a sender silent this long loses its hands */
 	float vmc_offset[2][3];        /* m: added to each hand's position from the hips */
 	char vmc_serial[2][CFG_VMC_SERIAL_MAX]; /* devices: tracker serial per side, "" = by name */
+	/* the gamepad source: evdev code names per hand of x, y, z, index, thumb */
+	char pad_code[2][5][CFG_PAD_CODE_MAX];
 	float replay_rate;             /* Hz */
 	float replay_max_duration;     /* s: the longest replay a trace may ask for */
 	float replay_max_frames;       /* frames (duration x rate) a replay may take */

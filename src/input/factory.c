@@ -2,11 +2,12 @@
 #include <string.h>
 
 #include "input/factory.h"
+#include "input/gamepad_source.h"
 #include "input/p5_source.h"
 #include "input/trace_source.h"
 #include "input/vmc_source.h"
 
-const char source_kinds[] = "p5, virtual, trace:FILE or vmc[:[HOST:]PORT]";
+const char source_kinds[] = "p5, virtual, trace:FILE, vmc[:[HOST:]PORT] or gamepad[:DEVICE]";
 
 int
 source_parse(const char *spec, int *kind, const char **arg, struct gp_error *err)
@@ -20,6 +21,8 @@ source_parse(const char *spec, int *kind, const char **arg, struct gp_error *err
 		*kind = SOURCE_TRACE, *arg = spec + 6;
 	else if (strcmp(spec, "vmc") == 0 || (strncmp(spec, "vmc:", 4) == 0 && spec[4] != '\0'))
 		*kind = SOURCE_VMC, *arg = spec[3] == ':' ? spec + 4 : "";
+	else if (strcmp(spec, "gamepad") == 0 || (strncmp(spec, "gamepad:", 8) == 0 && spec[8] != '\0'))
+		*kind = SOURCE_GAMEPAD, *arg = spec[7] == ':' ? spec + 8 : "";
 	else
 		return gp_error_set(err, GP_EINVAL, NULL, 0, 0, "unknown source '%s' (expected %s)",
 		    spec, source_kinds);
@@ -44,6 +47,8 @@ source_open(struct glove_source *src, const char *spec, const struct gp_config *
 		return trace_source_open(src, arg, speed, loop, err);
 	case SOURCE_VMC:
 		return vmc_source_open(src, arg, cfg, err);
+	case SOURCE_GAMEPAD:
+		return gamepad_source_open(src, arg, cfg, err);
 	default:
 		return gp_error_set(err, GP_EINVAL, NULL, 0, 0, "the virtual glove is played in "
 		    "the terminal: it cannot be opened here");

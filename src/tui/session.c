@@ -111,14 +111,15 @@ session_parse(struct session_args *a, int argc, char **argv, int timeline,
 			const char *arg;
 			int kind;
 
-			if (a->source != SESSION_P5 && a->source != SESSION_VMC)
+			if (a->source != SESSION_P5 && a->source != SESSION_DEVICE)
 				return fail(argv[0], 2, "--source applies to live only");
 			if (source_parse(optarg, &kind, &arg, &e) != 0)
 				return fail(argv[0], 2, "%s", e.msg);
-			if (kind != SOURCE_P5 && kind != SOURCE_VMC)
-				return fail(argv[0], 2, "live --source takes p5 or vmc[:[HOST:]PORT] "
-				    "(glovepup virtual plays the virtual glove, glovepup replay a trace)");
-			a->source = kind == SOURCE_VMC ? SESSION_VMC : SESSION_P5;
+			if (kind == SOURCE_VIRTUAL || kind == SOURCE_TRACE)
+				return fail(argv[0], 2, "live --source takes p5, vmc[:[HOST:]PORT] or "
+				    "gamepad[:DEVICE] (glovepup virtual plays the virtual glove, glovepup "
+				    "replay a trace)");
+			a->source = kind == SOURCE_P5 ? SESSION_P5 : SESSION_DEVICE;
 			a->source_spec = optarg;
 			break;
 		}
@@ -340,7 +341,7 @@ choose_source(struct session *S, struct session_args *a, char *path, size_t n,
 		a->loop = 1;
 		a->trace = NULL;
 	}
-	if (a->source == SESSION_VMC) {
+	if (a->source == SESSION_DEVICE) {
 		struct gp_error e;
 
 		if (load_config(S, NULL) != 0)
@@ -426,9 +427,9 @@ session_run(const struct session_args *args)
 	}
 	o.cmd = a.cmd;
 	o.kind = a.source == SESSION_VIRTUAL ? TUI_VIRTUAL : a.source == SESSION_P5 ||
-	    a.source == SESSION_VMC ? TUI_LIVE : TUI_REPLAY;
+	    a.source == SESSION_DEVICE ? TUI_LIVE : TUI_REPLAY;
 	o.title = a.source == SESSION_VIRTUAL ? "virtual glove" : a.source == SESSION_P5 ?
-	    "P5 gloves" : a.source == SESSION_VMC ? "VMC hands" : base_name(a.trace);
+	    "P5 gloves" : a.source == SESSION_DEVICE ? a.source_spec : base_name(a.trace);
 	o.note = a.note;
 	o.ascii = a.ascii, o.fps = a.fps, o.loop = a.loop, o.paused = a.paused;
 	o.no_clock = a.no_clock;

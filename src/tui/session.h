@@ -18,13 +18,14 @@ struct glove_sample;
     "  --frames N         with --no-clock: quit after N frames\n" \
     "  --dump-state FILE  one line per frame: time, modes, active leg, motion\n"
 
-enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5, SESSION_VMC };
+enum session_source { SESSION_TRACE, SESSION_VIRTUAL, SESSION_P5, SESSION_DEVICE };
 
 struct session_args {
 	const char *cmd;          /* subcommand name for messages */
 	int source;               /* enum session_source */
 	const char *trace;        /* SESSION_TRACE: the file */
-	const char *source_spec;  /* SESSION_VMC: the --source spec (live --source) */
+	const char *source_spec;  /* SESSION_DEVICE: the --source spec of a live source other
+	                           * than the P5 (vmc, gamepad) */
 	const char *config;       /* --config FILE or NULL */
 	int ascii, fps, loop, paused, no_clock;
 	long frames;              /* hidden --frames N (with --no-clock): stop after N frames */
@@ -39,7 +40,7 @@ struct session_args {
 
 /* Parse the options every interactive command takes (argv[0] is the subcommand):
  * --ascii --fps N --log FILE --config FILE --help, the streams --vmc[=HOST:PORT],
- * --source SRC for live (p5 or vmc[:[HOST:]PORT]),
+ * --source SRC for live (p5, vmc[:[HOST:]PORT] or gamepad[:DEVICE]),
  * --vmc-no-bundle and --osc[=HOST:PORT], plus --loop and --paused when
  * timeline is set, and the test options --dump-state FILE, --no-clock and --frames N.
  * usage is printed for --help (returns 0 with *done set) and errors (returns 2).
