@@ -1,6 +1,9 @@
 /* bvh.c - BVH text to struct bvh (control frame, metres) and back (docs/bvh-format.md).
- * One pass over a whitespace token stream; MOTION tokens are counted before anything is
- * allocated for them, so memory follows the data present, never the Frames header. */
+ * The HIERARCHY is read from a whitespace token stream; the MOTION tokens are counted
+ * first (16 bytes at a time), so memory follows the data present, never the Frames
+ * header, and then read by one fused loop that finds each number's end as it converts it
+ * and works out a line and column only for an error.  The values are bit for bit those
+ * of the plain reader this replaced, kept as tests/core/bvh_ref.c. */
 #include "core/bvh.h"
 
 #include <errno.h>
@@ -15,6 +18,10 @@
 
 #include "core/file.h"
 #include "core/num.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 /* ---- tokens ------------------------------------------------------------------------ */
 
@@ -668,6 +675,30 @@ build_skeleton(struct parser *ps)
 
 /* ---- MOTION data -------------------------------------------------------------------- */
 
+/* (float)sin(h) and (float)cos(h) for |h| < pi/2, as libm's double sin and cos rounded
+ * to float would give them, at a fraction of the cost.  Taylor series to h^17 and h^18:
+ * there the terms left out are below 4.4e-14 of sin and 3.4e-15 in cos, and rounding in
+ * the sums adds a few units of 1e-16.  So libm's double (within an ulp of the truth) lies
+ * within e = 1e-13 |s| of s, and within 1e-14 of c.  When s - e and s + e round to the same
+ * float, every double between them does, libm's included, and that float is the answer;
+ * otherwise (a value within e of the midpoint of two floats: a few in a million) libm
+ * is asked.  Ties to the float's rounding are therefore settled exactly as before. */
+static void
+half_sincos(double h, float *fs, float *fc)
+{
+	double x2 = h * h, s, c, e;
+
+	s = h + h * x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
+	    x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0 +
+	    x2 * (1.0 / 355687428096000.0))))))));
+	c = 1.0 + x2 * (-1.0 / 2 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 +
+	    x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0 +
+	    x2 * (1.0 / 20922789888000.0 + x2 * (-1.0 / 6402373705728000.0)))))))));
+	e = fabs(s) * 1e-13;
+	*fs = (float)(s - e) == (float)(s + e) ? (float)s : (float)sin(h);
+	*fc = (float)(c - 1e-14) == (float)(c + 1e-14) ? (float)c : (float)cos(h);
+}
+
 /* Local transform of node i from its channel values: T(positions, else OFFSET) and
  * R = R_A(a) R_B(b) R_C(c) for channels listed A B C (intrinsic, first listed leftmost). */
 static void
@@ -683,11 +714,12 @@ node_pose(const struct parser *ps, int i, const double *v, versor q, vec3 p)
 		if (ch <= BVH_ZPOS) {
 			t[ch] = v[c];
 		} else {
-			/* reduce in double first: float sin/cos of 1e6 degrees would be noise */
-			double h = fmod(v[c], 360.0) * (GLM_PI / 360.0), s = sin(h);
-			versor a = { 0.0f, 0.0f, 0.0f, (float)cos(h) };
+			/* reduce in double first: float sin/cos of 1e6 degrees would be noise; below
+			 * 360 fmod gives the angle itself, exactly */
+			double d = fabs(v[c]) < 360.0 ? v[c] : fmod(v[c], 360.0);
+			versor a = { 0.0f, 0.0f, 0.0f, 0.0f };
 
-			a[ch - BVH_XROT] = (float)s;
+			half_sincos(d * (GLM_PI / 360.0), &a[ch - BVH_XROT], &a[3]);
 			glm_quat_mul(q, a, q);
 		}
 	}
@@ -707,45 +739,142 @@ store_frame(const struct parser *ps, long f, const double *vals)
 		node_pose(ps, i, vals + b->chan_first[i], rot[i], pos[i]);
 }
 
-/* Tokens left in the input, without parsing them. */
-static size_t
-count_tokens(struct lex lx)
-{
-	struct tok t;
-	size_t n = 0;
+/* Byte classes of the lexer: blanks (is_space) and braces, which are tokens of their own;
+ * anything else is part of a word. */
+enum { C_WORD = 0, C_SPACE = 1, C_BRACE = 2 };
 
-	for (lex_next(&lx, &t); t.len > 0; lex_next(&lx, &t))
-		n++;
+static const unsigned char byte_class[256] = {
+	['\t'] = C_SPACE, ['\n'] = C_SPACE, ['\v'] = C_SPACE, ['\f'] = C_SPACE,
+	['\r'] = C_SPACE, [' '] = C_SPACE, ['{'] = C_BRACE, ['}'] = C_BRACE
+};
+
+/* Tokens in [p, end), as lex_next would find them, without parsing them: each brace, and
+ * each word byte that follows no word byte. */
+static size_t
+count_tokens(const char *p, const char *end)
+{
+	size_t n = 0;
+	int in_word = 0;
+
+#if defined(__SSE2__)
+	/* 16 bytes a step: each byte's flag (0 or -1) for "starts a token" is subtracted from
+	 * a byte counter, which is summed out before it can wrap (255 steps) */
+	const __m128i sp = _mm_set1_epi8(' '), tab = _mm_set1_epi8('\t'),
+	    four = _mm_set1_epi8(4), lb = _mm_set1_epi8('{'), rb = _mm_set1_epi8('}'),
+	    ones = _mm_set1_epi8(-1);
+	__m128i prev = _mm_setzero_si128(); /* the last step's word bytes */
+
+	while (end - p >= 16) {
+		__m128i acc = _mm_setzero_si128(), sum;
+
+		for (int k = 0; k < 255 && end - p >= 16; k++, p += 16) {
+			__m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
+			__m128i t = _mm_sub_epi8(x, tab); /* \t \n \v \f \r: 0 to 4 */
+			__m128i brace = _mm_or_si128(_mm_cmpeq_epi8(x, lb), _mm_cmpeq_epi8(x, rb));
+			__m128i blank = _mm_or_si128(_mm_cmpeq_epi8(x, sp),
+			    _mm_cmpeq_epi8(_mm_min_epu8(t, four), t));
+			__m128i word = _mm_andnot_si128(_mm_or_si128(blank, brace), ones);
+			__m128i before = _mm_or_si128(_mm_slli_si128(word, 1), _mm_srli_si128(prev, 15));
+
+			acc = _mm_sub_epi8(acc, _mm_or_si128(brace, _mm_andnot_si128(before, word)));
+			prev = word;
+		}
+		sum = _mm_sad_epu8(acc, _mm_setzero_si128());
+		n += (size_t)_mm_cvtsi128_si32(sum) + (size_t)_mm_cvtsi128_si32(_mm_srli_si128(sum, 8));
+	}
+	in_word = (_mm_movemask_epi8(prev) >> 15) & 1;
+#endif
+	for (; p < end; p++) {
+		int c = byte_class[(unsigned char)*p];
+
+		n += c == C_BRACE || (c == C_WORD && !in_word);
+		in_word = c == C_WORD;
+	}
 	return n;
 }
 
-static int
-value_check(struct parser *ps, const struct tok *t, double v, int k)
+/* The token at `at`, a position in the MOTION data, with its line and column: counted from
+ * where the data begin (ps->lx), by lex_skip_space's rules.  Only errors need this. */
+static void
+locate(const struct parser *ps, const char *at, const char *tok_end, struct tok *t)
 {
-	if (ps->vkind[k] && fabs(v * ps->scale) > BVH_MAX_METRES)
-		return perr(ps, GP_ERANGE, t, "position beyond %g m", BVH_MAX_METRES);
-	return 0;
+	const char *bol = ps->lx.bol, *end = ps->lx.end;
+	int line = ps->lx.line;
+
+	for (const char *p = ps->lx.p; p < at; p++) {
+		if (*p == '\n' || (*p == '\r' && (p + 1 == end || p[1] != '\n'))) {
+			if (line < INT_MAX)
+				line++;
+			bol = p + 1;
+		}
+	}
+	t->s = at;
+	t->len = (size_t)(tok_end - at);
+	t->line = line;
+	t->col = at - bol >= INT_MAX ? INT_MAX : (int)(at - bol) + 1;
+}
+
+/* The token at *pp that num_scan_short declined, whole: a number, else tok_number's
+ * error for it.  *pp moves past it. */
+static int
+slow_value(const struct parser *ps, const char **pp, double *v)
+{
+	const char *s = *pp, *e = s, *stop;
+	struct tok t;
+
+	if (byte_class[(unsigned char)*e] == C_BRACE)
+		e++;
+	else
+		while (e < ps->lx.end && byte_class[(unsigned char)*e] == C_WORD)
+			e++;
+	*pp = e;
+	if (num_parse(s, e, v, &stop) == NUM_OK && stop == e)
+		return 0;
+	locate(ps, s, e, &t);
+	return tok_number((struct parser *)ps, &t, v);
+}
+
+static int
+value_range(struct parser *ps, const char *s, const char *e)
+{
+	struct tok t;
+
+	locate(ps, s, e, &t);
+	return perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
 }
 
 /* Every token must be a number; complete frames up to nframes are stored, the rest only
- * checked.  A partial frame is never converted. */
+ * checked.  A partial frame is never converted.  A number is mostly short, so
+ * num_scan_short reads it (num_parse's own value) wherever 17 bytes are left to read;
+ * it must end at a blank, a brace or the end, as a token would; anything else goes to
+ * slow_value, which reads the token as the lexer would. */
 static int
 read_values(struct parser *ps, long nframes, double *vals)
 {
-	struct tok t;
+	const char *p = ps->lx.p, *end = ps->lx.end, *s, *q;
+	const char *fast_end = end - p >= NUM_SCAN_READ ? end - NUM_SCAN_READ : p - 1;
+	const unsigned char *vkind = ps->vkind;
+	double v, lim = BVH_MAX_METRES, scale = ps->scale;
 	long f = 0;
-	int k = 0, rc;
-	double v;
+	int k = 0, rc, nch = ps->nchannels;
 
-	for (lex_next(&ps->lx, &t); t.len > 0; lex_next(&ps->lx, &t)) {
-		if ((rc = tok_number(ps, &t, &v)) != 0)
+	for (;;) {
+		while (p < end && byte_class[(unsigned char)*p] == C_SPACE)
+			p++;
+		if (p == end)
+			break;
+		s = p;
+		if (p <= fast_end && (q = num_scan_short(p, &v)) != NULL &&
+		    byte_class[(unsigned char)*q] != C_WORD)
+			p = q;
+		else if ((rc = slow_value(ps, &p, &v)) != 0)
 			return rc;
-		if (ps->nchannels == 0 || f >= nframes)
+		if (nch == 0 || f >= nframes)
 			continue;
-		if ((rc = value_check(ps, &t, v, k)) != 0)
-			return rc;
+		if (vkind[k] && fabs(v * scale) > lim)
+			return value_range(ps, s, p);
 		vals[k++] = v;
-		if (k == ps->nchannels) {
+		if (k == nch) {
 			store_frame(ps, f++, vals);
 			k = 0;
 		}
@@ -789,7 +918,7 @@ parse_motion(struct parser *ps)
 	if ((rc = parse_frames(ps, &frames, &at)) != 0 ||
 	    (rc = parse_frame_time(ps, &b->frame_time)) != 0)
 		return rc;
-	nv = count_tokens(ps->lx);
+	nv = count_tokens(ps->lx.p, ps->lx.end);
 	if ((rc = frames_used(ps, frames, nv, &at, &used)) != 0)
 		return rc;
 	b->nframes = (int)used;

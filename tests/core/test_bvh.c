@@ -1,6 +1,8 @@
 /* test_bvh.c - BVH reading and writing (src/core/bvh.c): grammar and quirks of
  * docs/bvh-format.md, every error class with its position, rotation order and mirror
- * against hand-computed matrices, limits, round trips, and the shared fixtures. */
+ * against hand-computed matrices, limits, round trips, and the shared fixtures; and the
+ * fast reader against the plain one it replaced (bvh_ref.c), error for error and bit for
+ * bit, on the built-in data, the fixtures, and hand-made and mutated texts. */
 #include <dirent.h>
 #include <locale.h>
 #include <math.h>
@@ -15,7 +17,9 @@
 #include <cmocka.h>
 
 #include "core/bvh.h"
+#include "core/file.h"
 #include "core/num.h"
+#include "bvh_ref.h"
 
 #define FIXTURES "../shared/fixtures/bvh"
 
@@ -1005,6 +1009,180 @@ test_fixture_floor(void **state)
 	}
 }
 
+
+/* ---- against the reference reader (bvh_ref.c) ------------------------------------------ */
+
+/* Both readers on text[0..len) under opts; they must agree in everything. */
+static void
+same_as_reference(const char *text, size_t len, const struct bvh_opts *o, const char *what)
+{
+	struct gp_error ea, eb;
+	struct bvh a, b;
+	char why[512];
+	int rca = bvh_parse(text, len, "t.bvh", o, &a, &ea);
+	int rcb = bvh_ref_parse(text, len, "t.bvh", o, &b, &eb);
+
+	if (bvh_ref_differ(rca, &ea, &a, rcb, &eb, &b, why, sizeof(why)))
+		fail_msg("%s: fast and reference readers differ: %s", what, why);
+	bvh_free(&a);
+	bvh_free(&b);
+}
+
+static const struct bvh_opts ref_opts[4] = {
+	{ 0.0, 0, 0 }, { 1.0, 'y', 1 }, { 0.01, 'z', 0 }, { 2.5, 'y', 0 }
+};
+
+static void
+same_file_as_reference(const char *path)
+{
+	char *text = NULL;
+	size_t len = 0;
+	struct gp_error e;
+
+	assert_int_equal(gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, &e), 0);
+	for (int k = 0; k < 4; k++)
+		same_as_reference(text, len, &ref_opts[k], path);
+	same_as_reference(text, len, NULL, path);
+	/* cut inside the MOTION data: partial frames, numbers cut short, no final newline */
+	for (size_t cut = 1; cut < 64 && cut < len; cut += 7)
+		same_as_reference(text, len - cut, NULL, path);
+	free(text);
+}
+
+static void
+same_dir_as_reference(const char *dir)
+{
+	char path[4096];
+	struct dirent *de;
+	DIR *d = opendir(dir);
+	int n = 0;
+
+	if (d == NULL) {
+		print_message("SKIP: %s is absent\n", dir);
+		return;
+	}
+	while ((de = readdir(d)) != NULL) {
+		size_t l = strlen(de->d_name);
+
+		if (l < 4 || strcmp(de->d_name + l - 4, ".bvh") != 0)
+			continue;
+		snprintf(path, sizeof(path), "%s/%s", dir, de->d_name);
+		same_file_as_reference(path);
+		n++;
+	}
+	closedir(d);
+	print_message("# %s: %d files read alike by both readers\n", dir, n);
+}
+
+static void
+test_reference_files(void **state)
+{
+	(void)state;
+	same_dir_as_reference("data");
+	same_dir_as_reference("data/motions");
+	same_dir_as_reference("data/postures");
+	same_dir_as_reference(FIXTURES);
+}
+
+/* MOTION data of every kind the fast loop treats apart: short and long numbers, exponents,
+ * signs, leading dots, braces and junk, CR, CRLF and lone-CR line ends, range errors, a
+ * number right at the end of the text, and angles past 360 degrees. */
+static void
+test_reference_motion(void **state)
+{
+	static const char *const data[] = {
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 0\n",
+		"1 2 3 10 20 30 40 50 60\n1 2 3 10 20 30 40 50 60",
+		"-0 -0.0 +1 .5 -.5 5. 1e2 1E-013 2.36234e-013\n9.27476E-16 1 2 3 4 5\n",
+		"12345678.5 1.123456789012345678 0.00000001 -1234567.1234567 1 2 3 4 5\n",
+		"1 2 3 359.999999 360 -360 720.5 -1e6 1e300\n",
+		"1 2 3 0 0 0 0 0 0\r\n4 5 6 0 0 0 90 0 0\r\n",
+		"1 2 3 0 0 0 0 0 0\r4 5 6 0 0 0 90 0 0\r",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 x\n",
+		"1 2 3 0 0 0 0 0 0\r\n\r\n\n4 5 6 0 0 0 90 0 1.5x\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 }\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0{0\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 1e999\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6e9 6 0 0 0 90 0 0\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 0 1e9 x\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0\n",
+		"1 2 3 0 0 0 0 0 0 4 5 6 0 0 0 90 0 0 7 8 9 1 1 1 1 1 1\n",
+		"1\t2\v3\f0 0 0 0 0 0\n\t 4 5 6 0 0 0 90 0 0\n\n\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 00000000000000000000000000000000001\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 -\n",
+		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 nan\n",
+		"",
+	};
+	static const char *const head[] = {
+		"MOTION\nFrames: 2\nFrame Time: 0.5\n",
+		"MOTION\nFrames:\t1\nFrame Time:\t.5",
+		"MOTION\r\nFrames: 3\r\nFrame Time: 0.5\r\n",
+	};
+	const char *hier = strstr(small, "MOTION");
+	char text[1024];
+
+	(void)state;
+	for (size_t h = 0; h < sizeof(head) / sizeof(head[0]); h++) {
+		for (size_t d = 0; d < sizeof(data) / sizeof(data[0]); d++) {
+			int n = snprintf(text, sizeof(text), "%.*s%s%s", (int)(hier - small), small,
+			    head[h], data[d]);
+
+			for (int k = 0; k < 4; k++)
+				same_as_reference(text, (size_t)n, &ref_opts[k], data[d]);
+			for (int cut = 0; cut < n; cut++)
+				same_as_reference(text, (size_t)cut, NULL, data[d]);
+		}
+	}
+}
+
+/* Mutated copies of a real clip's opening, repeatably random: a byte replaced by one of
+ * the characters that matter to the reader, deleted or doubled. */
+static void
+test_reference_mutations(void **state)
+{
+	static const char alphabet[] = " \t\r\n{}.-+eE0123456789x\0";
+	char *text = NULL, *m;
+	size_t len = 0;
+	struct gp_error e;
+	unsigned long long r = 0x2545F4914F6CDD1Dull;
+
+	(void)state;
+	if (gp_file_read("data/motions/walk.bvh", BVH_MAX_FILE_BYTES, &text, &len, &e) != 0) {
+		print_message("SKIP: no data/motions/walk.bvh\n");
+		skip();
+	}
+	if (len > 24000)
+		len = 24000;
+	assert_non_null(m = malloc(len + 1));
+	for (int round = 0; round < 600; round++) {
+		size_t n = len, at;
+
+		memcpy(m, text, len);
+		for (int k = 0; k < 1 + round % 4; k++) {
+			r ^= r << 13;
+			r ^= r >> 7;
+			r ^= r << 17;
+			/* half the changes fall in the hierarchy, half in the data */
+			at = (round & 1) ? (size_t)(r >> 8) % 3000 : (size_t)(r >> 8) % n;
+			switch ((r >> 3) % 3) {
+			case 0:
+				m[at] = alphabet[(r >> 40) % (sizeof(alphabet) - 1)];
+				break;
+			case 1:
+				memmove(m + at, m + at + 1, n - at - 1);
+				n--;
+				break;
+			default:
+				memmove(m + at + 1, m + at, n - at - 1);
+				break;
+			}
+		}
+		same_as_reference(m, n, &ref_opts[round % 4], "a mutation of walk.bvh");
+	}
+	free(m);
+	free(text);
+}
+
 int
 main(void)
 {
@@ -1033,6 +1211,9 @@ main(void)
 		cmocka_unit_test(test_fixture_counts),
 		cmocka_unit_test(test_fixture_round_trip),
 		cmocka_unit_test(test_fixture_floor),
+		cmocka_unit_test(test_reference_files),
+		cmocka_unit_test(test_reference_motion),
+		cmocka_unit_test(test_reference_mutations),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
