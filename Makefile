@@ -292,6 +292,10 @@ build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)
 	@mkdir -p $(@D)
 	$(CLANG) $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_SRCS) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
 
+# fuzz_bvh_diff holds the BVH reader to the one it replaced (tests/core/bvh_ref.c)
+build/fuzz/fuzz_bvh_diff: FUZZ_SRCS += tests/core/bvh_ref.c
+build/fuzz/fuzz_bvh_diff: tests/core/bvh_ref.c tests/core/bvh_ref.h
+
 fuzz: $(FUZZERS)
 	@for f in $(FUZZERS); do \
 	  n=$$(basename $$f); mkdir -p build/fuzz/corpus/$$n; \

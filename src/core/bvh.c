@@ -675,28 +675,88 @@ build_skeleton(struct parser *ps)
 
 /* ---- MOTION data -------------------------------------------------------------------- */
 
-/* (float)sin(h) and (float)cos(h) for |h| < pi/2, as libm's double sin and cos rounded
- * to float would give them, at a fraction of the cost.  Taylor series to h^17 and h^18:
- * there the terms left out are below 4.4e-14 of sin and 3.4e-15 in cos, and rounding in
- * the sums adds a few units of 1e-16.  So libm's double (within an ulp of the truth) lies
- * within e = 1e-13 |s| of s, and within 1e-14 of c.  When s - e and s + e round to the same
- * float, every double between them does, libm's included, and that float is the answer;
- * otherwise (a value within e of the midpoint of two floats: a few in a million) libm
- * is asked.  Ties to the float's rounding are therefore settled exactly as before. */
+/* (float)sin(h) and (float)cos(h) for |h| <= pi, as libm's double sin and cos rounded to
+ * float give them, at a fraction of the cost.
+ * - Past pi/2, sin(h) = sin(r) and cos(h) = -cos(r) with r = pi - h, computed as
+ *   (PI_HI - h) + PI_LO: the difference is exact (Sterbenz), so r is within 1.2e-16 of
+ *   itself relative.
+ * - For |r| <= pi/2, sin(r)/r and cos(r) by their Taylor series to r^18, side by side:
+ *   the terms left out are below 2.6e-16 of sin and 3.4e-15 in cos; rounding in the sums
+ *   adds about 1e-15 more.
+ * libm is within an ulp of the truth, so its double lies within es = 1e-14 |s| of s and
+ * ec = 2e-14 of c.  When s - es and s + es round to the same float, every double between
+ * them does, libm's included, and that float is the answer; otherwise (a value near the
+ * midpoint of two floats: about one in a million) libm is asked.  So the floats come out
+ * as libm's would round, bit for bit (tests/core/bvh_ref.c holds the reader to the libm
+ * one). */
+#define PI_HI 3.141592653589793116
+#define PI_LO 1.2246467991473532e-16 /* pi - PI_HI */
+
+/* coefficient k of r^2k: in sin(r)/r, (-1)^k / (2k+1)!; in cos(r), (-1)^k / (2k)! */
+static _Alignas(16) const double sincos_coef[10][2] = {
+	{ 1.0, 1.0 },
+	{ -1.0 / 6, -1.0 / 2 },
+	{ 1.0 / 120, 1.0 / 24 },
+	{ -1.0 / 5040, -1.0 / 720 },
+	{ 1.0 / 362880, 1.0 / 40320 },
+	{ -1.0 / 39916800, -1.0 / 3628800 },
+	{ 1.0 / 6227020800.0, 1.0 / 479001600 },
+	{ -1.0 / 1307674368000.0, -1.0 / 87178291200.0 },
+	{ 1.0 / 355687428096000.0, 1.0 / 20922789888000.0 },
+	{ -1.0 / 121645100408832000.0, -1.0 / 6402373705728000.0 },
+};
+
 static void
 half_sincos(double h, float *fs, float *fc)
 {
-	double x2 = h * h, s, c, e;
+	double r = h, x2, sign_c = 1.0;
+	int ok;
 
-	s = h + h * x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
-	    x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0 +
-	    x2 * (1.0 / 355687428096000.0))))))));
-	c = 1.0 + x2 * (-1.0 / 2 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 +
-	    x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0 +
-	    x2 * (1.0 / 20922789888000.0 + x2 * (-1.0 / 6402373705728000.0)))))))));
-	e = fabs(s) * 1e-13;
-	*fs = (float)(s - e) == (float)(s + e) ? (float)s : (float)sin(h);
-	*fc = (float)(c - 1e-14) == (float)(c + 1e-14) ? (float)c : (float)cos(h);
+	if (h > PI_HI / 2) {
+		r = (PI_HI - h) + PI_LO;
+		sign_c = -1.0;
+	} else if (h < -PI_HI / 2) {
+		r = (-PI_HI - h) - PI_LO;
+		sign_c = -1.0;
+	}
+	x2 = r * r;
+#if defined(__SSE2__)
+	{
+		/* lane 0 sin, lane 1 cos */
+		__m128d x = _mm_set1_pd(x2), a = _mm_load_pd(sincos_coef[9]), e;
+		__m128 lo, hi, f;
+
+#define SINCOS_STEP(k) a = _mm_add_pd(_mm_mul_pd(a, x), _mm_load_pd(sincos_coef[k]))
+		SINCOS_STEP(8); SINCOS_STEP(7); SINCOS_STEP(6); SINCOS_STEP(5); SINCOS_STEP(4);
+		SINCOS_STEP(3); SINCOS_STEP(2); SINCOS_STEP(1); SINCOS_STEP(0);
+#undef SINCOS_STEP
+		a = _mm_mul_pd(a, _mm_set_pd(sign_c, r));
+		e = _mm_add_pd(_mm_mul_pd(_mm_andnot_pd(_mm_set1_pd(-0.0), a), _mm_set_pd(0.0, 1e-14)),
+		    _mm_set_pd(2e-14, 0.0));
+		lo = _mm_cvtpd_ps(_mm_sub_pd(a, e));
+		hi = _mm_cvtpd_ps(_mm_add_pd(a, e));
+		f = _mm_cvtpd_ps(a);
+		ok = _mm_movemask_ps(_mm_cmpeq_ps(lo, hi));
+		*fs = (ok & 1) ? _mm_cvtss_f32(f) : (float)sin(h);
+		*fc = (ok & 2) ? _mm_cvtss_f32(_mm_shuffle_ps(f, f, 1)) : (float)cos(h);
+	}
+#else
+	{
+		double ps = sincos_coef[9][0], pc = sincos_coef[9][1], s, c, es;
+
+		for (int k = 8; k >= 0; k--) {
+			ps = ps * x2 + sincos_coef[k][0];
+			pc = pc * x2 + sincos_coef[k][1];
+		}
+		s = ps * r;
+		c = pc * sign_c;
+		es = fabs(s) * 1e-14;
+		ok = (float)(s - es) == (float)(s + es);
+		*fs = ok ? (float)s : (float)sin(h);
+		ok = (float)(c - 2e-14) == (float)(c + 2e-14);
+		*fc = ok ? (float)c : (float)cos(h);
+	}
+#endif
 }
 
 /* Local transform of node i from its channel values: T(positions, else OFFSET) and
@@ -706,6 +766,7 @@ node_pose(const struct parser *ps, int i, const double *v, versor q, vec3 p)
 {
 	const struct pnode *nd = &ps->nodes[i];
 	double t[3] = { nd->off[0], nd->off[1], nd->off[2] };
+	int nrot = 0, npos = 0;
 
 	glm_quat_identity(q);
 	for (int c = 0; c < nd->nchan; c++) {
@@ -713,6 +774,7 @@ node_pose(const struct parser *ps, int i, const double *v, versor q, vec3 p)
 
 		if (ch <= BVH_ZPOS) {
 			t[ch] = v[c];
+			npos++;
 		} else {
 			/* reduce in double first: float sin/cos of 1e6 degrees would be noise; below
 			 * 360 fmod gives the angle itself, exactly */
@@ -720,14 +782,26 @@ node_pose(const struct parser *ps, int i, const double *v, versor q, vec3 p)
 			versor a = { 0.0f, 0.0f, 0.0f, 0.0f };
 
 			half_sincos(d * (GLM_PI / 360.0), &a[ch - BVH_XROT], &a[3]);
-			glm_quat_mul(q, a, q);
+			if (nrot++ > 0) {
+				glm_quat_mul(q, a, q);
+			} else {
+				/* the identity times a is a itself, but for a -0 that the sum of
+				 * the product's zero terms makes +0 (cglm's SSE and plain code alike) */
+				for (int k = 0; k < 4; k++)
+					q[k] = a[k] + 0.0f;
+			}
 		}
 	}
 	glm_quat_normalize(q);
 	rot_to_control(ps->up, q);
-	pos_to_control(ps, t, p);
+	/* without position channels the translation is the OFFSET, converted once already */
+	if (npos > 0)
+		pos_to_control(ps, t, p);
+	else
+		memcpy(p, ps->b->skel.offset[i], sizeof(vec3));
 }
 
+/* Nodes without channels (End Sites mostly) have frame 0's pose in every frame. */
 static void
 store_frame(const struct parser *ps, long f, const double *vals)
 {
@@ -735,8 +809,14 @@ store_frame(const struct parser *ps, long f, const double *vals)
 	versor *rot = b->rot + (size_t)f * (size_t)b->skel.n;
 	vec3 *pos = b->pos + (size_t)f * (size_t)b->skel.n;
 
-	for (int i = 0; i < b->skel.n; i++)
-		node_pose(ps, i, vals + b->chan_first[i], rot[i], pos[i]);
+	for (int i = 0; i < b->skel.n; i++) {
+		if (f > 0 && ps->nodes[i].nchan == 0) {
+			memcpy(rot[i], b->rot[i], sizeof(versor));
+			memcpy(pos[i], b->pos[i], sizeof(vec3));
+		} else {
+			node_pose(ps, i, vals + b->chan_first[i], rot[i], pos[i]);
+		}
+	}
 }
 
 /* Byte classes of the lexer: blanks (is_space) and braces, which are tokens of their own;
@@ -843,43 +923,66 @@ value_range(struct parser *ps, const char *s, const char *e)
 	return perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
 }
 
+/* Where read_values is: the frame being filled. */
+struct vstate {
+	double *vals;        /* the frame's values */
+	long f, nframes;     /* frames stored, frames to store */
+	int k, nch;          /* values in vals, channels a frame */
+};
+
+/* One value of the data at [s, e): kept for its frame, which is stored when complete. */
+static inline int
+take_value(struct parser *ps, struct vstate *st, double v, const char *s, const char *e)
+{
+	if (st->nch == 0 || st->f >= st->nframes)
+		return 0;
+	if (ps->vkind[st->k] && fabs(v * ps->scale) > BVH_MAX_METRES)
+		return value_range(ps, s, e);
+	st->vals[st->k++] = v;
+	if (st->k == st->nch) {
+		store_frame(ps, st->f++, st->vals);
+		st->k = 0;
+	}
+	return 0;
+}
+
 /* Every token must be a number; complete frames up to nframes are stored, the rest only
  * checked.  A partial frame is never converted.  A number is mostly short, so
- * num_scan_short reads it (num_parse's own value) wherever 17 bytes are left to read;
- * it must end at a blank, a brace or the end, as a token would; anything else goes to
- * slow_value, which reads the token as the lexer would. */
+ * num_scan_short reads it (num_parse's own value) while 17 bytes are left to read; it
+ * must end at a blank, a brace or the end, as a token would; anything else goes to
+ * slow_value, which reads the token as the lexer would, as it reads the last bytes. */
 static int
 read_values(struct parser *ps, long nframes, double *vals)
 {
 	const char *p = ps->lx.p, *end = ps->lx.end, *s, *q;
 	const char *fast_end = end - p >= NUM_SCAN_READ ? end - NUM_SCAN_READ : p - 1;
-	const unsigned char *vkind = ps->vkind;
-	double v, lim = BVH_MAX_METRES, scale = ps->scale;
-	long f = 0;
-	int k = 0, rc, nch = ps->nchannels;
+	struct vstate st = { vals, 0, nframes, 0, ps->nchannels };
+	double v;
+	int rc;
 
+	while (p <= fast_end) {
+		if (byte_class[(unsigned char)*p] == C_SPACE) {
+			p++;
+			continue;
+		}
+		s = p;
+		/* a number mostly ends at one blank before the next: that one is skipped here */
+		if ((q = num_scan_short(p, &v)) != NULL && byte_class[(unsigned char)*q] != C_WORD)
+			p = q + (*q == ' ');
+		else if ((rc = slow_value(ps, &p, &v)) != 0)
+			return rc;
+		if ((rc = take_value(ps, &st, v, s, p)) != 0)
+			return rc;
+	}
 	for (;;) {
 		while (p < end && byte_class[(unsigned char)*p] == C_SPACE)
 			p++;
 		if (p == end)
-			break;
+			return 0;
 		s = p;
-		if (p <= fast_end && (q = num_scan_short(p, &v)) != NULL &&
-		    byte_class[(unsigned char)*q] != C_WORD)
-			p = q;
-		else if ((rc = slow_value(ps, &p, &v)) != 0)
+		if ((rc = slow_value(ps, &p, &v)) != 0 || (rc = take_value(ps, &st, v, s, p)) != 0)
 			return rc;
-		if (nch == 0 || f >= nframes)
-			continue;
-		if (vkind[k] && fabs(v * scale) > lim)
-			return value_range(ps, s, p);
-		vals[k++] = v;
-		if (k == nch) {
-			store_frame(ps, f++, vals);
-			k = 0;
-		}
 	}
-	return 0;
 }
 
 static int
