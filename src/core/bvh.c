@@ -133,6 +133,8 @@ struct pnode {
 	int parent;
 	unsigned char is_end, nchan, has_off, has_chan;
 	unsigned char chan[6];
+	/* the plan node_pose follows: channel c of each rotation and position, in order */
+	unsigned char nrot, npos, rot_c[3], pos_c[3];
 	char name[SKEL_NAME_MAX];
 	double off[3];       /* file units and axes */
 	int line, col;       /* of the OFFSET keyword, for range errors found later */
@@ -331,6 +333,10 @@ parse_channels(struct parser *ps, struct pnode *nd, const struct tok *kw, int nc
 			    tok_show(&t, sh, sizeof(sh)));
 		seen |= 1 << c;
 		nd->chan[k] = (unsigned char)c;
+		if (c <= BVH_ZPOS)
+			nd->pos_c[nd->npos++] = (unsigned char)k;
+		else
+			nd->rot_c[nd->nrot++] = (unsigned char)k;
 	}
 	nd->nchan = (unsigned char)v;
 	ps->nchannels += (int)v;
@@ -675,8 +681,8 @@ build_skeleton(struct parser *ps)
 
 /* ---- MOTION data -------------------------------------------------------------------- */
 
-/* (float)sin(h) and (float)cos(h) for |h| <= pi, as libm's double sin and cos rounded to
- * float give them, at a fraction of the cost.
+/* axis_quat's (float)sin(h) and (float)cos(h) for |h| <= pi, as libm's double sin and cos
+ * rounded to float give them, at a fraction of the cost.
  * - Past pi/2, sin(h) = sin(r) and cos(h) = -cos(r) with r = pi - h, computed as
  *   (PI_HI - h) + PI_LO: the difference is exact (Sterbenz), so r is within 1.2e-16 of
  *   itself relative.
@@ -706,24 +712,40 @@ static _Alignas(16) const double sincos_coef[10][2] = {
 	{ -1.0 / 121645100408832000.0, -1.0 / 6402373705728000.0 },
 };
 
-static void
-half_sincos(double h, float *fs, float *fc)
+/* The quaternion of a turn by deg degrees about axis (0 x, 1 y, 2 z): sin(h) on the axis,
+ * cos(h) as w, h half the angle in radians, the angle reduced as the reader always has
+ * (fmod from 360 degrees, exactly the angle below).  first: the quaternion is the first
+ * factor of a product that starts from the identity, whose -0 the product makes +0. */
+#if defined(__GNUC__)
+#define BVH_INLINE static inline __attribute__((always_inline))
+#else
+#define BVH_INLINE static inline
+#endif
+
+BVH_INLINE void
+axis_quat(double deg, int axis, int first, versor out)
 {
-	double r = h, x2, sign_c = 1.0;
+	double d = deg, h, r, sign_c = 1.0;
 	int ok;
 
-	if (h > PI_HI / 2) {
-		r = (PI_HI - h) + PI_LO;
-		sign_c = -1.0;
-	} else if (h < -PI_HI / 2) {
-		r = (-PI_HI - h) - PI_LO;
-		sign_c = -1.0;
+	if (fabs(d) < 180.0) {
+		h = r = d * (GLM_PI / 360.0); /* |h| < pi/2 */
+	} else {
+		if (!(fabs(d) < 360.0))
+			d = fmod(d, 360.0);
+		h = r = d * (GLM_PI / 360.0);
+		if (h > PI_HI / 2) {
+			r = (PI_HI - h) + PI_LO;
+			sign_c = -1.0;
+		} else if (h < -PI_HI / 2) {
+			r = (-PI_HI - h) - PI_LO;
+			sign_c = -1.0;
+		}
 	}
-	x2 = r * r;
 #if defined(__SSE2__)
 	{
 		/* lane 0 sin, lane 1 cos */
-		__m128d x = _mm_set1_pd(x2), a = _mm_load_pd(sincos_coef[9]), e;
+		__m128d x = _mm_set1_pd(r * r), a = _mm_load_pd(sincos_coef[9]), e;
 		__m128 lo, hi, f;
 
 #define SINCOS_STEP(k) a = _mm_add_pd(_mm_mul_pd(a, x), _mm_load_pd(sincos_coef[k]))
@@ -735,70 +757,84 @@ half_sincos(double h, float *fs, float *fc)
 		    _mm_set_pd(2e-14, 0.0));
 		lo = _mm_cvtpd_ps(_mm_sub_pd(a, e));
 		hi = _mm_cvtpd_ps(_mm_add_pd(a, e));
-		f = _mm_cvtpd_ps(a);
-		ok = _mm_movemask_ps(_mm_cmpeq_ps(lo, hi));
-		*fs = (ok & 1) ? _mm_cvtss_f32(f) : (float)sin(h);
-		*fc = (ok & 2) ? _mm_cvtss_f32(_mm_shuffle_ps(f, f, 1)) : (float)cos(h);
+		f = _mm_cvtpd_ps(a); /* sin, cos, +0, +0 */
+		ok = _mm_movemask_ps(_mm_cmpeq_ps(lo, hi)) & 3;
+		if (ok == 3) {
+			if (axis == 0)
+				f = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 2, 2, 0));
+			else if (axis == 1)
+				f = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 2, 0, 2));
+			else
+				f = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 0, 2, 2));
+			if (first)
+				f = _mm_add_ps(f, _mm_setzero_ps());
+			_mm_storeu_ps(out, f);
+			return;
+		}
+		out[0] = out[1] = out[2] = 0.0f;
+		out[axis] = (ok & 1) ? _mm_cvtss_f32(f) : (float)sin(h);
+		out[3] = (ok & 2) ? _mm_cvtss_f32(_mm_shuffle_ps(f, f, 1)) : (float)cos(h);
 	}
 #else
 	{
 		double ps = sincos_coef[9][0], pc = sincos_coef[9][1], s, c, es;
 
 		for (int k = 8; k >= 0; k--) {
-			ps = ps * x2 + sincos_coef[k][0];
-			pc = pc * x2 + sincos_coef[k][1];
+			ps = ps * (r * r) + sincos_coef[k][0];
+			pc = pc * (r * r) + sincos_coef[k][1];
 		}
 		s = ps * r;
 		c = pc * sign_c;
 		es = fabs(s) * 1e-14;
+		out[0] = out[1] = out[2] = 0.0f;
 		ok = (float)(s - es) == (float)(s + es);
-		*fs = ok ? (float)s : (float)sin(h);
+		out[axis] = ok ? (float)s : (float)sin(h);
 		ok = (float)(c - 2e-14) == (float)(c + 2e-14);
-		*fc = ok ? (float)c : (float)cos(h);
+		out[3] = ok ? (float)c : (float)cos(h);
 	}
 #endif
+	if (first)
+		for (int k = 0; k < 4; k++)
+			out[k] += 0.0f;
 }
 
 /* Local transform of node i from its channel values: T(positions, else OFFSET) and
- * R = R_A(a) R_B(b) R_C(c) for channels listed A B C (intrinsic, first listed leftmost). */
+ * R = R_A(a) R_B(b) R_C(c) for channels listed A B C (intrinsic, first listed leftmost).
+ * The first factor is taken as it is: the identity times a is a itself, but for a -0
+ * that the sum of the product's zero terms makes +0 (cglm's SSE and plain code alike). */
 static void
 node_pose(const struct parser *ps, int i, const double *v, versor q, vec3 p)
 {
 	const struct pnode *nd = &ps->nodes[i];
-	double t[3] = { nd->off[0], nd->off[1], nd->off[2] };
-	int nrot = 0, npos = 0;
 
-	glm_quat_identity(q);
-	for (int c = 0; c < nd->nchan; c++) {
-		int ch = nd->chan[c];
+	if (nd->nrot == 0) {
+		glm_quat_identity(q);
+	} else {
+		int n = nd->nrot;
+		versor a;
 
-		if (ch <= BVH_ZPOS) {
-			t[ch] = v[c];
-			npos++;
-		} else {
-			/* reduce in double first: float sin/cos of 1e6 degrees would be noise; below
-			 * 360 fmod gives the angle itself, exactly */
-			double d = fabs(v[c]) < 360.0 ? v[c] : fmod(v[c], 360.0);
-			versor a = { 0.0f, 0.0f, 0.0f, 0.0f };
-
-			half_sincos(d * (GLM_PI / 360.0), &a[ch - BVH_XROT], &a[3]);
-			if (nrot++ > 0) {
-				glm_quat_mul(q, a, q);
-			} else {
-				/* the identity times a is a itself, but for a -0 that the sum of
-				 * the product's zero terms makes +0 (cglm's SSE and plain code alike) */
-				for (int k = 0; k < 4; k++)
-					q[k] = a[k] + 0.0f;
-			}
+		axis_quat(v[nd->rot_c[0]], nd->chan[nd->rot_c[0]] - BVH_XROT, 1, q);
+		if (n > 1) {
+			axis_quat(v[nd->rot_c[1]], nd->chan[nd->rot_c[1]] - BVH_XROT, 0, a);
+			glm_quat_mul(q, a, q);
+		}
+		if (n > 2) {
+			axis_quat(v[nd->rot_c[2]], nd->chan[nd->rot_c[2]] - BVH_XROT, 0, a);
+			glm_quat_mul(q, a, q);
 		}
 	}
 	glm_quat_normalize(q);
 	rot_to_control(ps->up, q);
 	/* without position channels the translation is the OFFSET, converted once already */
-	if (npos > 0)
+	if (nd->npos > 0) {
+		double t[3] = { nd->off[0], nd->off[1], nd->off[2] };
+
+		for (int k = 0; k < nd->npos; k++)
+			t[nd->chan[nd->pos_c[k]]] = v[nd->pos_c[k]];
 		pos_to_control(ps, t, p);
-	else
+	} else {
 		memcpy(p, ps->b->skel.offset[i], sizeof(vec3));
+	}
 }
 
 /* Nodes without channels (End Sites mostly) have frame 0's pose in every frame. */
