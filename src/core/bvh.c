@@ -151,7 +151,7 @@ struct parser {
 	char up;
 	int strict;
 	double scale;        /* file units -> metres */
-	unsigned char *vkind;/* per value of a frame: 1 position, 0 rotation */
+	int *posk, nposk;    /* the values of a frame that are positions, in order */
 };
 
 static int
@@ -656,8 +656,8 @@ build_skeleton(struct parser *ps)
 	b->nchan = calloc((size_t)n, sizeof(*b->nchan));
 	b->chan = calloc((size_t)n, sizeof(*b->chan));
 	b->chan_first = calloc((size_t)n, sizeof(*b->chan_first));
-	ps->vkind = calloc((size_t)ps->nchannels + 1, 1);
-	if (b->nchan == NULL || b->chan == NULL || b->chan_first == NULL || ps->vkind == NULL)
+	ps->posk = calloc((size_t)ps->nchannels + 1, sizeof(*ps->posk));
+	if (b->nchan == NULL || b->chan == NULL || b->chan_first == NULL || ps->posk == NULL)
 		return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
 	for (int i = 0; i < n; i++) {
 		const struct pnode *nd = &ps->nodes[i];
@@ -670,7 +670,8 @@ build_skeleton(struct parser *ps)
 		memcpy(b->chan[i], nd->chan, 6);
 		b->chan_first[i] = first;
 		for (int c = 0; c < nd->nchan; c++)
-			ps->vkind[first + c] = nd->chan[c] <= BVH_ZPOS;
+			if (nd->chan[c] <= BVH_ZPOS)
+				ps->posk[ps->nposk++] = first + c;
 		first += nd->nchan;
 		note_order(b, nd);
 	}
@@ -930,13 +931,12 @@ locate(const struct parser *ps, const char *at, const char *tok_end, struct tok 
 	t->col = at - bol >= INT_MAX ? INT_MAX : (int)(at - bol) + 1;
 }
 
-/* The token at *pp that num_scan_short declined, whole: a number, else tok_number's
- * error for it.  *pp moves past it. */
+/* The token at *pp that num_scan_short declined, whole, read by num_parse; *pp moves past
+ * it.  Returns 0 for a number, 1 for a token that is not one (bad_token tells why). */
 static int
 slow_value(const struct parser *ps, const char **pp, double *v)
 {
 	const char *s = *pp, *e = s, *stop;
-	struct tok t;
 
 	if (byte_class[(unsigned char)*e] == C_BRACE)
 		e++;
@@ -944,80 +944,112 @@ slow_value(const struct parser *ps, const char **pp, double *v)
 		while (e < ps->lx.end && byte_class[(unsigned char)*e] == C_WORD)
 			e++;
 	*pp = e;
-	if (num_parse(s, e, v, &stop) == NUM_OK && stop == e)
-		return 0;
-	locate(ps, s, e, &t);
-	return tok_number((struct parser *)ps, &t, v);
+	return num_parse(s, e, v, &stop) == NUM_OK && stop == e ? 0 : 1;
 }
 
+/* tok_number's error for the token [s, e). */
 static int
-value_range(struct parser *ps, const char *s, const char *e)
+bad_token(struct parser *ps, const char *s, const char *e)
 {
 	struct tok t;
+	double v;
 
 	locate(ps, s, e, &t);
-	return perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
+	return tok_number(ps, &t, &v);
 }
 
-/* Where read_values is: the frame being filled. */
-struct vstate {
-	double *vals;        /* the frame's values */
-	long f, nframes;     /* frames stored, frames to store */
-	int k, nch;          /* values in vals, channels a frame */
-};
-
-/* One value of the data at [s, e): kept for its frame, which is stored when complete. */
-static inline int
-take_value(struct parser *ps, struct vstate *st, double v, const char *s, const char *e)
+/* The first of a frame's n values so far that is a position beyond BVH_MAX_METRES, as an
+ * error at its token (at[k]: where value k began); else 0.  The reader this replaced
+ * checked each value as it came: a frame is checked when complete, and before any error
+ * after it. */
+static int
+frame_range(struct parser *ps, const double *vals, const char *const *at, long n)
 {
-	if (st->nch == 0 || st->f >= st->nframes)
-		return 0;
-	if (ps->vkind[st->k] && fabs(v * ps->scale) > BVH_MAX_METRES)
-		return value_range(ps, s, e);
-	st->vals[st->k++] = v;
-	if (st->k == st->nch) {
-		store_frame(ps, st->f++, st->vals);
-		st->k = 0;
+	for (int j = 0; j < ps->nposk && ps->posk[j] < n; j++) {
+		if (fabs(vals[ps->posk[j]] * ps->scale) > BVH_MAX_METRES) {
+			struct tok t;
+
+			locate(ps, at[ps->posk[j]], at[ps->posk[j]], &t);
+			return perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
+		}
 	}
 	return 0;
+}
+
+/* A token at [s, e) that is no number, n values into a frame being stored (store): a
+ * position beyond range earlier in that frame comes first. */
+static int
+token_error(struct parser *ps, const double *vals, const char *const *at, long n, int store,
+    const char *s, const char *e)
+{
+	int rc;
+
+	if (store && (rc = frame_range(ps, vals, at, n)) != 0)
+		return rc;
+	return bad_token(ps, s, e);
 }
 
 /* Every token must be a number; complete frames up to nframes are stored, the rest only
  * checked.  A partial frame is never converted.  A number is mostly short, so
  * num_scan_short reads it (num_parse's own value) while 17 bytes are left to read; it
  * must end at a blank, a brace or the end, as a token would; anything else goes to
- * slow_value, which reads the token as the lexer would, as it reads the last bytes. */
+ * slow_value, which reads the token as the lexer would, as it reads the last bytes.
+ * vals and at hold a frame's values and where each began (ps->nchannels of each).  The
+ * loop's state stays in locals whose address is never taken, so it lives in registers. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
 static int
-read_values(struct parser *ps, long nframes, double *vals)
+read_values(struct parser *ps, long nframes, double *vals, const char **at)
 {
 	const char *p = ps->lx.p, *end = ps->lx.end, *s, *q;
 	const char *fast_end = end - p >= NUM_SCAN_READ ? end - NUM_SCAN_READ : p - 1;
-	struct vstate st = { vals, 0, nframes, 0, ps->nchannels };
+	const long nch = ps->nchannels;
+	long k = 0, f = 0;
+	int store = nch > 0 && nframes > 0, rc, c;
 	double v;
-	int rc;
 
-	while (p <= fast_end) {
-		if (byte_class[(unsigned char)*p] == C_SPACE) {
-			p++;
-			continue;
-		}
-		s = p;
-		/* a number mostly ends at one blank before the next: that one is skipped here */
-		if ((q = num_scan_short(p, &v)) != NULL && byte_class[(unsigned char)*q] != C_WORD)
-			p = q + (*q == ' ');
-		else if ((rc = slow_value(ps, &p, &v)) != 0)
-			return rc;
-		if ((rc = take_value(ps, &st, v, s, p)) != 0)
-			return rc;
-	}
 	for (;;) {
-		while (p < end && byte_class[(unsigned char)*p] == C_SPACE)
-			p++;
-		if (p == end)
-			return 0;
-		s = p;
-		if ((rc = slow_value(ps, &p, &v)) != 0 || (rc = take_value(ps, &st, v, s, p)) != 0)
-			return rc;
+		if (p <= fast_end) {
+			if (byte_class[(unsigned char)*p] == C_SPACE) {
+				p++;
+				continue;
+			}
+			s = p;
+			/* a number mostly ends at one blank before the next: that one is skipped */
+			q = num_scan_short(p, &v);
+			if (q != NULL && (c = byte_class[(unsigned char)*q]) != C_WORD) {
+				p = q + (c == C_SPACE);
+				goto take;
+			}
+		} else {
+			while (p < end && byte_class[(unsigned char)*p] == C_SPACE)
+				p++;
+			if (p == end)
+				return 0;
+			s = p;
+		}
+		{
+			const char *e = p;
+			double w;
+
+			if (slow_value(ps, &e, &w) != 0)
+				return token_error(ps, vals, at, k, store, s, e);
+			p = e;
+			v = w;
+		}
+take:
+		if (!store)
+			continue;
+		vals[k] = v;
+		at[k] = s;
+		if (++k == nch) {
+			if (ps->nposk > 0 && (rc = frame_range(ps, vals, at, k)) != 0)
+				return rc;
+			store_frame(ps, f, vals);
+			k = 0;
+			store = ++f < nframes;
+		}
 	}
 }
 
@@ -1048,17 +1080,18 @@ static int
 parse_motion(struct parser *ps)
 {
 	struct bvh *b = ps->b;
-	struct tok at;
+	struct tok fr;
 	long frames = 0, used = 0;
 	double *vals;
+	const char **at;
 	size_t nv;
 	int rc;
 
-	if ((rc = parse_frames(ps, &frames, &at)) != 0 ||
+	if ((rc = parse_frames(ps, &frames, &fr)) != 0 ||
 	    (rc = parse_frame_time(ps, &b->frame_time)) != 0)
 		return rc;
 	nv = count_tokens(ps->lx.p, ps->lx.end);
-	if ((rc = frames_used(ps, frames, nv, &at, &used)) != 0)
+	if ((rc = frames_used(ps, frames, nv, &fr, &used)) != 0)
 		return rc;
 	b->nframes = (int)used;
 	if (used > 0) {
@@ -1070,13 +1103,16 @@ parse_motion(struct parser *ps)
 			return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
 	}
 	vals = malloc(((size_t)ps->nchannels + 1) * sizeof(*vals));
-	if (vals == NULL)
-		return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
-	rc = read_values(ps, used, vals);
+	at = malloc(((size_t)ps->nchannels + 1) * sizeof(*at));
+	if (vals == NULL || at == NULL)
+		rc = gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
+	else
+		rc = read_values(ps, used, vals, at);
 	/* without channels every frame is the rest pose */
 	for (long f = 0; rc == 0 && ps->nchannels == 0 && f < used; f++)
 		store_frame(ps, f, vals);
 	free(vals);
+	free(at);
 	return rc;
 }
 
@@ -1125,7 +1161,7 @@ bvh_parse(const char *text, size_t len, const char *name, const struct bvh_opts 
 	rc = parse_motion(&ps);
 done:
 	free(ps.nodes);
-	free(ps.vkind);
+	free(ps.posk);
 	if (rc != 0)
 		bvh_free(out);
 	return rc;

@@ -1107,6 +1107,9 @@ test_reference_motion(void **state)
 		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0{0\n",
 		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 1e999\n",
 		"1 2 3 0 0 0 0 0 0\n4 5 6e9 6 0 0 0 90 0 0\n",
+		/* a position out of range, then a bad token in the same frame: range first */
+		"1 2 3 0 0 0 0 0 0\n1e9 2 3 0 x 0 0 0 0\n",
+		"1 2 3 0 0 0 0 0 0\n1 2e9 3e9 0 0 0 0 0 }\n",
 		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0 0 1e9 x\n",
 		"1 2 3 0 0 0 0 0 0\n4 5 6 0 0 0 90 0\n",
 		"1 2 3 0 0 0 0 0 0 4 5 6 0 0 0 90 0 0 7 8 9 1 1 1 1 1 1\n",
