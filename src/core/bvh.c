@@ -958,61 +958,58 @@ bad_token(struct parser *ps, const char *s, const char *e)
 	return tok_number(ps, &t, &v);
 }
 
-/* The first of a frame's n values so far that is a position beyond BVH_MAX_METRES, as an
- * error at its token (at[k]: where value k began); else 0.  The reader this replaced
- * checked each value as it came: a frame is checked when complete, and before any error
- * after it. */
-static int
-frame_range(struct parser *ps, const double *vals, const char *const *at, long n)
+/* The first of a frame's n values so far that is a position beyond BVH_MAX_METRES (its
+ * index in the frame), or -1. */
+static long
+frame_range(const struct parser *ps, const double *vals, long n)
 {
-	for (int j = 0; j < ps->nposk && ps->posk[j] < n; j++) {
-		if (fabs(vals[ps->posk[j]] * ps->scale) > BVH_MAX_METRES) {
-			struct tok t;
-
-			locate(ps, at[ps->posk[j]], at[ps->posk[j]], &t);
-			return perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
-		}
-	}
-	return 0;
+	for (int j = 0; j < ps->nposk && ps->posk[j] < n; j++)
+		if (fabs(vals[ps->posk[j]] * ps->scale) > BVH_MAX_METRES)
+			return ps->posk[j];
+	return -1;
 }
 
-/* A token at [s, e) that is no number, n values into a frame being stored (store): a
- * position beyond range earlier in that frame comes first. */
-static int
-token_error(struct parser *ps, const double *vals, const char *const *at, long n, int store,
-    const char *s, const char *e)
-{
-	int rc;
+/* What read_values found wrong, reported by parse_motion once the data's token count has
+ * had its say (the Frames checks come first, as they did when the data were counted
+ * before being read). */
+struct motion_fault {
+	const char *tok, *tok_end; /* the first token that is no number, or NULL */
+	const char *range;         /* the first position out of range before it, or NULL */
+	long range_frame;          /* the frame that position is in */
+};
 
-	if (store && (rc = frame_range(ps, vals, at, n)) != 0)
-		return rc;
-	return bad_token(ps, s, e);
-}
-
-/* Every token must be a number; complete frames up to nframes are stored, the rest only
- * checked.  A partial frame is never converted.  A number is mostly short, so
- * num_scan_short reads it (num_parse's own value) while 17 bytes are left to read; it
- * must end at a blank, a brace or the end, as a token would; anything else goes to
- * slow_value, which reads the token as the lexer would, as it reads the last bytes.
- * vals and at hold a frame's values and where each began (ps->nchannels of each).  The
- * loop's state stays in locals whose address is never taken, so it lives in registers. */
+/* Every token must be a number; complete frames are stored while fewer than nframes are,
+ * the rest only checked; a partial frame is never converted.  Returns the number of
+ * tokens, with *stored the frames stored and *mf what is wrong (the tokens after it are
+ * only counted).  A number is mostly short, so num_scan_short reads it (num_parse's own
+ * value) while 17 bytes are left to read; it must end at a blank, a brace or the end, as
+ * a token would; anything else goes to slow_value, which reads the token as the lexer
+ * would, as it reads the last bytes.  vals and at hold a frame's values and where each
+ * began (ps->nchannels of each).  A position is range-checked when its frame is complete,
+ * or when a bad token cuts the frame short: the reader this replaced checked each value
+ * as it came.  The loop's state stays in locals whose address is never taken, so it
+ * lives in registers. */
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static int
-read_values(struct parser *ps, long nframes, double *vals, const char **at)
+static size_t
+read_values(struct parser *ps, long nframes, double *vals, const char **at, long *stored,
+    struct motion_fault *mf)
 {
 	const char *p = ps->lx.p, *end = ps->lx.end, *s, *q;
 	const char *fast_end = end - p >= NUM_SCAN_READ ? end - NUM_SCAN_READ : p - 1;
 	const long nch = ps->nchannels;
-	long k = 0, f = 0;
-	int store = nch > 0 && nframes > 0, rc, c;
+	long k = 0, f = 0, r;
+	size_t ntok = 0;
+	int store = nch > 0 && nframes > 0, c;
 	double v;
 
-	for (;;) {
+	memset(mf, 0, sizeof(*mf));
+	for (;; ntok++) {
 		if (p <= fast_end) {
 			if (byte_class[(unsigned char)*p] == C_SPACE) {
 				p++;
+				ntok--;
 				continue;
 			}
 			s = p;
@@ -1026,15 +1023,23 @@ read_values(struct parser *ps, long nframes, double *vals, const char **at)
 			while (p < end && byte_class[(unsigned char)*p] == C_SPACE)
 				p++;
 			if (p == end)
-				return 0;
+				break;
 			s = p;
 		}
 		{
 			const char *e = p;
 			double w;
 
-			if (slow_value(ps, &e, &w) != 0)
-				return token_error(ps, vals, at, k, store, s, e);
+			if (slow_value(ps, &e, &w) != 0) {
+				mf->tok = s;
+				mf->tok_end = e;
+				if (store && (r = frame_range(ps, vals, k)) >= 0) {
+					mf->range = at[r];
+					mf->range_frame = f;
+				}
+				ntok += 1 + count_tokens(e, end);
+				break;
+			}
 			p = e;
 			v = w;
 		}
@@ -1044,13 +1049,19 @@ take:
 		vals[k] = v;
 		at[k] = s;
 		if (++k == nch) {
-			if (ps->nposk > 0 && (rc = frame_range(ps, vals, at, k)) != 0)
-				return rc;
+			if (ps->nposk > 0 && (r = frame_range(ps, vals, k)) >= 0) {
+				mf->range = at[r];
+				mf->range_frame = f;
+				ntok += 1 + count_tokens(p, end);
+				break;
+			}
 			store_frame(ps, f, vals);
 			k = 0;
 			store = ++f < nframes;
 		}
 	}
+	*stored = f;
+	return ntok;
 }
 
 static int
@@ -1076,41 +1087,109 @@ frames_used(struct parser *ps, long frames, size_t nvalues, const struct tok *at
 	return 0;
 }
 
+/* The frames a one-pass read may store without knowing the data's token count: as many
+ * as the bytes left can hold (a number and a blank each), at most Frames.  0 when that
+ * many would break frames_used's rule on memory (then the data are counted first). */
+static long
+frames_bound(const struct parser *ps, long frames)
+{
+	size_t vmax = ((size_t)(ps->lx.end - ps->lx.p) + 1) / 2;
+	size_t cap = ps->nchannels > 0 ? vmax / (size_t)ps->nchannels : 0;
+
+	if (cap > (size_t)frames)
+		cap = (size_t)frames;
+	if ((double)cap * ps->n > 16.0 * (double)vmax + BVH_MAX_POSE_SLACK)
+		return 0;
+	return (long)cap;
+}
+
+static int
+alloc_frames(struct bvh *b, long n)
+{
+	size_t np = (size_t)n * (size_t)b->skel.n;
+
+	if (n <= 0)
+		return 0;
+	b->rot = malloc(np * sizeof(*b->rot));
+	b->pos = malloc(np * sizeof(*b->pos));
+	if (b->rot == NULL || b->pos == NULL) {
+		free(b->rot);
+		free(b->pos);
+		b->rot = NULL;
+		b->pos = NULL;
+		return -1;
+	}
+	return 0;
+}
+
+/* The data are read in one pass into room for frames_bound frames, counted as they are
+ * read, and then held to frames_used, whose errors come before any error in the data
+ * (as when the data were counted before being read); the room is then cut to the frames
+ * used.  When that room would be too much, the data are counted first. */
 static int
 parse_motion(struct parser *ps)
 {
 	struct bvh *b = ps->b;
-	struct tok fr;
-	long frames = 0, used = 0;
-	double *vals;
-	const char **at;
-	size_t nv;
-	int rc;
+	struct motion_fault mf;
+	struct tok fr, t;
+	long frames = 0, used = 0, cap, stored = 0;
+	double *vals = NULL;
+	const char **at = NULL;
+	size_t nv = 0;
+	int rc, counted = 0;
 
 	if ((rc = parse_frames(ps, &frames, &fr)) != 0 ||
 	    (rc = parse_frame_time(ps, &b->frame_time)) != 0)
 		return rc;
-	nv = count_tokens(ps->lx.p, ps->lx.end);
-	if ((rc = frames_used(ps, frames, nv, &fr, &used)) != 0)
-		return rc;
-	b->nframes = (int)used;
-	if (used > 0) {
-		size_t np = (size_t)used * (size_t)b->skel.n;
-
-		b->rot = malloc(np * sizeof(*b->rot));
-		b->pos = malloc(np * sizeof(*b->pos));
-		if (b->rot == NULL || b->pos == NULL)
+	cap = frames_bound(ps, frames);
+	if (ps->nchannels == 0 || (cap == 0 && frames > 0) || alloc_frames(b, cap) != 0) {
+		counted = 1;
+		nv = count_tokens(ps->lx.p, ps->lx.end);
+		if ((rc = frames_used(ps, frames, nv, &fr, &used)) != 0)
+			return rc;
+		cap = used;
+		if (alloc_frames(b, cap) != 0)
 			return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
 	}
 	vals = malloc(((size_t)ps->nchannels + 1) * sizeof(*vals));
 	at = malloc(((size_t)ps->nchannels + 1) * sizeof(*at));
-	if (vals == NULL || at == NULL)
+	if (vals == NULL || at == NULL) {
 		rc = gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
-	else
-		rc = read_values(ps, used, vals, at);
-	/* without channels every frame is the rest pose */
-	for (long f = 0; rc == 0 && ps->nchannels == 0 && f < used; f++)
-		store_frame(ps, f, vals);
+		goto done;
+	}
+	nv = read_values(ps, cap, vals, at, &stored, &mf);
+	if (!counted && (rc = frames_used(ps, frames, nv, &fr, &used)) != 0)
+		goto done;
+	b->nframes = (int)used;
+	if (mf.range != NULL && mf.range_frame < used) {
+		locate(ps, mf.range, mf.range, &t);
+		rc = perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
+	} else if (mf.tok != NULL) {
+		rc = bad_token(ps, mf.tok, mf.tok_end);
+	} else if (ps->nchannels == 0) {
+		/* without channels every frame is the rest pose */
+		for (long f = 0; f < used; f++)
+			store_frame(ps, f, vals);
+	} else if (stored != used) {
+		rc = gp_error_set(ps->err, GP_EINVAL, ps->file, 0, 0,
+		    "internal error: %ld frames read for %ld used", stored, used);
+	} else if (cap > used) {
+		/* give back the room the bound kept beyond the frames used */
+		versor *r = used > 0 ? realloc(b->rot, (size_t)used * (size_t)b->skel.n *
+		    sizeof(*b->rot)) : NULL;
+		vec3 *p = used > 0 ? realloc(b->pos, (size_t)used * (size_t)b->skel.n *
+		    sizeof(*b->pos)) : NULL;
+
+		if (used == 0) {
+			free(b->rot);
+			free(b->pos);
+		}
+		if (used == 0 || r != NULL)
+			b->rot = r;
+		if (used == 0 || p != NULL)
+			b->pos = p;
+	}
+done:
 	free(vals);
 	free(at);
 	return rc;
