@@ -555,6 +555,17 @@ pos_to_control(const struct parser *ps, const double in[3], vec3 out)
 static void
 rot_to_control(char up, versor q)
 {
+#if defined(__SSE2__)
+	/* in a register: the negations are sign flips, bit for bit */
+	__m128 x = _mm_loadu_ps(q);
+
+	if (up == 'z')
+		x = _mm_xor_ps(_mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 1, 2, 0)),
+		    _mm_set_ps(0.0f, 0.0f, -0.0f, 0.0f));
+	else
+		x = _mm_xor_ps(x, _mm_set_ps(0.0f, -0.0f, -0.0f, 0.0f));
+	_mm_storeu_ps(q, x);
+#else
 	float y = q[1], z = q[2];
 
 	if (up == 'z') {
@@ -563,6 +574,7 @@ rot_to_control(char up, versor q)
 	}
 	q[1] = -y;
 	q[2] = -z;
+#endif
 }
 
 /* Auto scale: rest height (up extent of the rest pose, in file units) under 3 means metres,
