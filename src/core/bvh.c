@@ -37,6 +37,15 @@ struct tok {
 	int line, col;
 };
 
+/* Byte classes of the lexer: blanks (is_space) and braces, which are tokens of their own;
+ * anything else is part of a word. */
+enum { C_WORD = 0, C_SPACE = 1, C_BRACE = 2 };
+
+static const unsigned char byte_class[256] = {
+	['\t'] = C_SPACE, ['\n'] = C_SPACE, ['\v'] = C_SPACE, ['\f'] = C_SPACE,
+	['\r'] = C_SPACE, [' '] = C_SPACE, ['{'] = C_BRACE, ['}'] = C_BRACE
+};
+
 static int
 is_space(char c)
 {
@@ -55,7 +64,7 @@ lex_col(const struct lex *lx, const char *at)
 static void
 lex_skip_space(struct lex *lx)
 {
-	while (lx->p < lx->end && is_space(*lx->p)) {
+	while (lx->p < lx->end && byte_class[(unsigned char)*lx->p] == C_SPACE) {
 		char c = *lx->p++;
 
 		if (c == '\n' || (c == '\r' && (lx->p == lx->end || *lx->p != '\n'))) {
@@ -83,7 +92,7 @@ lex_next(struct lex *lx, struct tok *t)
 		t->len = 1;
 		return;
 	}
-	while (lx->p < lx->end && !is_space(*lx->p) && *lx->p != '{' && *lx->p != '}')
+	while (lx->p < lx->end && byte_class[(unsigned char)*lx->p] == C_WORD)
 		lx->p++;
 	t->len = (size_t)(lx->p - t->s);
 }
@@ -113,6 +122,9 @@ tok_is(const struct tok *t, const char *kw)
 {
 	return t->len == strlen(kw) && ci_prefix(t->s, t->len, kw);
 }
+
+/* tok_is for a literal keyword: the length is known, so most tokens fail on it at once */
+#define TOK_IS(t, kw) ((t)->len == sizeof(kw) - 1 && ci_prefix((t)->s, (t)->len, kw))
 
 /* A token quoted for a message: a short escaped excerpt (gp_escape), at most 24 bytes of
  * it, so a file that is not BVH at all shows no more than that of its content. */
@@ -355,28 +367,28 @@ parse_item(struct parser *ps, int idx, int depth, int *nchild, const struct tok 
 	struct tok s;
 	char sh[40];
 
-	if (tok_is(t, "offset"))
+	if (TOK_IS(t, "offset"))
 		return parse_offset(ps, nd, t);
-	if (tok_is(t, "channels") && !nd->is_end)
+	if (TOK_IS(t, "channels") && !nd->is_end)
 		return parse_channels(ps, nd, t, *nchild);
-	if (tok_is(t, "joint") && !nd->is_end) {
+	if (TOK_IS(t, "joint") && !nd->is_end) {
 		++*nchild;
 		return parse_node(ps, idx, depth + 1, 0, t);
 	}
-	if (tok_is(t, "endsite") && !nd->is_end) {
+	if (TOK_IS(t, "endsite") && !nd->is_end) {
 		++*nchild;
 		return parse_node(ps, idx, depth + 1, 1, t);
 	}
-	if (tok_is(t, "end") && !nd->is_end) {
+	if (TOK_IS(t, "end") && !nd->is_end) {
 		lex_next(&ps->lx, &s);
-		if (!tok_is(&s, "site"))
+		if (!TOK_IS(&s, "site"))
 			return expected(ps, &s, "'Site' after 'End'");
 		++*nchild;
 		return parse_node(ps, idx, depth + 1, 1, t);
 	}
 	if (t->len == 0)
 		return expected(ps, t, "'}'");
-	if (tok_is(t, "root"))
+	if (TOK_IS(t, "root"))
 		return perr(ps, GP_EPARSE, t, "ROOT inside '%s' (a '}' is missing?)", nd->name);
 	return perr(ps, GP_EPARSE, t, "unexpected %s in %s ('%s')", tok_show(t, sh, sizeof(sh)),
 	    what, nd->name);
@@ -418,14 +430,14 @@ parse_node(struct parser *ps, int parent, int depth, int is_end, const struct to
 	else if ((rc = parse_name(ps, kw, nd->name)) != 0)
 		return rc;
 	lex_next(&ps->lx, &open);
-	if (!tok_is(&open, "{"))
+	if (!TOK_IS(&open, "{"))
 		return expected(ps, &open, "'{'");
 	for (;;) {
 		lex_next(&ps->lx, &t);
 		if (t.len == 0)
 			return perr(ps, GP_EPARSE, &t, "unexpected end of file: '{' of '%s' at line %d "
 			    "is not closed", nd->name, open.line);
-		if (tok_is(&t, "}"))
+		if (TOK_IS(&t, "}"))
 			break;
 		if ((rc = parse_item(ps, idx, depth, &nchild, &t)) != 0)
 			return rc;
@@ -445,13 +457,13 @@ parse_hierarchy(struct parser *ps)
 	if (ps->lx.end - ps->lx.p >= 3 && memcmp(ps->lx.p, "\xEF\xBB\xBF", 3) == 0)
 		ps->lx.p = ps->lx.bol = ps->lx.p + 3;
 	lex_next(&ps->lx, &t);
-	if (!tok_is(&t, "hierarchy"))
+	if (!TOK_IS(&t, "hierarchy"))
 		return expected(ps, &t, "HIERARCHY");
 	for (;;) {
 		lex_next(&ps->lx, &t);
-		if (tok_is(&t, "motion") && ps->n > 0)
+		if (TOK_IS(&t, "motion") && ps->n > 0)
 			return 0;
-		if (!tok_is(&t, "root"))
+		if (!TOK_IS(&t, "root"))
 			return expected(ps, &t, ps->n > 0 ? "ROOT or MOTION" : "ROOT");
 		if ((rc = parse_node(ps, -1, 1, 0, &t)) != 0)
 			return rc;
@@ -520,7 +532,7 @@ parse_frame_time(struct parser *ps, double *ft)
 	int rc;
 
 	lex_next(&ps->lx, &t);
-	if (tok_is(&t, "frame")) {
+	if (TOK_IS(&t, "frame")) {
 		lex_next(&ps->lx, &t);
 		rc = label_value(ps, &t, "time", "'Time:' after 'Frame'", &val);
 	} else {
@@ -648,7 +660,8 @@ note_duplicates(struct bvh *b, const struct pnode *nodes, int n)
 		if (nodes[i].is_end)
 			continue;
 		for (int j = 0; j < i; j++) {
-			if (!nodes[j].is_end && strcmp(nodes[i].name, nodes[j].name) == 0) {
+			if (!nodes[j].is_end && nodes[i].name[0] == nodes[j].name[0] &&
+			    strcmp(nodes[i].name, nodes[j].name) == 0) {
 				add_warning(b, "joint name '%s' is used more than once (line %d)",
 				    nodes[i].name, nodes[i].name_line);
 				return;
@@ -867,15 +880,6 @@ store_frame(const struct parser *ps, long f, const double *vals)
 		}
 	}
 }
-
-/* Byte classes of the lexer: blanks (is_space) and braces, which are tokens of their own;
- * anything else is part of a word. */
-enum { C_WORD = 0, C_SPACE = 1, C_BRACE = 2 };
-
-static const unsigned char byte_class[256] = {
-	['\t'] = C_SPACE, ['\n'] = C_SPACE, ['\v'] = C_SPACE, ['\f'] = C_SPACE,
-	['\r'] = C_SPACE, [' '] = C_SPACE, ['{'] = C_BRACE, ['}'] = C_BRACE
-};
 
 /* Tokens in [p, end), as lex_next would find them, without parsing them: each brace, and
  * each word byte that follows no word byte. */
