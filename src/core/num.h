@@ -118,9 +118,11 @@ num_scan_short(const char *s, double *out)
 #if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
 	return NULL; /* the byte order below is little-endian's */
 #endif
-	/* the integer part is mostly one digit: byte by byte, that one first */
-	if (a < 10 && q[1] - 48u >= 10)
+	/* the integer part is mostly one digit or two: byte by byte, those first */
+	if (a < 10 && (d = q[1] - 48u) >= 10)
 		k = 1;
+	else if (a < 10 && q[2] - 48u >= 10)
+		a = a * 10 + d, k = 2;
 	else
 		for (a = 0, k = 0; k < 8 && (d = q[k] - 48u) < 10; k++)
 			a = a * 10 + d;
