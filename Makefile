@@ -200,6 +200,16 @@ $(CORE_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
 # the BVH reader before issue 25, the reference the fast one is held to
 $(B)/tests/core/test_bvh: $(B)/tests/core/bvh_ref.o
+# test_bvh again against bvh.c's plain-C paths (-DBVH_NO_SIMD: what a machine without SSE2
+# runs), linked ahead of libcore.a so that they replace its bvh.o
+BVH_PLAIN = $(B)/tests/core/test_bvh_plain
+$(B)/tests/core/bvh_plain.o: src/core/bvh.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -DBVH_NO_SIMD -c $< -o $@
+$(BVH_PLAIN): $(B)/tests/core/test_bvh.o $(B)/tests/core/bvh_ref.o $(B)/tests/core/bvh_plain.o \
+              $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
+check-build: $(BVH_PLAIN)
 $(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
 $(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/libcore.a

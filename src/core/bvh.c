@@ -19,7 +19,9 @@
 #include "core/file.h"
 #include "core/num.h"
 
-#if defined(__SSE2__)
+/* SSE2 (every x86-64) for the token count, the sines and the mirror; elsewhere, or with
+ * -DBVH_NO_SIMD (how the plain code is tested on x86), the same results in plain C */
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
 #include <emmintrin.h>
 #endif
 
@@ -567,7 +569,7 @@ pos_to_control(const struct parser *ps, const double in[3], vec3 out)
 static void
 rot_to_control(char up, versor q)
 {
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
 	/* in a register: the negations are sign flips, bit for bit */
 	__m128 x = _mm_loadu_ps(q);
 
@@ -768,7 +770,7 @@ axis_quat(double deg, int axis, int first, versor out)
 			sign_c = -1.0;
 		}
 	}
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
 	{
 		/* lane 0 sin, lane 1 cos */
 		__m128d x = _mm_set1_pd(r * r), a = _mm_load_pd(sincos_coef[9]), e;
@@ -889,7 +891,7 @@ count_tokens(const char *p, const char *end)
 	size_t n = 0;
 	int in_word = 0;
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
 	/* 16 bytes a step: each byte's flag (0 or -1) for "starts a token" is subtracted from
 	 * a byte counter, which is summed out before it can wrap (255 steps) */
 	const __m128i sp = _mm_set1_epi8(' '), tab = _mm_set1_epi8('\t'),
