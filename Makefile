@@ -198,6 +198,18 @@ $(B)/tests/%.o: tests/%.c $(B)/.flags
 	$(CC) $(ALL_CFLAGS) -Itests $(CFLAGS_CORE) $(CFLAGS_INPUT) $(CFLAGS_OUT) $(CFLAGS_TUI) $(CFLAGS_TEST) -c $< -o $@
 $(CORE_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
+# the BVH reader before issue 25, the reference the fast one is held to
+$(B)/tests/core/test_bvh: $(B)/tests/core/bvh_ref.o
+# test_bvh again against bvh.c's plain-C paths (-DBVH_NO_SIMD: what a machine without SSE2
+# runs), linked ahead of libcore.a so that they replace its bvh.o
+BVH_PLAIN = $(B)/tests/core/test_bvh_plain
+$(B)/tests/core/bvh_plain.o: src/core/bvh.c $(B)/.flags
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -DBVH_NO_SIMD -c $< -o $@
+$(BVH_PLAIN): $(B)/tests/core/test_bvh.o $(B)/tests/core/bvh_ref.o $(B)/tests/core/bvh_plain.o \
+              $(B)/libcore.a
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
+check-build: $(BVH_PLAIN)
 # input tests link liblo too: the VMC source's tests write their datagrams with it
 $(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
@@ -290,6 +302,10 @@ FUZZ_SRCS   = $(call src_of,core) $(filter-out src/input/p5_hid.c src/input/fact
 build/fuzz/%: tests/fuzz/%.c $(FUZZ_SRCS)
 	@mkdir -p $(@D)
 	$(CLANG) $(FUZZ_CFLAGS) -o $@ $< $(FUZZ_SRCS) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
+
+# fuzz_bvh_diff holds the BVH reader to the one it replaced (tests/core/bvh_ref.c)
+build/fuzz/fuzz_bvh_diff: FUZZ_SRCS += tests/core/bvh_ref.c
+build/fuzz/fuzz_bvh_diff: tests/core/bvh_ref.c tests/core/bvh_ref.h
 
 fuzz: $(FUZZERS)
 	@for f in $(FUZZERS); do \

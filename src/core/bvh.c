@@ -1,6 +1,9 @@
 /* bvh.c - BVH text to struct bvh (control frame, metres) and back (docs/bvh-format.md).
- * One pass over a whitespace token stream; MOTION tokens are counted before anything is
- * allocated for them, so memory follows the data present, never the Frames header. */
+ * The HIERARCHY is read from a whitespace token stream; the MOTION tokens are counted
+ * first (16 bytes at a time), so memory follows the data present, never the Frames
+ * header, and then read by one fused loop that finds each number's end as it converts it
+ * and works out a line and column only for an error.  The values are bit for bit those
+ * of the plain reader this replaced, kept as tests/core/bvh_ref.c. */
 #include "core/bvh.h"
 
 #include <errno.h>
@@ -16,6 +19,12 @@
 #include "core/file.h"
 #include "core/num.h"
 
+/* SSE2 (every x86-64) for the token count, the sines and the mirror; elsewhere, or with
+ * -DBVH_NO_SIMD (how the plain code is tested on x86), the same results in plain C */
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
+#include <emmintrin.h>
+#endif
+
 /* ---- tokens ------------------------------------------------------------------------ */
 
 struct lex {
@@ -28,6 +37,15 @@ struct tok {
 	const char *s;
 	size_t len;          /* 0 only at end of input */
 	int line, col;
+};
+
+/* Byte classes of the lexer: blanks (is_space) and braces, which are tokens of their own;
+ * anything else is part of a word. */
+enum { C_WORD = 0, C_SPACE = 1, C_BRACE = 2 };
+
+static const unsigned char byte_class[256] = {
+	['\t'] = C_SPACE, ['\n'] = C_SPACE, ['\v'] = C_SPACE, ['\f'] = C_SPACE,
+	['\r'] = C_SPACE, [' '] = C_SPACE, ['{'] = C_BRACE, ['}'] = C_BRACE
 };
 
 static int
@@ -48,7 +66,7 @@ lex_col(const struct lex *lx, const char *at)
 static void
 lex_skip_space(struct lex *lx)
 {
-	while (lx->p < lx->end && is_space(*lx->p)) {
+	while (lx->p < lx->end && byte_class[(unsigned char)*lx->p] == C_SPACE) {
 		char c = *lx->p++;
 
 		if (c == '\n' || (c == '\r' && (lx->p == lx->end || *lx->p != '\n'))) {
@@ -76,7 +94,7 @@ lex_next(struct lex *lx, struct tok *t)
 		t->len = 1;
 		return;
 	}
-	while (lx->p < lx->end && !is_space(*lx->p) && *lx->p != '{' && *lx->p != '}')
+	while (lx->p < lx->end && byte_class[(unsigned char)*lx->p] == C_WORD)
 		lx->p++;
 	t->len = (size_t)(lx->p - t->s);
 }
@@ -107,6 +125,9 @@ tok_is(const struct tok *t, const char *kw)
 	return t->len == strlen(kw) && ci_prefix(t->s, t->len, kw);
 }
 
+/* tok_is for a literal keyword: the length is known, so most tokens fail on it at once */
+#define TOK_IS(t, kw) ((t)->len == sizeof(kw) - 1 && ci_prefix((t)->s, (t)->len, kw))
+
 /* A token quoted for a message: a short escaped excerpt (gp_escape), at most 24 bytes of
  * it, so a file that is not BVH at all shows no more than that of its content. */
 static const char *
@@ -126,6 +147,8 @@ struct pnode {
 	int parent;
 	unsigned char is_end, nchan, has_off, has_chan;
 	unsigned char chan[6];
+	/* the plan node_pose follows: channel c of each rotation and position, in order */
+	unsigned char nrot, npos, rot_c[3], pos_c[3];
 	char name[SKEL_NAME_MAX];
 	double off[3];       /* file units and axes */
 	int line, col;       /* of the OFFSET keyword, for range errors found later */
@@ -142,7 +165,7 @@ struct parser {
 	char up;
 	int strict;
 	double scale;        /* file units -> metres */
-	unsigned char *vkind;/* per value of a frame: 1 position, 0 rotation */
+	int *posk, nposk;    /* the values of a frame that are positions, in order */
 };
 
 static int
@@ -324,6 +347,10 @@ parse_channels(struct parser *ps, struct pnode *nd, const struct tok *kw, int nc
 			    tok_show(&t, sh, sizeof(sh)));
 		seen |= 1 << c;
 		nd->chan[k] = (unsigned char)c;
+		if (c <= BVH_ZPOS)
+			nd->pos_c[nd->npos++] = (unsigned char)k;
+		else
+			nd->rot_c[nd->nrot++] = (unsigned char)k;
 	}
 	nd->nchan = (unsigned char)v;
 	ps->nchannels += (int)v;
@@ -342,28 +369,28 @@ parse_item(struct parser *ps, int idx, int depth, int *nchild, const struct tok 
 	struct tok s;
 	char sh[40];
 
-	if (tok_is(t, "offset"))
+	if (TOK_IS(t, "offset"))
 		return parse_offset(ps, nd, t);
-	if (tok_is(t, "channels") && !nd->is_end)
+	if (TOK_IS(t, "channels") && !nd->is_end)
 		return parse_channels(ps, nd, t, *nchild);
-	if (tok_is(t, "joint") && !nd->is_end) {
+	if (TOK_IS(t, "joint") && !nd->is_end) {
 		++*nchild;
 		return parse_node(ps, idx, depth + 1, 0, t);
 	}
-	if (tok_is(t, "endsite") && !nd->is_end) {
+	if (TOK_IS(t, "endsite") && !nd->is_end) {
 		++*nchild;
 		return parse_node(ps, idx, depth + 1, 1, t);
 	}
-	if (tok_is(t, "end") && !nd->is_end) {
+	if (TOK_IS(t, "end") && !nd->is_end) {
 		lex_next(&ps->lx, &s);
-		if (!tok_is(&s, "site"))
+		if (!TOK_IS(&s, "site"))
 			return expected(ps, &s, "'Site' after 'End'");
 		++*nchild;
 		return parse_node(ps, idx, depth + 1, 1, t);
 	}
 	if (t->len == 0)
 		return expected(ps, t, "'}'");
-	if (tok_is(t, "root"))
+	if (TOK_IS(t, "root"))
 		return perr(ps, GP_EPARSE, t, "ROOT inside '%s' (a '}' is missing?)", nd->name);
 	return perr(ps, GP_EPARSE, t, "unexpected %s in %s ('%s')", tok_show(t, sh, sizeof(sh)),
 	    what, nd->name);
@@ -405,14 +432,14 @@ parse_node(struct parser *ps, int parent, int depth, int is_end, const struct to
 	else if ((rc = parse_name(ps, kw, nd->name)) != 0)
 		return rc;
 	lex_next(&ps->lx, &open);
-	if (!tok_is(&open, "{"))
+	if (!TOK_IS(&open, "{"))
 		return expected(ps, &open, "'{'");
 	for (;;) {
 		lex_next(&ps->lx, &t);
 		if (t.len == 0)
 			return perr(ps, GP_EPARSE, &t, "unexpected end of file: '{' of '%s' at line %d "
 			    "is not closed", nd->name, open.line);
-		if (tok_is(&t, "}"))
+		if (TOK_IS(&t, "}"))
 			break;
 		if ((rc = parse_item(ps, idx, depth, &nchild, &t)) != 0)
 			return rc;
@@ -432,13 +459,13 @@ parse_hierarchy(struct parser *ps)
 	if (ps->lx.end - ps->lx.p >= 3 && memcmp(ps->lx.p, "\xEF\xBB\xBF", 3) == 0)
 		ps->lx.p = ps->lx.bol = ps->lx.p + 3;
 	lex_next(&ps->lx, &t);
-	if (!tok_is(&t, "hierarchy"))
+	if (!TOK_IS(&t, "hierarchy"))
 		return expected(ps, &t, "HIERARCHY");
 	for (;;) {
 		lex_next(&ps->lx, &t);
-		if (tok_is(&t, "motion") && ps->n > 0)
+		if (TOK_IS(&t, "motion") && ps->n > 0)
 			return 0;
-		if (!tok_is(&t, "root"))
+		if (!TOK_IS(&t, "root"))
 			return expected(ps, &t, ps->n > 0 ? "ROOT or MOTION" : "ROOT");
 		if ((rc = parse_node(ps, -1, 1, 0, &t)) != 0)
 			return rc;
@@ -507,7 +534,7 @@ parse_frame_time(struct parser *ps, double *ft)
 	int rc;
 
 	lex_next(&ps->lx, &t);
-	if (tok_is(&t, "frame")) {
+	if (TOK_IS(&t, "frame")) {
 		lex_next(&ps->lx, &t);
 		rc = label_value(ps, &t, "time", "'Time:' after 'Frame'", &val);
 	} else {
@@ -542,6 +569,17 @@ pos_to_control(const struct parser *ps, const double in[3], vec3 out)
 static void
 rot_to_control(char up, versor q)
 {
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
+	/* in a register: the negations are sign flips, bit for bit */
+	__m128 x = _mm_loadu_ps(q);
+
+	if (up == 'z')
+		x = _mm_xor_ps(_mm_shuffle_ps(x, x, _MM_SHUFFLE(3, 1, 2, 0)),
+		    _mm_set_ps(0.0f, 0.0f, -0.0f, 0.0f));
+	else
+		x = _mm_xor_ps(x, _mm_set_ps(0.0f, -0.0f, -0.0f, 0.0f));
+	_mm_storeu_ps(q, x);
+#else
 	float y = q[1], z = q[2];
 
 	if (up == 'z') {
@@ -550,6 +588,7 @@ rot_to_control(char up, versor q)
 	}
 	q[1] = -y;
 	q[2] = -z;
+#endif
 }
 
 /* Auto scale: rest height (up extent of the rest pose, in file units) under 3 means metres,
@@ -623,7 +662,8 @@ note_duplicates(struct bvh *b, const struct pnode *nodes, int n)
 		if (nodes[i].is_end)
 			continue;
 		for (int j = 0; j < i; j++) {
-			if (!nodes[j].is_end && strcmp(nodes[i].name, nodes[j].name) == 0) {
+			if (!nodes[j].is_end && nodes[i].name[0] == nodes[j].name[0] &&
+			    strcmp(nodes[i].name, nodes[j].name) == 0) {
 				add_warning(b, "joint name '%s' is used more than once (line %d)",
 				    nodes[i].name, nodes[i].name_line);
 				return;
@@ -643,8 +683,8 @@ build_skeleton(struct parser *ps)
 	b->nchan = calloc((size_t)n, sizeof(*b->nchan));
 	b->chan = calloc((size_t)n, sizeof(*b->chan));
 	b->chan_first = calloc((size_t)n, sizeof(*b->chan_first));
-	ps->vkind = calloc((size_t)ps->nchannels + 1, 1);
-	if (b->nchan == NULL || b->chan == NULL || b->chan_first == NULL || ps->vkind == NULL)
+	ps->posk = calloc((size_t)ps->nchannels + 1, sizeof(*ps->posk));
+	if (b->nchan == NULL || b->chan == NULL || b->chan_first == NULL || ps->posk == NULL)
 		return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
 	for (int i = 0; i < n; i++) {
 		const struct pnode *nd = &ps->nodes[i];
@@ -657,7 +697,8 @@ build_skeleton(struct parser *ps)
 		memcpy(b->chan[i], nd->chan, 6);
 		b->chan_first[i] = first;
 		for (int c = 0; c < nd->nchan; c++)
-			ps->vkind[first + c] = nd->chan[c] <= BVH_ZPOS;
+			if (nd->chan[c] <= BVH_ZPOS)
+				ps->posk[ps->nposk++] = first + c;
 		first += nd->nchan;
 		note_order(b, nd);
 	}
@@ -668,34 +709,163 @@ build_skeleton(struct parser *ps)
 
 /* ---- MOTION data -------------------------------------------------------------------- */
 
+/* axis_quat's (float)sin(h) and (float)cos(h) for |h| <= pi, as libm's double sin and cos
+ * rounded to float give them, at a fraction of the cost.
+ * - Past pi/2, sin(h) = sin(r) and cos(h) = -cos(r) with r = pi - h, computed as
+ *   (PI_HI - h) + PI_LO: the difference is exact (Sterbenz), so r is within 1.2e-16 of
+ *   itself relative.
+ * - For |r| <= pi/2, sin(r)/r and cos(r) by their Taylor series to r^18, side by side:
+ *   the terms left out are below 2.6e-16 of sin and 3.4e-15 in cos; rounding in the sums
+ *   adds about 1e-15 more.
+ * libm is within an ulp of the truth, so its double lies within es = 1e-14 |s| of s and
+ * ec = 2e-14 of c.  When s - es and s + es round to the same float, every double between
+ * them does, libm's included, and that float is the answer; otherwise (a value near the
+ * midpoint of two floats: about one in a million) libm is asked.  So the floats come out
+ * as libm's would round, bit for bit (tests/core/bvh_ref.c holds the reader to the libm
+ * one). */
+#define PI_HI 3.141592653589793116
+#define PI_LO 1.2246467991473532e-16 /* pi - PI_HI */
+
+/* coefficient k of r^2k: in sin(r)/r, (-1)^k / (2k+1)!; in cos(r), (-1)^k / (2k)! */
+static _Alignas(16) const double sincos_coef[10][2] = {
+	{ 1.0, 1.0 },
+	{ -1.0 / 6, -1.0 / 2 },
+	{ 1.0 / 120, 1.0 / 24 },
+	{ -1.0 / 5040, -1.0 / 720 },
+	{ 1.0 / 362880, 1.0 / 40320 },
+	{ -1.0 / 39916800, -1.0 / 3628800 },
+	{ 1.0 / 6227020800.0, 1.0 / 479001600 },
+	{ -1.0 / 1307674368000.0, -1.0 / 87178291200.0 },
+	{ 1.0 / 355687428096000.0, 1.0 / 20922789888000.0 },
+	{ -1.0 / 121645100408832000.0, -1.0 / 6402373705728000.0 },
+};
+
+/* The quaternion of a turn by deg degrees about axis (0 x, 1 y, 2 z): sin(h) on the axis,
+ * cos(h) as w, h half the angle in radians, the angle reduced as the reader always has
+ * (fmod from 360 degrees, exactly the angle below).  first: the quaternion is the first
+ * factor of a product that starts from the identity, whose -0 the product makes +0. */
+#if defined(__GNUC__)
+#define BVH_INLINE static inline __attribute__((always_inline))
+#else
+#define BVH_INLINE static inline
+#endif
+
+BVH_INLINE void
+axis_quat(double deg, int axis, int first, versor out)
+{
+	double d = deg, h, r, sign_c = 1.0;
+	int ok;
+
+	if (fabs(d) < 180.0) {
+		h = r = d * (GLM_PI / 360.0); /* |h| < pi/2 */
+	} else {
+		if (!(fabs(d) < 360.0))
+			d = fmod(d, 360.0);
+		h = r = d * (GLM_PI / 360.0);
+		if (h > PI_HI / 2) {
+			r = (PI_HI - h) + PI_LO;
+			sign_c = -1.0;
+		} else if (h < -PI_HI / 2) {
+			r = (-PI_HI - h) - PI_LO;
+			sign_c = -1.0;
+		}
+	}
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
+	{
+		/* lane 0 sin, lane 1 cos */
+		__m128d x = _mm_set1_pd(r * r), a = _mm_load_pd(sincos_coef[9]), e;
+		__m128 lo, hi, f;
+
+#define SINCOS_STEP(k) a = _mm_add_pd(_mm_mul_pd(a, x), _mm_load_pd(sincos_coef[k]))
+		SINCOS_STEP(8); SINCOS_STEP(7); SINCOS_STEP(6); SINCOS_STEP(5); SINCOS_STEP(4);
+		SINCOS_STEP(3); SINCOS_STEP(2); SINCOS_STEP(1); SINCOS_STEP(0);
+#undef SINCOS_STEP
+		a = _mm_mul_pd(a, _mm_set_pd(sign_c, r));
+		e = _mm_add_pd(_mm_mul_pd(_mm_andnot_pd(_mm_set1_pd(-0.0), a), _mm_set_pd(0.0, 1e-14)),
+		    _mm_set_pd(2e-14, 0.0));
+		lo = _mm_cvtpd_ps(_mm_sub_pd(a, e));
+		hi = _mm_cvtpd_ps(_mm_add_pd(a, e));
+		f = _mm_cvtpd_ps(a); /* sin, cos, +0, +0 */
+		ok = _mm_movemask_ps(_mm_cmpeq_ps(lo, hi)) & 3;
+		if (ok == 3) {
+			if (axis == 0)
+				f = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 2, 2, 0));
+			else if (axis == 1)
+				f = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 2, 0, 2));
+			else
+				f = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 0, 2, 2));
+			if (first)
+				f = _mm_add_ps(f, _mm_setzero_ps());
+			_mm_storeu_ps(out, f);
+			return;
+		}
+		out[0] = out[1] = out[2] = 0.0f;
+		out[axis] = (ok & 1) ? _mm_cvtss_f32(f) : (float)sin(h);
+		out[3] = (ok & 2) ? _mm_cvtss_f32(_mm_shuffle_ps(f, f, 1)) : (float)cos(h);
+	}
+#else
+	{
+		double ps = sincos_coef[9][0], pc = sincos_coef[9][1], s, c, es;
+
+		for (int k = 8; k >= 0; k--) {
+			ps = ps * (r * r) + sincos_coef[k][0];
+			pc = pc * (r * r) + sincos_coef[k][1];
+		}
+		s = ps * r;
+		c = pc * sign_c;
+		es = fabs(s) * 1e-14;
+		out[0] = out[1] = out[2] = 0.0f;
+		ok = (float)(s - es) == (float)(s + es);
+		out[axis] = ok ? (float)s : (float)sin(h);
+		ok = (float)(c - 2e-14) == (float)(c + 2e-14);
+		out[3] = ok ? (float)c : (float)cos(h);
+	}
+#endif
+	if (first)
+		for (int k = 0; k < 4; k++)
+			out[k] += 0.0f;
+}
+
 /* Local transform of node i from its channel values: T(positions, else OFFSET) and
- * R = R_A(a) R_B(b) R_C(c) for channels listed A B C (intrinsic, first listed leftmost). */
+ * R = R_A(a) R_B(b) R_C(c) for channels listed A B C (intrinsic, first listed leftmost).
+ * The first factor is taken as it is: the identity times a is a itself, but for a -0
+ * that the sum of the product's zero terms makes +0 (cglm's SSE and plain code alike). */
 static void
 node_pose(const struct parser *ps, int i, const double *v, versor q, vec3 p)
 {
 	const struct pnode *nd = &ps->nodes[i];
-	double t[3] = { nd->off[0], nd->off[1], nd->off[2] };
 
-	glm_quat_identity(q);
-	for (int c = 0; c < nd->nchan; c++) {
-		int ch = nd->chan[c];
+	if (nd->nrot == 0) {
+		glm_quat_identity(q);
+	} else {
+		int n = nd->nrot;
+		versor a;
 
-		if (ch <= BVH_ZPOS) {
-			t[ch] = v[c];
-		} else {
-			/* reduce in double first: float sin/cos of 1e6 degrees would be noise */
-			double h = fmod(v[c], 360.0) * (GLM_PI / 360.0), s = sin(h);
-			versor a = { 0.0f, 0.0f, 0.0f, (float)cos(h) };
-
-			a[ch - BVH_XROT] = (float)s;
+		axis_quat(v[nd->rot_c[0]], nd->chan[nd->rot_c[0]] - BVH_XROT, 1, q);
+		if (n > 1) {
+			axis_quat(v[nd->rot_c[1]], nd->chan[nd->rot_c[1]] - BVH_XROT, 0, a);
+			glm_quat_mul(q, a, q);
+		}
+		if (n > 2) {
+			axis_quat(v[nd->rot_c[2]], nd->chan[nd->rot_c[2]] - BVH_XROT, 0, a);
 			glm_quat_mul(q, a, q);
 		}
 	}
 	glm_quat_normalize(q);
 	rot_to_control(ps->up, q);
-	pos_to_control(ps, t, p);
+	/* without position channels the translation is the OFFSET, converted once already */
+	if (nd->npos > 0) {
+		double t[3] = { nd->off[0], nd->off[1], nd->off[2] };
+
+		for (int k = 0; k < nd->npos; k++)
+			t[nd->chan[nd->pos_c[k]]] = v[nd->pos_c[k]];
+		pos_to_control(ps, t, p);
+	} else {
+		memcpy(p, ps->b->skel.offset[i], sizeof(vec3));
+	}
 }
 
+/* Nodes without channels (End Sites mostly) have frame 0's pose in every frame. */
 static void
 store_frame(const struct parser *ps, long f, const double *vals)
 {
@@ -703,54 +873,213 @@ store_frame(const struct parser *ps, long f, const double *vals)
 	versor *rot = b->rot + (size_t)f * (size_t)b->skel.n;
 	vec3 *pos = b->pos + (size_t)f * (size_t)b->skel.n;
 
-	for (int i = 0; i < b->skel.n; i++)
-		node_pose(ps, i, vals + b->chan_first[i], rot[i], pos[i]);
+	for (int i = 0; i < b->skel.n; i++) {
+		if (f > 0 && ps->nodes[i].nchan == 0) {
+			memcpy(rot[i], b->rot[i], sizeof(versor));
+			memcpy(pos[i], b->pos[i], sizeof(vec3));
+		} else {
+			node_pose(ps, i, vals + b->chan_first[i], rot[i], pos[i]);
+		}
+	}
 }
 
-/* Tokens left in the input, without parsing them. */
+/* Tokens in [p, end), as lex_next would find them, without parsing them: each brace, and
+ * each word byte that follows no word byte. */
 static size_t
-count_tokens(struct lex lx)
+count_tokens(const char *p, const char *end)
 {
-	struct tok t;
 	size_t n = 0;
+	int in_word = 0;
 
-	for (lex_next(&lx, &t); t.len > 0; lex_next(&lx, &t))
-		n++;
+#if defined(__SSE2__) && !defined(BVH_NO_SIMD)
+	/* 16 bytes a step: each byte's flag (0 or -1) for "starts a token" is subtracted from
+	 * a byte counter, which is summed out before it can wrap (255 steps) */
+	const __m128i sp = _mm_set1_epi8(' '), tab = _mm_set1_epi8('\t'),
+	    four = _mm_set1_epi8(4), lb = _mm_set1_epi8('{'), rb = _mm_set1_epi8('}'),
+	    ones = _mm_set1_epi8(-1);
+	__m128i prev = _mm_setzero_si128(); /* the last step's word bytes */
+
+	while (end - p >= 16) {
+		__m128i acc = _mm_setzero_si128(), sum;
+
+		for (int k = 0; k < 255 && end - p >= 16; k++, p += 16) {
+			__m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
+			__m128i t = _mm_sub_epi8(x, tab); /* \t \n \v \f \r: 0 to 4 */
+			__m128i brace = _mm_or_si128(_mm_cmpeq_epi8(x, lb), _mm_cmpeq_epi8(x, rb));
+			__m128i blank = _mm_or_si128(_mm_cmpeq_epi8(x, sp),
+			    _mm_cmpeq_epi8(_mm_min_epu8(t, four), t));
+			__m128i word = _mm_andnot_si128(_mm_or_si128(blank, brace), ones);
+			__m128i before = _mm_or_si128(_mm_slli_si128(word, 1), _mm_srli_si128(prev, 15));
+
+			acc = _mm_sub_epi8(acc, _mm_or_si128(brace, _mm_andnot_si128(before, word)));
+			prev = word;
+		}
+		sum = _mm_sad_epu8(acc, _mm_setzero_si128());
+		n += (size_t)_mm_cvtsi128_si32(sum) + (size_t)_mm_cvtsi128_si32(_mm_srli_si128(sum, 8));
+	}
+	in_word = (_mm_movemask_epi8(prev) >> 15) & 1;
+#endif
+	for (; p < end; p++) {
+		int c = byte_class[(unsigned char)*p];
+
+		n += c == C_BRACE || (c == C_WORD && !in_word);
+		in_word = c == C_WORD;
+	}
 	return n;
 }
 
-static int
-value_check(struct parser *ps, const struct tok *t, double v, int k)
+/* The token at `at`, a position in the MOTION data, with its line and column: counted from
+ * where the data begin (ps->lx), by lex_skip_space's rules.  Only errors need this. */
+static void
+locate(const struct parser *ps, const char *at, const char *tok_end, struct tok *t)
 {
-	if (ps->vkind[k] && fabs(v * ps->scale) > BVH_MAX_METRES)
-		return perr(ps, GP_ERANGE, t, "position beyond %g m", BVH_MAX_METRES);
-	return 0;
-}
+	const char *bol = ps->lx.bol, *end = ps->lx.end;
+	int line = ps->lx.line;
 
-/* Every token must be a number; complete frames up to nframes are stored, the rest only
- * checked.  A partial frame is never converted. */
-static int
-read_values(struct parser *ps, long nframes, double *vals)
-{
-	struct tok t;
-	long f = 0;
-	int k = 0, rc;
-	double v;
-
-	for (lex_next(&ps->lx, &t); t.len > 0; lex_next(&ps->lx, &t)) {
-		if ((rc = tok_number(ps, &t, &v)) != 0)
-			return rc;
-		if (ps->nchannels == 0 || f >= nframes)
-			continue;
-		if ((rc = value_check(ps, &t, v, k)) != 0)
-			return rc;
-		vals[k++] = v;
-		if (k == ps->nchannels) {
-			store_frame(ps, f++, vals);
-			k = 0;
+	for (const char *p = ps->lx.p; p < at; p++) {
+		if (*p == '\n' || (*p == '\r' && (p + 1 == end || p[1] != '\n'))) {
+			if (line < INT_MAX)
+				line++;
+			bol = p + 1;
 		}
 	}
-	return 0;
+	t->s = at;
+	t->len = (size_t)(tok_end - at);
+	t->line = line;
+	t->col = at - bol >= INT_MAX ? INT_MAX : (int)(at - bol) + 1;
+}
+
+/* The token at *pp that num_scan_short declined, whole, read by num_parse; *pp moves past
+ * it.  Returns 0 for a number, 1 for a token that is not one (bad_token tells why). */
+static int
+slow_value(const struct parser *ps, const char **pp, double *v)
+{
+	const char *s = *pp, *e = s, *stop;
+
+	if (byte_class[(unsigned char)*e] == C_BRACE)
+		e++;
+	else
+		while (e < ps->lx.end && byte_class[(unsigned char)*e] == C_WORD)
+			e++;
+	*pp = e;
+	return num_parse(s, e, v, &stop) == NUM_OK && stop == e ? 0 : 1;
+}
+
+/* tok_number's error for the token [s, e). */
+static int
+bad_token(struct parser *ps, const char *s, const char *e)
+{
+	struct tok t;
+	double v;
+
+	locate(ps, s, e, &t);
+	return tok_number(ps, &t, &v);
+}
+
+/* The first of a frame's n values so far that is a position beyond BVH_MAX_METRES (its
+ * index in the frame), or -1. */
+static long
+frame_range(const struct parser *ps, const double *vals, long n)
+{
+	for (int j = 0; j < ps->nposk && ps->posk[j] < n; j++)
+		if (fabs(vals[ps->posk[j]] * ps->scale) > BVH_MAX_METRES)
+			return ps->posk[j];
+	return -1;
+}
+
+/* What read_values found wrong, reported by parse_motion once the data's token count has
+ * had its say (the Frames checks come first, as they did when the data were counted
+ * before being read). */
+struct motion_fault {
+	const char *tok, *tok_end; /* the first token that is no number, or NULL */
+	const char *range;         /* the first position out of range before it, or NULL */
+	long range_frame;          /* the frame that position is in */
+};
+
+/* Every token must be a number; complete frames are stored while fewer than nframes are,
+ * the rest only checked; a partial frame is never converted.  Returns the number of
+ * tokens, with *stored the frames stored and *mf what is wrong (the tokens after it are
+ * only counted).  A number is mostly short, so num_scan_short reads it (num_parse's own
+ * value) while 17 bytes are left to read; it must end at a blank, a brace or the end, as
+ * a token would; anything else goes to slow_value, which reads the token as the lexer
+ * would, as it reads the last bytes.  vals and at hold a frame's values and where each
+ * began (ps->nchannels of each).  A position is range-checked when its frame is complete,
+ * or when a bad token cuts the frame short: the reader this replaced checked each value
+ * as it came.  The loop's state stays in locals whose address is never taken, so it
+ * lives in registers. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static size_t
+read_values(struct parser *ps, long nframes, double *vals, const char **at, long *stored,
+    struct motion_fault *mf)
+{
+	const char *p = ps->lx.p, *end = ps->lx.end, *s, *q;
+	const char *fast_end = end - p >= NUM_SCAN_READ ? end - NUM_SCAN_READ : p - 1;
+	const long nch = ps->nchannels;
+	long k = 0, f = 0, r;
+	size_t ntok = 0;
+	int store = nch > 0 && nframes > 0, c;
+	double v;
+
+	memset(mf, 0, sizeof(*mf));
+	for (;; ntok++) {
+		if (p <= fast_end) {
+			if (byte_class[(unsigned char)*p] == C_SPACE) {
+				p++;
+				ntok--;
+				continue;
+			}
+			s = p;
+			/* a number mostly ends at one blank before the next: that one is skipped */
+			q = num_scan_short(p, &v);
+			if (q != NULL && (c = byte_class[(unsigned char)*q]) != C_WORD) {
+				p = q + (c == C_SPACE);
+				goto take;
+			}
+		} else {
+			while (p < end && byte_class[(unsigned char)*p] == C_SPACE)
+				p++;
+			if (p == end)
+				break;
+			s = p;
+		}
+		{
+			const char *e = p;
+			double w;
+
+			if (slow_value(ps, &e, &w) != 0) {
+				mf->tok = s;
+				mf->tok_end = e;
+				if (store && (r = frame_range(ps, vals, k)) >= 0) {
+					mf->range = at[r];
+					mf->range_frame = f;
+				}
+				ntok += 1 + count_tokens(e, end);
+				break;
+			}
+			p = e;
+			v = w;
+		}
+take:
+		if (!store)
+			continue;
+		vals[k] = v;
+		at[k] = s;
+		if (++k == nch) {
+			if (ps->nposk > 0 && (r = frame_range(ps, vals, k)) >= 0) {
+				mf->range = at[r];
+				mf->range_frame = f;
+				ntok += 1 + count_tokens(p, end);
+				break;
+			}
+			store_frame(ps, f, vals);
+			k = 0;
+			store = ++f < nframes;
+		}
+	}
+	*stored = f;
+	return ntok;
 }
 
 static int
@@ -776,39 +1105,111 @@ frames_used(struct parser *ps, long frames, size_t nvalues, const struct tok *at
 	return 0;
 }
 
+/* The frames a one-pass read may store without knowing the data's token count: as many
+ * as the bytes left can hold (a number and a blank each), at most Frames.  0 when that
+ * many would break frames_used's rule on memory (then the data are counted first). */
+static long
+frames_bound(const struct parser *ps, long frames)
+{
+	size_t vmax = ((size_t)(ps->lx.end - ps->lx.p) + 1) / 2;
+	size_t cap = ps->nchannels > 0 ? vmax / (size_t)ps->nchannels : 0;
+
+	if (cap > (size_t)frames)
+		cap = (size_t)frames;
+	if ((double)cap * ps->n > 16.0 * (double)vmax + BVH_MAX_POSE_SLACK)
+		return 0;
+	return (long)cap;
+}
+
+static int
+alloc_frames(struct bvh *b, long n)
+{
+	size_t np = (size_t)n * (size_t)b->skel.n;
+
+	if (n <= 0)
+		return 0;
+	b->rot = malloc(np * sizeof(*b->rot));
+	b->pos = malloc(np * sizeof(*b->pos));
+	if (b->rot == NULL || b->pos == NULL) {
+		free(b->rot);
+		free(b->pos);
+		b->rot = NULL;
+		b->pos = NULL;
+		return -1;
+	}
+	return 0;
+}
+
+/* The data are read in one pass into room for frames_bound frames, counted as they are
+ * read, and then held to frames_used, whose errors come before any error in the data
+ * (as when the data were counted before being read); the room is then cut to the frames
+ * used.  When that room would be too much, the data are counted first. */
 static int
 parse_motion(struct parser *ps)
 {
 	struct bvh *b = ps->b;
-	struct tok at;
-	long frames = 0, used = 0;
-	double *vals;
-	size_t nv;
-	int rc;
+	struct motion_fault mf;
+	struct tok fr, t;
+	long frames = 0, used = 0, cap, stored = 0;
+	double *vals = NULL;
+	const char **at = NULL;
+	size_t nv = 0;
+	int rc, counted = 0;
 
-	if ((rc = parse_frames(ps, &frames, &at)) != 0 ||
+	if ((rc = parse_frames(ps, &frames, &fr)) != 0 ||
 	    (rc = parse_frame_time(ps, &b->frame_time)) != 0)
 		return rc;
-	nv = count_tokens(ps->lx);
-	if ((rc = frames_used(ps, frames, nv, &at, &used)) != 0)
-		return rc;
-	b->nframes = (int)used;
-	if (used > 0) {
-		size_t np = (size_t)used * (size_t)b->skel.n;
-
-		b->rot = malloc(np * sizeof(*b->rot));
-		b->pos = malloc(np * sizeof(*b->pos));
-		if (b->rot == NULL || b->pos == NULL)
+	cap = frames_bound(ps, frames);
+	if (ps->nchannels == 0 || (cap == 0 && frames > 0) || alloc_frames(b, cap) != 0) {
+		counted = 1;
+		nv = count_tokens(ps->lx.p, ps->lx.end);
+		if ((rc = frames_used(ps, frames, nv, &fr, &used)) != 0)
+			return rc;
+		cap = used;
+		if (alloc_frames(b, cap) != 0)
 			return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
 	}
 	vals = malloc(((size_t)ps->nchannels + 1) * sizeof(*vals));
-	if (vals == NULL)
-		return gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
-	rc = read_values(ps, used, vals);
-	/* without channels every frame is the rest pose */
-	for (long f = 0; rc == 0 && ps->nchannels == 0 && f < used; f++)
-		store_frame(ps, f, vals);
+	at = malloc(((size_t)ps->nchannels + 1) * sizeof(*at));
+	if (vals == NULL || at == NULL) {
+		rc = gp_error_set(ps->err, GP_ENOMEM, ps->file, 0, 0, "out of memory");
+		goto done;
+	}
+	nv = read_values(ps, cap, vals, at, &stored, &mf);
+	if (!counted && (rc = frames_used(ps, frames, nv, &fr, &used)) != 0)
+		goto done;
+	b->nframes = (int)used;
+	if (mf.range != NULL && mf.range_frame < used) {
+		locate(ps, mf.range, mf.range, &t);
+		rc = perr(ps, GP_ERANGE, &t, "position beyond %g m", BVH_MAX_METRES);
+	} else if (mf.tok != NULL) {
+		rc = bad_token(ps, mf.tok, mf.tok_end);
+	} else if (ps->nchannels == 0) {
+		/* without channels every frame is the rest pose */
+		for (long f = 0; f < used; f++)
+			store_frame(ps, f, vals);
+	} else if (stored != used) {
+		rc = gp_error_set(ps->err, GP_EINVAL, ps->file, 0, 0,
+		    "internal error: %ld frames read for %ld used", stored, used);
+	} else if (cap > used) {
+		/* give back the room the bound kept beyond the frames used */
+		versor *r = used > 0 ? realloc(b->rot, (size_t)used * (size_t)b->skel.n *
+		    sizeof(*b->rot)) : NULL;
+		vec3 *p = used > 0 ? realloc(b->pos, (size_t)used * (size_t)b->skel.n *
+		    sizeof(*b->pos)) : NULL;
+
+		if (used == 0) {
+			free(b->rot);
+			free(b->pos);
+		}
+		if (used == 0 || r != NULL)
+			b->rot = r;
+		if (used == 0 || p != NULL)
+			b->pos = p;
+	}
+done:
 	free(vals);
+	free(at);
 	return rc;
 }
 
@@ -857,7 +1258,7 @@ bvh_parse(const char *text, size_t len, const char *name, const struct bvh_opts 
 	rc = parse_motion(&ps);
 done:
 	free(ps.nodes);
-	free(ps.vkind);
+	free(ps.posk);
 	if (rc != 0)
 		bvh_free(out);
 	return rc;
