@@ -1,19 +1,18 @@
-# glovepup - GNU make build.  `make` builds ./glovepup and ./glovepup-full, `make check`
-# runs every test.
+# glovepup - GNU make build.  `make` builds ./glovepup, `make check` runs every test.
 #
 # Sources are found by wildcard, so a new file under src/<dir>/ or tests/<dir>/ needs no
-# edit here.  Layers, each a static library linked in this order by the programs:
+# edit here.  Layers, each a static library linked in this order by the program:
 #   src/core   libcore.a  pure C17 + cglm + inih; what the unit tests link
 #   src/input  libinput.a glove sources (P5 through hidapi-libusb, trace, virtual)
 #   src/out    libout.a   headless JSON, BVH export, OSC/VMC through liblo
 #   src/tui    libtui.a   the only layer that includes curses
 #   src/cmd    libcmd.a   one file per subcommand; src/main.c dispatches to them
 #
-# Two programs.  glovepup-full links everything.  glovepup, the one users run, links only
-# the headless commands (LEAN_CMDS) with libc, libm and inih, so that they start without
-# loading the terminal, USB and OSC libraries; src/cmd/handoff.c stands in for the rest
-# and execs glovepup-full (installed in PKGLIBEXECDIR, beside glovepup in a build).  The
-# lean link passes none of those libraries, so it fails if it ever needs one.
+# Built-in data: tools/bake.c (linked with libcore) fits the character, key postures and
+# clips of data/ as a start from those files would and writes them as C into
+# $(B)/gen/baked.c (core/bake.h), compiled into the program, so a start parses no BVH.
+# It is made again whenever libcore or a file under data/ changes; nothing of it is
+# committed.
 #
 # Flavours: the default build goes to build/rel; SANITIZE=1 builds with ASan+UBSan into
 # build/san; `make check` builds with -Werror into build/rel-w or build/san-w.  A flags stamp per flavour rebuilds objects whenever the flags change, so
@@ -23,8 +22,6 @@ VERSION    = 0.1.0
 
 PREFIX     ?= /usr/local
 BINDIR     ?= $(PREFIX)/bin
-LIBEXECDIR ?= $(PREFIX)/libexec
-PKGLIBEXECDIR = $(LIBEXECDIR)/glovepup
 DATADIR    ?= $(PREFIX)/share
 MANDIR     ?= $(DATADIR)/man
 PKGDATADIR  = $(DATADIR)/glovepup
@@ -60,7 +57,7 @@ PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 # something missing, these goals first run scripts/deps (which installs it, or names the
 # packages) and then re-run make once; a second miss goes on to the build, whose own
 # errors then say what is wrong.
-BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup glovepup-full \
+BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup \
               motion-report interop
 ifneq ($(GP_DEPS_TRIED),1)
 DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
@@ -95,8 +92,7 @@ ifeq ($(WERROR),1)
 WARN      += -Werror
 endif
 GP_CPPFLAGS = -D_POSIX_C_SOURCE=200809L -DGLOVEPUP_VERSION='"$(VERSION)"' \
-              -DGLOVEPUP_DATADIR='"$(PKGDATADIR)"' \
-              -DGLOVEPUP_LIBEXECDIR='"$(PKGLIBEXECDIR)"' -Isrc
+              -DGLOVEPUP_DATADIR='"$(PKGDATADIR)"' -Isrc
 GP_CFLAGS   = -std=c17 $(WARN) -ffp-contract=off -MMD -MP $(SAN_FLAGS)
 
 pc_cflags  = $(shell $(PKG_CONFIG) --cflags $(1))
@@ -115,12 +111,10 @@ ALL_CFLAGS   = $(GP_CPPFLAGS) $(CPPFLAGS) $(GP_CFLAGS) $(CFLAGS)
 LAYERS       = core input out tui cmd
 src_of       = $(sort $(wildcard src/$(1)/*.c))
 obj_of       = $(patsubst src/%.c,$(B)/%.o,$(call src_of,$(1)))
-LIBS_A       = $(foreach l,cmd tui out input core,$(B)/lib$(l).a)
-
-# The lean glovepup: these commands, handoff.o for the others, and the layers they use.
-LEAN_CMDS    = bvh config export p5 replay run test
-LEAN_OBJS    = $(B)/main.o $(B)/cmd/handoff.o $(patsubst %,$(B)/cmd/%.o,$(LEAN_CMDS))
-LIBS_LEAN    = $(call pc_libs,$(PKGS_CORE)) -lm
+# gen/baked.o sits after libcmd and libtui, which refer to it, and before libcore
+BAKED        = $(B)/gen/baked.o
+LIBS_A       = $(B)/libcmd.a $(B)/libtui.a $(BAKED) $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+BAKE_INPUTS  = data/character.bvh $(sort $(wildcard data/postures/*.bvh data/motions/*.bvh))
 
 CORE_TESTS   = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/core/test_*.c)))
 INPUT_TESTS  = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/input/test_*.c)))
@@ -136,7 +130,7 @@ MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
 .PHONY: all check demo bench fuzz install install-udev uninstall clean motions long-trace lint-man flags \
         motion-report deb interop
-all: glovepup glovepup-full
+all: glovepup
 
 # --- flags stamp -------------------------------------------------------------------
 FLAGS_LINE = $(CC) $(ALL_CFLAGS) $(LDFLAGS)
@@ -164,31 +158,32 @@ $(B)/main.o: src/main.c $(B)/.flags
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -c $< -o $@
 
-# handoff.o defines the lean program's stand-ins under the real commands' names: never in
-# libcmd.a, which the full program and the tests link.
 define layer_lib
-$(B)/lib$(1).a: $(filter-out $(B)/cmd/handoff.o,$(call obj_of,$(1)))
+$(B)/lib$(1).a: $(call obj_of,$(1))
 	@mkdir -p $$(@D)
 	rm -f $$@
 	$$(AR) rcs $$@ $$^
 endef
 $(foreach l,$(LAYERS),$(eval $(call layer_lib,$(l))))
 
-$(B)/glovepup: $(LEAN_OBJS) $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
-	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_LEAN)
-$(B)/glovepup-full: $(B)/main.o $(LIBS_A)
+# The built-in data (see the top); written to a temporary name and renamed, so that a
+# failed run never leaves a half file that make would take as made.
+$(B)/gen/baked.c: $(B)/tools/bake $(BAKE_INPUTS)
+	@mkdir -p $(@D)
+	$(B)/tools/bake data $@.tmp && mv -f $@.tmp $@
+# -O0: a table of constants gains nothing from the optimiser, and compiles in a fraction
+$(BAKED): $(B)/gen/baked.c
+	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -O0 -g0 -c $< -o $@
+
+$(B)/glovepup: $(B)/main.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $(B)/main.o $(LIBS_A) $(LIBS_PROG)
 
-# The programs live at ./glovepup and ./glovepup-full; a sanitizer build leaves them in
-# build/san.  Copied then renamed, so that a glovepup still running (a demo in another
-# terminal) neither stops the build ("text file busy") nor sees its file change under it.
-glovepup: $(B)/glovepup glovepup-full
+# The program lives at ./glovepup; a sanitizer build leaves it in build/san.  Copied then
+# renamed, so that a glovepup still running (a demo in another terminal) neither stops
+# the build ("text file busy") nor sees its file change under it.
+glovepup: $(B)/glovepup
 ifeq ($(FLAVOUR),rel)
 	cp $(B)/glovepup $@.tmp && mv -f $@.tmp $@
-endif
-glovepup-full: $(B)/glovepup-full
-ifeq ($(FLAVOUR),rel)
-	cp $(B)/glovepup-full $@.tmp && mv -f $@.tmp $@
 endif
 
 # --- tests -----------------------------------------------------------------------------
@@ -202,7 +197,7 @@ $(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
 $(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
-$(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+$(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(BAKED) $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 $(CMD_TESTS): $(B)/tests/%: $(B)/tests/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
@@ -223,7 +218,7 @@ check:
 	@sh tests/run build/$(FLAVOUR)-w
 
 .PHONY: check-build
-check-build: $(B)/glovepup $(B)/glovepup-full $(UNIT_TESTS) $(TOOLS) $(USB_EMU) \
+check-build: $(B)/glovepup $(UNIT_TESTS) $(TOOLS) $(USB_EMU) \
              $(if $(SANITIZE),,glovepup)
 
 lint-man:
@@ -239,7 +234,7 @@ $(B)/tools/%.o: tools/%.c $(B)/.flags
 $(B)/tools/%: $(B)/tools/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE)) -lm
 # motion_report replays traces through cmd/run.c, the path of `glovepup replay --headless`.
-$(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/libcmd.a $(B)/libinput.a $(B)/libcore.a
+$(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/libcmd.a $(BAKED) $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
 
 # The motion-quality report (core/motion_quality.h defines the metrics) over every committed
@@ -303,11 +298,9 @@ interop: glovepup
 	@sh tests/interop/run
 
 # --- install -------------------------------------------------------------------------
-install: $(B)/glovepup $(B)/glovepup-full
-	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGLIBEXECDIR) $(DESTDIR)$(MANDIR)/man1 \
-	  $(DESTDIR)$(MANDIR)/man5
+install: $(B)/glovepup
+	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
 	$(INSTALL) -m 755 $(B)/glovepup $(DESTDIR)$(BINDIR)/glovepup
-	$(INSTALL) -m 755 $(B)/glovepup-full $(DESTDIR)$(PKGLIBEXECDIR)/glovepup-full
 	for m in $(MANPAGES); do \
 	  s=$${m##*.}; $(INSTALL) -d $(DESTDIR)$(MANDIR)/man$$s; \
 	  $(INSTALL) -m 644 $$m $(DESTDIR)$(MANDIR)/man$$s/; done
@@ -354,8 +347,7 @@ install-udev:
 	  echo "install-udev: udevadm failed (is udev running?); replug the glove's tower instead"
 
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/glovepup $(DESTDIR)$(PKGLIBEXECDIR)/glovepup-full
-	rmdir $(DESTDIR)$(PKGLIBEXECDIR) 2>/dev/null || true
+	rm -f $(DESTDIR)$(BINDIR)/glovepup
 	for m in $(wildcard man/*.[1-9]); do s=$${m##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; done
 	rm -rf $(DESTDIR)$(PKGDATADIR)
 	rm -f $(DESTDIR)$(UDEVDIR)/$(UDEV_RULE)
@@ -368,6 +360,6 @@ deb:
 	@sh scripts/deb
 
 clean:
-	rm -rf build glovepup glovepup.tmp glovepup-full glovepup-full.tmp
+	rm -rf build glovepup glovepup.tmp
 
 -include $(shell find build -name '*.d' -type f 2>/dev/null)

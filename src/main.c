@@ -1,6 +1,5 @@
-/* main.c - the entry point of both programs, the lean glovepup and glovepup-full (see
- * src/cmd/handoff.c): global options and subcommand dispatch.  Everything else lives in
- * src/cmd/ (one file per subcommand). */
+/* main.c - the entry point of glovepup: global options and subcommand dispatch.
+ * Everything else lives in src/cmd/ (one file per subcommand). */
 #include <getopt.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -28,8 +27,6 @@ const struct cmd gp_commands[] = {
 	/* @@CMD-TABLE@@ */
 	{ NULL, NULL, NULL }
 };
-
-char **cmd_argv;
 
 const char *
 cmd_name(const char *name)
@@ -196,9 +193,6 @@ main(int argc, char **argv)
 	};
 	int c;
 
-	/* before run() renames argv[0] of the subcommand and its getopt permutes the rest */
-	if ((cmd_argv = malloc(((size_t)argc + 1) * sizeof(*argv))) != NULL)
-		memcpy(cmd_argv, argv, ((size_t)argc + 1) * sizeof(*argv));
 	/* '+' stops at the first non-option: the rest belongs to the subcommand. */
 	while ((c = getopt_long(argc, argv, "+hV", opts, NULL)) != -1) {
 		switch (c) {

@@ -17,10 +17,6 @@ extern const struct cmd gp_commands[];
  * prefix as ours); cmd_name() gives NAME back, for messages and comparisons. */
 const char *cmd_name(const char *argv0);
 
-/* The command line as main() received it, before any getopt permuted it (NULL when it
- * could not be kept): what the lean glovepup hands over to glovepup-full (handoff.c). */
-extern char **cmd_argv;
-
 /* Exit statuses shared by every subcommand. */
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 

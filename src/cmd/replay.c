@@ -189,7 +189,7 @@ cmd_replay(int argc, char **argv)
 	struct replay_opts o;
 	int rc;
 
-	/* what the TUI's parse prints for this argv, without the hand-over to glovepup-full
+	/* what the TUI's parse prints for this argv, without starting the terminal
 	 * (`glovepup help replay` is this too) */
 	if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
 		usage(stdout);
@@ -200,7 +200,7 @@ cmd_replay(int argc, char **argv)
 	rc = parse_opts(argc, argv, &o);
 	if (rc != 0)
 		return rc < 0 ? EXIT_OK : rc;
-	/* the streams link liblo: glovepup-full's */
+	/* the streams: replay_full.c */
 	if (o.stream.vmc != NULL || o.stream.osc != NULL)
 		return replay_streams(argv[0], &o);
 	return replay_headless(argv[0], &o, NULL);

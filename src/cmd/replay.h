@@ -38,7 +38,7 @@ struct replay_send {
 int replay_headless(const char *argv0, const struct replay_opts *o,
     const struct replay_send *send);
 
-/* glovepup-full's parts (replay_full.c); the lean program's hand the command line over. */
+/* The terminal and streaming parts (replay_full.c). */
 /* replay without --headless: the trace in the TUI */
 int replay_tui(int argc, char **argv);
 /* replay --headless with --vmc or --osc */

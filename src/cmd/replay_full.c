@@ -1,6 +1,6 @@
-/* replay_full.c - the parts of `glovepup replay` that only glovepup-full links: the trace
- * played in the TUI (src/tui/session.c) and the --vmc/--osc streams (liblo) of a headless
- * replay, paced when asked.  replay.c parses and decides; see replay.h. */
+/* replay_full.c - the parts of `glovepup replay` beyond JSON Lines: the trace played in
+ * the TUI (src/tui/session.c) and the --vmc/--osc streams (liblo) of a headless replay,
+ * paced when asked.  replay.c parses and decides; see replay.h. */
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>

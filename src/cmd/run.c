@@ -6,8 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/paths.h"
-#include "core/prepcache.h"
+#include "core/bake.h"
 #include "input/p5_trace.h"
 
 static void
@@ -31,13 +30,7 @@ load_config(struct run *r, const char *config_path, struct gp_error *err)
 static int
 load_model(struct run *r, struct gp_error *err)
 {
-	char dir[CFG_PATH_MAX], cache[CFG_PATH_MAX];
-
-	if (gp_datadir(dir, sizeof(dir)) != 0)
-		return gp_error_set(err, GP_ENOENT, dir, 0, 0, "no character data here (set "
-		    "GLOVEPUP_DATADIR to the directory holding character.bvh)");
-	if (ctl_model_load_cached(&r->model, &r->cfg, dir, pc_default_dir(cache,
-	    sizeof(cache)) == 0 ? cache : NULL, err) != 0)
+	if (ctl_model_load_default(&r->model, &r->cfg, &gp_baked, err) != 0)
 		return err != NULL && err->code != 0 ? err->code : GP_EIO;
 	if (ctl_model_warning(r->model)[0] != '\0')
 		fprintf(stderr, "glovepup: warning: %s\n", ctl_model_warning(r->model));

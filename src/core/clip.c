@@ -9,7 +9,6 @@
 #include <string.h>
 
 #include "core/map.h"
-#include "core/prepcache.h"
 #include "core/qmath.h"
 
 #define CLIP_MAX_WRAPS 64 /* wraps handled one by one per advance; past this the time is
@@ -19,10 +18,11 @@
 void
 clip_free(struct clip *c)
 {
-	free(c->node);
-	if (!c->rot_lent)
+	if (!c->lent) {
+		free(c->node);
 		free(c->rot);
-	free(c->root_pos);
+		free(c->root_pos);
+	}
 	memset(c, 0, sizeof(*c));
 }
 
@@ -361,91 +361,4 @@ clip_cursor_sample(const struct clip_cursor *cur, const struct clip *c, versor *
 {
 	clip_sample(c, cur->t, lrot, lpos);
 	clip_rebase(&cur->basis, c, lrot[c->root], lpos[c->root]);
-}
-
-/* --- the prepared-data cache's form (prepcache.h) ------------------------------------ */
-
-/* The frames come first so that an entry's buffer can become c->rot as it is read; the
- * counts that say how to read it come last. */
-struct clip_head {
-	int32_t nframes, nmap, n, root, cyclic, pad;
-	double frame_time, length;
-	float root0[3], yaw0[4], cycle_rot[4], cycle_pos[3];
-};
-
-void
-clip_pack(const struct clip *c, struct pc_buf *b)
-{
-	struct clip_head h;
-
-	memset(&h, 0, sizeof(h));
-	h.nframes = c->nframes;
-	h.nmap = c->nmap;
-	h.n = c->n;
-	h.root = c->root;
-	h.cyclic = c->cyclic;
-	h.frame_time = c->frame_time;
-	h.length = c->length;
-	memcpy(h.root0, c->root0, sizeof(h.root0));
-	memcpy(h.yaw0, c->yaw0, sizeof(h.yaw0));
-	memcpy(h.cycle_rot, c->cycle_rot, sizeof(h.cycle_rot));
-	memcpy(h.cycle_pos, c->cycle_pos, sizeof(h.cycle_pos));
-	pc_add(b, c->rot, (size_t)c->nframes * (size_t)c->nmap * sizeof(*c->rot));
-	pc_add(b, c->root_pos, (size_t)c->nframes * sizeof(*c->root_pos));
-	pc_add(b, c->node, (size_t)c->nmap * sizeof(*c->node));
-	pc_add(b, &h, sizeof(h));
-}
-
-int
-clip_unpack(struct clip *c, unsigned char *p, size_t len, const struct skel *chr)
-{
-	struct clip_head h;
-	size_t nrot, off;
-
-	memset(c, 0, sizeof(*c));
-	if (len < sizeof(h))
-		return 0;
-	memcpy(&h, p + len - sizeof(h), sizeof(h));
-	/* what clip_from_bvh could have made for chr, and nothing else */
-	if (h.n != chr->n || h.nframes < 1 || h.nframes > BVH_MAX_FRAMES || h.nmap < 1 ||
-	    h.nmap > h.n || h.root < 0 || h.root >= h.n || (h.cyclic != 0 && h.cyclic != 1) ||
-	    !(h.frame_time > 0.0) || !(h.length >= 0.0))
-		return 0;
-	nrot = (size_t)h.nframes * (size_t)h.nmap;
-	off = nrot * sizeof(versor);
-	if (len != off + (size_t)h.nframes * sizeof(vec3) + (size_t)h.nmap * sizeof(int) +
-	    sizeof(h))
-		return 0;
-	c->node = malloc((size_t)h.nmap * sizeof(*c->node));
-	c->root_pos = malloc((size_t)h.nframes * sizeof(*c->root_pos));
-	if (c->node == NULL || c->root_pos == NULL) {
-		free(c->node);
-		free(c->root_pos);
-		memset(c, 0, sizeof(*c));
-		return 0;
-	}
-	memcpy(c->root_pos, p + off, (size_t)h.nframes * sizeof(*c->root_pos));
-	off += (size_t)h.nframes * sizeof(*c->root_pos);
-	memcpy(c->node, p + off, (size_t)h.nmap * sizeof(*c->node));
-	for (int k = 0; k < h.nmap; k++) {
-		if (c->node[k] < 0 || c->node[k] >= h.n) {
-			free(c->node);
-			free(c->root_pos);
-			memset(c, 0, sizeof(*c));
-			return 0;
-		}
-	}
-	c->rot = (versor *)(void *)p;
-	c->nframes = h.nframes;
-	c->nmap = h.nmap;
-	c->n = h.n;
-	c->root = h.root;
-	c->cyclic = h.cyclic;
-	c->frame_time = h.frame_time;
-	c->length = h.length;
-	memcpy(c->root0, h.root0, sizeof(h.root0));
-	memcpy(c->yaw0, h.yaw0, sizeof(h.yaw0));
-	memcpy(c->cycle_rot, h.cycle_rot, sizeof(h.cycle_rot));
-	memcpy(c->cycle_pos, h.cycle_pos, sizeof(h.cycle_pos));
-	return 1;
 }

@@ -33,8 +33,8 @@ struct clip {
 	versor yaw0;           /* yaw-only rotation of the root at frame 0 */
 	versor cycle_rot;      /* yaw of the last frame relative to frame 0 */
 	vec3 cycle_pos;        /* x/z of the last frame relative to frame 0 (clip space) */
-	int rot_lent;          /* rot belongs to another (a model's arena): clip_free leaves
-	                        * it */
+	int lent;              /* node, rot and root_pos belong to another (the built-in data,
+	                        * or a clip of the same file): clip_free leaves them */
 };
 
 /* Build a clip from a loaded BVH for the character skeleton chr.  Nodes are matched by
@@ -50,16 +50,6 @@ struct clip {
 int clip_from_bvh(struct clip *c, const struct bvh *b, const struct skel *chr, int cyclic,
     const char *name, struct gp_error *err);
 void clip_free(struct clip *c);
-
-/* The clip as bytes for the prepared-data cache (prepcache.h), and back.  clip_unpack
- * takes only what clip_from_bvh could have made for chr (counts, node indices, times) in
- * exactly len bytes of p, a malloc'd buffer that becomes c->rot (clip_free frees it; a
- * caller whose p is not malloc'd sets c->rot_lent): 1, or 0 with *c empty and p still the
- * caller's.  A new field of struct clip must be
- * added to both. */
-struct pc_buf;
-void clip_pack(const struct clip *c, struct pc_buf *b);
-int clip_unpack(struct clip *c, unsigned char *p, size_t len, const struct skel *chr);
 
 /* Stop driving the nodes whose keep[node] is 0 (the root always stays driven), so the
  * pose the caller gives clip_sample shows there. */

@@ -93,6 +93,7 @@ static const struct keydef keys[] = {
 	{ "motion.gesture_time", K_NUM, 0, 0, OFF(gesture_time), 0, 1, "s", NULL },
 	{ "motion.blend_time", K_NUM, 0, 0, OFF(blend_time), 0, 10, "s", NULL },
 	{ "motion.table", K_PATH, 0, 0, OFF(motion_table), 0, 0, "", NULL },
+	{ "motion.max_clip_bytes", K_DOUBLE, 0, 0, OFF(max_clip_bytes), 0, 1e12, "", NULL },
 	{ "legs.window", K_NUM, 1, 0, OFF(leg_window), 0, 60, "s", NULL },
 	{ "legs.hysteresis", K_NUM, 0, 0, OFF(leg_hysteresis), 0, 10, "m", NULL },
 	{ "ik.wrist", K_ENUM, 0, 0, OFF(wrist), 0, 0, "", wrist_names },
@@ -300,6 +301,7 @@ config_defaults(struct gp_config *c)
 	c->p5_outlier = 0.2f;
 	c->p5_head_order = CFG_HEADS_LOWER_FIRST;
 	c->replay_rate = 60.0f;
+	c->max_clip_bytes = 268435456.0;
 	c->replay_max_duration = 3600.0f;
 	c->replay_max_frames = 1e6f;
 	c->replay_max_expect_gap = 10.0f;

@@ -12,13 +12,15 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/blend.h"
 #include "core/bvh.h"
 #include "core/ctl_int.h"
 #include "core/file.h"
 #include "core/paths.h"
-#include "core/prepcache.h"
+#include "core/bake.h"
 #include "core/qmath.h"
 #include "core/retarget.h"
 
@@ -38,15 +40,36 @@ join_path(char *buf, size_t n, const char *dir, const char *rel)
 	snprintf(buf, n, "%s%s%s", dir, dir[dl - 1] == '/' ? "" : "/", rel);
 }
 
+/* The data directory, found when a file from it is first needed: a start from the
+ * built-in data needs none. */
+struct datadir {
+	const char *dir;
+	char buf[CFG_PATH_MAX];
+};
+
 static int
-load_character(struct ctl_model *m, const char *datadir, struct gp_error *err)
+need_datadir(struct datadir *d, struct gp_error *err)
+{
+	if (d->dir != NULL)
+		return GP_OK;
+	if (gp_datadir(d->buf, sizeof(d->buf)) != GP_OK)
+		return gp_error_set(err, GP_ENOENT, d->buf, 0, 0, "no character data here (set "
+		    "GLOVEPUP_DATADIR to the directory holding character.bvh)");
+	d->dir = d->buf;
+	return GP_OK;
+}
+
+static int
+load_character(struct ctl_model *m, struct datadir *dd, struct gp_error *err)
 {
 	struct bvh_opts o = {0};
 	struct bvh b;
 	char path[1024];
-	int rc;
+	int rc = need_datadir(dd, err);
 
-	join_path(path, sizeof(path), datadir, "character.bvh");
+	if (rc != GP_OK)
+		return rc;
+	join_path(path, sizeof(path), dd->dir, "character.bvh");
 	rc = bvh_load(path, &o, &b, err);
 	if (rc != GP_OK)
 		return rc;
@@ -100,45 +123,103 @@ posture_from_bvh(struct ctl_model *m, int k, const struct bvh *b, const char *pa
 }
 
 static int
-load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
-    struct gp_error *err)
+load_posture(struct ctl_model *m, int k, struct datadir *dd, struct gp_error *err)
 {
 	struct bvh_opts o = {0};
 	struct bvh b;
-	struct pc_buf key;
-	char path[1024], rel[64], *text = NULL;
-	unsigned char *p = NULL;
-	size_t len = 0, plen = 0, want = (size_t)m->n * sizeof(versor);
-	int rc, keyed;
+	char path[1024], rel[64];
+	int rc = need_datadir(dd, err);
 
+	if (rc != GP_OK)
+		return rc;
 	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
-	join_path(path, sizeof(path), datadir, rel);
-	keyed = cache != NULL && ctl_cache_key(&key, "posture", m, path, 0) == 0;
-	/* read where the clips go, so into memory that is cheap to touch, and given back */
-	if (keyed && pc_get(cache, &key, &m->arena, &p, &plen) && plen == want) {
-		memcpy(m->posture[k], p, want);
-		gp_arena_undo(&m->arena, p);
-		pc_buf_free(&key);
-		return GP_OK;
-	}
-	if (p != NULL)
-		gp_arena_undo(&m->arena, p);
-	rc = gp_file_read(path, BVH_MAX_FILE_BYTES, &text, &len, err);
-	if (rc == GP_OK)
-		rc = bvh_parse(text, len, path, &o, &b, err);
+	join_path(path, sizeof(path), dd->dir, rel);
+	rc = bvh_load(path, &o, &b, err);
 	if (rc == GP_OK) {
 		rc = posture_from_bvh(m, k, &b, path, err);
 		bvh_free(&b);
 	}
-	if (rc == GP_OK && keyed) {
-		pc_key_tail(&key, text, len);
-		pc_put(cache, &key, m->posture[k], want);
-	}
-	free(text);
-	if (keyed)
-		pc_buf_free(&key);
 	return rc;
 }
+
+/* --- the built-in data (bake.h) ------------------------------------------------------ */
+
+_Static_assert(BAKE_POSTURES == POSTURE_COUNT, "a baked posture per key posture");
+
+/* The built-in character and postures into m; anything but data of this program's format
+ * is refused (a stale gen/baked.o linked against newer code). */
+static int
+baked_character(struct ctl_model *m, const struct bake *bk, struct gp_error *err)
+{
+	size_t n;
+
+	if (bk->format != BAKE_FORMAT || bk->size != sizeof(*bk) ||
+	    bk->clip_size != sizeof(*bk->clip))
+		return gp_error_set(err, GP_EINVAL, "", 0, 0, "the built-in character data are "
+		    "of format %u (%u bytes), this program reads format %u (%zu bytes): they "
+		    "are stale; rebuild the program", (unsigned)bk->format, (unsigned)bk->size,
+		    BAKE_FORMAT, sizeof(*bk));
+	if (bk->n < 1 || bk->n > CTL_MAX_NODES)
+		return gp_error_set(err, GP_EINVAL, "", 0, 0, "the built-in character has %d "
+		    "nodes; 1 to %d are supported", bk->n, CTL_MAX_NODES);
+	if (skel_alloc(&m->skel, bk->n) != GP_OK)
+		return gp_error_set(err, GP_ENOMEM, "", 0, 0, "out of memory");
+	n = (size_t)bk->n;
+	memcpy(m->skel.parent, bk->parent, n * sizeof(*m->skel.parent));
+	memcpy(m->skel.is_end, bk->is_end, n * sizeof(*m->skel.is_end));
+	memcpy(m->skel.name, bk->name, n * sizeof(*m->skel.name));
+	memcpy(m->skel.offset, bk->offset, n * sizeof(*m->skel.offset));
+	memcpy(m->rest_lpos, bk->rest_lpos, n * sizeof(*m->rest_lpos));
+	m->n = bk->n;
+	return GP_OK;
+}
+
+/* The baked clip for a row of the built-in table left as it was built (its own clip,
+ * no map, the same cyclic flag), or NULL: any row a user set is loaded from its file. */
+static const struct bake_clip *
+baked_clip(const struct bake *bk, const struct cfg_motion *row, int n)
+{
+	char want[CFG_NAME_MAX + 16];
+
+	if (bk == NULL || row->clip_from[0] != '\0' || row->clip_base[0] != '\0' ||
+	    row->map[0] != '\0' || row->confined)
+		return NULL;
+	snprintf(want, sizeof(want), "motions/%s.bvh", row->name);
+	if (strcmp(row->clip, want) != 0)
+		return NULL;
+	for (int i = 0; i < bk->nclips; i++) {
+		const struct bake_clip *b = &bk->clip[i];
+
+		if (strcmp(b->name, row->name) == 0 && b->cyclic == row->cyclic && b->n == n)
+			return b;
+	}
+	return NULL;
+}
+
+/* The clip reads the built-in arrays in place: nothing writes a loaded clip, and lent
+ * keeps clip_free off them. */
+static void
+clip_of_bake(struct clip *c, const struct bake_clip *b)
+{
+	memset(c, 0, sizeof(*c));
+	c->nframes = b->nframes;
+	c->nmap = b->nmap;
+	c->n = b->n;
+	c->root = b->root;
+	c->frame_time = b->frame_time;
+	c->length = b->length;
+	c->cyclic = b->cyclic;
+	c->node = (int *)b->node;
+	c->rot = (versor *)b->rot;
+	c->root_pos = (vec3 *)b->root_pos;
+	glm_vec3_copy((float *)b->root0, c->root0);
+	glm_vec4_copy((float *)b->yaw0, c->yaw0);
+	glm_vec4_copy((float *)b->cycle_rot, c->cycle_rot);
+	glm_vec3_copy((float *)b->cycle_pos, c->cycle_pos);
+	c->lent = 1;
+}
+
+/* --- clips ---------------------------------------------------------------------------- */
 
 /* Append " (motion.NAME.clip, FILE:LINE)" to err's message, cut to fit; a map's key has
  * no line of its own here. */
@@ -154,18 +235,126 @@ note_origin(struct gp_error *err, const struct cfg_motion *row, int map_err)
 		snprintf(err->msg + len, sizeof(err->msg) - len, " (%s)", err->key);
 }
 
-static int
-load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct gp_error *err)
+/* What a loaded clip was made from, so that a file named again (another spelling, a
+ * link) is not loaded again: the file, its flag, and its map's file. */
+struct clip_id {
+	unsigned long long dev, ino, map_dev, map_ino;
+	int cyclic, has_map;
+};
+
+/* The map's identity for clip_id (none: has_map 0).  A map that cannot be stat'ed is
+ * left to the retargeting to report. */
+static void
+map_identity(const char *map, struct clip_id *id)
 {
+	struct stat st;
+
+	id->has_map = map[0] != '\0';
+	id->map_dev = id->map_ino = 0;
+	if (id->has_map && stat(map, &st) == 0) {
+		id->map_dev = (unsigned long long)st.st_dev;
+		id->map_ino = (unsigned long long)st.st_ino;
+	} else if (id->has_map) {
+		id->has_map = 2; /* never the same as another */
+	}
+}
+
+/* A row's clip from its file: opened once, safely (gp_file_open); a file an earlier row
+ * already loaded (the same device and inode, flag and map) is shared, not loaded again;
+ * and the files' bytes together may not pass motion.max_clip_bytes. */
+static int
+load_clip_file(struct ctl_model *m, int i, const char *path, const char *map,
+    struct clip_id *ids, unsigned long long *total, struct rt_report *rep,
+    struct gp_error *err)
+{
+	const struct cfg_motion *row = &m->cfg.motion[i];
+	struct clip_id *id = &ids[i];
+	struct stat st;
+	char *text = NULL;
+	size_t len = 0;
+	int fd, rc;
+
+	memset(rep, 0, sizeof(*rep));
+	memset(id, 0, sizeof(*id));
+	rc = gp_file_open(path, &fd, &st, err);
+	if (rc != GP_OK)
+		return rc;
+	id->dev = (unsigned long long)st.st_dev;
+	id->ino = (unsigned long long)st.st_ino;
+	id->cyclic = row->cyclic;
+	map_identity(map, id);
+	for (int k = 0; k < i; k++) {
+		const struct clip_id *o = &ids[k];
+
+		if (o->ino == id->ino && o->dev == id->dev && o->cyclic == id->cyclic &&
+		    o->has_map != 2 && o->has_map == id->has_map &&
+		    o->map_dev == id->map_dev && o->map_ino == id->map_ino) {
+			close(fd);
+			m->clip[i] = m->clip[k];
+			m->clip[i].lent = 1;
+			return GP_OK;
+		}
+	}
+	if ((double)st.st_size + (double)*total > m->cfg.max_clip_bytes) {
+		close(fd);
+		rc = gp_error_set(err, GP_ELIMIT, row->clip_from[0] != '\0' ? row->clip_from :
+		    path, row->clip_line, 0, "motion.%s.clip: %.200s: %lld bytes would take the "
+		    "clips past motion.max_clip_bytes (%.0f bytes; %llu loaded before it)",
+		    row->name, path, (long long)st.st_size, m->cfg.max_clip_bytes, *total);
+		if (err != NULL)
+			snprintf(err->key, sizeof(err->key), "motion.max_clip_bytes");
+		return rc;
+	}
+	rc = gp_file_read_fd(fd, path, &st, BVH_MAX_FILE_BYTES, &text, &len, err);
+	close(fd);
+	if (rc != GP_OK)
+		return rc;
+	*total += (unsigned long long)len;
+	/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
+	rc = rt_clip_from_text(&m->clip[i], text, len, path, NULL, map[0] != '\0' ? map : NULL,
+	    &m->skel, row->cyclic, rep, err);
+	free(text);
+	return rc;
+}
+
+static int
+load_clips(struct ctl_model *m, struct datadir *dd, const struct bake *bk,
+    struct gp_error *err)
+{
+	struct clip_id ids[CFG_MAX_MOTIONS];
+	unsigned long long total = 0;
+
 	for (int i = 0; i < m->cfg.nmotions; i++) {
 		const struct cfg_motion *row = &m->cfg.motion[i];
+		const struct bake_clip *b = baked_clip(bk, row, m->n);
 		struct rt_report rep;
 		char path[1024], map[1024];
+		const char *dir;
 		int rc, map_err;
 
-		rc = config_clip_path(&m->cfg, i, datadir, path, sizeof(path));
+		if (b != NULL) {
+			/* never the same file as a row loaded from one */
+			memset(&ids[i], 0, sizeof(ids[i]));
+			ids[i].has_map = 2;
+			clip_of_bake(&m->clip[i], b);
+			if (b->warning[0] != '\0' && m->warning[0] == '\0')
+				snprintf(m->warning, sizeof(m->warning), "motion %.31s: %s",
+				    row->name, b->warning);
+			m->nclips = i + 1;
+			continue;
+		}
+		/* the data directory only for a path that is relative to it, or to confine */
+		if ((row->clip_base[0] == '\0' && row->clip[0] != '/') || (row->map[0] != '\0' &&
+		    row->map_base[0] == '\0' && row->map[0] != '/')) {
+			if ((rc = need_datadir(dd, err)) != GP_OK)
+				return rc;
+		} else if (row->confined && dd->dir == NULL) {
+			need_datadir(dd, NULL);
+		}
+		dir = dd->dir != NULL ? dd->dir : "";
+		rc = config_clip_path(&m->cfg, i, dir, path, sizeof(path));
 		if (rc == GP_OK)
-			rc = config_map_path(&m->cfg, i, datadir, map, sizeof(map));
+			rc = config_map_path(&m->cfg, i, dir, map, sizeof(map));
 		if (rc != GP_OK) {
 			gp_error_set(err, rc, "", 0, 0, "motion %s: clip or map path too long",
 			    row->name);
@@ -174,19 +363,17 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 			return rc;
 		}
 		if (row->confined && (!(gp_path_within(path, m->cfg.confine) ||
-		    gp_path_within(path, datadir)) || (map[0] != '\0' &&
-		    !(gp_path_within(map, m->cfg.confine) || gp_path_within(map, datadir))))) {
+		    gp_path_within(path, dir)) || (map[0] != '\0' &&
+		    !(gp_path_within(map, m->cfg.confine) || gp_path_within(map, dir))))) {
 			int bad_map = map[0] != '\0' && !(gp_path_within(map, m->cfg.confine) ||
-			    gp_path_within(map, datadir));
+			    gp_path_within(map, dir));
 
 			rc = gp_error_set(err, GP_EINVAL, row->clip_from, row->clip_line, 0,
 			    "motion.%s.%s: '%.60s' is outside the trace's directory and the data "
 			    "directory (a trace may name files only there)", row->name,
 			    bad_map ? "map" : "clip", bad_map ? row->map : row->clip);
 		} else {
-			/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
-			rc = ctl_load_clip(m, &m->clip[i], path, map[0] != '\0' ? map : NULL,
-			    row->cyclic, &rep, cache, err);
+			rc = load_clip_file(m, i, path, map, ids, &total, &rep, err);
 			if (rc != GP_OK && rc != GP_ENOMEM && row->clip_line > 0 && err != NULL &&
 			    err->line == 0 && strcmp(err->file, path) == 0) {
 				/* not readable at all (missing, a device, too large): the line that
@@ -199,6 +386,8 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 			}
 		}
 		if (rc != GP_OK) {
+			if (err != NULL && strcmp(err->key, "motion.max_clip_bytes") == 0)
+				return rc;
 			map_err = err != NULL && map[0] != '\0' && strcmp(err->file, map) == 0;
 			if (err != NULL)
 				snprintf(err->key, sizeof(err->key), "motion.%s.%s", row->name,
@@ -228,19 +417,22 @@ int
 ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
     struct gp_error *err)
 {
-	return ctl_model_load_cached(out, cfg, datadir, NULL, err);
+	return ctl_model_load_baked(out, cfg, datadir, NULL, err);
 }
 
 int
-ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
-    const char *datadir, const char *cache_dir, struct gp_error *err)
+ctl_model_load_baked(struct ctl_model **out, const struct gp_config *cfg,
+    const char *datadir, const struct bake *bk, struct gp_error *err)
 {
 	struct gp_arena arena = {0};
+	struct datadir dd;
 	struct ctl_model *m;
 	int rc;
 
 	*out = NULL;
 	gp_error_clear(err);
+	memset(&dd, 0, sizeof(dd));
+	dd.dir = datadir;
 	m = gp_arena_alloc(&arena, sizeof(*m));
 	if (m == NULL)
 		return gp_error_set(err, GP_ENOMEM, "", 0, 0, "out of memory");
@@ -248,14 +440,18 @@ ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
 	m->cfg = *cfg;
 	if (m->cfg.nmotions > CFG_MAX_MOTIONS)
 		m->cfg.nmotions = CFG_MAX_MOTIONS;
-	rc = load_character(m, datadir, err);
+	rc = bk != NULL ? baked_character(m, bk, err) : load_character(m, &dd, err);
 	if (rc == GP_OK)
 		rc = ctl_model_setup(m, err);
-	for (int k = 0; rc == GP_OK && k < POSTURE_COUNT; k++)
-		rc = load_posture(m, k, datadir, cache_dir, err);
+	for (int k = 0; rc == GP_OK && k < POSTURE_COUNT; k++) {
+		if (bk != NULL)
+			memcpy(m->posture[k], bk->posture[k], (size_t)m->n * sizeof(versor));
+		else
+			rc = load_posture(m, k, &dd, err);
+	}
 	if (rc == GP_OK) {
 		ctl_model_postures_done(m);
-		rc = load_clips(m, datadir, cache_dir, err);
+		rc = load_clips(m, &dd, bk, err);
 	}
 	if (rc != GP_OK) {
 		ctl_model_free(m);
@@ -263,6 +459,16 @@ ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
 	}
 	*out = m;
 	return GP_OK;
+}
+
+int
+ctl_model_load_default(struct ctl_model **out, const struct gp_config *cfg,
+    const struct bake *bk, struct gp_error *err)
+{
+	const char *env = getenv("GLOVEPUP_DATADIR");
+
+	return ctl_model_load_baked(out, cfg, NULL, env != NULL && env[0] != '\0' ? NULL : bk,
+	    err);
 }
 
 void

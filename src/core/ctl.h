@@ -101,18 +101,24 @@ struct ctl_model;
 /* The state carried from step to step.  Opaque; allocated once per run. */
 struct ctl_state;
 
-/* Load the character, key postures and every clip of cfg's motion table.  Relative clip
- * paths resolve against datadir (see paths.h).  Returns 0 or a gp_code with *err naming
- * the file. */
+/* Load the character, key postures and every clip of cfg's motion table from their files.
+ * Relative clip paths resolve against datadir (see paths.h; NULL: gp_datadir's, found
+ * when first needed).  Each distinct clip file (by device and inode, after a safe open)
+ * is loaded once however many rows name it, and the files together may hold at most
+ * cfg->max_clip_bytes.  Returns 0 or a gp_code with *err naming the file. */
 int ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
     struct gp_error *err);
-/* The same through the prepared-data cache in cache_dir (prepcache.h; NULL: none): the
- * key postures and the clips come from their entries when these hold exactly the bytes
- * of the files (and the character and build) they were made from, else they are built
- * as ctl_model_load builds them and stored.  The model, the errors and the warning are
- * the same either way; a cache that cannot be read or written is no cache. */
-int ctl_model_load_cached(struct ctl_model **out, const struct gp_config *cfg,
-    const char *datadir, const char *cache_dir, struct gp_error *err);
+/* The same with the built-in data bk (bake.h; NULL: none): the character and key
+ * postures are bk's, and so is the clip of every row of the built-in table that is as
+ * built (its own clip, no map, the same cyclic flag); a row a user set is loaded from
+ * its file.  Data of another format are refused (GP_EINVAL). */
+struct bake;
+int ctl_model_load_baked(struct ctl_model **out, const struct gp_config *cfg,
+    const char *datadir, const struct bake *bk, struct gp_error *err);
+/* What a program loads: bk, unless $GLOVEPUP_DATADIR names a data directory, whose files
+ * then stand for all of it (a user's own character or clips). */
+int ctl_model_load_default(struct ctl_model **out, const struct gp_config *cfg,
+    const struct bake *bk, struct gp_error *err);
 void ctl_model_free(struct ctl_model *m);
 const struct skel *ctl_model_skel(const struct ctl_model *m);
 const struct gp_config *ctl_model_config(const struct ctl_model *m);

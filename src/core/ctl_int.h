@@ -56,8 +56,8 @@ struct ctl_model {
 	/* per arm, in the hand's local frame: the forearm's axis (twist), the knuckle line
 	 * (flexion and extension turn about it) and the palm normal (sideways bend) */
 	vec3 wrist_ax[2][3];
-	/* where the model itself and its clips' rotations from cache entries live: one huge
-	 * page rather than hundreds of fresh small ones to fault in */
+	/* where the model itself lives: one huge page rather than hundreds of fresh small
+	 * ones to fault in */
 	struct gp_arena arena;
 };
 
@@ -167,18 +167,6 @@ int ctl_model_setup(struct ctl_model *m, struct gp_error *err);
 /* After the postures are loaded: find the nodes they vary. */
 void ctl_model_postures_done(struct ctl_model *m);
 
-/* ctl_cache.c: the key of a key posture or clip (kind "posture" or "clip", param the
- * clip's cyclic flag) from m's character and the file at path, whose bytes end it (read
- * as they are compared: pc_key_tail_file); 0, or -1 with *key empty when nothing can be
- * cached. */
-struct pc_buf;
-struct rt_report;
-int ctl_cache_key(struct pc_buf *key, const char *kind, const struct ctl_model *m,
-    const char *path, int param);
-/* rt_load_clip on m's character through the cache (cache NULL: straight). */
-int ctl_load_clip(struct ctl_model *m, struct clip *c, const char *path,
-    const char *map_path, int cyclic, struct rt_report *rep, const char *cache,
-    struct gp_error *err);
 void ctl_pose_position(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p);
 void ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const float waist[3], float amount);

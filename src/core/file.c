@@ -25,38 +25,42 @@ gp_file_kind(unsigned mode)
 }
 
 int
-gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
+gp_file_open(const char *path, int *fd, struct stat *st, struct gp_error *err)
 {
-	struct stat st;
+	*fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	/* missing, unreadable: bad input (exit 2), as gp_input_open has it */
+	if (*fd < 0)
+		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
+	if (fstat(*fd, st) != 0) {
+		int e = errno;
+
+		close(*fd);
+		*fd = -1;
+		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot stat: %s", strerror(e));
+	}
+	if (!S_ISREG(st->st_mode)) {
+		close(*fd);
+		*fd = -1;
+		return gp_error_set(err, GP_EINVAL, path, 0, 0, "is %s, not a regular file",
+		    gp_file_kind((unsigned)st->st_mode));
+	}
+	return GP_OK;
+}
+
+int
+gp_file_read_fd(int fd, const char *path, const struct stat *st, size_t max, char **text,
+    size_t *len, struct gp_error *err)
+{
 	size_t have = 0, size;
-	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
 
 	*text = NULL;
 	*len = 0;
-	/* missing, unreadable: bad input (exit 2), as gp_input_open has it */
-	if (fd < 0)
-		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
-	if (fstat(fd, &st) != 0) {
-		int e = errno;
-
-		close(fd);
-		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot stat: %s", strerror(e));
-	}
-	if (!S_ISREG(st.st_mode)) {
-		close(fd);
-		return gp_error_set(err, GP_EINVAL, path, 0, 0, "is %s, not a regular file",
-		    gp_file_kind((unsigned)st.st_mode));
-	}
-	if (st.st_size < 0 || (unsigned long long)st.st_size > max) {
-		close(fd);
+	if (st->st_size < 0 || (unsigned long long)st->st_size > max)
 		return gp_error_set(err, GP_ELIMIT, path, 0, 0, "larger than %zu bytes (the "
 		    "limit for this kind of file)", max);
-	}
-	size = (size_t)st.st_size;
-	if ((*text = malloc(size + 1)) == NULL) {
-		close(fd);
+	size = (size_t)st->st_size;
+	if ((*text = malloc(size + 1)) == NULL)
 		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
-	}
 	while (have < size) {
 		ssize_t got = read(fd, *text + have, size - have);
 
@@ -65,7 +69,6 @@ gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_e
 		if (got < 0) {
 			int e = errno;
 
-			close(fd);
 			free(*text);
 			*text = NULL;
 			return gp_error_set(err, GP_EIO, path, 0, 0, "cannot read: %s",
@@ -75,8 +78,23 @@ gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_e
 			break;  /* the file shrank while we read: take what is there */
 		have += (size_t)got;
 	}
-	close(fd);
 	(*text)[have] = '\0';
 	*len = have;
 	return GP_OK;
+}
+
+int
+gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
+{
+	struct stat st;
+	int fd, rc;
+
+	*text = NULL;
+	*len = 0;
+	rc = gp_file_open(path, &fd, &st, err);
+	if (rc != GP_OK)
+		return rc;
+	rc = gp_file_read_fd(fd, path, &st, max, text, len, err);
+	close(fd);
+	return rc;
 }

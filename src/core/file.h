@@ -15,6 +15,15 @@
 int gp_file_read(const char *path, size_t max, char **text, size_t *len,
     struct gp_error *err);
 
+/* gp_file_read in two steps, for a caller that needs the file's identity (st_dev,
+ * st_ino) or size before it reads: open without blocking and fstat, refusing what is not
+ * a regular file (*fd then -1); then read the open file (which the caller closes) as
+ * gp_file_read does.  The same codes and messages. */
+struct stat;
+int gp_file_open(const char *path, int *fd, struct stat *st, struct gp_error *err);
+int gp_file_read_fd(int fd, const char *path, const struct stat *st, size_t max,
+    char **text, size_t *len, struct gp_error *err);
+
 /* What a file of this st_mode is, for messages: "a directory", "a character device", ... */
 const char *gp_file_kind(unsigned mode);
 

@@ -1,4 +1,4 @@
-/* paths.c - the data directory and full program searches of paths.h, and the containment
+/* paths.c - the data directory search of paths.h, and the containment
  * test that keeps a trace's files inside its own world.  Pure apart from getenv, readlink
  * on /proc/self/exe, access(2) and realpath(3): nothing is printed or allocated. */
 #define _XOPEN_SOURCE 700  /* realpath(): POSIX.1-2008 with XSI */
@@ -16,10 +16,6 @@
 
 #ifndef GLOVEPUP_DATADIR
 #define GLOVEPUP_DATADIR "/usr/local/share/glovepup"
-#endif
-
-#ifndef GLOVEPUP_LIBEXECDIR
-#define GLOVEPUP_LIBEXECDIR "/usr/local/libexec/glovepup"
 #endif
 
 #define PATH_BUF 4096
@@ -119,38 +115,6 @@ gp_datadir(char *buf, size_t n)
 	char exe[PATH_BUF];
 
 	return gp_datadir_search(getenv("GLOVEPUP_DATADIR"), self_exe(exe), GLOVEPUP_DATADIR,
-	    buf, n);
-}
-
-int
-gp_full_search(const char *env, const char *exe, const char *builtin, char *buf, size_t n)
-{
-	char dir[PATH_BUF];
-	int len;
-
-	if (n == 0)
-		return GP_ELIMIT;
-	buf[0] = '\0';
-	if (env != NULL && env[0] != '\0') {
-		len = snprintf(buf, n, "%s", env);
-		return len > 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
-	}
-	if (exe != NULL && strlen(exe) < sizeof(dir)) {
-		memcpy(dir, exe, strlen(exe) + 1);
-		len = dir_up(dir) ? snprintf(buf, n, "%s/" GP_FULL_NAME, dir) : -1;
-		if (len > 0 && (size_t)len < n && access(buf, X_OK) == 0)
-			return GP_OK;
-	}
-	len = snprintf(buf, n, "%s/" GP_FULL_NAME, builtin);
-	return len > 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
-}
-
-int
-gp_full_path(char *buf, size_t n)
-{
-	char exe[PATH_BUF];
-
-	return gp_full_search(getenv("GLOVEPUP_FULL"), self_exe(exe), GLOVEPUP_LIBEXECDIR,
 	    buf, n);
 }
 

@@ -1,6 +1,5 @@
 /* paths.h - where glovepup's data files (the character, key postures, clips and the motion
- * table, behaviour.md §5) and its full program are found at run time: installed, or in the
- * source tree. */
+ * table, behaviour.md §5) are found at run time: installed, or in the source tree. */
 #ifndef GP_PATHS_H
 #define GP_PATHS_H
 
@@ -29,25 +28,6 @@ int gp_datadir_search(const char *env, const char *exe, const char *builtin, cha
 /* rel resolved against the data directory ("motions/walk.bvh" -> ".../motions/walk.bvh");
  * an absolute rel is copied unchanged.  Returns as gp_datadir. */
 int gp_data_path(const char *rel, char *buf, size_t n);
-
-/* The full program: glovepup linked with the terminal (ncursesw), P5 (hidapi-libusb) and
- * OSC (liblo) libraries, which the lean glovepup execs for the commands that need them. */
-#define GP_FULL_NAME "glovepup-full"
-
-/* Where the lean glovepup finds GP_FULL_NAME, in this order:
- *   1. $GLOVEPUP_FULL when set and not empty (taken as given);
- *   2. beside the running executable (from /proc/self/exe) when it is executable there:
- *      the build tree, build/rel/ and ./ for ./glovepup;
- *   3. the compiled-in GLOVEPUP_LIBEXECDIR ($(LIBEXECDIR)/glovepup), the installed one.
- * Writes the path into buf: the one to exec, which in cases 1 and 3 may not exist (the
- * caller's exec then fails and its message names buf).  Returns 0, or GP_ELIMIT when the
- * path does not fit in n bytes. */
-int gp_full_path(char *buf, size_t n);
-
-/* The same search with its inputs given: env (NULL or "" = unset), exe (the executable's
- * path, or NULL) and builtin (the directory); buf must not overlap them. */
-int gp_full_search(const char *env, const char *exe, const char *builtin, char *buf,
-    size_t n);
 
 /* 1 when path, with symbolic links and ".." resolved, is root or lies below it (root
  * resolved the same way), else 0: a path that cannot be resolved is not inside.  A path

@@ -4,7 +4,8 @@
  *
  * A trace is shared in bug reports, so it is untrusted: the files its lines name are
  * confined to its own directory and the data directory (config_confine), and it cannot
- * raise the limits that bound what it may demand (replay.max_*). */
+ * raise the limits that bound what it may demand (replay.max_*,
+ * motion.max_clip_bytes). */
 #include <stdio.h>
 #include <string.h>
 
@@ -25,7 +26,8 @@ trace_apply_config(const struct trace *tr, struct gp_config *cfg, struct gp_erro
 	for (size_t k = 0; k < tr->nconfig; k++) {
 		const struct trace_config *c = &tr->config[k];
 
-		if (strncmp(c->key, "replay.max_", 11) == 0) {
+		if (strncmp(c->key, "replay.max_", 11) == 0 ||
+		    strcmp(c->key, "motion.max_clip_bytes") == 0) {
 			rc = gp_error_set(err, GP_EINVAL, tr->name, c->line, c->key_col, "%s cannot "
 			    "be set by a trace (it bounds what a trace may demand); set it in "
 			    "glovepup.conf or with --config", c->key);

@@ -10,7 +10,7 @@
 #include "core/config.h"
 #include "core/ctl.h"
 #include "core/paths.h"
-#include "core/prepcache.h"
+#include "core/bake.h"
 #include "core/replay.h"
 #include "core/trace.h"
 #include "input/p5_side.h"
@@ -33,7 +33,6 @@ struct session {
 	struct p5_remember remember;  /* sides learned by button press, saved to the config */
 	FILE *log, *dump;
 	double length;
-	char datadir[CFG_PATH_MAX];
 };
 
 /* argv[0] is "glovepup NAME" (src/main.c): the name alone */
@@ -353,7 +352,7 @@ session_run(const struct session_args *args)
 	struct tui_opts o;
 	struct glove_source *src = NULL;
 	struct gp_error e;
-	char why[160], path[CFG_PATH_MAX + 16], cache[CFG_PATH_MAX];
+	char why[160], path[CFG_PATH_MAX + 16];
 	int rc;
 
 	memset(&S, 0, sizeof S);
@@ -367,16 +366,10 @@ session_run(const struct session_args *args)
 		session_close(&S);
 		return 2;
 	}
-	if (gp_datadir(S.datadir, sizeof S.datadir) != 0) {
-		session_close(&S);
-		return fail(a.cmd, 2, "no character data in %s (set GLOVEPUP_DATADIR to the "
-		    "directory holding character.bvh)", S.datadir);
-	}
 	rc = choose_source(&S, &a, path, sizeof path, &src);
 	if (rc == 0)
 		rc = load_config(&S, S.tsrc_open ? trace_source_trace(&S.tsrc) : NULL);
-	if (rc == 0 && ctl_model_load_cached(&S.model, &S.cfg, S.datadir,
-	    pc_default_dir(cache, sizeof cache) == 0 ? cache : NULL, &e) != 0)
+	if (rc == 0 && ctl_model_load_default(&S.model, &S.cfg, &gp_baked, &e) != 0)
 		rc = fail_err(a.cmd, &e);
 	/* on standard error, once, before the screen comes up */
 	if (rc == 0 && ctl_model_warning(S.model)[0] != '\0')

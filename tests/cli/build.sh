@@ -15,8 +15,8 @@ unset MAKEFLAGS MFLAGS MAKELEVEL
 desc="make install DESTDIR puts the program and man page under DESTDIR/PREFIX"
 t sh -c "make -s -C '$top' install DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	[ -x '$dest/opt/gp/bin/glovepup' ] && [ -f '$dest/opt/gp/share/man/man1/glovepup.1' ]"
-desc="make install DESTDIR puts glovepup-full in PREFIX/libexec/glovepup"
-t [ -x "$dest/opt/gp/libexec/glovepup/glovepup-full" ]
+desc="make install DESTDIR installs one program, nothing in PREFIX/libexec"
+t sh -c "[ ! -e '$dest/opt/gp/libexec' ] && [ \$(ls '$dest/opt/gp/bin' | wc -l) -eq 1 ]"
 # udev never reads rules under a PREFIX: udev.pc's directory, else /etc's (tests/cli/udev.sh)
 udevdir=$(pkg-config --variable=udevdir udev 2>/dev/null)
 udevdir=${udevdir:+$udevdir/rules.d}
@@ -29,5 +29,4 @@ t sh -c "[ -f '$dest/opt/gp/share/bash-completion/completions/glovepup' ] &&
 desc="make uninstall removes what install put there"
 t sh -c "make -s -C '$top' uninstall DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	[ ! -e '$dest/opt/gp/bin/glovepup' ] && [ ! -e '$dest/opt/gp/share/man/man1/glovepup.1' ] &&
-	[ ! -e '$dest/opt/gp/libexec/glovepup' ] &&
 	[ ! -e '$dest/opt/gp/share/bash-completion/completions/glovepup' ] && [ ! -e '$rule' ]"

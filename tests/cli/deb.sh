@@ -1,7 +1,7 @@
 #!/bin/sh
 # tests/cli/deb.sh - the Debian package: scripts/deb (make deb) builds it with
 # dpkg-buildpackage from debian/ and lintian passes it; its contents are the programs
-# (glovepup and the glovepup-full it execs), the three man pages, the data, the udev rule and the docs; extracted into a scratch root,
+# (one, glovepup), the three man pages, the data, the udev rule and the docs; extracted into a scratch root,
 # the program runs from that layout and passes `glovepup test` on the packaged examples.
 # About 45 s (a -O2 build of the program); SKIP where the packaging tools are absent.
 T=${TESTS_TMP:?}/deb
@@ -49,8 +49,8 @@ fi
 dpkg-deb -c "$deb" | awk '{ print $6 }' | sed 's|^\./|/|' > "$T/list"
 has() { grep -qxF "$1" "$T/list"; }
 check "the package holds /usr/bin/glovepup" has /usr/bin/glovepup
-check "the package holds /usr/libexec/glovepup/glovepup-full" \
-    has /usr/libexec/glovepup/glovepup-full
+check "the package holds one program, nothing in /usr/libexec" sh -c \
+    '! grep -q "^/usr/libexec" "$1" && [ "$(grep -c "^/usr/bin/." "$1")" -eq 1 ]' - "$T/list"
 for m in "$top"/man/*.[1-9]; do
 	n=${m##*/}
 	check "the package holds man page $n" has "/usr/share/man/man${n##*.}/$n.gz"
@@ -94,31 +94,29 @@ check "the packaged man pages are mandoc -Tlint clean" sh -c \
 	[ -z "$(gzip -dc "$m" | mandoc -Tlint -W warning 2>&1)" ] || exit 1; done' - "$R"
 check "glovepup --version from the package is $version" \
     [ "$("$G" --version 2>&1)" = "glovepup $version" ]
-# Its compiled-in data directory is /usr/share/glovepup; elsewhere GLOVEPUP_DATADIR points
-# it at the extracted one.
+# The built-in data are compiled in: an example replays with no data directory at all.
+# Its compiled-in data directory, /usr/share/glovepup, is looked for only when a file
+# from it is needed: a built-in row made non-cyclic must read motions/walk.bvh there.
 if [ -e /usr/share/glovepup/character.bvh ]; then
 	echo "ok - the packaged program looks for its data in /usr/share/glovepup # SKIP glovepup is installed here"
 else
 	GLOVEPUP_DATADIR='' "$G" replay --headless \
-	    "$R/usr/share/doc/glovepup/examples/walk-wave.trace" > /dev/null 2> "$T/nodata.err"
+	    "$R/usr/share/doc/glovepup/examples/walk-wave.trace" > "$T/baked.out" 2> "$T/baked.err"
+	check "the packaged program replays from its built-in data with no data directory" \
+	    sh -c '[ $1 -eq 0 ] && [ -s "$2" ] && [ ! -s "$3" ]' - $? "$T/baked.out" "$T/baked.err"
+	printf 'glovepup-trace 1\n@config motion.walk.cyclic = no\n0 L 0 0 0 0 0 0 0 0 0 0 0\n' \
+	    > "$T/nodata.trace"
+	GLOVEPUP_DATADIR='' "$G" replay --headless "$T/nodata.trace" > /dev/null 2> "$T/nodata.err"
 	check "the packaged program looks for its data in /usr/share/glovepup" \
 	    grep -q "^glovepup replay: /usr/share/glovepup: no character data" "$T/nodata.err"
 fi
-# glovepup execs /usr/libexec/glovepup/glovepup-full, compiled in; elsewhere GLOVEPUP_FULL
-if [ -e /usr/libexec/glovepup/glovepup-full ]; then
-	echo "ok - the packaged program looks for glovepup-full in /usr/libexec/glovepup # SKIP glovepup is installed here"
-else
-	GLOVEPUP_FULL='' "$G" demo --help > /dev/null 2> "$T/nofull.err"
-	check "the packaged program looks for glovepup-full in /usr/libexec/glovepup" \
-	    grep -q "^glovepup demo: cannot run /usr/libexec/glovepup/glovepup-full: " "$T/nofull.err"
-fi
 if command -v readelf >/dev/null 2>&1; then
-	check "the packaged glovepup links none of ncursesw, hidapi-libusb and liblo" sh -c \
-	    '! readelf -d "$1" | grep "(NEEDED)" | grep -q "libncursesw\|libtinfo\|libhidapi\|liblo\."' \
+	check "the packaged glovepup links ncursesw, hidapi-libusb and liblo itself" sh -c \
+	    'n=$(readelf -d "$1" | grep "(NEEDED)" | grep -c "libncursesw\|libhidapi\|liblo\."); [ "$n" -eq 3 ]' \
 	    - "$G"
 fi
-GLOVEPUP_FULL=$R/usr/libexec/glovepup/glovepup-full "$G" demo --help > "$T/demo.help" 2>&1
-check "the packaged glovepup runs the packaged glovepup-full (demo --help)" \
+"$G" demo --help > "$T/demo.help" 2>&1
+check "the packaged glovepup runs demo --help itself" \
     grep -q "^usage: glovepup demo" "$T/demo.help"
 GLOVEPUP_DATADIR=$R/usr/share/glovepup "$G" test "$R"/usr/share/doc/glovepup/examples/*.trace \
     > "$T/test.out" 2>&1

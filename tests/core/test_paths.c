@@ -1,4 +1,4 @@
-/* test_paths.c - the data directory and full program searches and the containment test
+/* test_paths.c - the data directory search and the containment test
  * (src/core/paths.c). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -155,43 +155,6 @@ test_truncation(void **state)
 	unsetenv("GLOVEPUP_DATADIR");
 }
 
-/* gp_full_search: the variable as given, else an executable beside the program, else the
- * compiled-in directory (named even when nothing is there: the exec's error names it). */
-static void
-test_full_program(void **state)
-{
-	char exe[512], want[512], got[512], small[8];
-	FILE *f;
-
-	(void)state;
-	sub(exe, sizeof(exe), "repo/build/rel/glovepup");
-	assert_int_equal(gp_full_search(NULL, exe, "/lib/gp", got, sizeof(got)), GP_OK);
-	assert_string_equal(got, "/lib/gp/" GP_FULL_NAME);
-	sub(want, sizeof(want), "repo/build/rel/" GP_FULL_NAME);
-	assert_non_null(f = fopen(want, "w"));
-	fclose(f);
-	/* there but not executable: not the one */
-	assert_int_equal(gp_full_search(NULL, exe, "/lib/gp", got, sizeof(got)), GP_OK);
-	assert_string_equal(got, "/lib/gp/" GP_FULL_NAME);
-	assert_int_equal(chmod(want, 0700), 0);
-	assert_int_equal(gp_full_search(NULL, exe, "/lib/gp", got, sizeof(got)), GP_OK);
-	assert_string_equal(got, want);
-	assert_int_equal(gp_full_search("", exe, "/lib/gp", got, sizeof(got)), GP_OK);
-	assert_string_equal(got, want);
-	assert_int_equal(gp_full_search("/x/full/", exe, "/lib/gp", got, sizeof(got)), GP_OK);
-	assert_string_equal(got, "/x/full/");
-	assert_int_equal(gp_full_search(NULL, NULL, "/lib/gp", got, sizeof(got)), GP_OK);
-	assert_string_equal(got, "/lib/gp/" GP_FULL_NAME);
-	assert_int_equal(gp_full_search(NULL, NULL, "/lib/gp", small, sizeof(small)), GP_ELIMIT);
-	assert_int_equal(gp_full_search("/a/long/path", NULL, "/x", small, sizeof(small)),
-	    GP_ELIMIT);
-	assert_int_equal(gp_full_search(NULL, NULL, "/x", small, 0), GP_ELIMIT);
-	assert_int_equal(setenv("GLOVEPUP_FULL", want, 1), 0);
-	assert_int_equal(gp_full_path(got, sizeof(got)), GP_OK);
-	assert_string_equal(got, want);
-	unsetenv("GLOVEPUP_FULL");
-}
-
 /* gp_path_within: what a trace's @config may reach (its directory and below). */
 static void
 test_within(void **state)
@@ -234,7 +197,6 @@ main(void)
 		cmocka_unit_test(test_environment_wins),
 		cmocka_unit_test(test_this_tree),
 		cmocka_unit_test(test_truncation),
-		cmocka_unit_test(test_full_program),
 		cmocka_unit_test(test_within),
 	};
 
