@@ -1,7 +1,7 @@
 /* bench_start.c - issue 18's whole-process figures (make bench): `glovepup replay
- * --headless --output none` of a one-frame trace (the start: model load through a warm
- * prepared-data cache, then one frame) and of the long trace, timed from spawn to exit on
- * the wall clock, the median of several runs; and the one-frame start without a cache.
+ * --headless --output none` of a one-frame trace (the start: the model from the built-in
+ * data, then one frame) and of the long trace, timed from spawn to exit on the wall
+ * clock, the median of several runs.
  * Beside them, measured in the same run: `glovepup --version` (the program starting with
  * its libraries and doing nothing, this machine's floor for any command), and the page
  * faults of one run of each (on a VM a first touch of a fresh 4 KiB page costs 5-8 us).
@@ -130,8 +130,8 @@ main(int argc, char **argv)
 	static struct run r;
 	struct gp_error err;
 	const char *trace = getenv("GLOVEPUP_BENCH_TRACE"), *tmpdir = getenv("TMPDIR");
-	char prog[1024], dir[512], one[600], nocache[600], cmd[1200];
-	double t1, tn, tl, tv, c1, cn, cl, cv, c;
+	char prog[1024], dir[512], one[600], cmd[1200];
+	double t1, tl, tv, c1, cl, cv, c;
 	long frames, f1 = -1, fl = -1, fv = -1;
 	FILE *f;
 
@@ -157,26 +157,23 @@ main(int argc, char **argv)
 		fprintf(stderr, "bench_start: no long trace (GLOVEPUP_BENCH_TRACE)\n");
 		return 1;
 	}
-	/* a cache of our own (never the user's), warmed by the first run */
+	/* the one-frame trace's directory */
 	snprintf(dir, sizeof(dir), "%s/glovepup-bench-start.XXXXXX", tmpdir ? tmpdir : "/tmp");
 	if (mkdtemp(dir) == NULL)
 		return 1;
-	setenv("XDG_CACHE_HOME", dir, 1);
 	if (run_open(&r, trace, NULL, 0, 0, &err) != 0) {
 		fprintf(stderr, "bench_start: %s:%d: %s\n", err.file, err.line, err.msg);
 		return 1;
 	}
 	frames = r.rp.nframes;
 	run_close(&r);
+	/* the program's own start: the built-in data, which a data directory would replace */
+	unsetenv("GLOVEPUP_DATADIR");
 	snprintf(one, sizeof(one), "%s/one.trace", dir);
-	snprintf(nocache, sizeof(nocache), "%s/file", dir);
 	if ((f = fopen(one, "w")) == NULL)
 		return 1;
 	fputs("glovepup-trace 1\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n"
 	    "0 R 0 0.05 -0.65 0 0 0 0 0 0 0 0\n", f);
-	fclose(f);
-	if ((f = fopen(nocache, "w")) == NULL)
-		return 1;
 	fclose(f);
 	if (run_once(prog, one, &c1) < 0) {
 		fprintf(stderr, "bench_start: %s replay failed\n", prog);
@@ -198,25 +195,24 @@ main(int argc, char **argv)
 		if (run_argv(version, &c) >= 0)
 			fv = last_faults;
 	}
-	setenv("XDG_CACHE_HOME", nocache, 1); /* a file where the directory goes: no cache */
-	tn = median_run(prog, one, RUNS_SHORT, &cn);
 	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", dir);
 	if (system(cmd) != 0)
 		fprintf(stderr, "bench_start: could not remove %s\n", dir);
-	if (t1 < 0 || tl < 0 || tn < 0 || tv < 0)
+	if (t1 < 0 || tl < 0 || tv < 0)
 		return 1;
 	printf("replay of a one-frame trace, whole process, median of %d: %.2f ms wall (%.2f ms "
-	    "CPU) with the cache warm, %.2f ms wall (%.2f ms CPU) without a cache\n", RUNS_SHORT,
-	    t1 * 1e3, c1 * 1e3, tn * 1e3, cn * 1e3);
+	    "CPU), from the built-in data\n", RUNS_SHORT, t1 * 1e3, c1 * 1e3);
 	printf("replay --output none of the long trace, whole process, median of %d: %ld frames "
 	    "in %.1f ms wall (%.1f ms CPU: %.0f frames/s)\n", RUNS_LONG, frames, tl * 1e3,
 	    cl * 1e3, frames / cl);
 	printf("baseline in the same run: glovepup --version, whole process, median of %d: "
 	    "%.2f ms wall (%.2f ms CPU); the one-frame replay takes %.2f ms more (%.2fx)\n",
 	    RUNS_SHORT, tv * 1e3, cv * 1e3, (t1 - tv) * 1e3, t1 / tv);
-	printf("page faults of one run, whole process: %ld the one-frame replay (cache warm), "
+	printf("page faults of one run, whole process: %ld the one-frame replay, "
 	    "%ld the long replay, %ld glovepup --version (the libraries alone)\n", f1, fl, fv);
-	printf("target startup.replay_one_frame %.2f <= 3 ms\n", t1 * 1e3);
+	/* a ratio of the same run, so a busy machine moves both: the start does about what
+	 * --version does (the libraries' loading) and little more */
+	printf("target startup.replay_vs_version %.2f <= 1.5 times\n", t1 / tv);
 	printf("target replay.process %.0f >= 400000 frames/s\n", frames / tl);
 	return 0;
 }

@@ -20,8 +20,6 @@ set -u
 B=${1:-build/rel}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 G=$top/$B/glovepup
-# the TUI's own program, which glovepup execs: callgrind follows no exec
-G_FULL=$top/$B/glovepup-full
 N=${TUI_BENCH_FRAMES:-600}
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/glovepup-tuibench.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT INT TERM
@@ -143,7 +141,7 @@ for c in figure demo; do
 	esac
 	script -q -e -c "stty cols 80 rows 24; valgrind --tool=callgrind \
 	    --callgrind-out-file='$tmp/cg.$c' --toggle-collect=tui_compose \
-	    --toggle-collect=tui_paint --toggle-collect=term_flush '$G_FULL' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
+	    --toggle-collect=tui_paint --toggle-collect=term_flush '$G' $args --no-clock --frames $N --log '$tmp/cg.$c.log'" \
 	    --log-out /dev/null </dev/null >/dev/null 2>&1
 	ir=$(sed -n 's/^totals: *\([0-9]*\).*/\1/p' "$tmp/cg.$c" 2>/dev/null | head -n 1)
 	painted=$(sed -n 's/.*painted \([0-9]*\).*/\1/p' "$tmp/cg.$c.log" 2>/dev/null)
