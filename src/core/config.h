@@ -117,8 +117,8 @@ struct gp_config {
 	 * in float, computed exactly as before these were keys. */
 	float finger_curl_deg, thumb_curl_deg;
 	double still_time;             /* s: no new sample for this long = a still hand */
-	double max_clip_bytes;         /* the clip files a model loads, together (each
-	                                * distinct file once; built-in clips count 0) */
+	double max_clip_bytes;         /* bytes the clip loads of a model read together
+	                                * (a shared load once; built-in clips count 0) */
 	float velocity_window;         /* s: the longest span a hand velocity is fitted over */
 	float velocity_noise;          /* m/s: tremor allowed in a hand velocity (ctl_modes.h) */
 	/* the P5 driver */

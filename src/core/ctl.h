@@ -103,9 +103,9 @@ struct ctl_state;
 
 /* Load the character, key postures and every clip of cfg's motion table from their files.
  * Relative clip paths resolve against datadir (see paths.h; NULL: gp_datadir's, found
- * when first needed).  Each distinct clip file (by device and inode, after a safe open)
- * is loaded once however many rows name it, and the files together may hold at most
- * cfg->max_clip_bytes.  Returns 0 or a gp_code with *err naming the file. */
+ * when first needed).  Rows naming one file (by device and inode, after a safe open)
+ * with the same cyclic flag and map share one load, and the loads together may read at
+ * most cfg->max_clip_bytes.  Returns 0 or a gp_code with *err naming the file. */
 int ctl_model_load(struct ctl_model **out, const struct gp_config *cfg, const char *datadir,
     struct gp_error *err);
 /* The same with the built-in data bk (bake.h; NULL: none): the character and key
