@@ -152,18 +152,8 @@ gp_arena_alloc(struct gp_arena *a, size_t n)
 		a->cap = size;
 		at = 64;
 	}
-	a->last = at;
 	a->used = at + n;
 	return a->chunk + at;
-}
-
-void
-gp_arena_undo(struct gp_arena *a, void *p)
-{
-	if (a->chunk != NULL && (unsigned char *)p == a->chunk + a->last) {
-		memset(p, 0, a->used - a->last);
-		a->used = a->last;
-	}
 }
 
 /* The struct is cleared first: it may live in its own arena (a model does). */

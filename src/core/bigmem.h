@@ -1,6 +1,6 @@
-/* bigmem.h - large arrays (a trace's records, a model and its cached clips) in memory that
- * is cheap to touch the first time: a fresh 4 KiB page costs a fault each, a 2 MiB huge
- * page one fault for 512 of them.  Small requests are plain malloc. */
+/* bigmem.h - large arrays (a trace's records, a model) in memory that is cheap to touch
+ * the first time: a fresh 4 KiB page costs a fault each, a 2 MiB huge page one fault for
+ * 512 of them.  Small requests are plain malloc. */
 #ifndef GP_BIGMEM_H
 #define GP_BIGMEM_H
 
@@ -24,14 +24,11 @@ void gp_big_free(void *p);
 struct gp_arena {
 	unsigned char *chunk;   /* the current chunk; its first bytes link to the previous */
 	size_t used, cap;
-	size_t last;            /* where the latest allocation starts, for gp_arena_undo */
 };
 
 /* n zeroed bytes, aligned as malloc's (to 64 in a mapping), that live until
  * gp_arena_free; NULL when out of memory. */
 void *gp_arena_alloc(struct gp_arena *a, size_t n);
-/* Give back the latest allocation p (its bytes zeroed again for the next). */
-void gp_arena_undo(struct gp_arena *a, void *p);
 void gp_arena_free(struct gp_arena *a);
 
 #endif
