@@ -1,7 +1,5 @@
-/* replay.h - `glovepup replay` in two parts: replay.c, the headless JSON replay, which
- * the lean glovepup runs itself, and replay_full.c, the TUI player and the --vmc/--osc
- * streams, which only glovepup-full links (in the lean program, src/cmd/handoff.c stands
- * in for them). */
+/* replay.h - `glovepup replay` in two parts: replay.c, the options and the headless JSON
+ * replay, and replay_full.c, the TUI player and the --vmc/--osc streams. */
 #ifndef GP_CMD_REPLAY_H
 #define GP_CMD_REPLAY_H
 
