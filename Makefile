@@ -171,8 +171,9 @@ $(foreach l,$(LAYERS),$(eval $(call layer_lib,$(l))))
 $(B)/gen/baked.c: $(B)/tools/bake $(BAKE_INPUTS)
 	@mkdir -p $(@D)
 	$(B)/tools/bake data $@.tmp && mv -f $@.tmp $@
-# -O0: a table of constants gains nothing from the optimiser, and compiles in a fraction
-$(BAKED): $(B)/gen/baked.c
+# -O0 -g0: a table of constants gains nothing from the optimiser or debug information,
+# and compiles in a fraction of the time
+$(BAKED): $(B)/gen/baked.c $(B)/.flags
 	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -O0 -g0 -c $< -o $@
 
 $(B)/glovepup: $(B)/main.o $(LIBS_A)
