@@ -1,7 +1,5 @@
-/* replay.h - `glovepup replay` in two parts: replay.c, the headless JSON replay, which
- * the lean glovepup runs itself, and replay_full.c, the TUI player and the --vmc/--osc
- * streams, which only glovepup-full links (in the lean program, src/cmd/handoff.c stands
- * in for them). */
+/* replay.h - `glovepup replay` in two parts: replay.c, the options and the headless JSON
+ * replay, and replay_full.c, the TUI player and the --vmc/--osc streams. */
 #ifndef GP_CMD_REPLAY_H
 #define GP_CMD_REPLAY_H
 
@@ -38,7 +36,7 @@ struct replay_send {
 int replay_headless(const char *argv0, const struct replay_opts *o,
     const struct replay_send *send);
 
-/* glovepup-full's parts (replay_full.c); the lean program's hand the command line over. */
+/* The terminal and streaming parts (replay_full.c). */
 /* replay without --headless: the trace in the TUI */
 int replay_tui(int argc, char **argv);
 /* replay --headless with --vmc or --osc */

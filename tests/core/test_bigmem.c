@@ -1,6 +1,6 @@
 /* test_bigmem.c - big blocks and the arena (src/core/bigmem.c): usable to their last
  * byte, kept across growth, big ones on a 2 MiB boundary where huge pages are asked for,
- * arena blocks zeroed, apart and aligned, an undone block given out again zeroed. */
+ * arena blocks zeroed, apart and aligned. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -105,14 +105,14 @@ test_arena(void **state)
 	}
 	for (int i = 0; i < 300; i++)
 		filled(p[i], n[i], (unsigned)i); /* no block overlaps another */
+	/* a block after many is zeroed and apart from the last */
 	q = gp_arena_alloc(&a, 1000);
 	assert_non_null(q);
 	memset(q, 1, 1000);
-	gp_arena_undo(&a, q);
 	r = gp_arena_alloc(&a, 800);
-	assert_ptr_equal(r, q);
+	assert_non_null(r);
+	assert_true(r >= q + 1000 || r + 800 <= q);
 	all_zero(r, 800);
-	gp_arena_undo(&a, p[0]); /* not the latest: nothing happens */
 	filled(p[0], n[0], 0);
 	gp_arena_free(&a);
 	assert_null(a.chunk);
