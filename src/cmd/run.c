@@ -19,11 +19,20 @@ step_ctl(void *ctx, const struct glove_sample *const glove[2], double dt,
 	ctl_step(r->model, r->state, glove, dt, pose, view);
 }
 
+const char run_config_defaults[] = "(built-in defaults)";
+
 static int
 load_config(struct run *r, const char *config_path, struct gp_error *err)
 {
 	char path[CFG_PATH_MAX];
-	int rc = config_resolve(&r->cfg, config_path, path, sizeof(path), err);
+	int rc;
+
+	if (config_path == run_config_defaults) {
+		gp_error_clear(err);
+		config_defaults(&r->cfg);
+		return trace_apply_config(&r->tr, &r->cfg, err);
+	}
+	rc = config_resolve(&r->cfg, config_path, path, sizeof(path), err);
 
 	return rc != 0 ? rc : trace_apply_config(&r->tr, &r->cfg, err);
 }

@@ -18,8 +18,11 @@ struct run {
 	struct ctl_view view;
 };
 
+/* config_path for the built-in defaults alone, no file read (`glovepup test --defaults`) */
+extern const char run_config_defaults[];
+
 /* Load the trace at path, the configuration (config_path, or the search of glovepup.conf(5)
- * when NULL), apply the trace's @config lines, decode its raw P5 lines when raw is
+ * when NULL, or the defaults alone when run_config_defaults), apply the trace's @config lines, decode its raw P5 lines when raw is
  * P5_RAW_DECODE (input/p5_trace.h: they replace the recorded samples of their hand), load
  * the character and clips, and prepare the replay (check = 1 evaluates @expect).  Returns
  * 0, or a gp_code with *err naming the file, line and column; *r is then already closed. */

@@ -31,16 +31,20 @@
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: glovepup test [-j N] [--raw decode|ignore] [--config FILE] TRACE...\n\n"
+	fprintf(f, "usage: glovepup test [-j N] [--raw decode|ignore] [--config FILE | --defaults] "
+	    "TRACE...\n\n"
 	    "Replay each trace headless and check its @expect assertions.\n"
 	    "Exit status: 0 all passed, 1 an assertion failed, 2 a file could not be read or "
 	    "parsed.\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
+	    "  --defaults         the built-in defaults only: no configuration file is read\n"
+	    "                     (each trace's @config lines still apply)\n"
 	    "  -j, --jobs N       test up to N traces at once (1 to %d; default: the number\n"
 	    "                     of online processors); the output is the same for any N\n"
 	    "  --raw MODE         raw P5 lines: decode (default) or ignore them\n"
 	    "  -h, --help         this text\n"
-	    "A directory stands for the *.trace files in it, in name order.\n", JOBS_MAX);
+	    "A directory stands for the *.trace files in it, in name order.  Which\n"
+	    "configuration was used goes to standard error, before the summary line.\n", JOBS_MAX);
 }
 
 /* What testing one trace came to, besides the report lines it printed. */
@@ -317,6 +321,8 @@ worker_loop(char **paths, int n, const char *config, int raw, int cmd, int res)
 		char *text = NULL;
 		FILE *mem;
 
+		/* all of it, padding too: the whole struct goes down the pipe (valgrind) */
+		memset(&h, 0, sizeof(h));
 		if (i < 0 || i >= n || (mem = open_memstream(&text, &h.len)) == NULL)
 			_exit(3);
 		test_one(paths[i], config, raw, mem, &h.o);
@@ -824,6 +830,37 @@ expand_operands(const char *name, char **args, int n, struct paths *ps, int *sta
 	return ps->n;
 }
 
+/* Say on standard error which configuration the traces ran with: the assertions of a
+ * trace written against the defaults fail under a user's calibration, and the summary
+ * alone would not say why. */
+static void
+config_note(const char *config)
+{
+	char path[CFG_PATH_MAX], shown[4 * CFG_PATH_MAX];
+
+	if (config == run_config_defaults) {
+		fprintf(stderr, "glovepup test: configuration: the built-in defaults (--defaults), "
+		    "no file read\n");
+		return;
+	}
+	if (config != NULL) {
+		gp_escape(shown, sizeof(shown), config, strlen(config), strlen(config));
+		fprintf(stderr, "glovepup test: configuration: %s (--config)\n", shown);
+		return;
+	}
+	if (config_find(NULL, path, sizeof(path)) == GP_OK && path[0] != '\0') {
+		gp_escape(shown, sizeof(shown), path, strlen(path), strlen(path));
+		fprintf(stderr, "glovepup test: configuration: %s (use --defaults for the "
+		    "built-in ones)\n", shown);
+	} else if (config_save_path(NULL, path, sizeof(path)) == GP_OK && path[0] != '\0') {
+		gp_escape(shown, sizeof(shown), path, strlen(path), strlen(path));
+		fprintf(stderr, "glovepup test: configuration: the built-in defaults (no %s)\n",
+		    shown);
+	} else {
+		fprintf(stderr, "glovepup test: configuration: the built-in defaults\n");
+	}
+}
+
 static int
 default_jobs(void)
 {
@@ -837,6 +874,7 @@ cmd_test(int argc, char **argv)
 {
 	static const struct option opts[] = {
 		{ "config", required_argument, NULL, 'c' },
+		{ "defaults", no_argument, NULL, 'D' },
 		{ "jobs", required_argument, NULL, 'j' },
 		{ "raw", required_argument, NULL, 'R' },
 		{ "help", no_argument, NULL, 'h' },
@@ -845,10 +883,12 @@ cmd_test(int argc, char **argv)
 	const char *config = NULL;
 	struct paths ps;
 	int c, raw = P5_RAW_DECODE, pass = 0, fail = 0, status = EXIT_OK, njobs = 0, n, sig = 0;
+	int defaults = 0;
 
 	while ((c = getopt_long(argc, argv, "c:j:h", opts, NULL)) != -1) {
 		switch (c) {
 		case 'c': config = optarg; break;
+		case 'D': defaults = 1; break;
 		case 'j':
 			njobs = parse_jobs(optarg);
 			if (njobs < 0) {
@@ -867,6 +907,12 @@ cmd_test(int argc, char **argv)
 		default: usage(stderr); return EXIT_USAGE;
 		}
 	}
+	if (defaults && config != NULL) {
+		cmd_warn(argv[0], "--defaults and --config exclude each other");
+		return EXIT_USAGE;
+	}
+	if (defaults)
+		config = run_config_defaults;
 	if (optind >= argc) {
 		cmd_warn(argv[0], "no trace given");
 		usage(stderr);
@@ -890,6 +936,8 @@ cmd_test(int argc, char **argv)
 		raise(sig);
 		return EXIT_FAIL;
 	}
+	fflush(stdout);
+	config_note(config);
 	printf("%d passed, %d failed%s\n", pass, fail, pass + fail == 0 ?
 	    " (nothing was checked: no @expect lines)" : "");
 	if (fflush(stdout) != 0)

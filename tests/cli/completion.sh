@@ -37,6 +37,7 @@ else
 	check_comp "test completes trace files" "take.trace " test ""
 	check_comp "test -j takes a number: no files" " " test -j ""
 	check_comp "test --jobs takes a number: no files" " " test --jobs ""
+	check_comp "test --de: --defaults" "--defaults " test --de
 	check_comp "devices -j is --json: files as before" "other.txt take.trace walk.bvh " devices -j ""
 	check_comp "bvh info completes BVH files" "walk.bvh " bvh info ""
 	check_comp "help completes commands" "export " help exp
