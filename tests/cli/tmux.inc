@@ -14,12 +14,13 @@ tmux new-session -d -s gp-keepalive -x 20 -y 5 "sleep 86400" 2>/dev/null
 # which silences its command (tests/run shows them when the test fails).
 exec 3>&1
 cap() { tmux capture-pane -p -t "$S" 2>/dev/null; }
-# wait_for PATTERN: until the pane shows PATTERN, up to $WAIT_TENTHS tenths of a second
-# (default 100); on a time-out the screen goes to $WAIT_DUMP when that is set, and to the
+# wait_for PATTERN: until the pane shows PATTERN, polled every tenth of a second up to
+# $WAIT_TENTHS times (default 300: a deadline of 30 s at least, which only a failure
+# reaches, so a loaded machine is slow, never a failure); on a time-out the screen goes to $WAIT_DUMP when that is set, and to the
 # log as "# " lines with what tmux knows of the pane
 wait_for() {
 	i=0
-	while [ $i -lt "${WAIT_TENTHS:-100}" ]; do
+	while [ $i -lt "${WAIT_TENTHS:-300}" ]; do
 		cap | grep -q -- "$1" && return 0
 		sleep 0.1
 		i=$((i + 1))

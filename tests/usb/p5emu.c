@@ -6,11 +6,15 @@
  * and faults.  It also writes stream files from poses (`gen`), through tests/input/p5_sim.h.
  *
  *   p5emu gen POSES > STREAM
- *   umockdev-wrapper p5emu run [--log FILE] --tower STREAM[,OPT...] [--tower ...] -- CMD...
+ *   umockdev-wrapper p5emu run [--log FILE] [--hold] [--stop] --tower STREAM[,OPT...]
+ *       [--tower ...] -- CMD...
  *
  * Tower i sits on USB port 1-(2+i).  OPT: left (glove type 1 in feature 12), eacces (the
  * device node refuses to open), wrongid (feature replies carry another report ID),
- * nof9 (feature 9 stalls).  See tests/usb/README for the file formats. */
+ * nof9 (feature 9 stalls).  --hold: a packet waits for a URB however late, the stream's
+ * clock stopped meanwhile, so a loaded machine loses nothing (tests wait on events, not
+ * on time); --stop: SIGINT to CMD once every stream has been played and reaped.  See
+ * tests/usb/README for the file formats. */
 #define _GNU_SOURCE
 #define _XOPEN_SOURCE 700
 #include <errno.h>
@@ -70,7 +74,11 @@ struct tower {
 	int present;
 	struct dev *dev;
 	double t0;                /* monotonic time of the first interrupt URB; <0 before */
-	double stall_until;
+	double st;                /* stream time reached (seconds from t0; --hold lags) */
+	double wall;              /* monotonic time st was reached at */
+	double stall_until;       /* stream time */
+	int played;               /* every event is done (logged once) */
+	unsigned long reaped;     /* data packets the command took back */
 	unsigned long sent, dropped, stalls;
 	int last_dropped;         /* the previous packet was dropped too: log runs once */
 	uint8_t mouse_mode;
@@ -91,6 +99,8 @@ static GMutex lock;
 static GMainLoop *loop;
 static int next_devnum = 2;
 static int child_status = -1;
+static GPid child_pid;
+static int hold, stop_at_end, stopped;
 
 static double
 now_mono(void)
@@ -394,7 +404,8 @@ on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *client, gpointer user)
 		} else if (urb->type == USBDEVFS_URB_TYPE_INTERRUPT && urb->endpoint == 0x81 &&
 		    bd != NULL) {
 			if (tw->t0 < 0) {
-				tw->t0 = now_mono();
+				tw->t0 = tw->wall = now_mono();
+				tw->st = 0;
 				logln(tw, "stream starts");
 			}
 			g_queue_push_tail(&c->in_wait, ud);
@@ -430,8 +441,10 @@ on_ioctl(UMockdevIoctlBase *h, UMockdevIoctlClient *client, gpointer user)
 				int n = urb->actual_length;
 
 				/* resolve() pointed the local copy at the local buffer */
-				if (urb->status == 0 && n > 0 && n <= CHUNK_MAX)
+				if (urb->status == 0 && n > 0 && n <= CHUNK_MAX) {
 					hexs(urb->buffer, n, hex);
+					tw->reaped++;
+				}
 				logln(tw, "reap %d %d %s", urb->status, n, hex);
 			}
 		}
@@ -600,6 +613,20 @@ stall_all(struct tower *tw)
 	}
 }
 
+/* --stop: once every tower's events are done and each packet sent has been reaped. */
+static void
+maybe_stop(void)
+{
+	if (!stop_at_end || stopped || child_pid <= 0)
+		return;
+	for (int i = 0; i < ntowers; i++)
+		if (!towers[i].played || towers[i].reaped < towers[i].sent)
+			return;
+	stopped = 1;
+	logln(&towers[0], "every stream played: SIGINT to the command");
+	kill(child_pid, SIGINT);
+}
+
 static gboolean
 tick(gpointer user)
 {
@@ -609,10 +636,14 @@ tick(gpointer user)
 	g_mutex_lock(&lock);
 	for (int i = 0; i < ntowers; i++) {
 		struct tower *tw = &towers[i];
+		double st;
 
 		if (tw->t0 < 0)
 			continue;
-		while (tw->next < tw->nev && tw->t0 + tw->ev[tw->next].t <= now) {
+		/* stream time: the wall clock since the first URB, or with --hold what of it
+		 * passed while no packet was kept waiting */
+		st = hold ? tw->st + (now - tw->wall) : now - tw->t0;
+		while (tw->next < tw->nev && tw->ev[tw->next].t <= st) {
 			struct event *e = &tw->ev[tw->next];
 
 			if (e->kind == EV_UNPLUG) {
@@ -621,14 +652,18 @@ tick(gpointer user)
 				if (!tw->present)
 					tower_plug(tw);
 			} else if (e->kind == EV_STALL) {
-				tw->stall_until = tw->t0 + e->t + e->dur;
+				tw->stall_until = e->t + e->dur;
 				logln(tw, "stall %.3f s", e->dur);
 			} else if (e->kind == EV_END) {
 				logln(tw, "end of stream");
-			} else if (!tw->present || now < tw->stall_until) {
+			} else if (!tw->present || e->t < tw->stall_until) {
 				tw->dropped++;
 			} else if (!deliver(tw, e)) {
-				if (now - (tw->t0 + e->t) <= LATE_DROP)
+				if (hold) {
+					st = e->t;  /* the clock waits with the packet */
+					break;
+				}
+				if (st - e->t <= LATE_DROP)
 					break;  /* the device holds it until a URB comes */
 				if (!tw->last_dropped)
 					logln(tw, "dropped line %d: no URB waiting", e->line);
@@ -639,9 +674,16 @@ tick(gpointer user)
 			tw->last_dropped = 0;
 			tw->next++;
 		}
-		if (tw->present && now < tw->stall_until)
+		tw->st = st;
+		tw->wall = now;
+		if (tw->present && st < tw->stall_until)
 			stall_all(tw);
+		if (tw->next == tw->nev && !tw->played) {
+			tw->played = 1;
+			logln(tw, "stream played");
+		}
 	}
+	maybe_stop();
 	g_mutex_unlock(&lock);
 	return G_SOURCE_CONTINUE;
 }
@@ -856,6 +898,7 @@ on_child(GPid pid, gint status, gpointer user)
 {
 	(void)user;
 	g_spawn_close_pid(pid);
+	child_pid = 0;
 	child_status = status;
 	g_main_loop_quit(loop);
 }
@@ -864,8 +907,8 @@ static int
 usage(void)
 {
 	fprintf(stderr, "usage: p5emu gen POSES > STREAM\n"
-	    "       umockdev-wrapper p5emu run [--log FILE] --tower STREAM[,left,eacces,wrongid,"
-	    "nof9] ... -- CMD [ARG...]\n");
+	    "       umockdev-wrapper p5emu run [--log FILE] [--hold] [--stop] "
+	    "--tower STREAM[,left,eacces,wrongid,nof9] ... -- CMD [ARG...]\n");
 	return 2;
 }
 
@@ -921,6 +964,10 @@ main(int argc, char **argv)
 		if (strcmp(argv[i], "--tower") == 0 && i + 1 < argc) {
 			if (parse_tower(argv[++i]) != 0)
 				return usage();
+		} else if (strcmp(argv[i], "--hold") == 0) {
+			hold = 1;
+		} else if (strcmp(argv[i], "--stop") == 0) {
+			stop_at_end = 1;
 		} else if (strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
 			if ((logfp = fopen(argv[++i], "w")) == NULL) {
 				fprintf(stderr, "p5emu: %s: %s\n", argv[i], strerror(errno));
@@ -957,6 +1004,7 @@ main(int argc, char **argv)
 		fprintf(stderr, "p5emu: %s: %s\n", argv[i + 1], err->message);
 		return 2;
 	}
+	child_pid = pid;
 	g_child_watch_add(pid, on_child, NULL);
 	g_timeout_add(1, tick, NULL);
 	g_main_loop_run(loop);
