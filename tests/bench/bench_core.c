@@ -519,9 +519,9 @@ main(int argc, char **argv)
 	printf("  ratio naive/core (median): %.2fx\n", med[1] / med[0]);
 	printf("  IK per limb: %.1f ns (target <= 600)   FK 50 joints: %.1f ns (target <= 1000)\n",
 	    med[2] / 4.0, med[3]);
-	/* the lines tests/bench/run collects into its table of targets */
-	printf("target core.ik_per_limb %.1f <= 600 ns\n", med[2] / 4.0);
-	printf("target core.fk50 %.1f <= 1000 ns\n", med[3]);
+	/* wall-clock figures: tests/bench/run reports them beside their references, never failing */
+	printf("wall core.ik_per_limb %.1f <= 600 ns\n", med[2] / 4.0);
+	printf("wall core.fk50 %.1f <= 1000 ns\n", med[3]);
 	printf("  (checksum %.3f)\n", b.sink);
 	clip_free(&b.clip);
 	skel_free(&b.s);

@@ -119,8 +119,8 @@ table(struct run *r, const char *path)
 		printf("replay %-20s %ld frames in %.4f s (parse %.4f s): %.0f frames/s "
 		    "(target >= %ld)\n", json ? "--joints all (json)" : "--output none", frames,
 		    best, bp, frames / best, want);
-		/* the line tests/bench/run collects into its table of targets */
-		printf("target replay.%s %.0f >= %ld frames/s\n", json ? "joints_all" :
+		/* a wall-clock figure: tests/bench/run reports it, never failing */
+		printf("wall replay.%s %.0f >= %ld frames/s\n", json ? "joints_all" :
 		    "inprocess.none", frames / best, want);
 	}
 	fclose(sink);

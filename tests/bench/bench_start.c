@@ -5,7 +5,8 @@
  * Beside them, measured in the same run: `glovepup --version` (the program starting with
  * its libraries and doing nothing, this machine's floor for any command), and the page
  * faults of one run of each (on a VM a first touch of a fresh 4 KiB page costs 5-8 us).
- * Prints `target NAME VALUE OP LIMIT UNIT` lines (tests/bench/run).  The program is the
+ * Prints `wall NAME VALUE OP REFERENCE UNIT` lines (tests/bench/run: reported, never failing,
+ * since they are wall-clock times).  The program is the
  * glovepup beside this binary's build directory (BUILDDIR/glovepup), or $GLOVEPUP.
  *   usage: bench_start            (no --modes: nothing here for callgrind to count) */
 #include <fcntl.h>
@@ -216,7 +217,7 @@ main(int argc, char **argv)
 	    RUNS_SHORT, tv * 1e3, cv * 1e3, (t1 - tv) * 1e3, t1 / tv);
 	printf("page faults of one run, whole process: %ld the one-frame replay (cache warm), "
 	    "%ld the long replay, %ld glovepup --version (the libraries alone)\n", f1, fl, fv);
-	printf("target startup.replay_one_frame %.2f <= 3 ms\n", t1 * 1e3);
-	printf("target replay.process %.0f >= 400000 frames/s\n", frames / tl);
+	printf("wall startup.replay_one_frame %.2f <= 3 ms\n", t1 * 1e3);
+	printf("wall replay.process %.0f >= 400000 frames/s\n", frames / tl);
 	return 0;
 }

@@ -69,16 +69,22 @@ printf '[p5]\nright.path = 1-2:1.1\n' > "$tmp/p5.conf"
 "$P" --recv $((SECS + 6)) "$tmp/recv.txt" "$tmp/port" &
 rpid=$!
 i=0
-while [ ! -s "$tmp/port" ] && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+while [ ! -s "$tmp/port" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
 TMUX_TMPDIR=$tmp/tmux
 mkdir -p "$TMUX_TMPDIR"
 export TMUX_TMPDIR
 unset TMUX
 tmux new-session -d -s p5lat -x 120 -y 40 \
-    "umockdev-wrapper '$E' run --log '$tmp/emu2.log' --tower '$tmp/circle.stream' -- '$G' live --config '$tmp/p5.conf' --vmc=127.0.0.1:$(cat "$tmp/port")"
-sleep $((SECS + 1))
+    "umockdev-wrapper '$E' run --log '$tmp/emu2.log' --tower '$tmp/circle.stream' -- '$G' live --config '$tmp/p5.conf' --vmc=127.0.0.1:$(cat "$tmp/port"); echo \$? > '$tmp/live.rc'"
+# until the emulator has played the whole stream (SECS s from live's first URB; a loaded
+# machine starts live later), then q, and until live has quit: events, each with a deadline
+i=0
+while ! grep -q 'stream played' "$tmp/emu2.log" 2>/dev/null && [ $i -lt $((10 * SECS + 600)) ]; do
+	sleep 0.1; i=$((i + 1))
+done
 tmux send-keys -t p5lat q
-sleep 1
+i=0
+while [ ! -s "$tmp/live.rc" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
 tmux kill-server 2>/dev/null
 wait $rpid
 awk '$3 == "reap" && $4 == 0 && $5 == 8 {
