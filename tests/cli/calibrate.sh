@@ -116,8 +116,7 @@ if ! command -v tmux >/dev/null 2>&1; then
 fi
 . "$(dirname "$0")/tmux.inc"
 WAIT_DUMP=$T/screen.txt
-# calibration steps take their time: wait up to 15 s for each
-WAIT_TENTHS=150
+# (calibration steps take their time: wait_for's deadline, 30 s, is for each)
 awk -v cont=1 -f "$GEN" >"$T/cont.trace"
 cp "$T/orig.conf" "$T/wiz.conf"
 tmux new-session -d -s "$S" -x 100 -y 32 "'$G' calibrate --source 'trace:$T/cont.trace' \
@@ -148,8 +147,8 @@ check "wizard: + widens the chosen range" wait_for 'max +0.70 +1.62 +0.50'
 tmux send-keys -t "$S" Enter
 check "wizard: review lists the keys" wait_for 'workspace.right.max = '
 tmux resize-window -t "$S" -x 100 -y 30
-check "wizard: review at 100x30 shows every key it saves, the first and the last" sh -c \
-    "sleep 0.5; tmux capture-pane -p -t '$S' | grep -q '^workspace.left.min = ' &&
+check "wizard: review at 100x30 shows every key it saves, the first and the last" wait_until sh -c \
+    "tmux capture-pane -p -t '$S' | grep -q '^workspace.left.min = ' &&
     tmux capture-pane -p -t '$S' | grep -q '^range.waist.max = '"
 tmux resize-window -t "$S" -x 80 -y 24
 check "wizard: review at 80x24 says how many keys there are and scrolls" wait_for 'keys 1-.* of 18 (all are saved)'
@@ -157,7 +156,7 @@ for i in 1 2 3 4 5 6 7 8 9; do tmux send-keys -t "$S" Down; done
 check "wizard: Down scrolls to the last key" wait_for '^range.waist.max = '
 tmux resize-window -t "$S" -x 100 -y 32
 tmux send-keys -t "$S" s
-check "wizard: saving ends it with exit 0" sh -c "sleep 1; grep -q '^rc=0' '$T/wiz.err'"
+check "wizard: saving ends it with exit 0" wait_until grep -q '^rc=0' "$T/wiz.err"
 check "wizard: the configuration file has the boxes" grep -q '^max = 0.4' "$T/wiz.conf"
 check "wizard: the range edit is saved" sh -c "grep -A2 'range.right_hand' '$T/wiz.conf' | grep -q '^max = 0.7 1.62 0.5'"
 check "wizard: comments kept and .bak written" sh -c "grep -q 'keep this comment' '$T/wiz.conf' && \
@@ -184,7 +183,7 @@ tmux kill-session -t "$S" 2>/dev/null
 
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------
 mkdir -p "$T/xdg/glovepup"
-printf '# keep me\n[calibrate]\nfingers_time = 2\nsweep_time = 3\n' >"$T/xdg/glovepup/glovepup.conf"
+printf '# keep me\n[calibrate]\nfingers_time = 3\nsweep_time = 3\n' >"$T/xdg/glovepup/glovepup.conf"
 tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \
     '$G' virtual 2>'$T/virt.err'; sleep 60"
 wait_for 'virtual glove' >/dev/null
@@ -196,7 +195,9 @@ tmux send-keys -t "$S" n
 check "main TUI: n chooses the fingers step" wait_for 'Fingers: open both hands'
 tmux send-keys -t "$S" Enter
 wait_for 'Recording' >/dev/null
-for i in 1 2 3 4 5 6; do tmux send-keys -t "$S" f; sleep 0.4; done
+# f toggles every finger, which then bends at the virtual glove's own speed: each toggle
+# waits until the bends have got there
+for b in 1.00 0.00 1.00; do tmux send-keys -t "$S" f; wait_for "bend $b $b $b $b $b" >/dev/null; done
 check "main TUI: the fingers step records with the virtual glove" wait_for 'left  fingers'
 tmux send-keys -t "$S" Enter
 wait_for 'fingers.left.max = ' >/dev/null
@@ -219,9 +220,9 @@ tmux send-keys -t "$S" Enter
 wait_for 'workspace.right.max = ' >/dev/null
 tmux send-keys -t "$S" s
 check "main TUI: the saved sweep is in use now" wait_for 'calibration in use; saved 4 keys into'
-check "main TUI: the hands map through the new boxes at once" sh -c \
+check "main TUI: the hands map through the new boxes at once" wait_until sh -c \
     "tmux capture-pane -p -t '$S' | grep -q 'cal +1.00 -1.00 -1.00 *cal +1.00 -1.00 -1.00'"
-check "main TUI: the clip counts start again, nothing clipped" sh -c \
+check "main TUI: the clip counts start again, nothing clipped" wait_until sh -c \
     "tmux capture-pane -p -t '$S' | grep -q '+-  0%--+.*+-  0%--+'"
 tmux send-keys -t "$S" q
 tmux kill-session -t "$S" 2>/dev/null
@@ -232,5 +233,5 @@ tmux send-keys -t "$S" K
 wait_for 'Sweep: move each hand' >/dev/null
 tmux kill-session -t "$S" 2>/dev/null
 i=0
-while [ $i -lt 50 ] && ! grep -q 'stopped by signal' "$T/hup.log" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+while [ $i -lt 300 ] && ! grep -q 'stopped by signal' "$T/hup.log" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
 check "main TUI: a hang-up inside K's wizard still ends the program" grep -q 'stopped by signal' "$T/hup.log"

@@ -44,7 +44,7 @@ status() {
 		rm -f "$T/rc"
 		tmux new-session -d -s "$S" -x 80 -y 24 "TERM=xterm-256color $G $1 2>'$T/err'; echo \$? > '$T/rc'"
 		i=0
-		while [ $i -lt 50 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
+		while [ $i -lt 300 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
 		tmux kill-session -t "$S" 2>/dev/null
 		cat "$T/rc" 2>/dev/null || echo none
 		;;

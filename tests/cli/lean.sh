@@ -145,7 +145,7 @@ check "it runs as glovepup-full in glovepup's own process ($exe)" sh -c \
     "[ '$exe' = \"\$(readlink -f '$FULL')\" ]"
 tmux send-keys -t "$S" q
 i=0
-while [ $i -lt 50 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
+while [ $i -lt 300 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
 check "q quits with exit 0" [ "$(cat "$T/rc" 2>/dev/null)" = 0 ]
 tmux kill-session -t "$S" 2>/dev/null
 

@@ -115,7 +115,7 @@ if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
 	tmux new-session -d -s "$S" -x 100 -y 30 "XDG_CONFIG_HOME='$T/xdg' '$G' calibrate \
 	    2>'$T/cal.err'; echo rc=\$? >>'$T/cal.err'; sleep 30"
 	i=0
-	while [ $i -lt 50 ] && ! grep -q '^rc=' "$T/cal.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+	while [ $i -lt 300 ] && ! grep -q '^rc=' "$T/cal.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
 	check "calibrate without a glove: exit 1, no P5 found, try --source virtual" sh -c \
 	    "grep -q '^rc=1' '$T/cal.err' && grep -q 'no P5 glove found' '$T/cal.err' &&
 	    grep -q -- '--source virtual' '$T/cal.err'"
@@ -127,19 +127,20 @@ fi
 # calibrate --config NEWFILE: the wizard starts from the defaults and creates the file
 rm -f "$T/new.conf"
 tmux new-session -d -s "$S" -x 100 -y 30 "'$G' calibrate --source virtual --step fingers \
-    --config '$T/new.conf' --countdown 0.2 --fingers-time 1.5 2>'$T/new.err'; \
+    --config '$T/new.conf' --countdown 0.2 --fingers-time 3 2>'$T/new.err'; \
     echo rc=\$? >>'$T/new.err'; sleep 30"
-WAIT_TENTHS=100
 wait_for 'Enter: start' >/dev/null
 tmux send-keys -t "$S" Tab Tab Enter
 wait_for 'Recording' >/dev/null
-for i in 1 2 3 4 5 6; do tmux send-keys -t "$S" f; sleep 0.3; done
+# f toggles every finger, which then bends at the virtual glove's own speed: each toggle
+# waits until the bends have got there
+for b in 1.00 0.00 1.00; do tmux send-keys -t "$S" f; wait_for "bend $b $b $b $b $b" >/dev/null; done
 wait_for 'fingers recorded' >/dev/null
 tmux send-keys -t "$S" Enter
 wait_for 'fingers.left.max = ' >/dev/null
 tmux send-keys -t "$S" s
 i=0
-while [ $i -lt 50 ] && ! grep -q '^rc=' "$T/new.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
+while [ $i -lt 300 ] && ! grep -q '^rc=' "$T/new.err" 2>/dev/null; do sleep 0.1; i=$((i + 1)); done
 check "calibrate --config NEWFILE: the wizard saves, creating the file" sh -c \
     "grep -q '^rc=0' '$T/new.err' && grep -q '^\[fingers.left\]' '$T/new.conf'"
 check "calibrate --show --config NEWFILE reads it back" sh -c \

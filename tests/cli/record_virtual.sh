@@ -28,10 +28,27 @@ if ! command -v tmux >/dev/null 2>&1; then
 	exit 0
 fi
 . "$(dirname "$0")/tmux.inc"
+# Every wait below is for an event (the status file, a count of samples, a sample in the
+# trace, which record flushes line by line), polled with a deadline of 30 s at least that
+# only a failure reaches: a loaded machine makes this slower, never red.
 exited() {
 	i=0
-	while [ $i -lt 80 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
+	while [ $i -lt 300 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
 	[ -s "$T/rc" ]
+}
+# until_in FILE AWK-PROGRAM: until awk, run over the take (FILE.part while it records,
+# then FILE), exits 0
+until_in() {
+	i=0
+	while [ $i -lt 300 ]; do
+		for f in "$1.part" "$1"; do
+			[ -f "$f" ] && awk "$2" "$f" 2>/dev/null && return 0
+		done
+		sleep 0.1
+		i=$((i + 1))
+	done
+	echo "# not seen in $1 within the deadline: $2" >&3
+	return 1
 }
 # start PREFIX ARGS...: PREFIX runs in the pane's shell before glovepup (a ulimit, or :)
 start() {
@@ -47,12 +64,14 @@ start() {
 check "record --source virtual shows the virtual glove's screen" \
     start : record --source virtual -o "$T/v.trace"
 check "the status line says it is recording" wait_for "recording"
-tmux send-keys -t "$S" Tab; sleep 0.2          # the right hand
-tmux send-keys -t "$S" Up Up Up; sleep 0.8     # 15 cm forward
-tmux send-keys -t "$S" 2; sleep 1.0            # bend the index finger (2 s in all: at
-                                               # 60 Hz a hand, 240 samples or more)
+# the right hand, 15 cm forward, the index finger bent: keys taken in order, so one go
+tmux send-keys -t "$S" Tab Up Up Up 2
+check "the keys reach the trace: the right hand 15 cm forward, index bent" \
+    until_in "$T/v.trace" '$2 == "R" && $5 > -0.51 && $5 < -0.49 && $10 > 0.99 { f = 1 } END { exit !f }'
+# 200 samples or more before q (at 60 Hz a hand, about 1.7 s)
+until_in "$T/v.trace" '/^[0-9]/ { n++ } END { exit !(n >= 200) }'
 tmux send-keys -t "$S" q
-check "q stops the recording: exit 0" sh -c "sleep 0.1; [ -s '$T/rc' ] || sleep 2; [ \"\$(cat '$T/rc')\" = 0 ]"
+check "q stops the recording: exit 0" sh -c 'i=0; while [ $i -lt 300 ] && [ ! -s "$1" ]; do sleep 0.1; i=$((i + 1)); done; [ "$(cat "$1")" = 0 ]' - "$T/rc"
 check "the recording says how many samples" grep -q 'samples' "$T/err"
 check "the file is a trace from the virtual source" sh -c \
     "head -n 1 '$T/v.trace' | grep -q '^glovepup-trace 1' && grep -q '@meta source=virtual' '$T/v.trace'"
@@ -63,13 +82,16 @@ last_r=$(awk '$2 == "R" { z = $5; b = $10 } END { print z, b }' "$T/v.trace")
 check "the keys are in it: the right hand 15 cm forward, index bent ($last_r)" \
     awk -v z="${last_r% *}" -v b="${last_r#* }" 'BEGIN { exit !(z > -0.51 && z < -0.49 && b > 0.99) }'
 n=$(grep -c '^[0-9]' "$T/v.trace")
-check "both hands sampled at 60 Hz while it ran ($n samples)" [ "$n" -ge 200 ]
+check "both hands sampled while it ran ($n samples, 200 waited for before q)" sh -c \
+    '[ "$1" -ge 200 ] && [ "$(grep -c "^[0-9.]* L " "$2")" -gt 0 ] && [ "$(grep -c "^[0-9.]* R " "$2")" -gt 0 ]' \
+    - "$n" "$T/v.trace"
 
 # --- SIGTERM: a clean stop, a valid file -------------------------------------------------
 start : record --source virtual -o "$T/term.trace" >/dev/null
-sleep 0.5
+# a few samples in the file first
+until_in "$T/term.trace" '/^[0-9]/ { n++ } END { exit !(n >= 10) }'
 kill -TERM "$(cat "$T/pid")"
-check "SIGTERM: exit 0" sh -c "i=0; while [ \$i -lt 30 ] && [ ! -s '$T/rc' ]; do sleep 0.1; i=\$((i+1)); done; [ \"\$(cat '$T/rc')\" = 0 ]"
+check "SIGTERM: exit 0" sh -c 'i=0; while [ $i -lt 300 ] && [ ! -s "$1" ]; do sleep 0.1; i=$((i + 1)); done; [ "$(cat "$1")" = 0 ]' - "$T/rc"
 check "SIGTERM: the terminal is restored" [ "$(tmux display -p -t "$S" '#{alternate_on}')" = 0 ]
 check "SIGTERM: the file is a valid trace" "$G" test "$T/term.trace"
 

@@ -168,7 +168,12 @@ check "a take with no sample does not replace an existing one (exit 1)" \
 # a crash in the middle of a take: the old take and the partial new one are both there
 "$G" record -o "$R/take.trace" --force --source trace:traces/motion-walk.trace > /dev/null 2>&1 &
 pid=$!
-sleep 1
+# until the partial take holds 11 samples or more, however long that takes
+j=0
+while [ "$(cat "$R/take.trace.part" 2>/dev/null | grep -c '^[0-9]')" -le 10 ] && kill -0 $pid 2>/dev/null &&
+    [ $j -lt 300 ]; do
+	sleep 0.1; j=$((j + 1))
+done
 kill -KILL $pid
 wait $pid 2>/dev/null
 check "killed mid-take: the old take is intact" '"$G" test "$R/take.trace" && [ "$(grep -c "^[0-9]" "$R/take.trace")" -gt 600 ]'

@@ -34,3 +34,15 @@ wait_for() {
 	} >&3
 	return 1
 }
+# wait_until CMD...: until CMD succeeds (its output discarded), polled as wait_for polls;
+# for a screen condition wait_for cannot say in one pattern (a count, an absence)
+wait_until() {
+	i=0
+	while [ $i -lt "${WAIT_TENTHS:-300}" ]; do
+		"$@" >/dev/null 2>&1 && return 0
+		sleep 0.1
+		i=$((i + 1))
+	done
+	echo "# wait_until $*: not so in $((i / 10)).$((i % 10)) s" >&3
+	return 1
+}

@@ -170,7 +170,12 @@ for sig in INT TERM HUP; do
 	rm -f "$T/sig.trace"
 	"$G" record -o "$T/sig.trace" --source trace:traces/motion-walk.trace 2> "$T/err" &
 	pid=$!
-	sleep 1
+	# until 21 samples are in the take (FILE.part while it records), however long that takes
+	j=0
+	while [ "$(cat "$T/sig.trace.part" "$T/sig.trace" 2>/dev/null | grep -c '^[0-9]')" -le 20 ] &&
+	    kill -0 $pid 2>/dev/null && [ $j -lt 300 ]; do
+		sleep 0.1; j=$((j + 1))
+	done
 	kill -$sig $pid
 	wait $pid; rc=$?
 	n=$(grep -c '^[0-9]' "$T/sig.trace")

@@ -36,7 +36,9 @@ if ! command -v tmux >/dev/null 2>&1; then
 fi
 
 . "$(dirname "$0")/tmux.inc"
-keys() { tmux send-keys -t "$S" "$@"; sleep 0.3; }
+# Each key is followed by a wait for what it should show (wait_for, wait_until: a deadline
+# of 30 s only a failure reaches), never by a sleep standing in for one.
+keys() { tmux send-keys -t "$S" "$@"; }
 frame_no() { cap | sed -n 's/.*frame \([0-9][0-9]*\).*/\1/p' | tail -n 1; }
 # start: $1 = locale, rest = glovepup arguments; the pid goes to $T/pid, the exit to $T/rc
 start() {
@@ -49,7 +51,7 @@ start() {
 }
 exited() { # wait for the program's exit status file
 	i=0
-	while [ $i -lt 50 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
+	while [ $i -lt 300 ] && [ ! -s "$T/rc" ]; do sleep 0.1; i=$((i + 1)); done
 	[ -s "$T/rc" ]
 }
 
@@ -60,7 +62,7 @@ for p in "back view" "L trace" "R trace" "raw" "cal" "ypr" "T I M R P" "MODE" \
     "active leg" "MOTION" "clip \[" "waist" "top|side" "q quit" "demo.trace  t "; do
 	check "the demo shows '$p'" grep -q -- "$p" "$T/screen.txt"
 done
-sleep 1.5
+sleep 1.5  # a steady state over many frames: time must pass, no event marks it
 check "the glove panels say 'tracked' once each, not twice" sh -c \
     "[ \$(tmux capture-pane -p -t '$S' | sed -n 1,2p | grep -o tracked | wc -l) -eq 2 ]"
 check "UTF-8 locale: the figure is drawn in braille" sh -c \
@@ -71,8 +73,9 @@ keys Space
 check "space pauses" wait_for "paused"
 f0=$(frame_no)
 keys .
+check ". steps exactly one frame ($f0 -> $((f0 + 1)))" wait_for "frame $((f0 + 1)) "
 f1=$(frame_no)
-check ". steps exactly one frame ($f0 -> $f1)" [ "$f1" -eq $((f0 + 1)) ]
+# (an absence: some time must pass, which no event marks)
 sleep 0.5
 check "paused: the frame does not move" [ "$(frame_no)" -eq "$f1" ]
 keys +
@@ -88,15 +91,14 @@ check "v: top view" wait_for "top view"
 keys v ]
 check "] orbits the view" wait_for "back view (orbited)"
 keys o
-check "o resets the orbit" sh -c "tmux capture-pane -p -t '$S' | grep 'back view' | grep -vq orbited"
+check "o resets the orbit" wait_until sh -c "tmux capture-pane -p -t '$S' | grep 'back view' | grep -vq orbited"
 keys l
-check "l toggles loop off" sh -c "! tmux capture-pane -p -t '$S' | tail -n 1 | grep -q ' loop'"
+check "l toggles loop off" wait_until sh -c "! tmux capture-pane -p -t '$S' | tail -n 1 | grep -q ' loop'"
 keys l
-check "l toggles loop on again" sh -c "tmux capture-pane -p -t '$S' | tail -n 1 | grep -q ' loop'"
+check "l toggles loop on again" wait_until sh -c "tmux capture-pane -p -t '$S' | tail -n 1 | grep -q ' loop'"
 keys r
 check "r goes back to the start" wait_for "frame 0 "
 keys Space
-sleep 0.6
 check "space resumes playing" wait_for "playing"
 
 # --- the help overlay ----------------------------------------------------------------
@@ -118,10 +120,9 @@ keys V
 
 # --- resizing ------------------------------------------------------------------------
 tmux resize-window -t "$S" -x 100 -y 30 2>/dev/null || tmux resize-pane -t "$S" -x 100 -y 30
-sleep 0.5
-check "100x30: every panel still shows" sh -c "tmux capture-pane -p -t '$S' | grep -q MOTION"
-check "100x30: the status line is on row 30" sh -c \
+check "100x30: the status line is on row 30" wait_until sh -c \
     "tmux capture-pane -p -t '$S' | sed -n 30p | grep -q 'demo.trace'"
+check "100x30: every panel still shows" sh -c "tmux capture-pane -p -t '$S' | grep -q MOTION"
 tmux resize-window -t "$S" -x 40 -y 10 2>/dev/null || tmux resize-pane -t "$S" -x 40 -y 10
 check "40x10: 'make me bigger'" wait_for "make me bigger"
 check "40x10: no panels drawn" sh -c "! tmux capture-pane -p -t '$S' | grep -q MOTION"
@@ -142,14 +143,21 @@ same_after_resize() {
 		    TERM=xterm-256color XDG_CONFIG_HOME='$T/rz-xdg' '$G' $*; sleep 60"
 		S0=$S S=$S-$at
 		wait_for "${WAIT_SEEN:-q quit}" >/dev/null
-		for key in $k; do tmux send-keys -t "$S" "$key"; sleep 0.3; done
+		for key in $k; do tmux send-keys -t "$S" "$key"; done
 		S=$S0
 	done
 	tmux resize-window -t "$S-a" -x "$w2" -y "$h2"
-	sleep 1
 	[ -z "${JUNK:-}" ] || junk "$S-a"
-	tmux capture-pane -p -t "$S-a" > "$T/rz-$n.a"
-	tmux capture-pane -p -t "$S-b" > "$T/rz-$n.b"
+	# the two screens must come to match: each redraw takes what it takes
+	j=0
+	while :; do
+		tmux capture-pane -p -t "$S-a" > "$T/rz-$n.a"
+		tmux capture-pane -p -t "$S-b" > "$T/rz-$n.b"
+		cmp -s "$T/rz-$n.a" "$T/rz-$n.b" && break
+		[ $j -ge 300 ] && break
+		sleep 0.1
+		j=$((j + 1))
+	done
 	tmux kill-session -t "$S-a"; tmux kill-session -t "$S-b"
 	cmp -s "$T/rz-$n.a" "$T/rz-$n.b" && return 0
 	diff "$T/rz-$n.a" "$T/rz-$n.b" | sed 's/^/# /' >&3
@@ -164,10 +172,8 @@ check "widening, 80x24 to 160x50, equals a fresh start" \
 # junk SESSION: text written to the pane's terminal behind curses' back, then Ctrl-L
 junk() {
 	printf '\033[HJUNK JUNK JUNK\033[12;30HJUNK\n' > "$(tmux display -p -t "$1" '#{pane_tty}')"
-	sleep 0.3
-	tmux capture-pane -p -t "$1" | grep -q 'JUNK JUNK' || echo "# junk did not show" >&3
+	wait_until sh -c "tmux capture-pane -p -t '$1' | grep -q 'JUNK JUNK'" || echo "# junk did not show" >&3
 	tmux send-keys -t "$1" C-l
-	sleep 0.5
 }
 JUNK=1 check "Ctrl-L redraws everything: junk written behind curses' back is gone" \
     same_after_resize ctrl-l 100 30 100 30 "" replay --paused "$DEMO"
@@ -188,12 +194,14 @@ check "--log takes the diagnostics" grep -q 'stopped by signal 15' "$T/log"
 for sig in INT HUP; do
 	start C.UTF-8 demo >/dev/null
 	kill -"$sig" "$(cat "$T/pid")"
+	exited
 	check "SIG$sig: exits with the terminal restored" sh -c \
-	    "sleep 1; [ -s '$T/rc' ] && [ \"\$(tmux display -p -t '$S' '#{alternate_on}')\" = 0 ]"
+	    "[ -s '$T/rc' ] && [ \"\$(tmux display -p -t '$S' '#{alternate_on}')\" = 0 ]"
 done
 start C.UTF-8 demo >/dev/null
 keys q
-check "q quits with status 0" sh -c "sleep 1; [ \"\$(cat '$T/rc')\" = 0 ]"
+exited
+check "q quits with status 0" sh -c "[ \"\$(cat '$T/rc')\" = 0 ]"
 
 # A terminal type with no terminfo entry: a clear message, exit 1, nothing half set up.
 rm -f "$T/rc"
@@ -207,30 +215,28 @@ check "TERM with no terminfo entry: the message names it" grep -q 'TERM=no-such-
 # Suspend and resume need job control: an interactive shell, Ctrl-Z and fg, as a person
 # would (a stop signal to an orphaned process group is discarded by the kernel).
 tmux kill-session -t "$S" 2>/dev/null
-tmux new-session -d -s "$S" -x 80 -y 24 "env -i PATH=/usr/bin:/bin HOME=$T TERM=xterm-256color LANG=C.UTF-8 GLOVEPUP_DATADIR=$DATA bash --norc --noprofile -i"
-sleep 0.5
+tmux new-session -d -s "$S" -x 80 -y 24 "env -i PATH=/usr/bin:/bin HOME=$T TERM=xterm-256color LANG=C.UTF-8 GLOVEPUP_DATADIR=$DATA PS1='gp-shell\$ ' bash --norc --noprofile -i"
+wait_for "gp-shell" >/dev/null
 tmux send-keys -t "$S" "'$G' demo" Enter
 wait_for "q quit" >/dev/null
 bpid=$(tmux display -p -t "$S" '#{pane_pid}')
 gpid=$(ps -o pid= --ppid "$bpid" | tr -d ' ' | head -n 1)
 tmux send-keys -t "$S" C-z
-sleep 0.7
+check "Ctrl-Z (SIGTSTP): the program is stopped" wait_until sh -c "grep -q '^State:.*T' /proc/$gpid/status"
 check "Ctrl-Z (SIGTSTP): the terminal is restored (alternate screen off)" \
-    [ "$(tmux display -p -t "$S" '#{alternate_on}')" = 0 ]
-check "Ctrl-Z (SIGTSTP): the program is stopped" sh -c "grep -q '^State:.*T' /proc/$gpid/status"
+    wait_until sh -c "[ \"\$(tmux display -p -t '$S' '#{alternate_on}')\" = 0 ]"
 tmux send-keys -t "$S" "fg" Enter
 check "fg (SIGCONT): the program resumes and redraws" wait_for "MOTION"
 check "fg (SIGCONT): the alternate screen is back" \
-    [ "$(tmux display -p -t "$S" '#{alternate_on}')" = 1 ]
+    wait_until sh -c "[ \"\$(tmux display -p -t '$S' '#{alternate_on}')\" = 1 ]"
 check "fg (SIGCONT): still running" sh -c "grep -q '^State:.*[RS]' /proc/$gpid/status"
 tmux send-keys -t "$S" q
-sleep 0.5
-check "q after resuming: the program exits" sh -c "[ ! -d /proc/$gpid ] || grep -q '^State:.*Z' /proc/$gpid/status"
+check "q after resuming: the program exits" wait_until sh -c "[ ! -d /proc/$gpid ] || grep -q '^State:.*Z' /proc/$gpid/status"
 
 # --- help in the other views ----------------------------------------------------------
 check "virtual starts" start C.UTF-8 virtual
 keys ?
-check "virtual ?: its keys: Tab cycling to both hands, z, K, the mouse" sh -c \
+check "virtual ?: its keys: Tab cycling to both hands, z, K, the mouse" wait_until sh -c \
     "tmux capture-pane -p -t '$S' | grep -q 'Tab .*cycle left, right, both' &&
     tmux capture-pane -p -t '$S' | grep -q '^ z .*reset' && tmux capture-pane -p -t '$S' | grep -q '^ K .*calibration' &&
     tmux capture-pane -p -t '$S' | grep -q 'mouse drag'"
@@ -240,7 +246,7 @@ tmux new-session -d -s "$S" -x 80 -y 24 "env LANG=C.UTF-8 XDG_CONFIG_HOME='$T/he
 wait_for "Enter: start" >/dev/null
 check "the calibration wizard names ?" sh -c "tmux capture-pane -p -t '$S' | grep -q '?: help'"
 keys ?
-check "the wizard's ? lists its keys and the virtual glove's" sh -c \
+check "the wizard's ? lists its keys and the virtual glove's" wait_until sh -c \
     "tmux capture-pane -p -t '$S' | grep -q \"The wizard's keys\" && tmux capture-pane -p -t '$S' | grep -q 'f bends'"
 keys Escape
 check "Esc closes the wizard's help" wait_for "Enter: start"
@@ -248,14 +254,15 @@ tmux kill-session -t "$S" 2>/dev/null
 
 # --- ASCII fallback ------------------------------------------------------------------
 check "LANG=C: the demo starts" start C demo
-sleep 1
+# the figure drawn: its ground line in ASCII
+wait_until sh -c "tmux capture-pane -p -t '$S' | cut -c1-36 | grep -q '^ *O *\$'"
 cap > "$T/ascii.txt"
 check "LANG=C: no braille (no UTF-8 bytes at all)" sh -c "! LC_ALL=C grep -q \"\$(printf '\342')\" '$T/ascii.txt'"
 check "LANG=C: the figure is drawn in ASCII lines" grep -q '[|/\\]' "$T/ascii.txt"
 check "LANG=C at 80x24: the head is an O, not a tangle of slashes" sh -c \
     "cut -c1-36 '$T/ascii.txt' | grep -q '^ *O *\$'"
 check "--ascii forces ASCII in a UTF-8 locale" start C.UTF-8 demo --ascii
-sleep 1
+wait_until sh -c "tmux capture-pane -p -t '$S' | cut -c1-36 | grep -q '^ *O *\$'"
 check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\""
 
 # --- a replay pauses on the right frame ----------------------------------------------
@@ -267,7 +274,8 @@ check "frame 0: the rest state, one consistent whole (no active leg, the rest wa
     "grep -q 'MODE position  active leg -' '$T/frame0.txt' && grep -q 'y +0.70' '$T/frame0.txt' &&
     grep -q 'glove absent' '$T/frame0.txt'"
 keys Space
-sleep 1.5
+# played a second or more, however long that takes ("t 1.23/48.8 s" while playing)
+wait_until sh -c "[ \"\$(tmux capture-pane -p -t '$S' | sed -n 's/.* t \([0-9][0-9]*\)\.[0-9]*\/.*/\1/p' | tail -n 1)\" -ge 1 ]"
 keys Space
 wait_for paused
 cap > "$T/paused.txt"

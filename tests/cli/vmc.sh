@@ -45,8 +45,12 @@ while [ $i -lt 20 ] && [ -z "$port" ]; do
 	bound "$p" && continue
 	oscdump -L "$p" > "$T/dump.txt" 2>"$T/dump.err" &
 	pid=$!
-	sleep 0.3
-	if kill -0 "$pid" 2>/dev/null; then port=$p; fi
+	# until it has bound the port, or died trying (another program took it)
+	j=0
+	while kill -0 "$pid" 2>/dev/null && ! bound "$p" && [ $j -lt 300 ]; do
+		sleep 0.1; j=$((j + 1))
+	done
+	if kill -0 "$pid" 2>/dev/null && bound "$p"; then port=$p; else kill "$pid" 2>/dev/null; fi
 done
 if [ -z "$port" ]; then
 	nok "oscdump could not bind a port: $(cat "$T/dump.err")"
@@ -56,7 +60,12 @@ fi
 "$G" replay --headless --vmc=127.0.0.1:$port --osc=127.0.0.1:$port --stream-rate 400 \
 	"$T/long.trace" > "$T/json.txt"
 rc=$?
-sleep 0.5
+# until the last frame's messages are in (oscdump -L writes each line as it comes), or a
+# deadline: a datagram lost on the way is what the counts below then say
+j=0
+while [ "$(grep -c ' /VMC/Ext/OK ' "$T/dump.txt")" -lt 1200 ] && [ $j -lt 300 ]; do
+	sleep 0.1; j=$((j + 1))
+done
 kill "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 check "replay --headless --vmc --osc exits 0" "$rc" 0
