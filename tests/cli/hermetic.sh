@@ -3,7 +3,8 @@
 # a home, configuration, cache, data and runtime directory of its own under TESTS_TMP, and
 # runs the traces with `glovepup test --defaults`.  A user's calibrated glovepup.conf is
 # planted where the search finds it, to show that it would fail the shipped traces and
-# that neither tests/run nor --defaults lets it in.
+# that neither tests/run nor --defaults lets it in; and that tests/run fails a test that
+# leaves a process running.
 G=${GLOVEPUP:?}
 T=${TESTS_TMP:?}/hermetic
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -95,4 +96,28 @@ if [ $rc -eq 0 ] && tail -n 1 "$T/run.out" | grep -Eq '^[1-9][0-9]* passed, 0 fa
 else
 	echo "not ok - tests/run, started with a calibrated glovepup.conf in reach, passes the trace (exit $rc)"
 	sed 's/^/#   /' "$T/run.out"
+fi
+
+# --- no test leaves a process behind ---------------------------------------------------
+# A shell test that leaves a sleep running: tests/run fails it, names the process and
+# ends it by its PID (found by the marker this run's processes carry in their environment).
+printf '#!/bin/sh\nsleep 600 &\necho $! > "%s"\necho "ok - a test that leaves a process behind"\n' \
+    "$T/leak.pid" > "$T/leak.sh"
+(cd "$top" && TMPDIR=$T TESTS_ONLY=cli TESTS_CLI=$T/leak.sh sh tests/run "$(dirname "$G")") \
+    > "$T/leak.out" 2>&1
+rc=$?
+lp=$(cat "$T/leak.pid" 2>/dev/null)
+if [ $rc -ne 0 ] && [ -n "$lp" ] && grep -q "not ok - .*leak.sh left process $lp running: sleep 600" "$T/leak.out" &&
+    tail -n 1 "$T/leak.out" | grep -q '^1 passed, 1 failed, 0 skipped$'; then
+	echo "ok - tests/run fails a test that leaves a process running, and names it"
+else
+	echo "not ok - tests/run fails a test that leaves a process running, and names it (exit $rc)"
+	sed 's/^/#   /' "$T/leak.out"
+fi
+# (ended: gone, or a zombie its new parent has yet to reap)
+if [ -n "$lp" ] && { [ ! -d "/proc/$lp" ] || grep -q '^State:.*Z' "/proc/$lp/status" 2>/dev/null; }; then
+	echo "ok - ... and ends that process by its PID"
+else
+	echo "not ok - ... and ends that process by its PID ($lp still runs)"
+	[ -n "$lp" ] && kill "$lp" 2>/dev/null
 fi

@@ -323,7 +323,8 @@ if command -v tmux >/dev/null 2>&1; then
 		while kill -0 "$p" 2>/dev/null && [ $j -lt 50 ]; do sleep 0.1; j=$((j + 1)); done
 		kill -KILL "$p" 2>/dev/null
 	fi
-	tmux kill-session -t "$S" 2>/dev/null
+	# (gone already when live quit: the pane, and so its session, ended with it)
+	tmux kill-session -t "$S" 2>/dev/null || :
 else
 	echo "ok - live in tmux # SKIP tmux is not installed"
 fi
