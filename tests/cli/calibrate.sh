@@ -183,7 +183,9 @@ tmux kill-session -t "$S" 2>/dev/null
 
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------
 mkdir -p "$T/xdg/glovepup"
-printf '# keep me\n[calibrate]\nfingers_time = 3\nsweep_time = 3\n' >"$T/xdg/glovepup/glovepup.conf"
+# (recording windows long enough for the key sequences below however slowly they go: each
+# waits for the hand to arrive)
+printf '# keep me\n[calibrate]\nfingers_time = 3\nsweep_time = 10\n' >"$T/xdg/glovepup/glovepup.conf"
 tmux new-session -d -s "$S" -x 100 -y 30 "GLOVEPUP_DATADIR='$top/data' XDG_CONFIG_HOME='$T/xdg' \
     '$G' virtual 2>'$T/virt.err'; sleep 60"
 wait_for 'virtual glove' >/dev/null
@@ -212,8 +214,17 @@ tmux send-keys -t "$S" K
 wait_for 'Sweep: move each hand' >/dev/null
 tmux send-keys -t "$S" Enter
 wait_for 'Recording' >/dev/null
+# the left hand's position on the wizard's live line, "+X +Y +Z"
+left_at() { cap | sed -n 's/^left  \([-+][0-9.]*\) \([-+][0-9.]*\) \([-+][0-9.]*\) m .*/\1 \2 \3/p' | head -n 1; }
+at=$(left_at)
 for k in Left Up PPage Right Down NPage; do
-	for i in 1 2 3 4; do tmux send-keys -t "$S" "$k"; sleep 0.1; done
+	# four steps of 5 cm on the key's axis (Left/Right x, PgUp/PgDn y, Up/Down z), then
+	# until the hand (moving at the virtual glove's own speed) is there
+	at=$(echo "$at" | awk -v k="$k" '{ d = (k == "Left" || k == "Down" || k == "NPage") ? -0.2 : 0.2
+	    i = (k == "Left" || k == "Right") ? 1 : (k == "PPage" || k == "NPage") ? 2 : 3
+	    $i = sprintf("%+.3f", $i + d); print }')
+	tmux send-keys -t "$S" "$k" "$k" "$k" "$k"
+	wait_until sh -c '[ "$(tmux capture-pane -p -t "$1" | sed -n "s/^left  \([-+][0-9.]*\) \([-+][0-9.]*\) \([-+][0-9.]*\) m .*/\1 \2 \3/p" | head -n 1)" = "$2" ]' - "$S" "$at"
 done
 check "main TUI: the sweep redone in place is recorded" wait_for 'sweep recorded'
 tmux send-keys -t "$S" Enter
