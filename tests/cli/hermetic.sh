@@ -71,11 +71,14 @@ check "--defaults: the same trace passes with the calibration in place (exit 0)"
     '[ '$rc' -eq 0 ] && tail -n 1 "'"$T"'/def.out" | grep -Eq "^[1-9][0-9]* passed, 0 failed$"'
 check "--defaults: says so, and reads no file" \
     'grep -qxF "glovepup test: configuration: the built-in defaults (--defaults), no file read" "'"$T"'/def.err"'
-chmod 000 "$U/xdg/glovepup/glovepup.conf"
-XDG_CONFIG_HOME=$U/xdg "$G" test --defaults "$TR" > /dev/null 2>&1
+mkdir -p "$U/bad/glovepup"
+printf 'this is not\n[a config\n' > "$U/bad/glovepup/glovepup.conf"
+XDG_CONFIG_HOME=$U/bad "$G" test "$TR" > /dev/null 2>&1
+rc1=$?
+XDG_CONFIG_HOME=$U/bad "$G" test --defaults "$TR" > /dev/null 2>&1
 rc=$?
-chmod 644 "$U/xdg/glovepup/glovepup.conf"
-check "--defaults never opens the file (an unreadable one changes nothing)" '[ '$rc' -eq 0 ]'
+check "--defaults never reads the file (a malformed one, exit 2 without it, changes nothing)" \
+    '[ '$rc1' -eq 2 ] && [ '$rc' -eq 0 ]'
 "$G" test --defaults --config "$U/xdg/glovepup/glovepup.conf" "$TR" > /dev/null 2> "$T/both.err"
 rc=$?
 check "--defaults with --config is bad usage (exit 2), said in one line" \
