@@ -134,7 +134,7 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install install-udev uninstall clean motions long-trace lint-man flags \
+.PHONY: all check demo bench fuzz install install-udev uninstall uninstall-udev clean motions long-trace lint-man flags \
         motion-report deb interop
 all: glovepup glovepup-full
 
@@ -303,23 +303,45 @@ interop: glovepup
 	@sh tests/interop/run
 
 # --- install -------------------------------------------------------------------------
+manifest = $(if $(INSTALL_MANIFEST),printf '%s\n' $(1) >> $(MANIFEST_TMP))
+# Every file install writes is listed in INSTALL_MANIFEST (under DESTDIR), and uninstall
+# removes exactly those: never a file another install put in a shared place such as the
+# system's udev rule.  The package build empties it (debian/rules): dpkg keeps that list.
+INSTALL_MANIFEST ?= $(PKGDATADIR)/install-manifest
+MANIFEST_TMP = $(DESTDIR)$(INSTALL_MANIFEST).tmp
+# The pages name the default PREFIX's paths; installed, they name the install's own.
+MAN_PATHS = -e 's|/usr/local/libexec/glovepup|$(PKGLIBEXECDIR)|g' \
+            -e 's|/usr/local/share/glovepup|$(PKGDATADIR)|g' \
+            -e 's|/usr/local/share/bash-completion/completions|$(BASHCOMPDIR)|g' \
+            -e 's|/usr/local/share/zsh/site-functions|$(ZSHCOMPDIR)|g'
 install: $(B)/glovepup $(B)/glovepup-full
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGLIBEXECDIR) $(DESTDIR)$(MANDIR)/man1 \
-	  $(DESTDIR)$(MANDIR)/man5
+	  $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(PKGDATADIR)
+	rm -f $(MANIFEST_TMP)
 	$(INSTALL) -m 755 $(B)/glovepup $(DESTDIR)$(BINDIR)/glovepup
 	$(INSTALL) -m 755 $(B)/glovepup-full $(DESTDIR)$(PKGLIBEXECDIR)/glovepup-full
+	$(call manifest,$(BINDIR)/glovepup $(PKGLIBEXECDIR)/glovepup-full)
 	for m in $(MANPAGES); do \
 	  s=$${m##*.}; $(INSTALL) -d $(DESTDIR)$(MANDIR)/man$$s; \
-	  $(INSTALL) -m 644 $$m $(DESTDIR)$(MANDIR)/man$$s/; done
+	  sed $(MAN_PATHS) $$m > $(DESTDIR)$(MANDIR)/man$$s/$${m##*/} || exit 1; \
+	  chmod 644 $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; \
+	  $(if $(INSTALL_MANIFEST),echo '$(MANDIR)'/man$$s/$${m##*/} >> $(MANIFEST_TMP);) \
+	done
 	if [ -d data ]; then \
-	  $(INSTALL) -d $(DESTDIR)$(PKGDATADIR); \
 	  (cd data && find . -type d) | while read d; do $(INSTALL) -d $(DESTDIR)$(PKGDATADIR)/$$d; done; \
-	  (cd data && find . -type f) | while read f; do $(INSTALL) -m 644 data/$$f $(DESTDIR)$(PKGDATADIR)/$$f; done; \
+	  (cd data && find . -type f | sed 's|^\./||') | while read f; do \
+	    $(INSTALL) -m 644 data/$$f $(DESTDIR)$(PKGDATADIR)/$$f || exit 1; \
+	    $(if $(INSTALL_MANIFEST),echo '$(PKGDATADIR)'/$$f >> $(MANIFEST_TMP);) \
+	  done; \
 	fi
-	@$(MAKE) --no-print-directory GP_DEPS_TRIED=1 install-udev
+	@$(MAKE) --no-print-directory GP_DEPS_TRIED=1 install-udev \
+	  $(if $(INSTALL_MANIFEST),GP_MANIFEST='$(MANIFEST_TMP)')
 	$(INSTALL) -d $(DESTDIR)$(BASHCOMPDIR) $(DESTDIR)$(ZSHCOMPDIR)
 	$(INSTALL) -m 644 completions/glovepup.bash $(DESTDIR)$(BASHCOMPDIR)/glovepup
 	$(INSTALL) -m 644 completions/_glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup
+	$(call manifest,$(BASHCOMPDIR)/glovepup $(ZSHCOMPDIR)/_glovepup)
+	$(if $(INSTALL_MANIFEST),echo '$(INSTALL_MANIFEST)' >> $(MANIFEST_TMP) && \
+	  mv -f $(MANIFEST_TMP) $(DESTDIR)$(INSTALL_MANIFEST))
 
 endif
 
@@ -333,12 +355,13 @@ install-udev:
 	if [ -z '$(DESTDIR)' ] && [ "$$(id -u)" != 0 ] && \
 	   ! { mkdir -p "$$d" 2>/dev/null && [ -w "$$d" ]; }; then \
 	  echo "install-udev: not root, so udev/$(UDEV_RULE) is not installed; as root run:"; \
-	  echo "  $(INSTALL) -D -m 644 udev/$(UDEV_RULE) $(UDEVDIR)/$(UDEV_RULE)"; \
+	  echo "  $(INSTALL) -D -m 644 $(CURDIR)/udev/$(UDEV_RULE) $(UDEVDIR)/$(UDEV_RULE)"; \
 	  echo "  udevadm control --reload-rules && $(UDEV_TRIGGER)"; \
 	  exit 0; \
 	fi; \
 	echo "$(INSTALL) -D -m 644 udev/$(UDEV_RULE) $$d/$(UDEV_RULE)"; \
 	$(INSTALL) -D -m 644 udev/$(UDEV_RULE) "$$d/$(UDEV_RULE)" || exit 1; \
+	if [ -n '$(GP_MANIFEST)' ]; then echo '$(UDEVDIR)/$(UDEV_RULE)' >> '$(GP_MANIFEST)'; fi; \
 	if [ -n '$(DESTDIR)' ]; then exit 0; fi; \
 	if [ "$$(id -u)" != 0 ]; then \
 	  echo "install-udev: not root, so udev was not told; as root run:"; \
@@ -353,13 +376,30 @@ install-udev:
 	udevadm control --reload-rules && $(UDEV_TRIGGER) || \
 	  echo "install-udev: udevadm failed (is udev running?); replug the glove's tower instead"
 
+# With the manifest: its files, then the package's own directories they leave empty.  Without one (an
+# install older than the manifest) the files this tree installs, except the udev rule,
+# which may be the system's: `make uninstall-udev` removes that on purpose.
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/glovepup $(DESTDIR)$(PKGLIBEXECDIR)/glovepup-full
-	rmdir $(DESTDIR)$(PKGLIBEXECDIR) 2>/dev/null || true
-	for m in $(wildcard man/*.[1-9]); do s=$${m##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${m##*/}; done
-	rm -rf $(DESTDIR)$(PKGDATADIR)
+	@m='$(DESTDIR)$(INSTALL_MANIFEST)'; \
+	if [ -n '$(INSTALL_MANIFEST)' ] && [ -f "$$m" ]; then \
+	  list=$$(cat "$$m") || exit 1; \
+	  printf '%s\n' "$$list" | while IFS= read -r f; do rm -f "$(DESTDIR)$$f" || exit 1; done || exit 1; \
+	  echo "uninstall: removed the $$(printf '%s\n' "$$list" | wc -l | tr -d ' ') files $$m listed"; \
+	  printf '%s\n' "$$list" | sed 's|/[^/]*$$||' | sort -ru | while IFS= read -r d; do \
+	    case "$$d/" in '$(PKGDATADIR)'/*|'$(PKGLIBEXECDIR)'/) rmdir "$(DESTDIR)$$d" 2>/dev/null ;; esac; \
+	  done; \
+	else \
+	  echo "uninstall: no $$m, so the files this tree installs (never the udev rule)"; \
+	  rm -f $(DESTDIR)$(BINDIR)/glovepup $(DESTDIR)$(PKGLIBEXECDIR)/glovepup-full; \
+	  for p in $(MANPAGES); do s=$${p##*.}; rm -f $(DESTDIR)$(MANDIR)/man$$s/$${p##*/}; done; \
+	  rm -rf $(DESTDIR)$(PKGDATADIR); \
+	  rm -f $(DESTDIR)$(BASHCOMPDIR)/glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup; \
+	fi; \
+	rmdir $(DESTDIR)$(PKGLIBEXECDIR) $(DESTDIR)$(PKGDATADIR) 2>/dev/null; true
+
+# The rule alone, from the directory install-udev puts it in.
+uninstall-udev:
 	rm -f $(DESTDIR)$(UDEVDIR)/$(UDEV_RULE)
-	rm -f $(DESTDIR)$(BASHCOMPDIR)/glovepup $(DESTDIR)$(ZSHCOMPDIR)/_glovepup
 
 # --- Debian package ------------------------------------------------------------------
 # `make deb`: debian/ built by dpkg-buildpackage from a copy of the tree, then lintian;

@@ -1,6 +1,6 @@
 #!/bin/sh
 # tests/cli/udev.sh - the udev rule: its syntax (udevadm verify where systemd has it, else
-# udev_rules.awk), where `make install-udev` and `make uninstall` put it for each PREFIX,
+# udev_rules.awk), where `make install-udev` and `make uninstall-udev` put it for each PREFIX,
 # udev.pc, UDEVDIR and DESTDIR, udev told after a real install, and what `glovepup devices`
 # says about the rule.
 G=${GLOVEPUP:?}
@@ -66,9 +66,9 @@ place() { # what, env, make variables, where under DESTDIR
 	check "install-udev $what puts nothing else there" \
 	    [ "$(find "$d" -type f | wc -l | tr -d ' ')" -eq 1 ]
 	# shellcheck disable=SC2086
-	env $env sh -c 'make -s -C "$1" GP_DEPS_TRIED=1 uninstall DESTDIR="$2" '"$vars" \
+	env $env sh -c 'make -s -C "$1" GP_DEPS_TRIED=1 uninstall-udev DESTDIR="$2" '"$vars" \
 	    - "$top" "$d" > "$T/make.out" 2>&1
-	check "uninstall $what removes it from $where" [ ! -e "$d$where/$NAME" ]
+	check "uninstall-udev $what removes it from $where" [ ! -e "$d$where/$NAME" ]
 }
 place "with no udev.pc, PREFIX=/usr/local" "$nopc" "" /etc/udev/rules.d
 place "with no udev.pc, PREFIX=/opt/gp" "$nopc" "PREFIX=/opt/gp" /etc/udev/rules.d
@@ -90,8 +90,8 @@ else
 	check "and says what root must run" sh -c \
 	    'grep -q "not root" "$1" && grep -q "udevadm control --reload-rules" "$1"' - "$T/make.out"
 fi
-mk uninstall UDEVDIR="$T/real"
-check "uninstall without DESTDIR removes it" [ ! -e "$T/real/$NAME" ]
+mk uninstall-udev UDEVDIR="$T/real"
+check "uninstall-udev without DESTDIR removes it" [ ! -e "$T/real/$NAME" ]
 
 # --- what glovepup devices says ------------------------------------------------------------
 # udev's four directories, emptied in a private mount namespace when this may make one
