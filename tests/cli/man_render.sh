@@ -35,3 +35,35 @@ for m in "$top"/man/*.[1-9]; do
 		echo "not ok - $name: nested or stray quotes: $bad"
 	fi
 done
+
+# As man-db renders them (groff, not mandoc): no "can't break line" or other warning at
+# 80 columns, the documented minimum, where a too-wide table comes apart; and as both
+# render them, an escaped backslash stays next to its letter (‘\n’, never ‘\ n’).
+if ! command -v man >/dev/null 2>&1 || ! command -v groff >/dev/null 2>&1; then
+	echo "ok - man --warnings at 80 columns # SKIP man-db or groff is not installed"
+	exit 0
+fi
+for m in "$top"/man/*.[1-9]; do
+	name=$(basename "$m")
+	for w in 80 120; do
+		warn=$(MANWIDTH=$w MAN_KEEP_FORMATTING= man --warnings -l "$m" 2>&1 >/dev/null)
+		if [ -z "$warn" ]; then
+			echo "ok - $name: MANWIDTH=$w man --warnings -l gives no warning"
+		else
+			echo "not ok - $name: MANWIDTH=$w man --warnings -l: $(echo "$warn" | head -n 3 | tr '\n' ' ')"
+		fi
+	done
+	wide=$(MANWIDTH=80 man -l "$m" 2>/dev/null | col -bx | perl -CS -ne 'print if length > 81' | head -n 2)
+	if [ -z "$wide" ]; then
+		echo "ok - $name: every line fits 80 columns"
+	else
+		echo "not ok - $name: lines wider than 80 columns: $wide"
+	fi
+	sp=$( { MANWIDTH=80 man -l "$m" 2>/dev/null; mandoc -Tutf8 "$m" 2>/dev/null; } | col -b |
+	    grep -o '‘\\ [a-z]' | head -n 1)
+	if [ -z "$sp" ]; then
+		echo "ok - $name: no quoted backslash is cut from its letter"
+	else
+		echo "not ok - $name: '$sp' renders with a space after the backslash"
+	fi
+done
