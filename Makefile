@@ -118,7 +118,7 @@ obj_of       = $(patsubst src/%.c,$(B)/%.o,$(call src_of,$(1)))
 LIBS_A       = $(foreach l,cmd tui out input core,$(B)/lib$(l).a)
 
 # The lean glovepup: these commands, handoff.o for the others, and the layers they use.
-LEAN_CMDS    = bvh config export p5 replay run test
+LEAN_CMDS    = bvh cli config export p5 replay run test
 LEAN_OBJS    = $(B)/main.o $(B)/cmd/handoff.o $(patsubst %,$(B)/cmd/%.o,$(LEAN_CMDS))
 LIBS_LEAN    = $(call pc_libs,$(PKGS_CORE)) -lm
 

@@ -79,7 +79,9 @@ positive(const char *what, const char *s, double *v)
 	return 0;
 }
 
-/* Options of both subcommands; returns -1 on a usage error, 1 for --help, else 0. */
+/* The options of every subcommand; returns -1 on a usage error (reported), 1 for --help,
+ * else 0.  Each subcommand's getopt sees only its own options, so that another's is
+ * an unknown option with a "did you mean" among its own. */
 static int
 parse_args(int argc, char **argv, struct bvh_args *a)
 {
@@ -94,18 +96,28 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		{ "map", required_argument, NULL, 'm' },
 		{ NULL, 0, NULL, 0 }
 	};
-	int c, conv = strstr(argv[0], "convert") != NULL, ret = strstr(argv[0], "retarget") != NULL;
-	int jt = strstr(argv[0], "joints") != NULL;
+	struct option mine[sizeof(lopts) / sizeof(lopts[0])];
+	int c, n = 0, conv = strstr(argv[0], "convert") != NULL;
+	int ret = strstr(argv[0], "retarget") != NULL, jt = strstr(argv[0], "joints") != NULL;
 
+	for (int i = 0; lopts[i].name != NULL; i++) {
+		int v = lopts[i].val;
+
+		if ((v == 'j' && (conv || ret || jt)) || (v == 'o' && !conv && !ret) ||
+		    (v == 'O' && !conv) || (v == 'm' && !ret))
+			continue;
+		mine[n++] = lopts[i];
+	}
+	memset(&mine[n], 0, sizeof(mine[n]));
 	memset(a, 0, sizeof(*a));
 	a->out_scale = 1.0;
 	optind = 0;
-	while ((c = getopt_long(argc, argv, conv || ret ? "ho:" : "h", lopts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, conv || ret ? "ho:" : "h", mine)) != -1) {
 		if (c == 'h')
 			return 1;
 		if (c == 's' && positive("--scale", optarg, &a->opts.scale) == 0)
 			continue;
-		if (c == 'O' && conv && positive("--out-scale", optarg, &a->out_scale) == 0)
+		if (c == 'O' && positive("--out-scale", optarg, &a->out_scale) == 0)
 			continue;
 		if (c == 'u' && (strcmp(optarg, "y") == 0 || strcmp(optarg, "z") == 0)) {
 			a->opts.up = optarg[0];
@@ -113,13 +125,13 @@ parse_args(int argc, char **argv, struct bvh_args *a)
 		}
 		if (c == 'u')
 			cmd_warn("bvh", "--up must be y or z, not '%s'", optarg);
-		if (c == 'j' && !conv && !ret && !jt)
+		if (c == 'j')
 			a->json = 1;
 		else if (c == 'S')
 			a->opts.strict = 1;
-		else if (c == 'o' && (conv || ret))
+		else if (c == 'o')
 			a->out = optarg;
-		else if (c == 'm' && ret)
+		else if (c == 'm')
 			a->map = optarg;
 		else
 			return -1;
@@ -227,10 +239,9 @@ bvh_info(int argc, char **argv)
 	int rc = parse_args(argc, argv, &a);
 
 	if (rc != 0)
-		return sub_usage(rc > 0 ? stdout : stderr, "info");
+		return rc > 0 ? sub_usage(stdout, "info") : EXIT_USAGE;
 	if (optind != argc - 1) {
-		cmd_warn("bvh", "info needs exactly one FILE");
-		return sub_usage(stderr, "info");
+		return cmd_usage_error("bvh info", "needs exactly one FILE");
 	}
 	if (load(argv[optind], &a.opts, &b) != 0)
 		return EXIT_USAGE;
@@ -254,10 +265,9 @@ bvh_convert(int argc, char **argv)
 	int rc = parse_args(argc, argv, &a);
 
 	if (rc != 0)
-		return sub_usage(rc > 0 ? stdout : stderr, "convert");
+		return rc > 0 ? sub_usage(stdout, "convert") : EXIT_USAGE;
 	if (optind != argc - 1 || a.out == NULL) {
-		cmd_warn("bvh", "convert needs one IN and -o OUT");
-		return sub_usage(stderr, "convert");
+		return cmd_usage_error("bvh convert", "needs one IN and -o OUT");
 	}
 	if (load(argv[optind], &a.opts, &b) != 0)
 		return EXIT_USAGE;
@@ -286,10 +296,9 @@ bvh_joints(int argc, char **argv)
 	int rc = parse_args(argc, argv, &a), n;
 
 	if (rc != 0)
-		return sub_usage(rc > 0 ? stdout : stderr, "joints");
+		return rc > 0 ? sub_usage(stdout, "joints") : EXIT_USAGE;
 	if (optind != argc - 1) {
-		cmd_warn("bvh", "joints needs one FILE");
-		return sub_usage(stderr, "joints");
+		return cmd_usage_error("bvh joints", "needs one FILE");
 	}
 	if (load(argv[optind], &a.opts, &b) != 0)
 		return EXIT_USAGE;
@@ -355,10 +364,9 @@ bvh_retarget(int argc, char **argv)
 	int rc = parse_args(argc, argv, &a);
 
 	if (rc != 0)
-		return sub_usage(rc > 0 ? stdout : stderr, "retarget");
+		return rc > 0 ? sub_usage(stdout, "retarget") : EXIT_USAGE;
 	if (optind != argc - 1 || a.out == NULL) {
-		cmd_warn("bvh", "retarget needs one IN and -o OUT");
-		return sub_usage(stderr, "retarget");
+		return cmd_usage_error("bvh retarget", "needs one IN and -o OUT");
 	}
 	if (load_character(&chr) != 0)
 		return EXIT_USAGE;
@@ -400,8 +408,9 @@ cmd_bvh(int argc, char **argv)
 		usage(stdout);
 		return EXIT_OK;
 	}
-	if (argc >= 2)
-		cmd_warn("bvh", "unknown subcommand '%s'", argv[1]);
-	usage(stderr);
-	return EXIT_USAGE;
+	if (argc < 2)
+		return cmd_usage_error("bvh", "a subcommand is needed: info, convert, joints or "
+		    "retarget");
+	return cmd_usage_error("bvh", "unknown subcommand '%s' (info, convert, joints or "
+	    "retarget)", argv[1]);
 }

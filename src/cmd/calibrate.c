@@ -342,7 +342,7 @@ cmd_calibrate(int argc, char **argv)
 	a.source = "p5";
 	a.only_step = -1;
 	a.countdown = 3;
-	while ((c = getopt_long(argc, argv, "t:o:c:s:r:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "t:o:c:s:r:h", opts)) != -1) {
 		switch (c) {
 		case 'H': a.headless = 1; break;
 		case 'S': a.show = 1; break;
@@ -375,14 +375,11 @@ cmd_calibrate(int argc, char **argv)
 			}
 			break;
 		case 'h': usage(stdout); return EXIT_OK;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
-	if (optind != argc) {
-		cmd_warn(argv[0], "unexpected argument '%s'", argv[optind]);
-		usage(stderr);
-		return EXIT_USAGE;
-	}
+	if (optind != argc)
+		return cmd_usage_error(argv[0], "unexpected argument '%s'", argv[optind]);
 	if (check_args(&a) != 0)
 		return EXIT_USAGE;
 	if (a.show)

@@ -13,6 +13,10 @@ struct cmd {
 /* The table, sorted by name, terminated by a NULL name (defined in main.c). */
 extern const struct cmd gp_commands[];
 
+/* main(): the global options, then the command argv[1] names, exactly or as a unique
+ * prefix (`cal`), or `help` or `version`; dflt runs when there is none (cli.c). */
+int cmd_main(int argc, char **argv, int (*dflt)(int argc, char **argv));
+
 /* A subcommand's argv[0] is "glovepup NAME" (so getopt's own messages carry the same
  * prefix as ours); cmd_name() gives NAME back, for messages and comparisons. */
 const char *cmd_name(const char *argv0);
@@ -24,12 +28,41 @@ extern char **cmd_argv;
 /* Exit statuses shared by every subcommand. */
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
-/* Print "glovepup NAME: " + message to stderr; used for usage errors. */
+/* Print "glovepup NAME: " + message to stderr ("glovepup: " for NAME "glovepup"). */
 void cmd_warn(const char *name, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+/* A usage error on one line, "glovepup NAME: message; see 'glovepup help CMD'" (CMD
+ * the first word of NAME); returns EXIT_USAGE.  Never the whole --help: on a 24-row
+ * terminal the line that matters would scroll away. */
+int cmd_usage_error(const char *name, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* getopt_long with the project's messages: an unknown option (with "did you mean" among
+ * longs and the extra names also, NULL-terminated or NULL, that only another form of the
+ * command, also_form, takes), a long option not written in full, a missing or unwanted value are
+ * reported through cmd_usage_error() with argv[0] as NAME, and return '?'.  Otherwise
+ * what getopt_long returns (shorts as getopt's, '+' first allowed). */
+struct option;
+int cmd_getopt(int argc, char **argv, const char *shorts, const struct option *longs);
+int cmd_getopt_also(int argc, char **argv, const char *shorts, const struct option *longs,
+    const char *const *also, const char *also_form);
+
+/* The options every interactive command takes (argv[0] is the subcommand): --ascii
+ * --fps N --log FILE --config FILE --help, the streams --vmc[=HOST:PORT],
+ * --vmc-no-bundle and --osc[=HOST:PORT], plus --loop and --paused when timeline is set,
+ * and the test options --dump-state FILE, --no-clock and --frames N.  usage is printed
+ * for --help (returns 0 with *done set); an error is one line (returns 2).  Leaves optind
+ * at the first operand (session_opts.c). */
+struct session_args;
+int cmd_session_parse(struct session_args *a, int argc, char **argv, int timeline,
+    const char *usage, int *done);
 
 /* After "takes no operands" or "one trace at a time": when --vmc or --osc was given
  * without '=' and an operand from argv[first] on looks like HOST:PORT, say to write

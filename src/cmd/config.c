@@ -76,18 +76,15 @@ cmd_config(int argc, char **argv)
 	const char *config = NULL;
 	int c, rc;
 
-	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "c:h", opts)) != -1) {
 		switch (c) {
 		case 'c': config = optarg; break;
 		case 'h': usage(stdout); return EXIT_OK;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
-	if (argc - optind > 1) {
-		cmd_warn(argv[0], "one trace at most");
-		usage(stderr);
-		return EXIT_USAGE;
-	}
+	if (argc - optind > 1)
+		return cmd_usage_error(argv[0], "one trace at most");
 	rc = load(config, optind < argc ? argv[optind] : NULL, &cfg);
 	return rc != EXIT_OK ? rc : print(&cfg);
 }

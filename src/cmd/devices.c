@@ -354,7 +354,7 @@ cmd_devices(int argc, char **argv)
 	char path[CFG_PATH_MAX];
 	int c, n, nsys, rc, json = 0;
 
-	while ((c = getopt_long(argc, argv, "c:hjl:r:", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "c:hjl:r:", opts)) != -1) {
 		switch (c) {
 		case 'j':
 			json = 1;
@@ -372,14 +372,11 @@ cmd_devices(int argc, char **argv)
 			side[1] = optarg;
 			break;
 		default:
-			usage(stderr);
 			return EXIT_USAGE;
 		}
 	}
-	if (optind < argc) {
-		cmd_warn(argv[0], "unexpected argument '%s'", argv[optind]);
-		return EXIT_USAGE;
-	}
+	if (optind < argc)
+		return cmd_usage_error(argv[0], "unexpected argument '%s'", argv[optind]);
 	if ((rc = load_sides(argv[0], config_path, &cfg, side, &sd, path, json)) != EXIT_OK)
 		return rc;
 	nsys = p5_sysfs_scan(sys, P5_ENUM_MAX);

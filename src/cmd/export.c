@@ -75,7 +75,7 @@ cmd_export(int argc, char **argv)
 	struct gp_error err;
 	int c, rc, raw = P5_RAW_DECODE;
 
-	while ((c = getopt_long(argc, argv, "o:c:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "o:c:h", opts)) != -1) {
 		switch (c) {
 		case 'o': out = optarg; break;
 		case 'c': config = optarg; break;
@@ -92,15 +92,12 @@ cmd_export(int argc, char **argv)
 			}
 			break;
 		case 'h': usage(stdout); return EXIT_OK;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
-	if (out == NULL || optind + 1 != argc) {
-		cmd_warn(argv[0], out == NULL ? "-o OUT.bvh is needed" :
+	if (out == NULL || optind + 1 != argc)
+		return cmd_usage_error(argv[0], "%s", out == NULL ? "-o OUT.bvh is needed" :
 		    optind == argc ? "a trace file is needed" : "one trace at a time");
-		usage(stderr);
-		return EXIT_USAGE;
-	}
 	/* raw P5 lines are decoded again unless --raw ignore, as in replay --headless */
 	if (run_open(&r, argv[optind], config, 0, raw, &err) != 0)
 		return cmd_error_in("export", &err);

@@ -21,15 +21,14 @@ int
 cmd_live(int argc, char **argv)
 {
 	struct session_args a = { .cmd = "live", .source = SESSION_P5 };
-	int done, rc = session_parse(&a, argc, argv, 0, usage, &done);
+	int done, rc = cmd_session_parse(&a, argc, argv, 0, usage, &done);
 
 	if (rc != 0 || done)
 		return rc;
 	if (optind < argc) {
 		if (cmd_operand_hint(argv[0], argc, argv, optind))
 			return EXIT_USAGE;
-		cmd_warn(argv[0], "takes no operands (see glovepup live --help)");
-		return EXIT_USAGE;
+		return cmd_usage_error(argv[0], "takes no operands ('%s')", argv[optind]);
 	}
 	return session_run(&a);
 }

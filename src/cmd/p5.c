@@ -210,7 +210,7 @@ parse_opts(int argc, char **argv, int *json)
 	};
 	int c;
 
-	while ((c = getopt_long(argc, argv, "+hj", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "+hj", opts)) != -1) {
 		switch (c) {
 		case 'h':
 			usage(stdout);
@@ -219,7 +219,6 @@ parse_opts(int argc, char **argv, int *json)
 			*json = 1;
 			break;
 		default:
-			usage(stderr);
 			return EXIT_USAGE;
 		}
 	}
@@ -233,12 +232,9 @@ cmd_p5(int argc, char **argv)
 
 	if ((rc = parse_opts(argc, argv, &json)) >= 0)
 		return rc;
-	if (optind >= argc || strcmp(argv[optind], "decode") != 0) {
-		if (optind < argc)
-			cmd_warn("p5", "unknown action '%s' (only: decode)", argv[optind]);
-		usage(stderr);
-		return EXIT_USAGE;
-	}
+	if (optind >= argc || strcmp(argv[optind], "decode") != 0)
+		return optind < argc ? cmd_usage_error("p5", "unknown action '%s' (only: decode)",
+		    argv[optind]) : cmd_usage_error("p5", "an action is needed: decode");
 	optind++;
 	if ((rc = parse_opts(argc, argv, &json)) >= 0)
 		return rc;

@@ -449,7 +449,7 @@ cmd_record(int argc, char **argv)
 	struct rec r;
 	int c, force = 0, rc;
 
-	while ((c = getopt_long(argc, argv, "o:fs:d:c:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "o:fs:d:c:h", opts)) != -1) {
 		switch (c) {
 		case 'o': out = optarg; break;
 		case 'f': force = 1; break;
@@ -467,15 +467,12 @@ cmd_record(int argc, char **argv)
 			}
 			break;
 		case 'h': usage(stdout); return EXIT_OK;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
-	if (out == NULL || optind != argc) {
-		cmd_warn(argv[0], out == NULL ? "-o FILE is required" : "unexpected argument '%s'",
-		    out == NULL ? "" : argv[optind]);
-		usage(stderr);
-		return EXIT_USAGE;
-	}
+	if (out == NULL || optind != argc)
+		return cmd_usage_error(argv[0], out == NULL ? "-o FILE is needed%s" :
+		    "unexpected argument '%s'", out == NULL ? "" : argv[optind]);
 	memset(&r, 0, sizeof(r));
 	r.path = out;
 	if (strcmp(source, "virtual") == 0) {

@@ -74,6 +74,8 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 		{ "help", no_argument, NULL, 'h' },
 		{ NULL, 0, NULL, 0 }
 	};
+	/* the TUI form's own options, named as such when given with --headless */
+	static const char *const tui[] = { "ascii", "fps", "log", "loop", "paused", NULL };
 	struct gp_error err;
 	int c;
 
@@ -82,7 +84,8 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 	o->stream.vmc_bundle = 1;
 	o->stream_rate = -1;
 	o->joints = "none";
-	while ((c = getopt_long(argc, argv, "c:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt_also(argc, argv, "c:h", opts, tui, "replay without --headless")) !=
+	    -1) {
 		switch (c) {
 		case 'H': o->headless = 1; break;
 		case 'j': o->joints = optarg; break;
@@ -118,15 +121,14 @@ parse_opts(int argc, char **argv, struct replay_opts *o)
 			}
 			break;
 		case 'h': usage(stdout); return -1;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
 	if (optind + 1 != argc) {
 		if (cmd_operand_hint(argv[0], argc, argv, optind))
 			return EXIT_USAGE;
-		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
-		usage(stderr);
-		return EXIT_USAGE;
+		return cmd_usage_error(argv[0], "%s", optind == argc ? "a trace file is needed" :
+		    "one trace at a time");
 	}
 	o->path = argv[optind];
 	return 0;

@@ -14,16 +14,15 @@ int
 replay_tui(int argc, char **argv)
 {
 	struct session_args a = { .cmd = "replay", .source = SESSION_TRACE };
-	int done, rc = session_parse(&a, argc, argv, 1, replay_usage, &done);
+	int done, rc = cmd_session_parse(&a, argc, argv, 1, replay_usage, &done);
 
 	if (rc != 0 || done)
 		return rc;
 	if (optind + 1 != argc) {
 		if (cmd_operand_hint(argv[0], argc, argv, optind))
 			return EXIT_USAGE;
-		cmd_warn(argv[0], optind == argc ? "a trace file is needed" : "one trace at a time");
-		fputs(replay_usage, stderr);
-		return EXIT_USAGE;
+		return cmd_usage_error(argv[0], "%s", optind == argc ? "a trace file is needed" :
+		    "one trace at a time");
 	}
 	a.trace = argv[optind];
 	return session_run(&a);

@@ -846,7 +846,7 @@ cmd_test(int argc, char **argv)
 	struct paths ps;
 	int c, raw = P5_RAW_DECODE, pass = 0, fail = 0, status = EXIT_OK, njobs = 0, n, sig = 0;
 
-	while ((c = getopt_long(argc, argv, "c:j:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "c:j:h", opts)) != -1) {
 		switch (c) {
 		case 'c': config = optarg; break;
 		case 'j':
@@ -864,14 +864,11 @@ cmd_test(int argc, char **argv)
 			}
 			break;
 		case 'h': usage(stdout); return EXIT_OK;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
-	if (optind >= argc) {
-		cmd_warn(argv[0], "no trace given");
-		usage(stderr);
-		return EXIT_USAGE;
-	}
+	if (optind >= argc)
+		return cmd_usage_error(argv[0], "a trace file or directory is needed");
 	if ((n = expand_operands(argv[0], argv + optind, argc - optind, &ps, &status)) < 0)
 		return status;
 	if (njobs == 0)

@@ -15,6 +15,7 @@
 
 #include <ini.h>
 
+#include "core/editdist.h"
 #include "core/err.h"
 #include "core/file.h"
 #include "core/num.h"
@@ -384,38 +385,6 @@ lower(char c)
 	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
 }
 
-/* Edit distance with adjacent transpositions (optimal string alignment: "wiast" is one
- * edit from "waist"), case-insensitive.  Keys are short: three rows suffice. */
-int
-config_edit_distance(const char *a, const char *b)
-{
-	int row[3][GP_ERR_KEY_MAX + 1];
-	int la = (int)strlen(a), lb = (int)strlen(b);
-
-	if (la > GP_ERR_KEY_MAX || lb > GP_ERR_KEY_MAX)
-		return GP_ERR_KEY_MAX;
-	for (int j = 0; j <= lb; j++)
-		row[0][j] = j;
-	for (int i = 1; i <= la; i++) {
-		int *cur = row[i % 3], *prev = row[(i - 1) % 3], *pp = row[(i + 1) % 3];
-
-		cur[0] = i;
-		for (int j = 1; j <= lb; j++) {
-			int d = prev[j - 1] + (lower(a[i - 1]) != lower(b[j - 1]));
-
-			if (prev[j] + 1 < d)
-				d = prev[j] + 1;
-			if (cur[j - 1] + 1 < d)
-				d = cur[j - 1] + 1;
-			if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
-			    lower(a[i - 2]) == lower(b[j - 1]) && pp[j - 2] + 1 < d)
-				d = pp[j - 2] + 1;
-			cur[j] = d;
-		}
-	}
-	return row[la % 3][lb];
-}
-
 /* Only candidates within 3 edits are ever suggested, and the distance is at least the
  * difference in length: skip the rest without the quadratic work. */
 static void
@@ -425,7 +394,7 @@ consider(const char *key, const char *cand, int *best, char *out, size_t n)
 
 	if (dl > 3 || dl < -3)
 		return;
-	d = config_edit_distance(key, cand);
+	d = gp_edit_distance(key, cand);
 
 	if (d < *best) {
 		*best = d;
@@ -821,7 +790,7 @@ word_index(const char *w, const char *const *names, int n, const char **near)
 
 	*near = "";
 	for (int i = 0; i < n; i++) {
-		int d = config_edit_distance(w, names[i]);
+		int d = gp_edit_distance(w, names[i]);
 
 		if (d == 0)
 			return i;
@@ -1674,7 +1643,8 @@ config_find(const char *explicit_path, char *buf, size_t n)
 	if (explicit_path != NULL) {
 		if (rc != GP_OK)
 			return rc;
-		return access(buf, R_OK) == 0 ? GP_OK : errno == ENOENT ? GP_ENOENT : GP_EIO;
+		/* errno stays access()'s for config_resolve's message */
+		return access(buf, R_OK) == 0 ? GP_OK : errno == ENOENT ? GP_ENOENT : GP_EINPUT;
 	}
 	if (rc != GP_OK || access(buf, F_OK) != 0)
 		buf[0] = '\0';
@@ -1691,12 +1661,14 @@ config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_
 	config_defaults(c);
 	rc = config_find(explicit_path, path, n);
 	if (rc != GP_OK) {
+		int e = errno;
+
 		if (n > 0)
 			path[0] = '\0';
+		/* an unreadable file is bad input like a missing one, with the reason */
 		return gp_error_set(err, rc, explicit_path != NULL ? explicit_path : "", 0, 0,
 		    "%s", rc == GP_ENOENT ? "no such configuration file" : rc == GP_ELIMIT ?
-		    "the configuration file's name is too long" :
-		    "cannot read the configuration file");
+		    "the configuration file's name is too long" : strerror(e));
 	}
 	return path[0] != '\0' ? config_load(c, path, err) : GP_OK;
 }

@@ -240,8 +240,4 @@ const char *config_direction_name(int axis, int sign);
 /* Every fixed key name (motion.<name>.* rows excepted), in file order; NULL past the end. */
 const char *config_key_name(int i);
 
-/* Edits (insert, delete, change, swap two neighbours; case-insensitive) from a to b, for
- * "did you mean" suggestions; strings longer than GP_ERR_KEY_MAX count as far apart. */
-int config_edit_distance(const char *a, const char *b);
-
 #endif

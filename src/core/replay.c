@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/editdist.h"
 #include "core/numfmt.h"
 
 #define TIME_EPS 1e-9 /* s: decimal times that name a frame fall on it */
@@ -15,33 +16,6 @@ double
 replay_time(const struct replay *r, long k)
 {
 	return (double)k / r->rate;
-}
-
-/* Edit distance of two short names, for "did you mean". */
-static int
-edit_distance(const char *a, const char *b)
-{
-	int prev[SKEL_NAME_MAX + 1], cur[SKEL_NAME_MAX + 1];
-	int la = (int)strlen(a), lb = (int)strlen(b);
-
-	if (la > SKEL_NAME_MAX || lb > SKEL_NAME_MAX)
-		return 1000;
-	for (int j = 0; j <= lb; j++)
-		prev[j] = j;
-	for (int i = 1; i <= la; i++) {
-		cur[0] = i;
-		for (int j = 1; j <= lb; j++) {
-			int d = prev[j - 1] + ((a[i - 1] | 0x20) != (b[j - 1] | 0x20));
-
-			if (prev[j] + 1 < d)
-				d = prev[j] + 1;
-			if (cur[j - 1] + 1 < d)
-				d = cur[j - 1] + 1;
-			cur[j] = d;
-		}
-		memcpy(prev, cur, sizeof(int) * (size_t)(lb + 1));
-	}
-	return prev[lb];
 }
 
 /* The assertion's joint index into res->joint, or "unknown joint name" at its column. */
@@ -60,7 +34,7 @@ resolve_joint(const struct trace *tr, const struct skel *sk, const struct trace_
 
 		if (sk->is_end[i])
 			continue;
-		d = edit_distance(a->name, sk->name[i]);
+		d = gp_edit_distance(a->name, sk->name[i]);
 		if (d < bd) {
 			bd = d;
 			best = sk->name[i];

@@ -1,5 +1,5 @@
 /* session.h - what every interactive subcommand (demo, replay, virtual, live) shares:
- * options, configuration, the character, a glove source, the loop, and teardown in
+ * options (parsed by src/cmd/session_opts.c), configuration, the character, a glove source, the loop, and teardown in
  * reverse order.  The subcommand files only choose the source. */
 #ifndef GP_TUI_SESSION_H
 #define GP_TUI_SESSION_H
@@ -35,15 +35,6 @@ struct session_args {
 	int (*tap)(void *ctx, const struct glove_sample *s, const char *raw);
 	void *tap_ctx;
 };
-
-/* Parse the options every interactive command takes (argv[0] is the subcommand):
- * --ascii --fps N --log FILE --config FILE --help, the streams --vmc[=HOST:PORT],
- * --vmc-no-bundle and --osc[=HOST:PORT], plus --loop and --paused when
- * timeline is set, and the test options --dump-state FILE, --no-clock and --frames N.
- * usage is printed for --help (returns 0 with *done set) and errors (returns 2).
- * Leaves optind at the first operand. */
-int session_parse(struct session_args *a, int argc, char **argv, int timeline,
-    const char *usage, int *done);
 
 /* Run the TUI for a; returns the exit status (2 for bad input, 1 runtime failure). */
 int session_run(const struct session_args *a);

@@ -1,8 +1,9 @@
 #!/bin/sh
 # messages.sh - messages that say what to do: --vmc HOST:PORT written with a space, a
 # mistyped command, `help [COMMAND]` and `version`, a trace with no @expect, no P5 glove
-# for record and calibrate, calibrate --config NEWFILE, and one error style
-# "glovepup COMMAND: FILE:LINE:COL: message".
+# for record and calibrate, calibrate --config NEWFILE, one error style
+# "glovepup COMMAND: FILE:LINE:COL: message", and usage errors on one line with a
+# "did you mean" (options and commands, unique prefixes of commands run them).
 G=${GLOVEPUP:?}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 T=${TESTS_TMP:?}/messages
@@ -39,7 +40,7 @@ check "a mistyped command: exit 2 and 'did you mean replay?'" sh -c \
     "'$G' replya 2>'$T/err'; [ \$? -eq 2 ] && grep -q 'did you mean replay?' '$T/err'"
 check "'exprot': did you mean export?" sh -c "'$G' exprot 2>&1 | grep -q 'did you mean export?'"
 check "nothing near: no suggestion, the way to the list" sh -c \
-    "'$G' xyzzy 2>&1 | grep -q \"unknown command 'xyzzy' (see glovepup --help)\""
+    "'$G' xyzzy 2>&1 | grep -qx \"glovepup: unknown command 'xyzzy'; see 'glovepup help'\""
 check "glovepup help: the command list, exit 0" sh -c \
     "'$G' help | grep -q '^  replay ' && '$G' help | grep -q '^  version '"
 check "glovepup help replay is replay --help" sh -c \
@@ -81,9 +82,96 @@ for c in "config:config" "replay --headless:replay" "demo:demo" "bvh info:bvh in
 	args=${c%%:*} name=${c#*:}
 	# shellcheck disable=SC2086
 	"$G" $args --no-such-option >/dev/null 2>"$T/err" </dev/null
-	check "$args --no-such-option: exit 2, 'glovepup $name: unrecognized option'" sh -c \
-	    "[ $? -eq 2 ] && head -n 1 '$T/err' | grep -q \"^glovepup $name: unrecognized option '--no-such-option'\""
+	check "$args --no-such-option: exit 2, one line 'glovepup $name: unknown option', see help" sh -c \
+	    "[ $? -eq 2 ] && [ \$(wc -l < '$T/err') -eq 1 ] && grep -qx \"glovepup $name: unknown option '--no-such-option'; see 'glovepup help ${name%% *}'\" '$T/err'"
 done
+
+# --- usage errors: one line, "did you mean", see 'glovepup help CMD', exit 2 ----------------
+# line WANT ARGS...: exit 2 and stderr is the one line WANT (nothing on stdout)
+line() {
+	want=$1; shift
+	"$G" "$@" >"$T/out" 2>"$T/err" </dev/null
+	[ $? -eq 2 ] && [ ! -s "$T/out" ] && [ "$(wc -l < "$T/err")" -eq 1 ] &&
+	    [ "$(cat "$T/err")" = "$want" ]
+}
+W=$top/traces/walk-turn.trace
+check "replay --headles: did you mean --headless" line \
+    "glovepup replay: unknown option '--headles' (did you mean '--headless'?); see 'glovepup help replay'" \
+    replay --headles "$W"
+check "replay --headless --jionts: did you mean --joints" line \
+    "glovepup replay: unknown option '--jionts' (did you mean '--joints'?); see 'glovepup help replay'" \
+    replay --headless --jionts all "$W"
+check "replay --joints without --headless: an option of replay --headless" line \
+    "glovepup replay: --joints is an option of replay --headless; see 'glovepup help replay'" \
+    replay --joints all "$W"
+check "replay --headless --ascii: an option of replay without --headless" line \
+    "glovepup replay: --ascii is an option of replay without --headless; see 'glovepup help replay'" \
+    replay --headless --ascii "$W"
+check "replay --head: both options it begins are named" line \
+    "glovepup replay: unknown option '--head' (did you mean '--headless' or '--heading'?); see 'glovepup help replay'" \
+    replay --head "$W"
+check "an abbreviated option is not taken: --headl, did you mean --headless" line \
+    "glovepup replay: unknown option '--headl' (did you mean '--headless'?); see 'glovepup help replay'" \
+    replay --headless --headl "$W"
+check "demo --fsp 10: did you mean --fps" line \
+    "glovepup demo: unknown option '--fsp' (did you mean '--fps'?); see 'glovepup help demo'" demo --fsp 10
+check "virtual --acsii: did you mean --ascii" line \
+    "glovepup virtual: unknown option '--acsii' (did you mean '--ascii'?); see 'glovepup help virtual'" \
+    virtual --acsii
+check "bvh info --jsno: did you mean --json" line \
+    "glovepup bvh info: unknown option '--jsno' (did you mean '--json'?); see 'glovepup help bvh'" \
+    bvh info --jsno x.bvh
+check "bvh joints --json: not an option of joints" line \
+    "glovepup bvh joints: unknown option '--json'; see 'glovepup help bvh'" bvh joints --json x.bvh
+check "glovepup --versoin: did you mean --version, 'glovepup:' not argv[0]" line \
+    "glovepup: unknown option '--versoin' (did you mean '--version'?); see 'glovepup help'" --versoin
+check "glovepup -v: an unknown short option" line "glovepup: unknown option '-v'; see 'glovepup help'" -v
+check "a missing option value: --fps needs a value" line \
+    "glovepup demo: --fps needs a value; see 'glovepup help demo'" demo --fps
+check "a missing short option value: -c (--config) needs a value" line \
+    "glovepup replay: -c (--config) needs a value; see 'glovepup help replay'" replay --headless "$W" -c
+check "a value given to a flag: --ascii takes no value" line \
+    "glovepup demo: --ascii takes no value; see 'glovepup help demo'" demo --ascii=yes
+check "a missing operand: replay, a trace file is needed" line \
+    "glovepup replay: a trace file is needed; see 'glovepup help replay'" replay
+check "a missing operand: replay --headless" line \
+    "glovepup replay: a trace file is needed; see 'glovepup help replay'" replay --headless
+check "a missing operand: test" line \
+    "glovepup test: a trace file or directory is needed; see 'glovepup help test'" test
+check "a missing operand: export" line "glovepup export: -o OUT.bvh is needed; see 'glovepup help export'" export
+check "a missing operand: bvh info" line \
+    "glovepup bvh info: needs exactly one FILE; see 'glovepup help bvh'" bvh info
+check "a missing operand: bvh" line \
+    "glovepup bvh: a subcommand is needed: info, convert, joints or retarget; see 'glovepup help bvh'" bvh
+check "an extra operand: demo x" line "glovepup demo: takes no operands ('x'); see 'glovepup help demo'" demo x
+# glovepup under another name still says glovepup
+ln -sf "$G" "$T/gp"
+check "run as gp: messages start 'glovepup:'" sh -c \
+    "'$T/gp' --bogus 2>&1 | grep -q \"^glovepup: unknown option '--bogus'\""
+
+# --- commands by unique prefix; ambiguous and near ones suggested --------------------------
+check "glovepup cal --help is calibrate --help" sh -c \
+    "'$G' cal --help > '$T/h1' && '$G' calibrate --help > '$T/h2' && cmp -s '$T/h1' '$T/h2'"
+check "glovepup conf prints the configuration, as config" sh -c \
+    "'$G' conf > '$T/h1' && '$G' config > '$T/h2' && cmp -s '$T/h1' '$T/h2'"
+check "glovepup dev --help is devices --help" sh -c \
+    "'$G' dev --help > '$T/h1' && '$G' devices --help > '$T/h2' && cmp -s '$T/h1' '$T/h2'"
+check "glovepup vers is version" sh -c "[ \"\$('$G' vers)\" = \"\$('$G' --version)\" ]"
+check "glovepup re: ambiguous, record or replay" line \
+    "glovepup: ambiguous command 're' (did you mean record or replay?); see 'glovepup help'" re
+check "glovepup d: ambiguous, demo or devices" line \
+    "glovepup: ambiguous command 'd' (did you mean demo or devices?); see 'glovepup help'" d
+check "glovepup calibration: did you mean calibrate" line \
+    "glovepup: unknown command 'calibration' (did you mean calibrate?); see 'glovepup help'" calibration
+check "glovepup configure: did you mean config" line \
+    "glovepup: unknown command 'configure' (did you mean config?); see 'glovepup help'" configure
+check "glovepup p6: did you mean p5" line "glovepup: unknown command 'p6' (did you mean p5?); see 'glovepup help'" p6
+check "glovepup help cal is calibrate --help" sh -c \
+    "'$G' help cal > '$T/h1' && '$G' calibrate --help > '$T/h2' && cmp -s '$T/h1' '$T/h2'"
+check "glovepup help --help and help -h: help's own usage, exit 0" sh -c \
+    "'$G' help --help | grep -q '^usage: glovepup help \\[COMMAND\\]' && '$G' help -h | grep -q '^usage: glovepup help'"
+check "glovepup version --help: version's own usage, exit 0" sh -c \
+    "'$G' version --help | grep -q '^usage: glovepup version'"
 printf 'HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 7\n' >"$T/bad.bvh"
 "$G" bvh info "$T/bad.bvh" >/dev/null 2>"$T/err"
 check "bvh info: 'glovepup bvh: FILE:LINE:COL: message'" sh -c \
