@@ -291,6 +291,7 @@ bvh_joints(int argc, char **argv)
 {
 	struct bvh_args a;
 	struct bvh b;
+	struct bvh_units u;
 	versor *wrot;
 	vec3 *wpos;
 	int rc = parse_args(argc, argv, &a), n;
@@ -302,6 +303,8 @@ bvh_joints(int argc, char **argv)
 	}
 	if (load(argv[optind], &a.opts, &b) != 0)
 		return EXIT_USAGE;
+	/* the unit and up axis info reports and convert applies, not the loader's guess */
+	bvh_units_detect(&b, a.opts.up, a.opts.scale, &u);
 	n = b.skel.n;
 	wrot = malloc((size_t)n * sizeof(*wrot));
 	wpos = malloc((size_t)n * sizeof(*wpos));

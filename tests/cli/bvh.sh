@@ -183,5 +183,23 @@ else
 	check "fixture converts and reads back" sh -c \
 	    '"$1" bvh convert -o "$3/f.bvh" "$2" && "$1" bvh info --json "$3/f.bvh" | grep -q "\"joints\": 31, \"end_sites\": 7, \"roots\": 1, \"channels\": 96, \"frames\": 125"' \
 	    sh "$G" "$SHARED/fixtures/bvh/ad_cmu1_jumping_jacks.bvh" "$T"
+	# joints, info and convert agree on the unit: the joints of a file are those of its
+	# converted copy (metres, read at scale 1), and the standing height info reports
+	# (CMU units, 0.0564 m each) is the height joints' rest-like first frame spans
+	for f in ad_cmu1_jumping_jacks bnr1_walk_normal_002; do
+		F=$SHARED/fixtures/bvh/$f.bvh
+		"$G" bvh convert -o "$T/u-$f.bvh" "$F" 2>/dev/null
+		"$G" bvh joints "$F" 2>/dev/null | nums /dev/stdin > "$T/u1.num"
+		"$G" bvh joints --scale 1 "$T/u-$f.bvh" 2>/dev/null | nums /dev/stdin > "$T/u2.num"
+		check "$f: bvh joints reads the unit info and convert detect (to 1e-5 m, every frame)" sh -c \
+		    'paste -d "|" "$1" "$2" | awk -F "|" "{ n = split(\$1, a, \" \"); m = split(\$2, b, \" \");
+			if (n != m || n < 60) bad = 1;
+			for (i = 1; i <= n; i++) { d = a[i] - b[i]; if (d > 1e-5 || d < -1e-5) bad = 1 } }
+			END { exit bad + (NR < 30) }"' sh "$T/u1.num" "$T/u2.num"
+	done
+	F=$SHARED/fixtures/bvh/ad_cmu1_jumping_jacks.bvh
+	check "CMU skeleton: bvh joints' first frame is a standing figure in metres (hips 0.8 to 1.2 m up)" sh -c \
+	    '"$1" bvh joints "$2" | head -n 1 | grep -o "\"Hips\":\[[-0-9.]*,[-0-9.]*" |
+	     awk -F , "{ exit !(\$2 > 0.8 && \$2 < 1.2) }"' sh "$G" "$F"
 fi
 exit 0
