@@ -1,5 +1,5 @@
 # glovepup.bash - bash completion for glovepup(1): commands, each command's options and
-# the files they take.  The commands and options are read from the program itself
+# the files and fixed values they take.  The commands and options are read from the program itself
 # (`glovepup help`, `glovepup COMMAND --help`) when completing, so they never fall out of
 # step with it.  Installed by `make install` as bash-completion/completions/glovepup.
 _glovepup()
@@ -19,7 +19,7 @@ _glovepup()
 	case $cmd in
 	bvh|p5)
 		if [ "$COMP_CWORD" -eq 2 ]; then
-			[ "$cmd" = bvh ] && words="info convert" || words=decode
+			[ "$cmd" = bvh ] && words="info convert joints retarget" || words=decode
 			COMPREPLY=($(compgen -W "$words" -- "$cur"))
 			return
 		fi
@@ -28,6 +28,43 @@ _glovepup()
 		words=$("$prog" help 2>/dev/null | awk '/^  [a-z]/ { print $1 }')
 		COMPREPLY=($(compgen -W "$words" -- "$cur"))
 		return
+		;;
+	esac
+	# bash splits "trace:FILE" at the colon (COMP_WORDBREAKS): join it back
+	if [ "$cur" = : ] && [ "$prev" = trace ]; then
+		cur=trace: prev=${COMP_WORDS[COMP_CWORD-2]}
+	elif [ "$prev" = : ] && [ "${COMP_WORDS[COMP_CWORD-2]}" = trace ]; then
+		cur=trace:$cur prev=${COMP_WORDS[COMP_CWORD-3]}
+	fi
+	case $prev in
+	-s|--source)
+		if [[ $cur == trace:* ]]; then
+			local f=${cur#trace:} pre=trace:
+			# what bash replaces is the part after the colon when it split there
+			[[ $COMP_WORDBREAKS == *:* && ${COMP_WORDS[COMP_CWORD]} != trace:* ]] && pre=
+			COMPREPLY=($(compgen -f -X '!*.trace' -- "$f") $(compgen -d -- "$f"))
+			COMPREPLY=("${COMPREPLY[@]/#/$pre}")
+		else
+			COMPREPLY=($(compgen -W "p5 virtual trace:" -- "$cur"))
+			compopt -o nospace 2>/dev/null
+		fi
+		return
+		;;
+	--step) COMPREPLY=($(compgen -W "rest sweep fingers ranges" -- "$cur")); return ;;
+	--raw) COMPREPLY=($(compgen -W "decode ignore" -- "$cur")); return ;;
+	--joints) COMPREPLY=($(compgen -W "all none" -- "$cur")); return ;;
+	--up) COMPREPLY=($(compgen -W "y z" -- "$cur")); return ;;
+	-r|--right|-l|--left)
+		if [ "$cmd" = devices ]; then
+			COMPREPLY=()  # a USB path (devices --json lists them): no files
+			return
+		fi
+		;;
+	--output)
+		if [ "$cmd" = replay ]; then
+			COMPREPLY=($(compgen -W "json none" -- "$cur"))
+			return
+		fi
 		;;
 	esac
 	case $prev in
@@ -45,7 +82,7 @@ _glovepup()
 			return
 		fi
 		;;
-	--fps|--frames|-d|--duration|--speed|--scale|--out-scale|--stream-rate|-l|--left|-r|--right)
+	--fps|--frames|-d|--duration|--speed|--scale|--out-scale|--stream-rate|--countdown)
 		COMPREPLY=()  # a number or a USB path: nothing to offer
 		return
 		;;

@@ -1,6 +1,9 @@
 #!/bin/sh
 # completion.sh - the bash and zsh completions (completions/): commands, a command's
-# options as its --help gives them, bvh's subcommands, and trace files for replay.
+# options as its --help gives them, bvh's four subcommands, trace files for replay, the
+# fixed values of --source (trace:FILE), --step, --raw, --joints, --up and replay --output,
+# and no files for devices -r.  zsh's runs in Debian's zsh with the completion system's
+# builtins stood in for (see zcomp).
 G=${GLOVEPUP:?}
 top=$(cd "$(dirname "$0")/../.." && pwd)
 T=${TESTS_TMP:?}/completion
@@ -40,6 +43,21 @@ else
 	check_comp "devices -j is --json: files as before" "other.txt take.trace walk.bvh " devices -j ""
 	check_comp "bvh info completes BVH files" "walk.bvh " bvh info ""
 	check_comp "help completes commands" "export " help exp
+	check_comp "bvh offers all four subcommands" "convert info joints retarget " bvh ""
+	check_comp "record --source: its fixed values" "p5 trace: virtual " record --source ""
+	check_comp "calibrate -s v: virtual" "virtual " calibrate -s v
+	check_comp "record -s trace:: trace files" "trace:take.trace " record -s trace:
+	check_comp "record -s trace: as bash splits it at the colon" "take.trace " record -s trace : ""
+	check_comp "calibrate --step: the steps" "fingers ranges rest sweep " calibrate --step ""
+	check_comp "replay --raw: decode or ignore" "decode ignore " replay --headless --raw ""
+	check_comp "export --raw d: decode" "decode " export --raw d
+	check_comp "replay --joints: all or none" "all none " replay --headless --joints ""
+	check_comp "bvh info --up: y or z" "y z " bvh info --up ""
+	check_comp "replay --output: json or none" "json none " replay --headless --output ""
+	check_comp "export -o: files" "other.txt take.trace walk.bvh " export -o ""
+	check_comp "devices -r is --right, a USB path: no files" " " devices -r ""
+	check_comp "devices --left: no files" " " devices --left ""
+	check_comp "calibrate -r is --record: files" "other.txt take.trace walk.bvh " calibrate -r ""
 	# every option replay --help prints is offered, and nothing else
 	"$G" replay --help | grep -o -- '--[a-z][-a-z0-9]*' | sort -u | tr '\n' ' ' > "$T/want"
 	check_comp "replay --: every option of replay --help" "$(cat "$T/want")" replay --
@@ -49,4 +67,47 @@ if ! command -v zsh >/dev/null 2>&1; then
 	echo "ok - zsh completion # SKIP zsh is not installed (the file is only checked for syntax by zsh)"
 else
 	if zsh -n "$top/completions/_glovepup"; then ok "zsh: the completion parses"; else nok "zsh: the completion parses"; fi
+	# zcomp WORD...: run the completion function in zsh with words and CURRENT set, and
+	# compadd (matching against PREFIX as it does), compset and _files standing in for the
+	# completion system's builtins, which only exist inside a completion widget; what it
+	# offers, sorted, on one line
+	zcomp() {
+		(cd "$T/d" && zsh -f -c '
+		    f=$1; shift
+		    compadd() {
+			local suf="" a
+			while [[ $1 == -* ]]; do
+				case $1 in
+				-a) shift; for a in ${(P)1}; do [[ $a == ${PREFIX}* ]] && print -r -- "$a"; done; return ;;
+				-S) shift; suf=$1 ;;
+				esac
+				shift
+			done
+			for a in "$@"; do [[ $a == ${PREFIX}* ]] && print -r -- "$a$suf"; done
+		    }
+		    compset() { [[ $1 == -P && $PREFIX == ${~2}* ]] && PREFIX=${PREFIX#${~2}} }
+		    _files() {
+			local g="*"
+			[[ $1 == -g ]] && g=$2
+			for a in ${PREFIX}${~g}(N); do print -r -- "file:$a"; done
+		    }
+		    words=("$@"); CURRENT=$#; PREFIX=${words[CURRENT]}
+		    . "$f"' zsh "$top/completions/_glovepup" "$G" "$@" | sort | tr "\n" " ")
+	}
+	zcheck() { # description, expected, words...
+		d=$1 want=$2; shift 2
+		got=$(zcomp "$@")
+		if [ "$got" = "$want" ]; then ok "zsh: $d"; else nok "zsh: $d: got '$got', want '$want'"; fi
+	}
+	zcheck "a command from its start" "record replay " re
+	zcheck "bvh offers all four subcommands" "convert info joints retarget " bvh ""
+	zcheck "record --source: its fixed values" "p5 trace: virtual " record --source ""
+	zcheck "record -s trace:: trace files" "file:take.trace " record -s trace:
+	zcheck "calibrate --step: the steps" "fingers ranges rest sweep " calibrate --step ""
+	zcheck "replay --raw, --joints, --output: fixed values" "decode ignore " replay --raw ""
+	zcheck "replay --joints: all or none" "all none " replay --headless --joints ""
+	zcheck "replay --output: json or none" "json none " replay --headless --output ""
+	zcheck "bvh info --up: y or z" "y z " bvh info --up ""
+	zcheck "devices -r: no files" "" devices -r ""
+	zcheck "replay completes trace files" "file:take.trace " replay ""
 fi
