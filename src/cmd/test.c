@@ -887,8 +887,11 @@ cmd_test(int argc, char **argv)
 		raise(sig);
 		return EXIT_FAIL;
 	}
-	printf("%d passed, %d failed%s\n", pass, fail, pass + fail == 0 ?
-	    " (nothing was checked: no @expect lines)" : "");
+	/* after an error nothing was checked because a trace was unusable, not for want of
+	 * @expect lines */
+	printf("%d passed, %d failed%s\n", pass, fail, pass + fail != 0 ? "" :
+	    status != EXIT_OK ? " (nothing was checked: see the errors above)" :
+	    " (nothing was checked: no @expect lines)");
 	if (fflush(stdout) != 0)
 		return EXIT_FAIL;
 	return status;

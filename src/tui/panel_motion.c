@@ -133,8 +133,14 @@ draw_clip(struct tui *T, int x, int y, int w)
 	if (v->cancel_left > 0.0)
 		tui_text(T, y + 1, x + w - 7, 7, ST_WARN, "%5.2f s", v->cancel_left);
 	else
-		tui_text(T, y + 1, x + w - 7, 7, ST_DIM, "hdg%+4.0f",
-		    (double)v->heading * 57.29578);
+		tui_text(T, y + 1, x + w - 7, 7, ST_DIM, "hdg%+4d", motion_heading_deg(v->heading));
+}
+
+int
+motion_heading_deg(float heading)
+{
+	/* rounded as an int, so -0.4 degrees is 0, not printf's "-0" */
+	return (int)lround((double)heading * 57.29578);
 }
 
 void

@@ -137,6 +137,10 @@ void mode_panel_draw(struct tui *T);
 /* A core reason in at most w cells: as it is when it fits, else its short form (the same
  * words, shorter), cut only at a clause or word boundary; returns the length. */
 size_t mode_reason_fit(char *out, size_t n, const char *reason, int w);
+
+/* A heading in radians as the motion panel shows it: whole degrees, right of +z positive,
+ * and 0 for anything that rounds to it (never "-0"). */
+int motion_heading_deg(float heading);
 void motion_panel_draw(struct tui *T);
 char motion_panel_letter(const char *motion_name);  /* its mark in the gauges */
 void help_panel_draw(struct tui *T);

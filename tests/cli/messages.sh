@@ -62,6 +62,10 @@ check "test on a trace with no @expect says nothing was checked" sh -c \
 run 0 test "$DEMO"
 check "test on a trace with @expect lines says nothing of the kind" sh -c \
     "! grep -q 'nothing' '$T/out'"
+run 2 test "$T/no-such.trace"; rc=$?
+check "test on a missing file: exit 2, and not 'no @expect lines'" sh -c \
+    "[ $rc -eq 0 ] && grep -q '^0 passed, 0 failed (nothing was checked: see the errors above)' '$T/out' &&
+    ! grep -q 'no @expect' '$T/out'"
 
 # --- one error style -----------------------------------------------------------------
 printf 'glovepup-trace 1\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n0.1 L x 0 0\n' >"$T/bad.trace"

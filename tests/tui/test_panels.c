@@ -1,6 +1,7 @@
 /* test_panels.c - what the panels draw: the mode panel's reasons fitted to it (the long
  * form when it fits, else a short form, never cut inside a word), the waist gauges'
- * marker inside their frame, and the camera following a walk smoothly. */
+ * marker inside their frame, the camera following a walk smoothly, and a heading that
+ * never reads -0. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -186,6 +187,23 @@ test_camera_follows(void **state)
 	assert_true(fabsf(T.cam[1] - 2.4f) < 1e-3f);
 }
 
+/* The heading never reads "-0": a small turn left rounds to +0, as "%+4d" prints it. */
+static void
+test_heading_no_negative_zero(void **state)
+{
+	char buf[16];
+
+	(void)state;
+	assert_int_equal(motion_heading_deg(0.0f), 0);
+	assert_int_equal(motion_heading_deg(-0.0f), 0);
+	assert_int_equal(motion_heading_deg(-0.004f), 0);   /* -0.23 degrees */
+	snprintf(buf, sizeof buf, "hdg%+4d", motion_heading_deg(-0.004f));
+	assert_string_equal(buf, "hdg  +0");
+	assert_int_equal(motion_heading_deg(-0.0175f), -1);
+	assert_int_equal(motion_heading_deg(1.5708f), 90);
+	assert_int_equal(motion_heading_deg(-3.14159f), -180);
+}
+
 int
 main(void)
 {
@@ -194,6 +212,7 @@ main(void)
 		cmocka_unit_test(test_short_forms),
 		cmocka_unit_test(test_gauge_marker),
 		cmocka_unit_test(test_camera_follows),
+		cmocka_unit_test(test_heading_no_negative_zero),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
