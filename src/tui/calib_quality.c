@@ -81,7 +81,12 @@ calib_quality_key(struct tui *T, int ch)
 	if (ch != 'K')
 		return 0;
 	if (T->o->kind == TUI_REPLAY) {
-		snprintf(T->note, sizeof(T->note), "K calibrates live or virtual gloves, not a replay");
+		/* live without a glove plays the demo: say that, not "not a replay" */
+		const char *c = strncmp(T->o->cmd, "glovepup ", 9) == 0 ? T->o->cmd + 9 : T->o->cmd;
+
+		snprintf(T->note, sizeof(T->note), "%s", strcmp(c, "live") == 0 ?
+		    "K: no P5 glove to calibrate (this is the demo); see calibrate --source virtual" :
+		    "K calibrates live or virtual gloves, not a replay");
 		return TUI_KEY_HANDLED;
 	}
 	if (config_save_path(T->o->config, path, sizeof(path)) != 0) {

@@ -604,7 +604,7 @@ calib_wizard_run(const struct calib_wizard_opts *o)
 	w->only = o->only_step;
 	go_step(w, w->only >= 0 ? w->only : CALIB_REST, 0.0);
 	session_loop(w);
-	endwin();
+	tui_endwin();
 	rc = finish(w);
 	close_source(w);
 	free(w->s);

@@ -329,10 +329,24 @@ screen_open(struct tui *T, SCREEN **scr, int *saved_err)
 	return 0;
 }
 
+void
+tui_endwin(void)
+{
+	/* Without an alternate screen (vt100 has no smcup/rmcup) the last frame would stay
+	 * above the shell's prompt: wipe the screen once curses has let it go. */
+	const char *rmcup = tigetstr("rmcup"), *cl = tigetstr("clear");
+	int alt = rmcup != NULL && rmcup != (char *)-1 && *rmcup != '\0';
+
+	endwin();
+	if (!alt && cl != NULL && cl != (char *)-1)
+		putp(cl);
+	fflush(stdout);
+}
+
 static void
 screen_close(struct tui *T, SCREEN *scr, int saved_err)
 {
-	endwin();
+	tui_endwin();
 	term_flush(&T->term);
 	delscreen(scr);
 	term_close(&T->term);

@@ -154,6 +154,9 @@ void calib_quality_note(struct tui *T);
 int calib_quality_pct(const struct tui *T, int side);
 int calib_quality_key(struct tui *T, int ch);
 
+/* endwin(), then a cleared screen where the terminal has no alternate screen to leave. */
+void tui_endwin(void);
+
 extern const double tui_speeds[];
 extern const int tui_nspeeds;
 

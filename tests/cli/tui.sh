@@ -258,6 +258,28 @@ check "--ascii forces ASCII in a UTF-8 locale" start C.UTF-8 demo --ascii
 sleep 1
 check "--ascii: no braille" sh -c "! tmux capture-pane -p -t '$S' | LC_ALL=C grep -q \"\$(printf '\342[\240-\243]')\""
 
+# --- a terminal without an alternate screen (vt100): the last frame is wiped at exit ----
+rm -f "$T/rc"
+tmux kill-session -t "$S" 2>/dev/null
+tmux new-session -d -s "$S" -x 80 -y 24 \
+    "env LANG=C.UTF-8 LC_ALL=C.UTF-8 TERM=vt100 '$G' replay --no-clock --frames 30 '$DEMO'; echo \$? > $T/rc; echo DONE; sleep 60"
+exited
+check "TERM=vt100: the replay ends with exit 0" sh -c "[ \"\$(cat '$T/rc')\" = 0 ]"
+wait_for DONE >/dev/null
+check "TERM=vt100: no last frame left on the screen" sh -c \
+    "! tmux capture-pane -p -t '$S' | grep -q 'q quit\\|MOTION\\|demo.trace'"
+
+# --- live without a glove plays the demo, and K says so -----------------------------------
+if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
+	check "live without a glove: the demo starts" start C.UTF-8 live
+	keys K
+	check "live without a glove: K says there is no glove to calibrate, not 'not a replay'" \
+	    wait_for "K: no P5 glove to calibrate"
+	keys q
+else
+	echo "ok - live without a glove: K # SKIP a P5 glove is plugged in"
+fi
+
 # --- a replay pauses on the right frame ----------------------------------------------
 "$G" replay --headless "$DEMO" > "$T/headless.jsonl"
 check "replay --paused starts on frame 0" start C.UTF-8 replay --paused "$DEMO"
