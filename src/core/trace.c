@@ -1063,9 +1063,18 @@ parse_lines(struct parser *p, const char *buf, size_t len)
 			s += 3;  /* a UTF-8 byte order mark, as some editors write */
 			raw_len -= 3;
 		}
-		if (raw_len > (size_t)TRACE_LINE_MAX + (raw_len > 0 && s[raw_len - 1] == '\r'))
+		if (raw_len > (size_t)TRACE_LINE_MAX + (raw_len > 0 && s[raw_len - 1] == '\r')) {
+			/* a binary file's first "line" is often this long: call it binary when
+			 * the bytes within the limit say so (not cutting a UTF-8 character) */
+			size_t w = TRACE_LINE_MAX;
+
+			while (w > 0 && ((unsigned char)s[w] & 0xc0) == 0x80)
+				w--;
+			if ((rc = check_bytes(p, s, w, &clen)) != 0)
+				return rc;
 			return perr(p, GP_ELIMIT, TRACE_LINE_MAX + 1,
 			    "line too long (the limit is 4096 bytes)");
+		}
 		if ((rc = check_bytes(p, s, raw_len, &clen)) != 0)
 			return rc;
 		if (nl == NULL && (rc = check_unterminated(p, s, clen)) != 0)

@@ -130,6 +130,15 @@ binary-nul|2:11: binary data: NUL byte
 binary-utf8|2:6: binary data: invalid UTF-8 byte 0xe9
 nan|2:7: y: NaN and infinity are not allowed
 LIST
+# a program given as a trace: its first "line" is longer than the limit, but it is binary
+{ printf '\177ELF\002\001\001'; head -c 6000 /dev/zero; } > "$T/prog.bin"
+"$G" replay --headless "$T/prog.bin" > /dev/null 2> "$T/err"; rc=$?
+check "a binary file as a trace: exit 2, 'binary data' at 1:1, not 'line too long'" \
+    '[ $rc -eq 2 ] && grep -qx "glovepup replay: $T/prog.bin:1:1: binary data: control character 0x7f (a trace is UTF-8 text)" "$T/err"'
+{ printf 'glovepup-trace 1\n#'; head -c 5000 /dev/zero | tr '\0' 'x'; echo; } > "$T/long.trace"
+"$G" replay --headless "$T/long.trace" > /dev/null 2> "$T/err"; rc=$?
+check "an overlong text line is still 'line too long'" \
+    '[ $rc -eq 2 ] && grep -q "long.trace:2:4097: line too long" "$T/err"'
 
 # --- record -----------------------------------------------------------------------------
 "$G" record -o "$T/rec.trace" --source trace:traces/hand-modes.trace --speed 0 2> "$T/err"
