@@ -1,5 +1,6 @@
 /* config.c - `glovepup config`: the effective configuration (defaults, then the file the
- * search finds, then a trace's @config lines) printed in glovepup.conf(5) syntax. */
+ * search finds, then a trace's @config lines) printed in glovepup.conf(5) syntax, once
+ * every clip and map it names can be read. */
 #include <errno.h>
 #include <getopt.h>
 #include <stdio.h>
@@ -8,6 +9,8 @@
 
 #include "cmd/cmd.h"
 #include "core/config.h"
+#include "core/err.h"
+#include "core/paths.h"
 #include "core/replay.h"
 #include "core/trace.h"
 
@@ -17,8 +20,9 @@ usage(FILE *f)
 	fprintf(f, "usage: glovepup config [--config FILE] [TRACE]\n\n"
 	    "Print the configuration glovepup would run with: the built-in defaults, then the\n"
 	    "configuration file, then TRACE's @config lines when a trace is given.  The text\n"
-	    "is glovepup.conf(5) syntax and reads back as the same configuration; a bad file\n"
-	    "is reported as FILE:LINE: a message naming the key (exit 2).\n"
+	    "is glovepup.conf(5) syntax and reads back as the same configuration; a bad file,\n"
+	    "or a clip or map it names that cannot be read, is reported as FILE:LINE: a\n"
+	    "message naming the key (exit 2).\n"
 	    "  -c, --config FILE  configuration file instead of the glovepup.conf search\n"
 	    "  -h, --help         this text\n");
 }
@@ -40,6 +44,73 @@ load(const char *config, const char *trace_path, struct gp_config *cfg)
 	rc = trace_apply_config(&tr, cfg, &err);
 	trace_free(&tr);
 	return rc != 0 ? cmd_error_in("config", &err) : EXIT_OK;
+}
+
+/* Every clip and map file a motion row names can be read, as a replay will need them:
+ * else the line that named it, the key and why, as replay says it (exit 2).  Built-in
+ * rows are checked only where the data directory is found. */
+static int
+check_files(const struct gp_config *cfg)
+{
+	char dir[CFG_PATH_MAX], path[CFG_PATH_MAX], map[CFG_PATH_MAX];
+	int have_dir = gp_datadir(dir, sizeof(dir)) == 0;
+	struct gp_error err;
+
+	for (int i = 0; i < cfg->nmotions; i++) {
+		const struct cfg_motion *row = &cfg->motion[i];
+		FILE *f;
+
+		if (row->clip_base[0] == '\0' && row->clip[0] != '/' && !have_dir)
+			continue;
+		if (config_clip_path(cfg, i, have_dir ? dir : "", path, sizeof(path)) != 0 ||
+		    config_map_path(cfg, i, have_dir ? dir : "", map, sizeof(map)) != 0) {
+			gp_error_set(&err, GP_ELIMIT, row->clip_from, row->clip_line, 0,
+			    "motion.%s.clip: the clip's or map's path is too long", row->name);
+			return cmd_error_in("config", &err);
+		}
+		for (int k = 0; k < 2; k++) {
+			const char *p = k == 0 ? path : map;
+
+			if (p[0] == '\0')
+				continue;
+			char why[GP_ERR_MSG_MAX];
+
+			if ((f = gp_input_open(p, &err)) != NULL) {
+				fclose(f);
+				continue;
+			}
+			snprintf(why, sizeof(why), "%s", err.msg);
+			gp_error_set(&err, GP_EINPUT, row->clip_from, k == 0 ? row->clip_line : 0,
+			    0, "motion.%s.%s: %.200s: %.80s", row->name, k == 0 ? "clip" : "map",
+			    p, why);
+			return cmd_error_in("config", &err);
+		}
+	}
+	return EXIT_OK;
+}
+
+/* The built-in rows' clips and maps are relative to the data directory, which a file
+ * cannot say (a relative name in a file is relative to that file): printed as absolute
+ * paths, the text reads back to the same files. */
+static void
+absolute_builtin(struct gp_config *cfg)
+{
+	char dir[CFG_PATH_MAX], path[CFG_PATH_MAX];
+
+	if (gp_datadir(dir, sizeof(dir)) != 0)
+		return;
+	for (int i = 0; i < cfg->nmotions; i++) {
+		struct cfg_motion *row = &cfg->motion[i];
+
+		if (row->clip_base[0] == '\0' && row->clip[0] != '\0' && row->clip[0] != '/' &&
+		    config_clip_path(cfg, i, dir, path, sizeof(path)) == 0 &&
+		    strlen(path) < sizeof(row->clip))
+			memcpy(row->clip, path, strlen(path) + 1);
+		if (row->map_base[0] == '\0' && row->map[0] != '\0' && row->map[0] != '/' &&
+		    config_map_path(cfg, i, dir, path, sizeof(path)) == 0 &&
+		    strlen(path) < sizeof(row->map))
+			memcpy(row->map, path, strlen(path) + 1);
+	}
 }
 
 static int
@@ -86,5 +157,10 @@ cmd_config(int argc, char **argv)
 	if (argc - optind > 1)
 		return cmd_usage_error(argv[0], "one trace at most");
 	rc = load(config, optind < argc ? argv[optind] : NULL, &cfg);
-	return rc != EXIT_OK ? rc : print(&cfg);
+	if (rc == EXIT_OK)
+		rc = check_files(&cfg);
+	if (rc != EXIT_OK)
+		return rc;
+	absolute_builtin(&cfg);
+	return print(&cfg);
 }

@@ -62,6 +62,27 @@ check "config: an unknown gesture direction is FILE:LINE and the key, exit 2" \
 "$G" config -c "$T/noclip.conf" > "$T/out" 2> "$T/err"; rc=$?
 check "config: a gesture row with no clip is FILE:LINE and the key, exit 2" \
     '[ $rc -eq 2 ] && grep -qF "$T/noclip.conf:4: motion '"'"'hit'"'"' has no clip (set motion.hit.clip)" "$T/err"'
+# the glovepup.conf(5) uppercut example with no clips/uppercut.bvh beside it: config says
+# so as replay does (the line, the key, the path, why), exit 2; and what config prints
+# runs replay from any directory (the built-in clips by absolute path)
+mkdir -p "$T/upper"
+printf '[motion.uppercut]\nwhen = right_hand up > 1.2 m/s\nclip = clips/uppercut.bvh\n' > "$T/upper/upper.conf"
+"$G" config -c "$T/upper/upper.conf" > "$T/out" 2> "$T/err"; rc=$?
+check "config: a configured clip that is missing is FILE:LINE, the key and why, exit 2" \
+    '[ $rc -eq 2 ] && [ ! -s "$T/out" ] && grep -qxF "glovepup config: $T/upper/upper.conf:3: motion.uppercut.clip: $T/upper/clips/uppercut.bvh: No such file or directory" "$T/err"'
+"$G" replay --headless -c "$T/upper/upper.conf" traces/walk-turn.trace > /dev/null 2> "$T/err2"
+check "config and replay blame the missing clip alike" \
+    'sed "s/^glovepup config: //" "$T/err" | cmp -s - "$(sed "s/^glovepup replay: //" "$T/err2" > "$T/err3"; echo "$T/err3")"'
+mkdir -p "$T/elsewhere"
+"$G" config > "$T/elsewhere/printed.conf"
+"$G" replay --headless --output none -c "$T/elsewhere/printed.conf" traces/walk-turn.trace 2> "$T/err4"; rc=$?
+check "config's output, saved anywhere, runs replay as the defaults do (clips by absolute path)" \
+    '[ $rc -eq 0 ] && [ ! -s "$T/err4" ] && grep -q "^clip = /.*/motions/walk.bvh$" "$T/elsewhere/printed.conf"'
+printf '[motion.uppercut]\nwhen = right_hand up > 1.2 m/s\nclip = %s\nmap = nosuch.map\n' \
+    "$top/data/motions/jump.bvh" > "$T/upper/map.conf"
+"$G" config -c "$T/upper/map.conf" > "$T/out" 2> "$T/err"; rc=$?
+check "config: a missing map file is named with its key, exit 2" \
+    '[ $rc -eq 2 ] && grep -qF "motion.uppercut.map: $T/upper/nosuch.map: No such file or directory" "$T/err"'
 printf 'glovepup-trace 1\n@config motion.hit.when = head forward > 1.5\n0 L 0 0.05 -0.65 0 0 0 0 0 0 0 0\n' > "$T/glimb.trace"
 "$G" replay --headless "$T/glimb.trace" > "$T/out" 2> "$T/err"; rc=$?
 check "replay: a trace's @config gesture with an unknown limb is FILE:LINE, exit 2" \
