@@ -193,6 +193,13 @@ if "$G" devices 2>/dev/null | grep -q '^no P5 glove found'; then
 	"$G" record -o "$T/r.trace" -d 0.3 >/dev/null 2>"$T/err" </dev/null
 	check "record without a glove: says no P5 was found and suggests --source virtual" sh -c \
 	    "grep -q 'no P5 glove found' '$T/err' && grep -q -- '--source virtual' '$T/err'"
+	# p5-capture: before recording anything (a 600 s take would be a hang), exit 1, and no
+	# p5-capture-DATE directory in the directory it ran in
+	mkdir -p "$T/cap"
+	(cd "$T/cap" && timeout 120 sh "$top/scripts/p5-capture" -s 600 -g "$G" > "$T/cap.out" 2> "$T/cap.err"); rc=$?
+	check "p5-capture without a glove: exit 1 at once, saying so, and nothing left behind" sh -c \
+	    "[ $rc -eq 1 ] && grep -q 'p5-capture: no P5 glove found, so nothing was recorded' '$T/cap.err' &&
+	    ! grep -q 'recording' '$T/cap.out' && [ -z \"\$(ls -A '$T/cap')\" ]"
 else
 	echo "ok - record without a glove # SKIP a P5 glove is plugged in"
 fi
