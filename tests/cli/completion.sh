@@ -110,4 +110,29 @@ else
 	zcheck "bvh info --up: y or z" "y z " bvh info --up ""
 	zcheck "devices -r: no files" "" devices -r ""
 	zcheck "replay completes trace files" "file:take.trace " replay ""
+
+	# and in an interactive zsh with compinit, through tmux: what a person sees on Tab
+	if command -v tmux >/dev/null 2>&1; then
+		. "$(dirname "$0")/tmux.inc"
+		S=gp-zsh-$$
+		mkdir -p "$T/zd" "$T/bin"
+		ln -sf "$G" "$T/bin/glovepup"
+		printf '%s\n' "fpath=($top/completions \$fpath)" 'autoload -U compinit && compinit -u -D' \
+		    "path=($T/bin \$path)" 'PS1="%% "' > "$T/zd/.zshrc"
+		tmux new-session -d -s "$S" -x 120 -y 30 "cd '$T/d' && ZDOTDIR='$T/zd' zsh -i"
+		wait_for '^%' >/dev/null
+		ztab() { # description, pattern on the screen, words typed before Tab
+			tmux send-keys -t "$S" C-c
+			tmux send-keys -t "$S" "$3" Tab
+			if WAIT_TENTHS=100 wait_for "$2" >/dev/null; then ok "zsh, interactive: $1"
+			else nok "zsh, interactive: $1: '$2' not seen: $(cap | grep -v '^$' | tail -n 2 | tr '\n' ' ')"; fi
+		}
+		ztab "bvh offers all four subcommands" 'convert *info *joints *retarget' 'glovepup bvh '
+		ztab "record -s trace: completes trace files" 'take\.trace' 'glovepup record -s trace:'
+		ztab "calibrate --step offers the steps" 'fingers *ranges *rest *sweep' 'glovepup calibrate --step '
+		ztab "replay --output offers json and none" 'json *none' 'glovepup replay --headless --output '
+		tmux kill-session -t "$S" 2>/dev/null
+	else
+		echo "ok - zsh, interactive # SKIP tmux is not installed"
+	fi
 fi
