@@ -89,7 +89,7 @@ for v in 0 -1 abc 2x "" 257 99999999999999999999 1.5 nan 0x2; do
 	     grep -q "^glovepup test: -j must be a whole number of processes from 1 to 256, not '"'$v'"'$" "$T/bad.err"'
 done
 "$G" test traces/hand-modes.trace -j > /dev/null 2> "$T/bad.err"; rc=$?
-check "-j without a value: status 2" '[ $rc -eq 2 ] && grep -q "requires an argument" "$T/bad.err"'
+check "-j without a value: status 2, one line: -j (--jobs) needs a value" '[ $rc -eq 2 ] && [ "$(wc -l < "$T/bad.err")" -eq 1 ] && grep -q "^glovepup test: -j (--jobs) needs a value; see '"'"'glovepup help test'"'"'$" "$T/bad.err"'
 "$G" test -j 256 traces/hand-modes.trace > /dev/null; rc=$?
 check "-j 256 (the most) is taken" '[ $rc -eq 0 ]'
 
