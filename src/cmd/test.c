@@ -885,7 +885,7 @@ cmd_test(int argc, char **argv)
 	int c, raw = P5_RAW_DECODE, pass = 0, fail = 0, status = EXIT_OK, njobs = 0, n, sig = 0;
 	int defaults = 0;
 
-	while ((c = getopt_long(argc, argv, "c:j:h", opts, NULL)) != -1) {
+	while ((c = cmd_getopt(argc, argv, "c:j:h", opts)) != -1) {
 		switch (c) {
 		case 'c': config = optarg; break;
 		case 'D': defaults = 1; break;
@@ -904,7 +904,7 @@ cmd_test(int argc, char **argv)
 			}
 			break;
 		case 'h': usage(stdout); return EXIT_OK;
-		default: usage(stderr); return EXIT_USAGE;
+		default: return EXIT_USAGE;
 		}
 	}
 	if (defaults && config != NULL) {
@@ -913,11 +913,8 @@ cmd_test(int argc, char **argv)
 	}
 	if (defaults)
 		config = run_config_defaults;
-	if (optind >= argc) {
-		cmd_warn(argv[0], "no trace given");
-		usage(stderr);
-		return EXIT_USAGE;
-	}
+	if (optind >= argc)
+		return cmd_usage_error(argv[0], "a trace file or directory is needed");
 	if ((n = expand_operands(argv[0], argv + optind, argc - optind, &ps, &status)) < 0)
 		return status;
 	if (njobs == 0)
@@ -938,8 +935,11 @@ cmd_test(int argc, char **argv)
 	}
 	fflush(stdout);
 	config_note(config);
-	printf("%d passed, %d failed%s\n", pass, fail, pass + fail == 0 ?
-	    " (nothing was checked: no @expect lines)" : "");
+	/* after an error nothing was checked because a trace was unusable, not for want of
+	 * @expect lines */
+	printf("%d passed, %d failed%s\n", pass, fail, pass + fail != 0 ? "" :
+	    status != EXIT_OK ? " (nothing was checked: see the errors above)" :
+	    " (nothing was checked: no @expect lines)");
 	if (fflush(stdout) != 0)
 		return EXIT_FAIL;
 	return status;

@@ -137,6 +137,10 @@ void mode_panel_draw(struct tui *T);
 /* A core reason in at most w cells: as it is when it fits, else its short form (the same
  * words, shorter), cut only at a clause or word boundary; returns the length. */
 size_t mode_reason_fit(char *out, size_t n, const char *reason, int w);
+
+/* A heading in radians as the motion panel shows it: whole degrees, right of +z positive,
+ * and 0 for anything that rounds to it (never "-0"). */
+int motion_heading_deg(float heading);
 void motion_panel_draw(struct tui *T);
 char motion_panel_letter(const char *motion_name);  /* its mark in the gauges */
 void help_panel_draw(struct tui *T);
@@ -149,6 +153,9 @@ int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);
 void calib_quality_note(struct tui *T);
 int calib_quality_pct(const struct tui *T, int side);
 int calib_quality_key(struct tui *T, int ch);
+
+/* endwin(), then a cleared screen where the terminal has no alternate screen to leave. */
+void tui_endwin(void);
 
 extern const double tui_speeds[];
 extern const int tui_nspeeds;
