@@ -1,17 +1,49 @@
 /* p5_hid.c - the P5 transport over hidapi-libusb: the only file that includes hidapi.h.
- * The kernel ignores the P5, so hidraw would see nothing; libusb opens it directly. */
+ * The kernel ignores the P5, so hidraw would see nothing; libusb opens it directly.
+ *
+ * Each open tower has a reader thread that drains hidapi into a ring of its own, with
+ * each packet's arrival time.  hidapi-libusb keeps only about 30 packets (240 ms of a P5)
+ * and then drops the oldest, while enumerating, opening or closing the *other* tower
+ * blocks the caller's thread for that long or longer (p5-protocol.md §6): without the
+ * thread, one tower's unplug or replug cost the other glove its samples. */
 #include "input/p5_source.h"
 #include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
 
 #include <hidapi.h>
+#include <pthread.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 #include <wchar.h>
 
+#define HID_RING 4096     /* packets per tower: 32 s at the P5's 125 packets a second */
+#define HID_WAIT_MS 50    /* the reader's read timeout, so a close is obeyed this soon */
+
 struct hid_ctx {
 	char err[256];
+};
+
+struct hid_pkt {
+	double t;             /* CLOCK_MONOTONIC at arrival */
+	int len;
+	uint8_t b[P5_MAX_REPORT];
+};
+
+/* One open tower.  The reader starts at the first read, after the feature reports of the
+ * open, so only it touches the device's input queue from then on. */
+struct hid_dev {
+	hid_device *h;
+	pthread_t th;
+	int started;
+	pthread_mutex_t mu;   /* guards everything below */
+	unsigned long head, tail;  /* packets read by the caller / written by the reader */
+	int failed;           /* the reader got -1: read() says so once the ring is empty */
+	int stop;
+	double last_t;        /* arrival time of the packet read() returned last */
+	struct hid_pkt ring[HID_RING];
 };
 
 static struct hid_ctx the_ctx;
@@ -33,46 +65,149 @@ hid_t_enumerate(void *ctx, struct p5_devinfo *out, int max)
 	return n;
 }
 
+static double
+mono_now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
 static void *
 hid_t_open(void *ctx, const char *path)
 {
+	struct hid_dev *d = calloc(1, sizeof(*d));
+
 	(void)ctx;
-	return hid_open_path(path);
+	if (d == NULL)
+		return NULL;
+	if ((d->h = hid_open_path(path)) == NULL) {
+		free(d);
+		return NULL;
+	}
+	pthread_mutex_init(&d->mu, NULL);
+	return d;
+}
+
+static void *
+hid_reader(void *arg)
+{
+	struct hid_dev *d = arg;
+	uint8_t buf[P5_MAX_REPORT];
+
+	for (;;) {
+		int n, stop;
+
+		pthread_mutex_lock(&d->mu);
+		stop = d->stop;
+		pthread_mutex_unlock(&d->mu);
+		if (stop)
+			break;
+		n = hid_read_timeout(d->h, buf, sizeof(buf), HID_WAIT_MS);
+		if (n == 0)
+			continue;
+		pthread_mutex_lock(&d->mu);
+		if (n < 0) {
+			d->failed = 1;
+			pthread_mutex_unlock(&d->mu);
+			break;
+		}
+		/* a caller that has not read for 32 s loses the oldest packets, as hidapi
+		 * would have: the reassembler sees the gap */
+		if (d->tail - d->head == HID_RING)
+			d->head++;
+		{
+			struct hid_pkt *p = &d->ring[d->tail % HID_RING];
+
+			p->t = mono_now();
+			p->len = n;
+			memcpy(p->b, buf, (size_t)n);
+		}
+		d->tail++;
+		pthread_mutex_unlock(&d->mu);
+	}
+	return NULL;
 }
 
 static int
 hid_t_read(void *ctx, void *dev, uint8_t *buf, size_t n)
 {
+	struct hid_dev *d = dev;
+	int r = 0;
+
 	(void)ctx;
-	return hid_read_timeout(dev, buf, n, 0);
+	if (!d->started) {
+		/* no thread (out of resources): read inline, as before the ring */
+		if (pthread_create(&d->th, NULL, hid_reader, d) != 0) {
+			int k = hid_read_timeout(d->h, buf, n, 0);
+
+			d->last_t = mono_now();
+			return k;
+		}
+		d->started = 1;
+	}
+	pthread_mutex_lock(&d->mu);
+	if (d->head != d->tail) {
+		const struct hid_pkt *p = &d->ring[d->head % HID_RING];
+
+		r = (size_t)p->len < n ? p->len : (int)n;
+		memcpy(buf, p->b, (size_t)r);
+		d->last_t = p->t;
+		d->head++;
+	} else if (d->failed) {
+		r = -1;
+	}
+	pthread_mutex_unlock(&d->mu);
+	return r;
+}
+
+static double
+hid_t_age(void *ctx, void *dev)
+{
+	struct hid_dev *d = dev;
+	double a = mono_now() - d->last_t;
+
+	(void)ctx;
+	return a > 0 ? a : 0;
 }
 
 static int
 hid_t_get_feature(void *ctx, void *dev, uint8_t *buf, size_t n)
 {
 	(void)ctx;
-	return hid_get_feature_report(dev, buf, n);
+	return hid_get_feature_report(((struct hid_dev *)dev)->h, buf, n);
 }
 
 static int
 hid_t_send_feature(void *ctx, void *dev, const uint8_t *buf, size_t n)
 {
 	(void)ctx;
-	return hid_send_feature_report(dev, buf, n);
+	return hid_send_feature_report(((struct hid_dev *)dev)->h, buf, n);
 }
 
 static void
 hid_t_close(void *ctx, void *dev)
 {
+	struct hid_dev *d = dev;
+
 	(void)ctx;
-	hid_close(dev);
+	if (d->started) {
+		pthread_mutex_lock(&d->mu);
+		d->stop = 1;
+		pthread_mutex_unlock(&d->mu);
+		pthread_join(d->th, NULL);
+	}
+	hid_close(d->h);
+	pthread_mutex_destroy(&d->mu);
+	free(d);
 }
 
 static const char *
 hid_t_error(void *ctx, void *dev)
 {
 	struct hid_ctx *c = ctx;
-	const wchar_t *w = hid_error(dev);
+	const wchar_t *w = hid_error(dev != NULL ? ((struct hid_dev *)dev)->h : NULL);
 
 	/* %ls converts through the C locale; a message outside it comes out truncated, which
 	 * beats none */
@@ -125,6 +260,7 @@ p5_hid_transport(struct p5_transport *t)
 	t->enumerate = hid_t_enumerate;
 	t->open = hid_t_open;
 	t->read = hid_t_read;
+	t->age = hid_t_age;
 	t->get_feature = hid_t_get_feature;
 	t->send_feature = hid_t_send_feature;
 	t->close = hid_t_close;

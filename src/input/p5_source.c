@@ -280,8 +280,17 @@ glove_drain(struct p5_src *s, struct p5_glove *g, double now, glove_emit_fn emit
 			break;
 		if (r < 0)
 			return n + glove_lost(s, g, now, emit, ctx);
-		if (p5_chunk_feed(&g->chunk, buf, (size_t)r, rep))
-			n += glove_report(s, g, rep, now, emit, ctx);
+		if (p5_chunk_feed(&g->chunk, buf, (size_t)r, rep)) {
+			/* a report's time is its last packet's arrival, never before the glove's
+			 * previous report nor after now */
+			double at = s->tr.age != NULL ? now - s->tr.age(s->tr.ctx, g->dev) : now;
+
+			if (!(at >= g->last_t))
+				at = g->last_t;
+			if (at > now)
+				at = now;
+			n += glove_report(s, g, rep, at, emit, ctx);
+		}
 	}
 	/* an open glove that says nothing: a stalled endpoint or a glove switched off */
 	if (g->open && !g->stalled && now - g->last_t >= P5_STALL_S) {

@@ -39,6 +39,10 @@ struct p5_transport {
 	 * *n, or -1 when unknown; may be NULL.  The source enumerates only when it changes or
 	 * a tower present is not open: enumerating opens every tower and takes long. */
 	long (*presence)(void *ctx, int *n);
+	/* Seconds since the packet read() returned last arrived, so a sample carries the
+	 * time its report came and not the time the caller got round to it; may be NULL
+	 * (then 0: a transport that reads inline). */
+	double (*age)(void *ctx, void *dev);
 };
 
 /* The hidapi-libusb transport (p5_hid.c).  Returns 0, or -1 when hid_init fails. */

@@ -32,6 +32,7 @@ struct fdev {
 	int no_f12;        /* feature 12 fails (not the data interface) */
 	int is_open, gone; /* gone: reads return -1 */
 	int flood;         /* reads never run dry */
+	double age;        /* what age() says of every packet */
 	uint8_t pkt[MAXPKT][24];
 	int plen[MAXPKT], head, tail;
 	int opens, closes, feat[16], mouse_off;
@@ -162,11 +163,18 @@ f_error(void *ctx, void *dev)
 	return dev == NULL ? "Access denied (insufficient permissions)" : "pipe error";
 }
 
+static double
+f_age(void *ctx, void *dev)
+{
+	(void)ctx;
+	return ((struct fdev *)dev)->age;
+}
+
 static struct p5_transport
 fake_transport(struct fake *f)
 {
 	struct p5_transport t = { f, f_enumerate, f_open, f_read, f_get_feature, f_send_feature,
-		f_close, f_error, NULL, NULL };
+		f_close, f_error, NULL, NULL, f_age };
 
 	return t;
 }
@@ -512,6 +520,43 @@ test_poll_is_bounded(void **state)
 	src.close(&src);
 }
 
+/* A report's time is when its packets arrived (the transport's reader thread keeps them
+ * while the caller is busy, say opening the other tower), not when the poll came. */
+static void
+test_sample_time_is_arrival(void **state)
+{
+	static struct fake f;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_options o;
+	struct glove_source src;
+	static struct got g;
+	struct fdev *d;
+
+	(void)state;
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	d = add_dev(&f, "1-2:1.1", 1);
+	p5_options_default(&o, NULL);
+	snprintf(o.right_path, sizeof(o.right_path), "1-2:1.1");
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	for (int k = 0; k < 4; k++)
+		queue_report(d, 0);
+	d->age = 0.3;
+	assert_true(src.poll(&src, 1.0, collect, &g) >= 2);
+	for (int i = 0; i < g.n; i++)
+		assert_float_equal(g.s[i].t, 0.7, 1e-9);
+	/* an age reaching back before the glove's previous report is cut to it */
+	g.n = 0;
+	for (int k = 0; k < 2; k++)
+		queue_report(d, 0);
+	d->age = 5.0;
+	assert_true(src.poll(&src, 1.1, collect, &g) >= 1);
+	for (int i = 0; i < g.n; i++)
+		assert_float_equal(g.s[i].t, 0.7, 1e-9);
+	src.close(&src);
+}
+
 /* With one glove open and its tower the only one present, rescans do not enumerate
  * (hid_enumerate opens every tower and stalls the poll); a new tower, or one present but
  * not open, does. */
@@ -569,6 +614,7 @@ main(void)
 		cmocka_unit_test(test_open_failures),
 		cmocka_unit_test(test_poll_is_bounded),
 		cmocka_unit_test(test_rescan_only_on_change),
+		cmocka_unit_test(test_sample_time_is_arrival),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
