@@ -9,8 +9,10 @@
  * emits to the same writer.
  *
  * A take is never destroyed: an existing output is refused without --force, and the
- * recording goes to FILE.part (created afresh, never through a symbolic link), renamed
- * over FILE only at the end, so a crash leaves the old take and the partial new one. */
+ * recording goes to FILE.part (created afresh, never through a symbolic link), synced and
+ * renamed over FILE only when the take is complete, so a crash or a write error leaves
+ * the old take under its name and the partial new one in FILE.part.  A FILE.part that is
+ * already there is such a partial take: it is never deleted, even with --force. */
 #include <errno.h>
 #include <fcntl.h>
 #include <getopt.h>
@@ -330,12 +332,26 @@ record_virtual(struct rec *r, const char *config, int force)
 }
 
 /* Put the take in place: FILE.part becomes FILE, unless nothing was recorded over an
- * existing take, which is then left as it was. */
+ * existing take, which is then left as it was, or a write failed, when the cut-off take
+ * stays in FILE.part and FILE is left as it was. */
 static int
 publish(struct rec *r)
 {
 	if (r->part[0] == '\0')
 		return 0;
+	if (r->failed) {
+		cmd_warn("record", "%s: %s", r->part, strerror(r->failed));
+		if (r->nsamples == 0) {
+			unlink(r->part);
+			cmd_warn("record", "nothing was recorded: %s %s", r->path, r->existed ?
+			    "is left as it was" : "was not created");
+			return -1;
+		}
+		cmd_warn("record", "%s holds the %ld samples written before the error; %s%s", r->part,
+		    r->nsamples, r->path, r->existed ? " (the previous take) is left as it was" :
+		    " was not created");
+		return -1;
+	}
 	if (r->nsamples == 0 && r->existed) {
 		unlink(r->part);
 		cmd_warn("record", "nothing was recorded: %s is left as it was", r->path);
@@ -360,6 +376,8 @@ finish(struct rec *r, int out_is_stdout)
 	if (!out_is_stdout && close(r->fd) != 0 && !r->failed)
 		r->failed = errno;
 	put = publish(r);
+	if (r->failed && r->part[0] != '\0')
+		return EXIT_FAIL;
 	if (r->failed) {
 		cmd_warn("record", "%s: %s", r->path, strerror(r->failed));
 		if (r->nsamples > 0)
@@ -376,10 +394,35 @@ finish(struct rec *r, int out_is_stdout)
 	return EXIT_OK;
 }
 
+/* A FIFO is written straight, once a reader has it open: without one, say so rather
+ * than block in silence, then wait (Ctrl-C stops). */
+static int
+open_fifo(struct rec *r)
+{
+	int fl;
+
+	r->fd = open(r->path, O_WRONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+	if (r->fd < 0 && errno == ENXIO) {
+		cmd_warn("record", "%s is a FIFO with no reader: waiting for one to open it "
+		    "(Ctrl-C stops)", r->path);
+		r->fd = open(r->path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+	}
+	if (r->fd < 0) {
+		cmd_warn("record", "%s: %s", r->path, strerror(errno));
+		return -1;
+	}
+	/* writes block as for any pipe, so a slow reader slows the take, never cuts it */
+	if ((fl = fcntl(r->fd, F_GETFL)) >= 0)
+		(void)fcntl(r->fd, F_SETFL, fl & ~O_NONBLOCK);
+	return 0;
+}
+
 /* Open the output.  A regular file or a symbolic link (dangling or not) already there is
- * a take: refused without --force.  Anything else that exists (/dev/full, a FIFO) is
- * written straight, as standard output is.  A new take goes to FILE.part, created with
- * O_EXCL | O_NOFOLLOW so no link, planted or left over, is written through. */
+ * a take: refused without --force.  A FIFO is written once it has a reader, anything
+ * else that exists (/dev/full) straight, as standard output is.  A new take goes to
+ * FILE.part, created with O_EXCL | O_NOFOLLOW so no link, planted or left over, is
+ * written through.  A FILE.part already there is a take that was cut off and is never
+ * removed; a symbolic link there holds no take, and --force removes the link itself. */
 static int
 open_output(struct rec *r, int force)
 {
@@ -394,6 +437,8 @@ open_output(struct rec *r, int force)
 			cmd_warn("record", "%s is a directory", r->path);
 			return -1;
 		}
+		if (S_ISFIFO(st.st_mode))
+			return open_fifo(r);
 		if (!S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
 			r->fd = open(r->path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
 			if (r->fd < 0) {
@@ -413,7 +458,7 @@ open_output(struct rec *r, int force)
 		cmd_warn("record", "%s: file name too long", r->path);
 		return -2;
 	}
-	if (force)
+	if (force && lstat(r->part, &st) == 0 && S_ISLNK(st.st_mode))
 		unlink(r->part);
 	r->fd = open(r->part, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
 	if (r->fd < 0) {
@@ -421,7 +466,7 @@ open_output(struct rec *r, int force)
 
 		if (e == EEXIST)
 			cmd_warn("record", "%s exists (left by a take that was cut off?): move it "
-			    "away, or use --force", r->part);
+			    "away or delete it first; --force never deletes it", r->part);
 		else
 			cmd_warn("record", "%s: %s", r->part, strerror(e));
 		r->part[0] = '\0';
