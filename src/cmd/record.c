@@ -332,24 +332,23 @@ record_virtual(struct rec *r, const char *config, int force)
 }
 
 /* Put the take in place: FILE.part becomes FILE, unless nothing was recorded over an
- * existing take, which is then left as it was, or a write failed, when the cut-off take
- * stays in FILE.part and FILE is left as it was. */
+ * existing take, which is then left as it was, or a write failed over one, when the
+ * cut-off take stays in FILE.part and the old one in FILE.  With no take before, a
+ * cut-off take becomes FILE: it is all there is. */
 static int
 publish(struct rec *r)
 {
 	if (r->part[0] == '\0')
 		return 0;
-	if (r->failed) {
+	if (r->failed && r->existed) {
 		cmd_warn("record", "%s: %s", r->part, strerror(r->failed));
 		if (r->nsamples == 0) {
 			unlink(r->part);
-			cmd_warn("record", "nothing was recorded: %s %s", r->path, r->existed ?
-			    "is left as it was" : "was not created");
-			return -1;
+			cmd_warn("record", "nothing was recorded: %s is left as it was", r->path);
+		} else {
+			cmd_warn("record", "%s holds the %ld samples written before the error; %s "
+			    "(the previous take) is left as it was", r->part, r->nsamples, r->path);
 		}
-		cmd_warn("record", "%s holds the %ld samples written before the error; %s%s", r->part,
-		    r->nsamples, r->path, r->existed ? " (the previous take) is left as it was" :
-		    " was not created");
 		return -1;
 	}
 	if (r->nsamples == 0 && r->existed) {
@@ -376,7 +375,7 @@ finish(struct rec *r, int out_is_stdout)
 	if (!out_is_stdout && close(r->fd) != 0 && !r->failed)
 		r->failed = errno;
 	put = publish(r);
-	if (r->failed && r->part[0] != '\0')
+	if (r->failed && r->existed)
 		return EXIT_FAIL;
 	if (r->failed) {
 		cmd_warn("record", "%s: %s", r->path, strerror(r->failed));

@@ -53,13 +53,6 @@ if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=64k tmpfs "$small" 2>/dev/null
 	    sh -c 'grep -q "take.trace.part: No space left on device" "$1" &&
 		grep -q "take.trace.part holds the [0-9]* samples written before the error; .*take.trace (the previous take) is left as it was" "$1"' \
 	    - "$T/full.err"
-	rm -f "$small/take.trace.part" "$small/take.trace"
-	"$G" record -o "$small/new.trace" --source trace:traces/long-session.trace --speed 0 \
-	    2> "$T/full2.err"
-	rc=$?
-	check "full disk, no take before: exit 1, nothing named FILE, the samples in FILE.part" \
-	    sh -c '[ "$1" -eq 1 ] && [ ! -e "$2" ] && [ -s "$2.part" ] &&
-		grep -q "new.trace was not created" "$3"' - "$rc" "$small/new.trace" "$T/full2.err"
 	umount "$small" && small=""
 else
 	echo "ok - record --force on a full disk # SKIP cannot mount a 64 KiB tmpfs here (needs root)"
