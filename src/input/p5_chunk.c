@@ -22,7 +22,7 @@ chunk_reset(struct p5_chunk *c, size_t clen)
 	c->k = clen != 0 ? (unsigned)(P5_REPORT_LEN / clen) : 0;
 	c->idx = 0;
 	c->phase = -1;
-	c->early = 0;
+	c->mask_prev = 0;
 }
 
 /* The phase that alone has a long enough run of 0x01 starts, or -1. */
@@ -41,6 +41,26 @@ chunk_candidate(const struct p5_chunk *c)
 	return found;
 }
 
+/* The framing of a whole report: a LED number (the four 4-bit fields of bytes 5-7; 8 and
+ * up is an empty slot) appears at most once.  Packets of two reports spliced together
+ * carry one report's LED numbers over the other's angles, and often a LED twice. */
+static int
+chunk_framed(const uint8_t r[P5_REPORT_LEN])
+{
+	unsigned seen = 0;
+
+	for (int s = 0; s < P5_SLOTS; s++) {
+		unsigned nib = (unsigned)(r[5 + (s + 1) / 2] >> ((s % 2 == 0) ? 0 : 4)) & 15u;
+
+		if (nib > 7)
+			continue;
+		if (seen & (1u << nib))
+			return 0;
+		seen |= 1u << nib;
+	}
+	return 1;
+}
+
 static int
 chunk_step(struct p5_chunk *c, const uint8_t *data, uint8_t out[P5_REPORT_LEN])
 {
@@ -50,47 +70,38 @@ chunk_step(struct p5_chunk *c, const uint8_t *data, uint8_t out[P5_REPORT_LEN])
 
 	c->run[p] = starts ? c->run[p] + 1 : 0;
 	if (c->phase == (int)p && !starts) {
-		c->phase = -1;  /* a chunk was dropped or a report cut short */
-		c->early = 0;
+		c->phase = -1;  /* a chunk was dropped or one too many came */
+		c->mask_prev = 0;
 		c->resyncs++;
 	}
 	/* every phase must have been seen P5_CHUNK_LOCK times before one can be unique */
 	if (c->phase < 0 && c->idx + 1 >= (unsigned long)P5_CHUNK_LOCK * c->k &&
 	    chunk_candidate(c) == (int)p)
 		c->phase = (int)p;
-	/* chunk idx-k started with 0x01 (run >= 2) and this one does too: the k chunks in
-	 * between are one report */
+	/* chunk idx-k started a report (run >= 2) and this one starts the next: exactly k-1
+	 * chunks came in between, so the k chunks from idx-k are one report, unless one was
+	 * dropped and one inserted alike.  A report is never released at its own last chunk:
+	 * an inserted packet inside it shows only when the next report's start is late. */
 	if (c->phase == (int)p && c->idx >= c->k && c->run[p] >= P5_CHUNK_LOCK) {
-		if (c->early) {
-			c->early = 0;  /* that report went out at its last chunk */
-		} else {
-			for (unsigned j = 0; j < c->k; j++) {
-				unsigned s = (p + j) % c->k;
+		unsigned mask = 0;
 
-				memcpy(out + j * c->clen, c->ring + s * c->clen, c->clen);
-			}
-			ready = 1;
+		for (unsigned j = 0; j < c->k; j++) {
+			unsigned s = (p + j) % c->k;
+
+			memcpy(out + j * c->clen, c->ring + s * c->clen, c->clen);
+			if (j > 0 && out[j * c->clen] == P5_ID_INPUT)
+				mask |= 1u << j;
 		}
+		/* A later chunk that starts with 0x01 is a data byte that is 1 by chance, or a
+		 * report start that a dropped chunk moved in (the next start then has a data
+		 * byte of 1 too).  A still hand keeps its data bytes, so one that was there in
+		 * the report before is data; a new one costs this report. */
+		ready = (mask & ~c->mask_prev) == 0 && chunk_framed(out);
+		c->mask_prev = mask;
+		if (!ready)
+			c->rejected++;
 	}
 	memcpy(c->ring + p * c->clen, data, c->clen);
-	/* The last chunk of a report at the locked phase: when none of the report's chunks
-	 * after the first starts with 0x01, no chunk of it can be the next report's start,
-	 * so a dropped chunk cannot hide in it; release it now instead of one chunk later
-	 * (8 ms of latency at the P5's rate).  Otherwise the rule above decides. */
-	if (c->phase >= 0 && p == ((unsigned)c->phase + c->k - 1) % c->k &&
-	    c->run[c->phase] >= P5_CHUNK_LOCK && c->idx + 1 >= 2 * (unsigned long)c->k) {
-		int clean = 1;
-
-		for (unsigned j = 1; j < c->k; j++)
-			clean &= c->ring[((unsigned)c->phase + j) % c->k * c->clen] != P5_ID_INPUT;
-		if (clean) {
-			for (unsigned j = 0; j < c->k; j++)
-				memcpy(out + j * c->clen,
-				    c->ring + ((unsigned)c->phase + j) % c->k * c->clen, c->clen);
-			c->early = 1;
-			ready = 1;
-		}
-	}
 	c->idx++;
 	return ready;
 }
@@ -102,7 +113,7 @@ p5_chunk_feed(struct p5_chunk *c, const uint8_t *data, size_t n,
 	if (n == P5_REPORT_LEN) {
 		if (c->clen != 0)
 			chunk_reset(c, 0);
-		if (data[0] != P5_ID_INPUT) {
+		if (data[0] != P5_ID_INPUT || !chunk_framed(data)) {
 			c->rejected++;
 			return 0;
 		}

@@ -18,7 +18,8 @@ struct p5_chunk {
 	unsigned long idx;            /* chunks seen since the last reset */
 	unsigned run[P5_REPORT_LEN];  /* per phase: consecutive periods starting with 0x01 */
 	int phase;                    /* locked report-start phase, -1 = unlocked */
-	int early;                    /* the report before the current one went out whole */
+	unsigned mask_prev;           /* chunks of the last report after the first that
+	                               * started with 0x01, bit j for chunk j */
 	/* counters for diagnostics */
 	unsigned long reports, rejected, resyncs;
 };
@@ -31,13 +32,18 @@ void p5_chunk_init(struct p5_chunk *c);
  * A whole 24-byte read starting with 0x01 is a report by itself.  Shorter reads whose
  * length divides 24 are chunks: a phase (chunk index mod k) is locked when it alone has
  * started with 0x01 for P5_CHUNK_LOCK periods in a row (a data byte can be 0x01 by
- * chance, and stay so while the hand is still).  A report is released at its last chunk
- * when none of its chunks after the first starts with 0x01 (so none of them can be the
- * next report's start); otherwise only when the next chunk of the locked phase starts
- * with 0x01 too.  Either way a report spanning a dropped chunk is discarded instead of
- * decoded as garbage.  A change of chunk length, or any
- * other length, resets the lock.  Limit: a dropped chunk followed by a chunk whose first
- * data byte is 0x01 by chance at the locked phase cannot be told from bytes alone. */
+ * chance, and stay so while the hand is still).  A report is released when the next
+ * chunk of the locked phase starts with 0x01 too, so exactly k-1 chunks came between two
+ * report starts; a dropped chunk or an inserted one breaks the phase, which unlocks, and
+ * the report spanning it is discarded instead of decoded as garbage.  A report in which a
+ * chunk after the first starts with 0x01 where the report before had no such chunk is
+ * rejected too: that is a report start a dropped chunk moved in, or a data byte newly 1
+ * by chance (a still hand keeps it, so its reports keep coming; a moving hand loses about
+ * one report in 128 to it).  Every report, whole or reassembled, must name each LED at
+ * most once (its framing), or it is rejected.  A
+ * change of chunk length, or any other length, resets the lock.  Limit: a dropped chunk
+ * and an inserted one (or a data chunk that starts with 0x01 by chance) within one
+ * report keep the count, and cannot be told from bytes alone. */
 int p5_chunk_feed(struct p5_chunk *c, const uint8_t *data, size_t n,
     uint8_t out[P5_REPORT_LEN]);
 

@@ -98,3 +98,118 @@ if mkfifo "$R/fifo"; then
 		[ "$(grep -c "^[0-9]" "$3")" -eq "$(grep -c "^[0-9]" "$4")" ]' \
 	    - "$rc" "$G" "$R/fifo.out" traces/hand-modes.trace
 fi
+
+# --- the emulated towers ------------------------------------------------------------------
+if [ ! -x "$E" ]; then
+	echo "ok - emulated towers # SKIP $E is not built (make check builds it)"
+	exit 0
+fi
+if ! command -v umockdev-wrapper >/dev/null 2>&1; then
+	echo "ok - emulated towers # SKIP umockdev-wrapper is missing (scripts/deps installs umockdev)"
+	exit 0
+fi
+# a sanitizer build must not insist on coming first in the preload list
+ASAN_OPTIONS=verify_asan_link_order=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}
+export ASAN_OPTIONS
+emu() { timeout 60 umockdev-wrapper "$E" run "$@"; }
+gen() { "$E" gen "$1" > "$2" || echo "not ok - p5emu gen $1"; }
+printf '0 0 0.05 0.65 0 0 0 0 0 0 0 0\n' > "$T/probe.poses"
+gen "$T/probe.poses" "$T/probe.stream"
+if ! emu --tower "$T/probe.stream" -- sh -c '[ -n "$UMOCKDEV_DIR" ]' 2> "$T/probe.err"; then
+	echo "ok - emulated towers # SKIP umockdev cannot preload here: $(head -n 1 "$T/probe.err")"
+	exit 0
+fi
+# the 24-byte reports of a stream as gen writes them: a packet starting with 01 and the two
+# after it, 8 and 16 ms later
+reports_of() {
+	awk '$2 == "chunk" { t[NR] = $1; b[NR] = $3 }
+	    END { for (i = 1; i + 2 <= NR; i++)
+	        if (substr(b[i], 1, 2) == "01" && t[i + 1] - t[i] > 0.0079 && t[i + 1] - t[i] < 0.0081 &&
+	            t[i + 2] - t[i] > 0.0159 && t[i + 2] - t[i] < 0.0161)
+	            print b[i] b[i + 1] b[i + 2] }' "$1" | sort -u
+}
+# sent LOG TOWER FIRSTCHUNKS: how many of a tower's reports reached the program, counted by
+# their first packets as the emulator's log has them reaped
+sent() {
+	awk -v tw="tower$2" 'NR == FNR { first[$1] = 1; next }
+	    $2 == tw && $3 == "reap" && $4 == 0 && ($6 in first) { n++ } END { print n + 0 }' "$3" "$1"
+}
+# samples TRACE HAND: the hand's sample lines (not raw lines nor lost markers)
+samples() { awk -v h="$2" '$2 == h && $3 != "p5" && $3 != "lost" { n++ } END { print n + 0 }' "$1"; }
+
+# --- a still glove under dropped and garbage packets: no spliced report, no false pose ----
+cat > "$T/still.poses" <<'POSES'
+0    0.00 0.05 0.65   0 0 0    5 10 20 30 40
+14   0.00 0.05 0.65   0 0 0    5 10 20 30 40
+POSES
+gen "$T/still.poses" "$T/still.stream"
+# From 2 s on, a fault at most every three reports: a packet dropped, or a garbage packet
+# (random, never starting with 01; 0xe0s; zeros; a short one; ...) put before one; at 8 s a
+# storm of 20 garbage packets between two reports.  Seeded, so every run is the same.
+awk -v seed=11 'BEGIN { srand(seed); split("e0e0e0e0e0e0e0e0 0000000000000000 02aabbccddeeff00 0102030405 ffffffffffffffffff", fixed, " ") }
+	function rnd8(   s, i) { s = sprintf("%02x", 2 + int(rand() * 254)); for (i = 1; i < 8; i++) s = s sprintf("%02x", int(rand() * 256)); return s }
+	$2 != "chunk" || $1 < 2 { print; next }
+	{ since++
+	  if ($1 >= 8 && substr($3, 1, 2) == "01" && !storm) { for (i = 0; i < 20; i++) print $1, "chunk", (i % 3 == 0 ? fixed[1 + i % 5] : rnd8()); storm = 1 }
+	  if (since >= 9 && rand() < 0.15) { since = 0
+	    if (rand() < 0.5) next
+	    print $1, "chunk", (rand() < 0.5 ? rnd8() : fixed[1 + int(rand() * 5)]) }
+	  print }' "$T/still.stream" > "$T/faulty.stream"
+printf '[p5]\nright.path = 1-2:1.1\nleft.path = 1-3:1.1\n' > "$T/p5.conf"
+emu --log "$T/faulty.log" --tower "$T/faulty.stream" -- "$G" record --config "$T/p5.conf" \
+    -o "$T/faulty.trace" --duration 14 2> "$T/faulty.err"
+rc=$?
+reports_of "$T/still.stream" > "$T/still.reports"
+awk '$3 == "p5" { print $NF }' "$T/faulty.trace" > "$T/faulty.raw"
+check "drops and garbage: record exits 0" [ "$rc" -eq 0 ]
+check "drops and garbage: every raw line is a report the tower sent, byte for byte (none spliced)" \
+    sh -c '[ -s "$1" ] && ! grep -vxFf "$2" "$1" > "$3"' - "$T/faulty.raw" "$T/still.reports" \
+    "$T/spliced"
+check "drops and garbage: the still glove never records a pose 2 cm or 5 degrees from its own" \
+    awk 'function abs(v) { return v < 0 ? -v : v }
+	$2 == "R" && $3 != "p5" && $3 != "lost" { n++
+	    d = sqrt($3 ^ 2 + ($4 - 0.05) ^ 2 + ($5 + 0.65) ^ 2)
+	    if (d > 0.02 || abs($6) > 5 || abs($7) > 5 || abs($8) > 5) {
+	        bad++; if (bad < 4) printf "# t=%s: %s %s %s, %s %s %s\n", $1, $3, $4, $5, $6, $7, $8 > "/dev/stderr" } }
+	END { exit !(n > 300 && bad == 0) }' "$T/faulty.trace"
+check "drops and garbage: the packets thrown away are counted" \
+    grep -q 'right glove (1-2:1.1): [0-9]* reports, [1-9][0-9]* bad packets' "$T/faulty.err"
+
+# --- two towers: one unplugged and replugged, the other's samples all there ----------------
+cat > "$T/right.poses" <<'POSES'
+0    0.05 0.05 0.65   0 0 0    5 10 20 30 40
+10   0.05 0.05 0.65   0 0 0    5 10 20 30 40
+POSES
+cat > "$T/left.poses" <<'POSES'
+0    -0.05 0.10 0.60   0 0 0   40 30 20 10 5
+10   -0.05 0.10 0.60   0 0 0   40 30 20 10 5
+POSES
+{ cat "$T/left.poses"; printf '2 unplug\n3.5 replug\n5 unplug\n6 replug\n7 stall 0.5\n'; } \
+    > "$T/leftplug.poses"
+for s in right left leftplug; do gen "$T/$s.poses" "$T/$s.stream"; done
+awk '$2 == "chunk" && substr($3, 1, 2) == "01" { print $3 }' "$T/right.stream" | sort -u \
+    > "$T/right.first"
+for run in calm plug; do
+	l=left
+	[ "$run" = plug ] && l=leftplug
+	emu --log "$T/$run.log" --tower "$T/right.stream" --tower "$T/$l.stream,left" -- \
+	    "$G" record --config "$T/p5.conf" -o "$T/$run.trace" --duration 9 2> "$T/$run.err"
+	eval "rc_$run=\$?"
+	eval "got_$run=\$(samples \"\$T/\$run.trace\" R)"
+	eval "sent_$run=\$(sent \"\$T/\$run.log\" 0 \"\$T/right.first\")"
+done
+echo "# right glove: calm run $got_calm of $sent_calm reports sent; left replugged: $got_plug of $sent_plug"
+check "two towers, the left one unplugged twice and stalled: record exits 0 both times" \
+    [ "$rc_calm$rc_plug" = 00 ]
+check "the left glove really went away and came back (two lost markers, samples after)" \
+    awk '$2 == "L" && $3 == "lost" { n++ } $2 == "L" && $3 != "lost" && $3 != "p5" && n == 2 { after++ }
+	END { exit !(n == 2 && after > 20) }' "$T/plug.trace"
+# the right glove loses no more of what its tower sent than in the calm run, within 1 %
+check "the right glove's samples are unchanged within 1 % of a run with no unplug" \
+    awk -v gc="$got_calm" -v sc="$sent_calm" -v gp="$got_plug" -v sp="$sent_plug" \
+	'BEGIN { exit !(sc > 300 && sp > 300 && (sp - gp) <= (sc - gc) + 0.01 * sc) }'
+check "the right glove recorded every report it was sent, but for the open (at most 4)" \
+    [ "$got_plug" -ge $((sent_plug - 4)) ]
+check "the right glove has no lost marker and no bad packet while the left one is replugged" \
+    sh -c '! grep -q " R lost" "$1" && grep -q "right glove (1-2:1.1): [0-9]* reports, 0 bad packets, 0 stalls" "$2"' \
+    - "$T/plug.trace" "$T/plug.err"

@@ -1,6 +1,7 @@
 /* test_p5_chunk.c - reassembly of P5 reports from 8-byte packets (src/input/p5_chunk.c):
- * clean streams, starting mid-report, dropped chunks, spurious 0x01 data bytes, release
- * at a report's last chunk, whole 24-byte reads.  Every released report must be one that was sent, whole. */
+ * clean streams, starting mid-report, dropped and inserted chunks, spurious 0x01 data
+ * bytes, release at the next report's start, framing, whole 24-byte reads, and random
+ * drops and garbage.  Every released report must be one that was sent, whole. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -12,8 +13,9 @@
 
 #define NREP 40
 
-/* Report k: ID 1, byte 1 = k (identifies it), the rest a pattern of k; bytes 8 and 16
- * are 0x01 when spurious is set, so every chunk starts with 0x01. */
+/* Report k: ID 1, byte 1 = k (identifies it), LEDs 0, 1, 2 and 3 in the slots, the
+ * rest a pattern of k; bytes 8 and 16 are 0x01 when spurious is set, so every chunk
+ * starts with 0x01, and never otherwise. */
 static void
 make_report(uint8_t r[24], int k, int spurious)
 {
@@ -21,6 +23,11 @@ make_report(uint8_t r[24], int k, int spurious)
 	for (int i = 1; i < 24; i++)
 		r[i] = (uint8_t)(k * 7 + i * 13);
 	r[1] = (uint8_t)k;
+	r[5] = (uint8_t)(r[5] & 0xf0);
+	r[6] = 0x12;
+	r[7] = (uint8_t)(0x30 | (r[7] & 0x0f));
+	r[8] = (uint8_t)(r[8] == 1 ? 2 : r[8]);
+	r[16] = (uint8_t)(r[16] == 1 ? 2 : r[16]);
 	if (spurious) {
 		r[8] = 1;
 		r[16] = 1;
@@ -76,8 +83,8 @@ test_clean_stream(void **state)
 	p5_chunk_init(&c);
 	n = feed_stream(&c, -1, -1, 0, -1, rel);
 	/* every phase is watched for two periods before the lock (report 1 comes out as
-	 * report 2 begins), then each report is released at its own last chunk */
-	assert_int_equal(n, NREP - 1);
+	 * report 2 begins), then each report as the next one begins: the last one waits */
+	assert_int_equal(n, NREP - 2);
 	for (int i = 0; i < n; i++)
 		assert_int_equal(rel[i], i + 1);
 	assert_int_equal(c.resyncs, 0);
@@ -97,7 +104,7 @@ test_start_mid_report(void **state)
 		assert_true(rel[0] <= 2);
 		for (int i = 1; i < n; i++)
 			assert_int_equal(rel[i], rel[i - 1] + 1);
-		assert_int_equal(rel[n - 1], NREP - 1);
+		assert_int_equal(rel[n - 1], NREP - 2);
 	}
 }
 
@@ -116,8 +123,8 @@ test_dropped_chunk(void **state)
 		for (int i = 0; i < n; i++)
 			assert_int_not_equal(rel[i], 10);
 		/* the stream recovers: the late reports all come through */
-		assert_int_equal(rel[n - 1], NREP - 1);
-		assert_true(n >= NREP - 6);
+		assert_int_equal(rel[n - 1], NREP - 2);
+		assert_true(n >= NREP - 7);
 		assert_true(c.resyncs >= 1);
 	}
 }
@@ -136,13 +143,13 @@ test_spurious_start_bytes(void **state)
 	assert_true(n > 0);
 	for (int i = 0; i < n; i++)
 		assert_true(rel[i] >= 9);
-	/* once locked, spurious starts change nothing (but the release waits for the next
-	 * report's start while they last) */
+	/* once locked, spurious starts that last (a still hand) cost their first report
+	 * only: it cannot be told from a report start a dropped chunk moved in */
 	p5_chunk_init(&c);
 	n = feed_stream(&c, 15, 30, 0, -1, rel);
-	assert_int_equal(n, NREP - 1);
+	assert_int_equal(n, NREP - 3);
 	for (int i = 0; i < n; i++)
-		assert_int_equal(rel[i], i + 1);
+		assert_int_equal(rel[i], i + 1 + (i + 1 >= 15));
 }
 
 static void
@@ -177,36 +184,150 @@ test_spurious_and_drop(void **state)
 				r[16] = 1;
 		}
 	}
-	assert_int_equal(last, NREP - 1);
+	assert_int_equal(last, NREP - 2);
 	assert_true(n >= 25);
 }
 
-/* Latency: once locked, a report comes out at its last chunk, not one chunk later; while
- * a later chunk starts with 0x01 (a data byte that happens to be 1), it waits for the next
- * report's start, which proves no chunk was dropped into it. */
+/* Once locked, report k comes out as report k+1 begins, never at its own last chunk: a
+ * packet inserted into it shows only then (the next start comes one chunk late).  A
+ * report whose later chunk newly starts with 0x01 (report 6) does not come out. */
 static void
-test_release_at_last_chunk(void **state)
+test_release_at_next_start(void **state)
 {
 	struct p5_chunk c;
 	uint8_t r[24], out[24];
 
 	(void)state;
 	p5_chunk_init(&c);
-	for (int k = 0, deferred = 0; k < 12; k++) {
-		int clean;
-
+	for (int k = 0; k < 12; k++) {
 		make_report(r, k, k == 6);
-		/* (report 7 has 0x01 at byte 16 by itself) */
-		clean = r[8] != 1 && r[16] != 1;
-		assert_int_equal(p5_chunk_feed(&c, r, 8, out), k == 2 || deferred);
-		if (k == 2 || deferred)
+		assert_int_equal(p5_chunk_feed(&c, r, 8, out), k >= 2 && k != 7);
+		if (k >= 2 && k != 7)
 			assert_int_equal(out[1], k - 1);
 		assert_int_equal(p5_chunk_feed(&c, r + 8, 8, out), 0);
-		assert_int_equal(p5_chunk_feed(&c, r + 16, 8, out), k >= 2 && clean);
-		if (k >= 2 && clean)
-			assert_int_equal(out[1], k);
-		deferred = k >= 2 && !clean;
+		assert_int_equal(p5_chunk_feed(&c, r + 16, 8, out), 0);
 	}
+}
+
+/* A packet inserted into report 10, at each place inside it, of any first byte but 0x01
+ * (garbage, a short read padded, zeros): report 10 never comes out, nor anything else that
+ * was not sent, and the stream recovers. */
+static void
+test_inserted_chunk(void **state)
+{
+	static const uint8_t junk[3][8] = { { 0xe0, 0xe0, 0xe0, 0xe0, 0xe0, 0xe0, 0xe0, 0xe0 },
+		{ 0 }, { 0x02, 0xaa, 0xbb, 0xcc, 0xdd, 0xee, 0xff, 0x00 } };
+
+	(void)state;
+	for (int at = 1; at <= 3; at++)
+		for (int g = 0; g < 3; g++) {
+			struct p5_chunk c;
+			uint8_t r[24], out[24];
+			int n = 0, last = -1, k;
+
+			p5_chunk_init(&c);
+			for (int rep = 0; rep < NREP; rep++) {
+				make_report(r, rep, 0);
+				for (int j = 0; j <= 3; j++) {
+					const uint8_t *pkt = r + 8 * (rep == 10 && j > at ? j - 1 : j);
+
+					if (j == 3 && rep != 10)
+						break;
+					if (rep == 10 && j == at)
+						pkt = junk[g];
+					if (!p5_chunk_feed(&c, pkt, 8, out))
+						continue;
+					assert_true(is_sent(out, 0, &k));
+					assert_int_not_equal(k, 10);
+					last = k;
+					n++;
+				}
+			}
+			assert_int_equal(last, NREP - 2);
+			assert_true(n >= NREP - 8);
+		}
+}
+
+/* The framing of a report: a LED number twice is no report the glove sends. */
+static void
+test_framing(void **state)
+{
+	struct p5_chunk c;
+	uint8_t r[24], out[24];
+	int n = 0;
+
+	(void)state;
+	p5_chunk_init(&c);
+	make_report(r, 1, 0);
+	assert_int_equal(p5_chunk_feed(&c, r, 24, out), 1);
+	r[6] = 0x32;  /* slot 1 says LED 3, as slot 3 does */
+	assert_int_equal(p5_chunk_feed(&c, r, 24, out), 0);
+	r[6] = 0xf2;  /* an empty slot (15) twice is fine */
+	r[7] = (uint8_t)(0xf0 | (r[7] & 0x0f));
+	assert_int_equal(p5_chunk_feed(&c, r, 24, out), 1);
+	/* reassembled: reports 5..9 name LED 3 twice and never come out */
+	p5_chunk_init(&c);
+	for (int k = 0; k < 20; k++) {
+		make_report(r, k, 0);
+		if (k >= 5 && k < 10)
+			r[6] = 0x32;
+		for (int j = 0; j < 3; j++)
+			if (p5_chunk_feed(&c, r + 8 * j, 8, out)) {
+				assert_true(out[1] < 5 || out[1] >= 10);
+				n++;
+			}
+	}
+	assert_int_equal(n, 18 - 5);
+	assert_int_equal(c.rejected, 5);
+}
+
+/* Random drops, or random inserted packets (of any first byte but 0x01), at most one in
+ * any six chunks, over long streams: whatever comes out is a report that was sent, whole.
+ * (Faults that add up to a whole report within one keep the count: that limit is
+ * p5_chunk.h's.) */
+static void
+test_random_faults(void **state)
+{
+	unsigned long x = 12345;
+
+	(void)state;
+	for (int mode = 0; mode < 2; mode++)
+		for (int round = 0; round < 20; round++) {
+			struct p5_chunk c;
+			uint8_t r[24], out[24], g[8];
+			int n = 0, k, faults = 0, quiet = 0;
+
+			p5_chunk_init(&c);
+			for (int rep = 0; rep < 200; rep++) {
+				make_report(r, rep, 0);
+				for (int j = 0; j < 3; j++) {
+					x = x * 6364136223846793005ul + 1442695040888963407ul;
+					if (quiet > 0) {
+						quiet--;
+					} else if ((x >> 33) % 11 == 0) {
+						faults++;
+						quiet = 6;
+						if (mode == 0)
+							continue;  /* dropped */
+						for (int i = 0; i < 8; i++)
+							g[i] = (uint8_t)(x >> (8 * i));
+						if (g[0] == 1)
+							g[0] = 0x81;
+						if (p5_chunk_feed(&c, g, 8, out)) {
+							assert_true(is_sent(out, 0, &k));
+							n++;
+						}
+					}
+					if (p5_chunk_feed(&c, r + 8 * j, 8, out)) {
+						assert_true(is_sent(out, 0, &k));
+						n++;
+					}
+				}
+			}
+			/* most reports still come through */
+			assert_true(faults > 10);
+			assert_true(n > 200 - 6 * faults);
+		}
 }
 
 static void
@@ -227,16 +348,14 @@ test_whole_reports(void **state)
 	assert_int_equal(p5_chunk_feed(&c, junk, 0, out), 0);
 	assert_int_equal(p5_chunk_feed(&c, junk, 64, out), 0);
 	assert_int_equal(c.rejected, 4);
-	/* 12-byte packets work the same way: at the lock report 1 comes out as report 2
-	 * begins, and from then on each report at its last packet */
+	/* 12-byte packets work the same way: from the lock on, report k comes out as report
+	 * k+1 begins */
 	for (int k = 0; k < 5; k++) {
 		make_report(r, k, 0);
-		assert_int_equal(p5_chunk_feed(&c, r, 12, out), k == 2);
-		if (k == 2)
-			assert_int_equal(out[1], 1);
-		assert_int_equal(p5_chunk_feed(&c, r + 12, 12, out), k >= 2);
+		assert_int_equal(p5_chunk_feed(&c, r, 12, out), k >= 2);
 		if (k >= 2)
-			assert_int_equal(out[1], k);
+			assert_int_equal(out[1], k - 1);
+		assert_int_equal(p5_chunk_feed(&c, r + 12, 12, out), 0);
 	}
 }
 
@@ -249,7 +368,10 @@ main(void)
 		cmocka_unit_test(test_dropped_chunk),
 		cmocka_unit_test(test_spurious_start_bytes),
 		cmocka_unit_test(test_spurious_and_drop),
-		cmocka_unit_test(test_release_at_last_chunk),
+		cmocka_unit_test(test_release_at_next_start),
+		cmocka_unit_test(test_inserted_chunk),
+		cmocka_unit_test(test_framing),
+		cmocka_unit_test(test_random_faults),
 		cmocka_unit_test(test_whole_reports),
 	};
 

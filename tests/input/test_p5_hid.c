@@ -274,14 +274,14 @@ test_two_towers_by_path(void **state)
 	assert_int_equal(left->mouse_off, 1);
 	assert_non_null(strstr(src.status(&src, GLOVE_L), "connected"));
 	/* four reports each: the chunk lock releases report 1 as report 2 begins, then each
-	 * report at its last chunk */
+	 * report as the next begins (report 3 waits for report 4) */
 	for (int k = 0; k < 4; k++) {
 		queue_report(left, 0);
 		queue_report(right, 0);
 	}
-	assert_int_equal(src.poll(&src, 0.1, collect, &g), 6);
-	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 3);
-	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 3);
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 4);
+	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 2);
+	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 2);
 	/* the first raw text of a glove carries its feature reports for re-decoding */
 	assert_non_null(strstr(g.raw[0], "090403 0c00ff01"));
 	assert_non_null(strstr(g.raw[0], " 06ededb31d4f 0129"));
@@ -319,7 +319,7 @@ test_disconnect_and_reopen(void **state)
 	src.poll(&src, 0.0, collect, &g);
 	for (int k = 0; k < 3; k++)
 		queue_report(d, 0);
-	assert_int_equal(src.poll(&src, 0.05, collect, &g), 2);
+	assert_int_equal(src.poll(&src, 0.05, collect, &g), 1);
 	/* unplugged: the read fails, the glove is closed, one DISCONNECTED sample */
 	d->gone = 1;
 	d->present = 0;
@@ -345,7 +345,7 @@ test_disconnect_and_reopen(void **state)
 	assert_int_equal(d->feat[12], 2);
 	assert_int_equal(d->feat[6], 2);
 	assert_int_equal(d->mouse_off, 2);
-	for (int k = 0; k < 3; k++)
+	for (int k = 0; k < 4; k++)
 		queue_report(d, 0);
 	assert_int_equal(src.poll(&src, 3.3, collect, &g), 2);
 	assert_int_equal(g.s[g.n - 1].side, GLOVE_R);
@@ -384,7 +384,7 @@ test_side_by_button(void **state)
 	/* A pressed on it: it is the left glove, and the caller is told to remember it */
 	queue_report(a, GLOVE_BTN_A);
 	queue_report(a, 0);
-	assert_int_equal(src.poll(&src, 0.2, collect, &g), 2);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
 	assert_int_equal(g.s[0].side, GLOVE_L);
 	assert_int_equal(sd.n, 1);
 	assert_int_equal(sd.side[0], GLOVE_L);
@@ -434,7 +434,7 @@ test_side_remembered(void **state)
 	assert_int_equal(src.poll(&src, 0.1, collect, &g), 0);
 	queue_report(b, GLOVE_BTN_B);
 	queue_report(b, 0);
-	assert_int_equal(src.poll(&src, 0.2, collect, &g), 2);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
 	src.close(&src);
 	assert_int_equal(rem.rc, GP_OK);
 	assert_int_equal(rem.saved, 2);
@@ -448,8 +448,9 @@ test_side_remembered(void **state)
 	p5_options_default(&o, &cfg);
 	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
 	src.poll(&src, 0.0, collect, &g);
-	/* the reassembly locks on first (P5_CHUNK_LOCK): three reports give two samples */
-	for (int k = 0; k < 3; k++) {
+	/* the reassembly locks on first (P5_CHUNK_LOCK) and a report waits for the next
+	 * one's start: four reports give two samples */
+	for (int k = 0; k < 4; k++) {
 		queue_report(a, 0);
 		queue_report(b, 0);
 	}
