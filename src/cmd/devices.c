@@ -94,7 +94,12 @@ probe(struct p5_transport *t, const struct p5_devinfo *d, const struct sides *sd
 	int n;
 
 	if (dev == NULL) {
-		printf("%-16s %-10s cannot open: %s\n", d->path, "1 (data)", t->error(t->ctx, NULL));
+		if (t->present != NULL && t->present(t->ctx, d->path) == 0)
+			printf("%-16s %-10s unplugged (while it was being listed)\n", d->path,
+			    "1 (data)");
+		else
+			printf("%-16s %-10s cannot open: %s\n", d->path, "1 (data)",
+			    t->error(t->ctx, NULL));
 		return -1;
 	}
 	b[0] = P5_ID_F9;

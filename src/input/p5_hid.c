@@ -162,6 +162,13 @@ hid_t_read(void *ctx, void *dev, uint8_t *buf, size_t n)
 	return r;
 }
 
+static int
+hid_t_present(void *ctx, const char *path)
+{
+	(void)ctx;
+	return p5_sysfs_present(path);
+}
+
 static double
 hid_t_age(void *ctx, void *dev)
 {
@@ -261,6 +268,7 @@ p5_hid_transport(struct p5_transport *t)
 	t->open = hid_t_open;
 	t->read = hid_t_read;
 	t->age = hid_t_age;
+	t->present = hid_t_present;
 	t->get_feature = hid_t_get_feature;
 	t->send_feature = hid_t_send_feature;
 	t->close = hid_t_close;

@@ -30,7 +30,8 @@ struct p5_src {
 	struct p5_glove g[P5_MAX_GLOVES];
 	struct p5_sample last[2];
 	int have_last[2];
-	int lost[2];                     /* that side's glove went away */
+	int lost[2];                     /* that side's glove went away: 1, or 2 when its
+	                                  * tower is known to be unplugged */
 	char remembered[2][P5_DEVPATH_MAX];  /* sides learned this session */
 	double next_scan;
 	int scanned;
@@ -38,6 +39,8 @@ struct p5_src {
 	struct p5_counts done[2];        /* counts of that side's gloves closed so far */
 	double now;                      /* the last poll's clock, for status() */
 	char note[192];                  /* the last open failure, for status() */
+	int note_side;                   /* the side its path is for, -1 either */
+	char note_path[P5_DEVPATH_MAX];  /* and the path */
 	char status[2][256];
 };
 
@@ -120,8 +123,15 @@ glove_open(struct p5_src *s, struct p5_glove *g, const char *path, double now)
 	memset(g, 0, sizeof(*g));
 	g->dev = s->tr.open(s->tr.ctx, path);
 	if (g->dev == NULL) {
-		snprintf(s->note, sizeof(s->note), "cannot open %.60s: %.80s (see glovepup devices)",
-		    path, s->tr.error(s->tr.ctx, NULL));
+		/* libusb can list a tower a little after it is unplugged */
+		s->note_side = side_for_path(s, path);
+		snprintf(s->note_path, sizeof(s->note_path), "%.*s", (int)sizeof(s->note_path) - 1,
+		    path);
+		if (s->tr.present != NULL && s->tr.present(s->tr.ctx, path) == 0)
+			snprintf(s->note, sizeof(s->note), "unplugged (%.60s)", path);
+		else
+			snprintf(s->note, sizeof(s->note), "cannot open %.60s: %.80s (see glovepup "
+			    "devices)", path, s->tr.error(s->tr.ctx, NULL));
 		return;
 	}
 	snprintf(g->path, sizeof(g->path), "%.*s", (int)sizeof(g->path) - 1, path);
@@ -130,6 +140,7 @@ glove_open(struct p5_src *s, struct p5_glove *g, const char *path, double now)
 	/* firmware is informative; feature 12 is the check that this is the data interface */
 	(void)glove_feature(s, g, P5_ID_F9, P5_F9_LEN);
 	if (glove_feature(s, g, P5_ID_F12, P5_F12_LEN) != 0) {
+		s->note_side = side_for_path(s, path);
 		snprintf(s->note, sizeof(s->note), "%.60s: feature report 12 failed: %.80s", path,
 		    s->tr.error(s->tr.ctx, g->dev));
 		s->tr.close(s->tr.ctx, g->dev);
@@ -300,6 +311,26 @@ glove_drain(struct p5_src *s, struct p5_glove *g, double now, glove_emit_fn emit
 	return n;
 }
 
+/* A glove lost by a failed read, or a tower that failed to open: unplugged when sysfs no
+ * longer lists its tower (asked at the scans a change of the towers brings, never per
+ * status call; the open may have failed just before sysfs let go of it). */
+static void
+src_check_lost(struct p5_src *s)
+{
+	if (s->note[0] != '\0' && s->note_path[0] != '\0' && s->tr.present != NULL &&
+	    strncmp(s->note, "unplugged", 9) != 0 && s->tr.present(s->tr.ctx, s->note_path) == 0)
+		snprintf(s->note, sizeof(s->note), "unplugged (%.60s)", s->note_path);
+	for (int side = GLOVE_L; side <= GLOVE_R; side++) {
+		int p;
+
+		if (!s->lost[side] || s->remembered[side][0] == '\0' || s->tr.present == NULL)
+			continue;
+		p = s->tr.present(s->tr.ctx, s->remembered[side]);
+		if (p >= 0)
+			s->lost[side] = p == 0 ? 2 : 1;
+	}
+}
+
 static int
 src_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 {
@@ -320,8 +351,10 @@ src_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 			open += s->g[i].open;
 		/* hid_enumerate opens every tower to read its strings, which stalls this poll
 		 * for milliseconds to seconds: only when something changed or failed */
-		if (fp < 0 || !s->scanned || fp != s->presence || present > open)
+		if (fp < 0 || !s->scanned || fp != s->presence || present > open) {
 			src_scan(s, now);
+			src_check_lost(s);
+		}
 		s->presence = fp;
 		s->scanned = 1;
 		s->next_scan = now + s->opt.rescan;
@@ -364,11 +397,12 @@ src_status(struct glove_source *src, int side)
 			memcpy(buf, tmp, sizeof(tmp));
 			return buf;
 		}
-	if (s->note[0] != '\0')
+	if (s->note[0] != '\0' && (s->note_side < 0 || s->note_side == side))
 		snprintf(buf, sizeof(s->status[0]), "%.200s; rescanning", s->note);
 	else
-		snprintf(buf, sizeof(s->status[0]), "%s", s->lost[side]
-		    ? "disconnected, rescanning" : "no glove, rescanning");
+		snprintf(buf, sizeof(s->status[0]), "%s", s->lost[side] == 2 ?
+		    "unplugged, rescanning" : s->lost[side] ? "disconnected, rescanning" :
+		    "no glove, rescanning");
 	return buf;
 }
 

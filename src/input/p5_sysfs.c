@@ -40,6 +40,26 @@ atoi_safe(const char *s)
 }
 
 int
+p5_sysfs_present(const char *path)
+{
+	char dir[64], vid[16], pid[16];
+	size_t n = strcspn(path, ":");
+
+	/* no sysfs at all (a container): unknown.  With sysfs, a machine whose last USB
+	 * device went away may have no bus/usb left either: then the tower is gone too. */
+	if (access("/sys/bus", R_OK) != 0)
+		return -1;
+	/* the device part is digits, '-' and '.' only: nothing else reaches the path */
+	if (n == 0 || n >= sizeof(dir) || strspn(path, "0123456789-.") != n)
+		return -1;
+	memcpy(dir, path, n);
+	dir[n] = '\0';
+	return sysfs_read_line(dir, "idVendor", vid, sizeof(vid)) &&
+	    sysfs_read_line(dir, "idProduct", pid, sizeof(pid)) && strcmp(vid, "0d7f") == 0 &&
+	    strcmp(pid, "0100") == 0;
+}
+
+int
 p5_sysfs_scan(struct p5_sysfs *out, int max)
 {
 	DIR *d = opendir("/sys/bus/usb/devices");

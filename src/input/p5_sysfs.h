@@ -13,4 +13,10 @@ struct p5_sysfs {
 /* Fill up to max entries for VID 0d7f / PID 0100; returns the count (0 without sysfs). */
 int p5_sysfs_scan(struct p5_sysfs *out, int max);
 
+/* Whether the tower of a hidapi-libusb path ("1-2:1.1": its USB device is 1-2) is still
+ * plugged in: 1, 0 when sysfs no longer lists it as a P5, -1 when there is no sysfs to
+ * ask (no /sys/bus).  After an unplug, libusb may list the device a little longer, and opening it then
+ * fails: this tells that failure from a permission problem. */
+int p5_sysfs_present(const char *path);
+
 #endif

@@ -43,6 +43,9 @@ struct p5_transport {
 	 * time its report came and not the time the caller got round to it; may be NULL
 	 * (then 0: a transport that reads inline). */
 	double (*age)(void *ctx, void *dev);
+	/* Whether the tower at path is still plugged in: 1, 0 (gone), -1 unknown; may be
+	 * NULL.  Asked when an open fails, so an unplugged tower says so. */
+	int (*present)(void *ctx, const char *path);
 };
 
 /* The hidapi-libusb transport (p5_hid.c).  Returns 0, or -1 when hid_init fails. */

@@ -143,7 +143,8 @@ cat > "$T/still.poses" <<'POSES'
 14   0.00 0.05 0.65   0 0 0    5 10 20 30 40
 POSES
 gen "$T/still.poses" "$T/still.stream"
-# From 2 s on, a fault at most every three reports: a packet dropped, or a garbage packet
+# The tower holds each packet until a URB takes it (hold), so the only faults are these,
+# whatever the machine's load.  From 2 s on, a fault at most every three reports: a packet dropped, or a garbage packet
 # (random, never starting with 01; 0xe0s; zeros; a short one; ...) put before one; at 8 s a
 # storm of 20 garbage packets between two reports.  Seeded, so every run is the same.
 awk -v seed=11 'BEGIN { srand(seed); split("e0e0e0e0e0e0e0e0 0000000000000000 02aabbccddeeff00 0102030405 ffffffffffffffffff", fixed, " ") }
@@ -156,7 +157,7 @@ awk -v seed=11 'BEGIN { srand(seed); split("e0e0e0e0e0e0e0e0 0000000000000000 02
 	    print $1, "chunk", (rand() < 0.5 ? rnd8() : fixed[1 + int(rand() * 5)]) }
 	  print }' "$T/still.stream" > "$T/faulty.stream"
 printf '[p5]\nright.path = 1-2:1.1\nleft.path = 1-3:1.1\n' > "$T/p5.conf"
-emu --log "$T/faulty.log" --tower "$T/faulty.stream" -- "$G" record --config "$T/p5.conf" \
+emu --log "$T/faulty.log" --tower "$T/faulty.stream,hold" -- "$G" record --config "$T/p5.conf" \
     -o "$T/faulty.trace" --duration 14 2> "$T/faulty.err"
 rc=$?
 reports_of "$T/still.stream" > "$T/still.reports"
@@ -178,32 +179,34 @@ check "drops and garbage: the packets thrown away are counted" \
 # --- two towers: one unplugged and replugged, the other's samples all there ----------------
 cat > "$T/right.poses" <<'POSES'
 0    0.05 0.05 0.65   0 0 0    5 10 20 30 40
-10   0.05 0.05 0.65   0 0 0    5 10 20 30 40
+12   0.05 0.05 0.65   0 0 0    5 10 20 30 40
 POSES
 cat > "$T/left.poses" <<'POSES'
 0    -0.05 0.10 0.60   0 0 0   40 30 20 10 5
-10   -0.05 0.10 0.60   0 0 0   40 30 20 10 5
+12   -0.05 0.10 0.60   0 0 0   40 30 20 10 5
 POSES
-{ cat "$T/left.poses"; printf '2 unplug\n3.5 replug\n5 unplug\n6 replug\n7 stall 0.5\n'; } \
+{ cat "$T/left.poses"; printf '1.5 unplug\n2.5 replug\n4 unplug\n5 replug\n6.5 unplug\n7.5 replug\n9 stall 0.5\n'; } \
     > "$T/leftplug.poses"
 for s in right left leftplug; do gen "$T/$s.poses" "$T/$s.stream"; done
+# the right tower holds its packets for a late URB (hold): what it sends does not depend
+# on the machine's load, so its count is the program's alone
 awk '$2 == "chunk" && substr($3, 1, 2) == "01" { print $3 }' "$T/right.stream" | sort -u \
     > "$T/right.first"
 for run in calm plug; do
 	l=left
 	[ "$run" = plug ] && l=leftplug
-	emu --log "$T/$run.log" --tower "$T/right.stream" --tower "$T/$l.stream,left" -- \
-	    "$G" record --config "$T/p5.conf" -o "$T/$run.trace" --duration 9 2> "$T/$run.err"
+	emu --log "$T/$run.log" --tower "$T/right.stream,hold" --tower "$T/$l.stream,left" -- \
+	    "$G" record --config "$T/p5.conf" -o "$T/$run.trace" --duration 11 2> "$T/$run.err"
 	eval "rc_$run=\$?"
 	eval "got_$run=\$(samples \"\$T/\$run.trace\" R)"
 	eval "sent_$run=\$(sent \"\$T/\$run.log\" 0 \"\$T/right.first\")"
 done
 echo "# right glove: calm run $got_calm of $sent_calm reports sent; left replugged: $got_plug of $sent_plug"
-check "two towers, the left one unplugged twice and stalled: record exits 0 both times" \
+check "two towers, the left one unplugged three times and stalled: record exits 0 both times" \
     [ "$rc_calm$rc_plug" = 00 ]
-check "the left glove really went away and came back (two lost markers, samples after)" \
-    awk '$2 == "L" && $3 == "lost" { n++ } $2 == "L" && $3 != "lost" && $3 != "p5" && n == 2 { after++ }
-	END { exit !(n == 2 && after > 20) }' "$T/plug.trace"
+check "the left glove really went away and came back (three lost markers, samples after)" \
+    awk '$2 == "L" && $3 == "lost" { n++ } $2 == "L" && $3 != "lost" && $3 != "p5" && n == 3 { after++ }
+	END { exit !(n == 3 && after > 20) }' "$T/plug.trace"
 # the right glove loses no more of what its tower sent than in the calm run, within 1 %
 check "the right glove's samples are unchanged within 1 % of a run with no unplug" \
     awk -v gc="$got_calm" -v sc="$sent_calm" -v gp="$got_plug" -v sp="$sent_plug" \
@@ -213,3 +216,15 @@ check "the right glove recorded every report it was sent, but for the open (at m
 check "the right glove has no lost marker and no bad packet while the left one is replugged" \
     sh -c '! grep -q " R lost" "$1" && grep -q "right glove (1-2:1.1): [0-9]* reports, 0 bad packets, 0 stalls" "$2"' \
     - "$T/plug.trace" "$T/plug.err"
+
+# --- an unplugged tower says "unplugged", not "cannot open" --------------------------------
+{ cat "$T/right.poses"; printf '1.5 unplug\n'; } > "$T/unplug.poses"
+gen "$T/unplug.poses" "$T/unplug.stream"
+emu --log "$T/unplug.log" --tower "$T/unplug.stream" -- "$G" record --config "$T/p5.conf" \
+    -o "$T/unplug.trace" --duration 4 2> "$T/unplug.err"
+rc=$?
+check "a tower unplugged for good: record exits 0 and says the right glove is unplugged" \
+    sh -c '[ "$1" -eq 0 ] && grep -q "^glovepup record: right glove: [0-9]* reports, .*; unplugged" "$2" &&
+	! grep -q "cannot open" "$2"' - "$rc" "$T/unplug.err"
+check "... and nothing of it is put on the left glove" \
+    grep -q "^glovepup record: left glove: no glove, rescanning" "$T/unplug.err"

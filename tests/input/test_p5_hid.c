@@ -33,6 +33,7 @@ struct fdev {
 	int is_open, gone; /* gone: reads return -1 */
 	int flood;         /* reads never run dry */
 	double age;        /* what age() says of every packet */
+	int unplugged;     /* sysfs no longer lists it (libusb still may) */
 	uint8_t pkt[MAXPKT][24];
 	int plen[MAXPKT], head, tail;
 	int opens, closes, feat[16], mouse_off;
@@ -163,6 +164,17 @@ f_error(void *ctx, void *dev)
 	return dev == NULL ? "Access denied (insufficient permissions)" : "pipe error";
 }
 
+static int
+f_present(void *ctx, const char *path)
+{
+	struct fake *f = ctx;
+
+	for (int i = 0; i < f->nd; i++)
+		if (strcmp(f->d[i].path, path) == 0)
+			return !f->d[i].unplugged;
+	return 0;
+}
+
 static double
 f_age(void *ctx, void *dev)
 {
@@ -174,7 +186,7 @@ static struct p5_transport
 fake_transport(struct fake *f)
 {
 	struct p5_transport t = { f, f_enumerate, f_open, f_read, f_get_feature, f_send_feature,
-		f_close, f_error, NULL, NULL, f_age };
+		f_close, f_error, NULL, NULL, f_age, NULL };
 
 	return t;
 }
@@ -558,6 +570,56 @@ test_sample_time_is_arrival(void **state)
 	src.close(&src);
 }
 
+/* An unplugged tower says "unplugged": after its read failed and the scans no longer find
+ * it in sysfs, and when libusb still lists it but it cannot be opened.  A tower that is
+ * there but refuses the open still says "cannot open", and only on its own side. */
+static void
+test_unplugged_says_so(void **state)
+{
+	static struct fake f;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_options o;
+	struct glove_source src;
+	static struct got g;
+	struct fdev *d;
+
+	(void)state;
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	t.present = f_present;
+	d = add_dev(&f, "1-2:1.1", 1);
+	p5_options_default(&o, NULL);
+	snprintf(o.right_path, sizeof(o.right_path), "1-2:1.1");
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	for (int k = 0; k < 4; k++)
+		queue_report(d, 0);
+	assert_int_equal(src.poll(&src, 0.05, collect, &g), 2);
+	d->gone = 1;
+	d->present = 0;
+	d->unplugged = 1;
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 1);
+	assert_int_equal(g.s[g.n - 1].flags, GLOVE_DISCONNECTED);
+	src.poll(&src, 1.7, collect, &g);
+	assert_string_equal(src.status(&src, GLOVE_R), "unplugged, rescanning");
+	assert_string_equal(src.status(&src, GLOVE_L), "no glove, rescanning");
+	/* still listed by libusb, gone from sysfs: the open fails */
+	d->present = 1;
+	d->deny = 1;
+	src.poll(&src, 3.3, collect, &g);
+	assert_string_equal(src.status(&src, GLOVE_R), "unplugged (1-2:1.1); rescanning");
+	assert_string_equal(src.status(&src, GLOVE_L), "no glove, rescanning");
+	/* there, but refusing: a permission problem, said as such */
+	d->unplugged = 0;
+	src.poll(&src, 4.9, collect, &g);
+	assert_non_null(strstr(src.status(&src, GLOVE_R), "cannot open 1-2:1.1: Access denied"));
+	/* plugged back in and allowed: connected again */
+	d->deny = 0;
+	src.poll(&src, 6.5, collect, &g);
+	assert_non_null(strstr(src.status(&src, GLOVE_R), "connected"));
+	src.close(&src);
+}
+
 /* With one glove open and its tower the only one present, rescans do not enumerate
  * (hid_enumerate opens every tower and stalls the poll); a new tower, or one present but
  * not open, does. */
@@ -616,6 +678,7 @@ main(void)
 		cmocka_unit_test(test_poll_is_bounded),
 		cmocka_unit_test(test_rescan_only_on_change),
 		cmocka_unit_test(test_sample_time_is_arrival),
+		cmocka_unit_test(test_unplugged_says_so),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

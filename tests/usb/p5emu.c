@@ -10,7 +10,8 @@
  *
  * Tower i sits on USB port 1-(2+i).  OPT: left (glove type 1 in feature 12), eacces (the
  * device node refuses to open), wrongid (feature replies carry another report ID),
- * nof9 (feature 9 stalls).  See tests/usb/README for the file formats. */
+ * nof9 (feature 9 stalls), hold (a packet waits for a URB however late: no drop but the
+ * stream's own, whatever the machine's load).  See tests/usb/README for the file formats. */
 #define _GNU_SOURCE
 #define _XOPEN_SOURCE 700
 #include <errno.h>
@@ -66,7 +67,7 @@ struct tower {
 	char file[512];
 	struct event *ev;
 	size_t nev, next;
-	int left, eacces, wrongid, nof9;
+	int left, eacces, wrongid, nof9, hold;
 	int present;
 	struct dev *dev;
 	double t0;                /* monotonic time of the first interrupt URB; <0 before */
@@ -628,7 +629,7 @@ tick(gpointer user)
 			} else if (!tw->present || now < tw->stall_until) {
 				tw->dropped++;
 			} else if (!deliver(tw, e)) {
-				if (now - (tw->t0 + e->t) <= LATE_DROP)
+				if (tw->hold || now - (tw->t0 + e->t) <= LATE_DROP)
 					break;  /* the device holds it until a URB comes */
 				if (!tw->last_dropped)
 					logln(tw, "dropped line %d: no URB waiting", e->line);
@@ -865,7 +866,7 @@ usage(void)
 {
 	fprintf(stderr, "usage: p5emu gen POSES > STREAM\n"
 	    "       umockdev-wrapper p5emu run [--log FILE] --tower STREAM[,left,eacces,wrongid,"
-	    "nof9] ... -- CMD [ARG...]\n");
+	    "nof9,hold] ... -- CMD [ARG...]\n");
 	return 2;
 }
 
@@ -899,6 +900,8 @@ parse_tower(char *spec)
 			tw->wrongid = 1;
 		else if (strcmp(opt, "nof9") == 0)
 			tw->nof9 = 1;
+		else if (strcmp(opt, "hold") == 0)
+			tw->hold = 1;
 		else
 			return -1;
 		opt = nx;
