@@ -18,8 +18,11 @@ struct p5_chunk {
 	unsigned long idx;            /* chunks seen since the last reset */
 	unsigned run[P5_REPORT_LEN];  /* per phase: consecutive periods starting with 0x01 */
 	int phase;                    /* locked report-start phase, -1 = unlocked */
-	unsigned mask_prev;           /* chunks of the last report after the first that
-	                               * started with 0x01, bit j for chunk j */
+	uint8_t held[P5_REPORT_LEN];  /* a report waiting one report for its check */
+	unsigned held_mask;           /* its chunks after the first that start with 0x01 */
+	int have_held;
+	uint8_t outq[2][P5_REPORT_LEN];  /* reports finished, for the next reads */
+	int nout;
 	/* counters for diagnostics */
 	unsigned long reports, rejected, resyncs;
 };
@@ -36,14 +39,15 @@ void p5_chunk_init(struct p5_chunk *c);
  * chunk of the locked phase starts with 0x01 too, so exactly k-1 chunks came between two
  * report starts; a dropped chunk or an inserted one breaks the phase, which unlocks, and
  * the report spanning it is discarded instead of decoded as garbage.  A report in which a
- * chunk after the first starts with 0x01 where the report before had no such chunk is
- * rejected too: that is a report start a dropped chunk moved in, or a data byte newly 1
- * by chance (a still hand keeps it, so its reports keep coming; a moving hand loses about
- * one report in 128 to it).  Every report, whole or reassembled, must name each LED at
- * most once (its framing), or it is rejected.  A
- * change of chunk length, or any other length, resets the lock.  Limit: a dropped chunk
- * and an inserted one (or a data chunk that starts with 0x01 by chance) within one
- * report keep the count, and cannot be told from bytes alone. */
+ * chunk after the first starts with 0x01 (a data byte that is 1 by chance, or a report
+ * start that a dropped chunk moved in) is held for one report: it goes out, one read
+ * late, when the phase holds and that chunk's phase does not look like report starts
+ * too; otherwise it is dropped (so a hand held still on such a byte sends nothing until
+ * it moves).  Every report, whole or reassembled, must name each LED at most once (its
+ * framing), or it is rejected.  A
+ * change of chunk length, or any other length, resets the lock.  Limit: faults that add
+ * up to whole reports within one (a drop and an insertion, three drops in a row) keep
+ * the count and the phase, and cannot be told from bytes alone. */
 int p5_chunk_feed(struct p5_chunk *c, const uint8_t *data, size_t n,
     uint8_t out[P5_REPORT_LEN]);
 

@@ -143,13 +143,14 @@ test_spurious_start_bytes(void **state)
 	assert_true(n > 0);
 	for (int i = 0; i < n; i++)
 		assert_true(rel[i] >= 9);
-	/* once locked, spurious starts that last (a still hand) cost their first report
-	 * only: it cannot be told from a report start a dropped chunk moved in */
+	/* once locked, spurious starts that last (a still hand) on every phase cannot be told
+	 * from report starts a drop moved in: those reports are dropped until the data
+	 * changes (the last one, 29, passes its check in report 30) */
 	p5_chunk_init(&c);
 	n = feed_stream(&c, 15, 30, 0, -1, rel);
-	assert_int_equal(n, NREP - 3);
+	assert_int_equal(n, 14 + NREP - 30);
 	for (int i = 0; i < n; i++)
-		assert_int_equal(rel[i], i + 1 + (i + 1 >= 15));
+		assert_int_equal(rel[i], i < 14 ? i + 1 : 29 + i - 14);
 }
 
 static void
@@ -185,12 +186,13 @@ test_spurious_and_drop(void **state)
 		}
 	}
 	assert_int_equal(last, NREP - 2);
-	assert_true(n >= 25);
+	assert_true(n >= 20);
 }
 
 /* Once locked, report k comes out as report k+1 begins, never at its own last chunk: a
  * packet inserted into it shows only then (the next start comes one chunk late).  A
- * report whose later chunk newly starts with 0x01 (report 6) does not come out. */
+ * report whose later chunks start with 0x01 (report 6) waits one report more for its
+ * check, then comes out first, and the one after it one read later. */
 static void
 test_release_at_next_start(void **state)
 {
@@ -203,8 +205,10 @@ test_release_at_next_start(void **state)
 		make_report(r, k, k == 6);
 		assert_int_equal(p5_chunk_feed(&c, r, 8, out), k >= 2 && k != 7);
 		if (k >= 2 && k != 7)
-			assert_int_equal(out[1], k - 1);
-		assert_int_equal(p5_chunk_feed(&c, r + 8, 8, out), 0);
+			assert_int_equal(out[1], k == 8 ? 6 : k - 1);
+		assert_int_equal(p5_chunk_feed(&c, r + 8, 8, out), k == 8);
+		if (k == 8)
+			assert_int_equal(out[1], 7);
 		assert_int_equal(p5_chunk_feed(&c, r + 16, 8, out), 0);
 	}
 }
@@ -246,6 +250,43 @@ test_inserted_chunk(void **state)
 			assert_int_equal(last, NREP - 2);
 			assert_true(n >= NREP - 8);
 		}
+}
+
+/* A still hand's report k: fingers fixed, k in bytes 9 and 17 (inside chunks 2 and 3). */
+static void
+still_report(uint8_t r[24], int k)
+{
+	make_report(r, 0, 0);
+	r[9] = (uint8_t)k;
+	r[17] = (uint8_t)k;
+}
+
+/* Three drops in a row keep the phase: a1 a2 [a3 b1 b2] b3 c1 puts a1 a2 b3 between two
+ * starts (undetectable: p5_chunk.h's limit), but a1 a2 [a3] b1 [b2 b3] c1 puts b1, a
+ * report start, at chunk 3 of the window: its fingers match, and it is dropped. */
+static void
+test_burst_moves_a_start_in(void **state)
+{
+	struct p5_chunk c;
+	uint8_t r[24], out[24], want[24];
+	int n = 0;
+
+	(void)state;
+	p5_chunk_init(&c);
+	for (int k = 0; k < 30; k++) {
+		still_report(r, k);
+		for (int j = 0; j < 3; j++) {
+			if ((k == 10 && j == 2) || (k == 11 && j > 0))
+				continue;
+			if (!p5_chunk_feed(&c, r + 8 * j, 8, out))
+				continue;
+			still_report(want, out[9]);
+			assert_memory_equal(out, want, 24);
+			assert_int_not_equal(out[9], 10);
+			n++;
+		}
+	}
+	assert_true(n >= 30 - 6);
 }
 
 /* The framing of a report: a LED number twice is no report the glove sends. */
@@ -371,6 +412,7 @@ main(void)
 		cmocka_unit_test(test_release_at_next_start),
 		cmocka_unit_test(test_inserted_chunk),
 		cmocka_unit_test(test_framing),
+		cmocka_unit_test(test_burst_moves_a_start_in),
 		cmocka_unit_test(test_random_faults),
 		cmocka_unit_test(test_whole_reports),
 	};
