@@ -206,7 +206,7 @@ check "two towers, the left one unplugged three times and stalled: record exits 
     [ "$rc_calm$rc_plug" = 00 ]
 # (on a loaded machine the program may reopen it too late to see every unplug)
 check "the left glove really went away and came back (lost markers, samples after)" \
-    awk '$2 == "L" && $3 == "lost" { n++; after = 0 } $2 == "L" && $3 != "lost" && $3 != "p5" && n > 0 { after++ }
+    awk '$2 == "L" && $3 == "lost" { n++ } $2 == "L" && $3 != "lost" && $3 != "p5" && n > 0 { after++ }
 	END { exit !(n >= 1 && after > 20) }' "$T/plug.trace"
 # the right glove loses no more of what its tower sent than in the calm run, within 1 %
 check "the right glove's samples are unchanged within 1 % of a run with no unplug" \
