@@ -32,6 +32,8 @@ struct fdev {
 	int no_f12;        /* feature 12 fails (not the data interface) */
 	int is_open, gone; /* gone: reads return -1 */
 	int flood;         /* reads never run dry */
+	double age;        /* what age() says of every packet */
+	int unplugged;     /* sysfs no longer lists it (libusb still may) */
 	uint8_t pkt[MAXPKT][24];
 	int plen[MAXPKT], head, tail;
 	int opens, closes, feat[16], mouse_off;
@@ -162,11 +164,29 @@ f_error(void *ctx, void *dev)
 	return dev == NULL ? "Access denied (insufficient permissions)" : "pipe error";
 }
 
+static int
+f_present(void *ctx, const char *path)
+{
+	struct fake *f = ctx;
+
+	for (int i = 0; i < f->nd; i++)
+		if (strcmp(f->d[i].path, path) == 0)
+			return !f->d[i].unplugged;
+	return 0;
+}
+
+static double
+f_age(void *ctx, void *dev)
+{
+	(void)ctx;
+	return ((struct fdev *)dev)->age;
+}
+
 static struct p5_transport
 fake_transport(struct fake *f)
 {
 	struct p5_transport t = { f, f_enumerate, f_open, f_read, f_get_feature, f_send_feature,
-		f_close, f_error, NULL, NULL };
+		f_close, f_error, NULL, NULL, f_age, NULL };
 
 	return t;
 }
@@ -266,14 +286,14 @@ test_two_towers_by_path(void **state)
 	assert_int_equal(left->mouse_off, 1);
 	assert_non_null(strstr(src.status(&src, GLOVE_L), "connected"));
 	/* four reports each: the chunk lock releases report 1 as report 2 begins, then each
-	 * report at its last chunk */
+	 * report as the next begins (report 3 waits for report 4) */
 	for (int k = 0; k < 4; k++) {
 		queue_report(left, 0);
 		queue_report(right, 0);
 	}
-	assert_int_equal(src.poll(&src, 0.1, collect, &g), 6);
-	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 3);
-	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 3);
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 4);
+	assert_int_equal(count_side(&g, GLOVE_L, GLOVE_ORI_LOST), 2);
+	assert_int_equal(count_side(&g, GLOVE_R, GLOVE_ORI_LOST), 2);
 	/* the first raw text of a glove carries its feature reports for re-decoding */
 	assert_non_null(strstr(g.raw[0], "090403 0c00ff01"));
 	assert_non_null(strstr(g.raw[0], " 06ededb31d4f 0129"));
@@ -311,7 +331,7 @@ test_disconnect_and_reopen(void **state)
 	src.poll(&src, 0.0, collect, &g);
 	for (int k = 0; k < 3; k++)
 		queue_report(d, 0);
-	assert_int_equal(src.poll(&src, 0.05, collect, &g), 2);
+	assert_int_equal(src.poll(&src, 0.05, collect, &g), 1);
 	/* unplugged: the read fails, the glove is closed, one DISCONNECTED sample */
 	d->gone = 1;
 	d->present = 0;
@@ -337,7 +357,7 @@ test_disconnect_and_reopen(void **state)
 	assert_int_equal(d->feat[12], 2);
 	assert_int_equal(d->feat[6], 2);
 	assert_int_equal(d->mouse_off, 2);
-	for (int k = 0; k < 3; k++)
+	for (int k = 0; k < 4; k++)
 		queue_report(d, 0);
 	assert_int_equal(src.poll(&src, 3.3, collect, &g), 2);
 	assert_int_equal(g.s[g.n - 1].side, GLOVE_R);
@@ -376,7 +396,7 @@ test_side_by_button(void **state)
 	/* A pressed on it: it is the left glove, and the caller is told to remember it */
 	queue_report(a, GLOVE_BTN_A);
 	queue_report(a, 0);
-	assert_int_equal(src.poll(&src, 0.2, collect, &g), 2);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
 	assert_int_equal(g.s[0].side, GLOVE_L);
 	assert_int_equal(sd.n, 1);
 	assert_int_equal(sd.side[0], GLOVE_L);
@@ -426,7 +446,7 @@ test_side_remembered(void **state)
 	assert_int_equal(src.poll(&src, 0.1, collect, &g), 0);
 	queue_report(b, GLOVE_BTN_B);
 	queue_report(b, 0);
-	assert_int_equal(src.poll(&src, 0.2, collect, &g), 2);
+	assert_int_equal(src.poll(&src, 0.2, collect, &g), 1);
 	src.close(&src);
 	assert_int_equal(rem.rc, GP_OK);
 	assert_int_equal(rem.saved, 2);
@@ -440,8 +460,9 @@ test_side_remembered(void **state)
 	p5_options_default(&o, &cfg);
 	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
 	src.poll(&src, 0.0, collect, &g);
-	/* the reassembly locks on first (P5_CHUNK_LOCK): three reports give two samples */
-	for (int k = 0; k < 3; k++) {
+	/* the reassembly locks on first (P5_CHUNK_LOCK) and a report waits for the next
+	 * one's start: four reports give two samples */
+	for (int k = 0; k < 4; k++) {
 		queue_report(a, 0);
 		queue_report(b, 0);
 	}
@@ -512,6 +533,93 @@ test_poll_is_bounded(void **state)
 	src.close(&src);
 }
 
+/* A report's time is when its packets arrived (the transport's reader thread keeps them
+ * while the caller is busy, say opening the other tower), not when the poll came. */
+static void
+test_sample_time_is_arrival(void **state)
+{
+	static struct fake f;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_options o;
+	struct glove_source src;
+	static struct got g;
+	struct fdev *d;
+
+	(void)state;
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	d = add_dev(&f, "1-2:1.1", 1);
+	p5_options_default(&o, NULL);
+	snprintf(o.right_path, sizeof(o.right_path), "1-2:1.1");
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	for (int k = 0; k < 4; k++)
+		queue_report(d, 0);
+	d->age = 0.3;
+	assert_true(src.poll(&src, 1.0, collect, &g) >= 2);
+	for (int i = 0; i < g.n; i++)
+		assert_float_equal(g.s[i].t, 0.7, 1e-9);
+	/* an age reaching back before the glove's previous report is cut to it */
+	g.n = 0;
+	for (int k = 0; k < 2; k++)
+		queue_report(d, 0);
+	d->age = 5.0;
+	assert_true(src.poll(&src, 1.1, collect, &g) >= 1);
+	for (int i = 0; i < g.n; i++)
+		assert_float_equal(g.s[i].t, 0.7, 1e-9);
+	src.close(&src);
+}
+
+/* An unplugged tower says "unplugged": after its read failed and the scans no longer find
+ * it in sysfs, and when libusb still lists it but it cannot be opened.  A tower that is
+ * there but refuses the open still says "cannot open", and only on its own side. */
+static void
+test_unplugged_says_so(void **state)
+{
+	static struct fake f;
+	struct p5_transport t = fake_transport(&f);
+	struct p5_options o;
+	struct glove_source src;
+	static struct got g;
+	struct fdev *d;
+
+	(void)state;
+	memset(&f, 0, sizeof(f));
+	memset(&g, 0, sizeof(g));
+	t.present = f_present;
+	d = add_dev(&f, "1-2:1.1", 1);
+	p5_options_default(&o, NULL);
+	snprintf(o.right_path, sizeof(o.right_path), "1-2:1.1");
+	assert_int_equal(p5_source_open(&src, &t, &o, NULL), GP_OK);
+	src.poll(&src, 0.0, collect, &g);
+	for (int k = 0; k < 4; k++)
+		queue_report(d, 0);
+	assert_int_equal(src.poll(&src, 0.05, collect, &g), 2);
+	d->gone = 1;
+	d->present = 0;
+	d->unplugged = 1;
+	assert_int_equal(src.poll(&src, 0.1, collect, &g), 1);
+	assert_int_equal(g.s[g.n - 1].flags, GLOVE_DISCONNECTED);
+	src.poll(&src, 1.7, collect, &g);
+	assert_string_equal(src.status(&src, GLOVE_R), "unplugged, rescanning");
+	assert_string_equal(src.status(&src, GLOVE_L), "no glove, rescanning");
+	/* still listed by libusb, gone from sysfs: the open fails */
+	d->present = 1;
+	d->deny = 1;
+	src.poll(&src, 3.3, collect, &g);
+	assert_string_equal(src.status(&src, GLOVE_R), "unplugged (1-2:1.1); rescanning");
+	assert_string_equal(src.status(&src, GLOVE_L), "no glove, rescanning");
+	/* there, but refusing: a permission problem, said as such */
+	d->unplugged = 0;
+	src.poll(&src, 4.9, collect, &g);
+	assert_non_null(strstr(src.status(&src, GLOVE_R), "cannot open 1-2:1.1: Access denied"));
+	/* plugged back in and allowed: connected again */
+	d->deny = 0;
+	src.poll(&src, 6.5, collect, &g);
+	assert_non_null(strstr(src.status(&src, GLOVE_R), "connected"));
+	src.close(&src);
+}
+
 /* With one glove open and its tower the only one present, rescans do not enumerate
  * (hid_enumerate opens every tower and stalls the poll); a new tower, or one present but
  * not open, does. */
@@ -569,6 +677,8 @@ main(void)
 		cmocka_unit_test(test_open_failures),
 		cmocka_unit_test(test_poll_is_bounded),
 		cmocka_unit_test(test_rescan_only_on_change),
+		cmocka_unit_test(test_sample_time_is_arrival),
+		cmocka_unit_test(test_unplugged_says_so),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
