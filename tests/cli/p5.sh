@@ -82,7 +82,7 @@ if grep -q "^PATH" "$T/p5.out"; then
 else
 	check "devices --json without a glove: one object, no interfaces, the problem, exit 0" sh -c \
 	    '[ $1 -eq 0 ] && [ $(wc -l < "$2") -eq 1 ] &&
-	    grep -q "^{\"configuration\":\"$3\",\"interfaces\":\[\],\"usb\":\[\],\"problem\":\"no P5 glove is plugged in\",\"vmc\":{.*}}\$" "$2"' \
+	    grep -q "^{\"configuration\":\"$3\",\"interfaces\":\[\],\"usb\":\[\],\"problem\":\"no P5 glove is plugged in\",\"vmc\":{.*},\"gamepads\":\[.*\],\"event_nodes_unreadable\":[0-9]*}\$" "$2"' \
 	    - $rc "$T/dev.json" "$T/dev-ok.conf"
 fi
 "$G" devices --json > "$T/dev.json" 2>&1

@@ -238,7 +238,7 @@ check "virtual starts" start C.UTF-8 virtual
 keys ?
 check "virtual ?: its keys: Tab cycling to both hands, z, K, the mouse" wait_until sh -c \
     "tmux capture-pane -p -t '$S' | grep -q 'Tab .*cycle left, right, both' &&
-    tmux capture-pane -p -t '$S' | grep -q '^ z .*reset' && tmux capture-pane -p -t '$S' | grep -q '^ K .*calibration' &&
+    tmux capture-pane -p -t '$S' | grep -q ' z  *reset character' && tmux capture-pane -p -t '$S' | grep -q ' K  *redo the calibration' &&
     tmux capture-pane -p -t '$S' | grep -q 'mouse drag'"
 keys q
 tmux kill-session -t "$S" 2>/dev/null

@@ -136,8 +136,9 @@ test_10000_frames_nothing_lost(void **state)
 		/* the frame just sent is the newest received */
 		if (c->t != frames || c->last_t != (float)t)
 			mism++;
-		for (int k = 0; k < 3; k++)
-			root += c->root_pos[k] != fx.pose.wpos[0][k];
+		/* the model's root: the floor under the hips */
+		root += c->root_pos[0] != fx.pose.wpos[0][0] || c->root_pos[1] != 0.0f ||
+		    c->root_pos[2] != fx.pose.wpos[0][2];
 		mism += root != 0;
 	}
 	print_message("%ld frames sent; received %ld T, %ld Root/Pos, %ld Bone/Pos, %ld/%ld "
