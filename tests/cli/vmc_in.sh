@@ -150,7 +150,7 @@ check "vmc:0 is refused with exit 2 and the form expected" \
     sh -c "[ $? -eq 2 ] && grep -q 'HOST:\]PORT' '$T/bad.out'"
 "$G" record --source vmc:host: -o "$T/x.trace" > "$T/bad2.out" 2>&1
 check "vmc:host: (no port) is refused (exit 2)" [ $? -eq 2 ]
-"$G" live --source gamepad > "$T/bad3.out" 2>&1 </dev/null
+"$G" live --source joystick > "$T/bad3.out" 2>&1 </dev/null
 check "live --source with an unknown kind names the kinds (exit 2)" \
     sh -c "[ $? -eq 2 ] && grep -q 'vmc\[:\[HOST:\]PORT\]' '$T/bad3.out'"
 "$G" devices --vmc nonsense > "$T/bad4.out" 2>&1
