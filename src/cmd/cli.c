@@ -181,7 +181,7 @@ static int
 bad_long(const char *name, const char *elem, const struct option *longs,
     const char *const *also, const char *also_form)
 {
-	char word[GP_EDIT_MAX + 1], dword[GP_EDIT_MAX + 3], hint[320], cands[16][48];
+	char word[GP_EDIT_MAX + 1], dword[GP_EDIT_MAX + 3], hint[320], cands[40][48];
 	struct near nr;
 	int nc = 0;
 
@@ -191,9 +191,9 @@ bad_long(const char *name, const char *elem, const struct option *longs,
 		if (strcmp(also[i], word) == 0)
 			return cmd_usage_error(name, "--%s is an option of %s", word, also_form);
 	near_init(&nr, word);
-	for (int i = 0; longs[i].name != NULL && nc < 16; i++)
+	for (int i = 0; longs[i].name != NULL && nc < 40; i++)
 		snprintf(cands[nc++], sizeof(cands[0]), "--%s", longs[i].name);
-	for (int i = 0; also != NULL && also[i] != NULL && nc < 16; i++)
+	for (int i = 0; also != NULL && also[i] != NULL && nc < 40; i++)
 		snprintf(cands[nc++], sizeof(cands[0]), "--%s", also[i]);
 	for (int i = 0; i < nc; i++)
 		near_add(&nr, dword, cands[i]);

@@ -37,7 +37,7 @@ t sh -c "make -s -C '$top' install DESTDIR='$dest' PREFIX=/opt/gp >/dev/null &&
 	(cd '$dest' && find . -type f | sed 's|^\\.||' | sort) > '$TESTS_TMP/found' &&
 	sort \"\$m\" | cmp -s - '$TESTS_TMP/found'"
 desc="the installed man pages name PREFIX's paths, not /usr/local's"
-t sh -c "grep -q '^\\.It Pa /opt/gp/libexec/glovepup/glovepup-full\$' '$dest/opt/gp/share/man/man1/glovepup.1' &&
+t sh -c "grep -q '^\\.It Pa /opt/gp/share/glovepup/\$' '$dest/opt/gp/share/man/man1/glovepup.1' &&
 	! grep -q '/usr/local/share\\|/usr/local/libexec' '$dest/opt/gp/share/man/man1/glovepup.1' \
 	    '$dest/opt/gp/share/man/man5/glovepup.conf.5'"
 # an uninstall run with another UDEVDIR still removes only the manifest's files

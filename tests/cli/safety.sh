@@ -90,7 +90,7 @@ if truncate -s 300M "$T/in/clips/big.bvh" 2>/dev/null; then
 	trace "$T/in/t.trace" "@config motion.walk.clip = clips/big.bvh"
 	"$G" test "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
 	check "a clip over 256 MiB is refused with the limit (exit 2)" \
-	    '[ $rc -eq 2 ] && grep -q "larger than 268435456 bytes" "$T/err"'
+	    '[ $rc -eq 2 ] && grep -q "past motion.max_clip_bytes (268435456 bytes" "$T/err"'
 	rm -f "$T/in/clips/big.bvh"
 else
 	ok "a clip over the size limit # SKIP truncate failed"
