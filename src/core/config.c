@@ -20,6 +20,7 @@
 #include "core/num.h"
 #include "core/numfmt.h"
 #include "core/paths.h"
+#include "core/retarget.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 #define FILE_MAX (1024 * 1024)  /* a configuration file larger than this is a mistake */
@@ -122,6 +123,8 @@ static const struct keydef keys[] = {
 	{ "replay.max_duration", K_NUM, 0, 0, OFF(replay_max_duration), 1, 86400, "s", NULL },
 	{ "replay.max_frames", K_NUM, 0, 0, OFF(replay_max_frames), 1, 1e9, "", NULL },
 	{ "replay.max_expect_gap", K_NUM, 0, 0, OFF(replay_max_expect_gap), 0, 86400, "s", NULL },
+	{ "replay.max_map_bytes", K_NUM, 0, 0, OFF(replay_max_map_bytes), 1, RT_MAP_MAX_FILE,
+	    "bytes", NULL },
 	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz", NULL },
 	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m", NULL },
 	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz", NULL },
@@ -303,6 +306,7 @@ config_defaults(struct gp_config *c)
 	c->replay_max_duration = 3600.0f;
 	c->replay_max_frames = 1e6f;
 	c->replay_max_expect_gap = 10.0f;
+	c->replay_max_map_bytes = 1048576.0f;
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
 	c->filter_dcutoff = 1.0f;
@@ -369,6 +373,14 @@ fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof(msg), fmt, ap);
 	va_end(ap);
+	/* a table a trace named may be any file of its folder: its content, keys and
+	 * section names included, is never quoted (err.h) */
+	if (x->depth > 0 && x->c->confine[0] != '\0' && code != GP_ENOMEM) {
+		snprintf(msg, sizeof(msg), "not a valid line of a motion table (expected "
+		    "[motion.NAME] sections of when, clip, cancel, cyclic, arms, enabled or map keys; "
+		    "see glovepup.conf(5))");
+		key = "motion.table";
+	}
 	gp_error_set(x->err, code, x->file, x->line, 0, "%s", msg);
 	if (x->err != NULL)
 		snprintf(x->err->key, sizeof(x->err->key), "%s", key);
@@ -689,10 +701,18 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 	dir_of(x->file, dir, sizeof(dir));
 	if (join_path(dir, value, path, sizeof(path)) != GP_OK)
 		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
-	if (x->c->confine[0] != '\0' && !gp_path_within(path, x->c->confine) &&
-	    !(gp_datadir(dir, sizeof(dir)) == GP_OK && gp_path_within(path, dir)))
-		return fail(x, GP_EINVAL, k->name, "%s: '%.60s' is outside the trace's directory "
-		    "and the data directory (a trace may name files only there)", k->name, value);
+	if (x->c->confine[0] != '\0') {
+		enum gp_world w = gp_trace_file(path, x->c->confine, gp_datadir(dir,
+		    sizeof(dir)) == GP_OK ? dir : NULL, ".conf|.motions");
+
+		if (w == GP_WORLD_KIND)
+			return fail(x, GP_EINVAL, k->name, "%s: '%.60s' is not a *.conf or "
+			    "*.motions file (a trace may name only those as a motion table)",
+			    k->name, value);
+		if (w != GP_WORLD_OK)
+			return fail(x, GP_EINVAL, k->name, "%s: '%.60s' %s", k->name, value,
+			    gp_world_why(w));
+	}
 	x->c->nmotions = 0;
 	snprintf(x->c->motion_table, sizeof(x->c->motion_table), "%s", path);
 	/* the copy in *c outlives this call: later errors about table rows name it */
@@ -935,6 +955,8 @@ set_motion_field(struct load_ctx *x, const char *key, int mi, int field, const c
 			return b;
 		snprintf(m->map, sizeof(m->map), "%s", value);
 		dir_of(x->file, m->map_base, sizeof(m->map_base));
+		snprintf(m->map_from, sizeof(m->map_from), "%s", x->file);
+		m->map_line = x->line;
 		/* a trace's map file is confined as its clips are, and blamed on its line */
 		if (x->c->confine[0] != '\0') {
 			m->confined = 1;
@@ -1301,11 +1323,18 @@ load_file(struct load_ctx *parent, const char *path)
 		snprintf(why, sizeof(why), "%s", x.err->msg);
 		x.file = parent->file;
 		x.line = parent->line;
+		x.depth = parent->depth;  /* a line of the file naming the table: as it is */
 		rc = fail(&x, rc == GP_ENOMEM ? rc : GP_ENOENT, "motion.table", "motion.table: "
 		    "%.200s: %.100s", path, why);
 	}
-	if (rc == GP_OK && (rc = check_motions(x.c, 0, x.err)) != GP_OK)
+	if (rc == GP_OK && (rc = check_motions(x.c, 0, x.err)) != GP_OK) {
 		blame(&x);
+		/* its rows' names are the table's content: not quoted when a trace named it */
+		if (x.c->confine[0] != '\0' && x.err != NULL && rc != GP_ENOMEM)
+			snprintf(x.err->msg, sizeof(x.err->msg), "a motion table row that cannot "
+			    "work (each [motion.NAME] section needs a clip and a when that can "
+			    "hold; see glovepup.conf(5))");
+	}
 	free(own.r);
 	if (rc != GP_OK)
 		parent->failed = 1, parent->fail_line = parent->line;

@@ -52,6 +52,8 @@ struct cfg_motion {
 	                            * rows).  config_clip_path() joins them. */
 	char map[CFG_PATH_MAX];    /* joint map file for retargeting the clip, "" = none */
 	char map_base[CFG_PATH_MAX]; /* directory a relative map is relative to, as clip_base */
+	char map_from[CFG_PATH_MAX]; /* the file and line that set `map`, so a map that cannot */
+	int map_line;              /* be read or is malformed is blamed on that line too */
 	char clip_from[CFG_PATH_MAX]; /* the file and line that set `clip` ("", 0: built in), */
 	int clip_line;             /* so a clip that cannot be read is blamed on that line */
 	int confined;              /* set by a trace's @config: the clip must lie within
@@ -129,6 +131,7 @@ struct gp_config {
 	float replay_max_duration;     /* s: the longest replay a trace may ask for */
 	float replay_max_frames;       /* frames (duration x rate) a replay may take */
 	float replay_max_expect_gap;   /* s an @expect may lie past the last sample */
+	float replay_max_map_bytes;    /* bytes a joint map file may hold (any command) */
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	float calib_time[3];           /* s: calibrate wizard rest, sweep, fingers steps */
 	int nmotions;

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "core/blend.h"
 #include "core/bvh.h"
@@ -140,18 +141,70 @@ load_posture(struct ctl_model *m, int k, const char *datadir, const char *cache,
 	return rc;
 }
 
-/* Append " (motion.NAME.clip, FILE:LINE)" to err's message, cut to fit; a map's key has
- * no line of its own here. */
+/* Append " (motion.NAME.clip, FILE:LINE)" to err's message, cut to fit: the key that
+ * brought the file in, and the line that set it. */
 static void
 note_origin(struct gp_error *err, const struct cfg_motion *row, int map_err)
 {
 	size_t len = strlen(err->msg);
+	const char *from = map_err ? row->map_from : row->clip_from;
+	int line = map_err ? row->map_line : row->clip_line;
 
-	if (row->clip_line > 0 && !map_err)
-		snprintf(err->msg + len, sizeof(err->msg) - len, " (%s, %s:%d)", err->key,
-		    row->clip_from, row->clip_line);
+	if (line > 0)
+		snprintf(err->msg + len, sizeof(err->msg) - len, " (%s, %s:%d)", err->key, from,
+		    line);
 	else
 		snprintf(err->msg + len, sizeof(err->msg) - len, " (%s)", err->key);
+}
+
+/* A trace's row may name only files of its world (gp_trace_file): a *.bvh clip and a
+ * *.map map, not hidden, below the trace's directory or in the data directory. */
+static int
+check_world(const struct ctl_model *m, const struct cfg_motion *row, const char *path,
+    const char *map, const char *datadir, int *map_err, struct gp_error *err)
+{
+	enum gp_world w = gp_trace_file(path, m->cfg.confine, datadir, ".bvh");
+	int bad_map = 0;
+
+	if (w == GP_WORLD_OK && map[0] != '\0')
+		bad_map = (w = gp_trace_file(map, m->cfg.confine, datadir, ".map")) != GP_WORLD_OK;
+	*map_err = bad_map;
+	if (w == GP_WORLD_OK)
+		return GP_OK;
+	if (w == GP_WORLD_KIND)
+		return gp_error_set(err, GP_EINVAL, bad_map ? row->map_from : row->clip_from,
+		    bad_map ? row->map_line : row->clip_line, 0, "motion.%s.%s: '%.60s' is not "
+		    "a %s file (a trace may name only those as a %s)", row->name,
+		    bad_map ? "map" : "clip", bad_map ? row->map : row->clip,
+		    bad_map ? "*.map" : "*.bvh", bad_map ? "joint map" : "clip");
+	return gp_error_set(err, GP_EINVAL, bad_map ? row->map_from : row->clip_from,
+	    bad_map ? row->map_line : row->clip_line, 0, "motion.%s.%s: '%.60s' %s", row->name,
+	    bad_map ? "map" : "clip", bad_map ? row->map : row->clip, gp_world_why(w));
+}
+
+/* A map that cannot be read at all (missing, a FIFO, a device, over replay.max_map_bytes)
+ * is the fault of the line that named it: checked before the clip is read. */
+static int
+check_map(const struct ctl_model *m, const struct cfg_motion *row, const char *map,
+    struct gp_error *err)
+{
+	char why[GP_ERR_MSG_MAX];
+	size_t size, max = (size_t)m->cfg.replay_max_map_bytes;
+	int fd, rc = gp_file_open(map, max, 0, &fd, &size, err);
+
+	if (rc == GP_OK) {
+		close(fd);
+		return GP_OK;
+	}
+	if (rc == GP_ENOMEM || err == NULL)
+		return rc;
+	snprintf(why, sizeof(why), "%s", err->msg);
+	if (rc == GP_ELIMIT)
+		return gp_error_set(err, GP_ELIMIT, row->map_from, row->map_line, 0, "motion.%s."
+		    "map: %.200s is larger than replay.max_map_bytes (%zu bytes; a configuration "
+		    "file can raise it)", row->name, map, max);
+	return gp_error_set(err, rc == GP_EIO ? GP_EIO : GP_ENOENT, row->map_from,
+	    row->map_line, 0, "motion.%s.map: %.200s: %.80s", row->name, map, why);
 }
 
 static int
@@ -161,7 +214,7 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 		const struct cfg_motion *row = &m->cfg.motion[i];
 		struct rt_report rep;
 		char path[1024], map[1024];
-		int rc, map_err;
+		int rc, map_err = 0;
 
 		rc = config_clip_path(&m->cfg, i, datadir, path, sizeof(path));
 		if (rc == GP_OK)
@@ -173,20 +226,19 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 				snprintf(err->key, sizeof(err->key), "motion.%s.clip", row->name);
 			return rc;
 		}
-		if (row->confined && (!(gp_path_within(path, m->cfg.confine) ||
-		    gp_path_within(path, datadir)) || (map[0] != '\0' &&
-		    !(gp_path_within(map, m->cfg.confine) || gp_path_within(map, datadir))))) {
-			int bad_map = map[0] != '\0' && !(gp_path_within(map, m->cfg.confine) ||
-			    gp_path_within(map, datadir));
-
-			rc = gp_error_set(err, GP_EINVAL, row->clip_from, row->clip_line, 0,
-			    "motion.%s.%s: '%.60s' is outside the trace's directory and the data "
-			    "directory (a trace may name files only there)", row->name,
-			    bad_map ? "map" : "clip", bad_map ? row->map : row->clip);
-		} else {
+		if (row->confined)
+			rc = check_world(m, row, path, map, datadir, &map_err, err);
+		if (rc == GP_OK && map[0] != '\0')
+			map_err = (rc = check_map(m, row, map, err)) != GP_OK;
+		if (rc == GP_OK) {
+			/* files a trace named are never quoted in messages (err.h) */
+			if (err != NULL)
+				err->no_quote = row->confined ? GP_NO_QUOTE : 0;
 			/* any mocap file: a clip on another skeleton is retargeted (retarget.h) */
 			rc = ctl_load_clip(m, &m->clip[i], path, map[0] != '\0' ? map : NULL,
 			    row->cyclic, &rep, cache, err);
+			if (err != NULL)
+				err->no_quote = 0;
 			if (rc != GP_OK && rc != GP_ENOMEM && row->clip_line > 0 && err != NULL &&
 			    err->line == 0 && strcmp(err->file, path) == 0) {
 				/* not readable at all (missing, a device, too large): the line that
@@ -199,14 +251,16 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 			}
 		}
 		if (rc != GP_OK) {
-			map_err = err != NULL && map[0] != '\0' && strcmp(err->file, map) == 0;
+			if (err != NULL && map[0] != '\0' && strcmp(err->file, map) == 0)
+				map_err = 1;
 			if (err != NULL)
 				snprintf(err->key, sizeof(err->key), "motion.%s.%s", row->name,
 				    map_err ? "map" : "clip");
 			/* an error inside the BVH or map names that file's line; say which key
 			 * brought the file in, and where, so a user with several tables knows
 			 * what to edit */
-			if (err != NULL && err->line > 0 && (map_err || strcmp(err->file, path) == 0))
+			if (err != NULL && err->line > 0 && (strcmp(err->file, map) == 0 ||
+			    strcmp(err->file, path) == 0))
 				note_origin(err, row, map_err);
 			return rc;
 		}

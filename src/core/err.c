@@ -27,11 +27,21 @@ gp_input_open(const char *path, struct gp_error *e)
 	return f;
 }
 
+int
+gp_error_no_quote(const struct gp_error *e)
+{
+	return e != NULL && e->no_quote == GP_NO_QUOTE;
+}
+
 void
 gp_error_clear(struct gp_error *e)
 {
-	if (e != NULL)
+	if (e != NULL) {
+		int keep = gp_error_no_quote(e);
+
 		memset(e, 0, sizeof(*e));
+		e->no_quote = keep ? GP_NO_QUOTE : 0;
+	}
 }
 
 int
@@ -74,6 +84,27 @@ gp_utf8_len(const unsigned char *s, size_t left)
 	    (n == 4 && (cp < 0x10000 || cp > 0x10ffff)))
 		return 0;
 	return n;
+}
+
+char *
+gp_quote_cut(char *dst, size_t n, const char *src, size_t max)
+{
+	const unsigned char *u = (const unsigned char *)src;
+	size_t i = 0, lim = max < n ? max : n - 1;
+
+	if (n == 0)
+		return dst;
+	while (i < lim && u[i] != '\0') {
+		int l = u[i] >= 0x20 && u[i] < 0x7f ? 1 : u[i] >= 0x80 ?
+		    gp_utf8_len(u + i, lim - i) : 0;
+
+		if (l == 0 || (l == 3 && memcmp(u + i, "\xef\xbb\xbf", 3) == 0))
+			break;
+		i += (size_t)l;
+	}
+	memcpy(dst, src, i);
+	dst[i] = '\0';
+	return dst;
 }
 
 char *

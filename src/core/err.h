@@ -29,7 +29,18 @@ struct gp_error {
 	int col;                     /* 1-based; 0 = unknown */
 	char key[GP_ERR_KEY_MAX];    /* configuration key or directive, "" if none */
 	char msg[GP_ERR_MSG_MAX];
+	/* Set by the caller before a read, kept by gp_error_clear and gp_error_set: the file
+	 * being read was named by a trace, not by the user, so its readers name the line and
+	 * what they expected and never quote the file's content (a trace shared in a bug
+	 * report must not make glovepup print a file from its folder).  It counts only when
+	 * it is GP_NO_QUOTE, so an uncleared error on the stack cannot turn it on. */
+	int no_quote;
 };
+
+#define GP_NO_QUOTE 0x4e6f5174
+
+/* Does e ask its readers not to quote the file (no_quote above)? */
+int gp_error_no_quote(const struct gp_error *e);
 
 /* Fill *e (when e is not NULL) and return code, so callers can `return gp_error_set(...)`. */
 int gp_error_set(struct gp_error *e, int code, const char *file, int line, int col,
@@ -43,7 +54,7 @@ int gp_error_set(struct gp_error *e, int code, const char *file, int line, int c
  * "is a directory", which fopen alone would open) when it cannot be read as a file. */
 FILE *gp_input_open(const char *path, struct gp_error *e);
 
-/* Reset *e to "no error". */
+/* Reset *e to "no error" (no_quote stays as the caller set it). */
 void gp_error_clear(struct gp_error *e);
 
 /* "FILE:LINE:COL: msg", leaving out the parts that are unknown, with the file name and
@@ -61,5 +72,15 @@ int gp_utf8_len(const unsigned char *s, size_t left);
  * shown ("..." follows when more were left out); dst (n > 0) is always NUL-terminated and
  * never ends in a cut escape or sequence.  Returns dst. */
 char *gp_escape(char *dst, size_t n, const char *src, size_t len, size_t max);
+
+/* Input text quoted from a file the user named: src up to its first byte that is not
+ * printable (a control byte, invalid UTF-8, or a byte order mark), at most max bytes and
+ * n - 1, so a binary file shows nothing past its first odd byte.  Returns dst. */
+char *gp_quote_cut(char *dst, size_t n, const char *src, size_t max);
+
+/* Input text quoted from a file the user named: src up to its first byte that is not
+ * printable (a control byte, invalid UTF-8, or a byte order mark), at most max bytes and
+ * n - 1, so a binary file shows nothing past its first odd byte.  Returns dst. */
+char *gp_quote_cut(char *dst, size_t n, const char *src, size_t max);
 
 #endif

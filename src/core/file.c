@@ -1,5 +1,6 @@
-/* file.c - whole-file reads for the readers of user and trace-supplied files (file.h).
- * O_NONBLOCK on open is what keeps a FIFO from hanging us before fstat can refuse it. */
+/* file.c - opening and reading the files the readers take from users and traces (file.h).
+ * O_NONBLOCK on open is what keeps a FIFO from hanging us before fstat can refuse it; the
+ * size is checked before a byte is read, so /dev/zero or a sparse 4 GiB file costs nothing. */
 #include "core/file.h"
 
 #include <errno.h>
@@ -25,34 +26,72 @@ gp_file_kind(unsigned mode)
 }
 
 int
-gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
+gp_file_open(const char *path, size_t max, int flags, int *fd, size_t *size,
+    struct gp_error *err)
 {
 	struct stat st;
-	size_t have = 0, size;
-	int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	int o = O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY;
 
-	*text = NULL;
-	*len = 0;
-	/* missing, unreadable: bad input (exit 2), as gp_input_open has it */
-	if (fd < 0)
-		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
-	if (fstat(fd, &st) != 0) {
+	*fd = -1;
+	*size = 0;
+	if (flags & GP_FILE_NOFOLLOW)
+		o |= O_NOFOLLOW;
+	if ((*fd = open(path, o)) < 0) {
 		int e = errno;
 
-		close(fd);
+		/* missing, unreadable: bad input (exit 2), as the rest of the readers have it */
+		if (e == ELOOP && (flags & GP_FILE_NOFOLLOW))
+			return gp_error_set(err, GP_EINPUT, path, 0, 0,
+			    "is a symbolic link (not followed here)");
+		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(e));
+	}
+	if (fstat(*fd, &st) != 0) {
+		int e = errno;
+
+		close(*fd);
+		*fd = -1;
 		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot stat: %s", strerror(e));
 	}
 	if (!S_ISREG(st.st_mode)) {
-		close(fd);
+		close(*fd);
+		*fd = -1;
 		return gp_error_set(err, GP_EINVAL, path, 0, 0, "is %s, not a regular file",
 		    gp_file_kind((unsigned)st.st_mode));
 	}
 	if (st.st_size < 0 || (unsigned long long)st.st_size > max) {
-		close(fd);
-		return gp_error_set(err, GP_ELIMIT, path, 0, 0, "larger than %zu bytes (the "
-		    "limit for this kind of file)", max);
+		close(*fd);
+		*fd = -1;
+		return gp_error_set(err, GP_ELIMIT, path, 0, 0, "is %lld bytes, larger than %zu "
+		    "bytes (the limit for this kind of file)", (long long)st.st_size, max);
 	}
-	size = (size_t)st.st_size;
+	*size = (size_t)st.st_size;
+	return GP_OK;
+}
+
+int
+gp_text_nul_line(const char *text, size_t len)
+{
+	const char *z = memchr(text, '\0', len);
+	int line = 1;
+
+	if (z == NULL)
+		return 0;
+	for (const char *p = text; (p = memchr(p, '\n', (size_t)(z - p))) != NULL; p++)
+		line++;
+	return line;
+}
+
+int
+gp_file_read_flags(const char *path, size_t max, int flags, char **text, size_t *len,
+    struct gp_error *err)
+{
+	size_t have = 0, size;
+	int fd, rc, line;
+
+	*text = NULL;
+	*len = 0;
+	if ((rc = gp_file_open(path, max, flags, &fd, &size, err)) != GP_OK)
+		return rc;
 	if ((*text = malloc(size + 1)) == NULL) {
 		close(fd);
 		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
@@ -76,7 +115,23 @@ gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_e
 		have += (size_t)got;
 	}
 	close(fd);
+	if ((flags & GP_FILE_TEXT) && have >= 3 && memcmp(*text, "\xef\xbb\xbf", 3) == 0) {
+		memmove(*text, *text + 3, have - 3);  /* a UTF-8 byte order mark */
+		have -= 3;
+	}
 	(*text)[have] = '\0';
+	if ((flags & GP_FILE_TEXT) && (line = gp_text_nul_line(*text, have)) > 0) {
+		free(*text);
+		*text = NULL;
+		return gp_error_set(err, GP_EPARSE, path, line, 0, "a NUL byte in the line (a "
+		    "text file has none)");
+	}
 	*len = have;
 	return GP_OK;
+}
+
+int
+gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
+{
+	return gp_file_read_flags(path, max, 0, text, len, err);
 }

@@ -221,3 +221,71 @@ gp_path_within(const char *path, const char *root)
 		return 1;  /* the root is "/" */
 	return strncmp(rp, rr, n) == 0 && (rp[n] == '/' || rp[n] == '\0');
 }
+
+/* Is the resolved rp below the resolved root rr, and does no name below rr hide? */
+static enum gp_world
+below(const char *rp, const char *root)
+{
+	char rr[PATH_MAX];
+	size_t n;
+
+	if (root == NULL || root[0] == '\0' || realpath(root, rr) == NULL)
+		return GP_WORLD_OUTSIDE;
+	n = strlen(rr);
+	if (n == 1)
+		n = 0;  /* the root is "/" */
+	else if (strncmp(rp, rr, n) != 0 || (rp[n] != '/' && rp[n] != '\0'))
+		return GP_WORLD_OUTSIDE;
+	for (const char *c = rp + n; (c = strchr(c, '/')) != NULL; c++)
+		if (c[1] == '.')
+			return GP_WORLD_HIDDEN;
+	return GP_WORLD_OK;
+}
+
+static int
+ends_in(const char *name, const char *exts)
+{
+	size_t nl = strlen(name);
+
+	if (exts == NULL)
+		return 1;
+	for (const char *e = exts; *e != '\0';) {
+		const char *bar = strchr(e, '|');
+		size_t el = bar != NULL ? (size_t)(bar - e) : strlen(e);
+
+		if (nl > el && memcmp(name + nl - el, e, el) == 0)
+			return 1;
+		e += el + (bar != NULL);
+	}
+	return 0;
+}
+
+enum gp_world
+gp_trace_file(const char *path, const char *root, const char *datadir, const char *exts)
+{
+	char rp[PATH_MAX];
+	enum gp_world w;
+
+	if (resolve(path, rp) != 0)
+		return GP_WORLD_OUTSIDE;
+	w = below(rp, root);
+	/* the data directory is ours: only the kind is checked there */
+	if (w != GP_WORLD_OK && datadir != NULL && gp_path_within(rp, datadir))
+		w = GP_WORLD_OK;
+	if (w == GP_WORLD_OK && !ends_in(rp, exts))
+		w = GP_WORLD_KIND;
+	return w;
+}
+
+const char *
+gp_world_why(enum gp_world w)
+{
+	switch (w) {
+	case GP_WORLD_OK: return "is in the trace's world";
+	case GP_WORLD_OUTSIDE: return "is outside the trace's directory and the data directory "
+	    "(a trace may name files only there)";
+	case GP_WORLD_HIDDEN: return "is a hidden file or lies in a hidden folder (a name "
+	    "starting with '.'), which a trace may not name";
+	default: return "is not of the kind this key takes";
+	}
+}

@@ -55,4 +55,24 @@ int gp_full_search(const char *env, const char *exe, const char *builtin, char *
  * @config files in the trace's own directory and the data directory (glovepup-trace(5)). */
 int gp_path_within(const char *path, const char *root);
 
+/* What gp_trace_file() finds about a file a trace names. */
+enum gp_world {
+	GP_WORLD_OK = 0,
+	GP_WORLD_OUTSIDE,  /* not below the trace's directory (nor in the data directory) */
+	GP_WORLD_HIDDEN,   /* below it, but through a name starting with '.' */
+	GP_WORLD_KIND      /* its name does not end in one of the kind's extensions */
+};
+
+/* A trace's world is its directory without its hidden files and folders: path, with links
+ * and ".." resolved, must lie below root with no component from root on that starts with
+ * '.', and its resolved name must end in one of exts (a '|'-separated list such as
+ * ".conf|.motions"; NULL = any).  A file in datadir (when not NULL) is in the world as
+ * well, the kind still checked.  A missing file is judged by its directory and its name, so
+ * it gets the reader's own "No such file". */
+enum gp_world gp_trace_file(const char *path, const char *root, const char *datadir,
+    const char *exts);
+
+/* The words for a refusal: "is outside the trace's directory and the data directory", ... */
+const char *gp_world_why(enum gp_world w);
+
 #endif

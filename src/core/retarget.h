@@ -19,6 +19,8 @@
  * cap keeps one clip under a second; the clips of a motion table are seconds long. */
 #define RT_MAX_FRAMES 36000
 #define RT_MAP_MAX_LINE 512   /* bytes per line of a map file */
+#define RT_MAP_MAX_FILE (64L << 20) /* bytes in a map file: the most replay.max_map_bytes
+                                     * may allow */
 
 /* The bones retargeting knows by role.  The spine is the chain between the hips and the
  * neck, whatever its length; it needs no role of its own. */
@@ -48,10 +50,17 @@ int rt_find_roles(const struct skel *s, struct rt_roles *r);
 /* Read a user map file into src_of[chr->n] (source joint per character joint; entries
  * the file does not name are left as they are).  Blank lines and '#' comments are
  * skipped; a line is `character_joint = source_joint`, names compared exactly after
- * trimming blanks.  Errors name path and line: GP_ENOENT for a joint neither skeleton
- * has, GP_EPARSE for a malformed line or a character joint given twice, GP_EIO. */
+ * trimming blanks.  A leading UTF-8 byte order mark is skipped; a NUL byte is refused at
+ * its line.  Errors name path and line: GP_ENOENT for a joint neither skeleton has,
+ * GP_EPARSE for a malformed line or a character joint given twice, GP_ELIMIT for a line
+ * over RT_MAP_MAX_LINE bytes; the file is read by gp_file_read (a FIFO or a device is
+ * refused, a file over RT_MAP_MAX_FILE bytes too).  With err->no_quote (a map named by a
+ * trace) no message quotes the file. */
 int rt_map_read(const char *path, const struct skel *chr, const struct skel *src,
     int *src_of, struct gp_error *err);
+/* The same for a map's text of len bytes; name is the file name for messages. */
+int rt_map_parse(const char *text, size_t len, const char *name, const struct skel *chr,
+    const struct skel *src, int *src_of, struct gp_error *err);
 
 /* Up axis and units of a file, judged from the rest pose and the first frames. */
 struct bvh_units {

@@ -2,11 +2,12 @@
  * conventions, a fallback by topology, and user map files (retarget.h). */
 #include "core/retarget.h"
 
-#include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/err.h"
+#include "core/file.h"
 
 const char *
 rt_role_name(int role)
@@ -411,65 +412,94 @@ trim(char *s)
 	return s;
 }
 
+/* One map line, NUL-terminated and trimmed of nothing yet.  Names in messages are cut at
+ * their first odd byte, and left out when the map was named by a trace (err->no_quote). */
+static int
+map_line(char *line, const char *name, int ln, const struct skel *chr,
+    const struct skel *src, int *src_of, unsigned char *seen, struct gp_error *err)
+{
+	char *hash, *eq, *a, *b, q[64];
+	int cj, sj, quiet = gp_error_no_quote(err);
+
+	if ((hash = strchr(line, '#')) != NULL)
+		*hash = '\0';
+	a = trim(line);
+	if (*a == '\0')
+		return GP_OK;
+	if ((eq = strchr(a, '=')) == NULL)
+		return quiet ? gp_error_set(err, GP_EPARSE, name, ln, 0,
+		    "expected 'character_joint = source_joint' (not a joint map)") :
+		    gp_error_set(err, GP_EPARSE, name, ln, 0,
+		    "expected 'character_joint = source_joint', got '%s'",
+		    gp_quote_cut(q, sizeof(q), a, 60));
+	*eq = '\0';
+	b = trim(eq + 1);
+	a = trim(a);
+	if (*a == '\0' || *b == '\0')
+		return gp_error_set(err, GP_EPARSE, name, ln, 0,
+		    "expected 'character_joint = source_joint'");
+	if ((cj = skel_find(chr, a)) < 0)
+		return quiet ? gp_error_set(err, GP_ENOENT, name, ln, 0,
+		    "the left side names no joint of the character") :
+		    gp_error_set(err, GP_ENOENT, name, ln, 0, "the character has no joint '%s'",
+		    gp_quote_cut(q, sizeof(q), a, 60));
+	if ((sj = skel_find(src, b)) < 0)
+		return quiet ? gp_error_set(err, GP_ENOENT, name, ln, 0,
+		    "the right side names no joint of the motion file") :
+		    gp_error_set(err, GP_ENOENT, name, ln, 0, "the motion file has no joint '%s'",
+		    gp_quote_cut(q, sizeof(q), b, 60));
+	if (seen[cj])
+		return quiet ? gp_error_set(err, GP_EPARSE, name, ln, 0,
+		    "a character joint is mapped twice") :
+		    gp_error_set(err, GP_EPARSE, name, ln, 0,
+		    "character joint '%s' is mapped twice", gp_quote_cut(q, sizeof(q), a, 60));
+	seen[cj] = 1;
+	src_of[cj] = sj;
+	return GP_OK;
+}
+
+int
+rt_map_parse(const char *text, size_t len, const char *name, const struct skel *chr,
+    const struct skel *src, int *src_of, struct gp_error *err)
+{
+	char line[RT_MAP_MAX_LINE + 1];
+	unsigned char seen[SKEL_MAX_NODES] = {0};
+	const char *p = text, *end = text + len;
+	int ln = 0, rc = GP_OK;
+
+	if (len >= 3 && memcmp(p, "\xef\xbb\xbf", 3) == 0)
+		p += 3;  /* a UTF-8 byte order mark is no part of the first joint's name */
+	while (rc == GP_OK && p < end) {
+		const char *nl = memchr(p, '\n', (size_t)(end - p));
+		size_t n = nl != NULL ? (size_t)(nl - p) : (size_t)(end - p);
+
+		ln++;
+		if (n > RT_MAP_MAX_LINE)
+			return gp_error_set(err, GP_ELIMIT, name, ln, 0, "line longer than %d bytes",
+			    RT_MAP_MAX_LINE);
+		/* a NUL would end the line as a string and hide the rest of it */
+		if (memchr(p, '\0', n) != NULL)
+			return gp_error_set(err, GP_EPARSE, name, ln, 0, "a NUL byte in the line (a "
+			    "joint map is text)");
+		memcpy(line, p, n);
+		line[n] = '\0';
+		rc = map_line(line, name, ln, chr, src, src_of, seen, err);
+		p = nl != NULL ? nl + 1 : end;
+	}
+	return rc;
+}
+
 int
 rt_map_read(const char *path, const struct skel *chr, const struct skel *src,
     int *src_of, struct gp_error *err)
 {
-	char line[RT_MAP_MAX_LINE + 2];
-	unsigned char seen[SKEL_MAX_NODES] = {0};
-	FILE *f = fopen(path, "r");
-	int ln = 0, rc = GP_OK;
+	char *text;
+	size_t len;
+	int rc;
 
-	if (f == NULL)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno));
-	while (rc == GP_OK && fgets(line, sizeof(line), f) != NULL) {
-		char *hash, *eq, *a, *b;
-		int cj, sj;
-
-		ln++;
-		if (strlen(line) > RT_MAP_MAX_LINE) {
-			rc = gp_error_set(err, GP_ELIMIT, path, ln, 0, "line longer than %d bytes",
-			    RT_MAP_MAX_LINE);
-			break;
-		}
-		if ((hash = strchr(line, '#')) != NULL)
-			*hash = '\0';
-		a = trim(line);
-		if (*a == '\0')
-			continue;
-		if ((eq = strchr(a, '=')) == NULL) {
-			rc = gp_error_set(err, GP_EPARSE, path, ln, 0,
-			    "expected 'character_joint = source_joint', got '%.60s'", a);
-			break;
-		}
-		*eq = '\0';
-		b = trim(eq + 1);
-		a = trim(a);
-		if (*a == '\0' || *b == '\0') {
-			rc = gp_error_set(err, GP_EPARSE, path, ln, 0,
-			    "expected 'character_joint = source_joint'");
-			break;
-		}
-		if ((cj = skel_find(chr, a)) < 0) {
-			rc = gp_error_set(err, GP_ENOENT, path, ln, 0,
-			    "the character has no joint '%.60s'", a);
-			break;
-		}
-		if ((sj = skel_find(src, b)) < 0) {
-			rc = gp_error_set(err, GP_ENOENT, path, ln, 0,
-			    "the motion file has no joint '%.60s'", b);
-			break;
-		}
-		if (seen[cj]) {
-			rc = gp_error_set(err, GP_EPARSE, path, ln, 0,
-			    "character joint '%.60s' is mapped twice", a);
-			break;
-		}
-		seen[cj] = 1;
-		src_of[cj] = sj;
-	}
-	if (rc == GP_OK && ferror(f))
-		rc = gp_error_set(err, GP_EIO, path, ln, 0, "%s", strerror(errno));
-	fclose(f);
+	if ((rc = gp_file_read(path, RT_MAP_MAX_FILE, &text, &len, err)) != GP_OK)
+		return rc;
+	rc = rt_map_parse(text, len, path, chr, src, src_of, err);
+	free(text);
 	return rc;
 }

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "core/bigmem.h"
+#include "core/file.h"
 #include "core/ctl.h"
 #include "core/num.h"
 
@@ -1155,29 +1156,26 @@ int
 trace_load(const char *path, struct trace *out, struct gp_error *err)
 {
 	struct parser p;
-	struct stat st;
-	FILE *f;
 	char *buf;
-	size_t have = 0, total = 0;
+	size_t have = 0, total = 0, size;
 	int fd, rc;
 
 	memset(out, 0, sizeof(*out));
-	if ((f = gp_input_open(path, err)) == NULL)
-		return GP_EINPUT;
-	fd = fileno(f);
+	/* a FIFO or a device as a trace (or as a `test DIR` entry) is refused, not waited on */
+	if ((rc = gp_file_open(path, TRACE_FILE_MAX, 0, &fd, &size, err)) != GP_OK)
+		return rc == GP_ELIMIT || rc == GP_EIO ? rc : GP_EINPUT;
 	if ((buf = malloc(LOAD_PIECE)) == NULL) {
-		fclose(f);
+		close(fd);
 		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
 	}
-	rc = parse_begin(&p, path, out, err, 0, fstat(fd, &st) == 0 && S_ISREG(st.st_mode) &&
-	    st.st_size > 0 ? (size_t)st.st_size : 0);
+	rc = parse_begin(&p, path, out, err, 0, size);
 	while (rc == 0) {
 		ssize_t got = read(fd, buf + have, LOAD_PIECE - have);
 		size_t whole;
 
 		if (got < 0 && errno == EINTR)
 			continue;
-		if (got < 0 || total + (size_t)got > ((size_t)1 << 31)) {
+		if (got < 0 || total + (size_t)got > TRACE_FILE_MAX) {
 			rc = got < 0 ? gp_error_set(err, GP_EIO, path, 0, 0, "%s", strerror(errno)) :
 			    gp_error_set(err, GP_ENOMEM, path, 0, 0,
 			    "out of memory (or file over 2 GB)");
@@ -1204,7 +1202,7 @@ trace_load(const char *path, struct trace *out, struct gp_error *err)
 		memmove(buf, buf + whole, have);
 	}
 	free(buf);
-	fclose(f);
+	close(fd);
 	return rc;
 }
 

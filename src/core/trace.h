@@ -15,6 +15,7 @@
 #include "core/numfmt.h"
 
 #define TRACE_LINE_MAX 4096     /* bytes per line, line end excluded */
+#define TRACE_FILE_MAX ((size_t)1 << 31) /* bytes in a trace file */
 #define TRACE_MAX_TIME 86400.0  /* seconds: a trace or expectation time past 24 h is refused */
 #define TRACE_MAX_POS 1000.0    /* metres: |x|, |y|, |z| */
 #define TRACE_MAX_ANGLE 1e6     /* degrees: |yaw|, |pitch|, |roll| */
