@@ -2,11 +2,13 @@
  * calibration writes and their values, and which line of a file set a key (--show). */
 #include "core/calib.h"
 
-#include <errno.h>
 #include <ini.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include "core/file.h"
 
 #include "core/num.h"
 #include "core/numfmt.h"
@@ -162,7 +164,7 @@ calib_keys_build(const struct calib_result *r, const struct gp_config *cfg, int 
 /* --- which line set a key ------------------------------------------------------------- */
 
 struct scan {
-	FILE *f;
+	const char *pos, *end;
 	int line;
 	const char *const *keys;
 	int n;
@@ -175,13 +177,21 @@ static char *
 scan_line(char *str, int num, void *stream)
 {
 	struct scan *s = stream;
+	const char *nl;
 	char *p;
 	size_t len;
 
-	if (fgets(str, num, s->f) == NULL)
+	/* fgets on the text read: at most num - 1 bytes, up to and with a newline */
+	if (s->pos >= s->end || num < 2)
 		return NULL;
-	len = strlen(str);
-	if (len == 0 || str[len - 1] == '\n' || feof(s->f))
+	nl = memchr(s->pos, '\n', (size_t)(s->end - s->pos));
+	len = nl != NULL ? (size_t)(nl + 1 - s->pos) : (size_t)(s->end - s->pos);
+	if (len > (size_t)num - 1)
+		len = (size_t)num - 1;
+	memcpy(str, s->pos, len);
+	str[len] = '\0';
+	s->pos += len;
+	if (str[len - 1] == '\n' || s->pos >= s->end)
 		s->line++;
 	for (p = str; *p == ' ' || *p == '\t'; p++)
 		;
@@ -209,13 +219,19 @@ int
 calib_key_lines(const char *path, const char *const *keys, int n, int *line,
     struct gp_error *err)
 {
-	struct scan s = { NULL, 0, keys, n, line };
+	struct scan s = { NULL, NULL, 0, keys, n, line };
+	char *text;
+	size_t len;
+	int rc;
 
 	for (int i = 0; i < n; i++)
 		line[i] = 0;
-	if ((s.f = fopen(path, "r")) == NULL)
-		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot read: %s", strerror(errno));
+	/* the configuration reader's limit: the file was read by it before */
+	if ((rc = gp_file_read(path, 1024 * 1024, &text, &len, err)) != GP_OK)
+		return rc;
+	s.pos = text;
+	s.end = text + len;
 	ini_parse_stream(scan_line, &s, scan_pair, &s);
-	fclose(s.f);
+	free(text);
 	return GP_OK;
 }

@@ -190,7 +190,7 @@ check_map(const struct ctl_model *m, const struct cfg_motion *row, const char *m
 {
 	char why[GP_ERR_MSG_MAX];
 	size_t size, max = (size_t)m->cfg.replay_max_map_bytes;
-	int fd, rc = gp_file_open(map, max, 0, &fd, &size, err);
+	int fd, rc = gp_file_open(map, max, &fd, &size, err);
 
 	if (rc == GP_OK) {
 		close(fd);

@@ -2,30 +2,10 @@
  * messages (shared by every reader, so a hostile file cannot drive the terminal). */
 #include "core/err.h"
 
-#include <errno.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
-
-FILE *
-gp_input_open(const char *path, struct gp_error *e)
-{
-	FILE *f = fopen(path, "rb");
-	struct stat st;
-
-	if (f == NULL) {
-		gp_error_set(e, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
-		return NULL;
-	}
-	if (fstat(fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
-		fclose(f);
-		gp_error_set(e, GP_EINPUT, path, 0, 0, "%s", strerror(EISDIR));
-		return NULL;
-	}
-	return f;
-}
 
 int
 gp_error_no_quote(const struct gp_error *e)

@@ -50,10 +50,6 @@ int gp_error_set(struct gp_error *e, int code, const char *file, int line, int c
 #endif
     ;
 
-/* Open the input file path for reading ("rb"): NULL with GP_EINPUT in *e (strerror, or
- * "is a directory", which fopen alone would open) when it cannot be read as a file. */
-FILE *gp_input_open(const char *path, struct gp_error *e);
-
 /* Reset *e to "no error" (no_quote stays as the caller set it). */
 void gp_error_clear(struct gp_error *e);
 

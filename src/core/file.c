@@ -26,25 +26,14 @@ gp_file_kind(unsigned mode)
 }
 
 int
-gp_file_open(const char *path, size_t max, int flags, int *fd, size_t *size,
-    struct gp_error *err)
+gp_file_open(const char *path, size_t max, int *fd, size_t *size, struct gp_error *err)
 {
 	struct stat st;
-	int o = O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY;
 
-	*fd = -1;
 	*size = 0;
-	if (flags & GP_FILE_NOFOLLOW)
-		o |= O_NOFOLLOW;
-	if ((*fd = open(path, o)) < 0) {
-		int e = errno;
-
-		/* missing, unreadable: bad input (exit 2), as the rest of the readers have it */
-		if (e == ELOOP && (flags & GP_FILE_NOFOLLOW))
-			return gp_error_set(err, GP_EINPUT, path, 0, 0,
-			    "is a symbolic link (not followed here)");
-		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(e));
-	}
+	/* missing, unreadable: bad input (exit 2), as the rest of the readers have it */
+	if ((*fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)) < 0)
+		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
 	if (fstat(*fd, &st) != 0) {
 		int e = errno;
 
@@ -69,28 +58,14 @@ gp_file_open(const char *path, size_t max, int flags, int *fd, size_t *size,
 }
 
 int
-gp_text_nul_line(const char *text, size_t len)
-{
-	const char *z = memchr(text, '\0', len);
-	int line = 1;
-
-	if (z == NULL)
-		return 0;
-	for (const char *p = text; (p = memchr(p, '\n', (size_t)(z - p))) != NULL; p++)
-		line++;
-	return line;
-}
-
-int
-gp_file_read_flags(const char *path, size_t max, int flags, char **text, size_t *len,
-    struct gp_error *err)
+gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
 {
 	size_t have = 0, size;
-	int fd, rc, line;
+	int fd, rc;
 
 	*text = NULL;
 	*len = 0;
-	if ((rc = gp_file_open(path, max, flags, &fd, &size, err)) != GP_OK)
+	if ((rc = gp_file_open(path, max, &fd, &size, err)) != GP_OK)
 		return rc;
 	if ((*text = malloc(size + 1)) == NULL) {
 		close(fd);
@@ -115,23 +90,7 @@ gp_file_read_flags(const char *path, size_t max, int flags, char **text, size_t 
 		have += (size_t)got;
 	}
 	close(fd);
-	if ((flags & GP_FILE_TEXT) && have >= 3 && memcmp(*text, "\xef\xbb\xbf", 3) == 0) {
-		memmove(*text, *text + 3, have - 3);  /* a UTF-8 byte order mark */
-		have -= 3;
-	}
 	(*text)[have] = '\0';
-	if ((flags & GP_FILE_TEXT) && (line = gp_text_nul_line(*text, have)) > 0) {
-		free(*text);
-		*text = NULL;
-		return gp_error_set(err, GP_EPARSE, path, line, 0, "a NUL byte in the line (a "
-		    "text file has none)");
-	}
 	*len = have;
 	return GP_OK;
-}
-
-int
-gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_error *err)
-{
-	return gp_file_read_flags(path, max, 0, text, len, err);
 }

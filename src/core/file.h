@@ -8,31 +8,18 @@
 
 #include "core/err.h"
 
-/* Flags of gp_file_open() and gp_file_read_flags(). */
-#define GP_FILE_NOFOLLOW 1  /* a symbolic link as the last component is refused */
-#define GP_FILE_TEXT 2      /* gp_file_read_flags: a text file of lines: a leading UTF-8
-                             * byte order mark is dropped and a NUL byte is refused at its
-                             * line (GP_EPARSE) */
-
-/* Open path for reading without blocking (O_NONBLOCK | O_CLOEXEC, O_NOFOLLOW with
- * GP_FILE_NOFOLLOW) and check it with fstat before anything is read: a directory, a device
+/* Open path for reading without blocking (O_NONBLOCK | O_CLOEXEC | O_NOCTTY) and check it with fstat before anything is read: a directory, a device
  * (/dev/zero, /dev/null), a FIFO or a socket is refused with a message saying which
  * (GP_EINVAL), and so is a file over max bytes (GP_ELIMIT, the message naming the limit).
  * A file that cannot be opened is GP_EINPUT with strerror.  On success *fd is open for
  * reading and *size is the file's size; *err names path, without a line, on failure. */
-int gp_file_open(const char *path, size_t max, int flags, int *fd, size_t *size,
+int gp_file_open(const char *path, size_t max, int *fd, size_t *size,
     struct gp_error *err);
 
 /* Read path through gp_file_open into a malloc'd, NUL-terminated buffer (*text, *len bytes
  * before the NUL).  A file that cannot be read is GP_EIO with strerror. */
 int gp_file_read(const char *path, size_t max, char **text, size_t *len,
     struct gp_error *err);
-int gp_file_read_flags(const char *path, size_t max, int flags, char **text, size_t *len,
-    struct gp_error *err);
-
-/* Check a text of len bytes the way GP_FILE_TEXT does (the byte order mark aside): 0, or
- * the 1-based line of its first NUL byte. */
-int gp_text_nul_line(const char *text, size_t len);
 
 /* What a file of this st_mode is, for messages: "a directory", "a character device", ... */
 const char *gp_file_kind(unsigned mode);

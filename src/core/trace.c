@@ -1162,7 +1162,7 @@ trace_load(const char *path, struct trace *out, struct gp_error *err)
 
 	memset(out, 0, sizeof(*out));
 	/* a FIFO or a device as a trace (or as a `test DIR` entry) is refused, not waited on */
-	if ((rc = gp_file_open(path, TRACE_FILE_MAX, 0, &fd, &size, err)) != GP_OK)
+	if ((rc = gp_file_open(path, TRACE_FILE_MAX, &fd, &size, err)) != GP_OK)
 		return rc == GP_ELIMIT || rc == GP_EIO ? rc : GP_EINPUT;
 	if ((buf = malloc(LOAD_PIECE)) == NULL) {
 		close(fd);
