@@ -63,7 +63,7 @@ report_file(FILE *out, const char *name, const struct run *r, struct outcome *o)
 		if (res->failed)
 			fprintf(out, "%s:%d: t=%.3f: expected %s, got %s\n", name,
 			    tr->assert[i].line, res->t, tr->assert[i].text, res->got);
-		else if (res->checked == 0)
+		else if (replay_checked(&r->rp, i) == 0)
 			fprintf(out, "%s:%d: expected %s, never checked\n", name,
 			    tr->assert[i].line, tr->assert[i].text);
 	}

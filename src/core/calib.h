@@ -90,8 +90,9 @@ void calib_keys_build(const struct calib_result *r, const struct gp_config *cfg,
     struct calib_keys *k);
 
 /* For each keys[i], the line of the INI file at path that sets it (0 when the file does
- * not set it), read the way config_load() reads keys (`[section]` + `name`).  GP_EIO when
- * the file cannot be read. */
+ * not set it), read the way config_load() reads keys (`[section]` + `name`).  The file
+ * is read by gp_file_read: GP_EINPUT when it cannot be opened, GP_EINVAL when it is not a
+ * regular file, GP_EIO when a read fails. */
 int calib_key_lines(const char *path, const char *const *keys, int n, int *line,
     struct gp_error *err);
 

@@ -3,6 +3,7 @@
 #include "core/replay.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -152,6 +153,162 @@ end_line(const struct trace *tr)
 	return a > b ? a : b;
 }
 
+/* ---- the index of the expectations (replay.h, Cost) ------------------------------- */
+
+/* Do assertions a and b test the same thing?  (Their joints resolved alike.) */
+static int
+same_test(const struct trace_assert *a, const struct trace_assert *b, int ja, int jb)
+{
+	return a->kind == b->kind && a->side == b->side && a->ival == b->ival && ja == jb &&
+	    strcmp(a->name, b->name) == 0 && memcmp(a->v, b->v, sizeof(a->v)) == 0 &&
+	    memcmp(&a->tol, &b->tol, sizeof(a->tol)) == 0;
+}
+
+static uint64_t
+test_hash(const struct trace_assert *a, int joint)
+{
+	uint64_t h = 1469598103934665603ull;
+	unsigned char key[4 * sizeof(int) + sizeof(a->v) + sizeof(a->tol)];
+	size_t o = 0;
+	int ints[4] = { a->kind, a->side, a->ival, joint };
+
+	memcpy(key, ints, sizeof(ints)), o += sizeof(ints);
+	memcpy(key + o, a->v, sizeof(a->v)), o += sizeof(a->v);
+	memcpy(key + o, &a->tol, sizeof(a->tol)), o += sizeof(a->tol);
+	for (size_t i = 0; i < o; i++)
+		h = (h ^ key[i]) * 1099511628211ull;
+	for (const char *c = a->name; *c != '\0'; c++)
+		h = (h ^ (unsigned char)*c) * 1099511628211ull;
+	return h;
+}
+
+struct keyed {
+	long key;
+	int j;
+};
+
+static int
+keyed_cmp(const void *x, const void *y)
+{
+	const struct keyed *a = x, *b = y;
+
+	return a->key < b->key ? -1 : a->key > b->key ? 1 : (a->j > b->j) - (a->j < b->j);
+}
+
+/* out[] = the assertions in the order of span[of[j]][end] (end 0: first frame, 1: last). */
+static int
+order_by(const struct replay *r, int end, int *out)
+{
+	size_t n = r->tr->nassert;
+	struct keyed *k = malloc((n + 1) * sizeof(*k));
+
+	if (k == NULL)
+		return -1;
+	for (size_t j = 0; j < n; j++)
+		k[j].key = r->span[r->of[j]][end], k[j].j = (int)j;
+	qsort(k, n, sizeof(*k), keyed_cmp);
+	for (size_t j = 0; j < n; j++)
+		out[j] = k[j].j;
+	free(k);
+	return 0;
+}
+
+/* Group the assertions by what they test (a hash table, open addressing) and order them
+ * by the frames their spans start and end at.  Allocates once; 0 or -1. */
+static int
+index_init(struct replay *r)
+{
+	const struct trace *tr = r->tr;
+	size_t n = tr->nassert, cap = 16;
+	int *table;
+
+	while (cap < 2 * n)
+		cap *= 2;
+	r->of = malloc((n + 1) * sizeof(int));
+	r->pred = malloc((n + 1) * sizeof(int));
+	r->anext = malloc((n + 1) * sizeof(int));
+	r->aprev = malloc((n + 1) * sizeof(int));
+	r->head = malloc((n + 1) * sizeof(int));
+	r->pnext = malloc((n + 1) * sizeof(int));
+	r->pprev = malloc((n + 1) * sizeof(int));
+	r->by_start = malloc((n + 1) * sizeof(int));
+	r->by_end = malloc((n + 1) * sizeof(int));
+	r->in = calloc(n + 1, 1);
+	table = malloc(cap * sizeof(int));
+	if (r->of == NULL || r->pred == NULL || r->anext == NULL || r->aprev == NULL ||
+	    r->head == NULL || r->pnext == NULL || r->pprev == NULL || r->by_start == NULL ||
+	    r->by_end == NULL || r->in == NULL || table == NULL) {
+		free(table);
+		return -1;
+	}
+	for (size_t k = 0; k < cap; k++)
+		table[k] = -1;
+	for (size_t e = 0; e < tr->nexpect; e++)
+		for (int j = tr->expect[e].first; j < tr->expect[e].first + tr->expect[e].n; j++)
+			r->of[j] = (int)e;
+	for (size_t j = 0; j < n; j++) {
+		const struct trace_assert *a = &tr->assert[j];
+		size_t k = (size_t)test_hash(a, r->res[j].joint) & (cap - 1);
+
+		while (table[k] >= 0 && !same_test(&tr->assert[table[k]], a,
+		    r->res[table[k]].joint, r->res[j].joint))
+			k = (k + 1) & (cap - 1);
+		if (table[k] < 0)
+			table[k] = (int)j;
+		r->pred[j] = table[k];
+		r->head[j] = -1;
+	}
+	free(table);
+	r->pfirst = -1;
+	return order_by(r, 0, r->by_start) != 0 || order_by(r, 1, r->by_end) != 0 ? -1 : 0;
+}
+
+/* Assertion j joins (or leaves) its predicate's active list; a predicate with none left
+ * leaves the list of predicates evaluated each frame. */
+static void
+activate(struct replay *r, int j)
+{
+	int p = r->pred[j];
+
+	if (r->head[p] < 0) {
+		r->pnext[p] = r->pfirst;
+		r->pprev[p] = -1;
+		if (r->pfirst >= 0)
+			r->pprev[r->pfirst] = p;
+		r->pfirst = p;
+	}
+	r->anext[j] = r->head[p];
+	r->aprev[j] = -1;
+	if (r->head[p] >= 0)
+		r->aprev[r->head[p]] = j;
+	r->head[p] = j;
+	r->in[j] = 1;
+}
+
+static void
+deactivate(struct replay *r, int j)
+{
+	int p = r->pred[j];
+
+	if (!r->in[j])
+		return;
+	r->in[j] = 0;
+	if (r->aprev[j] >= 0)
+		r->anext[r->aprev[j]] = r->anext[j];
+	else
+		r->head[p] = r->anext[j];
+	if (r->anext[j] >= 0)
+		r->aprev[r->anext[j]] = r->aprev[j];
+	if (r->head[p] >= 0)
+		return;
+	if (r->pprev[p] >= 0)
+		r->pnext[r->pprev[p]] = r->pnext[p];
+	else
+		r->pfirst = r->pnext[p];
+	if (r->pnext[p] >= 0)
+		r->pprev[r->pnext[p]] = r->pprev[p];
+}
+
 int
 replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
     const struct gp_config *cfg, int check, struct gp_error *err)
@@ -199,6 +356,10 @@ replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
 	if ((rc = resolve_all(r, sk, cfg, err)) != 0) {
 		replay_free(r);
 		return rc;
+	}
+	if (check && index_init(r) != 0) {
+		replay_free(r);
+		return gp_error_set(err, GP_ENOMEM, tr->name, 0, 0, "out of memory");
 	}
 	return 0;
 }
@@ -282,25 +443,30 @@ check_frame(struct replay *r, long k, const struct ctl_pose *pose,
     const struct ctl_view *view)
 {
 	const struct trace *tr = r->tr;
+	size_t n = tr->nassert;
 
-	for (size_t i = 0; i < tr->nexpect; i++) {
-		const struct trace_expect *e = &tr->expect[i];
+	while (r->started < n && r->span[r->of[r->by_start[r->started]]][0] <= k)
+		activate(r, r->by_start[r->started++]);
+	for (int p = r->pfirst, pn; p >= 0; p = pn) {
+		char got[sizeof(r->res[0].got)];
 
-		if (k < r->span[i][0] || k > r->span[i][1])
+		pn = r->pnext[p];
+		if (assert_holds(&tr->assert[p], r->res[p].joint, pose, view, got, sizeof(got)))
 			continue;
-		for (int j = e->first; j < e->first + e->n; j++) {
+		/* every active assertion of this predicate fails here, once */
+		for (int j = r->head[p], jn; j >= 0; j = jn) {
 			struct replay_result *res = &r->res[j];
-			char got[sizeof(res->got)];
 
-			res->checked++;
-			if (assert_holds(&tr->assert[j], res->joint, pose, view, got,
-			    sizeof(got)) || res->failed)
-				continue;
+			jn = r->anext[j];
 			res->failed = 1;
 			res->t = replay_time(r, k);
+			res->checked = k - r->span[r->of[j]][0] + 1;
 			memcpy(res->got, got, sizeof(got));
+			deactivate(r, j);
 		}
 	}
+	while (r->ended < n && r->span[r->of[r->by_end[r->ended]]][1] <= k)
+		deactivate(r, r->by_end[r->ended++]);
 }
 
 int
@@ -326,13 +492,27 @@ replay_frame(struct replay *r, replay_step_fn step, void *ctx, struct ctl_pose *
 	return 1;
 }
 
+long
+replay_checked(const struct replay *r, size_t i)
+{
+	long last, first;
+
+	if (r->res[i].failed)
+		return r->res[i].checked;
+	if (!r->check || r->of == NULL)
+		return 0;
+	first = r->span[r->of[i]][0];
+	last = r->span[r->of[i]][1] < r->frame ? r->span[r->of[i]][1] : r->frame;
+	return last >= first ? last - first + 1 : 0;
+}
+
 void
 replay_summary(const struct replay *r, int *passed, int *failed)
 {
 	*passed = *failed = 0;
 	for (size_t i = 0; i < r->tr->nassert; i++) {
 		/* one never checked (a replay stopped early) is not a pass */
-		if (r->res[i].failed || r->res[i].checked == 0)
+		if (r->res[i].failed || replay_checked(r, i) == 0)
 			(*failed)++;
 		else
 			(*passed)++;
@@ -344,6 +524,19 @@ replay_free(struct replay *r)
 {
 	free(r->res);
 	free(r->span);
+	free(r->of);
+	free(r->pred);
+	free(r->anext);
+	free(r->aprev);
+	free(r->head);
+	free(r->pnext);
+	free(r->pprev);
+	free(r->in);
+	free(r->by_start);
+	free(r->by_end);
 	r->res = NULL;
 	r->span = NULL;
+	r->of = r->pred = r->anext = r->aprev = r->head = r->pnext = r->pprev = NULL;
+	r->in = NULL;
+	r->by_start = r->by_end = NULL;
 }

@@ -12,7 +12,13 @@
  * Expectations: `@expect t` is checked at the first frame with t_k >= t; `@expect t0..t1` at
  * every frame with t0 <= t_k <= t1, and a range that holds no frame is an error.  Each
  * assertion counts once: it passes when it held at every frame it was checked, and the
- * first failing frame is kept for the message. */
+ * first failing frame is kept for the message.
+ *
+ * Cost: the expectations are indexed by their first and last frame, and assertions that
+ * test the same thing (kind, joint or motion, values, tolerance) are evaluated once per
+ * frame for all of them, so checking costs O(frames x distinct assertions active + the
+ * assertions), never frames x @expect lines; a trace of 100,000 copies of one range checks
+ * one thing per frame. */
 #ifndef GP_REPLAY_H
 #define GP_REPLAY_H
 
@@ -30,7 +36,8 @@ typedef void (*replay_step_fn)(void *ctx, const struct glove_sample *const glove
 /* Per assertion, in trace order. */
 struct replay_result {
 	int joint;          /* TA_JOINT: the skeleton index of the joint; else -1 */
-	long checked;       /* frames it was checked at */
+	long checked;       /* set when it failed: frames it was checked at up to then; else
+	                     * see replay_checked() */
 	int failed;         /* it failed at least once */
 	double t;           /* time of the first failing frame */
 	char got[128];      /* what the core gave at that frame ("position", "0.41,1.29,0.39
@@ -47,6 +54,16 @@ struct replay {
 	const struct glove_sample *glove[2];
 	long (*span)[2];    /* per expectation: first and last frame it is checked at */
 	struct replay_result *res;
+	/* the index (replay.c): per assertion, its expectation, the first assertion testing
+	 * the same thing (its predicate), its neighbours in that predicate's list of active
+	 * assertions, and whether it is in it; per predicate, the first of that list and its
+	 * neighbours in the list of predicates with active assertions; the assertions in the
+	 * order their span starts and ends, and how far the frames have gone through each */
+	int *of, *pred, *anext, *aprev, *head, *pnext, *pprev;
+	unsigned char *in;
+	int *by_start, *by_end;
+	size_t started, ended;
+	int pfirst;
 	int check;          /* evaluate expectations (glovepup test) */
 };
 
@@ -65,6 +82,8 @@ int replay_frame(struct replay *r, replay_step_fn step, void *ctx, struct ctl_po
     struct ctl_view *view);
 /* The time of frame k. */
 double replay_time(const struct replay *r, long k);
+/* Frames assertion i was checked at so far (0: never, as when the replay stopped early). */
+long replay_checked(const struct replay *r, size_t i);
 /* Count assertions that passed and failed. */
 void replay_summary(const struct replay *r, int *passed, int *failed);
 void replay_free(struct replay *r);

@@ -176,7 +176,7 @@ test_save_round_trip(void **state)
 	assert_int_equal(line[2], 0);
 	snprintf(path + strlen(path), sizeof(path) - strlen(path), ".bak");
 	assert_int_equal(access(path, F_OK), 0);
-	assert_int_equal(calib_key_lines("/nonexistent/g.conf", names, 3, line, &e), GP_EIO);
+	assert_int_equal(calib_key_lines("/nonexistent/g.conf", names, 3, line, &e), GP_EINPUT);
 }
 
 static void

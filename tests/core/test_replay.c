@@ -145,7 +145,7 @@ test_semantics(void **state)
 	assert_string_equal(r.res[0].got, "leg");
 	assert_true(fabs(r.res[0].t - 0.1) < 1e-12);
 	assert_int_equal(r.res[1].failed, 0);
-	assert_int_equal(r.res[6].checked, 23);     /* frames 6..28 */
+	assert_int_equal(replay_checked(&r, 6), 23);     /* frames 6..28 */
 	assert_int_equal(r.res[6].failed, 0);
 	assert_int_equal(r.res[13].failed, 1);
 	assert_string_equal(r.res[13].got, "leg");

@@ -797,7 +797,7 @@ test_map_file(void **state)
 	assert_int_equal(e.line, 2);
 	remove(path);
 	assert_int_equal(rt_retarget(&src, &chr.skel, path, "anon.bvh", &out, NULL, &rep, &e),
-	    GP_EIO);
+	    GP_EINPUT);
 	assert_string_equal(e.file, path);
 	rmdir(dir);
 	bvh_free(&src);
