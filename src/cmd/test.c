@@ -59,10 +59,12 @@ report_file(FILE *out, const char *name, const struct run *r, struct outcome *o)
 
 	for (size_t i = 0; i < tr->nassert; i++) {
 		const struct replay_result *res = &r->rp.res[i];
+		char got[REPLAY_GOT_MAX];
 
 		if (res->failed)
 			fprintf(out, "%s:%d: t=%.3f: expected %s, got %s\n", name,
-			    tr->assert[i].line, res->t, tr->assert[i].text, res->got);
+			    tr->assert[i].line, res->t, tr->assert[i].text,
+			    replay_got(&r->rp, i, got, sizeof(got)));
 		else if (replay_checked(&r->rp, i) == 0)
 			fprintf(out, "%s:%d: expected %s, never checked\n", name,
 			    tr->assert[i].line, tr->assert[i].text);

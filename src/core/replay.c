@@ -184,7 +184,7 @@ test_hash(const struct trace_assert *a, int joint)
 
 struct keyed {
 	long key;
-	int j;
+	int i;
 };
 
 static int
@@ -192,75 +192,100 @@ keyed_cmp(const void *x, const void *y)
 {
 	const struct keyed *a = x, *b = y;
 
-	return a->key < b->key ? -1 : a->key > b->key ? 1 : (a->j > b->j) - (a->j < b->j);
+	return a->key < b->key ? -1 : a->key > b->key ? 1 : (a->i > b->i) - (a->i < b->i);
 }
 
-/* out[] = the assertions in the order of span[of[j]][end] (end 0: first frame, 1: last). */
+/* out[] = the expectations in the order of span[e][end] (end 0: first frame, 1: last). */
 static int
 order_by(const struct replay *r, int end, int *out)
 {
-	size_t n = r->tr->nassert;
+	size_t n = r->tr->nexpect;
 	struct keyed *k = malloc((n + 1) * sizeof(*k));
 
 	if (k == NULL)
 		return -1;
-	for (size_t j = 0; j < n; j++)
-		k[j].key = r->span[r->of[j]][end], k[j].j = (int)j;
+	for (size_t e = 0; e < n; e++)
+		k[e].key = r->span[e][end], k[e].i = (int)e;
 	qsort(k, n, sizeof(*k), keyed_cmp);
-	for (size_t j = 0; j < n; j++)
-		out[j] = k[j].j;
+	for (size_t e = 0; e < n; e++)
+		out[e] = k[e].i;
 	free(k);
 	return 0;
 }
 
-/* Group the assertions by what they test (a hash table, open addressing) and order them
- * by the frames their spans start and end at.  Allocates once; 0 or -1. */
+/* Group the assertions by what they test (a hash table, open addressing, its slots
+ * holding the first assertion of each predicate) and order the expectations by the frames
+ * their spans start and end at.  Allocates once; 0 or -1. */
 static int
 index_init(struct replay *r)
 {
 	const struct trace *tr = r->tr;
-	size_t n = tr->nassert, cap = 16;
-	int *table;
+	size_t n = tr->nassert, cap = 16, np = 0;
+	int *table, *first;
 
 	while (cap < 2 * n)
 		cap *= 2;
-	r->of = malloc((n + 1) * sizeof(int));
 	r->pred = malloc((n + 1) * sizeof(int));
 	r->anext = malloc((n + 1) * sizeof(int));
 	r->aprev = malloc((n + 1) * sizeof(int));
-	r->head = malloc((n + 1) * sizeof(int));
-	r->pnext = malloc((n + 1) * sizeof(int));
-	r->pprev = malloc((n + 1) * sizeof(int));
-	r->by_start = malloc((n + 1) * sizeof(int));
-	r->by_end = malloc((n + 1) * sizeof(int));
 	r->in = calloc(n + 1, 1);
+	r->by_start = malloc((tr->nexpect + 1) * sizeof(int));
+	r->by_end = malloc((tr->nexpect + 1) * sizeof(int));
 	table = malloc(cap * sizeof(int));
-	if (r->of == NULL || r->pred == NULL || r->anext == NULL || r->aprev == NULL ||
-	    r->head == NULL || r->pnext == NULL || r->pprev == NULL || r->by_start == NULL ||
-	    r->by_end == NULL || r->in == NULL || table == NULL) {
+	first = malloc((n + 1) * sizeof(int));
+	if (r->pred == NULL || r->anext == NULL || r->aprev == NULL || r->in == NULL ||
+	    r->by_start == NULL || r->by_end == NULL || table == NULL || first == NULL) {
 		free(table);
+		free(first);
 		return -1;
 	}
 	for (size_t k = 0; k < cap; k++)
 		table[k] = -1;
-	for (size_t e = 0; e < tr->nexpect; e++)
-		for (int j = tr->expect[e].first; j < tr->expect[e].first + tr->expect[e].n; j++)
-			r->of[j] = (int)e;
 	for (size_t j = 0; j < n; j++) {
 		const struct trace_assert *a = &tr->assert[j];
 		size_t k = (size_t)test_hash(a, r->res[j].joint) & (cap - 1);
 
-		while (table[k] >= 0 && !same_test(&tr->assert[table[k]], a,
-		    r->res[table[k]].joint, r->res[j].joint))
+		while (table[k] >= 0 && !same_test(&tr->assert[first[table[k]]], a,
+		    r->res[first[table[k]]].joint, r->res[j].joint))
 			k = (k + 1) & (cap - 1);
-		if (table[k] < 0)
-			table[k] = (int)j;
+		if (table[k] < 0) {
+			first[np] = (int)j;
+			table[k] = (int)np++;
+		}
 		r->pred[j] = table[k];
-		r->head[j] = -1;
 	}
 	free(table);
+	/* per predicate: the assertion it is evaluated on, its list, its neighbours */
+	r->npred = np;
+	r->rep = realloc(first, (np + 1) * sizeof(int));
+	if (r->rep == NULL)
+		r->rep = first;
+	r->head = malloc((np + 1) * sizeof(int));
+	r->pnext = malloc((np + 1) * sizeof(int));
+	r->pprev = malloc((np + 1) * sizeof(int));
+	if (r->head == NULL || r->pnext == NULL || r->pprev == NULL)
+		return -1;
+	for (size_t p = 0; p < np; p++)
+		r->head[p] = -1;
 	r->pfirst = -1;
 	return order_by(r, 0, r->by_start) != 0 || order_by(r, 1, r->by_end) != 0 ? -1 : 0;
+}
+
+/* The expectation assertion i belongs to (they are in trace order). */
+static size_t
+expect_of(const struct trace *tr, size_t i)
+{
+	size_t lo = 0, hi = tr->nexpect;
+
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if ((size_t)tr->expect[mid].first <= i)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
 }
 
 /* Assertion j joins (or leaves) its predicate's active list; a predicate with none left
@@ -385,10 +410,10 @@ format_vec(char *buf, size_t n, const float v[3], double dist)
 	buf[o] = '\0';
 }
 
-/* Does assertion a hold for this frame?  On failure, writes what was found into got. */
+/* Does assertion a hold for this frame?  On failure, keeps what was found in *got. */
 static int
 assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pose,
-    const struct ctl_view *view, char *got, size_t n)
+    const struct ctl_view *view, struct replay_result *got)
 {
 	const float *v = NULL;
 	int have = 0;
@@ -402,7 +427,7 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 	case TA_MOTION:
 		if (strcmp(view->motion_name, a->name) == 0)
 			return 1;
-		snprintf(got, n, "%s", view->motion_name);
+		got->got.s = view->motion_name;
 		return 0;
 	case TA_JOINT: v = pose->wpos[joint]; break;
 	case TA_WAIST: v = view->waist; break;
@@ -410,7 +435,6 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 		/* degrees, the difference wrapped into [-180, 180] so 179 and -179 are 2 apart */
 		double h = view->heading * (180.0 / 3.14159265358979323846);
 		double d = fmod(h - a->v[0], 360.0);
-		char tmp[NUMFMT_MAX + 1];
 
 		if (d > 180.0)
 			d -= 360.0;
@@ -418,8 +442,7 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 			d += 360.0;
 		if (fabs(d) <= a->tol)
 			return 1;
-		tmp[numfmt_fixed(tmp, h, 1)] = '\0';
-		snprintf(got, n, "%s", tmp);
+		got->got.d = h;
 		return 0;
 	}
 	default: v = view->root; break;
@@ -427,15 +450,45 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 	if (v == NULL) {
 		if (have == a->ival)
 			return 1;
-		snprintf(got, n, "%s", trace_value_name(a->kind, have));
+		got->got.i = have;
 		return 0;
 	}
 	for (int i = 0; i < 3; i++)
 		d2 += (v[i] - a->v[i]) * (v[i] - a->v[i]);
 	if (sqrt(d2) <= a->tol)
 		return 1;
-	format_vec(got, n, v, sqrt(d2));
+	memcpy(got->got.v, v, 3 * sizeof(float));
+	got->got.v[3] = (float)sqrt(d2);
 	return 0;
+}
+
+const char *
+replay_got(const struct replay *r, size_t i, char *buf, size_t n)
+{
+	const struct replay_result *res = &r->res[i];
+	char tmp[NUMFMT_MAX + 1];
+
+	if (n == 0)
+		return buf;
+	buf[0] = '\0';
+	if (!res->failed)
+		return buf;
+	switch (r->tr->assert[i].kind) {
+	case TA_MOTION:
+		snprintf(buf, n, "%s", res->got.s);
+		break;
+	case TA_HEADING:
+		tmp[numfmt_fixed(tmp, res->got.d, 1)] = '\0';
+		snprintf(buf, n, "%s", tmp);
+		break;
+	case TA_JOINT: case TA_WAIST: case TA_ROOT:
+		format_vec(buf, n, res->got.v, res->got.v[3]);
+		break;
+	default:
+		snprintf(buf, n, "%s", trace_value_name(r->tr->assert[i].kind, res->got.i));
+		break;
+	}
+	return buf;
 }
 
 static void
@@ -443,15 +496,20 @@ check_frame(struct replay *r, long k, const struct ctl_pose *pose,
     const struct ctl_view *view)
 {
 	const struct trace *tr = r->tr;
-	size_t n = tr->nassert;
+	size_t n = tr->nexpect;
 
-	while (r->started < n && r->span[r->of[r->by_start[r->started]]][0] <= k)
-		activate(r, r->by_start[r->started++]);
+	for (; r->started < n && r->span[r->by_start[r->started]][0] <= k; r->started++) {
+		const struct trace_expect *e = &tr->expect[r->by_start[r->started]];
+
+		for (int j = e->first; j < e->first + e->n; j++)
+			activate(r, j);
+	}
 	for (int p = r->pfirst, pn; p >= 0; p = pn) {
-		char got[sizeof(r->res[0].got)];
+		struct replay_result got;
 
 		pn = r->pnext[p];
-		if (assert_holds(&tr->assert[p], r->res[p].joint, pose, view, got, sizeof(got)))
+		if (assert_holds(&tr->assert[r->rep[p]], r->res[r->rep[p]].joint, pose, view,
+		    &got))
 			continue;
 		/* every active assertion of this predicate fails here, once */
 		for (int j = r->head[p], jn; j >= 0; j = jn) {
@@ -460,13 +518,16 @@ check_frame(struct replay *r, long k, const struct ctl_pose *pose,
 			jn = r->anext[j];
 			res->failed = 1;
 			res->t = replay_time(r, k);
-			res->checked = k - r->span[r->of[j]][0] + 1;
-			memcpy(res->got, got, sizeof(got));
+			res->got = got.got;
 			deactivate(r, j);
 		}
 	}
-	while (r->ended < n && r->span[r->of[r->by_end[r->ended]]][1] <= k)
-		deactivate(r, r->by_end[r->ended++]);
+	for (; r->ended < n && r->span[r->by_end[r->ended]][1] <= k; r->ended++) {
+		const struct trace_expect *e = &tr->expect[r->by_end[r->ended]];
+
+		for (int j = e->first; j < e->first + e->n; j++)
+			deactivate(r, j);
+	}
 }
 
 int
@@ -496,13 +557,16 @@ long
 replay_checked(const struct replay *r, size_t i)
 {
 	long last, first;
+	size_t e;
 
-	if (r->res[i].failed)
-		return r->res[i].checked;
-	if (!r->check || r->of == NULL)
+	if (!r->check || r->pred == NULL || r->tr->nexpect == 0)
 		return 0;
-	first = r->span[r->of[i]][0];
-	last = r->span[r->of[i]][1] < r->frame ? r->span[r->of[i]][1] : r->frame;
+	e = expect_of(r->tr, i);
+	first = r->span[e][0];
+	last = r->span[e][1] < r->frame ? r->span[e][1] : r->frame;
+	/* a failed one was checked up to its first failure, and no more */
+	if (r->res[i].failed)
+		last = (long)floor(r->res[i].t * r->rate + 0.5);
 	return last >= first ? last - first + 1 : 0;
 }
 
@@ -524,7 +588,7 @@ replay_free(struct replay *r)
 {
 	free(r->res);
 	free(r->span);
-	free(r->of);
+	free(r->rep);
 	free(r->pred);
 	free(r->anext);
 	free(r->aprev);
@@ -536,7 +600,7 @@ replay_free(struct replay *r)
 	free(r->by_end);
 	r->res = NULL;
 	r->span = NULL;
-	r->of = r->pred = r->anext = r->aprev = r->head = r->pnext = r->pprev = NULL;
+	r->rep = r->pred = r->anext = r->aprev = r->head = r->pnext = r->pprev = NULL;
 	r->in = NULL;
 	r->by_start = r->by_end = NULL;
 }

@@ -36,12 +36,14 @@ typedef void (*replay_step_fn)(void *ctx, const struct glove_sample *const glove
 /* Per assertion, in trace order. */
 struct replay_result {
 	int joint;          /* TA_JOINT: the skeleton index of the joint; else -1 */
-	long checked;       /* set when it failed: frames it was checked at up to then; else
-	                     * see replay_checked() */
 	int failed;         /* it failed at least once */
 	double t;           /* time of the first failing frame */
-	char got[128];      /* what the core gave at that frame ("position", "0.41,1.29,0.39
-	                     * (distance 0.063)") */
+	union {             /* what the core gave at that frame, by the assertion's kind; */
+		float v[4];     /* replay_got() words it: a position and its distance; a */
+		double d;       /* heading in degrees; an enum value; a motion name (pointing */
+		int i;          /* into the model) */
+		const char *s;
+	} got;
 };
 
 struct replay {
@@ -54,13 +56,14 @@ struct replay {
 	const struct glove_sample *glove[2];
 	long (*span)[2];    /* per expectation: first and last frame it is checked at */
 	struct replay_result *res;
-	/* the index (replay.c): per assertion, its expectation, the first assertion testing
-	 * the same thing (its predicate), its neighbours in that predicate's list of active
-	 * assertions, and whether it is in it; per predicate, the first of that list and its
-	 * neighbours in the list of predicates with active assertions; the assertions in the
-	 * order their span starts and ends, and how far the frames have gone through each */
-	int *of, *pred, *anext, *aprev, *head, *pnext, *pprev;
+	/* the index (replay.c): per assertion, what it tests (its predicate), its
+	 * neighbours in that predicate's list of active assertions, and whether it is in it;
+	 * per predicate, the assertion it is evaluated on, the first of its list and its
+	 * neighbours in the list of predicates with active assertions; the expectations in
+	 * the order their spans start and end, and how far the frames have gone in each */
+	int *pred, *anext, *aprev, *rep, *head, *pnext, *pprev;
 	unsigned char *in;
+	size_t npred;
 	int *by_start, *by_end;
 	size_t started, ended;
 	int pfirst;
@@ -84,6 +87,11 @@ int replay_frame(struct replay *r, replay_step_fn step, void *ctx, struct ctl_po
 double replay_time(const struct replay *r, long k);
 /* Frames assertion i was checked at so far (0: never, as when the replay stopped early). */
 long replay_checked(const struct replay *r, size_t i);
+/* The words for what assertion i found when it failed: "position", "0.41,1.29,0.39
+ * (distance 0.063)", "walk"; in buf (REPLAY_GOT_MAX bytes do). */
+#define REPLAY_GOT_MAX 128
+const char *replay_got(const struct replay *r, size_t i, char *buf, size_t n);
+
 /* Count assertions that passed and failed. */
 void replay_summary(const struct replay *r, int *passed, int *failed);
 void replay_free(struct replay *r);

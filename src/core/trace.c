@@ -99,6 +99,41 @@ field_is(const struct field *f, const char *s)
 	return (size_t)f->len == n && memcmp(f->s, s, n) == 0;
 }
 
+/* Blocks of strings that never move once written, so assertions can point into them. */
+struct trace_pool {
+	struct trace_pool *next;
+	size_t used, cap;
+	char data[];
+};
+
+#define POOL_BLOCK ((size_t)64 << 10)
+
+/* A NUL-terminated copy of [s, s + len) in t's pool, or NULL when out of memory. */
+static const char *
+pool_str(struct trace *t, const char *s, size_t len)
+{
+	struct trace_pool *b = t->pool;
+	char *d;
+
+	if (len == 0)
+		return "";
+	if (b == NULL || b->cap - b->used < len + 1) {
+		size_t cap = len + 1 > POOL_BLOCK ? len + 1 : POOL_BLOCK;
+
+		if ((b = malloc(sizeof(*b) + cap)) == NULL)
+			return NULL;
+		b->next = t->pool;
+		b->used = 0;
+		b->cap = cap;
+		t->pool = b;
+	}
+	d = b->data + b->used;
+	memcpy(d, s, len);
+	d[len] = '\0';
+	b->used += len + 1;
+	return d;
+}
+
 /* Copy a field into a NUL-terminated buffer of n bytes, cutting it if needed. */
 static void
 field_copy(char *dst, size_t n, const char *s, int len)
@@ -638,7 +673,8 @@ parse_name(struct parser *p, struct trace_assert *a, const char *s, int len, int
 	for (int i = 0; i < len; i++)
 		if (!is_name_char(s[i]))
 			return bad_assert(p, a, col + i, "a name holds letters, digits and _-.:");
-	field_copy(a->name, sizeof(a->name), s, len);
+	if ((a->name = pool_str(p->t, s, (size_t)len)) == NULL)
+		return perr(p, GP_ENOMEM, 0, "out of memory");
 	a->name_col = col;
 	return 0;
 }
@@ -652,9 +688,13 @@ parse_assert(struct parser *p, const struct field *f, struct trace_assert *a)
 	int klen, vlen, vcol;
 
 	memset(a, 0, sizeof(*a));
+	a->name = "";
 	a->line = p->lineno;
 	a->col = f->col;
-	field_copy(a->text, sizeof(a->text), f->s, f->len);
+	a->text = pool_str(p->t, f->s, f->len < TRACE_TEXT_MAX - 1 ? (size_t)f->len :
+	    TRACE_TEXT_MAX - 1);
+	if (a->text == NULL)
+		return perr(p, GP_ENOMEM, 0, "out of memory");
 	if (eq == NULL || eq == f->s)
 		return bad_assert(p, a, f->col, "expected name=value");
 	klen = (int)(eq - f->s);
@@ -1216,6 +1256,12 @@ trace_free(struct trace *t)
 	free(t->assert);
 	free(t->config);
 	free(t->meta);
+	while (t->pool != NULL) {
+		struct trace_pool *next = t->pool->next;
+
+		free(t->pool);
+		t->pool = next;
+	}
 	memset(t, 0, sizeof(*t));
 }
 

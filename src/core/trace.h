@@ -53,17 +53,21 @@ enum trace_assert_kind {
 
 /* One assertion of an @expect line. */
 struct trace_assert {
-	int kind;                   /* enum trace_assert_kind */
-	int line, col;              /* where the assertion starts */
-	int name_col;               /* where the joint or motion name starts */
-	int side;                   /* TA_HAND: 0 L, 1 R */
-	int ival;                   /* TA_CONTROL: enum ctl_family; TA_HAND: enum ctl_hand;
+	unsigned char kind;         /* enum trace_assert_kind */
+	unsigned char side;         /* TA_HAND: 0 L, 1 R */
+	short ival;                 /* TA_CONTROL: enum ctl_family; TA_HAND: enum ctl_hand;
 	                             * TA_ACTIVE_LEG: -1 none, 0 L, 1 R; TA_PLAYBACK: enum
 	                             * ctl_playback */
-	char name[TRACE_NAME_MAX];  /* TA_JOINT: joint name; TA_MOTION: motion name */
+	int line, col;              /* where the assertion starts */
+	int name_col;               /* where the joint or motion name starts */
+	/* The strings live in the trace's pool (freed by trace_free), so an assertion costs
+	 * about its own length and not two fixed buffers: a trace's memory stays a small
+	 * multiple of its size. */
+	const char *name;           /* TA_JOINT: joint name; TA_MOTION: motion name; else "" */
+	const char *text;           /* the assertion as written (at most TRACE_TEXT_MAX - 1
+	                             * bytes), for messages */
 	double v[3], tol;           /* TA_JOINT, TA_WAIST, TA_ROOT; TA_HEADING: v[0] and tol in
 	                             * degrees */
-	char text[TRACE_TEXT_MAX];  /* the assertion as written, for messages */
 };
 
 /* `@expect t ...` (t0 == t1, range 0) or `@expect t0..t1 ...` (range 1); its assertions are
@@ -105,6 +109,7 @@ struct trace {
 	size_t nconfig;
 	struct trace_meta *meta;
 	size_t nmeta;
+	struct trace_pool *pool;   /* the assertions' strings (trace.c) */
 	double last_sample;        /* time of the last sample, lost or raw line; 0 when none */
 	double last_expect;        /* latest @expect time (t1 of a range); 0 when none */
 	int nlines;

@@ -120,6 +120,7 @@ test_semantics(void **state)
 	struct ctl_pose pose;
 	struct ctl_view view;
 	struct gp_error err;
+	char got[REPLAY_GOT_MAX];
 	int passed, failed;
 
 	(void)state;
@@ -142,15 +143,15 @@ test_semantics(void **state)
 	assert_int_equal(passed, 12);
 	/* @expect 0.09 L=none fails: frame 6 (t 0.1) is the first >= 0.09, and L is there */
 	assert_int_equal(r.res[0].failed, 1);
-	assert_string_equal(r.res[0].got, "leg");
+	assert_string_equal(replay_got(&r, 0, got, sizeof(got)), "leg");
 	assert_true(fabs(r.res[0].t - 0.1) < 1e-12);
 	assert_int_equal(r.res[1].failed, 0);
 	assert_int_equal(replay_checked(&r, 6), 23);     /* frames 6..28 */
 	assert_int_equal(r.res[6].failed, 0);
 	assert_int_equal(r.res[13].failed, 1);
-	assert_string_equal(r.res[13].got, "leg");
+	assert_string_equal(replay_got(&r, 13, got, sizeof(got)), "leg");
 	assert_int_equal(r.res[14].failed, 1);      /* motion=walk at 0.3: frame 18 < 40 */
-	assert_string_equal(r.res[14].got, "none");
+	assert_string_equal(replay_got(&r, 14, got, sizeof(got)), "none");
 	assert_int_equal(r.res[12].failed, 0);
 	replay_free(&r);
 	trace_free(&t);
