@@ -107,15 +107,16 @@ tok_is(const struct tok *t, const char *kw)
 	return t->len == strlen(kw) && ci_prefix(t->s, t->len, kw);
 }
 
-/* A token quoted for a message: a short escaped excerpt (gp_escape), at most 24 bytes of
- * it, so a file that is not BVH at all shows no more than that of its content. */
+/* A token quoted for a message: at most 24 bytes of it, cut at its first byte that is not
+ * printable (gp_quote_cut), so a file that is not BVH at all shows no more than that of
+ * its content; perr drops the quote altogether for a clip a trace named. */
 static const char *
 tok_show(const struct tok *t, char *buf, size_t n)
 {
 	if (t->len == 0)
 		return "end of file";
 	buf[0] = '\'';
-	gp_escape(buf + 1, n - 2, t->s, t->len, 24);
+	gp_quote_cut(buf + 1, n - 2, t->s, t->len < 24 ? t->len : 24);
 	strcat(buf, "'");
 	return buf;
 }
@@ -145,6 +146,30 @@ struct parser {
 	unsigned char *vkind;/* per value of a frame: 1 position, 0 rotation */
 };
 
+/* A clip a trace named is never quoted (err.h): every 'quoted' span of a message, the
+ * only place a token or a joint name of the file appears, becomes "(not shown)". */
+static void
+unquote(char *msg, size_t n)
+{
+	static const char hidden[] = "(not shown)";
+	char out[GP_ERR_MSG_MAX];
+	size_t o = 0;
+
+	for (const char *p = msg; *p != '\0' && o + sizeof(hidden) < sizeof(out); p++) {
+		const char *close = *p == '\'' ? strchr(p + 1, '\'') : NULL;
+
+		if (close != NULL) {
+			memcpy(out + o, hidden, sizeof(hidden) - 1);
+			o += sizeof(hidden) - 1;
+			p = close;
+		} else {
+			out[o++] = *p;
+		}
+	}
+	out[o] = '\0';
+	snprintf(msg, n, "%s", out);
+}
+
 static int
 perr(struct parser *ps, int code, const struct tok *t, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -161,6 +186,8 @@ perr(struct parser *ps, int code, const struct tok *t, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof(msg), fmt, ap);
 	va_end(ap);
+	if (gp_error_no_quote(ps->err))
+		unquote(msg, sizeof(msg));
 	return gp_error_set(ps->err, code, ps->file, t->line, t->col, "%s", msg);
 }
 
