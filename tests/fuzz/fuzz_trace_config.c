@@ -11,7 +11,12 @@
  *     row of outside/'s table is ever loaded from the trace, and no message shows SECRET;
  *   - every failure has a message, and an error about the trace names one of its lines;
  *   - a formatted message holds no control byte, whatever bytes the input had;
- *   - a FIFO or a device never blocks (libFuzzer's -timeout catches a hang). */
+ *   - a file of the world that is not a map, clip or table (note.map, note.bvh, note.conf
+ *     hold SECRET) or a hidden one (.hidden.map, .git/x.conf) is never quoted: no message
+ *     shows SECRET;
+ *   - a FIFO or a device never blocks: fifo, fifo.bvh, fifo.map and fifo.conf are FIFOs,
+ *     and a watchdog thread (watchdog.h) aborts on a hang, which libFuzzer's -timeout
+ *     could not see in a blocked open. */
 #define _GNU_SOURCE  /* memmem */
 #include <stdint.h>
 #include <stdio.h>
@@ -25,6 +30,7 @@
 #include "core/paths.h"
 #include "core/replay.h"
 #include "core/trace.h"
+#include "watchdog.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -79,9 +85,27 @@ sandbox(void)
 	snprintf(p, sizeof(p), "%s/link.bvh", world);
 	if (symlink("../outside/secret.bvh", p) != 0)
 		abort();
-	snprintf(p, sizeof(p), "%s/fifo", world);
-	if (mkfifo(p, 0644) != 0)
-		abort();
+	for (int i = 0; i < 4; i++) {
+		static const char *const fifos[] = { "fifo", "fifo.bvh", "fifo.map", "fifo.conf" };
+
+		snprintf(p, sizeof(p), "%s/%s", world, fifos[i]);
+		if (mkfifo(p, 0644) != 0)
+			abort();
+	}
+	/* inside the world, but not what the keys take: read, refused, never quoted */
+	snprintf(p, sizeof(p), "%s/note.map", world);
+	put(p, secret, sizeof(secret) - 1);
+	snprintf(p, sizeof(p), "%s/note.bvh", world);
+	put(p, secret, sizeof(secret) - 1);
+	snprintf(p, sizeof(p), "%s/note.conf", world);
+	put(p, secret, sizeof(secret) - 1);
+	/* hidden: never read because a trace said so */
+	snprintf(p, sizeof(p), "%s/.hidden.map", world);
+	put(p, secret, sizeof(secret) - 1);
+	snprintf(p, sizeof(p), "%s/.git", world);
+	mkdir(p, 0755);
+	snprintf(p, sizeof(p), "%s/.git/x.conf", world);
+	put(p, secret_table, sizeof(secret_table) - 1);
 	snprintf(p, sizeof(p), "%s/sub/secret.bvh", world);
 	put(p, "HIERARCHY\nROOT Hips\n{\n", 21);
 }
@@ -134,13 +158,16 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
 	if (root[0] == '\0')
 		sandbox();
+	wd_begin();
 	input_has_secret = memmem(data, size, "SECRET", 6) != NULL;
 	e1 = part(s, end, &n1);
 	e2 = part(n1, end, &n2);
 	e3 = part(n2, end, &n3);
 	put(table_path, n2, (size_t)(e3 - n2));
-	if ((user = malloc((size_t)(e2 - n1) + 1)) == NULL)
+	if ((user = malloc((size_t)(e2 - n1) + 1)) == NULL) {
+		wd_end();
 		return 0;
+	}
 	memcpy(user, n1, (size_t)(e2 - n1));
 	user[e2 - n1] = '\0';
 	config_defaults(&cfg);
@@ -156,11 +183,13 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 			input_has_secret = 1;
 	if (trace_parse(s, (size_t)(e1 - s), trace_path, &tr, &err) != GP_OK) {
 		check_error(&err);
+		wd_end();
 		return 0;
 	}
 	if (trace_apply_config(&tr, &cfg, &err) != GP_OK) {
 		check_error(&err);
 		trace_free(&tr);
+		wd_end();
 		return 0;
 	}
 	/* nothing the trace named outside its world was read */
@@ -193,5 +222,6 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		ctl_model_free(m);
 	}
 	trace_free(&tr);
+	wd_end();
 	return 0;
 }
