@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,6 +93,75 @@ test_read(void **state)
 	rmdir(dir);
 }
 
+/* gp_file_open checks before reading: a sparse 4 GiB file costs one fstat (issue 29). */
+static void
+test_open_bounded(void **state)
+{
+	char dir[256], path[300];
+	struct gp_error e;
+	size_t size;
+	int fd;
+
+	(void)state;
+	snprintf(dir, sizeof(dir), "%s/gp-file-XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") :
+	    "/tmp");
+	assert_non_null(mkdtemp(dir));
+	snprintf(path, sizeof(path), "%s/big.map", dir);
+	fd = open(path, O_WRONLY | O_CREAT, 0600);
+	assert_true(fd >= 0);
+	if (ftruncate(fd, (off_t)4 << 30) != 0) {
+		close(fd);
+		unlink(path);
+		rmdir(dir);
+		skip();
+	}
+	close(fd);
+	assert_int_equal(gp_file_open(path, 1 << 20, &fd, &size, &e), GP_ELIMIT);
+	assert_int_equal(fd, -1);
+	assert_non_null(strstr(e.msg, "is 4294967296 bytes, larger than 1048576 bytes"));
+	assert_int_equal(gp_file_open(path, (size_t)8 << 30, &fd, &size, &e), GP_OK);
+	assert_true(fd >= 0);
+	assert_true(size == (size_t)4 << 30);
+	close(fd);
+	unlink(path);
+	/* a FIFO with no writer: refused, not waited on (open is O_NONBLOCK) */
+	snprintf(path, sizeof(path), "%s/f.trace", dir);
+	assert_int_equal(mkfifo(path, 0600), 0);
+	assert_int_equal(gp_file_open(path, 100, &fd, &size, &e), GP_EINVAL);
+	assert_string_equal(e.msg, "is a FIFO (named pipe), not a regular file");
+	unlink(path);
+	rmdir(dir);
+}
+
+/* Quoting a file the user named stops at its first byte that is not printable. */
+static void
+test_quote_cut(void **state)
+{
+	char out[16];
+	struct gp_error e;
+
+	(void)state;
+	assert_string_equal(gp_quote_cut(out, sizeof(out), "bad line\001here", 60), "bad line");
+	assert_string_equal(gp_quote_cut(out, sizeof(out), "caf\xc3\xa9 ok\xff", 60),
+	    "caf\xc3\xa9 ok");
+	assert_string_equal(gp_quote_cut(out, sizeof(out), "\xef\xbb\xbfHips", 60), "");
+	assert_string_equal(gp_quote_cut(out, sizeof(out), "0123456789abcdefghij", 60),
+	    "0123456789abcde");
+	assert_string_equal(gp_quote_cut(out, sizeof(out), "abcdef", 3), "abc");
+	/* no_quote counts only as GP_NO_QUOTE, and gp_error_clear keeps it */
+	memset(&e, 0x01, sizeof(e));
+	assert_false(gp_error_no_quote(&e));
+	e.no_quote = GP_NO_QUOTE;
+	gp_error_clear(&e);
+	assert_true(gp_error_no_quote(&e));
+	assert_int_equal(e.code, GP_OK);
+	gp_error_set(&e, GP_EPARSE, "f", 1, 0, "x");
+	assert_true(gp_error_no_quote(&e));
+	e.no_quote = 1;
+	gp_error_clear(&e);
+	assert_false(gp_error_no_quote(&e));
+}
+
 int
 main(void)
 {
@@ -99,6 +169,8 @@ main(void)
 		cmocka_unit_test(test_escape),
 		cmocka_unit_test(test_error_format),
 		cmocka_unit_test(test_read),
+		cmocka_unit_test(test_open_bounded),
+		cmocka_unit_test(test_quote_cut),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
@@ -225,6 +226,49 @@ test_within(void **state)
 	assert_int_equal(gp_path_within("/etc/passwd", "/"), 1);
 }
 
+/* A trace's world: below its directory, no hidden name, the kind's extension. */
+static void
+test_trace_world(void **state)
+{
+	char root[512], p[512], q[512];
+
+	(void)state;
+	sub(root, sizeof(root), "world");
+	assert_int_equal(mkdir(root, 0700), 0);
+	sub(p, sizeof(p), "world/.git");
+	assert_int_equal(mkdir(p, 0700), 0);
+	sub(p, sizeof(p), "world/walk.map");
+	assert_int_equal(gp_trace_file(p, root, NULL, ".map"), GP_WORLD_OK);
+	assert_int_equal(gp_trace_file(p, root, NULL, ".bvh"), GP_WORLD_KIND);
+	assert_int_equal(gp_trace_file(p, root, NULL, ".conf|.motions"), GP_WORLD_KIND);
+	sub(p, sizeof(p), "world/t.motions");
+	assert_int_equal(gp_trace_file(p, root, NULL, ".conf|.motions"), GP_WORLD_OK);
+	sub(p, sizeof(p), "world/.git-credentials");
+	assert_int_equal(gp_trace_file(p, root, NULL, NULL), GP_WORLD_HIDDEN);
+	sub(p, sizeof(p), "world/.git/x.map");
+	assert_int_equal(gp_trace_file(p, root, NULL, ".map"), GP_WORLD_HIDDEN);
+	sub(p, sizeof(p), "world/./.git/../a.map");       /* "." and ".." are no names */
+	assert_int_equal(gp_trace_file(p, root, NULL, ".map"), GP_WORLD_OK);
+	sub(p, sizeof(p), "world/.map");                   /* the extension is not a name */
+	assert_int_equal(gp_trace_file(p, root, NULL, ".map"), GP_WORLD_HIDDEN);
+	/* a link is judged by what it names */
+	sub(p, sizeof(p), "world/cred.map");
+	assert_int_equal(symlink(".git-credentials", p), 0);
+	sub(q, sizeof(q), "world/.git-credentials");
+	assert_int_equal(close(creat(q, 0600)), 0);
+	assert_int_equal(gp_trace_file(p, root, NULL, ".map"), GP_WORLD_HIDDEN);
+	sub(p, sizeof(p), "world/../repo/data/" GP_DATA_MARK);
+	assert_int_equal(gp_trace_file(p, root, NULL, NULL), GP_WORLD_OUTSIDE);
+	sub(q, sizeof(q), "repo/data");
+	assert_int_equal(gp_trace_file(p, root, q, NULL), GP_WORLD_OK);
+	assert_int_equal(gp_trace_file(p, root, q, ".map"), GP_WORLD_KIND);
+	/* a root inside a hidden folder is fine: only names below it count */
+	sub(p, sizeof(p), "world/.git/x.map");
+	sub(q, sizeof(q), "world/.git");
+	assert_int_equal(gp_trace_file(p, q, NULL, ".map"), GP_WORLD_OK);
+	assert_non_null(strstr(gp_world_why(GP_WORLD_HIDDEN), "hidden"));
+}
+
 int
 main(void)
 {
@@ -236,6 +280,7 @@ main(void)
 		cmocka_unit_test(test_truncation),
 		cmocka_unit_test(test_full_program),
 		cmocka_unit_test(test_within),
+		cmocka_unit_test(test_trace_world),
 	};
 
 	return cmocka_run_group_tests(tests, setup, teardown);

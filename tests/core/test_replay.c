@@ -157,6 +157,91 @@ test_semantics(void **state)
 	trace_free(&t);
 }
 
+/* The @expect index (replay.h, Cost) against each line replayed alone: overlapping and
+ * repeated ranges, points, and one predicate failing at different frames for different
+ * spans give the results every line gives by itself; repeats are evaluated once. */
+static const char *const index_lines[] = {
+	"@expect 0..1 control=position",             /* fails at frame 30 (t 0.5) */
+	"@expect 0.2..0.4 control=position",         /* holds: frames 12..24 */
+	"@expect 0.2..0.6 control=position",         /* fails at frame 30 */
+	"@expect 0.6..0.9 control=waist motion=walk",/* motion fails at frame 36 */
+	"@expect 0..1 control=position",             /* a repeat of the first */
+	"@expect 0.3 motion=none waist=0.3,0,0~0.01",
+	"@expect 0.62..0.8 motion=walk",             /* fails at frame 38, not 36 */
+	"@expect 0.8..1 motion=walk",                /* holds: frames 48..60 */
+	"@expect 0.5 joint.RightHand=31,0,0~0.5",    /* frame 30 puts it at 30 */
+	"@expect 0.5 joint.RightHand=31,0,0~0.5",
+};
+#define NINDEX ((int)(sizeof(index_lines) / sizeof(index_lines[0])))
+
+static void
+replay_text(const char *text, struct trace *t, struct replay *r)
+{
+	struct fake f;
+	struct ctl_pose pose;
+	struct ctl_view view;
+	struct gp_error err;
+
+	load(text, t);
+	assert_int_equal(replay_init(r, t, &sk, &cfg, 1, &err), 0);
+	memset(&f, 0, sizeof(f));
+	while (replay_frame(r, fake_step, &f, &pose, &view))
+		;
+}
+
+static void
+test_index(void **state)
+{
+	char all[4096], one[512], got1[REPLAY_GOT_MAX], got2[REPLAY_GOT_MAX];
+	static const char head[] = "glovepup-trace 1\n0 L 0 0 0 0 0 0 0 0 0 0 0\n";
+	static const char tail[] = "1 L 0 0 0 0 0 0 0 0 0 0 0\n";
+	struct trace ta, t1;
+	struct replay ra, r1;
+	size_t o = 0;
+	int k = 0;
+
+	(void)state;
+	o += (size_t)snprintf(all + o, sizeof(all) - o, "%s", head);
+	for (int i = 0; i < NINDEX; i++)
+		o += (size_t)snprintf(all + o, sizeof(all) - o, "%s\n", index_lines[i]);
+	snprintf(all + o, sizeof(all) - o, "%s", tail);
+	replay_text(all, &ta, &ra);
+	/* control=position (4 lines), control=waist, motion=walk, motion=none, waist, joint */
+	assert_int_equal(ra.npred, 6);
+	for (int i = 0; i < NINDEX; i++) {
+		snprintf(one, sizeof(one), "%s%s\n%s", head, index_lines[i], tail);
+		replay_text(one, &t1, &r1);
+		for (size_t j = 0; j < t1.nassert; j++, k++) {
+			assert_int_equal(ra.res[k].failed, r1.res[j].failed);
+			assert_true(ra.res[k].t == r1.res[j].t);
+			assert_int_equal(replay_checked(&ra, (size_t)k), replay_checked(&r1, j));
+			assert_string_equal(replay_got(&ra, (size_t)k, got1, sizeof(got1)),
+			    replay_got(&r1, j, got2, sizeof(got2)));
+		}
+		replay_free(&r1);
+		trace_free(&t1);
+	}
+	assert_int_equal(k, (int)ta.nassert);
+	/* the expected outcomes themselves */
+	assert_int_equal(ra.res[0].failed, 1);
+	assert_true(fabs(ra.res[0].t - 0.5) < 1e-12);
+	assert_int_equal(ra.res[1].failed, 0);
+	assert_int_equal(replay_checked(&ra, 1), 13);
+	assert_int_equal(ra.res[2].failed, 1);
+	assert_int_equal(ra.res[3].failed, 0);
+	assert_int_equal(ra.res[4].failed, 1);
+	assert_true(fabs(ra.res[4].t - 0.6) < 1e-12);
+	assert_int_equal(ra.res[5].failed, 1);
+	assert_int_equal(ra.res[6].failed + ra.res[7].failed + ra.res[9].failed, 0);
+	assert_int_equal(ra.res[8].failed, 1);
+	assert_true(fabs(ra.res[8].t - 38.0 / 60) < 1e-12);
+	assert_string_equal(replay_got(&ra, 8, got1, sizeof(got1)), "none");
+	assert_int_equal(ra.res[10].failed + ra.res[11].failed, 2);
+	assert_string_equal(replay_got(&ra, 11, got1, sizeof(got1)), "30,0,0 (distance 1)");
+	replay_free(&ra);
+	trace_free(&ta);
+}
+
 static void
 expect_init_error(const char *text, int line, int col, const char *want)
 {
@@ -351,6 +436,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_semantics),
+		cmocka_unit_test(test_index),
 		cmocka_unit_test(test_name_errors),
 		cmocka_unit_test(test_empty_and_rate),
 		cmocka_unit_test(test_limits),

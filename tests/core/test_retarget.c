@@ -746,6 +746,51 @@ write_file(const char *path, const char *text)
 	fclose(f);
 }
 
+/* A map's byte order mark, NUL bytes, quoting and size (issue 29). */
+static void
+test_map_hostile(void **state)
+{
+	struct bvh chr;
+	struct gp_error e;
+	int src_of[SKEL_MAX_NODES];
+	static const char bom[] = "\xef\xbb\xbfHips = Hips\n";
+	static const char nul[] = "Hips = Hips\n# ok\nHips = Hips\0garbage\n";
+	static const char secret[] = "https://alice:ghp_SECRET@github.com\n";
+	static const char bad_name[] = "Hips = Hips\nSECRETjoint = Hips\n";
+
+	(void)state;
+	load_character(&chr);
+	for (int i = 0; i < chr.skel.n; i++)
+		src_of[i] = -1;
+	assert_int_equal(rt_map_parse(bom, sizeof(bom) - 1, "m.map", &chr.skel, &chr.skel,
+	    src_of, &e), GP_OK);
+	assert_int_equal(src_of[skel_find(&chr.skel, "Hips")], skel_find(&chr.skel, "Hips"));
+	/* a NUL byte is refused at its line, not taken as the end of it */
+	assert_int_equal(rt_map_parse(nul, sizeof(nul) - 1, "m.map", &chr.skel, &chr.skel,
+	    src_of, &e), GP_EPARSE);
+	assert_int_equal(e.line, 3);
+	assert_non_null(strstr(e.msg, "NUL byte"));
+	/* the user's own map is quoted; one a trace named (no_quote) never */
+	memset(&e, 0, sizeof(e));
+	assert_int_equal(rt_map_parse(secret, sizeof(secret) - 1, "m.map", &chr.skel,
+	    &chr.skel, src_of, &e), GP_EPARSE);
+	assert_non_null(strstr(e.msg, "SECRET"));
+	e.no_quote = GP_NO_QUOTE;
+	assert_int_equal(rt_map_parse(secret, sizeof(secret) - 1, "m.map", &chr.skel,
+	    &chr.skel, src_of, &e), GP_EPARSE);
+	assert_int_equal(e.line, 1);
+	assert_null(strstr(e.msg, "SECRET"));
+	assert_non_null(strstr(e.msg, "expected 'character_joint = source_joint'"));
+	assert_int_equal(rt_map_parse(bad_name, sizeof(bad_name) - 1, "m.map", &chr.skel,
+	    &chr.skel, src_of, &e), GP_ENOENT);
+	assert_int_equal(e.line, 2);
+	assert_null(strstr(e.msg, "SECRET"));
+	/* a device is refused without a read */
+	assert_int_equal(rt_map_read("/dev/zero", &chr.skel, &chr.skel, src_of, &e),
+	    GP_EINVAL);
+	bvh_free(&chr);
+}
+
 static void
 test_map_file(void **state)
 {
@@ -912,6 +957,7 @@ main(void)
 		cmocka_unit_test(test_cyclic_seamless),
 		cmocka_unit_test(test_roles),
 		cmocka_unit_test(test_map_file),
+		cmocka_unit_test(test_map_hostile),
 		cmocka_unit_test(test_refused),
 		cmocka_unit_test(test_warned),
 	};
