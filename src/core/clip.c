@@ -19,6 +19,10 @@
 void
 clip_free(struct clip *c)
 {
+	if (c->shared) {
+		memset(c, 0, sizeof(*c));
+		return;
+	}
 	free(c->node);
 	if (!c->rot_lent)
 		free(c->rot);

@@ -35,6 +35,8 @@ struct clip {
 	vec3 cycle_pos;        /* x/z of the last frame relative to frame 0 (clip space) */
 	int rot_lent;          /* rot belongs to another (a model's arena): clip_free leaves
 	                        * it */
+	int shared;            /* a copy of another clip's struct (one file named by several
+	                        * motions): clip_free leaves all of its arrays to that one */
 };
 
 /* Build a clip from a loaded BVH for the character skeleton chr.  Nodes are matched by

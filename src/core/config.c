@@ -125,6 +125,8 @@ static const struct keydef keys[] = {
 	{ "replay.max_expect_gap", K_NUM, 0, 0, OFF(replay_max_expect_gap), 0, 86400, "s", NULL },
 	{ "replay.max_map_bytes", K_NUM, 0, 0, OFF(replay_max_map_bytes), 1, RT_MAP_MAX_FILE,
 	    "bytes", NULL },
+	{ "replay.max_clip_bytes", K_NUM, 0, 0, OFF(replay_max_clip_bytes), 1, 4294967296.0,
+	    "bytes", NULL },
 	{ "filter.mincutoff", K_NUM, 1, 0, OFF(filter_mincutoff), 0, 1000, "Hz", NULL },
 	{ "filter.beta", K_NUM, 0, 0, OFF(filter_beta), 0, 1000, "s/m", NULL },
 	{ "filter.dcutoff", K_NUM, 1, 0, OFF(filter_dcutoff), 0, 1000, "Hz", NULL },
@@ -307,6 +309,7 @@ config_defaults(struct gp_config *c)
 	c->replay_max_frames = 1e6f;
 	c->replay_max_expect_gap = 10.0f;
 	c->replay_max_map_bytes = 1048576.0f;
+	c->replay_max_clip_bytes = 268435456.0f;
 	c->filter_mincutoff = 1.0f;
 	c->filter_beta = 5.0f;
 	c->filter_dcutoff = 1.0f;

@@ -132,6 +132,8 @@ struct gp_config {
 	float replay_max_frames;       /* frames (duration x rate) a replay may take */
 	float replay_max_expect_gap;   /* s an @expect may lie past the last sample */
 	float replay_max_map_bytes;    /* bytes a joint map file may hold (any command) */
+	float replay_max_clip_bytes;   /* bytes of all the clip files a model loads, each file
+	                                * counted once (any command) */
 	float filter_mincutoff, filter_beta, filter_dcutoff; /* 1-euro filter (P5) */
 	float calib_time[3];           /* s: calibrate wizard rest, sweep, fingers steps */
 	int nmotions;

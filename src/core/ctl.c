@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/blend.h"
@@ -207,14 +208,88 @@ check_map(const struct ctl_model *m, const struct cfg_motion *row, const char *m
 	    row->map_line, 0, "motion.%s.map: %.200s: %.80s", row->name, map, why);
 }
 
+/* What a loaded clip is a function of: the clip file and the map file as files (device
+ * and inode, so ./big, ././big and a link to it are one), and whether it repeats. */
+struct clip_id {
+	dev_t dev, map_dev;
+	ino_t ino, map_ino;
+	int has_map, cyclic, known;
+};
+
+static void
+clip_identify(struct clip_id *id, const char *path, const char *map, int cyclic,
+    off_t *size)
+{
+	struct stat st;
+
+	memset(id, 0, sizeof(*id));
+	*size = 0;
+	if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
+		return;  /* loading it says what is wrong */
+	id->dev = st.st_dev;
+	id->ino = st.st_ino;
+	*size = st.st_size;
+	id->cyclic = cyclic != 0;
+	if (map[0] != '\0') {
+		if (stat(map, &st) != 0)
+			return;
+		id->has_map = 1;
+		id->map_dev = st.st_dev;
+		id->map_ino = st.st_ino;
+	}
+	id->known = 1;
+}
+
+static int
+same_clip(const struct clip_id *a, const struct clip_id *b)
+{
+	return a->known && b->known && a->dev == b->dev && a->ino == b->ino &&
+	    a->cyclic == b->cyclic && a->has_map == b->has_map &&
+	    (!a->has_map || (a->map_dev == b->map_dev && a->map_ino == b->map_ino));
+}
+
+/* Did an earlier row load the clip file id names?  Then row i shares it. */
+static int
+share_clip(struct ctl_model *m, int i, const struct clip_id *ids, const struct clip_id *id)
+{
+	for (int j = 0; j < i; j++)
+		if (same_clip(&ids[j], id)) {
+			m->clip[i] = m->clip[j];
+			m->clip[i].shared = 1;
+			return 1;
+		}
+	return 0;
+}
+
+/* Is the file (size bytes, not yet counted) within replay.max_clip_bytes of all clips? */
+static int
+check_clip_total(const struct ctl_model *m, const struct cfg_motion *row, const char *path,
+    double *total, off_t size, struct gp_error *err)
+{
+	double max = m->cfg.replay_max_clip_bytes;
+
+	*total += (double)size;
+	if (*total <= max)
+		return GP_OK;
+	return gp_error_set(err, GP_ELIMIT, row->clip_line > 0 ? row->clip_from : "",
+	    row->clip_line, 0, "motion.%s.clip: %.200s (%lld bytes) brings the clips to %.0f "
+	    "bytes, more than replay.max_clip_bytes (%.0f bytes; a configuration file can raise "
+	    "it; a file named several times counts once)", row->name, path, (long long)size,
+	    *total, max);
+}
+
 static int
 load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct gp_error *err)
 {
+	struct clip_id ids[CFG_MAX_MOTIONS];
+	double total = 0;
+
 	for (int i = 0; i < m->cfg.nmotions; i++) {
 		const struct cfg_motion *row = &m->cfg.motion[i];
 		struct rt_report rep;
 		char path[1024], map[1024];
 		int rc, map_err = 0;
+		off_t size;
 
 		rc = config_clip_path(&m->cfg, i, datadir, path, sizeof(path));
 		if (rc == GP_OK)
@@ -230,6 +305,18 @@ load_clips(struct ctl_model *m, const char *datadir, const char *cache, struct g
 			rc = check_world(m, row, path, map, datadir, &map_err, err);
 		if (rc == GP_OK && map[0] != '\0')
 			map_err = (rc = check_map(m, row, map, err)) != GP_OK;
+		if (rc == GP_OK) {
+			clip_identify(&ids[i], path, map, row->cyclic, &size);
+			if (share_clip(m, i, ids, &ids[i])) {
+				m->nclips = i + 1;
+				continue;
+			}
+			rc = check_clip_total(m, row, path, &total, size, err);
+			if (rc != GP_OK && err != NULL)
+				snprintf(err->key, sizeof(err->key), "replay.max_clip_bytes");
+			if (rc != GP_OK)
+				return rc;
+		}
 		if (rc == GP_OK) {
 			/* files a trace named are never quoted in messages (err.h) */
 			if (err != NULL)

@@ -149,6 +149,33 @@ else
 	skip "a 9.5 MB trace fits in 400 MB" "this build cannot run under ulimit -v (a sanitizer)"
 fi
 rm -f "$T/expect.trace" "$T/mem.trace"
+# 32 spellings of one clip (./w.bvh, ././w.bvh ... ../c/w.bvh) are one file: loaded once and
+# counted once against replay.max_clip_bytes, set here between one and two copies of it
+# (on main each spelling loaded the file again: 2.85 GB RSS for a 142 MB clip)
+mkdir -p "$T/c"
+cp data/motions/walk.bvh "$T/c/w.bvh"
+: > "$T/c/t.motions"
+i=0
+while [ $i -lt 32 ]; do
+	p=w.bvh; j=0
+	while [ $j -lt $i ]; do p=./$p; j=$((j + 1)); done
+	[ $i -eq 31 ] && p=../c/w.bvh
+	printf '[motion.m%02d]\nwhen = x > 0.3\nclip = %s\n\n' $i "$p" >> "$T/c/t.motions"
+	i=$((i + 1))
+done
+sz=$(wc -c < "$T/c/w.bvh")
+printf '[motion]\ntable = %s\n[replay]\nmax_clip_bytes = %d\n' "$T/c/t.motions" \
+    $((sz * 3 / 2)) > "$T/c/u.conf"
+trace "$T/c/p.trace"
+run replay --config "$T/c/u.conf" "$T/c/p.trace"
+check "32 spellings of one clip load once (within replay.max_clip_bytes of 1.5 copies)" \
+    '[ $rc -eq 0 ]'
+cp "$T/c/w.bvh" "$T/c/w2.bvh"
+sed 's|^clip = \.\./c/w\.bvh$|clip = w2.bvh|' "$T/c/t.motions" > "$T/c/t2.motions"
+mv "$T/c/t2.motions" "$T/c/t.motions"
+run replay --config "$T/c/u.conf" "$T/c/p.trace"
+check "... and a second file is counted: the row's line, naming replay.max_clip_bytes" \
+    '[ $rc -eq 2 ] && grep -q "t.motions:[0-9]*: motion.m31.clip: .*w2.bvh ($sz bytes) .*more than replay.max_clip_bytes" "$T/err"'
 
 # --- 10. map errors are positioned, BOM and NUL ------------------------------------------
 trace "$T/in/t.trace" "@config motion.walk.map = missing.map"
