@@ -395,7 +395,18 @@ open_output(struct rec *r, int force)
 			return -1;
 		}
 		if (!S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
-			r->fd = open(r->path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+			/* a FIFO with no reader would block open() with no word: say so first */
+			r->fd = open(r->path, O_WRONLY | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+			if (r->fd < 0 && errno == ENXIO && S_ISFIFO(st.st_mode)) {
+				cmd_warn("record", "%s is a FIFO with no reader: waiting for one "
+				    "(interrupt to give up)", r->path);
+				r->fd = open(r->path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+			} else if (r->fd >= 0) {
+				int fl = fcntl(r->fd, F_GETFL);
+
+				if (fl >= 0)
+					(void)fcntl(r->fd, F_SETFL, fl & ~O_NONBLOCK);
+			}
 			if (r->fd < 0) {
 				cmd_warn("record", "%s: %s", r->path, strerror(errno));
 				return -1;

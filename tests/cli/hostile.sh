@@ -108,6 +108,22 @@ run test --config "$T/zero.conf" traces/motion-walk.trace
 check "map = /dev/zero in the user's configuration: refused at its line" \
     '[ $rc -eq 2 ] && grep -q "zero.conf:2: motion.walk.map: /dev/zero: is a character device" "$T/err"'
 
+# record -o FIFO with no reader: says it waits (main blocked in open with no word), then
+# writes the whole take once a reader comes
+mkfifo "$T/rec.fifo"
+(timeout 60 "$G" record --source trace:traces/motion-walk.trace --speed 0 -o "$T/rec.fifo" \
+    2> "$T/rec.err" < /dev/null; echo $? > "$T/rec.rc") &
+i=0  # the message is the event waited for, with a 30 s deadline
+while [ $i -lt 300 ] && ! grep -q "waiting for one" "$T/rec.err" 2>/dev/null; do
+	sleep 0.1; i=$((i + 1))
+done
+check "record -o FIFO with no reader: says it waits for one" \
+    'grep -q "rec.fifo is a FIFO with no reader: waiting for one" "$T/rec.err"'
+timeout 30 cat "$T/rec.fifo" > "$T/rec.out"
+wait
+check "... and writes the take to the reader that comes" \
+    '[ "$(cat "$T/rec.rc")" = 0 ] && head -1 "$T/rec.out" | grep -q "^glovepup-trace 1" && [ $(wc -l < "$T/rec.out") -gt 900 ]'
+
 # --- 8. work and memory in proportion ----------------------------------------------------
 if truncate -s 4G "$T/big.map" 2>/dev/null; then
 	printf '[motion.walk]\nmap = %s\n' "$T/big.map" > "$T/big.conf"
