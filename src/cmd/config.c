@@ -6,10 +6,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cmd/cmd.h"
 #include "core/config.h"
 #include "core/err.h"
+#include "core/file.h"
 #include "core/paths.h"
 #include "core/replay.h"
 #include "core/trace.h"
@@ -58,7 +60,6 @@ check_files(const struct gp_config *cfg)
 
 	for (int i = 0; i < cfg->nmotions; i++) {
 		const struct cfg_motion *row = &cfg->motion[i];
-		FILE *f;
 
 		if (row->clip_base[0] == '\0' && row->clip[0] != '/' && !have_dir)
 			continue;
@@ -74,9 +75,12 @@ check_files(const struct gp_config *cfg)
 			if (p[0] == '\0')
 				continue;
 			char why[GP_ERR_MSG_MAX];
+			size_t size;
+			int fd;
 
-			if ((f = gp_input_open(p, &err)) != NULL) {
-				fclose(f);
+			/* readable, and a regular file: the size is the loader's to judge */
+			if (gp_file_open(p, (size_t)-1, &fd, &size, &err) == GP_OK) {
+				close(fd);
 				continue;
 			}
 			snprintf(why, sizeof(why), "%s", err.msg);

@@ -1,5 +1,6 @@
-/* file.c - whole-file reads for the readers of user and trace-supplied files (file.h).
- * O_NONBLOCK on open is what keeps a FIFO from hanging us before fstat can refuse it. */
+/* file.c - opening and reading the files the readers take from users and traces (file.h).
+ * O_NONBLOCK on open is what keeps a FIFO from hanging us before fstat can refuse it; the
+ * size is checked before a byte is read, so /dev/zero or a sparse 4 GiB file costs nothing. */
 #include "core/file.h"
 
 #include <errno.h>
@@ -25,11 +26,10 @@ gp_file_kind(unsigned mode)
 }
 
 int
-gp_file_open(const char *path, int *fd, struct stat *st, struct gp_error *err)
+gp_file_open_stat(const char *path, int *fd, struct stat *st, struct gp_error *err)
 {
-	*fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-	/* missing, unreadable: bad input (exit 2), as gp_input_open has it */
-	if (*fd < 0)
+	/* missing, unreadable: bad input (exit 2), as the rest of the readers have it */
+	if ((*fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)) < 0)
 		return gp_error_set(err, GP_EINPUT, path, 0, 0, "%s", strerror(errno));
 	if (fstat(*fd, st) != 0) {
 		int e = errno;
@@ -47,17 +47,44 @@ gp_file_open(const char *path, int *fd, struct stat *st, struct gp_error *err)
 	return GP_OK;
 }
 
+static int
+too_big(const char *path, const struct stat *st, size_t max, struct gp_error *err)
+{
+	if (st->st_size >= 0 && (unsigned long long)st->st_size <= max)
+		return GP_OK;
+	return gp_error_set(err, GP_ELIMIT, path, 0, 0, "is %lld bytes, larger than %zu "
+	    "bytes (the limit for this kind of file)", (long long)st->st_size, max);
+}
+
+int
+gp_file_open(const char *path, size_t max, int *fd, size_t *size, struct gp_error *err)
+{
+	struct stat st;
+	int rc;
+
+	*size = 0;
+	if ((rc = gp_file_open_stat(path, fd, &st, err)) != GP_OK)
+		return rc;
+	if ((rc = too_big(path, &st, max, err)) != GP_OK) {
+		close(*fd);
+		*fd = -1;
+		return rc;
+	}
+	*size = (size_t)st.st_size;
+	return GP_OK;
+}
+
 int
 gp_file_read_fd(int fd, const char *path, const struct stat *st, size_t max, char **text,
     size_t *len, struct gp_error *err)
 {
 	size_t have = 0, size;
+	int rc;
 
 	*text = NULL;
 	*len = 0;
-	if (st->st_size < 0 || (unsigned long long)st->st_size > max)
-		return gp_error_set(err, GP_ELIMIT, path, 0, 0, "larger than %zu bytes (the "
-		    "limit for this kind of file)", max);
+	if ((rc = too_big(path, st, max, err)) != GP_OK)
+		return rc;
 	size = (size_t)st->st_size;
 	if ((*text = malloc(size + 1)) == NULL)
 		return gp_error_set(err, GP_ENOMEM, path, 0, 0, "out of memory");
@@ -91,8 +118,7 @@ gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_e
 
 	*text = NULL;
 	*len = 0;
-	rc = gp_file_open(path, &fd, &st, err);
-	if (rc != GP_OK)
+	if ((rc = gp_file_open_stat(path, &fd, &st, err)) != GP_OK)
 		return rc;
 	rc = gp_file_read_fd(fd, path, &st, max, text, len, err);
 	close(fd);

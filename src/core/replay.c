@@ -3,6 +3,7 @@
 #include "core/replay.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -126,6 +127,187 @@ end_line(const struct trace *tr)
 	return a > b ? a : b;
 }
 
+/* ---- the index of the expectations (replay.h, Cost) ------------------------------- */
+
+/* Do assertions a and b test the same thing?  (Their joints resolved alike.) */
+static int
+same_test(const struct trace_assert *a, const struct trace_assert *b, int ja, int jb)
+{
+	return a->kind == b->kind && a->side == b->side && a->ival == b->ival && ja == jb &&
+	    strcmp(a->name, b->name) == 0 && memcmp(a->v, b->v, sizeof(a->v)) == 0 &&
+	    memcmp(&a->tol, &b->tol, sizeof(a->tol)) == 0;
+}
+
+static uint64_t
+test_hash(const struct trace_assert *a, int joint)
+{
+	uint64_t h = 1469598103934665603ull;
+	unsigned char key[4 * sizeof(int) + sizeof(a->v) + sizeof(a->tol)];
+	size_t o = 0;
+	int ints[4] = { a->kind, a->side, a->ival, joint };
+
+	memcpy(key, ints, sizeof(ints)), o += sizeof(ints);
+	memcpy(key + o, a->v, sizeof(a->v)), o += sizeof(a->v);
+	memcpy(key + o, &a->tol, sizeof(a->tol)), o += sizeof(a->tol);
+	for (size_t i = 0; i < o; i++)
+		h = (h ^ key[i]) * 1099511628211ull;
+	for (const char *c = a->name; *c != '\0'; c++)
+		h = (h ^ (unsigned char)*c) * 1099511628211ull;
+	return h;
+}
+
+struct keyed {
+	long key;
+	int i;
+};
+
+static int
+keyed_cmp(const void *x, const void *y)
+{
+	const struct keyed *a = x, *b = y;
+
+	return a->key < b->key ? -1 : a->key > b->key ? 1 : (a->i > b->i) - (a->i < b->i);
+}
+
+/* out[] = the expectations in the order of span[e][end] (end 0: first frame, 1: last). */
+static int
+order_by(const struct replay *r, int end, int *out)
+{
+	size_t n = r->tr->nexpect;
+	struct keyed *k = malloc((n + 1) * sizeof(*k));
+
+	if (k == NULL)
+		return -1;
+	for (size_t e = 0; e < n; e++)
+		k[e].key = r->span[e][end], k[e].i = (int)e;
+	qsort(k, n, sizeof(*k), keyed_cmp);
+	for (size_t e = 0; e < n; e++)
+		out[e] = k[e].i;
+	free(k);
+	return 0;
+}
+
+/* Group the assertions by what they test (a hash table, open addressing, its slots
+ * holding the first assertion of each predicate) and order the expectations by the frames
+ * their spans start and end at.  Allocates once; 0 or -1. */
+static int
+index_init(struct replay *r)
+{
+	const struct trace *tr = r->tr;
+	size_t n = tr->nassert, cap = 16, np = 0;
+	int *table, *first;
+
+	while (cap < 2 * n)
+		cap *= 2;
+	r->pred = malloc((n + 1) * sizeof(int));
+	r->anext = malloc((n + 1) * sizeof(int));
+	r->aprev = malloc((n + 1) * sizeof(int));
+	r->in = calloc(n + 1, 1);
+	r->by_start = malloc((tr->nexpect + 1) * sizeof(int));
+	r->by_end = malloc((tr->nexpect + 1) * sizeof(int));
+	table = malloc(cap * sizeof(int));
+	first = malloc((n + 1) * sizeof(int));
+	if (r->pred == NULL || r->anext == NULL || r->aprev == NULL || r->in == NULL ||
+	    r->by_start == NULL || r->by_end == NULL || table == NULL || first == NULL) {
+		free(table);
+		free(first);
+		return -1;
+	}
+	for (size_t k = 0; k < cap; k++)
+		table[k] = -1;
+	for (size_t j = 0; j < n; j++) {
+		const struct trace_assert *a = &tr->assert[j];
+		size_t k = (size_t)test_hash(a, r->res[j].joint) & (cap - 1);
+
+		while (table[k] >= 0 && !same_test(&tr->assert[first[table[k]]], a,
+		    r->res[first[table[k]]].joint, r->res[j].joint))
+			k = (k + 1) & (cap - 1);
+		if (table[k] < 0) {
+			first[np] = (int)j;
+			table[k] = (int)np++;
+		}
+		r->pred[j] = table[k];
+	}
+	free(table);
+	/* per predicate: the assertion it is evaluated on, its list, its neighbours */
+	r->npred = np;
+	r->rep = realloc(first, (np + 1) * sizeof(int));
+	if (r->rep == NULL)
+		r->rep = first;
+	r->head = malloc((np + 1) * sizeof(int));
+	r->pnext = malloc((np + 1) * sizeof(int));
+	r->pprev = malloc((np + 1) * sizeof(int));
+	if (r->head == NULL || r->pnext == NULL || r->pprev == NULL)
+		return -1;
+	for (size_t p = 0; p < np; p++)
+		r->head[p] = -1;
+	r->pfirst = -1;
+	return order_by(r, 0, r->by_start) != 0 || order_by(r, 1, r->by_end) != 0 ? -1 : 0;
+}
+
+/* The expectation assertion i belongs to (they are in trace order). */
+static size_t
+expect_of(const struct trace *tr, size_t i)
+{
+	size_t lo = 0, hi = tr->nexpect;
+
+	while (hi - lo > 1) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if ((size_t)tr->expect[mid].first <= i)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/* Assertion j joins (or leaves) its predicate's active list; a predicate with none left
+ * leaves the list of predicates evaluated each frame. */
+static void
+activate(struct replay *r, int j)
+{
+	int p = r->pred[j];
+
+	if (r->head[p] < 0) {
+		r->pnext[p] = r->pfirst;
+		r->pprev[p] = -1;
+		if (r->pfirst >= 0)
+			r->pprev[r->pfirst] = p;
+		r->pfirst = p;
+	}
+	r->anext[j] = r->head[p];
+	r->aprev[j] = -1;
+	if (r->head[p] >= 0)
+		r->aprev[r->head[p]] = j;
+	r->head[p] = j;
+	r->in[j] = 1;
+}
+
+static void
+deactivate(struct replay *r, int j)
+{
+	int p = r->pred[j];
+
+	if (!r->in[j])
+		return;
+	r->in[j] = 0;
+	if (r->aprev[j] >= 0)
+		r->anext[r->aprev[j]] = r->anext[j];
+	else
+		r->head[p] = r->anext[j];
+	if (r->anext[j] >= 0)
+		r->aprev[r->anext[j]] = r->aprev[j];
+	if (r->head[p] >= 0)
+		return;
+	if (r->pprev[p] >= 0)
+		r->pnext[r->pprev[p]] = r->pnext[p];
+	else
+		r->pfirst = r->pnext[p];
+	if (r->pnext[p] >= 0)
+		r->pprev[r->pnext[p]] = r->pprev[p];
+}
+
 int
 replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
     const struct gp_config *cfg, int check, struct gp_error *err)
@@ -174,6 +356,10 @@ replay_init(struct replay *r, const struct trace *tr, const struct skel *sk,
 		replay_free(r);
 		return rc;
 	}
+	if (check && index_init(r) != 0) {
+		replay_free(r);
+		return gp_error_set(err, GP_ENOMEM, tr->name, 0, 0, "out of memory");
+	}
 	return 0;
 }
 
@@ -198,10 +384,10 @@ format_vec(char *buf, size_t n, const float v[3], double dist)
 	buf[o] = '\0';
 }
 
-/* Does assertion a hold for this frame?  On failure, writes what was found into got. */
+/* Does assertion a hold for this frame?  On failure, keeps what was found in *got. */
 static int
 assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pose,
-    const struct ctl_view *view, char *got, size_t n)
+    const struct ctl_view *view, struct replay_result *got)
 {
 	const float *v = NULL;
 	int have = 0;
@@ -215,7 +401,7 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 	case TA_MOTION:
 		if (strcmp(view->motion_name, a->name) == 0)
 			return 1;
-		snprintf(got, n, "%s", view->motion_name);
+		got->got.s = view->motion_name;
 		return 0;
 	case TA_JOINT: v = pose->wpos[joint]; break;
 	case TA_WAIST: v = view->waist; break;
@@ -223,7 +409,6 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 		/* degrees, the difference wrapped into [-180, 180] so 179 and -179 are 2 apart */
 		double h = view->heading * (180.0 / 3.14159265358979323846);
 		double d = fmod(h - a->v[0], 360.0);
-		char tmp[NUMFMT_MAX + 1];
 
 		if (d > 180.0)
 			d -= 360.0;
@@ -231,8 +416,7 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 			d += 360.0;
 		if (fabs(d) <= a->tol)
 			return 1;
-		tmp[numfmt_fixed(tmp, h, 1)] = '\0';
-		snprintf(got, n, "%s", tmp);
+		got->got.d = h;
 		return 0;
 	}
 	default: v = view->root; break;
@@ -240,15 +424,45 @@ assert_holds(const struct trace_assert *a, int joint, const struct ctl_pose *pos
 	if (v == NULL) {
 		if (have == a->ival)
 			return 1;
-		snprintf(got, n, "%s", trace_value_name(a->kind, have));
+		got->got.i = have;
 		return 0;
 	}
 	for (int i = 0; i < 3; i++)
 		d2 += (v[i] - a->v[i]) * (v[i] - a->v[i]);
 	if (sqrt(d2) <= a->tol)
 		return 1;
-	format_vec(got, n, v, sqrt(d2));
+	memcpy(got->got.v, v, 3 * sizeof(float));
+	got->got.v[3] = (float)sqrt(d2);
 	return 0;
+}
+
+const char *
+replay_got(const struct replay *r, size_t i, char *buf, size_t n)
+{
+	const struct replay_result *res = &r->res[i];
+	char tmp[NUMFMT_MAX + 1];
+
+	if (n == 0)
+		return buf;
+	buf[0] = '\0';
+	if (!res->failed)
+		return buf;
+	switch (r->tr->assert[i].kind) {
+	case TA_MOTION:
+		snprintf(buf, n, "%s", res->got.s);
+		break;
+	case TA_HEADING:
+		tmp[numfmt_fixed(tmp, res->got.d, 1)] = '\0';
+		snprintf(buf, n, "%s", tmp);
+		break;
+	case TA_JOINT: case TA_WAIST: case TA_ROOT:
+		format_vec(buf, n, res->got.v, res->got.v[3]);
+		break;
+	default:
+		snprintf(buf, n, "%s", trace_value_name(r->tr->assert[i].kind, res->got.i));
+		break;
+	}
+	return buf;
 }
 
 static void
@@ -256,24 +470,37 @@ check_frame(struct replay *r, long k, const struct ctl_pose *pose,
     const struct ctl_view *view)
 {
 	const struct trace *tr = r->tr;
+	size_t n = tr->nexpect;
 
-	for (size_t i = 0; i < tr->nexpect; i++) {
-		const struct trace_expect *e = &tr->expect[i];
+	for (; r->started < n && r->span[r->by_start[r->started]][0] <= k; r->started++) {
+		const struct trace_expect *e = &tr->expect[r->by_start[r->started]];
 
-		if (k < r->span[i][0] || k > r->span[i][1])
+		for (int j = e->first; j < e->first + e->n; j++)
+			activate(r, j);
+	}
+	for (int p = r->pfirst, pn; p >= 0; p = pn) {
+		struct replay_result got;
+
+		pn = r->pnext[p];
+		if (assert_holds(&tr->assert[r->rep[p]], r->res[r->rep[p]].joint, pose, view,
+		    &got))
 			continue;
-		for (int j = e->first; j < e->first + e->n; j++) {
+		/* every active assertion of this predicate fails here, once */
+		for (int j = r->head[p], jn; j >= 0; j = jn) {
 			struct replay_result *res = &r->res[j];
-			char got[sizeof(res->got)];
 
-			res->checked++;
-			if (assert_holds(&tr->assert[j], res->joint, pose, view, got,
-			    sizeof(got)) || res->failed)
-				continue;
+			jn = r->anext[j];
 			res->failed = 1;
 			res->t = replay_time(r, k);
-			memcpy(res->got, got, sizeof(got));
+			res->got = got.got;
+			deactivate(r, j);
 		}
+	}
+	for (; r->ended < n && r->span[r->by_end[r->ended]][1] <= k; r->ended++) {
+		const struct trace_expect *e = &tr->expect[r->by_end[r->ended]];
+
+		for (int j = e->first; j < e->first + e->n; j++)
+			deactivate(r, j);
 	}
 }
 
@@ -300,13 +527,30 @@ replay_frame(struct replay *r, replay_step_fn step, void *ctx, struct ctl_pose *
 	return 1;
 }
 
+long
+replay_checked(const struct replay *r, size_t i)
+{
+	long last, first;
+	size_t e;
+
+	if (!r->check || r->pred == NULL || r->tr->nexpect == 0)
+		return 0;
+	e = expect_of(r->tr, i);
+	first = r->span[e][0];
+	last = r->span[e][1] < r->frame ? r->span[e][1] : r->frame;
+	/* a failed one was checked up to its first failure, and no more */
+	if (r->res[i].failed)
+		last = (long)floor(r->res[i].t * r->rate + 0.5);
+	return last >= first ? last - first + 1 : 0;
+}
+
 void
 replay_summary(const struct replay *r, int *passed, int *failed)
 {
 	*passed = *failed = 0;
 	for (size_t i = 0; i < r->tr->nassert; i++) {
 		/* one never checked (a replay stopped early) is not a pass */
-		if (r->res[i].failed || r->res[i].checked == 0)
+		if (r->res[i].failed || replay_checked(r, i) == 0)
 			(*failed)++;
 		else
 			(*passed)++;
@@ -318,6 +562,19 @@ replay_free(struct replay *r)
 {
 	free(r->res);
 	free(r->span);
+	free(r->rep);
+	free(r->pred);
+	free(r->anext);
+	free(r->aprev);
+	free(r->head);
+	free(r->pnext);
+	free(r->pprev);
+	free(r->in);
+	free(r->by_start);
+	free(r->by_end);
 	r->res = NULL;
 	r->span = NULL;
+	r->rep = r->pred = r->anext = r->aprev = r->head = r->pnext = r->pprev = NULL;
+	r->in = NULL;
+	r->by_start = r->by_end = NULL;
 }

@@ -12,7 +12,13 @@
  * Expectations: `@expect t` is checked at the first frame with t_k >= t; `@expect t0..t1` at
  * every frame with t0 <= t_k <= t1, and a range that holds no frame is an error.  Each
  * assertion counts once: it passes when it held at every frame it was checked, and the
- * first failing frame is kept for the message. */
+ * first failing frame is kept for the message.
+ *
+ * Cost: the expectations are indexed by their first and last frame, and assertions that
+ * test the same thing (kind, joint or motion, values, tolerance) are evaluated once per
+ * frame for all of them, so checking costs O(frames x distinct assertions active + the
+ * assertions), never frames x @expect lines; a trace of 100,000 copies of one range checks
+ * one thing per frame. */
 #ifndef GP_REPLAY_H
 #define GP_REPLAY_H
 
@@ -30,11 +36,14 @@ typedef void (*replay_step_fn)(void *ctx, const struct glove_sample *const glove
 /* Per assertion, in trace order. */
 struct replay_result {
 	int joint;          /* TA_JOINT: the skeleton index of the joint; else -1 */
-	long checked;       /* frames it was checked at */
 	int failed;         /* it failed at least once */
 	double t;           /* time of the first failing frame */
-	char got[128];      /* what the core gave at that frame ("position", "0.41,1.29,0.39
-	                     * (distance 0.063)") */
+	union {             /* what the core gave at that frame, by the assertion's kind; */
+		float v[4];     /* replay_got() words it: a position and its distance; a */
+		double d;       /* heading in degrees; an enum value; a motion name (pointing */
+		int i;          /* into the model) */
+		const char *s;
+	} got;
 };
 
 struct replay {
@@ -47,6 +56,17 @@ struct replay {
 	const struct glove_sample *glove[2];
 	long (*span)[2];    /* per expectation: first and last frame it is checked at */
 	struct replay_result *res;
+	/* the index (replay.c): per assertion, what it tests (its predicate), its
+	 * neighbours in that predicate's list of active assertions, and whether it is in it;
+	 * per predicate, the assertion it is evaluated on, the first of its list and its
+	 * neighbours in the list of predicates with active assertions; the expectations in
+	 * the order their spans start and end, and how far the frames have gone in each */
+	int *pred, *anext, *aprev, *rep, *head, *pnext, *pprev;
+	unsigned char *in;
+	size_t npred;
+	int *by_start, *by_end;
+	size_t started, ended;
+	int pfirst;
 	int check;          /* evaluate expectations (glovepup test) */
 };
 
@@ -65,6 +85,13 @@ int replay_frame(struct replay *r, replay_step_fn step, void *ctx, struct ctl_po
     struct ctl_view *view);
 /* The time of frame k. */
 double replay_time(const struct replay *r, long k);
+/* Frames assertion i was checked at so far (0: never, as when the replay stopped early). */
+long replay_checked(const struct replay *r, size_t i);
+/* The words for what assertion i found when it failed: "position", "0.41,1.29,0.39
+ * (distance 0.063)", "walk"; in buf (REPLAY_GOT_MAX bytes do). */
+#define REPLAY_GOT_MAX 128
+const char *replay_got(const struct replay *r, size_t i, char *buf, size_t n);
+
 /* Count assertions that passed and failed. */
 void replay_summary(const struct replay *r, int *passed, int *failed);
 void replay_free(struct replay *r);
