@@ -74,9 +74,4 @@ char *gp_escape(char *dst, size_t n, const char *src, size_t len, size_t max);
  * n - 1, so a binary file shows nothing past its first odd byte.  Returns dst. */
 char *gp_quote_cut(char *dst, size_t n, const char *src, size_t max);
 
-/* Input text quoted from a file the user named: src up to its first byte that is not
- * printable (a control byte, invalid UTF-8, or a byte order mark), at most max bytes and
- * n - 1, so a binary file shows nothing past its first odd byte.  Returns dst. */
-char *gp_quote_cut(char *dst, size_t n, const char *src, size_t max);
-
 #endif

@@ -65,8 +65,8 @@ check "the user's own configuration may name a clip anywhere" '[ $? -eq 0 ]'
 printf '%s]0;pwned%sHIERARCHY-NOT-THIS-IS-A-LONG-SECRET-LINE-OF-TEXT\n' "$ESC" "$BEL" > "$T/in/clips/bad.bvh"
 trace "$T/in/t.trace" "@config motion.walk.clip = clips/bad.bvh"
 "$G" test "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
-check "a clip that is not BVH: exit 2, a short escaped excerpt only" \
-    '[ $rc -eq 2 ] && grep -qF "found '"'"'\\x1b]0;pwned\\x07HIERARCHY-NOT-...'"'"'" "$T/err" && ! grep -q SECRET "$T/err" && ! raw "$T/err"'
+check "a clip a trace named that is not BVH: exit 2, nothing of it quoted" \
+    '[ $rc -eq 2 ] && grep -qF "expected HIERARCHY, found (not shown)" "$T/err" && ! grep -q "pwned\|SECRET" "$T/err" && ! raw "$T/err"'
 
 # clips and tables are regular files of bounded size
 trace "$T/in/t.trace"

@@ -114,7 +114,8 @@ tok_show(const struct tok *t, char *buf, size_t n)
 	if (t->len == 0)
 		return "end of file";
 	buf[0] = '\'';
-	gp_escape(buf + 1, n - 2, t->s, t->len, 24);
+	/* quoted as the fast reader quotes, so the two readers' messages compare */
+	gp_quote_cut(buf + 1, n - 2, t->s, t->len < 24 ? t->len : 24);
 	strcat(buf, "'");
 	return buf;
 }
