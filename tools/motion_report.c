@@ -11,12 +11,20 @@
 #include "cmd/run.h"
 #include "core/motion_quality.h"
 
+/* The limb metrics of one trace (motion_quality.h, "limb metrics"). */
+struct limb_row {
+	struct mq_limb_body body;
+	struct mq_limb_acc acc;
+	char jump_j[SKEL_NAME_MAX], pop_j[SKEL_NAME_MAX], turn_j[SKEL_NAME_MAX];
+};
+
 struct row {
 	const char *path;
 	int ok;
 	struct mq_stats st;
 	int com;                     /* the mass table resolved */
 	char slide_j[SKEL_NAME_MAX], lowest_j[SKEL_NAME_MAX], step_j[SKEL_NAME_MAX];
+	struct limb_row limb;
 };
 
 static const char *
@@ -31,6 +39,14 @@ static void
 joint_name(const struct skel *sk, int j, char *out)
 {
 	snprintf(out, SKEL_NAME_MAX, "%s", j >= 0 && j < sk->n ? sk->name[j] : "-");
+}
+
+static void
+limb_names(struct limb_row *l, const struct skel *sk)
+{
+	joint_name(sk, l->acc.st.jump.joint, l->jump_j);
+	joint_name(sk, l->acc.st.pop.joint, l->pop_j);
+	joint_name(sk, l->acc.st.turn.joint, l->turn_j);
 }
 
 /* Replay one trace into *w.  0, or 2 after printing the error. */
@@ -61,9 +77,20 @@ measure(const char *path, struct row *w, char *config, size_t nconfig)
 	if (config[0] == '\0')
 		snprintf(config, nconfig, "%s", r.cfg.source[0] != '\0' ? r.cfg.source :
 		    "built-in defaults");
+	if (mq_limb_init(&w->limb.body, sk, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s: %s\n", path, msg);
+		run_close(&r);
+		return 2;
+	}
 	mq_begin(&acc);
-	while (run_frame(&r))
+	mq_limb_begin(&w->limb.acc);
+	while (run_frame(&r)) {
 		mq_frame(&acc, &body, run_time(&r), r.rp.dt, r.rp.glove, &r.pose, &r.view);
+		mq_limb_frame(&w->limb.acc, &body, &w->limb.body, run_time(&r), r.rp.glove,
+		    &r.pose, &r.view);
+	}
+	limb_names(&w->limb, sk);
 	w->ok = 1;
 	w->st = acc.st;
 	w->com = body.nseg > 0;
@@ -123,6 +150,93 @@ print_row(const char *name, const struct mq_stats *st, int com, const char *lj,
 		printf("%6s %7ld\n", "-", st->com_excluded);
 }
 
+static void
+limb_header(void)
+{
+	printf("\nlimbs (issue 27)\n"
+	    "  jump    largest move of any joint between two frames while every tracked glove\n"
+	    "          moves at most %.3f m a frame and no clip plays; slow = frames measured\n"
+	    "  pop     largest change of a joint's per-frame move, |p - 2 p' + p''|, any frame\n"
+	    "  elbow, knee  smallest angle at the elbow and the knee, degrees (180 straight)\n"
+	    "  turn    largest per-frame rotation of a hand or a foot within %.1f s after a\n"
+	    "          mode switch (a hand's mode or the control family), clips left out\n"
+	    "  skate   largest horizontal travel of a ball while it stays low (within %.3f m of\n"
+	    "          its rest height), whatever drives the foot\n\n",
+	    MQ_SLOW_HAND, MQ_SWITCH_WINDOW, MQ_PLANT_DH);
+	printf("%-28s %5s %7s %6s %-14s %7s %6s %-14s %6s %6s %6s %6s %6s %-12s %6s %6s\n",
+	    "trace", "slow", "jump m", "at s", "joint", "pop m", "at s", "joint", "elbow", "at s",
+	    "knee", "at s", "turn", "joint", "at s", "skate");
+}
+
+static void
+limb_print(const char *name, const struct mq_limb_stats *st, const char *jj,
+    const char *pj, const char *tj)
+{
+	printf("%-28s %5ld ", name, st->slow);
+	if (st->jump.joint >= 0)
+		printf("%7.3f %6.2f %-14s ", st->jump.v, st->jump.t, jj);
+	else
+		printf("%7s %6s %-14s ", "-", "-", "-");
+	if (st->pop.joint >= 0)
+		printf("%7.3f %6.2f %-14s ", st->pop.v, st->pop.t, pj);
+	else
+		printf("%7s %6s %-14s ", "-", "-", "-");
+	printf("%6.1f %6.2f %6.1f %6.2f ", st->elbow.v, st->elbow.t, st->knee.v, st->knee.t);
+	if (st->turn.joint >= 0)
+		printf("%6.1f %-12s %6.2f ", st->turn.v, tj, st->turn.t);
+	else
+		printf("%6s %-12s %6s ", "-", "-", "-");
+	if (st->skate.joint >= 0)
+		printf("%6.3f\n", st->skate.v);
+	else
+		printf("%6s\n", "-");
+}
+
+/* The limb table: one row per trace and the worst over all. */
+static void
+limb_table(const struct row *rows, int n)
+{
+	struct mq_limb_stats total;
+	int good = 0;
+
+	limb_header();
+	memset(&total, 0, sizeof(total));
+	for (int i = 0; i < n; i++) {
+		const struct row *w = &rows[i];
+
+		if (!w->ok)
+			continue;
+		limb_print(base(w->path), &w->limb.acc.st, w->limb.jump_j, w->limb.pop_j,
+		    w->limb.turn_j);
+		mq_limb_merge(&total, &w->limb.acc.st, i);
+		good++;
+	}
+	if (good > 0) {
+		char label[64];
+
+		snprintf(label, sizeof(label), "all (%d trace%s)", good, good == 1 ? "" : "s");
+		printf("\n");
+		limb_print(label, &total, rows[total.jump.joint >= 0 ? total.jump.tag : 0].limb.jump_j,
+		    rows[total.pop.joint >= 0 ? total.pop.tag : 0].limb.pop_j,
+		    rows[total.turn.joint >= 0 ? total.turn.tag : 0].limb.turn_j);
+		if (total.jump.joint >= 0)
+			printf("  largest jump    %.3f m  %s at %.2f s (%s)\n", total.jump.v,
+			    base(rows[total.jump.tag].path), total.jump.t,
+			    rows[total.jump.tag].limb.jump_j);
+		printf("  smallest elbow  %.1f deg  %s at %.2f s\n", total.elbow.v,
+		    base(rows[total.elbow.tag].path), total.elbow.t);
+		printf("  smallest knee   %.1f deg  %s at %.2f s\n", total.knee.v,
+		    base(rows[total.knee.tag].path), total.knee.t);
+		if (total.turn.joint >= 0)
+			printf("  largest turn    %.1f deg  %s at %.2f s (%s)\n", total.turn.v,
+			    base(rows[total.turn.tag].path), total.turn.t,
+			    rows[total.turn.tag].limb.turn_j);
+		if (total.skate.joint >= 0)
+			printf("  largest skate   %.3f m  %s at %.2f s\n", total.skate.v,
+			    base(rows[total.skate.tag].path), total.skate.t);
+	}
+}
+
 int
 main(int argc, char **argv)
 {
@@ -180,6 +294,7 @@ main(int argc, char **argv)
 			    100.0 * (double)total.com_near / (double)total.planted_frames,
 			    total.planted_frames, total.com_excluded);
 	}
+	limb_table(rows, n);
 	free(rows);
 	return status;
 }

@@ -417,3 +417,245 @@ mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag)
 	total->com_near += s->com_near;
 	total->com_excluded += s->com_excluded;
 }
+
+/* --- limb metrics (motion_quality.h, issue 27) --------------------------------------- */
+
+int
+mq_limb_init(struct mq_limb_body *lb, const struct skel *sk, struct gp_error *err)
+{
+	static const char *const part[2][3] = { { "Arm", "ForeArm", "Hand" },
+		{ "UpLeg", "Leg", "Foot" } };
+
+	for (int l = 0; l < LIMB_COUNT; l++) {
+		int side = l & 1, leg = l >= LIMB_LEFT_LEG;
+
+		for (int k = 0; k < 3; k++) {
+			char name[SKEL_NAME_MAX];
+
+			snprintf(name, sizeof(name), "%s%s", side_name[side], part[leg][k]);
+			lb->chain[l][k] = skel_find(sk, name);
+			if (lb->chain[l][k] < 0)
+				return gp_error_set(err, GP_ENOENT, NULL, 0, 0,
+				    "the character has no joint named %s (the limb metrics need it)",
+				    name);
+		}
+	}
+	for (int i = 0; i < sk->n && i < CTL_MAX_NODES; i++) {
+		int p = sk->parent[i];
+
+		/* parents come first: a node below a hand is a finger */
+		lb->body[i] = !sk->is_end[i] && !(p >= 0 && (p == lb->chain[LIMB_LEFT_ARM][2] ||
+		    p == lb->chain[LIMB_RIGHT_ARM][2] || !lb->body[p]));
+	}
+	return GP_OK;
+}
+
+void
+mq_limb_begin(struct mq_limb_acc *a)
+{
+	memset(a, 0, sizeof(*a));
+	a->st.jump.joint = a->st.pop.joint = a->st.elbow.joint = a->st.knee.joint = -1;
+	a->st.turn.joint = a->st.skate.joint = -1;
+	a->switch_t = -INFINITY;
+}
+
+double
+mq_mid_angle(const float a[3], const float m[3], const float e[3])
+{
+	double u[3], v[3], uu = 0.0, vv = 0.0, uv = 0.0, c;
+
+	for (int i = 0; i < 3; i++) {
+		u[i] = (double)a[i] - m[i];
+		v[i] = (double)e[i] - m[i];
+		uu += u[i] * u[i];
+		vv += v[i] * v[i];
+		uv += u[i] * v[i];
+	}
+	if (!(uu > 0.0 && vv > 0.0))
+		return 180.0;
+	c = uv / sqrt(uu * vv);
+	c = c < -1.0 ? -1.0 : c > 1.0 ? 1.0 : c;
+	return acos(c) * (180.0 / 3.14159265358979323846);
+}
+
+/* Angle in degrees of the rotation between two unit quaternions. */
+static double
+turn_deg(const float *p, const float *q)
+{
+	double d = fabs((double)p[0] * q[0] + (double)p[1] * q[1] + (double)p[2] * q[2] +
+	    (double)p[3] * q[3]);
+
+	return 2.0 * acos(d > 1.0 ? 1.0 : d) * (180.0 / 3.14159265358979323846);
+}
+
+/* Every tracked glove moved at most MQ_SLOW_HAND since the last frame; keeps the
+ * positions. */
+static int
+hands_slow(struct mq_limb_acc *a, const struct glove_sample *const glove[2])
+{
+	int slow = a->frames_seen > 0;
+
+	for (int h = 0; h < 2; h++) {
+		const struct glove_sample *g = glove[h];
+		int ok = g != NULL && !(g->flags & (GLOVE_POS_LOST | GLOVE_DISCONNECTED));
+
+		if (ok && a->hand_ok[h]) {
+			double d2 = 0.0;
+
+			for (int i = 0; i < 3; i++)
+				d2 += ((double)g->pos[i] - a->hand_pos[h][i]) *
+				    ((double)g->pos[i] - a->hand_pos[h][i]);
+			if (d2 > MQ_SLOW_HAND * MQ_SLOW_HAND)
+				slow = 0;
+		}
+		a->hand_ok[h] = ok;
+		if (ok)
+			memcpy(a->hand_pos[h], g->pos, sizeof(a->hand_pos[h]));
+	}
+	return slow;
+}
+
+static void
+limb_angles(struct mq_limb_acc *a, const struct mq_limb_body *lb, double t, const vec3 *w)
+{
+	for (int l = 0; l < LIMB_COUNT; l++) {
+		const int *c = lb->chain[l];
+		struct mq_worst *x = l >= LIMB_LEFT_LEG ? &a->st.knee : &a->st.elbow;
+		double ang = mq_mid_angle(w[c[0]], w[c[1]], w[c[2]]);
+
+		if (x->joint < 0 || ang < x->v)
+			worst(x, ang, t, c[1]);
+	}
+}
+
+static void
+limb_moves(struct mq_limb_acc *a, const struct mq_body *b, const struct mq_limb_body *lb,
+    double t, const vec3 *w, int slow)
+{
+	for (int j = 0; j < b->n; j++) {
+		double d, p = 0.0;
+
+		if (!lb->body[j])
+			continue;
+		d = sqrt(glm_vec3_distance2((float *)w[j], a->prev[j]));
+		if (slow && (a->st.jump.joint < 0 || d > a->st.jump.v))
+			worst(&a->st.jump, d, t, j);
+		if (a->frames_seen < 2)
+			continue;
+		for (int i = 0; i < 3; i++) {
+			double v = (double)w[j][i] - 2.0 * a->prev[j][i] + a->prev2[j][i];
+
+			p += v * v;
+		}
+		p = sqrt(p);
+		if (a->st.pop.joint < 0 || p > a->st.pop.v)
+			worst(&a->st.pop, p, t, j);
+	}
+}
+
+static void
+limb_skate(struct mq_limb_acc *a, const struct mq_body *b, double t, const vec3 *w)
+{
+	for (int s = 0; s < 2; s++) {
+		int j = b->foot[s][MQ_BALL];
+		double here[2] = { w[j][0], w[j][2] };
+
+		if (!low(b, w, s, MQ_BALL)) {
+			a->anchored[s] = 0;
+			continue;
+		}
+		if (!a->anchored[s]) {
+			a->anchored[s] = 1;
+			memcpy(a->anchor[s], here, sizeof(here));
+		}
+		{
+			double d = hdist(w[j], a->anchor[s]);
+
+			if (a->st.skate.joint < 0 || d > a->st.skate.v)
+				worst(&a->st.skate, d, t, j);
+		}
+	}
+}
+
+void
+mq_limb_frame(struct mq_limb_acc *a, const struct mq_body *b, const struct mq_limb_body *lb,
+    double t, const struct glove_sample *const glove[2], const struct ctl_pose *pose,
+    const struct ctl_view *view)
+{
+	const vec3 *w = (const vec3 *)pose->wpos;
+	int slow = hands_slow(a, glove) && view->family != CTL_MOTION;
+
+	int sw = view->hand[0] != a->prev_mode[0] || view->hand[1] != a->prev_mode[1] ||
+	    view->family != a->prev_family || view->active_leg != a->prev_leg;
+
+	a->st.frames++;
+	for (int l = 0; l < LIMB_COUNT; l++)
+		sw |= view->driven[l] != a->prev_driven[l];
+	if (a->frames_seen > 0 && sw)
+		a->switch_t = t;
+	limb_angles(a, lb, t, w);
+	limb_skate(a, b, t, w);
+	if (a->frames_seen > 0) {
+		if (slow)
+			a->st.slow++;
+		limb_moves(a, b, lb, t, w, slow);
+		if (view->family != CTL_MOTION && t - a->switch_t <= MQ_SWITCH_WINDOW + 1e-9) {
+			a->st.switch_frames++;
+			for (int l = 0; l < LIMB_COUNT; l++) {
+				int j = lb->chain[l][2];
+				double d = turn_deg(pose->wrot[j], a->prev_rot[l]);
+
+				if (a->st.turn.joint < 0 || d > a->st.turn.v)
+					worst(&a->st.turn, d, t, j);
+			}
+		}
+	}
+	for (int l = 0; l < LIMB_COUNT; l++)
+		glm_quat_copy((float *)pose->wrot[lb->chain[l][2]], a->prev_rot[l]);
+	memcpy(a->prev2, a->prev, (size_t)b->n * sizeof(vec3));
+	memcpy(a->prev, w, (size_t)b->n * sizeof(vec3));
+	a->prev_mode[0] = view->hand[0];
+	a->prev_mode[1] = view->hand[1];
+	a->prev_family = view->family;
+	a->prev_leg = view->active_leg;
+	for (int l = 0; l < LIMB_COUNT; l++)
+		a->prev_driven[l] = view->driven[l];
+	if (a->frames_seen < 2)
+		a->frames_seen++;
+}
+
+static void
+take_max(struct mq_worst *dst, const struct mq_worst *src, int tag, int first)
+{
+	if (src->joint >= 0 && (first || dst->joint < 0 || src->v > dst->v))
+		take(dst, src, tag);
+}
+
+static void
+take_min(struct mq_worst *dst, const struct mq_worst *src, int tag, int first)
+{
+	if (src->joint >= 0 && (first || dst->joint < 0 || src->v < dst->v))
+		take(dst, src, tag);
+}
+
+void
+mq_limb_merge(struct mq_limb_stats *total, const struct mq_limb_stats *s, int tag)
+{
+	int first = total->frames == 0;
+
+	if (s->frames == 0)
+		return;
+	if (first) {
+		total->jump.joint = total->pop.joint = total->elbow.joint = -1;
+		total->knee.joint = total->turn.joint = total->skate.joint = -1;
+	}
+	take_max(&total->jump, &s->jump, tag, first);
+	take_max(&total->pop, &s->pop, tag, first);
+	take_min(&total->elbow, &s->elbow, tag, first);
+	take_min(&total->knee, &s->knee, tag, first);
+	take_max(&total->turn, &s->turn, tag, first);
+	take_max(&total->skate, &s->skate, tag, first);
+	total->frames += s->frames;
+	total->slow += s->slow;
+	total->switch_frames += s->switch_frames;
+}

@@ -118,4 +118,70 @@ double mq_hull_distance(double (*pts)[2], int n, const double p[2]);
 /* Do two samples say the same, time stamps aside? */
 int mq_same_sample(const struct glove_sample *a, const struct glove_sample *b);
 
+/* --- limb metrics (issue 27) -----------------------------------------------------------
+ * Kept apart from the foot and balance metrics above, with their own accumulator.
+ *
+ * Slow frame.  Every glove with a tracked sample moves its raw position at most
+ *   MQ_SLOW_HAND since the previous frame (a glove that is absent or untracked on either
+ *   frame does not count against it), and no clip plays (control=motion moves the body by
+ *   design).  The first frame is not slow.
+ * Jump.  On slow frames, the largest |p_t - p_{t-1}| over the body's joints: End Sites and
+ *   the fingers (every node below *Hand, which the glove's bends curl as fast as they
+ *   change) left out.
+ * Pop.  On every frame, clips included, the largest change of a body joint's per-frame
+ *   move, |p_t - 2 p_{t-1} + p_{t-2}|: a joint that suddenly moves (or stops) where it
+ *   moved smoothly before.
+ * Elbow, knee.  The smallest angle at the mid joint of each arm (*Arm, *ForeArm, *Hand) and
+ *   leg (*UpLeg, *Leg, *Foot), in degrees: 180 is straight, a human elbow folds to about 35.
+ * Switch turn.  The largest per-frame rotation, in degrees, of a hand (*Hand) or a foot
+ *   (*Foot) on frames within MQ_SWITCH_WINDOW s after a mode switch (a hand's mode, the
+ *   control family, active_leg or a limb's being driven by a hand changed), leaving out
+ *   frames where a clip plays.
+ * Skate.  A foot whose ball is low (MQ_PLANT_DH) is anchored at the ball's horizontal
+ *   position on the first such frame; skate is the largest horizontal distance of the ball
+ *   from that anchor while it stays low, whatever moves the foot (a hand, a clip): a foot
+ *   on the floor either stays put or lifts to move. */
+#define MQ_SLOW_HAND 0.006     /* m per frame */
+#define MQ_SWITCH_WINDOW 0.5   /* s after a mode switch */
+
+struct mq_limb_body {
+	int chain[LIMB_COUNT][3];            /* start, mid, end per enum ctl_limb */
+	unsigned char body[CTL_MAX_NODES];   /* 1 for a joint neither an End Site nor a finger */
+};
+
+struct mq_limb_stats {
+	long frames;
+	long slow;                           /* frames whose jump was measured */
+	struct mq_worst jump;                /* m, max over slow frames */
+	struct mq_worst pop;                 /* m, max */
+	struct mq_worst elbow, knee;         /* degrees, min */
+	long switch_frames;                  /* frames measured for the switch turn */
+	struct mq_worst turn;                /* degrees, max */
+	struct mq_worst skate;               /* m, max */
+};
+
+struct mq_limb_acc {
+	struct mq_limb_stats st;
+	vec3 prev[CTL_MAX_NODES], prev2[CTL_MAX_NODES];
+	versor prev_rot[LIMB_COUNT];
+	int frames_seen;                     /* 0, 1, 2 (or more) frames kept */
+	float hand_pos[2][3];
+	int hand_ok[2];                      /* hand_pos holds a tracked sample */
+	int prev_mode[2], prev_family, prev_leg, prev_driven[LIMB_COUNT];
+	double switch_t;                     /* time of the last mode switch, or -inf */
+	int anchored[2];
+	double anchor[2][2];
+};
+
+/* Resolve the limbs' joints (GP_ENOENT naming the first missing one). */
+int mq_limb_init(struct mq_limb_body *lb, const struct skel *sk, struct gp_error *err);
+void mq_limb_begin(struct mq_limb_acc *a);
+/* One frame, as mq_frame (b for the foot points and which nodes are joints). */
+void mq_limb_frame(struct mq_limb_acc *a, const struct mq_body *b,
+    const struct mq_limb_body *lb, double t, const struct glove_sample *const glove[2],
+    const struct ctl_pose *pose, const struct ctl_view *view);
+void mq_limb_merge(struct mq_limb_stats *total, const struct mq_limb_stats *s, int tag);
+/* The angle in degrees at m between a - m and e - m (180 when either is zero). */
+double mq_mid_angle(const float a[3], const float m[3], const float e[3]);
+
 #endif

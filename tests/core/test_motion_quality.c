@@ -501,6 +501,251 @@ test_merge(void **state)
 	assert_int_equal(t.com_excluded, 2);
 }
 
+/* --- limb metrics --------------------------------------------------------------------- */
+
+struct lrig {
+	struct rig r;
+	struct mq_limb_body lb;
+	struct mq_limb_acc la;
+};
+
+static void
+lrig_init(struct lrig *q)
+{
+	struct gp_error err;
+
+	rig_init(&q->r);
+	for (int i = 0; i < NN; i++)
+		glm_quat_identity(q->r.pose.wrot[i]);
+	assert_int_equal(mq_limb_init(&q->lb, &q->r.sk, &err), GP_OK);
+	mq_limb_begin(&q->la);
+}
+
+static void
+lstep(struct lrig *q)
+{
+	struct rig *r = &q->r;
+
+	r->t += DT;
+	r->g[0].t = r->g[1].t = r->t;
+	mq_limb_frame(&q->la, &r->b, &q->lb, r->t, r->gp, &r->pose, &r->view);
+}
+
+static void
+test_limb_init(void **state)
+{
+	struct lrig q;
+	struct skel sk;
+	struct mq_limb_body lb;
+	struct gp_error err;
+
+	(void)state;
+	lrig_init(&q);
+	assert_int_equal(q.lb.chain[LIMB_LEFT_ARM][0], L_ARM);
+	assert_int_equal(q.lb.chain[LIMB_LEFT_ARM][2], L_HAND);
+	assert_int_equal(q.lb.chain[LIMB_RIGHT_LEG][2], R_FOOT);
+	/* the hand is a body joint, the finger below it and the End Sites are not */
+	assert_int_equal(q.lb.body[L_HAND], 1);
+	assert_int_equal(q.lb.body[L_MID], 0);
+	assert_int_equal(q.lb.body[L_TOE], 0);
+	assert_int_equal(q.lb.body[L_BALL], 1);
+	make_skel(&sk, "RightForeArm");
+	assert_int_equal(mq_limb_init(&lb, &sk, &err), GP_ENOENT);
+	assert_non_null(strstr(err.msg, "RightForeArm"));
+	skel_free(&sk);
+	skel_free(&q.r.sk);
+}
+
+static void
+test_limb_angles(void **state)
+{
+	struct lrig q;
+	float a[3] = { 0, 1, 0 }, m[3] = { 0, 0, 0 }, e[3] = { 1, 0, 0 };
+
+	(void)state;
+	assert_float_equal(mq_mid_angle(a, m, e), 90.0, 1e-9);
+	e[0] = 0.0f;
+	e[1] = -2.0f;
+	assert_float_equal(mq_mid_angle(a, m, e), 180.0, 1e-9);
+	assert_float_equal(mq_mid_angle(a, m, m), 180.0, 1e-9);
+	lrig_init(&q);
+	lstep(&q);
+	assert_float_equal(q.la.st.elbow.v, 180.0, 1e-3);
+	/* the right forearm folded up 150 degrees: the elbow angle is 30 */
+	q.r.pose.wpos[10][0] = q.r.pose.wpos[9][0] + 0.25f * sinf(150.0f * 3.14159265f / 180);
+	q.r.pose.wpos[10][1] = q.r.pose.wpos[9][1] - 0.25f * cosf(150.0f * 3.14159265f / 180);
+	lstep(&q);
+	assert_float_equal(q.la.st.elbow.v, 30.0, 1e-3);
+	assert_int_equal(q.la.st.elbow.joint, 9);
+	assert_float_equal(q.la.st.knee.v, 180.0, 1e-3);
+	skel_free(&q.r.sk);
+}
+
+/* Jump: measured while the gloves move slowly and no clip plays; pop: a sudden change of
+ * a joint's velocity, clips included. */
+static void
+test_limb_jump(void **state)
+{
+	struct lrig q;
+
+	(void)state;
+	lrig_init(&q);
+	lstep(&q);
+	assert_int_equal(q.la.st.slow, 0); /* the first frame has no step */
+	for (int i = 0; i < 5; i++) { /* the hand 5 mm a frame, the arm with it */
+		q.r.g[1].pos[0] += 0.005f;
+		move(&q.r, 8, 11, 0.005f, 0.0f, 0.0f);
+		lstep(&q);
+	}
+	assert_int_equal(q.la.st.slow, 5);
+	assert_float_equal(q.la.st.jump.v, 0.005, 1e-6);
+	assert_float_equal(q.la.st.pop.v, 0.0, 1e-6);
+	/* the elbow flips 10 cm while the hand creeps on */
+	q.r.g[1].pos[0] += 0.005f;
+	move(&q.r, 9, 9, 0.0f, 0.1f, 0.0f);
+	lstep(&q);
+	assert_float_equal(q.la.st.jump.v, 0.1, 1e-6);
+	assert_int_equal(q.la.st.jump.joint, 9);
+	assert_float_equal(q.la.st.pop.v, sqrt(0.1 * 0.1 + 0.005 * 0.005), 1e-5); /* it was moving 5 mm in x */
+	/* a fast hand (1 cm a frame) is not slow: its moves are not jumps */
+	q.r.g[1].pos[0] += 0.01f;
+	move(&q.r, 10, 10, 0.3f, 0.0f, 0.0f);
+	lstep(&q);
+	assert_int_equal(q.la.st.slow, 6);
+	assert_float_equal(q.la.st.jump.v, 0.1, 1e-6);
+	assert_float_equal(q.la.st.pop.v, 0.3, 1e-5);
+	assert_int_equal(q.la.st.pop.joint, 10);
+	/* neither is a clip's, nor a finger's curl (its pop counts neither) */
+	q.r.view.family = CTL_MOTION;
+	move(&q.r, 4, 4, 0.2f, 0.0f, 0.0f);
+	move(&q.r, 7, 7, 0.0f, 0.0f, 0.9f);
+	lstep(&q);
+	assert_int_equal(q.la.st.slow, 6);
+	assert_float_equal(q.la.st.jump.v, 0.1, 1e-6);
+	assert_int_equal(q.la.st.pop.joint, 10);
+	/* a glove that is lost does not count against a slow frame */
+	q.r.view.family = CTL_POSITION;
+	q.r.g[0].flags = GLOVE_POS_LOST;
+	q.r.g[0].pos[1] += 1.0f;
+	lstep(&q);
+	assert_int_equal(q.la.st.slow, 7);
+	skel_free(&q.r.sk);
+}
+
+static void
+test_limb_turn(void **state)
+{
+	struct lrig q;
+	versor t;
+
+	(void)state;
+	lrig_init(&q);
+	lstep(&q);
+	/* no switch yet: a turning hand is not measured */
+	glm_quatv(q.r.pose.wrot[10], 0.5f, (vec3){ 1.0f, 0.0f, 0.0f });
+	lstep(&q);
+	assert_int_equal(q.la.st.switch_frames, 0);
+	assert_int_equal(q.la.st.turn.joint, -1);
+	/* the right hand switches to arm: its hand turns 20 degrees more the next frame */
+	q.r.view.hand[1] = HAND_ARM;
+	lstep(&q);
+	glm_quatv(t, 20.0f * 3.14159265f / 180.0f, (vec3){ 0.0f, 1.0f, 0.0f });
+	glm_quat_mul(t, q.r.pose.wrot[10], q.r.pose.wrot[10]);
+	lstep(&q);
+	assert_int_equal(q.la.st.switch_frames, 2);
+	assert_float_equal(q.la.st.turn.v, 20.0, 1e-2);
+	assert_int_equal(q.la.st.turn.joint, 10);
+	/* past the window nothing more is measured */
+	for (int i = 0; i < 40; i++)
+		lstep(&q);
+	glm_quatv(q.r.pose.wrot[19], 1.0f, (vec3){ 1.0f, 0.0f, 0.0f });
+	lstep(&q);
+	assert_float_equal(q.la.st.turn.v, 20.0, 1e-2);
+	assert_true(q.la.st.switch_frames < 35);
+	/* a leg taken over by a hand is a switch too */
+	q.r.view.driven[LIMB_LEFT_LEG] = 1;
+	lstep(&q);
+	glm_quatv(q.r.pose.wrot[14], 0.8f, (vec3){ 1.0f, 0.0f, 0.0f });
+	lstep(&q);
+	assert_float_equal(q.la.st.turn.v, 0.8 * 180.0 / 3.14159265358979, 1e-2);
+	assert_int_equal(q.la.st.turn.joint, L_FOOT);
+	skel_free(&q.r.sk);
+}
+
+/* Skate: a ball on the floor that moves along it, whatever drives it; a lifted foot sets
+ * down anew. */
+static void
+test_limb_skate(void **state)
+{
+	struct lrig q;
+
+	(void)state;
+	lrig_init(&q);
+	lstep(&q);
+	for (int i = 0; i < 10; i++) { /* dragged flat 1 cm a frame, driven by a hand */
+		q.r.view.driven[LIMB_RIGHT_LEG] = 1;
+		move(&q.r, 17, 21, 0.0f, 0.0f, 0.01f);
+		lstep(&q);
+	}
+	assert_float_equal(q.la.st.skate.v, 0.10, 1e-5);
+	assert_int_equal(q.la.st.skate.joint, R_BALL);
+	/* lifted 5 cm, carried 0.3 m, set down: no skate */
+	move(&q.r, 17, 21, 0.0f, 0.05f, 0.0f);
+	lstep(&q);
+	move(&q.r, 17, 21, 0.3f, 0.0f, 0.0f);
+	lstep(&q);
+	move(&q.r, 17, 21, 0.0f, -0.05f, 0.0f);
+	lstep(&q);
+	move(&q.r, 17, 21, 0.0f, 0.0f, 0.005f);
+	lstep(&q);
+	assert_float_equal(q.la.st.skate.v, 0.10, 1e-5);
+	/* a step that lands ahead and slides back 4 cm */
+	move(&q.r, 12, 16, 0.0f, 0.0f, -0.04f);
+	lstep(&q);
+	assert_float_equal(q.la.st.skate.v, 0.10, 1e-5);
+	move(&q.r, 12, 16, 0.0f, 0.0f, -0.08f);
+	lstep(&q);
+	assert_float_equal(q.la.st.skate.v, 0.12, 1e-5);
+	assert_int_equal(q.la.st.skate.joint, L_BALL);
+	skel_free(&q.r.sk);
+}
+
+static void
+test_limb_merge(void **state)
+{
+	struct mq_limb_stats a, b, tot;
+
+	(void)state;
+	memset(&a, 0, sizeof(a));
+	memset(&tot, 0, sizeof(tot));
+	a.frames = 10;
+	a.slow = 4;
+	a.jump = (struct mq_worst){ 0.02, 1.0, 3, 0 };
+	a.pop = (struct mq_worst){ 0.1, 1.0, 3, 0 };
+	a.elbow = (struct mq_worst){ 40.0, 2.0, 9, 0 };
+	a.knee = (struct mq_worst){ 90.0, 2.0, 18, 0 };
+	a.turn = (struct mq_worst){ 0.0, 0.0, -1, 0 };
+	a.skate = (struct mq_worst){ 0.01, 3.0, 20, 0 };
+	b = a;
+	b.jump.v = 0.05;
+	b.elbow.v = 30.0;
+	b.knee.v = 120.0;
+	b.turn = (struct mq_worst){ 12.0, 4.0, 10, 0 };
+	mq_limb_merge(&tot, &a, 0);
+	mq_limb_merge(&tot, &b, 1);
+	assert_int_equal(tot.frames, 20);
+	assert_int_equal(tot.slow, 8);
+	assert_float_equal(tot.jump.v, 0.05, 0);
+	assert_int_equal(tot.jump.tag, 1);
+	assert_float_equal(tot.elbow.v, 30.0, 0);
+	assert_int_equal(tot.elbow.tag, 1);
+	assert_float_equal(tot.knee.v, 90.0, 0);
+	assert_int_equal(tot.knee.tag, 0);
+	assert_float_equal(tot.turn.v, 12.0, 0);
+	assert_int_equal(tot.turn.tag, 1);
+	assert_int_equal(tot.pop.tag, 0);
+}
+
 int
 main(void)
 {
@@ -515,6 +760,12 @@ main(void)
 		cmocka_unit_test(test_still_step),
 		cmocka_unit_test(test_support),
 		cmocka_unit_test(test_merge),
+		cmocka_unit_test(test_limb_init),
+		cmocka_unit_test(test_limb_angles),
+		cmocka_unit_test(test_limb_jump),
+		cmocka_unit_test(test_limb_turn),
+		cmocka_unit_test(test_limb_skate),
+		cmocka_unit_test(test_limb_merge),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
