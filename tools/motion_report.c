@@ -158,8 +158,9 @@ limb_header(void)
 	    "          moves at most %.3f m a frame and no clip plays; slow = frames measured\n"
 	    "  pop     largest change of a joint's per-frame move, |p - 2 p' + p''|, any frame\n"
 	    "  elbow, knee  smallest angle at the elbow and the knee, degrees (180 straight)\n"
-	    "  turn    largest per-frame rotation of a hand or a foot within %.1f s after a\n"
-	    "          mode switch (a hand's mode or the control family), clips left out\n"
+	    "  turn    largest per-frame rotation of a hand or a foot on a slow frame (as for\n"
+	    "          jump) within %.1f s after a mode switch (a hand's mode, the control\n"
+	    "          family, active_leg, or a limb's being driven by a hand)\n"
 	    "  skate   largest horizontal travel of a ball while it stays low (within %.3f m of\n"
 	    "          its rest height), whatever drives the foot\n\n",
 	    MQ_SLOW_HAND, MQ_SWITCH_WINDOW, MQ_PLANT_DH);

@@ -106,6 +106,9 @@ static const struct keydef keys[] = {
 	{ "ik.ankle_eversion", K_ANGLE, 0, 0, OFF(ankle_limit[3]), 0, 90, "degrees", NULL },
 	{ "ik.wrist_flex", K_ANGLE, 0, 0, OFF(wrist_flex), 0, 180, "degrees", NULL },
 	{ "ik.wrist_side", K_ANGLE, 0, 0, OFF(wrist_side), 0, 180, "degrees", NULL },
+	{ "ik.elbow_min", K_ANGLE, 0, 0, OFF(elbow_min), 0, 90, "degrees", NULL },
+	{ "ik.knee_min", K_ANGLE, 0, 0, OFF(knee_min), 0, 90, "degrees", NULL },
+	{ "ik.swivel_speed", K_ANGLE, 1, 0, OFF(swivel_speed), 0, 36000, "degrees/s", NULL },
 	{ "body.knee_flex", K_ANGLE, 0, 0, OFF(knee_flex), 0, 60, "degrees", NULL },
 	{ "body.follow", K_VEC3, 0, 0, OFF(follow), 0, 2, "", NULL },
 	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
@@ -279,6 +282,9 @@ config_defaults(struct gp_config *c)
 	c->ankle_limit[3] = (float)(15 * DEG);
 	c->wrist_flex = (float)(70 * DEG);
 	c->wrist_side = (float)(25 * DEG);
+	c->elbow_min = (float)(30 * DEG);
+	c->knee_min = (float)(30 * DEG);
+	c->swivel_speed = (float)(300 * DEG);
 	c->knee_flex = (float)(20 * DEG);
 	c->follow[0] = 0.8f;
 	c->follow[1] = 1.0f;

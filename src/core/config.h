@@ -102,6 +102,9 @@ struct gp_config {
 	float leg_soften, arm_soften;  /* IK softening ratios, (0, 1] */
 	float wrist_flex, wrist_side;  /* radians: the hand's limits against the forearm with
 	                                * ik.wrist = follow (flexion/extension, sideways) */
+	float elbow_min, knee_min;     /* radians: the least angle at an elbow and a knee */
+	float swivel_speed;            /* radians/s: the fastest an elbow or knee swings
+	                                * about its limb's line */
 	/* how the body stands and moves (ctl_body.c) */
 	float knee_flex;               /* radians: knee flexion of the natural stance */
 	float follow[3];               /* share of the waist displacement the pelvis takes */

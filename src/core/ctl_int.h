@@ -40,6 +40,8 @@ struct ctl_model {
 	struct ik_two_bone ik[LIMB_COUNT];   /* jobs initialised on the rest pose */
 	uint64_t below_end[LIMB_COUNT];      /* bit i: node i hangs below the limb's end */
 	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
+	float fold_db[LIMB_COUNT];           /* start-end distance where the fold limit's aim
+	                                      * zone begins (ctl_pose.c, FOLD_AIM); 0 none */
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
 	char warning[GP_ERR_MSG_MAX + 48];   /* the first clip's load warning, or "" */
@@ -73,6 +75,8 @@ struct ctl_limb_st {
 	vec3 from;      /* effector world position when src changed */
 	vec3 eff;       /* effector world position at the end of the last frame */
 	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
+	vec3 swivel;    /* unit: where the mid joint pointed across the start-end line at
+	                 * the end of the last frame (world); 0 when the limb was straight */
 };
 
 /* Gesture rows (ctl_gesture.c). */

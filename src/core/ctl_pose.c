@@ -80,6 +80,11 @@ setup_fingers(struct ctl_model *m, vec3 *wpos)
 	}
 }
 
+/* The fold limit's aim zone (fold_aim), in reaches of the limb folded to its least
+ * angle: the solver's own soft zone.  Wider would sweep the aim round more gently but
+ * miss reachable targets (1.6 put a hand 6 cm off in lost-tracking.trace). */
+#define FOLD_AIM (1.0f + IK_FOLD_SOFT)
+
 static int
 setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 {
@@ -100,6 +105,7 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			return gp_error_set(err, rc, "character.bvh", 0, 0,
 			    "%s, %s, %s do not form a limb", limb_names[l][0], limb_names[l][1],
 			    limb_names[l][2]);
+		m->ik[l].min_cos = cosf(kind == IK_LEG ? m->cfg.knee_min : m->cfg.elbow_min);
 		if (kind == IK_LEG) {
 			m->ik[l].soften = m->cfg.leg_soften;
 			glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, m->pole_bs[l]);
@@ -118,6 +124,16 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			if (p == m->limb[l][2] || (p >= 0 && (m->below_end[l] >> p & 1u)))
 				m->below_end[l] |= (uint64_t)1 << i;
 		}
+	}
+	for (int l = 0; l < LIMB_COUNT; l++) {
+		float la = glm_vec3_distance(wpos[m->limb[l][0]], wpos[m->limb[l][1]]);
+		float lb = glm_vec3_distance(wpos[m->limb[l][1]], wpos[m->limb[l][2]]);
+		float lo2 = la * la + lb * lb - 2.0f * la * lb * m->ik[l].min_cos;
+
+		/* arms only: a foot is never aimed at the hip, and an aim pushed down could
+		 * pass the floor */
+		m->fold_db[l] = l < LIMB_LEFT_LEG && m->ik[l].min_cos < 1.0f && lo2 > 0.0f ?
+		    FOLD_AIM * sqrtf(lo2) : 0.0f;
 	}
 	for (int g = 0; g < 2; g++) {
 		const int *lb = m->limb[LIMB_LEFT_LEG + g];
@@ -757,9 +773,92 @@ foot_follow(const struct ctl_model *m, const struct ctl_state *s, const struct m
 	glm_quat_mul((float *)body->rot, out, out);
 }
 
+/* The swivel is chosen continuously: the elbow (knee) turns about the shoulder-target
+ * line toward where the pole puts it at most ik.swivel_speed, from where it pointed last
+ * frame.  A fixed pole cannot serve every direction (some target line is always parallel
+ * to it, where its projection flips side in a frame: the elbow swinging across with the
+ * hand by the shoulder); remembering the swivel makes that flip a swing.  job->pole
+ * becomes the direction to use, across the line. */
+static void
+swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struct ctl_pose *p,
+    int l, const vec3 target, float dt, struct ik_two_bone *job)
+{
+	const float *sp = p->wpos[m->limb[l][0]];
+	float d, q2, p2, c, sn, step = m->cfg.swivel_speed * dt, cs;
+	vec3 u, q, pp, cr;
+
+	glm_vec3_sub((float *)target, (float *)sp, u);
+	d = glm_vec3_norm(u);
+	if (!(d > 1e-4f) || !(step > 0.0f))
+		return;
+	glm_vec3_scale(u, 1.0f / d, u);
+	glm_vec3_copy((float *)ls->swivel, q);
+	glm_vec3_muladds(u, -glm_vec3_dot(q, u), q);
+	q2 = glm_vec3_norm2(q);
+	/* no memory (a straight limb), or it lies along the new line: the pole as it is */
+	if (q2 < 0.04f || !ik_pole_dir(job, sp, u, pp))
+		return;
+	p2 = glm_vec3_norm2(pp);
+	c = glm_vec3_dot(q, pp);
+	/* within this frame's step (cos step by its series: the step is small) */
+	cs = 1.0f - 0.5f * step * step * (1.0f - step * step / 12.0f);
+	if (step >= 3.14159265f || c >= cs * sqrtf(q2 * p2))
+		return;
+	glm_vec3_cross(q, pp, cr);
+	sn = glm_vec3_dot(u, cr) < 0.0f ? -sinf(step) : sinf(step);
+	glm_vec3_scale(q, 1.0f / sqrtf(q2), q);
+	glm_vec3_cross(u, q, cr);
+	glm_vec3_scale(q, cosf(step), job->pole);
+	glm_vec3_muladds(cr, sn, job->pole);
+	job->pole_is_point = 0;
+}
+
+/* A target inside the fold limit's aim zone (nearer the shoulder or hip than db =
+ * FOLD_AIM x the folded reach) cannot be reached, or only just, and its direction from
+ * the joint turns fast as it passes by, which would swing the hand around with it.  The
+ * aim moves out of the zone instead, by db - d, forward and 30 degrees down (the hand
+ * before the chest, below the shoulder, as a person touches it; straight forward swung a
+ * hand raised past the shoulder round in front of it, its elbow 4 cm a frame in
+ * sync-march.trace).  That is continuous but at one point, up and behind the shoulder
+ * (inside the back): no map from the ball onto its surface is continuous everywhere.
+ * Arms only (fold_db is 0 for legs). */
+static void
+fold_aim(const struct ctl_model *m, const struct map_body *body, const struct ctl_pose *p,
+    int l, vec3 target)
+{
+	const float *sp = p->wpos[m->limb[l][0]];
+	float in = m->fold_db[l] - glm_vec3_distance((float *)target, (float *)sp);
+	vec3 dir;
+
+	if (!(in > 0.0f))
+		return;
+	map_body_dir_to_world(body, (vec3){0.0f, -0.5f, 0.8660254f}, dir);
+	glm_vec3_muladds(dir, in, target);
+}
+
+/* Where the mid joint points across the start-end line, for the next frame's swivel. */
+static void
+swivel_keep(const struct ctl_model *m, struct ctl_limb_st *ls, const struct ctl_pose *p, int l)
+{
+	const int *c = m->limb[l];
+	vec3 u, w;
+	float u2, w2;
+
+	glm_vec3_sub((float *)p->wpos[c[2]], (float *)p->wpos[c[0]], u);
+	glm_vec3_sub((float *)p->wpos[c[1]], (float *)p->wpos[c[0]], w);
+	u2 = glm_vec3_norm2(u);
+	if (u2 > 1e-10f)
+		glm_vec3_muladds(u, -glm_vec3_dot(w, u) / u2, w);
+	w2 = glm_vec3_norm2(w);
+	if (w2 > 1e-8f)
+		glm_vec3_scale(w, 1.0f / sqrtf(w2), ls->swivel);
+	else
+		glm_vec3_zero(ls->swivel);
+}
+
 static void
 limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
-    const struct map_body *body, int l, vec3 target, struct ik_result *r)
+    const struct map_body *body, int l, vec3 target, float dt, struct ik_result *r)
 {
 	struct ik_two_bone job = m->ik[l];
 
@@ -804,6 +903,8 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 		    job.wrist_ws);
 	}
 	glm_vec3_copy(target, job.target);
+	fold_aim(m, body, p, l, job.target);
+	swivel_pole(m, &s->limb[l], p, l, job.target, dt, &job);
 	ik_two_bone_run(&job, &m->skel, p->lrot, p->lpos, p->wrot, p->wpos, r);
 	if (l < LIMB_LEFT_LEG && job.wrist == IK_WRIST_WORLD) {
 		ctl_body_wrist(m, l, p->lrot, m->limb[l][1], m->limb[l][2]);
@@ -837,8 +938,9 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 			r.reached = 1;
 		} else {
 			limb_ease_pos(m, ls, l, want, target);
-			limb_solve(m, s, p, body, l, target, &r);
+			limb_solve(m, s, p, body, l, target, dt, &r);
 		}
+		swivel_keep(m, ls, p, l);
 		glm_vec3_copy(p->wpos[end], ls->eff);
 		if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG)
 			glm_vec3_copy(ls->eff, ls->plant);

@@ -125,6 +125,29 @@ ik_soften(float d, float len, float soften)
 	return soften_reach(d, len, soften);
 }
 
+/* The fold limit, the softening's mirror image at the near end: from db = (1 + F) lo
+ * inward the aimed reach follows
+ *   r(d) = db - ds * a / (1 + a),   a = (db - d) / ds,   ds = F lo,
+ * with r(db) = db and slope 1 there, and r > lo for every d >= 0 (r(0) is about
+ * 1.04 lo): a target that passes through the shoulder moves the hand smoothly around
+ * the sphere of radius lo instead of folding the elbow flat. */
+static inline float
+fold_reach(float d, float lo)
+{
+	float ds = IK_FOLD_SOFT * lo, db = lo + ds, a;
+
+	if (!(d < db) || !(ds > 0.0f))
+		return d;
+	a = (db - (d > 0.0f ? d : 0.0f)) / ds;
+	return db - ds * a / (1.0f + a);
+}
+
+float
+ik_fold_reach(float d, float lo)
+{
+	return fold_reach(d, lo);
+}
+
 /* World transform of node i from its parent's (FK, skel.c's formulas). */
 static inline void
 fk_node(const struct skel *s, int i, versor *lrot, vec3 *lpos, versor *wrot, vec3 *wpos)
@@ -229,7 +252,16 @@ mid_angle(const struct ik_two_bone *job, float d, float apar, float bpar, float 
 	ms->hw = 1.0f;
 	ms->ok = la > IK_EPS && lb > IK_EPS;
 	r = soften_reach(d, ms->len_max, job->soften);
-	*inside = d <= r + 1e-6f && d * d + 1e-6f >= min2 && d <= ms->len_max + 1e-6f;
+	if (job->min_cos < 1.0f) {
+		/* the reach at the least angle, on the hinge plane */
+		float lo2 = h2 + la * la + lb * lb - 2.0f * la * lb * job->min_cos;
+		float db = (1.0f + IK_FOLD_SOFT) * (1.0f + IK_FOLD_SOFT) * lo2;
+
+		if (d * d < db && lo2 > min2)
+			r = fold_reach(r, sqrtf(lo2));
+	}
+	*inside = d <= r + 1e-6f && d + 1e-6f >= r && d * d + 1e-6f >= min2 &&
+	    d <= ms->len_max + 1e-6f;
 	if (!ms->ok)
 		return 0;
 	c = (h2 + la * la + lb * lb - (r * r < min2 ? min2 : r * r)) / (2.0f * la * lb);
@@ -306,6 +338,12 @@ pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
 		glm_vec3_muladds(f, wf * wf / lf, out);
 	}
 	return glm_vec3_norm2(out) > 1e-10f;
+}
+
+int
+ik_pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+{
+	return pole_dir(job, s, u, out);
 }
 
 /* Start joint: swing the end (after the hinge rotation, at e1) onto the line toward the
@@ -675,7 +713,8 @@ ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s)
 	if (!(fabsf(l - 1.0f) < 1e-3f))
 		return GP_EINVAL;
 	if (!(job->soften >= 0.0f && job->soften <= 1.0f) ||
-	    !(job->weight >= 0.0f && job->weight <= 1.0f))
+	    !(job->weight >= 0.0f && job->weight <= 1.0f) ||
+	    !(job->min_cos >= -1.0f && job->min_cos <= 1.0f))
 		return GP_EINVAL;
 	if (job->sub_end != 0 && job->sub_end != subtree_run(s, job->start))
 		return GP_EINVAL;
@@ -717,6 +756,7 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	job->mid = mid;
 	job->end = end;
 	job->soften = 0.97f;
+	job->min_cos = 1.0f;
 	job->weight = 1.0f;
 	job->wrist = IK_WRIST_KEEP;
 	job->pole_is_point = 0;

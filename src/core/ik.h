@@ -28,6 +28,11 @@ struct ik_two_bone {
 	vec3 mid_axis;         /* unit hinge axis in the mid joint's local frame; a positive
 	                        * rotation about it bends the limb (closes the mid angle) */
 	float soften;          /* [0, 1]: softening starts at soften * (l1 + l2); 1 = none */
+	float min_cos;         /* [-1, 1]: cosine of the least angle at the mid joint (the
+	                        * elbow's or knee's fold limit, 180 degrees being straight);
+	                        * 1 = none.  A target nearer than the folded limb reaches is
+	                        * met by a limb that stops folding there, eased in over the
+	                        * last IK_FOLD_SOFT of that reach (no kink, no snap) */
 	float weight;          /* [0, 1]: 0 leaves start and mid as they are, 1 applies the
 	                        * full correction (the wrist rule applies at any weight) */
 	int wrist;             /* enum ik_wrist */
@@ -51,7 +56,10 @@ struct ik_result {
 /* Kinds of limb for the defaults of ik_two_bone_init. */
 enum ik_limb_kind { IK_ARM, IK_LEG };
 
-/* Defaults for a limb: soften 0.97, weight 1, wrist IK_WRIST_KEEP, sub_end, target = the current
+/* The soft zone of the fold limit, a fraction of the reach at the least angle. */
+#define IK_FOLD_SOFT 0.25f
+
+/* Defaults for a limb: soften 0.97, min_cos 1 (no fold limit), weight 1, wrist IK_WRIST_KEEP, sub_end, target = the current
  * end position, pole = the behaviour.md default in the body frame given by heading_rot
  * (IK_LEG: knee forward (0, 0, 1); IK_ARM: elbow down and back (0, -1, -1)/sqrt 2),
  * pole_fallback = forward (leg) or down (arm), and mid_axis derived from the given pose
@@ -67,7 +75,7 @@ int ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, i
  * const vec3 *); the comments say which ones are read only. */
 
 /* 0 when the job is usable on s: indices form an ancestor chain, mid_axis is unit
- * (|len - 1| < 1e-3), soften and weight in [0, 1], sub_end 0 or as init sets it; else
+ * (|len - 1| < 1e-3), soften and weight in [0, 1], min_cos in [-1, 1], sub_end 0 or as init sets it; else
  * GP_EINVAL. */
 int ik_two_bone_validate(const struct ik_two_bone *job, const struct skel *s);
 
@@ -89,6 +97,13 @@ void ik_two_bone_run_ref(const struct ik_two_bone *job, const struct skel *s, ve
 /* The softening curve on its own (distance d from the start joint, chain length len,
  * ratio soften): the reach the solver aims for.  See ik.c for the curve. */
 float ik_soften(float d, float len, float soften);
+/* The direction (across the unit start->target line u, start joint at s) the job pushes
+ * the mid joint toward: its pole, with pole_fallback faded in as the pole nears the
+ * line.  Not normalised.  0 when there is none. */
+int ik_pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out);
+/* The fold limit's curve on its own: the reach aimed for at distance d when the limb
+ * folded to its least angle reaches lo (d itself from (1 + IK_FOLD_SOFT) lo on). */
+float ik_fold_reach(float d, float lo);
 
 /* World transforms of the sub-tree rooted at `root` from local ones (nodes outside it are
  * read, not written; lrot/lpos are read only).  Used by the solver; exported for the control core and benches. */

@@ -599,7 +599,7 @@ mq_limb_frame(struct mq_limb_acc *a, const struct mq_body *b, const struct mq_li
 		if (slow)
 			a->st.slow++;
 		limb_moves(a, b, lb, t, w, slow);
-		if (view->family != CTL_MOTION && t - a->switch_t <= MQ_SWITCH_WINDOW + 1e-9) {
+		if (slow && t - a->switch_t <= MQ_SWITCH_WINDOW + 1e-9) {
 			a->st.switch_frames++;
 			for (int l = 0; l < LIMB_COUNT; l++) {
 				int j = lb->chain[l][2];

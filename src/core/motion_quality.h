@@ -134,9 +134,9 @@ int mq_same_sample(const struct glove_sample *a, const struct glove_sample *b);
  * Elbow, knee.  The smallest angle at the mid joint of each arm (*Arm, *ForeArm, *Hand) and
  *   leg (*UpLeg, *Leg, *Foot), in degrees: 180 is straight, a human elbow folds to about 35.
  * Switch turn.  The largest per-frame rotation, in degrees, of a hand (*Hand) or a foot
- *   (*Foot) on frames within MQ_SWITCH_WINDOW s after a mode switch (a hand's mode, the
- *   control family, active_leg or a limb's being driven by a hand changed), leaving out
- *   frames where a clip plays.
+ *   (*Foot) on slow frames within MQ_SWITCH_WINDOW s after a mode switch (a hand's mode,
+ *   the control family, active_leg or a limb's being driven by a hand changed): what the
+ *   switch itself turns, not a glove that jumps.
  * Skate.  A foot whose ball is low (MQ_PLANT_DH) is anchored at the ball's horizontal
  *   position on the first such frame; skate is the largest horizontal distance of the ball
  *   from that anchor while it stays low, whatever moves the foot (a hand, a clip): a foot

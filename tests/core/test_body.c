@@ -335,7 +335,11 @@ test_ease_in(void **state)
 		memcpy(prev, r->pose.wpos[rh], sizeof(prev));
 	}
 	assert_int_equal(r->v.hand[1], HAND_ARM);
-	assert_true(worst < 0.035f);
+	/* the ease peaks at 1.5 x body.ease_speed, 2.5 cm a frame; this target lies at the
+	 * shoulder, inside the elbow's fold limit (ik.elbow_min), so the hand's last few
+	 * frames bend around to the front of the shoulder at up to 3.5 cm: a curve, not a
+	 * snap */
+	assert_true(worst < 0.038f);
 	rig_free(r);
 }
 

@@ -155,6 +155,101 @@ test_arm_follows_hand(void **state)
 }
 
 static void
+no_elbow_limits(struct gp_config *c)
+{
+	c->elbow_min = 0.0f;
+	c->swivel_speed = 1e6f;
+}
+
+static void
+no_fold_limit(struct gp_config *c)
+{
+	c->elbow_min = 0.0f;
+}
+
+/* The right hand swept slowly (5 mm a frame) sideways past its shoulder at glove height
+ * y and depth z, in arm mode: the largest move of the shoulder, elbow and hand in a
+ * frame, and the least elbow angle (degrees). */
+static void
+sweep_past_shoulder(void (*tweak)(struct gp_config *), float y, float z, float *jump,
+    float *least)
+{
+	struct rig *r = rig_new(tweak);
+	int j[3] = { joint(r, "RightArm"), joint(r, "RightForeArm"), joint(r, "RightHand") };
+	float prev[3][3];
+
+	*jump = 0.0f;
+	*least = 180.0f;
+	fingers(r, 1, 0.0f, 0.9f);
+	r->g[1].pos[0] = -0.1f;
+	r->g[1].pos[1] = y;
+	r->g[1].pos[2] = z;
+	run(r, 60);
+	for (int k = 0; k < 3; k++)
+		memcpy(prev[k], r->pose.wpos[j[k]], sizeof(prev[k]));
+	for (int i = 0; i < 40; i++) {
+		vec3 a, b;
+		float ang;
+
+		r->g[1].pos[0] += 0.005f;
+		run(r, 1);
+		for (int k = 0; k < 3; k++) {
+			float d = dist(r->pose.wpos[j[k]], prev[k]);
+
+			*jump = d > *jump ? d : *jump;
+			memcpy(prev[k], r->pose.wpos[j[k]], sizeof(prev[k]));
+		}
+		glm_vec3_sub(r->pose.wpos[j[0]], r->pose.wpos[j[1]], a);
+		glm_vec3_sub(r->pose.wpos[j[2]], r->pose.wpos[j[1]], b);
+		ang = glm_vec3_angle(a, b) * (180.0f / 3.14159265f);
+		*least = ang < *least ? ang : *least;
+	}
+	assert_int_equal(r->v.hand[1], HAND_ARM);
+	rig_free(r);
+}
+
+/* ik.elbow_min: a hand swept right by the shoulder (3 cm behind and in front of it)
+ * keeps the elbow above its least angle and moves no arm joint 3 cm in a frame; without
+ * the limit the elbow folds flat and the arm swings across with the target's direction. */
+static void
+test_elbow_fold_limit(void **state)
+{
+	float jump, least;
+
+	(void)state;
+	for (int k = 0; k < 2; k++) {
+		float z = k == 0 ? -0.685f : -0.66f;
+
+		sweep_past_shoulder(NULL, 0.19f, z, &jump, &least);
+		assert_true(least > 29.5f);
+		assert_true(jump < 0.03f);
+		sweep_past_shoulder(no_fold_limit, 0.19f, z, &jump, &least);
+		assert_true(least < 15.0f);
+		assert_true(jump > 0.06f);
+	}
+}
+
+/* ik.swivel_speed: a hand swept below and behind the shoulder, where the default pole
+ * (down and back) lies along the shoulder-hand line and its side flips: with the fold
+ * limit off (the swivel's work alone) the elbow swings round instead of flipping across
+ * (what is left, about 4 cm a frame, is the elbow folded to 15 degrees turning with the
+ * hand); with both limits, as by default, no arm joint moves 3 cm in a frame. */
+static void
+test_elbow_swivel(void **state)
+{
+	float jump, least, flip;
+
+	(void)state;
+	sweep_past_shoulder(no_elbow_limits, 0.18f, -0.70f, &flip, &least);
+	assert_true(flip > 0.15f);
+	sweep_past_shoulder(no_fold_limit, 0.18f, -0.70f, &jump, &least);
+	assert_true(jump < 0.25f * flip);
+	sweep_past_shoulder(NULL, 0.18f, -0.70f, &jump, &least);
+	assert_true(jump < 0.03f);
+	assert_true(least > 29.5f);
+}
+
+static void
 test_one_leg_rule(void **state)
 {
 	struct rig *r = rig_new(NULL);
@@ -1069,6 +1164,8 @@ main(void)
 		cmocka_unit_test(test_finger_hysteresis),
 		cmocka_unit_test(test_toggle_switching),
 		cmocka_unit_test(test_arm_follows_hand),
+		cmocka_unit_test(test_elbow_fold_limit),
+		cmocka_unit_test(test_elbow_swivel),
 		cmocka_unit_test(test_one_leg_rule),
 		cmocka_unit_test(test_sync_mirrors_opposite_leg),
 		cmocka_unit_test(test_feet_never_below_floor),

@@ -564,6 +564,104 @@ test_pole_crossing(void **state)
 	assert_true(worst < 0.03f);
 }
 
+/* The angle at the mid joint, degrees (180 straight). */
+static float
+mid_deg(const struct rig *r, int a, int m, int e)
+{
+	vec3 u, v;
+
+	glm_vec3_sub((float *)r->wpos[a], (float *)r->wpos[m], u);
+	glm_vec3_sub((float *)r->wpos[e], (float *)r->wpos[m], v);
+	return glm_vec3_angle(u, v) * (180.0f / 3.14159265f);
+}
+
+/* min_cos: the elbow never folds past its least angle, whatever the target (at the
+ * shoulder itself too), and a target swept through the shoulder moves the hand without
+ * a jump; targets beyond the soft zone are met exactly as without the limit. */
+static void
+test_fold_limit(void **state)
+{
+	const float lim = 35.0f, la = 0.3f, lb = 0.25f;
+	float lo = sqrtf(la * la + lb * lb - 2.0f * la * lb * cosf(lim * 3.14159265f / 180.0f));
+	vec3 prev;
+	float worst = 0.0f;
+
+	(void)state;
+	/* the curve: d itself from (1 + IK_FOLD_SOFT) lo, above lo below it, slope <= 1 */
+	assert_float_equal(ik_fold_reach(0.3f, 0.1f), 0.3f, 0);
+	assert_float_equal(ik_fold_reach(0.125f, 0.1f), 0.125f, 1e-7);
+	assert_true(ik_fold_reach(0.0f, 0.1f) > 0.1f);
+	assert_true(ik_fold_reach(0.0f, 0.1f) < 0.105f);
+	for (float d = 0.0f; d < 0.2f; d += 0.0005f) {
+		float a = ik_fold_reach(d, 0.1f), b = ik_fold_reach(d + 0.0005f, 0.1f);
+
+		assert_true(a > 0.1f);
+		assert_true(b >= a);
+		assert_true(b - a <= 0.00050001f);
+	}
+	/* a target from 0.2 m on one side of the shoulder through it to the other */
+	for (int i = 0; i <= 400; i++) {
+		struct rig r;
+		struct ik_two_bone job;
+		struct ik_result res;
+		float x = -0.2f + 0.001f * (float)i;
+
+		rig_make(&r);
+		arm_job(&r, &job);
+		job.min_cos = cosf(lim * 3.14159265f / 180.0f);
+		assert_int_equal(ik_two_bone_validate(&job, &r.s), GP_OK);
+		glm_vec3_add(r.wpos[ARM], (vec3){x, 0.0f, 0.01f}, job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, &res);
+		assert_true(all_finite(&r));
+		assert_true(mid_deg(&r, ARM, FOREARM, HAND) > lim - 0.01f);
+		assert_true(glm_vec3_distance(r.wpos[ARM], r.wpos[HAND]) > lo - 1e-4f);
+		if (fabsf(x) > (1.0f + IK_FOLD_SOFT) * lo + 0.01f) {
+			assert_true(glm_vec3_distance(r.wpos[HAND], job.target) < 1e-3f);
+			assert_int_equal(res.reached, 1);
+		} else if (fabsf(x) < lo) {
+			assert_int_equal(res.reached, 0);
+		}
+		if (i > 0 && fabsf(x) > lo && fabsf(x - 0.001f) > lo) {
+			float j = glm_vec3_distance(prev, r.wpos[HAND]);
+
+			worst = j > worst ? j : worst;
+		}
+		glm_vec3_copy(r.wpos[HAND], prev);
+		skel_free(&r.s);
+	}
+	/* outside the folded reach the hand moves no more than the target (steps of 1 mm);
+	 * inside it, where the target's direction from the shoulder turns half a turn in a
+	 * few steps, the hand goes round the sphere of radius lo with it: the caller aims
+	 * such targets out of the way (ctl_pose.c, fold_aim) */
+	assert_true(worst < 0.00101f);
+	/* the target at the shoulder itself: no NaN, the arm folded to its limit */
+	{
+		struct rig r;
+		struct ik_two_bone job;
+
+		rig_make(&r);
+		arm_job(&r, &job);
+		job.min_cos = cosf(lim * 3.14159265f / 180.0f);
+		glm_vec3_copy(r.wpos[ARM], job.target);
+		ik_two_bone_run(&job, &r.s, r.lrot, r.lpos, r.wrot, r.wpos, NULL);
+		assert_true(all_finite(&r));
+		skel_free(&r.s);
+	}
+	/* out of range */
+	{
+		struct rig r;
+		struct ik_two_bone job;
+
+		rig_make(&r);
+		arm_job(&r, &job);
+		job.min_cos = 1.5f;
+		assert_int_equal(ik_two_bone_validate(&job, &r.s), GP_EINVAL);
+		job.min_cos = NAN;
+		assert_int_equal(ik_two_bone_validate(&job, &r.s), GP_EINVAL);
+		skel_free(&r.s);
+	}
+}
+
 /* ik_pose_fk + running every job gives the same pose as full FK + the jobs. */
 static void
 test_pose_fk(void **state)
@@ -742,6 +840,7 @@ test_run_matches_reference(void **state)
 		}
 		job.weight = k % 4 == 0 ? rnd(&st) : 1.0f;
 		job.soften = k % 3 == 0 ? 1.0f : 0.9f;
+		job.min_cos = k % 4 == 1 ? 0.8f : k % 4 == 2 ? 0.95f : 1.0f;
 		job.wrist = k % 3;
 		glm_quatv(job.wrist_ws, rnd(&st), (vec3){0.0f, 1.0f, 0.0f});
 		b = a;
@@ -772,6 +871,7 @@ main(void)
 		cmocka_unit_test(test_degenerate),
 		cmocka_unit_test(test_pose_fk),
 		cmocka_unit_test(test_pole_crossing),
+		cmocka_unit_test(test_fold_limit),
 		cmocka_unit_test(test_subtree_run),
 		cmocka_unit_test(test_run_matches_reference),
 	};

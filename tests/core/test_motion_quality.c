@@ -655,6 +655,12 @@ test_limb_turn(void **state)
 	assert_int_equal(q.la.st.switch_frames, 2);
 	assert_float_equal(q.la.st.turn.v, 20.0, 1e-2);
 	assert_int_equal(q.la.st.turn.joint, 10);
+	/* a glove that jumps turns the hand by design: not measured */
+	q.r.g[1].pos[1] += 0.05f;
+	glm_quatv(t, 1.5f, (vec3){ 0.0f, 0.0f, 1.0f });
+	glm_quat_mul(t, q.r.pose.wrot[10], q.r.pose.wrot[10]);
+	lstep(&q);
+	assert_float_equal(q.la.st.turn.v, 20.0, 1e-2);
 	/* past the window nothing more is measured */
 	for (int i = 0; i < 40; i++)
 		lstep(&q);
