@@ -77,6 +77,9 @@ struct ctl_limb_st {
 	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
 	vec3 swivel;    /* unit: where the mid joint pointed across the start-end line at
 	                 * the end of the last frame (world); 0 when the limb was straight */
+	versor end_rot; /* the end joint's world rotation at the end of the last frame */
+	versor from_rot;/* end_rot when src changed (0 0 0 0 before any frame) */
+	int from_src;   /* what the limb followed before src changed */
 };
 
 /* Gesture rows (ctl_gesture.c). */

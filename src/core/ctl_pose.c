@@ -206,30 +206,50 @@ ctl_model_postures_done(struct ctl_model *m)
 /* The ankles the pelvis stands on: a planted foot's plant on the floor, a foot a hand
  * drives where its eased target is this frame (the target does not depend on the pelvis,
  * so nothing feeds back). */
+static void limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
+    const vec3 want, vec3 out);
+
 static void
 stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
     int planted[2], int *lifted, float *lift)
 {
-	*lifted = -1;
-	*lift = 0.0f;
+	float h[2] = {-1.0f, -1.0f}; /* each foot's lift, -1 on the floor */
+
 	for (int g = 0; g < 2; g++) {
 		const struct ctl_limb_st *ls = &s->limb[LIMB_LEFT_LEG + g];
 
 		planted[g] = ls->src != LSRC_HAND;
 		if (ls->src == LSRC_HAND) {
 			ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
-			*lifted = g;
-			*lift = foot[g][1] - m->ankle_h;
-		} else {
-			/* a foot stepping to its plant (a walk's graceful stop) carries the
-			 * support with it; otherwise from == plant and this is the plant */
-			if (ls->ramp < 1.0f)
-				ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
-			else
-				glm_vec3_copy((float *)ls->plant, foot[g]);
-			foot[g][1] = m->ankle_h;
+			h[g] = foot[g][1] - m->ankle_h;
+			continue;
 		}
+		/* a foot stepping to its plant (a walk's graceful stop) carries the support
+		 * with it; otherwise from == plant and this is the plant */
+		if (ls->ramp < 1.0f)
+			ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
+		else
+			glm_vec3_copy((float *)ls->plant, foot[g]);
+		if (ls->ramp < 1.0f && ls->from_src == LSRC_HAND && ls->src == LSRC_PLANT) {
+			vec3 want = {ls->plant[0], m->ankle_h, ls->plant[2]};
+
+			/* the plant is where the hand let go; the foot comes down from there to
+			 * the floor (limb_want), with the weight still over the other foot,
+			 * shifting back as it lands (not in one frame) */
+			limb_ease_pos(m, ls, LIMB_LEFT_LEG + g, want, foot[g]);
+			if (foot[g][1] > m->ankle_h + 1e-3f) {
+				planted[g] = 0;
+				h[g] = foot[g][1] - m->ankle_h;
+				continue;
+			}
+		}
+		foot[g][1] = m->ankle_h;
 	}
+	/* The weight goes over the lower foot by the difference: with one foot lifted that
+	 * is its lift; as a hand takes the other leg while the first foot comes down, the
+	 * shift passes through the middle instead of jumping across. */
+	*lifted = h[0] < 0.0f && h[1] < 0.0f ? -1 : h[1] > h[0] ? 1 : 0;
+	*lift = *lifted < 0 ? 0.0f : fabsf((h[0] > 0.0f ? h[0] : 0.0f) - (h[1] > 0.0f ? h[1] : 0.0f));
 }
 
 /* The key postures blended for waist point x (body frame) into out[nvar], with their
@@ -597,7 +617,9 @@ ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 	ls->hand = hand;
 	ls->ramp = 0.0f;
 	ls->dur = 0.0f;
+	ls->from_src = was;
 	glm_vec3_copy(ls->eff, ls->from);
+	glm_quat_copy(ls->end_rot, ls->from_rot);
 	/* out of a clip the plant is motion_end's: where the foot is, or where a walk's
 	 * graceful stop steps it */
 	if (src == LSRC_PLANT && was != LSRC_CLIP)
@@ -856,11 +878,41 @@ swivel_keep(const struct ctl_model *m, struct ctl_limb_st *ls, const struct ctl_
 		glm_vec3_zero(ls->swivel);
 }
 
+/* The weight of the rule that turns the limb's end joint now, against from_rot, while
+ * the limb eases after its source changed: the smoothstep of the position's ease, so a
+ * hand (ik.wrist = follow) or a foot (ik.foot = follow) turns with the limb instead of
+ * snapping to or from the glove's orientation.  1 when there is nothing to ease: no
+ * rotation kept yet, or a clip on either side (the clip's entry and end fade their own
+ * feet). */
+static float
+end_ease(const struct ctl_limb_st *ls)
+{
+	const float *q = ls->from_rot;
+
+	if (!(ls->ramp < 1.0f) || ls->src == LSRC_CLIP || ls->from_src == LSRC_CLIP ||
+	    q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] < 0.5f)
+		return 1.0f;
+	return blend_ease(ls->ramp);
+}
+
+/* out = from_rot toward rule by w (nlerp on rule's hemisphere); out may alias rule. */
+static void
+end_blend(const struct ctl_limb_st *ls, float w, const versor rule, versor out)
+{
+	float dot = glm_vec4_dot((float *)ls->from_rot, (float *)rule), sgn = dot < 0.0f ? -1.0f :
+	    1.0f;
+
+	for (int i = 0; i < 4; i++)
+		out[i] = (1.0f - w) * sgn * ls->from_rot[i] + w * rule[i];
+	qmath_normalize(out);
+}
+
 static void
 limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const struct map_body *body, int l, vec3 target, float dt, struct ik_result *r)
 {
 	struct ik_two_bone job = m->ik[l];
+	float ew = end_ease(&s->limb[l]);
 
 	map_body_dir_to_world(body, m->pole_bs[l], job.pole);
 	map_body_dir_to_world(body, m->ik[l].pole_fallback, job.pole_fallback);
@@ -875,6 +927,8 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
 		} else if (s->limb[l].src == LSRC_HAND && m->cfg.foot == CFG_WRIST_FOLLOW) {
 			foot_follow(m, s, body, g, job.wrist_ws);
+			if (ew < 1.0f)
+				end_blend(&s->limb[l], ew, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quat_identity(p->lrot[m->ball[g]]);
 			foot_above_floor(m, g, job.wrist_ws, (versor){0.0f, 0.0f, 0.0f, 1.0f},
@@ -889,6 +943,12 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+			if (ew < 1.0f) {
+				/* a foot coming down from ik.foot = follow flattens as it comes */
+				end_blend(&s->limb[l], ew, job.wrist_ws, job.wrist_ws);
+				foot_above_floor(m, g, job.wrist_ws, m->ball[g] >= 0 ?
+				    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
+			}
 		}
 		job.wrist = IK_WRIST_WORLD;
 	} else if (s->limb[l].src != LSRC_HAND) {
@@ -909,6 +969,18 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 	if (l < LIMB_LEFT_LEG && job.wrist == IK_WRIST_WORLD) {
 		ctl_body_wrist(m, l, p->lrot, m->limb[l][1], m->limb[l][2]);
 		ik_subtree_fk(&m->skel, m->limb[l][1], p->lrot, p->lpos, p->wrot, p->wpos);
+	}
+	if (l < LIMB_LEFT_LEG && ew < 1.0f) {
+		/* the hand's world rotation, from where it was toward the rule's (world, since
+		 * ik.wrist = follow gives the hand's twist to the forearm, which snaps back) */
+		int end = m->limb[l][2], par = m->skel.parent[end];
+		versor w, inv;
+
+		end_blend(&s->limb[l], ew, p->wrot[end], w);
+		glm_quat_conjugate(p->wrot[par], inv);
+		qmath_mul(inv, w, p->lrot[end]);
+		qmath_normalize(p->lrot[end]);
+		ik_subtree_fk(&m->skel, end, p->lrot, p->lpos, p->wrot, p->wpos);
 	}
 }
 
@@ -941,6 +1013,7 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 			limb_solve(m, s, p, body, l, target, dt, &r);
 		}
 		swivel_keep(m, ls, p, l);
+		glm_quat_copy(p->wrot[end], ls->end_rot);
 		glm_vec3_copy(p->wpos[end], ls->eff);
 		if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG)
 			glm_vec3_copy(ls->eff, ls->plant);

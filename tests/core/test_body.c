@@ -540,6 +540,102 @@ test_foot_follow(void **state)
 	rig_free(r[1]);
 }
 
+/* The largest turn (degrees) of joint j between two frames over n frames. */
+static float
+worst_turn(struct rig *r, int j, int n)
+{
+	float worst = 0.0f;
+
+	for (int i = 0; i < n; i++) {
+		versor q;
+		float d;
+
+		glm_quat_copy(r->pose.wrot[j], q);
+		run(r, 1);
+		d = fabsf(glm_vec4_dot(q, r->pose.wrot[j]));
+		d = 2.0f * acosf(d > 1.0f ? 1.0f : d) / DEG;
+		worst = d > worst ? d : worst;
+	}
+	return worst;
+}
+
+/* ik.wrist = follow and ik.foot = follow ease in and out with the limb when a mode
+ * switch hands it to a glove or takes it away: the hand turns by tens of degrees
+ * between the glove's orientation and the pose's, over the ease, never in one frame. */
+static void
+test_follow_switch_ease(void **state)
+{
+	struct rig *r = rig_new(wrist_follow), *f = rig_new(foot_follow);
+	int hd = joint(r, "RightHand"), ft = joint(f, "RightFoot");
+	float in, out;
+
+	(void)state;
+	r->g[1].ypr[0] = 40.0f * DEG;
+	r->g[1].ypr[1] = -40.0f * DEG;
+	r->g[1].ypr[2] = 30.0f * DEG;
+	run(r, 30);
+	fingers(r, 1, 0.0f, 1.0f);             /* leg -> arm: the hand takes the glove's */
+	in = worst_turn(r, hd, 30);
+	assert_int_equal(r->v.hand[1], HAND_ARM);
+	fingers(r, 1, 0.0f, 0.0f);             /* arm -> leg: back to the pose's */
+	out = worst_turn(r, hd, 30);
+	assert_int_equal(r->v.hand[1], HAND_LEG);
+	if (!(in < 10.0f && out < 10.0f))
+		fail_msg("the hand turned %.1f and %.1f degrees in a frame", (double)in,
+		    (double)out);
+	/* the foot: pitched 30 degrees while planted, then the hand lifts it (the leg
+	 * becomes active) and puts it down again */
+	run(f, 5);
+	f->g[1].ypr[1] = 30.0f * DEG;
+	run(f, 10);
+	move(f, 2, 0.0f, 0.2f, 0.0f, 30);
+	in = worst_turn(f, ft, 1);
+	in = fmaxf(in, worst_turn(f, ft, 20));
+	assert_int_equal(f->v.active_leg, 1);
+	assert_float_equal(foot_pitch(f, 1), 30.0f, 2.0f);
+	move(f, 2, 0.0f, -0.2f, 0.0f, 30);
+	f->g[1].ypr[1] = 30.0f * DEG;
+	fingers(f, 1, 0.0f, 1.0f);             /* the leg let go: the foot flattens */
+	out = worst_turn(f, ft, 30);
+	assert_float_equal(foot_pitch(f, 1), 0.0f, 2.0f);
+	assert_true(lowest_foot(f) > -FLOOR_TOL);
+	if (!(in < 6.0f && out < 6.0f))
+		fail_msg("the foot turned %.1f and %.1f degrees in a frame", (double)in,
+		    (double)out);
+	rig_free(r);
+	rig_free(f);
+}
+
+/* A foot its hand lets go (leg -> arm with the foot up) comes down with the weight shift
+ * easing back, not the pelvis jumping 9 cm across in one frame: the shift follows the
+ * foot's last 10 cm (body.weight_shift), which the 0.2 s ease covers in a few frames,
+ * so about 3 cm a frame at most. */
+static void
+test_let_go_weight(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int hips = joint(r, "Hips");
+	float worst = 0.0f, prev[3];
+
+	(void)state;
+	run(r, 5);
+	move(r, 2, 0.0f, 0.5f, 0.0f, 20);      /* the right foot up 0.17 m */
+	run(r, 20);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->pose.wpos[hips][0] < -0.05f); /* over the left foot */
+	memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	fingers(r, 1, 0.0f, 1.0f);             /* index bent: the hand takes the arm */
+	for (int i = 0; i < 40; i++) {
+		run(r, 1);
+		worst = fmaxf(worst, dist(prev, r->pose.wpos[hips]));
+		memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	}
+	assert_true(fabsf(r->pose.wpos[hips][0]) < 0.02f); /* back between the feet */
+	if (!(worst < 0.035f))
+		fail_msg("the pelvis moved %.3f m in a frame", (double)worst);
+	rig_free(r);
+}
+
 static void
 long_legs(struct gp_config *c)
 {
@@ -609,6 +705,8 @@ main(void)
 		cmocka_unit_test(test_walk_steering),
 		cmocka_unit_test(test_wrist_range),
 		cmocka_unit_test(test_foot_follow),
+		cmocka_unit_test(test_follow_switch_ease),
+		cmocka_unit_test(test_let_go_weight),
 		cmocka_unit_test(test_degenerate),
 	};
 
