@@ -80,6 +80,11 @@ struct ctl_limb_st {
 	versor end_rot; /* the end joint's world rotation at the end of the last frame */
 	versor from_rot;/* end_rot when src changed (0 0 0 0 before any frame) */
 	int from_src;   /* what the limb followed before src changed */
+	int fresh;      /* legs: no hand has taken the leg since position control resumed */
+	int rel_on;     /* legs: the hand's foot target is offset by rel */
+	vec3 rel;       /* where the foot stood less where the hand mapped, at take-over;
+	                 * the hand's moves toward the foot use it up */
+	vec3 rel_map;   /* where the hand mapped last frame */
 };
 
 /* Gesture rows (ctl_gesture.c). */
@@ -219,6 +224,12 @@ void ctl_hand_target(const struct ctl_model *m, const struct ctl_state *s, int h
     const struct map_body *body, vec3 out);
 void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
     int leg, const struct map_body *body, vec3 out);
+/* After the sources are set each frame (plan_limbs): a leg a hand takes over for the
+ * first time since waist control or a clip gave control back follows that hand relative
+ * to where the foot stood (behaviour.md 4.1, no jumps on mode entry); the hand's moves
+ * toward the foot's own place take the offset up (the foot waits for the hand), so the
+ * mapping is absolute again once the hand has come to the foot. */
+void ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l);
 /* Where leg l's ankle is headed this frame before the limbs advance: a hand's eased foot
  * target, or the plant. */
 void ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,

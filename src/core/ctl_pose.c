@@ -663,6 +663,59 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
 	map_body_to_world(body, bs, out);
 }
 
+/* A hand's foot target, offset as ctl_leg_takeover set it. */
+static void
+leg_hand_target(const struct ctl_model *m, const struct ctl_state *s,
+    const struct ctl_limb_st *ls, int g, const struct map_body *body, vec3 out)
+{
+	ctl_foot_target(m, s, ls->hand, g, body, out);
+	if (ls->rel_on) {
+		glm_vec3_add(out, (float *)ls->rel, out);
+		if (out[1] < m->ankle_h)
+			out[1] = m->ankle_h;
+	}
+}
+
+void
+ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l)
+{
+	struct ctl_limb_st *ls = &s->limb[l];
+	vec3 t;
+
+	if (s->family != CTL_POSITION) {
+		ls->fresh = 1;
+		ls->rel_on = 0;
+		return;
+	}
+	if (ls->src != LSRC_HAND) {
+		ls->rel_on = 0;
+		return;
+	}
+	ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, &s->body, t);
+	if (ls->rel_on) {
+		/* the part of the hand's move toward the foot (along rel) takes rel up
+		 * instead of moving the foot */
+		float r = glm_vec3_norm(ls->rel), c;
+		vec3 dm;
+
+		glm_vec3_sub(t, ls->rel_map, dm);
+		c = r > 1e-6f ? glm_vec3_dot(dm, ls->rel) / r : 0.0f;
+		if (c >= r)
+			ls->rel_on = 0;
+		else if (c > 0.0f)
+			glm_vec3_scale(ls->rel, 1.0f - c / r, ls->rel);
+		glm_vec3_copy(t, ls->rel_map);
+		return;
+	}
+	/* the frame the hand took it (ctl_limb_source restarted the ease) */
+	if (!ls->fresh || ls->ramp > 0.0f || ls->dur > 0.0f)
+		return;
+	ls->fresh = 0;
+	glm_vec3_sub(ls->from, t, ls->rel);
+	glm_vec3_copy(t, ls->rel_map);
+	ls->rel_on = 1;
+}
+
 static void
 limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl_pose *p,
     const struct map_body *body, int l, vec3 want)
@@ -674,7 +727,7 @@ limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl
 	} else if (ls->src == LSRC_HAND) {
 		int g = l - LIMB_LEFT_LEG;
 
-		ctl_foot_target(m, s, ls->hand, g, body, want);
+		leg_hand_target(m, s, ls, g, body, want);
 		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, want);
 	} else if (ls->src == LSRC_PLANT) {
 		glm_vec3_copy((float *)ls->plant, want);
@@ -737,7 +790,7 @@ ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
 	if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG) {
 		int g = l - LIMB_LEFT_LEG;
 
-		ctl_foot_target(m, s, ls->hand, g, body, out);
+		leg_hand_target(m, s, ls, g, body, out);
 		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, out);
 	} else {
 		glm_vec3_copy((float *)ls->plant, out);

@@ -636,6 +636,38 @@ test_let_go_weight(void **state)
 	rig_free(r);
 }
 
+/* After waist control (both hands moved off centre together, then the left one alone
+ * releases it), a 3 cm nudge of the right hand moves its foot by the hand's own mapping
+ * of 3 cm (about 5 cm), not to where the hand's absolute position maps (0.27 m away). */
+static void
+test_resume_relative(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int rf = joint(r, "RightFoot"), lf = joint(r, "LeftFoot");
+	float f0[3], l0[3], most = 0.0f;
+
+	(void)state;
+	run(r, 5);
+	engage(r, 1.0f, 0.0f, 0.5f);
+	move(r, 3, 0.3f, 0.0f, 0.15f, 20);     /* on together */
+	for (int i = 0; i < 60 && r->v.family == CTL_WAIST; i++)
+		move(r, 1, -0.3f, 0.0f, 0.0f, 1);  /* the left hand alone: release */
+	assert_int_equal(r->v.family, CTL_POSITION);
+	run(r, 60);
+	memcpy(f0, r->pose.wpos[rf], sizeof(f0));
+	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
+	move(r, 2, 0.1f, 0.0f, 0.0f, 18);      /* the right hand 3 cm to the right */
+	for (int i = 0; i < 60; i++) {
+		run(r, 1);
+		most = fmaxf(most, dist(f0, r->pose.wpos[rf]));
+	}
+	assert_int_equal(r->v.active_leg, 1);
+	if (!(most > 0.02f && most < 0.06f))
+		fail_msg("a 3 cm nudge moved the foot %.3f m", (double)most);
+	assert_true(dist(l0, r->pose.wpos[lf]) < 0.01f);
+	rig_free(r);
+}
+
 static void
 long_legs(struct gp_config *c)
 {
@@ -707,6 +739,7 @@ main(void)
 		cmocka_unit_test(test_foot_follow),
 		cmocka_unit_test(test_follow_switch_ease),
 		cmocka_unit_test(test_let_go_weight),
+		cmocka_unit_test(test_resume_relative),
 		cmocka_unit_test(test_degenerate),
 	};
 
