@@ -946,7 +946,7 @@ plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
 		if (s->family == CTL_POSITION && l == s->active_leg)
 			src = LSRC_HAND;
 		ctl_limb_source(s, LIMB_LEFT_LEG + l, src, s->legs.active);
-		ctl_leg_takeover(m, s, LIMB_LEFT_LEG + l);
+		ctl_leg_takeover(m, s, LIMB_LEFT_LEG + l, dt);
 	}
 }
 

@@ -85,6 +85,19 @@ struct ctl_limb_st {
 	vec3 rel;       /* where the foot stood less where the hand mapped, at take-over;
 	                 * the hand's moves toward the foot use it up */
 	vec3 rel_map;   /* where the hand mapped last frame */
+	/* legs a hand drives: a foot on the floor stays where it stands or steps */
+	vec3 stand;     /* where the foot stands (world; y unused) */
+	vec3 step_from; /* where the step being taken started */
+	vec3 step_at;   /* where the stepping foot is (x, z) */
+	vec3 step_to;   /* where it lands, fixed as it comes down (step_land) */
+	int step_land;
+	float step_u;   /* 0..1 through that step; < 0 standing */
+	float step_dur; /* s the step takes */
+	float step_h;   /* m its arc rises */
+	vec3 hand_want; /* this frame's target (ctl_leg_takeover): mapped, offset, kept
+	                 * clear of the other foot, then stepped */
+	float shift;    /* m: the lift the weight shift answers, which falls no faster than
+	                 * body.weight_shift in SHIFT_BACK s after the foot comes down */
 };
 
 /* Gesture rows (ctl_gesture.c). */
@@ -228,8 +241,10 @@ void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int h
  * first time since waist control or a clip gave control back follows that hand relative
  * to where the foot stood (behaviour.md 4.1, no jumps on mode entry); the hand's moves
  * toward the foot's own place take the offset up (the foot waits for the hand), so the
- * mapping is absolute again once the hand has come to the foot. */
-void ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l);
+ * mapping is absolute again once the hand has come to the foot.  It also sets the leg's
+ * stepped target (hand_want): a foot the hand moves along the floor stands until the
+ * target is 2 cm away, then steps there on an arc. */
+void ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt);
 /* Where leg l's ankle is headed this frame before the limbs advance: a hand's eased foot
  * target, or the plant. */
 void ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,

@@ -221,7 +221,7 @@ stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
 		planted[g] = ls->src != LSRC_HAND;
 		if (ls->src == LSRC_HAND) {
 			ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
-			h[g] = foot[g][1] - m->ankle_h;
+			h[g] = fmaxf(foot[g][1] - m->ankle_h, ls->shift);
 			continue;
 		}
 		/* a foot stepping to its plant (a walk's graceful stop) carries the support
@@ -239,11 +239,13 @@ stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
 			limb_ease_pos(m, ls, LIMB_LEFT_LEG + g, want, foot[g]);
 			if (foot[g][1] > m->ankle_h + 1e-3f) {
 				planted[g] = 0;
-				h[g] = foot[g][1] - m->ankle_h;
+				h[g] = fmaxf(foot[g][1] - m->ankle_h, ls->shift);
 				continue;
 			}
 		}
 		foot[g][1] = m->ankle_h;
+		if (ls->shift > 0.0f)
+			h[g] = ls->shift; /* down, the weight still coming back */
 	}
 	/* The weight goes over the lower foot by the difference: with one foot lifted that
 	 * is its lift; as a hand takes the other leg while the first foot comes down, the
@@ -663,7 +665,8 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
 	map_body_to_world(body, bs, out);
 }
 
-/* A hand's foot target, offset as ctl_leg_takeover set it. */
+/* A hand's foot target, offset as ctl_leg_takeover set it and kept clear of the other
+ * foot (not yet stepped). */
 static void
 leg_hand_target(const struct ctl_model *m, const struct ctl_state *s,
     const struct ctl_limb_st *ls, int g, const struct map_body *body, vec3 out)
@@ -674,17 +677,127 @@ leg_hand_target(const struct ctl_model *m, const struct ctl_state *s,
 		if (out[1] < m->ankle_h)
 			out[1] = m->ankle_h;
 	}
+	ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, out);
+}
+
+/* How far a foot on the floor may be off its stand before it steps (under the 2 cm a
+ * planted foot may shift, with room for the ball's own small moves as the leg turns),
+ * how high a step's arc rises (a quarter of its length within these: a ball 2 cm up is
+ * off the floor for motion_quality.h), and the share of the step at each end that only
+ * lifts or lands. */
+#define STEP_DEAD 0.018f
+#define STEP_H_MIN 0.035f
+#define STEP_H_MAX 0.08f
+#define STEP_EDGE 0.2f
+/* s: the weight shift a lifted foot caused comes back no faster than over this */
+#define SHIFT_BACK 0.25f
+
+/* A foot a hand drives along the floor (its target within 2 STEP_DEAD of the floor) does
+ * not skate: it follows the target within STEP_DEAD of where it landed, and when the
+ * target goes further it lifts, goes and lands there on an arc (a target that moves on
+ * lengthens the step; where it comes down is fixed as it comes down).  Lifted higher,
+ * it follows the target with its stand. */
+/* The share of a step's way covered at u: none while it lifts, all once it comes down. */
+static float
+step_share(float u)
+{
+	float e = (u - STEP_EDGE) / (1.0f - 2.0f * STEP_EDGE);
+
+	return blend_ease(e < 0.0f ? 0.0f : e > 1.0f ? 1.0f : e);
+}
+
+static void
+leg_step(const struct ctl_model *m, struct ctl_limb_st *ls, float dt, vec3 t)
+{
+	float lift = t[1] - m->ankle_h, w, dx, dz, d;
+
+	if (ls->step_u >= 0.0f) {
+		float u0 = ls->step_u, u, e0, e, h, far;
+
+		/* a target that moves on lengthens the step (until it comes down): the foot
+		 * goes no faster than body.ease_speed on average */
+		dx = t[0] - ls->step_from[0];
+		dz = t[2] - ls->step_from[2];
+		far = sqrtf(dx * dx + dz * dz) / (m->cfg.ease_speed > 0.0f ? m->cfg.ease_speed : 1.0f);
+		if (far > ls->step_dur && !ls->step_land)
+			ls->step_dur = far;
+		if (ls->step_dur > 0.0f)
+			ls->step_u += dt / ls->step_dur;
+		u = ls->step_u < 1.0f ? ls->step_u : 1.0f;
+		e0 = step_share(u0);
+		e = step_share(u);
+		h = m->ankle_h + 4.0f * ls->step_h * u * (1.0f - u);
+		if (!ls->step_land) {
+			/* the share of the way left that the schedule covers this frame, toward
+			 * the target as it is now: a moving (or juddering) target is followed
+			 * smoothly, a still one along the eased path */
+			float k = e0 < 1.0f ? (e - e0) / (1.0f - e0) : 1.0f;
+
+			ls->step_at[0] += k * (t[0] - ls->step_at[0]);
+			ls->step_at[2] += k * (t[2] - ls->step_at[2]);
+			if (u >= 1.0f - STEP_EDGE) {
+				/* coming down: the landing place stays put, whatever the target does */
+				ls->step_land = 1;
+				glm_vec3_copy(ls->step_at, ls->step_to);
+			}
+		}
+		t[0] = ls->step_land ? ls->step_to[0] : ls->step_at[0];
+		t[2] = ls->step_land ? ls->step_to[2] : ls->step_at[2];
+		if (t[1] < h)
+			t[1] = h;
+		if (ls->step_u >= 1.0f) {
+			ls->step_u = -1.0f;
+			glm_vec3_copy(t, ls->stand);
+		}
+		return;
+	}
+	w = (lift - STEP_DEAD) / STEP_DEAD;
+	w = w < 0.0f ? 0.0f : w > 1.0f ? 1.0f : w;
+	dx = t[0] - ls->stand[0];
+	dz = t[2] - ls->stand[2];
+	d = sqrtf(dx * dx + dz * dz);
+	if (w < 1.0f && d > STEP_DEAD) {
+		/* off the floor only by less than STEP_DEAD: a step, from the edge of where
+		 * it may stand (toward the target as it rises) */
+		float k = STEP_DEAD / d;
+
+		ls->step_from[0] = ls->stand[0] + (k + w * (1.0f - k)) * dx;
+		ls->step_from[2] = ls->stand[2] + (k + w * (1.0f - k)) * dz;
+		ls->step_u = 0.0f;
+		ls->step_land = 0;
+		ls->step_dur = d / (m->cfg.ease_speed > 0.0f ? m->cfg.ease_speed : 1.0f);
+		if (ls->step_dur < m->cfg.blend_time)
+			ls->step_dur = m->cfg.blend_time;
+		if (ls->step_dur < 4.0f * dt)
+			ls->step_dur = 4.0f * dt;
+		ls->step_h = 0.25f * d < STEP_H_MIN ? STEP_H_MIN : 0.25f * d > STEP_H_MAX ?
+		    STEP_H_MAX : 0.25f * d;
+		glm_vec3_copy(ls->step_from, ls->step_at);
+		t[0] = ls->step_from[0];
+		t[2] = ls->step_from[2];
+		return;
+	}
+	/* within STEP_DEAD of where it landed the foot follows the target (a foot on the
+	 * floor may shift that much); lifted, it takes its stand along */
+	if (w >= 1.0f)
+		glm_vec3_copy(t, ls->stand);
 }
 
 void
-ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l)
+ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt)
 {
 	struct ctl_limb_st *ls = &s->limb[l];
+	int took = ls->src == LSRC_HAND && ls->ramp <= 0.0f && ls->dur <= 0.0f;
 	vec3 t;
 
+	/* the weight comes back over both feet at most this fast */
+	ls->shift -= dt * m->cfg.weight_shift / SHIFT_BACK;
+	if (ls->shift < 0.0f)
+		ls->shift = 0.0f;
 	if (s->family != CTL_POSITION) {
 		ls->fresh = 1;
 		ls->rel_on = 0;
+		ls->shift = 0.0f;
 		return;
 	}
 	if (ls->src != LSRC_HAND) {
@@ -705,15 +818,23 @@ ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l)
 		else if (c > 0.0f)
 			glm_vec3_scale(ls->rel, 1.0f - c / r, ls->rel);
 		glm_vec3_copy(t, ls->rel_map);
-		return;
+	} else if (took && ls->fresh) {
+		/* the frame the hand took it (ctl_limb_source restarted the ease) */
+		glm_vec3_sub(ls->from, t, ls->rel);
+		glm_vec3_copy(t, ls->rel_map);
+		ls->rel_on = 1;
 	}
-	/* the frame the hand took it (ctl_limb_source restarted the ease) */
-	if (!ls->fresh || ls->ramp > 0.0f || ls->dur > 0.0f)
-		return;
-	ls->fresh = 0;
-	glm_vec3_sub(ls->from, t, ls->rel);
-	glm_vec3_copy(t, ls->rel_map);
-	ls->rel_on = 1;
+	if (took) {
+		ls->fresh = 0;
+		glm_vec3_copy(ls->from, ls->stand);
+		ls->step_u = -1.0f;
+	}
+	leg_hand_target(m, s, ls, l - LIMB_LEFT_LEG, &s->body, ls->hand_want);
+	leg_step(m, ls, dt, ls->hand_want);
+	/* where the foot is headed this frame, eased from where the hand took it */
+	ctl_limb_target(m, s, &s->body, l, t);
+	if (t[1] - m->ankle_h > ls->shift)
+		ls->shift = t[1] - m->ankle_h;
 }
 
 static void
@@ -725,10 +846,7 @@ limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl
 	if (ls->src == LSRC_HAND && l < LIMB_LEFT_LEG) {
 		ctl_hand_target(m, s, ls->hand, body, want);
 	} else if (ls->src == LSRC_HAND) {
-		int g = l - LIMB_LEFT_LEG;
-
-		leg_hand_target(m, s, ls, g, body, want);
-		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, want);
+		glm_vec3_copy((float *)ls->hand_want, want);
 	} else if (ls->src == LSRC_PLANT) {
 		glm_vec3_copy((float *)ls->plant, want);
 		want[1] = m->ankle_h;
@@ -787,11 +905,9 @@ ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
 {
 	const struct ctl_limb_st *ls = &s->limb[l];
 
+	(void)body;
 	if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG) {
-		int g = l - LIMB_LEFT_LEG;
-
-		leg_hand_target(m, s, ls, g, body, out);
-		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, out);
+		glm_vec3_copy((float *)ls->hand_want, out);
 	} else {
 		glm_vec3_copy((float *)ls->plant, out);
 	}

@@ -668,6 +668,51 @@ test_resume_relative(void **state)
 	rig_free(r);
 }
 
+/* Leg mode, the hand moved forward and sideways at its rest height: the foot either
+ * stays within 2 cm of where it stands on the floor or lifts (its ball more than 2 cm up)
+ * to move; it still gets where the hand takes it.  The same for a foot that sync's
+ * marching puts down. */
+static void
+test_no_skate(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int ball = joint(r, "RightToeBase");
+	float rest_y, anchor[3], skate = 0.0f, start[3];
+	int low = 0;
+
+	(void)state;
+	run(r, 5);
+	rest_y = r->pose.wpos[ball][1];
+	memcpy(start, r->pose.wpos[ball], sizeof(start));
+	for (int k = 0; k < 4; k++) {
+		float v[4][2] = { { 0.0f, 0.3f }, { 0.3f, 0.0f }, { 0.0f, -0.3f }, { -0.2f, 0.0f } };
+
+		for (int i = 0; i < 40; i++) {
+			const float *b = r->pose.wpos[ball];
+
+			move(r, 2, v[k][0], 0.0f, v[k][1], 1);
+			if (b[1] <= rest_y + 0.02f) {
+				float d;
+
+				if (!low)
+					memcpy(anchor, b, sizeof(anchor));
+				low = 1;
+				d = hypotf(b[0] - anchor[0], b[2] - anchor[2]);
+				skate = fmaxf(skate, d);
+			} else {
+				low = 0;
+			}
+		}
+	}
+	assert_int_equal(r->v.active_leg, 1);
+	if (!(skate <= 0.0201f))
+		fail_msg("the ball slid %.3f m along the floor", (double)skate);
+	/* it went: 0.2 m forward and 0.2 m out, then back 0.2 m and in 0.13 m */
+	assert_true(r->pose.wpos[ball][0] - start[0] > 0.08f);
+	assert_true(fabsf(r->pose.wpos[ball][2] - start[2]) < 0.05f);
+	rig_free(r);
+}
+
 static void
 long_legs(struct gp_config *c)
 {
@@ -740,6 +785,7 @@ main(void)
 		cmocka_unit_test(test_follow_switch_ease),
 		cmocka_unit_test(test_let_go_weight),
 		cmocka_unit_test(test_resume_relative),
+		cmocka_unit_test(test_no_skate),
 		cmocka_unit_test(test_degenerate),
 	};
 
