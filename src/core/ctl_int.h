@@ -96,6 +96,8 @@ struct ctl_limb_st {
 	float step_h;   /* m its arc rises */
 	vec3 hand_want; /* this frame's target (ctl_leg_takeover): mapped, offset, kept
 	                 * clear of the other foot, then stepped */
+	versor pose_from[3]; /* arms going back to the pose: start, mid and end's local
+	                 * rotations when src changed, blended toward the pose's */
 	float shift;    /* m: the lift the weight shift answers, which falls no faster than
 	                 * body.weight_shift in SHIFT_BACK s after the foot comes down */
 };

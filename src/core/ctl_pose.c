@@ -1153,6 +1153,31 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 	}
 }
 
+/* An arm easing back to the pose: its chain's local rotations from where they were when
+ * the hand let go (last frame's, on the first frame) toward the pose's, on the ease's
+ * smoothstep; then its sub-tree's world transforms. */
+static void
+arm_to_pose(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, int l,
+    int first)
+{
+	struct ctl_limb_st *ls = &s->limb[l];
+	float w = blend_ease(ls->ramp);
+
+	for (int k = 0; k < 3; k++) {
+		int j = m->limb[l][k];
+		float *q = p->lrot[j], dot, sg;
+
+		if (first)
+			glm_quat_copy(s->prev_rot[j], ls->pose_from[k]);
+		dot = glm_vec4_dot(ls->pose_from[k], q);
+		sg = dot < 0.0f ? -1.0f : 1.0f;
+		for (int i = 0; i < 4; i++)
+			q[i] = (1.0f - w) * sg * ls->pose_from[k][i] + w * q[i];
+		qmath_normalize(q);
+	}
+	ik_subtree_fk(&m->skel, m->limb[l][0], p->lrot, p->lpos, p->wrot, p->wpos);
+}
+
 void
 ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
     const struct map_body *body, float dt, struct ctl_view *v)
@@ -1163,10 +1188,17 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		struct ik_result r = {0, 0.0f};
 		vec3 want, target;
 
-		int ik = limb_runs_ik(ls);
+		int ik = limb_runs_ik(ls), first;
 
 		limb_want(m, s, p, body, l, want);
 		/* ik was decided before the advance, as ctl_pose_fk decided it. */
+		first = ls->ramp < 1.0f && ls->dur <= 0.0f;
+		if (first && ls->src == LSRC_POSE && s->family == CTL_MOTION && s->play.time <= 0.0) {
+			/* a clip took the arm: its entry offset already starts it from the
+			 * pose on screen (clip_entry), nothing more to ease */
+			ls->ramp = 1.0f;
+			ik = 0;
+		}
 		if (ls->ramp < 1.0f) {
 			if (ls->dur <= 0.0f)
 				ls->dur = limb_ease_time(m, ls, want);
@@ -1175,6 +1207,13 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 				ls->ramp = 1.0f;
 		}
 		if (!ik) {
+			glm_vec3_copy(p->wpos[end], target);
+			r.reached = 1;
+		} else if (ls->src == LSRC_POSE) {
+			/* an arm let go turns back into the pose joint by joint (the pose may
+			 * be a clip's that starts from the screen's), not by IK toward the
+			 * pose's hand, whose elbow would jump to the pose's as the ease ends */
+			arm_to_pose(m, s, p, l, first);
 			glm_vec3_copy(p->wpos[end], target);
 			r.reached = 1;
 		} else {

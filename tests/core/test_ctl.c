@@ -634,6 +634,61 @@ test_gesture_rows(void **state)
 	rig_free(r);
 }
 
+/* A punch or a kick thrown with the other arm raised (index bent, its hand up 0.1 m and
+ * out): the clip starts from the pose on screen, so that arm turns into the clip's guard
+ * without a jump, as the clip's blend ends too (the velocity of its joints changes by
+ * less than 6 cm a frame; it was 0.3 to 0.5 m).  Its elbow is not limited here: the
+ * entry offset composed with the guard's fold takes it to about 12 degrees for a few
+ * frames (not fixed). */
+static void
+test_gesture_raised_arm(void **state)
+{
+	(void)state;
+	for (int k = 0; k < 2; k++) {
+		struct rig *r = rig_new(NULL);
+		int j[3] = { joint(r, "LeftArm"), joint(r, "LeftForeArm"), joint(r, "LeftHand") };
+		float prev[3][3], v0[3][3] = {{0}}, pop = 0.0f, least = 180.0f;
+		int played = 0;
+
+		fingers(r, 0, 0.0f, 0.9f);
+		fingers(r, 1, 0.0f, k == 0 ? 0.9f : 0.0f);
+		run(r, 10);
+		move(r, 1, -0.15f, 0.5f, 0.1f, 12);     /* the left hand up and out */
+		run(r, 40);
+		for (int q = 0; q < 3; q++)
+			memcpy(prev[q], r->pose.wpos[j[q]], sizeof(prev[q]));
+		for (int i = 0; i < 100; i++) {
+			vec3 a, b;
+
+			if (i < 6)
+				move(r, 2, 0.0f, 0.0f, 2.0f, 1);  /* the right hand thrusts */
+			else
+				run(r, 1);
+			played |= r->v.family == CTL_MOTION;
+			for (int q = 0; q < 3; q++) {
+				float v[3], dv = 0.0f;
+
+				for (int c = 0; c < 3; c++) {
+					v[c] = r->pose.wpos[j[q]][c] - prev[q][c];
+					dv += (v[c] - v0[q][c]) * (v[c] - v0[q][c]);
+				}
+				if (i > 0)
+					pop = fmaxf(pop, sqrtf(dv));
+				memcpy(v0[q], v, sizeof(v));
+				memcpy(prev[q], r->pose.wpos[j[q]], sizeof(prev[q]));
+			}
+			glm_vec3_sub(r->pose.wpos[j[0]], r->pose.wpos[j[1]], a);
+			glm_vec3_sub(r->pose.wpos[j[2]], r->pose.wpos[j[1]], b);
+			least = fminf(least, glm_vec3_angle(a, b) * (180.0f / 3.14159265f));
+		}
+		assert_true(played);
+		if (!(pop < 0.06f))
+			fail_msg("%s: the raised arm's velocity changed %.3f m a frame, elbow %.1f",
+			    k == 0 ? "punch" : "kick", (double)pop, (double)least);
+		rig_free(r);
+	}
+}
+
 /* Push the waist point past x > 0.3 for step_right and stop. */
 static void
 trigger_step_right(struct rig *r)
@@ -1177,6 +1232,7 @@ main(void)
 		cmocka_unit_test(test_waist_pelvis_follows_feet_planted),
 		cmocka_unit_test(test_table1_rows),
 		cmocka_unit_test(test_gesture_rows),
+		cmocka_unit_test(test_gesture_raised_arm),
 		cmocka_unit_test(test_cancel_inside_window),
 		cmocka_unit_test(test_cancel_after_window),
 		cmocka_unit_test(test_no_cancel_before_leaving),
