@@ -498,6 +498,8 @@ entry_offsets(const struct ctl_model *m, struct ctl_state *s, int row)
 		glm_quat_mul(s->prev_rot[i], inv, s->entry_off[i]);
 		glm_quat_normalize(s->entry_off[i]);
 	}
+	glm_quat_copy(s->prev_rot[m->limb[LIMB_LEFT_ARM][1]], s->entry_elbow[0]);
+	glm_quat_copy(s->prev_rot[m->limb[LIMB_RIGHT_ARM][1]], s->entry_elbow[1]);
 	/* How far the offsets carry the body, pelvis height aside (it is held). */
 	skel_fk(&m->skel, 0, lrot, lpos, wrot0, wpos0);
 	memcpy(lrot, s->prev_rot, (size_t)m->n * sizeof(versor));

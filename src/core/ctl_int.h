@@ -149,6 +149,9 @@ struct ctl_state {
 	versor entry_off[CTL_MAX_NODES];     /* that pose relative to the clip's first frame,
 	                                      * per node (entry = off * clip(0)); it fades
 	                                      * over entry_fade (inertialization) */
+	versor entry_elbow[2];               /* the elbows' local rotations on screen as the
+	                                     * clip began: they blend from these to the
+	                                     * clip's directly, not by an offset */
 	float entry_fade;                    /* s of clip time the offset takes to fade */
 	vec3 entry_root_off;                 /* the pelvis's x/z from the clip's (the clip is
 	                                      * re-based under the feet, not the pelvis) */

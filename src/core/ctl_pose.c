@@ -405,11 +405,20 @@ clip_entry(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose
 	if (T > 0.0f && t < T) {
 		float w = 1.0f - blend_ease(t / T);
 		versor id = {0.0f, 0.0f, 0.0f, 1.0f}, q;
+		int e0 = m->limb[LIMB_LEFT_ARM][1], e1 = m->limb[LIMB_RIGHT_ARM][1];
 
 		for (int i = 0; i < m->n; i++) {
+			if (i == e0 || i == e1)
+				continue;
 			blend_nlerp(id, s->entry_off[i], w, q);
 			qmath_mul(q, p->lrot[i], p->lrot[i]);
 		}
+		/* An elbow's offset composed with the clip's own fold could fold it past
+		 * ik.elbow_min (a punch thrown with the other arm raised: 13 degrees for its
+		 * guard): it turns straight from its rotation on screen to the clip's, so
+		 * its angle stays between those two, both inside the limit. */
+		blend_nlerp(p->lrot[e0], s->entry_elbow[0], w, p->lrot[e0]);
+		blend_nlerp(p->lrot[e1], s->entry_elbow[1], w, p->lrot[e1]);
 		p->lpos[m->hips][0] += s->entry_root_off[0] * w;
 		p->lpos[m->hips][2] += s->entry_root_off[2] * w;
 	}

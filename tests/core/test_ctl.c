@@ -637,9 +637,9 @@ test_gesture_rows(void **state)
 /* A punch or a kick thrown with the other arm raised (index bent, its hand up 0.1 m and
  * out): the clip starts from the pose on screen, so that arm turns into the clip's guard
  * without a jump, as the clip's blend ends too (the velocity of its joints changes by
- * less than 6 cm a frame; it was 0.3 to 0.5 m).  Its elbow is not limited here: the
- * entry offset composed with the guard's fold takes it to about 12 degrees for a few
- * frames (not fixed). */
+ * less than 6 cm a frame; it was 0.3 to 0.5 m).  Its elbow stays inside ik.elbow_min
+ * (30 degrees): it turns from its rotation on screen straight to the clip's guard (an
+ * offset composed with the guard's fold took it to about 12 degrees). */
 static void
 test_gesture_raised_arm(void **state)
 {
@@ -685,6 +685,9 @@ test_gesture_raised_arm(void **state)
 		if (!(pop < 0.06f))
 			fail_msg("%s: the raised arm's velocity changed %.3f m a frame, elbow %.1f",
 			    k == 0 ? "punch" : "kick", (double)pop, (double)least);
+		if (!(least >= 30.0f - 0.5f))
+			fail_msg("%s: the raised arm's elbow folded to %.1f degrees",
+			    k == 0 ? "punch" : "kick", (double)least);
 		rig_free(r);
 	}
 }
