@@ -238,8 +238,15 @@ stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
 			 * shifting back as it lands (not in one frame) */
 			limb_ease_pos(m, ls, LIMB_LEFT_LEG + g, want, foot[g]);
 			if (foot[g][1] > m->ankle_h + 1e-3f) {
+				/* the lift the weight answered as the hand let go (its target's:
+				 * an ankle raised only by the foot's pitch, ik.foot = follow, a
+				 * foot on its toes, bore weight) comes down with the foot */
+				float was = ls->hand_want[1] - m->ankle_h;
+
+				if (was > foot[g][1] - m->ankle_h)
+					was = foot[g][1] - m->ankle_h;
 				planted[g] = 0;
-				h[g] = fmaxf(foot[g][1] - m->ankle_h, ls->shift);
+				h[g] = fmaxf(was * (1.0f - blend_ease(ls->ramp)), ls->shift);
 				continue;
 			}
 		}
