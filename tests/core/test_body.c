@@ -636,6 +636,41 @@ test_let_go_weight(void **state)
 	rig_free(r);
 }
 
+/* ik.foot = follow, a foot held on its toes (the glove pitched 30 degrees, its target on
+ * the floor, the ankle raised only by the pitch) bears weight: the pelvis stands between
+ * the feet, and stays there as the hand lets the leg go and the foot comes down flat
+ * (it jumped 9 cm onto the other foot in one frame, the raised ankle counted as a lift). */
+static void
+test_let_go_on_toes(void **state)
+{
+	struct rig *r = rig_new(foot_follow);
+	int hips = joint(r, "Hips"), rf = joint(r, "RightFoot");
+	float worst = 0.0f, prev[3], x0;
+
+	(void)state;
+	run(r, 5);
+	move(r, 2, 0.0f, 0.3f, 0.0f, 20);      /* the right foot up */
+	r->g[1].ypr[1] = 30.0f * DEG;          /* toes down */
+	run(r, 30);
+	move(r, 2, 0.0f, -0.3f, 0.0f, 20);     /* down onto its toes */
+	run(r, 30);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->pose.wpos[rf][1] > 0.1f); /* the ankle raised by the pitch */
+	x0 = r->pose.wpos[hips][0];
+	assert_true(fabsf(x0) < 0.02f);
+	memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	fingers(r, 1, 0.0f, 1.0f);             /* index bent: the hand takes the arm */
+	for (int i = 0; i < 40; i++) {
+		run(r, 1);
+		worst = fmaxf(worst, dist(prev, r->pose.wpos[hips]));
+		memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	}
+	assert_true(fabsf(r->pose.wpos[rf][1] - 0.07f) < 0.01f); /* down flat */
+	if (!(worst < 0.01f))
+		fail_msg("the pelvis moved %.3f m in a frame", (double)worst);
+	rig_free(r);
+}
+
 /* After waist control (both hands moved off centre together, then the left one alone
  * releases it), a 3 cm nudge of the right hand moves its foot by the hand's own mapping
  * of 3 cm (about 5 cm), not to where the hand's absolute position maps (0.27 m away). */
@@ -784,6 +819,7 @@ main(void)
 		cmocka_unit_test(test_foot_follow),
 		cmocka_unit_test(test_follow_switch_ease),
 		cmocka_unit_test(test_let_go_weight),
+		cmocka_unit_test(test_let_go_on_toes),
 		cmocka_unit_test(test_resume_relative),
 		cmocka_unit_test(test_no_skate),
 		cmocka_unit_test(test_degenerate),
