@@ -40,6 +40,8 @@ struct ctl_model {
 	struct ik_two_bone ik[LIMB_COUNT];   /* jobs initialised on the rest pose */
 	uint64_t below_end[LIMB_COUNT];      /* bit i: node i hangs below the limb's end */
 	vec3 pole_bs[LIMB_COUNT];            /* default poles, body frame */
+	float fold_db[LIMB_COUNT];           /* start-end distance where the fold limit's aim
+	                                      * zone begins (ctl_pose.c, FOLD_AIM); 0 none */
 	struct clip clip[CFG_MAX_MOTIONS];
 	int nclips;
 	char warning[GP_ERR_MSG_MAX + 48];   /* the first clip's load warning, or "" */
@@ -73,6 +75,31 @@ struct ctl_limb_st {
 	vec3 from;      /* effector world position when src changed */
 	vec3 eff;       /* effector world position at the end of the last frame */
 	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
+	vec3 swivel;    /* unit: where the mid joint pointed across the start-end line at
+	                 * the end of the last frame (world); 0 when the limb was straight */
+	versor end_rot; /* the end joint's world rotation at the end of the last frame */
+	versor from_rot;/* end_rot when src changed (0 0 0 0 before any frame) */
+	int from_src;   /* what the limb followed before src changed */
+	int fresh;      /* legs: no hand has taken the leg since position control resumed */
+	int rel_on;     /* legs: the hand's foot target is offset by rel */
+	vec3 rel;       /* where the foot stood less where the hand mapped, at take-over;
+	                 * the hand's moves toward the foot use it up */
+	vec3 rel_map;   /* where the hand mapped last frame */
+	/* legs a hand drives: a foot on the floor stays where it stands or steps */
+	vec3 stand;     /* where the foot stands (world; y unused) */
+	vec3 step_from; /* where the step being taken started */
+	vec3 step_at;   /* where the stepping foot is (x, z) */
+	vec3 step_to;   /* where it lands, fixed as it comes down (step_land) */
+	int step_land;
+	float step_u;   /* 0..1 through that step; < 0 standing */
+	float step_dur; /* s the step takes */
+	float step_h;   /* m its arc rises */
+	vec3 hand_want; /* this frame's target (ctl_leg_takeover): mapped, offset, kept
+	                 * clear of the other foot, then stepped */
+	versor pose_from[3]; /* arms going back to the pose: start, mid and end's local
+	                 * rotations when src changed, blended toward the pose's */
+	float shift;    /* m: the lift the weight shift answers, which falls no faster than
+	                 * body.weight_shift in SHIFT_BACK s after the foot comes down */
 };
 
 /* Gesture rows (ctl_gesture.c). */
@@ -122,6 +149,9 @@ struct ctl_state {
 	versor entry_off[CTL_MAX_NODES];     /* that pose relative to the clip's first frame,
 	                                      * per node (entry = off * clip(0)); it fades
 	                                      * over entry_fade (inertialization) */
+	versor entry_elbow[2];               /* the elbows' local rotations on screen as the
+	                                     * clip began: they blend from these to the
+	                                     * clip's directly, not by an offset */
 	float entry_fade;                    /* s of clip time the offset takes to fade */
 	vec3 entry_root_off;                 /* the pelvis's x/z from the clip's (the clip is
 	                                      * re-based under the feet, not the pelvis) */
@@ -200,6 +230,14 @@ void ctl_hand_target(const struct ctl_model *m, const struct ctl_state *s, int h
     const struct map_body *body, vec3 out);
 void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
     int leg, const struct map_body *body, vec3 out);
+/* After the sources are set each frame (plan_limbs): a leg a hand takes over for the
+ * first time since waist control or a clip gave control back follows that hand relative
+ * to where the foot stood (behaviour.md 4.1, no jumps on mode entry); the hand's moves
+ * toward the foot's own place take the offset up (the foot waits for the hand), so the
+ * mapping is absolute again once the hand has come to the foot.  It also sets the leg's
+ * stepped target (hand_want): a foot the hand moves along the floor stands until the
+ * target is 2 cm away, then steps there on an arc. */
+void ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt);
 /* Where leg l's ankle is headed this frame before the limbs advance: a hand's eased foot
  * target, or the plant. */
 void ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,

@@ -80,6 +80,11 @@ setup_fingers(struct ctl_model *m, vec3 *wpos)
 	}
 }
 
+/* The fold limit's aim zone (fold_aim), in reaches of the limb folded to its least
+ * angle: the solver's own soft zone.  Wider would sweep the aim round more gently but
+ * miss reachable targets (1.6 put a hand 6 cm off in lost-tracking.trace). */
+#define FOLD_AIM (1.0f + IK_FOLD_SOFT)
+
 static int
 setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 {
@@ -100,6 +105,7 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			return gp_error_set(err, rc, "character.bvh", 0, 0,
 			    "%s, %s, %s do not form a limb", limb_names[l][0], limb_names[l][1],
 			    limb_names[l][2]);
+		m->ik[l].min_cos = cosf(kind == IK_LEG ? m->cfg.knee_min : m->cfg.elbow_min);
 		if (kind == IK_LEG) {
 			m->ik[l].soften = m->cfg.leg_soften;
 			glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, m->pole_bs[l]);
@@ -118,6 +124,16 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			if (p == m->limb[l][2] || (p >= 0 && (m->below_end[l] >> p & 1u)))
 				m->below_end[l] |= (uint64_t)1 << i;
 		}
+	}
+	for (int l = 0; l < LIMB_COUNT; l++) {
+		float la = glm_vec3_distance(wpos[m->limb[l][0]], wpos[m->limb[l][1]]);
+		float lb = glm_vec3_distance(wpos[m->limb[l][1]], wpos[m->limb[l][2]]);
+		float lo2 = la * la + lb * lb - 2.0f * la * lb * m->ik[l].min_cos;
+
+		/* arms only: a foot is never aimed at the hip, and an aim pushed down could
+		 * pass the floor */
+		m->fold_db[l] = l < LIMB_LEFT_LEG && m->ik[l].min_cos < 1.0f && lo2 > 0.0f ?
+		    FOLD_AIM * sqrtf(lo2) : 0.0f;
 	}
 	for (int g = 0; g < 2; g++) {
 		const int *lb = m->limb[LIMB_LEFT_LEG + g];
@@ -190,30 +206,59 @@ ctl_model_postures_done(struct ctl_model *m)
 /* The ankles the pelvis stands on: a planted foot's plant on the floor, a foot a hand
  * drives where its eased target is this frame (the target does not depend on the pelvis,
  * so nothing feeds back). */
+static void limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
+    const vec3 want, vec3 out);
+
 static void
 stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
     int planted[2], int *lifted, float *lift)
 {
-	*lifted = -1;
-	*lift = 0.0f;
+	float h[2] = {-1.0f, -1.0f}; /* each foot's lift, -1 on the floor */
+
 	for (int g = 0; g < 2; g++) {
 		const struct ctl_limb_st *ls = &s->limb[LIMB_LEFT_LEG + g];
 
 		planted[g] = ls->src != LSRC_HAND;
 		if (ls->src == LSRC_HAND) {
 			ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
-			*lifted = g;
-			*lift = foot[g][1] - m->ankle_h;
-		} else {
-			/* a foot stepping to its plant (a walk's graceful stop) carries the
-			 * support with it; otherwise from == plant and this is the plant */
-			if (ls->ramp < 1.0f)
-				ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
-			else
-				glm_vec3_copy((float *)ls->plant, foot[g]);
-			foot[g][1] = m->ankle_h;
+			h[g] = fmaxf(foot[g][1] - m->ankle_h, ls->shift);
+			continue;
 		}
+		/* a foot stepping to its plant (a walk's graceful stop) carries the support
+		 * with it; otherwise from == plant and this is the plant */
+		if (ls->ramp < 1.0f)
+			ctl_limb_target(m, s, &s->body, LIMB_LEFT_LEG + g, foot[g]);
+		else
+			glm_vec3_copy((float *)ls->plant, foot[g]);
+		if (ls->ramp < 1.0f && ls->from_src == LSRC_HAND && ls->src == LSRC_PLANT) {
+			vec3 want = {ls->plant[0], m->ankle_h, ls->plant[2]};
+
+			/* the plant is where the hand let go; the foot comes down from there to
+			 * the floor (limb_want), with the weight still over the other foot,
+			 * shifting back as it lands (not in one frame) */
+			limb_ease_pos(m, ls, LIMB_LEFT_LEG + g, want, foot[g]);
+			if (foot[g][1] > m->ankle_h + 1e-3f) {
+				/* the lift the weight answered as the hand let go (its target's:
+				 * an ankle raised only by the foot's pitch, ik.foot = follow, a
+				 * foot on its toes, bore weight) comes down with the foot */
+				float was = ls->hand_want[1] - m->ankle_h;
+
+				if (was > foot[g][1] - m->ankle_h)
+					was = foot[g][1] - m->ankle_h;
+				planted[g] = 0;
+				h[g] = fmaxf(was * (1.0f - blend_ease(ls->ramp)), ls->shift);
+				continue;
+			}
+		}
+		foot[g][1] = m->ankle_h;
+		if (ls->shift > 0.0f)
+			h[g] = ls->shift; /* down, the weight still coming back */
 	}
+	/* The weight goes over the lower foot by the difference: with one foot lifted that
+	 * is its lift; as a hand takes the other leg while the first foot comes down, the
+	 * shift passes through the middle instead of jumping across. */
+	*lifted = h[0] < 0.0f && h[1] < 0.0f ? -1 : h[1] > h[0] ? 1 : 0;
+	*lift = *lifted < 0 ? 0.0f : fabsf((h[0] > 0.0f ? h[0] : 0.0f) - (h[1] > 0.0f ? h[1] : 0.0f));
 }
 
 /* The key postures blended for waist point x (body frame) into out[nvar], with their
@@ -367,11 +412,20 @@ clip_entry(const struct ctl_model *m, const struct ctl_state *s, struct ctl_pose
 	if (T > 0.0f && t < T) {
 		float w = 1.0f - blend_ease(t / T);
 		versor id = {0.0f, 0.0f, 0.0f, 1.0f}, q;
+		int e0 = m->limb[LIMB_LEFT_ARM][1], e1 = m->limb[LIMB_RIGHT_ARM][1];
 
 		for (int i = 0; i < m->n; i++) {
+			if (i == e0 || i == e1)
+				continue;
 			blend_nlerp(id, s->entry_off[i], w, q);
 			qmath_mul(q, p->lrot[i], p->lrot[i]);
 		}
+		/* An elbow's offset composed with the clip's own fold could fold it past
+		 * ik.elbow_min (a punch thrown with the other arm raised: 13 degrees for its
+		 * guard): it turns straight from its rotation on screen to the clip's, so
+		 * its angle stays between those two, both inside the limit. */
+		blend_nlerp(p->lrot[e0], s->entry_elbow[0], w, p->lrot[e0]);
+		blend_nlerp(p->lrot[e1], s->entry_elbow[1], w, p->lrot[e1]);
 		p->lpos[m->hips][0] += s->entry_root_off[0] * w;
 		p->lpos[m->hips][2] += s->entry_root_off[2] * w;
 	}
@@ -581,7 +635,9 @@ ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 	ls->hand = hand;
 	ls->ramp = 0.0f;
 	ls->dur = 0.0f;
+	ls->from_src = was;
 	glm_vec3_copy(ls->eff, ls->from);
+	glm_quat_copy(ls->end_rot, ls->from_rot);
 	/* out of a clip the plant is motion_end's: where the foot is, or where a walk's
 	 * graceful stop steps it */
 	if (src == LSRC_PLANT && was != LSRC_CLIP)
@@ -625,6 +681,178 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
 	map_body_to_world(body, bs, out);
 }
 
+/* A hand's foot target, offset as ctl_leg_takeover set it and kept clear of the other
+ * foot (not yet stepped). */
+static void
+leg_hand_target(const struct ctl_model *m, const struct ctl_state *s,
+    const struct ctl_limb_st *ls, int g, const struct map_body *body, vec3 out)
+{
+	ctl_foot_target(m, s, ls->hand, g, body, out);
+	if (ls->rel_on) {
+		glm_vec3_add(out, (float *)ls->rel, out);
+		if (out[1] < m->ankle_h)
+			out[1] = m->ankle_h;
+	}
+	ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, out);
+}
+
+/* How far a foot on the floor may be off its stand before it steps (under the 2 cm a
+ * planted foot may shift, with room for the ball's own small moves as the leg turns),
+ * how high a step's arc rises (a quarter of its length within these: a ball 2 cm up is
+ * off the floor for motion_quality.h), and the share of the step at each end that only
+ * lifts or lands. */
+#define STEP_DEAD 0.018f
+#define STEP_H_MIN 0.035f
+#define STEP_H_MAX 0.08f
+#define STEP_EDGE 0.2f
+/* s: the weight shift a lifted foot caused comes back no faster than over this */
+#define SHIFT_BACK 0.25f
+
+/* A foot a hand drives along the floor (its target within 2 STEP_DEAD of the floor) does
+ * not skate: it follows the target within STEP_DEAD of where it landed, and when the
+ * target goes further it lifts, goes and lands there on an arc (a target that moves on
+ * lengthens the step; where it comes down is fixed as it comes down).  Lifted higher,
+ * it follows the target with its stand. */
+/* The share of a step's way covered at u: none while it lifts, all once it comes down. */
+static float
+step_share(float u)
+{
+	float e = (u - STEP_EDGE) / (1.0f - 2.0f * STEP_EDGE);
+
+	return blend_ease(e < 0.0f ? 0.0f : e > 1.0f ? 1.0f : e);
+}
+
+static void
+leg_step(const struct ctl_model *m, struct ctl_limb_st *ls, float dt, vec3 t)
+{
+	float lift = t[1] - m->ankle_h, w, dx, dz, d;
+
+	if (ls->step_u >= 0.0f) {
+		float u0 = ls->step_u, u, e0, e, h, far;
+
+		/* a target that moves on lengthens the step (until it comes down): the foot
+		 * goes no faster than body.ease_speed on average */
+		dx = t[0] - ls->step_from[0];
+		dz = t[2] - ls->step_from[2];
+		far = sqrtf(dx * dx + dz * dz) / (m->cfg.ease_speed > 0.0f ? m->cfg.ease_speed : 1.0f);
+		if (far > ls->step_dur && !ls->step_land)
+			ls->step_dur = far;
+		if (ls->step_dur > 0.0f)
+			ls->step_u += dt / ls->step_dur;
+		u = ls->step_u < 1.0f ? ls->step_u : 1.0f;
+		e0 = step_share(u0);
+		e = step_share(u);
+		h = m->ankle_h + 4.0f * ls->step_h * u * (1.0f - u);
+		if (!ls->step_land) {
+			/* the share of the way left that the schedule covers this frame, toward
+			 * the target as it is now: a moving (or juddering) target is followed
+			 * smoothly, a still one along the eased path */
+			float k = e0 < 1.0f ? (e - e0) / (1.0f - e0) : 1.0f;
+
+			ls->step_at[0] += k * (t[0] - ls->step_at[0]);
+			ls->step_at[2] += k * (t[2] - ls->step_at[2]);
+			if (u >= 1.0f - STEP_EDGE) {
+				/* coming down: the landing place stays put, whatever the target does */
+				ls->step_land = 1;
+				glm_vec3_copy(ls->step_at, ls->step_to);
+			}
+		}
+		t[0] = ls->step_land ? ls->step_to[0] : ls->step_at[0];
+		t[2] = ls->step_land ? ls->step_to[2] : ls->step_at[2];
+		if (t[1] < h)
+			t[1] = h;
+		if (ls->step_u >= 1.0f) {
+			ls->step_u = -1.0f;
+			glm_vec3_copy(t, ls->stand);
+		}
+		return;
+	}
+	w = (lift - STEP_DEAD) / STEP_DEAD;
+	w = w < 0.0f ? 0.0f : w > 1.0f ? 1.0f : w;
+	dx = t[0] - ls->stand[0];
+	dz = t[2] - ls->stand[2];
+	d = sqrtf(dx * dx + dz * dz);
+	if (w < 1.0f && d > STEP_DEAD) {
+		/* off the floor only by less than STEP_DEAD: a step, from the edge of where
+		 * it may stand (toward the target as it rises) */
+		float k = STEP_DEAD / d;
+
+		ls->step_from[0] = ls->stand[0] + (k + w * (1.0f - k)) * dx;
+		ls->step_from[2] = ls->stand[2] + (k + w * (1.0f - k)) * dz;
+		ls->step_u = 0.0f;
+		ls->step_land = 0;
+		ls->step_dur = d / (m->cfg.ease_speed > 0.0f ? m->cfg.ease_speed : 1.0f);
+		if (ls->step_dur < m->cfg.blend_time)
+			ls->step_dur = m->cfg.blend_time;
+		if (ls->step_dur < 4.0f * dt)
+			ls->step_dur = 4.0f * dt;
+		ls->step_h = 0.25f * d < STEP_H_MIN ? STEP_H_MIN : 0.25f * d > STEP_H_MAX ?
+		    STEP_H_MAX : 0.25f * d;
+		glm_vec3_copy(ls->step_from, ls->step_at);
+		t[0] = ls->step_from[0];
+		t[2] = ls->step_from[2];
+		return;
+	}
+	/* within STEP_DEAD of where it landed the foot follows the target (a foot on the
+	 * floor may shift that much); lifted, it takes its stand along */
+	if (w >= 1.0f)
+		glm_vec3_copy(t, ls->stand);
+}
+
+void
+ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt)
+{
+	struct ctl_limb_st *ls = &s->limb[l];
+	int took = ls->src == LSRC_HAND && ls->ramp <= 0.0f && ls->dur <= 0.0f;
+	vec3 t;
+
+	/* the weight comes back over both feet at most this fast */
+	ls->shift -= dt * m->cfg.weight_shift / SHIFT_BACK;
+	if (ls->shift < 0.0f)
+		ls->shift = 0.0f;
+	if (s->family != CTL_POSITION) {
+		ls->fresh = 1;
+		ls->rel_on = 0;
+		ls->shift = 0.0f;
+		return;
+	}
+	if (ls->src != LSRC_HAND) {
+		ls->rel_on = 0;
+		return;
+	}
+	ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, &s->body, t);
+	if (ls->rel_on) {
+		/* the part of the hand's move toward the foot (along rel) takes rel up
+		 * instead of moving the foot */
+		float r = glm_vec3_norm(ls->rel), c;
+		vec3 dm;
+
+		glm_vec3_sub(t, ls->rel_map, dm);
+		c = r > 1e-6f ? glm_vec3_dot(dm, ls->rel) / r : 0.0f;
+		if (c >= r)
+			ls->rel_on = 0;
+		else if (c > 0.0f)
+			glm_vec3_scale(ls->rel, 1.0f - c / r, ls->rel);
+		glm_vec3_copy(t, ls->rel_map);
+	} else if (took && ls->fresh) {
+		/* the frame the hand took it (ctl_limb_source restarted the ease) */
+		glm_vec3_sub(ls->from, t, ls->rel);
+		glm_vec3_copy(t, ls->rel_map);
+		ls->rel_on = 1;
+	}
+	if (took) {
+		ls->fresh = 0;
+		glm_vec3_copy(ls->from, ls->stand);
+		ls->step_u = -1.0f;
+	}
+	leg_hand_target(m, s, ls, l - LIMB_LEFT_LEG, &s->body, ls->hand_want);
+	leg_step(m, ls, dt, ls->hand_want);
+	/* where the foot is headed this frame, eased from where the hand took it */
+	ctl_limb_target(m, s, &s->body, l, t);
+	if (t[1] - m->ankle_h > ls->shift)
+		ls->shift = t[1] - m->ankle_h;
+}
+
 static void
 limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl_pose *p,
     const struct map_body *body, int l, vec3 want)
@@ -634,10 +862,7 @@ limb_want(const struct ctl_model *m, const struct ctl_state *s, const struct ctl
 	if (ls->src == LSRC_HAND && l < LIMB_LEFT_LEG) {
 		ctl_hand_target(m, s, ls->hand, body, want);
 	} else if (ls->src == LSRC_HAND) {
-		int g = l - LIMB_LEFT_LEG;
-
-		ctl_foot_target(m, s, ls->hand, g, body, want);
-		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, want);
+		glm_vec3_copy((float *)ls->hand_want, want);
 	} else if (ls->src == LSRC_PLANT) {
 		glm_vec3_copy((float *)ls->plant, want);
 		want[1] = m->ankle_h;
@@ -696,11 +921,9 @@ ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,
 {
 	const struct ctl_limb_st *ls = &s->limb[l];
 
+	(void)body;
 	if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG) {
-		int g = l - LIMB_LEFT_LEG;
-
-		ctl_foot_target(m, s, ls->hand, g, body, out);
-		ctl_body_gap(m, body, g, s->limb[LIMB_LEFT_LEG + 1 - g].plant, out);
+		glm_vec3_copy((float *)ls->hand_want, out);
 	} else {
 		glm_vec3_copy((float *)ls->plant, out);
 	}
@@ -757,11 +980,124 @@ foot_follow(const struct ctl_model *m, const struct ctl_state *s, const struct m
 	glm_quat_mul((float *)body->rot, out, out);
 }
 
+/* The swivel is chosen continuously: the elbow (knee) turns about the shoulder-target
+ * line toward where the pole puts it at most ik.swivel_speed, from where it pointed last
+ * frame.  A fixed pole cannot serve every direction (some target line is always parallel
+ * to it, where its projection flips side in a frame: the elbow swinging across with the
+ * hand by the shoulder); remembering the swivel makes that flip a swing.  job->pole
+ * becomes the direction to use, across the line. */
+static void
+swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struct ctl_pose *p,
+    int l, const vec3 target, float dt, struct ik_two_bone *job)
+{
+	const float *sp = p->wpos[m->limb[l][0]];
+	float d, q2, p2, c, sn, step = m->cfg.swivel_speed * dt, cs;
+	vec3 u, q, pp, cr;
+
+	glm_vec3_sub((float *)target, (float *)sp, u);
+	d = glm_vec3_norm(u);
+	if (!(d > 1e-4f) || !(step > 0.0f))
+		return;
+	glm_vec3_scale(u, 1.0f / d, u);
+	glm_vec3_copy((float *)ls->swivel, q);
+	glm_vec3_muladds(u, -glm_vec3_dot(q, u), q);
+	q2 = glm_vec3_norm2(q);
+	/* no memory (a straight limb), or it lies along the new line: the pole as it is */
+	if (q2 < 0.04f || !ik_pole_dir(job, sp, u, pp))
+		return;
+	p2 = glm_vec3_norm2(pp);
+	c = glm_vec3_dot(q, pp);
+	/* within this frame's step (cos step by its series: the step is small) */
+	cs = 1.0f - 0.5f * step * step * (1.0f - step * step / 12.0f);
+	if (step >= 3.14159265f || c >= cs * sqrtf(q2 * p2))
+		return;
+	glm_vec3_cross(q, pp, cr);
+	sn = glm_vec3_dot(u, cr) < 0.0f ? -sinf(step) : sinf(step);
+	glm_vec3_scale(q, 1.0f / sqrtf(q2), q);
+	glm_vec3_cross(u, q, cr);
+	glm_vec3_scale(q, cosf(step), job->pole);
+	glm_vec3_muladds(cr, sn, job->pole);
+	job->pole_is_point = 0;
+}
+
+/* A target inside the fold limit's aim zone (nearer the shoulder or hip than db =
+ * FOLD_AIM x the folded reach) cannot be reached, or only just, and its direction from
+ * the joint turns fast as it passes by, which would swing the hand around with it.  The
+ * aim moves out of the zone instead, by db - d, forward and 30 degrees down (the hand
+ * before the chest, below the shoulder, as a person touches it; straight forward swung a
+ * hand raised past the shoulder round in front of it, its elbow 4 cm a frame in
+ * sync-march.trace).  That is continuous but at one point, up and behind the shoulder
+ * (inside the back): no map from the ball onto its surface is continuous everywhere.
+ * Arms only (fold_db is 0 for legs). */
+static void
+fold_aim(const struct ctl_model *m, const struct map_body *body, const struct ctl_pose *p,
+    int l, vec3 target)
+{
+	const float *sp = p->wpos[m->limb[l][0]];
+	float in = m->fold_db[l] - glm_vec3_distance((float *)target, (float *)sp);
+	vec3 dir;
+
+	if (!(in > 0.0f))
+		return;
+	map_body_dir_to_world(body, (vec3){0.0f, -0.5f, 0.8660254f}, dir);
+	glm_vec3_muladds(dir, in, target);
+}
+
+/* Where the mid joint points across the start-end line, for the next frame's swivel. */
+static void
+swivel_keep(const struct ctl_model *m, struct ctl_limb_st *ls, const struct ctl_pose *p, int l)
+{
+	const int *c = m->limb[l];
+	vec3 u, w;
+	float u2, w2;
+
+	glm_vec3_sub((float *)p->wpos[c[2]], (float *)p->wpos[c[0]], u);
+	glm_vec3_sub((float *)p->wpos[c[1]], (float *)p->wpos[c[0]], w);
+	u2 = glm_vec3_norm2(u);
+	if (u2 > 1e-10f)
+		glm_vec3_muladds(u, -glm_vec3_dot(w, u) / u2, w);
+	w2 = glm_vec3_norm2(w);
+	if (w2 > 1e-8f)
+		glm_vec3_scale(w, 1.0f / sqrtf(w2), ls->swivel);
+	else
+		glm_vec3_zero(ls->swivel);
+}
+
+/* The weight of the rule that turns the limb's end joint now, against from_rot, while
+ * the limb eases after its source changed: the smoothstep of the position's ease, so a
+ * hand (ik.wrist = follow) or a foot (ik.foot = follow) turns with the limb instead of
+ * snapping to or from the glove's orientation.  1 when there is nothing to ease: no
+ * rotation kept yet, or a clip on either side (the clip's entry and end fade their own
+ * feet). */
+static float
+end_ease(const struct ctl_limb_st *ls)
+{
+	const float *q = ls->from_rot;
+
+	if (!(ls->ramp < 1.0f) || ls->src == LSRC_CLIP || ls->from_src == LSRC_CLIP ||
+	    q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] < 0.5f)
+		return 1.0f;
+	return blend_ease(ls->ramp);
+}
+
+/* out = from_rot toward rule by w (nlerp on rule's hemisphere); out may alias rule. */
+static void
+end_blend(const struct ctl_limb_st *ls, float w, const versor rule, versor out)
+{
+	float dot = glm_vec4_dot((float *)ls->from_rot, (float *)rule), sgn = dot < 0.0f ? -1.0f :
+	    1.0f;
+
+	for (int i = 0; i < 4; i++)
+		out[i] = (1.0f - w) * sgn * ls->from_rot[i] + w * rule[i];
+	qmath_normalize(out);
+}
+
 static void
 limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
-    const struct map_body *body, int l, vec3 target, struct ik_result *r)
+    const struct map_body *body, int l, vec3 target, float dt, struct ik_result *r)
 {
 	struct ik_two_bone job = m->ik[l];
+	float ew = end_ease(&s->limb[l]);
 
 	map_body_dir_to_world(body, m->pole_bs[l], job.pole);
 	map_body_dir_to_world(body, m->ik[l].pole_fallback, job.pole_fallback);
@@ -776,6 +1112,8 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
 		} else if (s->limb[l].src == LSRC_HAND && m->cfg.foot == CFG_WRIST_FOLLOW) {
 			foot_follow(m, s, body, g, job.wrist_ws);
+			if (ew < 1.0f)
+				end_blend(&s->limb[l], ew, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quat_identity(p->lrot[m->ball[g]]);
 			foot_above_floor(m, g, job.wrist_ws, (versor){0.0f, 0.0f, 0.0f, 1.0f},
@@ -790,6 +1128,12 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+			if (ew < 1.0f) {
+				/* a foot coming down from ik.foot = follow flattens as it comes */
+				end_blend(&s->limb[l], ew, job.wrist_ws, job.wrist_ws);
+				foot_above_floor(m, g, job.wrist_ws, m->ball[g] >= 0 ?
+				    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
+			}
 		}
 		job.wrist = IK_WRIST_WORLD;
 	} else if (s->limb[l].src != LSRC_HAND) {
@@ -804,11 +1148,50 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 		    job.wrist_ws);
 	}
 	glm_vec3_copy(target, job.target);
+	fold_aim(m, body, p, l, job.target);
+	swivel_pole(m, &s->limb[l], p, l, job.target, dt, &job);
 	ik_two_bone_run(&job, &m->skel, p->lrot, p->lpos, p->wrot, p->wpos, r);
 	if (l < LIMB_LEFT_LEG && job.wrist == IK_WRIST_WORLD) {
 		ctl_body_wrist(m, l, p->lrot, m->limb[l][1], m->limb[l][2]);
 		ik_subtree_fk(&m->skel, m->limb[l][1], p->lrot, p->lpos, p->wrot, p->wpos);
 	}
+	if (l < LIMB_LEFT_LEG && ew < 1.0f) {
+		/* the hand's world rotation, from where it was toward the rule's (world, since
+		 * ik.wrist = follow gives the hand's twist to the forearm, which snaps back) */
+		int end = m->limb[l][2], par = m->skel.parent[end];
+		versor w, inv;
+
+		end_blend(&s->limb[l], ew, p->wrot[end], w);
+		glm_quat_conjugate(p->wrot[par], inv);
+		qmath_mul(inv, w, p->lrot[end]);
+		qmath_normalize(p->lrot[end]);
+		ik_subtree_fk(&m->skel, end, p->lrot, p->lpos, p->wrot, p->wpos);
+	}
+}
+
+/* An arm easing back to the pose: its chain's local rotations from where they were when
+ * the hand let go (last frame's, on the first frame) toward the pose's, on the ease's
+ * smoothstep; then its sub-tree's world transforms. */
+static void
+arm_to_pose(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, int l,
+    int first)
+{
+	struct ctl_limb_st *ls = &s->limb[l];
+	float w = blend_ease(ls->ramp);
+
+	for (int k = 0; k < 3; k++) {
+		int j = m->limb[l][k];
+		float *q = p->lrot[j], dot, sg;
+
+		if (first)
+			glm_quat_copy(s->prev_rot[j], ls->pose_from[k]);
+		dot = glm_vec4_dot(ls->pose_from[k], q);
+		sg = dot < 0.0f ? -1.0f : 1.0f;
+		for (int i = 0; i < 4; i++)
+			q[i] = (1.0f - w) * sg * ls->pose_from[k][i] + w * q[i];
+		qmath_normalize(q);
+	}
+	ik_subtree_fk(&m->skel, m->limb[l][0], p->lrot, p->lpos, p->wrot, p->wpos);
 }
 
 void
@@ -821,10 +1204,17 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		struct ik_result r = {0, 0.0f};
 		vec3 want, target;
 
-		int ik = limb_runs_ik(ls);
+		int ik = limb_runs_ik(ls), first;
 
 		limb_want(m, s, p, body, l, want);
 		/* ik was decided before the advance, as ctl_pose_fk decided it. */
+		first = ls->ramp < 1.0f && ls->dur <= 0.0f;
+		if (first && ls->src == LSRC_POSE && s->family == CTL_MOTION && s->play.time <= 0.0) {
+			/* a clip took the arm: its entry offset already starts it from the
+			 * pose on screen (clip_entry), nothing more to ease */
+			ls->ramp = 1.0f;
+			ik = 0;
+		}
 		if (ls->ramp < 1.0f) {
 			if (ls->dur <= 0.0f)
 				ls->dur = limb_ease_time(m, ls, want);
@@ -835,10 +1225,19 @@ ctl_pose_limbs(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 		if (!ik) {
 			glm_vec3_copy(p->wpos[end], target);
 			r.reached = 1;
+		} else if (ls->src == LSRC_POSE) {
+			/* an arm let go turns back into the pose joint by joint (the pose may
+			 * be a clip's that starts from the screen's), not by IK toward the
+			 * pose's hand, whose elbow would jump to the pose's as the ease ends */
+			arm_to_pose(m, s, p, l, first);
+			glm_vec3_copy(p->wpos[end], target);
+			r.reached = 1;
 		} else {
 			limb_ease_pos(m, ls, l, want, target);
-			limb_solve(m, s, p, body, l, target, &r);
+			limb_solve(m, s, p, body, l, target, dt, &r);
 		}
+		swivel_keep(m, ls, p, l);
+		glm_quat_copy(p->wrot[end], ls->end_rot);
 		glm_vec3_copy(p->wpos[end], ls->eff);
 		if (ls->src == LSRC_HAND && l >= LIMB_LEFT_LEG)
 			glm_vec3_copy(ls->eff, ls->plant);

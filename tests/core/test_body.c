@@ -335,7 +335,11 @@ test_ease_in(void **state)
 		memcpy(prev, r->pose.wpos[rh], sizeof(prev));
 	}
 	assert_int_equal(r->v.hand[1], HAND_ARM);
-	assert_true(worst < 0.035f);
+	/* the ease peaks at 1.5 x body.ease_speed, 2.5 cm a frame; this target lies at the
+	 * shoulder, inside the elbow's fold limit (ik.elbow_min), so the hand's last few
+	 * frames bend around to the front of the shoulder at up to 3.5 cm: a curve, not a
+	 * snap */
+	assert_true(worst < 0.038f);
 	rig_free(r);
 }
 
@@ -536,6 +540,214 @@ test_foot_follow(void **state)
 	rig_free(r[1]);
 }
 
+/* The largest turn (degrees) of joint j between two frames over n frames. */
+static float
+worst_turn(struct rig *r, int j, int n)
+{
+	float worst = 0.0f;
+
+	for (int i = 0; i < n; i++) {
+		versor q;
+		float d;
+
+		glm_quat_copy(r->pose.wrot[j], q);
+		run(r, 1);
+		d = fabsf(glm_vec4_dot(q, r->pose.wrot[j]));
+		d = 2.0f * acosf(d > 1.0f ? 1.0f : d) / DEG;
+		worst = d > worst ? d : worst;
+	}
+	return worst;
+}
+
+/* ik.wrist = follow and ik.foot = follow ease in and out with the limb when a mode
+ * switch hands it to a glove or takes it away: the hand turns by tens of degrees
+ * between the glove's orientation and the pose's, over the ease, never in one frame. */
+static void
+test_follow_switch_ease(void **state)
+{
+	struct rig *r = rig_new(wrist_follow), *f = rig_new(foot_follow);
+	int hd = joint(r, "RightHand"), ft = joint(f, "RightFoot");
+	float in, out;
+
+	(void)state;
+	r->g[1].ypr[0] = 40.0f * DEG;
+	r->g[1].ypr[1] = -40.0f * DEG;
+	r->g[1].ypr[2] = 30.0f * DEG;
+	run(r, 30);
+	fingers(r, 1, 0.0f, 1.0f);             /* leg -> arm: the hand takes the glove's */
+	in = worst_turn(r, hd, 30);
+	assert_int_equal(r->v.hand[1], HAND_ARM);
+	fingers(r, 1, 0.0f, 0.0f);             /* arm -> leg: back to the pose's */
+	out = worst_turn(r, hd, 30);
+	assert_int_equal(r->v.hand[1], HAND_LEG);
+	if (!(in < 10.0f && out < 10.0f))
+		fail_msg("the hand turned %.1f and %.1f degrees in a frame", (double)in,
+		    (double)out);
+	/* the foot: pitched 30 degrees while planted, then the hand lifts it (the leg
+	 * becomes active) and puts it down again */
+	run(f, 5);
+	f->g[1].ypr[1] = 30.0f * DEG;
+	run(f, 10);
+	move(f, 2, 0.0f, 0.2f, 0.0f, 30);
+	in = worst_turn(f, ft, 1);
+	in = fmaxf(in, worst_turn(f, ft, 20));
+	assert_int_equal(f->v.active_leg, 1);
+	assert_float_equal(foot_pitch(f, 1), 30.0f, 2.0f);
+	move(f, 2, 0.0f, -0.2f, 0.0f, 30);
+	f->g[1].ypr[1] = 30.0f * DEG;
+	fingers(f, 1, 0.0f, 1.0f);             /* the leg let go: the foot flattens */
+	out = worst_turn(f, ft, 30);
+	assert_float_equal(foot_pitch(f, 1), 0.0f, 2.0f);
+	assert_true(lowest_foot(f) > -FLOOR_TOL);
+	if (!(in < 6.0f && out < 6.0f))
+		fail_msg("the foot turned %.1f and %.1f degrees in a frame", (double)in,
+		    (double)out);
+	rig_free(r);
+	rig_free(f);
+}
+
+/* A foot its hand lets go (leg -> arm with the foot up) comes down with the weight shift
+ * easing back, not the pelvis jumping 9 cm across in one frame: the shift follows the
+ * foot's last 10 cm (body.weight_shift), which the 0.2 s ease covers in a few frames,
+ * so about 3 cm a frame at most. */
+static void
+test_let_go_weight(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int hips = joint(r, "Hips");
+	float worst = 0.0f, prev[3];
+
+	(void)state;
+	run(r, 5);
+	move(r, 2, 0.0f, 0.5f, 0.0f, 20);      /* the right foot up 0.17 m */
+	run(r, 20);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->pose.wpos[hips][0] < -0.05f); /* over the left foot */
+	memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	fingers(r, 1, 0.0f, 1.0f);             /* index bent: the hand takes the arm */
+	for (int i = 0; i < 40; i++) {
+		run(r, 1);
+		worst = fmaxf(worst, dist(prev, r->pose.wpos[hips]));
+		memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	}
+	assert_true(fabsf(r->pose.wpos[hips][0]) < 0.02f); /* back between the feet */
+	if (!(worst < 0.035f))
+		fail_msg("the pelvis moved %.3f m in a frame", (double)worst);
+	rig_free(r);
+}
+
+/* ik.foot = follow, a foot held on its toes (the glove pitched 30 degrees, its target on
+ * the floor, the ankle raised only by the pitch) bears weight: the pelvis stands between
+ * the feet, and stays there as the hand lets the leg go and the foot comes down flat
+ * (it jumped 9 cm onto the other foot in one frame, the raised ankle counted as a lift). */
+static void
+test_let_go_on_toes(void **state)
+{
+	struct rig *r = rig_new(foot_follow);
+	int hips = joint(r, "Hips"), rf = joint(r, "RightFoot");
+	float worst = 0.0f, prev[3], x0;
+
+	(void)state;
+	run(r, 5);
+	move(r, 2, 0.0f, 0.3f, 0.0f, 20);      /* the right foot up */
+	r->g[1].ypr[1] = 30.0f * DEG;          /* toes down */
+	run(r, 30);
+	move(r, 2, 0.0f, -0.3f, 0.0f, 20);     /* down onto its toes */
+	run(r, 30);
+	assert_int_equal(r->v.active_leg, 1);
+	assert_true(r->pose.wpos[rf][1] > 0.1f); /* the ankle raised by the pitch */
+	x0 = r->pose.wpos[hips][0];
+	assert_true(fabsf(x0) < 0.02f);
+	memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	fingers(r, 1, 0.0f, 1.0f);             /* index bent: the hand takes the arm */
+	for (int i = 0; i < 40; i++) {
+		run(r, 1);
+		worst = fmaxf(worst, dist(prev, r->pose.wpos[hips]));
+		memcpy(prev, r->pose.wpos[hips], sizeof(prev));
+	}
+	assert_true(fabsf(r->pose.wpos[rf][1] - 0.07f) < 0.01f); /* down flat */
+	if (!(worst < 0.01f))
+		fail_msg("the pelvis moved %.3f m in a frame", (double)worst);
+	rig_free(r);
+}
+
+/* After waist control (both hands moved off centre together, then the left one alone
+ * releases it), a 3 cm nudge of the right hand moves its foot by the hand's own mapping
+ * of 3 cm (about 5 cm), not to where the hand's absolute position maps (0.27 m away). */
+static void
+test_resume_relative(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int rf = joint(r, "RightFoot"), lf = joint(r, "LeftFoot");
+	float f0[3], l0[3], most = 0.0f;
+
+	(void)state;
+	run(r, 5);
+	engage(r, 1.0f, 0.0f, 0.5f);
+	move(r, 3, 0.3f, 0.0f, 0.15f, 20);     /* on together */
+	for (int i = 0; i < 60 && r->v.family == CTL_WAIST; i++)
+		move(r, 1, -0.3f, 0.0f, 0.0f, 1);  /* the left hand alone: release */
+	assert_int_equal(r->v.family, CTL_POSITION);
+	run(r, 60);
+	memcpy(f0, r->pose.wpos[rf], sizeof(f0));
+	memcpy(l0, r->pose.wpos[lf], sizeof(l0));
+	move(r, 2, 0.1f, 0.0f, 0.0f, 18);      /* the right hand 3 cm to the right */
+	for (int i = 0; i < 60; i++) {
+		run(r, 1);
+		most = fmaxf(most, dist(f0, r->pose.wpos[rf]));
+	}
+	assert_int_equal(r->v.active_leg, 1);
+	if (!(most > 0.02f && most < 0.06f))
+		fail_msg("a 3 cm nudge moved the foot %.3f m", (double)most);
+	assert_true(dist(l0, r->pose.wpos[lf]) < 0.01f);
+	rig_free(r);
+}
+
+/* Leg mode, the hand moved forward and sideways at its rest height: the foot either
+ * stays within 2 cm of where it stands on the floor or lifts (its ball more than 2 cm up)
+ * to move; it still gets where the hand takes it.  The same for a foot that sync's
+ * marching puts down. */
+static void
+test_no_skate(void **state)
+{
+	struct rig *r = rig_new(NULL);
+	int ball = joint(r, "RightToeBase");
+	float rest_y, anchor[3], skate = 0.0f, start[3];
+	int low = 0;
+
+	(void)state;
+	run(r, 5);
+	rest_y = r->pose.wpos[ball][1];
+	memcpy(start, r->pose.wpos[ball], sizeof(start));
+	for (int k = 0; k < 4; k++) {
+		float v[4][2] = { { 0.0f, 0.3f }, { 0.3f, 0.0f }, { 0.0f, -0.3f }, { -0.2f, 0.0f } };
+
+		for (int i = 0; i < 40; i++) {
+			const float *b = r->pose.wpos[ball];
+
+			move(r, 2, v[k][0], 0.0f, v[k][1], 1);
+			if (b[1] <= rest_y + 0.02f) {
+				float d;
+
+				if (!low)
+					memcpy(anchor, b, sizeof(anchor));
+				low = 1;
+				d = hypotf(b[0] - anchor[0], b[2] - anchor[2]);
+				skate = fmaxf(skate, d);
+			} else {
+				low = 0;
+			}
+		}
+	}
+	assert_int_equal(r->v.active_leg, 1);
+	if (!(skate <= 0.0201f))
+		fail_msg("the ball slid %.3f m along the floor", (double)skate);
+	/* it went: 0.2 m forward and 0.2 m out, then back 0.2 m and in 0.13 m */
+	assert_true(r->pose.wpos[ball][0] - start[0] > 0.08f);
+	assert_true(fabsf(r->pose.wpos[ball][2] - start[2]) < 0.05f);
+	rig_free(r);
+}
+
 static void
 long_legs(struct gp_config *c)
 {
@@ -605,6 +817,11 @@ main(void)
 		cmocka_unit_test(test_walk_steering),
 		cmocka_unit_test(test_wrist_range),
 		cmocka_unit_test(test_foot_follow),
+		cmocka_unit_test(test_follow_switch_ease),
+		cmocka_unit_test(test_let_go_weight),
+		cmocka_unit_test(test_let_go_on_toes),
+		cmocka_unit_test(test_resume_relative),
+		cmocka_unit_test(test_no_skate),
 		cmocka_unit_test(test_degenerate),
 	};
 

@@ -155,6 +155,101 @@ test_arm_follows_hand(void **state)
 }
 
 static void
+no_elbow_limits(struct gp_config *c)
+{
+	c->elbow_min = 0.0f;
+	c->swivel_speed = 1e6f;
+}
+
+static void
+no_fold_limit(struct gp_config *c)
+{
+	c->elbow_min = 0.0f;
+}
+
+/* The right hand swept slowly (5 mm a frame) sideways past its shoulder at glove height
+ * y and depth z, in arm mode: the largest move of the shoulder, elbow and hand in a
+ * frame, and the least elbow angle (degrees). */
+static void
+sweep_past_shoulder(void (*tweak)(struct gp_config *), float y, float z, float *jump,
+    float *least)
+{
+	struct rig *r = rig_new(tweak);
+	int j[3] = { joint(r, "RightArm"), joint(r, "RightForeArm"), joint(r, "RightHand") };
+	float prev[3][3];
+
+	*jump = 0.0f;
+	*least = 180.0f;
+	fingers(r, 1, 0.0f, 0.9f);
+	r->g[1].pos[0] = -0.1f;
+	r->g[1].pos[1] = y;
+	r->g[1].pos[2] = z;
+	run(r, 60);
+	for (int k = 0; k < 3; k++)
+		memcpy(prev[k], r->pose.wpos[j[k]], sizeof(prev[k]));
+	for (int i = 0; i < 40; i++) {
+		vec3 a, b;
+		float ang;
+
+		r->g[1].pos[0] += 0.005f;
+		run(r, 1);
+		for (int k = 0; k < 3; k++) {
+			float d = dist(r->pose.wpos[j[k]], prev[k]);
+
+			*jump = d > *jump ? d : *jump;
+			memcpy(prev[k], r->pose.wpos[j[k]], sizeof(prev[k]));
+		}
+		glm_vec3_sub(r->pose.wpos[j[0]], r->pose.wpos[j[1]], a);
+		glm_vec3_sub(r->pose.wpos[j[2]], r->pose.wpos[j[1]], b);
+		ang = glm_vec3_angle(a, b) * (180.0f / 3.14159265f);
+		*least = ang < *least ? ang : *least;
+	}
+	assert_int_equal(r->v.hand[1], HAND_ARM);
+	rig_free(r);
+}
+
+/* ik.elbow_min: a hand swept right by the shoulder (3 cm behind and in front of it)
+ * keeps the elbow above its least angle and moves no arm joint 3 cm in a frame; without
+ * the limit the elbow folds flat and the arm swings across with the target's direction. */
+static void
+test_elbow_fold_limit(void **state)
+{
+	float jump, least;
+
+	(void)state;
+	for (int k = 0; k < 2; k++) {
+		float z = k == 0 ? -0.685f : -0.66f;
+
+		sweep_past_shoulder(NULL, 0.19f, z, &jump, &least);
+		assert_true(least > 29.5f);
+		assert_true(jump < 0.03f);
+		sweep_past_shoulder(no_fold_limit, 0.19f, z, &jump, &least);
+		assert_true(least < 15.0f);
+		assert_true(jump > 0.06f);
+	}
+}
+
+/* ik.swivel_speed: a hand swept below and behind the shoulder, where the default pole
+ * (down and back) lies along the shoulder-hand line and its side flips: with the fold
+ * limit off (the swivel's work alone) the elbow swings round instead of flipping across
+ * (what is left, about 4 cm a frame, is the elbow folded to 15 degrees turning with the
+ * hand); with both limits, as by default, no arm joint moves 3 cm in a frame. */
+static void
+test_elbow_swivel(void **state)
+{
+	float jump, least, flip;
+
+	(void)state;
+	sweep_past_shoulder(no_elbow_limits, 0.18f, -0.70f, &flip, &least);
+	assert_true(flip > 0.15f);
+	sweep_past_shoulder(no_fold_limit, 0.18f, -0.70f, &jump, &least);
+	assert_true(jump < 0.25f * flip);
+	sweep_past_shoulder(NULL, 0.18f, -0.70f, &jump, &least);
+	assert_true(jump < 0.03f);
+	assert_true(least > 29.5f);
+}
+
+static void
 test_one_leg_rule(void **state)
 {
 	struct rig *r = rig_new(NULL);
@@ -537,6 +632,64 @@ test_gesture_rows(void **state)
 	thrust(r, 0, 0.0f, 2.0f, "kick_left");
 	thrust(r, 0, 0.0f, 1.2f, NULL);
 	rig_free(r);
+}
+
+/* A punch or a kick thrown with the other arm raised (index bent, its hand up 0.1 m and
+ * out): the clip starts from the pose on screen, so that arm turns into the clip's guard
+ * without a jump, as the clip's blend ends too (the velocity of its joints changes by
+ * less than 6 cm a frame; it was 0.3 to 0.5 m).  Its elbow stays inside ik.elbow_min
+ * (30 degrees): it turns from its rotation on screen straight to the clip's guard (an
+ * offset composed with the guard's fold took it to about 12 degrees). */
+static void
+test_gesture_raised_arm(void **state)
+{
+	(void)state;
+	for (int k = 0; k < 2; k++) {
+		struct rig *r = rig_new(NULL);
+		int j[3] = { joint(r, "LeftArm"), joint(r, "LeftForeArm"), joint(r, "LeftHand") };
+		float prev[3][3], v0[3][3] = {{0}}, pop = 0.0f, least = 180.0f;
+		int played = 0;
+
+		fingers(r, 0, 0.0f, 0.9f);
+		fingers(r, 1, 0.0f, k == 0 ? 0.9f : 0.0f);
+		run(r, 10);
+		move(r, 1, -0.15f, 0.5f, 0.1f, 12);     /* the left hand up and out */
+		run(r, 40);
+		for (int q = 0; q < 3; q++)
+			memcpy(prev[q], r->pose.wpos[j[q]], sizeof(prev[q]));
+		for (int i = 0; i < 100; i++) {
+			vec3 a, b;
+
+			if (i < 6)
+				move(r, 2, 0.0f, 0.0f, 2.0f, 1);  /* the right hand thrusts */
+			else
+				run(r, 1);
+			played |= r->v.family == CTL_MOTION;
+			for (int q = 0; q < 3; q++) {
+				float v[3], dv = 0.0f;
+
+				for (int c = 0; c < 3; c++) {
+					v[c] = r->pose.wpos[j[q]][c] - prev[q][c];
+					dv += (v[c] - v0[q][c]) * (v[c] - v0[q][c]);
+				}
+				if (i > 0)
+					pop = fmaxf(pop, sqrtf(dv));
+				memcpy(v0[q], v, sizeof(v));
+				memcpy(prev[q], r->pose.wpos[j[q]], sizeof(prev[q]));
+			}
+			glm_vec3_sub(r->pose.wpos[j[0]], r->pose.wpos[j[1]], a);
+			glm_vec3_sub(r->pose.wpos[j[2]], r->pose.wpos[j[1]], b);
+			least = fminf(least, glm_vec3_angle(a, b) * (180.0f / 3.14159265f));
+		}
+		assert_true(played);
+		if (!(pop < 0.06f))
+			fail_msg("%s: the raised arm's velocity changed %.3f m a frame, elbow %.1f",
+			    k == 0 ? "punch" : "kick", (double)pop, (double)least);
+		if (!(least >= 30.0f - 0.5f))
+			fail_msg("%s: the raised arm's elbow folded to %.1f degrees",
+			    k == 0 ? "punch" : "kick", (double)least);
+		rig_free(r);
+	}
 }
 
 /* Push the waist point past x > 0.3 for step_right and stop. */
@@ -1069,6 +1222,8 @@ main(void)
 		cmocka_unit_test(test_finger_hysteresis),
 		cmocka_unit_test(test_toggle_switching),
 		cmocka_unit_test(test_arm_follows_hand),
+		cmocka_unit_test(test_elbow_fold_limit),
+		cmocka_unit_test(test_elbow_swivel),
 		cmocka_unit_test(test_one_leg_rule),
 		cmocka_unit_test(test_sync_mirrors_opposite_leg),
 		cmocka_unit_test(test_feet_never_below_floor),
@@ -1080,6 +1235,7 @@ main(void)
 		cmocka_unit_test(test_waist_pelvis_follows_feet_planted),
 		cmocka_unit_test(test_table1_rows),
 		cmocka_unit_test(test_gesture_rows),
+		cmocka_unit_test(test_gesture_raised_arm),
 		cmocka_unit_test(test_cancel_inside_window),
 		cmocka_unit_test(test_cancel_after_window),
 		cmocka_unit_test(test_no_cancel_before_leaving),
