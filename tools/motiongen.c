@@ -1,5 +1,5 @@
 /* motiongen.c - makes the default character, its five key postures, its six clips
- * (behaviour.md §5) and the punches and kicks of the gesture rows (glovepup.conf(5)) from
+ * (docs/design.md §5) and the punches and kicks of the gesture rows (glovepup.conf(5)) from
  * the readable descriptions below.  `make motions` runs it into data/.
  *
  * Everything is described in the control frame (x right, y up, z forward, metres) as a

@@ -77,7 +77,7 @@ routine(int side, double u, float off[3], float bend[5])
 }
 
 /* What each whole repeat must do, routine times relative to its start (@expect ranges,
- * trace.md section 3), with margins of 0.2 s or more around every switch seen in replay. */
+ * docs/trace-format.md section 3), with margins of 0.2 s or more around every switch seen in replay. */
 static const struct {
 	double t0, t1;
 	const char *what;

@@ -1,5 +1,5 @@
 /* record.c - `glovepup record -o FILE`: write every sample a glove source emits as a trace
- * (trace.md §2), so that the file is valid up to the last sample whatever stops it.
+ * (docs/trace-format.md §2), so that the file is valid up to the last sample whatever stops it.
  *
  * Each line goes to the file with one write(2) as soon as it is formatted (no stdio
  * buffer), so a kill, a crash or a dropped SSH session loses nothing written so far.  A

@@ -1,5 +1,5 @@
 /* replay.c - `glovepup replay`: play a trace.  --headless prints one JSON object per frame
- * (trace.md §5); the options of both forms are parsed here, and the TUI player and the
+ * (docs/trace-format.md §5); the options of both forms are parsed here, and the TUI player and the
  * streams are replay_full.c's (replay.h). */
 #include <getopt.h>
 #include <stdio.h>

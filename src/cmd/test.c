@@ -1,5 +1,5 @@
 /* test.c - `glovepup test FILE...`: replay each trace headless and check its @expect
- * lines (trace.md §5).  Failures, then one line per file, then "N passed, M failed".
+ * lines (docs/trace-format.md §5).  Failures, then one line per file, then "N passed, M failed".
  * With -j N the traces run in up to N forked worker processes, trace after trace, and their
  * output is printed in the order of the operands, exactly as one process would print it. */
 #include <dirent.h>

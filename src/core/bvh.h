@@ -1,5 +1,5 @@
 /* bvh.h - BVH reading and writing (docs/bvh-format.md), with the conversion to the control
- * frame (behaviour.md §1): x mirrored, units scaled to metres.
+ * frame (docs/design.md §1): x mirrored, units scaled to metres.
  *
  * Frames: a file is standard right-handed Y-up BVH (or Z-up by option).  Loading mirrors x,
  * so the character's right (BVH -x) becomes control +x.  Under the mirror M = diag(-1,1,1)

@@ -1,4 +1,4 @@
-/* config.h - glovepup's configuration (behaviour.md §6, glovepup.conf(5)): every number of
+/* config.h - glovepup's configuration (docs/design.md §6, glovepup.conf(5)): every number of
  * the control model, with the built-in defaults, read from INI files with inih.
  *
  * Keys are `section.key`; in the INI file `[waist]` then `engage_speed = 0.1`, and
@@ -34,7 +34,7 @@ enum cfg_heads { CFG_HEADS_LOWER_FIRST, CFG_HEADS_UPPER_FIRST };
 enum cfg_limb { CFG_LIMB_LEFT_HAND, CFG_LIMB_RIGHT_HAND, CFG_LIMB_LEFT_FOOT,
 	CFG_LIMB_RIGHT_FOOT, CFG_LIMB_COUNT };
 
-/* One row of the motion table (behaviour.md §4.3, Table 1 by default). */
+/* One row of the motion table (docs/design.md §4.3, Table 1 by default). */
 struct cfg_motion {
 	char name[CFG_NAME_MAX];   /* "walk" */
 	char clip[CFG_PATH_MAX];   /* BVH file; relative paths resolve against the data dir */
@@ -203,7 +203,7 @@ int config_blame(const char *errkey, int n, const char *(*key_at)(const void *ct
 /* Check cross-key invariants (degenerate boxes, bend_off < bend_on, ...). */
 int config_validate(const struct gp_config *c, struct gp_error *err);
 
-/* The search order of behaviour.md §6: explicit path, else $XDG_CONFIG_HOME/glovepup/
+/* The search order of docs/design.md §6: explicit path, else $XDG_CONFIG_HOME/glovepup/
  * glovepup.conf (or ~/.config/...), else defaults.  Writes the chosen path into buf ("" for
  * defaults).  Returns 0, or an error when an explicit path cannot be read. */
 int config_find(const char *explicit_path, char *buf, size_t n);

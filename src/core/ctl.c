@@ -1,4 +1,4 @@
-/* ctl.c - the control step (behaviour.md §2-4): gloves -> hand modes -> control family
+/* ctl.c - the control step (docs/design.md §2-4): gloves -> hand modes -> control family
  * (position, waist, motion) -> pose, and the loading of the character, postures and clips.
  *
  * The step is a straight line over fixed arrays: read the gloves, decide the family, build
@@ -695,7 +695,7 @@ track_run(const struct ctl_model *m, struct ctl_state *s, float dt)
 	s->together = tog;
 }
 
-/* The clip's entry (behaviour.md §4.3, ctl_pose.c clip_entry): the pose on screen as an
+/* The clip's entry (docs/design.md §4.3, ctl_pose.c clip_entry): the pose on screen as an
  * offset from the clip's first frame per node, how long it takes to fade (long enough
  * that no point of the body moves faster than motion.fade_speed on average), and how long
  * the pelvis height is held: while the clip's own root moves toward it without passing
@@ -1170,7 +1170,7 @@ step_amount(const struct ctl_model *m, struct ctl_state *s, float dt)
 	}
 }
 
-/* Which hand drives which limb (behaviour.md §4.1, §4.3).  Position control: arm and
+/* Which hand drives which limb (docs/design.md §4.1, §4.3).  Position control: arm and
  * sync drive the hand's arm, leg and sync a leg, one leg at a time; the other foot stays
  * planted.  Waist control: both feet planted, arms from the posture.  A clip: the clip
  * drives everything except an arm its table row lets an index-bent hand drive. */

@@ -1,6 +1,6 @@
 /* ctl.h - the control core: one deterministic step
  *   (model, previous state, latest sample of each glove, dt) -> (new state, pose, view)
- * implementing behaviour.md §2-4.  The TUI, headless replay, export and every test run
+ * implementing docs/design.md §2-4.  The TUI, headless replay, export and every test run
  * this same step; every consumer reads the same ctl_pose and ctl_view.  Allocates nothing. */
 #ifndef GP_CTL_H
 #define GP_CTL_H
@@ -17,7 +17,7 @@ enum ctl_hand { HAND_NONE, HAND_LEG, HAND_ARM, HAND_SYNC };
 enum ctl_playback { PLAY_NONE, PLAY_FORWARD, PLAY_BACKWARD };
 enum ctl_limb { LIMB_LEFT_ARM, LIMB_RIGHT_ARM, LIMB_LEFT_LEG, LIMB_RIGHT_LEG, LIMB_COUNT };
 
-/* Printed names (trace.md §3): "position" "waist" "motion"; "none" "leg" "arm" "sync";
+/* Printed names (docs/trace-format.md §3): "position" "waist" "motion"; "none" "leg" "arm" "sync";
  * "none" "forward" "backward". */
 const char *ctl_family_name(int family);
 const char *ctl_hand_name(int hand);

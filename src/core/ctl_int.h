@@ -232,7 +232,7 @@ void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int h
     int leg, const struct map_body *body, vec3 out);
 /* After the sources are set each frame (plan_limbs): a leg a hand takes over for the
  * first time since waist control or a clip gave control back follows that hand relative
- * to where the foot stood (behaviour.md 4.1, no jumps on mode entry); the hand's moves
+ * to where the foot stood (docs/design.md 4.1, no jumps on mode entry); the hand's moves
  * toward the foot's own place take the offset up (the foot waits for the hand), so the
  * mapping is absolute again once the hand has come to the foot.  It also sets the leg's
  * stepped target (hand_want): a foot the hand moves along the floor stands until the

@@ -1,4 +1,4 @@
-/* ctl_modes.h - the small pure state machines inside the control step (behaviour.md §4):
+/* ctl_modes.h - the small pure state machines inside the control step (docs/design.md §4):
  * finger hysteresis, hand modes, the one-leg rule, waist engage/release, motion triggers
  * and clip playback.  Private to src/core and its tests; each is a plain struct plus a
  * function that advances it by one frame, so tests can drive them without a character. */
@@ -103,7 +103,7 @@ struct ctl_pair {
 };
 void ctl_pair_measure(const float v0[3], const float v1[3], struct ctl_pair *out);
 
-/* Waist engage/release (behaviour.md §4.2, glovepup.conf(5) "Waist control").
+/* Waist engage/release (docs/design.md §4.2, glovepup.conf(5) "Waist control").
  * Engage: both speeds >= engage_speed and angle <= engage_angle, held engage_time.
  * Release: "apart" (both speeds >= release_still_speed and > 0, angle > release_angle) or
  * "alone" (one speed >= engage_speed while the other < release_still_speed), held

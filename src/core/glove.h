@@ -1,4 +1,4 @@
-/* glove.h - the glove sample (behaviour.md §2): what every source delivers (P5 driver,
+/* glove.h - the glove sample (docs/design.md §2): what every source delivers (P5 driver,
  * trace replay, virtual glove) and what the control core consumes. */
 #ifndef GP_GLOVE_H
 #define GP_GLOVE_H

@@ -60,7 +60,7 @@ enum ik_limb_kind { IK_ARM, IK_LEG };
 #define IK_FOLD_SOFT 0.25f
 
 /* Defaults for a limb: soften 0.97, min_cos 1 (no fold limit), weight 1, wrist IK_WRIST_KEEP, sub_end, target = the current
- * end position, pole = the behaviour.md default in the body frame given by heading_rot
+ * end position, pole = the docs/design.md default in the body frame given by heading_rot
  * (IK_LEG: knee forward (0, 0, 1); IK_ARM: elbow down and back (0, -1, -1)/sqrt 2),
  * pole_fallback = forward (leg) or down (arm), and mid_axis derived from the given pose
  * (normally the rest pose: identity rotations and skel_rest_positions) so that bending

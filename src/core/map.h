@@ -1,4 +1,4 @@
-/* map.h - workspace-to-range scaling (behaviour.md §3), the waist control point, the body
+/* map.h - workspace-to-range scaling (docs/design.md §3), the waist control point, the body
  * frame (origin on the floor under the pelvis, turned by the heading) and glove rotations. */
 #ifndef GP_MAP_H
 #define GP_MAP_H
@@ -58,7 +58,7 @@ float map_yaw(const versor q);
  * without trigonometry.  out may alias q. */
 void map_yaw_quat(const versor q, versor out);
 
-/* Glove orientation (behaviour.md §2, radians: yaw about y, pitch about x, roll about z,
+/* Glove orientation (docs/design.md §2, radians: yaw about y, pitch about x, roll about z,
  * applied yaw then pitch then roll) as a rotation: q = R_y(yaw) R_x(pitch) R_z(roll),
  * i.e. intrinsic yaw, then pitch about the yawed x, then roll about the resulting z. */
 void map_quat_from_ypr(const float ypr[3], versor out);

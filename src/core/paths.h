@@ -1,5 +1,5 @@
 /* paths.h - where glovepup's data files (the character, key postures, clips and the motion
- * table, behaviour.md §5) are found at run time: installed, or in the source tree. */
+ * table, docs/design.md §5) are found at run time: installed, or in the source tree. */
 #ifndef GP_PATHS_H
 #define GP_PATHS_H
 

@@ -1,4 +1,4 @@
-/* replay.c - the fixed-rate replay loop of trace.md §4 and the @expect checks (see
+/* replay.c - the fixed-rate replay loop of docs/trace-format.md §4 and the @expect checks (see
  * replay.h for the frame and expectation rules). */
 #include "core/replay.h"
 
@@ -113,7 +113,7 @@ resolve_all(struct replay *r, const struct skel *sk, const struct gp_config *cfg
 }
 
 /* The line that decides how long the trace replays: its last sample or raw line, or the
- * latest @expect when that lies beyond them (trace.md §4). */
+ * latest @expect when that lies beyond them (docs/trace-format.md §4). */
 static int
 end_line(const struct trace *tr)
 {

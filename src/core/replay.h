@@ -1,8 +1,8 @@
-/* replay.h - deterministic replay of a trace (trace.md §4): fixed-rate frames, per-hand
+/* replay.h - deterministic replay of a trace (docs/trace-format.md §4): fixed-rate frames, per-hand
  * sample-and-hold, and the @expect checks, independent of any output.
  *
  * Frames: frame k (k = 1, 2, ...) is at t_k = k / replay.rate and advances the core by
- * dt = 1 / rate, so the first frame is at 1/60 s = 0.016667 (trace.md §5's example).  The
+ * dt = 1 / rate, so the first frame is at 1/60 s = 0.016667 (docs/trace-format.md §5's example).  The
  * last frame is the first whose time reaches max(last sample, last expectation); a trace
  * with neither still gets one frame.  Before frame k the replayer feeds, per hand, every
  * record with t <= t_k in file order; the latest is that hand's sample (sample-and-hold);

@@ -1,7 +1,7 @@
 /* skel.h - the skeleton (joints and End Sites as parent-before-child arrays) and
  * forward kinematics from local to world transforms.
  *
- * Space and units: control frame (x right, y up, z forward; see behaviour.md §1), metres.
+ * Space and units: control frame (x right, y up, z forward; see docs/design.md §1), metres.
  * Rotations are unit quaternions in cglm's versor layout {x, y, z, w}. */
 #ifndef GP_SKEL_H
 #define GP_SKEL_H

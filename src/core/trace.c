@@ -1,4 +1,4 @@
-/* trace.c - reading glovepup trace files (trace.md §1-3, §6) into a struct trace, and the
+/* trace.c - reading glovepup trace files (docs/trace-format.md §1-3, §6) into a struct trace, and the
  * writer's line formatters.
  *
  * One pass over the buffer, line by line.  A plain sample line is read the quick way, in

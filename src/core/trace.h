@@ -1,4 +1,4 @@
-/* trace.h - glovepup trace files (trace.md, glovepup-trace(5)): the reader, which turns a
+/* trace.h - glovepup trace files (docs/trace-format.md, glovepup-trace(5)): the reader, which turns a
  * whole file into a compact struct trace, and the writer's line formatters.
  *
  * The reader prints nothing and reports the first error as a gp_error with file, line and
@@ -147,7 +147,7 @@ int trace_format_sample(char *buf, size_t n, const struct glove_sample *s);
 /* `<t> <hand> lost` */
 int trace_format_lost(char *buf, size_t n, int side, double t);
 /* `<t> <hand> <kind> <hex>...`: kind is the source's kind ("p5"), hex the text its emit
- * callback gave (trace.md §2 raw lines). */
+ * callback gave (docs/trace-format.md §2 raw lines). */
 int trace_format_raw(char *buf, size_t n, int side, double t, const char *kind,
     const char *hex);
 

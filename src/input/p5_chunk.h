@@ -1,6 +1,6 @@
 /* p5_chunk.h - reassembly of P5 input reports from the reads hidapi-libusb returns: one
  * interrupt packet per read (probably 8 bytes, so three per report) or whole 24-byte
- * reports.  Pure; p5-protocol.md §2 "Mis-framing" and §6 "chunking". */
+ * reports.  Pure; docs/p5-protocol.md §2 "Mis-framing" and §6 "chunking". */
 #ifndef GP_P5_CHUNK_H
 #define GP_P5_CHUNK_H
 

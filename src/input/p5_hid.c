@@ -4,7 +4,7 @@
  * Each open tower has a reader thread that drains hidapi into a ring of its own, with
  * each packet's arrival time.  hidapi-libusb keeps only about 30 packets (240 ms of a P5)
  * and then drops the oldest, while enumerating, opening or closing the *other* tower
- * blocks the caller's thread for that long or longer (p5-protocol.md §6): without the
+ * blocks the caller's thread for that long or longer (docs/p5-protocol.md §6): without the
  * thread, one tower's unplug or replug cost the other glove its samples. */
 #include "input/p5_source.h"
 #include "input/p5_sysfs.h"

@@ -1,6 +1,6 @@
 /* p5_pipe.h - the P5 per-glove pipeline shared by the live driver and trace replay:
  * report bytes -> decode -> unwrap -> triangulate -> reject outliers -> rigid fit ->
- * user frame -> 1-euro filters -> behaviour.md §2 sample.  Pure; allocates nothing. */
+ * user frame -> 1-euro filters -> docs/design.md §2 sample.  Pure; allocates nothing. */
 #ifndef GP_P5_PIPE_H
 #define GP_P5_PIPE_H
 

@@ -1,6 +1,6 @@
 /* p5_solve.c - P5 pose from LED angles: triangulation, outlier rejection, Horn's rigid fit.
  *
- * Sensor model (p5-protocol.md §3.1, with Fischman's horizontal unwarp made exact): each
+ * Sensor model (docs/p5-protocol.md §3.1, with Fischman's horizontal unwarp made exact): each
  * head is a 1-D sensor whose value/512 is the tangent of the angle inside its own plane.
  * The lower head sits at y = -d/2 tilted up by tilt_lower, the upper at y = +d/2 tilted by
  * tilt_upper; the vertical sensors see elevations e1, e2 in the y-z plane:
@@ -13,7 +13,7 @@
 #include <math.h>
 #include <string.h>
 
-/* The reference unit's feature 12 (p5-protocol.md appendix), 0.01 in, x not yet negated. */
+/* The reference unit's feature 12 (docs/p5-protocol.md appendix), 0.01 in, x not yet negated. */
 static const short ref_model[P5_LEDS][3] = {
 	{ -255, 12, 173 }, { -243, -27, -28 }, { -176, 30, -49 }, { -36, 102, -10 },
 	{ 169, -17, -91 }, { 204, 3, 214 }, { -278, -63, 155 }, { 198, -72, 217 },

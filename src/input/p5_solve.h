@@ -1,9 +1,9 @@
 /* p5_solve.h - P5 LED angles -> hand pose: per-LED triangulation from the tower's two
  * heads, outlier rejection by the factory LED geometry, and a least-squares rigid fit
- * (Horn's quaternion method) to the feature-12 LED model.  Pure; p5-protocol.md §3.
+ * (Horn's quaternion method) to the feature-12 LED model.  Pure; docs/p5-protocol.md §3.
  *
  * Tower frame T (right-handed, metres): origin midway between the heads, x to the user's
- * right, y up, z from the tower toward the user.  User frame (behaviour.md §1, left-handed):
+ * right, y up, z from the tower toward the user.  User frame (docs/design.md §1, left-handed):
  * x right, y up, z forward = toward the tower, so user = (x, y, -z) of T. */
 #ifndef GP_P5_SOLVE_H
 #define GP_P5_SOLVE_H
@@ -19,7 +19,7 @@
 #define P5_DEFAULT_SEP_M 0.20066 /* 7.9 in, used until feature 6 is read */
 #define P5_OUTLIER_REL 0.20f     /* libp5glove's pairwise distance tolerance */
 
-/* Which pair of feature-6 bytes belongs to which head is unconfirmed (p5-protocol.md §1). */
+/* Which pair of feature-6 bytes belongs to which head is unconfirmed (docs/p5-protocol.md §1). */
 enum p5_head_order {
 	P5_HEADS_LOWER_FIRST = 0,  /* libp5glove: bytes 1,2 lower head; 3,4 upper head */
 	P5_HEADS_UPPER_FIRST = 1   /* Kenner / Fischman reading: bytes 1,2 upper head */
@@ -37,7 +37,7 @@ struct p5_calib {
 };
 
 /* Nominal calibration: no corrections, 7.9 in, and the LED model of the reference unit
- * captured in p5-protocol.md's appendix (have_model = 0 says it is not this glove's). */
+ * captured in docs/p5-protocol.md's appendix (have_model = 0 says it is not this glove's). */
 void p5_calib_default(struct p5_calib *c);
 void p5_calib_apply_f6(struct p5_calib *c, const struct p5_feature6 *f6, int head_order);
 void p5_calib_apply_f12(struct p5_calib *c, const struct p5_feature12 *f12);

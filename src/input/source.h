@@ -1,12 +1,12 @@
 /* source.h - one interface for every glove source: the P5 driver, trace replay and the
- * virtual glove.  A source delivers behaviour.md §2 samples and never blocks. */
+ * virtual glove.  A source delivers docs/design.md §2 samples and never blocks. */
 #ifndef GP_SOURCE_H
 #define GP_SOURCE_H
 
 #include "core/glove.h"
 
 /* Receives each sample in arrival order (recording needs every one, not just the latest).
- * raw, when not NULL, is the device's undecoded report as text for trace.md §2 raw lines. */
+ * raw, when not NULL, is the device's undecoded report as text for docs/trace-format.md §2 raw lines. */
 typedef void (*glove_emit_fn)(void *ctx, const struct glove_sample *s, const char *raw);
 
 struct glove_source {

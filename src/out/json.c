@@ -1,4 +1,4 @@
-/* json.c - the JSON Lines frame of trace.md §5, formatted by hand into a caller buffer
+/* json.c - the JSON Lines frame of docs/trace-format.md §5, formatted by hand into a caller buffer
  * (about 150 numbers a frame with every joint: snprintf would dominate the replay), and
  * the chunked writer headless replay sends the frames through. */
 #include "out/json.h"

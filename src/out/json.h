@@ -1,4 +1,4 @@
-/* json.h - headless output (trace.md §5): one JSON object per frame, with a fixed field
+/* json.h - headless output (docs/trace-format.md §5): one JSON object per frame, with a fixed field
  * order and fixed number formatting, so the same replay prints the same bytes everywhere.
  *
  * Numbers go through numfmt_fixed6, numfmt_fixed's text with 6 decimals, trailing zeros

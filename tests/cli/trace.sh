@@ -1,5 +1,5 @@
 #!/bin/sh
-# tests/cli/trace.sh - traces end to end (trace.md, glovepup-trace(5)): headless replay
+# tests/cli/trace.sh - traces end to end (docs/trace-format.md, glovepup-trace(5)): headless replay
 # output, glovepup test messages and exit codes, the malformed traces of tests/traces/bad,
 # and glovepup record's promises (a full disk, a file size limit, SIGINT/SIGTERM/SIGHUP).
 set -u
@@ -101,7 +101,7 @@ check "test DIR/ with -j 2: the same paths and output" 'cmp -s "$T/dir2.out" "$T
 check "test on a directory with no *.trace: exit 2 before testing anything, naming it" \
     '[ $rc -eq 2 ] && [ ! -s "$T/out" ] && grep -qx "glovepup test: $T/empty: a directory with no \*.trace file in it" "$T/err"'
 
-# --- malformed traces: every error of trace.md §6, FILE:LINE:COLUMN: message, exit 2 ----
+# --- malformed traces: every error of docs/trace-format.md §6, FILE:LINE:COLUMN: message, exit 2 ----
 while IFS='|' read -r name want; do
 	[ -n "$name" ] || continue
 	f=tests/traces/bad/$name.trace

@@ -29,7 +29,7 @@ rand_quat(uint32_t *st, versor q)
 	glm_quatv(q, 2.0f * (rnd(st) - 0.5f) * 2.5f, ax);
 }
 
-/* The five default key postures' waist points (behaviour.md Table 1's geometry). */
+/* The five default key postures' waist points (docs/design.md Table 1's geometry). */
 static vec3 keys[NP] = {
 	{0.0f, 0.7f, 0.0f}, {0.0f, 0.7f, 0.3f}, {0.0f, 0.7f, -0.3f}, {0.3f, 0.7f, 0.0f},
 	{-0.3f, 0.7f, 0.0f},

@@ -257,7 +257,7 @@ test_auto_scale(void **state)
 	bvh_free(&b);
 }
 
-/* ---- the quirks of bvh-format.md -------------------------------------------------- */
+/* ---- the quirks of docs/bvh-format.md -------------------------------------------------- */
 
 static void
 test_position_channels_replace(void **state)

@@ -148,7 +148,7 @@ test_default_table(void **state)
 	assert_int_equal(config_clip_path(&cfg, 0, "/d", path, 8), GP_ELIMIT);
 }
 
-/* behaviour.md §3: the rest waist point is (0, 0.7, 0), the centre of the waist box, and
+/* docs/design.md §3: the rest waist point is (0, 0.7, 0), the centre of the waist box, and
  * every Table 1 threshold lies inside the box with at least 0.1 m to spare. */
 static void
 test_table1_inside_waist_box(void **state)

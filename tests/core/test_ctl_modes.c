@@ -332,7 +332,7 @@ test_tremor_engage(void **state)
 	}
 }
 
-/* Engaged, two hands held still with +-3 mm tremor do not release (behaviour.md 4.2);
+/* Engaged, two hands held still with +-3 mm tremor do not release (docs/design.md 4.2);
  * one hand moving away alone at 0.3 m/s releases within 0.5 s. */
 static void
 test_tremor_still_holds(void **state)

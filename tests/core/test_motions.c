@@ -1,4 +1,4 @@
-/* test_motions.c - the shipped character, key postures and clips (data/, behaviour.md §5):
+/* test_motions.c - the shipped character, key postures and clips (data/, docs/design.md §5):
  * every quality criterion is measured by forward kinematics on the files as loaded. */
 #include <math.h>
 #include <stdarg.h>

@@ -1,5 +1,5 @@
 /* test_trace.c - the trace reader and writer (src/core/trace.c): valid traces, every error
- * of trace.md §6 with its line, column and message, and the writer's round trip. */
+ * of docs/trace-format.md §6 with its line, column and message, and the writer's round trip. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>

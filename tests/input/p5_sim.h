@@ -1,4 +1,4 @@
-/* p5_sim.h - a P5 simulator written from the sensor geometry (p5-protocol.md): projects a
+/* p5_sim.h - a P5 simulator written from the sensor geometry (docs/p5-protocol.md): projects a
  * known hand pose to the three angles per LED, quantises them to 10 bits (with wrap) and
  * encodes report 1.  Shared by tests/input/test_p5_solve.c and tools/p5rawgen.c, which
  * writes traces of real reports; it uses nothing of src/input, so it checks the driver
@@ -12,7 +12,7 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-/* The captured unit (p5-protocol.md appendix). */
+/* The captured unit (docs/p5-protocol.md appendix). */
 static const char f12_hex[] = "0c00ff01000c00adff0dffe5ffe4ff50001effcfffdc0066fff600a9ffef"
     "ffa500cc000300d6feeaffc1009b00c6ffb800d9000000000000000000000000";
 static const int f12_raw[8][3] = { { -255, 12, 173 }, { -243, -27, -28 }, { -176, 30, -49 },

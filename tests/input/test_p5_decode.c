@@ -10,7 +10,7 @@
 #include "input/p5_decode.h"
 
 /* The writer puts field bits at explicit stream positions (bit 0 = MSB of byte 0),
- * written from the layout table of p5-protocol.md §2, not from the decoder. */
+ * written from the layout table of docs/p5-protocol.md §2, not from the decoder. */
 struct bw { uint8_t b[P5_REPORT_LEN]; };
 
 static void
@@ -49,7 +49,7 @@ bw_report(struct bw *w, const unsigned fing[5], unsigned buttons, const struct s
 static void
 test_synthetic_vector(void **state)
 {
-	/* the SDL fork's synthetic report, decoded independently in p5-protocol.md §4 */
+	/* the SDL fork's synthetic report, decoded independently in docs/p5-protocol.md §4 */
 	static const uint8_t b[24] = { 0x01, 0x29, 0x47, 0xA8, 0xC8, 0x53, 0xFF, 0xF1, 0x93,
 		0x9C, 0x7F, 0xC0 };
 	struct p5_report1 r;
@@ -189,7 +189,7 @@ hex(const char *s, uint8_t *out, size_t cap)
 static void
 test_real_feature12(void **state)
 {
-	/* ezrec/libp5glove doc/usb-dump.txt, as in the appendix of p5-protocol.md */
+	/* ezrec/libp5glove doc/usb-dump.txt, as in the appendix of docs/p5-protocol.md */
 	static const char *cap = "0c 00 ff 01 00 0c 00 ad ff 0d ff e5 ff e4 ff 50 00 1e ff cf "
 	    "ff dc 00 66 ff f6 00 a9 ff ef ff a5 00 cc 00 03 00 d6 fe ea ff c1 00 9b 00 c6 ff b8 "
 	    "00 d9 00 00 00 00 00 00 00 00 00 00 00 00";

@@ -1,5 +1,5 @@
 /* test_p5_solve.c - P5 pose (src/input/p5_solve.c, through src/input/p5_pipe.c): the
- * worked triangulation numbers of p5-protocol.md §3.1, and the simulator of p5_sim.h
+ * worked triangulation numbers of docs/p5-protocol.md §3.1, and the simulator of p5_sim.h
  * (written from the sensor geometry) that projects a known hand pose to the three angles
  * per LED, quantises them to 10 bits (with wrap), encodes report 1; the solved pose must
  * match. */

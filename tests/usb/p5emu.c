@@ -1,7 +1,7 @@
 /* p5emu.c - an emulated P5 tower at the USB level, for end-to-end tests of the real
  * glovepup binary through hidapi-libusb and libusb: umockdev fakes sysfs and
  * /dev/bus/usb, and this program answers the usbdevfs ioctls the way a P5 would
- * (descriptors, feature reports 9/12/6/5 with the captured bytes of p5-protocol.md,
+ * (descriptors, feature reports 9/12/6/5 with the captured bytes of docs/p5-protocol.md,
  * GET_REPORT / SET_REPORT, interrupt IN packets from a stream file), with unplug, replug
  * and faults.  It also writes stream files from poses (`gen`), through tests/input/p5_sim.h.
  *
@@ -219,7 +219,7 @@ config_desc(uint8_t *d)
 	return n;
 }
 
-/* --- feature reports (p5-protocol.md appendix) -------------------------------------- */
+/* --- feature reports (docs/p5-protocol.md appendix) -------------------------------------- */
 
 static int
 feature_reply(struct tower *tw, int id, uint8_t *out)
