@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # glovepup - GNU make build.  `make` builds ./glovepup, `make check` runs every test.
 #
 # Sources are found by wildcard, so a new file under src/<dir>/ or tests/<dir>/ needs no

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # glovepup.bash - bash completion for glovepup(1): commands, each command's options and
 # the files and fixed values they take.  The commands and options are read from the program itself
 # (`glovepup help`, `glovepup COMMAND --help`) when completing, so they never fall out of

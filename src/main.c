@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* main.c - the entry point of glovepup: the table of subcommands.  Dispatch, global
  * options and `help` are src/cmd/cli.c's; each subcommand has its own file in src/cmd/. */
 #include <stddef.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bake.c - the build-time generator of the program's built-in data (core/bake.h): loads
  * the character, key postures and the clips of the default motion table from a data
  * directory through libcore itself (ctl_model_load, exactly what a start from those files

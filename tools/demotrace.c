@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* demotrace.c - writes data/demo.trace, the trace `glovepup demo` loops: a scripted
  * performance that goes through every control mode and every motion of Table 1 with the
  * default configuration.  Run as `build/rel/tools/demotrace > data/demo.trace`;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* motion_report.c - the motion-quality report (`make motion-report`, also the end of `make
  * bench`): replays each trace in-process through the path of `glovepup replay --headless`
  * (cmd/run.c) and prints, per trace and overall, the metrics of core/motion_quality.h.

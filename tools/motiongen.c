@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* motiongen.c - makes the default character, its five key postures, its six clips
  * (docs/design.md §5) and the punches and kicks of the gesture rows (glovepup.conf(5)) from
  * the readable descriptions below.  `make motions` runs it into data/.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5rawgen.c - writes traces with raw P5 lines made by the test simulator
  * (tests/input/p5_sim.h): real feature and input reports for a scripted right-hand pose,
  * for the raw-line replay tests (tests/cli/p5_raw.sh, tests/traces/p5-raw.trace).

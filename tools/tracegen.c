@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tracegen.c - writes the long trace (traces/long-session.trace, `make long-trace`): SECONDS
  * of two-hand motion at 60 Hz, deterministic (no clock, a fixed LCG for tremor), built from
  * a 20 s routine repeated: wandering legs, an arm wave, sync mode, both hands pushed forward

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bvh.c - `glovepup bvh info`, `bvh convert` and `bvh retarget`: inspect a BVH file as the
  * loader sees it (control frame, metres, detected up axis and units), rewrite it as
  * standard Y-up BVH, and write a mocap file retargeted onto the character. */

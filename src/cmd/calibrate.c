@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calibrate.c - `glovepup calibrate`: the wizard (src/tui/calib_wizard.c), the headless
  * computation on a recorded sweep (--headless --trace), and --show. */
 #include <errno.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cli.c - what every command line shares: the "glovepup NAME:" prefix of messages, usage
  * errors on one line with a "did you mean" and where to read more, getopt without its own
  * messages, commands found by name or unique prefix, and `help` and `version`. */

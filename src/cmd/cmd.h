@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cmd.h - the subcommands src/main.c dispatches to, one file each under src/cmd/.
  * Each takes argv with argv[0] = the subcommand name and returns the exit status:
  * 0 success, 1 a failed check or runtime failure, 2 bad usage or bad input. */

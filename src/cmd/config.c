@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* config.c - `glovepup config`: the effective configuration (defaults, then the file the
  * search finds, then a trace's @config lines) printed in glovepup.conf(5) syntax, once
  * every clip and map it names can be read. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* demo.c - `glovepup demo`: loops the built-in demo trace (data/demo.trace, made by
  * tools/demotrace.c) in the TUI: what a new user sees first. */
 #include <unistd.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* devices.c - `glovepup devices`: list the P5 gloves hidapi-libusb finds (path, interface,
  * firmware, glove type, the side the configuration gives it) and explain why a glove might
  * not be seen or opened, down to whether udev has glovepup's rule; and listen a second for

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* export.c - `glovepup export`: bake a trace's performance into a BVH file of the
  * default character, stepping the same core as `replay --headless`. */
 #include <getopt.h>

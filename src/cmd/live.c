@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* live.c - `glovepup live` (and plain `glovepup`): puppeteer with P5 gloves; without
  * gloves, says so in the status line and plays the demo instead. */
 #include <unistd.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5.c - `glovepup p5 decode`: P5 input and feature reports from hex (arguments or stdin
  * lines) to text or JSON, for people reading USB captures. */
 #include <getopt.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* record.c - `glovepup record -o FILE`: write every sample a glove source emits as a trace
  * (docs/trace-format.md §2), so that the file is valid up to the last sample whatever stops it.
  *

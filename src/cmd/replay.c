@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* replay.c - `glovepup replay`: play a trace.  --headless prints one JSON object per frame
  * (docs/trace-format.md §5); the options of both forms are parsed here, and the TUI player and the
  * streams are replay_full.c's (replay.h). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* replay.h - `glovepup replay` in two parts: replay.c, the options and the headless JSON
  * replay, and replay_full.c, the TUI player and the --vmc/--osc streams. */
 #ifndef GP_CMD_REPLAY_H

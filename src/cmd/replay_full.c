@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* replay_full.c - the parts of `glovepup replay` beyond JSON Lines: the trace played in
  * the TUI (src/tui/session.c) and the --vmc/--osc streams (liblo) of a headless replay,
  * paced when asked.  replay.c parses and decides; see replay.h. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* run.c - setting up a headless replay (see run.h): the order of the loads is the order
  * of the errors a user sees, trace first, so a malformed trace is reported as such even
  * when the character data is missing. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* run.h - the headless replay shared by `glovepup replay --headless` and `glovepup test`:
  * a trace, its configuration, the control core and the replay loop set up together. */
 #ifndef GP_RUN_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* session_opts.c - the options every interactive command (demo, replay, virtual, live)
  * takes, into the struct session_args that src/tui/session.c runs. */
 #include <getopt.h>

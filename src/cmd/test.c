@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test.c - `glovepup test FILE...`: replay each trace headless and check its @expect
  * lines (docs/trace-format.md §5).  Failures, then one line per file, then "N passed, M failed".
  * With -j N the traces run in up to N forked worker processes, trace after trace, and their

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* virtual.c - `glovepup virtual`: puppeteer from the keyboard and the terminal mouse, no
  * gloves needed (the key map is in glovepup(1), KEY BINDINGS). */
 #include <unistd.h>

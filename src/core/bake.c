@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bake.c - the hash that ties the built-in data (bake.h) to the files they were made
  * from: tools/bake.c writes it into gen/baked.c, test_bake recomputes it from data/. */
 #include "core/bake.h"

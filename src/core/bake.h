@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bake.h - the built-in character, key postures and clips as the program carries them:
  * fitted to the character at build time by tools/bake.c (from data/, through this very
  * core), compiled in as build/<flavour>/gen/baked.c, so a start parses no BVH.  The

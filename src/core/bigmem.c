@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bigmem.c - big allocations in mappings of their own, advised as huge pages, and the
  * arena on top (bigmem.h).  Every block starts with a header saying how it was made, so
  * that one free serves both kinds. */

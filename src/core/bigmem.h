@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bigmem.h - large arrays (a trace's records, a model) in memory that is cheap to touch
  * the first time: a fresh 4 KiB page costs a fault each, a 2 MiB huge page one fault for
  * 512 of them.  Small requests are plain malloc. */

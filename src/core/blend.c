@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* blend.c - posture weights (inverse-distance kernel) and quaternion pose blends.
  *
  * Why nlerp, not iterated slerp: a weighted sum of sign-aligned unit quaternions followed

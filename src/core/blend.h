@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* blend.h - key-posture weights from the waist point (docs/design.md §4.2) and quaternion
  * blends of local poses: N-way for postures, two-way for clip blend in/out and easing. */
 #ifndef GP_BLEND_H

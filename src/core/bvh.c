@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bvh.c - BVH text to struct bvh (control frame, metres) and back (docs/bvh-format.md).
  * The HIERARCHY is read from a whitespace token stream; the MOTION tokens are counted
  * first (16 bytes at a time), so memory follows the data present, never the Frames

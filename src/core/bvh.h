@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bvh.h - BVH reading and writing (docs/bvh-format.md), with the conversion to the control
  * frame (docs/design.md §1): x mirrored, units scaled to metres.
  *

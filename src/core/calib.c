@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib.c - workspace boxes, rest points and finger ranges from recorded samples.
  *
  * Robustness: every extreme is a percentile, never a min or max, so a tracking glitch

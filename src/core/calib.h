@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib.h - calibration maths: the workspace box, rest point and finger ranges of each
  * glove from recorded samples, and the checks that warn about a poor calibration.  Used
  * by `glovepup calibrate`, live (the wizard) and headless (a recorded sweep). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib_io.c - the text side of calibration: step windows ("T0..T1"), the keys a
  * calibration writes and their values, and which line of a file set a key (--show). */
 #include "core/calib.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* clip.c - clips in the character's terms: built once from a BVH (name remapping, sign
  * continuity, size scaling), then sampled per frame with nlerp and lerp only, re-based
  * onto the character and carried from cycle to cycle without trigonometry. */

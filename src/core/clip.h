@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* clip.h - motion clips remapped onto the character skeleton by joint name, sampled at any
  * time without trigonometry, with the root re-based onto the character (the paper's
  * transformation matrix) and cyclic clips accumulating root motion cycle after cycle. */

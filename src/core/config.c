@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* config.c - the configuration: built-in defaults (docs/design.md §3, §6, Table 1), the key
  * table, value parsing, INI reading through inih, validation and the search order. */
 #include "core/config.h"

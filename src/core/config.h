@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* config.h - glovepup's configuration (docs/design.md §6, glovepup.conf(5)): every number of
  * the control model, with the built-in defaults, read from INI files with inih.
  *

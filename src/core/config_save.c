@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* config_save.c - rewriting keys of an INI file in place, atomically, keeping every other
  * byte (comments, blank lines, other keys, inline comments, line endings): calibration. */
 #define _XOPEN_SOURCE 700  /* realpath(): POSIX.1-2008 with XSI */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl.c - the control step (docs/design.md §2-4): gloves -> hand modes -> control family
  * (position, waist, motion) -> pose, and the loading of the character, postures and clips.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl.h - the control core: one deterministic step
  *   (model, previous state, latest sample of each glove, dt) -> (new state, pose, view)
  * implementing docs/design.md §2-4.  The TUI, headless replay, export and every test run

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_body.c - where the body stands (docs/design.md §4.1-4.3): the natural stance, the
  * pelvis placed over the feet and moved by the waist point within the reach of bent legs,
  * balance, feet flat on the floor that roll onto the ball, the gap between the legs, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_gesture.c - motion rows a limb gesture triggers (glovepup.conf(5) "Gestures"): a
  * hand driving a limb moves along a body direction faster than the row's speed, and its
  * clip plays (a punch, a kick).  The speed is the hand velocity ctl_modes.c already

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_int.h - the control core's model and state layout, shared by ctl.c (the step),
  * ctl_pose.c (postures, clips, IK, fingers), ctl_view.c (names and reasons) and tests. */
 #ifndef GP_CTL_INT_H

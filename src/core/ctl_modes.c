@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_modes.c - the pure per-frame state machines of the control step: fingers, hand
  * modes, the one-leg rule, hand velocities, waist engage/release, triggers and playback. */
 #include "core/ctl_modes.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_modes.h - the small pure state machines inside the control step (docs/design.md §4):
  * finger hysteresis, hand modes, the one-leg rule, waist engage/release, motion triggers
  * and clip playback.  Private to src/core and its tests; each is a plain struct plus a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_pose.c - the pose side of the control step: the character's joints and limbs found
  * at load, the base pose per family (posture blend, clip with blend in/out), finger curl,
  * and the four limbs solved by two-bone IK with eased targets. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ctl_view.c - what the control step tells its consumers: the printed names and the
  * per-frame view, with the reasons a person reads ("waist: hands moving together, 12 deg,
  * 0.31 m/s"), formatted from the view only when a reader asks (the TUI; headless output

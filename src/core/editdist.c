@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* editdist.c - optimal string alignment distance (Damerau's swaps of neighbours on top
  * of Levenshtein's edits), the one all suggestions use so that they agree. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* editdist.h - the one edit distance behind every "did you mean": commands, options,
  * configuration keys and words, joint names. */
 #ifndef GP_EDITDIST_H

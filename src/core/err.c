@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* err.c - filling and formatting struct gp_error, and the escaping of input quoted in
  * messages (shared by every reader, so a hostile file cannot drive the terminal). */
 #include "core/err.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* err.h - errors as values: a code, and where (file, line, column, key) and why.
  * The core never prints; callers format a gp_error with gp_error_format(). */
 #ifndef GP_ERR_H

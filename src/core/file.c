@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* file.c - opening and reading the files the readers take from users and traces (file.h).
  * O_NONBLOCK on open is what keeps a FIFO from hanging us before fstat can refuse it; the
  * size is checked before a byte is read, so /dev/zero or a sparse 4 GiB file costs nothing. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* file.h - the one way the program opens a file it reads (a configuration, a motion table,
  * a BVH clip, a joint map, a trace): regular files only, never blocking on a FIFO or a
  * device, bounded in size. */

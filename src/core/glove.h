@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* glove.h - the glove sample (docs/design.md §2): what every source delivers (P5 driver,
  * trace replay, virtual glove) and what the control core consumes. */
 #ifndef GP_GLOVE_H

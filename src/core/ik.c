@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ik.c - analytic two-bone IK: a hinge solve at the mid joint (law of cosines projected on
  * the hinge plane), then a swing and a swivel of the start joint, then sub-tree FK.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ik.h - analytic two-bone IK (arms and legs) as a job on a pose's world transforms: a
  * hinge at the mid joint that bends one way only, a pole for the swivel, softened reach. */
 #ifndef GP_IK_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* map.c - workspace normalisation, range mapping, the waist point and the body frame.
  * Everything here is a handful of multiply-adds; only map_body_set calls sin/cos. */
 #include "core/map.h"

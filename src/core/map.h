@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* map.h - workspace-to-range scaling (docs/design.md §3), the waist control point, the body
  * frame (origin on the floor under the pelvis, turned by the heading) and glove rotations. */
 #ifndef GP_MAP_H

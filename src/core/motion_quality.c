@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* motion_quality.c - the motion-quality metrics of motion_quality.h: foot contact and
  * slide, the lowest foot point, the still-input joint step, and the centre of mass against
  * the support polygon. */

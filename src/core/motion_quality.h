@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* motion_quality.h - motion-quality metrics over a replayed sequence of poses (issue 12,
  * `make motion-report`): planted-foot slide, lowest foot point, joint step while the input
  * is still, and how often the centre of mass stands near the support polygon.

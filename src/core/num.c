@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* num.c - locale-independent decimal parsing.
  *
  * Fast path (Clinger): with at most 19 significant digits the mantissa m is an exact

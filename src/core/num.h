@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* num.h - decimal number parsing that ignores the C locale, shared by every text parser
  * (BVH, traces, configuration).  Fast for the short numbers real files hold. */
 #ifndef GP_NUM_H

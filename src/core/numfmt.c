@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* numfmt.c - locale-free fixed-point formatting (see numfmt.h).
  *
  * Why not snprintf("%.6f"): it follows LC_NUMERIC (the TUI sets the locale for ncursesw),

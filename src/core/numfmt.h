@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* numfmt.h - fixed-point number text that is the same on every machine and in every
  * locale: the trace writer and the headless JSON output both print numbers through it. */
 #ifndef GP_NUMFMT_H

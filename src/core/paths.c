@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* paths.c - the data directory search of paths.h, and the containment
  * test that keeps a trace's files inside its own world.  Pure apart from getenv, readlink
  * on /proc/self/exe, access(2) and realpath(3): nothing is printed or allocated. */

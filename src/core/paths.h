@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* paths.h - where glovepup's data files (the character, key postures, clips and the motion
  * table, docs/design.md §5) are found at run time: installed, or in the source tree. */
 #ifndef GP_PATHS_H

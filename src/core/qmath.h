@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* qmath.h - the quaternion operations of the per-frame path, inline and alias-safe
  * (out may be an input), for unit quaternions (cglm's rotatev renormalises every call).
  * With SSE2 the 4-wide ones use it; results stay deterministic (no reciprocal estimates:

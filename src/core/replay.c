@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* replay.c - the fixed-rate replay loop of docs/trace-format.md §4 and the @expect checks (see
  * replay.h for the frame and expectation rules). */
 #include "core/replay.h"

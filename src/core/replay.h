@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* replay.h - deterministic replay of a trace (docs/trace-format.md §4): fixed-rate frames, per-hand
  * sample-and-hold, and the @expect checks, independent of any output.
  *

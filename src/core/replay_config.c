@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* replay_config.c - a trace's @config lines applied to a configuration (docs/trace-format.md §3:
  * before the first frame, wherever they stand).  Apart from replay.c so that the replay
  * loop links without the configuration reader.

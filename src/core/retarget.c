@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* retarget.c - a mocap BVH onto the character, once at load (retarget.h): up axis and
  * unit detection, rest-pose alignment in world space, root scaled by leg length, feet on
  * the source's floor through the leg IK of ik.c.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* retarget.h - any mocap BVH as a clip on the character (glovepup.conf(5), "Clips from a
  * mocap library"): joint roles by name (built-in conventions or a user map file) or by
  * topology, up axis and unit detection, rest-pose alignment in world space, the root

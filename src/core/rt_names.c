@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* rt_names.c - which joint of a mocap skeleton is which bone: the built-in naming
  * conventions, a fallback by topology, and user map files (retarget.h). */
 #include "core/retarget.h"

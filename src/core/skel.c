@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* skel.c - skeleton storage and forward kinematics.
  *
  * FK is one forward loop because parents precede children:

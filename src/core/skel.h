@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* skel.h - the skeleton (joints and End Sites as parent-before-child arrays) and
  * forward kinematics from local to world transforms.
  *

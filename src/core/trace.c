@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* trace.c - reading glovepup trace files (docs/trace-format.md §1-3, §6) into a struct trace, and the
  * writer's line formatters.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* trace.h - glovepup trace files (docs/trace-format.md, glovepup-trace(5)): the reader, which turns a
  * whole file into a compact struct trace, and the writer's line formatters.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* factory.c - --source specs to glove sources (see factory.h). */
 #include <string.h>
 

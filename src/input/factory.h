@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* factory.h - the one place a source spec given to --source is read and opened: p5,
  * virtual, trace:FILE, vmc[:[HOST:]PORT] and gamepad[:DEVICE].  A new device is a file in src/input and a
  * line in each of source_parse and source_open. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* filter.c - 1-euro filter.  Each stage is an exponential smoother with
  *   alpha = 1 / (1 + tau / dt),  tau = 1 / (2 pi cutoff),
  * first on the derivative (cutoff dcutoff), then on the value with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* filter.h - the 1-euro filter (Casiez, Roussel, Vogel, CHI 2012): a low-pass whose cutoff
  * rises with speed, so a still hand is smooth and a moving hand keeps little lag. */
 #ifndef GP_FILTER_H

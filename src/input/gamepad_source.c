@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gamepad_source.c - the twin-stick glove (see gamepad_source.h): evdev events to hand
  * positions and finger switches, and the device's life: found, read, unplugged, found
  * again.

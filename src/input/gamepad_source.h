@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* gamepad_source.h - a gamepad as two gloves, the "twin-stick glove": each hand has a stick
  * for x and y and an analog trigger for z, a shoulder button as its index finger and a
  * stick click as its thumb (the gamepad.* keys of glovepup.conf(5) remap them), read from

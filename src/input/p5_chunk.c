@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_chunk.c - phase-locked reassembly of P5 input reports from packet-sized reads.
  *
  * Invariant: ring holds chunks idx-k .. idx-1 (when idx >= k), chunk i at slot i mod k, so

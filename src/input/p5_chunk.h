@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_chunk.h - reassembly of P5 input reports from the reads hidapi-libusb returns: one
  * interrupt packet per read (probably 8 bytes, so three per report) or whole 24-byte
  * reports.  Pure; docs/p5-protocol.md §2 "Mis-framing" and §6 "chunking". */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_decode.c - P5 report decoding: the MSB-first bit stream of input report 1 and the
  * fixed layouts of feature reports 6, 9 and 12 (docs/p5-protocol.md §1-2). */
 #include "input/p5_decode.h"

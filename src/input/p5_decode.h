@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_decode.h - P5 glove reports as bytes -> structs (docs/p5-protocol.md §1-2): input report 1,
  * feature reports 6, 9 and 12, hex text, and the tangent-overflow unwrap.  Pure: no I/O. */
 #ifndef GP_P5_DECODE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_hid.c - the P5 transport over hidapi-libusb: the only file that includes hidapi.h.
  * The kernel ignores the P5, so hidraw would see nothing; libusb opens it directly.
  *

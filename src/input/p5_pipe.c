@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_pipe.c - one glove's report-to-sample pipeline (see p5_pipe.h) and raw-line replay.
  * Lost tracking holds the last filtered pose and says so in the flags: the control core
  * never sees a jump to zero. */

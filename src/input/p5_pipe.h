@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_pipe.h - the P5 per-glove pipeline shared by the live driver and trace replay:
  * report bytes -> decode -> unwrap -> triangulate -> reject outliers -> rigid fit ->
  * user frame -> 1-euro filters -> docs/design.md §2 sample.  Pure; allocates nothing. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_side.c - saving a learned glove side into the configuration (p5.left.path and
  * p5.right.path), so the next session knows the gloves by their USB ports. */
 #include "input/p5_side.h"

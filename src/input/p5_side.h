@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_side.h - remembering which P5 glove is which: the USB port path of a glove whose side
  * was learned (A = left, B = right) saved as p5.left.path / p5.right.path. */
 #ifndef GP_P5_SIDE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_solve.c - P5 pose from LED angles: triangulation, outlier rejection, Horn's rigid fit.
  *
  * Sensor model (docs/p5-protocol.md §3.1, with Fischman's horizontal unwarp made exact): each

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_solve.h - P5 LED angles -> hand pose: per-LED triangulation from the tower's two
  * heads, outlier rejection by the factory LED geometry, and a least-squares rigid fit
  * (Horn's quaternion method) to the feature-12 LED model.  Pure; docs/p5-protocol.md §3.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_source.c - struct glove_source for P5 gloves: enumeration every opt.rescan seconds
  * while a glove slot is free, open by path (interface 1), calibration from features 12, 6
  * and 9, reassembly, the pipeline, left/right assignment, and disconnects (read -1). */

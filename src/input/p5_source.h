@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_source.h - the P5 glove source: up to two gloves over a p5_transport, hotplug by
  * periodic enumeration, sides by USB port path or a button press, one pipeline each. */
 #ifndef GP_P5_SOURCE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_sysfs.c - P5 towers from /sys/bus/usb/devices (see p5_sysfs.h). */
 #include "input/p5_sysfs.h"
 

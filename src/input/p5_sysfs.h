@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_sysfs.h - the P5 towers the kernel lists in /sys/bus/usb/devices: no USB traffic and
  * no permission needed, so it is cheap enough for every rescan, and it tells "not plugged
  * in" from "plugged in but not accessible". */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_trace.c - raw P5 trace lines decoded again (see p5_trace.h): the records of a hand
  * that has raw lines are rebuilt from them, so replay sees what this driver makes of the
  * glove's reports rather than what the recording driver wrote. */

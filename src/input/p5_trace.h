@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_trace.h - re-decoding the raw P5 lines of a trace (glovepup-trace(5), "Raw device
  * lines") through the P5 pipeline into the trace's sample records, before replay. */
 #ifndef GP_P5_TRACE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_transport.h - the USB HID operations the P5 source needs, as function pointers, so
  * the driver runs over hidapi-libusb (p5_hid.c) and over a fake transport in tests. */
 #ifndef GP_P5_TRANSPORT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* source.h - one interface for every glove source: the P5 driver, trace replay and the
  * virtual glove.  A source delivers docs/design.md §2 samples and never blocks. */
 #ifndef GP_SOURCE_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* trace_source.c - trace playback as a glove source (see trace_source.h). */
 #include "input/trace_source.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* trace_source.h - a glove source that plays a trace's samples by the caller's clock
  * (glovepup replay in the TUI, demo, and `glovepup record --source trace:FILE`). */
 #ifndef GP_TRACE_SOURCE_H

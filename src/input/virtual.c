@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* virtual.c - the keyboard/mouse glove (see virtual.h).  State is two hands, each with a
  * target and a current position; poll() advances the current positions toward the targets
  * with a speed limit and emits one sample per hand per 1/60 s of the caller's clock. */

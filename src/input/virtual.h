@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* virtual.h - the virtual glove: a glove_source for two hands moved by the keyboard and the
  * mouse, so anyone without gloves can puppeteer.  No curses here: the TUI maps keys to
  * these calls (key map in glovepup(1), KEY BINDINGS).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* vmc_source.c - hands from a VMC sender (see vmc_source.h): an OSC reader for the
  * messages VMC uses, the sender quirks, forward kinematics to the hands, and the UDP
  * socket.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* vmc_source.h - a glove source from a VMC sender (a webcam or VR hand tracker, or another
  * glovepup): the hands' positions, orientations and finger bends from the bone stream,
  * direct hand poses or device trackers, read from UDP without blocking.  The meaning of

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* export.c - the BVH clip a performance is baked into.  The file itself is written by
  * bvh_write/bvh_save, which mirror the control frame back to right-handed Y-up, so the
  * file plays in Blender and other viewers as it played in glovepup. */

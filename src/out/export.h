@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* export.h - baking a performance into a BVH clip of the character: one frame per control
  * step, each frame the pose the step produced (what headless replay prints). */
 #ifndef GP_EXPORT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* json.c - the JSON Lines frame of docs/trace-format.md §5, formatted by hand into a caller buffer
  * (about 150 numbers a frame with every joint: snprintf would dominate the replay), and
  * the chunked writer headless replay sends the frames through. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* json.h - headless output (docs/trace-format.md §5): one JSON object per frame, with a fixed field
  * order and fixed number formatting, so the same replay prints the same bytes everywhere.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* osc.c - VMC and raw OSC streams over UDP.
  *
  * Every message is built once with liblo when the stream opens; a frame only rewrites the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* osc.h - live OSC output: the VMC protocol for avatar apps (--vmc) and a raw glove and
  * state stream (--osc).  liblo encodes every message; we send the encoded bytes through
  * our own non-blocking UDP socket so a frame never blocks and never allocates. */

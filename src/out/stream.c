@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* stream.c - opening, feeding and closing the --vmc and --osc streams. */
 #include "out/stream.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* stream.h - the live streams a session can send every control step: VMC to avatar
  * apps (--vmc) and the raw glove and state stream (--osc).  One object so that the TUI
  * and headless replay wire them the same way. */

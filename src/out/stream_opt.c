@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* stream_opt.c - the command-line side of the --vmc and --osc streams: their options and
  * HOST:PORT values checked, apart from stream.c and osc.c so that a command parsing them
  * links no liblo (the lean glovepup parses `replay --headless` options itself). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib_int.h - the calibration wizard's state, shared by its flow (calib_wizard.c) and
  * its drawing (calib_view.c).  Includes curses through tui_curses.h. */
 #ifndef GP_TUI_CALIB_INT_H

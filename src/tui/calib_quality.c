@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib_quality.c - calibration quality in the main TUI: how often each hand clipped at
  * its workspace box over the last TUI_CLIP_FRAMES steps (shown in the glove panels), and
  * the `K` key that redoes one calibration step on this screen and comes back. */

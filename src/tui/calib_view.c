@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib_view.c - drawing the calibration wizard: the step list, instructions, progress,
  * live hands against their boxes, results, warnings, and the ranges preview (a stick
  * figure through the mapped targets, the waist box and the motion thresholds). */

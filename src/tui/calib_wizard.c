@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib_wizard.c - the calibration wizard's flow: glove source, per-step recording,
  * keys, computing after each step (core/calib.h), saving and --record.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* calib_wizard.h - the `glovepup calibrate` wizard in the terminal: rest, sweep, fingers
  * and ranges steps over a live glove source, then saving the calibration keys. */
 #ifndef GP_TUI_CALIB_WIZARD_H

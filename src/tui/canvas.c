@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* canvas.c - braille and ASCII rasters with Bresenham lines (see canvas.h).
  * Braille dot numbering (Unicode): left column dots 1,2,3,7 = bits 0,1,2,6; right column
  * dots 4,5,6,8 = bits 3,4,5,7, top to bottom. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* canvas.h - a raster of terminal cells for line drawings, without curses: braille cells
  * (2x4 dots each, U+2800 + dot bits) or one ASCII glyph per cell chosen by line slope.
  * Fixed-size storage, so nothing is allocated per frame. */

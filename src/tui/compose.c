@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* compose.c - layout, the text-run list, the frame hash and the painter: the only code
  * that turns a composed frame into curses calls. */
 #include <math.h>

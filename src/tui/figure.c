@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* figure.c - rasterise the character (see figure.h).  Drawing order gives precedence:
  * ground, then shadow, then body, so the figure stays readable where they overlap. */
 #include <math.h>

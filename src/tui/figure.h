@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* figure.h - the stick figure: bones, shadow, ground grid and head of a posed skeleton,
  * rasterised onto a canvas through a projection.  No curses. */
 #ifndef GP_TUI_FIGURE_H

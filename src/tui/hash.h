@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* hash.h - 64-bit FNV-1a, used to tell whether a frame's drawn state changed. */
 #ifndef GP_TUI_HASH_H
 #define GP_TUI_HASH_H

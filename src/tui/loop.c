@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* loop.c - the one loop: wall clock (or none), fixed-rate control steps, input, signals,
  * and at most one paint per frame at the --fps cap, skipped when the composed frame's
  * hash did not change.  Owns the terminal: set up, restored on every exit path. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_bar.c - the one-line key help and the status line, and the keys they describe:
  * quit, the replay timeline (pause, step, speed, loop, back to start) and the live keys
  * (recentre, reset). */

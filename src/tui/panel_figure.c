@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_figure.c - the stick-figure panel: projection set-up each frame from the view and
  * orbit, the figure rasterised from the const pose, and the view/orbit keys. */
 #include <math.h>

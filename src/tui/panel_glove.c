@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_glove.c - one glove's panel (22 x 10 cells): source and tracking state, report
  * rate, buttons, raw and calibrated position, orientation, a top-down workspace box with
  * the hand's marker (flagged outside the workspace) and the percentage of recent frames it

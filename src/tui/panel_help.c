@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_help.c - the help overlay (`?` or F1): every key of the view in use, how to
  * reach waist control and the motions, and what the gauges' letters mean.  It covers the
  * figure and the panels (the help and status lines stay) until a key closes it. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_mode.c - the mode panel: control family, each hand's mode, the active leg, and
  * the reasons the control core gave, plus the waist-engagement meter. */
 #include <math.h>

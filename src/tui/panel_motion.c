@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_motion.c - the motion panel: the waist control point against the motion table's
  * thresholds in a top-down gauge (x across, z up) and a side gauge (z across, y up), the
  * selected motion and its playback direction, clip progress and the cancellation window. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* panel_virtual.c - keys and mouse for the virtual glove (key map in glovepup(1)):
  * Tab selects the left hand, the right hand or both; arrows move across (x) and forward
  * (z), PgUp/PgDn up and down (y); f thrusts forward fast (a punch or a kick); y p r and

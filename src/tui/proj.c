@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* proj.c - views and orbit (see proj.h).
  * Screen axes for yaw a and pitch b: u = x cos a - z sin a (right), depth d = x sin a +
  * z cos a, v = y cos b + d sin b (up).  a = 0 looks from behind the character (its right

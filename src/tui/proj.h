@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* proj.h - orthographic projection of control-frame points (x right, y up, z forward,
  * metres) onto canvas dots, for the views back, front, side and top, orbited by a yaw and
  * a pitch.  Pure maths, no curses. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* session.c - option parsing, set-up and teardown shared by demo, replay, virtual and
  * live (see session.h).  Everything is loaded before the screen opens, so an error is
  * printed on a normal terminal with its file and line. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* session.h - what every interactive subcommand (demo, replay, virtual, live) shares:
  * options (parsed by src/cmd/session_opts.c), configuration, the character, a glove source, the loop, and teardown in
  * reverse order.  The subcommand files only choose the source. */

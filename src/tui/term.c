@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* term.c - the real terminal behind curses (see term.h): a memory file as curses' output,
  * forwarded once per frame, and the terminal modes set and restored by hand.
  *

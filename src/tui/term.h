@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* term.h - the real terminal behind curses: curses draws into a memory file, and each
  * frame's bytes reach the terminal with one write(2); the terminal modes curses would
  * set on its output are set (and restored) here on the real terminal. */

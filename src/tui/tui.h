@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tui.h - the terminal program: one loop wiring a glove source to ctl_step and to the
  * screen, with a wall clock and a frame cap (or, for tests and benchmarks, no clock). */
 #ifndef GP_TUI_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tui_curses.h - the one header that includes curses, and the TUI's internal state shared
  * by the loop, the panels and the painter.
  *

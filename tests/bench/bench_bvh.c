@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_bvh.c - what bvh_parse costs on a text already in memory, for the instructions per
  * byte that tests/bench/bvh_parse.sh counts with callgrind.
  *

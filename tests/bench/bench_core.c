@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_core.c - microbenchmark of the maths of one control step on a synthetic 50-joint
  * character: a 5-posture blend, a clip sample mixed in, FK of 50 joints, IK on 4 limbs,
  * against a naive baseline (Euler -> quaternion per frame, slerp, matrices) in the same run.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_p5.c - the P5 driver's lag and latency.
  *   bench_p5                  the 1-euro filter's lag behind a hand moving at 1 m/s, with
  *                             the configuration's default filter.* keys (the simulator of

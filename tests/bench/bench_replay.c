@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_replay.c - headless replay throughput on the long trace (make bench): frames per
  * second with --output none (parse + core) and while formatting every joint as JSON Lines
  * through json_out, replay --headless's path (written to /dev/null, unbuffered by stdio as

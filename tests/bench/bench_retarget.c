@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_retarget.c - what loading a mocap clip costs: rt_retarget of a synthetic clip on
  * the character's skeleton, its joints renamed "mixamorig:..." and its rest pose lying on
  * its side, every joint swinging, onto data/character.bvh.

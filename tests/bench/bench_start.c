@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_start.c - issue 18's whole-process figures (make bench): `glovepup replay
  * --headless --output none` of a one-frame trace (the start: the model from the built-in
  * data, then one frame) and of the long trace, timed from spawn to exit on the wall

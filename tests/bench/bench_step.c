@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bench_step.c - the whole control step (ctl_step) on the project's character, postures
  * and clips, in three scripted sessions that stay in one control family each:
  *   position  left hand still in leg mode, right hand in sync mode circling: IK on an arm,

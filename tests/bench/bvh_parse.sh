@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # bvh_parse.sh BUILDDIR - instructions per byte of bvh_parse (issue 25 item 5: at most 25,
 # about 80 before), counted by callgrind on bench_bvh, which parses texts already in memory:
 #   the built-in clips (every data/**/*.bvh, together) and the largest BVH fixture in

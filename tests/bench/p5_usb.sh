@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/bench/p5_usb.sh BUILDDIR - latency of the real P5 path: an emulated tower
 # (tests/usb/p5emu) streams a hand circling at 0.3 m/s at the glove's rate (41.7 Hz, 8-byte
 # packets 8 ms apart); bench_p5 --usb runs the P5 source over hidapi-libusb, the control

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # startup.sh BUILDDIR - issue 18's and 25's start-up and trace-reading counts (make bench),
 # by callgrind, which counts instructions the same on a busy machine as on an idle one:
 #   the one-frame start, `glovepup replay --headless --output none` of a one-frame trace

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tests/bench/targets.awk - the table at the end of `make bench`: every line
 #     target NAME VALUE OP LIMIT UNIT
 #     wall NAME VALUE OP REFERENCE UNIT

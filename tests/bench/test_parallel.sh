@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/bench/test_parallel.sh BUILDDIR - wall time of `glovepup test` with -j 1 and -j 2
 # over 200 trace files, each a copy of a committed trace (traces/*.trace taken in turn, so
 # long-session.trace is among them about 8 times), put in a temporary directory: the

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/bench/tui_bytes.sh BUILDDIR - what the TUI sends to the terminal, measured through
 # a pty with script(1), and the instructions it spends rendering (callgrind), at 80x24.
 #

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # baked.sh - the start from built-in data (glovepup(1) FILES): a default replay opens no
 # BVH file and writes nothing under XDG_CACHE_HOME or HOME (strace -f -e trace=file),
 # GLOVEPUP_DATADIR makes its files stand for the built-in data, a clip a trace names is

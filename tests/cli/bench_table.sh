@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/bench_table.sh - tests/bench/run's table of targets: the "target NAME VALUE OP
 # LIMIT UNIT" lines of benchmark binaries and scripts (fakes here) are collected, each
 # figure listed beside its target, shortfalls and malformed lines flagged, the callgrind

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # build.sh - the build's user-facing contract: --help/--version, install and uninstall
 # under DESTDIR (by its manifest, never a udev rule it did not put there; a user's ~/.local
 # install as uid 65534), and unknown commands.

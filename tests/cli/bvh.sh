@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/bvh.sh - `glovepup bvh info` and `glovepup bvh convert`: output, --help,
 # conversion, and malformed files failing with FILE:LINE:COL and exit status 2.
 set -u

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # calib_sweep.awk - a synthetic calibration session as a trace, for tests/cli/calibrate.sh:
 # rest 0..3 s at each box centre, sweep 3..13 s (a clipped-sine Lissajous that dwells at
 # the box faces), fingers 13..19 s (open, fist), with noise, lost samples and outliers.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # calibrate.sh - `glovepup calibrate`: headless calibration of synthetic sweeps (noise,
 # lost samples, outliers) within 1 cm of the intended boxes, the step windows (@meta,
 # options, defaults), a refused degenerate finger range, saving into a commented file

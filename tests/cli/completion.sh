@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # completion.sh - the bash and zsh completions (completions/): commands, a command's
 # options as its --help gives them, bvh's four subcommands, trace files for replay, the
 # fixed values of --source (trace:FILE), --step, --raw, --joints, --up and replay --output,

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # config.sh - `glovepup config`: the effective configuration from the defaults, a file and
 # a trace's @config lines; its text reads back as the same configuration; bad files,
 # bad usage and a full disk.

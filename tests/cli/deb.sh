@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/deb.sh - the Debian package: scripts/deb (make deb) builds it with
 # dpkg-buildpackage from debian/ and lintian passes it; its contents are the programs
 # (one, glovepup), the three man pages, the data, the udev rule and the docs; extracted into a scratch root,

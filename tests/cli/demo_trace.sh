@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # demo_trace.sh - the generated traces.  The demo trace `glovepup demo` loops: it is
 # tools/demotrace.c's output, it parses, and its @expect lines (every control family, hand
 # mode, active leg, motion, backward playback and arm-over-walk) hold with the default

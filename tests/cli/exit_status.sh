@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # exit_status.sh - every row of the EXIT STATUS table of glovepup(1), run: each command
 # that reads a file named on its command line, given a missing file, a directory, an
 # unreadable file and a malformed one, exits with the status the table gives.  The rows

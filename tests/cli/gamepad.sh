@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # gamepad.sh - `--source gamepad`: an emulated gamepad under umockdev (tests/usb/gamepad.*)
 # recorded as two gloves: the left stick moves the left hand across its workspace box, the
 # right trigger pulls the right hand forward, L1 bends the left index, R3 the right thumb,

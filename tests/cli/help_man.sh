@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # help_man.sh - every option each command's --help prints is in glovepup(1) for that
 # command, and every option glovepup(1) gives a command is in its --help: long and short
 # forms, both ways.  The man page's options of a command are those of its entries in

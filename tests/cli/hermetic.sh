@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/hermetic.sh - the tests never read the user's files: tests/run gives every test
 # a home, configuration, cache, data and runtime directory of its own under TESTS_TMP, and
 # runs the traces with `glovepup test --defaults`.  A user's calibrated glovepup.conf is

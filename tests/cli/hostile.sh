@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # hostile.sh - hostile input, round three (issue 29): a shared trace shows nothing of its
 # folder, nothing blocks on a special file, the work and memory a trace demands stay in
 # proportion, and map errors are positioned like clip errors.  Each check fails on main

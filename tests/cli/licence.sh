@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/licence.sh - the licence: LICENSE holds the MIT text with the project's
 # copyright line, the README names it, and debian/copyright is machine-readable (DEP-5):
 # a Format line, every Files paragraph with Copyright and License, and every licence it
@@ -51,3 +52,16 @@ check "debian/copyright: every Files paragraph complete, every licence in full${
 check "debian/copyright: Files: * is Expat (MIT), the authors'" sh -c \
     'grep -A2 "^Files: \*$" "$1" | grep -q "^License: Expat$" && grep -A2 "^Files: \*$" "$1" | grep -q "^Copyright: 2026 the glovepup authors$"' \
     - "$top/debian/copyright"
+
+# every source file says its licence: C, shell, make, awk, man pages, completions, udev
+missing=$(cd "$top" && git ls-files 2>/dev/null | grep -E '\.(c|h|sh|awk|inc|js|bash|rules|[1-9])$|(^|/)(Makefile|run|rules|_glovepup)$|^scripts/' |
+    while IFS= read -r f; do
+	case "$f" in tests/fuzz/seeds/*|traces/*|tests/traces/*|data/*) continue ;; esac
+	grep -q 'SPDX-License-Identifier: MIT' "$f" || echo "$f"
+    done)
+if ! git -C "$top" rev-parse --git-dir >/dev/null 2>&1; then
+	echo "ok - every source file carries SPDX-License-Identifier: MIT # SKIP not a git checkout"
+else
+	check "every source file carries SPDX-License-Identifier: MIT${missing:+ (not: $(echo $missing | cut -c1-200))}" \
+	    [ -z "$missing" ]
+fi

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # man_render.sh - the man pages as mandoc renders them: every quote closes before the
 # next one opens.  Nested quoting macros (".Ql a , Ql b" on one line: the first Ql takes
 # the rest of the line) render as ‘a, ‘b’’ and mandoc -Tlint does not see it.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # messages.sh - messages that say what to do: --vmc HOST:PORT written with a space, a
 # mistyped command, `help [COMMAND]` and `version`, a trace with no @expect, no P5 glove
 # for record and calibrate, calibrate --config NEWFILE, one error style

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # motion_report.sh - tools/motion_report (`make motion-report`): it replays traces given as
 # arguments and prints one row each and an overall row, the same figures on every run and
 # whatever the user's glovepup.conf says; bad traces and bad usage exit 2 with the file

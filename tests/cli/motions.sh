@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # motions.sh - the committed character, postures and clips (data/) are exactly what
 # tools/motiongen makes, are right-handed Y-up with the right side at BVH -x, are read by
 # `glovepup bvh info`, and data/motions.conf names them.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/p5.sh - `glovepup p5 decode` and `glovepup devices` from the command line:
 # real captured feature bytes, the synthetic report, JSON shape, errors and exit status.
 G=${GLOVEPUP:?}

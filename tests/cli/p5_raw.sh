@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # p5_raw.sh - raw P5 trace lines replayed through the P5 pipeline (glovepup-trace(5), "Raw
 # device lines"; glovepup(1), "RAW P5 TRACE LINES"): tools/p5rawgen writes the simulator's
 # reports for a known right-hand pose beside deliberately wrong decoded lines; replay must

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # record_virtual.sh - `glovepup record --source virtual`: the virtual glove played in the
 # terminal UI (through tmux, as a person would) and every sample written as a trace that
 # the replayer accepts; a clean stop on q and on SIGTERM; a write failure (a file size

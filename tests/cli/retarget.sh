@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/retarget.sh - mocap files as clips: `glovepup bvh info` judging up axis, units
 # and height of every shared fixture, `glovepup bvh retarget` writing the character, map
 # files and bad input failing with FILE:LINE and exit status 2, and a retargeted clip in

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # safety.sh - hostile input and file safety (issue 17): a trace's @config reaches only its
 # own directory and the data directory; clips and tables are bounded regular files; the
 # work a trace demands is capped; saves keep the owner and mode and refuse read-only

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/test_jobs.sh - `glovepup test -j N`: the output (standard output, standard
 # error, both into one file) and the exit status are those of -j 1 for any N, over passing,
 # failing, unchecked and malformed traces; bad -j values; a worker that crashes costs only

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # tmux.inc - sourced by the tests that drive the terminal UI through tmux (S names the
 # session).  A private tmux server, its socket under TMUX_TMPDIR (which subshells inherit
 # too): the tests never touch the user's own sessions, and the server, with the

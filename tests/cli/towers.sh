@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/towers.sh - what a take survives: one tower's unplug never costs the other
 # glove its samples, dropped and garbage packets never become a pose (both through the
 # emulated towers of tests/usb/p5emu under umockdev), a full disk never replaces a

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/trace.sh - traces end to end (docs/trace-format.md, glovepup-trace(5)): headless replay
 # output, glovepup test messages and exit codes, the malformed traces of tests/traces/bad,
 # and glovepup record's promises (a full disk, a file size limit, SIGINT/SIGTERM/SIGHUP).

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tui.sh - the terminal program driven as a person would, through tmux (send-keys,
 # capture-pane): panels, the keys of the help line, resizing, the ASCII fallback, a
 # replay paused on the right frame, one truth with headless replay, signals and

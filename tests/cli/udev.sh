@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/udev.sh - the udev rule: its syntax (udevadm verify where systemd has it, else
 # udev_rules.awk), where `make install-udev` and `make uninstall-udev` put it for each PREFIX,
 # udev.pc, UDEVDIR and DESTDIR, udev told after a real install, and what `glovepup devices`

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # udev_rules.awk - a strict reader of udev rules files, for tests/cli/udev.sh where
 # `udevadm verify` (systemd 254 and later; Debian 12 has 252) is missing.  Syntax and keys
 # are those of udev(7): a rule is one line of comma-separated KEY OP "VALUE" pairs, a

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # tests/cli/usb.sh - the real binary, through hidapi-libusb and libusb, against emulated P5
 # towers (tests/usb/p5emu under umockdev): devices, record against scripted poses and raw
 # bytes, live in tmux, unplug and replug, two towers, permission denied, a wrong report

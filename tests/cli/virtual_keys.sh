@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # virtual_keys.sh - the virtual glove reaches the features a real glove does, driven
 # through tmux as a person would: the thrust key fires the default punch (arm mode) and
 # kick (leg mode) gesture rows, and the orientation keys turn a glove (its panel shows the

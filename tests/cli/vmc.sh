@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # vmc.sh - the --vmc and --osc streams against a real receiver (liblo's oscdump on
 # loopback): addresses, argument types, bone count, values equal to the headless
 # replay's frame by frame, and no harm when nobody listens.  (That nothing is lost over

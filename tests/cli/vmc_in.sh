@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # vmc_in.sh - `--source vmc`: glovepup's own VMC output of a committed trace, sent over
 # loopback into `record --source vmc`, gives the hands the character has (relative to its
 # hips, plus vmc.*.offset) within 1 mm and the glove's bends within 0.02; sender quirks

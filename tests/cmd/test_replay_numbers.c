@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_replay_numbers.c - headless JSON numbers (src/out/json.c, numfmt_fixed6) against
  * the reference formatter, numfmt_fixed with 6 decimals: every number that
  * `replay --headless --joints all` prints for every committed trace, with the raw P5

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bvh_ref.c - the BVH reader as it was before issue 25 made it fast (main 525efdc's
  * src/core/bvh.c, its reading half, unchanged but for the entry point's name): the
  * reference that tests/core/test_bvh.c and tests/fuzz/fuzz_bvh_diff.c hold bvh_parse to,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* bvh_ref.h - the reference BVH reader (tests/core/bvh_ref.c): main 525efdc's bvh_parse,
  * kept to check the fast one against. */
 #ifndef GP_BVH_REF_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* rig.h - a character driven by two synthetic gloves through ctl_step at 60 Hz, for the
  * control core's tests (test_ctl.c, test_body.c).  Include after cmocka.h. */
 #ifndef GP_TEST_RIG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_bake.c - the built-in data (gen/baked.c, core/bake.h) against data/ parsed now:
  * the same character, postures and clips bit for bit, the input hash of today's files,
  * the format check, and the clip loading beside it (a user's row parsed, one file under

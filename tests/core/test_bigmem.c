@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_bigmem.c - big blocks and the arena (src/core/bigmem.c): usable to their last
  * byte, kept across growth, big ones on a 2 MiB boundary where huge pages are asked for,
  * arena blocks zeroed, apart and aligned. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_blend.c - posture weights and quaternion blends (src/core/blend.c): weights of 0
  * and 1 reproduce an input, weights sum to 1, sign alignment, the ease curve. */
 #include <math.h>

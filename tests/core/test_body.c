@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_body.c - how the body moves (docs/design.md §4.1-4.3, src/core/ctl_body.c): the
  * stance, the pelvis following the waist point over planted feet, still hands giving a
  * still body, clips that start from the pose on screen and leave the feet where they

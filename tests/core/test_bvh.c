@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_bvh.c - BVH reading and writing (src/core/bvh.c): grammar and quirks of
  * docs/bvh-format.md, every error class with its position, rotation order and mirror
  * against hand-computed matrices, limits, round trips, and the shared fixtures; and the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_calib.c - calibration maths (src/core/calib.c) on synthetic sweeps with noise,
  * glitches and lost samples: the boxes must come out within 1 cm of the intended ones. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_calib_io.c - the text side of calibration (src/core/calib_io.c): step windows, key
  * values, the keys a result writes, and the line that set a key; and that a saved
  * calibration reads back with config_load and keeps the file's comments. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_clip.c - clips (src/core/clip.c) built from a BVH held in memory: name remapping,
  * sampling between frames, root re-basing, cyclic accumulation without a pop. */
 #include <math.h>

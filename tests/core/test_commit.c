@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_commit.c - motion.cancel_mode = commit (ctl.c clip_commit, next_plant): one-shot
  * clips stay cancellable until their commit point, found from the clip's own feet, and a
  * walk stops gracefully at a foot plant with the feet together. */

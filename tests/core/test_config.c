@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_config.c - configuration defaults, parsing, errors and validation
  * (src/core/config.c). */
 #include <math.h>

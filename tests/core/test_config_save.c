@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_config_save.c - in-place, atomic rewriting of configuration keys
  * (src/core/config_save.c): comments and other keys survive byte for byte. */
 #include <dirent.h>

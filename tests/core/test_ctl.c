@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_ctl.c - the control step (src/core/ctl.c) end to end: synthetic glove samples fed
  * through ctl_step at 60 Hz with the project's character, postures and clips (data/),
  * checking the view (what headless output prints) and the pose. */

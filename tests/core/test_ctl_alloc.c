@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_ctl_alloc.c - the per-frame path allocates nothing: ctl_step through every control
  * family, with malloc/calloc/realloc/free counted.
  *

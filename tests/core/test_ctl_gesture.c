@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_ctl_gesture.c - the gesture rows' detector (src/core/ctl_gesture.c), driven
  * directly with hand modes and velocities, without a character. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_ctl_modes.c - the pure state machines of the control step (src/core/ctl_modes.c),
  * driven directly, without a character. */
 #include <math.h>

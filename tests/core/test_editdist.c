@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_editdist.c - the one edit distance of every "did you mean" (src/core/editdist.c). */
 #include <stdarg.h>
 #include <stddef.h>

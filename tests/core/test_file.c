@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_file.c - whole-file reads (src/core/file.c) and the escaping of quoted input
  * (gp_escape in src/core/err.c): what keeps hostile files from hanging the reader or
  * driving the terminal. */

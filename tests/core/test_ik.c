@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_ik.c - two-bone IK (src/core/ik.c): validity, then oracles (FK of the result
  * reaches the target; unreachable targets give a straight limb toward them), one-way
  * bending, soften continuity, the reached flag, the wrist rules, degenerate input. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_lean.c - the lean layer over clips (ctl_pose.c clip_lean, motion.lean): a waist
  * lean while a clip plays lays the matching key posture on it, the feet and the pelvis
  * stay the clip's, still hands lay nothing, and an arm driven over the clip eases it out. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_map.c - workspace normalisation, range mapping, the waist point, the body frame
  * and glove rotations (src/core/map.c). */
 #include <math.h>

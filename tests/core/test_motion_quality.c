@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_motion_quality.c - the motion-quality metrics (src/core/motion_quality.c) on a
  * hand-built skeleton: foot contact and slide, the lowest point, the still-input step, the
  * centre of mass from the segment table, and the support-polygon distance. */

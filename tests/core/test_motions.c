@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_motions.c - the shipped character, key postures and clips (data/, docs/design.md §5):
  * every quality criterion is measured by forward kinematics on the files as loaded. */
 #include <math.h>

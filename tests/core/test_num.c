@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_num.c - locale-independent number parsing (src/core/num.c). */
 #include <locale.h>
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_numfmt.c - locale-free number text (src/core/numfmt.c): fixed decimals for
  * traces and headless output, and the shortest exact text for configuration files. */
 #include <float.h>

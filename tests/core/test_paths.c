@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_paths.c - the data directory search and the containment test
  * (src/core/paths.c). */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_qmath.c - the per-frame quaternion operations (src/core/qmath.h): the SSE2 product,
  * rotate and forward-kinematics node give the references' bits exactly (cglm's product,
  * the plain-C rotate), on unit and non-unit quaternions, signed zeros, tiny and large

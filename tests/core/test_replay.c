@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_replay.c - replay semantics (src/core/replay.c) with a recording stand-in for the
  * control core: frame times, sample-and-hold, absent and lost gloves, expectations at the
  * first frame >= t and over ranges, and the name checks done at replay time. */

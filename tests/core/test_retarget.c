@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_retarget.c - retargeting (src/core/retarget.c, rt_names.c): the shared fixtures
  * onto data/character.bvh (limb directions, feet on the floor, sides, no NaN, detected
  * up axis and height), rest-pose alignment on synthetic skeletons, and bad input. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_trace.c - the trace reader and writer (src/core/trace.c): valid traces, every error
  * of docs/trace-format.md §6 with its line, column and message, and the writer's round trip. */
 #include <math.h>

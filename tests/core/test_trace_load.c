@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_trace_load.c - trace_load (src/core/trace.c), which parses a file a piece at a time
  * through one buffer: for texts whose lines cross the pieces' edges everywhere (LF and
  * CRLF, a byte order mark, long and overlong lines, errors far into the file, a last line

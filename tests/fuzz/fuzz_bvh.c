@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_bvh.c - libFuzzer harness for the BVH parser and writer (src/core/bvh.c).
  * Any input must parse or fail with a positioned error; whatever parses must hold its
  * invariants, write, and read back with the same shape. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_bvh_diff.c - libFuzzer harness holding bvh_parse (src/core/bvh.c, the fast reader)
  * to the reader it replaced (tests/core/bvh_ref.c): on every input the same return, the
  * same error (code, line, column, message) and, when it parses, every field and every

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_config.c - libFuzzer harness for the configuration reader: arbitrary bytes as a
  * glovepup.conf, then the effective configuration written and read back, which must give
  * the same configuration (the same text again). */

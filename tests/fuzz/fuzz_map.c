@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_map.c - libFuzzer harness for the joint map reader (rt_map_parse, rt_map_read in
  * src/core/rt_names.c) on the character's own skeleton.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_num.c - libFuzzer harness for the number readers (src/core/num.h, num.c): at every
  * offset of the input, num_scan_short (the trace reader's quick way) must give num_parse's
  * value and end or decline, num_parse_fast must give num_parse's status, value and end,

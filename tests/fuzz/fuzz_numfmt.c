@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_numfmt.c - libFuzzer harness for numfmt_fixed6 (src/core/numfmt.c), headless
  * output's fast formatter: every 8 bytes of input are a double's bits and every 4 a
  * float's, and each must print exactly the text of the reference, numfmt_fixed with 6

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_p5.c - libFuzzer harness for the P5 report path: decoder, chunk reassembly, the
  * pose pipeline and the raw-line replay parser must accept any bytes without a crash.
  * And an oracle for the reassembly: reports made from the input (distinct LEDs, no data

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_trace.c - libFuzzer harness for the trace reader (src/core/trace.c) and the
  * re-decoding of its raw P5 lines (src/input/p5_trace.c).
  * Any input must give either a trace or an error with a line; a parsed sample, written back

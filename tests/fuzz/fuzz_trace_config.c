@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_trace_config.c - libFuzzer harness for the path a shared trace takes into the
  * program: its @config lines on top of a user configuration, a motion table they may
  * name, and the clips that names, all inside a file-system sandbox.

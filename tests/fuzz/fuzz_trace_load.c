@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_trace_load.c - libFuzzer harness for reading a trace file a piece at a time
  * (trace_load, src/core/trace.c) against parsing the same bytes whole (trace_parse): the
  * same result code, error (file, line, column, message) and trace, record for record.  The

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* fuzz_vmc.c - libFuzzer harness for the VMC source's reader (src/input/vmc_source.c):
  * any datagrams, in any of the three modes, give finite hands and bends in [0, 1] or
  * nothing, never a crash; and a single message liblo reads with only int, float and string

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* watchdog.h - a hang detector for the harnesses whose inputs reach open(2): libFuzzer's
  * -timeout rides on SIGALRM, and a signal that interrupts an open blocked on a FIFO makes
  * it fail with EINTR (or restarts it), so a hang there went unreported.  A thread watches

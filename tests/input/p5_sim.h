@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5_sim.h - a P5 simulator written from the sensor geometry (docs/p5-protocol.md): projects a
  * known hand pose to the three angles per LED, quantises them to 10 bits (with wrap) and
  * encodes report 1.  Shared by tests/input/test_p5_solve.c and tools/p5rawgen.c, which

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_filter.c - the 1-euro filter (src/input/filter.c): exact first steps, lag falling
  * with beta, jitter suppression at rest, and degenerate time steps. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_gamepad.c - the twin-stick glove's mapping (src/input/gamepad_source.c, pad_*):
  * stick and trigger values to hand positions in the workspace boxes, dead zones, the
  * buttons as finger switches, remapped codes, what a frame without change gives, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_chunk.c - reassembly of P5 reports from 8-byte packets (src/input/p5_chunk.c):
  * clean streams, starting mid-report, dropped and inserted chunks, spurious 0x01 data
  * bytes, release at the next report's start, framing, whole 24-byte reads, and random

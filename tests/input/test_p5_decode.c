@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_decode.c - P5 report decoding (src/input/p5_decode.c): report 1 against an
  * independent MSB-first bit writer, features 12/6/9 against the real captured bytes. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_hid.c - the P5 source (src/input/p5_source.c) over a fake transport standing in
  * for hidapi (src/input/p5_hid.c): interface selection, features and mouse mode at open,
  * sides by path and by button, disconnect (-1), rescans and re-opening, bounded polls. */

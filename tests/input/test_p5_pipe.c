@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_pipe.c - the P5 pipeline and raw-line replay (src/input/p5_pipe.c): feature
  * tokens calibrate, report tokens give samples through decode, solve and filter, errors
  * name their column, and the two sides keep separate state. */

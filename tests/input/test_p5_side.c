@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_side.c - p5_remember_side (src/input/p5_side.c): a learned side saved into a
  * temporary configuration file, comments kept, the other side cleared when it named the
  * same port, nothing written when already so, errors for bad arguments and bad files. */

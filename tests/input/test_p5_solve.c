@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_solve.c - P5 pose (src/input/p5_solve.c, through src/input/p5_pipe.c): the
  * worked triangulation numbers of docs/p5-protocol.md §3.1, and the simulator of p5_sim.h
  * (written from the sensor geometry) that projects a known hand pose to the three angles

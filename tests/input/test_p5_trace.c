@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_p5_trace.c - raw P5 trace lines decoded into sample records (src/input/p5_trace.c):
  * the hand with raw lines takes the pipeline's samples in file order, the other keeps its
  * decoded lines, the simulator's pose comes back, and errors name the line and column. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_trace_source.c - trace playback as a glove source (src/input/trace_source.c): the
  * caller's clock, speed, the end, and looping with times that keep increasing. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_virtual.c - the keyboard/mouse glove (src/input/virtual.c): start at the workspace
  * centres, speed-limited movement toward key targets, selection, fingers, limits, the
  * thrust (fast enough for the default gesture rows) and the orientation keys. */

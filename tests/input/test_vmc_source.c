@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_vmc_source.c - the VMC source's reading (src/input/vmc_source.c), on datagrams
  * written by liblo as senders write them: a bone stream with bones left out, bundles
  * and single messages in any order, ALVR-style direct hands, device trackers and their

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # blender_bvh.py - run inside Blender (tests/interop/run): import a `glovepup export` BVH
 # file with Blender's own importer and its default settings, then check that the character
 # stands upright with its left on its left, and that every bone head at the given frames

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // osc_vmc.js - a second, independent VMC receiver (the `osc` npm package) for
 // tests/interop/run: every message's address and type tags against the VMC table of
 // glovepup(1), the bone names against the documented mapping of the replay's joints, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_export.c - a performance baked to BVH (src/out/export.c + bvh_save), read back,
  * gives every joint within 1 mm of the replay's pose at every frame. */
 #include <stdarg.h>

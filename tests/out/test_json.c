@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_json.c - the headless frame format (src/out/json.c): field order, number rules,
  * joint selection, escaping and the buffer limit. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_osc.c - the VMC and raw OSC streams (src/out/osc.c), received by a real liblo
  * server on loopback. */
 #include <stdarg.h>

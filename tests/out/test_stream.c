@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_stream.c - the --vmc/--osc streams of a 10,000-frame replay, received by a liblo
  * server in the same process: every frame arrives, whole, and carries the replay's
  * values.  The receiver drains its socket after each frame, so the kernel's buffer can

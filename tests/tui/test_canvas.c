@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_canvas.c - braille and ASCII rasters, Bresenham lines, clipping, the lit box and
  * the hash (src/tui/canvas.c). */
 #include <stdarg.h>

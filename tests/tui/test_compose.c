@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_compose.c - the layout at the sizes the screen supports and refuses, and the
  * number formatter the panels use instead of printf (src/tui/compose.c). */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_help.c - the help overlay (src/tui/panel_help.c): in each kind of view it lists
  * that view's keys, says how to reach waist control and the motions and what the gauges'
  * letters are, and every line of it fits an 80x24 screen above the help line. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_panels.c - what the panels draw: the mode panel's reasons fitted to it (the long
  * form when it fits, else a short form, never cut inside a word), the waist gauges'
  * marker inside their frame, the camera following a walk smoothly, and a heading that

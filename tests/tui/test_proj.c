@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_proj.c - views, orbit and fitting (src/tui/proj.c), and the figure's node
  * classification and drawing (src/tui/figure.c). */
 #include <math.h>

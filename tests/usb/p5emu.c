@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* p5emu.c - an emulated P5 tower at the USB level, for end-to-end tests of the real
  * glovepup binary through hidapi-libusb and libusb: umockdev fakes sysfs and
  * /dev/bus/usb, and this program answers the usbdevfs ioctls the way a P5 would
