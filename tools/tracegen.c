@@ -88,7 +88,7 @@ static const struct {
 	{ 8.3, 9.9, "control=position L=sync R=sync" },
 	{ 10.4, 10.6, "control=waist L=none R=none" },
 	{ 11.0, 13.4, "control=motion motion=walk playback=forward" },
-	{ 14.2, 16.1, "control=waist" },
+	{ 14.6, 16.1, "control=position" },
 	{ 16.6, 18.2, "control=motion motion=jump playback=forward" },
 	{ 19.0, 19.9, "control=waist" },
 };
@@ -111,8 +111,9 @@ write_header(double seconds)
 	    "#   8-10 s   both thumbs bent: sync, each arm and the opposite leg outward\n"
 	    "#   10-11 s  both hands forward together: waist control engages, then the waist point\n"
 	    "#            crosses z > 0.3 m and the walk starts, cycle after cycle while held\n"
-	    "#   13-14 s  back together (waist control again), held still to 16 s: still hands\n"
-	    "#            keep waist control\n"
+	    "#   13-14 s  back together: the walk plays on to its next foot plant and ends with\n"
+	    "#            the feet together (motion.cancel_mode = commit), then position\n"
+	    "#            control, the hands held still to 16 s\n"
 	    "#   16-16.5 s both hands up together: jump (hands held up to 18 s)\n"
 	    "#   18-19 s  down together: waist control, held to the end of the repeat\n"
 	    "# The @expect lines check each repeat's modes, its walk and its jump.\n"

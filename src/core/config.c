@@ -86,6 +86,7 @@ static const struct keydef keys[] = {
 	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
 	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
 	{ "motion.cancel_mode", K_ENUM, 0, 0, OFF(cancel_mode), 0, 0, "", cancel_names },
+	{ "motion.reverse_time", K_NUM, 0, 0, OFF(reverse_time), 0, 10, "s", NULL },
 	{ "motion.lean", K_NUM, 0, 0, OFF(clip_lean), 0, 1, "", NULL },
 	{ "motion.turn_rate", K_ANGLE, 0, 0, OFF(turn_rate), 0, 3600, "degrees/s per m", NULL },
 	{ "motion.turn_deadzone", K_NUM, 0, 0, OFF(turn_deadzone), 0, 10, "m", NULL },
@@ -255,7 +256,8 @@ config_defaults(struct gp_config *c)
 	c->release_still_speed = 0.03f;
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
-	c->cancel_mode = CFG_CANCEL_TIME;
+	c->cancel_mode = CFG_CANCEL_COMMIT;
+	c->reverse_time = 0.16f;
 	c->clip_lean = 0.5f;
 	c->hold_margin = 0.10f;
 	c->gesture_time = 0.05f;

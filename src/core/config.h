@@ -79,6 +79,7 @@ struct gp_config {
 	float release_hold;            /* s: a release condition must hold this long */
 	float cancel_radius;           /* m */
 	int cancel_mode;               /* enum cfg_cancel */
+	float reverse_time;            /* s: a cancelled clip's playback turns from +1 to -1 */
 	float clip_lean;               /* 0..1: weight of the waist lean layered over a clip */
 	float hold_margin;             /* m: a cyclic clip repeats while its condition holds
 	                                * within this of its threshold */

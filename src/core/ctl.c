@@ -586,8 +586,9 @@ ctl_clip_feet(const struct ctl_model *m, const struct clip_cursor *cur, int moti
  * have left the floor (a jump's take-off), or a foot that lifted has come down somewhere
  * new and the pelvis is at least halfway over it from the other foot (the weight is on
  * the new support: a step's foot may be in the air and still go back).  A clip with
- * neither (a duck: the feet never leave the floor) keeps the row's cancel time.  Clip time
- * of that frame; the scan runs once, when the clip starts. */
+ * neither (a duck: the feet never leave the floor) stays cancellable for its first half
+ * (behaviour.md §4.3, revised 2026-12-25).  Clip time of that frame; the scan runs once,
+ * when the clip starts. */
 static double
 clip_commit(const struct ctl_model *m, const struct ctl_state *s, int row)
 {
@@ -619,7 +620,7 @@ clip_commit(const struct ctl_model *m, const struct ctl_state *s, int row)
 			}
 		}
 	}
-	return m->cfg.motion[row].cancel;
+	return 0.5 * c->length;
 }
 
 /* The first foot plant at or after clip time `from` in this cycle: a foot that was off the
@@ -694,6 +695,7 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	/* With commit points a one-shot clip stays cancellable until its own; a cyclic one
 	 * is never played backward, it stops at a foot plant (step_motion).  A gesture's
 	 * clip keeps its row's time: the hand coming back is part of a punch. */
+	s->play.turn = m->cfg.reverse_time;
 	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT && !m->cfg.motion[row].gesture)
 		s->play.window = m->cfg.motion[row].cyclic ? 0.0 : clip_commit(m, s, row);
 }

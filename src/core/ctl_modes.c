@@ -528,6 +528,7 @@ ctl_play_start(struct ctl_play *p, double length)
 	p->length = length > 0.0 ? length : 0.0;
 	p->window = -1.0;
 	p->stop = -1.0;
+	p->rate = 1.0;
 }
 
 static double
@@ -536,10 +537,23 @@ play_window(const struct ctl_play *p, const struct cfg_motion *m)
 	return p->window >= 0.0 ? p->window : m->cancel;
 }
 
+/* A cancelled clip slows, stops and comes back: the rate runs from +1 to -1 over
+ * p->turn at a constant rate of change, so every joint's velocity passes through zero
+ * instead of flipping sign between two frames (behaviour.md §4.3, revised 2026-12-25).
+ * The clip runs on turn / 4 past the frame it was cancelled on.  The rate is advanced
+ * by half the frame's change before and after the step (midpoint rule): the time moved
+ * is exact for the linear ramp. */
 static int
 play_backward(struct ctl_play *p, double dt)
 {
-	p->time -= dt;
+	double r0 = p->rate, r1 = -1.0;
+
+	if (p->turn > 0.0 && r0 - 2.0 * dt / p->turn > -1.0)
+		r1 = r0 - 2.0 * dt / p->turn;
+	p->rate = r1;
+	p->time += p->turn > 0.0 ? 0.5 * (r0 + r1) * dt : -dt;
+	if (p->time > p->length)
+		p->time = p->length;
 	/* Tolerance against the rounding of repeated subtraction of dt. */
 	if (p->time > 1e-9)
 		return PLAY_EV_NONE;
@@ -560,6 +574,14 @@ ctl_play_step(struct ctl_play *p, const struct cfg_motion *m, double dt, int con
 	if (p->cycle == 0 && p->time < play_window(p, m) && near_start) {
 		p->dir = PLAY_BACKWARD;
 		p->cancelled = 1;
+		/* a commit point is not passed: the turn runs on a quarter of its length, so
+		 * close to the commit it turns faster (three frames at the least) */
+		if (p->window >= 0.0 && p->turn > 4.0 * (p->window - p->time))
+			p->turn = 4.0 * (p->window - p->time) > 3.0 * dt ?
+			    4.0 * (p->window - p->time) : 3.0 * dt;
+		/* the turn starts on this frame: a held frame would be a velocity jump */
+		if (p->turn > 0.0)
+			(void)play_backward(p, dt);
 		return PLAY_EV_CANCEL;
 	}
 	p->time += dt;

@@ -147,6 +147,8 @@ struct ctl_play {
 	int ending;       /* a cyclic clip will not wrap again */
 	double window;    /* s: cancellable before this clip time; < 0: the row's cancel */
 	double stop;      /* s: the clip ends here (a walk's graceful stop); < 0: none */
+	double rate;      /* playback speed, +1 forward; eases to -1 after a cancellation */
+	double turn;      /* s the rate takes from +1 to -1 (motion.reverse_time); 0: at once */
 };
 void ctl_play_start(struct ctl_play *p, double length);
 /* Advance by dt.  cond: the clip's condition holds now; blend: the blend-out time (a cyclic

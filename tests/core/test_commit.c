@@ -17,6 +17,12 @@ commit_mode(struct gp_config *c)
 	c->cancel_mode = CFG_CANCEL_COMMIT;
 }
 
+static void
+time_mode(struct gp_config *c)
+{
+	c->cancel_mode = CFG_CANCEL_TIME;
+}
+
 /* Hold still n frames, then snap both hands back home in one frame ("moving back counts
  * at any speed"), and run until the clip is over; returns whether it was cancelled. */
 static int
@@ -37,8 +43,8 @@ snap_back_after(struct rig *r, int n, float home[2][3])
 
 /* The commit points the default clips give: a step commits when its weight is on the
  * leading foot (after 0.4 s, which the paper's 0.3 s window would not reach), the jump
- * at take-off (after its crouch), the duck, whose feet never leave the floor, keeps its
- * table time. */
+ * at take-off (after its crouch), the duck, whose feet never leave the floor, for the
+ * first half of its length (behaviour.md §4.3, revised 2026-12-25). */
 static void
 test_commit_points(void **state)
 {
@@ -47,7 +53,7 @@ test_commit_points(void **state)
 		{ { -1.0f, 0.0f, 0.0f }, "step_left", 0.45, 0.9 },
 		{ { 0.0f, 0.0f, -1.0f }, "step_back", 0.45, 0.9 },
 		{ { 0.0f, 1.0f, 0.0f }, "jump", 0.45, 0.9 },
-		{ { 0.0f, -1.0f, 0.0f }, "duck", 0.09, 0.11 },
+		{ { 0.0f, -1.0f, 0.0f }, "duck", 0.5, 1.0 },
 	};
 
 	(void)state;
@@ -75,7 +81,7 @@ test_step_cancel_late(void **state)
 {
 	(void)state;
 	for (int mode = 0; mode < 2; mode++) {
-		struct rig *r = rig_new(mode ? commit_mode : NULL);
+		struct rig *r = rig_new(mode ? commit_mode : time_mode);
 		float home[2][3];
 		int cancelled;
 
@@ -140,6 +146,94 @@ test_jump_cancel_before_takeoff(void **state)
 	}
 	assert_int_equal(r->v.family, CTL_POSITION);
 	rig_free(r);
+}
+
+/* A jump cancelled late in its crouch, when the pelvis moves fastest up, the hands
+ * brought home over 0.1 s: the reversal eases (motion.reverse_time), the trunk's and the
+ * legs' vertical velocities never flip sign between two frames, and the pelvis's changes
+ * by far less than the instant reversal's 2 x 1.9 m/s.  (The arms are left out: the clip
+ * itself swings them through a turn within a frame at the bottom of its crouch.) */
+static void
+test_jump_reversal_eases(void **state)
+{
+	static const char *const names[] = { "Hips", "Spine", "Neck", "Head", "LeftUpLeg",
+		"LeftLeg", "LeftFoot", "LeftToeBase", "RightUpLeg", "RightLeg", "RightFoot",
+		"RightToeBase" };
+	enum { NJ = sizeof(names) / sizeof(names[0]) };
+	struct rig *r = rig_new(commit_mode);
+	float home[2][3], step[2][3], prev[NJ], v0[NJ], dv_max = 0.0f, dv_t = 0.0f;
+	int jn[NJ], f = 0, have = 0, flips = 0, back = 0;
+
+	(void)state;
+	for (int k = 0; k < NJ; k++)
+		jn[k] = joint(r, names[k]);
+	run(r, 5);
+	memcpy(home[0], r->g[0].pos, sizeof(home[0]));
+	memcpy(home[1], r->g[1].pos, sizeof(home[1]));
+	engage(r, 0.0f, 1.0f, 0.0f);
+	push_to_clip(r, 0.0f, 1.0f, 0.0f);
+	assert_string_equal(r->v.motion_name, "jump");
+	while (r->v.cancel_left > 7.5 * DT)
+		run(r, 1);
+	for (int h = 0; h < 2; h++)
+		for (int a = 0; a < 3; a++)
+			step[h][a] = (home[h][a] - r->g[h].pos[a]) / 6.0f;
+	for (; f < 600 && r->v.family == CTL_MOTION; f++) {
+		if (f < 6)
+			for (int h = 0; h < 2; h++)
+				for (int a = 0; a < 3; a++)
+					r->g[h].pos[a] += step[h][a];
+		for (int k = 0; k < NJ; k++)
+			prev[k] = r->pose.wpos[jn[k]][1];
+		run(r, 1);
+		back |= r->v.playback == PLAY_BACKWARD;
+		for (int k = 0; k < NJ; k++) {
+			float v = (r->pose.wpos[jn[k]][1] - prev[k]) / (float)DT;
+
+			/* a sign flip between two frames, both faster than 0.3 m/s */
+			if (have && ((v0[k] > 0.3f && v < -0.3f) || (v0[k] < -0.3f && v > 0.3f)))
+				flips++;
+			if (have && k == 0 && fabsf(v - v0[k]) > dv_max) {
+				dv_max = fabsf(v - v0[k]);
+				dv_t = r->v.motion_time;
+			}
+			v0[k] = v;
+		}
+		have = 1;
+	}
+	assert_int_equal(r->v.family, CTL_POSITION);
+	assert_true(back);
+	assert_int_equal(flips, 0);
+	if (!(dv_max < 0.8f))
+		fail_msg("pelvis velocity changes by %.2f m/s in a frame at %.3f s", dv_max, dv_t);
+	rig_free(r);
+}
+
+/* The duck, whose feet never leave the floor, can be cancelled (behaviour.md §4.3,
+ * revised 2026-12-25): hands back up 0.4 s into it, it plays backward and the character
+ * stands where it stood; in time mode the paper's 0.1 s window has closed by then. */
+static void
+test_duck_cancel(void **state)
+{
+	(void)state;
+	for (int mode = 0; mode < 2; mode++) {
+		struct rig *r = rig_new(mode ? commit_mode : time_mode);
+		float home[2][3], y0;
+		int cancelled;
+
+		run(r, 5);
+		y0 = r->v.root[1];
+		memcpy(home[0], r->g[0].pos, sizeof(home[0]));
+		memcpy(home[1], r->g[1].pos, sizeof(home[1]));
+		engage(r, 0.0f, -1.0f, 0.0f);
+		push_to_clip(r, 0.0f, -1.0f, 0.0f);
+		assert_string_equal(r->v.motion_name, "duck");
+		cancelled = snap_back_after(r, 24, home);
+		assert_int_equal(cancelled, mode);
+		run(r, 60);
+		assert_true(fabsf(r->v.root[1] - y0) < 0.02f);
+		rig_free(r);
+	}
 }
 
 /* Hands coming back while walking: the walk never plays backward, ends at the next foot
@@ -223,6 +317,8 @@ main(void)
 		cmocka_unit_test(test_step_cancel_late),
 		cmocka_unit_test(test_step_after_commit),
 		cmocka_unit_test(test_jump_cancel_before_takeoff),
+		cmocka_unit_test(test_jump_reversal_eases),
+		cmocka_unit_test(test_duck_cancel),
 		cmocka_unit_test(test_walk_graceful_stop),
 		cmocka_unit_test(test_play_window_stop),
 	};

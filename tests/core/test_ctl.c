@@ -551,10 +551,18 @@ trigger_step_right(struct rig *r)
 	assert_string_equal(r->v.motion_name, "step_right");
 }
 
+/* The paper's Table 1 windows (motion.cancel_mode = time): the default is the commit
+ * point (behaviour.md §4.3, revised 2026-12-25), so these tests set time explicitly. */
+static void
+time_mode(struct gp_config *c)
+{
+	c->cancel_mode = CFG_CANCEL_TIME;
+}
+
 static void
 test_cancel_inside_window(void **state)
 {
-	struct rig *r = rig_new(NULL);
+	struct rig *r = rig_new(time_mode);
 	float root0[3];
 	int back = 0;
 
@@ -587,7 +595,7 @@ test_cancel_inside_window(void **state)
 static void
 test_no_cancel_before_leaving(void **state)
 {
-	struct rig *r = rig_new(NULL);
+	struct rig *r = rig_new(time_mode);
 	int seen_back = 0;
 
 	(void)state;
@@ -615,7 +623,7 @@ test_no_cancel_before_leaving(void **state)
 static void
 test_cancel_after_window(void **state)
 {
-	struct rig *r = rig_new(NULL);
+	struct rig *r = rig_new(time_mode);
 	float root0[3];
 
 	(void)state;
