@@ -102,6 +102,34 @@ header(int ntraces, const char *config)
 	    "joint", "com", "no-foot");
 }
 
+/* The balance and walk table (issue 27): waist control's centre of mass, flight in walks. */
+static void
+body_header(void)
+{
+	printf("\n  waist   control=waist frames: share whose centre of mass is within %.2f m of\n"
+	    "          the support polygon, and the largest distance outside it (at s)\n"
+	    "  flight  cyclic-clip (walk) frames on which no foot point of either foot is\n"
+	    "          low: the longest run, in seconds, and the frames in all\n\n", MQ_COM_NEAR);
+	printf("%-28s %6s %6s %7s %6s  %6s %7s %6s %6s\n", "trace", "waist", "near",
+	    "worst m", "at s", "walk", "fl s", "at s", "fl fr");
+}
+
+static void
+body_row(const char *name, const struct mq_stats *st, int com)
+{
+	printf("%-28s %6ld ", name, st->waist_frames);
+	if (com && st->waist_frames > 0)
+		printf("%5.1f%% %7.3f %6.2f  ", 100.0 * (double)st->waist_near /
+		    (double)st->waist_frames, st->waist_com.v, st->waist_com.t);
+	else
+		printf("%6s %7s %6s  ", "-", "-", "-");
+	printf("%6ld ", st->walk_frames);
+	if (st->walk_frames > 0)
+		printf("%7.3f %6.2f %6ld\n", st->flight.v, st->flight.t, st->flight_frames);
+	else
+		printf("%7s %6s %6s\n", "-", "-", "-");
+}
+
 static void
 print_row(const char *name, const struct mq_stats *st, int com, const char *lj,
     const char *tj)
@@ -179,6 +207,18 @@ main(int argc, char **argv)
 			    "frames with none excluded\n",
 			    100.0 * (double)total.com_near / (double)total.planted_frames,
 			    total.planted_frames, total.com_excluded);
+		body_header();
+		for (int i = 0; i < n; i++)
+			if (rows[i].ok)
+				body_row(base(rows[i].path), &rows[i].st, rows[i].com);
+		printf("\n");
+		body_row(label, &total, com);
+		if (com && total.waist_frames > 0)
+			printf("  waist com worst %.3f m  %s at %.2f s\n", total.waist_com.v,
+			    base(rows[total.waist_com.tag].path), total.waist_com.t);
+		if (total.walk_frames > 0)
+			printf("  longest flight  %.3f s  %s at %.2f s\n", total.flight.v,
+			    base(rows[total.flight.tag].path), total.flight.t);
 	}
 	free(rows);
 	return status;

@@ -112,6 +112,9 @@ static const struct keydef keys[] = {
 	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
 	{ "body.squat_lean", K_ANGLE, 0, 0, OFF(squat_lean), 0, 90, "degrees", NULL },
 	{ "body.balance", K_NUM, 0, 0, OFF(balance), 0, 1, "", NULL },
+	{ "body.com_margin", K_NUM, 0, 0, OFF(com_margin), 0, 1, "m", NULL },
+	{ "body.follow_min", K_NUM, 0, 0, OFF(follow_min), 0, 1, "", NULL },
+	{ "body.trunk_max", K_ANGLE, 0, 0, OFF(trunk_max), 0, 90, "degrees", NULL },
 	{ "body.weight_shift", K_NUM, 1, 0, OFF(weight_shift), 0, 2, "m", NULL },
 	{ "body.foot_gap", K_NUM, 0, 0, OFF(foot_gap), 0, 0.5, "m", NULL },
 	{ "body.ease_speed", K_NUM, 1, 0, OFF(ease_speed), 0, 100, "m/s", NULL },
@@ -288,6 +291,9 @@ config_defaults(struct gp_config *c)
 	c->heel_lift = (float)(35 * DEG);
 	c->squat_lean = (float)(40 * DEG);
 	c->balance = 1.0f;
+	c->com_margin = 0.03f;
+	c->follow_min = 0.34f;
+	c->trunk_max = (float)(60 * DEG);
 	c->weight_shift = 0.10f;
 	c->foot_gap = 0.06f;
 	c->ease_speed = 1.0f;

@@ -109,6 +109,11 @@ struct gp_config {
 	float heel_lift;               /* radians: the most a heel rises, rolling on the ball */
 	float squat_lean;              /* radians: trunk lean forward at the deepest squat */
 	float balance;                 /* 0..1: share of the upper body's lean the hips offset */
+	float com_margin;              /* m: the centre of mass may stand this far outside the
+	                                * feet (approached softly); past it, posture */
+	float follow_min;              /* share of the waist displacement the pelvis keeps
+	                                * whatever the balance takes back */
+	float trunk_max;               /* radians the trunk turns at most to keep balance */
 	float weight_shift;            /* m: a foot lifted this high puts the pelvis over the
 	                                * support foot */
 	float foot_gap;                /* m: closest the ankles come side by side */

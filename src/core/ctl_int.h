@@ -53,6 +53,10 @@ struct ctl_model {
 	vec3 com_up[POSTURE_COUNT];          /* upper body's centre of mass - pelvis per key
 	                                      * posture, body frame (heading removed) */
 	float balance;                       /* body.balance x m_upper / (m_upper + m_legs / 2) */
+	float com_gain;                      /* how far the whole body's centre of mass moves
+	                                      * per metre of pelvis (legs half with it) */
+	int spine;                           /* Spine node, -1 absent: the trunk turns there */
+	vec3 toe_off[2];                     /* toe tip - ankle, rest pose (ball_off if none) */
 	/* per arm, in the hand's local frame: the forearm's axis (twist), the knuckle line
 	 * (flexion and extension turn about it) and the palm normal (sideways bend) */
 	vec3 wrist_ax[2][3];
@@ -231,10 +235,17 @@ void ctl_body_postures(struct ctl_model *m);
 /* The pelvis (world) over the feet: foot[g] the ankles (world), planted[g] whether leg g
  * stands on its foot; d_bs the waist displacement the pelvis follows (body frame, already
  * scaled by the posture's amount), com_bs the upper body's centre of mass relative to the
- * pelvis (body frame); lifted the leg a hand lifts (-1 none) by `lift` metres. */
+ * pelvis (body frame); lifted the leg a hand lifts (-1 none) by `lift` metres.  With both
+ * feet planted the whole body's centre of mass is kept near their support polygon
+ * (body.com_margin); what the pelvis may not take of the waist displacement the trunk
+ * does, turning toward the feet: *trunk (NULL: not wanted) gets that turn, identity when
+ * none is needed. */
 void ctl_body_pelvis(const struct ctl_model *m, const struct map_body *body,
     const versor hips_rot, vec3 foot[2], const int planted[2], const vec3 d_bs,
-    const vec3 com_bs, int lifted, float lift, vec3 out);
+    const vec3 com_bs, int lifted, float lift, vec3 out, versor trunk);
+/* Turn the upper body by trunk (a world rotation about the Spine joint, from
+ * ctl_body_pelvis) in a local pose whose root rotation is lrot[m->hips]. */
+void ctl_body_trunk(const struct ctl_model *m, versor *lrot, const versor trunk);
 /* A planted ankle that the hip cannot reach rolls onto the ball: the smallest heel lift
  * (at most body.heel_lift) that brings it within reach of hip; the rolled ankle goes to
  * ankle, the angle (radians, about the lateral axis) is returned. */

@@ -280,8 +280,13 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 	}
 	qmath_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	stance_feet(m, s, foot, planted, &lifted, &lift);
-	ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted, lift,
-	    p->lpos[m->hips]);
+	{
+		versor trunk;
+
+		ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted,
+		    lift, p->lpos[m->hips], trunk);
+		ctl_body_trunk(m, p->lrot, trunk);
+	}
 }
 
 void
@@ -323,7 +328,7 @@ clip_blend_out(const struct ctl_model *m, const struct ctl_state *s, struct ctl_
 		foot[g][1] = m->ankle_h;
 	}
 	ctl_body_pelvis(m, &body, target[m->hips], foot, both, zero,
-	    m->com_up[POSTURE_NEUTRAL], -1, 0.0f, root);
+	    m->com_up[POSTURE_NEUTRAL], -1, 0.0f, root, NULL);
 	blend_pair(target, p->lrot, w, m->n, p->lrot);
 	blend_pair_positions(&root, &p->lpos[m->hips], w, 1, &p->lpos[m->hips]);
 }

@@ -327,6 +327,75 @@ feet(struct mq_acc *a, const struct mq_body *b, double t, double dt, const vec3 
 	}
 }
 
+/* The support polygon of this frame's planted feet (their low points); 0 when none. */
+static int
+support_points(const struct mq_acc *a, const struct mq_body *b, const vec3 *w,
+    double pts[2 * MQ_POINTS][2])
+{
+	int n = 0;
+
+	for (int s = 0; s < 2; s++) {
+		if (!a->planted[s])
+			continue;
+		for (int k = 0; k < MQ_POINTS; k++) {
+			if (!low(b, w, s, k))
+				continue;
+			pts[n][0] = w[b->foot[s][k]][0];
+			pts[n][1] = w[b->foot[s][k]][2];
+			n++;
+		}
+	}
+	return n;
+}
+
+/* Waist control alone: how far the centre of mass stands outside the support. */
+static void
+waist_support(struct mq_acc *a, const struct mq_body *b, double t,
+    const struct ctl_pose *pose, const struct ctl_view *view)
+{
+	double pts[2 * MQ_POINTS][2], com[3], d;
+	int n;
+
+	if (b->nseg == 0 || view->family != CTL_WAIST)
+		return;
+	n = support_points(a, b, (const vec3 *)pose->wpos, pts);
+	if (n == 0)
+		return;
+	mq_com(b, pose, com);
+	d = mq_hull_distance(pts, n, (double[2]){ com[0], com[2] });
+	a->st.waist_frames++;
+	if (d <= MQ_COM_NEAR)
+		a->st.waist_near++;
+	if (a->st.waist_frames == 1 || d > a->st.waist_com.v)
+		worst(&a->st.waist_com, d, t, -1);
+}
+
+/* Flight during a cyclic clip: no foot point low on either foot. */
+static void
+walk_flight(struct mq_acc *a, const struct mq_body *b, double t, double dt, const vec3 *w,
+    const struct ctl_view *view)
+{
+	int any = 0;
+
+	if (view->family != CTL_MOTION || view->motion < 0 || view->why.cfg == NULL ||
+	    !view->why.cfg->motion[view->motion].cyclic) {
+		a->air = 0.0;
+		return;
+	}
+	a->st.walk_frames++;
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < MQ_POINTS; k++)
+			any |= low(b, w, s, k);
+	if (any) {
+		a->air = 0.0;
+		return;
+	}
+	a->st.flight_frames++;
+	a->air += dt;
+	if (a->air > a->st.flight.v)
+		worst(&a->st.flight, a->air, t, -1);
+}
+
 static void
 support(struct mq_acc *a, const struct mq_body *b, const struct ctl_pose *pose)
 {
@@ -377,6 +446,8 @@ mq_frame(struct mq_acc *a, const struct mq_body *b, double t, double dt,
 		}
 	feet(a, b, t, dt, w, view);
 	support(a, b, pose);
+	waist_support(a, b, t, pose, view);
+	walk_flight(a, b, t, dt, w, view);
 	if (still && view->family != CTL_MOTION) {
 		a->st.still++;
 		for (int j = 0; j < b->n; j++) {
@@ -416,4 +487,19 @@ mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag)
 	total->planted_frames += s->planted_frames;
 	total->com_near += s->com_near;
 	total->com_excluded += s->com_excluded;
+	mq_merge_body(total, s, tag);
+}
+
+void
+mq_merge_body(struct mq_stats *total, const struct mq_stats *s, int tag)
+{
+	if (s->waist_frames > 0 && (total->waist_frames == 0 ||
+	    s->waist_com.v > total->waist_com.v))
+		take(&total->waist_com, &s->waist_com, tag);
+	if (s->walk_frames > 0 && (total->walk_frames == 0 || s->flight.v > total->flight.v))
+		take(&total->flight, &s->flight, tag);
+	total->waist_frames += s->waist_frames;
+	total->waist_near += s->waist_near;
+	total->walk_frames += s->walk_frames;
+	total->flight_frames += s->flight_frames;
 }

@@ -33,6 +33,10 @@
  *   MQ_COM_NEAR (0 inside; a bone-line foot has no width, which the tolerance stands for).
  *   Frames with no planted foot (airborne, a foot lifted with the other off the floor)
  *   are excluded and counted.
+ * Waist centre of mass.  The same distance over the frames of waist control alone
+ *   (control=waist, issue 27 item 1): the share within MQ_COM_NEAR and the largest.
+ * Flight.  A frame of a cyclic clip (the walk) on which no foot point of either foot is
+ *   low; the longest run of such frames, in seconds (a walk has none).
  *
  * All arithmetic is deterministic; nothing here allocates or prints. */
 #ifndef GP_MOTION_QUALITY_H
@@ -82,6 +86,14 @@ struct mq_stats {
 	long planted_frames;     /* frames with at least one planted foot (COM measured) */
 	long com_near;           /* of those, COM within MQ_COM_NEAR of the support polygon */
 	long com_excluded;       /* frames with no planted foot */
+	/* waist control alone (control=waist): the centre of mass against the support */
+	long waist_frames;       /* control=waist frames with a planted foot */
+	long waist_near;         /* of those, COM within MQ_COM_NEAR of the support polygon */
+	struct mq_worst waist_com; /* m, max distance outside the polygon; joint -1 */
+	/* flight in walks: both feet off the floor (no foot point low) during a cyclic clip */
+	long walk_frames;        /* frames of a cyclic clip */
+	long flight_frames;      /* of those, with no foot point low */
+	struct mq_worst flight;  /* s, the longest flight (t: where it ended); joint -1 */
 };
 
 /* The running state over one replay. */
@@ -94,6 +106,7 @@ struct mq_acc {
 	int have_prev;
 	struct glove_sample glove[2];
 	int have_glove[2];
+	double air;              /* s of the flight going on in a cyclic clip */
 };
 
 /* Resolve the feet (Left/RightFoot, Left/RightToeBase: required, GP_ENOENT naming the
@@ -109,6 +122,8 @@ void mq_frame(struct mq_acc *a, const struct mq_body *b, double t, double dt,
     const struct ctl_view *view);
 /* Fold s into *total (which starts zeroed), tagging the worst values taken with tag. */
 void mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag);
+/* The waist centre-of-mass and walk-flight part of mq_merge. */
+void mq_merge_body(struct mq_stats *total, const struct mq_stats *s, int tag);
 
 /* The centre of mass of a pose (b->nseg > 0). */
 void mq_com(const struct mq_body *b, const struct ctl_pose *pose, double out[3]);

@@ -13,6 +13,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "core/motion_quality.h"
 #include "rig.h"
 
 #define FLOOR_TOL 0.005f
@@ -159,6 +160,68 @@ test_pelvis_follows_waist(void **state)
 			copy_pose(r, prev);
 		}
 		assert_true(worst <= 0.005f);
+		rig_free(r);
+	}
+}
+
+/* Waist control keeps its balance (issue 27): at waist positions over the whole range
+ * inside the Table 1 thresholds (the key postures' among them), held still, the whole
+ * body's centre of mass (Winter's segments, core/motion_quality.c) stays within 5 cm of
+ * the support polygon of the feet's low points, the measure of `make motion-report`;
+ * and standing up, the pelvis still goes at least a third of the waist point's way (in a
+ * squat the trunk's lean takes the hips back). */
+static void
+test_com_over_feet(void **state)
+{
+	/* waist displacement from the rest point (x, y, z), m */
+	static const float at[][3] = {
+		{0.28f, 0, 0}, {-0.28f, 0, 0}, {0, 0, 0.28f}, {0, 0, -0.28f},
+		{0.2f, 0, 0.2f}, {-0.2f, 0, -0.2f}, {0.2f, 0, -0.2f}, {0, -0.22f, -0.28f},
+		{0, -0.22f, 0.28f}, {0.18f, 0, 0}, {0, 0, 0.18f}, {0, 0, -0.18f},
+	};
+
+	(void)state;
+	for (size_t k = 0; k < sizeof(at) / sizeof(at[0]); k++) {
+		struct rig *r = rig_new(NULL);
+		struct mq_body b;
+		struct gp_error err;
+		double pts[6][2], com[3], d;
+		float len = sqrtf(at[k][0] * at[k][0] + at[k][1] * at[k][1] + at[k][2] * at[k][2]);
+		float u[3] = {at[k][0] / len, at[k][1] / len, at[k][2] / len}, w = 0.0f;
+		int n = 0;
+
+		assert_int_equal(mq_body_init(&b, ctl_model_skel(r->m), &err), GP_OK);
+		assert_true(b.nseg > 0);
+		run(r, 5);
+		engage(r, u[0], u[1], u[2]);
+		for (int i = 0; i < 400 && w < len; i++) {
+			move(r, 3, 0.3f * u[0], 0.3f * u[1], 0.3f * u[2], 1);
+			w = u[0] * r->v.waist[0] + u[1] * (r->v.waist[1] - 0.7f) +
+			    u[2] * r->v.waist[2];
+		}
+		run(r, 30);
+		assert_int_equal(r->v.family, CTL_WAIST);
+		for (int s = 0; s < 2; s++)
+			for (int p = 0; p < MQ_POINTS; p++) {
+				int j = b.foot[s][p];
+
+				if (j >= 0 && r->pose.wpos[j][1] <= b.rest_h[s][p] + MQ_PLANT_DH) {
+					pts[n][0] = r->pose.wpos[j][0];
+					pts[n][1] = r->pose.wpos[j][2];
+					n++;
+				}
+			}
+		assert_true(n >= 2);
+		mq_com(&b, &r->pose, com);
+		d = mq_hull_distance(pts, n, (double[2]){ com[0], com[2] });
+		if (!(d <= MQ_COM_NEAR))
+			fail_msg("waist %+.2f %+.2f %+.2f: centre of mass %.3f m outside the feet",
+			    at[k][0], at[k][1], at[k][2], d);
+		for (int a = 0; a < 3; a += 2)
+			if (at[k][1] == 0.0f && fabsf(r->v.waist[a]) > 0.1f &&
+			    !(r->v.root[a] / r->v.waist[a] >= 1.0f / 3.0f))
+				fail_msg("waist %+.2f %+.2f %+.2f: pelvis %.3f of %.3f on axis %d",
+				    at[k][0], at[k][1], at[k][2], r->v.root[a], r->v.waist[a], a);
 		rig_free(r);
 	}
 }
@@ -596,6 +659,7 @@ main(void)
 		cmocka_unit_test(test_stance),
 		cmocka_unit_test(test_pelvis_follows_waist),
 		cmocka_unit_test(test_balance),
+		cmocka_unit_test(test_com_over_feet),
 		cmocka_unit_test(test_duck_from_squat),
 		cmocka_unit_test(test_step_from_lean),
 		cmocka_unit_test(test_feet_stay_after_clip),
