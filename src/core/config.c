@@ -261,7 +261,7 @@ config_defaults(struct gp_config *c)
 	c->cancel_radius = 0.10f;
 	c->cancel_mode = CFG_CANCEL_COMMIT;
 	c->reverse_time = 0.16f;
-	c->clip_lean = 0.5f;
+	c->clip_lean = 0.6f;
 	c->hold_margin = 0.10f;
 	c->gesture_time = 0.05f;
 	c->turn_rate = (float)(180 * DEG);
