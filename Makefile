@@ -246,8 +246,12 @@ $(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/libcmd.a $(B)/libinput
 # trace, or over MOTION_TRACES.  It reads the built-in defaults and each trace's @config
 # lines, never a user's glovepup.conf, so the figures are the same on every machine.
 MOTION_TRACES ?= $(sort $(wildcard traces/*.trace)) $(sort $(wildcard tests/traces/*.trace))
+# The gait figures are printed beside a motion-capture walk's, measured the same way, when
+# the shared fixtures are there (GAIT_REF=  for none).
+GAIT_REF ?= $(wildcard ../shared/fixtures/bvh/bnr1_walk_normal_002.bvh)
 MOTION_REPORT = mkdir -p $(B)/no-config && GLOVEPUP_DATADIR=$(CURDIR)/data \
-                XDG_CONFIG_HOME=$(CURDIR)/$(B)/no-config $(B)/tools/motion_report $(MOTION_TRACES)
+                XDG_CONFIG_HOME=$(CURDIR)/$(B)/no-config $(B)/tools/motion_report \
+                $(if $(GAIT_REF),--gait-ref $(GAIT_REF)) $(MOTION_TRACES)
 motion-report: $(B)/tools/motion_report
 	@$(MOTION_REPORT)
 

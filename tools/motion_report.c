@@ -9,13 +9,20 @@
 #include <string.h>
 
 #include "cmd/run.h"
+#include "core/bvh.h"
 #include "core/motion_quality.h"
+
+/* Gait figures of the steady walk in a replay: frames of a cyclic clip after its first
+ * cycle (the start's blend left out), at most GAIT_MAX of them. */
+#define GAIT_MAX 3600
 
 struct row {
 	const char *path;
 	int ok;
 	struct mq_stats st;
 	int com;                     /* the mass table resolved */
+	int gait;                    /* the gait figures were measured */
+	struct mq_gait g;
 	char slide_j[SKEL_NAME_MAX], lowest_j[SKEL_NAME_MAX], step_j[SKEL_NAME_MAX];
 };
 
@@ -62,8 +69,21 @@ measure(const char *path, struct row *w, char *config, size_t nconfig)
 		snprintf(config, nconfig, "%s", r.cfg.source[0] != '\0' ? r.cfg.source :
 		    "built-in defaults");
 	mq_begin(&acc);
-	while (run_frame(&r))
-		mq_frame(&acc, &body, run_time(&r), r.rp.dt, r.rp.glove, &r.pose, &r.view);
+	{
+		static vec3 walk[GAIT_MAX * CTL_MAX_NODES];
+		int nw = 0, done = 0;
+
+		while (run_frame(&r)) {
+			mq_frame(&acc, &body, run_time(&r), r.rp.dt, r.rp.glove, &r.pose, &r.view);
+			if (r.view.family == CTL_MOTION && r.view.motion >= 0 &&
+			    r.cfg.motion[r.view.motion].cyclic && r.view.cycle >= 1 &&
+			    !r.view.stopping && !r.view.turn && nw < GAIT_MAX && !done)
+				memcpy(walk[nw++ * sk->n], r.pose.wpos, (size_t)sk->n * sizeof(vec3));
+			else if (nw > 0)
+				done = 1; /* the first steady stretch only */
+		}
+		w->gait = nw > 0 && mq_gait(sk, (const vec3 *)walk, nw, r.rp.dt, &w->g, &err) == 0;
+	}
 	w->ok = 1;
 	w->st = acc.st;
 	w->com = body.nseg > 0;
@@ -130,6 +150,84 @@ body_row(const char *name, const struct mq_stats *st, int com)
 		printf("%7s %6s %6s\n", "-", "-", "-");
 }
 
+/* The gait table: issue 27 item 10, each figure beside the motion capture's. */
+static void
+gait_header(void)
+{
+	printf("\n  gait    the steady walk (a cyclic clip after its first cycle, straight on, its\n"
+	    "          first such stretch), measured like motion capture (core/motion_quality.h\n"
+	    "          mq_gait): least knee flexion in stance (deg), double support (%%), toe\n"
+	    "          clearance mid-swing (m), stride (leg lengths), cadence (steps/min)\n"
+	    "  targets issue 27's motion-capture figures, each within 25%%: knee 13, double\n"
+	    "          support 12, toe 0.015, stride 1.48, cadence 107\n\n");
+	printf("%-28s %5s %6s %7s %7s %7s %5s\n", "trace", "knee", "dbl %", "toe m", "stride",
+	    "cadence", "steps");
+}
+
+static void
+gait_row(const char *name, const struct mq_gait *g)
+{
+	printf("%-28s %5.1f %6.1f %7.3f %7.2f %7.1f %5d\n", name, g->knee_min, g->double_pct,
+	    g->toe_clear, g->stride_legs, g->cadence, g->strikes);
+}
+
+/* One motion-capture walk's gait figures: 0, or 2 with a message on stderr. */
+static int
+gait_file(const char *path, struct mq_gait *g)
+{
+	struct bvh b;
+	struct gp_error err;
+	char msg[600];
+	vec3 *w;
+	versor lrot[CTL_MAX_NODES], wr[CTL_MAX_NODES];
+	vec3 lpos[CTL_MAX_NODES], wp[CTL_MAX_NODES];
+	int rc;
+
+	if (bvh_load(path, NULL, &b, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s\n", msg);
+		return 2;
+	}
+	if (b.skel.n > CTL_MAX_NODES || (w = calloc((size_t)b.nframes * (size_t)b.skel.n,
+	    sizeof(vec3))) == NULL) {
+		fprintf(stderr, "motion_report: %s: too large\n", path);
+		bvh_free(&b);
+		return 2;
+	}
+	for (int f = 0; f < b.nframes; f++) {
+		memcpy(lrot, &b.rot[(size_t)f * b.skel.n], (size_t)b.skel.n * sizeof(versor));
+		memcpy(lpos, &b.pos[(size_t)f * b.skel.n], (size_t)b.skel.n * sizeof(vec3));
+		skel_fk(&b.skel, 0, lrot, lpos, wr, wp);
+		memcpy(w[(size_t)f * b.skel.n], wp, (size_t)b.skel.n * sizeof(vec3));
+	}
+	rc = mq_gait(&b.skel, (const vec3 *)w, b.nframes, b.frame_time, g, &err);
+	if (rc != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s: %s\n", path, msg);
+	}
+	free(w);
+	bvh_free(&b);
+	return rc != 0 ? 2 : 0;
+}
+
+/* --gait FILE.bvh...: the same figures for motion capture alone. */
+static int
+gait_files(int n, char **paths)
+{
+	int status = 0;
+
+	gait_header();
+	for (int i = 0; i < n; i++) {
+		struct mq_gait g;
+
+		if (gait_file(paths[i], &g) != 0)
+			status = 2;
+		else
+			gait_row(base(paths[i]), &g);
+	}
+	return status;
+}
+
 static void
 print_row(const char *name, const struct mq_stats *st, int com, const char *lj,
     const char *tj)
@@ -156,15 +254,37 @@ main(int argc, char **argv)
 {
 	struct row *rows;
 	struct mq_stats total;
+	struct mq_gait ref;
 	char config[CFG_PATH_MAX + 32] = "";
-	int n = argc - 1, status = 0, good = 0, com = 1;
+	const char *ref_path = NULL;
+	int n, status = 0, good = 0, com = 1, ref_ok = 0;
 	char label[64];
 
 	if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
-		fprintf(argc < 2 ? stderr : stdout, "usage: motion_report TRACE...\n"
-		    "Replay each trace (glovepup-trace(5)) and print its motion-quality metrics.\n");
+		fprintf(argc < 2 ? stderr : stdout, "usage: motion_report [--gait-ref FILE.bvh] "
+		    "TRACE...\n"
+		    "       motion_report --gait FILE.bvh...\n"
+		    "Replay each trace (glovepup-trace(5)) and print its motion-quality metrics,\n"
+		    "the gait figures of its walk beside those of the motion-capture walk given\n"
+		    "with --gait-ref; with --gait, the gait figures of motion-capture walks.\n");
 		return argc < 2 ? 2 : 0;
 	}
+	if (strcmp(argv[1], "--gait") == 0)
+		return gait_files(argc - 2, argv + 2);
+	if (strcmp(argv[1], "--gait-ref") == 0) {
+		if (argc < 4) {
+			fprintf(stderr, "motion_report: --gait-ref needs a file and a trace\n");
+			return 2;
+		}
+		ref_path = argv[2];
+		argv += 2;
+		argc -= 2;
+		if (gait_file(ref_path, &ref) != 0)
+			status = 2;
+		else
+			ref_ok = 1;
+	}
+	n = argc - 1;
 	rows = calloc((size_t)n, sizeof(*rows));
 	if (rows == NULL) {
 		fprintf(stderr, "motion_report: out of memory\n");
@@ -219,6 +339,17 @@ main(int argc, char **argv)
 		if (total.walk_frames > 0)
 			printf("  longest flight  %.3f s  %s at %.2f s\n", total.flight.v,
 			    base(rows[total.flight.tag].path), total.flight.t);
+		gait_header();
+		for (int i = 0; i < n; i++)
+			if (rows[i].ok && rows[i].gait)
+				gait_row(base(rows[i].path), &rows[i].g);
+		if (ref_ok) {
+			printf("\n");
+			gait_row(base(ref_path), &ref);
+		} else if (ref_path == NULL) {
+			printf("\n  (no motion capture to compare: make motion-report measures\n"
+			    "  ../shared/fixtures/bvh/bnr1_walk_normal_002.bvh when it is there)\n");
+		}
 	}
 	free(rows);
 	return status;

@@ -61,6 +61,14 @@ ease(float t)
 	return t * t * t * (10.0f + t * (-15.0f + 6.0f * t));
 }
 
+/* Half a sine over [0, 1]: 0 at both ends, leaving and arriving with speed (a foot that
+ * leaves the floor or lands on it), 1 in the middle, 0 outside. */
+static float
+arc(float s)
+{
+	return s <= 0.0f || s >= 1.0f ? 0.0f : sinf((float)GLM_PI * s);
+}
+
 /* Eased value from a to b while t goes from t0 to t1 (constant outside). */
 static float
 ramp(float a, float b, float t0, float t1, float t)
@@ -563,17 +571,30 @@ posture_tilt_left(struct pose *p)
 }
 
 /* Walk, one cycle.  Gait phase phi in [0, 1): the right heel strikes at 0, the left at 0.5;
- * each foot is on the floor for 60% of the cycle (heel pivot, flat, heel rise about the
- * ball) and swings for 40% (minimum-jerk travel of one stride, sin^2 lift).  The pelvis
- * advances at constant speed, bobs twice per cycle (lowest in double support), sways over
+ * each foot is on the floor for 51% of the cycle (heel pivot, flat, heel rise about the
+ * ball) and swings for 49% (a cubic travel of one stride from still to landing at
+ * WALK_LAND; the ball leaves and lands on half-sine arcs, 1.4 cm up at mid-swing).  The
+ * figures are issue 27's gait of motion capture (make motion-report measures them on
+ * the replayed walk): the least knee flexion in stance 12 degrees (the pelvis high at
+ * mid-stance), double support 12%, toe clearance 1.4 cm, stride 1.47 leg lengths, 107
+ * steps a minute.  The pelvis advances at constant speed, bobs twice per cycle (5 cm,
+ * lowest at each heel strike, as in the capture's 4.4 cm), sways over
  * the stance foot, turns with the swinging leg; the chest counter-turns, the head faces
- * forward, the arms swing against the legs.  Frames cover phi in [PHI0, PHI0 + 1), so
- * both swings lie inside the clip and the pose at frame N would be frame 0 moved one
- * stride forward: the loop is seamless. */
-#define WALK_PERIOD 1.0f      /* s */
-#define WALK_STRIDE 1.10f     /* m per cycle: 1.1 m/s */
-#define WALK_PHI0 0.05f
-#define WALK_STANCE 0.6f
+ * forward, the arms swing against the legs.  Frames cover phi in [PHI0, PHI0 + 1], so
+ * both swings lie inside the clip and the last frame is frame 0 moved one stride forward:
+ * the loop is seamless (before, the clip ended a frame short and the planted foot slid
+ * back 1.8 cm at every wrap). */
+#define WALK_FRAMES 67        /* one cycle: 1.117 s, 107 steps a minute */
+#define WALK_PERIOD ((float)(WALK_FRAMES / FPS))
+#define WALK_STRIDE 1.32f     /* m per cycle, 1.18 m/s */
+#define WALK_PHI0 0.78f       /* frame 0: the right foot in mid-swing beside the left */
+#define WALK_STANCE 0.51f
+#define WALK_LIFT 0.014f      /* m the ball rises over mid-swing */
+#define WALK_LIFT_EARLY 0.03f /* and more in the first half: the knee folds as the toes leave */
+#define WALK_LIFT_LATE 0.02f  /* and the heel comes down onto the floor, not skimming it */
+#define WALK_LAND 0.4f        /* forward speed at heel strike, in strides per swing time */
+#define WALK_HIP_Y 0.9235f    /* mean pelvis height */
+#define WALK_BOB 0.025f       /* half the bob: lowest at heel strike, highest at mid-stance */
 
 static void
 walk_foot(struct foot_pose *f, int s, float phi)
@@ -595,8 +616,10 @@ walk_foot(struct foot_pose *f, int s, float phi)
 	} else {
 		float sw = (u - WALK_STANCE) / (1.0f - WALK_STANCE);
 
-		f->z = plant + WALK_STRIDE * ease(sw);
-		f->y = BALL_Y + 0.07f * bump(powf(sw, 0.8f));
+		/* off the floor briskly, lowest over mid-swing, no lingering above the landing */
+		f->z = plant + WALK_STRIDE * sw * sw * (3.0f - WALK_LAND + (WALK_LAND - 2.0f) * sw);
+		f->y = BALL_Y + WALK_LIFT * powf(bump(sw), 0.3f) + WALK_LIFT_EARLY * arc(sw / 0.5f) +
+		    WALK_LIFT_LATE * arc((sw - 0.6f) / 0.4f);
 		f->pitch = 35.0f + (-12.0f - 35.0f) * ease(sw);
 	}
 }
@@ -606,12 +629,12 @@ walk_pose(struct pose *p, float phi)
 {
 	float c1 = cosf(2.0f * (float)GLM_PI * phi);
 	float sway = sinf(2.0f * (float)GLM_PI * (phi - 0.05f));
-	float bob = cosf(4.0f * (float)GLM_PI * (phi - 0.05f));
+	float bob = cosf(4.0f * (float)GLM_PI * phi);
 	float arm = cosf(2.0f * (float)GLM_PI * (phi - 0.04f));
 
 	pose_stand(p);
 	p->pelvis[0] = 0.02f * sway;
-	p->pelvis[1] = 0.905f - 0.012f * bob;
+	p->pelvis[1] = WALK_HIP_Y - WALK_BOB * bob;
 	p->pelvis[2] = WALK_STRIDE * (phi - WALK_PHI0);
 	p->hips.turn = -5.0f * c1;        /* the right hip leads at right heel strike */
 	p->hips.lean = 3.0f * sway;       /* the swing side drops */
@@ -986,8 +1009,9 @@ static const struct item items[] = {
 	{ "motions/step_right.bvh", step_right, NULL, (int)(STEP_TIME * FPS) + 1 },
 	{ "motions/step_left.bvh", step_left, NULL, (int)(STEP_TIME * FPS) + 1 },
 	{ "motions/step_back.bvh", step_back, NULL, (int)(STEP_TIME * FPS) + 1 },
-	/* a cyclic clip holds one period exactly: frame N would repeat frame 0 */
-	{ "motions/walk.bvh", walk_time, NULL, (int)(WALK_PERIOD * FPS) },
+	/* a cyclic clip holds one period and its end: the last frame is the first moved one
+	 * cycle on (clip.c loops over (frames - 1) frame times, like motion capture loops) */
+	{ "motions/walk.bvh", walk_time, NULL, WALK_FRAMES + 1 },
 	{ "motions/jump.bvh", jump_pose, NULL, (int)(2.05 * FPS) + 1 },
 	{ "motions/duck.bvh", duck_pose, NULL, (int)(1.55 * FPS) + 1 },
 	{ "motions/punch_right.bvh", punch_right, NULL, (int)(PUNCH_TIME * FPS) + 1 },

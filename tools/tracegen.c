@@ -88,7 +88,7 @@ static const struct {
 	{ 8.3, 9.9, "control=position L=sync R=sync" },
 	{ 10.4, 10.6, "control=waist L=none R=none" },
 	{ 11.0, 13.4, "control=motion motion=walk playback=forward" },
-	{ 14.6, 16.1, "control=position" },
+	{ 14.6, 16.1, "motion=none" },
 	{ 16.6, 18.2, "control=motion motion=jump playback=forward" },
 	{ 19.0, 19.9, "control=waist" },
 };
@@ -113,7 +113,8 @@ write_header(double seconds)
 	    "#            crosses z > 0.3 m and the walk starts, cycle after cycle while held\n"
 	    "#   13-14 s  back together: the walk plays on to its next foot plant and ends with\n"
 	    "#            the feet together (motion.cancel_mode = commit), then position\n"
-	    "#            control, the hands held still to 16 s\n"
+	    "#            control, or waist control where the walk ends (13.9 s in most\n"
+	    "#            repeats) before the hands have come back together; still to 16 s\n"
 	    "#   16-16.5 s both hands up together: jump (hands held up to 18 s)\n"
 	    "#   18-19 s  down together: waist control, held to the end of the repeat\n"
 	    "# The @expect lines check each repeat's modes, its walk and its jump.\n"

@@ -5,6 +5,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/err.h"
@@ -502,4 +503,176 @@ mq_merge_body(struct mq_stats *total, const struct mq_stats *s, int tag)
 	total->waist_near += s->waist_near;
 	total->walk_frames += s->walk_frames;
 	total->flight_frames += s->flight_frames;
+}
+
+/* --- gait figures (issue 27 item 10) ---------------------------------------------------- */
+
+enum { G_HIP, G_KNEE, G_ANKLE, G_BALL, G_TOE, G_POINTS };
+
+static int
+gait_joints(const struct skel *sk, int j[2][G_POINTS], struct gp_error *err)
+{
+	static const char *const ours[4] = { "UpLeg", "Leg", "Foot", "ToeBase" };
+	static const char *const theirs[4] = { "UpperLeg_", "LowerLeg_", "Foot_", "Toes_" };
+
+	for (int s = 0; s < 2; s++) {
+		for (int k = 0; k < 4; k++) {
+			char a[SKEL_NAME_MAX], b[SKEL_NAME_MAX];
+
+			snprintf(a, sizeof(a), "%s%s", side_name[s], ours[k]);
+			snprintf(b, sizeof(b), "%s%c", theirs[k], s ? 'R' : 'L');
+			j[s][k] = skel_find(sk, a);
+			if (j[s][k] < 0)
+				j[s][k] = skel_find(sk, b);
+			if (j[s][k] < 0)
+				return gp_error_set(err, GP_ENOENT, NULL, 0, 0,
+				    "no joint named %s or %s (the gait figures need it)", a, b);
+		}
+		j[s][G_TOE] = j[s][G_BALL];
+		for (int i = j[s][G_BALL] + 1; i < sk->n; i++)
+			if (sk->is_end[i] && sk->parent[i] == j[s][G_BALL]) {
+				j[s][G_TOE] = i;
+				break;
+			}
+	}
+	return GP_OK;
+}
+
+static double
+gdist(const float *a, const float *b)
+{
+	return sqrt(glm_vec3_distance2((float *)a, (float *)b));
+}
+
+int
+mq_gait(const struct skel *sk, const vec3 *w, int n, double dt, struct mq_gait *out,
+    struct gp_error *err)
+{
+	int j[2][G_POINTS], nn = sk->n, first = -1, last = -1, prev_strike = -1, prev_side = -1;
+	double low[2][G_POINTS], leg, steps = 0.0, step_t = 0.0, knee_sum = 0.0, toe_sum = 0.0;
+	long both = 0, span = 0;
+	int nstep = 0;
+	unsigned char *on;
+	int rc = gait_joints(sk, j, err);
+
+	memset(out, 0, sizeof(*out));
+	if (rc != GP_OK)
+		return rc;
+	if (n < 3 || !(dt > 0.0))
+		return gp_error_set(err, GP_ELIMIT, NULL, 0, 0, "%d frames: too short a walk", n);
+	on = calloc((size_t)n * 2, 1);
+	if (on == NULL)
+		return gp_error_set(err, GP_ENOMEM, NULL, 0, 0, "out of memory");
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < G_POINTS; k++) {
+			low[s][k] = INFINITY;
+			for (int f = 0; f < n; f++)
+				if (w[f * nn + j[s][k]][1] < low[s][k])
+					low[s][k] = w[f * nn + j[s][k]][1];
+		}
+	for (int f = 0; f < n; f++)
+		for (int s = 0; s < 2; s++)
+			for (int k = G_ANKLE; k <= G_BALL; k++) {
+				const float *p = w[f * nn + j[s][k]];
+				const float *q = w[(f > 0 ? f - 1 : f + 1) * nn + j[s][k]];
+				const float *r = w[(f + 1 < n ? f + 1 : f - 1) * nn + j[s][k]];
+				double v = fmin(hypot((double)p[0] - q[0], (double)p[2] - q[2]),
+				    hypot((double)p[0] - r[0], (double)p[2] - r[2]));
+
+				if (p[1] - low[s][k] <= MQ_PLANT_DH && v <= MQ_GAIT_SLOW * dt)
+					on[2 * f + s] = 1;
+			}
+	leg = 0.5 * (gdist(w[j[0][G_HIP]], w[j[0][G_KNEE]]) + gdist(w[j[0][G_KNEE]],
+	    w[j[0][G_ANKLE]]) + gdist(w[j[1][G_HIP]], w[j[1][G_KNEE]]) +
+	    gdist(w[j[1][G_KNEE]], w[j[1][G_ANKLE]]));
+	/* heel strikes, alternating feet: steps and their times */
+	for (int f = 1; f < n; f++)
+		for (int s = 0; s < 2; s++) {
+			const float *a, *b;
+			double dx, dz, hx, hz, hl;
+
+			if (!on[2 * f + s] || on[2 * (f - 1) + s])
+				continue;
+			out->strikes++;
+			if (first < 0)
+				first = f;
+			last = f;
+			if (prev_strike >= 0 && prev_side == 1 - s) {
+				/* the step along the walk: the pelvis's way over the sequence */
+				a = w[f * nn + j[s][G_ANKLE]];
+				b = w[f * nn + j[1 - s][G_ANKLE]];
+				hx = (double)w[(n - 1) * nn + j[0][G_HIP]][0] - w[j[0][G_HIP]][0];
+				hz = (double)w[(n - 1) * nn + j[0][G_HIP]][2] - w[j[0][G_HIP]][2];
+				hl = hypot(hx, hz);
+				dx = (double)a[0] - b[0];
+				dz = (double)a[2] - b[2];
+				steps += hl > 1e-6 ? fabs((dx * hx + dz * hz) / hl) : hypot(dx, dz);
+				step_t += (f - prev_strike) * dt;
+				nstep++;
+			}
+			prev_strike = f;
+			prev_side = s;
+		}
+	/* runs on the floor (knee) and off it (toe), whole ones only */
+	for (int s = 0; s < 2; s++) {
+		int f = 0;
+
+		/* the first run may have begun before the sequence: left out, like the last */
+		while (f < n && on[2 * f + s] == on[s])
+			f++;
+		while (f < n) {
+			int a = f, v = on[2 * f + s];
+
+			while (f < n && on[2 * f + s] == v)
+				f++;
+			if (f >= n)
+				break;
+			if (v) {
+				double best = INFINITY;
+
+				for (int g = a; g < f; g++) {
+					const float *h = w[g * nn + j[s][G_HIP]], *k = w[g * nn + j[s][G_KNEE]];
+					const float *an = w[g * nn + j[s][G_ANKLE]];
+					double ux = h[0] - k[0], uy = h[1] - k[1], uz = h[2] - k[2];
+					double vx = an[0] - k[0], vy = an[1] - k[1], vz = an[2] - k[2];
+					double c = (ux * vx + uy * vy + uz * vz) /
+					    (sqrt(ux * ux + uy * uy + uz * uz) * sqrt(vx * vx + vy * vy + vz * vz));
+					double flex = 180.0 - acos(c < -1.0 ? -1.0 : c > 1.0 ? 1.0 : c) *
+					    180.0 / GLM_PI;
+
+					if (flex < best)
+						best = flex;
+				}
+				knee_sum += best;
+				out->stances++;
+			} else {
+				int m0 = a + (f - a) / 3, m1 = a + 2 * (f - a) / 3;
+				double best = INFINITY;
+
+				for (int g = m0; g <= m1 && g < f; g++) {
+					double y = w[g * nn + j[s][G_TOE]][1] - low[s][G_TOE];
+
+					if (y < best)
+						best = y;
+				}
+				toe_sum += best;
+				out->swings++;
+			}
+		}
+	}
+	if (first >= 0 && last > first)
+		for (int f = first; f < last; f++) {
+			span++;
+			both += on[2 * f] && on[2 * f + 1];
+		}
+	free(on);
+	if (!(step_t > 0.0))
+		return gp_error_set(err, GP_ELIMIT, NULL, 0, 0,
+		    "%d heel strikes: a walk needs two, one of each foot", out->strikes);
+	out->cadence = 60.0 * nstep / step_t;
+	out->stride_legs = leg > 0.0 ? 2.0 * steps / nstep / leg : 0.0;
+	out->double_pct = span > 0 ? 100.0 * (double)both / (double)span : 0.0;
+	out->knee_min = out->stances > 0 ? knee_sum / out->stances : NAN;
+	out->toe_clear = out->swings > 0 ? toe_sum / out->swings : NAN;
+	return GP_OK;
 }

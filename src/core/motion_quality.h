@@ -125,6 +125,35 @@ void mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag);
 /* The waist centre-of-mass and walk-flight part of mq_merge. */
 void mq_merge_body(struct mq_stats *total, const struct mq_stats *s, int tag);
 
+/* Gait figures of a walk (issue 27 item 10), from world joint positions frame by frame,
+ * the same way for a replay and for motion capture.  A foot is on the floor on a frame
+ * where its ankle or its ball is within MQ_PLANT_DH of that point's lowest over the
+ * sequence and moves at most MQ_GAIT_SLOW along the floor (to or from a neighbouring
+ * frame: a foot lands at speed and leaves from still; the swinging foot passes at two to
+ * three times the walking speed, however low); a heel strike is the first frame of a run
+ * on the floor, a swing a run off it.
+ *   knee_min      least knee flexion (180 - the hip-knee-ankle angle) over each foot's
+ *                 time on the floor, the mean of every such run that starts and ends in
+ *                 the sequence, degrees
+ *   double_pct    share of the frames between the first and the last heel strike with
+ *                 both feet on the floor, per cent
+ *   toe_clear     lowest toe tip (the End Site under the ball, else the ball) above its
+ *                 own lowest in the middle third of each whole swing, mean, m
+ *   stride_legs   twice the mean step (the distance along the walk between the two ankles
+ *                 at each heel strike) over the leg length (hip-knee + knee-ankle, frame 0)
+ *   cadence       steps per minute: 60 over the mean time between consecutive heel strikes
+ * Joints: <Side>UpLeg, <Side>Leg, <Side>Foot, <Side>ToeBase, or UpperLeg_<S>,
+ * LowerLeg_<S>, Foot_<S>, Toes_<S> (S L or R). */
+#define MQ_GAIT_SLOW 1.0 /* m/s */
+struct mq_gait {
+	int strikes, stances, swings;  /* what the figures are means over */
+	double knee_min, double_pct, toe_clear, stride_legs, cadence;
+};
+/* w[f * sk->n + j] world positions of n frames dt apart.  0, or GP_ENOENT naming a joint
+ * that is missing, or GP_ELIMIT when the walk has fewer than two heel strikes. */
+int mq_gait(const struct skel *sk, const vec3 *w, int n, double dt, struct mq_gait *out,
+    struct gp_error *err);
+
 /* The centre of mass of a pose (b->nseg > 0). */
 void mq_com(const struct mq_body *b, const struct ctl_pose *pose, double out[3]);
 /* Distance from p to the convex hull of n points (x, z pairs), 0 inside or on it; one point

@@ -47,7 +47,7 @@ check "--joints defaults to none" \
     '"$G" replay --headless "$tr" | head -n 1 | grep -q "\"joints\":{}}$"'
 check "--heading ends every frame with the heading in degrees, after joints" \
     '"$G" replay --headless --heading --joints Hips "$top/traces/walk-turn.trace" |
-     sed -n "300p" | grep -q "\"joints\":{\"Hips\":\[[-0-9.,]*\]},\"heading\":83.0[0-9]*}$"'
+     sed -n "300p" | grep -q "\"joints\":{\"Hips\":\[[-0-9.,]*\]},\"heading\":83.5[0-9]*}$"'
 out=$("$G" replay --headless --output none "$tr"); rc=$?
 check "--output none prints nothing and exits 0" '[ $rc -eq 0 ] && [ -z "$out" ]'
 "$G" replay --headless --joints Tail "$tr" > /dev/null 2> "$T/err"; rc=$?

@@ -501,6 +501,120 @@ test_merge(void **state)
 	assert_int_equal(t.com_excluded, 2);
 }
 
+/* --- gait figures --------------------------------------------------------------------- */
+
+#define GAIT_N 200        /* frames at 60 Hz: a 1 s cycle, the left half a cycle behind */
+#define GAIT_STRIDE 1.2f  /* m per cycle */
+#define GAIT_LIFT 0.05f   /* m every foot point rises at mid-swing */
+#define GAIT_KNEE 14.0f   /* knee flexion on the floor, degrees (40 in the air) */
+
+/* Put the knee so the hip-knee-ankle angle is 180 - flex, bent forward. */
+static void
+gait_knee(const float *hip, const float *ank, float flex, float *knee)
+{
+	vec3 d, fwd = { 0.0f, 0.0f, 1.0f }, side, perp;
+	float len;
+
+	glm_vec3_sub((float *)ank, (float *)hip, d);
+	len = glm_vec3_norm(d);
+	glm_vec3_cross(d, fwd, side);
+	glm_vec3_cross(side, d, perp);
+	glm_vec3_normalize(perp);
+	glm_vec3_lerp((float *)hip, (float *)ank, 0.5f, knee);
+	glm_vec3_muladds(perp, 0.5f * len * tanf(glm_rad(0.5f * flex)), knee);
+}
+
+/* A synthetic walk: each foot on the floor 60% of the cycle (still, ankle 0.07 m, ball
+ * 0.02, toe tip 0), then 24 frames of swing at a constant 3 m/s, every point raised by
+ * lift sin(pi s) sampled mid-frame; hips 0.88 m up, going 1.2 m/s. */
+static void
+gait_walk(vec3 *w, float lift)
+{
+	static const int ank[2] = { L_FOOT, R_FOOT }, ball[2] = { L_BALL, R_BALL };
+	static const int toe[2] = { L_TOE, R_TOE }, hip[2] = { 12, 17 }, knee[2] = { 13, 18 };
+
+	memset(w, 0, (size_t)GAIT_N * NN * sizeof(vec3));
+	for (int f = 0; f < GAIT_N; f++)
+		for (int s = 0; s < 2; s++) {
+			vec3 *p = w + (size_t)f * NN;
+			int g = f - (s == 0 ? 30 : 0), k = (g + 600) / 60 - 10, u = (g + 600) % 60;
+			float z = GAIT_STRIDE * (float)k + (s == 0 ? 0.5f * GAIT_STRIDE : 0.0f), y = 0.0f;
+			float x = s == 0 ? -0.09f : 0.09f;
+
+			if (u >= 36) {
+				float sw = ((float)(u - 36) + 0.5f) / 24.0f;
+
+				z += GAIT_STRIDE * sw;
+				y = lift * sinf((float)GLM_PI * sw);
+			}
+			glm_vec3_copy((vec3){ x, 0.07f + y, z }, p[ank[s]]);
+			glm_vec3_copy((vec3){ x, 0.02f + y, z + 0.13f }, p[ball[s]]);
+			glm_vec3_copy((vec3){ x, y, z + 0.19f }, p[toe[s]]);
+			glm_vec3_copy((vec3){ x, 0.88f, GAIT_STRIDE * (float)f / 60.0f }, p[hip[s]]);
+			gait_knee(p[hip[s]], p[ank[s]], u < 36 ? GAIT_KNEE : 40.0f, p[knee[s]]);
+		}
+}
+
+static void
+test_gait(void **state)
+{
+	static vec3 w[GAIT_N * NN];
+	struct skel sk;
+	struct mq_gait g;
+	struct gp_error err;
+	double leg = 0.0;
+
+	(void)state;
+	make_skel(&sk, NULL);
+	gait_walk(w, GAIT_LIFT);
+	for (int s = 0; s < 2; s++) {
+		int h = s ? 17 : 12;
+
+		leg += 0.5 * (glm_vec3_distance(w[h], w[h + 1]) + glm_vec3_distance(w[h + 1], w[h + 2]));
+	}
+	assert_int_equal(mq_gait(&sk, (const vec3 *)w, GAIT_N, DT, &g, &err), GP_OK);
+	/* strikes: left 30, 90, 150, right 60, 120, 180; whole stances and swings only */
+	assert_int_equal(g.strikes, 6);
+	assert_int_equal(g.stances, 5);
+	assert_int_equal(g.swings, 6);
+	assert_float_equal(g.cadence, 120.0, 1e-6);
+	assert_float_equal(g.knee_min, GAIT_KNEE, 0.01);
+	/* both feet down 6 frames after each strike: 30 of the 150 between the strikes */
+	assert_float_equal(g.double_pct, 20.0, 1e-9);
+	/* the middle third of a swing: its frames 8 to 16, lowest at the last */
+	assert_float_equal(g.toe_clear, GAIT_LIFT * sin(GLM_PI * 16.5 / 24.0), 1e-6);
+	assert_float_equal(g.stride_legs, 2.0 * 0.5 * GAIT_STRIDE / leg, 1e-4);
+	/* a foot that skims the floor but moves fast is in the air: the same walk with no
+	 * lift has the same strikes and double support, and no toe clearance */
+	gait_walk(w, 0.0f);
+	assert_int_equal(mq_gait(&sk, (const vec3 *)w, GAIT_N, DT, &g, &err), GP_OK);
+	assert_int_equal(g.strikes, 6);
+	assert_float_equal(g.double_pct, 20.0, 1e-9);
+	assert_float_equal(g.toe_clear, 0.0, 1e-9);
+	skel_free(&sk);
+}
+
+static void
+test_gait_errors(void **state)
+{
+	static vec3 w[GAIT_N * NN];
+	struct skel sk;
+	struct mq_gait g;
+	struct gp_error err;
+
+	(void)state;
+	gait_walk(w, GAIT_LIFT);
+	make_skel(&sk, "RightLeg");
+	assert_int_equal(mq_gait(&sk, (const vec3 *)w, GAIT_N, DT, &g, &err), GP_ENOENT);
+	assert_non_null(strstr(err.msg, "RightLeg"));
+	skel_free(&sk);
+	make_skel(&sk, NULL);
+	/* 25 frames: one heel strike at most */
+	assert_int_equal(mq_gait(&sk, (const vec3 *)w + 20 * NN, 25, DT, &g, &err), GP_ELIMIT);
+	assert_int_equal(mq_gait(&sk, (const vec3 *)w, 2, DT, &g, &err), GP_ELIMIT);
+	skel_free(&sk);
+}
+
 int
 main(void)
 {
@@ -515,6 +629,8 @@ main(void)
 		cmocka_unit_test(test_still_step),
 		cmocka_unit_test(test_support),
 		cmocka_unit_test(test_merge),
+		cmocka_unit_test(test_gait),
+		cmocka_unit_test(test_gait_errors),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -507,12 +507,13 @@ test_floor_and_smoothness(void **state)
 
 /* --- walk ---------------------------------------------------------------------------------- */
 
-/* The walk unrolled over two cycles: frame f >= N is frame f - N moved by one cycle's
- * root advance (the player re-bases the root that way when it loops). */
+/* The walk unrolled over cycles the way clip.c loops it: a cycle is the clip's frames but
+ * the last, which is the first moved on by one cycle's root advance; frame f >= N (N =
+ * frames - 1) is frame f mod N moved by f / N advances. */
 struct walk {
 	struct clip c;
-	int nf;
-	vec3 adv;                    /* root advance per cycle */
+	int nf;                      /* frames in a cycle: the clip's, less the closing one */
+	vec3 adv;                    /* root advance per cycle: last frame's minus first's */
 };
 
 static void
@@ -585,13 +586,10 @@ walk_load(struct walk *w)
 	int root, n;
 
 	clip_load(&w->c, "data/motions/walk.bvh");
-	n = w->nf = w->c.b.nframes;
+	n = w->nf = w->c.b.nframes - 1;
 	assert_true(n >= 20);
 	root = node(&w->c, "Hips");
-	/* advance = the extrapolated frame N minus frame 0 */
-	for (int k = 0; k < 3; k++)
-		w->adv[k] = 2.0f * at(&w->c, n - 1, root)[k] - at(&w->c, n - 2, root)[k] -
-		    at(&w->c, 0, root)[k];
+	glm_vec3_sub(at(&w->c, n, root), at(&w->c, 0, root), w->adv);
 }
 
 static void
@@ -608,24 +606,24 @@ test_walk_speed_and_loop(void **state)
 	assert_true(speed >= 1.0f && speed <= 1.4f);
 	assert_true(w.adv[2] > 0.9f * hypotf(w.adv[0], w.adv[2])); /* forward, +z */
 	assert_true(fabsf(w.adv[1]) < 0.005f);
-	/* seamless: last -> first changes the pose no more than a typical frame does */
-	for (int f = 1; f < n; f++)
-		typical += pose_step(&w.c, f - 1, f) / (float)(n - 1);
-	jump = pose_step(&w.c, n - 1, 0);
-	assert_true(jump < 2.0f * typical);
-	/* and every joint's world position continues: frame N (frame 0 moved) follows N-1
-	 * as closely as frames follow each other */
+	/* seamless: the closing frame is the first's pose (the loop steps from the frame
+	 * before it to frame 1 as from any frame to the next) ... */
+	for (int f = 1; f <= n; f++)
+		typical += pose_step(&w.c, f - 1, f) / (float)n;
+	jump = pose_step(&w.c, n, 0);
+	assert_true(jump < 0.05f * typical);
+	/* ... moved on by the advance: every joint lands where frame 0's moved one is, and
+	 * the step over the wrap is a step like the others */
 	for (int i = 0; i < w.c.n; i++) {
-		vec3 a, b, c0;
-		float d, worst = 0.0f;
+		vec3 a, b;
+		float worst = 0.0f;
 
-		for (int f = 1; f < n; f++)
+		for (int f = 1; f <= n; f++)
 			worst = fmaxf(worst, glm_vec3_distance(at(&w.c, f - 1, i), at(&w.c, f, i)));
-		walk_unrolled(&w, n - 1, i, a);
-		walk_unrolled(&w, n, i, b);
-		glm_vec3_copy(b, c0);
-		d = glm_vec3_distance(a, c0);
-		assert_true(d <= 1.2f * worst + 1e-4f);
+		walk_unrolled(&w, n, i, a);
+		assert_true(glm_vec3_distance(a, at(&w.c, n, i)) < 1e-3f);
+		walk_unrolled(&w, n + 1, i, b);
+		assert_true(glm_vec3_distance(a, b) <= 1.2f * worst + 1e-4f);
 	}
 	clip_free(&w.c);
 }
