@@ -73,6 +73,10 @@ load_character(struct ctl_model *m, const char *datadir, struct gp_error *err)
 	return GP_OK;
 }
 
+
+/* A walk's graceful stop leaves a trailing foot this close to beside the planted one where
+ * it is (m, along the floor). */
+#define STOP_BESIDE 0.05f
 /* A key posture: frame 0 of its file, remapped by joint name onto the character; joints
  * the file does not name stay at rest; the heading is removed from the root. */
 static int
@@ -452,17 +456,34 @@ entry_offsets(const struct ctl_model *m, struct ctl_state *s, int row)
 	int dir;
 
 	/* The clip starts under the feet: its frame-0 ankles' midpoint moves onto the
-	 * planted feet's, and the pelvis's difference is an offset like the others. */
+	 * planted feet's, and the pelvis's difference is an offset like the others.  A clip
+	 * that starts on one foot, the other in the air (the walk, in mid-swing), puts that
+	 * foot on its own plant instead, so the foot that carries the weight never slides
+	 * along the floor to where the clip has it. */
 	{
-		vec3 ank[2], mid;
+		vec3 ank[2], ank1[2], mid, at;
 		versor ar[2];
+		struct clip_cursor next = s->cur;
+		float mv[2];
 
 		ctl_clip_pure(m, &s->cur, row, lrot, lpos);
 		ctl_pose_ankles(m, lrot, lpos, ank, ar);
+		/* which foot the clip moves in its first frame: the stance foot stays */
+		next.t = c->frame_time;
+		ctl_clip_pure(m, &next, row, lrot, lpos);
+		ctl_pose_ankles(m, lrot, lpos, ank1, ar);
+		for (int g = 0; g < 2; g++)
+			mv[g] = hypotf(ank1[g][0] - ank[g][0], ank1[g][2] - ank[g][2]);
 		glm_vec3_lerp(s->limb[LIMB_LEFT_LEG].plant, s->limb[LIMB_RIGHT_LEG].plant, 0.5f,
 		    mid);
-		s->cur.basis.pos[0] += mid[0] - 0.5f * (ank[0][0] + ank[1][0]);
-		s->cur.basis.pos[2] += mid[2] - 0.5f * (ank[0][2] + ank[1][2]);
+		glm_vec3_lerp(ank[0], ank[1], 0.5f, at);
+		for (int g = 0; g < 2; g++)
+			if (mv[g] < 1e-3f && mv[1 - g] > 0.01f && ank[g][1] < m->ankle_h + 0.02f) {
+				glm_vec3_copy(s->limb[LIMB_LEFT_LEG + g].plant, mid);
+				glm_vec3_copy(ank[g], at);
+			}
+		s->cur.basis.pos[0] += mid[0] - at[0];
+		s->cur.basis.pos[2] += mid[2] - at[2];
 	}
 	ctl_clip_pure(m, &s->cur, row, lrot, lpos);
 	y0 = lpos[m->hips][1];
@@ -752,7 +773,11 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 		qmath_rotate(s->body.rot, (vec3){m->hip_off[o][0] - m->hip_off[g][0], 0.0f,
 		    0.0f}, side);
 		glm_vec3_add(s->limb[LIMB_LEFT_LEG + g].plant, side, d);
-		glm_vec3_copy(d, s->limb[LIMB_LEFT_LEG + o].plant);
+		/* a foot already beside it (within STOP_BESIDE) stays: a step that short
+		 * would be a shuffle along the floor */
+		if (hypotf(d[0] - s->limb[LIMB_LEFT_LEG + o].plant[0],
+		    d[2] - s->limb[LIMB_LEFT_LEG + o].plant[2]) > STOP_BESIDE)
+			glm_vec3_copy(d, s->limb[LIMB_LEFT_LEG + o].plant);
 	}
 	s->stopping = 0;
 	s->stop_foot = -1;
@@ -828,16 +853,20 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 	 * not cancelled until the point has been away. */
 	if (!near)
 		s->left_start = 1;
-	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT && row->cyclic) {
-		/* The graceful stop: once the condition goes (or the point comes back), the clip
-		 * plays on to the first foot plant that leaves a whole blend_time to settle,
-		 * cycle after cycle until one is found, and ends there. */
+	if (row->cyclic) {
+		/* The graceful stop, in both cancel modes (behaviour.md §4.3): once the
+		 * condition goes (or the point comes back), the clip plays on to the first foot
+		 * plant that leaves a whole blend_time to settle, cycle after cycle until one is
+		 * found, and ends there; the blend-out never starts late, however near the end
+		 * of a cycle the hands come back.  With cancel_mode = time the row's window
+		 * still cancels (cycle 0, the point back near where the gesture began). */
 		if (!cond || (near && s->left_start))
 			s->stopping = 1;
 		if (s->stopping && s->play.stop < 0.0)
 			s->play.stop = next_plant(m, s, s->motion, s->play.time + m->cfg.blend_time,
 			    &s->stop_foot);
-		ev = ctl_play_step(&s->play, row, dt, 1, 0, m->cfg.blend_time);
+		ev = ctl_play_step(&s->play, row, dt, 1, m->cfg.cancel_mode != CFG_CANCEL_COMMIT &&
+		    near && s->left_start, m->cfg.blend_time);
 	} else {
 		ev = ctl_play_step(&s->play, row, dt, cond, near && s->left_start,
 		    m->cfg.blend_time);
@@ -869,6 +898,13 @@ step_family(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		ctl_gesture_step(m, s, (float)dt, 0);
 		return;
 	}
+	/* Out of a clip the feet settle first: while a foot still eases from the clip (a
+	 * walk's trailing foot stepping up beside the planted one) waist control does not
+	 * engage, so the hands still coming back from stopping a walk do not take the pelvis
+	 * over a foot in the air. */
+	for (int l = LIMB_LEFT_LEG; l <= LIMB_RIGHT_LEG; l++)
+		if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f)
+			valid = 0;
 	ev = ctl_waistdet_step(&s->wd, &m->cfg, &s->pair, valid, (float)dt);
 	if (ev == WAIST_ENGAGE) {
 		s->family = CTL_WAIST;

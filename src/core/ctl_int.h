@@ -77,6 +77,8 @@ struct ctl_limb_st {
 	vec3 from;      /* effector world position when src changed */
 	vec3 eff;       /* effector world position at the end of the last frame */
 	vec3 plant;     /* legs: where the foot stays when no hand drives it (world) */
+	int rot_ease;   /* legs: the foot's rotation eases from from_rot over the ramp */
+	versor from_rot; /* the clip's world foot rotation when the limb left the clip */
 };
 
 /* Gesture rows (ctl_gesture.c). */

@@ -587,6 +587,11 @@ ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 	ls->ramp = 0.0f;
 	ls->dur = 0.0f;
 	glm_vec3_copy(ls->eff, ls->from);
+	/* a foot leaving a clip turns from the clip's rotation to flat over the ease, as it
+	 * moves, instead of in one frame (a walk's end: the heel up 35 degrees) */
+	ls->rot_ease = limb >= LIMB_LEFT_LEG && was == LSRC_CLIP && src != LSRC_CLIP;
+	if (ls->rot_ease)
+		glm_quat_copy(s->clip_foot_rot[limb - LIMB_LEFT_LEG], ls->from_rot);
 	/* out of a clip the plant is motion_end's: where the foot is, or where a walk's
 	 * graceful stop steps it */
 	if (src == LSRC_PLANT && was != LSRC_CLIP)
@@ -795,6 +800,12 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+			if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f) {
+				glm_quat_slerp(s->limb[l].from_rot, job.wrist_ws,
+				    blend_ease(s->limb[l].ramp), job.wrist_ws);
+				foot_above_floor(m, g, job.wrist_ws, m->ball[g] >= 0 ?
+				    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
+			}
 		}
 		job.wrist = IK_WRIST_WORLD;
 	} else if (s->limb[l].src != LSRC_HAND) {
