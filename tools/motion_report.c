@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cmd/run.h"
+#include "core/bvh.h"
 #include "core/motion_quality.h"
 
 /* The limb metrics of one trace (motion_quality.h, "limb metrics"). */
@@ -18,12 +19,17 @@ struct limb_row {
 	struct mq_limb_acc acc;
 	char jump_j[SKEL_NAME_MAX], pop_j[SKEL_NAME_MAX], turn_j[SKEL_NAME_MAX];
 };
+/* Gait figures of the steady walk in a replay: frames of a cyclic clip after its first
+ * cycle (the start's blend left out), at most GAIT_MAX of them. */
+#define GAIT_MAX 3600
 
 struct row {
 	const char *path;
 	int ok;
 	struct mq_stats st;
 	int com;                     /* the mass table resolved */
+	int gait;                    /* the gait figures were measured */
+	struct mq_gait g;
 	char slide_j[SKEL_NAME_MAX], lowest_j[SKEL_NAME_MAX], step_j[SKEL_NAME_MAX];
 	struct limb_row limb;
 };
@@ -86,10 +92,22 @@ measure(const char *path, struct row *w, char *config, size_t nconfig)
 	}
 	mq_begin(&acc);
 	mq_limb_begin(&w->limb.acc);
-	while (run_frame(&r)) {
-		mq_frame(&acc, &body, run_time(&r), r.rp.dt, r.rp.glove, &r.pose, &r.view);
-		mq_limb_frame(&w->limb.acc, &body, &w->limb.body, run_time(&r), r.rp.glove,
-		    &r.pose, &r.view);
+	{
+		static vec3 walk[GAIT_MAX * CTL_MAX_NODES];
+		int nw = 0, done = 0;
+
+		while (run_frame(&r)) {
+			mq_frame(&acc, &body, run_time(&r), r.rp.dt, r.rp.glove, &r.pose, &r.view);
+			mq_limb_frame(&w->limb.acc, &body, &w->limb.body, run_time(&r), r.rp.glove,
+			    &r.pose, &r.view);
+			if (r.view.family == CTL_MOTION && r.view.motion >= 0 &&
+			    r.cfg.motion[r.view.motion].cyclic && r.view.cycle >= 1 &&
+			    !r.view.stopping && !r.view.turn && nw < GAIT_MAX && !done)
+				memcpy(walk[nw++ * sk->n], r.pose.wpos, (size_t)sk->n * sizeof(vec3));
+			else if (nw > 0)
+				done = 1; /* the first steady stretch only */
+		}
+		w->gait = nw > 0 && mq_gait(sk, (const vec3 *)walk, nw, r.rp.dt, &w->g, &err) == 0;
 	}
 	limb_names(&w->limb, sk);
 	w->ok = 1;
@@ -128,6 +146,112 @@ header(int ntraces, const char *config)
 	printf("%-28s %6s  %7s %6s  %7s %6s %-16s %5s %7s %6s %-16s %6s %7s\n", "trace",
 	    "frames", "slide m", "at s", "lowest", "at s", "point", "still", "step m", "at s",
 	    "joint", "com", "no-foot");
+}
+
+/* The balance and walk table (issue 27): waist control's centre of mass, flight in walks. */
+static void
+body_header(void)
+{
+	printf("\n  waist   control=waist frames: share whose centre of mass is within %.2f m of\n"
+	    "          the support polygon, and the largest distance outside it (at s)\n"
+	    "  flight  cyclic-clip (walk) frames on which no foot point of either foot is\n"
+	    "          low: the longest run, in seconds, and the frames in all\n\n", MQ_COM_NEAR);
+	printf("%-28s %6s %6s %7s %6s  %6s %7s %6s %6s\n", "trace", "waist", "near",
+	    "worst m", "at s", "walk", "fl s", "at s", "fl fr");
+}
+
+static void
+body_row(const char *name, const struct mq_stats *st, int com)
+{
+	printf("%-28s %6ld ", name, st->waist_frames);
+	if (com && st->waist_frames > 0)
+		printf("%5.1f%% %7.3f %6.2f  ", 100.0 * (double)st->waist_near /
+		    (double)st->waist_frames, st->waist_com.v, st->waist_com.t);
+	else
+		printf("%6s %7s %6s  ", "-", "-", "-");
+	printf("%6ld ", st->walk_frames);
+	if (st->walk_frames > 0)
+		printf("%7.3f %6.2f %6ld\n", st->flight.v, st->flight.t, st->flight_frames);
+	else
+		printf("%7s %6s %6s\n", "-", "-", "-");
+}
+
+/* The gait table: issue 27 item 10, each figure beside the motion capture's. */
+static void
+gait_header(void)
+{
+	printf("\n  gait    the steady walk (a cyclic clip after its first cycle, straight on, its\n"
+	    "          first such stretch), measured like motion capture (core/motion_quality.h\n"
+	    "          mq_gait): least knee flexion in stance (deg), double support (%%), toe\n"
+	    "          clearance mid-swing (m), stride (leg lengths), cadence (steps/min)\n"
+	    "  targets issue 27's motion-capture figures, each within 25%%: knee 13, double\n"
+	    "          support 12, toe 0.015, stride 1.48, cadence 107\n\n");
+	printf("%-28s %5s %6s %7s %7s %7s %5s\n", "trace", "knee", "dbl %", "toe m", "stride",
+	    "cadence", "steps");
+}
+
+static void
+gait_row(const char *name, const struct mq_gait *g)
+{
+	printf("%-28s %5.1f %6.1f %7.3f %7.2f %7.1f %5d\n", name, g->knee_min, g->double_pct,
+	    g->toe_clear, g->stride_legs, g->cadence, g->strikes);
+}
+
+/* One motion-capture walk's gait figures: 0, or 2 with a message on stderr. */
+static int
+gait_file(const char *path, struct mq_gait *g)
+{
+	struct bvh b;
+	struct gp_error err;
+	char msg[600];
+	vec3 *w;
+	versor lrot[CTL_MAX_NODES], wr[CTL_MAX_NODES];
+	vec3 lpos[CTL_MAX_NODES], wp[CTL_MAX_NODES];
+	int rc;
+
+	if (bvh_load(path, NULL, &b, &err) != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s\n", msg);
+		return 2;
+	}
+	if (b.skel.n > CTL_MAX_NODES || (w = calloc((size_t)b.nframes * (size_t)b.skel.n,
+	    sizeof(vec3))) == NULL) {
+		fprintf(stderr, "motion_report: %s: too large\n", path);
+		bvh_free(&b);
+		return 2;
+	}
+	for (int f = 0; f < b.nframes; f++) {
+		memcpy(lrot, &b.rot[(size_t)f * b.skel.n], (size_t)b.skel.n * sizeof(versor));
+		memcpy(lpos, &b.pos[(size_t)f * b.skel.n], (size_t)b.skel.n * sizeof(vec3));
+		skel_fk(&b.skel, 0, lrot, lpos, wr, wp);
+		memcpy(w[(size_t)f * b.skel.n], wp, (size_t)b.skel.n * sizeof(vec3));
+	}
+	rc = mq_gait(&b.skel, (const vec3 *)w, b.nframes, b.frame_time, g, &err);
+	if (rc != 0) {
+		gp_error_format(&err, msg, sizeof(msg));
+		fprintf(stderr, "motion_report: %s: %s\n", path, msg);
+	}
+	free(w);
+	bvh_free(&b);
+	return rc != 0 ? 2 : 0;
+}
+
+/* --gait FILE.bvh...: the same figures for motion capture alone. */
+static int
+gait_files(int n, char **paths)
+{
+	int status = 0;
+
+	gait_header();
+	for (int i = 0; i < n; i++) {
+		struct mq_gait g;
+
+		if (gait_file(paths[i], &g) != 0)
+			status = 2;
+		else
+			gait_row(base(paths[i]), &g);
+	}
+	return status;
 }
 
 static void
@@ -244,15 +368,37 @@ main(int argc, char **argv)
 {
 	struct row *rows;
 	struct mq_stats total;
+	struct mq_gait ref;
 	char config[CFG_PATH_MAX + 32] = "";
-	int n = argc - 1, status = 0, good = 0, com = 1;
+	const char *ref_path = NULL;
+	int n, status = 0, good = 0, com = 1, ref_ok = 0;
 	char label[64];
 
 	if (argc < 2 || strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
-		fprintf(argc < 2 ? stderr : stdout, "usage: motion_report TRACE...\n"
-		    "Replay each trace (glovepup-trace(5)) and print its motion-quality metrics.\n");
+		fprintf(argc < 2 ? stderr : stdout, "usage: motion_report [--gait-ref FILE.bvh] "
+		    "TRACE...\n"
+		    "       motion_report --gait FILE.bvh...\n"
+		    "Replay each trace (glovepup-trace(5)) and print its motion-quality metrics,\n"
+		    "the gait figures of its walk beside those of the motion-capture walk given\n"
+		    "with --gait-ref; with --gait, the gait figures of motion-capture walks.\n");
 		return argc < 2 ? 2 : 0;
 	}
+	if (strcmp(argv[1], "--gait") == 0)
+		return gait_files(argc - 2, argv + 2);
+	if (strcmp(argv[1], "--gait-ref") == 0) {
+		if (argc < 4) {
+			fprintf(stderr, "motion_report: --gait-ref needs a file and a trace\n");
+			return 2;
+		}
+		ref_path = argv[2];
+		argv += 2;
+		argc -= 2;
+		if (gait_file(ref_path, &ref) != 0)
+			status = 2;
+		else
+			ref_ok = 1;
+	}
+	n = argc - 1;
 	rows = calloc((size_t)n, sizeof(*rows));
 	if (rows == NULL) {
 		fprintf(stderr, "motion_report: out of memory\n");
@@ -295,6 +441,29 @@ main(int argc, char **argv)
 			    "frames with none excluded\n",
 			    100.0 * (double)total.com_near / (double)total.planted_frames,
 			    total.planted_frames, total.com_excluded);
+		body_header();
+		for (int i = 0; i < n; i++)
+			if (rows[i].ok)
+				body_row(base(rows[i].path), &rows[i].st, rows[i].com);
+		printf("\n");
+		body_row(label, &total, com);
+		if (com && total.waist_frames > 0)
+			printf("  waist com worst %.3f m  %s at %.2f s\n", total.waist_com.v,
+			    base(rows[total.waist_com.tag].path), total.waist_com.t);
+		if (total.walk_frames > 0)
+			printf("  longest flight  %.3f s  %s at %.2f s\n", total.flight.v,
+			    base(rows[total.flight.tag].path), total.flight.t);
+		gait_header();
+		for (int i = 0; i < n; i++)
+			if (rows[i].ok && rows[i].gait)
+				gait_row(base(rows[i].path), &rows[i].g);
+		if (ref_ok) {
+			printf("\n");
+			gait_row(base(ref_path), &ref);
+		} else if (ref_path == NULL) {
+			printf("\n  (no motion capture to compare: make motion-report measures\n"
+			    "  ../shared/fixtures/bvh/bnr1_walk_normal_002.bvh when it is there)\n");
+		}
 	}
 	limb_table(rows, n);
 	free(rows);

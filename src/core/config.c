@@ -93,6 +93,7 @@ static const struct keydef keys[] = {
 	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
 	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
 	{ "motion.cancel_mode", K_ENUM, 0, 0, OFF(cancel_mode), 0, 0, "", cancel_names },
+	{ "motion.reverse_time", K_NUM, 0, 0, OFF(reverse_time), 0, 10, "s", NULL },
 	{ "motion.lean", K_NUM, 0, 0, OFF(clip_lean), 0, 1, "", NULL },
 	{ "motion.turn_rate", K_ANGLE, 0, 0, OFF(turn_rate), 0, 3600, "degrees/s per m", NULL },
 	{ "motion.turn_deadzone", K_NUM, 0, 0, OFF(turn_deadzone), 0, 10, "m", NULL },
@@ -122,6 +123,9 @@ static const struct keydef keys[] = {
 	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
 	{ "body.squat_lean", K_ANGLE, 0, 0, OFF(squat_lean), 0, 90, "degrees", NULL },
 	{ "body.balance", K_NUM, 0, 0, OFF(balance), 0, 1, "", NULL },
+	{ "body.com_margin", K_NUM, 0, 0, OFF(com_margin), 0, 1, "m", NULL },
+	{ "body.follow_min", K_NUM, 0, 0, OFF(follow_min), 0, 1, "", NULL },
+	{ "body.trunk_max", K_ANGLE, 0, 0, OFF(trunk_max), 0, 90, "degrees", NULL },
 	{ "body.weight_shift", K_NUM, 1, 0, OFF(weight_shift), 0, 2, "m", NULL },
 	{ "body.foot_gap", K_NUM, 0, 0, OFF(foot_gap), 0, 0.5, "m", NULL },
 	{ "body.ease_speed", K_NUM, 1, 0, OFF(ease_speed), 0, 100, "m/s", NULL },
@@ -286,8 +290,9 @@ config_defaults(struct gp_config *c)
 	c->release_still_speed = 0.03f;
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
-	c->cancel_mode = CFG_CANCEL_TIME;
-	c->clip_lean = 0.5f;
+	c->cancel_mode = CFG_CANCEL_COMMIT;
+	c->reverse_time = 0.16f;
+	c->clip_lean = 0.6f;
 	c->hold_margin = 0.10f;
 	c->gesture_time = 0.05f;
 	c->turn_rate = (float)(180 * DEG);
@@ -320,6 +325,9 @@ config_defaults(struct gp_config *c)
 	c->heel_lift = (float)(35 * DEG);
 	c->squat_lean = (float)(40 * DEG);
 	c->balance = 1.0f;
+	c->com_margin = 0.03f;
+	c->follow_min = 0.34f;
+	c->trunk_max = (float)(60 * DEG);
 	c->weight_shift = 0.10f;
 	c->foot_gap = 0.06f;
 	c->ease_speed = 1.0f;

@@ -326,8 +326,13 @@ ctl_pose_waist(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *
 	}
 	qmath_mul(s->body.rot, p->lrot[m->hips], p->lrot[m->hips]);
 	stance_feet(m, s, foot, planted, &lifted, &lift);
-	ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted, lift,
-	    p->lpos[m->hips]);
+	{
+		versor trunk;
+
+		ctl_body_pelvis(m, &s->body, p->lrot[m->hips], foot, planted, d_bs, com, lifted,
+		    lift, p->lpos[m->hips], trunk);
+		ctl_body_trunk(m, p->lrot, trunk);
+	}
 }
 
 void
@@ -369,7 +374,7 @@ clip_blend_out(const struct ctl_model *m, const struct ctl_state *s, struct ctl_
 		foot[g][1] = m->ankle_h;
 	}
 	ctl_body_pelvis(m, &body, target[m->hips], foot, both, zero,
-	    m->com_up[POSTURE_NEUTRAL], -1, 0.0f, root);
+	    m->com_up[POSTURE_NEUTRAL], -1, 0.0f, root, NULL);
 	blend_pair(target, p->lrot, w, m->n, p->lrot);
 	blend_pair_positions(&root, &p->lpos[m->hips], w, 1, &p->lpos[m->hips]);
 }
@@ -639,6 +644,11 @@ ctl_limb_source(struct ctl_state *s, int limb, int src, int hand)
 	ls->from_src = was;
 	glm_vec3_copy(ls->eff, ls->from);
 	glm_quat_copy(ls->end_rot, ls->from_rot);
+	/* a foot leaving a clip turns from the clip's rotation to flat over the ease, as it
+	 * moves, instead of in one frame (a walk's end: the heel up 35 degrees) */
+	ls->rot_ease = limb >= LIMB_LEFT_LEG && was == LSRC_CLIP && src != LSRC_CLIP;
+	if (ls->rot_ease)
+		glm_quat_copy(s->clip_foot_rot[limb - LIMB_LEFT_LEG], ls->from_rot);
 	/* out of a clip the plant is motion_end's: where the foot is, or where a walk's
 	 * graceful stop steps it */
 	if (src == LSRC_PLANT && was != LSRC_CLIP)
@@ -1129,9 +1139,14 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
 				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
-			if (ew < 1.0f) {
-				/* a foot coming down from ik.foot = follow flattens as it comes */
-				end_blend(&s->limb[l], ew, job.wrist_ws, job.wrist_ws);
+			if ((s->limb[l].rot_ease && s->limb[l].ramp < 1.0f) || ew < 1.0f) {
+				if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f)
+					glm_quat_slerp(s->limb[l].from_rot, job.wrist_ws,
+					    blend_ease(s->limb[l].ramp), job.wrist_ws);
+				else
+					/* a foot coming down from ik.foot = follow flattens as
+					 * it comes */
+					end_blend(&s->limb[l], ew, job.wrist_ws, job.wrist_ws);
 				foot_above_floor(m, g, job.wrist_ws, m->ball[g] >= 0 ?
 				    p->lrot[m->ball[g]] : (versor){0.0f, 0.0f, 0.0f, 1.0f}, target);
 			}

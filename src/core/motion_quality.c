@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "core/err.h"
@@ -328,6 +329,75 @@ feet(struct mq_acc *a, const struct mq_body *b, double t, double dt, const vec3 
 	}
 }
 
+/* The support polygon of this frame's planted feet (their low points); 0 when none. */
+static int
+support_points(const struct mq_acc *a, const struct mq_body *b, const vec3 *w,
+    double pts[2 * MQ_POINTS][2])
+{
+	int n = 0;
+
+	for (int s = 0; s < 2; s++) {
+		if (!a->planted[s])
+			continue;
+		for (int k = 0; k < MQ_POINTS; k++) {
+			if (!low(b, w, s, k))
+				continue;
+			pts[n][0] = w[b->foot[s][k]][0];
+			pts[n][1] = w[b->foot[s][k]][2];
+			n++;
+		}
+	}
+	return n;
+}
+
+/* Waist control alone: how far the centre of mass stands outside the support. */
+static void
+waist_support(struct mq_acc *a, const struct mq_body *b, double t,
+    const struct ctl_pose *pose, const struct ctl_view *view)
+{
+	double pts[2 * MQ_POINTS][2], com[3], d;
+	int n;
+
+	if (b->nseg == 0 || view->family != CTL_WAIST)
+		return;
+	n = support_points(a, b, (const vec3 *)pose->wpos, pts);
+	if (n == 0)
+		return;
+	mq_com(b, pose, com);
+	d = mq_hull_distance(pts, n, (double[2]){ com[0], com[2] });
+	a->st.waist_frames++;
+	if (d <= MQ_COM_NEAR)
+		a->st.waist_near++;
+	if (a->st.waist_frames == 1 || d > a->st.waist_com.v)
+		worst(&a->st.waist_com, d, t, -1);
+}
+
+/* Flight during a cyclic clip: no foot point low on either foot. */
+static void
+walk_flight(struct mq_acc *a, const struct mq_body *b, double t, double dt, const vec3 *w,
+    const struct ctl_view *view)
+{
+	int any = 0;
+
+	if (view->family != CTL_MOTION || view->motion < 0 || view->why.cfg == NULL ||
+	    !view->why.cfg->motion[view->motion].cyclic) {
+		a->air = 0.0;
+		return;
+	}
+	a->st.walk_frames++;
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < MQ_POINTS; k++)
+			any |= low(b, w, s, k);
+	if (any) {
+		a->air = 0.0;
+		return;
+	}
+	a->st.flight_frames++;
+	a->air += dt;
+	if (a->air > a->st.flight.v)
+		worst(&a->st.flight, a->air, t, -1);
+}
+
 static void
 support(struct mq_acc *a, const struct mq_body *b, const struct ctl_pose *pose)
 {
@@ -378,6 +448,8 @@ mq_frame(struct mq_acc *a, const struct mq_body *b, double t, double dt,
 		}
 	feet(a, b, t, dt, w, view);
 	support(a, b, pose);
+	waist_support(a, b, t, pose, view);
+	walk_flight(a, b, t, dt, w, view);
 	if (still && view->family != CTL_MOTION) {
 		a->st.still++;
 		for (int j = 0; j < b->n; j++) {
@@ -417,6 +489,193 @@ mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag)
 	total->planted_frames += s->planted_frames;
 	total->com_near += s->com_near;
 	total->com_excluded += s->com_excluded;
+	mq_merge_body(total, s, tag);
+}
+
+void
+mq_merge_body(struct mq_stats *total, const struct mq_stats *s, int tag)
+{
+	if (s->waist_frames > 0 && (total->waist_frames == 0 ||
+	    s->waist_com.v > total->waist_com.v))
+		take(&total->waist_com, &s->waist_com, tag);
+	if (s->walk_frames > 0 && (total->walk_frames == 0 || s->flight.v > total->flight.v))
+		take(&total->flight, &s->flight, tag);
+	total->waist_frames += s->waist_frames;
+	total->waist_near += s->waist_near;
+	total->walk_frames += s->walk_frames;
+	total->flight_frames += s->flight_frames;
+}
+
+/* --- gait figures (issue 27 item 10) ---------------------------------------------------- */
+
+enum { G_HIP, G_KNEE, G_ANKLE, G_BALL, G_TOE, G_POINTS };
+
+static int
+gait_joints(const struct skel *sk, int j[2][G_POINTS], struct gp_error *err)
+{
+	static const char *const ours[4] = { "UpLeg", "Leg", "Foot", "ToeBase" };
+	static const char *const theirs[4] = { "UpperLeg_", "LowerLeg_", "Foot_", "Toes_" };
+
+	for (int s = 0; s < 2; s++) {
+		for (int k = 0; k < 4; k++) {
+			char a[SKEL_NAME_MAX], b[SKEL_NAME_MAX];
+
+			snprintf(a, sizeof(a), "%s%s", side_name[s], ours[k]);
+			snprintf(b, sizeof(b), "%s%c", theirs[k], s ? 'R' : 'L');
+			j[s][k] = skel_find(sk, a);
+			if (j[s][k] < 0)
+				j[s][k] = skel_find(sk, b);
+			if (j[s][k] < 0)
+				return gp_error_set(err, GP_ENOENT, NULL, 0, 0,
+				    "no joint named %s or %s (the gait figures need it)", a, b);
+		}
+		j[s][G_TOE] = j[s][G_BALL];
+		for (int i = j[s][G_BALL] + 1; i < sk->n; i++)
+			if (sk->is_end[i] && sk->parent[i] == j[s][G_BALL]) {
+				j[s][G_TOE] = i;
+				break;
+			}
+	}
+	return GP_OK;
+}
+
+static double
+gdist(const float *a, const float *b)
+{
+	return sqrt(glm_vec3_distance2((float *)a, (float *)b));
+}
+
+int
+mq_gait(const struct skel *sk, const vec3 *w, int n, double dt, struct mq_gait *out,
+    struct gp_error *err)
+{
+	int j[2][G_POINTS], nn = sk->n, first = -1, last = -1, prev_strike = -1, prev_side = -1;
+	double low[2][G_POINTS], leg, steps = 0.0, step_t = 0.0, knee_sum = 0.0, toe_sum = 0.0;
+	long both = 0, span = 0;
+	int nstep = 0;
+	unsigned char *on;
+	int rc = gait_joints(sk, j, err);
+
+	memset(out, 0, sizeof(*out));
+	if (rc != GP_OK)
+		return rc;
+	if (n < 3 || !(dt > 0.0))
+		return gp_error_set(err, GP_ELIMIT, NULL, 0, 0, "%d frames: too short a walk", n);
+	on = calloc((size_t)n * 2, 1);
+	if (on == NULL)
+		return gp_error_set(err, GP_ENOMEM, NULL, 0, 0, "out of memory");
+	for (int s = 0; s < 2; s++)
+		for (int k = 0; k < G_POINTS; k++) {
+			low[s][k] = INFINITY;
+			for (int f = 0; f < n; f++)
+				if (w[f * nn + j[s][k]][1] < low[s][k])
+					low[s][k] = w[f * nn + j[s][k]][1];
+		}
+	for (int f = 0; f < n; f++)
+		for (int s = 0; s < 2; s++)
+			for (int k = G_ANKLE; k <= G_BALL; k++) {
+				const float *p = w[f * nn + j[s][k]];
+				const float *q = w[(f > 0 ? f - 1 : f + 1) * nn + j[s][k]];
+				const float *r = w[(f + 1 < n ? f + 1 : f - 1) * nn + j[s][k]];
+				double v = fmin(hypot((double)p[0] - q[0], (double)p[2] - q[2]),
+				    hypot((double)p[0] - r[0], (double)p[2] - r[2]));
+
+				if (p[1] - low[s][k] <= MQ_PLANT_DH && v <= MQ_GAIT_SLOW * dt)
+					on[2 * f + s] = 1;
+			}
+	leg = 0.5 * (gdist(w[j[0][G_HIP]], w[j[0][G_KNEE]]) + gdist(w[j[0][G_KNEE]],
+	    w[j[0][G_ANKLE]]) + gdist(w[j[1][G_HIP]], w[j[1][G_KNEE]]) +
+	    gdist(w[j[1][G_KNEE]], w[j[1][G_ANKLE]]));
+	/* heel strikes, alternating feet: steps and their times */
+	for (int f = 1; f < n; f++)
+		for (int s = 0; s < 2; s++) {
+			const float *a, *b;
+			double dx, dz, hx, hz, hl;
+
+			if (!on[2 * f + s] || on[2 * (f - 1) + s])
+				continue;
+			out->strikes++;
+			if (first < 0)
+				first = f;
+			last = f;
+			if (prev_strike >= 0 && prev_side == 1 - s) {
+				/* the step along the walk: the pelvis's way over the sequence */
+				a = w[f * nn + j[s][G_ANKLE]];
+				b = w[f * nn + j[1 - s][G_ANKLE]];
+				hx = (double)w[(n - 1) * nn + j[0][G_HIP]][0] - w[j[0][G_HIP]][0];
+				hz = (double)w[(n - 1) * nn + j[0][G_HIP]][2] - w[j[0][G_HIP]][2];
+				hl = hypot(hx, hz);
+				dx = (double)a[0] - b[0];
+				dz = (double)a[2] - b[2];
+				steps += hl > 1e-6 ? fabs((dx * hx + dz * hz) / hl) : hypot(dx, dz);
+				step_t += (f - prev_strike) * dt;
+				nstep++;
+			}
+			prev_strike = f;
+			prev_side = s;
+		}
+	/* runs on the floor (knee) and off it (toe), whole ones only */
+	for (int s = 0; s < 2; s++) {
+		int f = 0;
+
+		/* the first run may have begun before the sequence: left out, like the last */
+		while (f < n && on[2 * f + s] == on[s])
+			f++;
+		while (f < n) {
+			int a = f, v = on[2 * f + s];
+
+			while (f < n && on[2 * f + s] == v)
+				f++;
+			if (f >= n)
+				break;
+			if (v) {
+				double best = INFINITY;
+
+				for (int g = a; g < f; g++) {
+					const float *h = w[g * nn + j[s][G_HIP]], *k = w[g * nn + j[s][G_KNEE]];
+					const float *an = w[g * nn + j[s][G_ANKLE]];
+					double ux = h[0] - k[0], uy = h[1] - k[1], uz = h[2] - k[2];
+					double vx = an[0] - k[0], vy = an[1] - k[1], vz = an[2] - k[2];
+					double c = (ux * vx + uy * vy + uz * vz) /
+					    (sqrt(ux * ux + uy * uy + uz * uz) * sqrt(vx * vx + vy * vy + vz * vz));
+					double flex = 180.0 - acos(c < -1.0 ? -1.0 : c > 1.0 ? 1.0 : c) *
+					    180.0 / GLM_PI;
+
+					if (flex < best)
+						best = flex;
+				}
+				knee_sum += best;
+				out->stances++;
+			} else {
+				int m0 = a + (f - a) / 3, m1 = a + 2 * (f - a) / 3;
+				double best = INFINITY;
+
+				for (int g = m0; g <= m1 && g < f; g++) {
+					double y = w[g * nn + j[s][G_TOE]][1] - low[s][G_TOE];
+
+					if (y < best)
+						best = y;
+				}
+				toe_sum += best;
+				out->swings++;
+			}
+		}
+	}
+	if (first >= 0 && last > first)
+		for (int f = first; f < last; f++) {
+			span++;
+			both += on[2 * f] && on[2 * f + 1];
+		}
+	free(on);
+	if (!(step_t > 0.0))
+		return gp_error_set(err, GP_ELIMIT, NULL, 0, 0,
+		    "%d heel strikes: a walk needs two, one of each foot", out->strikes);
+	out->cadence = 60.0 * nstep / step_t;
+	out->stride_legs = leg > 0.0 ? 2.0 * steps / nstep / leg : 0.0;
+	out->double_pct = span > 0 ? 100.0 * (double)both / (double)span : 0.0;
+	out->knee_min = out->stances > 0 ? knee_sum / out->stances : NAN;
+	out->toe_clear = out->swings > 0 ? toe_sum / out->swings : NAN;
+	return GP_OK;
 }
 
 /* --- limb metrics (motion_quality.h, issue 27) --------------------------------------- */
