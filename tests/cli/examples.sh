@@ -66,7 +66,7 @@ README run 0 - ./glovepup export -o take.bvh take.trace
 README run 0 - ./glovepup bvh info 13_29.bvh
 README run 0 - ./glovepup bvh retarget -o check.bvh 13_29.bvh
 README tui 0 view ./glovepup demo --vmc
-README tui 0 view ./glovepup virtual --vmc=192.168.1.20:39539
+README tui 0 view ./glovepup virtual --vmc=192.0.2.20:39539
 README run 0 - ./glovepup replay --headless --output none --vmc take.trace
 README make 0 - make
 README make 0 - make check
@@ -112,7 +112,7 @@ glovepup.1 run 0 - glovepup calibrate --headless --trace traces/calibration-sess
 glovepup.1 tui 1 - glovepup calibrate --step fingers
 glovepup.1 run 0 - glovepup calibrate --show
 glovepup.1 tui 0 view glovepup demo --vmc
-glovepup.1 run 0 - glovepup replay --headless --output none --vmc=192.168.1.20:39539 take.trace
+glovepup.1 run 0 - glovepup replay --headless --output none --vmc=192.0.2.20:39539 take.trace
 glovepup-trace.5 run 0 - glovepup test example.trace
 glovepup-trace.5 run 0 - glovepup replay --headless --joints RightHand,Hips example.trace
 glovepup-trace.5 run 0 - glovepup record -o session.trace --source trace:example.trace --speed 0
@@ -186,6 +186,9 @@ n=0
 status_of() { # the status written by a tui run, once there
 	[ -s "$1" ] && cat "$1"
 }
+drawn_or_done() { # pattern rcfile: the pane shows the pattern, or the command has ended
+	[ -s "$2" ] || cap | grep -q -- "$1"
+}
 run_row() { # doc mode want pattern cmd
 	doc=$1 mode=$2 want=$3 pat=$4 cmd=$5
 	case $doc in README) dir=$T/ex/README ;; *) dir=$T/ex/man ;; esac
@@ -230,7 +233,7 @@ run_row() { # doc mode want pattern cmd
 		shown=yes
 		if [ "$pat" = - ]; then
 			wait_until status_of "$rcf"
-		elif wait_for "$pat"; then
+		elif wait_until drawn_or_done "$pat" "$rcf" && cap | grep -q -- "$pat"; then
 			tmux send-keys -t "$S" q
 			wait_until status_of "$rcf"
 		else
