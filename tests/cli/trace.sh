@@ -216,7 +216,7 @@ check "the man page's example trace passes glovepup test" '[ $rc -eq 0 ]'
 i=0
 while read -r cmd; do
 	i=$((i + 1))
-	(cd "$top" && GLOVEPUP_BIN=$G sh -c "$(echo "$cmd" | sed "s|^glovepup |\"\$GLOVEPUP_BIN\" |; s|example.trace|$T/example.trace|g; s|walk.trace|traces/motion-walk.trace|g; s|session.trace|$T/session.trace|g")" \
+	(cd "$top" && GLOVEPUP_BIN=$G sh -c "$(echo "$cmd" | sed "s|^glovepup |\"\$GLOVEPUP_BIN\" |; s|example.trace|$T/example.trace|g; s|session.trace|$T/session.trace|g")" \
 	    > "$T/ex$i.out" 2>&1 < /dev/null)
 	rc=$?
 	check "man page example $i runs: $cmd" '[ $rc -eq 0 ]'
