@@ -57,7 +57,7 @@ PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 # something missing, these goals first run scripts/deps (which installs it, or names the
 # packages) and then re-run make once; a second miss goes on to the build, whose own
 # errors then say what is wrong.
-BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup \
+BUILD_GOALS = all check demo docs bench fuzz install motions long-trace glovepup \
               motion-report interop
 ifneq ($(GP_DEPS_TRIED),1)
 DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
@@ -128,7 +128,7 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install install-udev uninstall uninstall-udev clean motions long-trace lint-man flags \
+.PHONY: all check demo docs bench fuzz install install-udev uninstall uninstall-udev clean motions long-trace lint-man flags \
         motion-report deb interop
 all: glovepup
 
@@ -277,6 +277,14 @@ long-trace: $(B)/tools/tracegen
 # --- demo ----------------------------------------------------------------------------
 demo: glovepup
 	./glovepup demo
+
+# --- docs: docs/screen.png, the README's picture -------------------------------------
+# The demo at 80x24, mid-jump, drawn by scripts/screen-png from tmux's capture.  Its tools
+# (python3, ImageMagick, DejaVu Sans Mono) are opt-in, installed by scripts/deps --docs
+# here; make check never needs them.
+docs: glovepup
+	@sh scripts/deps --check --docs >/dev/null 2>&1 || sh scripts/deps --docs
+	python3 scripts/screen-png docs/screen.png
 
 # --- benchmarks ----------------------------------------------------------------------
 $(B)/bench/%.o: tests/bench/%.c $(B)/.flags

@@ -73,6 +73,7 @@ README make 0 - make check
 README make 0 - make check SANITIZE=1
 README make 0 - make bench
 README make 0 - make motion-report
+README make 0 - make docs
 README make 0 - make long-trace
 README make 0 - make fuzz FUZZ_SECONDS=600
 README make 0 - make install PREFIX=/usr/local DESTDIR=/tmp/stage
