@@ -17,8 +17,10 @@
 #   tui   in an 80x24 tmux pane; once the pane shows PATTERN (or the command has already
 #         exited: PATTERN "-") the test presses q, then waits for the exit status.  The
 #         interactive commands: live, demo, virtual, replay, the calibration wizard and
-#         record --source virtual.  The P5 wizard exits at once without a glove (status 1,
-#         "no P5 glove for the wizard" in glovepup(1) EXIT STATUS): that is its row.
+#         record --source virtual.
+#   p5    as tui, for the P5 calibration wizard, which without a glove exits at once with
+#         status 1 ("no P5 glove for the wizard", glovepup(1) EXIT STATUS); SKIP when
+#         `glovepup devices --json` sees a P5, as the wizard would then start.
 #   int   in the background; once FILE (PATTERN) exists, SIGINT, as Ctrl-C does.  record
 #         from a P5 glove or a VMC tracker that is not there waits for one to appear,
 #         having opened FILE.part, and ends its take on SIGINT with status 0.
@@ -43,7 +45,7 @@ table() {
 README run 0 - ./glovepup devices
 README run 0 - ./glovepup devices --json
 README tui 0 view ./glovepup
-README tui 1 - ./glovepup calibrate
+README p5 1 - ./glovepup calibrate
 README run 0 - ./glovepup calibrate --show
 README run 0 - ./glovepup calibrate --show --json
 README run 0 - ./glovepup calibrate --headless --trace traces/calibration-session.trace -o calib.conf
@@ -110,7 +112,7 @@ glovepup.1 tui 0 view glovepup replay --paused --ascii traces/motion-walk.trace
 glovepup.1 tui 0 view glovepup live --fps 15 --log glovepup.log
 glovepup.1 tui 1 review glovepup calibrate --source virtual --record calib.trace
 glovepup.1 run 0 - glovepup calibrate --headless --trace traces/calibration-session.trace -o test.conf
-glovepup.1 tui 1 - glovepup calibrate --step fingers
+glovepup.1 p5 1 - glovepup calibrate --step fingers
 glovepup.1 run 0 - glovepup calibrate --show
 glovepup.1 tui 0 view glovepup demo --vmc
 glovepup.1 run 0 - glovepup replay --headless --output none --vmc=192.0.2.20:39539 take.trace
@@ -183,6 +185,8 @@ ln -s "$G" "$T/ex/README/glovepup"
 man_block glovepup-trace.5 1 > "$T/ex/man/example.trace"
 
 # --- running -----------------------------------------------------------------------------
+p5_here=no
+"$G" devices --json 2>/dev/null | grep -q '"usb":\[\]' || p5_here=yes
 n=0
 status_of() { # the status written by a tui run, once there
 	[ -s "$1" ] && cat "$1"
@@ -198,6 +202,10 @@ run_row() { # doc mode want pattern cmd
 		[ -z "$fix" ] && { echo "ok - $doc: $cmd # SKIP needs \$SHARED/fixtures/bvh (a CMU file)"; return; } ;;
 	esac
 	got=""
+	if [ "$mode" = p5 ]; then
+		[ $p5_here = yes ] && { printf "%s\n" "ok - $doc: $cmd # SKIP a P5 glove is plugged in"; return; }
+		mode=tui pat=-
+	fi
 	case $mode in
 	skip)
 		printf "%s\n" "ok - $doc: $cmd # SKIP $(skip_reason_for "$cmd")"
