@@ -63,7 +63,7 @@ README tui 0 view ./glovepup record -o take.trace --force --source virtual
 README tui 0 view ./glovepup replay take.trace
 README run 0 - ./glovepup replay --headless --joints all take.trace
 README run 0 - ./glovepup test --defaults traces/
-README run 0 - ./glovepup test -j 1 traces/*.trace
+README run 0 - ./glovepup test --defaults -j 1 traces/*.trace
 README run 0 - ./glovepup export -o take.bvh take.trace
 README run 0 - ./glovepup bvh info 13_29.bvh
 README run 0 - ./glovepup bvh retarget -o check.bvh 13_29.bvh
