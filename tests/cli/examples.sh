@@ -27,6 +27,9 @@
 #   make  make -n with the same arguments in the checkout: the goal exists and parses.
 #         Not run for real: they build, install, fuzz or recurse into `make check`.
 #   skip  not run, with the reason: it installs packages (scripts/deps, apt) or needs sudo.
+# The rows with --source vmc receive on UDP port 39540, as written; when another program
+# holds that port at the time (a VMC receiver, another test run on this machine), they
+# SKIP, naming the error `glovepup devices --json` gives.
 # Every wait has a deadline of 30 s (tmux.inc's wait_for), reached only by a failure.
 # Commands that name 13_29.bvh (a CMU download, not part of glovepup) run on a CMU
 # jumping-jacks fixture copied under that name from $SHARED/fixtures/bvh, and SKIP
@@ -202,6 +205,10 @@ run_row() { # doc mode want pattern cmd
 		[ -z "$fix" ] && { echo "ok - $doc: $cmd # SKIP needs \$SHARED/fixtures/bvh (a CMU file)"; return; } ;;
 	esac
 	got=""
+	case $cmd in *"--source vmc"*)
+		busy=$("$G" devices --json 2>/dev/null | sed -n 's/.*"vmc":{[^}]*"error":\("[^"]*"\).*/\1/p')
+		[ -n "$busy" ] && { printf "%s\n" "ok - $doc: $cmd # SKIP UDP 39540 is taken: $busy"; return; } ;;
+	esac
 	if [ "$mode" = p5 ]; then
 		[ $p5_here = yes ] && { printf "%s\n" "ok - $doc: $cmd # SKIP a P5 glove is plugged in"; return; }
 		mode=tui pat=-
