@@ -18,6 +18,7 @@
 #include "core/editdist.h"
 #include "core/err.h"
 #include "core/file.h"
+#include "core/invoker.h"
 #include "core/num.h"
 #include "core/numfmt.h"
 #include "core/paths.h"
@@ -1652,7 +1653,19 @@ static int
 xdg_path(char *buf, size_t n)
 {
 	const char *xdg = getenv("XDG_CONFIG_HOME"), *home = getenv("HOME");
+	struct gp_invoker iv;
+	struct stat st;
 	int len;
+
+	/* under sudo, the user's file (invoker.h): HOME is root's after Debian's env_reset,
+	 * so the home is the passwd entry's, and XDG_CONFIG_HOME counts only when it is a
+	 * directory the user owns */
+	if (gp_invoker(&iv)) {
+		home = iv.home;
+		if (xdg != NULL && (xdg[0] != '/' || stat(xdg, &st) != 0 ||
+		    !S_ISDIR(st.st_mode) || st.st_uid != iv.uid))
+			xdg = NULL;
+	}
 
 	if (xdg != NULL && xdg[0] == '/')
 		len = snprintf(buf, n, "%s/glovepup/glovepup.conf", xdg);
@@ -1693,6 +1706,23 @@ config_find(const char *explicit_path, char *buf, size_t n)
 	return rc == GP_ELIMIT ? GP_ELIMIT : GP_OK;
 }
 
+/* Under sudo, the user's file is read as the user (invoker.h), so a link they planted
+ * reaches only what they could read themselves. */
+static int
+load_as_owner(struct gp_config *c, const char *path, struct gp_error *err)
+{
+	struct gp_invoker iv;
+	struct gp_creds creds = { 0 };
+	int rc;
+
+	if (gp_invoker_owns(path, &iv) && gp_as_user(&iv, &creds) != 0)
+		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot act as the user sudo runs "
+		    "for (uid %u): %s", (unsigned)iv.uid, strerror(errno));
+	rc = config_load(c, path, err);
+	gp_as_root(&creds);
+	return rc;
+}
+
 int
 config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_t n,
     struct gp_error *err)
@@ -1712,7 +1742,9 @@ config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_
 		    "%s", rc == GP_ENOENT ? "no such configuration file" : rc == GP_ELIMIT ?
 		    "the configuration file's name is too long" : strerror(e));
 	}
-	return path[0] != '\0' ? config_load(c, path, err) : GP_OK;
+	if (path[0] == '\0')
+		return GP_OK;
+	return load_as_owner(c, path, err);
 }
 
 /* A motion row's file (its clip, or its map) as a path to open. */

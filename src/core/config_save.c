@@ -15,6 +15,7 @@
 
 #include "core/err.h"
 #include "core/file.h"
+#include "core/invoker.h"
 
 #define SAVE_FILE_MAX (1024 * 1024)
 #define SAVE_KEYS_MAX 64
@@ -138,7 +139,8 @@ read_old(struct save *s)
 	s->uid = st.st_uid;
 	s->gid = st.st_gid;
 	/* replacing by rename needs no write permission on the file itself: ask for it */
-	if ((st.st_mode & 0222) == 0 || (geteuid() != 0 && access(s->path, W_OK) != 0))
+	if ((st.st_mode & 0222) == 0 || (geteuid() != 0 &&
+	    faccessat(AT_FDCWD, s->path, W_OK, AT_EACCESS) != 0))
 		return save_fail(s, GP_EINVAL, "the file is read-only (mode %04o): not replacing "
 		    "it (make it writable to save into it)", (unsigned)s->mode);
 	return GP_OK;
@@ -535,6 +537,8 @@ config_save_keys(const char *path, const char *const *keys, const char *const *v
     int n, int flags, struct gp_error *err)
 {
 	struct save s;
+	struct gp_invoker iv;
+	struct gp_creds creds = { 0 };
 	char real[PATH_MAX];
 	int rc;
 
@@ -545,10 +549,16 @@ config_save_keys(const char *path, const char *const *keys, const char *const *v
 	if (path == NULL || path[0] == '\0' || n < 0 || n > SAVE_KEYS_MAX ||
 	    (n > 0 && (keys == NULL || values == NULL)))
 		return save_fail(&s, GP_EINVAL, "config_save_keys: bad arguments");
+	/* under sudo, a file of the user's is written as the user (invoker.h): what is
+	 * created is theirs, and their permissions, not root's, decide what may be replaced */
+	if (gp_invoker_owns(path, &iv) && gp_as_user(&iv, &creds) != 0)
+		return save_fail(&s, GP_EIO, "cannot act as the user sudo runs for (uid %u): %s",
+		    (unsigned)iv.uid, strerror(errno));
 	/* a symbolic link (a dotfile manager's) stays a link: its target is replaced */
 	if (realpath(path, real) != NULL)
 		s.path = real;
 	rc = save(&s, keys, values, n, flags);
+	gp_as_root(&creds);
 	free(s.old);
 	free(s.lines);
 	free(s.out);
