@@ -1652,7 +1652,7 @@ config_validate(const struct gp_config *c, struct gp_error *err)
 static int
 xdg_path(char *buf, size_t n)
 {
-	const char *xdg = getenv("XDG_CONFIG_HOME"), *home = getenv("HOME");
+	const char *xdg = gp_env_path("XDG_CONFIG_HOME"), *home = gp_env_path("HOME");
 	struct gp_invoker iv;
 	struct stat st;
 	int len;

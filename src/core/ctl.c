@@ -465,7 +465,7 @@ int
 ctl_model_load_default(struct ctl_model **out, const struct gp_config *cfg,
     const struct bake *bk, struct gp_error *err)
 {
-	const char *env = getenv("GLOVEPUP_DATADIR");
+	const char *env = gp_env_path("GLOVEPUP_DATADIR");
 
 	return ctl_model_load_baked(out, cfg, NULL, env != NULL && env[0] != '\0' ? NULL : bk,
 	    err);

@@ -12,6 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "core/paths.h"
+
 
 /* A decimal id of 1 to 10 digits with no sign, blank or trailer. */
 static int
@@ -59,14 +61,14 @@ gp_invoker_from(uid_t ruid, const char *sudo_uid, const char *sudo_gid,
 int
 gp_invoker(struct gp_invoker *iv)
 {
-	const char *su = getenv("SUDO_UID");
+	const char *su = gp_env_path("SUDO_UID");
 	struct passwd *pw;
 	unsigned long uid;
 
 	if (getuid() != 0 || parse_id(su, &uid) != 0)
 		return 0;
 	pw = getpwuid((uid_t)uid);
-	return gp_invoker_from(getuid(), su, getenv("SUDO_GID"), getenv("SUDO_USER"),
+	return gp_invoker_from(getuid(), su, gp_env_path("SUDO_GID"), gp_env_path("SUDO_USER"),
 	    pw != NULL ? pw->pw_name : NULL, pw != NULL ? pw->pw_dir : NULL, iv);
 }
 

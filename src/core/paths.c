@@ -1,7 +1,7 @@
 /* paths.c - the data directory search of paths.h, and the containment
- * test that keeps a trace's files inside its own world.  Pure apart from getenv, readlink
+ * test that keeps a trace's files inside its own world.  Pure apart from secure_getenv, readlink
  * on /proc/self/exe, access(2) and realpath(3): nothing is printed or allocated. */
-#define _XOPEN_SOURCE 700  /* realpath(): POSIX.1-2008 with XSI */
+#define _GNU_SOURCE  /* secure_getenv(); realpath() */
 #include "core/paths.h"
 
 #include <limits.h>
@@ -109,12 +109,18 @@ self_exe(char *exe)
 	return exe;
 }
 
+const char *
+gp_env_path(const char *name)
+{
+	return secure_getenv(name);
+}
+
 int
 gp_datadir(char *buf, size_t n)
 {
 	char exe[PATH_BUF];
 
-	return gp_datadir_search(getenv("GLOVEPUP_DATADIR"), self_exe(exe), GLOVEPUP_DATADIR,
+	return gp_datadir_search(gp_env_path("GLOVEPUP_DATADIR"), self_exe(exe), GLOVEPUP_DATADIR,
 	    buf, n);
 }
 

@@ -21,7 +21,7 @@ int gp_datadir(char *buf, size_t n);
 
 /* The same search with its inputs given: env (NULL or "" = unset), exe (the executable's
  * path, or NULL) and builtin; buf must not overlap them.  gp_datadir is this with
- * getenv, readlink and the macro. */
+ * gp_env_path, readlink and the macro. */
 int gp_datadir_search(const char *env, const char *exe, const char *builtin, char *buf,
     size_t n);
 
@@ -34,5 +34,11 @@ int gp_data_path(const char *rel, char *buf, size_t n);
  * that does not exist is judged by its directory.  This is the rule that keeps a trace's
  * @config files in the trace's own directory and the data directory (glovepup-trace(5)). */
 int gp_path_within(const char *path, const char *root);
+
+/* The environment variable name when it names a file, a directory or a program: its
+ * value, or NULL when unset or when the process runs set-user-ID or set-group-ID (the
+ * kernel's AT_SECURE: real and effective ids differ), whose caller must not choose
+ * what glovepup reads.  secure_getenv(3); every such variable is read through this. */
+const char *gp_env_path(const char *name);
 
 #endif

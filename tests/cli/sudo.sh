@@ -34,6 +34,26 @@ chmod 0755 "$T/home" && chown "$U:$U" "$H" && chmod 0755 "$H"
 # the user must reach its home through TESTS_TMP's directories
 setpriv --reuid="$U" --regid="$U" --clear-groups test -x "$H" 2>/dev/null ||
 	skip_all "uid $U cannot reach $H (a TESTS_TMP ancestor is not searchable)"
+# --- set-user-ID: no variable naming a file or directory is obeyed (secure_getenv) --
+mkdir -p "$T/suid/xdg/glovepup" && chmod -R 0755 "$T/suid"
+echo 'not a configuration line' >"$T/suid/xdg/glovepup/glovepup.conf"
+chmod 0644 "$T/suid/xdg/glovepup/glovepup.conf"
+cp "$G" "$T/suid/glovepup" && chmod 4755 "$T/suid/glovepup"
+if findmnt -n -o OPTIONS --target "$T" 2>/dev/null | grep -q nosuid; then
+	echo "ok - set-user-ID copy ignores GLOVEPUP_DATADIR and XDG_CONFIG_HOME # SKIP $T is nosuid"
+else
+	setpriv --reuid=65534 --regid=65534 --clear-groups env XDG_CONFIG_HOME="$T/suid/xdg" \
+	    GLOVEPUP_DATADIR="$T/suid/nodata" "$G" config >/dev/null 2>"$T/suid/plain.err"
+	rc=$?
+	setpriv --reuid=65534 --regid=65534 --clear-groups env XDG_CONFIG_HOME="$T/suid/xdg" \
+	    GLOVEPUP_DATADIR="$T/suid/nodata" "$T/suid/glovepup" config >/dev/null 2>&1
+	rc2=$?
+	check "without set-user-ID, XDG_CONFIG_HOME's bad file is read (exit 2)" [ $rc -eq 2 ]
+	check "a set-user-ID copy run by nobody ignores XDG_CONFIG_HOME and GLOVEPUP_DATADIR" \
+	    [ $rc2 -eq 0 ]
+fi
+rm -f "$T/suid/glovepup"
+
 unshare -m sh -c 'mount --bind "$1" /etc/passwd' sh "$T/passwd" 2>"$T/ns.err" ||
 	skip_all "no private mount namespace here: $(head -n 1 "$T/ns.err")"
 
