@@ -55,6 +55,19 @@ check "a clip of a table the trace names must be inside too (named at the table'
 trace "$T/in/t.trace" "@config motion.walk.clip = clips/walk.bvh"
 "$G" test "$T/in/t.trace" > "$T/out.txt" 2>&1
 check "a clip below the trace's directory is fine" '[ $? -eq 0 ]'
+# a clip whose motion holds a NaN or infinite rotation is refused at its token
+for v in nan -inf; do
+	awk -v v="$v" '/^MOTION/ { m = 1 } m && /^[-0-9]/ && !done { $4 = v; done = 1 } { print }' \
+	    data/motions/walk.bvh > "$T/in/clips/bad.bvh"
+	trace "$T/in/t.trace" "@config motion.walk.clip = clips/bad.bvh"
+	"$G" test "$T/in/t.trace" > "$T/out.txt" 2>&1; rc=$?
+	n=$(grep -n "^[-0-9]" "$T/in/clips/bad.bvh" | grep -m 1 -e "$v" | cut -d: -f1)
+	check "a clip with a $v rotation: clip FILE:LINE, the trace's line, exit 2" \
+	    '[ $rc -eq 2 ] && grep -q "clips/bad.bvh:$n:[0-9]*: bad number .$v. (motion.walk.clip, .*t.trace:2)" "$T/out.txt"'
+	"$G" replay --headless "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
+	check "replay refuses the $v rotation the same way (exit 2)" \
+	    '[ $rc -eq 2 ] && grep -q "clips/bad.bvh:$n:[0-9]*: bad number" "$T/err"'
+done
 trace "$T/in/t.trace" "@config motion.walk.clip = $top/data/motions/walk.bvh"
 "$G" test "$T/in/t.trace" > "$T/out.txt" 2>&1
 check "a clip in the data directory is fine" '[ $? -eq 0 ]'

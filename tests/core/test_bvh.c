@@ -491,6 +491,13 @@ test_errors(void **state)
 	struct bad motion[] = {
 		{ "}\nMOTION\nFrames: 2\nFrame Time: 1\n1\n2x\n", GP_EPARSE, 11, 1, "bad number '2x'" },
 		{ "}\nMOTION\nFrames: 1\nFrame Time: 1\n1 {\n", GP_EPARSE, 10, 3, "bad number '{'" },
+		/* a NaN or infinite channel (a rotation here) never reaches a clip */
+		{ "}\nMOTION\nFrames: 2\nFrame Time: 1\n1\nnan\n", GP_EPARSE, 11, 1, "bad number 'nan'" },
+		{ "}\nMOTION\nFrames: 2\nFrame Time: 1\n1\n-NaN\n", GP_EPARSE, 11, 1, "bad number '-NaN'" },
+		{ "}\nMOTION\nFrames: 1\nFrame Time: 1\n  inf\n", GP_EPARSE, 10, 3, "bad number 'inf'" },
+		{ "}\nMOTION\nFrames: 1\nFrame Time: 1\n-Infinity\n", GP_EPARSE, 10, 1,
+		  "bad number '-Infinity'" },
+		{ "}\nMOTION\nFrames: 1\nFrame Time: 1\n1e999\n", GP_ERANGE, 10, 1, "out of range" },
 	};
 	struct bvh b;
 	struct gp_error e;
