@@ -323,6 +323,8 @@ worker_loop(char **paths, int n, const char *config, int raw, int cmd, int res)
 
 		/* all of it, padding too: the whole struct goes down the pipe (valgrind) */
 		memset(&h, 0, sizeof(h));
+		/* zeroed: the padding of h goes down the pipe too (valgrind: uninitialised) */
+		memset(&h, 0, sizeof(h));
 		if (i < 0 || i >= n || (mem = open_memstream(&text, &h.len)) == NULL)
 			_exit(3);
 		test_one(paths[i], config, raw, mem, &h.o);
