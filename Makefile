@@ -218,7 +218,8 @@ $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(BAKED) $(B)/libout.a 
 $(CMD_TESTS): $(B)/tests/%: $(B)/tests/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 
-# tests/usb/p5emu: the emulated P5 tower (umockdev).  Never sanitized: it runs under the
+# tests/usb/p5emu: the emulated P5 tower; tests/usb/padplug: the emulated gamepad unplugged
+# and replugged (both umockdev, every tests/usb/*.c).  Never sanitized: they run under the
 # umockdev preload library, which ASan refuses to follow.
 $(USB_EMU): $(B)/tests/usb/%: tests/usb/%.c tests/input/p5_sim.h $(B)/.flags
 	@mkdir -p $(@D)
