@@ -32,6 +32,9 @@ if ! command -v umockdev-run >/dev/null 2>&1; then
 	echo "ok - the emulated gamepad # SKIP umockdev is not installed"
 	exit 0
 fi
+# a sanitizer build must not insist on coming first in the preload list
+ASAN_OPTIONS=verify_asan_link_order=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}
+export ASAN_OPTIONS
 devs=$(umockdev-run -d "$U/gamepad.umockdev" -i /dev/input/event7="$U/gamepad.ioctl" -- \
     "$G" devices --json 2>/dev/null)
 check "devices --json lists the emulated gamepad by node and name" \
@@ -42,7 +45,7 @@ check "devices says which gamepad --source gamepad takes" \
     sh -c "grep -A1 'gamepads (--source gamepad takes the first)' '$T/devices.out' | grep -q '/dev/input/event7  glovepup test pad'"
 run() { # record ARGS under the emulated pad, until the recording holds its last frame
 	out=$1; shift
-	ASAN_OPTIONS=verify_asan_link_order=0 umockdev-run -d "$U/gamepad.umockdev" \
+	umockdev-run -d "$U/gamepad.umockdev" \
 	    -i /dev/input/event7="$U/gamepad.ioctl" -e /dev/input/event7="$U/gamepad.events" -- \
 	    "$G" record "$@" -o "$out" > "$out.log" 2>&1 &
 	rec=$!
@@ -90,7 +93,7 @@ fi
 P=$T/plug
 rm -f "$P.ctl" "$P.trace" "$P.trace.part"
 mkfifo "$P.ctl"
-ASAN_OPTIONS=verify_asan_link_order=0 timeout 120 umockdev-wrapper "$E" --log "$P.log" "$U" -- \
+timeout 120 umockdev-wrapper "$E" --log "$P.log" "$U" -- \
     "$G" record --source gamepad -o "$P.trace" < "$P.ctl" > "$P.out" 2>&1 &
 emu=$!
 pids="$pids $emu"
