@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* invoker.c - the user behind sudo (invoker.h): who it is, and acting as that user for
  * the file system while the rest of the process stays root. */
 #define _GNU_SOURCE  /* setgroups(), getgroups() */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* invoker.h - the user sudo(8) runs glovepup for.  Under `sudo glovepup calibrate` the
  * real user is root, HOME is root's (Debian's env_reset) or the user's (sudo -E), and
  * SUDO_UID, SUDO_GID and SUDO_USER name the user who typed it.  The configuration that

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # examples.sh - every command of README.md's command blocks and of the EXAMPLES sections
 # of man/glovepup.1 and man/glovepup-trace.5 runs as written and exits as documented; the
 # configuration blocks of README.md and of glovepup.conf(5) EXAMPLES load.

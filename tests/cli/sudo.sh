@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: MIT
 # sudo.sh - glovepup under sudo(8) (glovepup(1) ENVIRONMENT): with SUDO_UID, SUDO_GID and
 # SUDO_USER set by root, the configuration read by default and saved by calibrate is the
 # invoking user's (its passwd home, not HOME), XDG_CONFIG_HOME counts only when it is the

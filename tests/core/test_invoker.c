@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* test_invoker.c - who sudo runs glovepup for (src/core/invoker.c): the decision from
  * the real uid, SUDO_UID/SUDO_GID/SUDO_USER and the passwd entry.  Acting as the user is
  * tested for real, as root, in tests/cli/sudo.sh. */

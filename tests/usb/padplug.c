@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* padplug.c - the emulated gamepad of tests/usb/gamepad.* (evdev, /dev/input/event7)
  * unplugged and plugged in again while a command runs, for tests/cli/gamepad.sh: umockdev
  * fakes sysfs and /dev, this program adds the device (gamepad.umockdev, with the ioctl
