@@ -222,6 +222,40 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		tui_dump_line(T->o->dump, T->frame, &T->view_s);
 }
 
+/* The replay's last frame: the first whose time reaches the trace's length. */
+static long
+end_frame(const struct tui *T)
+{
+	return (long)ceil(T->o->length / T->dt - 1e-9);
+}
+
+/* Go to frame T->seek_to: forward by stepping on, back by replaying from frame 0 (the
+ * core is deterministic, so the pose is the one playing to that frame gives).  The
+ * frames in between are not streamed or dumped: they were, or will be, when played.
+ * Re-stepping all of traces/long-session.trace (320 s, 19200 steps) takes under 0.1 s. */
+static void
+seek(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	long to = T->seek_to, last = end_frame(T);
+	struct tui_opts quiet = *T->o;
+	const struct tui_opts *o = T->o;
+
+	/* looping, the end is frame 0 again: stop one short of it */
+	if (to > last - (T->loop ? 1 : 0))
+		to = last - (T->loop ? 1 : 0);
+	if (to < 0)
+		to = 0;
+	if (to < T->frame || T->ended)
+		restart(T, m, s);
+	quiet.on_step = NULL;
+	quiet.dump = NULL;
+	T->o = &quiet;
+	while (T->frame < to)
+		step(T, m, s);
+	T->o = o;
+	T->ended = !T->loop && T->frame >= last;
+}
+
 static void
 init_colours(void)
 {
@@ -314,6 +348,12 @@ screen_open(struct tui *T, SCREEN **scr, int *saved_err)
 	nonl();
 	sync_size(T);
 	keypad(stdscr, TRUE);
+	/* Home and End as tmux, screen and the VT220 send them, also where TERM names a
+	 * terminal that sends others (xterm's \EOH \EOF): the replay's first and last frame */
+	define_key("\033[1~", KEY_HOME);
+	define_key("\033[4~", KEY_END);
+	define_key("\033[H", KEY_HOME);
+	define_key("\033[F", KEY_END);
 	leaveok(stdscr, TRUE);
 	typeahead(-1);  /* never abandon a frame half-drawn because a key is pending */
 	curs_set(0);
@@ -409,6 +449,8 @@ handle_key(struct tui *T, int ch)
 		resize(T);
 		return TUI_KEY_HANDLED;
 	}
+	if (T->prompt_on)
+		return bar_prompt_key(T, ch);
 	if ((f = help_panel_key(T, ch)) != 0)
 		return f;
 	if (ch == KEY_MOUSE) {
@@ -441,6 +483,8 @@ apply_flags(struct tui *T, int f, const struct ctl_model *m, struct ctl_state *s
 	}
 	if ((f & TUI_KEY_STEP) && !T->ended)
 		step(T, m, s);
+	if (f & TUI_KEY_SEEK)
+		seek(T, m, s);
 	return (f & TUI_KEY_QUIT) != 0;
 }
 

@@ -41,7 +41,8 @@ enum tui_style { ST_NORMAL, ST_DIM, ST_BOLD, ST_TITLE, ST_OK, ST_WARN, ST_LEFT, 
 /* Key handler results. */
 enum tui_key_flag {
 	TUI_KEY_HANDLED = 1, TUI_KEY_QUIT = 2, TUI_KEY_RESTART = 4, TUI_KEY_RESET = 8,
-	TUI_KEY_STEP = 16, TUI_KEY_RECENTRE = 32, TUI_KEY_RESHAPE = 64
+	TUI_KEY_STEP = 16, TUI_KEY_RECENTRE = 32, TUI_KEY_RESHAPE = 64,
+	TUI_KEY_SEEK = 128    /* replay: go to frame seek_to */
 };
 
 struct tui_run {
@@ -77,6 +78,9 @@ struct tui {
 	long frame;           /* ctl steps done */
 	double dt;
 	int ended;            /* replay reached the end (and does not loop) */
+	long seek_to;         /* TUI_KEY_SEEK: the frame to go to */
+	int prompt_on;        /* replay: `g` is reading a time into prompt[] */
+	char prompt[16];
 	int quit;             /* the tap asked to stop */
 	struct glove_sample glove[2];
 	int have[2];
@@ -147,6 +151,10 @@ void help_panel_draw(struct tui *T);
 int help_panel_key(struct tui *T, int ch);
 void bar_panel_draw(struct tui *T);
 int bar_panel_key(struct tui *T, int ch);
+/* The `g` prompt's keys while it is open (it takes every key). */
+int bar_prompt_key(struct tui *T, int ch);
+/* "12.5", "90" or "1:30.5" as seconds into *t; 0, or -1 for anything else. */
+int bar_parse_time(const char *s, double *t);
 int virtual_panel_key(struct tui *T, int ch, const MEVENT *mev);
 /* calib_quality.c: note each step's clamps; the percentage of recent steps a hand clipped;
  * `K` redoes one calibration step in place (the wizard on this screen and source) */
