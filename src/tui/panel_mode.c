@@ -1,6 +1,7 @@
 /* panel_mode.c - the mode panel: control family, each hand's mode, the active leg, and
  * the reasons the control core gave, plus the waist-engagement meter. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "tui/tui_curses.h"
@@ -106,13 +107,22 @@ mode_panel_draw(struct tui *T)
 
 	tui_text(T, r->y, x, w, ST_TITLE, "MODE %-8s  active leg %c", ctl_family_name(v->family),
 	    legs[v->active_leg >= 0 && v->active_leg <= 1 ? v->active_leg + 1 : 0]);
-	mode_reason_fit(fit, sizeof fit, ctl_view_reason(v, 0, why, sizeof why), w);
+	/* Frame 0 is the state at rest, before the first step: the glove panels already
+	 * show the samples of t = 0, which the core has not read yet, so its reasons
+	 * ("glove absent") would contradict them. */
+	if (T->frame == 0)
+		snprintf(fit, sizeof fit, "at rest: the first step reads the gloves");
+	else
+		mode_reason_fit(fit, sizeof fit, ctl_view_reason(v, 0, why, sizeof why), w);
 	tui_str(T, r->y + 1, x, w, ST_NORMAL, fit);
 	for (int i = 0; i < 2; i++) {
 		const char *hn = ctl_hand_name(v->hand[i]);
 
-		mode_reason_fit(fit, sizeof fit,
-		    after_name(ctl_view_reason(v, 1 + i, why, sizeof why), hn), w - 7);
+		if (T->frame == 0)
+			snprintf(fit, sizeof fit, "at rest");
+		else
+			mode_reason_fit(fit, sizeof fit,
+			    after_name(ctl_view_reason(v, 1 + i, why, sizeof why), hn), w - 7);
 		tui_text(T, r->y + 2 + i, x, w, i ? ST_RIGHT : ST_LEFT, "%c %-4s %s", i ? 'R' : 'L',
 		    hn, fit);
 	}

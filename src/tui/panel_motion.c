@@ -96,19 +96,34 @@ draw_gauge(struct tui *T, const struct gauge *g, int x, int y, const char *label
 		tui_text(T, y + GAUGE_H, x, GAUGE_W, ST_DIM, "%s", label);
 }
 
+/* The clip line: "clip [###...] 1.53/2.03 s" and, right-aligned in its own 7 cells, the
+ * cancel countdown or the heading.  The bar takes what the times leave of w (20 cells at
+ * most, 4 at least), so the three never overwrite each other. */
+int
+motion_clip_line(char *out, size_t n, int w, double time, double length)
+{
+	char times[40];
+	int tn = snprintf(times, sizeof times, "%4.2f/%4.2f s", time, length);
+	int bw = w - 8 - 8 - tn, k, m = 0;
+
+	bw = bw > 20 ? 20 : bw < 4 ? 4 : bw;
+	if (length > 0.0)
+		m = (int)lrint(time / length * bw);
+	m = m < 0 ? 0 : m > bw ? bw : m;
+	k = snprintf(out, n, "clip [");
+	for (int i = 0; i < bw && (size_t)k + 1 < n; i++)
+		out[k++] = i < m ? '#' : '.';
+	if ((size_t)k < n)
+		snprintf(out + k, n - (size_t)k, "] %s", times);
+	return bw;
+}
+
 static void
 draw_clip(struct tui *T, int x, int y, int w)
 {
 	const struct ctl_view *v = &T->view_s;
-	char bar[21];
-	int n = 0;
+	char line[TUI_RUN_MAX];
 
-	if (v->motion_length > 0.0)
-		n = (int)lrint(v->motion_time / v->motion_length * 20.0);
-	n = n < 0 ? 0 : n > 20 ? 20 : n;
-	for (int k = 0; k < 20; k++)
-		bar[k] = k < n ? '#' : '.';
-	bar[20] = '\0';
 	/* what the clip will do next: cancellable (until the commit point with
 	 * motion.cancel_mode = commit), stopping at a foot plant, or turning */
 	{
@@ -126,8 +141,8 @@ draw_clip(struct tui *T, int x, int y, int w)
 		    v->motion_name != NULL ? v->motion_name : "none",
 		    ctl_playback_name(v->playback), note);
 	}
-	tui_text(T, y + 1, x, w, ST_NORMAL, "clip [%s] %4.2f/%4.2f s", bar, v->motion_time,
-	    v->motion_length);
+	motion_clip_line(line, sizeof line, w, v->motion_time, v->motion_length);
+	tui_str(T, y + 1, x, w - 7, ST_NORMAL, line);
 	/* the countdown of the cancellable window, or else the heading (whole degrees, right
 	 * of +z positive) */
 	if (v->cancel_left > 0.0)

@@ -145,6 +145,9 @@ size_t mode_reason_fit(char *out, size_t n, const char *reason, int w);
 /* A heading in radians as the motion panel shows it: whole degrees, right of +z positive,
  * and 0 for anything that rounds to it (never "-0"). */
 int motion_heading_deg(float heading);
+/* The clip line in at most w cells, its last 8 left for the countdown or heading: the
+ * bar's width is returned (the times and "s" always whole). */
+int motion_clip_line(char *out, size_t n, int w, double time, double length);
 void motion_panel_draw(struct tui *T);
 char motion_panel_letter(const char *motion_name);  /* its mark in the gauges */
 void help_panel_draw(struct tui *T);

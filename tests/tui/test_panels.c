@@ -204,6 +204,127 @@ test_heading_no_negative_zero(void **state)
 	assert_int_equal(motion_heading_deg(-3.14159f), -180);
 }
 
+/* Row y from column x0 to the screen's edge, as the runs draw it. */
+static void
+row_text(int y, int x0, char *out)
+{
+	int n = 0;
+
+	for (int x = x0; x < T.L.cols; x++)
+		out[n++] = cell(y, x);
+	out[n] = '\0';
+}
+
+/* The clip line at every width from 80 columns: the times stay whole with their unit,
+ * and the cancel countdown or the heading sits after them, never over them. */
+static void
+test_clip_line_fits(void **state)
+{
+	static const struct { double t, len, cancel; } cases[] = {
+		{ 1.53, 2.03, 0.0 }, { 0.02, 1.20, 0.28 }, { 0.0, 0.0, 0.0 }, { 12.34, 15.50, 1.25 },
+	};
+	char row[256], want[64], tail[16];
+
+	(void)state;
+	for (int cols = 80; cols <= 130; cols += 5) {
+		for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+			setup_tui(cols, 24);
+			T.view_s.motion_time = cases[i].t;
+			T.view_s.motion_length = cases[i].len;
+			T.view_s.cancel_left = cases[i].cancel;
+			T.view_s.heading = -0.001f;
+			motion_panel_draw(&T);
+			row_text(T.L.motion.y + 1, T.L.motion.x + 1, row);
+			snprintf(want, sizeof want, "] %4.2f/%4.2f s ", cases[i].t, cases[i].len);
+			assert_non_null(strstr(row, want));
+			if (cases[i].cancel > 0.0)
+				snprintf(tail, sizeof tail, "%5.2f s", cases[i].cancel);
+			else
+				snprintf(tail, sizeof tail, "hdg  +0");
+			/* the tail ends the panel's row, after the times */
+			assert_true(strlen(row) >= 7);
+			assert_string_equal(row + strlen(row) - 7, tail);
+			assert_true(strstr(row, want) + strlen(want) <= row + strlen(row) - 7);
+		}
+	}
+}
+
+/* The status line gives the trace name the room the width leaves, and marks a cut. */
+static void
+test_status_title_room(void **state)
+{
+	char row[256];
+
+	(void)state;
+	setup_tui(120, 24);
+	O.kind = TUI_REPLAY;
+	O.title = "waist-engage-release.trace";
+	O.length = 12.0;
+	T.dt = 1.0 / 60;
+	T.paused = 1;
+	T.speed_i = 2;
+	bar_panel_draw(&T);
+	row_text(T.L.status_row, 0, row);
+	assert_non_null(strstr(row, "waist-engage-release.trace  frame 0  t 0.000/12.0 s"));
+	setup_tui(80, 24);
+	O.kind = TUI_REPLAY;
+	O.title = "a-very-long-trace-name-that-cannot-fit-beside-the-status-at-eighty.trace";
+	O.length = 12.0;
+	T.dt = 1.0 / 60;
+	T.paused = 1;
+	T.speed_i = 2;
+	bar_panel_draw(&T);
+	row_text(T.L.status_row, 0, row);
+	assert_non_null(strstr(row, "...  frame 0  t 0.000/12.0 s  x1  paused"));
+	assert_true(strncmp(row, "a-very-long-trace-name", 22) == 0);
+}
+
+/* Times the `g` prompt takes, and what it refuses. */
+static void
+test_parse_time(void **state)
+{
+	double t = -1.0;
+
+	(void)state;
+	assert_int_equal(bar_parse_time("12.5", &t), 0);
+	assert_true(t == 12.5);
+	assert_int_equal(bar_parse_time("2:05", &t), 0);
+	assert_true(t == 125.0);
+	assert_int_equal(bar_parse_time("0:30.5", &t), 0);
+	assert_true(t == 30.5);
+	assert_int_equal(bar_parse_time(".5", &t), 0);
+	assert_true(t == 0.5);
+	assert_int_equal(bar_parse_time("", &t), -1);
+	assert_int_equal(bar_parse_time("1:5", &t), -1);
+	assert_int_equal(bar_parse_time("1:75", &t), -1);
+	assert_int_equal(bar_parse_time(":30", &t), -1);
+	assert_int_equal(bar_parse_time("1.2.3", &t), -1);
+	assert_int_equal(bar_parse_time("-3", &t), -1);
+}
+
+/* Frame 0: the mode panel describes the state at rest, never "glove absent" while the
+ * glove panels show the samples of t = 0. */
+static void
+test_frame0_reasons(void **state)
+{
+	char row[256];
+
+	(void)state;
+	setup_tui(80, 24);
+	T.view_s.why.cfg = &C;
+	mode_panel_draw(&T);
+	for (int r = 1; r <= 3; r++) {
+		row_text(T.L.mode.y + r, T.L.mode.x + 1, row);
+		assert_null(strstr(row, "absent"));
+		assert_non_null(strstr(row, "at rest"));
+	}
+	T.frame = 1;
+	T.nruns = 0;
+	mode_panel_draw(&T);
+	row_text(T.L.mode.y + 1, T.L.mode.x + 1, row);
+	assert_non_null(strstr(row, "absent"));
+}
+
 int
 main(void)
 {
@@ -213,6 +334,10 @@ main(void)
 		cmocka_unit_test(test_gauge_marker),
 		cmocka_unit_test(test_camera_follows),
 		cmocka_unit_test(test_heading_no_negative_zero),
+		cmocka_unit_test(test_clip_line_fits),
+		cmocka_unit_test(test_status_title_room),
+		cmocka_unit_test(test_parse_time),
+		cmocka_unit_test(test_frame0_reasons),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
