@@ -14,9 +14,11 @@ static const char *const common_keys[] = {
 };
 
 static const char *const replay_keys[] = {
-	"space\tpause or resume", ".\tpause, step one frame",
-	"+ -\tfaster, slower (x1/4..x4)", "r Home\tback to frame 0",
-	"l\tloop on or off", NULL,
+	"space\tpause or resume", "l\tloop on or off",
+	", .\tstep one frame back, on", "+ -\tfaster, slower (x1/4..x4)",
+	"Left Right\t1 s back, on", "PgUp PgDn\t10 s back, on",
+	"g\tgo to a time: 12.5, 1:30", "r Home End\tframe 0, the last frame",
+	"space\tat the end: play again", NULL,
 };
 
 static const char *const live_keys[] = {

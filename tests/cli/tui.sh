@@ -39,6 +39,9 @@ fi
 # Each key is followed by a wait for what it should show (wait_for, wait_until: a deadline
 # of 30 s only a failure reaches), never by a sleep standing in for one.
 keys() { tmux send-keys -t "$S" "$@"; }
+steps() { # N: step N frames of a paused replay, in one burst of keys
+	tmux send-keys -t "$S" $(awk -v n="$1" 'BEGIN { while (n-- > 0) printf ". " }')
+}
 frame_no() { cap | sed -n 's/.*frame \([0-9][0-9]*\).*/\1/p' | tail -n 1; }
 # start: $1 = locale, rest = glovepup arguments; the pid goes to $T/pid, the exit to $T/rc
 start() {
@@ -294,7 +297,7 @@ check "replay --paused: paused" wait_for "frame 0 .*paused"
 cap > "$T/frame0.txt"
 check "frame 0: the rest state, one consistent whole (no active leg, the rest waist point, a reason)" sh -c \
     "grep -q 'MODE position  active leg -' '$T/frame0.txt' && grep -q 'y +0.70' '$T/frame0.txt' &&
-    grep -q 'glove absent' '$T/frame0.txt'"
+    grep -q 'at rest: the first step reads the gloves' '$T/frame0.txt'"
 keys Space
 # played a second or more, however long that takes ("t 1.23/48.8 s" while playing)
 wait_until sh -c "[ \"\$(tmux capture-pane -p -t '$S' | sed -n 's/.* t \([0-9][0-9]*\)\.[0-9]*\/.*/\1/p' | tail -n 1)\" -ge 1 ]"
@@ -313,10 +316,54 @@ check "paused on frame $n: the mode shown ($shown) is headless frame $n's ($want
 for i in 1 2 3 4 5; do keys .; done
 check "five steps later: frame $((n + 5))" wait_for "frame $((n + 5)) "
 
+# --- replay navigation: seeking shows what playing there shows ---------------------------
+panels() { cap | sed '$d'; }  # the screen without the status line
+# a trace with samples at t = 0: the glove panels show them at frame 0
+start C.UTF-8 replay --paused "$top/traces/motion-walk.trace"
+wait_for "frame 0 .*paused" >/dev/null
+cap > "$T/frame0-walk.txt"
+check "frame 0: the mode panel never says 'glove absent' beside the glove panels' 'tracked'" sh -c \
+    "grep -q 'tracked .*tracked' '$T/frame0-walk.txt' && ! grep -q 'absent' '$T/frame0-walk.txt'"
+start C.UTF-8 replay --paused "$DEMO"
+wait_for "frame 0 .*paused" >/dev/null
+steps 90
+wait_for "frame 90 " >/dev/null
+panels > "$T/played90.txt"
+keys g 1 . 5 Enter
+check "g 1.5 Enter: frame 90 (t 1.500)" wait_for "frame 90  t 1.500/"
+keys Right
+check "Right: one second on (frame 150)" wait_for "frame 150  t 2.500/"
+keys NPage
+check "PgDn: ten seconds on (frame 750)" wait_for "frame 750  t 12.500/"
+keys PPage
+check "PgUp: ten seconds back (frame 150)" wait_for "frame 150  t 2.500/"
+keys Left
+check "Left: one second back (frame 90)" wait_for "frame 90  t 1.500/"
+panels > "$T/sought90.txt"
+check "frame 90 reached by seeking back is the frame 90 played to, panel for panel" \
+    cmp -s "$T/played90.txt" "$T/sought90.txt"
+keys ,
+check ", steps back one frame (89)" wait_for "frame 89  t 1.483/"
+keys .
+wait_for "frame 90 " >/dev/null
+panels > "$T/stepped90.txt"
+check "and . on again: frame 90 as played" cmp -s "$T/played90.txt" "$T/stepped90.txt"
+keys g 0 : 3 0 Enter
+check "g 0:30: minutes and seconds (frame 1800)" wait_for "frame 1800  t 30.000/"
+keys g 1 : 7 Enter
+check "g refuses a time that is not one, and stays" wait_for "not a time: '1:7'.*frame 1800 "
+keys g 9 9 9 Enter
+check "g past the end goes to the end" wait_for "t 48.8[0-9]*/48.8 s  x1  end"
+keys Space
+check "Space at the end plays again from the start" wait_for "t 0\.[0-9]*/48.8 s  x1  playing"
+keys ?
+check "? lists the seek keys" wait_for "Left Right.*1 s"
+cap > "$T/help-replay.txt"
+check "? lists PgUp PgDn, g and ," sh -c "grep -q 'PgUp PgDn' '$T/help-replay.txt' && \
+    grep -q '^ g  ' '$T/help-replay.txt' && grep -q '^ , \\.  ' '$T/help-replay.txt'"
+keys q
+
 # --- the motion panel: the commit point's countdown, a graceful stop, the turn ----------
-steps() { # N: step N frames of a paused replay, in one burst of keys
-	tmux send-keys -t "$S" $(awk -v n="$1" 'BEGIN { while (n-- > 0) printf ". " }')
-}
 start C.UTF-8 replay --paused "$top/traces/cancel-commit-step.trace"
 wait_for "frame 0 .*paused" >/dev/null
 steps 60
