@@ -113,10 +113,13 @@ draw_phase(const struct wiz *w, double now, int y)
 	}
 }
 
-/* Each hand: raw position, where it sits in its (working) workspace box, and bends. */
+/* Each hand: raw position, where it sits in its (working) workspace box, and bends;
+ * the bends with one decimal where two do not fit the width (80 columns). */
 static void
-draw_hands(const struct wiz *w, int y)
+draw_hands(const struct wiz *w, int y, int cols)
 {
+	int dec = cols >= 86 ? 2 : 1;
+
 	for (int side = 0; side < 2; side++) {
 		const struct glove_sample *g = &w->last[side];
 		float n[3];
@@ -127,11 +130,43 @@ draw_hands(const struct wiz *w, int y)
 			continue;
 		}
 		clip = map_normalize(&w->cfg.workspace[side], g->pos, n);
-		say(y + side, 0, "%-5s %+.3f %+.3f %+.3f m  box %+.2f %+.2f %+.2f%s  bend "
-		    "%.2f %.2f %.2f %.2f %.2f", side ? "right" : "left", g->pos[0], g->pos[1],
-		    g->pos[2], n[0], n[1], n[2], clip ? " CLIP" : "     ", g->bend[0], g->bend[1],
-		    g->bend[2], g->bend[3], g->bend[4]);
+		say(y + side, 0, "%-5s %+.3f %+.3f %+.3f m %sbox %+.2f %+.2f %+.2f%s bend "
+		    "%.*f %.*f %.*f %.*f %.*f", side ? "right" : "left", g->pos[0], g->pos[1],
+		    g->pos[2], dec == 2 ? " " : "", n[0], n[1], n[2], clip ? " CLIP" : "     ",
+		    dec, g->bend[0], dec, g->bend[1], dec, g->bend[2], dec, g->bend[3], dec,
+		    g->bend[4]);
 	}
+}
+
+/* text from column 0 of row y on, broken between words into lines of at most cols - 1
+ * cells, the first after prefix, the others indented as deep; returns the next row, at
+ * most maxy (what does not fit is left out).  With draw 0 it only counts the rows. */
+static int
+wrap(int y, int maxy, int cols, const char *prefix, const char *text, int draw)
+{
+	int indent = (int)strlen(prefix), room = cols - 1 - indent;
+	const char *p = text;
+
+	if (room < 10)
+		room = 10;
+	while (*p != '\0' && y < maxy) {
+		int n = (int)strlen(p), cut = n;
+
+		if (n > room) {
+			cut = room;
+			while (cut > 0 && p[cut] != ' ')
+				cut--;
+			if (cut == 0)
+				cut = room;  /* one word longer than the line: cut it */
+		}
+		if (draw)
+			say(y, 0, "%-*s%.*s", indent, p == text ? prefix : "", cut, p);
+		y++;
+		p += cut;
+		while (*p == ' ')
+			p++;
+	}
+	return y;
 }
 
 static void
@@ -143,7 +178,7 @@ draw_result(const struct wiz *w, int y, int maxy)
 		const struct cfg_box *b = &r->workspace[side];
 
 		if (r->have_workspace[side])
-			say(y++, 0, "%-5s box %+.3f %+.3f %+.3f .. %+.3f %+.3f %+.3f  rest %+.3f "
+			say(y++, 0, "%-5s box %+.3f %+.3f %+.3f..%+.3f %+.3f %+.3f  rest %+.3f "
 			    "%+.3f %+.3f", side ? "right" : "left", b->min[0], b->min[1], b->min[2],
 			    b->max[0], b->max[1], b->max[2], r->rest[side][0], r->rest[side][1],
 			    r->rest[side][2]);
@@ -156,41 +191,63 @@ draw_result(const struct wiz *w, int y, int maxy)
 	}
 }
 
+/* The step's message and the warnings, wrapped at words; when they do not all fit, the
+ * last row says how many are left out (Review lists them all). */
 static void
 draw_warnings(const struct wiz *w, int y, int maxy, int cols)
 {
+	int i;
+
 	if (w->msg[0] != '\0' && y < maxy) {
 		attron(A_BOLD);
-		say(y++, 0, "%.*s", cols - 1, w->msg);
+		y = wrap(y, maxy, cols, "", w->msg, 1);
 		attroff(A_BOLD);
 	}
-	for (int i = 0; i < w->res.nwarnings && y < maxy; i++)
-		say(y++, 0, "! %.*s", cols - 3, w->res.warning[i]);
+	for (i = 0; i < w->res.nwarnings && y < maxy; i++) {
+		int lines = wrap(0, 1000, cols, "! ", w->res.warning[i], 0);
+
+		/* keep the last row for the count when this one would not leave it */
+		if (i + 1 < w->res.nwarnings && y + lines >= maxy)
+			break;
+		y = wrap(y, maxy, cols, "! ", w->res.warning[i], 1);
+	}
+	if (i < w->res.nwarnings && y < maxy)
+		say(y, 0, "! and %d more warning%s", w->res.nwarnings - i,
+		    w->res.nwarnings - i == 1 ? "" : "s");
 }
 
+/* The part and axis the keys change, and each motion row's threshold against the waist
+ * range, in the RANGES_TEXT_W columns left of the preview; the rows that do not fit
+ * above maxy are counted on the last. */
+#define RANGES_TEXT_W 46
 static void
-draw_ranges_text(struct wiz *w, int y)
+draw_ranges_text(struct wiz *w, int y, int maxy)
 {
 	const struct cfg_box *b = calib_part_box(&w->cfg, w->part);
+	const int tw = RANGES_TEXT_W - 1;
+	int i;
 
 	say(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
 	say(y++, 0, "  min %+.2f %+.2f %+.2f", b->min[0], b->min[1], b->min[2]);
 	say(y++, 0, "  max %+.2f %+.2f %+.2f", b->max[0], b->max[1], b->max[2]);
-	for (int i = 0; i < w->cfg.nmotions && i < 8; i++) {
+	for (i = 0; i < w->cfg.nmotions && (y < maxy - 1 || (y < maxy &&
+	    i + 1 == w->cfg.nmotions)); i++) {
 		const struct cfg_motion *m = &w->cfg.motion[i];
 		int a = m->axis, in = m->value > w->cfg.range_waist.min[a] &&
 		    m->value < w->cfg.range_waist.max[a];
 
 		if (m->gesture) {
-			say(y++, 0, "  %-10s %s %s > %.2f m/s (a gesture)", m->name,
+			say(y++, 0, "  %-11.*s %s %s > %.2f m/s", tw - 14, m->name,
 			    config_limb_name(m->limb), config_direction_name(m->axis, m->sign),
 			    m->value);
 			continue;
 		}
-		say(y++, 0, "  %-10s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
+		say(y++, 0, "  %-11s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
 		    m->op == CFG_OP_GT ? ">" : "<", m->value, w->cfg.range_waist.min[a],
 		    w->cfg.range_waist.max[a], in ? "ok" : "OUTSIDE");
 	}
+	if (i < w->cfg.nmotions)
+		say(y, 0, "  and %d more rows (glovepup config)", w->cfg.nmotions - i);
 }
 
 static void
@@ -368,6 +425,13 @@ calib_view_draw(struct wiz *w, double now)
 
 	getmaxyx(stdscr, rows, cols);
 	erase();
+	if (cols < TUI_MIN_COLS || rows < TUI_MIN_ROWS) {
+		/* below 80x24 the lines would wrap into each other: say so instead */
+		mvaddstr(0, 0, "make the terminal bigger");
+		say(1, 0, "%dx%d, the wizard needs %dx%d", cols, rows, TUI_MIN_COLS, TUI_MIN_ROWS);
+		mvaddstr(2, 0, "q quits");
+		return;
+	}
 	draw_steps(w);
 	if (w->help) {
 		draw_help(w, y, rows);
@@ -381,15 +445,15 @@ calib_view_draw(struct wiz *w, double now)
 		draw_review(w, y, rows, cols);
 		return;
 	}
-	draw_hands(w, y);
+	draw_hands(w, y, cols);
 	y += 3;
 	if (w->step == CALIB_RANGES) {
-		draw_ranges_text(w, y);
-		draw_preview(w, y, 44, cols - 45, rows - y - 1);
+		draw_ranges_text(w, y, rows);
+		draw_preview(w, y, RANGES_TEXT_W, cols - RANGES_TEXT_W - 1, rows - y - 1);
 		return;
 	}
 	draw_result(w, y, rows - 1);
-	draw_warnings(w, y + 4, rows, cols);
+	draw_warnings(w, y + 4, w->vg != NULL ? rows - 1 : rows, cols);
 	if (w->vg != NULL)
 		mvaddstr(rows - 1, 0, "virtual glove: arrows, PgUp/PgDn move; Tab hand; 1-5 "
 		    "finger; f fist; 0 centre");

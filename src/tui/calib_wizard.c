@@ -15,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "core/config.h"
 #include "core/trace.h"
 #include "input/factory.h"
 #include "input/p5_source.h"
@@ -228,6 +229,21 @@ compute(struct wiz *w)
 		w->done[w->step] = 0;
 		snprintf(w->msg, sizeof(w->msg), "refused: %s", e.msg);
 		return;
+	}
+	/* a step whose result could not be saved (a sweep that never moved on an axis:
+	 * a degenerate workspace) is refused here, not at Review */
+	{
+		struct gp_config c = *w->o->cfg;
+
+		calib_apply(&r, &c);
+		if (config_validate(&c, &e) != 0) {
+			w->refused = 1;
+			w->done[w->step] = 0;
+			snprintf(w->msg, sizeof(w->msg), "refused: %s; %s", e.msg,
+			    w->step == CALIB_SWEEP ? "sweep every axis of both hands" :
+			    "redo the sweep or this step");
+			return;
+		}
 	}
 	w->res = r;
 	w->cfg = *w->o->cfg;

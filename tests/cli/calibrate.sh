@@ -181,6 +181,64 @@ check "wizard: a tiny negative shows as +0.000, never -0.000" sh -c \
     ! tmux capture-pane -p -t '$S' | grep -q -- '-0\.0*[^0-9.]'"
 tmux kill-session -t "$S" 2>/dev/null
 
+# --- the wizard at 80x24, the documented minimum ----------------------------------------
+tmux new-session -d -s "$S" -x 80 -y 24 "'$G' calibrate --source 'trace:$T/cont.trace' \
+    --config '$T/w80.conf' --countdown 0.2 --rest-time 0.5 --sweep-time 2 --fingers-time 2 \
+    2>'$T/w80.err'; echo rc=\$? >>'$T/w80.err'; sleep 60"
+wait_for 'Enter: start' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'rest recorded' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'Sweep: move' >/dev/null
+tmux send-keys -t "$S" Enter
+check "80x24: the sweep is recorded" wait_for 'sweep recorded'
+cap >"$T/w80.txt"
+check "80x24: each hand's live line fits, with all five bends" sh -c \
+    "[ \$(grep -c '^\(left \|right\) [-+][0-9.]* [-+][0-9.]* [-+][0-9.]* m box .* bend [0-9.]* [0-9.]* [0-9.]* [0-9.]* [0-9.]*\$' '$T/w80.txt') -eq 2 ]"
+check "80x24: the rest point keeps its last digit" sh -c \
+    "[ \$(grep -c '^\(left \|right\) box .*  rest [-+][0-9]\.[0-9][0-9][0-9] [-+][0-9]\.[0-9][0-9][0-9] [-+][0-9]\.[0-9][0-9][0-9]\$' '$T/w80.txt') -eq 2 ]"
+check "80x24: no line is the tail of a wrapped one (numbers alone)" sh -c \
+    "! grep -qx '[0-9. ]*[0-9][0-9. ]*' '$T/w80.txt'"
+tmux resize-window -t "$S" -x 60 -y 20
+check "60x20: the wizard says to make the terminal bigger" wait_for 'make the terminal bigger'
+check "60x20: ... and names the size it needs" wait_for '60x20, the wizard needs 80x24'
+tmux resize-window -t "$S" -x 80 -y 24
+check "80x24 again: the wizard is back" wait_for 'Sweep: move each hand'
+for k in Enter Enter; do tmux send-keys -t "$S" "$k"; done
+wait_for 'Fingers: open' >/dev/null
+wait_for 'fingers recorded' >/dev/null
+tmux send-keys -t "$S" Enter
+check "80x24: the ranges step lists every motion row, the last one too" wait_for '^  kick_left '
+tmux send-keys -t "$S" Enter
+wait_for 'Review:' >/dev/null
+cap >"$T/w80r.txt"
+tmux send-keys -t "$S" s
+wait_until grep -q '^rc=' "$T/w80.err"
+# each warning on screen, its wrapped lines joined, is one the wizard prints in full
+awk '/^! and [0-9]* more/ { next } /^! / { if (w != "") print w; w = substr($0, 3); next }
+    /^  [^ ]/ && w != "" { w = w " " substr($0, 3); next } { if (w != "") print w; w = "" }
+    END { if (w != "") print w }' "$T/w80r.txt" >"$T/w80.shown"
+sed -n 's/^glovepup calibrate: warning: //p' "$T/w80.err" >"$T/w80.all"
+check "80x24: warnings wrap between words (each, joined again, is a whole warning)" sh -c \
+    "[ -s '$T/w80.shown' ] && ! grep -v -x -F -f '$T/w80.all' '$T/w80.shown'"
+tmux kill-session -t "$S" 2>/dev/null
+
+# A sweep that never moves (a hand held still) is refused at the sweep step, not at Review.
+tmux new-session -d -s "$S" -x 80 -y 24 "'$G' calibrate --source 'trace:$T/tiny.trace' \
+    --config '$T/still.conf' --countdown 0.2 --rest-time 0.3 --sweep-time 0.5; sleep 60"
+wait_for 'Enter: start' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'rest recorded' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'Sweep: move' >/dev/null
+tmux send-keys -t "$S" Enter
+check "a still sweep is refused at once, saying why" wait_for 'refused: workspace.left is degenerate'
+check "... and asks for the sweep again" wait_for 'Refused: redo this step (r)'
+tmux send-keys -t "$S" Enter
+# (an absence: some time must pass, which no event marks)
+check "... Enter does not go on to the fingers" sh -c "sleep 0.5; ! tmux capture-pane -p -t '$S' | grep -q 'Fingers: open'"
+tmux kill-session -t "$S" 2>/dev/null
+
 # --- the main TUI: clip percentage, K redoes one step in place -----------------------------
 mkdir -p "$T/xdg/glovepup"
 # (recording windows long enough for the key sequences below however slowly they go: each
