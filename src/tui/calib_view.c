@@ -219,12 +219,12 @@ draw_warnings(const struct wiz *w, int y, int maxy, int cols)
 /* The part and axis the keys change, and each motion row's threshold against the waist
  * range, in the RANGES_TEXT_W columns left of the preview; the rows that do not fit
  * above maxy are counted on the last. */
-#define RANGES_TEXT_W 46
+#define RANGES_TEXT_W 51
 static void
 draw_ranges_text(struct wiz *w, int y, int maxy)
 {
 	const struct cfg_box *b = calib_part_box(&w->cfg, w->part);
-	const int tw = RANGES_TEXT_W - 1;
+	const int tw = RANGES_TEXT_W - 1;  /* the gesture rows' limb name is cut to fit */
 	int i;
 
 	say(y++, 0, "part: %-10s axis: %c", calib_part_name(w->part), 'x' + w->axis);
@@ -237,12 +237,12 @@ draw_ranges_text(struct wiz *w, int y, int maxy)
 		    m->value < w->cfg.range_waist.max[a];
 
 		if (m->gesture) {
-			say(y++, 0, "  %-11.*s %s %s > %.2f m/s", tw - 14, m->name,
+			say(y++, 0, "  %-11.11s %.*s %s > %.2f m/s", m->name, tw - 30,
 			    config_limb_name(m->limb), config_direction_name(m->axis, m->sign),
 			    m->value);
 			continue;
 		}
-		say(y++, 0, "  %-11s %c %s %+.2f  waist %+.2f..%+.2f %s", m->name, 'x' + a,
+		say(y++, 0, "  %-11.11s %c %s %+.2f waist %+.2f..%+.2f %s", m->name, 'x' + a,
 		    m->op == CFG_OP_GT ? ">" : "<", m->value, w->cfg.range_waist.min[a],
 		    w->cfg.range_waist.max[a], in ? "ok" : "OUTSIDE");
 	}
