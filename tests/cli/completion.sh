@@ -123,10 +123,19 @@ else
 		    "path=($T/bin \$path)" 'PS1="%% "' > "$T/zd/.zshrc"
 		tmux new-session -d -s "$S" -x 120 -y 30 "cd '$T/d' && ZDOTDIR='$T/zd' zsh -i"
 		wait_for '^%' >/dev/null
+		# Keys typed while zsh is still redrawing after C-c can be dropped by ZLE on a
+		# loaded machine: each try waits for the fresh prompt first, and a second try
+		# types the line again; each wait has the 30 s deadline of tmux.inc.
 		ztab() { # description, pattern on the screen, words typed before Tab
-			tmux send-keys -t "$S" C-c
-			tmux send-keys -t "$S" "$3" Tab
-			if WAIT_TENTHS=100 wait_for "$2" >/dev/null; then ok "zsh, interactive: $1"
+			seen=0
+			for try in 1 2; do
+				tmux send-keys -t "$S" C-c
+				tmux send-keys -t "$S" C-l
+				wait_for '^% *$' >/dev/null
+				tmux send-keys -t "$S" "$3" Tab
+				if wait_for "$2" >/dev/null; then seen=1; break; fi
+			done
+			if [ $seen -eq 1 ]; then ok "zsh, interactive: $1"
 			else nok "zsh, interactive: $1: '$2' not seen: $(cap | grep -v '^$' | tail -n 2 | tr '\n' ' ')"; fi
 		}
 		ztab "bvh offers all four subcommands" 'convert *info *joints *retarget' 'glovepup bvh '
