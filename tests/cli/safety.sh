@@ -64,7 +64,7 @@ for v in nan -inf; do
 	"$G" test "$T/in/t.trace" > "$T/out.txt" 2>&1; rc=$?
 	n=$(grep -n "^[-0-9]" "$T/in/clips/bad.bvh" | grep -m 1 -e "$v" | cut -d: -f1)
 	check "a clip with a $v rotation: clip FILE:LINE, the trace's line, exit 2" \
-	    '[ $rc -eq 2 ] && grep -q "clips/bad.bvh:$n:[0-9]*: bad number .$v. (motion.walk.clip, .*t.trace:2)" "$T/out.txt"'
+	    '[ $rc -eq 2 ] && grep -q "clips/bad.bvh:$n:[0-9]*: bad number (not shown) (motion.walk.clip, .*t.trace:2)" "$T/out.txt"'
 	"$G" replay --headless "$T/in/t.trace" > /dev/null 2> "$T/err"; rc=$?
 	check "replay refuses the $v rotation the same way (exit 2)" \
 	    '[ $rc -eq 2 ] && grep -q "clips/bad.bvh:$n:[0-9]*: bad number" "$T/err"'
