@@ -27,6 +27,9 @@ cp "$top/data/motions/duck.bvh" "$T/mine.bvh"
 } > "$T/named.trace"
 
 if command -v strace >/dev/null 2>&1; then
+	# LeakSanitizer cannot run under ptrace: a sanitizer build traced here checks no leaks
+	ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0
+	export ASAN_OPTIONS
 	HOME=$T/home XDG_CACHE_HOME=$T/cache XDG_CONFIG_HOME=$T/home/.config \
 	    strace -f -e trace=file -o "$T/strace" "$G" replay --headless "$T/one.trace" \
 	    > "$T/one.out" 2> "$T/one.err"
