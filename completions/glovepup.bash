@@ -46,7 +46,7 @@ _glovepup()
 			COMPREPLY=($(compgen -f -X '!*.trace' -- "$f") $(compgen -d -- "$f"))
 			COMPREPLY=("${COMPREPLY[@]/#/$pre}")
 		else
-			COMPREPLY=($(compgen -W "p5 virtual trace:" -- "$cur"))
+			COMPREPLY=($(compgen -W "p5 virtual vmc gamepad trace:" -- "$cur"))
 			compopt -o nospace 2>/dev/null
 		fi
 		return

@@ -46,8 +46,9 @@ else
 	check_comp "bvh info completes BVH files" "walk.bvh " bvh info ""
 	check_comp "help completes commands" "export " help exp
 	check_comp "bvh offers all four subcommands" "convert info joints retarget " bvh ""
-	check_comp "record --source: its fixed values" "p5 trace: virtual " record --source ""
-	check_comp "calibrate -s v: virtual" "virtual " calibrate -s v
+	check_comp "record --source: its fixed values" "gamepad p5 trace: virtual vmc " record --source ""
+	check_comp "calibrate -s vi: virtual" "virtual " calibrate -s vi
+	check_comp "calibrate -s g: gamepad" "gamepad " calibrate -s g
 	check_comp "record -s trace:: trace files" "trace:take.trace " record -s trace:
 	check_comp "record -s trace: as bash splits it at the colon" "take.trace " record -s trace : ""
 	check_comp "calibrate --step: the steps" "fingers ranges rest sweep " calibrate --step ""
@@ -103,7 +104,7 @@ else
 	}
 	zcheck "a command from its start" "record replay " re
 	zcheck "bvh offers all four subcommands" "convert info joints retarget " bvh ""
-	zcheck "record --source: its fixed values" "p5 trace: virtual " record --source ""
+	zcheck "record --source: its fixed values" "gamepad p5 trace: virtual vmc " record --source ""
 	zcheck "record -s trace:: trace files" "file:take.trace " record -s trace:
 	zcheck "calibrate --step: the steps" "fingers ranges rest sweep " calibrate --step ""
 	zcheck "replay --raw, --joints, --output: fixed values" "decode ignore " replay --raw ""
