@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
+#include "core/file.h"
 #include "core/num.h"
 #include "core/trace.h"
 #include "core/config.h"
@@ -88,19 +89,12 @@ put_line(struct rec *r, const char *buf, size_t len)
 
 	if (r->failed)
 		return -1;
-	while (done < len) {
-		ssize_t w = write(r->fd, buf + done, len - done);
-
-		if (w < 0 && errno == EINTR)
-			continue;
-		if (w <= 0) {
-			r->failed = w < 0 ? errno : ENOSPC;
-			if (done > 0 && ftruncate(r->fd, r->good) != 0) {
-				/* not a regular file (a pipe, /dev/full): nothing to cut */
-			}
-			return -1;
+	if (gp_write_all(r->fd, buf, len, &done) != 0) {
+		r->failed = errno;
+		if (done > 0 && ftruncate(r->fd, r->good) != 0) {
+			/* not a regular file (a pipe, /dev/full): nothing to cut */
 		}
-		done += (size_t)w;
+		return -1;
 	}
 	r->good += (off_t)len;
 	return 0;

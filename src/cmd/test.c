@@ -20,6 +20,7 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
+#include "core/file.h"
 #include "core/num.h"
 #include "input/p5_trace.h"
 
@@ -246,23 +247,6 @@ signals_restore(void)
 		sigaction(caught[i], &saved[i], NULL);
 }
 
-static int
-write_all(int fd, const void *p, size_t n)
-{
-	const char *c = p;
-
-	while (n > 0) {
-		ssize_t w = write(fd, c, n);
-
-		if (w < 0 && errno == EINTR)
-			continue;
-		if (w <= 0)
-			return -1;
-		c += w;
-		n -= (size_t)w;
-	}
-	return 0;
-}
 
 /* 0 when all n bytes came, 1 at end of file before any, -1 otherwise */
 static int
@@ -332,8 +316,9 @@ worker_loop(char **paths, int n, const char *config, int raw, int cmd, int res)
 		if (fclose(mem) != 0)
 			_exit(3);
 		/* the end of this trace's standard error, then its result */
-		if (write_all(STDERR_FILENO, "", 1) != 0 || write_all(res, &h, sizeof(h)) != 0 ||
-		    write_all(res, text, h.len) != 0)
+		if (gp_write_all(STDERR_FILENO, "", 1, NULL) != 0 ||
+		    gp_write_all(res, &h, sizeof(h), NULL) != 0 ||
+		    gp_write_all(res, text, h.len, NULL) != 0)
 			_exit(3);
 		free(text);
 	}

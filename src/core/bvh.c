@@ -1656,7 +1656,7 @@ write_frames(struct writer *w, char *line)
 }
 
 static int
-write_all(struct writer *w)
+write_document(struct writer *w)
 {
 	const struct bvh *b = w->b;
 	const char *dp = localeconv()->decimal_point;
@@ -1701,7 +1701,7 @@ bvh_write(FILE *f, const struct bvh *b, double scale, struct gp_error *err)
 	if (w.wj == NULL || w.dfs == NULL)
 		rc = gp_error_set(err, GP_ENOMEM, NULL, 0, 0, "out of memory");
 	else
-		rc = write_all(&w);
+		rc = write_document(&w);
 	free(w.wj);
 	free(w.dfs);
 	if (rc == 0 && (fflush(f) != 0 || ferror(f)))

@@ -428,21 +428,6 @@ make_dirs(struct save *s)
 	}
 }
 
-static int
-write_all(int fd, const char *p, size_t n)
-{
-	while (n > 0) {
-		ssize_t w = write(fd, p, n);
-
-		if (w < 0 && errno == EINTR)
-			continue;
-		if (w < 0)
-			return -1;
-		p += w, n -= (size_t)w;
-	}
-	return 0;
-}
-
 /* The temporary file lives beside the target, so rename() is atomic (same file system);
  * fsync before rename, so a crash leaves the old file or the new one, never a torn one. */
 static int
@@ -465,7 +450,7 @@ write_atomic(struct save *s, const char *path, const char *text, size_t len)
 		unlink(tmp);
 		return save_fail(s, GP_EIO, "cannot give %s its owner back: %s", tmp, strerror(e));
 	}
-	if (write_all(fd, text, len) != 0 || fchmod(fd, s->mode) != 0 || fsync(fd) != 0) {
+	if (gp_write_all(fd, text, len, NULL) != 0 || fchmod(fd, s->mode) != 0 || fsync(fd) != 0) {
 		int e = errno;
 
 		close(fd);

@@ -125,3 +125,28 @@ gp_file_read(const char *path, size_t max, char **text, size_t *len, struct gp_e
 	close(fd);
 	return rc;
 }
+
+int
+gp_write_all(int fd, const void *p, size_t n, size_t *done)
+{
+	const char *c = p;
+	size_t sent = 0;
+	int rc = 0;
+
+	while (sent < n) {
+		ssize_t w = write(fd, c + sent, n - sent);
+
+		if (w < 0 && errno == EINTR)
+			continue;
+		if (w <= 0) {
+			if (w == 0)
+				errno = ENOSPC;
+			rc = -1;
+			break;
+		}
+		sent += (size_t)w;
+	}
+	if (done != NULL)
+		*done = sent;
+	return rc;
+}

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* file.h - the one way the program opens a file it reads (a configuration, a motion table,
  * a BVH clip, a joint map, a trace): regular files only, never blocking on a FIFO or a
- * device, bounded in size. */
+ * device, bounded in size; and the one loop that writes a buffer whole to a descriptor. */
 #ifndef GP_FILE_H
 #define GP_FILE_H
 
@@ -34,5 +34,10 @@ int gp_file_read_fd(int fd, const char *path, const struct stat *st, size_t max,
 
 /* What a file of this st_mode is, for messages: "a directory", "a character device", ... */
 const char *gp_file_kind(unsigned mode);
+
+/* Write n bytes from p to fd, again after a short write or EINTR.  Returns 0, or -1 with
+ * errno set (ENOSPC for a write that wrote nothing); *done, when not NULL, is the number
+ * of bytes written either way. */
+int gp_write_all(int fd, const void *p, size_t n, size_t *done);
 
 #endif

@@ -1,16 +1,18 @@
 /* SPDX-License-Identifier: MIT */
-/* test_file.c - whole-file reads (src/core/file.c) and the escaping of quoted input
+/* test_file.c - whole-file reads (src/core/file.c), whole-buffer writes (gp_write_all) and the escaping of quoted input
  * (gp_escape in src/core/err.c): what keeps hostile files from hanging the reader or
  * driving the terminal. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <setjmp.h>
+#include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
 
@@ -163,6 +165,52 @@ test_quote_cut(void **state)
 	assert_false(gp_error_no_quote(&e));
 }
 
+/* gp_write_all: a buffer larger than a pipe holds arrives whole while a reader drains
+ * it; a full device fails with ENOSPC and counts what went out. */
+static void
+test_write_all(void **state)
+{
+	static char big[200000], back[sizeof(big)];
+	size_t done = 1, got = 0;
+	int p[2], fd;
+	pid_t pid;
+
+	(void)state;
+	for (size_t i = 0; i < sizeof(big); i++)
+		big[i] = (char)(i * 7 + 3);
+	assert_int_equal(pipe(p), 0);
+	pid = fork();
+	assert_true(pid >= 0);
+	if (pid == 0) {
+		close(p[0]);
+		_exit(gp_write_all(p[1], big, sizeof(big), &done) == 0 && done == sizeof(big) ?
+		    0 : 1);
+	}
+	close(p[1]);
+	for (ssize_t r; (r = read(p[0], back + got, sizeof(back) - got)) > 0;)
+		got += (size_t)r;
+	close(p[0]);
+	{
+		int st = -1;
+
+		assert_int_equal(waitpid(pid, &st, 0), pid);
+		assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+	}
+	assert_int_equal(got, sizeof(big));
+	assert_memory_equal(back, big, sizeof(big));
+	if ((fd = open("/dev/full", O_WRONLY)) < 0) {
+		print_message("SKIP: no /dev/full\n");
+		return;
+	}
+	errno = 0;
+	assert_int_equal(gp_write_all(fd, big, 10, &done), -1);
+	assert_int_equal(errno, ENOSPC);
+	assert_int_equal(done, 0);
+	close(fd);
+	assert_int_equal(gp_write_all(-1, big, 10, NULL), -1);
+	assert_int_equal(errno, EBADF);
+}
+
 int
 main(void)
 {
@@ -172,6 +220,7 @@ main(void)
 		cmocka_unit_test(test_read),
 		cmocka_unit_test(test_open_bounded),
 		cmocka_unit_test(test_quote_cut),
+		cmocka_unit_test(test_write_all),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
