@@ -685,19 +685,6 @@ dir_of(const char *file, char *buf, size_t n)
 		snprintf(buf, n, "%.*s", (int)(slash - file), file);
 }
 
-static int
-join_path(const char *dir, const char *rel, char *buf, size_t n)
-{
-	int len;
-
-	if (rel[0] == '/' || dir[0] == '\0' || strcmp(dir, ".") == 0)
-		len = snprintf(buf, n, "%s", rel);
-	else
-		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/",
-		    rel);
-	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
-}
-
 /* motion.table: the named file replaces the whole motion table at this point. */
 static int
 set_table(struct load_ctx *x, const struct keydef *k, const char *value)
@@ -717,7 +704,7 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 			return fail(x, GP_EINVAL, k->name, "%s must come before any [motion.NAME] "
 			    "section (it replaces the whole table)", k->name);
 	dir_of(x->file, dir, sizeof(dir));
-	if (join_path(dir, value, path, sizeof(path)) != GP_OK)
+	if (gp_join_path(dir, value, path, sizeof(path)) != GP_OK)
 		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
 	if (x->c->confine[0] != '\0') {
 		enum gp_world w = gp_trace_file(path, x->c->confine, gp_datadir(dir,
@@ -1769,7 +1756,7 @@ motion_path(const struct gp_config *c, int motion, int map, const char *datadir,
 			buf[0] = '\0';
 		return GP_OK;
 	}
-	return join_path(base[0] != '\0' ? base : datadir, rel, buf, n);
+	return gp_join_path(base[0] != '\0' ? base : datadir, rel, buf, n);
 }
 
 int

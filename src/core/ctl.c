@@ -29,18 +29,6 @@ static const char *const posture_file[POSTURE_COUNT] = {
 	"neutral", "bend_front", "bend_back", "tilt_right", "tilt_left"
 };
 
-static void
-join_path(char *buf, size_t n, const char *dir, const char *rel)
-{
-	size_t dl = strlen(dir);
-
-	if (rel[0] == '/' || dl == 0) {
-		snprintf(buf, n, "%s", rel);
-		return;
-	}
-	snprintf(buf, n, "%s%s%s", dir, dir[dl - 1] == '/' ? "" : "/", rel);
-}
-
 /* The data directory, found when a file from it is first needed: a start from the
  * built-in data needs none. */
 struct datadir {
@@ -70,7 +58,8 @@ load_character(struct ctl_model *m, struct datadir *dd, struct gp_error *err)
 
 	if (rc != GP_OK)
 		return rc;
-	join_path(path, sizeof(path), dd->dir, "character.bvh");
+	if (gp_join_path(dd->dir, "character.bvh", path, sizeof(path)) != GP_OK)
+		return gp_error_set(err, GP_ELIMIT, dd->dir, 0, 0, "the path is too long");
 	rc = bvh_load(path, &o, &b, err);
 	if (rc != GP_OK)
 		return rc;
@@ -134,7 +123,8 @@ load_posture(struct ctl_model *m, int k, struct datadir *dd, struct gp_error *er
 	if (rc != GP_OK)
 		return rc;
 	snprintf(rel, sizeof(rel), "postures/%s.bvh", posture_file[k]);
-	join_path(path, sizeof(path), dd->dir, rel);
+	if (gp_join_path(dd->dir, rel, path, sizeof(path)) != GP_OK)
+		return gp_error_set(err, GP_ELIMIT, dd->dir, 0, 0, "the path is too long");
 	rc = bvh_load(path, &o, &b, err);
 	if (rc == GP_OK) {
 		rc = posture_from_bvh(m, k, &b, path, err);

@@ -136,6 +136,19 @@ gp_data_path(const char *rel, char *buf, size_t n)
 	return rc;
 }
 
+int
+gp_join_path(const char *dir, const char *rel, char *buf, size_t n)
+{
+	int len;
+
+	if (rel[0] == '/' || dir[0] == '\0' || strcmp(dir, ".") == 0)
+		len = snprintf(buf, n, "%s", rel);
+	else
+		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/",
+		    rel);
+	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
+}
+
 /* realpath of path, or of its directory joined to its last component when the file does
  * not exist (yet), so a missing file inside a root is still "inside" and gets the reader's
  * own "No such file" message. */

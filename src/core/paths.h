@@ -30,6 +30,11 @@ int gp_datadir_search(const char *env, const char *exe, const char *builtin, cha
  * an absolute rel is copied unchanged.  Returns as gp_datadir. */
 int gp_data_path(const char *rel, char *buf, size_t n);
 
+/* rel resolved against dir: rel itself when it is absolute or dir is "" or "."; else dir
+ * and rel with one '/' between them.  Returns 0, or GP_ELIMIT when it does not fit in n
+ * bytes (buf then holds as much as fits). */
+int gp_join_path(const char *dir, const char *rel, char *buf, size_t n);
+
 /* 1 when path, with symbolic links and ".." resolved, is root or lies below it (root
  * resolved the same way), else 0: a path that cannot be resolved is not inside.  A path
  * that does not exist is judged by its directory.  This is the rule that keeps a trace's

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* test_paths.c - the data directory search and the containment test
+/* test_paths.c - the data directory search, joining a path to a directory
+ * and the containment test
  * (src/core/paths.c). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -158,6 +159,31 @@ test_truncation(void **state)
 }
 
 /* gp_path_within: what a trace's @config may reach (its directory and below). */
+/* gp_join_path: one '/' between, none added after a trailing one; an absolute rel, or a
+ * dir of "" or ".", gives rel itself; what does not fit is GP_ELIMIT. */
+static void
+test_join(void **state)
+{
+	char buf[16];
+
+	(void)state;
+	assert_int_equal(gp_join_path("/d", "a.bvh", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "/d/a.bvh");
+	assert_int_equal(gp_join_path("/d/", "a.bvh", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "/d/a.bvh");
+	assert_int_equal(gp_join_path("/d", "/abs", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "/abs");
+	assert_int_equal(gp_join_path("", "a", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "a");
+	assert_int_equal(gp_join_path(".", "a", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "a");
+	assert_int_equal(gp_join_path("rel/dir", "a", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "rel/dir/a");
+	assert_int_equal(gp_join_path("/0123456789", "abcd", buf, sizeof(buf)), GP_ELIMIT);
+	assert_int_equal(gp_join_path("/0123456789", "abc", buf, sizeof(buf)), 0);
+	assert_string_equal(buf, "/0123456789/abc");
+}
+
 static void
 test_within(void **state)
 {
@@ -238,6 +264,7 @@ main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_source_tree),
+		cmocka_unit_test(test_join),
 		cmocka_unit_test(test_installed),
 		cmocka_unit_test(test_environment_wins),
 		cmocka_unit_test(test_this_tree),
