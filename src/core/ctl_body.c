@@ -8,24 +8,24 @@
  * posture, the waist point), never from the previous frame's pose: hands held still give
  * a body held still.
  *
- * Segment masses are fractions of the body mass after Winter's anthropometric table
- * (D. A. Winter, Biomechanics and Motor Control of Human Movement): trunk 0.497, head and
- * neck 0.081, upper arm 0.028, forearm 0.016, hand 0.006, thigh 0.100, shank 0.0465,
- * foot 0.0145; centres of mass 0.436 (upper arm), 0.430 (forearm), 0.506 (hand) of the
- * segment from its proximal end, the trunk's half way from the hips to the shoulders. */
+ * Segment masses and centres of mass are Winter's (core/winter.h), in float: the trunk's
+ * centre half way from the hips to the shoulders, the head's at the Head joint. */
 #include <math.h>
 #include <string.h>
 
 #include "core/blend.h"
 #include "core/ctl_int.h"
 #include "core/qmath.h"
+#include "core/winter.h"
 
-#define M_TRUNK 0.497f
-#define M_HEAD 0.081f
-#define M_UARM 0.028f
-#define M_FARM 0.016f
-#define M_HAND 0.006f
-#define M_LEG (0.100f + 0.0465f + 0.0145f)
+#define W_MASS(s) ((float)winter[s].mass)
+#define W_AT(s) ((float)winter[s].at)
+#define M_TRUNK W_MASS(WINTER_TRUNK)
+#define M_HEAD W_MASS(WINTER_HEAD_NECK)
+#define M_UARM W_MASS(WINTER_UPPER_ARM)
+#define M_FARM W_MASS(WINTER_FOREARM)
+#define M_HAND W_MASS(WINTER_HAND)
+#define M_LEG (W_MASS(WINTER_THIGH) + W_MASS(WINTER_SHANK) + W_MASS(WINTER_FOOT))
 #define M_UPPER (M_TRUNK + M_HEAD + 2.0f * (M_UARM + M_FARM + M_HAND))
 
 static int
@@ -62,18 +62,18 @@ upper_com(const struct ctl_model *m, vec3 *wpos, vec3 out)
 		int mid1 = m->finger[a][FINGER_MIDDLE][0];
 
 		glm_vec3_muladds(wpos[lb[0]], 0.5f, sh);
-		mid3(wpos[lb[0]], wpos[lb[1]], 0.436f, t);
+		mid3(wpos[lb[0]], wpos[lb[1]], W_AT(WINTER_UPPER_ARM), t);
 		glm_vec3_muladds(t, M_UARM, acc);
-		mid3(wpos[lb[1]], wpos[lb[2]], 0.430f, t);
+		mid3(wpos[lb[1]], wpos[lb[2]], W_AT(WINTER_FOREARM), t);
 		glm_vec3_muladds(t, M_FARM, acc);
 		if (mid1 >= 0)
-			mid3(wpos[lb[2]], wpos[mid1], 0.506f, t);
+			mid3(wpos[lb[2]], wpos[mid1], W_AT(WINTER_HAND), t);
 		else
 			glm_vec3_copy(wpos[lb[2]], t);
 		glm_vec3_muladds(t, M_HAND, acc);
 		mass += M_UARM + M_FARM + M_HAND;
 	}
-	mid3(hipmid, sh, 0.5f, t);
+	mid3(hipmid, sh, W_AT(WINTER_TRUNK), t);
 	glm_vec3_muladds(t, M_TRUNK, acc);
 	mass += M_TRUNK;
 	if (m->head >= 0) {

@@ -9,36 +9,27 @@
 #include <string.h>
 
 #include "core/err.h"
+#include "core/winter.h"
 
 #define HULL_MAX 16 /* points mq_hull_distance takes; two feet give at most 6 */
 
-/* Segment masses (fraction of body mass) and centres of mass (fraction of the segment's
- * length from its proximal end), from D. A. Winter, "Biomechanics and Motor Control of
- * Human Movement", 4th ed., Wiley 2009, Table 4.1 (after Dempster 1955):
- *   hand 0.006 at 0.506 (wrist axis to knuckle II of the middle finger)
- *   forearm 0.016 at 0.430 (elbow to wrist)
- *   upper arm 0.028 at 0.436 (glenohumeral joint to elbow)
- *   foot 0.0145 at 0.50 (lateral malleolus to head of metatarsal II)
- *   leg 0.0465 at 0.433 (femoral condyles to medial malleolus)
- *   thigh 0.100 at 0.433 (greater trochanter to femoral condyles)
- *   head and neck 0.081 at 1.000 (C7-T1 and first rib to ear canal)
- *   trunk 0.497 at 0.50 (greater trochanter to glenohumeral joint)
- * which sum to 1.  On the character: the hand runs from *Hand to *HandMiddle2 (the middle
- * finger's second knuckle), the foot from *Foot (ankle) to *ToeBase (ball), the head and
- * neck from Neck to Head (the Head joint standing for the ear canal), and the trunk from
- * the middle of the two hips (*UpLeg) to the middle of the two shoulders (*Arm). */
+/* Segment masses and centres of mass are Winter's (core/winter.h).  On the character: the
+ * hand runs from *Hand to *HandMiddle2 (the middle finger's second knuckle), the foot from
+ * *Foot (ankle) to *ToeBase (ball), the head and neck from Neck to Head (the Head joint
+ * standing for the ear canal), and the trunk from the middle of the two hips (*UpLeg) to
+ * the middle of the two shoulders (*Arm). */
 struct seg_def {
 	const char *prox, *dist; /* joint names after the side's "Left" or "Right" */
-	double mass, at;
+	enum winter_seg seg;
 };
 
 static const struct seg_def limb_segs[] = {
-	{ "Arm", "ForeArm", 0.028, 0.436 },
-	{ "ForeArm", "Hand", 0.016, 0.430 },
-	{ "Hand", "HandMiddle2", 0.006, 0.506 },
-	{ "UpLeg", "Leg", 0.100, 0.433 },
-	{ "Leg", "Foot", 0.0465, 0.433 },
-	{ "Foot", "ToeBase", 0.0145, 0.50 },
+	{ "Arm", "ForeArm", WINTER_UPPER_ARM },
+	{ "ForeArm", "Hand", WINTER_FOREARM },
+	{ "Hand", "HandMiddle2", WINTER_HAND },
+	{ "UpLeg", "Leg", WINTER_THIGH },
+	{ "Leg", "Foot", WINTER_SHANK },
+	{ "Foot", "ToeBase", WINTER_FOOT },
 };
 
 static const char *const side_name[2] = { "Left", "Right" };
@@ -84,7 +75,7 @@ mass_table(struct mq_body *b, const struct skel *sk)
 				ok = 0;
 				continue;
 			}
-			add_seg(b, p, p, q, q, d->mass, d->at);
+			add_seg(b, p, p, q, q, winter[d->seg].mass, winter[d->seg].at);
 		}
 		hip[s] = find_side(b, sk, "UpLeg", s);
 		sh[s] = find_side(b, sk, "Arm", s);
@@ -97,8 +88,9 @@ mass_table(struct mq_body *b, const struct skel *sk)
 		b->nseg = 0;
 		return;
 	}
-	add_seg(b, neck, neck, head, head, 0.081, 1.0);
-	add_seg(b, hip[0], hip[1], sh[0], sh[1], 0.497, 0.50);
+	add_seg(b, neck, neck, head, head, winter[WINTER_HEAD_NECK].mass,
+	    winter[WINTER_HEAD_NECK].at);
+	add_seg(b, hip[0], hip[1], sh[0], sh[1], winter[WINTER_TRUNK].mass, winter[WINTER_TRUNK].at);
 	b->com_missing[0] = '\0';
 }
 

@@ -27,8 +27,8 @@
  *   frame's in everything but its time stamp, or that glove is absent on both frames --
  *   and where no clip plays (control=motion moves the body by design), the largest
  *   |p_t - p_{t-1}| over the joints (End Sites left out).  The first frame has no step.
- * Centre of mass.  Segment masses and centres after Winter's anthropometric table (see
- *   motion_quality.c).  The support polygon is the convex hull of the floor projections of
+ * Centre of mass.  Segment masses and centres after Winter's anthropometric table
+ *   (core/winter.h).  The support polygon is the convex hull of the floor projections of
  *   the planted feet's low points (ankle for the heel, ball, toe tip).  A frame counts as
  *   "near" when the horizontal distance from the centre of mass to that polygon is at most
  *   MQ_COM_NEAR (0 inside; a bone-line foot has no width, which the tolerance stands for).
