@@ -62,6 +62,11 @@ struct session_args;
 int cmd_session_parse(struct session_args *a, int argc, char **argv, int timeline,
     const char *usage, int *done);
 
+/* A screen command that takes no operands (live, virtual, demo): cmd_session_parse, then
+ * "takes no operands" for any operand left, then session_run.  Returns the exit status. */
+int cmd_session_main(struct session_args *a, int argc, char **argv, int timeline,
+    const char *usage);
+
 /* After "takes no operands" or "one trace at a time": when --vmc or --osc was given
  * without '=' and an operand from argv[first] on looks like HOST:PORT, say to write
  * --vmc=HOST:PORT; returns 1 when it did (the caller exits EXIT_USAGE). */

@@ -1,8 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* live.c - `glovepup live` (and plain `glovepup`): puppeteer with P5 gloves; without
  * gloves, says so in the status line and plays the demo instead. */
-#include <unistd.h>
-
 #include "cmd/cmd.h"
 #include "tui/session.h"
 
@@ -17,24 +15,13 @@ static const char usage[] =
     "the calibration sweep in place, ? lists every key; glove button A recentres that\n"
     "glove, C resets.\n"
     "  -s, --source SRC  p5 (default), vmc[:[HOST:]PORT] or gamepad[:DEVICE]\n"
-    "  --ascii        ASCII lines instead of braille\n"
-    "  --fps N        frame-rate cap (default 30)\n"
-    "  --log FILE     write diagnostics to FILE (never to the screen)\n"
-    "  -c, --config FILE  configuration file (see glovepup.conf(5))\n"
+    SESSION_SCREEN_USAGE
     SESSION_STREAM_USAGE;
 
 int
 cmd_live(int argc, char **argv)
 {
 	struct session_args a = { .cmd = "live", .source = SESSION_P5 };
-	int done, rc = cmd_session_parse(&a, argc, argv, 0, usage, &done);
 
-	if (rc != 0 || done)
-		return rc;
-	if (optind < argc) {
-		if (cmd_operand_hint(argv[0], argc, argv, optind))
-			return EXIT_USAGE;
-		return cmd_usage_error(argv[0], "takes no operands ('%s')", argv[optind]);
-	}
-	return session_run(&a);
+	return cmd_session_main(&a, argc, argv, 0, usage);
 }

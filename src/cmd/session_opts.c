@@ -122,3 +122,19 @@ cmd_session_parse(struct session_args *a, int argc, char **argv, int timeline,
 	}
 	return 0;
 }
+
+int
+cmd_session_main(struct session_args *a, int argc, char **argv, int timeline,
+    const char *usage)
+{
+	int done, rc = cmd_session_parse(a, argc, argv, timeline, usage, &done);
+
+	if (rc != 0 || done)
+		return rc;
+	if (optind < argc) {
+		if (cmd_operand_hint(argv[0], argc, argv, optind))
+			return EXIT_USAGE;
+		return cmd_usage_error(argv[0], "takes no operands ('%s')", argv[optind]);
+	}
+	return session_run(a);
+}

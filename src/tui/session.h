@@ -9,6 +9,13 @@
 
 struct glove_sample;
 
+/* The --help lines of the screen options live, virtual and demo take. */
+#define SESSION_SCREEN_USAGE \
+    "  --ascii        ASCII lines instead of braille\n" \
+    "  --fps N        frame-rate cap (default 30)\n" \
+    "  --log FILE     write diagnostics to FILE (never to the screen)\n" \
+    "  -c, --config FILE  configuration file (see glovepup.conf(5))\n"
+
 /* The --help lines of the stream and test options every interactive command takes. */
 #define SESSION_STREAM_USAGE \
     "  --vmc[=HOST:PORT]  stream the pose over VMC (default 127.0.0.1:39539)\n" \
