@@ -89,10 +89,81 @@ struct ctl_view {
 	} why;
 };
 
-/* Why the modes are what they are, for a person ("waist: hands moving together, 12 deg,
- * 0.31 m/s"): line `which` (0 control family, 1 left hand, 2 right hand) of the view,
- * formatted only when asked, into buf of n bytes (CTL_REASON_MAX holds any).  Returns buf;
- * a view never filled by ctl_step or ctl_view_now gives "". */
+/* Why the modes are what they are, for a person.  A line of reasons is its name (the
+ * control family, or for a hand line the hand's mode) and a few clauses, each a code and
+ * the values its text shows; every code has a long text and a short one (the same words
+ * cut down, the same values in the same order), in one table in ctl_view.c.
+ *   "waist: hands moving together, 12 deg, 0.31 m/s"   long (with the line's name)
+ *   "hands moving together, 12 deg, 0.31 m/s"          bare (long without the name)
+ *   "together 12 deg, 0.31 m/s"                        short */
+enum ctl_why_code {
+	CTL_WHY_NONE,
+	/* position: */
+	CTL_WHY_GLOVE_LOST_OFF,   /* "@ glove lost, waist control off" (@ left or right) */
+	CTL_WHY_GLOVE_ABSENT_OFF, /* "@ glove absent, waist control off" */
+	CTL_WHY_DONE,             /* "@ done": a clip (@) ended less than 1 s ago */
+	CTL_WHY_CANCELLED,        /* "@ cancelled, back where it started" */
+	CTL_WHY_FADING,           /* "waist released, easing to neutral" */
+	CTL_WHY_ENGAGING,         /* "hands moving together, DEG deg, M/S m/s, engaging" */
+	CTL_WHY_NOT_TOGETHER,     /* "hands not moving together, L and R m/s, DEG deg" */
+	/* waist: */
+	CTL_WHY_RELEASE_APART,    /* "hands apart, DEG deg, releasing" */
+	CTL_WHY_RELEASE_ALONE,    /* "one hand moving alone, releasing" */
+	CTL_WHY_TOGETHER,         /* "hands moving together, DEG deg, M/S m/s" */
+	CTL_WHY_ENGAGED,          /* "engaged, waist X Y Z" */
+	/* motion: */
+	CTL_WHY_BACKWARD,         /* "@ cancelled, waist back within R m, playing backward" */
+	CTL_WHY_GESTURE,          /* "@, LIMB DIRECTION M/S > LIMIT m/s" */
+	CTL_WHY_WAIST_TEST,       /* "@, waist AXIS VALUE[ not] >|< LIMIT" */
+	CTL_WHY_CYCLE,            /* ", cycle N" */
+	CTL_WHY_CANCELLABLE,      /* ", cancellable S s" */
+	/* a hand: */
+	CTL_WHY_HAND_ABSENT,      /* "glove absent" */
+	CTL_WHY_HAND_LOST,        /* "glove lost, its limbs hold their last target" */
+	CTL_WHY_WAIST_DRIVES,     /* "waist control drives the body" */
+	CTL_WHY_CLIP_PLAYS,       /* "@ plays, index bent drives the arm" */
+	CTL_WHY_CLIP_DRIVES_ARMS, /* "@ drives the body (bend index for the arm)" */
+	CTL_WHY_CLIP_DRIVES,      /* "@ drives the body" */
+	CTL_WHY_SYNC,             /* "thumb bent B" */
+	CTL_WHY_ARM,              /* "index bent B" */
+	CTL_WHY_LEG,              /* "index B and thumb B straight" */
+	CTL_WHY_TOGGLE,           /* " (toggle)": fingers.switch = toggle */
+	CTL_WHY_LEG_FOLLOWS,      /* ", @ leg follows" (@ L or R) */
+	CTL_WHY_LEG_WAITS,        /* ", planted: @ leg waits for the other hand to rest" */
+	CTL_WHY_COUNT
+};
+
+#define CTL_CLAUSES 3      /* clauses in a line at most */
+#define CTL_WHY_NAMES 4    /* names in a clause at most */
+#define CTL_WHY_NUMBERS 3  /* numbers in a clause at most */
+
+struct ctl_clause {
+	int code;                           /* enum ctl_why_code */
+	const char *s[CTL_WHY_NAMES];       /* the names its text shows, in order */
+	float v[CTL_WHY_NUMBERS];           /* the numbers, in order */
+	unsigned long u;                    /* a count (CTL_WHY_CYCLE) */
+};
+
+struct ctl_reason {
+	const char *name;  /* the line's name; NULL: no reasons (a view never filled) */
+	int n;             /* clauses */
+	struct ctl_clause c[CTL_CLAUSES];
+};
+
+enum ctl_text { CTL_TEXT_LONG, CTL_TEXT_BARE, CTL_TEXT_SHORT };
+
+/* Line `which` (0 control family, 1 left hand, 2 right hand) of the view's reasons, found
+ * only when asked (no cost to a step).  The names point into the view's configuration. */
+void ctl_view_why(const struct ctl_view *v, int which, struct ctl_reason *r);
+/* The text of r in form (enum ctl_text) into buf of n bytes, cut to fit; returns its
+ * length.  A reason with no name gives "". */
+size_t ctl_reason_text(const struct ctl_reason *r, int form, char *buf, size_t n);
+/* The template of one code in form (enum ctl_text; bare is long): '@' a name, '#' and a
+ * digit a number with that many decimals, '%' the count.  "" for an unknown code. */
+const char *ctl_why_text(int code, int form);
+
+/* ctl_view_why's line in its long form into buf of n bytes (CTL_REASON_MAX holds any);
+ * returns buf.  A view never filled by ctl_step or ctl_view_now gives "". */
 #define CTL_REASON_MAX 96
 const char *ctl_view_reason(const struct ctl_view *v, int which, char *buf, size_t n);
 

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /* ctl_view.c - what the control step tells its consumers: the printed names and the
  * per-frame view, with the reasons a person reads ("waist: hands moving together, 12 deg,
- * 0.31 m/s"), formatted from the view only when a reader asks (the TUI; headless output
- * never does).  A tiny fixed-point formatter keeps them cheap and locale-free. */
+ * 0.31 m/s") as codes and values (ctl_view_why), found from the view only when a reader
+ * asks (the TUI; headless output never does), and their long and short texts in one table
+ * here.  A tiny fixed-point formatter keeps them cheap and locale-free. */
 #include <math.h>
 #include <string.h>
 
@@ -32,21 +33,77 @@ ctl_playback_name(int playback)
 	return playback >= 0 && playback <= PLAY_BACKWARD ? n[playback] : "none";
 }
 
+/* The text of each reason code: the long form, what a person reads with room to spare,
+ * and the short form, the same words cut down for a narrow panel, showing the same values
+ * in the same order.  In both, '@' is the clause's next name (s[]), '#' and a digit its
+ * next number (v[]) with that many decimals, and '%' its count (u). */
+static const char *const why_text[CTL_WHY_COUNT][2] = {
+	[CTL_WHY_NONE] = { "", "" },
+	[CTL_WHY_GLOVE_LOST_OFF] = { "@ glove lost, waist control off", "@ glove lost" },
+	[CTL_WHY_GLOVE_ABSENT_OFF] = { "@ glove absent, waist control off", "@ glove absent" },
+	[CTL_WHY_DONE] = { "@ done", "@ done" },
+	[CTL_WHY_CANCELLED] = { "@ cancelled, back where it started", "@ cancelled" },
+	[CTL_WHY_FADING] = { "waist released, easing to neutral", "released, easing" },
+	[CTL_WHY_ENGAGING] = { "hands moving together, #0 deg, #2 m/s, engaging",
+		"together #0 deg, #2 m/s engaging" },
+	[CTL_WHY_NOT_TOGETHER] = { "hands not moving together, #2 and #2 m/s, #0 deg",
+		"not together #2 #2 m/s, #0 deg" },
+	[CTL_WHY_RELEASE_APART] = { "hands apart, #0 deg, releasing",
+		"hands apart, #0 deg, releasing" },
+	[CTL_WHY_RELEASE_ALONE] = { "one hand moving alone, releasing",
+		"one hand alone, releasing" },
+	[CTL_WHY_TOGETHER] = { "hands moving together, #0 deg, #2 m/s", "together #0 deg, #2 m/s" },
+	[CTL_WHY_ENGAGED] = { "engaged, waist #2 #2 #2", "engaged, waist #2 #2 #2" },
+	[CTL_WHY_BACKWARD] = { "@ cancelled, waist back within #2 m, playing backward",
+		"@ cancelled, back in #2 m, backward" },
+	[CTL_WHY_GESTURE] = { "@, @ @ #2 > #2 m/s", "@, @ @ #2 > #2 m/s" },
+	[CTL_WHY_WAIST_TEST] = { "@, waist @ #2@ @ #2", "@, waist @ #2@ @ #2" },
+	[CTL_WHY_CYCLE] = { ", cycle %", " cycle %" },
+	[CTL_WHY_CANCELLABLE] = { ", cancellable #2 s", ", cancel #2 s" },
+	[CTL_WHY_HAND_ABSENT] = { "glove absent", "glove absent" },
+	[CTL_WHY_HAND_LOST] = { "glove lost, its limbs hold their last target",
+		"glove lost, limbs hold" },
+	[CTL_WHY_WAIST_DRIVES] = { "waist control drives the body", "waist drives the body" },
+	[CTL_WHY_CLIP_PLAYS] = { "@ plays, index bent drives the arm", "@ plays, index: arm" },
+	[CTL_WHY_CLIP_DRIVES_ARMS] = { "@ drives the body (bend index for the arm)",
+		"@ drives, index: arm" },
+	[CTL_WHY_CLIP_DRIVES] = { "@ drives the body", "@ drives the body" },
+	[CTL_WHY_SYNC] = { "thumb bent #2", "thumb #2" },
+	[CTL_WHY_ARM] = { "index bent #2", "index #2" },
+	[CTL_WHY_LEG] = { "index #2 and thumb #2 straight", "index #2 thumb #2" },
+	[CTL_WHY_TOGGLE] = { " (toggle)", " (toggle)" },
+	[CTL_WHY_LEG_FOLLOWS] = { ", @ leg follows", ", @ leg follows" },
+	[CTL_WHY_LEG_WAITS] = { ", planted: @ leg waits for the other hand to rest",
+		", @ leg waits" },
+};
+
+const char *
+ctl_why_text(int code, int form)
+{
+	if (code < 0 || code >= CTL_WHY_COUNT || why_text[code][0] == NULL)
+		return "";
+	return why_text[code][form == CTL_TEXT_SHORT];
+}
+
 struct sb {
 	char *p;
 	size_t len, cap;
 };
 
 static void
-sb_str(struct sb *b, const char *s)
+sb_mem(struct sb *b, const char *s, size_t n)
 {
-	size_t n = strlen(s);
-
 	if (b->len + n + 1 > b->cap)
 		n = b->cap - b->len - 1;
 	memcpy(b->p + b->len, s, n);
 	b->len += n;
 	b->p[b->len] = '\0';
+}
+
+static void
+sb_str(struct sb *b, const char *s)
+{
+	sb_mem(b, s, strlen(s));
 }
 
 static void
@@ -93,199 +150,220 @@ sb_fix(struct sb *b, float v, int dec)
 	}
 }
 
-static void
-sb_init(struct sb *b, char *buf, size_t cap)
+size_t
+ctl_reason_text(const struct ctl_reason *r, int form, char *buf, size_t n)
 {
-	b->p = buf;
-	b->len = 0;
-	b->cap = cap;
+	struct sb b = { buf, 0, n };
+
+	if (buf == NULL || n == 0)
+		return 0;
 	buf[0] = '\0';
+	if (r->name == NULL)
+		return 0;
+	if (form == CTL_TEXT_LONG) {
+		sb_str(&b, r->name);
+		sb_str(&b, ": ");
+	}
+	for (int i = 0; i < r->n && i < CTL_CLAUSES; i++) {
+		const struct ctl_clause *c = &r->c[i];
+		const char *t = ctl_why_text(c->code, form);
+		int ks = 0, kv = 0;
+
+		while (*t != '\0') {
+			size_t lit = strcspn(t, "@#%");
+
+			sb_mem(&b, t, lit);
+			t += lit;
+			if (*t == '@') {
+				const char *name = ks < CTL_WHY_NAMES ? c->s[ks++] : NULL;
+
+				sb_str(&b, name != NULL ? name : "");
+				t++;
+			} else if (*t == '#') {
+				int dec = t[1] >= '0' && t[1] <= '9' ? t[1] - '0' : 0;
+
+				sb_fix(&b, kv < CTL_WHY_NUMBERS ? c->v[kv++] : NAN, dec);
+				t += t[1] != '\0' ? 2 : 1;
+			} else if (*t == '%') {
+				sb_uint(&b, c->u);
+				t++;
+			}
+		}
+	}
+	return b.len;
 }
 
 static const char *const axis_name[3] = {"x", "y", "z"};
 
+static struct ctl_clause *
+clause(struct ctl_reason *r, int code)
+{
+	struct ctl_clause *c = &r->c[r->n < CTL_CLAUSES ? r->n++ : CTL_CLAUSES - 1];
+
+	memset(c, 0, sizeof(*c));
+	c->code = code;
+	return c;
+}
+
 static void
-reason_position(const struct ctl_view *v, struct sb *b)
+why_position(const struct ctl_view *v, struct ctl_reason *r)
 {
 	const struct ctl_why *w = &v->why;
 	float deg = v->hands_angle * 57.2957795f;
+	struct ctl_clause *c;
 
-	sb_str(b, "position: ");
 	if (!v->tracked[0] || !v->tracked[1]) {
-		sb_str(b, !v->tracked[0] ? "left" : "right");
-		sb_str(b, v->present[!v->tracked[0] ? 0 : 1] ? " glove lost" : " glove absent");
-		sb_str(b, ", waist control off");
-		return;
-	}
-	if (w->ended != 0) {
-		sb_str(b, w->cfg->motion[w->last_motion].name);
-		sb_str(b, w->ended == 2 ? " cancelled, back where it started" : " done");
-		return;
-	}
-	if (w->fading) {
-		sb_str(b, "waist released, easing to neutral");
-		return;
-	}
-	if (w->engaging) {
-		sb_str(b, "hands moving together, ");
-		sb_fix(b, deg, 0);
-		sb_str(b, " deg, ");
-		sb_fix(b, fminf(v->speed[0], v->speed[1]), 2);
-		sb_str(b, " m/s, engaging");
-		return;
-	}
-	sb_str(b, "hands not moving together, ");
-	sb_fix(b, v->speed[0], 2);
-	sb_str(b, " and ");
-	sb_fix(b, v->speed[1], 2);
-	sb_str(b, " m/s, ");
-	sb_fix(b, deg, 0);
-	sb_str(b, " deg");
-}
+		int h = !v->tracked[0] ? 0 : 1;
 
-static void
-reason_waist(const struct ctl_view *v, struct sb *b)
-{
-	sb_str(b, "waist: ");
-	if (v->why.release_why == 1) {
-		sb_str(b, "hands apart, ");
-		sb_fix(b, v->hands_angle * 57.2957795f, 0);
-		sb_str(b, " deg, releasing");
-	} else if (v->why.release_why == 2) {
-		sb_str(b, "one hand moving alone, releasing");
-	} else if (v->why.together) {
-		sb_str(b, "hands moving together, ");
-		sb_fix(b, v->hands_angle * 57.2957795f, 0);
-		sb_str(b, " deg, ");
-		sb_fix(b, fminf(v->speed[0], v->speed[1]), 2);
-		sb_str(b, " m/s");
+		c = clause(r, v->present[h] ? CTL_WHY_GLOVE_LOST_OFF : CTL_WHY_GLOVE_ABSENT_OFF);
+		c->s[0] = h == 0 ? "left" : "right";
+	} else if (w->ended != 0) {
+		c = clause(r, w->ended == 2 ? CTL_WHY_CANCELLED : CTL_WHY_DONE);
+		c->s[0] = w->cfg->motion[w->last_motion].name;
+	} else if (w->fading) {
+		clause(r, CTL_WHY_FADING);
+	} else if (w->engaging) {
+		c = clause(r, CTL_WHY_ENGAGING);
+		c->v[0] = deg;
+		c->v[1] = fminf(v->speed[0], v->speed[1]);
 	} else {
-		sb_str(b, "engaged, waist ");
-		for (int a = 0; a < 3; a++) {
-			sb_fix(b, v->waist[a], 2);
-			sb_str(b, a < 2 ? " " : "");
-		}
+		c = clause(r, CTL_WHY_NOT_TOGETHER);
+		c->v[0] = v->speed[0];
+		c->v[1] = v->speed[1];
+		c->v[2] = deg;
 	}
 }
 
 static void
-reason_motion(const struct ctl_view *v, struct sb *b)
+why_waist(const struct ctl_view *v, struct ctl_reason *r)
+{
+	struct ctl_clause *c;
+
+	if (v->why.release_why == 1) {
+		c = clause(r, CTL_WHY_RELEASE_APART);
+		c->v[0] = v->hands_angle * 57.2957795f;
+	} else if (v->why.release_why == 2) {
+		clause(r, CTL_WHY_RELEASE_ALONE);
+	} else if (v->why.together) {
+		c = clause(r, CTL_WHY_TOGETHER);
+		c->v[0] = v->hands_angle * 57.2957795f;
+		c->v[1] = fminf(v->speed[0], v->speed[1]);
+	} else {
+		c = clause(r, CTL_WHY_ENGAGED);
+		memcpy(c->v, v->waist, sizeof(v->waist));
+	}
+}
+
+static void
+why_motion(const struct ctl_view *v, struct ctl_reason *r)
 {
 	const struct cfg_motion *row = &v->why.cfg->motion[v->motion];
+	struct ctl_clause *c;
 
-	sb_str(b, "motion: ");
-	sb_str(b, row->name);
 	if (v->playback == PLAY_BACKWARD) {
-		sb_str(b, " cancelled, waist back within ");
-		sb_fix(b, v->why.cfg->cancel_radius, 2);
-		sb_str(b, " m, playing backward");
+		c = clause(r, CTL_WHY_BACKWARD);
+		c->s[0] = row->name;
+		c->v[0] = v->why.cfg->cancel_radius;
 		return;
 	}
 	if (row->gesture) {
 		/* the gesture that started it: "right_hand forward 2.10 > 1.50 m/s" */
-		sb_str(b, ", ");
-		sb_str(b, config_limb_name(row->limb));
-		sb_str(b, " ");
-		sb_str(b, config_direction_name(row->axis, row->sign));
-		sb_str(b, " ");
-		sb_fix(b, v->why.gesture_speed, 2);
-		sb_str(b, " > ");
-		sb_fix(b, row->value, 2);
-		sb_str(b, " m/s");
+		c = clause(r, CTL_WHY_GESTURE);
+		c->s[0] = row->name;
+		c->s[1] = config_limb_name(row->limb);
+		c->s[2] = config_direction_name(row->axis, row->sign);
+		c->v[0] = v->why.gesture_speed;
+		c->v[1] = row->value;
 	} else {
-		sb_str(b, ", waist ");
-		sb_str(b, axis_name[row->axis % 3]);
-		sb_str(b, " ");
-		sb_fix(b, v->waist[row->axis % 3], 2);
-		if (!(ctl_motion_margin(row, v->waist) > 0.0f))
-			sb_str(b, " not");
-		sb_str(b, row->op == CFG_OP_GT ? " > " : " < ");
-		sb_fix(b, row->value, 2);
+		c = clause(r, CTL_WHY_WAIST_TEST);
+		c->s[0] = row->name;
+		c->s[1] = axis_name[row->axis % 3];
+		c->s[2] = !(ctl_motion_margin(row, v->waist) > 0.0f) ? " not" : "";
+		c->s[3] = row->op == CFG_OP_GT ? ">" : "<";
+		c->v[0] = v->waist[row->axis % 3];
+		c->v[1] = row->value;
 	}
-	if (v->cycle > 0) {
-		sb_str(b, ", cycle ");
-		sb_uint(b, (unsigned long)v->cycle + 1);
-	}
-	if (v->cancel_left > 0.0) {
-		sb_str(b, ", cancellable ");
-		sb_fix(b, (float)v->cancel_left, 2);
-		sb_str(b, " s");
-	}
+	if (v->cycle > 0)
+		clause(r, CTL_WHY_CYCLE)->u = (unsigned long)v->cycle + 1;
+	if (v->cancel_left > 0.0)
+		clause(r, CTL_WHY_CANCELLABLE)->v[0] = (float)v->cancel_left;
 }
 
 static void
-reason_hand(const struct ctl_view *v, int h, struct sb *b)
+why_hand(const struct ctl_view *v, int h, struct ctl_reason *r)
 {
 	static const char *const side[2] = {"L", "R"};
 	const struct gp_config *cfg = v->why.cfg;
+	struct ctl_clause *c;
+	int leg;
 
-	sb_str(b, ctl_hand_name(v->hand[h]));
-	sb_str(b, ": ");
 	if (!v->present[h]) {
-		sb_str(b, "glove absent");
+		clause(r, CTL_WHY_HAND_ABSENT);
 		return;
 	}
 	if (!v->tracked[h]) {
-		sb_str(b, "glove lost, its limbs hold their last target");
+		clause(r, CTL_WHY_HAND_LOST);
 		return;
 	}
 	if (v->family == CTL_WAIST) {
-		sb_str(b, "waist control drives the body");
+		clause(r, CTL_WHY_WAIST_DRIVES);
 		return;
 	}
 	if (v->family == CTL_MOTION) {
-		sb_str(b, cfg->motion[v->motion].name);
-		if (v->hand[h] == HAND_ARM)
-			sb_str(b, " plays, index bent drives the arm");
-		else
-			sb_str(b, cfg->motion[v->motion].arms ?
-			    " drives the body (bend index for the arm)" : " drives the body");
+		c = clause(r, v->hand[h] == HAND_ARM ? CTL_WHY_CLIP_PLAYS :
+		    cfg->motion[v->motion].arms ? CTL_WHY_CLIP_DRIVES_ARMS : CTL_WHY_CLIP_DRIVES);
+		c->s[0] = cfg->motion[v->motion].name;
 		return;
 	}
 	if (v->hand[h] == HAND_SYNC) {
-		sb_str(b, "thumb bent ");
-		sb_fix(b, v->bend[h][FINGER_THUMB], 2);
+		clause(r, CTL_WHY_SYNC)->v[0] = v->bend[h][FINGER_THUMB];
 	} else if (v->hand[h] == HAND_ARM) {
-		sb_str(b, "index bent ");
-		sb_fix(b, v->bend[h][FINGER_INDEX], 2);
+		clause(r, CTL_WHY_ARM)->v[0] = v->bend[h][FINGER_INDEX];
 	} else {
-		sb_str(b, "index ");
-		sb_fix(b, v->bend[h][FINGER_INDEX], 2);
-		sb_str(b, " and thumb ");
-		sb_fix(b, v->bend[h][FINGER_THUMB], 2);
-		sb_str(b, " straight");
+		c = clause(r, CTL_WHY_LEG);
+		c->v[0] = v->bend[h][FINGER_INDEX];
+		c->v[1] = v->bend[h][FINGER_THUMB];
 	}
 	if (cfg->finger_switch == CFG_SWITCH_TOGGLE)
-		sb_str(b, " (toggle)");
-	int leg = ctl_hand_leg(h, v->hand[h]);
-
+		clause(r, CTL_WHY_TOGGLE);
+	leg = ctl_hand_leg(h, v->hand[h]);
 	if (leg >= 0) {
 		int follows = v->active_leg == leg && v->why.leg_hand == h;
 
-		sb_str(b, follows ? ", " : ", planted: ");
-		sb_str(b, side[leg]);
-		sb_str(b, follows ? " leg follows" : " leg waits for the other hand to rest");
+		clause(r, follows ? CTL_WHY_LEG_FOLLOWS : CTL_WHY_LEG_WAITS)->s[0] = side[leg];
+	}
+}
+
+void
+ctl_view_why(const struct ctl_view *v, int which, struct ctl_reason *r)
+{
+	r->name = NULL;
+	r->n = 0;
+	if (v->why.cfg == NULL || which < 0 || which > 2)
+		return;
+	if (which > 0) {
+		r->name = ctl_hand_name(v->hand[which - 1]);
+		why_hand(v, which - 1, r);
+	} else {
+		r->name = ctl_family_name(v->family);
+		if (v->family == CTL_MOTION)
+			why_motion(v, r);
+		else if (v->family == CTL_WAIST)
+			why_waist(v, r);
+		else
+			why_position(v, r);
 	}
 }
 
 const char *
 ctl_view_reason(const struct ctl_view *v, int which, char *buf, size_t n)
 {
-	struct sb b;
+	struct ctl_reason r;
 
 	if (buf == NULL || n == 0)
 		return buf;
-	sb_init(&b, buf, n);
-	if (v->why.cfg == NULL || which < 0 || which > 2)
-		return buf;
-	if (which > 0)
-		reason_hand(v, which - 1, &b);
-	else if (v->family == CTL_MOTION)
-		reason_motion(v, &b);
-	else if (v->family == CTL_WAIST)
-		reason_waist(v, &b);
-	else
-		reason_position(v, &b);
+	ctl_view_why(v, which, &r);
+	ctl_reason_text(&r, CTL_TEXT_LONG, buf, n);
 	return buf;
 }
 

@@ -1,42 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /* panel_mode.c - the mode panel: control family, each hand's mode, the active leg, and
- * the reasons the control core gave, plus the waist-engagement meter. */
+ * the reasons the control core gave (as codes: the panel picks the long text when it
+ * fits, else the short one), plus the waist-engagement meter. */
 #include <math.h>
-#include <string.h>
 
 #include "tui/tui_curses.h"
-
-/* The core's reasons start with the mode's name ("leg: index 0.00 ..."): the panel
- * already shows it, so skip that prefix to leave room for the numbers. */
-static const char *
-after_name(const char *reason, const char *name)
-{
-	size_t n = strlen(name);
-
-	if (strncmp(reason, name, n) == 0 && reason[n] == ':')
-		return reason + n + (reason[n + 1] == ' ' ? 2 : 1);
-	return reason;
-}
-
-/* The short form of a reason: the same words, shorter, in order.  Each long phrase the
- * core writes (src/core/ctl_view.c) that has a shorter one; the rest is kept. */
-static const char *const shorter[][2] = {
-	{ "position: ", "" }, { "waist: ", "" }, { "motion: ", "" },
-	{ "hands not moving together, ", "not together " }, { "hands moving together, ", "together " },
-	{ " and ", " " }, { " m/s, engaging", " m/s engaging" },
-	{ ", waist control off", "" }, { " cancelled, back where it started", " cancelled" },
-	{ "waist released, easing to neutral", "released, easing" },
-	{ "one hand moving alone, releasing", "one hand alone, releasing" },
-	{ "glove lost, its limbs hold their last target", "glove lost, limbs hold" },
-	{ "waist control drives the body", "waist drives the body" },
-	{ " drives the body (bend index for the arm)", " drives, index: arm" },
-	{ " plays, index bent drives the arm", " plays, index: arm" },
-	{ "planted: ", "" }, { " leg waits for the other hand to rest", " leg waits" },
-	{ " straight", "" }, { "thumb bent ", "thumb " }, { "index bent ", "index " },
-	{ " cancelled, waist back within ", " cancelled, back in " },
-	{ ", playing backward", ", backward" }, { ", cancellable ", ", cancel " },
-	{ ", cycle ", " cycle " },
-};
 
 /* Cut s (len bytes) to at most w cells at a clause (", ") or else a word boundary, never
  * inside a word; a clause boundary only when it keeps half the room.  Returns the length. */
@@ -59,41 +27,20 @@ cut_at_boundary(const char *s, size_t len, size_t w)
 }
 
 size_t
-mode_reason_fit(char *out, size_t n, const char *reason, int w)
+mode_reason_fit(char *out, size_t n, const struct ctl_reason *r, int form, int w)
 {
-	size_t len = strlen(reason), o = 0;
+	size_t len;
 
 	if (n == 0)
 		return 0;
 	if (w < 0)
 		w = 0;
-	if (len <= (size_t)w && len < n) {
-		memcpy(out, reason, len + 1);
+	len = ctl_reason_text(r, form, out, n);
+	if (len <= (size_t)w && len + 1 < n)
 		return len;
-	}
-	/* the short form: one pass, replacing each long phrase where it starts */
-	for (const char *p = reason; *p != '\0' && o + 1 < n;) {
-		size_t k, m = 0;
-
-		for (k = 0; k < sizeof shorter / sizeof shorter[0]; k++) {
-			m = strlen(shorter[k][0]);
-			if (strncmp(p, shorter[k][0], m) == 0)
-				break;
-		}
-		if (k < sizeof shorter / sizeof shorter[0]) {
-			size_t r = strlen(shorter[k][1]);
-
-			if (o + r >= n)
-				break;
-			memcpy(out + o, shorter[k][1], r);
-			o += r, p += m;
-		} else {
-			out[o++] = *p++;
-		}
-	}
-	o = cut_at_boundary(out, o, (size_t)w);
-	out[o] = '\0';
-	return o;
+	len = cut_at_boundary(out, ctl_reason_text(r, CTL_TEXT_SHORT, out, n), (size_t)w);
+	out[len] = '\0';
+	return len;
 }
 
 void
@@ -103,17 +50,20 @@ mode_panel_draw(struct tui *T)
 	const struct ctl_view *v = &T->view_s;
 	static const char legs[3] = { '-', 'L', 'R' };
 	int x = r->x + 1, w = r->w - 1, filled;
-	char bar[11], fit[TUI_RUN_MAX], why[CTL_REASON_MAX];
+	char bar[11], fit[TUI_RUN_MAX];
+	struct ctl_reason why;
 
 	tui_text(T, r->y, x, w, ST_TITLE, "MODE %-8s  active leg %c", ctl_family_name(v->family),
 	    legs[v->active_leg >= 0 && v->active_leg <= 1 ? v->active_leg + 1 : 0]);
-	mode_reason_fit(fit, sizeof fit, ctl_view_reason(v, 0, why, sizeof why), w);
+	ctl_view_why(v, 0, &why);
+	mode_reason_fit(fit, sizeof fit, &why, CTL_TEXT_LONG, w);
 	tui_str(T, r->y + 1, x, w, ST_NORMAL, fit);
 	for (int i = 0; i < 2; i++) {
 		const char *hn = ctl_hand_name(v->hand[i]);
 
-		mode_reason_fit(fit, sizeof fit,
-		    after_name(ctl_view_reason(v, 1 + i, why, sizeof why), hn), w - 7);
+		/* the line shows the hand's mode already: the bare form leaves room for numbers */
+		ctl_view_why(v, 1 + i, &why);
+		mode_reason_fit(fit, sizeof fit, &why, CTL_TEXT_BARE, w - 7);
 		tui_text(T, r->y + 2 + i, x, w, i ? ST_RIGHT : ST_LEFT, "%c %-4s %s", i ? 'R' : 'L',
 		    hn, fit);
 	}

@@ -135,9 +135,9 @@ void figure_panel_draw(struct tui *T);
 int figure_panel_key(struct tui *T, int ch);
 void glove_panel_draw(struct tui *T, int side);
 void mode_panel_draw(struct tui *T);
-/* A core reason in at most w cells: as it is when it fits, else its short form (the same
- * words, shorter), cut only at a clause or word boundary; returns the length. */
-size_t mode_reason_fit(char *out, size_t n, const char *reason, int w);
+/* A core reason in at most w cells: in form (CTL_TEXT_LONG or _BARE) when it fits, else
+ * its short form, cut only at a clause or word boundary; returns the length. */
+size_t mode_reason_fit(char *out, size_t n, const struct ctl_reason *r, int form, int w);
 
 /* A heading in radians as the motion panel shows it: whole degrees, right of +z positive,
  * and 0 for anything that rounds to it (never "-0"). */

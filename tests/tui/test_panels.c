@@ -15,28 +15,61 @@
 
 #include "tui/tui_curses.h"
 
-/* Reasons as src/core/ctl_view.c writes them, the longest of each kind. */
-static const char *const reasons[] = {
-	"position: hands not moving together, 0.00 and 0.13 m/s, 180 deg",
-	"position: hands moving together, 12 deg, 0.31 m/s, engaging",
-	"position: right glove absent, waist control off",
-	"position: step_right cancelled, back where it started",
-	"position: waist released, easing to neutral",
-	"waist: hands apart, 180 deg, releasing",
-	"waist: one hand moving alone, releasing",
-	"waist: hands moving together, 12 deg, 0.31 m/s",
-	"waist: engaged, waist -0.12 0.70 0.31",
-	"motion: step_right cancelled, waist back within 0.10 m, playing backward",
-	"motion: walk, waist z 0.09 not > 0.30, cycle 12, cancellable 0.45 s",
-	"glove lost, its limbs hold their last target",
-	"waist control drives the body",
-	"step_right drives the body (bend index for the arm)",
-	"step_right plays, index bent drives the arm",
-	"index 0.10 and thumb 0.05 straight (toggle), planted: R leg waits for the other hand to rest",
-	"index 0.10 and thumb 0.05 straight, L leg follows",
-	"thumb bent 0.90 (toggle), planted: L leg waits for the other hand to rest",
-	"glove absent",
+/* Reasons as src/core/ctl_view.c reports them, the longest of each kind, and their long
+ * text without the line's name (the hand lines show it bare). */
+#define C(code_, ...) { .code = code_, __VA_ARGS__ }
+#define LONG(text_) .form = CTL_TEXT_LONG, .text = text_
+#define BARE(text_) .form = CTL_TEXT_BARE, .text = text_
+static const struct {
+	struct ctl_reason r;
+	int form;
+	const char *text;
+} reasons[] = {
+	{ { "position", 1, { C(CTL_WHY_NOT_TOGETHER, .v = { 0.0f, 0.13f, 180.0f }) } },
+	  LONG("position: hands not moving together, 0.00 and 0.13 m/s, 180 deg") },
+	{ { "position", 1, { C(CTL_WHY_ENGAGING, .v = { 12.0f, 0.31f }) } },
+	  LONG("position: hands moving together, 12 deg, 0.31 m/s, engaging") },
+	{ { "position", 1, { C(CTL_WHY_GLOVE_ABSENT_OFF, .s = { "right" }) } },
+	  LONG("position: right glove absent, waist control off") },
+	{ { "position", 1, { C(CTL_WHY_CANCELLED, .s = { "step_right" }) } },
+	  LONG("position: step_right cancelled, back where it started") },
+	{ { "position", 1, { C(CTL_WHY_FADING, .u = 0) } },
+	  LONG("position: waist released, easing to neutral") },
+	{ { "waist", 1, { C(CTL_WHY_RELEASE_APART, .v = { 180.0f }) } },
+	  LONG("waist: hands apart, 180 deg, releasing") },
+	{ { "waist", 1, { C(CTL_WHY_RELEASE_ALONE, .u = 0) } },
+	  LONG("waist: one hand moving alone, releasing") },
+	{ { "waist", 1, { C(CTL_WHY_TOGETHER, .v = { 12.0f, 0.31f }) } },
+	  LONG("waist: hands moving together, 12 deg, 0.31 m/s") },
+	{ { "waist", 1, { C(CTL_WHY_ENGAGED, .v = { -0.12f, 0.70f, 0.31f }) } },
+	  LONG("waist: engaged, waist -0.12 0.70 0.31") },
+	{ { "motion", 1, { C(CTL_WHY_BACKWARD, .s = { "step_right" }, .v = { 0.10f }) } },
+	  LONG("motion: step_right cancelled, waist back within 0.10 m, playing backward") },
+	{ { "motion", 3, { C(CTL_WHY_WAIST_TEST, .s = { "walk", "z", " not", ">" },
+	    .v = { 0.09f, 0.30f }), C(CTL_WHY_CYCLE, .u = 12),
+	    C(CTL_WHY_CANCELLABLE, .v = { 0.45f }) } },
+	  LONG("motion: walk, waist z 0.09 not > 0.30, cycle 12, cancellable 0.45 s") },
+	{ { "none", 1, { C(CTL_WHY_HAND_LOST, .u = 0) } },
+	  BARE("glove lost, its limbs hold their last target") },
+	{ { "none", 1, { C(CTL_WHY_WAIST_DRIVES, .u = 0) } },
+	  BARE("waist control drives the body") },
+	{ { "none", 1, { C(CTL_WHY_CLIP_DRIVES_ARMS, .s = { "step_right" }) } },
+	  BARE("step_right drives the body (bend index for the arm)") },
+	{ { "arm", 1, { C(CTL_WHY_CLIP_PLAYS, .s = { "step_right" }) } },
+	  BARE("step_right plays, index bent drives the arm") },
+	{ { "leg", 3, { C(CTL_WHY_LEG, .v = { 0.10f, 0.05f }), C(CTL_WHY_TOGGLE, .u = 0),
+	    C(CTL_WHY_LEG_WAITS, .s = { "R" }) } },
+	  BARE("index 0.10 and thumb 0.05 straight (toggle), planted: R leg waits for the "
+	  "other hand to rest") },
+	{ { "leg", 2, { C(CTL_WHY_LEG, .v = { 0.10f, 0.05f }),
+	    C(CTL_WHY_LEG_FOLLOWS, .s = { "L" }) } },
+	  BARE("index 0.10 and thumb 0.05 straight, L leg follows") },
+	{ { "sync", 3, { C(CTL_WHY_SYNC, .v = { 0.90f }), C(CTL_WHY_TOGGLE, .u = 0),
+	    C(CTL_WHY_LEG_WAITS, .s = { "L" }) } },
+	  BARE("thumb bent 0.90 (toggle), planted: L leg waits for the other hand to rest") },
+	{ { "none", 1, { C(CTL_WHY_HAND_ABSENT, .u = 0) } }, BARE("glove absent") },
 };
+#define NREASONS (sizeof reasons / sizeof reasons[0])
 
 /* Is fitted the start of the short form, ending where a word ends? */
 static int
@@ -55,23 +88,29 @@ test_fits(void **state)
 	char out[TUI_RUN_MAX], full[TUI_RUN_MAX];
 
 	(void)state;
-	for (size_t i = 0; i < sizeof reasons / sizeof reasons[0]; i++) {
-		const char *r = reasons[i];
+	for (size_t i = 0; i < NREASONS; i++) {
+		const struct ctl_reason *r = &reasons[i].r;
+		const char *text = reasons[i].text;
+		int form = reasons[i].form;
 
+		/* the codes' long text is the core's wording */
+		assert_int_equal(ctl_reason_text(r, form, out, sizeof out), strlen(text));
+		assert_string_equal(out, text);
 		/* the whole short form: one cell less than the long form needs */
-		mode_reason_fit(full, sizeof full, r, (int)strlen(r) - 1);
-		assert_int_equal(mode_reason_fit(out, sizeof out, r, 0), 0);
+		mode_reason_fit(full, sizeof full, r, form, (int)strlen(text) - 1);
+		assert_int_equal(mode_reason_fit(out, sizeof out, r, form, 0), 0);
 		for (int w = 12; w <= 70; w++) {
-			size_t n = mode_reason_fit(out, sizeof out, r, w);
+			size_t n = mode_reason_fit(out, sizeof out, r, form, w);
 
 			assert_int_equal(n, strlen(out));
 			assert_true(n <= (size_t)w);
-			if (strlen(r) <= (size_t)w) {
-				assert_string_equal(out, r);  /* the long form when there is room */
+			if (strlen(text) <= (size_t)w) {
+				assert_string_equal(out, text);  /* the long form when there is room */
 				continue;
 			}
 			if (!whole_words(out, full))
-				fail_msg("'%s' at %d: '%s' is not whole words of '%s'", r, w, out, full);
+				fail_msg("'%s' at %d: '%s' is not whole words of '%s'", text, w, out,
+				    full);
 			assert_true(n == 0 || (out[n - 1] != ' ' && out[n - 1] != ','));
 		}
 	}
@@ -85,14 +124,42 @@ test_short_forms(void **state)
 	char out[TUI_RUN_MAX];
 
 	(void)state;
-	mode_reason_fit(out, sizeof out, reasons[0], 43);
+	mode_reason_fit(out, sizeof out, &reasons[0].r, CTL_TEXT_LONG, 43);
 	assert_string_equal(out, "not together 0.00 0.13 m/s, 180 deg");
-	mode_reason_fit(out, sizeof out, reasons[15], 36);
+	mode_reason_fit(out, sizeof out, &reasons[15].r, CTL_TEXT_BARE, 36);
 	assert_string_equal(out, "index 0.10 thumb 0.05 (toggle)");
-	mode_reason_fit(out, sizeof out, reasons[15], 43);
+	mode_reason_fit(out, sizeof out, &reasons[15].r, CTL_TEXT_BARE, 43);
 	assert_string_equal(out, "index 0.10 thumb 0.05 (toggle), R leg waits");
-	mode_reason_fit(out, sizeof out, reasons[10], 43);
+	mode_reason_fit(out, sizeof out, &reasons[10].r, CTL_TEXT_LONG, 43);
 	assert_string_equal(out, "walk, waist z 0.09 not > 0.30 cycle 12");
+}
+
+/* Every code has both texts, and the short one shows the same values in the same order
+ * (the formatter takes them by position) and is never longer. */
+static void
+test_short_table(void **state)
+{
+	(void)state;
+	for (int c = 1; c < CTL_WHY_COUNT; c++) {
+		const char *l = ctl_why_text(c, CTL_TEXT_LONG), *s = ctl_why_text(c, CTL_TEXT_SHORT);
+		char tl[16] = "", ts[16] = "";
+		size_t nl = 0, ns = 0;
+
+		assert_true(l[0] != '\0' && s[0] != '\0');
+		assert_string_equal(ctl_why_text(c, CTL_TEXT_BARE), l);
+		assert_true(strlen(s) <= strlen(l));
+		for (; *l != '\0' && nl + 2 < sizeof tl; l++)
+			if (*l == '@' || *l == '%' || *l == '#')
+				tl[nl++] = *l, tl[nl] = *l == '#' ? l[1] : '\0', nl += *l == '#';
+		for (; *s != '\0' && ns + 2 < sizeof ts; s++)
+			if (*s == '@' || *s == '%' || *s == '#')
+				ts[ns++] = *s, ts[ns] = *s == '#' ? s[1] : '\0', ns += *s == '#';
+		tl[nl] = ts[ns] = '\0';
+		if (strcmp(tl, ts) != 0)
+			fail_msg("code %d: long shows %s, short %s", c, tl, ts);
+	}
+	assert_string_equal(ctl_why_text(CTL_WHY_COUNT, CTL_TEXT_LONG), "");
+	assert_string_equal(ctl_why_text(-1, CTL_TEXT_SHORT), "");
 }
 
 static struct tui T;
@@ -211,6 +278,7 @@ main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_fits),
 		cmocka_unit_test(test_short_forms),
+		cmocka_unit_test(test_short_table),
 		cmocka_unit_test(test_gauge_marker),
 		cmocka_unit_test(test_camera_follows),
 		cmocka_unit_test(test_heading_no_negative_zero),
