@@ -646,12 +646,6 @@ osc_raw_send(struct osc_raw *r, const struct glove_sample *const glove[2],
 	raw_send_one(r, r->state, "/glovepup/state");
 }
 
-const struct osc_stats *
-osc_raw_stats(const struct osc_raw *r)
-{
-	return &r->st;
-}
-
 void
 osc_raw_close(struct osc_raw *r)
 {

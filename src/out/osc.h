@@ -48,7 +48,6 @@ int osc_raw_open(struct osc_raw **out, const char *hostport, struct gp_error *er
 /* glove[i] NULL while that glove has not been seen (its message then says untracked). */
 void osc_raw_send(struct osc_raw *r, const struct glove_sample *const glove[2],
     const struct ctl_view *view);
-const struct osc_stats *osc_raw_stats(const struct osc_raw *r);
 void osc_raw_close(struct osc_raw *r);
 
 #endif
