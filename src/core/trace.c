@@ -256,7 +256,7 @@ parse_num(struct parser *p, const char *s, int len, int col, const char *what, d
 {
 	const char *stop;
 	char tok[48];
-	int rc = num_parse_fast(s, s + len, out, &stop);
+	int rc = num_parse(s, s + len, out, &stop);
 
 	if (rc == NUM_OK && stop == s + len)
 		return 0;

@@ -101,31 +101,6 @@ test_comma_locale(void **state)
 	setlocale(LC_NUMERIC, "C");
 }
 
-/* num_parse_fast against num_parse, the reference: the same status, the same stop and the
- * same bits, on a token given once with a long tail (the eight-at-a-time fraction) and
- * once ending where it ends (the byte loop). */
-static void
-same_as_reference(const char *tok, const char *tail)
-{
-	char buf[128];
-	size_t n = strlen(tok);
-	const char *stop_a = NULL, *stop_b = NULL;
-	double a = 7.0, b = 7.0;
-
-	snprintf(buf, sizeof(buf), "%s%s", tok, tail);
-	for (int pass = 0; pass < 2; pass++) {
-		const char *end = pass == 0 ? buf + strlen(buf) : buf + n;
-		int ra = num_parse(buf, end, &a, &stop_a);
-		int rb = num_parse_fast(buf, end, &b, &stop_b);
-
-		if (ra != rb || (ra == NUM_OK && (stop_a != stop_b ||
-		    memcmp(&a, &b, sizeof(a)) != 0)))
-			fail_msg("'%s' + '%s' (%s end): num_parse %d %.17g stop %d, fast %d %.17g "
-			    "stop %d", tok, tail, pass == 0 ? "far" : "token", ra, a,
-			    (int)(stop_a - buf), rb, b, (int)(stop_b - buf));
-	}
-}
-
 /* A random token of fewer than n bytes over the characters of set, NUL-terminated. */
 static void
 random_token(char *tok, int n, unsigned *seed, const char *set)
@@ -139,34 +114,6 @@ random_token(char *tok, int n, unsigned *seed, const char *set)
 		tok[c] = set[(*seed >> 16) % strlen(set)];
 	}
 	tok[len] = '\0';
-}
-
-static void
-test_fast_matches_reference(void **state)
-{
-	static const char *const forms[] = {
-		"0", "-0", "+0", "0.0", "-0.000000", "5.", ".5", "-.5", ".", "-", "+", "", "1e5",
-		"1.5e-3", "2.e3", "1e", "1e+", "12.34.56", "0.050000", "-0.650000", "0.016667",
-		"86400", "123456789012345", "1234567890123456", "0.123456789012345",
-		"0.1234567890123456", "12345678.1234567", "99999999.9999999", "00000000000000001",
-		"0.00000000000000001", "1.00000000", "12345678", "0.12345678", "0.123456789",
-		"9007199254740993", "4.5x", "7#", "1 2", "--1", "nan", "inf", "1.5E2", "3..",
-	};
-	static const char *const tails[] = { "", " ", "#c", " 0.25 0.5 1 0 0 0", "abcdefgh",
-		"99999999", ".5555555" };
-	unsigned seed = 12345;
-
-	(void)state;
-	for (size_t i = 0; i < sizeof(forms) / sizeof(forms[0]); i++)
-		for (size_t j = 0; j < sizeof(tails) / sizeof(tails[0]); j++)
-			same_as_reference(forms[i], tails[j]);
-	/* random tokens over the characters a number can hold, and a few it cannot */
-	for (int k = 0; k < 200000; k++) {
-		char tok[24];
-
-		random_token(tok, 22, &seed, "0123456789000000....--++eE #x");
-		same_as_reference(tok, (k & 1) ? " 0.125 7" : "");
-	}
 }
 
 /* num_scan_short against num_parse and strtod (the C library's correctly rounded reading,
@@ -284,7 +231,6 @@ main(void)
 		cmocka_unit_test(test_rejects),
 		cmocka_unit_test(test_bounded_by_end),
 		cmocka_unit_test(test_comma_locale),
-		cmocka_unit_test(test_fast_matches_reference),
 		cmocka_unit_test(test_scan_short),
 	};
 

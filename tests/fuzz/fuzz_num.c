@@ -1,8 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* fuzz_num.c - libFuzzer harness for the number readers (src/core/num.h, num.c): at every
  * offset of the input, num_scan_short (the trace reader's quick way) must give num_parse's
- * value and end or decline, num_parse_fast must give num_parse's status, value and end,
- * and num_parse must give what strtod gives in the C locale (the C library's correctly
+ * value and end or decline, and num_parse must give what strtod gives in the C locale (the C library's correctly
  * rounded reading), bit for bit, on the same token.  Every 8 bytes are also made into a
  * decimal of the shape traces hold (up to 8 digits either side of the point), which random
  * bytes alone seldom are, and checked the same way. */
@@ -48,13 +47,10 @@ check_strtod(const char *s, const char *e, int rc, double v)
 static void
 check_at(const char *s, const char *end)
 {
-	const char *sa = NULL, *sb = NULL, *e;
-	double a = 0, b = 0, c = 0;
+	const char *sa = NULL, *e;
+	double a = 0, c = 0;
 	int ra = num_parse(s, end, &a, &sa);
-	int rb = num_parse_fast(s, end, &b, &sb);
 
-	if (ra != rb || (ra == NUM_OK && (sa != sb || !same_bits(a, b))))
-		abort();
 	/* (num_parse sets the end on NUM_RANGE too, though only NUM_OK promises it) */
 	if (ra == NUM_OK || (ra == NUM_RANGE && sa != NULL))
 		check_strtod(s, sa, ra, a);
