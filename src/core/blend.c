@@ -332,25 +332,6 @@ blend_poses_packed(const float *packed, const float *w, int n, int count, versor
 }
 #endif
 
-void
-blend_positions(vec3 **pos, const float *w, int n, int count, vec3 *out)
-{
-	for (int j = 0; j < count; j++) {
-		float x = 0.0f, y = 0.0f, z = 0.0f;
-
-		for (int i = 0; i < n; i++) {
-			if (!(w[i] > 0.0f))
-				continue;
-			x += w[i] * pos[i][j][0];
-			y += w[i] * pos[i][j][1];
-			z += w[i] * pos[i][j][2];
-		}
-		out[j][0] = x;
-		out[j][1] = y;
-		out[j][2] = z;
-	}
-}
-
 static float
 clamp01(float t)
 {

@@ -31,8 +31,6 @@ size_t blend_packed_floats(int n, int count);
 void blend_pack(versor **pose, int n, int count, float *packed);
 /* blend_poses on packed poses: the same bits (test_blend compares them). */
 void blend_poses_packed(const float *packed, const float *w, int n, int count, versor *out);
-/* The same for translations (plain weighted sum), e.g. the root of each posture. */
-void blend_positions(vec3 **pos, const float *w, int n, int count, vec3 *out);
 
 /* Two-pose blend per joint: out = nlerp(a, b, t) (sign aligned), t clamped to [0, 1];
  * t = 0 gives a, t = 1 gives b.  out may alias a or b. */

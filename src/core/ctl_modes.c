@@ -596,13 +596,3 @@ ctl_play_cancel_left(const struct ctl_play *p, const struct cfg_motion *m)
 		return 0.0;
 	return w - p->time;
 }
-
-float
-ctl_smooth(float u)
-{
-	if (!(u > 0.0f))
-		return 0.0f;
-	if (u >= 1.0f)
-		return 1.0f;
-	return u * u * (3.0f - 2.0f * u);
-}

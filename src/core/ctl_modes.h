@@ -157,7 +157,4 @@ int ctl_play_step(struct ctl_play *p, const struct cfg_motion *m, double dt, int
 /* Seconds left in the cancellation window (0 when closed or backward). */
 double ctl_play_cancel_left(const struct ctl_play *p, const struct cfg_motion *m);
 
-/* Smooth 0..1 ramp (3u^2 - 2u^3) of u clamped to [0, 1]. */
-float ctl_smooth(float u);
-
 #endif

@@ -137,16 +137,8 @@ static void
 test_positions(void **state)
 {
 	vec3 a[2] = {{1, 2, 3}, {-1, 0, 4}}, b[2] = {{0, 0, 0}, {5, 5, 5}}, o[2];
-	vec3 *pp[2] = {a, b};
-	float w[2] = {0.0f, 1.0f};
 
 	(void)state;
-	blend_positions(pp, w, 2, 2, o);
-	assert_true(glm_vec3_eqv(o[1], b[1]));
-	w[0] = 0.25f;
-	w[1] = 0.75f;
-	blend_positions(pp, w, 2, 2, o);
-	assert_float_equal(o[0][2], 0.75f, 1e-6);
 	blend_pair_positions(a, b, 0.0f, 2, o);
 	assert_true(glm_vec3_eqv(o[0], a[0]) && glm_vec3_eqv(o[1], a[1]));
 	blend_pair_positions(a, b, 1.0f, 2, o);

@@ -480,16 +480,6 @@ test_play_cyclic(void **state)
 	assert_int_equal(ev, PLAY_EV_DONE);
 }
 
-static void
-test_smooth(void **state)
-{
-	(void)state;
-	assert_true(ctl_smooth(-1.0f) == 0.0f);
-	assert_true(ctl_smooth(NAN) == 0.0f);
-	assert_true(ctl_smooth(2.0f) == 1.0f);
-	assert_float_equal(ctl_smooth(0.5f), 0.5f, 1e-6);
-}
-
 /* The fast velocity fit (one pass, binary-searched median) against its plain reference,
  * bit for bit in every field, over random hands: tremor of several sizes (ties among the
  * residuals included), repeated timestamps, gaps past the window, lost tracking, and a
@@ -586,7 +576,6 @@ main(void)
 		cmocka_unit_test(test_trigger_rearm),
 		cmocka_unit_test(test_play_cancel),
 		cmocka_unit_test(test_play_cyclic),
-		cmocka_unit_test(test_smooth),
 		cmocka_unit_test(test_vel_fast_matches_reference),
 	};
 
