@@ -75,7 +75,7 @@ struct ctl_view {
 	vec3 target[LIMB_COUNT];  /* IK targets, world */
 	int reached[LIMB_COUNT];
 	int driven[LIMB_COUNT];   /* the limb followed a hand this frame */
-	/* what ctl_view_reason formats the reasons from, beyond the fields above */
+	/* what ctl_view_why finds the reasons from, beyond the fields above */
 	struct ctl_why {
 		const struct gp_config *cfg; /* the model's; NULL: no reasons */
 		int ended;                /* a clip ended less than 1 s ago: 1 done, 2 cancelled */
@@ -161,11 +161,6 @@ size_t ctl_reason_text(const struct ctl_reason *r, int form, char *buf, size_t n
 /* The template of one code in form (enum ctl_text; bare is long): '@' a name, '#' and a
  * digit a number with that many decimals, '%' the count.  "" for an unknown code. */
 const char *ctl_why_text(int code, int form);
-
-/* ctl_view_why's line in its long form into buf of n bytes (CTL_REASON_MAX holds any);
- * returns buf.  A view never filled by ctl_step or ctl_view_now gives "". */
-#define CTL_REASON_MAX 96
-const char *ctl_view_reason(const struct ctl_view *v, int which, char *buf, size_t n);
 
 /* Everything loaded once and read-only while stepping: configuration, character, key
  * postures and clips.  Opaque; allocated at load, never per frame. */

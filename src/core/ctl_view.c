@@ -355,18 +355,6 @@ ctl_view_why(const struct ctl_view *v, int which, struct ctl_reason *r)
 	}
 }
 
-const char *
-ctl_view_reason(const struct ctl_view *v, int which, char *buf, size_t n)
-{
-	struct ctl_reason r;
-
-	if (buf == NULL || n == 0)
-		return buf;
-	ctl_view_why(v, which, &r);
-	ctl_reason_text(&r, CTL_TEXT_LONG, buf, n);
-	return buf;
-}
-
 static int
 view_hand(const struct ctl_state *s, int h)
 {
@@ -444,7 +432,7 @@ ctl_view_fill(const struct ctl_model *m, const struct ctl_state *s,
 	v->release_progress = m->cfg.release_hold > 0.0f ?
 	    fminf(1.0f, s->wd.release_timer / m->cfg.release_hold) : 0.0f;
 	v->waist_amount = s->wamt;
-	/* what the reasons need beyond the fields above; ctl_view_reason formats them */
+	/* what the reasons need beyond the fields above; ctl_view_why reads them */
 	v->why.cfg = &m->cfg;
 	v->why.ended = s->last_end != 0 && s->t - s->end_t < 1.0 ? s->last_end : 0;
 	v->why.last_motion = s->last_motion;

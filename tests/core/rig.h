@@ -119,15 +119,28 @@ dist(const float *a, const float *b)
 	return sqrtf(dx * dx + dy * dy + dz * dz);
 }
 
+/* Line `which` of a view's reasons in its long form, as the mode panel shows it when it
+ * fits (ctl_view_why, then ctl_reason_text); RIG_REASON_MAX holds any.  Returns buf. */
+#define RIG_REASON_MAX 96
+static inline const char *
+rig_reason(const struct ctl_view *v, int which, char *buf, size_t n)
+{
+	struct ctl_reason why;
+
+	ctl_view_why(v, which, &why);
+	ctl_reason_text(&why, CTL_TEXT_LONG, buf, n);
+	return buf;
+}
+
 static inline void
 expect_modes(const struct rig *r, int family, int l, int rr)
 {
-	char why[3][CTL_REASON_MAX];
+	char why[3][RIG_REASON_MAX];
 
 	if (r->v.family == family && r->v.hand[0] == l && r->v.hand[1] == rr)
 		return;
 	for (int k = 0; k < 3; k++)
-		ctl_view_reason(&r->v, k, why[k], sizeof(why[k]));
+		rig_reason(&r->v, k, why[k], sizeof(why[k]));
 	fail_msg("t=%.3f: expected %s L=%s R=%s, got %s L=%s R=%s (%s | %s | %s)",
 	    r->v.t, ctl_family_name(family), ctl_hand_name(l), ctl_hand_name(rr),
 	    ctl_family_name(r->v.family), ctl_hand_name(r->v.hand[0]),

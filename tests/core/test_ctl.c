@@ -18,16 +18,16 @@
 
 #include "rig.h"
 
-/* A view's reason, formatted on demand (ctl_view_reason); four buffers in turn, so one
+/* A view's reason, formatted on demand (rig_reason); four buffers in turn, so one
  * assertion can compare two. */
 static const char *
 reason(const struct ctl_view *v, int which)
 {
-	static char buf[4][CTL_REASON_MAX];
+	static char buf[4][RIG_REASON_MAX];
 	static int k;
 
 	k = (k + 1) % 4;
-	return ctl_view_reason(v, which, buf[k], sizeof(buf[k]));
+	return rig_reason(v, which, buf[k], sizeof(buf[k]));
 }
 
 /* ---------------------------------------------------------------------------------- */
