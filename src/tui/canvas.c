@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "tui/canvas.h"
-#include "tui/hash.h"
 
 /* A coordinate bound for line endpoints: projection of a point behind the camera or a huge
  * scale could give absurd values, and Bresenham would then loop for a long time. */
@@ -268,21 +267,4 @@ canvas_cell(const struct canvas *c, int col, int row, uint32_t *wc, int *ink)
 	}
 	*wc = (unsigned char)c->glyph[row][col];
 	return c->glyph[row][col] != 0;
-}
-
-uint64_t
-canvas_hash(const struct canvas *c, uint64_t h)
-{
-	for (int r = c->y0; r <= c->y1; r++) {
-		for (int k = c->x0; k <= c->x1; k++) {
-			uint32_t v = (uint32_t)c->bits[r][k] |
-			    (uint32_t)(unsigned char)c->glyph[r][k] << 8 | (uint32_t)c->ink[r][k] << 16;
-
-			if (v != 0) {
-				h = hash_int(h, r * CANVAS_MAX_COLS + k);
-				h = hash_int(h, (long)v);
-			}
-		}
-	}
-	return h;
 }

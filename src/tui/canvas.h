@@ -39,8 +39,5 @@ void canvas_line(struct canvas *c, int x0, int y0, int x1, int y1, int ink);
 /* Whether cell (col, row) is lit; *wc gets its character (braille code point or ASCII),
  * *ink its ink. */
 int canvas_cell(const struct canvas *c, int col, int row, uint32_t *wc, int *ink);
-/* 64-bit FNV-1a over the lit cells: equal hashes mean (with overwhelming probability) an
- * equal picture, which lets the loop skip a refresh. */
-uint64_t canvas_hash(const struct canvas *c, uint64_t h);
 
 #endif

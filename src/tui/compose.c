@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* compose.c - layout, the text-run list, the frame hash and the painter: the only code
- * that turns a composed frame into curses calls. */
+/* compose.c - layout, the text-run list and the painter, which compares a frame's runs
+ * with the last paint's: the only code that turns a composed frame into curses calls. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

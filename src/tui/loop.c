@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* loop.c - the one loop: wall clock (or none), fixed-rate control steps, input, signals,
- * and at most one paint per frame at the --fps cap, skipped when the composed frame's
- * hash did not change.  Owns the terminal: set up, restored on every exit path. */
+ * and at most one paint per frame at the --fps cap, of only what changed since the last
+ * (nothing when nothing did).  Owns the terminal: set up, restored on every exit path. */
 #include <errno.h>
 #include <fcntl.h>
 #include <langinfo.h>

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "tui/canvas_hash.h"
 #include "tui/canvas.h"
 
 static struct canvas cv;

@@ -10,6 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "tui/canvas_hash.h"
 #include "core/skel.h"
 #include "tui/figure.h"
 #include "tui/proj.h"
