@@ -58,7 +58,7 @@ PKGS_ALL   = $(PKGS_CORE) $(PKGS_INPUT) $(PKGS_TUI) $(PKGS_OUT) $(PKGS_TEST)
 # something missing, these goals first run scripts/deps (which installs it, or names the
 # packages) and then re-run make once; a second miss goes on to the build, whose own
 # errors then say what is wrong.
-BUILD_GOALS = all check demo bench fuzz install motions long-trace glovepup \
+BUILD_GOALS = all check demo docs bench fuzz install motions long-trace glovepup \
               motion-report interop
 ifneq ($(GP_DEPS_TRIED),1)
 DEPS_OK := $(shell sh scripts/deps --check >/dev/null 2>&1 && echo yes)
@@ -129,7 +129,7 @@ BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/b
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
 
-.PHONY: all check demo bench fuzz install install-udev uninstall uninstall-udev clean motions long-trace lint-man flags \
+.PHONY: all check demo docs bench fuzz install install-udev uninstall uninstall-udev clean motions long-trace lint-man flags \
         motion-report deb interop
 all: glovepup
 
@@ -219,7 +219,8 @@ $(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(BAKED) $(B)/libout.a 
 $(CMD_TESTS): $(B)/tests/%: $(B)/tests/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 
-# tests/usb/p5emu: the emulated P5 tower (umockdev).  Never sanitized: it runs under the
+# tests/usb/p5emu: the emulated P5 tower; tests/usb/padplug: the emulated gamepad unplugged
+# and replugged (both umockdev, every tests/usb/*.c).  Never sanitized: they run under the
 # umockdev preload library, which ASan refuses to follow.
 $(USB_EMU): $(B)/tests/usb/%: tests/usb/%.c tests/input/p5_sim.h $(B)/.flags
 	@mkdir -p $(@D)
@@ -258,8 +259,12 @@ $(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/libcmd.a $(BAKED) $(B)
 # trace, or over MOTION_TRACES.  It reads the built-in defaults and each trace's @config
 # lines, never a user's glovepup.conf, so the figures are the same on every machine.
 MOTION_TRACES ?= $(sort $(wildcard traces/*.trace)) $(sort $(wildcard tests/traces/*.trace))
+# The gait figures are printed beside a motion-capture walk's, measured the same way, when
+# the shared fixtures are there (GAIT_REF=  for none).
+GAIT_REF ?= $(wildcard ../shared/fixtures/bvh/bnr1_walk_normal_002.bvh)
 MOTION_REPORT = mkdir -p $(B)/no-config && GLOVEPUP_DATADIR=$(CURDIR)/data \
-                XDG_CONFIG_HOME=$(CURDIR)/$(B)/no-config $(B)/tools/motion_report $(MOTION_TRACES)
+                XDG_CONFIG_HOME=$(CURDIR)/$(B)/no-config $(B)/tools/motion_report \
+                $(if $(GAIT_REF),--gait-ref $(GAIT_REF)) $(MOTION_TRACES)
 motion-report: $(B)/tools/motion_report
 	@$(MOTION_REPORT)
 
@@ -278,6 +283,14 @@ long-trace: $(B)/tools/tracegen
 # --- demo ----------------------------------------------------------------------------
 demo: glovepup
 	./glovepup demo
+
+# --- docs: docs/screen.png, the README's picture -------------------------------------
+# The demo at 80x24, mid-jump, drawn by scripts/screen-png from tmux's capture.  Its tools
+# (python3, ImageMagick, DejaVu Sans Mono) are opt-in, installed by scripts/deps --docs
+# here; make check never needs them.
+docs: glovepup
+	@sh scripts/deps --check --docs >/dev/null 2>&1 || sh scripts/deps --docs
+	python3 scripts/screen-png docs/screen.png
 
 # --- benchmarks ----------------------------------------------------------------------
 $(B)/bench/%.o: tests/bench/%.c $(B)/.flags

@@ -19,6 +19,7 @@
 #include "core/editdist.h"
 #include "core/err.h"
 #include "core/file.h"
+#include "core/invoker.h"
 #include "core/num.h"
 #include "core/numfmt.h"
 #include "core/paths.h"
@@ -93,6 +94,7 @@ static const struct keydef keys[] = {
 	{ "posture.tilt_left.at", K_POSTURE, 0, 0, OFF(posture_at[4]), -10, 10, "m", NULL },
 	{ "motion.cancel_radius", K_NUM, 1, 0, OFF(cancel_radius), 0, 10, "m", NULL },
 	{ "motion.cancel_mode", K_ENUM, 0, 0, OFF(cancel_mode), 0, 0, "", cancel_names },
+	{ "motion.reverse_time", K_NUM, 0, 0, OFF(reverse_time), 0, 10, "s", NULL },
 	{ "motion.lean", K_NUM, 0, 0, OFF(clip_lean), 0, 1, "", NULL },
 	{ "motion.turn_rate", K_ANGLE, 0, 0, OFF(turn_rate), 0, 3600, "degrees/s per m", NULL },
 	{ "motion.turn_deadzone", K_NUM, 0, 0, OFF(turn_deadzone), 0, 10, "m", NULL },
@@ -122,6 +124,9 @@ static const struct keydef keys[] = {
 	{ "body.heel_lift", K_ANGLE, 0, 0, OFF(heel_lift), 0, 60, "degrees", NULL },
 	{ "body.squat_lean", K_ANGLE, 0, 0, OFF(squat_lean), 0, 90, "degrees", NULL },
 	{ "body.balance", K_NUM, 0, 0, OFF(balance), 0, 1, "", NULL },
+	{ "body.com_margin", K_NUM, 0, 0, OFF(com_margin), 0, 1, "m", NULL },
+	{ "body.follow_min", K_NUM, 0, 0, OFF(follow_min), 0, 1, "", NULL },
+	{ "body.trunk_max", K_ANGLE, 0, 0, OFF(trunk_max), 0, 90, "degrees", NULL },
 	{ "body.weight_shift", K_NUM, 1, 0, OFF(weight_shift), 0, 2, "m", NULL },
 	{ "body.foot_gap", K_NUM, 0, 0, OFF(foot_gap), 0, 0.5, "m", NULL },
 	{ "body.ease_speed", K_NUM, 1, 0, OFF(ease_speed), 0, 100, "m/s", NULL },
@@ -286,8 +291,9 @@ config_defaults(struct gp_config *c)
 	c->release_still_speed = 0.03f;
 	c->release_hold = 0.15f;
 	c->cancel_radius = 0.10f;
-	c->cancel_mode = CFG_CANCEL_TIME;
-	c->clip_lean = 0.5f;
+	c->cancel_mode = CFG_CANCEL_COMMIT;
+	c->reverse_time = 0.16f;
+	c->clip_lean = 0.6f;
 	c->hold_margin = 0.10f;
 	c->gesture_time = 0.05f;
 	c->turn_rate = (float)(180 * DEG);
@@ -320,6 +326,9 @@ config_defaults(struct gp_config *c)
 	c->heel_lift = (float)(35 * DEG);
 	c->squat_lean = (float)(40 * DEG);
 	c->balance = 1.0f;
+	c->com_margin = 0.03f;
+	c->follow_min = 0.34f;
+	c->trunk_max = (float)(60 * DEG);
 	c->weight_shift = 0.10f;
 	c->foot_gap = 0.06f;
 	c->ease_speed = 1.0f;
@@ -1674,8 +1683,20 @@ config_validate(const struct gp_config *c, struct gp_error *err)
 static int
 xdg_path(char *buf, size_t n)
 {
-	const char *xdg = getenv("XDG_CONFIG_HOME"), *home = getenv("HOME");
+	const char *xdg = gp_env_path("XDG_CONFIG_HOME"), *home = gp_env_path("HOME");
+	struct gp_invoker iv;
+	struct stat st;
 	int len;
+
+	/* under sudo, the user's file (invoker.h): HOME is root's after Debian's env_reset,
+	 * so the home is the passwd entry's, and XDG_CONFIG_HOME counts only when it is a
+	 * directory the user owns */
+	if (gp_invoker(&iv)) {
+		home = iv.home;
+		if (xdg != NULL && (xdg[0] != '/' || stat(xdg, &st) != 0 ||
+		    !S_ISDIR(st.st_mode) || st.st_uid != iv.uid))
+			xdg = NULL;
+	}
 
 	if (xdg != NULL && xdg[0] == '/')
 		len = snprintf(buf, n, "%s/glovepup/glovepup.conf", xdg);
@@ -1716,6 +1737,23 @@ config_find(const char *explicit_path, char *buf, size_t n)
 	return rc == GP_ELIMIT ? GP_ELIMIT : GP_OK;
 }
 
+/* Under sudo, the user's file is read as the user (invoker.h), so a link they planted
+ * reaches only what they could read themselves. */
+static int
+load_as_owner(struct gp_config *c, const char *path, struct gp_error *err)
+{
+	struct gp_invoker iv;
+	struct gp_creds creds = { 0 };
+	int rc;
+
+	if (gp_invoker_owns(path, &iv) && gp_as_user(&iv, &creds) != 0)
+		return gp_error_set(err, GP_EIO, path, 0, 0, "cannot act as the user sudo runs "
+		    "for (uid %u): %s", (unsigned)iv.uid, strerror(errno));
+	rc = config_load(c, path, err);
+	gp_as_root(&creds);
+	return rc;
+}
+
 int
 config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_t n,
     struct gp_error *err)
@@ -1735,7 +1773,9 @@ config_resolve(struct gp_config *c, const char *explicit_path, char *path, size_
 		    "%s", rc == GP_ENOENT ? "no such configuration file" : rc == GP_ELIMIT ?
 		    "the configuration file's name is too long" : strerror(e));
 	}
-	return path[0] != '\0' ? config_load(c, path, err) : GP_OK;
+	if (path[0] == '\0')
+		return GP_OK;
+	return load_as_owner(c, path, err);
 }
 
 /* A motion row's file (its clip, or its map) as a path to open. */

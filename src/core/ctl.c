@@ -86,6 +86,10 @@ load_character(struct ctl_model *m, struct datadir *dd, struct gp_error *err)
 	return GP_OK;
 }
 
+
+/* A walk's graceful stop leaves a trailing foot this close to beside the planted one where
+ * it is (m, along the floor). */
+#define STOP_BESIDE 0.05f
 /* A key posture: frame 0 of its file, remapped by joint name onto the character; joints
  * the file does not name stay at rest; the heading is removed from the root. */
 static int
@@ -509,7 +513,7 @@ int
 ctl_model_load_default(struct ctl_model **out, const struct gp_config *cfg,
     const struct bake *bk, struct gp_error *err)
 {
-	const char *env = getenv("GLOVEPUP_DATADIR");
+	const char *env = gp_env_path("GLOVEPUP_DATADIR");
 
 	return ctl_model_load_baked(out, cfg, NULL, env != NULL && env[0] != '\0' ? NULL : bk,
 	    err);
@@ -702,17 +706,34 @@ entry_offsets(const struct ctl_model *m, struct ctl_state *s, int row)
 	int dir;
 
 	/* The clip starts under the feet: its frame-0 ankles' midpoint moves onto the
-	 * planted feet's, and the pelvis's difference is an offset like the others. */
+	 * planted feet's, and the pelvis's difference is an offset like the others.  A clip
+	 * that starts on one foot, the other in the air (the walk, in mid-swing), puts that
+	 * foot on its own plant instead, so the foot that carries the weight never slides
+	 * along the floor to where the clip has it. */
 	{
-		vec3 ank[2], mid;
+		vec3 ank[2], ank1[2], mid, at;
 		versor ar[2];
+		struct clip_cursor next = s->cur;
+		float mv[2];
 
 		ctl_clip_pure(m, &s->cur, row, lrot, lpos);
 		ctl_pose_ankles(m, lrot, lpos, ank, ar);
+		/* which foot the clip moves in its first frame: the stance foot stays */
+		next.t = c->frame_time;
+		ctl_clip_pure(m, &next, row, lrot, lpos);
+		ctl_pose_ankles(m, lrot, lpos, ank1, ar);
+		for (int g = 0; g < 2; g++)
+			mv[g] = hypotf(ank1[g][0] - ank[g][0], ank1[g][2] - ank[g][2]);
 		glm_vec3_lerp(s->limb[LIMB_LEFT_LEG].plant, s->limb[LIMB_RIGHT_LEG].plant, 0.5f,
 		    mid);
-		s->cur.basis.pos[0] += mid[0] - 0.5f * (ank[0][0] + ank[1][0]);
-		s->cur.basis.pos[2] += mid[2] - 0.5f * (ank[0][2] + ank[1][2]);
+		glm_vec3_lerp(ank[0], ank[1], 0.5f, at);
+		for (int g = 0; g < 2; g++)
+			if (mv[g] < 1e-3f && mv[1 - g] > 0.01f && ank[g][1] < m->ankle_h + 0.02f) {
+				glm_vec3_copy(s->limb[LIMB_LEFT_LEG + g].plant, mid);
+				glm_vec3_copy(ank[g], at);
+			}
+		s->cur.basis.pos[0] += mid[0] - at[0];
+		s->cur.basis.pos[2] += mid[2] - at[2];
 	}
 	ctl_clip_pure(m, &s->cur, row, lrot, lpos);
 	y0 = lpos[m->hips][1];
@@ -838,8 +859,9 @@ ctl_clip_feet(const struct ctl_model *m, const struct clip_cursor *cur, int moti
  * have left the floor (a jump's take-off), or a foot that lifted has come down somewhere
  * new and the pelvis is at least halfway over it from the other foot (the weight is on
  * the new support: a step's foot may be in the air and still go back).  A clip with
- * neither (a duck: the feet never leave the floor) keeps the row's cancel time.  Clip time
- * of that frame; the scan runs once, when the clip starts. */
+ * neither (a duck: the feet never leave the floor) stays cancellable for its first half
+ * (behaviour.md §4.3, revised 2026-12-25).  Clip time of that frame; the scan runs once,
+ * when the clip starts. */
 static double
 clip_commit(const struct ctl_model *m, const struct ctl_state *s, int row)
 {
@@ -871,7 +893,7 @@ clip_commit(const struct ctl_model *m, const struct ctl_state *s, int row)
 			}
 		}
 	}
-	return m->cfg.motion[row].cancel;
+	return 0.5 * c->length;
 }
 
 /* The first foot plant at or after clip time `from` in this cycle: a foot that was off the
@@ -946,6 +968,7 @@ motion_start(const struct ctl_model *m, struct ctl_state *s, int row)
 	/* With commit points a one-shot clip stays cancellable until its own; a cyclic one
 	 * is never played backward, it stops at a foot plant (step_motion).  A gesture's
 	 * clip keeps its row's time: the hand coming back is part of a punch. */
+	s->play.turn = m->cfg.reverse_time;
 	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT && !m->cfg.motion[row].gesture)
 		s->play.window = m->cfg.motion[row].cyclic ? 0.0 : clip_commit(m, s, row);
 }
@@ -1002,7 +1025,11 @@ motion_end(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, i
 		qmath_rotate(s->body.rot, (vec3){m->hip_off[o][0] - m->hip_off[g][0], 0.0f,
 		    0.0f}, side);
 		glm_vec3_add(s->limb[LIMB_LEFT_LEG + g].plant, side, d);
-		glm_vec3_copy(d, s->limb[LIMB_LEFT_LEG + o].plant);
+		/* a foot already beside it (within STOP_BESIDE) stays: a step that short
+		 * would be a shuffle along the floor */
+		if (hypotf(d[0] - s->limb[LIMB_LEFT_LEG + o].plant[0],
+		    d[2] - s->limb[LIMB_LEFT_LEG + o].plant[2]) > STOP_BESIDE)
+			glm_vec3_copy(d, s->limb[LIMB_LEFT_LEG + o].plant);
 	}
 	s->stopping = 0;
 	s->stop_foot = -1;
@@ -1078,16 +1105,20 @@ step_motion(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 	 * not cancelled until the point has been away. */
 	if (!near)
 		s->left_start = 1;
-	if (m->cfg.cancel_mode == CFG_CANCEL_COMMIT && row->cyclic) {
-		/* The graceful stop: once the condition goes (or the point comes back), the clip
-		 * plays on to the first foot plant that leaves a whole blend_time to settle,
-		 * cycle after cycle until one is found, and ends there. */
+	if (row->cyclic) {
+		/* The graceful stop, in both cancel modes (behaviour.md §4.3): once the
+		 * condition goes (or the point comes back), the clip plays on to the first foot
+		 * plant that leaves a whole blend_time to settle, cycle after cycle until one is
+		 * found, and ends there; the blend-out never starts late, however near the end
+		 * of a cycle the hands come back.  With cancel_mode = time the row's window
+		 * still cancels (cycle 0, the point back near where the gesture began). */
 		if (!cond || (near && s->left_start))
 			s->stopping = 1;
 		if (s->stopping && s->play.stop < 0.0)
 			s->play.stop = next_plant(m, s, s->motion, s->play.time + m->cfg.blend_time,
 			    &s->stop_foot);
-		ev = ctl_play_step(&s->play, row, dt, 1, 0, m->cfg.blend_time);
+		ev = ctl_play_step(&s->play, row, dt, 1, m->cfg.cancel_mode != CFG_CANCEL_COMMIT &&
+		    near && s->left_start, m->cfg.blend_time);
 	} else {
 		ev = ctl_play_step(&s->play, row, dt, cond, near && s->left_start,
 		    m->cfg.blend_time);
@@ -1119,6 +1150,13 @@ step_family(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p, 
 		ctl_gesture_step(m, s, (float)dt, 0);
 		return;
 	}
+	/* Out of a clip the feet settle first: while a foot still eases from the clip (a
+	 * walk's trailing foot stepping up beside the planted one) waist control does not
+	 * engage, so the hands still coming back from stopping a walk do not take the pelvis
+	 * over a foot in the air. */
+	for (int l = LIMB_LEFT_LEG; l <= LIMB_RIGHT_LEG; l++)
+		if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f)
+			valid = 0;
 	ev = ctl_waistdet_step(&s->wd, &m->cfg, &s->pair, valid, (float)dt);
 	if (ev == WAIST_ENGAGE) {
 		s->family = CTL_WAIST;

@@ -34,6 +34,10 @@
  *   MQ_COM_NEAR (0 inside; a bone-line foot has no width, which the tolerance stands for).
  *   Frames with no planted foot (airborne, a foot lifted with the other off the floor)
  *   are excluded and counted.
+ * Waist centre of mass.  The same distance over the frames of waist control alone
+ *   (control=waist, issue 27 item 1): the share within MQ_COM_NEAR and the largest.
+ * Flight.  A frame of a cyclic clip (the walk) on which no foot point of either foot is
+ *   low; the longest run of such frames, in seconds (a walk has none).
  *
  * All arithmetic is deterministic; nothing here allocates or prints. */
 #ifndef GP_MOTION_QUALITY_H
@@ -83,6 +87,14 @@ struct mq_stats {
 	long planted_frames;     /* frames with at least one planted foot (COM measured) */
 	long com_near;           /* of those, COM within MQ_COM_NEAR of the support polygon */
 	long com_excluded;       /* frames with no planted foot */
+	/* waist control alone (control=waist): the centre of mass against the support */
+	long waist_frames;       /* control=waist frames with a planted foot */
+	long waist_near;         /* of those, COM within MQ_COM_NEAR of the support polygon */
+	struct mq_worst waist_com; /* m, max distance outside the polygon; joint -1 */
+	/* flight in walks: both feet off the floor (no foot point low) during a cyclic clip */
+	long walk_frames;        /* frames of a cyclic clip */
+	long flight_frames;      /* of those, with no foot point low */
+	struct mq_worst flight;  /* s, the longest flight (t: where it ended); joint -1 */
 };
 
 /* The running state over one replay. */
@@ -95,6 +107,7 @@ struct mq_acc {
 	int have_prev;
 	struct glove_sample glove[2];
 	int have_glove[2];
+	double air;              /* s of the flight going on in a cyclic clip */
 };
 
 /* Resolve the feet (Left/RightFoot, Left/RightToeBase: required, GP_ENOENT naming the
@@ -110,6 +123,37 @@ void mq_frame(struct mq_acc *a, const struct mq_body *b, double t, double dt,
     const struct ctl_view *view);
 /* Fold s into *total (which starts zeroed), tagging the worst values taken with tag. */
 void mq_merge(struct mq_stats *total, const struct mq_stats *s, int tag);
+/* The waist centre-of-mass and walk-flight part of mq_merge. */
+void mq_merge_body(struct mq_stats *total, const struct mq_stats *s, int tag);
+
+/* Gait figures of a walk (issue 27 item 10), from world joint positions frame by frame,
+ * the same way for a replay and for motion capture.  A foot is on the floor on a frame
+ * where its ankle or its ball is within MQ_PLANT_DH of that point's lowest over the
+ * sequence and moves at most MQ_GAIT_SLOW along the floor (to or from a neighbouring
+ * frame: a foot lands at speed and leaves from still; the swinging foot passes at two to
+ * three times the walking speed, however low); a heel strike is the first frame of a run
+ * on the floor, a swing a run off it.
+ *   knee_min      least knee flexion (180 - the hip-knee-ankle angle) over each foot's
+ *                 time on the floor, the mean of every such run that starts and ends in
+ *                 the sequence, degrees
+ *   double_pct    share of the frames between the first and the last heel strike with
+ *                 both feet on the floor, per cent
+ *   toe_clear     lowest toe tip (the End Site under the ball, else the ball) above its
+ *                 own lowest in the middle third of each whole swing, mean, m
+ *   stride_legs   twice the mean step (the distance along the walk between the two ankles
+ *                 at each heel strike) over the leg length (hip-knee + knee-ankle, frame 0)
+ *   cadence       steps per minute: 60 over the mean time between consecutive heel strikes
+ * Joints: <Side>UpLeg, <Side>Leg, <Side>Foot, <Side>ToeBase, or UpperLeg_<S>,
+ * LowerLeg_<S>, Foot_<S>, Toes_<S> (S L or R). */
+#define MQ_GAIT_SLOW 1.0 /* m/s */
+struct mq_gait {
+	int strikes, stances, swings;  /* what the figures are means over */
+	double knee_min, double_pct, toe_clear, stride_legs, cadence;
+};
+/* w[f * sk->n + j] world positions of n frames dt apart.  0, or GP_ENOENT naming a joint
+ * that is missing, or GP_ELIMIT when the walk has fewer than two heel strikes. */
+int mq_gait(const struct skel *sk, const vec3 *w, int n, double dt, struct mq_gait *out,
+    struct gp_error *err);
 
 /* The centre of mass of a pose (b->nseg > 0). */
 void mq_com(const struct mq_body *b, const struct ctl_pose *pose, double out[3]);

@@ -3,6 +3,7 @@
  * the reasons the control core gave (as codes: the panel picks the long text when it
  * fits, else the short one), plus the waist-engagement meter. */
 #include <math.h>
+#include <stdio.h>
 
 #include "tui/tui_curses.h"
 
@@ -55,15 +56,26 @@ mode_panel_draw(struct tui *T)
 
 	tui_text(T, r->y, x, w, ST_TITLE, "MODE %-8s  active leg %c", ctl_family_name(v->family),
 	    legs[v->active_leg >= 0 && v->active_leg <= 1 ? v->active_leg + 1 : 0]);
-	ctl_view_why(v, 0, &why);
-	mode_reason_fit(fit, sizeof fit, &why, CTL_TEXT_LONG, w);
+	/* Frame 0 is the state at rest, before the first step: the glove panels already
+	 * show the samples of t = 0, which the core has not read yet, so its reasons
+	 * ("glove absent") would contradict them. */
+	if (T->frame == 0) {
+		snprintf(fit, sizeof fit, "at rest: the first step reads the gloves");
+	} else {
+		ctl_view_why(v, 0, &why);
+		mode_reason_fit(fit, sizeof fit, &why, CTL_TEXT_LONG, w);
+	}
 	tui_str(T, r->y + 1, x, w, ST_NORMAL, fit);
 	for (int i = 0; i < 2; i++) {
 		const char *hn = ctl_hand_name(v->hand[i]);
 
-		/* the line shows the hand's mode already: the bare form leaves room for numbers */
-		ctl_view_why(v, 1 + i, &why);
-		mode_reason_fit(fit, sizeof fit, &why, CTL_TEXT_BARE, w - 7);
+		if (T->frame == 0) {
+			snprintf(fit, sizeof fit, "at rest");
+		} else {
+			/* the line shows the hand's mode already: the bare form leaves room */
+			ctl_view_why(v, 1 + i, &why);
+			mode_reason_fit(fit, sizeof fit, &why, CTL_TEXT_BARE, w - 7);
+		}
 		tui_text(T, r->y + 2 + i, x, w, i ? ST_RIGHT : ST_LEFT, "%c %-4s %s", i ? 'R' : 'L',
 		    hn, fit);
 	}

@@ -50,6 +50,7 @@ setup(const struct layout *l)
 	T.o = &O;
 	T.cfg = &R.cfg;
 	T.runs = T.run_buf[0];
+	T.frame = 1; /* past frame 0, which the panel shows "at rest" without the reasons */
 	tui_layout_compute(&T.L, l->cols, l->rows);
 }
 

@@ -48,7 +48,7 @@ check "--joints defaults to none" \
     '"$G" replay --headless "$tr" | head -n 1 | grep -q "\"joints\":{}}$"'
 check "--heading ends every frame with the heading in degrees, after joints" \
     '"$G" replay --headless --heading --joints Hips "$top/traces/walk-turn.trace" |
-     sed -n "300p" | grep -q "\"joints\":{\"Hips\":\[[-0-9.,]*\]},\"heading\":83.0[0-9]*}$"'
+     sed -n "300p" | grep -q "\"joints\":{\"Hips\":\[[-0-9.,]*\]},\"heading\":83.5[0-9]*}$"'
 out=$("$G" replay --headless --output none "$tr"); rc=$?
 check "--output none prints nothing and exits 0" '[ $rc -eq 0 ] && [ -z "$out" ]'
 "$G" replay --headless --joints Tail "$tr" > /dev/null 2> "$T/err"; rc=$?
@@ -217,7 +217,7 @@ check "the man page's example trace passes glovepup test" '[ $rc -eq 0 ]'
 i=0
 while read -r cmd; do
 	i=$((i + 1))
-	(cd "$top" && GLOVEPUP_BIN=$G sh -c "$(echo "$cmd" | sed "s|^glovepup |\"\$GLOVEPUP_BIN\" |; s|example.trace|$T/example.trace|g; s|walk.trace|traces/motion-walk.trace|g; s|session.trace|$T/session.trace|g")" \
+	(cd "$top" && GLOVEPUP_BIN=$G sh -c "$(echo "$cmd" | sed "s|^glovepup |\"\$GLOVEPUP_BIN\" |; s|example.trace|$T/example.trace|g; s|session.trace|$T/session.trace|g")" \
 	    > "$T/ex$i.out" 2>&1 < /dev/null)
 	rc=$?
 	check "man page example $i runs: $cmd" '[ $rc -eq 0 ]'
