@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h> /* fsync */
 
+#include "core/ascii.h"
 #include "core/file.h"
 #include "core/num.h"
 
@@ -100,12 +101,6 @@ lex_next(struct lex *lx, struct tok *t)
 	t->len = (size_t)(lx->p - t->s);
 }
 
-static int
-lower(int c)
-{
-	return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
-}
-
 /* ASCII case-insensitive prefix test (locale-free); kw is lower case. */
 static int
 ci_prefix(const char *s, size_t len, const char *kw)
@@ -115,7 +110,7 @@ ci_prefix(const char *s, size_t len, const char *kw)
 	if (len < k)
 		return 0;
 	for (size_t i = 0; i < k; i++)
-		if (lower((unsigned char)s[i]) != kw[i])
+		if (gp_lower((unsigned char)s[i]) != kw[i])
 			return 0;
 	return 1;
 }

@@ -16,6 +16,7 @@
 
 #include <ini.h>
 
+#include "core/ascii.h"
 #include "core/editdist.h"
 #include "core/err.h"
 #include "core/file.h"
@@ -448,13 +449,6 @@ fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
 	return code;
 }
 
-/* ASCII only: tolower() would follow the locale. */
-static char
-lower(char c)
-{
-	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
-}
-
 /* Only candidates within 3 edits are ever suggested, and the distance is at least the
  * difference in length: skip the rest without the quadratic work. */
 static void
@@ -766,7 +760,7 @@ valid_motion_name(const char *s, size_t len)
 	if (len == 0 || len >= CFG_NAME_MAX)
 		return 0;
 	for (size_t i = 0; i < len; i++)
-		if (!(lower(s[i]) >= 'a' && lower(s[i]) <= 'z') && !(s[i] >= '0' && s[i] <= '9') &&
+		if (!(gp_lower(s[i]) >= 'a' && gp_lower(s[i]) <= 'z') && !(s[i] >= '0' && s[i] <= '9') &&
 		    s[i] != '_' && s[i] != '-')
 			return 0;
 	return 1;
@@ -838,7 +832,7 @@ read_word(const char *s, char *w, size_t n)
 {
 	size_t k = 0;
 
-	for (; (lower(*s) >= 'a' && lower(*s) <= 'z') || (*s >= '0' && *s <= '9') || *s == '_';
+	for (; (gp_lower(*s) >= 'a' && gp_lower(*s) <= 'z') || (*s >= '0' && *s <= '9') || *s == '_';
 	    s++)
 		if (k + 1 < n)
 			w[k++] = *s;

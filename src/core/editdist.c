@@ -3,14 +3,8 @@
  * of Levenshtein's edits), the one all suggestions use so that they agree. */
 #include <string.h>
 
+#include "core/ascii.h"
 #include "core/editdist.h"
-
-/* ASCII only: tolower() would follow the locale. */
-static char
-lower(char c)
-{
-	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
-}
 
 /* Three rows suffice: a swap looks two rows back. */
 int
@@ -28,14 +22,14 @@ gp_edit_distance(const char *a, const char *b)
 
 		cur[0] = i;
 		for (int j = 1; j <= lb; j++) {
-			int d = prev[j - 1] + (lower(a[i - 1]) != lower(b[j - 1]));
+			int d = prev[j - 1] + (gp_lower(a[i - 1]) != gp_lower(b[j - 1]));
 
 			if (prev[j] + 1 < d)
 				d = prev[j] + 1;
 			if (cur[j - 1] + 1 < d)
 				d = cur[j - 1] + 1;
-			if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
-			    lower(a[i - 2]) == lower(b[j - 1]) && pp[j - 2] + 1 < d)
+			if (i > 1 && j > 1 && gp_lower(a[i - 1]) == gp_lower(b[j - 2]) &&
+			    gp_lower(a[i - 2]) == gp_lower(b[j - 1]) && pp[j - 2] + 1 < d)
 				d = pp[j - 2] + 1;
 			cur[j] = d;
 		}

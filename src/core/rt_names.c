@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/ascii.h"
 #include "core/err.h"
 #include "core/file.h"
 
@@ -66,12 +67,6 @@ static const struct convention conventions[] = {
 };
 #define NCONV ((int)(sizeof(conventions) / sizeof(conventions[0])))
 
-static int
-lower(int c)
-{
-	return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
-}
-
 /* The part of a joint name after its last ':' ("mixamorig:Hips" -> "Hips"). */
 static const char *
 bare(const char *s)
@@ -101,7 +96,7 @@ name_is(const char *s, const char *p, size_t n, const char *side)
 	}
 	want[o] = '\0';
 	for (o = 0; s[o] != '\0' && want[o] != '\0'; o++)
-		if (lower((unsigned char)s[o]) != lower((unsigned char)want[o]))
+		if (gp_lower((unsigned char)s[o]) != gp_lower((unsigned char)want[o]))
 			return 0;
 	return s[o] == '\0' && want[o] == '\0';
 }
@@ -238,7 +233,7 @@ name_side(const char *name)
 	char low[SKEL_NAME_MAX];
 
 	for (size_t i = 0; i <= l; i++)
-		low[i] = (char)lower((unsigned char)b[i]);
+		low[i] = (char)gp_lower((unsigned char)b[i]);
 	if (strstr(low, "left") != NULL)
 		return -1;
 	if (strstr(low, "right") != NULL)
