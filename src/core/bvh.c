@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h> /* fsync */
 
+#include "core/ascii.h"
 #include "core/file.h"
 #include "core/num.h"
 
@@ -100,12 +101,6 @@ lex_next(struct lex *lx, struct tok *t)
 	t->len = (size_t)(lx->p - t->s);
 }
 
-static int
-lower(int c)
-{
-	return c >= 'A' && c <= 'Z' ? c + ('a' - 'A') : c;
-}
-
 /* ASCII case-insensitive prefix test (locale-free); kw is lower case. */
 static int
 ci_prefix(const char *s, size_t len, const char *kw)
@@ -115,7 +110,7 @@ ci_prefix(const char *s, size_t len, const char *kw)
 	if (len < k)
 		return 0;
 	for (size_t i = 0; i < k; i++)
-		if (lower((unsigned char)s[i]) != kw[i])
+		if (gp_lower((unsigned char)s[i]) != kw[i])
 			return 0;
 	return 1;
 }
@@ -1656,7 +1651,7 @@ write_frames(struct writer *w, char *line)
 }
 
 static int
-write_all(struct writer *w)
+write_document(struct writer *w)
 {
 	const struct bvh *b = w->b;
 	const char *dp = localeconv()->decimal_point;
@@ -1701,7 +1696,7 @@ bvh_write(FILE *f, const struct bvh *b, double scale, struct gp_error *err)
 	if (w.wj == NULL || w.dfs == NULL)
 		rc = gp_error_set(err, GP_ENOMEM, NULL, 0, 0, "out of memory");
 	else
-		rc = write_all(&w);
+		rc = write_document(&w);
 	free(w.wj);
 	free(w.dfs);
 	if (rc == 0 && (fflush(f) != 0 || ferror(f)))

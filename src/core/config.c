@@ -16,6 +16,7 @@
 
 #include <ini.h>
 
+#include "core/ascii.h"
 #include "core/editdist.h"
 #include "core/err.h"
 #include "core/file.h"
@@ -448,13 +449,6 @@ fail(struct load_ctx *x, int code, const char *key, const char *fmt, ...)
 	return code;
 }
 
-/* ASCII only: tolower() would follow the locale. */
-static char
-lower(char c)
-{
-	return c >= 'A' && c <= 'Z' ? (char)(c - 'A' + 'a') : c;
-}
-
 /* Only candidates within 3 edits are ever suggested, and the distance is at least the
  * difference in length: skip the rest without the quadratic work. */
 static void
@@ -694,19 +688,6 @@ dir_of(const char *file, char *buf, size_t n)
 		snprintf(buf, n, "%.*s", (int)(slash - file), file);
 }
 
-static int
-join_path(const char *dir, const char *rel, char *buf, size_t n)
-{
-	int len;
-
-	if (rel[0] == '/' || dir[0] == '\0' || strcmp(dir, ".") == 0)
-		len = snprintf(buf, n, "%s", rel);
-	else
-		len = snprintf(buf, n, "%s%s%s", dir, dir[strlen(dir) - 1] == '/' ? "" : "/",
-		    rel);
-	return len >= 0 && (size_t)len < n ? GP_OK : GP_ELIMIT;
-}
-
 /* motion.table: the named file replaces the whole motion table at this point. */
 static int
 set_table(struct load_ctx *x, const struct keydef *k, const char *value)
@@ -726,7 +707,7 @@ set_table(struct load_ctx *x, const struct keydef *k, const char *value)
 			return fail(x, GP_EINVAL, k->name, "%s must come before any [motion.NAME] "
 			    "section (it replaces the whole table)", k->name);
 	dir_of(x->file, dir, sizeof(dir));
-	if (join_path(dir, value, path, sizeof(path)) != GP_OK)
+	if (gp_join_path(dir, value, path, sizeof(path)) != GP_OK)
 		return fail(x, GP_ELIMIT, k->name, "%s: the file name is too long", k->name);
 	if (x->c->confine[0] != '\0') {
 		enum gp_world w = gp_trace_file(path, x->c->confine, gp_datadir(dir,
@@ -779,7 +760,7 @@ valid_motion_name(const char *s, size_t len)
 	if (len == 0 || len >= CFG_NAME_MAX)
 		return 0;
 	for (size_t i = 0; i < len; i++)
-		if (!(lower(s[i]) >= 'a' && lower(s[i]) <= 'z') && !(s[i] >= '0' && s[i] <= '9') &&
+		if (!(gp_lower(s[i]) >= 'a' && gp_lower(s[i]) <= 'z') && !(s[i] >= '0' && s[i] <= '9') &&
 		    s[i] != '_' && s[i] != '-')
 			return 0;
 	return 1;
@@ -851,7 +832,7 @@ read_word(const char *s, char *w, size_t n)
 {
 	size_t k = 0;
 
-	for (; (lower(*s) >= 'a' && lower(*s) <= 'z') || (*s >= '0' && *s <= '9') || *s == '_';
+	for (; (gp_lower(*s) >= 'a' && gp_lower(*s) <= 'z') || (*s >= '0' && *s <= '9') || *s == '_';
 	    s++)
 		if (k + 1 < n)
 			w[k++] = *s;
@@ -1809,7 +1790,7 @@ motion_path(const struct gp_config *c, int motion, int map, const char *datadir,
 			buf[0] = '\0';
 		return GP_OK;
 	}
-	return join_path(base[0] != '\0' ? base : datadir, rel, buf, n);
+	return gp_join_path(base[0] != '\0' ? base : datadir, rel, buf, n);
 }
 
 int
