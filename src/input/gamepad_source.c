@@ -403,6 +403,14 @@ gp_close(struct glove_source *src)
 	src->impl = NULL;
 }
 
+static int
+gp_wait_fd(struct glove_source *src)
+{
+	struct pad_src *ps = src->impl;
+
+	return ps->dev != NULL ? ps->fd : -1;
+}
+
 int
 gamepad_source_open(struct glove_source *src, const char *dev, const struct gp_config *cfg,
     struct gp_error *err)
@@ -432,6 +440,7 @@ gamepad_source_open(struct glove_source *src, const char *dev, const struct gp_c
 	src->kind = "gamepad";
 	src->impl = ps;
 	src->poll = gp_poll;
+	src->wait_fd = gp_wait_fd;
 	src->status = gp_status;
 	src->close = gp_close;
 	return GP_OK;

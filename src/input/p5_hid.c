@@ -10,6 +10,8 @@
 #include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <hidapi.h>
 #include <pthread.h>
 #include <stdio.h>
@@ -24,6 +26,7 @@
 
 struct hid_ctx {
 	char err[256];
+	int wake[2];          /* a pipe: the reader threads write a byte per packet */
 };
 
 struct hid_pkt {
@@ -36,6 +39,7 @@ struct hid_pkt {
  * open, so only it touches the device's input queue from then on. */
 struct hid_dev {
 	hid_device *h;
+	int wake;             /* the write end of the context's pipe, or -1 */
 	pthread_t th;
 	int started;
 	pthread_mutex_t mu;   /* guards everything below */
@@ -46,7 +50,7 @@ struct hid_dev {
 	struct hid_pkt ring[HID_RING];
 };
 
-static struct hid_ctx the_ctx;
+static struct hid_ctx the_ctx = { "", { -1, -1 } };
 
 static int
 hid_t_enumerate(void *ctx, struct p5_devinfo *out, int max)
@@ -79,7 +83,6 @@ hid_t_open(void *ctx, const char *path)
 {
 	struct hid_dev *d = calloc(1, sizeof(*d));
 
-	(void)ctx;
 	if (d == NULL)
 		return NULL;
 	if ((d->h = hid_open_path(path)) == NULL) {
@@ -87,6 +90,7 @@ hid_t_open(void *ctx, const char *path)
 		return NULL;
 	}
 	pthread_mutex_init(&d->mu, NULL);
+	d->wake = ((struct hid_ctx *)ctx)->wake[1];
 	return d;
 }
 
@@ -111,6 +115,8 @@ hid_reader(void *arg)
 		if (n < 0) {
 			d->failed = 1;
 			pthread_mutex_unlock(&d->mu);
+			if (d->wake >= 0)
+				(void)!write(d->wake, "", 1);  /* the loss is news too */
 			break;
 		}
 		/* a caller that has not read for 32 s loses the oldest packets, as hidapi
@@ -126,6 +132,9 @@ hid_reader(void *arg)
 		}
 		d->tail++;
 		pthread_mutex_unlock(&d->mu);
+		/* wake the caller's poll(2); a full pipe has a wake-up pending already */
+		if (d->wake >= 0 && write(d->wake, "", 1) < 0 && errno != EAGAIN)
+			d->wake = -1;
 	}
 	return NULL;
 }
@@ -226,10 +235,33 @@ hid_t_error(void *ctx, void *dev)
 	return c->err;
 }
 
+static int
+hid_t_wait_fd(void *ctx)
+{
+	return ((struct hid_ctx *)ctx)->wake[0];
+}
+
+static void
+hid_t_wait_clear(void *ctx)
+{
+	struct hid_ctx *c = ctx;
+	char buf[256];
+
+	if (c->wake[0] >= 0)
+		while (read(c->wake[0], buf, sizeof(buf)) > 0)
+			;
+}
+
 static void
 hid_t_fini(void *ctx)
 {
-	(void)ctx;
+	struct hid_ctx *c = ctx;
+
+	for (int i = 0; i < 2; i++) {
+		if (c->wake[i] >= 0)
+			close(c->wake[i]);
+		c->wake[i] = -1;
+	}
 	hid_exit();
 }
 
@@ -264,6 +296,17 @@ p5_hid_transport(struct p5_transport *t)
 	if (hid_init() != 0)
 		return -1;
 	t->ctx = &the_ctx;
+	/* no pipe (out of descriptors): the caller polls on its timer, as with no thread */
+	if (the_ctx.wake[0] < 0 && pipe(the_ctx.wake) == 0) {
+		for (int i = 0; i < 2; i++) {
+			fcntl(the_ctx.wake[i], F_SETFL, fcntl(the_ctx.wake[i], F_GETFL) | O_NONBLOCK);
+			fcntl(the_ctx.wake[i], F_SETFD, FD_CLOEXEC);
+		}
+	} else if (the_ctx.wake[0] < 0) {
+		the_ctx.wake[0] = the_ctx.wake[1] = -1;
+	}
+	t->wait_fd = hid_t_wait_fd;
+	t->wait_clear = hid_t_wait_clear;
 	t->enumerate = hid_t_enumerate;
 	t->open = hid_t_open;
 	t->read = hid_t_read;

@@ -338,6 +338,9 @@ src_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 	int n = 0, free_slot = 0;
 
 	s->now = now;
+	/* before the rings are read: a packet that comes after this wakes the caller again */
+	if (s->tr.wait_clear != NULL)
+		s->tr.wait_clear(s->tr.ctx);
 	for (int i = 0; i < P5_MAX_GLOVES; i++) {
 		if (s->g[i].open)
 			n += glove_drain(s, &s->g[i], now, emit, ctx);
@@ -422,6 +425,14 @@ src_close(struct glove_source *src)
 	src->impl = NULL;
 }
 
+static int
+src_wait_fd(struct glove_source *src)
+{
+	struct p5_src *s = src->impl;
+
+	return s->tr.wait_fd != NULL ? s->tr.wait_fd(s->tr.ctx) : -1;
+}
+
 int
 p5_source_open(struct glove_source *src, const struct p5_transport *tr,
     const struct p5_options *opt, struct gp_error *err)
@@ -438,6 +449,7 @@ p5_source_open(struct glove_source *src, const struct p5_transport *tr,
 	src->kind = "p5";
 	src->impl = s;
 	src->poll = src_poll;
+	src->wait_fd = src_wait_fd;
 	src->status = src_status;
 	src->close = src_close;
 	return GP_OK;

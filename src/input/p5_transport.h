@@ -46,6 +46,12 @@ struct p5_transport {
 	/* Whether the tower at path is still plugged in: 1, 0 (gone), -1 unknown; may be
 	 * NULL.  Asked when an open fails, so an unplugged tower says so. */
 	int (*present)(void *ctx, const char *path);
+	/* A descriptor that turns readable when a packet has come since the last wait_clear
+	 * (the reader threads signal it), or -1; may be NULL.  wait_clear empties it: the
+	 * source calls it before it reads, so a packet that comes later wakes the caller
+	 * again. */
+	int (*wait_fd)(void *ctx);
+	void (*wait_clear)(void *ctx);
 };
 
 /* The hidapi-libusb transport (p5_hid.c).  Returns 0, or -1 when hid_init fails. */

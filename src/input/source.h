@@ -16,6 +16,12 @@ struct glove_source {
 	 * emit, without blocking.  Returns the number delivered, or a negative gp_code on a
 	 * failure the caller should report (a disconnect is not one: it is a sample flag). */
 	int (*poll)(struct glove_source *src, double now, glove_emit_fn emit, void *ctx);
+	/* A file descriptor that poll(2) sees readable (POLLIN) when a sample may be waiting,
+	 * or -1 when there is none now; NULL for a source without one (a trace, the virtual
+	 * glove), which the caller polls on a timer.  It may change from one poll to the next
+	 * (a device replugged), and a wake-up may find nothing: the caller polls, that is all.
+	 * The live loop sleeps on it and steps on each sample (docs/clock.md). */
+	int (*wait_fd)(struct glove_source *src);
 	/* One line for a person: "connected, 41 Hz", "disconnected, rescanning". */
 	const char *(*status)(struct glove_source *src, int side);
 	void (*close)(struct glove_source *src);

@@ -26,6 +26,8 @@
 #include <string.h>
 #include <sys/socket.h>
 #include <sys/types.h>
+#include <sys/uio.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "core/qmath.h"
@@ -621,6 +623,7 @@ struct vmc_src {
 	struct vmc_state st;
 	int fd;
 	double now;             /* the last poll's clock, for the status lines */
+	double last_at;         /* the last datagram's time: times never go back */
 	char where[80];
 	char status[2][224];
 	unsigned char buf[65536];
@@ -662,15 +665,72 @@ vs_emit_hands(struct vmc_src *vs, double now, glove_emit_fn emit, void *ctx, int
 	}
 }
 
+static double
+clock_s(clockid_t id)
+{
+	struct timespec ts;
+
+	clock_gettime(id, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* One datagram into vs->buf: its length (> sizeof buf: truncated), or -1 when none is
+ * waiting.  *at is when the kernel received it, on the caller's clock (now is that clock
+ * at this poll, real the system's), or now when the kernel gave no time. */
+static ssize_t
+vs_recv(struct vmc_src *vs, double now, double real, double *at)
+{
+	union {
+		char b[CMSG_SPACE(sizeof(struct timespec))];
+		struct cmsghdr align;
+	} cb;
+	struct iovec iov = { vs->buf, sizeof(vs->buf) };
+	struct msghdr mh;
+	ssize_t got;
+
+	memset(&mh, 0, sizeof(mh));
+	mh.msg_iov = &iov;
+	mh.msg_iovlen = 1;
+	mh.msg_control = cb.b;
+	mh.msg_controllen = sizeof(cb.b);
+	*at = now;
+	if ((got = recvmsg(vs->fd, &mh, MSG_DONTWAIT | MSG_TRUNC)) < 0)
+		return -1;
+#ifdef SO_TIMESTAMPNS
+	for (struct cmsghdr *c = CMSG_FIRSTHDR(&mh); c != NULL; c = CMSG_NXTHDR(&mh, c)) {
+		if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_TIMESTAMPNS) {
+			struct timespec ts;
+			double ago;
+
+			memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+			ago = real - ((double)ts.tv_sec + (double)ts.tv_nsec * 1e-9);
+			/* a clock set back or forth meanwhile: the time of the poll */
+			if (ago >= 0.0 && ago < 1.0)
+				*at = now - ago;
+		}
+	}
+#endif
+	/* a time of its own, after the last one: each datagram is a sample of its own */
+	if (*at <= vs->last_at)
+		*at = vs->last_at + 1e-6;
+	vs->last_at = *at;
+	return got;
+}
+
+/* Each datagram is a sample of the hands it moves, at the time it came: a live loop that
+ * steps on each sample steps once per datagram, however many waited (docs/clock.md). */
 static int
 vs_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 {
 	struct vmc_src *vs = src->impl;
+	double real = clock_s(CLOCK_REALTIME), at;
 	int n = 0;
 
 	vs->now = now;
+	if (vs->last_at > now + 1.0)
+		vs->last_at = -1e9;  /* a new clock, which started again (a new session) */
 	for (int k = 0; k < VMC_MAX_DATAGRAMS; k++) {
-		ssize_t got = recv(vs->fd, vs->buf, sizeof(vs->buf), MSG_DONTWAIT | MSG_TRUNC);
+		ssize_t got = vs_recv(vs, now, real, &at);
 
 		if (got < 0)
 			break; /* EAGAIN: all read; anything else: try again next poll */
@@ -678,10 +738,18 @@ vs_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 			vs->st.dropped++;
 			continue;
 		}
-		vmc_feed(&vs->st, vs->buf, (size_t)got, now);
+		vmc_feed(&vs->st, vs->buf, (size_t)got, at);
+		vs_emit_hands(vs, at, emit, ctx, &n);
 	}
+	/* a sender gone silent: the hands it left are lost now */
 	vs_emit_hands(vs, now, emit, ctx, &n);
 	return n;
+}
+
+static int
+vs_wait_fd(struct glove_source *src)
+{
+	return ((struct vmc_src *)src->impl)->fd;
 }
 
 static const char *
@@ -753,10 +821,20 @@ vmc_source_open(struct glove_source *src, const char *spec, const struct gp_conf
 	}
 	vmc_state_init(&vs->st, cfg);
 	vs->fd = fd;
+	vs->last_at = -1e9;
+#ifdef SO_TIMESTAMPNS
+	/* each datagram's time of arrival, not the time a poll got round to it */
+	{
+		int on = 1;
+
+		(void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on));
+	}
+#endif
 	snprintf(vs->where, sizeof(vs->where), "%s:%s", host, port);
 	src->kind = "vmc";
 	src->impl = vs;
 	src->poll = vs_poll;
+	src->wait_fd = vs_wait_fd;
 	src->status = vs_status;
 	src->close = vs_close;
 	return GP_OK;

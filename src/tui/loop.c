@@ -1,11 +1,13 @@
-/* loop.c - the one loop: wall clock (or none), fixed-rate control steps, input, signals,
- * and at most one paint per frame at the --fps cap, skipped when the composed frame's
- * hash did not change.  Owns the terminal: set up, restored on every exit path. */
+/* loop.c - the one loop: wall clock (or none), control steps (on each sample for live
+ * sources, at a fixed rate for the others: docs/clock.md), input, signals, and at most
+ * one paint per frame at the --fps cap, skipped when the composed frame's hash did not
+ * change.  Owns the terminal: set up, restored on every exit path. */
 #include <errno.h>
 #include <fcntl.h>
 #include <langinfo.h>
 #include <locale.h>
 #include <math.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -84,14 +86,15 @@ tui_can_run(char *why, size_t n)
 }
 
 void
-tui_dump_line(FILE *f, long frame, const struct ctl_view *v)
+tui_dump_line(FILE *f, long frame, const struct ctl_view *v, const char *extra)
 {
 	static const char *const legs[3] = { "none", "L", "R" };
 	int leg = v->active_leg >= 0 && v->active_leg <= 1 ? v->active_leg + 1 : 0;
 
-	fprintf(f, "%ld %.6f %s %s %s %s %s %s\n", frame, v->t, ctl_family_name(v->family),
+	fprintf(f, "%ld %.6f %s %s %s %s %s %s%s%s\n", frame, v->t, ctl_family_name(v->family),
 	    ctl_hand_name(v->hand[0]), ctl_hand_name(v->hand[1]), legs[leg],
-	    v->motion_name != NULL ? v->motion_name : "none", ctl_playback_name(v->playback));
+	    v->motion_name != NULL ? v->motion_name : "none", ctl_playback_name(v->playback),
+	    extra != NULL && *extra != '\0' ? " " : "", extra != NULL ? extra : "");
 }
 
 static void
@@ -103,6 +106,9 @@ tlog(const struct tui *T, const char *msg)
 	}
 }
 
+static void live_step(struct tui *T);
+static void live_poll(struct tui *T);
+
 /* Each sample as it arrives: recentring offset, button edges (glove shortcuts), rate. */
 static void
 on_sample(void *ctx, const struct glove_sample *s, const char *raw)
@@ -112,6 +118,11 @@ on_sample(void *ctx, const struct glove_sample *s, const char *raw)
 
 	if (T->o->tap != NULL && !T->quit && T->o->tap(T->o->tap_ctx, s, raw) != 0)
 		T->quit = 1;
+	/* live: a second sample of a hand already waiting steps the ones waiting first */
+	if (T->per_sample && lclock_arrive(&T->lc, i, s->t)) {
+		live_step(T);
+		lclock_arrive(&T->lc, i, s->t);
+	}
 	T->glove[i] = *s;
 	for (int k = 0; k < 3; k++)
 		T->glove[i].pos[k] += T->offset[i][k];
@@ -125,7 +136,13 @@ on_sample(void *ctx, const struct glove_sample *s, const char *raw)
 static void
 first_poll(struct tui *T)
 {
-	T->src->poll(T->src, 0.0, on_sample, T);
+	if (T->per_sample) {
+		T->t0 = now_s();
+		lclock_init(&T->lc, 0.0, T->dt);
+		live_poll(T);
+	} else {
+		T->src->poll(T->src, 0.0, on_sample, T);
+	}
 	T->count[0] = T->count[1] = 0;
 }
 
@@ -178,17 +195,14 @@ restart(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 	first_poll(T);
 }
 
+/* One control step of dt seconds, at time t, with the samples held; then what follows
+ * each step: the streams (VMC, OSC), the calibration note, the rate, --dump-state. */
 static void
-step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+advance(struct tui *T, const struct ctl_model *m, struct ctl_state *s, double dt, double t,
+    const char *cause)
 {
 	const struct glove_sample *g[2];
-	double t = (double)(T->frame + 1) * T->dt;
-	int rc = T->src->poll(T->src, t, on_sample, T);
 
-	if (rc < 0) {
-		snprintf(T->note, sizeof T->note, "glove source error %d", rc);
-		tlog(T, T->note);
-	}
 	for (int i = 0; i < 2; i++) {
 		unsigned b = T->have[i] ? T->glove[i].buttons : 0;
 
@@ -199,7 +213,7 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		T->prev_buttons[i] = b;
 		g[i] = T->have[i] ? &T->glove[i] : NULL;
 	}
-	ctl_step(m, s, g, T->dt, &T->pose, &T->view_s);
+	ctl_step(m, s, g, dt, &T->pose, &T->view_s);
 	calib_quality_note(T);
 	if (T->o->on_step != NULL)
 		T->o->on_step(T->o->step_ctx, t, g, &T->pose, &T->view_s);
@@ -218,8 +232,63 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		T->count[0] = T->count[1] = 0;
 		T->rate_t0 = t;
 	}
-	if (T->o->dump != NULL)
-		tui_dump_line(T->o->dump, T->frame, &T->view_s);
+	if (T->o->dump != NULL) {
+		char why[48] = "";
+
+		/* live: what made the step and its dt, after what headless output has */
+		if (cause != NULL)
+			snprintf(why, sizeof why, "%s %.6f", cause, dt);
+		tui_dump_line(T->o->dump, T->frame, &T->view_s, why);
+	}
+}
+
+/* The fixed-rate step (replay, demo, virtual; live with --no-clock): the source is read
+ * up to the frame's time and its latest sample per hand held. */
+static void
+step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	double t = (double)(T->frame + 1) * T->dt;
+	int rc = T->src->poll(T->src, t, on_sample, T);
+
+	if (rc < 0) {
+		snprintf(T->note, sizeof T->note, "glove source error %d", rc);
+		tlog(T, T->note);
+	}
+	advance(T, m, s, T->dt, t, NULL);
+}
+
+/* Live: step the samples waiting, at their step time (core/liveclock.h), which the
+ * samples then carry, so the core's speeds use the same times as its dt. */
+static void
+live_step(struct tui *T)
+{
+	unsigned held = T->lc.held;
+	double at, dt = lclock_step(&T->lc, &at);
+
+	if (dt < 0.0)
+		return;
+	for (int i = 0; i < 2; i++)
+		if (held & (1u << i))
+			T->glove[i].t = at;
+	advance(T, T->model, T->state, dt, at, "sample");
+}
+
+/* Live: read every sample that came, stepping on each; with none for a while, an idle
+ * step at the fixed rate (clips play on, a lost glove is seen). */
+static void
+live_poll(struct tui *T)
+{
+	double now = now_s() - T->t0, at, dt;
+	int rc = T->src->poll(T->src, now, on_sample, T);
+
+	if (rc < 0) {
+		snprintf(T->note, sizeof T->note, "glove source error %d", rc);
+		tlog(T, T->note);
+	}
+	if (lclock_waiting(&T->lc))
+		live_step(T);
+	if ((dt = lclock_idle(&T->lc, now, &at)) >= 0.0)
+		advance(T, T->model, T->state, dt, at, "idle");
 }
 
 static void
@@ -501,14 +570,7 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 
 	while (!got_stop && !T->quit) {
 		double t = now_s();
-		/* wake for the next step, not only the next paint: a glove report then reaches
-		 * the core (and the VMC stream) within one step instead of one paint */
-		double wake = next_paint;
-		int wait;
-
-		if (T->o->kind == TUI_LIVE && !T->ended && last + T->dt - acc < wake)
-			wake = last + T->dt - acc;
-		wait = (int)ceil((wake - t) * 1000.0);
+		int wait = (int)ceil((next_paint - t) * 1000.0);
 
 		if (got_tstp) {
 			suspend(T);
@@ -535,6 +597,49 @@ run_clock(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 			acc -= T->dt;
 			check_end(T, m, s);
 		}
+		if (t >= next_paint) {
+			maybe_paint(T);
+			next_paint += frame_s;
+			if (next_paint < t)
+				next_paint = t + frame_s;
+		}
+	}
+}
+
+/* Live: sleep in poll(2) on the terminal and the source's descriptor until a key, a
+ * sample, the next paint or the next idle step (a source with no descriptor: the next
+ * fixed-rate poll too); step on each sample as it comes; paint at the --fps cap. */
+static void
+run_live(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
+{
+	double frame_s = 1.0 / T->o->fps, next_paint = now_s(), last_poll = next_paint;
+
+	while (!got_stop && !T->quit) {
+		struct pollfd pf[2];
+		int fd = T->src->wait_fd != NULL ? T->src->wait_fd(T->src) : -1, nfd = 1, wait;
+		double t = now_s(), wake = next_paint, idle = T->t0 + lclock_idle_due(&T->lc);
+
+		if (idle < wake)
+			wake = idle;
+		if (fd < 0 && last_poll + T->dt < wake)
+			wake = last_poll + T->dt;
+		wait = (int)ceil((wake - t) * 1000.0);
+		if (got_tstp)
+			suspend(T);
+		if (got_cont) {
+			got_cont = 0;
+			T->force = 1;
+			T->clear = 1;
+		}
+		pf[0].fd = STDIN_FILENO, pf[0].events = POLLIN, pf[0].revents = 0;
+		if (fd >= 0)
+			pf[1].fd = fd, pf[1].events = POLLIN, pf[1].revents = 0, nfd = 2;
+		/* EINTR (a signal) and a timeout alike: look at everything below */
+		(void)poll(pf, (nfds_t)nfd, wait < 0 ? 0 : wait > 100 ? 100 : wait);
+		if (read_keys(T, 0, m, s))
+			return;
+		live_poll(T);
+		last_poll = t = now_s();
 		if (t >= next_paint) {
 			maybe_paint(T);
 			next_paint += frame_s;
@@ -593,9 +698,14 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 		return EXIT_FAILURE;
 	}
 	resize(T);
+	T->state = s;
+	/* live sources step on each sample; no_clock (tests, benchmarks) keeps the fixed rate */
+	T->per_sample = o->kind == TUI_LIVE && !o->no_clock;
 	first_poll(T);
 	if (o->no_clock)
 		run_no_clock(T, m, s);
+	else if (T->per_sample)
+		run_live(T, m, s);
 	else
 		run_clock(T, m, s);
 	screen_close(T, scr, saved_err);
@@ -605,6 +715,9 @@ tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_state *s
 			fprintf(o->log, "%s: stopped by signal %d\n", o->cmd, (int)got_stop);
 		fprintf(o->log, "%s: frames: stepped %ld, composed %ld, painted %ld\n", o->cmd,
 		    T->frame, T->composed, T->paints);
+		if (T->per_sample)
+			fprintf(o->log, "%s: steps: %ld on samples, %ld idle\n", o->cmd,
+			    T->lc.sample_steps, T->lc.idle_steps);
 	}
 	free(T);
 	return EXIT_SUCCESS;

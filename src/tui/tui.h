@@ -60,7 +60,8 @@ int tui_run(const struct tui_opts *o, const struct ctl_model *m, struct ctl_stat
     struct glove_source *src);
 
 /* One line of --dump-state for a view: "FRAME T control L R active_leg motion playback",
- * using the names headless output prints. */
-void tui_dump_line(FILE *f, long frame, const struct ctl_view *v);
+ * using the names headless output prints, then extra when it is not NULL or "" (live:
+ * "sample DT" or "idle DT", what made the step and its dt in seconds). */
+void tui_dump_line(FILE *f, long frame, const struct ctl_view *v, const char *extra);
 
 #endif

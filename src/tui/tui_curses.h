@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "core/ctl.h"
+#include "core/liveclock.h"
 #include "tui/canvas.h"
 #include "tui/figure.h"
 #include "tui/proj.h"
@@ -76,6 +77,12 @@ struct tui {
 	/* simulation */
 	long frame;           /* ctl steps done */
 	double dt;
+	/* live: a step on each sample as it arrives (core/liveclock.h), on the wall clock
+	 * from t0 (the first poll); off: fixed-rate steps (replay, demo, virtual) */
+	int per_sample;
+	double t0;
+	struct lclock lc;
+	struct ctl_state *state;
 	int ended;            /* replay reached the end (and does not loop) */
 	int quit;             /* the tap asked to stop */
 	struct glove_sample glove[2];

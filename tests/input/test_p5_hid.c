@@ -186,7 +186,7 @@ static struct p5_transport
 fake_transport(struct fake *f)
 {
 	struct p5_transport t = { f, f_enumerate, f_open, f_read, f_get_feature, f_send_feature,
-		f_close, f_error, NULL, NULL, f_age, NULL };
+		f_close, f_error, NULL, NULL, f_age, NULL, NULL, NULL };
 
 	return t;
 }
