@@ -11,11 +11,19 @@
  *   bench_p5 --recv S OUT PORTFILE   receive UDP datagrams on 127.0.0.1 for S seconds
  *                             (the port goes to PORTFILE) and write each one's CLOCK_MONOTONIC
  *                             arrival to OUT: the VMC receiver for `glovepup live --vmc`
+ *   bench_p5 --vmc S PORT PORTFILE OUT   the VMC sender and receiver for `glovepup live
+ *                             --source vmc:127.0.0.1:PORT --vmc=127.0.0.1:<PORTFILE's port>`
+ *                             (tests/bench/p5_usb.sh): once live's stream is heard, S
+ *                             seconds of a left hand circling in ALVR-style datagrams
+ *                             (vmc.mode = direct) at 60 Hz; for each, the ms from its send
+ *                             to the next VMC datagram received, one a line to OUT
  *   bench_p5 --modes          "pipeline", for tests/bench/run's callgrind count
  *   bench_p5 --count N pipeline   N reports through the pipeline, silently */
 #include <arpa/inet.h>
+#include <math.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -276,6 +284,95 @@ run_recv(double secs, const char *outpath, const char *portpath)
 	return fclose(out) != 0;
 }
 
+/* OSC: a string padded to 4 bytes, a big-endian float */
+static size_t
+osc_str(uint8_t *b, size_t at, const char *s)
+{
+	size_t n = strlen(s) + 1;
+
+	memcpy(b + at, s, n);
+	while (n % 4)
+		b[at + n++] = 0;
+	return at + n;
+}
+
+static size_t
+osc_float(uint8_t *b, size_t at, float f)
+{
+	uint32_t u;
+
+	memcpy(&u, &f, 4);
+	b[at] = (uint8_t)(u >> 24), b[at + 1] = (uint8_t)(u >> 16);
+	b[at + 2] = (uint8_t)(u >> 8), b[at + 3] = (uint8_t)u;
+	return at + 4;
+}
+
+static int
+run_vmc(double secs, int port, const char *portpath, const char *outpath)
+{
+	struct sockaddr_in sa, to;
+	socklen_t sl = sizeof(sa);
+	int fd = socket(AF_INET, SOCK_DGRAM, 0), tx = socket(AF_INET, SOCK_DGRAM, 0);
+	FILE *out = fopen(outpath, "w"), *pf;
+	char buf[65536];
+	double t0, next;
+	long k = 0;
+
+	memset(&sa, 0, sizeof(sa));
+	sa.sin_family = AF_INET;
+	sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+	to = sa;
+	to.sin_port = htons((uint16_t)port);
+	if (fd < 0 || tx < 0 || out == NULL || bind(fd, (struct sockaddr *)&sa, sizeof(sa)) != 0 ||
+	    getsockname(fd, (struct sockaddr *)&sa, &sl) != 0 || (pf = fopen(portpath, "w")) == NULL)
+		return 1;
+	fprintf(pf, "%d\n", ntohs(sa.sin_port));
+	if (fclose(pf) != 0)
+		return 1;
+	/* live is up once its stream (idle steps) is heard: within 60 s, or fail */
+	{
+		struct pollfd p = { fd, POLLIN, 0 };
+
+		if (poll(&p, 1, 60000) != 1)
+			return 1;
+	}
+	t0 = next = now_s();
+	while (now_s() - t0 < secs) {
+		struct pollfd p = { fd, POLLIN, 0 };
+		struct timespec ts;
+		uint8_t m[128];
+		size_t n = 0;
+		double t = (double)k / 60.0, ts_send, wait;
+
+		while (recv(fd, buf, sizeof(buf), MSG_DONTWAIT) > 0)
+			;  /* what came before this send is not its answer */
+		n = osc_str(m, n, "/VMC/Ext/Bone/Pos");
+		n = osc_str(m, n, ",sfffffff");
+		n = osc_str(m, n, "LeftHand");
+		n = osc_float(m, n, (float)(-0.3 + 0.1 * cos(3 * t)));
+		n = osc_float(m, n, (float)(1.2 + 0.1 * sin(3 * t)));
+		n = osc_float(m, n, 0.25f);
+		n = osc_float(m, n, 0), n = osc_float(m, n, 0), n = osc_float(m, n, 0);
+		n = osc_float(m, n, 1);
+		ts_send = now_s();
+		if (sendto(tx, m, n, 0, (struct sockaddr *)&to, sizeof(to)) < 0)
+			return 1;
+		if (poll(&p, 1, 50) == 1 && recv(fd, buf, sizeof(buf), 0) > 0 && k >= 10)
+			fprintf(out, "%.4f\n", (now_s() - ts_send) * 1000);
+		k++;
+		next += 1.0 / 60.0;
+		wait = next - now_s();
+		if (wait > 0) {
+			ts.tv_sec = 0;
+			ts.tv_nsec = (long)(wait * 1e9);
+			nanosleep(&ts, NULL);
+		}
+	}
+	close(fd);
+	close(tx);
+	return fclose(out) != 0;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -289,9 +386,11 @@ main(int argc, char **argv)
 		return run_usb(atof(argv[2]), argv[3]);
 	if (argc == 5 && strcmp(argv[1], "--recv") == 0)
 		return run_recv(atof(argv[2]), argv[3], argv[4]);
+	if (argc == 6 && strcmp(argv[1], "--vmc") == 0)
+		return run_vmc(atof(argv[2]), atoi(argv[3]), argv[4], argv[5]);
 	if (argc != 1) {
 		fprintf(stderr, "usage: bench_p5 [--usb SECONDS OUT | --recv SECONDS OUT PORTFILE | "
-		    "--modes | --count N pipeline]\n");
+		    "--vmc SECONDS PORT PORTFILE OUT | --modes | --count N pipeline]\n");
 		return 2;
 	}
 	filter_lag();

@@ -6,7 +6,10 @@
 # completes each report to: the source emitting it, the pose leaving ctl_step, the VMC
 # datagram sent.  Median and p99 in ms.  Then the same stream through the real binary,
 # `glovepup live --vmc` in tmux: from the reaped URB to the first VMC datagram received
-# after it (live steps the core at a fixed 60 Hz and polls the glove when it wakes).
+# after it (live steps the core on each report as it arrives: docs/clock.md), printed as
+# "latency report-to-vmc" with wall lines (a loaded machine is slower; they never fail).
+# Last, VMC in and out: `glovepup live --source vmc --vmc`, from each datagram sent to the
+# next VMC datagram received ("latency vmc-to-vmc").
 set -u
 B=${1:-build/rel}
 E=$B/tests/usb/p5emu
@@ -87,18 +90,66 @@ i=0
 while [ ! -s "$tmp/live.rc" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
 tmux kill-server 2>/dev/null
 wait $rpid
+# each report's arrival (the reap of its third 8-byte packet), and the reap of the packet
+# after it (the next report's first, which the reassembler waits for to release it:
+# src/input/p5_chunk.h)
 awk '$3 == "reap" && $4 == 0 && $5 == 8 {
+	if (want) { print at, $1; want = 0 }
 	if (substr($6, 1, 2) == "01") { k = 1 } else if (k > 0) k++
-	if (k == 3) { print $1; k = 0 }
+	if (k == 3) { at = $1; want = 1; k = 0 }
 }' "$tmp/emu2.log" > "$tmp/arrive2.txt"
 sort -g "$tmp/recv.txt" > "$tmp/recv.sorted"
-awk 'NR == FNR { r[++n] = $1; next }
-	{ while (j < n && r[j + 1] < $1) j++; if (j < n) print (r[j + 1] - $1) * 1000 }' \
-    "$tmp/recv.sorted" "$tmp/arrive2.txt" | sort -g > "$tmp/ms2.txt"
+# COLUMN of arrive2.txt: the ms from it to the next VMC datagram received
+next_dgram() {
+	awk -v c="$1" 'NR == FNR { r[++n] = $1; next }
+	{ while (j < n && r[j + 1] < $c) j++; if (j < n) print (r[j + 1] - $c) * 1000 }' \
+	    "$tmp/recv.sorted" "$tmp/arrive2.txt" | sort -g
+}
+next_dgram 1 > "$tmp/ms2.txt"
+next_dgram 2 > "$tmp/ms3.txt"
 m=$(wc -l < "$tmp/ms2.txt")
 if [ "$m" -lt 50 ]; then
 	echo "  live --vmc: only $m reports matched a datagram"
 	exit 1
 fi
-awk '{ v[NR] = $1 } END { p = int(NR * 0.99); if (p < 1) p = 1
-	printf "  live --vmc (--fps 30): %d reports; reaped URB to the next VMC datagram: median %.2f ms, p99 %.2f ms\n", NR, v[int((NR + 1) / 2)], v[p] }' "$tmp/ms2.txt"
+# FILE: "median p99" of its sorted values
+stats() {
+	awk '{ v[NR] = $1 } END { p = int(NR * 0.99); if (p < 1) p = 1
+		printf "%.2f %.2f\n", v[int((NR + 1) / 2)], v[p] }' "$1"
+}
+set -- $(stats "$tmp/ms2.txt")
+echo "  live --vmc (--fps 30): $m reports; reaped URB that completes a report to the next VMC datagram:"
+echo "latency report-to-vmc: median $1 ms, p99 $2 ms"
+echo "wall latency.report_to_vmc.median $1 <= 1 ms"
+echo "wall latency.report_to_vmc.p99 $2 <= 3 ms"
+set -- $(stats "$tmp/ms3.txt")
+echo "  of which the reassembler's wait for the next report's first packet is most: from that"
+echo "  packet's reaped URB to the VMC datagram: median $1 ms, p99 $2 ms"
+echo "wall latency.release_to_vmc.median $1 <= 1 ms"
+
+# --- VMC in, VMC out: glovepup live --source vmc --vmc ----------------------------------
+printf '[vmc]\nmode = direct\n' > "$tmp/vmc.conf"
+vport=$((47000 + $$ % 5000))
+"$P" --vmc "$SECS" $vport "$tmp/vport" "$tmp/vmc_ms.txt" &
+vpid=$!
+i=0
+while [ ! -s "$tmp/vport" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+tmux new-session -d -s vmclat -x 120 -y 40 \
+    "'$G' live --source vmc:127.0.0.1:$vport --config '$tmp/vmc.conf' --vmc=127.0.0.1:$(cat "$tmp/vport"); echo \$? > '$tmp/vlive.rc'"
+wait $vpid
+vst=$?
+tmux send-keys -t vmclat q
+i=0
+while [ ! -s "$tmp/vlive.rc" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+tmux kill-server 2>/dev/null
+sort -g "$tmp/vmc_ms.txt" > "$tmp/vmc_sorted.txt" 2>/dev/null
+m=$(wc -l < "$tmp/vmc_sorted.txt")
+if [ $vst -ne 0 ] || [ "$m" -lt 50 ]; then
+	echo "  live --source vmc: the run failed ($m datagrams answered)"
+	exit 1
+fi
+set -- $(stats "$tmp/vmc_sorted.txt")
+echo "  live --source vmc --vmc: $m datagrams at 60 Hz; sent to the next VMC datagram received:"
+echo "latency vmc-to-vmc: median $1 ms, p99 $2 ms"
+echo "wall latency.vmc_to_vmc.median $1 <= 1 ms"
+echo "wall latency.vmc_to_vmc.p99 $2 <= 3 ms"
