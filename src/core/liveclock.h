@@ -8,11 +8,14 @@
  * ones waiting.
  *
  * A sample's time is when it arrived, which a USB or network path jitters by milliseconds.
- * The step time is that arrival time with the jitter taken out: a regular source's next
- * step time is predicted from its last step time and its period (a running mean of its
- * sample intervals), and moved a small part (LCLOCK_GAIN) of the way toward the arrival
- * time.  An arrival too far from the prediction (the first samples, a rate change, a gap,
- * a burst after a stall) takes its own time as the step time.  Step times never go back.
+ * The step time is that arrival time with the jitter taken out: a regular source's
+ * arrivals are fitted, by least squares, with a line over their sample numbers (each
+ * sample's weight decaying by LCLOCK_FORGET a sample, so the fit follows a drifting
+ * clock), and a sample's step time is the line's value at its number.  A sample that
+ * comes a whole period or two late counts as the next-but-one (a report lost); one too
+ * far from the line (LCLOCK_BAND periods: the first samples, a rate change, a gap, a
+ * burst after a stall) starts a new fit and takes its own time.  Step times never go
+ * back.
  *
  * With no sample for LCLOCK_IDLE_GAP seconds (a gamepad held still, a sender that
  * paused), the loop steps on its own at the fixed rate with the samples held, so clips
@@ -22,18 +25,18 @@
 #ifndef GP_LIVECLOCK_H
 #define GP_LIVECLOCK_H
 
-#define LCLOCK_GAIN 0.05      /* how far a step time moves toward its arrival time */
-#define LCLOCK_PERIOD_GAIN 0.02 /* the period's running mean: weight of a new interval */
-#define LCLOCK_BAND 0.35      /* an arrival within this fraction of a period of its
-                               * prediction is smoothed; beyond it, taken as it is */
+#define LCLOCK_FORGET 0.98    /* a sample's weight in the fit, one sample later */
+#define LCLOCK_BAND 0.35      /* an arrival within this fraction of a period of the line
+                               * is smoothed; beyond it, a new fit starts */
 #define LCLOCK_IDLE_GAP 0.1   /* seconds without a sample before idle steps start */
 
 struct lclock {
 	double last;      /* time of the last step (sample or idle) */
 	double tau;       /* step time of the last sample step */
 	double raw;       /* arrival time of the last sample step */
-	double period;    /* running mean of sample intervals; 0 until two steps */
-	int nsteps;       /* sample steps so far */
+	double k;         /* the last sample's number in the fit */
+	int nfit;         /* samples in the fit (0: none yet) */
+	double s0, s1, s2, sy, sky;  /* the fit's weighted sums: 1, k, k^2, t, k t */
 	unsigned held;    /* sides (bit 1 << side) waiting for a step */
 	double held_raw;  /* the latest arrival among them */
 	double idle_dt;   /* idle steps' interval: 1 / the fixed rate */
