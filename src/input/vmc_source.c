@@ -739,7 +739,9 @@ vs_poll(struct glove_source *src, double now, glove_emit_fn emit, void *ctx)
 			continue;
 		}
 		vmc_feed(&vs->st, vs->buf, (size_t)got, at);
-		vs_emit_hands(vs, at, emit, ctx, &n);
+		/* a flood: past VMC_EMIT_MAX samples a poll, the rest of the read is one */
+		if (n < VMC_EMIT_MAX)
+			vs_emit_hands(vs, at, emit, ctx, &n);
 	}
 	/* a sender gone silent: the hands it left are lost now */
 	vs_emit_hands(vs, now, emit, ctx, &n);

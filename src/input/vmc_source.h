@@ -17,6 +17,8 @@
 
 #define VMC_DEFAULT_PORT "39540" /* the Performer port: glovepup's own output keeps 39539 */
 #define VMC_MAX_DATAGRAMS 256    /* read per poll: a flood costs bounded time a frame */
+#define VMC_EMIT_MAX 32          /* samples emitted per poll, each datagram's own up to
+                                  * this (a live step each), the rest of the read as one */
 
 /* Bones the source reads: the chain from the hips to each hand, and the fingers. */
 enum vmc_bone {
