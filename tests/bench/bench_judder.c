@@ -21,10 +21,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "core/bake.h"
 #include "core/config.h"
 #include "core/ctl.h"
 #include "core/liveclock.h"
-#include "core/paths.h"
 #include "core/replay.h"
 #include "core/skel.h"
 #include "core/trace.h"
@@ -190,7 +190,7 @@ main(int argc, char **argv)
 	struct ctl_model *m;
 	struct gp_error e;
 	struct run r;
-	char dir[1024], p1[1200], p2[1200];
+	char p1[1200], p2[1200];
 	double *t, perfect_fixed, perfect_live, worst_fixed = 0, worst_live = 0;
 	double rounded_fixed, rounded_live;
 
@@ -215,8 +215,9 @@ main(int argc, char **argv)
 		return 0;
 	}
 	config_defaults(&cfg);
-	if (gp_datadir(dir, sizeof(dir)) != 0 || ctl_model_load(&m, &cfg, dir, &e) != GP_OK) {
-		fprintf(stderr, "bench_judder: cannot load the character from the data directory\n");
+	/* the program's own character: the built-in one, or $GLOVEPUP_DATADIR's */
+	if (ctl_model_load_default(&m, &cfg, &gp_baked, &e) != GP_OK) {
+		fprintf(stderr, "bench_judder: cannot load the character: %s\n", e.msg);
 		return 1;
 	}
 	if (load(p1, &on, &tcfg) != 0 || load(p2, &rounded, &tcfg) != 0)
