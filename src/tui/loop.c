@@ -624,8 +624,11 @@ run_live(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 		if (fd < 0 && last_poll + T->dt < wake)
 			wake = last_poll + T->dt;
 		wait = (int)ceil((wake - t) * 1000.0);
-		if (got_tstp)
+		if (got_tstp) {
 			suspend(T);
+			/* the time stopped is not stepped: the clock goes on from now */
+			T->lc.last = now_s() - T->t0;
+		}
 		if (got_cont) {
 			got_cont = 0;
 			T->force = 1;
