@@ -180,6 +180,15 @@ stream_step(void *ctx, double t, const struct glove_sample *const glove[2],
 static void
 session_close(struct session *S)
 {
+	/* --log: what each P5 glove delivered, beside the loop's count of steps */
+	for (int side = 0; S->p5_open && S->log != NULL && side < 2; side++) {
+		struct p5_counts c;
+
+		if (strcmp(S->p5src.kind, "p5") == 0 && p5_source_counts(&S->p5src, side, &c))
+			fprintf(S->log, "%s: %s glove: %lu reports, %lu bad, %lu stalls\n",
+			    bare(S->a->cmd), side == GLOVE_L ? "left" : "right", c.reports, c.bad,
+			    c.stalls);
+	}
 	out_stream_close(&S->stream);
 	if (S->p5_open)
 		S->p5src.close(&S->p5src);
