@@ -60,7 +60,8 @@ if [ ! -x "$E" ] || ! command -v umockdev-wrapper >/dev/null 2>&1; then
 	echo "ok - live steps on each P5 report # SKIP needs $E (make check builds it) and umockdev-wrapper"
 	exit 0
 fi
-# a sanitizer build must not insist on coming first in the preload list
+# a sanitizer build must not insist on coming first in the preload list (passed on the
+# command line: the tmux server keeps the environment it started with)
 ASAN_OPTIONS=verify_asan_link_order=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}
 export ASAN_OPTIONS
 awk 'BEGIN { for (t = 0; t <= 1.5; t += 0.05)
@@ -71,7 +72,7 @@ printf '[p5]\nright.path = 1-2:1.1\n' > "$T/p5.conf"
 S=gp-live-p5
 rm -f "$T/p5.rc"
 tmux new-session -d -s "$S" -x 100 -y 30 \
-    "env LANG=C.UTF-8 LC_ALL=C.UTF-8 TERM=xterm-256color umockdev-wrapper '$E' run --hold --log '$T/emu.log' --tower '$T/circle.stream' -- '$G' live --config '$T/p5.conf' --dump-state '$T/p5.dump' --log '$T/p5.log'; echo \$? > '$T/p5.rc'; sleep 60"
+    "env LANG=C.UTF-8 LC_ALL=C.UTF-8 TERM=xterm-256color ASAN_OPTIONS=$ASAN_OPTIONS umockdev-wrapper '$E' run --hold --log '$T/emu.log' --tower '$T/circle.stream' -- '$G' live --config '$T/p5.conf' --dump-state '$T/p5.dump' --log '$T/p5.log'; echo \$? > '$T/p5.rc'; sleep 60"
 wait_until grep -q 'stream played' "$T/emu.log"
 tmux send-keys -t "$S" q
 wait_until test -s "$T/p5.rc"
@@ -80,4 +81,6 @@ reports=$(sed -n 's/.*right glove: \([0-9]*\) reports.*/\1/p' "$T/p5.log")
 steps=$(sed -n 's/.*steps: \([0-9]*\) on samples.*/\1/p' "$T/p5.log")
 check "one step per P5 report ($reports reports, $steps sample steps)" \
     sh -c "[ '${reports:-0}' -ge 50 ] && [ '$reports' = '$steps' ]"
-check "--dump-state tags as many sample steps" [ "$(grep -c ' sample ' "$T/p5.dump")" = "$steps" ]
+dumped=$(grep -c ' sample ' "$T/p5.dump" 2>/dev/null)
+check "--dump-state tags as many sample steps ($dumped)" \
+    sh -c "[ -n '$steps' ] && [ '$dumped' = '$steps' ]"
