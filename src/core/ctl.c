@@ -1241,12 +1241,17 @@ plan_limbs(const struct ctl_model *m, struct ctl_state *s, float dt)
 	s->active_leg = ctl_legpick_step(&s->legs, leg, ft, dt, m->cfg.leg_window,
 	    m->cfg.leg_hysteresis);
 	for (int l = 0; l < 2; l++) {
-		int src = s->family == CTL_MOTION ? LSRC_CLIP : LSRC_PLANT;
+		int src = s->family == CTL_MOTION ? LSRC_CLIP : LSRC_PLANT, h;
 
 		if (s->family == CTL_POSITION && l == s->active_leg)
 			src = LSRC_HAND;
+
 		ctl_limb_source(s, LIMB_LEFT_LEG + l, src, s->legs.active);
-		ctl_leg_takeover(m, s, LIMB_LEFT_LEG + l, dt);
+		/* the foot target legpick saw is the one the takeover maps (same hand, leg,
+		 * norm and body this frame): computed once */
+		h = s->limb[LIMB_LEFT_LEG + l].hand;
+		ctl_leg_takeover(m, s, LIMB_LEFT_LEG + l, dt,
+		    h >= 0 && h < 2 && leg[h] == l ? ft[h] : NULL);
 	}
 }
 

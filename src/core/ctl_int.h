@@ -244,8 +244,10 @@ void ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int h
  * toward the foot's own place take the offset up (the foot waits for the hand), so the
  * mapping is absolute again once the hand has come to the foot.  It also sets the leg's
  * stepped target (hand_want): a foot the hand moves along the floor stands until the
- * target is 2 cm away, then steps there on an arc. */
-void ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt);
+ * target is 2 cm away, then steps there on an arc.  ft: the leg's ctl_foot_target for
+ * the hand that drives it, when the caller has it this frame (plan_limbs), else NULL. */
+void ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt,
+    const float *ft);
 /* Where leg l's ankle is headed this frame before the limbs advance: a hand's eased foot
  * target, or the plant. */
 void ctl_limb_target(const struct ctl_model *m, const struct ctl_state *s,

@@ -696,9 +696,10 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
  * foot (not yet stepped). */
 static void
 leg_hand_target(const struct ctl_model *m, const struct ctl_state *s,
-    const struct ctl_limb_st *ls, int g, const struct map_body *body, vec3 out)
+    const struct ctl_limb_st *ls, int g, const struct map_body *body, const vec3 ft,
+    vec3 out)
 {
-	ctl_foot_target(m, s, ls->hand, g, body, out);
+	glm_vec3_copy((float *)ft, out);  /* ctl_foot_target(m, s, ls->hand, g, body) */
 	if (ls->rel_on) {
 		glm_vec3_add(out, (float *)ls->rel, out);
 		if (out[1] < m->ankle_h)
@@ -811,7 +812,8 @@ leg_step(const struct ctl_model *m, struct ctl_limb_st *ls, float dt, vec3 t)
 }
 
 void
-ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt)
+ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt,
+    const float *ft)
 {
 	struct ctl_limb_st *ls = &s->limb[l];
 	int took = ls->src == LSRC_HAND && ls->ramp <= 0.0f && ls->dur <= 0.0f;
@@ -831,7 +833,10 @@ ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt
 		ls->rel_on = 0;
 		return;
 	}
-	ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, &s->body, t);
+	if (ft != NULL)
+		glm_vec3_copy((float *)ft, t);
+	else
+		ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, &s->body, t);
 	if (ls->rel_on) {
 		/* the part of the hand's move toward the foot (along rel) takes rel up
 		 * instead of moving the foot */
@@ -856,7 +861,7 @@ ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt
 		glm_vec3_copy(ls->from, ls->stand);
 		ls->step_u = -1.0f;
 	}
-	leg_hand_target(m, s, ls, l - LIMB_LEFT_LEG, &s->body, ls->hand_want);
+	leg_hand_target(m, s, ls, l - LIMB_LEFT_LEG, &s->body, t, ls->hand_want);
 	leg_step(m, ls, dt, ls->hand_want);
 	/* where the foot is headed this frame, eased from where the hand took it */
 	ctl_limb_target(m, s, &s->body, l, t);
