@@ -5,7 +5,13 @@
  *             the opposite leg and the planted leg, finger curl, FK of every node;
  *   waist     both hands circling together inside the thresholds: posture blend of five
  *             key postures, pelvis limited by the planted feet, leg IK;
- *   walk      the walk repeating, the right hand waving over it by arm IK.
+ *   walk      the walk repeating, the right hand waving over it by arm IK;
+ * and one recorded session:
+ *   long      the long trace (traces/long-session.trace, $GLOVEPUP_BENCH_TRACE): its
+ *             real mix of every family, its configuration applied.  Its glove inputs per
+ *             frame (sample and hold, as replay feeds them) are gathered before the
+ *             count, so a frame is ctl_step alone; past the trace's end the state resets
+ *             and it starts over.
  *
  *   bench_step                 time each session, per frame: median and p99 in ns
  *   bench_step --modes         list the sessions (for tests/bench/run's callgrind count)
@@ -17,6 +23,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cmd/run.h"
 #include "core/config.h"
 #include "core/ctl.h"
 #include "core/paths.h"
@@ -25,8 +32,16 @@
 #define WARM 120
 #define TIMED 20000
 
-enum mode { M_POSITION, M_WAIST, M_WALK, M_COUNT };
-static const char *const mode_name[M_COUNT] = {"position", "waist", "walk"};
+enum mode { M_POSITION, M_WAIST, M_WALK, M_LONG, M_COUNT };
+static const char *const mode_name[M_COUNT] = {"position", "waist", "walk", "long"};
+
+/* One frame of the long trace as replay feeds ctl_step: the held samples (present[h] 0
+ * before a hand's first) and dt. */
+struct rec_frame {
+	struct glove_sample g[2];
+	int present[2];
+	double dt;
+};
 
 /* Circles without trigonometry in the timed loop (callgrind counts the whole program):
  * (c, s) = (cos wt, sin wt) advanced by one rotation per frame. */
@@ -45,6 +60,10 @@ struct sess {
 	long frame;
 	int mode;
 	struct rot r2, r3;
+	/* M_LONG: the trace's run (model, configuration, state) and its frames */
+	struct run run;
+	struct rec_frame *rec;
+	long nrec;
 };
 
 static void
@@ -112,8 +131,72 @@ frame(struct sess *x)
 {
 	const struct glove_sample *g[2] = {&x->g[0], &x->g[1]};
 
+	if (x->mode == M_LONG) {
+		const struct rec_frame *f;
+
+		if (x->frame >= x->nrec) {
+			x->frame = 0;
+			ctl_state_reset(x->m, x->s);
+		}
+		f = &x->rec[x->frame++];
+		g[0] = f->present[0] ? &f->g[0] : NULL;
+		g[1] = f->present[1] ? &f->g[1] : NULL;
+		ctl_step(x->m, x->s, g, f->dt, &x->pose, &x->v);
+		return;
+	}
 	script(x, ++x->frame);
 	ctl_step(x->m, x->s, g, DT, &x->pose, &x->v);
+}
+
+/* replay's step, gathering what it feeds instead of stepping */
+static void
+gather(void *ctx, const struct glove_sample *const glove[2], double dt, struct ctl_pose *pose,
+    struct ctl_view *view)
+{
+	struct sess *x = ctx;
+	struct rec_frame *f = &x->rec[x->nrec++];
+
+	(void)pose;
+	(void)view;
+	memset(f, 0, sizeof(*f));
+	for (int h = 0; h < 2; h++) {
+		f->present[h] = glove[h] != NULL;
+		if (glove[h] != NULL)
+			f->g[h] = *glove[h];
+	}
+	f->dt = dt;
+}
+
+/* M_LONG: the trace loaded as replay loads it, its frames' inputs gathered. */
+static int
+long_open(struct sess *x)
+{
+	const char *path = getenv("GLOVEPUP_BENCH_TRACE");
+	struct gp_error err;
+	char buf[600];
+
+	if (path == NULL || path[0] == '\0')
+		path = "traces/long-session.trace";
+	if (run_open(&x->run, path, NULL, 0, 0, &err) != 0) {
+		gp_error_format(&err, buf, sizeof(buf));
+		fprintf(stderr, "bench_step: %s\n", buf);
+		return -1;
+	}
+	x->rec = calloc((size_t)x->run.rp.nframes + 1, sizeof(*x->rec));
+	if (x->rec == NULL)
+		return -1;
+	while (x->nrec < x->run.rp.nframes &&
+	    replay_frame(&x->run.rp, gather, x, &x->pose, &x->v))
+		;
+	if (x->nrec == 0) {
+		fprintf(stderr, "bench_step: %s: no frames\n", path);
+		return -1;
+	}
+	x->m = x->run.model;
+	x->s = x->run.state;
+	ctl_state_reset(x->m, x->s);
+	x->frame = 0;
+	return 0;
 }
 
 static int
@@ -124,6 +207,13 @@ sess_open(struct sess *x, int mode)
 
 	memset(x, 0, sizeof(*x));
 	x->mode = mode;
+	if (mode == M_LONG) {
+		if (long_open(x) != 0)
+			return -1;
+		for (int i = 0; i < WARM; i++)
+			frame(x);
+		return 0;
+	}
 	rot_init(&x->r2, 2.0);
 	rot_init(&x->r3, 3.0);
 	config_defaults(&x->cfg);
@@ -154,6 +244,11 @@ sess_open(struct sess *x, int mode)
 static void
 sess_close(struct sess *x)
 {
+	if (x->mode == M_LONG) {
+		free(x->rec);
+		run_close(&x->run);  /* its model and state */
+		return;
+	}
 	ctl_state_free(x->s);
 	ctl_model_free(x->m);
 }

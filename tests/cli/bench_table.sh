@@ -55,13 +55,14 @@ check "each figure beside its target, from binaries and scripts, any name" \
 check "callgrind targets with no count are listed as not measured" \
     'for m in bench_step.position bench_step.waist bench_step.walk bench_core.core; do
          echo "$table" | grep -Eq "^  SKIP +$m +-  <= 13500 +instructions/frame$" || exit 1
-     done'
+     done &&
+     echo "$table" | grep -Eq "^  SKIP +bench_step.long +-  <= 19000 +instructions/frame$"'
 check "wall-clock figures are listed beside their references, a slow one too, status 0" \
     'echo "$table" | grep -Eq "^  wall +replay.process +410000.5  >= 400000 +frames/s$" &&
      echo "$table" | grep -Eq "^  slow +core.fk50 +2500  <= 1000 +ns$" &&
      echo "$table" | grep -q "never failing; load average "'
 check "the count line" \
-    'echo "$table" | tail -n 1 | grep -q "^10 figures: 6 meet their targets, 0 fall short, 4 not measured; 2 wall-clock figures, 1 within their references, 1 slower$"'
+    'echo "$table" | tail -n 1 | grep -q "^11 figures: 6 meet their targets, 0 fall short, 5 not measured; 2 wall-clock figures, 1 within their references, 1 slower$"'
 
 BENCH_SH_DIR=$T/sh sh tests/bench/run "$T/short" > "$T/short.out" 2>&1; rc=$?
 table=$(sed -n '/^== targets/,$p' "$T/short.out")
@@ -76,7 +77,7 @@ check "a malformed target line is flagged, and a figure not measured is SKIP" \
     'echo "$table" | grep -q "^  BAD   malformed target line: target garbled 5 =< 6 x$" &&
      echo "$table" | grep -Eq "^  SKIP +tui.demo.writes_per_frame +-  <= 1 +writes/frame$"'
 check "the count line" \
-    'echo "$table" | tail -n 1 | grep -q "^11 figures: 2 meet their targets, 2 fall short, 5 not measured, 2 malformed target lines; 1 wall-clock figures, 1 within their references, 0 slower$"'
+    'echo "$table" | tail -n 1 | grep -q "^12 figures: 2 meet their targets, 2 fall short, 6 not measured, 2 malformed target lines; 1 wall-clock figures, 1 within their references, 0 slower$"'
 
 # a malformed line alone makes the status 1
 fake "$T/short" bench_b 'target x y <= 1 u'
