@@ -239,8 +239,9 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 
 /* The hinge's scalars from the parts of A and B along k (apar, bpar) and across it (la,
  * lb): the reach, whether the target is inside it, and the cosine and sine that place the
- * new B_perp; 0 when a bone has no part across the hinge (no hinge rotation). */
-static inline int
+ * new B_perp; 0 when a bone has no part across the hinge (no hinge rotation).  Inlined
+ * into both solves (gcc would call it, with its nine arguments, from the two). */
+static inline __attribute__((always_inline)) int
 mid_angle(const struct ik_two_bone *job, float d, float apar, float bpar, float la,
     float lb, struct mid_solve *ms, int *inside, float *c_out, float *sn_out)
 {
