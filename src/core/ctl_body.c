@@ -201,7 +201,7 @@ roll_ankle(const vec3 ankle0, const vec3 ball, const vec3 n, float phi, vec3 out
 	versor q;
 
 	glm_vec3_sub((float *)ankle0, (float *)ball, v);
-	glm_quatv(q, phi, (float *)n);
+	qmath_quatv(q, phi, n);
 	qmath_rotate(q, v, v);
 	glm_vec3_add((float *)ball, v, out);
 }

@@ -1140,10 +1140,10 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			if (s->limb[l].src == LSRC_PLANT)
 				phi = ctl_body_heel(m, g, p->wpos[m->limb[l][0]], target,
 				    body->rot, m->cfg.leg_reach * m->leg_len[g], target);
-			glm_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
+			qmath_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
-				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+				qmath_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
 			if ((s->limb[l].rot_ease && s->limb[l].ramp < 1.0f) || ew < 1.0f) {
 				if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f)
 					glm_quat_slerp(s->limb[l].from_rot, job.wrist_ws,

@@ -246,4 +246,27 @@ qmath_normalize(versor q)
 #endif
 }
 
+/* glm_quatv's rotation by angle about axis, its bits: an angle of zero (of either
+ * sign: a foot flat on the floor, the usual case) skips cosf and sinf, whose values there
+ * are exact (cos +-0 = 1, sin +-0 = +-0, C17 F.10.1). */
+static inline void
+qmath_quatv(versor q, float angle, const vec3 axis)
+{
+	float a = angle * 0.5f, c, s;
+	vec3 k;
+
+	if (a == 0.0f) {
+		c = 1.0f;
+		s = a;
+	} else {
+		c = cosf(a);
+		s = sinf(a);
+	}
+	glm_normalize_to((float *)axis, k);
+	q[0] = s * k[0];
+	q[1] = s * k[1];
+	q[2] = s * k[2];
+	q[3] = c;
+}
+
 #endif

@@ -2,7 +2,7 @@
 /* test_qmath.c - the per-frame quaternion operations (src/core/qmath.h): the SSE2 product,
  * rotate and forward-kinematics node give the references' bits exactly (cglm's product,
  * the plain-C rotate), on unit and non-unit quaternions, signed zeros, tiny and large
- * values, and in place. */
+ * values, and in place; qmath_quatv gives glm_quatv's. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -181,6 +181,36 @@ test_fk_array_end(void **state)
 	test_free(lpos);
 }
 
+/* qmath_quatv gives glm_quatv's bits: at +0 and -0 (where it skips cosf and sinf), on
+ * the axes the step uses, and on random angles and axes (signed zeros, tiny, large). */
+static void
+test_quatv_bits(void **state)
+{
+	static const float axes[3][3] = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f},
+	    {-0.0f, 0.6f, -0.8f}};
+	uint32_t st = 11u;
+
+	(void)state;
+	for (int a = 0; a < 3; a++)
+		for (int z = 0; z < 2; z++) {
+			versor q, r;
+			vec3 ax = {axes[a][0], axes[a][1], axes[a][2]};
+
+			qmath_quatv(q, z ? -0.0f : 0.0f, ax);
+			glm_quatv(r, z ? -0.0f : 0.0f, ax);
+			assert_memory_equal(q, r, sizeof(q));
+		}
+	for (int i = 0; i < N; i++) {
+		versor q, r;
+		vec3 ax = {rnd(&st), rnd(&st), rnd(&st)};
+		float ang = rnd(&st);
+
+		qmath_quatv(q, ang, ax);
+		glm_quatv(r, ang, ax);
+		assert_same(q, r, 4);
+	}
+}
+
 int
 main(void)
 {
@@ -190,6 +220,7 @@ main(void)
 		cmocka_unit_test(test_fk_bits),
 		cmocka_unit_test(test_fk_chain_bits),
 		cmocka_unit_test(test_fk_array_end),
+		cmocka_unit_test(test_quatv_bits),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
