@@ -1050,9 +1050,13 @@ fold_aim(const struct ctl_model *m, const struct map_body *body, const struct ct
     int l, vec3 target)
 {
 	const float *sp = p->wpos[m->limb[l][0]];
-	float in = m->fold_db[l] - glm_vec3_distance((float *)target, (float *)sp);
+	float in;
 	vec3 dir;
 
+	/* no zone (the legs): in would be at most 0 whatever the distance */
+	if (!(m->fold_db[l] > 0.0f))
+		return;
+	in = m->fold_db[l] - glm_vec3_distance((float *)target, (float *)sp);
 	if (!(in > 0.0f))
 		return;
 	map_body_dir_to_world(body, (vec3){0.0f, -0.5f, 0.8660254f}, dir);
