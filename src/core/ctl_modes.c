@@ -86,8 +86,20 @@ int
 ctl_legpick_step(struct ctl_legpick *p, const int leg[2], float target[2][3],
     float dt, float window, float hyst)
 {
-	float k = window > 0.0f ? 1.0f - expf(-dt / window) : 1.0f;
+	float k = 0.0f; /* no hand drives a leg: unused */
 	int a = p->active;
+
+	/* the anchors' trailing factor, worked out again only when dt or the window
+	 * changes */
+	if (leg[0] >= 0 || leg[1] >= 0) {
+		if (!p->k_ok || dt != p->k_dt || window != p->k_window) {
+			p->k = window > 0.0f ? 1.0f - expf(-dt / window) : 1.0f;
+			p->k_dt = dt;
+			p->k_window = window;
+			p->k_ok = 1;
+		}
+		k = p->k;
+	}
 
 	for (int h = 0; h < 2; h++)
 		legpick_track(p, h, leg[h], target[h], k);

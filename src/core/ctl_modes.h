@@ -51,6 +51,8 @@ struct ctl_legpick {
 	int leg[2];              /* leg each hand drove last frame, -1 none */
 	float anchor[2][3];
 	float disp[2];           /* metres */
+	int k_ok;                /* 1: k is the trailing factor for k_dt and k_window */
+	float k_dt, k_window, k; /* the last frame's (every frame has the same, mostly) */
 };
 void ctl_legpick_reset(struct ctl_legpick *p);
 /* leg[i]: the leg hand i would drive (-1 none); target[i]: its foot target, metres.
