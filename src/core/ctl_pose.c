@@ -107,6 +107,8 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			    "%s, %s, %s do not form a limb", limb_names[l][0], limb_names[l][1],
 			    limb_names[l][2]);
 		m->ik[l].min_cos = cosf(kind == IK_LEG ? m->cfg.knee_min : m->cfg.elbow_min);
+		/* every solve follows ctl_pose_fk, which placed the limb's start */
+		m->ik[l].start_pos_fk = 1;
 		if (kind == IK_LEG) {
 			m->ik[l].soften = m->cfg.leg_soften;
 			glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, m->pole_bs[l]);

@@ -661,8 +661,12 @@ two_bone(const struct ik_two_bone *job, const struct skel *s, versor *lrot, vec3
 		/* the run's root, then its nodes from their parents (a local: a vector store
 		 * may alias the skeleton) */
 		const int *parent = s->parent;
+		int ps = parent[job->start];
 
-		fk_node(s, job->start, lrot, lpos, wrot, wpos);
+		if (job->start_pos_fk && ps >= 0)
+			qmath_mul(wrot[ps], lrot[job->start], wrot[job->start]);
+		else
+			fk_node(s, job->start, lrot, lpos, wrot, wpos);
 		for (int i = job->start + 1, e = job->sub_end; i < e; i++) {
 			int p = parent[i];
 
@@ -763,6 +767,7 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	job->wrist = IK_WRIST_KEEP;
 	job->pole_is_point = 0;
 	job->sub_end = 0;
+	job->start_pos_fk = 0;
 	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
 	glm_quat_identity(job->wrist_ws);
 	glm_vec3_zero(job->target);

@@ -704,6 +704,45 @@ test_pose_fk(void **state)
 	skel_free(&b.s);
 }
 
+/* start_pos_fk: after an FK of qmath_fk's (ik_pose_fk with no job does every node), the
+ * solve that keeps start's position gives the bits of the one that works it out again,
+ * for legs and arms, every wrist rule, random poses and targets. */
+static void
+test_start_pos_fk(void **state)
+{
+	uint32_t st = 5u;
+
+	(void)state;
+	for (int k = 0; k < 300; k++) {
+		struct rig a, b;
+		struct ik_two_bone ja, jb;
+
+		rig_make(&a);
+		for (int i = 0; i < NNODES; i++) {
+			glm_quatv(a.lrot[i], 2.0f * rnd(&st) - 1.0f,
+			    (vec3){rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f});
+			glm_quat_normalize(a.lrot[i]);
+		}
+		ik_pose_fk(&a.s, NULL, 0, a.lrot, a.lpos, a.wrot, a.wpos);
+		if (k % 2)
+			arm_job(&a, &ja);
+		else
+			leg_job(&a, &ja);
+		ja.wrist = k % 3;
+		glm_vec3_add(a.wpos[ja.start], (vec3){rnd(&st) - 0.5f, rnd(&st) - 0.7f,
+		    rnd(&st) - 0.5f}, ja.target);
+		b = a;
+		jb = ja;
+		jb.start_pos_fk = 1;
+		ik_two_bone_run(&ja, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, NULL);
+		ik_two_bone_run(&jb, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, NULL);
+		assert_memory_equal(a.wrot, b.wrot, sizeof(a.wrot));
+		assert_memory_equal(a.wpos, b.wpos, sizeof(a.wpos));
+		assert_memory_equal(a.lrot, b.lrot, sizeof(a.lrot));
+		skel_free(&a.s);
+	}
+}
+
 /* The solve's FK over the run of nodes init found (sub_end) gives the bits of the node by
  * node search; a sub-tree that is not one run (a skeleton not in depth-first order) is
  * found node by node, and validate refuses a sub_end that does not match. */
@@ -874,6 +913,7 @@ main(void)
 		cmocka_unit_test(test_pole_crossing),
 		cmocka_unit_test(test_fold_limit),
 		cmocka_unit_test(test_subtree_run),
+		cmocka_unit_test(test_start_pos_fk),
 		cmocka_unit_test(test_run_matches_reference),
 	};
 
