@@ -1027,8 +1027,13 @@ swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struc
 	c = glm_vec3_dot(q, pp);
 	/* within this frame's step (cos step by its series: the step is small) */
 	cs = 1.0f - 0.5f * step * step * (1.0f - step * step / 12.0f);
-	if (step >= 3.14159265f || c >= cs * sqrtf(q2 * p2))
+	if (step >= 3.14159265f || c >= cs * sqrtf(q2 * p2)) {
+		/* the pole stays: the solve's own pole_dir would be this one (the same s,
+		 * the same u, bit for bit) */
+		glm_vec3_copy(pp, job->pole_dir_ws);
+		job->pole_dir_set = 1;
 		return;
+	}
 	glm_vec3_cross(q, pp, cr);
 	sn = glm_vec3_dot(u, cr) < 0.0f ? -sinf(step) : sinf(step);
 	glm_vec3_scale(q, 1.0f / sqrtf(q2), q);

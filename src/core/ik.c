@@ -479,23 +479,29 @@ solve_start_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e1, __
 	glm_quat_copy(qa, q_ws);
 	if (w2 <= IK_EPS * IK_EPS)
 		return;
-	/* pole_dir's usual case: the pole alone */
-	p = job->pole_is_point ? _mm_sub_ps(qmath_load3_sse(job->pole), s) :
-	    qmath_load3_sse(job->pole);
-	p2 = dot3_sse(p, p);
-	p = sub_scaled_sse(p, u, dot3_sse(p, u));
-	pp2 = dot3_sse(p, p);
-	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS) {
-		pp = p;
-	} else {
-		vec3 ss, uu, po;
-
-		qmath_store3_sse(ss, s);
-		qmath_store3_sse(uu, u);
-		if (!pole_dir(job, ss, uu, po))
-			return;
-		pp = qmath_load3_sse(po);
+	if (job->pole_dir_set) {
+		/* the caller's pole_dir for this very s and u */
+		pp = qmath_load3_sse(job->pole_dir_ws);
 		pp2 = dot3_sse(pp, pp);
+	} else {
+		/* pole_dir's usual case: the pole alone */
+		p = job->pole_is_point ? _mm_sub_ps(qmath_load3_sse(job->pole), s) :
+		    qmath_load3_sse(job->pole);
+		p2 = dot3_sse(p, p);
+		p = sub_scaled_sse(p, u, dot3_sse(p, u));
+		pp2 = dot3_sse(p, p);
+		if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS) {
+			pp = p;
+		} else {
+			vec3 ss, uu, po;
+
+			qmath_store3_sse(ss, s);
+			qmath_store3_sse(uu, u);
+			if (!pole_dir(job, ss, uu, po))
+				return;
+			pp = qmath_load3_sse(po);
+			pp2 = dot3_sse(pp, pp);
+		}
 	}
 	half_angle(sqrtf(w2 * pp2), dot3_sse(w, pp), dot3_sse(u, cross3_sse(w, pp)), &hw, &hs);
 	{
@@ -767,6 +773,8 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	job->wrist = IK_WRIST_KEEP;
 	job->pole_is_point = 0;
 	job->sub_end = 0;
+	job->pole_dir_set = 0;
+	glm_vec3_zero(job->pole_dir_ws);
 	job->start_pos_fk = 0;
 	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
 	glm_quat_identity(job->wrist_ws);

@@ -42,6 +42,11 @@ struct ik_two_bone {
 	                        * is the run of nodes right after start (depth-first order,
 	                        * as in every BVH file), so the solve's FK walks just that
 	                        * run; 0: found node by node (any parent-before-child order) */
+	int pole_dir_set;      /* 1: pole_dir_ws is ik_pole_dir(job, wpos[start], u) for
+	                        * this target (u the unit start->target direction), worked
+	                        * out by the caller, and the solve takes it as it is.  0 (as
+	                        * ik_two_bone_init sets): the solve works it out */
+	vec3 pole_dir_ws;
 	int start_pos_fk;      /* 1: wpos[start] is qmath_fk's from its parent (the caller
 	                        * ran that FK, as ctl does), which the solve does not move:
 	                        * the solve's FK gives start its new rotation only.  0 (as

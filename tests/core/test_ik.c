@@ -743,6 +743,59 @@ test_start_pos_fk(void **state)
 	}
 }
 
+/* pole_dir_set: a solve given ik_pole_dir's result for its start and unit direction to
+ * the target (as ctl's swivel works it out) gives the bits of one that works it out
+ * itself: poles as directions and as points, some nearly along the line (the fallback). */
+static void
+test_pole_dir_set(void **state)
+{
+	uint32_t st = 9u;
+	int given = 0;
+
+	(void)state;
+	for (int k = 0; k < 400; k++) {
+		struct rig a, b;
+		struct ik_two_bone ja, jb;
+		vec3 u;
+		float d;
+
+		rig_make(&a);
+		for (int i = 0; i < NNODES; i++) {
+			glm_quatv(a.lrot[i], 2.0f * rnd(&st) - 1.0f,
+			    (vec3){rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f});
+			glm_quat_normalize(a.lrot[i]);
+		}
+		ik_pose_fk(&a.s, NULL, 0, a.lrot, a.lpos, a.wrot, a.wpos);
+		if (k % 2)
+			arm_job(&a, &ja);
+		else
+			leg_job(&a, &ja);
+		glm_vec3_add(a.wpos[ja.start], (vec3){rnd(&st) - 0.5f, rnd(&st) - 0.7f,
+		    rnd(&st) - 0.5f}, ja.target);
+		ja.pole_is_point = k % 3 == 0;
+		if (ja.pole_is_point)
+			glm_vec3_add(a.wpos[ja.mid], (vec3){0.0f, 0.0f, 0.3f}, ja.pole);
+		glm_vec3_sub(ja.target, a.wpos[ja.start], u);
+		if (k % 5 == 0 && !ja.pole_is_point)
+			glm_vec3_add(u, (vec3){0.0f, 0.01f * rnd(&st), 0.0f}, ja.pole);
+		d = glm_vec3_norm(u);
+		glm_vec3_scale(u, 1.0f / d, u);
+		b = a;
+		jb = ja;
+		if (ik_pole_dir(&jb, a.wpos[jb.start], u, jb.pole_dir_ws)) {
+			jb.pole_dir_set = 1;
+			given++;
+		}
+		ik_two_bone_run(&ja, &a.s, a.lrot, a.lpos, a.wrot, a.wpos, NULL);
+		ik_two_bone_run(&jb, &b.s, b.lrot, b.lpos, b.wrot, b.wpos, NULL);
+		assert_memory_equal(a.wrot, b.wrot, sizeof(a.wrot));
+		assert_memory_equal(a.wpos, b.wpos, sizeof(a.wpos));
+		assert_memory_equal(a.lrot, b.lrot, sizeof(a.lrot));
+		skel_free(&a.s);
+	}
+	assert_true(given > 300);
+}
+
 /* The solve's FK over the run of nodes init found (sub_end) gives the bits of the node by
  * node search; a sub-tree that is not one run (a skeleton not in depth-first order) is
  * found node by node, and validate refuses a sub_end that does not match. */
@@ -914,6 +967,7 @@ main(void)
 		cmocka_unit_test(test_fold_limit),
 		cmocka_unit_test(test_subtree_run),
 		cmocka_unit_test(test_start_pos_fk),
+		cmocka_unit_test(test_pole_dir_set),
 		cmocka_unit_test(test_run_matches_reference),
 	};
 
