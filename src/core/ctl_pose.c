@@ -1004,9 +1004,22 @@ foot_follow(const struct ctl_model *m, const struct ctl_state *s, const struct m
  * to it, where its projection flips side in a frame: the elbow swinging across with the
  * hand by the shoulder); remembering the swivel makes that flip a swing.  job->pole
  * becomes the direction to use, across the line. */
+/* job->pole_fallback in the world (it holds the body frame's until then): the solve and
+ * ik_pole_dir read it only when the pole nears the line, so it is turned only then */
+static void
+fallback_world(const struct ctl_model *m, const struct map_body *body, int l,
+    struct ik_two_bone *job, int *done)
+{
+	if (*done)
+		return;
+	map_body_dir_to_world(body, m->ik[l].pole_fallback, job->pole_fallback);
+	*done = 1;
+}
+
 static void
 swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struct ctl_pose *p,
-    int l, const vec3 target, float dt, struct ik_two_bone *job)
+    const struct map_body *body, int l, const vec3 target, float dt,
+    struct ik_two_bone *job, int *fb_done)
 {
 	const float *sp = p->wpos[m->limb[l][0]];
 	float d, q2, p2, c, sn, step = m->cfg.swivel_speed * dt, cs;
@@ -1021,8 +1034,13 @@ swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struc
 	glm_vec3_muladds(u, -glm_vec3_dot(q, u), q);
 	q2 = glm_vec3_norm2(q);
 	/* no memory (a straight limb), or it lies along the new line: the pole as it is */
-	if (q2 < 0.04f || !ik_pole_dir(job, sp, u, pp))
+	if (q2 < 0.04f)
 		return;
+	if (!ik_pole_dir_alone(job, sp, u, pp)) {
+		fallback_world(m, body, l, job, fb_done);
+		if (!ik_pole_dir(job, sp, u, pp))
+			return;
+	}
 	p2 = glm_vec3_norm2(pp);
 	c = glm_vec3_dot(q, pp);
 	/* within this frame's step (cos step by its series: the step is small) */
@@ -1125,9 +1143,9 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 {
 	struct ik_two_bone job = m->ik[l];
 	float ew = end_ease(&s->limb[l]);
+	int fb_done = 0;  /* job.pole_fallback is the world's (fallback_world) */
 
 	map_body_dir_to_world(body, m->pole_bs[l], job.pole);
-	map_body_dir_to_world(body, m->ik[l].pole_fallback, job.pole_fallback);
 	if (l >= LIMB_LEFT_LEG) {
 		int g = l - LIMB_LEFT_LEG;
 
@@ -1181,7 +1199,10 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 	}
 	glm_vec3_copy(target, job.target);
 	fold_aim(m, body, p, l, job.target);
-	swivel_pole(m, &s->limb[l], p, l, job.target, dt, &job);
+	swivel_pole(m, &s->limb[l], p, body, l, job.target, dt, &job, &fb_done);
+	/* a solve that works its pole out may need the fallback */
+	if (!job.pole_dir_set)
+		fallback_world(m, body, l, &job, &fb_done);
 	ik_two_bone_run(&job, &m->skel, p->lrot, p->lpos, p->wrot, p->wpos, r);
 	if (l < LIMB_LEFT_LEG && job.wrist == IK_WRIST_WORLD) {
 		ctl_body_wrist(m, l, p->lrot, m->limb[l][1], m->limb[l][2]);

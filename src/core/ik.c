@@ -307,14 +307,14 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
 	half_angle(la * lb, glm_vec3_dot(B, dir), glm_vec3_dot(ms->k, cr), &ms->hw, &ms->hs);
 }
 
-/* The direction (across the unit start->target line u) the mid joint should point to:
- * the pole, with pole_fallback faded in as the pole nears the line (its sine to the line
- * below IK_POLE_BLEND).  Not normalised.  0 when both fail. */
+/* pole_dir's usual case: the pole's part across u in out, and 1 when that is all
+ * (the pole not near the line); 0 when pole_fallback would be faded in. */
 static int
-pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+pole_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out, float *p2o,
+    float *pp2o)
 {
-	vec3 p, f;
-	float p2, pp2, lp, lf, t, wf;
+	vec3 p;
+	float p2, pp2;
 
 	if (job->pole_is_point)
 		glm_vec3_sub((float *)job->pole, (float *)s, p);
@@ -324,7 +324,29 @@ pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
 	sub_scaled(u, glm_vec3_dot(p, (float *)u), p);
 	pp2 = glm_vec3_norm2(p);
 	glm_vec3_copy(p, out);
-	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS)
+	*p2o = p2;
+	*pp2o = pp2;
+	return pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS;
+}
+
+int
+ik_pole_dir_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+{
+	float p2, pp2;
+
+	return pole_alone(job, s, u, out, &p2, &pp2);
+}
+
+/* The direction (across the unit start->target line u) the mid joint should point to:
+ * the pole, with pole_fallback faded in as the pole nears the line (its sine to the line
+ * below IK_POLE_BLEND).  Not normalised.  0 when both fail. */
+static int
+pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+{
+	vec3 f;
+	float p2, pp2, lp, lf, t, wf;
+
+	if (pole_alone(job, s, u, out, &p2, &pp2))
 		return 1; /* the usual case: the pole alone */
 	lp = sqrtf(p2);
 	t = lp > IK_EPS ? sqrtf(pp2) / lp : 0.0f;

@@ -111,6 +111,10 @@ float ik_soften(float d, float len, float soften);
  * the mid joint toward: its pole, with pole_fallback faded in as the pole nears the
  * line.  Not normalised.  0 when there is none. */
 int ik_pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out);
+/* ik_pole_dir's usual case alone, which never reads pole_fallback: 1 with ik_pole_dir's
+ * out when the pole is not near the line, 0 (out unspecified) when ik_pole_dir would
+ * fade pole_fallback in. */
+int ik_pole_dir_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out);
 /* The fold limit's curve on its own: the reach aimed for at distance d when the limb
  * folded to its least angle reaches lo (d itself from (1 + IK_FOLD_SOFT) lo on). */
 float ik_fold_reach(float d, float lo);

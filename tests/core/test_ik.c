@@ -796,6 +796,51 @@ test_pole_dir_set(void **state)
 	assert_true(given > 300);
 }
 
+/* ik_pole_dir_alone: where it says the pole suffices, ik_pole_dir gives its bits whatever
+ * pole_fallback holds; where it says not, ik_pole_dir fades the fallback in (its result
+ * moves with it).  Both kinds of case occur. */
+static void
+test_pole_dir_alone(void **state)
+{
+	uint32_t st = 13u;
+	int alone = 0, not_alone = 0;
+
+	(void)state;
+	for (int k = 0; k < 2000; k++) {
+		struct ik_two_bone job;
+		vec3 s = {rnd(&st), rnd(&st), rnd(&st)}, u, a, b, c;
+		float n;
+
+		memset(&job, 0, sizeof(job));
+		job.pole_is_point = k % 2;
+		glm_vec3_copy((vec3){rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f}, u);
+		n = glm_vec3_norm(u);
+		glm_vec3_scale(u, 1.0f / n, u);
+		/* a pole near the line one time in three */
+		glm_vec3_copy((vec3){rnd(&st) - 0.5f, rnd(&st) - 0.5f, rnd(&st) - 0.5f}, job.pole);
+		if (k % 3 == 0)
+			glm_vec3_muladds(u, 20.0f, job.pole);
+		if (job.pole_is_point)
+			glm_vec3_add(job.pole, s, job.pole);
+		glm_vec3_copy((vec3){0.0f, -1.0f, 0.0f}, job.pole_fallback);
+		ik_pole_dir(&job, s, u, b);
+		if (ik_pole_dir_alone(&job, s, u, a)) {
+			alone++;
+			assert_memory_equal(a, b, sizeof(a));
+			glm_vec3_copy((vec3){NAN, 5.0f, NAN}, job.pole_fallback);
+			ik_pole_dir(&job, s, u, c);
+			assert_memory_equal(b, c, sizeof(b));
+		} else {
+			not_alone++;
+			glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job.pole_fallback);
+			ik_pole_dir(&job, s, u, c);
+			if (fabsf(u[0]) < 0.9f)
+				assert_true(memcmp(b, c, sizeof(b)) != 0);
+		}
+	}
+	assert_true(alone > 100 && not_alone > 100);
+}
+
 /* The solve's FK over the run of nodes init found (sub_end) gives the bits of the node by
  * node search; a sub-tree that is not one run (a skeleton not in depth-first order) is
  * found node by node, and validate refuses a sub_end that does not match. */
@@ -968,6 +1013,7 @@ main(void)
 		cmocka_unit_test(test_subtree_run),
 		cmocka_unit_test(test_start_pos_fk),
 		cmocka_unit_test(test_pole_dir_set),
+		cmocka_unit_test(test_pole_dir_alone),
 		cmocka_unit_test(test_run_matches_reference),
 	};
 
