@@ -209,8 +209,8 @@ ctl_model_postures_done(struct ctl_model *m)
 /* The ankles the pelvis stands on: a planted foot's plant on the floor, a foot a hand
  * drives where its eased target is this frame (the target does not depend on the pelvis,
  * so nothing feeds back). */
-static void limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
-    const vec3 want, vec3 out);
+static inline void limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls,
+    int l, const vec3 want, vec3 out);
 
 static void
 stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
@@ -911,7 +911,7 @@ limb_ease_time(const struct ctl_model *m, const struct ctl_limb_st *ls, const ve
  * along the floor (both ends low: the ankle within 6 cm of its rest height, which a heel
  * rolled onto the ball stays within) steps there instead of sliding, on an arc as high as
  * a quarter of the way (at most 8 cm). */
-static void
+static inline __attribute__((always_inline)) void
 limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
     const vec3 want, vec3 out)
 {
@@ -1172,7 +1172,8 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			qmath_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
-				qmath_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+				qmath_quatv(p->lrot[m->ball[g]], -phi,
+				    (vec3){1.0f, 0.0f, 0.0f});
 			if ((s->limb[l].rot_ease && s->limb[l].ramp < 1.0f) || ew < 1.0f) {
 				if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f)
 					glm_quat_slerp(s->limb[l].from_rot, job.wrist_ws,
