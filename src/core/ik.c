@@ -309,7 +309,7 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
 
 /* pole_dir's usual case: the pole's part across u in out, and 1 when that is all
  * (the pole not near the line); 0 when pole_fallback would be faded in. */
-static int
+static inline __attribute__((always_inline)) int
 pole_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out, float *p2o,
     float *pp2o)
 {
