@@ -261,7 +261,7 @@ _Static_assert((CTL_VEL_HIST & (CTL_VEL_HIST - 1)) == 0, "the ring's index wraps
 
 /* A new sample into the history (both fits start here); 1 when there are two or more to
  * fit, 0 when the velocity is already settled (lost, repeated or first sample). */
-static int
+static inline __attribute__((always_inline)) int
 vel_push(struct ctl_vel *v, const struct gp_config *c, const float pos[3], double sample_t,
     int tracked, double now)
 {
