@@ -107,6 +107,8 @@ setup_limbs(struct ctl_model *m, versor *wrot, vec3 *wpos, struct gp_error *err)
 			    "%s, %s, %s do not form a limb", limb_names[l][0], limb_names[l][1],
 			    limb_names[l][2]);
 		m->ik[l].min_cos = cosf(kind == IK_LEG ? m->cfg.knee_min : m->cfg.elbow_min);
+		/* every solve follows ctl_pose_fk, which placed the limb's start */
+		m->ik[l].start_pos_fk = 1;
 		if (kind == IK_LEG) {
 			m->ik[l].soften = m->cfg.leg_soften;
 			glm_vec3_copy((vec3){0.0f, 0.0f, 1.0f}, m->pole_bs[l]);
@@ -207,8 +209,8 @@ ctl_model_postures_done(struct ctl_model *m)
 /* The ankles the pelvis stands on: a planted foot's plant on the floor, a foot a hand
  * drives where its eased target is this frame (the target does not depend on the pelvis,
  * so nothing feeds back). */
-static void limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
-    const vec3 want, vec3 out);
+static inline void limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls,
+    int l, const vec3 want, vec3 out);
 
 static void
 stance_feet(const struct ctl_model *m, const struct ctl_state *s, vec3 foot[2],
@@ -696,9 +698,10 @@ ctl_foot_target(const struct ctl_model *m, const struct ctl_state *s, int hand,
  * foot (not yet stepped). */
 static void
 leg_hand_target(const struct ctl_model *m, const struct ctl_state *s,
-    const struct ctl_limb_st *ls, int g, const struct map_body *body, vec3 out)
+    const struct ctl_limb_st *ls, int g, const struct map_body *body, const vec3 ft,
+    vec3 out)
 {
-	ctl_foot_target(m, s, ls->hand, g, body, out);
+	glm_vec3_copy((float *)ft, out);  /* ctl_foot_target(m, s, ls->hand, g, body) */
 	if (ls->rel_on) {
 		glm_vec3_add(out, (float *)ls->rel, out);
 		if (out[1] < m->ankle_h)
@@ -811,7 +814,8 @@ leg_step(const struct ctl_model *m, struct ctl_limb_st *ls, float dt, vec3 t)
 }
 
 void
-ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt)
+ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt,
+    const float *ft)
 {
 	struct ctl_limb_st *ls = &s->limb[l];
 	int took = ls->src == LSRC_HAND && ls->ramp <= 0.0f && ls->dur <= 0.0f;
@@ -831,7 +835,10 @@ ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt
 		ls->rel_on = 0;
 		return;
 	}
-	ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, &s->body, t);
+	if (ft != NULL)
+		glm_vec3_copy((float *)ft, t);
+	else
+		ctl_foot_target(m, s, ls->hand, l - LIMB_LEFT_LEG, &s->body, t);
 	if (ls->rel_on) {
 		/* the part of the hand's move toward the foot (along rel) takes rel up
 		 * instead of moving the foot */
@@ -856,7 +863,7 @@ ctl_leg_takeover(const struct ctl_model *m, struct ctl_state *s, int l, float dt
 		glm_vec3_copy(ls->from, ls->stand);
 		ls->step_u = -1.0f;
 	}
-	leg_hand_target(m, s, ls, l - LIMB_LEFT_LEG, &s->body, ls->hand_want);
+	leg_hand_target(m, s, ls, l - LIMB_LEFT_LEG, &s->body, t, ls->hand_want);
 	leg_step(m, ls, dt, ls->hand_want);
 	/* where the foot is headed this frame, eased from where the hand took it */
 	ctl_limb_target(m, s, &s->body, l, t);
@@ -904,7 +911,7 @@ limb_ease_time(const struct ctl_model *m, const struct ctl_limb_st *ls, const ve
  * along the floor (both ends low: the ankle within 6 cm of its rest height, which a heel
  * rolled onto the ball stays within) steps there instead of sliding, on an arc as high as
  * a quarter of the way (at most 8 cm). */
-static void
+static inline __attribute__((always_inline)) void
 limb_ease_pos(const struct ctl_model *m, const struct ctl_limb_st *ls, int l,
     const vec3 want, vec3 out)
 {
@@ -997,9 +1004,22 @@ foot_follow(const struct ctl_model *m, const struct ctl_state *s, const struct m
  * to it, where its projection flips side in a frame: the elbow swinging across with the
  * hand by the shoulder); remembering the swivel makes that flip a swing.  job->pole
  * becomes the direction to use, across the line. */
+/* job->pole_fallback in the world (it holds the body frame's until then): the solve and
+ * ik_pole_dir read it only when the pole nears the line, so it is turned only then */
+static void
+fallback_world(const struct ctl_model *m, const struct map_body *body, int l,
+    struct ik_two_bone *job, int *done)
+{
+	if (*done)
+		return;
+	map_body_dir_to_world(body, m->ik[l].pole_fallback, job->pole_fallback);
+	*done = 1;
+}
+
 static void
 swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struct ctl_pose *p,
-    int l, const vec3 target, float dt, struct ik_two_bone *job)
+    const struct map_body *body, int l, const vec3 target, float dt,
+    struct ik_two_bone *job, int *fb_done)
 {
 	const float *sp = p->wpos[m->limb[l][0]];
 	float d, q2, p2, c, sn, step = m->cfg.swivel_speed * dt, cs;
@@ -1014,14 +1034,24 @@ swivel_pole(const struct ctl_model *m, const struct ctl_limb_st *ls, const struc
 	glm_vec3_muladds(u, -glm_vec3_dot(q, u), q);
 	q2 = glm_vec3_norm2(q);
 	/* no memory (a straight limb), or it lies along the new line: the pole as it is */
-	if (q2 < 0.04f || !ik_pole_dir(job, sp, u, pp))
+	if (q2 < 0.04f)
 		return;
+	if (!ik_pole_dir_alone(job, sp, u, pp)) {
+		fallback_world(m, body, l, job, fb_done);
+		if (!ik_pole_dir(job, sp, u, pp))
+			return;
+	}
 	p2 = glm_vec3_norm2(pp);
 	c = glm_vec3_dot(q, pp);
 	/* within this frame's step (cos step by its series: the step is small) */
 	cs = 1.0f - 0.5f * step * step * (1.0f - step * step / 12.0f);
-	if (step >= 3.14159265f || c >= cs * sqrtf(q2 * p2))
+	if (step >= 3.14159265f || c >= cs * sqrtf(q2 * p2)) {
+		/* the pole stays: the solve's own pole_dir would be this one (the same s,
+		 * the same u, bit for bit) */
+		glm_vec3_copy(pp, job->pole_dir_ws);
+		job->pole_dir_set = 1;
 		return;
+	}
 	glm_vec3_cross(q, pp, cr);
 	sn = glm_vec3_dot(u, cr) < 0.0f ? -sinf(step) : sinf(step);
 	glm_vec3_scale(q, 1.0f / sqrtf(q2), q);
@@ -1045,9 +1075,13 @@ fold_aim(const struct ctl_model *m, const struct map_body *body, const struct ct
     int l, vec3 target)
 {
 	const float *sp = p->wpos[m->limb[l][0]];
-	float in = m->fold_db[l] - glm_vec3_distance((float *)target, (float *)sp);
+	float in;
 	vec3 dir;
 
+	/* no zone (the legs): in would be at most 0 whatever the distance */
+	if (!(m->fold_db[l] > 0.0f))
+		return;
+	in = m->fold_db[l] - glm_vec3_distance((float *)target, (float *)sp);
 	if (!(in > 0.0f))
 		return;
 	map_body_dir_to_world(body, (vec3){0.0f, -0.5f, 0.8660254f}, dir);
@@ -1109,9 +1143,9 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 {
 	struct ik_two_bone job = m->ik[l];
 	float ew = end_ease(&s->limb[l]);
+	int fb_done = 0;  /* job.pole_fallback is the world's (fallback_world) */
 
 	map_body_dir_to_world(body, m->pole_bs[l], job.pole);
-	map_body_dir_to_world(body, m->ik[l].pole_fallback, job.pole_fallback);
 	if (l >= LIMB_LEFT_LEG) {
 		int g = l - LIMB_LEFT_LEG;
 
@@ -1135,10 +1169,11 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 			if (s->limb[l].src == LSRC_PLANT)
 				phi = ctl_body_heel(m, g, p->wpos[m->limb[l][0]], target,
 				    body->rot, m->cfg.leg_reach * m->leg_len[g], target);
-			glm_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
+			qmath_quatv(job.wrist_ws, phi, (vec3){1.0f, 0.0f, 0.0f});
 			qmath_mul(body->rot, job.wrist_ws, job.wrist_ws);
 			if (m->ball[g] >= 0)
-				glm_quatv(p->lrot[m->ball[g]], -phi, (vec3){1.0f, 0.0f, 0.0f});
+				qmath_quatv(p->lrot[m->ball[g]], -phi,
+				    (vec3){1.0f, 0.0f, 0.0f});
 			if ((s->limb[l].rot_ease && s->limb[l].ramp < 1.0f) || ew < 1.0f) {
 				if (s->limb[l].rot_ease && s->limb[l].ramp < 1.0f)
 					glm_quat_slerp(s->limb[l].from_rot, job.wrist_ws,
@@ -1165,7 +1200,10 @@ limb_solve(const struct ctl_model *m, struct ctl_state *s, struct ctl_pose *p,
 	}
 	glm_vec3_copy(target, job.target);
 	fold_aim(m, body, p, l, job.target);
-	swivel_pole(m, &s->limb[l], p, l, job.target, dt, &job);
+	swivel_pole(m, &s->limb[l], p, body, l, job.target, dt, &job, &fb_done);
+	/* a solve that works its pole out may need the fallback */
+	if (!job.pole_dir_set)
+		fallback_world(m, body, l, &job, &fb_done);
 	ik_two_bone_run(&job, &m->skel, p->lrot, p->lpos, p->wrot, p->wpos, r);
 	if (l < LIMB_LEFT_LEG && job.wrist == IK_WRIST_WORLD) {
 		ctl_body_wrist(m, l, p->lrot, m->limb[l][1], m->limb[l][2]);

@@ -239,8 +239,9 @@ ik_pose_fk(const struct skel *s, const struct ik_two_bone *jobs, int njobs, vers
 
 /* The hinge's scalars from the parts of A and B along k (apar, bpar) and across it (la,
  * lb): the reach, whether the target is inside it, and the cosine and sine that place the
- * new B_perp; 0 when a bone has no part across the hinge (no hinge rotation). */
-static inline int
+ * new B_perp; 0 when a bone has no part across the hinge (no hinge rotation).  Inlined
+ * into both solves (gcc would call it, with its nine arguments, from the two). */
+static inline __attribute__((always_inline)) int
 mid_angle(const struct ik_two_bone *job, float d, float apar, float bpar, float la,
     float lb, struct mid_solve *ms, int *inside, float *c_out, float *sn_out)
 {
@@ -306,14 +307,14 @@ solve_mid(const struct ik_two_bone *job, const vec3 s, const vec3 m, const vec3 
 	half_angle(la * lb, glm_vec3_dot(B, dir), glm_vec3_dot(ms->k, cr), &ms->hw, &ms->hs);
 }
 
-/* The direction (across the unit start->target line u) the mid joint should point to:
- * the pole, with pole_fallback faded in as the pole nears the line (its sine to the line
- * below IK_POLE_BLEND).  Not normalised.  0 when both fail. */
-static int
-pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+/* pole_dir's usual case: the pole's part across u in out, and 1 when that is all
+ * (the pole not near the line); 0 when pole_fallback would be faded in. */
+static inline __attribute__((always_inline)) int
+pole_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out, float *p2o,
+    float *pp2o)
 {
-	vec3 p, f;
-	float p2, pp2, lp, lf, t, wf;
+	vec3 p;
+	float p2, pp2;
 
 	if (job->pole_is_point)
 		glm_vec3_sub((float *)job->pole, (float *)s, p);
@@ -323,7 +324,29 @@ pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
 	sub_scaled(u, glm_vec3_dot(p, (float *)u), p);
 	pp2 = glm_vec3_norm2(p);
 	glm_vec3_copy(p, out);
-	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS)
+	*p2o = p2;
+	*pp2o = pp2;
+	return pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS;
+}
+
+int
+ik_pole_dir_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+{
+	float p2, pp2;
+
+	return pole_alone(job, s, u, out, &p2, &pp2);
+}
+
+/* The direction (across the unit start->target line u) the mid joint should point to:
+ * the pole, with pole_fallback faded in as the pole nears the line (its sine to the line
+ * below IK_POLE_BLEND).  Not normalised.  0 when both fail. */
+static int
+pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out)
+{
+	vec3 f;
+	float p2, pp2, lp, lf, t, wf;
+
+	if (pole_alone(job, s, u, out, &p2, &pp2))
 		return 1; /* the usual case: the pole alone */
 	lp = sqrtf(p2);
 	t = lp > IK_EPS ? sqrtf(pp2) / lp : 0.0f;
@@ -478,23 +501,29 @@ solve_start_sse(const struct ik_two_bone *job, __m128 s, __m128 m, __m128 e1, __
 	glm_quat_copy(qa, q_ws);
 	if (w2 <= IK_EPS * IK_EPS)
 		return;
-	/* pole_dir's usual case: the pole alone */
-	p = job->pole_is_point ? _mm_sub_ps(qmath_load3_sse(job->pole), s) :
-	    qmath_load3_sse(job->pole);
-	p2 = dot3_sse(p, p);
-	p = sub_scaled_sse(p, u, dot3_sse(p, u));
-	pp2 = dot3_sse(p, p);
-	if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS) {
-		pp = p;
-	} else {
-		vec3 ss, uu, po;
-
-		qmath_store3_sse(ss, s);
-		qmath_store3_sse(uu, u);
-		if (!pole_dir(job, ss, uu, po))
-			return;
-		pp = qmath_load3_sse(po);
+	if (job->pole_dir_set) {
+		/* the caller's pole_dir for this very s and u */
+		pp = qmath_load3_sse(job->pole_dir_ws);
 		pp2 = dot3_sse(pp, pp);
+	} else {
+		/* pole_dir's usual case: the pole alone */
+		p = job->pole_is_point ? _mm_sub_ps(qmath_load3_sse(job->pole), s) :
+		    qmath_load3_sse(job->pole);
+		p2 = dot3_sse(p, p);
+		p = sub_scaled_sse(p, u, dot3_sse(p, u));
+		pp2 = dot3_sse(p, p);
+		if (pp2 >= IK_POLE_BLEND * IK_POLE_BLEND * p2 && p2 > IK_EPS * IK_EPS) {
+			pp = p;
+		} else {
+			vec3 ss, uu, po;
+
+			qmath_store3_sse(ss, s);
+			qmath_store3_sse(uu, u);
+			if (!pole_dir(job, ss, uu, po))
+				return;
+			pp = qmath_load3_sse(po);
+			pp2 = dot3_sse(pp, pp);
+		}
 	}
 	half_angle(sqrtf(w2 * pp2), dot3_sse(w, pp), dot3_sse(u, cross3_sse(w, pp)), &hw, &hs);
 	{
@@ -660,8 +689,12 @@ two_bone(const struct ik_two_bone *job, const struct skel *s, versor *lrot, vec3
 		/* the run's root, then its nodes from their parents (a local: a vector store
 		 * may alias the skeleton) */
 		const int *parent = s->parent;
+		int ps = parent[job->start];
 
-		fk_node(s, job->start, lrot, lpos, wrot, wpos);
+		if (job->start_pos_fk && ps >= 0)
+			qmath_mul(wrot[ps], lrot[job->start], wrot[job->start]);
+		else
+			fk_node(s, job->start, lrot, lpos, wrot, wpos);
 		for (int i = job->start + 1, e = job->sub_end; i < e; i++) {
 			int p = parent[i];
 
@@ -762,6 +795,9 @@ ik_two_bone_init(struct ik_two_bone *job, const struct skel *s, int start, int m
 	job->wrist = IK_WRIST_KEEP;
 	job->pole_is_point = 0;
 	job->sub_end = 0;
+	job->pole_dir_set = 0;
+	glm_vec3_zero(job->pole_dir_ws);
+	job->start_pos_fk = 0;
 	glm_vec3_copy((vec3){1.0f, 0.0f, 0.0f}, job->mid_axis);
 	glm_quat_identity(job->wrist_ws);
 	glm_vec3_zero(job->target);

@@ -42,6 +42,15 @@ struct ik_two_bone {
 	                        * is the run of nodes right after start (depth-first order,
 	                        * as in every BVH file), so the solve's FK walks just that
 	                        * run; 0: found node by node (any parent-before-child order) */
+	int pole_dir_set;      /* 1: pole_dir_ws is ik_pole_dir(job, wpos[start], u) for
+	                        * this target (u the unit start->target direction), worked
+	                        * out by the caller, and the solve takes it as it is.  0 (as
+	                        * ik_two_bone_init sets): the solve works it out */
+	vec3 pole_dir_ws;
+	int start_pos_fk;      /* 1: wpos[start] is qmath_fk's from its parent (the caller
+	                        * ran that FK, as ctl does), which the solve does not move:
+	                        * the solve's FK gives start its new rotation only.  0 (as
+	                        * ik_two_bone_init sets): start's whole transform again */
 };
 
 /* Per-solve output. */
@@ -102,6 +111,10 @@ float ik_soften(float d, float len, float soften);
  * the mid joint toward: its pole, with pole_fallback faded in as the pole nears the
  * line.  Not normalised.  0 when there is none. */
 int ik_pole_dir(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out);
+/* ik_pole_dir's usual case alone, which never reads pole_fallback: 1 with ik_pole_dir's
+ * out when the pole is not near the line, 0 (out unspecified) when ik_pole_dir would
+ * fade pole_fallback in. */
+int ik_pole_dir_alone(const struct ik_two_bone *job, const vec3 s, const vec3 u, vec3 out);
 /* The fold limit's curve on its own: the reach aimed for at distance d when the limb
  * folded to its least angle reaches lo (d itself from (1 + IK_FOLD_SOFT) lo on). */
 float ik_fold_reach(float d, float lo);
