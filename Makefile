@@ -3,9 +3,11 @@
 #
 # Sources are found by wildcard, so a new file under src/<dir>/ or tests/<dir>/ needs no
 # edit here.  Layers, each a static library linked in this order by the program:
-#   src/core   libcore.a  pure C17 + cglm + inih; what the unit tests link
-#   src/input  libinput.a glove sources (P5 through hidapi-libusb, trace, virtual)
-#   src/out    libout.a   headless JSON, BVH export, OSC/VMC through liblo
+#   src/core   libcore.a  pure C17 + cglm + inih; what the unit tests link (its rooms
+#                         model, step, format and base are one library)
+#   src/input  libinput.a glove sources (P5 through hidapi-libusb, trace, virtual, VMC,
+#                         gamepad through libevdev)
+#   src/output liboutput.a headless JSON, BVH export, OSC/VMC through liblo
 #   src/tui    libtui.a   the only layer that includes curses
 #   src/cmd    libcmd.a   one file per subcommand; src/main.c dispatches to them
 #
@@ -109,22 +111,22 @@ LIBS_TEST    = $(call pc_libs,$(PKGS_TEST))
 
 ALL_CFLAGS   = $(GP_CPPFLAGS) $(CPPFLAGS) $(GP_CFLAGS) $(CFLAGS)
 
-LAYERS       = core input out tui cmd
-src_of       = $(sort $(wildcard src/$(1)/*.c))
+LAYERS       = core input output tui cmd
+src_of       = $(sort $(wildcard src/$(1)/*.c src/$(1)/*/*.c))
 obj_of       = $(patsubst src/%.c,$(B)/%.o,$(call src_of,$(1)))
 # gen/baked.o sits after libcmd and libtui, which refer to it, and before libcore
 BAKED        = $(B)/gen/baked.o
-LIBS_A       = $(B)/libcmd.a $(B)/libtui.a $(BAKED) $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+LIBS_A       = $(B)/libcmd.a $(B)/libtui.a $(BAKED) $(B)/liboutput.a $(B)/libinput.a $(B)/libcore.a
 BAKE_INPUTS  = data/character.bvh $(sort $(wildcard data/postures/*.bvh data/motions/*.bvh))
 
 CORE_TESTS   = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/core/test_*.c)))
 INPUT_TESTS  = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/input/test_*.c)))
-OUT_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/out/test_*.c)))
+OUT_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/output/test_*.c)))
 TUI_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/tui/test_*.c)))
 CMD_TESTS    = $(patsubst tests/%.c,$(B)/tests/%,$(sort $(wildcard tests/cmd/test_*.c)))
 UNIT_TESTS   = $(CORE_TESTS) $(INPUT_TESTS) $(OUT_TESTS) $(TUI_TESTS) $(CMD_TESTS)
 USB_EMU      = $(patsubst tests/usb/%.c,$(B)/tests/usb/%,$(sort $(wildcard tests/usb/*.c)))
-TOOLS        = $(patsubst tools/%.c,$(B)/tools/%,$(sort $(wildcard tools/*.c)))
+TOOLS        = $(patsubst tools/%.c,$(B)/tools/%,$(sort $(filter-out tools/motion_quality.c,$(wildcard tools/*.c))))
 BENCHES      = $(patsubst tests/bench/%.c,$(B)/bench/%,$(sort $(wildcard tests/bench/*.c)))
 FUZZERS      = $(patsubst tests/fuzz/%.c,build/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
 MANPAGES     = $(sort $(wildcard man/*.[1-9]))
@@ -146,7 +148,7 @@ $(B)/core/%.o: src/core/%.c $(B)/.flags
 $(B)/input/%.o: src/input/%.c $(B)/.flags
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) $(CFLAGS_INPUT) -c $< -o $@
-$(B)/out/%.o: src/out/%.c $(B)/.flags
+$(B)/output/%.o: src/output/%.c $(B)/.flags
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) $(CFLAGS_OUT) -c $< -o $@
 $(B)/tui/%.o: src/tui/%.c $(B)/.flags
@@ -190,17 +192,19 @@ endif
 
 # --- tests -----------------------------------------------------------------------------
 # tests/<layer>/test_x.c links the layers up to its own (core tests link libcore alone).
+# The motion-quality metrics live beside the motion report (tools/); two tests use them.
+$(B)/tests/core/test_motion_quality $(B)/tests/core/test_body: $(B)/tools/motion_quality.o
 $(B)/tests/%.o: tests/%.c $(B)/.flags
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -Itests $(CFLAGS_CORE) $(CFLAGS_INPUT) $(CFLAGS_OUT) $(CFLAGS_TUI) $(CFLAGS_TEST) -c $< -o $@
+	$(CC) $(ALL_CFLAGS) -Itests -Itools $(CFLAGS_CORE) $(CFLAGS_INPUT) $(CFLAGS_OUT) $(CFLAGS_TUI) $(CFLAGS_TEST) -c $< -o $@
 $(CORE_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libcore.a
-	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
+	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $(filter %.o,$^) $(filter %.a,$^) $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE)) -lm
 # the BVH reader before issue 25, the reference the fast one is held to
 $(B)/tests/core/test_bvh: $(B)/tests/core/bvh_ref.o
 # test_bvh again against bvh.c's plain-C paths (-DBVH_NO_SIMD: what a machine without SSE2
 # runs), linked ahead of libcore.a so that they replace its bvh.o
 BVH_PLAIN = $(B)/tests/core/test_bvh_plain
-$(B)/tests/core/bvh_plain.o: src/core/bvh.c $(B)/.flags
+$(B)/tests/core/bvh_plain.o: src/core/format/bvh.c $(B)/.flags
 	@mkdir -p $(@D)
 	$(CC) $(ALL_CFLAGS) $(CFLAGS_CORE) -DBVH_NO_SIMD -c $< -o $@
 $(BVH_PLAIN): $(B)/tests/core/test_bvh.o $(B)/tests/core/bvh_ref.o $(B)/tests/core/bvh_plain.o \
@@ -212,9 +216,9 @@ check-build: $(BVH_PLAIN)
 $(B)/tests/core/test_bake: $(BAKED)
 $(INPUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
-$(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+$(OUT_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/liboutput.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT) $(PKGS_OUT)) -lm
-$(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(BAKED) $(B)/libout.a $(B)/libinput.a $(B)/libcore.a
+$(TUI_TESTS): $(B)/tests/%: $(B)/tests/%.o $(B)/libtui.a $(BAKED) $(B)/liboutput.a $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
 $(CMD_TESTS): $(B)/tests/%: $(B)/tests/%.o $(LIBS_A)
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS_TEST) $(LIBS_PROG)
@@ -252,7 +256,7 @@ $(B)/tools/%.o: tools/%.c $(B)/.flags
 $(B)/tools/%: $(B)/tools/%.o $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE)) -lm
 # motion_report replays traces through cmd/run.c, the path of `glovepup replay --headless`.
-$(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/libcmd.a $(BAKED) $(B)/libinput.a $(B)/libcore.a
+$(B)/tools/motion_report: $(B)/tools/motion_report.o $(B)/tools/motion_quality.o $(B)/libcmd.a $(BAKED) $(B)/libinput.a $(B)/libcore.a
 	$(CC) $(GP_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(call pc_libs,$(PKGS_CORE) $(PKGS_INPUT)) -lm
 
 # The motion-quality report (core/motion_quality.h defines the metrics) over every committed

@@ -10,8 +10,8 @@
 #include <string.h>
 
 #include "cmd/run.h"
-#include "core/bvh.h"
-#include "core/motion_quality.h"
+#include "core/format/bvh.h"
+#include "motion_quality.h"
 
 /* The limb metrics of one trace (motion_quality.h, "limb metrics"). */
 struct limb_row {

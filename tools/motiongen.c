@@ -19,9 +19,9 @@
 
 #include <cglm/cglm.h>
 
-#include "core/bvh.h"
-#include "core/err.h"
-#include "core/skel.h"
+#include "core/format/bvh.h"
+#include "core/base/err.h"
+#include "core/model/skel.h"
 
 #define FPS 60.0              /* frames per second of every clip */
 #define MAX_DEFS 80

@@ -12,7 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/trace.h"
+#include "core/format/trace.h"
 #include "../tests/input/p5_sim.h"
 
 #define RATE 40.0      /* reports per second, about the P5's */

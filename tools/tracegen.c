@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/trace.h"
+#include "core/format/trace.h"
 
 #define RATE 60.0
 #define PERIOD 20.0

@@ -8,12 +8,12 @@
 #include <string.h>
 
 #include "cmd/cmd.h"
-#include "core/bvh.h"
-#include "core/num.h"
-#include "core/numfmt.h"
-#include "core/paths.h"
-#include "core/retarget.h"
-#include "out/json.h"
+#include "core/format/bvh.h"
+#include "core/base/num.h"
+#include "core/base/numfmt.h"
+#include "core/base/paths.h"
+#include "core/model/retarget.h"
+#include "output/json.h"
 
 struct bvh_args {
 	struct bvh_opts opts;

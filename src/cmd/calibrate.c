@@ -9,11 +9,11 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
-#include "core/calib.h"
-#include "core/config.h"
-#include "core/num.h"
-#include "core/trace.h"
-#include "out/json.h"
+#include "core/step/calib.h"
+#include "core/format/config.h"
+#include "core/base/num.h"
+#include "core/format/trace.h"
+#include "output/json.h"
 #include "tui/calib_wizard.h"
 
 static const char *const step_meta[3] = { "calib.rest", "calib.sweep", "calib.fingers" };

@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
-#include "core/editdist.h"
-#include "core/err.h"
+#include "core/base/editdist.h"
+#include "core/base/err.h"
 
 const char *
 cmd_name(const char *name)

@@ -10,12 +10,12 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
-#include "core/config.h"
-#include "core/err.h"
-#include "core/file.h"
-#include "core/paths.h"
-#include "core/replay.h"
-#include "core/trace.h"
+#include "core/format/config.h"
+#include "core/base/err.h"
+#include "core/base/file.h"
+#include "core/base/paths.h"
+#include "core/step/replay.h"
+#include "core/format/trace.h"
 
 static void
 usage(FILE *f)

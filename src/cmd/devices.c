@@ -11,14 +11,14 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
-#include "core/config.h"
-#include "core/paths.h"
+#include "core/format/config.h"
+#include "core/base/paths.h"
 #include "input/p5_decode.h"
 #include "input/p5_sysfs.h"
 #include "input/p5_transport.h"
 #include "input/gamepad_source.h"
 #include "input/vmc_source.h"
-#include "out/json.h"
+#include "output/json.h"
 
 static void
 usage(FILE *f)

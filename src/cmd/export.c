@@ -8,9 +8,9 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
-#include "core/num.h"
+#include "core/base/num.h"
 #include "input/p5_trace.h"
-#include "out/export.h"
+#include "output/export.h"
 
 static void
 usage(FILE *f)

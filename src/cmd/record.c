@@ -26,10 +26,10 @@
 #include <unistd.h>
 
 #include "cmd/cmd.h"
-#include "core/file.h"
-#include "core/num.h"
-#include "core/trace.h"
-#include "core/config.h"
+#include "core/base/file.h"
+#include "core/base/num.h"
+#include "core/format/trace.h"
+#include "core/format/config.h"
 #include "input/factory.h"
 #include "input/p5_source.h"
 #include "input/source.h"

@@ -10,8 +10,8 @@
 #include "cmd/cmd.h"
 #include "cmd/replay.h"
 #include "input/p5_trace.h"
-#include "core/num.h"
-#include "out/json.h"
+#include "core/base/num.h"
+#include "output/json.h"
 #include "tui/session.h"
 
 /* One text for both forms: `replay --help` describes every option of either. */

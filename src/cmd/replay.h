@@ -5,8 +5,8 @@
 #define GP_CMD_REPLAY_H
 
 #include "cmd/run.h"
-#include "core/err.h"
-#include "out/stream.h"
+#include "core/base/err.h"
+#include "output/stream.h"
 
 struct replay_opts {
 	int headless;

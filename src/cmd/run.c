@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/bake.h"
+#include "core/model/bake.h"
 #include "input/p5_trace.h"
 
 static void

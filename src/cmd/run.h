@@ -4,10 +4,10 @@
 #ifndef GP_RUN_H
 #define GP_RUN_H
 
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/replay.h"
-#include "core/trace.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/step/replay.h"
+#include "core/format/trace.h"
 
 struct run {
 	struct trace tr;

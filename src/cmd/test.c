@@ -20,8 +20,8 @@
 
 #include "cmd/cmd.h"
 #include "cmd/run.h"
-#include "core/file.h"
-#include "core/num.h"
+#include "core/base/file.h"
+#include "core/base/num.h"
 #include "input/p5_trace.h"
 
 /* Worker processes at most; each holds a socket and two pipes open in the parent. */

@@ -5,8 +5,8 @@
 #ifndef GP_FACTORY_H
 #define GP_FACTORY_H
 
-#include "core/config.h"
-#include "core/err.h"
+#include "core/format/config.h"
+#include "core/base/err.h"
 #include "input/source.h"
 
 enum source_kind { SOURCE_P5, SOURCE_VIRTUAL, SOURCE_TRACE, SOURCE_VMC, SOURCE_GAMEPAD };

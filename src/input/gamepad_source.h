@@ -12,8 +12,8 @@
 
 #include <linux/input.h>
 
-#include "core/config.h"
-#include "core/err.h"
+#include "core/format/config.h"
+#include "core/base/err.h"
 #include "input/source.h"
 
 #define PAD_RESCAN 1.0 /* s between looks for a gamepad while none is open */

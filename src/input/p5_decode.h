@@ -7,7 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/err.h"
+#include "core/base/err.h"
 
 #define P5_REPORT_LEN 24    /* input report 1, including the ID byte */
 #define P5_F12_LEN 62       /* feature 12: glove type + 10 LEDs */

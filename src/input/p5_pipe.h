@@ -8,9 +8,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "core/config.h"
-#include "core/err.h"
-#include "core/glove.h"
+#include "core/format/config.h"
+#include "core/base/err.h"
+#include "core/step/glove.h"
 #include "input/filter.h"
 #include "input/p5_decode.h"
 #include "input/p5_solve.h"

@@ -7,8 +7,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "core/config.h"
-#include "core/glove.h"
+#include "core/format/config.h"
+#include "core/step/glove.h"
 
 static const char *const side_key[2] = { "p5.left.path", "p5.right.path" };
 

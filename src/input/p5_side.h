@@ -4,7 +4,7 @@
 #ifndef GP_P5_SIDE_H
 #define GP_P5_SIDE_H
 
-#include "core/err.h"
+#include "core/base/err.h"
 
 /* Save usb_path as the path of side (GLOVE_L or GLOVE_R) in the configuration file
  * config_path (NULL: the XDG file of config_save_path()), with config_save_keys(): atomic,

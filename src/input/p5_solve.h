@@ -83,6 +83,6 @@ void p5_solve(const struct p5_calib *c, const int led[P5_SLOTS], int raw[P5_SLOT
 /* Yaw about y, pitch about x, roll about z, applied in that order:
  * R = Ry(yaw) Rx(pitch) Rz(roll), column vectors, angles in radians. */
 void p5_ypr_from_quat(const versor q, float ypr[3]);
-/* The inverse is map_quat_from_ypr (src/core/map.h). */
+/* The inverse is map_quat_from_ypr (src/core/step/map.h). */
 
 #endif

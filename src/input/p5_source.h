@@ -4,7 +4,7 @@
 #ifndef GP_P5_SOURCE_H
 #define GP_P5_SOURCE_H
 
-#include "core/err.h"
+#include "core/base/err.h"
 #include "input/p5_pipe.h"
 #include "input/p5_transport.h"
 #include "input/source.h"

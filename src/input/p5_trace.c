@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/bigmem.h"
+#include "core/base/bigmem.h"
 
 int
 p5_raw_mode_parse(const char *s, int *mode)

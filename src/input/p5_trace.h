@@ -4,8 +4,8 @@
 #ifndef GP_P5_TRACE_H
 #define GP_P5_TRACE_H
 
-#include "core/err.h"
-#include "core/trace.h"
+#include "core/base/err.h"
+#include "core/format/trace.h"
 #include "input/p5_pipe.h"
 
 /* What replay does with raw p5 lines (`--raw decode|ignore`). */

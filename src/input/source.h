@@ -4,7 +4,7 @@
 #ifndef GP_SOURCE_H
 #define GP_SOURCE_H
 
-#include "core/glove.h"
+#include "core/step/glove.h"
 
 /* Receives each sample in arrival order (recording needs every one, not just the latest).
  * raw, when not NULL, is the device's undecoded report as text for docs/trace-format.md §2 raw lines. */

@@ -4,8 +4,8 @@
 #ifndef GP_TRACE_SOURCE_H
 #define GP_TRACE_SOURCE_H
 
-#include "core/err.h"
-#include "core/trace.h"
+#include "core/base/err.h"
+#include "core/format/trace.h"
 #include "input/source.h"
 
 /* Open src on the trace at path.  The first poll's `now` is the trace's t = 0; after that a

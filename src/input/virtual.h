@@ -9,7 +9,7 @@
 #ifndef GP_VIRTUAL_H
 #define GP_VIRTUAL_H
 
-#include "core/config.h"
+#include "core/format/config.h"
 #include "input/source.h"
 
 enum virtual_sel { VIRTUAL_LEFT, VIRTUAL_RIGHT, VIRTUAL_BOTH };

@@ -31,7 +31,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "core/qmath.h"
+#include "core/base/qmath.h"
 #include "input/vmc_source.h"
 
 #define OSC_MAX_ARGS 16

@@ -12,8 +12,8 @@
 
 #include <stddef.h>
 
-#include "core/config.h"
-#include "core/err.h"
+#include "core/format/config.h"
+#include "core/base/err.h"
 #include "input/source.h"
 
 #define VMC_DEFAULT_PORT "39540" /* the Performer port: glovepup's own output keeps 39539 */

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/calib.h"
+#include "core/step/calib.h"
 #include "tui/calib_wizard.h"
 #include "tui/tui_curses.h"
 

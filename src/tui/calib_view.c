@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "core/map.h"
+#include "core/step/map.h"
 #include "tui/calib_int.h"
 #include "tui/tui_curses.h"
 

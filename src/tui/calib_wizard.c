@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* calib_wizard.c - the calibration wizard's flow: glove source, per-step recording,
- * keys, computing after each step (core/calib.h), saving and --record.
+ * keys, computing after each step (core/step/calib.h), saving and --record.
  *
  * Every step records into one sample array; a step's window is the span of sample times
  * (the source's clock) it recorded, so redoing a step only moves its window and the
@@ -16,8 +16,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "core/config.h"
-#include "core/trace.h"
+#include "core/format/config.h"
+#include "core/format/trace.h"
 #include "input/factory.h"
 #include "input/p5_source.h"
 #include "input/trace_source.h"

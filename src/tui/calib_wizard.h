@@ -4,8 +4,8 @@
 #ifndef GP_TUI_CALIB_WIZARD_H
 #define GP_TUI_CALIB_WIZARD_H
 
-#include "core/calib.h"
-#include "core/config.h"
+#include "core/step/calib.h"
+#include "core/format/config.h"
 
 enum calib_step { CALIB_REST, CALIB_SWEEP, CALIB_FINGERS, CALIB_RANGES, CALIB_REVIEW,
 	CALIB_NSTEPS };

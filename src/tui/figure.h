@@ -6,7 +6,7 @@
 
 #include <cglm/cglm.h>
 
-#include "core/skel.h"
+#include "core/model/skel.h"
 #include "tui/canvas.h"
 #include "tui/proj.h"
 

@@ -258,7 +258,7 @@ step(struct tui *T, const struct ctl_model *m, struct ctl_state *s)
 	advance(T, m, s, T->dt, t, NULL);
 }
 
-/* Live: step the samples waiting, at their step time (core/liveclock.h), which the
+/* Live: step the samples waiting, at their step time (core/step/liveclock.h), which the
  * samples then carry, so the core's speeds use the same times as its dt. */
 static void
 live_step(struct tui *T)

@@ -8,12 +8,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/paths.h"
-#include "core/bake.h"
-#include "core/replay.h"
-#include "core/trace.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/base/paths.h"
+#include "core/model/bake.h"
+#include "core/step/replay.h"
+#include "core/format/trace.h"
 #include "input/p5_side.h"
 #include "input/factory.h"
 #include "input/p5_source.h"

@@ -5,7 +5,7 @@
 #ifndef GP_TUI_SESSION_H
 #define GP_TUI_SESSION_H
 
-#include "out/stream.h"
+#include "output/stream.h"
 
 struct glove_sample;
 

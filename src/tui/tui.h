@@ -6,7 +6,7 @@
 
 #include <stdio.h>
 
-#include "core/ctl.h"
+#include "core/step/ctl.h"
 #include "input/source.h"
 
 struct virtual_glove;

@@ -15,8 +15,8 @@
 
 #include <stdint.h>
 
-#include "core/ctl.h"
-#include "core/liveclock.h"
+#include "core/step/ctl.h"
+#include "core/step/liveclock.h"
 #include "tui/canvas.h"
 #include "tui/figure.h"
 #include "tui/proj.h"
@@ -79,7 +79,7 @@ struct tui {
 	/* simulation */
 	long frame;           /* ctl steps done */
 	double dt;
-	/* live: a step on each sample as it arrives (core/liveclock.h), on the wall clock
+	/* live: a step on each sample as it arrives (core/step/liveclock.h), on the wall clock
 	 * from t0 (the first poll); off: fixed-rate steps (replay, demo, virtual) */
 	int per_sample;
 	double t0;

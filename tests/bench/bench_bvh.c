@@ -11,9 +11,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "core/bvh.h"
-#include "core/err.h"
-#include "core/file.h"
+#include "core/format/bvh.h"
+#include "core/base/err.h"
+#include "core/base/file.h"
 
 struct text {
 	char *s;

@@ -13,13 +13,13 @@
 #include <string.h>
 #include <time.h>
 
-#include "core/blend.h"
-#include "core/bvh.h"
-#include "core/clip.h"
-#include "core/err.h"
-#include "core/ik.h"
-#include "core/map.h"
-#include "core/skel.h"
+#include "core/model/blend.h"
+#include "core/format/bvh.h"
+#include "core/model/clip.h"
+#include "core/base/err.h"
+#include "core/model/ik.h"
+#include "core/step/map.h"
+#include "core/model/skel.h"
 
 #define NJ 50
 #define NPOST 5

@@ -4,8 +4,8 @@
  * ../shared; a SKIP without them), through the two clocks of
  * docs/clock.md:
  *   fixed  recorded time, as replay --headless, test and export step: frames at
- *          k / replay.rate, each hand's latest sample held (src/core/replay.c);
- *   live   the terminal's live clock (src/core/liveclock.c): a step on each sample's
+ *          k / replay.rate, each hand's latest sample held (src/core/step/replay.c);
+ *   live   the terminal's live clock (src/core/step/liveclock.c): a step on each sample's
  *          arrival, with the jitter taken out of the step times.
  * Then the same hand path with its sample times jittered by up to +-2 ms (uniform, a fixed
  * seed per run, twenty runs: the worst is kept), as a real glove's reports arrive: the
@@ -22,13 +22,13 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "core/bake.h"
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/liveclock.h"
-#include "core/replay.h"
-#include "core/skel.h"
-#include "core/trace.h"
+#include "core/model/bake.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/step/liveclock.h"
+#include "core/step/replay.h"
+#include "core/model/skel.h"
+#include "core/format/trace.h"
 
 struct run {
 	const struct ctl_model *m;

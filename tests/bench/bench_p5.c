@@ -32,12 +32,12 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/paths.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/base/paths.h"
 #include "input/p5_pipe.h"
 #include "input/p5_source.h"
-#include "out/stream.h"
+#include "output/stream.h"
 #include "input/p5_sim.h"
 
 #define RATE 41.7

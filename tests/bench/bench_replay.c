@@ -15,7 +15,7 @@
 #include <time.h>
 
 #include "cmd/run.h"
-#include "out/json.h"
+#include "output/json.h"
 
 #define REPS 5
 

@@ -12,9 +12,9 @@
 #include <string.h>
 #include <time.h>
 
-#include "core/bvh.h"
-#include "core/err.h"
-#include "core/retarget.h"
+#include "core/format/bvh.h"
+#include "core/base/err.h"
+#include "core/model/retarget.h"
 
 static int
 load_character(struct bvh *chr)

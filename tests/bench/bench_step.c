@@ -24,9 +24,9 @@
 #include <time.h>
 
 #include "cmd/run.h"
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/paths.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/base/paths.h"
 
 #define DT (1.0 / 60.0)
 #define WARM 120

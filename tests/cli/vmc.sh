@@ -3,7 +3,7 @@
 # vmc.sh - the --vmc and --osc streams against a real receiver (liblo's oscdump on
 # loopback): addresses, argument types, bone count, values equal to the headless
 # replay's frame by frame, and no harm when nobody listens.  (That nothing is lost over
-# 10,000 frames is tests/out/test_stream.c, whose receiver drains after every frame;
+# 10,000 frames is tests/output/test_stream.c, whose receiver drains after every frame;
 # oscdump prints every message and, on a loaded machine, can fall behind a long burst.)
 G=${GLOVEPUP:?}
 T=${TESTS_TMP:?}/vmc

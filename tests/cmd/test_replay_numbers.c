@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_replay_numbers.c - headless JSON numbers (src/out/json.c, numfmt_fixed6) against
+/* test_replay_numbers.c - headless JSON numbers (src/output/json.c, numfmt_fixed6) against
  * the reference formatter, numfmt_fixed with 6 decimals: every number that
  * `replay --headless --joints all` prints for every committed trace, with the raw P5
  * lines decoded and ignored, must come out as the same bytes, and the frames must hold
@@ -16,9 +16,9 @@
 #include <cmocka.h>
 
 #include "cmd/run.h"
-#include "core/numfmt.h"
+#include "core/base/numfmt.h"
 #include "input/p5_trace.h"
-#include "out/json.h"
+#include "output/json.h"
 
 #define MAX_NUMS (8 + 3 * CTL_MAX_NODES)
 

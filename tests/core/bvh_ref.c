@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* bvh_ref.c - the BVH reader as it was before issue 25 made it fast (main 525efdc's
- * src/core/bvh.c, its reading half, unchanged but for the entry point's name): the
+ * src/core/format/bvh.c, its reading half, unchanged but for the entry point's name): the
  * reference that tests/core/test_bvh.c and tests/fuzz/fuzz_bvh_diff.c hold bvh_parse to,
  * error for error and bit for bit.  Two lexing passes, num_parse on every token, libm's
  * sin and cos on every rotation. */
@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/num.h"
+#include "core/base/num.h"
 
 /* ---- tokens ------------------------------------------------------------------------ */
 

@@ -4,7 +4,7 @@
 #ifndef GP_BVH_REF_H
 #define GP_BVH_REF_H
 
-#include "core/bvh.h"
+#include "core/format/bvh.h"
 
 /* bvh_parse as it was: same arguments, same results; free *out with bvh_free. */
 int bvh_ref_parse(const char *text, size_t len, const char *name,

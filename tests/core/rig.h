@@ -7,9 +7,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/skel.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/model/skel.h"
 
 #define DT (1.0 / 60.0)
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_bake.c - the built-in data (gen/baked.c, core/bake.h) against data/ parsed now:
+/* test_bake.c - the built-in data (gen/baked.c, core/model/bake.h) against data/ parsed now:
  * the same character, postures and clips bit for bit, the input hash of today's files,
  * the format check, and the clip loading beside it (a user's row parsed, one file under
  * two spellings loaded once, motion.max_clip_bytes).  Run from the source tree (make
@@ -14,10 +14,10 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/bake.h"
-#include "core/config.h"
-#include "core/ctl_int.h"
-#include "core/file.h"
+#include "core/model/bake.h"
+#include "core/format/config.h"
+#include "core/step/ctl_int.h"
+#include "core/base/file.h"
 
 static void
 need_data(void)

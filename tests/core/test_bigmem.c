@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_bigmem.c - big blocks and the arena (src/core/bigmem.c): usable to their last
+/* test_bigmem.c - big blocks and the arena (src/core/base/bigmem.c): usable to their last
  * byte, kept across growth, big ones on a 2 MiB boundary where huge pages are asked for,
  * arena blocks zeroed, apart and aligned. */
 #include <stdarg.h>
@@ -10,7 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/bigmem.h"
+#include "core/base/bigmem.h"
 
 #define MIB ((size_t)1 << 20)
 

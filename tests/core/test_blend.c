@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_blend.c - posture weights and quaternion blends (src/core/blend.c): weights of 0
+/* test_blend.c - posture weights and quaternion blends (src/core/model/blend.c): weights of 0
  * and 1 reproduce an input, weights sum to 1, sign alignment, the ease curve. */
 #include <math.h>
 #include <stdarg.h>
@@ -8,8 +8,8 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
-#include "core/blend.h"
-#include "core/err.h"
+#include "core/model/blend.h"
+#include "core/base/err.h"
 
 #define NJ 7
 #define NP 5

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_body.c - how the body moves (docs/design.md §4.1-4.3, src/core/ctl_body.c): the
+/* test_body.c - how the body moves (docs/design.md §4.1-4.3, src/core/step/ctl_body.c): the
  * stance, the pelvis following the waist point over planted feet, still hands giving a
  * still body, clips that start from the pose on screen and leave the feet where they
  * stand, feet above the floor, weight shift, the gap between the legs, the wrist's range,
@@ -14,7 +14,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/motion_quality.h"
+#include "motion_quality.h"
 #include "rig.h"
 
 #define FLOOR_TOL 0.005f

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_bvh.c - BVH reading and writing (src/core/bvh.c): grammar and quirks of
+/* test_bvh.c - BVH reading and writing (src/core/format/bvh.c): grammar and quirks of
  * docs/bvh-format.md, every error class with its position, rotation order and mirror
  * against hand-computed matrices, limits, round trips, and the shared fixtures; and the
  * fast reader against the plain one it replaced (bvh_ref.c), error for error and bit for
@@ -17,9 +17,9 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/bvh.h"
-#include "core/file.h"
-#include "core/num.h"
+#include "core/format/bvh.h"
+#include "core/base/file.h"
+#include "core/base/num.h"
 #include "bvh_ref.h"
 
 #define FIXTURES "../shared/fixtures/bvh"

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_calib.c - calibration maths (src/core/calib.c) on synthetic sweeps with noise,
+/* test_calib.c - calibration maths (src/core/step/calib.c) on synthetic sweeps with noise,
  * glitches and lost samples: the boxes must come out within 1 cm of the intended ones. */
 #include <math.h>
 #include <stdarg.h>
@@ -12,7 +12,7 @@
 
 #include <cglm/cglm.h>
 
-#include "core/calib.h"
+#include "core/step/calib.h"
 
 static uint64_t rng = 0x9e3779b97f4a7c15u;
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_calib_io.c - the text side of calibration (src/core/calib_io.c): step windows, key
+/* test_calib_io.c - the text side of calibration (src/core/step/calib_io.c): step windows, key
  * values, the keys a result writes, and the line that set a key; and that a saved
  * calibration reads back with config_load and keeps the file's comments. */
 #include <stdarg.h>
@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/calib.h"
+#include "core/step/calib.h"
 
 static char tmpdir[256];
 

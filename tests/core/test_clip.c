@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_clip.c - clips (src/core/clip.c) built from a BVH held in memory: name remapping,
+/* test_clip.c - clips (src/core/model/clip.c) built from a BVH held in memory: name remapping,
  * sampling between frames, root re-basing, cyclic accumulation without a pop. */
 #include <math.h>
 #include <stdarg.h>
@@ -11,9 +11,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/clip.h"
-#include "core/err.h"
-#include "core/map.h"
+#include "core/model/clip.h"
+#include "core/base/err.h"
+#include "core/step/map.h"
 
 /* Character: 0 Hips, 1 Spine, 2 Head, 3 Head_End, 4 LeftUpLeg, 5 LeftLeg. */
 enum { C_HIPS, C_SPINE, C_HEAD, C_HEAD_END, C_UPLEG, C_LEG, C_N };

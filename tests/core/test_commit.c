@@ -9,7 +9,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/ctl_modes.h"
+#include "core/step/ctl_modes.h"
 #include "rig.h"
 
 static void

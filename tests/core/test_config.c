@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* test_config.c - configuration defaults, parsing, errors and validation
- * (src/core/config.c). */
+ * (src/core/format/config.c). */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,7 +13,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/config.h"
+#include "core/format/config.h"
 
 #define DEG (3.14159265358979323846 / 180.0)
 

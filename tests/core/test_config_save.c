@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* test_config_save.c - in-place, atomic rewriting of configuration keys
- * (src/core/config_save.c): comments and other keys survive byte for byte. */
+ * (src/core/format/config_save.c): comments and other keys survive byte for byte. */
 #include <dirent.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,7 +13,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/config.h"
+#include "core/format/config.h"
 
 static char tmpdir[256];
 static struct gp_error err;

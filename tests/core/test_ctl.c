@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_ctl.c - the control step (src/core/ctl.c) end to end: synthetic glove samples fed
+/* test_ctl.c - the control step (src/core/step/ctl.c) end to end: synthetic glove samples fed
  * through ctl_step at 60 Hz with the project's character, postures and clips (data/),
  * checking the view (what headless output prints) and the pose. */
 #include <math.h>
@@ -12,9 +12,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/skel.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/model/skel.h"
 
 #include "rig.h"
 

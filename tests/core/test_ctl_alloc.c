@@ -15,8 +15,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/config.h"
-#include "core/ctl.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
 
 static volatile int counting;
 static volatile long nalloc, nfree;

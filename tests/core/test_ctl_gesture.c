@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_ctl_gesture.c - the gesture rows' detector (src/core/ctl_gesture.c), driven
+/* test_ctl_gesture.c - the gesture rows' detector (src/core/step/ctl_gesture.c), driven
  * directly with hand modes and velocities, without a character. */
 #include <math.h>
 #include <stdarg.h>
@@ -10,7 +10,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/ctl_int.h"
+#include "core/step/ctl_int.h"
 
 #define DT (1.0f / 60.0f)
 

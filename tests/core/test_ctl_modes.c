@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_ctl_modes.c - the pure state machines of the control step (src/core/ctl_modes.c),
+/* test_ctl_modes.c - the pure state machines of the control step (src/core/step/ctl_modes.c),
  * driven directly, without a character. */
 #include <math.h>
 #include <stdarg.h>
@@ -9,8 +9,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/ctl.h"
-#include "core/ctl_modes.h"
+#include "core/step/ctl.h"
+#include "core/step/ctl_modes.h"
 
 static void
 cfg_waist(struct gp_config *c)

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_editdist.c - the one edit distance of every "did you mean" (src/core/editdist.c). */
+/* test_editdist.c - the one edit distance of every "did you mean" (src/core/base/editdist.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -7,7 +7,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/editdist.h"
+#include "core/base/editdist.h"
 
 static void
 test_edits(void **state)

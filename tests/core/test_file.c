@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* test_file.c - whole-file reads (src/core/file.c), whole-buffer writes (gp_write_all) and the escaping of quoted input
- * (gp_escape in src/core/err.c): what keeps hostile files from hanging the reader or
+/* test_file.c - whole-file reads (src/core/base/file.c), whole-buffer writes (gp_write_all) and the escaping of quoted input
+ * (gp_escape in src/core/base/err.c): what keeps hostile files from hanging the reader or
  * driving the terminal. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -16,8 +16,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/err.h"
-#include "core/file.h"
+#include "core/base/err.h"
+#include "core/base/file.h"
 
 static void
 test_escape(void **state)

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_ik.c - two-bone IK (src/core/ik.c): validity, then oracles (FK of the result
+/* test_ik.c - two-bone IK (src/core/model/ik.c): validity, then oracles (FK of the result
  * reaches the target; unreachable targets give a straight limb toward them), one-way
  * bending, soften continuity, the reached flag, the wrist rules, degenerate input. */
 #include <math.h>
@@ -10,9 +10,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/err.h"
-#include "core/ik.h"
-#include "core/skel.h"
+#include "core/base/err.h"
+#include "core/model/ik.h"
+#include "core/model/skel.h"
 
 /* Nodes: 0 Hips, 1 UpLeg, 2 Leg, 3 Foot, 4 Toe(end site), 5 Arm, 6 ForeArm, 7 Hand,
  * 8 Finger (child of hand). */

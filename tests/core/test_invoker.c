@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_invoker.c - who sudo runs glovepup for (src/core/invoker.c): the decision from
+/* test_invoker.c - who sudo runs glovepup for (src/core/base/invoker.c): the decision from
  * the real uid, SUDO_UID/SUDO_GID/SUDO_USER and the passwd entry.  Acting as the user is
  * tested for real, as root, in tests/cli/sudo.sh. */
 #include <stdarg.h>
@@ -9,7 +9,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/invoker.h"
+#include "core/base/invoker.h"
 
 static void
 test_sudo_user(void **state)

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_liveclock.c - the live clock (src/core/liveclock.c): a step on each sample, the
+/* test_liveclock.c - the live clock (src/core/step/liveclock.c): a step on each sample, the
  * hands of one arrival in one step, the jitter taken out of regular arrivals, step times
  * that never go back, idle steps. */
 #include <math.h>
@@ -9,7 +9,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
-#include "core/liveclock.h"
+#include "core/step/liveclock.h"
 
 /* Feed one arrival (the sides in mask at time t) as the loop does; returns the number of
  * steps it caused and the last step's time and dt. */

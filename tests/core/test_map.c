@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* test_map.c - workspace normalisation, range mapping, the waist point, the body frame
- * and glove rotations (src/core/map.c). */
+ * and glove rotations (src/core/step/map.c). */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -8,7 +8,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
-#include "core/map.h"
+#include "core/step/map.h"
 
 static const struct cfg_box ws = {{-0.2f, -0.1f, -0.3f}, {0.2f, 0.3f, 0.1f}};
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_motion_quality.c - the motion-quality metrics (src/core/motion_quality.c) on a
+/* test_motion_quality.c - the motion-quality metrics (tools/motion_quality.c) on a
  * hand-built skeleton: foot contact and slide, the lowest point, the still-input step, the
  * centre of mass from the segment table, and the support-polygon distance. */
 #include <math.h>
@@ -10,8 +10,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/err.h"
-#include "core/motion_quality.h"
+#include "core/base/err.h"
+#include "motion_quality.h"
 
 #define DT (1.0 / 60.0)
 

@@ -11,9 +11,9 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/bvh.h"
-#include "core/num.h"
-#include "core/skel.h"
+#include "core/format/bvh.h"
+#include "core/base/num.h"
+#include "core/model/skel.h"
 
 #define FLOOR_TOL 0.01f       /* a foot may dip this far below y = 0 */
 #define MAX_STEP_DEG 30.0f    /* per joint, between consecutive frames */

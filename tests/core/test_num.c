@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_num.c - locale-independent number parsing (src/core/num.c). */
+/* test_num.c - locale-independent number parsing (src/core/base/num.c). */
 #include <locale.h>
 #include <math.h>
 #include <stdarg.h>
@@ -11,7 +11,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/num.h"
+#include "core/base/num.h"
 
 static double
 parse_ok(const char *s)

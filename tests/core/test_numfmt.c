@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_numfmt.c - locale-free number text (src/core/numfmt.c): fixed decimals for
+/* test_numfmt.c - locale-free number text (src/core/base/numfmt.c): fixed decimals for
  * traces and headless output, and the shortest exact text for configuration files. */
 #include <float.h>
 #include <math.h>
@@ -12,8 +12,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/num.h"
-#include "core/numfmt.h"
+#include "core/base/num.h"
+#include "core/base/numfmt.h"
 
 static void
 test_numfmt(void **state)

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* test_paths.c - the data directory search, joining a path to a directory
  * and the containment test
- * (src/core/paths.c). */
+ * (src/core/base/paths.c). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,8 +14,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/err.h"
-#include "core/paths.h"
+#include "core/base/err.h"
+#include "core/base/paths.h"
 
 /* A scratch tree: T/repo/data/character.bvh, T/inst/character.bvh, T/empty/. */
 static char top[256];

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_qmath.c - the per-frame quaternion operations (src/core/qmath.h): the SSE2 product,
+/* test_qmath.c - the per-frame quaternion operations (src/core/base/qmath.h): the SSE2 product,
  * rotate and forward-kinematics node give the references' bits exactly (cglm's product,
  * the plain-C rotate), on unit and non-unit quaternions, signed zeros, tiny and large
  * values, and in place; qmath_quatv gives glm_quatv's. */
@@ -11,7 +11,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
-#include "core/qmath.h"
+#include "core/base/qmath.h"
 
 #define N 200000
 

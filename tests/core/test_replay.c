@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_replay.c - replay semantics (src/core/replay.c) with a recording stand-in for the
+/* test_replay.c - replay semantics (src/core/step/replay.c) with a recording stand-in for the
  * control core: frame times, sample-and-hold, absent and lost gloves, expectations at the
  * first frame >= t and over ranges, and the name checks done at replay time. */
 #include <math.h>
@@ -12,7 +12,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/replay.h"
+#include "core/step/replay.h"
 
 struct fake {
 	long frames;

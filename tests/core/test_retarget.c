@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_retarget.c - retargeting (src/core/retarget.c, rt_names.c): the shared fixtures
+/* test_retarget.c - retargeting (src/core/model/retarget.c, rt_names.c): the shared fixtures
  * onto data/character.bvh (limb directions, feet on the floor, sides, no NaN, detected
  * up axis and height), rest-pose alignment on synthetic skeletons, and bad input. */
 #include <math.h>
@@ -13,9 +13,9 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/bvh.h"
-#include "core/err.h"
-#include "core/retarget.h"
+#include "core/format/bvh.h"
+#include "core/base/err.h"
+#include "core/model/retarget.h"
 
 #define FIXTURES "../shared/fixtures/bvh"
 #define CHARACTER "data/character.bvh"

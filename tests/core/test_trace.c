@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_trace.c - the trace reader and writer (src/core/trace.c): valid traces, every error
+/* test_trace.c - the trace reader and writer (src/core/format/trace.c): valid traces, every error
  * of docs/trace-format.md §6 with its line, column and message, and the writer's round trip. */
 #include <math.h>
 #include <stdarg.h>
@@ -11,8 +11,8 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/ctl.h"
-#include "core/trace.h"
+#include "core/step/ctl.h"
+#include "core/format/trace.h"
 
 #define HDR "glovepup-trace 1\n"
 #define S0 " 0.1 1.2 0.3 10 -20 30 0 0.5 1 0.25 0\n"

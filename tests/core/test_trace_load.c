@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* test_trace_load.c - trace_load (src/core/trace.c), which parses a file a piece at a time
+/* test_trace_load.c - trace_load (src/core/format/trace.c), which parses a file a piece at a time
  * through one buffer: for texts whose lines cross the pieces' edges everywhere (LF and
  * CRLF, a byte order mark, long and overlong lines, errors far into the file, a last line
  * without a newline, an empty file) it gives exactly what trace_parse gives for the whole
@@ -14,7 +14,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/trace.h"
+#include "core/format/trace.h"
 
 static char path[300];
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* fuzz_bvh.c - libFuzzer harness for the BVH parser and writer (src/core/bvh.c).
+/* fuzz_bvh.c - libFuzzer harness for the BVH parser and writer (src/core/format/bvh.c).
  * Any input must parse or fail with a positioned error; whatever parses must hold its
  * invariants, write, and read back with the same shape. */
 #include <math.h>
@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "core/bvh.h"
+#include "core/format/bvh.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* fuzz_bvh_diff.c - libFuzzer harness holding bvh_parse (src/core/bvh.c, the fast reader)
+/* fuzz_bvh_diff.c - libFuzzer harness holding bvh_parse (src/core/format/bvh.c, the fast reader)
  * to the reader it replaced (tests/core/bvh_ref.c): on every input the same return, the
  * same error (code, line, column, message) and, when it parses, every field and every
  * bit of every pose the same (bvh_ref_differ). */
@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "core/bvh.h"
+#include "core/format/bvh.h"
 #include "../core/bvh_ref.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* fuzz_map.c - libFuzzer harness for the joint map reader (rt_map_parse, rt_map_read in
- * src/core/rt_names.c) on the character's own skeleton.
+ * src/core/model/rt_names.c) on the character's own skeleton.
  *
  * The first input byte chooses how the rest is read: bit 0 as a map a trace named
  * (gp_error.no_quote), bit 1 from a file through rt_map_read (gp_file_read) instead of
@@ -20,9 +20,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "core/bvh.h"
-#include "core/paths.h"
-#include "core/retarget.h"
+#include "core/format/bvh.h"
+#include "core/base/paths.h"
+#include "core/model/retarget.h"
 #include "watchdog.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* fuzz_num.c - libFuzzer harness for the number readers (src/core/num.h, num.c): at every
+/* fuzz_num.c - libFuzzer harness for the number readers (src/core/base/num.h, num.c): at every
  * offset of the input, num_scan_short (the trace reader's quick way) must give num_parse's
  * value and end or decline, and num_parse must give what strtod gives in the C locale (the C library's correctly
  * rounded reading), bit for bit, on the same token.  Every 8 bytes are also made into a
@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/num.h"
+#include "core/base/num.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* fuzz_numfmt.c - libFuzzer harness for numfmt_fixed6 (src/core/numfmt.c), headless
+/* fuzz_numfmt.c - libFuzzer harness for numfmt_fixed6 (src/core/base/numfmt.c), headless
  * output's fast formatter: every 8 bytes of input are a double's bits and every 4 a
  * float's, and each must print exactly the text of the reference, numfmt_fixed with 6
  * decimals. */
@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/numfmt.h"
+#include "core/base/numfmt.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

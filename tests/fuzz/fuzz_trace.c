@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* fuzz_trace.c - libFuzzer harness for the trace reader (src/core/trace.c) and the
+/* fuzz_trace.c - libFuzzer harness for the trace reader (src/core/format/trace.c) and the
  * re-decoding of its raw P5 lines (src/input/p5_trace.c).
  * Any input must give either a trace or an error with a line; a parsed sample, written back
  * by the trace writer, must parse again (the writer never emits what the reader refuses);
@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/trace.h"
+#include "core/format/trace.h"
 #include "input/p5_trace.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

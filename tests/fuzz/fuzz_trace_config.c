@@ -26,11 +26,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "core/config.h"
-#include "core/ctl.h"
-#include "core/paths.h"
-#include "core/replay.h"
-#include "core/trace.h"
+#include "core/format/config.h"
+#include "core/step/ctl.h"
+#include "core/base/paths.h"
+#include "core/step/replay.h"
+#include "core/format/trace.h"
 #include "watchdog.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* fuzz_trace_load.c - libFuzzer harness for reading a trace file a piece at a time
- * (trace_load, src/core/trace.c) against parsing the same bytes whole (trace_parse): the
+ * (trace_load, src/core/format/trace.c) against parsing the same bytes whole (trace_parse): the
  * same result code, error (file, line, column, message) and trace, record for record.  The
  * fuzz build reads in pieces of 4,352 bytes (TRACE_LOAD_PIECE in the Makefile), so inputs
  * of a few kilobytes already cross piece boundaries. */
@@ -10,7 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "core/trace.h"
+#include "core/format/trace.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

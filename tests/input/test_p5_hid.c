@@ -11,7 +11,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/config.h"
+#include "core/format/config.h"
 #include "input/p5_side.h"
 #include "input/p5_source.h"
 

@@ -13,8 +13,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "core/config.h"
-#include "core/glove.h"
+#include "core/format/config.h"
+#include "core/step/glove.h"
 #include "input/p5_side.h"
 
 static char tmpdir[256];

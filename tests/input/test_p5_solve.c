@@ -12,7 +12,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "core/map.h"
+#include "core/step/map.h"
 #include "input/p5_pipe.h"
 
 #include "input/p5_sim.h"

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* canvas_hash.h - for the TUI tests: 64-bit FNV-1a (core/bake.h's bake_hash) over a
+/* canvas_hash.h - for the TUI tests: 64-bit FNV-1a (core/model/bake.h's bake_hash) over a
  * canvas's lit cells, position, dots, glyph and ink, so that equal hashes mean (with
  * overwhelming probability) an equal picture.  The program itself never compares
  * canvases this way: the painter compares this frame's runs with the last paint's
@@ -9,7 +9,7 @@
 
 #include <stdint.h>
 
-#include "core/bake.h"
+#include "core/model/bake.h"
 #include "tui/canvas.h"
 
 static inline uint64_t

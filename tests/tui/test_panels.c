@@ -15,7 +15,7 @@
 
 #include "tui/tui_curses.h"
 
-/* Reasons as src/core/ctl_view.c reports them, the longest of each kind, and their long
+/* Reasons as src/core/step/ctl_view.c reports them, the longest of each kind, and their long
  * text without the line's name (the hand lines show it bare). */
 #define C(code_, ...) { .code = code_, __VA_ARGS__ }
 #define LONG(text_) .form = CTL_TEXT_LONG, .text = text_

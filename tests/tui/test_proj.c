@@ -11,7 +11,7 @@
 #include <cmocka.h>
 
 #include "tui/canvas_hash.h"
-#include "core/skel.h"
+#include "core/model/skel.h"
 #include "tui/figure.h"
 #include "tui/proj.h"
 
