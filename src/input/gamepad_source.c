@@ -381,14 +381,16 @@ gp_status(struct glove_source *src, int side)
 
 	if (side < 0 || side > 1)
 		return "";
+	/* the glove panel shows the first 19 characters: what matters comes first */
 	if (ps->dev == NULL)
-		snprintf(ps->status[side], sizeof(ps->status[side]), "gamepad: %s%s%s",
-		    ps->want[0] == '\0' ? "none plugged in" : ps->open_errno == EACCES ?
-		    "no permission to read " : "not there: ", ps->want,
-		    ps->want[0] == '\0' ? ", looking again" : "");
+		snprintf(ps->status[side], sizeof(ps->status[side]), "%s%s%s",
+		    ps->want[0] == '\0' ? "pad: none yet (looking every second)" :
+		    ps->open_errno == EACCES ? "pad: no access to " : "pad: waiting for ",
+		    ps->want, ps->want[0] != '\0' && ps->open_errno == EACCES ?
+		    " (join group input)" : "");
 	else
-		snprintf(ps->status[side], sizeof(ps->status[side]), "gamepad %s (%s)",
-		    ps->node, libevdev_get_name(ps->dev));
+		snprintf(ps->status[side], sizeof(ps->status[side]), "pad: %s (%s)",
+		    libevdev_get_name(ps->dev), ps->node);
 	return ps->status[side];
 }
 
